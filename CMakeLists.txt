@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(gnnav VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Zero-shot object search with a large-scale object relationship prior (GNN-Nav)")
+
+# Release unless the user asks otherwise: the dataset stage and the trainer are only useful fast.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GNNAV_BUILD_TESTS "Build the test suite" ON)
+option(GNNAV_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(GNNAV_WERROR "Treat warnings as errors" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GnnavWarnings)
+include(GnnavEmbedFile)
+
+find_package(Threads REQUIRED)
+
+add_subdirectory(common)
+add_subdirectory(dataset)
+add_subdirectory(cli)
+
+if(GNNAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GNNAV_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

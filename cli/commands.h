@@ -1,0 +1,10 @@
+#pragma once
+// Each job of the `gnnav` program registers its subcommand here; the callbacks throw
+// gnnav::Error for anything the user must fix, and main() turns that into a message and exit 1.
+#include <CLI/CLI.hpp>
+
+namespace gnnav::cli {
+
+void add_graph_command(CLI::App& app);
+
+}  // namespace gnnav::cli

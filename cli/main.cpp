@@ -1,0 +1,27 @@
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+#include "gnnav/common/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"gnnav: zero-shot object search with a large-scale object relationship prior (GNN-Nav)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "gnnav 0.1.0");
+  gnnav::cli::add_graph_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const gnnav::Error& e) {
+    std::fprintf(stderr, "gnnav: error: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "gnnav: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gnnav: internal error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

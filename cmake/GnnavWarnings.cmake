@@ -1,0 +1,13 @@
+# gnnav_set_warnings(target): the project's warning policy, applied to every target we own.
+# Third-party headers are included as SYSTEM so their warnings do not drown ours.
+function(gnnav_set_warnings target)
+  target_compile_options(${target} PRIVATE
+    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                              -Wcast-align -Woverloaded-virtual
+                              # GCC 12 reports false -Wrestrict hits inside std::string's
+                              # operator+ (GCC bug 105651); they are not in our code.
+                              -Wno-restrict>)
+  if(GNNAV_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()

@@ -1,0 +1,36 @@
+# gnnav_dataset: Visual Genome relationships (and pre-counted tables) to the co-occurrence graph.
+find_package(simdjson REQUIRED)
+find_package(ZLIB REQUIRED)
+# Debian 12's libzip CMake config demands the zip command-line tools; pkg-config does not.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)
+find_package(ICU REQUIRED COMPONENTS uc)
+
+set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
+gnnav_embed_file(${_gen}/household_relationships.cpp gnnav_household_relationships
+                 ${CMAKE_CURRENT_SOURCE_DIR}/sample/household_relationships.json)
+gnnav_embed_file(${_gen}/household_aliases.cpp gnnav_household_aliases
+                 ${CMAKE_CURRENT_SOURCE_DIR}/sample/household_aliases.txt)
+
+add_library(gnnav_dataset
+  src/byte_source.cpp
+  src/cooccurrence_graph.cpp
+  src/count_table_reader.cpp
+  src/embedded_sample.cpp
+  src/graph_builder.cpp
+  src/graph_file.cpp
+  src/json_array_splitter.cpp
+  src/link_split.cpp
+  src/name_normalizer.cpp
+  src/predicates.cpp
+  src/string_interner.cpp
+  src/vg_reader.cpp
+  ${_gen}/household_relationships.cpp
+  ${_gen}/household_aliases.cpp)
+add_library(gnnav::dataset ALIAS gnnav_dataset)
+target_include_directories(gnnav_dataset PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(gnnav_dataset
+  PUBLIC gnnav::common
+  PRIVATE simdjson::simdjson ZLIB::ZLIB PkgConfig::LIBZIP ICU::uc)
+gnnav_set_warnings(gnnav_dataset)

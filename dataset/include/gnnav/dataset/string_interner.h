@@ -1,0 +1,38 @@
+#pragma once
+// Interns byte strings to dense ids (0, 1, 2, ... in first-seen order) and counts how often each
+// was seen. The dataset reader meets each of Visual Genome's ~90k distinct names tens of times;
+// interning keeps only one copy and turns every later occurrence into one hash probe, which is
+// what makes per-distinct-name normalisation (ICU, WordNet) affordable.
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gnnav::dataset {
+
+class StringInterner {
+ public:
+  StringInterner();
+  // The id of `s`, adding it if new; increments its occurrence count.
+  uint32_t intern(std::string_view s);
+  // The id of `s` or kNotFound, without adding.
+  static constexpr uint32_t kNotFound = 0xffffffffu;
+  uint32_t find(std::string_view s) const;
+
+  std::string_view str(uint32_t id) const {
+    return std::string_view(arena_).substr(offsets_[id], offsets_[id + 1] - offsets_[id]);
+  }
+  uint64_t count(uint32_t id) const { return counts_[id]; }
+  uint32_t size() const { return static_cast<uint32_t>(counts_.size()); }
+
+ private:
+  static uint64_t hash(std::string_view s);
+  void grow();
+  std::string arena_;              // all strings back to back
+  std::vector<uint64_t> offsets_;  // size()+1 entries into arena_
+  std::vector<uint64_t> counts_;
+  std::vector<uint32_t> slots_;    // open addressing, linear probing; kNotFound = empty
+  std::vector<uint32_t> slot_hash_;  // low 32 bits of the hash, to skip most string compares
+};
+
+}  // namespace gnnav::dataset

@@ -1,0 +1,81 @@
+#pragma once
+// Reads Visual Genome relationships.json in any of its official layouts:
+//   v1.0:       {"id": N, "relationships": [{"id", "predicate", "subject": {"id", "name"}, ...}]}
+//   v1.2/v1.4:  {"image_id": N, "relationships": [{"relationship_id", "predicate", "synsets",
+//                "subject": {"object_id", "name" | "names": [...], "synsets"}, ...}]}
+// Keys may come in any order; fields the graph does not use are skipped. Plain .json, .json.gz and
+// the official .json.zip are read directly, streaming through a small buffer (see
+// JsonArraySplitter), so memory does not grow with the file.
+//
+// A broken document (not JSON, truncated, invalid UTF-8, bad syntax) stops with gnnav::Error
+// giving the byte offset. A well-formed record that cannot be used (a number where a name should
+// be, a missing subject, an empty name, ...) is skipped and counted by reason; with
+// Options::strict it is an error instead.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gnnav/dataset/byte_source.h"
+#include "gnnav/dataset/string_interner.h"
+
+namespace gnnav::dataset {
+
+// Why a record was not used. The names are the keys of summary.json's "skipped.reasons".
+enum class SkipReason : uint8_t {
+  kImageNotObject,
+  kImageWithoutRelationships,
+  kRelationshipNotObject,
+  kMissingSubject,
+  kMissingObject,
+  kMissingPredicate,
+  kSubjectNotObject,
+  kObjectNotObject,
+  kSubjectWithoutName,
+  kObjectWithoutName,
+  kNameNotString,
+  kPredicateNotString,
+  kEmptyName,
+  kEmptyPredicate,
+  kCount
+};
+const char* skip_reason_name(SkipReason r);
+
+struct SkipCounts {
+  std::array<uint64_t, static_cast<size_t>(SkipReason::kCount)> by_reason{};
+  uint64_t total() const;
+  void add(SkipReason r, uint64_t n = 1) { by_reason[static_cast<size_t>(r)] += n; }
+  void merge(const SkipCounts& o);
+};
+
+// One relationship as read: ids into the table's interners. Synset ids are kNoSynset when the
+// record has none (v1.0, or an empty list).
+struct RawRelationship {
+  static constexpr uint32_t kNoSynset = 0xffffffffu;
+  uint32_t subject, object, predicate;
+  uint32_t subject_synset, object_synset;
+};
+
+// What the readers produce: distinct strings once, relationships as ids, and the counts that go
+// into summary.json. Several inputs may be read into one table.
+struct RelationshipTable {
+  StringInterner names, predicates, synsets;
+  std::vector<RawRelationship> rows;
+  uint64_t images = 0;
+  uint64_t relationships = 0;  // every entry of every "relationships" array, used or skipped
+  SkipCounts skipped;
+};
+
+struct VgReadOptions {
+  // Turn every skippable bad record into an error.
+  bool strict = false;
+  // Show a progress bar with MB/s on a terminal (never when stderr is not a terminal).
+  bool progress = true;
+  // Initial size of the rolling read buffer; it grows only for a single larger image.
+  size_t buffer_bytes = size_t{16} << 20;
+};
+
+// Appends every relationship of `source` to `table`. Throws gnnav::Error ("FILE: byte N: ...").
+void read_vg_relationships(ByteSource& source, const VgReadOptions& options, RelationshipTable& table);
+
+}  // namespace gnnav::dataset

@@ -1,0 +1,558 @@
+#!/usr/bin/env python3
+"""Generate gnnav's small embedded default dataset: household_relationships.json.
+
+This script writes a Visual Genome (v1.2) style ``relationships.json`` sample of
+household scenes (kitchens, bathrooms, bedrooms, living rooms and offices).
+The sample is the project's OWN SYNTHETIC DATA, produced by the scene templates
+below; it is NOT Visual Genome data and contains no records copied from VG.
+Only the file layout follows the official VG v1.2 format: one top-level JSON
+array of images, each ``{"relationships": [...], "image_id": N}``, every
+relationship holding ``predicate``, ``synsets``, ``relationship_id`` and
+``subject``/``object`` entries with ``object_id``, ``x``, ``y``, ``w``, ``h``,
+``synsets`` and either ``name`` or (about 10% of entries) the v1.2 alternative
+``names`` (a one-element list).
+
+Properties of the output:
+
+* 40 images (ids 1..40, 8 of each room type), roughly 8-25 relationships each,
+  boxes are integers inside an 800x600 image.
+* Object ids are globally unique and reused when the same object takes part in
+  several relationships of one image; relationship ids are unique and
+  increasing in file order.
+* Realistic household co-occurrence with spatial predicates dominating.  The
+  counts by relationship are such that several household pairs (e.g.
+  knife-countertop "on", book-bed "on", pillow-bed "on", towel-towel
+  rack/sink) occur more than three times, so the co-occurrence graph (an edge
+  when a single predicate count between two categories is > 3) has a
+  meaningful set of edges (roughly 40-120 edges among ~60-90 categories).
+* It deliberately exercises name normalisation the way real VG does:
+  upper-case/capitalised predicates ("ON", "Next To"), plurals ("knives",
+  "plates", "books", "pillows", "towels"), padded or punctuated names
+  ("  cup ", "tv."), aliases ("tv"/"television", "couch"/"sofa",
+  "counter"/"countertop", "fridge"/"refrigerator"), a few non-ASCII names
+  ("café table", "crème brûlée", "jalapeño"), category-level
+  self-relationships ("plate" on "plate") and varying key order.
+
+Deterministic: a fixed seed drives random.Random, so running the script twice
+produces byte-identical output.  Output is a single line of UTF-8 JSON written
+with ensure_ascii=False, atomically (temporary file, then os.replace).
+
+Usage:  python3 make_household_sample.py [--out PATH]
+        (default PATH: household_relationships.json next to this script)
+"""
+
+import argparse
+import json
+import os
+import random
+import tempfile
+
+SEED = 20240611
+IMG_W, IMG_H = 800, 600
+MIN_RELS, MAX_RELS = 8, 25
+
+# --------------------------------------------------------------------------
+# Scene templates: (subject, predicate, object, probability).
+# "name#k" denotes the k-th instance of a category within one image.
+# --------------------------------------------------------------------------
+ROOMS = {
+    "kitchen": [
+        ("knife", "on", "countertop", 0.85),
+        ("cutting board", "on", "countertop", 0.6),
+        ("knife#2", "on", "cutting board", 0.3),
+        ("fork", "on", "table", 0.6),
+        ("spoon", "on", "table", 0.5),
+        ("plate", "on", "table", 0.75),
+        ("bowl", "on", "countertop", 0.55),
+        ("cup", "on", "table", 0.55),
+        ("mug", "on", "countertop", 0.5),
+        ("bread", "on", "cutting board", 0.45),
+        ("apple", "in", "bowl", 0.5),
+        ("tomato", "on", "countertop", 0.45),
+        ("banana", "in", "bowl", 0.35),
+        ("pan", "on", "stove", 0.8),
+        ("pot", "on", "stove", 0.6),
+        ("kettle", "on", "stove", 0.3),
+        ("toaster", "on", "countertop", 0.6),
+        ("microwave", "on", "countertop", 0.65),
+        ("coffee maker", "on", "countertop", 0.35),
+        ("sink", "in", "countertop", 0.45),
+        ("faucet", "on", "sink", 0.5),
+        ("cabinet", "above", "countertop", 0.6),
+        ("cabinet", "has", "handle", 0.4),
+        ("handle#2", "of", "drawer", 0.25),
+        ("drawer", "under", "countertop", 0.3),
+        ("refrigerator", "next to", "cabinet", 0.4),
+        ("oven", "under", "stove", 0.35),
+        ("towel", "hanging on", "oven", 0.3),
+        ("chair", "next to", "table", 0.7),
+        ("chair#2", "next to", "table", 0.4),
+        ("window", "above", "sink", 0.4),
+        ("bottle", "on", "countertop", 0.4),
+        ("plate#2", "in", "sink", 0.2),
+        ("tile", "on", "wall", 0.3),
+        ("clock", "on", "wall", 0.25),
+        ("person", "holding", "cup", 0.15),
+        ("person", "wearing", "apron", 0.15),
+    ],
+    "bathroom": [
+        ("soap", "on", "sink", 0.55),
+        ("soap#2", "near", "sink", 0.3),
+        ("towel", "on", "towel rack", 0.7),
+        ("towel", "near", "sink", 0.6),
+        ("towel#2", "hanging on", "towel rack", 0.3),
+        ("toothbrush", "in", "cup", 0.55),
+        ("toothbrush#2", "near", "sink", 0.3),
+        ("toothpaste", "next to", "toothbrush", 0.35),
+        ("cup", "on", "counter", 0.5),
+        ("sink", "in", "counter", 0.45),
+        ("faucet", "on", "sink", 0.7),
+        ("mirror", "on", "wall", 0.85),
+        ("mirror", "above", "sink", 0.6),
+        ("toilet", "next to", "bathtub", 0.35),
+        ("toilet", "next to", "sink", 0.35),
+        ("toilet paper", "next to", "toilet", 0.6),
+        ("faucet#2", "on", "bathtub", 0.3),
+        ("shower curtain", "near", "bathtub", 0.4),
+        ("rug", "on", "floor", 0.5),
+        ("bottle", "on", "counter", 0.4),
+        ("shampoo", "on", "bathtub", 0.35),
+        ("tile", "on", "wall", 0.45),
+        ("tile#2", "on", "floor", 0.25),
+        ("light", "above", "mirror", 0.4),
+        ("trash can", "next to", "toilet", 0.3),
+        ("cabinet", "under", "sink", 0.4),
+        ("window", "above", "bathtub", 0.25),
+        ("plant", "on", "counter", 0.15),
+    ],
+    "bedroom": [
+        ("pillow", "on", "bed", 0.9),
+        ("pillow#2", "on", "bed", 0.55),
+        ("blanket", "on", "bed", 0.7),
+        ("sheet", "on", "bed", 0.4),
+        ("book", "on", "bed", 0.85),
+        ("book#2", "on", "nightstand", 0.5),
+        ("book#3", "on", "shelf", 0.4),
+        ("lamp", "on", "nightstand", 0.8),
+        ("nightstand", "next to", "bed", 0.7),
+        ("alarm clock", "on", "nightstand", 0.45),
+        ("phone", "on", "nightstand", 0.3),
+        ("picture", "hanging on", "wall", 0.45),
+        ("picture", "above", "bed", 0.3),
+        ("window", "behind", "bed", 0.35),
+        ("curtain", "on", "window", 0.55),
+        ("rug", "on", "floor", 0.5),
+        ("shelf", "on", "wall", 0.45),
+        ("mirror", "on", "dresser", 0.3),
+        ("dresser", "has", "drawer", 0.35),
+        ("lamp#2", "on", "dresser", 0.2),
+        ("glasses", "on", "nightstand", 0.2),
+        ("cat", "sitting on", "blanket", 0.15),
+        ("dog", "on", "rug", 0.1),
+        ("laptop", "on", "bed", 0.15),
+        ("person", "sitting on", "bed", 0.1),
+        ("person", "wearing", "shirt", 0.1),
+    ],
+    "living room": [
+        ("pillow", "on", "sofa", 0.75),
+        ("cushion", "on", "sofa", 0.4),
+        ("remote", "on", "sofa", 0.45),
+        ("remote#2", "on", "coffee table", 0.4),
+        ("television", "on", "tv stand", 0.8),
+        ("coffee table", "in front of", "sofa", 0.6),
+        ("rug", "under", "coffee table", 0.55),
+        ("plant", "near", "window", 0.6),
+        ("curtain", "on", "window", 0.55),
+        ("flowers", "in", "vase", 0.35),
+        ("vase", "on", "coffee table", 0.4),
+        ("lamp", "next to", "sofa", 0.5),
+        ("lamp#2", "on", "side table", 0.3),
+        ("side table", "beside", "sofa", 0.3),
+        ("book", "on", "coffee table", 0.4),
+        ("book#2", "on", "shelf", 0.5),
+        ("shelf", "on", "wall", 0.35),
+        ("picture", "hanging on", "wall", 0.55),
+        ("picture#2", "above", "sofa", 0.3),
+        ("magazine", "on", "coffee table", 0.35),
+        ("cup", "on", "coffee table", 0.35),
+        ("speaker", "next to", "television", 0.3),
+        ("window", "behind", "sofa", 0.35),
+        ("clock", "on", "wall", 0.3),
+        ("blanket", "on", "sofa", 0.3),
+        ("dog", "on", "rug", 0.2),
+        ("cat", "sitting on", "sofa", 0.2),
+        ("person", "sitting on", "sofa", 0.3),
+        ("person", "holding", "remote", 0.15),
+        ("person", "wearing", "shirt", 0.2),
+    ],
+    "office": [
+        ("laptop", "on", "desk", 0.75),
+        ("keyboard", "on", "desk", 0.7),
+        ("monitor", "on", "desk", 0.75),
+        ("mouse", "next to", "keyboard", 0.5),
+        ("keyboard", "in front of", "monitor", 0.55),
+        ("lamp", "on", "desk", 0.6),
+        ("chair", "in front of", "desk", 0.6),
+        ("book", "on", "shelf", 0.55),
+        ("book#2", "on", "desk", 0.4),
+        ("mug", "on", "desk", 0.55),
+        ("paper", "on", "desk", 0.5),
+        ("pen", "on", "paper", 0.3),
+        ("phone", "on", "desk", 0.4),
+        ("plant", "near", "window", 0.45),
+        ("plant#2", "on", "desk", 0.25),
+        ("speaker", "next to", "monitor", 0.35),
+        ("shelf", "on", "wall", 0.4),
+        ("window", "behind", "desk", 0.3),
+        ("picture", "on", "wall", 0.3),
+        ("trash can", "under", "desk", 0.3),
+        ("person", "sitting on", "chair", 0.35),
+        ("person", "wearing", "glasses", 0.25),
+        ("person", "wearing", "shirt", 0.3),
+        ("person", "holding", "pen", 0.1),
+    ],
+}
+
+# Forced extras: guarantee each normalisation quirk appears at least once.
+# Keyed by room type and the index of that room among its kind (0..7).
+# Each entry: (subject spec, predicate surface, object spec); a spec is
+# (instance key, forced surface name or None for the instance's usual name).
+EXTRAS = {
+    ("kitchen", 0): [
+        (("plate#7", "plate"), "on", ("plate", "plate")),          # self-rel
+        (("knife#7", "knives"), "ON", ("countertop", None)),
+        (("cup#7", "  cup "), "on", ("table", None)),
+    ],
+    ("kitchen", 3): [
+        (("plate#8", "plates"), "on", ("table", None)),
+        (("dessert#7", "crème brûlée"), "on", ("plate", None)),
+    ],
+    ("kitchen", 5): [
+        (("jalapeño#7", "jalapeño"), "in", ("bowl", None)),
+        (("chair#7", None), "Next To", ("table", None)),
+    ],
+    ("bathroom", 1): [
+        (("towel#7", "towels"), "on", ("towel rack", None)),
+    ],
+    ("bedroom", 2): [
+        (("pillow#7", "pillows"), "on", ("bed", None)),
+        (("book#7", "books"), "on", ("nightstand", None)),
+    ],
+    ("bedroom", 5): [
+        (("book#8", "book"), "on top of", ("book#2", "book")),     # self-rel
+    ],
+    ("living room", 1): [
+        (("television#7", "tv."), "on", ("tv stand", None)),
+        (("cup#7", None), "on", ("café table#7", "café table")),
+    ],
+    ("living room", 4): [
+        (("remote#7", None), "ON", ("couch#7", "couch")),
+    ],
+    ("office", 2): [
+        (("book#7", "books"), "on", ("shelf", None)),
+        (("mug#7", None), "Next To", ("laptop", None)),
+    ],
+}
+
+SYNSETS = {
+    "alarm clock": "alarm_clock.n.01", "apple": "apple.n.01",
+    "apron": "apron.n.01", "armchair": "armchair.n.01",
+    "banana": "banana.n.02", "basket": "basket.n.01",
+    "bathtub": "bathtub.n.01", "bed": "bed.n.01", "blanket": "blanket.n.01",
+    "book": "book.n.01", "bottle": "bottle.n.01", "bowl": "bowl.n.01",
+    "bread": "bread.n.01", "cabinet": "cabinet.n.01", "cable": "cable.n.02",
+    "café table": "table.n.02", "calendar": "calendar.n.02",
+    "candle": "candle.n.01", "cat": "cat.n.01", "chair": "chair.n.01",
+    "clock": "clock.n.01", "coffee maker": "coffee_maker.n.01",
+    "coffee table": "coffee_table.n.01", "computer": "computer.n.01",
+    "couch": "sofa.n.01", "counter": "counter.n.01",
+    "countertop": "countertop.n.01", "crème brûlée": "custard.n.01",
+    "cup": "cup.n.01", "curtain": "curtain.n.01",
+    "cushion": "cushion.n.03", "cutting board": "chopping_board.n.01",
+    "desk": "desk.n.01", "dog": "dog.n.01", "drawer": "drawer.n.01",
+    "dresser": "dresser.n.01", "faucet": "faucet.n.01", "fan": "fan.n.01",
+    "floor": "floor.n.01", "flowers": "flower.n.01", "fork": "fork.n.01",
+    "fridge": "electric_refrigerator.n.01", "glass": "glass.n.02",
+    "glasses": "spectacles.n.01", "handle": "handle.n.01",
+    "headboard": "headboard.n.01", "jalapeño": "jalapeno.n.02",
+    "kettle": "kettle.n.01", "keyboard": "keyboard.n.01",
+    "knife": "knife.n.01", "lamp": "lamp.n.02", "laptop": "laptop.n.01",
+    "lid": "lid.n.02", "light": "light.n.02", "magazine": "magazine.n.01",
+    "magnet": "magnet.n.01", "man": "man.n.01",
+    "microwave": "microwave.n.02", "mirror": "mirror.n.01",
+    "monitor": "monitor.n.04", "mouse": "mouse.n.04",
+    "mouse pad": "mousepad.n.01", "mug": "mug.n.04", "napkin": "napkin.n.01",
+    "nightstand": "nightstand.n.01", "night stand": "nightstand.n.01",
+    "notebook": "notebook.n.01", "oven": "oven.n.01", "pan": "pan.n.01",
+    "paper": "paper.n.01", "pen": "pen.n.01", "person": "person.n.01",
+    "phone": "telephone.n.01", "cell phone": "cellular_telephone.n.01",
+    "picture": "picture.n.01", "pillow": "pillow.n.01",
+    "plant": "plant.n.02", "plate": "plate.n.04", "pot": "pot.n.01",
+    "printer": "printer.n.03", "refrigerator": "electric_refrigerator.n.01",
+    "remote": "remote_control.n.01", "rug": "rug.n.01",
+    "screen": "screen.n.03", "shampoo": "shampoo.n.01",
+    "sheet": "sheet.n.03", "shelf": "shelf.n.01", "shirt": "shirt.n.01",
+    "shower curtain": "shower_curtain.n.01", "side table": "table.n.02",
+    "sink": "sink.n.01", "slippers": "slipper.n.01", "soap": "soap.n.01",
+    "soap dispenser": "soap_dispenser.n.01", "sofa": "sofa.n.01",
+    "speaker": "loudspeaker.n.01", "spoon": "spoon.n.01",
+    "stove": "stove.n.02", "table": "table.n.02",
+    "teddy bear": "teddy.n.01", "television": "television_receiver.n.01",
+    "tv": "television_receiver.n.01", "tile": "tile.n.01",
+    "tissue box": "box.n.01", "toaster": "toaster.n.02",
+    "toilet": "toilet.n.02", "toilet paper": "toilet_tissue.n.01",
+    "tomato": "tomato.n.01", "toothbrush": "toothbrush.n.01",
+    "toothpaste": "toothpaste.n.01", "towel": "towel.n.01",
+    "towel rack": "towel_rack.n.01", "trash can": "ashcan.n.01",
+    "garbage can": "ashcan.n.01", "tv stand": "stand.n.04",
+    "vase": "vase.n.01", "wall": "wall.n.01", "window": "window.n.01",
+    "woman": "woman.n.01",
+}
+
+PRED_SYNSETS = {
+    "on": ["on.r.01"], "in": ["in.r.01"], "near": ["near.r.01"],
+    "next to": ["next.r.01"], "beside": ["beside.r.02"],
+    "under": ["under.r.01"], "above": ["above.r.01"],
+    "behind": ["behind.r.01"], "in front of": [], "inside": ["inside.r.02"],
+    "on top of": ["on.r.01"], "sitting on": ["sit.v.01"],
+    "hanging on": ["hang.v.01"], "has": ["have.v.01"],
+    "holding": ["hold.v.02"], "of": [], "wearing": ["wear.v.01"],
+}
+
+PLURALS = {
+    "knife": "knives", "plate": "plates", "book": "books",
+    "pillow": "pillows", "towel": "towels", "cup": "cups",
+    "spoon": "spoons", "fork": "forks", "apple": "apples",
+    "tomato": "tomatoes", "banana": "bananas", "bowl": "bowls",
+    "mug": "mugs", "chair": "chairs", "cushion": "cushions",
+    "magazine": "magazines", "paper": "papers", "pen": "pens",
+    "bottle": "bottles", "cabinet": "cabinets", "drawer": "drawers",
+    "tile": "tiles", "toothbrush": "toothbrushes", "candle": "candles",
+}
+
+# alias: (alternative surface, probability per instance)
+ALIASES = {
+    "television": ("tv", 0.35), "sofa": ("couch", 0.35),
+    "countertop": ("counter", 0.3), "counter": ("countertop", 0.25),
+    "refrigerator": ("fridge", 0.4), "phone": ("cell phone", 0.2),
+    "monitor": ("screen", 0.15), "nightstand": ("night stand", 0.15),
+    "trash can": ("garbage can", 0.25),
+}
+
+SIZE = {
+    "l": ((200, 480), (120, 300)),
+    "m": ((70, 220), (60, 200)),
+    "s": ((15, 80), (10, 70)),
+}
+LARGE = {"bed", "sofa", "table", "countertop", "counter", "desk", "bathtub",
+         "refrigerator", "cabinet", "window", "stove", "coffee table",
+         "dresser", "shelf", "tv stand", "rug", "curtain", "shower curtain",
+         "blanket", "sheet", "café table", "couch", "oven", "paper"}
+SMALL = {"knife", "fork", "spoon", "cup", "mug", "apple", "tomato", "banana",
+         "bread", "soap", "toothbrush", "toothpaste", "remote", "mouse",
+         "pen", "phone", "book", "glasses", "bottle", "glass", "napkin",
+         "handle", "faucet", "alarm clock", "magazine", "candle", "lid",
+         "shampoo", "magnet", "dessert", "jalapeño", "soap dispenser",
+         "slippers", "cable", "light", "tissue box", "notebook", "clock",
+         "toilet paper", "calendar", "mouse pad", "tile"}
+
+
+def clamp_box(x, y, w, h):
+    w = max(4, min(int(round(w)), IMG_W))
+    h = max(4, min(int(round(h)), IMG_H))
+    x = max(0, min(int(round(x)), IMG_W - w))
+    y = max(0, min(int(round(y)), IMG_H - h))
+    return x, y, w, h
+
+
+class Scene:
+    def __init__(self, rng, ids):
+        self.rng = rng
+        self.ids = ids          # shared mutable counters
+        self.inst = {}          # key -> object dict (without layout)
+
+    def size_for(self, cat):
+        cls = "l" if cat in LARGE else ("s" if cat in SMALL else "m")
+        (w0, w1), (h0, h1) = SIZE[cls]
+        return self.rng.randint(w0, w1), self.rng.randint(h0, h1)
+
+    def place(self, cat, pred=None, ref=None):
+        r = self.rng
+        if cat == "wall":
+            x, y = r.randint(0, 80), r.randint(0, 40)
+            return clamp_box(x, y, r.randint(560, 800) - x, r.randint(240, 360))
+        if cat == "floor":
+            x, y = r.randint(0, 80), r.randint(380, 470)
+            return clamp_box(x, y, r.randint(600, 800) - x, IMG_H - y)
+        w, h = self.size_for(cat)
+        if ref is None:
+            x = r.randint(0, IMG_W - w)
+            lo = 200 if cat in LARGE else 60
+            y = r.randint(min(lo, IMG_H - h), IMG_H - h)
+            return clamp_box(x, y, w, h)
+        ox, oy, ow, oh = ref
+        if pred in ("on", "on top of", "sitting on"):
+            w, h = min(w, int(ow * 0.9) + 4), h
+            x = ox + r.randint(0, max(0, ow - w))
+            y = oy - int(h * r.uniform(0.3, 0.9))
+        elif pred in ("in", "inside", "hanging on", "of"):
+            w, h = min(w, int(ow * 0.8) + 2), min(h, int(oh * 0.8) + 2)
+            x = ox + r.randint(0, max(0, ow - w))
+            y = oy + r.randint(0, max(0, oh - h))
+        elif pred == "under":
+            x = ox + r.randint(-20, max(-19, ow - w + 20))
+            y = oy + oh - int(h * r.uniform(0.2, 0.8))
+        elif pred == "above":
+            x = ox + r.randint(-30, max(-29, ow - w + 30))
+            y = oy - h - r.randint(0, 40)
+        elif pred in ("next to", "beside", "near"):
+            if r.random() < 0.5:
+                x = ox + ow + r.randint(-10, 40)
+            else:
+                x = ox - w - r.randint(-10, 40)
+            y = oy + oh - h + r.randint(-40, 30)
+        elif pred == "behind":
+            x = ox + r.randint(-40, max(-39, ow - w + 40))
+            y = oy - int(h * r.uniform(0.3, 0.7))
+        elif pred == "in front of":
+            x = ox + r.randint(-30, max(-29, ow - w + 30))
+            y = oy + int(oh * r.uniform(0.3, 0.7))
+        else:  # has / wearing / holding: subject encloses the object
+            w, h = max(w, ow + r.randint(10, 80)), max(h, oh + r.randint(10, 120))
+            x = ox - r.randint(0, max(0, w - ow))
+            y = oy - r.randint(0, max(0, h - oh))
+        return clamp_box(x, y, w, h)
+
+    def surface(self, cat):
+        r = self.rng
+        if cat == "person":
+            return r.choice(["man", "woman", "person", "man", "woman"])
+        if cat in ALIASES and r.random() < ALIASES[cat][1]:
+            return ALIASES[cat][0]
+        if cat in PLURALS and r.random() < 0.08:
+            return PLURALS[cat]
+        x = r.random()
+        if x < 0.03:
+            return cat.capitalize()
+        if x < 0.045:
+            return r.choice([" %s", "%s ", "%s.", "  %s "]) % cat
+        return cat
+
+    def get(self, key, surface=None, pred=None, ref_key=None):
+        if key in self.inst:
+            return self.inst[key]
+        cat = key.split("#")[0]
+        name = surface if surface is not None else self.surface(cat)
+        ref = self.inst[ref_key]["box"] if ref_key in self.inst else None
+        self.ids["obj"] += 1 if self.rng.random() < 0.85 else 2
+        base = name.strip().strip(".").lower()
+        base = {v: k for k, v in PLURALS.items()}.get(base, base)
+        syn = SYNSETS.get(base)
+        synsets = [syn] if syn and self.rng.random() > 0.03 else []
+        obj = {"oid": self.ids["obj"], "name": name, "synsets": synsets,
+               "box": self.place(cat, pred, ref),
+               "names": self.rng.random() < 0.12}
+        self.inst[key] = obj
+        return obj
+
+
+def obj_record(rng, o):
+    x, y, w, h = o["box"]
+    if o["names"]:
+        fields = [("synsets", o["synsets"]), ("h", h),
+                  ("object_id", o["oid"]), ("names", [o["name"]]),
+                  ("w", w), ("y", y), ("x", x)]
+    else:
+        fields = [("name", o["name"]), ("h", h), ("object_id", o["oid"]),
+                  ("synsets", o["synsets"]), ("w", w), ("y", y), ("x", x)]
+    if rng.random() < 0.2:
+        rng.shuffle(fields)
+    return dict(fields)
+
+
+def pred_surface(rng, pred):
+    x = rng.random()
+    if x < 0.10:
+        return pred.upper()
+    if x < 0.15:
+        return pred.title()
+    return pred
+
+
+def build(seed=SEED):
+    rng = random.Random(seed)
+    rooms = [room for room in ROOMS for _ in range(8)]
+    rng.shuffle(rooms)
+    ids = {"obj": 1000, "rel": 3000}
+    seen = {}
+    images = []
+    for image_id, room in enumerate(rooms, start=1):
+        nth = seen.get(room, 0)
+        seen[room] = nth + 1
+        templates = ROOMS[room]
+        chosen = [t for t in templates if rng.random() < t[3]]
+        if len(chosen) < MIN_RELS:
+            rest = sorted((t for t in templates if t not in chosen),
+                          key=lambda t: -t[3])
+            chosen += rest[:MIN_RELS - len(chosen)]
+        extras = EXTRAS.get((room, nth), [])
+        while len(chosen) + len(extras) > MAX_RELS:
+            chosen.pop(rng.randrange(len(chosen)))
+
+        scene = Scene(rng, ids)
+        rels = []
+        for subj, pred, obj, _ in chosen:
+            o = scene.get(obj)
+            s = scene.get(subj, pred=pred, ref_key=obj)
+            rels.append((s, pred_surface(rng, pred), pred, o))
+        for (sk, ssurf), psurf, (ok, osurf) in extras:
+            o = scene.get(ok, surface=osurf)
+            pred = psurf.strip().lower()
+            s = scene.get(sk, surface=ssurf, pred=pred, ref_key=ok)
+            rels.append((s, psurf, pred, o))
+        rng.shuffle(rels)
+
+        out_rels = []
+        for s, psurf, pred, o in rels:
+            ids["rel"] += rng.choice((1, 1, 1, 2, 3))
+            psyn = PRED_SYNSETS.get(pred, [])
+            if rng.random() < 0.08:
+                psyn = []
+            fields = [("predicate", psurf), ("object", obj_record(rng, o)),
+                      ("relationship_id", ids["rel"]), ("synsets", list(psyn)),
+                      ("subject", obj_record(rng, s))]
+            if rng.random() < 0.2:
+                rng.shuffle(fields)
+            out_rels.append(dict(fields))
+        if rng.random() < 0.25:
+            images.append({"image_id": image_id, "relationships": out_rels})
+        else:
+            images.append({"relationships": out_rels, "image_id": image_id})
+    return images
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default=os.path.join(
+        here, "household_relationships.json"))
+    args = ap.parse_args()
+    data = json.dumps(build(), ensure_ascii=False)
+    out = os.path.abspath(args.out)
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(out), prefix=".tmp_",
+                               suffix=".json")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+            f.write(data)
+            f.write("\n")
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, out)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    print("wrote %s (%d bytes)" % (out, os.path.getsize(out)))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,537 @@
+#include "gnnav/dataset/graph_builder.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <set>
+#include <unordered_map>
+
+#include "gnnav/common/atomic_output.h"
+#include "gnnav/common/error.h"
+#include "gnnav/common/json_writer.h"
+#include "gnnav/dataset/byte_source.h"
+#include "gnnav/dataset/count_table_reader.h"
+#include "gnnav/dataset/link_split.h"
+#include "gnnav/dataset/predicates.h"
+
+namespace gnnav::dataset {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr uint32_t kEmpty = 0xffffffffu;            // the name cleans to nothing
+constexpr uint32_t kOutOfVocabulary = 0xfffffffeu;  // not in --vocab
+constexpr uint32_t kNotCounted = 0xfffffffdu;       // predicate outside the selection
+
+// A (pair, predicate) key: a (24 bits) < b (24 bits), predicate (16 bits). Sorting keys sorts
+// by pair first, which is the order edges are built in.
+constexpr uint64_t kMaxCategories = 1u << 24, kMaxPredicates = 1u << 16;
+uint64_t pack(uint32_t a, uint32_t b, uint32_t p) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<uint64_t>(a) << 40) | (static_cast<uint64_t>(b) << 16) | p;
+}
+uint32_t key_a(uint64_t k) { return static_cast<uint32_t>(k >> 40); }
+uint32_t key_b(uint64_t k) { return static_cast<uint32_t>((k >> 16) & 0xffffff); }
+uint32_t key_p(uint64_t k) { return static_cast<uint32_t>(k & 0xffff); }
+
+struct KeyCount {
+  uint64_t key, count;
+};
+
+// LSD radix sort on the 64-bit key, 16 bits a pass, skipping passes where every key has the
+// same digit: a few linear passes instead of an O(n log n) comparison sort over millions.
+void radix_sort(std::vector<KeyCount>& v) {
+  std::vector<KeyCount> tmp(v.size());
+  for (int shift = 0; shift < 64; shift += 16) {
+    std::vector<size_t> count(65537, 0);
+    for (const auto& x : v) ++count[((x.key >> shift) & 0xffff) + 1];
+    if (std::any_of(count.begin(), count.end(), [&](size_t c) { return c == v.size(); })) continue;
+    for (size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
+    for (const auto& x : v) tmp[count[(x.key >> shift) & 0xffff]++] = x;
+    v.swap(tmp);
+  }
+}
+
+// Sorts and sums equal keys.
+void sort_and_sum(std::vector<KeyCount>& v) {
+  radix_sort(v);
+  size_t out = 0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (out > 0 && v[out - 1].key == v[i].key) v[out - 1].count += v[i].count;
+    else v[out++] = v[i];
+  }
+  v.resize(out);
+}
+
+std::set<std::string> read_vocabulary(const std::string& path, const NameNormalizer& normalizer) {
+  std::set<std::string> vocab;
+  const std::string text = read_whole_file(path);
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) eol = text.size();
+    std::string line = text.substr(pos, eol - pos);
+    pos = eol + 1;
+    if (line.empty() || line[0] == '#') continue;
+    std::string c = normalizer.canonical(line);
+    if (!c.empty()) vocab.insert(c);
+  }
+  if (vocab.empty()) throw Error(path + ": no categories listed (one per line expected)");
+  return vocab;
+}
+
+// Global category and predicate dictionaries shared by all sources, plus what the reports need
+// (which raw strings merged where).
+class Vocabulary {
+ public:
+  Vocabulary(const NameNormalizer& names, const PredicateNormalizer& preds, const PredicateSelection& selection,
+             const std::set<std::string>* restrict_to)
+      : names_(names), preds_(preds), selection_(selection), restrict_to_(restrict_to) {}
+
+  uint32_t category(std::string_view raw, uint64_t occurrences) {
+    auto it = name_cache_.find(std::string(raw));
+    uint32_t id;
+    if (it != name_cache_.end()) {
+      id = it->second;
+    } else {
+      id = category_id(names_.canonical(raw));
+      name_cache_.emplace(std::string(raw), id);
+    }
+    if (id < kOutOfVocabulary) raw_names_[id][std::string(raw)] += occurrences;
+    return id;
+  }
+
+  // Synset mode: the synset string is the category; the raw name is still reported under it.
+  uint32_t synset_category(std::string_view synset, std::string_view raw, uint64_t occurrences) {
+    uint32_t id = category_id(std::string(synset));
+    if (id < kOutOfVocabulary) raw_names_[id][std::string(raw)] += occurrences;
+    return id;
+  }
+
+  // A canonical predicate's id, kEmpty, or kNotCounted.
+  uint32_t predicate(std::string_view raw, uint64_t occurrences) {
+    auto it = pred_cache_.find(std::string(raw));
+    uint32_t id;
+    if (it != pred_cache_.end()) {
+      id = it->second;
+    } else {
+      std::string c = preds_.canonical(raw);
+      if (c.empty()) id = kEmpty;
+      else if (!selection_.counts(c)) id = kNotCounted;
+      else id = predicate_ids_.intern(c);
+      if (id < kNotCounted && id >= raw_predicates_.size()) raw_predicates_.resize(id + 1);
+      pred_cache_.emplace(std::string(raw), id);
+    }
+    if (id < kNotCounted) raw_predicates_[id][std::string(raw)] += occurrences;
+    return id;
+  }
+
+  // Pair tables carry no predicate: they count under "(any)", whatever the selection.
+  uint32_t any_predicate() {
+    uint32_t id = predicate_ids_.intern("(any)");
+    if (id >= raw_predicates_.size()) raw_predicates_.resize(id + 1);
+    return id;
+  }
+
+  uint32_t num_categories() const { return category_ids_.size(); }
+  uint32_t num_predicates() const { return predicate_ids_.size(); }
+  std::string_view category_name(uint32_t id) const { return category_ids_.str(id); }
+  std::string_view predicate_name(uint32_t id) const { return predicate_ids_.str(id); }
+  const std::unordered_map<std::string, uint64_t>& raw_names(uint32_t id) const { return raw_names_[id]; }
+  const std::unordered_map<std::string, uint64_t>& raw_predicates(uint32_t id) const { return raw_predicates_[id]; }
+  bool spatial(uint32_t pred) const { return selection_.is_spatial(std::string(predicate_ids_.str(pred))); }
+  uint64_t distinct_raw_names() const { return name_cache_.size(); }
+  uint64_t distinct_raw_predicates() const { return pred_cache_.size(); }
+
+ private:
+  uint32_t category_id(const std::string& canonical) {
+    if (canonical.empty()) return kEmpty;
+    if (restrict_to_ != nullptr && restrict_to_->count(canonical) == 0) return kOutOfVocabulary;
+    uint32_t id = category_ids_.intern(canonical);
+    if (id >= kMaxCategories) throw Error("more than 16.7 million categories: not supported");
+    if (id >= raw_names_.size()) raw_names_.resize(id + 1);
+    return id;
+  }
+
+  const NameNormalizer& names_;
+  const PredicateNormalizer& preds_;
+  const PredicateSelection& selection_;
+  const std::set<std::string>* restrict_to_;
+  StringInterner category_ids_, predicate_ids_;
+  std::unordered_map<std::string, uint32_t> name_cache_, pred_cache_;
+  std::vector<std::unordered_map<std::string, uint64_t>> raw_names_, raw_predicates_;
+};
+
+// What one source contributes: counts per (pair, predicate) key and per category.
+struct SourceCounts {
+  std::vector<KeyCount> keys;
+  std::vector<uint64_t> frequency;  // indexed by global category id
+};
+
+class Counter {
+ public:
+  Counter(Vocabulary& vocab, GraphBuildSummary& summary) : vocab_(vocab), summary_(summary) {}
+
+  // Counts one relationship with multiplicity `n` between two categories (ids or markers).
+  void add(uint32_t s, uint32_t o, uint32_t p, uint64_t n) {
+    if (s == kEmpty || o == kEmpty) {
+      summary_.skipped.add(SkipReason::kEmptyName, n);
+      return;
+    }
+    if (s == kOutOfVocabulary || o == kOutOfVocabulary) {
+      summary_.excluded_vocabulary += n;
+      return;
+    }
+    if (p == kEmpty) {
+      summary_.skipped.add(SkipReason::kEmptyPredicate, n);
+      return;
+    }
+    const uint32_t hi = std::max(s, o);
+    if (hi >= out_.frequency.size()) out_.frequency.resize(hi + 1, 0);
+    out_.frequency[s] += n;
+    out_.frequency[o] += n;
+    if (p == kNotCounted) {
+      summary_.excluded_predicate += n;
+      return;
+    }
+    if (s == o) {
+      summary_.excluded_self_pair += n;
+      return;
+    }
+    if (p >= kMaxPredicates) throw Error("more than 65,536 distinct counted predicates: not supported");
+    out_.keys.push_back(KeyCount{pack(s, o, p), n});
+    summary_.counted += n;
+  }
+
+  SourceCounts finish() {
+    sort_and_sum(out_.keys);
+    return std::move(out_);
+  }
+
+ private:
+  Vocabulary& vocab_;
+  GraphBuildSummary& summary_;
+  SourceCounts out_;
+};
+
+SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabulary& vocab, GraphBuildSummary& summary,
+                      SourceSummary& src) {
+  RelationshipTable table;
+  VgReadOptions ro;
+  ro.strict = opt.strict;
+  ro.progress = opt.progress;
+  auto t0 = Clock::now();
+  read_vg_relationships(source, ro, table);
+  src.images = table.images;
+  src.relationships = table.relationships;
+  summary.images += table.images;
+  summary.relationships += table.relationships;
+  summary.skipped.merge(table.skipped);
+
+  // Normalise each distinct string once; rows then only look ids up.
+  std::vector<uint32_t> name_cat(table.names.size()), pred_id(table.predicates.size());
+  for (uint32_t i = 0; i < table.names.size(); ++i) name_cat[i] = vocab.category(table.names.str(i), table.names.count(i));
+  for (uint32_t i = 0; i < table.predicates.size(); ++i)
+    pred_id[i] = vocab.predicate(table.predicates.str(i), table.predicates.count(i));
+  const bool synsets = opt.category_key == GraphBuildOptions::CategoryKey::kSynset;
+  Counter counter(vocab, summary);
+  for (const RawRelationship& r : table.rows) {
+    uint32_t s = name_cat[r.subject], o = name_cat[r.object];
+    if (synsets) {
+      if (r.subject_synset != RawRelationship::kNoSynset)
+        s = vocab.synset_category(table.synsets.str(r.subject_synset), table.names.str(r.subject), 1);
+      if (r.object_synset != RawRelationship::kNoSynset)
+        o = vocab.synset_category(table.synsets.str(r.object_synset), table.names.str(r.object), 1);
+    }
+    counter.add(s, o, pred_id[r.predicate], 1);
+  }
+  src.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return counter.finish();
+}
+
+SourceCounts count_table(const std::string& path, Vocabulary& vocab, GraphBuildSummary& summary, SourceSummary& src) {
+  auto t0 = Clock::now();
+  CountTable t = read_count_table(path);
+  src.rows = t.rows.size();
+  src.relationships = t.total_count;
+  summary.relationships += t.total_count;
+  std::vector<uint64_t> name_weight(t.names.size(), 0), pred_weight(t.predicates.size(), 0);
+  for (const CountRow& r : t.rows) {
+    name_weight[r.subject] += r.count;
+    name_weight[r.object] += r.count;
+    if (t.has_predicate) pred_weight[r.predicate] += r.count;
+  }
+  std::vector<uint32_t> name_cat(t.names.size()), pred_id(t.predicates.size());
+  for (uint32_t i = 0; i < t.names.size(); ++i) name_cat[i] = vocab.category(t.names.str(i), name_weight[i]);
+  for (uint32_t i = 0; i < t.predicates.size(); ++i) pred_id[i] = vocab.predicate(t.predicates.str(i), pred_weight[i]);
+  const uint32_t any = t.has_predicate ? 0 : vocab.any_predicate();
+  Counter counter(vocab, summary);
+  for (const CountRow& r : t.rows)
+    counter.add(name_cat[r.subject], name_cat[r.object], t.has_predicate ? pred_id[r.predicate] : any, r.count);
+  src.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return counter.finish();
+}
+
+std::string format_raw(const std::unordered_map<std::string, uint64_t>& raw) {
+  std::vector<std::pair<std::string, uint64_t>> v(raw.begin(), raw.end());
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.second != b.second ? a.second > b.second : a.first < b.first; });
+  std::string out;
+  for (const auto& [name, n] : v) {
+    if (!out.empty()) out += "; ";
+    for (char c : name) out.push_back(c == '\t' || c == '\n' || c == '\r' ? ' ' : c);
+    out += " (" + std::to_string(n) + ")";
+  }
+  return out;
+}
+
+std::string basename_of(const std::string& p) { return std::filesystem::path(p).filename().string(); }
+
+}  // namespace
+
+GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
+  const auto t_start = Clock::now();
+  GraphBuildResult result;
+  GraphBuildSummary& summary = result.summary;
+
+  // Aliases: user mappings first (earlier lines win), then the general lists.
+  AliasTable object_aliases, predicate_aliases;
+  const bool camel = opt.names.split_camel_case;
+  for (const auto& f : opt.mapping_files) object_aliases.load(f, camel);
+  for (const auto& f : opt.object_alias_files) object_aliases.load(f, camel);
+  for (const auto& f : opt.predicate_alias_files) predicate_aliases.load(f, false);
+  const bool sample = opt.use_embedded_sample || (opt.vg_files.empty() && opt.count_files.empty());
+  if (sample) object_aliases.load_text(embedded_sample_aliases(), "embedded:household_aliases.txt", camel);
+  NameNormalizer names(&object_aliases, opt.names);
+  PredicateNormalizer preds(&predicate_aliases);
+  PredicateSelection selection = PredicateSelection::parse(opt.predicates, preds);
+  std::set<std::string> vocab_set;
+  if (!opt.vocabulary_file.empty()) vocab_set = read_vocabulary(opt.vocabulary_file, names);
+  Vocabulary vocab(names, preds, selection, opt.vocabulary_file.empty() ? nullptr : &vocab_set);
+  if (opt.min_count == 0) throw Error("--min-count must be at least 1");
+
+  std::vector<SourceCounts> per_source;
+  auto t_read = Clock::now();
+  if (sample) {
+    SourceSummary src{"embedded:household_relationships.json", "embedded", embedded_sample_json().size()};
+    auto bytes = embedded_sample_json();
+    auto source = memory_byte_source(bytes.data(), bytes.size(), src.path);
+    per_source.push_back(count_vg(*source, opt, vocab, summary, src));
+    summary.sources.push_back(src);
+  }
+  for (const auto& f : opt.vg_files) {
+    auto source = open_byte_source(f);
+    SourceSummary src{f, "vg", source->progress_total()};
+    per_source.push_back(count_vg(*source, opt, vocab, summary, src));
+    summary.sources.push_back(src);
+  }
+  for (const auto& f : opt.count_files) {
+    SourceSummary src{f, "counts", std::filesystem::file_size(f)};
+    per_source.push_back(count_table(f, vocab, summary, src));
+    summary.sources.push_back(src);
+  }
+  summary.read_seconds = std::chrono::duration<double>(Clock::now() - t_read).count();
+  for (const auto& s : summary.sources) summary.input_bytes += s.bytes;
+  summary.raw_names = vocab.distinct_raw_names();
+  summary.raw_predicates = vocab.distinct_raw_predicates();
+
+  // Merge the sources per key and per category.
+  const bool take_max = opt.merge == GraphBuildOptions::MergePolicy::kMax;
+  std::vector<KeyCount> keys;
+  std::vector<uint64_t> freq(vocab.num_categories(), 0);
+  for (auto& sc : per_source) {
+    for (size_t c = 0; c < sc.frequency.size(); ++c)
+      freq[c] = take_max ? std::max(freq[c], sc.frequency[c]) : freq[c] + sc.frequency[c];
+    if (per_source.size() == 1) {
+      keys = std::move(sc.keys);
+      break;
+    }
+    keys.insert(keys.end(), sc.keys.begin(), sc.keys.end());
+  }
+  if (per_source.size() > 1) {
+    radix_sort(keys);
+    size_t out = 0;
+    for (size_t i = 0; i < keys.size(); ++i) {
+      if (out > 0 && keys[out - 1].key == keys[i].key)
+        keys[out - 1].count = take_max ? std::max(keys[out - 1].count, keys[i].count) : keys[out - 1].count + keys[i].count;
+      else keys[out++] = keys[i];
+    }
+    keys.resize(out);
+  }
+
+  // The vocabulary: categories named at least min_category_count times, sorted by name.
+  std::vector<uint32_t> kept;
+  for (uint32_t c = 0; c < vocab.num_categories(); ++c)
+    if (freq[c] > 0 && freq[c] >= opt.min_category_count) kept.push_back(c);
+  std::sort(kept.begin(), kept.end(), [&](uint32_t a, uint32_t b) { return vocab.category_name(a) < vocab.category_name(b); });
+  std::vector<uint32_t> cat_new(vocab.num_categories(), kEmpty);
+  for (uint32_t i = 0; i < kept.size(); ++i) cat_new[kept[i]] = i;
+  if (kept.empty()) throw Error("no categories left to build a graph from (all relationships were skipped or excluded)");
+
+  // Predicates that were counted, sorted by name.
+  std::vector<uint32_t> pred_order(vocab.num_predicates());
+  for (uint32_t p = 0; p < pred_order.size(); ++p) pred_order[p] = p;
+  std::sort(pred_order.begin(), pred_order.end(), [&](uint32_t a, uint32_t b) { return vocab.predicate_name(a) < vocab.predicate_name(b); });
+  std::vector<uint32_t> pred_new(vocab.num_predicates());
+  for (uint32_t i = 0; i < pred_order.size(); ++i) pred_new[pred_order[i]] = i;
+
+  // Re-key in the new numbering, dropping rare categories.
+  size_t out = 0;
+  for (const KeyCount& kc : keys) {
+    const uint32_t a = cat_new[key_a(kc.key)], b = cat_new[key_b(kc.key)];
+    if (a == kEmpty || b == kEmpty) {
+      summary.excluded_rare += kc.count;
+      continue;
+    }
+    keys[out++] = KeyCount{pack(a, b, pred_new[key_p(kc.key)]), kc.count};
+  }
+  keys.resize(out);
+  radix_sort(keys);
+
+  CooccurrenceGraph& g = result.graph;
+  for (uint32_t c : kept) {
+    g.categories.emplace_back(vocab.category_name(c));
+    g.category_frequency.push_back(freq[c]);
+  }
+  for (uint32_t p : pred_order) {
+    g.predicates.emplace_back(vocab.predicate_name(p));
+    g.predicate_spatial.push_back(vocab.spatial(p) ? 1 : 0);
+  }
+
+  // Edges: group the sorted keys by pair and apply the rule.
+  const bool rule_any = opt.edge_rule == GraphBuildOptions::EdgeRule::kAny;
+  g.edge_count_begin.push_back(0);
+  for (size_t i = 0; i < keys.size();) {
+    size_t j = i;
+    uint64_t total = 0, best = 0;
+    while (j < keys.size() && (keys[j].key >> 16) == (keys[i].key >> 16)) {
+      total += keys[j].count;
+      best = std::max(best, keys[j].count);
+      ++j;
+    }
+    if ((rule_any ? best : total) >= opt.min_count) {
+      g.edges.push_back({key_a(keys[i].key), key_b(keys[i].key)});
+      for (size_t k = i; k < j; ++k) {
+        g.edge_count_predicate.push_back(key_p(keys[k].key));
+        g.edge_count_value.push_back(keys[k].count);
+      }
+      g.edge_count_begin.push_back(g.edge_count_predicate.size());
+    }
+    i = j;
+  }
+  g.build_adjacency();
+  g.split = make_link_split(g, opt.split_train, opt.split_val, opt.split_test, opt.seed);
+
+  {
+    JsonWriter m(0);
+    m.begin_object();
+    m.field("format", "gnnav-graph").field("version", static_cast<uint64_t>(1));
+    m.key("sources").begin_array();
+    for (const auto& s : summary.sources)
+      m.begin_object().field("kind", s.kind).field("name", basename_of(s.path)).field("bytes", s.bytes).end_object();
+    m.end_array();
+    m.field("category_key", opt.category_key == GraphBuildOptions::CategoryKey::kSynset ? "synset" : "name");
+    m.field("split_camel_case", opt.names.split_camel_case).field("singularize", opt.names.singularize);
+    m.field("join_compounds", opt.names.join_compounds).field("min_category_count", opt.min_category_count);
+    m.field("predicates", selection.describe()).field("edge_rule", rule_any ? "any" : "total");
+    m.field("min_count", opt.min_count).field("merge", take_max ? "max" : "sum");
+    m.field("object_alias_files", static_cast<uint64_t>(opt.object_alias_files.size()));
+    m.field("predicate_alias_files", static_cast<uint64_t>(opt.predicate_alias_files.size()));
+    m.field("mapping_files", static_cast<uint64_t>(opt.mapping_files.size()));
+    m.field("vocabulary", !opt.vocabulary_file.empty());
+    m.end_object();
+    g.metadata_json = m.str();
+  }
+
+  // Reports of what merged where.
+  std::string cats = "category\tfrequency\tdegree\traw_names\n";
+  for (uint32_t i = 0; i < kept.size(); ++i) {
+    const auto& raw = vocab.raw_names(kept[i]);
+    if (raw.size() > 1 || (raw.size() == 1 && raw.begin()->first != g.categories[i])) summary.merged_names += raw.size();
+    cats += g.categories[i] + "\t" + std::to_string(g.category_frequency[i]) + "\t" + std::to_string(g.degree(i)) + "\t" +
+            format_raw(raw) + "\n";
+  }
+  result.categories_tsv = std::move(cats);
+  std::string pr = "predicate\tspatial\tcount\traw_forms\n";
+  std::vector<uint64_t> pred_total(g.predicates.size(), 0);
+  for (const KeyCount& kc : keys) pred_total[key_p(kc.key)] += kc.count;
+  for (uint32_t i = 0; i < pred_order.size(); ++i)
+    pr += g.predicates[i] + "\t" + (g.predicate_spatial[i] ? "1" : "0") + "\t" + std::to_string(pred_total[i]) + "\t" +
+          format_raw(vocab.raw_predicates(pred_order[i])) + "\n";
+  result.predicates_tsv = std::move(pr);
+  summary.total_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  return result;
+}
+
+std::string summary_json(const GraphBuildResult& r, const GraphBuildOptions& opt, uint64_t peak_rss) {
+  const CooccurrenceGraph& g = r.graph;
+  const GraphBuildSummary& s = r.summary;
+  const uint64_t n = g.num_nodes(), e = g.num_edges();
+  std::vector<uint32_t> deg(n);
+  for (uint32_t u = 0; u < n; ++u) deg[u] = g.degree(u);
+  std::vector<uint32_t> sorted = deg;
+  std::sort(sorted.begin(), sorted.end());
+  auto quantile = [&](double q) -> uint64_t {
+    if (sorted.empty()) return 0;
+    return sorted[std::min<size_t>(sorted.size() - 1, static_cast<size_t>(q * static_cast<double>(sorted.size() - 1) + 0.5))];
+  };
+  const uint64_t isolated = static_cast<uint64_t>(std::count(deg.begin(), deg.end(), 0u));
+
+  JsonWriter j;
+  j.begin_object();
+  j.field("images", s.images).field("relationships", s.relationships);
+  j.key("skipped").begin_object().field("total", s.skipped.total()).key("reasons").begin_object();
+  for (size_t i = 0; i < static_cast<size_t>(SkipReason::kCount); ++i)
+    j.field(skip_reason_name(static_cast<SkipReason>(i)), s.skipped.by_reason[i]);
+  j.end_object().end_object();
+  j.key("excluded").begin_object();
+  j.field("predicate_not_counted", s.excluded_predicate).field("self_pair", s.excluded_self_pair);
+  j.field("rare_category", s.excluded_rare).field("out_of_vocabulary", s.excluded_vocabulary);
+  j.end_object();
+  j.field("counted_relationships", s.counted);
+  j.field("categories", n).field("connected_categories", n - isolated).field("edges", e);
+  j.field("density", n > 1 ? 2.0 * static_cast<double>(e) / (static_cast<double>(n) * static_cast<double>(n - 1)) : 0.0);
+  j.key("degree").begin_object();
+  j.field("min", static_cast<uint64_t>(sorted.empty() ? 0 : sorted.front()));
+  j.field("max", static_cast<uint64_t>(sorted.empty() ? 0 : sorted.back()));
+  j.field("mean", n > 0 ? 2.0 * static_cast<double>(e) / static_cast<double>(n) : 0.0);
+  j.field("median", quantile(0.5)).field("p90", quantile(0.9)).field("isolated", isolated);
+  std::vector<uint32_t> order(n);
+  for (uint32_t u = 0; u < n; ++u) order[u] = u;
+  std::partial_sort(order.begin(), order.begin() + std::min<uint64_t>(10, n), order.end(),
+                    [&](uint32_t a, uint32_t b) { return deg[a] != deg[b] ? deg[a] > deg[b] : a < b; });
+  j.key("top").begin_array();
+  for (uint64_t i = 0; i < std::min<uint64_t>(10, n); ++i)
+    j.begin_object().field("category", g.categories[order[i]]).field("degree", static_cast<uint64_t>(deg[order[i]])).end_object();
+  j.end_array().end_object();
+  j.key("predicates").begin_object();
+  j.field("selection", opt.predicates).field("counted", static_cast<uint64_t>(g.predicates.size()));
+  j.field("raw_forms", s.raw_predicates).end_object();
+  j.key("names").begin_object().field("raw", s.raw_names).field("merged_into_other_forms", s.merged_names).end_object();
+  j.key("edge_rule").begin_object();
+  j.field("rule", opt.edge_rule == GraphBuildOptions::EdgeRule::kAny ? "any" : "total").field("min_count", opt.min_count);
+  j.end_object();
+  j.key("split").begin_object();
+  j.field("train", g.split.train_fraction).field("val", g.split.val_fraction).field("test", g.split.test_fraction);
+  j.field("seed", g.split.seed);
+  j.field("train_edges", static_cast<uint64_t>(g.split.train_edges.size()));
+  j.field("val_edges", static_cast<uint64_t>(g.split.val_edges.size()));
+  j.field("test_edges", static_cast<uint64_t>(g.split.test_edges.size()));
+  j.field("val_negatives", static_cast<uint64_t>(g.split.val_negatives.size()));
+  j.field("test_negatives", static_cast<uint64_t>(g.split.test_negatives.size()));
+  j.end_object();
+  j.key("sources").begin_array();
+  for (const auto& src : s.sources) {
+    j.begin_object().field("path", src.path).field("kind", src.kind).field("bytes", src.bytes);
+    if (src.kind == "counts") j.field("rows", src.rows);
+    else j.field("images", src.images);
+    j.field("relationships", src.relationships).field("seconds", src.seconds).end_object();
+  }
+  j.end_array();
+  j.field("input_bytes", s.input_bytes).field("read_seconds", s.read_seconds).field("seconds", s.total_seconds);
+  j.field("read_mb_per_s", s.read_seconds > 0 ? static_cast<double>(s.input_bytes) / 1e6 / s.read_seconds : 0.0);
+  j.field("peak_rss_bytes", peak_rss);
+  j.end_object();
+  return j.str();
+}
+
+}  // namespace gnnav::dataset

@@ -1,0 +1,293 @@
+#include "gnnav/dataset/name_normalizer.h"
+
+#include <unicode/normalizer2.h>
+#include <unicode/uchar.h>
+#include <unicode/unistr.h>
+#include <unicode/utf8.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "gnnav/common/atomic_output.h"
+#include "gnnav/common/error.h"
+
+namespace gnnav::dataset {
+
+namespace {
+
+bool is_ascii(std::string_view s) {
+  return std::all_of(s.begin(), s.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80; });
+}
+
+// NFKC folds compatibility forms (full-width letters, ligatures, composed vs decomposed
+// accents) so that equal-looking names are equal bytes.
+std::string nfkc(std::string_view s) {
+  UErrorCode status = U_ZERO_ERROR;
+  const icu::Normalizer2* n = icu::Normalizer2::getNFKCInstance(status);
+  if (U_FAILURE(status)) return std::string(s);
+  icu::UnicodeString u = icu::UnicodeString::fromUTF8(icu::StringPiece(s.data(), static_cast<int32_t>(s.size())));
+  icu::UnicodeString out = n->normalize(u, status);
+  if (U_FAILURE(status)) return std::string(s);
+  std::string r;
+  out.toUTF8String(r);
+  return r;
+}
+
+void append_utf8(std::string& out, UChar32 c) {
+  char buf[4];
+  int32_t len = 0;
+  UBool error = false;
+  U8_APPEND(reinterpret_cast<uint8_t*>(buf), len, 4, c, error);
+  if (!error) out.append(buf, static_cast<size_t>(len));
+}
+
+std::string underscores(std::string s) {
+  std::replace(s.begin(), s.end(), ' ', '_');
+  return s;
+}
+
+}  // namespace
+
+std::string clean_text(std::string_view raw, bool split_camel_case) {
+  std::string normalized = is_ascii(raw) ? std::string(raw) : nfkc(raw);
+  // Decode to code points once; the rules below look one character back and ahead.
+  std::vector<UChar32> cps;
+  cps.reserve(normalized.size());
+  {
+    int32_t i = 0, n = static_cast<int32_t>(normalized.size());
+    const auto* s = reinterpret_cast<const uint8_t*>(normalized.data());
+    while (i < n) {
+      UChar32 c;
+      U8_NEXT(s, i, n, c);
+      cps.push_back(c < 0 ? 0xfffd : c);
+    }
+  }
+  const bool camel = split_camel_case && !cps.empty() && u_isupper(cps[0]) &&
+                     std::none_of(cps.begin(), cps.end(), [](UChar32 c) { return u_isUWhiteSpace(c); });
+  // Map every character to a letter/digit, a kept joiner ('-' or '\''), a space, or nothing.
+  std::vector<UChar32> mapped;
+  mapped.reserve(cps.size() + 8);
+  for (size_t i = 0; i < cps.size(); ++i) {
+    UChar32 c = cps[i];
+    if (camel && i > 0 && u_isupper(c)) {
+      const UChar32 prev = cps[i - 1];
+      const bool next_lower = i + 1 < cps.size() && u_islower(cps[i + 1]);
+      if (u_islower(prev) || u_isdigit(prev) || (u_isupper(prev) && next_lower)) mapped.push_back(' ');
+    }
+    if (u_isalnum(c)) mapped.push_back(u_tolower(c));
+    else if (c == '-' || (c >= 0x2010 && c <= 0x2015) || c == 0x2212) mapped.push_back('-');
+    else if (c == '\'' || c == 0x2019 || c == 0x2018) mapped.push_back('\'');
+    else if (c == '.') continue;
+    else if (u_getCombiningClass(c) != 0 || u_charType(c) == U_NON_SPACING_MARK) mapped.push_back(c);
+    else mapped.push_back(' ');
+  }
+  std::string out;
+  out.reserve(mapped.size());
+  bool pending_space = false;
+  for (size_t i = 0; i < mapped.size(); ++i) {
+    UChar32 c = mapped[i];
+    if (c == '-' || c == '\'') {
+      // A joiner survives only between two word characters ("t-shirt", "men's").
+      const bool left = i > 0 && mapped[i - 1] != ' ' && mapped[i - 1] != '-' && mapped[i - 1] != '\'';
+      const bool right = i + 1 < mapped.size() && mapped[i + 1] != ' ' && mapped[i + 1] != '-' && mapped[i + 1] != '\'';
+      if (!(left && right)) {
+        pending_space = true;
+        continue;
+      }
+    }
+    if (c == ' ') {
+      pending_space = true;
+      continue;
+    }
+    if (pending_space && !out.empty()) out.push_back(' ');
+    pending_space = false;
+    append_utf8(out, c);
+  }
+  return out;
+}
+
+void AliasTable::add(std::string_view canonical, std::string_view alias, bool split_camel_case) {
+  std::string c = clean_text(canonical, split_camel_case), a = clean_text(alias, split_camel_case);
+  if (c.empty() || a.empty() || a == c) return;
+  map_.emplace(std::move(a), std::move(c));
+}
+
+void AliasTable::load_text(std::string_view text, const std::string& name, bool split_camel_case) {
+  size_t line_no = 0, pos = 0;
+  while (pos < text.size()) {
+    size_t eol = text.find('\n', pos);
+    if (eol == std::string_view::npos) eol = text.size();
+    std::string_view line = text.substr(pos, eol - pos);
+    pos = eol + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty() || line.front() == '#') continue;
+    if (line.find('\t') != std::string_view::npos) {
+      size_t tab = line.find('\t');
+      std::string_view alias = line.substr(0, tab), canonical = line.substr(tab + 1);
+      if (canonical.find('\t') != std::string_view::npos || clean_text(canonical, split_camel_case).empty())
+        throw Error(name + ": line " + std::to_string(line_no) + ": expected \"alias<TAB>category\"");
+      add(canonical, alias, split_camel_case);
+      continue;
+    }
+    size_t comma = line.find(',');
+    std::string_view canonical = line.substr(0, comma);
+    if (clean_text(canonical, split_camel_case).empty())
+      throw Error(name + ": line " + std::to_string(line_no) + ", column 1: expected a canonical name before the first ','");
+    while (comma != std::string_view::npos) {
+      size_t next = line.find(',', comma + 1);
+      add(canonical, line.substr(comma + 1, next == std::string_view::npos ? std::string_view::npos : next - comma - 1),
+          split_camel_case);
+      comma = next;
+    }
+  }
+}
+
+void AliasTable::load(const std::filesystem::path& path, bool split_camel_case) {
+  load_text(read_whole_file(path), path.string(), split_camel_case);
+}
+
+const std::string* AliasTable::lookup(const std::string& cleaned) const {
+  auto it = map_.find(cleaned);
+  return it == map_.end() ? nullptr : &it->second;
+}
+
+namespace {
+// Nouns that are plural in form but singular in meaning; WordNet would strip their "s".
+constexpr std::array<std::string_view, 24> kPluraliaTantum = {
+    "glasses", "sunglasses", "eyeglasses", "pants", "trousers", "jeans", "shorts", "scissors",
+    "fries", "clothes", "tongs", "pliers", "goggles", "binoculars", "headphones", "earphones",
+    "leggings", "tights", "pajamas", "pyjamas", "overalls", "suspenders", "news", "shears"};
+
+// WordNet's noun detachment rules (morph.c), in its order: suffix -> replacement.
+constexpr std::array<std::pair<std::string_view, std::string_view>, 8> kNounRules = {{
+    {"s", ""}, {"ses", "s"}, {"xes", "x"}, {"zes", "z"}, {"ches", "ch"}, {"shes", "sh"}, {"men", "man"}, {"ies", "y"}}};
+
+bool ends_with(const std::string& s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+}  // namespace
+
+WordNet::WordNet() {
+  const char* env = std::getenv("WNSEARCHDIR");
+  const std::string dir = env != nullptr ? env : "/usr/share/wordnet";
+  std::ifstream index(dir + "/index.noun"), exc(dir + "/noun.exc");
+  if (!index || !exc)
+    throw Error("WordNet: cannot open " + dir + "/index.noun and noun.exc (install Debian's wordnet-base, or set WNSEARCHDIR)");
+  // index.noun: "lemma pos synset_cnt p_cnt [ptr_symbol]{p_cnt} sense_cnt tagsense_cnt offsets..."
+  std::string line;
+  noun_tagged_count_.reserve(120000);
+  while (std::getline(index, line)) {
+    if (line.empty() || line[0] == ' ') continue;  // the licence header
+    std::istringstream f(line);
+    std::string lemma, pos;
+    int synsets = 0, pointers = 0, senses = 0, tagged = 0;
+    f >> lemma >> pos >> synsets >> pointers;
+    for (int i = 0; i < pointers; ++i) f >> pos;
+    f >> senses >> tagged;
+    if (f) noun_tagged_count_.emplace(std::move(lemma), tagged);
+  }
+  // noun.exc: "inflected base [base...]"; the first base is the one morphy returns first.
+  while (std::getline(exc, line)) {
+    std::istringstream f(line);
+    std::string inflected, base;
+    if (f >> inflected >> base) exceptions_.emplace(std::move(inflected), std::move(base));
+  }
+  if (noun_tagged_count_.size() < 1000) throw Error("WordNet: " + dir + "/index.noun looks empty or damaged");
+}
+
+const WordNet& WordNet::instance() {
+  static const WordNet wn;
+  return wn;
+}
+
+int WordNet::tagged_count(const std::string& lemma) const {
+  auto it = noun_tagged_count_.find(lemma);
+  return it == noun_tagged_count_.end() ? -1 : it->second;
+}
+
+std::string WordNet::base_form(const std::string& word) const {
+  if (word.find('_') != std::string::npos) {
+    // A collocation: the exception list first, then every word through morphy, and the result
+    // counts only if WordNet has it (as morphstr does for nouns).
+    if (auto it = exceptions_.find(word); it != exceptions_.end()) return it->second;
+    std::string out, part;
+    bool changed = false;
+    std::istringstream words(word);
+    while (std::getline(words, part, '_')) {
+      std::string b = base_form(part);
+      if (!b.empty()) changed = true;
+      out += (out.empty() ? "" : "_") + (b.empty() ? part : b);
+    }
+    return changed && is_noun(out) ? out : "";
+  }
+  if (auto it = exceptions_.find(word); it != exceptions_.end()) return it->second == word ? "" : it->second;
+  if (ends_with(word, "ful")) {
+    // "boxesful" -> "boxful": the base of what precedes "ful".
+    std::string b = base_form(word.substr(0, word.size() - 3));
+    return b.empty() ? "" : b + "ful";
+  }
+  if (ends_with(word, "ss") || word.size() <= 2) return "";
+  for (const auto& [suffix, replacement] : kNounRules) {
+    if (!ends_with(word, suffix)) continue;
+    std::string candidate = word.substr(0, word.size() - suffix.size()) + std::string(replacement);
+    if (is_noun(candidate)) return candidate;
+  }
+  return "";
+}
+
+std::string WordNet::singular(const std::string& phrase) const {
+  if (phrase.empty() || phrase.size() > 250 || !is_ascii(phrase)) return phrase;
+  size_t last_space = phrase.rfind(' ');
+  std::string last = last_space == std::string::npos ? phrase : phrase.substr(last_space + 1);
+  if (std::find(kPluraliaTantum.begin(), kPluraliaTantum.end(), last) != kPluraliaTantum.end()) return phrase;
+  auto morph = [this](const std::string& w) { return base_form(w); };
+  if (last_space != std::string::npos) {
+    // A collocation WordNet knows ("french fries") stays; one it can inflect ("tree trunks")
+    // goes through it whole; otherwise only the head noun, the last word, is inflected.
+    const std::string whole = underscores(phrase);
+    if (tagged_count(whole) >= 0) return phrase;
+    std::string m = morph(whole);
+    if (!m.empty() && m != whole) {
+      std::replace(m.begin(), m.end(), '_', ' ');
+      return m;
+    }
+  }
+  std::string base = morph(last);
+  if (base.empty() || base == last) return phrase;
+  // A plural that is also a noun of its own keeps its form when it is the commoner sense in
+  // WordNet's tagged corpus ("species" vs "specie"), and is inflected otherwise ("shoes").
+  int own = tagged_count(last);
+  if (own >= 0 && own > tagged_count(base)) return phrase;
+  return last_space == std::string::npos ? base : phrase.substr(0, last_space + 1) + base;
+}
+
+std::string WordNet::join_compound(const std::string& phrase) const {
+  size_t space = phrase.find(' ');
+  if (space == std::string::npos || phrase.find(' ', space + 1) != std::string::npos) return phrase;
+  std::string joined = phrase.substr(0, space) + phrase.substr(space + 1);
+  if (is_noun(joined) && !is_noun(underscores(phrase))) return joined;
+  return phrase;
+}
+
+NameNormalizer::NameNormalizer(const AliasTable* aliases, NameNormalizerOptions options)
+    : aliases_(aliases), options_(options) {}
+
+std::string NameNormalizer::canonical(std::string_view raw) const {
+  std::string s = clean_text(raw, options_.split_camel_case);
+  if (s.empty()) return s;
+  if (aliases_ != nullptr) {
+    if (const std::string* c = aliases_->lookup(s)) return *c;
+  }
+  if (options_.singularize) s = WordNet::instance().singular(s);
+  if (options_.join_compounds) s = WordNet::instance().join_compound(s);
+  if (aliases_ != nullptr) {
+    if (const std::string* c = aliases_->lookup(s)) return *c;
+  }
+  return s;
+}
+
+}  // namespace gnnav::dataset

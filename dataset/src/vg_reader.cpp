@@ -1,0 +1,375 @@
+#include "gnnav/dataset/vg_reader.h"
+
+#include <simdjson.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstring>
+#include <functional>
+
+#include "gnnav/common/error.h"
+#include "gnnav/common/progress.h"
+#include "gnnav/dataset/json_array_splitter.h"
+#include "gnnav/dataset/name_normalizer.h"
+
+namespace gnnav::dataset {
+
+using simdjson::error_code;
+
+const char* skip_reason_name(SkipReason r) {
+  switch (r) {
+    case SkipReason::kImageNotObject: return "image_not_object";
+    case SkipReason::kImageWithoutRelationships: return "image_without_relationships";
+    case SkipReason::kRelationshipNotObject: return "relationship_not_object";
+    case SkipReason::kMissingSubject: return "missing_subject";
+    case SkipReason::kMissingObject: return "missing_object";
+    case SkipReason::kMissingPredicate: return "missing_predicate";
+    case SkipReason::kSubjectNotObject: return "subject_not_object";
+    case SkipReason::kObjectNotObject: return "object_not_object";
+    case SkipReason::kSubjectWithoutName: return "subject_without_name";
+    case SkipReason::kObjectWithoutName: return "object_without_name";
+    case SkipReason::kNameNotString: return "name_not_string";
+    case SkipReason::kPredicateNotString: return "predicate_not_string";
+    case SkipReason::kEmptyName: return "empty_name";
+    case SkipReason::kEmptyPredicate: return "empty_predicate";
+    case SkipReason::kCount: break;
+  }
+  return "unknown";
+}
+
+uint64_t SkipCounts::total() const {
+  uint64_t t = 0;
+  for (uint64_t n : by_reason) t += n;
+  return t;
+}
+
+void SkipCounts::merge(const SkipCounts& o) {
+  for (size_t i = 0; i < by_reason.size(); ++i) by_reason[i] += o.by_reason[i];
+}
+
+namespace {
+
+bool is_json_space(char c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t'; }
+
+// Offset of the first byte that is not valid UTF-8 (len if all valid): simdjson says only that
+// the element is invalid, and a user wants to know where.
+size_t first_invalid_utf8(const unsigned char* s, size_t len) {
+  size_t i = 0;
+  while (i < len) {
+    unsigned char c = s[i];
+    if (c < 0x80) { ++i; continue; }
+    size_t n;
+    uint32_t cp;
+    if ((c & 0xe0) == 0xc0) { n = 2; cp = c & 0x1f; }
+    else if ((c & 0xf0) == 0xe0) { n = 3; cp = c & 0x0f; }
+    else if ((c & 0xf8) == 0xf0) { n = 4; cp = c & 0x07; }
+    else return i;
+    if (i + n > len) return i;
+    for (size_t k = 1; k < n; ++k) {
+      if ((s[i + k] & 0xc0) != 0x80) return i;
+      cp = (cp << 6) | (s[i + k] & 0x3f);
+    }
+    if ((n == 2 && cp < 0x80) || (n == 3 && cp < 0x800) || (n == 4 && (cp < 0x10000 || cp > 0x10ffff)) ||
+        (cp >= 0xd800 && cp <= 0xdfff))
+      return i;
+    i += n;
+  }
+  return len;
+}
+
+// Where in `p[0, len)` simdjson's On-Demand front end first fails when it visits every value:
+// the DOM parser, used for speed, only says that the element is invalid, and a user wants the
+// byte. Runs only on the error path.
+size_t locate_json_error(const char* p, size_t len, size_t capacity) {
+  namespace od = simdjson::ondemand;
+  od::parser parser;
+  od::document doc;
+  if (parser.iterate(p, len, capacity).get(doc)) return 0;
+  const char* last = p;
+  auto where = [&]() -> size_t {
+    const char* loc = nullptr;
+    if (!doc.current_location().get(loc) && loc != nullptr && loc >= p && loc <= p + len) last = loc;
+    return static_cast<size_t>(last - p);
+  };
+  // Recursive walk; returns false at the first error.
+  std::function<bool(od::value)> walk = [&](od::value v) -> bool {
+    where();
+    od::json_type t;
+    if (v.type().get(t)) return false;
+    switch (t) {
+      case od::json_type::object: {
+        od::object o;
+        if (v.get_object().get(o)) return false;
+        for (auto f : o) {
+          od::field field;
+          if (std::move(f).get(field)) return false;
+          std::string_view key;
+          if (field.unescaped_key().get(key)) return false;
+          if (!walk(field.value())) return false;
+        }
+        return true;
+      }
+      case od::json_type::array: {
+        od::array a;
+        if (v.get_array().get(a)) return false;
+        for (auto e : a) {
+          od::value ev;
+          if (std::move(e).get(ev)) return false;
+          if (!walk(ev)) return false;
+        }
+        return true;
+      }
+      case od::json_type::string: {
+        std::string_view sv;
+        return !v.get_string().get(sv);
+      }
+      case od::json_type::number: {
+        double d;
+        return !v.get_double().get(d);
+      }
+      case od::json_type::boolean: {
+        bool b;
+        return !v.get_bool().get(b);
+      }
+      case od::json_type::null: return v.is_null();
+    }
+    return false;
+  };
+  od::value root;
+  if (doc.get_value().get(root)) return where();
+  walk(root);
+  return where();
+}
+
+// False when the name would normalise to nothing ("", "  ", "..."): decided here, where the
+// byte offset is known, so that --strict can point at it. Cheap unless the name is odd.
+bool has_word(std::string_view s) {
+  bool ascii = true;
+  for (char c : s) {
+    if (std::isalnum(static_cast<unsigned char>(c))) return true;
+    if (static_cast<unsigned char>(c) >= 0x80) ascii = false;
+  }
+  return !ascii && !clean_text(s).empty();
+}
+
+class ImageParser {
+ public:
+  ImageParser(const ByteSource& source, const VgReadOptions& options, RelationshipTable& table)
+      : source_(source), options_(options), table_(table) {}
+
+  void parse(const char* p, size_t len, size_t capacity, uint64_t offset) {
+    elem_offset_ = offset;
+    image_index_ = table_.images++;
+    image_id_ = -1;
+    simdjson::dom::element doc;
+    error_code e = parser_.parse(p, len, false).get(doc);
+    if (e) {
+      if (e == simdjson::UTF8_ERROR) {
+        size_t at = first_invalid_utf8(reinterpret_cast<const unsigned char*>(p), len);
+        fail(offset + at, "invalid UTF-8 (JSON text must be UTF-8)");
+      }
+      fail(offset + locate_json_error(p, len, capacity), std::string("invalid JSON: ") + simdjson::error_message(e));
+    }
+    simdjson::dom::object image;
+    if (doc.get_object().get(image)) {
+      skip(SkipReason::kImageNotObject, offset, "image #" + std::to_string(image_index_) + " is not a JSON object");
+      return;
+    }
+    simdjson::dom::array rels;
+    bool has_relationships = false;
+    for (auto [key, value] : image) {
+      if (key == "relationships") {
+        has_relationships = !value.get_array().get(rels);
+      } else if (key == "image_id" || key == "id") {
+        int64_t id;
+        if (!value.get_int64().get(id)) image_id_ = id;
+      }
+    }
+    if (!has_relationships) {
+      skip(SkipReason::kImageWithoutRelationships, offset,
+           "image #" + std::to_string(image_index_) + " has no \"relationships\" array");
+      return;
+    }
+    uint64_t index = 0;
+    for (simdjson::dom::element r : rels) parse_relationship(r, index++);
+  }
+
+ private:
+  void parse_relationship(simdjson::dom::element rv, uint64_t index) {
+    ++table_.relationships;
+    simdjson::dom::object rel;
+    if (rv.get_object().get(rel)) {
+      skip(SkipReason::kRelationshipNotObject, what(index, "is not a JSON object"));
+      return;
+    }
+    std::string_view subject, object, predicate;
+    uint32_t subject_synset = RawRelationship::kNoSynset, object_synset = RawRelationship::kNoSynset;
+    bool has_subject = false, has_object = false, has_predicate = false;
+    SkipReason problem = SkipReason::kCount;
+    for (auto [key, value] : rel) {
+      if (key == "predicate") {
+        if (value.get_string().get(predicate)) problem = std::min(problem, SkipReason::kPredicateNotString);
+        else has_predicate = true;
+      } else if (key == "subject" || key == "object") {
+        const bool is_subject = key == "subject";
+        SkipReason r = parse_entity(value, is_subject, is_subject ? subject : object,
+                                    is_subject ? subject_synset : object_synset);
+        (is_subject ? has_subject : has_object) = true;
+        if (r != SkipReason::kCount) problem = std::min(problem, r);
+      }
+    }
+    if (!has_subject) problem = std::min(problem, SkipReason::kMissingSubject);
+    if (!has_object) problem = std::min(problem, SkipReason::kMissingObject);
+    if (!has_predicate && problem != SkipReason::kPredicateNotString)
+      problem = std::min(problem, SkipReason::kMissingPredicate);
+    if (problem == SkipReason::kCount) {
+      if (!has_word(subject) || !has_word(object)) problem = SkipReason::kEmptyName;
+      else if (!has_word(predicate)) problem = SkipReason::kEmptyPredicate;
+    }
+    if (problem != SkipReason::kCount) {
+      skip(problem, what(index, std::string("cannot be used: ") + skip_reason_name(problem)));
+      return;
+    }
+    table_.rows.push_back(RawRelationship{table_.names.intern(subject), table_.names.intern(object),
+                                          table_.predicates.intern(predicate), subject_synset, object_synset});
+  }
+
+  // Reads {"name": ..., "names": [...], "synsets": [...]}; returns kCount when usable.
+  SkipReason parse_entity(simdjson::dom::element v, bool is_subject, std::string_view& name, uint32_t& synset) {
+    simdjson::dom::object obj;
+    if (v.get_object().get(obj)) return is_subject ? SkipReason::kSubjectNotObject : SkipReason::kObjectNotObject;
+    bool has_name = false, bad_type = false;
+    for (auto [key, value] : obj) {
+      if (key == "name") {
+        std::string_view s;
+        if (value.get_string().get(s)) {
+          bad_type = true;
+        } else if (!has_name) {
+          name = s;
+          has_name = true;
+        }
+      } else if (key == "names") {
+        simdjson::dom::array names;
+        if (value.get_array().get(names)) {
+          bad_type = true;
+          continue;
+        }
+        for (simdjson::dom::element n : names) {
+          std::string_view s;
+          if (n.get_string().get(s)) bad_type = true;
+          else if (!has_name) {
+            name = s;
+            has_name = true;
+          }
+        }
+      } else if (key == "synsets") {
+        simdjson::dom::array syn;
+        if (value.get_array().get(syn)) continue;  // optional; a malformed list is ignored
+        for (simdjson::dom::element sv : syn) {
+          std::string_view s;
+          if (!sv.get_string().get(s) && !s.empty() && synset == RawRelationship::kNoSynset)
+            synset = table_.synsets.intern(s);
+        }
+      }
+    }
+    if (!has_name) {
+      if (bad_type) return SkipReason::kNameNotString;
+      return is_subject ? SkipReason::kSubjectWithoutName : SkipReason::kObjectWithoutName;
+    }
+    return SkipReason::kCount;
+  }
+
+  std::string what(uint64_t index, const std::string& problem) const {
+    std::string s = "relationship #" + std::to_string(index) + " of image #" + std::to_string(image_index_);
+    if (image_id_ >= 0) s += " (image_id " + std::to_string(image_id_) + ")";
+    return s + " " + problem;
+  }
+
+  void skip(SkipReason r, const std::string& message) { skip(r, elem_offset_, message); }
+  void skip(SkipReason r, uint64_t offset, const std::string& message) {
+    if (options_.strict) fail(offset, message + " (--strict; the image starts here)");
+    table_.skipped.add(r);
+  }
+
+  [[noreturn]] void fail(uint64_t offset, const std::string& message) const {
+    throw Error(source_.name() + ": byte " + std::to_string(offset) + source_.offset_note() + ": " + message);
+  }
+
+  const ByteSource& source_;
+  const VgReadOptions& options_;
+  RelationshipTable& table_;
+  simdjson::dom::parser parser_;
+  uint64_t elem_offset_ = 0;
+  uint64_t image_index_ = 0;
+  int64_t image_id_ = -1;
+};
+
+}  // namespace
+
+void read_vg_relationships(ByteSource& source, const VgReadOptions& options, RelationshipTable& table) {
+  const uint64_t images_before = table.images;
+  ImageParser images(source, options, table);
+  JsonArraySplitter splitter;
+  ProgressBar progress("reading " + source.name(), source.progress_total());
+  if (!options.progress) progress.set_enabled(false);
+
+  // buf holds stream bytes [base, base + len), with SIMDJSON_PADDING spare bytes after capacity
+  // so that any element inside it can be handed to simdjson without a copy.
+  // Visual Genome averages about 310 bytes per relationship; reserving up front saves the
+  // page faults and copies of growing a 45 MB vector (plain files only: compressed sizes lie).
+  if (source.offset_note().empty()) table.rows.reserve(table.rows.size() + source.progress_total() / 280);
+  size_t capacity = std::max<size_t>(options.buffer_bytes, 4096);
+  std::vector<char> buf(capacity + simdjson::SIMDJSON_PADDING);
+  uint64_t base = 0;
+  size_t len = 0;
+  uint64_t scanned = 0;  // absolute offset up to which the splitter has looked
+
+  auto on_element = [&](uint64_t begin, uint64_t end, bool at_close) {
+    size_t b = static_cast<size_t>(begin - base), e = static_cast<size_t>(end - base);
+    while (b < e && is_json_space(buf[b])) ++b;
+    while (e > b && is_json_space(buf[e - 1])) --e;
+    if (b == e) {
+      if (at_close && splitter.elements() == 0) return;  // "[]": reported below as no images
+      throw Error(source.name() + ": byte " + std::to_string(base + b) + source.offset_note() +
+                  ": expected an image object, found " + (at_close ? "']' (trailing comma?)" : "','"));
+    }
+    images.parse(buf.data() + b, e - b, buf.size() - b, base + b);
+  };
+
+  while (true) {
+    if (len == capacity) {
+      const uint64_t keep = splitter.closed() ? scanned : splitter.pending_begin();
+      const size_t drop = static_cast<size_t>(keep - base);
+      if (drop == 0) {
+        // One image larger than the buffer: grow rather than fail.
+        capacity *= 2;
+        buf.resize(capacity + simdjson::SIMDJSON_PADDING);
+      } else {
+        std::memmove(buf.data(), buf.data() + drop, len - drop);
+        base += drop;
+        len -= drop;
+      }
+    }
+    const size_t n = source.read(buf.data() + len, capacity - len);
+    if (n == 0) break;
+    len += n;
+    const size_t from = static_cast<size_t>(scanned - base);
+    try {
+      splitter.scan(buf.data() + from, len - from, scanned, on_element);
+    } catch (const JsonStructureError& e) {
+      throw Error(source.name() + ": " + e.what());
+    }
+    scanned = base + len;
+    progress.update(source.progress_done());
+  }
+  try {
+    splitter.finish(scanned);
+  } catch (const JsonStructureError& e) {
+    throw Error(source.name() + ": " + e.what());
+  }
+  progress.finish();
+  if (table.images == images_before)
+    throw Error(source.name() + ": byte 0: the top-level array is empty; expected at least one image");
+}
+
+}  // namespace gnnav::dataset

@@ -1,0 +1,46 @@
+# The test suite: GoogleTest unit tests per stage, and command-line tests that run the real
+# `gnnav` binary on broken and real inputs. Tests that need ../shared/data skip with a message
+# outside CI and fail loudly in CI (CI=true) when the data is missing.
+find_package(GTest REQUIRED)
+find_package(ZLIB REQUIRED)
+include(GoogleTest)
+
+set(GNNAV_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "The real data (../shared/data)")
+
+add_library(gnnav_test_support INTERFACE)
+target_include_directories(gnnav_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(gnnav_test_support INTERFACE
+  GNNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GNNAV_SHARED_DATA="${GNNAV_SHARED_DATA}")
+
+# WordNet's own C library is the reference our in-memory morphy is checked against.
+find_library(WORDNET_LIBRARY NAMES wordnet REQUIRED)
+find_path(WORDNET_INCLUDE_DIR wn.h REQUIRED)
+
+add_executable(gnnav_dataset_tests
+  dataset/json_array_splitter_test.cpp
+  dataset/vg_reader_test.cpp
+  dataset/name_normalizer_test.cpp
+  dataset/graph_build_test.cpp
+  dataset/graph_file_test.cpp
+  dataset/link_split_test.cpp
+  dataset/count_table_test.cpp)
+target_link_libraries(gnnav_dataset_tests PRIVATE gnnav::dataset gnnav_test_support GTest::gtest_main
+  ${WORDNET_LIBRARY} PkgConfig::LIBZIP ZLIB::ZLIB)
+target_include_directories(gnnav_dataset_tests SYSTEM PRIVATE ${WORDNET_INCLUDE_DIR})
+gnnav_set_warnings(gnnav_dataset_tests)
+gtest_discover_tests(gnnav_dataset_tests DISCOVERY_TIMEOUT 60)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME cli.graph
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v test_graph_cli
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli.graph PROPERTIES
+  ENVIRONMENT "GNNAV_BIN=$<TARGET_FILE:gnnav>;GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA};GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  TIMEOUT 600)
+
+# libFuzzer target for the VG reader, built with clang in its own tree and run for a fixed
+# budget (tests/fuzz/run_fuzzers.sh). Off when clang or its fuzzer runtime is missing.
+add_test(NAME fuzz.vg_reader
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.sh ${CMAKE_BINARY_DIR}/fuzz vg_reader 20)
+set_tests_properties(fuzz.vg_reader PROPERTIES TIMEOUT 900
+  ENVIRONMENT "GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA}")

@@ -1,0 +1,156 @@
+#include "gnnav/dataset/graph_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "gnnav/common/atomic_output.h"
+#include "gnnav/dataset/graph_file.h"
+#include "test_data.h"
+
+namespace gnnav::dataset {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Per-predicate counts of the edge between two categories ({} when there is no edge).
+std::map<std::string, uint64_t> counts(const CooccurrenceGraph& g, const std::string& a, const std::string& b) {
+  auto u = g.find_category(a), v = g.find_category(b);
+  if (!u || !v) return {};
+  auto e = g.find_edge(*u, *v);
+  if (!e) return {};
+  std::map<std::string, uint64_t> out;
+  for (uint64_t k = g.edge_count_begin[*e]; k < g.edge_count_begin[*e + 1]; ++k)
+    out[g.predicates[g.edge_count_predicate[k]]] = g.edge_count_value[k];
+  return out;
+}
+
+GraphBuildOptions first5(const std::string& predicates, uint64_t min_count) {
+  GraphBuildOptions o;
+  o.vg_files = {(testing::shared_data() / "vg/official_first5/relationships_first5.json").string()};
+  o.predicates = predicates;
+  o.min_count = min_count;
+  o.progress = false;
+  return o;
+}
+
+// Expectations worked out by hand from relationships_first5.json (images 1-5):
+//   man-shirt:  image 1 "man has shirt" x2, "man WEARING shirt", "man IN shirt", "shirt ON man"
+//   tree-road:  image 2 "tree along road" x3, "tree next to road" x3
+//   building-window: image 2 "building has window" x5, image 1 "building with windows"
+//   cable-floor: image 3 "cables ON floor", "cable ON floor" x2; image 5 "cables ON floor" x2
+//   book-shelf: image 5 "books ON shelf", "books ON shelves" x2
+//   multiple outlet-plug: image 3 "multiple outlet has plug" x4
+//   man-sneaker: image 1 "man wears sneakers" x2, image 2 once
+TEST(GraphBuild, FirstFiveImagesPairCountsByHand) {
+  GNNAV_REQUIRE_SHARED("vg/official_first5/relationships_first5.json");
+  auto r = build_cooccurrence_graph(first5("all", 1));  // min count 1: every counted pair is an edge
+  const auto& g = r.graph;
+  EXPECT_EQ(r.summary.images, 5u);
+  EXPECT_EQ(r.summary.relationships, 158u);
+  EXPECT_EQ(r.summary.skipped.total(), 0u);
+  using M = std::map<std::string, uint64_t>;
+  EXPECT_EQ(counts(g, "man", "shirt"), (M{{"has", 2}, {"wearing", 1}, {"in", 1}, {"on", 1}}));
+  EXPECT_EQ(counts(g, "road", "tree"), (M{{"along", 3}, {"next to", 3}}));
+  EXPECT_EQ(counts(g, "building", "window"), (M{{"has", 5}, {"with", 1}}));
+  EXPECT_EQ(counts(g, "cable", "floor"), (M{{"on", 5}}));
+  EXPECT_EQ(counts(g, "book", "shelf"), (M{{"on", 3}}));
+  EXPECT_EQ(counts(g, "multiple outlet", "plug"), (M{{"has", 4}}));
+  EXPECT_EQ(counts(g, "man", "sneaker"), (M{{"wears", 3}}));
+  EXPECT_EQ(counts(g, "glasses", "man"), (M{{"has", 1}, {"wearing", 2}}));  // "glasses" keeps its s
+  // Edges are symmetric and the counts are the same seen from either side.
+  EXPECT_EQ(counts(g, "shirt", "man"), counts(g, "man", "shirt"));
+}
+
+TEST(GraphBuild, FirstFiveImagesEdgeRules) {
+  GNNAV_REQUIRE_SHARED("vg/official_first5/relationships_first5.json");
+  auto any = build_cooccurrence_graph(first5("all", 4));
+  // Some single predicate more than three times: has 5, on 5, has 4.
+  std::vector<std::array<std::string, 2>> want_any = {{"building", "window"}, {"cable", "floor"}, {"multiple outlet", "plug"}};
+  ASSERT_EQ(any.graph.num_edges(), want_any.size());
+  for (const auto& [a, b] : want_any) EXPECT_FALSE(counts(any.graph, a, b).empty()) << a << "-" << b;
+  auto total_opt = first5("all", 4);
+  total_opt.edge_rule = GraphBuildOptions::EdgeRule::kTotal;
+  auto total = build_cooccurrence_graph(total_opt);
+  // The sum over predicates adds man-shirt (5) and road-tree (6).
+  EXPECT_EQ(total.graph.num_edges(), 5u);
+  EXPECT_FALSE(counts(total.graph, "man", "shirt").empty());
+  EXPECT_FALSE(counts(total.graph, "road", "tree").empty());
+  // Spatial predicates only (the default): cable-floor is the one pair on 5.
+  auto spatial = build_cooccurrence_graph(first5("spatial", 4));
+  ASSERT_EQ(spatial.graph.num_edges(), 1u);
+  EXPECT_EQ(counts(spatial.graph, "cable", "floor"), (std::map<std::string, uint64_t>{{"on", 5}}));
+  EXPECT_GT(spatial.summary.excluded_predicate, 0u);
+}
+
+GraphBuildOptions tsv_options(const std::vector<std::string>& texts) {
+  GraphBuildOptions o;
+  o.progress = false;
+  o.predicates = "all";
+  static int serial = 0;
+  fs::path dir = fs::temp_directory_path() / ("gnnav_build_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const auto& t : texts) {
+    fs::path p = dir / ("t" + std::to_string(serial++) + ".tsv");
+    write_file_atomically(p, t);
+    o.count_files.push_back(p.string());
+  }
+  return o;
+}
+
+TEST(GraphBuild, MergesSourcesWithMaxOrSum) {
+  const std::string a = "subject\tpredicate\tobject\tcount\nknife\ton\tcountertop\t3\nKnives\ton\tCounterTop\t0\ncup\ton\ttable\t9\n";
+  const std::string b = "a\tb\tcount\nknife\tcountertop\t2\nplate\tplate\t50\n";
+  const std::string c = "subject\tpredicate\tobject\tcount\nknife\ton\tcountertop\t2\n";
+  auto o = tsv_options({a, b, c});
+  o.merge = GraphBuildOptions::MergePolicy::kMax;
+  auto mx = build_cooccurrence_graph(o);
+  using M = std::map<std::string, uint64_t>;
+  EXPECT_TRUE(counts(mx.graph, "countertop", "knife").empty());  // max(3, 2) = 3 < 4 under "on"
+  EXPECT_EQ(counts(mx.graph, "cup", "table"), (M{{"on", 9}}));
+  EXPECT_EQ(mx.summary.excluded_self_pair, 50u);
+  o.merge = GraphBuildOptions::MergePolicy::kSum;
+  auto sum = build_cooccurrence_graph(o);
+  // on: 3 + 0 + 2 = 5 (names normalise to the same pair); (any): 2 from the pair table.
+  EXPECT_EQ(counts(sum.graph, "countertop", "knife"), (M{{"on", 5}, {"(any)", 2}}));
+}
+
+TEST(GraphBuild, MinCategoryCountDropsRareCategories) {
+  auto o = tsv_options({"subject\tpredicate\tobject\tcount\ncup\ton\ttable\t9\nspork\ton\ttable\t5\n"});
+  o.min_category_count = 6;
+  auto r = build_cooccurrence_graph(o);
+  EXPECT_FALSE(r.graph.find_category("spork").has_value());
+  EXPECT_TRUE(r.graph.find_category("cup").has_value());
+  EXPECT_EQ(r.summary.excluded_rare, 5u);
+}
+
+TEST(GraphBuild, SameInputGivesByteIdenticalFiles) {
+  GraphBuildOptions o;
+  o.progress = false;
+  o.use_embedded_sample = true;
+  const std::string a = serialize_graph(build_cooccurrence_graph(o).graph);
+  const std::string b = serialize_graph(build_cooccurrence_graph(o).graph);
+  EXPECT_EQ(a, b);
+  o.seed = 1;
+  EXPECT_NE(serialize_graph(build_cooccurrence_graph(o).graph), a) << "the seed changes the split";
+}
+
+TEST(GraphBuild, HouseholdSampleHasTheExpectedHouseholdEdges) {
+  GraphBuildOptions o;
+  o.progress = false;
+  o.use_embedded_sample = true;
+  auto r = build_cooccurrence_graph(o);
+  EXPECT_EQ(r.summary.images, 40u);
+  for (const auto& [a, b] : std::vector<std::array<std::string, 2>>{
+           {"countertop", "knife"}, {"bed", "pillow"}, {"bed", "book"}, {"sink", "faucet"}})
+    EXPECT_FALSE(counts(r.graph, a, b).empty()) << a << "-" << b;
+  // "couch" and "tv" are aliases in the sample's own alias list.
+  EXPECT_FALSE(r.graph.find_category("couch").has_value());
+  EXPECT_TRUE(r.graph.find_category("sofa").has_value());
+  EXPECT_TRUE(r.graph.find_category("television").has_value());
+}
+
+}  // namespace
+}  // namespace gnnav::dataset

@@ -1,0 +1,167 @@
+#include "gnnav/dataset/vg_reader.h"
+
+#include <gtest/gtest.h>
+#include <zip.h>
+#include <zlib.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gnnav/common/atomic_output.h"
+#include "gnnav/common/error.h"
+#include "test_data.h"
+
+namespace gnnav::dataset {
+namespace {
+
+namespace fs = std::filesystem;
+
+RelationshipTable read_file(const fs::path& p, bool strict = false, size_t buffer = size_t{16} << 20) {
+  auto src = open_byte_source(p.string());
+  RelationshipTable t;
+  VgReadOptions o;
+  o.strict = strict;
+  o.progress = false;
+  o.buffer_bytes = buffer;
+  read_vg_relationships(*src, o, t);
+  return t;
+}
+
+std::vector<std::array<std::string, 3>> triplets(const RelationshipTable& t) {
+  std::vector<std::array<std::string, 3>> out;
+  for (const auto& r : t.rows)
+    out.push_back({std::string(t.names.str(r.subject)), std::string(t.predicates.str(r.predicate)), std::string(t.names.str(r.object))});
+  return out;
+}
+
+fs::path temp_path(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / ("gnnav_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+std::string error_of(const fs::path& p, bool strict = false) {
+  try {
+    read_file(p, strict);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(VgReader, OfficialFirstFiveImages) {
+  GNNAV_REQUIRE_SHARED("vg/official_first5/relationships_first5.json");
+  const auto t = read_file(testing::shared_data() / "vg/official_first5/relationships_first5.json");
+  EXPECT_EQ(t.images, 5u);
+  EXPECT_EQ(t.relationships, 158u);
+  EXPECT_EQ(t.rows.size(), 158u);
+  EXPECT_EQ(t.skipped.total(), 0u);
+  // The first relationship of image 1, and its synsets (v1.2 layout).
+  ASSERT_FALSE(t.rows.empty());
+  EXPECT_EQ(t.names.str(t.rows[0].subject), "shade");
+  EXPECT_EQ(t.predicates.str(t.rows[0].predicate), "ON");
+  EXPECT_EQ(t.names.str(t.rows[0].object), "street");
+  EXPECT_EQ(t.synsets.str(t.rows[0].subject_synset), "shade.n.01");
+}
+
+TEST(VgReader, Version10Layout) {
+  // v1.0 has "id" keys and no synsets; its first five images hold 156 relationships (v1.2 later
+  // added two to image 1).
+  GNNAV_REQUIRE_SHARED("vg/official_first5/relationships_v1.0_first5.json");
+  const auto b = read_file(testing::shared_data() / "vg/official_first5/relationships_v1.0_first5.json");
+  EXPECT_EQ(b.images, 5u);
+  EXPECT_EQ(b.relationships, 156u);
+  EXPECT_EQ(b.skipped.total(), 0u);
+  ASSERT_EQ(b.rows.size(), 156u);
+  EXPECT_EQ(b.names.str(b.rows[0].subject), "shade");
+  EXPECT_EQ(b.predicates.str(b.rows[0].predicate), "on");
+  for (const auto& r : b.rows) EXPECT_EQ(r.subject_synset, RawRelationship::kNoSynset);
+}
+
+TEST(VgReader, SmallBufferGivesTheSameResult) {
+  // A 4 KiB buffer forces many refills and one image larger than the buffer (growth).
+  const fs::path sample = fs::path(GNNAV_SOURCE_DIR) / "dataset/sample/household_relationships.json";
+  const auto a = read_file(sample), b = read_file(sample, false, 4096);
+  EXPECT_EQ(a.images, 40u);
+  EXPECT_EQ(triplets(a), triplets(b));
+}
+
+TEST(VgReader, GzipAndZipReadLikeThePlainFile) {
+  const fs::path sample = fs::path(GNNAV_SOURCE_DIR) / "dataset/sample/household_relationships.json";
+  const std::string bytes = read_whole_file(sample);
+  const fs::path gz = temp_path("rel.json.gz");
+  {
+    gzFile f = gzopen(gz.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    ASSERT_EQ(gzwrite(f, bytes.data(), static_cast<unsigned>(bytes.size())), static_cast<int>(bytes.size()));
+    gzclose(f);
+  }
+  const fs::path zp = temp_path("relationships.json.zip");
+  {
+    fs::remove(zp);
+    int err = 0;
+    zip_t* z = zip_open(zp.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
+    ASSERT_NE(z, nullptr);
+    zip_source_t* s = zip_source_buffer(z, bytes.data(), bytes.size(), 0);
+    ASSERT_GE(zip_file_add(z, "relationships.json", s, ZIP_FL_OVERWRITE), 0);
+    ASSERT_EQ(zip_close(z), 0);
+  }
+  const auto plain = read_file(sample);
+  EXPECT_EQ(triplets(read_file(gz)), triplets(plain));
+  EXPECT_EQ(triplets(read_file(zp)), triplets(plain));
+
+  // A truncated gzip stream is a clear error, not a short read.
+  const std::string gz_bytes = read_whole_file(gz);
+  const fs::path cut = temp_path("cut.json.gz");
+  write_file_atomically(cut, std::string_view(gz_bytes).substr(0, gz_bytes.size() / 2));
+  const std::string msg = error_of(cut);
+  EXPECT_NE(msg.find("byte"), std::string::npos) << msg;
+}
+
+TEST(VgReader, BrokenDocumentsStopWithTheByteOffset) {
+  const fs::path dir = testing::fixtures() / "broken";
+  struct Case {
+    const char* file;
+    const char* fragment;
+  };
+  for (const Case& c : std::initializer_list<Case>{
+           {"truncated.json", "not closed"},
+           {"not_json.json", "byte 0: expected '['"},
+           {"empty_array.json", "empty"},
+           {"empty_file.json", "byte 0: unexpected end of input"},
+           {"non_utf8.json", "byte 64: invalid UTF-8"},
+           {"trailing_garbage.json", "byte 235: unexpected 'g'"},
+           {"missing_colon.json", "byte 33: invalid JSON"},
+           {"trailing_comma.json", "trailing comma"},
+           {"top_level_object.json", "expected '['"},
+           {"wrong_closing_bracket.json", "expected ',' or ']'"},
+           {"bad_escape.json", "invalid JSON"}}) {
+    const std::string msg = error_of(dir / c.file);
+    EXPECT_NE(msg.find(c.fragment), std::string::npos) << c.file << ": " << msg;
+    EXPECT_NE(msg.find(c.file), std::string::npos) << "names the file: " << msg;
+  }
+}
+
+TEST(VgReader, BadRecordsAreSkippedAndCountedOrStrictErrors) {
+  const fs::path dir = testing::fixtures() / "broken";
+  struct Case {
+    const char* file;
+    SkipReason reason;
+    uint64_t count;
+  };
+  for (const Case& c : std::initializer_list<Case>{{"record_wrong_type.json", SkipReason::kNameNotString, 1},
+                                                   {"record_missing_subject.json", SkipReason::kMissingSubject, 1},
+                                                   {"record_empty_name.json", SkipReason::kEmptyName, 2},
+                                                   {"record_image_not_object.json", SkipReason::kImageNotObject, 1}}) {
+    const auto t = read_file(dir / c.file);
+    EXPECT_EQ(t.skipped.by_reason[static_cast<size_t>(c.reason)], c.count) << c.file;
+    EXPECT_EQ(t.skipped.total(), c.count) << c.file;
+    EXPECT_EQ(t.rows.size(), 1u) << c.file << ": the good record is kept";
+    const std::string msg = error_of(dir / c.file, /*strict=*/true);
+    EXPECT_NE(msg.find("--strict"), std::string::npos) << c.file << ": " << msg;
+    EXPECT_NE(msg.find("byte "), std::string::npos) << msg;
+  }
+}
+
+}  // namespace
+}  // namespace gnnav::dataset
