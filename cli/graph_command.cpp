@@ -203,6 +203,8 @@ void add_graph_command(CLI::App& app) {
       ->check(CLI::IsMember({"max", "sum"}))->capture_default_str();
   cmd->add_option("--split", args->split, "Link split fractions train/val/test")->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the link split")->capture_default_str();
+  cmd->add_option("--threads", o.threads, "Threads parsing images (0: one per core, at most 4); the output does not depend on it")
+      ->capture_default_str();
   cmd->add_flag("--strict", o.strict, "Stop at the first bad record instead of skipping and counting it");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary lines");
 

@@ -34,6 +34,15 @@ inline uint64_t match(const __m128i v[4], char c, char fold) {
   return m;
 }
 
+// Population count without relying on the POPCNT instruction, which the portable x86-64
+// baseline lacks (std::popcount would become a library call here).
+inline uint64_t count_bits(uint64_t x) {
+  x = x - ((x >> 1) & 0x5555555555555555ull);
+  x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
+  x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0full;
+  return (x * 0x0101010101010101ull) >> 56;
+}
+
 // Bit i = XOR of bits 0..i: 1 from an opening quote up to (not including) its closing quote.
 inline uint64_t prefix_xor(uint64_t x) {
   x ^= x << 1;
@@ -140,10 +149,10 @@ void JsonArraySplitter::scan(const char* data, size_t len, uint64_t offset, cons
     const uint64_t opens = match(v, '{', 0x20) & outside;
     const uint64_t closes = match(v, '}', 0x20) & outside;
     const uint64_t commas = match(v, ',', 0) & outside;
-    const uint64_t n_close = static_cast<uint64_t>(std::popcount(closes));
+    const uint64_t n_close = count_bits(closes);
     if (depth_ >= n_close + 2) {
       // Depth stays at 2 or more throughout the block: no top-level comma or close can be here.
-      depth_ = depth_ + static_cast<uint64_t>(std::popcount(opens)) - n_close;
+      depth_ = depth_ + count_bits(opens) - n_close;
       i += 64;
       continue;
     }

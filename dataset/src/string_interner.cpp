@@ -33,7 +33,7 @@ uint32_t StringInterner::find(std::string_view s) const {
   }
 }
 
-uint32_t StringInterner::intern(std::string_view s) {
+uint32_t StringInterner::intern(std::string_view s, uint64_t occurrences) {
   uint64_t h = hash(s);
   size_t mask = slots_.size() - 1;
   for (size_t i = h & mask;; i = (i + 1) & mask) {
@@ -42,14 +42,14 @@ uint32_t StringInterner::intern(std::string_view s) {
       id = size();
       arena_.append(s);
       offsets_.push_back(arena_.size());
-      counts_.push_back(1);
+      counts_.push_back(occurrences);
       slots_[i] = id;
       slot_hash_[i] = static_cast<uint32_t>(h);
       if (static_cast<size_t>(size()) * 2 > slots_.size()) grow();
       return id;
     }
     if (slot_hash_[i] == static_cast<uint32_t>(h) && str(id) == s) {
-      ++counts_[id];
+      counts_[id] += occurrences;
       return id;
     }
   }

@@ -6,6 +6,8 @@
 #include <cctype>
 #include <cstring>
 #include <functional>
+#include <memory>
+#include <thread>
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/progress.h"
@@ -131,7 +133,10 @@ size_t locate_json_error(const char* p, size_t len, size_t capacity) {
         bool b;
         return !v.get_bool().get(b);
       }
-      case od::json_type::null: return v.is_null();
+      case od::json_type::null: {
+        bool is_null = false;
+        return !v.is_null().get(is_null) && is_null;
+      }
     }
     return false;
   };
@@ -157,9 +162,10 @@ class ImageParser {
   ImageParser(const ByteSource& source, const VgReadOptions& options, RelationshipTable& table)
       : source_(source), options_(options), table_(table) {}
 
-  void parse(const char* p, size_t len, size_t capacity, uint64_t offset) {
+  void parse(const char* p, size_t len, size_t capacity, uint64_t offset, uint64_t image_index) {
     elem_offset_ = offset;
-    image_index_ = table_.images++;
+    image_index_ = image_index;
+    ++table_.images;
     image_id_ = -1;
     simdjson::dom::element doc;
     error_code e = parser_.parse(p, len, false).get(doc);
@@ -306,23 +312,53 @@ class ImageParser {
 
 }  // namespace
 
+void RelationshipTable::append(const RelationshipTable& o) {
+  std::vector<uint32_t> name_map(o.names.size()), pred_map(o.predicates.size()), syn_map(o.synsets.size());
+  for (uint32_t i = 0; i < o.names.size(); ++i) name_map[i] = names.intern(o.names.str(i), o.names.count(i));
+  for (uint32_t i = 0; i < o.predicates.size(); ++i) pred_map[i] = predicates.intern(o.predicates.str(i), o.predicates.count(i));
+  for (uint32_t i = 0; i < o.synsets.size(); ++i) syn_map[i] = synsets.intern(o.synsets.str(i), o.synsets.count(i));
+  auto syn = [&](uint32_t id) { return id == RawRelationship::kNoSynset ? id : syn_map[id]; };
+  rows.reserve(rows.size() + o.rows.size());
+  for (const RawRelationship& r : o.rows)
+    rows.push_back({name_map[r.subject], name_map[r.object], pred_map[r.predicate], syn(r.subject_synset), syn(r.object_synset)});
+  images += o.images;
+  relationships += o.relationships;
+  skipped.merge(o.skipped);
+}
+
 void read_vg_relationships(ByteSource& source, const VgReadOptions& options, RelationshipTable& table) {
   const uint64_t images_before = table.images;
-  ImageParser images(source, options, table);
+  // Images are parsed in parallel, each thread into its own table (merged at the end); the
+  // splitter hands out a buffer's worth of images, the threads take contiguous shares of them,
+  // and the buffer moves on only when all are done.
+  unsigned threads = options.threads != 0 ? options.threads : std::min(4u, std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<RelationshipTable> partial(threads - 1);
+  std::vector<std::unique_ptr<ImageParser>> parsers;
+  parsers.push_back(std::make_unique<ImageParser>(source, options, table));
+  for (auto& t : partial) parsers.push_back(std::make_unique<ImageParser>(source, options, t));
+  if (source.offset_note().empty()) {
+    // Visual Genome averages about 310 bytes per relationship; reserving up front saves the
+    // page faults and copies of growing a 45 MB vector (plain files only: compressed sizes lie).
+    table.rows.reserve(table.rows.size() + source.progress_total() / 280 / threads);
+    for (auto& t : partial) t.rows.reserve(source.progress_total() / 280 / threads);
+  }
   JsonArraySplitter splitter;
   ProgressBar progress("reading " + source.name(), source.progress_total());
   if (!options.progress) progress.set_enabled(false);
 
   // buf holds stream bytes [base, base + len), with SIMDJSON_PADDING spare bytes after capacity
   // so that any element inside it can be handed to simdjson without a copy.
-  // Visual Genome averages about 310 bytes per relationship; reserving up front saves the
-  // page faults and copies of growing a 45 MB vector (plain files only: compressed sizes lie).
-  if (source.offset_note().empty()) table.rows.reserve(table.rows.size() + source.progress_total() / 280);
   size_t capacity = std::max<size_t>(options.buffer_bytes, 4096);
   std::vector<char> buf(capacity + simdjson::SIMDJSON_PADDING);
   uint64_t base = 0;
   size_t len = 0;
   uint64_t scanned = 0;  // absolute offset up to which the splitter has looked
+  struct Pending {
+    size_t begin, end;  // in buf
+    uint64_t index;     // image number in the file
+  };
+  std::vector<Pending> pending;
+  uint64_t next_index = 0;
 
   auto on_element = [&](uint64_t begin, uint64_t end, bool at_close) {
     size_t b = static_cast<size_t>(begin - base), e = static_cast<size_t>(end - base);
@@ -333,7 +369,40 @@ void read_vg_relationships(ByteSource& source, const VgReadOptions& options, Rel
       throw Error(source.name() + ": byte " + std::to_string(base + b) + source.offset_note() +
                   ": expected an image object, found " + (at_close ? "']' (trailing comma?)" : "','"));
     }
-    images.parse(buf.data() + b, e - b, buf.size() - b, base + b);
+    pending.push_back({b, e, next_index++});
+  };
+  auto parse_share = [&](unsigned k) {
+    const size_t n = pending.size(), from = n * k / threads, to = n * (k + 1) / threads;
+    for (size_t i = from; i < to; ++i) {
+      const Pending& p = pending[i];
+      parsers[k]->parse(buf.data() + p.begin, p.end - p.begin, buf.size() - p.begin, base + p.begin, p.index);
+    }
+  };
+  auto parse_pending = [&] {
+    if (threads == 1 || pending.size() < 2 * threads) {
+      for (unsigned k = 0; k < threads; ++k) parse_share(k);
+    } else {
+      std::vector<std::exception_ptr> errors(threads);
+      std::vector<std::thread> pool;
+      for (unsigned k = 1; k < threads; ++k)
+        pool.emplace_back([&, k] {
+          try {
+            parse_share(k);
+          } catch (...) {
+            errors[k] = std::current_exception();
+          }
+        });
+      try {
+        parse_share(0);
+      } catch (...) {
+        errors[0] = std::current_exception();
+      }
+      for (auto& t : pool) t.join();
+      // Shares are in file order, so the first failing share holds the earliest error.
+      for (auto& e : errors)
+        if (e) std::rethrow_exception(e);
+    }
+    pending.clear();
   };
 
   while (true) {
@@ -357,9 +426,11 @@ void read_vg_relationships(ByteSource& source, const VgReadOptions& options, Rel
     try {
       splitter.scan(buf.data() + from, len - from, scanned, on_element);
     } catch (const JsonStructureError& e) {
+      parse_pending();  // an error in an earlier image comes first
       throw Error(source.name() + ": " + e.what());
     }
     scanned = base + len;
+    parse_pending();
     progress.update(source.progress_done());
   }
   try {
@@ -367,6 +438,7 @@ void read_vg_relationships(ByteSource& source, const VgReadOptions& options, Rel
   } catch (const JsonStructureError& e) {
     throw Error(source.name() + ": " + e.what());
   }
+  for (const auto& t : partial) table.append(t);
   progress.finish();
   if (table.images == images_before)
     throw Error(source.name() + ": byte 0: the top-level array is empty; expected at least one image");

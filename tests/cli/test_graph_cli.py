@@ -46,7 +46,7 @@ class Base(unittest.TestCase):
 class BrokenInputs(Base):
     DOCUMENTS = ["truncated.json", "not_json.json", "empty_array.json", "empty_file.json", "non_utf8.json",
                  "trailing_garbage.json", "missing_colon.json", "trailing_comma.json", "top_level_object.json",
-                 "wrong_closing_bracket.json", "bad_escape.json"]
+                 "wrong_closing_bracket.json", "bad_escape.json", "invalid_literal.json"]
     RECORDS = ["record_wrong_type.json", "record_missing_subject.json", "record_empty_name.json",
                "record_image_not_object.json"]
 
@@ -111,6 +111,13 @@ class Contract(Base):
         a, _ = self.build(out="a")
         b, _ = self.build(out="b")
         self.assertEqual(open(os.path.join(a, "graph.gnng"), "rb").read(), open(os.path.join(b, "graph.gnng"), "rb").read())
+
+    def test_thread_count_does_not_change_the_output(self):
+        path = os.path.join(SRC, "dataset", "sample", "household_relationships.json")
+        one, _ = self.build("--vg", path, "--threads", "1", out="one")
+        three, _ = self.build("--vg", path, "--threads", "3", out="three")
+        for f in ["graph.gnng", "categories.tsv", "predicates.tsv"]:
+            self.assertEqual(open(os.path.join(one, f), "rb").read(), open(os.path.join(three, f), "rb").read(), f)
 
     def test_inspect(self):
         out_dir, _ = self.build()

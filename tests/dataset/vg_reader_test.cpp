@@ -4,6 +4,7 @@
 #include <zip.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -27,10 +28,12 @@ RelationshipTable read_file(const fs::path& p, bool strict = false, size_t buffe
   return t;
 }
 
+// The relationships as strings, sorted: rows come in file order only within a thread's share.
 std::vector<std::array<std::string, 3>> triplets(const RelationshipTable& t) {
   std::vector<std::array<std::string, 3>> out;
   for (const auto& r : t.rows)
     out.push_back({std::string(t.names.str(r.subject)), std::string(t.predicates.str(r.predicate)), std::string(t.names.str(r.object))});
+  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -57,11 +60,10 @@ TEST(VgReader, OfficialFirstFiveImages) {
   EXPECT_EQ(t.rows.size(), 158u);
   EXPECT_EQ(t.skipped.total(), 0u);
   // The first relationship of image 1, and its synsets (v1.2 layout).
-  ASSERT_FALSE(t.rows.empty());
-  EXPECT_EQ(t.names.str(t.rows[0].subject), "shade");
-  EXPECT_EQ(t.predicates.str(t.rows[0].predicate), "ON");
-  EXPECT_EQ(t.names.str(t.rows[0].object), "street");
-  EXPECT_EQ(t.synsets.str(t.rows[0].subject_synset), "shade.n.01");
+  const auto all = triplets(t);
+  EXPECT_TRUE(std::binary_search(all.begin(), all.end(), std::array<std::string, 3>{"shade", "ON", "street"}));
+  EXPECT_NE(t.synsets.find("shade.n.01"), StringInterner::kNotFound);
+  EXPECT_EQ(t.names.count(t.names.find("man")), 26u);  // "man" is named 26 times in images 1-5
 }
 
 TEST(VgReader, Version10Layout) {
@@ -73,8 +75,8 @@ TEST(VgReader, Version10Layout) {
   EXPECT_EQ(b.relationships, 156u);
   EXPECT_EQ(b.skipped.total(), 0u);
   ASSERT_EQ(b.rows.size(), 156u);
-  EXPECT_EQ(b.names.str(b.rows[0].subject), "shade");
-  EXPECT_EQ(b.predicates.str(b.rows[0].predicate), "on");
+  const auto all = triplets(b);
+  EXPECT_TRUE(std::binary_search(all.begin(), all.end(), std::array<std::string, 3>{"shade", "on", "street"}));
   for (const auto& r : b.rows) EXPECT_EQ(r.subject_synset, RawRelationship::kNoSynset);
 }
 
@@ -135,7 +137,8 @@ TEST(VgReader, BrokenDocumentsStopWithTheByteOffset) {
            {"trailing_comma.json", "trailing comma"},
            {"top_level_object.json", "expected '['"},
            {"wrong_closing_bracket.json", "expected ',' or ']'"},
-           {"bad_escape.json", "invalid JSON"}}) {
+           {"bad_escape.json", "invalid JSON"},
+           {"invalid_literal.json", "invalid JSON"}}) {
     const std::string msg = error_of(dir / c.file);
     EXPECT_NE(msg.find(c.fragment), std::string::npos) << c.file << ": " << msg;
     EXPECT_NE(msg.find(c.file), std::string::npos) << "names the file: " << msg;

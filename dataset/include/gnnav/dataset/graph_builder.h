@@ -41,6 +41,7 @@ struct GraphBuildOptions {
   double split_train = 0.85, split_val = 0.05, split_test = 0.10;
   uint64_t seed = 0;
 
+  unsigned threads = 0;  // image-parsing threads (0: one per core, at most 4); same result for any
   bool strict = false;   // bad records are errors instead of being skipped
   bool progress = true;  // progress bars on a terminal
 };

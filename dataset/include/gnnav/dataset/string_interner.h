@@ -14,7 +14,7 @@ class StringInterner {
  public:
   StringInterner();
   // The id of `s`, adding it if new; increments its occurrence count.
-  uint32_t intern(std::string_view s);
+  uint32_t intern(std::string_view s, uint64_t occurrences = 1);
   // The id of `s` or kNotFound, without adding.
   static constexpr uint32_t kNotFound = 0xffffffffu;
   uint32_t find(std::string_view s) const;

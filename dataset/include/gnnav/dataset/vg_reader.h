@@ -64,6 +64,9 @@ struct RelationshipTable {
   uint64_t images = 0;
   uint64_t relationships = 0;  // every entry of every "relationships" array, used or skipped
   SkipCounts skipped;
+
+  // Adds another table's rows and counts, re-numbering its strings into this one's.
+  void append(const RelationshipTable& other);
 };
 
 struct VgReadOptions {
@@ -73,6 +76,8 @@ struct VgReadOptions {
   bool progress = true;
   // Initial size of the rolling read buffer; it grows only for a single larger image.
   size_t buffer_bytes = size_t{16} << 20;
+  // Threads that parse images (0: one per core, at most 4). The result does not depend on it.
+  unsigned threads = 0;
 };
 
 // Appends every relationship of `source` to `table`. Throws gnnav::Error ("FILE: byte N: ...").

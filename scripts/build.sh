@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Configures (once) and builds gnnav in build/, Release, on all cores (incremental after that).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${GNNAV_BUILD_DIR:-$root/build}
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+fi
+cmake --build "$build" -j"$(nproc)" 2>&1 | grep -Ev '^(\[ *[0-9]+%\]|-- |make|Consolidate|Scanning)' || true
+test -x "$build/cli/gnnav" || { echo "build failed" >&2; cmake --build "$build" -j1; exit 1; }

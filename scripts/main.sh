@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The main job (README): install, build, and run the pipeline on the embedded household
+# sample; when ../shared/data is there, on the real data instead (and it says so).
+# Artefacts go to out/ (or $GNNAV_OUT).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+bash "$root/scripts/setup.sh"
+bash "$root/scripts/build.sh"
+gnnav="${GNNAV_BUILD_DIR:-$root/build}/cli/gnnav"
+out=${GNNAV_OUT:-$root/out}
+data=${GNNAV_SHARED_DATA:-$root/../shared/data}
+mkdir -p "$out"
+if [ -f "$data/vg/vg150_test5k/relationships.json" ]; then
+  echo "== using the real data in $data"
+  echo "-- graph from real Visual Genome relationships (vg150_test5k/relationships.json)"
+  "$gnnav" graph --vg "$data/vg/vg150_test5k/relationships.json" \
+    --object-aliases "$data/vg/object_alias.txt" --predicate-aliases "$data/vg/predicate_alias.txt" --out "$out/graph_vg150_test5k"
+  echo "-- graph from the VG150 train triplet counts"
+  "$gnnav" graph --counts "$data/vg/vg150_train_triplet_counts.tsv" --predicates all --out "$out/graph_vg150"
+  echo "-- graph from the VG counts between AI2-THOR classes"
+  "$gnnav" graph --counts "$data/vg/vg_thor101_pair_counts.tsv" --out "$out/graph_thor101"
+  "$gnnav" graph inspect "$out/graph_thor101" --category knife --top 8
+else
+  echo "== no real data at $data: using the embedded household sample"
+  "$gnnav" graph --out "$out/graph_sample"
+  "$gnnav" graph inspect "$out/graph_sample" --category knife --top 8
+fi
+echo "== artefacts in $out"

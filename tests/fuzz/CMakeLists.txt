@@ -1,0 +1,5 @@
+# Fuzz targets, configured only in the clang build that tests/fuzz/run_fuzzers.sh makes
+# (-DGNNAV_FUZZ=ON): every library is instrumented for coverage and address/UB sanitizers.
+add_executable(vg_reader_fuzzer vg_reader_fuzzer.cpp)
+target_link_libraries(vg_reader_fuzzer PRIVATE gnnav::dataset)
+target_link_options(vg_reader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
