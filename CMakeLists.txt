@@ -26,6 +26,8 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(common)
 add_subdirectory(dataset)
+add_subdirectory(models)
+add_subdirectory(train)
 add_subdirectory(cli)
 
 if(GNNAV_FUZZ)

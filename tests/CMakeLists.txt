@@ -30,6 +30,12 @@ target_include_directories(gnnav_dataset_tests SYSTEM PRIVATE ${WORDNET_INCLUDE_
 gnnav_set_warnings(gnnav_dataset_tests)
 gtest_discover_tests(gnnav_dataset_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(gnnav_train_tests
+  train/gradient_check_test.cpp)
+target_link_libraries(gnnav_train_tests PRIVATE gnnav::train gnnav_test_support GTest::gtest_main)
+gnnav_set_warnings(gnnav_train_tests)
+gtest_discover_tests(gnnav_train_tests DISCOVERY_TIMEOUT 60)
+
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli.graph
   COMMAND ${Python3_EXECUTABLE} -m unittest -v test_graph_cli

@@ -1,0 +1,87 @@
+#pragma once
+// The forward half of every operation of the model, as plain functions (llm.c style):
+// op_forward(out, inputs..., params...). Shapes are in the comment above each; N nodes, E
+// message edges (self loops included), H heads, F features per head, B node pairs. `out` is
+// resized by the function. The backward halves live in train/ (the robot never needs them).
+//
+// A GATConv layer (PyTorch Geometric; Velickovic et al.) is, per head h:
+//   x'_i = sum_{j in N(i) + {i}} alpha_ij W x_j,
+//   alpha_ij = softmax_j( LeakyReLU( a_src . W x_j + a_dst . W x_i ) )
+// and is composed here as linear -> attention_scores (src and dst) -> edge_scores (the
+// SDDMM-style per-edge sum) -> leaky_relu -> edge_softmax -> [dropout] -> aggregate (SpMM)
+// -> [head_mean] -> bias. Parallel over rows with OpenMP; each output element is computed by
+// one thread in a fixed order, so results do not depend on scheduling.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "gnnav/models/message_graph.h"
+#include "gnnav/models/tensor.h"
+
+namespace gnnav::models {
+
+// out[N, O] = in[N, I] * W[I, O]
+template <class T>
+void linear_forward(Matrix<T>& out, const Matrix<T>& in, const Matrix<T>& W);
+
+// out[N, O] = in[N, O] + b[1, O] (broadcast over rows)
+template <class T>
+void bias_add_forward(Matrix<T>& out, const Matrix<T>& in, const Matrix<T>& b);
+
+// s[N, H]: s[n, h] = sum_f h[n, h*F + f] * a[h, f]     (h: [N, H*F], a: [H, F])
+template <class T>
+void attention_scores_forward(Matrix<T>& s, const Matrix<T>& h, const Matrix<T>& a);
+
+// e[E, H]: e[k, h] = s_src[src[k], h] + s_dst[dst[k], h]
+template <class T>
+void edge_scores_forward(Matrix<T>& e, const Matrix<T>& s_src, const Matrix<T>& s_dst, const MessageGraph& g);
+
+// out = in where in > 0, slope * in elsewhere (any shape)
+template <class T>
+void leaky_relu_forward(Matrix<T>& out, const Matrix<T>& in, T slope);
+
+// alpha[E, H]: softmax of e over the incoming edges of each destination, per head, after
+// subtracting the row maximum (so exp never overflows).
+template <class T>
+void edge_softmax_forward(Matrix<T>& alpha, const Matrix<T>& e, const MessageGraph& g);
+
+// out[N, H*F]: out[i, h*F + f] = sum_{k in in(i)} alpha[k, h] * x[src[k], h*F + f]
+template <class T>
+void aggregate_forward(Matrix<T>& out, const Matrix<T>& alpha, const Matrix<T>& x, const MessageGraph& g);
+
+// out[N, F] = mean over heads of in[N, H*F]
+template <class T>
+void head_mean_forward(Matrix<T>& out, const Matrix<T>& in, int heads);
+
+// ELU (alpha 1), ReLU: elementwise, any shape
+template <class T>
+void elu_forward(Matrix<T>& out, const Matrix<T>& in);
+template <class T>
+void relu_forward(Matrix<T>& out, const Matrix<T>& in);
+
+// out = in * mask (mask holds 0 or 1/(1-p)), any shape
+template <class T>
+void dropout_forward(Matrix<T>& out, const Matrix<T>& in, const Matrix<T>& mask);
+
+// out[N, A+B] = [a[N, A], b[N, B]]
+template <class T>
+void concat_columns_forward(Matrix<T>& out, const Matrix<T>& a, const Matrix<T>& b);
+
+// out[B, F] = x[idx[b], :]
+template <class T>
+void gather_rows_forward(Matrix<T>& out, const Matrix<T>& x, const std::vector<int32_t>& idx);
+
+// out[B, F] = x[pairs[b][0], :] (*) x[pairs[b][1], :]   (the Hadamard product of gathered rows)
+template <class T>
+void gather_hadamard_forward(Matrix<T>& out, const Matrix<T>& x, const std::vector<std::array<int32_t, 2>>& pairs);
+
+// out[B, 1] = sum_f in[b, f]  (the dot-product predictor after gather_hadamard)
+template <class T>
+void row_sum_forward(Matrix<T>& out, const Matrix<T>& in);
+
+// loss[1, 1] = mean_b [ max(z_b, 0) - z_b y_b + log(1 + exp(-|z_b|)) ]   (z: [B, 1], y: [B] in {0, 1})
+// the numerically stable binary cross-entropy of sigmoid(z).
+template <class T>
+void bce_with_logits_forward(Matrix<T>& loss, const Matrix<T>& z, const std::vector<float>& y);
+
+}  // namespace gnnav::models

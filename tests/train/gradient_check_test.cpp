@@ -1,0 +1,247 @@
+// Every op's backward half against central finite differences in double, then the whole
+// model (encoder + predictor + loss) with respect to every parameter. Objective: sum(out (*) R)
+// with a fixed random R, so every output element counts. For every input tensor the relative
+// error |analytic - numeric| / (|analytic| + |numeric|) (vector norms) must be below 1e-6; per
+// element, tiny gradients would only measure the finite differences' own round-off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "gnnav/common/random.h"
+#include "gnnav/models/gat_model.h"
+#include "gnnav/train/tape.h"
+
+namespace gnnav::train {
+namespace {
+
+using M = Matrix<double>;
+using Var = Tape<double>::Var;
+using Builder = std::function<Var(Tape<double>&, const std::vector<Var>&)>;
+
+M random(Eigen::Index r, Eigen::Index c, Rng& rng, double scale = 1.0) {
+  M m(r, c);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = scale * (2.0 * rng.uniform_double() - 1.0);
+  return m;
+}
+
+const models::MessageGraph& graph() {
+  static const auto g = models::MessageGraph::from_undirected(
+      6, {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}, {0, 5}, {1, 4}, {0, 3}});
+  return g;
+}
+
+constexpr double kTolerance = 1e-6;
+
+// Relative error |analytic - numeric| / (|analytic| + |numeric|) with vector norms, per input
+// tensor (ops) or over all inputs at once (the whole model, `pooled`). Central differences of
+// fourth order, (f(-2h) - 8 f(-h) + 8 f(h) - f(2h)) / 12h with h = 1e-4, keep the numeric side
+// accurate to about 1e-12. A tensor whose gradient is zero to round-off on both sides (an
+// attention vector the softmax is invariant to) passes.
+double worst_relative_error(const Builder& build, const std::vector<M>& inputs, bool pooled = false) {
+  Rng rng(99);
+  auto forward = [&](const std::vector<M>& in, Tape<double>& t, std::vector<Var>& vars) {
+    vars.clear();
+    for (const auto& m : in) vars.push_back(t.variable(m));
+    return build(t, vars);
+  };
+  Tape<double> tape;
+  std::vector<Var> vars;
+  const Var out = forward(inputs, tape, vars);
+  const M weights = random(tape.value(out).rows(), tape.value(out).cols(), rng);
+  tape.backward_from(out, weights);
+  auto f = [&](const std::vector<M>& in) {
+    Tape<double> t;
+    std::vector<Var> v;
+    return (t.value(forward(in, t, v)).array() * weights.array()).sum();
+  };
+  const double h = 1e-4;
+  double worst = 0, diff2 = 0, a2 = 0, n2 = 0;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const M analytic = tape.grad(vars[i]);
+    M numeric(analytic.rows(), analytic.cols());
+    for (Eigen::Index k = 0; k < inputs[i].size(); ++k) {
+      auto at = [&](double delta) {
+        std::vector<M> x = inputs;
+        x[i].data()[k] += delta;
+        return f(x);
+      };
+      numeric.data()[k] = (at(-2 * h) - 8 * at(-h) + 8 * at(h) - at(2 * h)) / (12 * h);
+    }
+    const double d = (analytic - numeric).norm(), denom = analytic.norm() + numeric.norm();
+    diff2 += d * d;
+    a2 += analytic.squaredNorm();
+    n2 += numeric.squaredNorm();
+    const double err = d < 1e-12 ? 0.0 : d / denom;
+    if (!pooled && err > kTolerance)
+      ADD_FAILURE() << "input " << i << ": relative error " << err << "\nanalytic\n" << analytic << "\nnumeric\n" << numeric;
+    worst = std::max(worst, err);
+  }
+  return pooled ? std::sqrt(diff2) / (std::sqrt(a2) + std::sqrt(n2)) : worst;
+}
+
+TEST(GradientCheck, Linear) {
+  Rng r(1);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.linear(v[0], v[1]); }, {random(5, 4, r), random(4, 3, r)}), kTolerance);
+}
+
+TEST(GradientCheck, BiasAdd) {
+  Rng r(2);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.bias_add(v[0], v[1]); }, {random(5, 3, r), random(1, 3, r)}), kTolerance);
+}
+
+TEST(GradientCheck, ActivationsAwayFromTheirKinks) {
+  Rng r(3);
+  M x = random(6, 5, r);
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    if (std::abs(x.data()[i]) < 0.05) x.data()[i] = 0.3;  // finite differences across a kink mean nothing
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.relu(v[0]); }, {x}), kTolerance);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.elu(v[0]); }, {x}), kTolerance);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.leaky_relu(v[0], 0.2f); }, {x}), kTolerance);
+}
+
+TEST(GradientCheck, Dropout) {
+  Rng r(4);
+  // Training mode: a fixed mask (the same seed in every tape), so the op is linear.
+  auto build = [](Tape<double>&, const std::vector<Var>& v) { return v[0]; };
+  (void)build;
+  Tape<double> t(true, 5);
+  Var x = t.variable(random(8, 4, r));
+  Var y = t.dropout(x, 0.5f);
+  M seed = random(8, 4, r);
+  t.backward_from(y, seed);
+  const M& in = t.value(x);
+  const M& out = t.value(y);
+  for (Eigen::Index i = 0; i < in.size(); ++i) {
+    const double mask = out.data()[i] / in.data()[i];
+    EXPECT_TRUE(std::abs(mask) < 1e-12 || std::abs(mask - 2.0) < 1e-12);
+    EXPECT_NEAR(t.grad(x).data()[i], seed.data()[i] * mask, 1e-12);
+  }
+}
+
+TEST(GradientCheck, AttentionScoresAndEdgeScores) {
+  Rng r(5);
+  const int heads = 3, f = 2;
+  EXPECT_LT(worst_relative_error([&](auto& t, auto& v) { return t.attention_scores(v[0], v[1]); },
+                                 {random(6, heads * f, r), random(heads, f, r)}),
+            kTolerance);
+  EXPECT_LT(worst_relative_error([&](auto& t, auto& v) { return t.edge_scores(v[0], v[1], graph()); },
+                                 {random(6, heads, r), random(6, heads, r)}),
+            kTolerance);
+}
+
+TEST(GradientCheck, EdgeSoftmax) {
+  Rng r(6);
+  EXPECT_LT(worst_relative_error([&](auto& t, auto& v) { return t.edge_softmax(v[0], graph(), 0); },
+                                 {random(graph().num_edges(), 3, r, 2.0)}),
+            kTolerance);
+}
+
+TEST(GradientCheck, Aggregate) {
+  Rng r(7);
+  EXPECT_LT(worst_relative_error([&](auto& t, auto& v) { return t.aggregate(v[0], v[1], graph()); },
+                                 {random(graph().num_edges(), 2, r), random(6, 2 * 3, r)}),
+            kTolerance);
+}
+
+TEST(GradientCheck, HeadMeanAndConcat) {
+  Rng r(8);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.head_mean(v[0], 4); }, {random(5, 12, r)}), kTolerance);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.concat_columns(v[0], v[1]); }, {random(5, 3, r), random(5, 2, r)}),
+            kTolerance);
+}
+
+TEST(GradientCheck, GathersAndRowSum) {
+  Rng r(9);
+  static const std::vector<std::array<int32_t, 2>> pairs = {{0, 1}, {2, 2}, {3, 0}, {1, 4}, {0, 1}};
+  static const std::vector<int32_t> rows = {4, 0, 0, 2};
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.gather_hadamard(v[0], pairs); }, {random(5, 3, r)}), kTolerance);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.gather_rows(v[0], rows); }, {random(5, 3, r)}), kTolerance);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.row_sum(v[0]); }, {random(5, 3, r)}), kTolerance);
+}
+
+TEST(GradientCheck, BceWithLogits) {
+  Rng r(10);
+  static const std::vector<float> y = {1, 0, 1, 1, 0, 0, 1};
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.bce_with_logits(v[0], y); }, {random(7, 1, r, 4.0)}), kTolerance);
+}
+
+// The whole model, every parameter, in each feature mode and with both predictors.
+void check_model(models::ModelConfig c) {
+  Rng r(11);
+  c.num_nodes = 6;
+  c.glove_dim = 5;
+  c.learned_dim = 3;
+  c.layers = {{3, 2, true, true}, {2, 4, false, false}};
+  c.predictor_hidden = 5;
+  models::ModelParameters p(c);
+  for (float& v : p.values) v = static_cast<float>(r.uniform_double() - 0.5);
+  const M glove = random(6, c.glove_dim, r);
+  static const std::vector<std::array<int32_t, 2>> pairs = {{0, 1}, {2, 5}, {3, 4}, {1, 3}, {0, 2}, {4, 5}};
+  static const std::vector<float> y = {1, 0, 1, 0, 1, 1};
+  // The parameters become the checked inputs, in layout order, plus the features.
+  std::vector<M> inputs;
+  for (const auto& t : p.layout.tensors()) inputs.push_back(p.tensor(t.name).cast<double>());
+  inputs.push_back(glove);
+  const auto& layout = p.layout;
+  auto build = [&](Tape<double>& t, const std::vector<Var>& v) {
+    models::ParameterVars<Var> pv;
+    size_t i = 0;
+    auto next = [&](const std::string& expect) {
+      EXPECT_EQ(layout.tensors()[i].name, expect);
+      return v[i++];
+    };
+    if (c.uses_learned()) pv.embedding = next("embedding");
+    for (size_t l = 0; l < c.layers.size(); ++l) {
+      const std::string pre = "gat." + std::to_string(l) + ".";
+      pv.lin.push_back(next(pre + "lin.weight"));
+      pv.att_src.push_back(next(pre + "att_src"));
+      pv.att_dst.push_back(next(pre + "att_dst"));
+      pv.bias.push_back(next(pre + "bias"));
+    }
+    if (c.predictor == models::ModelConfig::Predictor::kMlp) {
+      pv.fc1_w = next("predictor.fc1.weight");
+      pv.fc1_b = next("predictor.fc1.bias");
+      pv.fc2_w = next("predictor.fc2.weight");
+      pv.fc2_b = next("predictor.fc2.bias");
+    }
+    const Var x = models::node_features(t, c, pv, v.back());
+    const Var h = models::encode(t, c, pv, x, graph());
+    return t.bce_with_logits(models::score_pairs(t, c, pv, h, pairs), y);
+  };
+  EXPECT_LT(worst_relative_error(build, inputs, /*pooled=*/true), kTolerance) << models::features_name(c.features);
+}
+
+TEST(GradientCheck, WholeModelGlove) { check_model({}); }
+
+TEST(GradientCheck, WholeModelLearnedAndDot) {
+  models::ModelConfig c;
+  c.features = models::ModelConfig::Features::kGloveAndLearned;
+  check_model(c);
+  c.features = models::ModelConfig::Features::kLearned;
+  c.predictor = models::ModelConfig::Predictor::kDot;
+  check_model(c);
+}
+
+TEST(GradientCheck, PlainContextMatchesTheTape) {
+  // The robot's forward (PlainContext) and the trainer's (Tape) give the same numbers.
+  Rng r(12);
+  models::ModelConfig c;
+  c.glove_dim = 7;
+  models::ModelParameters p(c);
+  for (float& v : p.values) v = static_cast<float>(0.3 * (r.uniform_double() - 0.5));
+  const Matrix<float> x = random(6, 7, r).cast<float>();
+  static const std::vector<std::array<int32_t, 2>> pairs = {{0, 1}, {2, 5}, {3, 4}};
+  models::PlainContext<float> plain;
+  auto pv = models::bind_parameters(plain, p);
+  const Matrix<float> a = models::score_pairs(plain, c, pv, models::encode(plain, c, pv, x, graph()), pairs);
+  Tape<float> tape;
+  auto tv = models::bind_parameters(tape, p);
+  const auto h = models::encode(tape, c, tv, tape.constant(x), graph());
+  const Matrix<float>& b = tape.value(models::score_pairs(tape, c, tv, h, pairs));
+  ASSERT_EQ(a.rows(), 3);
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace
+}  // namespace gnnav::train

@@ -1,0 +1,19 @@
+# gnnav_train: what only training needs. The backward halves of the ops, the autodiff tape,
+# Adam, negative sampling, metrics, Platt calibration (Ceres), the classic heuristics (Katz
+# with CHOLMOD), the training-curve PNG (OpenCV), and the word-vector importer (simdjson).
+find_package(Ceres REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(simdjson REQUIRED)
+# Debian 12's SuiteSparse ships no CMake config or pkg-config file for CHOLMOD.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+add_library(gnnav_train
+  src/ops_backward.cpp)
+add_library(gnnav::train ALIAS gnnav_train)
+target_include_directories(gnnav_train PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(gnnav_train
+  PUBLIC gnnav::models gnnav::dataset
+  PRIVATE Ceres::ceres ${OpenCV_LIBS} simdjson::simdjson ${CHOLMOD_LIBRARY})
+target_include_directories(gnnav_train SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
+gnnav_set_warnings(gnnav_train)

@@ -1,0 +1,93 @@
+#pragma once
+// The backward half of every operation in models/ops.h (llm.c style): op_backward(d_inputs...,
+// d_out, what the forward saw). Every d_ argument is ACCUMULATED into (+=), because a variable
+// may feed several operations; a null pointer means that gradient is not needed. Shapes as in
+// ops.h. Sparse ops push gradients back to sources through the graph's source index
+// (MessageGraph::by_src), and gathers through a PairIndex, so nothing needs atomics and every
+// loop is parallel over output rows.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "gnnav/models/message_graph.h"
+#include "gnnav/models/tensor.h"
+
+namespace gnnav::train {
+
+using models::Matrix;
+using models::MessageGraph;
+
+// For gathers: which (pair, side) entries read each node, grouped by node (CSR).
+struct PairIndex {
+  std::vector<int32_t> begin;  // [N+1]
+  std::vector<int32_t> entry;  // [occurrences]: 2*b + side
+  static PairIndex build(int32_t num_nodes, const std::vector<std::array<int32_t, 2>>& pairs);
+  static PairIndex build(int32_t num_nodes, const std::vector<int32_t>& rows);  // side always 0
+};
+
+// d_in[N, I] += d_out[N, O] W^T;  d_W[I, O] += in^T d_out
+template <class T>
+void linear_backward(Matrix<T>* d_in, Matrix<T>* d_W, const Matrix<T>& d_out, const Matrix<T>& in, const Matrix<T>& W);
+
+// d_in += d_out;  d_b[1, O] += column sums of d_out
+template <class T>
+void bias_add_backward(Matrix<T>* d_in, Matrix<T>* d_b, const Matrix<T>& d_out);
+
+// d_h[n, h*F+f] += d_s[n, h] a[h, f];  d_a[h, f] += sum_n d_s[n, h] h[n, h*F+f]
+template <class T>
+void attention_scores_backward(Matrix<T>* d_h, Matrix<T>* d_a, const Matrix<T>& d_s, const Matrix<T>& h, const Matrix<T>& a);
+
+// d_src[j, h] += sum_{k: src[k]=j} d_e[k, h];  d_dst[i, h] += sum_{k in in(i)} d_e[k, h]
+template <class T>
+void edge_scores_backward(Matrix<T>* d_src, Matrix<T>* d_dst, const Matrix<T>& d_e, const MessageGraph& g);
+
+// d_in += d_out * (in > 0 ? 1 : slope)
+template <class T>
+void leaky_relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, T slope);
+
+// d_e[k, h] += alpha[k, h] (d_alpha[k, h] - sum_{k' in in(dst k)} alpha[k', h] d_alpha[k', h])
+template <class T>
+void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matrix<T>& alpha, const MessageGraph& g);
+
+// d_alpha[k, h] += d_out[dst k, head h] . x[src k, head h];
+// d_x[j, head h] += sum_{k: src[k]=j} alpha[k, h] d_out[dst k, head h]
+template <class T>
+void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_out, const Matrix<T>& alpha,
+                        const Matrix<T>& x, const MessageGraph& g);
+
+// d_in[n, h*F+f] += d_out[n, f] / H
+template <class T>
+void head_mean_backward(Matrix<T>& d_in, const Matrix<T>& d_out, int heads);
+
+// ELU: d_in += d_out * (in > 0 ? 1 : out + 1);  ReLU: d_in += d_out * (in > 0)
+template <class T>
+void elu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, const Matrix<T>& out);
+template <class T>
+void relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in);
+
+// d_in += d_out * mask
+template <class T>
+void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& mask);
+
+// d_a += d_out[:, :A];  d_b += d_out[:, A:]   (d_a and d_b sized like a and b)
+template <class T>
+void concat_columns_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out);
+
+// d_x[j] += sum over b with idx[b] = j of d_out[b]
+template <class T>
+void gather_rows_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const PairIndex& index);
+
+// d_x[j] += sum over (b, side) reading j of d_out[b] (*) x[other side of b]
+template <class T>
+void gather_hadamard_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Matrix<T>& x,
+                              const std::vector<std::array<int32_t, 2>>& pairs, const PairIndex& index);
+
+// d_in[b, f] += d_out[b, 0]   (d_in sized like in)
+template <class T>
+void row_sum_backward(Matrix<T>& d_in, const Matrix<T>& d_out);
+
+// d_z[b] += d_loss * (sigmoid(z_b) - y_b) / B
+template <class T>
+void bce_with_logits_backward(Matrix<T>& d_z, const Matrix<T>& z, const std::vector<float>& y, T d_loss);
+
+}  // namespace gnnav::train

@@ -1,0 +1,237 @@
+#include "gnnav/train/ops_backward.h"
+
+#include <cmath>
+
+namespace gnnav::train {
+
+namespace {
+template <class T>
+void ensure(Matrix<T>& m, Eigen::Index rows, Eigen::Index cols) {
+  if (m.rows() != rows || m.cols() != cols) m.setZero(rows, cols);
+}
+}  // namespace
+
+PairIndex PairIndex::build(int32_t n, const std::vector<std::array<int32_t, 2>>& pairs) {
+  PairIndex p;
+  p.begin.assign(static_cast<size_t>(n) + 1, 0);
+  for (const auto& pr : pairs) {
+    ++p.begin[static_cast<size_t>(pr[0]) + 1];
+    ++p.begin[static_cast<size_t>(pr[1]) + 1];
+  }
+  for (int32_t i = 0; i < n; ++i) p.begin[i + 1] += p.begin[i];
+  p.entry.resize(pairs.size() * 2);
+  std::vector<int32_t> fill(p.begin.begin(), p.begin.end() - 1);
+  for (size_t b = 0; b < pairs.size(); ++b) {
+    p.entry[fill[pairs[b][0]]++] = static_cast<int32_t>(2 * b);
+    p.entry[fill[pairs[b][1]]++] = static_cast<int32_t>(2 * b + 1);
+  }
+  return p;
+}
+
+PairIndex PairIndex::build(int32_t n, const std::vector<int32_t>& rows) {
+  PairIndex p;
+  p.begin.assign(static_cast<size_t>(n) + 1, 0);
+  for (int32_t r : rows) ++p.begin[static_cast<size_t>(r) + 1];
+  for (int32_t i = 0; i < n; ++i) p.begin[i + 1] += p.begin[i];
+  p.entry.resize(rows.size());
+  std::vector<int32_t> fill(p.begin.begin(), p.begin.end() - 1);
+  for (size_t b = 0; b < rows.size(); ++b) p.entry[fill[rows[b]]++] = static_cast<int32_t>(2 * b);
+  return p;
+}
+
+template <class T>
+void linear_backward(Matrix<T>* d_in, Matrix<T>* d_W, const Matrix<T>& d_out, const Matrix<T>& in, const Matrix<T>& W) {
+  if (d_in != nullptr) {
+    ensure(*d_in, in.rows(), in.cols());
+    d_in->noalias() += d_out * W.transpose();
+  }
+  if (d_W != nullptr) {
+    ensure(*d_W, W.rows(), W.cols());
+    d_W->noalias() += in.transpose() * d_out;
+  }
+}
+
+template <class T>
+void bias_add_backward(Matrix<T>* d_in, Matrix<T>* d_b, const Matrix<T>& d_out) {
+  if (d_in != nullptr) {
+    ensure(*d_in, d_out.rows(), d_out.cols());
+    *d_in += d_out;
+  }
+  if (d_b != nullptr) {
+    ensure(*d_b, 1, d_out.cols());
+    d_b->row(0) += d_out.colwise().sum();
+  }
+}
+
+template <class T>
+void attention_scores_backward(Matrix<T>* d_h, Matrix<T>* d_a, const Matrix<T>& d_s, const Matrix<T>& h, const Matrix<T>& a) {
+  const Eigen::Index n = h.rows(), heads = a.rows(), f = a.cols();
+  if (d_h != nullptr) {
+    ensure(*d_h, h.rows(), h.cols());
+#pragma omp parallel for schedule(static)
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index k = 0; k < heads; ++k) d_h->row(i).segment(k * f, f) += d_s(i, k) * a.row(k);
+  }
+  if (d_a != nullptr) {
+    ensure(*d_a, a.rows(), a.cols());
+    for (Eigen::Index k = 0; k < heads; ++k)
+      d_a->row(k) += (d_s.col(k).transpose() * h.middleCols(k * f, f));
+  }
+}
+
+template <class T>
+void edge_scores_backward(Matrix<T>* d_src, Matrix<T>* d_dst, const Matrix<T>& d_e, const MessageGraph& g) {
+  const Eigen::Index heads = d_e.cols();
+  if (d_dst != nullptr) {
+    ensure(*d_dst, g.num_nodes, heads);
+#pragma omp parallel for schedule(dynamic, 64)
+    for (int32_t i = 0; i < g.num_nodes; ++i)
+      for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k) d_dst->row(i) += d_e.row(k);
+  }
+  if (d_src != nullptr) {
+    ensure(*d_src, g.num_nodes, heads);
+#pragma omp parallel for schedule(dynamic, 64)
+    for (int32_t j = 0; j < g.num_nodes; ++j)
+      for (int32_t t = g.src_begin[j]; t < g.src_begin[j + 1]; ++t) d_src->row(j) += d_e.row(g.by_src[t]);
+  }
+}
+
+template <class T>
+void leaky_relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, T slope) {
+  ensure(d_in, in.rows(), in.cols());
+  d_in.array() += d_out.array() * (in.array() > T(0)).select(Matrix<T>::Ones(in.rows(), in.cols()).array(), slope);
+}
+
+template <class T>
+void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matrix<T>& alpha, const MessageGraph& g) {
+  const Eigen::Index heads = alpha.cols();
+  ensure(d_e, alpha.rows(), heads);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int32_t i = 0; i < g.num_nodes; ++i) {
+    const int32_t b = g.dst_begin[i], end = g.dst_begin[i + 1];
+    for (Eigen::Index h = 0; h < heads; ++h) {
+      T dot = 0;
+      for (int32_t k = b; k < end; ++k) dot += alpha(k, h) * d_alpha(k, h);
+      for (int32_t k = b; k < end; ++k) d_e(k, h) += alpha(k, h) * (d_alpha(k, h) - dot);
+    }
+  }
+}
+
+template <class T>
+void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_out, const Matrix<T>& alpha,
+                        const Matrix<T>& x, const MessageGraph& g) {
+  const Eigen::Index heads = alpha.cols(), f = x.cols() / heads;
+  if (d_alpha != nullptr) {
+    ensure(*d_alpha, alpha.rows(), heads);
+#pragma omp parallel for schedule(dynamic, 64)
+    for (int32_t i = 0; i < g.num_nodes; ++i)
+      for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k)
+        for (Eigen::Index h = 0; h < heads; ++h)
+          (*d_alpha)(k, h) += d_out.row(i).segment(h * f, f).dot(x.row(g.src[k]).segment(h * f, f));
+  }
+  if (d_x != nullptr) {
+    ensure(*d_x, x.rows(), x.cols());
+#pragma omp parallel for schedule(dynamic, 64)
+    for (int32_t j = 0; j < g.num_nodes; ++j)
+      for (int32_t t = g.src_begin[j]; t < g.src_begin[j + 1]; ++t) {
+        const int32_t k = g.by_src[t];
+        for (Eigen::Index h = 0; h < heads; ++h)
+          d_x->row(j).segment(h * f, f) += alpha(k, h) * d_out.row(g.dst[k]).segment(h * f, f);
+      }
+  }
+}
+
+template <class T>
+void head_mean_backward(Matrix<T>& d_in, const Matrix<T>& d_out, int heads) {
+  const Eigen::Index f = d_out.cols();
+  ensure(d_in, d_out.rows(), f * heads);
+  const T s = T(1) / static_cast<T>(heads);
+  for (int h = 0; h < heads; ++h) d_in.middleCols(h * f, f) += s * d_out;
+}
+
+template <class T>
+void elu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, const Matrix<T>& out) {
+  ensure(d_in, in.rows(), in.cols());
+  d_in.array() += d_out.array() * (in.array() > T(0)).select(Matrix<T>::Ones(in.rows(), in.cols()).array(), out.array() + T(1));
+}
+
+template <class T>
+void relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in) {
+  ensure(d_in, in.rows(), in.cols());
+  d_in.array() += (in.array() > T(0)).select(d_out.array(), T(0));
+}
+
+template <class T>
+void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& mask) {
+  ensure(d_in, d_out.rows(), d_out.cols());
+  d_in += d_out.cwiseProduct(mask);
+}
+
+template <class T>
+void concat_columns_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out) {
+  // Both gradients arrive sized like their inputs (the tape allocates them).
+  if (d_a != nullptr) *d_a += d_out.leftCols(d_a->cols());
+  if (d_b != nullptr) *d_b += d_out.rightCols(d_b->cols());
+}
+
+template <class T>
+void gather_rows_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const PairIndex& index) {
+  const int32_t n = static_cast<int32_t>(index.begin.size()) - 1;
+  ensure(d_x, n, d_out.cols());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int32_t j = 0; j < n; ++j)
+    for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t) d_x.row(j) += d_out.row(index.entry[t] / 2);
+}
+
+template <class T>
+void gather_hadamard_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Matrix<T>& x,
+                              const std::vector<std::array<int32_t, 2>>& pairs, const PairIndex& index) {
+  ensure(d_x, x.rows(), x.cols());
+#pragma omp parallel for schedule(dynamic, 16)
+  for (int32_t j = 0; j < static_cast<int32_t>(x.rows()); ++j)
+    for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t) {
+      const int32_t b = index.entry[t] / 2, side = index.entry[t] % 2;
+      d_x.row(j) += d_out.row(b).cwiseProduct(x.row(pairs[b][1 - side]));
+    }
+}
+
+template <class T>
+void row_sum_backward(Matrix<T>& d_in, const Matrix<T>& d_out) {
+  d_in.colwise() += d_out.col(0);
+}
+
+template <class T>
+void bce_with_logits_backward(Matrix<T>& d_z, const Matrix<T>& z, const std::vector<float>& y, T d_loss) {
+  ensure(d_z, z.rows(), 1);
+  const T scale = d_loss / static_cast<T>(std::max<Eigen::Index>(z.rows(), 1));
+  for (Eigen::Index b = 0; b < z.rows(); ++b) {
+    const T s = T(1) / (T(1) + std::exp(-z(b, 0)));
+    d_z(b, 0) += scale * (s - static_cast<T>(y[b]));
+  }
+}
+
+#define GNNAV_INSTANTIATE_BACKWARD(T)                                                                              \
+  template void linear_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);  \
+  template void bias_add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                    \
+  template void attention_scores_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&,           \
+                                             const Matrix<T>&);                                                    \
+  template void edge_scores_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const MessageGraph&);            \
+  template void leaky_relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, T);                         \
+  template void edge_softmax_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const MessageGraph&);     \
+  template void aggregate_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&, \
+                                      const MessageGraph&);                                                        \
+  template void head_mean_backward<T>(Matrix<T>&, const Matrix<T>&, int);                                          \
+  template void elu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                 \
+  template void relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                  \
+  template void dropout_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                               \
+  template void concat_columns_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                              \
+  template void gather_rows_backward<T>(Matrix<T>&, const Matrix<T>&, const PairIndex&);                           \
+  template void gather_hadamard_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&,                        \
+                                            const std::vector<std::array<int32_t, 2>>&, const PairIndex&);         \
+  template void row_sum_backward<T>(Matrix<T>&, const Matrix<T>&);                                                 \
+  template void bce_with_logits_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&, T);
+
+GNNAV_INSTANTIATE_BACKWARD(float)
+GNNAV_INSTANTIATE_BACKWARD(double)
+
+}  // namespace gnnav::train
