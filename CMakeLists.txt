@@ -16,11 +16,18 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GNNAV_BUILD_TESTS "Build the test suite" ON)
 option(GNNAV_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(GNNAV_WERROR "Treat warnings as errors" OFF)
+option(GNNAV_NATIVE "Optimise for this machine's CPU (-march=native); turn off to build portable binaries" ON)
 option(GNNAV_FUZZ "Build the libFuzzer targets (clang only; see tests/fuzz/run_fuzzers.sh)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GnnavWarnings)
 include(GnnavEmbedFile)
+
+# The trainer's dense products and the sparse kernels are several times faster with the
+# machine's full vector width (AVX2/AVX-512) than with the x86-64 baseline's SSE2.
+if(GNNAV_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 find_package(Threads REQUIRED)
 

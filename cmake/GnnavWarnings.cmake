@@ -6,7 +6,11 @@ function(gnnav_set_warnings target)
                               -Wcast-align -Woverloaded-virtual
                               # GCC 12 reports false -Wrestrict hits inside std::string's
                               # operator+ (GCC bug 105651); they are not in our code.
-                              -Wno-restrict>)
+                              -Wno-restrict
+                              # With -march=native GCC 12 reports "__Y may be used
+                              # uninitialized" inside its own AVX-512 intrinsics when Eigen
+                              # inlines them (GCC bug 105593), also not our code.
+                              -Wno-maybe-uninitialized>)
   if(GNNAV_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

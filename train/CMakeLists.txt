@@ -8,7 +8,13 @@ find_package(simdjson REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 add_library(gnnav_train
-  src/ops_backward.cpp)
+  src/heuristics.cpp
+  src/metrics.cpp
+  src/ops_backward.cpp
+  src/platt.cpp
+  src/trainer.cpp
+  src/training_curve.cpp
+  src/word_vector_import.cpp)
 add_library(gnnav::train ALIAS gnnav_train)
 target_include_directories(gnnav_train PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

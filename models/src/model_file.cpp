@@ -12,7 +12,9 @@
 
 namespace gnnav::models {
 
-double Calibration::probability(double logit) const { return 1.0 / (1.0 + std::exp(-(a * logit + b))); }
+double Calibration::compress(double z) { return z >= 0 ? std::log1p(z) : -std::log1p(-z); }
+
+double Calibration::probability(double logit) const { return 1.0 / (1.0 + std::exp(-(a * compress(logit) + b))); }
 
 std::string serialize_model(const ModelFile& m) {
   std::vector<TensorToWrite> tensors;

@@ -5,7 +5,7 @@
 //   gnnav_format_version   "1"
 //   gnnav_config           the ModelConfig as JSON
 //   gnnav_vocabulary       the category names in node order, as a JSON array
-//   gnnav_calibration      {"a": .., "b": ..}: p = sigmoid(a * logit + b), Platt scaling
+//   gnnav_calibration      {"a": .., "b": ..}: p = sigmoid(a * g(logit) + b), see Calibration
 //   gnnav_checksum         FNV-1a 64 (hex) of the tensor data
 //   plus whatever the trainer adds (features source and hash, training-data hash, metrics).
 #include <filesystem>
@@ -19,8 +19,13 @@ namespace gnnav::models {
 
 inline constexpr int kModelFormatVersion = 1;
 
+// Platt scaling on a compressed logit: p = sigmoid(a * g(z) + b), g(z) = sign(z) log(1 + |z|).
+// g is monotone (rankings and AUC are unchanged) and tames the long tail of confident logits
+// (a trained predictor puts easy negatives at -80 and positives near +2), which would otherwise
+// dominate the linear fit and misplace the 0.5 threshold.
 struct Calibration {
   double a = 1.0, b = 0.0;
+  static double compress(double logit);
   double probability(double logit) const;
 };
 

@@ -26,15 +26,32 @@ class Tape {
 
   Var constant(Matrix<T> value) { return push(std::move(value), false); }
   Var variable(Matrix<T> value) { return push(std::move(value), true); }
+  // Copies into the slot's existing memory (no allocation when the shape repeats).
+  template <class Expr>
+  Var constant_from(const Expr& value) {
+    const Var v = next_slot(false);
+    nodes_[static_cast<size_t>(v)].value = value;
+    return v;
+  }
   // A model parameter: a variable remembered by name, so its gradient can be collected.
   Var parameter(const std::string& name, const models::ConstMatrixMap<float>& value) {
-    Var v = variable(value.template cast<T>());
+    const Var v = next_slot(true);
+    nodes_[static_cast<size_t>(v)].value = value.template cast<T>();
     params_[name] = v;
     return v;
   }
   const std::unordered_map<std::string, Var>& parameters() const { return params_; }
 
   const Matrix<T>& value(Var v) const { return nodes_[static_cast<size_t>(v)].value; }
+
+  // Forgets every node and step but keeps their memory for the next pass (see next_slot).
+  void reset(uint64_t seed) {
+    used_ = masks_used_ = 0;
+    backward_.clear();
+    params_.clear();
+    rng_ = Rng(seed);
+    ++generation_;
+  }
   // The gradient of the last backward() with respect to v (zeros if v did not matter).
   const Matrix<T>& grad(Var v) { return grad_ref(v); }
   bool requires_grad(Var v) const { return nodes_[static_cast<size_t>(v)].requires_grad; }
@@ -51,40 +68,28 @@ class Tape {
 
   // --- operations (shapes in models/ops.h) ---
   Var linear(Var x, Var w) {
-    Matrix<T> o;
-    models::linear_forward(o, value(x), value(w));
-    return record(std::move(o), {x, w}, [this, x, w](Var out) {
+    return record([&](Matrix<T>& o) { models::linear_forward(o, value(x), value(w)); }, {x, w}, [this, x, w](Var out) {
       linear_backward(need(x), need(w), grad_ref(out), value(x), value(w));
     });
   }
   Var bias_add(Var x, Var b) {
-    Matrix<T> o;
-    models::bias_add_forward(o, value(x), value(b));
-    return record(std::move(o), {x, b}, [this, x, b](Var out) { bias_add_backward(need(x), need(b), grad_ref(out)); });
+    return record([&](Matrix<T>& o) { models::bias_add_forward(o, value(x), value(b)); }, {x, b}, [this, x, b](Var out) { bias_add_backward(need(x), need(b), grad_ref(out)); });
   }
   Var attention_scores(Var h, Var a) {
-    Matrix<T> o;
-    models::attention_scores_forward(o, value(h), value(a));
-    return record(std::move(o), {h, a}, [this, h, a](Var out) {
+    return record([&](Matrix<T>& o) { models::attention_scores_forward(o, value(h), value(a)); }, {h, a}, [this, h, a](Var out) {
       attention_scores_backward(need(h), need(a), grad_ref(out), value(h), value(a));
     });
   }
   Var edge_scores(Var s, Var d, const models::MessageGraph& g) {
-    Matrix<T> o;
-    models::edge_scores_forward(o, value(s), value(d), g);
-    return record(std::move(o), {s, d}, [this, s, d, &g](Var out) { edge_scores_backward(need(s), need(d), grad_ref(out), g); });
+    return record([&](Matrix<T>& o) { models::edge_scores_forward(o, value(s), value(d), g); }, {s, d}, [this, s, d, &g](Var out) { edge_scores_backward(need(s), need(d), grad_ref(out), g); });
   }
   Var leaky_relu(Var x, float slope) {
-    Matrix<T> o;
-    models::leaky_relu_forward(o, value(x), static_cast<T>(slope));
-    return record(std::move(o), {x}, [this, x, slope](Var out) {
+    return record([&](Matrix<T>& o) { models::leaky_relu_forward(o, value(x), static_cast<T>(slope)); }, {x}, [this, x, slope](Var out) {
       leaky_relu_backward(grad_ref(x), grad_ref(out), value(x), static_cast<T>(slope));
     });
   }
   Var edge_softmax(Var e, const models::MessageGraph& g, int /*layer*/) {
-    Matrix<T> o;
-    models::edge_softmax_forward(o, value(e), g);
-    return record(std::move(o), {e}, [this, e, &g](Var out) { edge_softmax_backward(grad_ref(e), grad_ref(out), value(out), g); });
+    return record([&](Matrix<T>& o) { models::edge_softmax_forward(o, value(e), g); }, {e}, [this, e, &g](Var out) { edge_softmax_backward(grad_ref(e), grad_ref(out), value(out), g); });
   }
   Var dropout(Var x, float p) {
     if (!training_ || p <= 0.0f) return x;
@@ -92,62 +97,45 @@ class Tape {
     Matrix<T> mask(in.rows(), in.cols());
     const T keep = static_cast<T>(1.0 / (1.0 - p));
     for (Eigen::Index i = 0; i < mask.size(); ++i) mask.data()[i] = rng_.uniform_float() >= p ? keep : T(0);
-    Matrix<T> o;
-    models::dropout_forward(o, in, mask);
-    masks_.push_back(std::move(mask));
-    const size_t m = masks_.size() - 1;
-    return record(std::move(o), {x}, [this, x, m](Var out) { dropout_backward(grad_ref(x), grad_ref(out), masks_[m]); });
+    if (masks_used_ == masks_.size()) masks_.emplace_back();
+    const size_t m = masks_used_++;
+    masks_[m] = std::move(mask);
+    return record([&](Matrix<T>& o) { models::dropout_forward(o, value(x), masks_[m]); }, {x},
+                  [this, x, m](Var out) { dropout_backward(grad_ref(x), grad_ref(out), masks_[m]); });
   }
   Var aggregate(Var alpha, Var x, const models::MessageGraph& g) {
-    Matrix<T> o;
-    models::aggregate_forward(o, value(alpha), value(x), g);
-    return record(std::move(o), {alpha, x}, [this, alpha, x, &g](Var out) {
+    return record([&](Matrix<T>& o) { models::aggregate_forward(o, value(alpha), value(x), g); }, {alpha, x}, [this, alpha, x, &g](Var out) {
       aggregate_backward(need(alpha), need(x), grad_ref(out), value(alpha), value(x), g);
     });
   }
   Var head_mean(Var x, int heads) {
-    Matrix<T> o;
-    models::head_mean_forward(o, value(x), heads);
-    return record(std::move(o), {x}, [this, x, heads](Var out) { head_mean_backward(grad_ref(x), grad_ref(out), heads); });
+    return record([&](Matrix<T>& o) { models::head_mean_forward(o, value(x), heads); }, {x}, [this, x, heads](Var out) { head_mean_backward(grad_ref(x), grad_ref(out), heads); });
   }
   Var elu(Var x) {
-    Matrix<T> o;
-    models::elu_forward(o, value(x));
-    return record(std::move(o), {x}, [this, x](Var out) { elu_backward(grad_ref(x), grad_ref(out), value(x), value(out)); });
+    return record([&](Matrix<T>& o) { models::elu_forward(o, value(x)); }, {x}, [this, x](Var out) { elu_backward(grad_ref(x), grad_ref(out), value(x), value(out)); });
   }
   Var relu(Var x) {
-    Matrix<T> o;
-    models::relu_forward(o, value(x));
-    return record(std::move(o), {x}, [this, x](Var out) { relu_backward(grad_ref(x), grad_ref(out), value(x)); });
+    return record([&](Matrix<T>& o) { models::relu_forward(o, value(x)); }, {x}, [this, x](Var out) { relu_backward(grad_ref(x), grad_ref(out), value(x)); });
   }
   Var concat_columns(Var a, Var b) {
-    Matrix<T> o;
-    models::concat_columns_forward(o, value(a), value(b));
-    return record(std::move(o), {a, b}, [this, a, b](Var out) { concat_columns_backward(need(a), need(b), grad_ref(out)); });
+    return record([&](Matrix<T>& o) { models::concat_columns_forward(o, value(a), value(b)); }, {a, b}, [this, a, b](Var out) { concat_columns_backward(need(a), need(b), grad_ref(out)); });
   }
   Var gather_rows(Var x, const std::vector<int32_t>& idx) {
-    Matrix<T> o;
-    models::gather_rows_forward(o, value(x), idx);
     auto index = std::make_shared<PairIndex>(PairIndex::build(static_cast<int32_t>(value(x).rows()), idx));
-    return record(std::move(o), {x}, [this, x, index](Var out) { gather_rows_backward(grad_ref(x), grad_ref(out), *index); });
+    return record([&](Matrix<T>& o) { models::gather_rows_forward(o, value(x), idx); }, {x},
+                  [this, x, index](Var out) { gather_rows_backward(grad_ref(x), grad_ref(out), *index); });
   }
   Var gather_hadamard(Var x, const std::vector<std::array<int32_t, 2>>& pairs) {
-    Matrix<T> o;
-    models::gather_hadamard_forward(o, value(x), pairs);
-    return record(std::move(o), {x}, [this, x, &pairs](Var out) {
+    return record([&](Matrix<T>& o) { models::gather_hadamard_forward(o, value(x), pairs); }, {x}, [this, x, &pairs](Var out) {
       const PairIndex index = PairIndex::build(static_cast<int32_t>(value(x).rows()), pairs);
       gather_hadamard_backward(grad_ref(x), grad_ref(out), value(x), pairs, index);
     });
   }
   Var row_sum(Var x) {
-    Matrix<T> o;
-    models::row_sum_forward(o, value(x));
-    return record(std::move(o), {x}, [this, x](Var out) { row_sum_backward(grad_ref(x), grad_ref(out)); });
+    return record([&](Matrix<T>& o) { models::row_sum_forward(o, value(x)); }, {x}, [this, x](Var out) { row_sum_backward(grad_ref(x), grad_ref(out)); });
   }
   Var bce_with_logits(Var z, const std::vector<float>& y) {
-    Matrix<T> o;
-    models::bce_with_logits_forward(o, value(z), y);
-    return record(std::move(o), {z}, [this, z, &y](Var out) {
+    return record([&](Matrix<T>& o) { models::bce_with_logits_forward(o, value(z), y); }, {z}, [this, z, &y](Var out) {
       bce_with_logits_backward(grad_ref(z), value(z), y, grad_ref(out)(0, 0));
     });
   }
@@ -156,32 +144,48 @@ class Tape {
   struct Node {
     Matrix<T> value, grad;
     bool requires_grad = false;
+    uint64_t grad_generation = 0;  // grad holds this generation's gradient when equal
   };
   struct Step {
     Var output;
     std::function<void()> fn;
   };
 
-  Var push(Matrix<T> value, bool requires_grad) {
-    nodes_.push_back(Node{std::move(value), Matrix<T>(), requires_grad});
-    return static_cast<Var>(nodes_.size() - 1);
+  // The next node slot. Slots (and their matrices) survive reset(), so a training loop that
+  // builds the same graph every epoch writes into the same memory instead of allocating
+  // hundreds of megabytes of fresh pages each time.
+  Var next_slot(bool requires_grad) {
+    if (used_ == nodes_.size()) nodes_.emplace_back();
+    nodes_[used_].requires_grad = requires_grad;
+    return static_cast<Var>(used_++);
   }
-  template <class F>
-  Var record(Matrix<T> value, std::initializer_list<Var> inputs, F&& backward) {
+  Var push(Matrix<T> value, bool requires_grad) {
+    const Var v = next_slot(requires_grad);
+    nodes_[static_cast<size_t>(v)].value = std::move(value);
+    return v;
+  }
+  template <class Fwd, class F>
+  Var record(Fwd&& forward, std::initializer_list<Var> inputs, F&& backward) {
     bool any = false;
     for (Var v : inputs) any = any || requires_grad(v);
-    const Var out = push(std::move(value), any);
+    const Var out = next_slot(any);
+    forward(nodes_[static_cast<size_t>(out)].value);
     if (any) backward_.push_back(Step{out, [f = std::forward<F>(backward), out] { f(out); }});
     return out;
   }
-  // The gradient buffer of v, zero-filled in v's shape on first use.
+  // The gradient buffer of v, zero-filled in v's shape on first use in this generation.
   Matrix<T>& grad_ref(Var v) {
     Node& n = nodes_[static_cast<size_t>(v)];
-    if (n.grad.rows() != n.value.rows() || n.grad.cols() != n.value.cols()) n.grad.setZero(n.value.rows(), n.value.cols());
+    if (n.grad_generation != generation_ || n.grad.rows() != n.value.rows() || n.grad.cols() != n.value.cols()) {
+      n.grad.setZero(n.value.rows(), n.value.cols());
+      n.grad_generation = generation_;
+    }
     return n.grad;
   }
   Matrix<T>* need(Var v) { return requires_grad(v) ? &grad_ref(v) : nullptr; }
 
+  size_t used_ = 0, masks_used_ = 0;
+  uint64_t generation_ = 1;
   bool training_;
   Rng rng_;
   std::vector<Node> nodes_;

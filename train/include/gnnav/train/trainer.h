@@ -1,0 +1,70 @@
+#pragma once
+// `gnnav train` as a library call: full-batch training of the GAT encoder and link predictor on
+// a co-occurrence graph's stored link split, with Adam, fresh 1:1 negatives every epoch, early
+// stopping on validation AUC, Platt calibration on validation, and test metrics next to the
+// classic heuristics'. Protocol (PyTorch Geometric's RandomLinkSplit): messages pass over the
+// training edges for training and validation, over training + validation edges for test;
+// negatives are pairs that are not training edges.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gnnav/dataset/cooccurrence_graph.h"
+#include "gnnav/models/model_file.h"
+#include "gnnav/models/word_vectors.h"
+#include "gnnav/train/adam.h"
+#include "gnnav/train/platt.h"
+
+namespace gnnav::train {
+
+struct TrainOptions {
+  models::ModelConfig model;  // the architecture; num_nodes and glove_dim are filled in
+  int epochs = 200;           // at most this many
+  int patience = 50;          // stop when validation AUC has not improved for this many epochs
+  // Each epoch, this share of the training edges is held out of message passing and used as
+  // the positives to predict (the rest carry messages). 0: every training edge both carries
+  // messages and is a target, as RandomLinkSplit's default. Holding targets out keeps the
+  // model from learning "predict what is already an edge", which it never sees at test time.
+  double supervision_ratio = 0.0;
+  AdamOptions adam;
+  uint64_t seed = 0;          // initialisation, negatives, dropout
+  int threads = 2;            // OpenMP and Eigen threads
+  bool progress = true;       // a line per epoch on a terminal
+  // Which heuristics to score beside the model: all, cheap (no Katz, whose Cholesky factor
+  // fills in on large dense graphs), or none.
+  enum class Heuristics { kAll, kCheap, kNone };
+  Heuristics heuristics = Heuristics::kAll;
+};
+
+struct EpochLog {
+  int epoch = 0;
+  double loss = 0, val_auc = 0, seconds = 0;
+};
+
+struct SplitMetrics {
+  double accuracy = 0, auc = 0, ap = 0;
+};
+
+struct TrainResult {
+  explicit TrainResult(const models::ModelConfig& c) : model(c) {}
+  models::ModelFile model;          // the best epoch's parameters, calibrated
+  std::vector<EpochLog> log;
+  int epochs_run = 0, best_epoch = 0;
+  double val_auc = 0;               // at the best epoch
+  SplitMetrics val, test;           // after calibration
+  std::map<std::string, SplitMetrics> heuristics;  // test metrics, calibrated on validation
+  PlattSummary platt;
+  std::vector<std::string> missing_vectors;  // categories that used the fallback feature
+  double epoch_seconds_median = 0;
+};
+
+// Throws gnnav::Error when the graph has no split, the features are missing, or training
+// diverges (a NaN or Inf loss or gradient).
+TrainResult train_link_predictor(const dataset::CooccurrenceGraph& graph, const models::WordVectors* vectors,
+                                 const TrainOptions& options);
+
+// The model's logits for `pairs` with messages over `edges` (inference; also used by eval).
+std::vector<double> model_logits(const models::ModelFile& model, const std::vector<std::array<uint32_t, 2>>& edges,
+                                 const std::vector<std::array<int32_t, 2>>& pairs);
+
+}  // namespace gnnav::train
