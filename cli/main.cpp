@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "gnnav 0.1.0");
   gnnav::cli::add_graph_command(app);
   gnnav::cli::add_train_command(app);
+  gnnav::cli::add_model_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

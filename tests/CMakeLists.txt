@@ -31,7 +31,8 @@ gnnav_set_warnings(gnnav_dataset_tests)
 gtest_discover_tests(gnnav_dataset_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(gnnav_train_tests
-  train/gradient_check_test.cpp)
+  train/gradient_check_test.cpp
+  train/trainer_test.cpp)
 target_link_libraries(gnnav_train_tests PRIVATE gnnav::train gnnav_test_support GTest::gtest_main)
 gnnav_set_warnings(gnnav_train_tests)
 gtest_discover_tests(gnnav_train_tests DISCOVERY_TIMEOUT 60)
@@ -43,6 +44,13 @@ add_test(NAME cli.graph
 set_tests_properties(cli.graph PROPERTIES
   ENVIRONMENT "GNNAV_BIN=$<TARGET_FILE:gnnav>;GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA};GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   TIMEOUT 600)
+
+add_test(NAME cli.train
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v test_train_cli
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli.train PROPERTIES
+  ENVIRONMENT "GNNAV_BIN=$<TARGET_FILE:gnnav>;GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA};GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR};GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv"
+  TIMEOUT 900)
 
 # libFuzzer target for the VG reader, built with clang in its own tree and run for a fixed
 # budget (tests/fuzz/run_fuzzers.sh). Off when clang or its fuzzer runtime is missing.

@@ -1,0 +1,135 @@
+"""Command-line tests of `gnnav train` and `gnnav model`: the report contract, the model file
+read back by Python's json and numpy alone, bad inputs, and training on the real graphs
+(skipped outside CI when ../shared/data or the word vectors are missing; fails in CI)."""
+import json
+import math
+import os
+import shutil
+import subprocess
+import tempfile
+import unittest
+
+BIN = os.environ["GNNAV_BIN"]
+SRC = os.environ["GNNAV_SOURCE_DIR"]
+DATA = os.environ.get("GNNAV_SHARED_DATA", os.path.join(SRC, "..", "shared", "data"))
+EMB = os.environ.get("GNNAV_EMBEDDINGS", "")
+IN_CI = os.environ.get("CI") == "true"
+REPORT_KEYS = ["epochs_run", "epoch_seconds_median", "peak_rss_bytes", "val_auc", "test_accuracy", "test_auc",
+               "test_ap", "heuristics"]
+
+
+def run(*args, timeout=600):
+    return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=timeout)
+
+
+def need(path, what):
+    if not os.path.exists(path):
+        if IN_CI:
+            raise AssertionError(f"CI=true but {what} is missing: {path}")
+        raise unittest.SkipTest(f"{what} not found: {path}")
+    return path
+
+
+class Base(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="gnnav_train_")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def graph(self, *args, name="g"):
+        out = os.path.join(self.tmp, name)
+        r = run("graph", "-q", "--out", out, *args)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return out
+
+    def train(self, graph, *args, name="m"):
+        model = os.path.join(self.tmp, name + ".safetensors")
+        report = os.path.join(self.tmp, name + ".json")
+        r = run("train", "-q", "--graph", graph, "--out", model, "--report", report, *args)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            return model, json.load(f)
+
+
+class Contract(Base):
+    def test_report_model_and_curve(self):
+        g = self.graph("--predicates", "all")
+        model, rep = self.train(g, "--features", "learned", "--epochs", "30", "--threads", "2")
+        for key in REPORT_KEYS:
+            self.assertIn(key, rep)
+        self.assertEqual(set(rep["heuristics"]), {"adamic_adar", "common_neighbours", "preferential_attachment", "katz"})
+        for h in rep["heuristics"].values():
+            self.assertIn("test_accuracy", h)
+            self.assertIn("test_auc", h)
+        self.assertLessEqual(rep["epochs_run"], 30)
+        self.assertTrue(0 <= rep["test_auc"] <= 1)
+        with open(rep["training_curve"], "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        r = run("model", "inspect", model)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("gat.0.lin.weight", r.stdout)
+
+    def test_python_reads_the_model_with_json_and_numpy_alone(self):
+        g = self.graph("--predicates", "all")
+        model, _ = self.train(g, "--features", "learned", "--epochs", "5")
+        ours = json.loads(run("model", "inspect", model, "--json", "--tensor", "gat.0.att_src").stdout)
+        py = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "tests", "cli", "read_safetensors.py"), model,
+                             "gat.0.att_src"], capture_output=True, text=True)
+        self.assertEqual(py.returncode, 0, py.stderr)
+        theirs = json.loads(py.stdout)
+        self.assertEqual(len(theirs["values"]), len(ours["values"]))
+        for a, b in zip(theirs["values"], ours["values"]):
+            self.assertTrue(math.isclose(a, b, rel_tol=1e-6, abs_tol=1e-7), (a, b))
+        for key in ["gnnav_format_version", "gnnav_config", "gnnav_vocabulary", "gnnav_calibration", "gnnav_checksum",
+                    "gnnav_training_data_hash", "gnnav_features_source", "gnnav_metrics"]:
+            self.assertIn(key, theirs["metadata_keys"])
+        self.assertEqual(theirs["shapes"]["gat.0.att_src"], [8, 8])
+        self.assertEqual(theirs["config"]["layers"][0]["heads"], 8)
+        self.assertIn("knife", theirs["vocabulary"])
+
+    def test_same_seed_same_bytes(self):
+        g = self.graph("--predicates", "all")
+        a, _ = self.train(g, "--features", "learned", "--epochs", "10", "--seed", "7", "--threads", "2", name="a")
+        b, _ = self.train(g, "--features", "learned", "--epochs", "10", "--seed", "7", "--threads", "2", name="b")
+        self.assertEqual(open(a, "rb").read(), open(b, "rb").read())
+
+    def test_bad_inputs(self):
+        g = self.graph("--predicates", "all")
+        bad = os.path.join(self.tmp, "bad.gnng")
+        data = bytearray(open(os.path.join(g, "graph.gnng"), "rb").read())
+        data[200] ^= 0x55
+        open(bad, "wb").write(bytes(data))
+        out = os.path.join(self.tmp, "never.safetensors")
+        r = run("train", "--graph", bad, "--out", out, "--features", "learned")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("byte", r.stderr)
+        self.assertFalse(os.path.exists(out))
+        env_less = dict(os.environ)
+        env_less.pop("GNNAV_EMBEDDINGS", None)
+        r = subprocess.run([BIN, "train", "--graph", g, "--out", out], capture_output=True, text=True, env=env_less)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("--embeddings", r.stderr)
+        r = run("model", "inspect", bad)
+        self.assertNotEqual(r.returncode, 0)
+        r = run("train", "--graph", g, "--out", out, "--features", "learned", "--lr", "1e30", "--epochs", "20")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("diverged", r.stderr)
+        self.assertFalse(os.path.exists(out))
+
+
+class RealGraphs(Base):
+    def test_train_on_both_real_graphs(self):
+        emb = need(EMB, "the word-vector cache (scripts/build.sh imports it)")
+        for tsv, extra in [("vg150_train_triplet_counts.tsv", ["--predicates", "all"]), ("vg_thor101_pair_counts.tsv", [])]:
+            with self.subTest(tsv=tsv):
+                g = self.graph("--counts", need(os.path.join(DATA, "vg", tsv), "real data"), *extra, name=tsv)
+                _, rep = self.train(g, "--embeddings", emb, name=tsv)
+                for key in REPORT_KEYS:
+                    self.assertIn(key, rep)
+                self.assertGreater(rep["test_auc"], 0.7, tsv)
+                self.assertEqual(len(rep["features"]["missing"]) < 5, True, rep["features"]["missing"])
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,178 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <Eigen/Dense>
+
+#include "gnnav/common/error.h"
+#include "gnnav/common/random.h"
+#include "gnnav/dataset/graph_builder.h"
+#include "gnnav/dataset/link_split.h"
+#include "gnnav/models/model_file.h"
+#include "gnnav/train/heuristics.h"
+#include "gnnav/train/metrics.h"
+#include "gnnav/train/platt.h"
+#include "gnnav/train/trainer.h"
+
+namespace gnnav::train {
+namespace {
+
+TEST(Metrics, AucCountsTiesAsHalf) {
+  EXPECT_DOUBLE_EQ(roc_auc({0.9, 0.8, 0.2, 0.1}, {1, 1, 0, 0}), 1.0);
+  EXPECT_DOUBLE_EQ(roc_auc({0.1, 0.2, 0.8, 0.9}, {1, 1, 0, 0}), 0.0);
+  EXPECT_DOUBLE_EQ(roc_auc({0.5, 0.5, 0.5, 0.5}, {1, 0, 1, 0}), 0.5);
+  // pos {0.8, 0.4}, neg {0.4, 0.1}: pairs (0.8>0.4) (0.8>0.1) (0.4=0.4 half) (0.4>0.1) = 3.5 / 4
+  EXPECT_DOUBLE_EQ(roc_auc({0.8, 0.4, 0.4, 0.1}, {1, 1, 0, 0}), 0.875);
+}
+
+TEST(Metrics, AveragePrecisionLikeScikitLearn) {
+  // sklearn.metrics.average_precision_score([1, 0, 1, 0], [0.9, 0.8, 0.7, 0.1]) = 0.8333...
+  EXPECT_NEAR(average_precision({0.9, 0.8, 0.7, 0.1}, {1, 0, 1, 0}), 5.0 / 6.0, 1e-12);
+  EXPECT_DOUBLE_EQ(average_precision({0.9, 0.8, 0.1}, {1, 1, 0}), 1.0);
+  EXPECT_DOUBLE_EQ(accuracy_at_half({0.9, 0.4, 0.6, 0.2}, {1, 1, 0, 0}), 0.5);
+}
+
+TEST(Platt, RecoversAKnownSigmoid) {
+  // Labels drawn as sigmoid(2 g(z) - 1) would give a = 2, b = -1; with deterministic labels
+  // (positive iff z > 0.8) the fit must put the 0.5 point between the classes.
+  std::vector<double> z;
+  std::vector<float> y;
+  for (int i = -50; i <= 50; ++i) {
+    z.push_back(i * 0.1);
+    y.push_back(i * 0.1 > 0.8 ? 1.0f : 0.0f);
+  }
+  const auto p = fit_platt(z, y);
+  EXPECT_GT(p.calibration.a, 0);
+  EXPECT_LT(p.calibration.probability(0.0), 0.5);
+  EXPECT_GT(p.calibration.probability(2.0), 0.5);
+  EXPECT_GT(accuracy_at_half([&] {
+              std::vector<double> pr;
+              for (double v : z) pr.push_back(p.calibration.probability(v));
+              return pr;
+            }(), y),
+            0.97);
+  EXPECT_LT(p.final_loss, p.initial_loss);
+}
+
+TEST(Heuristics, MatchHandCountsAndADenseKatz) {
+  // 0-1, 0-2, 1-2, 1-3, 2-3, 3-4: a "house"
+  const std::vector<std::array<uint32_t, 2>> edges = {{0, 1}, {0, 2}, {1, 2}, {1, 3}, {2, 3}, {3, 4}};
+  HeuristicScorer h(5, edges);
+  const std::vector<std::array<int32_t, 2>> pairs = {{0, 3}, {1, 4}, {0, 4}};
+  EXPECT_EQ(h.common_neighbours(pairs), (std::vector<double>{2, 1, 0}));  // {1,2}; {3}; none
+  const auto aa = h.adamic_adar(pairs);
+  EXPECT_NEAR(aa[0], 2 / std::log(3.0), 1e-12);  // deg 1 = deg 2 = 3
+  EXPECT_NEAR(aa[1], 1 / std::log(3.0), 1e-12);  // deg 3 = 3
+  EXPECT_EQ(h.preferential_attachment(pairs), (std::vector<double>{6, 3, 2}));
+  // Katz against (I - beta A)^-1 - I computed densely.
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(5, 5);
+  for (const auto& [u, v] : edges) a(u, v) = a(v, u) = 1;
+  const double lambda = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(a).eigenvalues().maxCoeff();
+  EXPECT_NEAR(h.largest_eigenvalue(), lambda, 1e-6);
+  const double beta = 0.5 / lambda;
+  const Eigen::MatrixXd k = (Eigen::MatrixXd::Identity(5, 5) - beta * a).inverse() - Eigen::MatrixXd::Identity(5, 5);
+  const auto katz = h.katz(pairs, 0.5);
+  for (size_t i = 0; i < pairs.size(); ++i) EXPECT_NEAR(katz[i], k(pairs[i][0], pairs[i][1]), 1e-6);
+}
+
+dataset::CooccurrenceGraph sample_graph(uint64_t seed = 0) {
+  dataset::GraphBuildOptions o;
+  o.progress = false;
+  o.use_embedded_sample = true;
+  o.predicates = "all";
+  o.seed = seed;
+  return dataset::build_cooccurrence_graph(o).graph;
+}
+
+TrainOptions quick(int threads) {
+  TrainOptions o;
+  o.model.features = models::ModelConfig::Features::kLearned;
+  o.model.feature_dropout = 0.1f;  // exercise the dropout masks' determinism too
+  o.epochs = 25;
+  o.threads = threads;
+  o.progress = false;
+  o.seed = 3;
+  return o;
+}
+
+TEST(Trainer, SameSeedAndThreadsGiveBitIdenticalWeights) {
+  const auto g = sample_graph();
+  for (int threads : {1, 2}) {
+    const auto a = train_link_predictor(g, nullptr, quick(threads));
+    const auto b = train_link_predictor(g, nullptr, quick(threads));
+    ASSERT_EQ(a.model.params.values.size(), b.model.params.values.size());
+    EXPECT_EQ(0, std::memcmp(a.model.params.values.data(), b.model.params.values.data(), a.model.params.values.size() * 4))
+        << threads << " threads";
+    EXPECT_EQ(models::serialize_model(a.model), models::serialize_model(b.model));
+  }
+  auto other = quick(2);
+  other.seed = 4;
+  EXPECT_NE(train_link_predictor(g, nullptr, other).model.params.values, train_link_predictor(g, nullptr, quick(2)).model.params.values);
+}
+
+// Four communities of 15 nodes, 70% of the pairs inside each one linked, none across: the
+// structure a link predictor must find.
+dataset::CooccurrenceGraph communities() {
+  dataset::CooccurrenceGraph g;
+  for (int i = 0; i < 60; ++i) g.categories.push_back("n" + std::to_string(100 + i));
+  Rng rng(5);
+  for (uint32_t u = 0; u < 60; ++u)
+    for (uint32_t v = u + 1; v < 60; ++v)
+      if (u / 15 == v / 15 && rng.uniform_double() < 0.7) g.edges.push_back({u, v});
+  g.edge_count_begin.assign(g.edges.size() + 1, 0);
+  g.build_adjacency();
+  g.split = dataset::make_link_split(g, 0.8, 0.1, 0.1, 0);
+  return g;
+}
+
+TEST(Trainer, LearnsCommunityStructure) {
+  auto o = quick(2);
+  o.epochs = 150;
+  const auto r = train_link_predictor(communities(), nullptr, o);
+  EXPECT_GT(r.test.auc, 0.9);
+  EXPECT_GT(r.test.accuracy, 0.8);
+  EXPECT_GT(r.val_auc, 0.6);
+  EXPECT_GT(r.log.front().loss, r.log[static_cast<size_t>(r.best_epoch - 1)].loss) << "the loss goes down";
+  EXPECT_EQ(r.heuristics.size(), 4u);
+}
+
+TEST(Trainer, ADivergingRunStopsWithAClearError) {
+  auto o = quick(1);
+  o.adam.lr = 1e30;
+  try {
+    train_link_predictor(sample_graph(), nullptr, o);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("diverged"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Trainer, GloveFeaturesUseTheVectorsAndReportMissingNames) {
+  // A tiny vocabulary of vectors: words of the sample's categories get random vectors.
+  Rng rng(1);
+  std::vector<std::string> words = {"knife", "countertop", "bed", "pillow", "book", "sink"};
+  std::vector<float> v;
+  for (size_t i = 0; i < words.size() * 8; ++i) v.push_back(static_cast<float>(rng.uniform_double() - 0.5));
+  const auto wv = models::WordVectors::from_rows(8, words, v);
+  auto o = quick(1);
+  o.model.features = models::ModelConfig::Features::kGlove;
+  o.epochs = 5;
+  const auto r = train_link_predictor(sample_graph(), &wv, o);
+  EXPECT_EQ(r.model.node_features.cols(), 8);
+  EXPECT_GT(r.missing_vectors.size(), 10u);
+  EXPECT_EQ(std::find(r.missing_vectors.begin(), r.missing_vectors.end(), "knife"), r.missing_vectors.end());
+  // Round trip of the model file keeps everything, and a flipped byte is refused.
+  const std::string bytes = models::serialize_model(r.model);
+  const auto back = models::parse_model(bytes, "m.safetensors");
+  EXPECT_EQ(back.params.values, r.model.params.values);
+  EXPECT_EQ(back.vocabulary, r.model.vocabulary);
+  EXPECT_EQ(back.node_features, r.model.node_features);
+  std::string bad = bytes;
+  bad[bad.size() - 3] ^= 0x10;
+  EXPECT_THROW(models::parse_model(bad, "m.safetensors"), Error);
+}
+
+}  // namespace
+}  // namespace gnnav::train
