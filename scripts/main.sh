@@ -9,6 +9,7 @@ bash "$root/scripts/build.sh"
 gnnav="${GNNAV_BUILD_DIR:-$root/build}/cli/gnnav"
 out=${GNNAV_OUT:-$root/out}
 data=${GNNAV_SHARED_DATA:-$root/../shared/data}
+emb="${GNNAV_BUILD_DIR:-$root/build}/glove-6b-100d.gnnv"
 mkdir -p "$out"
 if [ -f "$data/vg/vg150_test5k/relationships.json" ]; then
   echo "== using the real data in $data"
@@ -20,9 +21,15 @@ if [ -f "$data/vg/vg150_test5k/relationships.json" ]; then
   echo "-- graph from the VG counts between AI2-THOR classes"
   "$gnnav" graph --counts "$data/vg/vg_thor101_pair_counts.tsv" --out "$out/graph_thor101"
   "$gnnav" graph inspect "$out/graph_thor101" --category knife --top 8
+  echo "-- training the GAT link predictor on each graph"
+  for g in vg150 thor101; do
+    "$gnnav" train --graph "$out/graph_$g" --embeddings "$emb" --out "$out/model_$g.safetensors" --report "$out/train_$g.json"
+  done
 else
   echo "== no real data at $data: using the embedded household sample"
   "$gnnav" graph --out "$out/graph_sample"
   "$gnnav" graph inspect "$out/graph_sample" --category knife --top 8
+  echo "-- training the GAT link predictor"
+  "$gnnav" train --graph "$out/graph_sample" --embeddings "$emb" --out "$out/model_sample.safetensors" --report "$out/train_sample.json"
 fi
 echo "== artefacts in $out"

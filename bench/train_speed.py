@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""Epoch time and peak memory of `gnnav train` against the PyTorch reference
+(../shared/tools/torch_gat_linkpred.py), in the same run, on the synthetic graph of
+bench/make_synthetic_graph.py (5,000 categories, 300,000 edges), same thread count.
+Both train the same model (GAT 8x8 -> 64, MLP predictor, full batch, fresh 1:1 negatives).
+gnnav skips the heuristics here (--heuristics none): they are not part of an epoch.
+Usage: bench/train_speed.py [--epochs 10] [--threads 2] [--json out.json]"""
+import argparse, json, os, subprocess, sys, time
+
+here = os.path.dirname(os.path.abspath(__file__))
+root = os.path.dirname(here)
+ap = argparse.ArgumentParser()
+ap.add_argument("--gnnav", default=os.path.join(root, "build", "cli", "gnnav"))
+ap.add_argument("--shared", default=os.path.join(root, "..", "shared"))
+ap.add_argument("--embeddings", default=os.path.join(root, "build", "glove-6b-100d.gnnv"))
+ap.add_argument("--work", default="/tmp/gnnav-bench")
+ap.add_argument("--epochs", type=int, default=10)
+ap.add_argument("--threads", type=int, default=2)
+ap.add_argument("--json", default=None)
+a = ap.parse_args()
+os.makedirs(a.work, exist_ok=True)
+tsv = os.path.join(a.work, "synth_5000_300000.tsv")
+if not os.path.exists(tsv):
+    subprocess.run([sys.executable, os.path.join(here, "make_synthetic_graph.py"), tsv], check=True)
+graph = os.path.join(a.work, "synth_graph")
+subprocess.run(["rm", "-rf", graph])
+subprocess.run([a.gnnav, "graph", "-q", "--counts", tsv, "--no-singularize", "--no-join-compounds", "--out", graph], check=True)
+
+
+def measure(cmd):
+    t0 = time.perf_counter()
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    _, status, ru = os.wait4(p.pid, 0)
+    out = p.stdout.read().decode()
+    if status != 0: sys.exit(f"failed: {cmd}\n{p.stderr.read().decode()}")
+    return time.perf_counter() - t0, ru.ru_maxrss * 1024, out
+
+
+rep = os.path.join(a.work, "speed_report.json")
+_, g_rss, _ = measure([a.gnnav, "train", "-q", "--graph", graph, "--out", os.path.join(a.work, "speed.safetensors"),
+                       "--embeddings", a.embeddings, "--epochs", str(a.epochs), "--patience", str(a.epochs),
+                       "--threads", str(a.threads), "--heuristics", "none", "--features", "glove", "--report", rep])
+ours = json.load(open(rep))
+_, t_rss, t_out = measure(["/usr/bin/python3", os.path.join(a.shared, "tools", "torch_gat_linkpred.py"), tsv,
+                           "--epochs", str(a.epochs), "--threads", str(a.threads)])
+ref = json.loads(t_out)
+g_epoch, t_epoch = ours["epoch_seconds_median"], ref["epoch_seconds_median"]
+print(f"graph: {ref['nodes']} nodes, {ref['edges']} edges; {a.epochs} epochs; {a.threads} threads\n")
+print("| | epoch (s, median) | peak RSS (MB) |")
+print("| --- | --- | --- |")
+print(f"| PyTorch 1.13 reference | {t_epoch:.3f} | {t_rss / 1e6:.0f} |")
+print(f"| gnnav train | {g_epoch:.3f} | {g_rss / 1e6:.0f} |")
+print(f"| ratio | **{t_epoch / g_epoch:.1f}x faster** | {g_rss / t_rss:.2f}x |")
+if a.json:
+    json.dump({"gnnav": {"epoch_seconds_median": g_epoch, "peak_rss_bytes": g_rss, "epochs": [c["seconds"] for c in ours["curve"]]},
+               "torch": {"epoch_seconds_median": t_epoch, "peak_rss_bytes": t_rss}, "threads": a.threads}, open(a.json, "w"), indent=1)
