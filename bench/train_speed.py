@@ -5,6 +5,7 @@ bench/make_synthetic_graph.py (5,000 categories, 300,000 edges), same thread cou
 Both train the same model (GAT 8x8 -> 64, MLP predictor, full batch, fresh 1:1 negatives).
 gnnav skips the heuristics here (--heuristics none): they are not part of an epoch.
 Usage: bench/train_speed.py [--epochs 10] [--threads 2] [--json out.json]"""
+from bench_support import measure
 import argparse, json, os, subprocess, sys, time
 
 here = os.path.dirname(os.path.abspath(__file__))
@@ -25,15 +26,6 @@ if not os.path.exists(tsv):
 graph = os.path.join(a.work, "synth_graph")
 subprocess.run(["rm", "-rf", graph])
 subprocess.run([a.gnnav, "graph", "-q", "--counts", tsv, "--no-singularize", "--no-join-compounds", "--out", graph], check=True)
-
-
-def measure(cmd):
-    t0 = time.perf_counter()
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    _, status, ru = os.wait4(p.pid, 0)
-    out = p.stdout.read().decode()
-    if status != 0: sys.exit(f"failed: {cmd}\n{p.stderr.read().decode()}")
-    return time.perf_counter() - t0, ru.ru_maxrss * 1024, out
 
 
 rep = os.path.join(a.work, "speed_report.json")

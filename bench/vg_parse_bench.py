@@ -9,6 +9,7 @@ baseline does. Prints a Markdown table and writes JSON to --json.
 
 Usage: bench/vg_parse_bench.py [--gnnav build/cli/gnnav] [--work /tmp/gnnav-bench] [--repeat 3]
 """
+from bench_support import measure
 import argparse
 import json
 import os
@@ -33,17 +34,6 @@ if not os.path.exists(vg):
     subprocess.run([sys.executable, os.path.join(a.shared, "tools", "make_vg_scale.py"), vg + ".tmp"], check=True)
     os.replace(vg + ".tmp", vg)
 size = os.path.getsize(vg)
-
-
-def measure(cmd):
-    t0 = time.perf_counter()
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    _, status, ru = os.wait4(p.pid, 0)
-    wall = time.perf_counter() - t0
-    out = p.stdout.read().decode()
-    if status != 0:
-        sys.exit(f"failed: {' '.join(cmd)}\n{p.stderr.read().decode()}")
-    return wall, ru.ru_maxrss * 1024, out
 
 
 # Warm the page cache so neither side pays the first read from disk.

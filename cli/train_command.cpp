@@ -1,6 +1,7 @@
 // gnnav train: learn the link predictor on a graph; gnnav embeddings import: the word-vector cache.
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "commands.h"
 #include "gnnav/common/atomic_output.h"
@@ -22,7 +23,7 @@ namespace {
 
 struct TrainArgs {
   std::string graph, out, report, embeddings, curve;
-  std::string features = "glove", predictor = "mlp", heuristics = "all";
+  std::string features = "glove+learned", predictor = "mlp", heuristics = "all";
   train::TrainOptions options;
   int hidden = 64, heads = 8, channels = 8, out_channels = 64;
   float dropout = 0.0f, attention_dropout = 0.0f;
@@ -36,6 +37,17 @@ std::string default_embeddings() {
 
 void write_metrics(JsonWriter& j, const train::SplitMetrics& m, const char* prefix) {
   j.field(std::string(prefix) + "accuracy", m.accuracy).field(std::string(prefix) + "auc", m.auc).field(std::string(prefix) + "ap", m.ap);
+}
+
+// "heuristics": {name: {test_accuracy, test_auc, test_ap}}, in the report and the model's metadata.
+void write_heuristics(JsonWriter& j, const std::map<std::string, train::SplitMetrics>& heuristics) {
+  j.key("heuristics").begin_object();
+  for (const auto& [name, h] : heuristics) {
+    j.key(name).begin_object();
+    write_metrics(j, h, "test_");
+    j.end_object();
+  }
+  j.end_object();
 }
 
 void run_train(TrainArgs& a) {
@@ -73,13 +85,8 @@ void run_train(TrainArgs& a) {
   JsonWriter m(0);
   m.begin_object().field("val_auc", r.val_auc);
   write_metrics(m, r.test, "test_");
-  m.key("heuristics").begin_object();
-  for (const auto& [name, h] : r.heuristics) {
-    m.key(name).begin_object();
-    write_metrics(m, h, "test_");
-    m.end_object();
-  }
-  m.end_object().end_object();
+  write_heuristics(m, r.heuristics);
+  m.end_object();
   r.model.metadata["gnnav_metrics"] = m.str();
 
   std::vector<train::CurvePoint> pts;
@@ -94,13 +101,7 @@ void run_train(TrainArgs& a) {
   j.field("val_auc", r.val_auc);
   write_metrics(j, r.val, "val_");
   write_metrics(j, r.test, "test_");
-  j.key("heuristics").begin_object();
-  for (const auto& [name, h] : r.heuristics) {
-    j.key(name).begin_object();
-    write_metrics(j, h, "test_");
-    j.end_object();
-  }
-  j.end_object();
+  write_heuristics(j, r.heuristics);
   j.key("calibration").begin_object().field("a", r.platt.calibration.a).field("b", r.platt.calibration.b);
   j.field("iterations", r.platt.iterations).field("converged", r.platt.converged).end_object();
   j.key("graph_summary").begin_object().field("categories", static_cast<uint64_t>(g.num_nodes()));
@@ -161,7 +162,8 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--beta1", o.adam.beta1, "Adam beta1")->capture_default_str();
   cmd->add_option("--beta2", o.adam.beta2, "Adam beta2")->capture_default_str();
   cmd->add_option("--adam-eps", o.adam.eps, "Adam epsilon")->capture_default_str();
-  cmd->add_option("--features", a->features, "Node features: glove, learned, or glove+learned")
+  cmd->add_option("--features", a->features,
+                  "Node features: glove (what generalises to unseen categories), learned, or glove+learned")
       ->check(CLI::IsMember({"glove", "learned", "glove+learned"}))->capture_default_str();
   cmd->add_option("--learned-dim", o.model.learned_dim, "Width of the learned embedding")->check(CLI::Range(1, 4096))->capture_default_str();
   cmd->add_option("--predictor", a->predictor, "Link predictor on h_u * h_v: mlp or dot")->check(CLI::IsMember({"mlp", "dot"}))->capture_default_str();

@@ -3,38 +3,13 @@ inputs, and the real data (skipped outside CI when ../shared/data is missing; fa
 import collections
 import json
 import os
-import shutil
-import subprocess
-import tempfile
-import unittest
 
-BIN = os.environ["GNNAV_BIN"]
-SRC = os.environ["GNNAV_SOURCE_DIR"]
-DATA = os.environ.get("GNNAV_SHARED_DATA", os.path.join(SRC, "..", "shared", "data"))
+from cli_support import BIN, SRC, TempDirCase, need, run
+
 BROKEN = os.path.join(SRC, "tests", "fixtures", "broken")
-IN_CI = os.environ.get("CI") == "true"
 
 
-def run(*args):
-    return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=300)
-
-
-def need(path):
-    full = os.path.join(DATA, path)
-    if not os.path.exists(full):
-        if IN_CI:
-            raise AssertionError(f"CI=true but the real data is missing: {full}")
-        raise unittest.SkipTest(f"real data not found: {full}")
-    return full
-
-
-class Base(unittest.TestCase):
-    def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix="gnnav_cli_")
-
-    def tearDown(self):
-        shutil.rmtree(self.tmp, ignore_errors=True)
-
+class Base(TempDirCase):
     def build(self, *args, out="g"):
         out_dir = os.path.join(self.tmp, out)
         r = run("graph", "-q", "--out", out_dir, *args)

@@ -4,39 +4,17 @@ read back by Python's json and numpy alone, bad inputs, and training on the real
 import json
 import math
 import os
-import shutil
 import subprocess
-import tempfile
 import unittest
 
-BIN = os.environ["GNNAV_BIN"]
-SRC = os.environ["GNNAV_SOURCE_DIR"]
-DATA = os.environ.get("GNNAV_SHARED_DATA", os.path.join(SRC, "..", "shared", "data"))
+from cli_support import BIN, SRC, DATA, TempDirCase, need, run
+
 EMB = os.environ.get("GNNAV_EMBEDDINGS", "")
-IN_CI = os.environ.get("CI") == "true"
 REPORT_KEYS = ["epochs_run", "epoch_seconds_median", "peak_rss_bytes", "val_auc", "test_accuracy", "test_auc",
                "test_ap", "heuristics"]
 
 
-def run(*args, timeout=600):
-    return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=timeout)
-
-
-def need(path, what):
-    if not os.path.exists(path):
-        if IN_CI:
-            raise AssertionError(f"CI=true but {what} is missing: {path}")
-        raise unittest.SkipTest(f"{what} not found: {path}")
-    return path
-
-
-class Base(unittest.TestCase):
-    def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix="gnnav_train_")
-
-    def tearDown(self):
-        shutil.rmtree(self.tmp, ignore_errors=True)
-
+class Base(TempDirCase):
     def graph(self, *args, name="g"):
         out = os.path.join(self.tmp, name)
         r = run("graph", "-q", "--out", out, *args)
@@ -120,10 +98,10 @@ class Contract(Base):
 
 class RealGraphs(Base):
     def test_train_on_both_real_graphs(self):
-        emb = need(EMB, "the word-vector cache (scripts/build.sh imports it)")
+        emb = need(EMB or "/nonexistent/glove-6b-100d.gnnv", "the word-vector cache (scripts/build.sh imports it)")
         for tsv, extra in [("vg150_train_triplet_counts.tsv", ["--predicates", "all"]), ("vg_thor101_pair_counts.tsv", [])]:
             with self.subTest(tsv=tsv):
-                g = self.graph("--counts", need(os.path.join(DATA, "vg", tsv), "real data"), *extra, name=tsv)
+                g = self.graph("--counts", need(os.path.join("vg", tsv)), *extra, name=tsv)
                 _, rep = self.train(g, "--embeddings", emb, name=tsv)
                 for key in REPORT_KEYS:
                     self.assertIn(key, rep)

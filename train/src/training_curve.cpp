@@ -43,8 +43,10 @@ void write_training_curve(const std::filesystem::path& png, const std::vector<Cu
   std::snprintf(last, sizeof last, "%d", max_epoch);
   cv::putText(img, "0", {left - 4, top + ph + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, axis, 1, cv::LINE_AA);
   cv::putText(img, last, {left + pw - 12, top + ph + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, axis, 1, cv::LINE_AA);
-  cv::putText(img, "training loss", {left + 10, top + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, loss_color, 1, cv::LINE_AA);
-  cv::putText(img, "validation AUC", {left + 10, top + 40}, cv::FONT_HERSHEY_SIMPLEX, 0.5, auc_color, 1, cv::LINE_AA);
+  // The legend sits in the lower right, where the falling loss and the rising AUC rarely are.
+  cv::rectangle(img, {left + pw - 175, top + ph - 58}, {left + pw - 8, top + ph - 10}, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::putText(img, "training loss (left)", {left + pw - 168, top + ph - 40}, cv::FONT_HERSHEY_SIMPLEX, 0.45, loss_color, 1, cv::LINE_AA);
+  cv::putText(img, "validation AUC (right)", {left + pw - 168, top + ph - 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, auc_color, 1, cv::LINE_AA);
   std::vector<uchar> bytes;
   if (!cv::imencode(".png", img, bytes)) throw Error(png.string() + ": cannot encode the training curve as PNG");
   write_file_atomically(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));

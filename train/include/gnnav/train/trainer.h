@@ -18,9 +18,17 @@
 namespace gnnav::train {
 
 struct TrainOptions {
-  models::ModelConfig model;  // the architecture; num_nodes and glove_dim are filled in
-  int epochs = 200;           // at most this many
-  int patience = 50;          // stop when validation AUC has not improved for this many epochs
+  static models::ModelConfig default_model() {
+    models::ModelConfig c;
+    c.features = models::ModelConfig::Features::kGloveAndLearned;
+    return c;
+  }
+  // The architecture; num_nodes and glove_dim are filled in. The trainer's default features
+  // are GloVe plus a learned embedding per category (better on a known vocabulary: see
+  // docs/benchmarks.md); models::ModelConfig's own default, GloVe alone, is the zero-shot one.
+  models::ModelConfig model = default_model();
+  int epochs = 600;           // at most this many
+  int patience = 150;         // stop when validation AUC has not improved for this many epochs
   // Each epoch, this share of the training edges is held out of message passing and used as
   // the positives to predict (the rest carry messages). 0: every training edge both carries
   // messages and is a target, as RandomLinkSplit's default. Holding targets out keeps the

@@ -1,0 +1,36 @@
+"""What the command-line tests share: where the binary and the data are, running gnnav, and the
+rule for real data (skip with a message outside CI, fail in CI when it is missing)."""
+import os
+import shutil
+import subprocess
+import tempfile
+import unittest
+
+BIN = os.environ["GNNAV_BIN"]
+SRC = os.environ["GNNAV_SOURCE_DIR"]
+DATA = os.environ.get("GNNAV_SHARED_DATA", os.path.join(SRC, "..", "shared", "data"))
+IN_CI = os.environ.get("CI") == "true"
+
+
+def run(*args, timeout=600):
+    return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=timeout)
+
+
+def need(path, what="real data"):
+    """`path` (absolute, or relative to ../shared/data) if it exists; else skip, or fail in CI."""
+    full = path if os.path.isabs(path) else os.path.join(DATA, path)
+    if not os.path.exists(full):
+        if IN_CI:
+            raise AssertionError(f"CI=true but {what} is missing: {full}")
+        raise unittest.SkipTest(f"{what} not found: {full}")
+    return full
+
+
+class TempDirCase(unittest.TestCase):
+    """A test case with a fresh temporary directory in self.tmp."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="gnnav_cli_")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
