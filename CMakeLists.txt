@@ -35,6 +35,7 @@ add_subdirectory(common)
 add_subdirectory(dataset)
 add_subdirectory(models)
 add_subdirectory(train)
+add_subdirectory(runtime)
 add_subdirectory(cli)
 
 if(GNNAV_FUZZ)

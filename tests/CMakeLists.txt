@@ -37,6 +37,12 @@ target_link_libraries(gnnav_train_tests PRIVATE gnnav::train gnnav_test_support 
 gnnav_set_warnings(gnnav_train_tests)
 gtest_discover_tests(gnnav_train_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(gnnav_runtime_tests
+  runtime/model_loading_test.cpp)
+target_link_libraries(gnnav_runtime_tests PRIVATE gnnav::runtime gnnav_test_support GTest::gtest_main)
+gnnav_set_warnings(gnnav_runtime_tests)
+gtest_discover_tests(gnnav_runtime_tests DISCOVERY_TIMEOUT 60)
+
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli.graph
   COMMAND ${Python3_EXECUTABLE} -m unittest -v test_graph_cli
@@ -52,9 +58,9 @@ set_tests_properties(cli.train PROPERTIES
   ENVIRONMENT "GNNAV_BIN=$<TARGET_FILE:gnnav>;GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA};GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR};GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv"
   TIMEOUT 900)
 
-# libFuzzer target for the VG reader, built with clang in its own tree and run for a fixed
+# libFuzzer targets (the VG reader, the model loader), built with clang in its own tree and run for a fixed
 # budget (tests/fuzz/run_fuzzers.sh). Off when clang or its fuzzer runtime is missing.
-add_test(NAME fuzz.vg_reader
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.sh ${CMAKE_BINARY_DIR}/fuzz vg_reader 20)
-set_tests_properties(fuzz.vg_reader PROPERTIES TIMEOUT 900
+add_test(NAME fuzz.readers
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.sh ${CMAKE_BINARY_DIR}/fuzz vg_reader,model_loader 20)
+set_tests_properties(fuzz.readers PROPERTIES TIMEOUT 900
   ENVIRONMENT "GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA}")

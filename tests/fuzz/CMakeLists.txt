@@ -3,3 +3,7 @@
 add_executable(vg_reader_fuzzer vg_reader_fuzzer.cpp)
 target_link_libraries(vg_reader_fuzzer PRIVATE gnnav::dataset)
 target_link_options(vg_reader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+
+add_executable(model_loader_fuzzer model_loader_fuzzer.cpp)
+target_link_libraries(model_loader_fuzzer PRIVATE gnnav::runtime)
+target_link_options(model_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -25,6 +25,10 @@ for t in ${targets//,/ }; do
       [ -f "$data/vg/official_first5/relationships_first5.json" ] && cp "$data/vg/official_first5/relationships_first5.json" "$seeds"/
       [ -f "$data/vg/official_first5/relationships_v1.0_first5.json" ] && cp "$data/vg/official_first5/relationships_v1.0_first5.json" "$seeds"/
       ;;
+    model_loader)
+      # Seeds: small valid models written by the test suite's helper, if any were made.
+      for m in "$src"/tests/fixtures/models/*.safetensors; do [ -f "$m" ] && cp "$m" "$seeds"/; done
+      ;;
   esac
   log="$build/$t.log"
   echo "fuzz: $t for ${seconds}s"

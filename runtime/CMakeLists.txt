@@ -1,0 +1,11 @@
+# gnnav_runtime: the library the robot links. Its core depends on gnnav_models (Eigen) only,
+# never on train/ or dataset/. (Issue 4 adds the scene graph, the search session and the
+# optional map, robot-description and localisation components.)
+add_library(gnnav_runtime
+  src/mapped_file.cpp
+  src/runtime_model.cpp)
+add_library(gnnav::runtime ALIAS gnnav_runtime)
+target_include_directories(gnnav_runtime PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(gnnav_runtime PUBLIC gnnav::models)
+gnnav_set_warnings(gnnav_runtime)

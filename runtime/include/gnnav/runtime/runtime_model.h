@@ -1,0 +1,36 @@
+#pragma once
+// A trained model as the robot holds it: the safetensors file read through a read-only memory
+// map and validated completely (models::parse_model: header length, JSON, dtypes, shapes
+// against the config, offsets in bounds without overlaps or gaps, format version, checksum)
+// before anything is used. Every corruption is a gnnav::Error naming the file and, where there
+// is one, the byte offset; nothing is read outside the file.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+
+#include "gnnav/models/model_file.h"
+
+namespace gnnav::runtime {
+
+class RuntimeModel {
+ public:
+  static RuntimeModel load(const std::filesystem::path& path);
+  // The same from bytes already in memory (tests, fuzzing, a model received over the wire).
+  static RuntimeModel from_bytes(std::string_view bytes, const std::string& name);
+
+  const models::ModelFile& file() const { return model_; }
+  const models::ModelConfig& config() const { return model_.params.config; }
+  const std::vector<std::string>& vocabulary() const { return model_.vocabulary; }
+  // The node index of a vocabulary category (exact, already normalised name).
+  std::optional<int32_t> category(std::string_view name) const;
+
+ private:
+  explicit RuntimeModel(models::ModelFile m);
+  models::ModelFile model_;
+  std::unordered_map<std::string, int32_t> index_;
+};
+
+}  // namespace gnnav::runtime
