@@ -2,8 +2,11 @@
 # never on train/ or dataset/. (Issue 4 adds the scene graph, the search session and the
 # optional map, robot-description and localisation components.)
 add_library(gnnav_runtime
+  src/link_predictor.cpp
   src/mapped_file.cpp
-  src/runtime_model.cpp)
+  src/runtime_model.cpp
+  src/scene_graph.cpp
+  src/search_session.cpp)
 add_library(gnnav::runtime ALIAS gnnav_runtime)
 target_include_directories(gnnav_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -38,8 +38,10 @@ gnnav_set_warnings(gnnav_train_tests)
 gtest_discover_tests(gnnav_train_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(gnnav_runtime_tests
-  runtime/model_loading_test.cpp)
-target_link_libraries(gnnav_runtime_tests PRIVATE gnnav::runtime gnnav_test_support GTest::gtest_main)
+  runtime/model_loading_test.cpp
+  runtime/search_session_test.cpp)
+# The search test trains its own small model, so it links the trainer (the runtime does not).
+target_link_libraries(gnnav_runtime_tests PRIVATE gnnav::runtime gnnav::train gnnav_test_support GTest::gtest_main)
 gnnav_set_warnings(gnnav_runtime_tests)
 gtest_discover_tests(gnnav_runtime_tests DISCOVERY_TIMEOUT 60)
 

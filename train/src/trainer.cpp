@@ -198,7 +198,9 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
     const double val_auc = roc_auc(logits_with(model.params, glove, mg_train, val_pairs), val_y);
     r.log.push_back({epoch, loss_value, val_auc, secs});
     r.epochs_run = epoch;
-    if (val_auc > best_auc) {
+    // Ties go to the later epoch: on a small validation split the AUC saturates (1.0 at
+    // epoch 1 happens), and the later, better-trained weights are the ones to keep.
+    if (val_auc >= best_auc) {
       best_auc = val_auc;
       best = model.params.values;
       r.best_epoch = epoch;

@@ -1,0 +1,61 @@
+#pragma once
+// One search for one target: the known objects, the areas already searched, the budget.
+//   next_area()        the best candidate (a stationary object) not searched yet, or none;
+//   observe(detections) adds what the robot saw at that area (objects and their joins) and
+//                      predicts again; a detection of the target ends the search.
+//   record_steps(n)    the primitive actions the caller spent getting there (MoveAhead,
+//                      RotateLeft, RotateRight); the search ends when the budget is used.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gnnav/runtime/link_predictor.h"
+
+namespace gnnav::runtime {
+
+struct SearchOptions {
+  int max_steps = 100;  // primitive actions, as in COS-POMDP's setting
+  int max_areas = 0;    // 0: as many areas as there are candidates
+};
+
+struct Detection {
+  std::string label;
+  int32_t category = -1;  // mapped by the caller (LabelMapper); -1 when it does not map
+  Eigen::Vector3f position = Eigen::Vector3f::Zero();
+  bool stationary = false;  // a newly seen piece of furniture becomes a candidate too
+  int parent = -1;
+};
+
+class SearchSession {
+ public:
+  // `scene` holds the known objects; `target_category` is a vocabulary index.
+  SearchSession(const RuntimeModel& model, SceneGraph scene, int32_t target_category, SearchOptions options = {});
+
+  // The best area not searched yet (marked as being searched), or nullopt when the search is
+  // over (found, out of steps or areas, or no candidate left).
+  std::optional<Ranked> next_area();
+  // What the robot saw at the current area. Returns true when the target was among it.
+  bool observe(const std::vector<Detection>& detections);
+  void record_steps(int steps) { steps_ += steps; }
+
+  bool found() const { return found_; }
+  bool done() const;
+  int steps() const { return steps_; }
+  const std::vector<int>& visited() const { return visited_; }  // object ids, in order
+  const std::vector<Ranked>& ranking() const { return ranking_; }  // the latest, best first
+  const SceneGraph& scene() const { return scene_; }
+
+ private:
+  void predict();
+  LinkPredictor predictor_;
+  SceneGraph scene_;
+  int32_t target_;
+  SearchOptions options_;
+  std::vector<bool> searched_;
+  std::vector<int> visited_;
+  std::vector<Ranked> ranking_;
+  bool found_ = false, stale_ = true;
+  int steps_ = 0;
+};
+
+}  // namespace gnnav::runtime

@@ -1,0 +1,56 @@
+#include "gnnav/runtime/search_session.h"
+
+#include "gnnav/common/error.h"
+
+namespace gnnav::runtime {
+
+SearchSession::SearchSession(const RuntimeModel& model, SceneGraph scene, int32_t target, SearchOptions options)
+    : predictor_(model), scene_(std::move(scene)), target_(target), options_(options) {
+  if (target < 0 || target >= static_cast<int32_t>(model.vocabulary().size()))
+    throw Error("search session: the target is not a category of the model");
+  searched_.assign(static_cast<size_t>(scene_.size()), false);
+}
+
+bool SearchSession::done() const {
+  if (found_ || steps_ >= options_.max_steps) return true;
+  if (options_.max_areas > 0 && static_cast<int>(visited_.size()) >= options_.max_areas) return true;
+  return false;
+}
+
+void SearchSession::predict() {
+  std::vector<int> candidates;
+  for (int id = 0; id < scene_.size(); ++id)
+    if (scene_.object(id).stationary && !searched_[static_cast<size_t>(id)]) candidates.push_back(id);
+  ranking_ = predictor_.rank(scene_, target_, candidates);
+  stale_ = false;
+}
+
+std::optional<Ranked> SearchSession::next_area() {
+  if (done()) return std::nullopt;
+  if (stale_) predict();
+  for (const Ranked& r : ranking_) {
+    if (searched_[static_cast<size_t>(r.object)]) continue;
+    searched_[static_cast<size_t>(r.object)] = true;
+    visited_.push_back(r.object);
+    return r;
+  }
+  return std::nullopt;
+}
+
+bool SearchSession::observe(const std::vector<Detection>& detections) {
+  for (const Detection& d : detections) {
+    if (d.category == target_) found_ = true;
+    SceneObject o;
+    o.label = d.label;
+    o.category = d.category;
+    o.position = d.position;
+    o.stationary = d.stationary;
+    o.parent = d.parent;
+    scene_.add(std::move(o));
+    searched_.push_back(false);
+  }
+  stale_ = true;
+  return found_;
+}
+
+}  // namespace gnnav::runtime

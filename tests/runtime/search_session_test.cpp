@@ -1,0 +1,177 @@
+// The search loop on a model trained here on a graph where the answer is known: knives live
+// next to countertops, pillows next to beds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <cstdio>
+#include <set>
+
+#include "gnnav/common/error.h"
+#include "gnnav/common/random.h"
+#include "gnnav/dataset/link_split.h"
+#include "gnnav/runtime/search_session.h"
+#include "gnnav/train/trainer.h"
+
+namespace gnnav::runtime {
+namespace {
+
+// A household graph: each small object is linked to its own piece of furniture and to the
+// other small objects of that room, never across rooms.
+const RuntimeModel& model() {
+  static const RuntimeModel m = [] {
+    dataset::CooccurrenceGraph g;
+    g.categories = {"apple", "bed", "blanket", "book", "bowl", "countertop", "cup", "fork", "knife", "lamp", "nightstand",
+                    "pillow", "plate", "sink", "soap", "toilet", "towel", "toothbrush"};
+    auto id = [&](const char* n) { return static_cast<uint32_t>(*g.find_category(n)); };
+    const std::vector<std::vector<const char*>> rooms = {
+        {"countertop", "knife", "fork", "plate", "bowl", "cup", "apple"},
+        {"bed", "pillow", "blanket", "book", "lamp", "nightstand"},
+        {"sink", "soap", "towel", "toothbrush", "toilet"}};
+    std::set<std::array<uint32_t, 2>> e;
+    for (const auto& r : rooms)
+      for (size_t i = 0; i < r.size(); ++i)
+        for (size_t j = i + 1; j < r.size(); ++j) e.insert({std::min(id(r[i]), id(r[j])), std::max(id(r[i]), id(r[j]))});
+    g.edges.assign(e.begin(), e.end());
+    g.edge_count_begin.assign(g.edges.size() + 1, 0);
+    g.build_adjacency();
+    // The pairs the tests ask about must be training edges: take the first split seed that
+    // leaves them there (the model learns them, it is not asked to guess them).
+    const std::vector<std::array<uint32_t, 2>> asked = {{std::min(id("knife"), id("countertop")), std::max(id("knife"), id("countertop"))},
+                                                        {std::min(id("pillow"), id("bed")), std::max(id("pillow"), id("bed"))},
+                                                        {std::min(id("soap"), id("sink")), std::max(id("soap"), id("sink"))},
+                                                        {std::min(id("toothbrush"), id("sink")), std::max(id("toothbrush"), id("sink"))}};
+    for (uint64_t seed = 0;; ++seed) {
+      g.split = dataset::make_link_split(g, 0.7, 0.2, 0.1, seed);
+      bool all = true;
+      for (const auto& pr : asked) {
+        const uint32_t edge = *g.find_edge(pr[0], pr[1]);
+        all = all && std::binary_search(g.split.train_edges.begin(), g.split.train_edges.end(), edge);
+      }
+      if (all) break;
+    }
+    // Word vectors in which each room's words share a direction (plus noise), the way GloVe puts
+    // "knife" near "countertop": features the model can generalise from to a target that is
+    // joined to nothing in the scene.
+    Rng rng(3);
+    std::vector<float> values;
+    for (const auto& name : g.categories) {
+      size_t room_of = 0;
+      for (size_t r = 0; r < rooms.size(); ++r)
+        for (const char* n : rooms[r])
+          if (name == n) room_of = r;
+      for (size_t k = 0; k < 12; ++k) values.push_back((k / 4 == room_of ? 1.0f : 0.0f) + 0.3f * (rng.uniform_float() - 0.5f));
+    }
+    static const models::WordVectors vectors = models::WordVectors::from_rows(12, g.categories, values);
+    train::TrainOptions o;
+    o.model.features = models::ModelConfig::Features::kGlove;
+    o.epochs = 150;
+    o.patience = 150;
+    o.progress = false;
+    o.heuristics = train::TrainOptions::Heuristics::kNone;
+    // Targets held out of message passing, as the runtime asks about a target joined to nothing.
+    o.supervision_ratio = 0.5;
+    auto r = train::train_link_predictor(g, &vectors, o);
+    return RuntimeModel::from_bytes(models::serialize_model(r.model), "trained-in-test");
+  }();
+  return m;
+}
+
+int32_t cat(const char* name) { return *model().category(name); }
+
+SceneGraph room() {
+  SceneGraph s;
+  auto add = [&](const char* label, float x, float y) {
+    SceneObject o;
+    o.label = label;
+    o.category = cat(label);
+    o.position = {x, y, 0.8f};
+    o.stationary = true;
+    return s.add(o);
+  };
+  add("bed", 0, 0);
+  add("countertop", 5, 0);
+  add("sink", 0, 5);
+  add("nightstand", 0.6f, 0.2f);
+  // Small things seen before the search, next to their furniture: context for the messages.
+  auto context = [&](const char* label, float x, float y) {
+    SceneObject o;
+    o.label = label;
+    o.category = cat(label);
+    o.position = {x, y, 0.9f};
+    s.add(o);
+  };
+  context("towel", 0.3f, 5.2f);
+  context("plate", 5.2f, 0.3f);
+  context("blanket", 0.2f, -0.3f);
+  return s;
+}
+
+TEST(SceneGraph, JoinsCloseObjectsAndReceptacles) {
+  SceneGraph s;
+  SceneObject a{"bed", 1, {0, 0, 0}, std::nullopt, true, -1}, b{"pillow", 2, {0.5f, 0, 0}, std::nullopt, false, -1},
+      c{"book", 3, {3, 0, 0}, std::nullopt, false, 0};
+  s.add(a);
+  s.add(b);
+  s.add(c);
+  EXPECT_EQ(s.edges(), (std::vector<std::array<int, 2>>{{0, 1}, {0, 2}}));
+  SceneObject bad = a;
+  bad.position.x() = std::nanf("");
+  EXPECT_THROW(s.add(bad), Error);
+}
+
+TEST(LinkPredictor, RanksTheRightFurnitureFirst) {
+  LinkPredictor p(model());
+  const SceneGraph s = room();
+  for (const auto& [target, best] : std::vector<std::pair<const char*, const char*>>{{"knife", "countertop"}, {"pillow", "bed"}, {"toothbrush", "sink"}}) {
+    const auto r = p.rank(s, cat(target), {0, 1, 2});
+    ASSERT_EQ(r.size(), 3u);
+    EXPECT_EQ(s.object(r[0].object).label, best) << target;
+    EXPECT_GT(r[0].probability, r[2].probability);
+    for (const auto& x : r) EXPECT_TRUE(x.probability >= 0 && x.probability <= 1);
+  }
+  // The bed's explanation names its neighbours (the nightstand and the blanket).
+  const auto r = p.rank(s, cat("pillow"), {0});
+  ASSERT_EQ(r[0].because.size(), 2u);
+  for (const auto& [id, w] : r[0].because) {
+    EXPECT_TRUE(s.object(id).label == "nightstand" || s.object(id).label == "blanket") << s.object(id).label;
+    EXPECT_GT(w, 0.0);
+    EXPECT_LT(w, 1.0);
+  }
+  EXPECT_THROW(p.rank(s, 999, {0}), Error);
+}
+
+TEST(SearchSession, VisitsTheBestAreaFirstAndStopsWhenFound) {
+  SearchSession session(model(), room(), cat("knife"));
+  auto first = session.next_area();
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(session.scene().object(first->object).label, "countertop");
+  session.record_steps(12);
+  Detection knife{"knife", cat("knife"), {5.2f, 0.1f, 0.9f}, false, first->object};
+  EXPECT_TRUE(session.observe({knife}));
+  EXPECT_TRUE(session.found());
+  EXPECT_FALSE(session.next_area().has_value());
+  EXPECT_EQ(session.visited().size(), 1u);
+}
+
+TEST(SearchSession, MovesOnWhenTheAreaIsEmptyAndRespectsTheBudget) {
+  SearchSession session(model(), room(), cat("soap"), {/*max_steps=*/30, 0});
+  std::vector<int> order;
+  while (auto a = session.next_area()) {
+    order.push_back(a->object);
+    session.record_steps(10);
+    session.observe({});
+  }
+  EXPECT_EQ(order.size(), 3u) << "30 steps, 10 per area";
+  EXPECT_EQ(session.scene().object(order[0]).label, "sink");
+  EXPECT_FALSE(session.found());
+  // A new piece of furniture seen on the way becomes a candidate.
+  SearchSession s2(model(), room(), cat("apple"));
+  s2.observe({Detection{"countertop", cat("countertop"), {9, 9, 0.8f}, true, -1}});
+  int areas = 0;
+  while (s2.next_area()) ++areas;
+  EXPECT_EQ(areas, 5) << "the 4 known pieces of furniture and the new countertop";
+}
+
+}  // namespace
+}  // namespace gnnav::runtime
