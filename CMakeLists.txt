@@ -30,6 +30,9 @@ if(GNNAV_NATIVE)
 endif()
 
 find_package(Threads REQUIRED)
+if(GNNAV_BUILD_TESTS)
+  enable_testing()  # before the stages, so components can register their own tests
+endif()
 
 add_subdirectory(common)
 add_subdirectory(dataset)
@@ -42,7 +45,6 @@ if(GNNAV_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 if(GNNAV_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(GNNAV_BUILD_BENCH)

@@ -12,3 +12,6 @@ target_include_directories(gnnav_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(gnnav_runtime PUBLIC gnnav::models)
 gnnav_set_warnings(gnnav_runtime)
+
+# Optional components, each its own target (the robot links only what it uses).
+add_subdirectory(localization)   # gnnav::runtime_localization: RGB-D detections to 3D, fused with Ceres

@@ -21,7 +21,7 @@ template <class T>
 void attention_scores_forward(Matrix<T>& s, const Matrix<T>& h, const Matrix<T>& a) {
   const Eigen::Index n = h.rows(), heads = a.rows(), f = a.cols();
   s.resize(n, heads);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n > kParallelRows)
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index k = 0; k < heads; ++k) s(i, k) = h.row(i).segment(k * f, f).dot(a.row(k));
 }
@@ -30,7 +30,7 @@ template <class T>
 void edge_scores_forward(Matrix<T>& e, const Matrix<T>& s_src, const Matrix<T>& s_dst, const MessageGraph& g) {
   const Eigen::Index m = g.num_edges();
   e.resize(m, s_src.cols());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(m > kParallelRows)
   for (Eigen::Index k = 0; k < m; ++k) e.row(k) = s_src.row(g.src[k]) + s_dst.row(g.dst[k]);
 }
 
@@ -43,7 +43,7 @@ template <class T>
 void edge_softmax_forward(Matrix<T>& alpha, const Matrix<T>& e, const MessageGraph& g) {
   const Eigen::Index heads = e.cols();
   alpha.resize(e.rows(), heads);
-#pragma omp parallel for schedule(dynamic, 64)
+#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
   for (int32_t i = 0; i < g.num_nodes; ++i) {
     const int32_t b = g.dst_begin[i], end = g.dst_begin[i + 1];
     if (b == end) continue;
@@ -62,7 +62,7 @@ template <class T>
 void aggregate_forward(Matrix<T>& out, const Matrix<T>& alpha, const Matrix<T>& x, const MessageGraph& g) {
   const Eigen::Index heads = alpha.cols(), f = x.cols() / heads;
   out.setZero(g.num_nodes, x.cols());
-#pragma omp parallel for schedule(dynamic, 64)
+#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
   for (int32_t i = 0; i < g.num_nodes; ++i)
     for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k)
       for (Eigen::Index h = 0; h < heads; ++h)
@@ -101,14 +101,14 @@ void concat_columns_forward(Matrix<T>& out, const Matrix<T>& a, const Matrix<T>&
 template <class T>
 void gather_rows_forward(Matrix<T>& out, const Matrix<T>& x, const std::vector<int32_t>& idx) {
   out.resize(static_cast<Eigen::Index>(idx.size()), x.cols());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(static_cast<Eigen::Index>(idx.size()) > kParallelRows)
   for (Eigen::Index b = 0; b < static_cast<Eigen::Index>(idx.size()); ++b) out.row(b) = x.row(idx[b]);
 }
 
 template <class T>
 void gather_hadamard_forward(Matrix<T>& out, const Matrix<T>& x, const std::vector<std::array<int32_t, 2>>& pairs) {
   out.resize(static_cast<Eigen::Index>(pairs.size()), x.cols());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(static_cast<Eigen::Index>(pairs.size()) > kParallelRows)
   for (Eigen::Index b = 0; b < static_cast<Eigen::Index>(pairs.size()); ++b)
     out.row(b) = x.row(pairs[b][0]).cwiseProduct(x.row(pairs[b][1]));
 }

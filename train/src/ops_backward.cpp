@@ -1,8 +1,12 @@
 #include "gnnav/train/ops_backward.h"
 
+#include "gnnav/models/ops.h"
+
 #include <cmath>
 
 namespace gnnav::train {
+
+using models::kParallelRows;
 
 namespace {
 template <class T>
@@ -68,7 +72,7 @@ void attention_scores_backward(Matrix<T>* d_h, Matrix<T>* d_a, const Matrix<T>& 
   const Eigen::Index n = h.rows(), heads = a.rows(), f = a.cols();
   if (d_h != nullptr) {
     ensure(*d_h, h.rows(), h.cols());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n > kParallelRows)
     for (Eigen::Index i = 0; i < n; ++i)
       for (Eigen::Index k = 0; k < heads; ++k) d_h->row(i).segment(k * f, f) += d_s(i, k) * a.row(k);
   }
@@ -84,13 +88,13 @@ void edge_scores_backward(Matrix<T>* d_src, Matrix<T>* d_dst, const Matrix<T>& d
   const Eigen::Index heads = d_e.cols();
   if (d_dst != nullptr) {
     ensure(*d_dst, g.num_nodes, heads);
-#pragma omp parallel for schedule(dynamic, 64)
+#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
     for (int32_t i = 0; i < g.num_nodes; ++i)
       for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k) d_dst->row(i) += d_e.row(k);
   }
   if (d_src != nullptr) {
     ensure(*d_src, g.num_nodes, heads);
-#pragma omp parallel for schedule(dynamic, 64)
+#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
     for (int32_t j = 0; j < g.num_nodes; ++j)
       for (int32_t t = g.src_begin[j]; t < g.src_begin[j + 1]; ++t) d_src->row(j) += d_e.row(g.by_src[t]);
   }
@@ -106,7 +110,7 @@ template <class T>
 void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matrix<T>& alpha, const MessageGraph& g) {
   const Eigen::Index heads = alpha.cols();
   ensure(d_e, alpha.rows(), heads);
-#pragma omp parallel for schedule(dynamic, 64)
+#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
   for (int32_t i = 0; i < g.num_nodes; ++i) {
     const int32_t b = g.dst_begin[i], end = g.dst_begin[i + 1];
     for (Eigen::Index h = 0; h < heads; ++h) {
@@ -123,7 +127,7 @@ void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_o
   const Eigen::Index heads = alpha.cols(), f = x.cols() / heads;
   if (d_alpha != nullptr) {
     ensure(*d_alpha, alpha.rows(), heads);
-#pragma omp parallel for schedule(dynamic, 64)
+#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
     for (int32_t i = 0; i < g.num_nodes; ++i)
       for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k)
         for (Eigen::Index h = 0; h < heads; ++h)
@@ -131,7 +135,7 @@ void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_o
   }
   if (d_x != nullptr) {
     ensure(*d_x, x.rows(), x.cols());
-#pragma omp parallel for schedule(dynamic, 64)
+#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
     for (int32_t j = 0; j < g.num_nodes; ++j)
       for (int32_t t = g.src_begin[j]; t < g.src_begin[j + 1]; ++t) {
         const int32_t k = g.by_src[t];
@@ -178,7 +182,7 @@ template <class T>
 void gather_rows_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const PairIndex& index) {
   const int32_t n = static_cast<int32_t>(index.begin.size()) - 1;
   ensure(d_x, n, d_out.cols());
-#pragma omp parallel for schedule(dynamic, 64)
+#pragma omp parallel for schedule(dynamic, 64) if(n > kParallelRows)
   for (int32_t j = 0; j < n; ++j)
     for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t) d_x.row(j) += d_out.row(index.entry[t] / 2);
 }
@@ -187,7 +191,7 @@ template <class T>
 void gather_hadamard_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Matrix<T>& x,
                               const std::vector<std::array<int32_t, 2>>& pairs, const PairIndex& index) {
   ensure(d_x, x.rows(), x.cols());
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if(static_cast<int32_t>(x.rows()) > kParallelRows)
   for (int32_t j = 0; j < static_cast<int32_t>(x.rows()); ++j)
     for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t) {
       const int32_t b = index.entry[t] / 2, side = index.entry[t] % 2;

@@ -157,7 +157,8 @@ Detection3D backproject(const PixelBox& box, const DepthImage& depth,
   std::vector<double> z;
   z.reserve(static_cast<std::size_t>(ix1 - ix0) * static_cast<std::size_t>(iy1 - iy0));
   for (int v = iy0; v < iy1; ++v) {
-    const float* row = depth.metres + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.width);
+    const float* row =
+        depth.metres + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.width);
     for (int u = ix0; u < ix1; ++u) {
       const double d = row[u];
       // NaN fails both comparisons; 0 ("no reading") fails the first unless min_depth_m is 0.

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include "gnnav/common/error.h"
@@ -24,7 +25,7 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 double gaussian(Rng& rng, double sigma) {  // Box-Muller; the same stream on every platform
   const double u1 = 1.0 - rng.uniform_double();  // (0, 1], log() is finite
   const double u2 = rng.uniform_double();
-  return sigma * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  return sigma * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
 // An axis-aligned box in the camera frame.

@@ -20,6 +20,10 @@
 
 namespace gnnav::models {
 
+// Loops over fewer rows than this run on one thread: OpenMP's fork, join and spin-wait cost
+// more than they save on small inputs (the robot's scene graphs have ~100 nodes).
+inline constexpr long kParallelRows = 2048;
+
 // out[N, O] = in[N, I] * W[I, O]
 template <class T>
 void linear_forward(Matrix<T>& out, const Matrix<T>& in, const Matrix<T>& W);

@@ -1,0 +1,49 @@
+# gnnav_runtime_robot: the optional robot-description component of the runtime. It reads a URDF
+# once (camera pose, base footprint, arm reach, lift range) and is the only runtime part that
+# needs urdfdom, so robots configured by hand link gnnav::runtime alone. urdfdom is PRIVATE:
+# the public header uses Eigen only. (The parent adds it with add_subdirectory(robot).)
+#
+# Debian's liburdfdom-dev ships a working config (/usr/lib/<arch>/urdfdom/cmake) that defines
+# urdfdom::urdfdom_model and pulls in console_bridge and urdfdom_headers; fall back to plain
+# find_path/find_library for installs without it.
+find_package(urdfdom CONFIG QUIET)
+if(TARGET urdfdom::urdfdom_model)
+  set(GNNAV_URDFDOM_LIBS urdfdom::urdfdom_model)
+  # The source includes console_bridge directly (to capture urdfdom's error messages).
+  if(TARGET console_bridge::console_bridge)
+    list(APPEND GNNAV_URDFDOM_LIBS console_bridge::console_bridge)
+  endif()
+else()
+  find_path(GNNAV_URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h REQUIRED)
+  find_path(GNNAV_URDFDOM_HEADERS_INCLUDE_DIR urdf_model/model.h REQUIRED)
+  find_path(GNNAV_CONSOLE_BRIDGE_INCLUDE_DIR console_bridge/console.h REQUIRED)
+  find_library(GNNAV_URDFDOM_MODEL_LIBRARY urdfdom_model REQUIRED)
+  find_library(GNNAV_CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
+  add_library(gnnav_urdfdom INTERFACE)
+  target_include_directories(gnnav_urdfdom SYSTEM INTERFACE ${GNNAV_URDFDOM_INCLUDE_DIR}
+    ${GNNAV_URDFDOM_HEADERS_INCLUDE_DIR} ${GNNAV_CONSOLE_BRIDGE_INCLUDE_DIR})
+  target_link_libraries(gnnav_urdfdom INTERFACE ${GNNAV_URDFDOM_MODEL_LIBRARY}
+    ${GNNAV_CONSOLE_BRIDGE_LIBRARY})
+  set(GNNAV_URDFDOM_LIBS gnnav_urdfdom)
+endif()
+
+add_library(gnnav_runtime_robot src/robot_description.cpp)
+add_library(gnnav::runtime_robot ALIAS gnnav_runtime_robot)
+target_include_directories(gnnav_runtime_robot PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(gnnav_runtime_robot PUBLIC gnnav::runtime PRIVATE ${GNNAV_URDFDOM_LIBS})
+gnnav_set_warnings(gnnav_runtime_robot)
+
+if(GNNAV_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(gnnav_runtime_robot_tests tests/robot_description_test.cpp)
+  # The test reads limits straight from urdfdom to check the component independently.
+  target_link_libraries(gnnav_runtime_robot_tests PRIVATE
+    gnnav_runtime_robot ${GNNAV_URDFDOM_LIBS} GTest::gtest_main)
+  # The Stretch URDF is looked up in <repo>/../shared/data unless GNNAV_SHARED_DATA is set.
+  target_compile_definitions(gnnav_runtime_robot_tests PRIVATE
+    GNNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gnnav_set_warnings(gnnav_runtime_robot_tests)
+  gtest_discover_tests(gnnav_runtime_robot_tests DISCOVERY_TIMEOUT 60)
+endif()
