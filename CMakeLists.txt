@@ -35,6 +35,7 @@ if(GNNAV_BUILD_TESTS)
 endif()
 
 add_subdirectory(common)
+add_subdirectory(names)
 add_subdirectory(dataset)
 add_subdirectory(models)
 add_subdirectory(train)

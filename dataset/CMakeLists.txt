@@ -4,7 +4,6 @@ find_package(ZLIB REQUIRED)
 # Debian 12's libzip CMake config demands the zip command-line tools; pkg-config does not.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)
-find_package(ICU REQUIRED COMPONENTS uc)
 
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
 gnnav_embed_file(${_gen}/household_relationships.cpp gnnav_household_relationships
@@ -21,7 +20,6 @@ add_library(gnnav_dataset
   src/graph_file.cpp
   src/json_array_splitter.cpp
   src/link_split.cpp
-  src/name_normalizer.cpp
   src/predicates.cpp
   src/string_interner.cpp
   src/vg_reader.cpp
@@ -31,6 +29,6 @@ add_library(gnnav::dataset ALIAS gnnav_dataset)
 target_include_directories(gnnav_dataset PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(gnnav_dataset
-  PUBLIC gnnav::common
-  PRIVATE simdjson::simdjson ZLIB::ZLIB PkgConfig::LIBZIP ICU::uc)
+  PUBLIC gnnav::common gnnav::names
+  PRIVATE simdjson::simdjson ZLIB::ZLIB PkgConfig::LIBZIP)
 gnnav_set_warnings(gnnav_dataset)

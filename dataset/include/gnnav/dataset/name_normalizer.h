@@ -1,87 +1,12 @@
 #pragma once
-// Turns the free-text names of Visual Genome (and AI2-THOR types, and detector labels) into
-// canonical categories, so that "Knives", "knife ", "KNIFE." and "butter knives" land where they
-// belong. The steps, in order:
-//   1. text clean-up (clean_text): NFKC, Unicode lower-casing, camelCase split for names that
-//      start upper-case and have no spaces ("CounterTop" -> "counter top", "TVStand" -> "tv
-//      stand"), punctuation to spaces (periods are dropped, "t.v." -> "tv"; hyphens and
-//      apostrophes inside words are kept), whitespace collapsed and trimmed;
-//   2. aliases (Xu et al. format, "canonical,alias,alias,..."), looked up on the cleaned text;
-//   3. plural to singular with WordNet's morphology (last word of a phrase, or the whole
-//      collocation when WordNet knows it), keeping pluralia tantum ("glasses", "pants", ...);
-//   4. compound joining: "counter top" -> "countertop" when WordNet has the joined noun and not
-//      the two-word one;
-//   5. aliases once more, for forms that only match after steps 3-4.
-// The same steps serve the dataset stage and the runtime's label mapping, so both agree.
-#include <filesystem>
-#include <string>
-#include <string_view>
-#include <unordered_map>
+// The dataset stage normalises names with gnnav_names (shared with the runtime's label
+// mapping); these are the names it uses, under the dataset namespace.
+#include "gnnav/names/name_normalizer.h"
 
 namespace gnnav::dataset {
-
-// Step 1 alone. Returns "" for a name with no letters or digits.
-std::string clean_text(std::string_view raw, bool split_camel_case = true);
-
-// alias -> canonical, both stored cleaned. Later lines do not override earlier ones, so a
-// user's mapping file loaded first takes precedence over the general lists loaded after it.
-class AliasTable {
- public:
-  // Lines "canonical,alias,alias,..." (Xu et al.) or "alias<TAB>canonical"; '#' starts a
-  // comment line. Throws gnnav::Error with the line number on a malformed line.
-  void load(const std::filesystem::path& path, bool split_camel_case = true);
-  void load_text(std::string_view text, const std::string& name, bool split_camel_case = true);
-  void add(std::string_view canonical, std::string_view alias, bool split_camel_case = true);
-  // The canonical form of an already-cleaned name, or nullptr.
-  const std::string* lookup(const std::string& cleaned) const;
-  size_t size() const { return map_.size(); }
-
- private:
-  std::unordered_map<std::string, std::string> map_;
-};
-
-// WordNet's noun morphology over WordNet's own dictionary files (Debian's wordnet-base):
-// "morphy", the exception list noun.exc and the detachment rules (-s, -ses, -xes, -zes, -ches,
-// -shes, -men, -ies), checked against the noun index. Why not libwordnet's morphstr: it
-// binary-searches the index file on disk for every candidate, about half a millisecond per
-// name, which made the full Visual Genome take 23 s instead of 2. The index is loaded into
-// memory once instead, and tests/dataset check this against libwordnet's morphstr word for
-// word. Read-only after construction, so safe to share between threads. Throws gnnav::Error
-// when the dictionary cannot be found (WNSEARCHDIR, else /usr/share/wordnet).
-class WordNet {
- public:
-  static const WordNet& instance();
-  bool is_noun(const std::string& lemma_with_underscores) const { return tagged_count(lemma_with_underscores) >= 0; }
-  // morphy for one noun: the first base form WordNet gives, or "" (none, or already a base).
-  std::string base_form(const std::string& word) const;
-  // The singular of a noun phrase, or the phrase unchanged (see step 3 above).
-  std::string singular(const std::string& phrase) const;
-  // "counter top" -> "countertop" when only the joined noun is in WordNet (step 4).
-  std::string join_compound(const std::string& phrase) const;
-
- private:
-  WordNet();
-  int tagged_count(const std::string& lemma) const;  // -1 when not a noun lemma
-  std::unordered_map<std::string, int> noun_tagged_count_;
-  std::unordered_map<std::string, std::string> exceptions_;
-};
-
-struct NameNormalizerOptions {
-  bool split_camel_case = true;  // step 1's camelCase split
-  bool singularize = true;       // step 3
-  bool join_compounds = true;    // step 4
-};
-
-class NameNormalizer {
- public:
-  NameNormalizer(const AliasTable* aliases, NameNormalizerOptions options);
-  // The canonical category of a raw name ("" when nothing is left).
-  std::string canonical(std::string_view raw) const;
-  const NameNormalizerOptions& options() const { return options_; }
-
- private:
-  const AliasTable* aliases_;
-  NameNormalizerOptions options_;
-};
-
+using names::AliasTable;
+using names::clean_text;
+using names::NameNormalizer;
+using names::NameNormalizerOptions;
+using names::WordNet;
 }  // namespace gnnav::dataset

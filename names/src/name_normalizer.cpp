@@ -1,4 +1,4 @@
-#include "gnnav/dataset/name_normalizer.h"
+#include "gnnav/names/name_normalizer.h"
 
 #include <unicode/normalizer2.h>
 #include <unicode/uchar.h>
@@ -14,7 +14,7 @@
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 
-namespace gnnav::dataset {
+namespace gnnav::names {
 
 namespace {
 
@@ -290,4 +290,4 @@ std::string NameNormalizer::canonical(std::string_view raw) const {
   return s;
 }
 
-}  // namespace gnnav::dataset
+}  // namespace gnnav::names
