@@ -51,3 +51,5 @@ endif()
 if(GNNAV_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(GnnavInstall)

@@ -66,3 +66,7 @@ add_test(NAME fuzz.readers
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.sh ${CMAKE_BINARY_DIR}/fuzz vg_reader,model_loader 20)
 set_tests_properties(fuzz.readers PROPERTIES TIMEOUT 900
   ENVIRONMENT "GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA}")
+
+# find_package(gnnav) from an installed tree, as a robot stack builds against it.
+add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(install.consumer PROPERTIES TIMEOUT 600)
