@@ -1,0 +1,20 @@
+# The Python module `gnnav` (pybind11, Debian's pybind11-dev): the runtime for Python robot
+# stacks. Installed with the rest: cmake --install puts it in ${GNNAV_PYTHON_INSTALL_DIR}.
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG)
+if(NOT pybind11_FOUND OR NOT Python3_FOUND)
+  message(STATUS "gnnav: Python bindings off (pybind11 or the Python headers not found)")
+  return()
+endif()
+# NO_EXTRAS: no LTO (its serial-compilation warning is noise) and no strip (the build strips on install).
+pybind11_add_module(gnnav_python NO_EXTRAS gnnav_python.cpp)
+set_target_properties(gnnav_python PROPERTIES OUTPUT_NAME gnnav)
+target_link_libraries(gnnav_python PRIVATE gnnav::runtime gnnav::runtime_labels)
+set(GNNAV_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING "Where to install the Python module")
+install(TARGETS gnnav_python LIBRARY DESTINATION ${GNNAV_PYTHON_INSTALL_DIR})
+if(GNNAV_BUILD_TESTS)
+  add_test(NAME python.search COMMAND ${Python3_EXECUTABLE} -m unittest -v test_python_search
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(python.search PROPERTIES ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:gnnav_python>;GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

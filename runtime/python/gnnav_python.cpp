@@ -1,0 +1,125 @@
+// Python bindings of the runtime (pybind11): what a Python robot stack (Stretch's is) needs to
+// load a model, describe the room, map detector labels and drive a search.
+//
+//   import gnnav
+//   model = gnnav.Model("model.safetensors")
+//   scene = gnnav.SceneGraph()
+//   scene.add("countertop", model.category("countertop"), (1.0, 0.9, 2.0), stationary=True)
+//   session = gnnav.SearchSession(model, scene, model.category("knife"), max_steps=100)
+//   area = session.next_area()        # {"object": id, "label": ..., "probability": ..., "because": [...]}
+//   session.record_steps(12)
+//   session.observe([{"label": "knife", "category": ..., "position": (1.1, 0.95, 2.0)}])
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "gnnav/common/error.h"
+#include "gnnav/runtime/label_mapper.h"
+#include "gnnav/runtime/search_session.h"
+
+namespace py = pybind11;
+using namespace gnnav;
+using namespace gnnav::runtime;
+
+namespace {
+
+Eigen::Vector3f vec3(const std::array<float, 3>& p) { return {p[0], p[1], p[2]}; }
+
+py::dict area_dict(const SceneGraph& scene, const Ranked& r) {
+  py::dict d;
+  d["object"] = r.object;
+  d["label"] = scene.object(r.object).label;
+  d["probability"] = r.probability;
+  d["logit"] = r.logit;
+  py::list because;
+  for (const auto& [id, w] : r.because) because.append(py::make_tuple(id, scene.object(id).label, w));
+  d["because"] = because;
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(gnnav, m) {
+  m.doc() = "gnnav runtime: rank where a target object is likely to be, and drive the search";
+  py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
+
+  py::class_<RuntimeModel>(m, "Model")
+      .def(py::init([](const std::string& path) { return RuntimeModel::load(path); }), py::arg("path"))
+      .def_property_readonly("vocabulary", &RuntimeModel::vocabulary)
+      .def("category", [](const RuntimeModel& mo, const std::string& name) -> int {
+        auto c = mo.category(name);
+        return c ? *c : -1;
+      }, py::arg("name"), "the vocabulary index of a category, or -1");
+
+  py::class_<models::WordVectors>(m, "WordVectors")
+      .def(py::init([](const std::string& path) { return models::WordVectors::load(path); }), py::arg("path"));
+
+  py::class_<LabelMapper>(m, "LabelMapper")
+      .def(py::init([](const RuntimeModel& mo, const models::WordVectors* wv, std::vector<std::string> aliases) {
+             LabelMapperOptions o;
+             o.alias_files = std::move(aliases);
+             return std::make_unique<LabelMapper>(mo, wv, o);
+           }),
+           py::arg("model"), py::arg("vectors") = nullptr, py::arg("alias_files") = std::vector<std::string>{},
+           py::keep_alive<1, 2>(), py::keep_alive<1, 3>())
+      .def("map", [](const LabelMapper& lm, const std::string& label) {
+        const LabelMapping r = lm.map(label);
+        py::dict d;
+        d["label"] = r.label;
+        d["category"] = r.category;
+        d["category_name"] = r.category_name;
+        d["how"] = mapping_name(r.how);
+        d["similarity"] = r.similarity;
+        return d;
+      }, py::arg("label"));
+
+  py::class_<SceneGraph>(m, "SceneGraph")
+      .def(py::init([](float edge_distance_m) { return SceneGraph(SceneGraphOptions{edge_distance_m}); }),
+           py::arg("edge_distance_m") = 1.0f)
+      .def("add", [](SceneGraph& s, const std::string& label, int category, std::array<float, 3> position, bool stationary, int parent) {
+             SceneObject o;
+             o.label = label;
+             o.category = category;
+             o.position = vec3(position);
+             o.stationary = stationary;
+             o.parent = parent;
+             return s.add(o);
+           },
+           py::arg("label"), py::arg("category"), py::arg("position"), py::arg("stationary") = false, py::arg("parent") = -1)
+      .def("__len__", &SceneGraph::size)
+      .def("label", [](const SceneGraph& s, int id) { return s.object(id).label; })
+      .def_property_readonly("edges", &SceneGraph::edges);
+
+  py::class_<SearchSession>(m, "SearchSession")
+      .def(py::init([](const RuntimeModel& mo, const SceneGraph& scene, int target, int max_steps) {
+             return std::make_unique<SearchSession>(mo, scene, target, SearchOptions{max_steps, 0});
+           }),
+           py::arg("model"), py::arg("scene"), py::arg("target"), py::arg("max_steps") = 100, py::keep_alive<1, 2>())
+      .def("next_area", [](SearchSession& s) -> py::object {
+        auto a = s.next_area();
+        if (!a) return py::none();
+        return area_dict(s.scene(), *a);
+      })
+      .def("observe", [](SearchSession& s, const std::vector<py::dict>& detections) {
+        std::vector<Detection> ds;
+        for (const auto& d : detections) {
+          Detection x;
+          x.label = d["label"].cast<std::string>();
+          x.category = d.contains("category") ? d["category"].cast<int>() : -1;
+          x.position = vec3(d["position"].cast<std::array<float, 3>>());
+          x.stationary = d.contains("stationary") && d["stationary"].cast<bool>();
+          x.parent = d.contains("parent") ? d["parent"].cast<int>() : -1;
+          ds.push_back(std::move(x));
+        }
+        return s.observe(ds);
+      }, py::arg("detections"))
+      .def("record_steps", &SearchSession::record_steps, py::arg("steps"))
+      .def_property_readonly("found", &SearchSession::found)
+      .def_property_readonly("done", &SearchSession::done)
+      .def_property_readonly("steps", &SearchSession::steps)
+      .def_property_readonly("visited", &SearchSession::visited)
+      .def("ranking", [](const SearchSession& s) {
+        py::list out;
+        for (const auto& r : s.ranking()) out.append(area_dict(s.scene(), r));
+        return out;
+      });
+}

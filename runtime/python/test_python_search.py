@@ -1,0 +1,57 @@
+"""Drives a search from Python through the bindings, as a Python robot stack would."""
+import os
+import unittest
+
+import gnnav
+
+MODEL = os.path.join(os.environ["GNNAV_SOURCE_DIR"], "tests", "fixtures", "models", "tiny.safetensors")
+
+
+class PythonSearch(unittest.TestCase):
+    def test_search_loop(self):
+        model = gnnav.Model(MODEL)
+        vocab = model.vocabulary
+        self.assertIn("bed", vocab)
+        self.assertEqual(model.category("no such thing"), -1)
+        scene = gnnav.SceneGraph(edge_distance_m=1.0)
+        furniture = ["bed", "countertop", "sink", "sofa"]
+        for i, name in enumerate(furniture):
+            scene.add(name, model.category(name), (3.0 * i, 0.8, 0.0), stationary=True)
+        scene.add("pillow", model.category("pillow"), (0.3, 0.9, 0.0))
+        self.assertEqual(len(scene), 5)
+        self.assertIn([0, 4], [list(e) for e in scene.edges])
+        session = gnnav.SearchSession(model, scene, model.category("knife"), max_steps=40)
+        visited = []
+        while True:
+            area = session.next_area()
+            if area is None:
+                break
+            self.assertTrue(0.0 <= area["probability"] <= 1.0)
+            self.assertIn(area["label"], furniture)
+            visited.append(area["label"])
+            session.record_steps(10)
+            if area["label"] == "countertop":
+                self.assertTrue(session.observe([{"label": "knife", "category": model.category("knife"),
+                                                  "position": (3.1, 0.9, 0.1), "parent": area["object"]}]))
+            else:
+                self.assertFalse(session.observe([]))
+        self.assertTrue(session.found or session.steps >= 40)
+        self.assertEqual(len(set(visited)), len(visited), "no area twice")
+        self.assertEqual(session.visited, [furniture.index(v) for v in visited])
+
+    def test_label_mapping_and_errors(self):
+        model = gnnav.Model(MODEL)
+        mapper = gnnav.LabelMapper(model)
+        m = mapper.map("CounterTop")
+        self.assertEqual((m["category_name"], m["how"]), ("countertop", "normalized"))
+        self.assertEqual(mapper.map("bed")["how"], "exact")
+        self.assertEqual(mapper.map("zzqx")["category"], -1)
+        with self.assertRaises(gnnav.Error):
+            gnnav.Model("/no/such/model.safetensors")
+        scene = gnnav.SceneGraph()
+        with self.assertRaises(gnnav.Error):
+            gnnav.SearchSession(model, scene, 10 ** 6)
+
+
+if __name__ == "__main__":
+    unittest.main()
