@@ -8,5 +8,6 @@ namespace gnnav::cli {
 void add_graph_command(CLI::App& app);
 void add_train_command(CLI::App& app);
 void add_model_command(CLI::App& app);
+void add_serve_command(CLI::App& app);
 
 }  // namespace gnnav::cli

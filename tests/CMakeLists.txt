@@ -60,6 +60,12 @@ set_tests_properties(cli.train PROPERTIES
   ENVIRONMENT "GNNAV_BIN=$<TARGET_FILE:gnnav>;GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA};GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR};GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv"
   TIMEOUT 900)
 
+add_test(NAME cli.serve
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v test_serve_cli
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli.serve PROPERTIES
+  ENVIRONMENT "GNNAV_BIN=$<TARGET_FILE:gnnav>;GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 300)
+
 # libFuzzer targets (the VG reader, the model loader), built with clang in its own tree and run for a fixed
 # budget (tests/fuzz/run_fuzzers.sh). Off when clang or its fuzzer runtime is missing.
 add_test(NAME fuzz.readers

@@ -1,0 +1,247 @@
+// gnnav serve: the runtime behind a JSON-lines protocol on stdin/stdout, for robot stacks in
+// any language. One request per line, one response per line, in order; see docs/serve.md.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "commands.h"
+#include "gnnav/common/error.h"
+#include "gnnav/common/json_writer.h"
+#include "gnnav/models/json_value.h"
+#include "gnnav/runtime/label_mapper.h"
+#include "gnnav/runtime/search_session.h"
+
+namespace gnnav::cli {
+
+namespace {
+
+using models::JsonValue;
+constexpr size_t kMaxLine = 1 << 20;  // a request longer than 1 MiB is refused, not parsed
+
+struct ServeArgs {
+  std::string model, vectors;
+  std::vector<std::string> aliases;
+};
+
+class Server {
+ public:
+  explicit Server(const ServeArgs& a) : model_(runtime::RuntimeModel::load(a.model)) {
+    if (!a.vectors.empty()) vectors_ = models::WordVectors::load(a.vectors);
+    runtime::LabelMapperOptions o;
+    o.alias_files = a.aliases;
+    mapper_ = std::make_unique<runtime::LabelMapper>(model_, vectors_ ? &*vectors_ : nullptr, o);
+  }
+
+  // Handles one request line; always returns one response line.
+  std::string handle(const std::string& line) {
+    JsonWriter out(0);
+    out.begin_object();
+    const JsonValue* id = nullptr;
+    JsonValue req;
+    try {
+      req = JsonValue::parse(line, "request");
+      if (!req.is(JsonValue::Type::kObject)) throw Error("request: expected a JSON object");
+      id = req.find("id");
+      if (id != nullptr) out.key("id").raw(serialize_id(*id));
+      const std::string op = string_field(req, "op");
+      out.field("op", op);
+      JsonWriter body(0);
+      if (op == "add_objects") add_objects(req, out);
+      else if (op == "start") start(req, out);
+      else if (op == "next_area") next_area(out);
+      else if (op == "observe") observe(req, out);
+      else if (op == "map_label") map_label(req, out);
+      else if (op == "reset") reset(out);
+      else throw Error("request: unknown op \"" + op + "\" (expected add_objects, start, next_area, observe, map_label, reset)");
+      out.field("ok", true);
+    } catch (const Error& e) {
+      JsonWriter err(0);
+      err.begin_object();
+      if (id != nullptr) err.key("id").raw(serialize_id(*id));
+      err.field("ok", false).field("error", e.what()).end_object();
+      return err.str();
+    }
+    out.end_object();
+    return out.str();
+  }
+
+ private:
+  static std::string serialize_id(const JsonValue& v) {
+    JsonWriter w(0);
+    if (v.is(JsonValue::Type::kString)) w.value(v.string());
+    else if (v.is(JsonValue::Type::kNumber)) w.value(v.number());
+    else w.null();
+    return w.str();
+  }
+  static const JsonValue& field(const JsonValue& o, const char* k) {
+    const JsonValue* v = o.find(k);
+    if (v == nullptr) throw Error(std::string("request: missing \"") + k + "\"");
+    return *v;
+  }
+  static std::string string_field(const JsonValue& o, const char* k) {
+    const JsonValue& v = field(o, k);
+    if (!v.is(JsonValue::Type::kString)) throw Error(std::string("request: \"") + k + "\" must be a string");
+    return v.string();
+  }
+  static Eigen::Vector3f position(const JsonValue& o) {
+    const JsonValue& p = field(o, "position");
+    if (!p.is(JsonValue::Type::kArray) || p.array().size() != 3) throw Error("request: \"position\" must be [x, y, z]");
+    Eigen::Vector3f v;
+    for (int i = 0; i < 3; ++i) {
+      if (!p.array()[static_cast<size_t>(i)].is(JsonValue::Type::kNumber)) throw Error("request: \"position\" must hold numbers");
+      v[i] = static_cast<float>(p.array()[static_cast<size_t>(i)].number());
+    }
+    return v;
+  }
+  static bool flag(const JsonValue& o, const char* k) {
+    const JsonValue* v = o.find(k);
+    if (v == nullptr) return false;
+    if (!v->is(JsonValue::Type::kBool)) throw Error(std::string("request: \"") + k + "\" must be true or false");
+    return v->boolean();
+  }
+  static int integer(const JsonValue& o, const char* k, int fallback) {
+    const JsonValue* v = o.find(k);
+    if (v == nullptr) return fallback;
+    if (!v->is(JsonValue::Type::kNumber) || v->number() != static_cast<double>(static_cast<int>(v->number())))
+      throw Error(std::string("request: \"") + k + "\" must be an integer");
+    return static_cast<int>(v->number());
+  }
+  static void write_mapping(JsonWriter& out, const runtime::LabelMapping& m) {
+    out.field("category", m.category).field("category_name", m.category_name).field("mapping", runtime::mapping_name(m.how));
+  }
+
+  runtime::Detection detection(const JsonValue& o, int scene_size) {
+    if (!o.is(JsonValue::Type::kObject)) throw Error("request: every object must be a JSON object");
+    runtime::Detection d;
+    d.label = string_field(o, "label");
+    d.position = position(o);
+    d.stationary = flag(o, "stationary");
+    d.parent = integer(o, "parent", -1);
+    if (d.parent >= scene_size) throw Error("request: \"parent\" " + std::to_string(d.parent) + " is not an object id");
+    d.category = mapper_->map(d.label).category;
+    return d;
+  }
+
+  void add_objects(const JsonValue& req, JsonWriter& out) {
+    if (session_) throw Error("request: add_objects is for the known objects before start; use observe during a search");
+    const JsonValue& objs = field(req, "objects");
+    if (!objs.is(JsonValue::Type::kArray)) throw Error("request: \"objects\" must be an array");
+    out.key("objects").begin_array();
+    for (const JsonValue& o : objs.array()) {
+      const runtime::Detection d = detection(o, scene_.size());
+      runtime::SceneObject so{d.label, d.category, d.position, std::nullopt, d.stationary, d.parent};
+      const int new_id = scene_.add(so);
+      out.begin_object().field("id", new_id);
+      write_mapping(out, mapper_->map(d.label));
+      out.end_object();
+    }
+    out.end_array();
+  }
+
+  void start(const JsonValue& req, JsonWriter& out) {
+    const std::string target = string_field(req, "target");
+    const auto m = mapper_->map(target);
+    if (m.category < 0) throw Error("request: the target \"" + target + "\" does not map onto the model's vocabulary");
+    runtime::SearchOptions o;
+    o.max_steps = integer(req, "max_steps", 100);
+    session_ = std::make_unique<runtime::SearchSession>(model_, scene_, m.category, o);
+    out.key("target").begin_object();
+    write_mapping(out, m);
+    out.end_object();
+  }
+
+  runtime::SearchSession& session() {
+    if (!session_) throw Error("request: no search started (send start first)");
+    return *session_;
+  }
+
+  void next_area(JsonWriter& out) {
+    auto& s = session();
+    const auto a = s.next_area();
+    out.field("done", !a.has_value()).field("found", s.found()).field("steps", s.steps());
+    if (!a) return;
+    out.key("area").begin_object().field("object", a->object).field("label", s.scene().object(a->object).label);
+    const auto p = s.scene().object(a->object).position;
+    out.key("position").begin_array().value(static_cast<double>(p.x())).value(static_cast<double>(p.y())).value(static_cast<double>(p.z())).end_array();
+    out.field("probability", a->probability).key("because").begin_array();
+    for (const auto& [nid, w] : a->because) out.begin_object().field("object", nid).field("label", s.scene().object(nid).label).field("weight", w).end_object();
+    out.end_array().end_object();
+  }
+
+  void observe(const JsonValue& req, JsonWriter& out) {
+    auto& s = session();
+    s.record_steps(integer(req, "steps", 0));
+    std::vector<runtime::Detection> ds;
+    const JsonValue* d = req.find("detections");
+    if (d != nullptr) {
+      if (!d->is(JsonValue::Type::kArray)) throw Error("request: \"detections\" must be an array");
+      for (const JsonValue& o : d->array()) ds.push_back(detection(o, s.scene().size()));
+    }
+    const bool found = s.observe(ds);
+    out.field("found", found).field("done", s.done()).field("steps", s.steps());
+  }
+
+  void map_label(const JsonValue& req, JsonWriter& out) { write_mapping(out, mapper_->map(string_field(req, "label"))); }
+
+  void reset(JsonWriter& out) {
+    session_.reset();
+    scene_ = runtime::SceneGraph();
+    out.field("objects", 0);
+  }
+
+  runtime::RuntimeModel model_;
+  std::optional<models::WordVectors> vectors_;
+  std::unique_ptr<runtime::LabelMapper> mapper_;
+  runtime::SceneGraph scene_;
+  std::unique_ptr<runtime::SearchSession> session_;
+};
+
+void run_serve(const ServeArgs& a) {
+  Server server(a);
+  std::ios::sync_with_stdio(false);
+  std::string line;
+  // Lines are read in bounded pieces, so an endless line cannot exhaust memory: past kMaxLine
+  // the rest of it is skipped and the request refused.
+  while (true) {
+    line.clear();
+    bool too_long = false;
+    int c;
+    while ((c = std::getchar()) != EOF && c != '\n') {
+      if (line.size() < kMaxLine) line.push_back(static_cast<char>(c));
+      else too_long = true;
+    }
+    if (c == EOF && line.empty() && !too_long) break;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos && !too_long) {
+      if (c == EOF) break;
+      continue;
+    }
+    std::string response;
+    if (too_long) {
+      JsonWriter err(0);
+      err.begin_object().field("ok", false).field("error", "request: longer than 1 MiB, refused").end_object();
+      response = err.str();
+    } else {
+      response = server.handle(line);
+    }
+    std::fwrite(response.data(), 1, response.size(), stdout);
+    std::fputc('\n', stdout);
+    std::fflush(stdout);
+    if (c == EOF) break;
+  }
+}
+
+}  // namespace
+
+void add_serve_command(CLI::App& app) {
+  auto a = std::make_shared<ServeArgs>();
+  auto* cmd = app.add_subcommand("serve", "Serve the runtime as JSON lines on stdin/stdout (see docs/serve.md)");
+  cmd->add_option("--model", a->model, "The model (.safetensors) from gnnav train")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--vectors", a->vectors, "Word-vector cache, for zero-shot label mapping (gnnav embeddings import)")->check(CLI::ExistingFile);
+  cmd->add_option("--aliases", a->aliases, "Alias lists for label mapping ('canonical,alias,...'); repeatable")->check(CLI::ExistingFile);
+  cmd->callback([a] { run_serve(*a); });
+}
+
+}  // namespace gnnav::cli

@@ -1,0 +1,89 @@
+"""`gnnav serve`: the JSON-lines protocol round trip, bad requests answered with errors while the
+server keeps running, oversized lines, and a clean exit when stdin closes."""
+import json
+import os
+import subprocess
+import unittest
+
+from cli_support import BIN, SRC
+
+MODEL = os.path.join(SRC, "tests", "fixtures", "models", "tiny.safetensors")
+
+
+def serve(lines, timeout=60):
+    p = subprocess.run([BIN, "serve", "--model", MODEL], input="".join(l + "\n" for l in lines), capture_output=True,
+                       text=True, timeout=timeout)
+    return p.returncode, [json.loads(l) for l in p.stdout.splitlines()], p.stderr
+
+
+class Protocol(unittest.TestCase):
+    def test_round_trip(self):
+        rc, out, err = serve([
+            json.dumps({"id": 1, "op": "add_objects", "objects": [
+                {"label": "Bed", "position": [0, 0.5, 0], "stationary": True},
+                {"label": "CounterTop", "position": [4, 0.9, 0], "stationary": True},
+                {"label": "Pillow", "position": [0.2, 0.7, 0], "parent": 0}]}),
+            json.dumps({"id": 2, "op": "map_label", "label": "Knives"}),
+            json.dumps({"id": 3, "op": "start", "target": "Knife", "max_steps": 50}),
+            json.dumps({"id": 4, "op": "next_area"}),
+            json.dumps({"id": 5, "op": "observe", "steps": 9, "detections": []}),
+            json.dumps({"id": 6, "op": "next_area"}),
+            json.dumps({"id": 7, "op": "observe", "steps": 4, "detections": [{"label": "knife", "position": [4, 1, 0]}]}),
+            json.dumps({"id": 8, "op": "next_area"}),
+        ])
+        self.assertEqual(rc, 0, err)
+        self.assertEqual([r["id"] for r in out], list(range(1, 9)))
+        self.assertTrue(all(r["ok"] for r in out), out)
+        self.assertEqual([o["category_name"] for o in out[0]["objects"]], ["bed", "countertop", "pillow"])
+        self.assertEqual(out[1]["category_name"], "knife")
+        self.assertEqual(out[2]["target"]["category_name"], "knife")
+        first, second = out[3]["area"]["label"], out[5]["area"]["label"]
+        self.assertEqual({first, second}, {"Bed", "CounterTop"}, "both pieces of furniture, each once")
+        self.assertTrue(0 <= out[3]["area"]["probability"] <= 1)
+        self.assertTrue(out[6]["found"])
+        self.assertEqual(out[6]["steps"], 13)
+        self.assertTrue(out[7]["done"])
+
+    def test_bad_requests_get_errors_and_the_server_goes_on(self):
+        rc, out, _ = serve([
+            "not json",
+            "[1, 2]",
+            json.dumps({"id": "a", "op": "fly"}),
+            json.dumps({"id": "b"}),
+            json.dumps({"id": "c", "op": "next_area"}),
+            json.dumps({"id": "d", "op": "start", "target": "zzqx"}),
+            json.dumps({"id": "e", "op": "add_objects", "objects": [{"label": "Bed", "position": [0, "x", 0]}]}),
+            json.dumps({"id": "f", "op": "add_objects", "objects": [{"label": "Bed", "position": [0, 0, 0], "parent": 99}]}),
+            "[" * 200,
+            "x" * (2 << 20),
+            json.dumps({"id": "g", "op": "map_label", "label": "bed"}),
+        ])
+        self.assertEqual(rc, 0)
+        self.assertEqual(len(out), 11, "one response per request")
+        self.assertTrue(all(not r["ok"] for r in out[:10]), out)
+        self.assertIn("byte 0", out[0]["error"])
+        self.assertIn("unknown op", out[2]["error"])
+        self.assertEqual(out[2]["id"], "a")
+        self.assertIn("missing \"op\"", out[3]["error"])
+        self.assertIn("no search started", out[4]["error"])
+        self.assertIn("does not map", out[5]["error"])
+        self.assertIn("position", out[6]["error"])
+        self.assertIn("parent", out[7]["error"])
+        self.assertIn("nesting", out[8]["error"])
+        self.assertIn("1 MiB", out[9]["error"])
+        self.assertTrue(out[10]["ok"])
+
+    def test_closing_stdin_ends_the_server_cleanly(self):
+        p = subprocess.Popen([BIN, "serve", "--model", MODEL], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        p.stdin.write(json.dumps({"id": 1, "op": "map_label", "label": "bed"}) + "\n")
+        p.stdin.flush()
+        self.assertTrue(json.loads(p.stdout.readline())["ok"])
+        p.stdin.write('{"id": 2, "op": "map_la')  # killed mid-request
+        p.stdin.close()
+        self.assertEqual(p.wait(timeout=30), 0)
+        rest = p.stdout.read().strip()
+        self.assertIn("\"ok\":false", rest, "the half request is answered with an error, then the server exits")
+
+
+if __name__ == "__main__":
+    unittest.main()
