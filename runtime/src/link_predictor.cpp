@@ -8,7 +8,7 @@
 namespace gnnav::runtime {
 
 std::vector<Ranked> LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates) const {
-  const auto& file = model_.file();
+  const auto& file = model_->file();
   const auto& config = file.params.config;
   const int32_t vocab = static_cast<int32_t>(file.vocabulary.size());
   if (target < 0 || target >= vocab) throw Error("link predictor: the target is not a category of the model");

@@ -19,13 +19,13 @@ struct Ranked {
 
 class LinkPredictor {
  public:
-  explicit LinkPredictor(const RuntimeModel& model) : model_(model) {}
+  explicit LinkPredictor(const RuntimeModel& model) : model_(&model) {}
   // Scores `candidates` (scene object ids) for `target_category`, best first. Objects whose
   // category is -1 take no part in the graph. Throws gnnav::Error for an unknown category.
   std::vector<Ranked> rank(const SceneGraph& scene, int32_t target_category, const std::vector<int>& candidates) const;
 
  private:
-  const RuntimeModel& model_;
+  const RuntimeModel* model_;  // not owned; a pointer so sessions can be reassigned
 };
 
 }  // namespace gnnav::runtime
