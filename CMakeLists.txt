@@ -40,6 +40,7 @@ add_subdirectory(dataset)
 add_subdirectory(models)
 add_subdirectory(train)
 add_subdirectory(runtime)
+add_subdirectory(eval)
 add_subdirectory(cli)
 
 if(GNNAV_FUZZ)

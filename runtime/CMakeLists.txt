@@ -17,4 +17,5 @@ gnnav_set_warnings(gnnav_runtime)
 add_subdirectory(localization)   # gnnav::runtime_localization: RGB-D detections to 3D, fused with Ceres
 add_subdirectory(robot)          # gnnav::runtime_robot: base footprint, camera pose, reach from the URDF (urdfdom)
 add_subdirectory(labels)         # gnnav::runtime_labels: detector labels to categories (gnnav_names, GloVe)
+add_subdirectory(maps)           # gnnav::runtime_planning (grid, A*), gnnav::runtime_maps (ROS maps, PNG; OpenCV)
 add_subdirectory(python)         # the Python module `gnnav` (pybind11)

@@ -66,6 +66,12 @@ add_test(NAME cli.serve
 set_tests_properties(cli.serve PROPERTIES
   ENVIRONMENT "GNNAV_BIN=$<TARGET_FILE:gnnav>;GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 300)
 
+add_test(NAME cli.search
+  COMMAND ${Python3_EXECUTABLE} -m unittest -v test_search_cli
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli.search PROPERTIES
+  ENVIRONMENT "GNNAV_BIN=$<TARGET_FILE:gnnav>;GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA};GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 600)
+
 # libFuzzer targets (the VG reader, the model loader), built with clang in its own tree and run for a fixed
 # budget (tests/fuzz/run_fuzzers.sh). Off when clang or its fuzzer runtime is missing.
 add_test(NAME fuzz.readers

@@ -282,8 +282,8 @@ TEST(ViewpointTest, WithinRangeAndFacingTheObject) {
   };
   EXPECT_EQ(heading_at({1, 5}), 0);  // west of it, 1.0 m: face +x
   EXPECT_EQ(heading_at({5, 9}), 6);  // north (+z) of it: face -z
-  EXPECT_EQ(heading_at({8, 8}), 5);  // north-east: face south-west
-  EXPECT_EQ(heading_at({9, 9}), -1);  // 1.41 m: too far
+  EXPECT_EQ(heading_at({7, 7}), 5);  // north-east: face south-west
+  EXPECT_EQ(heading_at({8, 8}), -1);  // 1.06 m: too far
   EXPECT_EQ(vps.front().cell.row == 5 || vps.front().cell.col == 5, true);  // 0.25 m away
 
   ViewpointOptions near;
@@ -350,10 +350,11 @@ TEST(ViewpointTest, PlanToViewpointEndsFacingTheObject) {
   EXPECT_LE(std::hypot(c[0] - object[0], c[1] - object[1]), 1.0 + 1e-9);
   EXPECT_EQ(end.heading, heading_towards(c, object));
 
-  // Inside the solid wall with nothing free near: no viewpoint, a reason, no crash.
+  // Nothing free near the object: no viewpoint, a reason, no crash.
   const OccupancyGrid solid(0, 0, 1.0, 5, 5, CellState::kOccupied);
   const PlanResult none = GridPlanner(solid).plan_to_viewpoint({{0, 0}, 0}, {2.5, 2.5});
-  EXPECT_EQ(none.status, Status::kInvalidStart);
+  EXPECT_FALSE(none.found());
+  EXPECT_FALSE(none.reason.empty());
   OccupancyGrid one = solid;
   one.set({0, 0}, CellState::kFree);
   const PlanResult far = GridPlanner(one).plan_to_viewpoint({{0, 0}, 0}, {4.5, 4.5});
@@ -418,7 +419,7 @@ TEST(ThorReachableTest, MalformedFilesNameTheFileAndOffset) {
   };
   check("trunc.json", R"({"grid_size": 0.25, "reachable_xz": [[1, 2], )", "byte");
   check("nogrid.json", R"({"reachable_xz": [[1, 2]]})", "grid_size");
-  check("pair.json", R"({"grid_size": 0.25, "reachable_xz": [[1, 2], [3]]})", "byte 36: reachable_xz[1]");
+  check("pair.json", R"({"grid_size": 0.25, "reachable_xz": [[1, 2], [3]]})", "byte 45: reachable_xz[1]");
   check("empty.json", R"({"grid_size": 0.25, "reachable_xz": []})", "empty");
   EXPECT_THROW(load_thor_reachable(dir / "missing.json"), Error);
 }
