@@ -137,7 +137,9 @@ void run_search(const SearchArgs& a) {
       const auto& o = session.scene().object(id);
       marked.push_back(grid.world_to_cell(o.position.x(), o.position.z()));
     }
-    runtime::write_grid_png(a.png, grid, path, marked);
+    runtime::GridPictureOptions po;
+    po.pixels_per_cell = 16;  // a 0.25 m THOR cell as 16 px: a kitchen is a few hundred pixels wide
+    runtime::write_grid_png(a.png, grid, path, marked, po);
   }
   if (a.json) {
     JsonWriter j(0);
