@@ -22,6 +22,7 @@ option(GNNAV_FUZZ "Build the libFuzzer targets (clang only; see tests/fuzz/run_f
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GnnavWarnings)
 include(GnnavEmbedFile)
+include(GnnavLibrary)
 
 # The trainer's dense products and the sparse kernels are several times faster with the
 # machine's full vector width (AVX2/AVX-512) than with the x86-64 baseline's SSE2.

@@ -11,7 +11,7 @@ gnnav_embed_file(${_gen}/household_relationships.cpp gnnav_household_relationshi
 gnnav_embed_file(${_gen}/household_aliases.cpp gnnav_household_aliases
                  ${CMAKE_CURRENT_SOURCE_DIR}/sample/household_aliases.txt)
 
-add_library(gnnav_dataset
+gnnav_library(gnnav_dataset dataset
   src/byte_source.cpp
   src/cooccurrence_graph.cpp
   src/count_table_reader.cpp
@@ -25,10 +25,6 @@ add_library(gnnav_dataset
   src/vg_reader.cpp
   ${_gen}/household_relationships.cpp
   ${_gen}/household_aliases.cpp)
-add_library(gnnav::dataset ALIAS gnnav_dataset)
-target_include_directories(gnnav_dataset PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(gnnav_dataset
   PUBLIC gnnav::common gnnav::names
   PRIVATE simdjson::simdjson ZLIB::ZLIB PkgConfig::LIBZIP)
-gnnav_set_warnings(gnnav_dataset)

@@ -1,17 +1,13 @@
 # gnnav_runtime: the library the robot links. Its core depends on gnnav_models (Eigen) only,
 # never on train/ or dataset/. (Issue 4 adds the scene graph, the search session and the
 # optional map, robot-description and localisation components.)
-add_library(gnnav_runtime
+gnnav_library(gnnav_runtime runtime
   src/link_predictor.cpp
   src/mapped_file.cpp
   src/runtime_model.cpp
   src/scene_graph.cpp
   src/search_session.cpp)
-add_library(gnnav::runtime ALIAS gnnav_runtime)
-target_include_directories(gnnav_runtime PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(gnnav_runtime PUBLIC gnnav::models)
-gnnav_set_warnings(gnnav_runtime)
 
 # Optional components, each its own target (the robot links only what it uses).
 add_subdirectory(localization)   # gnnav::runtime_localization: RGB-D detections to 3D, fused with Ceres

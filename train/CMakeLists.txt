@@ -7,7 +7,7 @@ find_package(simdjson REQUIRED)
 # Debian 12's SuiteSparse ships no CMake config or pkg-config file for CHOLMOD.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
-add_library(gnnav_train
+gnnav_library(gnnav_train train
   src/heuristics.cpp
   src/metrics.cpp
   src/ops_backward.cpp
@@ -15,11 +15,7 @@ add_library(gnnav_train
   src/trainer.cpp
   src/training_curve.cpp
   src/word_vector_import.cpp)
-add_library(gnnav::train ALIAS gnnav_train)
-target_include_directories(gnnav_train PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(gnnav_train
   PUBLIC gnnav::models gnnav::dataset
   PRIVATE Ceres::ceres ${OpenCV_LIBS} simdjson::simdjson ${CHOLMOD_LIBRARY})
 target_include_directories(gnnav_train SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
-gnnav_set_warnings(gnnav_train)

@@ -4,12 +4,8 @@
 # Eigen only. (The parent adds it with add_subdirectory(localization).)
 find_package(Ceres REQUIRED)
 
-add_library(gnnav_runtime_localization src/localization.cpp)
-add_library(gnnav::runtime_localization ALIAS gnnav_runtime_localization)
-target_include_directories(gnnav_runtime_localization PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+gnnav_library(gnnav_runtime_localization runtime_localization src/localization.cpp)
 target_link_libraries(gnnav_runtime_localization PUBLIC gnnav::runtime PRIVATE Ceres::ceres)
-gnnav_set_warnings(gnnav_runtime_localization)
 
 if(GNNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)

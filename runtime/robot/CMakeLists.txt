@@ -27,23 +27,16 @@ else()
   set(GNNAV_URDFDOM_LIBS gnnav_urdfdom)
 endif()
 
-add_library(gnnav_runtime_robot src/robot_description.cpp)
-add_library(gnnav::runtime_robot ALIAS gnnav_runtime_robot)
-target_include_directories(gnnav_runtime_robot PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+gnnav_library(gnnav_runtime_robot runtime_robot src/robot_description.cpp)
 target_link_libraries(gnnav_runtime_robot PUBLIC gnnav::runtime PRIVATE ${GNNAV_URDFDOM_LIBS})
-gnnav_set_warnings(gnnav_runtime_robot)
 
 if(GNNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_executable(gnnav_runtime_robot_tests tests/robot_description_test.cpp)
   # The test reads limits straight from urdfdom to check the component independently.
-  target_link_libraries(gnnav_runtime_robot_tests PRIVATE
+  target_link_libraries(gnnav_runtime_robot_tests PRIVATE gnnav_test_support
     gnnav_runtime_robot ${GNNAV_URDFDOM_LIBS} GTest::gtest_main)
-  # The Stretch URDF is looked up in <repo>/../shared/data unless GNNAV_SHARED_DATA is set.
-  target_compile_definitions(gnnav_runtime_robot_tests PRIVATE
-    GNNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gnnav_set_warnings(gnnav_runtime_robot_tests)
   gtest_discover_tests(gnnav_runtime_robot_tests DISCOVERY_TIMEOUT 60)
 endif()

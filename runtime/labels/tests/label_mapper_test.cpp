@@ -63,7 +63,7 @@ TEST(LabelMapper, ExactNormalisedNearestOrUnmapped) {
 
 TEST(LabelMapper, AliasesAndNoVectors) {
   const Fixture f = make();
-  const std::string path = testing::TempDir() + "/aliases.txt";
+  const std::string path = ::testing::TempDir() + "/aliases.txt";
   {
     FILE* fp = std::fopen(path.c_str(), "w");
     std::fputs("television,tv,telly\n", fp);

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_data.h"
+
 #include "gnnav/common/error.h"
 #include "gnnav/runtime/occupancy_grid.h"
 
@@ -364,27 +366,7 @@ TEST(ViewpointTest, PlanToViewpointEndsFacingTheObject) {
 
 // ---- AI2-THOR reachable grids --------------------------------------------------------------
 
-fs::path shared_data_dir() {
-  if (const char* env = std::getenv("GNNAV_SHARED_DATA"); env != nullptr && *env != '\0') return env;
-#ifdef GNNAV_SOURCE_DIR
-  const fs::path repo = GNNAV_SOURCE_DIR;
-#else
-  // runtime/maps/tests/<this file> -> repo root.
-  const fs::path repo = fs::path(__FILE__).parent_path().parent_path().parent_path().parent_path();
-#endif
-  return repo / ".." / "shared" / "data";
-}
 
-#define REQUIRE_SHARED_FILE(path)                                                            \
-  do {                                                                                       \
-    if (!fs::exists(path)) {                                                                 \
-      const char* ci = std::getenv("CI");                                                    \
-      if (ci != nullptr && std::string(ci) == "true") {                                      \
-        FAIL() << "missing shared test data " << (path) << " (set GNNAV_SHARED_DATA)";       \
-      }                                                                                      \
-      GTEST_SKIP() << "shared test data " << (path) << " not found (set GNNAV_SHARED_DATA)"; \
-    }                                                                                        \
-  } while (0)
 
 TEST(ThorReachableTest, FromPointsMarksThemFree) {
   const OccupancyGrid g = from_reachable_positions({{1.5, -2.0}, {1.75, -2.0}, {1.75, -1.75}, {1.75, -1.75}}, 0.25);
@@ -403,7 +385,7 @@ TEST(ThorReachableTest, FromPointsMarksThemFree) {
 }
 
 TEST(ThorReachableTest, MalformedFilesNameTheFileAndOffset) {
-  const fs::path dir = fs::path(testing::TempDir()) / "gnnav_maps_thor";
+  const fs::path dir = fs::path(::testing::TempDir()) / "gnnav_maps_thor";
   fs::create_directories(dir);
   auto check = [&](const std::string& name, const std::string& text, const std::string& needle) {
     const fs::path p = dir / name;
@@ -425,8 +407,8 @@ TEST(ThorReachableTest, MalformedFilesNameTheFileAndOffset) {
 }
 
 TEST(ThorReachableTest, FloorPlan1LoadsAndConnectsFarCells) {
-  const fs::path path = shared_data_dir() / "thor" / "reachable" / "FloorPlan1.json";
-  REQUIRE_SHARED_FILE(path);
+  const fs::path path = ::gnnav::testing::shared_data() / "thor" / "reachable" / "FloorPlan1.json";
+  GNNAV_REQUIRE_FILE(path);
   const OccupancyGrid g = load_thor_reachable(path);
   EXPECT_DOUBLE_EQ(g.resolution(), 0.25);
   EXPECT_GE(g.count(CellState::kFree), 100u);  // FloorPlan1 (a kitchen) has 129 positions

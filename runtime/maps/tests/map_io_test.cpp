@@ -18,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path temp_dir() {
-  const fs::path d = fs::path(testing::TempDir()) / "gnnav_maps_ros";
+  const fs::path d = fs::path(::testing::TempDir()) / "gnnav_maps_ros";
   fs::create_directories(d);
   return d;
 }

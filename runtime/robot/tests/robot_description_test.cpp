@@ -8,6 +8,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "test_data.h"
 #include <urdf_parser/urdf_parser.h>
 
 #include "gnnav/common/error.h"
@@ -19,28 +21,9 @@ namespace fs = std::filesystem;
 
 // <repo>/../shared/data unless GNNAV_SHARED_DATA says otherwise. The repo root comes from the
 // build (GNNAV_SOURCE_DIR) or, for a direct compiler invocation, from this file's location.
-fs::path shared_data_dir() {
-  if (const char* env = std::getenv("GNNAV_SHARED_DATA"); env != nullptr && *env != '\0') return env;
-#ifdef GNNAV_SOURCE_DIR
-  const fs::path repo = GNNAV_SOURCE_DIR;
-#else
-  const fs::path repo = fs::path(__FILE__).parent_path().parent_path().parent_path().parent_path();
-#endif
-  return repo / ".." / "shared" / "data";
-}
 
-#define REQUIRE_SHARED_FILE(path)                                                              \
-  do {                                                                                         \
-    if (!fs::exists(path)) {                                                                   \
-      const char* ci = std::getenv("CI");                                                      \
-      if (ci != nullptr && std::string(ci) == "true") {                                        \
-        FAIL() << "missing shared test data " << (path) << " (set GNNAV_SHARED_DATA)";         \
-      }                                                                                        \
-      GTEST_SKIP() << "shared test data " << (path) << " not found (set GNNAV_SHARED_DATA)";   \
-    }                                                                                          \
-  } while (0)
 
-std::string stretch_path() { return (shared_data_dir() / "robot" / "stretch_re2_gripper.urdf").string(); }
+std::string stretch_path() { return (::gnnav::testing::shared_data() / "robot" / "stretch_re2_gripper.urdf").string(); }
 
 // Expects parse_robot_description to throw gnnav::Error whose message contains every needle.
 void expect_error(const std::string& xml, const std::vector<std::string>& needles,
@@ -59,7 +42,7 @@ void expect_error(const std::string& xml, const std::vector<std::string>& needle
 class StretchTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    REQUIRE_SHARED_FILE(stretch_path());
+    GNNAV_REQUIRE_FILE(stretch_path());
     d_ = load_robot_description(stretch_path());
   }
   RobotDescription d_;
