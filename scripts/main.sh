@@ -25,6 +25,10 @@ if [ -f "$data/vg/vg150_test5k/relationships.json" ]; then
   for g in vg150 thor101; do
     "$gnnav" train --graph "$out/graph_$g" --embeddings "$emb" --out "$out/model_$g.safetensors" --report "$out/train_$g.json"
   done
+  echo "-- a search for a knife in the AI2-THOR kitchen FloorPlan1, ideal detections"
+  "$gnnav" search --model "$out/model_thor101.safetensors" --vectors "$emb" --target Knife \
+    --scene "$data/thor/scenes/FloorPlan1.json" --reachable "$data/thor/reachable/FloorPlan1.json" \
+    --png "$out/search_FloorPlan1_Knife.png"
 else
   echo "== no real data at $data: using the embedded household sample"
   "$gnnav" graph --out "$out/graph_sample"
