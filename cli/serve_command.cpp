@@ -10,7 +10,9 @@
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/models/json_value.h"
+#include "gnnav/runtime/grid_planner.h"
 #include "gnnav/runtime/label_mapper.h"
+#include "gnnav/runtime/map_io.h"
 #include "gnnav/runtime/search_session.h"
 
 namespace gnnav::cli {
@@ -54,7 +56,10 @@ class Server {
       else if (op == "observe") observe(req, out);
       else if (op == "map_label") map_label(req, out);
       else if (op == "reset") reset(out);
-      else throw Error("request: unknown op \"" + op + "\" (expected add_objects, start, next_area, observe, map_label, reset)");
+      else if (op == "set_map") set_map(req, out);
+      else if (op == "plan_path") plan_path(req, out);
+      else throw Error("request: unknown op \"" + op +
+                       "\" (expected set_map, add_objects, start, next_area, observe, plan_path, map_label, reset)");
       out.field("ok", true);
     } catch (const Error& e) {
       JsonWriter err(0);
@@ -183,6 +188,58 @@ class Server {
     out.field("found", found).field("done", s.done()).field("steps", s.steps());
   }
 
+  // The occupancy grid: an AI2-THOR reachable-positions file, or a ROS map_server YAML.
+  void set_map(const JsonValue& req, JsonWriter& out) {
+    const JsonValue* thor = req.find("thor_reachable");
+    const JsonValue* ros = req.find("ros_map");
+    if ((thor == nullptr) == (ros == nullptr)) throw Error("request: set_map needs exactly one of \"thor_reachable\" or \"ros_map\" (a file path)");
+    const JsonValue& path = thor != nullptr ? *thor : *ros;
+    if (!path.is(JsonValue::Type::kString)) throw Error("request: the map path must be a string");
+    grid_ = thor != nullptr ? runtime::load_thor_reachable(path.string()) : runtime::load_ros_map(path.string());
+    const double inflate = req.find("inflate_m") != nullptr ? field(req, "inflate_m").number() : 0.0;
+    if (inflate > 0) grid_ = grid_->inflate(inflate);
+    out.field("width", grid_->width()).field("height", grid_->height()).field("resolution", grid_->resolution());
+    out.field("free_cells", static_cast<uint64_t>(grid_->count(runtime::CellState::kFree)));
+  }
+
+  // Actions from a pose to the nearest viewpoint of an object (by id) or of a point.
+  void plan_path(const JsonValue& req, JsonWriter& out) {
+    if (!grid_) throw Error("request: no map (send set_map first)");
+    const JsonValue& from = field(req, "from");
+    if (!from.is(JsonValue::Type::kArray) || from.array().size() != 3)
+      throw Error("request: \"from\" must be [x, z, heading 0-7]");
+    double f[3];
+    for (int i = 0; i < 3; ++i) {
+      if (!from.array()[static_cast<size_t>(i)].is(JsonValue::Type::kNumber)) throw Error("request: \"from\" must hold numbers");
+      f[i] = from.array()[static_cast<size_t>(i)].number();
+    }
+    std::array<double, 2> goal;
+    if (const JsonValue* obj = req.find("object")) {
+      const int o = integer(req, "object", -1);
+      const runtime::SceneGraph& sc = session_ ? session_->scene() : scene_;
+      if (!obj->is(JsonValue::Type::kNumber) || o < 0 || o >= sc.size()) throw Error("request: \"object\" is not an object id");
+      goal = {sc.object(o).position.x(), sc.object(o).position.z()};
+    } else {
+      const Eigen::Vector3f p = position(req);
+      goal = {p.x(), p.z()};
+    }
+    const runtime::Pose start{grid_->world_to_cell(f[0], f[1]), static_cast<int>(f[2])};
+    runtime::ViewpointOptions vo;
+    vo.require_line_of_sight = flag(req, "line_of_sight");
+    const auto plan = runtime::GridPlanner(*grid_).plan_to_viewpoint(start, goal, vo);
+    out.field("found", plan.found());
+    if (!plan.found()) {
+      out.field("reason", plan.reason);
+      return;
+    }
+    out.key("actions").begin_array();
+    for (auto a : plan.actions) out.value(runtime::action_name(a));
+    out.end_array();
+    const auto& end = plan.states.back();
+    const auto c = grid_->cell_center(end.cell);
+    out.key("end").begin_array().value(c[0]).value(c[1]).value(end.heading).end_array();
+  }
+
   void map_label(const JsonValue& req, JsonWriter& out) { write_mapping(out, mapper_->map(string_field(req, "label"))); }
 
   void reset(JsonWriter& out) {
@@ -196,6 +253,7 @@ class Server {
   std::unique_ptr<runtime::LabelMapper> mapper_;
   runtime::SceneGraph scene_;
   std::unique_ptr<runtime::SearchSession> session_;
+  std::optional<runtime::OccupancyGrid> grid_;
 };
 
 void run_serve(const ServeArgs& a) {

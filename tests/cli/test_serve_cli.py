@@ -5,7 +5,7 @@ import os
 import subprocess
 import unittest
 
-from cli_support import BIN, SRC
+from cli_support import BIN, SRC, need
 
 MODEL = os.path.join(SRC, "tests", "fixtures", "models", "tiny.safetensors")
 
@@ -43,6 +43,27 @@ class Protocol(unittest.TestCase):
         self.assertTrue(out[6]["found"])
         self.assertEqual(out[6]["steps"], 13)
         self.assertTrue(out[7]["done"])
+
+    def test_map_and_path(self):
+        reachable = need("thor/reachable/FloorPlan1.json")
+        rc, out, err = serve([
+            json.dumps({"id": 1, "op": "plan_path", "from": [0, 0, 0], "position": [1, 0, 1]}),
+            json.dumps({"id": 2, "op": "set_map", "thor_reachable": reachable}),
+            json.dumps({"id": 3, "op": "add_objects", "objects": [{"label": "CounterTop", "position": [-0.08, 1.15, 0.0], "stationary": True}]}),
+            json.dumps({"id": 4, "op": "plan_path", "from": [1.5, -1.75, 2], "object": 0}),
+            json.dumps({"id": 5, "op": "plan_path", "from": [1.5, -1.75, 2], "position": [99, 0, 99]}),
+            json.dumps({"id": 6, "op": "set_map", "thor_reachable": "/no/such/file.json"}),
+        ])
+        self.assertEqual(rc, 0, err)
+        self.assertFalse(out[0]["ok"])
+        self.assertIn("no map", out[0]["error"])
+        self.assertTrue(out[1]["ok"] and out[1]["free_cells"] > 100, out[1])
+        self.assertTrue(out[3]["ok"] and out[3]["found"], out[3])
+        self.assertTrue(set(out[3]["actions"]) <= {"MoveAhead", "RotateLeft", "RotateRight"})
+        self.assertGreater(len(out[3]["actions"]), 0)
+        self.assertTrue(out[4]["ok"])
+        self.assertFalse(out[4]["found"])
+        self.assertFalse(out[5]["ok"])
 
     def test_bad_requests_get_errors_and_the_server_goes_on(self):
         rc, out, _ = serve([
