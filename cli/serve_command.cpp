@@ -1,5 +1,6 @@
 // gnnav serve: the runtime behind a JSON-lines protocol on stdin/stdout, for robot stacks in
 // any language. One request per line, one response per line, in order; see docs/serve.md.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -109,7 +110,8 @@ class Server {
   static int integer(const JsonValue& o, const char* k, int fallback) {
     const JsonValue* v = o.find(k);
     if (v == nullptr) return fallback;
-    if (!v->is(JsonValue::Type::kNumber) || v->number() != static_cast<double>(static_cast<int>(v->number())))
+    if (!v->is(JsonValue::Type::kNumber) || !(std::abs(v->number()) <= 1e9) ||
+        v->number() != static_cast<double>(static_cast<int>(v->number())))
       throw Error(std::string("request: \"") + k + "\" must be an integer");
     return static_cast<int>(v->number());
   }
@@ -223,6 +225,8 @@ class Server {
       const Eigen::Vector3f p = position(req);
       goal = {p.x(), p.z()};
     }
+    if (!(std::abs(f[0]) <= 1e6 && std::abs(f[1]) <= 1e6 && f[2] >= 0 && f[2] <= 7))
+      throw Error("request: \"from\" must be [x, z, heading 0-7] with coordinates in metres");
     const runtime::Pose start{grid_->world_to_cell(f[0], f[1]), static_cast<int>(f[2])};
     runtime::ViewpointOptions vo;
     vo.require_line_of_sight = flag(req, "line_of_sight");

@@ -1,5 +1,7 @@
 #include "gnnav/models/model_config.h"
 
+#include <cmath>
+
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/models/json_value.h"
@@ -65,7 +67,9 @@ ModelConfig ModelConfig::from_json(std::string_view json, const std::string& nam
   auto num = [&](const char* key, auto& out) {
     const JsonValue* x = v.find(key);
     if (x == nullptr) fail(v, std::string("missing \"") + key + "\"");
-    if (!x->is(JsonValue::Type::kNumber)) fail(*x, std::string("\"") + key + "\" must be a number");
+    // Range first: converting an out-of-range double to an integer is undefined behaviour.
+    if (!x->is(JsonValue::Type::kNumber) || !(std::abs(x->number()) <= 1e9))
+      fail(*x, std::string("\"") + key + "\" must be a number of reasonable size");
     out = static_cast<std::remove_reference_t<decltype(out)>>(x->number());
   };
   auto str = [&](const char* key) -> const JsonValue& {
@@ -103,6 +107,7 @@ ModelConfig ModelConfig::from_json(std::string_view json, const std::string& nam
     if (!h || !ch || !cc || !e || !h->is(JsonValue::Type::kNumber) || !ch->is(JsonValue::Type::kNumber) ||
         !cc->is(JsonValue::Type::kBool) || !e->is(JsonValue::Type::kBool))
       fail(l, "a layer needs numbers \"heads\", \"channels\" and booleans \"concat\", \"elu\"");
+    if (!(std::abs(h->number()) <= 1e6 && std::abs(ch->number()) <= 1e6)) fail(l, "a layer's heads and channels are out of range");
     g.heads = static_cast<int>(h->number());
     g.channels = static_cast<int>(ch->number());
     g.concat = cc->boolean();

@@ -98,7 +98,9 @@ SafetensorsFile parse_safetensors(std::string_view bytes, const std::string& nam
     uint64_t o[2];
     for (int i = 0; i < 2; ++i) {
       const JsonValue& x = offs->array()[static_cast<size_t>(i)];
-      if (!x.is(JsonValue::Type::kNumber) || x.number() < 0 || x.number() != static_cast<double>(static_cast<uint64_t>(x.number())))
+      // Range first: converting a double outside uint64's range is undefined behaviour.
+      if (!x.is(JsonValue::Type::kNumber) || !(x.number() >= 0 && x.number() <= 1e15) ||
+          x.number() != static_cast<double>(static_cast<uint64_t>(x.number())))
         fail(x.offset(), "tensor " + key + ": data offsets must be non-negative integers");
       o[i] = static_cast<uint64_t>(x.number());
     }

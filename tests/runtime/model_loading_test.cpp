@@ -112,5 +112,17 @@ TEST(ModelLoading, RefusesAHeaderThatLiesAboutItsOffsets) {
   EXPECT_NE(reshaped.find("wrong shape"), std::string::npos) << reshaped;
 }
 
+// Found by the loader fuzzer: a data offset of 1e72 was converted to uint64 before its range
+// was checked (undefined behaviour). Now it is refused like any other bad offset.
+TEST(ModelLoading, RefusesOffsetsBeyondAnyFile) {
+  const auto path = std::filesystem::path(GNNAV_SOURCE_DIR) / "tests/fixtures/models/fuzz_huge_offset.safetensors";
+  try {
+    RuntimeModel::load(path);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("byte "), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace gnnav::runtime
