@@ -46,31 +46,21 @@ gnnav_set_warnings(gnnav_runtime_tests)
 gtest_discover_tests(gnnav_runtime_tests DISCOVERY_TIMEOUT 60)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-add_test(NAME cli.graph
-  COMMAND ${Python3_EXECUTABLE} -m unittest -v test_graph_cli
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-set_tests_properties(cli.graph PROPERTIES
-  ENVIRONMENT "GNNAV_BIN=$<TARGET_FILE:gnnav>;GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA};GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-  TIMEOUT 600)
+# gnnav_cli_test(NAME MODULE TIMEOUT [EXTRA_ENV...]): a Python unittest module of tests/cli that
+# runs the real gnnav binary, with the environment every such test reads.
+function(gnnav_cli_test name module timeout)
+  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${module}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+  set(env "GNNAV_BIN=$<TARGET_FILE:gnnav>" "GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA}" "GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${ARGN})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT ${timeout})
+endfunction()
+gnnav_cli_test(cli.graph test_graph_cli 600)
 
-add_test(NAME cli.train
-  COMMAND ${Python3_EXECUTABLE} -m unittest -v test_train_cli
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-set_tests_properties(cli.train PROPERTIES
-  ENVIRONMENT "GNNAV_BIN=$<TARGET_FILE:gnnav>;GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA};GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR};GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv"
-  TIMEOUT 900)
+gnnav_cli_test(cli.train test_train_cli 900 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv")
 
-add_test(NAME cli.serve
-  COMMAND ${Python3_EXECUTABLE} -m unittest -v test_serve_cli
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-set_tests_properties(cli.serve PROPERTIES
-  ENVIRONMENT "GNNAV_BIN=$<TARGET_FILE:gnnav>;GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA};GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 300)
+gnnav_cli_test(cli.serve test_serve_cli 300)
 
-add_test(NAME cli.search
-  COMMAND ${Python3_EXECUTABLE} -m unittest -v test_search_cli
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-set_tests_properties(cli.search PROPERTIES
-  ENVIRONMENT "GNNAV_BIN=$<TARGET_FILE:gnnav>;GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA};GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 600)
+gnnav_cli_test(cli.search test_search_cli 600)
 
 # libFuzzer targets (the VG reader, the model loader), built with clang in its own tree and run for a fixed
 # budget (tests/fuzz/run_fuzzers.sh). Off when clang or its fuzzer runtime is missing.

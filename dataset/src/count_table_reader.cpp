@@ -7,6 +7,7 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
+#include "gnnav/common/text_lines.h"
 
 namespace gnnav::dataset {
 
@@ -34,21 +35,16 @@ std::string lower(std::string_view s) {
 
 CountTable parse_count_table(std::string_view text, const std::string& name) {
   CountTable t;
-  size_t pos = 0, line_no = 0;
+  size_t line_no = 0;
   size_t columns = 0;
   auto fail = [&](size_t column, const std::string& what) {
     throw Error(name + ": line " + std::to_string(line_no) + (column > 0 ? ", column " + std::to_string(column) : "") +
                 ": " + what);
   };
-  while (pos < text.size()) {
-    size_t eol = text.find('\n', pos);
-    if (eol == std::string_view::npos) eol = text.size();
-    std::string_view line = text.substr(pos, eol - pos);
-    pos = eol + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  for_each_line(text, [&](std::string_view line, size_t n) {
+    line_no = n;
     if (!simdjson::validate_utf8(line.data(), line.size())) fail(0, "invalid UTF-8");
-    if (line.find_first_not_of(" \t") == std::string_view::npos) continue;
+    if (line.find_first_not_of(" \t") == std::string_view::npos) return;
     auto cols = split_tabs(line);
     if (columns == 0) {
       if (cols.size() != 3 && cols.size() != 4)
@@ -59,7 +55,7 @@ CountTable parse_count_table(std::string_view text, const std::string& name) {
       columns = cols.size();
       t.has_predicate = columns == 4;
       for (auto c : cols) t.header.emplace_back(c);
-      continue;
+      return;
     }
     if (cols.size() != columns)
       fail(0, "expected " + std::to_string(columns) + " tab-separated columns like the header, found " + std::to_string(cols.size()));
@@ -82,7 +78,7 @@ CountTable parse_count_table(std::string_view text, const std::string& name) {
     row.count = value;
     t.total_count += value;
     t.rows.push_back(row);
-  }
+  });
   if (columns == 0) throw Error(name + ": line 1: empty file, expected a header line");
   if (t.rows.empty()) throw Error(name + ": line " + std::to_string(line_no) + ": no rows after the header");
   return t;

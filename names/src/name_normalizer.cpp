@@ -13,6 +13,7 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
+#include "gnnav/common/text_lines.h"
 
 namespace gnnav::names {
 
@@ -116,22 +117,15 @@ void AliasTable::add(std::string_view canonical, std::string_view alias, bool sp
 }
 
 void AliasTable::load_text(std::string_view text, const std::string& name, bool split_camel_case) {
-  size_t line_no = 0, pos = 0;
-  while (pos < text.size()) {
-    size_t eol = text.find('\n', pos);
-    if (eol == std::string_view::npos) eol = text.size();
-    std::string_view line = text.substr(pos, eol - pos);
-    pos = eol + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.empty() || line.front() == '#') continue;
+  for_each_line(text, [&](std::string_view line, size_t line_no) {
+    if (line.empty() || line.front() == '#') return;
     if (line.find('\t') != std::string_view::npos) {
       size_t tab = line.find('\t');
       std::string_view alias = line.substr(0, tab), canonical = line.substr(tab + 1);
       if (canonical.find('\t') != std::string_view::npos || clean_text(canonical, split_camel_case).empty())
         throw Error(name + ": line " + std::to_string(line_no) + ": expected \"alias<TAB>category\"");
       add(canonical, alias, split_camel_case);
-      continue;
+      return;
     }
     size_t comma = line.find(',');
     std::string_view canonical = line.substr(0, comma);
@@ -143,7 +137,7 @@ void AliasTable::load_text(std::string_view text, const std::string& name, bool 
           split_camel_case);
       comma = next;
     }
-  }
+  });
 }
 
 void AliasTable::load(const std::filesystem::path& path, bool split_camel_case) {
