@@ -34,9 +34,12 @@ namespace {
 
 using namespace gnnav;
 
-// A model of the default shape with random weights: the arithmetic is what a trained one does.
+// A model of the trainer's default shape (GloVe 100-d and a learned 64-d embedding, 8 heads x 8
+// -> 64, MLP 64) with random weights: the arithmetic is what a trained one does.
 std::string model_bytes(int vocabulary) {
-  models::ModelConfig c;  // GloVe 100-d, 8 heads x 8, -> 64, MLP 64
+  models::ModelConfig c;
+  c.features = models::ModelConfig::Features::kGloveAndLearned;
+  c.num_nodes = vocabulary;
   models::ModelFile m(c);
   Rng rng(1);
   for (float& v : m.params.values) v = 0.2f * (rng.uniform_float() - 0.5f);
@@ -66,37 +69,47 @@ runtime::SceneGraph scene_of(int objects, int stationary, Rng& rng) {
 void BM_ObserveThenNextArea(benchmark::State& state) {
   omp_set_num_threads(1);
   Rng rng(7);
-  const runtime::SceneGraph scene = scene_of(99, 50, rng);
+  // Sessions start from 95 known objects, 55 of them stationary, and run 10 queries each, so
+  // the scenes queried hold 96-105 objects (mean 100.5) and 46-55 candidates (mean 50.5).
+  const runtime::SceneGraph scene = scene_of(95, 55, rng);
+  constexpr int kQueriesPerSession = 10;
   std::vector<double> us;
+  us.reserve(1 << 16);
   long allocs = 0, queries = 0;
+  std::vector<runtime::Detection> seen = {runtime::Detection{"cup", 5, {1.f, 0.9f, 1.f}, false, -1}};
   runtime::SearchSession session(model(), scene, 3, {1 << 30, 0});
   for (auto _ : state) {
-    // Each query sees one more object (the 100th) and asks again; a fresh session every 40
-    // queries keeps candidates available.
-    if (session.visited().size() >= 40) {
+    if (session.visited().size() >= kQueriesPerSession) {
       state.PauseTiming();
-      session = runtime::SearchSession(model(), scene, 3, {1 << 30, 0});
+      session.restart(scene, 3);
       state.ResumeTiming();
     }
+    // One new object somewhere in the 8 m x 8 m room per query.
+    // (never the target, category 3: finding it would end the session and skip the prediction)
+    const auto c = static_cast<int32_t>(rng.below(149));
+    seen[0].category = c >= 3 ? c + 1 : c;
+    seen[0].position = {static_cast<float>(rng.uniform_double() * 8), 0.9f, static_cast<float>(rng.uniform_double() * 8)};
     const long a0 = g_allocations.load();
     const auto t0 = std::chrono::steady_clock::now();
-    session.observe({runtime::Detection{"cup", 5, {1.f, 0.9f, 1.f}, false, -1}});
+    session.observe(seen);
     auto area = session.next_area();
     benchmark::DoNotOptimize(area);
-    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-    allocs += g_allocations.load() - a0;
+    const auto t1 = std::chrono::steady_clock::now();
+    if (queries > 0) allocs += g_allocations.load() - a0;  // the very first query warms up
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     ++queries;
   }
   std::sort(us.begin(), us.end());
   state.counters["p50_us"] = us[us.size() / 2];
   state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
-  state.counters["allocs_per_query"] = static_cast<double>(allocs) / static_cast<double>(queries);
+  state.counters["allocs_per_query"] = static_cast<double>(allocs) / static_cast<double>(queries - 1);
 }
-BENCHMARK(BM_ObserveThenNextArea)->Unit(benchmark::kMicrosecond)->Iterations(2000);
+BENCHMARK(BM_ObserveThenNextArea)->Unit(benchmark::kMicrosecond)->Iterations(20000);
 
 void BM_ModelLoad(benchmark::State& state) {
   const auto path = std::filesystem::temp_directory_path() / "gnnav_bench_model.safetensors";
-  write_file_atomically(path, model_bytes(5000));  // a large vocabulary: 5,000 categories
+  // The default vocabulary size (150 categories, like VG150) and a large one (5,000).
+  write_file_atomically(path, model_bytes(static_cast<int>(state.range(0))));
   std::vector<double> ms;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -109,7 +122,7 @@ void BM_ModelLoad(benchmark::State& state) {
   state.counters["file_MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
   std::filesystem::remove(path);
 }
-BENCHMARK(BM_ModelLoad)->Unit(benchmark::kMillisecond)->Iterations(50);
+BENCHMARK(BM_ModelLoad)->Unit(benchmark::kMillisecond)->Iterations(50)->Arg(150)->Arg(5000);
 
 }  // namespace
 

@@ -11,7 +11,7 @@
 #include "gnnav/eval/thor_scene.h"
 #include "gnnav/runtime/grid_planner.h"
 #include "gnnav/runtime/label_mapper.h"
-#include "gnnav/runtime/map_io.h"
+#include "gnnav/runtime/search_picture.h"
 #include "gnnav/runtime/search_session.h"
 
 namespace gnnav::cli {
@@ -102,7 +102,9 @@ void run_search(const SearchArgs& a) {
   std::vector<std::string> areas;
   std::vector<double> area_probability;
   std::vector<bool> reported(scene.objects.size(), false);
+  std::vector<runtime::Ranked> first_ranking;
   while (auto area = session.next_area()) {
+    if (first_ranking.empty()) first_ranking = session.ranking();
     const auto& obj = session.scene().object(area->object);
     const int remaining = a.max_steps - session.steps();
     runtime::ViewpointOptions vo;
@@ -130,16 +132,26 @@ void run_search(const SearchArgs& a) {
     if (session.observe(ds)) break;
   }
   if (!a.png.empty()) {
-    std::vector<runtime::Cell> marked;
-    for (const auto& o : scene.objects)
-      if (o.type == a.target) marked.push_back(grid.world_to_cell(o.position.x(), o.position.z()));
-    for (int id : session.visited()) {
-      const auto& o = session.scene().object(id);
-      marked.push_back(grid.world_to_cell(o.position.x(), o.position.z()));
+    runtime::SearchPicture pic;
+    pic.path = path;
+    const auto& sg = session.scene();
+    pic.objects.resize(static_cast<size_t>(sg.size()));
+    for (int id = 0; id < sg.size(); ++id) {
+      const auto& o = sg.object(id);
+      pic.objects[static_cast<size_t>(id)].cell = grid.world_to_cell(o.position.x(), o.position.z());
+      pic.objects[static_cast<size_t>(id)].label = o.label;
     }
-    runtime::GridPictureOptions po;
-    po.pixels_per_cell = 16;  // a 0.25 m THOR cell as 16 px: a kitchen is a few hundred pixels wide
-    runtime::write_grid_png(a.png, grid, path, marked, po);
+    for (size_t r = 0; r < first_ranking.size(); ++r) {
+      auto& po = pic.objects[static_cast<size_t>(first_ranking[r].object)];
+      po.probability = first_ranking[r].probability;
+      po.rank = static_cast<int>(r) + 1;
+    }
+    for (size_t v = 0; v < session.visited().size(); ++v) pic.objects[static_cast<size_t>(session.visited()[v])].visit = static_cast<int>(v) + 1;
+    for (const auto& o : scene.objects)
+      if (o.type == a.target) pic.targets.push_back(grid.world_to_cell(o.position.x(), o.position.z()));
+    pic.title = scene.name + ": " + a.target + (session.found() ? " found" : " not found") + " after " +
+                std::to_string(session.steps()) + " steps, " + std::to_string(areas.size()) + " areas";
+    runtime::write_search_png(a.png, grid, pic);
   }
   if (a.json) {
     JsonWriter j(0);
@@ -173,7 +185,7 @@ void add_search_command(CLI::App& app) {
   cmd->add_option("--max-steps", a->max_steps, "Budget of primitive actions")->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of the start pose")->capture_default_str();
   cmd->add_option("--detect-range", a->detect_range, "Ideal detector range in metres")->capture_default_str();
-  cmd->add_option("--png", a->png, "Draw the grid, the path, the visited areas and the target (PNG)");
+  cmd->add_option("--png", a->png, "Draw the grid, the known objects, the ranked candidates, the path, the visited areas and the target (PNG)");
   cmd->add_flag("--json", a->json, "Print one JSON object: found, steps, areas");
   cmd->callback([a] { run_search(*a); });
 }

@@ -13,3 +13,8 @@ gnnav_library(gnnav_models models
   src/safetensors.cpp
   src/word_vectors.cpp)
 target_link_libraries(gnnav_models PUBLIC gnnav::common Eigen3::Eigen OpenMP::OpenMP_CXX)
+# One Eigen memory layout for the library and everything that includes its headers. Eigen
+# aligns to what the compiler's target allows (64 bytes with -march=native's AVX-512, 16
+# without), and a matrix allocated inside the library but freed by a consumer built for
+# another target corrupts the heap. Fixing the alignment makes the ABI the same on any CPU.
+target_compile_definitions(gnnav_models PUBLIC EIGEN_MAX_ALIGN_BYTES=64)

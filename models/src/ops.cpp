@@ -5,6 +5,37 @@
 #include <limits>
 
 namespace gnnav::models {
+namespace {
+
+// body(i) for every row i in [0, n): on the OpenMP team when there are many rows, inline
+// otherwise. A region with if(false) still goes through libgomp and cost the robot's query a
+// tenth of its time. Each row is written by one thread, so results do not depend on it.
+template <class Body>
+inline void for_rows(Eigen::Index n, Body&& body) {
+  if (n > kParallelRows) {
+#pragma omp parallel for schedule(dynamic, 64)
+    for (Eigen::Index i = 0; i < n; ++i) body(i);
+  } else {
+    for (Eigen::Index i = 0; i < n; ++i) body(i);
+  }
+}
+
+// A contiguous run of a row, for Eigen's vectorised reductions (a plain loop summing in
+// order cannot be vectorised without -ffast-math).
+template <class T>
+using RowMap = Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>>;
+
+// o[h*F + c] += a[h] * x[h*F + c] for every head h: one head's features are contiguous.
+// Eigen maps, because they promise no aliasing (a plain loop gets a runtime alias check per
+// head); F = 8, the first layer's shape, is a fixed-size map: one vector FMA per head.
+template <int kF, class T>
+inline void add_weighted_heads(T* o, const T* x, const T* a, Eigen::Index heads, Eigen::Index f) {
+  using Out = Eigen::Map<Eigen::Array<T, kF, 1>>;
+  using In = Eigen::Map<const Eigen::Array<T, kF, 1>>;
+  for (Eigen::Index h = 0; h < heads; ++h) Out(o + h * f, f) += a[h] * In(x + h * f, f);
+}
+
+}  // namespace
 
 template <class T>
 void linear_forward(Matrix<T>& out, const Matrix<T>& in, const Matrix<T>& W) {
@@ -21,17 +52,27 @@ template <class T>
 void attention_scores_forward(Matrix<T>& s, const Matrix<T>& h, const Matrix<T>& a) {
   const Eigen::Index n = h.rows(), heads = a.rows(), f = a.cols();
   s.resize(n, heads);
-#pragma omp parallel for schedule(static) if(n > kParallelRows)
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index k = 0; k < heads; ++k) s(i, k) = h.row(i).segment(k * f, f).dot(a.row(k));
+  for_rows(n, [&](Eigen::Index i) {
+    const T* hi = h.data() + i * h.cols();
+    if (f == 8) {  // the first layer's shape: fixed-size dots
+      using Fixed = Eigen::Map<const Eigen::Matrix<T, 1, 8>>;
+      for (Eigen::Index k = 0; k < heads; ++k) s(i, k) = Fixed(hi + k * 8).dot(Fixed(a.data() + k * 8));
+    } else {
+      for (Eigen::Index k = 0; k < heads; ++k) s(i, k) = RowMap<T>(hi + k * f, f).dot(RowMap<T>(a.data() + k * f, f));
+    }
+  });
 }
 
 template <class T>
 void edge_scores_forward(Matrix<T>& e, const Matrix<T>& s_src, const Matrix<T>& s_dst, const MessageGraph& g) {
-  const Eigen::Index m = g.num_edges();
-  e.resize(m, s_src.cols());
-#pragma omp parallel for schedule(static) if(m > kParallelRows)
-  for (Eigen::Index k = 0; k < m; ++k) e.row(k) = s_src.row(g.src[k]) + s_dst.row(g.dst[k]);
+  const Eigen::Index m = g.num_edges(), heads = s_src.cols();
+  e.resize(m, heads);
+  for_rows(m, [&](Eigen::Index k) {
+    const T* a = s_src.data() + static_cast<Eigen::Index>(g.src[k]) * heads;
+    const T* b = s_dst.data() + static_cast<Eigen::Index>(g.dst[k]) * heads;
+    T* o = e.data() + k * heads;
+    for (Eigen::Index h = 0; h < heads; ++h) o[h] = a[h] + b[h];
+  });
 }
 
 template <class T>
@@ -39,34 +80,84 @@ void leaky_relu_forward(Matrix<T>& out, const Matrix<T>& in, T slope) {
   out = in.unaryExpr([slope](T x) { return x > T(0) ? x : slope * x; });
 }
 
-template <class T>
-void edge_softmax_forward(Matrix<T>& alpha, const Matrix<T>& e, const MessageGraph& g) {
-  const Eigen::Index heads = e.cols();
-  alpha.resize(e.rows(), heads);
-#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
-  for (int32_t i = 0; i < g.num_nodes; ++i) {
-    const int32_t b = g.dst_begin[i], end = g.dst_begin[i + 1];
-    if (b == end) continue;
-    for (Eigen::Index h = 0; h < heads; ++h) {
-      T mx = -std::numeric_limits<T>::infinity();
-      for (int32_t k = b; k < end; ++k) mx = std::max(mx, e(k, h));
-      T sum = 0;
-      for (int32_t k = b; k < end; ++k) sum += (alpha(k, h) = std::exp(e(k, h) - mx));
-      const T inv = T(1) / sum;
-      for (int32_t k = b; k < end; ++k) alpha(k, h) *= inv;
-    }
+// The softmax of one destination's incoming edges, rows [first, last) of width `heads`, after
+// exp: normalise each column. kH > 0 fixes the width at compile time (the default layers have
+// 8 and 1 heads) so the per-head loops unroll; kH = 0 walks any width in chunks of 16.
+template <int kH, class T>
+inline void subtract_column_max(T* first, T* last, Eigen::Index heads) {
+  constexpr Eigen::Index kChunk = kH > 0 ? kH : 16;
+  for (Eigen::Index h0 = 0; h0 < heads; h0 += kChunk) {
+    const Eigen::Index n = kH > 0 ? kH : std::min(kChunk, heads - h0);
+    T mx[kChunk];
+    for (Eigen::Index j = 0; j < n; ++j) mx[j] = -std::numeric_limits<T>::infinity();
+    for (T* r = first + h0; r < last; r += heads)
+      for (Eigen::Index j = 0; j < n; ++j) mx[j] = std::max(mx[j], r[j]);
+    for (T* r = first + h0; r < last; r += heads)
+      for (Eigen::Index j = 0; j < n; ++j) r[j] -= mx[j];
+  }
+}
+template <int kH, class T>
+inline void normalise_columns(T* first, T* last, Eigen::Index heads) {
+  constexpr Eigen::Index kChunk = kH > 0 ? kH : 16;
+  for (Eigen::Index h0 = 0; h0 < heads; h0 += kChunk) {
+    const Eigen::Index n = kH > 0 ? kH : std::min(kChunk, heads - h0);
+    T sum[kChunk];
+    for (Eigen::Index j = 0; j < n; ++j) sum[j] = T(0);
+    for (T* r = first + h0; r < last; r += heads)
+      for (Eigen::Index j = 0; j < n; ++j) sum[j] += r[j];
+    for (Eigen::Index j = 0; j < n; ++j) sum[j] = T(1) / sum[j];
+    for (T* r = first + h0; r < last; r += heads)
+      for (Eigen::Index j = 0; j < n; ++j) r[j] *= sum[j];
   }
 }
 
 template <class T>
+void edge_softmax_forward(Matrix<T>& alpha, const Matrix<T>& e, const MessageGraph& g) {
+  const Eigen::Index heads = e.cols();
+  alpha = e;
+  // Subtract each destination's maximum per head, exponentiate the whole matrix in one
+  // contiguous pass (Eigen vectorises exp there, not inside per-node loops), then normalise.
+  // A node's incoming edges are consecutive rows, so every access is contiguous.
+  T* data = alpha.data();
+  auto rows_of = [&](Eigen::Index i, T*& first, T*& last) {
+    first = data + static_cast<Eigen::Index>(g.dst_begin[i]) * heads;
+    last = data + static_cast<Eigen::Index>(g.dst_begin[i + 1]) * heads;
+  };
+  for_rows(g.num_nodes, [&](Eigen::Index i) {
+    T *first, *last;
+    rows_of(i, first, last);
+    if (heads == 1) subtract_column_max<1>(first, last, heads);
+    else if (heads == 8) subtract_column_max<8>(first, last, heads);
+    else subtract_column_max<0>(first, last, heads);
+  });
+  alpha = alpha.array().exp().matrix();
+  for_rows(g.num_nodes, [&](Eigen::Index i) {
+    T *first, *last;
+    rows_of(i, first, last);
+    if (heads == 1) normalise_columns<1>(first, last, heads);
+    else if (heads == 8) normalise_columns<8>(first, last, heads);
+    else normalise_columns<0>(first, last, heads);
+  });
+}
+
+template <class T>
 void aggregate_forward(Matrix<T>& out, const Matrix<T>& alpha, const Matrix<T>& x, const MessageGraph& g) {
-  const Eigen::Index heads = alpha.cols(), f = x.cols() / heads;
-  out.setZero(g.num_nodes, x.cols());
-#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
-  for (int32_t i = 0; i < g.num_nodes; ++i)
-    for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k)
-      for (Eigen::Index h = 0; h < heads; ++h)
-        out.row(i).segment(h * f, f) += alpha(k, h) * x.row(g.src[k]).segment(h * f, f);
+  const Eigen::Index heads = alpha.cols(), f = x.cols() / heads, cols = x.cols();
+  out.setZero(g.num_nodes, cols);
+  // Plain pointer loops: the inner loop over one head's F features is contiguous in both rows
+  // and the compiler vectorises it; Eigen's dynamic segments cost more than the arithmetic
+  // at the robot's sizes (F = 8).
+  for_rows(g.num_nodes, [&](Eigen::Index i) {
+    T* o = out.data() + i * cols;
+    for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k) {
+      const T* xs = x.data() + static_cast<Eigen::Index>(g.src[k]) * cols;
+      const T* a = alpha.data() + static_cast<Eigen::Index>(k) * heads;
+      if (f == 8)
+        add_weighted_heads<8>(o, xs, a, heads, f);
+      else
+        add_weighted_heads<Eigen::Dynamic>(o, xs, a, heads, f);
+    }
+  });
 }
 
 template <class T>
@@ -79,7 +170,11 @@ void head_mean_forward(Matrix<T>& out, const Matrix<T>& in, int heads) {
 
 template <class T>
 void elu_forward(Matrix<T>& out, const Matrix<T>& in) {
-  out = in.unaryExpr([](T x) { return x > T(0) ? x : std::expm1(x); });
+  // exp(x) - 1 through Eigen's vectorised exp rather than std::expm1 per element (Eigen has
+  // no packet expm1 for float here): the scalar call was a tenth of the robot's query time,
+  // and for x <= 0 the absolute error of exp(x) - 1 stays below one float ulp of 1.
+  // Written as max(x, 0) + exp(min(x, 0)) - 1 because Eigen's select() is not vectorised.
+  out = in.cwiseMax(T(0)) + (in.array().min(T(0)).exp() - T(1)).matrix();
 }
 
 template <class T>
@@ -101,16 +196,19 @@ void concat_columns_forward(Matrix<T>& out, const Matrix<T>& a, const Matrix<T>&
 template <class T>
 void gather_rows_forward(Matrix<T>& out, const Matrix<T>& x, const std::vector<int32_t>& idx) {
   out.resize(static_cast<Eigen::Index>(idx.size()), x.cols());
-#pragma omp parallel for schedule(static) if(static_cast<Eigen::Index>(idx.size()) > kParallelRows)
-  for (Eigen::Index b = 0; b < static_cast<Eigen::Index>(idx.size()); ++b) out.row(b) = x.row(idx[b]);
+  for_rows(static_cast<Eigen::Index>(idx.size()), [&](Eigen::Index b) { out.row(b) = x.row(idx[b]); });
 }
 
 template <class T>
 void gather_hadamard_forward(Matrix<T>& out, const Matrix<T>& x, const std::vector<std::array<int32_t, 2>>& pairs) {
   out.resize(static_cast<Eigen::Index>(pairs.size()), x.cols());
-#pragma omp parallel for schedule(static) if(static_cast<Eigen::Index>(pairs.size()) > kParallelRows)
-  for (Eigen::Index b = 0; b < static_cast<Eigen::Index>(pairs.size()); ++b)
-    out.row(b) = x.row(pairs[b][0]).cwiseProduct(x.row(pairs[b][1]));
+  const Eigen::Index f = x.cols();
+  for_rows(static_cast<Eigen::Index>(pairs.size()), [&](Eigen::Index b) {
+    const T* u = x.data() + static_cast<Eigen::Index>(pairs[b][0]) * f;
+    const T* v = x.data() + static_cast<Eigen::Index>(pairs[b][1]) * f;
+    T* o = out.data() + b * f;
+    for (Eigen::Index c = 0; c < f; ++c) o[c] = u[c] * v[c];
+  });
 }
 
 template <class T>

@@ -9,13 +9,13 @@ gnnav_library(gnnav_runtime_maps_core runtime_planning src/occupancy_grid.cpp sr
 target_link_libraries(gnnav_runtime_maps_core PUBLIC gnnav::runtime)
 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-gnnav_library(gnnav_runtime_maps runtime_maps src/map_io.cpp)
+gnnav_library(gnnav_runtime_maps runtime_maps src/map_io.cpp src/search_picture.cpp)
 target_link_libraries(gnnav_runtime_maps PUBLIC gnnav::runtime_planning PRIVATE ${OpenCV_LIBS})
 
 if(GNNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  add_executable(gnnav_runtime_maps_tests tests/grid_planner_test.cpp tests/map_io_test.cpp)
+  add_executable(gnnav_runtime_maps_tests tests/grid_planner_test.cpp tests/map_io_test.cpp tests/search_picture_test.cpp)
   # The map_io test writes its PGM with OpenCV, so it links OpenCV itself.
   target_link_libraries(gnnav_runtime_maps_tests PRIVATE gnnav_test_support
     gnnav_runtime_maps_core gnnav_runtime_maps ${OpenCV_LIBS} GTest::gtest_main)

@@ -3,75 +3,140 @@
 #include <algorithm>
 
 #include "gnnav/common/error.h"
-#include "gnnav/models/gat_model.h"
 
 namespace gnnav::runtime {
+namespace {
 
-std::vector<Ranked> LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates) const {
+// Capacities grow by a quarter beyond what is needed, in steps of 16, and never shrink: a
+// scene that grows by one object per query crosses a capacity only now and then.
+int32_t grown(int32_t capacity, int32_t needed) {
+  if (needed <= capacity) return capacity;
+  return (needed + needed / 4 + 15) / 16 * 16;
+}
+
+}  // namespace
+
+void Explanation::offer(Neighbour n) {
+  if (count == kMax && n.weight <= items[kMax - 1].weight) return;
+  int i = count < kMax ? count++ : kMax - 1;
+  for (; i > 0 && items[static_cast<size_t>(i - 1)].weight < n.weight; --i) items[static_cast<size_t>(i)] = items[static_cast<size_t>(i - 1)];
+  items[static_cast<size_t>(i)] = n;
+}
+
+LinkPredictor::LinkPredictor(const RuntimeModel& model) : model_(&model) {
+  const auto& file = model.file();
+  const auto& config = file.params.config;
+  params_ = models::bind_parameters(ctx_, file.params);
+  // Every category's node features (GloVe rows, learned rows, or both: both are indexed by
+  // category), projected by the first layer once.
+  const int glove = config.uses_glove() ? ctx_.constant(file.node_features) : -1;
+  projection_ = ctx_.linear(models::node_features(ctx_, config, params_, glove), params_.lin[0]);
+  mark_ = ctx_.mark();
+}
+
+std::vector<Ranked> LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates) {
+  std::vector<Ranked> out;
+  rank(scene, target, candidates, out);
+  return out;
+}
+
+void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates, std::vector<Ranked>& out) {
   const auto& file = model_->file();
   const auto& config = file.params.config;
   const int32_t vocab = static_cast<int32_t>(file.vocabulary.size());
   if (target < 0 || target >= vocab) throw Error("link predictor: the target is not a category of the model");
-  // Graph nodes: the scene objects that map to a category, then the target.
-  std::vector<int> node_of(static_cast<size_t>(scene.size()), -1);
-  std::vector<int32_t> categories;
-  std::vector<int> object_of;
-  for (int id = 0; id < scene.size(); ++id) {
-    if (scene.object(id).category < 0) continue;
-    if (scene.object(id).category >= vocab) throw Error("link predictor: object '" + scene.object(id).label + "' has a category outside the model");
-    node_of[static_cast<size_t>(id)] = static_cast<int>(categories.size());
-    categories.push_back(scene.object(id).category);
-    object_of.push_back(id);
-  }
-  const int target_node = static_cast<int>(categories.size());
-  categories.push_back(target);
-  std::vector<std::array<uint32_t, 2>> edges;
-  for (const auto& [a, b] : scene.edges())
-    if (node_of[static_cast<size_t>(a)] >= 0 && node_of[static_cast<size_t>(b)] >= 0)
-      edges.push_back({static_cast<uint32_t>(node_of[static_cast<size_t>(a)]), static_cast<uint32_t>(node_of[static_cast<size_t>(b)])});
-  const auto mg = models::MessageGraph::from_undirected(static_cast<int32_t>(categories.size()), edges, config.self_loops);
-
-  models::PlainContext<float> ctx;
-  ctx.keep_attention = true;
-  auto pv = models::bind_parameters(ctx, file.params);
-  models::Matrix<float> glove;
-  if (config.uses_glove()) {
-    glove.resize(static_cast<Eigen::Index>(categories.size()), file.node_features.cols());
-    for (size_t i = 0; i < categories.size(); ++i) glove.row(static_cast<Eigen::Index>(i)) = file.node_features.row(categories[i]);
-  }
-  if (config.uses_learned()) {
-    // The embedding is indexed by node; here the nodes are scene objects, so gather the rows.
-    models::Matrix<float> e(static_cast<Eigen::Index>(categories.size()), pv.embedding.cols());
-    for (size_t i = 0; i < categories.size(); ++i) e.row(static_cast<Eigen::Index>(i)) = pv.embedding.row(categories[i]);
-    pv.embedding = std::move(e);
-  }
-  const auto x = models::node_features(ctx, config, pv, glove);
-  const auto h = models::encode(ctx, config, pv, x, mg);
-  std::vector<std::array<int32_t, 2>> pairs;
-  std::vector<int> scored;
-  for (int c : candidates) {
+  for (int c : candidates)
     if (c < 0 || c >= scene.size()) throw Error("link predictor: candidate " + std::to_string(c) + " is not in the scene");
-    if (node_of[static_cast<size_t>(c)] < 0) continue;
-    pairs.push_back({target_node, node_of[static_cast<size_t>(c)]});
-    scored.push_back(c);
+
+  // Graph nodes: the scene objects that map to a category, then the target, then padding.
+  node_of_.assign(static_cast<size_t>(scene.size()), -1);
+  categories_.clear();
+  object_of_.clear();
+  for (int id = 0; id < scene.size(); ++id) {
+    const int32_t c = scene.object(id).category;
+    if (c < 0) continue;
+    if (c >= vocab) throw Error("link predictor: object '" + scene.object(id).label + "' has a category outside the model");
+    node_of_[static_cast<size_t>(id)] = static_cast<int>(categories_.size());
+    categories_.push_back(c);
+    object_of_.push_back(id);
   }
-  const auto z = models::score_pairs(ctx, config, pv, h, pairs);
-  const models::Matrix<float>& alpha = ctx.attention.back();
-  std::vector<Ranked> out;
-  for (size_t i = 0; i < scored.size(); ++i) {
+  const int32_t target_node = static_cast<int32_t>(categories_.size());
+  categories_.push_back(target);
+  const int32_t real_nodes = target_node + 1;
+  node_capacity_ = grown(node_capacity_, real_nodes + 1);  // at least one padding node
+  const int32_t dump = node_capacity_ - 1;                 // absorbs the padding edges
+
+  // The nodes whose last-layer embedding is read: the scored candidates and the target.
+  read_.assign(static_cast<size_t>(node_capacity_), 0);
+  read_[static_cast<size_t>(target_node)] = 1;
+  pairs_.clear();
+  scored_.clear();
+  for (int c : candidates) {
+    const int node = node_of_[static_cast<size_t>(c)];
+    if (node < 0) continue;
+    pairs_.push_back({target_node, node});
+    scored_.push_back(c);
+    read_[static_cast<size_t>(node)] = 1;
+  }
+  pair_capacity_ = grown(pair_capacity_, static_cast<int32_t>(pairs_.size()));
+  while (static_cast<int32_t>(pairs_.size()) < pair_capacity_) pairs_.push_back({target_node, target_node});
+
+  // Message edges (dst, src): both directions of each join and self loops; the last layer's
+  // are those into read nodes. Each list is padded with self loops of the dump node up to its
+  // capacity (they reach no real node).
+  directed_.clear();
+  directed_last_.clear();
+  auto add = [&](int32_t dst, int32_t src) {
+    directed_.push_back({dst, src});
+    if (read_[static_cast<size_t>(dst)]) directed_last_.push_back({dst, src});
+  };
+  for (const auto& [a, b] : scene.edges()) {
+    const int na = node_of_[static_cast<size_t>(a)], nb = node_of_[static_cast<size_t>(b)];
+    if (na < 0 || nb < 0) continue;
+    add(na, nb);
+    add(nb, na);
+  }
+  if (config.self_loops)  // padding nodes need none: with no incoming edges they output the bias only
+    for (int32_t i = 0; i < real_nodes; ++i) add(i, i);
+  auto pad = [dump](std::vector<std::array<int32_t, 2>>& edges, int32_t& capacity) {
+    capacity = grown(capacity, static_cast<int32_t>(edges.size()) + 1);
+    while (static_cast<int32_t>(edges.size()) < capacity) edges.push_back({dump, dump});
+  };
+  pad(directed_, edge_capacity_);
+  pad(directed_last_, last_edge_capacity_);
+  graph_.assign(node_capacity_, directed_);
+  graph_last_.assign(node_capacity_, directed_last_);
+
+  // Z0: each node's category row of the projection; padding rows are zero.
+  ctx_.rewind(mark_);
+  const int proj_cols = static_cast<int>(ctx_.value(projection_).cols());
+  const int z0 = ctx_.scratch(node_capacity_, proj_cols);
+  {
+    models::Matrix<float>& z = ctx_.mutable_value(z0);
+    const models::Matrix<float>& table = ctx_.value(projection_);
+    for (int32_t i = 0; i < real_nodes; ++i) z.row(i) = table.row(categories_[static_cast<size_t>(i)]);
+    z.bottomRows(node_capacity_ - real_nodes).setZero();
+  }
+  const int h = models::encode_projected(ctx_, config, params_, z0, graph_, &graph_last_);
+  const models::Matrix<float>& logits = ctx_.value(models::score_pairs(ctx_, config, params_, h, pairs_));
+  const models::Matrix<float>& alpha = ctx_.value(ctx_.attention(config.layers.size() - 1));
+
+  out.clear();
+  for (size_t i = 0; i < scored_.size(); ++i) {
     Ranked r;
-    r.object = scored[i];
-    r.logit = z(static_cast<Eigen::Index>(i), 0);
+    r.object = scored_[i];
+    r.logit = logits(static_cast<Eigen::Index>(i), 0);
     r.probability = file.calibration.probability(r.logit);
-    const int node = node_of[static_cast<size_t>(scored[i])];
-    for (int32_t k = mg.dst_begin[node]; k < mg.dst_begin[node + 1]; ++k)
-      if (mg.src[k] != node) r.because.emplace_back(object_of[static_cast<size_t>(mg.src[k])], alpha.row(k).mean());
-    std::sort(r.because.begin(), r.because.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-    if (r.because.size() > 3) r.because.resize(3);
-    out.push_back(std::move(r));
+    const int node = node_of_[static_cast<size_t>(r.object)];
+    for (int32_t k = graph_last_.dst_begin[node]; k < graph_last_.dst_begin[node + 1]; ++k)
+      if (graph_last_.src[k] != node) r.because.offer({object_of_[static_cast<size_t>(graph_last_.src[k])], alpha.row(k).mean()});
+    out.push_back(r);
   }
-  std::stable_sort(out.begin(), out.end(), [](const Ranked& a, const Ranked& b) { return a.probability > b.probability; });
-  return out;
+  // std::sort, not stable_sort: the latter takes a heap buffer. The id tie-break makes the
+  // order total, so it is deterministic all the same.
+  std::sort(out.begin(), out.end(), [](const Ranked& a, const Ranked& b) {
+    return a.probability != b.probability ? a.probability > b.probability : a.object < b.object;
+  });
 }
 
 }  // namespace gnnav::runtime

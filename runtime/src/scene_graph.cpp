@@ -1,5 +1,7 @@
 #include "gnnav/runtime/scene_graph.h"
 
+#include <algorithm>
+
 #include "gnnav/common/error.h"
 
 namespace gnnav::runtime {
@@ -15,6 +17,11 @@ int SceneGraph::add(SceneObject object) {
   }
   objects_.push_back(std::move(object));
   return id;
+}
+
+void SceneGraph::reserve(int objects, int edges) {
+  objects_.reserve(static_cast<size_t>(std::max(objects, 0)));
+  edges_.reserve(static_cast<size_t>(std::max(edges, 0)));
 }
 
 }  // namespace gnnav::runtime

@@ -9,6 +9,31 @@ SearchSession::SearchSession(const RuntimeModel& model, SceneGraph scene, int32_
   if (target < 0 || target >= static_cast<int32_t>(model.vocabulary().size()))
     throw Error("search session: the target is not a category of the model");
   searched_.assign(static_cast<size_t>(scene_.size()), false);
+  reserve_ahead();
+}
+
+void SearchSession::restart(SceneGraph scene, int32_t target) {
+  if (target < 0 || target >= static_cast<int32_t>(predictor_.model().vocabulary().size()))
+    throw Error("search session: the target is not a category of the model");
+  scene_ = std::move(scene);
+  target_ = target;
+  searched_.assign(static_cast<size_t>(scene_.size()), false);
+  visited_.clear();
+  ranking_.clear();
+  found_ = false;
+  stale_ = true;
+  steps_ = 0;
+  reserve_ahead();
+}
+
+void SearchSession::reserve_ahead() {
+  // Room for a long search's detections, so observe() does not reallocate.
+  const int room = scene_.size() + 256;
+  scene_.reserve(room, static_cast<int>(scene_.edges().size()) + 16 * 256);
+  searched_.reserve(static_cast<size_t>(room));
+  candidates_.reserve(static_cast<size_t>(room));
+  ranking_.reserve(static_cast<size_t>(room));
+  visited_.reserve(static_cast<size_t>(room));
 }
 
 bool SearchSession::done() const {
@@ -18,10 +43,10 @@ bool SearchSession::done() const {
 }
 
 void SearchSession::predict() {
-  std::vector<int> candidates;
+  candidates_.clear();
   for (int id = 0; id < scene_.size(); ++id)
-    if (scene_.object(id).stationary && !searched_[static_cast<size_t>(id)]) candidates.push_back(id);
-  ranking_ = predictor_.rank(scene_, target_, candidates);
+    if (scene_.object(id).stationary && !searched_[static_cast<size_t>(id)]) candidates_.push_back(id);
+  predictor_.rank(scene_, target_, candidates_, ranking_);
   stale_ = false;
 }
 

@@ -141,6 +141,61 @@ TEST(LinkPredictor, RanksTheRightFurnitureFirst) {
   EXPECT_THROW(p.rank(s, 999, {0}), Error);
 }
 
+TEST(LinkPredictor, PaddedQueriesEqualThePlainForwardPass) {
+  // The predictor pads its graph, gathers the cached first-layer projection and restricts the
+  // last layer to scored nodes. Its logits must be those of models::encode on the plain scene
+  // graph, query after query as the scene grows (and crosses capacities).
+  const auto& file = model().file();
+  const auto& config = file.params.config;
+  Rng rng(5);
+  SceneGraph s;
+  LinkPredictor p(model());
+  const int32_t vocab = static_cast<int32_t>(file.vocabulary.size());
+  for (int step = 0; step < 60; ++step) {
+    SceneObject o;
+    o.label = "o" + std::to_string(step);
+    o.category = step % 7 == 3 ? -1 : static_cast<int32_t>(rng.below(static_cast<uint64_t>(vocab)));
+    o.position = {static_cast<float>(rng.uniform_double() * 4), 0.5f, static_cast<float>(rng.uniform_double() * 4)};
+    o.stationary = step % 2 == 0;
+    s.add(o);
+    std::vector<int> candidates;
+    for (int id = 0; id < s.size(); ++id)
+      if (s.object(id).stationary) candidates.push_back(id);
+    const int32_t target = static_cast<int32_t>(rng.below(static_cast<uint64_t>(vocab)));
+    const auto ranked = p.rank(s, target, candidates);
+
+    // The reference: nodes are the mapped objects, then the target; no padding, no cache.
+    std::vector<int> node_of(static_cast<size_t>(s.size()), -1);
+    std::vector<int32_t> cats;
+    for (int id = 0; id < s.size(); ++id)
+      if (s.object(id).category >= 0) {
+        node_of[static_cast<size_t>(id)] = static_cast<int>(cats.size());
+        cats.push_back(s.object(id).category);
+      }
+    const int target_node = static_cast<int>(cats.size());
+    cats.push_back(target);
+    std::vector<std::array<uint32_t, 2>> edges;
+    for (const auto& [a, b] : s.edges())
+      if (node_of[static_cast<size_t>(a)] >= 0 && node_of[static_cast<size_t>(b)] >= 0)
+        edges.push_back({static_cast<uint32_t>(node_of[static_cast<size_t>(a)]), static_cast<uint32_t>(node_of[static_cast<size_t>(b)])});
+    const auto mg = models::MessageGraph::from_undirected(static_cast<int32_t>(cats.size()), edges, config.self_loops);
+    models::Matrix<float> x(static_cast<Eigen::Index>(cats.size()), config.input_dim());
+    models::PlainContext<float> ctx;
+    auto pv = models::bind_parameters(ctx, file.params);
+    const int glove_cols = config.uses_glove() ? static_cast<int>(file.node_features.cols()) : 0;
+    for (size_t i = 0; i < cats.size(); ++i) {
+      if (config.uses_glove()) x.row(static_cast<Eigen::Index>(i)).head(glove_cols) = file.node_features.row(cats[i]);
+      if (config.uses_learned())
+        x.row(static_cast<Eigen::Index>(i)).tail(config.learned_dim) = file.params.tensor("embedding").row(cats[i]);
+    }
+    std::vector<std::array<int32_t, 2>> pairs;
+    for (const auto& r : ranked) pairs.push_back({target_node, node_of[static_cast<size_t>(r.object)]});
+    const auto& z = ctx.value(models::score_pairs(ctx, config, pv, models::encode(ctx, config, pv, ctx.constant(x), mg), pairs));
+    for (size_t i = 0; i < ranked.size(); ++i)
+      ASSERT_NEAR(ranked[i].logit, z(static_cast<Eigen::Index>(i), 0), 1e-4) << "step " << step << " candidate " << i;
+  }
+}
+
 TEST(SearchSession, VisitsTheBestAreaFirstAndStopsWhenFound) {
   SearchSession session(model(), room(), cat("knife"));
   auto first = session.next_area();

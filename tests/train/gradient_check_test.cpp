@@ -234,7 +234,7 @@ TEST(GradientCheck, PlainContextMatchesTheTape) {
   static const std::vector<std::array<int32_t, 2>> pairs = {{0, 1}, {2, 5}, {3, 4}};
   models::PlainContext<float> plain;
   auto pv = models::bind_parameters(plain, p);
-  const Matrix<float> a = models::score_pairs(plain, c, pv, models::encode(plain, c, pv, x, graph()), pairs);
+  const Matrix<float> a = plain.value(models::score_pairs(plain, c, pv, models::encode(plain, c, pv, plain.constant(x), graph()), pairs));
   Tape<float> tape;
   auto tv = models::bind_parameters(tape, p);
   const auto h = models::encode(tape, c, tv, tape.constant(x), graph());

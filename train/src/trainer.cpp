@@ -59,8 +59,8 @@ std::vector<double> logits_with(const models::ModelParameters& params, const mod
                                 const models::MessageGraph& mg, const Pairs& pairs) {
   models::PlainContext<float> ctx;
   const auto pv = models::bind_parameters(ctx, params);
-  const auto x = models::node_features(ctx, params.config, pv, glove);
-  const auto z = models::score_pairs(ctx, params.config, pv, models::encode(ctx, params.config, pv, x, mg), pairs);
+  const auto x = models::node_features(ctx, params.config, pv, ctx.constant(glove));
+  const auto& z = ctx.value(models::score_pairs(ctx, params.config, pv, models::encode(ctx, params.config, pv, x, mg), pairs));
   std::vector<double> out(static_cast<size_t>(z.rows()));
   for (Eigen::Index i = 0; i < z.rows(); ++i) out[static_cast<size_t>(i)] = z(i, 0);
   return out;

@@ -59,26 +59,45 @@ typename Ctx::Var node_features(Ctx& ctx, const ModelConfig& c, const ParameterV
   return glove;
 }
 
-// H[N, out] = GAT encoder of X[N, in] over g. Per layer: dropout(x) -> x W -> attention scores
-// of sources and destinations -> per-edge sum -> LeakyReLU -> edge softmax -> dropout ->
-// aggregate -> head mean (if not concatenated) -> bias -> ELU (if set).
+// One GAT layer from its projection z = dropout(h) W_l onward: attention scores of sources
+// and destinations -> per-edge sum -> LeakyReLU -> edge softmax -> dropout -> aggregate ->
+// head mean (if not concatenated) -> bias -> ELU (if set).
+template <class Ctx>
+typename Ctx::Var gat_layer(Ctx& ctx, const ModelConfig& c, const ParameterVars<typename Ctx::Var>& p, size_t l,
+                            typename Ctx::Var z, const MessageGraph& g) {
+  const GatLayerConfig& layer = c.layers[l];
+  auto s_src = ctx.attention_scores(z, p.att_src[l]);
+  auto s_dst = ctx.attention_scores(z, p.att_dst[l]);
+  auto e = ctx.leaky_relu(ctx.edge_scores(s_src, s_dst, g), c.negative_slope);
+  auto alpha = ctx.dropout(ctx.edge_softmax(e, g, static_cast<int>(l)), c.attention_dropout);
+  auto out = ctx.aggregate(alpha, z, g);
+  if (!layer.concat && layer.heads > 1) out = ctx.head_mean(out, layer.heads);
+  out = ctx.bias_add(out, p.bias[l]);
+  return layer.elu ? ctx.elu(out) : out;
+}
+
+// H[N, out] = GAT encoder of X[N, in] over g: per layer, dropout(h) -> h W -> gat_layer.
 template <class Ctx>
 typename Ctx::Var encode(Ctx& ctx, const ModelConfig& c, const ParameterVars<typename Ctx::Var>& p,
                          typename Ctx::Var x, const MessageGraph& g) {
   auto h = x;
-  for (size_t l = 0; l < c.layers.size(); ++l) {
-    const GatLayerConfig& layer = c.layers[l];
-    auto in = ctx.dropout(h, c.feature_dropout);
-    auto z = ctx.linear(in, p.lin[l]);
-    auto s_src = ctx.attention_scores(z, p.att_src[l]);
-    auto s_dst = ctx.attention_scores(z, p.att_dst[l]);
-    auto e = ctx.leaky_relu(ctx.edge_scores(s_src, s_dst, g), c.negative_slope);
-    auto alpha = ctx.dropout(ctx.edge_softmax(e, g, static_cast<int>(l)), c.attention_dropout);
-    auto out = ctx.aggregate(alpha, z, g);
-    if (!layer.concat && layer.heads > 1) out = ctx.head_mean(out, layer.heads);
-    out = ctx.bias_add(out, p.bias[l]);
-    h = layer.elu ? ctx.elu(out) : out;
-  }
+  for (size_t l = 0; l < c.layers.size(); ++l)
+    h = gat_layer(ctx, c, p, l, ctx.linear(ctx.dropout(h, c.feature_dropout), p.lin[l]), g);
+  return h;
+}
+
+// The same encoder given the first layer's projection Z0[N, H*F] = X W_0 instead of X. At
+// inference (no dropout) a node's row of Z0 depends only on its category, so the runtime
+// projects every category once and gathers rows per query instead of multiplying again.
+// `last`, when given, is the last layer's graph: g restricted to the incoming edges of the
+// nodes whose embeddings will be read. Their rows are exact; other rows are the bias only.
+template <class Ctx>
+typename Ctx::Var encode_projected(Ctx& ctx, const ModelConfig& c, const ParameterVars<typename Ctx::Var>& p,
+                                   typename Ctx::Var z0, const MessageGraph& g, const MessageGraph* last = nullptr) {
+  const size_t layers = c.layers.size();
+  auto graph = [&](size_t l) -> const MessageGraph& { return l + 1 == layers && last ? *last : g; };
+  auto h = gat_layer(ctx, c, p, 0, z0, graph(0));
+  for (size_t l = 1; l < layers; ++l) h = gat_layer(ctx, c, p, l, ctx.linear(h, p.lin[l]), graph(l));
   return h;
 }
 
@@ -92,42 +111,79 @@ typename Ctx::Var score_pairs(Ctx& ctx, const ModelConfig& c, const ParameterVar
   return ctx.bias_add(ctx.linear(hidden, p.fc2_w), p.fc2_b);
 }
 
-// Runs the forward functions and nothing else (inference: dropout is the identity). Keeps the
-// attention coefficients of the last call per layer when asked, for explanations.
+// Runs the forward functions and nothing else (inference: dropout is the identity). Results
+// live in numbered slots whose matrices survive rewind(): a caller that runs the same shapes
+// again (the runtime pads its graphs to a fixed capacity) writes into the same memory and
+// allocates nothing. The attention coefficients of the last pass are kept per layer, for
+// explanations.
 template <class T>
 class PlainContext {
  public:
-  using Var = Matrix<T>;
-  bool keep_attention = false;
-  std::vector<Matrix<T>> attention;  // per layer, [E, H], when keep_attention
+  using Var = int;
 
-  Var parameter(const std::string&, const ConstMatrixMap<float>& value) { return value.template cast<T>(); }
-  Var linear(const Var& x, const Var& w) { Var o; linear_forward(o, x, w); return o; }
-  Var bias_add(const Var& x, const Var& b) { Var o; bias_add_forward(o, x, b); return o; }
-  Var attention_scores(const Var& h, const Var& a) { Var o; attention_scores_forward(o, h, a); return o; }
-  Var edge_scores(const Var& s, const Var& d, const MessageGraph& g) { Var o; edge_scores_forward(o, s, d, g); return o; }
-  Var leaky_relu(const Var& x, float slope) { Var o; leaky_relu_forward(o, x, static_cast<T>(slope)); return o; }
-  Var edge_softmax(const Var& e, const MessageGraph& g, int layer) {
-    Var o;
-    edge_softmax_forward(o, e, g);
-    if (keep_attention) {
-      if (attention.size() <= static_cast<size_t>(layer)) attention.resize(static_cast<size_t>(layer) + 1);
-      attention[static_cast<size_t>(layer)] = o;
-    }
-    return o;
+  const Matrix<T>& value(Var v) const { return slots_[static_cast<size_t>(v)]; }
+  // A writable slot of the given shape (its old contents when the shape repeats).
+  Var scratch(Eigen::Index rows, Eigen::Index cols) {
+    const Var v = next();
+    slots_[static_cast<size_t>(v)].resize(rows, cols);
+    return v;
   }
-  Var dropout(const Var& x, float) { return x; }
-  Var aggregate(const Var& a, const Var& x, const MessageGraph& g) { Var o; aggregate_forward(o, a, x, g); return o; }
-  Var head_mean(const Var& x, int heads) { Var o; head_mean_forward(o, x, heads); return o; }
-  Var elu(const Var& x) { Var o; elu_forward(o, x); return o; }
-  Var relu(const Var& x) { Var o; relu_forward(o, x); return o; }
-  Var concat_columns(const Var& a, const Var& b) { Var o; concat_columns_forward(o, a, b); return o; }
-  Var gather_hadamard(const Var& h, const std::vector<std::array<int32_t, 2>>& pairs) {
-    Var o;
-    gather_hadamard_forward(o, h, pairs);
-    return o;
+  Matrix<T>& mutable_value(Var v) { return slots_[static_cast<size_t>(v)]; }
+  Var constant(const Matrix<T>& value) {
+    const Var v = next();
+    slots_[static_cast<size_t>(v)] = value;
+    return v;
   }
-  Var row_sum(const Var& x) { Var o; row_sum_forward(o, x); return o; }
+  // The slot count now: rewind(mark()) later forgets everything made after this point (the
+  // bound parameters stay) but keeps the memory.
+  size_t mark() const { return used_; }
+  void rewind(size_t mark) { used_ = mark; }
+  // Per layer, the slot of the attention coefficients [E, H] of the last pass.
+  Var attention(size_t layer) const { return attention_.at(layer); }
+
+  Var parameter(const std::string&, const ConstMatrixMap<float>& value) {
+    const Var v = next();
+    slots_[static_cast<size_t>(v)] = value.template cast<T>();
+    return v;
+  }
+  Var linear(Var x, Var w) { return run([&](Matrix<T>& o) { linear_forward(o, value(x), value(w)); }); }
+  Var bias_add(Var x, Var b) { return run([&](Matrix<T>& o) { bias_add_forward(o, value(x), value(b)); }); }
+  Var attention_scores(Var h, Var a) { return run([&](Matrix<T>& o) { attention_scores_forward(o, value(h), value(a)); }); }
+  Var edge_scores(Var s, Var d, const MessageGraph& g) { return run([&](Matrix<T>& o) { edge_scores_forward(o, value(s), value(d), g); }); }
+  Var leaky_relu(Var x, float slope) { return run([&](Matrix<T>& o) { leaky_relu_forward(o, value(x), static_cast<T>(slope)); }); }
+  Var edge_softmax(Var e, const MessageGraph& g, int layer) {
+    const Var v = run([&](Matrix<T>& o) { edge_softmax_forward(o, value(e), g); });
+    if (attention_.size() <= static_cast<size_t>(layer)) attention_.resize(static_cast<size_t>(layer) + 1, -1);
+    attention_[static_cast<size_t>(layer)] = v;
+    return v;
+  }
+  Var dropout(Var x, float) { return x; }
+  Var aggregate(Var a, Var x, const MessageGraph& g) { return run([&](Matrix<T>& o) { aggregate_forward(o, value(a), value(x), g); }); }
+  Var head_mean(Var x, int heads) { return run([&](Matrix<T>& o) { head_mean_forward(o, value(x), heads); }); }
+  Var elu(Var x) { return run([&](Matrix<T>& o) { elu_forward(o, value(x)); }); }
+  Var relu(Var x) { return run([&](Matrix<T>& o) { relu_forward(o, value(x)); }); }
+  Var concat_columns(Var a, Var b) { return run([&](Matrix<T>& o) { concat_columns_forward(o, value(a), value(b)); }); }
+  Var gather_hadamard(Var h, const std::vector<std::array<int32_t, 2>>& pairs) {
+    return run([&](Matrix<T>& o) { gather_hadamard_forward(o, value(h), pairs); });
+  }
+  Var row_sum(Var x) { return run([&](Matrix<T>& o) { row_sum_forward(o, value(x)); }); }
+
+ private:
+  // The output slot is taken before the inputs are read: growing the slot vector moves the
+  // matrices, and a reference taken earlier would dangle.
+  Var next() {
+    if (used_ == slots_.size()) slots_.emplace_back();
+    return static_cast<Var>(used_++);
+  }
+  template <class Fwd>
+  Var run(Fwd&& forward) {
+    const Var out = next();
+    forward(slots_[static_cast<size_t>(out)]);
+    return out;
+  }
+  size_t used_ = 0;
+  std::vector<Matrix<T>> slots_;
+  std::vector<Var> attention_;
 };
 
 }  // namespace gnnav::models

@@ -22,6 +22,10 @@ struct MessageGraph {
   // Both directions of every undirected pair (u != v), plus a self loop per node.
   static MessageGraph from_undirected(int32_t num_nodes, const std::vector<std::array<uint32_t, 2>>& pairs,
                                       bool self_loops = true);
+  // Rebuilds this graph from directed edges (dst, src), kept as given (duplicates stay), by
+  // counting sort into the existing storage: no allocation when the sizes fit the capacity
+  // (the runtime's query loop). Throws std::out_of_range for a node id outside [0, num_nodes).
+  void assign(int32_t num_nodes, const std::vector<std::array<int32_t, 2>>& directed);
 };
 
 }  // namespace gnnav::models

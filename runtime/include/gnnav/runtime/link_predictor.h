@@ -3,29 +3,72 @@
 // one more node (joined to nothing: the model has to say where it belongs) gives, for every
 // candidate object, the calibrated probability that the target is next to it, and the
 // neighbours whose attention weighed most in that object's last-layer embedding.
+//
+// The query loop allocates nothing once warm: the parameters are bound once, the first GAT
+// layer's projection is computed once per category (models::encode_projected), and the graph,
+// the pairs and every intermediate matrix are padded to capacities that only grow, so repeated
+// queries on a growing scene write into the same memory. Padding nodes are isolated and padding
+// pairs are dropped, so they change no result. The last layer passes messages only into the
+// nodes that are scored (models::encode_projected's `last` graph).
+#include <array>
+#include <cstdint>
 #include <vector>
 
+#include "gnnav/models/gat_model.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/scene_graph.h"
 
 namespace gnnav::runtime {
 
+struct Neighbour {
+  int object = -1;    // scene object id
+  double weight = 0;  // attention weight (mean over heads) of its message
+};
+
+// The strongest few neighbours, strongest first, in fixed storage (a ranking allocates nothing).
+struct Explanation {
+  static constexpr int kMax = 3;
+  std::array<Neighbour, kMax> items{};
+  int count = 0;
+  const Neighbour* begin() const { return items.data(); }
+  const Neighbour* end() const { return items.data() + count; }
+  size_t size() const { return static_cast<size_t>(count); }
+  bool empty() const { return count == 0; }
+  const Neighbour& operator[](size_t i) const { return items[i]; }
+  // Keeps n if it is among the kMax strongest so far.
+  void offer(Neighbour n);
+};
+
 struct Ranked {
   int object = -1;            // scene object id
   double probability = 0;     // calibrated P(target next to the object)
   double logit = 0;
-  std::vector<std::pair<int, double>> because;  // (neighbour object id, attention weight), strongest first
+  Explanation because;        // the neighbours that weighed most
 };
 
 class LinkPredictor {
  public:
-  explicit LinkPredictor(const RuntimeModel& model) : model_(&model) {}
-  // Scores `candidates` (scene object ids) for `target_category`, best first. Objects whose
-  // category is -1 take no part in the graph. Throws gnnav::Error for an unknown category.
-  std::vector<Ranked> rank(const SceneGraph& scene, int32_t target_category, const std::vector<int>& candidates) const;
+  explicit LinkPredictor(const RuntimeModel& model);
+  // Scores `candidates` (scene object ids) for `target_category` into `out`, best first (ties
+  // go to the lower object id). Objects whose category is -1 take no part in the graph.
+  // Throws gnnav::Error for an unknown category or a candidate outside the scene.
+  void rank(const SceneGraph& scene, int32_t target_category, const std::vector<int>& candidates, std::vector<Ranked>& out);
+  std::vector<Ranked> rank(const SceneGraph& scene, int32_t target_category, const std::vector<int>& candidates);
+  const RuntimeModel& model() const { return *model_; }
 
  private:
   const RuntimeModel* model_;  // not owned; a pointer so sessions can be reassigned
+  models::PlainContext<float> ctx_;
+  models::ParameterVars<int> params_;
+  int projection_ = -1;  // slot of [vocabulary, H0*F0]: each category's first-layer projection
+  size_t mark_ = 0;      // ctx_ slots up to here (parameters, projection) survive a query
+  // Per-query workspace, kept for its memory.
+  std::vector<int> node_of_, object_of_, scored_;
+  std::vector<int32_t> categories_;
+  std::vector<char> read_;  // per node: its last-layer embedding is read (candidate, target)
+  std::vector<std::array<int32_t, 2>> directed_, directed_last_, pairs_;
+  models::MessageGraph graph_, graph_last_;  // all joins; the last layer's (into read nodes)
+  int32_t node_capacity_ = 0, edge_capacity_ = 0, last_edge_capacity_ = 0, pair_capacity_ = 0;
 };
 
 }  // namespace gnnav::runtime

@@ -37,6 +37,9 @@ class SceneGraph {
   // Adds an object and returns its id (ids are dense, in insertion order). Joins it to every
   // object within the edge distance and to its parent.
   int add(SceneObject object);
+  // Room for this many objects and joins without reallocating (a search session reserves
+  // ahead so its query loop allocates nothing).
+  void reserve(int objects, int edges);
   const SceneObject& object(int id) const { return objects_.at(static_cast<size_t>(id)); }
   int size() const { return static_cast<int>(objects_.size()); }
   const std::vector<std::array<int, 2>>& edges() const { return edges_; }

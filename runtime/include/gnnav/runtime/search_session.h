@@ -31,6 +31,10 @@ class SearchSession {
   // `scene` holds the known objects; `target_category` is a vocabulary index.
   SearchSession(const RuntimeModel& model, SceneGraph scene, int32_t target_category, SearchOptions options = {});
 
+  // A new search (another scene or target) that keeps the model's bound parameters and the
+  // predictor's memory, so its first query is as fast as the rest.
+  void restart(SceneGraph scene, int32_t target_category);
+
   // The best area not searched yet (marked as being searched), or nullopt when the search is
   // over (found, out of steps or areas, or no candidate left).
   std::optional<Ranked> next_area();
@@ -47,12 +51,13 @@ class SearchSession {
 
  private:
   void predict();
+  void reserve_ahead();
   LinkPredictor predictor_;
   SceneGraph scene_;
   int32_t target_;
   SearchOptions options_;
   std::vector<bool> searched_;
-  std::vector<int> visited_;
+  std::vector<int> visited_, candidates_;
   std::vector<Ranked> ranking_;
   bool found_ = false, stale_ = true;
   int steps_ = 0;
