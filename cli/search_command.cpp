@@ -62,6 +62,7 @@ void run_search(const SearchArgs& a) {
   if (!a.vectors.empty()) vectors = models::WordVectors::load(a.vectors);
   runtime::LabelMapperOptions lo;
   lo.alias_files = a.aliases;
+  lo.ai2thor_aliases = true;  // the scenes speak AI2-THOR 5.0
   const runtime::LabelMapper mapper(model, vectors ? &*vectors : nullptr, lo);
   const eval::ThorScene scene = eval::load_thor_scene(a.scene);
   const runtime::OccupancyGrid grid = runtime::load_thor_reachable(a.reachable);

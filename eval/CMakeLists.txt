@@ -1,6 +1,7 @@
-# gnnav_eval: evaluation on real AI2-THOR scene data (issue 5 builds the simulator and the
-# baselines on it); for now the scene reader that `gnnav search` uses.
+# gnnav_eval: evaluation on real AI2-THOR scene data: the scene reader (also used by
+# `gnnav search`), the link ground truth and the zero-shot link-prediction evaluation.
 find_package(simdjson REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-gnnav_library(gnnav_eval eval src/thor_scene.cpp)
-target_link_libraries(gnnav_eval PUBLIC gnnav::common Eigen3::Eigen PRIVATE simdjson::simdjson)
+gnnav_library(gnnav_eval eval src/thor_scene.cpp src/thor_links.cpp src/linkpred_thor.cpp)
+target_link_libraries(gnnav_eval PUBLIC gnnav::common gnnav::dataset gnnav::runtime gnnav::runtime_labels Eigen3::Eigen
+  PRIVATE gnnav::train simdjson::simdjson)

@@ -9,6 +9,7 @@ gnnav_library(gnnav_models models
   src/model_config.cpp
   src/model_file.cpp
   src/ops.cpp
+  src/pair_scores.cpp
   src/parameters.cpp
   src/safetensors.cpp
   src/word_vectors.cpp)

@@ -45,6 +45,12 @@ target_link_libraries(gnnav_runtime_tests PRIVATE gnnav::runtime gnnav::train gn
 gnnav_set_warnings(gnnav_runtime_tests)
 gtest_discover_tests(gnnav_runtime_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(gnnav_eval_tests
+  eval/thor_links_test.cpp)
+target_link_libraries(gnnav_eval_tests PRIVATE gnnav::eval gnnav_test_support GTest::gtest_main)
+gnnav_set_warnings(gnnav_eval_tests)
+gtest_discover_tests(gnnav_eval_tests DISCOVERY_TIMEOUT 60)
+
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # gnnav_cli_test(NAME MODULE TIMEOUT [EXTRA_ENV...]): a Python unittest module of tests/cli that
 # runs the real gnnav binary, with the environment every such test reads.
@@ -57,6 +63,7 @@ endfunction()
 gnnav_cli_test(cli.graph test_graph_cli 600)
 
 gnnav_cli_test(cli.train test_train_cli 900 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv")
+gnnav_cli_test(cli.eval test_eval_cli 900)
 
 gnnav_cli_test(cli.serve test_serve_cli 300)
 

@@ -13,6 +13,7 @@
 #include "gnnav/common/error.h"
 #include "gnnav/common/random.h"
 #include "gnnav/models/gat_model.h"
+#include "gnnav/models/pair_scores.h"
 #include "gnnav/train/heuristics.h"
 #include "gnnav/train/metrics.h"
 #include "gnnav/train/tape.h"
@@ -55,17 +56,6 @@ Edges edges_of(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>&
   return out;
 }
 
-std::vector<double> logits_with(const models::ModelParameters& params, const models::Matrix<float>& glove,
-                                const models::MessageGraph& mg, const Pairs& pairs) {
-  models::PlainContext<float> ctx;
-  const auto pv = models::bind_parameters(ctx, params);
-  const auto x = models::node_features(ctx, params.config, pv, ctx.constant(glove));
-  const auto& z = ctx.value(models::score_pairs(ctx, params.config, pv, models::encode(ctx, params.config, pv, x, mg), pairs));
-  std::vector<double> out(static_cast<size_t>(z.rows()));
-  for (Eigen::Index i = 0; i < z.rows(); ++i) out[static_cast<size_t>(i)] = z(i, 0);
-  return out;
-}
-
 SplitMetrics metrics_of(const std::vector<double>& scores, const models::Calibration& cal, const std::vector<float>& y) {
   std::vector<double> p(scores.size());
   for (size_t i = 0; i < scores.size(); ++i) p[i] = cal.probability(scores[i]);
@@ -87,7 +77,7 @@ bool finite(const std::vector<float>& v) {
 std::vector<double> model_logits(const models::ModelFile& model, const Edges& edges, const Pairs& pairs) {
   const auto mg = models::MessageGraph::from_undirected(static_cast<int32_t>(model.vocabulary.size()), edges,
                                                         model.params.config.self_loops);
-  return logits_with(model.params, model.node_features, mg, pairs);
+  return models::vocabulary_pair_logits(model.params, model.node_features, mg, pairs);
 }
 
 TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const models::WordVectors* vectors, const TrainOptions& opt) {
@@ -195,7 +185,7 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     epoch_seconds.push_back(secs);
 
-    const double val_auc = roc_auc(logits_with(model.params, glove, mg_train, val_pairs), val_y);
+    const double val_auc = roc_auc(models::vocabulary_pair_logits(model.params, glove, mg_train, val_pairs), val_y);
     r.log.push_back({epoch, loss_value, val_auc, secs});
     r.epochs_run = epoch;
     // Ties go to the later epoch: on a small validation split the AUC saturates (1.0 at
@@ -221,13 +211,13 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
   r.epoch_seconds_median = sorted.empty() ? 0 : sorted[sorted.size() / 2];
 
   // Calibrate on validation, measure on test.
-  const std::vector<double> val_logits = logits_with(model.params, glove, mg_train, val_pairs);
+  const std::vector<double> val_logits = models::vocabulary_pair_logits(model.params, glove, mg_train, val_pairs);
   r.platt = fit_platt(val_logits, val_y);
   if (std::getenv("GNNAV_DEBUG_LOGITS") != nullptr)
     for (size_t i = 0; i < val_logits.size(); ++i) std::fprintf(stderr, "val %g %g\n", val_logits[i], val_y[i]);
   model.calibration = r.platt.calibration;
   r.val = metrics_of(val_logits, model.calibration, val_y);
-  r.test = metrics_of(logits_with(model.params, glove, mg_test, test_pairs), model.calibration, test_y);
+  r.test = metrics_of(models::vocabulary_pair_logits(model.params, glove, mg_test, test_pairs), model.calibration, test_y);
 
   // The heuristics on the same pairs and message edges, calibrated the same way (Platt on the
   // compressed score, which also keeps counts and products in a range a sigmoid can fit).

@@ -4,7 +4,14 @@
 
 #include "gnnav/common/error.h"
 
+extern const unsigned char gnnav_ai2thor_type_aliases[];
+extern const std::size_t gnnav_ai2thor_type_aliases_size;
+
 namespace gnnav::runtime {
+
+std::string_view ai2thor_type_aliases() {
+  return {reinterpret_cast<const char*>(gnnav_ai2thor_type_aliases), gnnav_ai2thor_type_aliases_size};
+}
 
 const char* mapping_name(LabelMapping::How how) {
   switch (how) {
@@ -18,6 +25,8 @@ const char* mapping_name(LabelMapping::How how) {
 
 LabelMapper::LabelMapper(const RuntimeModel& model, const models::WordVectors* vectors, LabelMapperOptions options)
     : model_(model), vectors_(vectors), options_(std::move(options)) {
+  if (options_.ai2thor_aliases)
+    aliases_.load_text(ai2thor_type_aliases(), "ai2thor_type_aliases.txt", options_.normalization.split_camel_case);
   for (const auto& f : options_.alias_files) aliases_.load(f, options_.normalization.split_camel_case);
   normalizer_ = std::make_unique<names::NameNormalizer>(&aliases_, options_.normalization);
   const auto& feats = model.file().node_features;

@@ -24,6 +24,10 @@ namespace gnnav::runtime {
 
 struct LabelMapperOptions {
   std::vector<std::string> alias_files;  // "canonical,alias,..." lists, e.g. object_alias.txt
+  // The built-in list for AI2-THOR 5.0 types the older THOR class list lacks (DiningTable ->
+  // tabletop, SideTable -> night stand, ...; runtime/labels/data/ai2thor_type_aliases.txt),
+  // loaded before alias_files.
+  bool ai2thor_aliases = false;
   names::NameNormalizerOptions normalization;  // the dataset stage's defaults
   double min_similarity = 0.5;  // cosine of GloVe features for the nearest-category fallback
 };
@@ -39,6 +43,7 @@ struct LabelMapping {
 };
 
 const char* mapping_name(LabelMapping::How how);
+std::string_view ai2thor_type_aliases();  // the built-in list's text
 
 class LabelMapper {
  public:

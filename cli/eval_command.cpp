@@ -1,0 +1,111 @@
+// `gnnav eval`: the evaluations on real AI2-THOR data.
+//   linkpred-thor   zero-shot link prediction against the floorplans' own object layout
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "gnnav/common/atomic_output.h"
+#include "gnnav/common/error.h"
+#include "gnnav/dataset/graph_builder.h"
+#include "gnnav/dataset/graph_file.h"
+#include "gnnav/eval/linkpred_thor.h"
+#include "gnnav/eval/thor_links.h"
+#include "gnnav/models/word_vectors.h"
+
+namespace gnnav::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct LinkPredThorArgs {
+  std::string model, data, graph, report, markdown, vectors;
+  std::vector<std::string> counts, aliases;
+  std::string predicates = "spatial";
+  uint64_t seed = 0;
+  bool no_katz = false, quiet = false, no_thor_aliases = false;
+};
+
+// The 120 floorplans, in numeric order (FloorPlan1 .. FloorPlan430).
+std::vector<eval::ThorScene> load_floorplans(const fs::path& data) {
+  const fs::path dir = data / "scenes";
+  if (!fs::is_directory(dir)) throw Error(dir.string() + ": not a directory (expected --data to be ../shared/data/thor)");
+  std::vector<std::pair<int, fs::path>> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string stem = e.path().stem().string();
+    if (e.path().extension() != ".json" || eval::room_type_of(stem).empty()) continue;
+    files.emplace_back(std::stoi(stem.substr(9)), e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw Error(dir.string() + ": no FloorPlanN.json files");
+  std::vector<eval::ThorScene> scenes;
+  for (const auto& [n, p] : files) scenes.push_back(eval::load_thor_scene(p));
+  return scenes;
+}
+
+void run_linkpred_thor(const LinkPredThorArgs& a) {
+  const runtime::RuntimeModel model = runtime::RuntimeModel::load(a.model);
+  std::optional<models::WordVectors> vectors;
+  if (!a.vectors.empty()) vectors = models::WordVectors::load(a.vectors);
+  runtime::LabelMapperOptions lo;
+  lo.alias_files = a.aliases;
+  lo.ai2thor_aliases = !a.no_thor_aliases;
+  const runtime::LabelMapper mapper(model, vectors ? &*vectors : nullptr, lo);
+  const auto scenes = load_floorplans(a.data);
+  const auto truth = eval::thor_link_truth(scenes);
+
+  // The VG graph: a graph file as `gnnav graph` wrote it, or count tables built the same way
+  // (the defaults of `gnnav graph --counts`), by default the VG counts between THOR classes.
+  dataset::CooccurrenceGraph vg;
+  if (!a.graph.empty()) {
+    vg = dataset::load_graph(dataset::resolve_graph_path(a.graph));
+  } else {
+    dataset::GraphBuildOptions go;
+    go.count_files = a.counts;
+    if (go.count_files.empty()) go.count_files = {(fs::path(a.data) / ".." / "vg" / "vg_thor101_pair_counts.tsv").lexically_normal().string()};
+    go.predicates = a.predicates;
+    go.progress = false;
+    vg = dataset::build_cooccurrence_graph(go).graph;
+  }
+  eval::LinkPredThorOptions eo;
+  eo.seed = a.seed;
+  eo.katz = !a.no_katz;
+  const auto report = eval::evaluate_linkpred_thor(model, mapper, scenes, truth, vg, eo);
+  const std::string md = eval::linkpred_thor_markdown(report);
+  if (!a.report.empty()) {
+    write_file_atomically(a.report, eval::linkpred_thor_json(report));
+    const std::string md_path = !a.markdown.empty() ? a.markdown : fs::path(a.report).replace_extension(".md").string();
+    write_file_atomically(md_path, md);
+  } else if (!a.markdown.empty()) {
+    write_file_atomically(a.markdown, md);
+  }
+  if (!a.quiet) std::printf("%s", md.c_str());
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  auto* eval_cmd = app.add_subcommand("eval", "Evaluations on real AI2-THOR data");
+  eval_cmd->require_subcommand(1);
+  auto a = std::make_shared<LinkPredThorArgs>();
+  auto* lp = eval_cmd->add_subcommand("linkpred-thor", "Zero-shot link prediction: a VG-trained model against the AI2-THOR floorplans' layout");
+  lp->add_option("--model", a->model, "The model (.safetensors), trained on VG graphs only")->required()->check(CLI::ExistingFile);
+  lp->add_option("--data", a->data, "The AI2-THOR data directory (../shared/data/thor: scenes/FloorPlanN.json)")->required()->check(CLI::ExistingDirectory);
+  lp->add_option("--graph", a->graph, "The VG graph the model was trained on (a `gnnav graph` output); default: built from --counts")->check(CLI::ExistingPath);
+  lp->add_option("--counts", a->counts, "VG count tables for the graph (default: DATA/../vg/vg_thor101_pair_counts.tsv)")->check(CLI::ExistingFile);
+  lp->add_option("--predicates", a->predicates, "Predicates counted when building from --counts, as in `gnnav graph`")->capture_default_str();
+  lp->add_option("--vectors", a->vectors, "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default: a wrong guess is worse than leaving the type out)")->check(CLI::ExistingFile);
+  lp->add_option("--aliases", a->aliases, "Alias lists for label mapping")->check(CLI::ExistingFile);
+  lp->add_option("--report", a->report, "Write the report as JSON here (and the tables as Markdown beside it, .md)");
+  lp->add_option("--markdown", a->markdown, "Write the Markdown tables here instead");
+  lp->add_option("--seed", a->seed, "Seed of the balanced samples")->capture_default_str();
+  lp->add_flag("--no-katz", a->no_katz, "Skip the Katz baseline");
+  lp->add_flag("--no-thor-aliases", a->no_thor_aliases, "Do not use the built-in AI2-THOR 5.0 type aliases (DiningTable -> tabletop, ...)");
+  lp->add_flag("-q,--quiet", a->quiet, "Print nothing (write the report only)");
+  lp->callback([a] { run_linkpred_thor(*a); });
+}
+
+}  // namespace gnnav::cli

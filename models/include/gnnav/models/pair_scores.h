@@ -1,0 +1,22 @@
+#pragma once
+// Link logits between categories of a model's vocabulary, with the whole vocabulary as the
+// graph: node i is category i, its features are the model's (GloVe rows, learned rows or
+// both), and messages pass over `graph` (a co-occurrence graph's edges, or none at all, when
+// each category is judged from its own features, as the runtime judges an unseen target).
+// The trainer measures its splits with it, and the evaluation scores AI2-THOR pairs with it.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "gnnav/models/message_graph.h"
+#include "gnnav/models/parameters.h"
+#include "gnnav/models/tensor.h"
+
+namespace gnnav::models {
+
+// logits[b] for pairs[b] = (u, v), u and v node ids of `graph` (< graph.num_nodes). `glove`
+// is [num_nodes, glove_dim] (empty with learned features only).
+std::vector<double> vocabulary_pair_logits(const ModelParameters& params, const Matrix<float>& glove, const MessageGraph& graph,
+                                           const std::vector<std::array<int32_t, 2>>& pairs);
+
+}  // namespace gnnav::models

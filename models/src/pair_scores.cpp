@@ -1,0 +1,18 @@
+#include "gnnav/models/pair_scores.h"
+
+#include "gnnav/models/gat_model.h"
+
+namespace gnnav::models {
+
+std::vector<double> vocabulary_pair_logits(const ModelParameters& params, const Matrix<float>& glove, const MessageGraph& graph,
+                                           const std::vector<std::array<int32_t, 2>>& pairs) {
+  PlainContext<float> ctx;
+  const auto pv = bind_parameters(ctx, params);
+  const auto x = node_features(ctx, params.config, pv, ctx.constant(glove));
+  const auto& z = ctx.value(score_pairs(ctx, params.config, pv, encode(ctx, params.config, pv, x, graph), pairs));
+  std::vector<double> out(static_cast<size_t>(z.rows()));
+  for (Eigen::Index i = 0; i < z.rows(); ++i) out[static_cast<size_t>(i)] = z(i, 0);
+  return out;
+}
+
+}  // namespace gnnav::models
