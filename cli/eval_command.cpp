@@ -13,6 +13,7 @@
 #include "gnnav/dataset/graph_builder.h"
 #include "gnnav/dataset/graph_file.h"
 #include "gnnav/eval/linkpred_thor.h"
+#include "gnnav/eval/search_benchmark.h"
 #include "gnnav/eval/thor_links.h"
 #include "gnnav/models/word_vectors.h"
 
@@ -85,6 +86,41 @@ void run_linkpred_thor(const LinkPredThorArgs& a) {
   if (!a.quiet) std::printf("%s", md.c_str());
 }
 
+struct SearchArgs {
+  std::string model, data, report, markdown, methods = "gnn,random";
+  eval::SearchBenchmarkOptions options;
+  bool quiet = false;
+};
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  size_t b = 0;
+  while (b <= s.size()) {
+    const size_t c = s.find(',', b);
+    const std::string item = s.substr(b, c == std::string::npos ? std::string::npos : c - b);
+    if (!item.empty()) out.push_back(item);
+    if (c == std::string::npos) break;
+    b = c + 1;
+  }
+  return out;
+}
+
+void run_search_eval(SearchArgs a) {
+  const runtime::RuntimeModel model = runtime::RuntimeModel::load(a.model);
+  a.options.methods = split_list(a.methods);
+  if (a.options.methods.empty()) throw Error("eval search: --methods names no method");
+  a.options.progress = !a.quiet;
+  const auto report = eval::run_search_benchmark(model, a.data, a.options);
+  const std::string md = eval::search_benchmark_markdown(report);
+  if (!a.report.empty()) {
+    write_file_atomically(a.report, eval::search_benchmark_json(report));
+    write_file_atomically(!a.markdown.empty() ? a.markdown : fs::path(a.report).replace_extension(".md").string(), md);
+  } else if (!a.markdown.empty()) {
+    write_file_atomically(a.markdown, md);
+  }
+  if (!a.quiet) std::printf("%s", md.c_str());
+}
+
 }  // namespace
 
 void add_eval_command(CLI::App& app) {
@@ -106,6 +142,23 @@ void add_eval_command(CLI::App& app) {
   lp->add_flag("--no-thor-aliases", a->no_thor_aliases, "Do not use the built-in AI2-THOR 5.0 type aliases (DiningTable -> tabletop, ...)");
   lp->add_flag("-q,--quiet", a->quiet, "Print nothing (write the report only)");
   lp->callback([a] { run_linkpred_thor(*a); });
+
+  auto s = std::make_shared<SearchArgs>();
+  auto* sc = eval_cmd->add_subcommand("search", "Object search in the AI2-THOR floorplans: every method on the same episodes, SR and SPL per room type");
+  sc->add_option("--model", s->model, "The model (.safetensors) for the gnn method")->required()->check(CLI::ExistingFile);
+  sc->add_option("--data", s->data, "The AI2-THOR data directory (../shared/data/thor)")->required()->check(CLI::ExistingDirectory);
+  sc->add_option("--set", s->options.set, "Episodes: cos21-30 (COS-POMDP's test floorplans and targets) or all1-30")->capture_default_str();
+  sc->add_option("--methods", s->methods, "Comma-separated methods: gnn, random")->capture_default_str();
+  sc->add_option("--starts", s->options.starts, "Start poses per (floorplan, target)")->capture_default_str();
+  sc->add_option("--max-steps", s->options.max_steps, "Actions per episode, Done included")->capture_default_str();
+  sc->add_flag("--ideal", s->options.ideal_detection, "Ideal detection: everything in view within range, no false positives");
+  sc->add_option("--seed", s->options.seed, "Seed of the start poses and the detector noise")->capture_default_str();
+  sc->add_option("--threads", s->options.threads, "Worker threads (0: one per core)")->capture_default_str();
+  sc->add_option("--report", s->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
+  sc->add_option("--markdown", s->markdown, "Write the Markdown table here instead");
+  sc->add_option("--png-dir", s->options.png_dir, "Draw the first episode of each room type and method here (PNG)");
+  sc->add_flag("-q,--quiet", s->quiet, "No progress and no table on the terminal");
+  sc->callback([s] { run_search_eval(*s); });
 }
 
 }  // namespace gnnav::cli

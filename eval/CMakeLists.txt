@@ -2,6 +2,7 @@
 # `gnnav search`), the link ground truth and the zero-shot link-prediction evaluation.
 find_package(simdjson REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-gnnav_library(gnnav_eval eval src/thor_scene.cpp src/thor_links.cpp src/linkpred_thor.cpp)
-target_link_libraries(gnnav_eval PUBLIC gnnav::common gnnav::dataset gnnav::runtime gnnav::runtime_labels Eigen3::Eigen
+gnnav_library(gnnav_eval eval src/thor_scene.cpp src/thor_links.cpp src/linkpred_thor.cpp
+  src/detector_params.cpp src/search_world.cpp src/search_episode.cpp src/search_agents.cpp src/search_benchmark.cpp)
+target_link_libraries(gnnav_eval PUBLIC gnnav::common gnnav::dataset gnnav::runtime gnnav::runtime_labels gnnav::runtime_planning gnnav::runtime_maps Eigen3::Eigen
   PRIVATE gnnav::train simdjson::simdjson)

@@ -118,11 +118,13 @@ void write_search_png(const std::filesystem::path& path, const OccupancyGrid& gr
     text(img, what, {lx + 18, ly}, 0.4, cv::Scalar(0, 0, 0));
     ly += 20;
   };
-  char range[64];
-  std::snprintf(range, sizeof range, "P %.2f", p_hi);
-  entry([&](cv::Point p) { cv::circle(img, p, 6, heat(1.0), cv::FILLED, cv::LINE_AA); }, range);
-  std::snprintf(range, sizeof range, "P %.2f", p_lo);
-  entry([&](cv::Point p) { cv::circle(img, p, 6, heat(0.0), cv::FILLED, cv::LINE_AA); }, range);
+  if (p_hi >= p_lo) {  // a ranking was drawn
+    char range[64];
+    std::snprintf(range, sizeof range, "P %.2f", p_hi);
+    entry([&](cv::Point p) { cv::circle(img, p, 6, heat(1.0), cv::FILLED, cv::LINE_AA); }, range);
+    std::snprintf(range, sizeof range, "P %.2f", p_lo);
+    entry([&](cv::Point p) { cv::circle(img, p, 6, heat(0.0), cv::FILLED, cv::LINE_AA); }, range);
+  }
   entry([&](cv::Point p) { cv::circle(img, p, 7, cv::Scalar(200, 0, 160), 2, cv::LINE_AA); }, "visited #n");
   entry([&](cv::Point p) { cv::circle(img, p, 3, cv::Scalar(150, 150, 150), cv::FILLED, cv::LINE_AA); }, "known");
   entry([&](cv::Point p) { cv::line(img, p - cv::Point(6, 0), p + cv::Point(6, 0), cv::Scalar(220, 120, 0), 3); }, "path");

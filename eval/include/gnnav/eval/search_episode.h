@@ -1,0 +1,80 @@
+#pragma once
+// One object-search episode in the simulator: a floorplan, a target class, a start pose and a
+// seed. Every method runs the same episodes. Each step the agent sees what the detector reports
+// from its pose and answers with an action (MoveAhead, RotateLeft, RotateRight) or Done.
+//
+// Scoring. Success: Done while a target object is detected (a true detection in that step's
+// observation) and within the success distance (1.0 m) of the robot. The budget counts every
+// action, Done included. SPL = success * shortest / max(path, shortest), in metres moved; the
+// shortest path runs from the start to the nearest free cell within 1.0 m of a visible target
+// instance with line of sight to it (SearchWorld::shortest_path_m).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "gnnav/common/random.h"
+#include "gnnav/eval/detector_params.h"
+#include "gnnav/eval/search_world.h"
+
+namespace gnnav::eval {
+
+struct SeenObject {
+  std::string type;
+  std::array<double, 2> xz{};  // where the detector puts it (the true centre for a true detection)
+  double y = 0.9;              // its height (metres; a false positive's is a table's)
+  int object = -1;             // scene object index; -1 for a false positive (agents must not read it)
+};
+
+struct Observation {
+  runtime::Pose pose;
+  std::vector<SeenObject> detections;
+  int step = 0;        // actions taken so far
+  int steps_left = 0;  // actions the budget still allows
+};
+
+// The detector: per class, a true-positive rate and a range (DetectorParams), and false
+// positives of the classes in `false_positive_classes`, each placed at a uniformly random point of
+// the view's sector (within the class range). `ideal`: every object in view within its class range is detected, with no
+// false positives.
+class DetectorSimulator {
+ public:
+  DetectorSimulator(const SearchWorld& world, const DetectorParams& params, bool ideal, std::vector<std::string> false_positive_classes = {});
+  std::vector<SeenObject> observe(const runtime::Pose& pose, Rng& rng) const;
+  double range_of(const std::string& type) const;
+
+ private:
+  const SearchWorld& world_;
+  const DetectorParams& params_;
+  bool ideal_;
+  std::vector<std::string> fp_classes_;
+};
+
+class SearchAgent {
+ public:
+  virtual ~SearchAgent() = default;
+  // The next action, or nullopt for Done.
+  virtual std::optional<runtime::Action> act(const Observation& observation) = 0;
+};
+
+struct Episode {
+  int world = -1;          // index into the benchmark's worlds
+  std::string scene, room_type, target;
+  runtime::Pose start;
+  uint64_t seed = 0;
+  double shortest_m = 0;   // the shortest path to success
+};
+
+struct EpisodeResult {
+  bool success = false, done = false;  // done: the agent said Done (success or not)
+  int steps = 0;
+  double path_m = 0, spl = 0;
+  std::vector<runtime::Cell> path;     // cells visited, start first
+};
+
+EpisodeResult run_episode(const SearchWorld& world, const Episode& episode, SearchAgent& agent, const DetectorSimulator& detector,
+                          int max_steps);
+
+}  // namespace gnnav::eval

@@ -1,0 +1,82 @@
+#pragma once
+// The object-search simulator's world: one AI2-THOR floorplan on a 0.25 m grid.
+//
+// Cells. A cell is free (the robot may stand there) when AI2-THOR reports it reachable and no
+// furniture stands on it: a non-pickupable object whose box reaches below kFloorClearance_m
+// and covers the cell centre. A cell blocks sight when a tall object covers it (its box top is
+// above the camera, options.camera_height_m); counters, tables and beds do not block, fridges,
+// cabinets on the wall and shelving units do. There are no wall objects in the scene data; the
+// rooms are single rooms, so nothing lies behind a wall.
+//
+// The robot. A pose is a free cell and one of 8 headings (runtime::Pose). MoveAhead goes one
+// cell along the heading (0.25 m, or 0.35 m on a diagonal) if that cell is free, and a diagonal
+// step also needs both cells it cuts past free; otherwise the robot stays (and the step still
+// counts). RotateLeft and RotateRight turn 45 degrees.
+//
+// Seeing. An object is in view when its centre is within 45 degrees of the heading (90-degree
+// field of view) or within 0.3 m, within the detection range, and on a grid line through cells
+// that do not block sight. An object inside a closed openable container (its parent receptacle
+// is openable and closed) is never in view.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gnnav/eval/thor_scene.h"
+#include "gnnav/runtime/grid_planner.h"
+#include "gnnav/runtime/occupancy_grid.h"
+
+namespace gnnav::eval {
+
+struct SearchWorldOptions {
+  double camera_height_m = 1.5;  // objects taller than this block sight
+  double fov_deg = 90;
+  double success_distance_m = 1.0;
+};
+
+class SearchWorld {
+ public:
+  static constexpr double kFloorClearance_m = 0.3;
+
+  // `reachable` is the floorplan's GetReachablePositions grid (runtime::load_thor_reachable).
+  SearchWorld(ThorScene scene, const runtime::OccupancyGrid& reachable, SearchWorldOptions options = {});
+
+  const ThorScene& scene() const { return scene_; }
+  const std::string& room_type() const { return room_type_; }
+  const runtime::OccupancyGrid& grid() const { return grid_; }  // free: the robot may stand there
+  const SearchWorldOptions& options() const { return options_; }
+  bool blocks_sight(runtime::Cell c) const;
+  // Object index -> its cell, its (x, z), and whether it can be seen at all.
+  runtime::Cell cell_of(int object) const { return cells_[static_cast<size_t>(object)]; }
+  std::array<double, 2> xz(int object) const;
+  bool hidden(int object) const { return hidden_[static_cast<size_t>(object)] != 0; }
+
+  // The pose after an action (the same pose if a move is blocked).
+  runtime::Pose step(const runtime::Pose& pose, runtime::Action action) const;
+  // Metres the robot moves between two poses one action apart (0 for a rotation or a blocked move).
+  double move_length(const runtime::Pose& from, const runtime::Pose& to) const;
+
+  // Whether the point is in the robot's view from the pose, within range_m (line of sight to
+  // the point's cell; the field of view as in the header).
+  bool in_view(const runtime::Pose& pose, std::array<double, 2> xz, double range_m) const;
+  bool line_of_sight(runtime::Cell from, runtime::Cell to) const;
+  double distance(const runtime::Pose& pose, std::array<double, 2> xz) const;
+
+  // The objects of a type, in scene order.
+  std::vector<int> objects_of_type(const std::string& type) const;
+  // The shortest path (metres) from `start` to a free cell within the success distance of one of
+  // `objects` with line of sight to it (the robot may then turn to face it), or nullopt if no
+  // such cell is reachable. Moves as step() allows them.
+  std::optional<double> shortest_path_m(runtime::Cell start, const std::vector<int>& objects) const;
+
+ private:
+  ThorScene scene_;
+  std::string room_type_;
+  SearchWorldOptions options_;
+  runtime::OccupancyGrid grid_;
+  std::vector<char> blocking_;  // per cell of grid_, row-major
+  std::vector<runtime::Cell> cells_;
+  std::vector<char> hidden_;
+};
+
+}  // namespace gnnav::eval

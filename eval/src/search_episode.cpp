@@ -1,0 +1,83 @@
+#include "gnnav/eval/search_episode.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gnnav::eval {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+DetectorSimulator::DetectorSimulator(const SearchWorld& world, const DetectorParams& params, bool ideal,
+                                     std::vector<std::string> false_positive_classes)
+    : world_(world), params_(params), ideal_(ideal), fp_classes_(std::move(false_positive_classes)) {}
+
+double DetectorSimulator::range_of(const std::string& type) const { return params_.get(world_.room_type(), type).range_m; }
+
+std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rng& rng) const {
+  std::vector<SeenObject> out;
+  const auto& objects = world_.scene().objects;
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const int o = static_cast<int>(i);
+    if (world_.hidden(o) || objects[i].type == "Floor") continue;
+    const ClassDetection d = params_.get(world_.room_type(), objects[i].type);
+    const auto p = world_.xz(o);
+    if (ideal_) {
+      if (world_.in_view(pose, p, d.range_m)) out.push_back({objects[i].type, p, objects[i].position.y(), o});
+      continue;
+    }
+    // Fan-far: the class's true-positive rate up to its mean range, then exp(-(d - range)^2).
+    if (!world_.in_view(pose, p, d.range_m + 3.0)) continue;
+    const double dist = world_.distance(pose, p);
+    const double rate = d.true_positive * (dist <= d.range_m ? 1.0 : std::exp(-(dist - d.range_m) * (dist - d.range_m)));
+    if (rng.uniform_double() < rate) out.push_back({objects[i].type, p, objects[i].position.y(), o});
+  }
+  if (ideal_) return out;
+  const auto c = world_.grid().cell_center(pose.cell);
+  for (const auto& cls : fp_classes_) {
+    const ClassDetection d = params_.get(world_.room_type(), cls);
+    if (rng.uniform_double() >= d.false_positive) continue;
+    // A point uniformly in the view's sector: angle within the field of view, radius by sqrt.
+    const double half = world_.options().fov_deg * kPi / 360;
+    const double a = pose.heading * kPi / 4 + (2 * rng.uniform_double() - 1) * half;
+    const double r = d.range_m * std::sqrt(rng.uniform_double());
+    out.push_back({cls, {c[0] + r * std::cos(a), c[1] + r * std::sin(a)}, 0.9, -1});
+  }
+  return out;
+}
+
+EpisodeResult run_episode(const SearchWorld& world, const Episode& e, SearchAgent& agent, const DetectorSimulator& detector, int max_steps) {
+  EpisodeResult r;
+  Rng rng(e.seed);
+  runtime::Pose pose = e.start;
+  r.path.push_back(pose.cell);
+  Observation obs;
+  obs.pose = pose;
+  obs.detections = detector.observe(pose, rng);
+  obs.steps_left = max_steps;
+  while (r.steps < max_steps) {
+    const auto action = agent.act(obs);
+    ++r.steps;
+    if (!action) {
+      r.done = true;
+      for (const auto& d : obs.detections)
+        if (d.object >= 0 && world.scene().objects[static_cast<size_t>(d.object)].type == e.target &&
+            world.distance(pose, d.xz) <= world.options().success_distance_m)
+          r.success = true;
+      break;
+    }
+    const runtime::Pose next = world.step(pose, *action);
+    r.path_m += world.move_length(pose, next);
+    if (!(next.cell == pose.cell)) r.path.push_back(next.cell);
+    pose = next;
+    obs.pose = pose;
+    obs.detections = detector.observe(pose, rng);
+    obs.step = r.steps;
+    obs.steps_left = max_steps - r.steps;
+  }
+  if (r.success) r.spl = e.shortest_m <= 0 ? (r.path_m <= 0 ? 1.0 : 0.0) : e.shortest_m / std::max(r.path_m, e.shortest_m);
+  return r;
+}
+
+}  // namespace gnnav::eval
