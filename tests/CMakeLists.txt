@@ -46,7 +46,8 @@ gnnav_set_warnings(gnnav_runtime_tests)
 gtest_discover_tests(gnnav_runtime_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(gnnav_eval_tests
-  eval/thor_links_test.cpp)
+  eval/thor_links_test.cpp
+  eval/search_sim_test.cpp)
 target_link_libraries(gnnav_eval_tests PRIVATE gnnav::eval gnnav_test_support GTest::gtest_main)
 gnnav_set_warnings(gnnav_eval_tests)
 gtest_discover_tests(gnnav_eval_tests DISCOVERY_TIMEOUT 60)

@@ -55,3 +55,53 @@ class LinkPredThor(TempDirCase):
         r = run("eval", "linkpred-thor", "--help")
         self.assertEqual(r.returncode, 0)
         self.assertIn("--report", r.stdout)
+
+
+class SearchBenchmark(TempDirCase):
+    def test_cos_set_with_gnn_and_random(self):
+        counts = need("vg/vg_thor101_pair_counts.tsv")
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan21.json")))
+        g = os.path.join(self.tmp, "g")
+        self.assertEqual(run("graph", "-q", "--counts", counts, "--out", g).returncode, 0)
+        model = os.path.join(self.tmp, "m.safetensors")
+        r = run("train", "-q", "--graph", g, "--out", model, "--features", "learned", "--epochs", "100", "--heuristics", "none")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        report = os.path.join(self.tmp, "s.json")
+        pngs = os.path.join(self.tmp, "png")
+        r = run("eval", "search", "--model", model, "--data", thor, "--set", "cos21-30", "--methods", "gnn,random",
+                "--report", report, "--png-dir", pngs, "-q")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            d = json.load(f)
+        self.assertEqual(d["settings"]["set"], "cos21-30")
+        self.assertEqual(d["settings"]["max_steps"], 100)
+        self.assertIn("seed", d)
+        rooms = ["kitchen", "living_room", "bedroom", "bathroom"]
+        sr = {}
+        for m in ["gnn", "random"]:
+            for room in rooms:
+                s = d["methods"][m][room]
+                self.assertGreaterEqual(s["episodes"], 30, f"{m} {room}")
+                self.assertTrue(0 <= s["success_rate"] <= 1 and 0 <= s["spl"] <= s["success_rate"] + 1e-9)
+            sr[m] = sum(d["methods"][m][room]["success_rate"] for room in rooms)
+        # The same episodes for every method.
+        eps = {m: [(e["scene"], e["target"], tuple(e["start"])) for e in d["episodes"] if e["method"] == m] for m in sr}
+        self.assertEqual(eps["gnn"], eps["random"])
+        # The learned prior beats random walking.
+        self.assertGreater(sr["gnn"], sr["random"])
+        for room in rooms:
+            for m in ["gnn", "random"]:
+                with open(os.path.join(pngs, f"{room}_{m}.png"), "rb") as f:
+                    self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        with open(os.path.join(self.tmp, "s.md")) as f:
+            self.assertIn("| gnn |", f.read())
+
+    def test_unknown_method_and_set_are_errors(self):
+        model = os.path.join(os.environ["GNNAV_SOURCE_DIR"], "tests", "fixtures", "models", "tiny.safetensors")
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan21.json")))
+        r = run("eval", "search", "--model", model, "--data", thor, "--methods", "gnn,oracle", "-q")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("unknown method \"oracle\"", r.stderr)
+        r = run("eval", "search", "--model", model, "--data", thor, "--set", "cos1-5", "-q")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("unknown episode set", r.stderr)
