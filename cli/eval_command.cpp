@@ -148,7 +148,7 @@ void add_eval_command(CLI::App& app) {
   sc->add_option("--model", s->model, "The model (.safetensors) for the gnn method")->required()->check(CLI::ExistingFile);
   sc->add_option("--data", s->data, "The AI2-THOR data directory (../shared/data/thor)")->required()->check(CLI::ExistingDirectory);
   sc->add_option("--set", s->options.set, "Episodes: cos21-30 (COS-POMDP's test floorplans and targets) or all1-30")->capture_default_str();
-  sc->add_option("--methods", s->methods, "Comma-separated methods: gnn, random")->capture_default_str();
+  sc->add_option("--methods", s->methods, "Comma-separated methods: gnn, random, greedy, target-pomdp, cos-pomdp, cos-pomdp-est")->capture_default_str();
   sc->add_option("--starts", s->options.starts, "Start poses per (floorplan, target)")->capture_default_str();
   sc->add_option("--max-steps", s->options.max_steps, "Actions per episode, Done included")->capture_default_str();
   sc->add_flag("--ideal", s->options.ideal_detection, "Ideal detection: everything in view within range, no false positives");

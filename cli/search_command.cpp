@@ -1,18 +1,18 @@
-// gnnav search: one object search in a real AI2-THOR floorplan with ideal detections, driven
-// by the runtime's SearchSession and the grid planner, like the paper's Fig. 4 runs.
-#include <cmath>
+// gnnav search: one object search in a real AI2-THOR floorplan with ideal detections: one
+// episode of the evaluation's simulator (eval/search_world.h) driven by the GNN-Nav agent (the
+// runtime's SearchSession and the grid planner), like the paper's Fig. 4 runs.
 #include <cstdio>
+#include <memory>
 #include <optional>
 
 #include "commands.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
-#include "gnnav/common/random.h"
-#include "gnnav/eval/thor_scene.h"
-#include "gnnav/runtime/grid_planner.h"
+#include "gnnav/eval/search_agents.h"
+#include "gnnav/eval/search_benchmark.h"
+#include "gnnav/eval/search_world.h"
 #include "gnnav/runtime/label_mapper.h"
 #include "gnnav/runtime/search_picture.h"
-#include "gnnav/runtime/search_session.h"
 
 namespace gnnav::cli {
 
@@ -27,35 +27,6 @@ struct SearchArgs {
   bool json = false;
 };
 
-constexpr double kPi = 3.14159265358979323846;
-
-// Ideal detection: every object that is not furniture, within range, inside the 90 degree
-// field of view of the heading, and not inside a closed container. No occlusion test: on the
-// 0.25 m reachable grid, furniture cells would hide everything standing on the furniture
-// (issue 5's simulator models visibility properly).
-std::vector<int> detect(const eval::ThorScene& scene, const runtime::OccupancyGrid& grid, const runtime::Pose& pose, double range) {
-  const auto c = grid.cell_center(pose.cell);
-  const double heading = pose.heading * kPi / 4;  // 0 = +x, counter-clockwise towards +z
-  std::vector<int> seen;
-  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
-    const auto& o = scene.objects[static_cast<size_t>(i)];
-    if (o.stationary()) continue;
-    const double dx = o.position.x() - c[0], dz = o.position.z() - c[1];
-    const double d = std::hypot(dx, dz);
-    if (d > range) continue;
-    double diff = std::atan2(dz, dx) - heading;
-    while (diff > kPi) diff -= 2 * kPi;
-    while (diff < -kPi) diff += 2 * kPi;
-    if (d > 0.3 && std::abs(diff) > kPi / 4) continue;
-    if (o.parent >= 0) {
-      const auto& p = scene.objects[static_cast<size_t>(o.parent)];
-      if (p.openable && !p.is_open) continue;
-    }
-    seen.push_back(i);
-  }
-  return seen;
-}
-
 void run_search(const SearchArgs& a) {
   const runtime::RuntimeModel model = runtime::RuntimeModel::load(a.model);
   std::optional<models::WordVectors> vectors;
@@ -64,112 +35,55 @@ void run_search(const SearchArgs& a) {
   lo.alias_files = a.aliases;
   lo.ai2thor_aliases = true;  // the scenes speak AI2-THOR 5.0
   const runtime::LabelMapper mapper(model, vectors ? &*vectors : nullptr, lo);
-  const eval::ThorScene scene = eval::load_thor_scene(a.scene);
-  const runtime::OccupancyGrid grid = runtime::load_thor_reachable(a.reachable);
+  const eval::SearchWorld world(eval::load_thor_scene(a.scene), runtime::load_thor_reachable(a.reachable));
+  if (world.objects_of_type(a.target).empty()) throw Error(a.scene + ": no object of type " + a.target + " in this floorplan");
   const auto target = mapper.map(a.target);
   if (target.category < 0) throw Error("gnnav search: the target \"" + a.target + "\" does not map onto the model's vocabulary");
-  bool present = false;
-  for (const auto& o : scene.objects) present = present || o.type == a.target;
-  if (!present) throw Error(a.scene + ": no object of type " + a.target + " in this floorplan");
+  eval::CategoryOf categories;
+  for (const auto& o : world.scene().objects)
+    if (!categories.count(o.type)) categories[o.type] = mapper.map(o.type).category;
 
-  // The robot knows the furniture: the scene's stationary objects, mapped onto the vocabulary.
-  runtime::SceneGraph known;
-  std::vector<int> thor_of;  // scene object id -> THOR object index
-  std::vector<int> known_id(scene.objects.size(), -1);
-  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
-    const auto& o = scene.objects[static_cast<size_t>(i)];
-    if (!o.stationary()) continue;
-    runtime::SceneObject so;
-    so.label = o.type;
-    so.category = mapper.map(o.type).category;
-    so.position = o.position;
-    so.stationary = true;
-    so.parent = o.parent >= 0 ? known_id[static_cast<size_t>(o.parent)] : -1;
-    known_id[static_cast<size_t>(i)] = known.add(so);
-    thor_of.push_back(i);
-  }
-  runtime::SearchSession session(model, known, target.category, {a.max_steps, 0});
-  const runtime::GridPlanner planner(grid);
-
-  // A reproducible start: a random free cell and heading.
-  Rng rng(a.seed);
-  std::vector<runtime::Cell> free_cells;
-  for (int r = 0; r < grid.height(); ++r)
-    for (int c = 0; c < grid.width(); ++c)
-      if (grid.free({c, r})) free_cells.push_back({c, r});
-  if (free_cells.empty()) throw Error(a.reachable + ": no reachable cell");
-  runtime::Pose pose{free_cells[rng.below(free_cells.size())], static_cast<int>(rng.below(8))};
-  std::vector<runtime::Cell> path{pose.cell};
+  bool visible = false;
+  for (int o : world.objects_of_type(a.target)) visible = visible || !world.hidden(o);
+  if (!visible) std::fprintf(stderr, "gnnav search: note: every %s in %s is inside a closed container; the search cannot succeed\n",
+                             a.target.c_str(), world.scene().name.c_str());
+  const auto episode = eval::draw_episode(world, 0, a.target, a.seed, false);
+  if (!episode) throw Error(a.reachable + ": no free cell to start from");
+  const eval::DetectorParams params;  // ideal detection: only the range matters
+  eval::DetectorSimulator detector(world, params, true);
+  detector.set_ideal_range(a.detect_range);
+  eval::GnnAgent agent(world, model, categories, a.target, episode->seed);
+  const auto result = eval::run_episode(world, *episode, agent, detector, a.max_steps);
   std::vector<std::string> areas;
-  std::vector<double> area_probability;
-  std::vector<bool> reported(scene.objects.size(), false);
-  std::vector<runtime::Ranked> first_ranking;
-  while (auto area = session.next_area()) {
-    if (first_ranking.empty()) first_ranking = session.ranking();
-    const auto& obj = session.scene().object(area->object);
-    const int remaining = a.max_steps - session.steps();
-    runtime::ViewpointOptions vo;
-    vo.require_line_of_sight = false;  // objects stand on furniture cells the grid calls occupied
-    const auto plan = planner.plan_to_viewpoint(pose, {obj.position.x(), obj.position.z()}, vo);
-    areas.push_back(obj.label);
-    area_probability.push_back(area->probability);
-    if (!plan.found()) {
-      session.observe({});
-      continue;
-    }
-    const int steps = std::min<int>(static_cast<int>(plan.actions.size()), remaining);
-    for (int k = 1; k <= steps; ++k) path.push_back(plan.states[static_cast<size_t>(k)].cell);
-    pose = plan.states[static_cast<size_t>(steps)];
-    session.record_steps(steps);
-    if (steps < static_cast<int>(plan.actions.size())) break;  // out of budget on the way
-    std::vector<runtime::Detection> ds;
-    for (int i : detect(scene, grid, pose, a.detect_range)) {
-      if (reported[static_cast<size_t>(i)]) continue;
-      reported[static_cast<size_t>(i)] = true;
-      const auto& o = scene.objects[static_cast<size_t>(i)];
-      ds.push_back(runtime::Detection{o.type, mapper.map(o.type).category, o.position, false,
-                                      o.parent >= 0 ? known_id[static_cast<size_t>(o.parent)] : -1});
-    }
-    if (session.observe(ds)) break;
-  }
-  if (!a.png.empty()) {
-    runtime::SearchPicture pic;
-    pic.path = path;
-    const auto& sg = session.scene();
-    pic.objects.resize(static_cast<size_t>(sg.size()));
-    for (int id = 0; id < sg.size(); ++id) {
-      const auto& o = sg.object(id);
-      pic.objects[static_cast<size_t>(id)].cell = grid.world_to_cell(o.position.x(), o.position.z());
-      pic.objects[static_cast<size_t>(id)].label = o.label;
-    }
-    for (size_t r = 0; r < first_ranking.size(); ++r) {
-      auto& po = pic.objects[static_cast<size_t>(first_ranking[r].object)];
-      po.probability = first_ranking[r].probability;
-      po.rank = static_cast<int>(r) + 1;
-    }
-    for (size_t v = 0; v < session.visited().size(); ++v) pic.objects[static_cast<size_t>(session.visited()[v])].visit = static_cast<int>(v) + 1;
-    for (const auto& o : scene.objects)
-      if (o.type == a.target) pic.targets.push_back(grid.world_to_cell(o.position.x(), o.position.z()));
-    pic.title = scene.name + ": " + a.target + (session.found() ? " found" : " not found") + " after " +
-                std::to_string(session.steps()) + " steps, " + std::to_string(areas.size()) + " areas";
-    runtime::write_search_png(a.png, grid, pic);
-  }
+  for (int o : agent.visited()) areas.push_back(world.scene().objects[static_cast<size_t>(o)].type);
+  std::vector<double> probability;
+  for (int o : agent.visited())
+    for (const auto& r : agent.first_ranking())
+      if (r.object == o) {
+        probability.push_back(r.probability);
+        break;
+      }
+
+  if (!a.png.empty()) runtime::write_search_png(a.png, world.grid(), eval::episode_picture(world, *episode, "gnn", result, &agent));
   if (a.json) {
     JsonWriter j(0);
-    j.begin_object().field("scene", scene.name).field("target", a.target).field("target_category", target.category_name);
-    j.field("mapping", runtime::mapping_name(target.how)).field("found", session.found()).field("steps", session.steps());
+    j.begin_object().field("scene", world.scene().name).field("target", a.target).field("target_category", target.category_name);
+    j.field("mapping", runtime::mapping_name(target.how)).field("found", result.success).field("steps", result.steps);
     j.key("areas").begin_array();
     for (const auto& s : areas) j.value(s);
-    j.end_array().key("probabilities").begin_array();
-    for (double p : area_probability) j.value(p);
-    j.end_array().field("seed", a.seed).end_object();
+    j.end_array().key("first_ranking_probabilities").begin_array();
+    for (double p : probability) j.value(p);
+    j.end_array().field("path_m", result.path_m).field("shortest_m", episode->shortest_m).field("spl", result.spl).field("seed", a.seed).end_object();
     std::printf("%s\n", j.str().c_str());
     return;
   }
-  std::printf("%s: searching for %s (as \"%s\", %s), start cell (%d, %d) heading %d\n", scene.name.c_str(), a.target.c_str(),
-              target.category_name.c_str(), runtime::mapping_name(target.how), path.front().col, path.front().row, pose.heading);
-  for (size_t i = 0; i < areas.size(); ++i) std::printf("  %zu. %-20s p=%.3f\n", i + 1, areas[i].c_str(), area_probability[i]);
-  std::printf("%s after %d steps and %zu areas\n", session.found() ? "found" : "not found", session.steps(), areas.size());
+  std::printf("%s: searching for %s (as \"%s\", %s), start cell (%d, %d) heading %d\n", world.scene().name.c_str(), a.target.c_str(),
+              target.category_name.c_str(), runtime::mapping_name(target.how), episode->start.cell.col, episode->start.cell.row,
+              episode->start.heading);
+  for (size_t i = 0; i < areas.size(); ++i)
+    std::printf("  %zu. %-20s p=%.3f\n", i + 1, areas[i].c_str(), i < probability.size() ? probability[i] : 0.0);
+  std::printf("%s after %d steps and %zu areas (%.2f m driven, shortest %.2f m)\n", result.success ? "found" : "not found", result.steps,
+              areas.size(), result.path_m, episode->shortest_m);
 }
 
 }  // namespace
@@ -183,7 +97,7 @@ void add_search_command(CLI::App& app) {
   cmd->add_option("--target", a->target, "The AI2-THOR object type to find, e.g. Knife")->required();
   cmd->add_option("--vectors", a->vectors, "Word-vector cache, for zero-shot label mapping")->check(CLI::ExistingFile);
   cmd->add_option("--aliases", a->aliases, "Alias lists for label mapping")->check(CLI::ExistingFile);
-  cmd->add_option("--max-steps", a->max_steps, "Budget of primitive actions")->capture_default_str();
+  cmd->add_option("--max-steps", a->max_steps, "Budget of primitive actions, Done included")->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of the start pose")->capture_default_str();
   cmd->add_option("--detect-range", a->detect_range, "Ideal detector range in metres")->capture_default_str();
   cmd->add_option("--png", a->png, "Draw the grid, the known objects, the ranked candidates, the path, the visited areas and the target (PNG)");

@@ -17,6 +17,9 @@
 #include "gnnav/common/hash.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/progress.h"
+#include "gnnav/eval/cos_pomdp_agent.h"
+#include "gnnav/eval/correlation.h"
+#include "gnnav/eval/greedy_nbv_agent.h"
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/thor_links.h"
 #include "gnnav/runtime/label_mapper.h"
@@ -26,7 +29,7 @@ namespace gnnav::eval {
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& search_methods() {
-  static const std::vector<std::string> m = {"gnn", "random"};
+  static const std::vector<std::string> m = {"gnn", "random", "greedy", "target-pomdp", "cos-pomdp", "cos-pomdp-est"};
   return m;
 }
 
@@ -89,6 +92,36 @@ MethodScore score_of(const std::vector<const EpisodeResult*>& rs) {
 
 }  // namespace
 
+runtime::SearchPicture episode_picture(const SearchWorld& w, const Episode& e, const std::string& method, const EpisodeResult& r,
+                                       const GnnAgent* agent) {
+  runtime::SearchPicture pic;
+  pic.path = r.path;
+  std::map<int, size_t> at;  // THOR object -> picture object
+  for (size_t i = 0; i < w.scene().objects.size(); ++i) {
+    const auto& o = w.scene().objects[i];
+    if (!o.stationary() || o.type == "Floor") continue;
+    at[static_cast<int>(i)] = pic.objects.size();
+    pic.objects.push_back({w.cell_of(static_cast<int>(i)), o.type, -1, 0, 0});
+  }
+  if (agent) {
+    int rank = 0;
+    for (const auto& ra : agent->first_ranking())
+      if (auto it = at.find(ra.object); it != at.end()) {
+        pic.objects[it->second].probability = ra.probability;
+        pic.objects[it->second].rank = ++rank;
+      }
+    for (size_t v = 0; v < agent->visited().size(); ++v)
+      if (auto it = at.find(agent->visited()[v]); it != at.end() && pic.objects[it->second].visit == 0)
+        pic.objects[it->second].visit = static_cast<int>(v) + 1;
+  }
+  for (int o : w.objects_of_type(e.target)) pic.targets.push_back(w.cell_of(o));
+  char title[256];
+  std::snprintf(title, sizeof title, "%s %s, %s: %s, %d steps, SPL %.2f", e.scene.c_str(), e.target.c_str(), method.c_str(),
+                r.success ? "success" : "failure", r.steps, r.spl);
+  pic.title = title;
+  return pic;
+}
+
 SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, const std::string& data_dir, const SearchBenchmarkOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   SearchBenchmarkReport report;
@@ -109,6 +142,13 @@ SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, c
   std::vector<std::unique_ptr<SearchWorld>> worlds;
   std::vector<std::unique_ptr<DetectorSimulator>> detectors;
   std::vector<Episode> episodes;
+  // Floorplans 1-20 of each room type, for the estimated correlations (cos-pomdp-est).
+  std::map<std::string, std::vector<std::pair<std::string, ThorScene>>> training_scenes;
+  for (int base : {0, 200, 300, 400})
+    for (int n = 1; n <= 20; ++n) {
+      const std::string name = "FloorPlan" + std::to_string(base + n);
+      training_scenes[room_type_of(name)].emplace_back(name, load_thor_scene(data / "scenes" / (name + ".json")));
+    }
   for (int n : floorplans_of(options.set)) {
     const std::string name = "FloorPlan" + std::to_string(n);
     const ThorScene scene = load_thor_scene(data / "scenes" / (name + ".json"));
@@ -145,32 +185,12 @@ SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, c
         ++report.skipped_unmapped;
         continue;
       }
-      std::vector<runtime::Cell> free_cells;
-      for (int r = 0; r < w.grid().height(); ++r)
-        for (int c = 0; c < w.grid().width(); ++c)
-          if (w.grid().free({c, r})) free_cells.push_back({c, r});
-      if (free_cells.empty()) continue;
       int made = 0;
-      for (int k = 0; k < options.starts; ++k) {
-        Rng rng(options.seed ^ fnv1a64(name + "/" + target + "/" + std::to_string(k)));
-        Episode e;
-        e.world = static_cast<int>(worlds.size()) - 1;
-        e.scene = name;
-        e.room_type = w.room_type();
-        e.target = target;
-        e.seed = rng.next();
-        // A start from which the target can be reached (a few draws; the grid is connected
-        // almost everywhere).
-        for (int draw = 0; draw < 20; ++draw) {
-          e.start = {free_cells[rng.below(free_cells.size())], static_cast<int>(rng.below(8))};
-          if (const auto d = w.shortest_path_m(e.start.cell, instances)) {
-            e.shortest_m = *d;
-            episodes.push_back(e);
-            ++made;
-            break;
-          }
+      for (int k = 0; k < options.starts; ++k)
+        if (auto e = draw_episode(w, static_cast<int>(worlds.size()) - 1, target, options.seed ^ fnv1a64(name + "/" + target + "/" + std::to_string(k)))) {
+          episodes.push_back(*e);
+          ++made;
         }
-      }
       if (made == 0) ++report.skipped_unreachable;
     }
   }
@@ -188,8 +208,38 @@ SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, c
       const SearchWorld& w = *worlds[static_cast<size_t>(e.world)];
       try {
         std::unique_ptr<SearchAgent> agent;
+        // What the model-based baselines know: the detector's rates for the classes, and the
+        // correlations with the room type's correlated classes, measured in this floorplan
+        // ("correct") or pooled over floorplans 1-20 of its room type, leaving this one out
+        // ("est").
+        auto detection = [&](const std::string& cls) {
+          ClassDetection d = params.get(w.room_type(), cls);
+          if (options.ideal_detection) d.true_positive = 0.99, d.false_positive = 0.001;
+          return d;
+        };
+        auto correlated = [&](bool estimated) {
+          std::vector<TargetBelief::Correlated> out;
+          const auto rc = classes.find(w.room_type());
+          if (rc == classes.end()) return out;
+          std::vector<const ThorScene*> scenes;
+          if (estimated) {
+            for (const auto& [name, sc] : training_scenes.at(w.room_type()))
+              if (name != e.scene) scenes.push_back(&sc);
+          } else {
+            scenes.push_back(&w.scene());
+          }
+          for (const auto& cls : rc->second.corr) {
+            if (cls == e.target) continue;
+            if (const auto mu = mean_instance_distance(scenes, e.target, cls)) out.push_back({Correlation{cls, *mu}, detection(cls)});
+          }
+          return out;
+        };
         if (method == "gnn") agent = std::make_unique<GnnAgent>(w, model, categories, e.target, e.seed);
-        else agent = std::make_unique<RandomAgent>(w, e.target, e.seed);
+        else if (method == "random") agent = std::make_unique<RandomAgent>(w, e.target, e.seed);
+        else if (method == "greedy") agent = std::make_unique<GreedyNbvAgent>(w, e.target, detection(e.target), correlated(false), e.seed);
+        else if (method == "target-pomdp") agent = std::make_unique<CosPomdpAgent>(w, e.target, detection(e.target), std::vector<TargetBelief::Correlated>{}, e.seed);
+        else if (method == "cos-pomdp") agent = std::make_unique<CosPomdpAgent>(w, e.target, detection(e.target), correlated(false), e.seed);
+        else agent = std::make_unique<CosPomdpAgent>(w, e.target, detection(e.target), correlated(true), e.seed);
         report.records[j] = {e, method, run_episode(w, e, *agent, *detectors[static_cast<size_t>(e.world)], options.max_steps)};
       } catch (const std::exception& ex) {
         std::lock_guard<std::mutex> lock(error_mutex);
@@ -226,34 +276,13 @@ SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, c
     for (const auto& r : report.records) {
       if (!drawn.insert({r.method, r.episode.room_type}).second) continue;
       const SearchWorld& w = *worlds[static_cast<size_t>(r.episode.world)];
-      runtime::SearchPicture pic;
-      pic.path = r.result.path;
-      std::map<int, size_t> at;  // THOR object -> picture object
-      for (size_t i = 0; i < w.scene().objects.size(); ++i) {
-        const auto& o = w.scene().objects[i];
-        if (!o.stationary() || o.type == "Floor") continue;
-        at[static_cast<int>(i)] = pic.objects.size();
-        pic.objects.push_back({w.cell_of(static_cast<int>(i)), o.type, -1, 0, 0});
-      }
+      std::optional<GnnAgent> agent;
       if (r.method == "gnn") {
         // Re-run the episode to recover the agent's ranking and visits (episodes are deterministic).
-        GnnAgent agent(w, model, categories, r.episode.target, r.episode.seed);
-        run_episode(w, r.episode, agent, *detectors[static_cast<size_t>(r.episode.world)], options.max_steps);
-        int rank = 0;
-        for (const auto& ra : agent.first_ranking())
-          if (auto it = at.find(ra.object); it != at.end()) {
-            pic.objects[it->second].probability = ra.probability;
-            pic.objects[it->second].rank = ++rank;
-          }
-        for (size_t v = 0; v < agent.visited().size(); ++v)
-          if (auto it = at.find(agent.visited()[v]); it != at.end() && pic.objects[it->second].visit == 0)
-            pic.objects[it->second].visit = static_cast<int>(v) + 1;
+        agent.emplace(w, model, categories, r.episode.target, r.episode.seed);
+        run_episode(w, r.episode, *agent, *detectors[static_cast<size_t>(r.episode.world)], options.max_steps);
       }
-      for (int o : w.objects_of_type(r.episode.target)) pic.targets.push_back(w.cell_of(o));
-      char title[256];
-      std::snprintf(title, sizeof title, "%s %s, %s: %s, %d steps, SPL %.2f", r.episode.scene.c_str(), r.episode.target.c_str(), r.method.c_str(),
-                    r.result.success ? "success" : "failure", r.result.steps, r.result.spl);
-      pic.title = title;
+      const auto pic = episode_picture(w, r.episode, r.method, r.result, agent ? &*agent : nullptr);
       runtime::write_search_png(fs::path(options.png_dir) / (r.episode.room_type + "_" + r.method + ".png"), w.grid(), pic);
     }
   }

@@ -24,7 +24,7 @@ std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rn
     const ClassDetection d = params_.get(world_.room_type(), objects[i].type);
     const auto p = world_.xz(o);
     if (ideal_) {
-      if (world_.in_view(pose, p, d.range_m)) out.push_back({objects[i].type, p, objects[i].position.y(), o});
+      if (world_.in_view(pose, p, ideal_range_m_ > 0 ? ideal_range_m_ : d.range_m)) out.push_back({objects[i].type, p, objects[i].position.y(), o});
       continue;
     }
     // Fan-far: the class's true-positive rate up to its mean range, then exp(-(d - range)^2).
@@ -45,6 +45,32 @@ std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rn
     out.push_back({cls, {c[0] + r * std::cos(a), c[1] + r * std::sin(a)}, 0.9, -1});
   }
   return out;
+}
+
+std::optional<Episode> draw_episode(const SearchWorld& w, int world_index, const std::string& target, uint64_t seed,
+                                    bool require_reachable) {
+  const auto instances = w.objects_of_type(target);
+  std::vector<runtime::Cell> free_cells;
+  for (int r = 0; r < w.grid().height(); ++r)
+    for (int c = 0; c < w.grid().width(); ++c)
+      if (w.grid().free({c, r})) free_cells.push_back({c, r});
+  if (instances.empty() || free_cells.empty()) return std::nullopt;
+  Rng rng(seed);
+  Episode e;
+  e.world = world_index;
+  e.scene = w.scene().name;
+  e.room_type = w.room_type();
+  e.target = target;
+  e.seed = rng.next();
+  for (int draw = 0; draw < 20; ++draw) {
+    e.start = {free_cells[rng.below(free_cells.size())], static_cast<int>(rng.below(8))};
+    if (const auto d = w.shortest_path_m(e.start.cell, instances)) {
+      e.shortest_m = *d;
+      return e;
+    }
+  }
+  if (!require_reachable) return e;  // the last draw
+  return std::nullopt;
 }
 
 EpisodeResult run_episode(const SearchWorld& world, const Episode& e, SearchAgent& agent, const DetectorSimulator& detector, int max_steps) {

@@ -16,7 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/search_episode.h"
+#include "gnnav/runtime/search_picture.h"
 #include "gnnav/runtime/runtime_model.h"
 
 namespace gnnav::eval {
@@ -57,6 +59,11 @@ const std::vector<std::string>& search_methods();
 
 // `data` is ../shared/data/thor. Throws gnnav::Error for an unknown set or method, or missing files.
 SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, const std::string& data, const SearchBenchmarkOptions& options);
+
+// The picture of one episode: the grid, the known objects, the path, the target; with the
+// GNN-Nav agent that ran it, its first ranking and the areas in visiting order.
+runtime::SearchPicture episode_picture(const SearchWorld& world, const Episode& episode, const std::string& method,
+                                       const EpisodeResult& result, const GnnAgent* agent);
 
 std::string search_benchmark_json(const SearchBenchmarkReport& report);
 std::string search_benchmark_markdown(const SearchBenchmarkReport& report);

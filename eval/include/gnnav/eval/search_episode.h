@@ -42,6 +42,8 @@ struct Observation {
 class DetectorSimulator {
  public:
   DetectorSimulator(const SearchWorld& world, const DetectorParams& params, bool ideal, std::vector<std::string> false_positive_classes = {});
+  // Ideal detection with one range for every class (metres) instead of each class's own.
+  void set_ideal_range(double range_m) { ideal_range_m_ = range_m; }
   std::vector<SeenObject> observe(const runtime::Pose& pose, Rng& rng) const;
   double range_of(const std::string& type) const;
 
@@ -49,6 +51,7 @@ class DetectorSimulator {
   const SearchWorld& world_;
   const DetectorParams& params_;
   bool ideal_;
+  double ideal_range_m_ = 0;
   std::vector<std::string> fp_classes_;
 };
 
@@ -73,6 +76,13 @@ struct EpisodeResult {
   double path_m = 0, spl = 0;
   std::vector<runtime::Cell> path;     // cells visited, start first
 };
+
+// An episode with a start pose drawn from `seed`: a free cell and a heading from which a target
+// instance can be reached (SearchWorld::shortest_path_m); nullopt if 20 draws find none. With
+// require_reachable false, a target no start can reach (every instance in a closed container)
+// still gets an episode, with shortest_m = 0: it cannot succeed, and says so.
+std::optional<Episode> draw_episode(const SearchWorld& world, int world_index, const std::string& target, uint64_t seed,
+                                    bool require_reachable = true);
 
 EpisodeResult run_episode(const SearchWorld& world, const Episode& episode, SearchAgent& agent, const DetectorSimulator& detector,
                           int max_steps);

@@ -1,0 +1,75 @@
+#pragma once
+// The COS-POMDP and Target-POMDP baselines (Zheng et al., "Towards Optimal Correlational
+// Object Search", zkytony/cos-pomdp), re-implemented on the simulator:
+//   belief         TargetBelief (exact histogram over the obstacle cells; COS-POMDP multiplies
+//                  in the correlated classes, Target-POMDP only the target)
+//   hierarchy      a topological map: the robot's place plus 20 places sampled from the belief
+//                  (mapped onto reachable cells), at least 4 cells apart, each joined to its 4
+//                  nearest; rebuilt when its places hold less than half the belief
+//   actions        MoveTopo(neighbour place), Stay (look around here), Done
+//   rewards        Done +100 if the target is within 0.8 m (3.2 cells) and in line of sight and
+//                  range, else -100; MoveTopo -max(path cells, 1); Stay -1
+//   planner        POUCT, 150 simulations, depth 20, discount 0.95, exploration constant 100,
+//                  COS-POMDP's rollout policy (prefer Done when it succeeds, the move that
+//                  brings the robot closer to the target's place, Stay when it would see the
+//                  target); replanned every primitive step
+// Departures from the published code, each for want of what it needs (docs/eval.md): planning
+// simulates only the target's detection (correlated objects update the real belief, not the
+// search tree); Stay turns towards the most likely cell in range (the published 3-D local
+// search is not released); the histogram is updated exactly, not by the published 200-cell
+// approximation.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gnnav/common/random.h"
+#include "gnnav/eval/search_agents.h"
+#include "gnnav/eval/target_belief.h"
+
+namespace gnnav::eval {
+
+struct PouctOptions {
+  int simulations = 150;
+  int max_depth = 20;
+  double discount = 0.95;
+  double exploration = 100;
+};
+
+class CosPomdpAgent : public SearchAgent {
+ public:
+  // `correlated` empty: Target-POMDP.
+  CosPomdpAgent(const SearchWorld& world, const std::string& target, ClassDetection target_detection,
+                std::vector<TargetBelief::Correlated> correlated, uint64_t seed, PouctOptions options = {});
+  std::optional<runtime::Action> act(const Observation& observation) override;
+  const TargetBelief& belief() const { return belief_; }
+
+ private:
+  struct Place {
+    runtime::Cell cell;
+    std::vector<int> neighbours;
+  };
+  void build_map(const runtime::Pose& pose);  // samples the places, then connect()
+  void connect();                              // edges, path lengths, what each place sees
+  double map_mass() const;
+  std::vector<int> bfs_cells(runtime::Cell from) const;  // path length in cells to every grid cell (-1: unreachable)
+  int choose(const runtime::Pose& pose);                   // POUCT; returns an action code (see .cpp)
+  std::optional<runtime::Action> execute(int action, const runtime::Pose& pose);
+
+  const SearchWorld& world_;
+  std::string target_;
+  ClassDetection detection_;
+  TargetBelief belief_;
+  PouctOptions options_;
+  Rng rng_;
+  uint64_t map_seed_;
+  std::vector<Place> places_;
+  std::vector<std::vector<int>> place_dist_;  // path cells between places
+  std::vector<std::vector<char>> sees_;       // place x support cell: line of sight within range
+  std::vector<std::vector<char>> reaches_;    // place x support cell: Done there would succeed
+  std::vector<int> nearest_place_;            // support cell -> place nearest (by path)
+  int goal_ = -1;                              // the place being driven to
+  std::vector<runtime::Action> plan_;
+  size_t next_ = 0;
+};
+
+}  // namespace gnnav::eval
