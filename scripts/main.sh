@@ -25,10 +25,16 @@ if [ -f "$data/vg/vg150_test5k/relationships.json" ]; then
   for g in vg150 thor101; do
     "$gnnav" train --graph "$out/graph_$g" --embeddings "$emb" --out "$out/model_$g.safetensors" --report "$out/train_$g.json"
   done
-  echo "-- a search for a knife in the AI2-THOR kitchen FloorPlan1, ideal detections"
-  "$gnnav" search --model "$out/model_thor101.safetensors" --vectors "$emb" --target Knife \
+  echo "-- a search for a mug in the AI2-THOR kitchen FloorPlan1, ideal detections (its knife is in a closed drawer)"
+  "$gnnav" search --model "$out/model_thor101.safetensors" --vectors "$emb" --target Mug \
     --scene "$data/thor/scenes/FloorPlan1.json" --reachable "$data/thor/reachable/FloorPlan1.json" \
-    --png "$out/search_FloorPlan1_Knife.png"
+    --png "$out/search_FloorPlan1_Mug.png"
+  echo "-- zero-shot link prediction on the 120 AI2-THOR floorplans"
+  "$gnnav" eval linkpred-thor --model "$out/model_thor101.safetensors" --data "$data/thor" --graph "$out/graph_thor101" \
+    --report "$out/linkpred_thor.json"
+  echo "-- object search, every method on COS-POMDP's test episodes (floorplans 21-30)"
+  "$gnnav" eval search --model "$out/model_thor101.safetensors" --data "$data/thor" --set cos21-30 \
+    --methods gnn,random,greedy,target-pomdp,cos-pomdp,cos-pomdp-est --report "$out/search_cos21-30.json" --png-dir "$out/search_png"
 else
   echo "== no real data at $data: using the embedded household sample"
   "$gnnav" graph --out "$out/graph_sample"
