@@ -10,6 +10,12 @@
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/search_episode.h"
 #include "gnnav/eval/search_world.h"
+#include "gnnav/eval/thor_links.h"
+#include "test_data.h"
+
+#include <simdjson.h>
+#include <map>
+#include <set>
 
 namespace gnnav::eval {
 namespace {
@@ -230,6 +236,48 @@ TEST(DetectorParams, ReadsTheTableAndNamesTheLineOfABadRow) {
   }
   EXPECT_THROW(DetectorParams::parse("a,b\n", "t.csv"), Error);
   EXPECT_THROW(DetectorParams::parse("scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple\n", "t.csv"), Error);
+}
+
+// The real floorplans: everything containment.json puts inside an openable container is hidden
+// by the simulator (which reads the scenes' parentReceptacles and isOpen), floorplan by
+// floorplan. containment.json covers only some types (Cup, Knife, Egg, ...); 5 of its 130
+// entries name a content the scene does not parent to that container (a Floor or a CounterTop
+// "in" a Cabinet, a CoffeeTable in a Box, ...), and those are counted, not checked.
+TEST(SearchWorld, HidesWhatContainmentJsonPutsInClosedContainers) {
+  GNNAV_REQUIRE_SHARED("thor/containment.json");
+  const auto data = ::gnnav::testing::shared_data() / "thor";
+  simdjson::dom::parser parser;
+  const simdjson::dom::element doc = parser.load((data / "containment.json").string());
+  int plans_checked = 0, entries = 0, agreeing = 0;
+  for (auto [room, plans] : doc.get_object()) {
+    for (auto [plan, containers] : plans.get_object()) {
+      const std::string name(plan);
+      ASSERT_EQ(room_type_of(name), std::string(room)) << name;
+      const SearchWorld w(load_thor_scene(data / "scenes" / (name + ".json")),
+                          runtime::load_thor_reachable(data / "reachable" / (name + ".json")));
+      ++plans_checked;
+      for (auto [container, types] : containers.get_object()) {
+        std::set<std::string> contents;
+        for (auto t : types.get_array()) contents.insert(std::string(std::string_view(t)));
+        for (const auto& type : contents) {
+          ++entries;
+          bool in_scene = false, hidden = false;
+          for (int o : w.objects_of_type(type))
+            for (const auto& pid : w.scene().objects[static_cast<size_t>(o)].parents) {
+              const int p = w.scene().find(pid);
+              if (p < 0 || w.scene().objects[static_cast<size_t>(p)].type != container) continue;
+              in_scene = true;
+              hidden = hidden || w.hidden(o);
+            }
+          if (!in_scene) continue;
+          ++agreeing;
+          EXPECT_TRUE(hidden) << name << ": the " << type << " in the " << container << " is visible";
+        }
+      }
+    }
+  }
+  EXPECT_EQ(plans_checked, 120);
+  EXPECT_GE(agreeing, entries * 95 / 100) << agreeing << " of " << entries << " entries agree with the scenes";
 }
 
 }  // namespace
