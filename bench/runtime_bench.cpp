@@ -14,6 +14,7 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/random.h"
+#include "gnnav/runtime/goal_parser.h"
 #include "gnnav/runtime/search_session.h"
 
 namespace {
@@ -123,6 +124,34 @@ void BM_ModelLoad(benchmark::State& state) {
   std::filesystem::remove(path);
 }
 BENCHMARK(BM_ModelLoad)->Unit(benchmark::kMillisecond)->Iterations(50)->Arg(150)->Arg(5000);
+
+// The goal parser on one instruction: the default shape (GloVe 100-d, hidden 64, 3 x 32),
+// 4 / 60 / 60 classes and a 600-word token table, random weights.
+void BM_GoalParse(benchmark::State& state) {
+  models::GoalModelConfig c;
+  c.classes[0] = {"clean", "contain", "cook", "cut"};
+  for (int i = 0; i < 60; ++i) c.classes[1].push_back("object" + std::to_string(i)), c.classes[2].push_back("subject" + std::to_string(i));
+  models::GoalModelFile m(c);
+  Rng rng(3);
+  for (float& v : m.params.values) v = 0.2f * (rng.uniform_float() - 0.5f);
+  for (int i = 0; i < 600; ++i) m.tokens.push_back("word" + std::to_string(1000 + i));
+  m.tokens.push_back("cut");
+  m.tokens.push_back("bread");
+  std::sort(m.tokens.begin(), m.tokens.end());
+  m.token_vectors = models::Matrix<float>::Random(static_cast<Eigen::Index>(m.tokens.size()), 100);
+  runtime::GoalParser parser = runtime::GoalParser::from_bytes(models::serialize_goal_model(m), "bench");
+  std::vector<double> us;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto g = parser.parse("Please cut the bread with the knife on the counter.");
+    benchmark::DoNotOptimize(g);
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(us.begin(), us.end());
+  state.counters["p50_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+}
+BENCHMARK(BM_GoalParse)->Unit(benchmark::kMicrosecond)->Iterations(5000);
 
 }  // namespace
 

@@ -11,5 +11,6 @@ void add_model_command(CLI::App& app);
 void add_serve_command(CLI::App& app);
 void add_search_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
+void add_goal_command(CLI::App& app);
 
 }  // namespace gnnav::cli

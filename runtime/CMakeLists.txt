@@ -2,6 +2,7 @@
 # never on train/ or dataset/. (Issue 4 adds the scene graph, the search session and the
 # optional map, robot-description and localisation components.)
 gnnav_library(gnnav_runtime runtime
+  src/goal_parser.cpp
   src/link_predictor.cpp
   src/mapped_file.cpp
   src/runtime_model.cpp

@@ -15,3 +15,12 @@ cache="$build/glove-6b-100d.gnnv"
 if [ -f "$json" ] && { [ ! -f "$cache" ] || [ "$json" -nt "$cache" ]; }; then
   "$build/cli/gnnav" embeddings import --from "$json" --out "$cache"
 fi
+
+# The goal parser `gnnav goal` uses by default, trained once (a few seconds) on the SGL
+# templates in ../shared/data and the built-in cut templates; retrained when its inputs change.
+templates=${GNNAV_SHARED_DATA:-$root/../shared/data}/instructions/sgl_templates.json
+goal="$build/goal-parser.safetensors"
+if [ -f "$templates" ] && [ -f "$cache" ] && { [ ! -f "$goal" ] || [ "$templates" -nt "$goal" ] || [ "$build/cli/gnnav" -nt "$goal" ]; }; then
+  "$build/cli/gnnav" goal train -q --templates "$templates" --embeddings "$cache" --out "$goal" \
+    --robustness "$root/train/data/goal_robustness.tsv" --report "$build/goal-parser.json"
+fi

@@ -31,9 +31,10 @@ gnnav_set_warnings(gnnav_dataset_tests)
 gtest_discover_tests(gnnav_dataset_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(gnnav_train_tests
+  train/goal_parser_test.cpp
   train/gradient_check_test.cpp
   train/trainer_test.cpp)
-target_link_libraries(gnnav_train_tests PRIVATE gnnav::train gnnav_test_support GTest::gtest_main)
+target_link_libraries(gnnav_train_tests PRIVATE gnnav::train gnnav::runtime gnnav_test_support GTest::gtest_main)
 gnnav_set_warnings(gnnav_train_tests)
 gtest_discover_tests(gnnav_train_tests DISCOVERY_TIMEOUT 60)
 
@@ -66,6 +67,7 @@ gnnav_cli_test(cli.graph test_graph_cli 600)
 
 gnnav_cli_test(cli.train test_train_cli 900 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv")
 gnnav_cli_test(cli.eval test_eval_cli 900)
+gnnav_cli_test(cli.goal test_goal_cli 600 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv")
 
 gnnav_cli_test(cli.serve test_serve_cli 300)
 

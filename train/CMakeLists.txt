@@ -7,7 +7,11 @@ find_package(simdjson REQUIRED)
 # Debian 12's SuiteSparse ships no CMake config or pkg-config file for CHOLMOD.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
+gnnav_embed_file(${_gen}/cut_templates.cpp gnnav_cut_templates ${CMAKE_CURRENT_SOURCE_DIR}/data/cut_templates.json)
 gnnav_library(gnnav_train train
+  ${_gen}/cut_templates.cpp
+  src/goal_trainer.cpp
   src/heuristics.cpp
   src/metrics.cpp
   src/ops_backward.cpp

@@ -227,6 +227,17 @@ void bce_with_logits_forward(Matrix<T>& loss, const Matrix<T>& z, const std::vec
   loss(0, 0) = z.rows() > 0 ? sum / static_cast<T>(z.rows()) : T(0);
 }
 
+template <class T>
+void softmax_cross_entropy_forward(Matrix<T>& loss, const Matrix<T>& z, const std::vector<int32_t>& y) {
+  T sum = 0;
+  for (Eigen::Index b = 0; b < z.rows(); ++b) {
+    const T mx = z.row(b).maxCoeff();
+    sum += mx + std::log((z.row(b).array() - mx).exp().sum()) - z(b, y[static_cast<size_t>(b)]);
+  }
+  loss.resize(1, 1);
+  loss(0, 0) = z.rows() > 0 ? sum / static_cast<T>(z.rows()) : T(0);
+}
+
 #define GNNAV_INSTANTIATE_OPS(T)                                                                              \
   template void linear_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                           \
   template void bias_add_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                         \
@@ -244,7 +255,8 @@ void bce_with_logits_forward(Matrix<T>& loss, const Matrix<T>& z, const std::vec
   template void gather_hadamard_forward<T>(Matrix<T>&, const Matrix<T>&,                                     \
                                            const std::vector<std::array<int32_t, 2>>&);                      \
   template void row_sum_forward<T>(Matrix<T>&, const Matrix<T>&);                                            \
-  template void bce_with_logits_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&);
+  template void bce_with_logits_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&);              \
+  template void softmax_cross_entropy_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&);
 
 GNNAV_INSTANTIATE_OPS(float)
 GNNAV_INSTANTIATE_OPS(double)

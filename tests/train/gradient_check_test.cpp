@@ -10,6 +10,7 @@
 
 #include "gnnav/common/random.h"
 #include "gnnav/models/gat_model.h"
+#include "gnnav/models/goal_model.h"
 #include "gnnav/train/tape.h"
 
 namespace gnnav::train {
@@ -166,6 +167,12 @@ TEST(GradientCheck, BceWithLogits) {
   EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.bce_with_logits(v[0], y); }, {random(7, 1, r, 4.0)}), kTolerance);
 }
 
+TEST(GradientCheck, SoftmaxCrossEntropy) {
+  Rng r(13);
+  static const std::vector<int32_t> y = {0, 3, 2, 2, 1};
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.softmax_cross_entropy(v[0], y); }, {random(5, 4, r, 3.0)}), kTolerance);
+}
+
 // The whole model, every parameter, in each feature mode and with both predictors.
 void check_model(models::ModelConfig c) {
   Rng r(11);
@@ -221,6 +228,35 @@ TEST(GradientCheck, WholeModelLearnedAndDot) {
   c.features = models::ModelConfig::Features::kLearned;
   c.predictor = models::ModelConfig::Predictor::kDot;
   check_model(c);
+}
+
+// The goal parser's model, every parameter and the token vectors, through its three losses.
+TEST(GradientCheck, WholeGoalModel) {
+  Rng r(14);
+  models::GoalModelConfig c;
+  c.token_dim = 4;
+  c.hidden = 3;
+  c.slot_features = 2;
+  c.classes = {std::vector<std::string>{"a", "b"}, {"x", "y", "z"}, {"p", "q", "r"}};
+  models::GoalParameters p(c);
+  for (float& v : p.values) v = static_cast<float>(r.uniform_double() - 0.5);
+  // Two sentences of 3 and 2 words.
+  const auto batch = models::GoalBatch::from_sentences({random(3, 4, r).cast<float>(), random(2, 4, r).cast<float>()}, 4);
+  static const std::array<std::vector<int32_t>, 3> y = {std::vector<int32_t>{0, 1}, {2, 0}, {1, 1}};
+  std::vector<M> inputs;
+  for (const auto& t : p.layout.tensors()) inputs.push_back(p.tensor(t.name).cast<double>());
+  inputs.push_back(batch.x.cast<double>());
+  auto build = [&](Tape<double>& t, const std::vector<Var>& v) {
+    models::GoalParamVars<Var> pv;
+    pv.ctx_w = v[0], pv.ctx_b = v[1], pv.pool = v[2], pv.att_src = v[3], pv.att_dst = v[4];
+    for (size_t k = 0; k < 3; ++k) pv.head_w[k] = v[5 + 2 * k], pv.head_b[k] = v[6 + 2 * k];
+    const auto logits = models::goal_logits(t, pv, v.back(), batch);
+    const Var l0 = t.softmax_cross_entropy(logits[0], y[0]), l1 = t.softmax_cross_entropy(logits[1], y[1]),
+              l2 = t.softmax_cross_entropy(logits[2], y[2]);
+    return t.row_sum(t.concat_columns(t.concat_columns(l0, l1), l2));
+  };
+  EXPECT_EQ(p.layout.tensors()[5].name, "head.action.weight");
+  EXPECT_LT(worst_relative_error(build, inputs, /*pooled=*/true), kTolerance);
 }
 
 TEST(GradientCheck, PlainContextMatchesTheTape) {

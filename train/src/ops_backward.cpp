@@ -214,6 +214,18 @@ void bce_with_logits_backward(Matrix<T>& d_z, const Matrix<T>& z, const std::vec
   }
 }
 
+template <class T>
+void softmax_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const std::vector<int32_t>& y, T d_loss) {
+  ensure(d_z, z.rows(), z.cols());
+  const T scale = d_loss / static_cast<T>(std::max<Eigen::Index>(z.rows(), 1));
+  for (Eigen::Index b = 0; b < z.rows(); ++b) {
+    const T mx = z.row(b).maxCoeff();
+    const auto e = (z.row(b).array() - mx).exp();
+    const T inv = T(1) / e.sum();
+    for (Eigen::Index c = 0; c < z.cols(); ++c) d_z(b, c) += scale * (e(c) * inv - (c == y[static_cast<size_t>(b)] ? T(1) : T(0)));
+  }
+}
+
 #define GNNAV_INSTANTIATE_BACKWARD(T)                                                                              \
   template void linear_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);  \
   template void bias_add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                    \
@@ -233,7 +245,8 @@ void bce_with_logits_backward(Matrix<T>& d_z, const Matrix<T>& z, const std::vec
   template void gather_hadamard_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&,                        \
                                             const std::vector<std::array<int32_t, 2>>&, const PairIndex&);         \
   template void row_sum_backward<T>(Matrix<T>&, const Matrix<T>&);                                                 \
-  template void bce_with_logits_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&, T);
+  template void bce_with_logits_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&, T);                \
+  template void softmax_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&, T);
 
 GNNAV_INSTANTIATE_BACKWARD(float)
 GNNAV_INSTANTIATE_BACKWARD(double)

@@ -167,6 +167,7 @@ class PlainContext {
     return run([&](Matrix<T>& o) { gather_hadamard_forward(o, value(h), pairs); });
   }
   Var row_sum(Var x) { return run([&](Matrix<T>& o) { row_sum_forward(o, value(x)); }); }
+  Var gather_rows(Var x, const std::vector<int32_t>& idx) { return run([&](Matrix<T>& o) { gather_rows_forward(o, value(x), idx); }); }
 
  private:
   // The output slot is taken before the inputs are read: growing the slot vector moves the

@@ -88,4 +88,9 @@ void row_sum_forward(Matrix<T>& out, const Matrix<T>& in);
 template <class T>
 void bce_with_logits_forward(Matrix<T>& loss, const Matrix<T>& z, const std::vector<float>& y);
 
+// loss[1, 1] = mean_b [ logsumexp_c z[b, c] - z[b, y_b] ]   (z: [B, C], y: [B] class indices)
+// the cross-entropy of softmax(z), stable (the row maximum is subtracted before exp).
+template <class T>
+void softmax_cross_entropy_forward(Matrix<T>& loss, const Matrix<T>& z, const std::vector<int32_t>& y);
+
 }  // namespace gnnav::models

@@ -31,9 +31,10 @@ class ParameterLayout {
   const TensorSpec* find(const std::string& name) const;
   const TensorSpec& at(const std::string& name) const;  // throws gnnav::Error if absent
   size_t total() const { return total_; }
+  // Appends a tensor after the others (other models build their layouts with it).
+  void add(std::string name, int rows, int cols);
 
  private:
-  void add(std::string name, int rows, int cols);
   std::vector<TensorSpec> tensors_;
   size_t total_ = 0;
 };

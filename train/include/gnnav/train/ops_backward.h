@@ -90,4 +90,8 @@ void row_sum_backward(Matrix<T>& d_in, const Matrix<T>& d_out);
 template <class T>
 void bce_with_logits_backward(Matrix<T>& d_z, const Matrix<T>& z, const std::vector<float>& y, T d_loss);
 
+// d_z[b, c] += d_loss * (softmax(z[b])_c - [c == y_b]) / B
+template <class T>
+void softmax_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const std::vector<int32_t>& y, T d_loss);
+
 }  // namespace gnnav::train

@@ -134,6 +134,11 @@ class Tape {
   Var row_sum(Var x) {
     return record([&](Matrix<T>& o) { models::row_sum_forward(o, value(x)); }, {x}, [this, x](Var out) { row_sum_backward(grad_ref(x), grad_ref(out)); });
   }
+  Var softmax_cross_entropy(Var z, const std::vector<int32_t>& y) {
+    return record([&](Matrix<T>& o) { models::softmax_cross_entropy_forward(o, value(z), y); }, {z}, [this, z, &y](Var out) {
+      softmax_cross_entropy_backward(grad_ref(z), value(z), y, grad_ref(out)(0, 0));
+    });
+  }
   Var bce_with_logits(Var z, const std::vector<float>& y) {
     return record([&](Matrix<T>& o) { models::bce_with_logits_forward(o, value(z), y); }, {z}, [this, z, &y](Var out) {
       bce_with_logits_backward(grad_ref(z), value(z), y, grad_ref(out)(0, 0));

@@ -1,0 +1,200 @@
+#include "gnnav/models/goal_model.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstring>
+
+#include "gnnav/common/error.h"
+#include "gnnav/common/hash.h"
+#include "gnnav/common/json_writer.h"
+#include "gnnav/models/json_value.h"
+#include "gnnav/models/safetensors.h"
+
+namespace gnnav::models {
+
+namespace {
+constexpr const char* kGoalFormatVersion = "1";
+constexpr int kMaxClasses = 100000, kMaxWidth = 4096;
+}  // namespace
+
+const std::array<const char*, kGoalSlots>& goal_slot_names() {
+  static const std::array<const char*, kGoalSlots> n = {"action", "object", "subject"};
+  return n;
+}
+
+void GoalModelConfig::validate() const {
+  auto width = [](int v, const char* what) {
+    if (v < 1 || v > kMaxWidth) throw Error(std::string("goal model config: ") + what + " must be in 1.." + std::to_string(kMaxWidth));
+  };
+  width(token_dim, "token_dim");
+  width(hidden, "hidden");
+  width(slot_features, "slot_features");
+  for (size_t k = 0; k < kGoalSlots; ++k)
+    if (classes[k].empty() || classes[k].size() > static_cast<size_t>(kMaxClasses))
+      throw Error(std::string("goal model config: the ") + goal_slot_names()[k] + " slot needs 1.." + std::to_string(kMaxClasses) + " classes");
+}
+
+std::string GoalModelConfig::to_json() const {
+  JsonWriter j(0);
+  j.begin_object().field("token_dim", token_dim).field("hidden", hidden).field("slot_features", slot_features);
+  for (size_t k = 0; k < kGoalSlots; ++k) {
+    j.key(goal_slot_names()[k]).begin_array();
+    for (const auto& c : classes[k]) j.value(c);
+    j.end_array();
+  }
+  j.end_object();
+  return j.str();
+}
+
+GoalModelConfig GoalModelConfig::from_json(std::string_view json, const std::string& name) {
+  const JsonValue v = JsonValue::parse(json, name);
+  if (!v.is(JsonValue::Type::kObject)) throw Error(name + ": expected a JSON object");
+  GoalModelConfig c;
+  auto integer = [&](const char* key, int& out) {
+    const JsonValue* x = v.find(key);
+    if (x == nullptr || !x->is(JsonValue::Type::kNumber) || x->number() != std::floor(x->number()) || std::abs(x->number()) > 1e9)
+      throw Error(name + ": byte " + std::to_string(x ? x->offset() : v.offset()) + ": expected an integer \"" + key + "\"");
+    out = static_cast<int>(x->number());
+  };
+  integer("token_dim", c.token_dim);
+  integer("hidden", c.hidden);
+  integer("slot_features", c.slot_features);
+  for (size_t k = 0; k < kGoalSlots; ++k) {
+    const JsonValue* a = v.find(goal_slot_names()[k]);
+    if (a == nullptr || !a->is(JsonValue::Type::kArray))
+      throw Error(name + ": expected an array of class names \"" + goal_slot_names()[k] + "\"");
+    for (const auto& s : a->array()) {
+      if (!s.is(JsonValue::Type::kString)) throw Error(name + ": byte " + std::to_string(s.offset()) + ": expected a class name");
+      c.classes[k].push_back(s.string());
+    }
+  }
+  try {
+    c.validate();
+  } catch (const Error& e) {
+    throw Error(name + ": " + e.what());
+  }
+  return c;
+}
+
+ParameterLayout goal_layout(const GoalModelConfig& c) {
+  c.validate();
+  ParameterLayout p;
+  const int pooled = kGoalSlots * c.slot_features;
+  p.add("ctx.weight", 3 * c.token_dim, c.hidden);
+  p.add("ctx.bias", 1, c.hidden);
+  p.add("pool.lin", c.hidden, pooled);
+  p.add("pool.att_src", kGoalSlots, c.slot_features);
+  p.add("pool.att_dst", kGoalSlots, c.slot_features);
+  for (size_t k = 0; k < kGoalSlots; ++k) {
+    const int n = static_cast<int>(c.classes[k].size());
+    p.add(std::string("head.") + goal_slot_names()[k] + ".weight", pooled, n);
+    p.add(std::string("head.") + goal_slot_names()[k] + ".bias", 1, n);
+  }
+  return p;
+}
+
+std::vector<std::string> tokenize(std::string_view text) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char ch : text) {
+    const unsigned char u = static_cast<unsigned char>(ch);
+    if (std::isalnum(u) && u < 128) {
+      cur.push_back(static_cast<char>(std::tolower(u)));
+    } else if (!cur.empty()) {
+      out.push_back(std::move(cur));
+      cur.clear();
+    }
+  }
+  if (!cur.empty()) out.push_back(std::move(cur));
+  return out;
+}
+
+GoalBatch GoalBatch::from_sentences(const std::vector<Matrix<float>>& sentences, int token_dim) {
+  GoalBatch b;
+  int32_t tokens = 0;
+  for (const auto& s : sentences) tokens += static_cast<int32_t>(s.rows());
+  const int32_t n = tokens + static_cast<int32_t>(sentences.size());
+  b.x.setZero(n, token_dim);
+  b.prev.resize(static_cast<size_t>(n));
+  b.next.resize(static_cast<size_t>(n));
+  std::vector<std::array<int32_t, 2>> edges;  // (dst = sentence row, src = token)
+  int32_t row = 0;
+  for (size_t s = 0; s < sentences.size(); ++s) {
+    const int32_t own = tokens + static_cast<int32_t>(s), len = static_cast<int32_t>(sentences[s].rows());
+    b.sentence_rows.push_back(own);
+    if (len > 0) b.x.middleRows(row, len) = sentences[s];
+    for (int32_t i = 0; i < len; ++i) {
+      b.prev[static_cast<size_t>(row + i)] = i > 0 ? row + i - 1 : own;
+      b.next[static_cast<size_t>(row + i)] = i + 1 < len ? row + i + 1 : own;
+      edges.push_back({own, row + i});
+    }
+    b.prev[static_cast<size_t>(own)] = b.next[static_cast<size_t>(own)] = own;
+    if (len == 0) edges.push_back({own, own});  // an empty sentence attends to itself
+    row += len;
+  }
+  b.graph.assign(n, edges);
+  return b;
+}
+
+std::string serialize_goal_model(const GoalModelFile& m) {
+  std::vector<TensorToWrite> tensors;
+  const auto& values = m.params.values;
+  for (const TensorSpec& t : m.params.layout.tensors())
+    tensors.push_back({t.name, "F32", {t.rows, t.cols}, std::string_view(reinterpret_cast<const char*>(values.data() + t.offset), t.size() * 4)});
+  tensors.push_back({"token_vectors", "F32", {m.token_vectors.rows(), m.token_vectors.cols()},
+                     std::string_view(reinterpret_cast<const char*>(m.token_vectors.data()), static_cast<size_t>(m.token_vectors.size()) * 4)});
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (const auto& t : tensors) h = fnv1a64(t.data, h);
+  std::map<std::string, std::string> meta = m.metadata;
+  meta["gnnav_kind"] = "goal_parser";
+  meta["gnnav_format_version"] = kGoalFormatVersion;
+  meta["gnnav_goal_config"] = m.params.config.to_json();
+  JsonWriter v(0);
+  v.begin_array();
+  for (const auto& s : m.tokens) v.value(s);
+  v.end_array();
+  meta["gnnav_tokens"] = v.str();
+  meta["gnnav_checksum"] = hex64(h);
+  return serialize_safetensors(tensors, meta);
+}
+
+GoalModelFile parse_goal_model(std::string_view bytes, const std::string& name) {
+  const SafetensorsFile f = parse_safetensors(bytes, name);
+  auto fail = [&](const std::string& what) { throw Error(name + ": " + what); };
+  auto meta = [&](const char* key) -> const std::string& {
+    auto it = f.metadata.find(key);
+    if (it == f.metadata.end()) fail(std::string("not a gnnav goal parser: metadata has no ") + key);
+    return it->second;
+  };
+  if (meta("gnnav_kind") != "goal_parser") fail("not a goal parser (gnnav_kind is \"" + meta("gnnav_kind") + "\")");
+  if (meta("gnnav_format_version") != kGoalFormatVersion)
+    fail("goal parser format version " + meta("gnnav_format_version") + ", this gnnav reads version " + kGoalFormatVersion);
+  GoalModelFile m(GoalModelConfig::from_json(meta("gnnav_goal_config"), name + " (gnnav_goal_config)"));
+  const JsonValue toks = JsonValue::parse(meta("gnnav_tokens"), name + " (gnnav_tokens)");
+  if (!toks.is(JsonValue::Type::kArray)) fail("gnnav_tokens must be a JSON array");
+  for (const auto& t : toks.array()) {
+    if (!t.is(JsonValue::Type::kString)) fail("gnnav_tokens must hold strings");
+    m.tokens.push_back(t.string());
+  }
+  uint64_t h = 0xcbf29ce484222325ull;
+  auto take = [&](const std::string& tensor, int64_t rows, int64_t cols, float* out) {
+    auto it = f.tensors.find(tensor);
+    if (it == f.tensors.end()) fail("missing tensor " + tensor);
+    const TensorView& t = it->second;
+    if (t.dtype != "F32") fail("tensor " + tensor + " is " + t.dtype + ", expected F32");
+    if (t.shape != std::vector<int64_t>{rows, cols})
+      fail("tensor " + tensor + " has the wrong shape (expected [" + std::to_string(rows) + ", " + std::to_string(cols) + "])");
+    std::memcpy(out, t.data.data(), t.data.size());
+    h = fnv1a64(t.data, h);
+  };
+  for (const TensorSpec& t : m.params.layout.tensors()) take(t.name, t.rows, t.cols, m.params.values.data() + t.offset);
+  m.token_vectors.resize(static_cast<Eigen::Index>(m.tokens.size()), m.params.config.token_dim);
+  take("token_vectors", static_cast<int64_t>(m.tokens.size()), m.params.config.token_dim, m.token_vectors.data());
+  if (f.tensors.size() != m.params.layout.tensors().size() + 1) fail("unexpected extra tensors in the file");
+  if (hex64(h) != meta("gnnav_checksum")) fail("checksum mismatch: the tensor data is corrupted");
+  for (const auto& [k, v] : f.metadata)
+    if (k.rfind("gnnav_", 0) != 0) m.metadata[k] = v;
+  return m;
+}
+
+}  // namespace gnnav::models
