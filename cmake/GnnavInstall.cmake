@@ -1,5 +1,5 @@
 # Installs what a robot stack builds against and exports it as the CMake package `gnnav`:
-#   find_package(gnnav REQUIRED [COMPONENTS labels robot localization maps])
+#   find_package(gnnav REQUIRED [COMPONENTS labels robot localization maps tasks])
 #   target_link_libraries(app PRIVATE gnnav::runtime [gnnav::runtime_labels ...])
 # The trainer and the dataset stage are not part of the package: the robot never needs them.
 include(GNUInstallDirs)
@@ -7,7 +7,7 @@ include(CMakePackageConfigHelpers)
 
 # Exported under gnnav:: with short names (gnnav::runtime, not gnnav::gnnav_runtime).
 set(_gnnav_exported common names models runtime)
-foreach(component labels robot localization maps planning)
+foreach(component labels robot localization maps planning tasks)
   if(TARGET gnnav_runtime_${component})
     list(APPEND _gnnav_exported runtime_${component})
   endif()
@@ -34,7 +34,7 @@ install(TARGETS ${_gnnav_targets} EXPORT gnnavTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 foreach(dir common/include names/include models/include runtime/include runtime/labels/include
-            runtime/robot/include runtime/localization/include runtime/maps/include)
+            runtime/robot/include runtime/localization/include runtime/maps/include runtime/tasks/include)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir})
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   endif()

@@ -1,0 +1,15 @@
+# gnnav::runtime_tasks: symbolic task planning on the robot: the PDDL subset household domains
+# use, an optimal (breadth-first) planner, and the project's household domain (embedded).
+set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
+gnnav_embed_file(${_gen}/household_domain.cpp gnnav_household_domain ${CMAKE_CURRENT_SOURCE_DIR}/domains/household.pddl)
+gnnav_library(gnnav_runtime_tasks runtime_tasks src/pddl.cpp src/task_planner.cpp src/household.cpp ${_gen}/household_domain.cpp)
+target_link_libraries(gnnav_runtime_tasks PUBLIC gnnav::common)
+
+if(GNNAV_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(gnnav_runtime_tasks_tests tests/pddl_test.cpp)
+  target_link_libraries(gnnav_runtime_tasks_tests PRIVATE gnnav_test_support gnnav_runtime_tasks GTest::gtest_main)
+  gnnav_set_warnings(gnnav_runtime_tasks_tests)
+  gtest_discover_tests(gnnav_runtime_tasks_tests DISCOVERY_TIMEOUT 60)
+endif()

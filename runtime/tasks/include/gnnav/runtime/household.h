@@ -1,0 +1,39 @@
+#pragma once
+// The household domain (runtime/tasks/domains/household.pddl, embedded) and problems built
+// from what the robot knows: the objects of the scene with their properties, where an item is
+// (inside which openable container, if any), and whether the robot has seen it. A goal names
+// classes (the goal parser's form: "cook egg microwave"); the problem takes one object of each
+// class (a seen one first) and only the objects the goal needs (the goal's object and subject,
+// the tools of its task, the containers they are inside), so plans stay small and optimal.
+// An item class the scene does not show becomes an unseen object, which the plan searches for;
+// a missing piece of furniture or appliance makes the goal impossible, and says so.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gnnav/runtime/pddl.h"
+
+namespace gnnav::runtime {
+
+std::string_view household_domain_pddl();
+const pddl::Domain& household_domain();  // parsed once
+
+struct TaskObject {
+  std::string name;        // unique PDDL name, e.g. "apple" or "cabinet_3"
+  std::string type;        // lower-case class: "apple", "sinkbasin", "microwave", ...
+  bool item = false;       // the hand can carry it (AI2-THOR's pickupable)
+  bool receptacle = false, openable = false, open = false, toggleable = false, is_on = false;
+  bool cooker = false, sink = false, faucet = false, knife = false, sliceable = false;
+  bool seen = true;        // the robot knows where it is
+  std::string inside;      // name of the openable container it is inside, or ""
+};
+
+struct TaskGoal {
+  std::string action, object, subject;  // "cook", "egg", "microwave"; "hand" for delivery
+};
+
+// The problem, or nullopt with the reason in `why` (an unknown object, a missing appliance, ...).
+std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& scene, const TaskGoal& goal, std::string* why);
+
+}  // namespace gnnav::runtime
