@@ -12,5 +12,6 @@ void add_serve_command(CLI::App& app);
 void add_search_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_goal_command(CLI::App& app);
+void add_plan_command(CLI::App& app);
 
 }  // namespace gnnav::cli

@@ -4,6 +4,7 @@
 //   gnnav goal train --templates sgl_templates.json --embeddings glove.gnnv --out goal.safetensors
 #include <unistd.h>
 
+#include <algorithm>
 #include <climits>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +19,9 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/text_lines.h"
 #include "gnnav/runtime/goal_parser.h"
+#include "gnnav/eval/thor_tasks.h"
+#include "gnnav/runtime/household.h"
+#include "gnnav/runtime/task_planner.h"
 #include "gnnav/train/goal_trainer.h"
 
 namespace gnnav::cli {
@@ -128,7 +132,55 @@ void run_goal_train(TrainArgs a) {
   }
 }
 
+struct PlanArgs {
+  std::string instruction, scene, model;
+  bool json = false, items_seen = false;
+};
+
+// gnnav plan: instruction -> goal -> household problem from the scene -> optimal plan.
+void run_plan(const PlanArgs& a) {
+  const std::string model = a.model.empty() ? default_goal_model() : a.model;
+  if (!fs::exists(model)) throw Error(model + ": no goal parser there (train one with `gnnav goal train`, or give --model)");
+  runtime::GoalParser parser = runtime::GoalParser::load(model);
+  const runtime::Goal goal = parser.parse(a.instruction);
+  const eval::ThorScene scene = eval::load_thor_scene(a.scene);
+  std::string why;
+  const auto problem = runtime::household_problem(eval::thor_task_objects(scene, a.items_seen), {goal.action, goal.object, goal.subject}, &why);
+  runtime::TaskPlan plan;
+  if (problem) plan = runtime::plan_task(runtime::household_domain(), *problem);
+  else plan.reason = why;
+  if (a.json) {
+    JsonWriter j(0);
+    j.begin_object().field("instruction", a.instruction).field("scene", scene.name).field("goal", goal.sgl());
+    j.field("found", plan.found()).key("plan").begin_array();
+    for (const auto& s : plan.steps) j.value(s.str());
+    j.end_array().field("search_steps", static_cast<int64_t>(std::count_if(plan.steps.begin(), plan.steps.end(), [](const auto& s) { return s.action == "search"; })));
+    if (!plan.found()) j.field("reason", plan.reason);
+    j.field("states", static_cast<int64_t>(plan.states)).end_object();
+    std::printf("%s\n", j.str().c_str());
+  } else {
+    std::printf("goal: %s (confidence %.2f / %.2f / %.2f)\n", goal.sgl().c_str(), goal.confidence[0], goal.confidence[1], goal.confidence[2]);
+    if (!plan.found()) {
+      std::printf("no plan: %s\n", plan.reason.c_str());
+    } else {
+      for (size_t i = 0; i < plan.steps.size(); ++i) std::printf("  %zu. %s\n", i + 1, plan.steps[i].str().c_str());
+    }
+  }
+  if (!plan.found()) throw Error("gnnav plan: " + plan.reason);
+}
+
 }  // namespace
+
+void add_plan_command(CLI::App& app) {
+  auto a = std::make_shared<PlanArgs>();
+  auto* cmd = app.add_subcommand("plan", "An instruction to a goal and an optimal plan in an AI2-THOR floorplan, with search steps for unseen objects");
+  cmd->add_option("instruction", a->instruction, "The instruction, e.g. \"Cut the bread with the knife.\"")->required();
+  cmd->add_option("--scene", a->scene, "thor/scenes/FloorPlanN.json")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--model", a->model, "The goal parser (default: the build's goal-parser.safetensors)");
+  cmd->add_flag("--items-seen", a->items_seen, "The robot already knows where every item is (no search steps)");
+  cmd->add_flag("--json", a->json, "Print one JSON object");
+  cmd->callback([a] { run_plan(*a); });
+}
 
 void add_goal_command(CLI::App& app) {
   auto a = std::make_shared<GoalArgs>();

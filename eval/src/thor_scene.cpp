@@ -66,6 +66,12 @@ ThorScene load_thor_scene(const std::filesystem::path& path) {
     t.moveable = flag(o, "moveable");
     t.openable = flag(o, "openable");
     t.is_open = flag(o, "isOpen");
+    t.toggleable = flag(o, "toggleable");
+    t.is_toggled = flag(o, "isToggled");
+    t.sliceable = flag(o, "sliceable");
+    t.cookable = flag(o, "cookable");
+    t.dirtyable = flag(o, "dirtyable");
+    t.is_dirty = flag(o, "isDirty");
     scene.objects.push_back(std::move(t));
   }
   std::sort(scene.objects.begin(), scene.objects.end(), [](const ThorObject& a, const ThorObject& b) { return a.id < b.id; });

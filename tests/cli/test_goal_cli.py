@@ -55,3 +55,45 @@ class Goal(TempDirCase):
         r = run("goal", "train", "--templates", bad, "--embeddings", bad, "--out", os.path.join(self.tmp, "m"))
         self.assertEqual(r.returncode, 1)
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "m")))
+
+
+class Plan(TempDirCase):
+    def test_plans_with_search_steps_in_a_real_kitchen(self):
+        templates = need("instructions/sgl_templates.json")
+        scene = need("thor/scenes/FloorPlan1.json")
+        emb = os.environ.get("GNNAV_EMBEDDINGS", "")
+        if not os.path.exists(emb):
+            self.skipTest("no GloVe cache (build.sh imports it)")
+        model = os.path.join(self.tmp, "goal.safetensors")
+        r = run("goal", "train", "-q", "--templates", templates, "--embeddings", emb, "--out", model)
+        self.assertEqual(r.returncode, 0, r.stderr)
+
+        def plan(text, *extra):
+            r = run("plan", text, "--scene", scene, "--model", model, "--json", *extra)
+            return r.returncode, json.loads(r.stdout)
+
+        rc, d = plan("Cut the bread with the knife.")
+        self.assertEqual(rc, 0)
+        self.assertEqual(d["goal"], "cut bread knife")
+        # The robot knows the furniture, not where the knife and the bread are: it searches first.
+        self.assertEqual(d["plan"][0], "(search start knife)")
+        self.assertEqual(d["plan"][-1], "(slice bread knife)")
+        self.assertEqual(d["search_steps"], 2)
+        # Knowing where everything is, no search: the knife is in a closed drawer (FloorPlan1).
+        rc, d = plan("Cut the bread with the knife.", "--items-seen")
+        self.assertEqual(rc, 0)
+        self.assertEqual(d["search_steps"], 0)
+        self.assertTrue(any(s.startswith("(open drawer") for s in d["plan"]), d["plan"])
+        rc, d = plan("Wash the mug.")
+        self.assertEqual(rc, 0)
+        self.assertEqual(d["plan"][-1].split()[0], "(rinse")
+        # FloorPlan1 has a toaster and a microwave but plans are optimal: the shortest cook.
+        rc, d = plan("Cook the egg in the microwave.")
+        self.assertEqual(rc, 0)
+        self.assertEqual(d["goal"], "cook egg microwave")
+        self.assertEqual(d["plan"][-1], "(cook egg microwave)")
+        # A goal with nothing to act on is refused, with the reason, and exit 1.
+        rc, d = plan("I am tired today.")
+        self.assertEqual(rc, 1)
+        self.assertFalse(d["found"])
+        self.assertIn("reason", d)

@@ -110,9 +110,9 @@ std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& sc
   } else {
     return refuse("unknown action \"" + goal.action + "\" (expected contain, cook, clean or cut)");
   }
-  // The containers the kept items are inside.
+  // The containers the kept (seen) items are inside.
   for (const auto& o : objects)
-    if (keep.count(o.name) && !o.inside.empty()) keep.insert(o.inside);
+    if (keep.count(o.name) && o.seen && !o.inside.empty()) keep.insert(o.inside);
 
   pddl::Problem p;
   p.name = "task";
@@ -130,7 +130,7 @@ std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& sc
     };
     fact(o.seen, "seen");
     fact(o.item, "graspable");
-    fact(o.item && o.inside.empty(), "loose");
+    fact(o.item && (o.inside.empty() || !o.seen), "loose");  // an unseen item is found where it can be taken
     fact(o.receptacle, "receptacle");
     fact(o.openable, "openable");
     fact(o.open, "open");
@@ -142,7 +142,7 @@ std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& sc
     fact(o.knife, "knife");
     fact(o.sliceable, "sliceable");
     fact(o.type == "user", "user");
-    if (!o.inside.empty()) p.init.push_back({"inside", {o.name, o.inside}});
+    if (!o.inside.empty() && o.seen) p.init.push_back({"inside", {o.name, o.inside}});
   }
   return p;
 }

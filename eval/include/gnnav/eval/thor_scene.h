@@ -15,6 +15,7 @@ struct ThorObject {
   Eigen::Vector3f box_center = Eigen::Vector3f::Zero(), box_size = Eigen::Vector3f::Zero();  // axis-aligned
   std::vector<std::string> parents;     // parentReceptacles (ids)
   bool receptacle = false, pickupable = false, moveable = false, openable = false, is_open = false;
+  bool toggleable = false, is_toggled = false, sliceable = false, cookable = false, dirtyable = false, is_dirty = false;
   int parent = -1;                      // index of the first parent in ThorScene::objects, or -1
   // Known to the robot before the search: receptacles, and objects neither pickupable nor
   // moveable (furniture and fixtures).

@@ -26,7 +26,7 @@ struct TaskObject {
   bool receptacle = false, openable = false, open = false, toggleable = false, is_on = false;
   bool cooker = false, sink = false, faucet = false, knife = false, sliceable = false;
   bool seen = true;        // the robot knows where it is
-  std::string inside;      // name of the openable container it is inside, or ""
+  std::string inside;      // name of the openable container it is inside, or "" (used only when seen)
 };
 
 struct TaskGoal {

@@ -1,0 +1,16 @@
+#pragma once
+// What the robot knows of an AI2-THOR floorplan, as the household planner's objects
+// (runtime/household.h): every object with its class and flags; the stationary ones (furniture,
+// fixtures, appliances) are seen, the items are not (the robot must search for them) unless
+// `items_seen`. Names are the lower-case class with a number for repeats ("cabinet_3"); the
+// sink basin is the "sink" (where things are washed), the sink's frame "sinkfixture".
+#include <vector>
+
+#include "gnnav/eval/thor_scene.h"
+#include "gnnav/runtime/household.h"
+
+namespace gnnav::eval {
+
+std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool items_seen = false);
+
+}  // namespace gnnav::eval
