@@ -13,7 +13,9 @@
 #include "gnnav/dataset/graph_builder.h"
 #include "gnnav/dataset/graph_file.h"
 #include "gnnav/eval/linkpred_thor.h"
+#include "gnnav/eval/instruction_benchmark.h"
 #include "gnnav/eval/search_benchmark.h"
+#include "gnnav/runtime/goal_parser.h"
 #include "gnnav/eval/thor_links.h"
 #include "gnnav/models/word_vectors.h"
 
@@ -121,6 +123,25 @@ void run_search_eval(SearchArgs a) {
   if (!a.quiet) std::printf("%s", md.c_str());
 }
 
+struct InstructionArgs {
+  std::string model, goal_model, data, report, markdown;
+  eval::InstructionBenchmarkOptions options;
+  bool quiet = false;
+};
+
+void run_instruction_eval(InstructionArgs a) {
+  const runtime::RuntimeModel model = runtime::RuntimeModel::load(a.model);
+  runtime::GoalParser parser = runtime::GoalParser::load(a.goal_model);
+  a.options.progress = !a.quiet;
+  const auto report = eval::run_instruction_benchmark(model, parser, a.data, a.options);
+  const std::string md = eval::instruction_benchmark_markdown(report);
+  if (!a.report.empty()) {
+    write_file_atomically(a.report, eval::instruction_benchmark_json(report));
+    write_file_atomically(!a.markdown.empty() ? a.markdown : fs::path(a.report).replace_extension(".md").string(), md);
+  }
+  if (!a.quiet) std::printf("%s", md.c_str());
+}
+
 }  // namespace
 
 void add_eval_command(CLI::App& app) {
@@ -159,6 +180,18 @@ void add_eval_command(CLI::App& app) {
   sc->add_option("--png-dir", s->options.png_dir, "Draw the first episode of each room type and method here (PNG)");
   sc->add_flag("-q,--quiet", s->quiet, "No progress and no table on the terminal");
   sc->callback([s] { run_search_eval(*s); });
+
+  auto in = std::make_shared<InstructionArgs>();
+  auto* ic = eval_cmd->add_subcommand("instructions", "The four household tasks in the 30 kitchens: navigation and execution success (Table II)");
+  ic->add_option("--model", in->model, "The link-prediction model (.safetensors) for the searches")->required()->check(CLI::ExistingFile);
+  ic->add_option("--goal-model", in->goal_model, "The goal parser (gnnav goal train)")->required()->check(CLI::ExistingFile);
+  ic->add_option("--data", in->data, "The AI2-THOR data directory (../shared/data/thor)")->required()->check(CLI::ExistingDirectory);
+  ic->add_option("--per-kitchen", in->options.per_kitchen, "(target, subject) pairs per kitchen and task")->capture_default_str();
+  ic->add_option("--search-steps", in->options.search_steps, "Actions per search")->capture_default_str();
+  ic->add_option("--seed", in->options.seed, "Seed of the pairs and the start poses")->capture_default_str();
+  ic->add_option("--report", in->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
+  ic->add_flag("-q,--quiet", in->quiet, "No progress and no table on the terminal");
+  ic->callback([in] { run_instruction_eval(*in); });
 }
 
 }  // namespace gnnav::cli

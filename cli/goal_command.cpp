@@ -19,7 +19,9 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/text_lines.h"
 #include "gnnav/runtime/goal_parser.h"
+#include "gnnav/eval/task_execution.h"
 #include "gnnav/eval/thor_tasks.h"
+#include "gnnav/runtime/label_mapper.h"
 #include "gnnav/runtime/household.h"
 #include "gnnav/runtime/task_planner.h"
 #include "gnnav/train/goal_trainer.h"
@@ -133,15 +135,53 @@ void run_goal_train(TrainArgs a) {
 }
 
 struct PlanArgs {
-  std::string instruction, scene, model;
-  bool json = false, items_seen = false;
+  std::string instruction, scene, model, link_model;
+  bool json = false, items_seen = false, simulate = false, open_containers = false;
+  uint64_t seed = 0;
 };
+
+// gnnav plan --simulate: the plan carried out in the simulator (searches with the link model).
+void run_simulated_plan(const PlanArgs& a, runtime::GoalParser& parser) {
+  if (a.link_model.empty()) throw Error("gnnav plan --simulate: give the link-prediction model for the searches (--link-model M)");
+  const runtime::RuntimeModel model = runtime::RuntimeModel::load(a.link_model);
+  const fs::path scene_path(a.scene);
+  const fs::path reachable = scene_path.parent_path().parent_path() / "reachable" / scene_path.filename();
+  const eval::SearchWorld world(eval::load_thor_scene(a.scene), runtime::load_thor_reachable(reachable));
+  runtime::LabelMapperOptions lo;
+  lo.ai2thor_aliases = true;
+  const runtime::LabelMapper mapper(model, nullptr, lo);
+  eval::CategoryOf categories;
+  for (const auto& o : world.scene().objects)
+    if (!categories.count(o.type)) categories[o.type] = mapper.map(o.type).category;
+  const auto goal = parser.parse(a.instruction);
+  const auto episode = eval::draw_episode(world, 0, world.scene().objects.front().type, a.seed, false);
+  eval::TaskExecutionOptions eo;
+  eo.open_containers = a.open_containers;
+  const auto r = eval::execute_instruction(world, model, categories, parser, a.instruction, {goal.action, goal.object, goal.subject},
+                                           episode->start, episode->seed, eo);
+  if (a.json) {
+    JsonWriter j(0);
+    j.begin_object().field("instruction", a.instruction).field("scene", world.scene().name).field("goal", r.goal);
+    j.key("trace").begin_array();
+    for (const auto& t : r.trace) j.value(t);
+    j.end_array().field("nav_success", r.nav_success).field("exe_success", r.exe_success).field("steps", r.steps);
+    if (!r.failure.empty()) j.field("failure", r.failure);
+    j.end_object();
+    std::printf("%s\n", j.str().c_str());
+  } else {
+    std::printf("goal: %s\n", r.goal.c_str());
+    for (const auto& t : r.trace) std::printf("  %s\n", t.c_str());
+    std::printf("navigation %s, execution %s, %d navigation actions\n", r.nav_success ? "succeeded" : "failed",
+                r.exe_success ? "succeeded" : "failed", r.steps);
+  }
+}
 
 // gnnav plan: instruction -> goal -> household problem from the scene -> optimal plan.
 void run_plan(const PlanArgs& a) {
   const std::string model = a.model.empty() ? default_goal_model() : a.model;
   if (!fs::exists(model)) throw Error(model + ": no goal parser there (train one with `gnnav goal train`, or give --model)");
   runtime::GoalParser parser = runtime::GoalParser::load(model);
+  if (a.simulate) return run_simulated_plan(a, parser);
   const runtime::Goal goal = parser.parse(a.instruction);
   const eval::ThorScene scene = eval::load_thor_scene(a.scene);
   std::string why;
@@ -179,6 +219,10 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--model", a->model, "The goal parser (default: the build's goal-parser.safetensors)");
   cmd->add_flag("--items-seen", a->items_seen, "The robot already knows where every item is (no search steps)");
   cmd->add_flag("--json", a->json, "Print one JSON object");
+  cmd->add_flag("--simulate", a->simulate, "Carry the plan out in the simulator (its reachable grid beside the scene) and print the trace");
+  cmd->add_option("--link-model", a->link_model, "With --simulate: the link-prediction model the searches use")->check(CLI::ExistingFile);
+  cmd->add_flag("--open-containers", a->open_containers, "With --simulate: open likely containers when a search fails");
+  cmd->add_option("--seed", a->seed, "With --simulate: seed of the start pose")->capture_default_str();
   cmd->callback([a] { run_plan(*a); });
 }
 

@@ -72,20 +72,26 @@ GnnAgent::GnnAgent(const SearchWorld& world, const runtime::RuntimeModel& model,
   session_.emplace(model, std::move(known), t->second, runtime::SearchOptions{1 << 30, 0});
 }
 
-bool GnnAgent::plan_to(const runtime::Pose& from, std::array<double, 2> xz, double max_m) {
+bool plan_to_view(const SearchWorld& world, const runtime::Pose& from, std::array<double, 2> xz, double max_m,
+                  std::vector<runtime::Action>& actions) {
   runtime::ViewpointOptions vo;
   vo.max_distance_m = max_m;
   vo.require_line_of_sight = false;  // checked below against what blocks sight, not what blocks driving
-  const runtime::Cell goal_cell = world_.grid().world_to_cell(xz[0], xz[1]);
+  const runtime::Cell goal_cell = world.grid().world_to_cell(xz[0], xz[1]);
   std::vector<runtime::Pose> goals;
-  for (const auto& v : runtime::viewpoints(world_.grid(), xz, vo))
-    if (world_.line_of_sight(v.cell, goal_cell)) goals.push_back(v);
+  for (const auto& v : runtime::viewpoints(world.grid(), xz, vo))
+    if (world.line_of_sight(v.cell, goal_cell)) goals.push_back(v);
+  actions.clear();
   if (goals.empty()) return false;
-  const auto plan = planner_.plan(from, goals);
+  const auto plan = runtime::GridPlanner(world.grid()).plan(from, goals);
   if (!plan.found()) return false;
-  plan_ = plan.actions;
-  next_ = 0;
+  actions = plan.actions;
   return true;
+}
+
+bool GnnAgent::plan_to(const runtime::Pose& from, std::array<double, 2> xz, double max_m) {
+  next_ = 0;
+  return plan_to_view(world_, from, xz, max_m, plan_);
 }
 
 std::optional<runtime::Action> GnnAgent::follow() {

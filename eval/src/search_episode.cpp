@@ -102,6 +102,7 @@ EpisodeResult run_episode(const SearchWorld& world, const Episode& e, SearchAgen
     obs.step = r.steps;
     obs.steps_left = max_steps - r.steps;
   }
+  r.final_pose = pose;
   if (r.success) r.spl = e.shortest_m <= 0 ? (r.path_m <= 0 ? 1.0 : 0.0) : e.shortest_m / std::max(r.path_m, e.shortest_m);
   return r;
 }

@@ -16,7 +16,10 @@ std::string class_of(const std::string& type) {
 
 }  // namespace
 
-std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool items_seen) {
+bool thor_switchable(const ThorObject& o) { return o.toggleable || o.type == "StoveBurner"; }
+
+std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool items_seen, std::vector<int>* index) {
+  if (index) index->clear();
   std::vector<runtime::TaskObject> out;
   std::map<std::string, int> count;
   std::vector<std::string> names(scene.objects.size());
@@ -35,7 +38,7 @@ std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool 
     t.receptacle = o.receptacle;
     t.openable = o.openable;
     t.open = o.is_open;
-    t.toggleable = o.toggleable;
+    t.toggleable = thor_switchable(o);
     t.is_on = o.is_toggled;
     t.cooker = o.type == "Microwave" || o.type == "Toaster" || o.type == "StoveBurner";
     t.sink = o.type == "SinkBasin";
@@ -49,6 +52,7 @@ std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool 
       if (p >= 0 && scene.objects[static_cast<size_t>(p)].openable) t.inside = names[static_cast<size_t>(p)];
     }
     out.push_back(std::move(t));
+    if (index) index->push_back(static_cast<int>(i));
   }
   return out;
 }

@@ -97,3 +97,45 @@ class Plan(TempDirCase):
         self.assertEqual(rc, 1)
         self.assertFalse(d["found"])
         self.assertIn("reason", d)
+
+
+class Instructions(TempDirCase):
+    def test_table_two_on_the_kitchens(self):
+        templates = need("instructions/sgl_templates.json")
+        counts = need("vg/vg_thor101_pair_counts.tsv")
+        scene = need("thor/scenes/FloorPlan1.json")
+        thor = os.path.dirname(os.path.dirname(scene))
+        emb = os.environ.get("GNNAV_EMBEDDINGS", "")
+        if not os.path.exists(emb):
+            self.skipTest("no GloVe cache (build.sh imports it)")
+        goal = os.path.join(self.tmp, "goal.safetensors")
+        self.assertEqual(run("goal", "train", "-q", "--templates", templates, "--embeddings", emb, "--out", goal).returncode, 0)
+        g = os.path.join(self.tmp, "g")
+        self.assertEqual(run("graph", "-q", "--counts", counts, "--out", g).returncode, 0)
+        model = os.path.join(self.tmp, "m.safetensors")
+        r = run("train", "-q", "--graph", g, "--out", model, "--features", "learned", "--epochs", "100", "--heuristics", "none")
+        self.assertEqual(r.returncode, 0, r.stderr)
+
+        # One plan carried out: the mug is known (a receptacle), the sink and faucet too.
+        r = run("plan", "Wash the mug.", "--scene", scene, "--model", goal, "--simulate", "--link-model", model, "--json")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        d = json.loads(r.stdout)
+        self.assertTrue(d["exe_success"], d)
+        self.assertTrue(d["trace"][-1].startswith("(rinse mug"), d["trace"])
+
+        report = os.path.join(self.tmp, "i.json")
+        r = run("eval", "instructions", "--model", model, "--goal-model", goal, "--data", thor, "--report", report, "-q")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            d = json.load(f)
+        for task in ["cook", "clean", "cut", "pick_and_place"]:
+            a, b = d["without_opening"][task], d["with_opening"][task]
+            self.assertGreaterEqual(a["episodes"], 30, task)
+            for rate in ["nav_success_rate", "exe_success_rate"]:
+                self.assertTrue(0 <= a[rate] <= 1)
+                # Opening containers only adds chances after a failed search, on the same episodes.
+                self.assertGreaterEqual(b[rate], a[rate], task)
+            self.assertLessEqual(a["exe_success_rate"], a["nav_success_rate"] + 1e-9, task)
+            self.assertGreater(a["parse_rate"], 0.9, task)
+        with open(os.path.join(self.tmp, "i.md")) as f:
+            self.assertIn("pick and place", f.read())

@@ -110,9 +110,11 @@ std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& sc
   } else {
     return refuse("unknown action \"" + goal.action + "\" (expected contain, cook, clean or cut)");
   }
-  // The containers the kept (seen) items are inside.
-  for (const auto& o : objects)
+  // The containers the kept (seen) items are inside, and what the robot holds.
+  for (const auto& o : objects) {
     if (keep.count(o.name) && o.seen && !o.inside.empty()) keep.insert(o.inside);
+    if (o.held) keep.insert(o.name);
+  }
 
   pddl::Problem p;
   p.name = "task";
@@ -121,7 +123,7 @@ std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& sc
   p.objects.push_back({"start", "place"});
   p.init.push_back({"robot-at", {"start"}});
   p.init.push_back({"seen", {"start"}});
-  p.init.push_back({"hand-empty", {}});
+  if (std::none_of(objects.begin(), objects.end(), [](const TaskObject& o) { return o.held; })) p.init.push_back({"hand-empty", {}});
   for (const auto& o : objects) {
     if (!keep.count(o.name)) continue;
     p.objects.push_back({o.name, o.item ? "item" : "place"});
@@ -130,7 +132,8 @@ std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& sc
     };
     fact(o.seen, "seen");
     fact(o.item, "graspable");
-    fact(o.item && (o.inside.empty() || !o.seen), "loose");  // an unseen item is found where it can be taken
+    fact(o.item && !o.held && (o.inside.empty() || !o.seen), "loose");  // an unseen item is found where it can be taken
+    fact(o.held, "holding");
     fact(o.receptacle, "receptacle");
     fact(o.openable, "openable");
     fact(o.open, "open");
@@ -143,6 +146,7 @@ std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& sc
     fact(o.sliceable, "sliceable");
     fact(o.type == "user", "user");
     if (!o.inside.empty() && o.seen) p.init.push_back({"inside", {o.name, o.inside}});
+    if (!o.in.empty() && keep.count(o.in)) p.init.push_back({"in", {o.name, o.in}});
   }
   return p;
 }

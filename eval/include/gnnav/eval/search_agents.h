@@ -35,6 +35,11 @@ class DoneRule {
   std::vector<std::array<double, 2>> previous_;  // target detections of the previous step
 };
 
+// Actions from `from` to a viewpoint of the point xz: a free cell within max_m of it, facing
+// it, with line of sight in the world (runtime::viewpoints, then A*); empty with false if none.
+bool plan_to_view(const SearchWorld& world, const runtime::Pose& from, std::array<double, 2> xz, double max_m,
+                  std::vector<runtime::Action>& actions);
+
 // The model's category of each AI2-THOR type (-1: none), mapped once before episodes run in
 // parallel (the label mapper caches and is not thread-safe).
 using CategoryOf = std::unordered_map<std::string, int32_t>;

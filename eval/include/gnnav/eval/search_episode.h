@@ -75,6 +75,7 @@ struct EpisodeResult {
   int steps = 0;
   double path_m = 0, spl = 0;
   std::vector<runtime::Cell> path;     // cells visited, start first
+  runtime::Pose final_pose;            // where the robot ended
 };
 
 // An episode with a start pose drawn from `seed`: a free cell and a heading from which a target

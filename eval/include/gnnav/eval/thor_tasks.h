@@ -11,6 +11,11 @@
 
 namespace gnnav::eval {
 
-std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool items_seen = false);
+// Whether the robot can switch the object on. A stove burner counts: AI2-THOR switches it with
+// its knob (a separate StoveKnob object); the simulator lets the burner stand for its knob.
+bool thor_switchable(const ThorObject& o);
+
+// `index`, if given, receives each task object's index in scene.objects.
+std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool items_seen = false, std::vector<int>* index = nullptr);
 
 }  // namespace gnnav::eval

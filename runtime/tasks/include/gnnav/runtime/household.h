@@ -27,6 +27,8 @@ struct TaskObject {
   bool cooker = false, sink = false, faucet = false, knife = false, sliceable = false;
   bool seen = true;        // the robot knows where it is
   std::string inside;      // name of the openable container it is inside, or "" (used only when seen)
+  std::string in;          // the receptacle the robot put it in or on, or ""
+  bool held = false;       // in the robot's hand
 };
 
 struct TaskGoal {

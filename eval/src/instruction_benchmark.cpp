@@ -1,0 +1,162 @@
+#include "gnnav/eval/instruction_benchmark.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "gnnav/common/hash.h"
+#include "gnnav/common/json_writer.h"
+#include "gnnav/common/progress.h"
+#include "gnnav/common/random.h"
+#include "gnnav/eval/task_execution.h"
+#include "gnnav/eval/thor_tasks.h"
+#include "gnnav/runtime/label_mapper.h"
+
+namespace gnnav::eval {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TaskSpec {
+  std::string task, action;
+  std::vector<std::string> targets, subjects;  // classes (lower-case, as the goal parser answers)
+};
+
+const std::vector<TaskSpec>& task_specs() {
+  static const std::vector<TaskSpec> t = {
+      {"pick_and_place", "contain", {"apple", "bread", "fork", "lettuce", "potato", "tomato"}, {"plate", "bowl", "sink"}},
+      {"cook", "cook", {"bread", "egg", "lettuce", "potato", "tomato"}, {"microwave", "toaster", "stoveburner"}},
+      {"clean", "clean", {"mug", "spatula", "cup", "butterknife", "pan", "bowl", "plate", "pot"}, {"sink"}},
+      {"cut", "cut", {"bread", "lettuce", "potato", "tomato"}, {"knife"}}};
+  return t;
+}
+
+// The words of a class, as an instruction says them.
+std::string words(const std::string& cls) {
+  if (cls == "butterknife") return "butter knife";
+  if (cls == "stoveburner") return "stove burner";
+  return cls;
+}
+
+std::string instruction_for(const std::string& task, const std::string& x, const std::string& y) {
+  if (task == "pick_and_place") return "Put the " + words(x) + " in the " + words(y) + ".";
+  if (task == "cook") return y == "stoveburner" ? "Cook the " + words(x) + " on the stove burner." : "Cook the " + words(x) + " in the " + words(y) + ".";
+  if (task == "clean") return "Wash the " + words(x) + ".";
+  return "Cut the " + words(x) + " with the knife.";
+}
+
+}  // namespace
+
+InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel& model, runtime::GoalParser& parser, const std::string& data_dir,
+                                                     const InstructionBenchmarkOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  InstructionBenchmarkReport report;
+  report.options = o;
+  const fs::path data(data_dir);
+  runtime::LabelMapperOptions lo;
+  lo.ai2thor_aliases = true;
+  const runtime::LabelMapper mapper(model, nullptr, lo);
+  ProgressBar bar("kitchens", 30, ProgressBar::Unit::kItems, "kitchens");
+  if (!o.progress) bar.set_enabled(false);
+  for (int k = 1; k <= 30; ++k) {
+    const std::string name = "FloorPlan" + std::to_string(k);
+    const SearchWorld w(load_thor_scene(data / "scenes" / (name + ".json")), runtime::load_thor_reachable(data / "reachable" / (name + ".json")));
+    CategoryOf categories;
+    for (const auto& obj : w.scene().objects)
+      if (!categories.count(obj.type)) categories[obj.type] = mapper.map(obj.type).category;
+    std::set<std::string> present;
+    for (const auto& t : thor_task_objects(w.scene(), true)) present.insert(t.type);
+    for (const auto& spec : task_specs()) {
+      std::vector<std::pair<std::string, std::string>> pairs;
+      for (const auto& x : spec.targets)
+        for (const auto& y : spec.subjects)
+          if (present.count(x) && present.count(y == "knife" ? "knife" : y) && x != y) pairs.emplace_back(x, y);
+      Rng rng(o.seed ^ fnv1a64(name + "/" + spec.task));
+      rng.shuffle(pairs);
+      if (pairs.size() > static_cast<size_t>(o.per_kitchen)) pairs.resize(static_cast<size_t>(o.per_kitchen));
+      for (const auto& [x, y] : pairs) {
+        const runtime::TaskGoal intended{spec.action, x, spec.task == "cook" ? y : (spec.task == "clean" ? "sink" : y)};
+        const std::string text = instruction_for(spec.task, x, y);
+        // A start pose from the seed: any free cell and heading.
+        std::vector<runtime::Cell> free_cells;
+        for (int r = 0; r < w.grid().height(); ++r)
+          for (int c = 0; c < w.grid().width(); ++c)
+            if (w.grid().free({c, r})) free_cells.push_back({c, r});
+        Rng sr(o.seed ^ fnv1a64(name + "/" + text));
+        const runtime::Pose start{free_cells[sr.below(free_cells.size())], static_cast<int>(sr.below(8))};
+        const uint64_t seed = sr.next();
+        TaskExecutionOptions eo;
+        eo.search_steps = o.search_steps;
+        const TaskOutcome a = execute_instruction(w, model, categories, parser, text, intended, start, seed, eo);
+        eo.open_containers = true;
+        const TaskOutcome b = execute_instruction(w, model, categories, parser, text, intended, start, seed, eo);
+        report.rows.push_back({name, spec.task, text, a.goal, a.failure, b.failure, a.nav_success, a.exe_success, b.nav_success, b.exe_success});
+        for (auto* m : {&report.without_opening, &report.with_opening}) {
+          const TaskOutcome& r = m == &report.without_opening ? a : b;
+          TaskRates& t = (*m)[spec.task];
+          ++t.episodes;
+          t.nav_success_rate += r.nav_success;
+          t.exe_success_rate += r.exe_success;
+          t.parse_rate += r.parsed;
+        }
+      }
+    }
+    bar.update(static_cast<uint64_t>(k));
+  }
+  bar.finish();
+  for (auto* m : {&report.without_opening, &report.with_opening})
+    for (auto& [task, t] : *m)
+      if (t.episodes > 0) t.nav_success_rate /= t.episodes, t.exe_success_rate /= t.episodes, t.parse_rate /= t.episodes;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+std::string instruction_benchmark_json(const InstructionBenchmarkReport& r) {
+  JsonWriter j;
+  j.begin_object();
+  j.key("settings").begin_object().field("kitchens", 30).field("per_kitchen", r.options.per_kitchen).field("search_steps", r.options.search_steps);
+  j.field("seed", r.options.seed).end_object();
+  for (const auto& [key, m] : {std::pair{"without_opening", &r.without_opening}, std::pair{"with_opening", &r.with_opening}}) {
+    j.key(key).begin_object();
+    for (const auto& [task, t] : *m)
+      j.key(task).begin_object().field("nav_success_rate", t.nav_success_rate).field("exe_success_rate", t.exe_success_rate)
+          .field("parse_rate", t.parse_rate).field("episodes", t.episodes).end_object();
+    j.end_object();
+  }
+  j.key("episodes").begin_array();
+  for (const auto& row : r.rows)
+    j.begin_object().field("scene", row.scene).field("task", row.task).field("instruction", row.instruction).field("goal", row.goal)
+        .field("nav", row.nav_without).field("exe", row.exe_without).field("nav_opening", row.nav_with).field("exe_opening", row.exe_with)
+        .field("failure", row.failure_without).field("failure_opening", row.failure_with).end_object();
+  j.end_array().field("seconds", r.seconds).end_object();
+  return j.str() + "\n";
+}
+
+std::string instruction_benchmark_markdown(const InstructionBenchmarkReport& r) {
+  std::string out = "# Instruction following in the 30 AI2-THOR kitchens (%)\n\n";
+  out += "| | cook | clean | cut | pick and place |\n| --- | --- | --- | --- | --- |\n";
+  char line[256];
+  for (const auto& [label, m, nav] : {std::tuple{"Nav", &r.without_opening, true}, std::tuple{"Exe", &r.without_opening, false},
+                                      std::tuple{"Nav, opening containers", &r.with_opening, true},
+                                      std::tuple{"Exe, opening containers", &r.with_opening, false}}) {
+    out += std::string("| ") + label + " |";
+    for (const char* task : {"cook", "clean", "cut", "pick_and_place"}) {
+      const auto it = m->find(task);
+      const double v = it == m->end() ? 0 : (nav ? it->second.nav_success_rate : it->second.exe_success_rate);
+      std::snprintf(line, sizeof line, " %.1f |", 100 * v);
+      out += line;
+    }
+    out += "\n";
+  }
+  out += "| episodes |";
+  for (const char* task : {"cook", "clean", "cut", "pick_and_place"}) {
+    const auto it = r.without_opening.find(task);
+    std::snprintf(line, sizeof line, " %d |", it == r.without_opening.end() ? 0 : it->second.episodes);
+    out += line;
+  }
+  out += "\n\nThe paper's Table II: Nav 47.5 / 62.5 / 55.0 / 47.5, Exe 42.5 / 62.5 / 20.0 / 45.0.\n";
+  return out;
+}
+
+}  // namespace gnnav::eval
