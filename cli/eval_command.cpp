@@ -130,8 +130,10 @@ struct InstructionArgs {
 };
 
 void run_instruction_eval(InstructionArgs a) {
-  const runtime::RuntimeModel model = runtime::RuntimeModel::load(a.model);
-  runtime::GoalParser parser = runtime::GoalParser::load(a.goal_model);
+  const runtime::RuntimeModel model = runtime::RuntimeModel::load(
+      a.model.empty() ? build_model("link-thor101.safetensors", "scripts/build.sh trains it; or give --model") : a.model);
+  runtime::GoalParser parser = runtime::GoalParser::load(
+      a.goal_model.empty() ? build_model("goal-parser.safetensors", "scripts/build.sh trains it; or give --goal-model") : a.goal_model);
   a.options.progress = !a.quiet;
   const auto report = eval::run_instruction_benchmark(model, parser, a.data, a.options);
   const std::string md = eval::instruction_benchmark_markdown(report);
@@ -183,8 +185,8 @@ void add_eval_command(CLI::App& app) {
 
   auto in = std::make_shared<InstructionArgs>();
   auto* ic = eval_cmd->add_subcommand("instructions", "The four household tasks in the 30 kitchens: navigation and execution success (Table II)");
-  ic->add_option("--model", in->model, "The link-prediction model (.safetensors) for the searches")->required()->check(CLI::ExistingFile);
-  ic->add_option("--goal-model", in->goal_model, "The goal parser (gnnav goal train)")->required()->check(CLI::ExistingFile);
+  ic->add_option("--model", in->model, "The link-prediction model for the searches (default: the build's link-thor101.safetensors)")->check(CLI::ExistingFile);
+  ic->add_option("--goal-model", in->goal_model, "The goal parser (default: the build's goal-parser.safetensors)")->check(CLI::ExistingFile);
   ic->add_option("--data", in->data, "The AI2-THOR data directory (../shared/data/thor)")->required()->check(CLI::ExistingDirectory);
   ic->add_option("--per-kitchen", in->options.per_kitchen, "(target, subject) pairs per kitchen and task")->capture_default_str();
   ic->add_option("--search-steps", in->options.search_steps, "Actions per search")->capture_default_str();

@@ -2,10 +2,7 @@
 //   gnnav goal "Cut the bread with the knife."      one JSON object
 //   gnnav goal --file FILE                          JSON lines, one per instruction line
 //   gnnav goal train --templates sgl_templates.json --embeddings glove.gnnv --out goal.safetensors
-#include <unistd.h>
-
 #include <algorithm>
-#include <climits>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -31,13 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The parser `build.sh` trains: build/goal-parser.safetensors, beside the build's cli/.
 std::string default_goal_model() {
-  char buf[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return "goal-parser.safetensors";
-  buf[n] = 0;
-  return (fs::path(buf).parent_path().parent_path() / "goal-parser.safetensors").string();
+  return build_model("goal-parser.safetensors", "scripts/build.sh trains it when ../shared/data is there; or train one with `gnnav goal train` and give --model");
 }
 
 std::string goal_json(const runtime::Goal& g, const std::string& instruction) {
@@ -142,8 +134,8 @@ struct PlanArgs {
 
 // gnnav plan --simulate: the plan carried out in the simulator (searches with the link model).
 void run_simulated_plan(const PlanArgs& a, runtime::GoalParser& parser) {
-  if (a.link_model.empty()) throw Error("gnnav plan --simulate: give the link-prediction model for the searches (--link-model M)");
-  const runtime::RuntimeModel model = runtime::RuntimeModel::load(a.link_model);
+  const runtime::RuntimeModel model = runtime::RuntimeModel::load(
+      a.link_model.empty() ? build_model("link-thor101.safetensors", "scripts/build.sh trains it; or give --link-model") : a.link_model);
   const fs::path scene_path(a.scene);
   const fs::path reachable = scene_path.parent_path().parent_path() / "reachable" / scene_path.filename();
   const eval::SearchWorld world(eval::load_thor_scene(a.scene), runtime::load_thor_reachable(reachable));
@@ -220,7 +212,7 @@ void add_plan_command(CLI::App& app) {
   cmd->add_flag("--items-seen", a->items_seen, "The robot already knows where every item is (no search steps)");
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->add_flag("--simulate", a->simulate, "Carry the plan out in the simulator (its reachable grid beside the scene) and print the trace");
-  cmd->add_option("--link-model", a->link_model, "With --simulate: the link-prediction model the searches use")->check(CLI::ExistingFile);
+  cmd->add_option("--link-model", a->link_model, "With --simulate: the link-prediction model the searches use (default: the build's link-thor101.safetensors)")->check(CLI::ExistingFile);
   cmd->add_flag("--open-containers", a->open_containers, "With --simulate: open likely containers when a search fails");
   cmd->add_option("--seed", a->seed, "With --simulate: seed of the start pose")->capture_default_str();
   cmd->callback([a] { run_plan(*a); });

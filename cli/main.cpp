@@ -4,6 +4,25 @@
 #include "commands.h"
 #include "gnnav/common/error.h"
 
+#include <unistd.h>
+
+#include <climits>
+#include <filesystem>
+
+namespace gnnav::cli {
+
+std::string build_model(const std::string& file, const std::string& how) {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  const std::filesystem::path dir = n > 0 ? std::filesystem::path(std::string(buf, static_cast<size_t>(n))).parent_path().parent_path()
+                                          : std::filesystem::path(".");
+  const std::filesystem::path p = dir / file;
+  if (!std::filesystem::exists(p)) throw Error(p.string() + ": no default model there (" + how + ")");
+  return p.string();
+}
+
+}  // namespace gnnav::cli
+
 int main(int argc, char** argv) {
   CLI::App app{"gnnav: zero-shot object search with a large-scale object relationship prior (GNN-Nav)"};
   app.require_subcommand(1);

@@ -24,3 +24,12 @@ if [ -f "$templates" ] && [ -f "$cache" ] && { [ ! -f "$goal" ] || [ "$templates
   "$build/cli/gnnav" goal train -q --templates "$templates" --embeddings "$cache" --out "$goal" \
     --robustness "$root/train/data/goal_robustness.tsv" --report "$build/goal-parser.json"
 fi
+
+# The link-prediction model `gnnav plan --simulate` and `gnnav eval instructions` use by default:
+# the trainer's defaults on the VG counts between AI2-THOR classes (a few seconds).
+counts=${GNNAV_SHARED_DATA:-$root/../shared/data}/vg/vg_thor101_pair_counts.tsv
+link="$build/link-thor101.safetensors"
+if [ -f "$counts" ] && [ -f "$cache" ] && { [ ! -f "$link" ] || [ "$counts" -nt "$link" ]; }; then
+  "$build/cli/gnnav" graph -q --counts "$counts" --out "$build/graph-thor101"
+  "$build/cli/gnnav" train -q --graph "$build/graph-thor101" --embeddings "$cache" --out "$link"
+fi

@@ -82,6 +82,7 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
   };
   const DetectorParams params;
   bool nav_ok = true;
+  std::string robot_at;  // the object the robot stands at after a search
   for (int replan = 0; replan < kMaxReplans; ++replan) {
     // What the robot knows now.
     std::vector<runtime::TaskObject> known = base;
@@ -95,7 +96,7 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
       known[k].in = s.in[i] >= 0 ? base[static_cast<size_t>(std::find(index.begin(), index.end(), s.in[i]) - index.begin())].name : "";
     }
     std::string why;
-    const auto problem = runtime::household_problem(known, {parsed.action, parsed.object, parsed.subject}, &why);
+    const auto problem = runtime::household_problem(known, {parsed.action, parsed.object, parsed.subject}, &why, robot_at);
     if (!problem) {
       fail("no problem: " + why);
       break;
@@ -138,6 +139,7 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
             for (size_t i = 0; i < n; ++i)
               if (objects[i].type == type && !w.hidden(static_cast<int>(i)) && w.distance(s.pose, s.xz[i]) <= kReach_m) {
                 s.seen[i] = 1, found = true;
+                robot_at = base[static_cast<size_t>(std::find(index.begin(), index.end(), static_cast<int>(i)) - index.begin())].name;
                 break;
               }
         }
@@ -165,6 +167,7 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
             out.trace.push_back("(open " + objects[static_cast<size_t>(c)].type + ") looking for " + cls);
             for (size_t i = 0; i < n; ++i)
               if (objects[i].type == type && s.inside[i] == c) s.seen[i] = 1, found = true;
+            if (found) robot_at = base[static_cast<size_t>(std::find(index.begin(), index.end(), c) - index.begin())].name;
           }
         }
         if (!found) {

@@ -139,3 +139,23 @@ class Instructions(TempDirCase):
             self.assertGreater(a["parse_rate"], 0.9, task)
         with open(os.path.join(self.tmp, "i.md")) as f:
             self.assertIn("pick and place", f.read())
+
+    def test_the_contract_commands_use_the_builds_models(self):
+        # scripts/build.sh trains build/goal-parser.safetensors and build/link-thor101.safetensors
+        # when ../shared/data is there; the commands of the CLI contract need no model option.
+        scene = need("thor/scenes/FloorPlan1.json")
+        thor = os.path.dirname(os.path.dirname(scene))
+        build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
+        for f in ["goal-parser.safetensors", "link-thor101.safetensors"]:
+            need(os.path.join(build, f), "the build's default model (scripts/build.sh)")
+        r = run("goal", "Cut the bread with the knife.")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(json.loads(r.stdout)["goal"], "cut bread knife")
+        r = run("plan", "Wash the mug.", "--scene", scene, "--simulate", "--json")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("trace", json.loads(r.stdout))
+        report = os.path.join(self.tmp, "r.json")
+        r = run("eval", "instructions", "--data", thor, "--report", report, "-q")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            self.assertIn("without_opening", json.load(f))

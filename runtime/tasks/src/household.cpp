@@ -31,7 +31,8 @@ const std::set<std::string> kItems = {"apple", "book", "bottle", "bowl", "bread"
 
 }  // namespace
 
-std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& scene, const TaskGoal& goal, std::string* why) {
+std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& scene, const TaskGoal& goal, std::string* why,
+                                               const std::string& robot_at) {
   auto refuse = [&](const std::string& reason) -> std::optional<pddl::Problem> {
     if (why) *why = reason;
     return std::nullopt;
@@ -120,9 +121,13 @@ std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& sc
   p.name = "task";
   p.domain = household_domain().name;
   p.goal = g;
-  p.objects.push_back({"start", "place"});
-  p.init.push_back({"robot-at", {"start"}});
-  p.init.push_back({"seen", {"start"}});
+  if (!robot_at.empty()) keep.insert(robot_at);
+  const bool at_object = !robot_at.empty() && std::any_of(objects.begin(), objects.end(), [&](const TaskObject& o) { return o.name == robot_at; });
+  if (!at_object) {
+    p.objects.push_back({"start", "place"});
+    p.init.push_back({"seen", {"start"}});
+  }
+  p.init.push_back({"robot-at", {at_object ? robot_at : std::string("start")}});
   if (std::none_of(objects.begin(), objects.end(), [](const TaskObject& o) { return o.held; })) p.init.push_back({"hand-empty", {}});
   for (const auto& o : objects) {
     if (!keep.count(o.name)) continue;

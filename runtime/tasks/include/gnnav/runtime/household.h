@@ -36,6 +36,8 @@ struct TaskGoal {
 };
 
 // The problem, or nullopt with the reason in `why` (an unknown object, a missing appliance, ...).
-std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& scene, const TaskGoal& goal, std::string* why);
+// `robot_at`: the object the robot stands at (it just found it), or "" for a start place of its own.
+std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& scene, const TaskGoal& goal, std::string* why,
+                                               const std::string& robot_at = "");
 
 }  // namespace gnnav::runtime
