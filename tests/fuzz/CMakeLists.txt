@@ -7,3 +7,11 @@ target_link_options(vg_reader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined
 add_executable(model_loader_fuzzer model_loader_fuzzer.cpp)
 target_link_libraries(model_loader_fuzzer PRIVATE gnnav::runtime)
 target_link_options(model_loader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+
+add_executable(goal_model_fuzzer goal_model_fuzzer.cpp)
+target_link_libraries(goal_model_fuzzer PRIVATE gnnav::runtime)
+target_link_options(goal_model_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+
+add_executable(pddl_fuzzer pddl_fuzzer.cpp)
+target_link_libraries(pddl_fuzzer PRIVATE gnnav::runtime_tasks)
+target_link_options(pddl_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

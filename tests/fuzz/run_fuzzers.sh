@@ -29,6 +29,14 @@ for t in ${targets//,/ }; do
       # Seeds: small valid models written by the test suite's helper, if any were made.
       for m in "$src"/tests/fixtures/models/*.safetensors; do [ -f "$m" ] && cp "$m" "$seeds"/; done
       ;;
+    goal_model)
+      cp "$src/tests/fixtures/models/tiny_goal.safetensors" "$seeds"/
+      ;;
+    pddl)
+      # The household domain alone, and with a problem after a NUL byte.
+      cp "$src/runtime/tasks/domains/household.pddl" "$seeds/household.pddl"
+      { cat "$src/runtime/tasks/domains/household.pddl"; printf '\0'; cat "$src/tests/fuzz/household_problem.pddl"; } >"$seeds/household_with_problem"
+      ;;
   esac
   log="$build/$t.log"
   echo "fuzz: $t for ${seconds}s"

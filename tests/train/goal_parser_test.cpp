@@ -47,6 +47,8 @@ models::GoalModelFile tiny_model() {
 
 TEST(GoalModel, FileRoundTripsAndRefusesCorruption) {
   const std::string bytes = models::serialize_goal_model(tiny_model());
+  // The fuzzer's seed is this model, byte for byte.
+  EXPECT_EQ(read_whole_file(::gnnav::testing::fixtures() / "models" / "tiny_goal.safetensors"), bytes);
   const auto back = models::parse_goal_model(bytes, "tiny");
   EXPECT_EQ(back.tokens, tiny_model().tokens);
   EXPECT_EQ(back.params.values, tiny_model().params.values);
