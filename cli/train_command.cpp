@@ -156,6 +156,10 @@ void add_train_command(CLI::App& app) {
                   "Share of training edges held out of message passing each epoch as the targets (0: none)")
       ->check(CLI::Range(0.0, 0.9))->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of initialisation, negatives and dropout")->capture_default_str();
+  cmd->add_option("--checkpoint-dir", o.checkpoint_dir, "Write the training state here every --checkpoint-every epochs (atomically)");
+  cmd->add_option("--checkpoint-every", o.checkpoint_every, "Epochs between checkpoints")->check(CLI::Range(1, 100000))->capture_default_str();
+  auto* resume = cmd->add_option("--resume", o.checkpoint_dir, "Continue from the checkpoint in this directory (same data and options; the same final weights as an uninterrupted run)");
+  resume->each([a](const std::string&) { a->options.resume = true; });
   cmd->add_option("--threads", o.threads, "OpenMP/Eigen threads (same seed and threads: bit-identical weights)")->check(CLI::Range(1, 256))->capture_default_str();
   cmd->add_option("--lr", o.adam.lr, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--weight-decay", o.adam.weight_decay, "Adam weight decay (L2)")->check(CLI::NonNegativeNumber)->capture_default_str();

@@ -11,6 +11,7 @@ set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
 gnnav_embed_file(${_gen}/cut_templates.cpp gnnav_cut_templates ${CMAKE_CURRENT_SOURCE_DIR}/data/cut_templates.json)
 gnnav_library(gnnav_train train
   ${_gen}/cut_templates.cpp
+  src/checkpoint.cpp
   src/goal_trainer.cpp
   src/heuristics.cpp
   src/metrics.cpp

@@ -111,3 +111,53 @@ class RealGraphs(Base):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+def model_checksum(path):
+    """The FNV-1a checksum of a model's tensors and its calibration: equal for equal weights."""
+    import struct
+    with open(path, "rb") as f:
+        data = f.read()
+    (n,) = struct.unpack("<Q", data[:8])
+    meta = json.loads(data[8:8 + n])["__metadata__"]
+    return meta["gnnav_checksum"], meta["gnnav_calibration"]
+
+
+class KillAndResume(Base):
+    def test_sigkill_at_a_random_epoch_then_resume_gives_the_same_weights(self):
+        import random
+        import signal
+        import time
+        counts = need("vg/vg150_train_triplet_counts.tsv")
+        g = self.graph("--counts", counts, "--predicates", "all")
+        common = ["--features", "learned", "--epochs", "400", "--patience", "400", "--heuristics", "none", "--seed", "3"]
+        full, _ = self.train(g, *common, name="full")
+        cp = os.path.join(self.tmp, "cp")
+        killed = os.path.join(self.tmp, "killed.safetensors")
+        p = subprocess.Popen([BIN, "train", "-q", "--graph", g, "--out", killed, "--checkpoint-dir", cp,
+                              "--checkpoint-every", "5", *common], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        ckpt = os.path.join(cp, "checkpoint.safetensors")
+        deadline = time.time() + 120
+        while not os.path.exists(ckpt) and p.poll() is None and time.time() < deadline:
+            time.sleep(0.02)
+        time.sleep(random.Random().uniform(0.0, 1.5))  # a random epoch
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        self.assertEqual(p.returncode, -signal.SIGKILL, "training ended before it could be killed: make it longer")
+        self.assertFalse(os.path.exists(killed), "a killed run left a model file")
+        self.assertTrue(os.path.exists(ckpt))
+        self.assertEqual([f for f in os.listdir(cp) if f != "checkpoint.safetensors"], [], "a half-written checkpoint is left")
+        resumed = os.path.join(self.tmp, "resumed.safetensors")
+        r = run("train", "-q", "--graph", g, "--out", resumed, "--resume", cp, *common)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(model_checksum(resumed), model_checksum(full))
+
+    def test_a_checkpoint_of_other_options_is_refused(self):
+        g = self.graph()
+        cp = os.path.join(self.tmp, "cp")
+        base = ["--features", "learned", "--epochs", "20", "--heuristics", "none", "--checkpoint-dir", cp, "--checkpoint-every", "5"]
+        self.train(g, *base)
+        r = run("train", "-q", "--graph", g, "--out", os.path.join(self.tmp, "x.safetensors"), "--features", "learned",
+                "--epochs", "20", "--heuristics", "none", "--lr", "0.01", "--resume", cp)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("made with other data or options", r.stderr)

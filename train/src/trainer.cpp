@@ -14,6 +14,8 @@
 #include "gnnav/common/random.h"
 #include "gnnav/models/gat_model.h"
 #include "gnnav/models/pair_scores.h"
+#include "gnnav/common/hash.h"
+#include "gnnav/train/checkpoint.h"
 #include "gnnav/train/heuristics.h"
 #include "gnnav/train/metrics.h"
 #include "gnnav/train/tape.h"
@@ -130,7 +132,62 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
   std::vector<double> epoch_seconds;
   Tape<float> tape(/*training=*/true, opt.seed);
 
-  for (int epoch = 1; epoch <= opt.epochs; ++epoch) {
+  // What a checkpoint belongs to: the graph, its split, the features and every option that
+  // changes the arithmetic (not --epochs: a resumed run may train longer).
+  const std::string fingerprint = [&] {
+    uint64_t h = fnv1a64(config.to_json());
+    auto add = [&](const void* p, size_t bytes) { h = fnv1a64(std::string_view(static_cast<const char*>(p), bytes), h); };
+    for (const auto& e : train_edges) add(e.data(), sizeof e);
+    for (const auto& e : val_edges) add(e.data(), sizeof e);
+    if (glove.size() > 0) add(glove.data(), static_cast<size_t>(glove.size()) * sizeof(float));
+    const double numbers[] = {opt.adam.lr, opt.adam.beta1, opt.adam.beta2, opt.adam.eps, opt.adam.weight_decay, opt.supervision_ratio};
+    add(numbers, sizeof numbers);
+    const uint64_t ints[] = {opt.seed, static_cast<uint64_t>(opt.patience), static_cast<uint64_t>(opt.threads)};
+    add(ints, sizeof ints);
+    return hex64(h);
+  }();
+  int first_epoch = 1;
+  bool stopped = false;
+  if (opt.resume) {
+    if (opt.checkpoint_dir.empty()) throw Error("train: --resume needs the checkpoint directory");
+    if (auto st = load_checkpoint(opt.checkpoint_dir)) {
+      if (st->fingerprint != fingerprint)
+        throw Error(checkpoint_path(opt.checkpoint_dir).string() + ": made with other data or options; not resuming (remove it to start over)");
+      if (st->params.size() != model.params.values.size() || st->best.size() != st->params.size())
+        throw Error(checkpoint_path(opt.checkpoint_dir).string() + ": the parameter count does not match the model");
+      model.params.values = st->params;
+      best = st->best;
+      adam.restore(st->adam_m, st->adam_v, st->adam_t);
+      rng = Rng::from_state(st->rng);
+      best_auc = st->best_auc;
+      since_best = st->since_best;
+      r.best_epoch = st->best_epoch;
+      r.log = st->log;
+      r.epochs_run = st->epoch;
+      first_epoch = st->epoch + 1;
+      stopped = st->stopped;
+    }
+  }
+  auto checkpoint = [&](int epoch, bool done) {
+    if (opt.checkpoint_dir.empty()) return;
+    TrainingState st;
+    st.epoch = epoch;
+    st.stopped = done;
+    st.params = model.params.values;
+    st.best = best;
+    st.adam_m = adam.first_moment();
+    st.adam_v = adam.second_moment();
+    st.adam_t = adam.steps();
+    st.rng = rng.state();
+    st.best_auc = best_auc;
+    st.since_best = since_best;
+    st.best_epoch = r.best_epoch;
+    st.log = r.log;
+    st.fingerprint = fingerprint;
+    save_checkpoint(opt.checkpoint_dir, st);
+  };
+
+  for (int epoch = first_epoch; epoch <= opt.epochs && !stopped; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
     // Targets: all training edges, or a fresh share held out of message passing.
     Pairs batch;
@@ -197,8 +254,10 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
       since_best = 0;
     } else if (++since_best >= opt.patience) {
       if (tty) std::fprintf(stderr, "\nstopping early: validation AUC has not improved for %d epochs\n", opt.patience);
+      checkpoint(epoch, true);
       break;
     }
+    if (opt.checkpoint_every > 0 && epoch % opt.checkpoint_every == 0) checkpoint(epoch, false);
     if (tty)
       std::fprintf(stderr, "\repoch %4d/%d  loss %.4f  val AUC %.4f  best %.4f (epoch %d)  %.3f s/epoch ", epoch, opt.epochs,
                    loss_value, val_auc, best_auc, r.best_epoch, secs);

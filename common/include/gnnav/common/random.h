@@ -3,6 +3,7 @@
 // std::uniform_int_distribution and std::shuffle are implementation-defined, and the link split
 // and the trainer promise bit-identical results for a seed. xoshiro256** seeded by SplitMix64
 // (Blackman & Vigna), bounded integers by Lemire's multiply-and-reject.
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -21,6 +22,14 @@ class Rng {
       z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
       w = z ^ (z >> 31);
     }
+  }
+
+  // The generator's whole state, for checkpoints: Rng::from_state(r.state()) continues r.
+  std::array<uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  static Rng from_state(const std::array<uint64_t, 4>& s) {
+    Rng r(0);
+    for (size_t i = 0; i < 4; ++i) r.s_[i] = s[i];
+    return r;
   }
 
   uint64_t next() {

@@ -3,6 +3,7 @@
 // weight decay is L2 added to the gradient (coupled), bias-corrected moments.
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
 #include <vector>
 
 namespace gnnav::train {
@@ -32,6 +33,13 @@ class Adam {
     }
   }
   long steps() const { return t_; }
+  // The moments and the step count, for checkpoints.
+  const std::vector<float>& first_moment() const { return m_; }
+  const std::vector<float>& second_moment() const { return v_; }
+  void restore(std::vector<float> m, std::vector<float> v, long t) {
+    if (m.size() != m_.size() || v.size() != v_.size()) throw std::invalid_argument("Adam::restore: wrong sizes");
+    m_ = std::move(m), v_ = std::move(v), t_ = t;
+  }
 
  private:
   AdamOptions o_;

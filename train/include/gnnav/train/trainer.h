@@ -38,6 +38,14 @@ struct TrainOptions {
   uint64_t seed = 0;          // initialisation, negatives, dropout
   int threads = 2;            // OpenMP and Eigen threads
   bool progress = true;       // a line per epoch on a terminal
+  // Checkpoints: every `checkpoint_every` epochs the whole training state (weights, Adam's
+  // moments, the random generator, early-stopping state, the log) is written atomically to
+  // checkpoint_dir/checkpoint.safetensors. With `resume`, training continues from it and ends
+  // with the same weights as an uninterrupted run with the same data and options (a checkpoint
+  // made with other data or options is refused).
+  std::string checkpoint_dir;
+  int checkpoint_every = 10;
+  bool resume = false;
   // Which heuristics to score beside the model: all, cheap (no Katz, whose Cholesky factor
   // fills in on large dense graphs), or none.
   enum class Heuristics { kAll, kCheap, kNone };
