@@ -76,7 +76,7 @@ gnnav_cli_test(cli.search test_search_cli 600)
 # libFuzzer targets (the VG reader, the model loader), built with clang in its own tree and run for a fixed
 # budget (tests/fuzz/run_fuzzers.sh). Off when clang or its fuzzer runtime is missing.
 add_test(NAME fuzz.readers
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.sh ${CMAKE_BINARY_DIR}/fuzz vg_reader,model_loader,goal_model,pddl 20)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.sh ${CMAKE_BINARY_DIR}/fuzz vg_reader,model_loader,goal_model,pddl,count_table,graph_file 15)
 set_tests_properties(fuzz.readers PROPERTIES TIMEOUT 900
   ENVIRONMENT "GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA}")
 

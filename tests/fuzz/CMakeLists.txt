@@ -15,3 +15,11 @@ target_link_options(goal_model_fuzzer PRIVATE -fsanitize=fuzzer,address,undefine
 add_executable(pddl_fuzzer pddl_fuzzer.cpp)
 target_link_libraries(pddl_fuzzer PRIVATE gnnav::runtime_tasks)
 target_link_options(pddl_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+
+add_executable(count_table_fuzzer count_table_fuzzer.cpp)
+target_link_libraries(count_table_fuzzer PRIVATE gnnav::dataset)
+target_link_options(count_table_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+
+add_executable(graph_file_fuzzer graph_file_fuzzer.cpp)
+target_link_libraries(graph_file_fuzzer PRIVATE gnnav::dataset)
+target_link_options(graph_file_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -29,6 +29,19 @@ for t in ${targets//,/ }; do
       # Seeds: small valid models written by the test suite's helper, if any were made.
       for m in "$src"/tests/fixtures/models/*.safetensors; do [ -f "$m" ] && cp "$m" "$seeds"/; done
       ;;
+    count_table)
+      # The real tables' first lines (pairs and triplets), and a header alone.
+      [ -f "$data/vg/vg_thor101_pair_counts.tsv" ] && head -50 "$data/vg/vg_thor101_pair_counts.tsv" >"$seeds/pairs.tsv"
+      [ -f "$data/vg/vg150_train_triplet_counts.tsv" ] && head -50 "$data/vg/vg150_train_triplet_counts.tsv" >"$seeds/triplets.tsv"
+      printf 'a\tb\tcount\nx\ty\t3\n' >"$seeds/tiny.tsv"
+      ;;
+    graph_file)
+      # A real graph file: the embedded sample, as `gnnav graph` writes it (built here if the
+      # main build's binary is there).
+      for g in "$src"/build/cli/gnnav; do
+        [ -x "$g" ] && "$g" graph -q --out "$build/seed_graph" >/dev/null 2>&1 && cp "$build/seed_graph/graph.gnng" "$seeds"/ || true
+      done
+      ;;
     goal_model)
       cp "$src/tests/fixtures/models/tiny_goal.safetensors" "$seeds"/
       ;;
