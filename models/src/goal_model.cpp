@@ -2,7 +2,6 @@
 
 #include <cctype>
 #include <cmath>
-#include <cstring>
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
@@ -177,16 +176,7 @@ GoalModelFile parse_goal_model(std::string_view bytes, const std::string& name) 
     m.tokens.push_back(t.string());
   }
   uint64_t h = 0xcbf29ce484222325ull;
-  auto take = [&](const std::string& tensor, int64_t rows, int64_t cols, float* out) {
-    auto it = f.tensors.find(tensor);
-    if (it == f.tensors.end()) fail("missing tensor " + tensor);
-    const TensorView& t = it->second;
-    if (t.dtype != "F32") fail("tensor " + tensor + " is " + t.dtype + ", expected F32");
-    if (t.shape != std::vector<int64_t>{rows, cols})
-      fail("tensor " + tensor + " has the wrong shape (expected [" + std::to_string(rows) + ", " + std::to_string(cols) + "])");
-    std::memcpy(out, t.data.data(), t.data.size());
-    h = fnv1a64(t.data, h);
-  };
+  auto take = [&](const std::string& tensor, int64_t rows, int64_t cols, float* out) { read_f32_tensor(f, name, tensor, rows, cols, out, h); };
   for (const TensorSpec& t : m.params.layout.tensors()) take(t.name, t.rows, t.cols, m.params.values.data() + t.offset);
   m.token_vectors.resize(static_cast<Eigen::Index>(m.tokens.size()), m.params.config.token_dim);
   take("token_vectors", static_cast<int64_t>(m.tokens.size()), m.params.config.token_dim, m.token_vectors.data());

@@ -1,7 +1,6 @@
 #include "gnnav/models/model_file.h"
 
 #include <cmath>
-#include <cstring>
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
@@ -68,17 +67,7 @@ ModelFile parse_model(std::string_view bytes, const std::string& name) {
     fail("gnnav_calibration must be {\"a\": number, \"b\": number}");
   m.calibration = {a->number(), b->number()};
   uint64_t h = 0xcbf29ce484222325ull;
-  auto take = [&](const std::string& tensor, int64_t rows, int64_t cols, float* out) {
-    auto it = f.tensors.find(tensor);
-    if (it == f.tensors.end()) fail("missing tensor " + tensor);
-    const TensorView& t = it->second;
-    if (t.dtype != "F32") fail("tensor " + tensor + " is " + t.dtype + ", expected F32");
-    if (t.shape != std::vector<int64_t>{rows, cols})
-      fail("tensor " + tensor + " has the wrong shape for the config (expected [" + std::to_string(rows) + ", " +
-           std::to_string(cols) + "])");
-    std::memcpy(out, t.data.data(), t.data.size());
-    h = fnv1a64(t.data, h);
-  };
+  auto take = [&](const std::string& tensor, int64_t rows, int64_t cols, float* out) { read_f32_tensor(f, name, tensor, rows, cols, out, h); };
   for (const TensorSpec& t : m.params.layout.tensors()) take(t.name, t.rows, t.cols, m.params.values.data() + t.offset);
   const int64_t n = static_cast<int64_t>(m.vocabulary.size());
   if (m.params.config.uses_glove()) {

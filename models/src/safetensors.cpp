@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "gnnav/common/error.h"
+#include "gnnav/common/hash.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/models/json_value.h"
 
@@ -123,6 +124,18 @@ SafetensorsFile parse_safetensors(std::string_view bytes, const std::string& nam
   }
   if (expect != data.size()) fail(f.data_offset + expect, "bytes after the last tensor");
   return f;
+}
+
+void read_f32_tensor(const SafetensorsFile& f, const std::string& name, const std::string& tensor, int64_t rows, int64_t cols,
+                     float* out, uint64_t& hash) {
+  const auto it = f.tensors.find(tensor);
+  if (it == f.tensors.end()) throw Error(name + ": missing tensor " + tensor);
+  const TensorView& t = it->second;
+  if (t.dtype != "F32") throw Error(name + ": tensor " + tensor + " is " + t.dtype + ", expected F32");
+  if (t.shape != std::vector<int64_t>{rows, cols})
+    throw Error(name + ": tensor " + tensor + " has the wrong shape (expected [" + std::to_string(rows) + ", " + std::to_string(cols) + "])");
+  std::memcpy(out, t.data.data(), t.data.size());
+  hash = fnv1a64(t.data, hash);
 }
 
 }  // namespace gnnav::models

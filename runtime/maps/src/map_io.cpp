@@ -13,6 +13,7 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
+#include "png_output.h"
 
 namespace gnnav::runtime {
 namespace {
@@ -212,15 +213,7 @@ void write_grid_png(const std::filesystem::path& path, const OccupancyGrid& grid
   }
   for (const Cell& c : path_cells) paint(c, cv::Vec3b(255, 80, 0));
   for (const Cell& c : marked) paint(c, cv::Vec3b(0, 0, 255));
-  std::vector<unsigned char> png;
-  bool ok = false;
-  try {
-    ok = cv::imencode(".png", img, png);
-  } catch (const cv::Exception& e) {
-    throw Error(path.string() + ": PNG encoding failed: " + e.what());
-  }
-  if (!ok) throw Error(path.string() + ": PNG encoding failed");
-  write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  write_png(path, img);
 }
 
 }  // namespace gnnav::runtime

@@ -12,6 +12,7 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
+#include "png_output.h"
 
 namespace gnnav::runtime {
 namespace {
@@ -130,15 +131,7 @@ void write_search_png(const std::filesystem::path& path, const OccupancyGrid& gr
   entry([&](cv::Point p) { cv::line(img, p - cv::Point(6, 0), p + cv::Point(6, 0), cv::Scalar(220, 120, 0), 3); }, "path");
   entry([&](cv::Point p) { cv::drawMarker(img, p, cv::Scalar(0, 160, 0), cv::MARKER_TILTED_CROSS, 12, 3); }, "target");
 
-  std::vector<unsigned char> png;
-  bool ok = false;
-  try {
-    ok = cv::imencode(".png", img, png);
-  } catch (const cv::Exception& e) {
-    throw Error(path.string() + ": PNG encoding failed: " + e.what());
-  }
-  if (!ok) throw Error(path.string() + ": PNG encoding failed");
-  write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  write_png(path, img);
 }
 
 }  // namespace gnnav::runtime

@@ -44,4 +44,10 @@ SafetensorsFile parse_safetensors(std::string_view bytes, const std::string& nam
 
 size_t dtype_size(std::string_view dtype);  // 0 when unknown
 
+// Copies the F32 tensor `tensor` of shape [rows, cols] into `out` and folds its bytes into the
+// FNV-1a checksum `hash` (how gnnav's model files checksum their data). Throws gnnav::Error
+// ("NAME: ...") when it is missing, of another dtype or of another shape.
+void read_f32_tensor(const SafetensorsFile& file, const std::string& name, const std::string& tensor, int64_t rows, int64_t cols,
+                     float* out, uint64_t& hash);
+
 }  // namespace gnnav::models
