@@ -1,0 +1,297 @@
+// The `gnnav serve` protocol (docs/serve.md).
+#include "serve_protocol.h"
+
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "gnnav/common/error.h"
+#include "gnnav/common/json_writer.h"
+#include "gnnav/models/json_value.h"
+#include "gnnav/runtime/grid_planner.h"
+#include "gnnav/runtime/label_mapper.h"
+#include "gnnav/runtime/map_io.h"
+#include "gnnav/runtime/search_session.h"
+
+namespace gnnav::cli {
+namespace {
+
+using models::JsonValue;
+
+}  // namespace
+
+class ServeProtocol::Impl {
+ public:
+  explicit Impl(const ServeOptions& a) : model_(runtime::RuntimeModel::load(a.model)) {
+    if (!a.vectors.empty()) vectors_ = models::WordVectors::load(a.vectors);
+    runtime::LabelMapperOptions o;
+    o.alias_files = a.aliases;
+    mapper_ = std::make_unique<runtime::LabelMapper>(model_, vectors_ ? &*vectors_ : nullptr, o);
+  }
+
+  // Handles one request line; always returns one response line.
+  std::string handle(std::string_view line) {
+    JsonWriter out(0);
+    out.begin_object();
+    const JsonValue* id = nullptr;
+    JsonValue req;
+    try {
+      req = JsonValue::parse(std::string(line), "request");
+      if (!req.is(JsonValue::Type::kObject)) throw Error("request: expected a JSON object");
+      id = req.find("id");
+      if (id != nullptr) out.key("id").raw(serialize_id(*id));
+      const std::string op = string_field(req, "op");
+      out.field("op", op);
+      JsonWriter body(0);
+      if (op == "add_objects") add_objects(req, out);
+      else if (op == "start") start(req, out);
+      else if (op == "next_area") next_area(out);
+      else if (op == "observe") observe(req, out);
+      else if (op == "map_label") map_label(req, out);
+      else if (op == "reset") reset(out);
+      else if (op == "set_map") set_map(req, out);
+      else if (op == "plan_path") plan_path(req, out);
+      else throw Error("request: unknown op \"" + op +
+                       "\" (expected set_map, add_objects, start, next_area, observe, plan_path, map_label, reset)");
+      out.field("ok", true);
+    } catch (const Error& e) {
+      JsonWriter err(0);
+      err.begin_object();
+      if (id != nullptr) err.key("id").raw(serialize_id(*id));
+      err.field("ok", false).field("error", e.what()).end_object();
+      return err.str();
+    }
+    out.end_object();
+    return out.str();
+  }
+
+ private:
+  static std::string serialize_id(const JsonValue& v) {
+    JsonWriter w(0);
+    if (v.is(JsonValue::Type::kString)) w.value(v.string());
+    else if (v.is(JsonValue::Type::kNumber)) w.value(v.number());
+    else w.null();
+    return w.str();
+  }
+  static const JsonValue& field(const JsonValue& o, const char* k) {
+    const JsonValue* v = o.find(k);
+    if (v == nullptr) throw Error(std::string("request: missing \"") + k + "\"");
+    return *v;
+  }
+  static std::string string_field(const JsonValue& o, const char* k) {
+    const JsonValue& v = field(o, k);
+    if (!v.is(JsonValue::Type::kString)) throw Error(std::string("request: \"") + k + "\" must be a string");
+    return v.string();
+  }
+  static Eigen::Vector3f position(const JsonValue& o) {
+    const JsonValue& p = field(o, "position");
+    if (!p.is(JsonValue::Type::kArray) || p.array().size() != 3) throw Error("request: \"position\" must be [x, y, z]");
+    Eigen::Vector3f v;
+    for (int i = 0; i < 3; ++i) {
+      if (!p.array()[static_cast<size_t>(i)].is(JsonValue::Type::kNumber)) throw Error("request: \"position\" must hold numbers");
+      v[i] = static_cast<float>(p.array()[static_cast<size_t>(i)].number());
+    }
+    return v;
+  }
+  static bool flag(const JsonValue& o, const char* k) {
+    const JsonValue* v = o.find(k);
+    if (v == nullptr) return false;
+    if (!v->is(JsonValue::Type::kBool)) throw Error(std::string("request: \"") + k + "\" must be true or false");
+    return v->boolean();
+  }
+  static int integer(const JsonValue& o, const char* k, int fallback) {
+    const JsonValue* v = o.find(k);
+    if (v == nullptr) return fallback;
+    if (!v->is(JsonValue::Type::kNumber) || !(std::abs(v->number()) <= 1e9) ||
+        v->number() != static_cast<double>(static_cast<int>(v->number())))
+      throw Error(std::string("request: \"") + k + "\" must be an integer");
+    return static_cast<int>(v->number());
+  }
+  static void write_mapping(JsonWriter& out, const runtime::LabelMapping& m) {
+    out.field("category", m.category).field("category_name", m.category_name).field("mapping", runtime::mapping_name(m.how));
+  }
+
+  runtime::Detection detection(const JsonValue& o, int scene_size) {
+    if (!o.is(JsonValue::Type::kObject)) throw Error("request: every object must be a JSON object");
+    runtime::Detection d;
+    d.label = string_field(o, "label");
+    d.position = position(o);
+    d.stationary = flag(o, "stationary");
+    d.parent = integer(o, "parent", -1);
+    if (d.parent >= scene_size) throw Error("request: \"parent\" " + std::to_string(d.parent) + " is not an object id");
+    d.category = mapper_->map(d.label).category;
+    return d;
+  }
+
+  void add_objects(const JsonValue& req, JsonWriter& out) {
+    if (session_) throw Error("request: add_objects is for the known objects before start; use observe during a search");
+    const JsonValue& objs = field(req, "objects");
+    if (!objs.is(JsonValue::Type::kArray)) throw Error("request: \"objects\" must be an array");
+    out.key("objects").begin_array();
+    for (const JsonValue& o : objs.array()) {
+      const runtime::Detection d = detection(o, scene_.size());
+      runtime::SceneObject so{d.label, d.category, d.position, std::nullopt, d.stationary, d.parent};
+      const int new_id = scene_.add(so);
+      out.begin_object().field("id", new_id);
+      write_mapping(out, mapper_->map(d.label));
+      out.end_object();
+    }
+    out.end_array();
+  }
+
+  void start(const JsonValue& req, JsonWriter& out) {
+    const std::string target = string_field(req, "target");
+    const auto m = mapper_->map(target);
+    if (m.category < 0) throw Error("request: the target \"" + target + "\" does not map onto the model's vocabulary");
+    runtime::SearchOptions o;
+    o.max_steps = integer(req, "max_steps", 100);
+    session_ = std::make_unique<runtime::SearchSession>(model_, scene_, m.category, o);
+    out.key("target").begin_object();
+    write_mapping(out, m);
+    out.end_object();
+  }
+
+  runtime::SearchSession& session() {
+    if (!session_) throw Error("request: no search started (send start first)");
+    return *session_;
+  }
+
+  void next_area(JsonWriter& out) {
+    auto& s = session();
+    const auto a = s.next_area();
+    out.field("done", !a.has_value()).field("found", s.found()).field("steps", s.steps());
+    if (!a) return;
+    out.key("area").begin_object().field("object", a->object).field("label", s.scene().object(a->object).label);
+    const auto p = s.scene().object(a->object).position;
+    out.key("position").begin_array().value(static_cast<double>(p.x())).value(static_cast<double>(p.y())).value(static_cast<double>(p.z())).end_array();
+    out.field("probability", a->probability).key("because").begin_array();
+    for (const auto& [nid, w] : a->because) out.begin_object().field("object", nid).field("label", s.scene().object(nid).label).field("weight", w).end_object();
+    out.end_array().end_object();
+  }
+
+  void observe(const JsonValue& req, JsonWriter& out) {
+    auto& s = session();
+    s.record_steps(integer(req, "steps", 0));
+    std::vector<runtime::Detection> ds;
+    const JsonValue* d = req.find("detections");
+    if (d != nullptr) {
+      if (!d->is(JsonValue::Type::kArray)) throw Error("request: \"detections\" must be an array");
+      for (const JsonValue& o : d->array()) ds.push_back(detection(o, s.scene().size()));
+    }
+    const bool found = s.observe(ds);
+    out.field("found", found).field("done", s.done()).field("steps", s.steps());
+  }
+
+  // The occupancy grid: an AI2-THOR reachable-positions file, or a ROS map_server YAML.
+  void set_map(const JsonValue& req, JsonWriter& out) {
+    const JsonValue* thor = req.find("thor_reachable");
+    const JsonValue* ros = req.find("ros_map");
+    if ((thor == nullptr) == (ros == nullptr)) throw Error("request: set_map needs exactly one of \"thor_reachable\" or \"ros_map\" (a file path)");
+    const JsonValue& path = thor != nullptr ? *thor : *ros;
+    if (!path.is(JsonValue::Type::kString)) throw Error("request: the map path must be a string");
+    grid_ = thor != nullptr ? runtime::load_thor_reachable(path.string()) : runtime::load_ros_map(path.string());
+    const double inflate = req.find("inflate_m") != nullptr ? field(req, "inflate_m").number() : 0.0;
+    if (inflate > 0) grid_ = grid_->inflate(inflate);
+    out.field("width", grid_->width()).field("height", grid_->height()).field("resolution", grid_->resolution());
+    out.field("free_cells", static_cast<uint64_t>(grid_->count(runtime::CellState::kFree)));
+  }
+
+  // Actions from a pose to the nearest viewpoint of an object (by id) or of a point.
+  void plan_path(const JsonValue& req, JsonWriter& out) {
+    if (!grid_) throw Error("request: no map (send set_map first)");
+    const JsonValue& from = field(req, "from");
+    if (!from.is(JsonValue::Type::kArray) || from.array().size() != 3)
+      throw Error("request: \"from\" must be [x, z, heading 0-7]");
+    double f[3];
+    for (int i = 0; i < 3; ++i) {
+      if (!from.array()[static_cast<size_t>(i)].is(JsonValue::Type::kNumber)) throw Error("request: \"from\" must hold numbers");
+      f[i] = from.array()[static_cast<size_t>(i)].number();
+    }
+    std::array<double, 2> goal;
+    if (const JsonValue* obj = req.find("object")) {
+      const int o = integer(req, "object", -1);
+      const runtime::SceneGraph& sc = session_ ? session_->scene() : scene_;
+      if (!obj->is(JsonValue::Type::kNumber) || o < 0 || o >= sc.size()) throw Error("request: \"object\" is not an object id");
+      goal = {sc.object(o).position.x(), sc.object(o).position.z()};
+    } else {
+      const Eigen::Vector3f p = position(req);
+      goal = {p.x(), p.z()};
+    }
+    if (!(std::abs(f[0]) <= 1e6 && std::abs(f[1]) <= 1e6 && f[2] >= 0 && f[2] <= 7))
+      throw Error("request: \"from\" must be [x, z, heading 0-7] with coordinates in metres");
+    const runtime::Pose start{grid_->world_to_cell(f[0], f[1]), static_cast<int>(f[2])};
+    runtime::ViewpointOptions vo;
+    vo.require_line_of_sight = flag(req, "line_of_sight");
+    const auto plan = runtime::GridPlanner(*grid_).plan_to_viewpoint(start, goal, vo);
+    out.field("found", plan.found());
+    if (!plan.found()) {
+      out.field("reason", plan.reason);
+      return;
+    }
+    out.key("actions").begin_array();
+    for (auto a : plan.actions) out.value(runtime::action_name(a));
+    out.end_array();
+    const auto& end = plan.states.back();
+    const auto c = grid_->cell_center(end.cell);
+    out.key("end").begin_array().value(c[0]).value(c[1]).value(end.heading).end_array();
+  }
+
+  void map_label(const JsonValue& req, JsonWriter& out) { write_mapping(out, mapper_->map(string_field(req, "label"))); }
+
+  void reset(JsonWriter& out) {
+    session_.reset();
+    scene_ = runtime::SceneGraph();
+    out.field("objects", 0);
+  }
+
+  runtime::RuntimeModel model_;
+  std::optional<models::WordVectors> vectors_;
+  std::unique_ptr<runtime::LabelMapper> mapper_;
+  runtime::SceneGraph scene_;
+  std::unique_ptr<runtime::SearchSession> session_;
+  std::optional<runtime::OccupancyGrid> grid_;
+};
+
+
+ServeProtocol::ServeProtocol(const ServeOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+ServeProtocol::~ServeProtocol() = default;
+std::string ServeProtocol::handle(std::string_view line) { return impl_->handle(line); }
+
+StreamEnd serve_stream(ServeProtocol& protocol, std::FILE* in, std::FILE* out, std::size_t max_line) {
+  std::string line;
+  while (true) {
+    line.clear();
+    bool too_long = false;
+    int c;
+    while ((c = std::getc(in)) != EOF && c != '\n') {
+      if (line.size() < max_line) line.push_back(static_cast<char>(c));
+      else too_long = true;
+    }
+    if (c == EOF && line.empty() && !too_long) return StreamEnd::kInputClosed;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos && !too_long) {
+      if (c == EOF) return StreamEnd::kInputClosed;
+      continue;
+    }
+    std::string response;
+    if (too_long) {
+      JsonWriter err(0);
+      err.begin_object().field("ok", false).field("error", "request: longer than " + std::to_string(max_line >> 20) + " MiB, refused").end_object();
+      response = err.str();
+    } else if (c == EOF) {
+      // The client closed its end in the middle of a line: the request may be cut short.
+      JsonWriter err(0);
+      err.begin_object().field("ok", false).field("error", "request: cut off by the end of input (no newline)").end_object();
+      response = err.str();
+    } else {
+      response = protocol.handle(line);
+    }
+    response.push_back('\n');
+    if (std::fwrite(response.data(), 1, response.size(), out) != response.size() || std::fflush(out) != 0) {
+      return StreamEnd::kOutputClosed;
+    }
+    if (c == EOF) return StreamEnd::kInputClosed;
+  }
+}
+
+}  // namespace gnnav::cli
