@@ -18,6 +18,7 @@ option(GNNAV_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(GNNAV_WERROR "Treat warnings as errors" OFF)
 option(GNNAV_NATIVE "Optimise for this machine's CPU (-march=native); turn off to build portable binaries" ON)
 option(GNNAV_FUZZ "Build the libFuzzer targets (clang only; see tests/fuzz/run_fuzzers.sh)" OFF)
+option(GNNAV_SANITIZE "Instrument everything with AddressSanitizer and UndefinedBehaviorSanitizer (the CI sanitizer step, scripts/sanitize.sh)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GnnavWarnings)
@@ -28,6 +29,14 @@ include(GnnavLibrary)
 # machine's full vector width (AVX2/AVX-512) than with the x86-64 baseline's SSE2.
 if(GNNAV_NATIVE)
   add_compile_options(-march=native)
+endif()
+
+# The sanitizer build: any memory error, leak or undefined behaviour aborts the test that hit it
+# (-fno-sanitize-recover), so a green sanitizer run means none happened.
+if(GNNAV_SANITIZE)
+  set(GNNAV_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${GNNAV_SANITIZE_FLAGS} -g1)
+  add_link_options(${GNNAV_SANITIZE_FLAGS})
 endif()
 
 find_package(Threads REQUIRED)

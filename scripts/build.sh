@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Configures (once) and builds gnnav in build/, Release, on all cores (incremental after that).
+# GNNAV_BUILD_DIR picks another tree; GNNAV_CMAKE_ARGS adds configure options (the sanitizer
+# step, scripts/sanitize.sh, builds build-asan/ with -DGNNAV_SANITIZE=ON).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${GNNAV_BUILD_DIR:-$root/build}
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  # shellcheck disable=SC2086
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release ${GNNAV_CMAKE_ARGS:-} >/dev/null
 fi
 cmake --build "$build" -j"$(nproc)" 2>&1 | grep -Ev '^(\[ *[0-9]+%\]|-- |make|Consolidate|Scanning)' || true
 test -x "$build/cli/gnnav" || { echo "build failed" >&2; cmake --build "$build" -j1; exit 1; }

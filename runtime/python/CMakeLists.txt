@@ -15,6 +15,18 @@ install(TARGETS gnnav_python LIBRARY DESTINATION ${GNNAV_PYTHON_INSTALL_DIR})
 if(GNNAV_BUILD_TESTS)
   add_test(NAME python.search COMMAND ${Python3_EXECUTABLE} -m unittest -v test_python_search
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(python.search PROPERTIES ENVIRONMENT
-    "PYTHONPATH=$<TARGET_FILE_DIR:gnnav_python>;GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  set(python_env "PYTHONPATH=$<TARGET_FILE_DIR:gnnav_python>" "GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(GNNAV_SANITIZE)
+    # An instrumented extension module needs the sanitizer runtime loaded before the
+    # (uninstrumented) interpreter starts; the interpreter's own allocations at exit are not ours.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+      set(asan_runtime_name libclang_rt.asan-x86_64.so)
+    else()
+      set(asan_runtime_name libasan.so)
+    endif()
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${asan_runtime_name}
+                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_env "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  set_tests_properties(python.search PROPERTIES ENVIRONMENT "${python_env}")
 endif()
