@@ -20,5 +20,6 @@ void add_search_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_goal_command(CLI::App& app);
 void add_plan_command(CLI::App& app);
+void add_pipeline_command(CLI::App& app);
 
 }  // namespace gnnav::cli

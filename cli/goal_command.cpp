@@ -230,7 +230,7 @@ void add_goal_command(CLI::App& app) {
   });
   auto t = std::make_shared<TrainArgs>();
   auto* tr = cmd->add_subcommand("train", "Train the goal parser on the SGL templates (and the built-in cut templates)");
-  tr->add_option("--templates", t->templates, "sgl_templates.json")->required()->check(CLI::ExistingFile);
+  tr->add_option("--templates", t->templates, "sgl_templates.json (without it: the built-in cut templates alone, as the embedded default uses)")->check(CLI::ExistingFile);
   tr->add_option("--cut-templates", t->cut_templates, "Cut templates in the same layout (default: the built-in ones)")->check(CLI::ExistingFile);
   tr->add_option("--embeddings", t->embeddings, "The GloVe cache (gnnav embeddings import)")->required()->check(CLI::ExistingFile);
   tr->add_option("--out", t->out, "The model file to write")->required();

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   gnnav::cli::add_eval_command(app);
   gnnav::cli::add_goal_command(app);
   gnnav::cli::add_plan_command(app);
+  gnnav::cli::add_pipeline_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

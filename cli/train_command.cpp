@@ -98,8 +98,7 @@ void run_train(TrainArgs& a) {
   j.field("model", a.out).field("graph", graph_path.string()).field("training_curve", curve.string());
   j.field("epochs_run", r.epochs_run).field("best_epoch", r.best_epoch).field("epoch_seconds_median", r.epoch_seconds_median);
   j.field("threads", o.threads).field("seed", o.seed);
-  j.field("val_auc", r.val_auc);
-  write_metrics(j, r.val, "val_");
+  write_metrics(j, r.val, "val_");  // val_auc: the best epoch's, which early stopping kept
   write_metrics(j, r.test, "test_");
   write_heuristics(j, r.heuristics);
   j.key("calibration").begin_object().field("a", r.platt.calibration.a).field("b", r.platt.calibration.b);

@@ -6,7 +6,7 @@ packages=(
   build-essential cmake pkg-config git python3 python3-numpy nodejs npm
   libsimdjson-dev libcli11-dev libicu-dev libzip-dev zlib1g-dev wordnet-base wordnet-dev
   libeigen3-dev libsuitesparse-dev libceres-dev libopencv-dev liburdfdom-dev pybind11-dev python3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libomp-14-dev
+  libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libomp-14-dev
 )
 missing=()
 # Node.js and npm may come from elsewhere than Debian (this image has its own): keep them.

@@ -70,16 +70,29 @@ gnnav_cli_test(cli.eval test_eval_cli 900)
 gnnav_cli_test(cli.goal test_goal_cli 600 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv")
 
 gnnav_cli_test(cli.serve test_serve_cli 300)
+gnnav_cli_test(cli.crash_safety test_crash_safety 1200 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv")
+gnnav_cli_test(cli.pipeline test_pipeline_cli 900 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv")
 
 gnnav_cli_test(cli.search test_search_cli 600)
 
-# libFuzzer targets (the VG reader, the model loader), built with clang in its own tree and run for a fixed
-# budget (tests/fuzz/run_fuzzers.sh). Off when clang or its fuzzer runtime is missing.
-add_test(NAME fuzz.readers
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.sh ${CMAKE_BINARY_DIR}/fuzz vg_reader,model_loader,goal_model,pddl,count_table,graph_file 15)
-set_tests_properties(fuzz.readers PROPERTIES TIMEOUT 900
-  ENVIRONMENT "GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA}")
+# The libFuzzer targets are not part of this suite: CI runs them in their own step, for a
+# fixed budget each, in their own clang tree (scripts/test.sh, tests/fuzz/run_fuzzers.sh).
 
 # find_package(gnnav) from an installed tree, as a robot stack builds against it.
 add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(install.consumer PROPERTIES TIMEOUT 600)
+set(consumer_env "")
+if(GNNAV_SANITIZE)
+  # The installed libraries are instrumented; the consumer is built by the same compiler and
+  # linked with the same sanitizer runtimes, as a user's sanitizer build would be.
+  string(JOIN " " sanitize_flags ${GNNAV_SANITIZE_FLAGS})
+  set(consumer_env "GNNAV_CONSUMER_CXX=${CMAKE_CXX_COMPILER}" "GNNAV_CONSUMER_FLAGS=${sanitize_flags}")
+endif()
+set_tests_properties(install.consumer PROPERTIES TIMEOUT 600 ENVIRONMENT "${consumer_env}")
+
+# The soak test of `gnnav serve`: 1,000,000 mixed requests, every one answered, memory flat,
+# latency reported (build/serve_soak.json; the figures are in docs/reliability.md).
+add_executable(serve_soak serve/serve_soak.cpp)
+gnnav_set_warnings(serve_soak)
+add_test(NAME serve.soak COMMAND serve_soak $<TARGET_FILE:gnnav> ${PROJECT_SOURCE_DIR}/tests/fixtures/models/tiny.safetensors
+         --requests 1000000 --report ${CMAKE_BINARY_DIR}/serve_soak.json)
+set_tests_properties(serve.soak PROPERTIES TIMEOUT 1500)

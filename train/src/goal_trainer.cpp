@@ -147,7 +147,8 @@ std::vector<GoalExample> fill(const Group& g, const std::string& tmpl) {
 }  // namespace
 
 GoalDataset make_goal_dataset(const std::filesystem::path& sgl, const std::filesystem::path& cut, const GoalDataOptions& o) {
-  std::vector<Group> groups = read_groups(read_whole_file(sgl), sgl.string());
+  // Without the SGL templates, the cut templates alone (the embedded default's parser).
+  std::vector<Group> groups = sgl.empty() ? std::vector<Group>{} : read_groups(read_whole_file(sgl), sgl.string());
   const std::vector<Group> cuts = cut.empty() ? read_groups(builtin_cut_templates(), "cut_templates.json (built in)")
                                               : read_groups(read_whole_file(cut), cut.string());
   groups.insert(groups.end(), cuts.begin(), cuts.end());

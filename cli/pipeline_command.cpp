@@ -1,0 +1,428 @@
+// gnnav pipeline: the whole job from data to deployable weights, as one command (docs/pipeline.md).
+// Each stage is one of gnnav's own commands, run as a child process with its output in a log:
+// a crash or a bad input in one stage is reported with its log, and every artefact is written
+// by the command that owns it (atomically, as all gnnav writers do).
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <climits>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "gnnav/common/atomic_output.h"
+#include "gnnav/common/error.h"
+#include "gnnav/common/json_writer.h"
+#include "gnnav/dataset/graph_file.h"
+#include "gnnav/models/json_value.h"
+#include "gnnav/runtime/runtime_model.h"
+#include "pipeline_config.h"
+
+extern char** environ;
+// The sample kitchen (eval/data/sample_thor), compiled in so the embedded default needs no path.
+extern const unsigned char gnnav_sample_kitchen_scene[];
+extern const std::size_t gnnav_sample_kitchen_scene_size;
+extern const unsigned char gnnav_sample_kitchen_reachable[];
+extern const std::size_t gnnav_sample_kitchen_reachable_size;
+
+namespace gnnav::cli {
+namespace fs = std::filesystem;
+using models::JsonValue;
+
+namespace {
+
+struct PipelineArgs {
+  std::string config, out;
+  std::vector<std::string> vg;
+  bool quiet = false, force = false;
+};
+
+fs::path self_executable() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) throw Error("gnnav pipeline: cannot find its own executable (/proc/self/exe)");
+  return std::string(buf, static_cast<size_t>(n));
+}
+
+std::string tail_of(const fs::path& log, size_t bytes = 2000) {
+  std::string s;
+  try {
+    s = read_whole_file(log);
+  } catch (const Error&) {
+    return "";
+  }
+  return s.size() > bytes ? "..." + s.substr(s.size() - bytes) : s;
+}
+
+// Runs `gnnav ARGS...` with stderr (and stdout, unless `stdout_file`) appended to `log`.
+// Throws gnnav::Error with the log's end when the stage fails.
+void run_gnnav(const std::string& stage, const std::vector<std::string>& args, const fs::path& log,
+               const fs::path& stdout_file = {}) {
+  static const fs::path exe = self_executable();
+  std::vector<std::string> argv_s = {exe.string()};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : argv_s) argv.push_back(s.data());
+  argv.push_back(nullptr);
+
+  const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (log_fd < 0) throw Error(log.string() + ": cannot open the stage log");
+  std::string command;
+  for (size_t i = 1; i < argv_s.size(); ++i) command += (i > 1 ? " " : "") + argv_s[i];
+  const std::string header = "$ gnnav " + command + "\n";
+  [[maybe_unused]] ssize_t w = ::write(log_fd, header.data(), header.size());
+  int out_fd = log_fd;
+  if (!stdout_file.empty()) {
+    out_fd = ::open(stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (out_fd < 0) {
+      ::close(log_fd);
+      throw Error(stdout_file.string() + ": cannot create");
+    }
+  }
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, out_fd, STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&fa, log_fd, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  int status = 0;
+  if (rc == 0) {
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+  if (out_fd != log_fd) ::close(out_fd);
+  ::close(log_fd);
+  if (rc != 0) throw Error("gnnav pipeline: cannot start the " + stage + " stage: " + std::strerror(rc));
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string how = WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
+                                                : "exited with status " + std::to_string(WEXITSTATUS(status));
+    throw Error("gnnav pipeline: the " + stage + " stage " + how + " (log: " + log.string() + "):\n" + tail_of(log));
+  }
+}
+
+JsonValue read_json(const fs::path& p) { return JsonValue::parse(read_whole_file(p), p.string()); }
+
+double number_at(const JsonValue& v, std::initializer_list<const char*> path) {
+  const JsonValue* cur = &v;
+  for (const char* k : path) {
+    cur = cur->find(k);
+    if (cur == nullptr) return 0.0;
+  }
+  return cur->is(JsonValue::Type::kNumber) ? cur->number() : 0.0;
+}
+
+// Stage lines on a terminal (stderr), with elapsed time and, for the runs, an ETA.
+class Progress {
+ public:
+  explicit Progress(bool quiet) : on_(!quiet && ::isatty(STDERR_FILENO)), start_(Clock::now()) {}
+  void stage(const std::string& what) {
+    if (on_) std::fprintf(stderr, "[%6.1f s] %s\n", seconds(), what.c_str());
+  }
+  void run_done(size_t done, size_t total, double run_seconds_sum) {
+    if (!on_) return;
+    const double eta = run_seconds_sum / static_cast<double>(done) * static_cast<double>(total - done);
+    std::fprintf(stderr, "[%6.1f s]   %zu/%zu runs done, %.1f s per run, ETA %.0f s\n", seconds(), done, total,
+                 run_seconds_sum / static_cast<double>(done), eta);
+  }
+  double seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  bool on_;
+  Clock::time_point start_;
+};
+
+struct RunResult {
+  PipelineRun run;
+  fs::path dir;
+  double val_auc = 0, test_accuracy = 0, test_auc = 0, test_ap = 0, seconds = 0;
+  int epochs = 0, best_epoch = 0;
+  bool reused = false;
+  std::optional<double> thor_balanced, thor_auc;
+};
+
+std::string fmt(double v, int digits = 4) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+std::string options_json(const std::map<std::string, std::string>& shared, const PipelineRun& run) {
+  JsonWriter j(0);
+  j.begin_object();
+  for (const auto& [k, v] : shared) j.field(k, v);
+  for (const auto& [k, v] : run.options) j.field(k, v);
+  j.end_object();
+  return j.str();
+}
+
+void run_pipeline(const PipelineArgs& a) {
+  PipelineConfig c = a.config.empty() ? PipelineConfig{} : load_pipeline_config(a.config);
+  if (!a.vg.empty()) {
+    // A user's Visual Genome in place of the config's (or the embedded) graph source.
+    c.graph_source = PipelineConfig::GraphSource::kVg;
+    c.graph_files.assign(a.vg.begin(), a.vg.end());
+    if (a.config.empty()) c.name = "vg";
+  }
+  if (a.config.empty() && a.vg.empty()) c.name = "sample";
+  const fs::path out = !a.out.empty() ? fs::path(a.out) : !c.out.empty() ? c.out : fs::path("out") / c.name;
+  fs::create_directories(out / "logs");
+  if (a.config.empty()) {
+    // The embedded default: the household sample, one run, and a search and a plan in the
+    // compiled-in sample kitchen, written out for the stages (and the user) to read.
+    const fs::path thor = out / "sample_thor";
+    fs::create_directories(thor / "scenes");
+    fs::create_directories(thor / "reachable");
+    const fs::path scene = thor / "scenes" / "SampleKitchen.json", reachable = thor / "reachable" / "SampleKitchen.json";
+    write_file_atomically(scene, {reinterpret_cast<const char*>(gnnav_sample_kitchen_scene), gnnav_sample_kitchen_scene_size});
+    write_file_atomically(reachable, {reinterpret_cast<const char*>(gnnav_sample_kitchen_reachable), gnnav_sample_kitchen_reachable_size});
+    c.search = {scene, reachable, "Mug"};
+    c.plan.scene = scene;
+    c.plan.instruction = "Cut the bread with the knife.";
+    c.plan.open_containers = true;  // the knife is in a closed drawer
+  }
+  const std::vector<PipelineRun> runs = expand_sweep(c);
+  const fs::path embeddings = !c.embeddings.empty() ? c.embeddings
+                                                    : fs::path(build_model("glove-6b-100d.gnnv", "scripts/build.sh imports it; or set embeddings: in the config"));
+  if (!fs::exists(embeddings)) throw Error(embeddings.string() + ": no word-vector cache there (gnnav embeddings import)");
+  for (const auto& p : {c.search.scene, c.search.reachable, c.plan.scene, c.thor})
+    if (!p.empty() && !fs::exists(p)) throw Error((a.config.empty() ? std::string("gnnav pipeline") : a.config) + ": " + p.string() + " does not exist");
+  Progress progress(a.quiet);
+  const fs::path logs = out / "logs";
+
+  // 1. The graph.
+  const fs::path graph_dir = out / "graph";
+  progress.stage("graph: " + std::string(c.graph_source == PipelineConfig::GraphSource::kSample ? "the embedded household sample"
+                                         : c.graph_source == PipelineConfig::GraphSource::kVg   ? "Visual Genome relationships"
+                                                                                                : "count tables"));
+  {
+    std::vector<std::string> g = {"graph", "-q", "--out", graph_dir.string()};
+    if (c.graph_source == PipelineConfig::GraphSource::kSample) g.push_back("--sample");
+    for (const auto& f : c.graph_files) {
+      g.push_back(c.graph_source == PipelineConfig::GraphSource::kVg ? "--vg" : "--counts");
+      g.push_back(f.string());
+    }
+    if (!c.object_aliases.empty()) g.insert(g.end(), {"--object-aliases", c.object_aliases.string()});
+    if (!c.predicate_aliases.empty()) g.insert(g.end(), {"--predicate-aliases", c.predicate_aliases.string()});
+    for (const auto& [k, v] : c.graph_options) {
+      g.push_back("--" + k);
+      if (v != "true") g.push_back(v);
+    }
+    run_gnnav("graph", g, logs / "graph.log");
+  }
+  const dataset::CooccurrenceGraph graph = dataset::load_graph(graph_dir.string());
+
+  // 2. Training, one run per sweep point; a run whose model, report and options are already
+  // there from an earlier (interrupted) job is kept unless --force.
+  std::vector<RunResult> results;
+  double run_seconds = 0;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    RunResult r;
+    r.run = runs[i];
+    char id[32];
+    std::snprintf(id, sizeof id, "%03zu", i + 1);
+    r.dir = out / "runs" / id;
+    fs::create_directories(r.dir);
+    const std::string opts = options_json(c.train, r.run);
+    const fs::path model = r.dir / "model.safetensors", report = r.dir / "train.json", done = r.dir / "options.json";
+    const auto t0 = std::chrono::steady_clock::now();
+    r.reused = !a.force && fs::exists(model) && fs::exists(report) && fs::exists(done) && read_whole_file(done) == opts;
+    progress.stage("run " + std::string(id) + "/" + std::to_string(runs.size()) + " (" + r.run.name + ")" + (r.reused ? ": kept from an earlier job" : ": training"));
+    if (!r.reused) {
+      std::vector<std::string> t = {"train", "-q", "--graph", graph_dir.string(), "--embeddings", embeddings.string(),
+                                    "--out", model.string(), "--report", report.string()};
+      std::map<std::string, std::string> all = c.train;
+      for (const auto& [k, v] : r.run.options) all[k] = v;
+      for (const auto& [k, v] : all) t.insert(t.end(), {"--" + k, v});
+      if (all.count("checkpoint-every")) t.insert(t.end(), {"--checkpoint-dir", (r.dir / "checkpoint").string()});
+      run_gnnav("train " + r.run.name, t, r.dir / "train.log");
+    }
+    const JsonValue rep = read_json(report);
+    r.val_auc = number_at(rep, {"val_auc"});
+    r.test_accuracy = number_at(rep, {"test_accuracy"});
+    r.test_auc = number_at(rep, {"test_auc"});
+    r.test_ap = number_at(rep, {"test_ap"});
+    r.epochs = static_cast<int>(number_at(rep, {"epochs_run"}));
+    r.best_epoch = static_cast<int>(number_at(rep, {"best_epoch"}));
+    if (!c.thor.empty()) {
+      const fs::path lp = r.dir / "linkpred-thor.json";
+      if (!r.reused || !fs::exists(lp)) {
+        progress.stage("run " + std::string(id) + ": zero-shot link prediction on the AI2-THOR floorplans");
+        run_gnnav("linkpred-thor " + r.run.name,
+                  {"eval", "linkpred-thor", "-q", "--model", model.string(), "--data", c.thor.string(), "--graph", graph_dir.string(),
+                   "--report", lp.string()},
+                  r.dir / "linkpred-thor.log");
+      }
+      const JsonValue l = read_json(lp);
+      r.thor_balanced = number_at(l, {"accuracy_balanced_sample"});
+      r.thor_auc = number_at(l, {"auc"});
+    }
+    if (!r.reused) write_file_atomically(done, opts);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    run_seconds += r.seconds;
+    progress.run_done(i + 1, runs.size(), run_seconds);
+    results.push_back(std::move(r));
+  }
+
+  // 3. Export: the run with the best validation AUC (the test split stays untouched by the
+  // choice), checked by the runtime's own loader before it is published.
+  const auto best = std::max_element(results.begin(), results.end(), [](const RunResult& x, const RunResult& y) { return x.val_auc < y.val_auc; });
+  const fs::path exported = out / "model.safetensors";
+  progress.stage("export: run " + best->dir.filename().string() + " (" + best->run.name + ") -> " + exported.string());
+  {
+    const std::string bytes = read_whole_file(best->dir / "model.safetensors");
+    (void)runtime::RuntimeModel::from_bytes(bytes, (best->dir / "model.safetensors").string());
+    write_file_atomically(exported, bytes);
+  }
+
+  // 4. The comparison across runs.
+  {
+    std::vector<std::string> keys;
+    for (const auto& [k, v] : c.sweep) keys.push_back(k);
+    JsonWriter j;
+    j.begin_object().field("name", c.name).field("graph", graph_dir.string()).field("best_run", best->dir.filename().string());
+    j.field("selected_by", "val_auc").key("runs").begin_array();
+    std::string md = "# " + c.name + ": " + std::to_string(results.size()) + " runs\n\n| run |";
+    for (const auto& k : keys) md += " " + k + " |";
+    md += " val AUC | test accuracy | test AUC | test AP | epochs |";
+    if (!c.thor.empty()) md += " THOR balanced-sample acc. | THOR AUC |";
+    md += "\n|---|";
+    for (size_t k = 0; k < keys.size() + 5 + (c.thor.empty() ? 0 : 2); ++k) md += "---|";
+    md += "\n";
+    for (const auto& r : results) {
+      j.begin_object().field("run", r.dir.filename().string()).field("name", r.run.name).field("dir", r.dir.string());
+      j.key("options").raw(options_json(c.train, r.run));
+      j.field("val_auc", r.val_auc).field("test_accuracy", r.test_accuracy).field("test_auc", r.test_auc).field("test_ap", r.test_ap);
+      j.field("epochs", r.epochs).field("best_epoch", r.best_epoch).field("seconds", r.seconds).field("reused", r.reused);
+      if (r.thor_balanced) j.field("thor_accuracy_balanced_sample", *r.thor_balanced).field("thor_auc", *r.thor_auc);
+      j.end_object();
+      md += "| " + r.dir.filename().string() + (&r == &*best ? " (best)" : "") + " |";
+      for (const auto& k : keys) md += " " + r.run.options.at(k) + " |";
+      md += " " + fmt(r.val_auc) + " | " + fmt(r.test_accuracy) + " | " + fmt(r.test_auc) + " | " + fmt(r.test_ap) + " | " + std::to_string(r.epochs) + " |";
+      if (r.thor_balanced) md += " " + fmt(*r.thor_balanced) + " | " + fmt(*r.thor_auc) + " |";
+      md += "\n";
+    }
+    j.end_array().end_object();
+    md += "\nThe best run is chosen by validation AUC; test figures are on the held-out test edges of the graph's split, which no choice saw.\n";
+    write_file_atomically(out / "comparison.json", j.str() + "\n");
+    write_file_atomically(out / "comparison.md", md);
+  }
+
+  // 5. A search and a plan with the exported model.
+  std::optional<JsonValue> search, plan, simulated;
+  if (c.search.enabled()) {
+    progress.stage("search: " + c.search.target + " in " + c.search.scene.stem().string());
+    run_gnnav("search",
+              {"search", "--model", exported.string(), "--scene", c.search.scene.string(), "--reachable", c.search.reachable.string(),
+               "--target", c.search.target, "--png", (out / "search.png").string(), "--json"},
+              logs / "search.log", out / "search.json.tmp");
+    const std::string s = read_whole_file(out / "search.json.tmp");
+    fs::remove(out / "search.json.tmp");
+    write_file_atomically(out / "search.json", s);
+    search = JsonValue::parse(s, (out / "search.json").string());
+  }
+  fs::path goal_parser = c.plan.goal_parser;
+  if (c.plan.enabled()) {
+    if (goal_parser.empty()) {
+      goal_parser = out / "goal-parser.safetensors";
+      progress.stage(std::string("goal parser: training on ") + (c.plan.templates.empty() ? "the built-in cut templates" : c.plan.templates.string()));
+      std::vector<std::string> g = {"goal", "train", "-q", "--embeddings", embeddings.string(), "--out", goal_parser.string(),
+                                    "--report", (out / "goal-parser.json").string()};
+      if (!c.plan.templates.empty()) g.insert(g.end(), {"--templates", c.plan.templates.string()});
+      run_gnnav("goal parser", g, logs / "goal-parser.log");
+    }
+    progress.stage("plan: \"" + c.plan.instruction + "\" in " + c.plan.scene.stem().string());
+    for (const bool simulate : {false, true}) {
+      const fs::path file = out / (simulate ? "plan-simulated.json" : "plan.json");
+      std::vector<std::string> p = {"plan", c.plan.instruction, "--scene", c.plan.scene.string(), "--model", goal_parser.string(), "--json"};
+      if (simulate) p.insert(p.end(), {"--simulate", "--link-model", exported.string()});
+      if (simulate && c.plan.open_containers) p.push_back("--open-containers");
+      const fs::path tmp = file.string() + ".part";
+      run_gnnav(simulate ? "simulated plan" : "plan", p, logs / "plan.log", tmp);
+      const std::string s = read_whole_file(tmp);
+      fs::remove(tmp);
+      write_file_atomically(file, s);
+      (simulate ? simulated : plan) = JsonValue::parse(s, file.string());
+    }
+  }
+
+  // 6. The job's record and the one-screen summary.
+  const double total = progress.seconds();
+  JsonWriter j;
+  j.begin_object().field("name", c.name).field("config", a.config.empty() ? std::string("(embedded default)") : a.config);
+  j.field("out", out.string()).field("seconds", total);
+  j.key("graph").begin_object().field("dir", graph_dir.string()).field("categories", static_cast<uint64_t>(graph.num_nodes()));
+  j.field("edges", static_cast<uint64_t>(graph.num_edges())).end_object();
+  j.field("runs", static_cast<uint64_t>(results.size())).field("best_run", best->dir.string()).field("model", exported.string());
+  j.field("comparison", (out / "comparison.md").string());
+  if (search) j.field("search", (out / "search.json").string()).field("search_png", (out / "search.png").string());
+  if (plan) j.field("plan", (out / "plan.json").string()).field("plan_simulated", (out / "plan-simulated.json").string());
+  j.end_object();
+  write_file_atomically(out / "pipeline.json", j.str() + "\n");
+
+  std::printf("gnnav pipeline \"%s\": %zu run%s in %.1f s -> %s\n", c.name.c_str(), results.size(), results.size() == 1 ? "" : "s", total,
+              out.string().c_str());
+  std::printf("  graph     %u categories, %u edges (train/val/test %zu/%zu/%zu)   %s\n", graph.num_nodes(), graph.num_edges(),
+              graph.split.train_edges.size(), graph.split.val_edges.size(), graph.split.test_edges.size(), graph_dir.string().c_str());
+  std::printf("  runs      %-28s %8s %9s %9s%s\n", "", "val AUC", "test acc", "test AUC", c.thor.empty() ? "" : "  THOR bal.acc");
+  const size_t shown = std::min<size_t>(results.size(), 8);
+  std::vector<const RunResult*> order;
+  for (const auto& r : results) order.push_back(&r);
+  std::stable_sort(order.begin(), order.end(), [](const RunResult* x, const RunResult* y) { return x->val_auc > y->val_auc; });
+  for (size_t i = 0; i < shown; ++i) {
+    const RunResult& r = *order[i];
+    std::printf("  %s %-30s %8.4f %9.4f %9.4f", &r == &*best ? "best" : "    ", (r.dir.filename().string() + " " + r.run.name).substr(0, 30).c_str(),
+                r.val_auc, r.test_accuracy, r.test_auc);
+    if (r.thor_balanced) std::printf("  %12.4f", *r.thor_balanced);
+    std::printf("\n");
+  }
+  if (results.size() > shown) std::printf("            ... %zu more in %s\n", results.size() - shown, (out / "comparison.md").string().c_str());
+  std::printf("  model     %s (run %s)\n", exported.string().c_str(), best->dir.filename().string().c_str());
+  if (search) {
+    const JsonValue* areas = search->find("areas");
+    std::printf("  search    %s in %s: %s after %d steps, %zu areas   %s\n", c.search.target.c_str(), c.search.scene.stem().string().c_str(),
+                search->find("found") != nullptr && search->find("found")->boolean() ? "found" : "not found",
+                static_cast<int>(number_at(*search, {"steps"})), areas != nullptr ? areas->array().size() : size_t{0},
+                (out / "search.png").string().c_str());
+  }
+  if (plan) {
+    const JsonValue* steps = plan->find("plan");
+    const JsonValue* goal = plan->find("goal");
+    std::printf("  plan      \"%s\" -> %s: %zu steps, %d searches; simulated: %s\n", c.plan.instruction.c_str(),
+                goal != nullptr && goal->is(JsonValue::Type::kString) ? goal->string().c_str() : "?",
+                steps != nullptr ? steps->array().size() : size_t{0}, static_cast<int>(number_at(*plan, {"search_steps"})),
+                simulated->find("exe_success") != nullptr && simulated->find("exe_success")->boolean() ? "carried out" : "failed");
+  }
+  std::printf("  record    %s, %s\n", (out / "pipeline.json").string().c_str(), (out / "comparison.md").string().c_str());
+}
+
+}  // namespace
+
+void add_pipeline_command(CLI::App& app) {
+  auto a = std::make_shared<PipelineArgs>();
+  auto* cmd = app.add_subcommand("pipeline",
+                                 "The whole job: graph, training (one run per sweep point), export of the best model, link-prediction "
+                                 "evaluation, a search and a plan; with a summary (docs/pipeline.md)");
+  cmd->footer("Without --config: the embedded household sample, one run, and a search and a plan in the sample kitchen.\n"
+              "Writes OUT/graph, OUT/runs/NNN/{model.safetensors,train.json,...}, OUT/model.safetensors (the best run),\n"
+              "OUT/comparison.{md,json}, OUT/search.{json,png}, OUT/plan.json, OUT/plan-simulated.json, OUT/pipeline.json\n"
+              "and the stages' logs in OUT/logs.");
+  cmd->add_option("--config", a->config, "The job as YAML (see configs/ and docs/pipeline.md)")->check(CLI::ExistingFile);
+  cmd->add_option("--vg", a->vg, "Build the graph from these VG relationships files instead (.json, .json.gz, .json.zip)")->check(CLI::ExistingFile);
+  cmd->add_option("--out", a->out, "The job's directory (default: the config's out:, or out/NAME)");
+  cmd->add_flag("--force", a->force, "Retrain runs an earlier job already finished");
+  cmd->add_flag("-q,--quiet", a->quiet, "No stage lines (the summary is still printed)");
+  cmd->callback([a] { run_pipeline(*a); });
+}
+
+}  // namespace gnnav::cli

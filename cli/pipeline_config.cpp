@@ -1,0 +1,224 @@
+#include "pipeline_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <set>
+
+#include "gnnav/common/atomic_output.h"
+#include "gnnav/common/error.h"
+
+namespace gnnav::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Errors point at a node: FILE:LINE:COL (1-based, as editors count).
+class Reader {
+ public:
+  Reader(fs::path file) : file_(std::move(file)), dir_(file_.parent_path()) {}
+
+  Error error(const YAML::Mark& m, const std::string& what) const {
+    if (m.is_null()) return Error(file_.string() + ": " + what);
+    return Error(file_.string() + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": " + what);
+  }
+
+  const YAML::Node& map(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsMap()) throw error(n.Mark(), what + ": expected a mapping of key: value");
+    return n;
+  }
+
+  std::string scalar(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) throw error(n.Mark(), what + ": expected a single value (a string or a number)");
+    return n.Scalar();
+  }
+
+  bool boolean(const YAML::Node& n, const std::string& what) const {
+    const std::string s = scalar(n, what);
+    if (s == "true" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "no" || s == "off") return false;
+    throw error(n.Mark(), what + ": expected true or false, got '" + s + "'");
+  }
+
+  fs::path path(const YAML::Node& n, const std::string& what) const {
+    const std::string s = scalar(n, what);
+    if (s.empty()) throw error(n.Mark(), what + ": expected a path, got an empty value");
+    const fs::path p(s);
+    return p.is_absolute() || dir_.empty() ? p : dir_ / p;
+  }
+
+  std::vector<fs::path> paths(const YAML::Node& n, const std::string& what) const {
+    std::vector<fs::path> out;
+    if (n.IsSequence()) {
+      for (const auto& e : n) out.push_back(path(e, what));
+    } else {
+      out.push_back(path(n, what));
+    }
+    if (out.empty()) throw error(n.Mark(), what + ": expected at least one path");
+    return out;
+  }
+
+  // Every key of `n` must be one of `known`.
+  void keys(const YAML::Node& n, const std::string& what, std::initializer_list<const char*> known) const {
+    for (const auto& kv : n) {
+      const std::string k = scalar(kv.first, what + " key");
+      if (std::none_of(known.begin(), known.end(), [&](const char* x) { return k == x; })) {
+        std::string list;
+        for (const char* x : known) list += (list.empty() ? "" : ", ") + std::string(x);
+        throw error(kv.first.Mark(), what + ": unknown key '" + k + "' (expected one of: " + list + ")");
+      }
+    }
+  }
+
+ private:
+  fs::path file_, dir_;
+};
+
+const std::set<std::string>& graph_option_names() {
+  static const std::set<std::string> names = {"map", "vocab", "category-key", "no-singularize", "no-join-compounds",
+                                              "no-camel-split", "min-category-count", "predicates", "min-count",
+                                              "edge-rule", "merge", "split", "seed", "threads", "strict"};
+  return names;
+}
+
+}  // namespace
+
+const std::vector<std::string>& pipeline_train_options() {
+  static const std::vector<std::string> names = {
+      "epochs", "patience", "supervision-ratio", "seed", "threads", "lr", "weight-decay", "beta1", "beta2", "adam-eps",
+      "features", "learned-dim", "predictor", "hidden", "heads", "channels", "out-channels", "dropout",
+      "attention-dropout", "heuristics", "checkpoint-every"};
+  return names;
+}
+
+PipelineConfig parse_pipeline_config(const std::string& text, const fs::path& file) {
+  const Reader r(file);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw r.error(e.mark, "not valid YAML: " + e.msg);
+  }
+  PipelineConfig c;
+  if (root.IsNull()) return c;  // an empty file: every default
+  try {
+    r.map(root, "the config");
+    r.keys(root, "the config", {"name", "out", "graph", "embeddings", "train", "sweep", "evaluate", "search", "plan"});
+    if (root["name"]) {
+      c.name = r.scalar(root["name"], "name");
+      if (c.name.empty() || c.name.find('/') != std::string::npos)
+        throw r.error(root["name"].Mark(), "name: expected a non-empty name without '/'");
+    }
+    if (root["out"]) c.out = r.path(root["out"], "out");
+    if (root["embeddings"]) c.embeddings = r.path(root["embeddings"], "embeddings");
+
+    if (const YAML::Node g = root["graph"]) {
+      r.map(g, "graph");
+      r.keys(g, "graph", {"source", "files", "object_aliases", "predicate_aliases", "options"});
+      const std::string source = g["source"] ? r.scalar(g["source"], "graph.source") : "sample";
+      if (source == "sample") c.graph_source = PipelineConfig::GraphSource::kSample;
+      else if (source == "vg") c.graph_source = PipelineConfig::GraphSource::kVg;
+      else if (source == "counts") c.graph_source = PipelineConfig::GraphSource::kCounts;
+      else throw r.error(g["source"].Mark(), "graph.source: expected sample, vg or counts, got '" + source + "'");
+      if (g["files"]) c.graph_files = r.paths(g["files"], "graph.files");
+      if (c.graph_source != PipelineConfig::GraphSource::kSample && c.graph_files.empty())
+        throw r.error(g.Mark(), "graph: source " + source + " needs files: [...]");
+      if (c.graph_source == PipelineConfig::GraphSource::kSample && !c.graph_files.empty())
+        throw r.error(g["files"].Mark(), "graph.files: the embedded sample takes no files (set source: vg or counts)");
+      if (g["object_aliases"]) c.object_aliases = r.path(g["object_aliases"], "graph.object_aliases");
+      if (g["predicate_aliases"]) c.predicate_aliases = r.path(g["predicate_aliases"], "graph.predicate_aliases");
+      if (const YAML::Node o = g["options"]) {
+        r.map(o, "graph.options");
+        for (const auto& kv : o) {
+          const std::string k = r.scalar(kv.first, "graph.options key");
+          if (!graph_option_names().count(k)) throw r.error(kv.first.Mark(), "graph.options: '" + k + "' is not a gnnav graph option");
+          c.graph_options[k] = r.scalar(kv.second, "graph.options." + k);
+        }
+      }
+    }
+
+    const auto& train_names = pipeline_train_options();
+    auto check_train_key = [&](const YAML::Node& key, const std::string& what) {
+      const std::string k = r.scalar(key, what + " key");
+      if (std::find(train_names.begin(), train_names.end(), k) == train_names.end())
+        throw r.error(key.Mark(), what + ": '" + k + "' is not a gnnav train option (see gnnav train --help)");
+      return k;
+    };
+    if (const YAML::Node t = root["train"]) {
+      r.map(t, "train");
+      for (const auto& kv : t) c.train[check_train_key(kv.first, "train")] = r.scalar(kv.second, "train value");
+    }
+    if (const YAML::Node s = root["sweep"]) {
+      r.map(s, "sweep");
+      for (const auto& kv : s) {
+        const std::string k = check_train_key(kv.first, "sweep");
+        if (c.train.count(k)) throw r.error(kv.first.Mark(), "sweep: '" + k + "' is also fixed under train:");
+        if (!kv.second.IsSequence() || kv.second.size() == 0)
+          throw r.error(kv.second.Mark(), "sweep." + k + ": expected a list of values, e.g. [1, 2, 3]");
+        std::vector<std::string> values;
+        for (const auto& v : kv.second) values.push_back(r.scalar(v, "sweep." + k + " value"));
+        c.sweep.emplace_back(k, std::move(values));
+      }
+    }
+    if (const YAML::Node e = root["evaluate"]) {
+      r.map(e, "evaluate");
+      r.keys(e, "evaluate", {"thor"});
+      if (e["thor"]) c.thor = r.path(e["thor"], "evaluate.thor");
+    }
+    if (const YAML::Node s = root["search"]) {
+      r.map(s, "search");
+      r.keys(s, "search", {"scene", "reachable", "target"});
+      for (const char* k : {"scene", "target"})
+        if (!s[k]) throw r.error(s.Mark(), std::string("search: needs ") + k + ":");
+      c.search.scene = r.path(s["scene"], "search.scene");
+      c.search.target = r.scalar(s["target"], "search.target");
+      c.search.reachable = s["reachable"] ? r.path(s["reachable"], "search.reachable")
+                                          : c.search.scene.parent_path().parent_path() / "reachable" / c.search.scene.filename();
+    }
+    if (const YAML::Node p = root["plan"]) {
+      r.map(p, "plan");
+      r.keys(p, "plan", {"scene", "instruction", "goal_parser", "templates", "open_containers"});
+      for (const char* k : {"scene", "instruction"})
+        if (!p[k]) throw r.error(p.Mark(), std::string("plan: needs ") + k + ":");
+      c.plan.scene = r.path(p["scene"], "plan.scene");
+      c.plan.instruction = r.scalar(p["instruction"], "plan.instruction");
+      if (p["goal_parser"]) c.plan.goal_parser = r.path(p["goal_parser"], "plan.goal_parser");
+      if (p["templates"]) c.plan.templates = r.path(p["templates"], "plan.templates");
+      if (p["open_containers"]) c.plan.open_containers = r.boolean(p["open_containers"], "plan.open_containers");
+    }
+  } catch (const YAML::Exception& e) {
+    throw r.error(e.mark, e.msg);
+  }
+  return c;
+}
+
+PipelineConfig load_pipeline_config(const fs::path& file) { return parse_pipeline_config(read_whole_file(file), file); }
+
+std::vector<PipelineRun> expand_sweep(const PipelineConfig& c, size_t max_runs) {
+  size_t total = 1;
+  for (const auto& [k, v] : c.sweep) {
+    total *= v.size();
+    if (total > max_runs) throw Error("the sweep has more than " + std::to_string(max_runs) + " runs; split it into several jobs");
+  }
+  std::vector<PipelineRun> runs;
+  for (size_t i = 0; i < total; ++i) {
+    PipelineRun run;
+    size_t rest = i;
+    // The last key varies fastest.
+    std::vector<std::pair<std::string, std::string>> chosen(c.sweep.size());
+    for (size_t k = c.sweep.size(); k-- > 0;) {
+      const auto& [key, values] = c.sweep[k];
+      chosen[k] = {key, values[rest % values.size()]};
+      rest /= values.size();
+    }
+    for (const auto& [key, value] : chosen) {
+      run.options[key] = value;
+      run.name += (run.name.empty() ? "" : ",") + key + "=" + value;
+    }
+    if (run.name.empty()) run.name = "default";
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+}  // namespace gnnav::cli
