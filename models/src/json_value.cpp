@@ -1,5 +1,7 @@
 #include "gnnav/models/json_value.h"
 
+#include <cstdio>
+
 #include <cmath>
 #include <cstdlib>
 #include <set>
@@ -90,7 +92,11 @@ class JsonParser {
       v.type_ = JsonValue::Type::kNumber;
       v.number_ = number();
     } else {
-      fail(std::string("unexpected character '") + c + "'");
+      const unsigned char u = static_cast<unsigned char>(c);
+      if (u >= 0x20 && u < 0x7F) fail(std::string("unexpected character '") + c + "'");
+      char hexbyte[8];
+      std::snprintf(hexbyte, sizeof hexbyte, "0x%02X", u);
+      fail(std::string("unexpected byte ") + hexbyte);
     }
     return v;
   }

@@ -105,6 +105,42 @@ class Protocol(unittest.TestCase):
         rest = p.stdout.read().strip()
         self.assertIn("\"ok\":false", rest, "the half request is answered with an error, then the server exits")
 
+    def test_answers_are_valid_utf8_even_for_bytes_that_are_not(self):
+        # Found by the serve_protocol fuzz target: a parse error quoted the offending byte raw,
+        # so the answer itself was not valid UTF-8 (and not valid JSON for a strict reader).
+        p = subprocess.run([BIN, "serve", "--model", MODEL], input=b'\xb0{"op": "reset"}\n{"op": "map_label", "label": "\xff"}\n',
+                           capture_output=True, timeout=60)
+        self.assertEqual(p.returncode, 0)
+        answers = [json.loads(l) for l in p.stdout.decode("utf-8").splitlines()]  # strict decode
+        self.assertEqual(len(answers), 2)
+        self.assertIn("unexpected byte 0xB0", answers[0]["error"])
+        self.assertIn("invalid UTF-8", answers[1]["error"])
+
+    def test_a_client_killed_mid_request_ends_the_server_cleanly(self):
+        # The client dies with a request half sent: both pipe ends close at once. The server
+        # must notice the closed input, fail to answer into the closed output, and exit 0
+        # with a message, not die of SIGPIPE.
+        p = subprocess.Popen([BIN, "serve", "--model", MODEL], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE)
+        p.stdin.write(b'{"id": 1, "op": "map_label", "label": "bed"}\n')
+        p.stdin.flush()
+        self.assertTrue(json.loads(p.stdout.readline())["ok"])
+        p.stdout.close()
+        p.stdin.write(b'{"id": 2, "op": "add_obj')
+        p.stdin.close()
+        self.assertEqual(p.wait(timeout=30), 0)
+        self.assertIn(b"client closed", p.stderr.read())
+
+    def test_a_reader_that_goes_away_ends_the_server_cleanly(self):
+        # A producer that never stops and a consumer that quits after one answer, as a robot
+        # stack's process would when it is killed: the server must end, with status 0.
+        script = ('yes \'{"op": "map_label", "label": "bed"}\' | "$0" serve --model "$1" | head -n 1; '
+                  'echo "status=${PIPESTATUS[1]}"')
+        p = subprocess.run(["bash", "-c", script, BIN, MODEL], capture_output=True, text=True, timeout=60)
+        lines = p.stdout.splitlines()
+        self.assertTrue(json.loads(lines[0])["ok"])
+        self.assertEqual(lines[-1], "status=0", p.stderr)
+
 
 if __name__ == "__main__":
     unittest.main()
