@@ -1,5 +1,7 @@
 #include "gnnav/dataset/cooccurrence_graph.h"
 
+#include <stdexcept>
+
 #include <algorithm>
 
 namespace gnnav::dataset {
@@ -36,6 +38,9 @@ void CooccurrenceGraph::build_adjacency() {
   const uint32_t n = num_nodes();
   row_begin.assign(static_cast<size_t>(n) + 1, 0);
   for (const auto& [u, v] : edges) {
+    // Readers validate their input; this guards graphs built in code (a bad id here would
+    // write outside row_begin).
+    if (u >= n || v >= n) throw std::out_of_range("CooccurrenceGraph::build_adjacency: an edge names a node past num_nodes()");
     ++row_begin[u + 1];
     ++row_begin[v + 1];
   }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <set>
+#include <stdexcept>
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/random.h"
@@ -22,8 +23,12 @@ const RuntimeModel& model() {
   static const RuntimeModel m = [] {
     dataset::CooccurrenceGraph g;
     g.categories = {"apple", "bed", "blanket", "book", "bowl", "countertop", "cup", "fork", "knife", "lamp", "nightstand",
-                    "pillow", "plate", "sink", "soap", "toilet", "towel", "toothbrush"};
-    auto id = [&](const char* n) { return static_cast<uint32_t>(*g.find_category(n)); };
+                    "pillow", "plate", "sink", "soap", "toilet", "toothbrush", "towel"};  // sorted: find_category searches
+    auto id = [&](const char* n) {
+      const auto c = g.find_category(n);
+      if (!c) throw std::logic_error(std::string("the test graph lacks ") + n);
+      return static_cast<uint32_t>(*c);
+    };
     const std::vector<std::vector<const char*>> rooms = {
         {"countertop", "knife", "fork", "plate", "bowl", "cup", "apple"},
         {"bed", "pillow", "blanket", "book", "lamp", "nightstand"},
