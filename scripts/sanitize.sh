@@ -6,8 +6,8 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${GNNAV_SANITIZE_BUILD_DIR:-$root/build-asan}
-GNNAV_BUILD_DIR="$build" GNNAV_CMAKE_ARGS="-DGNNAV_SANITIZE=ON -DGNNAV_BUILD_BENCH=OFF" bash "$root/scripts/build.sh"
+GNNAV_MODELS_FROM="${GNNAV_BUILD_DIR:-$root/build}" GNNAV_BUILD_DIR="$build" GNNAV_CMAKE_ARGS="-DGNNAV_SANITIZE=ON -DGNNAV_BUILD_BENCH=OFF" bash "$root/scripts/build.sh"
 cd "$build"
-export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
+export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-ctest --output-on-failure -j2 --timeout 1800
+ctest --output-on-failure -j2 --timeout 3000

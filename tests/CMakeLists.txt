@@ -61,6 +61,12 @@ function(gnnav_cli_test name module timeout)
   add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${module}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
   set(env "GNNAV_BIN=$<TARGET_FILE:gnnav>" "GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA}" "GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${ARGN})
+  if(GNNAV_SANITIZE)
+    # tests/cli/cli_support.py: the heavy trainings run a tenth of their epochs there, and
+    # everything is still several times slower.
+    list(APPEND env "GNNAV_SANITIZED=1")
+    math(EXPR timeout "${timeout} * 3")
+  endif()
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT ${timeout})
 endfunction()
 gnnav_cli_test(cli.graph test_graph_cli 600)

@@ -26,7 +26,11 @@ if(GNNAV_BUILD_TESTS)
     endif()
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${asan_runtime_name}
                     OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND python_env "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+    # libstdc++ too: ASan intercepts __cxa_throw only if the C++ runtime is there when it starts,
+    # and the interpreter is a C program (without it, the first C++ exception aborts).
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
+                    OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_env "LD_PRELOAD=${asan_runtime}:${cxx_runtime}" "ASAN_OPTIONS=detect_leaks=0")
   endif()
   set_tests_properties(python.search PROPERTIES ENVIRONMENT "${python_env}")
 endif()

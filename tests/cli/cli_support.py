@@ -10,6 +10,16 @@ BIN = os.environ["GNNAV_BIN"]
 SRC = os.environ["GNNAV_SOURCE_DIR"]
 DATA = os.environ.get("GNNAV_SHARED_DATA", os.path.join(SRC, "..", "shared", "data"))
 IN_CI = os.environ.get("CI") == "true"
+# The sanitizer step (scripts/sanitize.sh) runs this same suite on ASan+UBSan binaries, which
+# are 10-30x slower at training. There the heavy trainings run a tenth of their epochs or steps:
+# the same code paths, so the same memory and UB checks, on less arithmetic. Assertions on what
+# only full training reaches (accuracy thresholds) are checked in the plain run.
+SANITIZED = os.environ.get("GNNAV_SANITIZED") == "1"
+
+
+def scaled(n):
+    """`n` epochs or steps, or a tenth of them (at least 5) under the sanitizers."""
+    return str(max(5, int(n) // 10) if SANITIZED else int(n))
 
 
 def run(*args, timeout=600):

@@ -18,7 +18,7 @@ import struct
 import subprocess
 import unittest
 
-from cli_support import BIN, SRC, TempDirCase, need
+from cli_support import BIN, SANITIZED, SRC, TempDirCase, need
 
 EMB = os.environ.get("GNNAV_EMBEDDINGS", "")
 
@@ -82,6 +82,8 @@ class KillMidWrite(TempDirCase):
         ref_files = snapshot(ref)
         n = len(written)
         ks = sorted({1, 2, n // 2, n - 1, n} - {0}) if n > max_kills else list(range(1, n + 1))
+        if SANITIZED:  # the first, a middle and the last write: the same code, a third of the runs
+            ks = sorted({1, (n + 1) // 2, n})
         for k in ks:
             with self.subTest(command=name, kill_at=k, of=n):
                 run_dir = os.path.join(self.tmp, f"kill{k}")

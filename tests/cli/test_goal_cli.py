@@ -3,7 +3,7 @@ one-instruction and --file contracts, and errors. Needs ../shared/data (skips ou
 import json
 import os
 
-from cli_support import TempDirCase, need, run
+from cli_support import TempDirCase, need, run, SANITIZED, scaled
 
 
 class Goal(TempDirCase):
@@ -16,14 +16,16 @@ class Goal(TempDirCase):
         report = os.path.join(self.tmp, "goal.json")
         robust = os.path.join(os.environ["GNNAV_SOURCE_DIR"], "train", "data", "goal_robustness.tsv")
         r = run("goal", "train", "-q", "--templates", templates, "--embeddings", emb, "--out", model, "--report", report,
-                "--robustness", robust)
+                "--robustness", robust, "--steps", scaled(3000))
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(report) as f:
             d = json.load(f)
         self.assertGreater(d["held_out_templates"], 100)
+        self.assertEqual(d["robustness"]["total"], 22)
+        if SANITIZED:
+            return  # a tenth of the steps: the accuracies and parses below need the full training
         for slot in ["action", "object", "subject"]:
             self.assertGreaterEqual(d["test_held_out_templates"][slot], 0.99, slot)
-        self.assertEqual(d["robustness"]["total"], 22)
         print(f"\nheld-out templates: {d['test_held_out_templates']}; unseen wording {d['robustness']['right']}/22")
 
         r = run("goal", "Cut the bread with the knife.", "--model", model)
@@ -109,22 +111,25 @@ class Instructions(TempDirCase):
         if not os.path.exists(emb):
             self.skipTest("no GloVe cache (build.sh imports it)")
         goal = os.path.join(self.tmp, "goal.safetensors")
-        self.assertEqual(run("goal", "train", "-q", "--templates", templates, "--embeddings", emb, "--out", goal).returncode, 0)
+        self.assertEqual(run("goal", "train", "-q", "--templates", templates, "--embeddings", emb, "--out", goal,
+                             "--steps", scaled(3000)).returncode, 0)
         g = os.path.join(self.tmp, "g")
         self.assertEqual(run("graph", "-q", "--counts", counts, "--out", g).returncode, 0)
         model = os.path.join(self.tmp, "m.safetensors")
-        r = run("train", "-q", "--graph", g, "--out", model, "--features", "learned", "--epochs", "100", "--heuristics", "none")
+        r = run("train", "-q", "--graph", g, "--out", model, "--features", "learned", "--epochs", scaled(100), "--heuristics", "none")
         self.assertEqual(r.returncode, 0, r.stderr)
 
         # One plan carried out: the mug is known (a receptacle), the sink and faucet too.
         r = run("plan", "Wash the mug.", "--scene", scene, "--model", goal, "--simulate", "--link-model", model, "--json")
         self.assertEqual(r.returncode, 0, r.stderr)
         d = json.loads(r.stdout)
-        self.assertTrue(d["exe_success"], d)
-        self.assertTrue(d["trace"][-1].startswith("(rinse mug"), d["trace"])
+        if not SANITIZED:
+            self.assertTrue(d["exe_success"], d)
+            self.assertTrue(d["trace"][-1].startswith("(rinse mug"), d["trace"])
 
         report = os.path.join(self.tmp, "i.json")
-        r = run("eval", "instructions", "--model", model, "--goal-model", goal, "--data", thor, "--report", report, "-q")
+        quick = ["--per-kitchen", "1"] if SANITIZED else []  # 30 episodes per task there, not 60
+        r = run("eval", "instructions", "--model", model, "--goal-model", goal, "--data", thor, "--report", report, "-q", *quick)
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(report) as f:
             d = json.load(f)
@@ -136,7 +141,8 @@ class Instructions(TempDirCase):
                 # Opening containers only adds chances after a failed search, on the same episodes.
                 self.assertGreaterEqual(b[rate], a[rate], task)
             self.assertLessEqual(a["exe_success_rate"], a["nav_success_rate"] + 1e-9, task)
-            self.assertGreater(a["parse_rate"], 0.9, task)
+            if not SANITIZED:
+                self.assertGreater(a["parse_rate"], 0.9, task)
         with open(os.path.join(self.tmp, "i.md")) as f:
             self.assertIn("pick and place", f.read())
 

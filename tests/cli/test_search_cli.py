@@ -3,7 +3,7 @@ each run prints found, steps and areas. Needs ../shared/data (skips outside CI, 
 import json
 import os
 
-from cli_support import TempDirCase, need, run
+from cli_support import TempDirCase, need, run, SANITIZED, scaled
 
 
 class Kitchens(TempDirCase):
@@ -12,7 +12,7 @@ class Kitchens(TempDirCase):
         g = os.path.join(self.tmp, "g")
         self.assertEqual(run("graph", "-q", "--counts", counts, "--out", g).returncode, 0)
         model = os.path.join(self.tmp, "m.safetensors")
-        r = run("train", "-q", "--graph", g, "--out", model, "--features", "learned", "--epochs", "150",
+        r = run("train", "-q", "--graph", g, "--out", model, "--features", "learned", "--epochs", scaled(150),
                 "--heuristics", "none")
         self.assertEqual(r.returncode, 0, r.stderr)
         runs = found = 0

@@ -7,7 +7,7 @@ import os
 import subprocess
 import unittest
 
-from cli_support import BIN, SRC, DATA, TempDirCase, need, run
+from cli_support import BIN, SRC, DATA, SANITIZED, TempDirCase, need, run, scaled
 
 EMB = os.environ.get("GNNAV_EMBEDDINGS", "")
 REPORT_KEYS = ["epochs_run", "epoch_seconds_median", "peak_rss_bytes", "val_auc", "test_accuracy", "test_auc",
@@ -102,10 +102,12 @@ class RealGraphs(Base):
         for tsv, extra in [("vg150_train_triplet_counts.tsv", ["--predicates", "all"]), ("vg_thor101_pair_counts.tsv", [])]:
             with self.subTest(tsv=tsv):
                 g = self.graph("--counts", need(os.path.join("vg", tsv)), *extra, name=tsv)
-                _, rep = self.train(g, "--embeddings", emb, name=tsv)
+                quick = ["--epochs", scaled(300), "--heuristics", "cheap"] if SANITIZED else []
+                _, rep = self.train(g, "--embeddings", emb, *quick, name=tsv)
                 for key in REPORT_KEYS:
                     self.assertIn(key, rep)
-                self.assertGreater(rep["test_auc"], 0.7, tsv)
+                if not SANITIZED:
+                    self.assertGreater(rep["test_auc"], 0.7, tsv)
                 self.assertEqual(len(rep["features"]["missing"]) < 5, True, rep["features"]["missing"])
 
 
@@ -130,7 +132,8 @@ class KillAndResume(Base):
         import time
         counts = need("vg/vg150_train_triplet_counts.tsv")
         g = self.graph("--counts", counts, "--predicates", "all")
-        common = ["--features", "learned", "--epochs", "400", "--patience", "400", "--heuristics", "none", "--seed", "3"]
+        n = scaled(400)
+        common = ["--features", "learned", "--epochs", n, "--patience", n, "--heuristics", "none", "--seed", "3"]
         full, _ = self.train(g, *common, name="full")
         cp = os.path.join(self.tmp, "cp")
         killed = os.path.join(self.tmp, "killed.safetensors")

@@ -1,7 +1,7 @@
 // The soak test of `gnnav serve` (issue 7): N requests (1,000,000 by default) over stdin, valid,
 // malformed and oversized mixed, sent one at a time. The server must answer every one with one
 // line of JSON, in order; its resident memory at the end must be where it was after the
-// warm-up; and the round-trip latency of each request is recorded (p50, p99, max).
+// warm-up (200,000 requests); and the round-trip latency of each request is recorded (p50, p99, max).
 //
 //   serve_soak GNNAV MODEL [--requests N] [--report FILE]
 //
@@ -181,7 +181,9 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--requests") requests = std::atol(argv[i + 1]);
     else if (std::string(argv[i]) == "--report") report = argv[i + 1];
   }
-  const long warmup = std::min<long>(10000, requests / 10);
+  // The warm-up: 200,000 requests, enough for every pool to reach its working size (under
+  // AddressSanitizer that includes its 256 MB quarantine of freed memory, full after ~100,000).
+  const long warmup = std::min<long>(200000, requests / 5);
   Server server(argv[1], argv[2]);
   Mix mix;
   std::vector<float> latency_us;
@@ -191,7 +193,7 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   for (long i = 0; i < requests; ++i) {
     if (i == warmup) rss_start = rss_kib(server.pid());
-    if (i >= warmup && (i - warmup) % 100000 == 0) rss_trace.emplace_back(i, rss_kib(server.pid()));
+    if (i % 100000 == 10000) rss_trace.emplace_back(i, rss_kib(server.pid()));
     const auto [req, must_be_ok] = mix.next(i);
     const auto s = std::chrono::steady_clock::now();
     const std::string answer = server.ask(req);
