@@ -339,6 +339,9 @@ void run_pipeline(const PipelineArgs& a) {
       std::vector<std::string> g = {"goal", "train", "-q", "--embeddings", embeddings.string(), "--out", goal_parser.string(),
                                     "--report", (out / "goal-parser.json").string()};
       if (!c.plan.templates.empty()) g.insert(g.end(), {"--templates", c.plan.templates.string()});
+      // The cut templates alone make 205 sentences: 500 steps fit them (100% on the held-out
+      // cut templates), a sixth of what the SGL templates' 8,000 sentences take.
+      else g.insert(g.end(), {"--steps", "500"});
       run_gnnav("goal parser", g, logs / "goal-parser.log");
     }
     progress.stage("plan: \"" + c.plan.instruction + "\" in " + c.plan.scene.stem().string());
