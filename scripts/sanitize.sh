@@ -10,4 +10,5 @@ GNNAV_MODELS_FROM="${GNNAV_BUILD_DIR:-$root/build}" GNNAV_BUILD_DIR="$build" GNN
 cd "$build"
 export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export LSAN_OPTIONS="suppressions=$root/tests/fuzz/lsan_suppressions.txt:print_suppressions=0"
 ctest --output-on-failure -j2 --timeout 3000

@@ -26,6 +26,8 @@ target_args=()
 for t in ${targets//,/ }; do target_args+=(--target "${t}_fuzzer"); done
 cmake --build "$build" "${target_args[@]}" -j2 >>"$build.log" 2>&1 || { tail -50 "$build.log"; exit 1; }
 export GNNAV_FUZZ_MODEL="$src/tests/fixtures/models/tiny.safetensors"
+# Leaks inside third-party libraries we cannot fix (each entry is explained in the file).
+export LSAN_OPTIONS="suppressions=$src/tests/fuzz/lsan_suppressions.txt:print_suppressions=0"
 
 for t in ${targets//,/ }; do
   corpus="$build/corpus/$t"; seeds="$build/seeds/$t"
