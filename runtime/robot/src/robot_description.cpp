@@ -105,10 +105,17 @@ class Kinematics {
     return l;
   }
 
-  // Joints from `l` up to the root, nearest first.
-  static std::vector<urdf::JointConstSharedPtr> joints_to_root(urdf::LinkConstSharedPtr l) {
+  // Joints from `l` up to the root, nearest first. urdfdom accepts some malformed trees whose
+  // parent links form a cycle (found by the urdf fuzz target): a walk longer than the number of
+  // links is one, and is refused rather than followed forever.
+  std::vector<urdf::JointConstSharedPtr> joints_to_root(urdf::LinkConstSharedPtr l) const {
     std::vector<urdf::JointConstSharedPtr> joints;
+    const std::string start = l ? l->name : "";
     while (l && l->parent_joint) {
+      if (joints.size() > model_.links_.size()) {
+        throw Error(name_ + ": the links above '" + start + "' form a cycle (joint '" + l->parent_joint->name +
+                    "' leads back down the tree); a URDF must be a tree");
+      }
       joints.push_back(l->parent_joint);
       l = l->getParent();
     }

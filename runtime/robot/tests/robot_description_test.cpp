@@ -281,6 +281,25 @@ TEST(RobotDescription, CameraAboveBaseInTheTreeStillComposes) {
   EXPECT_TRUE(d.camera_in_base.translation().isApprox(Eigen::Vector3d(0.3, 0, 1.0), 1e-12));
 }
 
+// Found by the urdf fuzz target: urdfdom accepts a URDF whose parent links form a cycle
+// (b -> c -> b above the camera) as long as it has one root, and the walk up from the camera
+// never ended. It is refused now, with the link it started from.
+TEST(RobotDescription, ACycleAboveTheCameraIsRefusedNotFollowedForever) {
+  const std::string xml = R"(<robot name="loop">
+    <link name="base_link"/><link name="camera_color_optical_frame"/><link name="b"/><link name="c"/>
+    <joint name="to_camera" type="fixed"><parent link="b"/><child link="camera_color_optical_frame"/></joint>
+    <joint name="b_to_c" type="fixed"><parent link="b"/><child link="c"/></joint>
+    <joint name="c_to_b" type="fixed"><parent link="c"/><child link="b"/></joint>
+  </robot>)";
+  try {
+    parse_robot_description(xml, "loop.urdf");
+    FAIL() << "no exception";
+  } catch (const gnnav::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("loop.urdf"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cycle"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RobotDescription, UnreadableFileNamesThePath) {
   const std::string missing = "/nonexistent/dir/robot.urdf";
   try {
