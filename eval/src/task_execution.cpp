@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "gnnav/eval/known_map.h"
 #include "gnnav/eval/thor_tasks.h"
 #include "gnnav/runtime/link_predictor.h"
 #include "gnnav/runtime/task_planner.h"
@@ -46,7 +47,7 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
   s.in.assign(n, -1), s.inside.assign(n, -1);
   for (size_t i = 0; i < n; ++i) {
     s.xz[i] = w.xz(static_cast<int>(i));
-    s.seen[i] = objects[i].stationary();
+    s.seen[i] = is_fixed(objects[i]);  // what the robot knows: known_map.h
     s.open[i] = objects[i].is_open;
     s.on[i] = objects[i].is_toggled;
     for (const auto& pid : objects[i].parents) {
@@ -126,13 +127,19 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
         bool found = false;
         if (!type.empty() && categories.count(type) && categories.at(type) >= 0) {
           DetectorSimulator detector(w, params, true);
-          GnnAgent agent(w, model, categories, type, seed);
+          OrderingInputs in;
+          in.world = &w;
+          in.target = type;
+          in.categories = &categories;
+          in.seed = seed;
+          in.model = &model;
+          const auto agent = make_area_agent("gnn", in);
           Episode e;
           e.scene = w.scene().name;
           e.target = type;
           e.start = s.pose;
           e.seed = seed;
-          const auto r = run_episode(w, e, agent, detector, o.search_steps);
+          const auto r = run_episode(w, e, *agent, detector, o.search_steps);
           out.steps += r.steps;
           s.pose = r.final_pose;
           if (r.success)
@@ -149,7 +156,7 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
           std::vector<int> scene_of;
           std::vector<int> candidates;
           for (size_t i = 0; i < n; ++i) {
-            if (!objects[i].openable || s.open[i] || !objects[i].stationary()) continue;
+            if (!objects[i].openable || s.open[i] || !is_fixed(objects[i])) continue;
             runtime::SceneObject so;
             so.label = objects[i].type;
             so.category = categories.count(objects[i].type) ? categories.at(objects[i].type) : -1;

@@ -17,9 +17,6 @@ struct ThorObject {
   bool receptacle = false, pickupable = false, moveable = false, openable = false, is_open = false;
   bool toggleable = false, is_toggled = false, sliceable = false, cookable = false, dirtyable = false, is_dirty = false;
   int parent = -1;                      // index of the first parent in ThorScene::objects, or -1
-  // Known to the robot before the search: receptacles, and objects neither pickupable nor
-  // moveable (furniture and fixtures).
-  bool stationary() const { return receptacle || (!pickupable && !moveable); }
 };
 
 struct ThorScene {

@@ -1,0 +1,36 @@
+#pragma once
+// What the robot knows before a search starts: the fixed furniture and fixtures of the home.
+//
+// An object is known when it is neither pickupable nor moveable in the scene metadata (counters,
+// cabinets, fridges, beds, sinks, light switches), with three exceptions:
+//   - the Floor, which is structure, not a place to search;
+//   - any object of the target's own type (a Faucet search does not know where the faucets are);
+//   - any object whose model category is the target's (a target that maps onto "sink" does not
+//     know the sinks), so the model cannot score the answer it was asked for.
+// Movable receptacles (Bowl, Plate, Box, Pan, ...) are never known: they are found while
+// searching, like every other movable object. Every method and every evaluation (object search,
+// the prior's ranking, instruction following) draws its known map from this one function.
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "gnnav/eval/thor_scene.h"
+
+namespace gnnav::eval {
+
+// The model's category of each AI2-THOR type (-1: none), mapped once before episodes run in
+// parallel (the label mapper caches and is not thread-safe).
+using CategoryOf = std::unordered_map<std::string, int32_t>;
+
+// Whether an object is fixed furniture or a fixture: neither pickupable nor moveable.
+inline bool is_fixed(const ThorObject& o) { return !o.pickupable && !o.moveable; }
+
+// The scene's known objects for a search for `target` (indices into scene.objects, in scene
+// order). `categories` may lack a type; such a type has no category to compare.
+std::vector<int> known_objects(const ThorScene& scene, const std::string& target, const CategoryOf& categories);
+
+// Whether an object would reveal the target: of its type, or of its (mapped) category.
+bool reveals_target(const ThorObject& o, const std::string& target, const CategoryOf& categories);
+
+}  // namespace gnnav::eval
