@@ -52,19 +52,25 @@ void run_search(const SearchArgs& a) {
   const eval::DetectorParams params;  // ideal detection: only the range matters
   eval::DetectorSimulator detector(world, params, true);
   detector.set_ideal_range(a.detect_range);
-  eval::GnnAgent agent(world, model, categories, a.target, episode->seed);
-  const auto result = eval::run_episode(world, *episode, agent, detector, a.max_steps);
+  eval::OrderingInputs in;
+  in.world = &world;
+  in.target = a.target;
+  in.categories = &categories;
+  in.seed = episode->seed;
+  in.model = &model;
+  const auto agent = eval::make_area_agent("gnn", in);
+  const auto result = eval::run_episode(world, *episode, *agent, detector, a.max_steps);
   std::vector<std::string> areas;
-  for (int o : agent.visited()) areas.push_back(world.scene().objects[static_cast<size_t>(o)].type);
+  for (int o : agent->visited()) areas.push_back(world.scene().objects[static_cast<size_t>(o)].type);
   std::vector<double> probability;
-  for (int o : agent.visited())
-    for (const auto& r : agent.first_ranking())
+  for (int o : agent->visited())
+    for (const auto& r : agent->first_ranking())
       if (r.object == o) {
         probability.push_back(r.probability);
         break;
       }
 
-  if (!a.png.empty()) runtime::write_search_png(a.png, world.grid(), eval::episode_picture(world, *episode, "gnn", result, &agent));
+  if (!a.png.empty()) runtime::write_search_png(a.png, world.grid(), eval::episode_picture(world, *episode, "gnn", result, agent->known(), agent.get()));
   if (a.json) {
     JsonWriter j(0);
     j.begin_object().field("scene", world.scene().name).field("target", a.target).field("target_category", target.category_name);

@@ -1,7 +1,6 @@
 #include "gnnav/eval/search_agents.h"
 
 #include <cmath>
-#include <set>
 
 #include "gnnav/common/error.h"
 
@@ -16,60 +15,14 @@ runtime::Action random_action(Rng& rng) {
   }
 }
 
-}  // namespace
-
-// Done when the target class is detected within the success distance and was also detected,
-// at nearly the same place, in the previous observation: one detection may be a false positive
-// (the detector's rate for a class is up to 0.3 per step), two in a row at one place rarely are.
-// An unconfirmed sighting in reach asks for a second look (a rotation, undone by replanning).
-std::optional<bool> DoneRule::check(const SearchWorld& world, const Observation& obs, const std::string& target) {
-  constexpr double kSamePlace_m = 0.5;
-  std::vector<std::array<double, 2>> now;
-  bool in_reach = false, confirmed = false;
-  for (const auto& d : obs.detections) {
-    if (d.type != target) continue;
-    now.push_back(d.xz);
-    if (world.distance(obs.pose, d.xz) > world.options().success_distance_m) continue;
-    in_reach = true;
-    for (const auto& p : previous_)
-      if (std::hypot(p[0] - d.xz[0], p[1] - d.xz[1]) <= kSamePlace_m) confirmed = true;
-  }
-  previous_ = std::move(now);
-  if (confirmed) return true;
-  if (in_reach) return false;
-  return std::nullopt;
-}
-
-namespace {
-
 constexpr int kLooksBeforeGivingUp = 3;  // re-looks at a detection that is no longer seen
 
 }  // namespace
 
-GnnAgent::GnnAgent(const SearchWorld& world, const runtime::RuntimeModel& model, const CategoryOf& categories,
-                   const std::string& target, uint64_t seed)
-    : world_(world), categories_(categories), target_(target), planner_(world.grid()), rng_(seed) {
-  const auto t = categories_.find(target);
-  if (t == categories_.end() || t->second < 0) throw Error("GNN-Nav agent: the target " + target + " does not map onto the model");
-  const auto& objects = world.scene().objects;
-  runtime::SceneGraph known;
-  std::vector<int> known_id(objects.size(), -1);
-  for (size_t i = 0; i < objects.size(); ++i) {
-    const auto& o = objects[i];
-    if (!o.stationary() || o.type == "Floor") continue;
-    runtime::SceneObject so;
-    so.label = o.type;
-    const auto c = categories_.find(o.type);
-    so.category = c == categories_.end() ? -1 : c->second;
-    so.position = o.position;
-    so.stationary = true;
-    so.parent = o.parent >= 0 ? known_id[static_cast<size_t>(o.parent)] : -1;
-    known_id[i] = known.add(so);
-    thor_of_.push_back(static_cast<int>(i));
-    const runtime::Cell cell = world.cell_of(static_cast<int>(i));
-    seen_.insert({o.type, cell.col, cell.row});  // known already
-  }
-  session_.emplace(model, std::move(known), t->second, runtime::SearchOptions{1 << 30, 0});
+bool target_detected_in_reach(const SearchWorld& world, const Observation& obs, const std::string& target) {
+  for (const auto& d : obs.detections)
+    if (d.type == target && world.distance(obs.pose, d.xz) <= world.options().success_distance_m) return true;
+  return false;
 }
 
 bool plan_to_view(const SearchWorld& world, const runtime::Pose& from, std::array<double, 2> xz, double max_m,
@@ -89,23 +42,34 @@ bool plan_to_view(const SearchWorld& world, const runtime::Pose& from, std::arra
   return true;
 }
 
-bool GnnAgent::plan_to(const runtime::Pose& from, std::array<double, 2> xz, double max_m) {
+AreaSearchAgent::AreaSearchAgent(const SearchWorld& world, const OrderingInputs& in, std::unique_ptr<AreaOrdering> ordering)
+    : world_(world), categories_(*in.categories), target_(in.target), known_(in.known), ordering_(std::move(ordering)), rng_(in.seed) {
+  for (int i : known_) {
+    const runtime::Cell cell = world.cell_of(i);
+    seen_.insert({world.scene().objects[static_cast<size_t>(i)].type, cell.col, cell.row});  // known already
+  }
+}
+
+std::unique_ptr<AreaSearchAgent> make_area_agent(const std::string& method, OrderingInputs in) {
+  if (!in.world || !in.categories) throw Error("search agent: no world or categories given");
+  in.known = known_objects(in.world->scene(), in.target, *in.categories);
+  auto ordering = make_ordering(method, in);
+  return std::make_unique<AreaSearchAgent>(*in.world, in, std::move(ordering));
+}
+
+bool AreaSearchAgent::plan_to(const runtime::Pose& from, std::array<double, 2> xz, double max_m) {
   next_ = 0;
   return plan_to_view(world_, from, xz, max_m, plan_);
 }
 
-std::optional<runtime::Action> GnnAgent::follow() {
+std::optional<runtime::Action> AreaSearchAgent::follow() {
   if (next_ < plan_.size()) return plan_[next_++];
   return std::nullopt;
 }
 
-std::optional<runtime::Action> GnnAgent::act(const Observation& obs) {
-  if (const auto done = done_rule_.check(world_, obs, target_)) {
-    if (*done) return std::nullopt;  // Done
-    return runtime::Action::kRotateLeft;  // look again
-  }
-  // Remember what was seen: the target's place, and new objects for the scene graph (keyed by
-  // class and cell; the agent cannot tell a true detection from a false one).
+// Remembers what was seen: the target's place, and new objects for the ordering (keyed by class
+// and cell; the agent cannot tell a true detection from a false one).
+void AreaSearchAgent::remember(const Observation& obs) {
   for (const auto& d : obs.detections) {
     if (d.type == target_) {
       if (!target_xz_) looks_ = 0;
@@ -121,58 +85,100 @@ std::optional<runtime::Action> GnnAgent::act(const Observation& obs) {
     det.position = Eigen::Vector3f(static_cast<float>(d.xz[0]), static_cast<float>(d.y), static_cast<float>(d.xz[1]));
     pending_.push_back(std::move(det));
   }
+}
 
-  // Approach a detected target; if it is not there on arrival after a few looks, it was a
-  // false detection (or is hidden from here): forget it and search on.
-  if (target_xz_) {
-    if (!approaching_) {
-      approaching_ = plan_to(obs.pose, *target_xz_, world_.options().success_distance_m);
-      if (!approaching_) target_xz_.reset();
-    }
-    if (approaching_) {
-      if (auto a = follow()) return a;
-      approaching_ = false;
-      if (++looks_ <= kLooksBeforeGivingUp) return runtime::Action::kRotateLeft;  // look again from here
-      target_xz_.reset();
-    }
-    heading_to_area_ = false;
-    plan_.clear();
+void AreaSearchAgent::hand_over_detections() {
+  ordering_->observe(pending_);
+  pending_.clear();
+}
+
+// Approaches a detected target; if it is not there on arrival after a few looks, it was a
+// false detection (or is hidden from here): forget it and search on (nullopt).
+std::optional<runtime::Action> AreaSearchAgent::approach_target(const Observation& obs) {
+  if (!approaching_) {
+    approaching_ = plan_to(obs.pose, *target_xz_, world_.options().success_distance_m);
+    if (!approaching_) target_xz_.reset();
   }
-
-  if (heading_to_area_) {
+  if (approaching_) {
     if (auto a = follow()) return a;
-    heading_to_area_ = false;
-    session_->observe(pending_);  // arrived: what it saw on the way and here
-    for (size_t i = 0; i < pending_.size(); ++i) thor_of_.push_back(-1);
-    pending_.clear();
+    approaching_ = false;
+    if (++looks_ <= kLooksBeforeGivingUp) return runtime::Action::kRotateLeft;  // look again from here
+    target_xz_.reset();
   }
-  // The next area the model ranks best that can be reached and seen.
-  for (int tries = 0; tries < 1000; ++tries) {
-    const auto area = session_->next_area();
-    if (!area) break;
-    const int thor = thor_of_[static_cast<size_t>(area->object)];
+  heading_to_area_ = false;
+  plan_.clear();
+  return std::nullopt;
+}
+
+// The next area the ordering gives that can be reached and seen.
+std::optional<runtime::Action> AreaSearchAgent::next_area(const Observation& obs) {
+  for (int k; (k = ordering_->next(obs.pose.cell)) >= 0;) {
+    const int thor = known_[static_cast<size_t>(k)];
     if (first_ranking_.empty())
-      for (const auto& r : session_->ranking()) first_ranking_.push_back({thor_of_[static_cast<size_t>(r.object)], r.probability});
-    if (thor >= 0) visited_.push_back(thor);
-    const auto& pos = session_->scene().object(area->object).position;
-    if (plan_to(obs.pose, {pos.x(), pos.z()}, world_.options().success_distance_m)) {
+      for (const auto& [known_index, score] : ordering_->ranking()) first_ranking_.push_back({known_[static_cast<size_t>(known_index)], score});
+    visited_.push_back(thor);
+    if (plan_to(obs.pose, world_.xz(thor), world_.options().success_distance_m)) {
       heading_to_area_ = true;
       if (auto a = follow()) return a;
       heading_to_area_ = false;  // already there: this view was the area's
     }
-    session_->observe(pending_);
-    for (size_t i = 0; i < pending_.size(); ++i) thor_of_.push_back(-1);
-    pending_.clear();
+    hand_over_detections();
   }
+  return std::nullopt;
+}
+
+std::optional<runtime::Action> AreaSearchAgent::act(const Observation& obs) {
+  if (target_detected_in_reach(world_, obs, target_)) return std::nullopt;  // Done
+  remember(obs);
+  if (target_xz_)
+    if (auto a = approach_target(obs)) return a;
+  if (heading_to_area_) {
+    if (auto a = follow()) return a;
+    heading_to_area_ = false;
+    hand_over_detections();  // arrived: what it saw on the way and here
+  }
+  if (auto a = next_area(obs)) return a;
   return random_action(rng_);  // no area left: explore
 }
 
 std::optional<runtime::Action> RandomAgent::act(const Observation& obs) {
-  if (const auto done = done_rule_.check(world_, obs, target_)) {
-    if (*done) return std::nullopt;
-    return runtime::Action::kRotateLeft;
-  }
+  if (target_detected_in_reach(world_, obs, target_)) return std::nullopt;
   return random_action(rng_);
+}
+
+ConfirmationGuard::ConfirmationGuard(const SearchWorld& world, std::unique_ptr<SearchAgent> inner, std::string target, int sightings)
+    : world_(world), inner_(std::move(inner)), target_(std::move(target)), sightings_(sightings) {
+  if (sightings_ < 1) throw Error("confirmation guard: at least one sighting");
+}
+
+std::optional<runtime::Action> ConfirmationGuard::act(const Observation& obs) {
+  if (looking_ == 1) {  // turned away to look again: turn back, unseen by the agent
+    looking_ = 0;
+    return runtime::Action::kRotateRight;
+  }
+  std::vector<std::array<double, 2>> now;
+  for (const auto& d : obs.detections)
+    if (d.type == target_ && world_.distance(obs.pose, d.xz) <= world_.options().success_distance_m) now.push_back(d.xz);
+  history_.push_back(std::move(now));
+  const auto action = inner_->act(obs);
+  if (action) return action;
+  // Done: confirmed when some detection now has one at nearly its place in each earlier view.
+  constexpr double kSamePlace_m = 0.5;
+  const size_t n = history_.size(), need = static_cast<size_t>(sightings_);
+  bool confirmed = false;
+  if (n >= need)
+    for (const auto& p : history_.back()) {
+      bool all = true;
+      for (size_t k = n - need; k + 1 < n && all; ++k) {
+        bool near = false;
+        for (const auto& q : history_[k]) near = near || std::hypot(p[0] - q[0], p[1] - q[1]) <= kSamePlace_m;
+        all = near;
+      }
+      confirmed = confirmed || all;
+    }
+  if (confirmed) return std::nullopt;
+  looking_ = 1;
+  return runtime::Action::kRotateLeft;
 }
 
 }  // namespace gnnav::eval

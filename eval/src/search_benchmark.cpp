@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -17,19 +19,22 @@
 #include "gnnav/common/hash.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/progress.h"
-#include "gnnav/eval/cos_pomdp_agent.h"
+#include "gnnav/eval/benchmark_context.h"
 #include "gnnav/eval/correlation.h"
+#include "gnnav/eval/cos_pomdp_agent.h"
+#include "gnnav/eval/floorplans.h"
 #include "gnnav/eval/greedy_nbv_agent.h"
-#include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/thor_links.h"
-#include "gnnav/runtime/label_mapper.h"
-#include "gnnav/runtime/search_picture.h"
 
 namespace gnnav::eval {
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& search_methods() {
-  static const std::vector<std::string> m = {"gnn", "random", "greedy", "target-pomdp", "cos-pomdp", "cos-pomdp-est"};
+  static const std::vector<std::string> m = [] {
+    std::vector<std::string> out = area_orderings();
+    for (const char* b : {"random", "greedy", "target-pomdp", "cos-pomdp", "cos-pomdp-est"}) out.emplace_back(b);
+    return out;
+  }();
   return m;
 }
 
@@ -63,45 +68,257 @@ std::map<std::string, RoomClasses> load_object_classes(const fs::path& path) {
   return out;
 }
 
-std::vector<int> floorplans_of(const std::string& set) {
-  std::vector<int> out;
-  int lo = 0, hi = 0;
-  if (set == "cos21-30") lo = 21, hi = 30;
-  else if (set == "all1-30") lo = 1, hi = 30;
-  else throw Error("eval search: unknown episode set \"" + set + "\" (expected cos21-30 or all1-30)");
-  for (int base : {0, 200, 300, 400})
-    for (int n = lo; n <= hi; ++n) out.push_back(base + n);
+bool is_area_method(const std::string& m) {
+  return std::find(area_orderings().begin(), area_orderings().end(), m) != area_orderings().end();
+}
+
+// Everything the episodes share, built before any thread starts.
+struct Bench {
+  const runtime::RuntimeModel& model;
+  fs::path data;
+  SearchBenchmarkOptions options;
+  DetectorParams params;
+  std::map<std::string, RoomClasses> classes;
+  BenchmarkContext cx;
+  std::vector<std::unique_ptr<SearchWorld>> worlds;
+  std::vector<std::unique_ptr<DetectorSimulator>> detectors;
+  std::vector<TypeScores> in_domain;  // per world: its room type's table, its own floorplan left out
+  std::vector<Episode> episodes;
+};
+
+void validate(const SearchBenchmarkOptions& o) {
+  for (const auto& m : o.methods)
+    if (std::find(search_methods().begin(), search_methods().end(), m) == search_methods().end())
+      throw Error("eval search: unknown method \"" + m + "\"");
+  if (o.starts < 1 || o.max_steps < 1) throw Error("eval search: --starts and --max-steps must be at least 1");
+  if (o.confirmations < 0) throw Error("eval search: --confirm must be 0 (no guard) or a number of sightings");
+}
+
+void load_worlds(Bench& b) {
+  std::vector<const ThorScene*> scenes;
+  for (int n : parse_episode_set(b.options.set).floorplans) {
+    const std::string name = "FloorPlan" + std::to_string(n);
+    const auto grid = runtime::load_thor_reachable(b.data / "reachable" / (name + ".json"));
+    b.worlds.push_back(std::make_unique<SearchWorld>(load_floorplan(b.data, n), grid));
+    scenes.push_back(&b.worlds.back()->scene());
+  }
+  BenchmarkContextOptions co;
+  co.vectors = b.options.vectors;
+  co.counts = b.options.counts;
+  co.vg_counts = std::find(b.options.methods.begin(), b.options.methods.end(), "vg-count") != b.options.methods.end();
+  b.cx = make_benchmark_context(b.model, b.data, scenes, co);
+  for (const auto& w : b.worlds) {
+    std::vector<std::string> fp_classes;
+    if (const auto rc = b.classes.find(w->room_type()); rc != b.classes.end()) {
+      fp_classes = rc->second.target;
+      fp_classes.insert(fp_classes.end(), rc->second.corr.begin(), rc->second.corr.end());
+    }
+    b.detectors.push_back(std::make_unique<DetectorSimulator>(*w, b.params, b.options.ideal_detection, fp_classes));
+    b.in_domain.push_back(b.cx.in_domain_for(w->scene()));
+  }
+}
+
+std::vector<std::string> targets_of(const Bench& b, const SearchWorld& w) {
+  if (parse_episode_set(b.options.set).cos_targets) {
+    const auto rc = b.classes.find(w.room_type());
+    return rc == b.classes.end() ? std::vector<std::string>{} : rc->second.target;
+  }
+  std::set<std::string> t;
+  for (const auto& o : w.scene().objects)
+    if (o.pickupable) t.insert(o.type);
+  return {t.begin(), t.end()};
+}
+
+void draw_episodes(Bench& b, SearchBenchmarkReport& report) {
+  std::set<std::string> unmapped, fixtures;
+  for (size_t wi = 0; wi < b.worlds.size(); ++wi) {
+    const SearchWorld& w = *b.worlds[wi];
+    for (const auto& target : targets_of(b, w)) {
+      const auto instances = w.objects_of_type(target);
+      if (instances.empty()) continue;
+      ++report.pairs;
+      if (std::all_of(instances.begin(), instances.end(), [&](int o) { return is_fixed(w.scene().objects[static_cast<size_t>(o)]); }))
+        fixtures.insert(target);
+      if (std::all_of(instances.begin(), instances.end(), [&](int o) { return w.hidden(o); })) {
+        ++report.skipped_hidden;
+        continue;
+      }
+      if (b.cx.categories[target] < 0) {
+        ++report.skipped_unmapped;
+        unmapped.insert(w.scene().name + " " + target);
+        continue;
+      }
+      int made = 0;
+      for (int k = 0; k < b.options.starts; ++k)
+        if (auto e = draw_episode(w, static_cast<int>(wi), target, b.options.seed ^ fnv1a64(w.scene().name + "/" + target + "/" + std::to_string(k)))) {
+          b.episodes.push_back(*e);
+          ++made;
+        }
+      if (made == 0) ++report.skipped_unreachable;
+    }
+  }
+  report.unmapped_targets.assign(unmapped.begin(), unmapped.end());
+  report.fixture_targets.assign(fixtures.begin(), fixtures.end());
+}
+
+// What the model-based baselines know: the detector's rates for the classes, and the
+// correlations with the room type's correlated classes, measured in this floorplan ("correct")
+// or pooled over floorplans 1-20 of its room type, leaving this one out ("est").
+std::vector<TargetBelief::Correlated> correlated_classes(const Bench& b, const SearchWorld& w, const Episode& e, bool estimated) {
+  std::vector<TargetBelief::Correlated> out;
+  const auto rc = b.classes.find(w.room_type());
+  if (rc == b.classes.end()) return out;
+  std::vector<const ThorScene*> scenes;
+  if (estimated) {
+    for (const auto& s : b.cx.training)
+      if (room_type_of(s.name) == w.room_type() && s.name != e.scene) scenes.push_back(&s);
+  } else {
+    scenes.push_back(&w.scene());
+  }
+  for (const auto& cls : rc->second.corr) {
+    if (cls == e.target) continue;
+    ClassDetection d = b.params.get(w.room_type(), cls);
+    if (b.options.ideal_detection) d.true_positive = 0.99, d.false_positive = 0.001;
+    if (const auto mu = mean_instance_distance(scenes, e.target, cls)) out.push_back({Correlation{cls, *mu}, d});
+  }
   return out;
+}
+
+std::unique_ptr<SearchAgent> method_agent(const Bench& b, const Episode& e, const std::string& method) {
+  const SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
+  if (is_area_method(method)) {
+    return make_area_agent(method, b.cx.inputs(w, e.target, e.seed, &b.in_domain[static_cast<size_t>(e.world)]));
+  }
+  if (method == "random") return std::make_unique<RandomAgent>(w, e.target, e.seed);
+  ClassDetection td = b.params.get(w.room_type(), e.target);
+  if (b.options.ideal_detection) td.true_positive = 0.99, td.false_positive = 0.001;
+  if (method == "greedy") return std::make_unique<GreedyNbvAgent>(w, e.target, td, correlated_classes(b, w, e, false), e.seed);
+  if (method == "target-pomdp") return std::make_unique<CosPomdpAgent>(w, e.target, td, std::vector<TargetBelief::Correlated>{}, e.seed);
+  return std::make_unique<CosPomdpAgent>(w, e.target, td, correlated_classes(b, w, e, method == "cos-pomdp-est"), e.seed);
+}
+
+// The method's agent, in the benchmark's guard if it has one.
+std::unique_ptr<SearchAgent> make_agent(const Bench& b, const Episode& e, const std::string& method) {
+  auto agent = method_agent(b, e, method);
+  if (b.options.confirmations == 0) return agent;
+  return std::make_unique<ConfirmationGuard>(*b.worlds[static_cast<size_t>(e.world)], std::move(agent), e.target, b.options.confirmations);
+}
+
+EpisodeRecord run_job(const Bench& b, const Episode& e, const std::string& method) {
+  const SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
+  EpisodeRecord rec{e, method, {}, 0, false};
+  const auto known = known_objects(w.scene(), e.target, b.cx.categories);
+  rec.known_objects = static_cast<int>(known.size());
+  for (int o : known) rec.target_known = rec.target_known || reveals_target(w.scene().objects[static_cast<size_t>(o)], e.target, b.cx.categories);
+  auto agent = make_agent(b, e, method);
+  rec.result = run_episode(w, e, *agent, *b.detectors[static_cast<size_t>(e.world)], b.options.max_steps);
+  return rec;
+}
+
+// Every (episode, method) job, on a small thread pool; results land in job order.
+void run_jobs(const Bench& b, SearchBenchmarkReport& report) {
+  const auto& methods = b.options.methods;
+  const size_t jobs = b.episodes.size() * methods.size();
+  report.records.resize(jobs);
+  std::atomic<size_t> next{0}, finished{0};
+  std::mutex error_mutex;
+  std::string first_error;
+  auto worker = [&] {
+    for (size_t j; (j = next.fetch_add(1)) < jobs;) {
+      const Episode& e = b.episodes[j / methods.size()];
+      const std::string& method = methods[j % methods.size()];
+      try {
+        report.records[j] = run_job(b, e, method);
+      } catch (const std::exception& ex) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (first_error.empty()) first_error = e.scene + " " + e.target + " (" + method + "): " + ex.what();
+      }
+      ++finished;
+    }
+  };
+  const unsigned threads = b.options.threads > 0 ? static_cast<unsigned>(b.options.threads) : std::max(1u, std::thread::hardware_concurrency());
+  ProgressBar bar("episodes", jobs, ProgressBar::Unit::kItems, "episodes");
+  if (!b.options.progress) bar.set_enabled(false);
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  while (finished.load() < jobs) {
+    bar.update(finished.load());
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  for (auto& t : pool) t.join();
+  bar.update(finished.load());
+  bar.finish();
+  if (!first_error.empty()) throw Error("eval search: " + first_error);
+}
+
+// Mean and the half-width of its 95% interval (normal approximation, as COS-POMDP reports them).
+std::pair<double, double> mean_ci95(const std::vector<double>& xs) {
+  if (xs.empty()) return {0, 0};
+  const double n = static_cast<double>(xs.size());
+  double sum = 0, sum2 = 0;
+  for (double x : xs) sum += x, sum2 += x * x;
+  const double mean = sum / n;
+  const double var = n > 1 ? std::max(0.0, (sum2 - n * mean * mean) / (n - 1)) : 0.0;
+  return {mean, 1.96 * std::sqrt(var / n)};
 }
 
 MethodScore score_of(const std::vector<const EpisodeResult*>& rs) {
   MethodScore s;
   s.episodes = static_cast<int>(rs.size());
   if (rs.empty()) return s;
-  double sr = 0, spl = 0, spl2 = 0;
-  for (const auto* r : rs) sr += r->success, spl += r->spl, spl2 += r->spl * r->spl;
+  std::vector<double> spl, steps;
+  for (const auto* r : rs) {
+    spl.push_back(r->spl);
+    if (r->success) ++s.successes, steps.push_back(r->steps);
+  }
   const double n = static_cast<double>(rs.size());
-  s.success_rate = sr / n;
-  s.spl = spl / n;
-  // 95% intervals of the means (normal approximation, as COS-POMDP reports them).
+  s.success_rate = s.successes / n;
   s.success_rate_ci95 = 1.96 * std::sqrt(s.success_rate * (1 - s.success_rate) / n);
-  const double var = n > 1 ? std::max(0.0, (spl2 - n * s.spl * s.spl) / (n - 1)) : 0.0;
-  s.spl_ci95 = 1.96 * std::sqrt(var / n);
+  std::tie(s.spl, s.spl_ci95) = mean_ci95(spl);
+  std::tie(s.mean_steps_success, s.mean_steps_success_ci95) = mean_ci95(steps);
   return s;
+}
+
+void score(SearchBenchmarkReport& report) {
+  for (const auto& method : report.options.methods)
+    for (const auto& room : room_types()) {
+      std::vector<const EpisodeResult*> rs;
+      for (const auto& r : report.records)
+        if (r.method == method && r.episode.room_type == room) rs.push_back(&r.result);
+      report.scores[method][room] = score_of(rs);
+    }
+}
+
+void draw_pictures(const Bench& b, const SearchBenchmarkReport& report) {
+  fs::create_directories(b.options.png_dir);
+  std::set<std::pair<std::string, std::string>> drawn;
+  for (const auto& r : report.records) {
+    if (!drawn.insert({r.method, r.episode.room_type}).second) continue;
+    const SearchWorld& w = *b.worlds[static_cast<size_t>(r.episode.world)];
+    // Re-run the episode to recover the area agent's ranking and visits (episodes are deterministic).
+    auto agent = make_agent(b, r.episode, r.method);
+    const AreaSearchAgent* area = nullptr;
+    if (is_area_method(r.method)) {
+      run_episode(w, r.episode, *agent, *b.detectors[static_cast<size_t>(r.episode.world)], b.options.max_steps);
+      auto* guard = dynamic_cast<ConfirmationGuard*>(agent.get());
+      area = dynamic_cast<const AreaSearchAgent*>(guard ? &guard->inner() : agent.get());
+    }
+    const auto known = known_objects(w.scene(), r.episode.target, b.cx.categories);
+    const auto pic = episode_picture(w, r.episode, r.method, r.result, known, area);
+    runtime::write_search_png(fs::path(b.options.png_dir) / (r.episode.room_type + "_" + r.method + ".png"), w.grid(), pic);
+  }
 }
 
 }  // namespace
 
 runtime::SearchPicture episode_picture(const SearchWorld& w, const Episode& e, const std::string& method, const EpisodeResult& r,
-                                       const GnnAgent* agent) {
+                                       const std::vector<int>& known, const AreaSearchAgent* agent) {
   runtime::SearchPicture pic;
   pic.path = r.path;
   std::map<int, size_t> at;  // THOR object -> picture object
-  for (size_t i = 0; i < w.scene().objects.size(); ++i) {
-    const auto& o = w.scene().objects[i];
-    if (!o.stationary() || o.type == "Floor") continue;
-    at[static_cast<int>(i)] = pic.objects.size();
-    pic.objects.push_back({w.cell_of(static_cast<int>(i)), o.type, -1, 0, 0});
+  for (int i : known) {
+    at[i] = pic.objects.size();
+    pic.objects.push_back({w.cell_of(i), w.scene().objects[static_cast<size_t>(i)].type, -1, 0, 0});
   }
   if (agent) {
     int rank = 0;
@@ -124,168 +341,19 @@ runtime::SearchPicture episode_picture(const SearchWorld& w, const Episode& e, c
 
 SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, const std::string& data_dir, const SearchBenchmarkOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
+  validate(options);
+  Bench b{model, fs::path(data_dir), options, {}, {}, {}, {}, {}, {}, {}};
+  b.params = DetectorParams::load(b.data / "cos_pomdp" / "detector_params.csv");
+  b.classes = load_object_classes(b.data / "cos_pomdp" / "object_classes.json");
   SearchBenchmarkReport report;
   report.options = options;
-  for (const auto& m : options.methods)
-    if (std::find(search_methods().begin(), search_methods().end(), m) == search_methods().end())
-      throw Error("eval search: unknown method \"" + m + "\"");
-  if (options.starts < 1 || options.max_steps < 1) throw Error("eval search: --starts and --max-steps must be at least 1");
-  const fs::path data(data_dir);
-  const DetectorParams params = DetectorParams::load(data / "cos_pomdp" / "detector_params.csv");
-  const auto classes = load_object_classes(data / "cos_pomdp" / "object_classes.json");
-
-  // The worlds, and the model category of every type (mapped once, before any thread starts).
-  runtime::LabelMapperOptions lo;
-  lo.ai2thor_aliases = true;
-  const runtime::LabelMapper mapper(model, nullptr, lo);
-  CategoryOf categories;
-  std::vector<std::unique_ptr<SearchWorld>> worlds;
-  std::vector<std::unique_ptr<DetectorSimulator>> detectors;
-  std::vector<Episode> episodes;
-  // Floorplans 1-20 of each room type, for the estimated correlations (cos-pomdp-est).
-  std::map<std::string, std::vector<std::pair<std::string, ThorScene>>> training_scenes;
-  for (int base : {0, 200, 300, 400})
-    for (int n = 1; n <= 20; ++n) {
-      const std::string name = "FloorPlan" + std::to_string(base + n);
-      training_scenes[room_type_of(name)].emplace_back(name, load_thor_scene(data / "scenes" / (name + ".json")));
-    }
-  for (int n : floorplans_of(options.set)) {
-    const std::string name = "FloorPlan" + std::to_string(n);
-    const ThorScene scene = load_thor_scene(data / "scenes" / (name + ".json"));
-    const auto grid = runtime::load_thor_reachable(data / "reachable" / (name + ".json"));
-    worlds.push_back(std::make_unique<SearchWorld>(scene, grid));
-    const SearchWorld& w = *worlds.back();
-    for (const auto& o : w.scene().objects)
-      if (!categories.count(o.type)) categories[o.type] = mapper.map(o.type).category;
-    const auto rc = classes.find(w.room_type());
-    std::vector<std::string> fp_classes;
-    std::vector<std::string> targets;
-    if (rc != classes.end()) {
-      fp_classes = rc->second.target;
-      fp_classes.insert(fp_classes.end(), rc->second.corr.begin(), rc->second.corr.end());
-    }
-    if (options.set == "cos21-30") {
-      if (rc != classes.end()) targets = rc->second.target;
-    } else {
-      std::set<std::string> t;
-      for (const auto& o : w.scene().objects)
-        if (o.pickupable) t.insert(o.type);
-      targets.assign(t.begin(), t.end());
-    }
-    detectors.push_back(std::make_unique<DetectorSimulator>(w, params, options.ideal_detection, fp_classes));
-    for (const auto& target : targets) {
-      const auto instances = w.objects_of_type(target);
-      if (instances.empty()) continue;
-      ++report.pairs;
-      if (std::all_of(instances.begin(), instances.end(), [&](int o) { return w.hidden(o); })) {
-        ++report.skipped_hidden;
-        continue;
-      }
-      if (categories[target] < 0) {
-        ++report.skipped_unmapped;
-        continue;
-      }
-      int made = 0;
-      for (int k = 0; k < options.starts; ++k)
-        if (auto e = draw_episode(w, static_cast<int>(worlds.size()) - 1, target, options.seed ^ fnv1a64(name + "/" + target + "/" + std::to_string(k)))) {
-          episodes.push_back(*e);
-          ++made;
-        }
-      if (made == 0) ++report.skipped_unreachable;
-    }
-  }
-
-  // Every (episode, method) job, run on a small thread pool; results land in job order.
-  const size_t jobs = episodes.size() * options.methods.size();
-  report.records.resize(jobs);
-  std::atomic<size_t> next{0}, finished{0};
-  std::mutex error_mutex;
-  std::string first_error;
-  auto worker = [&] {
-    for (size_t j; (j = next.fetch_add(1)) < jobs;) {
-      const Episode& e = episodes[j / options.methods.size()];
-      const std::string& method = options.methods[j % options.methods.size()];
-      const SearchWorld& w = *worlds[static_cast<size_t>(e.world)];
-      try {
-        std::unique_ptr<SearchAgent> agent;
-        // What the model-based baselines know: the detector's rates for the classes, and the
-        // correlations with the room type's correlated classes, measured in this floorplan
-        // ("correct") or pooled over floorplans 1-20 of its room type, leaving this one out
-        // ("est").
-        auto detection = [&](const std::string& cls) {
-          ClassDetection d = params.get(w.room_type(), cls);
-          if (options.ideal_detection) d.true_positive = 0.99, d.false_positive = 0.001;
-          return d;
-        };
-        auto correlated = [&](bool estimated) {
-          std::vector<TargetBelief::Correlated> out;
-          const auto rc = classes.find(w.room_type());
-          if (rc == classes.end()) return out;
-          std::vector<const ThorScene*> scenes;
-          if (estimated) {
-            for (const auto& [name, sc] : training_scenes.at(w.room_type()))
-              if (name != e.scene) scenes.push_back(&sc);
-          } else {
-            scenes.push_back(&w.scene());
-          }
-          for (const auto& cls : rc->second.corr) {
-            if (cls == e.target) continue;
-            if (const auto mu = mean_instance_distance(scenes, e.target, cls)) out.push_back({Correlation{cls, *mu}, detection(cls)});
-          }
-          return out;
-        };
-        if (method == "gnn") agent = std::make_unique<GnnAgent>(w, model, categories, e.target, e.seed);
-        else if (method == "random") agent = std::make_unique<RandomAgent>(w, e.target, e.seed);
-        else if (method == "greedy") agent = std::make_unique<GreedyNbvAgent>(w, e.target, detection(e.target), correlated(false), e.seed);
-        else if (method == "target-pomdp") agent = std::make_unique<CosPomdpAgent>(w, e.target, detection(e.target), std::vector<TargetBelief::Correlated>{}, e.seed);
-        else if (method == "cos-pomdp") agent = std::make_unique<CosPomdpAgent>(w, e.target, detection(e.target), correlated(false), e.seed);
-        else agent = std::make_unique<CosPomdpAgent>(w, e.target, detection(e.target), correlated(true), e.seed);
-        report.records[j] = {e, method, run_episode(w, e, *agent, *detectors[static_cast<size_t>(e.world)], options.max_steps)};
-      } catch (const std::exception& ex) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (first_error.empty()) first_error = e.scene + " " + e.target + " (" + method + "): " + ex.what();
-      }
-      ++finished;
-    }
-  };
-  const unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : std::max(1u, std::thread::hardware_concurrency());
-  ProgressBar bar("episodes", jobs, ProgressBar::Unit::kItems, "episodes");
-  if (!options.progress) bar.set_enabled(false);
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-  while (finished.load() < jobs && first_error.empty()) {
-    bar.update(finished.load());
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  for (auto& t : pool) t.join();
-  bar.update(finished.load());
-  bar.finish();
-  if (!first_error.empty()) throw Error("eval search: " + first_error);
-
-  for (const auto& method : options.methods)
-    for (const auto& room : room_types()) {
-      std::vector<const EpisodeResult*> rs;
-      for (const auto& r : report.records)
-        if (r.method == method && r.episode.room_type == room) rs.push_back(&r.result);
-      report.scores[method][room] = score_of(rs);
-    }
-
-  if (!options.png_dir.empty()) {
-    fs::create_directories(options.png_dir);
-    std::set<std::pair<std::string, std::string>> drawn;
-    for (const auto& r : report.records) {
-      if (!drawn.insert({r.method, r.episode.room_type}).second) continue;
-      const SearchWorld& w = *worlds[static_cast<size_t>(r.episode.world)];
-      std::optional<GnnAgent> agent;
-      if (r.method == "gnn") {
-        // Re-run the episode to recover the agent's ranking and visits (episodes are deterministic).
-        agent.emplace(w, model, categories, r.episode.target, r.episode.seed);
-        run_episode(w, r.episode, *agent, *detectors[static_cast<size_t>(r.episode.world)], options.max_steps);
-      }
-      const auto pic = episode_picture(w, r.episode, r.method, r.result, agent ? &*agent : nullptr);
-      runtime::write_search_png(fs::path(options.png_dir) / (r.episode.room_type + "_" + r.method + ".png"), w.grid(), pic);
-    }
-  }
+  load_worlds(b);
+  for (const auto& [type, category] : b.cx.categories)
+    report.mapping[type] = category < 0 ? "" : model.vocabulary()[static_cast<size_t>(category)];
+  draw_episodes(b, report);
+  run_jobs(b, report);
+  score(report);
+  if (!options.png_dir.empty()) draw_pictures(b, report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }
@@ -294,7 +362,10 @@ std::string search_benchmark_json(const SearchBenchmarkReport& r) {
   JsonWriter j;
   j.begin_object();
   j.key("settings").begin_object().field("set", r.options.set).field("starts", r.options.starts).field("max_steps", r.options.max_steps);
-  j.field("ideal_detection", r.options.ideal_detection).field("success_distance_m", 1.0).field("fov_deg", 90.0);
+  j.field("ideal_detection", r.options.ideal_detection).field("confirmations", r.options.confirmations);
+  j.field("success_distance_m", 1.0).field("fov_deg", 90.0);
+  j.field("success_rule", "Done while a target instance is within 1.0 m, in the 90-degree field of view and in line of sight (ground truth)");
+  j.field("known_map", "fixed furniture and fixtures only: neither pickupable nor moveable, never of the target's type or category");
   j.key("methods").begin_array();
   for (const auto& m : r.options.methods) j.value(m);
   j.end_array().end_object();
@@ -304,47 +375,59 @@ std::string search_benchmark_json(const SearchBenchmarkReport& r) {
     j.key(method).begin_object();
     for (const auto& [room, s] : rooms)
       j.key(room).begin_object().field("success_rate", s.success_rate).field("success_rate_ci95", s.success_rate_ci95).field("spl", s.spl)
-          .field("spl_ci95", s.spl_ci95).field("episodes", s.episodes).end_object();
+          .field("spl_ci95", s.spl_ci95).field("mean_steps_success", s.mean_steps_success)
+          .field("mean_steps_success_ci95", s.mean_steps_success_ci95).field("successes", s.successes).field("episodes", s.episodes).end_object();
     j.end_object();
   }
   j.end_object();
   j.field("pairs", r.pairs).field("skipped_hidden", r.skipped_hidden).field("skipped_unreachable", r.skipped_unreachable);
-  j.field("skipped_unmapped", r.skipped_unmapped).field("seconds", r.seconds);
+  j.field("skipped_unmapped", r.skipped_unmapped);
+  j.key("unmapped_targets").begin_array();
+  for (const auto& t : r.unmapped_targets) j.value(t);
+  j.end_array().key("fixture_targets").begin_array();
+  for (const auto& t : r.fixture_targets) j.value(t);
+  j.end_array().field("seconds", r.seconds);
+  j.key("mapping").begin_object();
+  for (const auto& [type, category] : r.mapping) {
+    j.key(type);
+    if (category.empty()) j.null();
+    else j.value(category);
+  }
+  j.end_object();
   j.key("episodes").begin_array();
   for (const auto& e : r.records) {
     j.begin_object().field("scene", e.episode.scene).field("target", e.episode.target).field("method", e.method);
     j.key("start").begin_array().value(e.episode.start.cell.col).value(e.episode.start.cell.row).value(e.episode.start.heading).end_array();
     j.field("seed", e.episode.seed).field("shortest_m", e.episode.shortest_m).field("success", e.result.success).field("done", e.result.done);
-    j.field("steps", e.result.steps).field("path_m", e.result.path_m).field("spl", e.result.spl).end_object();
+    j.field("steps", e.result.steps).field("path_m", e.result.path_m).field("spl", e.result.spl);
+    j.field("known_objects", e.known_objects).field("target_known", e.target_known).end_object();
   }
   j.end_array().end_object();
   return j.str() + "\n";
 }
 
-std::string search_benchmark_markdown(const SearchBenchmarkReport& r) {
-  std::string out = "# Object search: success rate and SPL per room type (%, with 95% intervals)\n\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "Set %s, %d start poses per (floorplan, target), %d actions at most, %s detection, seed %llu.\n\n",
+namespace {
+
+std::string markdown_header(const SearchBenchmarkReport& r) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "Set %s, %d start poses per (floorplan, target), %d actions at most, %s detection, %s, seed %llu. "
+                "One success rule for every method: Done with a target instance within 1.0 m, in view and in line of sight.\n\n",
                 r.options.set.c_str(), r.options.starts, r.options.max_steps, r.options.ideal_detection ? "ideal" : "noisy (COS-POMDP's detector rates)",
+                r.options.confirmations == 0 ? "no confirmation guard" : ("a " + std::to_string(r.options.confirmations) + "-sighting guard on every method").c_str(),
                 static_cast<unsigned long long>(r.options.seed));
+  std::string out = "# Object search: SPL, success rate and steps on success per room type (%, with 95% intervals)\n\n";
   out += line;
   out += "| method |";
-  const char* names[] = {"Kitchen", "Living room", "Bedroom", "Bathroom"};
-  for (const char* n : names) out += std::string(" ") + n + " SPL | " + n + " SR |";
+  for (const char* n : {"Kitchen", "Living room", "Bedroom", "Bathroom"}) out += std::string(" ") + n + " SPL | SR | steps |";
   out += "\n| --- |";
-  for (int i = 0; i < 8; ++i) out += " --- |";
-  out += "\n";
-  for (const auto& method : r.options.methods) {
-    out += "| " + method + " |";
-    for (const auto& room : {"kitchen", "living_room", "bedroom", "bathroom"}) {
-      const auto it = r.scores.at(method).find(room);
-      const MethodScore s = it == r.scores.at(method).end() ? MethodScore{} : it->second;
-      std::snprintf(line, sizeof line, " %.2f ± %.2f | %.2f ± %.2f |", 100 * s.spl, 100 * s.spl_ci95, 100 * s.success_rate, 100 * s.success_rate_ci95);
-      out += line;
-    }
-    out += "\n";
-  }
-  out += "\nEpisodes per room type:";
+  for (int i = 0; i < 12; ++i) out += " --- |";
+  return out + "\n";
+}
+
+std::string markdown_footer(const SearchBenchmarkReport& r) {
+  char line[512];
+  std::string out = "\nEpisodes per room type:";
   for (const auto& room : room_types()) {
     const auto& m = r.scores.begin()->second;
     const auto it = m.find(room);
@@ -354,7 +437,36 @@ std::string search_benchmark_markdown(const SearchBenchmarkReport& r) {
   std::snprintf(line, sizeof line, " (floorplan, target) pairs %d, skipped: %d target inside closed containers only, %d unreachable, %d not in the model. %.1f s.\n",
                 r.pairs, r.skipped_hidden, r.skipped_unreachable, r.skipped_unmapped, r.seconds);
   out += line;
+  if (!r.unmapped_targets.empty()) {
+    out += "Targets that do not map onto the model (skipped for every method):";
+    for (const auto& t : r.unmapped_targets) out += " " + t + ";";
+    out += "\n";
+  }
+  if (!r.fixture_targets.empty()) {
+    out += "Targets that are fixtures themselves, searched with their own instances unknown:";
+    for (const auto& t : r.fixture_targets) out += " " + t;
+    out += ".\n";
+  }
   return out;
+}
+
+}  // namespace
+
+std::string search_benchmark_markdown(const SearchBenchmarkReport& r) {
+  std::string out = markdown_header(r);
+  char cell[160];
+  for (const auto& method : r.options.methods) {
+    out += "| " + method + " |";
+    for (const auto& room : {"kitchen", "living_room", "bedroom", "bathroom"}) {
+      const auto it = r.scores.at(method).find(room);
+      const MethodScore s = it == r.scores.at(method).end() ? MethodScore{} : it->second;
+      std::snprintf(cell, sizeof cell, " %.1f ± %.1f | %.1f ± %.1f | %.1f |", 100 * s.spl, 100 * s.spl_ci95, 100 * s.success_rate,
+                    100 * s.success_rate_ci95, s.mean_steps_success);
+      out += cell;
+    }
+    out += "\n";
+  }
+  return out + markdown_footer(r);
 }
 
 }  // namespace gnnav::eval

@@ -87,10 +87,7 @@ EpisodeResult run_episode(const SearchWorld& world, const Episode& e, SearchAgen
     ++r.steps;
     if (!action) {
       r.done = true;
-      for (const auto& d : obs.detections)
-        if (d.object >= 0 && world.scene().objects[static_cast<size_t>(d.object)].type == e.target &&
-            world.distance(pose, d.xz) <= world.options().success_distance_m)
-          r.success = true;
+      r.success = world.success_at(pose, e.target);
       break;
     }
     const runtime::Pose next = world.step(pose, *action);

@@ -124,6 +124,12 @@ std::vector<int> SearchWorld::objects_of_type(const std::string& type) const {
   return out;
 }
 
+bool SearchWorld::success_at(const runtime::Pose& pose, const std::string& type) const {
+  for (int o : objects_of_type(type))
+    if (!hidden(o) && in_view(pose, xz(o), options_.success_distance_m)) return true;
+  return false;
+}
+
 std::optional<double> SearchWorld::shortest_path_m(runtime::Cell start, const std::vector<int>& objects) const {
   if (!grid_.free(start)) return std::nullopt;
   const int w = grid_.width(), h = grid_.height();

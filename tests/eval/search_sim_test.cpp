@@ -6,12 +6,16 @@
 #include <deque>
 
 #include "gnnav/common/error.h"
+#include "gnnav/common/hash.h"
 #include "gnnav/eval/detector_params.h"
+#include "gnnav/eval/floorplans.h"
+#include "gnnav/eval/known_map.h"
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/search_episode.h"
 #include "gnnav/eval/search_world.h"
 #include "gnnav/eval/thor_links.h"
 #include "test_data.h"
+#include "toy_world.h"
 
 #include <simdjson.h>
 #include <map>
@@ -24,27 +28,9 @@ using runtime::Action;
 using runtime::Cell;
 using runtime::Pose;
 
-// A 0.25 m lattice of reachable points: columns 0..w-1 at x = 0.25 c, rows 0..h-1 at z = 0.25 r.
-runtime::OccupancyGrid room(int w, int h) {
-  std::vector<std::array<double, 2>> xz;
-  for (int r = 0; r < h; ++r)
-    for (int c = 0; c < w; ++c) xz.push_back({0.25 * c, 0.25 * r});
-  return runtime::from_reachable_positions(xz, 0.25, 2);
-}
-
-ThorObject object(const std::string& id, const std::string& type, double x, double z, double height, double size = 0.2) {
-  ThorObject o;
-  o.id = id;
-  o.type = type;
-  o.position = {static_cast<float>(x), static_cast<float>(height / 2), static_cast<float>(z)};
-  o.box_center = o.position;
-  o.box_size = {static_cast<float>(size), static_cast<float>(height), static_cast<float>(size)};
-  o.pickupable = height < 0.3;
-  return o;
-}
-
-// Grid cell of world (x, z) in the test room (the grid has a 2-cell margin).
-Cell at(const SearchWorld& w, double x, double z) { return w.grid().world_to_cell(x, z); }
+using toy::at;
+using toy::object;
+using toy::room;
 
 TEST(SearchWorld, MovesAlongTheHeadingAndStopsAtObstacles) {
   ThorScene s;
@@ -206,21 +192,86 @@ TEST(SearchEpisode, SuccessNeedsDoneInReachWhileSeenAndSplComparesWithTheShortes
   }
 }
 
-TEST(DoneRule, NeedsTwoSightingsInARowAtOnePlace) {
+// The success rule is ground truth: a detector that never fires does not stop a Done in reach
+// from succeeding, and a target in a closed container is never a success.
+TEST(SearchEpisode, SuccessIsGroundTruthNotTheDetectorsDraw) {
   ThorScene s;
   s.name = "FloorPlan1";
-  s.objects = {object("Apple|1", "Apple", 0.5, 0.0, 0.1)};
-  const SearchWorld w(s, room(5, 1));
-  DoneRule rule;
-  Observation o;
-  o.pose = {at(w, 0, 0), 0};
-  EXPECT_FALSE(rule.check(w, o, "Apple").has_value());  // nothing seen
-  o.detections = {{"Apple", {0.5, 0.0}, 0.05, 0}};
-  EXPECT_EQ(rule.check(w, o, "Apple"), std::optional<bool>(false));  // first sighting: look again
-  o.detections = {{"Apple", {0.55, 0.0}, 0.05, 0}};
-  EXPECT_EQ(rule.check(w, o, "Apple"), std::optional<bool>(true));  // confirmed
-  o.detections = {{"Apple", {0.5, 0.6}, 0.05, -1}};
-  EXPECT_EQ(rule.check(w, o, "Apple"), std::optional<bool>(false));  // elsewhere: not confirmed
+  auto box = object("Cabinet|1", "Cabinet", 1.0, 0.5, 0.25, 0.1);
+  box.pickupable = false;
+  box.openable = true;
+  auto hidden = object("Apple|2", "Apple", 1.0, 0.5, 0.05);
+  hidden.parents = {"Cabinet|1"};
+  s.objects = {object("Apple|1", "Apple", 1.0, 0.0, 0.1), hidden, box};
+  const SearchWorld w(s, room(9, 3));
+  const auto blind = DetectorParams::parse("scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,0,1,0.0,0,0,1,0.0,2.0\n", "t.csv");
+  const DetectorSimulator never(w, blind, false);
+  Episode e;
+  e.scene = "FloorPlan1";
+  e.target = "Apple";
+  e.start = {at(w, 0.25, 0), 0};
+  e.shortest_m = 0;
+  Scripted facing({});
+  const auto r = run_episode(w, e, facing, never, 100);
+  EXPECT_TRUE(r.success);  // 0.75 m ahead, in view, never detected
+  EXPECT_TRUE(w.success_at({at(w, 0.25, 0), 0}, "Apple"));
+  EXPECT_FALSE(w.success_at({at(w, 0.25, 0), 4}, "Apple"));   // facing away
+  EXPECT_FALSE(w.success_at({at(w, 0.75, 0.5), 0}, "Apple"));  // next to the closed cabinet's apple, the other out of view
+}
+
+// What the robot knows: fixed furniture and fixtures only, never the target's type or category.
+TEST(KnownMap, HoldsFixedObjectsOnlyAndNeverTheTarget) {
+  ThorScene s;
+  s.name = "FloorPlan401";
+  auto fixed = [](const std::string& id, const std::string& type) {
+    ThorObject o = object(id, type, 0.5, 0.5, 0.9);
+    o.pickupable = false;
+    return o;
+  };
+  ThorObject bowl = fixed("Bowl|1", "Bowl");
+  bowl.moveable = true;  // a movable receptacle
+  bowl.receptacle = true;
+  ThorObject chair = fixed("Chair|1", "Chair");
+  chair.moveable = true;
+  s.objects = {bowl, chair, fixed("CounterTop|1", "CounterTop"), fixed("Faucet|1", "Faucet"), fixed("Floor|1", "Floor"),
+               object("Soap|1", "SoapBar", 0.5, 0.5, 0.05), fixed("Sink|1", "Sink"), fixed("SinkBasin|1", "SinkBasin")};
+  const CategoryOf categories = {{"CounterTop", 1}, {"Faucet", 7}, {"Sink", 7}, {"SinkBasin", 7}, {"SoapBar", 3}, {"Bowl", 4}};
+  auto types = [&](const std::string& target) {
+    std::vector<std::string> out;
+    for (int i : known_objects(s, target, categories)) out.push_back(s.objects[static_cast<size_t>(i)].type);
+    return out;
+  };
+  EXPECT_EQ(types("SoapBar"), (std::vector<std::string>{"CounterTop", "Faucet", "Sink", "SinkBasin"}));
+  // A fixture target: its own instances are unknown, and so is everything of its category.
+  EXPECT_EQ(types("Faucet"), (std::vector<std::string>{"CounterTop"}));
+  EXPECT_EQ(types("Television"), (std::vector<std::string>{"CounterTop", "Faucet", "Sink", "SinkBasin"}));  // unmapped: by type only
+  EXPECT_TRUE(reveals_target(s.objects[6], "Faucet", categories));
+  EXPECT_FALSE(reveals_target(s.objects[2], "Faucet", categories));
+}
+
+// Over every episode of the test set, with every type mapped onto a few shared categories so
+// that categories collide often: no known map holds an object of the target's type or category.
+TEST(KnownMap, NeverHoldsTheTargetInAnyEpisodeOfTheTestSet) {
+  GNNAV_REQUIRE_SHARED("thor/scenes/FloorPlan21.json");
+  const auto data = ::gnnav::testing::shared_data() / "thor";
+  int checked = 0;
+  for (int n : floorplan_range("21-30")) {
+    const ThorScene scene = load_floorplan(data, n);
+    CategoryOf categories;
+    for (const auto& o : scene.objects) categories[o.type] = static_cast<int32_t>(fnv1a64(o.type) % 7);
+    std::set<std::string> targets;
+    for (const auto& o : scene.objects) targets.insert(o.type);
+    for (const auto& t : targets) {
+      for (int i : known_objects(scene, t, categories)) {
+        const ThorObject& o = scene.objects[static_cast<size_t>(i)];
+        ASSERT_NE(o.type, t) << scene.name;
+        ASSERT_NE(categories[o.type], categories[t]) << scene.name << " " << t << " " << o.type;
+        ASSERT_FALSE(o.pickupable || o.moveable || o.type == "Floor") << scene.name << " " << o.type;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000);
 }
 
 TEST(DetectorParams, ReadsTheTableAndNamesTheLineOfABadRow) {

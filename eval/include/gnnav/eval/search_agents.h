@@ -1,87 +1,85 @@
 #pragma once
 // The object-search methods the benchmark compares, as SearchAgents (search_episode.h).
 //
-// GnnAgent (GNN-Nav): the robot knows the stationary objects (receptacles, and objects neither
-// pickupable nor moveable). The runtime's SearchSession ranks them with the trained model; the
-// agent drives (A* on the grid) to a viewpoint of the best one, within 1.0 m, facing it, with
-// line of sight; on arrival it feeds everything it detected on the way into the session, which
-// ranks again. As soon as the target class is detected it drives to a viewpoint of the
-// detection and says Done there (DoneRule). With no area left it explores at random.
+// AreaSearchAgent (GNN-Nav, and its ablations): the robot knows the fixed furniture and
+// fixtures (known_map.h). An AreaOrdering (area_ordering.h) says which one to search next; the
+// agent drives (A* on the grid) to a viewpoint of it, within 1.0 m, facing it, with line of
+// sight; on arrival it gives everything it detected on the way to the ordering, and asks for
+// the next. When it detects the target class it drives to a viewpoint of the detection and says
+// Done as soon as a detection of the target is within the success distance. A detection that is
+// not there on arrival, after a few looks, is dropped. With no area left it explores at random.
 //
-// RandomAgent: a uniformly random action each step; Done by the same rule.
+// RandomAgent: a uniformly random action each step; Done when a detection of the target is
+// within the success distance.
+//
+// ConfirmationGuard: wraps any agent. The benchmark offers it to every method or to none.
 #include <memory>
-#include <set>
-#include <tuple>
 #include <optional>
+#include <set>
 #include <string>
-#include <unordered_map>
+#include <tuple>
 #include <vector>
 
 #include "gnnav/common/random.h"
+#include "gnnav/eval/area_ordering.h"
+#include "gnnav/eval/known_map.h"
 #include "gnnav/eval/search_episode.h"
 #include "gnnav/runtime/grid_planner.h"
 #include "gnnav/runtime/search_session.h"
 
 namespace gnnav::eval {
 
-// When an agent says Done (every method uses the same rule; see search_agents.cpp): true when
-// the target is confirmed in reach, false when it is in reach but unconfirmed (look again),
-// nullopt when it is not in reach.
-class DoneRule {
- public:
-  std::optional<bool> check(const SearchWorld& world, const Observation& obs, const std::string& target);
-
- private:
-  std::vector<std::array<double, 2>> previous_;  // target detections of the previous step
-};
+// Whether a detection of `target` in the observation is within the success distance.
+bool target_detected_in_reach(const SearchWorld& world, const Observation& obs, const std::string& target);
 
 // Actions from `from` to a viewpoint of the point xz: a free cell within max_m of it, facing
 // it, with line of sight in the world (runtime::viewpoints, then A*); empty with false if none.
 bool plan_to_view(const SearchWorld& world, const runtime::Pose& from, std::array<double, 2> xz, double max_m,
                   std::vector<runtime::Action>& actions);
 
-// The model's category of each AI2-THOR type (-1: none), mapped once before episodes run in
-// parallel (the label mapper caches and is not thread-safe).
-using CategoryOf = std::unordered_map<std::string, int32_t>;
-
-class GnnAgent : public SearchAgent {
+class AreaSearchAgent : public SearchAgent {
  public:
-  GnnAgent(const SearchWorld& world, const runtime::RuntimeModel& model, const CategoryOf& categories, const std::string& target,
-           uint64_t seed);
+  // `inputs.known` are the objects the robot knows; `ordering` orders them (make_ordering).
+  AreaSearchAgent(const SearchWorld& world, const OrderingInputs& inputs, std::unique_ptr<AreaOrdering> ordering);
   std::optional<runtime::Action> act(const Observation& observation) override;
 
-  // The first ranking (for pictures): scene-graph object id -> THOR object index, probability.
+  // The first ranking (for pictures): THOR object index and score, best first.
   struct RankedArea {
-    int object = -1;  // THOR object index
+    int object = -1;
     double probability = 0;
   };
   const std::vector<RankedArea>& first_ranking() const { return first_ranking_; }
   const std::vector<int>& visited() const { return visited_; }  // THOR object indices, in order
+  const std::vector<int>& known() const { return known_; }      // THOR object indices
 
  private:
-  // Plans to a viewpoint of xz (within max_m, facing it, line of sight in the world); false if none.
   bool plan_to(const runtime::Pose& from, std::array<double, 2> xz, double max_m);
   std::optional<runtime::Action> follow();
+  void remember(const Observation& obs);
+  std::optional<runtime::Action> approach_target(const Observation& obs);
+  std::optional<runtime::Action> next_area(const Observation& obs);
+  void hand_over_detections();
 
   const SearchWorld& world_;
   const CategoryOf& categories_;
   std::string target_;
-  runtime::GridPlanner planner_;
-  std::optional<runtime::SearchSession> session_;
-  std::vector<int> thor_of_;         // scene-graph object id -> THOR object index (-1: detected later)
+  std::vector<int> known_;
+  std::unique_ptr<AreaOrdering> ordering_;
   std::vector<runtime::Action> plan_;
   size_t next_ = 0;
   bool heading_to_area_ = false;
   std::optional<std::array<double, 2>> target_xz_;
   bool approaching_ = false;
   int looks_ = 0;
-  std::vector<runtime::Detection> pending_;  // detections since the last observe()
-  std::set<std::tuple<std::string, int, int>> seen_;  // (class, cell) already given to the session
-  DoneRule done_rule_;
+  std::vector<runtime::Detection> pending_;  // detections since the last hand-over
+  std::set<std::tuple<std::string, int, int>> seen_;  // (class, cell) already handed over
   std::vector<RankedArea> first_ranking_;
   std::vector<int> visited_;
   Rng rng_;
 };
+
+// The GNN-Nav agent with the ordering `method` (area_orderings()) on the scene's known map.
+std::unique_ptr<AreaSearchAgent> make_area_agent(const std::string& method, OrderingInputs inputs);
 
 class RandomAgent : public SearchAgent {
  public:
@@ -91,8 +89,27 @@ class RandomAgent : public SearchAgent {
  private:
   const SearchWorld& world_;
   std::string target_;
-  DoneRule done_rule_;
   Rng rng_;
+};
+
+// A confirmation guard around any agent: its Done is let through only when the target was
+// detected within the success distance, at nearly one place (0.5 m), in each of the last
+// `sightings` observations the agent acted on. Otherwise the guard looks again (RotateLeft, then
+// RotateRight back to the same pose, two actions the agent does not see) and the agent acts on
+// the view it returns to. The same guard, with the same count, wraps every method or none.
+class ConfirmationGuard : public SearchAgent {
+ public:
+  ConfirmationGuard(const SearchWorld& world, std::unique_ptr<SearchAgent> inner, std::string target, int sightings);
+  std::optional<runtime::Action> act(const Observation& observation) override;
+  SearchAgent& inner() { return *inner_; }
+
+ private:
+  const SearchWorld& world_;
+  std::unique_ptr<SearchAgent> inner_;
+  std::string target_;
+  int sightings_;
+  std::vector<std::vector<std::array<double, 2>>> history_;  // target detections in reach, per observation acted on
+  int looking_ = 0;  // 1: turned away, 0: not looking again
 };
 
 }  // namespace gnnav::eval

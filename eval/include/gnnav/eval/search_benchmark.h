@@ -1,16 +1,23 @@
 #pragma once
 // `gnnav eval search`: every method on the same object-search episodes in the AI2-THOR
-// floorplans, scored by success rate and SPL per room type with 95% confidence intervals, as a
-// Markdown table laid out like the paper's Table I and as JSON.
+// floorplans, scored by one rule (search_episode.h): success rate, SPL and the steps of the
+// successful episodes per room type, with 95% confidence intervals, as a Markdown table laid out
+// like the paper's Table I and as JSON.
 //
-// Episode sets:
-//   cos21-30  floorplans 21-30 of each room type (COS-POMDP's test scenes) with the 3 target
-//             classes per room type of cos_pomdp/object_classes.json
-//   all1-30   floorplans 1-30 of each room type with every pickupable class present
-// For each (floorplan, target) `starts` start poses are drawn (a free cell and a heading,
-// seeded by the floorplan, the target and the start's number, so every method gets the same).
-// Pairs whose target instances are all inside closed containers, or out of reach, are skipped
-// and counted.
+// Episode sets (floorplans.h): cos21-30, COS-POMDP's test floorplans with the 3 target classes
+// per room type of cos_pomdp/object_classes.json; cosLO-HI the same targets on other floorplans
+// (cos1-20 to choose and tune); allLO-HI every pickupable class present. For each (floorplan,
+// target) `starts` start poses are drawn (a free cell and a heading, seeded by the floorplan,
+// the target and the start's number, so every method gets the same). Pairs whose target
+// instances are all inside closed containers, out of reach, or whose target does not map onto
+// the model are skipped for every method, and counted.
+//
+// Methods: the GNN-Nav agent with each area ordering (area_orderings(): gnn, gnn-noupdate,
+// shuffle, nearest, vg-count, oracle), random, greedy (Greedy-NBV), target-pomdp, cos-pomdp
+// (correlations measured in the floorplan itself) and cos-pomdp-est (pooled over floorplans
+// 1-20 of the room type, leaving the floorplan out). What the robot knows is known_map.h's rule
+// for every method; with `confirmations` > 0 every method is wrapped in the same
+// ConfirmationGuard.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -18,32 +25,38 @@
 
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/search_episode.h"
-#include "gnnav/runtime/search_picture.h"
 #include "gnnav/runtime/runtime_model.h"
+#include "gnnav/runtime/search_picture.h"
 
 namespace gnnav::eval {
 
 struct SearchBenchmarkOptions {
-  std::string set = "cos21-30";                  // or "all1-30"
+  std::string set = "cos21-30";
   std::vector<std::string> methods = {"gnn", "random"};
   int starts = 3;                                // start poses per (floorplan, target)
   int max_steps = 100;                           // actions per episode, Done included
   bool ideal_detection = false;
+  int confirmations = 0;                         // 0: no guard; k: ConfirmationGuard(k) on every method
   uint64_t seed = 0;
   int threads = 0;                               // 0: one per core
   bool progress = true;
   std::string png_dir;                           // if set: pictures of the first episode per room type and method
+  std::string vectors;                           // word-vector cache: GloVe mapping of types the model lacks
+  std::string counts;                            // vg-count's table; default DATA/../vg/vg_thor101_pair_counts.tsv
 };
 
 struct MethodScore {
-  int episodes = 0;
+  int episodes = 0, successes = 0;
   double success_rate = 0, success_rate_ci95 = 0, spl = 0, spl_ci95 = 0;
+  double mean_steps_success = 0, mean_steps_success_ci95 = 0;  // over the successful episodes
 };
 
 struct EpisodeRecord {
   Episode episode;
   std::string method;
   EpisodeResult result;
+  int known_objects = 0;      // the size of the known map (known_map.h)
+  bool target_known = false;  // the known map holds an object of the target's type or category
 };
 
 struct SearchBenchmarkReport {
@@ -51,19 +64,22 @@ struct SearchBenchmarkReport {
   std::map<std::string, std::map<std::string, MethodScore>> scores;  // method -> room type -> score
   std::vector<EpisodeRecord> records;
   int pairs = 0, skipped_hidden = 0, skipped_unreachable = 0, skipped_unmapped = 0;
+  std::vector<std::string> unmapped_targets;     // "FloorPlan401 Faucet", ...
+  std::vector<std::string> fixture_targets;      // target types that are fixtures themselves (their instances are unknown)
+  std::map<std::string, std::string> mapping;    // every AI2-THOR type -> its model category ("" when it does not map)
   double seconds = 0;
 };
 
-// The methods this build knows ("gnn", "random").
+// The methods this build knows.
 const std::vector<std::string>& search_methods();
 
 // `data` is ../shared/data/thor. Throws gnnav::Error for an unknown set or method, or missing files.
 SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, const std::string& data, const SearchBenchmarkOptions& options);
 
 // The picture of one episode: the grid, the known objects, the path, the target; with the
-// GNN-Nav agent that ran it, its first ranking and the areas in visiting order.
+// area agent that ran it, its first ranking and the areas in visiting order.
 runtime::SearchPicture episode_picture(const SearchWorld& world, const Episode& episode, const std::string& method,
-                                       const EpisodeResult& result, const GnnAgent* agent);
+                                       const EpisodeResult& result, const std::vector<int>& known, const AreaSearchAgent* agent);
 
 std::string search_benchmark_json(const SearchBenchmarkReport& report);
 std::string search_benchmark_markdown(const SearchBenchmarkReport& report);

@@ -3,9 +3,11 @@
 // seed. Every method runs the same episodes. Each step the agent sees what the detector reports
 // from its pose and answers with an action (MoveAhead, RotateLeft, RotateRight) or Done.
 //
-// Scoring. Success: Done while a target object is detected (a true detection in that step's
-// observation) and within the success distance (1.0 m) of the robot. The budget counts every
-// action, Done included. SPL = success * shortest / max(path, shortest), in metres moved; the
+// Scoring, one rule for every method. Success: Done while an instance of the target type is
+// within the success distance (1.0 m) of the robot, inside its 90-degree field of view and in
+// line of sight (SearchWorld::success_at: ground truth, as COS-POMDP's published success(), not
+// the detector's draw for that step). Each method decides when to say Done by its own policy.
+// The budget counts every action, Done included. SPL = success * shortest / max(path, shortest), in metres moved; the
 // shortest path runs from the start to the nearest free cell within 1.0 m of a visible target
 // instance with line of sight to it (SearchWorld::shortest_path_m).
 #include <cstdint>

@@ -64,6 +64,10 @@ class SearchWorld {
 
   // The objects of a type, in scene order.
   std::vector<int> objects_of_type(const std::string& type) const;
+  // The success rule every method is scored by (COS-POMDP's published success()): an instance
+  // of `type` that is not hidden is within the success distance, inside the field of view and
+  // in line of sight (in_view). Ground truth, not the detector's draw for that step.
+  bool success_at(const runtime::Pose& pose, const std::string& type) const;
   // The shortest path (metres) from `start` to a free cell within the success distance of one of
   // `objects` with line of sight to it (the robot may then turn to face it), or nullopt if no
   // such cell is reachable. Moves as step() allows them.

@@ -1,0 +1,81 @@
+#pragma once
+// The order in which the GNN-Nav agent visits the known furniture. The agent's driving and
+// stopping are fixed (search_agents.h); only this order differs between the learned prior and
+// its ablations, so a comparison on identical episodes isolates what the prior buys.
+//
+//   gnn           the runtime's SearchSession: the model ranks the known objects for the
+//                 target, and every detection made on the way is added to the scene graph
+//                 before it ranks again (the product)
+//   gnn-noupdate  the model's first ranking, never updated by detections
+//   shuffle       a random order (seeded per episode)
+//   nearest       the unvisited object nearest the robot by driving distance, each time
+//   vg-count      by the Visual Genome relationship count between the target and the object's
+//                 type (TypeScores from the VG count graph), ties in a random order
+//   oracle        by how often the target's type sits in or on the object's type in floorplans
+//                 1-20 of the room type (TypeScores::in_domain): an in-domain reference, never a
+//                 product default; ties in a random order
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gnnav/dataset/cooccurrence_graph.h"
+#include "gnnav/eval/known_map.h"
+#include "gnnav/eval/search_world.h"
+#include "gnnav/runtime/runtime_model.h"
+#include "gnnav/runtime/search_session.h"
+
+namespace gnnav::eval {
+
+// A score per (target type, furniture type): how strongly the two go together. 0 when absent.
+class TypeScores {
+ public:
+  void add(const std::string& target, const std::string& furniture, double value) { scores_[{target, furniture}] += value; }
+  double get(const std::string& target, const std::string& furniture) const;
+  size_t size() const { return scores_.size(); }
+
+  // The VG count graph's relationship count (summed over predicates) between the categories of
+  // every pair of the given types, through the model's mapping of types onto its vocabulary
+  // and the graph's category names. Pairs the graph has no edge for score 0.
+  static TypeScores vg_counts(const dataset::CooccurrenceGraph& graph, const runtime::RuntimeModel& model,
+                              const CategoryOf& categories);
+  // Per room type, how many instances of each pickupable type have an object of each fixed
+  // type among their parentReceptacles, over the given scenes (floorplans 1-20).
+  static std::map<std::string, TypeScores> in_domain(const std::vector<ThorScene>& scenes);
+
+ private:
+  std::map<std::pair<std::string, std::string>, double> scores_;
+};
+
+class AreaOrdering {
+ public:
+  virtual ~AreaOrdering() = default;
+  // The next known object to search (an index into the known list) that was not given before,
+  // from the robot's cell; -1 when every one has been given.
+  virtual int next(runtime::Cell robot) = 0;
+  // What the robot detected since the last next(); only orderings that learn read it.
+  virtual void observe(const std::vector<runtime::Detection>&) {}
+  // The ranking behind the last next(), best first: (known index, score in [0, 1]).
+  virtual std::vector<std::pair<int, double>> ranking() const = 0;
+};
+
+// What the orderings need; each reads only its own part.
+struct OrderingInputs {
+  const SearchWorld* world = nullptr;
+  std::vector<int> known;               // known_objects(): THOR object indices
+  std::string target;
+  const CategoryOf* categories = nullptr;
+  uint64_t seed = 0;                    // shuffle and tie-breaking
+  const runtime::RuntimeModel* model = nullptr;  // gnn, gnn-noupdate
+  const TypeScores* vg_counts = nullptr;         // vg-count
+  const TypeScores* in_domain = nullptr;         // oracle: the world's room type's table
+};
+
+// The names above, in that order.
+const std::vector<std::string>& area_orderings();
+// Throws gnnav::Error for an unknown name or a missing input.
+std::unique_ptr<AreaOrdering> make_ordering(const std::string& name, const OrderingInputs& inputs);
+
+}  // namespace gnnav::eval

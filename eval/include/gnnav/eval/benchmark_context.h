@@ -1,0 +1,40 @@
+#pragma once
+// What the evaluations of search (`eval search`) and of the prior (`eval prior`) share, built
+// once before any thread starts: the model category of every AI2-THOR type (the label mapper
+// caches and is not thread-safe), the in-domain floorplans 1-20, and the VG count table.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gnnav/eval/area_ordering.h"
+#include "gnnav/eval/known_map.h"
+#include "gnnav/runtime/runtime_model.h"
+
+namespace gnnav::eval {
+
+struct BenchmarkContextOptions {
+  std::string vectors;   // word-vector cache: map types the model lacks to the nearest category by GloVe
+  std::string counts;    // the VG count table for vg-count; default DATA/../vg/vg_thor101_pair_counts.tsv
+  bool vg_counts = false;  // build vg-count's table
+};
+
+struct BenchmarkContext {
+  const runtime::RuntimeModel* model = nullptr;
+  CategoryOf categories;           // every type of the evaluated and the in-domain scenes
+  std::vector<ThorScene> training;  // floorplans 1-20 of each room type
+  std::optional<TypeScores> vg_counts;
+
+  // The oracle's table for a scene: how often each type sits on each fixed type in floorplans
+  // 1-20 of its room type, the scene itself left out (so the oracle never reads its own answer).
+  TypeScores in_domain_for(const ThorScene& scene) const;
+  // The orderings' inputs for a search for `target` in `world`; `in_domain` must outlive them.
+  OrderingInputs inputs(const SearchWorld& world, const std::string& target, uint64_t seed, const TypeScores* in_domain) const;
+};
+
+// `data` is ../shared/data/thor; `scenes` are the evaluated floorplans. Mapping: the runtime's
+// LabelMapper with the built-in AI2-THOR 5.0 aliases, and GloVe only when `vectors` is given.
+BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, const std::filesystem::path& data,
+                                        const std::vector<const ThorScene*>& scenes, const BenchmarkContextOptions& options);
+
+}  // namespace gnnav::eval

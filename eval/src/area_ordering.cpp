@@ -1,0 +1,245 @@
+#include "gnnav/eval/area_ordering.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <numeric>
+#include <optional>
+#include <set>
+
+#include "gnnav/common/error.h"
+#include "gnnav/common/random.h"
+#include "gnnav/eval/thor_links.h"
+
+namespace gnnav::eval {
+
+double TypeScores::get(const std::string& target, const std::string& furniture) const {
+  const auto it = scores_.find({target, furniture});
+  return it == scores_.end() ? 0.0 : it->second;
+}
+
+TypeScores TypeScores::vg_counts(const dataset::CooccurrenceGraph& graph, const runtime::RuntimeModel& model,
+                                 const CategoryOf& categories) {
+  // Each type's node in the count graph, by the name of its model category.
+  std::vector<std::pair<std::string, uint32_t>> nodes;
+  for (const auto& [type, category] : categories) {
+    if (category < 0 || category >= static_cast<int32_t>(model.vocabulary().size())) continue;
+    if (const auto node = graph.find_category(model.vocabulary()[static_cast<size_t>(category)])) nodes.emplace_back(type, *node);
+  }
+  TypeScores out;
+  for (const auto& [a, u] : nodes)
+    for (const auto& [b, v] : nodes)
+      if (u != v)
+        if (const auto e = graph.find_edge(std::min(u, v), std::max(u, v))) out.add(a, b, static_cast<double>(graph.edge_total(*e)));
+  return out;
+}
+
+std::map<std::string, TypeScores> TypeScores::in_domain(const std::vector<ThorScene>& scenes) {
+  std::map<std::string, TypeScores> out;
+  for (const ThorScene& scene : scenes) {
+    TypeScores& table = out[room_type_of(scene.name)];
+    for (const ThorObject& o : scene.objects) {
+      if (!o.pickupable) continue;
+      std::set<std::string> holders;  // each fixed type once per instance
+      for (const auto& pid : o.parents)
+        if (const int p = scene.find(pid); p >= 0) {
+          const ThorObject& holder = scene.objects[static_cast<size_t>(p)];
+          if (is_fixed(holder) && holder.type != "Floor") holders.insert(holder.type);
+        }
+      for (const auto& h : holders) table.add(o.type, h, 1.0);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// A permutation of 0..n-1 drawn from the seed: rank[k] is k's place in the random order.
+std::vector<int> random_ranks(size_t n, uint64_t seed) {
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  Rng rng(seed);
+  for (size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
+  std::vector<int> rank(n);
+  for (size_t i = 0; i < n; ++i) rank[static_cast<size_t>(order[i])] = static_cast<int>(i);
+  return rank;
+}
+
+// Fixed scores per known object, highest first; ties (and an all-equal table: shuffle) in a
+// random order drawn from the seed.
+class ScoreOrdering : public AreaOrdering {
+ public:
+  ScoreOrdering(std::vector<double> scores, uint64_t seed)
+      : scores_(std::move(scores)), rank_(random_ranks(scores_.size(), seed)), given_(scores_.size(), 0) {
+    order_.resize(scores_.size());
+    std::iota(order_.begin(), order_.end(), 0);
+    std::sort(order_.begin(), order_.end(), [&](int a, int b) {
+      const double sa = scores_[static_cast<size_t>(a)], sb = scores_[static_cast<size_t>(b)];
+      return sa != sb ? sa > sb : rank_[static_cast<size_t>(a)] < rank_[static_cast<size_t>(b)];
+    });
+  }
+  int next(runtime::Cell) override {
+    for (int k : order_)
+      if (!given_[static_cast<size_t>(k)]) {
+        given_[static_cast<size_t>(k)] = 1;
+        return k;
+      }
+    return -1;
+  }
+  std::vector<std::pair<int, double>> ranking() const override {
+    const double top = scores_.empty() ? 0.0 : std::max(1e-12, *std::max_element(scores_.begin(), scores_.end()));
+    std::vector<std::pair<int, double>> out;
+    for (int k : order_) out.emplace_back(k, scores_[static_cast<size_t>(k)] / top);
+    return out;
+  }
+
+ private:
+  std::vector<double> scores_;
+  std::vector<int> rank_, order_;
+  std::vector<char> given_;
+};
+
+// The unvisited object with the shortest drive (grid moves) to a cell within the success
+// distance of it with line of sight, from wherever the robot is when it asks.
+class NearestOrdering : public AreaOrdering {
+ public:
+  NearestOrdering(const SearchWorld& world, const std::vector<int>& known) : world_(world), given_(known.size(), 0) {
+    const auto& g = world.grid();
+    for (int object : known) {
+      std::vector<size_t> cells;
+      const auto p = world.xz(object);
+      const runtime::Cell oc = g.world_to_cell(p[0], p[1]);
+      for (int r = 0; r < g.height(); ++r)
+        for (int c = 0; c < g.width(); ++c) {
+          const runtime::Cell cell{c, r};
+          const auto cc = g.cell_center(cell);
+          if (g.free(cell) && std::hypot(cc[0] - p[0], cc[1] - p[1]) <= world.options().success_distance_m &&
+              world.line_of_sight(cell, oc))
+            cells.push_back(static_cast<size_t>(r) * static_cast<size_t>(g.width()) + static_cast<size_t>(c));
+        }
+      view_cells_.push_back(std::move(cells));
+    }
+  }
+  int next(runtime::Cell robot) override {
+    const std::vector<int> d = drive_steps(robot);
+    last_.clear();
+    for (size_t k = 0; k < given_.size(); ++k) {
+      if (given_[k]) continue;
+      int best = std::numeric_limits<int>::max();
+      for (size_t c : view_cells_[k])
+        if (d[c] >= 0) best = std::min(best, d[c]);
+      last_.emplace_back(static_cast<int>(k), best);
+    }
+    std::stable_sort(last_.begin(), last_.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    if (last_.empty()) return -1;
+    given_[static_cast<size_t>(last_.front().first)] = 1;
+    return last_.front().first;
+  }
+  std::vector<std::pair<int, double>> ranking() const override {
+    std::vector<std::pair<int, double>> out;
+    for (const auto& [k, steps] : last_) out.emplace_back(k, 1.0 / (1.0 + std::min(steps, 1 << 20)));
+    return out;
+  }
+
+ private:
+  std::vector<int> drive_steps(runtime::Cell from) const {
+    const auto& g = world_.grid();
+    const auto at = [&](runtime::Cell c) { return static_cast<size_t>(c.row) * static_cast<size_t>(g.width()) + static_cast<size_t>(c.col); };
+    std::vector<int> d(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()), -1);
+    if (!g.free(from)) return d;
+    std::deque<runtime::Cell> queue{from};
+    d[at(from)] = 0;
+    while (!queue.empty()) {
+      const runtime::Cell c = queue.front();
+      queue.pop_front();
+      for (int h = 0; h < runtime::kNumHeadings; ++h) {
+        const runtime::Cell n = world_.step({c, h}, runtime::Action::kMoveAhead).cell;
+        if (d[at(n)] >= 0) continue;
+        d[at(n)] = d[at(c)] + 1;
+        queue.push_back(n);
+      }
+    }
+    return d;
+  }
+
+  const SearchWorld& world_;
+  std::vector<std::vector<size_t>> view_cells_;
+  std::vector<char> given_;
+  std::vector<std::pair<int, int>> last_;  // the last ranking: (known index, drive steps)
+};
+
+// The runtime's search session over the known objects (ids 0..known-1 in the scene graph).
+class ModelOrdering : public AreaOrdering {
+ public:
+  ModelOrdering(const OrderingInputs& in, bool update) : update_(update) {
+    const auto& objects = in.world->scene().objects;
+    runtime::SceneGraph graph;
+    std::vector<int> id_of(objects.size(), -1);
+    for (int i : in.known) {
+      const ThorObject& o = objects[static_cast<size_t>(i)];
+      runtime::SceneObject so;
+      so.label = o.type;
+      const auto c = in.categories->find(o.type);
+      so.category = c == in.categories->end() ? -1 : c->second;
+      so.position = o.position;
+      so.stationary = true;
+      so.parent = o.parent >= 0 ? id_of[static_cast<size_t>(o.parent)] : -1;
+      id_of[static_cast<size_t>(i)] = graph.add(so);
+    }
+    const auto t = in.categories->find(in.target);
+    if (t == in.categories->end() || t->second < 0) throw Error("area ordering: the target " + in.target + " does not map onto the model");
+    session_.emplace(*in.model, std::move(graph), t->second, runtime::SearchOptions{1 << 30, 0});
+  }
+  int next(runtime::Cell) override {
+    const auto area = session_->next_area();
+    return area ? area->object : -1;
+  }
+  void observe(const std::vector<runtime::Detection>& detections) override {
+    if (update_ && !detections.empty()) session_->observe(detections);
+  }
+  std::vector<std::pair<int, double>> ranking() const override {
+    std::vector<std::pair<int, double>> out;
+    for (const auto& r : session_->ranking()) out.emplace_back(r.object, r.probability);
+    return out;
+  }
+
+ private:
+  bool update_;
+  std::optional<runtime::SearchSession> session_;
+};
+
+std::vector<double> type_scores(const OrderingInputs& in, const TypeScores& table) {
+  std::vector<double> s;
+  for (int i : in.known) s.push_back(table.get(in.target, in.world->scene().objects[static_cast<size_t>(i)].type));
+  return s;
+}
+
+}  // namespace
+
+const std::vector<std::string>& area_orderings() {
+  static const std::vector<std::string> names = {"gnn", "gnn-noupdate", "shuffle", "nearest", "vg-count", "oracle"};
+  return names;
+}
+
+std::unique_ptr<AreaOrdering> make_ordering(const std::string& name, const OrderingInputs& in) {
+  if (!in.world || !in.categories) throw Error("area ordering: no world or categories given");
+  const uint64_t tie_seed = in.seed ^ 0x9e3779b97f4a7c15ULL;
+  if (name == "gnn" || name == "gnn-noupdate") {
+    if (!in.model) throw Error("area ordering " + name + ": no model given");
+    return std::make_unique<ModelOrdering>(in, name == "gnn");
+  }
+  if (name == "shuffle") return std::make_unique<ScoreOrdering>(std::vector<double>(in.known.size(), 0.0), tie_seed);
+  if (name == "nearest") return std::make_unique<NearestOrdering>(*in.world, in.known);
+  if (name == "vg-count") {
+    if (!in.vg_counts) throw Error("area ordering vg-count: no VG counts given");
+    return std::make_unique<ScoreOrdering>(type_scores(in, *in.vg_counts), tie_seed);
+  }
+  if (name == "oracle") {
+    if (!in.in_domain) throw Error("area ordering oracle: no in-domain table given");
+    return std::make_unique<ScoreOrdering>(type_scores(in, *in.in_domain), tie_seed);
+  }
+  throw Error("area ordering: unknown ordering \"" + name + "\"");
+}
+
+}  // namespace gnnav::eval

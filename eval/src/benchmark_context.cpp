@@ -1,0 +1,58 @@
+#include "gnnav/eval/benchmark_context.h"
+
+#include "gnnav/dataset/graph_builder.h"
+#include "gnnav/eval/floorplans.h"
+#include "gnnav/eval/thor_links.h"
+#include "gnnav/models/word_vectors.h"
+#include "gnnav/runtime/label_mapper.h"
+
+namespace gnnav::eval {
+namespace fs = std::filesystem;
+
+TypeScores BenchmarkContext::in_domain_for(const ThorScene& scene) const {
+  const std::string room = room_type_of(scene.name);
+  std::vector<ThorScene> others;
+  for (const auto& s : training)
+    if (s.name != scene.name && room_type_of(s.name) == room) others.push_back(s);
+  return TypeScores::in_domain(others)[room];
+}
+
+OrderingInputs BenchmarkContext::inputs(const SearchWorld& world, const std::string& target, uint64_t seed, const TypeScores* in_domain) const {
+  OrderingInputs in;
+  in.world = &world;
+  in.known = known_objects(world.scene(), target, categories);
+  in.target = target;
+  in.categories = &categories;
+  in.seed = seed;
+  in.model = model;
+  in.vg_counts = vg_counts ? &*vg_counts : nullptr;
+  in.in_domain = in_domain;
+  return in;
+}
+
+BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, const fs::path& data, const std::vector<const ThorScene*>& scenes,
+                                        const BenchmarkContextOptions& options) {
+  BenchmarkContext cx;
+  cx.model = &model;
+  cx.training = load_training_floorplans(data);
+  std::optional<models::WordVectors> vectors;
+  if (!options.vectors.empty()) vectors = models::WordVectors::load(options.vectors);
+  runtime::LabelMapperOptions lo;
+  lo.ai2thor_aliases = true;
+  const runtime::LabelMapper mapper(model, vectors ? &*vectors : nullptr, lo);
+  auto map_scene = [&](const ThorScene& s) {
+    for (const auto& o : s.objects)
+      if (!cx.categories.count(o.type)) cx.categories[o.type] = mapper.map(o.type).category;
+  };
+  for (const ThorScene* s : scenes) map_scene(*s);
+  for (const auto& s : cx.training) map_scene(s);
+  if (options.vg_counts) {
+    dataset::GraphBuildOptions go;
+    go.count_files = {options.counts.empty() ? (data / ".." / "vg" / "vg_thor101_pair_counts.tsv").lexically_normal().string() : options.counts};
+    go.progress = false;
+    cx.vg_counts = TypeScores::vg_counts(dataset::build_cooccurrence_graph(go).graph, model, cx.categories);
+  }
+  return cx;
+}
+
+}  // namespace gnnav::eval
