@@ -145,7 +145,7 @@ double CosPomdpAgent::map_mass() const {
 }
 
 // POUCT over (robot place, target cell). Action codes: a place index (MoveTopo), kStay, kDone.
-int CosPomdpAgent::choose(const runtime::Pose&) {
+int CosPomdpAgent::choose(const runtime::Pose& pose) {
   const int n = static_cast<int>(places_.size());
   const int kStay = n, kDone = n + 1;
   const auto& p = belief_.probabilities();
@@ -185,16 +185,26 @@ int CosPomdpAgent::choose(const runtime::Pose&) {
     int place, reward, obs;
     bool terminal;
   };
-  auto simulate_step = [&](int place, int t, int a) -> Step {
-    if (a == kDone) return {place, reaches_[static_cast<size_t>(place)][static_cast<size_t>(t)] ? 100 : -100, 0, true};
+  // Done succeeds as the published reward model says: the target within the goal distance and
+  // in range and facing. At the root the robot's true heading decides; after a simulated
+  // action the robot is taken to face the cell (MoveTopo's arrival, Stay's turn).
+  std::vector<char> reaches_now(p.size());
+  for (size_t k = 0; k < p.size(); ++k)
+    reaches_now[k] = world_.in_view(pose, world_.grid().cell_center(belief_.support()[k]),
+                                    std::min(detection_.range_m, kDoneDistanceCells * world_.grid().resolution()));
+  auto done_ok = [&](int place, int t, int depth) {
+    return depth == 0 ? reaches_now[static_cast<size_t>(t)] != 0 : reaches_[static_cast<size_t>(place)][static_cast<size_t>(t)] != 0;
+  };
+  auto simulate_step = [&](int place, int t, int a, int depth) -> Step {
+    if (a == kDone) return {place, done_ok(place, t, depth) ? 100 : -100, 0, true};
     const int to = a == kStay ? place : a;
     const int cost = a == kStay ? 1 : std::max(place_dist_[static_cast<size_t>(place)][static_cast<size_t>(to)], 1);
     const bool seen = sees_[static_cast<size_t>(to)][static_cast<size_t>(t)] && rng_.uniform_double() < detection_.true_positive;
     return {to, -cost, seen ? 1 : 0, false};
   };
-  auto rollout_action = [&](int place, int t) {
+  auto rollout_action = [&](int place, int t, int depth) {
     std::vector<int> preferred;
-    if (reaches_[static_cast<size_t>(place)][static_cast<size_t>(t)]) preferred.push_back(kDone);
+    if (done_ok(place, t, depth)) preferred.push_back(kDone);
     const int goal = nearest_place_[static_cast<size_t>(t)];
     for (int m : places_[static_cast<size_t>(place)].neighbours)
       if (geo[static_cast<size_t>(m)][static_cast<size_t>(goal)] < geo[static_cast<size_t>(place)][static_cast<size_t>(goal)]) {
@@ -211,7 +221,7 @@ int CosPomdpAgent::choose(const runtime::Pose&) {
   auto rollout = [&](int place, int t, int depth) {
     double total = 0, discount = 1;
     for (; depth < options_.max_depth; ++depth) {
-      const Step s = simulate_step(place, t, rollout_action(place, t));
+      const Step s = simulate_step(place, t, rollout_action(place, t, depth), depth);
       total += discount * s.reward;
       if (s.terminal) break;
       discount *= options_.discount;
@@ -238,7 +248,7 @@ int CosPomdpAgent::choose(const runtime::Pose&) {
       if (score > best_score) best_score = score, best = i;
     }
     const int a = node.q[best].action;
-    const Step s = simulate_step(place, t, a);
+    const Step s = simulate_step(place, t, a, depth);
     double ret = s.reward;
     if (!s.terminal) {
       auto it = tree[static_cast<size_t>(v)].q[best].child.find(s.obs);
@@ -322,15 +332,18 @@ std::optional<runtime::Action> CosPomdpAgent::execute(int action, const runtime:
 std::optional<runtime::Action> CosPomdpAgent::act(const Observation& obs) {
   belief_.update(obs);
   if (places_.empty() || map_mass() < kMapCoverage) {
-    build_map(obs.pose);
+    build_map(obs.pose);  // resampled: the macro action in progress belongs to the old map
     goal_ = -1;
-  } else if (!(places_[0].cell == obs.pose.cell)) {
+    plan_.clear();
+  }
+  // A MoveTopo in progress goes on; the agent plans again when its macro action completes, as
+  // the published agent does (its goal handler runs the macro to its end).
+  if (goal_ >= 0 && next_ < plan_.size()) return plan_[next_++];
+  if (!(places_[0].cell == obs.pose.cell)) {
     places_[0].cell = obs.pose.cell;  // the robot's own place follows the robot
     connect();
   }
-  const int a = choose(obs.pose);
-  const auto r = execute(a, obs.pose);
-  return r;
+  return execute(choose(obs.pose), obs.pose);
 }
 
 }  // namespace gnnav::eval

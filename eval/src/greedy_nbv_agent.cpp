@@ -7,6 +7,8 @@
 #include <map>
 #include <set>
 
+#include "gnnav/common/error.h"
+
 namespace gnnav::eval {
 namespace {
 
@@ -19,12 +21,18 @@ double cells_apart(runtime::Cell a, runtime::Cell b) { return std::hypot(a.col -
 }  // namespace
 
 GreedyNbvAgent::GreedyNbvAgent(const SearchWorld& world, const std::string& target, ClassDetection td,
-                               std::vector<TargetBelief::Correlated> correlated, uint64_t seed)
+                               std::vector<TargetBelief::Correlated> correlated, uint64_t seed, std::vector<double> prior)
     : world_(world), target_(target), detection_(td), correlated_(correlated), model_(world, target, td, correlated), rng_(seed) {
   const int n = static_cast<int>(model_.support().size());
   if (n == 0) return;
+  if (!prior.empty() && prior.size() != static_cast<size_t>(n)) throw Error("Greedy-NBV: the prior must have one weight per support cell");
+  std::vector<double> cdf;
+  for (double w : prior) cdf.push_back((cdf.empty() ? 0.0 : cdf.back()) + w);
   for (int i = 0; i < kParticles; ++i) {
-    target_particles_.cell.push_back(static_cast<int>(rng_.below(static_cast<uint64_t>(n))));
+    int cell = static_cast<int>(rng_.below(static_cast<uint64_t>(n)));
+    if (!cdf.empty() && cdf.back() > 0)
+      cell = std::min(n - 1, static_cast<int>(std::upper_bound(cdf.begin(), cdf.end(), rng_.uniform_double() * cdf.back()) - cdf.begin()));
+    target_particles_.cell.push_back(cell);
     target_particles_.weight.push_back(1.0 / kParticles);
   }
   // Each correlated class: a target particle, then a cell related to it (uniform over f).
@@ -89,9 +97,16 @@ void GreedyNbvAgent::reweight(Particles& ps, const std::vector<double>& l) {
 void GreedyNbvAgent::choose_goal(const runtime::Pose& pose) {
   plan_.clear();
   next_ = 0;
+  const auto best = best_viewpoint(pose);
+  if (!best) return;
+  const auto plan = runtime::GridPlanner(world_.grid()).plan(pose, std::vector<runtime::Pose>{*best});
+  if (plan.found()) plan_ = plan.actions;
+}
+
+std::optional<runtime::Pose> GreedyNbvAgent::best_viewpoint(const runtime::Pose& pose) {
   const auto& g = world_.grid();
   const auto& support = model_.support();
-  if (support.empty()) return;
+  if (support.empty()) return std::nullopt;
   // Path lengths (cells) from the robot to every cell, for nav_dist.
   std::vector<int> dist(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()), -1);
   std::deque<runtime::Cell> q{pose.cell};
@@ -110,11 +125,12 @@ void GreedyNbvAgent::choose_goal(const runtime::Pose& pose) {
     }
   }
   double best_score = -std::numeric_limits<double>::infinity();
-  runtime::Pose best{};
-  bool any = false;
+  std::optional<runtime::Pose> best;
   std::vector<double> cdf;
   double acc = 0;
   for (double w : target_particles_.weight) cdf.push_back(acc += w);
+  std::map<int, double> mass;  // the condensed belief: weight per support cell
+  for (size_t i = 0; i < target_particles_.cell.size(); ++i) mass[target_particles_.cell[i]] += target_particles_.weight[i];
   for (int v = 0; v < kViewpoints; ++v) {
     const size_t pi = static_cast<size_t>(std::lower_bound(cdf.begin(), cdf.end(), rng_.uniform_double() * acc) - cdf.begin());
     const size_t pidx = std::min(pi, target_particles_.cell.size() - 1);
@@ -135,12 +151,11 @@ void GreedyNbvAgent::choose_goal(const runtime::Pose& pose) {
       }
       corr_term = std::max(corr_term, seen);
     }
-    const double score = target_particles_.weight[pidx] + kAlpha / (kSigma * std::atan(static_cast<double>(nav))) + kBeta * corr_term;
-    if (score > best_score) best_score = score, best = vp, any = true;  // the best, not the last
+    const double w_target = mass[target_particles_.cell[pidx]] / acc;
+    const double score = w_target + kAlpha / (kSigma * std::atan(static_cast<double>(nav))) + kBeta * corr_term;
+    if (score > best_score) best_score = score, best = vp;  // the best, not the last
   }
-  if (!any) return;
-  const auto plan = runtime::GridPlanner(g).plan(pose, std::vector<runtime::Pose>{best});
-  if (plan.found()) plan_ = plan.actions;
+  return best;
 }
 
 std::optional<runtime::Action> GreedyNbvAgent::act(const Observation& obs) {

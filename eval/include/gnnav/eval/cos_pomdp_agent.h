@@ -12,7 +12,8 @@
 //   planner        POUCT, 150 simulations, depth 20, discount 0.95, exploration constant 100,
 //                  COS-POMDP's rollout policy (prefer Done when it succeeds, the move that
 //                  brings the robot closer to the target's place, Stay when it would see the
-//                  target); replanned every primitive step
+//                  target); it plans again when the current macro action completes (a
+//                  MoveTopo's last step, or the one step of a Stay) or the map is rebuilt
 // Departures from the published code, each for want of what it needs (docs/eval.md): planning
 // simulates only the target's detection (correlated objects update the real belief, not the
 // search tree); Stay turns towards the most likely cell in range (the published 3-D local

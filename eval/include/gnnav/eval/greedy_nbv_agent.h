@@ -6,12 +6,16 @@
 // viewpoints (a target particle by weight, the reachable cell nearest it, facing it) and
 // drives to the best by
 //   score = w_target + alpha / (sigma * atan(nav_dist)) + beta * max_i(b_i(in view) Pr(s_i | s_t))
-// with alpha = 0.1, beta = 0.4, sigma = 0.5, nav_dist the path length in cells and b_i(in view)
+// with alpha = 0.1, beta = 0.4, sigma = 0.5, w_target the belief mass of the sampled particle's
+// cell (the published particles are condensed: one weight per location), nav_dist the path
+// length in cells and b_i(in view)
 // the weight of class i's particles it would see there that are correlated with the sampled
 // target cell. Done when the most likely cell holds more than 0.2 of the target's weight, is
 // within 0.8 m, and the robot faces it within 15 degrees.
 // The published code drives to the last sampled viewpoint instead of the best (the best score
 // is never updated and the goal is built from the loop variable); this is the intended version.
+// It also turns the viewpoint towards the target as seen from the robot's current cell; here the
+// viewpoint faces the target from where it stands.
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,9 +28,14 @@ namespace gnnav::eval {
 
 class GreedyNbvAgent : public SearchAgent {
  public:
+  // `prior`: the target's initial belief over TargetBelief's support cells (empty: uniform), as
+  // the published agent's optional prior.
   GreedyNbvAgent(const SearchWorld& world, const std::string& target, ClassDetection target_detection,
-                 std::vector<TargetBelief::Correlated> correlated, uint64_t seed);
+                 std::vector<TargetBelief::Correlated> correlated, uint64_t seed, std::vector<double> prior = {});
   std::optional<runtime::Action> act(const Observation& observation) override;
+  // The viewpoint it would drive to from `pose` (the best of the sampled ones), if any.
+  std::optional<runtime::Pose> best_viewpoint(const runtime::Pose& pose);
+  const TargetBelief& model() const { return model_; }
 
  private:
   struct Particles {
