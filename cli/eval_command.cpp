@@ -14,6 +14,7 @@
 #include "gnnav/dataset/graph_file.h"
 #include "gnnav/eval/linkpred_thor.h"
 #include "gnnav/eval/instruction_benchmark.h"
+#include "gnnav/eval/prior_benchmark.h"
 #include "gnnav/eval/search_benchmark.h"
 #include "gnnav/runtime/goal_parser.h"
 #include "gnnav/eval/thor_links.h"
@@ -88,6 +89,17 @@ void run_linkpred_thor(const LinkPredThorArgs& a) {
   if (!a.quiet) std::printf("%s", md.c_str());
 }
 
+// The report as JSON at `report` with the Markdown beside it (.md), or the Markdown alone at
+// `markdown`; both written atomically.
+void write_reports(const std::string& report, const std::string& markdown, const std::string& json, const std::string& md) {
+  if (!report.empty()) {
+    write_file_atomically(report, json);
+    write_file_atomically(!markdown.empty() ? markdown : fs::path(report).replace_extension(".md").string(), md);
+  } else if (!markdown.empty()) {
+    write_file_atomically(markdown, md);
+  }
+}
+
 struct SearchArgs {
   std::string model, data, report, markdown, methods = "gnn,random";
   eval::SearchBenchmarkOptions options;
@@ -114,12 +126,23 @@ void run_search_eval(SearchArgs a) {
   a.options.progress = !a.quiet;
   const auto report = eval::run_search_benchmark(model, a.data, a.options);
   const std::string md = eval::search_benchmark_markdown(report);
-  if (!a.report.empty()) {
-    write_file_atomically(a.report, eval::search_benchmark_json(report));
-    write_file_atomically(!a.markdown.empty() ? a.markdown : fs::path(a.report).replace_extension(".md").string(), md);
-  } else if (!a.markdown.empty()) {
-    write_file_atomically(a.markdown, md);
-  }
+  write_reports(a.report, a.markdown, eval::search_benchmark_json(report), md);
+  if (!a.quiet) std::printf("%s", md.c_str());
+}
+
+struct PriorArgs {
+  std::string model, data, report, markdown, orderings = "gnn,shuffle,nearest,vg-count,oracle";
+  eval::PriorBenchmarkOptions options;
+  bool quiet = false;
+};
+
+void run_prior_eval(PriorArgs a) {
+  const runtime::RuntimeModel model = runtime::RuntimeModel::load(a.model);
+  a.options.orderings = split_list(a.orderings);
+  if (a.options.orderings.empty()) throw Error("eval prior: --orderings names no ordering");
+  const auto report = eval::run_prior_benchmark(model, a.data, a.options);
+  const std::string md = eval::prior_benchmark_markdown(report);
+  write_reports(a.report, a.markdown, eval::prior_benchmark_json(report), md);
   if (!a.quiet) std::printf("%s", md.c_str());
 }
 
@@ -137,10 +160,7 @@ void run_instruction_eval(InstructionArgs a) {
   a.options.progress = !a.quiet;
   const auto report = eval::run_instruction_benchmark(model, parser, a.data, a.options);
   const std::string md = eval::instruction_benchmark_markdown(report);
-  if (!a.report.empty()) {
-    write_file_atomically(a.report, eval::instruction_benchmark_json(report));
-    write_file_atomically(!a.markdown.empty() ? a.markdown : fs::path(a.report).replace_extension(".md").string(), md);
-  }
+  write_reports(a.report, a.markdown, eval::instruction_benchmark_json(report), md);
   if (!a.quiet) std::printf("%s", md.c_str());
 }
 
@@ -170,8 +190,16 @@ void add_eval_command(CLI::App& app) {
   auto* sc = eval_cmd->add_subcommand("search", "Object search in the AI2-THOR floorplans: every method on the same episodes, SR and SPL per room type");
   sc->add_option("--model", s->model, "The model (.safetensors) for the gnn method")->required()->check(CLI::ExistingFile);
   sc->add_option("--data", s->data, "The AI2-THOR data directory (../shared/data/thor)")->required()->check(CLI::ExistingDirectory);
-  sc->add_option("--set", s->options.set, "Episodes: cos21-30 (COS-POMDP's test floorplans and targets) or all1-30")->capture_default_str();
-  sc->add_option("--methods", s->methods, "Comma-separated methods: gnn, random, greedy, target-pomdp, cos-pomdp, cos-pomdp-est")->capture_default_str();
+  sc->add_option("--set", s->options.set, "Episodes: cos or all (COS-POMDP's targets, or every pickupable type) and a floorplan range: cos21-30 (the test set), cos1-20 (to tune), all1-30")->capture_default_str();
+  sc->add_option("--methods", s->methods,
+                 "Comma-separated methods: the GNN-Nav agent with an area ordering (gnn, gnn-noupdate, shuffle, nearest, vg-count, "
+                 "oracle), and random, greedy, target-pomdp, cos-pomdp, cos-pomdp-est")->capture_default_str();
+  sc->add_option("--confirm", s->options.confirmations,
+                 "Confirmation guard on every method: Done only after this many sightings of the target in reach (0: no guard)")
+      ->capture_default_str();
+  sc->add_option("--vectors", s->options.vectors, "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default)")
+      ->check(CLI::ExistingFile);
+  sc->add_option("--counts", s->options.counts, "vg-count's VG count table (default: DATA/../vg/vg_thor101_pair_counts.tsv)")->check(CLI::ExistingFile);
   sc->add_option("--starts", s->options.starts, "Start poses per (floorplan, target)")->capture_default_str();
   sc->add_option("--max-steps", s->options.max_steps, "Actions per episode, Done included")->capture_default_str();
   sc->add_flag("--ideal", s->options.ideal_detection, "Ideal detection: everything in view within range, no false positives");
@@ -184,6 +212,21 @@ void add_eval_command(CLI::App& app) {
   sc->callback([s] { run_search_eval(*s); });
 
   auto in = std::make_shared<InstructionArgs>();
+  auto p = std::make_shared<PriorArgs>();
+  auto* pc = eval_cmd->add_subcommand("prior", "The prior on its own: how each ordering ranks the furniture a pickupable type sits on (hit@1, hit@3, MRR)");
+  pc->add_option("--model", p->model, "The model (.safetensors) for the gnn ordering")->required()->check(CLI::ExistingFile);
+  pc->add_option("--data", p->data, "The AI2-THOR data directory (../shared/data/thor)")->required()->check(CLI::ExistingDirectory);
+  pc->add_option("--floorplans", p->options.floorplans, "Floorplans LO-HI of each room type: 21-30 is the test set, 1-20 is for tuning")->capture_default_str();
+  pc->add_option("--orderings", p->orderings, "Comma-separated orderings: gnn, shuffle, nearest, vg-count, oracle")->capture_default_str();
+  pc->add_option("--shuffle-draws", p->options.shuffle_draws, "Random orders averaged for shuffle")->capture_default_str();
+  pc->add_option("--seed", p->options.seed, "Seed of the start poses (nearest), as eval search's")->capture_default_str();
+  pc->add_option("--vectors", p->options.vectors, "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default)")->check(CLI::ExistingFile);
+  pc->add_option("--counts", p->options.counts, "vg-count's VG count table (default: DATA/../vg/vg_thor101_pair_counts.tsv)")->check(CLI::ExistingFile);
+  pc->add_option("--report", p->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
+  pc->add_option("--markdown", p->markdown, "Write the Markdown table here instead");
+  pc->add_flag("-q,--quiet", p->quiet, "No table on the terminal");
+  pc->callback([p] { run_prior_eval(*p); });
+
   auto* ic = eval_cmd->add_subcommand("instructions", "The four household tasks in the 30 kitchens: navigation and execution success (Table II)");
   ic->add_option("--model", in->model, "The link-prediction model for the searches (default: the build's link-thor101.safetensors)")->check(CLI::ExistingFile);
   ic->add_option("--goal-model", in->goal_model, "The goal parser (default: the build's goal-parser.safetensors)")->check(CLI::ExistingFile);

@@ -57,52 +57,155 @@ class LinkPredThor(TempDirCase):
         self.assertIn("--report", r.stdout)
 
 
+ALL_METHODS = ["gnn", "gnn-noupdate", "shuffle", "nearest", "vg-count", "oracle",
+               "random", "greedy", "target-pomdp", "cos-pomdp", "cos-pomdp-est"]
+
+
+def known_map(scene, target, mapping):
+    """known_map.h's rule, written again from the scene file: fixed objects (neither pickupable
+    nor moveable), not the Floor, not of the target's type or model category."""
+    out = []
+    for o in scene.values():
+        if o.get("pickupable") or o.get("moveable") or o["objectType"] == "Floor":
+            continue
+        t = o["objectType"]
+        if t == target or (mapping.get(target) is not None and mapping.get(t) == mapping[target]):
+            continue
+        out.append(o)
+    return out
+
+
 class SearchBenchmark(TempDirCase):
-    def test_cos_set_with_gnn_and_random(self):
+    def trained_model(self):
         counts = need("vg/vg_thor101_pair_counts.tsv")
-        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan21.json")))
         g = os.path.join(self.tmp, "g")
         self.assertEqual(run("graph", "-q", "--counts", counts, "--out", g).returncode, 0)
         model = os.path.join(self.tmp, "m.safetensors")
         r = run("train", "-q", "--graph", g, "--out", model, "--features", "learned", "--epochs", scaled(100), "--heuristics", "none")
         self.assertEqual(r.returncode, 0, r.stderr)
+        return model
+
+    def test_every_method_on_the_cos_set(self):
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan21.json")))
+        model = self.trained_model()
         report = os.path.join(self.tmp, "s.json")
         pngs = os.path.join(self.tmp, "png")
-        r = run("eval", "search", "--model", model, "--data", thor, "--set", "cos21-30", "--methods", "gnn,random",
+        r = run("eval", "search", "--model", model, "--data", thor, "--set", "cos21-30", "--methods", ",".join(ALL_METHODS),
                 "--report", report, "--png-dir", pngs, "-q")
         self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.stdout, "")
         with open(report) as f:
             d = json.load(f)
         self.assertEqual(d["settings"]["set"], "cos21-30")
         self.assertEqual(d["settings"]["max_steps"], 100)
+        self.assertEqual(d["settings"]["confirmations"], 0)
         self.assertIn("seed", d)
         rooms = ["kitchen", "living_room", "bedroom", "bathroom"]
-        sr = {}
-        for m in ["gnn", "random"]:
+        for m in ALL_METHODS:
             for room in rooms:
                 s = d["methods"][m][room]
                 self.assertGreaterEqual(s["episodes"], 30, f"{m} {room}")
                 self.assertTrue(0 <= s["success_rate"] <= 1 and 0 <= s["spl"] <= s["success_rate"] + 1e-9)
-            sr[m] = sum(d["methods"][m][room]["success_rate"] for room in rooms)
+                self.assertEqual(s["successes"], round(s["success_rate"] * s["episodes"]))
         # The same episodes for every method.
-        eps = {m: [(e["scene"], e["target"], tuple(e["start"])) for e in d["episodes"] if e["method"] == m] for m in sr}
-        self.assertEqual(eps["gnn"], eps["random"])
-        # The learned prior beats random walking.
-        if not SANITIZED:  # a tenth of the training there
-            self.assertGreater(sr["gnn"], sr["random"])
+        eps = {m: [(e["scene"], e["target"], tuple(e["start"])) for e in d["episodes"] if e["method"] == m] for m in ALL_METHODS}
+        for m in ALL_METHODS:
+            self.assertEqual(eps[m], eps["gnn"], m)
+        # What the robot knows: never the target, checked against the scene files.
+        scenes = {}
+        for e in d["episodes"]:
+            self.assertIs(e["target_known"], False)
+            if e["scene"] not in scenes:
+                with open(os.path.join(thor, "scenes", e["scene"] + ".json")) as f:
+                    scenes[e["scene"]] = json.load(f)
+            known = known_map(scenes[e["scene"]], e["target"], d["mapping"])
+            self.assertEqual(e["known_objects"], len(known), (e["scene"], e["target"]))
+            for o in known:
+                self.assertNotEqual(o["objectType"], e["target"])
+                self.assertFalse(o.get("pickupable") or o.get("moveable"))
+        # No alias maps a fixture onto another object: the Faucet is not a sink.
+        self.assertNotEqual(d["mapping"].get("Faucet"), "sink")
+        self.assertIn("Television", d["fixture_targets"])
+        # Searching beats walking at random.
+        sr = {m: sum(d["methods"][m][room]["success_rate"] for room in rooms) for m in ["gnn", "random"]}
+        self.assertGreater(sr["gnn"], sr["random"])
         for room in rooms:
-            for m in ["gnn", "random"]:
+            for m in ["gnn", "oracle", "random", "cos-pomdp"]:
                 with open(os.path.join(pngs, f"{room}_{m}.png"), "rb") as f:
                     self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
         with open(os.path.join(self.tmp, "s.md")) as f:
-            self.assertIn("| gnn |", f.read())
+            md = f.read()
+        self.assertIn("| gnn |", md)
+        self.assertIn("| oracle |", md)
+
+    def test_the_guard_applies_to_every_method(self):
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan21.json")))
+        model = self.trained_model()
+        reports = {}
+        for k in ["0", "2"]:
+            report = os.path.join(self.tmp, f"g{k}.json")
+            r = run("eval", "search", "--model", model, "--data", thor, "--set", "cos1-3", "--methods", "gnn,target-pomdp",
+                    "--confirm", k, "--report", report, "-q")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(report) as f:
+                reports[k] = json.load(f)
+        self.assertEqual(reports["2"]["settings"]["confirmations"], 2)
+        for m in ["gnn", "target-pomdp"]:
+            steps = {k: [e["steps"] for e in reports[k]["episodes"] if e["method"] == m] for k in reports}
+            self.assertNotEqual(steps["0"], steps["2"], m)  # the guard changed how every method stops
 
     def test_unknown_method_and_set_are_errors(self):
         model = os.path.join(os.environ["GNNAV_SOURCE_DIR"], "tests", "fixtures", "models", "tiny.safetensors")
         thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan21.json")))
-        r = run("eval", "search", "--model", model, "--data", thor, "--methods", "gnn,oracle", "-q")
+        r = run("eval", "search", "--model", model, "--data", thor, "--methods", "gnn,bogus", "-q")
         self.assertEqual(r.returncode, 1)
-        self.assertIn("unknown method \"oracle\"", r.stderr)
-        r = run("eval", "search", "--model", model, "--data", thor, "--set", "cos1-5", "-q")
+        self.assertIn("unknown method \"bogus\"", r.stderr)
+        for bad in ["cos1-40", "cos21", "some21-30", "cos30-21"]:
+            r = run("eval", "search", "--model", model, "--data", thor, "--set", bad, "-q")
+            self.assertEqual(r.returncode, 1, bad)
+            self.assertIn(bad[3:] if bad.startswith("cos") else bad, r.stderr)
+
+
+class PriorBenchmark(TempDirCase):
+    def test_every_ordering_on_the_test_floorplans(self):
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan21.json")))
+        model = SearchBenchmark.trained_model(self)
+        report = os.path.join(self.tmp, "p.json")
+        r = run("eval", "prior", "--data", thor, "--floorplans", "21-30", "--model", model, "--report", report, "-q")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            d = json.load(f)
+        rooms = ["kitchen", "living_room", "bedroom", "bathroom", "overall"]
+        for name in ["gnn", "shuffle", "nearest", "vg-count", "oracle"]:
+            for room in rooms:
+                s = d["priors"][name][room]
+                self.assertTrue(0 <= s["hit1"] <= s["hit3"] <= 1, (name, room))
+                self.assertTrue(s["hit1"] <= s["mrr"] <= 1, (name, room))
+            self.assertEqual(d["priors"][name]["overall"]["cases"], sum(d["priors"][name][room]["cases"] for room in rooms[:4]))
+        self.assertEqual(d["priors"]["gnn"]["overall"]["cases"], len(d["cases"]))
+        self.assertGreater(len(d["cases"]), 200)
+        # Every case's right types hold the target in its scene, and each case's ranks agree with its orders.
+        for c in d["cases"]:
+            with open(os.path.join(thor, "scenes", c["scene"] + ".json")) as f:
+                scene = json.load(f)
+            holders = set()
+            for o in scene.values():
+                if o["objectType"] == c["target"]:
+                    for p in o.get("parentReceptacles") or []:
+                        if p in scene and not scene[p].get("pickupable") and not scene[p].get("moveable"):
+                            holders.add(scene[p]["objectType"])
+            self.assertTrue(set(c["right"]) <= holders, c)
+            first = min(i for i, t in enumerate(c["order"]["oracle"]) if t in c["right"]) + 1
+            self.assertEqual(c["rank"]["oracle"], first)
+        # The in-domain reference is far above a random order; a random order's hit@1 is about 1 in 10.
+        self.assertGreater(d["priors"]["oracle"]["overall"]["hit1"], 0.5)
+        self.assertLess(d["priors"]["shuffle"]["overall"]["hit1"], 0.2)
+        with open(os.path.join(self.tmp, "p.md")) as f:
+            self.assertIn("| oracle |", f.read())
+
+    def test_a_bad_range_is_an_error(self):
+        model = os.path.join(os.environ["GNNAV_SOURCE_DIR"], "tests", "fixtures", "models", "tiny.safetensors")
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan21.json")))
+        r = run("eval", "prior", "--data", thor, "--floorplans", "21-31", "--model", model, "-q")
         self.assertEqual(r.returncode, 1)
-        self.assertIn("unknown episode set", r.stderr)
+        self.assertIn("21-31", r.stderr)

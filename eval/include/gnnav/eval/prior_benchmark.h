@@ -1,0 +1,58 @@
+#pragma once
+// `gnnav eval prior`: the relationship prior on its own, without driving. For each floorplan of
+// a range and each pickupable type T that has a fixed-furniture parent (an object among its
+// parentReceptacles that is neither pickupable nor moveable, not the Floor), every ordering
+// (area_ordering.h) ranks the scene's known objects for T (known_map.h) as the search agent
+// would from its first start pose, before it has detected anything. The order of the objects
+// gives an order of their types (each type at its first object). The right types are the fixed
+// types that hold an instance of T. Reported per room type and overall: hit@1 and hit@3 (the
+// first right type within the first 1 or 3 types) and MRR (the mean of 1 / its rank).
+//
+// gnn-noupdate ranks as gnn here (no detections yet) and is left out; shuffle is the mean over
+// `shuffle_draws` random orders. Cases whose target does not map onto the model, or whose right
+// types are all excluded from the known map, are skipped for every ordering and counted.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gnnav/runtime/runtime_model.h"
+
+namespace gnnav::eval {
+
+struct PriorBenchmarkOptions {
+  std::string floorplans = "21-30";  // floorplans.h: LO-HI of each room type
+  std::vector<std::string> orderings = {"gnn", "shuffle", "nearest", "vg-count", "oracle"};
+  int shuffle_draws = 20;
+  uint64_t seed = 0;                 // the start poses, as `eval search --seed`
+  std::string vectors, counts;       // as `eval search`
+};
+
+struct PriorScore {
+  double hit1 = 0, hit3 = 0, mrr = 0;
+  int cases = 0;
+};
+
+struct PriorCase {
+  std::string scene, room_type, target;
+  std::vector<std::string> right;                 // fixed types holding an instance of the target
+  std::map<std::string, double> rank;             // ordering -> rank of the first right type (mean over draws)
+  std::map<std::string, PriorScore> score;        // ordering -> this case's hit@1, hit@3, 1/rank (means over draws)
+  std::map<std::string, std::vector<std::string>> order;  // ordering -> its type order (the first draw)
+};
+
+struct PriorBenchmarkReport {
+  PriorBenchmarkOptions options;
+  std::map<std::string, std::map<std::string, PriorScore>> priors;  // ordering -> room type or "overall" -> score
+  std::vector<PriorCase> cases;
+  int skipped_unmapped = 0, skipped_not_known = 0, skipped_no_start = 0;
+  double seconds = 0;
+};
+
+// `data` is ../shared/data/thor. Throws gnnav::Error for a bad range or ordering, or missing files.
+PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, const std::string& data, const PriorBenchmarkOptions& options);
+
+std::string prior_benchmark_json(const PriorBenchmarkReport& report);
+std::string prior_benchmark_markdown(const PriorBenchmarkReport& report);
+
+}  // namespace gnnav::eval

@@ -1,0 +1,223 @@
+#include "gnnav/eval/prior_benchmark.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <set>
+
+#include "gnnav/common/error.h"
+#include "gnnav/common/hash.h"
+#include "gnnav/common/json_writer.h"
+#include "gnnav/eval/benchmark_context.h"
+#include "gnnav/eval/floorplans.h"
+#include "gnnav/eval/search_episode.h"
+#include "gnnav/eval/thor_links.h"
+
+namespace gnnav::eval {
+namespace fs = std::filesystem;
+namespace {
+
+// The fixed types (not the Floor) that hold some instance of `target`.
+std::set<std::string> holders_of(const ThorScene& scene, const std::string& target) {
+  std::set<std::string> out;
+  for (const ThorObject& o : scene.objects) {
+    if (o.type != target) continue;
+    for (const auto& pid : o.parents)
+      if (const int p = scene.find(pid); p >= 0) {
+        const ThorObject& h = scene.objects[static_cast<size_t>(p)];
+        if (is_fixed(h) && h.type != "Floor") out.insert(h.type);
+      }
+  }
+  return out;
+}
+
+// The types in the order the ordering gives their first object, from the robot's cell.
+std::vector<std::string> type_order(AreaOrdering& ordering, const OrderingInputs& in, runtime::Cell start) {
+  std::vector<std::string> out;
+  for (int k; (k = ordering.next(start)) >= 0;) {
+    const std::string& t = in.world->scene().objects[static_cast<size_t>(in.known[static_cast<size_t>(k)])].type;
+    if (std::find(out.begin(), out.end(), t) == out.end()) out.push_back(t);
+  }
+  return out;
+}
+
+struct World {
+  std::unique_ptr<SearchWorld> world;
+  TypeScores in_domain;
+};
+
+// One case: every ordering's rank of the first right type.
+void rank_case(const BenchmarkContext& cx, const World& w, const PriorBenchmarkOptions& o, const Episode& episode, PriorCase& c) {
+  for (const auto& ordering : o.orderings) {
+    const int draws = ordering == "shuffle" ? std::max(1, o.shuffle_draws) : 1;
+    double sum = 0;
+    PriorScore& score = c.score[ordering];
+    score.cases = 1;
+    for (int d = 0; d < draws; ++d) {
+      const OrderingInputs in = cx.inputs(*w.world, c.target, episode.seed + static_cast<uint64_t>(d), &w.in_domain);
+      const auto order = type_order(*make_ordering(ordering, in), in, episode.start.cell);
+      size_t rank = order.size() + 1;
+      for (size_t i = 0; i < order.size() && rank > order.size(); ++i)
+        if (std::find(c.right.begin(), c.right.end(), order[i]) != c.right.end()) rank = i + 1;
+      sum += static_cast<double>(rank);
+      score.hit1 += (rank <= 1 ? 1.0 : 0.0) / draws;
+      score.hit3 += (rank <= 3 ? 1.0 : 0.0) / draws;
+      score.mrr += 1.0 / static_cast<double>(rank) / draws;
+      if (d == 0) c.order[ordering] = order;
+    }
+    c.rank[ordering] = sum / draws;
+  }
+}
+
+// Every (floorplan, target) case of the worlds.
+std::vector<PriorCase> make_cases(const BenchmarkContext& cx, const std::vector<World>& worlds, PriorBenchmarkReport& report) {
+  std::vector<PriorCase> cases;
+  for (const World& w : worlds) {
+    const ThorScene& scene = w.world->scene();
+    std::set<std::string> types;
+    for (const auto& obj : scene.objects)
+      if (obj.pickupable) types.insert(obj.type);
+    for (const auto& t : types) {
+      const auto holders = holders_of(scene, t);
+      if (holders.empty()) continue;
+      if (cx.categories.at(t) < 0) {
+        ++report.skipped_unmapped;
+        continue;
+      }
+      PriorCase c{scene.name, w.world->room_type(), t, {}, {}, {}, {}};
+      for (int k : known_objects(scene, t, cx.categories)) {
+        const std::string& kt = scene.objects[static_cast<size_t>(k)].type;
+        if (holders.count(kt) && std::find(c.right.begin(), c.right.end(), kt) == c.right.end()) c.right.push_back(kt);
+      }
+      if (c.right.empty()) {
+        ++report.skipped_not_known;
+        continue;
+      }
+      std::sort(c.right.begin(), c.right.end());
+      cases.push_back(std::move(c));
+    }
+  }
+  return cases;
+}
+
+}  // namespace
+
+PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, const std::string& data_dir, const PriorBenchmarkOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto& o : options.orderings)
+    if (std::find(area_orderings().begin(), area_orderings().end(), o) == area_orderings().end())
+      throw Error("eval prior: unknown ordering \"" + o + "\"");
+  const fs::path data(data_dir);
+  PriorBenchmarkReport report;
+  report.options = options;
+  std::vector<World> worlds;
+  std::vector<const ThorScene*> scenes;
+  for (int n : floorplan_range(options.floorplans)) {
+    const auto grid = runtime::load_thor_reachable(data / "reachable" / ("FloorPlan" + std::to_string(n) + ".json"));
+    worlds.push_back({std::make_unique<SearchWorld>(load_floorplan(data, n), grid), {}});
+    scenes.push_back(&worlds.back().world->scene());
+  }
+  BenchmarkContextOptions co;
+  co.vectors = options.vectors;
+  co.counts = options.counts;
+  co.vg_counts = std::find(options.orderings.begin(), options.orderings.end(), "vg-count") != options.orderings.end();
+  const BenchmarkContext cx = make_benchmark_context(model, data, scenes, co);
+  for (auto& w : worlds) w.in_domain = cx.in_domain_for(w.world->scene());
+  report.cases = make_cases(cx, worlds, report);
+  // Each case from the first start pose `eval search` draws for it (nearest needs one); a
+  // floorplan with no free cell at all has no case.
+  std::vector<PriorCase> ranked;
+  size_t wi = 0;
+  for (auto& c : report.cases) {
+    while (worlds[wi].world->scene().name != c.scene) ++wi;
+    const auto e = draw_episode(*worlds[wi].world, 0, c.target, options.seed ^ fnv1a64(c.scene + "/" + c.target + "/0"), false);
+    if (!e) {
+      ++report.skipped_no_start;
+      continue;
+    }
+    rank_case(cx, worlds[wi], options, *e, c);
+    ranked.push_back(std::move(c));
+  }
+  report.cases = std::move(ranked);
+  for (const auto& ordering : options.orderings)
+    for (const auto& c : report.cases)
+      for (const std::string& room : {c.room_type, std::string("overall")}) {
+        PriorScore& s = report.priors[ordering][room];
+        const PriorScore& one = c.score.at(ordering);
+        s.hit1 += one.hit1, s.hit3 += one.hit3, s.mrr += one.mrr, ++s.cases;
+      }
+  for (auto& [ordering, rooms] : report.priors)
+    for (auto& [room, s] : rooms) s.hit1 /= s.cases, s.hit3 /= s.cases, s.mrr /= s.cases;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+std::string prior_benchmark_json(const PriorBenchmarkReport& r) {
+  JsonWriter j;
+  j.begin_object();
+  j.key("settings").begin_object().field("floorplans", r.options.floorplans).field("shuffle_draws", r.options.shuffle_draws).field("seed", r.options.seed);
+  j.key("orderings").begin_array();
+  for (const auto& o : r.options.orderings) j.value(o);
+  j.end_array().end_object();
+  j.key("priors").begin_object();
+  for (const auto& [name, rooms] : r.priors) {
+    j.key(name).begin_object();
+    for (const auto& [room, s] : rooms)
+      j.key(room).begin_object().field("hit1", s.hit1).field("hit3", s.hit3).field("mrr", s.mrr).field("cases", s.cases).end_object();
+    j.end_object();
+  }
+  j.end_object();
+  j.field("skipped_unmapped", r.skipped_unmapped).field("skipped_not_known", r.skipped_not_known).field("skipped_no_start", r.skipped_no_start).field("seconds", r.seconds);
+  j.key("cases").begin_array();
+  for (const auto& c : r.cases) {
+    j.begin_object().field("scene", c.scene).field("room_type", c.room_type).field("target", c.target).key("right").begin_array();
+    for (const auto& t : c.right) j.value(t);
+    j.end_array().key("rank").begin_object();
+    for (const auto& [o, rank] : c.rank) j.field(o, rank);
+    j.end_object().key("order").begin_object();
+    for (const auto& [o, order] : c.order) {
+      j.key(o).begin_array();
+      for (const auto& t : order) j.value(t);
+      j.end_array();
+    }
+    j.end_object().end_object();
+  }
+  j.end_array().end_object();
+  return j.str() + "\n";
+}
+
+std::string prior_benchmark_markdown(const PriorBenchmarkReport& r) {
+  std::string out = "# The prior on its own: the first right furniture type, per room type\n\n";
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "Floorplans %s; %zu cases (pickupable type with a fixed-furniture parent, per floorplan); skipped: %d target not in "
+                "the model, %d right furniture not in the known map, %d no free cell to start from. hit@1 / hit@3 / MRR.\n\n",
+                r.options.floorplans.c_str(), r.cases.size(), r.skipped_unmapped, r.skipped_not_known, r.skipped_no_start);
+  out += line;
+  const std::vector<std::string> rooms = {"kitchen", "living_room", "bedroom", "bathroom", "overall"};
+  out += "| ordering |";
+  for (const auto& room : rooms) out += " " + room + " |";
+  out += "\n| --- |";
+  for (size_t i = 0; i < rooms.size(); ++i) out += " --- |";
+  out += "\n";
+  for (const auto& name : r.options.orderings) {
+    out += "| " + name + " |";
+    for (const auto& room : rooms) {
+      const auto& m = r.priors.at(name);
+      const auto it = m.find(room);
+      if (it == m.end()) {
+        out += " - |";
+        continue;
+      }
+      std::snprintf(line, sizeof line, " %.2f / %.2f / %.2f (%d) |", it->second.hit1, it->second.hit3, it->second.mrr, it->second.cases);
+      out += line;
+    }
+    out += "\n";
+  }
+  std::snprintf(line, sizeof line, "\n%.1f s.\n", r.seconds);
+  return out + line;
+}
+
+}  // namespace gnnav::eval
