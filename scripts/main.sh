@@ -28,9 +28,18 @@ if [ -f "$data/vg/vg_thor101_pair_counts.tsv" ] && [ -d "$data/thor/scenes" ]; t
     cfg="$out/thor101.yaml"
   fi
   "$gnnav" pipeline --config "$cfg" --out "$out/thor101"
-  echo "== object search, every method on COS-POMDP's test episodes (floorplans 21-30)"
-  "$gnnav" eval search -q --model "$out/thor101/model.safetensors" --data "$data/thor" --set cos21-30 \
-    --methods gnn,random,greedy,target-pomdp,cos-pomdp,cos-pomdp-est --report "$out/search_cos21-30.json" --png-dir "$out/search_png"
+  model="$out/thor101/model.safetensors"
+  echo "== the prior on its own: the furniture each pickupable type sits on, floorplans 21-30"
+  "$gnnav" eval prior -q --model "$model" --data "$data/thor" --floorplans 21-30 --report "$out/prior_21-30.json"
+  cat "$out/prior_21-30.md"
+  echo "== object search, every method and the ablations on COS-POMDP's test episodes (floorplans 21-30)"
+  methods=gnn,gnn-noupdate,shuffle,nearest,vg-count,oracle,random,greedy,target-pomdp,cos-pomdp,cos-pomdp-est
+  "$gnnav" eval search -q --model "$model" --data "$data/thor" --set cos21-30 --methods "$methods" \
+    --report "$out/search_cos21-30.json" --png-dir "$out/search_png"
   cat "$out/search_cos21-30.md"
+  echo "== the same with a two-sighting confirmation guard on every method"
+  "$gnnav" eval search -q --model "$model" --data "$data/thor" --set cos21-30 --methods "$methods" --confirm 2 \
+    --report "$out/search_cos21-30_confirm2.json"
+  cat "$out/search_cos21-30_confirm2.md"
 fi
 echo "== artefacts in $out"

@@ -91,7 +91,7 @@ InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel
         const TaskOutcome a = execute_instruction(w, model, categories, parser, text, intended, start, seed, eo);
         eo.open_containers = true;
         const TaskOutcome b = execute_instruction(w, model, categories, parser, text, intended, start, seed, eo);
-        report.rows.push_back({name, spec.task, text, a.goal, a.failure, b.failure, a.nav_success, a.exe_success, b.nav_success, b.exe_success});
+        report.rows.push_back({name, spec.task, text, a.goal, a.failure, b.failure, a.nav_success, a.exe_success, b.nav_success, b.exe_success, a.searches});
         for (auto* m : {&report.without_opening, &report.with_opening}) {
           const TaskOutcome& r = m == &report.without_opening ? a : b;
           TaskRates& t = (*m)[spec.task];
@@ -99,6 +99,7 @@ InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel
           t.nav_success_rate += r.nav_success;
           t.exe_success_rate += r.exe_success;
           t.parse_rate += r.parsed;
+          t.search_rate += r.searches > 0;
         }
       }
     }
@@ -107,7 +108,8 @@ InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel
   bar.finish();
   for (auto* m : {&report.without_opening, &report.with_opening})
     for (auto& [task, t] : *m)
-      if (t.episodes > 0) t.nav_success_rate /= t.episodes, t.exe_success_rate /= t.episodes, t.parse_rate /= t.episodes;
+      if (t.episodes > 0)
+        t.nav_success_rate /= t.episodes, t.exe_success_rate /= t.episodes, t.parse_rate /= t.episodes, t.search_rate /= t.episodes;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }
@@ -121,14 +123,14 @@ std::string instruction_benchmark_json(const InstructionBenchmarkReport& r) {
     j.key(key).begin_object();
     for (const auto& [task, t] : *m)
       j.key(task).begin_object().field("nav_success_rate", t.nav_success_rate).field("exe_success_rate", t.exe_success_rate)
-          .field("parse_rate", t.parse_rate).field("episodes", t.episodes).end_object();
+          .field("parse_rate", t.parse_rate).field("search_rate", t.search_rate).field("episodes", t.episodes).end_object();
     j.end_object();
   }
   j.key("episodes").begin_array();
   for (const auto& row : r.rows)
     j.begin_object().field("scene", row.scene).field("task", row.task).field("instruction", row.instruction).field("goal", row.goal)
         .field("nav", row.nav_without).field("exe", row.exe_without).field("nav_opening", row.nav_with).field("exe_opening", row.exe_with)
-        .field("failure", row.failure_without).field("failure_opening", row.failure_with).end_object();
+        .field("failure", row.failure_without).field("failure_opening", row.failure_with).field("searches", row.searches).end_object();
   j.end_array().field("seconds", r.seconds).end_object();
   return j.str() + "\n";
 }
@@ -149,7 +151,13 @@ std::string instruction_benchmark_markdown(const InstructionBenchmarkReport& r) 
     }
     out += "\n";
   }
-  out += "| episodes |";
+  out += "| with a search step |";
+  for (const char* task : {"cook", "clean", "cut", "pick_and_place"}) {
+    const auto it = r.without_opening.find(task);
+    std::snprintf(line, sizeof line, " %.1f |", it == r.without_opening.end() ? 0 : 100 * it->second.search_rate);
+    out += line;
+  }
+  out += "\n| episodes |";
   for (const char* task : {"cook", "clean", "cut", "pick_and_place"}) {
     const auto it = r.without_opening.find(task);
     std::snprintf(line, sizeof line, " %d |", it == r.without_opening.end() ? 0 : it->second.episodes);

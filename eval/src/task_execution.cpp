@@ -116,6 +116,7 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
       };
       const std::string& act = step.action;
       if (act == "search") {
+        ++out.searches;
         // The object to find: the class of the planned object (its name is the class when it
         // is one the scene did not show).
         const std::string cls = [&] {

@@ -29,6 +29,7 @@ struct InstructionBenchmarkOptions {
 struct TaskRates {
   int episodes = 0;
   double nav_success_rate = 0, exe_success_rate = 0, parse_rate = 0;
+  double search_rate = 0;  // episodes with at least one search step (an object the robot did not see)
 };
 
 struct InstructionBenchmarkReport {
@@ -37,6 +38,7 @@ struct InstructionBenchmarkReport {
   struct Row {
     std::string scene, task, instruction, goal, failure_without, failure_with;
     bool nav_without, exe_without, nav_with, exe_with;
+    int searches;  // search steps, without opening containers
   };
   std::vector<Row> rows;
   double seconds = 0;

@@ -35,6 +35,7 @@ struct TaskOutcome {
   bool parsed = false;         // the parser's goal is the intended one
   bool nav_success = false, exe_success = false;
   int steps = 0;               // primitive navigation actions
+  int searches = 0;            // search steps carried out (objects the robot did not see)
   std::vector<std::string> trace;  // every executed plan step, and what happened
   std::string failure;         // why, when a step failed
 };
