@@ -32,11 +32,16 @@ if(GNNAV_NATIVE)
 endif()
 
 # The sanitizer build: any memory error, leak or undefined behaviour aborts the test that hit it
-# (-fno-sanitize-recover), so a green sanitizer run means none happened.
+# (-fno-sanitize-recover), so a green sanitizer run means none happened. With GNNAV_FUZZ as well
+# (clang, scripts/sanitize.sh), the same instrumented tree carries libFuzzer's coverage, so one
+# build serves the sanitizer suite and the fuzz targets.
 if(GNNAV_SANITIZE)
   set(GNNAV_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_compile_options(${GNNAV_SANITIZE_FLAGS} -g1)
   add_link_options(${GNNAV_SANITIZE_FLAGS})
+  if(GNNAV_FUZZ)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
 endif()
 
 find_package(Threads REQUIRED)

@@ -7,7 +7,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/scripts/setup.sh"
-bash "$root/scripts/build.sh"
+GNNAV_BUILD_TARGETS=gnnav bash "$root/scripts/build.sh"  # only what the main job runs; the tests build the rest
 gnnav="${GNNAV_BUILD_DIR:-$root/build}/cli/gnnav"
 out=${GNNAV_OUT:-$root/out}
 data=${GNNAV_SHARED_DATA:-$root/../shared/data}

@@ -16,6 +16,11 @@ target_compile_definitions(gnnav_test_support INTERFACE
 find_library(WORDNET_LIBRARY NAMES wordnet REQUIRED)
 find_path(WORDNET_INCLUDE_DIR wn.h REQUIRED)
 
+add_executable(gnnav_common_tests common/json_writer_test.cpp)
+target_link_libraries(gnnav_common_tests PRIVATE gnnav::common GTest::gtest_main)
+gnnav_set_warnings(gnnav_common_tests)
+gtest_discover_tests(gnnav_common_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+
 add_executable(gnnav_dataset_tests
   dataset/json_array_splitter_test.cpp
   dataset/vg_reader_test.cpp
@@ -28,7 +33,7 @@ target_link_libraries(gnnav_dataset_tests PRIVATE gnnav::dataset gnnav_test_supp
   ${WORDNET_LIBRARY} PkgConfig::LIBZIP ZLIB::ZLIB)
 target_include_directories(gnnav_dataset_tests SYSTEM PRIVATE ${WORDNET_INCLUDE_DIR})
 gnnav_set_warnings(gnnav_dataset_tests)
-gtest_discover_tests(gnnav_dataset_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(gnnav_dataset_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 add_executable(gnnav_train_tests
   train/goal_parser_test.cpp
@@ -36,7 +41,7 @@ add_executable(gnnav_train_tests
   train/trainer_test.cpp)
 target_link_libraries(gnnav_train_tests PRIVATE gnnav::train gnnav::runtime gnnav_test_support GTest::gtest_main)
 gnnav_set_warnings(gnnav_train_tests)
-gtest_discover_tests(gnnav_train_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(gnnav_train_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 add_executable(gnnav_runtime_tests
   runtime/model_loading_test.cpp
@@ -44,7 +49,7 @@ add_executable(gnnav_runtime_tests
 # The search test trains its own small model, so it links the trainer (the runtime does not).
 target_link_libraries(gnnav_runtime_tests PRIVATE gnnav::runtime gnnav::train gnnav_test_support GTest::gtest_main)
 gnnav_set_warnings(gnnav_runtime_tests)
-gtest_discover_tests(gnnav_runtime_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(gnnav_runtime_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 add_executable(gnnav_eval_tests
   eval/thor_links_test.cpp
@@ -53,7 +58,7 @@ add_executable(gnnav_eval_tests
 find_package(simdjson REQUIRED)
 target_link_libraries(gnnav_eval_tests PRIVATE gnnav::eval gnnav_test_support simdjson::simdjson GTest::gtest_main)
 gnnav_set_warnings(gnnav_eval_tests)
-gtest_discover_tests(gnnav_eval_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(gnnav_eval_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # gnnav_cli_test(NAME MODULE TIMEOUT [EXTRA_ENV...]): a Python unittest module of tests/cli that

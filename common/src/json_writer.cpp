@@ -1,5 +1,6 @@
 #include "gnnav/common/json_writer.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -138,17 +139,31 @@ JsonWriter& JsonWriter::value(bool b) {
   return *this;
 }
 
+namespace {
+
+// The shortest text that parses back to exactly `v` (float or double), or null.
+template <class T>
+void append_number(std::string& out, T v) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+}  // namespace
+
 JsonWriter& JsonWriter::value(double d) {
   before_value();
-  if (!std::isfinite(d)) {
-    out_ += "null";
-    return *this;
-  }
-  char buf[32];
-  // %.17g round-trips a double; try the shorter %.15g first so 0.1 prints as 0.1.
-  std::snprintf(buf, sizeof buf, "%.15g", d);
-  if (std::strtod(buf, nullptr) != d) std::snprintf(buf, sizeof buf, "%.17g", d);
-  out_ += buf;
+  append_number(out_, d);
+  return *this;
+}
+
+JsonWriter& JsonWriter::value(float f) {
+  before_value();
+  append_number(out_, f);
   return *this;
 }
 

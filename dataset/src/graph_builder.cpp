@@ -170,8 +170,7 @@ struct SourceCounts {
 
 class Counter {
  public:
-  Counter(Vocabulary& vocab, GraphBuildSummary& summary, size_t expected_rows)
-      : vocab_(vocab), summary_(summary) {
+  Counter(GraphBuildSummary& summary, size_t expected_rows) : summary_(summary) {
     out_.keys.reserve(expected_rows);  // growing a 36 MB vector by doubling costs page faults
   }
 
@@ -212,7 +211,6 @@ class Counter {
   }
 
  private:
-  Vocabulary& vocab_;
   GraphBuildSummary& summary_;
   SourceCounts out_;
 };
@@ -238,7 +236,7 @@ SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabula
   for (uint32_t i = 0; i < table.predicates.size(); ++i)
     pred_id[i] = vocab.predicate(table.predicates.str(i), table.predicates.count(i));
   const bool synsets = opt.category_key == GraphBuildOptions::CategoryKey::kSynset;
-  Counter counter(vocab, summary, table.rows.size());
+  Counter counter(summary, table.rows.size());
   for (const RawRelationship& r : table.rows) {
     uint32_t s = name_cat[r.subject], o = name_cat[r.object];
     if (synsets) {
@@ -269,7 +267,7 @@ SourceCounts count_table(const std::string& path, Vocabulary& vocab, GraphBuildS
   for (uint32_t i = 0; i < t.names.size(); ++i) name_cat[i] = vocab.category(t.names.str(i), name_weight[i]);
   for (uint32_t i = 0; i < t.predicates.size(); ++i) pred_id[i] = vocab.predicate(t.predicates.str(i), pred_weight[i]);
   const uint32_t any = t.has_predicate ? 0 : vocab.any_predicate();
-  Counter counter(vocab, summary, t.rows.size());
+  Counter counter(summary, t.rows.size());
   for (const CountRow& r : t.rows)
     counter.add(name_cat[r.subject], name_cat[r.object], t.has_predicate ? pred_id[r.predicate] : any, r.count);
   src.seconds = std::chrono::duration<double>(Clock::now() - t0).count();

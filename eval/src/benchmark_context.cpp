@@ -11,6 +11,7 @@ namespace fs = std::filesystem;
 
 TypeScores BenchmarkContext::in_domain_for(const ThorScene& scene) const {
   const std::string room = room_type_of(scene.name);
+  if (training.empty()) return {};
   std::vector<ThorScene> others;
   for (const auto& s : training)
     if (s.name != scene.name && room_type_of(s.name) == room) others.push_back(s);
@@ -34,7 +35,7 @@ BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, cons
                                         const BenchmarkContextOptions& options) {
   BenchmarkContext cx;
   cx.model = &model;
-  cx.training = load_training_floorplans(data);
+  if (options.training) cx.training = load_training_floorplans(data);
   std::optional<models::WordVectors> vectors;
   if (!options.vectors.empty()) vectors = models::WordVectors::load(options.vectors);
   runtime::LabelMapperOptions lo;

@@ -123,6 +123,7 @@ PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, con
   co.vectors = options.vectors;
   co.counts = options.counts;
   co.vg_counts = std::find(options.orderings.begin(), options.orderings.end(), "vg-count") != options.orderings.end();
+  co.training = std::find(options.orderings.begin(), options.orderings.end(), "oracle") != options.orderings.end();
   const BenchmarkContext cx = make_benchmark_context(model, data, scenes, co);
   for (auto& w : worlds) w.in_domain = cx.in_domain_for(w.world->scene());
   report.cases = make_cases(cx, worlds, report);

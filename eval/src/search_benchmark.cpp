@@ -105,7 +105,9 @@ void load_worlds(Bench& b) {
   BenchmarkContextOptions co;
   co.vectors = b.options.vectors;
   co.counts = b.options.counts;
-  co.vg_counts = std::find(b.options.methods.begin(), b.options.methods.end(), "vg-count") != b.options.methods.end();
+  auto wants = [&](const char* m) { return std::find(b.options.methods.begin(), b.options.methods.end(), m) != b.options.methods.end(); };
+  co.vg_counts = wants("vg-count");
+  co.training = wants("oracle") || wants("cos-pomdp-est");
   b.cx = make_benchmark_context(b.model, b.data, scenes, co);
   for (const auto& w : b.worlds) {
     std::vector<std::string> fp_classes;

@@ -14,5 +14,5 @@ if(GNNAV_BUILD_TESTS)
   target_link_libraries(gnnav_runtime_localization_tests PRIVATE
     gnnav_runtime_localization GTest::gtest_main)
   gnnav_set_warnings(gnnav_runtime_localization_tests)
-  gtest_discover_tests(gnnav_runtime_localization_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(gnnav_runtime_localization_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 endif()

@@ -20,5 +20,5 @@ if(GNNAV_BUILD_TESTS)
   target_link_libraries(gnnav_runtime_maps_tests PRIVATE gnnav_test_support
     gnnav_runtime_maps_core gnnav_runtime_maps ${OpenCV_LIBS} GTest::gtest_main)
   gnnav_set_warnings(gnnav_runtime_maps_tests)
-  gtest_discover_tests(gnnav_runtime_maps_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(gnnav_runtime_maps_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 endif()

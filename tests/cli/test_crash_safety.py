@@ -150,8 +150,8 @@ class KillMidWrite(TempDirCase):
     def test_eval_reports(self):
         thor = need("thor")
         model = os.path.join(SRC, "tests", "fixtures", "models", "tiny.safetensors")
-        common = ["eval", "search", "-q", "--model", model, "--data", thor, "--methods", "gnn,random", "--max-steps", "30",
-                  "--report", "search.json", "--png-dir", "png"]
+        common = ["eval", "search", "-q", "--model", model, "--data", thor, "--set", "cos21-22", "--starts", "1", "--methods", "gnn,random",
+                  "--max-steps", "30", "--report", "search.json", "--png-dir", "png"]
         self.check_writer("eval search", common + ["--seed", "1"], common + ["--seed", "2"])
 
     def test_pipeline(self):

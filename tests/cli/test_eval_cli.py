@@ -90,13 +90,16 @@ class SearchBenchmark(TempDirCase):
         model = self.trained_model()
         report = os.path.join(self.tmp, "s.json")
         pngs = os.path.join(self.tmp, "png")
-        r = run("eval", "search", "--model", model, "--data", thor, "--set", "cos21-30", "--methods", ",".join(ALL_METHODS),
-                "--report", report, "--png-dir", pngs, "-q")
+        # Under the sanitizers the POMDP planners are some 50 times slower: two floorplans of
+        # each room type and one start there, the same code paths.
+        episode_set, starts = ("cos21-22", "1") if SANITIZED else ("cos21-30", "3")
+        r = run("eval", "search", "--model", model, "--data", thor, "--set", episode_set, "--starts", starts,
+                "--methods", ",".join(ALL_METHODS), "--report", report, "--png-dir", pngs, "-q")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(r.stdout, "")
         with open(report) as f:
             d = json.load(f)
-        self.assertEqual(d["settings"]["set"], "cos21-30")
+        self.assertEqual(d["settings"]["set"], episode_set)
         self.assertEqual(d["settings"]["max_steps"], 100)
         self.assertEqual(d["settings"]["confirmations"], 0)
         self.assertIn("seed", d)
@@ -104,7 +107,7 @@ class SearchBenchmark(TempDirCase):
         for m in ALL_METHODS:
             for room in rooms:
                 s = d["methods"][m][room]
-                self.assertGreaterEqual(s["episodes"], 30, f"{m} {room}")
+                self.assertGreaterEqual(s["episodes"], 3 if SANITIZED else 30, f"{m} {room}")
                 self.assertTrue(0 <= s["success_rate"] <= 1 and 0 <= s["spl"] <= s["success_rate"] + 1e-9)
                 self.assertEqual(s["successes"], round(s["success_rate"] * s["episodes"]))
         # The same episodes for every method.
@@ -125,10 +128,11 @@ class SearchBenchmark(TempDirCase):
                 self.assertFalse(o.get("pickupable") or o.get("moveable"))
         # No alias maps a fixture onto another object: the Faucet is not a sink.
         self.assertNotEqual(d["mapping"].get("Faucet"), "sink")
-        self.assertIn("Television", d["fixture_targets"])
+        self.assertIn("Faucet", d["fixture_targets"])
         # Searching beats walking at random.
         sr = {m: sum(d["methods"][m][room]["success_rate"] for room in rooms) for m in ["gnn", "random"]}
-        self.assertGreater(sr["gnn"], sr["random"])
+        if not SANITIZED:  # too few episodes there to compare
+            self.assertGreater(sr["gnn"], sr["random"])
         for room in rooms:
             for m in ["gnn", "oracle", "random", "cos-pomdp"]:
                 with open(os.path.join(pngs, f"{room}_{m}.png"), "rb") as f:
@@ -144,8 +148,8 @@ class SearchBenchmark(TempDirCase):
         reports = {}
         for k in ["0", "2"]:
             report = os.path.join(self.tmp, f"g{k}.json")
-            r = run("eval", "search", "--model", model, "--data", thor, "--set", "cos1-3", "--methods", "gnn,target-pomdp",
-                    "--confirm", k, "--report", report, "-q")
+            r = run("eval", "search", "--model", model, "--data", thor, "--set", "cos1-1" if SANITIZED else "cos1-3",
+                    "--methods", "gnn,target-pomdp", "--confirm", k, "--report", report, "-q")
             self.assertEqual(r.returncode, 0, r.stderr)
             with open(report) as f:
                 reports[k] = json.load(f)

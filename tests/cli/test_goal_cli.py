@@ -66,9 +66,15 @@ class Plan(TempDirCase):
         emb = os.environ.get("GNNAV_EMBEDDINGS", "")
         if not os.path.exists(emb):
             self.skipTest("no GloVe cache (build.sh imports it)")
-        model = os.path.join(self.tmp, "goal.safetensors")
-        r = run("goal", "train", "-q", "--templates", templates, "--embeddings", emb, "--out", model)
-        self.assertEqual(r.returncode, 0, r.stderr)
+        if SANITIZED:
+            # Training the parser to full accuracy takes some 15 minutes under the sanitizers; the
+            # plain build's parser (copied by scripts/sanitize.sh) drives the same planning code.
+            build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
+            model = need(os.path.join(build, "goal-parser.safetensors"), "the build's default goal parser (scripts/build.sh)")
+        else:
+            model = os.path.join(self.tmp, "goal.safetensors")
+            r = run("goal", "train", "-q", "--templates", templates, "--embeddings", emb, "--out", model)
+            self.assertEqual(r.returncode, 0, r.stderr)
 
         def plan(text, *extra):
             r = run("plan", text, "--scene", scene, "--model", model, "--json", *extra)
@@ -119,7 +125,8 @@ class Instructions(TempDirCase):
         r = run("train", "-q", "--graph", g, "--out", model, "--features", "learned", "--epochs", scaled(100), "--heuristics", "none")
         self.assertEqual(r.returncode, 0, r.stderr)
 
-        # One plan carried out: the mug is known (a receptacle), the sink and faucet too.
+        # One plan carried out: the robot knows the sink and the faucet (fixtures) and searches
+        # for the mug (a movable receptacle is never known in advance).
         r = run("plan", "Wash the mug.", "--scene", scene, "--model", goal, "--simulate", "--link-model", model, "--json")
         self.assertEqual(r.returncode, 0, r.stderr)
         d = json.loads(r.stdout)
@@ -141,6 +148,8 @@ class Instructions(TempDirCase):
                 # Opening containers only adds chances after a failed search, on the same episodes.
                 self.assertGreaterEqual(b[rate], a[rate], task)
             self.assertLessEqual(a["exe_success_rate"], a["nav_success_rate"] + 1e-9, task)
+            # Every task names a movable object, which starts unseen: each episode searches.
+            self.assertEqual(a["search_rate"], 1.0, task)
             if not SANITIZED:
                 self.assertGreater(a["parse_rate"], 0.9, task)
         with open(os.path.join(self.tmp, "i.md")) as f:
@@ -161,7 +170,7 @@ class Instructions(TempDirCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("trace", json.loads(r.stdout))
         report = os.path.join(self.tmp, "r.json")
-        r = run("eval", "instructions", "--data", thor, "--report", report, "-q")
+        r = run("eval", "instructions", "--data", thor, "--report", report, "-q", *(["--per-kitchen", "1"] if SANITIZED else []))
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(report) as f:
             self.assertIn("without_opening", json.load(f))

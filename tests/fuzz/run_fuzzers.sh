@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang (a separate build tree) and runs each for a fixed
-# budget, seeded with the project's fixtures and, when present, the real data.
+# Builds the libFuzzer targets with clang and runs each for a fixed budget, seeded with the
+# project's fixtures and, when present, the real data. BUILD_DIR is the sanitizer step's tree
+# (scripts/sanitize.sh configures build-asan with -DGNNAV_FUZZ=ON, so the instrumented libraries
+# are already built) or a new directory, which gets a fuzz-only clang tree.
 # Usage: run_fuzzers.sh BUILD_DIR TARGET[,TARGET...]|all SECONDS
 # Two targets run at a time (GNNAV_FUZZ_JOBS); each one's executions go to BUILD_DIR/TARGET.log
 # and a summary to BUILD_DIR/fuzz-summary.json.

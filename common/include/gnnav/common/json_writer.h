@@ -1,7 +1,9 @@
 #pragma once
 // A small streaming JSON writer for reports and summaries (simdjson, our parser, only reads).
-// Keys keep the order they are written in, so reports diff cleanly. Doubles are printed with
-// enough digits to round-trip; NaN and Inf, which JSON cannot hold, become null.
+// Keys keep the order they are written in, so reports diff cleanly. Numbers are printed in the
+// shortest form that reads back to the same value (std::to_chars): a double 0.1 as 0.1, and a
+// float 0.9 as 0.9, not as the double it widens to (0.89999997615814209). NaN and Inf, which
+// JSON cannot hold, become null.
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -24,7 +26,7 @@ class JsonWriter {
   JsonWriter& value(const std::string& s) { return value(std::string_view(s)); }
   JsonWriter& value(bool b);
   JsonWriter& value(double d);
-  JsonWriter& value(float f) { return value(static_cast<double>(f)); }
+  JsonWriter& value(float f);
   JsonWriter& value(int64_t i);
   JsonWriter& value(uint64_t u);
   JsonWriter& value(int i) { return value(static_cast<int64_t>(i)); }

@@ -17,12 +17,13 @@ struct BenchmarkContextOptions {
   std::string vectors;   // word-vector cache: map types the model lacks to the nearest category by GloVe
   std::string counts;    // the VG count table for vg-count; default DATA/../vg/vg_thor101_pair_counts.tsv
   bool vg_counts = false;  // build vg-count's table
+  bool training = false;   // load floorplans 1-20 (the oracle's table, cos-pomdp-est's correlations)
 };
 
 struct BenchmarkContext {
   const runtime::RuntimeModel* model = nullptr;
   CategoryOf categories;           // every type of the evaluated and the in-domain scenes
-  std::vector<ThorScene> training;  // floorplans 1-20 of each room type
+  std::vector<ThorScene> training;  // floorplans 1-20 of each room type (when asked for)
   std::optional<TypeScores> vg_counts;
 
   // The oracle's table for a scene: how often each type sits on each fixed type in floorplans
