@@ -66,6 +66,63 @@ std::vector<int> random_ranks(size_t n, uint64_t seed) {
   return rank;
 }
 
+// Drive steps (grid moves) from a cell to a viewpoint of each known object: a free cell within
+// the success distance of it with line of sight.
+class DriveCosts {
+ public:
+  DriveCosts(const SearchWorld& world, const std::vector<int>& known) : world_(world) {
+    const auto& g = world.grid();
+    for (int object : known) {
+      std::vector<size_t> cells;
+      const auto p = world.xz(object);
+      const runtime::Cell oc = g.world_to_cell(p[0], p[1]);
+      for (int r = 0; r < g.height(); ++r)
+        for (int c = 0; c < g.width(); ++c) {
+          const runtime::Cell cell{c, r};
+          const auto cc = g.cell_center(cell);
+          if (g.free(cell) && std::hypot(cc[0] - p[0], cc[1] - p[1]) <= world.options().success_distance_m &&
+              world.line_of_sight(cell, oc))
+            cells.push_back(static_cast<size_t>(r) * static_cast<size_t>(g.width()) + static_cast<size_t>(c));
+        }
+      view_cells_.push_back(std::move(cells));
+    }
+  }
+  // Per known object, the fewest moves to one of its viewpoints (kUnreachable when none).
+  std::vector<int> from(runtime::Cell robot) const {
+    const std::vector<int> d = drive_steps(robot);
+    std::vector<int> out(view_cells_.size(), kUnreachable);
+    for (size_t k = 0; k < view_cells_.size(); ++k)
+      for (size_t c : view_cells_[k])
+        if (d[c] >= 0) out[k] = std::min(out[k], d[c]);
+    return out;
+  }
+  static constexpr int kUnreachable = 1 << 20;
+
+ private:
+  std::vector<int> drive_steps(runtime::Cell from) const {
+    const auto& g = world_.grid();
+    const auto at = [&](runtime::Cell c) { return static_cast<size_t>(c.row) * static_cast<size_t>(g.width()) + static_cast<size_t>(c.col); };
+    std::vector<int> d(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()), -1);
+    if (!g.free(from)) return d;
+    std::deque<runtime::Cell> queue{from};
+    d[at(from)] = 0;
+    while (!queue.empty()) {
+      const runtime::Cell c = queue.front();
+      queue.pop_front();
+      for (int h = 0; h < runtime::kNumHeadings; ++h) {
+        const runtime::Cell n = world_.step({c, h}, runtime::Action::kMoveAhead).cell;
+        if (d[at(n)] >= 0) continue;
+        d[at(n)] = d[at(c)] + 1;
+        queue.push_back(n);
+      }
+    }
+    return d;
+  }
+
+  const SearchWorld& world_;
+  std::vector<std::vector<size_t>> view_cells_;
+};
+
 // Fixed scores per known object, highest first; ties (and an all-equal table: shuffle) in a
 // random order drawn from the seed.
 class ScoreOrdering : public AreaOrdering {
@@ -100,37 +157,15 @@ class ScoreOrdering : public AreaOrdering {
   std::vector<char> given_;
 };
 
-// The unvisited object with the shortest drive (grid moves) to a cell within the success
-// distance of it with line of sight, from wherever the robot is when it asks.
+// The unvisited object with the shortest drive from wherever the robot is when it asks.
 class NearestOrdering : public AreaOrdering {
  public:
-  NearestOrdering(const SearchWorld& world, const std::vector<int>& known) : world_(world), given_(known.size(), 0) {
-    const auto& g = world.grid();
-    for (int object : known) {
-      std::vector<size_t> cells;
-      const auto p = world.xz(object);
-      const runtime::Cell oc = g.world_to_cell(p[0], p[1]);
-      for (int r = 0; r < g.height(); ++r)
-        for (int c = 0; c < g.width(); ++c) {
-          const runtime::Cell cell{c, r};
-          const auto cc = g.cell_center(cell);
-          if (g.free(cell) && std::hypot(cc[0] - p[0], cc[1] - p[1]) <= world.options().success_distance_m &&
-              world.line_of_sight(cell, oc))
-            cells.push_back(static_cast<size_t>(r) * static_cast<size_t>(g.width()) + static_cast<size_t>(c));
-        }
-      view_cells_.push_back(std::move(cells));
-    }
-  }
+  NearestOrdering(const SearchWorld& world, const std::vector<int>& known) : costs_(world, known), given_(known.size(), 0) {}
   int next(runtime::Cell robot) override {
-    const std::vector<int> d = drive_steps(robot);
+    const std::vector<int> d = costs_.from(robot);
     last_.clear();
-    for (size_t k = 0; k < given_.size(); ++k) {
-      if (given_[k]) continue;
-      int best = std::numeric_limits<int>::max();
-      for (size_t c : view_cells_[k])
-        if (d[c] >= 0) best = std::min(best, d[c]);
-      last_.emplace_back(static_cast<int>(k), best);
-    }
+    for (size_t k = 0; k < given_.size(); ++k)
+      if (!given_[k]) last_.emplace_back(static_cast<int>(k), d[k]);
     std::stable_sort(last_.begin(), last_.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
     if (last_.empty()) return -1;
     given_[static_cast<size_t>(last_.front().first)] = 1;
@@ -138,33 +173,12 @@ class NearestOrdering : public AreaOrdering {
   }
   std::vector<std::pair<int, double>> ranking() const override {
     std::vector<std::pair<int, double>> out;
-    for (const auto& [k, steps] : last_) out.emplace_back(k, 1.0 / (1.0 + std::min(steps, 1 << 20)));
+    for (const auto& [k, steps] : last_) out.emplace_back(k, 1.0 / (1.0 + steps));
     return out;
   }
 
  private:
-  std::vector<int> drive_steps(runtime::Cell from) const {
-    const auto& g = world_.grid();
-    const auto at = [&](runtime::Cell c) { return static_cast<size_t>(c.row) * static_cast<size_t>(g.width()) + static_cast<size_t>(c.col); };
-    std::vector<int> d(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()), -1);
-    if (!g.free(from)) return d;
-    std::deque<runtime::Cell> queue{from};
-    d[at(from)] = 0;
-    while (!queue.empty()) {
-      const runtime::Cell c = queue.front();
-      queue.pop_front();
-      for (int h = 0; h < runtime::kNumHeadings; ++h) {
-        const runtime::Cell n = world_.step({c, h}, runtime::Action::kMoveAhead).cell;
-        if (d[at(n)] >= 0) continue;
-        d[at(n)] = d[at(c)] + 1;
-        queue.push_back(n);
-      }
-    }
-    return d;
-  }
-
-  const SearchWorld& world_;
-  std::vector<std::vector<size_t>> view_cells_;
+  DriveCosts costs_;
   std::vector<char> given_;
   std::vector<std::pair<int, int>> last_;  // the last ranking: (known index, drive steps)
 };
