@@ -1,16 +1,30 @@
 #pragma once
-// Each job of the `gnnav` program registers its subcommand here; the callbacks throw
-// gnnav::Error for anything the user must fix, and main() turns that into a message and exit 1.
+// Each job of the `gnnav` programs (command_table.h) registers its subcommand here; the
+// callbacks throw gnnav::Error for anything the user must fix, and run_command_line() turns
+// that into a message and exit 1.
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
+#include <initializer_list>
 #include <string>
 
 namespace gnnav::cli {
 
-// A model `scripts/build.sh` leaves in the build directory (beside cli/, where the gnnav binary
-// is): "goal-parser.safetensors", "link-thor101.safetensors". Throws gnnav::Error naming the
-// path and how to make the file when it is not there.
+// A model `scripts/build.sh` leaves in the build directory (beside cli/, where the gnnav
+// programs are): "goal-parser.safetensors", "link-thor101.safetensors". Throws gnnav::Error
+// naming the path and how to make the file when it is not there.
 std::string build_model(const std::string& file, const std::string& how);
+
+// This program's own file (/proc/self/exe).
+std::filesystem::path self_executable();
+// The `gnnav` dispatcher, for commands that run other commands (the pipeline): what the
+// dispatcher said it is (GNNAV_EXE, set before it hands over), else `gnnav` beside this program.
+std::filesystem::path gnnav_executable();
+
+using AddCommand = void (*)(CLI::App&);
+// The main() of each program: a CLI11 app named "gnnav" with these commands; gnnav::Error
+// becomes "gnnav: error: ..." and exit 1, a bad command line CLI11's message and status.
+int run_command_line(int argc, char** argv, std::initializer_list<AddCommand> commands);
 
 void add_graph_command(CLI::App& app);
 void add_train_command(CLI::App& app);
@@ -19,6 +33,7 @@ void add_serve_command(CLI::App& app);
 void add_search_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_goal_command(CLI::App& app);
+void add_goal_train_command(CLI::App& app);
 void add_plan_command(CLI::App& app);
 void add_pipeline_command(CLI::App& app);
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "command_table.h"
 #include "commands.h"
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
@@ -167,7 +168,7 @@ void run_instruction_eval(InstructionArgs a) {
 }  // namespace
 
 void add_eval_command(CLI::App& app) {
-  auto* eval_cmd = app.add_subcommand("eval", "Evaluations on real AI2-THOR data");
+  auto* eval_cmd = app.add_subcommand("eval", std::string(summary_of("eval")));
   eval_cmd->require_subcommand(1);
   auto a = std::make_shared<LinkPredThorArgs>();
   auto* lp = eval_cmd->add_subcommand("linkpred-thor", "Zero-shot link prediction: a VG-trained model against the AI2-THOR floorplans' layout");

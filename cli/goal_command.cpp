@@ -1,7 +1,8 @@
 // `gnnav goal`: instructions to goals (action, object, subject).
 //   gnnav goal "Cut the bread with the knife."      one JSON object
 //   gnnav goal --file FILE                          JSON lines, one per instruction line
-//   gnnav goal train --templates sgl_templates.json --embeddings glove.gnnv --out goal.safetensors
+// (`gnnav goal train` is in goal_train_command.cpp: it needs the trainer, which this program,
+// gnnav-robot, never loads.)
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "command_table.h"
 #include "commands.h"
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
@@ -21,7 +23,6 @@
 #include "gnnav/runtime/label_mapper.h"
 #include "gnnav/runtime/household.h"
 #include "gnnav/runtime/task_planner.h"
-#include "gnnav/train/goal_trainer.h"
 
 namespace gnnav::cli {
 namespace {
@@ -61,69 +62,6 @@ void run_goal(const GoalArgs& a) {
     if (line.empty()) return;
     std::printf("%s\n", goal_json(parser.parse(line), std::string(line)).c_str());
   });
-}
-
-struct TrainArgs {
-  std::string templates, cut_templates, embeddings, out, report, robustness;
-  train::GoalDataOptions data;
-  train::GoalTrainOptions train;
-  bool quiet = false;
-};
-
-void run_goal_train(TrainArgs a) {
-  const models::WordVectors vectors = models::WordVectors::load(a.embeddings);
-  const auto data = train::make_goal_dataset(a.templates, a.cut_templates, a.data);
-  a.train.progress = !a.quiet;
-  auto r = train::train_goal_parser(data, vectors, a.train);
-  // Wording no template has (synonyms, word order, politeness, implicit requests): measured, never trained on.
-  struct Probe {
-    std::string text, expected, got;
-  };
-  std::vector<Probe> probes;
-  if (!a.robustness.empty()) {
-    const std::string blob = models::serialize_goal_model(r.model);
-    runtime::GoalParser parser = runtime::GoalParser::from_bytes(blob, "the new model", &vectors);
-    for_each_line(read_whole_file(a.robustness), [&](std::string_view line, size_t no) {
-      if (line.empty() || line.front() == '#') return;
-      const size_t t1 = line.find('\t'), t2 = line.find('\t', t1 + 1), t3 = line.find('\t', t2 + 1);
-      if (t1 == std::string_view::npos || t2 == std::string_view::npos || t3 == std::string_view::npos)
-        throw Error(a.robustness + ": line " + std::to_string(no) + ": expected instruction<TAB>action<TAB>object<TAB>subject");
-      Probe p{std::string(line.substr(0, t1)), std::string(line.substr(t1 + 1, t2 - t1 - 1)) + " " + std::string(line.substr(t2 + 1, t3 - t2 - 1)) + " " +
-                                                   std::string(line.substr(t3 + 1)), ""};
-      p.got = parser.parse(p.text).sgl();
-      probes.push_back(std::move(p));
-    });
-  }
-  r.model.metadata["gnnav_goal_test_accuracy"] = std::to_string(r.test.goal);
-  write_file_atomically(a.out, models::serialize_goal_model(r.model));
-  int right = 0;
-  for (const auto& p : probes) right += p.got == p.expected;
-  if (!a.report.empty()) {
-    JsonWriter j;
-    j.begin_object().field("templates", data.templates).field("held_out_templates", data.held_out_templates);
-    j.field("train_sentences", static_cast<int64_t>(data.train.size())).field("test_sentences", static_cast<int64_t>(data.test.size()));
-    for (const auto& [name, acc] : {std::pair{"train", &r.train}, std::pair{"test_held_out_templates", &r.test}}) {
-      j.key(name).begin_object();
-      for (size_t k = 0; k < models::kGoalSlots; ++k) j.field(models::goal_slot_names()[k], acc->slot[k]);
-      j.field("goal", acc->goal).end_object();
-    }
-    j.key("robustness").begin_object().field("right", right).field("total", static_cast<int64_t>(probes.size())).key("cases").begin_array();
-    for (const auto& p : probes) j.begin_object().field("instruction", p.text).field("expected", p.expected).field("got", p.got).end_object();
-    j.end_array().end_object().field("final_loss", r.final_loss).field("seconds", r.seconds).end_object();
-    write_file_atomically(a.report, j.str() + "\n");
-  }
-  if (!a.quiet) {
-    std::printf("goal parser: %d templates (%d held out), %zu training and %zu test sentences, %.1f s\n", data.templates,
-                data.held_out_templates, data.train.size(), data.test.size(), r.seconds);
-    std::printf("held-out templates: action %.2f%%  object %.2f%%  subject %.2f%%  whole goal %.2f%%\n", 100 * r.test.slot[0],
-                100 * r.test.slot[1], 100 * r.test.slot[2], 100 * r.test.goal);
-    if (!probes.empty()) {
-      std::printf("wording no template has: %d of %zu right\n", right, probes.size());
-      for (const auto& p : probes)
-        if (p.got != p.expected) std::printf("  %-50s expected %-28s got %s\n", p.text.c_str(), p.expected.c_str(), p.got.c_str());
-    }
-    std::printf("wrote %s\n", a.out.c_str());
-  }
 }
 
 struct PlanArgs {
@@ -205,7 +143,7 @@ void run_plan(const PlanArgs& a) {
 
 void add_plan_command(CLI::App& app) {
   auto a = std::make_shared<PlanArgs>();
-  auto* cmd = app.add_subcommand("plan", "An instruction to a goal and an optimal plan in an AI2-THOR floorplan, with search steps for unseen objects");
+  auto* cmd = app.add_subcommand("plan", std::string(summary_of("plan")));
   cmd->add_option("instruction", a->instruction, "The instruction, e.g. \"Cut the bread with the knife.\"")->required();
   cmd->add_option("--scene", a->scene, "thor/scenes/FloorPlanN.json")->required()->check(CLI::ExistingFile);
   cmd->add_option("--model", a->model, "The goal parser (default: the build's goal-parser.safetensors)");
@@ -220,26 +158,13 @@ void add_plan_command(CLI::App& app) {
 
 void add_goal_command(CLI::App& app) {
   auto a = std::make_shared<GoalArgs>();
-  auto* cmd = app.add_subcommand("goal", "Instructions to goals (action, object, subject), e.g. \"cut bread knife\"");
+  auto* cmd = app.add_subcommand("goal", std::string(summary_of("goal")));
+  cmd->footer("gnnav goal train --help: train the parser (the trainer's program, gnnav-learn).");
   cmd->add_option("instruction", a->instruction, "The instruction, e.g. \"Cut the bread with the knife.\"");
   cmd->add_option("--file", a->file, "One instruction per line; prints JSON lines")->check(CLI::ExistingFile);
   cmd->add_option("--model", a->model, "The goal parser (default: the build's goal-parser.safetensors)");
   cmd->add_option("--vectors", a->vectors, "Word vectors for words the parser has not seen")->check(CLI::ExistingFile);
-  cmd->callback([cmd, a] {
-    if (cmd->get_subcommands().empty()) run_goal(*a);
-  });
-  auto t = std::make_shared<TrainArgs>();
-  auto* tr = cmd->add_subcommand("train", "Train the goal parser on the SGL templates (and the built-in cut templates)");
-  tr->add_option("--templates", t->templates, "sgl_templates.json (without it: the built-in cut templates alone, as the embedded default uses)")->check(CLI::ExistingFile);
-  tr->add_option("--cut-templates", t->cut_templates, "Cut templates in the same layout (default: the built-in ones)")->check(CLI::ExistingFile);
-  tr->add_option("--embeddings", t->embeddings, "The GloVe cache (gnnav embeddings import)")->required()->check(CLI::ExistingFile);
-  tr->add_option("--out", t->out, "The model file to write")->required();
-  tr->add_option("--report", t->report, "Write accuracies (held-out templates, robustness) as JSON here");
-  tr->add_option("--robustness", t->robustness, "TSV of instruction, action, object, subject: wording no template has")->check(CLI::ExistingFile);
-  tr->add_option("--steps", t->train.steps, "Optimiser steps")->capture_default_str();
-  tr->add_option("--seed", t->train.seed, "Seed")->capture_default_str();
-  tr->add_flag("-q,--quiet", t->quiet, "No progress or summary");
-  tr->callback([t] { run_goal_train(*t); });
+  cmd->callback([a] { run_goal(*a); });
 }
 
 }  // namespace gnnav::cli

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <map>
 
+#include "command_table.h"
 #include "commands.h"
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
@@ -167,7 +168,7 @@ void run_inspect(const InspectArgs& a) {
 
 void add_graph_command(CLI::App& app) {
   auto args = std::make_shared<GraphArgs>();
-  auto* cmd = app.add_subcommand("graph", "Build the object co-occurrence graph from Visual Genome relationships or count tables");
+  auto* cmd = app.add_subcommand("graph", std::string(summary_of("graph")));
   cmd->footer(
       "With no --vg or --counts, the embedded household sample is used.\n"
       "Writes DIR/graph.gnng (binary, see docs/dataset.md), DIR/summary.json, DIR/categories.tsv\n"

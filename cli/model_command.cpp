@@ -1,6 +1,7 @@
 // gnnav model inspect: what a model file holds, for people and scripts.
 #include <cstdio>
 
+#include "command_table.h"
 #include "commands.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/models/model_file.h"
@@ -8,7 +9,7 @@
 namespace gnnav::cli {
 
 void add_model_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("model", "Look inside a model file written by gnnav train");
+  auto* cmd = app.add_subcommand("model", std::string(summary_of("model")));
   cmd->require_subcommand(1);
   auto file = std::make_shared<std::string>();
   auto tensor = std::make_shared<std::string>();

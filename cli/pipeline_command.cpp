@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "command_table.h"
 #include "commands.h"
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
@@ -45,13 +46,6 @@ struct PipelineArgs {
   bool quiet = false, force = false;
 };
 
-fs::path self_executable() {
-  char buf[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw Error("gnnav pipeline: cannot find its own executable (/proc/self/exe)");
-  return std::string(buf, static_cast<size_t>(n));
-}
-
 std::string tail_of(const fs::path& log, size_t bytes = 2000) {
   std::string s;
   try {
@@ -66,7 +60,7 @@ std::string tail_of(const fs::path& log, size_t bytes = 2000) {
 // Throws gnnav::Error with the log's end when the stage fails.
 void run_gnnav(const std::string& stage, const std::vector<std::string>& args, const fs::path& log,
                const fs::path& stdout_file = {}) {
-  static const fs::path exe = self_executable();
+  static const fs::path exe = gnnav_executable();
   std::vector<std::string> argv_s = {exe.string()};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -413,9 +407,7 @@ void run_pipeline(const PipelineArgs& a) {
 
 void add_pipeline_command(CLI::App& app) {
   auto a = std::make_shared<PipelineArgs>();
-  auto* cmd = app.add_subcommand("pipeline",
-                                 "The whole job: graph, training (one run per sweep point), export of the best model, link-prediction "
-                                 "evaluation, a search and a plan; with a summary (docs/pipeline.md)");
+  auto* cmd = app.add_subcommand("pipeline", std::string(summary_of("pipeline")) + " (docs/pipeline.md)");
   cmd->footer("Without --config: the embedded household sample, one run, and a search and a plan in the sample kitchen.\n"
               "Writes OUT/graph, OUT/runs/NNN/{model.safetensors,train.json,...}, OUT/model.safetensors (the best run),\n"
               "OUT/comparison.{md,json}, OUT/search.{json,png}, OUT/plan.json, OUT/plan-simulated.json, OUT/pipeline.json\n"

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 
+#include "command_table.h"
 #include "commands.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
@@ -96,7 +97,7 @@ void run_search(const SearchArgs& a) {
 
 void add_search_command(CLI::App& app) {
   auto a = std::make_shared<SearchArgs>();
-  auto* cmd = app.add_subcommand("search", "Search for an object in an AI2-THOR floorplan with ideal detections");
+  auto* cmd = app.add_subcommand("search", std::string(summary_of("search")));
   cmd->add_option("--model", a->model, "The model (.safetensors)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--scene", a->scene, "thor/scenes/FloorPlanN.json")->required()->check(CLI::ExistingFile);
   cmd->add_option("--reachable", a->reachable, "thor/reachable/FloorPlanN.json")->required()->check(CLI::ExistingFile);

@@ -348,7 +348,11 @@ void read_vg_relationships(ByteSource& source, const VgReadOptions& options, Rel
 
   // buf holds stream bytes [base, base + len), with SIMDJSON_PADDING spare bytes after capacity
   // so that any element inside it can be handed to simdjson without a copy.
+  // A plain file smaller than the buffer gets a buffer its size: zeroing (and faulting in) 16 MB
+  // for five images was most of a small command's time.
   size_t capacity = std::max<size_t>(options.buffer_bytes, 4096);
+  if (source.offset_note().empty() && source.progress_total() > 0)
+    capacity = std::max<size_t>(4096, std::min<uint64_t>(capacity, source.progress_total() + 1));
   std::vector<char> buf(capacity + simdjson::SIMDJSON_PADDING);
   uint64_t base = 0;
   size_t len = 0;

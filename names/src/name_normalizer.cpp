@@ -5,11 +5,19 @@
 #include <unicode/unistr.h>
 #include <unicode/utf8.h>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
@@ -165,49 +173,114 @@ bool ends_with(const std::string& s, std::string_view suffix) {
 }
 }  // namespace
 
+namespace {
+
+// A whole file mapped read-only for the life of the process (WordNet's dictionary files are
+// read by every normalisation, and the mapping is never unmapped).
+std::string_view map_whole_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return {};
+  struct stat st {};
+  void* p = MAP_FAILED;
+  if (::fstat(fd, &st) == 0 && st.st_size > 0) p = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+  ::close(fd);
+  if (p == MAP_FAILED) return {};
+  return {static_cast<const char*>(p), static_cast<size_t>(st.st_size)};
+}
+
+// Where each line of `text` starts.
+std::vector<uint32_t> line_starts(std::string_view text) {
+  std::vector<uint32_t> out;
+  out.reserve(text.size() / 32);
+  for (size_t i = 0; i < text.size();) {
+    out.push_back(static_cast<uint32_t>(i));
+    const void* nl = std::memchr(text.data() + i, '\n', text.size() - i);
+    if (!nl) break;
+    i = static_cast<size_t>(static_cast<const char*>(nl) - text.data()) + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
 WordNet::WordNet() {
   const char* env = std::getenv("WNSEARCHDIR");
   const std::string dir = env != nullptr ? env : "/usr/share/wordnet";
-  std::ifstream index(dir + "/index.noun"), exc(dir + "/noun.exc");
-  if (!index || !exc)
+  std::string_view index = map_whole_file(dir + "/index.noun");
+  const std::string_view exceptions = map_whole_file(dir + "/noun.exc");
+  if (index.empty() || exceptions.empty())
     throw Error("WordNet: cannot open " + dir + "/index.noun and noun.exc (install Debian's wordnet-base, or set WNSEARCHDIR)");
-  // index.noun: "lemma pos synset_cnt p_cnt [ptr_symbol]{p_cnt} sense_cnt tagsense_cnt offsets..."
-  std::string line;
-  noun_tagged_count_.reserve(120000);
-  while (std::getline(index, line)) {
-    if (line.empty() || line[0] == ' ') continue;  // the licence header
-    std::istringstream f(line);
-    std::string lemma, pos;
-    int synsets = 0, pointers = 0, senses = 0, tagged = 0;
-    f >> lemma >> pos >> synsets >> pointers;
-    for (int i = 0; i < pointers; ++i) f >> pos;
-    f >> senses >> tagged;
-    if (f) noun_tagged_count_.emplace(std::move(lemma), tagged);
+  // The licence header's lines start with spaces; the sorted lemma lines follow.
+  size_t start = 0;
+  while (start < index.size() && index[start] == ' ') {
+    const size_t nl = index.find('\n', start);
+    start = nl == std::string_view::npos ? index.size() : nl + 1;
   }
-  // noun.exc: "inflected base [base...]"; the first base is the one morphy returns first.
-  while (std::getline(exc, line)) {
-    std::istringstream f(line);
-    std::string inflected, base;
-    if (f >> inflected >> base) exceptions_.emplace(std::move(inflected), std::move(base));
+  index_.text = index.substr(start);
+  index_.starts = line_starts(index_.text);
+  exceptions_.text = exceptions;
+  exceptions_.starts = line_starts(exceptions);
+  if (index_.starts.size() < 1000 || index_.find("dog").empty()) throw Error("WordNet: " + dir + "/index.noun looks empty or damaged");
+}
+
+std::string_view WordNet::SortedLines::find(std::string_view key) const {
+  auto line_at = [&](size_t k) {
+    const size_t b = starts[k], e = k + 1 < starts.size() ? starts[k + 1] - 1 : text.size();
+    return text.substr(b, e - b);
+  };
+  size_t lo = 0, hi = starts.size();
+  while (lo < hi) {
+    const size_t mid = lo + (hi - lo) / 2;
+    const std::string_view line = line_at(mid);
+    const std::string_view word = line.substr(0, line.find(' '));
+    if (word == key) return line;
+    if (word < key) lo = mid + 1;
+    else hi = mid;
   }
-  if (noun_tagged_count_.size() < 1000) throw Error("WordNet: " + dir + "/index.noun looks empty or damaged");
+  return {};
 }
 
 const WordNet& WordNet::instance() {
-  static const WordNet wn;
-  return wn;
+  static const WordNet* wn = new WordNet();  // never destroyed: the files stay mapped
+  return *wn;
 }
 
 int WordNet::tagged_count(const std::string& lemma) const {
-  auto it = noun_tagged_count_.find(lemma);
-  return it == noun_tagged_count_.end() ? -1 : it->second;
+  // "lemma pos synset_cnt p_cnt [ptr_symbol]{p_cnt} sense_cnt tagsense_cnt offsets..."
+  const std::string_view line = index_.find(lemma);
+  if (line.empty()) return -1;
+  std::vector<std::string_view> f;
+  for (size_t i = 0; i < line.size();) {
+    const size_t j = std::min(line.find(' ', i), line.size());
+    if (j > i) f.push_back(line.substr(i, j - i));
+    i = j + 1;
+  }
+  auto number = [&](size_t k) {
+    int v = -1;
+    if (k < f.size()) std::from_chars(f[k].data(), f[k].data() + f[k].size(), v);
+    return v;
+  };
+  const int pointers = number(3);
+  return pointers < 0 ? -1 : std::max(-1, number(5 + static_cast<size_t>(pointers)));
 }
+
+namespace {
+
+// noun.exc's line "inflected base [base...]": the first base, the one morphy returns first.
+std::string first_base(std::string_view line) {
+  const size_t sp = line.find(' ');
+  if (sp == std::string_view::npos) return "";
+  const std::string_view rest = line.substr(sp + 1);
+  return std::string(rest.substr(0, rest.find(' ')));
+}
+
+}  // namespace
 
 std::string WordNet::base_form(const std::string& word) const {
   if (word.find('_') != std::string::npos) {
     // A collocation: the exception list first, then every word through morphy, and the result
     // counts only if WordNet has it (as morphstr does for nouns).
-    if (auto it = exceptions_.find(word); it != exceptions_.end()) return it->second;
+    if (const std::string e = first_base(exceptions_.find(word)); !e.empty()) return e;
     std::string out, part;
     bool changed = false;
     std::istringstream words(word);
@@ -218,7 +291,7 @@ std::string WordNet::base_form(const std::string& word) const {
     }
     return changed && is_noun(out) ? out : "";
   }
-  if (auto it = exceptions_.find(word); it != exceptions_.end()) return it->second == word ? "" : it->second;
+  if (const std::string e = first_base(exceptions_.find(word)); !e.empty()) return e == word ? "" : e;
   if (ends_with(word, "ful")) {
     // "boxesful" -> "boxful": the base of what precedes "ful".
     std::string b = base_form(word.substr(0, word.size() - 3));

@@ -14,10 +14,12 @@
 //   5. aliases once more, for forms that only match after steps 3-4.
 // The same steps serve the dataset stage and the runtime's label mapping, so both agree; that
 // is why they live in a library of their own (gnnav_names: ICU for Unicode, WordNet's files).
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <vector>
 
 namespace gnnav::names {
 
@@ -44,11 +46,15 @@ class AliasTable {
 // WordNet's noun morphology over WordNet's own dictionary files (Debian's wordnet-base):
 // "morphy", the exception list noun.exc and the detachment rules (-s, -ses, -xes, -zes, -ches,
 // -shes, -men, -ies), checked against the noun index. Why not libwordnet's morphstr: it
-// binary-searches the index file on disk for every candidate, about half a millisecond per
-// name, which made the full Visual Genome take 23 s instead of 2. The index is loaded into
-// memory once instead, and tests/dataset check this against libwordnet's morphstr word for
-// word. Read-only after construction, so safe to share between threads. Throws gnnav::Error
-// when the dictionary cannot be found (WNSEARCHDIR, else /usr/share/wordnet).
+// reads and binary-searches the index file on disk for every candidate, about half a
+// millisecond per name, which made the full Visual Genome take 23 s instead of 2. Here the
+// index (sorted, as WordNet ships it) is mapped into memory and binary-searched there: a
+// fraction of a microsecond a lookup over an array of line starts (found with memchr in about
+// 2 ms), so a command that normalises a hundred names starts at once: parsing the whole index
+// into a hash table took 40 ms. tests/dataset check
+// this against libwordnet's morphstr word for word. Read-only, so safe to share between
+// threads. Created on first use; throws gnnav::Error when the dictionary cannot be found
+// (WNSEARCHDIR, else /usr/share/wordnet).
 class WordNet {
  public:
   static const WordNet& instance();
@@ -63,8 +69,13 @@ class WordNet {
  private:
   WordNet();
   int tagged_count(const std::string& lemma) const;  // -1 when not a noun lemma
-  std::unordered_map<std::string, int> noun_tagged_count_;
-  std::unordered_map<std::string, std::string> exceptions_;
+  struct SortedLines {
+    std::string_view text;             // the mapped file (index.noun from its first lemma line)
+    std::vector<uint32_t> starts;      // where each line starts: the binary search's probes
+    std::string_view find(std::string_view first_word) const;  // that line, or empty
+  };
+  SortedLines index_, exceptions_;
+
 };
 
 struct NameNormalizerOptions {

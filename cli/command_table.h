@@ -1,0 +1,43 @@
+#pragma once
+// The commands of `gnnav` and the program that runs each. `gnnav` itself (main.cpp) is a small
+// dispatcher that loads no heavy library: it prints the list below for --help and replaces
+// itself (execv) with the program for the command, so a command loads only what it needs:
+//   gnnav-data      graph                                  the dataset stage (simdjson, ICU, WordNet, libzip)
+//   gnnav-learn     train, embeddings, model, goal train   the trainer (Ceres, SuiteSparse, OpenCV for curves)
+//   gnnav-robot     serve, search, goal, plan              the runtime and the simulator, never the trainer
+//   gnnav-eval      eval                                   evaluations (the link baselines need the trainer's heuristics)
+//   gnnav-pipeline  pipeline                               runs the others as child processes (yaml-cpp)
+// The programs sit beside `gnnav` in the build tree, and in LIBEXECDIR/gnnav when installed.
+#include <string_view>
+
+namespace gnnav::cli {
+
+struct CommandRoute {
+  std::string_view command;
+  std::string_view subcommand;  // empty: any
+  std::string_view program;
+  std::string_view summary;
+};
+
+// The first route whose command (and subcommand, if it names one) matches wins.
+inline constexpr CommandRoute kCommandRoutes[] = {
+    {"graph", "", "gnnav-data", "Build the object co-occurrence graph from Visual Genome relationships or count tables"},
+    {"train", "", "gnnav-learn", "Train the GAT encoder and link predictor on a co-occurrence graph"},
+    {"embeddings", "", "gnnav-learn", "Word vectors for node features"},
+    {"model", "", "gnnav-learn", "Inspect a model file"},
+    {"goal", "train", "gnnav-learn", "Train the goal parser"},
+    {"goal", "", "gnnav-robot", "Instructions to goals (action, object, subject), e.g. \"cut bread knife\"; `goal train` trains the parser"},
+    {"plan", "", "gnnav-robot", "An instruction to a goal and an optimal plan in an AI2-THOR floorplan, with search steps for unseen objects"},
+    {"search", "", "gnnav-robot", "Search for an object in an AI2-THOR floorplan with ideal detections"},
+    {"serve", "", "gnnav-robot", "The runtime as a JSON-lines service on stdin/stdout (for robots in any language)"},
+    {"eval", "", "gnnav-eval", "Evaluations on real AI2-THOR data"},
+    {"pipeline", "", "gnnav-pipeline", "The whole job: graph, training, export, evaluation, a search and a plan"},
+};
+
+inline std::string_view summary_of(std::string_view command, std::string_view subcommand = "") {
+  for (const auto& r : kCommandRoutes)
+    if (r.command == command && r.subcommand == subcommand) return r.summary;
+  return "";
+}
+
+}  // namespace gnnav::cli

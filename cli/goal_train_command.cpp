@@ -1,0 +1,103 @@
+// `gnnav goal train`: the goal parser, trained on the SGL templates and the built-in cut
+// templates (gnnav-learn; parsing with it is `gnnav goal`, in gnnav-robot).
+//   gnnav goal train --templates sgl_templates.json --embeddings glove.gnnv --out goal.safetensors
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "command_table.h"
+#include "commands.h"
+#include "gnnav/common/atomic_output.h"
+#include "gnnav/common/error.h"
+#include "gnnav/common/json_writer.h"
+#include "gnnav/common/text_lines.h"
+#include "gnnav/runtime/goal_parser.h"
+#include "gnnav/train/goal_trainer.h"
+
+namespace gnnav::cli {
+namespace {
+
+struct TrainArgs {
+  std::string templates, cut_templates, embeddings, out, report, robustness;
+  train::GoalDataOptions data;
+  train::GoalTrainOptions train;
+  bool quiet = false;
+};
+
+void run_goal_train(TrainArgs a) {
+  const models::WordVectors vectors = models::WordVectors::load(a.embeddings);
+  const auto data = train::make_goal_dataset(a.templates, a.cut_templates, a.data);
+  a.train.progress = !a.quiet;
+  auto r = train::train_goal_parser(data, vectors, a.train);
+  // Wording no template has (synonyms, word order, politeness, implicit requests): measured, never trained on.
+  struct Probe {
+    std::string text, expected, got;
+  };
+  std::vector<Probe> probes;
+  if (!a.robustness.empty()) {
+    const std::string blob = models::serialize_goal_model(r.model);
+    runtime::GoalParser parser = runtime::GoalParser::from_bytes(blob, "the new model", &vectors);
+    for_each_line(read_whole_file(a.robustness), [&](std::string_view line, size_t no) {
+      if (line.empty() || line.front() == '#') return;
+      const size_t t1 = line.find('\t'), t2 = line.find('\t', t1 + 1), t3 = line.find('\t', t2 + 1);
+      if (t1 == std::string_view::npos || t2 == std::string_view::npos || t3 == std::string_view::npos)
+        throw Error(a.robustness + ": line " + std::to_string(no) + ": expected instruction<TAB>action<TAB>object<TAB>subject");
+      Probe p{std::string(line.substr(0, t1)), std::string(line.substr(t1 + 1, t2 - t1 - 1)) + " " + std::string(line.substr(t2 + 1, t3 - t2 - 1)) + " " +
+                                                   std::string(line.substr(t3 + 1)), ""};
+      p.got = parser.parse(p.text).sgl();
+      probes.push_back(std::move(p));
+    });
+  }
+  r.model.metadata["gnnav_goal_test_accuracy"] = std::to_string(r.test.goal);
+  write_file_atomically(a.out, models::serialize_goal_model(r.model));
+  int right = 0;
+  for (const auto& p : probes) right += p.got == p.expected;
+  if (!a.report.empty()) {
+    JsonWriter j;
+    j.begin_object().field("templates", data.templates).field("held_out_templates", data.held_out_templates);
+    j.field("train_sentences", static_cast<int64_t>(data.train.size())).field("test_sentences", static_cast<int64_t>(data.test.size()));
+    for (const auto& [name, acc] : {std::pair{"train", &r.train}, std::pair{"test_held_out_templates", &r.test}}) {
+      j.key(name).begin_object();
+      for (size_t k = 0; k < models::kGoalSlots; ++k) j.field(models::goal_slot_names()[k], acc->slot[k]);
+      j.field("goal", acc->goal).end_object();
+    }
+    j.key("robustness").begin_object().field("right", right).field("total", static_cast<int64_t>(probes.size())).key("cases").begin_array();
+    for (const auto& p : probes) j.begin_object().field("instruction", p.text).field("expected", p.expected).field("got", p.got).end_object();
+    j.end_array().end_object().field("final_loss", r.final_loss).field("seconds", r.seconds).end_object();
+    write_file_atomically(a.report, j.str() + "\n");
+  }
+  if (!a.quiet) {
+    std::printf("goal parser: %d templates (%d held out), %zu training and %zu test sentences, %.1f s\n", data.templates,
+                data.held_out_templates, data.train.size(), data.test.size(), r.seconds);
+    std::printf("held-out templates: action %.2f%%  object %.2f%%  subject %.2f%%  whole goal %.2f%%\n", 100 * r.test.slot[0],
+                100 * r.test.slot[1], 100 * r.test.slot[2], 100 * r.test.goal);
+    if (!probes.empty()) {
+      std::printf("wording no template has: %d of %zu right\n", right, probes.size());
+      for (const auto& p : probes)
+        if (p.got != p.expected) std::printf("  %-50s expected %-28s got %s\n", p.text.c_str(), p.expected.c_str(), p.got.c_str());
+    }
+    std::printf("wrote %s\n", a.out.c_str());
+  }
+}
+
+}  // namespace
+
+void add_goal_train_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("goal", std::string(summary_of("goal", "train")));
+  cmd->require_subcommand(1);
+  auto t = std::make_shared<TrainArgs>();
+  auto* tr = cmd->add_subcommand("train", "Train the goal parser on the SGL templates (and the built-in cut templates)");
+  tr->add_option("--templates", t->templates, "sgl_templates.json (without it: the built-in cut templates alone, as the embedded default uses)")->check(CLI::ExistingFile);
+  tr->add_option("--cut-templates", t->cut_templates, "Cut templates in the same layout (default: the built-in ones)")->check(CLI::ExistingFile);
+  tr->add_option("--embeddings", t->embeddings, "The GloVe cache (gnnav embeddings import)")->required()->check(CLI::ExistingFile);
+  tr->add_option("--out", t->out, "The model file to write")->required();
+  tr->add_option("--report", t->report, "Write accuracies (held-out templates, robustness) as JSON here");
+  tr->add_option("--robustness", t->robustness, "TSV of instruction, action, object, subject: wording no template has")->check(CLI::ExistingFile);
+  tr->add_option("--steps", t->train.steps, "Optimiser steps")->capture_default_str();
+  tr->add_option("--seed", t->train.seed, "Seed")->capture_default_str();
+  tr->add_flag("-q,--quiet", t->quiet, "No progress or summary");
+  tr->callback([t] { run_goal_train(*t); });
+}
+
+}  // namespace gnnav::cli
