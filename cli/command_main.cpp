@@ -30,6 +30,12 @@ std::string build_model(const std::string& file, const std::string& how) {
   return p.string();
 }
 
+std::string default_word_vectors() {
+  if (const char* e = std::getenv("GNNAV_EMBEDDINGS"); e != nullptr && *e) return e;
+  const fs::path p = self_executable().parent_path().parent_path() / kBuildWordVectors;
+  return fs::exists(p) ? p.string() : "";
+}
+
 int run_command_line(int argc, char** argv, std::initializer_list<AddCommand> commands) {
   CLI::App app{"gnnav: zero-shot object search with a large-scale object relationship prior (GNN-Nav)", "gnnav"};
   app.require_subcommand(1);

@@ -18,6 +18,7 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/text_lines.h"
 #include "gnnav/runtime/goal_parser.h"
+#include "gnnav/eval/floorplans.h"
 #include "gnnav/eval/task_execution.h"
 #include "gnnav/eval/thor_tasks.h"
 #include "gnnav/runtime/label_mapper.h"
@@ -52,6 +53,8 @@ void run_goal(const GoalArgs& a) {
   std::optional<models::WordVectors> vectors;
   if (!a.vectors.empty()) vectors = models::WordVectors::load(a.vectors);
   runtime::GoalParser parser = runtime::GoalParser::load(model, vectors ? &*vectors : nullptr);
+  if (const auto t = parser.model().metadata.find("gnnav_goal_tasks"); t != parser.model().metadata.end() && t->second == "cut")
+    std::fprintf(stderr, "gnnav goal: note: %s knows the cut task only (it was trained without the SGL templates)\n", model.c_str());
   if (!a.instruction.empty()) {
     std::printf("%s\n", goal_json(parser.parse(a.instruction), a.instruction).c_str());
     return;
@@ -75,7 +78,7 @@ void run_simulated_plan(const PlanArgs& a, runtime::GoalParser& parser) {
   const runtime::RuntimeModel model = runtime::RuntimeModel::load(
       a.link_model.empty() ? build_model("link-thor101.safetensors", "scripts/build.sh trains it; or give --link-model") : a.link_model);
   const fs::path scene_path(a.scene);
-  const fs::path reachable = scene_path.parent_path().parent_path() / "reachable" / scene_path.filename();
+  const fs::path reachable = eval::reachable_for_scene(scene_path);
   const eval::SearchWorld world(eval::load_thor_scene(a.scene), runtime::load_thor_reachable(reachable));
   runtime::LabelMapperOptions lo;
   lo.ai2thor_aliases = true;

@@ -50,6 +50,8 @@ void run_goal_train(TrainArgs a) {
     });
   }
   r.model.metadata["gnnav_goal_test_accuracy"] = std::to_string(r.test.goal);
+  // What it learned from: `gnnav goal` warns when a parser knows the cut task only.
+  r.model.metadata["gnnav_goal_tasks"] = a.templates.empty() ? "cut" : "picknplace,object_delivery,cook,clean,cut";
   write_file_atomically(a.out, models::serialize_goal_model(r.model));
   int right = 0;
   for (const auto& p : probes) right += p.got == p.expected;

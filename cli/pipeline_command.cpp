@@ -115,10 +115,11 @@ double number_at(const JsonValue& v, std::initializer_list<const char*> path) {
   return cur->is(JsonValue::Type::kNumber) ? cur->number() : 0.0;
 }
 
-// Stage lines on a terminal (stderr), with elapsed time and, for the runs, an ETA.
+// Stage lines on stderr (plain lines, so a log of a batch job shows them as they happen), with
+// elapsed time and, for the runs, an ETA; nothing with -q.
 class Progress {
  public:
-  explicit Progress(bool quiet) : on_(!quiet && ::isatty(STDERR_FILENO)), start_(Clock::now()) {}
+  explicit Progress(bool quiet) : on_(!quiet), start_(Clock::now()) {}
   void stage(const std::string& what) {
     if (on_) std::fprintf(stderr, "[%6.1f s] %s\n", seconds(), what.c_str());
   }
@@ -187,7 +188,7 @@ void run_pipeline(const PipelineArgs& a) {
   }
   const std::vector<PipelineRun> runs = expand_sweep(c);
   const fs::path embeddings = !c.embeddings.empty() ? c.embeddings
-                                                    : fs::path(build_model("glove-6b-100d.gnnv", "scripts/build.sh imports it; or set embeddings: in the config"));
+                                                    : fs::path(build_model(kBuildWordVectors, "scripts/build.sh imports it; or set embeddings: in the config"));
   if (!fs::exists(embeddings)) throw Error(embeddings.string() + ": no word-vector cache there (gnnav embeddings import)");
   for (const auto& p : {c.search.scene, c.search.reachable, c.plan.scene, c.thor})
     if (!p.empty() && !fs::exists(p)) throw Error((a.config.empty() ? std::string("gnnav pipeline") : a.config) + ": " + p.string() + " does not exist");

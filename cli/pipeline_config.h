@@ -21,7 +21,7 @@ struct PipelineConfig {
   std::filesystem::path object_aliases, predicate_aliases;
   std::map<std::string, std::string> graph_options;  // further `gnnav graph` options (--key value)
 
-  std::filesystem::path embeddings;  // the GloVe cache; empty: the build's glove-6b-100d.gnnv
+  std::filesystem::path embeddings;  // the GloVe cache; empty: the build's wink-glove-100d.gnnv
 
   // `gnnav train` options by their long names (without --), the same for every run...
   std::map<std::string, std::string> train;

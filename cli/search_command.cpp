@@ -2,6 +2,7 @@
 // episode of the evaluation's simulator (eval/search_world.h) driven by the GNN-Nav agent (the
 // runtime's SearchSession and the grid planner), like the paper's Fig. 4 runs.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 
@@ -9,6 +10,7 @@
 #include "commands.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
+#include "gnnav/eval/floorplans.h"
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/search_benchmark.h"
 #include "gnnav/eval/search_world.h"
@@ -36,7 +38,10 @@ void run_search(const SearchArgs& a) {
   lo.alias_files = a.aliases;
   lo.ai2thor_aliases = true;  // the scenes speak AI2-THOR 5.0
   const runtime::LabelMapper mapper(model, vectors ? &*vectors : nullptr, lo);
-  const eval::SearchWorld world(eval::load_thor_scene(a.scene), runtime::load_thor_reachable(a.reachable));
+  const std::string reachable = a.reachable.empty() ? eval::reachable_for_scene(a.scene).string() : a.reachable;
+  if (!std::filesystem::exists(reachable))
+    throw Error(reachable + ": no reachable grid there (the AI2-THOR layout puts it in ../reachable beside scenes/; or give --reachable)");
+  const eval::SearchWorld world(eval::load_thor_scene(a.scene), runtime::load_thor_reachable(reachable));
   if (world.objects_of_type(a.target).empty()) throw Error(a.scene + ": no object of type " + a.target + " in this floorplan");
   const auto target = mapper.map(a.target);
   if (target.category < 0) throw Error("gnnav search: the target \"" + a.target + "\" does not map onto the model's vocabulary");
@@ -49,7 +54,7 @@ void run_search(const SearchArgs& a) {
   if (!visible) std::fprintf(stderr, "gnnav search: note: every %s in %s is inside a closed container; the search cannot succeed\n",
                              a.target.c_str(), world.scene().name.c_str());
   const auto episode = eval::draw_episode(world, 0, a.target, a.seed, false);
-  if (!episode) throw Error(a.reachable + ": no free cell to start from");
+  if (!episode) throw Error(reachable + ": no free cell to start from");
   const eval::DetectorParams params;  // ideal detection: only the range matters
   eval::DetectorSimulator detector(world, params, true);
   detector.set_ideal_range(a.detect_range);
@@ -100,7 +105,8 @@ void add_search_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("search", std::string(summary_of("search")));
   cmd->add_option("--model", a->model, "The model (.safetensors)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--scene", a->scene, "thor/scenes/FloorPlanN.json")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--reachable", a->reachable, "thor/reachable/FloorPlanN.json")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--reachable", a->reachable, "thor/reachable/FloorPlanN.json (default: reachable/ beside the scene's scenes/ folder)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--target", a->target, "The AI2-THOR object type to find, e.g. Knife")->required();
   cmd->add_option("--vectors", a->vectors, "Word-vector cache, for zero-shot label mapping")->check(CLI::ExistingFile);
   cmd->add_option("--aliases", a->aliases, "Alias lists for label mapping")->check(CLI::ExistingFile);

@@ -1,4 +1,7 @@
 // gnnav train: learn the link predictor on a graph; gnnav embeddings import: the word-vector cache.
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -10,6 +13,7 @@
 #include "gnnav/common/hash.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/process_stats.h"
+#include "gnnav/common/progress.h"
 #include "gnnav/dataset/graph_file.h"
 #include "gnnav/models/model_file.h"
 #include "gnnav/train/trainer.h"
@@ -31,10 +35,25 @@ struct TrainArgs {
   bool quiet = false;
 };
 
-std::string default_embeddings() {
-  if (const char* e = std::getenv("GNNAV_EMBEDDINGS"); e != nullptr && *e) return e;
-  return "";
-}
+// Each epoch's line: redrawn in place on a terminal; in a log (not a terminal) a plain line
+// every few seconds, so a batch job's log shows it is alive, and the last epoch's.
+class EpochPrinter {
+ public:
+  void operator()(const train::EpochProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    const bool last = p.stopping_early || p.log.epoch == p.epochs;
+    if (!terminal_ && !last && std::chrono::duration<double>(now - last_line_).count() < ProgressBar::kLineIntervalSeconds) return;
+    last_line_ = now;
+    std::fprintf(stderr, "%sepoch %4d/%d  loss %.4f  val AUC %.4f  best %.4f (epoch %d)  %.3f s/epoch%s", terminal_ ? "\r" : "",
+                 p.log.epoch, p.epochs, p.log.loss, p.log.val_auc, p.best_auc, p.best_epoch, p.log.seconds, terminal_ ? " " : "\n");
+    if (terminal_ && last) std::fputc('\n', stderr);
+    if (p.stopping_early) std::fprintf(stderr, "stopping early: validation AUC has not improved for a while (--patience)\n");
+  }
+
+ private:
+  bool terminal_ = ::isatty(STDERR_FILENO) == 1;
+  std::chrono::steady_clock::time_point last_line_ = std::chrono::steady_clock::now();
+};
 
 void write_metrics(JsonWriter& j, const train::SplitMetrics& m, const char* prefix) {
   j.field(std::string(prefix) + "accuracy", m.accuracy).field(std::string(prefix) + "auc", m.auc).field(std::string(prefix) + "ap", m.ap);
@@ -62,7 +81,7 @@ void run_train(TrainArgs& a) {
   c.predictor_hidden = a.hidden;
   c.feature_dropout = a.dropout;
   c.attention_dropout = a.attention_dropout;
-  o.progress = !a.quiet;
+  if (!a.quiet) o.on_epoch = EpochPrinter();
   o.heuristics = a.heuristics == "none"    ? train::TrainOptions::Heuristics::kNone
                  : a.heuristics == "cheap" ? train::TrainOptions::Heuristics::kCheap
                                            : train::TrainOptions::Heuristics::kAll;
@@ -72,10 +91,11 @@ void run_train(TrainArgs& a) {
   const dataset::CooccurrenceGraph g = dataset::deserialize_graph(graph_bytes, graph_path.string());
   std::optional<models::WordVectors> vectors;
   if (c.uses_glove()) {
-    if (a.embeddings.empty())
-      throw Error("gnnav train: GloVe features need --embeddings FILE (make it once with `gnnav embeddings import`), "
-                  "or set GNNAV_EMBEDDINGS, or use --features learned");
-    vectors = models::WordVectors::load(a.embeddings);
+    const std::string path = a.embeddings.empty() ? default_word_vectors() : a.embeddings;
+    if (path.empty())
+      throw Error("gnnav train: GloVe features need word vectors: --embeddings FILE (make it once with `gnnav embeddings import`), "
+                  "GNNAV_EMBEDDINGS, or the build's " + std::string(kBuildWordVectors) + " (scripts/build.sh imports it); or use --features learned");
+    vectors = models::WordVectors::load(path);
   }
   train::TrainResult r = train::train_link_predictor(g, vectors ? &*vectors : nullptr, o);
 
@@ -124,6 +144,7 @@ void run_train(TrainArgs& a) {
 
   models::save_model(a.out, r.model);
   train::write_training_curve(curve, pts, "gnnav train: " + graph_path.parent_path().filename().string());
+  train::write_training_curve_csv(fs::path(curve).replace_extension(".csv"), pts);
   if (!a.report.empty()) write_file_atomically(a.report, j.str());
   if (!a.quiet) {
     std::printf("trained %d epochs (best %d), %.3f s/epoch median; val AUC %.4f\n", r.epochs_run, r.best_epoch,
@@ -141,13 +162,14 @@ void run_train(TrainArgs& a) {
 
 void add_train_command(CLI::App& app) {
   auto a = std::make_shared<TrainArgs>();
-  a->embeddings = default_embeddings();
   auto* cmd = app.add_subcommand("train", std::string(summary_of("train")));
-  cmd->footer("Writes MODEL (safetensors), MODEL's training curve (.curve.png) and, with --report, a JSON report.");
+  cmd->footer("Writes MODEL (safetensors), MODEL's training curve (.curve.png, and .curve.csv beside it) and, with --report, a JSON report.");
   cmd->add_option("--graph", a->graph, "The graph directory (or graph.gnng) from gnnav graph")->required();
   cmd->add_option("--out", a->out, "The model file to write (.safetensors)")->required();
   cmd->add_option("--report", a->report, "Write the training report (JSON) here");
-  cmd->add_option("--embeddings", a->embeddings, "Word-vector cache from `gnnav embeddings import` (default: $GNNAV_EMBEDDINGS)");
+  cmd->add_option("--embeddings", a->embeddings,
+                  std::string("Word-vector cache from `gnnav embeddings import` (default: $GNNAV_EMBEDDINGS, else the build's ") +
+                      kBuildWordVectors + ", beside cli/, which scripts/build.sh imports)");
   cmd->add_option("--curve", a->curve, "Where to write the training-curve PNG (default: next to the model)");
   auto& o = a->options;
   cmd->add_option("--epochs", o.epochs, "Maximum number of epochs")->check(CLI::Range(1, 100000))->capture_default_str();

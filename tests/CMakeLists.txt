@@ -77,13 +77,13 @@ function(gnnav_cli_test name module timeout)
 endfunction()
 gnnav_cli_test(cli.graph test_graph_cli 600)
 
-gnnav_cli_test(cli.train test_train_cli 900 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv")
+gnnav_cli_test(cli.train test_train_cli 900 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/wink-glove-100d.gnnv")
 gnnav_cli_test(cli.eval test_eval_cli 900)
-gnnav_cli_test(cli.goal test_goal_cli 600 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv")
+gnnav_cli_test(cli.goal test_goal_cli 600 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/wink-glove-100d.gnnv")
 
 gnnav_cli_test(cli.serve test_serve_cli 300)
-gnnav_cli_test(cli.crash_safety test_crash_safety 1200 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv")
-gnnav_cli_test(cli.pipeline test_pipeline_cli 900 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/glove-6b-100d.gnnv")
+gnnav_cli_test(cli.crash_safety test_crash_safety 1200 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/wink-glove-100d.gnnv")
+gnnav_cli_test(cli.pipeline test_pipeline_cli 900 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/wink-glove-100d.gnnv")
 
 gnnav_cli_test(cli.search test_search_cli 600)
 gnnav_cli_test(cli.programs test_programs_cli 120)

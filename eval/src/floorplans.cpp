@@ -42,6 +42,8 @@ std::vector<ThorScene> load_floorplans(const fs::path& data, const std::vector<i
   return out;
 }
 
+fs::path reachable_for_scene(const fs::path& scene) { return scene.parent_path().parent_path() / "reachable" / scene.filename(); }
+
 std::vector<ThorScene> load_training_floorplans(const fs::path& data) { return load_floorplans(data, floorplan_range("1-20")); }
 
 }  // namespace gnnav::eval

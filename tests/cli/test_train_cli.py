@@ -83,11 +83,20 @@ class Contract(Base):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("byte", r.stderr)
         self.assertFalse(os.path.exists(out))
+        # Without --embeddings or GNNAV_EMBEDDINGS, train uses the build's vectors (the README's
+        # command as written); a named file that is not there is an error naming it.
         env_less = dict(os.environ)
         env_less.pop("GNNAV_EMBEDDINGS", None)
+        build_vectors = os.path.join(os.path.dirname(os.path.dirname(BIN)), "wink-glove-100d.gnnv")
+        if os.path.exists(build_vectors):
+            ok = os.path.join(self.tmp, "default_vectors.safetensors")
+            r = subprocess.run([BIN, "train", "-q", "--graph", g, "--out", ok, "--epochs", "3", "--heuristics", "none"],
+                               capture_output=True, text=True, env=env_less)
+            self.assertEqual(r.returncode, 0, r.stderr)
+        env_less["GNNAV_EMBEDDINGS"] = os.path.join(self.tmp, "no_such_vectors.gnnv")
         r = subprocess.run([BIN, "train", "--graph", g, "--out", out], capture_output=True, text=True, env=env_less)
         self.assertNotEqual(r.returncode, 0)
-        self.assertIn("--embeddings", r.stderr)
+        self.assertIn("no_such_vectors.gnnv", r.stderr)
         r = run("model", "inspect", bad)
         self.assertNotEqual(r.returncode, 0)
         r = run("train", "--graph", g, "--out", out, "--features", "learned", "--lr", "1e30", "--epochs", "20")
@@ -98,7 +107,7 @@ class Contract(Base):
 
 class RealGraphs(Base):
     def test_train_on_both_real_graphs(self):
-        emb = need(EMB or "/nonexistent/glove-6b-100d.gnnv", "the word-vector cache (scripts/build.sh imports it)")
+        emb = need(EMB or "/nonexistent/wink-glove-100d.gnnv", "the word-vector cache (scripts/build.sh imports it)")
         for tsv, extra in [("vg150_train_triplet_counts.tsv", ["--predicates", "all"]), ("vg_thor101_pair_counts.tsv", [])]:
             with self.subTest(tsv=tsv):
                 g = self.graph("--counts", need(os.path.join("vg", tsv)), *extra, name=tsv)

@@ -72,7 +72,6 @@ const RuntimeModel& model() {
     o.model.features = models::ModelConfig::Features::kGlove;
     o.epochs = 150;
     o.patience = 150;
-    o.progress = false;
     o.heuristics = train::TrainOptions::Heuristics::kNone;
     // Targets held out of message passing, as the runtime asks about a target joined to nothing.
     o.supervision_ratio = 0.5;

@@ -92,7 +92,6 @@ TrainOptions quick(int threads) {
   o.model.feature_dropout = 0.1f;  // exercise the dropout masks' determinism too
   o.epochs = 25;
   o.threads = threads;
-  o.progress = false;
   o.seed = 3;
   return o;
 }

@@ -128,7 +128,6 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
   std::vector<float> best = model.params.values;
   double best_auc = -1;
   int since_best = 0;
-  const bool tty = opt.progress && ::isatty(STDERR_FILENO) == 1;
   std::vector<double> epoch_seconds;
   Tape<float> tape(/*training=*/true, opt.seed);
 
@@ -253,16 +252,13 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
       r.best_epoch = epoch;
       since_best = 0;
     } else if (++since_best >= opt.patience) {
-      if (tty) std::fprintf(stderr, "\nstopping early: validation AUC has not improved for %d epochs\n", opt.patience);
+      if (opt.on_epoch) opt.on_epoch({r.log.back(), opt.epochs, best_auc, r.best_epoch, true});
       checkpoint(epoch, true);
       break;
     }
     if (opt.checkpoint_every > 0 && epoch % opt.checkpoint_every == 0) checkpoint(epoch, false);
-    if (tty)
-      std::fprintf(stderr, "\repoch %4d/%d  loss %.4f  val AUC %.4f  best %.4f (epoch %d)  %.3f s/epoch ", epoch, opt.epochs,
-                   loss_value, val_auc, best_auc, r.best_epoch, secs);
+    if (opt.on_epoch) opt.on_epoch({r.log.back(), opt.epochs, best_auc, r.best_epoch, false});
   }
-  if (tty) std::fputc('\n', stderr);
   model.params.values = best;
   r.val_auc = best_auc;
   std::vector<double> sorted = epoch_seconds;

@@ -13,7 +13,7 @@
 namespace gnnav::train {
 
 void write_training_curve(const std::filesystem::path& png, const std::vector<CurvePoint>& pts, const std::string& title) {
-  const int w = 900, h = 520, left = 80, right = 80, top = 50, bottom = 60;
+  const int w = 900, h = 540, left = 80, right = 80, top = 70, bottom = 60;
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Scalar axis(60, 60, 60), loss_color(200, 80, 30), auc_color(40, 140, 40), grid(225, 225, 225);
   const int pw = w - left - right, ph = h - top - bottom;
@@ -43,13 +43,24 @@ void write_training_curve(const std::filesystem::path& png, const std::vector<Cu
   std::snprintf(last, sizeof last, "%d", max_epoch);
   cv::putText(img, "0", {left - 4, top + ph + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, axis, 1, cv::LINE_AA);
   cv::putText(img, last, {left + pw - 12, top + ph + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, axis, 1, cv::LINE_AA);
-  // The legend sits in the lower right, where the falling loss and the rising AUC rarely are.
-  cv::rectangle(img, {left + pw - 175, top + ph - 58}, {left + pw - 8, top + ph - 10}, cv::Scalar(255, 255, 255), cv::FILLED);
-  cv::putText(img, "training loss (left)", {left + pw - 168, top + ph - 40}, cv::FONT_HERSHEY_SIMPLEX, 0.45, loss_color, 1, cv::LINE_AA);
-  cv::putText(img, "validation AUC (right)", {left + pw - 168, top + ph - 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, auc_color, 1, cv::LINE_AA);
+  // The legend sits above the plot, in the header band, where no curve can be under it.
+  cv::line(img, {left, top - 14}, {left + 24, top - 14}, loss_color, 2, cv::LINE_AA);
+  cv::putText(img, "training loss (left axis)", {left + 30, top - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, loss_color, 1, cv::LINE_AA);
+  cv::line(img, {left + 260, top - 14}, {left + 284, top - 14}, auc_color, 2, cv::LINE_AA);
+  cv::putText(img, "validation AUC (right axis)", {left + 290, top - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, auc_color, 1, cv::LINE_AA);
   std::vector<uchar> bytes;
   if (!cv::imencode(".png", img, bytes)) throw Error(png.string() + ": cannot encode the training curve as PNG");
   write_file_atomically(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+void write_training_curve_csv(const std::filesystem::path& csv, const std::vector<CurvePoint>& pts) {
+  std::string out = "epoch,loss,val_auc\n";
+  char line[96];
+  for (const auto& p : pts) {
+    std::snprintf(line, sizeof line, "%d,%.9g,%.9g\n", p.epoch, p.loss, p.val_auc);
+    out += line;
+  }
+  write_file_atomically(csv, out);
 }
 
 }  // namespace gnnav::train

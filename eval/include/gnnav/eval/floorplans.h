@@ -25,6 +25,10 @@ EpisodeSet parse_episode_set(const std::string& set);
 // data is ../shared/data/thor. Throws gnnav::Error naming the file.
 ThorScene load_floorplan(const std::filesystem::path& data, int number);
 std::vector<ThorScene> load_floorplans(const std::filesystem::path& data, const std::vector<int>& numbers);
+// The reachable grid that goes with a scene file in the AI2-THOR data layout:
+// DIR/scenes/NAME.json -> DIR/reachable/NAME.json.
+std::filesystem::path reachable_for_scene(const std::filesystem::path& scene);
+
 // The in-domain scenes (floorplans 1-20 of each room type), for what is estimated from scenes.
 std::vector<ThorScene> load_training_floorplans(const std::filesystem::path& data);
 

@@ -5,6 +5,7 @@
 // classic heuristics'. Protocol (PyTorch Geometric's RandomLinkSplit): messages pass over the
 // training edges for training and validation, over training + validation edges for test;
 // negatives are pairs that are not training edges.
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -16,6 +17,21 @@
 #include "gnnav/train/platt.h"
 
 namespace gnnav::train {
+
+struct EpochLog {
+  int epoch = 0;
+  double loss = 0, val_auc = 0, seconds = 0;
+};
+
+// What the trainer reports after each epoch (TrainOptions::on_epoch), as Ceres reports its
+// iterations to a callback: the library prints nothing itself.
+struct EpochProgress {
+  EpochLog log;
+  int epochs = 0;          // the most it will run
+  double best_auc = 0;
+  int best_epoch = 0;
+  bool stopping_early = false;  // the last epoch: validation AUC stopped improving
+};
 
 struct TrainOptions {
   static models::ModelConfig default_model() {
@@ -37,7 +53,7 @@ struct TrainOptions {
   AdamOptions adam;
   uint64_t seed = 0;          // initialisation, negatives, dropout
   int threads = 2;            // OpenMP and Eigen threads
-  bool progress = true;       // a line per epoch on a terminal
+  std::function<void(const EpochProgress&)> on_epoch;  // called after every epoch, if set
   // Checkpoints: every `checkpoint_every` epochs the whole training state (weights, Adam's
   // moments, the random generator, early-stopping state, the log) is written atomically to
   // checkpoint_dir/checkpoint.safetensors. With `resume`, training continues from it and ends
@@ -50,11 +66,6 @@ struct TrainOptions {
   // fills in on large dense graphs), or none.
   enum class Heuristics { kAll, kCheap, kNone };
   Heuristics heuristics = Heuristics::kAll;
-};
-
-struct EpochLog {
-  int epoch = 0;
-  double loss = 0, val_auc = 0, seconds = 0;
 };
 
 struct SplitMetrics {
