@@ -23,7 +23,7 @@ struct GraphArgs {
   std::string out;
   std::string split = "0.85/0.05/0.10";
   std::string key = "name", rule = "any", merge = "max";
-  bool no_singularize = false, no_join = false, no_camel = false, quiet = false, sample = false;
+  bool no_singularize = false, no_join = false, no_camel = false, quiet = false, sample = false, vg150_sample = false;
 };
 
 struct InspectArgs {
@@ -48,8 +48,9 @@ void run_build(GraphArgs& a) {
   o.names.split_camel_case = !a.no_camel;
   o.progress = !a.quiet;
   o.use_embedded_sample = a.sample;
-  if (o.vg_files.empty() && o.count_files.empty() && !a.sample && !a.quiet)
-    std::fprintf(stderr, "gnnav graph: no --vg or --counts given: using the embedded household sample\n");
+  o.use_embedded_vg150 = a.vg150_sample;
+  if (o.vg_files.empty() && o.count_files.empty() && !a.sample && !a.vg150_sample && !a.quiet)
+    std::fprintf(stderr, "gnnav graph: no --vg or --counts given: using the embedded default (the household sample and the VG150 spatial counts)\n");
 
   dataset::GraphBuildResult r = dataset::build_cooccurrence_graph(o);
   const std::string graph_bytes = dataset::serialize_graph(r.graph);
@@ -170,7 +171,7 @@ void add_graph_command(CLI::App& app) {
   auto args = std::make_shared<GraphArgs>();
   auto* cmd = app.add_subcommand("graph", std::string(summary_of("graph")));
   cmd->footer(
-      "With no --vg or --counts, the embedded household sample is used.\n"
+      "With no --vg or --counts, the embedded default: the household sample and the VG150 spatial counts.\n"
       "Writes DIR/graph.gnng (binary, see docs/dataset.md), DIR/summary.json, DIR/categories.tsv\n"
       "(which raw names merged into which category) and DIR/predicates.tsv.\n"
       "Full VG: download relationships.json.zip from the Visual Genome site and pass it to --vg as is.");
@@ -179,7 +180,9 @@ void add_graph_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--counts", o.count_files, "Pre-counted TSV: subject,predicate,object,count or a,b,count; repeatable")
       ->check(CLI::ExistingFile);
-  cmd->add_flag("--sample", args->sample, "Also read the embedded household sample");
+  cmd->add_flag("--sample", args->sample, "Also read the embedded household sample (our own synthetic relationships)");
+  cmd->add_flag("--vg150-sample", args->vg150_sample,
+                "Also read the embedded VG150 spatial counts (real Visual Genome facts, derived: dataset/sample/make_vg150_spatial.py)");
   cmd->add_option("--out", args->out, "Output directory (created atomically)");
   cmd->add_option("--object-aliases", o.object_alias_files, "Object alias list, 'canonical,alias,...' per line (e.g. object_alias.txt)")
       ->check(CLI::ExistingFile);

@@ -143,6 +143,8 @@ struct RunResult {
   double val_auc = 0, test_accuracy = 0, test_auc = 0, test_ap = 0, seconds = 0;
   int epochs = 0, best_epoch = 0;
   bool reused = false;
+  std::string heuristic;  // the best classic heuristic on the same split (by test AUC), if scored
+  double heuristic_accuracy = 0, heuristic_auc = 0;
   std::optional<double> thor_balanced, thor_auc;
 };
 
@@ -150,6 +152,22 @@ std::string fmt(double v, int digits = 4) {
   char b[32];
   std::snprintf(b, sizeof b, "%.*f", digits, v);
   return b;
+}
+
+// The search's first ranking, the top few: "CounterTop 0.81, because of Sink, Toaster".
+void print_ranking(const JsonValue& search) {
+  const JsonValue* ranking = search.find("ranking");
+  if (ranking == nullptr || !ranking->is(JsonValue::Type::kArray)) return;
+  const auto& items = ranking->array();
+  for (size_t i = 0; i < items.size() && i < 4; ++i) {
+    const JsonValue* type = items[i].find("type");
+    std::string line = (type ? type->string() : "?") + " " + fmt(number_at(items[i], {"probability"}), 2);
+    if (const JsonValue* because = items[i].find("because"); because && !because->array().empty()) {
+      line += ", because of ";
+      for (size_t k = 0; k < because->array().size(); ++k) line += (k ? ", " : "") + because->array()[k].string();
+    }
+    std::printf("            %zu. %s\n", i + 1, line.c_str());
+  }
 }
 
 std::string options_json(const std::map<std::string, std::string>& shared, const PipelineRun& run) {
@@ -173,7 +191,8 @@ void run_pipeline(const PipelineArgs& a) {
   const fs::path out = !a.out.empty() ? fs::path(a.out) : !c.out.empty() ? c.out : fs::path("out") / c.name;
   fs::create_directories(out / "logs");
   if (a.config.empty()) {
-    // The embedded default: the household sample, one run, and a search and a plan in the
+    // The embedded default: the household sample and the VG150 spatial counts, one run, and a
+    // search and a plan in the
     // compiled-in sample kitchen, written out for the stages (and the user) to read.
     const fs::path thor = out / "sample_thor";
     fs::create_directories(thor / "scenes");
@@ -181,7 +200,7 @@ void run_pipeline(const PipelineArgs& a) {
     const fs::path scene = thor / "scenes" / "SampleKitchen.json", reachable = thor / "reachable" / "SampleKitchen.json";
     write_file_atomically(scene, {reinterpret_cast<const char*>(gnnav_sample_kitchen_scene), gnnav_sample_kitchen_scene_size});
     write_file_atomically(reachable, {reinterpret_cast<const char*>(gnnav_sample_kitchen_reachable), gnnav_sample_kitchen_reachable_size});
-    c.search = {scene, reachable, "Mug"};
+    c.search = {scene, reachable, "Book"};  // not known in advance: it lies on one of the shelves and tables
     c.plan.scene = scene;
     c.plan.instruction = "Cut the bread with the knife.";
     c.plan.open_containers = true;  // the knife is in a closed drawer
@@ -197,12 +216,12 @@ void run_pipeline(const PipelineArgs& a) {
 
   // 1. The graph.
   const fs::path graph_dir = out / "graph";
-  progress.stage("graph: " + std::string(c.graph_source == PipelineConfig::GraphSource::kSample ? "the embedded household sample"
+  progress.stage("graph: " + std::string(c.graph_source == PipelineConfig::GraphSource::kSample ? "the embedded default (household sample, VG150 spatial counts)"
                                          : c.graph_source == PipelineConfig::GraphSource::kVg   ? "Visual Genome relationships"
                                                                                                 : "count tables"));
   {
     std::vector<std::string> g = {"graph", "-q", "--out", graph_dir.string()};
-    if (c.graph_source == PipelineConfig::GraphSource::kSample) g.push_back("--sample");
+    if (c.graph_source == PipelineConfig::GraphSource::kSample) g.insert(g.end(), {"--sample", "--vg150-sample"});
     for (const auto& f : c.graph_files) {
       g.push_back(c.graph_source == PipelineConfig::GraphSource::kVg ? "--vg" : "--counts");
       g.push_back(f.string());
@@ -249,6 +268,10 @@ void run_pipeline(const PipelineArgs& a) {
     r.test_ap = number_at(rep, {"test_ap"});
     r.epochs = static_cast<int>(number_at(rep, {"epochs_run"}));
     r.best_epoch = static_cast<int>(number_at(rep, {"best_epoch"}));
+    if (const JsonValue* h = rep.find("heuristics"))
+      for (const auto& [name, m] : h->object())
+        if (const double auc = number_at(m, {"test_auc"}); r.heuristic.empty() || auc > r.heuristic_auc)
+          r.heuristic = name, r.heuristic_auc = auc, r.heuristic_accuracy = number_at(m, {"test_accuracy"});
     if (!c.thor.empty()) {
       const fs::path lp = r.dir / "linkpred-thor.json";
       if (!r.reused || !fs::exists(lp)) {
@@ -319,7 +342,7 @@ void run_pipeline(const PipelineArgs& a) {
     progress.stage("search: " + c.search.target + " in " + c.search.scene.stem().string());
     run_gnnav("search",
               {"search", "--model", exported.string(), "--scene", c.search.scene.string(), "--reachable", c.search.reachable.string(),
-               "--target", c.search.target, "--png", (out / "search.png").string(), "--json"},
+               "--target", c.search.target, "--vectors", embeddings.string(), "--png", (out / "search.png").string(), "--json"},
               logs / "search.log", out / "search.json.tmp");
     const std::string s = read_whole_file(out / "search.json.tmp");
     fs::remove(out / "search.json.tmp");
@@ -360,7 +383,7 @@ void run_pipeline(const PipelineArgs& a) {
   j.begin_object().field("name", c.name).field("config", a.config.empty() ? std::string("(embedded default)") : a.config);
   j.field("out", out.string()).field("seconds", total);
   j.key("graph").begin_object().field("dir", graph_dir.string()).field("categories", static_cast<uint64_t>(graph.num_nodes()));
-  j.field("edges", static_cast<uint64_t>(graph.num_edges())).end_object();
+  j.field("edges", static_cast<uint64_t>(graph.num_edges())).field("test_edges", static_cast<uint64_t>(graph.split.test_edges.size())).end_object();
   j.field("runs", static_cast<uint64_t>(results.size())).field("best_run", best->dir.string()).field("model", exported.string());
   j.field("comparison", (out / "comparison.md").string());
   if (search) j.field("search", (out / "search.json").string()).field("search_png", (out / "search.png").string());
@@ -385,6 +408,9 @@ void run_pipeline(const PipelineArgs& a) {
     std::printf("\n");
   }
   if (results.size() > shown) std::printf("            ... %zu more in %s\n", results.size() - shown, (out / "comparison.md").string().c_str());
+  if (!best->heuristic.empty())
+    std::printf("  baseline  %-28s %8s %9.4f %9.4f   (the best classic heuristic on the same test edges)\n", best->heuristic.c_str(), "",
+                best->heuristic_accuracy, best->heuristic_auc);
   std::printf("  model     %s (run %s)\n", exported.string().c_str(), best->dir.filename().string().c_str());
   if (search) {
     const JsonValue* areas = search->find("areas");
@@ -392,6 +418,7 @@ void run_pipeline(const PipelineArgs& a) {
                 search->find("found") != nullptr && search->find("found")->boolean() ? "found" : "not found",
                 static_cast<int>(number_at(*search, {"steps"})), areas != nullptr ? areas->array().size() : size_t{0},
                 (out / "search.png").string().c_str());
+    print_ranking(*search);
   }
   if (plan) {
     const JsonValue* steps = plan->find("plan");

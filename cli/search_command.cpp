@@ -30,6 +30,28 @@ struct SearchArgs {
   bool json = false;
 };
 
+// "CounterTop 0.81, because of Sink, Toaster"
+std::string explained(const eval::SearchWorld& w, const eval::AreaSearchAgent::RankedArea& r) {
+  char p[32];
+  std::snprintf(p, sizeof p, " %.2f", r.probability);
+  std::string out = w.scene().objects[static_cast<size_t>(r.object)].type + p;
+  for (size_t i = 0; i < r.because.size(); ++i)
+    out += (i ? ", " : ", because of ") + w.scene().objects[static_cast<size_t>(r.because[i])].type;
+  return out;
+}
+
+// The first ranking: every known object with its probability and the model's explanation.
+void write_ranking(JsonWriter& j, const eval::SearchWorld& w, const eval::AreaSearchAgent& agent) {
+  j.key("ranking").begin_array();
+  for (const auto& r : agent.first_ranking()) {
+    j.begin_object().field("type", w.scene().objects[static_cast<size_t>(r.object)].type).field("probability", r.probability);
+    j.key("because").begin_array();
+    for (int b : r.because) j.value(w.scene().objects[static_cast<size_t>(b)].type);
+    j.end_array().end_object();
+  }
+  j.end_array();
+}
+
 void run_search(const SearchArgs& a) {
   const runtime::RuntimeModel model = runtime::RuntimeModel::load(a.model);
   std::optional<models::WordVectors> vectors;
@@ -85,16 +107,21 @@ void run_search(const SearchArgs& a) {
     for (const auto& s : areas) j.value(s);
     j.end_array().key("first_ranking_probabilities").begin_array();
     for (double p : probability) j.value(p);
-    j.end_array().field("path_m", result.path_m).field("shortest_m", episode->shortest_m).field("spl", result.spl).field("seed", a.seed).end_object();
+    j.end_array();
+    write_ranking(j, world, *agent);
+    j.field("path_m", result.path_m).field("shortest_m", episode->shortest_m).field("spl", result.spl).field("seed", a.seed).end_object();
     std::printf("%s\n", j.str().c_str());
     return;
   }
   std::printf("%s: searching for %s (as \"%s\", %s), start cell (%d, %d) heading %d\n", world.scene().name.c_str(), a.target.c_str(),
               target.category_name.c_str(), runtime::mapping_name(target.how), episode->start.cell.col, episode->start.cell.row,
               episode->start.heading);
-  for (size_t i = 0; i < areas.size(); ++i)
-    std::printf("  %zu. %-20s p=%.3f\n", i + 1, areas[i].c_str(), i < probability.size() ? probability[i] : 0.0);
-  std::printf("%s after %d steps and %zu areas (%.2f m driven, shortest %.2f m)\n", result.success ? "found" : "not found", result.steps,
+  std::printf("first ranking of the known furniture (calibrated probability, and the neighbours the model attended to):\n");
+  for (size_t i = 0; i < agent->first_ranking().size() && i < 8; ++i)
+    std::printf("  %zu. %s\n", i + 1, explained(world, agent->first_ranking()[i]).c_str());
+  std::printf("visited:");
+  for (size_t i = 0; i < areas.size(); ++i) std::printf("%s %s", i ? "," : "", areas[i].c_str());
+  std::printf("\n%s after %d steps and %zu areas (%.2f m driven, shortest %.2f m)\n", result.success ? "found" : "not found", result.steps,
               areas.size(), result.path_m, episode->shortest_m);
 }
 

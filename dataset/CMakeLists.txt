@@ -10,6 +10,10 @@ gnnav_embed_file(${_gen}/household_relationships.cpp gnnav_household_relationshi
                  ${CMAKE_CURRENT_SOURCE_DIR}/sample/household_relationships.json)
 gnnav_embed_file(${_gen}/household_aliases.cpp gnnav_household_aliases
                  ${CMAKE_CURRENT_SOURCE_DIR}/sample/household_aliases.txt)
+# Real Visual Genome facts for the embedded default: spatial triplet counts derived from the VG150
+# train split (dataset/sample/make_vg150_spatial.py; Visual Genome, CC BY 4.0).
+gnnav_embed_file(${_gen}/vg150_spatial_counts.cpp gnnav_vg150_spatial_counts
+                 ${CMAKE_CURRENT_SOURCE_DIR}/sample/vg150_spatial_counts.tsv)
 
 gnnav_library(gnnav_dataset dataset
   src/byte_source.cpp
@@ -24,7 +28,8 @@ gnnav_library(gnnav_dataset dataset
   src/string_interner.cpp
   src/vg_reader.cpp
   ${_gen}/household_relationships.cpp
-  ${_gen}/household_aliases.cpp)
+  ${_gen}/household_aliases.cpp
+  ${_gen}/vg150_spatial_counts.cpp)
 target_link_libraries(gnnav_dataset
   PUBLIC gnnav::common gnnav::names
   PRIVATE simdjson::simdjson ZLIB::ZLIB PkgConfig::LIBZIP)

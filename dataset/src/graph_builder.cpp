@@ -251,9 +251,8 @@ SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabula
   return counter.finish();
 }
 
-SourceCounts count_table(const std::string& path, Vocabulary& vocab, GraphBuildSummary& summary, SourceSummary& src) {
+SourceCounts count_table(const CountTable& t, Vocabulary& vocab, GraphBuildSummary& summary, SourceSummary& src) {
   auto t0 = Clock::now();
-  CountTable t = read_count_table(path);
   src.rows = t.rows.size();
   src.relationships = t.total_count;
   summary.relationships += t.total_count;
@@ -301,8 +300,9 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
   for (const auto& f : opt.mapping_files) object_aliases.load(f, camel);
   for (const auto& f : opt.object_alias_files) object_aliases.load(f, camel);
   for (const auto& f : opt.predicate_alias_files) predicate_aliases.load(f, false);
-  const bool sample = opt.use_embedded_sample || (opt.vg_files.empty() && opt.count_files.empty());
-  if (sample) object_aliases.load_text(embedded_sample_aliases(), "embedded:household_aliases.txt", camel);
+  const bool no_input = opt.vg_files.empty() && opt.count_files.empty() && !opt.use_embedded_sample && !opt.use_embedded_vg150;
+  const bool sample = opt.use_embedded_sample || no_input, vg150 = opt.use_embedded_vg150 || no_input;
+  if (sample || vg150) object_aliases.load_text(embedded_sample_aliases(), "embedded:household_aliases.txt", camel);
   NameNormalizer names(&object_aliases, opt.names);
   PredicateNormalizer preds(&predicate_aliases);
   PredicateSelection selection = PredicateSelection::parse(opt.predicates, preds);
@@ -326,9 +326,14 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
     per_source.push_back(count_vg(*source, opt, vocab, summary, src));
     summary.sources.push_back(src);
   }
+  if (vg150) {
+    SourceSummary src{"embedded:vg150_spatial_counts.tsv", "embedded", embedded_vg150_spatial_counts().size()};
+    per_source.push_back(count_table(parse_count_table(embedded_vg150_spatial_counts(), src.path), vocab, summary, src));
+    summary.sources.push_back(src);
+  }
   for (const auto& f : opt.count_files) {
     SourceSummary src{f, "counts", std::filesystem::file_size(f)};
-    per_source.push_back(count_table(f, vocab, summary, src));
+    per_source.push_back(count_table(read_count_table(f), vocab, summary, src));
     summary.sources.push_back(src);
   }
   summary.read_seconds = std::chrono::duration<double>(Clock::now() - t_read).count();

@@ -144,10 +144,10 @@ class ScoreOrdering : public AreaOrdering {
       }
     return -1;
   }
-  std::vector<std::pair<int, double>> ranking() const override {
+  std::vector<AreaScore> ranking() const override {
     const double top = scores_.empty() ? 0.0 : std::max(1e-12, *std::max_element(scores_.begin(), scores_.end()));
-    std::vector<std::pair<int, double>> out;
-    for (int k : order_) out.emplace_back(k, scores_[static_cast<size_t>(k)] / top);
+    std::vector<AreaScore> out;
+    for (int k : order_) out.push_back({k, scores_[static_cast<size_t>(k)] / top, {}});
     return out;
   }
 
@@ -171,9 +171,9 @@ class NearestOrdering : public AreaOrdering {
     given_[static_cast<size_t>(last_.front().first)] = 1;
     return last_.front().first;
   }
-  std::vector<std::pair<int, double>> ranking() const override {
-    std::vector<std::pair<int, double>> out;
-    for (const auto& [k, steps] : last_) out.emplace_back(k, 1.0 / (1.0 + steps));
+  std::vector<AreaScore> ranking() const override {
+    std::vector<AreaScore> out;
+    for (const auto& [k, steps] : last_) out.push_back({k, 1.0 / (1.0 + steps), {}});
     return out;
   }
 
@@ -186,7 +186,7 @@ class NearestOrdering : public AreaOrdering {
 // The runtime's search session over the known objects (ids 0..known-1 in the scene graph).
 class ModelOrdering : public AreaOrdering {
  public:
-  ModelOrdering(const OrderingInputs& in, bool update) : update_(update) {
+  ModelOrdering(const OrderingInputs& in, bool update) : update_(update), known_(static_cast<int>(in.known.size())) {
     const auto& objects = in.world->scene().objects;
     runtime::SceneGraph graph;
     std::vector<int> id_of(objects.size(), -1);
@@ -212,14 +212,20 @@ class ModelOrdering : public AreaOrdering {
   void observe(const std::vector<runtime::Detection>& detections) override {
     if (update_ && !detections.empty()) session_->observe(detections);
   }
-  std::vector<std::pair<int, double>> ranking() const override {
-    std::vector<std::pair<int, double>> out;
-    for (const auto& r : session_->ranking()) out.emplace_back(r.object, r.probability);
+  std::vector<AreaScore> ranking() const override {
+    std::vector<AreaScore> out;
+    for (const auto& r : session_->ranking()) {
+      AreaScore a{r.object, r.probability, {}};
+      for (const auto& n : r.because)
+        if (n.object < known_) a.because.push_back(n.object);  // detected objects have no known index
+      out.push_back(std::move(a));
+    }
     return out;
   }
 
  private:
   bool update_;
+  int known_;  // scene-graph ids below this are the known objects, in order
   std::optional<runtime::SearchSession> session_;
 };
 

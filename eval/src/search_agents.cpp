@@ -115,7 +115,11 @@ std::optional<runtime::Action> AreaSearchAgent::next_area(const Observation& obs
   for (int k; (k = ordering_->next(obs.pose.cell)) >= 0;) {
     const int thor = known_[static_cast<size_t>(k)];
     if (first_ranking_.empty())
-      for (const auto& [known_index, score] : ordering_->ranking()) first_ranking_.push_back({known_[static_cast<size_t>(known_index)], score});
+      for (const auto& a : ordering_->ranking()) {
+        RankedArea r{known_[static_cast<size_t>(a.known)], a.score, {}};
+        for (int b : a.because) r.because.push_back(known_[static_cast<size_t>(b)]);
+        first_ranking_.push_back(std::move(r));
+      }
     visited_.push_back(thor);
     if (plan_to(obs.pose, world_.xz(thor), world_.options().success_distance_m)) {
       heading_to_area_ = true;

@@ -75,11 +75,14 @@ class Contract(Base):
     def test_embedded_sample_is_the_default(self):
         r = run("graph", "--out", os.path.join(self.tmp, "s"))
         self.assertEqual(r.returncode, 0, r.stderr)
-        self.assertIn("embedded household sample", r.stderr)
+        self.assertIn("embedded default", r.stderr)
         s = json.load(open(os.path.join(self.tmp, "s", "summary.json")))
         for key in ["images", "relationships", "skipped", "categories", "edges", "density", "degree"]:
             self.assertIn(key, s)
-        self.assertEqual(s["images"], 40)
+        self.assertEqual(s["images"], 40)  # the household sample's; the VG150 counts are a table
+        self.assertEqual(sorted(src["path"] for src in s["sources"]),
+                         ["embedded:household_relationships.json", "embedded:vg150_spatial_counts.tsv"])
+        self.assertGreater(s["edges"], 3000)
         self.assertGreater(s["edges"], 30)
 
     def test_same_input_same_bytes(self):

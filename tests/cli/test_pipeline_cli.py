@@ -33,11 +33,24 @@ class EmbeddedDefault(TempDirCase):
         self.assertEqual(inspect.returncode, 0, inspect.stderr)
         comparison = json.load(open(os.path.join(out, "comparison.json")))
         self.assertEqual(len(comparison["runs"]), 1)
-        # The sample's split holds only a handful of test edges: the figures are reported, not judged.
-        self.assertTrue(0 <= comparison["runs"][0]["test_auc"] <= 1)
+        # The embedded default is large enough to judge, and the learned model beats the counting
+        # heuristics on its held-out test edges; the summary shows both.
+        self.assertGreaterEqual(record["graph"]["test_edges"], 100)
+        train = json.load(open(os.path.join(comparison["runs"][0]["dir"], "train.json")))
+        best_h = max(train["heuristics"].values(), key=lambda h: h["test_auc"])
+        self.assertGreater(train["test_auc"], best_h["test_auc"])
+        self.assertGreater(train["test_accuracy"], best_h["test_accuracy"])
+        self.assertTrue(any(l.strip().startswith("baseline") for l in lines), p.stdout)
+        # A search for an object the robot does not know, with the explained ranking.
         search = json.load(open(os.path.join(out, "search.json")))
-        self.assertEqual(search["target"], "Mug")
+        self.assertEqual(search["target"], "Book")
         self.assertGreaterEqual(len(search["areas"]), 1)
+        self.assertGreaterEqual(len(search["ranking"]), 10, "enough furniture that the order matters")
+        probs = [r["probability"] for r in search["ranking"]]
+        self.assertEqual(probs, sorted(probs, reverse=True))
+        self.assertTrue(all(0 <= p <= 1 for p in probs))
+        self.assertTrue(any(r["because"] for r in search["ranking"]), "some candidate is explained by its neighbours")
+        self.assertNotIn("Book", [r["type"] for r in search["ranking"]])
         with open(os.path.join(out, "search.png"), "rb") as f:
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
         plan = json.load(open(os.path.join(out, "plan.json")))

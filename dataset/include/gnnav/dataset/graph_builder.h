@@ -14,10 +14,11 @@
 namespace gnnav::dataset {
 
 struct GraphBuildOptions {
-  // Inputs. With none of them, the embedded household sample is used.
+  // Inputs. With none of them, both embedded sources are used (the embedded default).
   std::vector<std::string> vg_files;     // relationships.json, .json.gz or .json.zip
   std::vector<std::string> count_files;  // TSV tables, see count_table_reader.h
-  bool use_embedded_sample = false;
+  bool use_embedded_sample = false;      // the household sample (our own synthetic relationships)
+  bool use_embedded_vg150 = false;       // real VG facts: VG150 spatial triplet counts (derived, embedded)
 
   // Name normalisation. Mapping files (a user's own) take precedence over alias lists.
   std::vector<std::string> mapping_files;
@@ -80,5 +81,7 @@ std::string summary_json(const GraphBuildResult& result, const GraphBuildOptions
 // The embedded household sample (dataset/sample/), and its alias list.
 std::string_view embedded_sample_json();
 std::string_view embedded_sample_aliases();
+// Spatial triplets of the VG150 train split counted more than three times (dataset/sample/).
+std::string_view embedded_vg150_spatial_counts();
 
 }  // namespace gnnav::dataset

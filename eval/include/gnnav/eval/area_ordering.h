@@ -49,6 +49,13 @@ class TypeScores {
   std::map<std::pair<std::string, std::string>, double> scores_;
 };
 
+// One known object's place in a ranking.
+struct AreaScore {
+  int known = -1;            // index into the known list
+  double score = 0;          // in [0, 1]: the calibrated probability for the model orderings
+  std::vector<int> because;  // the model's explanation: known objects whose attention weighed most
+};
+
 class AreaOrdering {
  public:
   virtual ~AreaOrdering() = default;
@@ -57,8 +64,8 @@ class AreaOrdering {
   virtual int next(runtime::Cell robot) = 0;
   // What the robot detected since the last next(); only orderings that learn read it.
   virtual void observe(const std::vector<runtime::Detection>&) {}
-  // The ranking behind the last next(), best first: (known index, score in [0, 1]).
-  virtual std::vector<std::pair<int, double>> ranking() const = 0;
+  // The ranking behind the last next(), best first.
+  virtual std::vector<AreaScore> ranking() const = 0;
 };
 
 // What the orderings need; each reads only its own part.

@@ -43,10 +43,11 @@ class AreaSearchAgent : public SearchAgent {
   AreaSearchAgent(const SearchWorld& world, const OrderingInputs& inputs, std::unique_ptr<AreaOrdering> ordering);
   std::optional<runtime::Action> act(const Observation& observation) override;
 
-  // The first ranking (for pictures): THOR object index and score, best first.
+  // The first ranking (for pictures and explanations): THOR object indices, best first.
   struct RankedArea {
     int object = -1;
     double probability = 0;
+    std::vector<int> because;  // the known objects the model's attention weighed most
   };
   const std::vector<RankedArea>& first_ranking() const { return first_ranking_; }
   const std::vector<int>& visited() const { return visited_; }  // THOR object indices, in order
