@@ -87,6 +87,7 @@ gnnav_cli_test(cli.pipeline test_pipeline_cli 900 "GNNAV_EMBEDDINGS=${CMAKE_BINA
 
 gnnav_cli_test(cli.search test_search_cli 600)
 gnnav_cli_test(cli.programs test_programs_cli 120)
+gnnav_cli_test(cli.readme test_readme_cli 1500)
 
 # The libFuzzer targets are not part of this suite: CI runs them in their own step, for a
 # fixed budget each, in their own clang tree (scripts/test.sh, tests/fuzz/run_fuzzers.sh).

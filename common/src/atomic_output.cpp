@@ -137,7 +137,10 @@ std::string read_whole_file(const fs::path& path) {
   return std::move(s).str();
 }
 
-OutputDir::OutputDir(fs::path dir) : dir_(std::move(dir)) {}
+OutputDir::OutputDir(fs::path dir) : dir_(dir.lexically_normal()) {
+  // "graph/" names the directory graph: without this its parent would be graph itself.
+  while (!dir_.empty() && dir_.filename().empty() && dir_ != dir_.root_path()) dir_ = dir_.parent_path();
+}
 
 void OutputDir::add(const std::string& name, std::string bytes) {
   files_.emplace_back(name, std::move(bytes));
