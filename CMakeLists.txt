@@ -39,9 +39,14 @@ if(GNNAV_SANITIZE)
   set(GNNAV_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_compile_options(${GNNAV_SANITIZE_FLAGS} -g1)
   add_link_options(${GNNAV_SANITIZE_FLAGS})
-  if(GNNAV_FUZZ)
-    add_compile_options(-fsanitize=fuzzer-no-link)
-  endif()
+endif()
+# libFuzzer's coverage counters go only into the code a fuzz target can reach (the stages below
+# up to runtime/, and cli's serve protocol and pipeline config). Training, evaluation and the
+# commands never see fuzzed input, and the counters and comparison hooks in their Eigen loops
+# made the sanitizer suite some 1.7 times slower.
+set(GNNAV_FUZZ_COVERAGE_FLAGS "")
+if(GNNAV_FUZZ)
+  set(GNNAV_FUZZ_COVERAGE_FLAGS -fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Threads REQUIRED)
@@ -49,12 +54,15 @@ if(GNNAV_BUILD_TESTS)
   enable_testing()  # before the stages, so components can register their own tests
 endif()
 
+get_directory_property(gnnav_compile_options COMPILE_OPTIONS)
+add_compile_options(${GNNAV_FUZZ_COVERAGE_FLAGS})
 add_subdirectory(common)
 add_subdirectory(names)
 add_subdirectory(dataset)
 add_subdirectory(models)
-add_subdirectory(train)
 add_subdirectory(runtime)
+set_directory_properties(PROPERTIES COMPILE_OPTIONS "${gnnav_compile_options}")  # without the coverage
+add_subdirectory(train)
 add_subdirectory(eval)
 add_subdirectory(cli)
 

@@ -6,6 +6,7 @@ add_library(gnnav_serve_protocol STATIC serve_protocol.cpp)
 target_include_directories(gnnav_serve_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gnnav_serve_protocol PUBLIC gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::models gnnav::common)
 gnnav_set_warnings(gnnav_serve_protocol)
+target_compile_options(gnnav_serve_protocol PRIVATE ${GNNAV_FUZZ_COVERAGE_FLAGS})  # a fuzz target reads it
 
 # The pipeline config reader, a library for the same reason (its fuzz target).
 find_package(yaml-cpp REQUIRED)
@@ -13,6 +14,7 @@ add_library(gnnav_pipeline_config STATIC pipeline_config.cpp)
 target_include_directories(gnnav_pipeline_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gnnav_pipeline_config PUBLIC gnnav::common PRIVATE yaml-cpp)
 gnnav_set_warnings(gnnav_pipeline_config)
+target_compile_options(gnnav_pipeline_config PRIVATE ${GNNAV_FUZZ_COVERAGE_FLAGS})  # a fuzz target reads it
 
 # The embedded default's sample kitchen (eval/data/sample_thor) for `gnnav pipeline`.
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)

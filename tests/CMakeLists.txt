@@ -61,9 +61,12 @@ gnnav_set_warnings(gnnav_eval_tests)
 gtest_discover_tests(gnnav_eval_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-# gnnav_cli_test(NAME MODULE TIMEOUT [EXTRA_ENV...]): a Python unittest module of tests/cli that
-# runs the real gnnav binary, with the environment every such test reads.
-function(gnnav_cli_test name module timeout)
+# gnnav_cli_test(NAME MODULE TIMEOUT COST [EXTRA_ENV...]): a Python unittest module of tests/cli
+# (or one class of it, MODULE.Class) that runs the real gnnav binary, with the environment every
+# such test reads. COST is its time in seconds under the sanitizers, roughly: CTest starts the
+# costliest tests first, so on a clean clone (no timing history) the long ones do not end up
+# running alone at the end of a -j2 run. The heavy modules are split by class for the same reason.
+function(gnnav_cli_test name module timeout cost)
   add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${module}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
   set(env "GNNAV_BIN=$<TARGET_FILE:gnnav>" "GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA}" "GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${ARGN})
@@ -73,21 +76,25 @@ function(gnnav_cli_test name module timeout)
     list(APPEND env "GNNAV_SANITIZED=1")
     math(EXPR timeout "${timeout} * 3")
   endif()
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT ${timeout})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT ${timeout} COST ${cost})
 endfunction()
-gnnav_cli_test(cli.graph test_graph_cli 600)
-
-gnnav_cli_test(cli.train test_train_cli 900 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/wink-glove-100d.gnnv")
-gnnav_cli_test(cli.eval test_eval_cli 900)
-gnnav_cli_test(cli.goal test_goal_cli 600 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/wink-glove-100d.gnnv")
-
-gnnav_cli_test(cli.serve test_serve_cli 300)
-gnnav_cli_test(cli.crash_safety test_crash_safety 1200 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/wink-glove-100d.gnnv")
-gnnav_cli_test(cli.pipeline test_pipeline_cli 900 "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/wink-glove-100d.gnnv")
-
-gnnav_cli_test(cli.search test_search_cli 600)
-gnnav_cli_test(cli.programs test_programs_cli 120)
-gnnav_cli_test(cli.readme test_readme_cli 1500)
+set(vectors "GNNAV_EMBEDDINGS=${CMAKE_BINARY_DIR}/wink-glove-100d.gnnv")
+gnnav_cli_test(cli.graph test_graph_cli 600 12)
+gnnav_cli_test(cli.train test_train_cli 900 90 ${vectors})
+gnnav_cli_test(cli.eval.linkpred test_eval_cli.LinkPredThor 600 20)
+gnnav_cli_test(cli.eval.search test_eval_cli.SearchBenchmark 900 100)
+gnnav_cli_test(cli.eval.prior test_eval_cli.PriorBenchmark 600 20)
+gnnav_cli_test(cli.goal test_goal_cli.Goal 600 60 ${vectors})
+gnnav_cli_test(cli.plan test_goal_cli.Plan 600 30 ${vectors})
+gnnav_cli_test(cli.instructions test_goal_cli.Instructions 600 150 ${vectors})
+gnnav_cli_test(cli.serve test_serve_cli 300 8)
+gnnav_cli_test(cli.crash_safety test_crash_safety 1200 120 ${vectors})
+gnnav_cli_test(cli.pipeline.sample test_pipeline_cli.EmbeddedDefault 900 180 ${vectors})
+gnnav_cli_test(cli.pipeline.sweeps test_pipeline_cli.Sweeps 900 60 ${vectors})
+gnnav_cli_test(cli.pipeline.real test_pipeline_cli.RealData 900 60 ${vectors})
+gnnav_cli_test(cli.search test_search_cli 600 140)
+gnnav_cli_test(cli.programs test_programs_cli 120 3)
+gnnav_cli_test(cli.readme test_readme_cli 1500 150)
 
 # The libFuzzer targets are not part of this suite: CI runs them in their own step, for a
 # fixed budget each, in their own clang tree (scripts/test.sh, tests/fuzz/run_fuzzers.sh).
@@ -101,7 +108,7 @@ if(GNNAV_SANITIZE)
   string(JOIN " " sanitize_flags ${GNNAV_SANITIZE_FLAGS})
   set(consumer_env "GNNAV_CONSUMER_CXX=${CMAKE_CXX_COMPILER}" "GNNAV_CONSUMER_FLAGS=${sanitize_flags}")
 endif()
-set_tests_properties(install.consumer PROPERTIES TIMEOUT 600 ENVIRONMENT "${consumer_env}")
+set_tests_properties(install.consumer PROPERTIES TIMEOUT 600 COST 17 ENVIRONMENT "${consumer_env}")
 
 # The soak test of `gnnav serve`: 1,000,000 mixed requests, every one answered, memory flat,
 # latency reported (build/serve_soak.json; the figures are in docs/reliability.md).
@@ -109,4 +116,4 @@ add_executable(serve_soak serve/serve_soak.cpp)
 gnnav_set_warnings(serve_soak)
 add_test(NAME serve.soak COMMAND serve_soak $<TARGET_FILE:gnnav> ${PROJECT_SOURCE_DIR}/tests/fixtures/models/tiny.safetensors
          --requests 1000000 --report ${CMAKE_BINARY_DIR}/serve_soak.json)
-set_tests_properties(serve.soak PROPERTIES TIMEOUT 1500)
+set_tests_properties(serve.soak PROPERTIES TIMEOUT 1500 COST 110)

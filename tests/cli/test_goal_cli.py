@@ -16,7 +16,7 @@ class Goal(TempDirCase):
         report = os.path.join(self.tmp, "goal.json")
         robust = os.path.join(os.environ["GNNAV_SOURCE_DIR"], "train", "data", "goal_robustness.tsv")
         r = run("goal", "train", "-q", "--templates", templates, "--embeddings", emb, "--out", model, "--report", report,
-                "--robustness", robust, "--steps", scaled(3000))
+                "--robustness", robust, "--steps", "30" if SANITIZED else "3000")
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(report) as f:
             d = json.load(f)
@@ -116,9 +116,12 @@ class Instructions(TempDirCase):
         emb = os.environ.get("GNNAV_EMBEDDINGS", "")
         if not os.path.exists(emb):
             self.skipTest("no GloVe cache (build.sh imports it)")
-        goal = os.path.join(self.tmp, "goal.safetensors")
-        self.assertEqual(run("goal", "train", "-q", "--templates", templates, "--embeddings", emb, "--out", goal,
-                             "--steps", scaled(3000)).returncode, 0)
+        if SANITIZED:  # the plain build's parser (copied by scripts/sanitize.sh): Goal trains one there
+            build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
+            goal = need(os.path.join(build, "goal-parser.safetensors"), "the build's default goal parser (scripts/build.sh)")
+        else:
+            goal = os.path.join(self.tmp, "goal.safetensors")
+            self.assertEqual(run("goal", "train", "-q", "--templates", templates, "--embeddings", emb, "--out", goal).returncode, 0)
         g = os.path.join(self.tmp, "g")
         self.assertEqual(run("graph", "-q", "--counts", counts, "--out", g).returncode, 0)
         model = os.path.join(self.tmp, "m.safetensors")

@@ -5,7 +5,7 @@ import os
 import subprocess
 import unittest
 
-from cli_support import BIN, TempDirCase, need, run
+from cli_support import BIN, SANITIZED, TempDirCase, need, run
 
 EMB = os.environ.get("GNNAV_EMBEDDINGS", "")
 
@@ -72,7 +72,7 @@ class Sweeps(TempDirCase):
     def test_sweep_writes_a_run_per_point_and_a_comparison(self):
         need_embeddings()
         cfg = self.config(f"name: sw\nout: sw\nembeddings: {EMB}\ngraph: {{source: sample}}\n"
-                          "train: {epochs: 30, heuristics: none}\nsweep:\n  seed: [1, 2]\n  lr: [0.01, 0.003]\n")
+                          f"train: {{epochs: {5 if SANITIZED else 30}, heuristics: none}}\nsweep:\n  seed: [1, 2]\n  lr: [0.01, 0.003]\n")
         p = run("pipeline", "--config", cfg, timeout=900)
         self.assertEqual(p.returncode, 0, p.stderr)
         out = os.path.join(self.tmp, "sw")
@@ -135,13 +135,15 @@ class RealData(TempDirCase):
         cfg = os.path.join(self.tmp, "job.yaml")
         with open(cfg, "w") as f:
             f.write(f"name: real\nembeddings: {EMB}\ngraph: {{source: counts, files: [{counts}]}}\n"
-                    f"evaluate: {{thor: {thor}}}\nsearch: {{scene: {thor}/scenes/FloorPlan1.json, target: Mug}}\n")
+                    f"evaluate: {{thor: {thor}}}\nsearch: {{scene: {thor}/scenes/FloorPlan1.json, target: Mug}}\n"
+                    + ("train: {epochs: 20, heuristics: cheap}\n" if SANITIZED else ""))  # a tenth of the epochs there
         p = run("pipeline", "--config", cfg, "--out", os.path.join(self.tmp, "job"), timeout=900)
         self.assertEqual(p.returncode, 0, p.stderr)
         comparison = json.load(open(os.path.join(self.tmp, "job", "comparison.json")))
         r = comparison["runs"][0]
-        self.assertGreater(r["thor_accuracy_balanced_sample"], 0.5)
-        self.assertGreater(r["test_auc"], 0.6)
+        if not SANITIZED:  # the thresholds need the full training
+            self.assertGreater(r["thor_accuracy_balanced_sample"], 0.5)
+            self.assertGreater(r["test_auc"], 0.6)
         self.assertIn("THOR", p.stdout)
         search = json.load(open(os.path.join(self.tmp, "job", "search.json")))
         self.assertEqual(search["scene"], "FloorPlan1")

@@ -52,8 +52,10 @@ def substitute(command, model):
     }
     words = [subs.get(w, w) for w in words]
     words = [w.replace("../shared/data", DATA) if w.startswith("../shared/data") else w for w in words]
-    if SANITIZED:  # some 50 times slower there: two floorplans per room type, the same code paths
-        words = [("cos21-22" if w == "cos21-30" else "21-22" if w == "21-30" else w) for w in words]
+    if SANITIZED:  # some 30 times slower there: one floorplan per room type, a tenth of the epochs
+        words = [("cos21-21" if w == "cos21-30" else "21-21" if w == "21-30" else w) for w in words]
+        if words[1:2] == ["train"] and "--epochs" not in words:
+            words += ["--epochs", "20"]
     return words
 
 

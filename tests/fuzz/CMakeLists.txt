@@ -1,9 +1,11 @@
 # Fuzz targets, configured only in the clang build that tests/fuzz/run_fuzzers.sh makes
-# (-DGNNAV_FUZZ=ON): every library is instrumented for coverage and address/UB sanitizers.
+# (-DGNNAV_FUZZ=ON): the libraries a fuzz target reaches carry coverage counters, and everything
+# the address and UB sanitizers (CMakeLists.txt: GNNAV_FUZZ_COVERAGE_FLAGS).
 # gnnav_fuzzer(NAME LIBRARY): NAME_fuzzer from NAME_fuzzer.cpp, linked with libFuzzer.
 function(gnnav_fuzzer name library)
   add_executable(${name}_fuzzer ${name}_fuzzer.cpp)
   target_link_libraries(${name}_fuzzer PRIVATE ${library})
+  target_compile_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
   target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
 endfunction()
 
