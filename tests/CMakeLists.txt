@@ -25,6 +25,7 @@ add_executable(gnnav_dataset_tests
   dataset/json_array_splitter_test.cpp
   dataset/vg_reader_test.cpp
   dataset/name_normalizer_test.cpp
+  dataset/vocabulary_match_test.cpp
   dataset/graph_build_test.cpp
   dataset/graph_file_test.cpp
   dataset/link_split_test.cpp

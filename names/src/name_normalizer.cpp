@@ -221,6 +221,8 @@ WordNet::WordNet() {
   exceptions_.text = exceptions;
   exceptions_.starts = line_starts(exceptions);
   if (index_.starts.size() < 1000 || index_.find("dog").empty()) throw Error("WordNet: " + dir + "/index.noun looks empty or damaged");
+  data_path_ = dir + "/data.noun";
+  data_ = map_whole_file(data_path_);  // optional: only synset() needs it, and says so
 }
 
 std::string_view WordNet::SortedLines::find(std::string_view key) const {

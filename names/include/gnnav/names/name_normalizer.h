@@ -55,9 +55,27 @@ class AliasTable {
 // this against libwordnet's morphstr word for word. Read-only, so safe to share between
 // threads. Created on first use; throws gnnav::Error when the dictionary cannot be found
 // (WNSEARCHDIR, else /usr/share/wordnet).
+// Noun synsets and their relations (data.noun), for the names stage's map between vocabularies
+// (names/vocabulary_match.h): which synsets a lemma has, most frequent sense first, and which
+// synsets each points to as its hypernyms ("countertop" is a kind of "tabletop") or as the whole
+// it is a part of ("countertop" is part of a "counter").
+struct NounSynset {
+  uint32_t offset = 0;                // the synset's byte offset in data.noun: its id
+  std::vector<std::string> lemmas;    // "electric_refrigerator", "fridge"
+  std::vector<uint32_t> hypernyms;    // @ and @i
+  std::vector<uint32_t> part_of;      // #p: the wholes it is a part of
+  std::string gloss;
+};
+
 class WordNet {
  public:
   static const WordNet& instance();
+  // The noun synsets of a lemma (spaces or underscores), most frequent sense first; empty when
+  // WordNet has no such noun.
+  std::vector<uint32_t> noun_synsets(const std::string& lemma) const;
+  // The synset at `offset`; throws gnnav::Error naming data.noun and the offset when there is
+  // no synset line there.
+  NounSynset synset(uint32_t offset) const;
   bool is_noun(const std::string& lemma_with_underscores) const { return tagged_count(lemma_with_underscores) >= 0; }
   // morphy for one noun: the first base form WordNet gives, or "" (none, or already a base).
   std::string base_form(const std::string& word) const;
@@ -75,6 +93,8 @@ class WordNet {
     std::string_view find(std::string_view first_word) const;  // that line, or empty
   };
   SortedLines index_, exceptions_;
+  std::string_view data_;  // data.noun, mapped (its pages are read only when a synset is)
+  std::string data_path_;
 
 };
 

@@ -1,0 +1,73 @@
+#pragma once
+// A name onto the name another vocabulary uses for the same thing, through WordNet: AI2-THOR's
+// "CounterTop" onto Visual Genome's "counter", "Desk" onto "table", "Fridge" onto
+// "refrigerator". Both sides go through the names stage (NameNormalizer) first. Relations are
+// followed between synsets, not words, so a word's other senses never match: each name stands
+// for one sense, the one the vocabulary gives (VG's object_synsets.json: "table" is table.n.02,
+// the furniture) or else its most frequent sense that is a physical object and not a living
+// thing (so "table" is the furniture, not a table of data, "blinds" window blinds, not blind
+// people, and "poster" the sign, not the person who posts it), or its first. Then the first
+// step that reaches a vocabulary name's sense wins:
+//   1. exact:    the normalised name is in the vocabulary;
+//   2. synonym:  its sense is a vocabulary name's sense (fridge and electric_refrigerator);
+//   3. surface:  when that sense is a kind of surface, the whole it is the surface of: what sits
+//                on a countertop sits on the counter (WordNet: countertop is part of a counter
+//                and a kind of work surface). Only surfaces: a drawer is part of a desk, but
+//                what is in the drawer is not on the desk;
+//   4. kind of:  its hypernyms, nearest first, up to Options::max_hypernym_steps (a desk is a
+//                kind of table);
+//   5. head:     for a phrase WordNet does not know, its head noun, the last word ("side
+//                table" -> table), by steps 1-2 only.
+// Otherwise unmatched. Every result says which step produced it, so reports can show the map.
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "gnnav/names/name_normalizer.h"
+
+namespace gnnav::names {
+
+struct VocabularyMatch {
+  enum class How { kExact, kSynonym, kSurface, kKindOf, kHead, kNone };
+  std::string name;  // the vocabulary's name ("" when unmatched)
+  How how = How::kNone;
+  int steps = 0;     // WordNet relations followed
+};
+
+const char* match_name(VocabularyMatch::How how);
+
+class VocabularyMatcher {
+ public:
+  struct Options {
+    int max_hypernym_steps = 2;  // step 4: "desk -> table" is one; beyond two, kinds get vague
+    // The vocabulary's own senses, name -> "table.n.02" (WordNet's lemma.pos.sense names, as in
+    // VG's object_synsets.json); names without one take their first physical-object sense.
+    const std::unordered_map<std::string, std::string>* senses = nullptr;
+  };
+  // `vocabulary` holds the other side's names, normalised here by `normalizer`.
+  VocabularyMatcher(const std::vector<std::string>& vocabulary, const NameNormalizer& normalizer, Options options);
+  VocabularyMatcher(const std::vector<std::string>& vocabulary, const NameNormalizer& normalizer)
+      : VocabularyMatcher(vocabulary, normalizer, Options{}) {}
+  // The vocabulary name for `raw` (raw as the other side spells it: "CounterTop").
+  VocabularyMatch match(std::string_view raw) const;
+
+ private:
+  VocabularyMatch by_synset(const std::string& lemma) const;  // steps 2-4
+  const std::string* find(const std::string& normalized) const;
+  const std::string* find_sense(uint32_t synset) const;
+  // The lemma's first noun sense that is a physical object and not an organism, else its
+  // first; 0 when WordNet has none.
+  uint32_t physical_sense(const std::string& lemma) const;
+  bool is_a(uint32_t synset, const std::unordered_set<uint32_t>& ancestors) const;
+
+  const NameNormalizer& normalizer_;
+  Options options_;
+  std::unordered_map<std::string, std::string> names_;   // normalised -> the vocabulary's spelling
+  std::unordered_map<uint32_t, std::string> by_sense_;   // a name's sense -> its spelling
+  std::unordered_set<uint32_t> surfaces_, objects_, organisms_;  // "surface"; object.n.01; organism.n.01
+};
+
+}  // namespace gnnav::names
