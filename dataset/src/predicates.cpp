@@ -22,9 +22,16 @@ constexpr std::array<std::string_view, 78> kSpatial = {
     "mounted on", "attached to", "placed on", "parked on", "parked in", "stacked on",
     "sit on", "sit in", "stand on", "stand in", "hang on", "hang from", "lay on", "lie on",
     "attach to", "mount on", "park on", "lean on", "rest on", "on wall"};
+constexpr auto kSupport = std::to_array<std::string_view>({
+    "on", "in", "inside", "inside of", "on top of", "within", "atop", "on a", "in a", "be on", "be in",
+    "sitting on", "sitting in", "standing on", "standing in", "hanging on", "hanging from", "hanging in",
+    "lying on", "laying on", "lying in", "laying in", "resting on", "mounted on", "attached to", "placed on",
+    "stacked on", "sit on", "sit in", "stand on", "stand in", "hang on", "hang from", "lay on", "lie on",
+    "attach to", "mount on", "rest on", "on wall", "in middle of", "on edge of", "on side of", "on bottom of"});
 }  // namespace
 
 std::span<const std::string_view> default_spatial_predicates() { return kSpatial; }
+std::span<const std::string_view> default_support_predicates() { return kSupport; }
 
 std::string PredicateNormalizer::canonical(std::string_view raw) const {
   std::string s = clean_text(raw, /*split_camel_case=*/false);

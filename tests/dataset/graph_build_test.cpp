@@ -5,9 +5,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/dataset/graph_file.h"
+#include "gnnav/dataset/predicates.h"
 #include "test_data.h"
 
 namespace gnnav::dataset {
@@ -150,6 +152,15 @@ TEST(GraphBuild, HouseholdSampleHasTheExpectedHouseholdEdges) {
   EXPECT_FALSE(r.graph.find_category("couch").has_value());
   EXPECT_TRUE(r.graph.find_category("sofa").has_value());
   EXPECT_TRUE(r.graph.find_category("television").has_value());
+}
+
+// The support list is a subset of the spatial one: what holds an object also places it.
+TEST(Predicates, EverySupportPredicateIsSpatialAndNearIsNotSupport) {
+  const std::set<std::string_view> spatial(default_spatial_predicates().begin(), default_spatial_predicates().end());
+  const std::set<std::string_view> support(default_support_predicates().begin(), default_support_predicates().end());
+  for (std::string_view p : support) EXPECT_TRUE(spatial.count(p)) << p;
+  for (std::string_view p : {"on", "in", "sit on", "hang from", "inside"}) EXPECT_TRUE(support.count(p)) << p;
+  for (std::string_view p : {"near", "next to", "under", "behind", "in front of"}) EXPECT_FALSE(support.count(p)) << p;
 }
 
 }  // namespace

@@ -16,6 +16,12 @@ namespace gnnav::dataset {
 // on their canonical "near", and so on.
 std::span<const std::string_view> default_spatial_predicates();
 
+// Support: the subject rests on, lies in, hangs from or is fixed to the object, which holds it
+// up or contains it ("cup on counter", "knife in drawer", "towel hanging on rack"). A subset of
+// the spatial list, without "near", "under", "behind" and the like, which place but do not
+// hold. The support prior (`vg-support`, docs/eval.md) counts these.
+std::span<const std::string_view> default_support_predicates();
+
 class PredicateNormalizer {
  public:
   explicit PredicateNormalizer(const AliasTable* aliases) : aliases_(aliases) {}
