@@ -132,7 +132,7 @@ void run_search_eval(SearchArgs a) {
 }
 
 struct PriorArgs {
-  std::string model, data, report, markdown, orderings = "gnn,shuffle,nearest,vg-count,oracle";
+  std::string model, data, report, markdown, orderings = "gnn,shuffle,nearest,vg-count,vg-support,oracle";
   eval::PriorBenchmarkOptions options;
   bool quiet = false;
 };
@@ -194,13 +194,16 @@ void add_eval_command(CLI::App& app) {
   sc->add_option("--set", s->options.set, "Episodes: cos or all (COS-POMDP's targets, or every pickupable type) and a floorplan range: cos21-30 (the test set), cos1-20 (to tune), all1-30")->capture_default_str();
   sc->add_option("--methods", s->methods,
                  "Comma-separated methods: the GNN-Nav agent with an area ordering (gnn, gnn-noupdate, shuffle, nearest, vg-count, "
-                 "oracle), and random, greedy, target-pomdp, cos-pomdp, cos-pomdp-est")->capture_default_str();
+                 "vg-support, oracle), and random, greedy, target-pomdp, cos-pomdp, cos-pomdp-est")->capture_default_str();
   sc->add_option("--confirm", s->options.confirmations,
                  "Confirmation guard on every method: Done only after this many sightings of the target in reach (0: no guard)")
       ->capture_default_str();
   sc->add_option("--vectors", s->options.vectors, "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default)")
       ->check(CLI::ExistingFile);
   sc->add_option("--counts", s->options.counts, "vg-count's VG count table (default: DATA/../vg/vg_thor101_pair_counts.tsv)")->check(CLI::ExistingFile);
+  sc->add_option("--support-counts", s->options.support_counts,
+                 "vg-support's subject-predicate-object count table (default: DATA/../vg/vg150_train_triplet_counts.tsv)")
+      ->check(CLI::ExistingFile);
   sc->add_option("--starts", s->options.starts, "Start poses per (floorplan, target)")->capture_default_str();
   sc->add_option("--max-steps", s->options.max_steps, "Actions per episode, Done included")->capture_default_str();
   sc->add_flag("--ideal", s->options.ideal_detection, "Ideal detection: everything in view within range, no false positives");
@@ -218,11 +221,14 @@ void add_eval_command(CLI::App& app) {
   pc->add_option("--model", p->model, "The model (.safetensors) for the gnn ordering")->required()->check(CLI::ExistingFile);
   pc->add_option("--data", p->data, "The AI2-THOR data directory (../shared/data/thor)")->required()->check(CLI::ExistingDirectory);
   pc->add_option("--floorplans", p->options.floorplans, "Floorplans LO-HI of each room type: 21-30 is the test set, 1-20 is for tuning")->capture_default_str();
-  pc->add_option("--orderings", p->orderings, "Comma-separated orderings: gnn, shuffle, nearest, vg-count, oracle")->capture_default_str();
+  pc->add_option("--orderings", p->orderings, "Comma-separated orderings: gnn, shuffle, nearest, vg-count, vg-support, oracle")->capture_default_str();
   pc->add_option("--shuffle-draws", p->options.shuffle_draws, "Random orders averaged for shuffle")->capture_default_str();
   pc->add_option("--seed", p->options.seed, "Seed of the start poses (nearest), as eval search's")->capture_default_str();
   pc->add_option("--vectors", p->options.vectors, "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default)")->check(CLI::ExistingFile);
   pc->add_option("--counts", p->options.counts, "vg-count's VG count table (default: DATA/../vg/vg_thor101_pair_counts.tsv)")->check(CLI::ExistingFile);
+  pc->add_option("--support-counts", p->options.support_counts,
+                 "vg-support's subject-predicate-object count table (default: DATA/../vg/vg150_train_triplet_counts.tsv)")
+      ->check(CLI::ExistingFile);
   pc->add_option("--report", p->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
   pc->add_option("--markdown", p->markdown, "Write the Markdown table here instead");
   pc->add_flag("-q,--quiet", p->quiet, "No table on the terminal");

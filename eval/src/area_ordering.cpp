@@ -10,13 +10,45 @@
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/random.h"
+#include "gnnav/dataset/predicates.h"
 #include "gnnav/eval/thor_links.h"
+#include "gnnav/names/vocabulary_match.h"
 
 namespace gnnav::eval {
 
 double TypeScores::get(const std::string& target, const std::string& furniture) const {
   const auto it = scores_.find({target, furniture});
-  return it == scores_.end() ? 0.0 : it->second;
+  const auto every = every_target_.find(furniture);
+  return (it == scores_.end() ? 0.0 : it->second) + (every == every_target_.end() ? 0.0 : every->second);
+}
+
+TypeScores TypeScores::vg_support(const dataset::CountTable& table, const std::vector<std::string>& types,
+                                  const std::unordered_map<std::string, std::string>* senses,
+                                  std::map<std::string, std::string>* matches) {
+  if (!table.has_predicate) throw Error("vg-support: the count table has no predicate column (it needs subject, predicate, object, count)");
+  const dataset::PredicateNormalizer predicates(nullptr);
+  std::set<std::string> support;
+  for (std::string_view p : dataset::default_support_predicates()) support.insert(predicates.canonical(p));
+  std::vector<char> is_support(table.predicates.size());
+  for (uint32_t p = 0; p < table.predicates.size(); ++p) is_support[p] = support.count(predicates.canonical(table.predicates.str(p))) > 0;
+  std::vector<uint64_t> held(table.names.size(), 0);  // per object name: relationships holding something
+  for (const dataset::CountRow& r : table.rows)
+    if (r.predicate < is_support.size() && is_support[r.predicate]) held[r.object] += r.count;
+  std::vector<std::string> holders;
+  std::map<std::string, uint64_t> by_name;
+  for (uint32_t n = 0; n < table.names.size(); ++n)
+    if (held[n] > 0) holders.emplace_back(table.names.str(n)), by_name[holders.back()] = held[n];
+  const names::NameNormalizer normalizer(nullptr, {});
+  names::VocabularyMatcher::Options mo;
+  mo.senses = senses;
+  const names::VocabularyMatcher matcher(holders, normalizer, mo);
+  TypeScores out;
+  for (const std::string& type : types) {
+    const names::VocabularyMatch m = matcher.match(type);
+    if (matches) (*matches)[type] = m.name.empty() ? "(none)" : m.name + " (" + names::match_name(m.how) + ")";
+    if (!m.name.empty()) out.add_for_every_target(type, static_cast<double>(by_name[m.name]));
+  }
+  return out;
 }
 
 TypeScores TypeScores::vg_counts(const dataset::CooccurrenceGraph& graph, const runtime::RuntimeModel& model,
@@ -238,7 +270,7 @@ std::vector<double> type_scores(const OrderingInputs& in, const TypeScores& tabl
 }  // namespace
 
 const std::vector<std::string>& area_orderings() {
-  static const std::vector<std::string> names = {"gnn", "gnn-noupdate", "shuffle", "nearest", "vg-count", "oracle"};
+  static const std::vector<std::string> names = {"gnn", "gnn-noupdate", "shuffle", "nearest", "vg-count", "vg-support", "oracle"};
   return names;
 }
 
@@ -254,6 +286,10 @@ std::unique_ptr<AreaOrdering> make_ordering(const std::string& name, const Order
   if (name == "vg-count") {
     if (!in.vg_counts) throw Error("area ordering vg-count: no VG counts given");
     return std::make_unique<ScoreOrdering>(type_scores(in, *in.vg_counts), tie_seed);
+  }
+  if (name == "vg-support") {
+    if (!in.vg_support) throw Error("area ordering vg-support: no VG support table given");
+    return std::make_unique<ScoreOrdering>(type_scores(in, *in.vg_support), tie_seed);
   }
   if (name == "oracle") {
     if (!in.in_domain) throw Error("area ordering oracle: no in-domain table given");

@@ -1,5 +1,11 @@
 #include "gnnav/eval/benchmark_context.h"
 
+#include <simdjson.h>
+
+#include <unordered_map>
+
+#include "gnnav/common/error.h"
+#include "gnnav/dataset/count_table_reader.h"
 #include "gnnav/dataset/graph_builder.h"
 #include "gnnav/eval/floorplans.h"
 #include "gnnav/eval/thor_links.h"
@@ -8,6 +14,25 @@
 
 namespace gnnav::eval {
 namespace fs = std::filesystem;
+namespace {
+
+// VG's name -> WordNet sense map (object_synsets.json: "table": "table.n.02"), for vg-support's
+// matching of THOR types onto VG names; empty when the file is not there.
+std::unordered_map<std::string, std::string> load_vg_senses(const fs::path& path) {
+  std::unordered_map<std::string, std::string> out;
+  if (!fs::exists(path)) return out;
+  simdjson::dom::parser parser;
+  simdjson::dom::object names;
+  if (const auto e = parser.load(path.string()).get(names); e != simdjson::SUCCESS)
+    throw Error(path.string() + ": expected VG's object_synsets.json, an object of name -> synset (" + simdjson::error_message(e) + ")");
+  for (const auto field : names) {
+    std::string_view sense;
+    if (field.value.get(sense) == simdjson::SUCCESS) out.emplace(std::string(field.key), std::string(sense));
+  }
+  return out;
+}
+
+}  // namespace
 
 TypeScores BenchmarkContext::in_domain_for(const ThorScene& scene) const {
   const std::string room = room_type_of(scene.name);
@@ -27,6 +52,7 @@ OrderingInputs BenchmarkContext::inputs(const SearchWorld& world, const std::str
   in.seed = seed;
   in.model = model;
   in.vg_counts = vg_counts ? &*vg_counts : nullptr;
+  in.vg_support = vg_support ? &*vg_support : nullptr;
   in.in_domain = in_domain;
   return in;
 }
@@ -52,6 +78,15 @@ BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, cons
     go.count_files = {options.counts.empty() ? (data / ".." / "vg" / "vg_thor101_pair_counts.tsv").lexically_normal().string() : options.counts};
     go.progress = false;
     cx.vg_counts = TypeScores::vg_counts(dataset::build_cooccurrence_graph(go).graph, model, cx.categories);
+  }
+  if (options.vg_support) {
+    const std::string path = options.support_counts.empty()
+                                 ? (data / ".." / "vg" / "vg150_train_triplet_counts.tsv").lexically_normal().string()
+                                 : options.support_counts;
+    std::vector<std::string> types;
+    for (const auto& [type, category] : cx.categories) types.push_back(type);
+    const auto senses = load_vg_senses(fs::path(path).parent_path() / "object_synsets.json");
+    cx.vg_support = TypeScores::vg_support(dataset::read_count_table(path), types, &senses, &cx.vg_support_matches);
   }
   return cx;
 }

@@ -122,9 +122,13 @@ PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, con
   BenchmarkContextOptions co;
   co.vectors = options.vectors;
   co.counts = options.counts;
-  co.vg_counts = std::find(options.orderings.begin(), options.orderings.end(), "vg-count") != options.orderings.end();
-  co.training = std::find(options.orderings.begin(), options.orderings.end(), "oracle") != options.orderings.end();
+  auto wants = [&](const char* o) { return std::find(options.orderings.begin(), options.orderings.end(), o) != options.orderings.end(); };
+  co.vg_counts = wants("vg-count");
+  co.support_counts = options.support_counts;
+  co.vg_support = wants("vg-support");
+  co.training = wants("oracle");
   const BenchmarkContext cx = make_benchmark_context(model, data, scenes, co);
+  report.vg_support_matches = cx.vg_support_matches;
   for (auto& w : worlds) w.in_domain = cx.in_domain_for(w.world->scene());
   report.cases = make_cases(cx, worlds, report);
   // Each case from the first start pose `eval search` draws for it (nearest needs one); a
@@ -171,6 +175,11 @@ std::string prior_benchmark_json(const PriorBenchmarkReport& r) {
   }
   j.end_object();
   j.field("skipped_unmapped", r.skipped_unmapped).field("skipped_not_known", r.skipped_not_known).field("skipped_no_start", r.skipped_no_start).field("seconds", r.seconds);
+  if (!r.vg_support_matches.empty()) {
+    j.key("vg_support_matches").begin_object();
+    for (const auto& [type, match] : r.vg_support_matches) j.field(type, match);
+    j.end_object();
+  }
   j.key("cases").begin_array();
   for (const auto& c : r.cases) {
     j.begin_object().field("scene", c.scene).field("room_type", c.room_type).field("target", c.target).key("right").begin_array();

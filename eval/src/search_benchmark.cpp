@@ -107,6 +107,8 @@ void load_worlds(Bench& b) {
   co.counts = b.options.counts;
   auto wants = [&](const char* m) { return std::find(b.options.methods.begin(), b.options.methods.end(), m) != b.options.methods.end(); };
   co.vg_counts = wants("vg-count");
+  co.support_counts = b.options.support_counts;
+  co.vg_support = wants("vg-support");
   co.training = wants("oracle") || wants("cos-pomdp-est");
   b.cx = make_benchmark_context(b.model, b.data, scenes, co);
   for (const auto& w : b.worlds) {

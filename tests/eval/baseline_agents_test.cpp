@@ -200,6 +200,7 @@ TEST(SearchAgents, EveryAgentStopsInsideTheBudget) {
       in.seed = 7;
       in.model = &model;
       in.vg_counts = &table;
+      in.vg_support = &table;
       in.in_domain = &table;
       agents.emplace_back(ordering, make_area_agent(ordering, in));
     }

@@ -11,6 +11,9 @@
 //   nearest       the unvisited object nearest the robot by driving distance, each time
 //   vg-count      by the Visual Genome relationship count between the target and the object's
 //                 type (TypeScores from the VG count graph), ties in a random order
+//   vg-support    by how often Visual Genome has anything resting on, in or hanging from the
+//                 object's type, whatever the target (TypeScores::vg_support): big support
+//                 surfaces first, the zero-shot baseline a target-aware prior has to beat
 //   oracle        by how often the target's type sits in or on the object's type in floorplans
 //                 1-20 of the room type (TypeScores::in_domain): an in-domain reference, never a
 //                 product default; ties in a random order
@@ -18,10 +21,12 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "gnnav/dataset/cooccurrence_graph.h"
+#include "gnnav/dataset/count_table_reader.h"
 #include "gnnav/eval/known_map.h"
 #include "gnnav/eval/search_world.h"
 #include "gnnav/runtime/runtime_model.h"
@@ -33,6 +38,8 @@ namespace gnnav::eval {
 class TypeScores {
  public:
   void add(const std::string& target, const std::string& furniture, double value) { scores_[{target, furniture}] += value; }
+  // A score the furniture type has for every target.
+  void add_for_every_target(const std::string& furniture, double value) { every_target_[furniture] += value; }
   double get(const std::string& target, const std::string& furniture) const;
   size_t size() const { return scores_.size(); }
 
@@ -44,9 +51,19 @@ class TypeScores {
   // Per room type, how many instances of each pickupable type have an object of each fixed
   // type among their parentReceptacles, over the given scenes (floorplans 1-20).
   static std::map<std::string, TypeScores> in_domain(const std::vector<ThorScene>& scenes);
+  // The support prior, the same for every target: for each of `types`, how many relationships
+  // of a subject-predicate-object table (vg150_train_triplet_counts.tsv) have a support
+  // predicate (dataset::default_support_predicates) and it as their object. Types are matched
+  // onto the table's object names by names::VocabularyMatcher (CounterTop -> counter, Desk ->
+  // table), with the names' WordNet senses from `senses` (VG's object_synsets.json) when given;
+  // `matches`, when given, receives type -> "name (how)" for the report.
+  static TypeScores vg_support(const dataset::CountTable& table, const std::vector<std::string>& types,
+                               const std::unordered_map<std::string, std::string>* senses = nullptr,
+                               std::map<std::string, std::string>* matches = nullptr);
 
  private:
   std::map<std::pair<std::string, std::string>, double> scores_;
+  std::map<std::string, double> every_target_;
 };
 
 // One known object's place in a ranking.
@@ -77,6 +94,7 @@ struct OrderingInputs {
   uint64_t seed = 0;                    // shuffle and tie-breaking
   const runtime::RuntimeModel* model = nullptr;  // gnn, gnn-noupdate
   const TypeScores* vg_counts = nullptr;         // vg-count
+  const TypeScores* vg_support = nullptr;        // vg-support
   const TypeScores* in_domain = nullptr;         // oracle: the world's room type's table
 };
 

@@ -3,6 +3,7 @@
 // once before any thread starts: the model category of every AI2-THOR type (the label mapper
 // caches and is not thread-safe), the in-domain floorplans 1-20, and the VG count table.
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,8 @@ struct BenchmarkContextOptions {
   std::string vectors;   // word-vector cache: map types the model lacks to the nearest category by GloVe
   std::string counts;    // the VG count table for vg-count; default DATA/../vg/vg_thor101_pair_counts.tsv
   bool vg_counts = false;  // build vg-count's table
+  std::string support_counts;  // vg-support's triplet table; default DATA/../vg/vg150_train_triplet_counts.tsv
+  bool vg_support = false;     // build vg-support's table
   bool training = false;   // load floorplans 1-20 (the oracle's table, cos-pomdp-est's correlations)
 };
 
@@ -25,6 +28,8 @@ struct BenchmarkContext {
   CategoryOf categories;           // every type of the evaluated and the in-domain scenes
   std::vector<ThorScene> training;  // floorplans 1-20 of each room type (when asked for)
   std::optional<TypeScores> vg_counts;
+  std::optional<TypeScores> vg_support;
+  std::map<std::string, std::string> vg_support_matches;  // THOR type -> "VG name (how)"
 
   // The oracle's table for a scene: how often each type sits on each fixed type in floorplans
   // 1-20 of its room type, the scene itself left out (so the oracle never reads its own answer).

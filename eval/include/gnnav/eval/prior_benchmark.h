@@ -22,10 +22,10 @@ namespace gnnav::eval {
 
 struct PriorBenchmarkOptions {
   std::string floorplans = "21-30";  // floorplans.h: LO-HI of each room type
-  std::vector<std::string> orderings = {"gnn", "shuffle", "nearest", "vg-count", "oracle"};
+  std::vector<std::string> orderings = {"gnn", "shuffle", "nearest", "vg-count", "vg-support", "oracle"};
   int shuffle_draws = 20;
   uint64_t seed = 0;                 // the start poses, as `eval search --seed`
-  std::string vectors, counts;       // as `eval search`
+  std::string vectors, counts, support_counts;  // as `eval search`
 };
 
 struct PriorScore {
@@ -46,6 +46,7 @@ struct PriorBenchmarkReport {
   std::map<std::string, std::map<std::string, PriorScore>> priors;  // ordering -> room type or "overall" -> score
   std::vector<PriorCase> cases;
   int skipped_unmapped = 0, skipped_not_known = 0, skipped_no_start = 0;
+  std::map<std::string, std::string> vg_support_matches;  // vg-support: THOR type -> "VG name (how)"
   double seconds = 0;
 };
 

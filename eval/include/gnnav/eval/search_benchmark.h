@@ -43,6 +43,7 @@ struct SearchBenchmarkOptions {
   std::string png_dir;                           // if set: pictures of the first episode per room type and method
   std::string vectors;                           // word-vector cache: GloVe mapping of types the model lacks
   std::string counts;                            // vg-count's table; default DATA/../vg/vg_thor101_pair_counts.tsv
+  std::string support_counts;                    // vg-support's; default DATA/../vg/vg150_train_triplet_counts.tsv
 };
 
 struct MethodScore {

@@ -1,0 +1,71 @@
+// The area orderings' score tables: the support prior (vg-support) from a hand-made triplet
+// table, and the ordering that follows it on a toy floorplan.
+#include <gtest/gtest.h>
+
+#include "gnnav/common/error.h"
+#include "gnnav/eval/area_ordering.h"
+#include "gnnav/eval/known_map.h"
+#include "toy_world.h"
+
+namespace gnnav::eval {
+namespace {
+
+constexpr const char* kTriplets =
+    "subject\tpredicate\tobject\tcount\n"
+    "cup\ton\tcounter\t10\n"
+    "book\ton\tshelf\t20\n"
+    "vase\ton top of\tshelf\t10\n"
+    "man\tnear\tcounter\t100\n"  // near places, it does not hold: not counted
+    "plate\tin\tcabinet\t5\n"
+    "counter\tnear\tfridge\t7\n";
+
+TEST(VgSupport, CountsWhatRestsOnOrInEachFixedTypeWhateverTheTarget) {
+  const auto table = dataset::parse_count_table(kTriplets, "t.tsv");
+  std::map<std::string, std::string> matches;
+  const TypeScores s = TypeScores::vg_support(table, {"CounterTop", "Shelf", "Cabinet", "Fridge"}, nullptr, &matches);
+  for (const char* target : {"Knife", "Book"}) {
+    EXPECT_EQ(s.get(target, "Shelf"), 30);
+    EXPECT_EQ(s.get(target, "CounterTop"), 10);
+    EXPECT_EQ(s.get(target, "Cabinet"), 5);
+    EXPECT_EQ(s.get(target, "Fridge"), 0);
+  }
+  EXPECT_EQ(matches["CounterTop"], "counter (surface)");
+  EXPECT_EQ(matches["Shelf"], "shelf (exact)");
+  EXPECT_EQ(matches["Fridge"], "(none)") << "the fridge holds nothing in this table";
+}
+
+TEST(VgSupport, APairTableWithoutPredicatesIsRefused) {
+  const auto pairs = dataset::parse_count_table("a\tb\tcount\ncup\tcounter\t3\n", "pairs.tsv");
+  EXPECT_THROW(TypeScores::vg_support(pairs, {"CounterTop"}), Error);
+}
+
+TEST(VgSupport, TheOrderingVisitsTheBiggestSupportFirst) {
+  ThorScene scene;
+  scene.name = "FloorPlan1";
+  auto fixed = [](const std::string& id, const std::string& type, double x) {
+    ThorObject o = toy::object(id, type, x, 0.5, 0.9);
+    o.pickupable = false;
+    return o;
+  };
+  scene.objects = {fixed("Cabinet|1", "Cabinet", 0.25), fixed("CounterTop|1", "CounterTop", 0.5), fixed("Shelf|1", "Shelf", 1.0),
+                   toy::object("Knife|1", "Knife", 1.0, 0.75, 0.05)};
+  const SearchWorld world(scene, toy::room(8, 8));
+  const auto table = dataset::parse_count_table(kTriplets, "t.tsv");
+  const TypeScores support = TypeScores::vg_support(table, {"Cabinet", "CounterTop", "Shelf", "Knife"});
+  const CategoryOf categories;
+  OrderingInputs in;
+  in.world = &world;
+  in.known = known_objects(scene, "Knife", categories);
+  in.target = "Knife";
+  in.categories = &categories;
+  in.vg_support = &support;
+  auto ordering = make_ordering("vg-support", in);
+  std::vector<std::string> order;
+  for (int k; (k = ordering->next(toy::at(world, 0, 0))) >= 0;) order.push_back(scene.objects[static_cast<size_t>(in.known[static_cast<size_t>(k)])].type);
+  EXPECT_EQ(order, (std::vector<std::string>{"Shelf", "CounterTop", "Cabinet"}));
+  in.vg_support = nullptr;
+  EXPECT_THROW(make_ordering("vg-support", in), Error);
+}
+
+}  // namespace
+}  // namespace gnnav::eval
