@@ -22,6 +22,7 @@
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/text_lines.h"
+#include "wordnet_fields.h"
 
 namespace gnnav::names {
 
@@ -251,12 +252,7 @@ int WordNet::tagged_count(const std::string& lemma) const {
   // "lemma pos synset_cnt p_cnt [ptr_symbol]{p_cnt} sense_cnt tagsense_cnt offsets..."
   const std::string_view line = index_.find(lemma);
   if (line.empty()) return -1;
-  std::vector<std::string_view> f;
-  for (size_t i = 0; i < line.size();) {
-    const size_t j = std::min(line.find(' ', i), line.size());
-    if (j > i) f.push_back(line.substr(i, j - i));
-    i = j + 1;
-  }
+  const std::vector<std::string_view> f = wordnet_fields(line);
   auto number = [&](size_t k) {
     int v = -1;
     if (k < f.size()) std::from_chars(f[k].data(), f[k].data() + f[k].size(), v);

@@ -11,19 +11,10 @@
 
 #include "gnnav/common/error.h"
 #include "gnnav/names/name_normalizer.h"
+#include "wordnet_fields.h"
 
 namespace gnnav::names {
 namespace {
-
-std::vector<std::string_view> fields(std::string_view line) {
-  std::vector<std::string_view> f;
-  for (size_t i = 0; i < line.size();) {
-    const size_t j = std::min(line.find(' ', i), line.size());
-    if (j > i) f.push_back(line.substr(i, j - i));
-    i = j + 1;
-  }
-  return f;
-}
 
 // A field as a number in `base`; false when it is not one.
 template <class T>
@@ -37,7 +28,7 @@ bool parse_number(std::string_view s, T& out, int base = 10) {
 std::vector<uint32_t> WordNet::noun_synsets(const std::string& lemma) const {
   std::string key = lemma;
   std::replace(key.begin(), key.end(), ' ', '_');
-  const auto f = fields(index_.find(key));
+  const auto f = wordnet_fields(index_.find(key));
   size_t synsets = 0, pointers = 0;
   if (f.size() < 4 || !parse_number(f[2], synsets) || !parse_number(f[3], pointers)) return {};
   const size_t first = 4 + pointers + 2;  // after the pointer symbols, sense_cnt and tagsense_cnt
@@ -60,7 +51,7 @@ NounSynset WordNet::synset(uint32_t offset) const {
   NounSynset s;
   s.offset = offset;
   if (bar != std::string_view::npos) s.gloss = std::string(line.substr(bar + 3));
-  const auto f = fields(line.substr(0, bar));
+  const auto f = wordnet_fields(line.substr(0, bar));
   uint32_t own = 0;
   size_t words = 0, pointers = 0;
   if (f.size() < 5 || !parse_number(f[0], own) || own != offset || !parse_number(f[3], words, 16)) throw bad("expected a noun synset line");
