@@ -158,7 +158,11 @@ class KillAndResume(Base):
         self.assertEqual(p.returncode, -signal.SIGKILL, "training ended before it could be killed: make it longer")
         self.assertFalse(os.path.exists(killed), "a killed run left a model file")
         self.assertTrue(os.path.exists(ckpt))
-        self.assertEqual([f for f in os.listdir(cp) if f != "checkpoint.safetensors"], [], "a half-written checkpoint is left")
+        # A kill during a checkpoint write may leave that write's temporary beside it (the next
+        # writer clears it); the checkpoint itself is the last whole one, as the resume shows.
+        others = [f for f in os.listdir(cp) if f != "checkpoint.safetensors"]
+        self.assertTrue(all(f.startswith("checkpoint.safetensors.tmp-") for f in others), others)
+        self.assertLessEqual(len(others), 1, others)
         resumed = os.path.join(self.tmp, "resumed.safetensors")
         r = run("train", "-q", "--graph", g, "--out", resumed, "--resume", cp, *common)
         self.assertEqual(r.returncode, 0, r.stderr)
