@@ -197,6 +197,10 @@ void add_graph_command(CLI::App& app) {
   cmd->add_flag("--no-singularize", args->no_singularize, "Keep plurals (default: WordNet plural to singular)");
   cmd->add_flag("--no-join-compounds", args->no_join, "Keep 'counter top' as two words (default: join when WordNet has the noun)");
   cmd->add_flag("--no-camel-split", args->no_camel, "Do not split CamelCase names such as CounterTop");
+  cmd->add_flag("--merge-same-things", o.merge_same_things,
+                "Merge categories that name the same thing through WordNet (fridge/refrigerator, countertop/counter); the first-named spelling stays");
+  cmd->add_option("--synsets", o.synsets_file, "VG's object_synsets.json: which WordNet sense each name stands for, for --merge-same-things")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--min-category-count", o.min_category_count, "Drop categories named fewer times than this")->capture_default_str();
   cmd->add_option("--predicates", o.predicates, "Predicates to count: spatial, all, or a file with one per line")->capture_default_str();
   cmd->add_option("--min-count", o.min_count, "Edge when the count reaches this (4 = the paper's 'more than three')")

@@ -17,6 +17,7 @@ gnnav_embed_file(${_gen}/vg150_spatial_counts.cpp gnnav_vg150_spatial_counts
 
 gnnav_library(gnnav_dataset dataset
   src/byte_source.cpp
+  src/category_merge.cpp
   src/cooccurrence_graph.cpp
   src/count_table_reader.cpp
   src/embedded_sample.cpp

@@ -1,5 +1,6 @@
 #include "gnnav/dataset/graph_builder.h"
 
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/dataset/byte_source.h"
+#include "gnnav/dataset/category_merge.h"
 #include "gnnav/dataset/count_table_reader.h"
 #include "gnnav/dataset/link_split.h"
 #include "gnnav/dataset/predicates.h"
@@ -36,7 +38,13 @@ uint32_t key_p(uint64_t k) { return static_cast<uint32_t>(k & 0xffff); }
 
 struct KeyCount {
   uint64_t key, count;
+  uint64_t forward = 0;  // of count, how many had key_a as the subject
 };
+
+// The key of (a, b, p) with the forward part of `kc` carried over (flipped when a > b).
+KeyCount rekeyed(uint32_t a, uint32_t b, uint32_t p, const KeyCount& kc) {
+  return KeyCount{pack(a, b, p), kc.count, a < b ? kc.forward : kc.count - kc.forward};
+}
 
 // LSD radix sort on the 64-bit key, 16 bits a pass, skipping passes where every key has the
 // same digit: a few linear passes instead of an O(n log n) comparison sort over millions.
@@ -57,7 +65,7 @@ void sort_and_sum(std::vector<KeyCount>& v) {
   radix_sort(v);
   size_t out = 0;
   for (size_t i = 0; i < v.size(); ++i) {
-    if (out > 0 && v[out - 1].key == v[i].key) v[out - 1].count += v[i].count;
+    if (out > 0 && v[out - 1].key == v[i].key) v[out - 1].count += v[i].count, v[out - 1].forward += v[i].forward;
     else v[out++] = v[i];
   }
   v.resize(out);
@@ -133,6 +141,12 @@ class Vocabulary {
     return id;
   }
 
+  // The raw names of `from` are reported under `to` from now on (same_thing_merges).
+  void merge_raw_names(uint32_t from, uint32_t to) {
+    for (const auto& [raw, n] : raw_names_[from]) raw_names_[to][raw] += n;
+    raw_names_[from].clear();
+  }
+
   uint32_t num_categories() const { return category_ids_.size(); }
   uint32_t num_predicates() const { return predicate_ids_.size(); }
   std::string_view category_name(uint32_t id) const { return category_ids_.str(id); }
@@ -201,7 +215,7 @@ class Counter {
       return;
     }
     if (p >= kMaxPredicates) throw Error("more than 65,536 distinct counted predicates: not supported");
-    out_.keys.push_back(KeyCount{pack(s, o, p), n});
+    out_.keys.push_back(KeyCount{pack(s, o, p), n, s < o ? n : 0});
     summary_.counted += n;
   }
 
@@ -273,6 +287,36 @@ SourceCounts count_table(const CountTable& t, Vocabulary& vocab, GraphBuildSumma
   return counter.finish();
 }
 
+// Renames every category to the earliest spelling of the same thing (category_merge.h), in each
+// source: pairs that become one pair sum, and a pair that becomes a self pair is excluded.
+void apply_same_thing_merges(Vocabulary& vocab, const NameNormalizer& names, const std::string& synsets_file,
+                             std::vector<SourceCounts>& sources, GraphBuildSummary& summary) {
+  std::vector<std::string> categories(vocab.num_categories());
+  for (uint32_t c = 0; c < categories.size(); ++c) categories[c] = std::string(vocab.category_name(c));
+  std::unordered_map<std::string, std::string> senses;
+  if (!synsets_file.empty()) senses = read_object_synsets(synsets_file);
+  const std::vector<uint32_t> into = same_thing_merges(categories, names, senses.empty() ? nullptr : &senses);
+  for (uint32_t c = 0; c < into.size(); ++c)
+    if (into[c] != c) vocab.merge_raw_names(c, into[c]), ++summary.merged_categories;
+  for (SourceCounts& sc : sources) {
+    std::vector<uint64_t> frequency(sc.frequency.size(), 0);
+    for (size_t c = 0; c < sc.frequency.size(); ++c) frequency[into[c]] += sc.frequency[c];
+    sc.frequency.swap(frequency);
+    size_t out = 0;
+    for (const KeyCount& kc : sc.keys) {
+      const uint32_t a = into[key_a(kc.key)], b = into[key_b(kc.key)];
+      if (a == b) {
+        summary.excluded_self_pair += kc.count;
+        summary.counted -= kc.count;
+        continue;
+      }
+      sc.keys[out++] = rekeyed(a, b, key_p(kc.key), kc);
+    }
+    sc.keys.resize(out);
+    sort_and_sum(sc.keys);
+  }
+}
+
 std::string format_raw(const std::unordered_map<std::string, uint64_t>& raw) {
   std::vector<std::pair<std::string, uint64_t>> v(raw.begin(), raw.end());
   std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.second != b.second ? a.second > b.second : a.first < b.first; });
@@ -341,6 +385,8 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
   summary.raw_names = vocab.distinct_raw_names();
   summary.raw_predicates = vocab.distinct_raw_predicates();
 
+  if (opt.merge_same_things) apply_same_thing_merges(vocab, names, opt.synsets_file, per_source, summary);
+
   // Merge the sources per key and per category.
   const bool take_max = opt.merge == GraphBuildOptions::MergePolicy::kMax;
   std::vector<KeyCount> keys;
@@ -358,9 +404,13 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
     radix_sort(keys);
     size_t out = 0;
     for (size_t i = 0; i < keys.size(); ++i) {
-      if (out > 0 && keys[out - 1].key == keys[i].key)
-        keys[out - 1].count = take_max ? std::max(keys[out - 1].count, keys[i].count) : keys[out - 1].count + keys[i].count;
-      else keys[out++] = keys[i];
+      if (out > 0 && keys[out - 1].key == keys[i].key) {
+        KeyCount& last = keys[out - 1];
+        if (!take_max) last.count += keys[i].count, last.forward += keys[i].forward;
+        else if (keys[i].count > last.count) last = keys[i];  // the larger source's direction too
+      } else {
+        keys[out++] = keys[i];
+      }
     }
     keys.resize(out);
   }
@@ -389,7 +439,7 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
       summary.excluded_rare += kc.count;
       continue;
     }
-    keys[out++] = KeyCount{pack(a, b, pred_new[key_p(kc.key)]), kc.count};
+    keys[out++] = rekeyed(a, b, pred_new[key_p(kc.key)], kc);
   }
   keys.resize(out);
   radix_sort(keys);
@@ -420,6 +470,7 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
       for (size_t k = i; k < j; ++k) {
         g.edge_count_predicate.push_back(key_p(keys[k].key));
         g.edge_count_value.push_back(keys[k].count);
+        g.edge_count_forward.push_back(keys[k].forward);
       }
       g.edge_count_begin.push_back(g.edge_count_predicate.size());
     }
@@ -445,6 +496,7 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
     m.field("predicate_alias_files", static_cast<uint64_t>(opt.predicate_alias_files.size()));
     m.field("mapping_files", static_cast<uint64_t>(opt.mapping_files.size()));
     m.field("vocabulary", !opt.vocabulary_file.empty());
+    if (opt.merge_same_things) m.field("merge_same_things", true);
     m.end_object();
     g.metadata_json = m.str();
   }
@@ -513,7 +565,8 @@ std::string summary_json(const GraphBuildResult& r, const GraphBuildOptions& opt
   j.key("predicates").begin_object();
   j.field("selection", opt.predicates).field("counted", static_cast<uint64_t>(g.predicates.size()));
   j.field("raw_forms", s.raw_predicates).end_object();
-  j.key("names").begin_object().field("raw", s.raw_names).field("merged_into_other_forms", s.merged_names).end_object();
+  j.key("names").begin_object().field("raw", s.raw_names).field("merged_into_other_forms", s.merged_names);
+  j.field("same_thing_merges", s.merged_categories).end_object();
   j.key("edge_rule").begin_object();
   j.field("rule", opt.edge_rule == GraphBuildOptions::EdgeRule::kAny ? "any" : "total").field("min_count", opt.min_count);
   j.end_object();

@@ -123,6 +123,7 @@ class Reader {
     }
   }
 
+  bool has(const char* tag) const { return sections_.count(tag) != 0; }
   template <class T>
   std::vector<T> array(const char* tag, std::optional<uint64_t> expect_count = std::nullopt) const {
     auto [off, len] = find(tag);
@@ -201,6 +202,7 @@ std::string serialize_graph(const CooccurrenceGraph& g) {
   w.section("EDGECBEG", Writer::pod(g.edge_count_begin));
   w.section("EDGECPRD", Writer::pod(g.edge_count_predicate));
   w.section("EDGECVAL", Writer::pod(g.edge_count_value));
+  if (!g.edge_count_forward.empty()) w.section("EDGECFWD", Writer::pod(g.edge_count_forward));
   w.section("ADJROWBG", Writer::pod(g.row_begin));
   w.section("ADJCOLMN", Writer::pod(g.col));
   w.section("ADJEDGES", Writer::pod(g.entry_edge));
@@ -248,6 +250,12 @@ CooccurrenceGraph deserialize_graph(std::string_view bytes, const std::string& n
     r.fail(r.offset_of("EDGECBEG"), "per-edge count ranges are not consistent");
   for (uint32_t p : g.edge_count_predicate)
     if (p >= np) r.fail(r.offset_of("EDGECPRD"), "predicate id out of range");
+  if (r.has("EDGECFWD")) {
+    g.edge_count_forward = r.array<uint64_t>("EDGECFWD", g.edge_count_value.size());
+    for (size_t k = 0; k < g.edge_count_forward.size(); ++k)
+      if (g.edge_count_forward[k] > g.edge_count_value[k])
+        r.fail(r.offset_of("EDGECFWD") + k * 8, "a count's forward part exceeds the count");
+  }
   g.row_begin = r.array<uint64_t>("ADJROWBG", n + 1);
   g.col = r.array<uint32_t>("ADJCOLMN", 2 * ne);
   g.entry_edge = r.array<uint32_t>("ADJEDGES", 2 * ne);

@@ -1,10 +1,9 @@
 #include "gnnav/eval/benchmark_context.h"
 
-#include <simdjson.h>
-
 #include <unordered_map>
 
 #include "gnnav/common/error.h"
+#include "gnnav/dataset/category_merge.h"
 #include "gnnav/dataset/count_table_reader.h"
 #include "gnnav/dataset/graph_builder.h"
 #include "gnnav/eval/floorplans.h"
@@ -16,20 +15,11 @@ namespace gnnav::eval {
 namespace fs = std::filesystem;
 namespace {
 
-// VG's name -> WordNet sense map (object_synsets.json: "table": "table.n.02"), for vg-support's
-// matching of THOR types onto VG names; empty when the file is not there.
+// VG's name -> WordNet sense map beside the count table, for vg-support's matching of THOR
+// types onto VG names; empty when the file is not there.
 std::unordered_map<std::string, std::string> load_vg_senses(const fs::path& path) {
-  std::unordered_map<std::string, std::string> out;
-  if (!fs::exists(path)) return out;
-  simdjson::dom::parser parser;
-  simdjson::dom::object names;
-  if (const auto e = parser.load(path.string()).get(names); e != simdjson::SUCCESS)
-    throw Error(path.string() + ": expected VG's object_synsets.json, an object of name -> synset (" + simdjson::error_message(e) + ")");
-  for (const auto field : names) {
-    std::string_view sense;
-    if (field.value.get(sense) == simdjson::SUCCESS) out.emplace(std::string(field.key), std::string(sense));
-  }
-  return out;
+  if (!fs::exists(path)) return {};
+  return dataset::read_object_synsets(path.string());
 }
 
 }  // namespace

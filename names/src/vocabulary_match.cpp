@@ -44,6 +44,7 @@ VocabularyMatcher::VocabularyMatcher(const std::vector<std::string>& vocabulary,
       if (const auto it = options_.senses->find(v); it != options_.senses->end()) sense = named_sense(it->second);
     if (sense == 0) sense = physical_sense(name);
     if (sense != 0) by_sense_.emplace(sense, v);
+    sense_of_.emplace(v, sense);
   }
 }
 
@@ -85,11 +86,9 @@ VocabularyMatch VocabularyMatcher::by_synset(const std::string& lemma) const {
   const uint32_t sense = physical_sense(lemma);
   if (sense == 0) return {};
   if (const std::string* v = find_sense(sense)) return {*v, VocabularyMatch::How::kSynonym, 0};
-  const NounSynset s = wn.synset(sense);
-  if (is_a(sense, surfaces_))
-    for (uint32_t whole : s.part_of)
-      if (const std::string* v = find_sense(whole)) return {*v, VocabularyMatch::How::kSurface, 1};
-  std::vector<uint32_t> frontier = s.hypernyms;
+  for (uint32_t whole : surface_wholes(sense))
+    if (const std::string* v = find_sense(whole)) return {*v, VocabularyMatch::How::kSurface, 1};
+  std::vector<uint32_t> frontier = wn.synset(sense).hypernyms;
   for (int step = 1; step <= options_.max_hypernym_steps && !frontier.empty(); ++step) {
     std::vector<uint32_t> next;
     for (uint32_t h : frontier) {
@@ -100,6 +99,17 @@ VocabularyMatch VocabularyMatcher::by_synset(const std::string& lemma) const {
     frontier.swap(next);
   }
   return {};
+}
+
+std::vector<uint32_t> VocabularyMatcher::surface_wholes(uint32_t sense) const {
+  if (sense == 0 || !is_a(sense, surfaces_)) return {};
+  return WordNet::instance().synset(sense).part_of;
+}
+
+uint32_t VocabularyMatcher::sense_of(std::string_view raw) const {
+  if (const auto it = sense_of_.find(std::string(raw)); it != sense_of_.end()) return it->second;
+  const std::string name = normalizer_.canonical(raw);
+  return name.empty() ? 0 : physical_sense(name);
 }
 
 VocabularyMatch VocabularyMatcher::match(std::string_view raw) const {

@@ -119,6 +119,53 @@ TEST(GraphBuild, MergesSourcesWithMaxOrSum) {
   EXPECT_EQ(counts(sum.graph, "countertop", "knife"), (M{{"on", 5}, {"(any)", 2}}));
 }
 
+// How many of an edge's `predicate` relationships had `subject` as their subject.
+uint64_t with_subject(const CooccurrenceGraph& g, const std::string& subject, const std::string& object, const std::string& predicate) {
+  const uint32_t s = *g.find_category(subject), o = *g.find_category(object);
+  const uint32_t e = *g.find_edge(s, o);
+  for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k)
+    if (g.predicates[g.edge_count_predicate[k]] == predicate)
+      return s < o ? g.edge_count_forward[k] : g.edge_count_value[k] - g.edge_count_forward[k];
+  return 0;
+}
+
+// "cup on table" x6 and "table under cup" x1 ... the direction survives renumbering (table's id
+// is interned first here, then the vocabulary is sorted) and summing.
+TEST(GraphBuild, RecordsWhichCategoryWasTheSubject) {
+  const std::string a = "subject\tpredicate\tobject\tcount\ntable\tunder\tcup\t4\ncup\ton\ttable\t6\ntable\ton\tcup\t1\n";
+  auto o = tsv_options({a});
+  auto r = build_cooccurrence_graph(o);
+  ASSERT_EQ(r.graph.edge_count_forward.size(), r.graph.edge_count_value.size());
+  EXPECT_EQ(with_subject(r.graph, "cup", "table", "on"), 6u);
+  EXPECT_EQ(with_subject(r.graph, "table", "cup", "on"), 1u);
+  EXPECT_EQ(with_subject(r.graph, "table", "cup", "under"), 4u);
+  EXPECT_EQ(with_subject(r.graph, "cup", "table", "under"), 0u);
+}
+
+// The AI2-THOR class table says "CounterTop" and "TableTop", VG150 "counter" and "table": with
+// merge_same_things they are one category each, spelt as first named.
+TEST(GraphBuild, MergesCategoriesThatNameTheSameThing) {
+  const std::string thor = "a\tb\tcount\nKnife\tCounterTop\t5\nBook\tTableTop\t4\n";
+  const std::string vg = "subject\tpredicate\tobject\tcount\nknife\ton\tcounter\t7\nbook\ton\ttable\t3\ncounter\tnear\tcountertop\t2\n"
+                         "desk\tnear\ttable\t5\n";
+  auto o = tsv_options({thor, vg});
+  o.merge_same_things = true;
+  auto r = build_cooccurrence_graph(o);
+  const auto& g = r.graph;
+  EXPECT_TRUE(g.find_category("countertop").has_value());
+  EXPECT_FALSE(g.find_category("counter").has_value());
+  EXPECT_FALSE(g.find_category("table").has_value());
+  using M = std::map<std::string, uint64_t>;
+  EXPECT_EQ(counts(g, "countertop", "knife"), (M{{"(any)", 5}, {"on", 7}}));
+  EXPECT_EQ(counts(g, "book", "tabletop"), (M{{"(any)", 4}, {"on", 3}}));
+  EXPECT_EQ(with_subject(g, "book", "tabletop", "on"), 3u);
+  EXPECT_EQ(counts(g, "desk", "tabletop"), (M{{"near", 5}}));  // a kind of table stays a category of its own
+  EXPECT_EQ(r.summary.merged_categories, 2u);
+  EXPECT_EQ(r.summary.excluded_self_pair, 2u);  // counter near countertop became a self pair
+  o.merge_same_things = false;
+  EXPECT_TRUE(build_cooccurrence_graph(o).graph.find_category("counter").has_value());
+}
+
 TEST(GraphBuild, MinCategoryCountDropsRareCategories) {
   auto o = tsv_options({"subject\tpredicate\tobject\tcount\ncup\ton\ttable\t9\nspork\ton\ttable\t5\n"});
   o.min_category_count = 6;

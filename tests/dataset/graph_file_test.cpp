@@ -36,6 +36,7 @@ TEST(GraphFile, RoundTripsEveryField) {
   EXPECT_EQ(h.edge_count_begin, g.edge_count_begin);
   EXPECT_EQ(h.edge_count_predicate, g.edge_count_predicate);
   EXPECT_EQ(h.edge_count_value, g.edge_count_value);
+  EXPECT_EQ(h.edge_count_forward, g.edge_count_forward);
   EXPECT_EQ(h.row_begin, g.row_begin);
   EXPECT_EQ(h.col, g.col);
   EXPECT_EQ(h.split.train_edges, g.split.train_edges);

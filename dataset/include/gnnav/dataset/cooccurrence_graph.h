@@ -37,6 +37,10 @@ struct CooccurrenceGraph {
   std::vector<uint64_t> edge_count_begin;
   std::vector<uint32_t> edge_count_predicate;
   std::vector<uint64_t> edge_count_value;
+  // Parallel to edge_count_value: how many of those relationships had the edge's u (the smaller
+  // id) as their subject ("cup on table" is forward for (cup, table)). Empty when the source of
+  // the graph did not record direction (graph files made before it was stored).
+  std::vector<uint64_t> edge_count_forward;
 
   // Symmetric CSR adjacency: neighbours of u are col[row_begin[u] .. row_begin[u+1]),
   // ascending; entry_edge gives the edge id of each entry.

@@ -29,6 +29,10 @@ struct GraphBuildOptions {
   CategoryKey category_key = CategoryKey::kName;  // kSynset: VG's first synset, name if none
   NameNormalizerOptions names;
   uint64_t min_category_count = 1;  // drop categories named fewer times than this
+  // Merge categories that name the same thing through WordNet (one synset, or a surface and its
+  // whole: countertop and counter), keeping the first-named spelling; see category_merge.h.
+  bool merge_same_things = false;
+  std::string synsets_file;  // VG's object_synsets.json: the senses merge_same_things reads names in
 
   // Counting and the edge rule.
   std::string predicates = "spatial";  // "spatial", "all" or a file of predicates
@@ -62,6 +66,7 @@ struct GraphBuildSummary {
   uint64_t excluded_predicate = 0, excluded_self_pair = 0, excluded_rare = 0, excluded_vocabulary = 0;
   uint64_t counted = 0;  // relationships that went into the pair counts
   uint64_t raw_names = 0, raw_predicates = 0, merged_names = 0;
+  uint64_t merged_categories = 0;  // categories renamed by merge_same_things
   double read_seconds = 0, total_seconds = 0;
   uint64_t input_bytes = 0;
 };

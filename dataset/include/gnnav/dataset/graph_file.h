@@ -22,6 +22,8 @@
 //   EDGEPAIR  u32[2E] (u, v), u < v, sorted
 //   EDGECBEG  u64[E+1] per-edge ranges into EDGECPRD/EDGECVAL
 //   EDGECPRD  u32[K] predicate ids;  EDGECVAL  u64[K] counts
+//   EDGECFWD  u64[K] of each count, how many had u as the subject (optional: graphs built
+//             before it was recorded have no direction)
 //   ADJROWBG  u64[n+1];  ADJCOLMN  u32[2E];  ADJEDGES  u32[2E]   symmetric CSR
 //   SPLITCFG  f64 train, f64 val, f64 test fractions, u64 seed
 //   SPLITTRN, SPLITVAL, SPLITTST  u32[] edge ids;  NEGVALID, NEGTESTS  u32[2k] pairs

@@ -53,6 +53,12 @@ class VocabularyMatcher {
       : VocabularyMatcher(vocabulary, normalizer, Options{}) {}
   // The vocabulary name for `raw` (raw as the other side spells it: "CounterTop").
   VocabularyMatch match(std::string_view raw) const;
+  // The WordNet sense a name stands for, by the rule above (a vocabulary name's own sense when
+  // Options::senses gives one); 0 when WordNet has none.
+  uint32_t sense_of(std::string_view raw) const;
+  // When `sense` is a kind of surface, the wholes it is the surface of (countertop -> counter);
+  // otherwise none.
+  std::vector<uint32_t> surface_wholes(uint32_t sense) const;
 
  private:
   VocabularyMatch by_synset(const std::string& lemma) const;  // steps 2-4
@@ -67,6 +73,7 @@ class VocabularyMatcher {
   Options options_;
   std::unordered_map<std::string, std::string> names_;   // normalised -> the vocabulary's spelling
   std::unordered_map<uint32_t, std::string> by_sense_;   // a name's sense -> its spelling
+  std::unordered_map<std::string, uint32_t> sense_of_;   // a vocabulary spelling -> its sense
   std::unordered_set<uint32_t> surfaces_, objects_, organisms_;  // "surface"; object.n.01; organism.n.01
 };
 
