@@ -227,6 +227,7 @@ void run_pipeline(const PipelineArgs& a) {
       g.push_back(f.string());
     }
     if (!c.object_aliases.empty()) g.insert(g.end(), {"--object-aliases", c.object_aliases.string()});
+    if (!c.graph_synsets.empty()) g.insert(g.end(), {"--synsets", c.graph_synsets.string()});
     if (!c.predicate_aliases.empty()) g.insert(g.end(), {"--predicate-aliases", c.predicate_aliases.string()});
     for (const auto& [k, v] : c.graph_options) {
       g.push_back("--" + k);

@@ -76,7 +76,7 @@ class Reader {
 
 const std::set<std::string>& graph_option_names() {
   static const std::set<std::string> names = {"map", "vocab", "category-key", "no-singularize", "no-join-compounds",
-                                              "no-camel-split", "min-category-count", "predicates", "min-count",
+                                              "no-camel-split", "merge-same-things", "min-category-count", "predicates", "min-count",
                                               "edge-rule", "merge", "split", "seed", "threads", "strict"};
   return names;
 }
@@ -87,7 +87,8 @@ const std::vector<std::string>& pipeline_train_options() {
   static const std::vector<std::string> names = {
       "epochs", "patience", "supervision-ratio", "seed", "threads", "lr", "weight-decay", "beta1", "beta2", "adam-eps",
       "features", "learned-dim", "predictor", "hidden", "heads", "channels", "out-channels", "dropout",
-      "attention-dropout", "heuristics", "checkpoint-every"};
+      "attention-dropout", "heuristics", "checkpoint-every", "support-hidden", "support-weight",
+      "support-any-weight"};
   return names;
 }
 
@@ -114,7 +115,7 @@ PipelineConfig parse_pipeline_config(const std::string& text, const fs::path& fi
 
     if (const YAML::Node g = root["graph"]) {
       r.map(g, "graph");
-      r.keys(g, "graph", {"source", "files", "object_aliases", "predicate_aliases", "options"});
+      r.keys(g, "graph", {"source", "files", "object_aliases", "predicate_aliases", "synsets", "options"});
       const std::string source = g["source"] ? r.scalar(g["source"], "graph.source") : "sample";
       if (source == "sample") c.graph_source = PipelineConfig::GraphSource::kSample;
       else if (source == "vg") c.graph_source = PipelineConfig::GraphSource::kVg;
@@ -126,6 +127,7 @@ PipelineConfig parse_pipeline_config(const std::string& text, const fs::path& fi
       if (c.graph_source == PipelineConfig::GraphSource::kSample && !c.graph_files.empty())
         throw r.error(g["files"].Mark(), "graph.files: the embedded sample takes no files (set source: vg or counts)");
       if (g["object_aliases"]) c.object_aliases = r.path(g["object_aliases"], "graph.object_aliases");
+      if (g["synsets"]) c.graph_synsets = r.path(g["synsets"], "graph.synsets");
       if (g["predicate_aliases"]) c.predicate_aliases = r.path(g["predicate_aliases"], "graph.predicate_aliases");
       if (const YAML::Node o = g["options"]) {
         r.map(o, "graph.options");

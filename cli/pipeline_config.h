@@ -19,6 +19,7 @@ struct PipelineConfig {
   GraphSource graph_source = GraphSource::kSample;
   std::vector<std::filesystem::path> graph_files;
   std::filesystem::path object_aliases, predicate_aliases;
+  std::filesystem::path graph_synsets;  // --synsets: VG's object_synsets.json
   std::map<std::string, std::string> graph_options;  // further `gnnav graph` options (--key value)
 
   std::filesystem::path embeddings;  // the GloVe cache; empty: the build's wink-glove-100d.gnnv

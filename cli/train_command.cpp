@@ -29,6 +29,7 @@ namespace {
 struct TrainArgs {
   std::string graph, out, report, embeddings, curve;
   std::string features = "glove+learned", predictor = "mlp", heuristics = "all";
+  int support_hidden = 0;
   train::TrainOptions options;
   int hidden = 64, heads = 8, channels = 8, out_channels = 64;
   float dropout = 0.0f, attention_dropout = 0.0f;
@@ -81,6 +82,7 @@ void run_train(TrainArgs& a) {
   c.predictor_hidden = a.hidden;
   c.feature_dropout = a.dropout;
   c.attention_dropout = a.attention_dropout;
+  c.support_hidden = a.support_hidden;
   if (!a.quiet) o.on_epoch = EpochPrinter();
   o.heuristics = a.heuristics == "none"    ? train::TrainOptions::Heuristics::kNone
                  : a.heuristics == "cheap" ? train::TrainOptions::Heuristics::kCheap
@@ -132,6 +134,12 @@ void run_train(TrainArgs& a) {
   j.key("optimizer").begin_object().field("lr", o.adam.lr).field("weight_decay", o.adam.weight_decay);
   j.field("beta1", o.adam.beta1).field("beta2", o.adam.beta2).field("eps", o.adam.eps).field("patience", o.patience).end_object();
   j.field("parameters", static_cast<uint64_t>(r.model.params.values.size()));
+  if (r.support.lists > 0) {
+    j.key("support").begin_object().field("lists", static_cast<uint64_t>(r.support.lists)).field("rows", static_cast<uint64_t>(r.support.rows));
+    j.field("weight", o.support_weight).field("any_weight", o.support.any_weight);
+    j.field("train_loss", r.support.final_loss).field("train_hit1", r.support.train_hit1);
+    j.field("note", "measured on the lists it was trained on; the held-out measure is gnnav eval prior").end_object();
+  }
   j.key("features").begin_object().field("source", r.model.metadata["gnnav_features_source"]);
   j.key("missing").begin_array();
   for (const auto& s : r.missing_vectors) j.value(s);
@@ -199,6 +207,14 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--out-channels", a->out_channels, "Width of the second (output) GAT layer")->check(CLI::Range(1, 4096))->capture_default_str();
   cmd->add_option("--dropout", a->dropout, "Dropout on each GAT layer's input")->check(CLI::Range(0.0, 0.95))->capture_default_str();
   cmd->add_option("--attention-dropout", a->attention_dropout, "Dropout on attention coefficients")->check(CLI::Range(0.0, 0.95))->capture_default_str();
+  cmd->add_option("--support-hidden", a->support_hidden,
+                  "Hidden width of the graded support head (0: none, the paper's model): where a target rests, as a softmax over candidates")
+      ->check(CLI::Range(0, 4096))->capture_default_str();
+  cmd->add_option("--support-weight", o.support_weight, "Weight of the support head's listwise loss beside the link loss")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--support-any-weight", o.support.any_weight,
+                  "How much a relationship without a predicate (a pair table's) counts as support, against 1 for on/in/...")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cmd->add_option("--heuristics", a->heuristics, "Baselines to score: all, cheap (no Katz), none")
       ->check(CLI::IsMember({"all", "cheap", "none"}))->capture_default_str();
   cmd->add_flag("-q,--quiet", a->quiet, "No per-epoch lines and no summary");

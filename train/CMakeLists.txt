@@ -17,6 +17,7 @@ gnnav_library(gnnav_train train
   src/metrics.cpp
   src/ops_backward.cpp
   src/platt.cpp
+  src/support_targets.cpp
   src/trainer.cpp
   src/training_curve.cpp
   src/word_vector_import.cpp)

@@ -247,7 +247,7 @@ class ModelOrdering : public AreaOrdering {
   std::vector<AreaScore> ranking() const override {
     std::vector<AreaScore> out;
     for (const auto& r : session_->ranking()) {
-      AreaScore a{r.object, r.probability, {}};
+      AreaScore a{r.object, r.share, {}};
       for (const auto& n : r.because)
         if (n.object < known_) a.because.push_back(n.object);  // detected objects have no known index
       out.push_back(std::move(a));

@@ -238,6 +238,37 @@ void softmax_cross_entropy_forward(Matrix<T>& loss, const Matrix<T>& z, const st
   loss(0, 0) = z.rows() > 0 ? sum / static_cast<T>(z.rows()) : T(0);
 }
 
+template <class T>
+void hadamard_forward(Matrix<T>& out, const Matrix<T>& a, const Matrix<T>& b) {
+  out = a.cwiseProduct(b);
+}
+
+template <class T>
+void add_forward(Matrix<T>& out, const Matrix<T>& a, const Matrix<T>& b) {
+  out = a + b;
+}
+
+template <class T>
+void scale_forward(Matrix<T>& out, const Matrix<T>& in, T s) {
+  out = s * in;
+}
+
+template <class T>
+void listwise_cross_entropy_forward(Matrix<T>& loss, const Matrix<T>& z, const ListwiseTargets& t) {
+  T sum = 0, weights = 0;
+  for (size_t g = 0; g < t.lists(); ++g) {
+    const auto rows = z.col(0).segment(t.begin[g], t.begin[g + 1] - t.begin[g]);
+    const T mx = rows.maxCoeff();
+    const T log_norm = mx + std::log((rows.array() - mx).exp().sum());
+    T ce = 0;
+    for (int32_t i = t.begin[g]; i < t.begin[g + 1]; ++i) ce += static_cast<T>(t.q[static_cast<size_t>(i)]) * (log_norm - z(i, 0));
+    sum += static_cast<T>(t.weight[g]) * ce;
+    weights += static_cast<T>(t.weight[g]);
+  }
+  loss.resize(1, 1);
+  loss(0, 0) = weights > 0 ? sum / weights : T(0);
+}
+
 #define GNNAV_INSTANTIATE_OPS(T)                                                                              \
   template void linear_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                           \
   template void bias_add_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                         \
@@ -256,7 +287,11 @@ void softmax_cross_entropy_forward(Matrix<T>& loss, const Matrix<T>& z, const st
                                            const std::vector<std::array<int32_t, 2>>&);                      \
   template void row_sum_forward<T>(Matrix<T>&, const Matrix<T>&);                                            \
   template void bce_with_logits_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&);              \
-  template void softmax_cross_entropy_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&);
+  template void softmax_cross_entropy_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&);   \
+  template void hadamard_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                              \
+  template void add_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                   \
+  template void scale_forward<T>(Matrix<T>&, const Matrix<T>&, T);                                                 \
+  template void listwise_cross_entropy_forward<T>(Matrix<T>&, const Matrix<T>&, const ListwiseTargets&);
 
 GNNAV_INSTANTIATE_OPS(float)
 GNNAV_INSTANTIATE_OPS(double)

@@ -1,5 +1,6 @@
 #include "gnnav/models/pair_scores.h"
 
+#include "gnnav/common/error.h"
 #include "gnnav/models/gat_model.h"
 
 namespace gnnav::models {
@@ -10,6 +11,21 @@ std::vector<double> vocabulary_pair_logits(const ModelParameters& params, const 
   const auto pv = bind_parameters(ctx, params);
   const auto x = node_features(ctx, params.config, pv, ctx.constant(glove));
   const auto& z = ctx.value(score_pairs(ctx, params.config, pv, encode(ctx, params.config, pv, x, graph), pairs));
+  std::vector<double> out(static_cast<size_t>(z.rows()));
+  for (Eigen::Index i = 0; i < z.rows(); ++i) out[static_cast<size_t>(i)] = z(i, 0);
+  return out;
+}
+
+std::vector<double> vocabulary_support_logits(const ModelParameters& params, const Matrix<float>& glove, const MessageGraph& graph,
+                                              const std::vector<int32_t>& targets, const std::vector<int32_t>& candidates) {
+  if (!params.config.has_support_head()) throw Error("support logits: the model has no support head");
+  PlainContext<float> ctx;
+  const auto pv = bind_parameters(ctx, params);
+  const auto x = node_features(ctx, params.config, pv, ctx.constant(glove));
+  const auto alone = MessageGraph::from_undirected(graph.num_nodes, {}, params.config.self_loops);
+  const auto h_alone = encode(ctx, params.config, pv, x, alone);
+  const auto h = encode(ctx, params.config, pv, x, graph);
+  const auto& z = ctx.value(score_support(ctx, pv, h_alone, h, targets, candidates));
   std::vector<double> out(static_cast<size_t>(z.rows()));
   for (Eigen::Index i = 0; i < z.rows(); ++i) out[static_cast<size_t>(i)] = z(i, 0);
   return out;

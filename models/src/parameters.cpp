@@ -29,6 +29,12 @@ ParameterLayout ParameterLayout::for_config(const ModelConfig& c) {
     p.add("predictor.fc2.weight", c.predictor_hidden, 1);
     p.add("predictor.fc2.bias", 1, 1);
   }
+  if (c.has_support_head()) {
+    p.add("support.fc1.weight", in, c.support_hidden);
+    p.add("support.fc1.bias", 1, c.support_hidden);
+    p.add("support.fc2.weight", c.support_hidden, 1);
+    p.add("support.holder.weight", in, 1);
+  }
   return p;
 }
 

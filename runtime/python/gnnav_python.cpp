@@ -29,6 +29,7 @@ py::dict area_dict(const SceneGraph& scene, const Ranked& r) {
   d["object"] = r.object;
   d["label"] = scene.object(r.object).label;
   d["probability"] = r.probability;
+  d["share"] = r.share;
   d["logit"] = r.logit;
   py::list because;
   for (const auto& [id, w] : r.because) because.append(py::make_tuple(id, scene.object(id).label, w));

@@ -1,6 +1,8 @@
 #include "gnnav/runtime/link_predictor.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "gnnav/common/error.h"
 
@@ -12,6 +14,20 @@ namespace {
 int32_t grown(int32_t capacity, int32_t needed) {
   if (needed <= capacity) return capacity;
   return (needed + needed / 4 + 15) / 16 * 16;
+}
+
+// Each candidate's share: the softmax of the support logits over the candidates (out[i] was
+// scored in row i), or the link probability without a support head.
+void shares(std::vector<Ranked>& out, const models::Matrix<float>* support) {
+  if (support == nullptr) {
+    for (Ranked& r : out) r.share = r.probability;
+    return;
+  }
+  float top = -std::numeric_limits<float>::infinity();
+  for (size_t i = 0; i < out.size(); ++i) top = std::max(top, (*support)(static_cast<Eigen::Index>(i), 0));
+  double sum = 0;
+  for (size_t i = 0; i < out.size(); ++i) sum += out[i].share = std::exp(static_cast<double>((*support)(static_cast<Eigen::Index>(i), 0) - top));
+  for (Ranked& r : out) r.share /= sum;
 }
 
 }  // namespace
@@ -120,6 +136,13 @@ void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vec
   const int h = models::encode_projected(ctx_, config, params_, z0, graph_, &graph_last_);
   const models::Matrix<float>& logits = ctx_.value(models::score_pairs(ctx_, config, params_, h, pairs_));
   const models::Matrix<float>& alpha = ctx_.value(ctx_.attention(config.layers.size() - 1));
+  const models::Matrix<float>* support = nullptr;
+  if (config.has_support_head()) {
+    support_targets_.clear();
+    support_candidates_.clear();
+    for (const auto& [t, c] : pairs_) support_targets_.push_back(t), support_candidates_.push_back(c);
+    support = &ctx_.value(models::score_support(ctx_, params_, h, h, support_targets_, support_candidates_));
+  }
 
   out.clear();
   for (size_t i = 0; i < scored_.size(); ++i) {
@@ -132,10 +155,11 @@ void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vec
       if (graph_last_.src[k] != node) r.because.offer({object_of_[static_cast<size_t>(graph_last_.src[k])], alpha.row(k).mean()});
     out.push_back(r);
   }
+  shares(out, support);
   // std::sort, not stable_sort: the latter takes a heap buffer. The id tie-break makes the
   // order total, so it is deterministic all the same.
   std::sort(out.begin(), out.end(), [](const Ranked& a, const Ranked& b) {
-    return a.probability != b.probability ? a.probability > b.probability : a.object < b.object;
+    return a.share != b.share ? a.share > b.share : a.object < b.object;
   });
 }
 

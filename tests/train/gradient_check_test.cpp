@@ -173,6 +173,20 @@ TEST(GradientCheck, SoftmaxCrossEntropy) {
   EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.softmax_cross_entropy(v[0], y); }, {random(5, 4, r, 3.0)}), kTolerance);
 }
 
+TEST(GradientCheck, HadamardAndAdd) {
+  Rng r(15);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.hadamard(v[0], v[1]); }, {random(5, 3, r), random(5, 3, r)}), kTolerance);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.add(v[0], v[1]); }, {random(5, 3, r), random(5, 3, r)}), kTolerance);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.scale(v[0], -0.7f); }, {random(5, 3, r)}), kTolerance);
+}
+
+// Three lists of different lengths, target distributions with zeros, unequal list weights.
+TEST(GradientCheck, ListwiseCrossEntropy) {
+  Rng r(16);
+  static const models::ListwiseTargets t{{0, 3, 4, 8}, {0.5f, 0.5f, 0.0f, 1.0f, 0.1f, 0.0f, 0.6f, 0.3f}, {1.0f, 0.5f, 2.0f}};
+  EXPECT_LT(worst_relative_error([](auto& tp, auto& v) { return tp.listwise_cross_entropy(v[0], t); }, {random(8, 1, r, 3.0)}), kTolerance);
+}
+
 // The whole model, every parameter, in each feature mode and with both predictors.
 void check_model(models::ModelConfig c) {
   Rng r(11);
@@ -212,14 +226,34 @@ void check_model(models::ModelConfig c) {
       pv.fc2_w = next("predictor.fc2.weight");
       pv.fc2_b = next("predictor.fc2.bias");
     }
+    if (c.has_support_head()) {
+      pv.support_fc1_w = next("support.fc1.weight");
+      pv.support_fc1_b = next("support.fc1.bias");
+      pv.support_fc2_w = next("support.fc2.weight");
+      pv.support_holder = next("support.holder.weight");
+    }
     const Var x = models::node_features(t, c, pv, v.back());
     const Var h = models::encode(t, c, pv, x, graph());
-    return t.bce_with_logits(models::score_pairs(t, c, pv, h, pairs), y);
+    const Var link = t.bce_with_logits(models::score_pairs(t, c, pv, h, pairs), y);
+    if (!c.has_support_head()) return link;
+    // Targets judged from their own features (an edgeless encoding), candidates in the graph.
+    static const models::MessageGraph alone = models::MessageGraph::from_undirected(6, {});
+    static const std::vector<int32_t> targets = {0, 0, 0, 3, 3}, candidates = {1, 2, 4, 1, 5};
+    static const models::ListwiseTargets lists{{0, 3, 5}, {0.7f, 0.3f, 0.0f, 0.2f, 0.8f}, {1.0f, 2.0f}};
+    const Var s = models::score_support(t, pv, models::encode(t, c, pv, x, alone), h, targets, candidates);
+    return t.add(link, t.listwise_cross_entropy(s, lists));
   };
   EXPECT_LT(worst_relative_error(build, inputs, /*pooled=*/true), kTolerance) << models::features_name(c.features);
 }
 
 TEST(GradientCheck, WholeModelGlove) { check_model({}); }
+
+TEST(GradientCheck, WholeModelWithSupportHead) {
+  models::ModelConfig c;
+  c.features = models::ModelConfig::Features::kGloveAndLearned;
+  c.support_hidden = 4;
+  check_model(c);
+}
 
 TEST(GradientCheck, WholeModelLearnedAndDot) {
   models::ModelConfig c;

@@ -226,6 +226,37 @@ void softmax_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const st
   }
 }
 
+template <class T>
+void hadamard_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out, const Matrix<T>& a, const Matrix<T>& b) {
+  if (d_a) *d_a += d_out.cwiseProduct(b);
+  if (d_b) *d_b += d_out.cwiseProduct(a);
+}
+
+template <class T>
+void add_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out) {
+  if (d_a) *d_a += d_out;
+  if (d_b) *d_b += d_out;
+}
+
+template <class T>
+void listwise_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const models::ListwiseTargets& t, T d_loss) {
+  ensure(d_z, z.rows(), 1);
+  T weights = 0;
+  for (float w : t.weight) weights += static_cast<T>(w);
+  if (weights <= 0) return;
+  for (size_t g = 0; g < t.lists(); ++g) {
+    const int32_t b = t.begin[g], e = t.begin[g + 1];
+    const auto rows = z.col(0).segment(b, e - b);
+    const T mx = rows.maxCoeff();
+    const T inv = T(1) / (rows.array() - mx).exp().sum();
+    T mass = 0;
+    for (int32_t i = b; i < e; ++i) mass += static_cast<T>(t.q[static_cast<size_t>(i)]);
+    const T scale = d_loss * static_cast<T>(t.weight[g]) / weights;
+    for (int32_t i = b; i < e; ++i)
+      d_z(i, 0) += scale * (std::exp(z(i, 0) - mx) * inv * mass - static_cast<T>(t.q[static_cast<size_t>(i)]));
+  }
+}
+
 #define GNNAV_INSTANTIATE_BACKWARD(T)                                                                              \
   template void linear_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);  \
   template void bias_add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                    \
@@ -246,7 +277,10 @@ void softmax_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const st
                                             const std::vector<std::array<int32_t, 2>>&, const PairIndex&);         \
   template void row_sum_backward<T>(Matrix<T>&, const Matrix<T>&);                                                 \
   template void bce_with_logits_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&, T);                \
-  template void softmax_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&, T);
+  template void softmax_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&, T);     \
+  template void hadamard_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);    \
+  template void add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                             \
+  template void listwise_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const models::ListwiseTargets&, T);
 
 GNNAV_INSTANTIATE_BACKWARD(float)
 GNNAV_INSTANTIATE_BACKWARD(double)

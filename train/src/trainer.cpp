@@ -41,6 +41,7 @@ void initialise(models::ModelParameters& p, Rng& rng) {
     else if (n.rfind("gat.", 0) == 0) fill(n, std::sqrt(6.0 / (spec.rows + spec.cols)));
     else if (n.rfind("predictor.fc1", 0) == 0) fill(n, 1.0 / std::sqrt(static_cast<double>(p.layout.at("predictor.fc1.weight").rows)));
     else if (n.rfind("predictor.fc2", 0) == 0) fill(n, 1.0 / std::sqrt(static_cast<double>(p.layout.at("predictor.fc2.weight").rows)));
+    else if (n.rfind("support.", 0) == 0) fill(n, 1.0 / std::sqrt(static_cast<double>(spec.rows)));
   }
 }
 
@@ -72,6 +73,41 @@ std::vector<float> labels(size_t pos, size_t neg) {
 
 bool finite(const std::vector<float>& v) {
   return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
+}
+
+// The support head's share of one epoch's loss: targets encoded alone, candidates as `h`.
+Tape<float>::Var support_loss(Tape<float>& tape, const models::ModelConfig& config, const models::ParameterVars<int>& pv,
+                              Tape<float>::Var x, Tape<float>::Var h, const models::MessageGraph& alone, const SupportLists& lists) {
+  const auto h_alone = models::encode(tape, config, pv, x, alone);
+  const auto s = models::score_support(tape, pv, h_alone, h, lists.targets, lists.candidates);
+  return tape.listwise_cross_entropy(s, lists.lists);
+}
+
+// The trained head's fit on its own lists (SupportSummary).
+SupportSummary summarise_support(const models::ModelFile& model, const models::Matrix<float>& glove, const models::MessageGraph& mg,
+                                 const SupportLists& lists) {
+  SupportSummary out;
+  out.lists = lists.lists.lists();
+  out.rows = lists.rows();
+  if (out.lists == 0) return out;
+  const auto z = models::vocabulary_support_logits(model.params, glove, mg, lists.targets, lists.candidates);
+  models::Matrix<double> zm(static_cast<Eigen::Index>(z.size()), 1);
+  for (size_t i = 0; i < z.size(); ++i) zm(static_cast<Eigen::Index>(i), 0) = z[i];
+  models::Matrix<double> loss;
+  models::listwise_cross_entropy_forward(loss, zm, lists.lists);
+  out.final_loss = loss(0, 0);
+  size_t hits = 0;
+  for (size_t g = 0; g < out.lists; ++g) {
+    const int32_t b = lists.lists.begin[g], e = lists.lists.begin[g + 1];
+    int32_t top = b, best = b;
+    for (int32_t i = b; i < e; ++i) {
+      if (z[static_cast<size_t>(i)] > z[static_cast<size_t>(top)]) top = i;
+      if (lists.lists.q[static_cast<size_t>(i)] > lists.lists.q[static_cast<size_t>(best)]) best = i;
+    }
+    hits += lists.lists.q[static_cast<size_t>(top)] == lists.lists.q[static_cast<size_t>(best)];
+  }
+  out.train_hit1 = static_cast<double>(hits) / static_cast<double>(out.lists);
+  return out;
 }
 
 }  // namespace
@@ -108,6 +144,13 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
               test_edges = edges_of(g, split.test_edges);
   const auto mg_train = models::MessageGraph::from_undirected(n, train_edges, config.self_loops);
   const auto& mg_test = mg_train;
+  const auto mg_alone = models::MessageGraph::from_undirected(n, {}, config.self_loops);
+  SupportLists support;
+  if (config.has_support_head()) {
+    support = support_lists(g, split.train_edges, opt.support);
+    if (support.lists.lists() == 0)
+      throw Error("train: the support head has nothing to learn: no category has support relationships (on, in, ...) on the training edges");
+  }
 
   Pairs val_pairs = as_pairs(val_edges), test_pairs = as_pairs(test_edges);
   for (const auto& [u, v] : split.val_negatives) val_pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
@@ -139,7 +182,8 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
     for (const auto& e : train_edges) add(e.data(), sizeof e);
     for (const auto& e : val_edges) add(e.data(), sizeof e);
     if (glove.size() > 0) add(glove.data(), static_cast<size_t>(glove.size()) * sizeof(float));
-    const double numbers[] = {opt.adam.lr, opt.adam.beta1, opt.adam.beta2, opt.adam.eps, opt.adam.weight_decay, opt.supervision_ratio};
+    const double numbers[] = {opt.adam.lr, opt.adam.beta1, opt.adam.beta2, opt.adam.eps, opt.adam.weight_decay, opt.supervision_ratio,
+                              opt.support_weight, opt.support.any_weight, opt.support.min_total};
     add(numbers, sizeof numbers);
     const uint64_t ints[] = {opt.seed, static_cast<uint64_t>(opt.patience), static_cast<uint64_t>(opt.threads)};
     add(ints, sizeof ints);
@@ -226,7 +270,9 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
     const auto x = models::node_features(tape, config, pv, config.uses_glove() ? tape.constant_from(glove) : Tape<float>::Var{});
     const auto h = models::encode(tape, config, pv, x, *mg);
     const std::vector<float>& y = positives == train_pos.size() ? train_y : (batch_y = labels(positives, positives));
-    const auto loss = tape.bce_with_logits(models::score_pairs(tape, config, pv, h, batch), y);
+    auto loss = tape.bce_with_logits(models::score_pairs(tape, config, pv, h, batch), y);
+    if (config.has_support_head())
+      loss = tape.add(loss, tape.scale(support_loss(tape, config, pv, x, h, mg_alone, support), static_cast<float>(opt.support_weight)));
     const double loss_value = tape.value(loss)(0, 0);
     if (!std::isfinite(loss_value))
       throw Error("train: the loss became " + std::string(std::isnan(loss_value) ? "NaN" : "infinite") + " at epoch " +
@@ -261,6 +307,7 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
   }
   model.params.values = best;
   r.val_auc = best_auc;
+  r.support = summarise_support(model, glove, mg_train, support);
   std::vector<double> sorted = epoch_seconds;
   std::sort(sorted.begin(), sorted.end());
   r.epoch_seconds_median = sorted.empty() ? 0 : sorted[sorted.size() / 2];

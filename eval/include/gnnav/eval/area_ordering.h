@@ -69,7 +69,7 @@ class TypeScores {
 // One known object's place in a ranking.
 struct AreaScore {
   int known = -1;            // index into the known list
-  double score = 0;          // in [0, 1]: the calibrated probability for the model orderings
+  double score = 0;          // in [0, 1]: for the model orderings, runtime::Ranked::share (the support head's share, else the calibrated link probability)
   std::vector<int> because;  // the model's explanation: known objects whose attention weighed most
 };
 

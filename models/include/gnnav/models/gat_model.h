@@ -24,6 +24,7 @@ struct ParameterVars {
   Var embedding{};  // only with learned features
   std::vector<Var> lin, att_src, att_dst, bias;
   Var fc1_w{}, fc1_b{}, fc2_w{}, fc2_b{};
+  Var support_fc1_w{}, support_fc1_b{}, support_fc2_w{}, support_holder{};  // support head only
 };
 
 template <class Ctx>
@@ -43,6 +44,12 @@ ParameterVars<typename Ctx::Var> bind_parameters(Ctx& ctx, const ModelParameters
     v.fc1_b = get("predictor.fc1.bias");
     v.fc2_w = get("predictor.fc2.weight");
     v.fc2_b = get("predictor.fc2.bias");
+  }
+  if (p.config.has_support_head()) {
+    v.support_fc1_w = get("support.fc1.weight");
+    v.support_fc1_b = get("support.fc1.bias");
+    v.support_fc2_w = get("support.fc2.weight");
+    v.support_holder = get("support.holder.weight");
   }
   return v;
 }
@@ -111,6 +118,24 @@ typename Ctx::Var score_pairs(Ctx& ctx, const ModelConfig& c, const ParameterVar
   return ctx.bias_add(ctx.linear(hidden, p.fc2_w), p.fc2_b);
 }
 
+// The graded support head: s[B, 1] for pairs[b] = (target t, candidate f),
+//   s(t, f) = w2 . ReLU(W1^T (h_t (*) h_f) + b1) + w_holder . h_f
+// The first term is how well the two go together; the second how much anything rests on, in or
+// at f, whatever the target (big support surfaces), which the data shows for every target. Only
+// differences between one target's candidates mean anything: the scores are a softmax's logits,
+//   P(t at f | t at one of the candidates) = exp s(t, f) / sum_g exp s(t, g),
+// trained listwise on support-relationship counts (train/trainer.h), so a constant would cancel
+// and the head has no output bias. `h_targets` and `h_candidates` may be the same encoding.
+template <class Ctx>
+typename Ctx::Var score_support(Ctx& ctx, const ParameterVars<typename Ctx::Var>& p, typename Ctx::Var h_targets,
+                                typename Ctx::Var h_candidates, const std::vector<int32_t>& targets,
+                                const std::vector<int32_t>& candidates) {
+  auto hf = ctx.gather_rows(h_candidates, candidates);
+  auto z = ctx.hadamard(ctx.gather_rows(h_targets, targets), hf);
+  auto together = ctx.linear(ctx.relu(ctx.bias_add(ctx.linear(z, p.support_fc1_w), p.support_fc1_b)), p.support_fc2_w);
+  return ctx.add(together, ctx.linear(hf, p.support_holder));
+}
+
 // Runs the forward functions and nothing else (inference: dropout is the identity). Results
 // live in numbered slots whose matrices survive rewind(): a caller that runs the same shapes
 // again (the runtime pads its graphs to a fixed capacity) writes into the same memory and
@@ -167,6 +192,8 @@ class PlainContext {
     return run([&](Matrix<T>& o) { gather_hadamard_forward(o, value(h), pairs); });
   }
   Var row_sum(Var x) { return run([&](Matrix<T>& o) { row_sum_forward(o, value(x)); }); }
+  Var hadamard(Var a, Var b) { return run([&](Matrix<T>& o) { hadamard_forward(o, value(a), value(b)); }); }
+  Var add(Var a, Var b) { return run([&](Matrix<T>& o) { add_forward(o, value(a), value(b)); }); }
   Var gather_rows(Var x, const std::vector<int32_t>& idx) { return run([&](Matrix<T>& o) { gather_rows_forward(o, value(x), idx); }); }
 
  private:

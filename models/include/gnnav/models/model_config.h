@@ -2,6 +2,7 @@
 // The model's shape and hyper-parameters that the forward pass needs. Defaults are the paper's
 // and PyTorch Geometric's: a two-layer GAT encoder (100 -> 8 heads x 8, concatenated, ELU;
 // -> 1 head x 64, averaged) and an MLP link predictor on h_u (*) h_v (64 -> 64, ReLU, -> 1).
+// gnnav adds an optional graded support head beside the link predictor (support_hidden).
 // Stored as JSON in the model file's metadata, so a file always says how to run it.
 #include <string>
 #include <string_view>
@@ -34,6 +35,11 @@ struct ModelConfig {
   enum class Predictor { kMlp, kDot };
   Predictor predictor = Predictor::kMlp;
   int predictor_hidden = 64;
+  // The graded support head (gat_model.h, score_support): how strongly a target goes with each
+  // candidate, as a softmax over the candidates, trained on support-relationship counts. Its
+  // hidden width; 0: no head (the paper's model; files made before the head load as this).
+  int support_hidden = 0;
+  bool has_support_head() const { return support_hidden > 0; }
 
   int input_dim() const;   // width of the node features fed to the first layer
   int output_dim() const;  // width of the encoder's output

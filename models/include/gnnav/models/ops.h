@@ -83,6 +83,33 @@ void gather_hadamard_forward(Matrix<T>& out, const Matrix<T>& x, const std::vect
 template <class T>
 void row_sum_forward(Matrix<T>& out, const Matrix<T>& in);
 
+// out[B, F] = a[B, F] (*) b[B, F]
+template <class T>
+void hadamard_forward(Matrix<T>& out, const Matrix<T>& a, const Matrix<T>& b);
+
+// out[B, F] = a[B, F] + b[B, F]
+template <class T>
+void add_forward(Matrix<T>& out, const Matrix<T>& a, const Matrix<T>& b);
+
+// out = s * in
+template <class T>
+void scale_forward(Matrix<T>& out, const Matrix<T>& in, T s);
+
+// Lists of rows that compete in one softmax each, with a target distribution over every list:
+// list g is rows [begin[g], begin[g+1]) of z; q[i] >= 0 sums to 1 over each list; weight[g] > 0.
+struct ListwiseTargets {
+  std::vector<int32_t> begin;  // [G + 1], begin[0] = 0, begin[G] = B
+  std::vector<float> q;        // [B]
+  std::vector<float> weight;   // [G]
+  size_t lists() const { return weight.size(); }
+};
+
+// loss[1, 1] = sum_g weight_g * sum_{i in g} -q_i log softmax_g(z)_i / sum_g weight_g
+// (z: [B, 1]): the listwise cross-entropy of each list's softmax against its target
+// distribution (ListNet's top-one loss), stable (each list's maximum is subtracted before exp).
+template <class T>
+void listwise_cross_entropy_forward(Matrix<T>& loss, const Matrix<T>& z, const ListwiseTargets& t);
+
 // loss[1, 1] = mean_b [ max(z_b, 0) - z_b y_b + log(1 + exp(-|z_b|)) ]   (z: [B, 1], y: [B] in {0, 1})
 // the numerically stable binary cross-entropy of sigmoid(z).
 template <class T>

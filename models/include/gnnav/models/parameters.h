@@ -7,6 +7,8 @@
 //   gat.L.bias               [1, H_L * F_L] if concat else [1, F_L]
 //   predictor.fc1.weight     [out, hidden]   predictor.fc1.bias [1, hidden]     (MLP only)
 //   predictor.fc2.weight     [hidden, 1]     predictor.fc2.bias [1, 1]          (MLP only)
+//   support.fc1.weight       [out, support]  support.fc1.bias [1, support]      (support head only)
+//   support.fc2.weight       [support, 1]    support.holder.weight [out, 1]     (support head only)
 // Weights are stored [in, out], so a layer is x * W (PyTorch stores W^T).
 #include <cstddef>
 #include <string>

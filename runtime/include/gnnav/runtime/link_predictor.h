@@ -2,7 +2,10 @@
 // Where is the target likely to be? A GAT forward pass over the scene graph with the target as
 // one more node (joined to nothing: the model has to say where it belongs) gives, for every
 // candidate object, the calibrated probability that the target is next to it, and the
-// neighbours whose attention weighed most in that object's last-layer embedding.
+// neighbours whose attention weighed most in that object's last-layer embedding. A model with
+// a graded support head also gives each candidate's share of where the target rests, and the
+// ranking follows that share: a link probability near 1 for every linked candidate says that
+// they are related, not which comes first.
 //
 // The query loop allocates nothing once warm: the parameters are bound once, the first GAT
 // layer's projection is computed once per category (models::encode_projected), and the graph,
@@ -41,8 +44,12 @@ struct Explanation {
 
 struct Ranked {
   int object = -1;            // scene object id
-  double probability = 0;     // calibrated P(target next to the object)
+  double probability = 0;     // calibrated P(target next to the object), the link predictor's
   double logit = 0;
+  // With a support head (models::ModelConfig::support_hidden): P(the target rests at this
+  // object | it rests at one of the candidates), a softmax over the candidates; rankings order
+  // by it. Without one, equal to `probability`.
+  double share = 0;
   Explanation because;        // the neighbours that weighed most
 };
 
@@ -64,7 +71,7 @@ class LinkPredictor {
   size_t mark_ = 0;      // ctx_ slots up to here (parameters, projection) survive a query
   // Per-query workspace, kept for its memory.
   std::vector<int> node_of_, object_of_, scored_;
-  std::vector<int32_t> categories_;
+  std::vector<int32_t> categories_, support_targets_, support_candidates_;
   std::vector<char> read_;  // per node: its last-layer embedding is read (candidate, target)
   std::vector<std::array<int32_t, 2>> directed_, directed_last_, pairs_;
   models::MessageGraph graph_, graph_last_;  // all joins; the last layer's (into read nodes)

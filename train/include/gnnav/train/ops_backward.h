@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gnnav/models/message_graph.h"
+#include "gnnav/models/ops.h"
 #include "gnnav/models/tensor.h"
 
 namespace gnnav::train {
@@ -85,6 +86,18 @@ void gather_hadamard_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Matr
 // d_in[b, f] += d_out[b, 0]   (d_in sized like in)
 template <class T>
 void row_sum_backward(Matrix<T>& d_in, const Matrix<T>& d_out);
+
+// d_a += d_out (*) b;  d_b += d_out (*) a   (either may be null: no gradient wanted)
+template <class T>
+void hadamard_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out, const Matrix<T>& a, const Matrix<T>& b);
+
+// d_a += d_out;  d_b += d_out   (either may be null)
+template <class T>
+void add_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out);
+
+// d_z[i] += d_loss * weight_g * (softmax_g(z)_i * sum_{j in g} q_j - q_i) / sum_g weight_g, i in g
+template <class T>
+void listwise_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const models::ListwiseTargets& t, T d_loss);
 
 // d_z[b] += d_loss * (sigmoid(z_b) - y_b) / B
 template <class T>

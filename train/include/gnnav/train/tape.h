@@ -134,6 +134,25 @@ class Tape {
   Var row_sum(Var x) {
     return record([&](Matrix<T>& o) { models::row_sum_forward(o, value(x)); }, {x}, [this, x](Var out) { row_sum_backward(grad_ref(x), grad_ref(out)); });
   }
+  Var hadamard(Var a, Var b) {
+    return record([&](Matrix<T>& o) { models::hadamard_forward(o, value(a), value(b)); }, {a, b}, [this, a, b](Var out) {
+      hadamard_backward(need(a), need(b), grad_ref(out), value(a), value(b));
+    });
+  }
+  Var add(Var a, Var b) {
+    return record([&](Matrix<T>& o) { models::add_forward(o, value(a), value(b)); }, {a, b}, [this, a, b](Var out) { add_backward(need(a), need(b), grad_ref(out)); });
+  }
+  Var scale(Var x, float s) {
+    return record([&](Matrix<T>& o) { models::scale_forward(o, value(x), static_cast<T>(s)); }, {x}, [this, x, s](Var out) {
+      grad_ref(x) += static_cast<T>(s) * grad_ref(out);
+    });
+  }
+  // `t` must outlive backward().
+  Var listwise_cross_entropy(Var z, const models::ListwiseTargets& t) {
+    return record([&](Matrix<T>& o) { models::listwise_cross_entropy_forward(o, value(z), t); }, {z}, [this, z, &t](Var out) {
+      listwise_cross_entropy_backward(grad_ref(z), value(z), t, grad_ref(out)(0, 0));
+    });
+  }
   Var softmax_cross_entropy(Var z, const std::vector<int32_t>& y) {
     return record([&](Matrix<T>& o) { models::softmax_cross_entropy_forward(o, value(z), y); }, {z}, [this, z, &y](Var out) {
       softmax_cross_entropy_backward(grad_ref(z), value(z), y, grad_ref(out)(0, 0));

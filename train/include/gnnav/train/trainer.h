@@ -15,6 +15,7 @@
 #include "gnnav/models/word_vectors.h"
 #include "gnnav/train/adam.h"
 #include "gnnav/train/platt.h"
+#include "gnnav/train/support_targets.h"
 
 namespace gnnav::train {
 
@@ -66,6 +67,21 @@ struct TrainOptions {
   // fills in on large dense graphs), or none.
   enum class Heuristics { kAll, kCheap, kNone };
   Heuristics heuristics = Heuristics::kAll;
+  // The graded support head, when model.support_hidden > 0: trained beside the link predictor
+  // on support_lists() of the training edges, each epoch's loss being the link BCE plus
+  // support_weight times the listwise cross-entropy. Targets are scored from their own
+  // features (an edgeless pass: the runtime's target joins nothing), candidates with their
+  // messages over the training edges.
+  double support_weight = 1.0;
+  SupportTargetOptions support;
+};
+
+// What the support head trained on and how well it fits (on its training lists: not a held-out
+// measure; the held-out one is the AI2-THOR prior evaluation, `gnnav eval prior`).
+struct SupportSummary {
+  size_t lists = 0, rows = 0;
+  double final_loss = 0;   // listwise cross-entropy at the best epoch's weights
+  double train_hit1 = 0;   // share of lists whose top-scored candidate has the largest q
 };
 
 struct SplitMetrics {
@@ -80,6 +96,7 @@ struct TrainResult {
   double val_auc = 0;               // at the best epoch
   SplitMetrics val, test;           // after calibration
   std::map<std::string, SplitMetrics> heuristics;  // test metrics, calibrated on validation
+  SupportSummary support;           // lists == 0: no support head
   PlattSummary platt;
   std::vector<std::string> missing_vectors;  // categories that used the fallback feature
   double epoch_seconds_median = 0;

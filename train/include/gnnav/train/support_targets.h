@@ -1,0 +1,46 @@
+#pragma once
+// What the graded support head learns from (models/gat_model.h, score_support): for each subject
+// category, the distribution of where Visual Genome puts it,
+//   q(f | t) = S(t -> f) / sum_g S(t -> g),
+//   S(t -> f) = count(t <support predicate> f) + any_weight * count(t (any) f),
+// from the graph's per-predicate counts with t as the subject (cooccurrence_graph.h
+// edge_count_forward; both directions when the graph has none), over the given edges only (the
+// training edges: test edges stay unseen). Support predicates are dataset::
+// default_support_predicates ("on", "in", "hanging on", ...); "(any)" is what a pair table
+// without predicates counts (vg_thor101_pair_counts.tsv). A subject is a list when S sums to at
+// least min_total; each list is weighted by log(1 + its total), so a subject VG mentions a
+// thousand times counts more than one it mentions four times, but not a thousand times more.
+#include <cstdint>
+#include <vector>
+
+#include "gnnav/dataset/cooccurrence_graph.h"
+#include "gnnav/models/ops.h"
+
+namespace gnnav::train {
+
+struct SupportTargetOptions {
+  double any_weight = 1.0;     // a predicate-less relationship against a support predicate's 1
+  double min_total = 4;        // the paper's "more than three times", for a list
+  // Candidates of each list: every other category when the graph has at most this many;
+  // otherwise the positives and `negatives` categories drawn at random (seeded).
+  uint32_t all_candidates_up_to = 1024;
+  uint32_t negatives = 256;
+  uint64_t seed = 0;
+};
+
+// One row per (list, candidate): target and candidate category ids; the lists' boundaries,
+// target distribution and weights for models::listwise_cross_entropy_forward.
+struct SupportLists {
+  std::vector<int32_t> targets, candidates;
+  models::ListwiseTargets lists;
+  std::vector<int32_t> subjects;  // the subject of each list
+  size_t rows() const { return targets.size(); }
+};
+
+// Whether a graph predicate (canonical name) is a support predicate.
+bool is_support_predicate(const std::string& name);
+
+SupportLists support_lists(const dataset::CooccurrenceGraph& graph, const std::vector<uint32_t>& edge_ids,
+                           const SupportTargetOptions& options);
+
+}  // namespace gnnav::train
