@@ -193,7 +193,7 @@ void add_eval_command(CLI::App& app) {
   sc->add_option("--data", s->data, "The AI2-THOR data directory (../shared/data/thor)")->required()->check(CLI::ExistingDirectory);
   sc->add_option("--set", s->options.set, "Episodes: cos or all (COS-POMDP's targets, or every pickupable type) and a floorplan range: cos21-30 (the test set), cos1-20 (to tune), all1-30")->capture_default_str();
   sc->add_option("--methods", s->methods,
-                 "Comma-separated methods: the GNN-Nav agent with an area ordering (gnn, gnn-noupdate, shuffle, nearest, vg-count, "
+                 "Comma-separated methods: the GNN-Nav agent with an area ordering (gnn, gnn-prior, gnn-noupdate, shuffle, nearest, vg-count, "
                  "vg-support, oracle), and random, greedy, target-pomdp, cos-pomdp, cos-pomdp-est")->capture_default_str();
   sc->add_option("--confirm", s->options.confirmations,
                  "Confirmation guard on every method: Done only after this many sightings of the target in reach (0: no guard)")
@@ -204,6 +204,9 @@ void add_eval_command(CLI::App& app) {
   sc->add_option("--support-counts", s->options.support_counts,
                  "vg-support's subject-predicate-object count table (default: DATA/../vg/vg150_train_triplet_counts.tsv)")
       ->check(CLI::ExistingFile);
+  sc->add_option("--look-cost", s->options.look_cost,
+                 "gnn: drive steps an area is worth beyond getting there; the next area maximises share / (drive + this)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   sc->add_option("--starts", s->options.starts, "Start poses per (floorplan, target)")->capture_default_str();
   sc->add_option("--max-steps", s->options.max_steps, "Actions per episode, Done included")->capture_default_str();
   sc->add_flag("--ideal", s->options.ideal_detection, "Ideal detection: everything in view within range, no false positives");

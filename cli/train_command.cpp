@@ -30,6 +30,7 @@ struct TrainArgs {
   std::string graph, out, report, embeddings, curve;
   std::string features = "glove+learned", predictor = "mlp", heuristics = "all";
   int support_hidden = 0;
+  float support_dropout = 0.0f;
   train::TrainOptions options;
   int hidden = 64, heads = 8, channels = 8, out_channels = 64;
   float dropout = 0.0f, attention_dropout = 0.0f;
@@ -83,6 +84,7 @@ void run_train(TrainArgs& a) {
   c.feature_dropout = a.dropout;
   c.attention_dropout = a.attention_dropout;
   c.support_hidden = a.support_hidden;
+  c.support_dropout = a.support_dropout;
   if (!a.quiet) o.on_epoch = EpochPrinter();
   o.heuristics = a.heuristics == "none"    ? train::TrainOptions::Heuristics::kNone
                  : a.heuristics == "cheap" ? train::TrainOptions::Heuristics::kCheap
@@ -210,6 +212,8 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--support-hidden", a->support_hidden,
                   "Hidden width of the graded support head (0: none, the paper's model): where a target rests, as a softmax over candidates")
       ->check(CLI::Range(0, 4096))->capture_default_str();
+  cmd->add_option("--support-dropout", a->support_dropout, "Dropout on the support head's inputs")
+      ->check(CLI::Range(0.0, 0.95))->capture_default_str();
   cmd->add_option("--support-weight", o.support_weight, "Weight of the support head's listwise loss beside the link loss")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--support-any-weight", o.support.any_weight,

@@ -39,6 +39,7 @@ gtest_discover_tests(gnnav_dataset_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE
 add_executable(gnnav_train_tests
   train/goal_parser_test.cpp
   train/gradient_check_test.cpp
+  train/support_head_test.cpp
   train/trainer_test.cpp)
 target_link_libraries(gnnav_train_tests PRIVATE gnnav::train gnnav::runtime gnnav_test_support GTest::gtest_main)
 gnnav_set_warnings(gnnav_train_tests)

@@ -218,7 +218,9 @@ class NearestOrdering : public AreaOrdering {
 // The runtime's search session over the known objects (ids 0..known-1 in the scene graph).
 class ModelOrdering : public AreaOrdering {
  public:
-  ModelOrdering(const OrderingInputs& in, bool update) : update_(update), known_(static_cast<int>(in.known.size())) {
+  ModelOrdering(const OrderingInputs& in, bool update, bool cost_aware)
+      : update_(update), known_(static_cast<int>(in.known.size())) {
+    if (cost_aware) costs_.emplace(*in.world, in.known);
     const auto& objects = in.world->scene().objects;
     runtime::SceneGraph graph;
     std::vector<int> id_of(objects.size(), -1);
@@ -235,10 +237,20 @@ class ModelOrdering : public AreaOrdering {
     }
     const auto t = in.categories->find(in.target);
     if (t == in.categories->end() || t->second < 0) throw Error("area ordering: the target " + in.target + " does not map onto the model");
-    session_.emplace(*in.model, std::move(graph), t->second, runtime::SearchOptions{1 << 30, 0});
+    runtime::SearchOptions so;
+    so.max_steps = 1 << 30;
+    so.look_cost = in.look_cost;
+    session_.emplace(*in.model, std::move(graph), t->second, so);
   }
-  int next(runtime::Cell) override {
-    const auto area = session_->next_area();
+  int next(runtime::Cell robot) override {
+    if (!costs_) {
+      const auto area = session_->next_area();
+      return area ? area->object : -1;
+    }
+    // Drive steps to every known object (scene ids 0..known-1); detected furniture takes the mean.
+    cost_.clear();
+    for (int d : costs_->from(robot)) cost_.push_back(d >= DriveCosts::kUnreachable ? 1e6 : static_cast<double>(d));
+    const auto area = session_->next_area(cost_);
     return area ? area->object : -1;
   }
   void observe(const std::vector<runtime::Detection>& detections) override {
@@ -259,6 +271,8 @@ class ModelOrdering : public AreaOrdering {
   bool update_;
   int known_;  // scene-graph ids below this are the known objects, in order
   std::optional<runtime::SearchSession> session_;
+  std::optional<DriveCosts> costs_;  // gnn: the drive to each known object, for expected progress per step
+  std::vector<double> cost_;
 };
 
 std::vector<double> type_scores(const OrderingInputs& in, const TypeScores& table) {
@@ -270,16 +284,16 @@ std::vector<double> type_scores(const OrderingInputs& in, const TypeScores& tabl
 }  // namespace
 
 const std::vector<std::string>& area_orderings() {
-  static const std::vector<std::string> names = {"gnn", "gnn-noupdate", "shuffle", "nearest", "vg-count", "vg-support", "oracle"};
+  static const std::vector<std::string> names = {"gnn", "gnn-prior", "gnn-noupdate", "shuffle", "nearest", "vg-count", "vg-support", "oracle"};
   return names;
 }
 
 std::unique_ptr<AreaOrdering> make_ordering(const std::string& name, const OrderingInputs& in) {
   if (!in.world || !in.categories) throw Error("area ordering: no world or categories given");
   const uint64_t tie_seed = in.seed ^ 0x9e3779b97f4a7c15ULL;
-  if (name == "gnn" || name == "gnn-noupdate") {
+  if (name == "gnn" || name == "gnn-prior" || name == "gnn-noupdate") {
     if (!in.model) throw Error("area ordering " + name + ": no model given");
-    return std::make_unique<ModelOrdering>(in, name == "gnn");
+    return std::make_unique<ModelOrdering>(in, name != "gnn-noupdate", name == "gnn" && !in.prior_only);
   }
   if (name == "shuffle") return std::make_unique<ScoreOrdering>(std::vector<double>(in.known.size(), 0.0), tie_seed);
   if (name == "nearest") return std::make_unique<NearestOrdering>(*in.world, in.known);

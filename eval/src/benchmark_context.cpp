@@ -41,6 +41,7 @@ OrderingInputs BenchmarkContext::inputs(const SearchWorld& world, const std::str
   in.categories = &categories;
   in.seed = seed;
   in.model = model;
+  in.look_cost = look_cost;
   in.vg_counts = vg_counts ? &*vg_counts : nullptr;
   in.vg_support = vg_support ? &*vg_support : nullptr;
   in.in_domain = in_domain;
@@ -51,6 +52,7 @@ BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, cons
                                         const BenchmarkContextOptions& options) {
   BenchmarkContext cx;
   cx.model = &model;
+  cx.look_cost = options.look_cost;
   if (options.training) cx.training = load_training_floorplans(data);
   std::optional<models::WordVectors> vectors;
   if (!options.vectors.empty()) vectors = models::WordVectors::load(options.vectors);

@@ -155,6 +155,13 @@ LinkPredThorReport evaluate_linkpred_thor(const runtime::RuntimeModel& model, co
   }
   add_method("gnn_all_edges", "GAT over every VG edge (validation and test edges too; still no THOR data)", model_scores(all_edges));
   add_method("gnn_isolated", "GAT with no edges: each category from its own features", model_scores({}));
+  {
+    // The reference any accuracy over all pairs has to beat: most type pairs are never linked.
+    Scored s;
+    s.probability.assign(pairs.size(), 0.0);
+    s.score.assign(pairs.size(), 0.0);
+    add_method("always_no", "says no link for every pair (accuracy = the share of unlinked pairs; AUC 0.5)", s);
+  }
 
   // The VG graph directly, and the heuristics on its training edges.
   Pairs graph_pairs;
@@ -277,6 +284,8 @@ std::string linkpred_thor_markdown(const LinkPredThorReport& r) {
   for (size_t i = 0; i < r.dropped.size(); ++i) out += (i ? ", " : "") + r.dropped[i];
   out += r.unmapped.empty() ? "; every type maps onto the model.\n\n" : "; not in the model: ";
   for (size_t i = 0; i < r.unmapped.size(); ++i) out += (i ? ", " : "") + r.unmapped[i] + (i + 1 == r.unmapped.size() ? ".\n\n" : "");
+  out += "Accuracy is over all pairs, next to `always_no` (every pair unlinked) and the paper's 67.36%; balanced accuracy is the mean of the\n"
+         "rates on linked and unlinked pairs, which always-no cannot game.\n\n";
   out += "| method | accuracy | balanced accuracy | AUC | accuracy, balanced sample |\n| --- | --- | --- | --- | --- |\n";
   for (const auto& m : r.methods) {
     std::snprintf(line, sizeof line, "| %s | %.2f | %.2f | %.3f | %.2f |\n", m.name.c_str(), pct(m.all.accuracy), pct(m.all.balanced_accuracy),

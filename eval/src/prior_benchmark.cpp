@@ -56,7 +56,8 @@ void rank_case(const BenchmarkContext& cx, const World& w, const PriorBenchmarkO
     PriorScore& score = c.score[ordering];
     score.cases = 1;
     for (int d = 0; d < draws; ++d) {
-      const OrderingInputs in = cx.inputs(*w.world, c.target, episode.seed + static_cast<uint64_t>(d), &w.in_domain);
+      OrderingInputs in = cx.inputs(*w.world, c.target, episode.seed + static_cast<uint64_t>(d), &w.in_domain);
+      in.prior_only = true;  // the prior's own ranking: gnn as gnn-prior, whatever the drive
       const auto order = type_order(*make_ordering(ordering, in), in, episode.start.cell);
       size_t rank = order.size() + 1;
       for (size_t i = 0; i < order.size() && rank > order.size(); ++i)

@@ -109,6 +109,7 @@ void load_worlds(Bench& b) {
   co.vg_counts = wants("vg-count");
   co.support_counts = b.options.support_counts;
   co.vg_support = wants("vg-support");
+  co.look_cost = b.options.look_cost;
   co.training = wants("oracle") || wants("cos-pomdp-est");
   b.cx = make_benchmark_context(b.model, b.data, scenes, co);
   for (const auto& w : b.worlds) {

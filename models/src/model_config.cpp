@@ -38,6 +38,7 @@ void ModelConfig::validate() const {
   if (!(negative_slope >= 0 && negative_slope < 1)) bad("negative_slope must be in [0, 1)");
   if (predictor_hidden < 1 || predictor_hidden > 4096) bad("predictor_hidden must be 1-4096");
   if (support_hidden < 0 || support_hidden > 4096) bad("support_hidden must be 0 (no support head) to 4096");
+  if (!(support_dropout >= 0 && support_dropout < 1)) bad("support_dropout must be in [0, 1)");
 }
 
 std::string ModelConfig::to_json() const {
@@ -54,7 +55,9 @@ std::string ModelConfig::to_json() const {
   j.field("attention_dropout", static_cast<double>(attention_dropout));
   j.field("self_loops", self_loops);
   j.field("predictor", predictor == Predictor::kMlp ? "mlp" : "dot").field("predictor_hidden", predictor_hidden);
-  if (support_hidden > 0) j.field("support_hidden", support_hidden);  // files without a head stay as they were
+  if (support_hidden > 0) {  // files without a head stay as they were
+    j.field("support_hidden", support_hidden).field("support_dropout", static_cast<double>(support_dropout));
+  }
   j.end_object();
   return j.str();
 }
@@ -93,6 +96,7 @@ ModelConfig ModelConfig::from_json(std::string_view json, const std::string& nam
   num("attention_dropout", c.attention_dropout);
   num("predictor_hidden", c.predictor_hidden);
   if (v.find("support_hidden") != nullptr) num("support_hidden", c.support_hidden);
+  if (v.find("support_dropout") != nullptr) num("support_dropout", c.support_dropout);
   const JsonValue& p = str("predictor");
   if (p.string() == "mlp") c.predictor = Predictor::kMlp;
   else if (p.string() == "dot") c.predictor = Predictor::kDot;

@@ -47,6 +47,13 @@ LinkPredictor::LinkPredictor(const RuntimeModel& model) : model_(&model) {
   // category), projected by the first layer once.
   const int glove = config.uses_glove() ? ctx_.constant(file.node_features) : -1;
   projection_ = ctx_.linear(models::node_features(ctx_, config, params_, glove), params_.lin[0]);
+  if (config.has_support_head()) {
+    // The support head reads categories encoded alone (models::score_support): the same for
+    // every scene, so once here.
+    const auto vocab = static_cast<int32_t>(file.vocabulary.size());
+    const auto alone = models::MessageGraph::from_undirected(vocab, {}, config.self_loops);
+    alone_ = models::encode_projected(ctx_, config, params_, projection_, alone);
+  }
   mark_ = ctx_.mark();
 }
 
@@ -140,8 +147,14 @@ void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vec
   if (config.has_support_head()) {
     support_targets_.clear();
     support_candidates_.clear();
-    for (const auto& [t, c] : pairs_) support_targets_.push_back(t), support_candidates_.push_back(c);
-    support = &ctx_.value(models::score_support(ctx_, params_, h, h, support_targets_, support_candidates_));
+    for (const int c : scored_) {
+      support_targets_.push_back(target);
+      support_candidates_.push_back(scene.object(c).category);
+    }
+    // Padded like the pairs, so the shapes and memory repeat from query to query.
+    support_targets_.resize(static_cast<size_t>(pair_capacity_), target);
+    support_candidates_.resize(static_cast<size_t>(pair_capacity_), target);
+    support = &ctx_.value(models::score_support(ctx_, config, params_, alone_, alone_, support_targets_, support_candidates_));
   }
 
   out.clear();

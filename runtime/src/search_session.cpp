@@ -1,5 +1,7 @@
 #include "gnnav/runtime/search_session.h"
 
+#include <algorithm>
+
 #include "gnnav/common/error.h"
 
 namespace gnnav::runtime {
@@ -8,6 +10,7 @@ SearchSession::SearchSession(const RuntimeModel& model, SceneGraph scene, int32_
     : predictor_(model), scene_(std::move(scene)), target_(target), options_(options) {
   if (target < 0 || target >= static_cast<int32_t>(model.vocabulary().size()))
     throw Error("search session: the target is not a category of the model");
+  if (!(options.look_cost > 0)) throw Error("search session: look_cost must be positive");
   searched_.assign(static_cast<size_t>(scene_.size()), false);
   reserve_ahead();
 }
@@ -60,6 +63,26 @@ std::optional<Ranked> SearchSession::next_area() {
     return r;
   }
   return std::nullopt;
+}
+
+std::optional<Ranked> SearchSession::next_area(const std::vector<double>& cost) {
+  if (done()) return std::nullopt;
+  if (stale_) predict();
+  double mean = 0;
+  for (double c : cost) mean += c;
+  mean = cost.empty() ? 0.0 : mean / static_cast<double>(cost.size());
+  const Ranked* best = nullptr;
+  double best_value = -1;
+  for (const Ranked& r : ranking_) {
+    if (searched_[static_cast<size_t>(r.object)]) continue;
+    const double c = static_cast<size_t>(r.object) < cost.size() ? cost[static_cast<size_t>(r.object)] : mean;
+    const double value = r.share / (std::max(0.0, c) + options_.look_cost);
+    if (value > best_value) best_value = value, best = &r;  // ties: the higher-ranked one
+  }
+  if (best == nullptr) return std::nullopt;
+  searched_[static_cast<size_t>(best->object)] = true;
+  visited_.push_back(best->object);
+  return *best;
 }
 
 bool SearchSession::observe(const std::vector<Detection>& detections) {

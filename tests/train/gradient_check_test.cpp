@@ -236,11 +236,11 @@ void check_model(models::ModelConfig c) {
     const Var h = models::encode(t, c, pv, x, graph());
     const Var link = t.bce_with_logits(models::score_pairs(t, c, pv, h, pairs), y);
     if (!c.has_support_head()) return link;
-    // Targets judged from their own features (an edgeless encoding), candidates in the graph.
+    // Targets from an edgeless encoding, candidates from the graph's (both shapes are allowed).
     static const models::MessageGraph alone = models::MessageGraph::from_undirected(6, {});
     static const std::vector<int32_t> targets = {0, 0, 0, 3, 3}, candidates = {1, 2, 4, 1, 5};
     static const models::ListwiseTargets lists{{0, 3, 5}, {0.7f, 0.3f, 0.0f, 0.2f, 0.8f}, {1.0f, 2.0f}};
-    const Var s = models::score_support(t, pv, models::encode(t, c, pv, x, alone), h, targets, candidates);
+    const Var s = models::score_support(t, c, pv, models::encode(t, c, pv, x, alone), h, targets, candidates);
     return t.add(link, t.listwise_cross_entropy(s, lists));
   };
   EXPECT_LT(worst_relative_error(build, inputs, /*pooled=*/true), kTolerance) << models::features_name(c.features);

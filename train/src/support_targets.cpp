@@ -13,23 +13,40 @@ namespace {
 
 using Strengths = std::vector<std::map<uint32_t, double>>;  // per subject: object -> S
 
+// Per category, whether some count with a predicate names it (on any edge): a category only a
+// pair table names (AI2-THOR's "towel holder", "stove burner") has no other support evidence.
+std::vector<char> named_with_predicates(const dataset::CooccurrenceGraph& g, uint32_t any) {
+  std::vector<char> named(g.num_nodes(), 0);
+  for (uint32_t e = 0; e < g.num_edges(); ++e)
+    for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k)
+      if (g.edge_count_predicate[k] != any) named[g.edges[e][0]] = named[g.edges[e][1]] = 1;
+  return named;
+}
+
 // S(t -> f) for every subject, from the counts of the given edges.
 Strengths support_strengths(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids, double any_weight) {
   std::vector<double> weight(g.predicates.size(), 0.0);
-  for (size_t p = 0; p < g.predicates.size(); ++p)
-    weight[p] = g.predicates[p] == "(any)" ? any_weight : is_support_predicate(g.predicates[p]) ? 1.0 : 0.0;
+  uint32_t any = UINT32_MAX;
+  for (size_t p = 0; p < g.predicates.size(); ++p) {
+    if (g.predicates[p] == "(any)") any = static_cast<uint32_t>(p);
+    weight[p] = is_support_predicate(g.predicates[p]) ? 1.0 : 0.0;
+  }
+  const std::vector<char> named = named_with_predicates(g, any);
   const bool directed = g.edge_count_forward.size() == g.edge_count_value.size();
   Strengths s(g.num_nodes());
   for (uint32_t e : edge_ids) {
     const auto [u, v] = g.edges[e];
     for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k) {
-      const double w = weight[g.edge_count_predicate[k]];
-      if (w == 0) continue;
+      const bool is_any = g.edge_count_predicate[k] == any;
+      // (any) fills in for an object that no count with a predicate names.
+      const double w_uv = is_any ? (named[v] ? 0.0 : any_weight) : weight[g.edge_count_predicate[k]];
+      const double w_vu = is_any ? (named[u] ? 0.0 : any_weight) : weight[g.edge_count_predicate[k]];
+      if (w_uv == 0 && w_vu == 0) continue;
       const double all = static_cast<double>(g.edge_count_value[k]);
       const double forward = directed ? static_cast<double>(g.edge_count_forward[k]) : all;
       const double backward = directed ? all - forward : all;
-      if (forward > 0) s[u][v] += w * forward;
-      if (backward > 0) s[v][u] += w * backward;
+      if (forward > 0 && w_uv > 0) s[u][v] += w_uv * forward;
+      if (backward > 0 && w_vu > 0) s[v][u] += w_vu * backward;
     }
   }
   return s;

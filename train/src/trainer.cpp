@@ -75,22 +75,22 @@ bool finite(const std::vector<float>& v) {
   return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
 }
 
-// The support head's share of one epoch's loss: targets encoded alone, candidates as `h`.
+// The support head's share of one epoch's loss, on every category's encoding from its own
+// features alone.
 Tape<float>::Var support_loss(Tape<float>& tape, const models::ModelConfig& config, const models::ParameterVars<int>& pv,
-                              Tape<float>::Var x, Tape<float>::Var h, const models::MessageGraph& alone, const SupportLists& lists) {
+                              Tape<float>::Var x, const models::MessageGraph& alone, const SupportLists& lists) {
   const auto h_alone = models::encode(tape, config, pv, x, alone);
-  const auto s = models::score_support(tape, pv, h_alone, h, lists.targets, lists.candidates);
+  const auto s = models::score_support(tape, config, pv, h_alone, h_alone, lists.targets, lists.candidates);
   return tape.listwise_cross_entropy(s, lists.lists);
 }
 
 // The trained head's fit on its own lists (SupportSummary).
-SupportSummary summarise_support(const models::ModelFile& model, const models::Matrix<float>& glove, const models::MessageGraph& mg,
-                                 const SupportLists& lists) {
+SupportSummary summarise_support(const models::ModelFile& model, const models::Matrix<float>& glove, const SupportLists& lists) {
   SupportSummary out;
   out.lists = lists.lists.lists();
   out.rows = lists.rows();
   if (out.lists == 0) return out;
-  const auto z = models::vocabulary_support_logits(model.params, glove, mg, lists.targets, lists.candidates);
+  const auto z = models::vocabulary_support_logits(model.params, glove, lists.targets, lists.candidates);
   models::Matrix<double> zm(static_cast<Eigen::Index>(z.size()), 1);
   for (size_t i = 0; i < z.size(); ++i) zm(static_cast<Eigen::Index>(i), 0) = z[i];
   models::Matrix<double> loss;
@@ -185,7 +185,7 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
     const double numbers[] = {opt.adam.lr, opt.adam.beta1, opt.adam.beta2, opt.adam.eps, opt.adam.weight_decay, opt.supervision_ratio,
                               opt.support_weight, opt.support.any_weight, opt.support.min_total};
     add(numbers, sizeof numbers);
-    const uint64_t ints[] = {opt.seed, static_cast<uint64_t>(opt.patience), static_cast<uint64_t>(opt.threads)};
+    const uint64_t ints[] = {opt.seed, static_cast<uint64_t>(opt.patience), static_cast<uint64_t>(opt.threads), opt.keep_last ? 1u : 0u};
     add(ints, sizeof ints);
     return hex64(h);
   }();
@@ -272,7 +272,7 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
     const std::vector<float>& y = positives == train_pos.size() ? train_y : (batch_y = labels(positives, positives));
     auto loss = tape.bce_with_logits(models::score_pairs(tape, config, pv, h, batch), y);
     if (config.has_support_head())
-      loss = tape.add(loss, tape.scale(support_loss(tape, config, pv, x, h, mg_alone, support), static_cast<float>(opt.support_weight)));
+      loss = tape.add(loss, tape.scale(support_loss(tape, config, pv, x, mg_alone, support), static_cast<float>(opt.support_weight)));
     const double loss_value = tape.value(loss)(0, 0);
     if (!std::isfinite(loss_value))
       throw Error("train: the loss became " + std::string(std::isnan(loss_value) ? "NaN" : "infinite") + " at epoch " +
@@ -292,7 +292,7 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
     r.epochs_run = epoch;
     // Ties go to the later epoch: on a small validation split the AUC saturates (1.0 at
     // epoch 1 happens), and the later, better-trained weights are the ones to keep.
-    if (val_auc >= best_auc) {
+    if (val_auc >= best_auc || opt.keep_last) {
       best_auc = val_auc;
       best = model.params.values;
       r.best_epoch = epoch;
@@ -307,7 +307,7 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
   }
   model.params.values = best;
   r.val_auc = best_auc;
-  r.support = summarise_support(model, glove, mg_train, support);
+  r.support = summarise_support(model, glove, support);
   std::vector<double> sorted = epoch_seconds;
   std::sort(sorted.begin(), sorted.end());
   r.epoch_seconds_median = sorted.empty() ? 0 : sorted[sorted.size() / 2];

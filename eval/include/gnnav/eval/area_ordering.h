@@ -5,8 +5,11 @@
 //
 //   gnn           the runtime's SearchSession: the model ranks the known objects for the
 //                 target, and every detection made on the way is added to the scene graph
-//                 before it ranks again (the product)
-//   gnn-noupdate  the model's first ranking, never updated by detections
+//                 before it ranks again; the next area is the one with the most expected
+//                 progress per step, share / (drive steps + look_cost) (the product)
+//   gnn-prior     the same, by the model's share alone, whatever the drive (its ablation:
+//                 what weighing the drive buys; `nearest` is the drive alone)
+//   gnn-noupdate  gnn-prior's first ranking, never updated by detections
 //   shuffle       a random order (seeded per episode)
 //   nearest       the unvisited object nearest the robot by driving distance, each time
 //   vg-count      by the Visual Genome relationship count between the target and the object's
@@ -92,7 +95,9 @@ struct OrderingInputs {
   std::string target;
   const CategoryOf* categories = nullptr;
   uint64_t seed = 0;                    // shuffle and tie-breaking
-  const runtime::RuntimeModel* model = nullptr;  // gnn, gnn-noupdate
+  const runtime::RuntimeModel* model = nullptr;  // gnn, gnn-prior, gnn-noupdate
+  double look_cost = runtime::SearchOptions{}.look_cost;  // gnn: steps an area costs beyond the drive
+  bool prior_only = false;  // gnn ranks as gnn-prior (the prior benchmark: no robot, no drive)
   const TypeScores* vg_counts = nullptr;         // vg-count
   const TypeScores* vg_support = nullptr;        // vg-support
   const TypeScores* in_domain = nullptr;         // oracle: the world's room type's table

@@ -21,10 +21,12 @@ struct BenchmarkContextOptions {
   std::string support_counts;  // vg-support's triplet table; default DATA/../vg/vg150_train_triplet_counts.tsv
   bool vg_support = false;     // build vg-support's table
   bool training = false;   // load floorplans 1-20 (the oracle's table, cos-pomdp-est's correlations)
+  double look_cost = runtime::SearchOptions{}.look_cost;  // gnn's steps per area beyond the drive
 };
 
 struct BenchmarkContext {
   const runtime::RuntimeModel* model = nullptr;
+  double look_cost = runtime::SearchOptions{}.look_cost;
   CategoryOf categories;           // every type of the evaluated and the in-domain scenes
   std::vector<ThorScene> training;  // floorplans 1-20 of each room type (when asked for)
   std::optional<TypeScores> vg_counts;

@@ -44,6 +44,7 @@ struct SearchBenchmarkOptions {
   std::string vectors;                           // word-vector cache: GloVe mapping of types the model lacks
   std::string counts;                            // vg-count's table; default DATA/../vg/vg_thor101_pair_counts.tsv
   std::string support_counts;                    // vg-support's; default DATA/../vg/vg150_train_triplet_counts.tsv
+  double look_cost = runtime::SearchOptions{}.look_cost;  // gnn: steps an area costs beyond the drive
 };
 
 struct MethodScore {

@@ -125,13 +125,17 @@ typename Ctx::Var score_pairs(Ctx& ctx, const ModelConfig& c, const ParameterVar
 // differences between one target's candidates mean anything: the scores are a softmax's logits,
 //   P(t at f | t at one of the candidates) = exp s(t, f) / sum_g exp s(t, g),
 // trained listwise on support-relationship counts (train/trainer.h), so a constant would cancel
-// and the head has no output bias. `h_targets` and `h_candidates` may be the same encoding.
+// and the head has no output bias. Both encodings are of categories from their own features
+// alone (the encoder over no edges, self loops only): where a thing rests is a property of the
+// two categories, and the messages a category gets from Visual Genome's whole neighbourhood in
+// training are not those it gets from the few objects near it in a room. `h_targets` and
+// `h_candidates` may be the same encoding.
 template <class Ctx>
-typename Ctx::Var score_support(Ctx& ctx, const ParameterVars<typename Ctx::Var>& p, typename Ctx::Var h_targets,
+typename Ctx::Var score_support(Ctx& ctx, const ModelConfig& c, const ParameterVars<typename Ctx::Var>& p, typename Ctx::Var h_targets,
                                 typename Ctx::Var h_candidates, const std::vector<int32_t>& targets,
                                 const std::vector<int32_t>& candidates) {
-  auto hf = ctx.gather_rows(h_candidates, candidates);
-  auto z = ctx.hadamard(ctx.gather_rows(h_targets, targets), hf);
+  auto hf = ctx.dropout(ctx.gather_rows(h_candidates, candidates), c.support_dropout);
+  auto z = ctx.hadamard(ctx.dropout(ctx.gather_rows(h_targets, targets), c.support_dropout), hf);
   auto together = ctx.linear(ctx.relu(ctx.bias_add(ctx.linear(z, p.support_fc1_w), p.support_fc1_b)), p.support_fc2_w);
   return ctx.add(together, ctx.linear(hf, p.support_holder));
 }

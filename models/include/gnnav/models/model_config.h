@@ -39,6 +39,7 @@ struct ModelConfig {
   // candidate, as a softmax over the candidates, trained on support-relationship counts. Its
   // hidden width; 0: no head (the paper's model; files made before the head load as this).
   int support_hidden = 0;
+  float support_dropout = 0.0f;  // dropout on the support head's inputs (training only)
   bool has_support_head() const { return support_hidden > 0; }
 
   int input_dim() const;   // width of the node features fed to the first layer

@@ -19,10 +19,10 @@ namespace gnnav::models {
 std::vector<double> vocabulary_pair_logits(const ModelParameters& params, const Matrix<float>& glove, const MessageGraph& graph,
                                            const std::vector<std::array<int32_t, 2>>& pairs);
 
-// The support head's logits s(targets[b], candidates[b]) (gat_model.h, score_support): targets
-// encoded from their own features alone (no messages, as the runtime's target), candidates with
-// messages over `graph`. Throws gnnav::Error when the model has no support head.
-std::vector<double> vocabulary_support_logits(const ModelParameters& params, const Matrix<float>& glove, const MessageGraph& graph,
+// The support head's logits s(targets[b], candidates[b]) (gat_model.h, score_support), both
+// encoded from their own features alone (score_support's inputs: no messages). Throws
+// gnnav::Error when the model has no support head.
+std::vector<double> vocabulary_support_logits(const ModelParameters& params, const Matrix<float>& glove,
                                               const std::vector<int32_t>& targets, const std::vector<int32_t>& candidates);
 
 }  // namespace gnnav::models

@@ -68,6 +68,7 @@ class LinkPredictor {
   models::PlainContext<float> ctx_;
   models::ParameterVars<int> params_;
   int projection_ = -1;  // slot of [vocabulary, H0*F0]: each category's first-layer projection
+  int alone_ = -1;       // slot of [vocabulary, out]: each category encoded alone (support head only)
   size_t mark_ = 0;      // ctx_ slots up to here (parameters, projection) survive a query
   // Per-query workspace, kept for its memory.
   std::vector<int> node_of_, object_of_, scored_;

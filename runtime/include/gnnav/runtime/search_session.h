@@ -16,6 +16,10 @@ namespace gnnav::runtime {
 struct SearchOptions {
   int max_steps = 100;  // primitive actions, as in COS-POMDP's setting
   int max_areas = 0;    // 0: as many areas as there are candidates
+  // next_area(cost): what searching an area costs beyond getting there (looking around, in
+  // the caller's cost unit), so a near area is not worth any probability: chosen on floorplans
+  // 1-20 (docs/eval.md).
+  double look_cost = 4.0;
 };
 
 struct Detection {
@@ -38,6 +42,14 @@ class SearchSession {
   // The best area not searched yet (marked as being searched), or nullopt when the search is
   // over (found, out of steps or areas, or no candidate left).
   std::optional<Ranked> next_area();
+  // The same, by expected progress per cost: the unsearched candidate with the largest
+  //   share / (cost[id] + SearchOptions::look_cost),
+  // the chance that the target is there over what looking there costs. cost[id] is what getting
+  // to scene object id costs from where the robot is now (drive steps or metres, from the
+  // caller's planner), for every id the scene has (ids beyond cost.size() take the mean of the
+  // others). The robot's next area is then the one it expects to finish the search soonest,
+  // not the likeliest one across the house.
+  std::optional<Ranked> next_area(const std::vector<double>& cost);
   // What the robot saw at the current area. Returns true when the target was among it.
   bool observe(const std::vector<Detection>& detections);
   void record_steps(int steps) { steps_ += steps; }

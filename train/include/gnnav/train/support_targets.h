@@ -2,12 +2,16 @@
 // What the graded support head learns from (models/gat_model.h, score_support): for each subject
 // category, the distribution of where Visual Genome puts it,
 //   q(f | t) = S(t -> f) / sum_g S(t -> g),
-//   S(t -> f) = count(t <support predicate> f) + any_weight * count(t (any) f),
+//   S(t -> f) = count(t <support predicate> f) + any_weight * count(t (any) f) [fills in],
 // from the graph's per-predicate counts with t as the subject (cooccurrence_graph.h
 // edge_count_forward; both directions when the graph has none), over the given edges only (the
 // training edges: test edges stay unseen). Support predicates are dataset::
 // default_support_predicates ("on", "in", "hanging on", ...); "(any)" is what a pair table
-// without predicates counts (vg_thor101_pair_counts.tsv). A subject is a list when S sums to at
+// without predicates counts (vg_thor101_pair_counts.tsv), every relationship summed: it fills in
+// only for a pair with a category that no count with a predicate names (AI2-THOR's towel holder,
+// stove burner, sink basin), and is ignored where real support predicates speak for both
+// categories (there it would add "window behind bread" as if it were "bread on window"). A
+// subject is a list when S sums to at
 // least min_total; each list is weighted by log(1 + its total), so a subject VG mentions a
 // thousand times counts more than one it mentions four times, but not a thousand times more.
 #include <cstdint>
@@ -19,7 +23,7 @@
 namespace gnnav::train {
 
 struct SupportTargetOptions {
-  double any_weight = 1.0;     // a predicate-less relationship against a support predicate's 1
+  double any_weight = 0.0;     // a predicate-less relationship that fills in, against a support predicate's 1 (0: measured best, docs/train.md)
   double min_total = 4;        // the paper's "more than three times", for a list
   // Candidates of each list: every other category when the graph has at most this many;
   // otherwise the positives and `negatives` categories drawn at random (seeded).

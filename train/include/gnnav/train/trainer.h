@@ -46,6 +46,9 @@ struct TrainOptions {
   models::ModelConfig model = default_model();
   int epochs = 600;           // at most this many
   int patience = 150;         // stop when validation AUC has not improved for this many epochs
+  // Keep the last epoch's weights, not the best validation epoch's, and never stop early: for
+  // a graph whose link validation saturates long before the support head has learnt.
+  bool keep_last = false;
   // Each epoch, this share of the training edges is held out of message passing and used as
   // the positives to predict (the rest carry messages). 0: every training edge both carries
   // messages and is a target, as RandomLinkSplit's default. Holding targets out keeps the
@@ -69,9 +72,8 @@ struct TrainOptions {
   Heuristics heuristics = Heuristics::kAll;
   // The graded support head, when model.support_hidden > 0: trained beside the link predictor
   // on support_lists() of the training edges, each epoch's loss being the link BCE plus
-  // support_weight times the listwise cross-entropy. Targets are scored from their own
-  // features (an edgeless pass: the runtime's target joins nothing), candidates with their
-  // messages over the training edges.
+  // support_weight times the listwise cross-entropy. Targets and candidates are scored from
+  // their own features (an edgeless pass; see models::score_support).
   double support_weight = 1.0;
   SupportTargetOptions support;
 };
