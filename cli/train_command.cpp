@@ -138,7 +138,7 @@ void run_train(TrainArgs& a) {
   j.field("parameters", static_cast<uint64_t>(r.model.params.values.size()));
   if (r.support.lists > 0) {
     j.key("support").begin_object().field("lists", static_cast<uint64_t>(r.support.lists)).field("rows", static_cast<uint64_t>(r.support.rows));
-    j.field("weight", o.support_weight).field("any_weight", o.support.any_weight);
+    j.field("weight", o.support_weight).field("any_weight", o.support.any_weight).field("kind_weight", o.support.kind_weight);
     j.field("train_loss", r.support.final_loss).field("train_hit1", r.support.train_hit1);
     j.field("note", "measured on the lists it was trained on; the held-out measure is gnnav eval prior").end_object();
   }
@@ -216,6 +216,9 @@ void add_train_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 0.95))->capture_default_str();
   cmd->add_option("--support-weight", o.support_weight, "Weight of the support head's listwise loss beside the link loss")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--support-kind-weight", o.support.kind_weight,
+                  "An object no predicate names gets this share of what rests on the kind of thing it is (desk: a kind of table)")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cmd->add_option("--support-any-weight", o.support.any_weight,
                   "How much a relationship without a predicate (a pair table's) counts as support, against 1 for on/in/...")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();

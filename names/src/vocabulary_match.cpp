@@ -46,6 +46,10 @@ VocabularyMatcher::VocabularyMatcher(const std::vector<std::string>& vocabulary,
     if (sense != 0) by_sense_.emplace(sense, v);
     sense_of_.emplace(v, sense);
   }
+  // A surface also stands for its whole when no name does (the rule of step 3 read backwards: a
+  // vocabulary that says "tabletop" where another says "table"), so a kind of table finds it.
+  for (const std::string& v : vocabulary)  // in order: the first surface of a whole wins
+    for (uint32_t whole : surface_wholes(sense_of_[v])) by_sense_.emplace(whole, v);
 }
 
 const std::string* VocabularyMatcher::find(const std::string& normalized) const {

@@ -48,6 +48,7 @@ def substitute(command, model):
         "vg150_train_triplet_counts.tsv": os.path.join(vg, "vg150_train_triplet_counts.tsv"),
         "vg_thor101_pair_counts.tsv": os.path.join(vg, "vg_thor101_pair_counts.tsv"),
         "object_alias.txt": os.path.join(vg, "object_alias.txt"),
+        "object_synsets.json": os.path.join(vg, "object_synsets.json"),
         "predicate_alias.txt": os.path.join(vg, "predicate_alias.txt"),
     }
     words = [subs.get(w, w) for w in words]

@@ -7,6 +7,7 @@
 
 #include "gnnav/common/random.h"
 #include "gnnav/dataset/predicates.h"
+#include "gnnav/names/vocabulary_match.h"
 
 namespace gnnav::train {
 namespace {
@@ -23,8 +24,44 @@ std::vector<char> named_with_predicates(const dataset::CooccurrenceGraph& g, uin
   return named;
 }
 
+// For each category no count with a predicate names, the named category it is a kind of
+// (names::VocabularyMatcher: "desk" -> the table, "side table" -> the table), or -1.
+std::vector<int32_t> kind_proxies(const dataset::CooccurrenceGraph& g, const std::vector<char>& named) {
+  std::vector<std::string> vocabulary;
+  std::vector<int32_t> id_of;
+  for (uint32_t c = 0; c < g.num_nodes(); ++c)
+    if (named[c]) vocabulary.push_back(g.categories[c]), id_of.push_back(static_cast<int32_t>(c));
+  std::vector<int32_t> proxy(g.num_nodes(), -1);
+  if (vocabulary.empty()) return proxy;
+  const names::NameNormalizer normalizer(nullptr, names::NameNormalizerOptions{});
+  const names::VocabularyMatcher matcher(vocabulary, normalizer);
+  for (uint32_t c = 0; c < g.num_nodes(); ++c) {
+    if (named[c]) continue;
+    const names::VocabularyMatch m = matcher.match(g.categories[c]);
+    if (m.how != names::VocabularyMatch::How::kKindOf && m.how != names::VocabularyMatch::How::kHead) continue;
+    const auto it = std::find(vocabulary.begin(), vocabulary.end(), m.name);
+    if (it != vocabulary.end()) proxy[c] = id_of[static_cast<size_t>(it - vocabulary.begin())];
+  }
+  return proxy;
+}
+
+// Where no predicate names an object, what rests on the kind it is rests on it too, at
+// kind_weight: S(t -> desk) += kind_weight * S(t -> table).
+void inherit_from_kinds(const dataset::CooccurrenceGraph& g, const std::vector<char>& named, double kind_weight, Strengths& s) {
+  if (kind_weight <= 0) return;
+  const std::vector<int32_t> proxy = kind_proxies(g, named);
+  for (auto& row : s) {
+    std::vector<std::pair<uint32_t, double>> add;
+    for (uint32_t f = 0; f < proxy.size(); ++f)
+      if (proxy[f] >= 0)
+        if (const auto it = row.find(static_cast<uint32_t>(proxy[f])); it != row.end()) add.emplace_back(f, kind_weight * it->second);
+    for (const auto& [f, v] : add) row[f] += v;
+  }
+}
+
 // S(t -> f) for every subject, from the counts of the given edges.
-Strengths support_strengths(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids, double any_weight) {
+Strengths support_strengths(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids, double any_weight,
+                            double kind_weight) {
   std::vector<double> weight(g.predicates.size(), 0.0);
   uint32_t any = UINT32_MAX;
   for (size_t p = 0; p < g.predicates.size(); ++p) {
@@ -49,6 +86,7 @@ Strengths support_strengths(const dataset::CooccurrenceGraph& g, const std::vect
       if (backward > 0 && w_vu > 0) s[v][u] += w_vu * backward;
     }
   }
+  inherit_from_kinds(g, named, kind_weight, s);
   return s;
 }
 
@@ -61,7 +99,7 @@ bool is_support_predicate(const std::string& name) {
 
 SupportLists support_lists(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids,
                            const SupportTargetOptions& opt) {
-  const Strengths strengths = support_strengths(g, edge_ids, opt.any_weight);
+  const Strengths strengths = support_strengths(g, edge_ids, opt.any_weight, opt.kind_weight);
   const uint32_t n = g.num_nodes();
   const bool all = n <= opt.all_candidates_up_to;
   Rng rng(opt.seed);

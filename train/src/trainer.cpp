@@ -183,7 +183,7 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
     for (const auto& e : val_edges) add(e.data(), sizeof e);
     if (glove.size() > 0) add(glove.data(), static_cast<size_t>(glove.size()) * sizeof(float));
     const double numbers[] = {opt.adam.lr, opt.adam.beta1, opt.adam.beta2, opt.adam.eps, opt.adam.weight_decay, opt.supervision_ratio,
-                              opt.support_weight, opt.support.any_weight, opt.support.min_total};
+                              opt.support_weight, opt.support.any_weight, opt.support.min_total, opt.support.kind_weight};
     add(numbers, sizeof numbers);
     const uint64_t ints[] = {opt.seed, static_cast<uint64_t>(opt.patience), static_cast<uint64_t>(opt.threads), opt.keep_last ? 1u : 0u};
     add(ints, sizeof ints);

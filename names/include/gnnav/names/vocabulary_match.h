@@ -19,6 +19,9 @@
 //   5. head:     for a phrase WordNet does not know, its head noun, the last word ("side
 //                table" -> table), by steps 1-2 only.
 // Otherwise unmatched. Every result says which step produced it, so reports can show the map.
+// A vocabulary name whose sense is a surface also stands for the whole it is the surface of,
+// when no other name does (a vocabulary that says "tabletop" for the table), so "desk", a kind
+// of table, reaches it.
 #include <cstdint>
 #include <string>
 #include <string_view>

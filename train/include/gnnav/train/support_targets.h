@@ -10,8 +10,10 @@
 // without predicates counts (vg_thor101_pair_counts.tsv), every relationship summed: it fills in
 // only for a pair with a category that no count with a predicate names (AI2-THOR's towel holder,
 // stove burner, sink basin), and is ignored where real support predicates speak for both
-// categories (there it would add "window behind bread" as if it were "bread on window"). A
-// subject is a list when S sums to at
+// categories (there it would add "window behind bread" as if it were "bread on window"). An
+// object that no predicate names also inherits, at kind_weight, what rests on the named kind of
+// thing it is: S(t -> desk) += kind_weight * S(t -> table) (WordNet: a desk is a kind of table).
+// A subject is a list when S sums to at
 // least min_total; each list is weighted by log(1 + its total), so a subject VG mentions a
 // thousand times counts more than one it mentions four times, but not a thousand times more.
 #include <cstdint>
@@ -23,6 +25,9 @@
 namespace gnnav::train {
 
 struct SupportTargetOptions {
+  // An object no predicate names gets, at this weight, what VG puts on the kind of thing it is
+  // (names::VocabularyMatcher's kind-of and head steps onto a named category: desk -> table).
+  double kind_weight = 0.0;  // 0: measured best overall on floorplans 1-20 (docs/train.md)
   double any_weight = 0.0;     // a predicate-less relationship that fills in, against a support predicate's 1 (0: measured best, docs/train.md)
   double min_total = 4;        // the paper's "more than three times", for a list
   // Candidates of each list: every other category when the graph has at most this many;
