@@ -24,7 +24,7 @@ echo "build: done in $(( $(date +%s) - start )) s"
 # GNNAV_MODELS_FROM=DIR (the sanitizer step): the default models and the vector cache are the
 # plain build's, copied, not made again by slower instrumented binaries.
 if [ -n "${GNNAV_MODELS_FROM:-}" ]; then
-  for f in wink-glove-100d.gnnv goal-parser.safetensors goal-parser.safetensors.sources goal-parser.json link-thor101.safetensors; do
+  for f in wink-glove-100d.gnnv goal-parser.safetensors goal-parser.safetensors.sources goal-parser.json link-thor101.safetensors link-thor101.safetensors.recipe; do
     [ -f "$GNNAV_MODELS_FROM/$f" ] && cp "$GNNAV_MODELS_FROM/$f" "$build/$f"
   done
   [ -d "$GNNAV_MODELS_FROM/graph-thor101" ] && rm -rf "$build/graph-thor101" && cp -r "$GNNAV_MODELS_FROM/graph-thor101" "$build/graph-thor101"
@@ -60,11 +60,18 @@ if [ -f "$cache" ] && { [ ! -f "$goal" ] || [ "$learn" -nt "$goal" ] || [ "$(cat
 fi
 
 # The link-prediction model `gnnav plan --simulate` and `gnnav eval instructions` use by default:
-# the trainer's defaults on the VG counts between AI2-THOR classes (a few seconds).
-counts=${GNNAV_SHARED_DATA:-$root/../shared/data}/vg/vg_thor101_pair_counts.tsv
+# configs/thor101.yaml's model, one seed: the VG counts between AI2-THOR classes and VG150's
+# triplets in one category space, with the graded support head (about a minute).
+vg=${GNNAV_SHARED_DATA:-$root/../shared/data}/vg
+counts=$vg/vg_thor101_pair_counts.tsv
 link="$build/link-thor101.safetensors"
-if [ -f "$counts" ] && [ -f "$cache" ] && { [ ! -f "$link" ] || [ "$counts" -nt "$link" ]; }; then
+link_recipe="support-head-1"  # bump when the recipe below changes, so an old model is retrained
+if [ -f "$counts" ] && [ -f "$cache" ] &&
+   { [ ! -f "$link" ] || [ "$counts" -nt "$link" ] || [ "$(cat "$link.recipe" 2>/dev/null)" != "$link_recipe" ]; }; then
   echo "build: training the default link model ($link)"
-  "$build/cli/gnnav" graph -q --counts "$counts" --out "$build/graph-thor101"
-  "$build/cli/gnnav" train -q --graph "$build/graph-thor101" --embeddings "$cache" --out "$link"
+  "$build/cli/gnnav" graph -q --counts "$counts" --counts "$vg/vg150_train_triplet_counts.tsv" --merge-same-things \
+    --synsets "$vg/object_synsets.json" --out "$build/graph-thor101"
+  "$build/cli/gnnav" train -q --graph "$build/graph-thor101" --embeddings "$cache" --out "$link" \
+    --features glove --epochs 1200 --support-hidden 64 --support-dropout 0.3 --heuristics cheap
+  echo "$link_recipe" >"$link.recipe"
 fi

@@ -141,9 +141,8 @@ void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vec
     z.bottomRows(node_capacity_ - real_nodes).setZero();
   }
   const int h = models::encode_projected(ctx_, config, params_, z0, graph_, &graph_last_);
-  const models::Matrix<float>& logits = ctx_.value(models::score_pairs(ctx_, config, params_, h, pairs_));
-  const models::Matrix<float>& alpha = ctx_.value(ctx_.attention(config.layers.size() - 1));
-  const models::Matrix<float>* support = nullptr;
+  const int logits_var = models::score_pairs(ctx_, config, params_, h, pairs_);
+  int support_var = -1;
   if (config.has_support_head()) {
     support_targets_.clear();
     support_candidates_.clear();
@@ -154,8 +153,12 @@ void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vec
     // Padded like the pairs, so the shapes and memory repeat from query to query.
     support_targets_.resize(static_cast<size_t>(pair_capacity_), target);
     support_candidates_.resize(static_cast<size_t>(pair_capacity_), target);
-    support = &ctx_.value(models::score_support(ctx_, config, params_, alone_, alone_, support_targets_, support_candidates_));
+    support_var = models::score_support(ctx_, config, params_, alone_, alone_, support_targets_, support_candidates_);
   }
+  // References into the context only now: a new slot can move every matrix.
+  const models::Matrix<float>& logits = ctx_.value(logits_var);
+  const models::Matrix<float>& alpha = ctx_.value(ctx_.attention(config.layers.size() - 1));
+  const models::Matrix<float>* support = support_var >= 0 ? &ctx_.value(support_var) : nullptr;
 
   out.clear();
   for (size_t i = 0; i < scored_.size(); ++i) {

@@ -94,7 +94,9 @@ TEST(SupportTargets, ListsFollowTheSupportPredicatesAndTheirDirection) {
     double sum = 0;
     for (int32_t i = s.lists.begin[l]; i < s.lists.begin[l + 1]; ++i) sum += s.lists.q[static_cast<size_t>(i)];
     EXPECT_NEAR(sum, 1.0, 1e-5);
-    if (g.categories[static_cast<size_t>(s.subjects[l])] == "cup") EXPECT_FLOAT_EQ(s.lists.weight[l], static_cast<float>(std::log1p(64.0)));
+    if (g.categories[static_cast<size_t>(s.subjects[l])] == "cup") {
+      EXPECT_FLOAT_EQ(s.lists.weight[l], static_cast<float>(std::log1p(64.0)));
+    }
   }
   EXPECT_FLOAT_EQ(list_of(g, s, "spork").at("shelf"), 40.0f / 52);
 }
