@@ -45,7 +45,7 @@ class ServeProtocol::Impl {
       JsonWriter body(0);
       if (op == "add_objects") add_objects(req, out);
       else if (op == "start") start(req, out);
-      else if (op == "next_area") next_area(out);
+      else if (op == "next_area") next_area(req, out);
       else if (op == "observe") observe(req, out);
       else if (op == "map_label") map_label(req, out);
       else if (op == "reset") reset(out);
@@ -156,15 +156,31 @@ class ServeProtocol::Impl {
     return *session_;
   }
 
-  void next_area(JsonWriter& out) {
+  // "cost", when given: per scene object id, what getting there costs now (the robot's
+  // planner's steps or metres): the area with the most expected progress per cost is chosen.
+  static std::vector<double> costs(const JsonValue& req) {
+    std::vector<double> out;
+    const JsonValue* c = req.find("cost");
+    if (c == nullptr) return out;
+    if (!c->is(JsonValue::Type::kArray)) throw Error("request: \"cost\" must be an array of numbers, one per object id");
+    for (const JsonValue& v : c->array()) {
+      if (!v.is(JsonValue::Type::kNumber) || !std::isfinite(v.number()) || v.number() < 0)
+        throw Error("request: \"cost\" holds a value that is not a finite number >= 0");
+      out.push_back(v.number());
+    }
+    return out;
+  }
+
+  void next_area(const JsonValue& req, JsonWriter& out) {
     auto& s = session();
-    const auto a = s.next_area();
+    const std::vector<double> cost = costs(req);
+    const auto a = req.find("cost") != nullptr ? s.next_area(cost) : s.next_area();
     out.field("done", !a.has_value()).field("found", s.found()).field("steps", s.steps());
     if (!a) return;
     out.key("area").begin_object().field("object", a->object).field("label", s.scene().object(a->object).label);
     const auto p = s.scene().object(a->object).position;
     out.key("position").begin_array().value(static_cast<double>(p.x())).value(static_cast<double>(p.y())).value(static_cast<double>(p.z())).end_array();
-    out.field("probability", a->probability).key("because").begin_array();
+    out.field("probability", a->probability).field("share", a->share).key("because").begin_array();
     for (const auto& [nid, w] : a->because) out.begin_object().field("object", nid).field("label", s.scene().object(nid).label).field("weight", w).end_object();
     out.end_array().end_object();
   }

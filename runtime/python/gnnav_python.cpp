@@ -6,11 +6,15 @@
 //   scene = gnnav.SceneGraph()
 //   scene.add("countertop", model.category("countertop"), (1.0, 0.9, 2.0), stationary=True)
 //   session = gnnav.SearchSession(model, scene, model.category("knife"), max_steps=100)
-//   area = session.next_area()        # {"object": id, "label": ..., "probability": ..., "because": [...]}
+//   area = session.next_area()        # {"object": id, "label": ..., "probability": ..., "share": ..., "because": [...]}
+//   area = session.next_area(cost=[...])  # by share / (cost + look cost), cost per object id
 //   session.record_steps(12)
 //   session.observe([{"label": "knife", "category": ..., "position": (1.1, 0.95, 2.0)}])
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+
+#include <optional>
+#include <vector>
 
 #include "gnnav/common/error.h"
 #include "gnnav/runtime/label_mapper.h"
@@ -95,11 +99,16 @@ PYBIND11_MODULE(gnnav, m) {
              return std::make_unique<SearchSession>(mo, scene, target, SearchOptions{max_steps, 0});
            }),
            py::arg("model"), py::arg("scene"), py::arg("target"), py::arg("max_steps") = 100, py::keep_alive<1, 2>())
-      .def("next_area", [](SearchSession& s) -> py::object {
-        auto a = s.next_area();
-        if (!a) return py::none();
-        return area_dict(s.scene(), *a);
-      })
+      .def(
+          "next_area",
+          [](SearchSession& s, std::optional<std::vector<double>> cost) -> py::object {
+            auto a = cost ? s.next_area(*cost) : s.next_area();
+            if (!a) return py::none();
+            return area_dict(s.scene(), *a);
+          },
+          py::arg("cost") = py::none(),
+          "The next area to search (a dict), or None when the search is over. With cost (one number per scene object "
+          "id: what getting there costs now), the area with the largest share / (cost + look cost).")
       .def("observe", [](SearchSession& s, const std::vector<py::dict>& detections) {
         std::vector<Detection> ds;
         for (const auto& d : detections) {

@@ -38,6 +38,13 @@ class PythonSearch(unittest.TestCase):
         self.assertTrue(session.found or session.steps >= 40)
         self.assertEqual(len(set(visited)), len(visited), "no area twice")
         self.assertEqual(session.visited, [furniture.index(v) for v in visited])
+        # With costs: the likeliest area out of reach comes last among what is left.
+        first = gnnav.SearchSession(model, scene, model.category("knife")).next_area()
+        cost = [1.0] * len(scene)
+        cost[first["object"]] = 1e12
+        other = gnnav.SearchSession(model, scene, model.category("knife")).next_area(cost=cost)
+        self.assertNotEqual(other["object"], first["object"])
+        self.assertIn("share", other)
 
     def test_label_mapping_and_errors(self):
         model = gnnav.Model(MODEL)

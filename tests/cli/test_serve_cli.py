@@ -44,6 +44,35 @@ class Protocol(unittest.TestCase):
         self.assertEqual(out[6]["steps"], 13)
         self.assertTrue(out[7]["done"])
 
+    def test_next_area_weighs_the_cost_of_getting_there(self):
+        # Without a support head the share is the link probability; an area that costs far more
+        # to reach loses to a near one with a share not much smaller, and a bad cost is refused.
+        objects = [{"label": "Bed", "position": [0, 0.5, 0], "stationary": True},
+                   {"label": "CounterTop", "position": [4, 0.9, 0], "stationary": True}]
+        rc, out, err = serve([
+            json.dumps({"id": 1, "op": "add_objects", "objects": objects}),
+            json.dumps({"id": 2, "op": "start", "target": "Knife"}),
+            json.dumps({"id": 3, "op": "next_area"}),
+        ])
+        self.assertEqual(rc, 0, err)
+        best = out[2]["area"]["object"]
+        self.assertAlmostEqual(out[2]["area"]["share"], out[2]["area"]["probability"])
+        cost = [0.0, 0.0]
+        cost[best] = 1e9  # the likeliest area is out of reach: the other one comes first
+        rc, out, err = serve([
+            json.dumps({"id": 1, "op": "add_objects", "objects": objects}),
+            json.dumps({"id": 2, "op": "start", "target": "Knife"}),
+            json.dumps({"id": 3, "op": "next_area", "cost": cost}),
+            json.dumps({"id": 4, "op": "next_area", "cost": [1, -2]}),
+            json.dumps({"id": 5, "op": "next_area", "cost": "near"}),
+        ])
+        self.assertEqual(rc, 0, err)
+        self.assertEqual(out[2]["area"]["object"], 1 - best)
+        self.assertFalse(out[3]["ok"])
+        self.assertIn("finite number >= 0", out[3]["error"])
+        self.assertFalse(out[4]["ok"])
+        self.assertIn("must be an array", out[4]["error"])
+
     def test_map_and_path(self):
         reachable = need("thor/reachable/FloorPlan1.json")
         rc, out, err = serve([
