@@ -138,7 +138,9 @@ class Instructions(TempDirCase):
             self.assertTrue(d["trace"][-1].startswith("(rinse mug"), d["trace"])
 
         report = os.path.join(self.tmp, "i.json")
-        quick = ["--per-kitchen", "1"] if SANITIZED else []  # 30 episodes per task there, not 60
+        # 30 episodes per task there, not 60, and shorter searches: the checks are relations
+        # between rates on the same episodes, which hold at any budget.
+        quick = ["--per-kitchen", "1", "--search-steps", "30"] if SANITIZED else []
         r = run("eval", "instructions", "--model", model, "--goal-model", goal, "--data", thor, "--report", report, "-q", *quick)
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(report) as f:
@@ -173,7 +175,8 @@ class Instructions(TempDirCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("trace", json.loads(r.stdout))
         report = os.path.join(self.tmp, "r.json")
-        r = run("eval", "instructions", "--data", thor, "--report", report, "-q", *(["--per-kitchen", "1"] if SANITIZED else []))
+        r = run("eval", "instructions", "--data", thor, "--report", report, "-q",
+                *(["--per-kitchen", "1", "--search-steps", "30"] if SANITIZED else []))
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(report) as f:
             self.assertIn("without_opening", json.load(f))

@@ -16,7 +16,8 @@ class Kitchens(TempDirCase):
                 "--heuristics", "none")
         self.assertEqual(r.returncode, 0, r.stderr)
         runs = found = 0
-        for n in range(1, 31):
+        kitchens = range(1, 31, 3) if SANITIZED else range(1, 31)  # every third kitchen there: 120 runs are 160 s
+        for n in kitchens:
             scene = need(f"thor/scenes/FloorPlan{n}.json")
             reachable = need(f"thor/reachable/FloorPlan{n}.json")
             for target in ["Knife", "Bowl", "Apple", "Mug"]:
@@ -33,7 +34,7 @@ class Kitchens(TempDirCase):
                 self.assertEqual(len(d["areas"]), len(set(zip(d["areas"], range(len(d["areas"]))))))
                 runs += 1
                 found += d["found"]
-        self.assertGreater(runs, 90, "most kitchens hold these objects")
+        self.assertGreater(runs, 3 * len(kitchens), "most kitchens hold these objects")
         self.assertGreater(found, 0)
         print(f"\n{runs} searches, {found} found")
         with open(os.path.join(self.tmp, "1_Knife.png"), "rb") as f:

@@ -8,7 +8,8 @@
 // types that hold an instance of T. Reported per room type and overall: hit@1 and hit@3 (the
 // first right type within the first 1 or 3 types) and MRR (the mean of 1 / its rank).
 //
-// gnn-noupdate ranks as gnn here (no detections yet) and is left out; shuffle is the mean over
+// gnn ranks by the model's share alone here (OrderingInputs::prior_only: no drive is weighed),
+// gnn-prior and gnn-noupdate rank as it and are left out; shuffle is the mean over
 // `shuffle_draws` random orders. Cases whose target does not map onto the model, or whose right
 // types are all excluded from the known map, are skipped for every ordering and counted.
 #include <cstdint>
