@@ -77,7 +77,7 @@ std::map<std::string, TypeScores> TypeScores::in_domain(const std::vector<ThorSc
       for (const auto& pid : o.parents)
         if (const int p = scene.find(pid); p >= 0) {
           const ThorObject& holder = scene.objects[static_cast<size_t>(p)];
-          if (is_fixed(holder) && holder.type != "Floor") holders.insert(holder.type);
+          if (is_stationary(holder) && holder.type != "Floor") holders.insert(holder.type);
         }
       for (const auto& h : holders) table.add(o.type, h, 1.0);
     }
@@ -281,10 +281,25 @@ std::vector<double> type_scores(const OrderingInputs& in, const TypeScores& tabl
   return s;
 }
 
+// 1 for a known object that holds a visible instance of the target (among its
+// parentReceptacles), else 0.
+std::vector<double> truth_scores(const OrderingInputs& in) {
+  const auto& objects = in.world->scene().objects;
+  std::vector<double> s;
+  for (int i : in.known) {
+    double holds = 0;
+    for (int t : in.world->objects_of_type(in.target))
+      if (!in.world->hidden(t))
+        for (const auto& p : objects[static_cast<size_t>(t)].parents) holds = std::max(holds, p == objects[static_cast<size_t>(i)].id ? 1.0 : 0.0);
+    s.push_back(holds);
+  }
+  return s;
+}
+
 }  // namespace
 
 const std::vector<std::string>& area_orderings() {
-  static const std::vector<std::string> names = {"gnn", "gnn-prior", "gnn-noupdate", "shuffle", "nearest", "vg-count", "vg-support", "oracle"};
+  static const std::vector<std::string> names = {"gnn", "gnn-prior", "gnn-noupdate", "shuffle", "nearest", "vg-count", "vg-support", "oracle", "truth"};
   return names;
 }
 
@@ -309,6 +324,7 @@ std::unique_ptr<AreaOrdering> make_ordering(const std::string& name, const Order
     if (!in.in_domain) throw Error("area ordering oracle: no in-domain table given");
     return std::make_unique<ScoreOrdering>(type_scores(in, *in.in_domain), tie_seed);
   }
+  if (name == "truth") return std::make_unique<ScoreOrdering>(truth_scores(in), tie_seed);
   throw Error("area ordering: unknown ordering \"" + name + "\"");
 }
 

@@ -20,7 +20,7 @@ std::vector<int> known_objects(const ThorScene& scene, const std::string& target
   std::vector<int> out;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const ThorObject& o = scene.objects[i];
-    if (!is_fixed(o) || o.type == "Floor" || reveals_target(o, target, categories)) continue;
+    if (!is_stationary(o) || o.type == "Floor" || reveals_target(o, target, categories)) continue;
     out.push_back(static_cast<int>(i));
   }
   return out;

@@ -27,7 +27,7 @@ std::set<std::string> holders_of(const ThorScene& scene, const std::string& targ
     for (const auto& pid : o.parents)
       if (const int p = scene.find(pid); p >= 0) {
         const ThorObject& h = scene.objects[static_cast<size_t>(p)];
-        if (is_fixed(h) && h.type != "Floor") out.insert(h.type);
+        if (is_stationary(h) && h.type != "Floor") out.insert(h.type);
       }
   }
   return out;
@@ -203,7 +203,7 @@ std::string prior_benchmark_markdown(const PriorBenchmarkReport& r) {
   std::string out = "# The prior on its own: the first right furniture type, per room type\n\n";
   char line[512];
   std::snprintf(line, sizeof line,
-                "Floorplans %s; %zu cases (pickupable type with a fixed-furniture parent, per floorplan); skipped: %d target not in "
+                "Floorplans %s; %zu cases (pickupable type with a furniture parent, per floorplan); skipped: %d target not in "
                 "the model, %d right furniture not in the known map, %d no free cell to start from. hit@1 / hit@3 / MRR.\n\n",
                 r.options.floorplans.c_str(), r.cases.size(), r.skipped_unmapped, r.skipped_not_known, r.skipped_no_start);
   out += line;

@@ -142,7 +142,7 @@ void draw_episodes(Bench& b, SearchBenchmarkReport& report) {
       const auto instances = w.objects_of_type(target);
       if (instances.empty()) continue;
       ++report.pairs;
-      if (std::all_of(instances.begin(), instances.end(), [&](int o) { return is_fixed(w.scene().objects[static_cast<size_t>(o)]); }))
+      if (std::all_of(instances.begin(), instances.end(), [&](int o) { return is_stationary(w.scene().objects[static_cast<size_t>(o)]); }))
         fixtures.insert(target);
       if (std::all_of(instances.begin(), instances.end(), [&](int o) { return w.hidden(o); })) {
         ++report.skipped_hidden;
@@ -370,7 +370,7 @@ std::string search_benchmark_json(const SearchBenchmarkReport& r) {
   j.field("ideal_detection", r.options.ideal_detection).field("confirmations", r.options.confirmations);
   j.field("success_distance_m", 1.0).field("fov_deg", 90.0);
   j.field("success_rule", "Done while a target instance is within 1.0 m, in the 90-degree field of view and in line of sight (ground truth)");
-  j.field("known_map", "fixed furniture and fixtures only: neither pickupable nor moveable, never of the target's type or category");
+  j.field("known_map", "furniture and fixtures only: not pickupable (pushable furniture included), never of the target's type or category");
   j.key("methods").begin_array();
   for (const auto& m : r.options.methods) j.value(m);
   j.end_array().end_object();

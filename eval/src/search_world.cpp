@@ -48,7 +48,7 @@ SearchWorld::SearchWorld(ThorScene scene, const runtime::OccupancyGrid& reachabl
     cells_.push_back(grid_.world_to_cell(o.position.x(), o.position.z()));
     for (const auto& pid : o.parents) {
       const int p = scene_.find(pid);
-      if (p >= 0 && scene_.objects[static_cast<size_t>(p)].openable && !scene_.objects[static_cast<size_t>(p)].is_open) hidden_[i] = 1;
+      if (p >= 0 && closed(p)) hidden_[i] = 1;
     }
   }
 }

@@ -47,7 +47,7 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
   s.in.assign(n, -1), s.inside.assign(n, -1);
   for (size_t i = 0; i < n; ++i) {
     s.xz[i] = w.xz(static_cast<int>(i));
-    s.seen[i] = is_fixed(objects[i]);  // what the robot knows: known_map.h
+    s.seen[i] = is_stationary(objects[i]);  // what the robot knows: known_map.h
     s.open[i] = objects[i].is_open;
     s.on[i] = objects[i].is_toggled;
     for (const auto& pid : objects[i].parents) {
@@ -157,7 +157,7 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
           std::vector<int> scene_of;
           std::vector<int> candidates;
           for (size_t i = 0; i < n; ++i) {
-            if (!objects[i].openable || s.open[i] || !is_fixed(objects[i])) continue;
+            if (!objects[i].openable || s.open[i] || !is_stationary(objects[i])) continue;
             runtime::SceneObject so;
             so.label = objects[i].type;
             so.category = categories.count(objects[i].type) ? categories.at(objects[i].type) : -1;

@@ -47,7 +47,7 @@ std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool 
     t.faucet = o.type == "Faucet";
     t.knife = o.type == "Knife";
     t.sliceable = o.sliceable;
-    t.seen = items_seen || is_fixed(o);  // the robot knows the fixed furniture (known_map.h)
+    t.seen = items_seen || is_stationary(o);  // the robot knows the fixed furniture (known_map.h)
     // Where an unseen item is, the robot does not know: only a seen item is inside something.
     for (const auto& pid : t.seen ? o.parents : std::vector<std::string>{}) {
       const int p = scene.find(pid);

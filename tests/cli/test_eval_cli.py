@@ -62,11 +62,12 @@ ALL_METHODS = ["gnn", "gnn-noupdate", "shuffle", "nearest", "vg-count", "oracle"
 
 
 def known_map(scene, target, mapping):
-    """known_map.h's rule, written again from the scene file: fixed objects (neither pickupable
-    nor moveable), not the Floor, not of the target's type or model category."""
+    """known_map.h's rule, written again from the scene file: furniture and fixtures (not
+    pickupable; pushable furniture included), not the Floor, not of the target's type or model
+    category."""
     out = []
     for o in scene.values():
-        if o.get("pickupable") or o.get("moveable") or o["objectType"] == "Floor":
+        if o.get("pickupable") or o["objectType"] == "Floor":
             continue
         t = o["objectType"]
         if t == target or (mapping.get(target) is not None and mapping.get(t) == mapping[target]):
@@ -125,7 +126,7 @@ class SearchBenchmark(TempDirCase):
             self.assertEqual(e["known_objects"], len(known), (e["scene"], e["target"]))
             for o in known:
                 self.assertNotEqual(o["objectType"], e["target"])
-                self.assertFalse(o.get("pickupable") or o.get("moveable"))
+                self.assertFalse(o.get("pickupable"))
         # No alias maps a fixture onto another object: the Faucet is not a sink.
         self.assertNotEqual(d["mapping"].get("Faucet"), "sink")
         self.assertIn("Faucet", d["fixture_targets"])
@@ -196,7 +197,7 @@ class PriorBenchmark(TempDirCase):
             for o in scene.values():
                 if o["objectType"] == c["target"]:
                     for p in o.get("parentReceptacles") or []:
-                        if p in scene and not scene[p].get("pickupable") and not scene[p].get("moveable"):
+                        if p in scene and not scene[p].get("pickupable"):
                             holders.add(scene[p]["objectType"])
             self.assertTrue(set(c["right"]) <= holders, c)
             first = min(i for i, t in enumerate(c["order"]["oracle"]) if t in c["right"]) + 1

@@ -67,5 +67,42 @@ TEST(VgSupport, TheOrderingVisitsTheBiggestSupportFirst) {
   EXPECT_THROW(make_ordering("vg-support", in), Error);
 }
 
+// The reference ceiling reads the answer: the furniture holding a visible knife comes first;
+// a knife inside the closed cabinet is not visible and does not count.
+TEST(Truth, VisitsTheFurnitureThatHoldsAVisibleTargetFirst) {
+  ThorScene scene;
+  scene.name = "FloorPlan1";
+  auto fixed = [](const std::string& id, const std::string& type, double x) {
+    ThorObject o = toy::object(id, type, x, 0.5, 0.9);
+    o.pickupable = false;
+    return o;
+  };
+  ThorObject cabinet = fixed("Cabinet|1", "Cabinet", 0.25);
+  cabinet.openable = true;  // and closed
+  ThorObject sofa = fixed("Sofa|1", "Sofa", 1.5);
+  sofa.moveable = true;  // pushable furniture is part of the known map
+  ThorObject in_cabinet = toy::object("Knife|1", "Knife", 0.25, 0.5, 0.05);
+  in_cabinet.parents = {"Cabinet|1"};
+  ThorObject on_shelf = toy::object("Knife|2", "Knife", 1.0, 0.75, 0.05);
+  on_shelf.parents = {"Shelf|1"};
+  scene.objects = {cabinet, fixed("CounterTop|1", "CounterTop", 0.5), in_cabinet, on_shelf, fixed("Shelf|1", "Shelf", 1.0), sofa};
+  for (auto& o : scene.objects)
+    if (!o.parents.empty()) o.parent = scene.find(o.parents.front());
+  const SearchWorld world(scene, toy::room(8, 8));
+  ASSERT_TRUE(world.hidden(2));
+  const CategoryOf categories;
+  OrderingInputs in;
+  in.world = &world;
+  in.known = known_objects(scene, "Knife", categories);
+  ASSERT_EQ(in.known, (std::vector<int>{0, 1, 4, 5}));
+  in.target = "Knife";
+  in.categories = &categories;
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    in.seed = seed;
+    auto ordering = make_ordering("truth", in);
+    EXPECT_EQ(scene.objects[static_cast<size_t>(in.known[static_cast<size_t>(ordering->next(toy::at(world, 0, 0)))])].type, "Shelf");
+  }
+}
+
 }  // namespace
 }  // namespace gnnav::eval

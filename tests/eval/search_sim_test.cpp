@@ -219,8 +219,9 @@ TEST(SearchEpisode, SuccessIsGroundTruthNotTheDetectorsDraw) {
   EXPECT_FALSE(w.success_at({at(w, 0.75, 0.5), 0}, "Apple"));  // next to the closed cabinet's apple, the other out of view
 }
 
-// What the robot knows: fixed furniture and fixtures only, never the target's type or category.
-TEST(KnownMap, HoldsFixedObjectsOnlyAndNeverTheTarget) {
+// What the robot knows: furniture (pushable or not) and fixtures, never what people carry about,
+// never the target's type or category.
+TEST(KnownMap, HoldsFurnitureAndFixturesOnlyAndNeverTheTarget) {
   ThorScene s;
   s.name = "FloorPlan401";
   auto fixed = [](const std::string& id, const std::string& type) {
@@ -229,10 +230,10 @@ TEST(KnownMap, HoldsFixedObjectsOnlyAndNeverTheTarget) {
     return o;
   };
   ThorObject bowl = fixed("Bowl|1", "Bowl");
-  bowl.moveable = true;  // a movable receptacle
+  bowl.pickupable = true;  // a receptacle people carry about
   bowl.receptacle = true;
   ThorObject chair = fixed("Chair|1", "Chair");
-  chair.moveable = true;
+  chair.moveable = true;  // pushable furniture: known
   s.objects = {bowl, chair, fixed("CounterTop|1", "CounterTop"), fixed("Faucet|1", "Faucet"), fixed("Floor|1", "Floor"),
                object("Soap|1", "SoapBar", 0.5, 0.5, 0.05), fixed("Sink|1", "Sink"), fixed("SinkBasin|1", "SinkBasin")};
   const CategoryOf categories = {{"CounterTop", 1}, {"Faucet", 7}, {"Sink", 7}, {"SinkBasin", 7}, {"SoapBar", 3}, {"Bowl", 4}};
@@ -241,10 +242,10 @@ TEST(KnownMap, HoldsFixedObjectsOnlyAndNeverTheTarget) {
     for (int i : known_objects(s, target, categories)) out.push_back(s.objects[static_cast<size_t>(i)].type);
     return out;
   };
-  EXPECT_EQ(types("SoapBar"), (std::vector<std::string>{"CounterTop", "Faucet", "Sink", "SinkBasin"}));
+  EXPECT_EQ(types("SoapBar"), (std::vector<std::string>{"Chair", "CounterTop", "Faucet", "Sink", "SinkBasin"}));
   // A fixture target: its own instances are unknown, and so is everything of its category.
-  EXPECT_EQ(types("Faucet"), (std::vector<std::string>{"CounterTop"}));
-  EXPECT_EQ(types("Television"), (std::vector<std::string>{"CounterTop", "Faucet", "Sink", "SinkBasin"}));  // unmapped: by type only
+  EXPECT_EQ(types("Faucet"), (std::vector<std::string>{"Chair", "CounterTop"}));
+  EXPECT_EQ(types("Television"), (std::vector<std::string>{"Chair", "CounterTop", "Faucet", "Sink", "SinkBasin"}));  // unmapped: by type only
   EXPECT_TRUE(reveals_target(s.objects[6], "Faucet", categories));
   EXPECT_FALSE(reveals_target(s.objects[2], "Faucet", categories));
 }
@@ -266,7 +267,7 @@ TEST(KnownMap, NeverHoldsTheTargetInAnyEpisodeOfTheTestSet) {
         const ThorObject& o = scene.objects[static_cast<size_t>(i)];
         ASSERT_NE(o.type, t) << scene.name;
         ASSERT_NE(categories[o.type], categories[t]) << scene.name << " " << t << " " << o.type;
-        ASSERT_FALSE(o.pickupable || o.moveable || o.type == "Floor") << scene.name << " " << o.type;
+        ASSERT_FALSE(o.pickupable || o.type == "Floor") << scene.name << " " << o.type;
       }
       ++checked;
     }

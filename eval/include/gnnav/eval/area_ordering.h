@@ -20,6 +20,9 @@
 //   oracle        by how often the target's type sits in or on the object's type in floorplans
 //                 1-20 of the room type (TypeScores::in_domain): an in-domain reference, never a
 //                 product default; ties in a random order
+//   truth         the known objects that hold an instance of the target (its parentReceptacles)
+//                 first, then a random order: the ceiling of what any ordering can buy in this
+//                 simulator, reading the answer; a reference, never a method
 #include <cstdint>
 #include <map>
 #include <memory>

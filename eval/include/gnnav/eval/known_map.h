@@ -1,15 +1,22 @@
 #pragma once
-// What the robot knows before a search starts: the fixed furniture and fixtures of the home.
+// What the robot knows before a search starts: the home's furniture and fixtures.
 //
-// An object is known when it is neither pickupable nor moveable in the scene metadata (counters,
-// cabinets, fridges, beds, sinks, light switches), with three exceptions:
+// An object is known when it is not pickupable in the scene metadata: counters, cabinets,
+// fridges and sinks, and also the furniture AI2-THOR marks `moveable` (beds, sofas, armchairs,
+// tables, desks, dressers, TV stands, chairs) and the standing appliances (microwave, toaster,
+// coffee machine). Moveable means a person could push it; it does not mean it wanders. A robot's
+// semantic map of a home has its bed and its sofa, and the prior's point ("a book near the
+// bed") needs them: with only the never-moveable objects known, a living room's map is its
+// cabinets, drawers, shelves and windows, and no ordering of those can find a remote control
+// any sooner (eval search's `truth` ordering measured it). Three exceptions:
 //   - the Floor, which is structure, not a place to search;
 //   - any object of the target's own type (a Faucet search does not know where the faucets are);
 //   - any object whose model category is the target's (a target that maps onto "sink" does not
 //     know the sinks), so the model cannot score the answer it was asked for.
-// Movable receptacles (Bowl, Plate, Box, Pan, ...) are never known: they are found while
-// searching, like every other movable object. Every method and every evaluation (object search,
-// the prior's ranking, instruction following) draws its known map from this one function.
+// Pickupable receptacles (Bowl, Plate, Box, Pan, ...) are never known: they are found while
+// searching, like every other object the robot or a person carries about. Every method and
+// every evaluation (object search, the prior's ranking, instruction following) draws its known
+// map from this one function.
 #include <cstdint>
 #include <string>
 #include <unordered_map>
@@ -23,8 +30,8 @@ namespace gnnav::eval {
 // parallel (the label mapper caches and is not thread-safe).
 using CategoryOf = std::unordered_map<std::string, int32_t>;
 
-// Whether an object is fixed furniture or a fixture: neither pickupable nor moveable.
-inline bool is_fixed(const ThorObject& o) { return !o.pickupable && !o.moveable; }
+// Whether an object is furniture or a fixture, part of the home's map: not pickupable.
+inline bool is_stationary(const ThorObject& o) { return !o.pickupable; }
 
 // The scene's known objects for a search for `target` (indices into scene.objects, in scene
 // order). `categories` may lack a type; such a type has no category to compare.

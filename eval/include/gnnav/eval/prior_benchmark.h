@@ -1,7 +1,8 @@
 #pragma once
 // `gnnav eval prior`: the relationship prior on its own, without driving. For each floorplan of
-// a range and each pickupable type T that has a fixed-furniture parent (an object among its
-// parentReceptacles that is neither pickupable nor moveable, not the Floor), every ordering
+// a range and each pickupable type T that has a furniture parent (an object among its
+// parentReceptacles that is furniture or a fixture, known_map.h's is_stationary, not the
+// Floor), every ordering
 // (area_ordering.h) ranks the scene's known objects for T (known_map.h) as the search agent
 // would from its first start pose, before it has detected anything. The order of the objects
 // gives an order of their types (each type at its first object). The right types are the fixed

@@ -1,7 +1,7 @@
 #pragma once
 // The object-search methods the benchmark compares, as SearchAgents (search_episode.h).
 //
-// AreaSearchAgent (GNN-Nav, and its ablations): the robot knows the fixed furniture and
+// AreaSearchAgent (GNN-Nav, and its ablations): the robot knows the home's furniture and
 // fixtures (known_map.h). An AreaOrdering (area_ordering.h) says which one to search next; the
 // agent drives (A* on the grid) to a viewpoint of it, within 1.0 m, facing it, with line of
 // sight; on arrival it gives everything it detected on the way to the ordering, and asks for

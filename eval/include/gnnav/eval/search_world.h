@@ -50,6 +50,11 @@ class SearchWorld {
   runtime::Cell cell_of(int object) const { return cells_[static_cast<size_t>(object)]; }
   std::array<double, 2> xz(int object) const;
   bool hidden(int object) const { return hidden_[static_cast<size_t>(object)] != 0; }
+  // Whether what the object holds is hidden: it is openable and closed (the robot cannot open).
+  bool closed(int object) const {
+    const ThorObject& o = scene_.objects[static_cast<size_t>(object)];
+    return o.openable && !o.is_open;
+  }
 
   // The pose after an action (the same pose if a move is blocked).
   runtime::Pose step(const runtime::Pose& pose, runtime::Action action) const;
