@@ -194,7 +194,7 @@ void add_eval_command(CLI::App& app) {
   sc->add_option("--set", s->options.set, "Episodes: cos or all (COS-POMDP's targets, or every pickupable type) and a floorplan range: cos21-30 (the test set), cos1-20 (to tune), all1-30")->capture_default_str();
   sc->add_option("--methods", s->methods,
                  "Comma-separated methods: the GNN-Nav agent with an area ordering (gnn, gnn-prior, gnn-noupdate, shuffle, nearest, vg-count, "
-                 "vg-support, oracle), and random, greedy, target-pomdp, cos-pomdp, cos-pomdp-est")->capture_default_str();
+                 "vg-support, oracle, truth), and random, greedy, target-pomdp, cos-pomdp, cos-pomdp-est")->capture_default_str();
   sc->add_option("--confirm", s->options.confirmations,
                  "Confirmation guard on every method: Done only after this many sightings of the target in reach (0: no guard)")
       ->capture_default_str();
@@ -224,7 +224,7 @@ void add_eval_command(CLI::App& app) {
   pc->add_option("--model", p->model, "The model (.safetensors) for the gnn ordering")->required()->check(CLI::ExistingFile);
   pc->add_option("--data", p->data, "The AI2-THOR data directory (../shared/data/thor)")->required()->check(CLI::ExistingDirectory);
   pc->add_option("--floorplans", p->options.floorplans, "Floorplans LO-HI of each room type: 21-30 is the test set, 1-20 is for tuning")->capture_default_str();
-  pc->add_option("--orderings", p->orderings, "Comma-separated orderings: gnn, shuffle, nearest, vg-count, vg-support, oracle")->capture_default_str();
+  pc->add_option("--orderings", p->orderings, "Comma-separated orderings: gnn, shuffle, nearest, vg-count, vg-support, oracle, truth")->capture_default_str();
   pc->add_option("--shuffle-draws", p->options.shuffle_draws, "Random orders averaged for shuffle")->capture_default_str();
   pc->add_option("--seed", p->options.seed, "Seed of the start poses (nearest), as eval search's")->capture_default_str();
   pc->add_option("--vectors", p->options.vectors, "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default)")->check(CLI::ExistingFile);
