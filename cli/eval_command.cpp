@@ -14,6 +14,7 @@
 #include "gnnav/dataset/graph_builder.h"
 #include "gnnav/dataset/graph_file.h"
 #include "gnnav/eval/linkpred_thor.h"
+#include "gnnav/eval/goal_benchmark.h"
 #include "gnnav/eval/instruction_benchmark.h"
 #include "gnnav/eval/prior_benchmark.h"
 #include "gnnav/eval/search_benchmark.h"
@@ -165,6 +166,23 @@ void run_instruction_eval(InstructionArgs a) {
   if (!a.quiet) std::printf("%s", md.c_str());
 }
 
+struct GoalEvalArgs {
+  std::string set, model, vectors, report, markdown;
+  bool quiet = false;
+};
+
+void run_goal_eval(const GoalEvalArgs& a) {
+  const auto cases = eval::read_goal_cases(a.set);  // a malformed set fails before any model is read
+  std::optional<models::WordVectors> vectors;
+  if (!a.vectors.empty()) vectors = models::WordVectors::load(a.vectors);
+  runtime::GoalParser parser = runtime::GoalParser::load(
+      a.model.empty() ? build_model("goal-parser.safetensors", "scripts/build.sh trains it; or give --model") : a.model, vectors ? &*vectors : nullptr);
+  const auto report = eval::run_goal_benchmark(parser, cases, fs::path(a.set).filename().string());
+  const std::string md = eval::goal_benchmark_markdown(report);
+  write_reports(a.report, a.markdown, eval::goal_benchmark_json(report), md);
+  if (!a.quiet) std::printf("%s", md.c_str());
+}
+
 }  // namespace
 
 void add_eval_command(CLI::App& app) {
@@ -247,6 +265,16 @@ void add_eval_command(CLI::App& app) {
   ic->add_option("--report", in->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
   ic->add_flag("-q,--quiet", in->quiet, "No progress and no table on the terminal");
   ic->callback([in] { run_instruction_eval(*in); });
+
+  auto g = std::make_shared<GoalEvalArgs>();
+  auto* gc = eval_cmd->add_subcommand("goals", "The goal parser against sentences with known goals: exact-goal and per-slot accuracy per task");
+  gc->add_option("--set", g->set, "TSV of sentence, action, object, subject (train/data/goal_natural_eval.tsv: natural requests, never trained on)")->required()->check(CLI::ExistingFile);
+  gc->add_option("--model", g->model, "The goal parser (default: the build's goal-parser.safetensors)")->check(CLI::ExistingFile);
+  gc->add_option("--vectors", g->vectors, "Word vectors for words the parser has not seen")->check(CLI::ExistingFile);
+  gc->add_option("--report", g->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
+  gc->add_option("--markdown", g->markdown, "Write the Markdown table here instead");
+  gc->add_flag("-q,--quiet", g->quiet, "No table on the terminal");
+  gc->callback([g] { run_goal_eval(*g); });
 }
 
 }  // namespace gnnav::cli

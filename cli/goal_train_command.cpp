@@ -11,7 +11,7 @@
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
-#include "gnnav/common/text_lines.h"
+#include "gnnav/eval/goal_benchmark.h"
 #include "gnnav/runtime/goal_parser.h"
 #include "gnnav/train/goal_trainer.h"
 
@@ -38,16 +38,7 @@ void run_goal_train(TrainArgs a) {
   if (!a.robustness.empty()) {
     const std::string blob = models::serialize_goal_model(r.model);
     runtime::GoalParser parser = runtime::GoalParser::from_bytes(blob, "the new model", &vectors);
-    for_each_line(read_whole_file(a.robustness), [&](std::string_view line, size_t no) {
-      if (line.empty() || line.front() == '#') return;
-      const size_t t1 = line.find('\t'), t2 = line.find('\t', t1 + 1), t3 = line.find('\t', t2 + 1);
-      if (t1 == std::string_view::npos || t2 == std::string_view::npos || t3 == std::string_view::npos)
-        throw Error(a.robustness + ": line " + std::to_string(no) + ": expected instruction<TAB>action<TAB>object<TAB>subject");
-      Probe p{std::string(line.substr(0, t1)), std::string(line.substr(t1 + 1, t2 - t1 - 1)) + " " + std::string(line.substr(t2 + 1, t3 - t2 - 1)) + " " +
-                                                   std::string(line.substr(t3 + 1)), ""};
-      p.got = parser.parse(p.text).sgl();
-      probes.push_back(std::move(p));
-    });
+    for (const auto& c : eval::read_goal_cases(a.robustness)) probes.push_back({c.text, c.goal(), parser.parse(c.text).sgl()});
   }
   r.model.metadata["gnnav_goal_test_accuracy"] = std::to_string(r.test.goal);
   // What it learned from: `gnnav goal` warns when a parser knows the cut task only.

@@ -22,6 +22,17 @@ class Goal(TempDirCase):
             d = json.load(f)
         self.assertGreater(d["held_out_templates"], 100)
         self.assertEqual(d["robustness"]["total"], 22)
+        # eval goals on the same file, with the saved model: the same parses as the trainer's.
+        ev = os.path.join(self.tmp, "ev.json")
+        r = run("eval", "goals", "-q", "--set", robust, "--model", model, "--vectors", emb, "--report", ev)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(ev) as f:
+            e = json.load(f)
+        self.assertEqual(e["overall"]["cases"], 22)
+        self.assertEqual(sum(e["tasks"][t]["cases"] for t in ["clean", "cook", "cut", "pick_and_place", "delivery"]), 22)
+        self.assertEqual(len(e["misses"]), 22 - d["robustness"]["right"])
+        self.assertAlmostEqual(e["overall"]["exact"], d["robustness"]["right"] / 22)
+        self.assertTrue(os.path.exists(os.path.join(self.tmp, "ev.md")))
         if SANITIZED:
             return  # a tenth of the steps: the accuracies and parses below need the full training
         for slot in ["action", "object", "subject"]:
@@ -45,6 +56,17 @@ class Goal(TempDirCase):
         self.assertEqual(goals, ["contain apple plate", "contain mug hand", "clean pan sink"])
 
     def test_errors(self):
+        # A malformed evaluation set is refused before any model is read: file, line, what was expected.
+        bad_set = os.path.join(self.tmp, "set.tsv")
+        for text, expected in [("# comment\nCut the bread.\tcut\tbread\tknife\nWash it\tclean\tmug\n", "line 3: expected sentence<TAB>"),
+                               ("Fry it\tfry\tegg\tpan\n", "line 1: expected an action of clean, cook, cut or contain"),
+                               ("# only a comment\n", "no sentences")]:
+            with open(bad_set, "w") as f:
+                f.write(text)
+            r = run("eval", "goals", "--set", bad_set)
+            self.assertEqual(r.returncode, 1, r.stderr)
+            self.assertIn("set.tsv", r.stderr)
+            self.assertIn(expected, r.stderr)
         r = run("goal", "--model", os.path.join(self.tmp, "none.safetensors"), "Cut the bread.")
         self.assertEqual(r.returncode, 1)
         self.assertIn("no goal parser there", r.stderr)
