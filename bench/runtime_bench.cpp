@@ -125,25 +125,29 @@ void BM_ModelLoad(benchmark::State& state) {
 }
 BENCHMARK(BM_ModelLoad)->Unit(benchmark::kMillisecond)->Iterations(50)->Arg(150)->Arg(5000);
 
-// The goal parser on one instruction: the default shape (GloVe 100-d, hidden 64, 3 x 32),
-// 4 / 60 / 60 classes and a 600-word token table, random weights.
+// The goal parser on one instruction with a typing error: the default shape (GloVe 100-d, hidden
+// 64, 3 x 32, keys 32), a 609-word token table, 123 types and 100 lexicon words, random weights.
 void BM_GoalParse(benchmark::State& state) {
   models::GoalModelConfig c;
-  c.classes[0] = {"clean", "contain", "cook", "cut"};
-  for (int i = 0; i < 60; ++i) c.classes[1].push_back("object" + std::to_string(i)), c.classes[2].push_back("subject" + std::to_string(i));
   models::GoalModelFile m(c);
+  for (int i = 0; i < 120; ++i) m.vocabulary.types["type" + std::to_string(i)] = "type" + std::to_string(i);
+  m.vocabulary.types["bread"] = "bread";
+  m.vocabulary.types["knife"] = "knife";
+  m.vocabulary.types["countertop"] = "counter top";
+  for (int i = 0; i < 100; ++i) m.vocabulary.lexicon["everyday" + std::to_string(i)] = "type" + std::to_string(i);
+  m.vocabulary.defaults = {{"cut", "*", "knife"}};
+  m.vocabulary.index();
   Rng rng(3);
   for (float& v : m.params.values) v = 0.2f * (rng.uniform_float() - 0.5f);
   for (int i = 0; i < 600; ++i) m.tokens.push_back("word" + std::to_string(1000 + i));
-  m.tokens.push_back("cut");
-  m.tokens.push_back("bread");
+  for (const char* w : {"cut", "bread", "knife", "counter", "top", "please", "the", "with", "on"}) m.tokens.push_back(w);
   std::sort(m.tokens.begin(), m.tokens.end());
   m.token_vectors = models::Matrix<float>::Random(static_cast<Eigen::Index>(m.tokens.size()), 100);
   runtime::GoalParser parser = runtime::GoalParser::from_bytes(models::serialize_goal_model(m), "bench");
   std::vector<double> us;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto g = parser.parse("Please cut the bread with the knife on the counter.");
+    auto g = parser.parse("Please cut the braed with the knife on the counter.");  // a typo: the slow path, one-edit search
     benchmark::DoNotOptimize(g);
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   }

@@ -36,10 +36,27 @@ std::string default_goal_model() {
 
 std::string goal_json(const runtime::Goal& g, const std::string& instruction) {
   JsonWriter j(0);
-  j.begin_object().field("instruction", instruction).field("action", g.action).field("object", g.object).field("subject", g.subject);
+  j.begin_object().field("instruction", instruction).field("task", g.task).field("action", g.action).field("object", g.object).field("subject", g.subject);
   j.field("goal", g.sgl()).key("confidence").begin_object();
   j.field("action", g.confidence[0]).field("object", g.confidence[1]).field("subject", g.confidence[2]).end_object().end_object();
   return j.str();
+}
+
+// Why a line of `goal --file` is no instruction ("" when it is one): empty, or not text (a
+// control character, or bytes that are not UTF-8).
+std::string line_problem(std::string_view line) {
+  if (line.find_first_not_of(" \t") == std::string_view::npos) return "expected an instruction, found an empty line";
+  for (size_t i = 0; i < line.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(line[i]);
+    if (c < 0x20 && c != '\t') return "expected text, found the control byte " + std::to_string(c) + " at column " + std::to_string(i + 1);
+    if (c < 0x80) continue;
+    const int extra = c >= 0xF0 && c < 0xF5 ? 3 : c >= 0xE0 ? 2 : c >= 0xC2 && c < 0xE0 ? 1 : -1;
+    bool ok = extra > 0;
+    for (int k = 1; ok && k <= extra; ++k) ok = i + static_cast<size_t>(k) < line.size() && (static_cast<unsigned char>(line[i + static_cast<size_t>(k)]) & 0xC0) == 0x80;
+    if (!ok) return "expected UTF-8 text, found the byte " + std::to_string(c) + " at column " + std::to_string(i + 1);
+    i += static_cast<size_t>(extra);
+  }
+  return "";
 }
 
 struct GoalArgs {
@@ -60,9 +77,14 @@ void run_goal(const GoalArgs& a) {
     return;
   }
   const std::string text = read_whole_file(a.file);
-  for_each_line(text, [&](std::string_view line, size_t) {
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.empty()) return;
+  for_each_line(text, [&](std::string_view line, size_t no) {
+    const std::string problem = line_problem(line);
+    if (!problem.empty()) {
+      JsonWriter j(0);
+      j.begin_object().field("file", a.file).field("line", static_cast<int64_t>(no)).field("error", problem).end_object();
+      std::printf("%s\n", j.str().c_str());
+      return;
+    }
     std::printf("%s\n", goal_json(parser.parse(line), std::string(line)).c_str());
   });
 }

@@ -19,7 +19,8 @@ namespace gnnav::cli {
 namespace {
 
 struct TrainArgs {
-  std::string templates, cut_templates, embeddings, out, report, robustness;
+  std::string embeddings, out, report, robustness;
+  train::GoalSources sources;
   train::GoalDataOptions data;
   train::GoalTrainOptions train;
   bool quiet = false;
@@ -27,7 +28,7 @@ struct TrainArgs {
 
 void run_goal_train(TrainArgs a) {
   const models::WordVectors vectors = models::WordVectors::load(a.embeddings);
-  const auto data = train::make_goal_dataset(a.templates, a.cut_templates, a.data);
+  const auto data = train::make_goal_dataset(a.sources, a.data);
   a.train.progress = !a.quiet;
   auto r = train::train_goal_parser(data, vectors, a.train);
   // Wording no template has (synonyms, word order, politeness, implicit requests): measured, never trained on.
@@ -42,14 +43,15 @@ void run_goal_train(TrainArgs a) {
   }
   r.model.metadata["gnnav_goal_test_accuracy"] = std::to_string(r.test.goal);
   // What it learned from: `gnnav goal` warns when a parser knows the cut task only.
-  r.model.metadata["gnnav_goal_tasks"] = a.templates.empty() ? "cut" : "picknplace,object_delivery,cook,clean,cut";
+  r.model.metadata["gnnav_goal_tasks"] = a.sources.sgl_templates.empty() && a.data.phrasings_per_task == 0 ? "cut" : "picknplace,object_delivery,cook,clean,cut";
   write_file_atomically(a.out, models::serialize_goal_model(r.model));
   int right = 0;
   for (const auto& p : probes) right += p.got == p.expected;
   if (!a.report.empty()) {
     JsonWriter j;
     j.begin_object().field("templates", data.templates).field("held_out_templates", data.held_out_templates);
-    j.field("train_sentences", static_cast<int64_t>(data.train.size())).field("test_sentences", static_cast<int64_t>(data.test.size()));
+    j.field("train_sentences", static_cast<int64_t>(data.train.size())).field("phrasing_sentences", data.phrasings);
+    j.field("test_sentences", static_cast<int64_t>(data.test.size()));
     for (const auto& [name, acc] : {std::pair{"train", &r.train}, std::pair{"test_held_out_templates", &r.test}}) {
       j.key(name).begin_object();
       for (size_t k = 0; k < models::kGoalSlots; ++k) j.field(models::goal_slot_names()[k], acc->slot[k]);
@@ -61,8 +63,8 @@ void run_goal_train(TrainArgs a) {
     write_file_atomically(a.report, j.str() + "\n");
   }
   if (!a.quiet) {
-    std::printf("goal parser: %d templates (%d held out), %zu training and %zu test sentences, %.1f s\n", data.templates,
-                data.held_out_templates, data.train.size(), data.test.size(), r.seconds);
+    std::printf("goal parser: %d templates (%d held out), %zu training sentences (%d from the phrasing grammar) and %zu test sentences, %.1f s\n",
+                data.templates, data.held_out_templates, data.train.size(), data.phrasings, data.test.size(), r.seconds);
     std::printf("held-out templates: action %.2f%%  object %.2f%%  subject %.2f%%  whole goal %.2f%%\n", 100 * r.test.slot[0],
                 100 * r.test.slot[1], 100 * r.test.slot[2], 100 * r.test.goal);
     if (!probes.empty()) {
@@ -81,8 +83,13 @@ void add_goal_train_command(CLI::App& app) {
   cmd->require_subcommand(1);
   auto t = std::make_shared<TrainArgs>();
   auto* tr = cmd->add_subcommand("train", "Train the goal parser on the SGL templates (and the built-in cut templates)");
-  tr->add_option("--templates", t->templates, "sgl_templates.json (without it: the built-in cut templates alone, as the embedded default uses)")->check(CLI::ExistingFile);
-  tr->add_option("--cut-templates", t->cut_templates, "Cut templates in the same layout (default: the built-in ones)")->check(CLI::ExistingFile);
+  tr->add_option("--templates", t->sources.sgl_templates, "sgl_templates.json (without it: the built-in cut templates and the phrasing grammar)")->check(CLI::ExistingFile);
+  tr->add_option("--cut-templates", t->sources.cut_templates, "Cut templates in the same layout (default: the built-in ones)")->check(CLI::ExistingFile);
+  tr->add_option("--phrasings", t->sources.phrasings, "The phrasing grammar (default: the built-in train/data/goal_phrasings.json)")->check(CLI::ExistingFile);
+  tr->add_option("--lexicon", t->sources.lexicon, "Everyday words for types, word<TAB>type (default: the built-in train/data/goal_lexicon.tsv)")->check(CLI::ExistingFile);
+  tr->add_option("--defaults", t->sources.defaults, "Household default subjects (default: the built-in train/data/goal_subject_defaults.tsv)")->check(CLI::ExistingFile);
+  tr->add_option("--types", t->sources.object_types, "AI2-THOR's object_types.csv: every type and its kinds (default: built-in lists)")->check(CLI::ExistingFile);
+  tr->add_option("--phrasings-per-task", t->data.phrasings_per_task, "Sentences from the phrasing grammar per task (0: none)")->capture_default_str();
   tr->add_option("--embeddings", t->embeddings, "The GloVe cache (gnnav embeddings import)")->required()->check(CLI::ExistingFile);
   tr->add_option("--out", t->out, "The model file to write")->required();
   tr->add_option("--report", t->report, "Write accuracies (held-out templates, robustness) as JSON here");

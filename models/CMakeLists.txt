@@ -5,6 +5,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 gnnav_library(gnnav_models models
   src/goal_model.cpp
+  src/goal_vocabulary.cpp
   src/json_value.cpp
   src/message_graph.cpp
   src/model_config.cpp

@@ -39,8 +39,9 @@ if [ -f "$json" ] && { [ ! -f "$cache" ] || [ "$json" -nt "$cache" ]; }; then
   "$build/cli/gnnav" embeddings import --from "$json" --out "$cache"
 fi
 
-# The goal parser `gnnav goal` uses by default, trained once (a few seconds) on the SGL
-# templates in ../shared/data and the built-in cut templates; retrained when its inputs change.
+# The goal parser `gnnav goal` uses by default, trained once (seconds) on the SGL templates in
+# ../shared/data, the built-in cut templates and phrasing grammar, with AI2-THOR's type list;
+# retrained when its inputs change.
 # Without ../shared/data, on the built-in cut templates alone (`gnnav goal` says so).
 templates=${GNNAV_SHARED_DATA:-$root/../shared/data}/instructions/sgl_templates.json
 goal="$build/goal-parser.safetensors"
@@ -50,7 +51,9 @@ if [ -f "$cache" ] && { [ ! -f "$goal" ] || [ "$learn" -nt "$goal" ] || [ "$(cat
                         { [ -f "$templates" ] && [ "$templates" -nt "$goal" ]; }; }; then
   if [ "$want" = sgl ]; then
     echo "build: training the default goal parser ($goal)"
+    types=$(dirname "$(dirname "$templates")")/thor/object_types.csv
     "$build/cli/gnnav" goal train -q --templates "$templates" --embeddings "$cache" --out "$goal" \
+      $( [ -f "$types" ] && echo --types "$types" ) \
       --robustness "$root/train/data/goal_robustness.tsv" --report "$build/goal-parser.json"
   else
     echo "build: training the default goal parser on the built-in cut templates alone (no $templates)"

@@ -9,9 +9,16 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
 gnnav_embed_file(${_gen}/cut_templates.cpp gnnav_cut_templates ${CMAKE_CURRENT_SOURCE_DIR}/data/cut_templates.json)
+gnnav_embed_file(${_gen}/goal_phrasings.cpp gnnav_goal_phrasings ${CMAKE_CURRENT_SOURCE_DIR}/data/goal_phrasings.json)
+gnnav_embed_file(${_gen}/goal_lexicon.cpp gnnav_goal_lexicon ${CMAKE_CURRENT_SOURCE_DIR}/data/goal_lexicon.tsv)
+gnnav_embed_file(${_gen}/goal_defaults.cpp gnnav_goal_defaults ${CMAKE_CURRENT_SOURCE_DIR}/data/goal_subject_defaults.tsv)
 gnnav_library(gnnav_train train
   ${_gen}/cut_templates.cpp
+  ${_gen}/goal_phrasings.cpp
+  ${_gen}/goal_lexicon.cpp
+  ${_gen}/goal_defaults.cpp
   src/checkpoint.cpp
+  src/goal_data.cpp
   src/goal_trainer.cpp
   src/heuristics.cpp
   src/metrics.cpp

@@ -1,5 +1,6 @@
 #include "gnnav/models/goal_model.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 
@@ -12,12 +13,17 @@
 namespace gnnav::models {
 
 namespace {
-constexpr const char* kGoalFormatVersion = "1";
-constexpr int kMaxClasses = 100000, kMaxWidth = 4096;
+constexpr const char* kGoalFormatVersion = "2";  // 2: the task head and the pointers (1: a classifier per slot)
+constexpr int kMaxWidth = 4096;
 }  // namespace
 
 const std::array<const char*, kGoalSlots>& goal_slot_names() {
   static const std::array<const char*, kGoalSlots> n = {"action", "object", "subject"};
+  return n;
+}
+
+const std::array<const char*, kGoalTasks>& goal_task_names() {
+  static const std::array<const char*, kGoalTasks> n = {"clean", "cook", "cut", "pick_and_place", "delivery"};
   return n;
 }
 
@@ -28,19 +34,12 @@ void GoalModelConfig::validate() const {
   width(token_dim, "token_dim");
   width(hidden, "hidden");
   width(slot_features, "slot_features");
-  for (size_t k = 0; k < kGoalSlots; ++k)
-    if (classes[k].empty() || classes[k].size() > static_cast<size_t>(kMaxClasses))
-      throw Error(std::string("goal model config: the ") + goal_slot_names()[k] + " slot needs 1.." + std::to_string(kMaxClasses) + " classes");
+  width(key_dim, "key_dim");
 }
 
 std::string GoalModelConfig::to_json() const {
   JsonWriter j(0);
-  j.begin_object().field("token_dim", token_dim).field("hidden", hidden).field("slot_features", slot_features);
-  for (size_t k = 0; k < kGoalSlots; ++k) {
-    j.key(goal_slot_names()[k]).begin_array();
-    for (const auto& c : classes[k]) j.value(c);
-    j.end_array();
-  }
+  j.begin_object().field("token_dim", token_dim).field("hidden", hidden).field("slot_features", slot_features).field("key_dim", key_dim);
   j.end_object();
   return j.str();
 }
@@ -58,15 +57,7 @@ GoalModelConfig GoalModelConfig::from_json(std::string_view json, const std::str
   integer("token_dim", c.token_dim);
   integer("hidden", c.hidden);
   integer("slot_features", c.slot_features);
-  for (size_t k = 0; k < kGoalSlots; ++k) {
-    const JsonValue* a = v.find(goal_slot_names()[k]);
-    if (a == nullptr || !a->is(JsonValue::Type::kArray))
-      throw Error(name + ": expected an array of class names \"" + goal_slot_names()[k] + "\"");
-    for (const auto& s : a->array()) {
-      if (!s.is(JsonValue::Type::kString)) throw Error(name + ": byte " + std::to_string(s.offset()) + ": expected a class name");
-      c.classes[k].push_back(s.string());
-    }
-  }
+  integer("key_dim", c.key_dim);
   try {
     c.validate();
   } catch (const Error& e) {
@@ -79,15 +70,20 @@ ParameterLayout goal_layout(const GoalModelConfig& c) {
   c.validate();
   ParameterLayout p;
   const int pooled = kGoalSlots * c.slot_features;
-  p.add("ctx.weight", 3 * c.token_dim, c.hidden);
-  p.add("ctx.bias", 1, c.hidden);
+  p.add("ctx1.weight", 3 * c.token_dim, c.hidden);
+  p.add("ctx1.bias", 1, c.hidden);
+  p.add("ctx2.weight", 3 * c.hidden, c.hidden);
+  p.add("ctx2.bias", 1, c.hidden);
   p.add("pool.lin", c.hidden, pooled);
   p.add("pool.att_src", kGoalSlots, c.slot_features);
   p.add("pool.att_dst", kGoalSlots, c.slot_features);
-  for (size_t k = 0; k < kGoalSlots; ++k) {
-    const int n = static_cast<int>(c.classes[k].size());
-    p.add(std::string("head.") + goal_slot_names()[k] + ".weight", pooled, n);
-    p.add(std::string("head.") + goal_slot_names()[k] + ".bias", 1, n);
+  p.add("task.weight", pooled, kGoalTasks);
+  p.add("task.bias", 1, kGoalTasks);
+  for (size_t k = 0; k < kGoalPointers; ++k) {
+    const std::string slot = std::string("ptr.") + goal_slot_names()[k + 1];
+    p.add(slot + ".key", c.hidden, c.key_dim);
+    p.add(slot + ".query", pooled, c.key_dim);
+    p.add(slot + ".word", c.hidden, 1);
   }
   return p;
 }
@@ -116,6 +112,8 @@ GoalBatch GoalBatch::from_sentences(const std::vector<Matrix<float>>& sentences,
   b.x.setZero(n, token_dim);
   b.prev.resize(static_cast<size_t>(n));
   b.next.resize(static_cast<size_t>(n));
+  b.sentence_of.resize(static_cast<size_t>(n));
+  b.pointer_begin.push_back(0);
   std::vector<std::array<int32_t, 2>> edges;  // (dst = sentence row, src = token)
   int32_t row = 0;
   for (size_t s = 0; s < sentences.size(); ++s) {
@@ -125,9 +123,13 @@ GoalBatch GoalBatch::from_sentences(const std::vector<Matrix<float>>& sentences,
     for (int32_t i = 0; i < len; ++i) {
       b.prev[static_cast<size_t>(row + i)] = i > 0 ? row + i - 1 : own;
       b.next[static_cast<size_t>(row + i)] = i + 1 < len ? row + i + 1 : own;
+      b.sentence_of[static_cast<size_t>(row + i)] = own;
+      b.pointer_rows.push_back(row + i);
       edges.push_back({own, row + i});
     }
-    b.prev[static_cast<size_t>(own)] = b.next[static_cast<size_t>(own)] = own;
+    b.prev[static_cast<size_t>(own)] = b.next[static_cast<size_t>(own)] = b.sentence_of[static_cast<size_t>(own)] = own;
+    b.pointer_rows.push_back(own);
+    b.pointer_begin.push_back(static_cast<int32_t>(b.pointer_rows.size()));
     if (len == 0) edges.push_back({own, own});  // an empty sentence attends to itself
     row += len;
   }
@@ -153,6 +155,7 @@ std::string serialize_goal_model(const GoalModelFile& m) {
   for (const auto& s : m.tokens) v.value(s);
   v.end_array();
   meta["gnnav_tokens"] = v.str();
+  meta["gnnav_goal_vocabulary"] = m.vocabulary.to_json();
   meta["gnnav_checksum"] = hex64(h);
   return serialize_safetensors(tensors, meta);
 }
@@ -167,7 +170,8 @@ GoalModelFile parse_goal_model(std::string_view bytes, const std::string& name) 
   };
   if (meta("gnnav_kind") != "goal_parser") fail("not a goal parser (gnnav_kind is \"" + meta("gnnav_kind") + "\")");
   if (meta("gnnav_format_version") != kGoalFormatVersion)
-    fail("goal parser format version " + meta("gnnav_format_version") + ", this gnnav reads version " + kGoalFormatVersion);
+    fail("goal parser format version " + meta("gnnav_format_version") + ", this gnnav reads version " + kGoalFormatVersion +
+         " (retrain it with `gnnav goal train`)");
   GoalModelFile m(GoalModelConfig::from_json(meta("gnnav_goal_config"), name + " (gnnav_goal_config)"));
   const JsonValue toks = JsonValue::parse(meta("gnnav_tokens"), name + " (gnnav_tokens)");
   if (!toks.is(JsonValue::Type::kArray)) fail("gnnav_tokens must be a JSON array");
@@ -175,6 +179,8 @@ GoalModelFile parse_goal_model(std::string_view bytes, const std::string& name) 
     if (!t.is(JsonValue::Type::kString)) fail("gnnav_tokens must hold strings");
     m.tokens.push_back(t.string());
   }
+  if (!std::is_sorted(m.tokens.begin(), m.tokens.end())) fail("gnnav_tokens must be sorted");
+  m.vocabulary = GoalVocabulary::from_json(meta("gnnav_goal_vocabulary"), name + " (gnnav_goal_vocabulary)");
   uint64_t h = 0xcbf29ce484222325ull;
   auto take = [&](const std::string& tensor, int64_t rows, int64_t cols, float* out) { read_f32_tensor(f, name, tensor, rows, cols, out, h); };
   for (const TensorSpec& t : m.params.layout.tensors()) take(t.name, t.rows, t.cols, m.params.values.data() + t.offset);

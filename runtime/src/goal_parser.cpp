@@ -7,6 +7,19 @@
 
 namespace gnnav::runtime {
 
+namespace {
+
+// The best candidate of each sentence's pointer and its softmax probability; -1 for the
+// sentence's own row (no word names the slot).
+std::pair<int, double> pointed(const models::Matrix<float>& scores, int words) {
+  Eigen::Index best = 0;
+  const float mx = scores.col(0).head(words + 1).maxCoeff(&best);
+  const double sum = (scores.col(0).head(words + 1).array() - mx).exp().sum();
+  return {best == words ? -1 : static_cast<int>(best), 1.0 / sum};
+}
+
+}  // namespace
+
 GoalParser GoalParser::load(const std::filesystem::path& path, const models::WordVectors* extra) {
   const MappedFile f(path);
   return GoalParser(models::parse_goal_model(f.bytes(), path.string()), extra);
@@ -17,38 +30,74 @@ GoalParser GoalParser::from_bytes(std::string_view bytes, const std::string& nam
 }
 
 GoalParser::GoalParser(models::GoalModelFile file, const models::WordVectors* extra) : file_(std::move(file)), extra_(extra) {
-  if (extra_ && extra_->dim() != file_.params.config.token_dim)
-    throw Error("goal parser: the word vectors have " + std::to_string(extra_->dim()) + " dimensions, the model " +
-                std::to_string(file_.params.config.token_dim));
+  const int dim = file_.params.config.token_dim;
+  if (extra_ && extra_->dim() != dim)
+    throw Error("goal parser: the word vectors have " + std::to_string(extra_->dim()) + " dimensions, the model " + std::to_string(dim));
   for (size_t i = 0; i < file_.tokens.size(); ++i) index_.emplace(file_.tokens[i], static_cast<int>(i));
+  for (const auto& [label, words] : file_.vocabulary.types) {
+    models::Matrix<float> mean = models::Matrix<float>::Zero(1, dim);
+    for (const auto& w : models::tokenize(words))
+      if (const float* v = vector_of(w)) mean += models::ConstMatrixMap<float>(v, 1, dim);
+    if (mean.norm() > 0) type_vectors_.emplace_back(label, mean / mean.norm());
+  }
   params_ = models::bind_goal_parameters(ctx_, file_.params);
   mark_ = ctx_.mark();
 }
 
+const float* GoalParser::vector_of(const std::string& word) const {
+  if (auto it = index_.find(word); it != index_.end()) return &file_.token_vectors(it->second, 0);  // row-major: the row is contiguous
+  return extra_ ? extra_->find(word) : nullptr;
+}
+
+std::string GoalParser::nearest_type(const float* v) const {
+  const int dim = file_.params.config.token_dim;
+  const models::ConstMatrixMap<float> x(v, 1, dim);
+  if (x.norm() == 0) return "";
+  std::string best;
+  float best_cos = -2;
+  for (const auto& [label, unit] : type_vectors_) {
+    const float c = unit.cwiseProduct(x).sum() / x.norm();
+    if (c > best_cos) best_cos = c, best = label;
+  }
+  return best;
+}
+
 Goal GoalParser::parse(std::string_view instruction) {
-  const auto tokens = models::tokenize(instruction);
+  std::vector<std::string> tokens = models::tokenize(instruction);
   const int dim = file_.params.config.token_dim;
   models::Matrix<float> x = models::Matrix<float>::Zero(static_cast<Eigen::Index>(tokens.size()), dim);
   for (size_t i = 0; i < tokens.size(); ++i) {
-    if (auto it = index_.find(tokens[i]); it != index_.end()) {
-      x.row(static_cast<Eigen::Index>(i)) = file_.token_vectors.row(it->second);
-    } else if (extra_) {
-      if (const float* v = extra_->find(tokens[i])) x.row(static_cast<Eigen::Index>(i)) = models::ConstMatrixMap<float>(v, 1, dim);
-    }
+    // A word outside the token table one typing error from a word in it is that word: the
+    // table holds what the parser learned on, and GloVe's vocabulary holds misspellings too.
+    if (!index_.count(tokens[i]))
+      if (std::string near = models::one_edit_neighbour(tokens[i], file_.tokens); !near.empty()) tokens[i] = std::move(near);
+    const float* v = vector_of(tokens[i]);
+    if (v) x.row(static_cast<Eigen::Index>(i)) = models::ConstMatrixMap<float>(v, 1, dim);
   }
   const auto batch = models::GoalBatch::from_sentences({x}, dim);
   ctx_.rewind(mark_);
-  const auto logits = models::goal_logits(ctx_, params_, ctx_.constant(batch.x), batch);
+  const auto out = models::goal_forward(ctx_, params_, ctx_.constant(batch.x), batch);
   Goal g;
-  std::array<std::string*, models::kGoalSlots> out = {&g.action, &g.object, &g.subject};
-  for (size_t k = 0; k < models::kGoalSlots; ++k) {
-    const auto row = ctx_.value(logits[k]).row(0);
-    Eigen::Index best = 0;
-    const float mx = row.maxCoeff(&best);
-    const double sum = (row.array() - mx).exp().sum();
-    *out[k] = file_.params.config.classes[k][static_cast<size_t>(best)];
-    g.confidence[k] = 1.0 / sum;
-  }
+  const auto task_row = ctx_.value(out.task).row(0);
+  Eigen::Index task = 0;
+  const float mx = task_row.maxCoeff(&task);
+  g.task = models::goal_task_names()[static_cast<size_t>(task)];
+  g.confidence[0] = 1.0 / (task_row.array() - mx).exp().sum();
+  const int words = static_cast<int>(tokens.size());
+  const auto [object_word, object_p] = pointed(ctx_.value(out.pointers[0]), words);
+  const auto [subject_word, subject_p] = pointed(ctx_.value(out.pointers[1]), words);
+  auto named = [&](size_t i) {
+    std::string t = file_.vocabulary.type_at(tokens, i);
+    if (t.empty())
+      if (const float* v = vector_of(tokens[i])) t = nearest_type(v);
+    return t;
+  };
+  const auto goal = models::decode_goal(file_.vocabulary, static_cast<int>(task), object_word, subject_word, tokens.size(), named);
+  g.action = goal[0];
+  g.object = goal[1];
+  g.subject = goal[2];
+  g.confidence[1] = object_p;
+  g.confidence[2] = (task == 0 || task == 4) ? g.confidence[0] : subject_p;
   return g;
 }
 

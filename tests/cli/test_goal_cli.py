@@ -47,13 +47,19 @@ class Goal(TempDirCase):
         for slot in ["action", "object", "subject"]:
             self.assertTrue(0 < g["confidence"][slot] <= 1)
 
+        # One JSON object per input line, in order: an empty or non-text line gets an error object.
         lines = os.path.join(self.tmp, "lines.txt")
-        with open(lines, "w") as f:
-            f.write("Pick the apple and place it in the plate.\n\nBring me the mug.\nWash the pan.\n")
+        with open(lines, "wb") as f:
+            f.write(b"Pick the apple and place it in the plate.\n\nBring me the mug.\nWash the \xff pan.\nWash the pan.\n")
         r = run("goal", "--file", lines, "--model", model)
         self.assertEqual(r.returncode, 0, r.stderr)
-        goals = [json.loads(line)["goal"] for line in r.stdout.splitlines()]
-        self.assertEqual(goals, ["contain apple plate", "contain mug hand", "clean pan sink"])
+        out = [json.loads(line) for line in r.stdout.splitlines()]
+        self.assertEqual(len(out), 5)
+        self.assertEqual([o.get("goal") for o in out], ["contain apple plate", None, "contain mug hand", None, "clean pan sink"])
+        self.assertEqual((out[1]["line"], out[3]["line"]), (2, 4))
+        self.assertIn("empty line", out[1]["error"])
+        self.assertIn("UTF-8", out[3]["error"])
+        self.assertEqual(out[4]["task"], "clean")
 
     def test_errors(self):
         # A malformed evaluation set is refused before any model is read: file, line, what was expected.
@@ -143,7 +149,8 @@ class Instructions(TempDirCase):
             goal = need(os.path.join(build, "goal-parser.safetensors"), "the build's default goal parser (scripts/build.sh)")
         else:
             goal = os.path.join(self.tmp, "goal.safetensors")
-            self.assertEqual(run("goal", "train", "-q", "--templates", templates, "--embeddings", emb, "--out", goal).returncode, 0)
+            types = need("thor/object_types.csv")  # as scripts/build.sh trains the default
+            self.assertEqual(run("goal", "train", "-q", "--templates", templates, "--types", types, "--embeddings", emb, "--out", goal).returncode, 0)
         g = os.path.join(self.tmp, "g")
         self.assertEqual(run("graph", "-q", "--counts", counts, "--out", g).returncode, 0)
         model = os.path.join(self.tmp, "m.safetensors")

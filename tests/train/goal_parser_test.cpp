@@ -2,12 +2,15 @@
 // templates), and training on the real SGL templates (held-out templates, every slot >= 99%).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <set>
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/models/goal_model.h"
 #include "gnnav/runtime/goal_parser.h"
+#include "gnnav/common/random.h"
 #include "gnnav/train/goal_trainer.h"
 #include "test_data.h"
 
@@ -26,10 +29,24 @@ TEST(GoalModel, BatchJoinsEveryWordToItsSentence) {
   EXPECT_EQ(b.sentence_rows, (std::vector<int32_t>{4, 5}));
   EXPECT_EQ(b.prev, (std::vector<int32_t>{4, 0, 1, 5, 4, 5}));
   EXPECT_EQ(b.next, (std::vector<int32_t>{1, 2, 4, 5, 4, 5}));
+  EXPECT_EQ(b.sentence_of, (std::vector<int32_t>{4, 4, 4, 5, 4, 5}));
+  // Each sentence's pointer candidates: its words, then its own row ("no word names it").
+  EXPECT_EQ(b.pointer_rows, (std::vector<int32_t>{0, 1, 2, 4, 3, 5}));
+  EXPECT_EQ(b.pointer_begin, (std::vector<int32_t>{0, 4, 6}));
   EXPECT_EQ(b.x.row(4).squaredNorm(), 0.0f);
   ASSERT_EQ(b.graph.num_edges(), 4);
   EXPECT_EQ(b.graph.dst_begin[5] - b.graph.dst_begin[4], 3);  // sentence 0 hears its 3 words
   EXPECT_EQ(b.graph.dst_begin[6] - b.graph.dst_begin[5], 1);
+}
+
+models::GoalVocabulary tiny_vocabulary() {
+  models::GoalVocabulary v;
+  v.types = {{"bread", "bread"}, {"butterknife", "butter knife"}, {"cellphone", "cell phone"}, {"knife", "knife"}, {"potato", "potato"},
+             {"tomato", "tomato"}, {"toaster", "toaster"}};
+  v.lexicon = {{"phone", "cellphone"}, {"toast", "bread"}};
+  v.defaults = {{"cook", "bread", "toaster"}, {"cut", "*", "knife"}, {"clean", "*", "sink"}};
+  v.index();
+  return v;
 }
 
 models::GoalModelFile tiny_model() {
@@ -37,22 +54,28 @@ models::GoalModelFile tiny_model() {
   c.token_dim = 3;
   c.hidden = 2;
   c.slot_features = 2;
-  c.classes = {std::vector<std::string>{"cut"}, {"bread", "unknown"}, {"knife", "unknown"}};
+  c.key_dim = 2;
   models::GoalModelFile m(c);
   for (size_t i = 0; i < m.params.values.size(); ++i) m.params.values[i] = 0.01f * static_cast<float>(i % 7);
   m.tokens = {"bread", "cut", "knife"};
   m.token_vectors = models::Matrix<float>::Identity(3, 3);
+  m.vocabulary = tiny_vocabulary();
   return m;
 }
 
 TEST(GoalModel, FileRoundTripsAndRefusesCorruption) {
   const std::string bytes = models::serialize_goal_model(tiny_model());
-  // The fuzzer's seed is this model, byte for byte.
-  EXPECT_EQ(read_whole_file(::gnnav::testing::fixtures() / "models" / "tiny_goal.safetensors"), bytes);
+  // The fuzzer's seed is this model, byte for byte (GNNAV_WRITE_FIXTURES=1 rewrites it).
+  const auto fixture = ::gnnav::testing::fixtures() / "models" / "tiny_goal.safetensors";
+  if (std::getenv("GNNAV_WRITE_FIXTURES")) write_file_atomically(fixture, bytes);
+  EXPECT_EQ(read_whole_file(fixture), bytes);
   const auto back = models::parse_goal_model(bytes, "tiny");
   EXPECT_EQ(back.tokens, tiny_model().tokens);
   EXPECT_EQ(back.params.values, tiny_model().params.values);
-  EXPECT_EQ(back.params.config.classes[1], (std::vector<std::string>{"bread", "unknown"}));
+  EXPECT_EQ(back.vocabulary.types, tiny_vocabulary().types);
+  EXPECT_EQ(back.vocabulary.lexicon, tiny_vocabulary().lexicon);
+  ASSERT_EQ(back.vocabulary.defaults.size(), 3u);
+  EXPECT_EQ(back.vocabulary.defaults[0].subject, "toaster");
   std::string flipped = bytes;
   flipped[flipped.size() - 3] ^= 0x40;
   try {
@@ -66,15 +89,118 @@ TEST(GoalModel, FileRoundTripsAndRefusesCorruption) {
   EXPECT_THROW(runtime::GoalParser::from_bytes(read_whole_file(::gnnav::testing::fixtures() / "models" / "tiny.safetensors"), "tiny"), Error);
   runtime::GoalParser p = runtime::GoalParser::from_bytes(bytes, "tiny");
   const auto g = p.parse("Cut the bread!");
-  EXPECT_EQ(g.action, "cut");
-  EXPECT_GT(g.confidence[0], 0.99);  // one class
+  EXPECT_EQ(g.sgl(), g.action + " " + g.object + " " + g.subject);
+  for (double c : g.confidence) EXPECT_TRUE(c > 0 && c <= 1) << c;
+}
+
+// A pointed word becomes a type: the longest label around it, its singular, the lexicon, or one
+// typing error away; and each task fills the subject by its rule.
+TEST(GoalVocabulary, NamesTypesAndDecodesEveryTask) {
+  const auto v = tiny_vocabulary();
+  auto at = [&](const std::string& text, size_t i) { return v.type_at(models::tokenize(text), i); };
+  EXPECT_EQ(at("cut it with the butter knife", 5), "butterknife");
+  EXPECT_EQ(at("cut it with the butter knife", 4), "butterknife");
+  EXPECT_EQ(at("the bread knife", 2), "knife");
+  EXPECT_EQ(at("two potatoes", 1), "potato");
+  EXPECT_EQ(at("tomatoes", 0), "tomato");
+  EXPECT_EQ(at("my phone", 1), "cellphone");
+  EXPECT_EQ(at("a tomatoe", 1), "tomato");
+  EXPECT_EQ(at("the colander", 1), "");
+  EXPECT_EQ(models::one_edit_neighbour("knfie", {"knife", "knight"}), "knife");
+  EXPECT_EQ(models::one_edit_neighbour("cat", {"cut"}), "") << "a three-letter word is corrected by a swap only";
+  EXPECT_EQ(models::one_edit_neighbour("mgu", {"mud", "mug"}), "mug");
+  EXPECT_EQ(models::one_edit_neighbour("bake", {"bike", "cake"}), "") << "ambiguous";
+  const auto tokens = models::tokenize("make me some toast");
+  auto named = [&](size_t i) { return v.type_at(tokens, i); };
+  using G = std::array<std::string, 3>;
+  EXPECT_EQ(models::decode_goal(v, 1, 3, -1, tokens.size(), named), (G{"cook", "bread", "toaster"})) << "the household default";
+  EXPECT_EQ(models::decode_goal(v, 2, 3, -1, tokens.size(), named), (G{"cut", "bread", "knife"}));
+  EXPECT_EQ(models::decode_goal(v, 0, 3, 3, tokens.size(), named), (G{"clean", "bread", "sink"})) << "clean is always at the sink";
+  EXPECT_EQ(models::decode_goal(v, 4, 3, 1, tokens.size(), named), (G{"contain", "bread", "hand"}));
+  EXPECT_EQ(models::decode_goal(v, 3, 3, -1, tokens.size(), named), (G{"contain", "bread", "unknown"}));
+  EXPECT_EQ(models::decode_goal(v, 4, -1, -1, tokens.size(), named), (G{"contain", "unknown", "hand"}));
+  EXPECT_EQ(models::decode_goal(v, 1, 0, -1, tokens.size(), named), (G{"cook", "unknown", "unknown"})) << "\"make\" names no type";
+  // A pointed subject that cannot do the task is where the object is, not the subject.
+  auto w = v;
+  w.subjects["cut"] = {"knife", "butterknife"};
+  const auto in_bowl = models::tokenize("slice the tomato in the toaster");
+  auto named2 = [&](size_t i) { return w.type_at(in_bowl, i); };
+  EXPECT_EQ(models::decode_goal(w, 2, 2, 5, in_bowl.size(), named2), (G{"cut", "tomato", "knife"}));
+  auto x = v;
+  x.types["pan"] = "pan", x.types["stoveburner"] = "stove burner";
+  const auto pan = models::tokenize("put the egg in the pan and turn the stove burner on");
+  auto named3 = [&](size_t i) { return x.type_at(pan, i); };
+  EXPECT_EQ(models::decode_goal(x, 1, 2, 10, pan.size(), named3)[2], "pan") << "the vessel, not the burner under it";
+  EXPECT_EQ(models::decode_goal(v, 2, 2, 5, in_bowl.size(), named2), (G{"cut", "tomato", "toaster"})) << "no subject list: any type";
+}
+
+// Random vectors, but the nouns near one another (the colander near the cup and mug): a
+// stand-in for GloVe's "things" region.
+models::WordVectors toy_vectors(std::vector<std::string> words, const std::vector<std::string>& nouns, int dim) {
+  std::sort(words.begin(), words.end());
+  words.erase(std::unique(words.begin(), words.end()), words.end());
+  Rng rng(5);
+  std::vector<float> rows;
+  for (const auto& w : words) {
+    const bool noun = std::find(nouns.begin(), nouns.end(), w) != nouns.end();
+    for (int d = 0; d < dim; ++d) rows.push_back(static_cast<float>((noun && d == 0 ? 2.0 : 0.0) + rng.uniform_double() - 0.5));
+  }
+  return models::WordVectors::from_rows(dim, std::move(words), std::move(rows));
+}
+
+// Trained on a small generated set, the pointer puts a noun it never saw in the object slot: the
+// decoded object is the runtime's nearest type, but the pointed word is the unseen noun.
+TEST(GoalParser, PointsAtANounNeverSeenInTraining) {
+  GoalDataset d;
+  d.vocabulary = tiny_vocabulary();
+  d.vocabulary.types["cup"] = "cup", d.vocabulary.types["mug"] = "mug", d.vocabulary.types["sink"] = "sink";
+  d.vocabulary.index();
+  const std::vector<std::string> nouns = {"cup", "mug", "bread", "potato", "tomato", "knife"};
+  const std::vector<std::string> frames = {"wash the dirty X", "please rinse my X", "the X needs cleaning", "could you scrub that X",
+                                           "bring me the X", "hand me a X please", "i want the X"};
+  for (const auto& n : nouns)
+    for (size_t f = 0; f < frames.size(); ++f) {
+      std::string text = frames[f];
+      text.replace(text.find('X'), 1, n);
+      GoalExample e;
+      e.text = text;
+      e.task = f < 4 ? 0 : 4;
+      const auto toks = models::tokenize(text);
+      e.object_words = {static_cast<int>(std::find(toks.begin(), toks.end(), n) - toks.begin())};
+      e.goal = {"x", n, "x"};
+      d.train.push_back(e);
+    }
+  std::vector<std::string> words = {"colander", "sink", "hand", "cell", "phone", "butter", "toaster"};
+  for (const auto& e : d.train)
+    for (const auto& t : models::tokenize(e.text)) words.push_back(t);
+  std::vector<std::string> all_nouns = nouns;
+  all_nouns.push_back("colander");
+  const auto vectors = toy_vectors(words, all_nouns, 8);
+  GoalTrainOptions o;
+  o.steps = 300;
+  o.batch = 16;
+  o.progress = false;
+  const auto r = train_goal_parser(d, vectors, o);
+  EXPECT_GT(r.train.slot[1], 0.95);
+  runtime::GoalParser parser = runtime::GoalParser::from_bytes(models::serialize_goal_model(r.model), "trained", &vectors);
+  const auto g = parser.parse("wash the dirty colander");
+  EXPECT_EQ(g.task, "clean");
+  EXPECT_EQ(g.subject, "sink");
+  EXPECT_NE(g.object, "unknown") << "the pointer chose no word";
+  EXPECT_GT(g.confidence[1], 0.5);
 }
 
 TEST(GoalData, LabelsFollowTheTemplatesAndHoldOutWholeTemplates) {
   GNNAV_REQUIRE_SHARED("instructions/sgl_templates.json");
-  const auto d = make_goal_dataset(::gnnav::testing::shared_data() / "instructions" / "sgl_templates.json", "");
+  GoalSources src;
+  src.sgl_templates = ::gnnav::testing::shared_data() / "instructions" / "sgl_templates.json";
+  src.object_types = ::gnnav::testing::shared_data() / "thor" / "object_types.csv";
+  GoalDataOptions o;
+  o.phrasings_per_task = 200;
+  const auto d = make_goal_dataset(src, o);
   EXPECT_GT(d.templates, 700);
   EXPECT_NEAR(d.held_out_templates, d.templates / 5, 30);
+  EXPECT_EQ(d.phrasings, 1000);
   // Held-out templates are whole templates: their sentences are (almost) never training
   // sentences too (two templates of a group may differ only where a filling makes them equal).
   std::set<std::string> train_texts;
@@ -82,21 +208,23 @@ TEST(GoalData, LabelsFollowTheTemplatesAndHoldOutWholeTemplates) {
   int overlap = 0;
   for (const auto& e : d.test) overlap += train_texts.count(e.text) > 0;
   EXPECT_LT(overlap, static_cast<int>(d.test.size()) / 20) << "held-out sentences also in training";
-  bool cut = false, cook_unknown = false, delivery = false, clean = false;
+  bool cut = false, cook_default = false, delivery = false, clean = false;
   std::vector<GoalExample> all = d.train;
   all.insert(all.end(), d.test.begin(), d.test.end());
   for (const auto& e : all) {
+    const auto tokens = models::tokenize(e.text);
+    if (e.group.rfind("phrasing/", 0) != 0) {  // (phrasings may carry a typing error in the named word)
+      for (int w : e.object_words) ASSERT_EQ(d.vocabulary.type_at(tokens, static_cast<size_t>(w)), e.goal[1]) << e.text;
+    }
     if (e.text == "Cut the bread with the knife.") cut = e.goal == std::array<std::string, 3>{"cut", "bread", "knife"};
-    if (e.text == "Cook the egg.") cook_unknown = cook_unknown || e.goal == std::array<std::string, 3>{"cook", "egg", "unknown"};
+    if (e.text == "Cook the egg.") cook_default = cook_default || e.goal == std::array<std::string, 3>{"cook", "egg", "pan"};
     if (e.goal[0] == "contain" && e.goal[2] == "hand") delivery = true;
     if (e.goal[0] == "clean") clean = clean || e.goal[2] == "sink";
   }
   EXPECT_TRUE(cut) << "the cut templates, filled and labelled";
-  EXPECT_TRUE(cook_unknown) << "\"Cook the egg.\" names no appliance";
+  EXPECT_TRUE(cook_default) << "\"Cook the egg.\" names no appliance: the household default";
   EXPECT_TRUE(delivery);
   EXPECT_TRUE(clean);
-  for (size_t k = 0; k < 3; ++k) EXPECT_TRUE(std::is_sorted(d.classes[k].begin(), d.classes[k].end()));
-  EXPECT_NE(std::find(d.classes[1].begin(), d.classes[1].end(), "unknown"), d.classes[1].end());
 }
 
 }  // namespace

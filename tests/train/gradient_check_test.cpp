@@ -264,32 +264,39 @@ TEST(GradientCheck, WholeModelLearnedAndDot) {
   check_model(c);
 }
 
-// The goal parser's model, every parameter and the token vectors, through its three losses.
+// The goal parser's model, every parameter and the token vectors, through its three losses: the
+// task's cross-entropy and the two pointers' (one target spread over two words).
 TEST(GradientCheck, WholeGoalModel) {
-  Rng r(14);
+  Rng r(15);  // (seed 14 puts a pre-activation within the differences' step of an ELU or LeakyReLU kink)
   models::GoalModelConfig c;
   c.token_dim = 4;
   c.hidden = 3;
   c.slot_features = 2;
-  c.classes = {std::vector<std::string>{"a", "b"}, {"x", "y", "z"}, {"p", "q", "r"}};
+  c.key_dim = 2;
   models::GoalParameters p(c);
   for (float& v : p.values) v = static_cast<float>(r.uniform_double() - 0.5);
   // Two sentences of 3 and 2 words.
   const auto batch = models::GoalBatch::from_sentences({random(3, 4, r).cast<float>(), random(2, 4, r).cast<float>()}, 4);
-  static const std::array<std::vector<int32_t>, 3> y = {std::vector<int32_t>{0, 1}, {2, 0}, {1, 1}};
+  static const std::vector<int32_t> tasks = {0, 3};
+  models::ListwiseTargets objects, subjects;  // candidates: 3 words + own, 2 words + own
+  objects.begin = subjects.begin = batch.pointer_begin;
+  objects.q = {0, 1, 0, 0, 0.5f, 0.5f, 0};
+  subjects.q = {0, 0, 0, 1, 0, 0, 1};
+  objects.weight = subjects.weight = {1, 1};
   std::vector<M> inputs;
   for (const auto& t : p.layout.tensors()) inputs.push_back(p.tensor(t.name).cast<double>());
   inputs.push_back(batch.x.cast<double>());
   auto build = [&](Tape<double>& t, const std::vector<Var>& v) {
     models::GoalParamVars<Var> pv;
-    pv.ctx_w = v[0], pv.ctx_b = v[1], pv.pool = v[2], pv.att_src = v[3], pv.att_dst = v[4];
-    for (size_t k = 0; k < 3; ++k) pv.head_w[k] = v[5 + 2 * k], pv.head_b[k] = v[6 + 2 * k];
-    const auto logits = models::goal_logits(t, pv, v.back(), batch);
-    const Var l0 = t.softmax_cross_entropy(logits[0], y[0]), l1 = t.softmax_cross_entropy(logits[1], y[1]),
-              l2 = t.softmax_cross_entropy(logits[2], y[2]);
-    return t.row_sum(t.concat_columns(t.concat_columns(l0, l1), l2));
+    pv.ctx1_w = v[0], pv.ctx1_b = v[1], pv.ctx2_w = v[2], pv.ctx2_b = v[3], pv.pool = v[4], pv.att_src = v[5], pv.att_dst = v[6];
+    pv.task_w = v[7], pv.task_b = v[8];
+    for (size_t k = 0; k < 2; ++k) pv.key[k] = v[9 + 3 * k], pv.query[k] = v[10 + 3 * k], pv.word[k] = v[11 + 3 * k];
+    const auto out = models::goal_forward(t, pv, v.back(), batch);
+    return t.add(t.softmax_cross_entropy(out.task, tasks),
+                 t.add(t.listwise_cross_entropy(out.pointers[0], objects), t.listwise_cross_entropy(out.pointers[1], subjects)));
   };
-  EXPECT_EQ(p.layout.tensors()[5].name, "head.action.weight");
+  EXPECT_EQ(p.layout.tensors()[9].name, "ptr.object.key");
+  EXPECT_EQ(p.layout.tensors()[14].name, "ptr.subject.word");
   EXPECT_LT(worst_relative_error(build, inputs, /*pooled=*/true), kTolerance);
 }
 
