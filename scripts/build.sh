@@ -46,13 +46,14 @@ fi
 templates=${GNNAV_SHARED_DATA:-$root/../shared/data}/instructions/sgl_templates.json
 goal="$build/goal-parser.safetensors"
 learn="$build/cli/gnnav-learn"
-want=cut; [ -f "$templates" ] && want=sgl   # what the parser should have learned from
+want=cut; [ -f "$templates" ] && want=sgl-seed1   # what the parser should have learned from
 if [ -f "$cache" ] && { [ ! -f "$goal" ] || [ "$learn" -nt "$goal" ] || [ "$(cat "$goal.sources" 2>/dev/null)" != "$want" ] ||
                         { [ -f "$templates" ] && [ "$templates" -nt "$goal" ]; }; }; then
-  if [ "$want" = sgl ]; then
+  if [ "$want" != cut ]; then
     echo "build: training the default goal parser ($goal)"
     types=$(dirname "$(dirname "$templates")")/thor/object_types.csv
-    "$build/cli/gnnav" goal train -q --templates "$templates" --embeddings "$cache" --out "$goal" \
+    # Seed 1: of seeds 0-2, the best on the development set (train/data/goal_natural_dev.tsv; docs/instructions.md).
+    "$build/cli/gnnav" goal train -q --seed 1 --templates "$templates" --embeddings "$cache" --out "$goal" \
       $( [ -f "$types" ] && echo --types "$types" ) \
       --robustness "$root/train/data/goal_robustness.tsv" --report "$build/goal-parser.json"
   else

@@ -62,6 +62,7 @@ std::string GoalVocabulary::type_at(const std::vector<std::string>& tokens, size
       std::string joined;
       for (size_t k = a; k < a + len; ++k) joined += tokens[k];
       if (types.count(joined)) return joined;
+      if (auto it = phrases.find(joined); it != phrases.end()) return it->second;
       for (const auto& s : singulars(joined))
         if (types.count(s)) return s;
     }
@@ -79,9 +80,18 @@ std::string GoalVocabulary::type_at(const std::vector<std::string>& tokens, size
 }
 
 void GoalVocabulary::index() {
+  phrases.clear();
+  for (const auto& [word, label] : lexicon)
+    if (word.find(' ') != std::string::npos) {
+      std::string joined;
+      for (char c : word)
+        if (c != ' ') joined.push_back(c);
+      phrases[joined] = label;
+    }
   spellings.clear();
   for (const auto& [label, words] : types) spellings.push_back(label);
-  for (const auto& [word, label] : lexicon) spellings.push_back(word);
+  for (const auto& [word, label] : lexicon)
+    if (word.find(' ') == std::string::npos) spellings.push_back(word);
   std::sort(spellings.begin(), spellings.end());
   spellings.erase(std::unique(spellings.begin(), spellings.end()), spellings.end());
 }

@@ -199,6 +199,19 @@ class Instructions(TempDirCase):
             need(os.path.join(build, f), "the build's default model (scripts/build.sh)")
         r = run("goal", "Cut the bread with the knife.")
         self.assertEqual(r.returncode, 0, r.stderr)
+        # Issue 14's acceptance, on the natural requests written by hand (never trained on).
+        emb = os.environ.get("GNNAV_EMBEDDINGS", "")
+        test_set = os.path.join(os.environ["GNNAV_SOURCE_DIR"], "train", "data", "goal_natural_eval.tsv")
+        report = os.path.join(self.tmp, "goals.json")
+        r = run("eval", "goals", "-q", "--set", test_set, "--report", report, *(["--vectors", emb] if os.path.exists(emb) else []))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            d = json.load(f)
+        self.assertEqual(d["overall"]["cases"], 363)
+        if os.path.exists(emb):
+            self.assertGreaterEqual(d["overall"]["exact"], 0.95, d["overall"])
+            for task, score in d["tasks"].items():
+                self.assertGreaterEqual(score["exact"], 0.90, task)
         self.assertEqual(json.loads(r.stdout)["goal"], "cut bread knife")
         r = run("plan", "Wash the mug.", "--scene", scene, "--simulate", "--json")
         self.assertEqual(r.returncode, 0, r.stderr)

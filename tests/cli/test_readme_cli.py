@@ -53,6 +53,8 @@ def substitute(command, model):
     }
     words = [subs.get(w, w) for w in words]
     words = [w.replace("../shared/data", DATA) if w.startswith("../shared/data") else w for w in words]
+    # The project's own data files (train/data/...), relative to the checkout.
+    words = [os.path.join(os.environ["GNNAV_SOURCE_DIR"], w) if w.startswith("train/data/") else w for w in words]
     if SANITIZED:  # some 30 times slower there: one floorplan per room type, a tenth of the epochs
         words = [("cos21-21" if w == "cos21-30" else "21-21" if w == "21-30" else w) for w in words]
         if words[1:2] == ["train"] and "--epochs" not in words:

@@ -345,8 +345,9 @@ struct TaskGrammar {
 };
 
 struct Grammar {
-  std::vector<std::string> determiners, prefixes, suffixes;
+  std::vector<std::string> determiners, prefixes, suffixes, rooms, foods;
   std::map<std::string, TaskGrammar> tasks;
+  std::map<std::string, std::vector<std::string>> modifiers;  // per task: where the object is, what is on it
 };
 
 std::vector<std::string> strings_at(const JsonValue& obj, const char* key, const std::string& name, bool required) {
@@ -393,6 +394,10 @@ Grammar read_grammar(std::string_view text, const std::string& name) {
   g.determiners = strings_at(doc, "determiners", name, true);
   g.prefixes = strings_at(doc, "prefixes", name, true);
   g.suffixes = strings_at(doc, "suffixes", name, true);
+  g.rooms = strings_at(doc, "rooms", name, false);
+  g.foods = strings_at(doc, "foods", name, false);
+  if (const JsonValue* m = doc.find("modifiers"); m != nullptr && m->is(JsonValue::Type::kObject))
+    for (const auto& [task, list] : m->object()) g.modifiers[task] = strings_at(*m, task.c_str(), name, true);
   const JsonValue* tasks = doc.find("tasks");
   if (tasks == nullptr || !tasks->is(JsonValue::Type::kObject)) throw Error(name + ": byte 0: expected an object \"tasks\"");
   for (const auto& [task, t] : tasks->object()) {
@@ -652,6 +657,13 @@ GoalExample phrase(const std::string& task, const TaskGrammar& tg, const Grammar
   std::map<std::string, std::string> with = {{"{verb}", verb_for(*pattern, tg, rng)}, {"{det}", det},
                                              {"{adj}", tg.adjectives.empty() || rng.below(2) ? "" : pick(tg.adjectives, rng)}};
   const double lexicon_rate = task == "cook" || task == "cut" ? 0.0 : o.lexicon_word_rate;  // "slice the omelette" is no sentence
+  std::string with_modifier = *pattern;  // now and then, where the object is or what is on it ("... from the shelf")
+  if (const auto m = g.modifiers.find(task); m != g.modifiers.end() && !m->second.empty() && has(*pattern, "{obj}") && rng.uniform_double() < o.modifier_rate) {
+    with_modifier.replace(with_modifier.find("{obj}"), 5, "{obj} " + pick(m->second, rng));
+    with["{place}"] = v.types.at(pick(k.receptacle, rng));
+    with["{room}"] = g.rooms.empty() ? "kitchen" : pick(g.rooms, rng);
+    with["{food}"] = g.foods.empty() ? "egg" : pick(g.foods, rng);
+  }
   if (!object.empty()) with["{obj}"] = words_for(object, v, lexicon_rate, rng);
   if (task == "pick_and_place") {
     const auto options = receptacles_for(*pattern, object, k, v);
@@ -661,7 +673,7 @@ GoalExample phrase(const std::string& task, const TaskGrammar& tg, const Grammar
     if (things.empty()) things = f.things;
     with["{app}"] = with["{tool}"] = pick(things, rng).first;
   }
-  Expansion e = expand(*pattern, with);
+  Expansion e = expand(with_modifier, with);
   dress(e, *pattern, g, rng);
   GoalExample x = from_expansion(v, std::move(e), t, "phrasing/" + task);
   if (rng.uniform_double() < o.typo_rate) x.text = with_typo(x.text, rng);  // the targets stay: a typo keeps the word count

@@ -13,7 +13,8 @@
 //
 // A pointed word names a type (type_at) by, in this order: the longest run of up to three words
 // around it that spells a type's label ("butter knife" -> butterknife); the word or its singular
-// ("potatoes" -> potato) as a label; the lexicon of everyday words ("phone" -> cellphone); a word
+// ("potatoes" -> potato) as a label, or a multi-word entry of the lexicon ("frying pan" -> pan);
+// the lexicon of everyday words ("phone" -> cellphone); a word
 // one edit from a label or a lexicon word ("tomatoe" -> tomato). The runtime adds a last step,
 // the type nearest in GloVe (runtime/goal_parser.h), so an unseen noun still maps.
 #include <array>
@@ -37,6 +38,7 @@ struct GoalVocabulary {
   // bowl in "slice the apple in the bowl" is where the apple is), and the default stands.
   std::map<std::string, std::vector<std::string>> subjects;
   std::vector<std::string> spellings;          // every label and lexicon word, sorted (index())
+  std::map<std::string, std::string> phrases;  // a multi-word lexicon entry without its spaces -> label (index())
 
   // Fills `spellings` (type_at's typing-error step); from_json calls it.
   void index();

@@ -10,7 +10,9 @@
 //   - the phrasing grammar (train/data/goal_phrasings.json): per task, verbs, adjectives and
 //     patterns for how people ask (imperatives with and without "me", politeness, wishes,
 //     states, result nouns, spelled-out steps, object-first order), with prefixes, suffixes,
-//     determiners, varied punctuation and, in a share of the sentences, one typing error
+//     determiners, phrases on where the object is or what is on it ("get me the book from the
+//     shelf", "wash the fork i used for the eggs"), varied punctuation and, in a share of the
+//     sentences, one typing error
 //     (a letter dropped, doubled, replaced or swapped with its neighbour). Training only.
 // The kinds come from AI2-THOR's object_types.csv when given (pickupable, receptacle and its
 // compatible receptacles, sliceable, dirtyable), else from built-in lists. The goal of every
@@ -44,6 +46,7 @@ struct GoalDataOptions {
   int phrasings_per_task = 3000;        // sentences from the phrasing grammar, per task
   double typo_rate = 0.1;               // share of phrasing sentences with one typing error
   double lexicon_word_rate = 0.3;       // share of fillings that use an everyday word for the type
+  double modifier_rate = 0.33;          // share of phrasings with a phrase on where the object is ("from the shelf")
   uint64_t seed = 0;
 };
 
