@@ -38,7 +38,10 @@ std::string goal_json(const runtime::Goal& g, const std::string& instruction) {
   JsonWriter j(0);
   j.begin_object().field("instruction", instruction).field("task", g.task).field("action", g.action).field("object", g.object).field("subject", g.subject);
   j.field("goal", g.sgl()).key("confidence").begin_object();
-  j.field("action", g.confidence[0]).field("object", g.confidence[1]).field("subject", g.confidence[2]).end_object().end_object();
+  j.field("action", g.confidence[0]).field("object", g.confidence[1]).field("subject", g.confidence[2]).end_object();
+  // The words the slots came from (token indices, -1: none), for showing what was understood.
+  j.key("words").begin_object().field("object", static_cast<int64_t>(g.object_word)).field("subject", static_cast<int64_t>(g.subject_word)).end_object();
+  j.end_object();
   return j.str();
 }
 

@@ -96,6 +96,8 @@ Goal GoalParser::parse(std::string_view instruction) {
   g.action = goal[0];
   g.object = goal[1];
   g.subject = goal[2];
+  g.object_word = object_word;
+  g.subject_word = subject_word;
   g.confidence[1] = object_p;
   g.confidence[2] = (task == 0 || task == 4) ? g.confidence[0] : subject_p;
   return g;

@@ -203,8 +203,8 @@ class Instructions(TempDirCase):
         emb = os.environ.get("GNNAV_EMBEDDINGS", "")
         test_set = os.path.join(os.environ["GNNAV_SOURCE_DIR"], "train", "data", "goal_natural_eval.tsv")
         report = os.path.join(self.tmp, "goals.json")
-        r = run("eval", "goals", "-q", "--set", test_set, "--report", report, *(["--vectors", emb] if os.path.exists(emb) else []))
-        self.assertEqual(r.returncode, 0, r.stderr)
+        e = run("eval", "goals", "-q", "--set", test_set, "--report", report, *(["--vectors", emb] if os.path.exists(emb) else []))
+        self.assertEqual(e.returncode, 0, e.stderr)
         with open(report) as f:
             d = json.load(f)
         self.assertEqual(d["overall"]["cases"], 363)

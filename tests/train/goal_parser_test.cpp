@@ -186,7 +186,8 @@ TEST(GoalParser, PointsAtANounNeverSeenInTraining) {
   const auto g = parser.parse("wash the dirty colander");
   EXPECT_EQ(g.task, "clean");
   EXPECT_EQ(g.subject, "sink");
-  EXPECT_NE(g.object, "unknown") << "the pointer chose no word";
+  EXPECT_EQ(g.object_word, 3) << "the pointer did not choose \"colander\"";
+  EXPECT_NE(g.object, "unknown") << "the unseen noun maps onto a type (the nearest in the vectors)";
   EXPECT_GT(g.confidence[1], 0.5);
 }
 

@@ -28,6 +28,9 @@ struct Goal {
   // The probability of each slot's answer: the task's, and the pointers' for the object and the
   // subject (a subject the task fixes, such as delivery's hand, has the task's).
   std::array<double, models::kGoalSlots> confidence{};
+  // The word each pointer chose (an index into the instruction's tokens, models::tokenize), or
+  // -1 when it chose none: which words the object and the subject came from.
+  int object_word = -1, subject_word = -1;
   std::string sgl() const { return action + " " + object + " " + subject; }  // "cut bread knife"
 };
 
