@@ -163,7 +163,12 @@ GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVec
   }
   bar.finish();
   r.final_loss = loss_avg;
-  r.train = accuracy(data.train, m, index);
+  // The training accuracy on an even sample (every k-th sentence, at most 2,000): a check that
+  // the model fits, not a result, and the whole set costs a forward pass per sentence.
+  std::vector<GoalExample> sample;
+  const size_t stride = std::max<size_t>(1, data.train.size() / 2000);
+  for (size_t i = 0; i < data.train.size(); i += stride) sample.push_back(data.train[i]);
+  r.train = accuracy(sample, m, index);
   r.test = accuracy(data.test, m, index);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

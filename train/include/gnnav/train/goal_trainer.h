@@ -27,7 +27,7 @@ struct SlotAccuracy {
 
 struct GoalTrainResult {
   models::GoalModelFile model;
-  SlotAccuracy train, test;
+  SlotAccuracy train, test;  // train: on an even sample of at most 2,000 training sentences
   double final_loss = 0, seconds = 0;
 };
 
