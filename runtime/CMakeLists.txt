@@ -3,6 +3,8 @@
 # optional map, robot-description and localisation components.)
 gnnav_library(gnnav_runtime runtime
   src/goal_parser.cpp
+  src/home_memory.cpp
+  src/home_memory_file.cpp
   src/link_predictor.cpp
   src/mapped_file.cpp
   src/runtime_model.cpp

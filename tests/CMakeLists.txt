@@ -46,6 +46,7 @@ gnnav_set_warnings(gnnav_train_tests)
 gtest_discover_tests(gnnav_train_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 add_executable(gnnav_runtime_tests
+  runtime/home_memory_test.cpp
   runtime/model_loading_test.cpp
   runtime/search_session_test.cpp)
 # The search test trains its own small model, so it links the trainer (the runtime does not).
@@ -87,6 +88,7 @@ gnnav_cli_test(cli.train test_train_cli 900 90 ${vectors})
 gnnav_cli_test(cli.eval.linkpred test_eval_cli.LinkPredThor 600 20)
 gnnav_cli_test(cli.eval.search test_eval_cli.SearchBenchmark 900 100)
 gnnav_cli_test(cli.eval.prior test_eval_cli.PriorBenchmark 600 20)
+gnnav_cli_test(cli.eval.memory test_eval_cli.MemoryBenchmark 600 60)
 gnnav_cli_test(cli.goal test_goal_cli.Goal 600 60 ${vectors})
 gnnav_cli_test(cli.plan test_goal_cli.Plan 600 30 ${vectors})
 gnnav_cli_test(cli.instructions test_goal_cli.Instructions 600 150 ${vectors})

@@ -26,7 +26,34 @@ void SearchSession::restart(SceneGraph scene, int32_t target) {
   found_ = false;
   stale_ = true;
   steps_ = 0;
+  memory_ = nullptr;
+  recorder_.reset();
   reserve_ahead();
+}
+
+void SearchSession::use_memory(const HomeMemory& memory, std::string target_label, double day) {
+  memory_ = &memory;
+  recorder_.emplace(&memory, std::move(target_label), day);
+  memory_day_ = day;
+  stale_ = true;
+}
+
+std::vector<MemoryRecord> SearchSession::memory_records() const {
+  return recorder_ ? recorder_->records() : std::vector<MemoryRecord>{};
+}
+
+// The prior's shares become the memory's posterior belief, and the ranking follows it (ties
+// keep the prior's order).
+void SearchSession::apply_memory() {
+  places_.clear();
+  shares_.clear();
+  for (const Ranked& r : ranking_) places_.push_back(place_key(scene_.object(r.object))), shares_.push_back(r.share);
+  const std::vector<double> belief = memory_->belief(recorder_->target(), places_, shares_, memory_day_);
+  for (size_t i = 0; i < ranking_.size(); ++i) {
+    ranking_[i].share = belief[i];
+    ranking_[i].remembered = memory_->last_position(recorder_->target(), places_[i]);
+  }
+  std::stable_sort(ranking_.begin(), ranking_.end(), [](const Ranked& a, const Ranked& b) { return a.share > b.share; });
 }
 
 void SearchSession::reserve_ahead() {
@@ -50,6 +77,7 @@ void SearchSession::predict() {
   for (int id = 0; id < scene_.size(); ++id)
     if (scene_.object(id).stationary && !searched_[static_cast<size_t>(id)]) candidates_.push_back(id);
   predictor_.rank(scene_, target_, candidates_, ranking_);
+  if (memory_) apply_memory();
   stale_ = false;
 }
 
@@ -86,6 +114,11 @@ std::optional<Ranked> SearchSession::next_area(const std::vector<double>& cost) 
 }
 
 bool SearchSession::observe(const std::vector<Detection>& detections) {
+  if (recorder_) {
+    if (!visited_.empty()) recorder_->looked_at(scene_, visited_.back());
+    for (const Detection& d : detections)
+      if (!d.stationary) recorder_->seen(scene_, d.label, d.position, d.parent);
+  }
   for (const Detection& d : detections) {
     if (d.category == target_) found_ = true;
     SceneObject o;

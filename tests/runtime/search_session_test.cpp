@@ -113,8 +113,8 @@ SceneGraph room() {
 
 TEST(SceneGraph, JoinsCloseObjectsAndReceptacles) {
   SceneGraph s;
-  SceneObject a{"bed", 1, {0, 0, 0}, std::nullopt, true, -1}, b{"pillow", 2, {0.5f, 0, 0}, std::nullopt, false, -1},
-      c{"book", 3, {3, 0, 0}, std::nullopt, false, 0};
+  SceneObject a{"bed", 1, {0, 0, 0}, std::nullopt, true, -1, {}}, b{"pillow", 2, {0.5f, 0, 0}, std::nullopt, false, -1, {}},
+      c{"book", 3, {3, 0, 0}, std::nullopt, false, 0, {}};
   s.add(a);
   s.add(b);
   s.add(c);
@@ -230,6 +230,37 @@ TEST(SearchSession, MovesOnWhenTheAreaIsEmptyAndRespectsTheBudget) {
   int areas = 0;
   while (s2.next_area()) ++areas;
   EXPECT_EQ(areas, 5) << "the 4 known pieces of furniture and the new countertop";
+}
+
+TEST(SearchSession, RanksByTheHomesMemoryAndRecordsWhatItSaw) {
+  const SceneGraph home = room();
+  HomeMemory memory(home_fingerprint(home));
+  SearchSession plain(model(), home, cat("knife")), with(model(), home, cat("knife"));
+  with.use_memory(memory, "knife", 3.0);
+  const auto a = plain.next_area(), b = with.next_area();
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->object, b->object) << "an empty memory ranks as no memory";
+  EXPECT_EQ(a->share, b->share);
+  EXPECT_EQ(home.object(a->object).label, "countertop");
+  // In this home the knife has been found by the sink on the last two days.
+  const std::string sink = place_key(home.object(2));
+  memory.add({"knife", sink, 1.0, MemoryKind::kFound});
+  memory.add({"knife", sink, 2.0, MemoryKind::kFound});
+  SearchSession again(model(), home, cat("knife"));
+  again.use_memory(memory, "knife", 3.0);
+  const auto c = again.next_area();
+  ASSERT_TRUE(c);
+  EXPECT_EQ(home.object(c->object).label, "sink");
+  // It is not there today; a towel is. The search records the towel and the knife's absence.
+  again.observe({Detection{"towel", cat("towel"), {0.1f, 5.1f, 0.9f}, false, -1}});
+  const auto recs = again.memory_records();
+  ASSERT_EQ(recs.size(), 2u);
+  EXPECT_EQ(recs[0].label, "towel");
+  EXPECT_EQ(recs[0].kind, MemoryKind::kFound);
+  EXPECT_EQ(recs[1].label, "knife");
+  EXPECT_EQ(recs[1].place, sink);
+  EXPECT_EQ(recs[1].kind, MemoryKind::kMissed);
+  EXPECT_TRUE(plain.memory_records().empty());
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 // nodes that are scored (models::encode_projected's `last` graph).
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "gnnav/models/gat_model.h"
@@ -51,6 +52,9 @@ struct Ranked {
   // by it. Without one, equal to `probability`.
   double share = 0;
   Explanation because;        // the neighbours that weighed most
+  // With a home's memory (SearchSession::use_memory): where the target was last found at this
+  // object, so the robot can look at that spot rather than at the whole piece of furniture.
+  std::optional<Eigen::Vector3f> remembered;
 };
 
 class LinkPredictor {

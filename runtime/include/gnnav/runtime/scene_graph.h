@@ -25,6 +25,7 @@ struct SceneObject {
   std::optional<Box3> box;
   bool stationary = false;      // furniture and fixtures: the places the robot searches
   int parent = -1;              // id of the receptacle it is in or on, or -1
+  std::string key;              // the map's name for this instance, stable across days (home_memory.h); may be empty
 };
 
 struct SceneGraphOptions {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gnnav/runtime/home_memory.h"
 #include "gnnav/runtime/link_predictor.h"
 
 namespace gnnav::runtime {
@@ -34,6 +35,18 @@ class SearchSession {
  public:
   // `scene` holds the known objects; `target_category` is a vocabulary index.
   SearchSession(const RuntimeModel& model, SceneGraph scene, int32_t target_category, SearchOptions options = {});
+
+  // Ranks by the home's memory too (home_memory.h): each candidate's share becomes the
+  // posterior belief that `target_label` rests there, with the prior's shares as pseudo-counts,
+  // at day `day`. An empty memory, or one with no record of the target at these places, ranks
+  // exactly as without. The session also records what it sees for the memory
+  // (memory_records()). `memory` must outlive the session; restart() detaches it. With a memory
+  // a query allocates (the belief); without one it does not.
+  void use_memory(const HomeMemory& memory, std::string target_label, double day);
+  // What this search saw, for HomeMemory::add: a find for every detection at a place, and a miss
+  // for each area observed after next_area() chose it, for the target and what memory expected
+  // there, when not seen there. Empty without use_memory().
+  std::vector<MemoryRecord> memory_records() const;
 
   // A new search (another scene or target) that keeps the model's bound parameters and the
   // predictor's memory, so its first query is as fast as the rest.
@@ -63,6 +76,7 @@ class SearchSession {
 
  private:
   void predict();
+  void apply_memory();
   void reserve_ahead();
   LinkPredictor predictor_;
   SceneGraph scene_;
@@ -72,6 +86,11 @@ class SearchSession {
   std::vector<int> visited_, candidates_;
   std::vector<Ranked> ranking_;
   bool found_ = false, stale_ = true;
+  const HomeMemory* memory_ = nullptr;
+  std::optional<MemoryRecorder> recorder_;
+  std::vector<std::string> places_;   // memory: the ranked candidates' place keys
+  std::vector<double> shares_;
+  double memory_day_ = 0;
   int steps_ = 0;
 };
 
