@@ -2,7 +2,7 @@
 find_package(CLI11 REQUIRED)
 # The serve protocol as a library of its own: the command, its fuzz target and the soak test
 # drive the same code.
-add_library(gnnav_serve_protocol STATIC serve_protocol.cpp)
+add_library(gnnav_serve_protocol STATIC serve_protocol.cpp serve_memory.cpp)
 target_include_directories(gnnav_serve_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gnnav_serve_protocol PUBLIC gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::models gnnav::common)
 gnnav_set_warnings(gnnav_serve_protocol)
@@ -42,10 +42,10 @@ gnnav_program(gnnav-data "add_graph_command" SOURCES graph_command.cpp LIBS gnna
 gnnav_program(gnnav-learn "add_train_command,add_model_command,add_goal_train_command"
   SOURCES train_command.cpp model_command.cpp goal_train_command.cpp
   LIBS gnnav::train gnnav::models gnnav::dataset gnnav::runtime gnnav::eval)
-gnnav_program(gnnav-robot "add_serve_command,add_search_command,add_goal_command,add_plan_command"
-  SOURCES serve_command.cpp search_command.cpp goal_command.cpp
+gnnav_program(gnnav-robot "add_serve_command,add_search_command,add_goal_command,add_plan_command,add_memory_command"
+  SOURCES serve_command.cpp search_command.cpp goal_command.cpp memory_command.cpp
   LIBS gnnav_serve_protocol gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_tasks gnnav::eval)
-gnnav_program(gnnav-eval "add_eval_command" SOURCES eval_command.cpp
+gnnav_program(gnnav-eval "add_eval_command" SOURCES eval_command.cpp eval_memory_command.cpp
   LIBS gnnav::eval gnnav::dataset gnnav::runtime gnnav::runtime_labels gnnav::train)
 gnnav_program(gnnav-pipeline "add_pipeline_command"
   SOURCES pipeline_command.cpp ${_gen}/sample_kitchen_scene.cpp ${_gen}/sample_kitchen_reachable.cpp

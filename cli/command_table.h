@@ -4,7 +4,7 @@
 // itself (execv) with the program for the command, so a command loads only what it needs:
 //   gnnav-data      graph                                  the dataset stage (simdjson, ICU, WordNet, libzip)
 //   gnnav-learn     train, embeddings, model, goal train   the trainer (Ceres, SuiteSparse, OpenCV for curves)
-//   gnnav-robot     serve, search, goal, plan              the runtime and the simulator, never the trainer
+//   gnnav-robot     serve, search, goal, plan, memory             the runtime and the simulator, never the trainer
 //   gnnav-eval      eval                                   evaluations (the link baselines need the trainer's heuristics)
 //   gnnav-pipeline  pipeline                               runs the others as child processes (yaml-cpp)
 // The programs sit beside `gnnav` in the build tree, and in LIBEXECDIR/gnnav when installed.
@@ -30,6 +30,7 @@ inline constexpr CommandRoute kCommandRoutes[] = {
     {"plan", "", "gnnav-robot", "An instruction to a goal and an optimal plan in an AI2-THOR floorplan, with search steps for unseen objects"},
     {"search", "", "gnnav-robot", "Search for an object in an AI2-THOR floorplan with ideal detections"},
     {"serve", "", "gnnav-robot", "The runtime as a JSON-lines service on stdin/stdout (for robots in any language)"},
+    {"memory", "", "gnnav-robot", "A home's memory of where things were found: `memory inspect FILE` shows each type's likeliest places"},
     {"eval", "", "gnnav-eval", "Evaluations on real AI2-THOR data"},
     {"pipeline", "", "gnnav-pipeline", "The whole job: graph, training, export, evaluation, a search and a plan"},
 };

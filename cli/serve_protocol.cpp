@@ -1,5 +1,6 @@
 // The `gnnav serve` protocol (docs/serve.md).
 #include "serve_protocol.h"
+#include "serve_memory.h"
 
 #include <cmath>
 #include <optional>
@@ -51,8 +52,13 @@ class ServeProtocol::Impl {
       else if (op == "reset") reset(out);
       else if (op == "set_map") set_map(req, out);
       else if (op == "plan_path") plan_path(req, out);
+      else if (op == "remember") memory_.remember(req, session_ ? session_->scene() : scene_, session_.get(), out);
+      else if (op == "forget") memory_.forget(req, out);
+      else if (op == "save_memory") memory_.save(req, out);
+      else if (op == "load_memory") memory_.load(req, scene_, out);
       else throw Error("request: unknown op \"" + op +
-                       "\" (expected set_map, add_objects, start, next_area, observe, plan_path, map_label, reset)");
+                       "\" (expected set_map, add_objects, start, next_area, observe, plan_path, map_label, reset, remember, forget, "
+                       "save_memory, load_memory)");
       out.field("ok", true);
     } catch (const Error& e) {
       JsonWriter err(0);
@@ -130,7 +136,11 @@ class ServeProtocol::Impl {
     out.key("objects").begin_array();
     for (const JsonValue& o : objs.array()) {
       const runtime::Detection d = detection(o, scene_.size());
-      runtime::SceneObject so{d.label, d.category, d.position, std::nullopt, d.stationary, d.parent};
+      runtime::SceneObject so{d.label, d.category, d.position, std::nullopt, d.stationary, d.parent, {}};
+      if (const JsonValue* k = o.find("key")) {
+        if (!k->is(JsonValue::Type::kString)) throw Error("request: \"key\" must be a string (the map's name for the object)");
+        so.key = k->string();
+      }
       const int new_id = scene_.add(so);
       out.begin_object().field("id", new_id);
       write_mapping(out, mapper_->map(d.label));
@@ -146,6 +156,7 @@ class ServeProtocol::Impl {
     runtime::SearchOptions o;
     o.max_steps = integer(req, "max_steps", 100);
     session_ = std::make_unique<runtime::SearchSession>(model_, scene_, m.category, o);
+    memory_.attach(scene_, *session_, target, req, out);
     out.key("target").begin_object();
     write_mapping(out, m);
     out.end_object();
@@ -266,6 +277,7 @@ class ServeProtocol::Impl {
   runtime::SceneGraph scene_;
   std::unique_ptr<runtime::SearchSession> session_;
   std::optional<runtime::OccupancyGrid> grid_;
+  ServeMemory memory_;
 };
 
 

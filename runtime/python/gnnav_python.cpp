@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "gnnav/common/error.h"
+#include "gnnav/runtime/home_memory_file.h"
 #include "gnnav/runtime/label_mapper.h"
 #include "gnnav/runtime/search_session.h"
 
@@ -39,6 +40,48 @@ py::dict area_dict(const SceneGraph& scene, const Ranked& r) {
   for (const auto& [id, w] : r.because) because.append(py::make_tuple(id, scene.object(id).label, w));
   d["because"] = because;
   return d;
+}
+
+py::dict record_dict(const MemoryRecord& r) {
+  py::dict d;
+  d["label"] = r.label;
+  d["place"] = r.place;
+  d["day"] = r.day;
+  d["missed"] = r.kind == MemoryKind::kMissed;
+  return d;
+}
+
+void add_memory_bindings(py::module_& m) {
+  m.def("home_fingerprint", &home_fingerprint, py::arg("home"), "The fingerprint of a home: its stationary objects' place names.");
+  m.def("place_key", [](const SceneGraph& s, int id) { return place_key(s.object(id)); }, py::arg("scene"), py::arg("object"),
+        "The name memory gives a scene object: its key, else label@x,z.");
+  py::class_<HomeMemory>(m, "HomeMemory", "Where this home's objects were found, combined with the prior as a Bayesian update.")
+      .def(py::init([](const SceneGraph& home, double prior_strength, double half_life_days, double miss_weight) {
+             return HomeMemory(home_fingerprint(home), HomeMemoryOptions{prior_strength, half_life_days, miss_weight});
+           }),
+           py::arg("home"), py::arg("prior_strength") = HomeMemoryOptions{}.prior_strength,
+           py::arg("half_life_days") = HomeMemoryOptions{}.half_life_days, py::arg("miss_weight") = HomeMemoryOptions{}.miss_weight)
+      .def_static("load", [](const std::string& path, const SceneGraph& home) { return load_home_memory(path, home_fingerprint(home)); },
+                  py::arg("path"), py::arg("home"), "Loads a memory file; raises gnnav.Error if it is corrupt or of another home.")
+      .def("save", [](const HomeMemory& mem, const std::string& path) { save_home_memory(mem, path); }, py::arg("path"),
+           "Writes the memory atomically (a temporary file renamed into place).")
+      .def("remember", [](HomeMemory& mem, const SearchSession& s) { mem.add(s.memory_records()); }, py::arg("session"),
+           "Adds what a search saw (its memory_records).")
+      .def("add", [](HomeMemory& mem, const std::string& label, const std::string& place, double day, bool missed) {
+             mem.add({label, place, day, missed ? MemoryKind::kMissed : MemoryKind::kFound});
+           },
+           py::arg("label"), py::arg("place"), py::arg("day"), py::arg("missed") = false, "One record by hand: found (or not) at a place.")
+      .def("forget", [](HomeMemory& mem, std::optional<std::string> label) { return label ? mem.forget(*label) : mem.forget_all(); },
+           py::arg("label") = py::none(), "Forgets one type, or everything; returns the records removed.")
+      .def("belief", &HomeMemory::belief, py::arg("label"), py::arg("places"), py::arg("shares"), py::arg("now"),
+           "The posterior over places (place keys) from the prior's shares.")
+      .def_property_readonly("fingerprint", &HomeMemory::fingerprint)
+      .def_property_readonly("records", [](const HomeMemory& mem) {
+        py::list out;
+        for (const auto& r : mem.records()) out.append(record_dict(r));
+        return out;
+      })
+      .def("__len__", &HomeMemory::size);
 }
 
 }  // namespace
@@ -80,19 +123,24 @@ PYBIND11_MODULE(gnnav, m) {
   py::class_<SceneGraph>(m, "SceneGraph")
       .def(py::init([](float edge_distance_m) { return SceneGraph(SceneGraphOptions{edge_distance_m}); }),
            py::arg("edge_distance_m") = 1.0f)
-      .def("add", [](SceneGraph& s, const std::string& label, int category, std::array<float, 3> position, bool stationary, int parent) {
+      .def("add", [](SceneGraph& s, const std::string& label, int category, std::array<float, 3> position, bool stationary, int parent,
+                     const std::string& key) {
              SceneObject o;
              o.label = label;
              o.category = category;
              o.position = vec3(position);
              o.stationary = stationary;
              o.parent = parent;
+             o.key = key;
              return s.add(o);
            },
-           py::arg("label"), py::arg("category"), py::arg("position"), py::arg("stationary") = false, py::arg("parent") = -1)
+           py::arg("label"), py::arg("category"), py::arg("position"), py::arg("stationary") = false, py::arg("parent") = -1,
+           py::arg("key") = "", "Adds an object and returns its id. key: the map's stable name for a piece of furniture (for memory).")
       .def("__len__", &SceneGraph::size)
       .def("label", [](const SceneGraph& s, int id) { return s.object(id).label; })
       .def_property_readonly("edges", &SceneGraph::edges);
+
+  add_memory_bindings(m);
 
   py::class_<SearchSession>(m, "SearchSession")
       .def(py::init([](const RuntimeModel& mo, const SceneGraph& scene, int target, int max_steps) {
@@ -123,6 +171,13 @@ PYBIND11_MODULE(gnnav, m) {
         return s.observe(ds);
       }, py::arg("detections"))
       .def("record_steps", &SearchSession::record_steps, py::arg("steps"))
+      .def("use_memory", &SearchSession::use_memory, py::arg("memory"), py::arg("target_label"), py::arg("day"), py::keep_alive<1, 2>(),
+           "Rank by the home's memory too (the prior's shares as Dirichlet pseudo-counts) and record what this search sees.")
+      .def("memory_records", [](const SearchSession& s) {
+        py::list out;
+        for (const auto& r : s.memory_records()) out.append(record_dict(r));
+        return out;
+      }, "What this search saw, as memory records (finds and misses).")
       .def_property_readonly("found", &SearchSession::found)
       .def_property_readonly("done", &SearchSession::done)
       .def_property_readonly("steps", &SearchSession::steps)

@@ -59,6 +59,42 @@ class PythonSearch(unittest.TestCase):
         with self.assertRaises(gnnav.Error):
             gnnav.SearchSession(model, scene, 10 ** 6)
 
+    def test_home_memory(self):
+        import tempfile
+        model = gnnav.Model(MODEL)
+        scene = gnnav.SceneGraph()
+        furniture = ["bed", "countertop", "sink", "sofa"]
+        for i, name in enumerate(furniture):
+            scene.add(name, model.category(name), (3.0 * i, 0.8, 0.0), stationary=True, key=name + "_1")
+        knife = model.category("knife")
+        memory = gnnav.HomeMemory(scene, prior_strength=0.5, half_life_days=3.0, miss_weight=0.5)
+        self.assertEqual(memory.fingerprint, gnnav.home_fingerprint(scene))
+        first = gnnav.SearchSession(model, scene, knife).next_area()
+        # In this home the knife lives elsewhere than the prior's first guess (found there two days running).
+        home = next(f for f in furniture if f != first["label"])
+        memory.add("knife", home + "_1", 0.0)
+        memory.add("knife", home + "_1", 1.0)
+        session = gnnav.SearchSession(model, scene, knife)
+        session.use_memory(memory, "knife", 2.0)
+        area = session.next_area()
+        self.assertEqual(area["label"], home, "memory changed the ranking")
+        session.observe([])  # not there today
+        records = session.memory_records()
+        self.assertEqual(records, [{"label": "knife", "place": home + "_1", "day": 2.0, "missed": True}])
+        memory.remember(session)
+        self.assertEqual(len(memory), 3)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "home.gnnm")
+            memory.save(path)
+            back = gnnav.HomeMemory.load(path, scene)
+            self.assertEqual(back.records, memory.records)
+            other = gnnav.SceneGraph()
+            other.add("bed", model.category("bed"), (0.0, 0.8, 0.0), stationary=True, key="bed_9")
+            with self.assertRaises(gnnav.Error):
+                gnnav.HomeMemory.load(path, other)
+        self.assertEqual(memory.forget("knife"), 3)
+        self.assertEqual(len(memory), 0)
+
 
 if __name__ == "__main__":
     unittest.main()

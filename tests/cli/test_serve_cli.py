@@ -44,6 +44,73 @@ class Protocol(unittest.TestCase):
         self.assertEqual(out[6]["steps"], 13)
         self.assertTrue(out[7]["done"])
 
+    def test_memory_round_trip(self):
+        # Day 1: the knife is found on the sofa. Saved, loaded by a new server, day 2's search
+        # goes to the sofa first; a file of another home, or a corrupt one, is refused and the
+        # search goes on with the prior alone.
+        import tempfile
+        home = [{"label": "Bed", "position": [0, 0.5, 0], "stationary": True, "key": "bed_1"},
+                {"label": "CounterTop", "position": [4, 0.9, 0], "stationary": True, "key": "counter_1"},
+                {"label": "Sofa", "position": [8, 0.5, 0], "stationary": True, "key": "sofa_1"}]
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "home.gnnm")
+            rc, out, err = serve([
+                json.dumps({"id": 1, "op": "add_objects", "objects": home}),
+                json.dumps({"id": 2, "op": "start", "target": "Knife", "day": 1}),
+                json.dumps({"id": 3, "op": "next_area"}),
+                json.dumps({"id": 4, "op": "remember", "label": "Knife", "object": 2, "day": 1}),
+                json.dumps({"id": 5, "op": "remember", "label": "Knife", "object": 2, "day": 0}),
+                json.dumps({"id": 6, "op": "remember", "label": "Knife", "object": 2, "day": 1.5}),
+                json.dumps({"id": 7, "op": "observe", "detections": [{"label": "Book", "position": [0.1, 0.6, 0]}]}),
+                json.dumps({"id": 8, "op": "remember"}),
+                json.dumps({"id": 9, "op": "save_memory", "path": path}),
+            ])
+            self.assertEqual(rc, 0, err)
+            self.assertTrue(all(r["ok"] for r in out), out)
+            self.assertEqual(out[1]["memory"], "used")
+            self.assertEqual(out[1]["memory_records"], 0)
+            first = out[2]["area"]["label"]
+            self.assertEqual(out[5]["memory_records"], 3)
+            self.assertGreaterEqual(out[7]["added"], 1, "the search's own records: what it saw and where the knife was not")
+            saved = out[8]["memory_records"]
+            rc, out, err = serve([
+                json.dumps({"id": 1, "op": "add_objects", "objects": home}),
+                json.dumps({"id": 2, "op": "load_memory", "path": path}),
+                json.dumps({"id": 3, "op": "start", "target": "Knife", "day": 2}),
+                json.dumps({"id": 4, "op": "next_area"}),
+                json.dumps({"id": 5, "op": "forget", "label": "Knife"}),
+                json.dumps({"id": 6, "op": "start", "target": "Knife", "day": 2}),
+                json.dumps({"id": 7, "op": "next_area"}),
+            ])
+            self.assertEqual(rc, 0, err)
+            self.assertTrue(all(r["ok"] for r in out), out)
+            self.assertEqual(out[1]["memory_records"], saved)
+            self.assertEqual(out[3]["area"]["label"], "Sofa", "memory of the last two days")
+            self.assertGreaterEqual(out[4]["removed"], 3)
+            self.assertEqual(out[6]["area"]["label"], first, "forgotten: the prior alone again")
+            # Another home: its furniture differs, so the file is refused; so is a corrupt file.
+            with open(path, "rb") as f:
+                data = bytearray(f.read())
+            bad = os.path.join(d, "bad.gnnm")
+            data[30] ^= 0xFF
+            with open(bad, "wb") as f:
+                f.write(data)
+            rc, out, err = serve([
+                json.dumps({"id": 1, "op": "add_objects", "objects": home[:2]}),
+                json.dumps({"id": 2, "op": "load_memory", "path": path}),
+                json.dumps({"id": 3, "op": "load_memory", "path": bad}),
+                json.dumps({"id": 4, "op": "start", "target": "Knife"}),
+                json.dumps({"id": 5, "op": "next_area"}),
+            ])
+            self.assertEqual(rc, 0, err)
+            self.assertFalse(out[1]["ok"])
+            self.assertIn("another home", out[1]["error"])
+            self.assertFalse(out[2]["ok"])
+            self.assertIn("checksum", out[2]["error"])
+            self.assertIn("bad.gnnm: byte", out[2]["error"])
+            self.assertTrue(out[3]["ok"] and out[4]["ok"], out)
+            self.assertEqual(out[3]["memory_records"], 0)
+
     def test_next_area_weighs_the_cost_of_getting_there(self):
         # Without a support head the share is the link probability; an area that costs far more
         # to reach loses to a near one with a share not much smaller, and a bad cost is refused.
