@@ -275,6 +275,8 @@ void add_eval_command(CLI::App& app) {
   gc->add_option("--markdown", g->markdown, "Write the Markdown table here instead");
   gc->add_flag("-q,--quiet", g->quiet, "No table on the terminal");
   gc->callback([g] { run_goal_eval(*g); });
+
+  add_eval_memory_subcommand(*eval_cmd);
 }
 
 }  // namespace gnnav::cli

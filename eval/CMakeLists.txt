@@ -2,8 +2,10 @@
 # `gnnav search`), the link ground truth and the zero-shot link-prediction evaluation.
 find_package(simdjson REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)  # the memory chart
 gnnav_library(gnnav_eval eval src/thor_scene.cpp src/thor_links.cpp src/linkpred_thor.cpp
   src/detector_params.cpp src/search_world.cpp src/search_episode.cpp src/known_map.cpp src/floorplans.cpp src/area_ordering.cpp src/benchmark_context.cpp src/search_agents.cpp src/search_benchmark.cpp src/prior_benchmark.cpp
-  src/correlation.cpp src/target_belief.cpp src/cos_pomdp_agent.cpp src/greedy_nbv_agent.cpp src/thor_tasks.cpp src/task_execution.cpp src/instruction_benchmark.cpp src/goal_benchmark.cpp)
+  src/correlation.cpp src/target_belief.cpp src/cos_pomdp_agent.cpp src/greedy_nbv_agent.cpp src/thor_tasks.cpp src/task_execution.cpp src/instruction_benchmark.cpp src/goal_benchmark.cpp
+  src/home_layouts.cpp src/memory_benchmark.cpp src/memory_report.cpp)
 target_link_libraries(gnnav_eval PUBLIC gnnav::common gnnav::dataset gnnav::runtime gnnav::runtime_labels gnnav::runtime_planning gnnav::runtime_maps gnnav::runtime_tasks Eigen3::Eigen
-  PRIVATE gnnav::train simdjson::simdjson)
+  PRIVATE gnnav::train simdjson::simdjson ${OpenCV_LIBS})

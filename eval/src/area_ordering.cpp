@@ -233,6 +233,7 @@ class ModelOrdering : public AreaOrdering {
       so.position = o.position;
       so.stationary = true;
       so.parent = o.parent >= 0 ? id_of[static_cast<size_t>(o.parent)] : -1;
+      so.key = o.id;
       id_of[static_cast<size_t>(i)] = graph.add(so);
     }
     const auto t = in.categories->find(in.target);
@@ -241,18 +242,23 @@ class ModelOrdering : public AreaOrdering {
     so.max_steps = 1 << 30;
     so.look_cost = in.look_cost;
     session_.emplace(*in.model, std::move(graph), t->second, so);
+    if (in.memory) session_->use_memory(*in.memory, in.target, in.memory_day);
   }
   int next(runtime::Cell robot) override {
+    std::optional<runtime::Ranked> area;
     if (!costs_) {
-      const auto area = session_->next_area();
-      return area ? area->object : -1;
+      area = session_->next_area();
+    } else {
+      // Drive steps to every known object (scene ids 0..known-1); detected furniture takes the mean.
+      cost_.clear();
+      for (int d : costs_->from(robot)) cost_.push_back(d >= DriveCosts::kUnreachable ? 1e6 : static_cast<double>(d));
+      area = session_->next_area(cost_);
     }
-    // Drive steps to every known object (scene ids 0..known-1); detected furniture takes the mean.
-    cost_.clear();
-    for (int d : costs_->from(robot)) cost_.push_back(d >= DriveCosts::kUnreachable ? 1e6 : static_cast<double>(d));
-    const auto area = session_->next_area(cost_);
+    spot_.reset();
+    if (area && area->remembered) spot_ = std::array<double, 2>{area->remembered->x(), area->remembered->z()};
     return area ? area->object : -1;
   }
+  std::optional<std::array<double, 2>> spot() const override { return spot_; }
   void observe(const std::vector<runtime::Detection>& detections) override {
     if (update_ && !detections.empty()) session_->observe(detections);
   }
@@ -273,6 +279,7 @@ class ModelOrdering : public AreaOrdering {
   std::optional<runtime::SearchSession> session_;
   std::optional<DriveCosts> costs_;  // gnn: the drive to each known object, for expected progress per step
   std::vector<double> cost_;
+  std::optional<std::array<double, 2>> spot_;  // where memory last found the target at the last area
 };
 
 std::vector<double> type_scores(const OrderingInputs& in, const TypeScores& table) {

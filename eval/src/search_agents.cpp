@@ -16,6 +16,10 @@ runtime::Action random_action(Rng& rng) {
 }
 
 constexpr int kLooksBeforeGivingUp = 3;  // re-looks at a detection that is no longer seen
+// Extra looks (each RotateLeft then RotateRight, back to the same pose) at a spot where the
+// home's memory last found the target: a detector that sees a small thing in 4 frames of 10
+// misses it at one look more often than not, and there the target is likeliest.
+constexpr int kLooksAtARememberedSpot = 2;
 
 }  // namespace
 
@@ -121,8 +125,10 @@ std::optional<runtime::Action> AreaSearchAgent::next_area(const Observation& obs
         first_ranking_.push_back(std::move(r));
       }
     visited_.push_back(thor);
-    if (plan_to(obs.pose, world_.xz(thor), world_.options().success_distance_m)) {
+    const auto spot = ordering_->spot();  // where memory last saw the target there, else the object itself
+    if (plan_to(obs.pose, spot ? *spot : world_.xz(thor), world_.options().success_distance_m)) {
       heading_to_area_ = true;
+      at_spot_ = spot.has_value();
       if (auto a = follow()) return a;
       heading_to_area_ = false;  // already there: this view was the area's
     }
@@ -136,13 +142,28 @@ std::optional<runtime::Action> AreaSearchAgent::act(const Observation& obs) {
   remember(obs);
   if (target_xz_)
     if (auto a = approach_target(obs)) return a;
+  if (target_xz_) looking_again_ = 0;
+  if (looking_again_ > 0) return look_again();
   if (heading_to_area_) {
     if (auto a = follow()) return a;
     heading_to_area_ = false;
+    if (at_spot_) {
+      at_spot_ = false;
+      looking_again_ = 2 * kLooksAtARememberedSpot;
+      return look_again();
+    }
     hand_over_detections();  // arrived: what it saw on the way and here
   }
   if (auto a = next_area(obs)) return a;
   return random_action(rng_);  // no area left: explore
+}
+
+// One action of looking again from the arrival pose: turn away, then back; after the last, what
+// was seen there is handed over (the next act() asks for the next area).
+std::optional<runtime::Action> AreaSearchAgent::look_again() {
+  --looking_again_;
+  if (looking_again_ == 0) hand_over_detections();
+  return looking_again_ % 2 == 1 ? runtime::Action::kRotateLeft : runtime::Action::kRotateRight;
 }
 
 std::optional<runtime::Action> RandomAgent::act(const Observation& obs) {

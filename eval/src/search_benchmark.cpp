@@ -40,9 +40,7 @@ const std::vector<std::string>& search_methods() {
 
 namespace {
 
-struct RoomClasses {
-  std::vector<std::string> target, corr;
-};
+using RoomClasses = CosClasses;
 
 std::map<std::string, RoomClasses> load_object_classes(const fs::path& path) {
   simdjson::dom::parser parser;
@@ -267,7 +265,9 @@ std::pair<double, double> mean_ci95(const std::vector<double>& xs) {
   return {mean, 1.96 * std::sqrt(var / n)};
 }
 
-MethodScore score_of(const std::vector<const EpisodeResult*>& rs) {
+}  // namespace
+
+MethodScore score_episodes(const std::vector<const EpisodeResult*>& rs) {
   MethodScore s;
   s.episodes = static_cast<int>(rs.size());
   if (rs.empty()) return s;
@@ -284,13 +284,19 @@ MethodScore score_of(const std::vector<const EpisodeResult*>& rs) {
   return s;
 }
 
+std::map<std::string, CosClasses> cos_classes(const std::filesystem::path& data) {
+  return load_object_classes(data / "cos_pomdp" / "object_classes.json");
+}
+
+namespace {
+
 void score(SearchBenchmarkReport& report) {
   for (const auto& method : report.options.methods)
     for (const auto& room : room_types()) {
       std::vector<const EpisodeResult*> rs;
       for (const auto& r : report.records)
         if (r.method == method && r.episode.room_type == room) rs.push_back(&r.result);
-      report.scores[method][room] = score_of(rs);
+      report.scores[method][room] = score_episodes(rs);
     }
 }
 

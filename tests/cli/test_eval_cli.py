@@ -214,3 +214,76 @@ class PriorBenchmark(TempDirCase):
         r = run("eval", "prior", "--data", thor, "--floorplans", "21-31", "--model", model, "-q")
         self.assertEqual(r.returncode, 1)
         self.assertIn("21-31", r.stderr)
+
+
+class MemoryBenchmark(TempDirCase):
+    """`gnnav eval memory` on floorplans 1 (tuning floorplans): its schema, day 0 equal with and
+    without memory, the generator's layouts, and a memory of another home refused."""
+
+    def run_memory(self, model, thor, *extra):
+        report = os.path.join(self.tmp, "r%d.json" % len(os.listdir(self.tmp)))
+        r = run("eval", "memory", "--model", model, "--data", thor, "--floorplans", "1-1", "--days", "3", "--starts", "1",
+                "--report", report, "-q", *extra)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.stdout, "")
+        with open(report) as f:
+            return json.load(f), report
+
+    def test_days_with_and_without_memory(self):
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan1.json")))
+        model = SearchBenchmark.trained_model(self)
+        layouts = os.path.join(self.tmp, "layouts")
+        d, report = self.run_memory(model, thor, "--write-layouts", layouts)
+        rooms = ["kitchen", "living_room", "bedroom", "bathroom", "all"]
+        for method in ["memory", "no-memory"]:
+            for room in rooms:
+                days = d["methods"][method][room]
+                self.assertEqual([x["day"] for x in days], [0, 1, 2])
+                for x in days:
+                    self.assertTrue(0 <= x["success_rate"] <= 1 and 0 <= x["spl"] <= 1 and x["mean_steps"] > 0, x)
+                    self.assertGreater(x["episodes"], 0)
+        # Day 0: the memory is empty, the episodes are the same: every number is the same.
+        for room in rooms:
+            self.assertEqual(d["methods"]["memory"][room][0], d["methods"]["no-memory"][room][0], room)
+        day0 = {}
+        for e in d["episodes"]:
+            if e["day"] == 0:
+                day0.setdefault((e["scene"], e["target"], e["start"]), []).append((e["success"], e["spl"], e["steps"]))
+        self.assertTrue(all(len(v) == 2 and v[0] == v[1] for v in day0.values()), day0)
+        self.assertGreater(sum(d["memory_records"].values()), 0)
+        self.assertEqual(d["refused"], [])
+        self.assertTrue(os.path.getsize(report.replace(".json", ".png")) > 1000)
+        # The layouts: day 0 is the floorplan itself; later days move small things, never furniture.
+        with open(os.path.join(thor, "scenes", "FloorPlan1.json")) as f:
+            home = json.load(f)
+        with open(os.path.join(layouts, "FloorPlan1_ep2.json")) as f:
+            later = json.load(f)
+        self.assertEqual(set(home), set(later))
+        moved = [k for k in home if home[k]["position"] != later[k]["position"]]
+        self.assertTrue(moved)
+        self.assertTrue(all(home[k]["pickupable"] for k in moved), moved)
+
+    def test_a_memory_of_another_home_is_refused(self):
+        # Layouts of floorplans 2 given as floorplans 1's days: other furniture, another home.
+        # Memory is refused on every day, so the memory agent is the memoryless one throughout.
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan2.json")))
+        model = SearchBenchmark.trained_model(self)
+        other = os.path.join(self.tmp, "other")
+        r = run("eval", "memory", "--model", model, "--data", thor, "--floorplans", "2-2", "--days", "3", "--starts", "1",
+                "--write-layouts", other, "-q")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        given = os.path.join(self.tmp, "given")
+        os.makedirs(given)
+        for n in [1, 201, 301, 401]:
+            for k in range(3):
+                os.rename(os.path.join(other, "FloorPlan%d_ep%d.json" % (n + 1, k)), os.path.join(given, "FloorPlan%d_ep%d.json" % (n, k)))
+        d, _ = self.run_memory(model, thor, "--layouts", given)
+        self.assertEqual(len(d["refused"]), 12, d["refused"])
+        for room in ["kitchen", "living_room", "bedroom", "bathroom", "all"]:
+            self.assertEqual(d["methods"]["memory"][room], d["methods"]["no-memory"][room], room)
+        self.assertEqual(sum(d["memory_records"].values()), 0)
+        # A missing day is an error that names the file.
+        os.remove(os.path.join(given, "FloorPlan1_ep2.json"))
+        r = run("eval", "memory", "--model", model, "--data", thor, "--floorplans", "1-1", "--days", "3", "--layouts", given, "-q")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("FloorPlan1_ep2.json", r.stderr)

@@ -23,7 +23,9 @@
 //   truth         the known objects that hold an instance of the target (its parentReceptacles)
 //                 first, then a random order: the ceiling of what any ordering can buy in this
 //                 simulator, reading the answer; a reference, never a method
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <map>
 #include <memory>
 #include <string>
@@ -35,6 +37,7 @@
 #include "gnnav/dataset/count_table_reader.h"
 #include "gnnav/eval/known_map.h"
 #include "gnnav/eval/search_world.h"
+#include "gnnav/runtime/home_memory.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/search_session.h"
 
@@ -89,6 +92,9 @@ class AreaOrdering {
   virtual void observe(const std::vector<runtime::Detection>&) {}
   // The ranking behind the last next(), best first.
   virtual std::vector<AreaScore> ranking() const = 0;
+  // Where on the last next()'s object to look, (x, z): the spot a home's memory last found the
+  // target at; none without a memory (the agent then looks at the object as a whole).
+  virtual std::optional<std::array<double, 2>> spot() const { return std::nullopt; }
 };
 
 // What the orderings need; each reads only its own part.
@@ -104,6 +110,8 @@ struct OrderingInputs {
   const TypeScores* vg_counts = nullptr;         // vg-count
   const TypeScores* vg_support = nullptr;        // vg-support
   const TypeScores* in_domain = nullptr;         // oracle: the world's room type's table
+  const runtime::HomeMemory* memory = nullptr;   // gnn, gnn-prior: rank by the home's memory too (known objects keyed by their THOR id)
+  double memory_day = 0;                         // the day of this search, on the memory's clock
 };
 
 // The names above, in that order.

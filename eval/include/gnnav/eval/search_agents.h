@@ -60,6 +60,7 @@ class AreaSearchAgent : public SearchAgent {
   std::optional<runtime::Action> approach_target(const Observation& obs);
   std::optional<runtime::Action> next_area(const Observation& obs);
   void hand_over_detections();
+  std::optional<runtime::Action> look_again();
 
   const SearchWorld& world_;
   const CategoryOf& categories_;
@@ -69,6 +70,8 @@ class AreaSearchAgent : public SearchAgent {
   std::vector<runtime::Action> plan_;
   size_t next_ = 0;
   bool heading_to_area_ = false;
+  bool at_spot_ = false;   // the area being driven to is a spot the home's memory remembers
+  int looking_again_ = 0;  // actions left of looking again there
   std::optional<std::array<double, 2>> target_xz_;
   bool approaching_ = false;
   int looks_ = 0;

@@ -19,6 +19,7 @@
 // for every method; with `confirmations` > 0 every method is wrapped in the same
 // ConfirmationGuard.
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -71,6 +72,15 @@ struct SearchBenchmarkReport {
   std::map<std::string, std::string> mapping;    // every AI2-THOR type -> its model category ("" when it does not map)
   double seconds = 0;
 };
+
+// Success rate, SPL and the steps of the successful episodes, with 95% intervals.
+MethodScore score_episodes(const std::vector<const EpisodeResult*>& results);
+// COS-POMDP's classes per room type (DATA/cos_pomdp/object_classes.json): the targets and the
+// correlated classes (the detector's false positives are of both).
+struct CosClasses {
+  std::vector<std::string> target, corr;
+};
+std::map<std::string, CosClasses> cos_classes(const std::filesystem::path& data);
 
 // The methods this build knows.
 const std::vector<std::string>& search_methods();

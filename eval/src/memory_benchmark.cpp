@@ -1,0 +1,291 @@
+#include "gnnav/eval/memory_benchmark.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "gnnav/common/atomic_output.h"
+#include "gnnav/common/error.h"
+#include "gnnav/common/hash.h"
+#include "gnnav/common/json_writer.h"
+#include "gnnav/common/progress.h"
+#include "gnnav/eval/benchmark_context.h"
+#include "gnnav/eval/detector_params.h"
+#include "gnnav/eval/floorplans.h"
+#include "gnnav/eval/search_agents.h"
+#include "gnnav/eval/search_benchmark.h"
+#include "gnnav/eval/thor_links.h"
+#include "gnnav/runtime/occupancy_grid.h"
+
+namespace gnnav::eval {
+namespace fs = std::filesystem;
+
+namespace {
+
+// A home's places for memory: its stationary objects but the Floor, keyed by their THOR ids,
+// with their boxes, in scene order.
+runtime::SceneGraph home_places(const ThorScene& scene) {
+  runtime::SceneGraph g;
+  for (const ThorObject& o : scene.objects) {
+    if (!is_stationary(o) || o.type == "Floor") continue;
+    runtime::SceneObject so;
+    so.label = o.type;
+    so.position = o.position;
+    so.box = runtime::Box3{o.box_center - o.box_size / 2, o.box_center + o.box_size / 2};
+    so.stationary = true;
+    so.key = o.id;
+    g.add(std::move(so));
+  }
+  return g;
+}
+
+// Watches every observation of an agent for the memory: detections at places, and the places
+// seen closely (within the success distance, in view). It never changes an action.
+class MemoryWatcher : public SearchAgent {
+ public:
+  MemoryWatcher(const SearchWorld& world, const runtime::SceneGraph& places, std::unique_ptr<SearchAgent> inner,
+                runtime::MemoryRecorder recorder)
+      : world_(world), places_(places), inner_(std::move(inner)), recorder_(std::move(recorder)) {}
+  std::optional<runtime::Action> act(const Observation& obs) override {
+    for (const auto& d : obs.detections)
+      recorder_.seen(places_, d.type, Eigen::Vector3f(static_cast<float>(d.xz[0]), static_cast<float>(d.y), static_cast<float>(d.xz[1])));
+    const double reach = world_.options().success_distance_m;
+    for (int p = 0; p < places_.size(); ++p) {
+      const auto& pos = places_.object(p).position;
+      if (world_.in_view(obs.pose, {pos.x(), pos.z()}, reach)) recorder_.looked_at(places_, p);
+    }
+    return inner_->act(obs);
+  }
+  std::vector<runtime::MemoryRecord> records() const { return recorder_.records(); }
+
+ private:
+  const SearchWorld& world_;
+  const runtime::SceneGraph& places_;
+  std::unique_ptr<SearchAgent> inner_;
+  runtime::MemoryRecorder recorder_;
+};
+
+struct Home {
+  std::vector<ThorScene> layouts;  // per day
+  runtime::OccupancyGrid reachable;
+  runtime::SceneGraph places;
+  runtime::HomeMemory memory;
+};
+
+struct Job {
+  size_t home = 0;
+  Episode episode;
+  int start = 0;
+  bool with_memory = false;
+};
+
+// Everything a day's jobs share, built before its threads start.
+struct Day {
+  int index = 0;
+  std::vector<std::unique_ptr<SearchWorld>> worlds;  // per home
+  std::vector<std::unique_ptr<DetectorSimulator>> detectors;
+  std::vector<char> accepted;  // per home: the layout is its home's (memory applies)
+  std::vector<Job> jobs;
+};
+
+struct Bench {
+  const runtime::RuntimeModel& model;
+  fs::path data;
+  MemoryBenchmarkOptions options;
+  DetectorParams params;
+  std::map<std::string, CosClasses> classes;  // per room type: targets, and with the correlated classes the false positives
+  std::vector<Home> homes;
+  BenchmarkContext cx;
+};
+
+void validate(const MemoryBenchmarkOptions& o) {
+  if (o.days < 1 || o.starts < 1 || o.max_steps < 1) throw Error("eval memory: --days, --starts and --max-steps must be at least 1");
+  if (o.confirmations < 0) throw Error("eval memory: --confirm must be 0 (no guard) or a number of sightings");
+  if (!(o.layout.move_probability >= 0 && o.layout.move_probability <= 1)) throw Error("eval memory: --move-probability must be in [0, 1]");
+  o.memory.validate();
+}
+
+void load_homes(Bench& b) {
+  const SeenOn seen = seen_on(load_training_floorplans(b.data));
+  std::vector<const ThorScene*> scenes;
+  for (int n : floorplan_range(b.options.floorplans)) {
+    const ThorScene home = load_floorplan(b.data, n);
+    Home h{{}, runtime::load_thor_reachable(b.data / "reachable" / (home.name + ".json")), home_places(home), runtime::HomeMemory()};
+    h.memory = runtime::HomeMemory(runtime::home_fingerprint(h.places), b.options.memory);
+    h.layouts = b.options.layouts.empty() ? make_layouts(home, seen, b.options.days, b.options.layout)
+                                          : load_layouts(b.options.layouts, home.name, b.options.days);
+    if (!b.options.write_layouts.empty()) {
+      fs::create_directories(b.options.write_layouts);
+      for (size_t k = 0; k < h.layouts.size(); ++k)
+        write_file_atomically(fs::path(b.options.write_layouts) / (home.name + "_ep" + std::to_string(k) + ".json"), thor_scene_json(h.layouts[k]));
+    }
+    b.homes.push_back(std::move(h));
+  }
+  for (const Home& h : b.homes)
+    for (const ThorScene& s : h.layouts) scenes.push_back(&s);
+  BenchmarkContextOptions co;
+  co.vectors = b.options.vectors;
+  co.look_cost = b.options.look_cost;
+  b.cx = make_benchmark_context(b.model, b.data, scenes, co);
+}
+
+std::vector<std::string> targets_of(const Bench& b, const SearchWorld& w) {
+  if (!b.options.all_targets) {
+    const auto t = b.classes.find(w.room_type());
+    return t == b.classes.end() ? std::vector<std::string>{} : t->second.target;
+  }
+  std::set<std::string> t;
+  for (const auto& o : w.scene().objects)
+    if (o.pickupable) t.insert(o.type);
+  return {t.begin(), t.end()};
+}
+
+// The day's worlds and its episodes (the same draws every day: seeded by floorplan, target and
+// start), each once per method.
+Day make_day(const Bench& b, int index) {
+  Day d;
+  d.index = index;
+  for (size_t h = 0; h < b.homes.size(); ++h) {
+    const Home& home = b.homes[h];
+    d.worlds.push_back(std::make_unique<SearchWorld>(home.layouts[static_cast<size_t>(index)], home.reachable));
+    const SearchWorld& w = *d.worlds.back();
+    std::vector<std::string> fp_classes;  // as eval search's detector
+    if (const auto rc = b.classes.find(w.room_type()); rc != b.classes.end()) {
+      fp_classes = rc->second.target;
+      fp_classes.insert(fp_classes.end(), rc->second.corr.begin(), rc->second.corr.end());
+    }
+    d.detectors.push_back(std::make_unique<DetectorSimulator>(w, b.params, b.options.ideal_detection, fp_classes));
+    d.accepted.push_back(runtime::home_fingerprint(home_places(w.scene())) == home.memory.fingerprint());
+    for (const auto& target : targets_of(b, w)) {
+      const auto instances = w.objects_of_type(target);
+      const auto c = b.cx.categories.find(target);
+      if (instances.empty() || c == b.cx.categories.end() || c->second < 0) continue;
+      if (std::all_of(instances.begin(), instances.end(), [&](int o) { return w.hidden(o); })) continue;
+      for (int k = 0; k < b.options.starts; ++k)
+        if (auto e = draw_episode(w, static_cast<int>(h), target, b.options.seed ^ fnv1a64(w.scene().name + "/" + target + "/" + std::to_string(k))))
+          for (bool with : {false, true}) d.jobs.push_back({h, *e, k, with});
+    }
+  }
+  return d;
+}
+
+struct JobResult {
+  EpisodeResult result;
+  std::vector<runtime::MemoryRecord> records;
+};
+
+JobResult run_job(const Bench& b, const Day& d, const Job& j) {
+  const Home& home = b.homes[j.home];
+  const SearchWorld& w = *d.worlds[j.home];
+  OrderingInputs in = b.cx.inputs(w, j.episode.target, j.episode.seed, nullptr);
+  const bool remember = j.with_memory && d.accepted[j.home];
+  if (remember) in.memory = &home.memory, in.memory_day = d.index;
+  std::unique_ptr<SearchAgent> agent = make_area_agent("gnn", in);
+  if (b.options.confirmations > 0) agent = std::make_unique<ConfirmationGuard>(w, std::move(agent), j.episode.target, b.options.confirmations);
+  MemoryWatcher* watcher = nullptr;
+  if (remember) {
+    auto wrapped = std::make_unique<MemoryWatcher>(w, home.places, std::move(agent), runtime::MemoryRecorder(&home.memory, j.episode.target, d.index, b.options.sightings));
+    watcher = wrapped.get();
+    agent = std::move(wrapped);
+  }
+  JobResult r;
+  r.result = run_episode(w, j.episode, *agent, *d.detectors[j.home], b.options.max_steps);
+  if (watcher) r.records = watcher->records();
+  return r;
+}
+
+// The day's jobs on a small thread pool; results land in job order.
+std::vector<JobResult> run_day(const Bench& b, const Day& d, ProgressBar& bar, std::atomic<size_t>& finished) {
+  std::vector<JobResult> out(d.jobs.size());
+  std::atomic<size_t> next{0};
+  std::mutex error_mutex;
+  std::string first_error;
+  auto worker = [&] {
+    for (size_t j; (j = next.fetch_add(1)) < d.jobs.size(); ++finished) {
+      try {
+        out[j] = run_job(b, d, d.jobs[j]);
+      } catch (const std::exception& ex) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (first_error.empty()) first_error = d.jobs[j].episode.scene + " " + d.jobs[j].episode.target + ": " + ex.what();
+      }
+    }
+  };
+  const unsigned threads = b.options.threads > 0 ? static_cast<unsigned>(b.options.threads) : std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  const size_t target = finished.load() + d.jobs.size();
+  while (finished.load() < target) {
+    bar.update(finished.load());
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  for (auto& t : pool) t.join();
+  bar.update(finished.load());
+  if (!first_error.empty()) throw Error("eval memory: day " + std::to_string(d.index) + ": " + first_error);
+  return out;
+}
+
+// After the day: what the memory agent saw becomes the home's memory, in job order.
+void remember_day(Bench& b, const Day& d, const std::vector<JobResult>& results, MemoryBenchmarkReport& report) {
+  for (size_t h = 0; h < b.homes.size(); ++h)
+    if (!d.accepted[h]) report.refused.push_back(b.homes[h].layouts[0].name + " day " + std::to_string(d.index));
+  for (size_t j = 0; j < d.jobs.size(); ++j) {
+    const Job& job = d.jobs[j];
+    if (job.with_memory && d.accepted[job.home]) b.homes[job.home].memory.add(results[j].records);
+    const EpisodeResult& r = results[j].result;
+    report.records.push_back({job.with_memory ? "memory" : "no-memory", job.episode.scene, job.episode.room_type, job.episode.target, d.index,
+                              job.start, r.success, r.spl, r.steps});
+  }
+}
+
+DayScore day_score(const std::vector<const MemoryEpisodeRecord*>& rs) {
+  DayScore s;
+  s.episodes = static_cast<int>(rs.size());
+  if (rs.empty()) return s;
+  for (const auto* r : rs) s.success_rate += r->success, s.spl += r->spl, s.mean_steps += r->steps;
+  const double n = static_cast<double>(rs.size());
+  s.success_rate /= n, s.spl /= n, s.mean_steps /= n;
+  return s;
+}
+
+void score(MemoryBenchmarkReport& report) {
+  std::vector<std::string> rooms = room_types();
+  rooms.emplace_back("all");
+  for (const auto& method : memory_methods())
+    for (const auto& room : rooms)
+      for (int day = 0; day < report.options.days; ++day) {
+        std::vector<const MemoryEpisodeRecord*> rs;
+        for (const auto& r : report.records)
+          if (r.method == method && r.day == day && (room == "all" || r.room_type == room)) rs.push_back(&r);
+        report.scores[method][room].push_back(day_score(rs));
+      }
+}
+
+}  // namespace
+
+MemoryBenchmarkReport run_memory_benchmark(const runtime::RuntimeModel& model, const std::string& data, const MemoryBenchmarkOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  validate(options);
+  Bench b{model, fs::path(data), options, DetectorParams::load(fs::path(data) / "cos_pomdp" / "detector_params.csv"),
+          cos_classes(data), {}, {}};
+  load_homes(b);
+  MemoryBenchmarkReport report;
+  report.options = options;
+  std::vector<Day> days;
+  size_t jobs = 0;
+  for (int k = 0; k < options.days; ++k) days.push_back(make_day(b, k)), jobs += days.back().jobs.size();
+  ProgressBar bar("days", jobs, ProgressBar::Unit::kItems, "episodes");
+  if (!options.progress) bar.set_enabled(false);
+  std::atomic<size_t> finished{0};
+  for (const Day& d : days) remember_day(b, d, run_day(b, d, bar, finished), report);
+  bar.finish();
+  for (const Home& h : b.homes) report.memory_records[h.layouts[0].name] = h.memory.size();
+  score(report);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+}  // namespace gnnav::eval
