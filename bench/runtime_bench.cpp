@@ -15,6 +15,7 @@
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/random.h"
 #include "gnnav/runtime/goal_parser.h"
+#include "gnnav/runtime/home_memory_file.h"
 #include "gnnav/runtime/search_session.h"
 
 namespace {
@@ -156,6 +157,50 @@ void BM_GoalParse(benchmark::State& state) {
   state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
 }
 BENCHMARK(BM_GoalParse)->Unit(benchmark::kMicrosecond)->Iterations(5000);
+
+// A home's memory of 1,000 records (40 types, 60 places named like AI2-THOR ids, 25 days) saved
+// (serialised, written to a temporary file, fsync'd, renamed) and loaded (read, checksum, parse).
+runtime::HomeMemory thousand_records() {
+  runtime::HomeMemory m(0x1234);
+  for (int i = 0; i < 1000; ++i)
+    m.add({"ObjectType" + std::to_string(i % 40), "CounterTop|+0" + std::to_string(i % 60) + ".25|+00.95|-01.50", static_cast<double>(i / 40),
+           i % 4 ? runtime::MemoryKind::kFound : runtime::MemoryKind::kMissed});
+  return m;
+}
+
+// In a directory of its own, as a robot keeps its memory (the atomic writer lists the directory
+// for stale temporaries of the same name).
+void BM_MemorySave(benchmark::State& state) {
+  const auto dir = std::filesystem::temp_directory_path() / "gnnav_bench_memory";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "home.gnnm";
+  const runtime::HomeMemory m = thousand_records();
+  for (auto _ : state) runtime::save_home_memory(m, path);
+  state.counters["records"] = static_cast<double>(m.size());
+  state.counters["file_kB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e3;
+  std::filesystem::remove_all(dir);
+}
+
+void BM_MemorySerialize(benchmark::State& state) {
+  const runtime::HomeMemory m = thousand_records();
+  for (auto _ : state) {
+    auto bytes = runtime::serialize_home_memory(m);
+    benchmark::DoNotOptimize(bytes);
+  }
+}
+BENCHMARK(BM_MemorySerialize)->Unit(benchmark::kMicrosecond)->Iterations(500);
+BENCHMARK(BM_MemorySave)->Unit(benchmark::kMicrosecond)->Iterations(200);
+
+void BM_MemoryLoad(benchmark::State& state) {
+  const auto path = std::filesystem::temp_directory_path() / "gnnav_bench_memory_load.gnnm";
+  runtime::save_home_memory(thousand_records(), path);
+  for (auto _ : state) {
+    auto m = runtime::load_home_memory(path, 0x1234);
+    benchmark::DoNotOptimize(m);
+  }
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_MemoryLoad)->Unit(benchmark::kMicrosecond)->Iterations(500);
 
 }  // namespace
 
