@@ -103,7 +103,7 @@ std::string memory_benchmark_markdown(const MemoryBenchmarkReport& r) {
 }
 
 void write_memory_chart(const std::string& png, const MemoryBenchmarkReport& r) {
-  const int pw = 360, ph = 240, left = 60, top = 60, gap = 70, w = 2 * (left + pw) + 40, h = 2 * (top + ph + 30) + 30;
+  const int pw = 360, ph = 240, left = 60, top = 60, gap = 70, w = 2 * (left + pw) + 90, h = 2 * (top + ph + 30) + 30;
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Scalar axis(60, 60, 60), grid(225, 225, 225), colors[2] = {cv::Scalar(90, 90, 200), cv::Scalar(40, 140, 40)};
   const auto& rooms = room_types();
