@@ -73,6 +73,7 @@ void ServeMemory::forget(const JsonValue& req, JsonWriter& out) {
 }
 
 void ServeMemory::save(const JsonValue& req, JsonWriter& out) const {
+  if (!allow_save_) throw Error("request: save_memory is turned off in this server");
   if (!bound_) throw Error("request: no memory yet (add the home's objects and start a search, or load_memory)");
   runtime::save_home_memory(memory_, path_of(req));
   out.field("memory_records", static_cast<uint64_t>(memory_.size())).field("home", hex64(memory_.fingerprint()));

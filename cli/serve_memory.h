@@ -20,6 +20,7 @@ namespace gnnav::cli {
 
 class ServeMemory {
  public:
+  explicit ServeMemory(bool allow_save = true) : allow_save_(allow_save) {}
   // At start: binds an empty memory to `home`, and attaches memory to the session when it is
   // this home's. Writes "memory": "used" or "another home" into `out`.
   void attach(const runtime::SceneGraph& home, runtime::SearchSession& session, const std::string& target, const models::JsonValue& req,
@@ -31,6 +32,7 @@ class ServeMemory {
 
  private:
   runtime::HomeMemory memory_;
+  bool allow_save_;
   bool bound_ = false;  // memory_ has a home (a start, or a load)
   double day_ = 0;      // the day of the current search
 };

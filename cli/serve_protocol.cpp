@@ -23,7 +23,7 @@ using models::JsonValue;
 
 class ServeProtocol::Impl {
  public:
-  explicit Impl(const ServeOptions& a) : model_(runtime::RuntimeModel::load(a.model)) {
+  explicit Impl(const ServeOptions& a) : model_(runtime::RuntimeModel::load(a.model)), memory_(a.allow_save) {
     if (!a.vectors.empty()) vectors_ = models::WordVectors::load(a.vectors);
     runtime::LabelMapperOptions o;
     o.alias_files = a.aliases;

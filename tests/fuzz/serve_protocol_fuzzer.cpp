@@ -19,6 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   gnnav::cli::ServeOptions options;
   options.model = model;
+  options.allow_save = false;  // save_memory would write wherever a fuzzed path points
   gnnav::cli::ServeProtocol protocol(options);
   std::FILE* in = fmemopen(const_cast<uint8_t*>(data), size, "r");
   if (size == 0 || in == nullptr) {
