@@ -87,10 +87,15 @@ void add_memory_bindings(py::module_& m) {
 }  // namespace
 
 PYBIND11_MODULE(gnnav, m) {
-  m.doc() = "gnnav runtime: rank where a target object is likely to be, and drive the search";
+  m.doc() =
+      "gnnav runtime: rank where a target object is likely to be, and drive the search.\n\n"
+      "Model loads a link-prediction model; SceneGraph holds the known furniture and what was seen; "
+      "SearchSession ranks the areas and follows the search; LabelMapper maps detector labels onto the "
+      "model's categories; HomeMemory remembers where this home keeps things.";
+  m.attr("__version__") = GNNAV_VERSION;
   py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
 
-  py::class_<RuntimeModel>(m, "Model")
+  py::class_<RuntimeModel>(m, "Model", "A link-prediction model (.safetensors from gnnav train), loaded for the robot.")
       .def(py::init([](const std::string& path) { return RuntimeModel::load(path); }), py::arg("path"))
       .def_property_readonly("vocabulary", &RuntimeModel::vocabulary)
       .def("category", [](const RuntimeModel& mo, const std::string& name) -> int {
@@ -98,10 +103,10 @@ PYBIND11_MODULE(gnnav, m) {
         return c ? *c : -1;
       }, py::arg("name"), "the vocabulary index of a category, or -1");
 
-  py::class_<models::WordVectors>(m, "WordVectors")
+  py::class_<models::WordVectors>(m, "WordVectors", "A word-vector cache (gnnav embeddings import), for mapping unseen labels by GloVe.")
       .def(py::init([](const std::string& path) { return models::WordVectors::load(path); }), py::arg("path"));
 
-  py::class_<LabelMapper>(m, "LabelMapper")
+  py::class_<LabelMapper>(m, "LabelMapper", "Maps detector labels onto the model's categories (exact, normalised, aliases, WordNet, GloVe).")
       .def(py::init([](const RuntimeModel& mo, const models::WordVectors* wv, std::vector<std::string> aliases) {
              LabelMapperOptions o;
              o.alias_files = std::move(aliases);
@@ -120,7 +125,7 @@ PYBIND11_MODULE(gnnav, m) {
         return d;
       }, py::arg("label"));
 
-  py::class_<SceneGraph>(m, "SceneGraph")
+  py::class_<SceneGraph>(m, "SceneGraph", "The known objects (furniture, fixtures) and the detections so far, joined by distance.")
       .def(py::init([](float edge_distance_m) { return SceneGraph(SceneGraphOptions{edge_distance_m}); }),
            py::arg("edge_distance_m") = 1.0f)
       .def("add", [](SceneGraph& s, const std::string& label, int category, std::array<float, 3> position, bool stationary, int parent,
@@ -142,7 +147,7 @@ PYBIND11_MODULE(gnnav, m) {
 
   add_memory_bindings(m);
 
-  py::class_<SearchSession>(m, "SearchSession")
+  py::class_<SearchSession>(m, "SearchSession", "One search for one target: the next area to search, observations, the step budget.")
       .def(py::init([](const RuntimeModel& mo, const SceneGraph& scene, int target, int max_steps) {
              return std::make_unique<SearchSession>(mo, scene, target, SearchOptions{max_steps, 0});
            }),

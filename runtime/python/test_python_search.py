@@ -9,6 +9,8 @@ MODEL = os.path.join(os.environ["GNNAV_SOURCE_DIR"], "tests", "fixtures", "model
 
 class PythonSearch(unittest.TestCase):
     def test_search_loop(self):
+        self.assertRegex(gnnav.__version__, r"^\d+\.\d+\.\d+$")
+        self.assertIn("SearchSession", gnnav.__doc__)
         model = gnnav.Model(MODEL)
         vocab = model.vocabulary
         self.assertIn("bed", vocab)

@@ -73,6 +73,21 @@ class Protocol(unittest.TestCase):
             self.assertEqual(out[5]["memory_records"], 3)
             self.assertGreaterEqual(out[7]["added"], 1, "the search's own records: what it saw and where the knife was not")
             saved = out[8]["memory_records"]
+            # `gnnav memory inspect` shows the knife's likeliest place first.
+            r = subprocess.run([BIN, "memory", "inspect", path, "--json"], capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            shown = json.loads(r.stdout)
+            self.assertEqual(shown["records"], saved)
+            self.assertEqual(shown["types"]["Knife"][0]["place"], "sofa_1")
+            self.assertEqual(shown["types"]["Knife"][0]["found"], 3)
+            r = subprocess.run([BIN, "memory", "inspect", path], capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("sofa_1", r.stdout)
+            with open(os.path.join(d, "junk.gnnm"), "wb") as f:
+                f.write(b"GNNAVMEM" + bytes(20))
+            r = subprocess.run([BIN, "memory", "inspect", os.path.join(d, "junk.gnnm")], capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 1)
+            self.assertIn("junk.gnnm: byte", r.stderr)
             rc, out, err = serve([
                 json.dumps({"id": 1, "op": "add_objects", "objects": home}),
                 json.dumps({"id": 2, "op": "load_memory", "path": path}),

@@ -12,7 +12,35 @@ extra=()
 if [ -n "${GNNAV_CONSUMER_CXX:-}" ]; then
   extra+=(-DCMAKE_CXX_COMPILER="$GNNAV_CONSUMER_CXX" -DCMAKE_CXX_FLAGS="${GNNAV_CONSUMER_FLAGS:-}" -DCMAKE_EXE_LINKER_FLAGS="${GNNAV_CONSUMER_FLAGS:-}")
 fi
-cmake -S "$src/tests/consumer" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release "${extra[@]}" >/dev/null
-cmake --build "$work/build" -j2 >/dev/null
-"$work/build/consumer" "$src/tests/fixtures/models/tiny.safetensors"
+# With the core alone: only Eigen (and OpenMP) may reach the link line, none of the components'
+# dependencies. Then with every component, each used once.
+for components in core "core;labels;robot;localization;planning;maps;tasks"; do
+  dir="$work/build-${components%%;*}"
+  [ "$components" = core ] || dir="$work/build-all"
+  cmake -S "$src/tests/consumer" -B "$dir" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
+    -DGNNAV_CONSUMER_COMPONENTS="$components" "${extra[@]}" >"$dir.log" 2>&1 || { cat "$dir.log"; exit 1; }
+  cmake --build "$dir" -j2 >>"$dir.log" 2>&1 || { tail -40 "$dir.log"; exit 1; }
+  "$dir/consumer" "$src/tests/fixtures/models/tiny.safetensors"
+done
+link="$work/build-core/CMakeFiles/consumer.dir/link.txt"
+if grep -Eio 'ceres|opencv|icu|urdf|console_bridge|glog|gflags|cholmod|yaml' "$link"; then
+  echo "consumer: the core-only link line names a component's dependency: $(cat "$link")" >&2
+  exit 1
+fi
+# The Python module, from the installed prefix alone, where the interpreter's layout puts it (not
+# in the sanitizer tree: an instrumented module needs the sanitizer runtime preloaded, which
+# python.search does).
+pydir=$(sed -n 's/^GNNAV_PYTHON_DIR:STRING=//p' "$build/CMakeCache.txt")
+python=$(sed -n 's/^GNNAV_PYTHON_EXECUTABLE:INTERNAL=//p' "$build/CMakeCache.txt")
+if [ -z "$pydir" ] || [ -z "$python" ]; then
+  echo "consumer: the build has no Python module (GNNAV_PYTHON_DIR, GNNAV_PYTHON_EXECUTABLE)" >&2
+  exit 1
+fi
+case $pydir in /*) echo "consumer: GNNAV_PYTHON_DIR must be relative to the prefix, not $pydir" >&2; exit 1 ;; esac
+if [ -z "${GNNAV_CONSUMER_FLAGS:-}" ]; then
+  ls "$work/prefix/$pydir"/gnnav*.so >/dev/null || { echo "consumer: the Python module is not in $work/prefix/$pydir" >&2; exit 1; }
+  (cd "$work" && env -u PYTHONHOME PYTHONPATH="$work/prefix/$pydir" "$python" -c \
+    "import gnnav, sys; assert gnnav.__file__.startswith(sys.argv[1]), gnnav.__file__; m = gnnav.Model(sys.argv[2]); print('python: gnnav', gnnav.__version__, len(m.vocabulary), 'categories')" \
+    "$work/prefix" "$src/tests/fixtures/models/tiny.safetensors")
+fi
 echo "consumer: ok (installed headers: $(find "$work/prefix/include" -name '*.h' | wc -l), libraries: $(ls "$work/prefix/lib" | grep -c '\.a$'))"
