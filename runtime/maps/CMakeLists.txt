@@ -3,14 +3,15 @@
 #     grids and the A* planner. Eigen, gnnav::models (its strict JSON reader) and gnnav::common
 #     only, through gnnav::runtime, so every robot can link it.
 #   gnnav::runtime_maps (gnnav_runtime_maps): ROS map_server maps in and PNG pictures out. The
-#     only part that needs OpenCV, which stays PRIVATE (the public header is OpenCV-free).
+#     only part that needs OpenCV and yaml-cpp, which stay PRIVATE (the public header is free of both).
 # (The parent adds this directory with add_subdirectory(maps).)
 gnnav_library(gnnav_runtime_maps_core runtime_planning src/occupancy_grid.cpp src/grid_planner.cpp)
 target_link_libraries(gnnav_runtime_maps_core PUBLIC gnnav::runtime)
 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)  # the map YAML, read as map_server reads it
 gnnav_library(gnnav_runtime_maps runtime_maps src/map_io.cpp src/search_picture.cpp)
-target_link_libraries(gnnav_runtime_maps PUBLIC gnnav::runtime_planning PRIVATE ${OpenCV_LIBS})
+target_link_libraries(gnnav_runtime_maps PUBLIC gnnav::runtime_planning PRIVATE ${OpenCV_LIBS} yaml-cpp)
 
 if(GNNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -1,5 +1,6 @@
 #include "gnnav/runtime/map_io.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -7,6 +8,8 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+
+#include <yaml-cpp/yaml.h>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -22,22 +25,6 @@ std::string_view trim(std::string_view s) {
   const auto b = s.find_first_not_of(" \t\r");
   if (b == std::string_view::npos) return {};
   return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
-
-// Drops a # comment that is not inside quotes (YAML needs a space or line start before it).
-std::string_view strip_comment(std::string_view s) {
-  char quote = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const char c = s[i];
-    if (quote != 0) {
-      if (c == quote) quote = 0;
-    } else if (c == '"' || c == '\'') {
-      quote = c;
-    } else if (c == '#' && (i == 0 || s[i - 1] == ' ' || s[i - 1] == '\t')) {
-      return s.substr(0, i);
-    }
-  }
-  return s;
 }
 
 struct YamlEntry {
@@ -87,35 +74,47 @@ class MapYaml {
   int lines_;
 };
 
+// A value as the key's checks read it: a scalar as it is, a flat list as "[a, b, c]".
+std::string entry_text(const YAML::Node& v, const std::string& name, const std::string& key, int line) {
+  if (v.IsScalar()) return v.Scalar();
+  if (v.IsNull()) return "";
+  if (v.IsSequence()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].IsScalar()) break;
+      out += (i ? ", " : "") + v[i].Scalar();
+    }
+    if (out.size() > 1 || v.size() == 0) return out + "]";
+  }
+  throw Error(name + ": line " + std::to_string(line) + ": " + key + ": expected a value or a list of numbers");
+}
+
+// The map's YAML through yaml-cpp, the parser map_server uses: any YAML layout it accepts
+// (indentation, flow style, quotes, comments), one top-level map of keys.
 MapYaml read_map_yaml(const std::filesystem::path& path) {
   const std::string name = path.string();
-  std::istringstream in(read_whole_file(path));
+  const std::string text = read_whole_file(path);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(name + ": line " + std::to_string(e.mark.line + 1) + ": not YAML (" + e.msg +
+                "); expected 'key: value' lines as map_server reads them");
+  }
+  if (!root.IsMap()) throw Error(name + ": line 1: expected 'key: value' lines (image, resolution, origin, ...)");
   std::map<std::string, YamlEntry> entries;
-  std::string raw;
-  int line = 0;
-  while (std::getline(in, raw)) {
-    ++line;
-    const std::string_view s = trim(strip_comment(raw));
-    if (s.empty() || s == "---") continue;
-    const auto colon = s.find(':');
-    if (colon == std::string_view::npos || colon == 0) {
-      throw Error(name + ": line " + std::to_string(line) + ": expected 'key: value', got '" + std::string(s) + "'");
-    }
-    const std::string key(trim(s.substr(0, colon)));
-    std::string value(trim(s.substr(colon + 1)));
-    if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') && value.back() == value.front()) {
-      value = value.substr(1, value.size() - 2);
-    }
-    if (raw.find_first_not_of(" \t") != 0) {
-      throw Error(name + ": line " + std::to_string(line) + ": nested YAML is not supported (key '" + key + "' is indented)");
-    }
+  for (const auto& kv : root) {
+    const int line = kv.first.Mark().line + 1;
+    if (!kv.first.IsScalar()) throw Error(name + ": line " + std::to_string(line) + ": expected a plain key ('key: value')");
+    const std::string key = kv.first.Scalar();
     if (auto it = entries.find(key); it != entries.end()) {
       throw Error(name + ": line " + std::to_string(line) + ": duplicate key '" + key + "' (first on line " +
                   std::to_string(it->second.line) + ")");
     }
-    entries.emplace(key, YamlEntry{value, line});
+    entries.emplace(key, YamlEntry{entry_text(kv.second, name, key, line), line});
   }
-  return MapYaml(name, std::move(entries), line);
+  const int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n')) + (text.empty() || text.back() == '\n' ? 0 : 1);
+  return MapYaml(name, std::move(entries), std::max(lines, 1));
 }
 
 }  // namespace

@@ -55,6 +55,25 @@ TEST(RosMapTest, LoadsGeometryAndCells) {
   EXPECT_EQ(g.count(CellState::kUnknown), 10u);
 }
 
+// Any YAML layout map_server (yaml-cpp) accepts: a block list, a flow map, quotes, a document marker.
+TEST(RosMapTest, ReadsTheYamlLayoutsMapServerReads) {
+  write_tiny_map("layouts", "0");
+  const fs::path dir = temp_dir();
+  const std::vector<std::string> texts = {
+      "---\nimage: \"layouts.pgm\"\nresolution: 0.05\norigin:\n  - -1.0\n  - 2.0\n  - 0.0\nnegate: 0\n",
+      "{image: layouts.pgm, resolution: 0.05, origin: [-1.0, 2.0, 0.0], negate: 0, mode: trinary}\n",
+      "image: 'layouts.pgm'   # the picture\nresolution:   0.05\norigin: [ -1.0,  2.0,  0.0 ]\noccupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: false\n"};
+  for (size_t i = 0; i < texts.size(); ++i) {
+    const fs::path p = dir / ("layout" + std::to_string(i) + ".yaml");
+    std::ofstream(p) << texts[i];
+    const OccupancyGrid g = load_ros_map(p);
+    EXPECT_EQ(g.width(), 4) << texts[i];
+    EXPECT_DOUBLE_EQ(g.origin_x(), -1.0) << texts[i];
+    EXPECT_DOUBLE_EQ(g.origin_z(), 2.0) << texts[i];
+    EXPECT_EQ(g.at({0, 0}), CellState::kOccupied) << texts[i];
+  }
+}
+
 TEST(RosMapTest, NegateInvertsTheMeaning) {
   const OccupancyGrid g = load_ros_map(write_tiny_map("neg", "1"));
   EXPECT_EQ(g.at({0, 0}), CellState::kFree);      // black: p = 0
@@ -84,11 +103,15 @@ TEST(RosMapTest, MalformedYamlNamesTheLine) {
   expect_yaml_error("badorigin.yaml", "image: img.pgm\nresolution: 0.05\norigin: [0, zero, 0]\n", {"line 3", "origin"});
   expect_yaml_error("shortorigin.yaml", "image: img.pgm\nresolution: 0.05\norigin: [0, 0]\n", {"line 3", "3 numbers"});
   expect_yaml_error("yaw.yaml", "image: img.pgm\nresolution: 0.05\norigin: [0, 0, 0.5]\n", {"line 3", "yaw"});
-  expect_yaml_error("noval.yaml", "image: img.pgm\nresolution 0.05\n", {"line 2", "key: value"});
+  // YAML reads "resolution 0.05" as the rest of the image's name, so resolution is missing.
+  expect_yaml_error("noval.yaml", "image: img.pgm\nresolution 0.05\n", {"line 2", "resolution"});
   expect_yaml_error("dup.yaml", "image: img.pgm\nresolution: 0.05\nresolution: 0.1\norigin: [0,0,0]\n",
                     {"line 3", "duplicate", "line 2"});
   expect_yaml_error("neg.yaml", "image: img.pgm\nresolution: 0.05\norigin: [0,0,0]\nnegate: maybe\n", {"line 4", "negate"});
   expect_yaml_error("noimg.yaml", "image: nothere.pgm\nresolution: 0.05\norigin: [0,0,0]\n", {"line 1", "does not exist"});
+  expect_yaml_error("notyaml.yaml", "image: img.pgm\nresolution: [0.05\n", {"line 3", "not YAML"});
+  expect_yaml_error("list.yaml", "- image: img.pgm\n", {"line 1", "key: value"});
+  expect_yaml_error("nested.yaml", "image: img.pgm\nresolution: {x: 1}\norigin: [0,0,0]\n", {"line 2", "resolution"});
   expect_yaml_error("thresh.yaml", "image: img.pgm\nresolution: 0.05\norigin: [0,0,0]\nfree_thresh: 0.9\n",
                     {"line 4", "free_thresh"});
   EXPECT_THROW(load_ros_map(temp_dir() / "absent.yaml"), Error);
