@@ -38,7 +38,7 @@ function(gnnav_program name commands)
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/gnnav)
 endfunction()
 include(GNUInstallDirs)
-gnnav_program(gnnav-data "add_graph_command" SOURCES graph_command.cpp LIBS gnnav::dataset)
+gnnav_program(gnnav-data "add_graph_command" SOURCES graph_command.cpp graph_export_command.cpp LIBS gnnav::dataset gnnav::models)
 gnnav_program(gnnav-learn "add_train_command,add_model_command,add_goal_train_command"
   SOURCES train_command.cpp model_command.cpp goal_train_command.cpp
   LIBS gnnav::train gnnav::models gnnav::dataset gnnav::runtime gnnav::eval)

@@ -33,6 +33,7 @@ using AddCommand = void (*)(CLI::App&);
 int run_command_line(int argc, char** argv, std::initializer_list<AddCommand> commands);
 
 void add_graph_command(CLI::App& app);
+CLI::App* add_graph_export_subcommand(CLI::App& graph_cmd);  // graph_export_command.cpp
 void add_train_command(CLI::App& app);
 void add_model_command(CLI::App& app);
 void add_serve_command(CLI::App& app);

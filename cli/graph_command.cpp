@@ -228,8 +228,9 @@ void add_graph_command(CLI::App& app) {
     a.file = dataset::resolve_graph_path(a.file).string();
     run_inspect(a);
   });
-  cmd->callback([args, inspect] {
-    if (inspect->parsed()) return;
+  auto* exporter = add_graph_export_subcommand(*cmd);
+  cmd->callback([args, inspect, exporter] {
+    if (inspect->parsed() || exporter->parsed()) return;
     run_build(*args);
   });
 }

@@ -115,6 +115,47 @@ class Contract(Base):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("checksum", r.stderr)
 
+    def test_export_for_pytorch_geometric(self):
+        # Read back with json and struct alone: edge_index has both directions of every edge, the
+        # split's positives are the edges, and its negatives are not.
+        import struct
+        out_dir, summary = self.build()
+        path = os.path.join(self.tmp, "g.safetensors")
+        r = run("graph", "export", out_dir, "--out", path, "-q")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        data = open(path, "rb").read()
+        (n,) = struct.unpack("<Q", data[:8])
+        header = json.loads(data[8:8 + n])
+        meta = header.pop("__metadata__")
+        def tensor(v):  # int64 little-endian; [2, n] as a list of (u, v) columns, [n] as a list
+            b, e = v["data_offsets"]
+            flat = struct.unpack("<%dq" % ((e - b) // 8), data[8 + n + b:8 + n + e])
+            if len(v["shape"]) == 1:
+                return list(flat)
+            cols = v["shape"][1]
+            return list(zip(flat[:cols], flat[cols:]))
+        self.assertTrue(all(v["dtype"] == "I64" for v in header.values()))
+        t = {k: tensor(v) for k, v in header.items()}
+        nodes = int(meta["num_nodes"])
+        self.assertEqual(len(meta["categories"].split("\n")), nodes)
+        edges = set(t["edge_index"])
+        self.assertEqual(len(t["edge_index"]), 2 * len(t["edge_count"]))
+        self.assertTrue(all((v, u) in edges for u, v in edges))
+        self.assertTrue(all(0 <= x < nodes for e in edges for x in e))
+        self.assertTrue(all(c >= 4 for c in t["edge_count"]), "an edge counts more than three relationships")
+        pos = [t[k] for k in ["train_pos_edge_index", "val_pos_edge_index", "test_pos_edge_index"]]
+        self.assertEqual(sum(len(p) for p in pos), len(t["edge_count"]))
+        for u, v in sum(pos, []):
+            self.assertLess(u, v)
+            self.assertIn((u, v), edges)
+        for k in ["val_neg_edge_index", "test_neg_edge_index"]:
+            for u, v in t[k]:
+                self.assertNotIn((u, v), edges)
+        self.assertEqual(len(t["val_neg_edge_index"]), len(t["val_pos_edge_index"]))
+        r = run("graph", "export", os.path.join(self.tmp, "nothing"), "--out", os.path.join(self.tmp, "x.safetensors"))
+        self.assertNotEqual(r.returncode, 0)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "x.safetensors")))
+
 
 def independent_counts(path):
     """Counts per unordered pair and predicate with json alone: names lower-cased and stripped,

@@ -46,7 +46,8 @@ class Dispatcher(unittest.TestCase):
         robot = libraries("gnnav-robot")
         for lib in robot:
             # Ceres is linked statically; its logging (glog, gflags) and CHOLMOD are the trainer's shared libraries.
-            for heavy in ["libglog", "libgflags", "libcholmod", "libspqr", "libyaml-cpp", "liburdfdom"]:
+            # (yaml-cpp is the robot's too: the ROS map reader uses it, as map_server does.)
+            for heavy in ["libglog", "libgflags", "libcholmod", "libspqr", "liburdfdom"]:
                 self.assertFalse(lib.startswith(heavy), f"gnnav-robot loads {lib}")
         self.assertTrue(any(l.startswith("libglog") for l in libraries("gnnav-learn")))  # the check can fail
         self.assertLessEqual(len(libraries("gnnav")), 10)  # the dispatcher: the C and C++ runtimes only
