@@ -17,5 +17,8 @@ export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$root/tests/fuzz/lsan_suppressions.txt:print_suppressions=0"
 start=$(date +%s)
-ctest --output-on-failure -j2 --timeout 3000
+# cli.readme runs every README command as written; each command's code is under the sanitizers
+# through its own CLI and unit tests, and the readme run itself costs 2.5 minutes here (the
+# plain suite runs it): left out to keep CI within 40 minutes.
+ctest --output-on-failure -j2 --timeout 3000 -E '^cli\.readme$'
 echo "sanitize: the suite took $(( $(date +%s) - start )) s"
