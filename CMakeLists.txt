@@ -18,7 +18,15 @@ option(GNNAV_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(GNNAV_WERROR "Treat warnings as errors" OFF)
 option(GNNAV_NATIVE "Optimise for this machine's CPU (-march=native); turn off to build portable binaries" ON)
 option(GNNAV_FUZZ "Build the libFuzzer targets (clang only; see tests/fuzz/run_fuzzers.sh)" OFF)
+option(GNNAV_ROS "Build the ROS 1 node gnnav_ros when ROS is found (ros/, docs/ros.md)" ON)
+option(GNNAV_UNITY_BUILD "Compile each target's sources a few at a time in one unit (CMake's unity build)" ON)
 option(GNNAV_SANITIZE "Instrument everything with AddressSanitizer and UndefinedBehaviorSanitizer (the CI sanitizer step, scripts/sanitize.sh)" OFF)
+
+# Most of a translation unit's time here is spent in the same headers (Eigen, CLI11, GoogleTest,
+# OpenCV, Ceres); compiled eight sources to a unit, a clean build takes about 40 % less time
+# (docs/reliability.md), which is most of what CI spends building its two trees. Helpers in an
+# anonymous namespace must therefore have names unique within their target.
+set(CMAKE_UNITY_BUILD ${GNNAV_UNITY_BUILD})
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GnnavWarnings)
@@ -65,6 +73,9 @@ set_directory_properties(PROPERTIES COMPILE_OPTIONS "${gnnav_compile_options}") 
 add_subdirectory(train)
 add_subdirectory(eval)
 add_subdirectory(cli)
+if(GNNAV_ROS)
+  add_subdirectory(ros)
+endif()
 
 if(GNNAV_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -18,7 +18,7 @@
 namespace gnnav::cli {
 namespace {
 
-struct TrainArgs {
+struct GoalTrainArgs {
   std::string embeddings, out, report, robustness;
   train::GoalSources sources;
   train::GoalDataOptions data;
@@ -26,7 +26,7 @@ struct TrainArgs {
   bool quiet = false;
 };
 
-void run_goal_train(TrainArgs a) {
+void run_goal_train(GoalTrainArgs a) {
   const models::WordVectors vectors = models::WordVectors::load(a.embeddings);
   const auto data = train::make_goal_dataset(a.sources, a.data);
   a.train.progress = !a.quiet;
@@ -81,7 +81,7 @@ void run_goal_train(TrainArgs a) {
 void add_goal_train_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("goal", std::string(summary_of("goal", "train")));
   cmd->require_subcommand(1);
-  auto t = std::make_shared<TrainArgs>();
+  auto t = std::make_shared<GoalTrainArgs>();
   auto* tr = cmd->add_subcommand("train", "Train the goal parser on the SGL templates (and the built-in cut templates)");
   tr->add_option("--templates", t->sources.sgl_templates, "sgl_templates.json (without it: the built-in cut templates and the phrasing grammar)")->check(CLI::ExistingFile);
   tr->add_option("--cut-templates", t->sources.cut_templates, "Cut templates in the same layout (default: the built-in ones)")->check(CLI::ExistingFile);

@@ -28,6 +28,10 @@ gnnav_library(gnnav_train train
   src/trainer.cpp
   src/training_curve.cpp
   src/word_vector_import.cpp)
+# The sources that bring Ceres (and with it glog, gflags, CHOLMOD) stay units of their own, out
+# of the unity build's batches: a program that links gnnav_train for something else (gnnav-robot)
+# then never pulls their objects in, and --as-needed leaves those libraries off its load list.
+set_source_files_properties(src/platt.cpp src/heuristics.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(gnnav_train
   PUBLIC gnnav::models gnnav::dataset
   PRIVATE Ceres::ceres ${OpenCV_LIBS} simdjson::simdjson ${CHOLMOD_LIBRARY})

@@ -5,6 +5,7 @@
 #include <deque>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <set>
 
 #include "gnnav/common/error.h"
@@ -14,7 +15,6 @@ namespace {
 
 constexpr int kParticles = 100, kViewpoints = 10, kMinUnique = 20;
 constexpr double kAlpha = 0.1, kBeta = 0.4, kSigma = 0.5, kDoneWeight = 0.2, kDoneCells = 3.2, kFacingDeg = 15;
-constexpr double kPi = 3.14159265358979323846;
 
 double cells_apart(runtime::Cell a, runtime::Cell b) { return std::hypot(a.col - b.col, a.row - b.row); }
 
@@ -172,10 +172,10 @@ std::optional<runtime::Action> GreedyNbvAgent::act(const Observation& obs) {
   const runtime::Cell t = support[static_cast<size_t>(mpe->first)];
   if (mpe->second > kDoneWeight && cells_apart(obs.pose.cell, t) <= kDoneCells) {
     const auto c = g.cell_center(obs.pose.cell), tc = g.cell_center(t);
-    double diff = std::atan2(tc[1] - c[1], tc[0] - c[0]) - obs.pose.heading * kPi / 4;
-    while (diff > kPi) diff -= 2 * kPi;
-    while (diff < -kPi) diff += 2 * kPi;
-    if (std::abs(diff) <= kFacingDeg * kPi / 180 || obs.pose.cell == t) return std::nullopt;
+    double diff = std::atan2(tc[1] - c[1], tc[0] - c[0]) - obs.pose.heading * std::numbers::pi / 4;
+    while (diff > std::numbers::pi) diff -= 2 * std::numbers::pi;
+    while (diff < -std::numbers::pi) diff += 2 * std::numbers::pi;
+    if (std::abs(diff) <= kFacingDeg * std::numbers::pi / 180 || obs.pose.cell == t) return std::nullopt;
   }
   if (next_ >= plan_.size()) choose_goal(obs.pose);
   if (next_ < plan_.size()) return plan_[next_++];

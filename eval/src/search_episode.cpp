@@ -2,12 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace gnnav::eval {
-
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
 
 DetectorSimulator::DetectorSimulator(const SearchWorld& world, const DetectorParams& params, bool ideal,
                                      std::vector<std::string> false_positive_classes)
@@ -39,8 +36,8 @@ std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rn
     const ClassDetection d = params_.get(world_.room_type(), cls);
     if (rng.uniform_double() >= d.false_positive) continue;
     // A point uniformly in the view's sector: angle within the field of view, radius by sqrt.
-    const double half = world_.options().fov_deg * kPi / 360;
-    const double a = pose.heading * kPi / 4 + (2 * rng.uniform_double() - 1) * half;
+    const double half = world_.options().fov_deg * std::numbers::pi / 360;
+    const double a = pose.heading * std::numbers::pi / 4 + (2 * rng.uniform_double() - 1) * half;
     const double r = d.range_m * std::sqrt(rng.uniform_double());
     out.push_back({cls, {c[0] + r * std::cos(a), c[1] + r * std::sin(a)}, 0.9, -1});
   }

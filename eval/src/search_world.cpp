@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <queue>
 
 #include "gnnav/common/error.h"
@@ -10,7 +11,6 @@
 namespace gnnav::eval {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Calls fn(cell) for every cell of `grid` whose centre lies inside the object's box (x, z).
 template <class F>
@@ -109,10 +109,10 @@ bool SearchWorld::in_view(const runtime::Pose& pose, std::array<double, 2> p, do
   const double dx = p[0] - c[0], dz = p[1] - c[1], d = std::hypot(dx, dz);
   if (d > range_m) return false;
   if (d > 0.3) {
-    double diff = std::atan2(dz, dx) - pose.heading * kPi / 4;
-    while (diff > kPi) diff -= 2 * kPi;
-    while (diff < -kPi) diff += 2 * kPi;
-    if (std::abs(diff) > options_.fov_deg * kPi / 360 + 1e-9) return false;
+    double diff = std::atan2(dz, dx) - pose.heading * std::numbers::pi / 4;
+    while (diff > std::numbers::pi) diff -= 2 * std::numbers::pi;
+    while (diff < -std::numbers::pi) diff += 2 * std::numbers::pi;
+    if (std::abs(diff) > options_.fov_deg * std::numbers::pi / 360 + 1e-9) return false;
   }
   return line_of_sight(pose.cell, grid_.world_to_cell(p[0], p[1]));
 }

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
 namespace gnnav::eval {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kSigmaCells = 0.5, kNearCells = 1.5, kTail_m = 2.0;
 }  // namespace
 
@@ -30,7 +30,7 @@ std::vector<double> TargetBelief::class_likelihood(const std::string& cls, const
   const SeenObject* z = nullptr;
   for (const auto& s : obs.detections)
     if (s.type == cls && (!z || world_.distance(obs.pose, s.xz) < world_.distance(obs.pose, z->xz))) z = &s;
-  const double fov_cells = std::max(1.0, kPi * d.range_m * d.range_m / 4 / (res * res));
+  const double fov_cells = std::max(1.0, std::numbers::pi * d.range_m * d.range_m / 4 / (res * res));
   const double fp_density = d.false_positive / fov_cells;
   std::vector<double> out(support_.size());
   for (size_t k = 0; k < support_.size(); ++k) {
@@ -47,7 +47,7 @@ std::vector<double> TargetBelief::class_likelihood(const std::string& cls, const
     }
     const double r_cells = std::hypot(z->xz[0] - c[0], z->xz[1] - c[1]) / res;
     if (in_view && r_cells <= kNearCells) {
-      const double n = std::exp(-r_cells * r_cells / (2 * kSigmaCells * kSigmaCells)) / (2 * kPi * kSigmaCells * kSigmaCells);
+      const double n = std::exp(-r_cells * r_cells / (2 * kSigmaCells * kSigmaCells)) / (2 * std::numbers::pi * kSigmaCells * kSigmaCells);
       out[k] = std::max(d.true_positive * w * n, fp_density);
     } else {
       out[k] = fp_density;

@@ -8,7 +8,7 @@
 namespace gnnav::dataset {
 namespace {
 
-std::string error_of(const std::string& text) {
+std::string table_error_of(const std::string& text) {
   try {
     parse_count_table(text, "t.tsv");
   } catch (const Error& e) {
@@ -29,14 +29,14 @@ TEST(CountTable, ReadsBothLayouts) {
 }
 
 TEST(CountTable, ErrorsNameTheLineAndColumn) {
-  EXPECT_NE(error_of("").find("line 1: empty file"), std::string::npos);
-  EXPECT_NE(error_of("a,b,count\nx,y,1\n").find("commas"), std::string::npos);
-  EXPECT_NE(error_of("a\tb\tn\n").find("'count'"), std::string::npos);
-  EXPECT_NE(error_of("a\tb\tcount\nx\ty\t-3\n").find("line 2, column 3"), std::string::npos);
-  EXPECT_NE(error_of("a\tb\tcount\nx\ty\n").find("line 2: expected 3"), std::string::npos);
-  EXPECT_NE(error_of("a\tb\tcount\nx\t \t4\n").find("line 2, column 2: empty name"), std::string::npos);
-  EXPECT_NE(error_of("a\tb\tcount\nx\ty\t4\n\xff\tb\t1\n").find("line 3: invalid UTF-8"), std::string::npos);
-  EXPECT_NE(error_of("a\tb\tcount\n").find("no rows"), std::string::npos);
+  EXPECT_NE(table_error_of("").find("line 1: empty file"), std::string::npos);
+  EXPECT_NE(table_error_of("a,b,count\nx,y,1\n").find("commas"), std::string::npos);
+  EXPECT_NE(table_error_of("a\tb\tn\n").find("'count'"), std::string::npos);
+  EXPECT_NE(table_error_of("a\tb\tcount\nx\ty\t-3\n").find("line 2, column 3"), std::string::npos);
+  EXPECT_NE(table_error_of("a\tb\tcount\nx\ty\n").find("line 2: expected 3"), std::string::npos);
+  EXPECT_NE(table_error_of("a\tb\tcount\nx\t \t4\n").find("line 2, column 2: empty name"), std::string::npos);
+  EXPECT_NE(table_error_of("a\tb\tcount\nx\ty\t4\n\xff\tb\t1\n").find("line 3: invalid UTF-8"), std::string::npos);
+  EXPECT_NE(table_error_of("a\tb\tcount\n").find("no rows"), std::string::npos);
 }
 
 TEST(CountTable, ReadsTheRealTables) {
