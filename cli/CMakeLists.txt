@@ -40,7 +40,7 @@ endfunction()
 include(GNUInstallDirs)
 gnnav_program(gnnav-data "add_graph_command" SOURCES graph_command.cpp graph_export_command.cpp LIBS gnnav::dataset gnnav::models)
 gnnav_program(gnnav-learn "add_train_command,add_model_command,add_goal_train_command"
-  SOURCES train_command.cpp model_command.cpp goal_train_command.cpp
+  SOURCES train_command.cpp model_command.cpp model_export_command.cpp goal_train_command.cpp
   LIBS gnnav::train gnnav::models gnnav::dataset gnnav::runtime gnnav::eval)
 gnnav_program(gnnav-robot "add_serve_command,add_search_command,add_goal_command,add_plan_command,add_memory_command"
   SOURCES serve_command.cpp search_command.cpp goal_command.cpp memory_command.cpp

@@ -24,7 +24,7 @@ inline constexpr CommandRoute kCommandRoutes[] = {
     {"graph", "", "gnnav-data", "Build the object co-occurrence graph from Visual Genome relationships or count tables"},
     {"train", "", "gnnav-learn", "Train the GAT encoder and link predictor on a co-occurrence graph"},
     {"embeddings", "", "gnnav-learn", "Word vectors for node features"},
-    {"model", "", "gnnav-learn", "Inspect a model file"},
+    {"model", "", "gnnav-learn", "Inspect a model file, or export it in PyTorch's layout"},
     {"goal", "train", "gnnav-learn", "Train the goal parser"},
     {"goal", "", "gnnav-robot", "Instructions to goals (action, object, subject), e.g. \"cut bread knife\"; `goal train` trains the parser"},
     {"plan", "", "gnnav-robot", "An instruction to a goal and an optimal plan in an AI2-THOR floorplan, with search steps for unseen objects"},

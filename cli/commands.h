@@ -36,6 +36,7 @@ void add_graph_command(CLI::App& app);
 CLI::App* add_graph_export_subcommand(CLI::App& graph_cmd);  // graph_export_command.cpp
 void add_train_command(CLI::App& app);
 void add_model_command(CLI::App& app);
+void add_model_export_subcommand(CLI::App& model_cmd);  // model_export_command.cpp
 void add_serve_command(CLI::App& app);
 void add_search_command(CLI::App& app);
 void add_eval_command(CLI::App& app);

@@ -1,4 +1,5 @@
-// gnnav model inspect: what a model file holds, for people and scripts.
+// gnnav model inspect: what a model file holds, for people and scripts; gnnav model export
+// (model_export_command.cpp): the model in PyTorch's layout.
 #include <cstdio>
 
 #include "command_table.h"
@@ -47,6 +48,7 @@ void add_model_command(CLI::App& app) {
     for (const auto& t : m.params.layout.tensors()) std::printf("  %-24s [%d, %d]\n", t.name.c_str(), t.rows, t.cols);
     for (const auto& [k, v] : m.metadata) std::printf("  %s: %.200s\n", k.c_str(), v.c_str());
   });
+  add_model_export_subcommand(*cmd);
 }
 
 }  // namespace gnnav::cli
