@@ -70,8 +70,12 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # such test reads. COST is its time in seconds under the sanitizers, roughly: CTest starts the
 # costliest tests first, so on a clean clone (no timing history) the long ones do not end up
 # running alone at the end of a -j2 run. The heavy modules are split by class for the same reason.
+# The interpreter is Python3_EXECUTABLE, or `cli_test_python` where the caller sets it.
 function(gnnav_cli_test name module timeout cost)
-  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${module}
+  if(NOT cli_test_python)
+    set(cli_test_python ${Python3_EXECUTABLE})
+  endif()
+  add_test(NAME ${name} COMMAND ${cli_test_python} -m unittest -v ${module}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
   set(env "GNNAV_BIN=$<TARGET_FILE:gnnav>" "GNNAV_SHARED_DATA=${GNNAV_SHARED_DATA}" "GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${ARGN})
   if(GNNAV_SANITIZE)
@@ -100,6 +104,19 @@ gnnav_cli_test(cli.pipeline.real test_pipeline_cli.RealData 900 60 ${vectors})
 gnnav_cli_test(cli.search test_search_cli 600 140)
 gnnav_cli_test(cli.programs test_programs_cli 120 3)
 gnnav_cli_test(cli.readme test_readme_cli 1500 150)
+# PyTorch reads `gnnav model export --torch`: with Debian's interpreter, which has python3-torch
+# (scripts/setup.sh), whichever python3 comes first on PATH.
+find_program(GNNAV_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+set(cli_test_python ${GNNAV_DEBIAN_PYTHON3})
+gnnav_cli_test(cli.model.torch test_torch_export 300 10)
+# gnnav_ros with a real rosmaster (ros/, docs/ros.md). Without the node (no ROS at configure
+# time) the test is still there: it skips, or fails in CI.
+set(ros_env "GNNAV_ROS_NODE=" "PYTHONPATH=")
+if(TARGET gnnav_ros)
+  set(ros_env "GNNAV_ROS_NODE=$<TARGET_FILE:gnnav_ros>" "PYTHONPATH=${GNNAV_ROS_PYTHONPATH}")
+endif()
+gnnav_cli_test(ros.node test_ros_node 300 15 ${ros_env})
+unset(cli_test_python)
 
 # The libFuzzer targets are not part of this suite: CI runs them in their own step, for a
 # fixed budget each, in their own clang tree (scripts/test.sh, tests/fuzz/run_fuzzers.sh).
