@@ -133,16 +133,7 @@ void load_homes(Bench& b) {
   b.cx = make_benchmark_context(b.model, b.data, scenes, co);
 }
 
-std::vector<std::string> targets_of(const Bench& b, const SearchWorld& w) {
-  if (!b.options.all_targets) {
-    const auto t = b.classes.find(w.room_type());
-    return t == b.classes.end() ? std::vector<std::string>{} : t->second.target;
-  }
-  std::set<std::string> t;
-  for (const auto& o : w.scene().objects)
-    if (o.pickupable) t.insert(o.type);
-  return {t.begin(), t.end()};
-}
+std::vector<std::string> targets_of(const Bench& b, const SearchWorld& w) { return episode_targets(b.classes, w, b.options.all_targets); }
 
 // The day's worlds and its episodes (the same draws every day: seeded by floorplan, target and
 // start), each once per method.

@@ -122,14 +122,7 @@ void load_worlds(Bench& b) {
 }
 
 std::vector<std::string> targets_of(const Bench& b, const SearchWorld& w) {
-  if (parse_episode_set(b.options.set).cos_targets) {
-    const auto rc = b.classes.find(w.room_type());
-    return rc == b.classes.end() ? std::vector<std::string>{} : rc->second.target;
-  }
-  std::set<std::string> t;
-  for (const auto& o : w.scene().objects)
-    if (o.pickupable) t.insert(o.type);
-  return {t.begin(), t.end()};
+  return episode_targets(b.classes, w, !parse_episode_set(b.options.set).cos_targets);
 }
 
 void draw_episodes(Bench& b, SearchBenchmarkReport& report) {
@@ -286,6 +279,18 @@ MethodScore score_episodes(const std::vector<const EpisodeResult*>& rs) {
 
 std::map<std::string, CosClasses> cos_classes(const std::filesystem::path& data) {
   return load_object_classes(data / "cos_pomdp" / "object_classes.json");
+}
+
+std::vector<std::string> episode_targets(const std::map<std::string, CosClasses>& classes, const SearchWorld& world,
+                                         bool every_pickupable) {
+  if (!every_pickupable) {
+    const auto rc = classes.find(world.room_type());
+    return rc == classes.end() ? std::vector<std::string>{} : rc->second.target;
+  }
+  std::set<std::string> t;
+  for (const auto& o : world.scene().objects)
+    if (o.pickupable) t.insert(o.type);
+  return {t.begin(), t.end()};
 }
 
 namespace {

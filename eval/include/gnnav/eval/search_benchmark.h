@@ -81,6 +81,10 @@ struct CosClasses {
   std::vector<std::string> target, corr;
 };
 std::map<std::string, CosClasses> cos_classes(const std::filesystem::path& data);
+// The target types of one world's episodes: COS-POMDP's targets for its room type, or with
+// `every_pickupable` each pickupable type in the scene (sorted).
+std::vector<std::string> episode_targets(const std::map<std::string, CosClasses>& classes, const SearchWorld& world,
+                                         bool every_pickupable);
 
 // The methods this build knows.
 const std::vector<std::string>& search_methods();
