@@ -16,7 +16,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GNNAV_BUILD_TESTS "Build the test suite" ON)
 option(GNNAV_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(GNNAV_WERROR "Treat warnings as errors" OFF)
-option(GNNAV_NATIVE "Optimise for this machine's CPU (-march=native); turn off to build portable binaries" ON)
+option(GNNAV_NATIVE "Optimise for this machine's CPU (-march=native); OFF builds for GNNAV_ARCH, what a robot should install" ON)
+set(GNNAV_ARCH "x86-64-v3" CACHE STRING "The instruction set when GNNAV_NATIVE is off: x86-64-v3 (AVX2, FMA: Haswell and later), x86-64-v2 (SSE4.2), ...")
 option(GNNAV_FUZZ "Build the libFuzzer targets (clang only; see tests/fuzz/run_fuzzers.sh)" OFF)
 option(GNNAV_ROS "Build the ROS 1 node gnnav_ros when ROS is found (ros/, docs/ros.md)" ON)
 option(GNNAV_UNITY_BUILD "Compile each target's sources a few at a time in one unit (CMake's unity build)" ON)
@@ -33,10 +34,18 @@ include(GnnavWarnings)
 include(GnnavEmbedFile)
 include(GnnavLibrary)
 
-# The trainer's dense products and the sparse kernels are several times faster with the
-# machine's full vector width (AVX2/AVX-512) than with the x86-64 baseline's SSE2.
+# The trainer's dense products and the sparse kernels are several times faster with AVX2 and FMA
+# than with the x86-64 baseline's SSE2. GNNAV_NATIVE=OFF builds for x86-64-v3 (GNNAV_ARCH): every
+# x86 CPU since 2013 (Haswell, Zen), which includes the 8th-generation Core i5 NUCs of Hello
+# Robot's Stretch RE1 and RE2, and no AVX-512, which most robot computers lack (an AVX-512 build
+# dies there with SIGILL). That is the build to install on a robot; the consumer test then checks
+# the installed code for AVX-512 instructions, and installing a native tree warns. The default
+# stays native because training's numerics depend on the vector width, and the default goal
+# parser's accuracy was established with this machine's AVX-512 (docs/runtime.md, "Instruction set").
 if(GNNAV_NATIVE)
   add_compile_options(-march=native)
+elseif(GNNAV_ARCH)
+  add_compile_options(-march=${GNNAV_ARCH})
 endif()
 
 # The sanitizer build: any memory error, leak or undefined behaviour aborts the test that hit it

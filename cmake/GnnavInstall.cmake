@@ -51,3 +51,9 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/gnnavConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/gnnavConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/gnnavConfig.cmake ${PROJECT_BINARY_DIR}/gnnavConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gnnav)
+
+# A tree built with GNNAV_NATIVE carries this machine's instruction set (AVX-512 here): say so at
+# install time, since the robot's CPU is usually another.
+if(GNNAV_NATIVE)
+  install(CODE "message(WARNING \"gnnav: this tree was built with GNNAV_NATIVE=ON (-march=native); the installed libraries run only on CPUs with this machine's instruction set. Configure with -DGNNAV_NATIVE=OFF (the default, -march=${GNNAV_ARCH}) for a robot.\")")
+endif()

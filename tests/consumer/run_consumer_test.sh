@@ -27,6 +27,22 @@ if grep -Eio 'ceres|opencv|icu|urdf|console_bridge|glog|gflags|cholmod|yaml' "$l
   echo "consumer: the core-only link line names a component's dependency: $(cat "$link")" >&2
   exit 1
 fi
+# The installed code is built for the portable baseline (GNNAV_ARCH, x86-64-v3 by default): no
+# AVX-512 instruction (a zmm register, or an EVEX-only mask register) in any library or program,
+# so nothing dies with SIGILL on a robot CPU without it. gnnav has no run-time dispatched kernels,
+# so there is nothing to except. A GNNAV_NATIVE tree is allowed anything (its install warns).
+if [ "$(sed -n 's/^GNNAV_NATIVE:BOOL=//p' "$build/CMakeCache.txt")" != ON ]; then
+  files=$(find "$work/prefix" -type f \( -name '*.a' -o -perm -u+x \) ! -name '*.py' ! -name '*.sh')
+  count=$(for f in $files; do objdump -d --no-show-raw-insn "$f" 2>/dev/null; done | grep -cE '%zmm|%k[1-7]' || true)
+  if [ "$count" != 0 ]; then
+    echo "consumer: $count AVX-512 instructions in the installed code (built for $(sed -n 's/^GNNAV_ARCH:STRING=//p' "$build/CMakeCache.txt")):" >&2
+    for f in $files; do objdump -d --no-show-raw-insn "$f" 2>/dev/null | grep -qE '%zmm|%k[1-7]' && echo "  $f" >&2; done
+    exit 1
+  fi
+  echo "consumer: no AVX-512 instruction in $(echo "$files" | wc -w) installed libraries and programs"
+else
+  echo "consumer: a GNNAV_NATIVE tree, so no instruction-set check (configure -DGNNAV_NATIVE=OFF for a robot's install)"
+fi
 # The Python module, from the installed prefix alone, where the interpreter's layout puts it (not
 # in the sanitizer tree: an instrumented module needs the sanitizer runtime preloaded, which
 # python.search does).
