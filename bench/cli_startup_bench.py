@@ -3,7 +3,7 @@
 table, and `gnnav graph --vg` on the first five VG images against the Python baseline
 (../shared/tools/py_vg_counts.py) in the same run. Median of 10 runs each, after one warm-up.
 Usage: python3 bench/cli_startup_bench.py [--gnnav build/cli/gnnav] [--json OUT]
-Targets (issue 16): --help at most 30 ms, graph --counts at most 100 ms."""
+Targets: --help at most 30 ms, graph --counts at most 100 ms."""
 import argparse
 import json
 import os

@@ -8,15 +8,15 @@
 
 #include "commands.h"
 #include "gnnav/common/error.h"
+#include "self_executable.h"
 
 namespace gnnav::cli {
 namespace fs = std::filesystem;
 
 fs::path self_executable() {
-  char buf[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw Error("cannot find this program's own file (/proc/self/exe)");
-  return std::string(buf, static_cast<size_t>(n));
+  const std::string path = self_executable_path();
+  if (path.empty()) throw Error("cannot find this program's own file (/proc/self/exe)");
+  return path;
 }
 
 fs::path gnnav_executable() {

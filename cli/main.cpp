@@ -13,14 +13,9 @@
 #include <string_view>
 
 #include "command_table.h"
+#include "self_executable.h"
 
 namespace {
-
-std::string self_path() {
-  char buf[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  return n > 0 ? std::string(buf, static_cast<size_t>(n)) : std::string();
-}
 
 void print_help(FILE* out) {
   std::fprintf(out,
@@ -62,7 +57,7 @@ int main(int argc, char** argv) {
     print_help(stderr);
     return 1;
   }
-  const std::string self = self_path();
+  const std::string self = gnnav::cli::self_executable_path();
   const std::string dir = self.substr(0, self.rfind('/') + 1);
   ::setenv("GNNAV_EXE", self.c_str(), 1);  // for commands that run other commands
   for (const std::string& candidate : {dir + std::string(program), dir + "../libexec/gnnav/" + std::string(program)}) {

@@ -1,6 +1,6 @@
 # gnnav_runtime: the library the robot links. Its core depends on gnnav_models (Eigen) only,
-# never on train/ or dataset/. (Issue 4 adds the scene graph, the search session and the
-# optional map, robot-description and localisation components.)
+# never on train/ or dataset/. The optional components (labels, maps, robot description,
+# localisation, tasks) live in the subdirectories, each its own target.
 gnnav_library(gnnav_runtime runtime
   src/goal_parser.cpp
   src/home_memory.cpp

@@ -13,18 +13,6 @@ namespace gnnav::dataset {
 
 namespace {
 
-std::vector<std::string_view> split_tabs(std::string_view line) {
-  std::vector<std::string_view> cols;
-  size_t pos = 0;
-  while (true) {
-    size_t tab = line.find('\t', pos);
-    cols.push_back(line.substr(pos, tab == std::string_view::npos ? std::string_view::npos : tab - pos));
-    if (tab == std::string_view::npos) break;
-    pos = tab + 1;
-  }
-  return cols;
-}
-
 std::string lower(std::string_view s) {
   std::string r(s);
   std::transform(r.begin(), r.end(), r.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -45,7 +33,7 @@ CountTable parse_count_table(std::string_view text, const std::string& name) {
     line_no = n;
     if (!simdjson::validate_utf8(line.data(), line.size())) fail(0, "invalid UTF-8");
     if (line.find_first_not_of(" \t") == std::string_view::npos) return;
-    auto cols = split_tabs(line);
+    auto cols = split(line, '\t');
     if (columns == 0) {
       if (cols.size() != 3 && cols.size() != 4)
         fail(0, "expected a tab-separated header 'subject, predicate, object, count' or 'a, b, count', found " +

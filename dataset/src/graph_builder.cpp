@@ -9,6 +9,7 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
+#include "gnnav/common/text_lines.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/dataset/byte_source.h"
 #include "gnnav/dataset/category_merge.h"
@@ -73,17 +74,11 @@ void sort_and_sum(std::vector<KeyCount>& v) {
 
 std::set<std::string> read_vocabulary(const std::string& path, const NameNormalizer& normalizer) {
   std::set<std::string> vocab;
-  const std::string text = read_whole_file(path);
-  size_t pos = 0;
-  while (pos < text.size()) {
-    size_t eol = text.find('\n', pos);
-    if (eol == std::string::npos) eol = text.size();
-    std::string line = text.substr(pos, eol - pos);
-    pos = eol + 1;
-    if (line.empty() || line[0] == '#') continue;
+  for_each_line(read_whole_file(path), [&](std::string_view line, size_t) {
+    if (line.empty() || line[0] == '#') return;
     std::string c = normalizer.canonical(line);
     if (!c.empty()) vocab.insert(c);
-  }
+  });
   if (vocab.empty()) throw Error(path + ": no categories listed (one per line expected)");
   return vocab;
 }

@@ -4,6 +4,7 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
+#include "gnnav/common/text_lines.h"
 
 namespace gnnav::dataset {
 
@@ -57,16 +58,11 @@ PredicateSelection PredicateSelection::parse(const std::string& spec, const Pred
     } catch (const Error&) {
       throw Error("--predicates: expected 'spatial', 'all' or a readable file of predicates, got '" + spec + "'");
     }
-    size_t pos = 0;
-    while (pos <= text.size()) {
-      size_t eol = text.find('\n', pos);
-      if (eol == std::string::npos) eol = text.size();
-      std::string line = text.substr(pos, eol - pos);
-      pos = eol + 1;
-      if (line.empty() || line[0] == '#') continue;
+    for_each_line(text, [&](std::string_view line, size_t) {
+      if (line.empty() || line[0] == '#') return;
       std::string c = normalizer.canonical(line);
       if (!c.empty()) sel.chosen_.insert(c);
-    }
+    });
     if (sel.chosen_.empty()) throw Error(spec + ": no predicates listed (one per line expected)");
   }
   return sel;

@@ -9,20 +9,6 @@
 #include "gnnav/common/text_lines.h"
 
 namespace gnnav::eval {
-namespace {
-
-std::vector<std::string_view> split_commas(std::string_view line) {
-  std::vector<std::string_view> out;
-  size_t b = 0;
-  while (true) {
-    const size_t c = line.find(',', b);
-    out.push_back(line.substr(b, c == std::string_view::npos ? std::string_view::npos : c - b));
-    if (c == std::string_view::npos) return out;
-    b = c + 1;
-  }
-}
-
-}  // namespace
 
 DetectorParams DetectorParams::load(const std::filesystem::path& csv) { return parse(read_whole_file(csv), csv.string()); }
 
@@ -33,7 +19,7 @@ DetectorParams DetectorParams::parse(std::string_view text, const std::string& n
   for_each_line(text, [&](std::string_view line, size_t line_no) {
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (line.empty()) return;
-    const auto cells = split_commas(line);
+    const auto cells = split(line, ',');
     if (header.empty()) {
       header = cells;
       for (size_t i = 0; i < cells.size(); ++i) {

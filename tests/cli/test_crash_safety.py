@@ -1,4 +1,4 @@
-"""Every writer killed mid-write (issue 7): no command leaves a half-written artefact.
+"""Every writer killed mid-write: no command leaves a half-written artefact.
 
 Each command is run three ways in copies of one working directory:
   * the "old" state: the command run once with other options, so every artefact already exists

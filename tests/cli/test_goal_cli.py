@@ -199,7 +199,7 @@ class Instructions(TempDirCase):
             need(os.path.join(build, f), "the build's default model (scripts/build.sh)")
         r = run("goal", "Cut the bread with the knife.")
         self.assertEqual(r.returncode, 0, r.stderr)
-        # Issue 14's acceptance, on the natural requests written by hand (never trained on).
+        # The goal parser's acceptance line, on the natural requests written by hand (never trained on).
         emb = os.environ.get("GNNAV_EMBEDDINGS", "")
         test_set = os.path.join(os.environ["GNNAV_SOURCE_DIR"], "train", "data", "goal_natural_eval.tsv")
         report = os.path.join(self.tmp, "goals.json")

@@ -1,4 +1,4 @@
-// The soak test of `gnnav serve` (issue 7): N requests (1,000,000 by default) over stdin, valid,
+// The soak test of `gnnav serve`: N requests (1,000,000 by default) over stdin, valid,
 // malformed and oversized mixed, sent one at a time. The server must answer every one with one
 // line of JSON, in order; its resident memory at the end must be where it was after the
 // warm-up (200,000 requests); and the round-trip latency of each request is recorded (p50, p99, max).

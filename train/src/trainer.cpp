@@ -112,13 +112,22 @@ SupportSummary summarise_support(const models::ModelFile& model, const models::M
 
 }  // namespace
 
-std::vector<double> model_logits(const models::ModelFile& model, const Edges& edges, const Pairs& pairs) {
-  const auto mg = models::MessageGraph::from_undirected(static_cast<int32_t>(model.vocabulary.size()), edges,
-                                                        model.params.config.self_loops);
-  return models::vocabulary_pair_logits(model.params, model.node_features, mg, pairs);
+void TrainOptions::validate() const {
+  auto need = [](bool ok, const char* what) {
+    if (!ok) throw Error(std::string("train options: ") + what);
+  };
+  need(epochs >= 1 && patience >= 1, "epochs and patience must be at least 1");
+  need(checkpoint_every >= 1, "checkpoint_every must be at least 1");
+  need(threads >= 1 && threads <= 256, "threads must be 1-256");
+  need(supervision_ratio >= 0 && supervision_ratio <= 0.9, "supervision_ratio must be in [0, 0.9]");
+  need(adam.lr > 0 && std::isfinite(adam.lr), "the learning rate must be a positive number");
+  need(adam.weight_decay >= 0 && support_weight >= 0, "weight_decay and support_weight must not be negative");
+  need(support.kind_weight >= 0 && support.kind_weight <= 1 && support.any_weight >= 0 && support.any_weight <= 1,
+       "the support kind and any weights must be in [0, 1]");
 }
 
 TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const models::WordVectors* vectors, const TrainOptions& opt) {
+  opt.validate();
   models::ModelConfig config = opt.model;
   const int32_t n = static_cast<int32_t>(g.num_nodes());
   config.num_nodes = n;
@@ -315,8 +324,6 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
   // Calibrate on validation, measure on test.
   const std::vector<double> val_logits = models::vocabulary_pair_logits(model.params, glove, mg_train, val_pairs);
   r.platt = fit_platt(val_logits, val_y);
-  if (std::getenv("GNNAV_DEBUG_LOGITS") != nullptr)
-    for (size_t i = 0; i < val_logits.size(); ++i) std::fprintf(stderr, "val %g %g\n", val_logits[i], val_y[i]);
   model.calibration = r.platt.calibration;
   r.val = metrics_of(val_logits, model.calibration, val_y);
   r.test = metrics_of(models::vocabulary_pair_logits(model.params, glove, mg_test, test_pairs), model.calibration, test_y);

@@ -1,5 +1,5 @@
 #pragma once
-// Instruction following in the simulator (issue 6): an instruction becomes a goal (the goal
+// Instruction following in the simulator: an instruction becomes a goal (the goal
 // parser), the goal a plan (the household planner, from what the robot knows of the floorplan),
 // and the plan is carried out step by step on a simulated copy of the floorplan's state.
 //   search(o)   a GNN-Nav search for o's class (the runtime's SearchSession, ideal detection,

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "gnnav/train/trainer.h"
+#include "gnnav/train/epoch_log.h"
 
 namespace gnnav::train {
 

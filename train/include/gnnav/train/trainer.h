@@ -2,9 +2,10 @@
 // `gnnav train` as a library call: full-batch training of the GAT encoder and link predictor on
 // a co-occurrence graph's stored link split, with Adam, fresh 1:1 negatives every epoch, early
 // stopping on validation AUC, Platt calibration on validation, and test metrics next to the
-// classic heuristics'. Protocol (PyTorch Geometric's RandomLinkSplit): messages pass over the
-// training edges for training and validation, over training + validation edges for test;
-// negatives are pairs that are not training edges.
+// classic heuristics'. Protocol: messages pass over the training edges alone, for training,
+// validation and test alike (the test never sees the validation edges either, so its figures
+// are of the model that was selected, on edges it never saw); negatives are pairs that are not
+// training edges.
 #include <functional>
 #include <map>
 #include <string>
@@ -14,15 +15,11 @@
 #include "gnnav/models/model_file.h"
 #include "gnnav/models/word_vectors.h"
 #include "gnnav/train/adam.h"
+#include "gnnav/train/epoch_log.h"
 #include "gnnav/train/platt.h"
 #include "gnnav/train/support_targets.h"
 
 namespace gnnav::train {
-
-struct EpochLog {
-  int epoch = 0;
-  double loss = 0, val_auc = 0, seconds = 0;
-};
 
 // What the trainer reports after each epoch (TrainOptions::on_epoch), as Ceres reports its
 // iterations to a callback: the library prints nothing itself.
@@ -76,6 +73,11 @@ struct TrainOptions {
   // their own features (an edgeless pass; see models::score_support).
   double support_weight = 1.0;
   SupportTargetOptions support;
+  // Throws gnnav::Error naming the option when a value is out of its range (epochs, patience
+  // and checkpoint_every >= 1, threads 1-256, supervision_ratio in [0, 0.9], a positive
+  // learning rate, non-negative weight decay and support weight, support weights in [0, 1]);
+  // the model's own ranges are models::ModelConfig::validate()'s. train_link_predictor calls it.
+  void validate() const;
 };
 
 // What the support head trained on and how well it fits (on its training lists: not a held-out
@@ -108,9 +110,5 @@ struct TrainResult {
 // diverges (a NaN or Inf loss or gradient).
 TrainResult train_link_predictor(const dataset::CooccurrenceGraph& graph, const models::WordVectors* vectors,
                                  const TrainOptions& options);
-
-// The model's logits for `pairs` with messages over `edges` (inference; also used by eval).
-std::vector<double> model_logits(const models::ModelFile& model, const std::vector<std::array<uint32_t, 2>>& edges,
-                                 const std::vector<std::array<int32_t, 2>>& pairs);
 
 }  // namespace gnnav::train
