@@ -16,6 +16,12 @@ target_link_libraries(gnnav_pipeline_config PUBLIC gnnav::common PRIVATE yaml-cp
 gnnav_set_warnings(gnnav_pipeline_config)
 target_compile_options(gnnav_pipeline_config PRIVATE ${GNNAV_FUZZ_COVERAGE_FLAGS})  # a fuzz target reads it
 
+# The report schemas that one program writes and another reads back (train_report.h).
+add_library(gnnav_report_schemas STATIC train_report.cpp)
+target_include_directories(gnnav_report_schemas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gnnav_report_schemas PUBLIC gnnav::common)
+gnnav_set_warnings(gnnav_report_schemas)
+
 # The embedded default's sample kitchen (eval/data/sample_thor) for `gnnav pipeline`.
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
 gnnav_embed_file(${_gen}/sample_kitchen_scene.cpp gnnav_sample_kitchen_scene ${PROJECT_SOURCE_DIR}/eval/data/sample_thor/scenes/SampleKitchen.json)
@@ -41,7 +47,7 @@ include(GNUInstallDirs)
 gnnav_program(gnnav-data "add_graph_command" SOURCES graph_command.cpp graph_export_command.cpp LIBS gnnav::dataset gnnav::models)
 gnnav_program(gnnav-learn "add_train_command,add_model_command,add_goal_train_command"
   SOURCES train_command.cpp model_command.cpp model_export_command.cpp goal_train_command.cpp
-  LIBS gnnav::train gnnav::models gnnav::dataset gnnav::runtime gnnav::eval)
+  LIBS gnnav::train gnnav::models gnnav::dataset gnnav::runtime gnnav::eval gnnav_report_schemas)
 gnnav_program(gnnav-robot "add_serve_command,add_search_command,add_goal_command,add_plan_command,add_memory_command"
   SOURCES serve_command.cpp search_command.cpp goal_command.cpp memory_command.cpp
   LIBS gnnav_serve_protocol gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_tasks gnnav::eval)
@@ -49,7 +55,7 @@ gnnav_program(gnnav-eval "add_eval_command" SOURCES eval_command.cpp eval_memory
   LIBS gnnav::eval gnnav::dataset gnnav::runtime gnnav::runtime_labels gnnav::train)
 gnnav_program(gnnav-pipeline "add_pipeline_command"
   SOURCES pipeline_command.cpp ${_gen}/sample_kitchen_scene.cpp ${_gen}/sample_kitchen_reachable.cpp
-  LIBS gnnav_pipeline_config gnnav::dataset gnnav::runtime gnnav::models)
+  LIBS gnnav_pipeline_config gnnav_report_schemas gnnav::dataset gnnav::runtime gnnav::models)
 
 # The dispatcher: no library at all, so `gnnav --help` is instant; it runs the programs above.
 add_executable(gnnav main.cpp)

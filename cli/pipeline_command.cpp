@@ -19,11 +19,12 @@
 
 #include "command_table.h"
 #include "commands.h"
+#include "train_report.h"
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/dataset/graph_file.h"
-#include "gnnav/models/json_value.h"
+#include "gnnav/common/json_value.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "pipeline_config.h"
 
@@ -36,7 +37,6 @@ extern const std::size_t gnnav_sample_kitchen_reachable_size;
 
 namespace gnnav::cli {
 namespace fs = std::filesystem;
-using models::JsonValue;
 
 namespace {
 
@@ -106,15 +106,6 @@ void run_gnnav(const std::string& stage, const std::vector<std::string>& args, c
 
 JsonValue read_json(const fs::path& p) { return JsonValue::parse(read_whole_file(p), p.string()); }
 
-double number_at(const JsonValue& v, std::initializer_list<const char*> path) {
-  const JsonValue* cur = &v;
-  for (const char* k : path) {
-    cur = cur->find(k);
-    if (cur == nullptr) return 0.0;
-  }
-  return cur->is(JsonValue::Type::kNumber) ? cur->number() : 0.0;
-}
-
 // Stage lines on stderr (plain lines, so a log of a batch job shows them as they happen), with
 // elapsed time and, for the runs, an ETA; nothing with -q.
 class Progress {
@@ -155,13 +146,13 @@ std::string fmt(double v, int digits = 4) {
 }
 
 // The search's first ranking, the top few: "CounterTop 0.81, because of Sink, Toaster".
-void print_ranking(const JsonValue& search) {
+void print_ranking(const JsonValue& search, const std::string& file) {
   const JsonValue* ranking = search.find("ranking");
   if (ranking == nullptr || !ranking->is(JsonValue::Type::kArray)) return;
   const auto& items = ranking->array();
   for (size_t i = 0; i < items.size() && i < 4; ++i) {
     const JsonValue* type = items[i].find("type");
-    std::string line = (type ? type->string() : "?") + " " + fmt(number_at(items[i], {"probability"}), 2);
+    std::string line = (type ? type->string() : "?") + " " + fmt(items[i].required_number("probability", file), 2);
     if (const JsonValue* because = items[i].find("because"); because && !because->array().empty()) {
       line += ", because of ";
       for (size_t k = 0; k < because->array().size(); ++k) line += (k ? ", " : "") + because->array()[k].string();
@@ -262,17 +253,12 @@ void run_pipeline(const PipelineArgs& a) {
       if (all.count("checkpoint-every")) t.insert(t.end(), {"--checkpoint-dir", (r.dir / "checkpoint").string()});
       run_gnnav("train " + r.run.name, t, r.dir / "train.log");
     }
-    const JsonValue rep = read_json(report);
-    r.val_auc = number_at(rep, {"val_auc"});
-    r.test_accuracy = number_at(rep, {"test_accuracy"});
-    r.test_auc = number_at(rep, {"test_auc"});
-    r.test_ap = number_at(rep, {"test_ap"});
-    r.epochs = static_cast<int>(number_at(rep, {"epochs_run"}));
-    r.best_epoch = static_cast<int>(number_at(rep, {"best_epoch"}));
-    if (const JsonValue* h = rep.find("heuristics"))
-      for (const auto& [name, m] : h->object())
-        if (const double auc = number_at(m, {"test_auc"}); r.heuristic.empty() || auc > r.heuristic_auc)
-          r.heuristic = name, r.heuristic_auc = auc, r.heuristic_accuracy = number_at(m, {"test_accuracy"});
+    const TrainReportSummary rep = TrainReportSummary::from_json(read_json(report), report.string());
+    r.val_auc = rep.val.auc;
+    r.test_accuracy = rep.test.accuracy, r.test_auc = rep.test.auc, r.test_ap = rep.test.ap;
+    r.epochs = rep.epochs_run, r.best_epoch = rep.best_epoch;
+    for (const auto& [name, m] : rep.heuristics)
+      if (r.heuristic.empty() || m.auc > r.heuristic_auc) r.heuristic = name, r.heuristic_auc = m.auc, r.heuristic_accuracy = m.accuracy;
     if (!c.thor.empty()) {
       const fs::path lp = r.dir / "linkpred-thor.json";
       if (!r.reused || !fs::exists(lp)) {
@@ -283,8 +269,8 @@ void run_pipeline(const PipelineArgs& a) {
                   r.dir / "linkpred-thor.log");
       }
       const JsonValue l = read_json(lp);
-      r.thor_balanced = number_at(l, {"accuracy_balanced_sample"});
-      r.thor_auc = number_at(l, {"auc"});
+      r.thor_balanced = l.required_number("accuracy_balanced_sample", lp.string());
+      r.thor_auc = l.required_number("auc", lp.string());
     }
     if (!r.reused) write_file_atomically(done, opts);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -417,16 +403,16 @@ void run_pipeline(const PipelineArgs& a) {
     const JsonValue* areas = search->find("areas");
     std::printf("  search    %s in %s: %s after %d steps, %zu areas   %s\n", c.search.target.c_str(), c.search.scene.stem().string().c_str(),
                 search->find("found") != nullptr && search->find("found")->boolean() ? "found" : "not found",
-                static_cast<int>(number_at(*search, {"steps"})), areas != nullptr ? areas->array().size() : size_t{0},
+                static_cast<int>(search->required_number("steps", (out / "search.json").string())), areas != nullptr ? areas->array().size() : size_t{0},
                 (out / "search.png").string().c_str());
-    print_ranking(*search);
+    print_ranking(*search, (out / "search.json").string());
   }
   if (plan) {
     const JsonValue* steps = plan->find("plan");
     const JsonValue* goal = plan->find("goal");
     std::printf("  plan      \"%s\" -> %s: %zu steps, %d searches; simulated: %s\n", c.plan.instruction.c_str(),
                 goal != nullptr && goal->is(JsonValue::Type::kString) ? goal->string().c_str() : "?",
-                steps != nullptr ? steps->array().size() : size_t{0}, static_cast<int>(number_at(*plan, {"search_steps"})),
+                steps != nullptr ? steps->array().size() : size_t{0}, static_cast<int>(plan->required_number("search_steps", "the plan")),
                 simulated->find("exe_success") != nullptr && simulated->find("exe_success")->boolean() ? "carried out" : "failed");
   }
   std::printf("  record    %s, %s\n", (out / "pipeline.json").string().c_str(), (out / "comparison.md").string().c_str());

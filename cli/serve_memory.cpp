@@ -10,7 +10,6 @@
 namespace gnnav::cli {
 namespace {
 
-using models::JsonValue;
 
 // The request's "day", else today on the Unix clock (days since 1970, fractional).
 double day_of(const JsonValue& req) {

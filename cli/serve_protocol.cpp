@@ -8,18 +8,13 @@
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
-#include "gnnav/models/json_value.h"
+#include "gnnav/common/json_value.h"
 #include "gnnav/runtime/grid_planner.h"
 #include "gnnav/runtime/label_mapper.h"
 #include "gnnav/runtime/map_io.h"
 #include "gnnav/runtime/search_session.h"
 
 namespace gnnav::cli {
-namespace {
-
-using models::JsonValue;
-
-}  // namespace
 
 class ServeProtocol::Impl {
  public:

@@ -8,6 +8,7 @@
 
 #include "command_table.h"
 #include "commands.h"
+#include "train_report.h"
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
@@ -57,19 +58,14 @@ class EpochPrinter {
   std::chrono::steady_clock::time_point last_line_ = std::chrono::steady_clock::now();
 };
 
-void write_metrics(JsonWriter& j, const train::SplitMetrics& m, const char* prefix) {
-  j.field(std::string(prefix) + "accuracy", m.accuracy).field(std::string(prefix) + "auc", m.auc).field(std::string(prefix) + "ap", m.ap);
-}
-
-// "heuristics": {name: {test_accuracy, test_auc, test_ap}}, in the report and the model's metadata.
-void write_heuristics(JsonWriter& j, const std::map<std::string, train::SplitMetrics>& heuristics) {
-  j.key("heuristics").begin_object();
-  for (const auto& [name, h] : heuristics) {
-    j.key(name).begin_object();
-    write_metrics(j, h, "test_");
-    j.end_object();
-  }
-  j.end_object();
+// The report's keys other programs read back, in their shared schema (train_report.h).
+TrainReportSummary summary_of(const train::TrainResult& r) {
+  auto scores = [](const train::SplitMetrics& m) { return SplitScores{m.accuracy, m.auc, m.ap}; };
+  TrainReportSummary s;
+  s.epochs_run = r.epochs_run, s.best_epoch = r.best_epoch;
+  s.val = scores(r.val), s.test = scores(r.test);
+  for (const auto& [name, h] : r.heuristics) s.heuristics[name] = scores(h);
+  return s;
 }
 
 void run_train(TrainArgs& a) {
@@ -107,10 +103,10 @@ void run_train(TrainArgs& a) {
   r.model.metadata["gnnav_training_data"] = graph_path.filename().string();
   r.model.metadata["gnnav_features_source"] = vectors ? fs::path(vectors->source()).filename().string() : "learned";
   r.model.metadata["gnnav_features_hash"] = vectors ? hex64(vectors->hash()) : "";
+  const TrainReportSummary summary = summary_of(r);
   JsonWriter m(0);
-  m.begin_object().field("val_auc", r.val_auc);
-  write_metrics(m, r.test, "test_");
-  write_heuristics(m, r.heuristics);
+  m.begin_object();
+  summary.write_metrics(m);
   m.end_object();
   r.model.metadata["gnnav_metrics"] = m.str();
 
@@ -121,11 +117,8 @@ void run_train(TrainArgs& a) {
   JsonWriter j;
   j.begin_object();
   j.field("model", a.out).field("graph", graph_path.string()).field("training_curve", curve.string());
-  j.field("epochs_run", r.epochs_run).field("best_epoch", r.best_epoch).field("epoch_seconds_median", r.epoch_seconds_median);
-  j.field("threads", o.threads).field("seed", o.seed);
-  write_metrics(j, r.val, "val_");  // val_auc: the best epoch's, which early stopping kept
-  write_metrics(j, r.test, "test_");
-  write_heuristics(j, r.heuristics);
+  summary.write_fields(j);  // val_auc: the best epoch's, which early stopping kept
+  j.field("epoch_seconds_median", r.epoch_seconds_median).field("threads", o.threads).field("seed", o.seed);
   j.key("calibration").begin_object().field("a", r.platt.calibration.a).field("b", r.platt.calibration.b);
   j.field("iterations", r.platt.iterations).field("converged", r.platt.converged).end_object();
   j.key("graph_summary").begin_object().field("categories", static_cast<uint64_t>(g.num_nodes()));

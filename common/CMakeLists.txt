@@ -1,8 +1,9 @@
 # gnnav_common: what every stage shares and that is not part of the model: errors, atomic
-# output, a JSON writer, a terminal progress bar. Depends on the standard library only, so the
+# output, a JSON reader and writer, a terminal progress bar. Depends on the standard library only, so the
 # runtime can link it too.
 gnnav_library(gnnav_common common
   src/atomic_output.cpp
+  src/json_value.cpp
   src/json_writer.cpp
   src/progress.cpp
   src/process_stats.cpp)

@@ -6,7 +6,6 @@ find_package(OpenMP REQUIRED)
 gnnav_library(gnnav_models models
   src/goal_model.cpp
   src/goal_vocabulary.cpp
-  src/json_value.cpp
   src/message_graph.cpp
   src/model_config.cpp
   src/model_file.cpp

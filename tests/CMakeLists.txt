@@ -64,6 +64,11 @@ target_link_libraries(gnnav_eval_tests PRIVATE gnnav::eval gnnav_test_support si
 gnnav_set_warnings(gnnav_eval_tests)
 gtest_discover_tests(gnnav_eval_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
+add_executable(gnnav_cli_lib_tests cli_lib/train_report_test.cpp)
+target_link_libraries(gnnav_cli_lib_tests PRIVATE gnnav_report_schemas GTest::gtest_main)
+gnnav_set_warnings(gnnav_cli_lib_tests)
+gtest_discover_tests(gnnav_cli_lib_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # gnnav_cli_test(NAME MODULE TIMEOUT COST [EXTRA_ENV...]): a Python unittest module of tests/cli
 # (or one class of it, MODULE.Class) that runs the real gnnav binary, with the environment every

@@ -1,4 +1,4 @@
-#include "gnnav/models/json_value.h"
+#include "gnnav/common/json_value.h"
 
 #include <cstdio>
 
@@ -8,7 +8,7 @@
 
 #include "gnnav/common/error.h"
 
-namespace gnnav::models {
+namespace gnnav {
 
 const JsonValue* JsonValue::find(std::string_view key) const {
   for (const auto& [k, v] : object_)
@@ -218,4 +218,18 @@ JsonValue JsonValue::parse(std::string_view text, const std::string& name, uint6
   return JsonParser(text, name, base).document();
 }
 
-}  // namespace gnnav::models
+const JsonValue& JsonValue::required(std::string_view key, const std::string& name) const {
+  const JsonValue* v = is(Type::kObject) ? find(key) : nullptr;
+  if (v == nullptr)
+    throw Error(name + ": byte " + std::to_string(offset_) + ": missing key \"" + std::string(key) + "\"" +
+                (is(Type::kObject) ? "" : " (not an object)"));
+  return *v;
+}
+
+double JsonValue::required_number(std::string_view key, const std::string& name) const {
+  const JsonValue& v = required(key, name);
+  if (!v.is(Type::kNumber)) throw Error(name + ": byte " + std::to_string(v.offset_) + ": \"" + std::string(key) + "\" is not a number");
+  return v.number();
+}
+
+}  // namespace gnnav

@@ -4,7 +4,7 @@
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
-#include "gnnav/models/json_value.h"
+#include "gnnav/common/json_value.h"
 
 namespace gnnav::models {
 

@@ -6,7 +6,7 @@
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
 #include "gnnav/common/json_writer.h"
-#include "gnnav/models/json_value.h"
+#include "gnnav/common/json_value.h"
 #include "gnnav/models/safetensors.h"
 
 namespace gnnav::models {

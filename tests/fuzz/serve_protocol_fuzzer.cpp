@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "gnnav/models/json_value.h"
+#include "gnnav/common/json_value.h"
 #include "serve_protocol.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   while (begin < answers.size()) {
     const size_t end = answers.find('\n', begin);
     if (end == std::string::npos) std::abort();  // an answer without its newline
-    const auto v = gnnav::models::JsonValue::parse(answers.substr(begin, end - begin), "answer");
+    const auto v = gnnav::JsonValue::parse(answers.substr(begin, end - begin), "answer");
     if (v.find("ok") == nullptr) std::abort();
     begin = end + 1;
   }

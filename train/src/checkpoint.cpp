@@ -8,7 +8,7 @@
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
 #include "gnnav/common/json_writer.h"
-#include "gnnav/models/json_value.h"
+#include "gnnav/common/json_value.h"
 #include "gnnav/models/safetensors.h"
 
 namespace gnnav::train {
@@ -79,12 +79,12 @@ std::optional<TrainingState> load_checkpoint(const std::filesystem::path& dir) {
   s.best_auc = std::bit_cast<double>(hex("best_auc_bits"));  // bit for bit: early stopping compares it
   for (size_t i = 0; i < 4; ++i) s.rng[i] = hex("rng" + std::to_string(i));
   s.fingerprint = meta("fingerprint");
-  const auto log = models::JsonValue::parse(meta("log"), name + " (log)");
-  if (!log.is(models::JsonValue::Type::kArray)) fail("bad log");
+  const auto log = JsonValue::parse(meta("log"), name + " (log)");
+  if (!log.is(JsonValue::Type::kArray)) fail("bad log");
   for (const auto& e : log.array()) {
-    if (!e.is(models::JsonValue::Type::kArray) || e.array().size() != 4) fail("bad log entry");
+    if (!e.is(JsonValue::Type::kArray) || e.array().size() != 4) fail("bad log entry");
     for (const auto& x : e.array())
-      if (!x.is(models::JsonValue::Type::kNumber)) fail("bad log entry");
+      if (!x.is(JsonValue::Type::kNumber)) fail("bad log entry");
     s.log.push_back({static_cast<int>(e.array()[0].number()), e.array()[1].number(), e.array()[2].number(), e.array()[3].number()});
   }
   std::vector<float>* out[] = {&s.params, &s.best, &s.adam_m, &s.adam_v};

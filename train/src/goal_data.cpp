@@ -9,7 +9,7 @@
 #include "gnnav/common/random.h"
 #include "gnnav/common/text_lines.h"
 #include "gnnav/models/goal_model.h"
-#include "gnnav/models/json_value.h"
+#include "gnnav/common/json_value.h"
 
 extern const unsigned char gnnav_cut_templates[];
 extern const std::size_t gnnav_cut_templates_size;
@@ -29,7 +29,6 @@ std::string_view builtin_goal_defaults() { return {reinterpret_cast<const char*>
 
 namespace {
 
-using models::JsonValue;
 
 constexpr int kClean = 0, kCook = 1, kCut = 2, kPlace = 3, kDeliver = 4;
 

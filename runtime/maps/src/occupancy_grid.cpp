@@ -7,7 +7,7 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
-#include "gnnav/models/json_value.h"
+#include "gnnav/common/json_value.h"
 
 namespace gnnav::runtime {
 
@@ -130,7 +130,6 @@ OccupancyGrid from_reachable_positions(const std::vector<std::array<double, 2>>&
 }
 
 OccupancyGrid load_thor_reachable(const std::filesystem::path& path, int margin_cells) {
-  using models::JsonValue;
   const std::string name = path.string();
   const JsonValue doc = JsonValue::parse(read_whole_file(path), name);
   auto fail = [&name](const JsonValue& at, const std::string& what) {

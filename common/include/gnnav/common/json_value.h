@@ -1,5 +1,7 @@
 #pragma once
-// A small, strict JSON reader for the model file's header and config. The runtime links no
+// A small, strict JSON reader, beside the writer (json_writer.h): the model file's header and
+// config, the serve protocol's requests, and the reports one command reads back from another
+// (report_schema.h). The runtime links no
 // JSON library (its core depends on Eigen only), and these documents are a few kilobytes, so a
 // plain recursive-descent parser is the right size: it checks everything, limits nesting and
 // sizes, and every error names the byte offset.
@@ -10,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-namespace gnnav::models {
+namespace gnnav {
 
 class JsonValue {
  public:
@@ -24,6 +26,10 @@ class JsonValue {
   // Members in document order (duplicate keys are an error when parsing).
   const std::vector<std::pair<std::string, JsonValue>>& object() const { return object_; }
   const JsonValue* find(std::string_view key) const;
+  // A member a schema requires (report readers): throws gnnav::Error("NAME: byte N: missing key
+  // \"KEY\"" or "... \"KEY\" is not a number") naming the document and where the object starts.
+  const JsonValue& required(std::string_view key, const std::string& name) const;
+  double required_number(std::string_view key, const std::string& name) const;
   uint64_t offset() const { return offset_; }  // where the value starts in the document
 
   // Throws gnnav::Error("NAME: byte N: ...") on anything that is not a single JSON value.
@@ -41,4 +47,4 @@ class JsonValue {
   uint64_t offset_ = 0;
 };
 
-}  // namespace gnnav::models
+}  // namespace gnnav
