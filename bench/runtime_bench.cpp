@@ -90,7 +90,8 @@ void BM_ObserveThenNextArea(benchmark::State& state) {
     // (never the target, category 3: finding it would end the session and skip the prediction)
     const auto c = static_cast<int32_t>(rng.below(149));
     seen[0].category = c >= 3 ? c + 1 : c;
-    seen[0].position = {static_cast<float>(rng.uniform_double() * 8), 0.9f, static_cast<float>(rng.uniform_double() * 8)};
+    seen[0].position = {static_cast<float>(rng.uniform_double() * 8), 0.9f,
+                        static_cast<float>(rng.uniform_double() * 8)};
     const long a0 = g_allocations.load();
     const auto t0 = std::chrono::steady_clock::now();
     session.observe(seen);
@@ -141,14 +142,16 @@ void BM_GoalParse(benchmark::State& state) {
   Rng rng(3);
   for (float& v : m.params.values) v = 0.2f * (rng.uniform_float() - 0.5f);
   for (int i = 0; i < 600; ++i) m.tokens.push_back("word" + std::to_string(1000 + i));
-  for (const char* w : {"cut", "bread", "knife", "counter", "top", "please", "the", "with", "on"}) m.tokens.push_back(w);
+  for (const char* w : {"cut", "bread", "knife", "counter", "top", "please", "the", "with", "on"})
+    m.tokens.push_back(w);
   std::sort(m.tokens.begin(), m.tokens.end());
   m.token_vectors = models::Matrix<float>::Random(static_cast<Eigen::Index>(m.tokens.size()), 100);
   runtime::GoalParser parser = runtime::GoalParser::from_bytes(models::serialize_goal_model(m), "bench");
   std::vector<double> us;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto g = parser.parse("Please cut the braed with the knife on the counter.");  // a typo: the slow path, one-edit search
+    auto g =
+        parser.parse("Please cut the braed with the knife on the counter.");  // a typo: the slow path, one-edit search
     benchmark::DoNotOptimize(g);
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   }
@@ -163,8 +166,8 @@ BENCHMARK(BM_GoalParse)->Unit(benchmark::kMicrosecond)->Iterations(5000);
 runtime::HomeMemory thousand_records() {
   runtime::HomeMemory m(0x1234);
   for (int i = 0; i < 1000; ++i)
-    m.add({"ObjectType" + std::to_string(i % 40), "CounterTop|+0" + std::to_string(i % 60) + ".25|+00.95|-01.50", static_cast<double>(i / 40),
-           i % 4 ? runtime::MemoryKind::kFound : runtime::MemoryKind::kMissed});
+    m.add({"ObjectType" + std::to_string(i % 40), "CounterTop|+0" + std::to_string(i % 60) + ".25|+00.95|-01.50",
+           static_cast<double>(i / 40), i % 4 ? runtime::MemoryKind::kFound : runtime::MemoryKind::kMissed});
   return m;
 }
 

@@ -5,8 +5,8 @@
 //   gnnav-data      graph                                  the dataset stage (simdjson, ICU, WordNet, libzip)
 //   gnnav-learn     train, embeddings, model, goal train   the trainer (Ceres, SuiteSparse, OpenCV for curves)
 //   gnnav-robot     serve, search, goal, plan, memory             the runtime and the simulator, never the trainer
-//   gnnav-eval      eval                                   evaluations (the link baselines need the trainer's heuristics)
-//   gnnav-pipeline  pipeline                               runs the others as child processes (yaml-cpp)
+//   gnnav-eval      eval                                   evaluations (the link baselines need the trainer's
+//   heuristics) gnnav-pipeline  pipeline                               runs the others as child processes (yaml-cpp)
 // The programs sit beside `gnnav` in the build tree, and in LIBEXECDIR/gnnav when installed.
 #include <string_view>
 
@@ -21,16 +21,20 @@ struct CommandRoute {
 
 // The first route whose command (and subcommand, if it names one) matches wins.
 inline constexpr CommandRoute kCommandRoutes[] = {
-    {"graph", "", "gnnav-data", "Build the object co-occurrence graph from Visual Genome relationships or count tables"},
+    {"graph", "", "gnnav-data",
+     "Build the object co-occurrence graph from Visual Genome relationships or count tables"},
     {"train", "", "gnnav-learn", "Train the GAT encoder and link predictor on a co-occurrence graph"},
     {"embeddings", "", "gnnav-learn", "Word vectors for node features"},
     {"model", "", "gnnav-learn", "Inspect a model file, or export it in PyTorch's layout"},
     {"goal", "train", "gnnav-learn", "Train the goal parser"},
-    {"goal", "", "gnnav-robot", "Instructions to goals (action, object, subject), e.g. \"cut bread knife\"; `goal train` trains the parser"},
-    {"plan", "", "gnnav-robot", "An instruction to a goal and an optimal plan in an AI2-THOR floorplan, with search steps for unseen objects"},
+    {"goal", "", "gnnav-robot",
+     "Instructions to goals (action, object, subject), e.g. \"cut bread knife\"; `goal train` trains the parser"},
+    {"plan", "", "gnnav-robot",
+     "An instruction to a goal and an optimal plan in an AI2-THOR floorplan, with search steps for unseen objects"},
     {"search", "", "gnnav-robot", "Search for an object in an AI2-THOR floorplan with ideal detections"},
     {"serve", "", "gnnav-robot", "The runtime as a JSON-lines service on stdin/stdout (for robots in any language)"},
-    {"memory", "", "gnnav-robot", "A home's memory of where things were found: `memory inspect FILE` shows each type's likeliest places"},
+    {"memory", "", "gnnav-robot",
+     "A home's memory of where things were found: `memory inspect FILE` shows each type's likeliest places"},
     {"eval", "", "gnnav-eval", "Evaluations on real AI2-THOR data"},
     {"pipeline", "", "gnnav-pipeline", "The whole job: graph, training, export, evaluation, a search and a plan"},
 };

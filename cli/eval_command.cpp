@@ -13,14 +13,14 @@
 #include "gnnav/common/error.h"
 #include "gnnav/dataset/graph_builder.h"
 #include "gnnav/dataset/graph_file.h"
-#include "gnnav/eval/linkpred_thor.h"
 #include "gnnav/eval/goal_benchmark.h"
 #include "gnnav/eval/instruction_benchmark.h"
+#include "gnnav/eval/linkpred_thor.h"
 #include "gnnav/eval/prior_benchmark.h"
 #include "gnnav/eval/search_benchmark.h"
-#include "gnnav/runtime/goal_parser.h"
 #include "gnnav/eval/thor_links.h"
 #include "gnnav/models/word_vectors.h"
+#include "gnnav/runtime/goal_parser.h"
 
 namespace gnnav::cli {
 namespace {
@@ -38,7 +38,8 @@ struct LinkPredThorArgs {
 // The 120 floorplans, in numeric order (FloorPlan1 .. FloorPlan430).
 std::vector<eval::ThorScene> load_floorplans(const fs::path& data) {
   const fs::path dir = data / "scenes";
-  if (!fs::is_directory(dir)) throw Error(dir.string() + ": not a directory (expected --data to be ../shared/data/thor)");
+  if (!fs::is_directory(dir))
+    throw Error(dir.string() + ": not a directory (expected --data to be ../shared/data/thor)");
   std::vector<std::pair<int, fs::path>> files;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string stem = e.path().stem().string();
@@ -71,7 +72,8 @@ void run_linkpred_thor(const LinkPredThorArgs& a) {
   } else {
     dataset::GraphBuildOptions go;
     go.count_files = a.counts;
-    if (go.count_files.empty()) go.count_files = {(fs::path(a.data) / ".." / "vg" / "vg_thor101_pair_counts.tsv").lexically_normal().string()};
+    if (go.count_files.empty())
+      go.count_files = {(fs::path(a.data) / ".." / "vg" / "vg_thor101_pair_counts.tsv").lexically_normal().string()};
     go.predicates = a.predicates;
     go.progress = false;
     vg = dataset::build_cooccurrence_graph(go).graph;
@@ -93,7 +95,8 @@ void run_linkpred_thor(const LinkPredThorArgs& a) {
 
 // The report as JSON at `report` with the Markdown beside it (.md), or the Markdown alone at
 // `markdown`; both written atomically.
-void write_reports(const std::string& report, const std::string& markdown, const std::string& json, const std::string& md) {
+void write_reports(const std::string& report, const std::string& markdown, const std::string& json,
+                   const std::string& md) {
   if (!report.empty()) {
     write_file_atomically(report, json);
     write_file_atomically(!markdown.empty() ? markdown : fs::path(report).replace_extension(".md").string(), md);
@@ -156,9 +159,11 @@ struct InstructionArgs {
 
 void run_instruction_eval(InstructionArgs a) {
   const runtime::RuntimeModel model = runtime::RuntimeModel::load(
-      a.model.empty() ? build_model("link-thor101.safetensors", "scripts/build.sh trains it; or give --model") : a.model);
+      a.model.empty() ? build_model("link-thor101.safetensors", "scripts/build.sh trains it; or give --model")
+                      : a.model);
   runtime::GoalParser parser = runtime::GoalParser::load(
-      a.goal_model.empty() ? build_model("goal-parser.safetensors", "scripts/build.sh trains it; or give --goal-model") : a.goal_model);
+      a.goal_model.empty() ? build_model("goal-parser.safetensors", "scripts/build.sh trains it; or give --goal-model")
+                           : a.goal_model);
   a.options.progress = !a.quiet;
   const auto report = eval::run_instruction_benchmark(model, parser, a.data, a.options);
   const std::string md = eval::instruction_benchmark_markdown(report);
@@ -176,7 +181,8 @@ void run_goal_eval(const GoalEvalArgs& a) {
   std::optional<models::WordVectors> vectors;
   if (!a.vectors.empty()) vectors = models::WordVectors::load(a.vectors);
   runtime::GoalParser parser = runtime::GoalParser::load(
-      a.model.empty() ? build_model("goal-parser.safetensors", "scripts/build.sh trains it; or give --model") : a.model, vectors ? &*vectors : nullptr);
+      a.model.empty() ? build_model("goal-parser.safetensors", "scripts/build.sh trains it; or give --model") : a.model,
+      vectors ? &*vectors : nullptr);
   const auto report = eval::run_goal_benchmark(parser, cases, fs::path(a.set).filename().string());
   const std::string md = eval::goal_benchmark_markdown(report);
   write_reports(a.report, a.markdown, eval::goal_benchmark_json(report), md);
@@ -189,45 +195,78 @@ void add_eval_command(CLI::App& app) {
   auto* eval_cmd = app.add_subcommand("eval", std::string(summary_of("eval")));
   eval_cmd->require_subcommand(1);
   auto a = std::make_shared<LinkPredThorArgs>();
-  auto* lp = eval_cmd->add_subcommand("linkpred-thor", "Zero-shot link prediction: a VG-trained model against the AI2-THOR floorplans' layout");
-  lp->add_option("--model", a->model, "The model (.safetensors), trained on VG graphs only")->required()->check(CLI::ExistingFile);
-  lp->add_option("--data", a->data, "The AI2-THOR data directory (../shared/data/thor: scenes/FloorPlanN.json)")->required()->check(CLI::ExistingDirectory);
-  lp->add_option("--graph", a->graph, "The VG graph the model was trained on (a `gnnav graph` output); default: built from --counts")->check(CLI::ExistingPath);
-  lp->add_option("--counts", a->counts, "VG count tables for the graph (default: DATA/../vg/vg_thor101_pair_counts.tsv)")->check(CLI::ExistingFile);
-  lp->add_option("--predicates", a->predicates, "Predicates counted when building from --counts, as in `gnnav graph`")->capture_default_str();
-  lp->add_option("--vectors", a->vectors, "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default: a wrong guess is worse than leaving the type out)")->check(CLI::ExistingFile);
+  auto* lp = eval_cmd->add_subcommand(
+      "linkpred-thor", "Zero-shot link prediction: a VG-trained model against the AI2-THOR floorplans' layout");
+  lp->add_option("--model", a->model, "The model (.safetensors), trained on VG graphs only")
+      ->required()
+      ->check(CLI::ExistingFile);
+  lp->add_option("--data", a->data, "The AI2-THOR data directory (../shared/data/thor: scenes/FloorPlanN.json)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  lp->add_option("--graph", a->graph,
+                 "The VG graph the model was trained on (a `gnnav graph` output); default: built from --counts")
+      ->check(CLI::ExistingPath);
+  lp->add_option("--counts", a->counts,
+                 "VG count tables for the graph (default: DATA/../vg/vg_thor101_pair_counts.tsv)")
+      ->check(CLI::ExistingFile);
+  lp->add_option("--predicates", a->predicates, "Predicates counted when building from --counts, as in `gnnav graph`")
+      ->capture_default_str();
+  lp->add_option("--vectors", a->vectors,
+                 "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default: a "
+                 "wrong guess is worse than leaving the type out)")
+      ->check(CLI::ExistingFile);
   lp->add_option("--aliases", a->aliases, "Alias lists for label mapping")->check(CLI::ExistingFile);
   lp->add_option("--report", a->report, "Write the report as JSON here (and the tables as Markdown beside it, .md)");
   lp->add_option("--markdown", a->markdown, "Write the Markdown tables here instead");
   lp->add_option("--seed", a->seed, "Seed of the balanced samples")->capture_default_str();
   lp->add_flag("--no-katz", a->no_katz, "Skip the Katz baseline");
-  lp->add_flag("--no-thor-aliases", a->no_thor_aliases, "Do not use the built-in AI2-THOR 5.0 type aliases (DiningTable -> tabletop, ...)");
+  lp->add_flag("--no-thor-aliases", a->no_thor_aliases,
+               "Do not use the built-in AI2-THOR 5.0 type aliases (DiningTable -> tabletop, ...)");
   lp->add_flag("-q,--quiet", a->quiet, "Print nothing (write the report only)");
   lp->callback([a] { run_linkpred_thor(*a); });
 
   auto s = std::make_shared<SearchArgs>();
-  auto* sc = eval_cmd->add_subcommand("search", "Object search in the AI2-THOR floorplans: every method on the same episodes, SR and SPL per room type");
-  sc->add_option("--model", s->model, "The model (.safetensors) for the gnn method")->required()->check(CLI::ExistingFile);
-  sc->add_option("--data", s->data, "The AI2-THOR data directory (../shared/data/thor)")->required()->check(CLI::ExistingDirectory);
-  sc->add_option("--set", s->options.set, "Episodes: cos or all (COS-POMDP's targets, or every pickupable type) and a floorplan range: cos21-30 (the test set), cos1-20 (to tune), all1-30")->capture_default_str();
-  sc->add_option("--methods", s->methods,
-                 "Comma-separated methods: the GNN-Nav agent with an area ordering (gnn, gnn-prior, gnn-noupdate, shuffle, nearest, vg-count, "
-                 "vg-support, oracle, truth), and random, greedy, target-pomdp, cos-pomdp, cos-pomdp-est")->capture_default_str();
-  sc->add_option("--confirm", s->options.confirmations,
-                 "Confirmation guard on every method: Done only after this many sightings of the target in reach (0: no guard)")
+  auto* sc = eval_cmd->add_subcommand(
+      "search",
+      "Object search in the AI2-THOR floorplans: every method on the same episodes, SR and SPL per room type");
+  sc->add_option("--model", s->model, "The model (.safetensors) for the gnn method")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sc->add_option("--data", s->data, "The AI2-THOR data directory (../shared/data/thor)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  sc->add_option("--set", s->options.set,
+                 "Episodes: cos or all (COS-POMDP's targets, or every pickupable type) and a floorplan range: cos21-30 "
+                 "(the test set), cos1-20 (to tune), all1-30")
       ->capture_default_str();
-  sc->add_option("--vectors", s->options.vectors, "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default)")
+  sc->add_option("--methods", s->methods,
+                 "Comma-separated methods: the GNN-Nav agent with an area ordering (gnn, gnn-prior, gnn-noupdate, "
+                 "shuffle, nearest, vg-count, "
+                 "vg-support, oracle, truth), and random, greedy, target-pomdp, cos-pomdp, cos-pomdp-est")
+      ->capture_default_str();
+  sc->add_option(
+        "--confirm", s->options.confirmations,
+        "Confirmation guard on every method: Done only after this many sightings of the target in reach (0: no guard)")
+      ->capture_default_str();
+  sc->add_option("--vectors", s->options.vectors,
+                 "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default)")
       ->check(CLI::ExistingFile);
-  sc->add_option("--counts", s->options.counts, "vg-count's VG count table (default: DATA/../vg/vg_thor101_pair_counts.tsv)")->check(CLI::ExistingFile);
-  sc->add_option("--support-counts", s->options.support_counts,
-                 "vg-support's subject-predicate-object count table (default: DATA/../vg/vg150_train_triplet_counts.tsv)")
+  sc->add_option("--counts", s->options.counts,
+                 "vg-count's VG count table (default: DATA/../vg/vg_thor101_pair_counts.tsv)")
       ->check(CLI::ExistingFile);
-  sc->add_option("--look-cost", s->options.look_cost,
-                 "gnn: drive steps an area is worth beyond getting there; the next area maximises share / (drive + this)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  sc->add_option(
+        "--support-counts", s->options.support_counts,
+        "vg-support's subject-predicate-object count table (default: DATA/../vg/vg150_train_triplet_counts.tsv)")
+      ->check(CLI::ExistingFile);
+  sc->add_option(
+        "--look-cost", s->options.look_cost,
+        "gnn: drive steps an area is worth beyond getting there; the next area maximises share / (drive + this)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   sc->add_option("--starts", s->options.starts, "Start poses per (floorplan, target)")->capture_default_str();
   sc->add_option("--max-steps", s->options.max_steps, "Actions per episode, Done included")->capture_default_str();
-  sc->add_flag("--ideal", s->options.ideal_detection, "Ideal detection: everything in view within range, no false positives");
+  sc->add_flag("--ideal", s->options.ideal_detection,
+               "Ideal detection: everything in view within range, no false positives");
   sc->add_option("--seed", s->options.seed, "Seed of the start poses and the detector noise")->capture_default_str();
   sc->add_option("--threads", s->options.threads, "Worker threads (0: one per core)")->capture_default_str();
   sc->add_option("--report", s->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
@@ -238,28 +277,52 @@ void add_eval_command(CLI::App& app) {
 
   auto in = std::make_shared<InstructionArgs>();
   auto p = std::make_shared<PriorArgs>();
-  auto* pc = eval_cmd->add_subcommand("prior", "The prior on its own: how each ordering ranks the furniture a pickupable type sits on (hit@1, hit@3, MRR)");
-  pc->add_option("--model", p->model, "The model (.safetensors) for the gnn ordering")->required()->check(CLI::ExistingFile);
-  pc->add_option("--data", p->data, "The AI2-THOR data directory (../shared/data/thor)")->required()->check(CLI::ExistingDirectory);
-  pc->add_option("--floorplans", p->options.floorplans, "Floorplans LO-HI of each room type: 21-30 is the test set, 1-20 is for tuning")->capture_default_str();
-  pc->add_option("--orderings", p->orderings, "Comma-separated orderings: gnn, shuffle, nearest, vg-count, vg-support, oracle, truth")->capture_default_str();
-  pc->add_option("--shuffle-draws", p->options.shuffle_draws, "Random orders averaged for shuffle")->capture_default_str();
-  pc->add_option("--seed", p->options.seed, "Seed of the start poses (nearest), as eval search's")->capture_default_str();
-  pc->add_option("--vectors", p->options.vectors, "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default)")->check(CLI::ExistingFile);
-  pc->add_option("--counts", p->options.counts, "vg-count's VG count table (default: DATA/../vg/vg_thor101_pair_counts.tsv)")->check(CLI::ExistingFile);
-  pc->add_option("--support-counts", p->options.support_counts,
-                 "vg-support's subject-predicate-object count table (default: DATA/../vg/vg150_train_triplet_counts.tsv)")
+  auto* pc = eval_cmd->add_subcommand(
+      "prior",
+      "The prior on its own: how each ordering ranks the furniture a pickupable type sits on (hit@1, hit@3, MRR)");
+  pc->add_option("--model", p->model, "The model (.safetensors) for the gnn ordering")
+      ->required()
+      ->check(CLI::ExistingFile);
+  pc->add_option("--data", p->data, "The AI2-THOR data directory (../shared/data/thor)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  pc->add_option("--floorplans", p->options.floorplans,
+                 "Floorplans LO-HI of each room type: 21-30 is the test set, 1-20 is for tuning")
+      ->capture_default_str();
+  pc->add_option("--orderings", p->orderings,
+                 "Comma-separated orderings: gnn, shuffle, nearest, vg-count, vg-support, oracle, truth")
+      ->capture_default_str();
+  pc->add_option("--shuffle-draws", p->options.shuffle_draws, "Random orders averaged for shuffle")
+      ->capture_default_str();
+  pc->add_option("--seed", p->options.seed, "Seed of the start poses (nearest), as eval search's")
+      ->capture_default_str();
+  pc->add_option("--vectors", p->options.vectors,
+                 "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default)")
+      ->check(CLI::ExistingFile);
+  pc->add_option("--counts", p->options.counts,
+                 "vg-count's VG count table (default: DATA/../vg/vg_thor101_pair_counts.tsv)")
+      ->check(CLI::ExistingFile);
+  pc->add_option(
+        "--support-counts", p->options.support_counts,
+        "vg-support's subject-predicate-object count table (default: DATA/../vg/vg150_train_triplet_counts.tsv)")
       ->check(CLI::ExistingFile);
   pc->add_option("--report", p->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
   pc->add_option("--markdown", p->markdown, "Write the Markdown table here instead");
   pc->add_flag("-q,--quiet", p->quiet, "No table on the terminal");
   pc->callback([p] { run_prior_eval(*p); });
 
-  auto* ic = eval_cmd->add_subcommand("instructions", "The four household tasks in the 30 kitchens: navigation and execution success (Table II)");
-  ic->add_option("--model", in->model, "The link-prediction model for the searches (default: the build's link-thor101.safetensors)")->check(CLI::ExistingFile);
-  ic->add_option("--goal-model", in->goal_model, "The goal parser (default: the build's goal-parser.safetensors)")->check(CLI::ExistingFile);
-  ic->add_option("--data", in->data, "The AI2-THOR data directory (../shared/data/thor)")->required()->check(CLI::ExistingDirectory);
-  ic->add_option("--per-kitchen", in->options.per_kitchen, "(target, subject) pairs per kitchen and task")->capture_default_str();
+  auto* ic = eval_cmd->add_subcommand(
+      "instructions", "The four household tasks in the 30 kitchens: navigation and execution success (Table II)");
+  ic->add_option("--model", in->model,
+                 "The link-prediction model for the searches (default: the build's link-thor101.safetensors)")
+      ->check(CLI::ExistingFile);
+  ic->add_option("--goal-model", in->goal_model, "The goal parser (default: the build's goal-parser.safetensors)")
+      ->check(CLI::ExistingFile);
+  ic->add_option("--data", in->data, "The AI2-THOR data directory (../shared/data/thor)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  ic->add_option("--per-kitchen", in->options.per_kitchen, "(target, subject) pairs per kitchen and task")
+      ->capture_default_str();
   ic->add_option("--search-steps", in->options.search_steps, "Actions per search")->capture_default_str();
   ic->add_option("--seed", in->options.seed, "Seed of the pairs and the start poses")->capture_default_str();
   ic->add_option("--report", in->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
@@ -267,9 +330,15 @@ void add_eval_command(CLI::App& app) {
   ic->callback([in] { run_instruction_eval(*in); });
 
   auto g = std::make_shared<GoalEvalArgs>();
-  auto* gc = eval_cmd->add_subcommand("goals", "The goal parser against sentences with known goals: exact-goal and per-slot accuracy per task");
-  gc->add_option("--set", g->set, "TSV of sentence, action, object, subject (train/data/goal_natural_eval.tsv: natural requests, never trained on)")->required()->check(CLI::ExistingFile);
-  gc->add_option("--model", g->model, "The goal parser (default: the build's goal-parser.safetensors)")->check(CLI::ExistingFile);
+  auto* gc = eval_cmd->add_subcommand(
+      "goals", "The goal parser against sentences with known goals: exact-goal and per-slot accuracy per task");
+  gc->add_option("--set", g->set,
+                 "TSV of sentence, action, object, subject (train/data/goal_natural_eval.tsv: natural requests, never "
+                 "trained on)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  gc->add_option("--model", g->model, "The goal parser (default: the build's goal-parser.safetensors)")
+      ->check(CLI::ExistingFile);
   gc->add_option("--vectors", g->vectors, "Word vectors for words the parser has not seen")->check(CLI::ExistingFile);
   gc->add_option("--report", g->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
   gc->add_option("--markdown", g->markdown, "Write the Markdown table here instead");

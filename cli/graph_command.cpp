@@ -41,8 +41,10 @@ void run_build(GraphArgs& a) {
   o.split_test = f[2];
   o.category_key = a.key == "synset" ? dataset::GraphBuildOptions::CategoryKey::kSynset
                                      : dataset::GraphBuildOptions::CategoryKey::kName;
-  o.edge_rule = a.rule == "total" ? dataset::GraphBuildOptions::EdgeRule::kTotal : dataset::GraphBuildOptions::EdgeRule::kAny;
-  o.merge = a.merge == "sum" ? dataset::GraphBuildOptions::MergePolicy::kSum : dataset::GraphBuildOptions::MergePolicy::kMax;
+  o.edge_rule =
+      a.rule == "total" ? dataset::GraphBuildOptions::EdgeRule::kTotal : dataset::GraphBuildOptions::EdgeRule::kAny;
+  o.merge =
+      a.merge == "sum" ? dataset::GraphBuildOptions::MergePolicy::kSum : dataset::GraphBuildOptions::MergePolicy::kMax;
   o.names.singularize = !a.no_singularize;
   o.names.join_compounds = !a.no_join;
   o.names.split_camel_case = !a.no_camel;
@@ -50,7 +52,9 @@ void run_build(GraphArgs& a) {
   o.use_embedded_sample = a.sample;
   o.use_embedded_vg150 = a.vg150_sample;
   if (o.vg_files.empty() && o.count_files.empty() && !a.sample && !a.vg150_sample && !a.quiet)
-    std::fprintf(stderr, "gnnav graph: no --vg or --counts given: using the embedded default (the household sample and the VG150 spatial counts)\n");
+    std::fprintf(stderr,
+                 "gnnav graph: no --vg or --counts given: using the embedded default (the household sample and the "
+                 "VG150 spatial counts)\n");
 
   dataset::GraphBuildResult r = dataset::build_cooccurrence_graph(o);
   const std::string graph_bytes = dataset::serialize_graph(r.graph);
@@ -98,7 +102,8 @@ void run_inspect(const InspectArgs& a) {
   std::vector<std::pair<uint32_t, uint32_t>> nbrs;  // (neighbour, edge)
   if (cat) {
     for (uint64_t k = g.row_begin[*cat]; k < g.row_begin[*cat + 1]; ++k) nbrs.emplace_back(g.col[k], g.entry_edge[k]);
-    std::stable_sort(nbrs.begin(), nbrs.end(), [&](const auto& x, const auto& y) { return g.edge_total(x.second) > g.edge_total(y.second); });
+    std::stable_sort(nbrs.begin(), nbrs.end(),
+                     [&](const auto& x, const auto& y) { return g.edge_total(x.second) > g.edge_total(y.second); });
   }
   auto predicate_counts = [&](uint32_t e) {
     std::vector<std::pair<std::string, uint64_t>> v;
@@ -119,11 +124,15 @@ void run_inspect(const InspectArgs& a) {
   }
   if (a.json) {
     JsonWriter j;
-    j.begin_object().field("file", a.file).field("categories", static_cast<uint64_t>(n)).field("edges", static_cast<uint64_t>(g.num_edges()));
+    j.begin_object()
+        .field("file", a.file)
+        .field("categories", static_cast<uint64_t>(n))
+        .field("edges", static_cast<uint64_t>(g.num_edges()));
     j.field("predicates", static_cast<uint64_t>(g.predicates.size()));
     j.key("metadata").raw(g.metadata_json);
     j.key("split").begin_object().field("train", static_cast<uint64_t>(g.split.train_edges.size()));
-    j.field("val", static_cast<uint64_t>(g.split.val_edges.size())).field("test", static_cast<uint64_t>(g.split.test_edges.size()));
+    j.field("val", static_cast<uint64_t>(g.split.val_edges.size()))
+        .field("test", static_cast<uint64_t>(g.split.test_edges.size()));
     j.field("seed", g.split.seed).end_object();
     if (cat) {
       j.key("category").begin_object().field("name", g.categories[*cat]).field("frequency", g.category_frequency[*cat]);
@@ -142,9 +151,10 @@ void run_inspect(const InspectArgs& a) {
   }
   std::printf("%s\n  categories %u, edges %u, predicates %zu, density %.5f\n", a.file.c_str(), n, g.num_edges(),
               g.predicates.size(), n > 1 ? 2.0 * g.num_edges() / (static_cast<double>(n) * (n - 1)) : 0.0);
-  std::printf("  split: %zu train / %zu val / %zu test edges, %zu + %zu negatives, seed %llu\n", g.split.train_edges.size(),
-              g.split.val_edges.size(), g.split.test_edges.size(), g.split.val_negatives.size(),
-              g.split.test_negatives.size(), static_cast<unsigned long long>(g.split.seed));
+  std::printf("  split: %zu train / %zu val / %zu test edges, %zu + %zu negatives, seed %llu\n",
+              g.split.train_edges.size(), g.split.val_edges.size(), g.split.test_edges.size(),
+              g.split.val_negatives.size(), g.split.test_negatives.size(),
+              static_cast<unsigned long long>(g.split.seed));
   std::printf("  built with %s\n", g.metadata_json.c_str());
   if (!cat) {
     std::printf("\n  %-32s %8s %10s\n", "most connected", "degree", "frequency");
@@ -159,7 +169,8 @@ void run_inspect(const InspectArgs& a) {
   std::printf("  %-28s %8s  %s\n", "neighbour", "total", "by predicate");
   for (size_t i = 0; i < std::min(a.top, nbrs.size()); ++i) {
     std::string by;
-    for (const auto& [p, c] : predicate_counts(nbrs[i].second)) by += (by.empty() ? "" : ", ") + p + " " + std::to_string(c);
+    for (const auto& [p, c] : predicate_counts(nbrs[i].second))
+      by += (by.empty() ? "" : ", ") + p + " " + std::to_string(c);
     std::printf("  %-28s %8llu  %s\n", g.categories[nbrs[i].first].c_str(),
                 static_cast<unsigned long long>(g.edge_total(nbrs[i].second)), by.c_str());
   }
@@ -182,36 +193,51 @@ void add_graph_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_flag("--sample", args->sample, "Also read the embedded household sample (our own synthetic relationships)");
   cmd->add_flag("--vg150-sample", args->vg150_sample,
-                "Also read the embedded VG150 spatial counts (real Visual Genome facts, derived: dataset/sample/make_vg150_spatial.py)");
+                "Also read the embedded VG150 spatial counts (real Visual Genome facts, derived: "
+                "dataset/sample/make_vg150_spatial.py)");
   cmd->add_option("--out", args->out, "Output directory (created atomically)");
-  cmd->add_option("--object-aliases", o.object_alias_files, "Object alias list, 'canonical,alias,...' per line (e.g. object_alias.txt)")
+  cmd->add_option("--object-aliases", o.object_alias_files,
+                  "Object alias list, 'canonical,alias,...' per line (e.g. object_alias.txt)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--predicate-aliases", o.predicate_alias_files, "Predicate alias list in the same format (e.g. predicate_alias.txt)")
+  cmd->add_option("--predicate-aliases", o.predicate_alias_files,
+                  "Predicate alias list in the same format (e.g. predicate_alias.txt)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--map", o.mapping_files, "Your own name mapping ('category,alias,...' or 'alias<TAB>category'); wins over alias lists")
+  cmd->add_option("--map", o.mapping_files,
+                  "Your own name mapping ('category,alias,...' or 'alias<TAB>category'); wins over alias lists")
       ->check(CLI::ExistingFile);
   cmd->add_option("--vocab", o.vocabulary_file, "Keep only the categories listed in this file (one per line)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--category-key", args->key, "Category key: name (normalised names) or synset (VG's first synset)")
-      ->check(CLI::IsMember({"name", "synset"}))->capture_default_str();
+      ->check(CLI::IsMember({"name", "synset"}))
+      ->capture_default_str();
   cmd->add_flag("--no-singularize", args->no_singularize, "Keep plurals (default: WordNet plural to singular)");
-  cmd->add_flag("--no-join-compounds", args->no_join, "Keep 'counter top' as two words (default: join when WordNet has the noun)");
+  cmd->add_flag("--no-join-compounds", args->no_join,
+                "Keep 'counter top' as two words (default: join when WordNet has the noun)");
   cmd->add_flag("--no-camel-split", args->no_camel, "Do not split CamelCase names such as CounterTop");
   cmd->add_flag("--merge-same-things", o.merge_same_things,
-                "Merge categories that name the same thing through WordNet (fridge/refrigerator, countertop/counter); the first-named spelling stays");
-  cmd->add_option("--synsets", o.synsets_file, "VG's object_synsets.json: which WordNet sense each name stands for, for --merge-same-things")
+                "Merge categories that name the same thing through WordNet (fridge/refrigerator, countertop/counter); "
+                "the first-named spelling stays");
+  cmd->add_option("--synsets", o.synsets_file,
+                  "VG's object_synsets.json: which WordNet sense each name stands for, for --merge-same-things")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--min-category-count", o.min_category_count, "Drop categories named fewer times than this")->capture_default_str();
-  cmd->add_option("--predicates", o.predicates, "Predicates to count: spatial, all, or a file with one per line")->capture_default_str();
+  cmd->add_option("--min-category-count", o.min_category_count, "Drop categories named fewer times than this")
+      ->capture_default_str();
+  cmd->add_option("--predicates", o.predicates, "Predicates to count: spatial, all, or a file with one per line")
+      ->capture_default_str();
   cmd->add_option("--min-count", o.min_count, "Edge when the count reaches this (4 = the paper's 'more than three')")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--edge-rule", args->rule, "any: some single predicate reaches --min-count; total: the sum over predicates does")
-      ->check(CLI::IsMember({"any", "total"}))->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--edge-rule", args->rule,
+                  "any: some single predicate reaches --min-count; total: the sum over predicates does")
+      ->check(CLI::IsMember({"any", "total"}))
+      ->capture_default_str();
   cmd->add_option("--merge", args->merge, "Combining several sources per (pair, predicate): max or sum")
-      ->check(CLI::IsMember({"max", "sum"}))->capture_default_str();
+      ->check(CLI::IsMember({"max", "sum"}))
+      ->capture_default_str();
   cmd->add_option("--split", args->split, "Link split fractions train/val/test")->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the link split")->capture_default_str();
-  cmd->add_option("--threads", o.threads, "Threads parsing images (0: one per core, at most 4); the output does not depend on it")
+  cmd->add_option("--threads", o.threads,
+                  "Threads parsing images (0: one per core, at most 4); the output does not depend on it")
       ->capture_default_str();
   cmd->add_flag("--strict", o.strict, "Stop at the first bad record instead of skipping and counting it");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary lines");

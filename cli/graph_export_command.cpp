@@ -37,7 +37,9 @@ std::vector<std::array<uint32_t, 2>> pairs_of(const dataset::CooccurrenceGraph& 
   return out;
 }
 
-std::string bytes_of(const std::vector<int64_t>& v) { return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(int64_t)); }
+std::string bytes_of(const std::vector<int64_t>& v) {
+  return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(int64_t));
+}
 
 void run_export(const ExportArgs& a) {
   const dataset::CooccurrenceGraph g = dataset::load_graph(dataset::resolve_graph_path(a.graph));
@@ -66,20 +68,24 @@ void run_export(const ExportArgs& a) {
       {"categories", names},
       {"num_nodes", std::to_string(g.num_nodes())},
       {"split_seed", std::to_string(s.seed)},
-      {"format", "gnnav graph export 1: edge_index [2, 2E] both directions (node ids index 'categories', one per line); "
-                 "*_pos/neg_edge_index [2, n] with u < v (PyG's train_test_split_edges names); edge_count [E] per undirected edge "
-                 "(u < v, as train/val/test positives), summed over predicates"}};
+      {"format",
+       "gnnav graph export 1: edge_index [2, 2E] both directions (node ids index 'categories', one per line); "
+       "*_pos/neg_edge_index [2, n] with u < v (PyG's train_test_split_edges names); edge_count [E] per undirected "
+       "edge "
+       "(u < v, as train/val/test positives), summed over predicates"}};
   write_file_atomically(a.out, models::serialize_safetensors(out, meta));
   if (!a.quiet)
-    std::printf("%s: %u nodes, %u edges (train %zu, val %zu + %zu negatives, test %zu + %zu negatives)\n", a.out.c_str(), g.num_nodes(),
-                g.num_edges(), s.train_edges.size(), s.val_edges.size(), s.val_negatives.size(), s.test_edges.size(), s.test_negatives.size());
+    std::printf("%s: %u nodes, %u edges (train %zu, val %zu + %zu negatives, test %zu + %zu negatives)\n",
+                a.out.c_str(), g.num_nodes(), g.num_edges(), s.train_edges.size(), s.val_edges.size(),
+                s.val_negatives.size(), s.test_edges.size(), s.test_negatives.size());
 }
 
 }  // namespace
 
 CLI::App* add_graph_export_subcommand(CLI::App& graph_cmd) {
   auto a = std::make_shared<ExportArgs>();
-  auto* c = graph_cmd.add_subcommand("export", "Write a graph and its link split as safetensors tensors for PyTorch Geometric");
+  auto* c = graph_cmd.add_subcommand("export",
+                                     "Write a graph and its link split as safetensors tensors for PyTorch Geometric");
   c->add_option("graph", a->graph, "graph.gnng, or the directory gnnav graph wrote")->required();
   c->add_option("--out", a->out, "The .safetensors file to write (atomically)")->required();
   c->add_flag("-q,--quiet", a->quiet, "No summary line");

@@ -26,8 +26,8 @@ void print_help(FILE* out) {
   for (const auto& r : gnnav::cli::kCommandRoutes) {
     if (!r.subcommand.empty() || r.command == last) continue;
     last = r.command;
-    std::fprintf(out, "  %-11.*s %.*s\n", static_cast<int>(r.command.size()), r.command.data(), static_cast<int>(r.summary.size()),
-                 r.summary.data());
+    std::fprintf(out, "  %-11.*s %.*s\n", static_cast<int>(r.command.size()), r.command.data(),
+                 static_cast<int>(r.summary.size()), r.summary.data());
   }
   std::fprintf(out, "\n`gnnav COMMAND --help` lists a command's options.\n");
 }
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "gnnav: error: cannot run %s: %s\n", candidate.c_str(), std::strerror(errno));
     return 1;
   }
-  std::fprintf(stderr, "gnnav: error: the program for \"%s\" (%.*s) is not installed beside %s\n", argv[1], static_cast<int>(program.size()),
-               program.data(), self.c_str());
+  std::fprintf(stderr, "gnnav: error: the program for \"%s\" (%.*s) is not installed beside %s\n", argv[1],
+               static_cast<int>(program.size()), program.data(), self.c_str());
   return 1;
 }

@@ -28,7 +28,14 @@ void add_model_command(CLI::App& app) {
       j.key("calibration").begin_object().field("a", m.calibration.a).field("b", m.calibration.b).end_object();
       j.key("tensors").begin_array();
       for (const auto& t : m.params.layout.tensors())
-        j.begin_object().field("name", t.name).key("shape").begin_array().value(t.rows).value(t.cols).end_array().end_object();
+        j.begin_object()
+            .field("name", t.name)
+            .key("shape")
+            .begin_array()
+            .value(t.rows)
+            .value(t.cols)
+            .end_array()
+            .end_object();
       j.end_array();
       j.key("metadata").begin_object();
       for (const auto& [k, v] : m.metadata) j.field(k, v);

@@ -54,16 +54,19 @@ std::vector<int64_t> two_rows(const std::vector<Pair>& pairs) {
 void add_graph_check(TensorSet& set, const models::ModelFile& m, const std::string& graph_path) {
   const dataset::CooccurrenceGraph g = dataset::load_graph(dataset::resolve_graph_path(graph_path));
   if (g.categories != m.vocabulary)
-    throw Error(graph_path + ": its categories are not the model's vocabulary (" + std::to_string(g.num_nodes()) + " vs " +
-                std::to_string(m.vocabulary.size()) + " categories): the model was trained on another graph");
+    throw Error(graph_path + ": its categories are not the model's vocabulary (" + std::to_string(g.num_nodes()) +
+                " vs " + std::to_string(m.vocabulary.size()) + " categories): the model was trained on another graph");
   std::vector<std::array<uint32_t, 2>> messages;
-  for (uint32_t e : g.split.train_edges) messages.push_back(g.edges[e]), messages.push_back({g.edges[e][1], g.edges[e][0]});
+  for (uint32_t e : g.split.train_edges)
+    messages.push_back(g.edges[e]), messages.push_back({g.edges[e][1], g.edges[e][0]});
   std::vector<std::array<int32_t, 2>> pairs;
-  for (uint32_t e : g.split.test_edges) pairs.push_back({static_cast<int32_t>(g.edges[e][0]), static_cast<int32_t>(g.edges[e][1])});
+  for (uint32_t e : g.split.test_edges)
+    pairs.push_back({static_cast<int32_t>(g.edges[e][0]), static_cast<int32_t>(g.edges[e][1])});
   for (const auto& [u, v] : g.split.test_negatives) pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
   std::vector<std::array<uint32_t, 2>> undirected;
   for (uint32_t e : g.split.train_edges) undirected.push_back(g.edges[e]);
-  const auto mg = models::MessageGraph::from_undirected(static_cast<int32_t>(g.num_nodes()), undirected, m.params.config.self_loops);
+  const auto mg = models::MessageGraph::from_undirected(static_cast<int32_t>(g.num_nodes()), undirected,
+                                                        m.params.config.self_loops);
   const std::vector<double> logits = models::vocabulary_pair_logits(m.params, m.node_features, mg, pairs);
   set.add("edge_index", "I64", {2, static_cast<int64_t>(messages.size())}, two_rows(messages));
   set.add("check.pairs", "I64", {2, static_cast<int64_t>(pairs.size())}, two_rows(pairs));
@@ -89,10 +92,11 @@ void run_model_export(const ModelExportArgs& a) {
   const std::map<std::string, std::string> meta = {
       {"gnnav_config", m.params.config.to_json()},
       {"gnnav_vocabulary", vocabulary_json(m.vocabulary)},
-      {"format", "gnnav model export --torch 1: PyTorch Geometric's names and shapes (nn.Linear weights [out, in], GATConv "
-                 "att_src/att_dst [1, H, F], biases [n]); node_features [N, glove_dim] in vocabulary order; with --graph, "
-                 "edge_index [2, 2E] (training edges, both directions, no self loops), check.pairs [2, B] (test positives, "
-                 "then negatives) and check.logits [B], gnnav's link logits for them"}};
+      {"format",
+       "gnnav model export --torch 1: PyTorch Geometric's names and shapes (nn.Linear weights [out, in], GATConv "
+       "att_src/att_dst [1, H, F], biases [n]); node_features [N, glove_dim] in vocabulary order; with --graph, "
+       "edge_index [2, 2E] (training edges, both directions, no self loops), check.pairs [2, B] (test positives, "
+       "then negatives) and check.logits [B], gnnav's link logits for them"}};
   write_file_atomically(a.out, models::serialize_safetensors(set.views(), meta));
   if (!a.quiet)
     std::printf("%s: %zu parameter tensors in PyTorch's layout%s\n", a.out.c_str(), state.size(),
@@ -103,11 +107,13 @@ void run_model_export(const ModelExportArgs& a) {
 
 void add_model_export_subcommand(CLI::App& model_cmd) {
   auto a = std::make_shared<ModelExportArgs>();
-  auto* c = model_cmd.add_subcommand("export", "Write a model in another framework's layout (--torch: PyTorch Geometric's)");
+  auto* c =
+      model_cmd.add_subcommand("export", "Write a model in another framework's layout (--torch: PyTorch Geometric's)");
   c->add_option("model", a->model, "The .safetensors model")->required();
   c->add_flag("--torch", a->torch, "PyTorch Geometric's parameter names and shapes (load_state_dict(strict=True))");
   c->add_option("--out", a->out, "The .safetensors file to write (atomically)")->required();
-  c->add_option("--graph", a->graph, "Also the messages of this graph (gnnav graph's directory) and gnnav's logits for its test pairs");
+  c->add_option("--graph", a->graph,
+                "Also the messages of this graph (gnnav graph's directory) and gnnav's logits for its test pairs");
   c->add_flag("-q,--quiet", a->quiet, "No summary line");
   c->callback([a] { run_model_export(*a); });
 }

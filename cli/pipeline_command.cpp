@@ -19,14 +19,14 @@
 
 #include "command_table.h"
 #include "commands.h"
-#include "train_report.h"
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
+#include "gnnav/common/json_value.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/dataset/graph_file.h"
-#include "gnnav/common/json_value.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "pipeline_config.h"
+#include "train_report.h"
 
 extern char** environ;
 // The sample kitchen (eval/data/sample_thor), compiled in so the embedded default needs no path.
@@ -188,28 +188,38 @@ void run_pipeline(const PipelineArgs& a) {
     const fs::path thor = out / "sample_thor";
     fs::create_directories(thor / "scenes");
     fs::create_directories(thor / "reachable");
-    const fs::path scene = thor / "scenes" / "SampleKitchen.json", reachable = thor / "reachable" / "SampleKitchen.json";
-    write_file_atomically(scene, {reinterpret_cast<const char*>(gnnav_sample_kitchen_scene), gnnav_sample_kitchen_scene_size});
-    write_file_atomically(reachable, {reinterpret_cast<const char*>(gnnav_sample_kitchen_reachable), gnnav_sample_kitchen_reachable_size});
+    const fs::path scene = thor / "scenes" / "SampleKitchen.json",
+                   reachable = thor / "reachable" / "SampleKitchen.json";
+    write_file_atomically(scene,
+                          {reinterpret_cast<const char*>(gnnav_sample_kitchen_scene), gnnav_sample_kitchen_scene_size});
+    write_file_atomically(reachable, {reinterpret_cast<const char*>(gnnav_sample_kitchen_reachable),
+                                      gnnav_sample_kitchen_reachable_size});
     c.search = {scene, reachable, "Book"};  // not known in advance: it lies on one of the shelves and tables
     c.plan.scene = scene;
     c.plan.instruction = "Cut the bread with the knife.";
     c.plan.open_containers = true;  // the knife is in a closed drawer
   }
   const std::vector<PipelineRun> runs = expand_sweep(c);
-  const fs::path embeddings = !c.embeddings.empty() ? c.embeddings
-                                                    : fs::path(build_model(kBuildWordVectors, "scripts/build.sh imports it; or set embeddings: in the config"));
-  if (!fs::exists(embeddings)) throw Error(embeddings.string() + ": no word-vector cache there (gnnav embeddings import)");
+  const fs::path embeddings =
+      !c.embeddings.empty()
+          ? c.embeddings
+          : fs::path(build_model(kBuildWordVectors, "scripts/build.sh imports it; or set embeddings: in the config"));
+  if (!fs::exists(embeddings))
+    throw Error(embeddings.string() + ": no word-vector cache there (gnnav embeddings import)");
   for (const auto& p : {c.search.scene, c.search.reachable, c.plan.scene, c.thor})
-    if (!p.empty() && !fs::exists(p)) throw Error((a.config.empty() ? std::string("gnnav pipeline") : a.config) + ": " + p.string() + " does not exist");
+    if (!p.empty() && !fs::exists(p))
+      throw Error((a.config.empty() ? std::string("gnnav pipeline") : a.config) + ": " + p.string() +
+                  " does not exist");
   Progress progress(a.quiet);
   const fs::path logs = out / "logs";
 
   // 1. The graph.
   const fs::path graph_dir = out / "graph";
-  progress.stage("graph: " + std::string(c.graph_source == PipelineConfig::GraphSource::kSample ? "the embedded default (household sample, VG150 spatial counts)"
-                                         : c.graph_source == PipelineConfig::GraphSource::kVg   ? "Visual Genome relationships"
-                                                                                                : "count tables"));
+  progress.stage("graph: " + std::string(c.graph_source == PipelineConfig::GraphSource::kSample
+                                             ? "the embedded default (household sample, VG150 spatial counts)"
+                                         : c.graph_source == PipelineConfig::GraphSource::kVg
+                                             ? "Visual Genome relationships"
+                                             : "count tables"));
   {
     std::vector<std::string> g = {"graph", "-q", "--out", graph_dir.string()};
     if (c.graph_source == PipelineConfig::GraphSource::kSample) g.insert(g.end(), {"--sample", "--vg150-sample"});
@@ -243,10 +253,12 @@ void run_pipeline(const PipelineArgs& a) {
     const fs::path model = r.dir / "model.safetensors", report = r.dir / "train.json", done = r.dir / "options.json";
     const auto t0 = std::chrono::steady_clock::now();
     r.reused = !a.force && fs::exists(model) && fs::exists(report) && fs::exists(done) && read_whole_file(done) == opts;
-    progress.stage("run " + std::string(id) + "/" + std::to_string(runs.size()) + " (" + r.run.name + ")" + (r.reused ? ": kept from an earlier job" : ": training"));
+    progress.stage("run " + std::string(id) + "/" + std::to_string(runs.size()) + " (" + r.run.name + ")" +
+                   (r.reused ? ": kept from an earlier job" : ": training"));
     if (!r.reused) {
-      std::vector<std::string> t = {"train", "-q", "--graph", graph_dir.string(), "--embeddings", embeddings.string(),
-                                    "--out", model.string(), "--report", report.string()};
+      std::vector<std::string> t = {
+          "train", "-q",           "--graph",  graph_dir.string(), "--embeddings", embeddings.string(),
+          "--out", model.string(), "--report", report.string()};
       std::map<std::string, std::string> all = c.train;
       for (const auto& [k, v] : r.run.options) all[k] = v;
       for (const auto& [k, v] : all) t.insert(t.end(), {"--" + k, v});
@@ -258,14 +270,15 @@ void run_pipeline(const PipelineArgs& a) {
     r.test_accuracy = rep.test.accuracy, r.test_auc = rep.test.auc, r.test_ap = rep.test.ap;
     r.epochs = rep.epochs_run, r.best_epoch = rep.best_epoch;
     for (const auto& [name, m] : rep.heuristics)
-      if (r.heuristic.empty() || m.auc > r.heuristic_auc) r.heuristic = name, r.heuristic_auc = m.auc, r.heuristic_accuracy = m.accuracy;
+      if (r.heuristic.empty() || m.auc > r.heuristic_auc)
+        r.heuristic = name, r.heuristic_auc = m.auc, r.heuristic_accuracy = m.accuracy;
     if (!c.thor.empty()) {
       const fs::path lp = r.dir / "linkpred-thor.json";
       if (!r.reused || !fs::exists(lp)) {
         progress.stage("run " + std::string(id) + ": zero-shot link prediction on the AI2-THOR floorplans");
         run_gnnav("linkpred-thor " + r.run.name,
-                  {"eval", "linkpred-thor", "-q", "--model", model.string(), "--data", c.thor.string(), "--graph", graph_dir.string(),
-                   "--report", lp.string()},
+                  {"eval", "linkpred-thor", "-q", "--model", model.string(), "--data", c.thor.string(), "--graph",
+                   graph_dir.string(), "--report", lp.string()},
                   r.dir / "linkpred-thor.log");
       }
       const JsonValue l = read_json(lp);
@@ -281,7 +294,8 @@ void run_pipeline(const PipelineArgs& a) {
 
   // 3. Export: the run with the best validation AUC (the test split stays untouched by the
   // choice), checked by the runtime's own loader before it is published.
-  const auto best = std::max_element(results.begin(), results.end(), [](const RunResult& x, const RunResult& y) { return x.val_auc < y.val_auc; });
+  const auto best = std::max_element(results.begin(), results.end(),
+                                     [](const RunResult& x, const RunResult& y) { return x.val_auc < y.val_auc; });
   const fs::path exported = out / "model.safetensors";
   progress.stage("export: run " + best->dir.filename().string() + " (" + best->run.name + ") -> " + exported.string());
   {
@@ -295,7 +309,10 @@ void run_pipeline(const PipelineArgs& a) {
     std::vector<std::string> keys;
     for (const auto& [k, v] : c.sweep) keys.push_back(k);
     JsonWriter j;
-    j.begin_object().field("name", c.name).field("graph", graph_dir.string()).field("best_run", best->dir.filename().string());
+    j.begin_object()
+        .field("name", c.name)
+        .field("graph", graph_dir.string())
+        .field("best_run", best->dir.filename().string());
     j.field("selected_by", "val_auc").key("runs").begin_array();
     std::string md = "# " + c.name + ": " + std::to_string(results.size()) + " runs\n\n| run |";
     for (const auto& k : keys) md += " " + k + " |";
@@ -307,18 +324,27 @@ void run_pipeline(const PipelineArgs& a) {
     for (const auto& r : results) {
       j.begin_object().field("run", r.dir.filename().string()).field("name", r.run.name).field("dir", r.dir.string());
       j.key("options").raw(options_json(c.train, r.run));
-      j.field("val_auc", r.val_auc).field("test_accuracy", r.test_accuracy).field("test_auc", r.test_auc).field("test_ap", r.test_ap);
-      j.field("epochs", r.epochs).field("best_epoch", r.best_epoch).field("seconds", r.seconds).field("reused", r.reused);
+      j.field("val_auc", r.val_auc)
+          .field("test_accuracy", r.test_accuracy)
+          .field("test_auc", r.test_auc)
+          .field("test_ap", r.test_ap);
+      j.field("epochs", r.epochs)
+          .field("best_epoch", r.best_epoch)
+          .field("seconds", r.seconds)
+          .field("reused", r.reused);
       if (r.thor_balanced) j.field("thor_accuracy_balanced_sample", *r.thor_balanced).field("thor_auc", *r.thor_auc);
       j.end_object();
       md += "| " + r.dir.filename().string() + (&r == &*best ? " (best)" : "") + " |";
       for (const auto& k : keys) md += " " + r.run.options.at(k) + " |";
-      md += " " + fmt(r.val_auc) + " | " + fmt(r.test_accuracy) + " | " + fmt(r.test_auc) + " | " + fmt(r.test_ap) + " | " + std::to_string(r.epochs) + " |";
+      md += " " + fmt(r.val_auc) + " | " + fmt(r.test_accuracy) + " | " + fmt(r.test_auc) + " | " + fmt(r.test_ap) +
+            " | " + std::to_string(r.epochs) + " |";
       if (r.thor_balanced) md += " " + fmt(*r.thor_balanced) + " | " + fmt(*r.thor_auc) + " |";
       md += "\n";
     }
     j.end_array().end_object();
-    md += "\nThe best run is chosen by validation AUC; test figures are on the held-out test edges of the graph's split, which no choice saw.\n";
+    md +=
+        "\nThe best run is chosen by validation AUC; test figures are on the held-out test edges of the graph's split, "
+        "which no choice saw.\n";
     write_file_atomically(out / "comparison.json", j.str() + "\n");
     write_file_atomically(out / "comparison.md", md);
   }
@@ -328,8 +354,9 @@ void run_pipeline(const PipelineArgs& a) {
   if (c.search.enabled()) {
     progress.stage("search: " + c.search.target + " in " + c.search.scene.stem().string());
     run_gnnav("search",
-              {"search", "--model", exported.string(), "--scene", c.search.scene.string(), "--reachable", c.search.reachable.string(),
-               "--target", c.search.target, "--vectors", embeddings.string(), "--png", (out / "search.png").string(), "--json"},
+              {"search", "--model", exported.string(), "--scene", c.search.scene.string(), "--reachable",
+               c.search.reachable.string(), "--target", c.search.target, "--vectors", embeddings.string(), "--png",
+               (out / "search.png").string(), "--json"},
               logs / "search.log", out / "search.json.tmp");
     const std::string s = read_whole_file(out / "search.json.tmp");
     fs::remove(out / "search.json.tmp");
@@ -340,19 +367,29 @@ void run_pipeline(const PipelineArgs& a) {
   if (c.plan.enabled()) {
     if (goal_parser.empty()) {
       goal_parser = out / "goal-parser.safetensors";
-      progress.stage(std::string("goal parser: training on ") + (c.plan.templates.empty() ? "the built-in cut templates" : c.plan.templates.string()));
-      std::vector<std::string> g = {"goal", "train", "-q", "--embeddings", embeddings.string(), "--out", goal_parser.string(),
-                                    "--report", (out / "goal-parser.json").string()};
+      progress.stage(std::string("goal parser: training on ") +
+                     (c.plan.templates.empty() ? "the built-in cut templates" : c.plan.templates.string()));
+      std::vector<std::string> g = {"goal",
+                                    "train",
+                                    "-q",
+                                    "--embeddings",
+                                    embeddings.string(),
+                                    "--out",
+                                    goal_parser.string(),
+                                    "--report",
+                                    (out / "goal-parser.json").string()};
       if (!c.plan.templates.empty()) g.insert(g.end(), {"--templates", c.plan.templates.string()});
       // The cut templates alone make 205 sentences: 500 steps fit them (100% on the held-out
       // cut templates), a sixth of what the SGL templates' 8,000 sentences take.
-      else g.insert(g.end(), {"--steps", "500"});
+      else
+        g.insert(g.end(), {"--steps", "500"});
       run_gnnav("goal parser", g, logs / "goal-parser.log");
     }
     progress.stage("plan: \"" + c.plan.instruction + "\" in " + c.plan.scene.stem().string());
     for (const bool simulate : {false, true}) {
       const fs::path file = out / (simulate ? "plan-simulated.json" : "plan.json");
-      std::vector<std::string> p = {"plan", c.plan.instruction, "--scene", c.plan.scene.string(), "--model", goal_parser.string(), "--json"};
+      std::vector<std::string> p = {"plan",    c.plan.instruction,   "--scene", c.plan.scene.string(),
+                                    "--model", goal_parser.string(), "--json"};
       if (simulate) p.insert(p.end(), {"--simulate", "--link-model", exported.string()});
       if (simulate && c.plan.open_containers) p.push_back("--open-containers");
       const fs::path tmp = file.string() + ".part";
@@ -367,44 +404,60 @@ void run_pipeline(const PipelineArgs& a) {
   // 6. The job's record and the one-screen summary.
   const double total = progress.seconds();
   JsonWriter j;
-  j.begin_object().field("name", c.name).field("config", a.config.empty() ? std::string("(embedded default)") : a.config);
+  j.begin_object()
+      .field("name", c.name)
+      .field("config", a.config.empty() ? std::string("(embedded default)") : a.config);
   j.field("out", out.string()).field("seconds", total);
-  j.key("graph").begin_object().field("dir", graph_dir.string()).field("categories", static_cast<uint64_t>(graph.num_nodes()));
-  j.field("edges", static_cast<uint64_t>(graph.num_edges())).field("test_edges", static_cast<uint64_t>(graph.split.test_edges.size())).end_object();
-  j.field("runs", static_cast<uint64_t>(results.size())).field("best_run", best->dir.string()).field("model", exported.string());
+  j.key("graph")
+      .begin_object()
+      .field("dir", graph_dir.string())
+      .field("categories", static_cast<uint64_t>(graph.num_nodes()));
+  j.field("edges", static_cast<uint64_t>(graph.num_edges()))
+      .field("test_edges", static_cast<uint64_t>(graph.split.test_edges.size()))
+      .end_object();
+  j.field("runs", static_cast<uint64_t>(results.size()))
+      .field("best_run", best->dir.string())
+      .field("model", exported.string());
   j.field("comparison", (out / "comparison.md").string());
   if (search) j.field("search", (out / "search.json").string()).field("search_png", (out / "search.png").string());
-  if (plan) j.field("plan", (out / "plan.json").string()).field("plan_simulated", (out / "plan-simulated.json").string());
+  if (plan)
+    j.field("plan", (out / "plan.json").string()).field("plan_simulated", (out / "plan-simulated.json").string());
   j.end_object();
   write_file_atomically(out / "pipeline.json", j.str() + "\n");
 
-  std::printf("gnnav pipeline \"%s\": %zu run%s in %.1f s -> %s\n", c.name.c_str(), results.size(), results.size() == 1 ? "" : "s", total,
-              out.string().c_str());
-  std::printf("  graph     %u categories, %u edges (train/val/test %zu/%zu/%zu)   %s\n", graph.num_nodes(), graph.num_edges(),
-              graph.split.train_edges.size(), graph.split.val_edges.size(), graph.split.test_edges.size(), graph_dir.string().c_str());
-  std::printf("  runs      %-28s %8s %9s %9s%s\n", "", "val AUC", "test acc", "test AUC", c.thor.empty() ? "" : "  THOR bal.acc");
+  std::printf("gnnav pipeline \"%s\": %zu run%s in %.1f s -> %s\n", c.name.c_str(), results.size(),
+              results.size() == 1 ? "" : "s", total, out.string().c_str());
+  std::printf("  graph     %u categories, %u edges (train/val/test %zu/%zu/%zu)   %s\n", graph.num_nodes(),
+              graph.num_edges(), graph.split.train_edges.size(), graph.split.val_edges.size(),
+              graph.split.test_edges.size(), graph_dir.string().c_str());
+  std::printf("  runs      %-28s %8s %9s %9s%s\n", "", "val AUC", "test acc", "test AUC",
+              c.thor.empty() ? "" : "  THOR bal.acc");
   const size_t shown = std::min<size_t>(results.size(), 8);
   std::vector<const RunResult*> order;
   for (const auto& r : results) order.push_back(&r);
-  std::stable_sort(order.begin(), order.end(), [](const RunResult* x, const RunResult* y) { return x->val_auc > y->val_auc; });
+  std::stable_sort(order.begin(), order.end(),
+                   [](const RunResult* x, const RunResult* y) { return x->val_auc > y->val_auc; });
   for (size_t i = 0; i < shown; ++i) {
     const RunResult& r = *order[i];
-    std::printf("  %s %-30s %8.4f %9.4f %9.4f", &r == &*best ? "best" : "    ", (r.dir.filename().string() + " " + r.run.name).substr(0, 30).c_str(),
-                r.val_auc, r.test_accuracy, r.test_auc);
+    std::printf("  %s %-30s %8.4f %9.4f %9.4f", &r == &*best ? "best" : "    ",
+                (r.dir.filename().string() + " " + r.run.name).substr(0, 30).c_str(), r.val_auc, r.test_accuracy,
+                r.test_auc);
     if (r.thor_balanced) std::printf("  %12.4f", *r.thor_balanced);
     std::printf("\n");
   }
-  if (results.size() > shown) std::printf("            ... %zu more in %s\n", results.size() - shown, (out / "comparison.md").string().c_str());
+  if (results.size() > shown)
+    std::printf("            ... %zu more in %s\n", results.size() - shown, (out / "comparison.md").string().c_str());
   if (!best->heuristic.empty())
-    std::printf("  baseline  %-28s %8s %9.4f %9.4f   (the best classic heuristic on the same test edges)\n", best->heuristic.c_str(), "",
-                best->heuristic_accuracy, best->heuristic_auc);
+    std::printf("  baseline  %-28s %8s %9.4f %9.4f   (the best classic heuristic on the same test edges)\n",
+                best->heuristic.c_str(), "", best->heuristic_accuracy, best->heuristic_auc);
   std::printf("  model     %s (run %s)\n", exported.string().c_str(), best->dir.filename().string().c_str());
   if (search) {
     const JsonValue* areas = search->find("areas");
-    std::printf("  search    %s in %s: %s after %d steps, %zu areas   %s\n", c.search.target.c_str(), c.search.scene.stem().string().c_str(),
+    std::printf("  search    %s in %s: %s after %d steps, %zu areas   %s\n", c.search.target.c_str(),
+                c.search.scene.stem().string().c_str(),
                 search->find("found") != nullptr && search->find("found")->boolean() ? "found" : "not found",
-                static_cast<int>(search->required_number("steps", (out / "search.json").string())), areas != nullptr ? areas->array().size() : size_t{0},
-                (out / "search.png").string().c_str());
+                static_cast<int>(search->required_number("steps", (out / "search.json").string())),
+                areas != nullptr ? areas->array().size() : size_t{0}, (out / "search.png").string().c_str());
     print_ranking(*search, (out / "search.json").string());
   }
   if (plan) {
@@ -412,10 +465,13 @@ void run_pipeline(const PipelineArgs& a) {
     const JsonValue* goal = plan->find("goal");
     std::printf("  plan      \"%s\" -> %s: %zu steps, %d searches; simulated: %s\n", c.plan.instruction.c_str(),
                 goal != nullptr && goal->is(JsonValue::Type::kString) ? goal->string().c_str() : "?",
-                steps != nullptr ? steps->array().size() : size_t{0}, static_cast<int>(plan->required_number("search_steps", "the plan")),
-                simulated->find("exe_success") != nullptr && simulated->find("exe_success")->boolean() ? "carried out" : "failed");
+                steps != nullptr ? steps->array().size() : size_t{0},
+                static_cast<int>(plan->required_number("search_steps", "the plan")),
+                simulated->find("exe_success") != nullptr && simulated->find("exe_success")->boolean() ? "carried out"
+                                                                                                       : "failed");
   }
-  std::printf("  record    %s, %s\n", (out / "pipeline.json").string().c_str(), (out / "comparison.md").string().c_str());
+  std::printf("  record    %s, %s\n", (out / "pipeline.json").string().c_str(),
+              (out / "comparison.md").string().c_str());
 }
 
 }  // namespace
@@ -423,12 +479,16 @@ void run_pipeline(const PipelineArgs& a) {
 void add_pipeline_command(CLI::App& app) {
   auto a = std::make_shared<PipelineArgs>();
   auto* cmd = app.add_subcommand("pipeline", std::string(summary_of("pipeline")) + " (docs/pipeline.md)");
-  cmd->footer("Without --config: the embedded household sample, one run, and a search and a plan in the sample kitchen.\n"
-              "Writes OUT/graph, OUT/runs/NNN/{model.safetensors,train.json,...}, OUT/model.safetensors (the best run),\n"
-              "OUT/comparison.{md,json}, OUT/search.{json,png}, OUT/plan.json, OUT/plan-simulated.json, OUT/pipeline.json\n"
-              "and the stages' logs in OUT/logs.");
-  cmd->add_option("--config", a->config, "The job as YAML (see configs/ and docs/pipeline.md)")->check(CLI::ExistingFile);
-  cmd->add_option("--vg", a->vg, "Build the graph from these VG relationships files instead (.json, .json.gz, .json.zip)")->check(CLI::ExistingFile);
+  cmd->footer(
+      "Without --config: the embedded household sample, one run, and a search and a plan in the sample kitchen.\n"
+      "Writes OUT/graph, OUT/runs/NNN/{model.safetensors,train.json,...}, OUT/model.safetensors (the best run),\n"
+      "OUT/comparison.{md,json}, OUT/search.{json,png}, OUT/plan.json, OUT/plan-simulated.json, OUT/pipeline.json\n"
+      "and the stages' logs in OUT/logs.");
+  cmd->add_option("--config", a->config, "The job as YAML (see configs/ and docs/pipeline.md)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--vg", a->vg,
+                  "Build the graph from these VG relationships files instead (.json, .json.gz, .json.zip)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--out", a->out, "The job's directory (default: the config's out:, or out/NAME)");
   cmd->add_flag("--force", a->force, "Retrain runs an earlier job already finished");
   cmd->add_flag("-q,--quiet", a->quiet, "No stage lines (the summary is still printed)");

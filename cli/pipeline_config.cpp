@@ -75,20 +75,54 @@ class Reader {
 };
 
 const std::set<std::string>& graph_option_names() {
-  static const std::set<std::string> names = {"map", "vocab", "category-key", "no-singularize", "no-join-compounds",
-                                              "no-camel-split", "merge-same-things", "min-category-count", "predicates", "min-count",
-                                              "edge-rule", "merge", "split", "seed", "threads", "strict"};
+  static const std::set<std::string> names = {"map",
+                                              "vocab",
+                                              "category-key",
+                                              "no-singularize",
+                                              "no-join-compounds",
+                                              "no-camel-split",
+                                              "merge-same-things",
+                                              "min-category-count",
+                                              "predicates",
+                                              "min-count",
+                                              "edge-rule",
+                                              "merge",
+                                              "split",
+                                              "seed",
+                                              "threads",
+                                              "strict"};
   return names;
 }
 
 }  // namespace
 
 const std::vector<std::string>& pipeline_train_options() {
-  static const std::vector<std::string> names = {
-      "epochs", "patience", "supervision-ratio", "seed", "threads", "lr", "weight-decay", "beta1", "beta2", "adam-eps",
-      "features", "learned-dim", "predictor", "hidden", "heads", "channels", "out-channels", "dropout",
-      "attention-dropout", "heuristics", "checkpoint-every", "support-hidden", "support-dropout", "support-weight",
-      "support-any-weight", "support-kind-weight"};
+  static const std::vector<std::string> names = {"epochs",
+                                                 "patience",
+                                                 "supervision-ratio",
+                                                 "seed",
+                                                 "threads",
+                                                 "lr",
+                                                 "weight-decay",
+                                                 "beta1",
+                                                 "beta2",
+                                                 "adam-eps",
+                                                 "features",
+                                                 "learned-dim",
+                                                 "predictor",
+                                                 "hidden",
+                                                 "heads",
+                                                 "channels",
+                                                 "out-channels",
+                                                 "dropout",
+                                                 "attention-dropout",
+                                                 "heuristics",
+                                                 "checkpoint-every",
+                                                 "support-hidden",
+                                                 "support-dropout",
+                                                 "support-weight",
+                                                 "support-any-weight",
+                                                 "support-kind-weight"};
   return names;
 }
 
@@ -117,10 +151,14 @@ PipelineConfig parse_pipeline_config(const std::string& text, const fs::path& fi
       r.map(g, "graph");
       r.keys(g, "graph", {"source", "files", "object_aliases", "predicate_aliases", "synsets", "options"});
       const std::string source = g["source"] ? r.scalar(g["source"], "graph.source") : "sample";
-      if (source == "sample") c.graph_source = PipelineConfig::GraphSource::kSample;
-      else if (source == "vg") c.graph_source = PipelineConfig::GraphSource::kVg;
-      else if (source == "counts") c.graph_source = PipelineConfig::GraphSource::kCounts;
-      else throw r.error(g["source"].Mark(), "graph.source: expected sample, vg or counts, got '" + source + "'");
+      if (source == "sample")
+        c.graph_source = PipelineConfig::GraphSource::kSample;
+      else if (source == "vg")
+        c.graph_source = PipelineConfig::GraphSource::kVg;
+      else if (source == "counts")
+        c.graph_source = PipelineConfig::GraphSource::kCounts;
+      else
+        throw r.error(g["source"].Mark(), "graph.source: expected sample, vg or counts, got '" + source + "'");
       if (g["files"]) c.graph_files = r.paths(g["files"], "graph.files");
       if (c.graph_source != PipelineConfig::GraphSource::kSample && c.graph_files.empty())
         throw r.error(g.Mark(), "graph: source " + source + " needs files: [...]");
@@ -133,7 +171,8 @@ PipelineConfig parse_pipeline_config(const std::string& text, const fs::path& fi
         r.map(o, "graph.options");
         for (const auto& kv : o) {
           const std::string k = r.scalar(kv.first, "graph.options key");
-          if (!graph_option_names().count(k)) throw r.error(kv.first.Mark(), "graph.options: '" + k + "' is not a gnnav graph option");
+          if (!graph_option_names().count(k))
+            throw r.error(kv.first.Mark(), "graph.options: '" + k + "' is not a gnnav graph option");
           c.graph_options[k] = r.scalar(kv.second, "graph.options." + k);
         }
       }
@@ -174,8 +213,9 @@ PipelineConfig parse_pipeline_config(const std::string& text, const fs::path& fi
         if (!s[k]) throw r.error(s.Mark(), std::string("search: needs ") + k + ":");
       c.search.scene = r.path(s["scene"], "search.scene");
       c.search.target = r.scalar(s["target"], "search.target");
-      c.search.reachable = s["reachable"] ? r.path(s["reachable"], "search.reachable")
-                                          : c.search.scene.parent_path().parent_path() / "reachable" / c.search.scene.filename();
+      c.search.reachable = s["reachable"]
+                               ? r.path(s["reachable"], "search.reachable")
+                               : c.search.scene.parent_path().parent_path() / "reachable" / c.search.scene.filename();
     }
     if (const YAML::Node p = root["plan"]) {
       r.map(p, "plan");
@@ -200,7 +240,8 @@ std::vector<PipelineRun> expand_sweep(const PipelineConfig& c, size_t max_runs) 
   size_t total = 1;
   for (const auto& [k, v] : c.sweep) {
     total *= v.size();
-    if (total > max_runs) throw Error("the sweep has more than " + std::to_string(max_runs) + " runs; split it into several jobs");
+    if (total > max_runs)
+      throw Error("the sweep has more than " + std::to_string(max_runs) + " runs; split it into several jobs");
   }
   std::vector<PipelineRun> runs;
   for (size_t i = 0; i < total; ++i) {

@@ -11,15 +11,15 @@
 namespace gnnav::cli {
 
 struct PipelineConfig {
-  std::string name = "pipeline";       // shown in the summary and the comparison table
-  std::filesystem::path out;           // the job's directory (default: out/<name> in the working directory)
+  std::string name = "pipeline";  // shown in the summary and the comparison table
+  std::filesystem::path out;      // the job's directory (default: out/<name> in the working directory)
 
   // The graph: the embedded household sample (default), VG relationships files, or count tables.
   enum class GraphSource { kSample, kVg, kCounts };
   GraphSource graph_source = GraphSource::kSample;
   std::vector<std::filesystem::path> graph_files;
   std::filesystem::path object_aliases, predicate_aliases;
-  std::filesystem::path graph_synsets;  // --synsets: VG's object_synsets.json
+  std::filesystem::path graph_synsets;               // --synsets: VG's object_synsets.json
   std::map<std::string, std::string> graph_options;  // further `gnnav graph` options (--key value)
 
   std::filesystem::path embeddings;  // the GloVe cache; empty: the build's wink-glove-100d.gnnv

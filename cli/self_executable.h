@@ -1,9 +1,9 @@
 #pragma once
 // This program's own file, from /proc/self/exe: the dispatcher finds its programs beside it, and
 // the programs find the dispatcher. Header-only, so the dispatcher links no library.
+#include <unistd.h>
 #include <climits>
 #include <string>
-#include <unistd.h>
 
 namespace gnnav::cli {
 

@@ -13,9 +13,13 @@ namespace gnnav::cli {
 void add_serve_command(CLI::App& app) {
   auto a = std::make_shared<ServeOptions>();
   auto* cmd = app.add_subcommand("serve", std::string(summary_of("serve")));
-  cmd->add_option("--model", a->model, "The model (.safetensors) from gnnav train")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--vectors", a->vectors, "Word-vector cache, for zero-shot label mapping (gnnav embeddings import)")->check(CLI::ExistingFile);
-  cmd->add_option("--aliases", a->aliases, "Alias lists for label mapping ('canonical,alias,...'); repeatable")->check(CLI::ExistingFile);
+  cmd->add_option("--model", a->model, "The model (.safetensors) from gnnav train")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--vectors", a->vectors, "Word-vector cache, for zero-shot label mapping (gnnav embeddings import)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--aliases", a->aliases, "Alias lists for label mapping ('canonical,alias,...'); repeatable")
+      ->check(CLI::ExistingFile);
   cmd->callback([a] {
     ServeProtocol protocol(*a);
     // A client that goes away must end the server with a message, not kill it with SIGPIPE.

@@ -11,8 +11,8 @@
 #include <optional>
 #include <string>
 
-#include "gnnav/common/json_writer.h"
 #include "gnnav/common/json_value.h"
+#include "gnnav/common/json_writer.h"
 #include "gnnav/runtime/home_memory.h"
 #include "gnnav/runtime/search_session.h"
 
@@ -23,9 +23,10 @@ class ServeMemory {
   explicit ServeMemory(bool allow_save = true) : allow_save_(allow_save) {}
   // At start: binds an empty memory to `home`, and attaches memory to the session when it is
   // this home's. Writes "memory": "used" or "another home" into `out`.
-  void attach(const runtime::SceneGraph& home, runtime::SearchSession& session, const std::string& target, const JsonValue& req,
-              JsonWriter& out);
-  void remember(const JsonValue& req, const runtime::SceneGraph& scene, const runtime::SearchSession* session, JsonWriter& out);
+  void attach(const runtime::SceneGraph& home, runtime::SearchSession& session, const std::string& target,
+              const JsonValue& req, JsonWriter& out);
+  void remember(const JsonValue& req, const runtime::SceneGraph& scene, const runtime::SearchSession* session,
+                JsonWriter& out);
   void forget(const JsonValue& req, JsonWriter& out);
   void save(const JsonValue& req, JsonWriter& out) const;
   void load(const JsonValue& req, const runtime::SceneGraph& home, JsonWriter& out);

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "gnnav/common/error.h"
-#include "gnnav/common/json_writer.h"
 #include "gnnav/common/json_value.h"
+#include "gnnav/common/json_writer.h"
 #include "gnnav/runtime/grid_planner.h"
 #include "gnnav/runtime/label_mapper.h"
 #include "gnnav/runtime/map_io.h"
@@ -39,21 +39,35 @@ class ServeProtocol::Impl {
       const std::string op = string_field(req, "op");
       out.field("op", op);
       JsonWriter body(0);
-      if (op == "add_objects") add_objects(req, out);
-      else if (op == "start") start(req, out);
-      else if (op == "next_area") next_area(req, out);
-      else if (op == "observe") observe(req, out);
-      else if (op == "map_label") map_label(req, out);
-      else if (op == "reset") reset(out);
-      else if (op == "set_map") set_map(req, out);
-      else if (op == "plan_path") plan_path(req, out);
-      else if (op == "remember") memory_.remember(req, session_ ? session_->scene() : scene_, session_.get(), out);
-      else if (op == "forget") memory_.forget(req, out);
-      else if (op == "save_memory") memory_.save(req, out);
-      else if (op == "load_memory") memory_.load(req, scene_, out);
-      else throw Error("request: unknown op \"" + op +
-                       "\" (expected set_map, add_objects, start, next_area, observe, plan_path, map_label, reset, remember, forget, "
-                       "save_memory, load_memory)");
+      if (op == "add_objects")
+        add_objects(req, out);
+      else if (op == "start")
+        start(req, out);
+      else if (op == "next_area")
+        next_area(req, out);
+      else if (op == "observe")
+        observe(req, out);
+      else if (op == "map_label")
+        map_label(req, out);
+      else if (op == "reset")
+        reset(out);
+      else if (op == "set_map")
+        set_map(req, out);
+      else if (op == "plan_path")
+        plan_path(req, out);
+      else if (op == "remember")
+        memory_.remember(req, session_ ? session_->scene() : scene_, session_.get(), out);
+      else if (op == "forget")
+        memory_.forget(req, out);
+      else if (op == "save_memory")
+        memory_.save(req, out);
+      else if (op == "load_memory")
+        memory_.load(req, scene_, out);
+      else
+        throw Error("request: unknown op \"" + op +
+                    "\" (expected set_map, add_objects, start, next_area, observe, plan_path, map_label, reset, "
+                    "remember, forget, "
+                    "save_memory, load_memory)");
       out.field("ok", true);
     } catch (const Error& e) {
       JsonWriter err(0);
@@ -69,9 +83,12 @@ class ServeProtocol::Impl {
  private:
   static std::string serialize_id(const JsonValue& v) {
     JsonWriter w(0);
-    if (v.is(JsonValue::Type::kString)) w.value(v.string());
-    else if (v.is(JsonValue::Type::kNumber)) w.value(v.number());
-    else w.null();
+    if (v.is(JsonValue::Type::kString))
+      w.value(v.string());
+    else if (v.is(JsonValue::Type::kNumber))
+      w.value(v.number());
+    else
+      w.null();
     return w.str();
   }
   static const JsonValue& field(const JsonValue& o, const char* k) {
@@ -89,7 +106,8 @@ class ServeProtocol::Impl {
     if (!p.is(JsonValue::Type::kArray) || p.array().size() != 3) throw Error("request: \"position\" must be [x, y, z]");
     Eigen::Vector3f v;
     for (int i = 0; i < 3; ++i) {
-      if (!p.array()[static_cast<size_t>(i)].is(JsonValue::Type::kNumber)) throw Error("request: \"position\" must hold numbers");
+      if (!p.array()[static_cast<size_t>(i)].is(JsonValue::Type::kNumber))
+        throw Error("request: \"position\" must hold numbers");
       v[i] = static_cast<float>(p.array()[static_cast<size_t>(i)].number());
     }
     return v;
@@ -109,7 +127,9 @@ class ServeProtocol::Impl {
     return static_cast<int>(v->number());
   }
   static void write_mapping(JsonWriter& out, const runtime::LabelMapping& m) {
-    out.field("category", m.category).field("category_name", m.category_name).field("mapping", runtime::mapping_name(m.how));
+    out.field("category", m.category)
+        .field("category_name", m.category_name)
+        .field("mapping", runtime::mapping_name(m.how));
   }
 
   runtime::Detection detection(const JsonValue& o, int scene_size) {
@@ -125,7 +145,8 @@ class ServeProtocol::Impl {
   }
 
   void add_objects(const JsonValue& req, JsonWriter& out) {
-    if (session_) throw Error("request: add_objects is for the known objects before start; use observe during a search");
+    if (session_)
+      throw Error("request: add_objects is for the known objects before start; use observe during a search");
     const JsonValue& objs = field(req, "objects");
     if (!objs.is(JsonValue::Type::kArray)) throw Error("request: \"objects\" must be an array");
     out.key("objects").begin_array();
@@ -133,7 +154,8 @@ class ServeProtocol::Impl {
       const runtime::Detection d = detection(o, scene_.size());
       runtime::SceneObject so{d.label, d.category, d.position, std::nullopt, d.stationary, d.parent, {}};
       if (const JsonValue* k = o.find("key")) {
-        if (!k->is(JsonValue::Type::kString)) throw Error("request: \"key\" must be a string (the map's name for the object)");
+        if (!k->is(JsonValue::Type::kString))
+          throw Error("request: \"key\" must be a string (the map's name for the object)");
         so.key = k->string();
       }
       const int new_id = scene_.add(so);
@@ -168,7 +190,8 @@ class ServeProtocol::Impl {
     std::vector<double> out;
     const JsonValue* c = req.find("cost");
     if (c == nullptr) return out;
-    if (!c->is(JsonValue::Type::kArray)) throw Error("request: \"cost\" must be an array of numbers, one per object id");
+    if (!c->is(JsonValue::Type::kArray))
+      throw Error("request: \"cost\" must be an array of numbers, one per object id");
     for (const JsonValue& v : c->array()) {
       if (!v.is(JsonValue::Type::kNumber) || !std::isfinite(v.number()) || v.number() < 0)
         throw Error("request: \"cost\" holds a value that is not a finite number >= 0");
@@ -185,9 +208,19 @@ class ServeProtocol::Impl {
     if (!a) return;
     out.key("area").begin_object().field("object", a->object).field("label", s.scene().object(a->object).label);
     const auto p = s.scene().object(a->object).position;
-    out.key("position").begin_array().value(static_cast<double>(p.x())).value(static_cast<double>(p.y())).value(static_cast<double>(p.z())).end_array();
+    out.key("position")
+        .begin_array()
+        .value(static_cast<double>(p.x()))
+        .value(static_cast<double>(p.y()))
+        .value(static_cast<double>(p.z()))
+        .end_array();
     out.field("probability", a->probability).field("share", a->share).key("because").begin_array();
-    for (const auto& [nid, w] : a->because) out.begin_object().field("object", nid).field("label", s.scene().object(nid).label).field("weight", w).end_object();
+    for (const auto& [nid, w] : a->because)
+      out.begin_object()
+          .field("object", nid)
+          .field("label", s.scene().object(nid).label)
+          .field("weight", w)
+          .end_object();
     out.end_array().end_object();
   }
 
@@ -208,7 +241,8 @@ class ServeProtocol::Impl {
   void set_map(const JsonValue& req, JsonWriter& out) {
     const JsonValue* thor = req.find("thor_reachable");
     const JsonValue* ros = req.find("ros_map");
-    if ((thor == nullptr) == (ros == nullptr)) throw Error("request: set_map needs exactly one of \"thor_reachable\" or \"ros_map\" (a file path)");
+    if ((thor == nullptr) == (ros == nullptr))
+      throw Error("request: set_map needs exactly one of \"thor_reachable\" or \"ros_map\" (a file path)");
     const JsonValue& path = thor != nullptr ? *thor : *ros;
     if (!path.is(JsonValue::Type::kString)) throw Error("request: the map path must be a string");
     grid_ = thor != nullptr ? runtime::load_thor_reachable(path.string()) : runtime::load_ros_map(path.string());
@@ -226,14 +260,16 @@ class ServeProtocol::Impl {
       throw Error("request: \"from\" must be [x, z, heading 0-7]");
     double f[3];
     for (int i = 0; i < 3; ++i) {
-      if (!from.array()[static_cast<size_t>(i)].is(JsonValue::Type::kNumber)) throw Error("request: \"from\" must hold numbers");
+      if (!from.array()[static_cast<size_t>(i)].is(JsonValue::Type::kNumber))
+        throw Error("request: \"from\" must hold numbers");
       f[i] = from.array()[static_cast<size_t>(i)].number();
     }
     std::array<double, 2> goal;
     if (const JsonValue* obj = req.find("object")) {
       const int o = integer(req, "object", -1);
       const runtime::SceneGraph& sc = session_ ? session_->scene() : scene_;
-      if (!obj->is(JsonValue::Type::kNumber) || o < 0 || o >= sc.size()) throw Error("request: \"object\" is not an object id");
+      if (!obj->is(JsonValue::Type::kNumber) || o < 0 || o >= sc.size())
+        throw Error("request: \"object\" is not an object id");
       goal = {sc.object(o).position.x(), sc.object(o).position.z()};
     } else {
       const Eigen::Vector3f p = position(req);
@@ -258,7 +294,9 @@ class ServeProtocol::Impl {
     out.key("end").begin_array().value(c[0]).value(c[1]).value(end.heading).end_array();
   }
 
-  void map_label(const JsonValue& req, JsonWriter& out) { write_mapping(out, mapper_->map(string_field(req, "label"))); }
+  void map_label(const JsonValue& req, JsonWriter& out) {
+    write_mapping(out, mapper_->map(string_field(req, "label")));
+  }
 
   void reset(JsonWriter& out) {
     session_.reset();
@@ -275,7 +313,6 @@ class ServeProtocol::Impl {
   ServeMemory memory_;
 };
 
-
 ServeProtocol::ServeProtocol(const ServeOptions& options) : impl_(std::make_unique<Impl>(options)) {}
 ServeProtocol::~ServeProtocol() = default;
 std::string ServeProtocol::handle(std::string_view line) { return impl_->handle(line); }
@@ -287,8 +324,10 @@ StreamEnd serve_stream(ServeProtocol& protocol, std::FILE* in, std::FILE* out, s
     bool too_long = false;
     int c;
     while ((c = std::getc(in)) != EOF && c != '\n') {
-      if (line.size() < max_line) line.push_back(static_cast<char>(c));
-      else too_long = true;
+      if (line.size() < max_line)
+        line.push_back(static_cast<char>(c));
+      else
+        too_long = true;
     }
     if (c == EOF && line.empty() && !too_long) return StreamEnd::kInputClosed;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -299,12 +338,18 @@ StreamEnd serve_stream(ServeProtocol& protocol, std::FILE* in, std::FILE* out, s
     std::string response;
     if (too_long) {
       JsonWriter err(0);
-      err.begin_object().field("ok", false).field("error", "request: longer than " + std::to_string(max_line >> 20) + " MiB, refused").end_object();
+      err.begin_object()
+          .field("ok", false)
+          .field("error", "request: longer than " + std::to_string(max_line >> 20) + " MiB, refused")
+          .end_object();
       response = err.str();
     } else if (c == EOF) {
       // The client closed its end in the middle of a line: the request may be cut short.
       JsonWriter err(0);
-      err.begin_object().field("ok", false).field("error", "request: cut off by the end of input (no newline)").end_object();
+      err.begin_object()
+          .field("ok", false)
+          .field("error", "request: cut off by the end of input (no newline)")
+          .end_object();
       response = err.str();
     } else {
       response = protocol.handle(line);

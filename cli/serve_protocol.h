@@ -42,6 +42,7 @@ enum class StreamEnd { kInputClosed, kOutputClosed };
 // refused, so an endless line cannot exhaust memory. A last line cut off by the end of input is
 // answered with an error. Returns kOutputClosed as soon as an answer cannot be written (the
 // client is gone); the caller should ignore SIGPIPE so that this is an error, not a signal.
-StreamEnd serve_stream(ServeProtocol& protocol, std::FILE* in, std::FILE* out, std::size_t max_line = std::size_t{1} << 20);
+StreamEnd serve_stream(ServeProtocol& protocol, std::FILE* in, std::FILE* out,
+                       std::size_t max_line = std::size_t{1} << 20);
 
 }  // namespace gnnav::cli

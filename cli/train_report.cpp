@@ -9,7 +9,8 @@ void SplitScores::write_fields(JsonWriter& j, const std::string& prefix) const {
 }
 
 SplitScores SplitScores::from_json(const JsonValue& v, const std::string& prefix, const std::string& file) {
-  return {v.required_number(prefix + "accuracy", file), v.required_number(prefix + "auc", file), v.required_number(prefix + "ap", file)};
+  return {v.required_number(prefix + "accuracy", file), v.required_number(prefix + "auc", file),
+          v.required_number(prefix + "ap", file)};
 }
 
 void TrainReportSummary::write_metrics(JsonWriter& j) const {
@@ -36,8 +37,10 @@ TrainReportSummary TrainReportSummary::from_json(const JsonValue& report, const 
   s.val = SplitScores::from_json(report, "val_", file);
   s.test = SplitScores::from_json(report, "test_", file);
   const JsonValue& h = report.required("heuristics", file);
-  if (!h.is(JsonValue::Type::kObject)) throw Error(file + ": byte " + std::to_string(h.offset()) + ": \"heuristics\" is not an object");
-  for (const auto& [name, m] : h.object()) s.heuristics[name] = SplitScores::from_json(m, "test_", file + " (heuristics." + name + ")");
+  if (!h.is(JsonValue::Type::kObject))
+    throw Error(file + ": byte " + std::to_string(h.offset()) + ": \"heuristics\" is not an object");
+  for (const auto& [name, m] : h.object())
+    s.heuristics[name] = SplitScores::from_json(m, "test_", file + " (heuristics." + name + ")");
   return s;
 }
 

@@ -8,7 +8,7 @@ packages=(
   build-essential cmake pkg-config git python3 python3-numpy nodejs npm
   libsimdjson-dev libcli11-dev libicu-dev libzip-dev zlib1g-dev wordnet-base wordnet-dev
   libeigen3-dev libsuitesparse-dev libceres-dev libopencv-dev liburdfdom-dev pybind11-dev python3-dev
-  libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libomp-14-dev
+  libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libomp-14-dev clang-format
   python3-torch
   libroscpp-dev libstd-srvs-dev libgeometry-msgs-dev libnav-msgs-dev libvisualization-msgs-dev libtf2-ros-dev
   python3-gencpp python3-genpy python3-rospy python3-rosmaster python3-tf2-ros python3-std-srvs python3-geometry-msgs

@@ -126,6 +126,10 @@ unset(cli_test_python)
 # The libFuzzer targets are not part of this suite: CI runs them in their own step, for a
 # fixed budget each, in their own clang tree (scripts/test.sh, tests/fuzz/run_fuzzers.sh).
 
+# The C++ sources follow .clang-format (scripts/check_format.sh).
+add_test(NAME format.check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+set_tests_properties(format.check PROPERTIES TIMEOUT 120 COST 5)
+
 # find_package(gnnav) from an installed tree, as a robot stack builds against it.
 add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${CMAKE_BINARY_DIR})
 set(consumer_env "")

@@ -24,12 +24,12 @@ inline bool in_ci() {
 }  // namespace gnnav::testing
 
 // Skips the test outside CI, fails it in CI, when a real data file is missing.
-#define GNNAV_REQUIRE_FILE(where)                                                                 \
-  do {                                                                                           \
-    const std::filesystem::path _p = (where);                                                    \
-    if (!std::filesystem::exists(_p)) {                                                          \
-      if (::gnnav::testing::in_ci()) FAIL() << "CI=true but the real data is missing: " << _p;   \
-      GTEST_SKIP() << "real data not found (" << _p << "); set GNNAV_SHARED_DATA";               \
-    }                                                                                            \
+#define GNNAV_REQUIRE_FILE(where)                                                              \
+  do {                                                                                         \
+    const std::filesystem::path _p = (where);                                                  \
+    if (!std::filesystem::exists(_p)) {                                                        \
+      if (::gnnav::testing::in_ci()) FAIL() << "CI=true but the real data is missing: " << _p; \
+      GTEST_SKIP() << "real data not found (" << _p << "); set GNNAV_SHARED_DATA";             \
+    }                                                                                          \
   } while (0)
 #define GNNAV_REQUIRE_SHARED(relative) GNNAV_REQUIRE_FILE(::gnnav::testing::shared_data() / (relative))

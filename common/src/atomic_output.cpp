@@ -142,9 +142,7 @@ OutputDir::OutputDir(fs::path dir) : dir_(dir.lexically_normal()) {
   while (!dir_.empty() && dir_.filename().empty() && dir_ != dir_.root_path()) dir_ = dir_.parent_path();
 }
 
-void OutputDir::add(const std::string& name, std::string bytes) {
-  files_.emplace_back(name, std::move(bytes));
-}
+void OutputDir::add(const std::string& name, std::string bytes) { files_.emplace_back(name, std::move(bytes)); }
 
 void OutputDir::commit() {
   std::error_code ec;

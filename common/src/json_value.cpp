@@ -109,8 +109,10 @@ class JsonParser {
       while (p_ < t_.size() && t_[p_] >= '0' && t_[p_] <= '9') ++p_;
       if (p_ == d) fail("expected a digit");
     };
-    if (p_ < t_.size() && t_[p_] == '0') ++p_;
-    else digits();
+    if (p_ < t_.size() && t_[p_] == '0')
+      ++p_;
+    else
+      digits();
     if (p_ < t_.size() && t_[p_] == '.') {
       ++p_;
       digits();
@@ -127,7 +129,8 @@ class JsonParser {
   }
 
   static void append_utf8(std::string& out, uint32_t cp) {
-    if (cp < 0x80) out.push_back(static_cast<char>(cp));
+    if (cp < 0x80)
+      out.push_back(static_cast<char>(cp));
     else if (cp < 0x800) {
       out.push_back(static_cast<char>(0xc0 | (cp >> 6)));
       out.push_back(static_cast<char>(0x80 | (cp & 0x3f)));
@@ -149,10 +152,14 @@ class JsonParser {
     for (int i = 0; i < 4; ++i) {
       const char c = t_[p_++];
       v <<= 4;
-      if (c >= '0' && c <= '9') v |= static_cast<uint32_t>(c - '0');
-      else if (c >= 'a' && c <= 'f') v |= static_cast<uint32_t>(c - 'a' + 10);
-      else if (c >= 'A' && c <= 'F') v |= static_cast<uint32_t>(c - 'A' + 10);
-      else fail("bad hex digit in \\u escape");
+      if (c >= '0' && c <= '9')
+        v |= static_cast<uint32_t>(c - '0');
+      else if (c >= 'a' && c <= 'f')
+        v |= static_cast<uint32_t>(c - 'a' + 10);
+      else if (c >= 'A' && c <= 'F')
+        v |= static_cast<uint32_t>(c - 'A' + 10);
+      else
+        fail("bad hex digit in \\u escape");
     }
     return v;
   }
@@ -172,14 +179,30 @@ class JsonParser {
         if (++p_ >= t_.size()) fail("unterminated escape");
         const char e = t_[p_++];
         switch (e) {
-          case '"': out.push_back('"'); break;
-          case '\\': out.push_back('\\'); break;
-          case '/': out.push_back('/'); break;
-          case 'b': out.push_back('\b'); break;
-          case 'f': out.push_back('\f'); break;
-          case 'n': out.push_back('\n'); break;
-          case 'r': out.push_back('\r'); break;
-          case 't': out.push_back('\t'); break;
+          case '"':
+            out.push_back('"');
+            break;
+          case '\\':
+            out.push_back('\\');
+            break;
+          case '/':
+            out.push_back('/');
+            break;
+          case 'b':
+            out.push_back('\b');
+            break;
+          case 'f':
+            out.push_back('\f');
+            break;
+          case 'n':
+            out.push_back('\n');
+            break;
+          case 'r':
+            out.push_back('\r');
+            break;
+          case 't':
+            out.push_back('\t');
+            break;
           case 'u': {
             uint32_t cp = hex4();
             if (cp >= 0xd800 && cp < 0xdc00) {
@@ -194,7 +217,8 @@ class JsonParser {
             append_utf8(out, cp);
             break;
           }
-          default: fail("bad escape");
+          default:
+            fail("bad escape");
         }
         continue;
       }
@@ -228,7 +252,8 @@ const JsonValue& JsonValue::required(std::string_view key, const std::string& na
 
 double JsonValue::required_number(std::string_view key, const std::string& name) const {
   const JsonValue& v = required(key, name);
-  if (!v.is(Type::kNumber)) throw Error(name + ": byte " + std::to_string(v.offset_) + ": \"" + std::string(key) + "\" is not a number");
+  if (!v.is(Type::kNumber))
+    throw Error(name + ": byte " + std::to_string(v.offset_) + ": \"" + std::string(key) + "\" is not a number");
   return v.number();
 }
 

@@ -7,8 +7,13 @@
 namespace gnnav {
 
 ProgressBar::ProgressBar(std::string label, uint64_t total, Unit unit, std::string item_name)
-    : label_(std::move(label)), item_name_(std::move(item_name)), total_(total), unit_(unit), terminal_(::isatty(STDERR_FILENO) == 1),
-      start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
+    : label_(std::move(label)),
+      item_name_(std::move(item_name)),
+      total_(total),
+      unit_(unit),
+      terminal_(::isatty(STDERR_FILENO) == 1),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {}
 
 ProgressBar::~ProgressBar() {
   if (enabled_ && terminal_ && !finished_ && done_ > 0) std::fputc('\n', stderr);
@@ -48,12 +53,13 @@ void ProgressBar::print_line(bool final_line) {
   const double eta = rate > 0 && total_ > done_ ? static_cast<double>(total_ - done_) / rate : 0.0;
   const double pct = total_ > 0 ? 100.0 * static_cast<double>(done_) / static_cast<double>(total_) : 0.0;
   if (unit_ == Unit::kBytes)
-    std::fprintf(stderr, "%s: %.1f of %.1f MB (%.0f%%), %.1f MB/s, %s %.0f s\n", label_.c_str(), static_cast<double>(done_) / 1e6,
-                 static_cast<double>(total_) / 1e6, pct, rate / 1e6, final_line ? "took" : "ETA", final_line ? secs : eta);
+    std::fprintf(stderr, "%s: %.1f of %.1f MB (%.0f%%), %.1f MB/s, %s %.0f s\n", label_.c_str(),
+                 static_cast<double>(done_) / 1e6, static_cast<double>(total_) / 1e6, pct, rate / 1e6,
+                 final_line ? "took" : "ETA", final_line ? secs : eta);
   else
-    std::fprintf(stderr, "%s: %llu of %llu %s (%.0f%%), %.2f %s/s, %s %.0f s\n", label_.c_str(), static_cast<unsigned long long>(done_),
-                 static_cast<unsigned long long>(total_), item_name_.c_str(), pct, rate, item_name_.c_str(), final_line ? "took" : "ETA",
-                 final_line ? secs : eta);
+    std::fprintf(stderr, "%s: %llu of %llu %s (%.0f%%), %.2f %s/s, %s %.0f s\n", label_.c_str(),
+                 static_cast<unsigned long long>(done_), static_cast<unsigned long long>(total_), item_name_.c_str(),
+                 pct, rate, item_name_.c_str(), final_line ? "took" : "ETA", final_line ? secs : eta);
   std::fflush(stderr);
 }
 
@@ -69,13 +75,12 @@ void ProgressBar::draw(bool final_draw) {
   double rate = secs > 0 ? static_cast<double>(done_) / secs : 0.0;
   double eta = rate > 0 && total_ > done_ ? static_cast<double>(total_ - done_) / rate : 0.0;
   if (unit_ == Unit::kBytes) {
-    std::fprintf(stderr, "\r%s [%s] %5.1f%% %8.1f MB/s  %s %5.1fs ", label_.c_str(), bar, frac * 100.0,
-                 rate / 1e6, final_draw ? "took" : "ETA", final_draw ? secs : eta);
+    std::fprintf(stderr, "\r%s [%s] %5.1f%% %8.1f MB/s  %s %5.1fs ", label_.c_str(), bar, frac * 100.0, rate / 1e6,
+                 final_draw ? "took" : "ETA", final_draw ? secs : eta);
   } else {
     std::fprintf(stderr, "\r%s [%s] %llu/%llu %s  %.2f %s/s  %s %5.1fs ", label_.c_str(), bar,
-                 static_cast<unsigned long long>(done_), static_cast<unsigned long long>(total_),
-                 item_name_.c_str(), rate, item_name_.c_str(), final_draw ? "took" : "ETA",
-                 final_draw ? secs : eta);
+                 static_cast<unsigned long long>(done_), static_cast<unsigned long long>(total_), item_name_.c_str(),
+                 rate, item_name_.c_str(), final_draw ? "took" : "ETA", final_draw ? secs : eta);
   }
   std::fflush(stderr);
 }

@@ -30,12 +30,14 @@ std::unordered_map<std::string, std::string> read_object_synsets(const std::stri
   simdjson::dom::parser parser;
   simdjson::dom::object names;
   if (const auto e = parser.load(path).get(names); e != simdjson::SUCCESS)
-    throw Error(path + ": expected VG's object_synsets.json, an object of name -> synset (" + simdjson::error_message(e) + ")");
+    throw Error(path + ": expected VG's object_synsets.json, an object of name -> synset (" +
+                simdjson::error_message(e) + ")");
   std::unordered_map<std::string, std::string> out;
   for (const auto field : names) {
     std::string_view sense;
     if (field.value.get(sense) != simdjson::SUCCESS)
-      throw Error(path + ": the value of \"" + std::string(field.key) + "\" is not a string (expected a synset such as \"table.n.02\")");
+      throw Error(path + ": the value of \"" + std::string(field.key) +
+                  "\" is not a string (expected a synset such as \"table.n.02\")");
     out.emplace(std::string(field.key), std::string(sense));
   }
   return out;

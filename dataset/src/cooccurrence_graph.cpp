@@ -40,7 +40,8 @@ void CooccurrenceGraph::build_adjacency() {
   for (const auto& [u, v] : edges) {
     // Readers validate their input; this guards graphs built in code (a bad id here would
     // write outside row_begin).
-    if (u >= n || v >= n) throw std::out_of_range("CooccurrenceGraph::build_adjacency: an edge names a node past num_nodes()");
+    if (u >= n || v >= n)
+      throw std::out_of_range("CooccurrenceGraph::build_adjacency: an edge names a node past num_nodes()");
     ++row_begin[u + 1];
     ++row_begin[v + 1];
   }

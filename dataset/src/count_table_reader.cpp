@@ -46,10 +46,12 @@ CountTable parse_count_table(std::string_view text, const std::string& name) {
       return;
     }
     if (cols.size() != columns)
-      fail(0, "expected " + std::to_string(columns) + " tab-separated columns like the header, found " + std::to_string(cols.size()));
+      fail(0, "expected " + std::to_string(columns) + " tab-separated columns like the header, found " +
+                  std::to_string(cols.size()));
     std::string_view count = cols.back();
     uint64_t value = 0;
-    if (count.empty() || count.size() > 19 || !std::all_of(count.begin(), count.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    if (count.empty() || count.size() > 19 ||
+        !std::all_of(count.begin(), count.end(), [](char c) { return c >= '0' && c <= '9'; }))
       fail(columns, "expected a non-negative integer count, found '" + std::string(count) + "'");
     for (char c : count) value = value * 10 + static_cast<uint64_t>(c - '0');
     for (size_t c = 0; c + 1 < columns; ++c)

@@ -1,6 +1,5 @@
 #include "gnnav/dataset/graph_builder.h"
 
-
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -9,8 +8,8 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
-#include "gnnav/common/text_lines.h"
 #include "gnnav/common/json_writer.h"
+#include "gnnav/common/text_lines.h"
 #include "gnnav/dataset/byte_source.h"
 #include "gnnav/dataset/category_merge.h"
 #include "gnnav/dataset/count_table_reader.h"
@@ -66,8 +65,10 @@ void sort_and_sum(std::vector<KeyCount>& v) {
   radix_sort(v);
   size_t out = 0;
   for (size_t i = 0; i < v.size(); ++i) {
-    if (out > 0 && v[out - 1].key == v[i].key) v[out - 1].count += v[i].count, v[out - 1].forward += v[i].forward;
-    else v[out++] = v[i];
+    if (out > 0 && v[out - 1].key == v[i].key)
+      v[out - 1].count += v[i].count, v[out - 1].forward += v[i].forward;
+    else
+      v[out++] = v[i];
   }
   v.resize(out);
 }
@@ -119,9 +120,12 @@ class Vocabulary {
       id = it->second;
     } else {
       std::string c = preds_.canonical(raw);
-      if (c.empty()) id = kEmpty;
-      else if (!selection_.counts(c)) id = kNotCounted;
-      else id = predicate_ids_.intern(c);
+      if (c.empty())
+        id = kEmpty;
+      else if (!selection_.counts(c))
+        id = kNotCounted;
+      else
+        id = predicate_ids_.intern(c);
       if (id < kNotCounted && id >= raw_predicates_.size()) raw_predicates_.resize(id + 1);
       pred_cache_.emplace(std::string(raw), id);
     }
@@ -241,7 +245,8 @@ SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabula
 
   // Normalise each distinct string once; rows then only look ids up.
   std::vector<uint32_t> name_cat(table.names.size()), pred_id(table.predicates.size());
-  for (uint32_t i = 0; i < table.names.size(); ++i) name_cat[i] = vocab.category(table.names.str(i), table.names.count(i));
+  for (uint32_t i = 0; i < table.names.size(); ++i)
+    name_cat[i] = vocab.category(table.names.str(i), table.names.count(i));
   for (uint32_t i = 0; i < table.predicates.size(); ++i)
     pred_id[i] = vocab.predicate(table.predicates.str(i), table.predicates.count(i));
   const bool synsets = opt.category_key == GraphBuildOptions::CategoryKey::kSynset;
@@ -314,7 +319,9 @@ void apply_same_thing_merges(Vocabulary& vocab, const NameNormalizer& names, con
 
 std::string format_raw(const std::unordered_map<std::string, uint64_t>& raw) {
   std::vector<std::pair<std::string, uint64_t>> v(raw.begin(), raw.end());
-  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.second != b.second ? a.second > b.second : a.first < b.first; });
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
+    return a.second != b.second ? a.second > b.second : a.first < b.first;
+  });
   std::string out;
   for (const auto& [name, n] : v) {
     if (!out.empty()) out += "; ";
@@ -339,7 +346,8 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
   for (const auto& f : opt.mapping_files) object_aliases.load(f, camel);
   for (const auto& f : opt.object_alias_files) object_aliases.load(f, camel);
   for (const auto& f : opt.predicate_alias_files) predicate_aliases.load(f, false);
-  const bool no_input = opt.vg_files.empty() && opt.count_files.empty() && !opt.use_embedded_sample && !opt.use_embedded_vg150;
+  const bool no_input =
+      opt.vg_files.empty() && opt.count_files.empty() && !opt.use_embedded_sample && !opt.use_embedded_vg150;
   const bool sample = opt.use_embedded_sample || no_input, vg150 = opt.use_embedded_vg150 || no_input;
   if (sample || vg150) object_aliases.load_text(embedded_sample_aliases(), "embedded:household_aliases.txt", camel);
   NameNormalizer names(&object_aliases, opt.names);
@@ -367,7 +375,8 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
   }
   if (vg150) {
     SourceSummary src{"embedded:vg150_spatial_counts.tsv", "embedded", embedded_vg150_spatial_counts().size()};
-    per_source.push_back(count_table(parse_count_table(embedded_vg150_spatial_counts(), src.path), vocab, summary, src));
+    per_source.push_back(
+        count_table(parse_count_table(embedded_vg150_spatial_counts(), src.path), vocab, summary, src));
     summary.sources.push_back(src);
   }
   for (const auto& f : opt.count_files) {
@@ -401,8 +410,10 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
     for (size_t i = 0; i < keys.size(); ++i) {
       if (out > 0 && keys[out - 1].key == keys[i].key) {
         KeyCount& last = keys[out - 1];
-        if (!take_max) last.count += keys[i].count, last.forward += keys[i].forward;
-        else if (keys[i].count > last.count) last = keys[i];  // the larger source's direction too
+        if (!take_max)
+          last.count += keys[i].count, last.forward += keys[i].forward;
+        else if (keys[i].count > last.count)
+          last = keys[i];  // the larger source's direction too
       } else {
         keys[out++] = keys[i];
       }
@@ -414,15 +425,18 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
   std::vector<uint32_t> kept;
   for (uint32_t c = 0; c < vocab.num_categories(); ++c)
     if (freq[c] > 0 && freq[c] >= opt.min_category_count) kept.push_back(c);
-  std::sort(kept.begin(), kept.end(), [&](uint32_t a, uint32_t b) { return vocab.category_name(a) < vocab.category_name(b); });
+  std::sort(kept.begin(), kept.end(),
+            [&](uint32_t a, uint32_t b) { return vocab.category_name(a) < vocab.category_name(b); });
   std::vector<uint32_t> cat_new(vocab.num_categories(), kEmpty);
   for (uint32_t i = 0; i < kept.size(); ++i) cat_new[kept[i]] = i;
-  if (kept.empty()) throw Error("no categories left to build a graph from (all relationships were skipped or excluded)");
+  if (kept.empty())
+    throw Error("no categories left to build a graph from (all relationships were skipped or excluded)");
 
   // Predicates that were counted, sorted by name.
   std::vector<uint32_t> pred_order(vocab.num_predicates());
   for (uint32_t p = 0; p < pred_order.size(); ++p) pred_order[p] = p;
-  std::sort(pred_order.begin(), pred_order.end(), [&](uint32_t a, uint32_t b) { return vocab.predicate_name(a) < vocab.predicate_name(b); });
+  std::sort(pred_order.begin(), pred_order.end(),
+            [&](uint32_t a, uint32_t b) { return vocab.predicate_name(a) < vocab.predicate_name(b); });
   std::vector<uint32_t> pred_new(vocab.num_predicates());
   for (uint32_t i = 0; i < pred_order.size(); ++i) pred_new[pred_order[i]] = i;
 
@@ -500,9 +514,10 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
   std::string cats = "category\tfrequency\tdegree\traw_names\n";
   for (uint32_t i = 0; i < kept.size(); ++i) {
     const auto& raw = vocab.raw_names(kept[i]);
-    if (raw.size() > 1 || (raw.size() == 1 && raw.begin()->first != g.categories[i])) summary.merged_names += raw.size();
-    cats += g.categories[i] + "\t" + std::to_string(g.category_frequency[i]) + "\t" + std::to_string(g.degree(i)) + "\t" +
-            format_raw(raw) + "\n";
+    if (raw.size() > 1 || (raw.size() == 1 && raw.begin()->first != g.categories[i]))
+      summary.merged_names += raw.size();
+    cats += g.categories[i] + "\t" + std::to_string(g.category_frequency[i]) + "\t" + std::to_string(g.degree(i)) +
+            "\t" + format_raw(raw) + "\n";
   }
   result.categories_tsv = std::move(cats);
   std::string pr = "predicate\tspatial\tcount\traw_forms\n";
@@ -526,7 +541,8 @@ std::string summary_json(const GraphBuildResult& r, const GraphBuildOptions& opt
   std::sort(sorted.begin(), sorted.end());
   auto quantile = [&](double q) -> uint64_t {
     if (sorted.empty()) return 0;
-    return sorted[std::min<size_t>(sorted.size() - 1, static_cast<size_t>(q * static_cast<double>(sorted.size() - 1) + 0.5))];
+    return sorted[std::min<size_t>(sorted.size() - 1,
+                                   static_cast<size_t>(q * static_cast<double>(sorted.size() - 1) + 0.5))];
   };
   const uint64_t isolated = static_cast<uint64_t>(std::count(deg.begin(), deg.end(), 0u));
 
@@ -543,7 +559,8 @@ std::string summary_json(const GraphBuildResult& r, const GraphBuildOptions& opt
   j.end_object();
   j.field("counted_relationships", s.counted);
   j.field("categories", n).field("connected_categories", n - isolated).field("edges", e);
-  j.field("density", n > 1 ? 2.0 * static_cast<double>(e) / (static_cast<double>(n) * static_cast<double>(n - 1)) : 0.0);
+  j.field("density",
+          n > 1 ? 2.0 * static_cast<double>(e) / (static_cast<double>(n) * static_cast<double>(n - 1)) : 0.0);
   j.key("degree").begin_object();
   j.field("min", static_cast<uint64_t>(sorted.empty() ? 0 : sorted.front()));
   j.field("max", static_cast<uint64_t>(sorted.empty() ? 0 : sorted.back()));
@@ -555,7 +572,10 @@ std::string summary_json(const GraphBuildResult& r, const GraphBuildOptions& opt
                     [&](uint32_t a, uint32_t b) { return deg[a] != deg[b] ? deg[a] > deg[b] : a < b; });
   j.key("top").begin_array();
   for (uint64_t i = 0; i < std::min<uint64_t>(10, n); ++i)
-    j.begin_object().field("category", g.categories[order[i]]).field("degree", static_cast<uint64_t>(deg[order[i]])).end_object();
+    j.begin_object()
+        .field("category", g.categories[order[i]])
+        .field("degree", static_cast<uint64_t>(deg[order[i]]))
+        .end_object();
   j.end_array().end_object();
   j.key("predicates").begin_object();
   j.field("selection", opt.predicates).field("counted", static_cast<uint64_t>(g.predicates.size()));
@@ -563,7 +583,8 @@ std::string summary_json(const GraphBuildResult& r, const GraphBuildOptions& opt
   j.key("names").begin_object().field("raw", s.raw_names).field("merged_into_other_forms", s.merged_names);
   j.field("same_thing_merges", s.merged_categories).end_object();
   j.key("edge_rule").begin_object();
-  j.field("rule", opt.edge_rule == GraphBuildOptions::EdgeRule::kAny ? "any" : "total").field("min_count", opt.min_count);
+  j.field("rule", opt.edge_rule == GraphBuildOptions::EdgeRule::kAny ? "any" : "total")
+      .field("min_count", opt.min_count);
   j.end_object();
   j.key("split").begin_object();
   j.field("train", g.split.train_fraction).field("val", g.split.val_fraction).field("test", g.split.test_fraction);
@@ -577,8 +598,10 @@ std::string summary_json(const GraphBuildResult& r, const GraphBuildOptions& opt
   j.key("sources").begin_array();
   for (const auto& src : s.sources) {
     j.begin_object().field("path", src.path).field("kind", src.kind).field("bytes", src.bytes);
-    if (src.kind == "counts") j.field("rows", src.rows);
-    else j.field("images", src.images);
+    if (src.kind == "counts")
+      j.field("rows", src.rows);
+    else
+      j.field("images", src.images);
     j.field("relationships", src.relationships).field("seconds", src.seconds).end_object();
   }
   j.end_array();

@@ -36,7 +36,9 @@ uint32_t crc32_of(std::string_view bytes) {
 
 class Writer {
  public:
-  void section(const char (&tag)[9], std::string bytes) { sections_.emplace_back(std::string(tag, 8), std::move(bytes)); }
+  void section(const char (&tag)[9], std::string bytes) {
+    sections_.emplace_back(std::string(tag, 8), std::move(bytes));
+  }
   template <class T>
   static std::string pod(const std::vector<T>& v) {
     return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
@@ -127,7 +129,8 @@ class Reader {
   template <class T>
   std::vector<T> array(const char* tag, std::optional<uint64_t> expect_count = std::nullopt) const {
     auto [off, len] = find(tag);
-    if (len % sizeof(T) != 0) fail(off, std::string("section ") + tag + " has a size that is not a whole number of elements");
+    if (len % sizeof(T) != 0)
+      fail(off, std::string("section ") + tag + " has a size that is not a whole number of elements");
     if (expect_count && len / sizeof(T) != *expect_count)
       fail(off, std::string("section ") + tag + " holds " + std::to_string(len / sizeof(T)) + " elements, expected " +
                     std::to_string(*expect_count));
@@ -147,7 +150,8 @@ class Reader {
     uint64_t prev = 0;
     for (uint64_t i = 0; i <= n; ++i) {
       const uint64_t o = get<uint64_t>(off + 8 + i * 8);
-      if ((i == 0 && o != 0) || o < prev || o > blob_len) fail(off + 8 + i * 8, std::string("section ") + tag + ": bad string offset");
+      if ((i == 0 && o != 0) || o < prev || o > blob_len)
+        fail(off + 8 + i * 8, std::string("section ") + tag + ": bad string offset");
       if (i > 0) out.emplace_back(bytes_.substr(blob + prev, o - prev));
       prev = o;
     }
@@ -228,7 +232,8 @@ CooccurrenceGraph deserialize_graph(std::string_view bytes, const std::string& n
   const uint64_t n = g.categories.size();
   if (n >= 0xffffffffull) r.fail(r.offset_of("CATNAMES"), "too many categories");
   for (uint64_t i = 1; i < n; ++i)
-    if (!(g.categories[i - 1] < g.categories[i])) r.fail(r.offset_of("CATNAMES"), "category names are not sorted and unique");
+    if (!(g.categories[i - 1] < g.categories[i]))
+      r.fail(r.offset_of("CATNAMES"), "category names are not sorted and unique");
   g.category_frequency = r.array<uint64_t>("CATFREQS", n);
   g.predicates = r.strings("PREDNAME");
   const uint64_t np = g.predicates.size();
@@ -239,8 +244,10 @@ CooccurrenceGraph deserialize_graph(std::string_view bytes, const std::string& n
   const uint64_t ne = g.edges.size();
   for (uint64_t e = 0; e < ne; ++e) {
     const auto [u, v] = g.edges[e];
-    if (!(u < v && v < n)) r.fail(r.offset_of("EDGEPAIR") + e * 8, "edge " + std::to_string(e) + " is not (u < v < categories)");
-    if (e > 0 && !(g.edges[e - 1] < g.edges[e])) r.fail(r.offset_of("EDGEPAIR") + e * 8, "edges are not sorted and unique");
+    if (!(u < v && v < n))
+      r.fail(r.offset_of("EDGEPAIR") + e * 8, "edge " + std::to_string(e) + " is not (u < v < categories)");
+    if (e > 0 && !(g.edges[e - 1] < g.edges[e]))
+      r.fail(r.offset_of("EDGEPAIR") + e * 8, "edges are not sorted and unique");
   }
   g.edge_count_begin = r.array<uint64_t>("EDGECBEG", ne + 1);
   g.edge_count_predicate = r.array<uint32_t>("EDGECPRD");
@@ -278,7 +285,8 @@ CooccurrenceGraph deserialize_graph(std::string_view bytes, const std::string& n
   std::vector<uint8_t> seen(ne, 0);
   for (const auto* part : {&g.split.train_edges, &g.split.val_edges, &g.split.test_edges})
     for (uint32_t e : *part) {
-      if (e >= ne || seen[e]) r.fail(r.offset_of("SPLITTRN"), "the split's edge lists are not a partition of the edges");
+      if (e >= ne || seen[e])
+        r.fail(r.offset_of("SPLITTRN"), "the split's edge lists are not a partition of the edges");
       seen[e] = 1;
     }
   if (std::find(seen.begin(), seen.end(), 0) != seen.end())

@@ -67,8 +67,9 @@ void JsonArraySplitter::structural(char c, uint64_t pos, const ElementFn& on_ele
     case ']':
       if (depth_ == 1) {
         if (c != ']')
-          throw JsonStructureError("byte " + std::to_string(pos) + ": expected ',' or ']' in the top-level array (opened at byte " +
-                      std::to_string(open_offset_) + "), found '}'");
+          throw JsonStructureError("byte " + std::to_string(pos) +
+                                   ": expected ',' or ']' in the top-level array (opened at byte " +
+                                   std::to_string(open_offset_) + "), found '}'");
         on_element(elem_begin_, pos, true);
         ++elements_;
         depth_ = 0;
@@ -90,8 +91,7 @@ void JsonArraySplitter::structural(char c, uint64_t pos, const ElementFn& on_ele
   }
 }
 
-void JsonArraySplitter::scalar(const char* data, size_t from, size_t to, uint64_t offset,
-                               const ElementFn& on_element) {
+void JsonArraySplitter::scalar(const char* data, size_t from, size_t to, uint64_t offset, const ElementFn& on_element) {
   for (size_t i = from; i < to; ++i) {
     const char c = data[i];
     if (phase_ != Phase::kInArray) {
@@ -104,15 +104,19 @@ void JsonArraySplitter::scalar(const char* data, size_t from, size_t to, uint64_
         continue;
       }
       if (phase_ == Phase::kBefore)
-        throw JsonStructureError("byte " + std::to_string(offset + i) + ": expected '[' (the top-level array of images), found " +
-                    describe(c) + "; is this a Visual Genome relationships.json?");
+        throw JsonStructureError("byte " + std::to_string(offset + i) +
+                                 ": expected '[' (the top-level array of images), found " + describe(c) +
+                                 "; is this a Visual Genome relationships.json?");
       throw JsonStructureError("byte " + std::to_string(offset + i) + ": unexpected " + describe(c) +
-                  " after the end of the top-level array");
+                               " after the end of the top-level array");
     }
     if (in_string_) {
-      if (escaped_) escaped_ = false;
-      else if (c == '\\') escaped_ = true;
-      else if (c == '"') in_string_ = false;
+      if (escaped_)
+        escaped_ = false;
+      else if (c == '\\')
+        escaped_ = true;
+      else if (c == '"')
+        in_string_ = false;
       continue;
     }
     if (c == '"') {
@@ -178,13 +182,13 @@ void JsonArraySplitter::scan(const char* data, size_t len, uint64_t offset, cons
 void JsonArraySplitter::finish(uint64_t total_bytes) const {
   if (phase_ == Phase::kBefore)
     throw JsonStructureError("byte " + std::to_string(total_bytes) +
-                ": unexpected end of input, expected '[' (the top-level array of images)");
+                             ": unexpected end of input, expected '[' (the top-level array of images)");
   if (phase_ == Phase::kInArray) {
     std::string where = in_string_ ? " inside a string" : "";
     throw JsonStructureError("byte " + std::to_string(total_bytes) + ": unexpected end of input" + where +
-                ": the top-level array opened at byte " + std::to_string(open_offset_) +
-                " is not closed (truncated file?); the unfinished element starts at byte " +
-                std::to_string(elem_begin_));
+                             ": the top-level array opened at byte " + std::to_string(open_offset_) +
+                             " is not closed (truncated file?); the unfinished element starts at byte " +
+                             std::to_string(elem_begin_));
   }
 }
 

@@ -20,21 +20,36 @@ using simdjson::error_code;
 
 const char* skip_reason_name(SkipReason r) {
   switch (r) {
-    case SkipReason::kImageNotObject: return "image_not_object";
-    case SkipReason::kImageWithoutRelationships: return "image_without_relationships";
-    case SkipReason::kRelationshipNotObject: return "relationship_not_object";
-    case SkipReason::kMissingSubject: return "missing_subject";
-    case SkipReason::kMissingObject: return "missing_object";
-    case SkipReason::kMissingPredicate: return "missing_predicate";
-    case SkipReason::kSubjectNotObject: return "subject_not_object";
-    case SkipReason::kObjectNotObject: return "object_not_object";
-    case SkipReason::kSubjectWithoutName: return "subject_without_name";
-    case SkipReason::kObjectWithoutName: return "object_without_name";
-    case SkipReason::kNameNotString: return "name_not_string";
-    case SkipReason::kPredicateNotString: return "predicate_not_string";
-    case SkipReason::kEmptyName: return "empty_name";
-    case SkipReason::kEmptyPredicate: return "empty_predicate";
-    case SkipReason::kCount: break;
+    case SkipReason::kImageNotObject:
+      return "image_not_object";
+    case SkipReason::kImageWithoutRelationships:
+      return "image_without_relationships";
+    case SkipReason::kRelationshipNotObject:
+      return "relationship_not_object";
+    case SkipReason::kMissingSubject:
+      return "missing_subject";
+    case SkipReason::kMissingObject:
+      return "missing_object";
+    case SkipReason::kMissingPredicate:
+      return "missing_predicate";
+    case SkipReason::kSubjectNotObject:
+      return "subject_not_object";
+    case SkipReason::kObjectNotObject:
+      return "object_not_object";
+    case SkipReason::kSubjectWithoutName:
+      return "subject_without_name";
+    case SkipReason::kObjectWithoutName:
+      return "object_without_name";
+    case SkipReason::kNameNotString:
+      return "name_not_string";
+    case SkipReason::kPredicateNotString:
+      return "predicate_not_string";
+    case SkipReason::kEmptyName:
+      return "empty_name";
+    case SkipReason::kEmptyPredicate:
+      return "empty_predicate";
+    case SkipReason::kCount:
+      break;
   }
   return "unknown";
 }
@@ -59,13 +74,23 @@ size_t first_invalid_utf8(const unsigned char* s, size_t len) {
   size_t i = 0;
   while (i < len) {
     unsigned char c = s[i];
-    if (c < 0x80) { ++i; continue; }
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
     size_t n;
     uint32_t cp;
-    if ((c & 0xe0) == 0xc0) { n = 2; cp = c & 0x1f; }
-    else if ((c & 0xf0) == 0xe0) { n = 3; cp = c & 0x0f; }
-    else if ((c & 0xf8) == 0xf0) { n = 4; cp = c & 0x07; }
-    else return i;
+    if ((c & 0xe0) == 0xc0) {
+      n = 2;
+      cp = c & 0x1f;
+    } else if ((c & 0xf0) == 0xe0) {
+      n = 3;
+      cp = c & 0x0f;
+    } else if ((c & 0xf8) == 0xf0) {
+      n = 4;
+      cp = c & 0x07;
+    } else
+      return i;
     if (i + n > len) return i;
     for (size_t k = 1; k < n; ++k) {
       if ((s[i + k] & 0xc0) != 0x80) return i;
@@ -214,12 +239,14 @@ class ImageParser {
     SkipReason problem = SkipReason::kCount;
     for (auto [key, value] : rel) {
       if (key == "predicate") {
-        if (value.get_string().get(predicate)) problem = std::min(problem, SkipReason::kPredicateNotString);
-        else has_predicate = true;
+        if (value.get_string().get(predicate))
+          problem = std::min(problem, SkipReason::kPredicateNotString);
+        else
+          has_predicate = true;
       } else if (key == "subject" || key == "object") {
         const bool is_subject = key == "subject";
-        SkipReason r = parse_entity(value, is_subject, is_subject ? subject : object,
-                                    is_subject ? subject_synset : object_synset);
+        SkipReason r =
+            parse_entity(value, is_subject, is_subject ? subject : object, is_subject ? subject_synset : object_synset);
         (is_subject ? has_subject : has_object) = true;
         if (r != SkipReason::kCount) problem = std::min(problem, r);
       }
@@ -229,8 +256,10 @@ class ImageParser {
     if (!has_predicate && problem != SkipReason::kPredicateNotString)
       problem = std::min(problem, SkipReason::kMissingPredicate);
     if (problem == SkipReason::kCount) {
-      if (!has_word(subject) || !has_word(object)) problem = SkipReason::kEmptyName;
-      else if (!has_word(predicate)) problem = SkipReason::kEmptyPredicate;
+      if (!has_word(subject) || !has_word(object))
+        problem = SkipReason::kEmptyName;
+      else if (!has_word(predicate))
+        problem = SkipReason::kEmptyPredicate;
     }
     if (problem != SkipReason::kCount) {
       skip(problem, what(index, std::string("cannot be used: ") + skip_reason_name(problem)));
@@ -262,7 +291,8 @@ class ImageParser {
         }
         for (simdjson::dom::element n : names) {
           std::string_view s;
-          if (n.get_string().get(s)) bad_type = true;
+          if (n.get_string().get(s))
+            bad_type = true;
           else if (!has_name) {
             name = s;
             has_name = true;
@@ -315,12 +345,14 @@ class ImageParser {
 void RelationshipTable::append(const RelationshipTable& o) {
   std::vector<uint32_t> name_map(o.names.size()), pred_map(o.predicates.size()), syn_map(o.synsets.size());
   for (uint32_t i = 0; i < o.names.size(); ++i) name_map[i] = names.intern(o.names.str(i), o.names.count(i));
-  for (uint32_t i = 0; i < o.predicates.size(); ++i) pred_map[i] = predicates.intern(o.predicates.str(i), o.predicates.count(i));
+  for (uint32_t i = 0; i < o.predicates.size(); ++i)
+    pred_map[i] = predicates.intern(o.predicates.str(i), o.predicates.count(i));
   for (uint32_t i = 0; i < o.synsets.size(); ++i) syn_map[i] = synsets.intern(o.synsets.str(i), o.synsets.count(i));
   auto syn = [&](uint32_t id) { return id == RawRelationship::kNoSynset ? id : syn_map[id]; };
   rows.reserve(rows.size() + o.rows.size());
   for (const RawRelationship& r : o.rows)
-    rows.push_back({name_map[r.subject], name_map[r.object], pred_map[r.predicate], syn(r.subject_synset), syn(r.object_synset)});
+    rows.push_back(
+        {name_map[r.subject], name_map[r.object], pred_map[r.predicate], syn(r.subject_synset), syn(r.object_synset)});
   images += o.images;
   relationships += o.relationships;
   skipped.merge(o.skipped);
@@ -331,7 +363,8 @@ void read_vg_relationships(ByteSource& source, const VgReadOptions& options, Rel
   // Images are parsed in parallel, each thread into its own table (merged at the end); the
   // splitter hands out a buffer's worth of images, the threads take contiguous shares of them,
   // and the buffer moves on only when all are done.
-  unsigned threads = options.threads != 0 ? options.threads : std::min(4u, std::max(1u, std::thread::hardware_concurrency()));
+  unsigned threads =
+      options.threads != 0 ? options.threads : std::min(4u, std::max(1u, std::thread::hardware_concurrency()));
   std::vector<RelationshipTable> partial(threads - 1);
   std::vector<std::unique_ptr<ImageParser>> parsers;
   parsers.push_back(std::make_unique<ImageParser>(source, options, table));

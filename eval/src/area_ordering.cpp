@@ -25,12 +25,14 @@ double TypeScores::get(const std::string& target, const std::string& furniture) 
 TypeScores TypeScores::vg_support(const dataset::CountTable& table, const std::vector<std::string>& types,
                                   const std::unordered_map<std::string, std::string>* senses,
                                   std::map<std::string, std::string>* matches) {
-  if (!table.has_predicate) throw Error("vg-support: the count table has no predicate column (it needs subject, predicate, object, count)");
+  if (!table.has_predicate)
+    throw Error("vg-support: the count table has no predicate column (it needs subject, predicate, object, count)");
   const dataset::PredicateNormalizer predicates(nullptr);
   std::set<std::string> support;
   for (std::string_view p : dataset::default_support_predicates()) support.insert(predicates.canonical(p));
   std::vector<char> is_support(table.predicates.size());
-  for (uint32_t p = 0; p < table.predicates.size(); ++p) is_support[p] = support.count(predicates.canonical(table.predicates.str(p))) > 0;
+  for (uint32_t p = 0; p < table.predicates.size(); ++p)
+    is_support[p] = support.count(predicates.canonical(table.predicates.str(p))) > 0;
   std::vector<uint64_t> held(table.names.size(), 0);  // per object name: relationships holding something
   for (const dataset::CountRow& r : table.rows)
     if (r.predicate < is_support.size() && is_support[r.predicate]) held[r.object] += r.count;
@@ -57,13 +59,15 @@ TypeScores TypeScores::vg_counts(const dataset::CooccurrenceGraph& graph, const 
   std::vector<std::pair<std::string, uint32_t>> nodes;
   for (const auto& [type, category] : categories) {
     if (category < 0 || category >= static_cast<int32_t>(model.vocabulary().size())) continue;
-    if (const auto node = graph.find_category(model.vocabulary()[static_cast<size_t>(category)])) nodes.emplace_back(type, *node);
+    if (const auto node = graph.find_category(model.vocabulary()[static_cast<size_t>(category)]))
+      nodes.emplace_back(type, *node);
   }
   TypeScores out;
   for (const auto& [a, u] : nodes)
     for (const auto& [b, v] : nodes)
       if (u != v)
-        if (const auto e = graph.find_edge(std::min(u, v), std::max(u, v))) out.add(a, b, static_cast<double>(graph.edge_total(*e)));
+        if (const auto e = graph.find_edge(std::min(u, v), std::max(u, v)))
+          out.add(a, b, static_cast<double>(graph.edge_total(*e)));
   return out;
 }
 
@@ -133,7 +137,9 @@ class DriveCosts {
  private:
   std::vector<int> drive_steps(runtime::Cell from) const {
     const auto& g = world_.grid();
-    const auto at = [&](runtime::Cell c) { return static_cast<size_t>(c.row) * static_cast<size_t>(g.width()) + static_cast<size_t>(c.col); };
+    const auto at = [&](runtime::Cell c) {
+      return static_cast<size_t>(c.row) * static_cast<size_t>(g.width()) + static_cast<size_t>(c.col);
+    };
     std::vector<int> d(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()), -1);
     if (!g.free(from)) return d;
     std::deque<runtime::Cell> queue{from};
@@ -192,7 +198,8 @@ class ScoreOrdering : public AreaOrdering {
 // The unvisited object with the shortest drive from wherever the robot is when it asks.
 class NearestOrdering : public AreaOrdering {
  public:
-  NearestOrdering(const SearchWorld& world, const std::vector<int>& known) : costs_(world, known), given_(known.size(), 0) {}
+  NearestOrdering(const SearchWorld& world, const std::vector<int>& known)
+      : costs_(world, known), given_(known.size(), 0) {}
   int next(runtime::Cell robot) override {
     const std::vector<int> d = costs_.from(robot);
     last_.clear();
@@ -237,7 +244,8 @@ class ModelOrdering : public AreaOrdering {
       id_of[static_cast<size_t>(i)] = graph.add(so);
     }
     const auto t = in.categories->find(in.target);
-    if (t == in.categories->end() || t->second < 0) throw Error("area ordering: the target " + in.target + " does not map onto the model");
+    if (t == in.categories->end() || t->second < 0)
+      throw Error("area ordering: the target " + in.target + " does not map onto the model");
     runtime::SearchOptions so;
     so.max_steps = 1 << 30;
     so.look_cost = in.look_cost;
@@ -297,7 +305,8 @@ std::vector<double> truth_scores(const OrderingInputs& in) {
     double holds = 0;
     for (int t : in.world->objects_of_type(in.target))
       if (!in.world->hidden(t))
-        for (const auto& p : objects[static_cast<size_t>(t)].parents) holds = std::max(holds, p == objects[static_cast<size_t>(i)].id ? 1.0 : 0.0);
+        for (const auto& p : objects[static_cast<size_t>(t)].parents)
+          holds = std::max(holds, p == objects[static_cast<size_t>(i)].id ? 1.0 : 0.0);
     s.push_back(holds);
   }
   return s;
@@ -306,7 +315,8 @@ std::vector<double> truth_scores(const OrderingInputs& in) {
 }  // namespace
 
 const std::vector<std::string>& area_orderings() {
-  static const std::vector<std::string> names = {"gnn", "gnn-prior", "gnn-noupdate", "shuffle", "nearest", "vg-count", "vg-support", "oracle", "truth"};
+  static const std::vector<std::string> names = {"gnn",      "gnn-prior",  "gnn-noupdate", "shuffle", "nearest",
+                                                 "vg-count", "vg-support", "oracle",       "truth"};
   return names;
 }
 

@@ -33,7 +33,8 @@ TypeScores BenchmarkContext::in_domain_for(const ThorScene& scene) const {
   return TypeScores::in_domain(others)[room];
 }
 
-OrderingInputs BenchmarkContext::inputs(const SearchWorld& world, const std::string& target, uint64_t seed, const TypeScores* in_domain) const {
+OrderingInputs BenchmarkContext::inputs(const SearchWorld& world, const std::string& target, uint64_t seed,
+                                        const TypeScores* in_domain) const {
   OrderingInputs in;
   in.world = &world;
   in.known = known_objects(world.scene(), target, categories);
@@ -48,7 +49,8 @@ OrderingInputs BenchmarkContext::inputs(const SearchWorld& world, const std::str
   return in;
 }
 
-BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, const fs::path& data, const std::vector<const ThorScene*>& scenes,
+BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, const fs::path& data,
+                                        const std::vector<const ThorScene*>& scenes,
                                         const BenchmarkContextOptions& options) {
   BenchmarkContext cx;
   cx.model = &model;
@@ -67,7 +69,9 @@ BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, cons
   for (const auto& s : cx.training) map_scene(s);
   if (options.vg_counts) {
     dataset::GraphBuildOptions go;
-    go.count_files = {options.counts.empty() ? (data / ".." / "vg" / "vg_thor101_pair_counts.tsv").lexically_normal().string() : options.counts};
+    go.count_files = {options.counts.empty()
+                          ? (data / ".." / "vg" / "vg_thor101_pair_counts.tsv").lexically_normal().string()
+                          : options.counts};
     go.progress = false;
     cx.vg_counts = TypeScores::vg_counts(dataset::build_cooccurrence_graph(go).graph, model, cx.categories);
   }

@@ -4,7 +4,8 @@
 
 namespace gnnav::eval {
 
-std::optional<double> mean_instance_distance(const std::vector<const ThorScene*>& scenes, const std::string& a, const std::string& b) {
+std::optional<double> mean_instance_distance(const std::vector<const ThorScene*>& scenes, const std::string& a,
+                                             const std::string& b) {
   double sum = 0;
   long n = 0;
   for (const ThorScene* s : scenes)
@@ -12,7 +13,8 @@ std::optional<double> mean_instance_distance(const std::vector<const ThorScene*>
       if (x.type != a) continue;
       for (const auto& y : s->objects) {
         if (y.type != b || &x == &y) continue;
-        sum += std::hypot(static_cast<double>(x.position.x() - y.position.x()), static_cast<double>(x.position.z() - y.position.z()));
+        sum += std::hypot(static_cast<double>(x.position.x() - y.position.x()),
+                          static_cast<double>(x.position.z() - y.position.z()));
         ++n;
       }
     }

@@ -12,7 +12,7 @@ namespace {
 constexpr int kPlaceSamples = 20;
 constexpr double kPlaceSeparationCells = 4.0;
 constexpr int kPlaceDegree = 4;
-constexpr double kMapCoverage = 0.5;       // rebuild when the places hold less belief than this
+constexpr double kMapCoverage = 0.5;        // rebuild when the places hold less belief than this
 constexpr double kDoneDistanceCells = 3.2;  // COS-POMDP: 1.0 m / 0.25 m * 0.8
 
 double cell_distance(runtime::Cell a, runtime::Cell b) { return std::hypot(a.col - b.col, a.row - b.row); }
@@ -21,8 +21,13 @@ double cell_distance(runtime::Cell a, runtime::Cell b) { return std::hypot(a.col
 
 CosPomdpAgent::CosPomdpAgent(const SearchWorld& world, const std::string& target, ClassDetection target_detection,
                              std::vector<TargetBelief::Correlated> correlated, uint64_t seed, PouctOptions options)
-    : world_(world), target_(target), detection_(target_detection), belief_(world, target, target_detection, std::move(correlated)),
-      options_(options), rng_(seed), map_seed_(seed ^ 1000) {}
+    : world_(world),
+      target_(target),
+      detection_(target_detection),
+      belief_(world, target, target_detection, std::move(correlated)),
+      options_(options),
+      rng_(seed),
+      map_seed_(seed ^ 1000) {}
 
 std::vector<int> CosPomdpAgent::bfs_cells(runtime::Cell from) const {
   const auto& g = world_.grid();
@@ -97,7 +102,8 @@ void CosPomdpAgent::connect() {
   for (size_t a = 0; a < n; ++a) {
     const auto d = bfs_cells(places_[a].cell);
     for (size_t b = 0; b < n; ++b) {
-      const int v = d[static_cast<size_t>(places_[b].cell.row) * static_cast<size_t>(g.width()) + static_cast<size_t>(places_[b].cell.col)];
+      const int v = d[static_cast<size_t>(places_[b].cell.row) * static_cast<size_t>(g.width()) +
+                      static_cast<size_t>(places_[b].cell.col)];
       place_dist_[a][b] = v < 0 ? 1 << 20 : v;
     }
   }
@@ -109,7 +115,8 @@ void CosPomdpAgent::connect() {
     for (size_t i = 0; i < order.size() && i < static_cast<size_t>(kPlaceDegree); ++i) {
       auto& na = places_[a].neighbours;
       auto& nb = places_[order[i]].neighbours;
-      if (std::find(na.begin(), na.end(), static_cast<int>(order[i])) == na.end()) na.push_back(static_cast<int>(order[i]));
+      if (std::find(na.begin(), na.end(), static_cast<int>(order[i])) == na.end())
+        na.push_back(static_cast<int>(order[i]));
       if (std::find(nb.begin(), nb.end(), static_cast<int>(a)) == nb.end()) nb.push_back(static_cast<int>(a));
     }
   }
@@ -119,7 +126,8 @@ void CosPomdpAgent::connect() {
   for (size_t a = 0; a < n; ++a)
     for (size_t k = 0; k < support.size(); ++k) {
       const double d_cells = cell_distance(places_[a].cell, support[k]);
-      const bool seen = d_cells * g.resolution() <= detection_.range_m && world_.line_of_sight(places_[a].cell, support[k]);
+      const bool seen =
+          d_cells * g.resolution() <= detection_.range_m && world_.line_of_sight(places_[a].cell, support[k]);
       sees_[a][k] = seen;
       reaches_[a][k] = seen && d_cells <= kDoneDistanceCells;
     }
@@ -127,7 +135,8 @@ void CosPomdpAgent::connect() {
   for (size_t k = 0; k < support.size(); ++k) {
     double bd = std::numeric_limits<double>::infinity();
     for (size_t a = 0; a < n; ++a)
-      if (const double dd = cell_distance(places_[a].cell, support[k]); dd < bd) bd = dd, nearest_place_[k] = static_cast<int>(a);
+      if (const double dd = cell_distance(places_[a].cell, support[k]); dd < bd)
+        bd = dd, nearest_place_[k] = static_cast<int>(a);
   }
 }
 
@@ -156,13 +165,15 @@ int CosPomdpAgent::choose(const runtime::Pose& pose) {
   std::vector<std::vector<int>> geo(static_cast<size_t>(n), std::vector<int>(static_cast<size_t>(n), 1 << 20));
   for (int a = 0; a < n; ++a) {
     geo[static_cast<size_t>(a)][static_cast<size_t>(a)] = 0;
-    for (int b : places_[static_cast<size_t>(a)].neighbours) geo[static_cast<size_t>(a)][static_cast<size_t>(b)] = place_dist_[static_cast<size_t>(a)][static_cast<size_t>(b)];
+    for (int b : places_[static_cast<size_t>(a)].neighbours)
+      geo[static_cast<size_t>(a)][static_cast<size_t>(b)] = place_dist_[static_cast<size_t>(a)][static_cast<size_t>(b)];
   }
   for (int k = 0; k < n; ++k)
     for (int a = 0; a < n; ++a)
       for (int b = 0; b < n; ++b)
-        geo[static_cast<size_t>(a)][static_cast<size_t>(b)] = std::min(geo[static_cast<size_t>(a)][static_cast<size_t>(b)],
-                                                                        geo[static_cast<size_t>(a)][static_cast<size_t>(k)] + geo[static_cast<size_t>(k)][static_cast<size_t>(b)]);
+        geo[static_cast<size_t>(a)][static_cast<size_t>(b)] = std::min(
+            geo[static_cast<size_t>(a)][static_cast<size_t>(b)],
+            geo[static_cast<size_t>(a)][static_cast<size_t>(k)] + geo[static_cast<size_t>(k)][static_cast<size_t>(b)]);
 
   struct Q {
     int action, visits = 0;
@@ -176,7 +187,8 @@ int CosPomdpAgent::choose(const runtime::Pose& pose) {
   };
   std::vector<V> tree(1);
   auto actions_at = [&](int place) {
-    std::vector<int> a(places_[static_cast<size_t>(place)].neighbours.begin(), places_[static_cast<size_t>(place)].neighbours.end());
+    std::vector<int> a(places_[static_cast<size_t>(place)].neighbours.begin(),
+                       places_[static_cast<size_t>(place)].neighbours.end());
     a.push_back(kStay);
     a.push_back(kDone);
     return a;
@@ -193,13 +205,15 @@ int CosPomdpAgent::choose(const runtime::Pose& pose) {
     reaches_now[k] = world_.in_view(pose, world_.grid().cell_center(belief_.support()[k]),
                                     std::min(detection_.range_m, kDoneDistanceCells * world_.grid().resolution()));
   auto done_ok = [&](int place, int t, int depth) {
-    return depth == 0 ? reaches_now[static_cast<size_t>(t)] != 0 : reaches_[static_cast<size_t>(place)][static_cast<size_t>(t)] != 0;
+    return depth == 0 ? reaches_now[static_cast<size_t>(t)] != 0
+                      : reaches_[static_cast<size_t>(place)][static_cast<size_t>(t)] != 0;
   };
   auto simulate_step = [&](int place, int t, int a, int depth) -> Step {
     if (a == kDone) return {place, done_ok(place, t, depth) ? 100 : -100, 0, true};
     const int to = a == kStay ? place : a;
     const int cost = a == kStay ? 1 : std::max(place_dist_[static_cast<size_t>(place)][static_cast<size_t>(to)], 1);
-    const bool seen = sees_[static_cast<size_t>(to)][static_cast<size_t>(t)] && rng_.uniform_double() < detection_.true_positive;
+    const bool seen =
+        sees_[static_cast<size_t>(to)][static_cast<size_t>(t)] && rng_.uniform_double() < detection_.true_positive;
     return {to, -cost, seen ? 1 : 0, false};
   };
   auto rollout_action = [&](int place, int t, int depth) {
@@ -207,11 +221,13 @@ int CosPomdpAgent::choose(const runtime::Pose& pose) {
     if (done_ok(place, t, depth)) preferred.push_back(kDone);
     const int goal = nearest_place_[static_cast<size_t>(t)];
     for (int m : places_[static_cast<size_t>(place)].neighbours)
-      if (geo[static_cast<size_t>(m)][static_cast<size_t>(goal)] < geo[static_cast<size_t>(place)][static_cast<size_t>(goal)]) {
+      if (geo[static_cast<size_t>(m)][static_cast<size_t>(goal)] <
+          geo[static_cast<size_t>(place)][static_cast<size_t>(goal)]) {
         preferred.push_back(m);
         break;
       }
-    if (sees_[static_cast<size_t>(place)][static_cast<size_t>(t)] && rng_.uniform_double() < detection_.true_positive) preferred.push_back(kStay);
+    if (sees_[static_cast<size_t>(place)][static_cast<size_t>(t)] && rng_.uniform_double() < detection_.true_positive)
+      preferred.push_back(kStay);
     if (preferred.empty()) {
       const auto all = actions_at(place);
       return all[rng_.below(all.size())];
@@ -243,8 +259,9 @@ int CosPomdpAgent::choose(const runtime::Pose& pose) {
     double best_score = -std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < node.q.size(); ++i) {
       const Q& q = node.q[i];
-      const double score = q.visits == 0 ? std::numeric_limits<double>::infinity()
-                                         : q.value + options_.exploration * std::sqrt(std::log(node.visits + 1.0) / q.visits);
+      const double score = q.visits == 0
+                               ? std::numeric_limits<double>::infinity()
+                               : q.value + options_.exploration * std::sqrt(std::log(node.visits + 1.0) / q.visits);
       if (score > best_score) best_score = score, best = i;
     }
     const int a = node.q[best].action;
@@ -324,9 +341,11 @@ std::optional<runtime::Action> CosPomdpAgent::execute(int action, const runtime:
     if (best < 0 || p[k] > p[static_cast<size_t>(best)]) best = static_cast<int>(k);
   }
   if (best < 0) return runtime::Action::kRotateLeft;
-  const int want = runtime::heading_towards(world_.grid().cell_center(pose.cell), world_.grid().cell_center(support[static_cast<size_t>(best)]));
+  const int want = runtime::heading_towards(world_.grid().cell_center(pose.cell),
+                                            world_.grid().cell_center(support[static_cast<size_t>(best)]));
   if (want == pose.heading) return runtime::Action::kRotateLeft;
-  return ((want - pose.heading + runtime::kNumHeadings) % runtime::kNumHeadings) <= 4 ? runtime::Action::kRotateLeft : runtime::Action::kRotateRight;
+  return ((want - pose.heading + runtime::kNumHeadings) % runtime::kNumHeadings) <= 4 ? runtime::Action::kRotateLeft
+                                                                                      : runtime::Action::kRotateRight;
 }
 
 std::optional<runtime::Action> CosPomdpAgent::act(const Observation& obs) {

@@ -4,13 +4,15 @@
 #include <cmath>
 #include <vector>
 
-#include "gnnav/common/error.h"
 #include "gnnav/common/atomic_output.h"
+#include "gnnav/common/error.h"
 #include "gnnav/common/text_lines.h"
 
 namespace gnnav::eval {
 
-DetectorParams DetectorParams::load(const std::filesystem::path& csv) { return parse(read_whole_file(csv), csv.string()); }
+DetectorParams DetectorParams::load(const std::filesystem::path& csv) {
+  return parse(read_whole_file(csv), csv.string());
+}
 
 DetectorParams DetectorParams::parse(std::string_view text, const std::string& name) {
   DetectorParams p;
@@ -34,21 +36,23 @@ DetectorParams DetectorParams::parse(std::string_view text, const std::string& n
       return;
     }
     if (cells.size() != header.size())
-      throw Error(name + ": line " + std::to_string(line_no) + ": expected " + std::to_string(header.size()) + " comma-separated fields, found " +
-                  std::to_string(cells.size()));
+      throw Error(name + ": line " + std::to_string(line_no) + ": expected " + std::to_string(header.size()) +
+                  " comma-separated fields, found " + std::to_string(cells.size()));
     auto number = [&](int col, const char* what, double lo, double hi) {
       const std::string_view s = cells[static_cast<size_t>(col)];
       double v = 0;
       const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
       if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v) || v < lo || v > hi)
-        throw Error(name + ": line " + std::to_string(line_no) + ", column " + std::to_string(col + 1) + ": expected " + what);
+        throw Error(name + ": line " + std::to_string(line_no) + ", column " + std::to_string(col + 1) + ": expected " +
+                    what);
       return v;
     };
     ClassDetection d;
     d.true_positive = number(col_tp, "a rate in [0, 1] (TP_rate)", 0, 1);
     d.false_positive = number(col_fp, "a rate in [0, 1] (FP_rate)", 0, 1);
     d.range_m = number(col_dist, "a distance in metres in (0, 100] (dist)", 1e-6, 100);
-    p.table_[{std::string(cells[static_cast<size_t>(col_scene)]), std::string(cells[static_cast<size_t>(col_class)])}] = d;
+    p.table_[{std::string(cells[static_cast<size_t>(col_scene)]), std::string(cells[static_cast<size_t>(col_class)])}] =
+        d;
   });
   if (header.empty()) throw Error(name + ": empty file (expected a CSV header)");
   return p;

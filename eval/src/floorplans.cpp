@@ -8,7 +8,9 @@ namespace gnnav::eval {
 namespace fs = std::filesystem;
 
 std::vector<int> floorplan_range(const std::string& range) {
-  const auto bad = [&] { return Error("floorplans \"" + range + "\": expected LO-HI with 1 <= LO <= HI <= 30 (e.g. 21-30)"); };
+  const auto bad = [&] {
+    return Error("floorplans \"" + range + "\": expected LO-HI with 1 <= LO <= HI <= 30 (e.g. 21-30)");
+  };
   const size_t dash = range.find('-');
   if (dash == std::string::npos) throw bad();
   int lo = 0, hi = 0;
@@ -25,9 +27,12 @@ std::vector<int> floorplan_range(const std::string& range) {
 
 EpisodeSet parse_episode_set(const std::string& set) {
   EpisodeSet s;
-  if (set.rfind("cos", 0) == 0) s.cos_targets = true;
-  else if (set.rfind("all", 0) == 0) s.cos_targets = false;
-  else throw Error("episode set \"" + set + "\": expected cos or all and a floorplan range (cos21-30, cos1-20, all1-30)");
+  if (set.rfind("cos", 0) == 0)
+    s.cos_targets = true;
+  else if (set.rfind("all", 0) == 0)
+    s.cos_targets = false;
+  else
+    throw Error("episode set \"" + set + "\": expected cos or all and a floorplan range (cos21-30, cos1-20, all1-30)");
   s.floorplans = floorplan_range(set.substr(3));
   return s;
 }
@@ -42,8 +47,12 @@ std::vector<ThorScene> load_floorplans(const fs::path& data, const std::vector<i
   return out;
 }
 
-fs::path reachable_for_scene(const fs::path& scene) { return scene.parent_path().parent_path() / "reachable" / scene.filename(); }
+fs::path reachable_for_scene(const fs::path& scene) {
+  return scene.parent_path().parent_path() / "reachable" / scene.filename();
+}
 
-std::vector<ThorScene> load_training_floorplans(const fs::path& data) { return load_floorplans(data, floorplan_range("1-20")); }
+std::vector<ThorScene> load_training_floorplans(const fs::path& data) {
+  return load_floorplans(data, floorplan_range("1-20"));
+}
 
 }  // namespace gnnav::eval

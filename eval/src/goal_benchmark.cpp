@@ -3,10 +3,10 @@
 #include <chrono>
 #include <cstdio>
 
+#include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/text_lines.h"
-#include "gnnav/common/atomic_output.h"
 
 namespace gnnav::eval {
 
@@ -33,7 +33,8 @@ std::vector<std::string_view> split_on_tabs(std::string_view line) {
 GoalCase case_of(std::string_view line, size_t no, const std::string& name) {
   const auto f = split_on_tabs(line);
   auto fail = [&](const std::string& what) { throw Error(name + ": line " + std::to_string(no) + ": " + what); };
-  if (f.size() != 4) fail("expected sentence<TAB>action<TAB>object<TAB>subject, found " + std::to_string(f.size()) + " fields");
+  if (f.size() != 4)
+    fail("expected sentence<TAB>action<TAB>object<TAB>subject, found " + std::to_string(f.size()) + " fields");
   for (const auto& field : f)
     if (field.empty()) fail("expected four non-empty fields");
   GoalCase c{std::string(f[0]), std::string(f[1]), std::string(f[2]), std::string(f[3]), no};
@@ -71,7 +72,8 @@ std::vector<GoalCase> read_goal_cases(const std::filesystem::path& path) {
   return parse_goal_cases(read_whole_file(path), path.string());
 }
 
-GoalBenchmarkReport run_goal_benchmark(runtime::GoalParser& parser, const std::vector<GoalCase>& cases, const std::string& set) {
+GoalBenchmarkReport run_goal_benchmark(runtime::GoalParser& parser, const std::vector<GoalCase>& cases,
+                                       const std::string& set) {
   const auto start = std::chrono::steady_clock::now();
   GoalBenchmarkReport r;
   r.set = set;
@@ -97,7 +99,12 @@ std::string goal_benchmark_json(const GoalBenchmarkReport& r) {
   score_json(j, r.overall);
   j.key("misses").begin_array();
   for (const auto& m : r.misses)
-    j.begin_object().field("line", static_cast<int64_t>(m.expected.line)).field("sentence", m.expected.text).field("expected", m.expected.goal()).field("got", m.got.sgl()).end_object();
+    j.begin_object()
+        .field("line", static_cast<int64_t>(m.expected.line))
+        .field("sentence", m.expected.text)
+        .field("expected", m.expected.goal())
+        .field("got", m.got.sgl())
+        .end_object();
   j.end_array().field("seconds", r.seconds).end_object();
   return j.str() + "\n";
 }
@@ -107,14 +114,15 @@ std::string goal_benchmark_markdown(const GoalBenchmarkReport& r) {
   md += "| task | cases | exact goal | action | object | subject |\n| --- | --- | --- | --- | --- | --- |\n";
   char buf[256];
   auto row = [&](const std::string& name, const GoalScore& s) {
-    std::snprintf(buf, sizeof buf, "| %s | %d | %.1f | %.1f | %.1f | %.1f |\n", name.c_str(), s.cases, 100 * s.rate(s.exact), 100 * s.rate(s.action),
-                  100 * s.rate(s.object), 100 * s.rate(s.subject));
+    std::snprintf(buf, sizeof buf, "| %s | %d | %.1f | %.1f | %.1f | %.1f |\n", name.c_str(), s.cases,
+                  100 * s.rate(s.exact), 100 * s.rate(s.action), 100 * s.rate(s.object), 100 * s.rate(s.subject));
     md += buf;
   };
   for (const auto& t : goal_tasks()) row(t, r.tasks.at(t));
   row("overall", r.overall);
   md += "\n" + std::to_string(r.misses.size()) + " misses:\n\n";
-  for (const auto& m : r.misses) md += "- \"" + m.expected.text + "\": expected `" + m.expected.goal() + "`, got `" + m.got.sgl() + "`\n";
+  for (const auto& m : r.misses)
+    md += "- \"" + m.expected.text + "\": expected `" + m.expected.goal() + "`, got `" + m.got.sgl() + "`\n";
   return md;
 }
 

@@ -21,17 +21,26 @@ double cells_apart(runtime::Cell a, runtime::Cell b) { return std::hypot(a.col -
 }  // namespace
 
 GreedyNbvAgent::GreedyNbvAgent(const SearchWorld& world, const std::string& target, ClassDetection td,
-                               std::vector<TargetBelief::Correlated> correlated, uint64_t seed, std::vector<double> prior)
-    : world_(world), target_(target), detection_(td), correlated_(correlated), model_(world, target, td, correlated), rng_(seed) {
+                               std::vector<TargetBelief::Correlated> correlated, uint64_t seed,
+                               std::vector<double> prior)
+    : world_(world),
+      target_(target),
+      detection_(td),
+      correlated_(correlated),
+      model_(world, target, td, correlated),
+      rng_(seed) {
   const int n = static_cast<int>(model_.support().size());
   if (n == 0) return;
-  if (!prior.empty() && prior.size() != static_cast<size_t>(n)) throw Error("Greedy-NBV: the prior must have one weight per support cell");
+  if (!prior.empty() && prior.size() != static_cast<size_t>(n))
+    throw Error("Greedy-NBV: the prior must have one weight per support cell");
   std::vector<double> cdf;
   for (double w : prior) cdf.push_back((cdf.empty() ? 0.0 : cdf.back()) + w);
   for (int i = 0; i < kParticles; ++i) {
     int cell = static_cast<int>(rng_.below(static_cast<uint64_t>(n)));
     if (!cdf.empty() && cdf.back() > 0)
-      cell = std::min(n - 1, static_cast<int>(std::upper_bound(cdf.begin(), cdf.end(), rng_.uniform_double() * cdf.back()) - cdf.begin()));
+      cell = std::min(
+          n - 1,
+          static_cast<int>(std::upper_bound(cdf.begin(), cdf.end(), rng_.uniform_double() * cdf.back()) - cdf.begin()));
     target_particles_.cell.push_back(cell);
     target_particles_.weight.push_back(1.0 / kParticles);
   }
@@ -44,7 +53,8 @@ GreedyNbvAgent::GreedyNbvAgent(const SearchWorld& world, const std::string& targ
       int s = t;
       for (int tries = 0; tries < 50; ++tries) {
         const int cand = static_cast<int>(rng_.below(static_cast<uint64_t>(n)));
-        if (c.correlation.related(cells_apart(support[static_cast<size_t>(cand)], support[static_cast<size_t>(t)]) * world.grid().resolution())) {
+        if (c.correlation.related(cells_apart(support[static_cast<size_t>(cand)], support[static_cast<size_t>(t)]) *
+                                  world.grid().resolution())) {
           s = cand;
           break;
         }
@@ -83,7 +93,8 @@ void GreedyNbvAgent::reweight(Particles& ps, const std::vector<double>& l) {
     const auto& support = model_.support();
     for (size_t i = 0; i < n; ++i) {
       const runtime::Cell at = support[static_cast<size_t>(out.cell[i])];
-      const runtime::Cell to{at.col + static_cast<int>(rng_.below(3)) - 1, at.row + static_cast<int>(rng_.below(3)) - 1};
+      const runtime::Cell to{at.col + static_cast<int>(rng_.below(3)) - 1,
+                             at.row + static_cast<int>(rng_.below(3)) - 1};
       for (size_t k = 0; k < support.size(); ++k)
         if (support[k] == to) {
           out.cell[i] = static_cast<int>(k);
@@ -130,16 +141,19 @@ std::optional<runtime::Pose> GreedyNbvAgent::best_viewpoint(const runtime::Pose&
   double acc = 0;
   for (double w : target_particles_.weight) cdf.push_back(acc += w);
   std::map<int, double> mass;  // the condensed belief: weight per support cell
-  for (size_t i = 0; i < target_particles_.cell.size(); ++i) mass[target_particles_.cell[i]] += target_particles_.weight[i];
+  for (size_t i = 0; i < target_particles_.cell.size(); ++i)
+    mass[target_particles_.cell[i]] += target_particles_.weight[i];
   for (int v = 0; v < kViewpoints; ++v) {
-    const size_t pi = static_cast<size_t>(std::lower_bound(cdf.begin(), cdf.end(), rng_.uniform_double() * acc) - cdf.begin());
+    const size_t pi =
+        static_cast<size_t>(std::lower_bound(cdf.begin(), cdf.end(), rng_.uniform_double() * acc) - cdf.begin());
     const size_t pidx = std::min(pi, target_particles_.cell.size() - 1);
     const runtime::Cell t = support[static_cast<size_t>(target_particles_.cell[pidx])];
     runtime::Cell vc = reachable.front();
     for (const auto& c : reachable)
       if (cells_apart(c, t) < cells_apart(vc, t)) vc = c;
     const runtime::Pose vp{vc, runtime::heading_towards(g.cell_center(vc), g.cell_center(t))};
-    const int nav = std::max(1, dist[static_cast<size_t>(vc.row) * static_cast<size_t>(g.width()) + static_cast<size_t>(vc.col)]);
+    const int nav =
+        std::max(1, dist[static_cast<size_t>(vc.row) * static_cast<size_t>(g.width()) + static_cast<size_t>(vc.col)]);
     double corr_term = 0;
     for (size_t i = 0; i < correlated_.size(); ++i) {
       double seen = 0;
@@ -163,11 +177,14 @@ std::optional<runtime::Action> GreedyNbvAgent::act(const Observation& obs) {
   if (support.empty()) return runtime::Action::kRotateLeft;
   reweight(target_particles_, model_.likelihood(obs));
   for (size_t i = 0; i < correlated_.size(); ++i)
-    reweight(correlated_particles_[i], model_.class_likelihood(correlated_[i].correlation.cls, correlated_[i].detection, obs));
+    reweight(correlated_particles_[i],
+             model_.class_likelihood(correlated_[i].correlation.cls, correlated_[i].detection, obs));
   // Done: the most likely cell's weight, its distance and the robot's facing.
   std::map<int, double> mass;
-  for (size_t i = 0; i < target_particles_.cell.size(); ++i) mass[target_particles_.cell[i]] += target_particles_.weight[i];
-  const auto mpe = std::max_element(mass.begin(), mass.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  for (size_t i = 0; i < target_particles_.cell.size(); ++i)
+    mass[target_particles_.cell[i]] += target_particles_.weight[i];
+  const auto mpe =
+      std::max_element(mass.begin(), mass.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   const auto& g = world_.grid();
   const runtime::Cell t = support[static_cast<size_t>(mpe->first)];
   if (mpe->second > kDoneWeight && cells_apart(obs.pose.cell, t) <= kDoneCells) {

@@ -17,7 +17,8 @@ bool is_place(const ThorObject& o) { return o.receptacle && is_stationary(o) && 
 
 // Whether `o` is (transitively) held by `holder` (index), through first parents.
 bool held_by(const ThorScene& s, int o, int holder) {
-  for (int p = s.objects[static_cast<size_t>(o)].parent, guard = 0; p >= 0 && guard < 64; p = s.objects[static_cast<size_t>(p)].parent, ++guard)
+  for (int p = s.objects[static_cast<size_t>(o)].parent, guard = 0; p >= 0 && guard < 64;
+       p = s.objects[static_cast<size_t>(p)].parent, ++guard)
     if (p == holder) return true;
   return false;
 }
@@ -85,7 +86,8 @@ SeenOn seen_on(const std::vector<ThorScene>& scenes) {
 }
 
 ThorScene next_layout(const ThorScene& today, const SeenOn& seen, int day, const LayoutOptions& options) {
-  if (!(options.move_probability >= 0 && options.move_probability <= 1)) throw Error("layouts: the move probability must be in [0, 1]");
+  if (!(options.move_probability >= 0 && options.move_probability <= 1))
+    throw Error("layouts: the move probability must be in [0, 1]");
   ThorScene s = today;
   Rng rng(options.seed ^ fnv1a64(today.name + "/day" + std::to_string(day)));
   const auto room = seen.find(room_type_of(today.name));
@@ -93,7 +95,8 @@ ThorScene next_layout(const ThorScene& today, const SeenOn& seen, int day, const
     if (!s.objects[i].pickupable || rng.uniform_double() >= options.move_probability || room == seen.end()) continue;
     const auto types = room->second.find(s.objects[i].type);
     if (types == room->second.end()) continue;
-    if (const int r = draw_receptacle(s, static_cast<int>(i), types->second, rng); r >= 0 && !held_by(s, r, static_cast<int>(i)))
+    if (const int r = draw_receptacle(s, static_cast<int>(i), types->second, rng);
+        r >= 0 && !held_by(s, r, static_cast<int>(i)))
       move_object(s, static_cast<int>(i), r, rng);
   }
   return s;
@@ -108,7 +111,12 @@ std::vector<ThorScene> make_layouts(const ThorScene& home, const SeenOn& seen, i
 namespace {
 
 void write_vec3(JsonWriter& w, const char* key, const Eigen::Vector3f& v) {
-  w.key(key).begin_object().field("x", static_cast<double>(v.x())).field("y", static_cast<double>(v.y())).field("z", static_cast<double>(v.z())).end_object();
+  w.key(key)
+      .begin_object()
+      .field("x", static_cast<double>(v.x()))
+      .field("y", static_cast<double>(v.y()))
+      .field("z", static_cast<double>(v.z()))
+      .end_object();
 }
 
 }  // namespace
@@ -126,8 +134,14 @@ std::string thor_scene_json(const ThorScene& scene) {
     w.key("parentReceptacles").begin_array();
     for (const auto& p : o.parents) w.value(p);
     w.end_array();
-    w.field("receptacle", o.receptacle).field("pickupable", o.pickupable).field("moveable", o.moveable).field("openable", o.openable);
-    w.field("isOpen", o.is_open).field("toggleable", o.toggleable).field("isToggled", o.is_toggled).field("sliceable", o.sliceable);
+    w.field("receptacle", o.receptacle)
+        .field("pickupable", o.pickupable)
+        .field("moveable", o.moveable)
+        .field("openable", o.openable);
+    w.field("isOpen", o.is_open)
+        .field("toggleable", o.toggleable)
+        .field("isToggled", o.is_toggled)
+        .field("sliceable", o.sliceable);
     w.field("cookable", o.cookable).field("dirtyable", o.dirtyable).field("isDirty", o.is_dirty);
     w.end_object();
   }
@@ -139,7 +153,9 @@ std::vector<ThorScene> load_layouts(const std::filesystem::path& dir, const std:
   std::vector<ThorScene> out;
   for (int k = 0; k < days; ++k) {
     const auto path = dir / (name + "_ep" + std::to_string(k) + ".json");
-    if (!std::filesystem::exists(path)) throw Error(path.string() + ": missing (--layouts needs " + name + "_ep0.json .. _ep" + std::to_string(days - 1) + ".json)");
+    if (!std::filesystem::exists(path))
+      throw Error(path.string() + ": missing (--layouts needs " + name + "_ep0.json .. _ep" + std::to_string(days - 1) +
+                  ".json)");
     out.push_back(load_thor_scene(path));
     out.back().name = name;
   }

@@ -25,7 +25,10 @@ struct TaskSpec {
 
 const std::vector<TaskSpec>& task_specs() {
   static const std::vector<TaskSpec> t = {
-      {"pick_and_place", "contain", {"apple", "bread", "fork", "lettuce", "potato", "tomato"}, {"plate", "bowl", "sink"}},
+      {"pick_and_place",
+       "contain",
+       {"apple", "bread", "fork", "lettuce", "potato", "tomato"},
+       {"plate", "bowl", "sink"}},
       {"cook", "cook", {"bread", "egg", "lettuce", "potato", "tomato"}, {"microwave", "toaster", "stoveburner"}},
       {"clean", "clean", {"mug", "spatula", "cup", "butterknife", "pan", "bowl", "plate", "pot"}, {"sink"}},
       {"cut", "cut", {"bread", "lettuce", "potato", "tomato"}, {"knife"}}};
@@ -41,14 +44,17 @@ std::string words(const std::string& cls) {
 
 std::string instruction_for(const std::string& task, const std::string& x, const std::string& y) {
   if (task == "pick_and_place") return "Put the " + words(x) + " in the " + words(y) + ".";
-  if (task == "cook") return y == "stoveburner" ? "Cook the " + words(x) + " on the stove burner." : "Cook the " + words(x) + " in the " + words(y) + ".";
+  if (task == "cook")
+    return y == "stoveburner" ? "Cook the " + words(x) + " on the stove burner."
+                              : "Cook the " + words(x) + " in the " + words(y) + ".";
   if (task == "clean") return "Wash the " + words(x) + ".";
   return "Cut the " + words(x) + " with the knife.";
 }
 
 }  // namespace
 
-InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel& model, runtime::GoalParser& parser, const std::string& data_dir,
+InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel& model, runtime::GoalParser& parser,
+                                                     const std::string& data_dir,
                                                      const InstructionBenchmarkOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   InstructionBenchmarkReport report;
@@ -61,7 +67,8 @@ InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel
   if (!o.progress) bar.set_enabled(false);
   for (int k = 1; k <= 30; ++k) {
     const std::string name = "FloorPlan" + std::to_string(k);
-    const SearchWorld w(load_thor_scene(data / "scenes" / (name + ".json")), runtime::load_thor_reachable(data / "reachable" / (name + ".json")));
+    const SearchWorld w(load_thor_scene(data / "scenes" / (name + ".json")),
+                        runtime::load_thor_reachable(data / "reachable" / (name + ".json")));
     CategoryOf categories;
     for (const auto& obj : w.scene().objects)
       if (!categories.count(obj.type)) categories[obj.type] = mapper.map(obj.type).category;
@@ -91,7 +98,8 @@ InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel
         const TaskOutcome a = execute_instruction(w, model, categories, parser, text, intended, start, seed, eo);
         eo.open_containers = true;
         const TaskOutcome b = execute_instruction(w, model, categories, parser, text, intended, start, seed, eo);
-        report.rows.push_back({name, spec.task, text, a.goal, a.failure, b.failure, a.nav_success, a.exe_success, b.nav_success, b.exe_success, a.searches});
+        report.rows.push_back({name, spec.task, text, a.goal, a.failure, b.failure, a.nav_success, a.exe_success,
+                               b.nav_success, b.exe_success, a.searches});
         for (auto* m : {&report.without_opening, &report.with_opening}) {
           const TaskOutcome& r = m == &report.without_opening ? a : b;
           TaskRates& t = (*m)[spec.task];
@@ -109,7 +117,8 @@ InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel
   for (auto* m : {&report.without_opening, &report.with_opening})
     for (auto& [task, t] : *m)
       if (t.episodes > 0)
-        t.nav_success_rate /= t.episodes, t.exe_success_rate /= t.episodes, t.parse_rate /= t.episodes, t.search_rate /= t.episodes;
+        t.nav_success_rate /= t.episodes, t.exe_success_rate /= t.episodes, t.parse_rate /= t.episodes,
+            t.search_rate /= t.episodes;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }
@@ -117,20 +126,41 @@ InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel
 std::string instruction_benchmark_json(const InstructionBenchmarkReport& r) {
   JsonWriter j;
   j.begin_object();
-  j.key("settings").begin_object().field("kitchens", 30).field("per_kitchen", r.options.per_kitchen).field("search_steps", r.options.search_steps);
+  j.key("settings")
+      .begin_object()
+      .field("kitchens", 30)
+      .field("per_kitchen", r.options.per_kitchen)
+      .field("search_steps", r.options.search_steps);
   j.field("seed", r.options.seed).end_object();
-  for (const auto& [key, m] : {std::pair{"without_opening", &r.without_opening}, std::pair{"with_opening", &r.with_opening}}) {
+  for (const auto& [key, m] :
+       {std::pair{"without_opening", &r.without_opening}, std::pair{"with_opening", &r.with_opening}}) {
     j.key(key).begin_object();
     for (const auto& [task, t] : *m)
-      j.key(task).begin_object().field("nav_success_rate", t.nav_success_rate).field("exe_success_rate", t.exe_success_rate)
-          .field("parse_rate", t.parse_rate).field("search_rate", t.search_rate).field("episodes", t.episodes).end_object();
+      j.key(task)
+          .begin_object()
+          .field("nav_success_rate", t.nav_success_rate)
+          .field("exe_success_rate", t.exe_success_rate)
+          .field("parse_rate", t.parse_rate)
+          .field("search_rate", t.search_rate)
+          .field("episodes", t.episodes)
+          .end_object();
     j.end_object();
   }
   j.key("episodes").begin_array();
   for (const auto& row : r.rows)
-    j.begin_object().field("scene", row.scene).field("task", row.task).field("instruction", row.instruction).field("goal", row.goal)
-        .field("nav", row.nav_without).field("exe", row.exe_without).field("nav_opening", row.nav_with).field("exe_opening", row.exe_with)
-        .field("failure", row.failure_without).field("failure_opening", row.failure_with).field("searches", row.searches).end_object();
+    j.begin_object()
+        .field("scene", row.scene)
+        .field("task", row.task)
+        .field("instruction", row.instruction)
+        .field("goal", row.goal)
+        .field("nav", row.nav_without)
+        .field("exe", row.exe_without)
+        .field("nav_opening", row.nav_with)
+        .field("exe_opening", row.exe_with)
+        .field("failure", row.failure_without)
+        .field("failure_opening", row.failure_with)
+        .field("searches", row.searches)
+        .end_object();
   j.end_array().field("seconds", r.seconds).end_object();
   return j.str() + "\n";
 }
@@ -139,9 +169,10 @@ std::string instruction_benchmark_markdown(const InstructionBenchmarkReport& r) 
   std::string out = "# Instruction following in the 30 AI2-THOR kitchens (%)\n\n";
   out += "| | cook | clean | cut | pick and place |\n| --- | --- | --- | --- | --- |\n";
   char line[256];
-  for (const auto& [label, m, nav] : {std::tuple{"Nav", &r.without_opening, true}, std::tuple{"Exe", &r.without_opening, false},
-                                      std::tuple{"Nav, opening containers", &r.with_opening, true},
-                                      std::tuple{"Exe, opening containers", &r.with_opening, false}}) {
+  for (const auto& [label, m, nav] :
+       {std::tuple{"Nav", &r.without_opening, true}, std::tuple{"Exe", &r.without_opening, false},
+        std::tuple{"Nav, opening containers", &r.with_opening, true},
+        std::tuple{"Exe, opening containers", &r.with_opening, false}}) {
     out += std::string("| ") + label + " |";
     for (const char* task : {"cook", "clean", "cut", "pick_and_place"}) {
       const auto it = m->find(task);

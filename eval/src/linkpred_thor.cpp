@@ -90,7 +90,8 @@ LinkPredThorReport evaluate_linkpred_thor(const runtime::RuntimeModel& model, co
     model_cat.push_back(m.category);
     graph_node.push_back(g ? static_cast<int32_t>(*g) : -1);
   }
-  if (r.categories.size() < 2) throw Error("eval linkpred-thor: fewer than two AI2-THOR types map onto the model's vocabulary");
+  if (r.categories.size() < 2)
+    throw Error("eval linkpred-thor: fewer than two AI2-THOR types map onto the model's vocabulary");
 
   // Every unordered pair of evaluated types, its label over all floorplans, and the room types
   // where both are present (with the label there).
@@ -112,7 +113,8 @@ LinkPredThorReport evaluate_linkpred_thor(const runtime::RuntimeModel& model, co
     auto& ys = room_y[room];
     ys.assign(pairs.size(), 0.0f);
     for (size_t i = 0; i < pairs.size(); ++i) {
-      const int32_t ta = truth_index[static_cast<size_t>(pairs[i][0])], tb = truth_index[static_cast<size_t>(pairs[i][1])];
+      const int32_t ta = truth_index[static_cast<size_t>(pairs[i][0])],
+                    tb = truth_index[static_cast<size_t>(pairs[i][1])];
       if (!here[static_cast<size_t>(ta)] || !here[static_cast<size_t>(tb)]) continue;
       room_subset[room].push_back(i);
       ys[i] = truth.is_linked_in(room, ta, tb) ? 1.0f : 0.0f;
@@ -139,7 +141,8 @@ LinkPredThorReport evaluate_linkpred_thor(const runtime::RuntimeModel& model, co
     if (a && b) train_edges.push_back({static_cast<uint32_t>(*a), static_cast<uint32_t>(*b)});
   }
   Pairs model_pairs;
-  for (const auto& [a, b] : pairs) model_pairs.push_back({model_cat[static_cast<size_t>(a)], model_cat[static_cast<size_t>(b)]});
+  for (const auto& [a, b] : pairs)
+    model_pairs.push_back({model_cat[static_cast<size_t>(a)], model_cat[static_cast<size_t>(b)]});
   auto model_scores = [&](const std::vector<std::array<uint32_t, 2>>& edges) {
     const auto mg = models::MessageGraph::from_undirected(vocab, edges, file.params.config.self_loops);
     Scored s;
@@ -153,7 +156,8 @@ LinkPredThorReport evaluate_linkpred_thor(const runtime::RuntimeModel& model, co
     const auto a = model.category(vg.categories[ga]), b = model.category(vg.categories[gb]);
     if (a && b) all_edges.push_back({static_cast<uint32_t>(*a), static_cast<uint32_t>(*b)});
   }
-  add_method("gnn_all_edges", "GAT over every VG edge (validation and test edges too; still no THOR data)", model_scores(all_edges));
+  add_method("gnn_all_edges", "GAT over every VG edge (validation and test edges too; still no THOR data)",
+             model_scores(all_edges));
   add_method("gnn_isolated", "GAT with no edges: each category from its own features", model_scores({}));
   {
     // The reference any accuracy over all pairs has to beat: most type pairs are never linked.
@@ -174,8 +178,9 @@ LinkPredThorReport evaluate_linkpred_thor(const runtime::RuntimeModel& model, co
   {
     Scored s;
     for (size_t i = 0; i < pairs.size(); ++i) {
-      const auto e = in_graph[i] ? vg.find_edge(static_cast<uint32_t>(graph_pairs[i][0]), static_cast<uint32_t>(graph_pairs[i][1]))
-                                 : std::nullopt;
+      const auto e =
+          in_graph[i] ? vg.find_edge(static_cast<uint32_t>(graph_pairs[i][0]), static_cast<uint32_t>(graph_pairs[i][1]))
+                      : std::nullopt;
       s.probability.push_back(e ? 1.0 : 0.0);
       s.score.push_back(e ? static_cast<double>(vg.edge_max(*e)) : 0.0);
     }
@@ -186,8 +191,11 @@ LinkPredThorReport evaluate_linkpred_thor(const runtime::RuntimeModel& model, co
   const train::HeuristicScorer h(static_cast<int32_t>(vg.num_nodes()), vg_train);
   Pairs val_pairs;
   std::vector<float> val_y;
-  for (uint32_t e : vg.split.val_edges) val_pairs.push_back({static_cast<int32_t>(vg.edges[e][0]), static_cast<int32_t>(vg.edges[e][1])}), val_y.push_back(1);
-  for (const auto& [a, b] : vg.split.val_negatives) val_pairs.push_back({static_cast<int32_t>(a), static_cast<int32_t>(b)}), val_y.push_back(0);
+  for (uint32_t e : vg.split.val_edges)
+    val_pairs.push_back({static_cast<int32_t>(vg.edges[e][0]), static_cast<int32_t>(vg.edges[e][1])}),
+        val_y.push_back(1);
+  for (const auto& [a, b] : vg.split.val_negatives)
+    val_pairs.push_back({static_cast<int32_t>(a), static_cast<int32_t>(b)}), val_y.push_back(0);
   auto heuristic = [&](const std::string& name, const std::string& description, auto&& score_of) {
     const auto cal = train::fit_platt(score_of(val_pairs), val_y).calibration;
     const std::vector<double> raw = score_of(graph_pairs);
@@ -199,7 +207,8 @@ LinkPredThorReport evaluate_linkpred_thor(const runtime::RuntimeModel& model, co
     add_method(name, description, s);
   };
   if (!val_pairs.empty()) {
-    heuristic("common_neighbours", "common neighbours on the VG training edges", [&](const Pairs& p) { return h.common_neighbours(p); });
+    heuristic("common_neighbours", "common neighbours on the VG training edges",
+              [&](const Pairs& p) { return h.common_neighbours(p); });
     heuristic("adamic_adar", "Adamic-Adar on the VG training edges", [&](const Pairs& p) { return h.adamic_adar(p); });
     if (options.katz) {
       // Damping chosen on the VG validation AUC, as the trainer does.
@@ -241,7 +250,9 @@ std::string linkpred_thor_json(const LinkPredThorReport& r) {
   j.begin_object();
   j.field("method", gnn.name);
   j.field("accuracy", gnn.all.accuracy).field("balanced_accuracy", gnn.all.balanced_accuracy).field("auc", gnn.all.auc);
-  j.field("accuracy_balanced_sample", gnn.all.accuracy_balanced_sample).field("pairs", gnn.all.pairs).field("linked", gnn.all.linked);
+  j.field("accuracy_balanced_sample", gnn.all.accuracy_balanced_sample)
+      .field("pairs", gnn.all.pairs)
+      .field("linked", gnn.all.linked);
   j.key("per_room_type").begin_object();
   for (const auto& [room, m] : gnn.per_room) {
     j.key(room);
@@ -266,7 +277,11 @@ std::string linkpred_thor_json(const LinkPredThorReport& r) {
   strings(j, "not_in_vg_graph", r.not_in_graph);
   j.key("mapping").begin_object();
   for (const auto& m : r.mapping)
-    j.key(m.label).begin_object().field("category", m.category_name).field("how", runtime::mapping_name(m.how)).end_object();
+    j.key(m.label)
+        .begin_object()
+        .field("category", m.category_name)
+        .field("how", runtime::mapping_name(m.how))
+        .end_object();
   j.end_object();
   j.field("scenes", r.scenes).field("seed", r.options.seed).field("distance_m", 1.0);
   j.end_object();
@@ -278,18 +293,24 @@ std::string linkpred_thor_markdown(const LinkPredThorReport& r) {
   char line[512];
   auto pct = [](double v) { return 100.0 * v; };
   out += "# Zero-shot link prediction on AI2-THOR\n\n";
-  std::snprintf(line, sizeof line, "%d floorplans, %zu object types (%zu pairs, %lld linked); structure dropped: ", r.scenes,
-                r.categories.size(), static_cast<size_t>(r.methods.front().all.pairs), static_cast<long long>(r.methods.front().all.linked));
+  std::snprintf(line, sizeof line,
+                "%d floorplans, %zu object types (%zu pairs, %lld linked); structure dropped: ", r.scenes,
+                r.categories.size(), static_cast<size_t>(r.methods.front().all.pairs),
+                static_cast<long long>(r.methods.front().all.linked));
   out += line;
   for (size_t i = 0; i < r.dropped.size(); ++i) out += (i ? ", " : "") + r.dropped[i];
   out += r.unmapped.empty() ? "; every type maps onto the model.\n\n" : "; not in the model: ";
-  for (size_t i = 0; i < r.unmapped.size(); ++i) out += (i ? ", " : "") + r.unmapped[i] + (i + 1 == r.unmapped.size() ? ".\n\n" : "");
-  out += "Accuracy is over all pairs, next to `always_no` (every pair unlinked) and the paper's 67.36%; balanced accuracy is the mean of the\n"
-         "rates on linked and unlinked pairs, which always-no cannot game.\n\n";
-  out += "| method | accuracy | balanced accuracy | AUC | accuracy, balanced sample |\n| --- | --- | --- | --- | --- |\n";
+  for (size_t i = 0; i < r.unmapped.size(); ++i)
+    out += (i ? ", " : "") + r.unmapped[i] + (i + 1 == r.unmapped.size() ? ".\n\n" : "");
+  out +=
+      "Accuracy is over all pairs, next to `always_no` (every pair unlinked) and the paper's 67.36%; balanced accuracy "
+      "is the mean of the\n"
+      "rates on linked and unlinked pairs, which always-no cannot game.\n\n";
+  out +=
+      "| method | accuracy | balanced accuracy | AUC | accuracy, balanced sample |\n| --- | --- | --- | --- | --- |\n";
   for (const auto& m : r.methods) {
-    std::snprintf(line, sizeof line, "| %s | %.2f | %.2f | %.3f | %.2f |\n", m.name.c_str(), pct(m.all.accuracy), pct(m.all.balanced_accuracy),
-                  m.all.auc, pct(m.all.accuracy_balanced_sample));
+    std::snprintf(line, sizeof line, "| %s | %.2f | %.2f | %.3f | %.2f |\n", m.name.c_str(), pct(m.all.accuracy),
+                  pct(m.all.balanced_accuracy), m.all.auc, pct(m.all.accuracy_balanced_sample));
     out += line;
   }
   out += "\nAccuracy on a balanced sample (%), per room type (the paper: 67.36 over all):\n\n| method |";
@@ -301,7 +322,8 @@ std::string linkpred_thor_markdown(const LinkPredThorReport& r) {
     out += "| " + m.name + " |";
     for (const auto& room : room_types()) {
       const auto it = m.per_room.find(room);
-      std::snprintf(line, sizeof line, " %.2f |", it == m.per_room.end() ? 0.0 : pct(it->second.accuracy_balanced_sample));
+      std::snprintf(line, sizeof line, " %.2f |",
+                    it == m.per_room.end() ? 0.0 : pct(it->second.accuracy_balanced_sample));
       out += line;
     }
     out += "\n";

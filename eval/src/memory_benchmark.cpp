@@ -52,7 +52,9 @@ class MemoryWatcher : public SearchAgent {
       : world_(world), places_(places), inner_(std::move(inner)), recorder_(std::move(recorder)) {}
   std::optional<runtime::Action> act(const Observation& obs) override {
     for (const auto& d : obs.detections)
-      recorder_.seen(places_, d.type, Eigen::Vector3f(static_cast<float>(d.xz[0]), static_cast<float>(d.y), static_cast<float>(d.xz[1])));
+      recorder_.seen(
+          places_, d.type,
+          Eigen::Vector3f(static_cast<float>(d.xz[0]), static_cast<float>(d.y), static_cast<float>(d.xz[1])));
     const double reach = world_.options().success_distance_m;
     for (int p = 0; p < places_.size(); ++p) {
       const auto& pos = places_.object(p).position;
@@ -97,15 +99,18 @@ struct Bench {
   fs::path data;
   MemoryBenchmarkOptions options;
   DetectorParams params;
-  std::map<std::string, CosClasses> classes;  // per room type: targets, and with the correlated classes the false positives
+  std::map<std::string, CosClasses>
+      classes;  // per room type: targets, and with the correlated classes the false positives
   std::vector<Home> homes;
   BenchmarkContext cx;
 };
 
 void validate(const MemoryBenchmarkOptions& o) {
-  if (o.days < 1 || o.starts < 1 || o.max_steps < 1) throw Error("eval memory: --days, --starts and --max-steps must be at least 1");
+  if (o.days < 1 || o.starts < 1 || o.max_steps < 1)
+    throw Error("eval memory: --days, --starts and --max-steps must be at least 1");
   if (o.confirmations < 0) throw Error("eval memory: --confirm must be 0 (no guard) or a number of sightings");
-  if (!(o.layout.move_probability >= 0 && o.layout.move_probability <= 1)) throw Error("eval memory: --move-probability must be in [0, 1]");
+  if (!(o.layout.move_probability >= 0 && o.layout.move_probability <= 1))
+    throw Error("eval memory: --move-probability must be in [0, 1]");
   o.memory.validate();
 }
 
@@ -114,14 +119,18 @@ void load_homes(Bench& b) {
   std::vector<const ThorScene*> scenes;
   for (int n : floorplan_range(b.options.floorplans)) {
     const ThorScene home = load_floorplan(b.data, n);
-    Home h{{}, runtime::load_thor_reachable(b.data / "reachable" / (home.name + ".json")), home_places(home), runtime::HomeMemory()};
+    Home h{{},
+           runtime::load_thor_reachable(b.data / "reachable" / (home.name + ".json")),
+           home_places(home),
+           runtime::HomeMemory()};
     h.memory = runtime::HomeMemory(runtime::home_fingerprint(h.places), b.options.memory);
     h.layouts = b.options.layouts.empty() ? make_layouts(home, seen, b.options.days, b.options.layout)
                                           : load_layouts(b.options.layouts, home.name, b.options.days);
     if (!b.options.write_layouts.empty()) {
       fs::create_directories(b.options.write_layouts);
       for (size_t k = 0; k < h.layouts.size(); ++k)
-        write_file_atomically(fs::path(b.options.write_layouts) / (home.name + "_ep" + std::to_string(k) + ".json"), thor_scene_json(h.layouts[k]));
+        write_file_atomically(fs::path(b.options.write_layouts) / (home.name + "_ep" + std::to_string(k) + ".json"),
+                              thor_scene_json(h.layouts[k]));
     }
     b.homes.push_back(std::move(h));
   }
@@ -133,7 +142,9 @@ void load_homes(Bench& b) {
   b.cx = make_benchmark_context(b.model, b.data, scenes, co);
 }
 
-std::vector<std::string> targets_of(const Bench& b, const SearchWorld& w) { return episode_targets(b.classes, w, b.options.all_targets); }
+std::vector<std::string> targets_of(const Bench& b, const SearchWorld& w) {
+  return episode_targets(b.classes, w, b.options.all_targets);
+}
 
 // The day's worlds and its episodes (the same draws every day: seeded by floorplan, target and
 // start), each once per method.
@@ -157,7 +168,8 @@ Day make_day(const Bench& b, int index) {
       if (instances.empty() || c == b.cx.categories.end() || c->second < 0) continue;
       if (std::all_of(instances.begin(), instances.end(), [&](int o) { return w.hidden(o); })) continue;
       for (int k = 0; k < b.options.starts; ++k)
-        if (auto e = draw_episode(w, static_cast<int>(h), target, b.options.seed ^ fnv1a64(w.scene().name + "/" + target + "/" + std::to_string(k))))
+        if (auto e = draw_episode(w, static_cast<int>(h), target,
+                                  b.options.seed ^ fnv1a64(w.scene().name + "/" + target + "/" + std::to_string(k))))
           for (bool with : {false, true}) d.jobs.push_back({h, *e, k, with});
     }
   }
@@ -176,10 +188,13 @@ JobResult run_job(const Bench& b, const Day& d, const Job& j) {
   const bool remember = j.with_memory && d.accepted[j.home];
   if (remember) in.memory = &home.memory, in.memory_day = d.index;
   std::unique_ptr<SearchAgent> agent = make_area_agent("gnn", in);
-  if (b.options.confirmations > 0) agent = std::make_unique<ConfirmationGuard>(w, std::move(agent), j.episode.target, b.options.confirmations);
+  if (b.options.confirmations > 0)
+    agent = std::make_unique<ConfirmationGuard>(w, std::move(agent), j.episode.target, b.options.confirmations);
   MemoryWatcher* watcher = nullptr;
   if (remember) {
-    auto wrapped = std::make_unique<MemoryWatcher>(w, home.places, std::move(agent), runtime::MemoryRecorder(&home.memory, j.episode.target, d.index, b.options.sightings));
+    auto wrapped = std::make_unique<MemoryWatcher>(
+        w, home.places, std::move(agent),
+        runtime::MemoryRecorder(&home.memory, j.episode.target, d.index, b.options.sightings));
     watcher = wrapped.get();
     agent = std::move(wrapped);
   }
@@ -201,11 +216,13 @@ std::vector<JobResult> run_day(const Bench& b, const Day& d, ProgressBar& bar, s
         out[j] = run_job(b, d, d.jobs[j]);
       } catch (const std::exception& ex) {
         std::lock_guard<std::mutex> lock(error_mutex);
-        if (first_error.empty()) first_error = d.jobs[j].episode.scene + " " + d.jobs[j].episode.target + ": " + ex.what();
+        if (first_error.empty())
+          first_error = d.jobs[j].episode.scene + " " + d.jobs[j].episode.target + ": " + ex.what();
       }
     }
   };
-  const unsigned threads = b.options.threads > 0 ? static_cast<unsigned>(b.options.threads) : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned threads = b.options.threads > 0 ? static_cast<unsigned>(b.options.threads)
+                                                 : std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
   const size_t target = finished.load() + d.jobs.size();
@@ -227,8 +244,8 @@ void remember_day(Bench& b, const Day& d, const std::vector<JobResult>& results,
     const Job& job = d.jobs[j];
     if (job.with_memory && d.accepted[job.home]) b.homes[job.home].memory.add(results[j].records);
     const EpisodeResult& r = results[j].result;
-    report.records.push_back({job.with_memory ? "memory" : "no-memory", job.episode.scene, job.episode.room_type, job.episode.target, d.index,
-                              job.start, r.success, r.spl, r.steps});
+    report.records.push_back({job.with_memory ? "memory" : "no-memory", job.episode.scene, job.episode.room_type,
+                              job.episode.target, d.index, job.start, r.success, r.spl, r.steps});
   }
 }
 
@@ -257,11 +274,17 @@ void score(MemoryBenchmarkReport& report) {
 
 }  // namespace
 
-MemoryBenchmarkReport run_memory_benchmark(const runtime::RuntimeModel& model, const std::string& data, const MemoryBenchmarkOptions& options) {
+MemoryBenchmarkReport run_memory_benchmark(const runtime::RuntimeModel& model, const std::string& data,
+                                           const MemoryBenchmarkOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   validate(options);
-  Bench b{model, fs::path(data), options, DetectorParams::load(fs::path(data) / "cos_pomdp" / "detector_params.csv"),
-          cos_classes(data), {}, {}};
+  Bench b{model,
+          fs::path(data),
+          options,
+          DetectorParams::load(fs::path(data) / "cos_pomdp" / "detector_params.csv"),
+          cos_classes(data),
+          {},
+          {}};
   load_homes(b);
   MemoryBenchmarkReport report;
   report.options = options;

@@ -17,11 +17,16 @@ namespace {
 
 void settings_json(JsonWriter& j, const MemoryBenchmarkOptions& o) {
   j.key("settings").begin_object().field("floorplans", o.floorplans).field("days", o.days).field("starts", o.starts);
-  j.field("max_steps", o.max_steps).field("targets", o.all_targets ? "all" : "cos").field("ideal_detection", o.ideal_detection);
+  j.field("max_steps", o.max_steps)
+      .field("targets", o.all_targets ? "all" : "cos")
+      .field("ideal_detection", o.ideal_detection);
   j.field("confirmations", o.confirmations);
   j.field("seed", o.seed).field("layout_seed", o.layout.seed).field("move_probability", o.layout.move_probability);
   j.field("layouts", o.layouts.empty() ? "generated" : o.layouts);
-  j.key("memory").begin_object().field("prior_strength", o.memory.prior_strength).field("half_life_days", o.memory.half_life_days);
+  j.key("memory")
+      .begin_object()
+      .field("prior_strength", o.memory.prior_strength)
+      .field("half_life_days", o.memory.half_life_days);
   j.field("miss_weight", o.memory.miss_weight).field("sightings", o.sightings).end_object();
   j.field("agent", "gnn (cost-aware GNN-Nav); memory: the same agent ranking by runtime::HomeMemory of days 0..k-1");
   j.field("mean_steps", "over every episode; a failure counts its whole budget");
@@ -46,8 +51,13 @@ std::string memory_benchmark_json(const MemoryBenchmarkReport& r) {
     for (const auto& [room, days] : rooms) {
       j.key(room).begin_array();
       for (size_t d = 0; d < days.size(); ++d)
-        j.begin_object().field("day", static_cast<int>(d)).field("success_rate", days[d].success_rate).field("spl", days[d].spl)
-            .field("mean_steps", days[d].mean_steps).field("episodes", days[d].episodes).end_object();
+        j.begin_object()
+            .field("day", static_cast<int>(d))
+            .field("success_rate", days[d].success_rate)
+            .field("spl", days[d].spl)
+            .field("mean_steps", days[d].mean_steps)
+            .field("episodes", days[d].episodes)
+            .end_object();
       j.end_array();
     }
     j.end_object();
@@ -60,8 +70,16 @@ std::string memory_benchmark_json(const MemoryBenchmarkReport& r) {
   j.end_object().field("seconds", r.seconds);
   j.key("episodes").begin_array();
   for (const auto& e : r.records)
-    j.begin_object().field("method", e.method).field("scene", e.scene).field("target", e.target).field("day", e.day).field("start", e.start)
-        .field("success", e.success).field("spl", e.spl).field("steps", e.steps).end_object();
+    j.begin_object()
+        .field("method", e.method)
+        .field("scene", e.scene)
+        .field("target", e.target)
+        .field("day", e.day)
+        .field("start", e.start)
+        .field("success", e.success)
+        .field("spl", e.spl)
+        .field("steps", e.steps)
+        .end_object();
   j.end_array().end_object();
   return j.str();
 }
@@ -72,22 +90,26 @@ std::string memory_benchmark_markdown(const MemoryBenchmarkReport& r) {
   md += "Floorplans " + o.floorplans + ", " + std::to_string(o.days) + " days, " + std::to_string(o.starts) +
         " starts per target, move probability " + pct(o.layout.move_probability) + "% per object per day" +
         (o.layouts.empty() ? "" : " (layouts from " + o.layouts + ")") + ". Memory: prior strength " +
-        std::to_string(o.memory.prior_strength).substr(0, 4) + ", half-life " + std::to_string(o.memory.half_life_days).substr(0, 4) +
-        " days, miss weight " + std::to_string(o.memory.miss_weight).substr(0, 4) + ".\n\n";
+        std::to_string(o.memory.prior_strength).substr(0, 4) + ", half-life " +
+        std::to_string(o.memory.half_life_days).substr(0, 4) + " days, miss weight " +
+        std::to_string(o.memory.miss_weight).substr(0, 4) + ".\n\n";
   std::vector<std::string> rooms = room_types();
   rooms.emplace_back("all");
   for (const auto& room : rooms) {
     const auto& none = r.scores.at("no-memory").at(room);
     const auto& mem = r.scores.at("memory").at(room);
-    md += "## " + room + "\n\n| day | episodes | SR no memory | SR memory | SPL no memory | SPL memory | SPL ratio | steps no memory | steps memory |\n";
+    md += "## " + room +
+          "\n\n| day | episodes | SR no memory | SR memory | SPL no memory | SPL memory | SPL ratio | steps no memory "
+          "| steps memory |\n";
     md += "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for (size_t d = 0; d < none.size(); ++d) {
       char ratio[16];
       std::snprintf(ratio, sizeof ratio, "%.2f", none[d].spl > 0 ? mem[d].spl / none[d].spl : 0.0);
       char steps[48];
       std::snprintf(steps, sizeof steps, "%.1f | %.1f", none[d].mean_steps, mem[d].mean_steps);
-      md += "| " + std::to_string(d) + " | " + std::to_string(none[d].episodes) + " | " + pct(none[d].success_rate) + " | " +
-            pct(mem[d].success_rate) + " | " + pct(none[d].spl) + " | " + pct(mem[d].spl) + " | " + ratio + " | " + steps + " |\n";
+      md += "| " + std::to_string(d) + " | " + std::to_string(none[d].episodes) + " | " + pct(none[d].success_rate) +
+            " | " + pct(mem[d].success_rate) + " | " + pct(none[d].spl) + " | " + pct(mem[d].spl) + " | " + ratio +
+            " | " + steps + " |\n";
     }
     md += "\n";
   }
@@ -105,7 +127,8 @@ std::string memory_benchmark_markdown(const MemoryBenchmarkReport& r) {
 void write_memory_chart(const std::string& png, const MemoryBenchmarkReport& r) {
   const int pw = 360, ph = 240, left = 60, top = 60, gap = 70, w = 2 * (left + pw) + 90, h = 2 * (top + ph + 30) + 30;
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-  const cv::Scalar axis(60, 60, 60), grid(225, 225, 225), colors[2] = {cv::Scalar(90, 90, 200), cv::Scalar(40, 140, 40)};
+  const cv::Scalar axis(60, 60, 60), grid(225, 225, 225),
+      colors[2] = {cv::Scalar(90, 90, 200), cv::Scalar(40, 140, 40)};
   const auto& rooms = room_types();
   const int days = std::max(1, r.options.days - 1);
   for (size_t k = 0; k < rooms.size(); ++k) {
@@ -113,15 +136,19 @@ void write_memory_chart(const std::string& png, const MemoryBenchmarkReport& r) 
     for (int i = 0; i <= 4; ++i) {
       const int y = y0 + ph * i / 4;
       cv::line(img, {x0, y}, {x0 + pw, y}, grid, 1);
-      cv::putText(img, std::to_string(100 - 25 * i), {x0 - 32, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, axis, 1, cv::LINE_AA);
+      cv::putText(img, std::to_string(100 - 25 * i), {x0 - 32, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, axis, 1,
+                  cv::LINE_AA);
     }
     cv::rectangle(img, {x0, y0}, {x0 + pw, y0 + ph}, axis, 1);
     cv::putText(img, rooms[k] + ": SPL (%) by day", {x0, y0 - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.5, axis, 1, cv::LINE_AA);
     for (int d = 0; d <= days; ++d)
-      cv::putText(img, std::to_string(d), {x0 + pw * d / days - 4, y0 + ph + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, axis, 1, cv::LINE_AA);
+      cv::putText(img, std::to_string(d), {x0 + pw * d / days - 4, y0 + ph + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, axis,
+                  1, cv::LINE_AA);
     for (size_t m = 0; m < memory_methods().size(); ++m) {
       const auto& s = r.scores.at(memory_methods()[m]).at(rooms[k]);
-      auto at = [&](size_t d) { return cv::Point(x0 + pw * static_cast<int>(d) / days, y0 + ph - static_cast<int>(s[d].spl * ph)); };
+      auto at = [&](size_t d) {
+        return cv::Point(x0 + pw * static_cast<int>(d) / days, y0 + ph - static_cast<int>(s[d].spl * ph));
+      };
       for (size_t d = 0; d < s.size(); ++d) {
         cv::circle(img, at(d), 3, colors[m], cv::FILLED, cv::LINE_AA);
         if (d > 0) cv::line(img, at(d - 1), at(d), colors[m], 2, cv::LINE_AA);

@@ -49,7 +49,8 @@ struct World {
 };
 
 // One case: every ordering's rank of the first right type.
-void rank_case(const BenchmarkContext& cx, const World& w, const PriorBenchmarkOptions& o, const Episode& episode, PriorCase& c) {
+void rank_case(const BenchmarkContext& cx, const World& w, const PriorBenchmarkOptions& o, const Episode& episode,
+               PriorCase& c) {
   for (const auto& ordering : o.orderings) {
     const int draws = ordering == "shuffle" ? std::max(1, o.shuffle_draws) : 1;
     double sum = 0;
@@ -73,7 +74,8 @@ void rank_case(const BenchmarkContext& cx, const World& w, const PriorBenchmarkO
 }
 
 // Every (floorplan, target) case of the worlds.
-std::vector<PriorCase> make_cases(const BenchmarkContext& cx, const std::vector<World>& worlds, PriorBenchmarkReport& report) {
+std::vector<PriorCase> make_cases(const BenchmarkContext& cx, const std::vector<World>& worlds,
+                                  PriorBenchmarkReport& report) {
   std::vector<PriorCase> cases;
   for (const World& w : worlds) {
     const ThorScene& scene = w.world->scene();
@@ -105,7 +107,8 @@ std::vector<PriorCase> make_cases(const BenchmarkContext& cx, const std::vector<
 
 }  // namespace
 
-PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, const std::string& data_dir, const PriorBenchmarkOptions& options) {
+PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, const std::string& data_dir,
+                                         const PriorBenchmarkOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   for (const auto& o : options.orderings)
     if (std::find(area_orderings().begin(), area_orderings().end(), o) == area_orderings().end())
@@ -123,7 +126,9 @@ PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, con
   BenchmarkContextOptions co;
   co.vectors = options.vectors;
   co.counts = options.counts;
-  auto wants = [&](const char* o) { return std::find(options.orderings.begin(), options.orderings.end(), o) != options.orderings.end(); };
+  auto wants = [&](const char* o) {
+    return std::find(options.orderings.begin(), options.orderings.end(), o) != options.orderings.end();
+  };
   co.vg_counts = wants("vg-count");
   co.support_counts = options.support_counts;
   co.vg_support = wants("vg-support");
@@ -138,7 +143,8 @@ PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, con
   size_t wi = 0;
   for (auto& c : report.cases) {
     while (worlds[wi].world->scene().name != c.scene) ++wi;
-    const auto e = draw_episode(*worlds[wi].world, 0, c.target, options.seed ^ fnv1a64(c.scene + "/" + c.target + "/0"), false);
+    const auto e =
+        draw_episode(*worlds[wi].world, 0, c.target, options.seed ^ fnv1a64(c.scene + "/" + c.target + "/0"), false);
     if (!e) {
       ++report.skipped_no_start;
       continue;
@@ -163,7 +169,11 @@ PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, con
 std::string prior_benchmark_json(const PriorBenchmarkReport& r) {
   JsonWriter j;
   j.begin_object();
-  j.key("settings").begin_object().field("floorplans", r.options.floorplans).field("shuffle_draws", r.options.shuffle_draws).field("seed", r.options.seed);
+  j.key("settings")
+      .begin_object()
+      .field("floorplans", r.options.floorplans)
+      .field("shuffle_draws", r.options.shuffle_draws)
+      .field("seed", r.options.seed);
   j.key("orderings").begin_array();
   for (const auto& o : r.options.orderings) j.value(o);
   j.end_array().end_object();
@@ -171,11 +181,20 @@ std::string prior_benchmark_json(const PriorBenchmarkReport& r) {
   for (const auto& [name, rooms] : r.priors) {
     j.key(name).begin_object();
     for (const auto& [room, s] : rooms)
-      j.key(room).begin_object().field("hit1", s.hit1).field("hit3", s.hit3).field("mrr", s.mrr).field("cases", s.cases).end_object();
+      j.key(room)
+          .begin_object()
+          .field("hit1", s.hit1)
+          .field("hit3", s.hit3)
+          .field("mrr", s.mrr)
+          .field("cases", s.cases)
+          .end_object();
     j.end_object();
   }
   j.end_object();
-  j.field("skipped_unmapped", r.skipped_unmapped).field("skipped_not_known", r.skipped_not_known).field("skipped_no_start", r.skipped_no_start).field("seconds", r.seconds);
+  j.field("skipped_unmapped", r.skipped_unmapped)
+      .field("skipped_not_known", r.skipped_not_known)
+      .field("skipped_no_start", r.skipped_no_start)
+      .field("seconds", r.seconds);
   if (!r.vg_support_matches.empty()) {
     j.key("vg_support_matches").begin_object();
     for (const auto& [type, match] : r.vg_support_matches) j.field(type, match);
@@ -183,7 +202,12 @@ std::string prior_benchmark_json(const PriorBenchmarkReport& r) {
   }
   j.key("cases").begin_array();
   for (const auto& c : r.cases) {
-    j.begin_object().field("scene", c.scene).field("room_type", c.room_type).field("target", c.target).key("right").begin_array();
+    j.begin_object()
+        .field("scene", c.scene)
+        .field("room_type", c.room_type)
+        .field("target", c.target)
+        .key("right")
+        .begin_array();
     for (const auto& t : c.right) j.value(t);
     j.end_array().key("rank").begin_object();
     for (const auto& [o, rank] : c.rank) j.field(o, rank);
@@ -202,10 +226,11 @@ std::string prior_benchmark_json(const PriorBenchmarkReport& r) {
 std::string prior_benchmark_markdown(const PriorBenchmarkReport& r) {
   std::string out = "# The prior on its own: the first right furniture type, per room type\n\n";
   char line[512];
-  std::snprintf(line, sizeof line,
-                "Floorplans %s; %zu cases (pickupable type with a furniture parent, per floorplan); skipped: %d target not in "
-                "the model, %d right furniture not in the known map, %d no free cell to start from. hit@1 / hit@3 / MRR.\n\n",
-                r.options.floorplans.c_str(), r.cases.size(), r.skipped_unmapped, r.skipped_not_known, r.skipped_no_start);
+  std::snprintf(
+      line, sizeof line,
+      "Floorplans %s; %zu cases (pickupable type with a furniture parent, per floorplan); skipped: %d target not in "
+      "the model, %d right furniture not in the known map, %d no free cell to start from. hit@1 / hit@3 / MRR.\n\n",
+      r.options.floorplans.c_str(), r.cases.size(), r.skipped_unmapped, r.skipped_not_known, r.skipped_no_start);
   out += line;
   const std::vector<std::string> rooms = {"kitchen", "living_room", "bedroom", "bathroom", "overall"};
   out += "| ordering |";
@@ -222,7 +247,8 @@ std::string prior_benchmark_markdown(const PriorBenchmarkReport& r) {
         out += " - |";
         continue;
       }
-      std::snprintf(line, sizeof line, " %.2f / %.2f / %.2f (%d) |", it->second.hit1, it->second.hit3, it->second.mrr, it->second.cases);
+      std::snprintf(line, sizeof line, " %.2f / %.2f / %.2f (%d) |", it->second.hit1, it->second.hit3, it->second.mrr,
+                    it->second.cases);
       out += line;
     }
     out += "\n";

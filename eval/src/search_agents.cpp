@@ -9,9 +9,12 @@ namespace {
 
 runtime::Action random_action(Rng& rng) {
   switch (rng.below(3)) {
-    case 0: return runtime::Action::kMoveAhead;
-    case 1: return runtime::Action::kRotateLeft;
-    default: return runtime::Action::kRotateRight;
+    case 0:
+      return runtime::Action::kMoveAhead;
+    case 1:
+      return runtime::Action::kRotateLeft;
+    default:
+      return runtime::Action::kRotateRight;
   }
 }
 
@@ -46,8 +49,14 @@ bool plan_to_view(const SearchWorld& world, const runtime::Pose& from, std::arra
   return true;
 }
 
-AreaSearchAgent::AreaSearchAgent(const SearchWorld& world, const OrderingInputs& in, std::unique_ptr<AreaOrdering> ordering)
-    : world_(world), categories_(*in.categories), target_(in.target), known_(in.known), ordering_(std::move(ordering)), rng_(in.seed) {
+AreaSearchAgent::AreaSearchAgent(const SearchWorld& world, const OrderingInputs& in,
+                                 std::unique_ptr<AreaOrdering> ordering)
+    : world_(world),
+      categories_(*in.categories),
+      target_(in.target),
+      known_(in.known),
+      ordering_(std::move(ordering)),
+      rng_(in.seed) {
   for (int i : known_) {
     const runtime::Cell cell = world.cell_of(i);
     seen_.insert({world.scene().objects[static_cast<size_t>(i)].type, cell.col, cell.row});  // known already
@@ -171,7 +180,8 @@ std::optional<runtime::Action> RandomAgent::act(const Observation& obs) {
   return random_action(rng_);
 }
 
-ConfirmationGuard::ConfirmationGuard(const SearchWorld& world, std::unique_ptr<SearchAgent> inner, std::string target, int sightings)
+ConfirmationGuard::ConfirmationGuard(const SearchWorld& world, std::unique_ptr<SearchAgent> inner, std::string target,
+                                     int sightings)
     : world_(world), inner_(std::move(inner)), target_(std::move(target)), sightings_(sightings) {
   if (sightings_ < 1) throw Error("confirmation guard: at least one sighting");
 }
@@ -183,7 +193,8 @@ std::optional<runtime::Action> ConfirmationGuard::act(const Observation& obs) {
   }
   std::vector<std::array<double, 2>> now;
   for (const auto& d : obs.detections)
-    if (d.type == target_ && world_.distance(obs.pose, d.xz) <= world_.options().success_distance_m) now.push_back(d.xz);
+    if (d.type == target_ && world_.distance(obs.pose, d.xz) <= world_.options().success_distance_m)
+      now.push_back(d.xz);
   history_.push_back(std::move(now));
   const auto action = inner_->act(obs);
   if (action) return action;

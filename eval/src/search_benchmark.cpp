@@ -54,10 +54,12 @@ std::map<std::string, RoomClasses> load_object_classes(const fs::path& path) {
     RoomClasses rc;
     for (const char* key : {"target", "corr"}) {
       simdjson::dom::array a;
-      if (v[key].get(a)) throw Error(path.string() + ": room type " + std::string(room) + ": expected an array \"" + key + "\"");
+      if (v[key].get(a))
+        throw Error(path.string() + ": room type " + std::string(room) + ": expected an array \"" + key + "\"");
       for (auto e : a) {
         std::string_view s;
-        if (e.get(s)) throw Error(path.string() + ": room type " + std::string(room) + ": expected class names in \"" + key + "\"");
+        if (e.get(s))
+          throw Error(path.string() + ": room type " + std::string(room) + ": expected class names in \"" + key + "\"");
         (std::string(key) == "target" ? rc.target : rc.corr).emplace_back(s);
       }
     }
@@ -103,7 +105,9 @@ void load_worlds(Bench& b) {
   BenchmarkContextOptions co;
   co.vectors = b.options.vectors;
   co.counts = b.options.counts;
-  auto wants = [&](const char* m) { return std::find(b.options.methods.begin(), b.options.methods.end(), m) != b.options.methods.end(); };
+  auto wants = [&](const char* m) {
+    return std::find(b.options.methods.begin(), b.options.methods.end(), m) != b.options.methods.end();
+  };
   co.vg_counts = wants("vg-count");
   co.support_counts = b.options.support_counts;
   co.vg_support = wants("vg-support");
@@ -133,7 +137,8 @@ void draw_episodes(Bench& b, SearchBenchmarkReport& report) {
       const auto instances = w.objects_of_type(target);
       if (instances.empty()) continue;
       ++report.pairs;
-      if (std::all_of(instances.begin(), instances.end(), [&](int o) { return is_stationary(w.scene().objects[static_cast<size_t>(o)]); }))
+      if (std::all_of(instances.begin(), instances.end(),
+                      [&](int o) { return is_stationary(w.scene().objects[static_cast<size_t>(o)]); }))
         fixtures.insert(target);
       if (std::all_of(instances.begin(), instances.end(), [&](int o) { return w.hidden(o); })) {
         ++report.skipped_hidden;
@@ -146,7 +151,8 @@ void draw_episodes(Bench& b, SearchBenchmarkReport& report) {
       }
       int made = 0;
       for (int k = 0; k < b.options.starts; ++k)
-        if (auto e = draw_episode(w, static_cast<int>(wi), target, b.options.seed ^ fnv1a64(w.scene().name + "/" + target + "/" + std::to_string(k)))) {
+        if (auto e = draw_episode(w, static_cast<int>(wi), target,
+                                  b.options.seed ^ fnv1a64(w.scene().name + "/" + target + "/" + std::to_string(k)))) {
           b.episodes.push_back(*e);
           ++made;
         }
@@ -160,7 +166,8 @@ void draw_episodes(Bench& b, SearchBenchmarkReport& report) {
 // What the model-based baselines know: the detector's rates for the classes, and the
 // correlations with the room type's correlated classes, measured in this floorplan ("correct")
 // or pooled over floorplans 1-20 of its room type, leaving this one out ("est").
-std::vector<TargetBelief::Correlated> correlated_classes(const Bench& b, const SearchWorld& w, const Episode& e, bool estimated) {
+std::vector<TargetBelief::Correlated> correlated_classes(const Bench& b, const SearchWorld& w, const Episode& e,
+                                                         bool estimated) {
   std::vector<TargetBelief::Correlated> out;
   const auto rc = b.classes.find(w.room_type());
   if (rc == b.classes.end()) return out;
@@ -188,16 +195,20 @@ std::unique_ptr<SearchAgent> method_agent(const Bench& b, const Episode& e, cons
   if (method == "random") return std::make_unique<RandomAgent>(w, e.target, e.seed);
   ClassDetection td = b.params.get(w.room_type(), e.target);
   if (b.options.ideal_detection) td.true_positive = 0.99, td.false_positive = 0.001;
-  if (method == "greedy") return std::make_unique<GreedyNbvAgent>(w, e.target, td, correlated_classes(b, w, e, false), e.seed);
-  if (method == "target-pomdp") return std::make_unique<CosPomdpAgent>(w, e.target, td, std::vector<TargetBelief::Correlated>{}, e.seed);
-  return std::make_unique<CosPomdpAgent>(w, e.target, td, correlated_classes(b, w, e, method == "cos-pomdp-est"), e.seed);
+  if (method == "greedy")
+    return std::make_unique<GreedyNbvAgent>(w, e.target, td, correlated_classes(b, w, e, false), e.seed);
+  if (method == "target-pomdp")
+    return std::make_unique<CosPomdpAgent>(w, e.target, td, std::vector<TargetBelief::Correlated>{}, e.seed);
+  return std::make_unique<CosPomdpAgent>(w, e.target, td, correlated_classes(b, w, e, method == "cos-pomdp-est"),
+                                         e.seed);
 }
 
 // The method's agent, in the benchmark's guard if it has one.
 std::unique_ptr<SearchAgent> make_agent(const Bench& b, const Episode& e, const std::string& method) {
   auto agent = method_agent(b, e, method);
   if (b.options.confirmations == 0) return agent;
-  return std::make_unique<ConfirmationGuard>(*b.worlds[static_cast<size_t>(e.world)], std::move(agent), e.target, b.options.confirmations);
+  return std::make_unique<ConfirmationGuard>(*b.worlds[static_cast<size_t>(e.world)], std::move(agent), e.target,
+                                             b.options.confirmations);
 }
 
 EpisodeRecord run_job(const Bench& b, const Episode& e, const std::string& method) {
@@ -205,7 +216,9 @@ EpisodeRecord run_job(const Bench& b, const Episode& e, const std::string& metho
   EpisodeRecord rec{e, method, {}, 0, false};
   const auto known = known_objects(w.scene(), e.target, b.cx.categories);
   rec.known_objects = static_cast<int>(known.size());
-  for (int o : known) rec.target_known = rec.target_known || reveals_target(w.scene().objects[static_cast<size_t>(o)], e.target, b.cx.categories);
+  for (int o : known)
+    rec.target_known =
+        rec.target_known || reveals_target(w.scene().objects[static_cast<size_t>(o)], e.target, b.cx.categories);
   auto agent = make_agent(b, e, method);
   rec.result = run_episode(w, e, *agent, *b.detectors[static_cast<size_t>(e.world)], b.options.max_steps);
   return rec;
@@ -232,7 +245,8 @@ void run_jobs(const Bench& b, SearchBenchmarkReport& report) {
       ++finished;
     }
   };
-  const unsigned threads = b.options.threads > 0 ? static_cast<unsigned>(b.options.threads) : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned threads = b.options.threads > 0 ? static_cast<unsigned>(b.options.threads)
+                                                 : std::max(1u, std::thread::hardware_concurrency());
   ProgressBar bar("episodes", jobs, ProgressBar::Unit::kItems, "episodes");
   if (!b.options.progress) bar.set_enabled(false);
   std::vector<std::thread> pool;
@@ -321,14 +335,16 @@ void draw_pictures(const Bench& b, const SearchBenchmarkReport& report) {
     }
     const auto known = known_objects(w.scene(), r.episode.target, b.cx.categories);
     const auto pic = episode_picture(w, r.episode, r.method, r.result, known, area);
-    runtime::write_search_png(fs::path(b.options.png_dir) / (r.episode.room_type + "_" + r.method + ".png"), w.grid(), pic);
+    runtime::write_search_png(fs::path(b.options.png_dir) / (r.episode.room_type + "_" + r.method + ".png"), w.grid(),
+                              pic);
   }
 }
 
 }  // namespace
 
-runtime::SearchPicture episode_picture(const SearchWorld& w, const Episode& e, const std::string& method, const EpisodeResult& r,
-                                       const std::vector<int>& known, const AreaSearchAgent* agent) {
+runtime::SearchPicture episode_picture(const SearchWorld& w, const Episode& e, const std::string& method,
+                                       const EpisodeResult& r, const std::vector<int>& known,
+                                       const AreaSearchAgent* agent) {
   runtime::SearchPicture pic;
   pic.path = r.path;
   std::map<int, size_t> at;  // THOR object -> picture object
@@ -349,13 +365,14 @@ runtime::SearchPicture episode_picture(const SearchWorld& w, const Episode& e, c
   }
   for (int o : w.objects_of_type(e.target)) pic.targets.push_back(w.cell_of(o));
   char title[256];
-  std::snprintf(title, sizeof title, "%s %s, %s: %s, %d steps, SPL %.2f", e.scene.c_str(), e.target.c_str(), method.c_str(),
-                r.success ? "success" : "failure", r.steps, r.spl);
+  std::snprintf(title, sizeof title, "%s %s, %s: %s, %d steps, SPL %.2f", e.scene.c_str(), e.target.c_str(),
+                method.c_str(), r.success ? "success" : "failure", r.steps, r.spl);
   pic.title = title;
   return pic;
 }
 
-SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, const std::string& data_dir, const SearchBenchmarkOptions& options) {
+SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, const std::string& data_dir,
+                                           const SearchBenchmarkOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   validate(options);
   Bench b{model, fs::path(data_dir), options, {}, {}, {}, {}, {}, {}, {}};
@@ -377,11 +394,19 @@ SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, c
 std::string search_benchmark_json(const SearchBenchmarkReport& r) {
   JsonWriter j;
   j.begin_object();
-  j.key("settings").begin_object().field("set", r.options.set).field("starts", r.options.starts).field("max_steps", r.options.max_steps);
+  j.key("settings")
+      .begin_object()
+      .field("set", r.options.set)
+      .field("starts", r.options.starts)
+      .field("max_steps", r.options.max_steps);
   j.field("ideal_detection", r.options.ideal_detection).field("confirmations", r.options.confirmations);
   j.field("success_distance_m", 1.0).field("fov_deg", 90.0);
-  j.field("success_rule", "Done while a target instance is within 1.0 m, in the 90-degree field of view and in line of sight (ground truth)");
-  j.field("known_map", "furniture and fixtures only: not pickupable (pushable furniture included), never of the target's type or category");
+  j.field("success_rule",
+          "Done while a target instance is within 1.0 m, in the 90-degree field of view and in line of sight (ground "
+          "truth)");
+  j.field("known_map",
+          "furniture and fixtures only: not pickupable (pushable furniture included), never of the target's type or "
+          "category");
   j.key("methods").begin_array();
   for (const auto& m : r.options.methods) j.value(m);
   j.end_array().end_object();
@@ -390,13 +415,23 @@ std::string search_benchmark_json(const SearchBenchmarkReport& r) {
   for (const auto& [method, rooms] : r.scores) {
     j.key(method).begin_object();
     for (const auto& [room, s] : rooms)
-      j.key(room).begin_object().field("success_rate", s.success_rate).field("success_rate_ci95", s.success_rate_ci95).field("spl", s.spl)
-          .field("spl_ci95", s.spl_ci95).field("mean_steps_success", s.mean_steps_success)
-          .field("mean_steps_success_ci95", s.mean_steps_success_ci95).field("successes", s.successes).field("episodes", s.episodes).end_object();
+      j.key(room)
+          .begin_object()
+          .field("success_rate", s.success_rate)
+          .field("success_rate_ci95", s.success_rate_ci95)
+          .field("spl", s.spl)
+          .field("spl_ci95", s.spl_ci95)
+          .field("mean_steps_success", s.mean_steps_success)
+          .field("mean_steps_success_ci95", s.mean_steps_success_ci95)
+          .field("successes", s.successes)
+          .field("episodes", s.episodes)
+          .end_object();
     j.end_object();
   }
   j.end_object();
-  j.field("pairs", r.pairs).field("skipped_hidden", r.skipped_hidden).field("skipped_unreachable", r.skipped_unreachable);
+  j.field("pairs", r.pairs)
+      .field("skipped_hidden", r.skipped_hidden)
+      .field("skipped_unreachable", r.skipped_unreachable);
   j.field("skipped_unmapped", r.skipped_unmapped);
   j.key("unmapped_targets").begin_array();
   for (const auto& t : r.unmapped_targets) j.value(t);
@@ -406,15 +441,25 @@ std::string search_benchmark_json(const SearchBenchmarkReport& r) {
   j.key("mapping").begin_object();
   for (const auto& [type, category] : r.mapping) {
     j.key(type);
-    if (category.empty()) j.null();
-    else j.value(category);
+    if (category.empty())
+      j.null();
+    else
+      j.value(category);
   }
   j.end_object();
   j.key("episodes").begin_array();
   for (const auto& e : r.records) {
     j.begin_object().field("scene", e.episode.scene).field("target", e.episode.target).field("method", e.method);
-    j.key("start").begin_array().value(e.episode.start.cell.col).value(e.episode.start.cell.row).value(e.episode.start.heading).end_array();
-    j.field("seed", e.episode.seed).field("shortest_m", e.episode.shortest_m).field("success", e.result.success).field("done", e.result.done);
+    j.key("start")
+        .begin_array()
+        .value(e.episode.start.cell.col)
+        .value(e.episode.start.cell.row)
+        .value(e.episode.start.heading)
+        .end_array();
+    j.field("seed", e.episode.seed)
+        .field("shortest_m", e.episode.shortest_m)
+        .field("success", e.result.success)
+        .field("done", e.result.done);
     j.field("steps", e.result.steps).field("path_m", e.result.path_m).field("spl", e.result.spl);
     j.field("known_objects", e.known_objects).field("target_known", e.target_known).end_object();
   }
@@ -426,16 +471,21 @@ namespace {
 
 std::string markdown_header(const SearchBenchmarkReport& r) {
   char line[512];
-  std::snprintf(line, sizeof line,
-                "Set %s, %d start poses per (floorplan, target), %d actions at most, %s detection, %s, seed %llu. "
-                "One success rule for every method: Done with a target instance within 1.0 m, in view and in line of sight.\n\n",
-                r.options.set.c_str(), r.options.starts, r.options.max_steps, r.options.ideal_detection ? "ideal" : "noisy (COS-POMDP's detector rates)",
-                r.options.confirmations == 0 ? "no confirmation guard" : ("a " + std::to_string(r.options.confirmations) + "-sighting guard on every method").c_str(),
-                static_cast<unsigned long long>(r.options.seed));
+  std::snprintf(
+      line, sizeof line,
+      "Set %s, %d start poses per (floorplan, target), %d actions at most, %s detection, %s, seed %llu. "
+      "One success rule for every method: Done with a target instance within 1.0 m, in view and in line of sight.\n\n",
+      r.options.set.c_str(), r.options.starts, r.options.max_steps,
+      r.options.ideal_detection ? "ideal" : "noisy (COS-POMDP's detector rates)",
+      r.options.confirmations == 0
+          ? "no confirmation guard"
+          : ("a " + std::to_string(r.options.confirmations) + "-sighting guard on every method").c_str(),
+      static_cast<unsigned long long>(r.options.seed));
   std::string out = "# Object search: SPL, success rate and steps on success per room type (%, with 95% intervals)\n\n";
   out += line;
   out += "| method |";
-  for (const char* n : {"Kitchen", "Living room", "Bedroom", "Bathroom"}) out += std::string(" ") + n + " SPL | SR | steps |";
+  for (const char* n : {"Kitchen", "Living room", "Bedroom", "Bathroom"})
+    out += std::string(" ") + n + " SPL | SR | steps |";
   out += "\n| --- |";
   for (int i = 0; i < 12; ++i) out += " --- |";
   return out + "\n";
@@ -450,7 +500,9 @@ std::string markdown_footer(const SearchBenchmarkReport& r) {
     std::snprintf(line, sizeof line, " %s %d;", room.c_str(), it == m.end() ? 0 : it->second.episodes);
     out += line;
   }
-  std::snprintf(line, sizeof line, " (floorplan, target) pairs %d, skipped: %d target inside closed containers only, %d unreachable, %d not in the model. %.1f s.\n",
+  std::snprintf(line, sizeof line,
+                " (floorplan, target) pairs %d, skipped: %d target inside closed containers only, %d unreachable, %d "
+                "not in the model. %.1f s.\n",
                 r.pairs, r.skipped_hidden, r.skipped_unreachable, r.skipped_unmapped, r.seconds);
   out += line;
   if (!r.unmapped_targets.empty()) {
@@ -476,8 +528,8 @@ std::string search_benchmark_markdown(const SearchBenchmarkReport& r) {
     for (const auto& room : {"kitchen", "living_room", "bedroom", "bathroom"}) {
       const auto it = r.scores.at(method).find(room);
       const MethodScore s = it == r.scores.at(method).end() ? MethodScore{} : it->second;
-      std::snprintf(cell, sizeof cell, " %.1f ± %.1f | %.1f ± %.1f | %.1f |", 100 * s.spl, 100 * s.spl_ci95, 100 * s.success_rate,
-                    100 * s.success_rate_ci95, s.mean_steps_success);
+      std::snprintf(cell, sizeof cell, " %.1f ± %.1f | %.1f ± %.1f | %.1f |", 100 * s.spl, 100 * s.spl_ci95,
+                    100 * s.success_rate, 100 * s.success_rate_ci95, s.mean_steps_success);
       out += cell;
     }
     out += "\n";

@@ -10,7 +10,9 @@ DetectorSimulator::DetectorSimulator(const SearchWorld& world, const DetectorPar
                                      std::vector<std::string> false_positive_classes)
     : world_(world), params_(params), ideal_(ideal), fp_classes_(std::move(false_positive_classes)) {}
 
-double DetectorSimulator::range_of(const std::string& type) const { return params_.get(world_.room_type(), type).range_m; }
+double DetectorSimulator::range_of(const std::string& type) const {
+  return params_.get(world_.room_type(), type).range_m;
+}
 
 std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rng& rng) const {
   std::vector<SeenObject> out;
@@ -21,13 +23,15 @@ std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rn
     const ClassDetection d = params_.get(world_.room_type(), objects[i].type);
     const auto p = world_.xz(o);
     if (ideal_) {
-      if (world_.in_view(pose, p, ideal_range_m_ > 0 ? ideal_range_m_ : d.range_m)) out.push_back({objects[i].type, p, objects[i].position.y(), o});
+      if (world_.in_view(pose, p, ideal_range_m_ > 0 ? ideal_range_m_ : d.range_m))
+        out.push_back({objects[i].type, p, objects[i].position.y(), o});
       continue;
     }
     // Fan-far: the class's true-positive rate up to its mean range, then exp(-(d - range)^2).
     if (!world_.in_view(pose, p, d.range_m + 3.0)) continue;
     const double dist = world_.distance(pose, p);
-    const double rate = d.true_positive * (dist <= d.range_m ? 1.0 : std::exp(-(dist - d.range_m) * (dist - d.range_m)));
+    const double rate =
+        d.true_positive * (dist <= d.range_m ? 1.0 : std::exp(-(dist - d.range_m) * (dist - d.range_m)));
     if (rng.uniform_double() < rate) out.push_back({objects[i].type, p, objects[i].position.y(), o});
   }
   if (ideal_) return out;
@@ -70,7 +74,8 @@ std::optional<Episode> draw_episode(const SearchWorld& w, int world_index, const
   return std::nullopt;
 }
 
-EpisodeResult run_episode(const SearchWorld& world, const Episode& e, SearchAgent& agent, const DetectorSimulator& detector, int max_steps) {
+EpisodeResult run_episode(const SearchWorld& world, const Episode& e, SearchAgent& agent,
+                          const DetectorSimulator& detector, int max_steps) {
   EpisodeResult r;
   Rng rng(e.seed);
   runtime::Pose pose = e.start;
@@ -97,7 +102,8 @@ EpisodeResult run_episode(const SearchWorld& world, const Episode& e, SearchAgen
     obs.steps_left = max_steps - r.steps;
   }
   r.final_pose = pose;
-  if (r.success) r.spl = e.shortest_m <= 0 ? (r.path_m <= 0 ? 1.0 : 0.0) : e.shortest_m / std::max(r.path_m, e.shortest_m);
+  if (r.success)
+    r.spl = e.shortest_m <= 0 ? (r.path_m <= 0 ? 1.0 : 0.0) : e.shortest_m / std::max(r.path_m, e.shortest_m);
   return r;
 }
 

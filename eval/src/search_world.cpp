@@ -11,7 +11,6 @@
 namespace gnnav::eval {
 namespace {
 
-
 // Calls fn(cell) for every cell of `grid` whose centre lies inside the object's box (x, z).
 template <class F>
 void for_cells_under(const runtime::OccupancyGrid& grid, const ThorObject& o, F&& fn) {
@@ -39,7 +38,9 @@ SearchWorld::SearchWorld(ThorScene scene, const runtime::OccupancyGrid& reachabl
         if (grid_.free(c)) grid_.set(c, runtime::CellState::kOccupied);
       });
     if (bottom < options_.camera_height_m && top > options_.camera_height_m)
-      for_cells_under(grid_, o, [&](runtime::Cell c) { blocking_[static_cast<size_t>(c.row) * static_cast<size_t>(grid_.width()) + static_cast<size_t>(c.col)] = 1; });
+      for_cells_under(grid_, o, [&](runtime::Cell c) {
+        blocking_[static_cast<size_t>(c.row) * static_cast<size_t>(grid_.width()) + static_cast<size_t>(c.col)] = 1;
+      });
   }
   cells_.reserve(scene_.objects.size());
   hidden_.assign(scene_.objects.size(), 0);
@@ -66,14 +67,21 @@ std::array<double, 2> SearchWorld::xz(int object) const {
 runtime::Pose SearchWorld::step(const runtime::Pose& pose, runtime::Action action) const {
   runtime::Pose next = pose;
   switch (action) {
-    case runtime::Action::kRotateLeft: next.heading = (pose.heading + 1) % runtime::kNumHeadings; return next;
-    case runtime::Action::kRotateRight: next.heading = (pose.heading + runtime::kNumHeadings - 1) % runtime::kNumHeadings; return next;
-    case runtime::Action::kMoveAhead: break;
+    case runtime::Action::kRotateLeft:
+      next.heading = (pose.heading + 1) % runtime::kNumHeadings;
+      return next;
+    case runtime::Action::kRotateRight:
+      next.heading = (pose.heading + runtime::kNumHeadings - 1) % runtime::kNumHeadings;
+      return next;
+    case runtime::Action::kMoveAhead:
+      break;
   }
   const auto [dc, dr] = runtime::heading_step(pose.heading);
   const runtime::Cell to{pose.cell.col + dc, pose.cell.row + dr};
   if (!grid_.free(to)) return pose;
-  if (dc != 0 && dr != 0 && (!grid_.free({pose.cell.col + dc, pose.cell.row}) || !grid_.free({pose.cell.col, pose.cell.row + dr}))) return pose;
+  if (dc != 0 && dr != 0 &&
+      (!grid_.free({pose.cell.col + dc, pose.cell.row}) || !grid_.free({pose.cell.col, pose.cell.row + dr})))
+    return pose;
   next.cell = to;
   return next;
 }
@@ -138,7 +146,8 @@ std::optional<double> SearchWorld::shortest_path_m(runtime::Cell start, const st
     for (int o : objects) {
       if (hidden(o)) continue;
       const auto p = xz(o);
-      if (std::hypot(p[0] - cc[0], p[1] - cc[1]) <= options_.success_distance_m && line_of_sight(c, cell_of(o))) return true;
+      if (std::hypot(p[0] - cc[0], p[1] - cc[1]) <= options_.success_distance_m && line_of_sight(c, cell_of(o)))
+        return true;
     }
     return false;
   };

@@ -10,20 +10,23 @@ namespace {
 constexpr double kSigmaCells = 0.5, kNearCells = 1.5, kTail_m = 2.0;
 }  // namespace
 
-TargetBelief::TargetBelief(const SearchWorld& world, const std::string& target, ClassDetection td, std::vector<Correlated> correlated)
+TargetBelief::TargetBelief(const SearchWorld& world, const std::string& target, ClassDetection td,
+                           std::vector<Correlated> correlated)
     : world_(world), target_(target), target_detection_(td), correlated_(std::move(correlated)) {
   const auto& g = world.grid();
   index_of_.assign(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()), -1);
   for (int r = 0; r < g.height(); ++r)
     for (int c = 0; c < g.width(); ++c)
       if (!g.free({c, r})) {
-        index_of_[static_cast<size_t>(r) * static_cast<size_t>(g.width()) + static_cast<size_t>(c)] = static_cast<int>(support_.size());
+        index_of_[static_cast<size_t>(r) * static_cast<size_t>(g.width()) + static_cast<size_t>(c)] =
+            static_cast<int>(support_.size());
         support_.push_back({c, r});
       }
   p_.assign(support_.size(), support_.empty() ? 0.0 : 1.0 / static_cast<double>(support_.size()));
 }
 
-std::vector<double> TargetBelief::class_likelihood(const std::string& cls, const ClassDetection& d, const Observation& obs) const {
+std::vector<double> TargetBelief::class_likelihood(const std::string& cls, const ClassDetection& d,
+                                                   const Observation& obs) const {
   const auto& g = world_.grid();
   const double res = g.resolution();
   // z_c: the class's detection nearest the robot, if any.
@@ -47,7 +50,8 @@ std::vector<double> TargetBelief::class_likelihood(const std::string& cls, const
     }
     const double r_cells = std::hypot(z->xz[0] - c[0], z->xz[1] - c[1]) / res;
     if (in_view && r_cells <= kNearCells) {
-      const double n = std::exp(-r_cells * r_cells / (2 * kSigmaCells * kSigmaCells)) / (2 * std::numbers::pi * kSigmaCells * kSigmaCells);
+      const double n = std::exp(-r_cells * r_cells / (2 * kSigmaCells * kSigmaCells)) /
+                       (2 * std::numbers::pi * kSigmaCells * kSigmaCells);
       out[k] = std::max(d.true_positive * w * n, fp_density);
     } else {
       out[k] = fp_density;
@@ -87,7 +91,8 @@ std::vector<double> TargetBelief::likelihood(const Observation& obs) const {
       pl[base] = pc[base] = 0;
       for (int c = 0; c < w; ++c) {
         const int k = index_of_[static_cast<size_t>(r) * static_cast<size_t>(w) + static_cast<size_t>(c)];
-        pl[base + static_cast<size_t>(c) + 1] = pl[base + static_cast<size_t>(c)] + (k >= 0 ? li[static_cast<size_t>(k)] : 0.0);
+        pl[base + static_cast<size_t>(c) + 1] =
+            pl[base + static_cast<size_t>(c)] + (k >= 0 ? li[static_cast<size_t>(k)] : 0.0);
         pc[base + static_cast<size_t>(c) + 1] = pc[base + static_cast<size_t>(c)] + (k >= 0 ? 1.0 : 0.0);
       }
     }
@@ -125,8 +130,6 @@ double TargetBelief::mass_within(std::array<double, 2> xz, double radius_m) cons
   return m;
 }
 
-int TargetBelief::argmax() const {
-  return static_cast<int>(std::max_element(p_.begin(), p_.end()) - p_.begin());
-}
+int TargetBelief::argmax() const { return static_cast<int>(std::max_element(p_.begin(), p_.end()) - p_.begin()); }
 
 }  // namespace gnnav::eval

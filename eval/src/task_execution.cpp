@@ -30,20 +30,22 @@ struct Sim {
 }  // namespace
 
 TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeModel& model, const CategoryOf& categories,
-                                runtime::GoalParser& parser, const std::string& instruction, const runtime::TaskGoal& intended,
-                                const runtime::Pose& start, uint64_t seed, const TaskExecutionOptions& o) {
+                                runtime::GoalParser& parser, const std::string& instruction,
+                                const runtime::TaskGoal& intended, const runtime::Pose& start, uint64_t seed,
+                                const TaskExecutionOptions& o) {
   TaskOutcome out;
   const runtime::Goal parsed = parser.parse(instruction);
   out.goal = parsed.sgl();
-  out.parsed = parsed.action == intended.action && parsed.object == intended.object && parsed.subject == intended.subject;
+  out.parsed =
+      parsed.action == intended.action && parsed.object == intended.object && parsed.subject == intended.subject;
   const auto& objects = w.scene().objects;
   const size_t n = objects.size();
   Sim s;
   s.pose = start;
   s.user_xz = w.grid().cell_center(start.cell);  // the person stands where the robot started
   s.xz.resize(n);
-  s.seen.assign(n, 0), s.open.assign(n, 0), s.on.assign(n, 0), s.sliced.assign(n, 0), s.cooked.assign(n, 0), s.clean.assign(n, 0),
-      s.delivered.assign(n, 0);
+  s.seen.assign(n, 0), s.open.assign(n, 0), s.on.assign(n, 0), s.sliced.assign(n, 0), s.cooked.assign(n, 0),
+      s.clean.assign(n, 0), s.delivered.assign(n, 0);
   s.in.assign(n, -1), s.inside.assign(n, -1);
   for (size_t i = 0; i < n; ++i) {
     s.xz[i] = w.xz(static_cast<int>(i));
@@ -70,7 +72,8 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
   // Drives to a viewpoint of a point; false if there is none.
   auto drive = [&](std::array<double, 2> xz) {
     std::vector<runtime::Action> actions;
-    if (w.distance(s.pose, xz) <= kReach_m && w.line_of_sight(s.pose.cell, w.grid().world_to_cell(xz[0], xz[1]))) return true;
+    if (w.distance(s.pose, xz) <= kReach_m && w.line_of_sight(s.pose.cell, w.grid().world_to_cell(xz[0], xz[1])))
+      return true;
     // A viewpoint within 1.0 m, or, for fixtures set back behind a counter, within reach.
     if (!plan_to_view(w, s.pose, xz, 1.0, actions) && !plan_to_view(w, s.pose, xz, kReach_m, actions)) return false;
     for (auto a : actions) s.pose = w.step(s.pose, a), ++out.steps;
@@ -93,11 +96,17 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
       known[k].open = s.open[i] != 0;
       known[k].is_on = s.on[i] != 0;
       known[k].held = s.held == static_cast<int>(i);
-      known[k].inside = s.seen[i] && s.inside[i] >= 0 ? base[static_cast<size_t>(std::find(index.begin(), index.end(), s.inside[i]) - index.begin())].name : "";
-      known[k].in = s.in[i] >= 0 ? base[static_cast<size_t>(std::find(index.begin(), index.end(), s.in[i]) - index.begin())].name : "";
+      known[k].inside =
+          s.seen[i] && s.inside[i] >= 0
+              ? base[static_cast<size_t>(std::find(index.begin(), index.end(), s.inside[i]) - index.begin())].name
+              : "";
+      known[k].in = s.in[i] >= 0
+                        ? base[static_cast<size_t>(std::find(index.begin(), index.end(), s.in[i]) - index.begin())].name
+                        : "";
     }
     std::string why;
-    const auto problem = runtime::household_problem(known, {parsed.action, parsed.object, parsed.subject}, &why, robot_at);
+    const auto problem =
+        runtime::household_problem(known, {parsed.action, parsed.object, parsed.subject}, &why, robot_at);
     if (!problem) {
       fail("no problem: " + why);
       break;
@@ -145,9 +154,12 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
           s.pose = r.final_pose;
           if (r.success)
             for (size_t i = 0; i < n; ++i)
-              if (objects[i].type == type && !w.hidden(static_cast<int>(i)) && w.distance(s.pose, s.xz[i]) <= kReach_m) {
+              if (objects[i].type == type && !w.hidden(static_cast<int>(i)) &&
+                  w.distance(s.pose, s.xz[i]) <= kReach_m) {
                 s.seen[i] = 1, found = true;
-                robot_at = base[static_cast<size_t>(std::find(index.begin(), index.end(), static_cast<int>(i)) - index.begin())].name;
+                robot_at = base[static_cast<size_t>(std::find(index.begin(), index.end(), static_cast<int>(i)) -
+                                                    index.begin())]
+                               .name;
                 break;
               }
         }
@@ -167,7 +179,8 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
             scene_of.push_back(static_cast<int>(i));
           }
           runtime::LinkPredictor predictor(model);
-          const auto ranked = candidates.empty() ? std::vector<runtime::Ranked>{} : predictor.rank(graph, categories.at(type), candidates);
+          const auto ranked = candidates.empty() ? std::vector<runtime::Ranked>{}
+                                                 : predictor.rank(graph, categories.at(type), candidates);
           for (size_t r = 0; r < ranked.size() && r < static_cast<size_t>(o.containers_to_open) && !found; ++r) {
             const int c = scene_of[static_cast<size_t>(ranked[r].object)];
             if (!drive(s.xz[static_cast<size_t>(c)])) continue;
@@ -175,7 +188,8 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
             out.trace.push_back("(open " + objects[static_cast<size_t>(c)].type + ") looking for " + cls);
             for (size_t i = 0; i < n; ++i)
               if (objects[i].type == type && s.inside[i] == c) s.seen[i] = 1, found = true;
-            if (found) robot_at = base[static_cast<size_t>(std::find(index.begin(), index.end(), c) - index.begin())].name;
+            if (found)
+              robot_at = base[static_cast<size_t>(std::find(index.begin(), index.end(), c) - index.begin())].name;
           }
         }
         if (!found) {
@@ -202,7 +216,8 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
       const int a0 = obj(0), a1 = step.args.size() > 1 ? obj(1) : -1;
       bool ok = false;
       if (act == "pick" && a0 >= 0) {
-        ok = s.held < 0 && near(a0) && (s.inside[static_cast<size_t>(a0)] < 0 || s.open[static_cast<size_t>(s.inside[static_cast<size_t>(a0)])]);
+        ok = s.held < 0 && near(a0) &&
+             (s.inside[static_cast<size_t>(a0)] < 0 || s.open[static_cast<size_t>(s.inside[static_cast<size_t>(a0)])]);
         if (ok) s.held = a0, s.in[static_cast<size_t>(a0)] = -1, s.inside[static_cast<size_t>(a0)] = -1;
       } else if (act == "pick-from" && a0 >= 0 && a1 >= 0) {
         ok = s.held < 0 && near(a1) && s.open[static_cast<size_t>(a1)] && s.inside[static_cast<size_t>(a0)] == a1;
@@ -211,7 +226,8 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
         ok = s.held == a0 && near(a1) && objects[static_cast<size_t>(a1)].receptacle &&
              (!objects[static_cast<size_t>(a1)].openable || s.open[static_cast<size_t>(a1)]);
         if (ok) {
-          s.held = -1, s.in[static_cast<size_t>(a0)] = a1, s.xz[static_cast<size_t>(a0)] = s.xz[static_cast<size_t>(a1)];
+          s.held = -1, s.in[static_cast<size_t>(a0)] = a1,
+          s.xz[static_cast<size_t>(a0)] = s.xz[static_cast<size_t>(a1)];
           if (objects[static_cast<size_t>(a1)].openable) s.inside[static_cast<size_t>(a0)] = a1;
         }
       } else if ((act == "open" || act == "close") && a0 >= 0) {
@@ -221,7 +237,8 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
         ok = near(a0) && thor_switchable(objects[static_cast<size_t>(a0)]);
         if (ok) s.on[static_cast<size_t>(a0)] = 1;
       } else if (act == "cook" && a0 >= 0 && a1 >= 0) {
-        ok = s.in[static_cast<size_t>(a0)] == a1 && s.on[static_cast<size_t>(a1)] && !(objects[static_cast<size_t>(a1)].openable && s.open[static_cast<size_t>(a1)]);
+        ok = s.in[static_cast<size_t>(a0)] == a1 && s.on[static_cast<size_t>(a1)] &&
+             !(objects[static_cast<size_t>(a1)].openable && s.open[static_cast<size_t>(a1)]);
         if (ok) s.cooked[static_cast<size_t>(a0)] = 1;
       } else if (act == "rinse" && a0 >= 0 && a1 >= 0) {
         const int f = obj(2);
@@ -259,8 +276,9 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
     });
   else if (intended.action == "cook")
     out.exe_success = of_class(x, [&](int i) {
-      return s.cooked[static_cast<size_t>(i)] && (intended.subject == "unknown" ||
-                                                  of_class(intended.subject, [&](int j) { return j == s.in[static_cast<size_t>(i)]; }));
+      return s.cooked[static_cast<size_t>(i)] &&
+             (intended.subject == "unknown" ||
+              of_class(intended.subject, [&](int j) { return j == s.in[static_cast<size_t>(i)]; }));
     });
   else if (intended.action == "clean")
     out.exe_success = of_class(x, [&](int i) { return s.clean[static_cast<size_t>(i)] != 0; });

@@ -9,7 +9,8 @@
 namespace gnnav::eval {
 
 int ThorScene::find(const std::string& id) const {
-  auto it = std::lower_bound(objects.begin(), objects.end(), id, [](const ThorObject& o, const std::string& k) { return o.id < k; });
+  auto it = std::lower_bound(objects.begin(), objects.end(), id,
+                             [](const ThorObject& o, const std::string& k) { return o.id < k; });
   return it != objects.end() && it->id == id ? static_cast<int>(it - objects.begin()) : -1;
 }
 
@@ -33,7 +34,8 @@ ThorScene load_thor_scene(const std::filesystem::path& path) {
   simdjson::dom::parser parser;
   simdjson::dom::element doc;
   const std::string name = path.string();
-  if (auto e = parser.load(name).get(doc); e) throw Error(name + ": not a readable AI2-THOR scene: " + simdjson::error_message(e));
+  if (auto e = parser.load(name).get(doc); e)
+    throw Error(name + ": not a readable AI2-THOR scene: " + simdjson::error_message(e));
   simdjson::dom::object root;
   if (doc.get_object().get(root)) throw Error(name + ": byte 0: expected an object keyed by objectId");
   ThorScene scene;
@@ -74,7 +76,8 @@ ThorScene load_thor_scene(const std::filesystem::path& path) {
     t.is_dirty = flag(o, "isDirty");
     scene.objects.push_back(std::move(t));
   }
-  std::sort(scene.objects.begin(), scene.objects.end(), [](const ThorObject& a, const ThorObject& b) { return a.id < b.id; });
+  std::sort(scene.objects.begin(), scene.objects.end(),
+            [](const ThorObject& a, const ThorObject& b) { return a.id < b.id; });
   for (auto& o : scene.objects)
     for (const auto& p : o.parents)
       if (int i = scene.find(p); i >= 0) {

@@ -6,8 +6,8 @@
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
-#include "gnnav/common/json_writer.h"
 #include "gnnav/common/json_value.h"
+#include "gnnav/common/json_writer.h"
 #include "gnnav/models/safetensors.h"
 
 namespace gnnav::models {
@@ -29,7 +29,8 @@ const std::array<const char*, kGoalTasks>& goal_task_names() {
 
 void GoalModelConfig::validate() const {
   auto width = [](int v, const char* what) {
-    if (v < 1 || v > kMaxWidth) throw Error(std::string("goal model config: ") + what + " must be in 1.." + std::to_string(kMaxWidth));
+    if (v < 1 || v > kMaxWidth)
+      throw Error(std::string("goal model config: ") + what + " must be in 1.." + std::to_string(kMaxWidth));
   };
   width(token_dim, "token_dim");
   width(hidden, "hidden");
@@ -39,7 +40,11 @@ void GoalModelConfig::validate() const {
 
 std::string GoalModelConfig::to_json() const {
   JsonWriter j(0);
-  j.begin_object().field("token_dim", token_dim).field("hidden", hidden).field("slot_features", slot_features).field("key_dim", key_dim);
+  j.begin_object()
+      .field("token_dim", token_dim)
+      .field("hidden", hidden)
+      .field("slot_features", slot_features)
+      .field("key_dim", key_dim);
   j.end_object();
   return j.str();
 }
@@ -50,8 +55,10 @@ GoalModelConfig GoalModelConfig::from_json(std::string_view json, const std::str
   GoalModelConfig c;
   auto integer = [&](const char* key, int& out) {
     const JsonValue* x = v.find(key);
-    if (x == nullptr || !x->is(JsonValue::Type::kNumber) || x->number() != std::floor(x->number()) || std::abs(x->number()) > 1e9)
-      throw Error(name + ": byte " + std::to_string(x ? x->offset() : v.offset()) + ": expected an integer \"" + key + "\"");
+    if (x == nullptr || !x->is(JsonValue::Type::kNumber) || x->number() != std::floor(x->number()) ||
+        std::abs(x->number()) > 1e9)
+      throw Error(name + ": byte " + std::to_string(x ? x->offset() : v.offset()) + ": expected an integer \"" + key +
+                  "\"");
     out = static_cast<int>(x->number());
   };
   integer("token_dim", c.token_dim);
@@ -141,9 +148,15 @@ std::string serialize_goal_model(const GoalModelFile& m) {
   std::vector<TensorToWrite> tensors;
   const auto& values = m.params.values;
   for (const TensorSpec& t : m.params.layout.tensors())
-    tensors.push_back({t.name, "F32", {t.rows, t.cols}, std::string_view(reinterpret_cast<const char*>(values.data() + t.offset), t.size() * 4)});
-  tensors.push_back({"token_vectors", "F32", {m.token_vectors.rows(), m.token_vectors.cols()},
-                     std::string_view(reinterpret_cast<const char*>(m.token_vectors.data()), static_cast<size_t>(m.token_vectors.size()) * 4)});
+    tensors.push_back({t.name,
+                       "F32",
+                       {t.rows, t.cols},
+                       std::string_view(reinterpret_cast<const char*>(values.data() + t.offset), t.size() * 4)});
+  tensors.push_back({"token_vectors",
+                     "F32",
+                     {m.token_vectors.rows(), m.token_vectors.cols()},
+                     std::string_view(reinterpret_cast<const char*>(m.token_vectors.data()),
+                                      static_cast<size_t>(m.token_vectors.size()) * 4)});
   uint64_t h = 0xcbf29ce484222325ull;
   for (const auto& t : tensors) h = fnv1a64(t.data, h);
   std::map<std::string, std::string> meta = m.metadata;
@@ -170,8 +183,8 @@ GoalModelFile parse_goal_model(std::string_view bytes, const std::string& name) 
   };
   if (meta("gnnav_kind") != "goal_parser") fail("not a goal parser (gnnav_kind is \"" + meta("gnnav_kind") + "\")");
   if (meta("gnnav_format_version") != kGoalFormatVersion)
-    fail("goal parser format version " + meta("gnnav_format_version") + ", this gnnav reads version " + kGoalFormatVersion +
-         " (retrain it with `gnnav goal train`)");
+    fail("goal parser format version " + meta("gnnav_format_version") + ", this gnnav reads version " +
+         kGoalFormatVersion + " (retrain it with `gnnav goal train`)");
   GoalModelFile m(GoalModelConfig::from_json(meta("gnnav_goal_config"), name + " (gnnav_goal_config)"));
   const JsonValue toks = JsonValue::parse(meta("gnnav_tokens"), name + " (gnnav_tokens)");
   if (!toks.is(JsonValue::Type::kArray)) fail("gnnav_tokens must be a JSON array");
@@ -182,7 +195,9 @@ GoalModelFile parse_goal_model(std::string_view bytes, const std::string& name) 
   if (!std::is_sorted(m.tokens.begin(), m.tokens.end())) fail("gnnav_tokens must be sorted");
   m.vocabulary = GoalVocabulary::from_json(meta("gnnav_goal_vocabulary"), name + " (gnnav_goal_vocabulary)");
   uint64_t h = 0xcbf29ce484222325ull;
-  auto take = [&](const std::string& tensor, int64_t rows, int64_t cols, float* out) { read_f32_tensor(f, name, tensor, rows, cols, out, h); };
+  auto take = [&](const std::string& tensor, int64_t rows, int64_t cols, float* out) {
+    read_f32_tensor(f, name, tensor, rows, cols, out, h);
+  };
   for (const TensorSpec& t : m.params.layout.tensors()) take(t.name, t.rows, t.cols, m.params.values.data() + t.offset);
   m.token_vectors.resize(static_cast<Eigen::Index>(m.tokens.size()), m.params.config.token_dim);
   take("token_vectors", static_cast<int64_t>(m.tokens.size()), m.params.config.token_dim, m.token_vectors.data());

@@ -3,8 +3,8 @@
 #include <algorithm>
 
 #include "gnnav/common/error.h"
-#include "gnnav/common/json_writer.h"
 #include "gnnav/common/json_value.h"
+#include "gnnav/common/json_writer.h"
 
 namespace gnnav::models {
 
@@ -98,7 +98,8 @@ void GoalVocabulary::index() {
 
 bool GoalVocabulary::can_be_subject(const std::string& action, const std::string& type) const {
   const auto it = subjects.find(action);
-  return it == subjects.end() || it->second.empty() || std::find(it->second.begin(), it->second.end(), type) != it->second.end();
+  return it == subjects.end() || it->second.empty() ||
+         std::find(it->second.begin(), it->second.end(), type) != it->second.end();
 }
 
 std::string GoalVocabulary::default_subject(const std::string& action, const std::string& object) const {
@@ -127,7 +128,9 @@ std::string GoalVocabulary::to_json() const {
 
 GoalVocabulary GoalVocabulary::from_json(std::string_view json, const std::string& name) {
   const JsonValue v = JsonValue::parse(json, name);
-  auto fail = [&](const JsonValue& at, const std::string& what) { throw Error(name + ": byte " + std::to_string(at.offset()) + ": expected " + what); };
+  auto fail = [&](const JsonValue& at, const std::string& what) {
+    throw Error(name + ": byte " + std::to_string(at.offset()) + ": expected " + what);
+  };
   if (!v.is(JsonValue::Type::kObject)) fail(v, "an object of types, lexicon and defaults");
   GoalVocabulary out;
   for (const char* key : {"types", "lexicon"}) {

@@ -5,7 +5,8 @@
 
 namespace gnnav::models {
 
-MessageGraph MessageGraph::from_undirected(int32_t n, const std::vector<std::array<uint32_t, 2>>& pairs, bool self_loops) {
+MessageGraph MessageGraph::from_undirected(int32_t n, const std::vector<std::array<uint32_t, 2>>& pairs,
+                                           bool self_loops) {
   MessageGraph g;
   std::vector<std::array<int32_t, 2>> directed;  // (dst, src)
   directed.reserve(pairs.size() * 2 + (self_loops ? static_cast<size_t>(n) : 0));
@@ -44,7 +45,8 @@ void MessageGraph::assign(int32_t n, const std::vector<std::array<int32_t, 2>>& 
   for (size_t k = 0; k < e; ++k) ++src_begin[static_cast<size_t>(src[k])];
   for (int32_t i = 1; i <= n; ++i) src_begin[i] += src_begin[i - 1];
   by_src.resize(e);
-  for (size_t k = e; k-- > 0;) by_src[static_cast<size_t>(--src_begin[static_cast<size_t>(src[k])])] = static_cast<int32_t>(k);
+  for (size_t k = e; k-- > 0;)
+    by_src[static_cast<size_t>(--src_begin[static_cast<size_t>(src[k])])] = static_cast<int32_t>(k);
 }
 
 }  // namespace gnnav::models

@@ -3,23 +3,24 @@
 #include <cmath>
 
 #include "gnnav/common/error.h"
-#include "gnnav/common/json_writer.h"
 #include "gnnav/common/json_value.h"
+#include "gnnav/common/json_writer.h"
 
 namespace gnnav::models {
 
 const char* features_name(ModelConfig::Features f) {
   switch (f) {
-    case ModelConfig::Features::kGlove: return "glove";
-    case ModelConfig::Features::kLearned: return "learned";
-    case ModelConfig::Features::kGloveAndLearned: return "glove+learned";
+    case ModelConfig::Features::kGlove:
+      return "glove";
+    case ModelConfig::Features::kLearned:
+      return "learned";
+    case ModelConfig::Features::kGloveAndLearned:
+      return "glove+learned";
   }
   return "?";
 }
 
-int ModelConfig::input_dim() const {
-  return (uses_glove() ? glove_dim : 0) + (uses_learned() ? learned_dim : 0);
-}
+int ModelConfig::input_dim() const { return (uses_glove() ? glove_dim : 0) + (uses_learned() ? learned_dim : 0); }
 
 int ModelConfig::output_dim() const {
   const GatLayerConfig& l = layers.back();
@@ -30,7 +31,8 @@ void ModelConfig::validate() const {
   auto bad = [](const std::string& what) { throw Error("model config: " + what); };
   if (layers.empty() || layers.size() > 8) bad("expected 1 to 8 GAT layers");
   for (const auto& l : layers)
-    if (l.heads < 1 || l.heads > 64 || l.channels < 1 || l.channels > 4096) bad("heads must be 1-64 and channels 1-4096");
+    if (l.heads < 1 || l.heads > 64 || l.channels < 1 || l.channels > 4096)
+      bad("heads must be 1-64 and channels 1-4096");
   if (glove_dim < 1 || glove_dim > 4096 || learned_dim < 1 || learned_dim > 4096) bad("feature widths must be 1-4096");
   if (uses_learned() && (num_nodes < 1 || num_nodes > 50'000'000)) bad("a learned embedding needs 1 to 50M nodes");
   if (!(feature_dropout >= 0 && feature_dropout < 1 && attention_dropout >= 0 && attention_dropout < 1))
@@ -48,7 +50,12 @@ std::string ModelConfig::to_json() const {
   j.field("num_nodes", num_nodes);
   j.key("layers").begin_array();
   for (const auto& l : layers)
-    j.begin_object().field("heads", l.heads).field("channels", l.channels).field("concat", l.concat).field("elu", l.elu).end_object();
+    j.begin_object()
+        .field("heads", l.heads)
+        .field("channels", l.channels)
+        .field("concat", l.concat)
+        .field("elu", l.elu)
+        .end_object();
   j.end_array();
   j.field("negative_slope", static_cast<double>(negative_slope));
   j.field("feature_dropout", static_cast<double>(feature_dropout));
@@ -84,10 +91,14 @@ ModelConfig ModelConfig::from_json(std::string_view json, const std::string& nam
     return *x;
   };
   const JsonValue& f = str("features");
-  if (f.string() == "glove") c.features = Features::kGlove;
-  else if (f.string() == "learned") c.features = Features::kLearned;
-  else if (f.string() == "glove+learned") c.features = Features::kGloveAndLearned;
-  else fail(f, "unknown features \"" + f.string() + "\"");
+  if (f.string() == "glove")
+    c.features = Features::kGlove;
+  else if (f.string() == "learned")
+    c.features = Features::kLearned;
+  else if (f.string() == "glove+learned")
+    c.features = Features::kGloveAndLearned;
+  else
+    fail(f, "unknown features \"" + f.string() + "\"");
   num("glove_dim", c.glove_dim);
   num("learned_dim", c.learned_dim);
   num("num_nodes", c.num_nodes);
@@ -98,9 +109,12 @@ ModelConfig ModelConfig::from_json(std::string_view json, const std::string& nam
   if (v.find("support_hidden") != nullptr) num("support_hidden", c.support_hidden);
   if (v.find("support_dropout") != nullptr) num("support_dropout", c.support_dropout);
   const JsonValue& p = str("predictor");
-  if (p.string() == "mlp") c.predictor = Predictor::kMlp;
-  else if (p.string() == "dot") c.predictor = Predictor::kDot;
-  else fail(p, "unknown predictor \"" + p.string() + "\"");
+  if (p.string() == "mlp")
+    c.predictor = Predictor::kMlp;
+  else if (p.string() == "dot")
+    c.predictor = Predictor::kDot;
+  else
+    fail(p, "unknown predictor \"" + p.string() + "\"");
   const JsonValue* sl = v.find("self_loops");
   if (sl == nullptr || !sl->is(JsonValue::Type::kBool)) fail(v, "\"self_loops\" must be true or false");
   c.self_loops = sl->boolean();
@@ -114,7 +128,8 @@ ModelConfig ModelConfig::from_json(std::string_view json, const std::string& nam
     if (!h || !ch || !cc || !e || !h->is(JsonValue::Type::kNumber) || !ch->is(JsonValue::Type::kNumber) ||
         !cc->is(JsonValue::Type::kBool) || !e->is(JsonValue::Type::kBool))
       fail(l, "a layer needs numbers \"heads\", \"channels\" and booleans \"concat\", \"elu\"");
-    if (!(std::abs(h->number()) <= 1e6 && std::abs(ch->number()) <= 1e6)) fail(l, "a layer's heads and channels are out of range");
+    if (!(std::abs(h->number()) <= 1e6 && std::abs(ch->number()) <= 1e6))
+      fail(l, "a layer's heads and channels are out of range");
     g.heads = static_cast<int>(h->number());
     g.channels = static_cast<int>(ch->number());
     g.concat = cc->boolean();

@@ -5,8 +5,8 @@
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
-#include "gnnav/common/json_writer.h"
 #include "gnnav/common/json_value.h"
+#include "gnnav/common/json_writer.h"
 #include "gnnav/models/safetensors.h"
 
 namespace gnnav::models {
@@ -19,10 +19,14 @@ std::string serialize_model(const ModelFile& m) {
   std::vector<TensorToWrite> tensors;
   const auto& values = m.params.values;
   for (const TensorSpec& t : m.params.layout.tensors())
-    tensors.push_back({t.name, "F32", {t.rows, t.cols},
+    tensors.push_back({t.name,
+                       "F32",
+                       {t.rows, t.cols},
                        std::string_view(reinterpret_cast<const char*>(values.data() + t.offset), t.size() * 4)});
   if (m.node_features.size() > 0)
-    tensors.push_back({"node_features", "F32", {m.node_features.rows(), m.node_features.cols()},
+    tensors.push_back({"node_features",
+                       "F32",
+                       {m.node_features.rows(), m.node_features.cols()},
                        std::string_view(reinterpret_cast<const char*>(m.node_features.data()),
                                         static_cast<size_t>(m.node_features.size()) * 4)});
   uint64_t h = 0xcbf29ce484222325ull;
@@ -67,7 +71,9 @@ ModelFile parse_model(std::string_view bytes, const std::string& name) {
     fail("gnnav_calibration must be {\"a\": number, \"b\": number}");
   m.calibration = {a->number(), b->number()};
   uint64_t h = 0xcbf29ce484222325ull;
-  auto take = [&](const std::string& tensor, int64_t rows, int64_t cols, float* out) { read_f32_tensor(f, name, tensor, rows, cols, out, h); };
+  auto take = [&](const std::string& tensor, int64_t rows, int64_t cols, float* out) {
+    read_f32_tensor(f, name, tensor, rows, cols, out, h);
+  };
   for (const TensorSpec& t : m.params.layout.tensors()) take(t.name, t.rows, t.cols, m.params.values.data() + t.offset);
   const int64_t n = static_cast<int64_t>(m.vocabulary.size());
   if (m.params.config.uses_glove()) {
@@ -92,6 +98,8 @@ ModelFile load_model(const std::filesystem::path& path) {
   return parse_model(bytes, path.string());
 }
 
-void save_model(const std::filesystem::path& path, const ModelFile& model) { write_file_atomically(path, serialize_model(model)); }
+void save_model(const std::filesystem::path& path, const ModelFile& model) {
+  write_file_atomically(path, serialize_model(model));
+}
 
 }  // namespace gnnav::models

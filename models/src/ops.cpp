@@ -126,17 +126,23 @@ void edge_softmax_forward(Matrix<T>& alpha, const Matrix<T>& e, const MessageGra
   for_rows(g.num_nodes, [&](Eigen::Index i) {
     T *first, *last;
     rows_of(i, first, last);
-    if (heads == 1) subtract_column_max<1>(first, last, heads);
-    else if (heads == 8) subtract_column_max<8>(first, last, heads);
-    else subtract_column_max<0>(first, last, heads);
+    if (heads == 1)
+      subtract_column_max<1>(first, last, heads);
+    else if (heads == 8)
+      subtract_column_max<8>(first, last, heads);
+    else
+      subtract_column_max<0>(first, last, heads);
   });
   alpha = alpha.array().exp().matrix();
   for_rows(g.num_nodes, [&](Eigen::Index i) {
     T *first, *last;
     rows_of(i, first, last);
-    if (heads == 1) normalise_columns<1>(first, last, heads);
-    else if (heads == 8) normalise_columns<8>(first, last, heads);
-    else normalise_columns<0>(first, last, heads);
+    if (heads == 1)
+      normalise_columns<1>(first, last, heads);
+    else if (heads == 8)
+      normalise_columns<8>(first, last, heads);
+    else
+      normalise_columns<0>(first, last, heads);
   });
 }
 
@@ -261,7 +267,8 @@ void listwise_cross_entropy_forward(Matrix<T>& loss, const Matrix<T>& z, const L
     const T mx = rows.maxCoeff();
     const T log_norm = mx + std::log((rows.array() - mx).exp().sum());
     T ce = 0;
-    for (int32_t i = t.begin[g]; i < t.begin[g + 1]; ++i) ce += static_cast<T>(t.q[static_cast<size_t>(i)]) * (log_norm - z(i, 0));
+    for (int32_t i = t.begin[g]; i < t.begin[g + 1]; ++i)
+      ce += static_cast<T>(t.q[static_cast<size_t>(i)]) * (log_norm - z(i, 0));
     sum += static_cast<T>(t.weight[g]) * ce;
     weights += static_cast<T>(t.weight[g]);
   }
@@ -269,28 +276,27 @@ void listwise_cross_entropy_forward(Matrix<T>& loss, const Matrix<T>& z, const L
   loss(0, 0) = weights > 0 ? sum / weights : T(0);
 }
 
-#define GNNAV_INSTANTIATE_OPS(T)                                                                              \
-  template void linear_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                           \
-  template void bias_add_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                         \
-  template void attention_scores_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                 \
-  template void edge_scores_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const MessageGraph&); \
-  template void leaky_relu_forward<T>(Matrix<T>&, const Matrix<T>&, T);                                      \
-  template void edge_softmax_forward<T>(Matrix<T>&, const Matrix<T>&, const MessageGraph&);                  \
-  template void aggregate_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const MessageGraph&);   \
-  template void head_mean_forward<T>(Matrix<T>&, const Matrix<T>&, int);                                     \
-  template void elu_forward<T>(Matrix<T>&, const Matrix<T>&);                                                \
-  template void relu_forward<T>(Matrix<T>&, const Matrix<T>&);                                               \
-  template void dropout_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                          \
-  template void concat_columns_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                   \
-  template void gather_rows_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&);           \
-  template void gather_hadamard_forward<T>(Matrix<T>&, const Matrix<T>&,                                     \
-                                           const std::vector<std::array<int32_t, 2>>&);                      \
-  template void row_sum_forward<T>(Matrix<T>&, const Matrix<T>&);                                            \
-  template void bce_with_logits_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&);              \
-  template void softmax_cross_entropy_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&);   \
-  template void hadamard_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                              \
-  template void add_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                   \
-  template void scale_forward<T>(Matrix<T>&, const Matrix<T>&, T);                                                 \
+#define GNNAV_INSTANTIATE_OPS(T)                                                                                      \
+  template void linear_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                    \
+  template void bias_add_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                  \
+  template void attention_scores_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                          \
+  template void edge_scores_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const MessageGraph&);          \
+  template void leaky_relu_forward<T>(Matrix<T>&, const Matrix<T>&, T);                                               \
+  template void edge_softmax_forward<T>(Matrix<T>&, const Matrix<T>&, const MessageGraph&);                           \
+  template void aggregate_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const MessageGraph&);            \
+  template void head_mean_forward<T>(Matrix<T>&, const Matrix<T>&, int);                                              \
+  template void elu_forward<T>(Matrix<T>&, const Matrix<T>&);                                                         \
+  template void relu_forward<T>(Matrix<T>&, const Matrix<T>&);                                                        \
+  template void dropout_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                   \
+  template void concat_columns_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                            \
+  template void gather_rows_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&);                    \
+  template void gather_hadamard_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<std::array<int32_t, 2>>&); \
+  template void row_sum_forward<T>(Matrix<T>&, const Matrix<T>&);                                                     \
+  template void bce_with_logits_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&);                  \
+  template void softmax_cross_entropy_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&);          \
+  template void hadamard_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                  \
+  template void add_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                       \
+  template void scale_forward<T>(Matrix<T>&, const Matrix<T>&, T);                                                    \
   template void listwise_cross_entropy_forward<T>(Matrix<T>&, const Matrix<T>&, const ListwiseTargets&);
 
 GNNAV_INSTANTIATE_OPS(float)

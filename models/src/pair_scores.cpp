@@ -5,7 +5,8 @@
 
 namespace gnnav::models {
 
-std::vector<double> vocabulary_pair_logits(const ModelParameters& params, const Matrix<float>& glove, const MessageGraph& graph,
+std::vector<double> vocabulary_pair_logits(const ModelParameters& params, const Matrix<float>& glove,
+                                           const MessageGraph& graph,
                                            const std::vector<std::array<int32_t, 2>>& pairs) {
   PlainContext<float> ctx;
   const auto pv = bind_parameters(ctx, params);
@@ -17,7 +18,8 @@ std::vector<double> vocabulary_pair_logits(const ModelParameters& params, const 
 }
 
 std::vector<double> vocabulary_support_logits(const ModelParameters& params, const Matrix<float>& glove,
-                                              const std::vector<int32_t>& targets, const std::vector<int32_t>& candidates) {
+                                              const std::vector<int32_t>& targets,
+                                              const std::vector<int32_t>& candidates) {
   if (!params.config.has_support_head()) throw Error("support logits: the model has no support head");
   PlainContext<float> ctx;
   const auto pv = bind_parameters(ctx, params);

@@ -6,8 +6,8 @@
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
-#include "gnnav/common/json_writer.h"
 #include "gnnav/common/json_value.h"
+#include "gnnav/common/json_writer.h"
 
 namespace gnnav::models {
 
@@ -27,7 +27,8 @@ int64_t TensorView::elements() const {
   return n;
 }
 
-std::string serialize_safetensors(const std::vector<TensorToWrite>& tensors, const std::map<std::string, std::string>& metadata) {
+std::string serialize_safetensors(const std::vector<TensorToWrite>& tensors,
+                                  const std::map<std::string, std::string>& metadata) {
   JsonWriter j(0);
   j.begin_object();
   if (!metadata.empty()) {
@@ -39,7 +40,13 @@ std::string serialize_safetensors(const std::vector<TensorToWrite>& tensors, con
   for (const auto& t : tensors) {
     j.key(t.name).begin_object().field("dtype", t.dtype).key("shape").begin_array();
     for (int64_t s : t.shape) j.value(s);
-    j.end_array().key("data_offsets").begin_array().value(offset).value(offset + t.data.size()).end_array().end_object();
+    j.end_array()
+        .key("data_offsets")
+        .begin_array()
+        .value(offset)
+        .value(offset + t.data.size())
+        .end_array()
+        .end_object();
     offset += t.data.size();
   }
   j.end_object();
@@ -55,12 +62,15 @@ std::string serialize_safetensors(const std::vector<TensorToWrite>& tensors, con
 }
 
 SafetensorsFile parse_safetensors(std::string_view bytes, const std::string& name) {
-  auto fail = [&](uint64_t at, const std::string& what) { throw Error(name + ": byte " + std::to_string(at) + ": " + what); };
+  auto fail = [&](uint64_t at, const std::string& what) {
+    throw Error(name + ": byte " + std::to_string(at) + ": " + what);
+  };
   if (bytes.size() < 8) fail(0, "file too short for the 8-byte header length (truncated?)");
   uint64_t n = 0;
   std::memcpy(&n, bytes.data(), 8);
   if (n < 2 || n > bytes.size() - 8 || n > (uint64_t{100} << 20))
-    fail(0, "header length " + std::to_string(n) + " does not fit in the file of " + std::to_string(bytes.size()) + " bytes");
+    fail(0, "header length " + std::to_string(n) + " does not fit in the file of " + std::to_string(bytes.size()) +
+                " bytes");
   const JsonValue h = JsonValue::parse(bytes.substr(8, n), name, 8);
   if (!h.is(JsonValue::Type::kObject)) fail(8, "the header must be a JSON object");
   SafetensorsFile f;
@@ -90,7 +100,8 @@ SafetensorsFile parse_safetensors(std::string_view bytes, const std::string& nam
     t.dtype = dt->string();
     uint64_t elements = 1;
     for (const JsonValue& s : shape->array()) {
-      if (!s.is(JsonValue::Type::kNumber) || s.number() < 0 || s.number() > 1e12 || s.number() != static_cast<double>(static_cast<int64_t>(s.number())))
+      if (!s.is(JsonValue::Type::kNumber) || s.number() < 0 || s.number() > 1e12 ||
+          s.number() != static_cast<double>(static_cast<int64_t>(s.number())))
         fail(s.offset(), "tensor " + key + ": a shape entry must be a non-negative integer");
       t.shape.push_back(static_cast<int64_t>(s.number()));
       elements *= static_cast<uint64_t>(t.shape.back());
@@ -107,10 +118,10 @@ SafetensorsFile parse_safetensors(std::string_view bytes, const std::string& nam
     }
     if (o[1] < o[0] || o[1] > data.size())
       fail(offs->offset(), "tensor " + key + ": data_offsets [" + std::to_string(o[0]) + ", " + std::to_string(o[1]) +
-                                   "] lie outside the " + std::to_string(data.size()) + " data bytes");
+                               "] lie outside the " + std::to_string(data.size()) + " data bytes");
     if (o[1] - o[0] != elements * width)
       fail(offs->offset(), "tensor " + key + ": " + std::to_string(o[1] - o[0]) + " bytes for a shape of " +
-                                   std::to_string(elements) + " " + t.dtype + " elements");
+                               std::to_string(elements) + " " + t.dtype + " elements");
     t.data = data.substr(o[0], o[1] - o[0]);
     ranges.emplace_back(o[0], o[1]);
     f.tensors.emplace(key, std::move(t));
@@ -126,14 +137,15 @@ SafetensorsFile parse_safetensors(std::string_view bytes, const std::string& nam
   return f;
 }
 
-void read_f32_tensor(const SafetensorsFile& f, const std::string& name, const std::string& tensor, int64_t rows, int64_t cols,
-                     float* out, uint64_t& hash) {
+void read_f32_tensor(const SafetensorsFile& f, const std::string& name, const std::string& tensor, int64_t rows,
+                     int64_t cols, float* out, uint64_t& hash) {
   const auto it = f.tensors.find(tensor);
   if (it == f.tensors.end()) throw Error(name + ": missing tensor " + tensor);
   const TensorView& t = it->second;
   if (t.dtype != "F32") throw Error(name + ": tensor " + tensor + " is " + t.dtype + ", expected F32");
   if (t.shape != std::vector<int64_t>{rows, cols})
-    throw Error(name + ": tensor " + tensor + " has the wrong shape (expected [" + std::to_string(rows) + ", " + std::to_string(cols) + "])");
+    throw Error(name + ": tensor " + tensor + " has the wrong shape (expected [" + std::to_string(rows) + ", " +
+                std::to_string(cols) + "])");
   std::memcpy(out, t.data.data(), t.data.size());
   hash = fnv1a64(t.data, hash);
 }

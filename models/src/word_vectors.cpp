@@ -29,7 +29,8 @@ void WordVectors::build_index() {
 }
 
 WordVectors WordVectors::from_rows(int dim, std::vector<std::string> words, std::vector<float> vectors) {
-  if (dim <= 0 || vectors.size() != words.size() * static_cast<size_t>(dim)) throw Error("word vectors: sizes do not match");
+  if (dim <= 0 || vectors.size() != words.size() * static_cast<size_t>(dim))
+    throw Error("word vectors: sizes do not match");
   WordVectors w;
   w.dim_ = dim;
   w.words_ = std::move(words);
@@ -65,7 +66,9 @@ std::string WordVectors::serialize() const {
 WordVectors WordVectors::load(const std::filesystem::path& path) {
   const std::string bytes = read_whole_file(path);
   const std::string name = path.string();
-  auto fail = [&](uint64_t at, const std::string& what) { throw Error(name + ": byte " + std::to_string(at) + ": " + what); };
+  auto fail = [&](uint64_t at, const std::string& what) {
+    throw Error(name + ": byte " + std::to_string(at) + ": " + what);
+  };
   if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, 8) != 0)
     fail(0, "not a gnnav word-vector file (magic \"GNNAVWV1\"); make one with `gnnav embeddings import`");
   uint32_t version = 0, dim = 0;
@@ -77,7 +80,8 @@ WordVectors WordVectors::load(const std::filesystem::path& path) {
   if (version != 1) fail(8, "version " + std::to_string(version) + ", this gnnav reads version 1");
   if (dim == 0 || dim > 4096) fail(12, "bad dimension " + std::to_string(dim));
   const uint64_t vec_bytes = count * dim * 4, off_bytes = (count + 1) * 8;
-  if (count > (uint64_t{1} << 32) || kHeader + vec_bytes + off_bytes > bytes.size()) fail(16, "word count does not fit the file (truncated?)");
+  if (count > (uint64_t{1} << 32) || kHeader + vec_bytes + off_bytes > bytes.size())
+    fail(16, "word count does not fit the file (truncated?)");
   if (fnv1a64(std::string_view(bytes).substr(kHeader)) != h) fail(24, "hash mismatch: the file is corrupted");
   WordVectors w;
   w.dim_ = static_cast<int>(dim);
@@ -122,7 +126,8 @@ std::vector<std::string> WordVectors::tokens(std::string_view name) {
     if (upper && !cur.empty()) {
       const char prev = name[i - 1];
       const bool next_lower = i + 1 < name.size() && name[i + 1] >= 'a' && name[i + 1] <= 'z';
-      if ((prev >= 'a' && prev <= 'z') || (prev >= '0' && prev <= '9') || ((prev >= 'A' && prev <= 'Z') && next_lower)) flush();
+      if ((prev >= 'a' && prev <= 'z') || (prev >= '0' && prev <= '9') || ((prev >= 'A' && prev <= 'Z') && next_lower))
+        flush();
     }
     cur.push_back(upper ? static_cast<char>(c - 'A' + 'a') : c);
   }
@@ -161,7 +166,8 @@ bool WordVectors::phrase_vector(std::string_view name, float* out) const {
 Matrix<float> WordVectors::features(const std::vector<std::string>& names, std::vector<std::string>* missing) const {
   Matrix<float> x(static_cast<Eigen::Index>(names.size()), dim_);
   for (size_t i = 0; i < names.size(); ++i) {
-    if (!phrase_vector(names[i], x.row(static_cast<Eigen::Index>(i)).data()) && missing != nullptr) missing->push_back(names[i]);
+    if (!phrase_vector(names[i], x.row(static_cast<Eigen::Index>(i)).data()) && missing != nullptr)
+      missing->push_back(names[i]);
     const float n = x.row(static_cast<Eigen::Index>(i)).norm();
     if (n > 0) x.row(static_cast<Eigen::Index>(i)) /= n;
   }

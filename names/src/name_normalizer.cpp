@@ -87,12 +87,18 @@ std::string clean_text(std::string_view raw, bool split_camel_case) {
       const bool next_lower = i + 1 < cps.size() && u_islower(cps[i + 1]);
       if (u_islower(prev) || u_isdigit(prev) || (u_isupper(prev) && next_lower)) mapped.push_back(' ');
     }
-    if (u_isalnum(c)) mapped.push_back(u_tolower(c));
-    else if (c == '-' || (c >= 0x2010 && c <= 0x2015) || c == 0x2212) mapped.push_back('-');
-    else if (c == '\'' || c == 0x2019 || c == 0x2018) mapped.push_back('\'');
-    else if (c == '.') continue;
-    else if (u_getCombiningClass(c) != 0 || u_charType(c) == U_NON_SPACING_MARK) mapped.push_back(c);
-    else mapped.push_back(' ');
+    if (u_isalnum(c))
+      mapped.push_back(u_tolower(c));
+    else if (c == '-' || (c >= 0x2010 && c <= 0x2015) || c == 0x2212)
+      mapped.push_back('-');
+    else if (c == '\'' || c == 0x2019 || c == 0x2018)
+      mapped.push_back('\'');
+    else if (c == '.')
+      continue;
+    else if (u_getCombiningClass(c) != 0 || u_charType(c) == U_NON_SPACING_MARK)
+      mapped.push_back(c);
+    else
+      mapped.push_back(' ');
   }
   std::string out;
   out.reserve(mapped.size());
@@ -139,7 +145,8 @@ void AliasTable::load_text(std::string_view text, const std::string& name, bool 
     size_t comma = line.find(',');
     std::string_view canonical = line.substr(0, comma);
     if (clean_text(canonical, split_camel_case).empty())
-      throw Error(name + ": line " + std::to_string(line_no) + ", column 1: expected a canonical name before the first ','");
+      throw Error(name + ": line " + std::to_string(line_no) +
+                  ", column 1: expected a canonical name before the first ','");
     while (comma != std::string_view::npos) {
       size_t next = line.find(',', comma + 1);
       add(canonical, line.substr(comma + 1, next == std::string_view::npos ? std::string_view::npos : next - comma - 1),
@@ -161,13 +168,19 @@ const std::string* AliasTable::lookup(const std::string& cleaned) const {
 namespace {
 // Nouns that are plural in form but singular in meaning; WordNet would strip their "s".
 constexpr std::array<std::string_view, 24> kPluraliaTantum = {
-    "glasses", "sunglasses", "eyeglasses", "pants", "trousers", "jeans", "shorts", "scissors",
-    "fries", "clothes", "tongs", "pliers", "goggles", "binoculars", "headphones", "earphones",
-    "leggings", "tights", "pajamas", "pyjamas", "overalls", "suspenders", "news", "shears"};
+    "glasses",  "sunglasses", "eyeglasses", "pants",   "trousers", "jeans",      "shorts",     "scissors",
+    "fries",    "clothes",    "tongs",      "pliers",  "goggles",  "binoculars", "headphones", "earphones",
+    "leggings", "tights",     "pajamas",    "pyjamas", "overalls", "suspenders", "news",       "shears"};
 
 // WordNet's noun detachment rules (morph.c), in its order: suffix -> replacement.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 8> kNounRules = {{
-    {"s", ""}, {"ses", "s"}, {"xes", "x"}, {"zes", "z"}, {"ches", "ch"}, {"shes", "sh"}, {"men", "man"}, {"ies", "y"}}};
+constexpr std::array<std::pair<std::string_view, std::string_view>, 8> kNounRules = {{{"s", ""},
+                                                                                      {"ses", "s"},
+                                                                                      {"xes", "x"},
+                                                                                      {"zes", "z"},
+                                                                                      {"ches", "ch"},
+                                                                                      {"shes", "sh"},
+                                                                                      {"men", "man"},
+                                                                                      {"ies", "y"}}};
 
 bool ends_with(const std::string& s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -183,7 +196,8 @@ std::string_view map_whole_file(const std::string& path) {
   if (fd < 0) return {};
   struct stat st {};
   void* p = MAP_FAILED;
-  if (::fstat(fd, &st) == 0 && st.st_size > 0) p = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+  if (::fstat(fd, &st) == 0 && st.st_size > 0)
+    p = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
   ::close(fd);
   if (p == MAP_FAILED) return {};
   return {static_cast<const char*>(p), static_cast<size_t>(st.st_size)};
@@ -210,7 +224,8 @@ WordNet::WordNet() {
   std::string_view index = map_whole_file(dir + "/index.noun");
   const std::string_view exceptions = map_whole_file(dir + "/noun.exc");
   if (index.empty() || exceptions.empty())
-    throw Error("WordNet: cannot open " + dir + "/index.noun and noun.exc (install Debian's wordnet-base, or set WNSEARCHDIR)");
+    throw Error("WordNet: cannot open " + dir +
+                "/index.noun and noun.exc (install Debian's wordnet-base, or set WNSEARCHDIR)");
   // The licence header's lines start with spaces; the sorted lemma lines follow.
   size_t start = 0;
   while (start < index.size() && index[start] == ' ') {
@@ -221,7 +236,8 @@ WordNet::WordNet() {
   index_.starts = line_starts(index_.text);
   exceptions_.text = exceptions;
   exceptions_.starts = line_starts(exceptions);
-  if (index_.starts.size() < 1000 || index_.find("dog").empty()) throw Error("WordNet: " + dir + "/index.noun looks empty or damaged");
+  if (index_.starts.size() < 1000 || index_.find("dog").empty())
+    throw Error("WordNet: " + dir + "/index.noun looks empty or damaged");
   data_path_ = dir + "/data.noun";
   data_ = map_whole_file(data_path_);  // optional: only synset() needs it, and says so
 }
@@ -237,8 +253,10 @@ std::string_view WordNet::SortedLines::find(std::string_view key) const {
     const std::string_view line = line_at(mid);
     const std::string_view word = line.substr(0, line.find(' '));
     if (word == key) return line;
-    if (word < key) lo = mid + 1;
-    else hi = mid;
+    if (word < key)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   return {};
 }

@@ -20,22 +20,30 @@ uint32_t named_sense(const std::string& name) {
 
 const char* match_name(VocabularyMatch::How how) {
   switch (how) {
-    case VocabularyMatch::How::kExact: return "exact";
-    case VocabularyMatch::How::kSynonym: return "synonym";
-    case VocabularyMatch::How::kSurface: return "surface";
-    case VocabularyMatch::How::kKindOf: return "kind of";
-    case VocabularyMatch::How::kHead: return "head";
-    case VocabularyMatch::How::kNone: return "none";
+    case VocabularyMatch::How::kExact:
+      return "exact";
+    case VocabularyMatch::How::kSynonym:
+      return "synonym";
+    case VocabularyMatch::How::kSurface:
+      return "surface";
+    case VocabularyMatch::How::kKindOf:
+      return "kind of";
+    case VocabularyMatch::How::kHead:
+      return "head";
+    case VocabularyMatch::How::kNone:
+      return "none";
   }
   return "none";
 }
 
-VocabularyMatcher::VocabularyMatcher(const std::vector<std::string>& vocabulary, const NameNormalizer& normalizer, Options options)
+VocabularyMatcher::VocabularyMatcher(const std::vector<std::string>& vocabulary, const NameNormalizer& normalizer,
+                                     Options options)
     : normalizer_(normalizer), options_(options) {
   const WordNet& wn = WordNet::instance();
   for (uint32_t s : wn.noun_synsets("surface")) surfaces_.insert(s);
-  if (const auto object = wn.noun_synsets("object"); !object.empty()) objects_.insert(object.front());          // object.n.01
-  if (const auto organism = wn.noun_synsets("organism"); !organism.empty()) organisms_.insert(organism.front());  // organism.n.01
+  if (const auto object = wn.noun_synsets("object"); !object.empty()) objects_.insert(object.front());  // object.n.01
+  if (const auto organism = wn.noun_synsets("organism"); !organism.empty())
+    organisms_.insert(organism.front());  // organism.n.01
   for (const std::string& v : vocabulary) {
     const std::string name = normalizer_.canonical(v);
     names_.emplace(name, v);  // the first spelling wins

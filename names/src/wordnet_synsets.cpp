@@ -44,7 +44,8 @@ NounSynset WordNet::synset(uint32_t offset) const {
   auto bad = [&](const char* what) {
     return Error("WordNet: " + data_path_ + ": byte " + std::to_string(offset) + ": " + what);
   };
-  if (data_.empty()) throw Error("WordNet: cannot open " + data_path_ + " (install Debian's wordnet-base, or set WNSEARCHDIR)");
+  if (data_.empty())
+    throw Error("WordNet: cannot open " + data_path_ + " (install Debian's wordnet-base, or set WNSEARCHDIR)");
   if (offset >= data_.size() || (offset > 0 && data_[offset - 1] != '\n')) throw bad("no synset line starts there");
   std::string_view line = data_.substr(offset, data_.find('\n', offset) - offset);
   const size_t bar = line.find(" | ");
@@ -54,7 +55,8 @@ NounSynset WordNet::synset(uint32_t offset) const {
   const auto f = wordnet_fields(line.substr(0, bar));
   uint32_t own = 0;
   size_t words = 0, pointers = 0;
-  if (f.size() < 5 || !parse_number(f[0], own) || own != offset || !parse_number(f[3], words, 16)) throw bad("expected a noun synset line");
+  if (f.size() < 5 || !parse_number(f[0], own) || own != offset || !parse_number(f[3], words, 16))
+    throw bad("expected a noun synset line");
   size_t k = 4;
   for (size_t w = 0; w < words && k + 1 < f.size(); ++w, k += 2) s.lemmas.emplace_back(f[k]);
   if (k >= f.size() || !parse_number(f[k], pointers)) throw bad("expected the pointer count after the words");
@@ -63,8 +65,10 @@ NounSynset WordNet::synset(uint32_t offset) const {
     uint32_t target = 0;
     if (!parse_number(f[k + 2], target)) throw bad("expected a pointer's synset offset");
     if (pos == "n") {
-      if (symbol == "@" || symbol == "@i") s.hypernyms.push_back(target);
-      else if (symbol == "#p") s.part_of.push_back(target);
+      if (symbol == "@" || symbol == "@i")
+        s.hypernyms.push_back(target);
+      else if (symbol == "#p")
+        s.part_of.push_back(target);
     }
     k += 4;
   }

@@ -9,7 +9,8 @@
 
 namespace {
 
-constexpr const char* kUsage = R"(gnnav_ros: object search with gnnav's relationship prior, as a ROS 1 node (docs/ros.md)
+constexpr const char* kUsage =
+    R"(gnnav_ros: object search with gnnav's relationship prior, as a ROS 1 node (docs/ros.md)
 
 Usage: rosrun-style: gnnav_ros [__name:=NAME] _model:=MODEL.safetensors [_param:=value ...]
 

@@ -15,7 +15,9 @@
 namespace gnnav::ros_node {
 namespace {
 
-Eigen::Vector3f to_gnnav(const Point3& p) { return {static_cast<float>(p.x), static_cast<float>(p.z), static_cast<float>(p.y)}; }
+Eigen::Vector3f to_gnnav(const Point3& p) {
+  return {static_cast<float>(p.x), static_cast<float>(p.z), static_cast<float>(p.y)};
+}
 Point3 to_ros(const Eigen::Vector3f& v) { return {v.x(), v.z(), v.y()}; }
 
 // A gnnav heading k (grid_planner.h: counter-clockwise on the floor drawn x right, z up) is ROS
@@ -37,7 +39,8 @@ struct SearchCore::Impl {
   explicit Impl(const CoreOptions& o) : options(o), model(runtime::RuntimeModel::load(o.model)) {
     if (!o.vectors.empty()) vectors = models::WordVectors::load(o.vectors);
     runtime::LabelMapperOptions lo;
-    lo.ai2thor_aliases = true;  // AI2-THOR 5.0 type names (DiningTable, SideTable, ...), as detectors trained there say them
+    lo.ai2thor_aliases =
+        true;  // AI2-THOR 5.0 type names (DiningTable, SideTable, ...), as detectors trained there say them
     mapper = std::make_unique<runtime::LabelMapper>(model, vectors ? &*vectors : nullptr, lo);
   }
   runtime::Pose pose_of(const Goal& robot) const {
@@ -70,10 +73,12 @@ void SearchCore::set_map(const GridMessage& m) {
   if (m.data.size() != static_cast<size_t>(m.width) * static_cast<size_t>(m.height))
     throw Error("map: data holds " + std::to_string(m.data.size()) + " cells, width x height is " +
                 std::to_string(static_cast<size_t>(m.width) * static_cast<size_t>(m.height)));
-  if (std::abs(m.origin_yaw) > 1e-6) throw Error("map: a rotated origin is not supported (rows must run along the map frame's y)");
+  if (std::abs(m.origin_yaw) > 1e-6)
+    throw Error("map: a rotated origin is not supported (rows must run along the map frame's y)");
   runtime::OccupancyGrid g(m.origin_x, m.origin_y, m.resolution, m.width, m.height);
   for (int r = 0; r < m.height; ++r)
-    for (int c = 0; c < m.width; ++c) g.set({c, r}, cell_state(m.data[static_cast<size_t>(r) * static_cast<size_t>(m.width) + static_cast<size_t>(c)]));
+    for (int c = 0; c < m.width; ++c)
+      g.set({c, r}, cell_state(m.data[static_cast<size_t>(r) * static_cast<size_t>(m.width) + static_cast<size_t>(c)]));
   impl_->grid = impl_->options.inflate_m > 0 ? g.inflate(impl_->options.inflate_m) : std::move(g);
 }
 
@@ -113,7 +118,8 @@ void SearchCore::Impl::load_memory(const std::string& target, double day) {
   if (options.memory.empty()) return;
   const uint64_t home = runtime::home_fingerprint(known);
   try {
-    memory = std::filesystem::exists(options.memory) ? runtime::load_home_memory(options.memory, home) : runtime::HomeMemory(home);
+    memory = std::filesystem::exists(options.memory) ? runtime::load_home_memory(options.memory, home)
+                                                     : runtime::HomeMemory(home);
   } catch (const Error& e) {
     memory_warning = std::string(e.what()) + "; searching with the prior alone";
     return;

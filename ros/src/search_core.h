@@ -41,7 +41,7 @@ struct Goal {
 struct AreaView {
   std::string label;
   Point3 position;
-  double share = 0;  // P(the target is at this area | it is at one of them)
+  double share = 0;                                     // P(the target is at this area | it is at one of them)
   std::vector<std::pair<std::string, double>> because;  // the neighbours that weighed most
 };
 
@@ -84,11 +84,11 @@ class SearchCore {
 
   bool searching() const;  // a session exists and has not ended
   bool found() const;
-  bool done() const;       // found or budget spent
+  bool done() const;  // found or budget spent
   int steps() const;
   std::string area_label() const;  // the area of the last goal
   bool memory_used() const;
-  std::string memory_warning() const;  // why the memory file was refused, if it was
+  std::string memory_warning() const;   // why the memory file was refused, if it was
   std::vector<AreaView> areas() const;  // the latest ranking, best first
 
  private:

@@ -26,7 +26,9 @@ std::vector<SeenObject> objects_of(const visualization_msgs::MarkerArray& msg) {
   std::vector<SeenObject> out;
   for (const auto& m : msg.markers) {
     if (m.action != visualization_msgs::Marker::ADD || m.text.empty()) continue;
-    out.push_back({m.text, {m.pose.position.x, m.pose.position.y, m.pose.position.z}, m.ns == "stationary",
+    out.push_back({m.text,
+                   {m.pose.position.x, m.pose.position.y, m.pose.position.z},
+                   m.ns == "stationary",
                    m.ns + ":" + std::to_string(m.id)});
   }
   return out;
@@ -71,8 +73,13 @@ SearchNode::SearchNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, const NodeOpti
 
 void SearchNode::on_map(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
   const auto& i = msg->info;
-  GridMessage g{i.origin.position.x, i.origin.position.y, yaw_of(i.origin.orientation), i.resolution,
-                static_cast<int>(i.width), static_cast<int>(i.height), msg->data};
+  GridMessage g{i.origin.position.x,
+                i.origin.position.y,
+                yaw_of(i.origin.orientation),
+                i.resolution,
+                static_cast<int>(i.width),
+                static_cast<int>(i.height),
+                msg->data};
   try {
     core_.set_map(g);
     ROS_INFO("gnnav: map of %u x %u cells, %.3f m each", i.width, i.height, i.resolution);
@@ -156,7 +163,8 @@ Goal SearchNode::robot_pose() const {
   try {
     t = tf_.lookupTransform(options_.map_frame, options_.base_frame, ros::Time(0), ros::Duration(1.0));
   } catch (const tf2::TransformException& e) {
-    throw std::runtime_error("no robot pose (tf " + options_.map_frame + " -> " + options_.base_frame + "): " + e.what());
+    throw std::runtime_error("no robot pose (tf " + options_.map_frame + " -> " + options_.base_frame +
+                             "): " + e.what());
   }
   return {t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation)};
 }
@@ -187,7 +195,8 @@ void SearchNode::publish_areas() {
     m.header.frame_id = options_.map_frame;
     m.header.stamp = ros::Time::now();
     m.ns = "gnnav_areas", m.id = static_cast<int>(i), m.type = visualization_msgs::Marker::SPHERE;
-    m.pose.position.x = areas[i].position.x, m.pose.position.y = areas[i].position.y, m.pose.position.z = areas[i].position.z;
+    m.pose.position.x = areas[i].position.x, m.pose.position.y = areas[i].position.y,
+    m.pose.position.z = areas[i].position.z;
     m.pose.orientation.w = 1;
     m.scale.x = m.scale.y = m.scale.z = 0.15 + 0.35 * t;
     m.color.r = static_cast<float>(1 - t), m.color.g = static_cast<float>(t), m.color.b = 0.2f, m.color.a = 0.8f;
@@ -210,8 +219,9 @@ void SearchNode::publish_areas() {
 void SearchNode::publish_status(const std::string& state) {
   state_ = state;
   std_msgs::String s;
-  s.data = "{\"state\":" + json_string(state) + ",\"target\":" + json_string(target_) + ",\"steps\":" + std::to_string(core_.steps()) +
-           ",\"found\":" + (core_.found() ? "true" : "false") + ",\"area\":" + json_string(core_.area_label()) +
+  s.data = "{\"state\":" + json_string(state) + ",\"target\":" + json_string(target_) +
+           ",\"steps\":" + std::to_string(core_.steps()) + ",\"found\":" + (core_.found() ? "true" : "false") +
+           ",\"area\":" + json_string(core_.area_label()) +
            ",\"memory\":" + (core_.memory_used() ? "\"used\"" : "\"none\"") +
            ",\"detection_messages\":" + std::to_string(detection_messages_) + "}";
   status_pub_.publish(s);

@@ -29,10 +29,12 @@ GoalParser GoalParser::from_bytes(std::string_view bytes, const std::string& nam
   return GoalParser(models::parse_goal_model(bytes, name), extra);
 }
 
-GoalParser::GoalParser(models::GoalModelFile file, const models::WordVectors* extra) : file_(std::move(file)), extra_(extra) {
+GoalParser::GoalParser(models::GoalModelFile file, const models::WordVectors* extra)
+    : file_(std::move(file)), extra_(extra) {
   const int dim = file_.params.config.token_dim;
   if (extra_ && extra_->dim() != dim)
-    throw Error("goal parser: the word vectors have " + std::to_string(extra_->dim()) + " dimensions, the model " + std::to_string(dim));
+    throw Error("goal parser: the word vectors have " + std::to_string(extra_->dim()) + " dimensions, the model " +
+                std::to_string(dim));
   for (size_t i = 0; i < file_.tokens.size(); ++i) index_.emplace(file_.tokens[i], static_cast<int>(i));
   for (const auto& [label, words] : file_.vocabulary.types) {
     models::Matrix<float> mean = models::Matrix<float>::Zero(1, dim);
@@ -45,7 +47,8 @@ GoalParser::GoalParser(models::GoalModelFile file, const models::WordVectors* ex
 }
 
 const float* GoalParser::vector_of(const std::string& word) const {
-  if (auto it = index_.find(word); it != index_.end()) return &file_.token_vectors(it->second, 0);  // row-major: the row is contiguous
+  if (auto it = index_.find(word); it != index_.end())
+    return &file_.token_vectors(it->second, 0);  // row-major: the row is contiguous
   return extra_ ? extra_->find(word) : nullptr;
 }
 
@@ -70,7 +73,8 @@ Goal GoalParser::parse(std::string_view instruction) {
     // A word outside the token table one typing error from a word in it is that word: the
     // table holds what the parser learned on, and GloVe's vocabulary holds misspellings too.
     if (!index_.count(tokens[i]))
-      if (std::string near = models::one_edit_neighbour(tokens[i], file_.tokens); !near.empty()) tokens[i] = std::move(near);
+      if (std::string near = models::one_edit_neighbour(tokens[i], file_.tokens); !near.empty())
+        tokens[i] = std::move(near);
     const float* v = vector_of(tokens[i]);
     if (v) x.row(static_cast<Eigen::Index>(i)) = models::ConstMatrixMap<float>(v, 1, dim);
   }
@@ -92,7 +96,8 @@ Goal GoalParser::parse(std::string_view instruction) {
       if (const float* v = vector_of(tokens[i])) t = nearest_type(v);
     return t;
   };
-  const auto goal = models::decode_goal(file_.vocabulary, static_cast<int>(task), object_word, subject_word, tokens.size(), named);
+  const auto goal =
+      models::decode_goal(file_.vocabulary, static_cast<int>(task), object_word, subject_word, tokens.size(), named);
   g.action = goal[0];
   g.object = goal[1];
   g.subject = goal[2];

@@ -12,7 +12,8 @@
 namespace gnnav::runtime {
 
 void HomeMemoryOptions::validate() const {
-  if (!(prior_strength > 0) || !std::isfinite(prior_strength)) throw Error("home memory: prior_strength must be a positive number");
+  if (!(prior_strength > 0) || !std::isfinite(prior_strength))
+    throw Error("home memory: prior_strength must be a positive number");
   if (!(half_life_days > 0)) throw Error("home memory: half_life_days must be positive");
   if (!(miss_weight >= 0 && miss_weight <= 1)) throw Error("home memory: miss_weight must be in [0, 1]");
 }
@@ -20,7 +21,8 @@ void HomeMemoryOptions::validate() const {
 std::string place_key(const SceneObject& o) {
   if (!o.key.empty()) return o.key;
   char buf[64];
-  std::snprintf(buf, sizeof buf, "@%.1f,%.1f", static_cast<double>(o.position.x()), static_cast<double>(o.position.z()));
+  std::snprintf(buf, sizeof buf, "@%.1f,%.1f", static_cast<double>(o.position.x()),
+                static_cast<double>(o.position.z()));
   return o.label + buf;
 }
 
@@ -63,7 +65,8 @@ int attribute_place(const SceneGraph& scene, const Eigen::Vector3f& position, in
     const SceneObject& o = scene.object(id);
     if (!o.stationary) continue;
     const double d = place_distance(o, position), area = footprint(o);
-    if (d < best_d - 1e-9 || (std::abs(d - best_d) <= 1e-9 && area < best_area)) best = id, best_d = d, best_area = area;
+    if (d < best_d - 1e-9 || (std::abs(d - best_d) <= 1e-9 && area < best_area))
+      best = id, best_d = d, best_area = area;
   }
   return best_d <= max_m ? best : -1;
 }
@@ -115,7 +118,9 @@ void HomeMemory::add(const std::vector<MemoryRecord>& records) {
 
 size_t HomeMemory::forget(std::string_view label) {
   const size_t before = records_.size();
-  records_.erase(std::remove_if(records_.begin(), records_.end(), [&](const MemoryRecord& r) { return r.label == label; }), records_.end());
+  records_.erase(
+      std::remove_if(records_.begin(), records_.end(), [&](const MemoryRecord& r) { return r.label == label; }),
+      records_.end());
   reindex();
   return before - records_.size();
 }
@@ -139,7 +144,8 @@ std::optional<Eigen::Vector3f> HomeMemory::last_position(std::string_view label,
   const MemoryRecord* best = nullptr;
   for (size_t i : it->second) {
     const MemoryRecord& r = records_[i];
-    if (r.kind == MemoryKind::kFound && r.position && r.place == place && (best == nullptr || r.day >= best->day)) best = &r;
+    if (r.kind == MemoryKind::kFound && r.position && r.place == place && (best == nullptr || r.day >= best->day))
+      best = &r;
   }
   return best ? best->position : std::nullopt;
 }
@@ -147,12 +153,13 @@ std::optional<Eigen::Vector3f> HomeMemory::last_position(std::string_view label,
 std::vector<std::string> HomeMemory::labels_at(std::string_view place) const {
   std::vector<std::string> out;
   for (const auto& r : records_)
-    if (r.kind == MemoryKind::kFound && r.place == place && std::find(out.begin(), out.end(), r.label) == out.end()) out.push_back(r.label);
+    if (r.kind == MemoryKind::kFound && r.place == place && std::find(out.begin(), out.end(), r.label) == out.end())
+      out.push_back(r.label);
   return out;
 }
 
-std::vector<double> HomeMemory::belief(std::string_view label, const std::vector<std::string>& places, const std::vector<double>& shares,
-                                       double now) const {
+std::vector<double> HomeMemory::belief(std::string_view label, const std::vector<std::string>& places,
+                                       const std::vector<double>& shares, double now) const {
   if (places.size() != shares.size()) throw Error("home memory: belief needs one share per place");
   const auto it = by_label_.find(std::string(label));
   if (it == by_label_.end()) return shares;
@@ -164,13 +171,16 @@ std::vector<double> HomeMemory::belief(std::string_view label, const std::vector
     if (p != places.end()) mine.emplace_back(static_cast<size_t>(p - places.begin()), &r);
   }
   if (mine.empty()) return shares;
-  std::stable_sort(mine.begin(), mine.end(), [](const auto& a, const auto& b) { return a.second->day < b.second->day; });
+  std::stable_sort(mine.begin(), mine.end(),
+                   [](const auto& a, const auto& b) { return a.second->day < b.second->day; });
   // The prior's pseudo-counts: its shares normalised over the candidates (a link probability
   // without a support head does not sum to 1), scaled to prior_strength in all.
   double prior_total = 0;
   for (double s : shares) prior_total += std::max(0.0, s);
-  std::vector<double> alpha(shares.size(), prior_total > 0 ? 0.0 : options_.prior_strength / static_cast<double>(shares.size()));
-  for (size_t p = 0; p < shares.size() && prior_total > 0; ++p) alpha[p] = options_.prior_strength * std::max(0.0, shares[p]) / prior_total;
+  std::vector<double> alpha(shares.size(),
+                            prior_total > 0 ? 0.0 : options_.prior_strength / static_cast<double>(shares.size()));
+  for (size_t p = 0; p < shares.size() && prior_total > 0; ++p)
+    alpha[p] = options_.prior_strength * std::max(0.0, shares[p]) / prior_total;
   for (const auto& [p, r] : mine) {
     const double w = std::pow(0.5, std::max(0.0, now - r->day) / options_.half_life_days);
     if (r->kind == MemoryKind::kFound) {
@@ -194,13 +204,15 @@ std::vector<double> HomeMemory::belief(std::string_view label, const std::vector
 MemoryRecorder::MemoryRecorder(const HomeMemory* memory, std::string target, double day, int sightings)
     : memory_(memory), target_(std::move(target)), day_(day), sightings_(std::max(1, sightings)) {}
 
-void MemoryRecorder::seen(const SceneGraph& places, const std::string& label, const Eigen::Vector3f& position, int parent) {
+void MemoryRecorder::seen(const SceneGraph& places, const std::string& label, const Eigen::Vector3f& position,
+                          int parent) {
   const int p = attribute_place(places, position, parent);
   if (p < 0) return;
   if (sightings_ > 1) {
     constexpr float kSameSpot_m = 0.5f;
-    auto it = std::find_if(sightings_seen_.begin(), sightings_seen_.end(),
-                           [&](const Sighting& s) { return s.label == label && (s.position - position).norm() <= kSameSpot_m; });
+    auto it = std::find_if(sightings_seen_.begin(), sightings_seen_.end(), [&](const Sighting& s) {
+      return s.label == label && (s.position - position).norm() <= kSameSpot_m;
+    });
     if (it == sightings_seen_.end()) it = sightings_seen_.insert(sightings_seen_.end(), Sighting{label, position, 0});
     if (++it->count < sightings_) return;
   }
@@ -228,7 +240,8 @@ std::vector<MemoryRecord> MemoryRecorder::records() const {
       for (auto& l : memory_->labels_at(place))
         if (l != target_) expected.push_back(std::move(l));
     for (const auto& label : expected)
-      if (std::none_of(found_.begin(), found_.end(), [&](const Found& f) { return f.label == label && f.place == place; }))
+      if (std::none_of(found_.begin(), found_.end(),
+                       [&](const Found& f) { return f.label == label && f.place == place; }))
         out.push_back({label, place, day_, MemoryKind::kMissed, std::nullopt});
   }
   return out;

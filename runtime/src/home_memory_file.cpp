@@ -123,7 +123,8 @@ HomeMemory parse_home_memory(std::string_view bytes, const std::string& name, st
     r.fail_at(8, "format version " + std::to_string(version) + ", expected " + std::to_string(kHomeMemoryVersion));
   const uint64_t home = r.get<uint64_t>("the home fingerprint");
   if (expected_home && home != *expected_home)
-    r.fail_at(12, "this memory was made in another home (fingerprint " + hex64(home) + ", this home's is " + hex64(*expected_home) + ")");
+    r.fail_at(12, "this memory was made in another home (fingerprint " + hex64(home) + ", this home's is " +
+                      hex64(*expected_home) + ")");
   const auto labels = read_strings(r, "a type name");
   const auto places = read_strings(r, "a place name");
   HomeMemory memory(home, options);
@@ -150,7 +151,8 @@ void save_home_memory(const HomeMemory& memory, const std::filesystem::path& pat
   write_file_atomically(path, serialize_home_memory(memory));
 }
 
-HomeMemory load_home_memory(const std::filesystem::path& path, std::optional<uint64_t> expected_home, HomeMemoryOptions options) {
+HomeMemory load_home_memory(const std::filesystem::path& path, std::optional<uint64_t> expected_home,
+                            HomeMemoryOptions options) {
   return parse_home_memory(read_whole_file(path), path.string(), expected_home, options);
 }
 

@@ -26,7 +26,8 @@ void shares(std::vector<Ranked>& out, const models::Matrix<float>* support) {
   float top = -std::numeric_limits<float>::infinity();
   for (size_t i = 0; i < out.size(); ++i) top = std::max(top, (*support)(static_cast<Eigen::Index>(i), 0));
   double sum = 0;
-  for (size_t i = 0; i < out.size(); ++i) sum += out[i].share = std::exp(static_cast<double>((*support)(static_cast<Eigen::Index>(i), 0) - top));
+  for (size_t i = 0; i < out.size(); ++i)
+    sum += out[i].share = std::exp(static_cast<double>((*support)(static_cast<Eigen::Index>(i), 0) - top));
   for (Ranked& r : out) r.share /= sum;
 }
 
@@ -35,7 +36,8 @@ void shares(std::vector<Ranked>& out, const models::Matrix<float>* support) {
 void Explanation::offer(Neighbour n) {
   if (count == kMax && n.weight <= items[kMax - 1].weight) return;
   int i = count < kMax ? count++ : kMax - 1;
-  for (; i > 0 && items[static_cast<size_t>(i - 1)].weight < n.weight; --i) items[static_cast<size_t>(i)] = items[static_cast<size_t>(i - 1)];
+  for (; i > 0 && items[static_cast<size_t>(i - 1)].weight < n.weight; --i)
+    items[static_cast<size_t>(i)] = items[static_cast<size_t>(i - 1)];
   items[static_cast<size_t>(i)] = n;
 }
 
@@ -63,13 +65,15 @@ std::vector<Ranked> LinkPredictor::rank(const SceneGraph& scene, int32_t target,
   return out;
 }
 
-void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates, std::vector<Ranked>& out) {
+void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates,
+                         std::vector<Ranked>& out) {
   const auto& file = model_->file();
   const auto& config = file.params.config;
   const int32_t vocab = static_cast<int32_t>(file.vocabulary.size());
   if (target < 0 || target >= vocab) throw Error("link predictor: the target is not a category of the model");
   for (int c : candidates)
-    if (c < 0 || c >= scene.size()) throw Error("link predictor: candidate " + std::to_string(c) + " is not in the scene");
+    if (c < 0 || c >= scene.size())
+      throw Error("link predictor: candidate " + std::to_string(c) + " is not in the scene");
 
   // Graph nodes: the scene objects that map to a category, then the target, then padding.
   node_of_.assign(static_cast<size_t>(scene.size()), -1);
@@ -78,7 +82,8 @@ void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vec
   for (int id = 0; id < scene.size(); ++id) {
     const int32_t c = scene.object(id).category;
     if (c < 0) continue;
-    if (c >= vocab) throw Error("link predictor: object '" + scene.object(id).label + "' has a category outside the model");
+    if (c >= vocab)
+      throw Error("link predictor: object '" + scene.object(id).label + "' has a category outside the model");
     node_of_[static_cast<size_t>(id)] = static_cast<int>(categories_.size());
     categories_.push_back(c);
     object_of_.push_back(id);
@@ -168,7 +173,8 @@ void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vec
     r.probability = file.calibration.probability(r.logit);
     const int node = node_of_[static_cast<size_t>(r.object)];
     for (int32_t k = graph_last_.dst_begin[node]; k < graph_last_.dst_begin[node + 1]; ++k)
-      if (graph_last_.src[k] != node) r.because.offer({object_of_[static_cast<size_t>(graph_last_.src[k])], alpha.row(k).mean()});
+      if (graph_last_.src[k] != node)
+        r.because.offer({object_of_[static_cast<size_t>(graph_last_.src[k])], alpha.row(k).mean()});
     out.push_back(r);
   }
   shares(out, support);

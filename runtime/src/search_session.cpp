@@ -53,7 +53,8 @@ void SearchSession::apply_memory() {
     ranking_[i].share = belief[i];
     ranking_[i].remembered = memory_->last_position(recorder_->target(), places_[i]);
   }
-  std::stable_sort(ranking_.begin(), ranking_.end(), [](const Ranked& a, const Ranked& b) { return a.share > b.share; });
+  std::stable_sort(ranking_.begin(), ranking_.end(),
+                   [](const Ranked& a, const Ranked& b) { return a.share > b.share; });
 }
 
 void SearchSession::reserve_ahead() {

@@ -21,24 +21,24 @@ namespace {
 // One call into each component; false (with a message) if one misbehaves.
 bool use_components(const gnnav::runtime::RuntimeModel& model) {
   using namespace gnnav::runtime;
-  const auto fused = fuse_observations({{1, 2, 3}, {1.02, 2, 3}}, {});                              // localization
-  const auto mapped = LabelMapper(model, nullptr).map(model.vocabulary()[0]);                       // labels
-  const auto grid = from_reachable_positions({{0, 0}, {0.25, 0}, {0.5, 0}}, 0.25);                   // planning
-  const auto domain = pddl::parse_domain(household_domain_pddl(), "household.pddl");                // tasks
-  bool robot_refused = false;                                                                        // robot
+  const auto fused = fuse_observations({{1, 2, 3}, {1.02, 2, 3}}, {});                // localization
+  const auto mapped = LabelMapper(model, nullptr).map(model.vocabulary()[0]);         // labels
+  const auto grid = from_reachable_positions({{0, 0}, {0.25, 0}, {0.5, 0}}, 0.25);    // planning
+  const auto domain = pddl::parse_domain(household_domain_pddl(), "household.pddl");  // tasks
+  bool robot_refused = false;                                                         // robot
   try {
     parse_robot_description("<robot name='r'/>", "<inline>");
   } catch (const std::exception&) {
     robot_refused = true;
   }
-  bool map_refused = false;                                                                          // maps
+  bool map_refused = false;  // maps
   try {
     load_ros_map("/no/such/map.yaml");
   } catch (const std::exception&) {
     map_refused = true;
   }
-  std::printf("components: fused x=%.2f, mapped %d, grid %dx%d, domain %zu actions\n", fused.position.x(), mapped.category,
-              grid.width(), grid.height(), domain.actions.size());
+  std::printf("components: fused x=%.2f, mapped %d, grid %dx%d, domain %zu actions\n", fused.position.x(),
+              mapped.category, grid.width(), grid.height(), domain.actions.size());
   return mapped.category == 0 && grid.width() > 0 && !domain.actions.empty() && robot_refused && map_refused;
 }
 #endif
@@ -59,7 +59,8 @@ int main(int argc, char** argv) {
       scene.add(o);
     }
     const auto ranked = gnnav::runtime::LinkPredictor(model).rank(scene, 2, {0, 1});
-    std::printf("ranked %zu, best %s p=%.3f\n", ranked.size(), scene.object(ranked[0].object).label.c_str(), ranked[0].probability);
+    std::printf("ranked %zu, best %s p=%.3f\n", ranked.size(), scene.object(ranked[0].object).label.c_str(),
+                ranked[0].probability);
     bool ok = ranked.size() == 2 && ranked[0].probability >= ranked[1].probability;
 #ifdef GNNAV_CONSUMER_ALL
     ok = use_components(model) && ok;

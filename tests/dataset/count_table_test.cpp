@@ -18,7 +18,8 @@ std::string table_error_of(const std::string& text) {
 }
 
 TEST(CountTable, ReadsBothLayouts) {
-  auto t = parse_count_table("subject\tpredicate\tobject\tcount\ncloud\tin\tsky\t20018\n\nwindow\ton\tbuilding\t15919\r\n", "t.tsv");
+  auto t = parse_count_table(
+      "subject\tpredicate\tobject\tcount\ncloud\tin\tsky\t20018\n\nwindow\ton\tbuilding\t15919\r\n", "t.tsv");
   EXPECT_TRUE(t.has_predicate);
   ASSERT_EQ(t.rows.size(), 2u);
   EXPECT_EQ(t.names.str(t.rows[1].object), "building");

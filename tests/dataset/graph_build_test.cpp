@@ -70,7 +70,8 @@ TEST(GraphBuild, FirstFiveImagesEdgeRules) {
   GNNAV_REQUIRE_SHARED("vg/official_first5/relationships_first5.json");
   auto any = build_cooccurrence_graph(first5("all", 4));
   // Some single predicate more than three times: has 5, on 5, has 4.
-  std::vector<std::array<std::string, 2>> want_any = {{"building", "window"}, {"cable", "floor"}, {"multiple outlet", "plug"}};
+  std::vector<std::array<std::string, 2>> want_any = {
+      {"building", "window"}, {"cable", "floor"}, {"multiple outlet", "plug"}};
   ASSERT_EQ(any.graph.num_edges(), want_any.size());
   for (const auto& [a, b] : want_any) EXPECT_FALSE(counts(any.graph, a, b).empty()) << a << "-" << b;
   auto total_opt = first5("all", 4);
@@ -103,7 +104,8 @@ GraphBuildOptions tsv_options(const std::vector<std::string>& texts) {
 }
 
 TEST(GraphBuild, MergesSourcesWithMaxOrSum) {
-  const std::string a = "subject\tpredicate\tobject\tcount\nknife\ton\tcountertop\t3\nKnives\ton\tCounterTop\t0\ncup\ton\ttable\t9\n";
+  const std::string a =
+      "subject\tpredicate\tobject\tcount\nknife\ton\tcountertop\t3\nKnives\ton\tCounterTop\t0\ncup\ton\ttable\t9\n";
   const std::string b = "a\tb\tcount\nknife\tcountertop\t2\nplate\tplate\t50\n";
   const std::string c = "subject\tpredicate\tobject\tcount\nknife\ton\tcountertop\t2\n";
   auto o = tsv_options({a, b, c});
@@ -120,7 +122,8 @@ TEST(GraphBuild, MergesSourcesWithMaxOrSum) {
 }
 
 // How many of an edge's `predicate` relationships had `subject` as their subject.
-uint64_t with_subject(const CooccurrenceGraph& g, const std::string& subject, const std::string& object, const std::string& predicate) {
+uint64_t with_subject(const CooccurrenceGraph& g, const std::string& subject, const std::string& object,
+                      const std::string& predicate) {
   const uint32_t s = *g.find_category(subject), o = *g.find_category(object);
   const uint32_t e = *g.find_edge(s, o);
   for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k)
@@ -132,7 +135,8 @@ uint64_t with_subject(const CooccurrenceGraph& g, const std::string& subject, co
 // "cup on table" x6 and "table under cup" x1 ... the direction survives renumbering (table's id
 // is interned first here, then the vocabulary is sorted) and summing.
 TEST(GraphBuild, RecordsWhichCategoryWasTheSubject) {
-  const std::string a = "subject\tpredicate\tobject\tcount\ntable\tunder\tcup\t4\ncup\ton\ttable\t6\ntable\ton\tcup\t1\n";
+  const std::string a =
+      "subject\tpredicate\tobject\tcount\ntable\tunder\tcup\t4\ncup\ton\ttable\t6\ntable\ton\tcup\t1\n";
   auto o = tsv_options({a});
   auto r = build_cooccurrence_graph(o);
   ASSERT_EQ(r.graph.edge_count_forward.size(), r.graph.edge_count_value.size());
@@ -146,8 +150,9 @@ TEST(GraphBuild, RecordsWhichCategoryWasTheSubject) {
 // merge_same_things they are one category each, spelt as first named.
 TEST(GraphBuild, MergesCategoriesThatNameTheSameThing) {
   const std::string thor = "a\tb\tcount\nKnife\tCounterTop\t5\nBook\tTableTop\t4\n";
-  const std::string vg = "subject\tpredicate\tobject\tcount\nknife\ton\tcounter\t7\nbook\ton\ttable\t3\ncounter\tnear\tcountertop\t2\n"
-                         "desk\tnear\ttable\t5\n";
+  const std::string vg =
+      "subject\tpredicate\tobject\tcount\nknife\ton\tcounter\t7\nbook\ton\ttable\t3\ncounter\tnear\tcountertop\t2\n"
+      "desk\tnear\ttable\t5\n";
   auto o = tsv_options({thor, vg});
   o.merge_same_things = true;
   auto r = build_cooccurrence_graph(o);

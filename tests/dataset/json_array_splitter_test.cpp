@@ -48,8 +48,9 @@ TEST(JsonArraySplitter, SameResultForAnyChunking) {
   Rng rng(7);
   for (int i = 0; i < 300; ++i) {
     if (i) text += ",";
-    text += R"({"relationships": [{"predicate": "on", "subject": {"name": "k\\\"nife]"}, "object": {"name": "[counter, top}"}}], "image_id": )" +
-            std::to_string(i) + "}";
+    text +=
+        R"({"relationships": [{"predicate": "on", "subject": {"name": "k\\\"nife]"}, "object": {"name": "[counter, top}"}}], "image_id": )" +
+        std::to_string(i) + "}";
     if (rng.below(3) == 0) text += std::string(rng.below(70), ' ');
   }
   text += "]";

@@ -41,7 +41,7 @@ TEST(CleanText, SplitsCamelCaseTypeNames) {
   EXPECT_EQ(clean_text("TVStand"), "tv stand");
   EXPECT_EQ(clean_text("StoveBurner"), "stove burner");
   EXPECT_EQ(clean_text("CD"), "cd");
-  EXPECT_EQ(clean_text("iPhone"), "iphone");          // starts lower-case: left alone
+  EXPECT_EQ(clean_text("iPhone"), "iphone");              // starts lower-case: left alone
   EXPECT_EQ(clean_text("Coffee Table"), "coffee table");  // has spaces: left alone
   EXPECT_EQ(clean_text("CounterTop", false), "countertop");
 }
@@ -72,7 +72,7 @@ TEST(WordNetMorphology, JoinsCompoundsWordNetKnows) {
   EXPECT_EQ(wn.join_compound("counter top"), "countertop");
   EXPECT_EQ(wn.join_compound("arm chair"), "armchair");
   EXPECT_EQ(wn.join_compound("house plant"), "houseplant");
-  EXPECT_EQ(wn.join_compound("alarm clock"), "alarm clock");   // WordNet has "alarm_clock"
+  EXPECT_EQ(wn.join_compound("alarm clock"), "alarm clock");  // WordNet has "alarm_clock"
   EXPECT_EQ(wn.join_compound("garbage can"), "garbage can");
   EXPECT_EQ(wn.join_compound("coffee table"), "coffee table");
 }
@@ -82,11 +82,12 @@ TEST(WordNetMorphology, JoinsCompoundsWordNetKnows) {
 TEST(WordNetMorphology, AgreesWithLibwordnetMorphstr) {
   setenv("WNSEARCHDIR", "/usr/share/wordnet", 0);
   ASSERT_EQ(wninit(), 0);
-  std::vector<std::string> words = {"knives", "mice", "people", "children", "geese", "teeth", "feet", "buses",
-                                    "boxes", "matches", "dishes", "glasses", "species", "series", "leaves", "wolves",
-                                    "cherries", "women", "firemen", "gas", "dress", "lens", "cactus", "cacti",
-                                    "shoes", "arms", "fries", "tree_trunks", "coffee_cups", "french_fries", "a",
-                                    "is", "cupfuls", "countertops", "oxen", "data", "phenomena", "pants"};
+  std::vector<std::string> words = {
+      "knives",   "mice",        "people",  "children",    "geese",       "teeth",        "feet",   "buses",
+      "boxes",    "matches",     "dishes",  "glasses",     "species",     "series",       "leaves", "wolves",
+      "cherries", "women",       "firemen", "gas",         "dress",       "lens",         "cactus", "cacti",
+      "shoes",    "arms",        "fries",   "tree_trunks", "coffee_cups", "french_fries", "a",      "is",
+      "cupfuls",  "countertops", "oxen",    "data",        "phenomena",   "pants"};
   std::ifstream f(std::string(GNNAV_SOURCE_DIR) + "/dataset/sample/household_relationships.json");
   std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   for (size_t pos = 0; (pos = text.find("\"name\": \"", pos)) != std::string::npos;) {
@@ -110,12 +111,13 @@ TEST(WordNetMorphology, AgreesWithLibwordnetMorphstr) {
 
 TEST(NameNormalizer, AppliesAliasesBeforeAndAfterMorphology) {
   AliasTable aliases;
-  aliases.load_text("television,tv,telly\nsofa,couch\ncountertop,counter\n# comment\nbook shelf\tbookshelf\n", "inline");
+  aliases.load_text("television,tv,telly\nsofa,couch\ncountertop,counter\n# comment\nbook shelf\tbookshelf\n",
+                    "inline");
   NameNormalizer n(&aliases, {});
   EXPECT_EQ(n.canonical("TV."), "television");
-  EXPECT_EQ(n.canonical("Couches"), "sofa");         // singular first, then the alias
+  EXPECT_EQ(n.canonical("Couches"), "sofa");             // singular first, then the alias
   EXPECT_EQ(n.canonical("Counter tops"), "countertop");  // singular, join, done
-  EXPECT_EQ(n.canonical("Book  Shelf"), "bookshelf");  // TSV form: alias<TAB>category
+  EXPECT_EQ(n.canonical("Book  Shelf"), "bookshelf");    // TSV form: alias<TAB>category
   EXPECT_EQ(n.canonical("Knives"), "knife");
   EXPECT_EQ(n.canonical("CounterTop"), "countertop");
   EXPECT_EQ(n.canonical("ButterKnife"), "butter knife");

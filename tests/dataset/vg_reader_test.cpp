@@ -32,7 +32,8 @@ RelationshipTable read_file(const fs::path& p, bool strict = false, size_t buffe
 std::vector<std::array<std::string, 3>> triplets(const RelationshipTable& t) {
   std::vector<std::array<std::string, 3>> out;
   for (const auto& r : t.rows)
-    out.push_back({std::string(t.names.str(r.subject)), std::string(t.predicates.str(r.predicate)), std::string(t.names.str(r.object))});
+    out.push_back({std::string(t.names.str(r.subject)), std::string(t.predicates.str(r.predicate)),
+                   std::string(t.names.str(r.object))});
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -126,19 +127,18 @@ TEST(VgReader, BrokenDocumentsStopWithTheByteOffset) {
     const char* file;
     const char* fragment;
   };
-  for (const Case& c : std::initializer_list<Case>{
-           {"truncated.json", "not closed"},
-           {"not_json.json", "byte 0: expected '['"},
-           {"empty_array.json", "empty"},
-           {"empty_file.json", "byte 0: unexpected end of input"},
-           {"non_utf8.json", "byte 64: invalid UTF-8"},
-           {"trailing_garbage.json", "byte 235: unexpected 'g'"},
-           {"missing_colon.json", "byte 33: invalid JSON"},
-           {"trailing_comma.json", "trailing comma"},
-           {"top_level_object.json", "expected '['"},
-           {"wrong_closing_bracket.json", "expected ',' or ']'"},
-           {"bad_escape.json", "invalid JSON"},
-           {"invalid_literal.json", "invalid JSON"}}) {
+  for (const Case& c : std::initializer_list<Case>{{"truncated.json", "not closed"},
+                                                   {"not_json.json", "byte 0: expected '['"},
+                                                   {"empty_array.json", "empty"},
+                                                   {"empty_file.json", "byte 0: unexpected end of input"},
+                                                   {"non_utf8.json", "byte 64: invalid UTF-8"},
+                                                   {"trailing_garbage.json", "byte 235: unexpected 'g'"},
+                                                   {"missing_colon.json", "byte 33: invalid JSON"},
+                                                   {"trailing_comma.json", "trailing comma"},
+                                                   {"top_level_object.json", "expected '['"},
+                                                   {"wrong_closing_bracket.json", "expected ',' or ']'"},
+                                                   {"bad_escape.json", "invalid JSON"},
+                                                   {"invalid_literal.json", "invalid JSON"}}) {
     const std::string msg = error_of(dir / c.file);
     EXPECT_NE(msg.find(c.fragment), std::string::npos) << c.file << ": " << msg;
     EXPECT_NE(msg.find(c.file), std::string::npos) << "names the file: " << msg;

@@ -41,20 +41,22 @@ TEST(WordNetSynsets, AnOffsetThatStartsNoSynsetIsAnErrorNamingTheFileAndByte) {
 
 TEST(VocabularyMatch, ThorTypesReachTheVisualGenomeNamesOfTheSameThings) {
   const NameNormalizer normalizer(nullptr, {});
-  const std::vector<std::string> vg = {"counter", "table", "sink", "shelf", "cabinet", "refrigerator", "bed", "towel", "chair"};
+  const std::vector<std::string> vg = {"counter",      "table", "sink",  "shelf", "cabinet",
+                                       "refrigerator", "bed",   "towel", "chair"};
   const VocabularyMatcher m(vg, normalizer);
   struct Case {
     const char* thor;
     const char* vg;
     VocabularyMatch::How how;
   };
-  for (const Case& c : std::vector<Case>{{"Sink", "sink", VocabularyMatch::How::kExact},
-                                         {"CounterTop", "counter", VocabularyMatch::How::kSurface},
-                                         {"Desk", "table", VocabularyMatch::How::kKindOf},
-                                         {"DiningTable", "table", VocabularyMatch::How::kHead},  // WordNet: a table laid for a meal
-                                         {"Fridge", "refrigerator", VocabularyMatch::How::kKindOf},
-                                         {"SideTable", "table", VocabularyMatch::How::kHead},
-                                         {"Shelves", "shelf", VocabularyMatch::How::kExact}}) {
+  for (const Case& c :
+       std::vector<Case>{{"Sink", "sink", VocabularyMatch::How::kExact},
+                         {"CounterTop", "counter", VocabularyMatch::How::kSurface},
+                         {"Desk", "table", VocabularyMatch::How::kKindOf},
+                         {"DiningTable", "table", VocabularyMatch::How::kHead},  // WordNet: a table laid for a meal
+                         {"Fridge", "refrigerator", VocabularyMatch::How::kKindOf},
+                         {"SideTable", "table", VocabularyMatch::How::kHead},
+                         {"Shelves", "shelf", VocabularyMatch::How::kExact}}) {
     const VocabularyMatch got = m.match(c.thor);
     EXPECT_EQ(got.name, c.vg) << c.thor;
     EXPECT_EQ(got.how, c.how) << c.thor << ": " << match_name(got.how);

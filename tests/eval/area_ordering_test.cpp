@@ -47,8 +47,8 @@ TEST(VgSupport, TheOrderingVisitsTheBiggestSupportFirst) {
     o.pickupable = false;
     return o;
   };
-  scene.objects = {fixed("Cabinet|1", "Cabinet", 0.25), fixed("CounterTop|1", "CounterTop", 0.5), fixed("Shelf|1", "Shelf", 1.0),
-                   toy::object("Knife|1", "Knife", 1.0, 0.75, 0.05)};
+  scene.objects = {fixed("Cabinet|1", "Cabinet", 0.25), fixed("CounterTop|1", "CounterTop", 0.5),
+                   fixed("Shelf|1", "Shelf", 1.0), toy::object("Knife|1", "Knife", 1.0, 0.75, 0.05)};
   const SearchWorld world(scene, toy::room(8, 8));
   const auto table = dataset::parse_count_table(kTriplets, "t.tsv");
   const TypeScores support = TypeScores::vg_support(table, {"Cabinet", "CounterTop", "Shelf", "Knife"});
@@ -61,7 +61,8 @@ TEST(VgSupport, TheOrderingVisitsTheBiggestSupportFirst) {
   in.vg_support = &support;
   auto ordering = make_ordering("vg-support", in);
   std::vector<std::string> order;
-  for (int k; (k = ordering->next(toy::at(world, 0, 0))) >= 0;) order.push_back(scene.objects[static_cast<size_t>(in.known[static_cast<size_t>(k)])].type);
+  for (int k; (k = ordering->next(toy::at(world, 0, 0))) >= 0;)
+    order.push_back(scene.objects[static_cast<size_t>(in.known[static_cast<size_t>(k)])].type);
   EXPECT_EQ(order, (std::vector<std::string>{"Shelf", "CounterTop", "Cabinet"}));
   in.vg_support = nullptr;
   EXPECT_THROW(make_ordering("vg-support", in), Error);
@@ -85,7 +86,8 @@ TEST(Truth, VisitsTheFurnitureThatHoldsAVisibleTargetFirst) {
   in_cabinet.parents = {"Cabinet|1"};
   ThorObject on_shelf = toy::object("Knife|2", "Knife", 1.0, 0.75, 0.05);
   on_shelf.parents = {"Shelf|1"};
-  scene.objects = {cabinet, fixed("CounterTop|1", "CounterTop", 0.5), in_cabinet, on_shelf, fixed("Shelf|1", "Shelf", 1.0), sofa};
+  scene.objects = {cabinet,  fixed("CounterTop|1", "CounterTop", 0.5), in_cabinet,
+                   on_shelf, fixed("Shelf|1", "Shelf", 1.0),           sofa};
   for (auto& o : scene.objects)
     if (!o.parents.empty()) o.parent = scene.find(o.parents.front());
   const SearchWorld world(scene, toy::room(8, 8));
@@ -100,7 +102,9 @@ TEST(Truth, VisitsTheFurnitureThatHoldsAVisibleTargetFirst) {
   for (uint64_t seed = 0; seed < 5; ++seed) {
     in.seed = seed;
     auto ordering = make_ordering("truth", in);
-    EXPECT_EQ(scene.objects[static_cast<size_t>(in.known[static_cast<size_t>(ordering->next(toy::at(world, 0, 0)))])].type, "Shelf");
+    EXPECT_EQ(
+        scene.objects[static_cast<size_t>(in.known[static_cast<size_t>(ordering->next(toy::at(world, 0, 0)))])].type,
+        "Shelf");
   }
 }
 

@@ -54,7 +54,8 @@ TEST(TargetBelief, UpdatesAsTheHandWorkedPosterior) {
   const SearchWorld w(s, room(5, 5, 0));
   TargetBelief b(w, "Apple", ClassDetection{0.8, 0.1, 1.0});
   ASSERT_EQ(b.support().size(), 3u);
-  const int a = support_index(b, at(w, 1.0, 0.5)), bb = support_index(b, at(w, 0.5, 1.0)), c = support_index(b, at(w, 0.0, 0.0));
+  const int a = support_index(b, at(w, 1.0, 0.5)), bb = support_index(b, at(w, 0.5, 1.0)),
+            c = support_index(b, at(w, 0.0, 0.0));
   ASSERT_TRUE(a >= 0 && bb >= 0 && c >= 0);
   for (double p : b.probabilities()) EXPECT_NEAR(p, 1.0 / 3, 1e-12);
   Observation o;
@@ -92,7 +93,8 @@ TEST(CosPomdp, CorrelationsFindTheTargetInFewerStepsThanTargetPomdp) {
     s.objects.push_back(mw);
     const SearchWorld w(s, room(20, 6));
     const DetectorSimulator detector(w, params, false);
-    const std::vector<TargetBelief::Correlated> corr = {{Correlation{"Microwave", 0.5}, params.get("kitchen", "Microwave")}};
+    const std::vector<TargetBelief::Correlated> corr = {
+        {Correlation{"Microwave", 0.5}, params.get("kitchen", "Microwave")}};
     for (uint64_t seed : {1, 2, 3}) {
       Episode e;
       e.scene = s.name;
@@ -107,7 +109,8 @@ TEST(CosPomdp, CorrelationsFindTheTargetInFewerStepsThanTargetPomdp) {
       steps_target += rt.success ? rt.steps : 100, found_target += rt.success;
     }
   }
-  std::printf("COS-POMDP %d steps %d found; Target-POMDP %d steps %d found\n", steps_cos, found_cos, steps_target, found_target);
+  std::printf("COS-POMDP %d steps %d found; Target-POMDP %d steps %d found\n", steps_cos, found_cos, steps_target,
+              found_target);
   EXPECT_LT(steps_cos, steps_target) << "COS-POMDP " << found_cos << " found, Target-POMDP " << found_target;
   EXPECT_GE(found_cos, found_target);
 }
@@ -153,7 +156,7 @@ TEST(ConfirmationGuard, LooksAgainUntilTheTargetIsSeenTwiceAtOnePlace) {
   ConfirmationGuard guard(w, std::make_unique<SaysDone>(), "Apple", 2);
   const auto r = run_episode(w, e, guard, ideal, 100);
   EXPECT_TRUE(r.success);
-  EXPECT_EQ(r.steps, 3);  // RotateLeft, RotateRight (unseen by the agent), then Done on the second sighting
+  EXPECT_EQ(r.steps, 3);          // RotateLeft, RotateRight (unseen by the agent), then Done on the second sighting
   e.start = {at(w, 0.25, 0), 4};  // facing away: Done is never let through
   ConfirmationGuard blind(w, std::make_unique<SaysDone>(), "Apple", 2);
   const auto r2 = run_episode(w, e, blind, ideal, 20);
@@ -205,8 +208,10 @@ TEST(SearchAgents, EveryAgentStopsInsideTheBudget) {
       agents.emplace_back(ordering, make_area_agent(ordering, in));
     }
     agents.emplace_back("random", std::make_unique<RandomAgent>(w, "Apple", 7));
-    agents.emplace_back("greedy", std::make_unique<GreedyNbvAgent>(w, "Apple", td, std::vector<TargetBelief::Correlated>{}, 7));
-    agents.emplace_back("target-pomdp", std::make_unique<CosPomdpAgent>(w, "Apple", td, std::vector<TargetBelief::Correlated>{}, 7));
+    agents.emplace_back("greedy",
+                        std::make_unique<GreedyNbvAgent>(w, "Apple", td, std::vector<TargetBelief::Correlated>{}, 7));
+    agents.emplace_back("target-pomdp",
+                        std::make_unique<CosPomdpAgent>(w, "Apple", td, std::vector<TargetBelief::Correlated>{}, 7));
     for (auto& [name, agent] : agents) {
       const auto r = run_episode(w, e, *agent, detector, 60);
       EXPECT_LE(r.steps, 60) << name;

@@ -38,7 +38,7 @@ TEST(SearchWorld, MovesAlongTheHeadingAndStopsAtObstacles) {
   s.objects = {object("Chair|1", "Chair", 0.5, 0.5, 0.9)};  // furniture on a reachable cell
   const SearchWorld w(s, room(6, 6));
   EXPECT_FALSE(w.grid().free(at(w, 0.5, 0.5)));  // the chair stands there now
-  const Pose p{at(w, 0, 0.5), 0};                 // facing +x towards the chair, two cells away
+  const Pose p{at(w, 0, 0.5), 0};                // facing +x towards the chair, two cells away
   const Pose p1 = w.step(p, Action::kMoveAhead);
   EXPECT_EQ(p1.cell, at(w, 0.25, 0.5));
   EXPECT_DOUBLE_EQ(w.move_length(p, p1), 0.25);
@@ -68,18 +68,18 @@ TEST(SearchWorld, SeesWithinTheFieldOfViewAndRangeAndNotThroughTallObjects) {
   s.name = "FloorPlan1";
   s.objects = {object("Fridge|1", "Fridge", 1.0, 1.0, 1.8), object("CounterTop|1", "CounterTop", 1.0, 0.25, 0.9)};
   const SearchWorld w(s, room(9, 9));
-  EXPECT_TRUE(w.blocks_sight(at(w, 1.0, 1.0)));   // taller than the camera (1.5 m)
+  EXPECT_TRUE(w.blocks_sight(at(w, 1.0, 1.0)));    // taller than the camera (1.5 m)
   EXPECT_FALSE(w.blocks_sight(at(w, 1.0, 0.25)));  // a counter is not
   const Pose east{at(w, 0.25, 1.0), 0};
-  EXPECT_TRUE(w.in_view(east, {0.75, 1.0}, 2.0));          // ahead
-  EXPECT_FALSE(w.in_view(east, {1.5, 1.0}, 2.0));          // behind the fridge
-  EXPECT_FALSE(w.in_view(east, {0.75, 1.0}, 0.4));         // out of range
-  EXPECT_TRUE(w.in_view(east, {0.75, 1.45}, 2.0));         // 42 degrees off the heading
-  EXPECT_FALSE(w.in_view(east, {0.5, 1.5}, 2.0));          // 63 degrees off: outside the 90-degree view
+  EXPECT_TRUE(w.in_view(east, {0.75, 1.0}, 2.0));                    // ahead
+  EXPECT_FALSE(w.in_view(east, {1.5, 1.0}, 2.0));                    // behind the fridge
+  EXPECT_FALSE(w.in_view(east, {0.75, 1.0}, 0.4));                   // out of range
+  EXPECT_TRUE(w.in_view(east, {0.75, 1.45}, 2.0));                   // 42 degrees off the heading
+  EXPECT_FALSE(w.in_view(east, {0.5, 1.5}, 2.0));                    // 63 degrees off: outside the 90-degree view
   EXPECT_FALSE(w.in_view({at(w, 0.75, 1.0), 0}, {0.25, 1.0}, 2.0));  // 0.5 m behind the robot
-  EXPECT_TRUE(w.in_view(east, {0.1, 1.0}, 2.0));           // behind but within 0.3 m: seen
+  EXPECT_TRUE(w.in_view(east, {0.1, 1.0}, 2.0));                     // behind but within 0.3 m: seen
   const Pose south_row{at(w, 0.25, 0.25), 0};
-  EXPECT_TRUE(w.in_view(south_row, {1.75, 0.25}, 2.0));    // over the counter
+  EXPECT_TRUE(w.in_view(south_row, {1.75, 0.25}, 2.0));  // over the counter
 }
 
 TEST(SearchWorld, ObjectsInClosedContainersAreHiddenFromEveryDetector) {
@@ -163,9 +163,10 @@ TEST(SearchEpisode, SuccessNeedsDoneInReachWhileSeenAndSplComparesWithTheShortes
     EXPECT_EQ(r.path.size(), 5u);
   }
   {  // a detour (up and back down): success, SPL = 1.0 / 1.5
-    Scripted a({Action::kRotateLeft, Action::kRotateLeft, Action::kMoveAhead, Action::kRotateRight, Action::kRotateRight,
-                Action::kRotateRight, Action::kRotateRight, Action::kMoveAhead, Action::kRotateLeft, Action::kRotateLeft,
-                Action::kMoveAhead, Action::kMoveAhead, Action::kMoveAhead, Action::kMoveAhead});
+    Scripted a({Action::kRotateLeft, Action::kRotateLeft, Action::kMoveAhead, Action::kRotateRight,
+                Action::kRotateRight, Action::kRotateRight, Action::kRotateRight, Action::kMoveAhead,
+                Action::kRotateLeft, Action::kRotateLeft, Action::kMoveAhead, Action::kMoveAhead, Action::kMoveAhead,
+                Action::kMoveAhead});
     const auto r = run_episode(w, e, a, ideal, 100);
     EXPECT_TRUE(r.success);
     EXPECT_NEAR(r.path_m, 1.5, 1e-9);
@@ -204,7 +205,8 @@ TEST(SearchEpisode, SuccessIsGroundTruthNotTheDetectorsDraw) {
   hidden.parents = {"Cabinet|1"};
   s.objects = {object("Apple|1", "Apple", 1.0, 0.0, 0.1), hidden, box};
   const SearchWorld w(s, room(9, 3));
-  const auto blind = DetectorParams::parse("scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,0,1,0.0,0,0,1,0.0,2.0\n", "t.csv");
+  const auto blind = DetectorParams::parse(
+      "scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,0,1,0.0,0,0,1,0.0,2.0\n", "t.csv");
   const DetectorSimulator never(w, blind, false);
   Episode e;
   e.scene = "FloorPlan1";
@@ -215,8 +217,9 @@ TEST(SearchEpisode, SuccessIsGroundTruthNotTheDetectorsDraw) {
   const auto r = run_episode(w, e, facing, never, 100);
   EXPECT_TRUE(r.success);  // 0.75 m ahead, in view, never detected
   EXPECT_TRUE(w.success_at({at(w, 0.25, 0), 0}, "Apple"));
-  EXPECT_FALSE(w.success_at({at(w, 0.25, 0), 4}, "Apple"));   // facing away
-  EXPECT_FALSE(w.success_at({at(w, 0.75, 0.5), 0}, "Apple"));  // next to the closed cabinet's apple, the other out of view
+  EXPECT_FALSE(w.success_at({at(w, 0.25, 0), 4}, "Apple"));  // facing away
+  EXPECT_FALSE(
+      w.success_at({at(w, 0.75, 0.5), 0}, "Apple"));  // next to the closed cabinet's apple, the other out of view
 }
 
 // What the robot knows: furniture (pushable or not) and fixtures, never what people carry about,
@@ -234,9 +237,16 @@ TEST(KnownMap, HoldsFurnitureAndFixturesOnlyAndNeverTheTarget) {
   bowl.receptacle = true;
   ThorObject chair = fixed("Chair|1", "Chair");
   chair.moveable = true;  // pushable furniture: known
-  s.objects = {bowl, chair, fixed("CounterTop|1", "CounterTop"), fixed("Faucet|1", "Faucet"), fixed("Floor|1", "Floor"),
-               object("Soap|1", "SoapBar", 0.5, 0.5, 0.05), fixed("Sink|1", "Sink"), fixed("SinkBasin|1", "SinkBasin")};
-  const CategoryOf categories = {{"CounterTop", 1}, {"Faucet", 7}, {"Sink", 7}, {"SinkBasin", 7}, {"SoapBar", 3}, {"Bowl", 4}};
+  s.objects = {bowl,
+               chair,
+               fixed("CounterTop|1", "CounterTop"),
+               fixed("Faucet|1", "Faucet"),
+               fixed("Floor|1", "Floor"),
+               object("Soap|1", "SoapBar", 0.5, 0.5, 0.05),
+               fixed("Sink|1", "Sink"),
+               fixed("SinkBasin|1", "SinkBasin")};
+  const CategoryOf categories = {{"CounterTop", 1}, {"Faucet", 7},  {"Sink", 7},
+                                 {"SinkBasin", 7},  {"SoapBar", 3}, {"Bowl", 4}};
   auto types = [&](const std::string& target) {
     std::vector<std::string> out;
     for (int i : known_objects(s, target, categories)) out.push_back(s.objects[static_cast<size_t>(i)].type);
@@ -245,7 +255,8 @@ TEST(KnownMap, HoldsFurnitureAndFixturesOnlyAndNeverTheTarget) {
   EXPECT_EQ(types("SoapBar"), (std::vector<std::string>{"Chair", "CounterTop", "Faucet", "Sink", "SinkBasin"}));
   // A fixture target: its own instances are unknown, and so is everything of its category.
   EXPECT_EQ(types("Faucet"), (std::vector<std::string>{"Chair", "CounterTop"}));
-  EXPECT_EQ(types("Television"), (std::vector<std::string>{"Chair", "CounterTop", "Faucet", "Sink", "SinkBasin"}));  // unmapped: by type only
+  EXPECT_EQ(types("Television"), (std::vector<std::string>{"Chair", "CounterTop", "Faucet", "Sink",
+                                                           "SinkBasin"}));  // unmapped: by type only
   EXPECT_TRUE(reveals_target(s.objects[6], "Faucet", categories));
   EXPECT_FALSE(reveals_target(s.objects[2], "Faucet", categories));
 }
@@ -276,18 +287,24 @@ TEST(KnownMap, NeverHoldsTheTargetInAnyEpisodeOfTheTestSet) {
 }
 
 TEST(DetectorParams, ReadsTheTableAndNamesTheLineOfABadRow) {
-  const auto p = DetectorParams::parse("scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,29,20,0.592,40,40,326,0.109,1.783\n", "t.csv");
+  const auto p = DetectorParams::parse(
+      "scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,29,20,0.592,40,40,326,0.109,1.783\n",
+      "t.csv");
   EXPECT_NEAR(p.get("kitchen", "Apple").true_positive, 0.592, 1e-12);
   EXPECT_NEAR(p.get("kitchen", "Apple").range_m, 1.783, 1e-12);
   EXPECT_EQ(p.get("bedroom", "Apple").true_positive, DetectorParams::kDefault.true_positive);
   try {
-    DetectorParams::parse("scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,29,20,1.5,40,40,326,0.109,1.783\n", "t.csv");
+    DetectorParams::parse(
+        "scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,29,20,1.5,40,40,326,0.109,1.783\n",
+        "t.csv");
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("t.csv: line 2, column 5"), std::string::npos) << e.what();
   }
   EXPECT_THROW(DetectorParams::parse("a,b\n", "t.csv"), Error);
-  EXPECT_THROW(DetectorParams::parse("scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple\n", "t.csv"), Error);
+  EXPECT_THROW(
+      DetectorParams::parse("scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple\n", "t.csv"),
+      Error);
 }
 
 // The real floorplans: everything containment.json puts inside an openable container is hidden

@@ -6,7 +6,8 @@
 namespace gnnav::eval {
 namespace {
 
-ThorObject object(const std::string& id, const std::string& type, float x, float z, std::vector<std::string> parents = {}) {
+ThorObject object(const std::string& id, const std::string& type, float x, float z,
+                  std::vector<std::string> parents = {}) {
   ThorObject o;
   o.id = id;
   o.type = type;
@@ -36,11 +37,12 @@ TEST(RoomType, FollowsTheFloorplanNumbering) {
 TEST(ThorLinks, NearnessAndReceptaclesLinkStructureIsDroppedSelfPairsAreNot) {
   ThorScene kitchen;
   kitchen.name = "FloorPlan5";
-  kitchen.objects = {object("Knife|1", "Knife", 0, 0), object("CounterTop|1", "CounterTop", 0.6f, 0.5f),  // 0.78 m: near
-                     object("Fridge|1", "Fridge", 4, 0), object("Egg|1", "Egg", 5.5f, 0, {"Fridge|1"}),  // 1.5 m, inside
-                     object("Knife|2", "Knife", 0.2f, 0),       // another knife: no Knife-Knife link
-                     object("Floor|1", "Floor", 0.1f, 0.1f),    // structure
-                     object("Apple|1", "Apple", 2.0f, 0)};      // 1.4 m from the countertop: alone
+  kitchen.objects = {
+      object("Knife|1", "Knife", 0, 0),       object("CounterTop|1", "CounterTop", 0.6f, 0.5f),  // 0.78 m: near
+      object("Fridge|1", "Fridge", 4, 0),     object("Egg|1", "Egg", 5.5f, 0, {"Fridge|1"}),     // 1.5 m, inside
+      object("Knife|2", "Knife", 0.2f, 0),     // another knife: no Knife-Knife link
+      object("Floor|1", "Floor", 0.1f, 0.1f),  // structure
+      object("Apple|1", "Apple", 2.0f, 0)};    // 1.4 m from the countertop: alone
   ThorScene bedroom;
   bedroom.name = "FloorPlan301";
   bedroom.objects = {object("Bed|1", "Bed", 0, 0), object("Apple|2", "Apple", 0.5f, 0)};
@@ -49,8 +51,8 @@ TEST(ThorLinks, NearnessAndReceptaclesLinkStructureIsDroppedSelfPairsAreNot) {
   EXPECT_EQ(t.dropped, std::vector<std::string>{"Floor"});
   EXPECT_EQ(index(t, "Floor"), -1);
   ASSERT_EQ(t.categories.size(), 6u);  // Apple Bed CounterTop Egg Fridge Knife
-  const int32_t knife = index(t, "Knife"), counter = index(t, "CounterTop"), fridge = index(t, "Fridge"), egg = index(t, "Egg"),
-                apple = index(t, "Apple"), bed = index(t, "Bed");
+  const int32_t knife = index(t, "Knife"), counter = index(t, "CounterTop"), fridge = index(t, "Fridge"),
+                egg = index(t, "Egg"), apple = index(t, "Apple"), bed = index(t, "Bed");
   EXPECT_TRUE(t.is_linked(knife, counter));
   EXPECT_TRUE(t.is_linked(counter, knife));
   EXPECT_TRUE(t.is_linked(egg, fridge));  // by the receptacle relation, not the distance

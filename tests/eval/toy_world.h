@@ -19,7 +19,8 @@ inline runtime::OccupancyGrid room(int w, int h, int margin = 2) {
 }
 
 // An object standing on the floor at (x, z), `height` tall; lower than 0.3 m it is pickupable.
-inline ThorObject object(const std::string& id, const std::string& type, double x, double z, double height, double size = 0.2) {
+inline ThorObject object(const std::string& id, const std::string& type, double x, double z, double height,
+                         double size = 0.2) {
   ThorObject o;
   o.id = id;
   o.type = type;

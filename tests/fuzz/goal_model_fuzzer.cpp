@@ -10,7 +10,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
-    auto parser = gnnav::runtime::GoalParser::from_bytes(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.safetensors");
+    auto parser = gnnav::runtime::GoalParser::from_bytes(std::string_view(reinterpret_cast<const char*>(data), size),
+                                                         "fuzz.safetensors");
     parser.parse("Cut the bread with the knife.");
   } catch (const gnnav::Error&) {
   }

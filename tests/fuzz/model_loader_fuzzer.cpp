@@ -9,7 +9,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
-    gnnav::runtime::RuntimeModel::from_bytes(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.safetensors");
+    gnnav::runtime::RuntimeModel::from_bytes(std::string_view(reinterpret_cast<const char*>(data), size),
+                                             "fuzz.safetensors");
   } catch (const gnnav::Error&) {
   }
   return 0;

@@ -9,7 +9,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
-    const auto c = gnnav::cli::parse_pipeline_config(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml");
+    const auto c =
+        gnnav::cli::parse_pipeline_config(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml");
     (void)gnnav::cli::expand_sweep(c, 64);
   } catch (const gnnav::Error&) {
   }

@@ -34,7 +34,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view in(reinterpret_cast<const char*>(data), size);
   const auto nul = in.find('\0');
   // A 4 x 3 map: free, occupied and unknown pixels.
-  static const std::string kPgm = std::string("P5\n4 3\n255\n") + std::string("\xfe\x00\xcd\xfe\xfe\xfe\x00\x00\xcd\xcd\xfe\x00", 12);
+  static const std::string kPgm =
+      std::string("P5\n4 3\n255\n") + std::string("\xfe\x00\xcd\xfe\xfe\xfe\x00\x00\xcd\xcd\xfe\x00", 12);
   put(work_dir() / "map.yaml", in.substr(0, nul));
   put(work_dir() / "map.pgm", nul == std::string_view::npos ? std::string_view(kPgm) : in.substr(nul + 1));
   try {

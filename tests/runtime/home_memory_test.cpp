@@ -2,10 +2,10 @@
 // same-day rules, attribution of a detection to a place, and the file's refusals.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
@@ -160,7 +160,8 @@ HomeMemory sample_memory(size_t n) {
     const bool found = i % 3 != 0;
     std::optional<Eigen::Vector3f> at;
     if (found && i % 2 == 0) at = Eigen::Vector3f(0.25f * static_cast<float>(i % 7), 0.9f, -1.5f);
-    m.add({"type" + std::to_string(i % 37), "place" + std::to_string(i % 23), static_cast<double>(i / 50), found ? MemoryKind::kFound : MemoryKind::kMissed, at});
+    m.add({"type" + std::to_string(i % 37), "place" + std::to_string(i % 23), static_cast<double>(i / 50),
+           found ? MemoryKind::kFound : MemoryKind::kMissed, at});
   }
   return m;
 }

@@ -43,7 +43,8 @@ uint64_t header_length(const std::string& b) {
 }
 
 TEST(ModelLoading, LoadsThroughTheMemoryMap) {
-  const auto path = std::filesystem::temp_directory_path() / ("gnnav_model_" + std::to_string(::getpid()) + ".safetensors");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("gnnav_model_" + std::to_string(::getpid()) + ".safetensors");
   write_file_atomically(path, model_bytes());
   const RuntimeModel m = RuntimeModel::load(path);
   EXPECT_EQ(m.vocabulary().size(), 3u);

@@ -2,8 +2,8 @@
 // next to countertops, pillows next to beds.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <set>
 #include <stdexcept>
@@ -22,8 +22,9 @@ namespace {
 const RuntimeModel& model() {
   static const RuntimeModel m = [] {
     dataset::CooccurrenceGraph g;
-    g.categories = {"apple", "bed", "blanket", "book", "bowl", "countertop", "cup", "fork", "knife", "lamp", "nightstand",
-                    "pillow", "plate", "sink", "soap", "toilet", "toothbrush", "towel"};  // sorted: find_category searches
+    g.categories = {"apple", "bed",  "blanket", "book",   "bowl",       "countertop",
+                    "cup",   "fork", "knife",   "lamp",   "nightstand", "pillow",
+                    "plate", "sink", "soap",    "toilet", "toothbrush", "towel"};  // sorted: find_category searches
     auto id = [&](const char* n) {
       const auto c = g.find_category(n);
       if (!c) throw std::logic_error(std::string("the test graph lacks ") + n);
@@ -36,16 +37,18 @@ const RuntimeModel& model() {
     std::set<std::array<uint32_t, 2>> e;
     for (const auto& r : rooms)
       for (size_t i = 0; i < r.size(); ++i)
-        for (size_t j = i + 1; j < r.size(); ++j) e.insert({std::min(id(r[i]), id(r[j])), std::max(id(r[i]), id(r[j]))});
+        for (size_t j = i + 1; j < r.size(); ++j)
+          e.insert({std::min(id(r[i]), id(r[j])), std::max(id(r[i]), id(r[j]))});
     g.edges.assign(e.begin(), e.end());
     g.edge_count_begin.assign(g.edges.size() + 1, 0);
     g.build_adjacency();
     // The pairs the tests ask about must be training edges: take the first split seed that
     // leaves them there (the model learns them, it is not asked to guess them).
-    const std::vector<std::array<uint32_t, 2>> asked = {{std::min(id("knife"), id("countertop")), std::max(id("knife"), id("countertop"))},
-                                                        {std::min(id("pillow"), id("bed")), std::max(id("pillow"), id("bed"))},
-                                                        {std::min(id("soap"), id("sink")), std::max(id("soap"), id("sink"))},
-                                                        {std::min(id("toothbrush"), id("sink")), std::max(id("toothbrush"), id("sink"))}};
+    const std::vector<std::array<uint32_t, 2>> asked = {
+        {std::min(id("knife"), id("countertop")), std::max(id("knife"), id("countertop"))},
+        {std::min(id("pillow"), id("bed")), std::max(id("pillow"), id("bed"))},
+        {std::min(id("soap"), id("sink")), std::max(id("soap"), id("sink"))},
+        {std::min(id("toothbrush"), id("sink")), std::max(id("toothbrush"), id("sink"))}};
     for (uint64_t seed = 0;; ++seed) {
       g.split = dataset::make_link_split(g, 0.7, 0.2, 0.1, seed);
       bool all = true;
@@ -65,7 +68,8 @@ const RuntimeModel& model() {
       for (size_t r = 0; r < rooms.size(); ++r)
         for (const char* n : rooms[r])
           if (name == n) room_of = r;
-      for (size_t k = 0; k < 12; ++k) values.push_back((k / 4 == room_of ? 1.0f : 0.0f) + 0.3f * (rng.uniform_float() - 0.5f));
+      for (size_t k = 0; k < 12; ++k)
+        values.push_back((k / 4 == room_of ? 1.0f : 0.0f) + 0.3f * (rng.uniform_float() - 0.5f));
     }
     static const models::WordVectors vectors = models::WordVectors::from_rows(12, g.categories, values);
     train::TrainOptions o;
@@ -113,8 +117,8 @@ SceneGraph room() {
 
 TEST(SceneGraph, JoinsCloseObjectsAndReceptacles) {
   SceneGraph s;
-  SceneObject a{"bed", 1, {0, 0, 0}, std::nullopt, true, -1, {}}, b{"pillow", 2, {0.5f, 0, 0}, std::nullopt, false, -1, {}},
-      c{"book", 3, {3, 0, 0}, std::nullopt, false, 0, {}};
+  SceneObject a{"bed", 1, {0, 0, 0}, std::nullopt, true, -1, {}},
+      b{"pillow", 2, {0.5f, 0, 0}, std::nullopt, false, -1, {}}, c{"book", 3, {3, 0, 0}, std::nullopt, false, 0, {}};
   s.add(a);
   s.add(b);
   s.add(c);
@@ -127,7 +131,8 @@ TEST(SceneGraph, JoinsCloseObjectsAndReceptacles) {
 TEST(LinkPredictor, RanksTheRightFurnitureFirst) {
   LinkPredictor p(model());
   const SceneGraph s = room();
-  for (const auto& [target, best] : std::vector<std::pair<const char*, const char*>>{{"knife", "countertop"}, {"pillow", "bed"}, {"toothbrush", "sink"}}) {
+  for (const auto& [target, best] : std::vector<std::pair<const char*, const char*>>{
+           {"knife", "countertop"}, {"pillow", "bed"}, {"toothbrush", "sink"}}) {
     const auto r = p.rank(s, cat(target), {0, 1, 2});
     ASSERT_EQ(r.size(), 3u);
     EXPECT_EQ(s.object(r[0].object).label, best) << target;
@@ -181,7 +186,8 @@ TEST(LinkPredictor, PaddedQueriesEqualThePlainForwardPass) {
     std::vector<std::array<uint32_t, 2>> edges;
     for (const auto& [a, b] : s.edges())
       if (node_of[static_cast<size_t>(a)] >= 0 && node_of[static_cast<size_t>(b)] >= 0)
-        edges.push_back({static_cast<uint32_t>(node_of[static_cast<size_t>(a)]), static_cast<uint32_t>(node_of[static_cast<size_t>(b)])});
+        edges.push_back({static_cast<uint32_t>(node_of[static_cast<size_t>(a)]),
+                         static_cast<uint32_t>(node_of[static_cast<size_t>(b)])});
     const auto mg = models::MessageGraph::from_undirected(static_cast<int32_t>(cats.size()), edges, config.self_loops);
     models::Matrix<float> x(static_cast<Eigen::Index>(cats.size()), config.input_dim());
     models::PlainContext<float> ctx;
@@ -194,7 +200,8 @@ TEST(LinkPredictor, PaddedQueriesEqualThePlainForwardPass) {
     }
     std::vector<std::array<int32_t, 2>> pairs;
     for (const auto& r : ranked) pairs.push_back({target_node, node_of[static_cast<size_t>(r.object)]});
-    const auto& z = ctx.value(models::score_pairs(ctx, config, pv, models::encode(ctx, config, pv, ctx.constant(x), mg), pairs));
+    const auto& z =
+        ctx.value(models::score_pairs(ctx, config, pv, models::encode(ctx, config, pv, ctx.constant(x), mg), pairs));
     for (size_t i = 0; i < ranked.size(); ++i)
       ASSERT_NEAR(ranked[i].logit, z(static_cast<Eigen::Index>(i), 0), 1e-4) << "step " << step << " candidate " << i;
   }

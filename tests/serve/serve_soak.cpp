@@ -96,7 +96,8 @@ class Server {
   long answered_ = 0;
 };
 
-const char* kFurniture[] = {"Bed", "CounterTop", "Sink", "Sofa", "DiningTable", "Desk", "Shelf", "Toilet", "Dresser", "Nightstand"};
+const char* kFurniture[] = {"Bed",  "CounterTop", "Sink",   "Sofa",    "DiningTable",
+                            "Desk", "Shelf",      "Toilet", "Dresser", "Nightstand"};
 const char* kTargets[] = {"Knife", "Pillow", "Book", "Mug", "Towel", "Laptop", "Plate", "Cup"};
 
 // One request of the mix. Sessions of about 40 requests (reset, add_objects, start, then
@@ -125,12 +126,18 @@ struct Mix {
     if (uniform() < 0.25) {
       ++malformed;
       switch (pick(8)) {
-        case 0: return {"not json at all", false};
-        case 1: return {"{\"op\":\"observe\",\"detections\":[{\"label\":\"cup\",\"position\":[1,2]}]", false};
-        case 2: return {"{\"op\":\"fly\",\"id\":" + std::to_string(i) + "}", false};
-        case 3: return {"[" + std::string(static_cast<size_t>(pick(300)), '[') , false};
-        case 4: return {"{\"op\":\"add_objects\",\"objects\":\"none\"}", false};
-        case 5: return {"{\"op\":\"plan_path\",\"from\":[0,0,0],\"position\":[1,0,1]}", false};  // no map
+        case 0:
+          return {"not json at all", false};
+        case 1:
+          return {"{\"op\":\"observe\",\"detections\":[{\"label\":\"cup\",\"position\":[1,2]}]", false};
+        case 2:
+          return {"{\"op\":\"fly\",\"id\":" + std::to_string(i) + "}", false};
+        case 3:
+          return {"[" + std::string(static_cast<size_t>(pick(300)), '['), false};
+        case 4:
+          return {"{\"op\":\"add_objects\",\"objects\":\"none\"}", false};
+        case 5:
+          return {"{\"op\":\"plan_path\",\"from\":[0,0,0],\"position\":[1,0,1]}", false};  // no map
         case 6: {
           std::string junk(static_cast<size_t>(1 + pick(200)), ' ');
           for (char& c : junk) c = static_cast<char>(1 + pick(255));
@@ -138,7 +145,8 @@ struct Mix {
             if (c == '\n') c = '?';
           return {"{" + junk, false};
         }
-        default: return {"{\"op\":\"start\",\"target\":42}", false};
+        default:
+          return {"{\"op\":\"start\",\"target\":42}", false};
       }
     }
     ++valid;
@@ -150,20 +158,25 @@ struct Mix {
       ++in_session;
       std::string objs;
       for (int k = 0; k < 10; ++k) {
-        objs += std::string(k ? "," : "") + "{\"label\":\"" + kFurniture[k] + "\",\"position\":" + position() + ",\"stationary\":true}";
+        objs += std::string(k ? "," : "") + "{\"label\":\"" + kFurniture[k] + "\",\"position\":" + position() +
+                ",\"stationary\":true}";
       }
       return {"{\"op\":\"add_objects\",\"id\":" + std::to_string(i) + ",\"objects\":[" + objs + "]}", true};
     }
     if (in_session == 2) {
       ++in_session;
-      return {"{\"op\":\"start\",\"id\":" + std::to_string(i) + ",\"target\":\"" + kTargets[pick(8)] + "\",\"max_steps\":1000}", true};
+      return {"{\"op\":\"start\",\"id\":" + std::to_string(i) + ",\"target\":\"" + kTargets[pick(8)] +
+                  "\",\"max_steps\":1000}",
+              true};
     }
     if (++in_session > 40) in_session = 0;
     if (in_session % 2 == 0) return {"{\"op\":\"next_area\",\"id\":" + std::to_string(i) + "}", true};
-    if (pick(10) == 0) return {"{\"op\":\"map_label\",\"id\":" + std::to_string(i) + ",\"label\":\"coffee table\"}", true};
+    if (pick(10) == 0)
+      return {"{\"op\":\"map_label\",\"id\":" + std::to_string(i) + ",\"label\":\"coffee table\"}", true};
     std::string dets;
     const int n = pick(3);
-    for (int k = 0; k < n; ++k) dets += std::string(k ? "," : "") + "{\"label\":\"" + kTargets[pick(8)] + "\",\"position\":" + position() + "}";
+    for (int k = 0; k < n; ++k)
+      dets += std::string(k ? "," : "") + "{\"label\":\"" + kTargets[pick(8)] + "\",\"position\":" + position() + "}";
     return {"{\"op\":\"observe\",\"id\":" + std::to_string(i) + ",\"steps\":3,\"detections\":[" + dets + "]}", true};
   }
 };
@@ -178,8 +191,10 @@ int main(int argc, char** argv) {
   long requests = 1000000;
   std::string report;
   for (int i = 3; i + 1 < argc; i += 2) {
-    if (std::string(argv[i]) == "--requests") requests = std::atol(argv[i + 1]);
-    else if (std::string(argv[i]) == "--report") report = argv[i + 1];
+    if (std::string(argv[i]) == "--requests")
+      requests = std::atol(argv[i + 1]);
+    else if (std::string(argv[i]) == "--report")
+      report = argv[i + 1];
   }
   // The warm-up: 200,000 requests, enough for every pool to reach its working size (under
   // AddressSanitizer that includes its 256 MB quarantine of freed memory, full after ~100,000).
@@ -198,10 +213,14 @@ int main(int argc, char** argv) {
     const auto s = std::chrono::steady_clock::now();
     const std::string answer = server.ask(req);
     latency_us.push_back(std::chrono::duration<float, std::micro>(std::chrono::steady_clock::now() - s).count());
-    if (answer.size() < 2 || answer.front() != '{' || answer.back() != '}') fail("answer " + std::to_string(i) + " is not a JSON object: " + answer.substr(0, 200));
+    if (answer.size() < 2 || answer.front() != '{' || answer.back() != '}')
+      fail("answer " + std::to_string(i) + " is not a JSON object: " + answer.substr(0, 200));
     const bool ok = answer.find("\"ok\":true") != std::string::npos;
-    if (!ok && answer.find("\"ok\":false") == std::string::npos) fail("answer " + std::to_string(i) + " has no \"ok\": " + answer.substr(0, 200));
-    if (must_be_ok && !ok) fail("request " + std::to_string(i) + " should have succeeded: " + req.substr(0, 200) + " -> " + answer.substr(0, 300));
+    if (!ok && answer.find("\"ok\":false") == std::string::npos)
+      fail("answer " + std::to_string(i) + " has no \"ok\": " + answer.substr(0, 200));
+    if (must_be_ok && !ok)
+      fail("request " + std::to_string(i) + " should have succeeded: " + req.substr(0, 200) + " -> " +
+           answer.substr(0, 300));
     if (!must_be_ok && ok) fail("request " + std::to_string(i) + " should have been refused: " + req.substr(0, 200));
     ok_answers += ok;
   }
@@ -210,27 +229,34 @@ int main(int argc, char** argv) {
   rss_peak = std::max(rss_peak, rss_end);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const int status = server.finish();
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) fail("the server did not exit cleanly when stdin closed (status " + std::to_string(status) + ")");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    fail("the server did not exit cleanly when stdin closed (status " + std::to_string(status) + ")");
 
   std::vector<float> sorted = latency_us;
   std::sort(sorted.begin(), sorted.end());
-  auto q = [&](double p) { return sorted[std::min(sorted.size() - 1, static_cast<size_t>(p * static_cast<double>(sorted.size())))]; };
+  auto q = [&](double p) {
+    return sorted[std::min(sorted.size() - 1, static_cast<size_t>(p * static_cast<double>(sorted.size())))];
+  };
   char json[1024];
   std::snprintf(json, sizeof json,
                 "{\"requests\": %ld, \"valid\": %ld, \"malformed\": %ld, \"oversized\": %ld, \"answered_ok\": %ld, "
-                "\"seconds\": %.1f, \"requests_per_second\": %.0f, \"latency_us\": {\"p50\": %.1f, \"p99\": %.1f, \"max\": %.1f}, "
+                "\"seconds\": %.1f, \"requests_per_second\": %.0f, \"latency_us\": {\"p50\": %.1f, \"p99\": %.1f, "
+                "\"max\": %.1f}, "
                 "\"rss_kib\": {\"after_warmup\": %ld, \"end\": %ld, \"peak_sampled\": %ld, \"warmup_requests\": %ld}}",
-                requests, mix.valid, mix.malformed, mix.oversized, ok_answers, seconds, static_cast<double>(requests) / seconds,
-                static_cast<double>(q(0.5)), static_cast<double>(q(0.99)), static_cast<double>(sorted.back()), rss_start, rss_end, rss_peak, warmup);
+                requests, mix.valid, mix.malformed, mix.oversized, ok_answers, seconds,
+                static_cast<double>(requests) / seconds, static_cast<double>(q(0.5)), static_cast<double>(q(0.99)),
+                static_cast<double>(sorted.back()), rss_start, rss_end, rss_peak, warmup);
   // The RSS samples, every 100,000 requests after the warm-up: a leak shows as a slope.
   std::string trace = "[";
-  for (const auto& [i, r] : rss_trace) trace += (trace.size() > 1 ? ", [" : "[") + std::to_string(i) + ", " + std::to_string(r) + "]";
+  for (const auto& [i, r] : rss_trace)
+    trace += (trace.size() > 1 ? ", [" : "[") + std::to_string(i) + ", " + std::to_string(r) + "]";
   trace += "]";
   std::string out(json);
   out.insert(out.size() - 2, ", \"samples\": " + trace);
   std::printf("%s\n", out.c_str());
   if (!report.empty()) std::ofstream(report) << out << "\n";
   // Flat memory: the end is within 4 MiB (allocator slack) of the level after the warm-up.
-  if (rss_end > rss_start + 4096) fail("RSS grew from " + std::to_string(rss_start) + " KiB to " + std::to_string(rss_end) + " KiB");
+  if (rss_end > rss_start + 4096)
+    fail("RSS grew from " + std::to_string(rss_start) + " KiB to " + std::to_string(rss_end) + " KiB");
   return 0;
 }

@@ -8,9 +8,9 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
+#include "gnnav/common/random.h"
 #include "gnnav/models/goal_model.h"
 #include "gnnav/runtime/goal_parser.h"
-#include "gnnav/common/random.h"
 #include "gnnav/train/goal_trainer.h"
 #include "test_data.h"
 
@@ -18,13 +18,16 @@ namespace gnnav::train {
 namespace {
 
 TEST(GoalModel, TokenizesIntoLowerCaseWords) {
-  EXPECT_EQ(models::tokenize("I'd like a cooked Egg!"), (std::vector<std::string>{"i", "d", "like", "a", "cooked", "egg"}));
+  EXPECT_EQ(models::tokenize("I'd like a cooked Egg!"),
+            (std::vector<std::string>{"i", "d", "like", "a", "cooked", "egg"}));
   EXPECT_EQ(models::tokenize("  "), std::vector<std::string>{});
-  EXPECT_EQ(models::tokenize("Put the ButterKnife, 2x."), (std::vector<std::string>{"put", "the", "butterknife", "2x"}));
+  EXPECT_EQ(models::tokenize("Put the ButterKnife, 2x."),
+            (std::vector<std::string>{"put", "the", "butterknife", "2x"}));
 }
 
 TEST(GoalModel, BatchJoinsEveryWordToItsSentence) {
-  const auto b = models::GoalBatch::from_sentences({models::Matrix<float>::Ones(3, 2), models::Matrix<float>::Ones(1, 2)}, 2);
+  const auto b =
+      models::GoalBatch::from_sentences({models::Matrix<float>::Ones(3, 2), models::Matrix<float>::Ones(1, 2)}, 2);
   ASSERT_EQ(b.x.rows(), 6);  // 4 words and 2 sentence rows
   EXPECT_EQ(b.sentence_rows, (std::vector<int32_t>{4, 5}));
   EXPECT_EQ(b.prev, (std::vector<int32_t>{4, 0, 1, 5, 4, 5}));
@@ -41,8 +44,10 @@ TEST(GoalModel, BatchJoinsEveryWordToItsSentence) {
 
 models::GoalVocabulary tiny_vocabulary() {
   models::GoalVocabulary v;
-  v.types = {{"bread", "bread"}, {"butterknife", "butter knife"}, {"cellphone", "cell phone"}, {"knife", "knife"}, {"potato", "potato"},
-             {"tomato", "tomato"}, {"toaster", "toaster"}};
+  v.types = {{"bread", "bread"},          {"butterknife", "butter knife"},
+             {"cellphone", "cell phone"}, {"knife", "knife"},
+             {"potato", "potato"},        {"tomato", "tomato"},
+             {"toaster", "toaster"}};
   v.lexicon = {{"phone", "cellphone"}, {"toast", "bread"}};
   v.defaults = {{"cook", "bread", "toaster"}, {"cut", "*", "knife"}, {"clean", "*", "sink"}};
   v.index();
@@ -86,7 +91,9 @@ TEST(GoalModel, FileRoundTripsAndRefusesCorruption) {
   }
   EXPECT_THROW(models::parse_goal_model(bytes.substr(0, bytes.size() / 2), "tiny"), Error);
   // A link predictor is not a goal parser.
-  EXPECT_THROW(runtime::GoalParser::from_bytes(read_whole_file(::gnnav::testing::fixtures() / "models" / "tiny.safetensors"), "tiny"), Error);
+  EXPECT_THROW(runtime::GoalParser::from_bytes(
+                   read_whole_file(::gnnav::testing::fixtures() / "models" / "tiny.safetensors"), "tiny"),
+               Error);
   runtime::GoalParser p = runtime::GoalParser::from_bytes(bytes, "tiny");
   const auto g = p.parse("Cut the bread!");
   EXPECT_EQ(g.sgl(), g.action + " " + g.object + " " + g.subject);
@@ -113,13 +120,16 @@ TEST(GoalVocabulary, NamesTypesAndDecodesEveryTask) {
   const auto tokens = models::tokenize("make me some toast");
   auto named = [&](size_t i) { return v.type_at(tokens, i); };
   using G = std::array<std::string, 3>;
-  EXPECT_EQ(models::decode_goal(v, 1, 3, -1, tokens.size(), named), (G{"cook", "bread", "toaster"})) << "the household default";
+  EXPECT_EQ(models::decode_goal(v, 1, 3, -1, tokens.size(), named), (G{"cook", "bread", "toaster"}))
+      << "the household default";
   EXPECT_EQ(models::decode_goal(v, 2, 3, -1, tokens.size(), named), (G{"cut", "bread", "knife"}));
-  EXPECT_EQ(models::decode_goal(v, 0, 3, 3, tokens.size(), named), (G{"clean", "bread", "sink"})) << "clean is always at the sink";
+  EXPECT_EQ(models::decode_goal(v, 0, 3, 3, tokens.size(), named), (G{"clean", "bread", "sink"}))
+      << "clean is always at the sink";
   EXPECT_EQ(models::decode_goal(v, 4, 3, 1, tokens.size(), named), (G{"contain", "bread", "hand"}));
   EXPECT_EQ(models::decode_goal(v, 3, 3, -1, tokens.size(), named), (G{"contain", "bread", "unknown"}));
   EXPECT_EQ(models::decode_goal(v, 4, -1, -1, tokens.size(), named), (G{"contain", "unknown", "hand"}));
-  EXPECT_EQ(models::decode_goal(v, 1, 0, -1, tokens.size(), named), (G{"cook", "unknown", "unknown"})) << "\"make\" names no type";
+  EXPECT_EQ(models::decode_goal(v, 1, 0, -1, tokens.size(), named), (G{"cook", "unknown", "unknown"}))
+      << "\"make\" names no type";
   // A pointed subject that cannot do the task is where the object is, not the subject.
   auto w = v;
   w.subjects["cut"] = {"knife", "butterknife"};
@@ -131,7 +141,8 @@ TEST(GoalVocabulary, NamesTypesAndDecodesEveryTask) {
   const auto pan = models::tokenize("put the egg in the pan and turn the stove burner on");
   auto named3 = [&](size_t i) { return x.type_at(pan, i); };
   EXPECT_EQ(models::decode_goal(x, 1, 2, 10, pan.size(), named3)[2], "pan") << "the vessel, not the burner under it";
-  EXPECT_EQ(models::decode_goal(v, 2, 2, 5, in_bowl.size(), named2), (G{"cut", "tomato", "toaster"})) << "no subject list: any type";
+  EXPECT_EQ(models::decode_goal(v, 2, 2, 5, in_bowl.size(), named2), (G{"cut", "tomato", "toaster"}))
+      << "no subject list: any type";
 }
 
 // Random vectors, but the nouns near one another (the colander near the cup and mug): a
@@ -143,7 +154,8 @@ models::WordVectors toy_vectors(std::vector<std::string> words, const std::vecto
   std::vector<float> rows;
   for (const auto& w : words) {
     const bool noun = std::find(nouns.begin(), nouns.end(), w) != nouns.end();
-    for (int d = 0; d < dim; ++d) rows.push_back(static_cast<float>((noun && d == 0 ? 2.0 : 0.0) + rng.uniform_double() - 0.5));
+    for (int d = 0; d < dim; ++d)
+      rows.push_back(static_cast<float>((noun && d == 0 ? 2.0 : 0.0) + rng.uniform_double() - 0.5));
   }
   return models::WordVectors::from_rows(dim, std::move(words), std::move(rows));
 }
@@ -156,8 +168,9 @@ TEST(GoalParser, PointsAtANounNeverSeenInTraining) {
   d.vocabulary.types["cup"] = "cup", d.vocabulary.types["mug"] = "mug", d.vocabulary.types["sink"] = "sink";
   d.vocabulary.index();
   const std::vector<std::string> nouns = {"cup", "mug", "bread", "potato", "tomato", "knife"};
-  const std::vector<std::string> frames = {"wash the dirty X", "please rinse my X", "the X needs cleaning", "could you scrub that X",
-                                           "bring me the X", "hand me a X please", "i want the X"};
+  const std::vector<std::string> frames = {
+      "wash the dirty X", "please rinse my X",  "the X needs cleaning", "could you scrub that X",
+      "bring me the X",   "hand me a X please", "i want the X"};
   for (const auto& n : nouns)
     for (size_t f = 0; f < frames.size(); ++f) {
       std::string text = frames[f];
@@ -182,7 +195,8 @@ TEST(GoalParser, PointsAtANounNeverSeenInTraining) {
   o.progress = false;
   const auto r = train_goal_parser(d, vectors, o);
   EXPECT_GT(r.train.slot[1], 0.95);
-  runtime::GoalParser parser = runtime::GoalParser::from_bytes(models::serialize_goal_model(r.model), "trained", &vectors);
+  runtime::GoalParser parser =
+      runtime::GoalParser::from_bytes(models::serialize_goal_model(r.model), "trained", &vectors);
   const auto g = parser.parse("wash the dirty colander");
   EXPECT_EQ(g.task, "clean");
   EXPECT_EQ(g.subject, "sink");
@@ -218,7 +232,8 @@ TEST(GoalData, LabelsFollowTheTemplatesAndHoldOutWholeTemplates) {
       for (int w : e.object_words) ASSERT_EQ(d.vocabulary.type_at(tokens, static_cast<size_t>(w)), e.goal[1]) << e.text;
     }
     if (e.text == "Cut the bread with the knife.") cut = e.goal == std::array<std::string, 3>{"cut", "bread", "knife"};
-    if (e.text == "Cook the egg.") cook_default = cook_default || e.goal == std::array<std::string, 3>{"cook", "egg", "pan"};
+    if (e.text == "Cook the egg.")
+      cook_default = cook_default || e.goal == std::array<std::string, 3>{"cook", "egg", "pan"};
     if (e.goal[0] == "contain" && e.goal[2] == "hand") delivery = true;
     if (e.goal[0] == "clean") clean = clean || e.goal[2] == "sink";
   }

@@ -27,8 +27,8 @@ M random(Eigen::Index r, Eigen::Index c, Rng& rng, double scale = 1.0) {
 }
 
 const models::MessageGraph& graph() {
-  static const auto g = models::MessageGraph::from_undirected(
-      6, {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}, {0, 5}, {1, 4}, {0, 3}});
+  static const auto g =
+      models::MessageGraph::from_undirected(6, {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}, {0, 5}, {1, 4}, {0, 3}});
   return g;
 }
 
@@ -75,7 +75,9 @@ double worst_relative_error(const Builder& build, const std::vector<M>& inputs, 
     n2 += numeric.squaredNorm();
     const double err = d < 1e-12 ? 0.0 : d / denom;
     if (!pooled && err > kTolerance)
-      ADD_FAILURE() << "input " << i << ": relative error " << err << "\nanalytic\n" << analytic << "\nnumeric\n" << numeric;
+      ADD_FAILURE() << "input " << i << ": relative error " << err << "\nanalytic\n"
+                    << analytic << "\nnumeric\n"
+                    << numeric;
     worst = std::max(worst, err);
   }
   return pooled ? std::sqrt(diff2) / (std::sqrt(a2) + std::sqrt(n2)) : worst;
@@ -83,12 +85,16 @@ double worst_relative_error(const Builder& build, const std::vector<M>& inputs, 
 
 TEST(GradientCheck, Linear) {
   Rng r(1);
-  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.linear(v[0], v[1]); }, {random(5, 4, r), random(4, 3, r)}), kTolerance);
+  EXPECT_LT(
+      worst_relative_error([](auto& t, auto& v) { return t.linear(v[0], v[1]); }, {random(5, 4, r), random(4, 3, r)}),
+      kTolerance);
 }
 
 TEST(GradientCheck, BiasAdd) {
   Rng r(2);
-  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.bias_add(v[0], v[1]); }, {random(5, 3, r), random(1, 3, r)}), kTolerance);
+  EXPECT_LT(
+      worst_relative_error([](auto& t, auto& v) { return t.bias_add(v[0], v[1]); }, {random(5, 3, r), random(1, 3, r)}),
+      kTolerance);
 }
 
 TEST(GradientCheck, ActivationsAwayFromTheirKinks) {
@@ -147,8 +153,10 @@ TEST(GradientCheck, Aggregate) {
 
 TEST(GradientCheck, HeadMeanAndConcat) {
   Rng r(8);
-  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.head_mean(v[0], 4); }, {random(5, 12, r)}), kTolerance);
-  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.concat_columns(v[0], v[1]); }, {random(5, 3, r), random(5, 2, r)}),
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.head_mean(v[0], 4); }, {random(5, 12, r)}),
+            kTolerance);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.concat_columns(v[0], v[1]); },
+                                 {random(5, 3, r), random(5, 2, r)}),
             kTolerance);
 }
 
@@ -156,35 +164,47 @@ TEST(GradientCheck, GathersAndRowSum) {
   Rng r(9);
   static const std::vector<std::array<int32_t, 2>> pairs = {{0, 1}, {2, 2}, {3, 0}, {1, 4}, {0, 1}};
   static const std::vector<int32_t> rows = {4, 0, 0, 2};
-  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.gather_hadamard(v[0], pairs); }, {random(5, 3, r)}), kTolerance);
-  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.gather_rows(v[0], rows); }, {random(5, 3, r)}), kTolerance);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.gather_hadamard(v[0], pairs); }, {random(5, 3, r)}),
+            kTolerance);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.gather_rows(v[0], rows); }, {random(5, 3, r)}),
+            kTolerance);
   EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.row_sum(v[0]); }, {random(5, 3, r)}), kTolerance);
 }
 
 TEST(GradientCheck, BceWithLogits) {
   Rng r(10);
   static const std::vector<float> y = {1, 0, 1, 1, 0, 0, 1};
-  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.bce_with_logits(v[0], y); }, {random(7, 1, r, 4.0)}), kTolerance);
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.bce_with_logits(v[0], y); }, {random(7, 1, r, 4.0)}),
+            kTolerance);
 }
 
 TEST(GradientCheck, SoftmaxCrossEntropy) {
   Rng r(13);
   static const std::vector<int32_t> y = {0, 3, 2, 2, 1};
-  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.softmax_cross_entropy(v[0], y); }, {random(5, 4, r, 3.0)}), kTolerance);
+  EXPECT_LT(
+      worst_relative_error([](auto& t, auto& v) { return t.softmax_cross_entropy(v[0], y); }, {random(5, 4, r, 3.0)}),
+      kTolerance);
 }
 
 TEST(GradientCheck, HadamardAndAdd) {
   Rng r(15);
-  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.hadamard(v[0], v[1]); }, {random(5, 3, r), random(5, 3, r)}), kTolerance);
-  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.add(v[0], v[1]); }, {random(5, 3, r), random(5, 3, r)}), kTolerance);
+  EXPECT_LT(
+      worst_relative_error([](auto& t, auto& v) { return t.hadamard(v[0], v[1]); }, {random(5, 3, r), random(5, 3, r)}),
+      kTolerance);
+  EXPECT_LT(
+      worst_relative_error([](auto& t, auto& v) { return t.add(v[0], v[1]); }, {random(5, 3, r), random(5, 3, r)}),
+      kTolerance);
   EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.scale(v[0], -0.7f); }, {random(5, 3, r)}), kTolerance);
 }
 
 // Three lists of different lengths, target distributions with zeros, unequal list weights.
 TEST(GradientCheck, ListwiseCrossEntropy) {
   Rng r(16);
-  static const models::ListwiseTargets t{{0, 3, 4, 8}, {0.5f, 0.5f, 0.0f, 1.0f, 0.1f, 0.0f, 0.6f, 0.3f}, {1.0f, 0.5f, 2.0f}};
-  EXPECT_LT(worst_relative_error([](auto& tp, auto& v) { return tp.listwise_cross_entropy(v[0], t); }, {random(8, 1, r, 3.0)}), kTolerance);
+  static const models::ListwiseTargets t{
+      {0, 3, 4, 8}, {0.5f, 0.5f, 0.0f, 1.0f, 0.1f, 0.0f, 0.6f, 0.3f}, {1.0f, 0.5f, 2.0f}};
+  EXPECT_LT(worst_relative_error([](auto& tp, auto& v) { return tp.listwise_cross_entropy(v[0], t); },
+                                 {random(8, 1, r, 3.0)}),
+            kTolerance);
 }
 
 // The whole model, every parameter, in each feature mode and with both predictors.
@@ -276,7 +296,8 @@ TEST(GradientCheck, WholeGoalModel) {
   models::GoalParameters p(c);
   for (float& v : p.values) v = static_cast<float>(r.uniform_double() - 0.5);
   // Two sentences of 3 and 2 words.
-  const auto batch = models::GoalBatch::from_sentences({random(3, 4, r).cast<float>(), random(2, 4, r).cast<float>()}, 4);
+  const auto batch =
+      models::GoalBatch::from_sentences({random(3, 4, r).cast<float>(), random(2, 4, r).cast<float>()}, 4);
   static const std::vector<int32_t> tasks = {0, 3};
   models::ListwiseTargets objects, subjects;  // candidates: 3 words + own, 2 words + own
   objects.begin = subjects.begin = batch.pointer_begin;
@@ -288,12 +309,13 @@ TEST(GradientCheck, WholeGoalModel) {
   inputs.push_back(batch.x.cast<double>());
   auto build = [&](Tape<double>& t, const std::vector<Var>& v) {
     models::GoalParamVars<Var> pv;
-    pv.ctx1_w = v[0], pv.ctx1_b = v[1], pv.ctx2_w = v[2], pv.ctx2_b = v[3], pv.pool = v[4], pv.att_src = v[5], pv.att_dst = v[6];
+    pv.ctx1_w = v[0], pv.ctx1_b = v[1], pv.ctx2_w = v[2], pv.ctx2_b = v[3], pv.pool = v[4], pv.att_src = v[5],
+    pv.att_dst = v[6];
     pv.task_w = v[7], pv.task_b = v[8];
     for (size_t k = 0; k < 2; ++k) pv.key[k] = v[9 + 3 * k], pv.query[k] = v[10 + 3 * k], pv.word[k] = v[11 + 3 * k];
     const auto out = models::goal_forward(t, pv, v.back(), batch);
-    return t.add(t.softmax_cross_entropy(out.task, tasks),
-                 t.add(t.listwise_cross_entropy(out.pointers[0], objects), t.listwise_cross_entropy(out.pointers[1], subjects)));
+    return t.add(t.softmax_cross_entropy(out.task, tasks), t.add(t.listwise_cross_entropy(out.pointers[0], objects),
+                                                                 t.listwise_cross_entropy(out.pointers[1], subjects)));
   };
   EXPECT_EQ(p.layout.tensors()[9].name, "ptr.object.key");
   EXPECT_EQ(p.layout.tensors()[14].name, "ptr.subject.word");
@@ -311,7 +333,8 @@ TEST(GradientCheck, PlainContextMatchesTheTape) {
   static const std::vector<std::array<int32_t, 2>> pairs = {{0, 1}, {2, 5}, {3, 4}};
   models::PlainContext<float> plain;
   auto pv = models::bind_parameters(plain, p);
-  const Matrix<float> a = plain.value(models::score_pairs(plain, c, pv, models::encode(plain, c, pv, plain.constant(x), graph()), pairs));
+  const Matrix<float> a =
+      plain.value(models::score_pairs(plain, c, pv, models::encode(plain, c, pv, plain.constant(x), graph()), pairs));
   Tape<float> tape;
   auto tv = models::bind_parameters(tape, p);
   const auto h = models::encode(tape, c, tv, tape.constant(x), graph());

@@ -66,12 +66,15 @@ std::vector<uint32_t> every_edge(const dataset::CooccurrenceGraph& g) {
 }
 
 // q(f | t) of one list, by category name.
-std::map<std::string, float> list_of(const dataset::CooccurrenceGraph& g, const SupportLists& s, const std::string& subject) {
+std::map<std::string, float> list_of(const dataset::CooccurrenceGraph& g, const SupportLists& s,
+                                     const std::string& subject) {
   std::map<std::string, float> out;
   for (size_t l = 0; l < s.subjects.size(); ++l) {
     if (g.categories[static_cast<size_t>(s.subjects[l])] != subject) continue;
     for (int32_t i = s.lists.begin[l]; i < s.lists.begin[l + 1]; ++i)
-      if (s.lists.q[static_cast<size_t>(i)] > 0) out[g.categories[static_cast<size_t>(s.candidates[static_cast<size_t>(i)])]] = s.lists.q[static_cast<size_t>(i)];
+      if (s.lists.q[static_cast<size_t>(i)] > 0)
+        out[g.categories[static_cast<size_t>(s.candidates[static_cast<size_t>(i)])]] =
+            s.lists.q[static_cast<size_t>(i)];
   }
   return out;
 }

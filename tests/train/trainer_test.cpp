@@ -47,11 +47,13 @@ TEST(Platt, RecoversAKnownSigmoid) {
   EXPECT_GT(p.calibration.a, 0);
   EXPECT_LT(p.calibration.probability(0.0), 0.5);
   EXPECT_GT(p.calibration.probability(2.0), 0.5);
-  EXPECT_GT(accuracy_at_half([&] {
-              std::vector<double> pr;
-              for (double v : z) pr.push_back(p.calibration.probability(v));
-              return pr;
-            }(), y),
+  EXPECT_GT(accuracy_at_half(
+                [&] {
+                  std::vector<double> pr;
+                  for (double v : z) pr.push_back(p.calibration.probability(v));
+                  return pr;
+                }(),
+                y),
             0.97);
   EXPECT_LT(p.final_loss, p.initial_loss);
 }
@@ -102,13 +104,15 @@ TEST(Trainer, SameSeedAndThreadsGiveBitIdenticalWeights) {
     const auto a = train_link_predictor(g, nullptr, quick(threads));
     const auto b = train_link_predictor(g, nullptr, quick(threads));
     ASSERT_EQ(a.model.params.values.size(), b.model.params.values.size());
-    EXPECT_EQ(0, std::memcmp(a.model.params.values.data(), b.model.params.values.data(), a.model.params.values.size() * 4))
+    EXPECT_EQ(0,
+              std::memcmp(a.model.params.values.data(), b.model.params.values.data(), a.model.params.values.size() * 4))
         << threads << " threads";
     EXPECT_EQ(models::serialize_model(a.model), models::serialize_model(b.model));
   }
   auto other = quick(2);
   other.seed = 4;
-  EXPECT_NE(train_link_predictor(g, nullptr, other).model.params.values, train_link_predictor(g, nullptr, quick(2)).model.params.values);
+  EXPECT_NE(train_link_predictor(g, nullptr, other).model.params.values,
+            train_link_predictor(g, nullptr, quick(2)).model.params.values);
 }
 
 // Four communities of 15 nodes, 70% of the pairs inside each one linked, none across: the

@@ -7,8 +7,8 @@
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
-#include "gnnav/common/json_writer.h"
 #include "gnnav/common/json_value.h"
+#include "gnnav/common/json_writer.h"
 #include "gnnav/models/safetensors.h"
 
 namespace gnnav::train {
@@ -25,19 +25,28 @@ void save_checkpoint(const std::filesystem::path& dir, const TrainingState& s) {
   std::vector<models::TensorToWrite> tensors;
   uint64_t h = 0xcbf29ce484222325ull;
   for (size_t i = 0; i < 4; ++i) {
-    tensors.push_back({kTensors[i], "F32", {1, static_cast<int64_t>(data[i]->size())},
+    tensors.push_back({kTensors[i],
+                       "F32",
+                       {1, static_cast<int64_t>(data[i]->size())},
                        std::string_view(reinterpret_cast<const char*>(data[i]->data()), data[i]->size() * 4)});
     h = fnv1a64(tensors.back().data, h);
   }
   JsonWriter log(0);
   log.begin_array();
-  for (const auto& e : s.log) log.begin_array().value(e.epoch).value(e.loss).value(e.val_auc).value(e.seconds).end_array();
+  for (const auto& e : s.log)
+    log.begin_array().value(e.epoch).value(e.loss).value(e.val_auc).value(e.seconds).end_array();
   log.end_array();
-  std::map<std::string, std::string> meta = {
-      {"gnnav_kind", "training_checkpoint"}, {"gnnav_format_version", kVersion}, {"epoch", std::to_string(s.epoch)},
-      {"stopped", s.stopped ? "1" : "0"},     {"adam_t", std::to_string(s.adam_t)}, {"best_auc_bits", hex64(std::bit_cast<uint64_t>(s.best_auc))},
-      {"since_best", std::to_string(s.since_best)}, {"best_epoch", std::to_string(s.best_epoch)}, {"log", log.str()},
-      {"fingerprint", s.fingerprint},         {"gnnav_checksum", hex64(h)}};
+  std::map<std::string, std::string> meta = {{"gnnav_kind", "training_checkpoint"},
+                                             {"gnnav_format_version", kVersion},
+                                             {"epoch", std::to_string(s.epoch)},
+                                             {"stopped", s.stopped ? "1" : "0"},
+                                             {"adam_t", std::to_string(s.adam_t)},
+                                             {"best_auc_bits", hex64(std::bit_cast<uint64_t>(s.best_auc))},
+                                             {"since_best", std::to_string(s.since_best)},
+                                             {"best_epoch", std::to_string(s.best_epoch)},
+                                             {"log", log.str()},
+                                             {"fingerprint", s.fingerprint},
+                                             {"gnnav_checksum", hex64(h)}};
   for (size_t i = 0; i < 4; ++i) meta["rng" + std::to_string(i)] = hex64(s.rng[i]);
   write_file_atomically(checkpoint_path(dir), models::serialize_safetensors(tensors, meta));
 }
@@ -55,7 +64,8 @@ std::optional<TrainingState> load_checkpoint(const std::filesystem::path& dir) {
     return it->second;
   };
   if (meta("gnnav_kind") != "training_checkpoint") fail("not a training checkpoint");
-  if (meta("gnnav_format_version") != kVersion) fail("checkpoint version " + meta("gnnav_format_version") + ", this gnnav reads " + kVersion);
+  if (meta("gnnav_format_version") != kVersion)
+    fail("checkpoint version " + meta("gnnav_format_version") + ", this gnnav reads " + kVersion);
   auto integer = [&](const char* key) {
     const std::string& v = meta(key);
     long long out = 0;
@@ -85,7 +95,8 @@ std::optional<TrainingState> load_checkpoint(const std::filesystem::path& dir) {
     if (!e.is(JsonValue::Type::kArray) || e.array().size() != 4) fail("bad log entry");
     for (const auto& x : e.array())
       if (!x.is(JsonValue::Type::kNumber)) fail("bad log entry");
-    s.log.push_back({static_cast<int>(e.array()[0].number()), e.array()[1].number(), e.array()[2].number(), e.array()[3].number()});
+    s.log.push_back(
+        {static_cast<int>(e.array()[0].number()), e.array()[1].number(), e.array()[2].number(), e.array()[3].number()});
   }
   std::vector<float>* out[] = {&s.params, &s.best, &s.adam_m, &s.adam_v};
   uint64_t h = 0xcbf29ce484222325ull;

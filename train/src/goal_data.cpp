@@ -6,10 +6,10 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
+#include "gnnav/common/json_value.h"
 #include "gnnav/common/random.h"
 #include "gnnav/common/text_lines.h"
 #include "gnnav/models/goal_model.h"
-#include "gnnav/common/json_value.h"
 
 extern const unsigned char gnnav_cut_templates[];
 extern const std::size_t gnnav_cut_templates_size;
@@ -22,27 +22,37 @@ extern const std::size_t gnnav_goal_defaults_size;
 
 namespace gnnav::train {
 
-std::string_view builtin_cut_templates() { return {reinterpret_cast<const char*>(gnnav_cut_templates), gnnav_cut_templates_size}; }
-std::string_view builtin_goal_phrasings() { return {reinterpret_cast<const char*>(gnnav_goal_phrasings), gnnav_goal_phrasings_size}; }
-std::string_view builtin_goal_lexicon() { return {reinterpret_cast<const char*>(gnnav_goal_lexicon), gnnav_goal_lexicon_size}; }
-std::string_view builtin_goal_defaults() { return {reinterpret_cast<const char*>(gnnav_goal_defaults), gnnav_goal_defaults_size}; }
+std::string_view builtin_cut_templates() {
+  return {reinterpret_cast<const char*>(gnnav_cut_templates), gnnav_cut_templates_size};
+}
+std::string_view builtin_goal_phrasings() {
+  return {reinterpret_cast<const char*>(gnnav_goal_phrasings), gnnav_goal_phrasings_size};
+}
+std::string_view builtin_goal_lexicon() {
+  return {reinterpret_cast<const char*>(gnnav_goal_lexicon), gnnav_goal_lexicon_size};
+}
+std::string_view builtin_goal_defaults() {
+  return {reinterpret_cast<const char*>(gnnav_goal_defaults), gnnav_goal_defaults_size};
+}
 
 namespace {
-
 
 constexpr int kClean = 0, kCook = 1, kCut = 2, kPlace = 3, kDeliver = 4;
 
 // AI2-THOR object types by kind, when no object_types.csv is given.
-const std::vector<std::string> kPickupable = {"Apple", "Book", "Bottle", "Bowl", "Bread", "ButterKnife", "Candle", "CellPhone", "Cloth",
-                                              "CreditCard", "Cup", "DishSponge", "Egg", "Fork", "Kettle", "KeyChain", "Knife", "Ladle",
-                                              "Lettuce", "Mug", "Pan", "PaperTowelRoll", "Pen", "Pencil", "PepperShaker", "Plate", "Pot",
-                                              "Potato", "RemoteControl", "SaltShaker", "SoapBar", "SoapBottle", "Spatula", "Spoon",
-                                              "SprayBottle", "Statue", "Tomato", "Towel", "Vase", "Watch", "WineBottle"};
-const std::vector<std::string> kReceptacle = {"Bowl", "Box", "Cabinet", "CoffeeMachine", "CounterTop", "Cup", "DiningTable", "Drawer",
-                                              "Fridge", "GarbageCan", "Microwave", "Mug", "Pan", "Plate", "Pot", "Shelf", "SideTable",
-                                              "Sink", "Sofa", "Toaster"};
-const std::vector<std::string> kCleanable = {"Bowl", "ButterKnife", "Cup", "Fork", "Knife", "Ladle", "Mug", "Pan", "Plate", "Pot",
-                                             "Spatula", "Spoon"};
+const std::vector<std::string> kPickupable = {
+    "Apple",          "Book",       "Bottle",     "Bowl",         "Bread",      "ButterKnife", "Candle",
+    "CellPhone",      "Cloth",      "CreditCard", "Cup",          "DishSponge", "Egg",         "Fork",
+    "Kettle",         "KeyChain",   "Knife",      "Ladle",        "Lettuce",    "Mug",         "Pan",
+    "PaperTowelRoll", "Pen",        "Pencil",     "PepperShaker", "Plate",      "Pot",         "Potato",
+    "RemoteControl",  "SaltShaker", "SoapBar",    "SoapBottle",   "Spatula",    "Spoon",       "SprayBottle",
+    "Statue",         "Tomato",     "Towel",      "Vase",         "Watch",      "WineBottle"};
+const std::vector<std::string> kReceptacle = {"Bowl",      "Box",         "Cabinet", "CoffeeMachine", "CounterTop",
+                                              "Cup",       "DiningTable", "Drawer",  "Fridge",        "GarbageCan",
+                                              "Microwave", "Mug",         "Pan",     "Plate",         "Pot",
+                                              "Shelf",     "SideTable",   "Sink",    "Sofa",          "Toaster"};
+const std::vector<std::string> kCleanable = {"Bowl", "ButterKnife", "Cup",   "Fork", "Knife",   "Ladle",
+                                             "Mug",  "Pan",         "Plate", "Pot",  "Spatula", "Spoon"};
 const std::vector<std::string> kSliceable = {"Apple", "Bread", "Lettuce", "Potato", "Tomato"};
 // What the paper's cook task heats (in AI2-THOR only bread, eggs and potatoes change when cooked,
 // but people warm tomatoes and the like too).
@@ -58,7 +68,8 @@ std::string text_of(const std::string& type) {
   std::string s;
   for (size_t i = 0; i < type.size(); ++i) {
     const char c = type[i];
-    if (i > 0 && std::isupper(static_cast<unsigned char>(c)) && !std::isupper(static_cast<unsigned char>(type[i - 1]))) s.push_back(' ');
+    if (i > 0 && std::isupper(static_cast<unsigned char>(c)) && !std::isupper(static_cast<unsigned char>(type[i - 1])))
+      s.push_back(' ');
     s.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
   }
   return s;
@@ -96,10 +107,14 @@ std::vector<std::string> csv_fields(std::string_view line) {
   bool quoted = false;
   for (size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back().push_back('"'), ++i;
-    else if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) out.emplace_back();
-    else out.back().push_back(c);
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+      out.back().push_back('"'), ++i;
+    else if (c == '"')
+      quoted = !quoted;
+    else if (c == ',' && !quoted)
+      out.emplace_back();
+    else
+      out.back().push_back(c);
   }
   return out;
 }
@@ -124,29 +139,37 @@ Kinds read_kinds(const std::filesystem::path& csv) {
     const auto f = csv_fields(line);
     if (col.empty()) {
       for (size_t i = 0; i < f.size(); ++i) col[f[i]] = i;
-      for (const char* need : {"objectType", "receptacle", "pickupable", "sliceable", "actionableProperties", "defaultCompatibleReceptacles"})
+      for (const char* need : {"objectType", "receptacle", "pickupable", "sliceable", "actionableProperties",
+                               "defaultCompatibleReceptacles"})
         if (!col.count(need)) throw Error(csv.string() + ": line 1: expected a column \"" + need + "\"");
       return;
     }
-    if (f.size() < col.size()) throw Error(csv.string() + ": line " + std::to_string(no) + ": expected " + std::to_string(col.size()) + " fields");
+    if (f.size() < col.size())
+      throw Error(csv.string() + ": line " + std::to_string(no) + ": expected " + std::to_string(col.size()) +
+                  " fields");
     auto at = [&](const char* c) { return f[col[c]]; };
     const std::string type = at("objectType");
     if (std::find(kStructure.begin(), kStructure.end(), type) != kStructure.end()) return;
     // A slice or a cracked egg is a state of its whole object, which goals name ("tomato slices" is tomato).
-    if (type.size() > 6 && (type.compare(type.size() - 6, 6, "Sliced") == 0 || type.compare(type.size() - 7, 7, "Cracked") == 0)) return;
+    if (type.size() > 6 &&
+        (type.compare(type.size() - 6, 6, "Sliced") == 0 || type.compare(type.size() - 7, 7, "Cracked") == 0))
+      return;
     const std::string label = label_of(type);
     k.all.push_back(type);
     if (at("pickupable") == "True") k.pickupable.push_back(label);
     if (at("receptacle") == "True") k.receptacle.push_back(label);
     if (at("sliceable") == "True" && type != "Egg") k.sliceable.push_back(label);
-    if (at("actionableProperties").find("Dirtyable") != std::string::npos || utensils.count(type)) k.cleanable.push_back(label);
-    for (const auto& r : split_semicolons(at("defaultCompatibleReceptacles"))) k.compatible[label].push_back(label_of(r));
+    if (at("actionableProperties").find("Dirtyable") != std::string::npos || utensils.count(type))
+      k.cleanable.push_back(label);
+    for (const auto& r : split_semicolons(at("defaultCompatibleReceptacles")))
+      k.compatible[label].push_back(label_of(r));
   });
   if (k.all.empty()) throw Error(csv.string() + ": no object types");
   for (const auto& l : labels(kCookable))
     if (std::find(k.pickupable.begin(), k.pickupable.end(), l) != k.pickupable.end()) k.cookable.push_back(l);
   // Beds and mirrors get dirty in AI2-THOR, but nobody washes them in a sink.
-  k.cleanable.erase(std::remove_if(k.cleanable.begin(), k.cleanable.end(), [](const std::string& l) { return l == "bed" || l == "mirror"; }),
+  k.cleanable.erase(std::remove_if(k.cleanable.begin(), k.cleanable.end(),
+                                   [](const std::string& l) { return l == "bed" || l == "mirror"; }),
                     k.cleanable.end());
   return k;
 }
@@ -170,7 +193,8 @@ models::GoalVocabulary make_vocabulary(const Kinds& kinds, const GoalSources& sr
 }
 
 // Token indices whose word names `label` (type_at), for the pointer targets.
-std::vector<int> words_naming(const models::GoalVocabulary& v, const std::vector<std::string>& tokens, const std::string& label) {
+std::vector<int> words_naming(const models::GoalVocabulary& v, const std::vector<std::string>& tokens,
+                              const std::string& label) {
   std::vector<int> out;
   if (label.empty() || label == "unknown") return out;
   for (size_t i = 0; i < tokens.size(); ++i)
@@ -203,7 +227,8 @@ std::map<std::string, std::string> parse_goal_lexicon(std::string_view text, con
   for_each_line(text, [&](std::string_view line, size_t no) {
     if (line.empty() || line.front() == '#') return;
     const size_t t = line.find('\t');
-    if (t == std::string_view::npos || t == 0 || t + 1 >= line.size() || line.find('\t', t + 1) != std::string_view::npos)
+    if (t == std::string_view::npos || t == 0 || t + 1 >= line.size() ||
+        line.find('\t', t + 1) != std::string_view::npos)
       throw Error(name + ": line " + std::to_string(no) + ": expected word<TAB>type");
     out[std::string(line.substr(0, t))] = std::string(line.substr(t + 1));
   });
@@ -215,9 +240,11 @@ std::vector<models::GoalDefault> parse_goal_defaults(std::string_view text, cons
   for_each_line(text, [&](std::string_view line, size_t no) {
     if (line.empty() || line.front() == '#') return;
     const size_t t1 = line.find('\t'), t2 = t1 == std::string_view::npos ? t1 : line.find('\t', t1 + 1);
-    if (t2 == std::string_view::npos || line.find('\t', t2 + 1) != std::string_view::npos || t1 == 0 || t2 == t1 + 1 || t2 + 1 >= line.size())
+    if (t2 == std::string_view::npos || line.find('\t', t2 + 1) != std::string_view::npos || t1 == 0 || t2 == t1 + 1 ||
+        t2 + 1 >= line.size())
       throw Error(name + ": line " + std::to_string(no) + ": expected action<TAB>object<TAB>subject");
-    out.push_back({std::string(line.substr(0, t1)), std::string(line.substr(t1 + 1, t2 - t1 - 1)), std::string(line.substr(t2 + 1))});
+    out.push_back({std::string(line.substr(0, t1)), std::string(line.substr(t1 + 1, t2 - t1 - 1)),
+                   std::string(line.substr(t2 + 1))});
   });
   return out;
 }
@@ -230,8 +257,10 @@ std::string replace_word(std::string s, const std::string& slot, const std::stri
   for (size_t at = s.find(slot); at != std::string::npos; at = s.find(slot, at + with.size())) {
     const bool left = at == 0 || !std::isalnum(static_cast<unsigned char>(s[at - 1]));
     const bool right = at + slot.size() >= s.size() || !std::isalnum(static_cast<unsigned char>(s[at + slot.size()]));
-    if (left && right) s.replace(at, slot.size(), with);
-    else at += 1;
+    if (left && right)
+      s.replace(at, slot.size(), with);
+    else
+      at += 1;
   }
   return s;
 }
@@ -247,13 +276,16 @@ std::vector<Group> read_groups(std::string_view text, const std::string& name) {
   std::vector<Group> out;
   for (const auto& [task, variants] : doc.object()) {
     if (!variants.is(JsonValue::Type::kObject))
-      throw Error(name + ": byte " + std::to_string(variants.offset()) + ": expected an object of template lists for task " + task);
+      throw Error(name + ": byte " + std::to_string(variants.offset()) +
+                  ": expected an object of template lists for task " + task);
     for (const auto& [key, list] : variants.object()) {
       if (!list.is(JsonValue::Type::kArray))
-        throw Error(name + ": byte " + std::to_string(list.offset()) + ": expected an array of templates for " + task + "/" + key);
+        throw Error(name + ": byte " + std::to_string(list.offset()) + ": expected an array of templates for " + task +
+                    "/" + key);
       Group g{task, key, {}};
       for (const auto& t : list.array()) {
-        if (!t.is(JsonValue::Type::kString)) throw Error(name + ": byte " + std::to_string(t.offset()) + ": expected a template string");
+        if (!t.is(JsonValue::Type::kString))
+          throw Error(name + ": byte " + std::to_string(t.offset()) + ": expected a template string");
         g.templates.push_back(t.string());
       }
       out.push_back(std::move(g));
@@ -275,7 +307,8 @@ std::vector<Filling> fill(const Group& g, const std::string& tmpl, const Kinds& 
   auto ex = [&](std::string text, int task, const std::string& object, const std::string& subject) {
     out.push_back({std::move(text), task, object, subject});
   };
-  const bool has = replace_word(tmpl, "obj", "#") != tmpl, has1 = tmpl.find("obj1") != std::string::npos, has2 = tmpl.find("obj2") != std::string::npos;
+  const bool has = replace_word(tmpl, "obj", "#") != tmpl, has1 = tmpl.find("obj1") != std::string::npos,
+             has2 = tmpl.find("obj2") != std::string::npos;
   if (g.task == "picknplace") {
     for (const auto& a : k.pickupable)
       for (const auto& b : k.receptacle)
@@ -310,7 +343,8 @@ std::vector<Filling> fill(const Group& g, const std::string& tmpl, const Kinds& 
   return out;
 }
 
-void add_templates(GoalDataset& d, const std::vector<Group>& groups, const Kinds& k, const GoalDataOptions& o, Rng& rng) {
+void add_templates(GoalDataset& d, const std::vector<Group>& groups, const Kinds& k, const GoalDataOptions& o,
+                   Rng& rng) {
   for (const auto& g : groups) {
     std::set<std::string> seen;  // identical templates (some lists repeat one) count once
     int index = 0;
@@ -324,7 +358,9 @@ void add_templates(GoalDataset& d, const std::vector<Group>& groups, const Kinds
       const size_t take = static_cast<size_t>(held_out ? o.test_fillings_per_template : o.fillings_per_template);
       if (all.size() > take) all.resize(take);
       for (auto& f : all)
-        (held_out ? d.test : d.train).push_back(make_example(d.vocabulary, std::move(f.text), f.task, f.object, f.subject, g.task + "/" + g.key));
+        (held_out ? d.test : d.train)
+            .push_back(
+                make_example(d.vocabulary, std::move(f.text), f.task, f.object, f.subject, g.task + "/" + g.key));
     }
   }
 }
@@ -356,9 +392,11 @@ std::vector<std::string> strings_at(const JsonValue& obj, const char* key, const
     if (required) throw Error(name + ": byte " + std::to_string(obj.offset()) + ": expected an array \"" + key + "\"");
     return out;
   }
-  if (!a->is(JsonValue::Type::kArray)) throw Error(name + ": byte " + std::to_string(a->offset()) + ": expected an array \"" + key + "\"");
+  if (!a->is(JsonValue::Type::kArray))
+    throw Error(name + ": byte " + std::to_string(a->offset()) + ": expected an array \"" + key + "\"");
   for (const auto& s : a->array()) {
-    if (!s.is(JsonValue::Type::kString)) throw Error(name + ": byte " + std::to_string(s.offset()) + ": expected a string in \"" + key + "\"");
+    if (!s.is(JsonValue::Type::kString))
+      throw Error(name + ": byte " + std::to_string(s.offset()) + ": expected a string in \"" + key + "\"");
     out.push_back(s.string());
   }
   return out;
@@ -379,10 +417,12 @@ TaskGrammar read_task_grammar(const JsonValue& t, const std::string& name) {
       const JsonValue* point = e.find("point");
       for (const JsonValue* f : {text, object, point})
         if (f == nullptr || !f->is(JsonValue::Type::kString))
-          throw Error(name + ": byte " + std::to_string(e.offset()) + ": expected a result {\"text\", \"object\", \"point\"}");
+          throw Error(name + ": byte " + std::to_string(e.offset()) +
+                      ": expected a result {\"text\", \"object\", \"point\"}");
       g.results.push_back({text->string(), object->string(), point->string()});
     }
-  if (g.lists.empty() && g.results.empty()) throw Error(name + ": byte " + std::to_string(t.offset()) + ": a task with no patterns");
+  if (g.lists.empty() && g.results.empty())
+    throw Error(name + ": byte " + std::to_string(t.offset()) + ": a task with no patterns");
   return g;
 }
 
@@ -398,9 +438,11 @@ Grammar read_grammar(std::string_view text, const std::string& name) {
   if (const JsonValue* m = doc.find("modifiers"); m != nullptr && m->is(JsonValue::Type::kObject))
     for (const auto& [task, list] : m->object()) g.modifiers[task] = strings_at(*m, task.c_str(), name, true);
   const JsonValue* tasks = doc.find("tasks");
-  if (tasks == nullptr || !tasks->is(JsonValue::Type::kObject)) throw Error(name + ": byte 0: expected an object \"tasks\"");
+  if (tasks == nullptr || !tasks->is(JsonValue::Type::kObject))
+    throw Error(name + ": byte 0: expected an object \"tasks\"");
   for (const auto& [task, t] : tasks->object()) {
-    if (std::find(models::goal_task_names().begin(), models::goal_task_names().end(), task) == models::goal_task_names().end())
+    if (std::find(models::goal_task_names().begin(), models::goal_task_names().end(), task) ==
+        models::goal_task_names().end())
       throw Error(name + ": byte " + std::to_string(t.offset()) + ": unknown task \"" + task + "\"");
     g.tasks[task] = read_task_grammar(t, name);
   }
@@ -449,7 +491,9 @@ Expansion expand(const std::string& pattern, const std::map<std::string, std::st
     std::string value = with.count(key) ? with.at(key) : "";
     if (key == "{det}" && value == "a" && (close + 1 < pattern.size())) {
       const std::string rest = pattern.substr(close + 1);
-      std::string next = rest.rfind(" {adj}", 0) == 0 ? with.at("{adj}") : rest.rfind(" {obj}", 0) == 0 ? with.at("{obj}") : "";
+      std::string next = rest.rfind(" {adj}", 0) == 0   ? with.at("{adj}")
+                         : rest.rfind(" {obj}", 0) == 0 ? with.at("{obj}")
+                                                        : "";
       if (next.empty() && rest.rfind(" {adj}", 0) == 0) next = with.at("{obj}");
       if (starts_with_vowel_sound(next)) value = "an";
     }
@@ -474,7 +518,8 @@ Expansion expand(const std::string& pattern, const std::map<std::string, std::st
 std::string with_typo(const std::string& s, Rng& rng) {
   std::vector<size_t> starts;
   for (size_t i = 0; i < s.size(); ++i)
-    if (std::isalpha(static_cast<unsigned char>(s[i])) && (i == 0 || !std::isalpha(static_cast<unsigned char>(s[i - 1])))) {
+    if (std::isalpha(static_cast<unsigned char>(s[i])) &&
+        (i == 0 || !std::isalpha(static_cast<unsigned char>(s[i - 1])))) {
       size_t e = i;
       while (e < s.size() && std::isalpha(static_cast<unsigned char>(s[e]))) ++e;
       if (e - i >= 4) starts.push_back(i);
@@ -486,19 +531,28 @@ std::string with_typo(const std::string& s, Rng& rng) {
   const size_t at = b + 1 + rng.below(e - b - 2);  // an inner letter
   std::string out = s;
   switch (rng.below(4)) {
-    case 0: out.erase(at, 1); break;
-    case 1: out.insert(at, 1, out[at]); break;
-    case 2: out[at] = static_cast<char>('a' + rng.below(26)); break;
-    default: std::swap(out[at], out[at + 1]); break;
+    case 0:
+      out.erase(at, 1);
+      break;
+    case 1:
+      out.insert(at, 1, out[at]);
+      break;
+    case 2:
+      out[at] = static_cast<char>('a' + rng.below(26));
+      break;
+    default:
+      std::swap(out[at], out[at + 1]);
+      break;
   }
   return out;
 }
 
 const std::set<std::string>& imperative_openers() {
-  static const std::set<std::string> words = {"bake", "boil", "bring", "carry", "chop", "clean", "crack", "cut", "fetch", "find", "fire",
-                                              "fry", "get", "give", "go", "grab", "hand", "heat", "help", "make", "move", "open", "pass",
-                                              "pick", "place", "poach", "pop", "put", "roast", "run", "scramble", "set", "slice", "stick",
-                                              "take", "throw", "tidy", "toast", "toss", "turn", "use", "wash"};
+  static const std::set<std::string> words = {
+      "bake",  "boil", "bring", "carry", "chop",  "clean", "crack", "cut",  "fetch",    "find", "fire",
+      "fry",   "get",  "give",  "go",    "grab",  "hand",  "heat",  "help", "make",     "move", "open",
+      "pass",  "pick", "place", "poach", "pop",   "put",   "roast", "run",  "scramble", "set",  "slice",
+      "stick", "take", "throw", "tidy",  "toast", "toss",  "turn",  "use",  "wash"};
   return words;
 }
 
@@ -512,21 +566,26 @@ size_t dress(Expansion& e, const std::string& pattern, const Grammar& g, Rng& rn
     const std::string prefix = pick(g.prefixes, rng);
     std::string suffix = pick(g.suffixes, rng);
     const auto words = models::tokenize(e.text);
-    if (suffix == "for me" && std::any_of(words.begin(), words.end(), [](const std::string& w) { return w == "me" || w == "my"; })) suffix.clear();
+    if (suffix == "for me" &&
+        std::any_of(words.begin(), words.end(), [](const std::string& w) { return w == "me" || w == "my"; }))
+      suffix.clear();
     if (!prefix.empty()) e.text = prefix + " " + e.text, shift = models::tokenize(prefix).size();
     if (!suffix.empty()) e.text += (rng.below(2) ? ", " : " ") + suffix;
   }
-  const bool question = !first.empty() && std::set<std::string>{"can", "could", "would", "will", "may", "is", "where", "have", "do"}.count(first[0]);
+  const bool question =
+      !first.empty() &&
+      std::set<std::string>{"can", "could", "would", "will", "may", "is", "where", "have", "do"}.count(first[0]);
   static const char* const kEnds[] = {".", "", "!", "."};
   e.text += question && rng.below(4) ? "?" : kEnds[rng.below(4)];
-  if (!e.text.empty() && rng.below(2)) e.text[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(e.text[0])));
+  if (!e.text.empty() && rng.below(2))
+    e.text[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(e.text[0])));
   for (auto* words : {&e.object_words, &e.subject_words})
     for (int& w : *words) w += static_cast<int>(shift);
   return shift;
 }
 
 struct Fillers {
-  std::vector<std::string> objects;               // labels
+  std::vector<std::string> objects;                         // labels
   std::vector<std::pair<std::string, std::string>> things;  // {app} or {tool}: words, label
 };
 
@@ -537,10 +596,14 @@ Fillers fillers_for(const std::string& task, const Kinds& k, const models::GoalV
   if (task == "pick_and_place" || task == "delivery") f.objects = k.pickupable;
   if (task == "cook") {
     f.objects = k.cookable;
-    f.things = {{"microwave", "microwave"}, {"stove", "stoveburner"}, {"stove burner", "stoveburner"}, {"burner", "stoveburner"},
-                {"toaster", "toaster"}, {"pan", "pan"}, {"frying pan", "pan"}, {"pot", "pot"}};
+    f.things = {{"microwave", "microwave"},      {"stove", "stoveburner"},
+                {"stove burner", "stoveburner"}, {"burner", "stoveburner"},
+                {"toaster", "toaster"},          {"pan", "pan"},
+                {"frying pan", "pan"},           {"pot", "pot"}};
   }
-  f.objects.erase(std::remove_if(f.objects.begin(), f.objects.end(), [&](const std::string& l) { return !v.types.count(l); }), f.objects.end());
+  f.objects.erase(
+      std::remove_if(f.objects.begin(), f.objects.end(), [&](const std::string& l) { return !v.types.count(l); }),
+      f.objects.end());
   return f;
 }
 
@@ -555,7 +618,8 @@ std::string word_before(const std::string& pattern, const std::string& slot) {
 }
 
 // The appliances and vessels that fit a cook pattern and an object (goal_phrasings.json's rules).
-std::vector<std::pair<std::string, std::string>> cook_things(const std::string& pattern, const std::string& object, const Fillers& f) {
+std::vector<std::pair<std::string, std::string>> cook_things(const std::string& pattern, const std::string& object,
+                                                             const Fillers& f) {
   auto keep = [&](std::initializer_list<const char*> labels_or_words) {
     std::vector<std::pair<std::string, std::string>> out;
     for (const auto& t : f.things)
@@ -563,15 +627,26 @@ std::vector<std::pair<std::string, std::string>> cook_things(const std::string& 
         if (t.first == w) out.push_back(t);
     return out;
   };
-  const std::string outside = [&] { std::string p = pattern; p.replace(p.find("{app}"), 5, ""); return p; }();
-  std::vector<std::pair<std::string, std::string>> out = has(pattern, "open {det} {app}") ? keep({"microwave"})
-      : has(outside, "stove") || has(outside, "burner") || has(outside, "hob")        ? keep({"pan", "frying pan", "pot"})
-      : has(pattern, "turn it on") || has(pattern, "switch it on") || has(pattern, "turn {det} {app} on") || has(pattern, "fire up {det} {app}")
+  const std::string outside = [&] {
+    std::string p = pattern;
+    p.replace(p.find("{app}"), 5, "");
+    return p;
+  }();
+  std::vector<std::pair<std::string, std::string>> out =
+      has(pattern, "open {det} {app}")                                         ? keep({"microwave"})
+      : has(outside, "stove") || has(outside, "burner") || has(outside, "hob") ? keep({"pan", "frying pan", "pot"})
+      : has(pattern, "turn it on") || has(pattern, "switch it on") || has(pattern, "turn {det} {app} on") ||
+              has(pattern, "fire up {det} {app}")
           ? keep({"microwave", "toaster", "stove", "stove burner", "burner"})
           : f.things;
   const std::string before = word_before(pattern, "{app}");
   auto drop = [&](std::initializer_list<const char*> words) {
-    out.erase(std::remove_if(out.begin(), out.end(), [&](const auto& t) { return std::any_of(words.begin(), words.end(), [&](const char* w) { return t.first == w; }); }), out.end());
+    out.erase(std::remove_if(out.begin(), out.end(),
+                             [&](const auto& t) {
+                               return std::any_of(words.begin(), words.end(),
+                                                  [&](const char* w) { return t.first == w; });
+                             }),
+              out.end());
   };
   if (before == "in" || before == "into") drop({"stove", "stove burner", "burner"});
   if (before == "on" || before == "onto") drop({"microwave", "toaster", "pot"});
@@ -581,22 +656,30 @@ std::vector<std::pair<std::string, std::string>> cook_things(const std::string& 
 }
 
 // The receptacles a pick-and-place pattern allows for an object.
-std::vector<std::string> receptacles_for(const std::string& pattern, const std::string& object, const Kinds& k, const models::GoalVocabulary& v) {
-  static const std::set<std::string> containers = {"bathtub", "bathtubbasin", "bowl", "box", "cabinet", "coffeemachine", "cup", "drawer", "fridge",
-                                                   "garbagecan", "laundryhamper", "microwave", "mug", "pan", "pot", "safe", "sink", "sinkbasin", "toaster", "toilet"};
-  static const std::set<std::string> surfaces = {"armchair", "bed", "coffeetable", "countertop", "desk", "diningtable", "dresser", "handtowelholder",
-                                                 "ottoman", "pan", "plate", "shelf", "sidetable", "sofa", "stoveburner", "toiletpaperhanger", "towelholder", "tvstand"};
+std::vector<std::string> receptacles_for(const std::string& pattern, const std::string& object, const Kinds& k,
+                                         const models::GoalVocabulary& v) {
+  static const std::set<std::string> containers = {
+      "bathtub", "bathtubbasin", "bowl",       "box",           "cabinet",   "coffeemachine", "cup",
+      "drawer",  "fridge",       "garbagecan", "laundryhamper", "microwave", "mug",           "pan",
+      "pot",     "safe",         "sink",       "sinkbasin",     "toaster",   "toilet"};
+  static const std::set<std::string> surfaces = {"armchair",    "bed",         "coffeetable", "countertop",
+                                                 "desk",        "diningtable", "dresser",     "handtowelholder",
+                                                 "ottoman",     "pan",         "plate",       "shelf",
+                                                 "sidetable",   "sofa",        "stoveburner", "toiletpaperhanger",
+                                                 "towelholder", "tvstand"};
   static const std::set<std::string> openable = {"box", "cabinet", "drawer", "fridge", "microwave", "safe"};
   const auto c = k.compatible.find(object);
   std::vector<std::string> out = c != k.compatible.end() && !c->second.empty() ? c->second : k.receptacle;
   const std::string before = word_before(pattern, "{rec}");
   const bool opens = has(pattern, "open {det} {rec}") || has(pattern, "close it");
-  out.erase(std::remove_if(out.begin(), out.end(), [&](const std::string& l) {
-              if (!v.types.count(l) || l == object) return true;
-              if (opens && !openable.count(l)) return true;
-              if ((before == "in" || before == "into" || before == "inside") && !containers.count(l)) return true;
-              return (before == "on" || before == "onto") && !surfaces.count(l);
-            }),
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [&](const std::string& l) {
+                             if (!v.types.count(l) || l == object) return true;
+                             if (opens && !openable.count(l)) return true;
+                             if ((before == "in" || before == "into" || before == "inside") && !containers.count(l))
+                               return true;
+                             return (before == "on" || before == "onto") && !surfaces.count(l);
+                           }),
             out.end());
   return out;
 }
@@ -618,13 +701,15 @@ GoalExample from_expansion(const models::GoalVocabulary& v, Expansion e, int tas
   x.object_words = std::move(e.object_words);
   if (task == kCook || task == kCut || task == kPlace) x.subject_words = std::move(e.subject_words);
   auto named = [&](size_t i) { return v.type_at(tokens, i); };
-  x.goal = models::decode_goal(v, task, x.object_words.empty() ? -1 : x.object_words.front(), x.subject_words.empty() ? -1 : x.subject_words.front(), tokens.size(), named);
+  x.goal = models::decode_goal(v, task, x.object_words.empty() ? -1 : x.object_words.front(),
+                               x.subject_words.empty() ? -1 : x.subject_words.front(), tokens.size(), named);
   x.group = group;
   return x;
 }
 
 // A result sentence ("i'd love some toast"): the object is its `point` word.
-GoalExample phrase_result(const TaskGrammar::Result& res, int task, const Grammar& g, const models::GoalVocabulary& v, Rng& rng) {
+GoalExample phrase_result(const TaskGrammar::Result& res, int task, const Grammar& g, const models::GoalVocabulary& v,
+                          Rng& rng) {
   Expansion e{res.text, {}, {}};
   const auto tokens = models::tokenize(res.text);
   for (size_t i = 0; i < tokens.size(); ++i)
@@ -635,7 +720,8 @@ GoalExample phrase_result(const TaskGrammar::Result& res, int task, const Gramma
 
 GoalExample phrase(const std::string& task, const TaskGrammar& tg, const Grammar& g, const Fillers& f, const Kinds& k,
                    const models::GoalVocabulary& v, const GoalDataOptions& o, Rng& rng) {
-  const int t = static_cast<int>(std::find(models::goal_task_names().begin(), models::goal_task_names().end(), task) - models::goal_task_names().begin());
+  const int t = static_cast<int>(std::find(models::goal_task_names().begin(), models::goal_task_names().end(), task) -
+                                 models::goal_task_names().begin());
   size_t total = tg.results.size();
   for (const auto& [kind, list] : tg.lists) total += list.size();
   size_t r = rng.below(total);
@@ -653,11 +739,15 @@ GoalExample phrase(const std::string& task, const TaskGrammar& tg, const Grammar
   const std::string object = kind == "no_object" || f.objects.empty() ? "" : pick(f.objects, rng);
   std::string det = pick(g.determiners, rng);
   if (det == "those" || det == "these") det = "the";  // the names are singular
-  std::map<std::string, std::string> with = {{"{verb}", verb_for(*pattern, tg, rng)}, {"{det}", det},
-                                             {"{adj}", tg.adjectives.empty() || rng.below(2) ? "" : pick(tg.adjectives, rng)}};
-  const double lexicon_rate = task == "cook" || task == "cut" ? 0.0 : o.lexicon_word_rate;  // "slice the omelette" is no sentence
+  std::map<std::string, std::string> with = {
+      {"{verb}", verb_for(*pattern, tg, rng)},
+      {"{det}", det},
+      {"{adj}", tg.adjectives.empty() || rng.below(2) ? "" : pick(tg.adjectives, rng)}};
+  const double lexicon_rate =
+      task == "cook" || task == "cut" ? 0.0 : o.lexicon_word_rate;  // "slice the omelette" is no sentence
   std::string with_modifier = *pattern;  // now and then, where the object is or what is on it ("... from the shelf")
-  if (const auto m = g.modifiers.find(task); m != g.modifiers.end() && !m->second.empty() && has(*pattern, "{obj}") && rng.uniform_double() < o.modifier_rate) {
+  if (const auto m = g.modifiers.find(task); m != g.modifiers.end() && !m->second.empty() && has(*pattern, "{obj}") &&
+                                             rng.uniform_double() < o.modifier_rate) {
     with_modifier.replace(with_modifier.find("{obj}"), 5, "{obj} " + pick(m->second, rng));
     with["{place}"] = v.types.at(pick(k.receptacle, rng));
     with["{room}"] = g.rooms.empty() ? "kitchen" : pick(g.rooms, rng);
@@ -675,7 +765,8 @@ GoalExample phrase(const std::string& task, const TaskGrammar& tg, const Grammar
   Expansion e = expand(with_modifier, with);
   dress(e, *pattern, g, rng);
   GoalExample x = from_expansion(v, std::move(e), t, "phrasing/" + task);
-  if (rng.uniform_double() < o.typo_rate) x.text = with_typo(x.text, rng);  // the targets stay: a typo keeps the word count
+  if (rng.uniform_double() < o.typo_rate)
+    x.text = with_typo(x.text, rng);  // the targets stay: a typo keeps the word count
   return x;
 }
 
@@ -700,9 +791,12 @@ GoalDataset make_goal_dataset(const GoalSources& src, const GoalDataOptions& o) 
   d.vocabulary = make_vocabulary(kinds, src);
   Rng rng(o.seed);
   // Without the SGL templates, the cut templates alone (the embedded default's parser).
-  std::vector<Group> groups = src.sgl_templates.empty() ? std::vector<Group>{} : read_groups(read_whole_file(src.sgl_templates), src.sgl_templates.string());
-  const auto cuts = src.cut_templates.empty() ? read_groups(builtin_cut_templates(), "cut_templates.json (built in)")
-                                              : read_groups(read_whole_file(src.cut_templates), src.cut_templates.string());
+  std::vector<Group> groups = src.sgl_templates.empty()
+                                  ? std::vector<Group>{}
+                                  : read_groups(read_whole_file(src.sgl_templates), src.sgl_templates.string());
+  const auto cuts = src.cut_templates.empty()
+                        ? read_groups(builtin_cut_templates(), "cut_templates.json (built in)")
+                        : read_groups(read_whole_file(src.cut_templates), src.cut_templates.string());
   groups.insert(groups.end(), cuts.begin(), cuts.end());
   add_templates(d, groups, kinds, o, rng);
   if (o.phrasings_per_task > 0) {

@@ -28,7 +28,8 @@ void build_token_table(models::GoalModelFile& m, const GoalDataset& data, const 
   m.tokens.assign(words.begin(), words.end());
   m.token_vectors = models::Matrix<float>::Zero(static_cast<Eigen::Index>(m.tokens.size()), vectors.dim());
   for (size_t i = 0; i < m.tokens.size(); ++i)
-    if (const float* v = vectors.find(m.tokens[i])) m.token_vectors.row(static_cast<Eigen::Index>(i)) = models::ConstMatrixMap<float>(v, 1, vectors.dim());
+    if (const float* v = vectors.find(m.tokens[i]))
+      m.token_vectors.row(static_cast<Eigen::Index>(i)) = models::ConstMatrixMap<float>(v, 1, vectors.dim());
 }
 
 // A sentence's tokens as the parser reads them (a word outside the table becomes the table word
@@ -38,13 +39,15 @@ struct Sentence {
   models::Matrix<float> x;
 };
 
-Sentence read_sentence(const std::string& text, const models::GoalModelFile& m, const std::map<std::string, int>& index) {
+Sentence read_sentence(const std::string& text, const models::GoalModelFile& m,
+                       const std::map<std::string, int>& index) {
   Sentence s{models::tokenize(text), {}};
   s.x = models::Matrix<float>::Zero(static_cast<Eigen::Index>(s.tokens.size()), m.token_vectors.cols());
   for (size_t i = 0; i < s.tokens.size(); ++i) {
     auto it = index.find(s.tokens[i]);
     if (it == index.end())
-      if (std::string near = models::one_edit_neighbour(s.tokens[i], m.tokens); !near.empty()) s.tokens[i] = near, it = index.find(near);
+      if (std::string near = models::one_edit_neighbour(s.tokens[i], m.tokens); !near.empty())
+        s.tokens[i] = near, it = index.find(near);
     if (it != index.end()) s.x.row(static_cast<Eigen::Index>(i)) = m.token_vectors.row(it->second);
   }
   return s;
@@ -55,7 +58,8 @@ void initialise(models::GoalParameters& p, uint64_t seed) {  // Xavier-style
   for (const auto& t : p.layout.tensors()) {
     auto w = p.tensor(t.name);
     const double scale = t.rows > 1 ? std::sqrt(6.0 / (t.rows + t.cols)) : 0.0;
-    for (Eigen::Index i = 0; i < w.size(); ++i) w.data()[i] = static_cast<float>(scale * (2 * rng.uniform_double() - 1));
+    for (Eigen::Index i = 0; i < w.size(); ++i)
+      w.data()[i] = static_cast<float>(scale * (2 * rng.uniform_double() - 1));
   }
 }
 
@@ -75,7 +79,8 @@ models::ListwiseTargets pointer_targets(const models::GoalBatch& b, const std::v
 }
 
 // The decoded goals of a set, against their labels.
-SlotAccuracy accuracy(const std::vector<GoalExample>& set, const models::GoalModelFile& m, const std::map<std::string, int>& index) {
+SlotAccuracy accuracy(const std::vector<GoalExample>& set, const models::GoalModelFile& m,
+                      const std::map<std::string, int>& index) {
   SlotAccuracy a;
   a.examples = static_cast<int>(set.size());
   models::PlainContext<float> ctx;
@@ -92,7 +97,8 @@ SlotAccuracy accuracy(const std::vector<GoalExample>& set, const models::GoalMod
     ctx.value(out.pointers[0]).col(0).head(n + 1).maxCoeff(&obj);
     ctx.value(out.pointers[1]).col(0).head(n + 1).maxCoeff(&sub);
     auto named = [&](size_t i) { return m.vocabulary.type_at(s.tokens, i); };
-    const auto goal = models::decode_goal(m.vocabulary, static_cast<int>(task), obj == n ? -1 : static_cast<int>(obj), sub == n ? -1 : static_cast<int>(sub), s.tokens.size(), named);
+    const auto goal = models::decode_goal(m.vocabulary, static_cast<int>(task), obj == n ? -1 : static_cast<int>(obj),
+                                          sub == n ? -1 : static_cast<int>(sub), s.tokens.size(), named);
     bool all = true;
     for (size_t k = 0; k < models::kGoalSlots; ++k) {
       a.slot[k] += goal[k] == e.goal[k];
@@ -107,7 +113,8 @@ SlotAccuracy accuracy(const std::vector<GoalExample>& set, const models::GoalMod
 
 }  // namespace
 
-GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVectors& vectors, const GoalTrainOptions& o) {
+GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVectors& vectors,
+                                  const GoalTrainOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (data.train.empty()) throw Error("goal parser: no training sentences");
   models::GoalModelConfig config;

@@ -10,7 +10,8 @@
 
 namespace gnnav::train {
 
-HeuristicScorer::HeuristicScorer(int32_t n, const std::vector<std::array<uint32_t, 2>>& edges) : adj_(static_cast<size_t>(n)) {
+HeuristicScorer::HeuristicScorer(int32_t n, const std::vector<std::array<uint32_t, 2>>& edges)
+    : adj_(static_cast<size_t>(n)) {
   for (const auto& [u, v] : edges) {
     if (u == v) continue;
     adj_[u].push_back(static_cast<int32_t>(v));
@@ -46,8 +47,10 @@ template <class F>
 void for_common(const std::vector<int32_t>& a, const std::vector<int32_t>& b, F&& f) {
   size_t i = 0, j = 0;
   while (i < a.size() && j < b.size()) {
-    if (a[i] < b[j]) ++i;
-    else if (b[j] < a[i]) ++j;
+    if (a[i] < b[j])
+      ++i;
+    else if (b[j] < a[i])
+      ++j;
     else {
       f(a[i]);
       ++i;
@@ -81,11 +84,13 @@ std::vector<double> HeuristicScorer::adamic_adar(const std::vector<std::array<in
 
 std::vector<double> HeuristicScorer::preferential_attachment(const std::vector<std::array<int32_t, 2>>& pairs) const {
   std::vector<double> out;
-  for (const auto& [u, v] : pairs) out.push_back(static_cast<double>(adj_[u].size()) * static_cast<double>(adj_[v].size()));
+  for (const auto& [u, v] : pairs)
+    out.push_back(static_cast<double>(adj_[u].size()) * static_cast<double>(adj_[v].size()));
   return out;
 }
 
-std::vector<double> HeuristicScorer::katz(const std::vector<std::array<int32_t, 2>>& pairs, double beta_fraction) const {
+std::vector<double> HeuristicScorer::katz(const std::vector<std::array<int32_t, 2>>& pairs,
+                                          double beta_fraction) const {
   const int32_t n = static_cast<int32_t>(adj_.size());
   const double beta = beta_fraction / lambda_max_;
   cholmod_common c;
@@ -94,7 +99,8 @@ std::vector<double> HeuristicScorer::katz(const std::vector<std::array<int32_t, 
   size_t nnz = static_cast<size_t>(n);
   for (const auto& a : adj_) nnz += a.size();
   // Upper triangle of M = I - beta A (stype 1: symmetric, upper part stored).
-  cholmod_triplet* t = cholmod_allocate_triplet(static_cast<size_t>(n), static_cast<size_t>(n), nnz, 1, CHOLMOD_REAL, &c);
+  cholmod_triplet* t =
+      cholmod_allocate_triplet(static_cast<size_t>(n), static_cast<size_t>(n), nnz, 1, CHOLMOD_REAL, &c);
   auto* ti = static_cast<int*>(t->i);
   auto* tj = static_cast<int*>(t->j);
   auto* tx = static_cast<double*>(t->x);
@@ -124,7 +130,8 @@ std::vector<double> HeuristicScorer::katz(const std::vector<std::array<int32_t, 
   cholmod_dense* x = cholmod_solve(CHOLMOD_A, l, b, &c);
   const auto* xx = static_cast<const double*>(x->x);
   std::vector<double> out;
-  for (const auto& [u, v] : pairs) out.push_back(xx[column.at(u) * static_cast<size_t>(n) + static_cast<size_t>(v)] - (u == v ? 1.0 : 0.0));
+  for (const auto& [u, v] : pairs)
+    out.push_back(xx[column.at(u) * static_cast<size_t>(n) + static_cast<size_t>(v)] - (u == v ? 1.0 : 0.0));
   cholmod_free_dense(&x, &c);
   cholmod_free_dense(&b, &c);
   cholmod_free_factor(&l, &c);

@@ -68,18 +68,18 @@ void bias_add_backward(Matrix<T>* d_in, Matrix<T>* d_b, const Matrix<T>& d_out) 
 }
 
 template <class T>
-void attention_scores_backward(Matrix<T>* d_h, Matrix<T>* d_a, const Matrix<T>& d_s, const Matrix<T>& h, const Matrix<T>& a) {
+void attention_scores_backward(Matrix<T>* d_h, Matrix<T>* d_a, const Matrix<T>& d_s, const Matrix<T>& h,
+                               const Matrix<T>& a) {
   const Eigen::Index n = h.rows(), heads = a.rows(), f = a.cols();
   if (d_h != nullptr) {
     ensure(*d_h, h.rows(), h.cols());
-#pragma omp parallel for schedule(static) if(n > kParallelRows)
+#pragma omp parallel for schedule(static) if (n > kParallelRows)
     for (Eigen::Index i = 0; i < n; ++i)
       for (Eigen::Index k = 0; k < heads; ++k) d_h->row(i).segment(k * f, f) += d_s(i, k) * a.row(k);
   }
   if (d_a != nullptr) {
     ensure(*d_a, a.rows(), a.cols());
-    for (Eigen::Index k = 0; k < heads; ++k)
-      d_a->row(k) += (d_s.col(k).transpose() * h.middleCols(k * f, f));
+    for (Eigen::Index k = 0; k < heads; ++k) d_a->row(k) += (d_s.col(k).transpose() * h.middleCols(k * f, f));
   }
 }
 
@@ -88,13 +88,13 @@ void edge_scores_backward(Matrix<T>* d_src, Matrix<T>* d_dst, const Matrix<T>& d
   const Eigen::Index heads = d_e.cols();
   if (d_dst != nullptr) {
     ensure(*d_dst, g.num_nodes, heads);
-#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
+#pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
     for (int32_t i = 0; i < g.num_nodes; ++i)
       for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k) d_dst->row(i) += d_e.row(k);
   }
   if (d_src != nullptr) {
     ensure(*d_src, g.num_nodes, heads);
-#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
+#pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
     for (int32_t j = 0; j < g.num_nodes; ++j)
       for (int32_t t = g.src_begin[j]; t < g.src_begin[j + 1]; ++t) d_src->row(j) += d_e.row(g.by_src[t]);
   }
@@ -110,7 +110,7 @@ template <class T>
 void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matrix<T>& alpha, const MessageGraph& g) {
   const Eigen::Index heads = alpha.cols();
   ensure(d_e, alpha.rows(), heads);
-#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
+#pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
   for (int32_t i = 0; i < g.num_nodes; ++i) {
     const int32_t b = g.dst_begin[i], end = g.dst_begin[i + 1];
     for (Eigen::Index h = 0; h < heads; ++h) {
@@ -127,7 +127,7 @@ void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_o
   const Eigen::Index heads = alpha.cols(), f = x.cols() / heads;
   if (d_alpha != nullptr) {
     ensure(*d_alpha, alpha.rows(), heads);
-#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
+#pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
     for (int32_t i = 0; i < g.num_nodes; ++i)
       for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k)
         for (Eigen::Index h = 0; h < heads; ++h)
@@ -135,7 +135,7 @@ void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_o
   }
   if (d_x != nullptr) {
     ensure(*d_x, x.rows(), x.cols());
-#pragma omp parallel for schedule(dynamic, 64) if(g.num_nodes > kParallelRows)
+#pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
     for (int32_t j = 0; j < g.num_nodes; ++j)
       for (int32_t t = g.src_begin[j]; t < g.src_begin[j + 1]; ++t) {
         const int32_t k = g.by_src[t];
@@ -156,7 +156,8 @@ void head_mean_backward(Matrix<T>& d_in, const Matrix<T>& d_out, int heads) {
 template <class T>
 void elu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, const Matrix<T>& out) {
   ensure(d_in, in.rows(), in.cols());
-  d_in.array() += d_out.array() * (in.array() > T(0)).select(Matrix<T>::Ones(in.rows(), in.cols()).array(), out.array() + T(1));
+  d_in.array() +=
+      d_out.array() * (in.array() > T(0)).select(Matrix<T>::Ones(in.rows(), in.cols()).array(), out.array() + T(1));
 }
 
 template <class T>
@@ -182,7 +183,7 @@ template <class T>
 void gather_rows_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const PairIndex& index) {
   const int32_t n = static_cast<int32_t>(index.begin.size()) - 1;
   ensure(d_x, n, d_out.cols());
-#pragma omp parallel for schedule(dynamic, 64) if(n > kParallelRows)
+#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelRows)
   for (int32_t j = 0; j < n; ++j)
     for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t) d_x.row(j) += d_out.row(index.entry[t] / 2);
 }
@@ -191,7 +192,7 @@ template <class T>
 void gather_hadamard_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Matrix<T>& x,
                               const std::vector<std::array<int32_t, 2>>& pairs, const PairIndex& index) {
   ensure(d_x, x.rows(), x.cols());
-#pragma omp parallel for schedule(dynamic, 16) if(static_cast<int32_t>(x.rows()) > kParallelRows)
+#pragma omp parallel for schedule(dynamic, 16) if (static_cast <int32_t>(x.rows()) > kParallelRows)
   for (int32_t j = 0; j < static_cast<int32_t>(x.rows()); ++j)
     for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t) {
       const int32_t b = index.entry[t] / 2, side = index.entry[t] % 2;
@@ -222,7 +223,8 @@ void softmax_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const st
     const T mx = z.row(b).maxCoeff();
     const auto e = (z.row(b).array() - mx).exp();
     const T inv = T(1) / e.sum();
-    for (Eigen::Index c = 0; c < z.cols(); ++c) d_z(b, c) += scale * (e(c) * inv - (c == y[static_cast<size_t>(b)] ? T(1) : T(0)));
+    for (Eigen::Index c = 0; c < z.cols(); ++c)
+      d_z(b, c) += scale * (e(c) * inv - (c == y[static_cast<size_t>(b)] ? T(1) : T(0)));
   }
 }
 
@@ -257,29 +259,29 @@ void listwise_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const m
   }
 }
 
-#define GNNAV_INSTANTIATE_BACKWARD(T)                                                                              \
-  template void linear_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);  \
-  template void bias_add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                    \
-  template void attention_scores_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&,           \
-                                             const Matrix<T>&);                                                    \
-  template void edge_scores_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const MessageGraph&);            \
-  template void leaky_relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, T);                         \
-  template void edge_softmax_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const MessageGraph&);     \
+#define GNNAV_INSTANTIATE_BACKWARD(T)                                                                               \
+  template void linear_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);   \
+  template void bias_add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                     \
+  template void attention_scores_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&,            \
+                                             const Matrix<T>&);                                                     \
+  template void edge_scores_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const MessageGraph&);             \
+  template void leaky_relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, T);                          \
+  template void edge_softmax_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const MessageGraph&);      \
   template void aggregate_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&, \
-                                      const MessageGraph&);                                                        \
-  template void head_mean_backward<T>(Matrix<T>&, const Matrix<T>&, int);                                          \
-  template void elu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                 \
-  template void relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                  \
-  template void dropout_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                               \
-  template void concat_columns_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                              \
-  template void gather_rows_backward<T>(Matrix<T>&, const Matrix<T>&, const PairIndex&);                           \
-  template void gather_hadamard_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&,                        \
-                                            const std::vector<std::array<int32_t, 2>>&, const PairIndex&);         \
-  template void row_sum_backward<T>(Matrix<T>&, const Matrix<T>&);                                                 \
-  template void bce_with_logits_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&, T);                \
-  template void softmax_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&, T);     \
-  template void hadamard_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);    \
-  template void add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                             \
+                                      const MessageGraph&);                                                         \
+  template void head_mean_backward<T>(Matrix<T>&, const Matrix<T>&, int);                                           \
+  template void elu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                  \
+  template void relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                   \
+  template void dropout_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                \
+  template void concat_columns_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                               \
+  template void gather_rows_backward<T>(Matrix<T>&, const Matrix<T>&, const PairIndex&);                            \
+  template void gather_hadamard_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&,                         \
+                                            const std::vector<std::array<int32_t, 2>>&, const PairIndex&);          \
+  template void row_sum_backward<T>(Matrix<T>&, const Matrix<T>&);                                                  \
+  template void bce_with_logits_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&, T);            \
+  template void softmax_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&, T);    \
+  template void hadamard_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&); \
+  template void add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                          \
   template void listwise_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const models::ListwiseTargets&, T);
 
 GNNAV_INSTANTIATE_BACKWARD(float)

@@ -47,21 +47,23 @@ std::vector<int32_t> kind_proxies(const dataset::CooccurrenceGraph& g, const std
 
 // Where no predicate names an object, what rests on the kind it is rests on it too, at
 // kind_weight: S(t -> desk) += kind_weight * S(t -> table).
-void inherit_from_kinds(const dataset::CooccurrenceGraph& g, const std::vector<char>& named, double kind_weight, Strengths& s) {
+void inherit_from_kinds(const dataset::CooccurrenceGraph& g, const std::vector<char>& named, double kind_weight,
+                        Strengths& s) {
   if (kind_weight <= 0) return;
   const std::vector<int32_t> proxy = kind_proxies(g, named);
   for (auto& row : s) {
     std::vector<std::pair<uint32_t, double>> add;
     for (uint32_t f = 0; f < proxy.size(); ++f)
       if (proxy[f] >= 0)
-        if (const auto it = row.find(static_cast<uint32_t>(proxy[f])); it != row.end()) add.emplace_back(f, kind_weight * it->second);
+        if (const auto it = row.find(static_cast<uint32_t>(proxy[f])); it != row.end())
+          add.emplace_back(f, kind_weight * it->second);
     for (const auto& [f, v] : add) row[f] += v;
   }
 }
 
 // S(t -> f) for every subject, from the counts of the given edges.
-Strengths support_strengths(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids, double any_weight,
-                            double kind_weight) {
+Strengths support_strengths(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids,
+                            double any_weight, double kind_weight) {
   std::vector<double> weight(g.predicates.size(), 0.0);
   uint32_t any = UINT32_MAX;
   for (size_t p = 0; p < g.predicates.size(); ++p) {

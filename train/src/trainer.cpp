@@ -11,10 +11,10 @@
 #include <unordered_set>
 
 #include "gnnav/common/error.h"
+#include "gnnav/common/hash.h"
 #include "gnnav/common/random.h"
 #include "gnnav/models/gat_model.h"
 #include "gnnav/models/pair_scores.h"
-#include "gnnav/common/hash.h"
 #include "gnnav/train/checkpoint.h"
 #include "gnnav/train/heuristics.h"
 #include "gnnav/train/metrics.h"
@@ -32,16 +32,23 @@ using Edges = std::vector<std::array<uint32_t, 2>>;
 void initialise(models::ModelParameters& p, Rng& rng) {
   auto fill = [&](const std::string& name, double bound) {
     auto t = p.tensor(name);
-    for (Eigen::Index i = 0; i < t.size(); ++i) t.data()[i] = static_cast<float>((2 * rng.uniform_double() - 1) * bound);
+    for (Eigen::Index i = 0; i < t.size(); ++i)
+      t.data()[i] = static_cast<float>((2 * rng.uniform_double() - 1) * bound);
   };
   for (const auto& spec : p.layout.tensors()) {
     const std::string& n = spec.name;
-    if (n == "embedding") fill(n, 0.1);
-    else if (n.find(".bias") != std::string::npos && n.rfind("gat.", 0) == 0) p.tensor(n).setZero();
-    else if (n.rfind("gat.", 0) == 0) fill(n, std::sqrt(6.0 / (spec.rows + spec.cols)));
-    else if (n.rfind("predictor.fc1", 0) == 0) fill(n, 1.0 / std::sqrt(static_cast<double>(p.layout.at("predictor.fc1.weight").rows)));
-    else if (n.rfind("predictor.fc2", 0) == 0) fill(n, 1.0 / std::sqrt(static_cast<double>(p.layout.at("predictor.fc2.weight").rows)));
-    else if (n.rfind("support.", 0) == 0) fill(n, 1.0 / std::sqrt(static_cast<double>(spec.rows)));
+    if (n == "embedding")
+      fill(n, 0.1);
+    else if (n.find(".bias") != std::string::npos && n.rfind("gat.", 0) == 0)
+      p.tensor(n).setZero();
+    else if (n.rfind("gat.", 0) == 0)
+      fill(n, std::sqrt(6.0 / (spec.rows + spec.cols)));
+    else if (n.rfind("predictor.fc1", 0) == 0)
+      fill(n, 1.0 / std::sqrt(static_cast<double>(p.layout.at("predictor.fc1.weight").rows)));
+    else if (n.rfind("predictor.fc2", 0) == 0)
+      fill(n, 1.0 / std::sqrt(static_cast<double>(p.layout.at("predictor.fc2.weight").rows)));
+    else if (n.rfind("support.", 0) == 0)
+      fill(n, 1.0 / std::sqrt(static_cast<double>(spec.rows)));
   }
 }
 
@@ -59,7 +66,8 @@ Edges edges_of(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>&
   return out;
 }
 
-SplitMetrics metrics_of(const std::vector<double>& scores, const models::Calibration& cal, const std::vector<float>& y) {
+SplitMetrics metrics_of(const std::vector<double>& scores, const models::Calibration& cal,
+                        const std::vector<float>& y) {
   std::vector<double> p(scores.size());
   for (size_t i = 0; i < scores.size(); ++i) p[i] = cal.probability(scores[i]);
   return {accuracy_at_half(p, y), roc_auc(scores, y), average_precision(scores, y)};
@@ -77,15 +85,17 @@ bool finite(const std::vector<float>& v) {
 
 // The support head's share of one epoch's loss, on every category's encoding from its own
 // features alone.
-Tape<float>::Var support_loss(Tape<float>& tape, const models::ModelConfig& config, const models::ParameterVars<int>& pv,
-                              Tape<float>::Var x, const models::MessageGraph& alone, const SupportLists& lists) {
+Tape<float>::Var support_loss(Tape<float>& tape, const models::ModelConfig& config,
+                              const models::ParameterVars<int>& pv, Tape<float>::Var x,
+                              const models::MessageGraph& alone, const SupportLists& lists) {
   const auto h_alone = models::encode(tape, config, pv, x, alone);
   const auto s = models::score_support(tape, config, pv, h_alone, h_alone, lists.targets, lists.candidates);
   return tape.listwise_cross_entropy(s, lists.lists);
 }
 
 // The trained head's fit on its own lists (SupportSummary).
-SupportSummary summarise_support(const models::ModelFile& model, const models::Matrix<float>& glove, const SupportLists& lists) {
+SupportSummary summarise_support(const models::ModelFile& model, const models::Matrix<float>& glove,
+                                 const SupportLists& lists) {
   SupportSummary out;
   out.lists = lists.lists.lists();
   out.rows = lists.rows();
@@ -126,13 +136,15 @@ void TrainOptions::validate() const {
        "the support kind and any weights must be in [0, 1]");
 }
 
-TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const models::WordVectors* vectors, const TrainOptions& opt) {
+TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const models::WordVectors* vectors,
+                                 const TrainOptions& opt) {
   opt.validate();
   models::ModelConfig config = opt.model;
   const int32_t n = static_cast<int32_t>(g.num_nodes());
   config.num_nodes = n;
   if (config.uses_glove()) {
-    if (vectors == nullptr) throw Error("train: GloVe features need word vectors (--embeddings FILE), or use --features learned");
+    if (vectors == nullptr)
+      throw Error("train: GloVe features need word vectors (--embeddings FILE), or use --features learned");
     config.glove_dim = vectors->dim();
   }
   config.validate();
@@ -158,12 +170,16 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
   if (config.has_support_head()) {
     support = support_lists(g, split.train_edges, opt.support);
     if (support.lists.lists() == 0)
-      throw Error("train: the support head has nothing to learn: no category has support relationships (on, in, ...) on the training edges");
+      throw Error(
+          "train: the support head has nothing to learn: no category has support relationships (on, in, ...) on the "
+          "training edges");
   }
 
   Pairs val_pairs = as_pairs(val_edges), test_pairs = as_pairs(test_edges);
-  for (const auto& [u, v] : split.val_negatives) val_pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
-  for (const auto& [u, v] : split.test_negatives) test_pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
+  for (const auto& [u, v] : split.val_negatives)
+    val_pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
+  for (const auto& [u, v] : split.test_negatives)
+    test_pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
   const std::vector<float> val_y = labels(val_edges.size(), split.val_negatives.size());
   const std::vector<float> test_y = labels(test_edges.size(), split.test_negatives.size());
 
@@ -187,14 +203,18 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
   // changes the arithmetic (not --epochs: a resumed run may train longer).
   const std::string fingerprint = [&] {
     uint64_t h = fnv1a64(config.to_json());
-    auto add = [&](const void* p, size_t bytes) { h = fnv1a64(std::string_view(static_cast<const char*>(p), bytes), h); };
+    auto add = [&](const void* p, size_t bytes) {
+      h = fnv1a64(std::string_view(static_cast<const char*>(p), bytes), h);
+    };
     for (const auto& e : train_edges) add(e.data(), sizeof e);
     for (const auto& e : val_edges) add(e.data(), sizeof e);
     if (glove.size() > 0) add(glove.data(), static_cast<size_t>(glove.size()) * sizeof(float));
-    const double numbers[] = {opt.adam.lr, opt.adam.beta1, opt.adam.beta2, opt.adam.eps, opt.adam.weight_decay, opt.supervision_ratio,
-                              opt.support_weight, opt.support.any_weight, opt.support.min_total, opt.support.kind_weight};
+    const double numbers[] = {opt.adam.lr,           opt.adam.beta1,         opt.adam.beta2,     opt.adam.eps,
+                              opt.adam.weight_decay, opt.supervision_ratio,  opt.support_weight, opt.support.any_weight,
+                              opt.support.min_total, opt.support.kind_weight};
     add(numbers, sizeof numbers);
-    const uint64_t ints[] = {opt.seed, static_cast<uint64_t>(opt.patience), static_cast<uint64_t>(opt.threads), opt.keep_last ? 1u : 0u};
+    const uint64_t ints[] = {opt.seed, static_cast<uint64_t>(opt.patience), static_cast<uint64_t>(opt.threads),
+                             opt.keep_last ? 1u : 0u};
     add(ints, sizeof ints);
     return hex64(h);
   }();
@@ -204,7 +224,8 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
     if (opt.checkpoint_dir.empty()) throw Error("train: --resume needs the checkpoint directory");
     if (auto st = load_checkpoint(opt.checkpoint_dir)) {
       if (st->fingerprint != fingerprint)
-        throw Error(checkpoint_path(opt.checkpoint_dir).string() + ": made with other data or options; not resuming (remove it to start over)");
+        throw Error(checkpoint_path(opt.checkpoint_dir).string() +
+                    ": made with other data or options; not resuming (remove it to start over)");
       if (st->params.size() != model.params.values.size() || st->best.size() != st->params.size())
         throw Error(checkpoint_path(opt.checkpoint_dir).string() + ": the parameter count does not match the model");
       model.params.values = st->params;
@@ -249,12 +270,15 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
       std::vector<uint32_t> order(train_edges.size());
       for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
       rng.shuffle(order);
-      const size_t k = std::max<size_t>(1, static_cast<size_t>(opt.supervision_ratio * static_cast<double>(order.size())));
+      const size_t k =
+          std::max<size_t>(1, static_cast<size_t>(opt.supervision_ratio * static_cast<double>(order.size())));
       Edges carry;
       carry.reserve(order.size() - k);
       for (size_t i = 0; i < order.size(); ++i) {
-        if (i < k) batch.push_back(train_pos[order[i]]);
-        else carry.push_back(train_edges[order[i]]);
+        if (i < k)
+          batch.push_back(train_pos[order[i]]);
+        else
+          carry.push_back(train_edges[order[i]]);
       }
       held_out_graph = models::MessageGraph::from_undirected(n, carry, config.self_loops);
       mg = &held_out_graph;
@@ -266,7 +290,8 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
     const size_t positives = batch.size();
     batch.reserve(2 * positives);
     while (batch.size() < 2 * positives) {
-      uint32_t u = static_cast<uint32_t>(rng.below(static_cast<uint64_t>(n))), v = static_cast<uint32_t>(rng.below(static_cast<uint64_t>(n)));
+      uint32_t u = static_cast<uint32_t>(rng.below(static_cast<uint64_t>(n))),
+               v = static_cast<uint32_t>(rng.below(static_cast<uint64_t>(n)));
       if (u == v) continue;
       if (u > v) std::swap(u, v);
       if (train_set.count((uint64_t{u} << 32) | v)) continue;
@@ -276,12 +301,14 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
     // 300k-edge graph, and fresh pages for it every epoch cost more than the arithmetic).
     tape.reset(opt.seed * 1000003u + static_cast<uint64_t>(epoch));
     const auto pv = models::bind_parameters(tape, model.params);
-    const auto x = models::node_features(tape, config, pv, config.uses_glove() ? tape.constant_from(glove) : Tape<float>::Var{});
+    const auto x =
+        models::node_features(tape, config, pv, config.uses_glove() ? tape.constant_from(glove) : Tape<float>::Var{});
     const auto h = models::encode(tape, config, pv, x, *mg);
     const std::vector<float>& y = positives == train_pos.size() ? train_y : (batch_y = labels(positives, positives));
     auto loss = tape.bce_with_logits(models::score_pairs(tape, config, pv, h, batch), y);
     if (config.has_support_head())
-      loss = tape.add(loss, tape.scale(support_loss(tape, config, pv, x, mg_alone, support), static_cast<float>(opt.support_weight)));
+      loss = tape.add(loss, tape.scale(support_loss(tape, config, pv, x, mg_alone, support),
+                                       static_cast<float>(opt.support_weight)));
     const double loss_value = tape.value(loss)(0, 0);
     if (!std::isfinite(loss_value))
       throw Error("train: the loss became " + std::string(std::isnan(loss_value) ? "NaN" : "infinite") + " at epoch " +
@@ -291,7 +318,9 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
       const auto& gm = tape.grad(tape.parameters().at(spec.name));
       std::copy(gm.data(), gm.data() + gm.size(), grads.begin() + static_cast<std::ptrdiff_t>(spec.offset));
     }
-    if (!finite(grads)) throw Error("train: a gradient became NaN or infinite at epoch " + std::to_string(epoch) + "; training diverged (try a smaller --lr)");
+    if (!finite(grads))
+      throw Error("train: a gradient became NaN or infinite at epoch " + std::to_string(epoch) +
+                  "; training diverged (try a smaller --lr)");
     adam.step(model.params.values, grads);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     epoch_seconds.push_back(secs);
@@ -326,7 +355,8 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
   r.platt = fit_platt(val_logits, val_y);
   model.calibration = r.platt.calibration;
   r.val = metrics_of(val_logits, model.calibration, val_y);
-  r.test = metrics_of(models::vocabulary_pair_logits(model.params, glove, mg_test, test_pairs), model.calibration, test_y);
+  r.test =
+      metrics_of(models::vocabulary_pair_logits(model.params, glove, mg_test, test_pairs), model.calibration, test_y);
 
   // The heuristics on the same pairs and message edges, calibrated the same way (Platt on the
   // compressed score, which also keeps counts and products in a range a sigmoid can fit).

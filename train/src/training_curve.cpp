@@ -12,7 +12,8 @@
 
 namespace gnnav::train {
 
-void write_training_curve(const std::filesystem::path& png, const std::vector<CurvePoint>& pts, const std::string& title) {
+void write_training_curve(const std::filesystem::path& png, const std::vector<CurvePoint>& pts,
+                          const std::string& title) {
   const int w = 900, h = 540, left = 80, right = 80, top = 70, bottom = 60;
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Scalar axis(60, 60, 60), loss_color(200, 80, 30), auc_color(40, 140, 40), grid(225, 225, 225);
@@ -34,8 +35,10 @@ void write_training_curve(const std::filesystem::path& png, const std::vector<Cu
   }
   cv::rectangle(img, {left, top}, {left + pw, top + ph}, axis, 1);
   for (size_t i = 1; i < pts.size(); ++i) {
-    cv::line(img, {x_of(pts[i - 1].epoch), y_loss(pts[i - 1].loss)}, {x_of(pts[i].epoch), y_loss(pts[i].loss)}, loss_color, 2, cv::LINE_AA);
-    cv::line(img, {x_of(pts[i - 1].epoch), y_auc(pts[i - 1].val_auc)}, {x_of(pts[i].epoch), y_auc(pts[i].val_auc)}, auc_color, 2, cv::LINE_AA);
+    cv::line(img, {x_of(pts[i - 1].epoch), y_loss(pts[i - 1].loss)}, {x_of(pts[i].epoch), y_loss(pts[i].loss)},
+             loss_color, 2, cv::LINE_AA);
+    cv::line(img, {x_of(pts[i - 1].epoch), y_auc(pts[i - 1].val_auc)}, {x_of(pts[i].epoch), y_auc(pts[i].val_auc)},
+             auc_color, 2, cv::LINE_AA);
   }
   cv::putText(img, title, {left, 32}, cv::FONT_HERSHEY_SIMPLEX, 0.6, axis, 1, cv::LINE_AA);
   cv::putText(img, "epoch", {left + pw / 2 - 20, h - 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, axis, 1, cv::LINE_AA);
@@ -45,9 +48,11 @@ void write_training_curve(const std::filesystem::path& png, const std::vector<Cu
   cv::putText(img, last, {left + pw - 12, top + ph + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, axis, 1, cv::LINE_AA);
   // The legend sits above the plot, in the header band, where no curve can be under it.
   cv::line(img, {left, top - 14}, {left + 24, top - 14}, loss_color, 2, cv::LINE_AA);
-  cv::putText(img, "training loss (left axis)", {left + 30, top - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, loss_color, 1, cv::LINE_AA);
+  cv::putText(img, "training loss (left axis)", {left + 30, top - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, loss_color, 1,
+              cv::LINE_AA);
   cv::line(img, {left + 260, top - 14}, {left + 284, top - 14}, auc_color, 2, cv::LINE_AA);
-  cv::putText(img, "validation AUC (right axis)", {left + 290, top - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, auc_color, 1, cv::LINE_AA);
+  cv::putText(img, "validation AUC (right axis)", {left + 290, top - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, auc_color, 1,
+              cv::LINE_AA);
   std::vector<uchar> bytes;
   if (!cv::imencode(".png", img, bytes)) throw Error(png.string() + ": cannot encode the training curve as PNG");
   write_file_atomically(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));

@@ -26,7 +26,8 @@ models::WordVectors from_wink_json(const std::string& path) {
   for (auto [word, arr] : vectors) {
     simdjson::dom::array a;
     if (arr.get_array().get(a) || static_cast<int64_t>(a.size()) < dim)
-      throw Error(path + ": vector of \"" + std::string(word) + "\" has fewer than " + std::to_string(dim) + " numbers");
+      throw Error(path + ": vector of \"" + std::string(word) + "\" has fewer than " + std::to_string(dim) +
+                  " numbers");
     int64_t k = 0;
     for (simdjson::dom::element x : a) {
       if (k++ >= dim) break;
@@ -51,7 +52,8 @@ models::WordVectors from_glove_text(const std::string& path) {
     ++line_no;
     if (line.empty()) continue;
     const size_t sp = line.find(' ');
-    if (sp == std::string::npos || sp == 0) throw Error(path + ": line " + std::to_string(line_no) + ": expected a word and numbers");
+    if (sp == std::string::npos || sp == 0)
+      throw Error(path + ": line " + std::to_string(line_no) + ": expected a word and numbers");
     const char* p = line.c_str() + sp;
     int count = 0;
     while (*p != '\0') {
@@ -60,7 +62,8 @@ models::WordVectors from_glove_text(const std::string& path) {
       if (end == p) {
         while (*p == ' ' || *p == '\r') ++p;
         if (*p == '\0') break;
-        throw Error(path + ": line " + std::to_string(line_no) + ": column " + std::to_string(p - line.c_str() + 1) + ": expected a number");
+        throw Error(path + ": line " + std::to_string(line_no) + ": column " + std::to_string(p - line.c_str() + 1) +
+                    ": expected a number");
       }
       values.push_back(v);
       ++count;
@@ -68,7 +71,8 @@ models::WordVectors from_glove_text(const std::string& path) {
     }
     if (dim < 0) dim = count;
     if (count != dim || dim == 0)
-      throw Error(path + ": line " + std::to_string(line_no) + ": " + std::to_string(count) + " numbers, expected " + std::to_string(dim));
+      throw Error(path + ": line " + std::to_string(line_no) + ": " + std::to_string(count) + " numbers, expected " +
+                  std::to_string(dim));
     words.push_back(line.substr(0, sp));
   }
   if (words.empty()) throw Error(path + ": no vectors");

@@ -15,10 +15,14 @@ std::string_view ai2thor_type_aliases() {
 
 const char* mapping_name(LabelMapping::How how) {
   switch (how) {
-    case LabelMapping::How::kExact: return "exact";
-    case LabelMapping::How::kNormalized: return "normalized";
-    case LabelMapping::How::kNearest: return "nearest";
-    case LabelMapping::How::kUnmapped: return "unmapped";
+    case LabelMapping::How::kExact:
+      return "exact";
+    case LabelMapping::How::kNormalized:
+      return "normalized";
+    case LabelMapping::How::kNearest:
+      return "nearest";
+    case LabelMapping::How::kUnmapped:
+      return "unmapped";
   }
   return "?";
 }
@@ -32,8 +36,8 @@ LabelMapper::LabelMapper(const RuntimeModel& model, const models::WordVectors* v
   const auto& feats = model.file().node_features;
   if (vectors_ != nullptr && feats.size() > 0) {
     if (vectors_->dim() != feats.cols())
-      throw Error("label mapper: the word vectors have " + std::to_string(vectors_->dim()) + " dimensions, the model's features " +
-                  std::to_string(feats.cols()));
+      throw Error("label mapper: the word vectors have " + std::to_string(vectors_->dim()) +
+                  " dimensions, the model's features " + std::to_string(feats.cols()));
     unit_features_ = feats;
     for (Eigen::Index i = 0; i < unit_features_.rows(); ++i) {
       const float n = unit_features_.row(i).norm();

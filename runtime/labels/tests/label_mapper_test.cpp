@@ -18,8 +18,9 @@ struct Fixture {
 };
 
 Fixture make() {
-  const std::vector<std::string> words = {"countertop", "knife", "butter", "stove", "burner", "sink", "basin", "television",
-                                          "tv", "plant", "house", "garbage", "can", "trash", "bin", "dining", "table", "sofa"};
+  const std::vector<std::string> words = {"countertop", "knife",      "butter", "stove",  "burner", "sink",
+                                          "basin",      "television", "tv",     "plant",  "house",  "garbage",
+                                          "can",        "trash",      "bin",    "dining", "table",  "sofa"};
   // Related words share a direction: (butter, knife), (stove, burner), (sink, basin),
   // (television, tv), (house, plant), (garbage, can, trash, bin), (dining, table), sofa.
   const std::vector<int> group = {0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 6, 6, 7, 7, 8};
@@ -42,8 +43,10 @@ TEST(LabelMapper, ExactNormalisedNearestOrUnmapped) {
   auto check = [&](const char* label, const char* category, LabelMapping::How how) {
     const LabelMapping m = mapper.map(label);
     EXPECT_EQ(m.how, how) << label << " -> " << m.category_name << " via " << mapping_name(m.how);
-    if (category != nullptr) EXPECT_EQ(m.category_name, category) << label;
-    else EXPECT_EQ(m.category, -1) << label;
+    if (category != nullptr)
+      EXPECT_EQ(m.category_name, category) << label;
+    else
+      EXPECT_EQ(m.category, -1) << label;
   };
   check("knife", "knife", LabelMapping::How::kExact);
   check("CounterTop", "countertop", LabelMapping::How::kNormalized);  // camelCase split, joined compound

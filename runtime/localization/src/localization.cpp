@@ -22,24 +22,20 @@ Detection3D failure(std::string reason, int valid_pixels = 0) {
 }
 
 void check_backproject_arguments(const DepthImage& depth, const CameraIntrinsics& k,
-                                 const Eigen::Isometry3d& camera_to_world,
-                                 const BackprojectOptions& o) {
-  if (!(std::isfinite(k.fx) && k.fx > 0 && std::isfinite(k.fy) && k.fy > 0 &&
-        std::isfinite(k.cx) && std::isfinite(k.cy)))
+                                 const Eigen::Isometry3d& camera_to_world, const BackprojectOptions& o) {
+  if (!(std::isfinite(k.fx) && k.fx > 0 && std::isfinite(k.fy) && k.fy > 0 && std::isfinite(k.cx) &&
+        std::isfinite(k.cy)))
     throw Error("backproject: intrinsics must be finite with fx, fy > 0");
   if (depth.metres == nullptr || depth.width <= 0 || depth.height <= 0)
     throw Error("backproject: the depth image is empty or has no data");
   if (k.width != depth.width || k.height != depth.height)
-    throw Error("backproject: intrinsics are for " + std::to_string(k.width) + "x" +
-                std::to_string(k.height) + " but the depth image is " +
-                std::to_string(depth.width) + "x" + std::to_string(depth.height) +
+    throw Error("backproject: intrinsics are for " + std::to_string(k.width) + "x" + std::to_string(k.height) +
+                " but the depth image is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
                 " (the depth must be registered to the camera the boxes come from)");
-  if (!camera_to_world.matrix().allFinite())
-    throw Error("backproject: camera_to_world is not finite");
+  if (!camera_to_world.matrix().allFinite()) throw Error("backproject: camera_to_world is not finite");
   if (!(o.min_depth_m >= 0 && o.min_depth_m < o.max_depth_m))
     throw Error("backproject: need 0 <= min_depth_m < max_depth_m");
-  if (!(o.inner_fraction > 0 && o.inner_fraction <= 1))
-    throw Error("backproject: inner_fraction must be in (0, 1]");
+  if (!(o.inner_fraction > 0 && o.inner_fraction <= 1)) throw Error("backproject: inner_fraction must be in (0, 1]");
   if (o.min_valid_pixels < 1) throw Error("backproject: min_valid_pixels must be >= 1");
 }
 
@@ -66,8 +62,7 @@ double median(std::vector<double>& v) {
 class PointResidual final : public ceres::SizedCostFunction<3, 3> {
  public:
   explicit PointResidual(const Eigen::Vector3d& x) : x_(x) {}
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const double* p = parameters[0];
     for (int i = 0; i < 3; ++i) residuals[i] = p[i] - x_[i];
     if (jacobians != nullptr && jacobians[0] != nullptr) {
@@ -82,8 +77,8 @@ class PointResidual final : public ceres::SizedCostFunction<3, 3> {
 
 // 1/2 sum_i w_i rho(|p - x_i|^2) over the used observations, Ceres' convention; evaluated
 // directly so that the initial cost refers to the same observation set as the last solve.
-double cost_of(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& x,
-               const std::vector<double>& w, const std::vector<bool>& use, double a) {
+double cost_of(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& x, const std::vector<double>& w,
+               const std::vector<bool>& use, double a) {
   const ceres::HuberLoss huber(a);
   double cost = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -101,15 +96,14 @@ struct SolveResult {
   std::string message;
 };
 
-SolveResult solve(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& w,
-                  const std::vector<bool>& use, const FusionOptions& o, Eigen::Vector3d* p) {
+SolveResult solve(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& w, const std::vector<bool>& use,
+                  const FusionOptions& o, Eigen::Vector3d* p) {
   ceres::Problem problem;  // owns the cost and loss functions (default ownership)
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!use[i]) continue;
     // ScaledLoss puts w_i outside rho, i.e. w_i * rho(s), as the objective says; scaling the
     // residual instead would move the Huber threshold per observation.
-    auto* loss = new ceres::ScaledLoss(new ceres::HuberLoss(o.huber_scale_m), w[i],
-                                       ceres::TAKE_OWNERSHIP);
+    auto* loss = new ceres::ScaledLoss(new ceres::HuberLoss(o.huber_scale_m), w[i], ceres::TAKE_OWNERSHIP);
     problem.AddResidualBlock(new PointResidual(x[i]), loss, p->data());
   }
   ceres::Solver::Options so;
@@ -127,8 +121,7 @@ SolveResult solve(const std::vector<Eigen::Vector3d>& x, const std::vector<doubl
   return r;
 }
 
-std::vector<bool> within(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& x,
-                         double distance) {
+std::vector<bool> within(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& x, double distance) {
   std::vector<bool> in(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) in[i] = (p - x[i]).norm() <= distance;
   return in;
@@ -136,10 +129,8 @@ std::vector<bool> within(const Eigen::Vector3d& p, const std::vector<Eigen::Vect
 
 }  // namespace
 
-Detection3D backproject(const PixelBox& box, const DepthImage& depth,
-                        const CameraIntrinsics& intrinsics,
-                        const Eigen::Isometry3d& camera_to_world,
-                        const BackprojectOptions& options) {
+Detection3D backproject(const PixelBox& box, const DepthImage& depth, const CameraIntrinsics& intrinsics,
+                        const Eigen::Isometry3d& camera_to_world, const BackprojectOptions& options) {
   check_backproject_arguments(depth, intrinsics, camera_to_world, options);
   if (box.x_max <= box.x_min || box.y_max <= box.y_min) return failure("empty box");
 
@@ -157,8 +148,7 @@ Detection3D backproject(const PixelBox& box, const DepthImage& depth,
   std::vector<double> z;
   z.reserve(static_cast<std::size_t>(ix1 - ix0) * static_cast<std::size_t>(iy1 - iy0));
   for (int v = iy0; v < iy1; ++v) {
-    const float* row =
-        depth.metres + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.width);
+    const float* row = depth.metres + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.width);
     for (int u = ix0; u < ix1; ++u) {
       const double d = row[u];
       // NaN fails both comparisons; 0 ("no reading") fails the first unless min_depth_m is 0.
@@ -167,8 +157,8 @@ Detection3D backproject(const PixelBox& box, const DepthImage& depth,
   }
   const int valid = static_cast<int>(z.size());
   if (valid < options.min_valid_pixels)
-    return failure("too few valid depth pixels in the inner box (" + std::to_string(valid) +
-                       " < " + std::to_string(options.min_valid_pixels) + ")",
+    return failure("too few valid depth pixels in the inner box (" + std::to_string(valid) + " < " +
+                       std::to_string(options.min_valid_pixels) + ")",
                    valid);
 
   Detection3D d;
@@ -185,8 +175,7 @@ Detection3D backproject(const PixelBox& box, const DepthImage& depth,
   return d;
 }
 
-FusionSummary fuse_observations(const std::vector<Eigen::Vector3d>& positions,
-                                const std::vector<double>& weights,
+FusionSummary fuse_observations(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& weights,
                                 const FusionOptions& options) {
   if (positions.empty()) throw Error("fuse_observations: no observations");
   if (!weights.empty() && weights.size() != positions.size())
@@ -197,13 +186,11 @@ FusionSummary fuse_observations(const std::vector<Eigen::Vector3d>& positions,
       throw Error("fuse_observations: observation " + std::to_string(i) + " is not finite");
   for (std::size_t i = 0; i < weights.size(); ++i)
     if (!(std::isfinite(weights[i]) && weights[i] > 0))
-      throw Error("fuse_observations: weight " + std::to_string(i) +
-                  " must be finite and > 0");
+      throw Error("fuse_observations: weight " + std::to_string(i) + " must be finite and > 0");
   if (!(std::isfinite(options.huber_scale_m) && options.huber_scale_m > 0))
     throw Error("fuse_observations: huber_scale_m must be finite and > 0");
   if (options.max_iterations < 1) throw Error("fuse_observations: max_iterations must be >= 1");
-  if (!(options.outlier_distance_m > 0))
-    throw Error("fuse_observations: outlier_distance_m must be > 0");
+  if (!(options.outlier_distance_m > 0)) throw Error("fuse_observations: outlier_distance_m must be > 0");
   if (options.max_refits < 0) throw Error("fuse_observations: max_refits must be >= 0");
 
   const std::size_t n = positions.size();
@@ -247,9 +234,9 @@ FusionSummary fuse_observations(const std::vector<Eigen::Vector3d>& positions,
 
   std::ostringstream report;
   report << "fused " << s.observations << " observations: " << s.inliers << " inliers within "
-         << options.outlier_distance_m << " m, " << s.solves << " solve(s), " << s.iterations
-         << " iterations, cost " << s.initial_cost << " -> " << s.final_cost << ", "
-         << (s.converged ? "converged" : "NOT converged") << " (" << last_message << ")";
+         << options.outlier_distance_m << " m, " << s.solves << " solve(s), " << s.iterations << " iterations, cost "
+         << s.initial_cost << " -> " << s.final_cost << ", " << (s.converged ? "converged" : "NOT converged") << " ("
+         << last_message << ")";
   s.report = report.str();
   return s;
 }

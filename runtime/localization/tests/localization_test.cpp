@@ -22,7 +22,7 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-double gaussian(Rng& rng, double sigma) {  // Box-Muller; the same stream on every platform
+double gaussian(Rng& rng, double sigma) {        // Box-Muller; the same stream on every platform
   const double u1 = 1.0 - rng.uniform_double();  // (0, 1], log() is finite
   const double u2 = rng.uniform_double();
   return sigma * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
@@ -31,9 +31,7 @@ double gaussian(Rng& rng, double sigma) {  // Box-Muller; the same stream on eve
 // An axis-aligned box in the camera frame.
 struct Cuboid {
   Eigen::Vector3d lo, hi;
-  Eigen::Vector3d front_centre() const {
-    return {0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), lo.z()};
-  }
+  Eigen::Vector3d front_centre() const { return {0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), lo.z()}; }
 };
 
 struct Scene {
@@ -43,8 +41,7 @@ struct Scene {
   PixelBox object_pixels{INT_MAX, INT_MAX, INT_MIN, INT_MIN};  // tight box of the hit pixels
 
   Scene() {
-    camera_to_world.linear() =
-        Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 1.0, 0.1).normalized()).toRotationMatrix();
+    camera_to_world.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 1.0, 0.1).normalized()).toRotationMatrix();
     camera_to_world.translation() = Eigen::Vector3d(1.0, -2.0, 0.8);
     depth.assign(static_cast<size_t>(k.width * k.height), 2.0f);
   }
@@ -82,10 +79,14 @@ struct Scene {
     Rng rng(seed);
     for (float& z : depth) {
       const double r = rng.uniform_double();
-      if (r < 0.10) z = kNaN;
-      else if (r < 0.13) z = 0.0f;
-      else if (r < 0.18) z = static_cast<float>(0.3 + 4.7 * rng.uniform_double());
-      else z += static_cast<float>(gaussian(rng, 0.003));
+      if (r < 0.10)
+        z = kNaN;
+      else if (r < 0.13)
+        z = 0.0f;
+      else if (r < 0.18)
+        z = static_cast<float>(0.3 + 4.7 * rng.uniform_double());
+      else
+        z += static_cast<float>(gaussian(rng, 0.003));
     }
   }
 
@@ -116,8 +117,8 @@ TEST(Backproject, RecoversTheObjectCentreInACleanScene) {
   ASSERT_TRUE(d.ok) << d.reason_if_not_ok;
   const Eigen::Vector3d truth = s.camera_to_world * kObject.front_centre();
   const double error = (d.position_world - truth).norm();
-  std::printf("[ measured ] clean scene: error %.4f m, depth %.4f m, %d valid pixels\n", error,
-              d.depth_m, d.valid_pixels);
+  std::printf("[ measured ] clean scene: error %.4f m, depth %.4f m, %d valid pixels\n", error, d.depth_m,
+              d.valid_pixels);
   EXPECT_LT(error, 0.02);
   EXPECT_NEAR(d.depth_m, 1.5, 1e-6);
   EXPECT_TRUE(d.reason_if_not_ok.empty());
@@ -130,8 +131,8 @@ TEST(Backproject, IsRobustToNoiseHolesAndFlyingPixels) {
   const Detection3D d = backproject(s.object_pixels, s.image(), s.k, s.camera_to_world);
   ASSERT_TRUE(d.ok) << d.reason_if_not_ok;
   const double error = (d.position_world - s.camera_to_world * kObject.front_centre()).norm();
-  std::printf("[ measured ] noisy scene: error %.4f m, depth %.4f m, %d valid pixels\n", error,
-              d.depth_m, d.valid_pixels);
+  std::printf("[ measured ] noisy scene: error %.4f m, depth %.4f m, %d valid pixels\n", error, d.depth_m,
+              d.valid_pixels);
   EXPECT_LT(error, 0.02);
 }
 
@@ -169,23 +170,20 @@ TEST(Backproject, ABoxPartlyOutsideTheImageUsesTheVisiblePart) {
   const PixelBox clipped{box.x_min, box.y_min, s.k.width, box.y_max};
   const Detection3D c = backproject(clipped, s.image(), s.k, s.camera_to_world);
   ASSERT_TRUE(c.ok);
-  const double clipped_error =
-      (c.position_world - s.camera_to_world * truncated.front_centre()).norm();
+  const double clipped_error = (c.position_world - s.camera_to_world * truncated.front_centre()).norm();
   std::printf("[ measured ] same box clipped by the detector: error %.4f m\n", clipped_error);
   EXPECT_GT(clipped_error, error);
 
   // Boxes from far beyond int range on every side: clipped to the image, no overflow.
-  const Detection3D all = backproject({INT_MIN, INT_MIN, INT_MAX, INT_MAX}, s.image(), s.k,
-                                      s.camera_to_world);
+  const Detection3D all = backproject({INT_MIN, INT_MIN, INT_MAX, INT_MAX}, s.image(), s.k, s.camera_to_world);
   EXPECT_TRUE(all.ok) << all.reason_if_not_ok;
 }
 
 TEST(Backproject, BoxesOutsideTheImageOrEmptyAreNotOk) {
   Scene s;
   s.render(kObject);
-  for (const PixelBox& b : {PixelBox{640, 100, 700, 200}, PixelBox{-50, 10, 0, 50},
-                            PixelBox{10, 480, 50, 600}, PixelBox{-300, -300, -100, -100},
-                            PixelBox{INT_MIN, INT_MIN, INT_MIN + 5, INT_MIN + 5}}) {
+  for (const PixelBox& b : {PixelBox{640, 100, 700, 200}, PixelBox{-50, 10, 0, 50}, PixelBox{10, 480, 50, 600},
+                            PixelBox{-300, -300, -100, -100}, PixelBox{INT_MIN, INT_MIN, INT_MIN + 5, INT_MIN + 5}}) {
     const Detection3D d = backproject(b, s.image(), s.k, s.camera_to_world);
     EXPECT_FALSE(d.ok);
     EXPECT_EQ(d.reason_if_not_ok, "box outside the image");
@@ -204,8 +202,7 @@ TEST(Backproject, NoValidDepthIsNotOk) {
     const Detection3D d = backproject({100, 100, 200, 200}, s.image(), s.k, s.camera_to_world);
     EXPECT_FALSE(d.ok);
     EXPECT_EQ(d.valid_pixels, 0);
-    EXPECT_NE(d.reason_if_not_ok.find("too few valid depth pixels"), std::string::npos)
-        << d.reason_if_not_ok;
+    EXPECT_NE(d.reason_if_not_ok.find("too few valid depth pixels"), std::string::npos) << d.reason_if_not_ok;
   }
   // Four valid pixels in the inner box is one too few by default.
   s.depth[static_cast<size_t>(150 * 640 + 150)] = 1.0f;
@@ -229,8 +226,7 @@ TEST(Backproject, ConfigurationErrorsThrow) {
   CameraIntrinsics zero_focal = s.k;
   zero_focal.fx = 0;
   EXPECT_THROW(backproject(b, s.image(), zero_focal, s.camera_to_world), gnnav::Error);
-  EXPECT_THROW(backproject(b, DepthImage{640, 480, nullptr}, s.k, s.camera_to_world),
-               gnnav::Error);
+  EXPECT_THROW(backproject(b, DepthImage{640, 480, nullptr}, s.k, s.camera_to_world), gnnav::Error);
   BackprojectOptions bad;
   bad.inner_fraction = 0;
   EXPECT_THROW(backproject(b, s.image(), s.k, s.camera_to_world, bad), gnnav::Error);
@@ -244,8 +240,7 @@ std::vector<Eigen::Vector3d> noisy_views_with_outliers() {
   Rng rng(2024);
   std::vector<Eigen::Vector3d> x;
   for (int i = 0; i < 10; ++i)
-    x.push_back(kTruth + Eigen::Vector3d(gaussian(rng, 0.01), gaussian(rng, 0.01),
-                                         gaussian(rng, 0.01)));
+    x.push_back(kTruth + Eigen::Vector3d(gaussian(rng, 0.01), gaussian(rng, 0.01), gaussian(rng, 0.01)));
   for (int i = 0; i < 3; ++i)
     x.push_back(kTruth + Eigen::Vector3d(1.0, 0, 0) +
                 Eigen::Vector3d(gaussian(rng, 0.01), gaussian(rng, 0.01), gaussian(rng, 0.01)));
@@ -258,8 +253,8 @@ TEST(Fusion, IgnoresGrossOutliers) {
   const double error = (s.position - kTruth).norm();
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : x) mean += p / static_cast<double>(x.size());
-  std::printf("[ measured ] fusion: error %.4f m (plain mean %.4f m)\n  %s\n", error,
-              (mean - kTruth).norm(), s.report.c_str());
+  std::printf("[ measured ] fusion: error %.4f m (plain mean %.4f m)\n  %s\n", error, (mean - kTruth).norm(),
+              s.report.c_str());
   EXPECT_LT(error, 0.02);
   EXPECT_EQ(s.observations, 13);
   EXPECT_EQ(s.inliers, 10);

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <numbers>
 #include <queue>
-#include <limits>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -34,9 +34,12 @@ std::string describe(const Pose& p) {
 
 const char* action_name(Action a) {
   switch (a) {
-    case Action::kMoveAhead: return "MoveAhead";
-    case Action::kRotateLeft: return "RotateLeft";
-    case Action::kRotateRight: return "RotateRight";
+    case Action::kMoveAhead:
+      return "MoveAhead";
+    case Action::kRotateLeft:
+      return "RotateLeft";
+    case Action::kRotateRight:
+      return "RotateRight";
   }
   return "?";
 }
@@ -81,7 +84,8 @@ std::vector<Pose> viewpoints(const OccupancyGrid& grid, std::array<double, 2> ob
   const double d = options.max_distance_m;
   if (!std::isfinite(d) || d < 0) throw Error("viewpoints: max_distance_m must be a non-negative number");
   if (d / grid.resolution() > 1000) throw Error("viewpoints: max_distance_m spans more than 1000 cells");
-  if (!std::isfinite(object_xz[0]) || !std::isfinite(object_xz[1])) throw Error("viewpoints: object position is not finite");
+  if (!std::isfinite(object_xz[0]) || !std::isfinite(object_xz[1]))
+    throw Error("viewpoints: object position is not finite");
   const Cell object = grid.world_to_cell(object_xz[0], object_xz[1]);
   const Cell lo = grid.world_to_cell(object_xz[0] - d, object_xz[1] - d);
   const Cell hi = grid.world_to_cell(object_xz[0] + d, object_xz[1] + d);
@@ -133,7 +137,8 @@ PlanResult GridPlanner::plan(const Pose& start, const std::vector<Pose>& goals) 
     PlanResult r;
     r.status = PlanResult::Status::kNoGoal;
     r.reason = goals.empty() ? "the goal set is empty"
-                             : "none of the " + std::to_string(goals.size()) + " goal poses is on a free cell with a heading in 0..7";
+                             : "none of the " + std::to_string(goals.size()) +
+                                   " goal poses is on a free cell with a heading in 0..7";
     return r;
   }
   // Membership by state index (a set, so memory follows the goal count, not the map size).
@@ -178,7 +183,8 @@ PlanResult GridPlanner::plan(const Pose& start, const std::vector<Pose>& goals) 
       return move_bound(dx, dy);
     };
   }
-  return search(start, [&is_goal, &index](const Pose& p) { return is_goal.count(index(p)) != 0; }, heuristic);
+  return search(
+      start, [&is_goal, &index](const Pose& p) { return is_goal.count(index(p)) != 0; }, heuristic);
 }
 
 PlanResult GridPlanner::plan_to_viewpoint(const Pose& start, std::array<double, 2> object_xz,
@@ -212,7 +218,8 @@ PlanResult GridPlanner::search(const Pose& start, const std::function<bool(const
   }
   if (!grid_.free(start.cell)) {
     result.status = PlanResult::Status::kInvalidStart;
-    result.reason = "start " + describe(start) + (grid_.contains(start.cell) ? " is not on a free cell" : " is outside the grid");
+    result.reason =
+        "start " + describe(start) + (grid_.contains(start.cell) ? " is not on a free cell" : " is outside the grid");
     return result;
   }
 

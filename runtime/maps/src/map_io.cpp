@@ -105,7 +105,8 @@ MapYaml read_map_yaml(const std::filesystem::path& path) {
   std::map<std::string, YamlEntry> entries;
   for (const auto& kv : root) {
     const int line = kv.first.Mark().line + 1;
-    if (!kv.first.IsScalar()) throw Error(name + ": line " + std::to_string(line) + ": expected a plain key ('key: value')");
+    if (!kv.first.IsScalar())
+      throw Error(name + ": line " + std::to_string(line) + ": expected a plain key ('key: value')");
     const std::string key = kv.first.Scalar();
     if (auto it = entries.find(key); it != entries.end()) {
       throw Error(name + ": line " + std::to_string(line) + ": duplicate key '" + key + "' (first on line " +
@@ -113,7 +114,8 @@ MapYaml read_map_yaml(const std::filesystem::path& path) {
     }
     entries.emplace(key, YamlEntry{entry_text(kv.second, name, key, line), line});
   }
-  const int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n')) + (text.empty() || text.back() == '\n' ? 0 : 1);
+  const int lines =
+      static_cast<int>(std::count(text.begin(), text.end(), '\n')) + (text.empty() || text.back() == '\n' ? 0 : 1);
   return MapYaml(name, std::move(entries), std::max(lines, 1));
 }
 
@@ -140,7 +142,8 @@ OccupancyGrid load_ros_map(const std::filesystem::path& yaml_path) {
     if (comma == std::string_view::npos) break;
     o.remove_prefix(comma + 1);
   }
-  if (pose.size() != 3) throw yaml.error(origin.line, "origin: expected 3 numbers [x, y, yaw], got " + std::to_string(pose.size()));
+  if (pose.size() != 3)
+    throw yaml.error(origin.line, "origin: expected 3 numbers [x, y, yaw], got " + std::to_string(pose.size()));
   if (std::abs(pose[2]) > 1e-9) throw yaml.error(origin.line, "origin: a rotated map (yaw != 0) is not supported");
 
   bool negate = false;
@@ -206,8 +209,9 @@ void write_grid_png(const std::filesystem::path& path, const OccupancyGrid& grid
   for (int row = 0; row < grid.height(); ++row) {
     for (int col = 0; col < grid.width(); ++col) {
       const CellState s = grid.at({col, row});
-      paint({col, row}, s == CellState::kFree ? cv::Vec3b(255, 255, 255)
-                         : s == CellState::kOccupied ? cv::Vec3b(0, 0, 0) : cv::Vec3b(128, 128, 128));
+      paint({col, row}, s == CellState::kFree       ? cv::Vec3b(255, 255, 255)
+                        : s == CellState::kOccupied ? cv::Vec3b(0, 0, 0)
+                                                    : cv::Vec3b(128, 128, 128));
     }
   }
   for (const Cell& c : path_cells) paint(c, cv::Vec3b(255, 80, 0));

@@ -14,8 +14,7 @@ namespace gnnav::runtime {
 OccupancyGrid::OccupancyGrid(double origin_x, double origin_z, double resolution, int width, int height,
                              CellState fill) {
   if (!std::isfinite(resolution) || resolution <= 0) {
-    throw Error("occupancy grid: resolution must be a positive number of metres, got " +
-                std::to_string(resolution));
+    throw Error("occupancy grid: resolution must be a positive number of metres, got " + std::to_string(resolution));
   }
   if (!std::isfinite(origin_x) || !std::isfinite(origin_z)) throw Error("occupancy grid: origin is not finite");
   if (width < 0 || height < 0) throw Error("occupancy grid: negative size");
@@ -38,8 +37,8 @@ CellState OccupancyGrid::at(Cell c) const {
 
 void OccupancyGrid::set(Cell c, CellState s) {
   if (!contains(c)) {
-    throw Error("occupancy grid: cell (" + std::to_string(c.col) + ", " + std::to_string(c.row) +
-                ") is outside the " + std::to_string(width_) + " x " + std::to_string(height_) + " grid");
+    throw Error("occupancy grid: cell (" + std::to_string(c.col) + ", " + std::to_string(c.row) + ") is outside the " +
+                std::to_string(width_) + " x " + std::to_string(height_) + " grid");
   }
   cells_[static_cast<std::size_t>(c.row) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(c.col)] = s;
 }
@@ -89,12 +88,15 @@ OccupancyGrid OccupancyGrid::inflate(double radius_m) const {
       // by the boundary's disks. This keeps large maps with big obstacles cheap.
       bool boundary = false;
       for (int dr = -1; dr <= 1 && !boundary; ++dr) {
-        for (int dc = -1; dc <= 1 && !boundary; ++dc) boundary = contains({col + dc, row + dr}) && !blocked(col + dc, row + dr);
+        for (int dc = -1; dc <= 1 && !boundary; ++dc)
+          boundary = contains({col + dc, row + dr}) && !blocked(col + dc, row + dr);
       }
       if (!boundary) continue;
       for (const Cell& d : disk) {
         const Cell t{col + d.col, row + d.row};
-        if (out.contains(t)) out.cells_[static_cast<std::size_t>(t.row) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(t.col)] = CellState::kOccupied;
+        if (out.contains(t))
+          out.cells_[static_cast<std::size_t>(t.row) * static_cast<std::size_t>(width_) +
+                     static_cast<std::size_t>(t.col)] = CellState::kOccupied;
       }
     }
   }
@@ -119,8 +121,8 @@ OccupancyGrid from_reachable_positions(const std::vector<std::array<double, 2>>&
   const int width = static_cast<int>(std::lround((max_x - min_x) / grid_size)) + 1 + 2 * margin_cells;
   const int height = static_cast<int>(std::lround((max_z - min_z) / grid_size)) + 1 + 2 * margin_cells;
   // The lowest point's cell centre sits margin_cells cells in from the corner.
-  OccupancyGrid grid(min_x - (margin_cells + 0.5) * grid_size, min_z - (margin_cells + 0.5) * grid_size,
-                     grid_size, width, height, CellState::kOccupied);
+  OccupancyGrid grid(min_x - (margin_cells + 0.5) * grid_size, min_z - (margin_cells + 0.5) * grid_size, grid_size,
+                     width, height, CellState::kOccupied);
   for (const auto& p : xz) {
     const Cell c{static_cast<int>(std::lround((p[0] - min_x) / grid_size)) + margin_cells,
                  static_cast<int>(std::lround((p[1] - min_z) / grid_size)) + margin_cells};

@@ -61,7 +61,7 @@ void write_search_png(const std::filesystem::path& path, const OccupancyGrid& gr
     for (int col = c0; col <= c1; ++col) {
       const Cell cell{col, row};
       const CellState s = grid.contains(cell) ? grid.at(cell) : CellState::kUnknown;
-      const cv::Scalar colour = !grid.contains(cell)          ? cv::Scalar(225, 225, 225)
+      const cv::Scalar colour = !grid.contains(cell)        ? cv::Scalar(225, 225, 225)
                                 : s == CellState::kFree     ? cv::Scalar(255, 255, 255)
                                 : s == CellState::kOccupied ? cv::Scalar(60, 60, 60)
                                                             : cv::Scalar(170, 170, 170);
@@ -77,14 +77,16 @@ void write_search_png(const std::filesystem::path& path, const OccupancyGrid& gr
 
   // The path, as a polyline through cell centres, its start a blue ring.
   for (size_t i = 1; i < pic.path.size(); ++i)
-    cv::line(img, centre(pic.path[i - 1]), centre(pic.path[i]), cv::Scalar(220, 120, 0), std::max(2, k / 6), cv::LINE_AA);
+    cv::line(img, centre(pic.path[i - 1]), centre(pic.path[i]), cv::Scalar(220, 120, 0), std::max(2, k / 6),
+             cv::LINE_AA);
   if (!pic.path.empty()) cv::circle(img, centre(pic.path.front()), k / 2, cv::Scalar(220, 120, 0), 2, cv::LINE_AA);
 
   // Known objects: grey dots; candidates: discs coloured by probability, the best ranks
   // labelled; visited areas: a thick ring and their visiting order.
   std::vector<const SearchPicture::Object*> order;
   for (const auto& o : pic.objects) order.push_back(&o);
-  std::sort(order.begin(), order.end(), [](auto* a, auto* b) { return a->probability < b->probability; });  // best on top
+  std::sort(order.begin(), order.end(),
+            [](auto* a, auto* b) { return a->probability < b->probability; });  // best on top
   const double small = 0.3 + 0.01 * k;
   for (const auto* o : order) {
     const cv::Point c = centre(o->cell);
@@ -128,7 +130,8 @@ void write_search_png(const std::filesystem::path& path, const OccupancyGrid& gr
   }
   entry([&](cv::Point p) { cv::circle(img, p, 7, cv::Scalar(200, 0, 160), 2, cv::LINE_AA); }, "visited #n");
   entry([&](cv::Point p) { cv::circle(img, p, 3, cv::Scalar(150, 150, 150), cv::FILLED, cv::LINE_AA); }, "known");
-  entry([&](cv::Point p) { cv::line(img, p - cv::Point(6, 0), p + cv::Point(6, 0), cv::Scalar(220, 120, 0), 3); }, "path");
+  entry([&](cv::Point p) { cv::line(img, p - cv::Point(6, 0), p + cv::Point(6, 0), cv::Scalar(220, 120, 0), 3); },
+        "path");
   entry([&](cv::Point p) { cv::drawMarker(img, p, cv::Scalar(0, 160, 0), cv::MARKER_TILTED_CROSS, 12, 3); }, "target");
 
   write_png(path, img);

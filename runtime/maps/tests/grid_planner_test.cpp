@@ -43,8 +43,12 @@ void expect_consistent(const OccupancyGrid& g, const PlanResult& r) {
   Pose p = r.states.front();
   for (std::size_t i = 0; i < r.actions.size(); ++i) {
     switch (r.actions[i]) {
-      case Action::kRotateLeft: p.heading = (p.heading + 1) % 8; break;
-      case Action::kRotateRight: p.heading = (p.heading + 7) % 8; break;
+      case Action::kRotateLeft:
+        p.heading = (p.heading + 1) % 8;
+        break;
+      case Action::kRotateRight:
+        p.heading = (p.heading + 7) % 8;
+        break;
       case Action::kMoveAhead: {
         const auto s = heading_step(p.heading);
         p.cell = {p.cell.col + s[0], p.cell.row + s[1]};
@@ -86,14 +90,15 @@ TEST(OccupancyGridTest, RejectsBadGeometry) {
 
 TEST(OccupancyGridTest, InflationClosesANarrowGap) {
   // A wall across the middle with a one-cell (0.25 m) gap.
-  const OccupancyGrid g = ascii_grid({
-                                         ".......",
-                                         ".......",
-                                         "###.###",
-                                         ".......",
-                                         ".......",
-                                     },
-                                     0.25);
+  const OccupancyGrid g = ascii_grid(
+      {
+          ".......",
+          ".......",
+          "###.###",
+          ".......",
+          ".......",
+      },
+      0.25);
   const GridPlanner before(g);
   EXPECT_TRUE(before.plan({{3, 0}, 2}, std::vector<Pose>{{{3, 4}, 2}}).found());
 
@@ -104,20 +109,21 @@ TEST(OccupancyGridTest, InflationClosesANarrowGap) {
   // 0.25 m reaches the cells beside the gap (and the edge ring), closing it.
   const OccupancyGrid fat = g.inflate(0.25);
   EXPECT_EQ(fat.at({3, 2}), CellState::kOccupied);  // 0.25 m from the wall cells beside it
-  EXPECT_TRUE(fat.free({3, 1}));                     // the diagonal wall cells are 0.35 m away
-  EXPECT_EQ(fat.at({1, 0}), CellState::kOccupied);   // 0.25 m from the edge
+  EXPECT_TRUE(fat.free({3, 1}));                    // the diagonal wall cells are 0.35 m away
+  EXPECT_EQ(fat.at({1, 0}), CellState::kOccupied);  // 0.25 m from the edge
 
   // A bigger map: rows 1 and 3 stay free in the interior, the gap does not.
-  const OccupancyGrid big = ascii_grid({
-                                           ".........",
-                                           ".........",
-                                           ".........",
-                                           "####.####",
-                                           ".........",
-                                           ".........",
-                                           ".........",
-                                       },
-                                       0.25)
+  const OccupancyGrid big = ascii_grid(
+                                {
+                                    ".........",
+                                    ".........",
+                                    ".........",
+                                    "####.####",
+                                    ".........",
+                                    ".........",
+                                    ".........",
+                                },
+                                0.25)
                                 .inflate(0.25);
   EXPECT_TRUE(big.free({4, 1}));
   EXPECT_TRUE(big.free({4, 5}));
@@ -189,9 +195,7 @@ TEST(GridPlannerTest, RotationsAreCountedAndDirected) {
   const OccupancyGrid g = ascii_grid({".....", ".....", ".....", ".....", "....."});
   const GridPlanner planner(g);
   const Pose start{{2, 2}, 0};
-  const auto only = [&](int goal_heading) {
-    return planner.plan(start, std::vector<Pose>{{{2, 2}, goal_heading}});
-  };
+  const auto only = [&](int goal_heading) { return planner.plan(start, std::vector<Pose>{{{2, 2}, goal_heading}}); };
   {
     const PlanResult r = only(4);
     expect_consistent(g, r);
@@ -251,8 +255,7 @@ TEST(GridPlannerTest, UnreachableAndInvalidRequestsReportWhy) {
 
   PlannerOptions bad;
   bad.rotation_cost = 0;
-  EXPECT_EQ(GridPlanner(open, bad).plan({{0, 0}, 0}, std::vector<Pose>{{{1, 1}, 0}}).status,
-            Status::kInvalidOptions);
+  EXPECT_EQ(GridPlanner(open, bad).plan({{0, 0}, 0}, std::vector<Pose>{{{1, 1}, 0}}).status, Status::kInvalidOptions);
 }
 
 // ---- Viewpoints ----------------------------------------------------------------------------
@@ -282,10 +285,10 @@ TEST(ViewpointTest, WithinRangeAndFacingTheObject) {
     }
     return -1;
   };
-  EXPECT_EQ(heading_at({1, 5}), 0);  // west of it, 1.0 m: face +x
-  EXPECT_EQ(heading_at({5, 9}), 6);  // north (+z) of it: face -z
-  EXPECT_EQ(heading_at({7, 7}), 5);  // north-east: face south-west
-  EXPECT_EQ(heading_at({8, 8}), -1);  // 1.06 m: too far
+  EXPECT_EQ(heading_at({1, 5}), 0);                                         // west of it, 1.0 m: face +x
+  EXPECT_EQ(heading_at({5, 9}), 6);                                         // north (+z) of it: face -z
+  EXPECT_EQ(heading_at({7, 7}), 5);                                         // north-east: face south-west
+  EXPECT_EQ(heading_at({8, 8}), -1);                                        // 1.06 m: too far
   EXPECT_EQ(vps.front().cell.row == 5 || vps.front().cell.col == 5, true);  // 0.25 m away
 
   ViewpointOptions near;
@@ -365,8 +368,6 @@ TEST(ViewpointTest, PlanToViewpointEndsFacingTheObject) {
 }
 
 // ---- AI2-THOR reachable grids --------------------------------------------------------------
-
-
 
 TEST(ThorReachableTest, FromPointsMarksThemFree) {
   const OccupancyGrid g = from_reachable_positions({{1.5, -2.0}, {1.75, -2.0}, {1.75, -1.75}, {1.75, -1.75}}, 0.25);

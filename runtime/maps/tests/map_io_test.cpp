@@ -62,7 +62,8 @@ TEST(RosMapTest, ReadsTheYamlLayoutsMapServerReads) {
   const std::vector<std::string> texts = {
       "---\nimage: \"layouts.pgm\"\nresolution: 0.05\norigin:\n  - -1.0\n  - 2.0\n  - 0.0\nnegate: 0\n",
       "{image: layouts.pgm, resolution: 0.05, origin: [-1.0, 2.0, 0.0], negate: 0, mode: trinary}\n",
-      "image: 'layouts.pgm'   # the picture\nresolution:   0.05\norigin: [ -1.0,  2.0,  0.0 ]\noccupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: false\n"};
+      "image: 'layouts.pgm'   # the picture\nresolution:   0.05\norigin: [ -1.0,  2.0,  0.0 ]\noccupied_thresh: "
+      "0.65\nfree_thresh: 0.196\nnegate: false\n"};
   for (size_t i = 0; i < texts.size(); ++i) {
     const fs::path p = dir / ("layout" + std::to_string(i) + ".yaml");
     std::ofstream(p) << texts[i];
@@ -107,8 +108,10 @@ TEST(RosMapTest, MalformedYamlNamesTheLine) {
   expect_yaml_error("noval.yaml", "image: img.pgm\nresolution 0.05\n", {"line 2", "resolution"});
   expect_yaml_error("dup.yaml", "image: img.pgm\nresolution: 0.05\nresolution: 0.1\norigin: [0,0,0]\n",
                     {"line 3", "duplicate", "line 2"});
-  expect_yaml_error("neg.yaml", "image: img.pgm\nresolution: 0.05\norigin: [0,0,0]\nnegate: maybe\n", {"line 4", "negate"});
-  expect_yaml_error("noimg.yaml", "image: nothere.pgm\nresolution: 0.05\norigin: [0,0,0]\n", {"line 1", "does not exist"});
+  expect_yaml_error("neg.yaml", "image: img.pgm\nresolution: 0.05\norigin: [0,0,0]\nnegate: maybe\n",
+                    {"line 4", "negate"});
+  expect_yaml_error("noimg.yaml", "image: nothere.pgm\nresolution: 0.05\norigin: [0,0,0]\n",
+                    {"line 1", "does not exist"});
   expect_yaml_error("notyaml.yaml", "image: img.pgm\nresolution: [0.05\n", {"line 3", "not YAML"});
   expect_yaml_error("list.yaml", "- image: img.pgm\n", {"line 1", "key: value"});
   expect_yaml_error("nested.yaml", "image: img.pgm\nresolution: {x: 1}\norigin: [0,0,0]\n", {"line 2", "resolution"});

@@ -29,8 +29,7 @@ namespace {
 class CapturingHandler : public console_bridge::OutputHandler {
  public:
   explicit CapturingHandler(console_bridge::OutputHandler* previous) : previous_(previous) {}
-  void log(const std::string& text, console_bridge::LogLevel level, const char* filename,
-           int line) override {
+  void log(const std::string& text, console_bridge::LogLevel level, const char* filename, int line) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
       if (!errors_.empty()) errors_ += "; ";
       errors_ += text;
@@ -70,13 +69,20 @@ std::string fmt(double v) {
 
 const char* joint_type_name(int type) {
   switch (type) {
-    case urdf::Joint::REVOLUTE: return "revolute";
-    case urdf::Joint::CONTINUOUS: return "continuous";
-    case urdf::Joint::PRISMATIC: return "prismatic";
-    case urdf::Joint::FLOATING: return "floating";
-    case urdf::Joint::PLANAR: return "planar";
-    case urdf::Joint::FIXED: return "fixed";
-    default: return "unknown";
+    case urdf::Joint::REVOLUTE:
+      return "revolute";
+    case urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    case urdf::Joint::FIXED:
+      return "fixed";
+    default:
+      return "unknown";
   }
 }
 
@@ -99,8 +105,8 @@ class Kinematics {
   urdf::LinkConstSharedPtr link(const std::string& link_name, const char* role) const {
     urdf::LinkConstSharedPtr l = model_.getLink(link_name);
     if (!l) {
-      throw Error(name_ + ": robot '" + model_.getName() + "' has no " + role + " link '" +
-                  link_name + "' (set RobotDescriptionOptions to the frame name used in this URDF)");
+      throw Error(name_ + ": robot '" + model_.getName() + "' has no " + role + " link '" + link_name +
+                  "' (set RobotDescriptionOptions to the frame name used in this URDF)");
     }
     return l;
   }
@@ -126,8 +132,7 @@ class Kinematics {
   // from the joint origins and motions. Floating and planar joints have no meaningful "zero"
   // (they are a free body, e.g. a world-fixed camera next to a mobile base), so a path through
   // one means the two links are not rigidly chained.
-  Eigen::Isometry3d pose_in(const urdf::Link& base, const urdf::Link& target,
-                            const PositionFn& position) const {
+  Eigen::Isometry3d pose_in(const urdf::Link& base, const urdf::Link& target, const PositionFn& position) const {
     const auto base_up = joints_to_root(model_.getLink(base.name));
     const auto target_up = joints_to_root(model_.getLink(target.name));
     // Common suffix (the shared path to the root) is irrelevant; trim it.
@@ -139,7 +144,8 @@ class Kinematics {
     Eigen::Isometry3d ancestor_to_base = Eigen::Isometry3d::Identity();
     for (size_t i = nb; i-- > 0;) ancestor_to_base = ancestor_to_base * transform(*base_up[i], base, target, position);
     Eigen::Isometry3d ancestor_to_target = Eigen::Isometry3d::Identity();
-    for (size_t i = nt; i-- > 0;) ancestor_to_target = ancestor_to_target * transform(*target_up[i], base, target, position);
+    for (size_t i = nt; i-- > 0;)
+      ancestor_to_target = ancestor_to_target * transform(*target_up[i], base, target, position);
     return ancestor_to_base.inverse() * ancestor_to_target;
   }
 
@@ -151,11 +157,9 @@ class Kinematics {
                               const PositionFn& position) const {
     const Eigen::Isometry3d origin = to_eigen(j.parent_to_joint_origin_transform);
     if (j.type == urdf::Joint::FIXED) return origin;
-    if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS &&
-        j.type != urdf::Joint::PRISMATIC) {
-      throw Error(name_ + ": no rigid kinematic chain between '" + base.name + "' and '" +
-                  target.name + "': the path crosses " + joint_type_name(j.type) + " joint '" +
-                  j.name + "'");
+    if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS && j.type != urdf::Joint::PRISMATIC) {
+      throw Error(name_ + ": no rigid kinematic chain between '" + base.name + "' and '" + target.name +
+                  "': the path crosses " + joint_type_name(j.type) + " joint '" + j.name + "'");
     }
     Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
     if (!(axis.norm() > 1e-9) || !axis.allFinite()) {
@@ -207,8 +211,7 @@ void validate_joint_positions(const urdf::ModelInterface& model, const RobotDesc
 void check_limits(const urdf::ModelInterface& model, const std::string& name) {
   for (const auto& [joint_name, j] : model.joints_) {
     if (!has_limits(*j)) continue;
-    if (!std::isfinite(j->limits->lower) || !std::isfinite(j->limits->upper) ||
-        j->limits->lower > j->limits->upper) {
+    if (!std::isfinite(j->limits->lower) || !std::isfinite(j->limits->upper) || j->limits->lower > j->limits->upper) {
       throw Error(name + ": joint '" + joint_name + "' has invalid limits [" + fmt(j->limits->lower) + ", " +
                   fmt(j->limits->upper) + "]");
     }
@@ -298,7 +301,8 @@ void compute_footprint(const Kinematics& kin, const urdf::Link& base, const Robo
       const Eigen::Isometry3d child_pose = kin.pose_in(base, *child, position);
       bool primitive = false;
       for (const auto& c : collisions_of(*child)) {
-        if (c && c->geometry) primitive = extent.add_primitive(child_pose * to_eigen(c->origin), *c->geometry) || primitive;
+        if (c && c->geometry)
+          primitive = extent.add_primitive(child_pose * to_eigen(c->origin), *c->geometry) || primitive;
       }
       if (!primitive && j.type == urdf::Joint::CONTINUOUS && child_pose.translation().z() > 0.0) {
         // A wheel: its disc spans the horizontal direction perpendicular to its axle, and on a
@@ -393,7 +397,8 @@ RobotDescription parse_robot_description(const std::string& urdf_xml, const std:
     out.lift_range_max_m = lift->limits->upper;
   }
 
-  const urdf::LinkConstSharedPtr gripper = options.gripper_link.empty() ? nullptr : model->getLink(options.gripper_link);
+  const urdf::LinkConstSharedPtr gripper =
+      options.gripper_link.empty() ? nullptr : model->getLink(options.gripper_link);
   if (gripper) {
     out.has_arm = true;
     auto extended = [&](std::function<double(const urdf::Joint&)> lift_pos) -> PositionFn {

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "test_data.h"
 #include <urdf_parser/urdf_parser.h>
+#include "test_data.h"
 
 #include "gnnav/common/error.h"
 
@@ -21,7 +21,6 @@ namespace fs = std::filesystem;
 
 // <repo>/../shared/data unless GNNAV_SHARED_DATA says otherwise. The repo root comes from the
 // build (GNNAV_SOURCE_DIR) or, for a direct compiler invocation, from this file's location.
-
 
 std::string stretch_path() { return (::gnnav::testing::shared_data() / "robot" / "stretch_re2_gripper.urdf").string(); }
 
@@ -251,13 +250,15 @@ TEST(RobotDescription, MissingBaseLinkNamesTheLink) {
 
 TEST(RobotDescription, MalformedXmlIsNotAUrdf) {
   expect_error("<robot name=\"x\"><link name=\"base_link\">", {"test.urdf", "not a URDF", "Error reading"});
-  expect_error("<robot name=\"x\"><link name=\"base_link\"/><joint name=\"j\" type=\"fixed\">"
-               "<parent link=\"base_link\"/><child link=\"nowhere\"/></joint></robot>",
-               {"test.urdf", "not a URDF", "nowhere"});
+  expect_error(
+      "<robot name=\"x\"><link name=\"base_link\"/><joint name=\"j\" type=\"fixed\">"
+      "<parent link=\"base_link\"/><child link=\"nowhere\"/></joint></robot>",
+      {"test.urdf", "not a URDF", "nowhere"});
   expect_error("<html><body>hello</body></html>", {"test.urdf", "not a URDF", "robot"});
-  expect_error("<robot name=\"x\"><link name=\"base_link\"/><link name=\"c\"/><joint name=\"j\" type=\"fixed\">"
-               "<parent link=\"base_link\"/><child link=\"c\"/><origin xyz=\"nan 0 0\"/></joint></robot>",
-               {"test.urdf", "not a URDF", "nan"});
+  expect_error(
+      "<robot name=\"x\"><link name=\"base_link\"/><link name=\"c\"/><joint name=\"j\" type=\"fixed\">"
+      "<parent link=\"base_link\"/><child link=\"c\"/><origin xyz=\"nan 0 0\"/></joint></robot>",
+      {"test.urdf", "not a URDF", "nan"});
 }
 
 TEST(RobotDescription, EmptyStringIsNotAUrdf) {

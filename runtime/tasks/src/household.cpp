@@ -23,16 +23,18 @@ namespace {
 // item gets (the scene cannot say, it has not seen it).
 const std::set<std::string> kItemReceptacles = {"bowl", "box", "cup", "mug", "pan", "plate", "pot"};
 const std::set<std::string> kSliceable = {"apple", "bread", "lettuce", "potato", "tomato"};
-const std::set<std::string> kItems = {"apple", "book", "bottle", "bowl", "bread", "butterknife", "candle", "cellphone", "cloth", "creditcard",
-                                      "cup", "dishsponge", "egg", "fork", "kettle", "keychain", "knife", "ladle", "lettuce", "mug",
-                                      "pan", "papertowelroll", "pen", "pencil", "peppershaker", "plate", "pot", "potato", "remotecontrol",
-                                      "saltshaker", "soapbar", "soapbottle", "spatula", "spoon", "spraybottle", "statue", "tomato",
-                                      "towel", "vase", "watch", "winebottle"};
+const std::set<std::string> kItems = {
+    "apple",          "book",       "bottle",     "bowl",         "bread",      "butterknife", "candle",
+    "cellphone",      "cloth",      "creditcard", "cup",          "dishsponge", "egg",         "fork",
+    "kettle",         "keychain",   "knife",      "ladle",        "lettuce",    "mug",         "pan",
+    "papertowelroll", "pen",        "pencil",     "peppershaker", "plate",      "pot",         "potato",
+    "remotecontrol",  "saltshaker", "soapbar",    "soapbottle",   "spatula",    "spoon",       "spraybottle",
+    "statue",         "tomato",     "towel",      "vase",         "watch",      "winebottle"};
 
 }  // namespace
 
-std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& scene, const TaskGoal& goal, std::string* why,
-                                               const std::string& robot_at) {
+std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& scene, const TaskGoal& goal,
+                                               std::string* why, const std::string& robot_at) {
   auto refuse = [&](const std::string& reason) -> std::optional<pddl::Problem> {
     if (why) *why = reason;
     return std::nullopt;
@@ -77,7 +79,8 @@ std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& sc
     f.atom = {std::move(p), std::move(args)};
     return f;
   };
-  if (goal.object.empty() || goal.object == "unknown") return refuse("the goal names no object (\"" + goal.action + " unknown ...\")");
+  if (goal.object.empty() || goal.object == "unknown")
+    return refuse("the goal names no object (\"" + goal.action + " unknown ...\")");
   const auto x = need(goal.object, "object");
   if (!x) return refuse("no " + goal.object + " here, and it is not something the robot can search for");
   if (goal.action == "contain" && goal.subject == "hand") {
@@ -93,7 +96,8 @@ std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& sc
     g = atom("in", {*x, *y});
   } else if (goal.action == "cook") {
     if (goal.subject.empty() || goal.subject == "unknown") {
-      if (all_of([](const TaskObject& o) { return o.cooker; }) == 0) return refuse("no microwave, toaster or stove burner here");
+      if (all_of([](const TaskObject& o) { return o.cooker; }) == 0)
+        return refuse("no microwave, toaster or stove burner here");
       g = atom("cooked", {*x});
     } else {
       const auto a = need(goal.subject, "subject");
@@ -122,13 +126,15 @@ std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& sc
   p.domain = household_domain().name;
   p.goal = g;
   if (!robot_at.empty()) keep.insert(robot_at);
-  const bool at_object = !robot_at.empty() && std::any_of(objects.begin(), objects.end(), [&](const TaskObject& o) { return o.name == robot_at; });
+  const bool at_object = !robot_at.empty() && std::any_of(objects.begin(), objects.end(),
+                                                          [&](const TaskObject& o) { return o.name == robot_at; });
   if (!at_object) {
     p.objects.push_back({"start", "place"});
     p.init.push_back({"seen", {"start"}});
   }
   p.init.push_back({"robot-at", {at_object ? robot_at : std::string("start")}});
-  if (std::none_of(objects.begin(), objects.end(), [](const TaskObject& o) { return o.held; })) p.init.push_back({"hand-empty", {}});
+  if (std::none_of(objects.begin(), objects.end(), [](const TaskObject& o) { return o.held; }))
+    p.init.push_back({"hand-empty", {}});
   for (const auto& o : objects) {
     if (!keep.count(o.name)) continue;
     p.objects.push_back({o.name, o.item ? "item" : "place"});

@@ -40,16 +40,20 @@ class Reader {
 
  private:
   void advance() {
-    if (text_[pos_] == '\n') ++line_, col_ = 1;
-    else ++col_;
+    if (text_[pos_] == '\n')
+      ++line_, col_ = 1;
+    else
+      ++col_;
     ++pos_;
   }
   void skip() {
     while (pos_ < text_.size()) {
-      if (std::isspace(static_cast<unsigned char>(text_[pos_]))) advance();
+      if (std::isspace(static_cast<unsigned char>(text_[pos_])))
+        advance();
       else if (text_[pos_] == ';')
         while (pos_ < text_.size() && text_[pos_] != '\n') advance();
-      else break;
+      else
+        break;
     }
   }
   Node read(int depth) {
@@ -70,8 +74,8 @@ class Reader {
         n.items.push_back(read(depth + 1));
       }
     }
-    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_])) && text_[pos_] != '(' && text_[pos_] != ')' &&
-           text_[pos_] != ';') {
+    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_])) && text_[pos_] != '(' &&
+           text_[pos_] != ')' && text_[pos_] != ';') {
       const unsigned char c = static_cast<unsigned char>(text_[pos_]);
       if (c < 0x21 || c > 0x7e) fail(line_, col_, "unexpected byte in a name");
       n.symbol.push_back(static_cast<char>(std::tolower(c)));
@@ -111,14 +115,16 @@ std::vector<TypedName> typed_list(const Context& cx, const std::vector<Node>& it
       pending = 0;
       continue;
     }
-    if (variables != (s[0] == '?')) cx.fail(items[i], variables ? "expected a ?variable" : "expected a name, not a ?variable");
+    if (variables != (s[0] == '?'))
+      cx.fail(items[i], variables ? "expected a ?variable" : "expected a name, not a ?variable");
     out.push_back({s, "object"});
     ++pending;
   }
   return out;
 }
 
-Atom atom_of(const Context& cx, const Node& n, const Domain& d, const std::set<std::string>& variables, const std::set<std::string>* objects) {
+Atom atom_of(const Context& cx, const Node& n, const Domain& d, const std::set<std::string>& variables,
+             const std::set<std::string>* objects) {
   cx.list(n, "an atom \"(predicate ...)\"");
   if (n.items.empty()) cx.fail(n, "expected a predicate name in \"()\"");
   Atom a;
@@ -126,7 +132,8 @@ Atom atom_of(const Context& cx, const Node& n, const Domain& d, const std::set<s
   const int arity = d.arity(a.predicate);
   if (arity < 0) cx.fail(n.items[0], "undeclared predicate \"" + a.predicate + "\"");
   if (static_cast<int>(n.items.size()) - 1 != arity)
-    cx.fail(n, "predicate \"" + a.predicate + "\" takes " + std::to_string(arity) + " arguments, not " + std::to_string(n.items.size() - 1));
+    cx.fail(n, "predicate \"" + a.predicate + "\" takes " + std::to_string(arity) + " arguments, not " +
+                   std::to_string(n.items.size() - 1));
   for (size_t i = 1; i < n.items.size(); ++i) {
     const std::string& s = cx.symbol(n.items[i], "an argument");
     if (s[0] == '?' ? !variables.count(s) : (objects && !objects->count(s)))
@@ -136,7 +143,8 @@ Atom atom_of(const Context& cx, const Node& n, const Domain& d, const std::set<s
   return a;
 }
 
-Formula formula_of(const Context& cx, const Node& n, const Domain& d, const std::set<std::string>& vars, const std::set<std::string>* objects) {
+Formula formula_of(const Context& cx, const Node& n, const Domain& d, const std::set<std::string>& vars,
+                   const std::set<std::string>* objects) {
   cx.list(n, "a formula");
   Formula f;
   if (n.items.empty()) return f;  // () as an empty conjunction
@@ -175,9 +183,11 @@ void effect_of(const Context& cx, const Node& n, const Domain& d, const std::set
 
 const Node& define_of(const Context& cx, const Node& doc, const char* kind, std::string& name) {
   cx.list(doc, "\"(define ...)\"");
-  if (doc.items.size() < 2 || cx.symbol(doc.items[0], "\"define\"") != "define") cx.fail(doc, "expected \"(define ...)\"");
+  if (doc.items.size() < 2 || cx.symbol(doc.items[0], "\"define\"") != "define")
+    cx.fail(doc, "expected \"(define ...)\"");
   const Node& head = cx.list(doc.items[1], (std::string("\"(") + kind + " NAME)\"").c_str());
-  if (head.items.size() != 2 || cx.symbol(head.items[0], kind) != kind) cx.fail(head, std::string("expected \"(") + kind + " NAME)\"");
+  if (head.items.size() != 2 || cx.symbol(head.items[0], kind) != kind)
+    cx.fail(head, std::string("expected \"(") + kind + " NAME)\"");
   name = cx.symbol(head.items[1], "a name");
   return doc;
 }
@@ -238,7 +248,8 @@ Domain parse_domain(std::string_view text, const std::string& source) {
           a.parameters = typed_list(cx, cx.list(v, "a parameter list").items, 0, true);
           for (const auto& p : a.parameters) {
             if (!vars.insert(p.name).second) cx.fail(v, "parameter " + p.name + " twice");
-            if (p.type != "object" && std::none_of(d.types.begin(), d.types.end(), [&](const TypedName& t) { return t.name == p.type; }))
+            if (p.type != "object" &&
+                std::none_of(d.types.begin(), d.types.end(), [&](const TypedName& t) { return t.name == p.type; }))
               cx.fail(v, "undeclared type \"" + p.type + "\"");
           }
         } else if (part == ":precondition") {
@@ -276,12 +287,14 @@ Problem parse_problem(std::string_view text, const std::string& source, const Do
     if (key == ":domain") {
       if (s.items.size() != 2) cx.fail(s, "expected \"(:domain NAME)\"");
       p.domain = cx.symbol(s.items[1], "a domain name");
-      if (p.domain != d.name) cx.fail(s.items[1], "the problem is for domain \"" + p.domain + "\", not \"" + d.name + "\"");
+      if (p.domain != d.name)
+        cx.fail(s.items[1], "the problem is for domain \"" + p.domain + "\", not \"" + d.name + "\"");
     } else if (key == ":objects") {
       p.objects = typed_list(cx, s.items, 1, false);
       for (const auto& o : p.objects) {
         if (!objects.insert(o.name).second) cx.fail(s, "object \"" + o.name + "\" declared twice");
-        if (o.type != "object" && std::none_of(d.types.begin(), d.types.end(), [&](const TypedName& t) { return t.name == o.type; }))
+        if (o.type != "object" &&
+            std::none_of(d.types.begin(), d.types.end(), [&](const TypedName& t) { return t.name == o.type; }))
           cx.fail(s, "undeclared type \"" + o.type + "\" of object \"" + o.name + "\"");
       }
     } else if (key == ":init") {

@@ -36,10 +36,14 @@ bool holds(const State& s, int atom) { return (s[static_cast<size_t>(atom) / 64]
 
 bool eval(const Ground& g, const State& s) {
   switch (g.kind) {
-    case Ground::Kind::kTrue: return true;
-    case Ground::Kind::kFalse: return false;
-    case Ground::Kind::kAtom: return holds(s, g.atom);
-    case Ground::Kind::kNot: return !eval(g.children[0], s);
+    case Ground::Kind::kTrue:
+      return true;
+    case Ground::Kind::kFalse:
+      return false;
+    case Ground::Kind::kAtom:
+      return holds(s, g.atom);
+    case Ground::Kind::kNot:
+      return !eval(g.children[0], s);
     case Ground::Kind::kAnd:
       for (const auto& c : g.children)
         if (!eval(c, s)) return false;
@@ -54,7 +58,8 @@ bool eval(const Ground& g, const State& s) {
 
 struct StateHash {
   size_t operator()(const State& s) const {
-    return static_cast<size_t>(fnv1a64(std::string_view(reinterpret_cast<const char*>(s.data()), s.size() * sizeof(uint64_t))));
+    return static_cast<size_t>(
+        fnv1a64(std::string_view(reinterpret_cast<const char*>(s.data()), s.size() * sizeof(uint64_t))));
   }
 };
 
@@ -80,18 +85,18 @@ TaskPlan plan_task(const pddl::Domain& d, const pddl::Problem& p, const TaskPlan
     const auto [it, fresh] = ids.emplace(std::make_pair(pred, args), static_cast<int>(ids.size()));
     return it->second;
   };
-  std::set<std::pair<std::string, std::vector<std::string>>> init(
-      [&] {
-        std::set<std::pair<std::string, std::vector<std::string>>> s;
-        for (const auto& a : p.init) s.insert({a.predicate, a.args});
-        return s;
-      }());
+  std::set<std::pair<std::string, std::vector<std::string>>> init([&] {
+    std::set<std::pair<std::string, std::vector<std::string>>> s;
+    for (const auto& a : p.init) s.insert({a.predicate, a.args});
+    return s;
+  }());
   auto bind = [](const Atom& a, const std::map<std::string, std::string>& b) {
     std::vector<std::string> args;
     for (const auto& x : a.args) args.push_back(x[0] == '?' ? b.at(x) : x);
     return args;
   };
-  std::function<Ground(const Formula&, const std::map<std::string, std::string>&)> ground = [&](const Formula& f, const auto& b) {
+  std::function<Ground(const Formula&, const std::map<std::string, std::string>&)> ground = [&](const Formula& f,
+                                                                                                const auto& b) {
     Ground g;
     switch (f.kind) {
       case Formula::Kind::kAtom: {
@@ -106,9 +111,12 @@ TaskPlan plan_task(const pddl::Domain& d, const pddl::Problem& p, const TaskPlan
       }
       case Formula::Kind::kNot: {
         Ground c = ground(f.children[0], b);
-        if (c.kind == Ground::Kind::kTrue) g.kind = Ground::Kind::kFalse;
-        else if (c.kind == Ground::Kind::kFalse) g.kind = Ground::Kind::kTrue;
-        else g.kind = Ground::Kind::kNot, g.children.push_back(std::move(c));
+        if (c.kind == Ground::Kind::kTrue)
+          g.kind = Ground::Kind::kFalse;
+        else if (c.kind == Ground::Kind::kFalse)
+          g.kind = Ground::Kind::kTrue;
+        else
+          g.kind = Ground::Kind::kNot, g.children.push_back(std::move(c));
         return g;
       }
       case Formula::Kind::kAnd:
@@ -117,8 +125,8 @@ TaskPlan plan_task(const pddl::Domain& d, const pddl::Problem& p, const TaskPlan
         g.kind = is_and ? Ground::Kind::kAnd : Ground::Kind::kOr;
         for (const auto& c : f.children) {
           Ground x = ground(c, b);
-          if (x.kind == (is_and ? Ground::Kind::kTrue : Ground::Kind::kFalse)) continue;       // neutral
-          if (x.kind == (is_and ? Ground::Kind::kFalse : Ground::Kind::kTrue)) return x;        // absorbing
+          if (x.kind == (is_and ? Ground::Kind::kTrue : Ground::Kind::kFalse)) continue;  // neutral
+          if (x.kind == (is_and ? Ground::Kind::kFalse : Ground::Kind::kTrue)) return x;  // absorbing
           g.children.push_back(std::move(x));
         }
         if (g.children.empty()) g.kind = is_and ? Ground::Kind::kTrue : Ground::Kind::kFalse;
@@ -160,7 +168,8 @@ TaskPlan plan_task(const pddl::Domain& d, const pddl::Problem& p, const TaskPlan
       }
       if (i == pick.size()) break;
     }
-    if (actions.size() > 1'000'000) throw Error("planner: more than a million ground actions; the problem has too many objects");
+    if (actions.size() > 1'000'000)
+      throw Error("planner: more than a million ground actions; the problem has too many objects");
   }
   out.ground_actions = actions.size();
   const Ground goal = ground(p.goal, {});
@@ -202,7 +211,8 @@ TaskPlan plan_task(const pddl::Domain& d, const pddl::Problem& p, const TaskPlan
       if (states.size() >= options.max_states) {
         out.status = TaskPlan::Status::kLimit;
         out.states = states.size();
-        out.reason = "gave up after " + std::to_string(states.size()) + " states (raise the limit or give fewer objects)";
+        out.reason =
+            "gave up after " + std::to_string(states.size()) + " states (raise the limit or give fewer objects)";
         return out;
       }
       index.emplace(next, static_cast<int>(states.size()));

@@ -21,7 +21,8 @@ const char* kBlocks = R"((define (domain Move)
   (:action light :parameters (?r - room) :precondition (and (at ?r) (not (lit ?r))) :effect (lit ?r))))";
 
 std::string problem(const std::string& goal, const std::string& doors = "(door a b) (door b c) (door c d) (door a d)") {
-  return "(define (problem p) (:domain move) (:objects a b c d e - room) (:init (at a) " + doors + ") (:goal " + goal + "))";
+  return "(define (problem p) (:domain move) (:objects a b c d e - room) (:init (at a) " + doors + ") (:goal " + goal +
+         "))";
 }
 
 TEST(Pddl, ParsesTheSubset) {
@@ -61,7 +62,8 @@ TEST(Planner, SaysWhenThereIsNoPlan) {
   EXPECT_NE(plan.reason.find("no plan"), std::string::npos);
   TaskPlannerOptions tight;
   tight.max_states = 2;
-  EXPECT_EQ(plan_task(d, pddl::parse_problem(problem("(and (at c) (lit c) (lit d))"), "p", d), tight).status, TaskPlan::Status::kLimit);
+  EXPECT_EQ(plan_task(d, pddl::parse_problem(problem("(and (at c) (lit c) (lit d))"), "p", d), tight).status,
+            TaskPlan::Status::kLimit);
 }
 
 void expect_error_at(const std::string& text, const std::string& where, const std::string& what) {
@@ -76,14 +78,19 @@ void expect_error_at(const std::string& text, const std::string& where, const st
 }
 
 TEST(Pddl, BrokenDomainsNameLineAndColumn) {
-  expect_error_at("(define (domain d)\n  (:predicates (p ?x))\n  (:action a :parameters (?x) :precondition (q ?x) :effect (p ?x)))", "3:46",
-                  "undeclared predicate \"q\"");
+  expect_error_at(
+      "(define (domain d)\n  (:predicates (p ?x))\n  (:action a :parameters (?x) :precondition (q ?x) :effect (p ?x)))",
+      "3:46", "undeclared predicate \"q\"");
   expect_error_at("(define (domain d)\n  (:predicates (p ?x)", "2:3", "never closed");
-  expect_error_at("(define (domain d) (:predicates (p ?x)) (:action a :parameters (?x) :effect (p ?y)))", "1:80", "unknown variable \"?y\"");
-  expect_error_at("(define (domain d) (:predicates (p ?x)) (:action a :parameters (?x) :effect (p ?x ?x)))", "1:77", "takes 1 arguments");
-  expect_error_at("(define (domain d) (:predicates (p)) (:action a :parameters () :precondition (forall (?x) (p)) :effect (p)))", "1:79",
-                  "outside the supported subset");
-  expect_error_at("(define (domain d) (:predicates (p)) (:action a :parameters () :effect (or (p))))", "1:73", "cannot be a disjunction");
+  expect_error_at("(define (domain d) (:predicates (p ?x)) (:action a :parameters (?x) :effect (p ?y)))", "1:80",
+                  "unknown variable \"?y\"");
+  expect_error_at("(define (domain d) (:predicates (p ?x)) (:action a :parameters (?x) :effect (p ?x ?x)))", "1:77",
+                  "takes 1 arguments");
+  expect_error_at(
+      "(define (domain d) (:predicates (p)) (:action a :parameters () :precondition (forall (?x) (p)) :effect (p)))",
+      "1:79", "outside the supported subset");
+  expect_error_at("(define (domain d) (:predicates (p)) (:action a :parameters () :effect (or (p))))", "1:73",
+                  "cannot be a disjunction");
   expect_error_at("(define (domain d))\n)", "2:1", "expected the end of the file");
   expect_error_at("(define (domain d) (:functions (f)))", "1:21", "unsupported section :functions");
 }
@@ -120,8 +127,9 @@ TEST(Household, PlansSearchFirstForWhatTheRobotHasNotSeen) {
 }
 
 TEST(Household, CooksCleansCutsAndDelivers) {
-  std::vector<TaskObject> scene = {obj("microwave", false), obj("sinkbasin", false), obj("faucet", false), obj("egg", false),
-                                   obj("knife", false),     obj("bread", false),     obj("mug", false)};
+  std::vector<TaskObject> scene = {obj("microwave", false), obj("sinkbasin", false), obj("faucet", false),
+                                   obj("egg", false),       obj("knife", false),     obj("bread", false),
+                                   obj("mug", false)};
   scene[0].receptacle = scene[0].openable = scene[0].toggleable = scene[0].cooker = true;
   scene[1].receptacle = scene[1].sink = true;
   scene[2].toggleable = scene[2].faucet = true;

@@ -19,7 +19,7 @@ namespace gnnav::dataset {
 struct LinkSplit {
   double train_fraction = 0.85, val_fraction = 0.05, test_fraction = 0.10;
   uint64_t seed = 0;
-  std::vector<uint32_t> train_edges, val_edges, test_edges;  // edge ids, ascending
+  std::vector<uint32_t> train_edges, val_edges, test_edges;            // edge ids, ascending
   std::vector<std::array<uint32_t, 2>> val_negatives, test_negatives;  // (u, v), u < v
 };
 

@@ -24,7 +24,7 @@ struct GraphBuildOptions {
   std::vector<std::string> mapping_files;
   std::vector<std::string> object_alias_files;     // e.g. object_alias.txt (Xu et al.)
   std::vector<std::string> predicate_alias_files;  // e.g. predicate_alias.txt
-  std::string vocabulary_file;  // if set: keep only these categories (one per line)
+  std::string vocabulary_file;                     // if set: keep only these categories (one per line)
   enum class CategoryKey { kName, kSynset };
   CategoryKey category_key = CategoryKey::kName;  // kSynset: VG's first synset, name if none
   NameNormalizerOptions names;

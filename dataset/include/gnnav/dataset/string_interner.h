@@ -31,7 +31,7 @@ class StringInterner {
   std::string arena_;              // all strings back to back
   std::vector<uint64_t> offsets_;  // size()+1 entries into arena_
   std::vector<uint64_t> counts_;
-  std::vector<uint32_t> slots_;    // open addressing, linear probing; kNotFound = empty
+  std::vector<uint32_t> slots_;      // open addressing, linear probing; kNotFound = empty
   std::vector<uint32_t> slot_hash_;  // low 32 bits of the hash, to skip most string compares
 };
 

@@ -25,9 +25,9 @@
 //                 simulator, reading the answer; a reference, never a method
 #include <array>
 #include <cstdint>
-#include <optional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -46,7 +46,9 @@ namespace gnnav::eval {
 // A score per (target type, furniture type): how strongly the two go together. 0 when absent.
 class TypeScores {
  public:
-  void add(const std::string& target, const std::string& furniture, double value) { scores_[{target, furniture}] += value; }
+  void add(const std::string& target, const std::string& furniture, double value) {
+    scores_[{target, furniture}] += value;
+  }
   // A score the furniture type has for every target.
   void add_for_every_target(const std::string& furniture, double value) { every_target_[furniture] += value; }
   double get(const std::string& target, const std::string& furniture) const;
@@ -77,8 +79,9 @@ class TypeScores {
 
 // One known object's place in a ranking.
 struct AreaScore {
-  int known = -1;            // index into the known list
-  double score = 0;          // in [0, 1]: for the model orderings, runtime::Ranked::share (the support head's share, else the calibrated link probability)
+  int known = -1;    // index into the known list
+  double score = 0;  // in [0, 1]: for the model orderings, runtime::Ranked::share (the support head's share, else the
+                     // calibrated link probability)
   std::vector<int> because;  // the model's explanation: known objects whose attention weighed most
 };
 
@@ -100,18 +103,19 @@ class AreaOrdering {
 // What the orderings need; each reads only its own part.
 struct OrderingInputs {
   const SearchWorld* world = nullptr;
-  std::vector<int> known;               // known_objects(): THOR object indices
+  std::vector<int> known;  // known_objects(): THOR object indices
   std::string target;
   const CategoryOf* categories = nullptr;
-  uint64_t seed = 0;                    // shuffle and tie-breaking
-  const runtime::RuntimeModel* model = nullptr;  // gnn, gnn-prior, gnn-noupdate
+  uint64_t seed = 0;                                      // shuffle and tie-breaking
+  const runtime::RuntimeModel* model = nullptr;           // gnn, gnn-prior, gnn-noupdate
   double look_cost = runtime::SearchOptions{}.look_cost;  // gnn: steps an area costs beyond the drive
-  bool prior_only = false;  // gnn ranks as gnn-prior (the prior benchmark: no robot, no drive)
-  const TypeScores* vg_counts = nullptr;         // vg-count
-  const TypeScores* vg_support = nullptr;        // vg-support
-  const TypeScores* in_domain = nullptr;         // oracle: the world's room type's table
-  const runtime::HomeMemory* memory = nullptr;   // gnn, gnn-prior: rank by the home's memory too (known objects keyed by their THOR id)
-  double memory_day = 0;                         // the day of this search, on the memory's clock
+  bool prior_only = false;                 // gnn ranks as gnn-prior (the prior benchmark: no robot, no drive)
+  const TypeScores* vg_counts = nullptr;   // vg-count
+  const TypeScores* vg_support = nullptr;  // vg-support
+  const TypeScores* in_domain = nullptr;   // oracle: the world's room type's table
+  const runtime::HomeMemory* memory =
+      nullptr;            // gnn, gnn-prior: rank by the home's memory too (known objects keyed by their THOR id)
+  double memory_day = 0;  // the day of this search, on the memory's clock
 };
 
 // The names above, in that order.

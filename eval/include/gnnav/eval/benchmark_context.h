@@ -15,19 +15,19 @@
 namespace gnnav::eval {
 
 struct BenchmarkContextOptions {
-  std::string vectors;   // word-vector cache: map types the model lacks to the nearest category by GloVe
-  std::string counts;    // the VG count table for vg-count; default DATA/../vg/vg_thor101_pair_counts.tsv
-  bool vg_counts = false;  // build vg-count's table
+  std::string vectors;         // word-vector cache: map types the model lacks to the nearest category by GloVe
+  std::string counts;          // the VG count table for vg-count; default DATA/../vg/vg_thor101_pair_counts.tsv
+  bool vg_counts = false;      // build vg-count's table
   std::string support_counts;  // vg-support's triplet table; default DATA/../vg/vg150_train_triplet_counts.tsv
   bool vg_support = false;     // build vg-support's table
-  bool training = false;   // load floorplans 1-20 (the oracle's table, cos-pomdp-est's correlations)
+  bool training = false;       // load floorplans 1-20 (the oracle's table, cos-pomdp-est's correlations)
   double look_cost = runtime::SearchOptions{}.look_cost;  // gnn's steps per area beyond the drive
 };
 
 struct BenchmarkContext {
   const runtime::RuntimeModel* model = nullptr;
   double look_cost = runtime::SearchOptions{}.look_cost;
-  CategoryOf categories;           // every type of the evaluated and the in-domain scenes
+  CategoryOf categories;            // every type of the evaluated and the in-domain scenes
   std::vector<ThorScene> training;  // floorplans 1-20 of each room type (when asked for)
   std::optional<TypeScores> vg_counts;
   std::optional<TypeScores> vg_support;
@@ -37,12 +37,14 @@ struct BenchmarkContext {
   // 1-20 of its room type, the scene itself left out (so the oracle never reads its own answer).
   TypeScores in_domain_for(const ThorScene& scene) const;
   // The orderings' inputs for a search for `target` in `world`; `in_domain` must outlive them.
-  OrderingInputs inputs(const SearchWorld& world, const std::string& target, uint64_t seed, const TypeScores* in_domain) const;
+  OrderingInputs inputs(const SearchWorld& world, const std::string& target, uint64_t seed,
+                        const TypeScores* in_domain) const;
 };
 
 // `data` is ../shared/data/thor; `scenes` are the evaluated floorplans. Mapping: the runtime's
 // LabelMapper with the built-in AI2-THOR 5.0 aliases, and GloVe only when `vectors` is given.
 BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, const std::filesystem::path& data,
-                                        const std::vector<const ThorScene*>& scenes, const BenchmarkContextOptions& options);
+                                        const std::vector<const ThorScene*>& scenes,
+                                        const BenchmarkContextOptions& options);
 
 }  // namespace gnnav::eval

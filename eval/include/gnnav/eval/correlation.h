@@ -14,8 +14,8 @@
 namespace gnnav::eval {
 
 struct Correlation {
-  std::string cls;      // the correlated class
-  double mean_m = 0;    // mu
+  std::string cls;    // the correlated class
+  double mean_m = 0;  // mu
   bool close() const { return mean_m < kCloseBelow_m; }
   static constexpr double kCloseBelow_m = 2.0;
   // f(s_i | s_t) before normalisation, for the distance between the two cells' centres.
@@ -24,6 +24,7 @@ struct Correlation {
 
 // The mean 2D distance between instances of `a` and `b` over the given floorplans (every
 // instance pair in each floorplan that has both); nullopt when no floorplan has both.
-std::optional<double> mean_instance_distance(const std::vector<const ThorScene*>& scenes, const std::string& a, const std::string& b);
+std::optional<double> mean_instance_distance(const std::vector<const ThorScene*>& scenes, const std::string& a,
+                                             const std::string& b);
 
 }  // namespace gnnav::eval

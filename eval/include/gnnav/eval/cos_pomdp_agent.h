@@ -50,10 +50,10 @@ class CosPomdpAgent : public SearchAgent {
     std::vector<int> neighbours;
   };
   void build_map(const runtime::Pose& pose);  // samples the places, then connect()
-  void connect();                              // edges, path lengths, what each place sees
+  void connect();                             // edges, path lengths, what each place sees
   double map_mass() const;
   std::vector<int> bfs_cells(runtime::Cell from) const;  // path length in cells to every grid cell (-1: unreachable)
-  int choose(const runtime::Pose& pose);                   // POUCT; returns an action code (see .cpp)
+  int choose(const runtime::Pose& pose);                 // POUCT; returns an action code (see .cpp)
   std::optional<runtime::Action> execute(int action, const runtime::Pose& pose);
 
   const SearchWorld& world_;
@@ -68,7 +68,7 @@ class CosPomdpAgent : public SearchAgent {
   std::vector<std::vector<char>> sees_;       // place x support cell: line of sight within range
   std::vector<std::vector<char>> reaches_;    // place x support cell: Done there would succeed
   std::vector<int> nearest_place_;            // support cell -> place nearest (by path)
-  int goal_ = -1;                              // the place being driven to
+  int goal_ = -1;                             // the place being driven to
   std::vector<runtime::Action> plan_;
   size_t next_ = 0;
 };

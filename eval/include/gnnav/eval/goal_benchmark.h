@@ -44,14 +44,15 @@ struct GoalMiss {
 };
 
 struct GoalBenchmarkReport {
-  std::string set;                          // the file's name
-  std::map<std::string, GoalScore> tasks;   // by goal_task()
+  std::string set;                         // the file's name
+  std::map<std::string, GoalScore> tasks;  // by goal_task()
   GoalScore overall;
-  std::vector<GoalMiss> misses;             // in file order
+  std::vector<GoalMiss> misses;  // in file order
   double seconds = 0;
 };
 
-GoalBenchmarkReport run_goal_benchmark(runtime::GoalParser& parser, const std::vector<GoalCase>& cases, const std::string& set);
+GoalBenchmarkReport run_goal_benchmark(runtime::GoalParser& parser, const std::vector<GoalCase>& cases,
+                                       const std::string& set);
 std::string goal_benchmark_json(const GoalBenchmarkReport& r);
 std::string goal_benchmark_markdown(const GoalBenchmarkReport& r);
 

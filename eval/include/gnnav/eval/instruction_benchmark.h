@@ -44,7 +44,8 @@ struct InstructionBenchmarkReport {
   double seconds = 0;
 };
 
-InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel& model, runtime::GoalParser& parser, const std::string& data,
+InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel& model, runtime::GoalParser& parser,
+                                                     const std::string& data,
                                                      const InstructionBenchmarkOptions& options = {});
 std::string instruction_benchmark_json(const InstructionBenchmarkReport& report);
 std::string instruction_benchmark_markdown(const InstructionBenchmarkReport& report);

@@ -30,8 +30,8 @@
 namespace gnnav::eval {
 
 struct LinkPredThorOptions {
-  uint64_t seed = 0;   // the balanced samples
-  bool katz = true;    // Katz needs a sparse Cholesky factorisation; cheap at this size
+  uint64_t seed = 0;  // the balanced samples
+  bool katz = true;   // Katz needs a sparse Cholesky factorisation; cheap at this size
 };
 
 struct PairMetrics {
@@ -46,12 +46,12 @@ struct MethodResult {
 };
 
 struct LinkPredThorReport {
-  std::vector<std::string> categories;  // THOR types evaluated
-  std::vector<std::string> dropped;     // structure types left out
-  std::vector<std::string> unmapped;    // types with no model category (left out)
-  std::vector<std::string> not_in_graph;  // evaluated types whose category the VG graph lacks
+  std::vector<std::string> categories;         // THOR types evaluated
+  std::vector<std::string> dropped;            // structure types left out
+  std::vector<std::string> unmapped;           // types with no model category (left out)
+  std::vector<std::string> not_in_graph;       // evaluated types whose category the VG graph lacks
   std::vector<runtime::LabelMapping> mapping;  // per evaluated type, how it mapped
-  std::vector<MethodResult> methods;    // gnn first
+  std::vector<MethodResult> methods;           // gnn first
   int scenes = 0;
   LinkPredThorOptions options;
   const MethodResult* find(const std::string& name) const;
@@ -61,7 +61,8 @@ struct LinkPredThorReport {
 // training edges and the validation pairs). Throws gnnav::Error if nothing maps.
 LinkPredThorReport evaluate_linkpred_thor(const runtime::RuntimeModel& model, const runtime::LabelMapper& mapper,
                                           const std::vector<ThorScene>& scenes, const ThorLinkTruth& truth,
-                                          const dataset::CooccurrenceGraph& vg, const LinkPredThorOptions& options = {});
+                                          const dataset::CooccurrenceGraph& vg,
+                                          const LinkPredThorOptions& options = {});
 
 std::string linkpred_thor_json(const LinkPredThorReport& report);
 std::string linkpred_thor_markdown(const LinkPredThorReport& report);

@@ -28,20 +28,20 @@ namespace gnnav::eval {
 struct MemoryBenchmarkOptions {
   std::string floorplans = "21-30";  // floorplan_range(); choose and tune on 1-20
   int days = 5;
-  int starts = 3;                    // start poses per (floorplan, target), the same every day
+  int starts = 3;  // start poses per (floorplan, target), the same every day
   int max_steps = 100;
-  bool all_targets = false;          // every pickupable type, not COS-POMDP's three per room type
+  bool all_targets = false;  // every pickupable type, not COS-POMDP's three per room type
   bool ideal_detection = false;
-  int confirmations = 0;             // 0: no guard; k: ConfirmationGuard(k) on both methods, as eval search --confirm
-  uint64_t seed = 0;                 // episodes (start poses)
-  LayoutOptions layout;              // the generator (its seed, the move probability)
-  std::string layouts;               // read DIR/FloorPlanN_epK.json instead of generating
-  std::string write_layouts;         // write the generated layouts there
+  int confirmations = 0;      // 0: no guard; k: ConfirmationGuard(k) on both methods, as eval search --confirm
+  uint64_t seed = 0;          // episodes (start poses)
+  LayoutOptions layout;       // the generator (its seed, the move probability)
+  std::string layouts;        // read DIR/FloorPlanN_epK.json instead of generating
+  std::string write_layouts;  // write the generated layouts there
   runtime::HomeMemoryOptions memory;
-  int sightings = 2;                 // a find is remembered once seen at one spot this often (runtime::MemoryRecorder)
-  std::string vectors;               // word-vector cache (GloVe mapping of types the model lacks)
+  int sightings = 2;    // a find is remembered once seen at one spot this often (runtime::MemoryRecorder)
+  std::string vectors;  // word-vector cache (GloVe mapping of types the model lacks)
   double look_cost = runtime::SearchOptions{}.look_cost;
-  int threads = 0;                   // 0: one per core
+  int threads = 0;  // 0: one per core
   bool progress = true;
 };
 
@@ -63,7 +63,7 @@ struct MemoryBenchmarkReport {
   // method ("memory", "no-memory") -> room type (and "all") -> day -> score
   std::map<std::string, std::map<std::string, std::vector<DayScore>>> scores;
   std::vector<MemoryEpisodeRecord> records;
-  std::vector<std::string> refused;        // "FloorPlan21 day 2": a layout of another home
+  std::vector<std::string> refused;              // "FloorPlan21 day 2": a layout of another home
   std::map<std::string, size_t> memory_records;  // per floorplan: records in its memory at the end
   double seconds = 0;
 };
@@ -74,7 +74,8 @@ inline const std::vector<std::string>& memory_methods() {
 }
 
 // `data` is ../shared/data/thor. Throws gnnav::Error for bad options or missing files.
-MemoryBenchmarkReport run_memory_benchmark(const runtime::RuntimeModel& model, const std::string& data, const MemoryBenchmarkOptions& options);
+MemoryBenchmarkReport run_memory_benchmark(const runtime::RuntimeModel& model, const std::string& data,
+                                           const MemoryBenchmarkOptions& options);
 
 std::string memory_benchmark_json(const MemoryBenchmarkReport& report);
 std::string memory_benchmark_markdown(const MemoryBenchmarkReport& report);

@@ -26,7 +26,7 @@ struct PriorBenchmarkOptions {
   std::string floorplans = "21-30";  // floorplans.h: LO-HI of each room type
   std::vector<std::string> orderings = {"gnn", "shuffle", "nearest", "vg-count", "vg-support", "oracle"};
   int shuffle_draws = 20;
-  uint64_t seed = 0;                 // the start poses, as `eval search --seed`
+  uint64_t seed = 0;                            // the start poses, as `eval search --seed`
   std::string vectors, counts, support_counts;  // as `eval search`
 };
 
@@ -37,9 +37,9 @@ struct PriorScore {
 
 struct PriorCase {
   std::string scene, room_type, target;
-  std::vector<std::string> right;                 // fixed types holding an instance of the target
-  std::map<std::string, double> rank;             // ordering -> rank of the first right type (mean over draws)
-  std::map<std::string, PriorScore> score;        // ordering -> this case's hit@1, hit@3, 1/rank (means over draws)
+  std::vector<std::string> right;           // fixed types holding an instance of the target
+  std::map<std::string, double> rank;       // ordering -> rank of the first right type (mean over draws)
+  std::map<std::string, PriorScore> score;  // ordering -> this case's hit@1, hit@3, 1/rank (means over draws)
   std::map<std::string, std::vector<std::string>> order;  // ordering -> its type order (the first draw)
 };
 
@@ -53,7 +53,8 @@ struct PriorBenchmarkReport {
 };
 
 // `data` is ../shared/data/thor. Throws gnnav::Error for a bad range or ordering, or missing files.
-PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, const std::string& data, const PriorBenchmarkOptions& options);
+PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, const std::string& data,
+                                         const PriorBenchmarkOptions& options);
 
 std::string prior_benchmark_json(const PriorBenchmarkReport& report);
 std::string prior_benchmark_markdown(const PriorBenchmarkReport& report);

@@ -75,7 +75,7 @@ class AreaSearchAgent : public SearchAgent {
   std::optional<std::array<double, 2>> target_xz_;
   bool approaching_ = false;
   int looks_ = 0;
-  std::vector<runtime::Detection> pending_;  // detections since the last hand-over
+  std::vector<runtime::Detection> pending_;           // detections since the last hand-over
   std::set<std::tuple<std::string, int, int>> seen_;  // (class, cell) already handed over
   std::vector<RankedArea> first_ranking_;
   std::vector<int> visited_;
@@ -87,7 +87,8 @@ std::unique_ptr<AreaSearchAgent> make_area_agent(const std::string& method, Orde
 
 class RandomAgent : public SearchAgent {
  public:
-  RandomAgent(const SearchWorld& world, const std::string& target, uint64_t seed) : world_(world), target_(target), rng_(seed) {}
+  RandomAgent(const SearchWorld& world, const std::string& target, uint64_t seed)
+      : world_(world), target_(target), rng_(seed) {}
   std::optional<runtime::Action> act(const Observation& observation) override;
 
  private:
@@ -113,7 +114,7 @@ class ConfirmationGuard : public SearchAgent {
   std::string target_;
   int sightings_;
   std::vector<std::vector<std::array<double, 2>>> history_;  // target detections in reach, per observation acted on
-  int looking_ = 0;  // 1: turned away, 0: not looking again
+  int looking_ = 0;                                          // 1: turned away, 0: not looking again
 };
 
 }  // namespace gnnav::eval

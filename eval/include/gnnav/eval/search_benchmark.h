@@ -34,17 +34,17 @@ namespace gnnav::eval {
 struct SearchBenchmarkOptions {
   std::string set = "cos21-30";
   std::vector<std::string> methods = {"gnn", "random"};
-  int starts = 3;                                // start poses per (floorplan, target)
-  int max_steps = 100;                           // actions per episode, Done included
+  int starts = 3;       // start poses per (floorplan, target)
+  int max_steps = 100;  // actions per episode, Done included
   bool ideal_detection = false;
-  int confirmations = 0;                         // 0: no guard; k: ConfirmationGuard(k) on every method
+  int confirmations = 0;  // 0: no guard; k: ConfirmationGuard(k) on every method
   uint64_t seed = 0;
-  int threads = 0;                               // 0: one per core
+  int threads = 0;  // 0: one per core
   bool progress = true;
-  std::string png_dir;                           // if set: pictures of the first episode per room type and method
-  std::string vectors;                           // word-vector cache: GloVe mapping of types the model lacks
-  std::string counts;                            // vg-count's table; default DATA/../vg/vg_thor101_pair_counts.tsv
-  std::string support_counts;                    // vg-support's; default DATA/../vg/vg150_train_triplet_counts.tsv
+  std::string png_dir;         // if set: pictures of the first episode per room type and method
+  std::string vectors;         // word-vector cache: GloVe mapping of types the model lacks
+  std::string counts;          // vg-count's table; default DATA/../vg/vg_thor101_pair_counts.tsv
+  std::string support_counts;  // vg-support's; default DATA/../vg/vg150_train_triplet_counts.tsv
   double look_cost = runtime::SearchOptions{}.look_cost;  // gnn: steps an area costs beyond the drive
 };
 
@@ -67,9 +67,9 @@ struct SearchBenchmarkReport {
   std::map<std::string, std::map<std::string, MethodScore>> scores;  // method -> room type -> score
   std::vector<EpisodeRecord> records;
   int pairs = 0, skipped_hidden = 0, skipped_unreachable = 0, skipped_unmapped = 0;
-  std::vector<std::string> unmapped_targets;     // "FloorPlan401 Faucet", ...
-  std::vector<std::string> fixture_targets;      // target types that are fixtures themselves (their instances are unknown)
-  std::map<std::string, std::string> mapping;    // every AI2-THOR type -> its model category ("" when it does not map)
+  std::vector<std::string> unmapped_targets;  // "FloorPlan401 Faucet", ...
+  std::vector<std::string> fixture_targets;   // target types that are fixtures themselves (their instances are unknown)
+  std::map<std::string, std::string> mapping;  // every AI2-THOR type -> its model category ("" when it does not map)
   double seconds = 0;
 };
 
@@ -90,12 +90,14 @@ std::vector<std::string> episode_targets(const std::map<std::string, CosClasses>
 const std::vector<std::string>& search_methods();
 
 // `data` is ../shared/data/thor. Throws gnnav::Error for an unknown set or method, or missing files.
-SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, const std::string& data, const SearchBenchmarkOptions& options);
+SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, const std::string& data,
+                                           const SearchBenchmarkOptions& options);
 
 // The picture of one episode: the grid, the known objects, the path, the target; with the
 // area agent that ran it, its first ranking and the areas in visiting order.
 runtime::SearchPicture episode_picture(const SearchWorld& world, const Episode& episode, const std::string& method,
-                                       const EpisodeResult& result, const std::vector<int>& known, const AreaSearchAgent* agent);
+                                       const EpisodeResult& result, const std::vector<int>& known,
+                                       const AreaSearchAgent* agent);
 
 std::string search_benchmark_json(const SearchBenchmarkReport& report);
 std::string search_benchmark_markdown(const SearchBenchmarkReport& report);

@@ -43,7 +43,8 @@ struct Observation {
 // false positives.
 class DetectorSimulator {
  public:
-  DetectorSimulator(const SearchWorld& world, const DetectorParams& params, bool ideal, std::vector<std::string> false_positive_classes = {});
+  DetectorSimulator(const SearchWorld& world, const DetectorParams& params, bool ideal,
+                    std::vector<std::string> false_positive_classes = {});
   // Ideal detection with one range for every class (metres) instead of each class's own.
   void set_ideal_range(double range_m) { ideal_range_m_ = range_m; }
   std::vector<SeenObject> observe(const runtime::Pose& pose, Rng& rng) const;
@@ -65,19 +66,19 @@ class SearchAgent {
 };
 
 struct Episode {
-  int world = -1;          // index into the benchmark's worlds
+  int world = -1;  // index into the benchmark's worlds
   std::string scene, room_type, target;
   runtime::Pose start;
   uint64_t seed = 0;
-  double shortest_m = 0;   // the shortest path to success
+  double shortest_m = 0;  // the shortest path to success
 };
 
 struct EpisodeResult {
   bool success = false, done = false;  // done: the agent said Done (success or not)
   int steps = 0;
   double path_m = 0, spl = 0;
-  std::vector<runtime::Cell> path;     // cells visited, start first
-  runtime::Pose final_pose;            // where the robot ended
+  std::vector<runtime::Cell> path;  // cells visited, start first
+  runtime::Pose final_pose;         // where the robot ended
 };
 
 // An episode with a start pose drawn from `seed`: a free cell and a heading from which a target
@@ -87,7 +88,7 @@ struct EpisodeResult {
 std::optional<Episode> draw_episode(const SearchWorld& world, int world_index, const std::string& target, uint64_t seed,
                                     bool require_reachable = true);
 
-EpisodeResult run_episode(const SearchWorld& world, const Episode& episode, SearchAgent& agent, const DetectorSimulator& detector,
-                          int max_steps);
+EpisodeResult run_episode(const SearchWorld& world, const Episode& episode, SearchAgent& agent,
+                          const DetectorSimulator& detector, int max_steps);
 
 }  // namespace gnnav::eval

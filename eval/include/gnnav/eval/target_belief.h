@@ -34,7 +34,8 @@ class TargetBelief {
     Correlation correlation;
     ClassDetection detection;
   };
-  TargetBelief(const SearchWorld& world, const std::string& target, ClassDetection target_detection, std::vector<Correlated> correlated = {});
+  TargetBelief(const SearchWorld& world, const std::string& target, ClassDetection target_detection,
+               std::vector<Correlated> correlated = {});
 
   const std::vector<runtime::Cell>& support() const { return support_; }
   const std::vector<double>& probabilities() const { return p_; }
@@ -43,7 +44,8 @@ class TargetBelief {
   // the belief by it and normalises; particle filters weight particles by it).
   std::vector<double> likelihood(const Observation& observation) const;
   // Pr(z_c | s_c = support cell k) for every k (exposed for tests).
-  std::vector<double> class_likelihood(const std::string& cls, const ClassDetection& d, const Observation& observation) const;
+  std::vector<double> class_likelihood(const std::string& cls, const ClassDetection& d,
+                                       const Observation& observation) const;
   // The probability mass within `radius_m` of a point.
   double mass_within(std::array<double, 2> xz, double radius_m) const;
   int argmax() const;

@@ -25,23 +25,24 @@
 namespace gnnav::eval {
 
 struct TaskExecutionOptions {
-  int search_steps = 100;     // actions per search, as in the search benchmark
+  int search_steps = 100;  // actions per search, as in the search benchmark
   bool open_containers = false;
   int containers_to_open = 5;
 };
 
 struct TaskOutcome {
-  std::string goal;            // as parsed
-  bool parsed = false;         // the parser's goal is the intended one
+  std::string goal;     // as parsed
+  bool parsed = false;  // the parser's goal is the intended one
   bool nav_success = false, exe_success = false;
-  int steps = 0;               // primitive navigation actions
-  int searches = 0;            // search steps carried out (objects the robot did not see)
+  int steps = 0;                   // primitive navigation actions
+  int searches = 0;                // search steps carried out (objects the robot did not see)
   std::vector<std::string> trace;  // every executed plan step, and what happened
-  std::string failure;         // why, when a step failed
+  std::string failure;             // why, when a step failed
 };
 
-TaskOutcome execute_instruction(const SearchWorld& world, const runtime::RuntimeModel& model, const CategoryOf& categories,
-                                runtime::GoalParser& parser, const std::string& instruction, const runtime::TaskGoal& intended,
+TaskOutcome execute_instruction(const SearchWorld& world, const runtime::RuntimeModel& model,
+                                const CategoryOf& categories, runtime::GoalParser& parser,
+                                const std::string& instruction, const runtime::TaskGoal& intended,
                                 const runtime::Pose& start, uint64_t seed, const TaskExecutionOptions& options = {});
 
 }  // namespace gnnav::eval

@@ -27,8 +27,8 @@ struct ThorLinkOptions {
 };
 
 struct ThorLinkTruth {
-  std::vector<std::string> categories;       // object types present, sorted, structure dropped
-  std::vector<std::string> dropped;          // structure types that were present
+  std::vector<std::string> categories;  // object types present, sorted, structure dropped
+  std::vector<std::string> dropped;     // structure types that were present
   // Unordered pairs (a < b, indices into categories) of distinct categories that are linked.
   std::vector<std::array<int32_t, 2>> linked;
   // Per room type: the categories present there, and the linked pairs seen there.

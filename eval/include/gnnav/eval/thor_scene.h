@@ -10,18 +10,18 @@
 namespace gnnav::eval {
 
 struct ThorObject {
-  std::string id, type;                 // "CounterTop|-00.08|+01.15|00.00", "CounterTop"
+  std::string id, type;                                // "CounterTop|-00.08|+01.15|00.00", "CounterTop"
   Eigen::Vector3f position = Eigen::Vector3f::Zero();  // centre, metres (x right, y up, z forward)
   Eigen::Vector3f box_center = Eigen::Vector3f::Zero(), box_size = Eigen::Vector3f::Zero();  // axis-aligned
-  std::vector<std::string> parents;     // parentReceptacles (ids)
+  std::vector<std::string> parents;                                                          // parentReceptacles (ids)
   bool receptacle = false, pickupable = false, moveable = false, openable = false, is_open = false;
   bool toggleable = false, is_toggled = false, sliceable = false, cookable = false, dirtyable = false, is_dirty = false;
-  int parent = -1;                      // index of the first parent in ThorScene::objects, or -1
+  int parent = -1;  // index of the first parent in ThorScene::objects, or -1
 };
 
 struct ThorScene {
-  std::string name;                     // "FloorPlan1"
-  std::vector<ThorObject> objects;      // sorted by id
+  std::string name;                       // "FloorPlan1"
+  std::vector<ThorObject> objects;        // sorted by id
   int find(const std::string& id) const;  // index or -1
 };
 

@@ -16,6 +16,7 @@ namespace gnnav::eval {
 bool thor_switchable(const ThorObject& o);
 
 // `index`, if given, receives each task object's index in scene.objects.
-std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool items_seen = false, std::vector<int>* index = nullptr);
+std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool items_seen = false,
+                                                   std::vector<int>* index = nullptr);
 
 }  // namespace gnnav::eval

@@ -59,9 +59,12 @@ template <class Ctx>
 typename Ctx::Var node_features(Ctx& ctx, const ModelConfig& c, const ParameterVars<typename Ctx::Var>& p,
                                 typename Ctx::Var glove) {
   switch (c.features) {
-    case ModelConfig::Features::kGlove: return glove;
-    case ModelConfig::Features::kLearned: return p.embedding;
-    case ModelConfig::Features::kGloveAndLearned: return ctx.concat_columns(glove, p.embedding);
+    case ModelConfig::Features::kGlove:
+      return glove;
+    case ModelConfig::Features::kLearned:
+      return p.embedding;
+    case ModelConfig::Features::kGloveAndLearned:
+      return ctx.concat_columns(glove, p.embedding);
   }
   return glove;
 }
@@ -85,8 +88,8 @@ typename Ctx::Var gat_layer(Ctx& ctx, const ModelConfig& c, const ParameterVars<
 
 // H[N, out] = GAT encoder of X[N, in] over g: per layer, dropout(h) -> h W -> gat_layer.
 template <class Ctx>
-typename Ctx::Var encode(Ctx& ctx, const ModelConfig& c, const ParameterVars<typename Ctx::Var>& p,
-                         typename Ctx::Var x, const MessageGraph& g) {
+typename Ctx::Var encode(Ctx& ctx, const ModelConfig& c, const ParameterVars<typename Ctx::Var>& p, typename Ctx::Var x,
+                         const MessageGraph& g) {
   auto h = x;
   for (size_t l = 0; l < c.layers.size(); ++l)
     h = gat_layer(ctx, c, p, l, ctx.linear(ctx.dropout(h, c.feature_dropout), p.lin[l]), g);
@@ -131,9 +134,9 @@ typename Ctx::Var score_pairs(Ctx& ctx, const ModelConfig& c, const ParameterVar
 // training are not those it gets from the few objects near it in a room. `h_targets` and
 // `h_candidates` may be the same encoding.
 template <class Ctx>
-typename Ctx::Var score_support(Ctx& ctx, const ModelConfig& c, const ParameterVars<typename Ctx::Var>& p, typename Ctx::Var h_targets,
-                                typename Ctx::Var h_candidates, const std::vector<int32_t>& targets,
-                                const std::vector<int32_t>& candidates) {
+typename Ctx::Var score_support(Ctx& ctx, const ModelConfig& c, const ParameterVars<typename Ctx::Var>& p,
+                                typename Ctx::Var h_targets, typename Ctx::Var h_candidates,
+                                const std::vector<int32_t>& targets, const std::vector<int32_t>& candidates) {
   auto hf = ctx.dropout(ctx.gather_rows(h_candidates, candidates), c.support_dropout);
   auto z = ctx.hadamard(ctx.dropout(ctx.gather_rows(h_targets, targets), c.support_dropout), hf);
   auto together = ctx.linear(ctx.relu(ctx.bias_add(ctx.linear(z, p.support_fc1_w), p.support_fc1_b)), p.support_fc2_w);
@@ -175,11 +178,21 @@ class PlainContext {
     slots_[static_cast<size_t>(v)] = value.template cast<T>();
     return v;
   }
-  Var linear(Var x, Var w) { return run([&](Matrix<T>& o) { linear_forward(o, value(x), value(w)); }); }
-  Var bias_add(Var x, Var b) { return run([&](Matrix<T>& o) { bias_add_forward(o, value(x), value(b)); }); }
-  Var attention_scores(Var h, Var a) { return run([&](Matrix<T>& o) { attention_scores_forward(o, value(h), value(a)); }); }
-  Var edge_scores(Var s, Var d, const MessageGraph& g) { return run([&](Matrix<T>& o) { edge_scores_forward(o, value(s), value(d), g); }); }
-  Var leaky_relu(Var x, float slope) { return run([&](Matrix<T>& o) { leaky_relu_forward(o, value(x), static_cast<T>(slope)); }); }
+  Var linear(Var x, Var w) {
+    return run([&](Matrix<T>& o) { linear_forward(o, value(x), value(w)); });
+  }
+  Var bias_add(Var x, Var b) {
+    return run([&](Matrix<T>& o) { bias_add_forward(o, value(x), value(b)); });
+  }
+  Var attention_scores(Var h, Var a) {
+    return run([&](Matrix<T>& o) { attention_scores_forward(o, value(h), value(a)); });
+  }
+  Var edge_scores(Var s, Var d, const MessageGraph& g) {
+    return run([&](Matrix<T>& o) { edge_scores_forward(o, value(s), value(d), g); });
+  }
+  Var leaky_relu(Var x, float slope) {
+    return run([&](Matrix<T>& o) { leaky_relu_forward(o, value(x), static_cast<T>(slope)); });
+  }
   Var edge_softmax(Var e, const MessageGraph& g, int layer) {
     const Var v = run([&](Matrix<T>& o) { edge_softmax_forward(o, value(e), g); });
     if (attention_.size() <= static_cast<size_t>(layer)) attention_.resize(static_cast<size_t>(layer) + 1, -1);
@@ -187,18 +200,36 @@ class PlainContext {
     return v;
   }
   Var dropout(Var x, float) { return x; }
-  Var aggregate(Var a, Var x, const MessageGraph& g) { return run([&](Matrix<T>& o) { aggregate_forward(o, value(a), value(x), g); }); }
-  Var head_mean(Var x, int heads) { return run([&](Matrix<T>& o) { head_mean_forward(o, value(x), heads); }); }
-  Var elu(Var x) { return run([&](Matrix<T>& o) { elu_forward(o, value(x)); }); }
-  Var relu(Var x) { return run([&](Matrix<T>& o) { relu_forward(o, value(x)); }); }
-  Var concat_columns(Var a, Var b) { return run([&](Matrix<T>& o) { concat_columns_forward(o, value(a), value(b)); }); }
+  Var aggregate(Var a, Var x, const MessageGraph& g) {
+    return run([&](Matrix<T>& o) { aggregate_forward(o, value(a), value(x), g); });
+  }
+  Var head_mean(Var x, int heads) {
+    return run([&](Matrix<T>& o) { head_mean_forward(o, value(x), heads); });
+  }
+  Var elu(Var x) {
+    return run([&](Matrix<T>& o) { elu_forward(o, value(x)); });
+  }
+  Var relu(Var x) {
+    return run([&](Matrix<T>& o) { relu_forward(o, value(x)); });
+  }
+  Var concat_columns(Var a, Var b) {
+    return run([&](Matrix<T>& o) { concat_columns_forward(o, value(a), value(b)); });
+  }
   Var gather_hadamard(Var h, const std::vector<std::array<int32_t, 2>>& pairs) {
     return run([&](Matrix<T>& o) { gather_hadamard_forward(o, value(h), pairs); });
   }
-  Var row_sum(Var x) { return run([&](Matrix<T>& o) { row_sum_forward(o, value(x)); }); }
-  Var hadamard(Var a, Var b) { return run([&](Matrix<T>& o) { hadamard_forward(o, value(a), value(b)); }); }
-  Var add(Var a, Var b) { return run([&](Matrix<T>& o) { add_forward(o, value(a), value(b)); }); }
-  Var gather_rows(Var x, const std::vector<int32_t>& idx) { return run([&](Matrix<T>& o) { gather_rows_forward(o, value(x), idx); }); }
+  Var row_sum(Var x) {
+    return run([&](Matrix<T>& o) { row_sum_forward(o, value(x)); });
+  }
+  Var hadamard(Var a, Var b) {
+    return run([&](Matrix<T>& o) { hadamard_forward(o, value(a), value(b)); });
+  }
+  Var add(Var a, Var b) {
+    return run([&](Matrix<T>& o) { add_forward(o, value(a), value(b)); });
+  }
+  Var gather_rows(Var x, const std::vector<int32_t>& idx) {
+    return run([&](Matrix<T>& o) { gather_rows_forward(o, value(x), idx); });
+  }
 
  private:
   // The output slot is taken before the inputs are read: growing the slot vector moves the

@@ -34,7 +34,7 @@ namespace gnnav::models {
 
 inline constexpr int kGoalSlots = 3;
 const std::array<const char*, kGoalSlots>& goal_slot_names();  // "action", "object", "subject"
-inline constexpr int kGoalPointers = 2;                          // the object and the subject slot
+inline constexpr int kGoalPointers = 2;                        // the object and the subject slot
 inline constexpr int kGoalTasks = 5;
 const std::array<const char*, kGoalTasks>& goal_task_names();  // clean, cook, cut, pick_and_place, delivery
 
@@ -126,11 +126,13 @@ typename Ctx::Var goal_window(Ctx& ctx, typename Ctx::Var x, const GoalBatch& b)
 }
 
 template <class Ctx>
-GoalOutputs<typename Ctx::Var> goal_forward(Ctx& ctx, const GoalParamVars<typename Ctx::Var>& p, typename Ctx::Var x, const GoalBatch& b) {
+GoalOutputs<typename Ctx::Var> goal_forward(Ctx& ctx, const GoalParamVars<typename Ctx::Var>& p, typename Ctx::Var x,
+                                            const GoalBatch& b) {
   auto h1 = ctx.elu(ctx.bias_add(ctx.linear(goal_window(ctx, x, b), p.ctx1_w), p.ctx1_b));
   auto h = ctx.add(h1, ctx.elu(ctx.bias_add(ctx.linear(goal_window(ctx, h1, b), p.ctx2_w), p.ctx2_b)));
   auto z = ctx.linear(h, p.pool);
-  auto e = ctx.leaky_relu(ctx.edge_scores(ctx.attention_scores(z, p.att_src), ctx.attention_scores(z, p.att_dst), b.graph), 0.2f);
+  auto e = ctx.leaky_relu(
+      ctx.edge_scores(ctx.attention_scores(z, p.att_src), ctx.attention_scores(z, p.att_dst), b.graph), 0.2f);
   auto pooled = ctx.aggregate(ctx.edge_softmax(e, b.graph, 0), z, b.graph);  // [N, 3 F], non-zero on sentence rows
   GoalOutputs<typename Ctx::Var> out;
   out.task = ctx.bias_add(ctx.linear(ctx.gather_rows(pooled, b.sentence_rows), p.task_w), p.task_b);
@@ -156,6 +158,7 @@ struct GoalModelFile {
   std::map<std::string, std::string> metadata;  // extra keys (training summary)
 };
 std::string serialize_goal_model(const GoalModelFile& m);
-GoalModelFile parse_goal_model(std::string_view bytes, const std::string& name);  // validates everything; throws gnnav::Error
+GoalModelFile parse_goal_model(std::string_view bytes,
+                               const std::string& name);  // validates everything; throws gnnav::Error
 
 }  // namespace gnnav::models

@@ -58,7 +58,8 @@ struct GoalVocabulary {
 // unknown or its default). Cooking on the stove, a pan or pot the sentence names is the
 // subject, not the burner under it ("put it in the pan and turn the stove burner on": pan).
 template <class Named>
-std::array<std::string, 3> decode_goal(const GoalVocabulary& v, int task, int object_word, int subject_word, size_t words, Named&& named) {
+std::array<std::string, 3> decode_goal(const GoalVocabulary& v, int task, int object_word, int subject_word,
+                                       size_t words, Named&& named) {
   static const char* const kActions[] = {"clean", "cook", "cut", "contain", "contain"};
   const std::string action = kActions[task];
   auto type_or = [&](int word, const std::string& otherwise) {
@@ -74,7 +75,9 @@ std::array<std::string, 3> decode_goal(const GoalVocabulary& v, int task, int ob
     subject = v.default_subject(action, object);
   } else {
     const std::string pointed = subject_word >= 0 ? type_or(subject_word, "unknown") : "";
-    subject = !pointed.empty() && v.can_be_subject(action, pointed) ? pointed : task == 3 ? "unknown" : v.default_subject(action, object);
+    subject = !pointed.empty() && v.can_be_subject(action, pointed) ? pointed
+              : task == 3                                           ? "unknown"
+                                                                    : v.default_subject(action, object);
   }
   if (task == 1 && subject == "stoveburner")
     for (size_t i = 0; i < words; ++i)

@@ -11,10 +11,10 @@
 namespace gnnav::models {
 
 struct GatLayerConfig {
-  int heads = 8;         // H
-  int channels = 8;      // F, features per head
-  bool concat = true;    // true: [N, H*F]; false: mean over heads, [N, F]
-  bool elu = true;       // ELU after the bias
+  int heads = 8;       // H
+  int channels = 8;    // F, features per head
+  bool concat = true;  // true: [N, H*F]; false: mean over heads, [N, F]
+  bool elu = true;     // ELU after the bias
 };
 
 struct ModelConfig {
@@ -22,9 +22,9 @@ struct ModelConfig {
   // both side by side.
   enum class Features { kGlove, kLearned, kGloveAndLearned };
   Features features = Features::kGlove;
-  int glove_dim = 100;     // width of the GloVe part
-  int learned_dim = 64;    // width of the learned part (kLearned, kGloveAndLearned)
-  int num_nodes = 0;       // rows of the learned embedding (the vocabulary size)
+  int glove_dim = 100;   // width of the GloVe part
+  int learned_dim = 64;  // width of the learned part (kLearned, kGloveAndLearned)
+  int num_nodes = 0;     // rows of the learned embedding (the vocabulary size)
 
   std::vector<GatLayerConfig> layers = {{8, 8, true, true}, {1, 64, false, false}};
   float negative_slope = 0.2f;     // LeakyReLU in the attention scores

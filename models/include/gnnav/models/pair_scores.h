@@ -16,13 +16,14 @@ namespace gnnav::models {
 
 // logits[b] for pairs[b] = (u, v), u and v node ids of `graph` (< graph.num_nodes). `glove`
 // is [num_nodes, glove_dim] (empty with learned features only).
-std::vector<double> vocabulary_pair_logits(const ModelParameters& params, const Matrix<float>& glove, const MessageGraph& graph,
-                                           const std::vector<std::array<int32_t, 2>>& pairs);
+std::vector<double> vocabulary_pair_logits(const ModelParameters& params, const Matrix<float>& glove,
+                                           const MessageGraph& graph, const std::vector<std::array<int32_t, 2>>& pairs);
 
 // The support head's logits s(targets[b], candidates[b]) (gat_model.h, score_support), both
 // encoded from their own features alone (score_support's inputs: no messages). Throws
 // gnnav::Error when the model has no support head.
 std::vector<double> vocabulary_support_logits(const ModelParameters& params, const Matrix<float>& glove,
-                                              const std::vector<int32_t>& targets, const std::vector<int32_t>& candidates);
+                                              const std::vector<int32_t>& targets,
+                                              const std::vector<int32_t>& candidates);
 
 }  // namespace gnnav::models

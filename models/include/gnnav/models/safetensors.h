@@ -14,9 +14,9 @@
 namespace gnnav::models {
 
 struct TensorView {
-  std::string dtype;             // "F32", "F64", "I32", "I64", "U8", ...
+  std::string dtype;  // "F32", "F64", "I32", "I64", "U8", ...
   std::vector<int64_t> shape;
-  std::string_view data;         // into the file's bytes
+  std::string_view data;  // into the file's bytes
   int64_t elements() const;
 };
 
@@ -47,7 +47,7 @@ size_t dtype_size(std::string_view dtype);  // 0 when unknown
 // Copies the F32 tensor `tensor` of shape [rows, cols] into `out` and folds its bytes into the
 // FNV-1a checksum `hash` (how gnnav's model files checksum their data). Throws gnnav::Error
 // ("NAME: ...") when it is missing, of another dtype or of another shape.
-void read_f32_tensor(const SafetensorsFile& file, const std::string& name, const std::string& tensor, int64_t rows, int64_t cols,
-                     float* out, uint64_t& hash);
+void read_f32_tensor(const SafetensorsFile& file, const std::string& name, const std::string& tensor, int64_t rows,
+                     int64_t cols, float* out, uint64_t& hash);
 
 }  // namespace gnnav::models

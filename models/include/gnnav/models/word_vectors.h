@@ -37,7 +37,7 @@ class WordVectors {
   int dim() const { return dim_; }
   size_t size() const { return words_.size(); }
   const float* find(std::string_view word) const;  // nullptr if absent
-  uint64_t hash() const { return hash_; }           // of the vectors and words, as stored
+  uint64_t hash() const { return hash_; }          // of the vectors and words, as stored
   const std::string& source() const { return source_; }
 
   // The name's tokens, lower-cased (see above).

@@ -60,10 +60,10 @@ class AliasTable {
 // synsets each points to as its hypernyms ("countertop" is a kind of "tabletop") or as the whole
 // it is a part of ("countertop" is part of a "counter").
 struct NounSynset {
-  uint32_t offset = 0;                // the synset's byte offset in data.noun: its id
-  std::vector<std::string> lemmas;    // "electric_refrigerator", "fridge"
-  std::vector<uint32_t> hypernyms;    // @ and @i
-  std::vector<uint32_t> part_of;      // #p: the wholes it is a part of
+  uint32_t offset = 0;              // the synset's byte offset in data.noun: its id
+  std::vector<std::string> lemmas;  // "electric_refrigerator", "fridge"
+  std::vector<uint32_t> hypernyms;  // @ and @i
+  std::vector<uint32_t> part_of;    // #p: the wholes it is a part of
   std::string gloss;
 };
 
@@ -88,14 +88,13 @@ class WordNet {
   WordNet();
   int tagged_count(const std::string& lemma) const;  // -1 when not a noun lemma
   struct SortedLines {
-    std::string_view text;             // the mapped file (index.noun from its first lemma line)
-    std::vector<uint32_t> starts;      // where each line starts: the binary search's probes
+    std::string_view text;                                     // the mapped file (index.noun from its first lemma line)
+    std::vector<uint32_t> starts;                              // where each line starts: the binary search's probes
     std::string_view find(std::string_view first_word) const;  // that line, or empty
   };
   SortedLines index_, exceptions_;
   std::string_view data_;  // data.noun, mapped (its pages are read only when a synset is)
   std::string data_path_;
-
 };
 
 struct NameNormalizerOptions {

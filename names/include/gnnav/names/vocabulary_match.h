@@ -37,7 +37,7 @@ struct VocabularyMatch {
   enum class How { kExact, kSynonym, kSurface, kKindOf, kHead, kNone };
   std::string name;  // the vocabulary's name ("" when unmatched)
   How how = How::kNone;
-  int steps = 0;     // WordNet relations followed
+  int steps = 0;  // WordNet relations followed
 };
 
 const char* match_name(VocabularyMatch::How how);
@@ -74,9 +74,9 @@ class VocabularyMatcher {
 
   const NameNormalizer& normalizer_;
   Options options_;
-  std::unordered_map<std::string, std::string> names_;   // normalised -> the vocabulary's spelling
-  std::unordered_map<uint32_t, std::string> by_sense_;   // a name's sense -> its spelling
-  std::unordered_map<std::string, uint32_t> sense_of_;   // a vocabulary spelling -> its sense
+  std::unordered_map<std::string, std::string> names_;           // normalised -> the vocabulary's spelling
+  std::unordered_map<uint32_t, std::string> by_sense_;           // a name's sense -> its spelling
+  std::unordered_map<std::string, uint32_t> sense_of_;           // a vocabulary spelling -> its sense
   std::unordered_set<uint32_t> surfaces_, objects_, organisms_;  // "surface"; object.n.01; organism.n.01
 };
 

@@ -37,7 +37,8 @@ struct Goal {
 class GoalParser {
  public:
   static GoalParser load(const std::filesystem::path& path, const models::WordVectors* extra = nullptr);
-  static GoalParser from_bytes(std::string_view bytes, const std::string& name, const models::WordVectors* extra = nullptr);
+  static GoalParser from_bytes(std::string_view bytes, const std::string& name,
+                               const models::WordVectors* extra = nullptr);
   Goal parse(std::string_view instruction);
   const models::GoalModelFile& model() const { return file_; }
 

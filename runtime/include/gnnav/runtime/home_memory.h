@@ -47,7 +47,8 @@ enum class MemoryKind : uint8_t { kFound = 0, kMissed = 1 };
 
 struct MemoryRecord {
   MemoryRecord() = default;
-  MemoryRecord(std::string label_, std::string place_, double day_, MemoryKind kind_, std::optional<Eigen::Vector3f> position_ = std::nullopt)
+  MemoryRecord(std::string label_, std::string place_, double day_, MemoryKind kind_,
+               std::optional<Eigen::Vector3f> position_ = std::nullopt)
       : label(std::move(label_)), place(std::move(place_)), day(day_), kind(kind_), position(position_) {}
   std::string label;  // the object type, as the detector says it
   std::string place;  // place_key() of the furniture instance
@@ -87,8 +88,8 @@ class HomeMemory {
   // `shares` (one per place; normalised here): the posterior mean of the header's model.
   // Places missing from memory keep their pseudo-counts. Returns `shares` unchanged when memory
   // has no record of `label` at any of the places.
-  std::vector<double> belief(std::string_view label, const std::vector<std::string>& places, const std::vector<double>& shares,
-                             double now) const;
+  std::vector<double> belief(std::string_view label, const std::vector<std::string>& places,
+                             const std::vector<double>& shares, double now) const;
   // Where `label` was last found at `place` (the latest find with a position), if ever.
   std::optional<Eigen::Vector3f> last_position(std::string_view label, std::string_view place) const;
   // The types memory has found at a place (what a look there is expected to see again).
@@ -137,13 +138,13 @@ class MemoryRecorder {
     Eigen::Vector3f position;
     int count = 0;
   };
-  std::vector<Sighting> sightings_seen_;                    // detections not yet confirmed
+  std::vector<Sighting> sightings_seen_;  // detections not yet confirmed
   struct Found {
     std::string label, place;
     Eigen::Vector3f position;
   };
   std::vector<Found> found_;
-  std::vector<std::string> looked_;                         // places, first look order
+  std::vector<std::string> looked_;  // places, first look order
 };
 
 }  // namespace gnnav::runtime

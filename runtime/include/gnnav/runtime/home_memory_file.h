@@ -28,8 +28,8 @@ inline constexpr uint32_t kHomeMemoryVersion = 1;
 
 std::string serialize_home_memory(const HomeMemory& memory);
 // `name` is what errors call the bytes (the file's path).
-HomeMemory parse_home_memory(std::string_view bytes, const std::string& name, std::optional<uint64_t> expected_home = std::nullopt,
-                             HomeMemoryOptions options = {});
+HomeMemory parse_home_memory(std::string_view bytes, const std::string& name,
+                             std::optional<uint64_t> expected_home = std::nullopt, HomeMemoryOptions options = {});
 
 // Writes to a temporary sibling and renames it into place. Throws gnnav::Error.
 void save_home_memory(const HomeMemory& memory, const std::filesystem::path& path);

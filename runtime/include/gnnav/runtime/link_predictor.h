@@ -44,14 +44,14 @@ struct Explanation {
 };
 
 struct Ranked {
-  int object = -1;            // scene object id
-  double probability = 0;     // calibrated P(target next to the object), the link predictor's
+  int object = -1;         // scene object id
+  double probability = 0;  // calibrated P(target next to the object), the link predictor's
   double logit = 0;
   // With a support head (models::ModelConfig::support_hidden): P(the target rests at this
   // object | it rests at one of the candidates), a softmax over the candidates; rankings order
   // by it. Without one, equal to `probability`.
   double share = 0;
-  Explanation because;        // the neighbours that weighed most
+  Explanation because;  // the neighbours that weighed most
   // With a home's memory (SearchSession::use_memory): where the target was last found at this
   // object, so the robot can look at that spot rather than at the whole piece of furniture.
   std::optional<Eigen::Vector3f> remembered;
@@ -63,7 +63,8 @@ class LinkPredictor {
   // Scores `candidates` (scene object ids) for `target_category` into `out`, best first (ties
   // go to the lower object id). Objects whose category is -1 take no part in the graph.
   // Throws gnnav::Error for an unknown category or a candidate outside the scene.
-  void rank(const SceneGraph& scene, int32_t target_category, const std::vector<int>& candidates, std::vector<Ranked>& out);
+  void rank(const SceneGraph& scene, int32_t target_category, const std::vector<int>& candidates,
+            std::vector<Ranked>& out);
   std::vector<Ranked> rank(const SceneGraph& scene, int32_t target_category, const std::vector<int>& candidates);
   const RuntimeModel& model() const { return *model_; }
 

@@ -19,13 +19,13 @@ struct Box3 {
 };
 
 struct SceneObject {
-  std::string label;            // as the detector or the map says it
-  int32_t category = -1;        // model vocabulary index; -1 when it does not map
+  std::string label;                                   // as the detector or the map says it
+  int32_t category = -1;                               // model vocabulary index; -1 when it does not map
   Eigen::Vector3f position = Eigen::Vector3f::Zero();  // metres, world frame
   std::optional<Box3> box;
-  bool stationary = false;      // furniture and fixtures: the places the robot searches
-  int parent = -1;              // id of the receptacle it is in or on, or -1
-  std::string key;              // the map's name for this instance, stable across days (home_memory.h); may be empty
+  bool stationary = false;  // furniture and fixtures: the places the robot searches
+  int parent = -1;          // id of the receptacle it is in or on, or -1
+  std::string key;          // the map's name for this instance, stable across days (home_memory.h); may be empty
 };
 
 struct SceneGraphOptions {

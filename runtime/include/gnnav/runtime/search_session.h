@@ -70,7 +70,7 @@ class SearchSession {
   bool found() const { return found_; }
   bool done() const;
   int steps() const { return steps_; }
-  const std::vector<int>& visited() const { return visited_; }  // object ids, in order
+  const std::vector<int>& visited() const { return visited_; }     // object ids, in order
   const std::vector<Ranked>& ranking() const { return ranking_; }  // the latest, best first
   const SceneGraph& scene() const { return scene_; }
 
@@ -88,7 +88,7 @@ class SearchSession {
   bool found_ = false, stale_ = true;
   const HomeMemory* memory_ = nullptr;
   std::optional<MemoryRecorder> recorder_;
-  std::vector<std::string> places_;   // memory: the ranked candidates' place keys
+  std::vector<std::string> places_;  // memory: the ranked candidates' place keys
   std::vector<double> shares_;
   double memory_day_ = 0;
   int steps_ = 0;

@@ -21,7 +21,8 @@ class Adam {
   // params -= lr * m_hat / (sqrt(v_hat) + eps), elementwise, one step.
   void step(std::vector<float>& params, const std::vector<float>& grads) {
     ++t_;
-    const double c1 = 1.0 - std::pow(o_.beta1, static_cast<double>(t_)), c2 = 1.0 - std::pow(o_.beta2, static_cast<double>(t_));
+    const double c1 = 1.0 - std::pow(o_.beta1, static_cast<double>(t_)),
+                 c2 = 1.0 - std::pow(o_.beta2, static_cast<double>(t_));
     const float b1 = static_cast<float>(o_.beta1), b2 = static_cast<float>(o_.beta2);
     const float step = static_cast<float>(o_.lr / c1), eps = static_cast<float>(o_.eps);
     const float inv_sqrt_c2 = static_cast<float>(1.0 / std::sqrt(c2)), wd = static_cast<float>(o_.weight_decay);

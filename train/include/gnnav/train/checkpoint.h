@@ -16,7 +16,7 @@
 namespace gnnav::train {
 
 struct TrainingState {
-  int epoch = 0;  // epochs completed
+  int epoch = 0;         // epochs completed
   bool stopped = false;  // early stopping has ended the run
   std::vector<float> params, best, adam_m, adam_v;
   long adam_t = 0;

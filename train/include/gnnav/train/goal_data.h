@@ -35,8 +35,8 @@ struct GoalExample {
   // Token indices of the words that name the object and the subject (a slot named twice, as in
   // "grab the egg, put the egg in the pan", has both); empty: no word names it.
   std::vector<int> object_words, subject_words;
-  std::array<std::string, 3> goal;       // action, object, subject (decode_goal of the above)
-  std::string group;                     // "cook/complete/Microwave", "phrasing/cut", ...
+  std::array<std::string, 3> goal;  // action, object, subject (decode_goal of the above)
+  std::string group;                // "cook/complete/Microwave", "phrasing/cut", ...
 };
 
 struct GoalDataOptions {

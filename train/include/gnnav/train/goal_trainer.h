@@ -33,6 +33,7 @@ struct GoalTrainResult {
 
 // The token table the model carries: every word of the training sentences that GloVe has, and
 // the words of every type and lexicon entry; each with its GloVe row (zero if GloVe lacks it).
-GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVectors& vectors, const GoalTrainOptions& options = {});
+GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVectors& vectors,
+                                  const GoalTrainOptions& options = {});
 
 }  // namespace gnnav::train

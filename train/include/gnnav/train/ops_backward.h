@@ -36,7 +36,8 @@ void bias_add_backward(Matrix<T>* d_in, Matrix<T>* d_b, const Matrix<T>& d_out);
 
 // d_h[n, h*F+f] += d_s[n, h] a[h, f];  d_a[h, f] += sum_n d_s[n, h] h[n, h*F+f]
 template <class T>
-void attention_scores_backward(Matrix<T>* d_h, Matrix<T>* d_a, const Matrix<T>& d_s, const Matrix<T>& h, const Matrix<T>& a);
+void attention_scores_backward(Matrix<T>* d_h, Matrix<T>* d_a, const Matrix<T>& d_s, const Matrix<T>& h,
+                               const Matrix<T>& a);
 
 // d_src[j, h] += sum_{k: src[k]=j} d_e[k, h];  d_dst[i, h] += sum_{k in in(i)} d_e[k, h]
 template <class T>

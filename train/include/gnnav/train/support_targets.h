@@ -28,8 +28,9 @@ struct SupportTargetOptions {
   // An object no predicate names gets, at this weight, what VG puts on the kind of thing it is
   // (names::VocabularyMatcher's kind-of and head steps onto a named category: desk -> table).
   double kind_weight = 0.0;  // 0: measured best overall on floorplans 1-20 (docs/train.md)
-  double any_weight = 0.0;     // a predicate-less relationship that fills in, against a support predicate's 1 (0: measured best, docs/train.md)
-  double min_total = 4;        // the paper's "more than three times", for a list
+  double any_weight = 0.0;  // a predicate-less relationship that fills in, against a support predicate's 1 (0: measured
+                            // best, docs/train.md)
+  double min_total = 4;     // the paper's "more than three times", for a list
   // Candidates of each list: every other category when the graph has at most this many;
   // otherwise the positives and `negatives` categories drawn at random (seeded).
   uint32_t all_candidates_up_to = 1024;

@@ -68,28 +68,31 @@ class Tape {
 
   // --- operations (shapes in models/ops.h) ---
   Var linear(Var x, Var w) {
-    return record([&](Matrix<T>& o) { models::linear_forward(o, value(x), value(w)); }, {x, w}, [this, x, w](Var out) {
-      linear_backward(need(x), need(w), grad_ref(out), value(x), value(w));
-    });
+    return record([&](Matrix<T>& o) { models::linear_forward(o, value(x), value(w)); }, {x, w},
+                  [this, x, w](Var out) { linear_backward(need(x), need(w), grad_ref(out), value(x), value(w)); });
   }
   Var bias_add(Var x, Var b) {
-    return record([&](Matrix<T>& o) { models::bias_add_forward(o, value(x), value(b)); }, {x, b}, [this, x, b](Var out) { bias_add_backward(need(x), need(b), grad_ref(out)); });
+    return record([&](Matrix<T>& o) { models::bias_add_forward(o, value(x), value(b)); }, {x, b},
+                  [this, x, b](Var out) { bias_add_backward(need(x), need(b), grad_ref(out)); });
   }
   Var attention_scores(Var h, Var a) {
-    return record([&](Matrix<T>& o) { models::attention_scores_forward(o, value(h), value(a)); }, {h, a}, [this, h, a](Var out) {
-      attention_scores_backward(need(h), need(a), grad_ref(out), value(h), value(a));
-    });
+    return record(
+        [&](Matrix<T>& o) { models::attention_scores_forward(o, value(h), value(a)); }, {h, a},
+        [this, h, a](Var out) { attention_scores_backward(need(h), need(a), grad_ref(out), value(h), value(a)); });
   }
   Var edge_scores(Var s, Var d, const models::MessageGraph& g) {
-    return record([&](Matrix<T>& o) { models::edge_scores_forward(o, value(s), value(d), g); }, {s, d}, [this, s, d, &g](Var out) { edge_scores_backward(need(s), need(d), grad_ref(out), g); });
+    return record([&](Matrix<T>& o) { models::edge_scores_forward(o, value(s), value(d), g); }, {s, d},
+                  [this, s, d, &g](Var out) { edge_scores_backward(need(s), need(d), grad_ref(out), g); });
   }
   Var leaky_relu(Var x, float slope) {
-    return record([&](Matrix<T>& o) { models::leaky_relu_forward(o, value(x), static_cast<T>(slope)); }, {x}, [this, x, slope](Var out) {
-      leaky_relu_backward(grad_ref(x), grad_ref(out), value(x), static_cast<T>(slope));
-    });
+    return record([&](Matrix<T>& o) { models::leaky_relu_forward(o, value(x), static_cast<T>(slope)); }, {x},
+                  [this, x, slope](Var out) {
+                    leaky_relu_backward(grad_ref(x), grad_ref(out), value(x), static_cast<T>(slope));
+                  });
   }
   Var edge_softmax(Var e, const models::MessageGraph& g, int /*layer*/) {
-    return record([&](Matrix<T>& o) { models::edge_softmax_forward(o, value(e), g); }, {e}, [this, e, &g](Var out) { edge_softmax_backward(grad_ref(e), grad_ref(out), value(out), g); });
+    return record([&](Matrix<T>& o) { models::edge_softmax_forward(o, value(e), g); }, {e},
+                  [this, e, &g](Var out) { edge_softmax_backward(grad_ref(e), grad_ref(out), value(out), g); });
   }
   Var dropout(Var x, float p) {
     if (!training_ || p <= 0.0f) return x;
@@ -104,21 +107,26 @@ class Tape {
                   [this, x, m](Var out) { dropout_backward(grad_ref(x), grad_ref(out), masks_[m]); });
   }
   Var aggregate(Var alpha, Var x, const models::MessageGraph& g) {
-    return record([&](Matrix<T>& o) { models::aggregate_forward(o, value(alpha), value(x), g); }, {alpha, x}, [this, alpha, x, &g](Var out) {
-      aggregate_backward(need(alpha), need(x), grad_ref(out), value(alpha), value(x), g);
-    });
+    return record([&](Matrix<T>& o) { models::aggregate_forward(o, value(alpha), value(x), g); }, {alpha, x},
+                  [this, alpha, x, &g](Var out) {
+                    aggregate_backward(need(alpha), need(x), grad_ref(out), value(alpha), value(x), g);
+                  });
   }
   Var head_mean(Var x, int heads) {
-    return record([&](Matrix<T>& o) { models::head_mean_forward(o, value(x), heads); }, {x}, [this, x, heads](Var out) { head_mean_backward(grad_ref(x), grad_ref(out), heads); });
+    return record([&](Matrix<T>& o) { models::head_mean_forward(o, value(x), heads); }, {x},
+                  [this, x, heads](Var out) { head_mean_backward(grad_ref(x), grad_ref(out), heads); });
   }
   Var elu(Var x) {
-    return record([&](Matrix<T>& o) { models::elu_forward(o, value(x)); }, {x}, [this, x](Var out) { elu_backward(grad_ref(x), grad_ref(out), value(x), value(out)); });
+    return record([&](Matrix<T>& o) { models::elu_forward(o, value(x)); }, {x},
+                  [this, x](Var out) { elu_backward(grad_ref(x), grad_ref(out), value(x), value(out)); });
   }
   Var relu(Var x) {
-    return record([&](Matrix<T>& o) { models::relu_forward(o, value(x)); }, {x}, [this, x](Var out) { relu_backward(grad_ref(x), grad_ref(out), value(x)); });
+    return record([&](Matrix<T>& o) { models::relu_forward(o, value(x)); }, {x},
+                  [this, x](Var out) { relu_backward(grad_ref(x), grad_ref(out), value(x)); });
   }
   Var concat_columns(Var a, Var b) {
-    return record([&](Matrix<T>& o) { models::concat_columns_forward(o, value(a), value(b)); }, {a, b}, [this, a, b](Var out) { concat_columns_backward(need(a), need(b), grad_ref(out)); });
+    return record([&](Matrix<T>& o) { models::concat_columns_forward(o, value(a), value(b)); }, {a, b},
+                  [this, a, b](Var out) { concat_columns_backward(need(a), need(b), grad_ref(out)); });
   }
   Var gather_rows(Var x, const std::vector<int32_t>& idx) {
     auto index = std::make_shared<PairIndex>(PairIndex::build(static_cast<int32_t>(value(x).rows()), idx));
@@ -126,42 +134,42 @@ class Tape {
                   [this, x, index](Var out) { gather_rows_backward(grad_ref(x), grad_ref(out), *index); });
   }
   Var gather_hadamard(Var x, const std::vector<std::array<int32_t, 2>>& pairs) {
-    return record([&](Matrix<T>& o) { models::gather_hadamard_forward(o, value(x), pairs); }, {x}, [this, x, &pairs](Var out) {
-      const PairIndex index = PairIndex::build(static_cast<int32_t>(value(x).rows()), pairs);
-      gather_hadamard_backward(grad_ref(x), grad_ref(out), value(x), pairs, index);
-    });
+    return record([&](Matrix<T>& o) { models::gather_hadamard_forward(o, value(x), pairs); }, {x},
+                  [this, x, &pairs](Var out) {
+                    const PairIndex index = PairIndex::build(static_cast<int32_t>(value(x).rows()), pairs);
+                    gather_hadamard_backward(grad_ref(x), grad_ref(out), value(x), pairs, index);
+                  });
   }
   Var row_sum(Var x) {
-    return record([&](Matrix<T>& o) { models::row_sum_forward(o, value(x)); }, {x}, [this, x](Var out) { row_sum_backward(grad_ref(x), grad_ref(out)); });
+    return record([&](Matrix<T>& o) { models::row_sum_forward(o, value(x)); }, {x},
+                  [this, x](Var out) { row_sum_backward(grad_ref(x), grad_ref(out)); });
   }
   Var hadamard(Var a, Var b) {
-    return record([&](Matrix<T>& o) { models::hadamard_forward(o, value(a), value(b)); }, {a, b}, [this, a, b](Var out) {
-      hadamard_backward(need(a), need(b), grad_ref(out), value(a), value(b));
-    });
+    return record([&](Matrix<T>& o) { models::hadamard_forward(o, value(a), value(b)); }, {a, b},
+                  [this, a, b](Var out) { hadamard_backward(need(a), need(b), grad_ref(out), value(a), value(b)); });
   }
   Var add(Var a, Var b) {
-    return record([&](Matrix<T>& o) { models::add_forward(o, value(a), value(b)); }, {a, b}, [this, a, b](Var out) { add_backward(need(a), need(b), grad_ref(out)); });
+    return record([&](Matrix<T>& o) { models::add_forward(o, value(a), value(b)); }, {a, b},
+                  [this, a, b](Var out) { add_backward(need(a), need(b), grad_ref(out)); });
   }
   Var scale(Var x, float s) {
-    return record([&](Matrix<T>& o) { models::scale_forward(o, value(x), static_cast<T>(s)); }, {x}, [this, x, s](Var out) {
-      grad_ref(x) += static_cast<T>(s) * grad_ref(out);
-    });
+    return record([&](Matrix<T>& o) { models::scale_forward(o, value(x), static_cast<T>(s)); }, {x},
+                  [this, x, s](Var out) { grad_ref(x) += static_cast<T>(s) * grad_ref(out); });
   }
   // `t` must outlive backward().
   Var listwise_cross_entropy(Var z, const models::ListwiseTargets& t) {
-    return record([&](Matrix<T>& o) { models::listwise_cross_entropy_forward(o, value(z), t); }, {z}, [this, z, &t](Var out) {
-      listwise_cross_entropy_backward(grad_ref(z), value(z), t, grad_ref(out)(0, 0));
-    });
+    return record(
+        [&](Matrix<T>& o) { models::listwise_cross_entropy_forward(o, value(z), t); }, {z},
+        [this, z, &t](Var out) { listwise_cross_entropy_backward(grad_ref(z), value(z), t, grad_ref(out)(0, 0)); });
   }
   Var softmax_cross_entropy(Var z, const std::vector<int32_t>& y) {
-    return record([&](Matrix<T>& o) { models::softmax_cross_entropy_forward(o, value(z), y); }, {z}, [this, z, &y](Var out) {
-      softmax_cross_entropy_backward(grad_ref(z), value(z), y, grad_ref(out)(0, 0));
-    });
+    return record(
+        [&](Matrix<T>& o) { models::softmax_cross_entropy_forward(o, value(z), y); }, {z},
+        [this, z, &y](Var out) { softmax_cross_entropy_backward(grad_ref(z), value(z), y, grad_ref(out)(0, 0)); });
   }
   Var bce_with_logits(Var z, const std::vector<float>& y) {
-    return record([&](Matrix<T>& o) { models::bce_with_logits_forward(o, value(z), y); }, {z}, [this, z, &y](Var out) {
-      bce_with_logits_backward(grad_ref(z), value(z), y, grad_ref(out)(0, 0));
-    });
+    return record([&](Matrix<T>& o) { models::bce_with_logits_forward(o, value(z), y); }, {z},
+                  [this, z, &y](Var out) { bce_with_logits_backward(grad_ref(z), value(z), y, grad_ref(out)(0, 0)); });
   }
 
  private:

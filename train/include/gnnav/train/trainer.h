@@ -25,7 +25,7 @@ namespace gnnav::train {
 // iterations to a callback: the library prints nothing itself.
 struct EpochProgress {
   EpochLog log;
-  int epochs = 0;          // the most it will run
+  int epochs = 0;  // the most it will run
   double best_auc = 0;
   int best_epoch = 0;
   bool stopping_early = false;  // the last epoch: validation AUC stopped improving
@@ -41,8 +41,8 @@ struct TrainOptions {
   // are GloVe plus a learned embedding per category (better on a known vocabulary: see
   // docs/benchmarks.md); models::ModelConfig's own default, GloVe alone, is the zero-shot one.
   models::ModelConfig model = default_model();
-  int epochs = 600;           // at most this many
-  int patience = 150;         // stop when validation AUC has not improved for this many epochs
+  int epochs = 600;    // at most this many
+  int patience = 150;  // stop when validation AUC has not improved for this many epochs
   // Keep the last epoch's weights, not the best validation epoch's, and never stop early: for
   // a graph whose link validation saturates long before the support head has learnt.
   bool keep_last = false;
@@ -52,8 +52,8 @@ struct TrainOptions {
   // model from learning "predict what is already an edge", which it never sees at test time.
   double supervision_ratio = 0.0;
   AdamOptions adam;
-  uint64_t seed = 0;          // initialisation, negatives, dropout
-  int threads = 2;            // OpenMP and Eigen threads
+  uint64_t seed = 0;                                   // initialisation, negatives, dropout
+  int threads = 2;                                     // OpenMP and Eigen threads
   std::function<void(const EpochProgress&)> on_epoch;  // called after every epoch, if set
   // Checkpoints: every `checkpoint_every` epochs the whole training state (weights, Adam's
   // moments, the random generator, early-stopping state, the log) is written atomically to
@@ -84,8 +84,8 @@ struct TrainOptions {
 // measure; the held-out one is the AI2-THOR prior evaluation, `gnnav eval prior`).
 struct SupportSummary {
   size_t lists = 0, rows = 0;
-  double final_loss = 0;   // listwise cross-entropy at the best epoch's weights
-  double train_hit1 = 0;   // share of lists whose top-scored candidate has the largest q
+  double final_loss = 0;  // listwise cross-entropy at the best epoch's weights
+  double train_hit1 = 0;  // share of lists whose top-scored candidate has the largest q
 };
 
 struct SplitMetrics {
@@ -94,13 +94,13 @@ struct SplitMetrics {
 
 struct TrainResult {
   explicit TrainResult(const models::ModelConfig& c) : model(c) {}
-  models::ModelFile model;          // the best epoch's parameters, calibrated
+  models::ModelFile model;  // the best epoch's parameters, calibrated
   std::vector<EpochLog> log;
   int epochs_run = 0, best_epoch = 0;
-  double val_auc = 0;               // at the best epoch
-  SplitMetrics val, test;           // after calibration
+  double val_auc = 0;                              // at the best epoch
+  SplitMetrics val, test;                          // after calibration
   std::map<std::string, SplitMetrics> heuristics;  // test metrics, calibrated on validation
-  SupportSummary support;           // lists == 0: no support head
+  SupportSummary support;                          // lists == 0: no support head
   PlattSummary platt;
   std::vector<std::string> missing_vectors;  // categories that used the fallback feature
   double epoch_seconds_median = 0;

@@ -13,7 +13,8 @@ struct CurvePoint {
 };
 
 // Atomic write. Throws gnnav::Error if the PNG cannot be encoded or written.
-void write_training_curve(const std::filesystem::path& png, const std::vector<CurvePoint>& points, const std::string& title);
+void write_training_curve(const std::filesystem::path& png, const std::vector<CurvePoint>& points,
+                          const std::string& title);
 // The same points as CSV (epoch,loss,val_auc), for plotting elsewhere. Atomic write.
 void write_training_curve_csv(const std::filesystem::path& csv, const std::vector<CurvePoint>& points);
 

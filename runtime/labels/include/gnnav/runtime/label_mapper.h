@@ -29,7 +29,7 @@ struct LabelMapperOptions {
   // loaded before alias_files.
   bool ai2thor_aliases = false;
   names::NameNormalizerOptions normalization;  // the dataset stage's defaults
-  double min_similarity = 0.5;  // cosine of GloVe features for the nearest-category fallback
+  double min_similarity = 0.5;                 // cosine of GloVe features for the nearest-category fallback
 };
 
 struct LabelMapping {
@@ -38,7 +38,7 @@ struct LabelMapping {
   int32_t category = -1;
   std::string category_name;
   How how = How::kUnmapped;
-  double similarity = 0;  // the cosine, for kNearest
+  double similarity = 0;   // the cosine, for kNearest
   std::string normalized;  // what step 2 made of the label
 };
 

@@ -25,8 +25,8 @@ namespace gnnav::runtime {
 
 // Pinhole intrinsics of the depth-registered colour camera.
 struct CameraIntrinsics {
-  double fx = 0, fy = 0;  // focal lengths in pixels, > 0
-  double cx = 0, cy = 0;  // principal point in pixels
+  double fx = 0, fy = 0;      // focal lengths in pixels, > 0
+  double cx = 0, cy = 0;      // principal point in pixels
   int width = 0, height = 0;  // image size; must equal the depth image's size
 };
 
@@ -60,8 +60,8 @@ struct BackprojectOptions {
 
 struct Detection3D {
   Eigen::Vector3d position_world = Eigen::Vector3d::Zero();  // meaningful only if ok
-  double depth_m = 0;       // the median z-depth used, metres
-  int valid_pixels = 0;     // valid depths found in the inner box
+  double depth_m = 0;                                        // the median z-depth used, metres
+  int valid_pixels = 0;                                      // valid depths found in the inner box
   bool ok = false;
   std::string reason_if_not_ok;  // empty when ok
 };
@@ -78,10 +78,8 @@ struct Detection3D {
 // valid depths give ok == false with a reason.
 // Throws gnnav::Error for invalid intrinsics (fx, fy not finite and > 0, size not equal to
 // the depth image's), a null or empty depth image, a non-finite pose, or invalid options.
-Detection3D backproject(const PixelBox& box, const DepthImage& depth,
-                        const CameraIntrinsics& intrinsics,
-                        const Eigen::Isometry3d& camera_to_world,
-                        const BackprojectOptions& options = {});
+Detection3D backproject(const PixelBox& box, const DepthImage& depth, const CameraIntrinsics& intrinsics,
+                        const Eigen::Isometry3d& camera_to_world, const BackprojectOptions& options = {});
 
 struct FusionOptions {
   // Scale a of the Huber loss, metres: residuals shorter than a are weighted as in ordinary
@@ -125,8 +123,7 @@ struct FusionSummary {
 // weights: empty means all 1; otherwise one per observation, finite and > 0.
 // Throws gnnav::Error for no observations, a weights size mismatch, non-finite positions,
 // non-finite or non-positive weights, or invalid options.
-FusionSummary fuse_observations(const std::vector<Eigen::Vector3d>& positions,
-                                const std::vector<double>& weights,
+FusionSummary fuse_observations(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& weights,
                                 const FusionOptions& options = {});
 
 }  // namespace gnnav::runtime

@@ -67,11 +67,11 @@ struct PlanResult {
     kInvalidOptions,
   };
   Status status = Status::kNoPath;
-  std::string reason;            // empty when found; otherwise a sentence for the log
-  std::vector<Action> actions;   // start to goal
-  std::vector<Pose> states;      // actions.size() + 1 poses: start, then after each action
-  double cost = 0;               // sum of action costs
-  int expansions = 0;            // A* nodes expanded (for profiling and budget tuning)
+  std::string reason;           // empty when found; otherwise a sentence for the log
+  std::vector<Action> actions;  // start to goal
+  std::vector<Pose> states;     // actions.size() + 1 poses: start, then after each action
+  double cost = 0;              // sum of action costs
+  int expansions = 0;           // A* nodes expanded (for profiling and budget tuning)
   bool found() const { return status == Status::kFound; }
 };
 

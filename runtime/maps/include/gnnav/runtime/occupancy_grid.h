@@ -40,8 +40,8 @@ class OccupancyGrid {
   double origin_x() const { return origin_x_; }
   double origin_z() const { return origin_z_; }
   double resolution() const { return resolution_; }  // metres per cell edge
-  int width() const { return width_; }                // columns (x)
-  int height() const { return height_; }              // rows (z)
+  int width() const { return width_; }               // columns (x)
+  int height() const { return height_; }             // rows (z)
 
   bool contains(Cell c) const { return c.col >= 0 && c.row >= 0 && c.col < width_ && c.row < height_; }
   // Cells outside the grid read as unknown: nothing is known about them, and the planner must

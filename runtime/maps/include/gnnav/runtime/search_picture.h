@@ -19,13 +19,13 @@ struct SearchPicture {
     int rank = 0;             // 1 = best in the first ranking; 0: not ranked
     int visit = 0;            // 1 = visited first; 0: not visited
   };
-  std::string title;              // drawn above the map
-  std::vector<Object> objects;    // the known objects
-  std::vector<Cell> path;         // cells driven, in order (the first is the start)
-  std::vector<Cell> targets;      // where the target objects are
-  int labelled_ranks = 5;         // label the best this many candidates by name
-  int labelled_visits = 8;        // number the first this many visited areas
-  int pixels_per_cell = 20;       // 20 px per 0.25 m cell: a THOR kitchen is a few hundred px
+  std::string title;            // drawn above the map
+  std::vector<Object> objects;  // the known objects
+  std::vector<Cell> path;       // cells driven, in order (the first is the start)
+  std::vector<Cell> targets;    // where the target objects are
+  int labelled_ranks = 5;       // label the best this many candidates by name
+  int labelled_visits = 8;      // number the first this many visited areas
+  int pixels_per_cell = 20;     // 20 px per 0.25 m cell: a THOR kitchen is a few hundred px
 };
 
 // Writes the picture as a PNG, atomically. Throws gnnav::Error if the grid is empty, the

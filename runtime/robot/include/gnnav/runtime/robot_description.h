@@ -103,12 +103,10 @@ struct RobotDescription {
 
 // Reads and parses the URDF file. Throws gnnav::Error naming the file when it cannot be read,
 // is not a URDF, lacks the base or camera link, or has no rigid chain between them.
-RobotDescription load_robot_description(const std::string& urdf_path,
-                                        const RobotDescriptionOptions& options = {});
+RobotDescription load_robot_description(const std::string& urdf_path, const RobotDescriptionOptions& options = {});
 
 // Same from an XML string; name_for_errors (a path or "<inline>") prefixes every message.
-RobotDescription parse_robot_description(const std::string& urdf_xml,
-                                         const std::string& name_for_errors,
+RobotDescription parse_robot_description(const std::string& urdf_xml, const std::string& name_for_errors,
                                          const RobotDescriptionOptions& options = {});
 
 }  // namespace gnnav::runtime

@@ -20,15 +20,15 @@ std::string_view household_domain_pddl();
 const pddl::Domain& household_domain();  // parsed once
 
 struct TaskObject {
-  std::string name;        // unique PDDL name, e.g. "apple" or "cabinet_3"
-  std::string type;        // lower-case class: "apple", "sinkbasin", "microwave", ...
-  bool item = false;       // the hand can carry it (AI2-THOR's pickupable)
+  std::string name;   // unique PDDL name, e.g. "apple" or "cabinet_3"
+  std::string type;   // lower-case class: "apple", "sinkbasin", "microwave", ...
+  bool item = false;  // the hand can carry it (AI2-THOR's pickupable)
   bool receptacle = false, openable = false, open = false, toggleable = false, is_on = false;
   bool cooker = false, sink = false, faucet = false, knife = false, sliceable = false;
-  bool seen = true;        // the robot knows where it is
-  std::string inside;      // name of the openable container it is inside, or "" (used only when seen)
-  std::string in;          // the receptacle the robot put it in or on, or ""
-  bool held = false;       // in the robot's hand
+  bool seen = true;    // the robot knows where it is
+  std::string inside;  // name of the openable container it is inside, or "" (used only when seen)
+  std::string in;      // the receptacle the robot put it in or on, or ""
+  bool held = false;   // in the robot's hand
 };
 
 struct TaskGoal {
@@ -37,7 +37,7 @@ struct TaskGoal {
 
 // The problem, or nullopt with the reason in `why` (an unknown object, a missing appliance, ...).
 // `robot_at`: the object the robot stands at (it just found it), or "" for a start place of its own.
-std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& scene, const TaskGoal& goal, std::string* why,
-                                               const std::string& robot_at = "");
+std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& scene, const TaskGoal& goal,
+                                               std::string* why, const std::string& robot_at = "");
 
 }  // namespace gnnav::runtime

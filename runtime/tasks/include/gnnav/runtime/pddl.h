@@ -39,7 +39,7 @@ struct Action {
 
 struct Domain {
   std::string name;
-  std::vector<TypedName> types;  // each type and its parent ("object" at the root)
+  std::vector<TypedName> types;                         // each type and its parent ("object" at the root)
   std::vector<std::pair<std::string, int>> predicates;  // name, arity
   std::vector<Action> actions;
   bool is_subtype(const std::string& type, const std::string& of) const;
