@@ -21,6 +21,7 @@
 #include "gnnav/eval/thor_links.h"
 #include "gnnav/models/word_vectors.h"
 #include "gnnav/runtime/goal_parser.h"
+#include "gnnav/runtime/labelled_model.h"
 
 namespace gnnav::cli {
 namespace {
@@ -54,13 +55,12 @@ std::vector<eval::ThorScene> load_floorplans(const fs::path& data) {
 }
 
 void run_linkpred_thor(const LinkPredThorArgs& a) {
-  const runtime::RuntimeModel model = runtime::RuntimeModel::load(a.model);
-  std::optional<models::WordVectors> vectors;
-  if (!a.vectors.empty()) vectors = models::WordVectors::load(a.vectors);
   runtime::LabelMapperOptions lo;
   lo.alias_files = a.aliases;
   lo.ai2thor_aliases = !a.no_thor_aliases;
-  const runtime::LabelMapper mapper(model, vectors ? &*vectors : nullptr, lo);
+  const runtime::LabelledModel labelled(a.model, a.vectors, lo);
+  const runtime::RuntimeModel& model = labelled.model();
+  const runtime::LabelMapper& mapper = labelled.mapper();
   const auto scenes = load_floorplans(a.data);
   const auto truth = eval::thor_link_truth(scenes);
 

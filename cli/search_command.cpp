@@ -15,6 +15,7 @@
 #include "gnnav/eval/search_benchmark.h"
 #include "gnnav/eval/search_world.h"
 #include "gnnav/runtime/label_mapper.h"
+#include "gnnav/runtime/labelled_model.h"
 #include "gnnav/runtime/search_picture.h"
 
 namespace gnnav::cli {
@@ -55,13 +56,12 @@ void write_ranking(JsonWriter& j, const eval::SearchWorld& w, const eval::AreaSe
 }
 
 void run_search(const SearchArgs& a) {
-  const runtime::RuntimeModel model = runtime::RuntimeModel::load(a.model);
-  std::optional<models::WordVectors> vectors;
-  if (!a.vectors.empty()) vectors = models::WordVectors::load(a.vectors);
   runtime::LabelMapperOptions lo;
   lo.alias_files = a.aliases;
   lo.ai2thor_aliases = true;  // the scenes speak AI2-THOR 5.0
-  const runtime::LabelMapper mapper(model, vectors ? &*vectors : nullptr, lo);
+  const runtime::LabelledModel labelled(a.model, a.vectors, lo);
+  const runtime::RuntimeModel& model = labelled.model();
+  const runtime::LabelMapper& mapper = labelled.mapper();
   const std::string reachable = a.reachable.empty() ? eval::reachable_for_scene(a.scene).string() : a.reachable;
   if (!std::filesystem::exists(reachable))
     throw Error(

@@ -11,6 +11,7 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/runtime/grid_planner.h"
 #include "gnnav/runtime/label_mapper.h"
+#include "gnnav/runtime/labelled_model.h"
 #include "gnnav/runtime/map_io.h"
 #include "gnnav/runtime/search_session.h"
 
@@ -18,12 +19,11 @@ namespace gnnav::cli {
 
 class ServeProtocol::Impl {
  public:
-  explicit Impl(const ServeOptions& a) : model_(runtime::RuntimeModel::load(a.model)), memory_(a.allow_save) {
-    if (!a.vectors.empty()) vectors_ = models::WordVectors::load(a.vectors);
-    runtime::LabelMapperOptions o;
-    o.alias_files = a.aliases;
-    mapper_ = std::make_unique<runtime::LabelMapper>(model_, vectors_ ? &*vectors_ : nullptr, o);
-  }
+  explicit Impl(const ServeOptions& a)
+      : labelled_(a.model, a.vectors, mapper_options(a)),
+        model_(labelled_.model()),
+        mapper_(&labelled_.mapper()),
+        memory_(a.allow_save) {}
 
   // Handles one request line; always returns one response line.
   std::string handle(std::string_view line) {
@@ -304,9 +304,15 @@ class ServeProtocol::Impl {
     out.field("objects", 0);
   }
 
-  runtime::RuntimeModel model_;
-  std::optional<models::WordVectors> vectors_;
-  std::unique_ptr<runtime::LabelMapper> mapper_;
+  static runtime::LabelMapperOptions mapper_options(const ServeOptions& a) {
+    runtime::LabelMapperOptions o;
+    o.alias_files = a.aliases;
+    return o;
+  }
+
+  runtime::LabelledModel labelled_;
+  const runtime::RuntimeModel& model_;
+  const runtime::LabelMapper* mapper_;
   runtime::SceneGraph scene_;
   std::unique_ptr<runtime::SearchSession> session_;
   std::optional<runtime::OccupancyGrid> grid_;

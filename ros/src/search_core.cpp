@@ -5,10 +5,9 @@
 #include <numbers>
 
 #include "gnnav/common/error.h"
-#include "gnnav/models/word_vectors.h"
 #include "gnnav/runtime/grid_planner.h"
 #include "gnnav/runtime/home_memory_file.h"
-#include "gnnav/runtime/label_mapper.h"
+#include "gnnav/runtime/labelled_model.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/search_session.h"
 
@@ -36,13 +35,17 @@ runtime::CellState cell_state(int v) {
 }  // namespace
 
 struct SearchCore::Impl {
-  explicit Impl(const CoreOptions& o) : options(o), model(runtime::RuntimeModel::load(o.model)) {
-    if (!o.vectors.empty()) vectors = models::WordVectors::load(o.vectors);
+  static runtime::LabelMapperOptions mapper_options() {
     runtime::LabelMapperOptions lo;
     lo.ai2thor_aliases =
         true;  // AI2-THOR 5.0 type names (DiningTable, SideTable, ...), as detectors trained there say them
-    mapper = std::make_unique<runtime::LabelMapper>(model, vectors ? &*vectors : nullptr, lo);
+    return lo;
   }
+  explicit Impl(const CoreOptions& o)
+      : options(o),
+        labelled(o.model, o.vectors, mapper_options()),
+        model(labelled.model()),
+        mapper(&labelled.mapper()) {}
   runtime::Pose pose_of(const Goal& robot) const {
     const runtime::Cell c = grid->world_to_cell(robot.x, robot.y);
     if (!grid->contains(c)) throw Error("the robot's pose is outside the map");
@@ -51,9 +54,9 @@ struct SearchCore::Impl {
   void load_memory(const std::string& target, double day);
 
   CoreOptions options;
-  runtime::RuntimeModel model;
-  std::optional<models::WordVectors> vectors;
-  std::unique_ptr<runtime::LabelMapper> mapper;
+  runtime::LabelledModel labelled;
+  const runtime::RuntimeModel& model;
+  const runtime::LabelMapper* mapper;
   std::optional<runtime::OccupancyGrid> grid;
   runtime::SceneGraph known;
   std::unique_ptr<runtime::SearchSession> session;

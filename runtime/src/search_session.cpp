@@ -1,16 +1,23 @@
 #include "gnnav/runtime/search_session.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "gnnav/common/error.h"
 
 namespace gnnav::runtime {
 
+void SearchOptions::validate() const {
+  if (max_steps < 1) throw Error("search options: max_steps must be at least 1, not " + std::to_string(max_steps));
+  if (max_areas < 0) throw Error("search options: max_areas must not be negative (0: every candidate)");
+  if (!(look_cost > 0) || !std::isfinite(look_cost)) throw Error("search options: look_cost must be a positive number");
+}
+
 SearchSession::SearchSession(const RuntimeModel& model, SceneGraph scene, int32_t target, SearchOptions options)
     : predictor_(model), scene_(std::move(scene)), target_(target), options_(options) {
   if (target < 0 || target >= static_cast<int32_t>(model.vocabulary().size()))
     throw Error("search session: the target is not a category of the model");
-  if (!(options.look_cost > 0)) throw Error("search session: look_cost must be positive");
+  options_.validate();
   searched_.assign(static_cast<size_t>(scene_.size()), false);
   reserve_ahead();
 }

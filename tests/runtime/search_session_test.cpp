@@ -220,6 +220,21 @@ TEST(SearchSession, VisitsTheBestAreaFirstAndStopsWhenFound) {
   EXPECT_EQ(session.visited().size(), 1u);
 }
 
+TEST(SearchSession, RefusesOptionsOutOfRange) {
+  auto error_of = [&](SearchOptions o) -> std::string {
+    try {
+      SearchSession(model(), room(), cat("soap"), o);
+    } catch (const gnnav::Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(error_of({0, 0}).find("max_steps"), std::string::npos);
+  EXPECT_NE(error_of({100, -1}).find("max_areas"), std::string::npos);
+  EXPECT_NE(error_of({100, 0, -2.0}).find("look_cost"), std::string::npos);
+  EXPECT_EQ(error_of({100, 0, 4.0}), "");
+}
+
 TEST(SearchSession, MovesOnWhenTheAreaIsEmptyAndRespectsTheBudget) {
   SearchSession session(model(), room(), cat("soap"), {/*max_steps=*/30, 0});
   std::vector<int> order;

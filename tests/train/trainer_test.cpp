@@ -19,6 +19,27 @@
 namespace gnnav::train {
 namespace {
 
+TEST(TrainOptions, ValidateNamesWhatIsOutOfRange) {
+  auto error_of = [](const TrainOptions& o) -> std::string {
+    try {
+      o.validate();
+    } catch (const gnnav::Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  TrainOptions o;
+  EXPECT_EQ(error_of(o), "");
+  o.epochs = 0;
+  EXPECT_NE(error_of(o).find("epochs"), std::string::npos);
+  o = TrainOptions();
+  o.adam.lr = 0;
+  EXPECT_NE(error_of(o).find("learning rate"), std::string::npos);
+  o = TrainOptions();
+  o.supervision_ratio = 0.95;
+  EXPECT_NE(error_of(o).find("supervision_ratio"), std::string::npos);
+}
+
 TEST(Metrics, AucCountsTiesAsHalf) {
   EXPECT_DOUBLE_EQ(roc_auc({0.9, 0.8, 0.2, 0.1}, {1, 1, 0, 0}), 1.0);
   EXPECT_DOUBLE_EQ(roc_auc({0.1, 0.2, 0.8, 0.9}, {1, 1, 0, 0}), 0.0);

@@ -21,6 +21,9 @@ struct SearchOptions {
   // the caller's cost unit), so a near area is not worth any probability: chosen on floorplans
   // 1-20 (docs/eval.md).
   double look_cost = 4.0;
+  // Throws gnnav::Error naming the option: max_steps >= 1, max_areas >= 0, look_cost a positive
+  // finite number. SearchSession's constructor calls it.
+  void validate() const;
 };
 
 struct Detection {
