@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sanitizer step: builds everything with clang, AddressSanitizer, UndefinedBehaviorSanitizer
-# and libFuzzer's coverage in build-asan/, and runs the whole CTest suite there. Any memory
-# error, leak or undefined behaviour aborts the test that hit it, so a pass means none happened.
+# and libFuzzer's coverage in build-asan/, and runs the CTest suite there, all but its three
+# full-scale reproductions. Any memory error, leak or undefined behaviour aborts the test that
+# hit it, so a pass means none happened.
 # The same tree then serves the fuzz targets (tests/fuzz/run_fuzzers.sh build-asan ...), so the
 # instrumented libraries are built once. No benchmarks in it.
 set -euo pipefail
@@ -17,8 +18,9 @@ export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$root/tests/fuzz/lsan_suppressions.txt:print_suppressions=0"
 start=$(date +%s)
-# cli.readme runs every README command as written; each command's code is under the sanitizers
-# through its own CLI and unit tests, and the readme run itself costs 2.5 minutes here (the
-# plain suite runs it): left out to keep CI within 40 minutes.
-ctest --output-on-failure -j2 --timeout 3000 -E '^cli\.readme$'
+# The tests labelled `reproduction` (tests/CMakeLists.txt: every README command, the
+# embedded-default pipeline, the instruction benchmark's Table 2) rerun whole jobs at full
+# scale; their code is under the sanitizers through the smaller tests of the same commands, and
+# here they cost some 10 minutes of CI's 40. The plain suite runs them.
+ctest --output-on-failure -j2 --timeout 3000 -LE reproduction
 echo "sanitize: the suite took $(( $(date +%s) - start )) s"

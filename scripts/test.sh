@@ -10,11 +10,23 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 step() { echo "== $1 ($(date +%T))"; t0=$SECONDS; }
 took() { echo "== $1 took $((SECONDS - t0)) s"; }
 step "setup"
-bash "$root/scripts/setup.sh"
+bash "$root/scripts/setup.sh" build
 took "setup"
+# What only the suite needs (python3-torch, rospy, rosmaster) installs while the build runs: on
+# a new machine that is a minute or two of unpacking taken off the run.
+suite_setup_log=$(mktemp)
+bash "$root/scripts/setup.sh" test >"$suite_setup_log" 2>&1 &
+suite_setup=$!
 step "build (Release, build/)"
 bash "$root/scripts/build.sh"
 took "the build"
+if ! wait "$suite_setup"; then
+  cat "$suite_setup_log" >&2
+  echo "setup: installing the suite's packages failed (scripts/setup.sh test)" >&2
+  exit 1
+fi
+cat "$suite_setup_log"
+rm -f "$suite_setup_log"
 step "step 1/3: the test suite"
 (cd "${GNNAV_BUILD_DIR:-$root/build}" && ctest --output-on-failure -j2 --timeout 1500)
 took "step 1/3"
