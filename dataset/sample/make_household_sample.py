@@ -4,7 +4,7 @@
 This script writes a Visual Genome (v1.2) style ``relationships.json`` sample of
 household scenes (kitchens, bathrooms, bedrooms, living rooms and offices).
 The sample is the project's OWN SYNTHETIC DATA, produced by the scene templates
-below; it is NOT Visual Genome data and contains no records copied from VG.
+in household_scene_templates.tsv; it is NOT Visual Genome data and contains no records copied from VG.
 Only the file layout follows the official VG v1.2 format: one top-level JSON
 array of images, each ``{"relationships": [...], "image_id": N}``, every
 relationship holding ``predicate``, ``synsets``, ``relationship_id`` and
@@ -51,167 +51,31 @@ SEED = 20240611
 IMG_W, IMG_H = 800, 600
 MIN_RELS, MAX_RELS = 8, 25
 
-# --------------------------------------------------------------------------
-# Scene templates: (subject, predicate, object, probability).
-# "name#k" denotes the k-th instance of a category within one image.
-# --------------------------------------------------------------------------
-ROOMS = {
-    "kitchen": [
-        ("knife", "on", "countertop", 0.85),
-        ("cutting board", "on", "countertop", 0.6),
-        ("knife#2", "on", "cutting board", 0.3),
-        ("fork", "on", "table", 0.6),
-        ("spoon", "on", "table", 0.5),
-        ("plate", "on", "table", 0.75),
-        ("bowl", "on", "countertop", 0.55),
-        ("cup", "on", "table", 0.55),
-        ("mug", "on", "countertop", 0.5),
-        ("bread", "on", "cutting board", 0.45),
-        ("apple", "in", "bowl", 0.5),
-        ("tomato", "on", "countertop", 0.45),
-        ("banana", "in", "bowl", 0.35),
-        ("pan", "on", "stove", 0.8),
-        ("pot", "on", "stove", 0.6),
-        ("kettle", "on", "stove", 0.3),
-        ("toaster", "on", "countertop", 0.6),
-        ("microwave", "on", "countertop", 0.65),
-        ("coffee maker", "on", "countertop", 0.35),
-        ("sink", "in", "countertop", 0.45),
-        ("faucet", "on", "sink", 0.5),
-        ("cabinet", "above", "countertop", 0.6),
-        ("cabinet", "has", "handle", 0.4),
-        ("handle#2", "of", "drawer", 0.25),
-        ("drawer", "under", "countertop", 0.3),
-        ("refrigerator", "next to", "cabinet", 0.4),
-        ("oven", "under", "stove", 0.35),
-        ("towel", "hanging on", "oven", 0.3),
-        ("chair", "next to", "table", 0.7),
-        ("chair#2", "next to", "table", 0.4),
-        ("window", "above", "sink", 0.4),
-        ("bottle", "on", "countertop", 0.4),
-        ("plate#2", "in", "sink", 0.2),
-        ("tile", "on", "wall", 0.3),
-        ("clock", "on", "wall", 0.25),
-        ("person", "holding", "cup", 0.15),
-        ("person", "wearing", "apron", 0.15),
-    ],
-    "bathroom": [
-        ("soap", "on", "sink", 0.55),
-        ("soap#2", "near", "sink", 0.3),
-        ("towel", "on", "towel rack", 0.7),
-        ("towel", "near", "sink", 0.6),
-        ("towel#2", "hanging on", "towel rack", 0.3),
-        ("toothbrush", "in", "cup", 0.55),
-        ("toothbrush#2", "near", "sink", 0.3),
-        ("toothpaste", "next to", "toothbrush", 0.35),
-        ("cup", "on", "counter", 0.5),
-        ("sink", "in", "counter", 0.45),
-        ("faucet", "on", "sink", 0.7),
-        ("mirror", "on", "wall", 0.85),
-        ("mirror", "above", "sink", 0.6),
-        ("toilet", "next to", "bathtub", 0.35),
-        ("toilet", "next to", "sink", 0.35),
-        ("toilet paper", "next to", "toilet", 0.6),
-        ("faucet#2", "on", "bathtub", 0.3),
-        ("shower curtain", "near", "bathtub", 0.4),
-        ("rug", "on", "floor", 0.5),
-        ("bottle", "on", "counter", 0.4),
-        ("shampoo", "on", "bathtub", 0.35),
-        ("tile", "on", "wall", 0.45),
-        ("tile#2", "on", "floor", 0.25),
-        ("light", "above", "mirror", 0.4),
-        ("trash can", "next to", "toilet", 0.3),
-        ("cabinet", "under", "sink", 0.4),
-        ("window", "above", "bathtub", 0.25),
-        ("plant", "on", "counter", 0.15),
-    ],
-    "bedroom": [
-        ("pillow", "on", "bed", 0.9),
-        ("pillow#2", "on", "bed", 0.55),
-        ("blanket", "on", "bed", 0.7),
-        ("sheet", "on", "bed", 0.4),
-        ("book", "on", "bed", 0.85),
-        ("book#2", "on", "nightstand", 0.5),
-        ("book#3", "on", "shelf", 0.4),
-        ("lamp", "on", "nightstand", 0.8),
-        ("nightstand", "next to", "bed", 0.7),
-        ("alarm clock", "on", "nightstand", 0.45),
-        ("phone", "on", "nightstand", 0.3),
-        ("picture", "hanging on", "wall", 0.45),
-        ("picture", "above", "bed", 0.3),
-        ("window", "behind", "bed", 0.35),
-        ("curtain", "on", "window", 0.55),
-        ("rug", "on", "floor", 0.5),
-        ("shelf", "on", "wall", 0.45),
-        ("mirror", "on", "dresser", 0.3),
-        ("dresser", "has", "drawer", 0.35),
-        ("lamp#2", "on", "dresser", 0.2),
-        ("glasses", "on", "nightstand", 0.2),
-        ("cat", "sitting on", "blanket", 0.15),
-        ("dog", "on", "rug", 0.1),
-        ("laptop", "on", "bed", 0.15),
-        ("person", "sitting on", "bed", 0.1),
-        ("person", "wearing", "shirt", 0.1),
-    ],
-    "living room": [
-        ("pillow", "on", "sofa", 0.75),
-        ("cushion", "on", "sofa", 0.4),
-        ("remote", "on", "sofa", 0.45),
-        ("remote#2", "on", "coffee table", 0.4),
-        ("television", "on", "tv stand", 0.8),
-        ("coffee table", "in front of", "sofa", 0.6),
-        ("rug", "under", "coffee table", 0.55),
-        ("plant", "near", "window", 0.6),
-        ("curtain", "on", "window", 0.55),
-        ("flowers", "in", "vase", 0.35),
-        ("vase", "on", "coffee table", 0.4),
-        ("lamp", "next to", "sofa", 0.5),
-        ("lamp#2", "on", "side table", 0.3),
-        ("side table", "beside", "sofa", 0.3),
-        ("book", "on", "coffee table", 0.4),
-        ("book#2", "on", "shelf", 0.5),
-        ("shelf", "on", "wall", 0.35),
-        ("picture", "hanging on", "wall", 0.55),
-        ("picture#2", "above", "sofa", 0.3),
-        ("magazine", "on", "coffee table", 0.35),
-        ("cup", "on", "coffee table", 0.35),
-        ("speaker", "next to", "television", 0.3),
-        ("window", "behind", "sofa", 0.35),
-        ("clock", "on", "wall", 0.3),
-        ("blanket", "on", "sofa", 0.3),
-        ("dog", "on", "rug", 0.2),
-        ("cat", "sitting on", "sofa", 0.2),
-        ("person", "sitting on", "sofa", 0.3),
-        ("person", "holding", "remote", 0.15),
-        ("person", "wearing", "shirt", 0.2),
-    ],
-    "office": [
-        ("laptop", "on", "desk", 0.75),
-        ("keyboard", "on", "desk", 0.7),
-        ("monitor", "on", "desk", 0.75),
-        ("mouse", "next to", "keyboard", 0.5),
-        ("keyboard", "in front of", "monitor", 0.55),
-        ("lamp", "on", "desk", 0.6),
-        ("chair", "in front of", "desk", 0.6),
-        ("book", "on", "shelf", 0.55),
-        ("book#2", "on", "desk", 0.4),
-        ("mug", "on", "desk", 0.55),
-        ("paper", "on", "desk", 0.5),
-        ("pen", "on", "paper", 0.3),
-        ("phone", "on", "desk", 0.4),
-        ("plant", "near", "window", 0.45),
-        ("plant#2", "on", "desk", 0.25),
-        ("speaker", "next to", "monitor", 0.35),
-        ("shelf", "on", "wall", 0.4),
-        ("window", "behind", "desk", 0.3),
-        ("picture", "on", "wall", 0.3),
-        ("trash can", "under", "desk", 0.3),
-        ("person", "sitting on", "chair", 0.35),
-        ("person", "wearing", "glasses", 0.25),
-        ("person", "wearing", "shirt", 0.3),
-        ("person", "holding", "pen", 0.1),
-    ],
-}
+def read_templates(path):
+    """The scene templates, {room: [(subject, predicate, object, probability), ...]}, in file order,
+    from household_scene_templates.tsv beside this script ("name#k" is the k-th instance of a
+    category within one image)."""
+    rooms = {}
+    header = None
+    with open(path, encoding="utf-8") as f:
+        for number, line in enumerate(f, start=1):
+            line = line.rstrip("\n")
+            if line.startswith("#"):
+                continue
+            if header is None:
+                header = line
+                if header != "room\tsubject\tpredicate\tobject\tprobability":
+                    raise SystemExit(f"{path}:{number}: expected the header room, subject, predicate, object, probability")
+                continue
+            fields = line.split("\t")
+            if len(fields) != 5:
+                raise SystemExit(f"{path}:{number}: expected 5 tab-separated fields, found {len(fields)}")
+            room, subject, predicate, obj, probability = fields
+            rooms.setdefault(room, []).append((subject, predicate, obj, float(probability)))
+    return rooms
+
+
+ROOMS = read_templates(os.path.join(os.path.dirname(os.path.abspath(__file__)), "household_scene_templates.tsv"))
 
 # Forced extras: guarantee each normalisation quirk appears at least once.
 # Keyed by room type and the index of that room among its kind (0..7).
