@@ -9,6 +9,7 @@ gnnav_library(gnnav_models models
   src/message_graph.cpp
   src/model_config.cpp
   src/model_file.cpp
+  src/model_metadata.cpp
   src/ops.cpp
   src/pair_scores.cpp
   src/parameters.cpp

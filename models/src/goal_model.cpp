@@ -8,6 +8,7 @@
 #include "gnnav/common/hash.h"
 #include "gnnav/common/json_value.h"
 #include "gnnav/common/json_writer.h"
+#include "gnnav/models/model_metadata.h"
 #include "gnnav/models/safetensors.h"
 
 namespace gnnav::models {
@@ -163,11 +164,7 @@ std::string serialize_goal_model(const GoalModelFile& m) {
   meta["gnnav_kind"] = "goal_parser";
   meta["gnnav_format_version"] = kGoalFormatVersion;
   meta["gnnav_goal_config"] = m.params.config.to_json();
-  JsonWriter v(0);
-  v.begin_array();
-  for (const auto& s : m.tokens) v.value(s);
-  v.end_array();
-  meta["gnnav_tokens"] = v.str();
+  meta["gnnav_tokens"] = string_array_json(m.tokens);
   meta["gnnav_goal_vocabulary"] = m.vocabulary.to_json();
   meta["gnnav_checksum"] = hex64(h);
   return serialize_safetensors(tensors, meta);
@@ -175,25 +172,13 @@ std::string serialize_goal_model(const GoalModelFile& m) {
 
 GoalModelFile parse_goal_model(std::string_view bytes, const std::string& name) {
   const SafetensorsFile f = parse_safetensors(bytes, name);
-  auto fail = [&](const std::string& what) { throw Error(name + ": " + what); };
-  auto meta = [&](const char* key) -> const std::string& {
-    auto it = f.metadata.find(key);
-    if (it == f.metadata.end()) fail(std::string("not a gnnav goal parser: metadata has no ") + key);
-    return it->second;
-  };
-  if (meta("gnnav_kind") != "goal_parser") fail("not a goal parser (gnnav_kind is \"" + meta("gnnav_kind") + "\")");
-  if (meta("gnnav_format_version") != kGoalFormatVersion)
-    fail("goal parser format version " + meta("gnnav_format_version") + ", this gnnav reads version " +
-         kGoalFormatVersion + " (retrain it with `gnnav goal train`)");
-  GoalModelFile m(GoalModelConfig::from_json(meta("gnnav_goal_config"), name + " (gnnav_goal_config)"));
-  const JsonValue toks = JsonValue::parse(meta("gnnav_tokens"), name + " (gnnav_tokens)");
-  if (!toks.is(JsonValue::Type::kArray)) fail("gnnav_tokens must be a JSON array");
-  for (const auto& t : toks.array()) {
-    if (!t.is(JsonValue::Type::kString)) fail("gnnav_tokens must hold strings");
-    m.tokens.push_back(t.string());
-  }
-  if (!std::is_sorted(m.tokens.begin(), m.tokens.end())) fail("gnnav_tokens must be sorted");
-  m.vocabulary = GoalVocabulary::from_json(meta("gnnav_goal_vocabulary"), name + " (gnnav_goal_vocabulary)");
+  const ModelMetadata meta(f.metadata, name, "gnnav goal parser");
+  meta.require_kind("goal_parser", "goal parser");
+  meta.require_version("goal parser", kGoalFormatVersion, " (retrain it with `gnnav goal train`)");
+  GoalModelFile m(GoalModelConfig::from_json(meta.at("gnnav_goal_config"), name + " (gnnav_goal_config)"));
+  m.tokens = meta.strings("gnnav_tokens");
+  if (!std::is_sorted(m.tokens.begin(), m.tokens.end())) meta.fail("gnnav_tokens must be sorted");
+  m.vocabulary = GoalVocabulary::from_json(meta.at("gnnav_goal_vocabulary"), name + " (gnnav_goal_vocabulary)");
   uint64_t h = 0xcbf29ce484222325ull;
   auto take = [&](const std::string& tensor, int64_t rows, int64_t cols, float* out) {
     read_f32_tensor(f, name, tensor, rows, cols, out, h);
@@ -201,10 +186,10 @@ GoalModelFile parse_goal_model(std::string_view bytes, const std::string& name) 
   for (const TensorSpec& t : m.params.layout.tensors()) take(t.name, t.rows, t.cols, m.params.values.data() + t.offset);
   m.token_vectors.resize(static_cast<Eigen::Index>(m.tokens.size()), m.params.config.token_dim);
   take("token_vectors", static_cast<int64_t>(m.tokens.size()), m.params.config.token_dim, m.token_vectors.data());
-  if (f.tensors.size() != m.params.layout.tensors().size() + 1) fail("unexpected extra tensors in the file");
-  if (hex64(h) != meta("gnnav_checksum")) fail("checksum mismatch: the tensor data is corrupted");
-  for (const auto& [k, v] : f.metadata)
-    if (k.rfind("gnnav_", 0) != 0) m.metadata[k] = v;
+  if (f.tensors.size() != m.params.layout.tensors().size() + 1) meta.fail("unexpected extra tensors in the file");
+  meta.require_checksum(h);
+  // Every gnnav_ key is dropped, the written ones and any other (gnnav_goal_tasks too).
+  m.metadata = meta.extras({"gnnav_*"});
   return m;
 }
 

@@ -7,6 +7,7 @@
 #include "gnnav/common/hash.h"
 #include "gnnav/common/json_value.h"
 #include "gnnav/common/json_writer.h"
+#include "gnnav/models/model_metadata.h"
 #include "gnnav/models/safetensors.h"
 
 namespace gnnav::models {
@@ -34,11 +35,7 @@ std::string serialize_model(const ModelFile& m) {
   std::map<std::string, std::string> meta = m.metadata;
   meta["gnnav_format_version"] = std::to_string(kModelFormatVersion);
   meta["gnnav_config"] = m.params.config.to_json();
-  JsonWriter v(0);
-  v.begin_array();
-  for (const auto& s : m.vocabulary) v.value(s);
-  v.end_array();
-  meta["gnnav_vocabulary"] = v.str();
+  meta["gnnav_vocabulary"] = string_array_json(m.vocabulary);
   JsonWriter c(0);
   c.begin_object().field("a", m.calibration.a).field("b", m.calibration.b).end_object();
   meta["gnnav_calibration"] = c.str();
@@ -48,27 +45,15 @@ std::string serialize_model(const ModelFile& m) {
 
 ModelFile parse_model(std::string_view bytes, const std::string& name) {
   const SafetensorsFile f = parse_safetensors(bytes, name);
-  auto fail = [&](const std::string& what) { throw Error(name + ": " + what); };
-  auto meta = [&](const char* key) -> const std::string& {
-    auto it = f.metadata.find(key);
-    if (it == f.metadata.end()) fail(std::string("not a gnnav model: metadata has no ") + key);
-    return it->second;
-  };
-  if (meta("gnnav_format_version") != std::to_string(kModelFormatVersion))
-    fail("model format version " + meta("gnnav_format_version") + ", this gnnav reads version " +
-         std::to_string(kModelFormatVersion));
-  ModelFile m(ModelConfig::from_json(meta("gnnav_config"), name + " (gnnav_config)"));
-  const JsonValue vocab = JsonValue::parse(meta("gnnav_vocabulary"), name + " (gnnav_vocabulary)");
-  if (!vocab.is(JsonValue::Type::kArray)) fail("gnnav_vocabulary must be a JSON array");
-  for (const JsonValue& s : vocab.array()) {
-    if (!s.is(JsonValue::Type::kString)) fail("gnnav_vocabulary must hold strings");
-    m.vocabulary.push_back(s.string());
-  }
-  const JsonValue cal = JsonValue::parse(meta("gnnav_calibration"), name + " (gnnav_calibration)");
+  const ModelMetadata meta(f.metadata, name, "gnnav model");
+  meta.require_version("model", std::to_string(kModelFormatVersion));
+  ModelFile m(ModelConfig::from_json(meta.at("gnnav_config"), name + " (gnnav_config)"));
+  m.vocabulary = meta.strings("gnnav_vocabulary");
+  const JsonValue cal = JsonValue::parse(meta.at("gnnav_calibration"), name + " (gnnav_calibration)");
   const JsonValue *a = cal.find("a"), *b = cal.find("b");
   if (!cal.is(JsonValue::Type::kObject) || a == nullptr || b == nullptr || !a->is(JsonValue::Type::kNumber) ||
       !b->is(JsonValue::Type::kNumber))
-    fail("gnnav_calibration must be {\"a\": number, \"b\": number}");
+    meta.fail("gnnav_calibration must be {\"a\": number, \"b\": number}");
   m.calibration = {a->number(), b->number()};
   uint64_t h = 0xcbf29ce484222325ull;
   auto take = [&](const std::string& tensor, int64_t rows, int64_t cols, float* out) {
@@ -81,15 +66,14 @@ ModelFile parse_model(std::string_view bytes, const std::string& name) {
     take("node_features", n, m.params.config.glove_dim, m.node_features.data());
   }
   if (m.params.config.uses_learned() && m.params.config.num_nodes != n)
-    fail("the learned embedding has " + std::to_string(m.params.config.num_nodes) + " rows but the vocabulary " +
-         std::to_string(n) + " names");
+    meta.fail("the learned embedding has " + std::to_string(m.params.config.num_nodes) + " rows but the vocabulary " +
+              std::to_string(n) + " names");
   const size_t expected = m.params.layout.tensors().size() + (m.params.config.uses_glove() ? 1 : 0);
-  if (f.tensors.size() != expected) fail("unexpected extra tensors in the file");
-  if (hex64(h) != meta("gnnav_checksum")) fail("checksum mismatch: the tensor data is corrupted");
-  for (const auto& [k, v] : f.metadata)
-    if (k.rfind("gnnav_", 0) != 0 || (k != "gnnav_format_version" && k != "gnnav_config" && k != "gnnav_vocabulary" &&
-                                      k != "gnnav_calibration" && k != "gnnav_checksum"))
-      m.metadata[k] = v;
+  if (f.tensors.size() != expected) meta.fail("unexpected extra tensors in the file");
+  meta.require_checksum(h);
+  // The trainer's own gnnav_ keys (training data, features, metrics) are kept.
+  m.metadata =
+      meta.extras({"gnnav_format_version", "gnnav_config", "gnnav_vocabulary", "gnnav_calibration", "gnnav_checksum"});
   return m;
 }
 
