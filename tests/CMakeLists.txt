@@ -16,7 +16,7 @@ target_compile_definitions(gnnav_test_support INTERFACE
 find_library(WORDNET_LIBRARY NAMES wordnet REQUIRED)
 find_path(WORDNET_INCLUDE_DIR wn.h REQUIRED)
 
-add_executable(gnnav_common_tests common/json_writer_test.cpp)
+add_executable(gnnav_common_tests common/json_writer_test.cpp common/json_value_test.cpp)
 target_link_libraries(gnnav_common_tests PRIVATE gnnav::common GTest::gtest_main)
 gnnav_set_warnings(gnnav_common_tests)
 gtest_discover_tests(gnnav_common_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
@@ -100,7 +100,8 @@ gnnav_cli_test(cli.eval.prior test_eval_cli.PriorBenchmark 600 20)
 gnnav_cli_test(cli.eval.memory test_eval_cli.MemoryBenchmark 600 60)
 gnnav_cli_test(cli.goal test_goal_cli.Goal 600 60 ${vectors})
 gnnav_cli_test(cli.plan test_goal_cli.Plan 600 30 ${vectors})
-gnnav_cli_test(cli.instructions test_goal_cli.Instructions 600 150 ${vectors})
+gnnav_cli_test(cli.instructions test_goal_cli.Instructions.test_table_two_on_the_kitchens 600 200 ${vectors})
+gnnav_cli_test(cli.instructions.contract test_goal_cli.Instructions.test_the_contract_commands_use_the_builds_models 600 80 ${vectors})
 gnnav_cli_test(cli.serve test_serve_cli 300 8)
 gnnav_cli_test(cli.crash_safety test_crash_safety 1200 120 ${vectors})
 gnnav_cli_test(cli.pipeline.sample test_pipeline_cli.EmbeddedDefault 900 180 ${vectors})
@@ -123,12 +124,24 @@ endif()
 gnnav_cli_test(ros.node test_ros_node 300 15 ${ros_env})
 unset(cli_test_python)
 
+# Three tests reproduce whole jobs at full scale: every README command, the embedded-default
+# pipeline and the instruction benchmark's Table 2. The sanitizer step leaves them out
+# (scripts/sanitize.sh runs `ctest -LE reproduction`), as they took some 10 of CI's 40 minutes
+# there; the code they run is under the sanitizers through the smaller tests of the same
+# commands (cli.pipeline.sweeps and cli.pipeline.real run the pipeline, cli.plan and
+# cli.instructions.contract the planner and `eval instructions`, cli.train, cli.goal and
+# cli.eval.* the rest).
+set_tests_properties(cli.readme cli.pipeline.sample cli.instructions PROPERTIES LABELS reproduction)
+
 # The libFuzzer targets are not part of this suite: CI runs them in their own step, for a
 # fixed budget each, in their own clang tree (scripts/test.sh, tests/fuzz/run_fuzzers.sh).
 
 # The C++ sources follow .clang-format (scripts/check_format.sh).
 add_test(NAME format.check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
 set_tests_properties(format.check PROPERTIES TIMEOUT 120 COST 5)
+# No function of the product's code is over 100 lines (scripts/check_function_length.sh).
+add_test(NAME style.function_length COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_function_length.sh)
+set_tests_properties(style.function_length PROPERTIES TIMEOUT 60 COST 1)
 
 # find_package(gnnav) from an installed tree, as a robot stack builds against it.
 add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${CMAKE_BINARY_DIR})

@@ -175,61 +175,45 @@ class JsonParser {
         return out;
       }
       if (c < 0x20) fail("control character in a string");
-      if (c == '\\') {
-        if (++p_ >= t_.size()) fail("unterminated escape");
-        const char e = t_[p_++];
-        switch (e) {
-          case '"':
-            out.push_back('"');
-            break;
-          case '\\':
-            out.push_back('\\');
-            break;
-          case '/':
-            out.push_back('/');
-            break;
-          case 'b':
-            out.push_back('\b');
-            break;
-          case 'f':
-            out.push_back('\f');
-            break;
-          case 'n':
-            out.push_back('\n');
-            break;
-          case 'r':
-            out.push_back('\r');
-            break;
-          case 't':
-            out.push_back('\t');
-            break;
-          case 'u': {
-            uint32_t cp = hex4();
-            if (cp >= 0xd800 && cp < 0xdc00) {
-              if (t_.substr(p_, 2) != "\\u") fail("lone surrogate in \\u escape");
-              p_ += 2;
-              const uint32_t lo = hex4();
-              if (lo < 0xdc00 || lo > 0xdfff) fail("bad surrogate pair");
-              cp = 0x10000 + ((cp - 0xd800) << 10) + (lo - 0xdc00);
-            } else if (cp >= 0xdc00 && cp <= 0xdfff) {
-              fail("lone surrogate in \\u escape");
-            }
-            append_utf8(out, cp);
-            break;
-          }
-          default:
-            fail("bad escape");
-        }
-        continue;
-      }
-      // Validate UTF-8 as we copy.
-      size_t n = c < 0x80 ? 1 : (c & 0xe0) == 0xc0 ? 2 : (c & 0xf0) == 0xe0 ? 3 : (c & 0xf8) == 0xf0 ? 4 : 0;
-      if (n == 0 || p_ + n > t_.size()) fail("invalid UTF-8");
-      for (size_t k = 1; k < n; ++k)
-        if ((static_cast<unsigned char>(t_[p_ + k]) & 0xc0) != 0x80) fail("invalid UTF-8");
-      out.append(t_.substr(p_, n));
-      p_ += n;
+      if (c == '\\')
+        escape(out);
+      else
+        utf8_sequence(out, c);
     }
+  }
+
+  // One escape after its backslash: a single character from JSON's table, or \uXXXX (with its
+  // surrogate pair).
+  void escape(std::string& out) {
+    if (++p_ >= t_.size()) fail("unterminated escape");
+    const char e = t_[p_++];
+    static constexpr std::string_view kFrom = "\"\\/bfnrt", kTo = "\"\\/\b\f\n\r\t";
+    if (const size_t k = kFrom.find(e); k != std::string_view::npos) {
+      out.push_back(kTo[k]);
+      return;
+    }
+    if (e != 'u') fail("bad escape");
+    uint32_t cp = hex4();
+    if (cp >= 0xd800 && cp < 0xdc00) {
+      if (t_.substr(p_, 2) != "\\u") fail("lone surrogate in \\u escape");
+      p_ += 2;
+      const uint32_t lo = hex4();
+      if (lo < 0xdc00 || lo > 0xdfff) fail("bad surrogate pair");
+      cp = 0x10000 + ((cp - 0xd800) << 10) + (lo - 0xdc00);
+    } else if (cp >= 0xdc00 && cp <= 0xdfff) {
+      fail("lone surrogate in \\u escape");
+    }
+    append_utf8(out, cp);
+  }
+
+  // One UTF-8 character starting with byte c, validated as it is copied.
+  void utf8_sequence(std::string& out, unsigned char c) {
+    size_t n = c < 0x80 ? 1 : (c & 0xe0) == 0xc0 ? 2 : (c & 0xf0) == 0xe0 ? 3 : (c & 0xf8) == 0xf0 ? 4 : 0;
+    if (n == 0 || p_ + n > t_.size()) fail("invalid UTF-8");
+    for (size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(t_[p_ + k]) & 0xc0) != 0x80) fail("invalid UTF-8");
+    out.append(t_.substr(p_, n));
+    p_ += n;
   }
 
   std::string_view t_;
