@@ -170,7 +170,25 @@ std::string options_json(const std::map<std::string, std::string>& shared, const
   return j.str();
 }
 
-void run_pipeline(const PipelineArgs& a) {
+// What the steps of one job share: its config (with the embedded default filled in), where its
+// files go, and its stage lines.
+struct PipelineJob {
+  std::string config_file;  // empty: the embedded default
+  PipelineConfig config;
+  std::vector<PipelineRun> runs;
+  fs::path out, logs, graph_dir, embeddings, exported;
+  Progress progress;
+};
+
+// What the job produced, for its record and its summary.
+struct PipelineOutcome {
+  dataset::CooccurrenceGraph graph;
+  std::vector<RunResult> results;
+  const RunResult* best = nullptr;  // into results
+  std::optional<JsonValue> search, plan, simulated;
+};
+
+PipelineConfig resolve_pipeline_config(const PipelineArgs& a) {
   PipelineConfig c = a.config.empty() ? PipelineConfig{} : load_pipeline_config(a.config);
   if (!a.vg.empty()) {
     // A user's Visual Genome in place of the config's (or the embedded) graph source.
@@ -179,259 +197,332 @@ void run_pipeline(const PipelineArgs& a) {
     if (a.config.empty()) c.name = "vg";
   }
   if (a.config.empty() && a.vg.empty()) c.name = "sample";
-  const fs::path out = !a.out.empty() ? fs::path(a.out) : !c.out.empty() ? c.out : fs::path("out") / c.name;
-  fs::create_directories(out / "logs");
-  if (a.config.empty()) {
-    // The embedded default: the household sample and the VG150 spatial counts, one run, and a
-    // search and a plan in the
-    // compiled-in sample kitchen, written out for the stages (and the user) to read.
-    const fs::path thor = out / "sample_thor";
-    fs::create_directories(thor / "scenes");
-    fs::create_directories(thor / "reachable");
-    const fs::path scene = thor / "scenes" / "SampleKitchen.json",
-                   reachable = thor / "reachable" / "SampleKitchen.json";
-    write_file_atomically(scene,
-                          {reinterpret_cast<const char*>(gnnav_sample_kitchen_scene), gnnav_sample_kitchen_scene_size});
-    write_file_atomically(reachable, {reinterpret_cast<const char*>(gnnav_sample_kitchen_reachable),
-                                      gnnav_sample_kitchen_reachable_size});
-    c.search = {scene, reachable, "Book"};  // not known in advance: it lies on one of the shelves and tables
-    c.plan.scene = scene;
-    c.plan.instruction = "Cut the bread with the knife.";
-    c.plan.open_containers = true;  // the knife is in a closed drawer
-  }
-  const std::vector<PipelineRun> runs = expand_sweep(c);
+  return c;
+}
+
+// The embedded default: the household sample and the VG150 spatial counts, one run, and a
+// search and a plan in the compiled-in sample kitchen, written out for the stages (and the user) to read.
+void use_sample_kitchen(const fs::path& out, PipelineConfig& c) {
+  const fs::path thor = out / "sample_thor";
+  fs::create_directories(thor / "scenes");
+  fs::create_directories(thor / "reachable");
+  const fs::path scene = thor / "scenes" / "SampleKitchen.json", reachable = thor / "reachable" / "SampleKitchen.json";
+  write_file_atomically(scene,
+                        {reinterpret_cast<const char*>(gnnav_sample_kitchen_scene), gnnav_sample_kitchen_scene_size});
+  write_file_atomically(
+      reachable, {reinterpret_cast<const char*>(gnnav_sample_kitchen_reachable), gnnav_sample_kitchen_reachable_size});
+  c.search = {scene, reachable, "Book"};  // not known in advance: it lies on one of the shelves and tables
+  c.plan.scene = scene;
+  c.plan.instruction = "Cut the bread with the knife.";
+  c.plan.open_containers = true;  // the knife is in a closed drawer
+}
+
+fs::path pipeline_embeddings(const PipelineConfig& c) {
   const fs::path embeddings =
       !c.embeddings.empty()
           ? c.embeddings
           : fs::path(build_model(kBuildWordVectors, "scripts/build.sh imports it; or set embeddings: in the config"));
   if (!fs::exists(embeddings))
     throw Error(embeddings.string() + ": no word-vector cache there (gnnav embeddings import)");
+  return embeddings;
+}
+
+// The scenes and data the config names, checked before any stage runs.
+void check_pipeline_inputs(const std::string& config_file, const PipelineConfig& c) {
   for (const auto& p : {c.search.scene, c.search.reachable, c.plan.scene, c.thor})
     if (!p.empty() && !fs::exists(p))
-      throw Error((a.config.empty() ? std::string("gnnav pipeline") : a.config) + ": " + p.string() +
+      throw Error((config_file.empty() ? std::string("gnnav pipeline") : config_file) + ": " + p.string() +
                   " does not exist");
-  Progress progress(a.quiet);
-  const fs::path logs = out / "logs";
+}
 
-  // 1. The graph.
-  const fs::path graph_dir = out / "graph";
-  progress.stage("graph: " + std::string(c.graph_source == PipelineConfig::GraphSource::kSample
-                                             ? "the embedded default (household sample, VG150 spatial counts)"
-                                         : c.graph_source == PipelineConfig::GraphSource::kVg
-                                             ? "Visual Genome relationships"
-                                             : "count tables"));
-  {
-    std::vector<std::string> g = {"graph", "-q", "--out", graph_dir.string()};
-    if (c.graph_source == PipelineConfig::GraphSource::kSample) g.insert(g.end(), {"--sample", "--vg150-sample"});
-    for (const auto& f : c.graph_files) {
-      g.push_back(c.graph_source == PipelineConfig::GraphSource::kVg ? "--vg" : "--counts");
-      g.push_back(f.string());
-    }
-    if (!c.object_aliases.empty()) g.insert(g.end(), {"--object-aliases", c.object_aliases.string()});
-    if (!c.graph_synsets.empty()) g.insert(g.end(), {"--synsets", c.graph_synsets.string()});
-    if (!c.predicate_aliases.empty()) g.insert(g.end(), {"--predicate-aliases", c.predicate_aliases.string()});
-    for (const auto& [k, v] : c.graph_options) {
-      g.push_back("--" + k);
-      if (v != "true") g.push_back(v);
-    }
-    run_gnnav("graph", g, logs / "graph.log");
+PipelineJob prepare_pipeline_job(const PipelineArgs& a) {
+  PipelineConfig c = resolve_pipeline_config(a);
+  const fs::path out = !a.out.empty() ? fs::path(a.out) : !c.out.empty() ? c.out : fs::path("out") / c.name;
+  fs::create_directories(out / "logs");
+  if (a.config.empty()) use_sample_kitchen(out, c);
+  std::vector<PipelineRun> runs = expand_sweep(c);
+  const fs::path embeddings = pipeline_embeddings(c);
+  check_pipeline_inputs(a.config, c);
+  return PipelineJob{.config_file = a.config,
+                     .config = std::move(c),
+                     .runs = std::move(runs),
+                     .out = out,
+                     .logs = out / "logs",
+                     .graph_dir = out / "graph",
+                     .embeddings = embeddings,
+                     .exported = out / "model.safetensors",
+                     .progress = Progress(a.quiet)};
+}
+
+const char* graph_source_description(PipelineConfig::GraphSource source) {
+  if (source == PipelineConfig::GraphSource::kSample)
+    return "the embedded default (household sample, VG150 spatial counts)";
+  return source == PipelineConfig::GraphSource::kVg ? "Visual Genome relationships" : "count tables";
+}
+
+std::vector<std::string> graph_stage_args(const PipelineConfig& c, const fs::path& graph_dir) {
+  std::vector<std::string> g = {"graph", "-q", "--out", graph_dir.string()};
+  if (c.graph_source == PipelineConfig::GraphSource::kSample) g.insert(g.end(), {"--sample", "--vg150-sample"});
+  for (const auto& f : c.graph_files) {
+    g.push_back(c.graph_source == PipelineConfig::GraphSource::kVg ? "--vg" : "--counts");
+    g.push_back(f.string());
   }
-  const dataset::CooccurrenceGraph graph = dataset::load_graph(graph_dir.string());
+  if (!c.object_aliases.empty()) g.insert(g.end(), {"--object-aliases", c.object_aliases.string()});
+  if (!c.graph_synsets.empty()) g.insert(g.end(), {"--synsets", c.graph_synsets.string()});
+  if (!c.predicate_aliases.empty()) g.insert(g.end(), {"--predicate-aliases", c.predicate_aliases.string()});
+  for (const auto& [k, v] : c.graph_options) {
+    g.push_back("--" + k);
+    if (v != "true") g.push_back(v);
+  }
+  return g;
+}
 
-  // 2. Training, one run per sweep point; a run whose model, report and options are already
-  // there from an earlier (interrupted) job is kept unless --force.
+// 1. The graph.
+dataset::CooccurrenceGraph build_graph(PipelineJob& job) {
+  job.progress.stage("graph: " + std::string(graph_source_description(job.config.graph_source)));
+  run_gnnav("graph", graph_stage_args(job.config, job.graph_dir), job.logs / "graph.log");
+  return dataset::load_graph(job.graph_dir.string());
+}
+
+// The shared train options with the run's own over them.
+std::vector<std::string> train_stage_args(const PipelineJob& job, const RunResult& r, const fs::path& model,
+                                          const fs::path& report) {
+  std::vector<std::string> t = {
+      "train", "-q",           "--graph",  job.graph_dir.string(), "--embeddings", job.embeddings.string(),
+      "--out", model.string(), "--report", report.string()};
+  std::map<std::string, std::string> all = job.config.train;
+  for (const auto& [k, v] : r.run.options) all[k] = v;
+  for (const auto& [k, v] : all) t.insert(t.end(), {"--" + k, v});
+  if (all.count("checkpoint-every")) t.insert(t.end(), {"--checkpoint-dir", (r.dir / "checkpoint").string()});
+  return t;
+}
+
+// The run's figures from its train.json, and the best classic heuristic there (by test AUC).
+void read_train_figures(RunResult& r, const fs::path& report) {
+  const TrainReportSummary rep = TrainReportSummary::from_json(read_json(report), report.string());
+  r.val_auc = rep.val.auc;
+  r.test_accuracy = rep.test.accuracy, r.test_auc = rep.test.auc, r.test_ap = rep.test.ap;
+  r.epochs = rep.epochs_run, r.best_epoch = rep.best_epoch;
+  for (const auto& [name, m] : rep.heuristics)
+    if (r.heuristic.empty() || m.auc > r.heuristic_auc)
+      r.heuristic = name, r.heuristic_auc = m.auc, r.heuristic_accuracy = m.accuracy;
+}
+
+// Zero-shot link prediction of the run's model on the AI2-THOR floorplans; a kept run keeps its
+// scores too when they are there.
+void score_run_on_thor(PipelineJob& job, RunResult& r, const std::string& id, const fs::path& model) {
+  const fs::path lp = r.dir / "linkpred-thor.json";
+  if (!r.reused || !fs::exists(lp)) {
+    job.progress.stage("run " + id + ": zero-shot link prediction on the AI2-THOR floorplans");
+    run_gnnav("linkpred-thor " + r.run.name,
+              {"eval", "linkpred-thor", "-q", "--model", model.string(), "--data", job.config.thor.string(), "--graph",
+               job.graph_dir.string(), "--report", lp.string()},
+              r.dir / "linkpred-thor.log");
+  }
+  const JsonValue l = read_json(lp);
+  r.thor_balanced = l.required_number("accuracy_balanced_sample", lp.string());
+  r.thor_auc = l.required_number("auc", lp.string());
+}
+
+// Run `i` of the sweep, in OUT/runs/NNN.
+RunResult train_run(PipelineJob& job, size_t i, bool force) {
+  RunResult r;
+  r.run = job.runs[i];
+  char id[32];
+  std::snprintf(id, sizeof id, "%03zu", i + 1);
+  r.dir = job.out / "runs" / id;
+  fs::create_directories(r.dir);
+  const std::string opts = options_json(job.config.train, r.run);
+  const fs::path model = r.dir / "model.safetensors", report = r.dir / "train.json", done = r.dir / "options.json";
+  const auto t0 = std::chrono::steady_clock::now();
+  r.reused = !force && fs::exists(model) && fs::exists(report) && fs::exists(done) && read_whole_file(done) == opts;
+  job.progress.stage("run " + std::string(id) + "/" + std::to_string(job.runs.size()) + " (" + r.run.name + ")" +
+                     (r.reused ? ": kept from an earlier job" : ": training"));
+  if (!r.reused) run_gnnav("train " + r.run.name, train_stage_args(job, r, model, report), r.dir / "train.log");
+  read_train_figures(r, report);
+  if (!job.config.thor.empty()) score_run_on_thor(job, r, id, model);
+  if (!r.reused) write_file_atomically(done, opts);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+// 2. Training, one run per sweep point; a run whose model, report and options are already
+// there from an earlier (interrupted) job is kept unless --force.
+std::vector<RunResult> train_runs(PipelineJob& job, bool force) {
   std::vector<RunResult> results;
   double run_seconds = 0;
-  for (size_t i = 0; i < runs.size(); ++i) {
-    RunResult r;
-    r.run = runs[i];
-    char id[32];
-    std::snprintf(id, sizeof id, "%03zu", i + 1);
-    r.dir = out / "runs" / id;
-    fs::create_directories(r.dir);
-    const std::string opts = options_json(c.train, r.run);
-    const fs::path model = r.dir / "model.safetensors", report = r.dir / "train.json", done = r.dir / "options.json";
-    const auto t0 = std::chrono::steady_clock::now();
-    r.reused = !a.force && fs::exists(model) && fs::exists(report) && fs::exists(done) && read_whole_file(done) == opts;
-    progress.stage("run " + std::string(id) + "/" + std::to_string(runs.size()) + " (" + r.run.name + ")" +
-                   (r.reused ? ": kept from an earlier job" : ": training"));
-    if (!r.reused) {
-      std::vector<std::string> t = {
-          "train", "-q",           "--graph",  graph_dir.string(), "--embeddings", embeddings.string(),
-          "--out", model.string(), "--report", report.string()};
-      std::map<std::string, std::string> all = c.train;
-      for (const auto& [k, v] : r.run.options) all[k] = v;
-      for (const auto& [k, v] : all) t.insert(t.end(), {"--" + k, v});
-      if (all.count("checkpoint-every")) t.insert(t.end(), {"--checkpoint-dir", (r.dir / "checkpoint").string()});
-      run_gnnav("train " + r.run.name, t, r.dir / "train.log");
-    }
-    const TrainReportSummary rep = TrainReportSummary::from_json(read_json(report), report.string());
-    r.val_auc = rep.val.auc;
-    r.test_accuracy = rep.test.accuracy, r.test_auc = rep.test.auc, r.test_ap = rep.test.ap;
-    r.epochs = rep.epochs_run, r.best_epoch = rep.best_epoch;
-    for (const auto& [name, m] : rep.heuristics)
-      if (r.heuristic.empty() || m.auc > r.heuristic_auc)
-        r.heuristic = name, r.heuristic_auc = m.auc, r.heuristic_accuracy = m.accuracy;
-    if (!c.thor.empty()) {
-      const fs::path lp = r.dir / "linkpred-thor.json";
-      if (!r.reused || !fs::exists(lp)) {
-        progress.stage("run " + std::string(id) + ": zero-shot link prediction on the AI2-THOR floorplans");
-        run_gnnav("linkpred-thor " + r.run.name,
-                  {"eval", "linkpred-thor", "-q", "--model", model.string(), "--data", c.thor.string(), "--graph",
-                   graph_dir.string(), "--report", lp.string()},
-                  r.dir / "linkpred-thor.log");
-      }
-      const JsonValue l = read_json(lp);
-      r.thor_balanced = l.required_number("accuracy_balanced_sample", lp.string());
-      r.thor_auc = l.required_number("auc", lp.string());
-    }
-    if (!r.reused) write_file_atomically(done, opts);
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    run_seconds += r.seconds;
-    progress.run_done(i + 1, runs.size(), run_seconds);
-    results.push_back(std::move(r));
+  for (size_t i = 0; i < job.runs.size(); ++i) {
+    results.push_back(train_run(job, i, force));
+    run_seconds += results.back().seconds;
+    job.progress.run_done(i + 1, job.runs.size(), run_seconds);
   }
+  return results;
+}
 
-  // 3. Export: the run with the best validation AUC (the test split stays untouched by the
-  // choice), checked by the runtime's own loader before it is published.
+// 3. Export: the run with the best validation AUC (the test split stays untouched by the
+// choice), checked by the runtime's own loader before it is published.
+const RunResult& export_best(PipelineJob& job, const std::vector<RunResult>& results) {
   const auto best = std::max_element(results.begin(), results.end(),
                                      [](const RunResult& x, const RunResult& y) { return x.val_auc < y.val_auc; });
-  const fs::path exported = out / "model.safetensors";
-  progress.stage("export: run " + best->dir.filename().string() + " (" + best->run.name + ") -> " + exported.string());
-  {
-    const std::string bytes = read_whole_file(best->dir / "model.safetensors");
-    (void)runtime::RuntimeModel::from_bytes(bytes, (best->dir / "model.safetensors").string());
-    write_file_atomically(exported, bytes);
-  }
+  job.progress.stage("export: run " + best->dir.filename().string() + " (" + best->run.name + ") -> " +
+                     job.exported.string());
+  const std::string bytes = read_whole_file(best->dir / "model.safetensors");
+  (void)runtime::RuntimeModel::from_bytes(bytes, (best->dir / "model.safetensors").string());
+  write_file_atomically(job.exported, bytes);
+  return *best;
+}
 
-  // 4. The comparison across runs.
-  {
-    std::vector<std::string> keys;
-    for (const auto& [k, v] : c.sweep) keys.push_back(k);
-    JsonWriter j;
-    j.begin_object()
-        .field("name", c.name)
-        .field("graph", graph_dir.string())
-        .field("best_run", best->dir.filename().string());
-    j.field("selected_by", "val_auc").key("runs").begin_array();
-    std::string md = "# " + c.name + ": " + std::to_string(results.size()) + " runs\n\n| run |";
-    for (const auto& k : keys) md += " " + k + " |";
-    md += " val AUC | test accuracy | test AUC | test AP | epochs |";
-    if (!c.thor.empty()) md += " THOR balanced-sample acc. | THOR AUC |";
-    md += "\n|---|";
-    for (size_t k = 0; k < keys.size() + 5 + (c.thor.empty() ? 0 : 2); ++k) md += "---|";
-    md += "\n";
-    for (const auto& r : results) {
-      j.begin_object().field("run", r.dir.filename().string()).field("name", r.run.name).field("dir", r.dir.string());
-      j.key("options").raw(options_json(c.train, r.run));
-      j.field("val_auc", r.val_auc)
-          .field("test_accuracy", r.test_accuracy)
-          .field("test_auc", r.test_auc)
-          .field("test_ap", r.test_ap);
-      j.field("epochs", r.epochs)
-          .field("best_epoch", r.best_epoch)
-          .field("seconds", r.seconds)
-          .field("reused", r.reused);
-      if (r.thor_balanced) j.field("thor_accuracy_balanced_sample", *r.thor_balanced).field("thor_auc", *r.thor_auc);
-      j.end_object();
-      md += "| " + r.dir.filename().string() + (&r == &*best ? " (best)" : "") + " |";
-      for (const auto& k : keys) md += " " + r.run.options.at(k) + " |";
-      md += " " + fmt(r.val_auc) + " | " + fmt(r.test_accuracy) + " | " + fmt(r.test_auc) + " | " + fmt(r.test_ap) +
-            " | " + std::to_string(r.epochs) + " |";
-      if (r.thor_balanced) md += " " + fmt(*r.thor_balanced) + " | " + fmt(*r.thor_auc) + " |";
-      md += "\n";
-    }
-    j.end_array().end_object();
-    md +=
-        "\nThe best run is chosen by validation AUC; test figures are on the held-out test edges of the graph's split, "
-        "which no choice saw.\n";
-    write_file_atomically(out / "comparison.json", j.str() + "\n");
-    write_file_atomically(out / "comparison.md", md);
-  }
-
-  // 5. A search and a plan with the exported model.
-  std::optional<JsonValue> search, plan, simulated;
-  if (c.search.enabled()) {
-    progress.stage("search: " + c.search.target + " in " + c.search.scene.stem().string());
-    run_gnnav("search",
-              {"search", "--model", exported.string(), "--scene", c.search.scene.string(), "--reachable",
-               c.search.reachable.string(), "--target", c.search.target, "--vectors", embeddings.string(), "--png",
-               (out / "search.png").string(), "--json"},
-              logs / "search.log", out / "search.json.tmp");
-    const std::string s = read_whole_file(out / "search.json.tmp");
-    fs::remove(out / "search.json.tmp");
-    write_file_atomically(out / "search.json", s);
-    search = JsonValue::parse(s, (out / "search.json").string());
-  }
-  fs::path goal_parser = c.plan.goal_parser;
-  if (c.plan.enabled()) {
-    if (goal_parser.empty()) {
-      goal_parser = out / "goal-parser.safetensors";
-      progress.stage(std::string("goal parser: training on ") +
-                     (c.plan.templates.empty() ? "the built-in cut templates" : c.plan.templates.string()));
-      std::vector<std::string> g = {"goal",
-                                    "train",
-                                    "-q",
-                                    "--embeddings",
-                                    embeddings.string(),
-                                    "--out",
-                                    goal_parser.string(),
-                                    "--report",
-                                    (out / "goal-parser.json").string()};
-      if (!c.plan.templates.empty()) g.insert(g.end(), {"--templates", c.plan.templates.string()});
-      // The cut templates alone make 205 sentences: 500 steps fit them (100% on the held-out
-      // cut templates), a sixth of what the SGL templates' 8,000 sentences take.
-      else
-        g.insert(g.end(), {"--steps", "500"});
-      run_gnnav("goal parser", g, logs / "goal-parser.log");
-    }
-    progress.stage("plan: \"" + c.plan.instruction + "\" in " + c.plan.scene.stem().string());
-    for (const bool simulate : {false, true}) {
-      const fs::path file = out / (simulate ? "plan-simulated.json" : "plan.json");
-      std::vector<std::string> p = {"plan",    c.plan.instruction,   "--scene", c.plan.scene.string(),
-                                    "--model", goal_parser.string(), "--json"};
-      if (simulate) p.insert(p.end(), {"--simulate", "--link-model", exported.string()});
-      if (simulate && c.plan.open_containers) p.push_back("--open-containers");
-      const fs::path tmp = file.string() + ".part";
-      run_gnnav(simulate ? "simulated plan" : "plan", p, logs / "plan.log", tmp);
-      const std::string s = read_whole_file(tmp);
-      fs::remove(tmp);
-      write_file_atomically(file, s);
-      (simulate ? simulated : plan) = JsonValue::parse(s, file.string());
-    }
-  }
-
-  // 6. The job's record and the one-screen summary.
-  const double total = progress.seconds();
+std::string comparison_json(const PipelineJob& job, const std::vector<RunResult>& results, const RunResult& best) {
   JsonWriter j;
   j.begin_object()
-      .field("name", c.name)
-      .field("config", a.config.empty() ? std::string("(embedded default)") : a.config);
+      .field("name", job.config.name)
+      .field("graph", job.graph_dir.string())
+      .field("best_run", best.dir.filename().string());
+  j.field("selected_by", "val_auc").key("runs").begin_array();
+  for (const auto& r : results) {
+    j.begin_object().field("run", r.dir.filename().string()).field("name", r.run.name).field("dir", r.dir.string());
+    j.key("options").raw(options_json(job.config.train, r.run));
+    j.field("val_auc", r.val_auc)
+        .field("test_accuracy", r.test_accuracy)
+        .field("test_auc", r.test_auc)
+        .field("test_ap", r.test_ap);
+    j.field("epochs", r.epochs).field("best_epoch", r.best_epoch).field("seconds", r.seconds).field("reused", r.reused);
+    if (r.thor_balanced) j.field("thor_accuracy_balanced_sample", *r.thor_balanced).field("thor_auc", *r.thor_auc);
+    j.end_object();
+  }
+  j.end_array().end_object();
+  return j.str() + "\n";
+}
+
+// One table row per run: the swept values first, then its scores.
+std::string comparison_markdown(const PipelineConfig& c, const std::vector<RunResult>& results, const RunResult& best) {
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : c.sweep) keys.push_back(k);
+  std::string md = "# " + c.name + ": " + std::to_string(results.size()) + " runs\n\n| run |";
+  for (const auto& k : keys) md += " " + k + " |";
+  md += " val AUC | test accuracy | test AUC | test AP | epochs |";
+  if (!c.thor.empty()) md += " THOR balanced-sample acc. | THOR AUC |";
+  md += "\n|---|";
+  for (size_t k = 0; k < keys.size() + 5 + (c.thor.empty() ? 0 : 2); ++k) md += "---|";
+  md += "\n";
+  for (const auto& r : results) {
+    md += "| " + r.dir.filename().string() + (&r == &best ? " (best)" : "") + " |";
+    for (const auto& k : keys) md += " " + r.run.options.at(k) + " |";
+    md += " " + fmt(r.val_auc) + " | " + fmt(r.test_accuracy) + " | " + fmt(r.test_auc) + " | " + fmt(r.test_ap) +
+          " | " + std::to_string(r.epochs) + " |";
+    if (r.thor_balanced) md += " " + fmt(*r.thor_balanced) + " | " + fmt(*r.thor_auc) + " |";
+    md += "\n";
+  }
+  md +=
+      "\nThe best run is chosen by validation AUC; test figures are on the held-out test edges of the graph's split, "
+      "which no choice saw.\n";
+  return md;
+}
+
+// 4. The comparison across runs.
+void write_comparison(const PipelineJob& job, const std::vector<RunResult>& results, const RunResult& best) {
+  write_file_atomically(job.out / "comparison.json", comparison_json(job, results, best));
+  write_file_atomically(job.out / "comparison.md", comparison_markdown(job.config, results, best));
+}
+
+// A stage's stdout, captured in `tmp`, published at `file` (atomically, as every artefact is).
+std::string publish_stage_output(const fs::path& tmp, const fs::path& file) {
+  const std::string s = read_whole_file(tmp);
+  fs::remove(tmp);
+  write_file_atomically(file, s);
+  return s;
+}
+
+// 5a. A search with the exported model.
+std::optional<JsonValue> run_search(PipelineJob& job) {
+  const PipelineConfig& c = job.config;
+  if (!c.search.enabled()) return std::nullopt;
+  job.progress.stage("search: " + c.search.target + " in " + c.search.scene.stem().string());
+  run_gnnav("search",
+            {"search", "--model", job.exported.string(), "--scene", c.search.scene.string(), "--reachable",
+             c.search.reachable.string(), "--target", c.search.target, "--vectors", job.embeddings.string(), "--png",
+             (job.out / "search.png").string(), "--json"},
+            job.logs / "search.log", job.out / "search.json.tmp");
+  const std::string s = publish_stage_output(job.out / "search.json.tmp", job.out / "search.json");
+  return JsonValue::parse(s, (job.out / "search.json").string());
+}
+
+// The config's goal parser, or one trained in the job's directory.
+fs::path plan_goal_parser(PipelineJob& job) {
+  const PipelineConfig& c = job.config;
+  if (!c.plan.goal_parser.empty()) return c.plan.goal_parser;
+  const fs::path goal_parser = job.out / "goal-parser.safetensors";
+  job.progress.stage(std::string("goal parser: training on ") +
+                     (c.plan.templates.empty() ? "the built-in cut templates" : c.plan.templates.string()));
+  std::vector<std::string> g = {"goal",
+                                "train",
+                                "-q",
+                                "--embeddings",
+                                job.embeddings.string(),
+                                "--out",
+                                goal_parser.string(),
+                                "--report",
+                                (job.out / "goal-parser.json").string()};
+  if (!c.plan.templates.empty()) {
+    g.insert(g.end(), {"--templates", c.plan.templates.string()});
+  } else {
+    // The cut templates alone make 205 sentences: 500 steps fit them (100% on the held-out
+    // cut templates), a sixth of what the SGL templates' 8,000 sentences take.
+    g.insert(g.end(), {"--steps", "500"});
+  }
+  run_gnnav("goal parser", g, job.logs / "goal-parser.log");
+  return goal_parser;
+}
+
+// 5b. A plan with the exported model, and the same plan carried out in the simulator.
+void run_plan(PipelineJob& job, PipelineOutcome& o) {
+  const PipelineConfig& c = job.config;
+  if (!c.plan.enabled()) return;
+  const fs::path goal_parser = plan_goal_parser(job);
+  job.progress.stage("plan: \"" + c.plan.instruction + "\" in " + c.plan.scene.stem().string());
+  for (const bool simulate : {false, true}) {
+    const fs::path file = job.out / (simulate ? "plan-simulated.json" : "plan.json");
+    std::vector<std::string> p = {"plan",    c.plan.instruction,   "--scene", c.plan.scene.string(),
+                                  "--model", goal_parser.string(), "--json"};
+    if (simulate) p.insert(p.end(), {"--simulate", "--link-model", job.exported.string()});
+    if (simulate && c.plan.open_containers) p.push_back("--open-containers");
+    const fs::path tmp = file.string() + ".part";
+    run_gnnav(simulate ? "simulated plan" : "plan", p, job.logs / "plan.log", tmp);
+    (simulate ? o.simulated : o.plan) = JsonValue::parse(publish_stage_output(tmp, file), file.string());
+  }
+}
+
+// 6a. The job's record.
+void write_record(const PipelineJob& job, const PipelineOutcome& o, double total) {
+  const fs::path& out = job.out;
+  JsonWriter j;
+  j.begin_object()
+      .field("name", job.config.name)
+      .field("config", job.config_file.empty() ? std::string("(embedded default)") : job.config_file);
   j.field("out", out.string()).field("seconds", total);
   j.key("graph")
       .begin_object()
-      .field("dir", graph_dir.string())
-      .field("categories", static_cast<uint64_t>(graph.num_nodes()));
-  j.field("edges", static_cast<uint64_t>(graph.num_edges()))
-      .field("test_edges", static_cast<uint64_t>(graph.split.test_edges.size()))
+      .field("dir", job.graph_dir.string())
+      .field("categories", static_cast<uint64_t>(o.graph.num_nodes()));
+  j.field("edges", static_cast<uint64_t>(o.graph.num_edges()))
+      .field("test_edges", static_cast<uint64_t>(o.graph.split.test_edges.size()))
       .end_object();
-  j.field("runs", static_cast<uint64_t>(results.size()))
-      .field("best_run", best->dir.string())
-      .field("model", exported.string());
+  j.field("runs", static_cast<uint64_t>(o.results.size()))
+      .field("best_run", o.best->dir.string())
+      .field("model", job.exported.string());
   j.field("comparison", (out / "comparison.md").string());
-  if (search) j.field("search", (out / "search.json").string()).field("search_png", (out / "search.png").string());
-  if (plan)
+  if (o.search) j.field("search", (out / "search.json").string()).field("search_png", (out / "search.png").string());
+  if (o.plan)
     j.field("plan", (out / "plan.json").string()).field("plan_simulated", (out / "plan-simulated.json").string());
   j.end_object();
   write_file_atomically(out / "pipeline.json", j.str() + "\n");
+}
 
-  std::printf("gnnav pipeline \"%s\": %zu run%s in %.1f s -> %s\n", c.name.c_str(), results.size(),
-              results.size() == 1 ? "" : "s", total, out.string().c_str());
-  std::printf("  graph     %u categories, %u edges (train/val/test %zu/%zu/%zu)   %s\n", graph.num_nodes(),
-              graph.num_edges(), graph.split.train_edges.size(), graph.split.val_edges.size(),
-              graph.split.test_edges.size(), graph_dir.string().c_str());
+// The best eight runs by validation AUC, and the best classic heuristic beside the best run.
+void print_runs_summary(const PipelineJob& job, const PipelineOutcome& o) {
+  const std::vector<RunResult>& results = o.results;
   std::printf("  runs      %-28s %8s %9s %9s%s\n", "", "val AUC", "test acc", "test AUC",
-              c.thor.empty() ? "" : "  THOR bal.acc");
+              job.config.thor.empty() ? "" : "  THOR bal.acc");
   const size_t shown = std::min<size_t>(results.size(), 8);
   std::vector<const RunResult*> order;
   for (const auto& r : results) order.push_back(&r);
@@ -439,39 +530,69 @@ void run_pipeline(const PipelineArgs& a) {
                    [](const RunResult* x, const RunResult* y) { return x->val_auc > y->val_auc; });
   for (size_t i = 0; i < shown; ++i) {
     const RunResult& r = *order[i];
-    std::printf("  %s %-30s %8.4f %9.4f %9.4f", &r == &*best ? "best" : "    ",
+    std::printf("  %s %-30s %8.4f %9.4f %9.4f", &r == o.best ? "best" : "    ",
                 (r.dir.filename().string() + " " + r.run.name).substr(0, 30).c_str(), r.val_auc, r.test_accuracy,
                 r.test_auc);
     if (r.thor_balanced) std::printf("  %12.4f", *r.thor_balanced);
     std::printf("\n");
   }
   if (results.size() > shown)
-    std::printf("            ... %zu more in %s\n", results.size() - shown, (out / "comparison.md").string().c_str());
-  if (!best->heuristic.empty())
+    std::printf("            ... %zu more in %s\n", results.size() - shown,
+                (job.out / "comparison.md").string().c_str());
+  if (!o.best->heuristic.empty())
     std::printf("  baseline  %-28s %8s %9.4f %9.4f   (the best classic heuristic on the same test edges)\n",
-                best->heuristic.c_str(), "", best->heuristic_accuracy, best->heuristic_auc);
-  std::printf("  model     %s (run %s)\n", exported.string().c_str(), best->dir.filename().string().c_str());
-  if (search) {
-    const JsonValue* areas = search->find("areas");
-    std::printf("  search    %s in %s: %s after %d steps, %zu areas   %s\n", c.search.target.c_str(),
-                c.search.scene.stem().string().c_str(),
-                search->find("found") != nullptr && search->find("found")->boolean() ? "found" : "not found",
-                static_cast<int>(search->required_number("steps", (out / "search.json").string())),
-                areas != nullptr ? areas->array().size() : size_t{0}, (out / "search.png").string().c_str());
-    print_ranking(*search, (out / "search.json").string());
-  }
-  if (plan) {
-    const JsonValue* steps = plan->find("plan");
-    const JsonValue* goal = plan->find("goal");
-    std::printf("  plan      \"%s\" -> %s: %zu steps, %d searches; simulated: %s\n", c.plan.instruction.c_str(),
-                goal != nullptr && goal->is(JsonValue::Type::kString) ? goal->string().c_str() : "?",
-                steps != nullptr ? steps->array().size() : size_t{0},
-                static_cast<int>(plan->required_number("search_steps", "the plan")),
-                simulated->find("exe_success") != nullptr && simulated->find("exe_success")->boolean() ? "carried out"
-                                                                                                       : "failed");
-  }
-  std::printf("  record    %s, %s\n", (out / "pipeline.json").string().c_str(),
-              (out / "comparison.md").string().c_str());
+                o.best->heuristic.c_str(), "", o.best->heuristic_accuracy, o.best->heuristic_auc);
+}
+
+void print_search_summary(const PipelineJob& job, const JsonValue& search) {
+  const JsonValue* areas = search.find("areas");
+  std::printf("  search    %s in %s: %s after %d steps, %zu areas   %s\n", job.config.search.target.c_str(),
+              job.config.search.scene.stem().string().c_str(),
+              search.find("found") != nullptr && search.find("found")->boolean() ? "found" : "not found",
+              static_cast<int>(search.required_number("steps", (job.out / "search.json").string())),
+              areas != nullptr ? areas->array().size() : size_t{0}, (job.out / "search.png").string().c_str());
+  print_ranking(search, (job.out / "search.json").string());
+}
+
+void print_plan_summary(const PipelineJob& job, const JsonValue& plan, const JsonValue& simulated) {
+  const JsonValue* steps = plan.find("plan");
+  const JsonValue* goal = plan.find("goal");
+  std::printf(
+      "  plan      \"%s\" -> %s: %zu steps, %d searches; simulated: %s\n", job.config.plan.instruction.c_str(),
+      goal != nullptr && goal->is(JsonValue::Type::kString) ? goal->string().c_str() : "?",
+      steps != nullptr ? steps->array().size() : size_t{0},
+      static_cast<int>(plan.required_number("search_steps", "the plan")),
+      simulated.find("exe_success") != nullptr && simulated.find("exe_success")->boolean() ? "carried out" : "failed");
+}
+
+// 6b. The one-screen summary.
+void summarise(const PipelineJob& job, const PipelineOutcome& o, double total) {
+  const dataset::CooccurrenceGraph& graph = o.graph;
+  std::printf("gnnav pipeline \"%s\": %zu run%s in %.1f s -> %s\n", job.config.name.c_str(), o.results.size(),
+              o.results.size() == 1 ? "" : "s", total, job.out.string().c_str());
+  std::printf("  graph     %u categories, %u edges (train/val/test %zu/%zu/%zu)   %s\n", graph.num_nodes(),
+              graph.num_edges(), graph.split.train_edges.size(), graph.split.val_edges.size(),
+              graph.split.test_edges.size(), job.graph_dir.string().c_str());
+  print_runs_summary(job, o);
+  std::printf("  model     %s (run %s)\n", job.exported.string().c_str(), o.best->dir.filename().string().c_str());
+  if (o.search) print_search_summary(job, *o.search);
+  if (o.plan) print_plan_summary(job, *o.plan, *o.simulated);
+  std::printf("  record    %s, %s\n", (job.out / "pipeline.json").string().c_str(),
+              (job.out / "comparison.md").string().c_str());
+}
+
+void run_pipeline(const PipelineArgs& a) {
+  PipelineJob job = prepare_pipeline_job(a);
+  PipelineOutcome o;
+  o.graph = build_graph(job);
+  o.results = train_runs(job, a.force);
+  o.best = &export_best(job, o.results);
+  write_comparison(job, o.results, *o.best);
+  o.search = run_search(job);
+  run_plan(job, o);
+  const double total = job.progress.seconds();
+  write_record(job, o, total);
+  summarise(job, o, total);
 }
 
 }  // namespace
