@@ -126,6 +126,111 @@ const std::vector<std::string>& pipeline_train_options() {
   return names;
 }
 
+namespace {
+
+// name:, out: and embeddings:, the keys outside any section.
+void parse_config_header(const Reader& r, const YAML::Node& root, PipelineConfig& c) {
+  if (root["name"]) {
+    c.name = r.scalar(root["name"], "name");
+    if (c.name.empty() || c.name.find('/') != std::string::npos)
+      throw r.error(root["name"].Mark(), "name: expected a non-empty name without '/'");
+  }
+  if (root["out"]) c.out = r.path(root["out"], "out");
+  if (root["embeddings"]) c.embeddings = r.path(root["embeddings"], "embeddings");
+}
+
+PipelineConfig::GraphSource parse_graph_source(const Reader& r, const YAML::Node& g, const std::string& source) {
+  if (source == "sample") return PipelineConfig::GraphSource::kSample;
+  if (source == "vg") return PipelineConfig::GraphSource::kVg;
+  if (source == "counts") return PipelineConfig::GraphSource::kCounts;
+  throw r.error(g["source"].Mark(), "graph.source: expected sample, vg or counts, got '" + source + "'");
+}
+
+void parse_graph_options(const Reader& r, const YAML::Node& o, PipelineConfig& c) {
+  r.map(o, "graph.options");
+  for (const auto& kv : o) {
+    const std::string k = r.scalar(kv.first, "graph.options key");
+    if (!graph_option_names().count(k))
+      throw r.error(kv.first.Mark(), "graph.options: '" + k + "' is not a gnnav graph option");
+    c.graph_options[k] = r.scalar(kv.second, "graph.options." + k);
+  }
+}
+
+void parse_graph_section(const Reader& r, const YAML::Node& g, PipelineConfig& c) {
+  r.map(g, "graph");
+  r.keys(g, "graph", {"source", "files", "object_aliases", "predicate_aliases", "synsets", "options"});
+  const std::string source = g["source"] ? r.scalar(g["source"], "graph.source") : "sample";
+  c.graph_source = parse_graph_source(r, g, source);
+  if (g["files"]) c.graph_files = r.paths(g["files"], "graph.files");
+  if (c.graph_source != PipelineConfig::GraphSource::kSample && c.graph_files.empty())
+    throw r.error(g.Mark(), "graph: source " + source + " needs files: [...]");
+  if (c.graph_source == PipelineConfig::GraphSource::kSample && !c.graph_files.empty())
+    throw r.error(g["files"].Mark(), "graph.files: the embedded sample takes no files (set source: vg or counts)");
+  if (g["object_aliases"]) c.object_aliases = r.path(g["object_aliases"], "graph.object_aliases");
+  if (g["synsets"]) c.graph_synsets = r.path(g["synsets"], "graph.synsets");
+  if (g["predicate_aliases"]) c.predicate_aliases = r.path(g["predicate_aliases"], "graph.predicate_aliases");
+  if (const YAML::Node o = g["options"]) parse_graph_options(r, o, c);
+}
+
+// A key of train: or sweep:, which must name a `gnnav train` option.
+std::string train_option_key(const Reader& r, const YAML::Node& key, const std::string& what) {
+  const auto& names = pipeline_train_options();
+  const std::string k = r.scalar(key, what + " key");
+  if (std::find(names.begin(), names.end(), k) == names.end())
+    throw r.error(key.Mark(), what + ": '" + k + "' is not a gnnav train option (see gnnav train --help)");
+  return k;
+}
+
+void parse_train_section(const Reader& r, const YAML::Node& t, PipelineConfig& c) {
+  r.map(t, "train");
+  for (const auto& kv : t) c.train[train_option_key(r, kv.first, "train")] = r.scalar(kv.second, "train value");
+}
+
+void parse_sweep_section(const Reader& r, const YAML::Node& s, PipelineConfig& c) {
+  r.map(s, "sweep");
+  for (const auto& kv : s) {
+    const std::string k = train_option_key(r, kv.first, "sweep");
+    if (c.train.count(k)) throw r.error(kv.first.Mark(), "sweep: '" + k + "' is also fixed under train:");
+    if (!kv.second.IsSequence() || kv.second.size() == 0)
+      throw r.error(kv.second.Mark(), "sweep." + k + ": expected a list of values, e.g. [1, 2, 3]");
+    std::vector<std::string> values;
+    for (const auto& v : kv.second) values.push_back(r.scalar(v, "sweep." + k + " value"));
+    c.sweep.emplace_back(k, std::move(values));
+  }
+}
+
+void parse_evaluate_section(const Reader& r, const YAML::Node& e, PipelineConfig& c) {
+  r.map(e, "evaluate");
+  r.keys(e, "evaluate", {"thor"});
+  if (e["thor"]) c.thor = r.path(e["thor"], "evaluate.thor");
+}
+
+void parse_search_section(const Reader& r, const YAML::Node& s, PipelineConfig& c) {
+  r.map(s, "search");
+  r.keys(s, "search", {"scene", "reachable", "target"});
+  for (const char* k : {"scene", "target"})
+    if (!s[k]) throw r.error(s.Mark(), std::string("search: needs ") + k + ":");
+  c.search.scene = r.path(s["scene"], "search.scene");
+  c.search.target = r.scalar(s["target"], "search.target");
+  c.search.reachable = s["reachable"]
+                           ? r.path(s["reachable"], "search.reachable")
+                           : c.search.scene.parent_path().parent_path() / "reachable" / c.search.scene.filename();
+}
+
+void parse_plan_section(const Reader& r, const YAML::Node& p, PipelineConfig& c) {
+  r.map(p, "plan");
+  r.keys(p, "plan", {"scene", "instruction", "goal_parser", "templates", "open_containers"});
+  for (const char* k : {"scene", "instruction"})
+    if (!p[k]) throw r.error(p.Mark(), std::string("plan: needs ") + k + ":");
+  c.plan.scene = r.path(p["scene"], "plan.scene");
+  c.plan.instruction = r.scalar(p["instruction"], "plan.instruction");
+  if (p["goal_parser"]) c.plan.goal_parser = r.path(p["goal_parser"], "plan.goal_parser");
+  if (p["templates"]) c.plan.templates = r.path(p["templates"], "plan.templates");
+  if (p["open_containers"]) c.plan.open_containers = r.boolean(p["open_containers"], "plan.open_containers");
+}
+
+}  // namespace
+
 PipelineConfig parse_pipeline_config(const std::string& text, const fs::path& file) {
   const Reader r(file);
   YAML::Node root;
@@ -139,95 +244,13 @@ PipelineConfig parse_pipeline_config(const std::string& text, const fs::path& fi
   try {
     r.map(root, "the config");
     r.keys(root, "the config", {"name", "out", "graph", "embeddings", "train", "sweep", "evaluate", "search", "plan"});
-    if (root["name"]) {
-      c.name = r.scalar(root["name"], "name");
-      if (c.name.empty() || c.name.find('/') != std::string::npos)
-        throw r.error(root["name"].Mark(), "name: expected a non-empty name without '/'");
-    }
-    if (root["out"]) c.out = r.path(root["out"], "out");
-    if (root["embeddings"]) c.embeddings = r.path(root["embeddings"], "embeddings");
-
-    if (const YAML::Node g = root["graph"]) {
-      r.map(g, "graph");
-      r.keys(g, "graph", {"source", "files", "object_aliases", "predicate_aliases", "synsets", "options"});
-      const std::string source = g["source"] ? r.scalar(g["source"], "graph.source") : "sample";
-      if (source == "sample")
-        c.graph_source = PipelineConfig::GraphSource::kSample;
-      else if (source == "vg")
-        c.graph_source = PipelineConfig::GraphSource::kVg;
-      else if (source == "counts")
-        c.graph_source = PipelineConfig::GraphSource::kCounts;
-      else
-        throw r.error(g["source"].Mark(), "graph.source: expected sample, vg or counts, got '" + source + "'");
-      if (g["files"]) c.graph_files = r.paths(g["files"], "graph.files");
-      if (c.graph_source != PipelineConfig::GraphSource::kSample && c.graph_files.empty())
-        throw r.error(g.Mark(), "graph: source " + source + " needs files: [...]");
-      if (c.graph_source == PipelineConfig::GraphSource::kSample && !c.graph_files.empty())
-        throw r.error(g["files"].Mark(), "graph.files: the embedded sample takes no files (set source: vg or counts)");
-      if (g["object_aliases"]) c.object_aliases = r.path(g["object_aliases"], "graph.object_aliases");
-      if (g["synsets"]) c.graph_synsets = r.path(g["synsets"], "graph.synsets");
-      if (g["predicate_aliases"]) c.predicate_aliases = r.path(g["predicate_aliases"], "graph.predicate_aliases");
-      if (const YAML::Node o = g["options"]) {
-        r.map(o, "graph.options");
-        for (const auto& kv : o) {
-          const std::string k = r.scalar(kv.first, "graph.options key");
-          if (!graph_option_names().count(k))
-            throw r.error(kv.first.Mark(), "graph.options: '" + k + "' is not a gnnav graph option");
-          c.graph_options[k] = r.scalar(kv.second, "graph.options." + k);
-        }
-      }
-    }
-
-    const auto& train_names = pipeline_train_options();
-    auto check_train_key = [&](const YAML::Node& key, const std::string& what) {
-      const std::string k = r.scalar(key, what + " key");
-      if (std::find(train_names.begin(), train_names.end(), k) == train_names.end())
-        throw r.error(key.Mark(), what + ": '" + k + "' is not a gnnav train option (see gnnav train --help)");
-      return k;
-    };
-    if (const YAML::Node t = root["train"]) {
-      r.map(t, "train");
-      for (const auto& kv : t) c.train[check_train_key(kv.first, "train")] = r.scalar(kv.second, "train value");
-    }
-    if (const YAML::Node s = root["sweep"]) {
-      r.map(s, "sweep");
-      for (const auto& kv : s) {
-        const std::string k = check_train_key(kv.first, "sweep");
-        if (c.train.count(k)) throw r.error(kv.first.Mark(), "sweep: '" + k + "' is also fixed under train:");
-        if (!kv.second.IsSequence() || kv.second.size() == 0)
-          throw r.error(kv.second.Mark(), "sweep." + k + ": expected a list of values, e.g. [1, 2, 3]");
-        std::vector<std::string> values;
-        for (const auto& v : kv.second) values.push_back(r.scalar(v, "sweep." + k + " value"));
-        c.sweep.emplace_back(k, std::move(values));
-      }
-    }
-    if (const YAML::Node e = root["evaluate"]) {
-      r.map(e, "evaluate");
-      r.keys(e, "evaluate", {"thor"});
-      if (e["thor"]) c.thor = r.path(e["thor"], "evaluate.thor");
-    }
-    if (const YAML::Node s = root["search"]) {
-      r.map(s, "search");
-      r.keys(s, "search", {"scene", "reachable", "target"});
-      for (const char* k : {"scene", "target"})
-        if (!s[k]) throw r.error(s.Mark(), std::string("search: needs ") + k + ":");
-      c.search.scene = r.path(s["scene"], "search.scene");
-      c.search.target = r.scalar(s["target"], "search.target");
-      c.search.reachable = s["reachable"]
-                               ? r.path(s["reachable"], "search.reachable")
-                               : c.search.scene.parent_path().parent_path() / "reachable" / c.search.scene.filename();
-    }
-    if (const YAML::Node p = root["plan"]) {
-      r.map(p, "plan");
-      r.keys(p, "plan", {"scene", "instruction", "goal_parser", "templates", "open_containers"});
-      for (const char* k : {"scene", "instruction"})
-        if (!p[k]) throw r.error(p.Mark(), std::string("plan: needs ") + k + ":");
-      c.plan.scene = r.path(p["scene"], "plan.scene");
-      c.plan.instruction = r.scalar(p["instruction"], "plan.instruction");
-      if (p["goal_parser"]) c.plan.goal_parser = r.path(p["goal_parser"], "plan.goal_parser");
-      if (p["templates"]) c.plan.templates = r.path(p["templates"], "plan.templates");
-      if (p["open_containers"]) c.plan.open_containers = r.boolean(p["open_containers"], "plan.open_containers");
-    }
+    parse_config_header(r, root, c);
+    if (const YAML::Node g = root["graph"]) parse_graph_section(r, g, c);
+    if (const YAML::Node t = root["train"]) parse_train_section(r, t, c);
+    if (const YAML::Node s = root["sweep"]) parse_sweep_section(r, s, c);
+    if (const YAML::Node e = root["evaluate"]) parse_evaluate_section(r, e, c);
+    if (const YAML::Node s = root["search"]) parse_search_section(r, s, c);
+    if (const YAML::Node p = root["plan"]) parse_plan_section(r, p, c);
   } catch (const YAML::Exception& e) {
     throw r.error(e.mark, e.msg);
   }
