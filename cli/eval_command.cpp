@@ -30,9 +30,9 @@ namespace fs = std::filesystem;
 
 struct LinkPredThorArgs {
   std::string model, data, graph, report, markdown, vectors;
-  std::vector<std::string> counts, aliases;
-  std::string predicates = "spatial";
-  uint64_t seed = 0;
+  std::vector<std::string> aliases;
+  dataset::GraphBuildOptions graph_build;  // --counts and --predicates, when there is no --graph
+  eval::LinkPredThorOptions options;
   bool no_katz = false, quiet = false, no_thor_aliases = false;
 };
 
@@ -54,6 +54,18 @@ std::vector<eval::ThorScene> load_floorplans(const fs::path& data) {
   return scenes;
 }
 
+// The report as JSON at `report` with the Markdown beside it (.md), or the Markdown alone at
+// `markdown`; both written atomically.
+void write_reports(const std::string& report, const std::string& markdown, const std::string& json,
+                   const std::string& md) {
+  if (!report.empty()) {
+    write_file_atomically(report, json);
+    write_file_atomically(!markdown.empty() ? markdown : fs::path(report).replace_extension(".md").string(), md);
+  } else if (!markdown.empty()) {
+    write_file_atomically(markdown, md);
+  }
+}
+
 void run_linkpred_thor(const LinkPredThorArgs& a) {
   runtime::LabelMapperOptions lo;
   lo.alias_files = a.aliases;
@@ -70,44 +82,31 @@ void run_linkpred_thor(const LinkPredThorArgs& a) {
   if (!a.graph.empty()) {
     vg = dataset::load_graph(dataset::resolve_graph_path(a.graph));
   } else {
-    dataset::GraphBuildOptions go;
-    go.count_files = a.counts;
+    dataset::GraphBuildOptions go = a.graph_build;
     if (go.count_files.empty())
       go.count_files = {(fs::path(a.data) / ".." / "vg" / "vg_thor101_pair_counts.tsv").lexically_normal().string()};
-    go.predicates = a.predicates;
     go.progress = false;
     vg = dataset::build_cooccurrence_graph(go).graph;
   }
-  eval::LinkPredThorOptions eo;
-  eo.seed = a.seed;
-  eo.katz = !a.no_katz;
+  eval::LinkPredThorOptions eo = a.options;
+  if (a.no_katz) eo.katz = false;
   const auto report = eval::evaluate_linkpred_thor(model, mapper, scenes, truth, vg, eo);
   const std::string md = eval::linkpred_thor_markdown(report);
-  if (!a.report.empty()) {
-    write_file_atomically(a.report, eval::linkpred_thor_json(report));
-    const std::string md_path = !a.markdown.empty() ? a.markdown : fs::path(a.report).replace_extension(".md").string();
-    write_file_atomically(md_path, md);
-  } else if (!a.markdown.empty()) {
-    write_file_atomically(a.markdown, md);
-  }
+  write_reports(a.report, a.markdown, eval::linkpred_thor_json(report), md);
   if (!a.quiet) std::printf("%s", md.c_str());
 }
 
-// The report as JSON at `report` with the Markdown beside it (.md), or the Markdown alone at
-// `markdown`; both written atomically.
-void write_reports(const std::string& report, const std::string& markdown, const std::string& json,
-                   const std::string& md) {
-  if (!report.empty()) {
-    write_file_atomically(report, json);
-    write_file_atomically(!markdown.empty() ? markdown : fs::path(report).replace_extension(".md").string(), md);
-  } else if (!markdown.empty()) {
-    write_file_atomically(markdown, md);
-  }
+// "a,b,c": a list option's default as --help shows it and split_list() reads it back.
+std::string comma_list(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& item : items) s += (s.empty() ? "" : ",") + item;
+  return s;
 }
 
 struct SearchArgs {
-  std::string model, data, report, markdown, methods = "gnn,random";
+  std::string model, data, report, markdown;
   eval::SearchBenchmarkOptions options;
+  std::string methods = comma_list(options.methods);
   bool quiet = false;
 };
 
@@ -136,8 +135,9 @@ void run_search_eval(SearchArgs a) {
 }
 
 struct PriorArgs {
-  std::string model, data, report, markdown, orderings = "gnn,shuffle,nearest,vg-count,vg-support,oracle";
+  std::string model, data, report, markdown;
   eval::PriorBenchmarkOptions options;
+  std::string orderings = comma_list(options.orderings);
   bool quiet = false;
 };
 
@@ -206,10 +206,11 @@ void add_eval_command(CLI::App& app) {
   lp->add_option("--graph", a->graph,
                  "The VG graph the model was trained on (a `gnnav graph` output); default: built from --counts")
       ->check(CLI::ExistingPath);
-  lp->add_option("--counts", a->counts,
+  lp->add_option("--counts", a->graph_build.count_files,
                  "VG count tables for the graph (default: DATA/../vg/vg_thor101_pair_counts.tsv)")
       ->check(CLI::ExistingFile);
-  lp->add_option("--predicates", a->predicates, "Predicates counted when building from --counts, as in `gnnav graph`")
+  lp->add_option("--predicates", a->graph_build.predicates,
+                 "Predicates counted when building from --counts, as in `gnnav graph`")
       ->capture_default_str();
   lp->add_option("--vectors", a->vectors,
                  "Word-vector cache: map types the model lacks to the nearest category by GloVe (off by default: a "
@@ -218,7 +219,7 @@ void add_eval_command(CLI::App& app) {
   lp->add_option("--aliases", a->aliases, "Alias lists for label mapping")->check(CLI::ExistingFile);
   lp->add_option("--report", a->report, "Write the report as JSON here (and the tables as Markdown beside it, .md)");
   lp->add_option("--markdown", a->markdown, "Write the Markdown tables here instead");
-  lp->add_option("--seed", a->seed, "Seed of the balanced samples")->capture_default_str();
+  lp->add_option("--seed", a->options.seed, "Seed of the balanced samples")->capture_default_str();
   lp->add_flag("--no-katz", a->no_katz, "Skip the Katz baseline");
   lp->add_flag("--no-thor-aliases", a->no_thor_aliases,
                "Do not use the built-in AI2-THOR 5.0 type aliases (DiningTable -> tabletop, ...)");
