@@ -189,13 +189,9 @@ void run_goal_eval(const GoalEvalArgs& a) {
   if (!a.quiet) std::printf("%s", md.c_str());
 }
 
-}  // namespace
-
-void add_eval_command(CLI::App& app) {
-  auto* eval_cmd = app.add_subcommand("eval", std::string(summary_of("eval")));
-  eval_cmd->require_subcommand(1);
+void add_eval_linkpred_thor(CLI::App& eval_cmd) {
   auto a = std::make_shared<LinkPredThorArgs>();
-  auto* lp = eval_cmd->add_subcommand(
+  auto* lp = eval_cmd.add_subcommand(
       "linkpred-thor", "Zero-shot link prediction: a VG-trained model against the AI2-THOR floorplans' layout");
   lp->add_option("--model", a->model, "The model (.safetensors), trained on VG graphs only")
       ->required()
@@ -225,9 +221,11 @@ void add_eval_command(CLI::App& app) {
                "Do not use the built-in AI2-THOR 5.0 type aliases (DiningTable -> tabletop, ...)");
   lp->add_flag("-q,--quiet", a->quiet, "Print nothing (write the report only)");
   lp->callback([a] { run_linkpred_thor(*a); });
+}
 
+void add_eval_search(CLI::App& eval_cmd) {
   auto s = std::make_shared<SearchArgs>();
-  auto* sc = eval_cmd->add_subcommand(
+  auto* sc = eval_cmd.add_subcommand(
       "search",
       "Object search in the AI2-THOR floorplans: every method on the same episodes, SR and SPL per room type");
   sc->add_option("--model", s->model, "The model (.safetensors) for the gnn method")
@@ -275,10 +273,11 @@ void add_eval_command(CLI::App& app) {
   sc->add_option("--png-dir", s->options.png_dir, "Draw the first episode of each room type and method here (PNG)");
   sc->add_flag("-q,--quiet", s->quiet, "No progress and no table on the terminal");
   sc->callback([s] { run_search_eval(*s); });
+}
 
-  auto in = std::make_shared<InstructionArgs>();
+void add_eval_prior(CLI::App& eval_cmd) {
   auto p = std::make_shared<PriorArgs>();
-  auto* pc = eval_cmd->add_subcommand(
+  auto* pc = eval_cmd.add_subcommand(
       "prior",
       "The prior on its own: how each ordering ranks the furniture a pickupable type sits on (hit@1, hit@3, MRR)");
   pc->add_option("--model", p->model, "The model (.safetensors) for the gnn ordering")
@@ -311,8 +310,11 @@ void add_eval_command(CLI::App& app) {
   pc->add_option("--markdown", p->markdown, "Write the Markdown table here instead");
   pc->add_flag("-q,--quiet", p->quiet, "No table on the terminal");
   pc->callback([p] { run_prior_eval(*p); });
+}
 
-  auto* ic = eval_cmd->add_subcommand(
+void add_eval_instructions(CLI::App& eval_cmd) {
+  auto in = std::make_shared<InstructionArgs>();
+  auto* ic = eval_cmd.add_subcommand(
       "instructions", "The four household tasks in the 30 kitchens: navigation and execution success (Table II)");
   ic->add_option("--model", in->model,
                  "The link-prediction model for the searches (default: the build's link-thor101.safetensors)")
@@ -329,9 +331,11 @@ void add_eval_command(CLI::App& app) {
   ic->add_option("--report", in->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
   ic->add_flag("-q,--quiet", in->quiet, "No progress and no table on the terminal");
   ic->callback([in] { run_instruction_eval(*in); });
+}
 
+void add_eval_goals(CLI::App& eval_cmd) {
   auto g = std::make_shared<GoalEvalArgs>();
-  auto* gc = eval_cmd->add_subcommand(
+  auto* gc = eval_cmd.add_subcommand(
       "goals", "The goal parser against sentences with known goals: exact-goal and per-slot accuracy per task");
   gc->add_option("--set", g->set,
                  "TSV of sentence, action, object, subject (train/data/goal_natural_eval.tsv: natural requests, never "
@@ -345,7 +349,18 @@ void add_eval_command(CLI::App& app) {
   gc->add_option("--markdown", g->markdown, "Write the Markdown table here instead");
   gc->add_flag("-q,--quiet", g->quiet, "No table on the terminal");
   gc->callback([g] { run_goal_eval(*g); });
+}
 
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  auto* eval_cmd = app.add_subcommand("eval", std::string(summary_of("eval")));
+  eval_cmd->require_subcommand(1);
+  add_eval_linkpred_thor(*eval_cmd);
+  add_eval_search(*eval_cmd);
+  add_eval_prior(*eval_cmd);
+  add_eval_instructions(*eval_cmd);
+  add_eval_goals(*eval_cmd);
   add_eval_memory_subcommand(*eval_cmd);
 }
 
