@@ -1,11 +1,14 @@
 #include "gnnav/eval/linkpred_thor.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <optional>
 
 #include "gnnav/common/error.h"
+#include "gnnav/common/json_value.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/random.h"
 #include "gnnav/models/message_graph.h"
@@ -59,6 +62,225 @@ PairMetrics metrics_on(const Scored& s, const std::vector<float>& y, const std::
   return m;
 }
 
+// Every unordered pair of evaluated types (indices into the report's categories), its label over
+// all floorplans, and per room type the pairs whose types are both present there (with the label
+// there).
+struct LabelledPairs {
+  Pairs pairs;
+  std::vector<float> y;
+  std::vector<size_t> everything;
+  std::map<std::string, std::vector<size_t>> room_subset;
+  std::map<std::string, std::vector<float>> room_y;
+};
+
+// How each evaluated type reaches the model and the VG graph: its index in the link truth, its
+// model category and its graph node (-1: not in the graph).
+struct EvaluatedTypes {
+  std::vector<int32_t> truth_index, model_cat, graph_node;
+};
+
+// THOR types -> model categories -> VG graph nodes (the graph's names are the model's).
+EvaluatedTypes map_thor_types(const runtime::LabelMapper& mapper, const ThorLinkTruth& truth,
+                              const dataset::CooccurrenceGraph& vg, LinkPredThorReport& r) {
+  EvaluatedTypes types;
+  for (size_t t = 0; t < truth.categories.size(); ++t) {
+    const auto m = mapper.map(truth.categories[t]);
+    if (m.category < 0) {
+      r.unmapped.push_back(truth.categories[t]);
+      continue;
+    }
+    const auto g = vg.find_category(m.category_name);
+    if (!g) r.not_in_graph.push_back(truth.categories[t]);
+    r.categories.push_back(truth.categories[t]);
+    r.mapping.push_back(m);
+    types.truth_index.push_back(static_cast<int32_t>(t));
+    types.model_cat.push_back(m.category);
+    types.graph_node.push_back(g ? static_cast<int32_t>(*g) : -1);
+  }
+  if (r.categories.size() < 2)
+    throw Error("eval linkpred-thor: fewer than two AI2-THOR types map onto the model's vocabulary");
+  return types;
+}
+
+LabelledPairs label_pairs(const ThorLinkTruth& truth, const std::vector<int32_t>& truth_index) {
+  LabelledPairs l;
+  const size_t n = truth_index.size();
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = a + 1; b < n; ++b) {
+      l.pairs.push_back({static_cast<int32_t>(a), static_cast<int32_t>(b)});
+      l.y.push_back(truth.is_linked(truth_index[a], truth_index[b]) ? 1.0f : 0.0f);
+    }
+  for (const auto& room : room_types()) {
+    const auto it = truth.present.find(room);
+    if (it == truth.present.end()) continue;
+    std::vector<char> here(truth.categories.size(), 0);
+    for (int32_t c : it->second) here[static_cast<size_t>(c)] = 1;
+    auto& ys = l.room_y[room];
+    ys.assign(l.pairs.size(), 0.0f);
+    for (size_t i = 0; i < l.pairs.size(); ++i) {
+      const int32_t ta = truth_index[static_cast<size_t>(l.pairs[i][0])],
+                    tb = truth_index[static_cast<size_t>(l.pairs[i][1])];
+      if (!here[static_cast<size_t>(ta)] || !here[static_cast<size_t>(tb)]) continue;
+      l.room_subset[room].push_back(i);
+      ys[i] = truth.is_linked_in(room, ta, tb) ? 1.0f : 0.0f;
+    }
+  }
+  l.everything.resize(l.pairs.size());
+  std::iota(l.everything.begin(), l.everything.end(), size_t{0});
+  return l;
+}
+
+// Scores one method over all pairs and per room type, and appends it to the report.
+void add_method(LinkPredThorReport& r, const LabelledPairs& l, const std::string& name, const std::string& description,
+                const Scored& s) {
+  MethodResult m;
+  m.name = name;
+  m.description = description;
+  m.all = metrics_on(s, l.y, l.everything, r.options.seed);
+  for (const auto& [room, subset] : l.room_subset)
+    m.per_room[room] = metrics_on(s, l.room_y.at(room), subset, r.options.seed);
+  r.methods.push_back(std::move(m));
+}
+
+// VG graph edges (the given ones) as edges between model categories; edges with an end the
+// model lacks are left out.
+std::vector<std::array<uint32_t, 2>> model_edges(const runtime::RuntimeModel& model,
+                                                 const dataset::CooccurrenceGraph& vg,
+                                                 const std::vector<std::array<uint32_t, 2>>& graph_edges) {
+  std::vector<std::array<uint32_t, 2>> out;
+  for (const auto& [ga, gb] : graph_edges) {
+    const auto a = model.category(vg.categories[ga]), b = model.category(vg.categories[gb]);
+    if (a && b) out.push_back({static_cast<uint32_t>(*a), static_cast<uint32_t>(*b)});
+  }
+  return out;
+}
+
+std::vector<std::array<uint32_t, 2>> vg_train_edges(const dataset::CooccurrenceGraph& vg) {
+  std::vector<std::array<uint32_t, 2>> out;
+  for (uint32_t e : vg.split.train_edges) out.push_back(vg.edges[e]);
+  return out;
+}
+
+// The model's calibrated probability and logit for each pair, with `edges` as its message graph.
+Scored model_pair_scores(const runtime::RuntimeModel& model, const Pairs& model_pairs,
+                         const std::vector<std::array<uint32_t, 2>>& edges) {
+  const auto& file = model.file();
+  const int32_t vocab = static_cast<int32_t>(file.vocabulary.size());
+  const auto mg = models::MessageGraph::from_undirected(vocab, edges, file.params.config.self_loops);
+  Scored s;
+  s.score = models::vocabulary_pair_logits(file.params, file.node_features, mg, model_pairs);
+  for (double z : s.score) s.probability.push_back(file.calibration.probability(z));
+  return s;
+}
+
+// The model over the VG training edges, over every VG edge and over none (nodes are the model's
+// vocabulary), and the always-no reference.
+void add_model_methods(LinkPredThorReport& r, const LabelledPairs& l, const EvaluatedTypes& types,
+                       const runtime::RuntimeModel& model, const dataset::CooccurrenceGraph& vg) {
+  Pairs model_pairs;
+  for (const auto& [a, b] : l.pairs)
+    model_pairs.push_back({types.model_cat[static_cast<size_t>(a)], types.model_cat[static_cast<size_t>(b)]});
+  add_method(r, l, "gnn", "GAT over the VG graph's training edges (the model's calibration)",
+             model_pair_scores(model, model_pairs, model_edges(model, vg, vg_train_edges(vg))));
+  add_method(r, l, "gnn_all_edges", "GAT over every VG edge (validation and test edges too; still no THOR data)",
+             model_pair_scores(model, model_pairs, model_edges(model, vg, vg.edges)));
+  add_method(r, l, "gnn_isolated", "GAT with no edges: each category from its own features",
+             model_pair_scores(model, model_pairs, {}));
+  // The reference any accuracy over all pairs has to beat: most type pairs are never linked.
+  Scored s;
+  s.probability.assign(l.pairs.size(), 0.0);
+  s.score.assign(l.pairs.size(), 0.0);
+  add_method(r, l, "always_no", "says no link for every pair (accuracy = the share of unlinked pairs; AUC 0.5)", s);
+}
+
+// The evaluated pairs as VG graph node pairs; `in_graph` is false where a type is not in the graph
+// (or both are the same node), and such a pair scores 0.
+struct GraphPairs {
+  Pairs pairs;
+  std::vector<char> in_graph;
+};
+
+GraphPairs graph_pairs_of(const LabelledPairs& l, const EvaluatedTypes& types) {
+  GraphPairs g;
+  for (const auto& [a, b] : l.pairs) {
+    const int32_t ga = types.graph_node[static_cast<size_t>(a)], gb = types.graph_node[static_cast<size_t>(b)];
+    g.in_graph.push_back(ga >= 0 && gb >= 0 && ga != gb);
+    g.pairs.push_back({std::max(ga, 0), std::max(gb, 0)});
+  }
+  return g;
+}
+
+// The VG graph directly: linked when it has the edge, scored by the edge's largest count.
+Scored vg_count_scores(const dataset::CooccurrenceGraph& vg, const GraphPairs& g) {
+  Scored s;
+  for (size_t i = 0; i < g.pairs.size(); ++i) {
+    const auto e = g.in_graph[i]
+                       ? vg.find_edge(static_cast<uint32_t>(g.pairs[i][0]), static_cast<uint32_t>(g.pairs[i][1]))
+                       : std::nullopt;
+    s.probability.push_back(e ? 1.0 : 0.0);
+    s.score.push_back(e ? static_cast<double>(vg.edge_max(*e)) : 0.0);
+  }
+  return s;
+}
+
+// The VG validation split (its edges, then its negatives): what the heuristics are calibrated on.
+struct ValidationPairs {
+  Pairs pairs;
+  std::vector<float> y;
+};
+
+ValidationPairs vg_validation_pairs(const dataset::CooccurrenceGraph& vg) {
+  ValidationPairs v;
+  for (uint32_t e : vg.split.val_edges)
+    v.pairs.push_back({static_cast<int32_t>(vg.edges[e][0]), static_cast<int32_t>(vg.edges[e][1])}), v.y.push_back(1);
+  for (const auto& [a, b] : vg.split.val_negatives)
+    v.pairs.push_back({static_cast<int32_t>(a), static_cast<int32_t>(b)}), v.y.push_back(0);
+  return v;
+}
+
+// A heuristic's raw score per graph pair (0 off the graph), Platt-calibrated on the validation
+// split as the trainer does.
+template <class ScoreOf>
+Scored calibrated_heuristic_scores(const ValidationPairs& val, const GraphPairs& g, ScoreOf&& score_of) {
+  const auto cal = train::fit_platt(score_of(val.pairs), val.y).calibration;
+  const std::vector<double> raw = score_of(g.pairs);
+  Scored s;
+  for (size_t i = 0; i < g.pairs.size(); ++i) {
+    s.score.push_back(g.in_graph[i] ? raw[i] : 0.0);
+    s.probability.push_back(cal.probability(s.score.back()));
+  }
+  return s;
+}
+
+// Katz's damping, chosen on the VG validation AUC as the trainer does.
+double katz_damping(const train::HeuristicScorer& h, const ValidationPairs& val) {
+  double best = 0.5, best_auc = -1;
+  for (double f : {0.05, 0.2, 0.5, 0.8}) {
+    const double a = train::roc_auc(h.katz(val.pairs, f), val.y);
+    if (a > best_auc) best_auc = a, best = f;
+  }
+  return best;
+}
+
+// The VG graph itself, and the classic heuristics on its training edges.
+void add_graph_methods(LinkPredThorReport& r, const LabelledPairs& l, const EvaluatedTypes& types,
+                       const dataset::CooccurrenceGraph& vg) {
+  const GraphPairs g = graph_pairs_of(l, types);
+  add_method(r, l, "vg_count", "linked when some VG relationship between the two was counted more than 3 times",
+             vg_count_scores(vg, g));
+  const train::HeuristicScorer h(static_cast<int32_t>(vg.num_nodes()), vg_train_edges(vg));
+  const ValidationPairs val = vg_validation_pairs(vg);
+  if (val.pairs.empty()) return;
+  add_method(r, l, "common_neighbours", "common neighbours on the VG training edges",
+             calibrated_heuristic_scores(val, g, [&](const Pairs& p) { return h.common_neighbours(p); }));
+  add_method(r, l, "adamic_adar", "Adamic-Adar on the VG training edges",
+             calibrated_heuristic_scores(val, g, [&](const Pairs& p) { return h.adamic_adar(p); }));
+  if (!r.options.katz) return;
+  const double damping = katz_damping(h, val);
+  add_method(r, l, "katz", "Katz index on the VG training edges",
+             calibrated_heuristic_scores(val, g, [&](const Pairs& p) { return h.katz(p, damping); }));
+}
+
 }  // namespace
 
 const MethodResult* LinkPredThorReport::find(const std::string& name) const {
@@ -74,166 +296,63 @@ LinkPredThorReport evaluate_linkpred_thor(const runtime::RuntimeModel& model, co
   r.options = options;
   r.scenes = static_cast<int>(scenes.size());
   r.dropped = truth.dropped;
-  // THOR types -> model categories -> VG graph nodes (the graph's names are the model's).
-  std::vector<int32_t> truth_index, model_cat, graph_node;
-  for (size_t t = 0; t < truth.categories.size(); ++t) {
-    const auto m = mapper.map(truth.categories[t]);
-    if (m.category < 0) {
-      r.unmapped.push_back(truth.categories[t]);
-      continue;
-    }
-    const auto g = vg.find_category(m.category_name);
-    if (!g) r.not_in_graph.push_back(truth.categories[t]);
-    r.categories.push_back(truth.categories[t]);
-    r.mapping.push_back(m);
-    truth_index.push_back(static_cast<int32_t>(t));
-    model_cat.push_back(m.category);
-    graph_node.push_back(g ? static_cast<int32_t>(*g) : -1);
-  }
-  if (r.categories.size() < 2)
-    throw Error("eval linkpred-thor: fewer than two AI2-THOR types map onto the model's vocabulary");
-
-  // Every unordered pair of evaluated types, its label over all floorplans, and the room types
-  // where both are present (with the label there).
-  const size_t n = r.categories.size();
-  Pairs pairs;  // indices into r.categories
-  std::vector<float> y;
-  for (size_t a = 0; a < n; ++a)
-    for (size_t b = a + 1; b < n; ++b) {
-      pairs.push_back({static_cast<int32_t>(a), static_cast<int32_t>(b)});
-      y.push_back(truth.is_linked(truth_index[a], truth_index[b]) ? 1.0f : 0.0f);
-    }
-  std::map<std::string, std::vector<size_t>> room_subset;
-  std::map<std::string, std::vector<float>> room_y;
-  for (const auto& room : room_types()) {
-    const auto it = truth.present.find(room);
-    if (it == truth.present.end()) continue;
-    std::vector<char> here(truth.categories.size(), 0);
-    for (int32_t c : it->second) here[static_cast<size_t>(c)] = 1;
-    auto& ys = room_y[room];
-    ys.assign(pairs.size(), 0.0f);
-    for (size_t i = 0; i < pairs.size(); ++i) {
-      const int32_t ta = truth_index[static_cast<size_t>(pairs[i][0])],
-                    tb = truth_index[static_cast<size_t>(pairs[i][1])];
-      if (!here[static_cast<size_t>(ta)] || !here[static_cast<size_t>(tb)]) continue;
-      room_subset[room].push_back(i);
-      ys[i] = truth.is_linked_in(room, ta, tb) ? 1.0f : 0.0f;
-    }
-  }
-  std::vector<size_t> everything(pairs.size());
-  std::iota(everything.begin(), everything.end(), size_t{0});
-
-  auto add_method = [&](const std::string& name, const std::string& description, const Scored& s) {
-    MethodResult m;
-    m.name = name;
-    m.description = description;
-    m.all = metrics_on(s, y, everything, options.seed);
-    for (const auto& [room, subset] : room_subset) m.per_room[room] = metrics_on(s, room_y[room], subset, options.seed);
-    r.methods.push_back(std::move(m));
-  };
-
-  // The model, over the VG training edges and over none. Nodes are the model's vocabulary.
-  const auto& file = model.file();
-  const int32_t vocab = static_cast<int32_t>(file.vocabulary.size());
-  std::vector<std::array<uint32_t, 2>> train_edges;
-  for (uint32_t e : vg.split.train_edges) {
-    const auto a = model.category(vg.categories[vg.edges[e][0]]), b = model.category(vg.categories[vg.edges[e][1]]);
-    if (a && b) train_edges.push_back({static_cast<uint32_t>(*a), static_cast<uint32_t>(*b)});
-  }
-  Pairs model_pairs;
-  for (const auto& [a, b] : pairs)
-    model_pairs.push_back({model_cat[static_cast<size_t>(a)], model_cat[static_cast<size_t>(b)]});
-  auto model_scores = [&](const std::vector<std::array<uint32_t, 2>>& edges) {
-    const auto mg = models::MessageGraph::from_undirected(vocab, edges, file.params.config.self_loops);
-    Scored s;
-    s.score = models::vocabulary_pair_logits(file.params, file.node_features, mg, model_pairs);
-    for (double z : s.score) s.probability.push_back(file.calibration.probability(z));
-    return s;
-  };
-  add_method("gnn", "GAT over the VG graph's training edges (the model's calibration)", model_scores(train_edges));
-  std::vector<std::array<uint32_t, 2>> all_edges;
-  for (const auto& [ga, gb] : vg.edges) {
-    const auto a = model.category(vg.categories[ga]), b = model.category(vg.categories[gb]);
-    if (a && b) all_edges.push_back({static_cast<uint32_t>(*a), static_cast<uint32_t>(*b)});
-  }
-  add_method("gnn_all_edges", "GAT over every VG edge (validation and test edges too; still no THOR data)",
-             model_scores(all_edges));
-  add_method("gnn_isolated", "GAT with no edges: each category from its own features", model_scores({}));
-  {
-    // The reference any accuracy over all pairs has to beat: most type pairs are never linked.
-    Scored s;
-    s.probability.assign(pairs.size(), 0.0);
-    s.score.assign(pairs.size(), 0.0);
-    add_method("always_no", "says no link for every pair (accuracy = the share of unlinked pairs; AUC 0.5)", s);
-  }
-
-  // The VG graph directly, and the heuristics on its training edges.
-  Pairs graph_pairs;
-  std::vector<char> in_graph;
-  for (const auto& [a, b] : pairs) {
-    const int32_t ga = graph_node[static_cast<size_t>(a)], gb = graph_node[static_cast<size_t>(b)];
-    in_graph.push_back(ga >= 0 && gb >= 0 && ga != gb);
-    graph_pairs.push_back({std::max(ga, 0), std::max(gb, 0)});
-  }
-  {
-    Scored s;
-    for (size_t i = 0; i < pairs.size(); ++i) {
-      const auto e =
-          in_graph[i] ? vg.find_edge(static_cast<uint32_t>(graph_pairs[i][0]), static_cast<uint32_t>(graph_pairs[i][1]))
-                      : std::nullopt;
-      s.probability.push_back(e ? 1.0 : 0.0);
-      s.score.push_back(e ? static_cast<double>(vg.edge_max(*e)) : 0.0);
-    }
-    add_method("vg_count", "linked when some VG relationship between the two was counted more than 3 times", s);
-  }
-  std::vector<std::array<uint32_t, 2>> vg_train;
-  for (uint32_t e : vg.split.train_edges) vg_train.push_back(vg.edges[e]);
-  const train::HeuristicScorer h(static_cast<int32_t>(vg.num_nodes()), vg_train);
-  Pairs val_pairs;
-  std::vector<float> val_y;
-  for (uint32_t e : vg.split.val_edges)
-    val_pairs.push_back({static_cast<int32_t>(vg.edges[e][0]), static_cast<int32_t>(vg.edges[e][1])}),
-        val_y.push_back(1);
-  for (const auto& [a, b] : vg.split.val_negatives)
-    val_pairs.push_back({static_cast<int32_t>(a), static_cast<int32_t>(b)}), val_y.push_back(0);
-  auto heuristic = [&](const std::string& name, const std::string& description, auto&& score_of) {
-    const auto cal = train::fit_platt(score_of(val_pairs), val_y).calibration;
-    const std::vector<double> raw = score_of(graph_pairs);
-    Scored s;
-    for (size_t i = 0; i < pairs.size(); ++i) {
-      s.score.push_back(in_graph[i] ? raw[i] : 0.0);
-      s.probability.push_back(cal.probability(s.score.back()));
-    }
-    add_method(name, description, s);
-  };
-  if (!val_pairs.empty()) {
-    heuristic("common_neighbours", "common neighbours on the VG training edges",
-              [&](const Pairs& p) { return h.common_neighbours(p); });
-    heuristic("adamic_adar", "Adamic-Adar on the VG training edges", [&](const Pairs& p) { return h.adamic_adar(p); });
-    if (options.katz) {
-      // Damping chosen on the VG validation AUC, as the trainer does.
-      double best = 0.5, best_auc = -1;
-      for (double f : {0.05, 0.2, 0.5, 0.8}) {
-        const double a = train::roc_auc(h.katz(val_pairs, f), val_y);
-        if (a > best_auc) best_auc = a, best = f;
-      }
-      heuristic("katz", "Katz index on the VG training edges", [&](const Pairs& p) { return h.katz(p, best); });
-    }
-  }
+  const EvaluatedTypes types = map_thor_types(mapper, truth, vg, r);
+  const LabelledPairs l = label_pairs(truth, types.truth_index);
+  add_model_methods(r, l, types, model, vg);
+  add_graph_methods(r, l, types, vg);
   return r;
 }
+
+void PairMetrics::write_fields(JsonWriter& j) const {
+  j.field("accuracy", accuracy)
+      .field("balanced_accuracy", balanced_accuracy)
+      .field("auc", auc)
+      .field("accuracy_balanced_sample", accuracy_balanced_sample)
+      .field("pairs", pairs)
+      .field("linked", linked);
+}
+
+PairMetrics PairMetrics::from_json(const JsonValue& v, const std::string& file) {
+  PairMetrics m;
+  m.accuracy = v.required_number("accuracy", file);
+  m.balanced_accuracy = v.required_number("balanced_accuracy", file);
+  m.auc = v.required_number("auc", file);
+  m.accuracy_balanced_sample = v.required_number("accuracy_balanced_sample", file);
+  m.pairs = static_cast<int64_t>(v.required_number("pairs", file));
+  m.linked = static_cast<int64_t>(v.required_number("linked", file));
+  return m;
+}
+
+void LinkPredThorSummary::to_json(JsonWriter& j) const {
+  j.field("method", method);
+  all.write_fields(j);
+}
+
+LinkPredThorSummary LinkPredThorSummary::from_json(std::string_view text, const std::string& file) {
+  const JsonValue report = JsonValue::parse(text, file);
+  const JsonValue& method = report.required("method", file);
+  if (!method.is(JsonValue::Type::kString))
+    throw Error(file + ": byte " + std::to_string(method.offset()) + ": \"method\" is not a string");
+  return {method.string(), PairMetrics::from_json(report, file)};
+}
+
+LinkPredThorSummary LinkPredThorReport::summary() const { return {methods.front().name, methods.front().all}; }
 
 namespace {
 
 void metrics_json(JsonWriter& j, const PairMetrics& m) {
-  j.begin_object()
-      .field("accuracy", m.accuracy)
-      .field("balanced_accuracy", m.balanced_accuracy)
-      .field("auc", m.auc)
-      .field("accuracy_balanced_sample", m.accuracy_balanced_sample)
-      .field("pairs", m.pairs)
-      .field("linked", m.linked)
-      .end_object();
+  j.begin_object();
+  m.write_fields(j);
+  j.end_object();
+}
+
+void per_room_json(JsonWriter& j, const std::map<std::string, PairMetrics>& per_room) {
+  j.key("per_room_type").begin_object();
+  for (const auto& [room, m] : per_room) {
+    j.key(room);
+    metrics_json(j, m);
+  }
+  j.end_object();
 }
 
 void strings(JsonWriter& j, const std::string& key, const std::vector<std::string>& v) {
@@ -246,29 +365,15 @@ void strings(JsonWriter& j, const std::string& key, const std::vector<std::strin
 
 std::string linkpred_thor_json(const LinkPredThorReport& r) {
   JsonWriter j;
-  const MethodResult& gnn = r.methods.front();
   j.begin_object();
-  j.field("method", gnn.name);
-  j.field("accuracy", gnn.all.accuracy).field("balanced_accuracy", gnn.all.balanced_accuracy).field("auc", gnn.all.auc);
-  j.field("accuracy_balanced_sample", gnn.all.accuracy_balanced_sample)
-      .field("pairs", gnn.all.pairs)
-      .field("linked", gnn.all.linked);
-  j.key("per_room_type").begin_object();
-  for (const auto& [room, m] : gnn.per_room) {
-    j.key(room);
-    metrics_json(j, m);
-  }
-  j.end_object();
+  r.summary().to_json(j);
+  per_room_json(j, r.methods.front().per_room);
   j.key("methods").begin_object();
   for (const auto& m : r.methods) {
     j.key(m.name).begin_object().field("description", m.description).key("all");
     metrics_json(j, m.all);
-    j.key("per_room_type").begin_object();
-    for (const auto& [room, pm] : m.per_room) {
-      j.key(room);
-      metrics_json(j, pm);
-    }
-    j.end_object().end_object();
+    per_room_json(j, m.per_room);
+    j.end_object();
   }
   j.end_object();
   strings(j, "categories", r.categories);
