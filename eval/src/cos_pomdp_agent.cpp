@@ -153,28 +153,16 @@ double CosPomdpAgent::map_mass() const {
   return m;
 }
 
-// POUCT over (robot place, target cell). Action codes: a place index (MoveTopo), kStay, kDone.
-int CosPomdpAgent::choose(const runtime::Pose& pose) {
-  const int n = static_cast<int>(places_.size());
-  const int kStay = n, kDone = n + 1;
-  const auto& p = belief_.probabilities();
-  std::vector<double> cdf(p.size());
-  double acc = 0;
-  for (size_t k = 0; k < p.size(); ++k) cdf[k] = (acc += p[k]);
-  // Geodesic distance on the place graph, for the rollout's "closer to the target" move.
-  std::vector<std::vector<int>> geo(static_cast<size_t>(n), std::vector<int>(static_cast<size_t>(n), 1 << 20));
-  for (int a = 0; a < n; ++a) {
-    geo[static_cast<size_t>(a)][static_cast<size_t>(a)] = 0;
-    for (int b : places_[static_cast<size_t>(a)].neighbours)
-      geo[static_cast<size_t>(a)][static_cast<size_t>(b)] = place_dist_[static_cast<size_t>(a)][static_cast<size_t>(b)];
-  }
-  for (int k = 0; k < n; ++k)
-    for (int a = 0; a < n; ++a)
-      for (int b = 0; b < n; ++b)
-        geo[static_cast<size_t>(a)][static_cast<size_t>(b)] = std::min(
-            geo[static_cast<size_t>(a)][static_cast<size_t>(b)],
-            geo[static_cast<size_t>(a)][static_cast<size_t>(k)] + geo[static_cast<size_t>(k)][static_cast<size_t>(b)]);
+// POUCT over (robot place, target cell), from the robot's place (place 0) and a belief sampled
+// target. Action codes: a place index (MoveTopo), stay_ = places, done_ = places + 1 (as
+// execute() reads them). Every random draw comes from the agent's generator, in the order the
+// search makes them.
+class CosPomdpAgent::Planner {
+ public:
+  Planner(CosPomdpAgent& agent, const runtime::Pose& pose);
+  int best_action();  // runs the simulations; the root action with the best value
 
+ private:
   struct Q {
     int action, visits = 0;
     double value = 0;
@@ -185,118 +173,185 @@ int CosPomdpAgent::choose(const runtime::Pose& pose) {
     bool expanded = false;
     std::vector<Q> q;
   };
-  std::vector<V> tree(1);
-  auto actions_at = [&](int place) {
-    std::vector<int> a(places_[static_cast<size_t>(place)].neighbours.begin(),
-                       places_[static_cast<size_t>(place)].neighbours.end());
-    a.push_back(kStay);
-    a.push_back(kDone);
-    return a;
-  };
   struct Step {
     int place, reward, obs;
     bool terminal;
   };
-  // Done succeeds as the published reward model says: the target within the goal distance and
-  // in range and facing. At the root the robot's true heading decides; after a simulated
-  // action the robot is taken to face the cell (MoveTopo's arrival, Stay's turn).
-  std::vector<char> reaches_now(p.size());
-  for (size_t k = 0; k < p.size(); ++k)
-    reaches_now[k] = world_.in_view(pose, world_.grid().cell_center(belief_.support()[k]),
-                                    std::min(detection_.range_m, kDoneDistanceCells * world_.grid().resolution()));
-  auto done_ok = [&](int place, int t, int depth) {
-    return depth == 0 ? reaches_now[static_cast<size_t>(t)] != 0
-                      : reaches_[static_cast<size_t>(place)][static_cast<size_t>(t)] != 0;
-  };
-  auto simulate_step = [&](int place, int t, int a, int depth) -> Step {
-    if (a == kDone) return {place, done_ok(place, t, depth) ? 100 : -100, 0, true};
-    const int to = a == kStay ? place : a;
-    const int cost = a == kStay ? 1 : std::max(place_dist_[static_cast<size_t>(place)][static_cast<size_t>(to)], 1);
-    const bool seen =
-        sees_[static_cast<size_t>(to)][static_cast<size_t>(t)] && rng_.uniform_double() < detection_.true_positive;
-    return {to, -cost, seen ? 1 : 0, false};
-  };
-  auto rollout_action = [&](int place, int t, int depth) {
-    std::vector<int> preferred;
-    if (done_ok(place, t, depth)) preferred.push_back(kDone);
-    const int goal = nearest_place_[static_cast<size_t>(t)];
-    for (int m : places_[static_cast<size_t>(place)].neighbours)
-      if (geo[static_cast<size_t>(m)][static_cast<size_t>(goal)] <
-          geo[static_cast<size_t>(place)][static_cast<size_t>(goal)]) {
-        preferred.push_back(m);
-        break;
-      }
-    if (sees_[static_cast<size_t>(place)][static_cast<size_t>(t)] && rng_.uniform_double() < detection_.true_positive)
-      preferred.push_back(kStay);
-    if (preferred.empty()) {
-      const auto all = actions_at(place);
-      return all[rng_.below(all.size())];
-    }
-    return preferred[rng_.below(preferred.size())];
-  };
-  auto rollout = [&](int place, int t, int depth) {
-    double total = 0, discount = 1;
-    for (; depth < options_.max_depth; ++depth) {
-      const Step s = simulate_step(place, t, rollout_action(place, t, depth), depth);
-      total += discount * s.reward;
-      if (s.terminal) break;
-      discount *= options_.discount;
-      place = s.place;
-    }
-    return total;
-  };
-  // One simulation from node v at `depth`; returns the discounted return.
-  auto simulate = [&](auto&& self, int v, int place, int t, int depth) -> double {
-    if (depth >= options_.max_depth) return 0;
-    if (!tree[static_cast<size_t>(v)].expanded) {
-      tree[static_cast<size_t>(v)].expanded = true;
-      for (int a : actions_at(place)) tree[static_cast<size_t>(v)].q.push_back(Q{a, 0, 0.0, {}});
-      return rollout(place, t, depth);
-    }
-    // UCB1, unvisited actions first.
-    V& node = tree[static_cast<size_t>(v)];
-    size_t best = 0;
-    double best_score = -std::numeric_limits<double>::infinity();
-    for (size_t i = 0; i < node.q.size(); ++i) {
-      const Q& q = node.q[i];
-      const double score = q.visits == 0
-                               ? std::numeric_limits<double>::infinity()
-                               : q.value + options_.exploration * std::sqrt(std::log(node.visits + 1.0) / q.visits);
-      if (score > best_score) best_score = score, best = i;
-    }
-    const int a = node.q[best].action;
-    const Step s = simulate_step(place, t, a, depth);
-    double ret = s.reward;
-    if (!s.terminal) {
-      auto it = tree[static_cast<size_t>(v)].q[best].child.find(s.obs);
-      int child;
-      if (it == tree[static_cast<size_t>(v)].q[best].child.end()) {
-        child = static_cast<int>(tree.size());
-        tree[static_cast<size_t>(v)].q[best].child[s.obs] = child;
-        tree.emplace_back();
-      } else {
-        child = it->second;
-      }
-      ret += options_.discount * self(self, child, s.place, t, depth + 1);
-    }
-    V& node2 = tree[static_cast<size_t>(v)];  // the vector may have grown
-    ++node2.visits;
-    Q& q = node2.q[best];
-    ++q.visits;
-    q.value += (ret - q.value) / q.visits;
-    return ret;
-  };
-  for (int s = 0; s < options_.simulations; ++s) {
-    const double u = rng_.uniform_double() * acc;
-    const int t = static_cast<int>(std::lower_bound(cdf.begin(), cdf.end(), u) - cdf.begin());
-    simulate(simulate, 0, 0, std::min(t, static_cast<int>(p.size()) - 1), 0);
+  static size_t at(int i) { return static_cast<size_t>(i); }
+  std::vector<std::vector<int>> place_geodesics() const;
+  std::vector<char> reaches_from(const runtime::Pose& pose) const;
+  std::vector<int> actions_at(int place) const;
+  bool done_ok(int place, int t, int depth) const;
+  Step simulate_step(int place, int t, int a, int depth);
+  int rollout_action(int place, int t, int depth);
+  double rollout(int place, int t, int depth);
+  size_t ucb_choice(const V& node) const;
+  int child_of(int v, size_t best, int obs);
+  double simulate(int v, int place, int t, int depth);  // one simulation from node v; the discounted return
+
+  CosPomdpAgent& agent_;
+  const int stay_, done_;
+  std::vector<double> cdf_;            // of the belief, for sampling the target
+  std::vector<std::vector<int>> geo_;  // geodesic path cells on the place graph
+  std::vector<char> reaches_now_;      // Done from the robot's true pose would succeed
+  std::vector<V> tree_;
+};
+
+CosPomdpAgent::Planner::Planner(CosPomdpAgent& agent, const runtime::Pose& pose)
+    : agent_(agent),
+      stay_(static_cast<int>(agent.places_.size())),
+      done_(stay_ + 1),
+      geo_(place_geodesics()),
+      reaches_now_(reaches_from(pose)),
+      tree_(1) {
+  const auto& p = agent_.belief_.probabilities();
+  cdf_.resize(p.size());
+  double acc = 0;
+  for (size_t k = 0; k < p.size(); ++k) cdf_[k] = (acc += p[k]);
+}
+
+// Geodesic distance on the place graph, for the rollout's "closer to the target" move.
+std::vector<std::vector<int>> CosPomdpAgent::Planner::place_geodesics() const {
+  const int n = stay_;
+  const auto& places = agent_.places_;
+  std::vector<std::vector<int>> geo(at(n), std::vector<int>(at(n), 1 << 20));
+  for (int a = 0; a < n; ++a) {
+    geo[at(a)][at(a)] = 0;
+    for (int b : places[at(a)].neighbours) geo[at(a)][at(b)] = agent_.place_dist_[at(a)][at(b)];
   }
-  int best = kStay;
+  for (int k = 0; k < n; ++k)
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b)
+        geo[at(a)][at(b)] = std::min(geo[at(a)][at(b)], geo[at(a)][at(k)] + geo[at(k)][at(b)]);
+  return geo;
+}
+
+// Done succeeds as the published reward model says: the target within the goal distance and in
+// range and facing. At the root the robot's true heading decides; after a simulated action the
+// robot is taken to face the cell (MoveTopo's arrival, Stay's turn: reaches_).
+std::vector<char> CosPomdpAgent::Planner::reaches_from(const runtime::Pose& pose) const {
+  const SearchWorld& world = agent_.world_;
+  const auto& support = agent_.belief_.support();
+  std::vector<char> reaches(support.size());
+  for (size_t k = 0; k < support.size(); ++k)
+    reaches[k] = world.in_view(pose, world.grid().cell_center(support[k]),
+                               std::min(agent_.detection_.range_m, kDoneDistanceCells * world.grid().resolution()));
+  return reaches;
+}
+
+std::vector<int> CosPomdpAgent::Planner::actions_at(int place) const {
+  const auto& neighbours = agent_.places_[at(place)].neighbours;
+  std::vector<int> a(neighbours.begin(), neighbours.end());
+  a.push_back(stay_);
+  a.push_back(done_);
+  return a;
+}
+
+bool CosPomdpAgent::Planner::done_ok(int place, int t, int depth) const {
+  return depth == 0 ? reaches_now_[at(t)] != 0 : agent_.reaches_[at(place)][at(t)] != 0;
+}
+
+CosPomdpAgent::Planner::Step CosPomdpAgent::Planner::simulate_step(int place, int t, int a, int depth) {
+  if (a == done_) return {place, done_ok(place, t, depth) ? 100 : -100, 0, true};
+  const int to = a == stay_ ? place : a;
+  const int cost = a == stay_ ? 1 : std::max(agent_.place_dist_[at(place)][at(to)], 1);
+  const bool seen = agent_.sees_[at(to)][at(t)] && agent_.rng_.uniform_double() < agent_.detection_.true_positive;
+  return {to, -cost, seen ? 1 : 0, false};
+}
+
+// COS-POMDP's rollout policy: Done when it succeeds, the move that brings the robot closer to
+// the target's place, Stay when it would see the target; any action when none applies.
+int CosPomdpAgent::Planner::rollout_action(int place, int t, int depth) {
+  std::vector<int> preferred;
+  if (done_ok(place, t, depth)) preferred.push_back(done_);
+  const int goal = agent_.nearest_place_[at(t)];
+  for (int m : agent_.places_[at(place)].neighbours)
+    if (geo_[at(m)][at(goal)] < geo_[at(place)][at(goal)]) {
+      preferred.push_back(m);
+      break;
+    }
+  if (agent_.sees_[at(place)][at(t)] && agent_.rng_.uniform_double() < agent_.detection_.true_positive)
+    preferred.push_back(stay_);
+  if (preferred.empty()) {
+    const auto all = actions_at(place);
+    return all[agent_.rng_.below(all.size())];
+  }
+  return preferred[agent_.rng_.below(preferred.size())];
+}
+
+double CosPomdpAgent::Planner::rollout(int place, int t, int depth) {
+  const PouctOptions& o = agent_.options_;
+  double total = 0, discount = 1;
+  for (; depth < o.max_depth; ++depth) {
+    const Step s = simulate_step(place, t, rollout_action(place, t, depth), depth);
+    total += discount * s.reward;
+    if (s.terminal) break;
+    discount *= o.discount;
+    place = s.place;
+  }
+  return total;
+}
+
+// UCB1, unvisited actions first.
+size_t CosPomdpAgent::Planner::ucb_choice(const V& node) const {
+  size_t best = 0;
+  double best_score = -std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < node.q.size(); ++i) {
+    const Q& q = node.q[i];
+    const double score =
+        q.visits == 0 ? std::numeric_limits<double>::infinity()
+                      : q.value + agent_.options_.exploration * std::sqrt(std::log(node.visits + 1.0) / q.visits);
+    if (score > best_score) best_score = score, best = i;
+  }
+  return best;
+}
+
+// The node after action `best` of node v and observation `obs`, added when new.
+int CosPomdpAgent::Planner::child_of(int v, size_t best, int obs) {
+  auto& children = tree_[at(v)].q[best].child;
+  const auto it = children.find(obs);
+  if (it != children.end()) return it->second;
+  const int child = static_cast<int>(tree_.size());
+  children[obs] = child;
+  tree_.emplace_back();  // `children` is not used past here: the vector may have grown
+  return child;
+}
+
+double CosPomdpAgent::Planner::simulate(int v, int place, int t, int depth) {
+  if (depth >= agent_.options_.max_depth) return 0;
+  if (!tree_[at(v)].expanded) {
+    tree_[at(v)].expanded = true;
+    for (int a : actions_at(place)) tree_[at(v)].q.push_back(Q{a, 0, 0.0, {}});
+    return rollout(place, t, depth);
+  }
+  const size_t best = ucb_choice(tree_[at(v)]);
+  const Step s = simulate_step(place, t, tree_[at(v)].q[best].action, depth);
+  double ret = s.reward;
+  if (!s.terminal) ret += agent_.options_.discount * simulate(child_of(v, best, s.obs), s.place, t, depth + 1);
+  V& node = tree_[at(v)];  // looked up again: the tree may have grown
+  ++node.visits;
+  Q& q = node.q[best];
+  ++q.visits;
+  q.value += (ret - q.value) / q.visits;
+  return ret;
+}
+
+int CosPomdpAgent::Planner::best_action() {
+  const int targets = static_cast<int>(cdf_.size());
+  const double mass = cdf_.empty() ? 0.0 : cdf_.back();
+  for (int s = 0; s < agent_.options_.simulations; ++s) {
+    const double u = agent_.rng_.uniform_double() * mass;
+    const int t = static_cast<int>(std::lower_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin());
+    simulate(0, 0, std::min(t, targets - 1), 0);
+  }
+  int best = stay_;
   double best_value = -std::numeric_limits<double>::infinity();
-  for (const Q& q : tree[0].q)
+  for (const Q& q : tree_[0].q)
     if (q.visits > 0 && q.value > best_value) best_value = q.value, best = q.action;
   return best;
 }
+
+int CosPomdpAgent::choose(const runtime::Pose& pose) { return Planner(*this, pose).best_action(); }
 
 std::optional<runtime::Action> CosPomdpAgent::execute(int action, const runtime::Pose& pose) {
   const int n = static_cast<int>(places_.size());

@@ -49,6 +49,7 @@ class CosPomdpAgent : public SearchAgent {
     runtime::Cell cell;
     std::vector<int> neighbours;
   };
+  class Planner;  // one POUCT search (the .cpp); reads the map and the belief, draws from rng_
   void build_map(const runtime::Pose& pose);  // samples the places, then connect()
   void connect();                             // edges, path lengths, what each place sees
   double map_mass() const;
