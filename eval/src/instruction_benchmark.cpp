@@ -51,6 +51,78 @@ std::string instruction_for(const std::string& task, const std::string& x, const
   return "Cut the " + words(x) + " with the knife.";
 }
 
+// The (target, subject) pairs of a task present in the kitchen, up to `per_kitchen` of them drawn
+// from the seed.
+std::vector<std::pair<std::string, std::string>> kitchen_task_pairs(const TaskSpec& spec,
+                                                                    const std::set<std::string>& present,
+                                                                    const std::string& kitchen,
+                                                                    const InstructionBenchmarkOptions& o) {
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (const auto& x : spec.targets)
+    for (const auto& y : spec.subjects)
+      if (present.count(x) && present.count(y == "knife" ? "knife" : y) && x != y) pairs.emplace_back(x, y);
+  Rng rng(o.seed ^ fnv1a64(kitchen + "/" + spec.task));
+  rng.shuffle(pairs);
+  if (pairs.size() > static_cast<size_t>(o.per_kitchen)) pairs.resize(static_cast<size_t>(o.per_kitchen));
+  return pairs;
+}
+
+// A start pose from the seed (any free cell and heading), and the episode's seed after it.
+std::pair<runtime::Pose, uint64_t> instruction_start(const SearchWorld& w, const std::string& kitchen,
+                                                     const std::string& text, uint64_t seed) {
+  std::vector<runtime::Cell> free_cells;
+  for (int r = 0; r < w.grid().height(); ++r)
+    for (int c = 0; c < w.grid().width(); ++c)
+      if (w.grid().free({c, r})) free_cells.push_back({c, r});
+  Rng sr(seed ^ fnv1a64(kitchen + "/" + text));
+  const runtime::Pose start{free_cells[sr.below(free_cells.size())], static_cast<int>(sr.below(8))};
+  return {start, sr.next()};
+}
+
+void count_outcome(TaskRates& t, const TaskOutcome& r) {
+  ++t.episodes;
+  t.nav_success_rate += r.nav_success;
+  t.exe_success_rate += r.exe_success;
+  t.parse_rate += r.parsed;
+  t.search_rate += r.searches > 0;
+}
+
+// One instruction, without and with opening containers, from the same start: a row and the
+// task's counts.
+void run_instruction_episode(const SearchWorld& w, const runtime::RuntimeModel& model, const CategoryOf& categories,
+                             runtime::GoalParser& parser, const std::string& kitchen, const TaskSpec& spec,
+                             const std::string& x, const std::string& y, InstructionBenchmarkReport& report) {
+  const InstructionBenchmarkOptions& o = report.options;
+  const runtime::TaskGoal intended{spec.action, x, spec.task == "cook" ? y : (spec.task == "clean" ? "sink" : y)};
+  const std::string text = instruction_for(spec.task, x, y);
+  const auto [start, seed] = instruction_start(w, kitchen, text, o.seed);
+  TaskExecutionOptions eo;
+  eo.search_steps = o.search_steps;
+  const TaskOutcome a = execute_instruction(w, model, categories, parser, text, intended, start, seed, eo);
+  eo.open_containers = true;
+  const TaskOutcome b = execute_instruction(w, model, categories, parser, text, intended, start, seed, eo);
+  report.rows.push_back({kitchen, spec.task, text, a.goal, a.failure, b.failure, a.nav_success, a.exe_success,
+                         b.nav_success, b.exe_success, a.searches});
+  count_outcome(report.without_opening[spec.task], a);
+  count_outcome(report.with_opening[spec.task], b);
+}
+
+// Every task's drawn instructions in one kitchen.
+void run_kitchen(const runtime::RuntimeModel& model, const runtime::LabelMapper& mapper, runtime::GoalParser& parser,
+                 const fs::path& data, int k, InstructionBenchmarkReport& report) {
+  const std::string name = "FloorPlan" + std::to_string(k);
+  const SearchWorld w(load_thor_scene(data / "scenes" / (name + ".json")),
+                      runtime::load_thor_reachable(data / "reachable" / (name + ".json")));
+  CategoryOf categories;
+  for (const auto& obj : w.scene().objects)
+    if (!categories.count(obj.type)) categories[obj.type] = mapper.map(obj.type).category;
+  std::set<std::string> present;
+  for (const auto& t : thor_task_objects(w.scene(), true)) present.insert(t.type);
+  for (const auto& spec : task_specs())
+    for (const auto& [x, y] : kitchen_task_pairs(spec, present, name, report.options))
+      run_instruction_episode(w, model, categories, parser, name, spec, x, y, report);
+}
+
 }  // namespace
 
 InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel& model, runtime::GoalParser& parser,
@@ -66,51 +138,7 @@ InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel
   ProgressBar bar("kitchens", 30, ProgressBar::Unit::kItems, "kitchens");
   if (!o.progress) bar.set_enabled(false);
   for (int k = 1; k <= 30; ++k) {
-    const std::string name = "FloorPlan" + std::to_string(k);
-    const SearchWorld w(load_thor_scene(data / "scenes" / (name + ".json")),
-                        runtime::load_thor_reachable(data / "reachable" / (name + ".json")));
-    CategoryOf categories;
-    for (const auto& obj : w.scene().objects)
-      if (!categories.count(obj.type)) categories[obj.type] = mapper.map(obj.type).category;
-    std::set<std::string> present;
-    for (const auto& t : thor_task_objects(w.scene(), true)) present.insert(t.type);
-    for (const auto& spec : task_specs()) {
-      std::vector<std::pair<std::string, std::string>> pairs;
-      for (const auto& x : spec.targets)
-        for (const auto& y : spec.subjects)
-          if (present.count(x) && present.count(y == "knife" ? "knife" : y) && x != y) pairs.emplace_back(x, y);
-      Rng rng(o.seed ^ fnv1a64(name + "/" + spec.task));
-      rng.shuffle(pairs);
-      if (pairs.size() > static_cast<size_t>(o.per_kitchen)) pairs.resize(static_cast<size_t>(o.per_kitchen));
-      for (const auto& [x, y] : pairs) {
-        const runtime::TaskGoal intended{spec.action, x, spec.task == "cook" ? y : (spec.task == "clean" ? "sink" : y)};
-        const std::string text = instruction_for(spec.task, x, y);
-        // A start pose from the seed: any free cell and heading.
-        std::vector<runtime::Cell> free_cells;
-        for (int r = 0; r < w.grid().height(); ++r)
-          for (int c = 0; c < w.grid().width(); ++c)
-            if (w.grid().free({c, r})) free_cells.push_back({c, r});
-        Rng sr(o.seed ^ fnv1a64(name + "/" + text));
-        const runtime::Pose start{free_cells[sr.below(free_cells.size())], static_cast<int>(sr.below(8))};
-        const uint64_t seed = sr.next();
-        TaskExecutionOptions eo;
-        eo.search_steps = o.search_steps;
-        const TaskOutcome a = execute_instruction(w, model, categories, parser, text, intended, start, seed, eo);
-        eo.open_containers = true;
-        const TaskOutcome b = execute_instruction(w, model, categories, parser, text, intended, start, seed, eo);
-        report.rows.push_back({name, spec.task, text, a.goal, a.failure, b.failure, a.nav_success, a.exe_success,
-                               b.nav_success, b.exe_success, a.searches});
-        for (auto* m : {&report.without_opening, &report.with_opening}) {
-          const TaskOutcome& r = m == &report.without_opening ? a : b;
-          TaskRates& t = (*m)[spec.task];
-          ++t.episodes;
-          t.nav_success_rate += r.nav_success;
-          t.exe_success_rate += r.exe_success;
-          t.parse_rate += r.parsed;
-          t.search_rate += r.searches > 0;
-        }
-      }
-    }
+    run_kitchen(model, mapper, parser, data, k, report);
     bar.update(static_cast<uint64_t>(k));
   }
   bar.finish();
@@ -121,6 +149,32 @@ InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel
             t.search_rate /= t.episodes;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
+}
+
+void TaskRates::to_json(JsonWriter& j) const {
+  j.begin_object()
+      .field("nav_success_rate", nav_success_rate)
+      .field("exe_success_rate", exe_success_rate)
+      .field("parse_rate", parse_rate)
+      .field("search_rate", search_rate)
+      .field("episodes", episodes)
+      .end_object();
+}
+
+void InstructionBenchmarkReport::Row::to_json(JsonWriter& j) const {
+  j.begin_object()
+      .field("scene", scene)
+      .field("task", task)
+      .field("instruction", instruction)
+      .field("goal", goal)
+      .field("nav", nav_without)
+      .field("exe", exe_without)
+      .field("nav_opening", nav_with)
+      .field("exe_opening", exe_with)
+      .field("failure", failure_without)
+      .field("failure_opening", failure_with)
+      .field("searches", searches)
+      .end_object();
 }
 
 std::string instruction_benchmark_json(const InstructionBenchmarkReport& r) {
@@ -135,32 +189,11 @@ std::string instruction_benchmark_json(const InstructionBenchmarkReport& r) {
   for (const auto& [key, m] :
        {std::pair{"without_opening", &r.without_opening}, std::pair{"with_opening", &r.with_opening}}) {
     j.key(key).begin_object();
-    for (const auto& [task, t] : *m)
-      j.key(task)
-          .begin_object()
-          .field("nav_success_rate", t.nav_success_rate)
-          .field("exe_success_rate", t.exe_success_rate)
-          .field("parse_rate", t.parse_rate)
-          .field("search_rate", t.search_rate)
-          .field("episodes", t.episodes)
-          .end_object();
+    for (const auto& [task, t] : *m) t.to_json(j.key(task));
     j.end_object();
   }
   j.key("episodes").begin_array();
-  for (const auto& row : r.rows)
-    j.begin_object()
-        .field("scene", row.scene)
-        .field("task", row.task)
-        .field("instruction", row.instruction)
-        .field("goal", row.goal)
-        .field("nav", row.nav_without)
-        .field("exe", row.exe_without)
-        .field("nav_opening", row.nav_with)
-        .field("exe_opening", row.exe_with)
-        .field("failure", row.failure_without)
-        .field("failure_opening", row.failure_with)
-        .field("searches", row.searches)
-        .end_object();
+  for (const auto& row : r.rows) row.to_json(j);
   j.end_array().field("seconds", r.seconds).end_object();
   return j.str() + "\n";
 }

@@ -41,6 +41,29 @@ std::string pct(double v) {
 
 }  // namespace
 
+void DayScore::to_json(JsonWriter& j, int day) const {
+  j.begin_object()
+      .field("day", day)
+      .field("success_rate", success_rate)
+      .field("spl", spl)
+      .field("mean_steps", mean_steps)
+      .field("episodes", episodes)
+      .end_object();
+}
+
+void MemoryEpisodeRecord::to_json(JsonWriter& j) const {
+  j.begin_object()
+      .field("method", method)
+      .field("scene", scene)
+      .field("target", target)
+      .field("day", day)
+      .field("start", start)
+      .field("success", success)
+      .field("spl", spl)
+      .field("steps", steps)
+      .end_object();
+}
+
 std::string memory_benchmark_json(const MemoryBenchmarkReport& r) {
   JsonWriter j;
   j.begin_object();
@@ -50,14 +73,7 @@ std::string memory_benchmark_json(const MemoryBenchmarkReport& r) {
     j.key(method).begin_object();
     for (const auto& [room, days] : rooms) {
       j.key(room).begin_array();
-      for (size_t d = 0; d < days.size(); ++d)
-        j.begin_object()
-            .field("day", static_cast<int>(d))
-            .field("success_rate", days[d].success_rate)
-            .field("spl", days[d].spl)
-            .field("mean_steps", days[d].mean_steps)
-            .field("episodes", days[d].episodes)
-            .end_object();
+      for (size_t d = 0; d < days.size(); ++d) days[d].to_json(j, static_cast<int>(d));
       j.end_array();
     }
     j.end_object();
@@ -69,17 +85,7 @@ std::string memory_benchmark_json(const MemoryBenchmarkReport& r) {
   for (const auto& [scene, n] : r.memory_records) j.field(scene, static_cast<uint64_t>(n));
   j.end_object().field("seconds", r.seconds);
   j.key("episodes").begin_array();
-  for (const auto& e : r.records)
-    j.begin_object()
-        .field("method", e.method)
-        .field("scene", e.scene)
-        .field("target", e.target)
-        .field("day", e.day)
-        .field("start", e.start)
-        .field("success", e.success)
-        .field("spl", e.spl)
-        .field("steps", e.steps)
-        .end_object();
+  for (const auto& e : r.records) e.to_json(j);
   j.end_array().end_object();
   return j.str();
 }

@@ -166,6 +166,29 @@ PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, con
   return report;
 }
 
+void PriorScore::to_json(JsonWriter& j) const {
+  j.begin_object().field("hit1", hit1).field("hit3", hit3).field("mrr", mrr).field("cases", cases).end_object();
+}
+
+void PriorCase::to_json(JsonWriter& j) const {
+  j.begin_object()
+      .field("scene", scene)
+      .field("room_type", room_type)
+      .field("target", target)
+      .key("right")
+      .begin_array();
+  for (const auto& t : right) j.value(t);
+  j.end_array().key("rank").begin_object();
+  for (const auto& [o, r] : rank) j.field(o, r);
+  j.end_object().key("order").begin_object();
+  for (const auto& [o, types] : order) {
+    j.key(o).begin_array();
+    for (const auto& t : types) j.value(t);
+    j.end_array();
+  }
+  j.end_object().end_object();
+}
+
 std::string prior_benchmark_json(const PriorBenchmarkReport& r) {
   JsonWriter j;
   j.begin_object();
@@ -180,14 +203,7 @@ std::string prior_benchmark_json(const PriorBenchmarkReport& r) {
   j.key("priors").begin_object();
   for (const auto& [name, rooms] : r.priors) {
     j.key(name).begin_object();
-    for (const auto& [room, s] : rooms)
-      j.key(room)
-          .begin_object()
-          .field("hit1", s.hit1)
-          .field("hit3", s.hit3)
-          .field("mrr", s.mrr)
-          .field("cases", s.cases)
-          .end_object();
+    for (const auto& [room, s] : rooms) s.to_json(j.key(room));
     j.end_object();
   }
   j.end_object();
@@ -201,24 +217,7 @@ std::string prior_benchmark_json(const PriorBenchmarkReport& r) {
     j.end_object();
   }
   j.key("cases").begin_array();
-  for (const auto& c : r.cases) {
-    j.begin_object()
-        .field("scene", c.scene)
-        .field("room_type", c.room_type)
-        .field("target", c.target)
-        .key("right")
-        .begin_array();
-    for (const auto& t : c.right) j.value(t);
-    j.end_array().key("rank").begin_object();
-    for (const auto& [o, rank] : c.rank) j.field(o, rank);
-    j.end_object().key("order").begin_object();
-    for (const auto& [o, order] : c.order) {
-      j.key(o).begin_array();
-      for (const auto& t : order) j.value(t);
-      j.end_array();
-    }
-    j.end_object().end_object();
-  }
+  for (const auto& c : r.cases) c.to_json(j);
   j.end_array().end_object();
   return j.str() + "\n";
 }

@@ -391,15 +391,41 @@ SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, c
   return report;
 }
 
-std::string search_benchmark_json(const SearchBenchmarkReport& r) {
-  JsonWriter j;
-  j.begin_object();
-  j.key("settings")
-      .begin_object()
-      .field("set", r.options.set)
-      .field("starts", r.options.starts)
-      .field("max_steps", r.options.max_steps);
-  j.field("ideal_detection", r.options.ideal_detection).field("confirmations", r.options.confirmations);
+void MethodScore::to_json(JsonWriter& j) const {
+  j.begin_object()
+      .field("success_rate", success_rate)
+      .field("success_rate_ci95", success_rate_ci95)
+      .field("spl", spl)
+      .field("spl_ci95", spl_ci95)
+      .field("mean_steps_success", mean_steps_success)
+      .field("mean_steps_success_ci95", mean_steps_success_ci95)
+      .field("successes", successes)
+      .field("episodes", episodes)
+      .end_object();
+}
+
+void EpisodeRecord::to_json(JsonWriter& j) const {
+  j.begin_object().field("scene", episode.scene).field("target", episode.target).field("method", method);
+  j.key("start")
+      .begin_array()
+      .value(episode.start.cell.col)
+      .value(episode.start.cell.row)
+      .value(episode.start.heading)
+      .end_array();
+  j.field("seed", episode.seed)
+      .field("shortest_m", episode.shortest_m)
+      .field("success", result.success)
+      .field("done", result.done);
+  j.field("steps", result.steps).field("path_m", result.path_m).field("spl", result.spl);
+  j.field("known_objects", known_objects).field("target_known", target_known).end_object();
+}
+
+namespace {
+
+// The settings, with the one success rule and the known-map rule spelled out for the reader.
+void search_settings_json(JsonWriter& j, const SearchBenchmarkOptions& o) {
+  j.key("settings").begin_object().field("set", o.set).field("starts", o.starts).field("max_steps", o.max_steps);
+  j.field("ideal_detection", o.ideal_detection).field("confirmations", o.confirmations);
   j.field("success_distance_m", 1.0).field("fov_deg", 90.0);
   j.field("success_rule",
           "Done while a target instance is within 1.0 m, in the 90-degree field of view and in line of sight (ground "
@@ -408,38 +434,20 @@ std::string search_benchmark_json(const SearchBenchmarkReport& r) {
           "furniture and fixtures only: not pickupable (pushable furniture included), never of the target's type or "
           "category");
   j.key("methods").begin_array();
-  for (const auto& m : r.options.methods) j.value(m);
+  for (const auto& m : o.methods) j.value(m);
   j.end_array().end_object();
-  j.field("seed", r.options.seed);
-  j.key("methods").begin_object();
-  for (const auto& [method, rooms] : r.scores) {
-    j.key(method).begin_object();
-    for (const auto& [room, s] : rooms)
-      j.key(room)
-          .begin_object()
-          .field("success_rate", s.success_rate)
-          .field("success_rate_ci95", s.success_rate_ci95)
-          .field("spl", s.spl)
-          .field("spl_ci95", s.spl_ci95)
-          .field("mean_steps_success", s.mean_steps_success)
-          .field("mean_steps_success_ci95", s.mean_steps_success_ci95)
-          .field("successes", s.successes)
-          .field("episodes", s.episodes)
-          .end_object();
-    j.end_object();
-  }
-  j.end_object();
-  j.field("pairs", r.pairs)
-      .field("skipped_hidden", r.skipped_hidden)
-      .field("skipped_unreachable", r.skipped_unreachable);
-  j.field("skipped_unmapped", r.skipped_unmapped);
-  j.key("unmapped_targets").begin_array();
-  for (const auto& t : r.unmapped_targets) j.value(t);
-  j.end_array().key("fixture_targets").begin_array();
-  for (const auto& t : r.fixture_targets) j.value(t);
-  j.end_array().field("seconds", r.seconds);
+}
+
+void search_strings_json(JsonWriter& j, const std::string& key, const std::vector<std::string>& v) {
+  j.key(key).begin_array();
+  for (const auto& s : v) j.value(s);
+  j.end_array();
+}
+
+// Every AI2-THOR type -> its model category, null when it does not map.
+void search_mapping_json(JsonWriter& j, const std::map<std::string, std::string>& mapping) {
   j.key("mapping").begin_object();
-  for (const auto& [type, category] : r.mapping) {
+  for (const auto& [type, category] : mapping) {
     j.key(type);
     if (category.empty())
       j.null();
@@ -447,22 +455,32 @@ std::string search_benchmark_json(const SearchBenchmarkReport& r) {
       j.value(category);
   }
   j.end_object();
-  j.key("episodes").begin_array();
-  for (const auto& e : r.records) {
-    j.begin_object().field("scene", e.episode.scene).field("target", e.episode.target).field("method", e.method);
-    j.key("start")
-        .begin_array()
-        .value(e.episode.start.cell.col)
-        .value(e.episode.start.cell.row)
-        .value(e.episode.start.heading)
-        .end_array();
-    j.field("seed", e.episode.seed)
-        .field("shortest_m", e.episode.shortest_m)
-        .field("success", e.result.success)
-        .field("done", e.result.done);
-    j.field("steps", e.result.steps).field("path_m", e.result.path_m).field("spl", e.result.spl);
-    j.field("known_objects", e.known_objects).field("target_known", e.target_known).end_object();
+}
+
+}  // namespace
+
+std::string search_benchmark_json(const SearchBenchmarkReport& r) {
+  JsonWriter j;
+  j.begin_object();
+  search_settings_json(j, r.options);
+  j.field("seed", r.options.seed);
+  j.key("methods").begin_object();
+  for (const auto& [method, rooms] : r.scores) {
+    j.key(method).begin_object();
+    for (const auto& [room, s] : rooms) s.to_json(j.key(room));
+    j.end_object();
   }
+  j.end_object();
+  j.field("pairs", r.pairs)
+      .field("skipped_hidden", r.skipped_hidden)
+      .field("skipped_unreachable", r.skipped_unreachable);
+  j.field("skipped_unmapped", r.skipped_unmapped);
+  search_strings_json(j, "unmapped_targets", r.unmapped_targets);
+  search_strings_json(j, "fixture_targets", r.fixture_targets);
+  j.field("seconds", r.seconds);
+  search_mapping_json(j, r.mapping);
+  j.key("episodes").begin_array();
+  for (const auto& e : r.records) e.to_json(j);
   j.end_array().end_object();
   return j.str() + "\n";
 }

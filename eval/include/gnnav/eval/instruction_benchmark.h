@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "gnnav/common/json_writer.h"
 #include "gnnav/runtime/goal_parser.h"
 #include "gnnav/runtime/runtime_model.h"
 
@@ -29,7 +30,8 @@ struct InstructionBenchmarkOptions {
 struct TaskRates {
   int episodes = 0;
   double nav_success_rate = 0, exe_success_rate = 0, parse_rate = 0;
-  double search_rate = 0;  // episodes with at least one search step (an object the robot did not see)
+  double search_rate = 0;             // episodes with at least one search step (an object the robot did not see)
+  void to_json(JsonWriter& j) const;  // the report's without_opening.TASK / with_opening.TASK object
 };
 
 struct InstructionBenchmarkReport {
@@ -38,7 +40,8 @@ struct InstructionBenchmarkReport {
   struct Row {
     std::string scene, task, instruction, goal, failure_without, failure_with;
     bool nav_without, exe_without, nav_with, exe_with;
-    int searches;  // search steps, without opening containers
+    int searches;                       // search steps, without opening containers
+    void to_json(JsonWriter& j) const;  // one object of the report's episodes
   };
   std::vector<Row> rows;
   double seconds = 0;
@@ -47,6 +50,8 @@ struct InstructionBenchmarkReport {
 InstructionBenchmarkReport run_instruction_benchmark(const runtime::RuntimeModel& model, runtime::GoalParser& parser,
                                                      const std::string& data,
                                                      const InstructionBenchmarkOptions& options = {});
+// The JSON report: written from the structs above (their to_json()); nothing in C++ reads it back
+// (the Python tests do), so there is no from_json.
 std::string instruction_benchmark_json(const InstructionBenchmarkReport& report);
 std::string instruction_benchmark_markdown(const InstructionBenchmarkReport& report);
 

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "gnnav/common/json_writer.h"
 #include "gnnav/eval/home_layouts.h"
 #include "gnnav/runtime/home_memory.h"
 #include "gnnav/runtime/runtime_model.h"
@@ -48,6 +49,7 @@ struct MemoryBenchmarkOptions {
 struct DayScore {
   double success_rate = 0, spl = 0, mean_steps = 0;
   int episodes = 0;
+  void to_json(JsonWriter& j, int day) const;  // one object of the report's methods.METHOD.ROOM array
 };
 
 struct MemoryEpisodeRecord {
@@ -56,6 +58,7 @@ struct MemoryEpisodeRecord {
   bool success = false;
   double spl = 0;
   int steps = 0;
+  void to_json(JsonWriter& j) const;  // one object of the report's episodes
 };
 
 struct MemoryBenchmarkReport {
@@ -77,6 +80,8 @@ inline const std::vector<std::string>& memory_methods() {
 MemoryBenchmarkReport run_memory_benchmark(const runtime::RuntimeModel& model, const std::string& data,
                                            const MemoryBenchmarkOptions& options);
 
+// The JSON report: written from the structs above (their to_json()); nothing in C++ reads it back
+// (the Python tests do), so there is no from_json.
 std::string memory_benchmark_json(const MemoryBenchmarkReport& report);
 std::string memory_benchmark_markdown(const MemoryBenchmarkReport& report);
 // SPL against the day, one panel per room type, both methods. Atomic write.

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "gnnav/common/json_writer.h"
 #include "gnnav/runtime/runtime_model.h"
 
 namespace gnnav::eval {
@@ -33,6 +34,7 @@ struct PriorBenchmarkOptions {
 struct PriorScore {
   double hit1 = 0, hit3 = 0, mrr = 0;
   int cases = 0;
+  void to_json(JsonWriter& j) const;  // the report's priors.ORDERING.ROOM object
 };
 
 struct PriorCase {
@@ -41,6 +43,7 @@ struct PriorCase {
   std::map<std::string, double> rank;       // ordering -> rank of the first right type (mean over draws)
   std::map<std::string, PriorScore> score;  // ordering -> this case's hit@1, hit@3, 1/rank (means over draws)
   std::map<std::string, std::vector<std::string>> order;  // ordering -> its type order (the first draw)
+  void to_json(JsonWriter& j) const;                      // one object of the report's cases (without `score`)
 };
 
 struct PriorBenchmarkReport {
@@ -56,6 +59,8 @@ struct PriorBenchmarkReport {
 PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, const std::string& data,
                                          const PriorBenchmarkOptions& options);
 
+// The JSON report: written from the structs above (their to_json()); nothing in C++ reads it back
+// (the Python tests do), so there is no from_json.
 std::string prior_benchmark_json(const PriorBenchmarkReport& report);
 std::string prior_benchmark_markdown(const PriorBenchmarkReport& report);
 

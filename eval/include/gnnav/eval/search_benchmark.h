@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "gnnav/common/json_writer.h"
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/search_episode.h"
 #include "gnnav/runtime/runtime_model.h"
@@ -52,14 +53,16 @@ struct MethodScore {
   int episodes = 0, successes = 0;
   double success_rate = 0, success_rate_ci95 = 0, spl = 0, spl_ci95 = 0;
   double mean_steps_success = 0, mean_steps_success_ci95 = 0;  // over the successful episodes
+  void to_json(JsonWriter& j) const;                           // the report's methods.METHOD.ROOM object
 };
 
 struct EpisodeRecord {
   Episode episode;
   std::string method;
   EpisodeResult result;
-  int known_objects = 0;      // the size of the known map (known_map.h)
-  bool target_known = false;  // the known map holds an object of the target's type or category
+  int known_objects = 0;              // the size of the known map (known_map.h)
+  bool target_known = false;          // the known map holds an object of the target's type or category
+  void to_json(JsonWriter& j) const;  // one object of the report's episodes
 };
 
 struct SearchBenchmarkReport {
@@ -99,6 +102,8 @@ runtime::SearchPicture episode_picture(const SearchWorld& world, const Episode& 
                                        const EpisodeResult& result, const std::vector<int>& known,
                                        const AreaSearchAgent* agent);
 
+// The JSON report: written from the structs above (their to_json()); nothing in C++ reads it back
+// (the Python tests do), so there is no from_json.
 std::string search_benchmark_json(const SearchBenchmarkReport& report);
 std::string search_benchmark_markdown(const SearchBenchmarkReport& report);
 
