@@ -8,6 +8,7 @@
 // F is an atom, (and F ...), (or F ...) or (not F); E is an atom, (not atom) or (and E ...).
 // Names are case-insensitive (kept lower-case); ; starts a comment. Every error names the
 // source, the line and the column, and what was expected.
+#include <compare>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,8 @@ namespace gnnav::runtime::pddl {
 struct Atom {
   std::string predicate;
   std::vector<std::string> args;  // "?x" for a variable, else an object name
+  bool operator==(const Atom&) const = default;
+  auto operator<=>(const Atom&) const = default;  // by predicate, then arguments: sets of facts
 };
 
 struct Formula {
