@@ -31,134 +31,163 @@ const std::set<std::string> kItems = {
     "remotecontrol",  "saltshaker", "soapbar",    "soapbottle",   "spatula",    "spoon",       "spraybottle",
     "statue",         "tomato",     "towel",      "vase",         "watch",      "winebottle"};
 
-}  // namespace
-
-std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& scene, const TaskGoal& goal,
-                                               std::string* why, const std::string& robot_at) {
-  auto refuse = [&](const std::string& reason) -> std::optional<pddl::Problem> {
-    if (why) *why = reason;
-    return std::nullopt;
-  };
-  std::vector<TaskObject> objects = scene;
+// The objects a problem is drawn from (the scene's, and an unseen item for each class the goal
+// needs that the scene lacks) and the names of those the problem keeps.
+struct HouseholdDraft {
+  std::vector<TaskObject> objects;
   std::set<std::string> keep;
-  // One object of a class: a seen one first; an unseen item if the scene lacks the class.
-  auto choose = [&](const std::string& cls) -> std::optional<std::string> {
-    const TaskObject* best = nullptr;
-    for (const auto& o : objects)
-      if (o.type == cls && (!best || (o.seen && !best->seen))) best = &o;
-    if (best) return best->name;
-    if (!kItems.count(cls)) return std::nullopt;
-    TaskObject o;
-    o.name = cls;
-    o.type = cls;
-    o.item = true;
-    o.receptacle = kItemReceptacles.count(cls) > 0;
-    o.sliceable = kSliceable.count(cls) > 0;
-    o.knife = cls == "knife";
-    o.seen = false;
-    objects.push_back(o);
-    return o.name;
-  };
-  auto need = [&](const std::string& cls, const char* role) -> std::optional<std::string> {
-    if (cls.empty() || cls == "unknown") return std::nullopt;
-    auto n = choose(cls);
-    if (n) keep.insert(*n);
-    (void)role;
-    return n;
-  };
-  auto all_of = [&](auto pred) {
-    int n = 0;
-    for (const auto& o : objects)
-      if (pred(o)) keep.insert(o.name), ++n;
-    return n;
-  };
-  pddl::Formula g;
-  auto atom = [](std::string p, std::vector<std::string> args) {
-    pddl::Formula f;
-    f.kind = pddl::Formula::Kind::kAtom;
-    f.atom = {std::move(p), std::move(args)};
-    return f;
+};
+
+// One object of a class: a seen one first; an unseen item if the scene lacks the class.
+std::optional<std::string> choose_household_object(HouseholdDraft& d, const std::string& cls) {
+  const TaskObject* best = nullptr;
+  for (const auto& o : d.objects)
+    if (o.type == cls && (!best || (o.seen && !best->seen))) best = &o;
+  if (best) return best->name;
+  if (!kItems.count(cls)) return std::nullopt;
+  TaskObject o;
+  o.name = cls;
+  o.type = cls;
+  o.item = true;
+  o.receptacle = kItemReceptacles.count(cls) > 0;
+  o.sliceable = kSliceable.count(cls) > 0;
+  o.knife = cls == "knife";
+  o.seen = false;
+  d.objects.push_back(o);
+  return o.name;
+}
+
+// The object the goal needs of a class, kept; nullopt for no class ("unknown") or none to have.
+std::optional<std::string> need_household_object(HouseholdDraft& d, const std::string& cls) {
+  if (cls.empty() || cls == "unknown") return std::nullopt;
+  auto n = choose_household_object(d, cls);
+  if (n) d.keep.insert(*n);
+  return n;
+}
+
+// Keeps every object with the property (the task may use any sink, any cooker); how many.
+int keep_every_household_object(HouseholdDraft& d, bool TaskObject::*property) {
+  int n = 0;
+  for (const auto& o : d.objects)
+    if (o.*property) d.keep.insert(o.name), ++n;
+  return n;
+}
+
+// The goal's atom over the objects chosen for it (kept in the draft), or the reason in `why`.
+std::optional<pddl::Atom> household_goal(HouseholdDraft& d, const TaskGoal& goal, std::string& why) {
+  auto refuse = [&](const std::string& reason) -> std::optional<pddl::Atom> {
+    why = reason;
+    return std::nullopt;
   };
   if (goal.object.empty() || goal.object == "unknown")
     return refuse("the goal names no object (\"" + goal.action + " unknown ...\")");
-  const auto x = need(goal.object, "object");
+  const auto x = need_household_object(d, goal.object);
   if (!x) return refuse("no " + goal.object + " here, and it is not something the robot can search for");
+  std::optional<std::string> y;
   if (goal.action == "contain" && goal.subject == "hand") {
     TaskObject user;
     user.name = "user";
     user.type = "user";
-    objects.push_back(user);
-    keep.insert("user");
-    g = atom("delivered", {*x});
+    d.objects.push_back(user);
+    d.keep.insert("user");
   } else if (goal.action == "contain") {
-    const auto y = need(goal.subject, "subject");
+    y = need_household_object(d, goal.subject);
     if (!y) return refuse("no " + goal.subject + " here to put the " + goal.object + " in");
-    g = atom("in", {*x, *y});
   } else if (goal.action == "cook") {
     if (goal.subject.empty() || goal.subject == "unknown") {
-      if (all_of([](const TaskObject& o) { return o.cooker; }) == 0)
+      if (keep_every_household_object(d, &TaskObject::cooker) == 0)
         return refuse("no microwave, toaster or stove burner here");
-      g = atom("cooked", {*x});
-    } else {
-      const auto a = need(goal.subject, "subject");
-      if (!a) return refuse("no " + goal.subject + " here to cook with");
-      g = atom("cooked-in", {*x, *a});
+    } else if (!(y = need_household_object(d, goal.subject))) {
+      return refuse("no " + goal.subject + " here to cook with");
     }
   } else if (goal.action == "clean") {
-    if (all_of([](const TaskObject& o) { return o.sink; }) == 0) return refuse("no sink here");
-    if (all_of([](const TaskObject& o) { return o.faucet; }) == 0) return refuse("no faucet here");
-    g = atom("clean", {*x});
+    if (keep_every_household_object(d, &TaskObject::sink) == 0) return refuse("no sink here");
+    if (keep_every_household_object(d, &TaskObject::faucet) == 0) return refuse("no faucet here");
   } else if (goal.action == "cut") {
-    const auto k = need("knife", "tool");
-    if (!k) return refuse("no knife");
-    g = atom("sliced", {*x});
-  } else {
-    return refuse("unknown action \"" + goal.action + "\" (expected contain, cook, clean or cut)");
+    if (!need_household_object(d, "knife")) return refuse("no knife");
   }
-  // The containers the kept (seen) items are inside, and what the robot holds.
-  for (const auto& o : objects) {
-    if (keep.count(o.name) && o.seen && !o.inside.empty()) keep.insert(o.inside);
-    if (o.held) keep.insert(o.name);
-  }
+  const auto atom = household_goal_atom(goal, *x, y.value_or(""));
+  if (!atom) return refuse("unknown action \"" + goal.action + "\" (expected contain, cook, clean or cut)");
+  return atom;
+}
 
-  pddl::Problem p;
-  p.name = "task";
-  p.domain = household_domain().name;
-  p.goal = g;
-  if (!robot_at.empty()) keep.insert(robot_at);
-  const bool at_object = !robot_at.empty() && std::any_of(objects.begin(), objects.end(),
+// The containers the kept (seen) items are inside, and what the robot holds.
+void keep_household_containers_and_held(HouseholdDraft& d) {
+  for (const auto& o : d.objects) {
+    if (d.keep.count(o.name) && o.seen && !o.inside.empty()) d.keep.insert(o.inside);
+    if (o.held) d.keep.insert(o.name);
+  }
+}
+
+// Where the robot starts: at the object it stands at, or at a start place of its own; its hand.
+void add_household_robot(pddl::Problem& p, HouseholdDraft& d, const std::string& robot_at) {
+  if (!robot_at.empty()) d.keep.insert(robot_at);
+  const bool at_object = !robot_at.empty() && std::any_of(d.objects.begin(), d.objects.end(),
                                                           [&](const TaskObject& o) { return o.name == robot_at; });
   if (!at_object) {
     p.objects.push_back({"start", "place"});
     p.init.push_back({"seen", {"start"}});
   }
   p.init.push_back({"robot-at", {at_object ? robot_at : std::string("start")}});
-  if (std::none_of(objects.begin(), objects.end(), [](const TaskObject& o) { return o.held; }))
+  if (std::none_of(d.objects.begin(), d.objects.end(), [](const TaskObject& o) { return o.held; }))
     p.init.push_back({"hand-empty", {}});
-  for (const auto& o : objects) {
-    if (!keep.count(o.name)) continue;
-    p.objects.push_back({o.name, o.item ? "item" : "place"});
-    auto fact = [&](bool on, const char* pred) {
-      if (on) p.init.push_back({pred, {o.name}});
-    };
-    fact(o.seen, "seen");
-    fact(o.item, "graspable");
-    fact(o.item && !o.held && (o.inside.empty() || !o.seen), "loose");  // an unseen item is found where it can be taken
-    fact(o.held, "holding");
-    fact(o.receptacle, "receptacle");
-    fact(o.openable, "openable");
-    fact(o.open, "open");
-    fact(o.toggleable, "toggleable");
-    fact(o.is_on, "is-on");
-    fact(o.cooker, "cooker");
-    fact(o.sink, "sink");
-    fact(o.faucet, "faucet");
-    fact(o.knife, "knife");
-    fact(o.sliceable, "sliceable");
-    fact(o.type == "user", "user");
-    if (!o.inside.empty() && o.seen) p.init.push_back({"inside", {o.name, o.inside}});
-    if (!o.in.empty() && keep.count(o.in)) p.init.push_back({"in", {o.name, o.in}});
+}
+
+// A kept object and what the robot knows of it.
+void add_household_object(pddl::Problem& p, const TaskObject& o, const std::set<std::string>& keep) {
+  p.objects.push_back({o.name, o.item ? "item" : "place"});
+  auto fact = [&](bool on, const char* pred) {
+    if (on) p.init.push_back({pred, {o.name}});
+  };
+  fact(o.seen, "seen");
+  fact(o.item, "graspable");
+  fact(o.item && !o.held && (o.inside.empty() || !o.seen), "loose");  // an unseen item is found where it can be taken
+  fact(o.held, "holding");
+  fact(o.receptacle, "receptacle");
+  fact(o.openable, "openable");
+  fact(o.open, "open");
+  fact(o.toggleable, "toggleable");
+  fact(o.is_on, "is-on");
+  fact(o.cooker, "cooker");
+  fact(o.sink, "sink");
+  fact(o.faucet, "faucet");
+  fact(o.knife, "knife");
+  fact(o.sliceable, "sliceable");
+  fact(o.type == "user", "user");
+  if (!o.inside.empty() && o.seen) p.init.push_back({"inside", {o.name, o.inside}});
+  if (!o.in.empty() && keep.count(o.in)) p.init.push_back({"in", {o.name, o.in}});
+}
+
+}  // namespace
+
+std::optional<pddl::Atom> household_goal_atom(const TaskGoal& goal, const std::string& x, const std::string& y) {
+  if (goal.action == "contain" && goal.subject == "hand") return pddl::Atom{"delivered", {x}};
+  if (goal.action == "contain") return pddl::Atom{"in", {x, y}};
+  if (goal.action == "cook" && (goal.subject.empty() || goal.subject == "unknown")) return pddl::Atom{"cooked", {x}};
+  if (goal.action == "cook") return pddl::Atom{"cooked-in", {x, y}};
+  if (goal.action == "clean") return pddl::Atom{"clean", {x}};
+  if (goal.action == "cut") return pddl::Atom{"sliced", {x}};
+  return std::nullopt;
+}
+
+std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& scene, const TaskGoal& goal,
+                                               std::string* why, const std::string& robot_at) {
+  HouseholdDraft d{scene, {}};
+  std::string reason;
+  const auto g = household_goal(d, goal, reason);
+  if (!g) {
+    if (why) *why = reason;
+    return std::nullopt;
   }
+  keep_household_containers_and_held(d);
+  pddl::Problem p;
+  p.name = "task";
+  p.domain = household_domain().name;
+  p.goal.kind = pddl::Formula::Kind::kAtom;
+  p.goal.atom = *g;
+  add_household_robot(p, d, robot_at);
+  for (const auto& o : d.objects)
+    if (d.keep.count(o.name)) add_household_object(p, o, d.keep);
   return p;
 }
 

@@ -1,10 +1,12 @@
 // The PDDL subset and the task planner: parsing, errors with line and column, optimal plans,
-// unsolvable problems, and search steps for objects the robot has not seen.
+// unsolvable problems, search steps for objects the robot has not seen, and plans carried out
+// on ground facts.
 #include <gtest/gtest.h>
 
 #include "gnnav/common/error.h"
 #include "gnnav/runtime/household.h"
 #include "gnnav/runtime/pddl.h"
+#include "gnnav/runtime/pddl_state.h"
 #include "gnnav/runtime/task_planner.h"
 
 namespace gnnav::runtime {
@@ -158,6 +160,37 @@ TEST(Household, CooksCleansCutsAndDelivers) {
   EXPECT_FALSE(household_problem(scene, {"cook", "egg", "toaster"}, &why));
   EXPECT_NE(why.find("toaster"), std::string::npos);
   EXPECT_FALSE(household_problem(scene, {"cook", "unknown", "microwave"}, &why));
+}
+
+TEST(PddlState, CarriesOutAPlanOnTheFacts) {
+  const auto d = pddl::parse_domain(kBlocks, "move.pddl");
+  const auto p = pddl::parse_problem(problem("(and (at c) (lit c))"), "p", d);
+  const auto plan = plan_task(d, p);
+  ASSERT_TRUE(plan.found()) << plan.reason;
+  pddl::Facts facts;
+  for (const auto& a : p.init) facts.set(a);
+  for (const auto& step : plan.steps) {
+    const auto g = pddl::ground_action(d, step.action, step.args);
+    ASSERT_TRUE(facts.holds(g.precondition)) << step.str();
+    facts.apply(g);
+  }
+  EXPECT_TRUE(facts.holds(p.goal));
+  EXPECT_EQ(facts.find("at"), std::vector<std::string>{"c"});
+  EXPECT_EQ(facts.find("door", {"a"}), std::vector<std::string>{"b"});  // the first in order
+  EXPECT_TRUE(facts.find("door", {"b", "a"}).empty());
+  // Walking again from a, where the robot no longer is, does not hold.
+  EXPECT_FALSE(facts.holds(pddl::ground_action(d, "walk", {"a", "b"}).precondition));
+  EXPECT_THROW(pddl::ground_action(d, "fly", {"a"}), Error);
+  EXPECT_THROW(pddl::ground_action(d, "walk", {"a"}), Error);
+}
+
+TEST(Household, GoalAtomsNameTheTaskPredicates) {
+  EXPECT_EQ(household_goal_atom({"contain", "mug", "hand"}, "mug", "")->predicate, "delivered");
+  EXPECT_EQ(household_goal_atom({"contain", "apple", "plate"}, "apple", "plate_2")->args,
+            (std::vector<std::string>{"apple", "plate_2"}));
+  EXPECT_EQ(household_goal_atom({"cook", "egg", "unknown"}, "egg", "")->predicate, "cooked");
+  EXPECT_EQ(household_goal_atom({"cook", "egg", "microwave"}, "egg", "microwave")->predicate, "cooked-in");
+  EXPECT_FALSE(household_goal_atom({"fry", "egg", "pan"}, "egg", "pan"));
 }
 
 }  // namespace

@@ -35,6 +35,11 @@ struct TaskGoal {
   std::string action, object, subject;  // "cook", "egg", "microwave"; "hand" for delivery
 };
 
+// What a goal asks of the objects taken for its object (x) and subject (y): (delivered x) for
+// "contain x hand", (in x y), (cooked x) for a cook with no subject ("unknown"), (cooked-in x y),
+// (clean x) or (sliced x); nullopt for an action outside the five tasks.
+std::optional<pddl::Atom> household_goal_atom(const TaskGoal& goal, const std::string& x, const std::string& y);
+
 // The problem, or nullopt with the reason in `why` (an unknown object, a missing appliance, ...).
 // `robot_at`: the object the robot stands at (it just found it), or "" for a start place of its own.
 std::optional<pddl::Problem> household_problem(const std::vector<TaskObject>& scene, const TaskGoal& goal,
