@@ -1,12 +1,12 @@
 #include "gnnav/eval/task_execution.h"
 
-#include <algorithm>
-#include <cmath>
 #include <map>
+#include <optional>
 
 #include "gnnav/eval/known_map.h"
 #include "gnnav/eval/thor_tasks.h"
 #include "gnnav/runtime/link_predictor.h"
+#include "gnnav/runtime/pddl_state.h"
 #include "gnnav/runtime/task_planner.h"
 
 namespace gnnav::eval {
@@ -17,15 +17,348 @@ namespace {
 constexpr double kReach_m = 1.25;
 constexpr int kMaxReplans = 8;
 
-// The floorplan's state as the robot changes it.
-struct Sim {
-  std::vector<std::array<double, 2>> xz;
-  std::vector<char> seen, open, on, sliced, cooked, clean, delivered;
-  std::vector<int> in, inside;  // receptacle put into; openable container inside (-1: none)
-  int held = -1;
-  runtime::Pose pose;
-  std::array<double, 2> user_xz{};
+// What a search step uses besides the world.
+struct TaskSearchInputs {
+  const runtime::RuntimeModel& model;
+  const CategoryOf& categories;
+  uint64_t seed;
+  const TaskExecutionOptions& options;
 };
+
+// The floorplan's state as the robot changes it. What holds is the household domain's facts (what
+// is seen, open, on, held, inside or in what, where the robot is), and each plan step's
+// precondition and effects are the domain's action, grounded on the step's arguments. Beyond the
+// PDDL the simulator keeps the geometry: where the objects and the robot are, the drive of a goto,
+// the arm's reach, and the searches that find what the robot has not seen.
+class TaskSim {
+ public:
+  enum class Result {
+    kDone,     // the step's preconditions held and it was carried out
+    kReplan,   // a search found its object: plan again from what the robot knows now
+    kLost,     // a search or a drive failed: navigation failed
+    kRefused,  // the step's preconditions do not hold in the scene
+  };
+
+  TaskSim(const SearchWorld& w, const runtime::Pose& start, const TaskSearchInputs& search, TaskOutcome& record)
+      : w_(w), search_(search), record_(record), pose_(start), user_xz_(w.grid().cell_center(start.cell)) {
+    base_ = thor_task_objects(w.scene(), false, &index_);
+    for (size_t k = 0; k < base_.size(); ++k) {
+      name_of_[index_[k]] = base_[k].name;
+      scene_of_[base_[k].name] = index_[k];
+    }
+    xz_.resize(w.scene().objects.size());
+    for (size_t i = 0; i < xz_.size(); ++i) xz_[i] = w.xz(static_cast<int>(i));
+    add_initial_facts();
+  }
+
+  // What the robot knows now, as the household planner's objects.
+  std::vector<runtime::TaskObject> known() const;
+  // The object the robot stands at, for the next problem; "" while it is at its start place.
+  std::string robot_at() const {
+    const auto at = facts_.find("robot-at");
+    return at.empty() || at[0] == "start" ? "" : at[0];
+  }
+  Result apply(const runtime::PlanStep& step);
+  // The goal holds for some object of its class (and, where it names one, some subject of its class).
+  bool goal_holds(const runtime::TaskGoal& goal) const;
+  void fail(const std::string& why) {
+    record_.failure = why;
+    record_.trace.push_back("failed: " + why);
+  }
+
+ private:
+  void add_initial_facts();
+  int scene_index(const std::string& name) const {
+    const auto it = scene_of_.find(name);
+    return it == scene_of_.end() ? -1 : it->second;
+  }
+  std::string name_of(int scene_index) const {
+    const auto it = name_of_.find(scene_index);
+    return it == name_of_.end() ? "" : it->second;
+  }
+  std::string class_named(const std::string& name) const;
+  std::string scene_type_of(const std::string& cls) const;
+  bool within_reach(const std::string& name) const;
+  bool arm_reaches(const runtime::pddl::Formula& precondition) const;
+  bool drive(std::array<double, 2> xz);
+  void carry_out(const runtime::pddl::GroundAction& action);
+  Result go_to(const runtime::pddl::GroundAction& action);
+  Result search(const runtime::pddl::GroundAction& action);
+  bool search_with_gnn(const std::string& type, const runtime::pddl::GroundAction& action);
+  std::vector<int> likeliest_closed_containers(const std::string& type) const;
+  bool open_likeliest_containers(const std::string& type, const std::string& cls,
+                                 const runtime::pddl::GroundAction& action);
+  void found_at(const std::string& name, const runtime::pddl::GroundAction& search);
+  Result lost(const std::string& why) {
+    fail(why);
+    return Result::kLost;
+  }
+
+  const SearchWorld& w_;
+  TaskSearchInputs search_;
+  TaskOutcome& record_;
+  std::vector<runtime::TaskObject> base_;  // the scene's objects, as the planner names them
+  std::vector<int> index_;                 // task object -> scene object
+  std::map<int, std::string> name_of_;
+  std::map<std::string, int> scene_of_;
+  runtime::pddl::Facts facts_;
+  std::vector<std::array<double, 2>> xz_;  // where each scene object is now
+  runtime::Pose pose_;
+  std::array<double, 2> user_xz_;  // the person stands where the robot started
+};
+
+// The true state, as facts: the scene's objects with their flags and state, each item inside the
+// openable container it is in (seen or not), the robot at its start place with an empty hand, and
+// the user to give things to.
+void TaskSim::add_initial_facts() {
+  const auto& objects = w_.scene().objects;
+  for (const char* fact : {"robot-at", "seen"}) facts_.set({fact, {"start"}});
+  for (const char* fact : {"seen", "user"}) facts_.set({fact, {"user"}});
+  facts_.set({"hand-empty", {}});
+  for (size_t k = 0; k < base_.size(); ++k) {
+    const runtime::TaskObject& t = base_[k];
+    auto fact = [&](bool on, const char* pred) {
+      if (on) facts_.set({pred, {t.name}});
+    };
+    fact(t.seen, "seen");  // the fixed furniture: known_map.h
+    fact(t.item, "graspable");
+    fact(t.receptacle, "receptacle");
+    fact(t.openable, "openable");
+    fact(t.open, "open");
+    fact(t.toggleable, "toggleable");
+    fact(t.is_on, "is-on");
+    fact(t.cooker, "cooker");
+    fact(t.sink, "sink");
+    fact(t.faucet, "faucet");
+    fact(t.knife, "knife");
+    fact(t.sliceable, "sliceable");
+    std::string inside;
+    for (const auto& pid : objects[static_cast<size_t>(index_[k])].parents) {
+      const int p = w_.scene().find(pid);
+      if (p >= 0 && objects[static_cast<size_t>(p)].openable) inside = name_of(p);
+    }
+    if (!inside.empty()) facts_.set({"inside", {t.name, inside}});
+    fact(t.item && inside.empty(), "loose");
+  }
+}
+
+std::vector<runtime::TaskObject> TaskSim::known() const {
+  std::vector<runtime::TaskObject> known = base_;
+  for (auto& t : known) {
+    t.seen = facts_.holds({"seen", {t.name}});
+    t.open = facts_.holds({"open", {t.name}});
+    t.is_on = facts_.holds({"is-on", {t.name}});
+    t.held = facts_.holds({"holding", {t.name}});
+    const auto inside = facts_.find("inside", {t.name});
+    t.inside = t.seen && !inside.empty() ? inside[0] : "";
+    const auto in = facts_.find("in", {t.name});
+    t.in = in.empty() ? "" : in[0];
+  }
+  return known;
+}
+
+// The class of a planned object (its name is the class when it is one the scene did not show).
+std::string TaskSim::class_named(const std::string& name) const {
+  for (const auto& t : base_)
+    if (t.name == name) return t.type;
+  return name;
+}
+
+// The scene's type of a class ("sink" -> "SinkBasin"), or "" when the scene has none of it.
+std::string TaskSim::scene_type_of(const std::string& cls) const {
+  for (size_t k = 0; k < base_.size(); ++k)
+    if (base_[k].type == cls) return w_.scene().objects[static_cast<size_t>(index_[k])].type;
+  return "";
+}
+
+bool TaskSim::within_reach(const std::string& name) const {
+  if (name == "user") return w_.distance(pose_, user_xz_) <= kReach_m;
+  const int i = scene_index(name);
+  if (i < 0) return false;
+  const auto& p = facts_.holds({"holding", {name}}) ? w_.grid().cell_center(pose_.cell) : xz_[static_cast<size_t>(i)];
+  return w_.distance(pose_, p) <= kReach_m;
+}
+
+// The PDDL has the robot at what it drove to; to handle it, the arm must also reach it from where
+// the drive ended.
+bool TaskSim::arm_reaches(const runtime::pddl::Formula& f) const {
+  using Kind = runtime::pddl::Formula::Kind;
+  if (f.kind == Kind::kAtom) return f.atom.predicate != "robot-at" || within_reach(f.atom.args[0]);
+  if (f.kind != Kind::kAnd) return true;
+  for (const auto& c : f.children)
+    if (!arm_reaches(c)) return false;
+  return true;
+}
+
+// Drives to a viewpoint of a point; false if there is none.
+bool TaskSim::drive(std::array<double, 2> xz) {
+  std::vector<runtime::Action> actions;
+  if (w_.distance(pose_, xz) <= kReach_m && w_.line_of_sight(pose_.cell, w_.grid().world_to_cell(xz[0], xz[1])))
+    return true;
+  // A viewpoint within 1.0 m, or, for fixtures set back behind a counter, within reach.
+  if (!plan_to_view(w_, pose_, xz, 1.0, actions) && !plan_to_view(w_, pose_, xz, kReach_m, actions)) return false;
+  for (auto a : actions) pose_ = w_.step(pose_, a), ++record_.steps;
+  return true;
+}
+
+// The action's effects, and where a put leaves the item: on the receptacle.
+void TaskSim::carry_out(const runtime::pddl::GroundAction& action) {
+  facts_.apply(action);
+  for (const auto& a : action.add)
+    if (a.predicate == "in")
+      xz_[static_cast<size_t>(scene_index(a.args[0]))] = xz_[static_cast<size_t>(scene_index(a.args[1]))];
+}
+
+TaskSim::Result TaskSim::apply(const runtime::PlanStep& step) {
+  record_.trace.push_back(step.str());
+  const runtime::pddl::GroundAction action =
+      runtime::pddl::ground_action(runtime::household_domain(), step.action, step.args);
+  const bool moves = step.action == "search" || step.action == "goto";
+  if (!facts_.holds(action.precondition) || (!moves && !arm_reaches(action.precondition))) {
+    fail(step.str() + ": its preconditions do not hold in the scene");
+    return Result::kRefused;
+  }
+  if (step.action == "search") return search(action);
+  if (step.action == "goto") return go_to(action);
+  carry_out(action);
+  return Result::kDone;
+}
+
+TaskSim::Result TaskSim::go_to(const runtime::pddl::GroundAction& action) {
+  const std::string& to = action.args[1];
+  const int t = to == "user" ? -2 : scene_index(to);
+  if (t == -1 || !drive(t == -2 ? user_xz_ : xz_[static_cast<size_t>(t)])) return lost("cannot reach the " + to);
+  facts_.apply(action);
+  return Result::kDone;
+}
+
+// A search for the class of the planned object; what it finds (which may be another object of
+// the class) is where the robot stands and what it has seen, so the plan goes on from a new one.
+TaskSim::Result TaskSim::search(const runtime::pddl::GroundAction& action) {
+  ++record_.searches;
+  const std::string cls = class_named(action.args[1]);
+  const std::string type = scene_type_of(cls);
+  const bool searchable = !type.empty() && search_.categories.count(type) && search_.categories.at(type) >= 0;
+  bool found = searchable && search_with_gnn(type, action);
+  if (!found && search_.options.open_containers && searchable) found = open_likeliest_containers(type, cls, action);
+  return found ? Result::kReplan : lost("did not find the " + cls);
+}
+
+// The search's effects on what it found instead of the planned object.
+void TaskSim::found_at(const std::string& name, const runtime::pddl::GroundAction& search) {
+  facts_.apply(runtime::pddl::ground_action(runtime::household_domain(), search.name, {search.args[0], name}));
+}
+
+// A GNN-Nav search episode (ideal detection); found, the robot is at an object of the type within reach.
+bool TaskSim::search_with_gnn(const std::string& type, const runtime::pddl::GroundAction& action) {
+  const DetectorParams params;
+  DetectorSimulator detector(w_, params, true);
+  OrderingInputs in;
+  in.world = &w_;
+  in.target = type;
+  in.categories = &search_.categories;
+  in.seed = search_.seed;
+  in.model = &search_.model;
+  const auto agent = make_area_agent("gnn", in);
+  Episode e;
+  e.scene = w_.scene().name;
+  e.target = type;
+  e.start = pose_;
+  e.seed = search_.seed;
+  const auto r = run_episode(w_, e, *agent, detector, search_.options.search_steps);
+  record_.steps += r.steps;
+  pose_ = r.final_pose;
+  if (!r.success) return false;
+  const auto& objects = w_.scene().objects;
+  for (size_t i = 0; i < objects.size(); ++i)
+    if (objects[i].type == type && !w_.hidden(static_cast<int>(i)) && w_.distance(pose_, xz_[i]) <= kReach_m) {
+      found_at(name_of(static_cast<int>(i)), action);
+      return true;
+    }
+  return false;
+}
+
+// The closed containers (scene indices) the model ranks likeliest to hold the type, best first.
+std::vector<int> TaskSim::likeliest_closed_containers(const std::string& type) const {
+  const auto& objects = w_.scene().objects;
+  runtime::SceneGraph graph;
+  std::vector<int> scene_of;
+  std::vector<int> candidates;
+  for (size_t i = 0; i < objects.size(); ++i) {
+    if (!objects[i].openable || facts_.holds({"open", {name_of(static_cast<int>(i))}}) || !is_stationary(objects[i]))
+      continue;
+    runtime::SceneObject so;
+    so.label = objects[i].type;
+    so.category = search_.categories.count(objects[i].type) ? search_.categories.at(objects[i].type) : -1;
+    so.position = objects[i].position;
+    so.stationary = true;
+    candidates.push_back(graph.add(so));
+    scene_of.push_back(static_cast<int>(i));
+  }
+  if (candidates.empty()) return {};
+  runtime::LinkPredictor predictor(search_.model);
+  std::vector<int> out;
+  for (const auto& r : predictor.rank(graph, search_.categories.at(type), candidates))
+    out.push_back(scene_of[static_cast<size_t>(r.object)]);
+  return out;
+}
+
+// Opens the likeliest closed containers (at most `containers_to_open`) and looks in; found, the
+// robot is at the container.
+bool TaskSim::open_likeliest_containers(const std::string& type, const std::string& cls,
+                                        const runtime::pddl::GroundAction& action) {
+  const auto& objects = w_.scene().objects;
+  const std::vector<int> ranked = likeliest_closed_containers(type);
+  for (size_t r = 0; r < ranked.size() && r < static_cast<size_t>(search_.options.containers_to_open); ++r) {
+    const int c = ranked[r];
+    if (!drive(xz_[static_cast<size_t>(c)])) continue;
+    const std::string container = name_of(c);
+    facts_.apply(runtime::pddl::ground_action(runtime::household_domain(), "open", {container}));
+    record_.trace.push_back("(open " + objects[static_cast<size_t>(c)].type + ") looking for " + cls);
+    bool found = false;
+    for (size_t i = 0; i < objects.size(); ++i) {
+      const std::string item = name_of(static_cast<int>(i));
+      if (objects[i].type == type && facts_.holds({"inside", {item, container}}))
+        facts_.set({"seen", {item}}), found = true;
+    }
+    if (found) {
+      found_at(container, action);
+      return true;
+    }
+  }
+  return false;
+}
+
+bool TaskSim::goal_holds(const runtime::TaskGoal& goal) const {
+  std::vector<std::string> subjects;
+  for (const auto& t : base_)
+    if (t.type == goal.subject) subjects.push_back(t.name);
+  if (subjects.empty()) subjects.push_back("");  // a goal with no subject object: "hand", "unknown"
+  for (const auto& x : base_) {
+    if (x.type != goal.object) continue;
+    for (const auto& y : subjects) {
+      const auto atom = runtime::household_goal_atom(goal, x.name, y);
+      if (atom && facts_.holds(*atom)) return true;
+    }
+  }
+  return false;
+}
+
+// The shortest plan from what the robot knows now, or nullopt with the failure recorded.
+std::optional<runtime::TaskPlan> plan_from_here(TaskSim& sim, const runtime::TaskGoal& goal) {
+  std::string why;
+  const auto problem = runtime::household_problem(sim.known(), goal, &why, sim.robot_at());
+  if (!problem) {
+    sim.fail("no problem: " + why);
+    return std::nullopt;
+  }
+  auto plan = runtime::plan_task(runtime::household_domain(), *problem);
+  if (!plan.found()) {
+    sim.fail(plan.reason);
+    return std::nullopt;
+  }
+  return plan;
+}
 
 }  // namespace
 
@@ -38,252 +371,21 @@ TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeMode
   out.goal = parsed.sgl();
   out.parsed =
       parsed.action == intended.action && parsed.object == intended.object && parsed.subject == intended.subject;
-  const auto& objects = w.scene().objects;
-  const size_t n = objects.size();
-  Sim s;
-  s.pose = start;
-  s.user_xz = w.grid().cell_center(start.cell);  // the person stands where the robot started
-  s.xz.resize(n);
-  s.seen.assign(n, 0), s.open.assign(n, 0), s.on.assign(n, 0), s.sliced.assign(n, 0), s.cooked.assign(n, 0),
-      s.clean.assign(n, 0), s.delivered.assign(n, 0);
-  s.in.assign(n, -1), s.inside.assign(n, -1);
-  for (size_t i = 0; i < n; ++i) {
-    s.xz[i] = w.xz(static_cast<int>(i));
-    s.seen[i] = is_stationary(objects[i]);  // what the robot knows: known_map.h
-    s.open[i] = objects[i].is_open;
-    s.on[i] = objects[i].is_toggled;
-    for (const auto& pid : objects[i].parents) {
-      const int p = w.scene().find(pid);
-      if (p >= 0 && objects[static_cast<size_t>(p)].openable) s.inside[i] = p;
-    }
-  }
-  std::vector<int> index;  // task object -> scene object
-  const std::vector<runtime::TaskObject> base = thor_task_objects(w.scene(), false, &index);
-  std::map<std::string, int> by_name;
-  for (size_t k = 0; k < base.size(); ++k) by_name[base[k].name] = index[k];
-  auto near = [&](int obj) {
-    const auto& p = s.held == obj ? w.grid().cell_center(s.pose.cell) : s.xz[static_cast<size_t>(obj)];
-    return w.distance(s.pose, p) <= kReach_m;
-  };
-  auto fail = [&](const std::string& why) {
-    out.failure = why;
-    out.trace.push_back("failed: " + why);
-  };
-  // Drives to a viewpoint of a point; false if there is none.
-  auto drive = [&](std::array<double, 2> xz) {
-    std::vector<runtime::Action> actions;
-    if (w.distance(s.pose, xz) <= kReach_m && w.line_of_sight(s.pose.cell, w.grid().world_to_cell(xz[0], xz[1])))
-      return true;
-    // A viewpoint within 1.0 m, or, for fixtures set back behind a counter, within reach.
-    if (!plan_to_view(w, s.pose, xz, 1.0, actions) && !plan_to_view(w, s.pose, xz, kReach_m, actions)) return false;
-    for (auto a : actions) s.pose = w.step(s.pose, a), ++out.steps;
-    return true;
-  };
-  auto type_of_class = [&](const std::string& cls) -> std::string {
-    for (size_t k = 0; k < base.size(); ++k)
-      if (base[k].type == cls) return objects[static_cast<size_t>(index[k])].type;
-    return "";
-  };
-  const DetectorParams params;
+  TaskSim sim(w, start, {model, categories, seed, o}, out);
+  const runtime::TaskGoal goal{parsed.action, parsed.object, parsed.subject};
   bool nav_ok = true;
-  std::string robot_at;  // the object the robot stands at after a search
   for (int replan = 0; replan < kMaxReplans; ++replan) {
-    // What the robot knows now.
-    std::vector<runtime::TaskObject> known = base;
-    for (size_t k = 0; k < known.size(); ++k) {
-      const size_t i = static_cast<size_t>(index[k]);
-      known[k].seen = s.seen[i] != 0;
-      known[k].open = s.open[i] != 0;
-      known[k].is_on = s.on[i] != 0;
-      known[k].held = s.held == static_cast<int>(i);
-      known[k].inside =
-          s.seen[i] && s.inside[i] >= 0
-              ? base[static_cast<size_t>(std::find(index.begin(), index.end(), s.inside[i]) - index.begin())].name
-              : "";
-      known[k].in = s.in[i] >= 0
-                        ? base[static_cast<size_t>(std::find(index.begin(), index.end(), s.in[i]) - index.begin())].name
-                        : "";
-    }
-    std::string why;
-    const auto problem =
-        runtime::household_problem(known, {parsed.action, parsed.object, parsed.subject}, &why, robot_at);
-    if (!problem) {
-      fail("no problem: " + why);
-      break;
-    }
-    const auto plan = runtime::plan_task(runtime::household_domain(), *problem);
-    if (!plan.found()) {
-      fail(plan.reason);
-      break;
-    }
-    bool replanning = false, stop = false;
-    for (const auto& step : plan.steps) {
-      out.trace.push_back(step.str());
-      auto obj = [&](size_t a) -> int {
-        const auto it = by_name.find(step.args[a]);
-        return it == by_name.end() ? -1 : it->second;
-      };
-      const std::string& act = step.action;
-      if (act == "search") {
-        ++out.searches;
-        // The object to find: the class of the planned object (its name is the class when it
-        // is one the scene did not show).
-        const std::string cls = [&] {
-          for (const auto& t : known)
-            if (t.name == step.args[1]) return t.type;
-          return step.args[1];
-        }();
-        const std::string type = type_of_class(cls);
-        bool found = false;
-        if (!type.empty() && categories.count(type) && categories.at(type) >= 0) {
-          DetectorSimulator detector(w, params, true);
-          OrderingInputs in;
-          in.world = &w;
-          in.target = type;
-          in.categories = &categories;
-          in.seed = seed;
-          in.model = &model;
-          const auto agent = make_area_agent("gnn", in);
-          Episode e;
-          e.scene = w.scene().name;
-          e.target = type;
-          e.start = s.pose;
-          e.seed = seed;
-          const auto r = run_episode(w, e, *agent, detector, o.search_steps);
-          out.steps += r.steps;
-          s.pose = r.final_pose;
-          if (r.success)
-            for (size_t i = 0; i < n; ++i)
-              if (objects[i].type == type && !w.hidden(static_cast<int>(i)) &&
-                  w.distance(s.pose, s.xz[i]) <= kReach_m) {
-                s.seen[i] = 1, found = true;
-                robot_at = base[static_cast<size_t>(std::find(index.begin(), index.end(), static_cast<int>(i)) -
-                                                    index.begin())]
-                               .name;
-                break;
-              }
-        }
-        if (!found && o.open_containers && !type.empty() && categories.count(type) && categories.at(type) >= 0) {
-          // Open the closed containers the model ranks likeliest for the class, and look in.
-          runtime::SceneGraph graph;
-          std::vector<int> scene_of;
-          std::vector<int> candidates;
-          for (size_t i = 0; i < n; ++i) {
-            if (!objects[i].openable || s.open[i] || !is_stationary(objects[i])) continue;
-            runtime::SceneObject so;
-            so.label = objects[i].type;
-            so.category = categories.count(objects[i].type) ? categories.at(objects[i].type) : -1;
-            so.position = objects[i].position;
-            so.stationary = true;
-            candidates.push_back(graph.add(so));
-            scene_of.push_back(static_cast<int>(i));
-          }
-          runtime::LinkPredictor predictor(model);
-          const auto ranked = candidates.empty() ? std::vector<runtime::Ranked>{}
-                                                 : predictor.rank(graph, categories.at(type), candidates);
-          for (size_t r = 0; r < ranked.size() && r < static_cast<size_t>(o.containers_to_open) && !found; ++r) {
-            const int c = scene_of[static_cast<size_t>(ranked[r].object)];
-            if (!drive(s.xz[static_cast<size_t>(c)])) continue;
-            s.open[static_cast<size_t>(c)] = 1;
-            out.trace.push_back("(open " + objects[static_cast<size_t>(c)].type + ") looking for " + cls);
-            for (size_t i = 0; i < n; ++i)
-              if (objects[i].type == type && s.inside[i] == c) s.seen[i] = 1, found = true;
-            if (found)
-              robot_at = base[static_cast<size_t>(std::find(index.begin(), index.end(), c) - index.begin())].name;
-          }
-        }
-        if (!found) {
-          fail("did not find the " + cls);
-          nav_ok = false;
-          stop = true;
-          break;
-        }
-        replanning = true;  // the plan goes on from the new state
-        break;
-      }
-      if (act == "goto") {
-        const int t = step.args[1] == "user" ? -2 : obj(1);
-        const std::array<double, 2> xz = t == -2 ? s.user_xz : s.xz[static_cast<size_t>(t)];
-        if (t == -1 || !drive(xz)) {
-          fail("cannot reach the " + step.args[1]);
-          nav_ok = false;
-          stop = true;
-          break;
-        }
-        continue;
-      }
-      // Manipulation: preconditions on the simulated state.
-      const int a0 = obj(0), a1 = step.args.size() > 1 ? obj(1) : -1;
-      bool ok = false;
-      if (act == "pick" && a0 >= 0) {
-        ok = s.held < 0 && near(a0) &&
-             (s.inside[static_cast<size_t>(a0)] < 0 || s.open[static_cast<size_t>(s.inside[static_cast<size_t>(a0)])]);
-        if (ok) s.held = a0, s.in[static_cast<size_t>(a0)] = -1, s.inside[static_cast<size_t>(a0)] = -1;
-      } else if (act == "pick-from" && a0 >= 0 && a1 >= 0) {
-        ok = s.held < 0 && near(a1) && s.open[static_cast<size_t>(a1)] && s.inside[static_cast<size_t>(a0)] == a1;
-        if (ok) s.held = a0, s.inside[static_cast<size_t>(a0)] = -1;
-      } else if ((act == "put" || act == "put-inside") && a0 >= 0 && a1 >= 0) {
-        ok = s.held == a0 && near(a1) && objects[static_cast<size_t>(a1)].receptacle &&
-             (!objects[static_cast<size_t>(a1)].openable || s.open[static_cast<size_t>(a1)]);
-        if (ok) {
-          s.held = -1, s.in[static_cast<size_t>(a0)] = a1,
-          s.xz[static_cast<size_t>(a0)] = s.xz[static_cast<size_t>(a1)];
-          if (objects[static_cast<size_t>(a1)].openable) s.inside[static_cast<size_t>(a0)] = a1;
-        }
-      } else if ((act == "open" || act == "close") && a0 >= 0) {
-        ok = near(a0) && objects[static_cast<size_t>(a0)].openable;
-        if (ok) s.open[static_cast<size_t>(a0)] = act == "open";
-      } else if (act == "toggle-on" && a0 >= 0) {
-        ok = near(a0) && thor_switchable(objects[static_cast<size_t>(a0)]);
-        if (ok) s.on[static_cast<size_t>(a0)] = 1;
-      } else if (act == "cook" && a0 >= 0 && a1 >= 0) {
-        ok = s.in[static_cast<size_t>(a0)] == a1 && s.on[static_cast<size_t>(a1)] &&
-             !(objects[static_cast<size_t>(a1)].openable && s.open[static_cast<size_t>(a1)]);
-        if (ok) s.cooked[static_cast<size_t>(a0)] = 1;
-      } else if (act == "rinse" && a0 >= 0 && a1 >= 0) {
-        const int f = obj(2);
-        ok = f >= 0 && s.in[static_cast<size_t>(a0)] == a1 && s.on[static_cast<size_t>(f)] && near(f);
-        if (ok) s.clean[static_cast<size_t>(a0)] = 1;
-      } else if (act == "slice" && a0 >= 0 && a1 >= 0) {
-        ok = s.held == a1 && near(a0) && objects[static_cast<size_t>(a0)].sliceable;
-        if (ok) s.sliced[static_cast<size_t>(a0)] = 1;
-      } else if (act == "give" && a0 >= 0) {
-        ok = s.held == a0 && w.distance(s.pose, s.user_xz) <= kReach_m;
-        if (ok) s.delivered[static_cast<size_t>(a0)] = 1, s.held = -1;
-      }
-      if (!ok) {
-        fail(step.str() + ": its preconditions do not hold in the scene");
-        stop = true;
-        break;
-      }
-    }
-    if (stop || !replanning) break;
+    const auto plan = plan_from_here(sim, goal);
+    if (!plan) break;
+    TaskSim::Result r = TaskSim::Result::kDone;
+    for (const auto& step : plan->steps)
+      if ((r = sim.apply(step)) != TaskSim::Result::kDone) break;
+    nav_ok = r != TaskSim::Result::kLost;
+    if (r != TaskSim::Result::kReplan) break;
   }
   out.nav_success = nav_ok;
   // Execution: the intended goal holds in the simulated state.
-  auto of_class = [&](const std::string& cls, auto&& pred) {
-    for (size_t k = 0; k < base.size(); ++k)
-      if (base[k].type == cls && pred(index[k])) return true;
-    return false;
-  };
-  const std::string& x = intended.object;
-  if (intended.action == "contain" && intended.subject == "hand")
-    out.exe_success = of_class(x, [&](int i) { return s.delivered[static_cast<size_t>(i)] != 0; });
-  else if (intended.action == "contain")
-    out.exe_success = of_class(x, [&](int i) {
-      const int r = s.in[static_cast<size_t>(i)];
-      return r >= 0 && of_class(intended.subject, [&](int j) { return j == r; });
-    });
-  else if (intended.action == "cook")
-    out.exe_success = of_class(x, [&](int i) {
-      return s.cooked[static_cast<size_t>(i)] &&
-             (intended.subject == "unknown" ||
-              of_class(intended.subject, [&](int j) { return j == s.in[static_cast<size_t>(i)]; }));
-    });
-  else if (intended.action == "clean")
-    out.exe_success = of_class(x, [&](int i) { return s.clean[static_cast<size_t>(i)] != 0; });
-  else if (intended.action == "cut")
-    out.exe_success = of_class(x, [&](int i) { return s.sliced[static_cast<size_t>(i)] != 0; });
+  out.exe_success = sim.goal_holds(intended);
   return out;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // Instruction following in the simulator: an instruction becomes a goal (the goal
 // parser), the goal a plan (the household planner, from what the robot knows of the floorplan),
-// and the plan is carried out step by step on a simulated copy of the floorplan's state.
+// and the plan is carried out step by step on a simulated copy of the floorplan's state: the
+// household domain's facts, on which each step's precondition is checked and its effects applied
+// as household.pddl states them, with the geometry the PDDL leaves out.
 //   search(o)   a GNN-Nav search for o's class (the runtime's SearchSession, ideal detection,
 //               `search_steps` actions); found, the object is seen and the robot replans from
 //               there. With `open_containers`, a failed search then opens the closed containers
@@ -9,8 +11,8 @@
 //               inside each.
 //   goto(o)     A* to a viewpoint of o within 1.0 m (within the robot's reach, 1.25 m, if none), facing it
 //   pick, pick-from, put, put-inside, open, close, toggle-on, cook, rinse, slice, give
-//               each checks its preconditions on the simulated state (the robot within reach
-//               of what it handles, the hand empty or holding, the container open, ...)
+//               the domain's preconditions on the simulated facts (the hand empty or holding,
+//               the container open, ...), and the robot within reach of what it is at
 // Navigation succeeds when every search and goto reached its object; execution when the goal
 // holds in the simulated state at the end.
 #include <string>
