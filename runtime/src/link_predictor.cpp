@@ -67,15 +67,25 @@ std::vector<Ranked> LinkPredictor::rank(const SceneGraph& scene, int32_t target,
 
 void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates,
                          std::vector<Ranked>& out) {
-  const auto& file = model_->file();
-  const auto& config = file.params.config;
-  const int32_t vocab = static_cast<int32_t>(file.vocabulary.size());
+  check_query(scene, target, candidates);
+  const int32_t target_node = place_nodes(scene, target);
+  choose_pairs(target_node, candidates);
+  join_nodes(scene, target_node + 1);
+  const ForwardVars vars = forward(scene, target, target_node + 1);
+  collect_ranking(vars, out);
+}
+
+void LinkPredictor::check_query(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates) const {
+  const int32_t vocab = static_cast<int32_t>(model_->file().vocabulary.size());
   if (target < 0 || target >= vocab) throw Error("link predictor: the target is not a category of the model");
   for (int c : candidates)
     if (c < 0 || c >= scene.size())
       throw Error("link predictor: candidate " + std::to_string(c) + " is not in the scene");
+}
 
-  // Graph nodes: the scene objects that map to a category, then the target, then padding.
+// Graph nodes: the scene objects that map to a category, then the target, then padding.
+int32_t LinkPredictor::place_nodes(const SceneGraph& scene, int32_t target) {
+  const int32_t vocab = static_cast<int32_t>(model_->file().vocabulary.size());
   node_of_.assign(static_cast<size_t>(scene.size()), -1);
   categories_.clear();
   object_of_.clear();
@@ -90,11 +100,12 @@ void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vec
   }
   const int32_t target_node = static_cast<int32_t>(categories_.size());
   categories_.push_back(target);
-  const int32_t real_nodes = target_node + 1;
-  node_capacity_ = grown(node_capacity_, real_nodes + 1);  // at least one padding node
-  const int32_t dump = node_capacity_ - 1;                 // absorbs the padding edges
+  node_capacity_ = grown(node_capacity_, target_node + 2);  // at least one padding node
+  return target_node;
+}
 
-  // The nodes whose last-layer embedding is read: the scored candidates and the target.
+// The nodes whose last-layer embedding is read: the scored candidates and the target.
+void LinkPredictor::choose_pairs(int32_t target_node, const std::vector<int>& candidates) {
   read_.assign(static_cast<size_t>(node_capacity_), 0);
   read_[static_cast<size_t>(target_node)] = 1;
   pairs_.clear();
@@ -108,10 +119,13 @@ void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vec
   }
   pair_capacity_ = grown(pair_capacity_, static_cast<int32_t>(pairs_.size()));
   while (static_cast<int32_t>(pairs_.size()) < pair_capacity_) pairs_.push_back({target_node, target_node});
+}
 
-  // Message edges (dst, src): both directions of each join and self loops; the last layer's
-  // are those into read nodes. Each list is padded with self loops of the dump node up to its
-  // capacity (they reach no real node).
+// Message edges (dst, src): both directions of each join and self loops; the last layer's are
+// those into read nodes. Each list is padded with self loops of the dump node (the last
+// padding node) up to its capacity (they reach no real node).
+void LinkPredictor::join_nodes(const SceneGraph& scene, int32_t real_nodes) {
+  const int32_t dump = node_capacity_ - 1;
   directed_.clear();
   directed_last_.clear();
   auto add = [&](int32_t dst, int32_t src) {
@@ -124,7 +138,8 @@ void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vec
     add(na, nb);
     add(nb, na);
   }
-  if (config.self_loops)  // padding nodes need none: with no incoming edges they output the bias only
+  if (model_->file()
+          .params.config.self_loops)  // padding nodes need none: with no incoming edges they output the bias only
     for (int32_t i = 0; i < real_nodes; ++i) add(i, i);
   auto pad = [dump](std::vector<std::array<int32_t, 2>>& edges, int32_t& capacity) {
     capacity = grown(capacity, static_cast<int32_t>(edges.size()) + 1);
@@ -134,7 +149,10 @@ void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vec
   pad(directed_last_, last_edge_capacity_);
   graph_.assign(node_capacity_, directed_);
   graph_last_.assign(node_capacity_, directed_last_);
+}
 
+LinkPredictor::ForwardVars LinkPredictor::forward(const SceneGraph& scene, int32_t target, int32_t real_nodes) {
+  const auto& config = model_->file().params.config;
   // Z0: each node's category row of the projection; padding rows are zero.
   ctx_.rewind(mark_);
   const int proj_cols = static_cast<int>(ctx_.value(projection_).cols());
@@ -146,24 +164,32 @@ void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vec
     z.bottomRows(node_capacity_ - real_nodes).setZero();
   }
   const int h = models::encode_projected(ctx_, config, params_, z0, graph_, &graph_last_);
-  const int logits_var = models::score_pairs(ctx_, config, params_, h, pairs_);
-  int support_var = -1;
-  if (config.has_support_head()) {
-    support_targets_.clear();
-    support_candidates_.clear();
-    for (const int c : scored_) {
-      support_targets_.push_back(target);
-      support_candidates_.push_back(scene.object(c).category);
-    }
-    // Padded like the pairs, so the shapes and memory repeat from query to query.
-    support_targets_.resize(static_cast<size_t>(pair_capacity_), target);
-    support_candidates_.resize(static_cast<size_t>(pair_capacity_), target);
-    support_var = models::score_support(ctx_, config, params_, alone_, alone_, support_targets_, support_candidates_);
+  ForwardVars vars;
+  vars.logits = models::score_pairs(ctx_, config, params_, h, pairs_);
+  if (config.has_support_head()) vars.support = support_logits(scene, target);
+  return vars;
+}
+
+int LinkPredictor::support_logits(const SceneGraph& scene, int32_t target) {
+  support_targets_.clear();
+  support_candidates_.clear();
+  for (const int c : scored_) {
+    support_targets_.push_back(target);
+    support_candidates_.push_back(scene.object(c).category);
   }
+  // Padded like the pairs, so the shapes and memory repeat from query to query.
+  support_targets_.resize(static_cast<size_t>(pair_capacity_), target);
+  support_candidates_.resize(static_cast<size_t>(pair_capacity_), target);
+  return models::score_support(ctx_, model_->file().params.config, params_, alone_, alone_, support_targets_,
+                               support_candidates_);
+}
+
+void LinkPredictor::collect_ranking(const ForwardVars& vars, std::vector<Ranked>& out) {
+  const auto& file = model_->file();
   // References into the context only now: a new slot can move every matrix.
-  const models::Matrix<float>& logits = ctx_.value(logits_var);
-  const models::Matrix<float>& alpha = ctx_.value(ctx_.attention(config.layers.size() - 1));
-  const models::Matrix<float>* support = support_var >= 0 ? &ctx_.value(support_var) : nullptr;
+  const models::Matrix<float>& logits = ctx_.value(vars.logits);
+  const models::Matrix<float>& alpha = ctx_.value(ctx_.attention(file.params.config.layers.size() - 1));
+  const models::Matrix<float>* support = vars.support >= 0 ? &ctx_.value(vars.support) : nullptr;
 
   out.clear();
   for (size_t i = 0; i < scored_.size(); ++i) {

@@ -69,6 +69,19 @@ class LinkPredictor {
   const RuntimeModel& model() const { return *model_; }
 
  private:
+  // The steps of rank(), in order; each fills part of the per-query workspace below.
+  struct ForwardVars {
+    int logits = -1;   // ctx_ slot of [pair capacity, 1]
+    int support = -1;  // ctx_ slot of the support logits; -1 without a support head
+  };
+  void check_query(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates) const;
+  int32_t place_nodes(const SceneGraph& scene, int32_t target);  // returns the target's node
+  void choose_pairs(int32_t target_node, const std::vector<int>& candidates);
+  void join_nodes(const SceneGraph& scene, int32_t real_nodes);
+  ForwardVars forward(const SceneGraph& scene, int32_t target, int32_t real_nodes);
+  int support_logits(const SceneGraph& scene, int32_t target);
+  void collect_ranking(const ForwardVars& vars, std::vector<Ranked>& out);
+
   const RuntimeModel* model_;  // not owned; a pointer so sessions can be reassigned
   models::PlainContext<float> ctx_;
   models::ParameterVars<int> params_;
