@@ -30,6 +30,135 @@ std::string describe(const Pose& p) {
          std::to_string(p.heading);
 }
 
+// A pose's state index, (row * width + col) * 8 + heading.
+std::int64_t state_index(std::int64_t width, const Pose& p) {
+  return ((static_cast<std::int64_t>(p.cell.row) * width + p.cell.col) * kNumHeadings) + p.heading;
+}
+
+// Why the planner cannot start: bad options or a bad start pose (status and reason set in
+// `result`); false if it can.
+bool reject_search(const OccupancyGrid& grid, const PlannerOptions& options, const Pose& start, PlanResult& result) {
+  auto positive = [](double c) { return std::isfinite(c) && c > 0; };
+  if (!positive(options.straight_move_cost) || !positive(options.diagonal_move_cost) ||
+      !positive(options.rotation_cost) || options.max_expansions <= 0) {
+    result.status = PlanResult::Status::kInvalidOptions;
+    result.reason = "planner costs must be positive and finite and max_expansions positive";
+    return true;
+  }
+  if (start.heading < 0 || start.heading >= kNumHeadings) {
+    result.status = PlanResult::Status::kInvalidStart;
+    result.reason = "start " + describe(start) + " has a heading outside 0..7";
+    return true;
+  }
+  if (!grid.free(start.cell)) {
+    result.status = PlanResult::Status::kInvalidStart;
+    result.reason =
+        "start " + describe(start) + (grid.contains(start.cell) ? " is not on a free cell" : " is outside the grid");
+    return true;
+  }
+  return false;
+}
+
+// The A* bookkeeping of one search. Only touched states are stored (a hash map, not
+// width*height*8 arrays), so memory follows max_expansions, not the map size.
+class PoseSearch {
+ public:
+  struct Node {
+    double g;
+    std::int64_t parent;
+    Action via;
+    bool closed;
+  };
+  struct Open {
+    double f, g;
+    std::int64_t id;
+  };
+
+  PoseSearch(const OccupancyGrid& grid, const PlannerOptions& options,
+             const std::function<double(const Pose&)>& heuristic)
+      : grid_(grid), options_(options), heuristic_(heuristic), width_(grid.width()) {
+    nodes_.reserve(static_cast<std::size_t>(std::min(options.max_expansions, 1 << 20)));
+  }
+
+  Pose pose_of(std::int64_t i) const {
+    const int h = static_cast<int>(i % kNumHeadings);
+    const std::int64_t c = i / kNumHeadings;
+    return Pose{{static_cast<int>(c % width_), static_cast<int>(c / width_)}, h};
+  }
+
+  void seed(const Pose& start) {
+    const std::int64_t start_id = state_index(width_, start);
+    nodes_[start_id] = {0.0, -1, Action::kMoveAhead, false};
+    open_.push({heuristic_(start), 0.0, start_id});
+  }
+
+  // The next open state (closed now), skipping stale queue entries; false when none is left.
+  bool pop(Open& top) {
+    while (!open_.empty()) {
+      top = open_.top();
+      open_.pop();
+      Node& node = nodes_[top.id];
+      if (node.closed || top.g > node.g) continue;
+      node.closed = true;
+      return true;
+    }
+    return false;
+  }
+
+  // The rotations, and the step ahead if its cell (and, on a diagonal, both cells it cuts
+  // past) is free.
+  void expand(const Pose& p, std::int64_t id, double g) {
+    relax({p.cell, wrap_heading(p.heading + 1)}, id, g + options_.rotation_cost, Action::kRotateLeft);
+    relax({p.cell, wrap_heading(p.heading - 1)}, id, g + options_.rotation_cost, Action::kRotateRight);
+    const auto [dc, dr] = kSteps[static_cast<std::size_t>(p.heading)];
+    const Cell next{p.cell.col + dc, p.cell.row + dr};
+    const bool diagonal = dc != 0 && dr != 0;
+    if (grid_.free(next) &&
+        (!diagonal || (grid_.free({p.cell.col + dc, p.cell.row}) && grid_.free({p.cell.col, p.cell.row + dr})))) {
+      relax({next, p.heading}, id, g + (diagonal ? options_.diagonal_move_cost : options_.straight_move_cost),
+            Action::kMoveAhead);
+    }
+  }
+
+  // The path from the start to state `id`, into result's states and actions.
+  void trace(std::int64_t id, PlanResult& result) {
+    for (std::int64_t i = id; i != -1; i = nodes_[i].parent) {
+      result.states.push_back(pose_of(i));
+      if (nodes_[i].parent != -1) result.actions.push_back(nodes_[i].via);
+    }
+    std::reverse(result.states.begin(), result.states.end());
+    std::reverse(result.actions.begin(), result.actions.end());
+  }
+
+ private:
+  // Lowest f first; among equal f the deeper node (larger g), which reaches the goal sooner
+  // on the many ties of a uniform-cost grid; then the index, so results are deterministic.
+  struct Worse {
+    bool operator()(const Open& a, const Open& b) const {
+      if (a.f != b.f) return a.f > b.f;
+      if (a.g != b.g) return a.g < b.g;
+      return a.id > b.id;
+    }
+  };
+
+  void relax(const Pose& to, std::int64_t from, double g, Action via) {
+    const std::int64_t id = state_index(width_, to);
+    auto [it, inserted] = nodes_.try_emplace(id, Node{g, from, via, false});
+    if (!inserted) {
+      if (it->second.closed || it->second.g <= g) return;
+      it->second = {g, from, via, false};
+    }
+    open_.push({g + heuristic_(to), g, id});
+  }
+
+  const OccupancyGrid& grid_;
+  const PlannerOptions& options_;
+  const std::function<double(const Pose&)>& heuristic_;
+  const std::int64_t width_;
+  std::unordered_map<std::int64_t, Node> nodes_;
+  std::priority_queue<Open, std::vector<Open>, Worse> open_;
+};
+
 }  // namespace
 
 const char* action_name(Action a) {
@@ -143,9 +272,7 @@ PlanResult GridPlanner::plan(const Pose& start, const std::vector<Pose>& goals) 
   }
   // Membership by state index (a set, so memory follows the goal count, not the map size).
   const std::int64_t width = grid_.width();
-  auto index = [width](const Pose& p) {
-    return (static_cast<std::int64_t>(p.cell.row) * width + p.cell.col) * kNumHeadings + p.heading;
-  };
+  auto index = [width](const Pose& p) { return state_index(width, p); };
   std::unordered_set<std::int64_t> is_goal;
   for (const Pose& g : usable) is_goal.insert(index(g));
   const double cs = options_.straight_move_cost, cd = options_.diagonal_move_cost, cr = options_.rotation_cost;
@@ -204,86 +331,16 @@ PlanResult GridPlanner::plan_to_viewpoint(const Pose& start, std::array<double, 
 PlanResult GridPlanner::search(const Pose& start, const std::function<bool(const Pose&)>& goal,
                                const std::function<double(const Pose&)>& heuristic) const {
   PlanResult result;
-  auto positive = [](double c) { return std::isfinite(c) && c > 0; };
-  if (!positive(options_.straight_move_cost) || !positive(options_.diagonal_move_cost) ||
-      !positive(options_.rotation_cost) || options_.max_expansions <= 0) {
-    result.status = PlanResult::Status::kInvalidOptions;
-    result.reason = "planner costs must be positive and finite and max_expansions positive";
-    return result;
-  }
-  if (start.heading < 0 || start.heading >= kNumHeadings) {
-    result.status = PlanResult::Status::kInvalidStart;
-    result.reason = "start " + describe(start) + " has a heading outside 0..7";
-    return result;
-  }
-  if (!grid_.free(start.cell)) {
-    result.status = PlanResult::Status::kInvalidStart;
-    result.reason =
-        "start " + describe(start) + (grid_.contains(start.cell) ? " is not on a free cell" : " is outside the grid");
-    return result;
-  }
-
-  // States are indexed (row * width + col) * 8 + heading. Only touched states are stored (a
-  // hash map, not width*height*8 arrays), so memory follows max_expansions, not the map size.
-  const std::int64_t width = grid_.width();
-  auto index = [width](const Pose& p) {
-    return ((static_cast<std::int64_t>(p.cell.row) * width + p.cell.col) * kNumHeadings) + p.heading;
-  };
-  auto pose_of = [width](std::int64_t i) {
-    const int h = static_cast<int>(i % kNumHeadings);
-    const std::int64_t c = i / kNumHeadings;
-    return Pose{{static_cast<int>(c % width), static_cast<int>(c / width)}, h};
-  };
-  struct Node {
-    double g;
-    std::int64_t parent;
-    Action via;
-    bool closed;
-  };
-  std::unordered_map<std::int64_t, Node> nodes;
-  nodes.reserve(static_cast<std::size_t>(std::min(options_.max_expansions, 1 << 20)));
-  struct Open {
-    double f, g;
-    std::int64_t id;
-  };
-  // Lowest f first; among equal f the deeper node (larger g), which reaches the goal sooner
-  // on the many ties of a uniform-cost grid; then the index, so results are deterministic.
-  auto worse = [](const Open& a, const Open& b) {
-    if (a.f != b.f) return a.f > b.f;
-    if (a.g != b.g) return a.g < b.g;
-    return a.id > b.id;
-  };
-  std::priority_queue<Open, std::vector<Open>, decltype(worse)> open(worse);
-  const std::int64_t start_id = index(start);
-  nodes[start_id] = {0.0, -1, Action::kMoveAhead, false};
-  open.push({heuristic(start), 0.0, start_id});
-
-  auto relax = [&](const Pose& to, std::int64_t from, double g, Action via) {
-    const std::int64_t id = index(to);
-    auto [it, inserted] = nodes.try_emplace(id, Node{g, from, via, false});
-    if (!inserted) {
-      if (it->second.closed || it->second.g <= g) return;
-      it->second = {g, from, via, false};
-    }
-    open.push({g + heuristic(to), g, id});
-  };
-
-  while (!open.empty()) {
-    const Open top = open.top();
-    open.pop();
-    Node& node = nodes[top.id];
-    if (node.closed || top.g > node.g) continue;  // stale queue entry
-    node.closed = true;
-    const Pose p = pose_of(top.id);
+  if (reject_search(grid_, options_, start, result)) return result;
+  PoseSearch search(grid_, options_, heuristic);
+  search.seed(start);
+  PoseSearch::Open top;
+  while (search.pop(top)) {
+    const Pose p = search.pose_of(top.id);
     if (goal(p)) {
       result.status = PlanResult::Status::kFound;
-      result.cost = node.g;
-      for (std::int64_t i = top.id; i != -1; i = nodes[i].parent) {
-        result.states.push_back(pose_of(i));
-        if (nodes[i].parent != -1) result.actions.push_back(nodes[i].via);
-      }
-      std::reverse(result.states.begin(), result.states.end());
-      std::reverse(result.actions.begin(), result.actions.end());
+      result.cost = top.g;
+      search.trace(top.id, result);
       return result;
     }
     if (result.expansions >= options_.max_expansions) {
@@ -292,17 +349,7 @@ PlanResult GridPlanner::search(const Pose& start, const std::function<bool(const
       return result;
     }
     ++result.expansions;
-    const double g = node.g;
-    relax({p.cell, wrap_heading(p.heading + 1)}, top.id, g + options_.rotation_cost, Action::kRotateLeft);
-    relax({p.cell, wrap_heading(p.heading - 1)}, top.id, g + options_.rotation_cost, Action::kRotateRight);
-    const auto [dc, dr] = kSteps[static_cast<std::size_t>(p.heading)];
-    const Cell next{p.cell.col + dc, p.cell.row + dr};
-    const bool diagonal = dc != 0 && dr != 0;
-    if (grid_.free(next) &&
-        (!diagonal || (grid_.free({p.cell.col + dc, p.cell.row}) && grid_.free({p.cell.col, p.cell.row + dr})))) {
-      relax({next, p.heading}, top.id, g + (diagonal ? options_.diagonal_move_cost : options_.straight_move_cost),
-            Action::kMoveAhead);
-    }
+    search.expand(p, top.id, top.g);
   }
   result.status = PlanResult::Status::kNoPath;
   result.reason = "no goal is reachable from start " + describe(start) + " (explored " +
