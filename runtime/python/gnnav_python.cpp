@@ -51,7 +51,7 @@ py::dict record_dict(const MemoryRecord& r) {
   return d;
 }
 
-void add_memory_bindings(py::module_& m) {
+void bind_home_memory(py::module_& m) {
   m.def("home_fingerprint", &home_fingerprint, py::arg("home"),
         "The fingerprint of a home: its stationary objects' place names.");
   m.def(
@@ -103,17 +103,7 @@ void add_memory_bindings(py::module_& m) {
       .def("__len__", &HomeMemory::size);
 }
 
-}  // namespace
-
-PYBIND11_MODULE(gnnav, m) {
-  m.doc() =
-      "gnnav runtime: rank where a target object is likely to be, and drive the search.\n\n"
-      "Model loads a link-prediction model; SceneGraph holds the known furniture and what was seen; "
-      "SearchSession ranks the areas and follows the search; LabelMapper maps detector labels onto the "
-      "model's categories; HomeMemory remembers where this home keeps things.";
-  m.attr("__version__") = GNNAV_VERSION;
-  py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
-
+void bind_model(py::module_& m) {
   py::class_<RuntimeModel>(m, "Model", "A link-prediction model (.safetensors from gnnav train), loaded for the robot.")
       .def(py::init([](const std::string& path) { return RuntimeModel::load(path); }), py::arg("path"))
       .def_property_readonly("vocabulary", &RuntimeModel::vocabulary)
@@ -124,11 +114,15 @@ PYBIND11_MODULE(gnnav, m) {
             return c ? *c : -1;
           },
           py::arg("name"), "the vocabulary index of a category, or -1");
+}
 
+void bind_word_vectors(py::module_& m) {
   py::class_<models::WordVectors>(m, "WordVectors",
                                   "A word-vector cache (gnnav embeddings import), for mapping unseen labels by GloVe.")
       .def(py::init([](const std::string& path) { return models::WordVectors::load(path); }), py::arg("path"));
+}
 
+void bind_label_mapper(py::module_& m) {
   py::class_<LabelMapper>(
       m, "LabelMapper",
       "Maps detector labels onto the model's categories (exact, normalised, aliases, WordNet, GloVe).")
@@ -152,7 +146,9 @@ PYBIND11_MODULE(gnnav, m) {
             return d;
           },
           py::arg("label"));
+}
 
+void bind_scene_graph(py::module_& m) {
   py::class_<SceneGraph>(m, "SceneGraph",
                          "The known objects (furniture, fixtures) and the detections so far, joined by distance.")
       .def(py::init([](float edge_distance_m) { return SceneGraph(SceneGraphOptions{edge_distance_m}); }),
@@ -176,9 +172,9 @@ PYBIND11_MODULE(gnnav, m) {
       .def("__len__", &SceneGraph::size)
       .def("label", [](const SceneGraph& s, int id) { return s.object(id).label; })
       .def_property_readonly("edges", &SceneGraph::edges);
+}
 
-  add_memory_bindings(m);
-
+void bind_search_session(py::module_& m) {
   py::class_<SearchSession>(m, "SearchSession",
                             "One search for one target: the next area to search, observations, the step budget.")
       .def(py::init([](const RuntimeModel& mo, const SceneGraph& scene, int target, int max_steps) {
@@ -233,4 +229,24 @@ PYBIND11_MODULE(gnnav, m) {
         for (const auto& r : s.ranking()) out.append(area_dict(s.scene(), r));
         return out;
       });
+}
+
+}  // namespace
+
+PYBIND11_MODULE(gnnav, m) {
+  m.doc() =
+      "gnnav runtime: rank where a target object is likely to be, and drive the search.\n\n"
+      "Model loads a link-prediction model; SceneGraph holds the known furniture and what was seen; "
+      "SearchSession ranks the areas and follows the search; LabelMapper maps detector labels onto the "
+      "model's categories; HomeMemory remembers where this home keeps things.";
+  m.attr("__version__") = GNNAV_VERSION;
+  py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
+
+  // The order matters: a signature names a class by its Python name only if it is registered by then.
+  bind_model(m);
+  bind_word_vectors(m);
+  bind_label_mapper(m);
+  bind_scene_graph(m);
+  bind_home_memory(m);
+  bind_search_session(m);
 }
