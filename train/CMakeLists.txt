@@ -23,6 +23,7 @@ gnnav_library(gnnav_train train
   src/heuristics.cpp
   src/metrics.cpp
   src/ops_backward.cpp
+  src/parameter_init.cpp
   src/platt.cpp
   src/support_targets.cpp
   src/trainer.cpp

@@ -10,6 +10,7 @@
 #include "gnnav/common/progress.h"
 #include "gnnav/common/random.h"
 #include "gnnav/train/adam.h"
+#include "gnnav/train/parameter_init.h"
 #include "gnnav/train/tape.h"
 
 namespace gnnav::train {
@@ -53,14 +54,13 @@ Sentence read_sentence(const std::string& text, const models::GoalModelFile& m,
   return s;
 }
 
-void initialise(models::GoalParameters& p, uint64_t seed) {  // Xavier-style
+// Xavier-style weights; biases and other single-row tensors zero (their draws are still taken,
+// which keeps the later tensors' values what they have always been for a seed).
+void initialise_goal_parameters(models::GoalParameters& p, uint64_t seed) {
   Rng rng(seed);
-  for (const auto& t : p.layout.tensors()) {
-    auto w = p.tensor(t.name);
-    const double scale = t.rows > 1 ? std::sqrt(6.0 / (t.rows + t.cols)) : 0.0;
-    for (Eigen::Index i = 0; i < w.size(); ++i)
-      w.data()[i] = static_cast<float>(scale * (2 * rng.uniform_double() - 1));
-  }
+  initialise_uniform(p.layout, p.values, rng, [](const models::TensorSpec& t) -> std::optional<double> {
+    return t.rows > 1 ? glorot_bound(t) : 0.0;
+  });
 }
 
 // One pointer's targets over a batch: per sentence, its words then its own row; the named
@@ -111,6 +111,78 @@ SlotAccuracy accuracy(const std::vector<GoalExample>& set, const models::GoalMod
   return a;
 }
 
+// A batch of training sentences: their rows, tasks, and the words that name each pointer's slot.
+struct GoalTrainingBatch {
+  std::vector<models::Matrix<float>> xs;
+  std::vector<int32_t> tasks;
+  std::vector<const std::vector<int>*> objects, subjects;
+};
+
+// The training sentences in order, reshuffled at the start of every pass over them.
+class GoalBatchSampler {
+ public:
+  GoalBatchSampler(size_t sentences, uint64_t seed) : order_(sentences), cursor_(sentences), rng_(seed) {
+    for (size_t i = 0; i < order_.size(); ++i) order_[i] = i;
+  }
+  GoalTrainingBatch next(const GoalDataset& data, const std::vector<Sentence>& sentences, int size) {
+    GoalTrainingBatch b;
+    for (int k = 0; k < size; ++k) {
+      if (cursor_ >= order_.size()) rng_.shuffle(order_), cursor_ = 0;
+      const size_t i = order_[cursor_++];
+      b.xs.push_back(sentences[i].x);
+      b.tasks.push_back(data.train[i].task);
+      b.objects.push_back(&data.train[i].object_words);
+      b.subjects.push_back(&data.train[i].subject_words);
+    }
+    return b;
+  }
+
+ private:
+  std::vector<size_t> order_;
+  size_t cursor_;
+  Rng rng_;
+};
+
+// The optimiser's side of training: Adam, the tape (its memory reused step after step) and the
+// flat gradient buffer.
+struct GoalOptimiser {
+  GoalOptimiser(const GoalTrainOptions& o, size_t parameters)
+      : options{o.lr, 0.9, 0.999, 1e-8, 0.0}, adam(parameters), tape(true, o.seed), grads(parameters) {}
+  AdamOptions options;
+  AdamState adam;
+  Tape<float> tape;
+  std::vector<float> grads;
+};
+
+// One Adam step on a batch; returns the batch's loss before it.
+double goal_train_step(GoalOptimiser& opt, models::GoalParameters& params, const GoalTrainingBatch& b,
+                       uint64_t tape_seed) {
+  const models::GoalBatch batch = models::GoalBatch::from_sentences(b.xs, params.config.token_dim);
+  const auto object_targets = pointer_targets(batch, b.objects), subject_targets = pointer_targets(batch, b.subjects);
+  Tape<float>& tape = opt.tape;
+  tape.reset(tape_seed);
+  const auto pv = models::bind_goal_parameters(tape, params);
+  const auto out = models::goal_forward(tape, pv, tape.constant_from(batch.x), batch);
+  const auto loss = tape.add(tape.softmax_cross_entropy(out.task, b.tasks),
+                             tape.add(tape.listwise_cross_entropy(out.pointers[0], object_targets),
+                                      tape.listwise_cross_entropy(out.pointers[1], subject_targets)));
+  const double value = tape.value(loss)(0, 0);
+  tape.backward(loss);
+  tape.gradients_into(params.layout, opt.grads);
+  adam_step(opt.options, opt.adam, params.values, opt.grads);
+  return value;
+}
+
+// The training accuracy on an even sample (every k-th sentence, at most 2,000): a check that
+// the model fits, not a result, and the whole set costs a forward pass per sentence.
+SlotAccuracy training_sample_accuracy(const GoalDataset& data, const models::GoalModelFile& m,
+                                      const std::map<std::string, int>& index) {
+  std::vector<GoalExample> sample;
+  const size_t stride = std::max<size_t>(1, data.train.size() / 2000);
+  for (size_t i = 0; i < data.train.size(); i += stride) sample.push_back(data.train[i]);
+  return accuracy(sample, m, index);
+}
+
 }  // namespace
 
 GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVectors& vectors,
@@ -125,57 +197,24 @@ GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVec
   build_token_table(m, data, vectors);
   std::map<std::string, int> index;
   for (size_t i = 0; i < m.tokens.size(); ++i) index[m.tokens[i]] = static_cast<int>(i);
-  initialise(m.params, o.seed);
+  initialise_goal_parameters(m.params, o.seed);
   std::vector<Sentence> sentences;
   for (const auto& e : data.train) sentences.push_back(read_sentence(e.text, m, index));
 
-  Adam adam(m.params.values.size(), AdamOptions{o.lr, 0.9, 0.999, 1e-8, 0.0});
-  Tape<float> tape(true, o.seed);
-  std::vector<float> grads(m.params.values.size());
-  std::vector<size_t> order(data.train.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  Rng rng(o.seed);
-  size_t cursor = order.size();
+  GoalOptimiser optimiser(o, m.params.values.size());
+  GoalBatchSampler sampler(data.train.size(), o.seed);
   ProgressBar bar("goal parser", static_cast<uint64_t>(o.steps), ProgressBar::Unit::kItems, "steps");
   if (!o.progress) bar.set_enabled(false);
   double loss_avg = 0;
   for (int step = 0; step < o.steps; ++step) {
-    std::vector<models::Matrix<float>> xs;
-    std::vector<int32_t> tasks;
-    std::vector<const std::vector<int>*> objects, subjects;
-    for (int b = 0; b < o.batch; ++b) {
-      if (cursor >= order.size()) rng.shuffle(order), cursor = 0;
-      const size_t i = order[cursor++];
-      xs.push_back(sentences[i].x);
-      tasks.push_back(data.train[i].task);
-      objects.push_back(&data.train[i].object_words);
-      subjects.push_back(&data.train[i].subject_words);
-    }
-    const models::GoalBatch batch = models::GoalBatch::from_sentences(xs, config.token_dim);
-    const auto object_targets = pointer_targets(batch, objects), subject_targets = pointer_targets(batch, subjects);
-    tape.reset(o.seed + static_cast<uint64_t>(step));
-    const auto pv = models::bind_goal_parameters(tape, m.params);
-    const auto out = models::goal_forward(tape, pv, tape.constant_from(batch.x), batch);
-    const auto loss = tape.add(tape.softmax_cross_entropy(out.task, tasks),
-                               tape.add(tape.listwise_cross_entropy(out.pointers[0], object_targets),
-                                        tape.listwise_cross_entropy(out.pointers[1], subject_targets)));
-    loss_avg = step == 0 ? tape.value(loss)(0, 0) : 0.98 * loss_avg + 0.02 * tape.value(loss)(0, 0);
-    tape.backward(loss);
-    for (const auto& spec : m.params.layout.tensors()) {
-      const auto& g = tape.grad(tape.parameters().at(spec.name));
-      std::copy(g.data(), g.data() + g.size(), grads.begin() + static_cast<std::ptrdiff_t>(spec.offset));
-    }
-    adam.step(m.params.values, grads);
+    const double loss = goal_train_step(optimiser, m.params, sampler.next(data, sentences, o.batch),
+                                        o.seed + static_cast<uint64_t>(step));
+    loss_avg = step == 0 ? loss : 0.98 * loss_avg + 0.02 * loss;
     bar.update(static_cast<uint64_t>(step + 1));
   }
   bar.finish();
   r.final_loss = loss_avg;
-  // The training accuracy on an even sample (every k-th sentence, at most 2,000): a check that
-  // the model fits, not a result, and the whole set costs a forward pass per sentence.
-  std::vector<GoalExample> sample;
-  const size_t stride = std::max<size_t>(1, data.train.size() / 2000);
-  for (size_t i = 0; i < data.train.size(); i += stride) sample.push_back(data.train[i]);
-  r.train = accuracy(sample, m, index);
+  r.train = training_sample_accuracy(data, m, index);
   r.test = accuracy(data.test, m, index);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

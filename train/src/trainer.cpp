@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
+#include <string>
 #include <unordered_set>
 
 #include "gnnav/common/error.h"
@@ -18,6 +20,7 @@
 #include "gnnav/train/checkpoint.h"
 #include "gnnav/train/heuristics.h"
 #include "gnnav/train/metrics.h"
+#include "gnnav/train/parameter_init.h"
 #include "gnnav/train/tape.h"
 
 namespace gnnav::train {
@@ -29,27 +32,18 @@ using Edges = std::vector<std::array<uint32_t, 2>>;
 
 // Glorot-uniform weights and attention vectors (as GATConv), zero GAT biases; the predictor's
 // linear layers as torch.nn.Linear (uniform in +-1/sqrt(fan_in)); the embedding uniform +-0.1.
-void initialise(models::ModelParameters& p, Rng& rng) {
-  auto fill = [&](const std::string& name, double bound) {
-    auto t = p.tensor(name);
-    for (Eigen::Index i = 0; i < t.size(); ++i)
-      t.data()[i] = static_cast<float>((2 * rng.uniform_double() - 1) * bound);
-  };
-  for (const auto& spec : p.layout.tensors()) {
+void initialise_link_parameters(models::ModelParameters& p, Rng& rng) {
+  const auto fan_in = [&](const char* name) { return static_cast<double>(p.layout.at(name).rows); };
+  initialise_uniform(p.layout, p.values, rng, [&](const models::TensorSpec& spec) -> std::optional<double> {
     const std::string& n = spec.name;
-    if (n == "embedding")
-      fill(n, 0.1);
-    else if (n.find(".bias") != std::string::npos && n.rfind("gat.", 0) == 0)
-      p.tensor(n).setZero();
-    else if (n.rfind("gat.", 0) == 0)
-      fill(n, std::sqrt(6.0 / (spec.rows + spec.cols)));
-    else if (n.rfind("predictor.fc1", 0) == 0)
-      fill(n, 1.0 / std::sqrt(static_cast<double>(p.layout.at("predictor.fc1.weight").rows)));
-    else if (n.rfind("predictor.fc2", 0) == 0)
-      fill(n, 1.0 / std::sqrt(static_cast<double>(p.layout.at("predictor.fc2.weight").rows)));
-    else if (n.rfind("support.", 0) == 0)
-      fill(n, 1.0 / std::sqrt(static_cast<double>(spec.rows)));
-  }
+    if (n == "embedding") return 0.1;
+    if (n.find(".bias") != std::string::npos && n.rfind("gat.", 0) == 0) return std::nullopt;  // stays zero
+    if (n.rfind("gat.", 0) == 0) return glorot_bound(spec);
+    if (n.rfind("predictor.fc1", 0) == 0) return 1.0 / std::sqrt(fan_in("predictor.fc1.weight"));
+    if (n.rfind("predictor.fc2", 0) == 0) return 1.0 / std::sqrt(fan_in("predictor.fc2.weight"));
+    if (n.rfind("support.", 0) == 0) return 1.0 / std::sqrt(static_cast<double>(spec.rows));
+    return std::nullopt;
+  });
 }
 
 Pairs as_pairs(const Edges& e) {
@@ -120,6 +114,289 @@ SupportSummary summarise_support(const models::ModelFile& model, const models::M
   return out;
 }
 
+// --- setup ---
+
+// The architecture as trained: the options' model on this graph and these features.
+models::ModelConfig resolve_config(const dataset::CooccurrenceGraph& g, const models::WordVectors* vectors,
+                                   const TrainOptions& opt) {
+  opt.validate();
+  models::ModelConfig config = opt.model;
+  config.num_nodes = static_cast<int32_t>(g.num_nodes());
+  if (config.uses_glove()) {
+    if (vectors == nullptr)
+      throw Error("train: GloVe features need word vectors (--embeddings FILE), or use --features learned");
+    config.glove_dim = vectors->dim();
+  }
+  config.validate();
+  const auto& split = g.split;
+  if (split.train_edges.empty() || split.val_edges.empty() || split.test_edges.empty())
+    throw Error("train: the graph's link split has an empty train, validation or test part (graph too small?)");
+  return config;
+}
+
+// The graph's link split as the epochs and the evaluation read it. Messages pass over the
+// training edges alone, for training, validation and test alike.
+struct LinkSplit {
+  int32_t n = 0;
+  Edges train_edges, val_edges, test_edges;
+  models::MessageGraph mg_train, mg_alone;  // over the training edges; over none (the support head's)
+  SupportLists support;
+  Pairs train_pos, val_pairs, test_pairs;  // validation and test: the positives, then the negatives
+  std::vector<float> train_y, val_y, test_y;
+  std::unordered_set<uint64_t> train_set;  // the training edges as (u << 32) | v
+};
+
+LinkSplit prepare_link_split(const dataset::CooccurrenceGraph& g, const models::ModelConfig& config,
+                             const TrainOptions& opt) {
+  const auto& split = g.split;
+  LinkSplit s;
+  s.n = config.num_nodes;
+  s.train_edges = edges_of(g, split.train_edges);
+  s.val_edges = edges_of(g, split.val_edges);
+  s.test_edges = edges_of(g, split.test_edges);
+  s.mg_train = models::MessageGraph::from_undirected(s.n, s.train_edges, config.self_loops);
+  s.mg_alone = models::MessageGraph::from_undirected(s.n, {}, config.self_loops);
+  if (config.has_support_head()) {
+    s.support = support_lists(g, split.train_edges, opt.support);
+    if (s.support.lists.lists() == 0)
+      throw Error(
+          "train: the support head has nothing to learn: no category has support relationships (on, in, ...) on the "
+          "training edges");
+  }
+  s.val_pairs = as_pairs(s.val_edges);
+  s.test_pairs = as_pairs(s.test_edges);
+  for (const auto& [u, v] : split.val_negatives)
+    s.val_pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
+  for (const auto& [u, v] : split.test_negatives)
+    s.test_pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
+  s.val_y = labels(s.val_edges.size(), split.val_negatives.size());
+  s.test_y = labels(s.test_edges.size(), split.test_negatives.size());
+  for (const auto& [u, v] : s.train_edges) s.train_set.insert((uint64_t{u} << 32) | v);
+  s.train_pos = as_pairs(s.train_edges);
+  s.train_y = labels(s.train_pos.size(), s.train_pos.size());
+  return s;
+}
+
+// What a checkpoint belongs to: the graph, its split, the features and every option that
+// changes the arithmetic (not --epochs: a resumed run may train longer).
+std::string checkpoint_fingerprint(const models::ModelConfig& config, const LinkSplit& s,
+                                   const models::Matrix<float>& glove, const TrainOptions& opt) {
+  uint64_t h = fnv1a64(config.to_json());
+  auto add = [&](const void* p, size_t bytes) { h = fnv1a64(std::string_view(static_cast<const char*>(p), bytes), h); };
+  for (const auto& e : s.train_edges) add(e.data(), sizeof e);
+  for (const auto& e : s.val_edges) add(e.data(), sizeof e);
+  if (glove.size() > 0) add(glove.data(), static_cast<size_t>(glove.size()) * sizeof(float));
+  const double numbers[] = {opt.adam.lr,           opt.adam.beta1,         opt.adam.beta2,     opt.adam.eps,
+                            opt.adam.weight_decay, opt.supervision_ratio,  opt.support_weight, opt.support.any_weight,
+                            opt.support.min_total, opt.support.kind_weight};
+  add(numbers, sizeof numbers);
+  const uint64_t ints[] = {opt.seed, static_cast<uint64_t>(opt.patience), static_cast<uint64_t>(opt.threads),
+                           opt.keep_last ? 1u : 0u};
+  add(ints, sizeof ints);
+  return hex64(h);
+}
+
+// With --resume, continues from the directory's checkpoint if it holds one (a first run has
+// none), refusing one of other data or options.
+void resume_from_checkpoint(const TrainOptions& opt, TrainingState& st) {
+  if (!opt.resume) return;
+  if (opt.checkpoint_dir.empty()) throw Error("train: --resume needs the checkpoint directory");
+  const std::string fingerprint = st.fingerprint;
+  const size_t count = st.params.values.size();
+  if (!load_checkpoint(opt.checkpoint_dir, st)) return;
+  const std::string name = checkpoint_path(opt.checkpoint_dir).string();
+  if (st.fingerprint != fingerprint)
+    throw Error(name + ": made with other data or options; not resuming (remove it to start over)");
+  if (st.params.values.size() != count || st.best.size() != count || st.adam.m.size() != count ||
+      st.adam.v.size() != count)
+    throw Error(name + ": the parameter count does not match the model");
+}
+
+// --- one epoch ---
+
+// What every epoch reads, and the buffers it reuses. One tape for all epochs: its node memory
+// is reused (a [2E, 64] activation is 130 MB on a 300k-edge graph, and fresh pages for it
+// every epoch cost more than the arithmetic).
+struct EpochContext {
+  const TrainOptions& opt;
+  const models::ModelConfig& config;
+  const LinkSplit& split;
+  const models::Matrix<float>& glove;
+  Tape<float> tape;
+  std::vector<float> grads, batch_y;
+};
+
+// One epoch's targets, positives then as many negatives, and the edges that carry messages.
+struct EpochTargets {
+  Pairs pairs;
+  size_t positives = 0;
+  bool held_out = false;
+  models::MessageGraph held_out_graph;  // the training edges that are not targets, when held_out
+  const models::MessageGraph& messages(const LinkSplit& s) const { return held_out ? held_out_graph : s.mg_train; }
+};
+
+// Targets: all training edges, or a fresh share held out of message passing.
+EpochTargets draw_positives(const EpochContext& c, Rng& rng) {
+  const LinkSplit& s = c.split;
+  EpochTargets t;
+  if (c.opt.supervision_ratio > 0) {
+    std::vector<uint32_t> order(s.train_edges.size());
+    for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+    rng.shuffle(order);
+    const size_t k =
+        std::max<size_t>(1, static_cast<size_t>(c.opt.supervision_ratio * static_cast<double>(order.size())));
+    Edges carry;
+    carry.reserve(order.size() - k);
+    for (size_t i = 0; i < order.size(); ++i) {
+      if (i < k)
+        t.pairs.push_back(s.train_pos[order[i]]);
+      else
+        carry.push_back(s.train_edges[order[i]]);
+    }
+    t.held_out_graph = models::MessageGraph::from_undirected(s.n, carry, c.config.self_loops);
+    t.held_out = true;
+  } else {
+    t.pairs = s.train_pos;
+  }
+  t.positives = t.pairs.size();
+  return t;
+}
+
+// Fresh negatives, as many as targets: uniform pairs that are not self loops and not training
+// edges.
+void add_negatives(EpochTargets& t, const LinkSplit& s, Rng& rng) {
+  t.pairs.reserve(2 * t.positives);
+  while (t.pairs.size() < 2 * t.positives) {
+    uint32_t u = static_cast<uint32_t>(rng.below(static_cast<uint64_t>(s.n))),
+             v = static_cast<uint32_t>(rng.below(static_cast<uint64_t>(s.n)));
+    if (u == v) continue;
+    if (u > v) std::swap(u, v);
+    if (s.train_set.count((uint64_t{u} << 32) | v)) continue;
+    t.pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
+  }
+}
+
+// Forward, backward and one Adam step on the epoch's targets; returns the loss before the step.
+double train_step(EpochContext& c, TrainingState& st, const EpochTargets& t, int epoch) {
+  Tape<float>& tape = c.tape;
+  tape.reset(c.opt.seed * 1000003u + static_cast<uint64_t>(epoch));
+  const auto pv = models::bind_parameters(tape, st.params);
+  const auto x = models::node_features(tape, c.config, pv,
+                                       c.config.uses_glove() ? tape.constant_from(c.glove) : Tape<float>::Var{});
+  const auto h = models::encode(tape, c.config, pv, x, t.messages(c.split));
+  const std::vector<float>& y =
+      t.positives == c.split.train_pos.size() ? c.split.train_y : (c.batch_y = labels(t.positives, t.positives));
+  auto loss = tape.bce_with_logits(models::score_pairs(tape, c.config, pv, h, t.pairs), y);
+  if (c.config.has_support_head())
+    loss = tape.add(loss, tape.scale(support_loss(tape, c.config, pv, x, c.split.mg_alone, c.split.support),
+                                     static_cast<float>(c.opt.support_weight)));
+  const double loss_value = tape.value(loss)(0, 0);
+  if (!std::isfinite(loss_value))
+    throw Error("train: the loss became " + std::string(std::isnan(loss_value) ? "NaN" : "infinite") + " at epoch " +
+                std::to_string(epoch) + "; training diverged (try a smaller --lr)");
+  tape.backward(loss);
+  tape.gradients_into(st.params.layout, c.grads);
+  if (!finite(c.grads))
+    throw Error("train: a gradient became NaN or infinite at epoch " + std::to_string(epoch) +
+                "; training diverged (try a smaller --lr)");
+  adam_step(c.opt.adam, st.adam, st.params.values, c.grads);
+  return loss_value;
+}
+
+// Keeps the epoch's weights if they are the best so far; true when early stopping ends the run.
+// Ties go to the later epoch: on a small validation split the AUC saturates (1.0 at epoch 1
+// happens), and the later, better-trained weights are the ones to keep.
+bool stops_early(TrainingState& st, const TrainOptions& opt, double val_auc) {
+  if (val_auc >= st.best_auc || opt.keep_last) {
+    st.best_auc = val_auc;
+    st.best = st.params.values;
+    st.best_epoch = st.epoch;
+    st.since_best = 0;
+    return false;
+  }
+  return ++st.since_best >= opt.patience;
+}
+
+void save_training_state(const TrainOptions& opt, const TrainingState& st) {
+  if (!opt.checkpoint_dir.empty()) save_checkpoint(opt.checkpoint_dir, st);
+}
+
+void report_epoch(const TrainOptions& opt, const TrainingState& st) {
+  if (opt.on_epoch) opt.on_epoch({st.log.back(), opt.epochs, st.best_auc, st.best_epoch, st.stopped});
+}
+
+// The epochs after the state's last one, to opt.epochs or early stopping; each one's seconds.
+std::vector<double> run_epochs(EpochContext& c, TrainingState& st) {
+  std::vector<double> epoch_seconds;
+  for (int epoch = st.epoch + 1; epoch <= c.opt.epochs && !st.stopped; ++epoch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    EpochTargets targets = draw_positives(c, st.rng);
+    add_negatives(targets, c.split, st.rng);
+    const double loss = train_step(c, st, targets, epoch);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    epoch_seconds.push_back(secs);
+    const double val_auc =
+        roc_auc(models::vocabulary_pair_logits(st.params, c.glove, c.split.mg_train, c.split.val_pairs), c.split.val_y);
+    st.log.push_back({epoch, loss, val_auc, secs});
+    st.epoch = epoch;
+    st.stopped = stops_early(st, c.opt, val_auc);
+    if (st.stopped) {
+      report_epoch(c.opt, st);
+      save_training_state(c.opt, st);
+    } else {
+      if (epoch % c.opt.checkpoint_every == 0) save_training_state(c.opt, st);
+      report_epoch(c.opt, st);
+    }
+  }
+  return epoch_seconds;
+}
+
+// --- the result ---
+
+// The best epoch's weights, and what the run did.
+void take_best_epoch(TrainResult& r, TrainingState& st, std::vector<double> epoch_seconds) {
+  r.model.params.values = std::move(st.best);
+  r.val_auc = st.best_auc;
+  r.best_epoch = st.best_epoch;
+  r.epochs_run = st.epoch;
+  r.log = std::move(st.log);
+  std::sort(epoch_seconds.begin(), epoch_seconds.end());
+  r.epoch_seconds_median = epoch_seconds.empty() ? 0 : epoch_seconds[epoch_seconds.size() / 2];
+}
+
+// Calibrate on validation, measure on test.
+void calibrate_and_test(TrainResult& r, const LinkSplit& s, const models::Matrix<float>& glove) {
+  models::ModelFile& model = r.model;
+  const std::vector<double> val_logits = models::vocabulary_pair_logits(model.params, glove, s.mg_train, s.val_pairs);
+  r.platt = fit_platt(val_logits, s.val_y);
+  model.calibration = r.platt.calibration;
+  r.val = metrics_of(val_logits, model.calibration, s.val_y);
+  r.test = metrics_of(models::vocabulary_pair_logits(model.params, glove, s.mg_train, s.test_pairs), model.calibration,
+                      s.test_y);
+}
+
+// The heuristics on the same pairs and message edges, calibrated the same way (Platt on the
+// compressed score, which also keeps counts and products in a range a sigmoid can fit).
+void score_heuristics(TrainResult& r, const LinkSplit& s, TrainOptions::Heuristics which) {
+  if (which == TrainOptions::Heuristics::kNone) return;
+  const HeuristicScorer hs(s.n, s.train_edges);
+  auto judge = [&](const std::string& name, const std::vector<double>& sv, const std::vector<double>& st) {
+    const auto cal = fit_platt(sv, s.val_y).calibration;
+    r.heuristics[name] = metrics_of(st, cal, s.test_y);
+  };
+  judge("common_neighbours", hs.common_neighbours(s.val_pairs), hs.common_neighbours(s.test_pairs));
+  judge("adamic_adar", hs.adamic_adar(s.val_pairs), hs.adamic_adar(s.test_pairs));
+  judge("preferential_attachment", hs.preferential_attachment(s.val_pairs), hs.preferential_attachment(s.test_pairs));
+  if (which == TrainOptions::Heuristics::kCheap) return;
+  // Katz's damping is chosen on validation AUC among a few fractions of 1 / lambda_max.
+  double best_fraction = 0.5, best_val = -1;
+  for (double f : {0.05, 0.2, 0.5, 0.8}) {
+    const double a = roc_auc(hs.katz(s.val_pairs, f), s.val_y);
+    if (a > best_val) best_val = a, best_fraction = f;
+  }
+  judge("katz", hs.katz(s.val_pairs, best_fraction), hs.katz(s.test_pairs, best_fraction));
+}
+
 }  // namespace
 
 void TrainOptions::validate() const {
@@ -138,246 +415,29 @@ void TrainOptions::validate() const {
 
 TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const models::WordVectors* vectors,
                                  const TrainOptions& opt) {
-  opt.validate();
-  models::ModelConfig config = opt.model;
-  const int32_t n = static_cast<int32_t>(g.num_nodes());
-  config.num_nodes = n;
-  if (config.uses_glove()) {
-    if (vectors == nullptr)
-      throw Error("train: GloVe features need word vectors (--embeddings FILE), or use --features learned");
-    config.glove_dim = vectors->dim();
-  }
-  config.validate();
-  const auto& split = g.split;
-  if (split.train_edges.empty() || split.val_edges.empty() || split.test_edges.empty())
-    throw Error("train: the graph's link split has an empty train, validation or test part (graph too small?)");
+  const models::ModelConfig config = resolve_config(g, vectors, opt);
   omp_set_num_threads(std::max(1, opt.threads));
   Eigen::setNbThreads(std::max(1, opt.threads));
 
   TrainResult r(config);
-  models::ModelFile& model = r.model;
-  model.vocabulary = g.categories;
-  if (config.uses_glove()) model.node_features = vectors->features(g.categories, &r.missing_vectors);
+  r.model.vocabulary = g.categories;
+  if (config.uses_glove()) r.model.node_features = vectors->features(g.categories, &r.missing_vectors);
   const models::Matrix<float> no_features;
-  const models::Matrix<float>& glove = config.uses_glove() ? model.node_features : no_features;
+  const models::Matrix<float>& glove = config.uses_glove() ? r.model.node_features : no_features;
+  const LinkSplit split = prepare_link_split(g, config, opt);
 
-  const Edges train_edges = edges_of(g, split.train_edges), val_edges = edges_of(g, split.val_edges),
-              test_edges = edges_of(g, split.test_edges);
-  const auto mg_train = models::MessageGraph::from_undirected(n, train_edges, config.self_loops);
-  const auto& mg_test = mg_train;
-  const auto mg_alone = models::MessageGraph::from_undirected(n, {}, config.self_loops);
-  SupportLists support;
-  if (config.has_support_head()) {
-    support = support_lists(g, split.train_edges, opt.support);
-    if (support.lists.lists() == 0)
-      throw Error(
-          "train: the support head has nothing to learn: no category has support relationships (on, in, ...) on the "
-          "training edges");
-  }
+  TrainingState st(config, opt.seed);
+  initialise_link_parameters(st.params, st.rng);
+  st.best = st.params.values;
+  st.fingerprint = checkpoint_fingerprint(config, split, glove, opt);
+  resume_from_checkpoint(opt, st);
+  EpochContext context{opt, config, split, glove, Tape<float>(/*training=*/true, opt.seed), {}, {}};
+  context.grads.resize(st.params.values.size());
+  take_best_epoch(r, st, run_epochs(context, st));
 
-  Pairs val_pairs = as_pairs(val_edges), test_pairs = as_pairs(test_edges);
-  for (const auto& [u, v] : split.val_negatives)
-    val_pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
-  for (const auto& [u, v] : split.test_negatives)
-    test_pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
-  const std::vector<float> val_y = labels(val_edges.size(), split.val_negatives.size());
-  const std::vector<float> test_y = labels(test_edges.size(), split.test_negatives.size());
-
-  std::unordered_set<uint64_t> train_set;
-  for (const auto& [u, v] : train_edges) train_set.insert((uint64_t{u} << 32) | v);
-  const Pairs train_pos = as_pairs(train_edges);
-  const std::vector<float> train_y = labels(train_pos.size(), train_pos.size());
-  std::vector<float> batch_y;
-
-  Rng rng(opt.seed);
-  initialise(model.params, rng);
-  Adam adam(model.params.values.size(), opt.adam);
-  std::vector<float> grads(model.params.values.size());
-  std::vector<float> best = model.params.values;
-  double best_auc = -1;
-  int since_best = 0;
-  std::vector<double> epoch_seconds;
-  Tape<float> tape(/*training=*/true, opt.seed);
-
-  // What a checkpoint belongs to: the graph, its split, the features and every option that
-  // changes the arithmetic (not --epochs: a resumed run may train longer).
-  const std::string fingerprint = [&] {
-    uint64_t h = fnv1a64(config.to_json());
-    auto add = [&](const void* p, size_t bytes) {
-      h = fnv1a64(std::string_view(static_cast<const char*>(p), bytes), h);
-    };
-    for (const auto& e : train_edges) add(e.data(), sizeof e);
-    for (const auto& e : val_edges) add(e.data(), sizeof e);
-    if (glove.size() > 0) add(glove.data(), static_cast<size_t>(glove.size()) * sizeof(float));
-    const double numbers[] = {opt.adam.lr,           opt.adam.beta1,         opt.adam.beta2,     opt.adam.eps,
-                              opt.adam.weight_decay, opt.supervision_ratio,  opt.support_weight, opt.support.any_weight,
-                              opt.support.min_total, opt.support.kind_weight};
-    add(numbers, sizeof numbers);
-    const uint64_t ints[] = {opt.seed, static_cast<uint64_t>(opt.patience), static_cast<uint64_t>(opt.threads),
-                             opt.keep_last ? 1u : 0u};
-    add(ints, sizeof ints);
-    return hex64(h);
-  }();
-  int first_epoch = 1;
-  bool stopped = false;
-  if (opt.resume) {
-    if (opt.checkpoint_dir.empty()) throw Error("train: --resume needs the checkpoint directory");
-    if (auto st = load_checkpoint(opt.checkpoint_dir)) {
-      if (st->fingerprint != fingerprint)
-        throw Error(checkpoint_path(opt.checkpoint_dir).string() +
-                    ": made with other data or options; not resuming (remove it to start over)");
-      if (st->params.size() != model.params.values.size() || st->best.size() != st->params.size())
-        throw Error(checkpoint_path(opt.checkpoint_dir).string() + ": the parameter count does not match the model");
-      model.params.values = st->params;
-      best = st->best;
-      adam.restore(st->adam_m, st->adam_v, st->adam_t);
-      rng = Rng::from_state(st->rng);
-      best_auc = st->best_auc;
-      since_best = st->since_best;
-      r.best_epoch = st->best_epoch;
-      r.log = st->log;
-      r.epochs_run = st->epoch;
-      first_epoch = st->epoch + 1;
-      stopped = st->stopped;
-    }
-  }
-  auto checkpoint = [&](int epoch, bool done) {
-    if (opt.checkpoint_dir.empty()) return;
-    TrainingState st;
-    st.epoch = epoch;
-    st.stopped = done;
-    st.params = model.params.values;
-    st.best = best;
-    st.adam_m = adam.first_moment();
-    st.adam_v = adam.second_moment();
-    st.adam_t = adam.steps();
-    st.rng = rng.state();
-    st.best_auc = best_auc;
-    st.since_best = since_best;
-    st.best_epoch = r.best_epoch;
-    st.log = r.log;
-    st.fingerprint = fingerprint;
-    save_checkpoint(opt.checkpoint_dir, st);
-  };
-
-  for (int epoch = first_epoch; epoch <= opt.epochs && !stopped; ++epoch) {
-    const auto t0 = std::chrono::steady_clock::now();
-    // Targets: all training edges, or a fresh share held out of message passing.
-    Pairs batch;
-    models::MessageGraph held_out_graph;
-    const models::MessageGraph* mg = &mg_train;
-    if (opt.supervision_ratio > 0) {
-      std::vector<uint32_t> order(train_edges.size());
-      for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-      rng.shuffle(order);
-      const size_t k =
-          std::max<size_t>(1, static_cast<size_t>(opt.supervision_ratio * static_cast<double>(order.size())));
-      Edges carry;
-      carry.reserve(order.size() - k);
-      for (size_t i = 0; i < order.size(); ++i) {
-        if (i < k)
-          batch.push_back(train_pos[order[i]]);
-        else
-          carry.push_back(train_edges[order[i]]);
-      }
-      held_out_graph = models::MessageGraph::from_undirected(n, carry, config.self_loops);
-      mg = &held_out_graph;
-    } else {
-      batch = train_pos;
-    }
-    // Fresh negatives, as many as targets: uniform pairs that are not self loops and not
-    // training edges.
-    const size_t positives = batch.size();
-    batch.reserve(2 * positives);
-    while (batch.size() < 2 * positives) {
-      uint32_t u = static_cast<uint32_t>(rng.below(static_cast<uint64_t>(n))),
-               v = static_cast<uint32_t>(rng.below(static_cast<uint64_t>(n)));
-      if (u == v) continue;
-      if (u > v) std::swap(u, v);
-      if (train_set.count((uint64_t{u} << 32) | v)) continue;
-      batch.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
-    }
-    // One tape for all epochs: its node memory is reused (a [2E, 64] activation is 130 MB on a
-    // 300k-edge graph, and fresh pages for it every epoch cost more than the arithmetic).
-    tape.reset(opt.seed * 1000003u + static_cast<uint64_t>(epoch));
-    const auto pv = models::bind_parameters(tape, model.params);
-    const auto x =
-        models::node_features(tape, config, pv, config.uses_glove() ? tape.constant_from(glove) : Tape<float>::Var{});
-    const auto h = models::encode(tape, config, pv, x, *mg);
-    const std::vector<float>& y = positives == train_pos.size() ? train_y : (batch_y = labels(positives, positives));
-    auto loss = tape.bce_with_logits(models::score_pairs(tape, config, pv, h, batch), y);
-    if (config.has_support_head())
-      loss = tape.add(loss, tape.scale(support_loss(tape, config, pv, x, mg_alone, support),
-                                       static_cast<float>(opt.support_weight)));
-    const double loss_value = tape.value(loss)(0, 0);
-    if (!std::isfinite(loss_value))
-      throw Error("train: the loss became " + std::string(std::isnan(loss_value) ? "NaN" : "infinite") + " at epoch " +
-                  std::to_string(epoch) + "; training diverged (try a smaller --lr)");
-    tape.backward(loss);
-    for (const auto& spec : model.params.layout.tensors()) {
-      const auto& gm = tape.grad(tape.parameters().at(spec.name));
-      std::copy(gm.data(), gm.data() + gm.size(), grads.begin() + static_cast<std::ptrdiff_t>(spec.offset));
-    }
-    if (!finite(grads))
-      throw Error("train: a gradient became NaN or infinite at epoch " + std::to_string(epoch) +
-                  "; training diverged (try a smaller --lr)");
-    adam.step(model.params.values, grads);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    epoch_seconds.push_back(secs);
-
-    const double val_auc = roc_auc(models::vocabulary_pair_logits(model.params, glove, mg_train, val_pairs), val_y);
-    r.log.push_back({epoch, loss_value, val_auc, secs});
-    r.epochs_run = epoch;
-    // Ties go to the later epoch: on a small validation split the AUC saturates (1.0 at
-    // epoch 1 happens), and the later, better-trained weights are the ones to keep.
-    if (val_auc >= best_auc || opt.keep_last) {
-      best_auc = val_auc;
-      best = model.params.values;
-      r.best_epoch = epoch;
-      since_best = 0;
-    } else if (++since_best >= opt.patience) {
-      if (opt.on_epoch) opt.on_epoch({r.log.back(), opt.epochs, best_auc, r.best_epoch, true});
-      checkpoint(epoch, true);
-      break;
-    }
-    if (opt.checkpoint_every > 0 && epoch % opt.checkpoint_every == 0) checkpoint(epoch, false);
-    if (opt.on_epoch) opt.on_epoch({r.log.back(), opt.epochs, best_auc, r.best_epoch, false});
-  }
-  model.params.values = best;
-  r.val_auc = best_auc;
-  r.support = summarise_support(model, glove, support);
-  std::vector<double> sorted = epoch_seconds;
-  std::sort(sorted.begin(), sorted.end());
-  r.epoch_seconds_median = sorted.empty() ? 0 : sorted[sorted.size() / 2];
-
-  // Calibrate on validation, measure on test.
-  const std::vector<double> val_logits = models::vocabulary_pair_logits(model.params, glove, mg_train, val_pairs);
-  r.platt = fit_platt(val_logits, val_y);
-  model.calibration = r.platt.calibration;
-  r.val = metrics_of(val_logits, model.calibration, val_y);
-  r.test =
-      metrics_of(models::vocabulary_pair_logits(model.params, glove, mg_test, test_pairs), model.calibration, test_y);
-
-  // The heuristics on the same pairs and message edges, calibrated the same way (Platt on the
-  // compressed score, which also keeps counts and products in a range a sigmoid can fit).
-  const HeuristicScorer hv(n, train_edges);
-  const HeuristicScorer& ht = hv;
-  auto judge = [&](const std::string& name, const std::vector<double>& sv, const std::vector<double>& st) {
-    const auto cal = fit_platt(sv, val_y).calibration;
-    r.heuristics[name] = metrics_of(st, cal, test_y);
-  };
-  if (opt.heuristics == TrainOptions::Heuristics::kNone) return r;
-  judge("common_neighbours", hv.common_neighbours(val_pairs), ht.common_neighbours(test_pairs));
-  judge("adamic_adar", hv.adamic_adar(val_pairs), ht.adamic_adar(test_pairs));
-  judge("preferential_attachment", hv.preferential_attachment(val_pairs), ht.preferential_attachment(test_pairs));
-  if (opt.heuristics == TrainOptions::Heuristics::kCheap) return r;
-  // Katz's damping is chosen on validation AUC among a few fractions of 1 / lambda_max.
-  double best_fraction = 0.5, best_val = -1;
-  for (double f : {0.05, 0.2, 0.5, 0.8}) {
-    const double a = roc_auc(hv.katz(val_pairs, f), val_y);
-    if (a > best_val) best_val = a, best_fraction = f;
-  }
-  judge("katz", hv.katz(val_pairs, best_fraction), ht.katz(test_pairs, best_fraction));
+  r.support = summarise_support(r.model, glove, split.support);
+  calibrate_and_test(r, split, glove);
+  score_heuristics(r, split, opt.heuristics);
   return r;
 }
 

@@ -5,6 +5,7 @@
 // function from ops_backward.h. backward() seeds d(loss)/d(loss) = 1 and runs the closures in
 // reverse order, accumulating every node's gradient. Tape<T> offers the same operations as
 // models::PlainContext<T>, so models::encode/score_pairs run on either unchanged.
+#include <algorithm>
 #include <functional>
 #include <string>
 #include <unordered_map>
@@ -12,6 +13,7 @@
 
 #include "gnnav/common/random.h"
 #include "gnnav/models/gat_model.h"
+#include "gnnav/models/parameters.h"
 #include "gnnav/train/ops_backward.h"
 
 namespace gnnav::train {
@@ -55,6 +57,16 @@ class Tape {
   // The gradient of the last backward() with respect to v (zeros if v did not matter).
   const Matrix<T>& grad(Var v) { return grad_ref(v); }
   bool requires_grad(Var v) const { return nodes_[static_cast<size_t>(v)].requires_grad; }
+  // Every parameter's gradient of the last backward() in one flat buffer laid out like the
+  // parameters themselves (llm.c's grads_memory beside params_memory), the shape an optimiser
+  // steps over. Each tensor of `layout` must have been bound with parameter().
+  void gradients_into(const models::ParameterLayout& layout, std::vector<T>& flat) {
+    flat.resize(layout.total());
+    for (const auto& spec : layout.tensors()) {
+      const Matrix<T>& g = grad_ref(params_.at(spec.name));
+      std::copy(g.data(), g.data() + g.size(), flat.begin() + static_cast<std::ptrdiff_t>(spec.offset));
+    }
+  }
 
   // Runs the recorded backward functions from `loss` (a [1, 1] node).
   void backward(Var loss) { backward_from(loss, Matrix<T>::Ones(1, 1)); }
