@@ -5,6 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "command_table.h"
 #include "commands.h"
@@ -27,14 +32,55 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The command line's choices among TrainOptions' enums, by name.
+template <class E>
+using NamedChoices = std::vector<std::pair<std::string, E>>;
+const NamedChoices<models::ModelConfig::Features>& feature_names() {
+  static const NamedChoices<models::ModelConfig::Features> names = {
+      {"glove", models::ModelConfig::Features::kGlove},
+      {"learned", models::ModelConfig::Features::kLearned},
+      {"glove+learned", models::ModelConfig::Features::kGloveAndLearned}};
+  return names;
+}
+const NamedChoices<models::ModelConfig::Predictor>& predictor_names() {
+  static const NamedChoices<models::ModelConfig::Predictor> names = {{"mlp", models::ModelConfig::Predictor::kMlp},
+                                                                     {"dot", models::ModelConfig::Predictor::kDot}};
+  return names;
+}
+const NamedChoices<train::TrainOptions::Heuristics>& heuristics_names() {
+  static const NamedChoices<train::TrainOptions::Heuristics> names = {
+      {"all", train::TrainOptions::Heuristics::kAll},
+      {"cheap", train::TrainOptions::Heuristics::kCheap},
+      {"none", train::TrainOptions::Heuristics::kNone}};
+  return names;
+}
+template <class E>
+std::vector<std::string> choice_names(const NamedChoices<E>& choices) {
+  std::vector<std::string> out;
+  for (const auto& [name, value] : choices) out.push_back(name);
+  return out;
+}
+template <class E>
+std::string name_of(const NamedChoices<E>& choices, E value) {
+  for (const auto& [name, v] : choices)
+    if (v == value) return name;
+  throw Error("gnnav train: no name for a default choice");
+}
+template <class E>
+E value_of(const NamedChoices<E>& choices, const std::string& name) {
+  for (const auto& [n, value] : choices)
+    if (n == name) return value;
+  throw Error("gnnav train: unknown choice " + name);  // CLI::IsMember has refused it already
+}
+
+// The options bind to a default-constructed TrainOptions, so its defaults are the command's;
+// the enum choices are held by name until the command runs.
 struct TrainArgs {
   std::string graph, out, report, embeddings, curve;
-  std::string features = "glove+learned", predictor = "mlp", heuristics = "all";
-  int support_hidden = 0;
-  float support_dropout = 0.0f;
   train::TrainOptions options;
-  int hidden = 64, heads = 8, channels = 8, out_channels = 64;
-  float dropout = 0.0f, attention_dropout = 0.0f;
+  std::string features = name_of(feature_names(), options.model.features),
+              predictor = name_of(predictor_names(), options.model.predictor),
+              heuristics = name_of(heuristics_names(), options.heuristics);
   bool quiet = false;
 };
 
@@ -63,7 +109,7 @@ class EpochPrinter {
 };
 
 // The report's keys other programs read back, in their shared schema (train_report.h).
-TrainReportSummary summary_of(const train::TrainResult& r) {
+TrainReportSummary report_summary_of(const train::TrainResult& r) {
   auto scores = [](const train::SplitMetrics& m) { return SplitScores{m.accuracy, m.auc, m.ap}; };
   TrainReportSummary s;
   s.epochs_run = r.epochs_run, s.best_epoch = r.best_epoch;
@@ -72,63 +118,44 @@ TrainReportSummary summary_of(const train::TrainResult& r) {
   return s;
 }
 
-void run_train(TrainArgs& a) {
+// The choices held by name, and the progress lines unless --quiet.
+void apply_choices(TrainArgs& a) {
   auto& o = a.options;
-  auto& c = o.model;
-  if (a.features == "glove")
-    c.features = models::ModelConfig::Features::kGlove;
-  else if (a.features == "learned")
-    c.features = models::ModelConfig::Features::kLearned;
-  else
-    c.features = models::ModelConfig::Features::kGloveAndLearned;
-  c.predictor = a.predictor == "dot" ? models::ModelConfig::Predictor::kDot : models::ModelConfig::Predictor::kMlp;
-  c.layers = {{a.heads, a.channels, true, true}, {1, a.out_channels, false, false}};
-  c.predictor_hidden = a.hidden;
-  c.feature_dropout = a.dropout;
-  c.attention_dropout = a.attention_dropout;
-  c.support_hidden = a.support_hidden;
-  c.support_dropout = a.support_dropout;
+  o.model.features = value_of(feature_names(), a.features);
+  o.model.predictor = value_of(predictor_names(), a.predictor);
+  o.heuristics = value_of(heuristics_names(), a.heuristics);
   if (!a.quiet) o.on_epoch = EpochPrinter();
-  o.heuristics = a.heuristics == "none"    ? train::TrainOptions::Heuristics::kNone
-                 : a.heuristics == "cheap" ? train::TrainOptions::Heuristics::kCheap
-                                           : train::TrainOptions::Heuristics::kAll;
+}
 
-  const fs::path graph_path = dataset::resolve_graph_path(a.graph);
-  const std::string graph_bytes = read_whole_file(graph_path);
-  const dataset::CooccurrenceGraph g = dataset::deserialize_graph(graph_bytes, graph_path.string());
-  std::optional<models::WordVectors> vectors;
-  if (c.uses_glove()) {
-    const std::string path = a.embeddings.empty() ? default_word_vectors() : a.embeddings;
-    if (path.empty())
-      throw Error(
-          "gnnav train: GloVe features need word vectors: --embeddings FILE (make it once with `gnnav embeddings "
-          "import`), "
-          "GNNAV_EMBEDDINGS, or the build's " +
-          std::string(kBuildWordVectors) + " (scripts/build.sh imports it); or use --features learned");
-    vectors = models::WordVectors::load(path);
-  }
-  train::TrainResult r = train::train_link_predictor(g, vectors ? &*vectors : nullptr, o);
+std::optional<models::WordVectors> load_training_vectors(const TrainArgs& a) {
+  if (!a.options.model.uses_glove()) return std::nullopt;
+  const std::string path = a.embeddings.empty() ? default_word_vectors() : a.embeddings;
+  if (path.empty())
+    throw Error(
+        "gnnav train: GloVe features need word vectors: --embeddings FILE (make it once with `gnnav embeddings "
+        "import`), "
+        "GNNAV_EMBEDDINGS, or the build's " +
+        std::string(kBuildWordVectors) + " (scripts/build.sh imports it); or use --features learned");
+  return models::WordVectors::load(path);
+}
 
+// What the model file says about its training: the data, the features, the metrics.
+void stamp_model_metadata(train::TrainResult& r, const std::string& graph_bytes, const fs::path& graph_path,
+                          const std::optional<models::WordVectors>& vectors, const TrainReportSummary& summary) {
   r.model.metadata["gnnav_training_data_hash"] = hex64(fnv1a64(graph_bytes));
   r.model.metadata["gnnav_training_data"] = graph_path.filename().string();
   r.model.metadata["gnnav_features_source"] = vectors ? fs::path(vectors->source()).filename().string() : "learned";
   r.model.metadata["gnnav_features_hash"] = vectors ? hex64(vectors->hash()) : "";
-  const TrainReportSummary summary = summary_of(r);
   JsonWriter m(0);
   m.begin_object();
   summary.write_metrics(m);
   m.end_object();
   r.model.metadata["gnnav_metrics"] = m.str();
+}
 
-  std::vector<train::CurvePoint> pts;
-  for (const auto& e : r.log) pts.push_back({e.epoch, e.loss, e.val_auc});
-  const fs::path curve = a.curve.empty() ? fs::path(a.out).replace_extension(".curve.png") : fs::path(a.curve);
-
-  JsonWriter j;
-  j.begin_object();
-  j.field("model", a.out).field("graph", graph_path.string()).field("training_curve", curve.string());
-  summary.write_fields(j);  // val_auc: the best epoch's, which early stopping kept
-  j.field("epoch_seconds_median", r.epoch_seconds_median).field("threads", o.threads).field("seed", o.seed);
+// The report's calibration, graph, architecture and optimiser.
+void write_report_setup(JsonWriter& j, const train::TrainOptions& o, const train::TrainResult& r,
+                        const dataset::CooccurrenceGraph& g) {
   j.key("calibration").begin_object().field("a", r.platt.calibration.a).field("b", r.platt.calibration.b);
   j.field("iterations", r.platt.iterations).field("converged", r.platt.converged).end_object();
   j.key("graph_summary").begin_object().field("categories", static_cast<uint64_t>(g.num_nodes()));
@@ -145,6 +172,10 @@ void run_train(TrainArgs& a) {
       .field("patience", o.patience)
       .end_object();
   j.field("parameters", static_cast<uint64_t>(r.model.params.values.size()));
+}
+
+// The report's support head (when trained), features and per-epoch curve.
+void write_report_outcome(JsonWriter& j, const train::TrainOptions& o, const train::TrainResult& r) {
   if (r.support.lists > 0) {
     j.key("support")
         .begin_object()
@@ -156,7 +187,7 @@ void run_train(TrainArgs& a) {
     j.field("train_loss", r.support.final_loss).field("train_hit1", r.support.train_hit1);
     j.field("note", "measured on the lists it was trained on; the held-out measure is gnnav eval prior").end_object();
   }
-  j.key("features").begin_object().field("source", r.model.metadata["gnnav_features_source"]);
+  j.key("features").begin_object().field("source", r.model.metadata.at("gnnav_features_source"));
   j.key("missing").begin_array();
   for (const auto& s : r.missing_vectors) j.value(s);
   j.end_array()
@@ -171,43 +202,72 @@ void run_train(TrainArgs& a) {
         .field("seconds", e.seconds)
         .end_object();
   j.end_array();
+}
+
+std::string train_report_json(const TrainArgs& a, const fs::path& graph_path, const fs::path& curve,
+                              const dataset::CooccurrenceGraph& g, const train::TrainResult& r,
+                              const TrainReportSummary& summary) {
+  const auto& o = a.options;
+  JsonWriter j;
+  j.begin_object();
+  j.field("model", a.out).field("graph", graph_path.string()).field("training_curve", curve.string());
+  summary.write_fields(j);  // val_auc: the best epoch's, which early stopping kept
+  j.field("epoch_seconds_median", r.epoch_seconds_median).field("threads", o.threads).field("seed", o.seed);
+  write_report_setup(j, o, r, g);
+  write_report_outcome(j, o, r);
   j.field("peak_rss_bytes", peak_rss_bytes());
   j.end_object();
+  return j.str();
+}
+
+void print_train_summary(const TrainArgs& a, const train::TrainResult& r, const fs::path& curve) {
+  std::printf("trained %d epochs (best %d), %.3f s/epoch median; val AUC %.4f\n", r.epochs_run, r.best_epoch,
+              r.epoch_seconds_median, r.val_auc);
+  std::printf("test: accuracy %.4f, AUC %.4f, AP %.4f (calibrated a=%.3f b=%.3f)\n", r.test.accuracy, r.test.auc,
+              r.test.ap, r.platt.calibration.a, r.platt.calibration.b);
+  for (const auto& [name, h] : r.heuristics)
+    std::printf("  %-24s accuracy %.4f, AUC %.4f, AP %.4f\n", name.c_str(), h.accuracy, h.auc, h.ap);
+  if (!r.missing_vectors.empty())
+    std::printf("%zu categories without a word vector (see the report)\n", r.missing_vectors.size());
+  std::printf("wrote %s, %s%s%s\n", a.out.c_str(), curve.string().c_str(), a.report.empty() ? "" : ", ",
+              a.report.c_str());
+}
+
+void run_train(TrainArgs& a) {
+  apply_choices(a);
+  const fs::path graph_path = dataset::resolve_graph_path(a.graph);
+  const std::string graph_bytes = read_whole_file(graph_path);
+  const dataset::CooccurrenceGraph g = dataset::deserialize_graph(graph_bytes, graph_path.string());
+  const std::optional<models::WordVectors> vectors = load_training_vectors(a);
+  train::TrainResult r = train::train_link_predictor(g, vectors ? &*vectors : nullptr, a.options);
+  const TrainReportSummary summary = report_summary_of(r);
+  stamp_model_metadata(r, graph_bytes, graph_path, vectors, summary);
+
+  std::vector<train::CurvePoint> pts;
+  for (const auto& e : r.log) pts.push_back({e.epoch, e.loss, e.val_auc});
+  const fs::path curve = a.curve.empty() ? fs::path(a.out).replace_extension(".curve.png") : fs::path(a.curve);
+  const std::string report = train_report_json(a, graph_path, curve, g, r, summary);
 
   models::save_model(a.out, r.model);
   train::write_training_curve(curve, pts, "gnnav train: " + graph_path.parent_path().filename().string());
   train::write_training_curve_csv(fs::path(curve).replace_extension(".csv"), pts);
-  if (!a.report.empty()) write_file_atomically(a.report, j.str());
-  if (!a.quiet) {
-    std::printf("trained %d epochs (best %d), %.3f s/epoch median; val AUC %.4f\n", r.epochs_run, r.best_epoch,
-                r.epoch_seconds_median, r.val_auc);
-    std::printf("test: accuracy %.4f, AUC %.4f, AP %.4f (calibrated a=%.3f b=%.3f)\n", r.test.accuracy, r.test.auc,
-                r.test.ap, r.platt.calibration.a, r.platt.calibration.b);
-    for (const auto& [name, h] : r.heuristics)
-      std::printf("  %-24s accuracy %.4f, AUC %.4f, AP %.4f\n", name.c_str(), h.accuracy, h.auc, h.ap);
-    if (!r.missing_vectors.empty())
-      std::printf("%zu categories without a word vector (see the report)\n", r.missing_vectors.size());
-    std::printf("wrote %s, %s%s%s\n", a.out.c_str(), curve.string().c_str(), a.report.empty() ? "" : ", ",
-                a.report.c_str());
-  }
+  if (!a.report.empty()) write_file_atomically(a.report, report);
+  if (!a.quiet) print_train_summary(a, r, curve);
 }
 
-}  // namespace
-
-void add_train_command(CLI::App& app) {
-  auto a = std::make_shared<TrainArgs>();
-  auto* cmd = app.add_subcommand("train", std::string(summary_of("train")));
-  cmd->footer(
-      "Writes MODEL (safetensors), MODEL's training curve (.curve.png, and .curve.csv beside it) and, with --report, a "
-      "JSON report.");
-  cmd->add_option("--graph", a->graph, "The graph directory (or graph.gnng) from gnnav graph")->required();
-  cmd->add_option("--out", a->out, "The model file to write (.safetensors)")->required();
-  cmd->add_option("--report", a->report, "Write the training report (JSON) here");
+void add_train_io_options(CLI::App* cmd, TrainArgs& a) {
+  cmd->add_option("--graph", a.graph, "The graph directory (or graph.gnng) from gnnav graph")->required();
+  cmd->add_option("--out", a.out, "The model file to write (.safetensors)")->required();
+  cmd->add_option("--report", a.report, "Write the training report (JSON) here");
   cmd->add_option(
-      "--embeddings", a->embeddings,
+      "--embeddings", a.embeddings,
       std::string("Word-vector cache from `gnnav embeddings import` (default: $GNNAV_EMBEDDINGS, else the build's ") +
           kBuildWordVectors + ", beside cli/, which scripts/build.sh imports)");
-  cmd->add_option("--curve", a->curve, "Where to write the training-curve PNG (default: next to the model)");
+  cmd->add_option("--curve", a.curve, "Where to write the training-curve PNG (default: next to the model)");
+}
+
+// How long to train, checkpoints, seed and threads.
+void add_train_run_options(CLI::App* cmd, const std::shared_ptr<TrainArgs>& a) {
   auto& o = a->options;
   cmd->add_option("--epochs", o.epochs, "Maximum number of epochs")
       ->check(CLI::Range(1, 100000))
@@ -232,47 +292,58 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--threads", o.threads, "OpenMP/Eigen threads (same seed and threads: bit-identical weights)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  cmd->add_option("--lr", o.adam.lr, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--weight-decay", o.adam.weight_decay, "Adam weight decay (L2)")
+}
+
+void add_train_optimiser_options(CLI::App* cmd, train::AdamOptions& adam) {
+  cmd->add_option("--lr", adam.lr, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--weight-decay", adam.weight_decay, "Adam weight decay (L2)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--beta1", o.adam.beta1, "Adam beta1")->capture_default_str();
-  cmd->add_option("--beta2", o.adam.beta2, "Adam beta2")->capture_default_str();
-  cmd->add_option("--adam-eps", o.adam.eps, "Adam epsilon")->capture_default_str();
-  cmd->add_option("--features", a->features,
+  cmd->add_option("--beta1", adam.beta1, "Adam beta1")->capture_default_str();
+  cmd->add_option("--beta2", adam.beta2, "Adam beta2")->capture_default_str();
+  cmd->add_option("--adam-eps", adam.eps, "Adam epsilon")->capture_default_str();
+}
+
+// The architecture: features, predictor and the two GAT layers (TrainOptions' default model).
+void add_train_model_options(CLI::App* cmd, TrainArgs& a) {
+  models::ModelConfig& c = a.options.model;
+  cmd->add_option("--features", a.features,
                   "Node features: glove (what generalises to unseen categories), learned, or glove+learned")
-      ->check(CLI::IsMember({"glove", "learned", "glove+learned"}))
+      ->check(CLI::IsMember(choice_names(feature_names())))
       ->capture_default_str();
-  cmd->add_option("--learned-dim", o.model.learned_dim, "Width of the learned embedding")
+  cmd->add_option("--learned-dim", c.learned_dim, "Width of the learned embedding")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
-  cmd->add_option("--predictor", a->predictor, "Link predictor on h_u * h_v: mlp or dot")
-      ->check(CLI::IsMember({"mlp", "dot"}))
+  cmd->add_option("--predictor", a.predictor, "Link predictor on h_u * h_v: mlp or dot")
+      ->check(CLI::IsMember(choice_names(predictor_names())))
       ->capture_default_str();
-  cmd->add_option("--hidden", a->hidden, "Hidden width of the MLP predictor")
+  cmd->add_option("--hidden", c.predictor_hidden, "Hidden width of the MLP predictor")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
-  cmd->add_option("--heads", a->heads, "Attention heads of the first GAT layer")
+  cmd->add_option("--heads", c.layers[0].heads, "Attention heads of the first GAT layer")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
-  cmd->add_option("--channels", a->channels, "Features per head of the first GAT layer")
+  cmd->add_option("--channels", c.layers[0].channels, "Features per head of the first GAT layer")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
-  cmd->add_option("--out-channels", a->out_channels, "Width of the second (output) GAT layer")
+  cmd->add_option("--out-channels", c.layers[1].channels, "Width of the second (output) GAT layer")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
-  cmd->add_option("--dropout", a->dropout, "Dropout on each GAT layer's input")
+  cmd->add_option("--dropout", c.feature_dropout, "Dropout on each GAT layer's input")
       ->check(CLI::Range(0.0, 0.95))
       ->capture_default_str();
-  cmd->add_option("--attention-dropout", a->attention_dropout, "Dropout on attention coefficients")
+  cmd->add_option("--attention-dropout", c.attention_dropout, "Dropout on attention coefficients")
       ->check(CLI::Range(0.0, 0.95))
       ->capture_default_str();
-  cmd->add_option("--support-hidden", a->support_hidden,
+}
+
+void add_train_support_options(CLI::App* cmd, train::TrainOptions& o) {
+  cmd->add_option("--support-hidden", o.model.support_hidden,
                   "Hidden width of the graded support head (0: none, the paper's model): where a target rests, as a "
                   "softmax over candidates")
       ->check(CLI::Range(0, 4096))
       ->capture_default_str();
-  cmd->add_option("--support-dropout", a->support_dropout, "Dropout on the support head's inputs")
+  cmd->add_option("--support-dropout", o.model.support_dropout, "Dropout on the support head's inputs")
       ->check(CLI::Range(0.0, 0.95))
       ->capture_default_str();
   cmd->add_option("--support-weight", o.support_weight,
@@ -289,12 +360,9 @@ void add_train_command(CLI::App& app) {
          "How much a relationship without a predicate (a pair table's) counts as support, against 1 for on/in/...")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  cmd->add_option("--heuristics", a->heuristics, "Baselines to score: all, cheap (no Katz), none")
-      ->check(CLI::IsMember({"all", "cheap", "none"}))
-      ->capture_default_str();
-  cmd->add_flag("-q,--quiet", a->quiet, "No per-epoch lines and no summary");
-  cmd->callback([a] { run_train(*a); });
+}
 
+void add_embeddings_command(CLI::App& app) {
   auto* emb = app.add_subcommand("embeddings", std::string(summary_of("embeddings")));
   emb->require_subcommand(1);
   auto from = std::make_shared<std::string>(), to = std::make_shared<std::string>();
@@ -310,6 +378,27 @@ void add_train_command(CLI::App& app) {
     std::printf("imported %zu vectors of %d dimensions from %s into %s\n", w.size(), w.dim(), from->c_str(),
                 to->c_str());
   });
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app) {
+  auto a = std::make_shared<TrainArgs>();
+  auto* cmd = app.add_subcommand("train", std::string(summary_of("train")));
+  cmd->footer(
+      "Writes MODEL (safetensors), MODEL's training curve (.curve.png, and .curve.csv beside it) and, with --report, a "
+      "JSON report.");
+  add_train_io_options(cmd, *a);
+  add_train_run_options(cmd, a);
+  add_train_optimiser_options(cmd, a->options.adam);
+  add_train_model_options(cmd, *a);
+  add_train_support_options(cmd, a->options);
+  cmd->add_option("--heuristics", a->heuristics, "Baselines to score: all, cheap (no Katz), none")
+      ->check(CLI::IsMember(choice_names(heuristics_names())))
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", a->quiet, "No per-epoch lines and no summary");
+  cmd->callback([a] { run_train(*a); });
+  add_embeddings_command(app);
 }
 
 }  // namespace gnnav::cli
