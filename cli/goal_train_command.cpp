@@ -26,22 +26,69 @@ struct GoalTrainArgs {
   bool quiet = false;
 };
 
+// A wording no template has (synonyms, word order, politeness, implicit requests): measured,
+// never trained on.
+struct Probe {
+  std::string text, expected, got;
+};
+
+std::vector<Probe> robustness_probes(const std::string& robustness, const models::GoalModelFile& model,
+                                     const models::WordVectors& vectors) {
+  std::vector<Probe> probes;
+  if (robustness.empty()) return probes;
+  const std::string blob = models::serialize_goal_model(model);
+  runtime::GoalParser parser = runtime::GoalParser::from_bytes(blob, "the new model", &vectors);
+  for (const auto& c : eval::read_goal_cases(robustness))
+    probes.push_back({c.text, c.goal(), parser.parse(c.text).sgl()});
+  return probes;
+}
+
+void write_goal_report(const std::string& path, const train::GoalDataset& data, const train::GoalTrainResult& r,
+                       const std::vector<Probe>& probes, int right) {
+  JsonWriter j;
+  j.begin_object().field("templates", data.templates).field("held_out_templates", data.held_out_templates);
+  j.field("train_sentences", static_cast<int64_t>(data.train.size())).field("phrasing_sentences", data.phrasings);
+  j.field("test_sentences", static_cast<int64_t>(data.test.size()));
+  for (const auto& [name, acc] : {std::pair{"train", &r.train}, std::pair{"test_held_out_templates", &r.test}}) {
+    j.key(name).begin_object();
+    for (size_t k = 0; k < models::kGoalSlots; ++k) j.field(models::goal_slot_names()[k], acc->slot[k]);
+    j.field("goal", acc->goal).end_object();
+  }
+  j.key("robustness")
+      .begin_object()
+      .field("right", right)
+      .field("total", static_cast<int64_t>(probes.size()))
+      .key("cases")
+      .begin_array();
+  for (const auto& p : probes)
+    j.begin_object().field("instruction", p.text).field("expected", p.expected).field("got", p.got).end_object();
+  j.end_array().end_object().field("final_loss", r.final_loss).field("seconds", r.seconds).end_object();
+  write_file_atomically(path, j.str() + "\n");
+}
+
+void print_goal_summary(const GoalTrainArgs& a, const train::GoalDataset& data, const train::GoalTrainResult& r,
+                        const std::vector<Probe>& probes, int right) {
+  std::printf(
+      "goal parser: %d templates (%d held out), %zu training sentences (%d from the phrasing grammar) and %zu test "
+      "sentences, %.1f s\n",
+      data.templates, data.held_out_templates, data.train.size(), data.phrasings, data.test.size(), r.seconds);
+  std::printf("held-out templates: action %.2f%%  object %.2f%%  subject %.2f%%  whole goal %.2f%%\n",
+              100 * r.test.slot[0], 100 * r.test.slot[1], 100 * r.test.slot[2], 100 * r.test.goal);
+  if (!probes.empty()) {
+    std::printf("wording no template has: %d of %zu right\n", right, probes.size());
+    for (const auto& p : probes)
+      if (p.got != p.expected)
+        std::printf("  %-50s expected %-28s got %s\n", p.text.c_str(), p.expected.c_str(), p.got.c_str());
+  }
+  std::printf("wrote %s\n", a.out.c_str());
+}
+
 void run_goal_train(GoalTrainArgs a) {
   const models::WordVectors vectors = models::WordVectors::load(a.embeddings);
   const auto data = train::make_goal_dataset(a.sources, a.data);
   a.train.progress = !a.quiet;
   auto r = train::train_goal_parser(data, vectors, a.train);
-  // Wording no template has (synonyms, word order, politeness, implicit requests): measured, never trained on.
-  struct Probe {
-    std::string text, expected, got;
-  };
-  std::vector<Probe> probes;
-  if (!a.robustness.empty()) {
-    const std::string blob = models::serialize_goal_model(r.model);
-    runtime::GoalParser parser = runtime::GoalParser::from_bytes(blob, "the new model", &vectors);
-    for (const auto& c : eval::read_goal_cases(a.robustness))
-      probes.push_back({c.text, c.goal(), parser.parse(c.text).sgl()});
-  }
+  const std::vector<Probe> probes = robustness_probes(a.robustness, r.model, vectors);
   r.model.metadata["gnnav_goal_test_accuracy"] = std::to_string(r.test.goal);
   // What it learned from: `gnnav goal` warns when a parser knows the cut task only.
   r.model.metadata["gnnav_goal_tasks"] = a.sources.sgl_templates.empty() && a.data.phrasings_per_task == 0
@@ -50,42 +97,8 @@ void run_goal_train(GoalTrainArgs a) {
   write_file_atomically(a.out, models::serialize_goal_model(r.model));
   int right = 0;
   for (const auto& p : probes) right += p.got == p.expected;
-  if (!a.report.empty()) {
-    JsonWriter j;
-    j.begin_object().field("templates", data.templates).field("held_out_templates", data.held_out_templates);
-    j.field("train_sentences", static_cast<int64_t>(data.train.size())).field("phrasing_sentences", data.phrasings);
-    j.field("test_sentences", static_cast<int64_t>(data.test.size()));
-    for (const auto& [name, acc] : {std::pair{"train", &r.train}, std::pair{"test_held_out_templates", &r.test}}) {
-      j.key(name).begin_object();
-      for (size_t k = 0; k < models::kGoalSlots; ++k) j.field(models::goal_slot_names()[k], acc->slot[k]);
-      j.field("goal", acc->goal).end_object();
-    }
-    j.key("robustness")
-        .begin_object()
-        .field("right", right)
-        .field("total", static_cast<int64_t>(probes.size()))
-        .key("cases")
-        .begin_array();
-    for (const auto& p : probes)
-      j.begin_object().field("instruction", p.text).field("expected", p.expected).field("got", p.got).end_object();
-    j.end_array().end_object().field("final_loss", r.final_loss).field("seconds", r.seconds).end_object();
-    write_file_atomically(a.report, j.str() + "\n");
-  }
-  if (!a.quiet) {
-    std::printf(
-        "goal parser: %d templates (%d held out), %zu training sentences (%d from the phrasing grammar) and %zu test "
-        "sentences, %.1f s\n",
-        data.templates, data.held_out_templates, data.train.size(), data.phrasings, data.test.size(), r.seconds);
-    std::printf("held-out templates: action %.2f%%  object %.2f%%  subject %.2f%%  whole goal %.2f%%\n",
-                100 * r.test.slot[0], 100 * r.test.slot[1], 100 * r.test.slot[2], 100 * r.test.goal);
-    if (!probes.empty()) {
-      std::printf("wording no template has: %d of %zu right\n", right, probes.size());
-      for (const auto& p : probes)
-        if (p.got != p.expected)
-          std::printf("  %-50s expected %-28s got %s\n", p.text.c_str(), p.expected.c_str(), p.got.c_str());
-    }
-    std::printf("wrote %s\n", a.out.c_str());
-  }
+  if (!a.report.empty()) write_goal_report(a.report, data, r, probes, right);
+  if (!a.quiet) print_goal_summary(a, data, r, probes, right);
 }
 
 }  // namespace
