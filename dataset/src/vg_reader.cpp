@@ -66,7 +66,7 @@ void SkipCounts::merge(const SkipCounts& o) {
 
 namespace {
 
-bool is_json_space(char c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t'; }
+bool is_space_between_images(char c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t'; }
 
 // Offset of the first byte that is not valid UTF-8 (len if all valid): simdjson says only that
 // the element is invalid, and a user wants to know where.
@@ -107,45 +107,37 @@ size_t first_invalid_utf8(const unsigned char* s, size_t len) {
 // Where in `p[0, len)` simdjson's On-Demand front end first fails when it visits every value:
 // the DOM parser, used for speed, only says that the element is invalid, and a user wants the
 // byte. Runs only on the error path.
-size_t locate_json_error(const char* p, size_t len, size_t capacity) {
-  namespace od = simdjson::ondemand;
-  od::parser parser;
-  od::document doc;
-  if (parser.iterate(p, len, capacity).get(doc)) return 0;
-  const char* last = p;
-  auto where = [&]() -> size_t {
+class JsonErrorLocator {
+ public:
+  JsonErrorLocator(const char* p, size_t len) : p_(p), len_(len), last_(p) {}
+
+  size_t locate(size_t capacity) {
+    if (parser_.iterate(p_, len_, capacity).get(doc_)) return 0;
+    simdjson::ondemand::value root;
+    if (doc_.get_value().get(root)) return where();
+    walk(root);
+    return where();
+  }
+
+ private:
+  // How far the document has been read (the last place known, when simdjson cannot say).
+  size_t where() {
     const char* loc = nullptr;
-    if (!doc.current_location().get(loc) && loc != nullptr && loc >= p && loc <= p + len) last = loc;
-    return static_cast<size_t>(last - p);
-  };
-  // Recursive walk; returns false at the first error.
-  std::function<bool(od::value)> walk = [&](od::value v) -> bool {
+    if (!doc_.current_location().get(loc) && loc != nullptr && loc >= p_ && loc <= p_ + len_) last_ = loc;
+    return static_cast<size_t>(last_ - p_);
+  }
+
+  // Visits `v` and everything in it; false at the first error.
+  bool walk(simdjson::ondemand::value v) {
+    namespace od = simdjson::ondemand;
     where();
     od::json_type t;
     if (v.type().get(t)) return false;
     switch (t) {
-      case od::json_type::object: {
-        od::object o;
-        if (v.get_object().get(o)) return false;
-        for (auto f : o) {
-          od::field field;
-          if (std::move(f).get(field)) return false;
-          std::string_view key;
-          if (field.unescaped_key().get(key)) return false;
-          if (!walk(field.value())) return false;
-        }
-        return true;
-      }
-      case od::json_type::array: {
-        od::array a;
-        if (v.get_array().get(a)) return false;
-        for (auto e : a) {
-          od::value ev;
-          if (std::move(e).get(ev)) return false;
-          if (!walk(ev)) return false;
-        }
-        return true;
-      }
+      case od::json_type::object:
+        return walk_object(v);
+      case od::json_type::array:
+        return walk_array(v);
       case od::json_type::string: {
         std::string_view sv;
         return !v.get_string().get(sv);
@@ -164,11 +156,41 @@ size_t locate_json_error(const char* p, size_t len, size_t capacity) {
       }
     }
     return false;
-  };
-  od::value root;
-  if (doc.get_value().get(root)) return where();
-  walk(root);
-  return where();
+  }
+
+  bool walk_object(simdjson::ondemand::value v) {
+    simdjson::ondemand::object o;
+    if (v.get_object().get(o)) return false;
+    for (auto f : o) {
+      simdjson::ondemand::field field;
+      if (std::move(f).get(field)) return false;
+      std::string_view key;
+      if (field.unescaped_key().get(key)) return false;
+      if (!walk(field.value())) return false;
+    }
+    return true;
+  }
+
+  bool walk_array(simdjson::ondemand::value v) {
+    simdjson::ondemand::array a;
+    if (v.get_array().get(a)) return false;
+    for (auto e : a) {
+      simdjson::ondemand::value ev;
+      if (std::move(e).get(ev)) return false;
+      if (!walk(ev)) return false;
+    }
+    return true;
+  }
+
+  const char* p_;
+  size_t len_;
+  const char* last_;
+  simdjson::ondemand::parser parser_;
+  simdjson::ondemand::document doc_;
+};
+
+size_t locate_json_error(const char* p, size_t len, size_t capacity) {
+  return JsonErrorLocator(p, len).locate(capacity);
 }
 
 // False when the name would normalise to nothing ("", "  ", "..."): decided here, where the
@@ -340,6 +362,156 @@ class ImageParser {
   int64_t image_id_ = -1;
 };
 
+// Reads one source's images through a rolling buffer and parses them in parallel, each thread
+// into its own table (merged at the end): the splitter hands out a buffer's worth of images,
+// the threads take contiguous shares of them, and the buffer moves on only when all are done.
+class VgStreamReader {
+ public:
+  VgStreamReader(ByteSource& source, const VgReadOptions& options, RelationshipTable& table)
+      : source_(source),
+        table_(table),
+        threads_(options.threads != 0 ? options.threads
+                                      : std::min(4u, std::max(1u, std::thread::hardware_concurrency()))),
+        partial_(threads_ - 1),
+        progress_("reading " + source.name(), source.progress_total()) {
+    parsers_.push_back(std::make_unique<ImageParser>(source, options, table));
+    for (auto& t : partial_) parsers_.push_back(std::make_unique<ImageParser>(source, options, t));
+    if (source.offset_note().empty()) {
+      // Visual Genome averages about 310 bytes per relationship; reserving up front saves the
+      // page faults and copies of growing a 45 MB vector (plain files only: compressed sizes lie).
+      table.rows.reserve(table.rows.size() + source.progress_total() / 280 / threads_);
+      for (auto& t : partial_) t.rows.reserve(source.progress_total() / 280 / threads_);
+    }
+    if (!options.progress) progress_.set_enabled(false);
+    // A plain file smaller than the buffer gets a buffer its size: zeroing (and faulting in) 16 MB
+    // for five images was most of a small command's time.
+    capacity_ = std::max<size_t>(options.buffer_bytes, 4096);
+    if (source.offset_note().empty() && source.progress_total() > 0)
+      capacity_ = std::max<size_t>(4096, std::min<uint64_t>(capacity_, source.progress_total() + 1));
+    buf_.resize(capacity_ + simdjson::SIMDJSON_PADDING);
+  }
+
+  // Reads, splits and parses the whole stream, then merges the threads' tables.
+  void read_all() {
+    const JsonArraySplitter::ElementFn on_element = [this](uint64_t begin, uint64_t end, bool at_close) {
+      add_pending(begin, end, at_close);
+    };
+    while (true) {
+      if (len_ == capacity_) make_room();
+      const size_t n = source_.read(buf_.data() + len_, capacity_ - len_);
+      if (n == 0) break;
+      len_ += n;
+      const size_t from = static_cast<size_t>(scanned_ - base_);
+      try {
+        splitter_.scan(buf_.data() + from, len_ - from, scanned_, on_element);
+      } catch (const JsonStructureError& e) {
+        parse_pending();  // an error in an earlier image comes first
+        throw Error(source_.name() + ": " + e.what());
+      }
+      scanned_ = base_ + len_;
+      parse_pending();
+      progress_.update(source_.progress_done());
+    }
+    try {
+      splitter_.finish(scanned_);
+    } catch (const JsonStructureError& e) {
+      throw Error(source_.name() + ": " + e.what());
+    }
+    for (const auto& t : partial_) table_.append(t);
+    progress_.finish();
+  }
+
+ private:
+  struct PendingImage {
+    size_t begin, end;  // in buf_
+    uint64_t index;     // image number in the file
+  };
+
+  // The buffer is full: drops the bytes the splitter is done with, or grows when one image is
+  // larger than the buffer (rather than fail).
+  void make_room() {
+    const uint64_t keep = splitter_.closed() ? scanned_ : splitter_.pending_begin();
+    const size_t drop = static_cast<size_t>(keep - base_);
+    if (drop == 0) {
+      capacity_ *= 2;
+      buf_.resize(capacity_ + simdjson::SIMDJSON_PADDING);
+    } else {
+      std::memmove(buf_.data(), buf_.data() + drop, len_ - drop);
+      base_ += drop;
+      len_ -= drop;
+    }
+  }
+
+  // One element the splitter found, trimmed; an empty one is "[]" or a stray comma.
+  void add_pending(uint64_t begin, uint64_t end, bool at_close) {
+    size_t b = static_cast<size_t>(begin - base_), e = static_cast<size_t>(end - base_);
+    while (b < e && is_space_between_images(buf_[b])) ++b;
+    while (e > b && is_space_between_images(buf_[e - 1])) --e;
+    if (b == e) {
+      if (at_close && splitter_.elements() == 0) return;  // "[]": reported below as no images
+      throw Error(source_.name() + ": byte " + std::to_string(base_ + b) + source_.offset_note() +
+                  ": expected an image object, found " + (at_close ? "']' (trailing comma?)" : "','"));
+    }
+    pending_.push_back({b, e, next_index_++});
+  }
+
+  void parse_share(unsigned k) {
+    const size_t n = pending_.size(), from = n * k / threads_, to = n * (k + 1) / threads_;
+    for (size_t i = from; i < to; ++i) {
+      const PendingImage& p = pending_[i];
+      parsers_[k]->parse(buf_.data() + p.begin, p.end - p.begin, buf_.size() - p.begin, base_ + p.begin, p.index);
+    }
+  }
+
+  void parse_pending() {
+    if (threads_ == 1 || pending_.size() < 2 * threads_) {
+      for (unsigned k = 0; k < threads_; ++k) parse_share(k);
+    } else {
+      parse_shares_in_parallel();
+    }
+    pending_.clear();
+  }
+
+  void parse_shares_in_parallel() {
+    std::vector<std::exception_ptr> errors(threads_);
+    std::vector<std::thread> pool;
+    for (unsigned k = 1; k < threads_; ++k)
+      pool.emplace_back([&, k] {
+        try {
+          parse_share(k);
+        } catch (...) {
+          errors[k] = std::current_exception();
+        }
+      });
+    try {
+      parse_share(0);
+    } catch (...) {
+      errors[0] = std::current_exception();
+    }
+    for (auto& t : pool) t.join();
+    // Shares are in file order, so the first failing share holds the earliest error.
+    for (auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  }
+
+  ByteSource& source_;
+  RelationshipTable& table_;
+  const unsigned threads_;
+  std::vector<RelationshipTable> partial_;  // the other threads' tables
+  std::vector<std::unique_ptr<ImageParser>> parsers_;
+  JsonArraySplitter splitter_;
+  ProgressBar progress_;
+  // buf_ holds stream bytes [base_, base_ + len_), with SIMDJSON_PADDING spare bytes after
+  // capacity_ so that any element inside it can be handed to simdjson without a copy.
+  size_t capacity_ = 0;
+  std::vector<char> buf_;
+  uint64_t base_ = 0;
+  size_t len_ = 0;
+  uint64_t scanned_ = 0;  // absolute offset up to which the splitter has looked
+  std::vector<PendingImage> pending_;
+  uint64_t next_index_ = 0;
+};
+
 }  // namespace
 
 void RelationshipTable::append(const RelationshipTable& o) {
@@ -360,123 +532,8 @@ void RelationshipTable::append(const RelationshipTable& o) {
 
 void read_vg_relationships(ByteSource& source, const VgReadOptions& options, RelationshipTable& table) {
   const uint64_t images_before = table.images;
-  // Images are parsed in parallel, each thread into its own table (merged at the end); the
-  // splitter hands out a buffer's worth of images, the threads take contiguous shares of them,
-  // and the buffer moves on only when all are done.
-  unsigned threads =
-      options.threads != 0 ? options.threads : std::min(4u, std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<RelationshipTable> partial(threads - 1);
-  std::vector<std::unique_ptr<ImageParser>> parsers;
-  parsers.push_back(std::make_unique<ImageParser>(source, options, table));
-  for (auto& t : partial) parsers.push_back(std::make_unique<ImageParser>(source, options, t));
-  if (source.offset_note().empty()) {
-    // Visual Genome averages about 310 bytes per relationship; reserving up front saves the
-    // page faults and copies of growing a 45 MB vector (plain files only: compressed sizes lie).
-    table.rows.reserve(table.rows.size() + source.progress_total() / 280 / threads);
-    for (auto& t : partial) t.rows.reserve(source.progress_total() / 280 / threads);
-  }
-  JsonArraySplitter splitter;
-  ProgressBar progress("reading " + source.name(), source.progress_total());
-  if (!options.progress) progress.set_enabled(false);
-
-  // buf holds stream bytes [base, base + len), with SIMDJSON_PADDING spare bytes after capacity
-  // so that any element inside it can be handed to simdjson without a copy.
-  // A plain file smaller than the buffer gets a buffer its size: zeroing (and faulting in) 16 MB
-  // for five images was most of a small command's time.
-  size_t capacity = std::max<size_t>(options.buffer_bytes, 4096);
-  if (source.offset_note().empty() && source.progress_total() > 0)
-    capacity = std::max<size_t>(4096, std::min<uint64_t>(capacity, source.progress_total() + 1));
-  std::vector<char> buf(capacity + simdjson::SIMDJSON_PADDING);
-  uint64_t base = 0;
-  size_t len = 0;
-  uint64_t scanned = 0;  // absolute offset up to which the splitter has looked
-  struct Pending {
-    size_t begin, end;  // in buf
-    uint64_t index;     // image number in the file
-  };
-  std::vector<Pending> pending;
-  uint64_t next_index = 0;
-
-  auto on_element = [&](uint64_t begin, uint64_t end, bool at_close) {
-    size_t b = static_cast<size_t>(begin - base), e = static_cast<size_t>(end - base);
-    while (b < e && is_json_space(buf[b])) ++b;
-    while (e > b && is_json_space(buf[e - 1])) --e;
-    if (b == e) {
-      if (at_close && splitter.elements() == 0) return;  // "[]": reported below as no images
-      throw Error(source.name() + ": byte " + std::to_string(base + b) + source.offset_note() +
-                  ": expected an image object, found " + (at_close ? "']' (trailing comma?)" : "','"));
-    }
-    pending.push_back({b, e, next_index++});
-  };
-  auto parse_share = [&](unsigned k) {
-    const size_t n = pending.size(), from = n * k / threads, to = n * (k + 1) / threads;
-    for (size_t i = from; i < to; ++i) {
-      const Pending& p = pending[i];
-      parsers[k]->parse(buf.data() + p.begin, p.end - p.begin, buf.size() - p.begin, base + p.begin, p.index);
-    }
-  };
-  auto parse_pending = [&] {
-    if (threads == 1 || pending.size() < 2 * threads) {
-      for (unsigned k = 0; k < threads; ++k) parse_share(k);
-    } else {
-      std::vector<std::exception_ptr> errors(threads);
-      std::vector<std::thread> pool;
-      for (unsigned k = 1; k < threads; ++k)
-        pool.emplace_back([&, k] {
-          try {
-            parse_share(k);
-          } catch (...) {
-            errors[k] = std::current_exception();
-          }
-        });
-      try {
-        parse_share(0);
-      } catch (...) {
-        errors[0] = std::current_exception();
-      }
-      for (auto& t : pool) t.join();
-      // Shares are in file order, so the first failing share holds the earliest error.
-      for (auto& e : errors)
-        if (e) std::rethrow_exception(e);
-    }
-    pending.clear();
-  };
-
-  while (true) {
-    if (len == capacity) {
-      const uint64_t keep = splitter.closed() ? scanned : splitter.pending_begin();
-      const size_t drop = static_cast<size_t>(keep - base);
-      if (drop == 0) {
-        // One image larger than the buffer: grow rather than fail.
-        capacity *= 2;
-        buf.resize(capacity + simdjson::SIMDJSON_PADDING);
-      } else {
-        std::memmove(buf.data(), buf.data() + drop, len - drop);
-        base += drop;
-        len -= drop;
-      }
-    }
-    const size_t n = source.read(buf.data() + len, capacity - len);
-    if (n == 0) break;
-    len += n;
-    const size_t from = static_cast<size_t>(scanned - base);
-    try {
-      splitter.scan(buf.data() + from, len - from, scanned, on_element);
-    } catch (const JsonStructureError& e) {
-      parse_pending();  // an error in an earlier image comes first
-      throw Error(source.name() + ": " + e.what());
-    }
-    scanned = base + len;
-    parse_pending();
-    progress.update(source.progress_done());
-  }
-  try {
-    splitter.finish(scanned);
-  } catch (const JsonStructureError& e) {
-    throw Error(source.name() + ": " + e.what());
-  }
-  for (const auto& t : partial) table.append(t);
-  progress.finish();
+  VgStreamReader reader(source, options, table);
+  reader.read_all();
   if (table.images == images_before)
     throw Error(source.name() + ": byte 0: the top-level array is empty; expected at least one image");
 }
