@@ -193,6 +193,94 @@ std::vector<std::array<uint32_t, 2>> pairs_of(const std::vector<uint32_t>& flat)
   return out;
 }
 
+// The sections in file order, each checked against what came before.
+void read_graph_nodes(const Reader& r, CooccurrenceGraph& g) {
+  g.metadata_json = r.text("METAJSON");
+  g.categories = r.strings("CATNAMES");
+  const uint64_t n = g.categories.size();
+  if (n >= 0xffffffffull) r.fail(r.offset_of("CATNAMES"), "too many categories");
+  for (uint64_t i = 1; i < n; ++i)
+    if (!(g.categories[i - 1] < g.categories[i]))
+      r.fail(r.offset_of("CATNAMES"), "category names are not sorted and unique");
+  g.category_frequency = r.array<uint64_t>("CATFREQS", n);
+  g.predicates = r.strings("PREDNAME");
+  g.predicate_spatial = r.array<uint8_t>("PREDSPAT", g.predicates.size());
+}
+
+void read_graph_edges(const Reader& r, CooccurrenceGraph& g) {
+  const uint64_t n = g.categories.size();
+  const auto flat = r.array<uint32_t>("EDGEPAIR");
+  if (flat.size() % 2 != 0) r.fail(r.offset_of("EDGEPAIR"), "odd number of edge endpoints");
+  g.edges = pairs_of(flat);
+  for (uint64_t e = 0; e < g.edges.size(); ++e) {
+    const auto [u, v] = g.edges[e];
+    if (!(u < v && v < n))
+      r.fail(r.offset_of("EDGEPAIR") + e * 8, "edge " + std::to_string(e) + " is not (u < v < categories)");
+    if (e > 0 && !(g.edges[e - 1] < g.edges[e]))
+      r.fail(r.offset_of("EDGEPAIR") + e * 8, "edges are not sorted and unique");
+  }
+}
+
+// Each edge's counts per predicate, and (optional) the part of each count in the edge's direction.
+void read_graph_edge_counts(const Reader& r, CooccurrenceGraph& g) {
+  g.edge_count_begin = r.array<uint64_t>("EDGECBEG", g.edges.size() + 1);
+  g.edge_count_predicate = r.array<uint32_t>("EDGECPRD");
+  g.edge_count_value = r.array<uint64_t>("EDGECVAL", g.edge_count_predicate.size());
+  if (g.edge_count_begin.front() != 0 || g.edge_count_begin.back() != g.edge_count_predicate.size() ||
+      !std::is_sorted(g.edge_count_begin.begin(), g.edge_count_begin.end()))
+    r.fail(r.offset_of("EDGECBEG"), "per-edge count ranges are not consistent");
+  for (uint32_t p : g.edge_count_predicate)
+    if (p >= g.predicates.size()) r.fail(r.offset_of("EDGECPRD"), "predicate id out of range");
+  if (r.has("EDGECFWD")) {
+    g.edge_count_forward = r.array<uint64_t>("EDGECFWD", g.edge_count_value.size());
+    for (size_t k = 0; k < g.edge_count_forward.size(); ++k)
+      if (g.edge_count_forward[k] > g.edge_count_value[k])
+        r.fail(r.offset_of("EDGECFWD") + k * 8, "a count's forward part exceeds the count");
+  }
+}
+
+// The stored adjacency must be the one the edge list builds.
+void read_graph_adjacency(const Reader& r, CooccurrenceGraph& g) {
+  const uint64_t ne = g.edges.size();
+  g.row_begin = r.array<uint64_t>("ADJROWBG", g.categories.size() + 1);
+  g.col = r.array<uint32_t>("ADJCOLMN", 2 * ne);
+  g.entry_edge = r.array<uint32_t>("ADJEDGES", 2 * ne);
+  CooccurrenceGraph check;
+  check.categories.resize(g.categories.size());
+  check.edges = g.edges;
+  check.build_adjacency();
+  if (check.row_begin != g.row_begin || check.col != g.col || check.entry_edge != g.entry_edge)
+    r.fail(r.offset_of("ADJROWBG"), "the adjacency does not match the edge list");
+}
+
+// The link split: its settings, a partition of the edges, and negative pairs in range.
+void read_graph_split(const Reader& r, CooccurrenceGraph& g) {
+  const uint64_t n = g.categories.size(), ne = g.edges.size();
+  const auto cfg = r.array<uint64_t>("SPLITCFG", 4);
+  std::memcpy(&g.split.train_fraction, &cfg[0], 8);
+  std::memcpy(&g.split.val_fraction, &cfg[1], 8);
+  std::memcpy(&g.split.test_fraction, &cfg[2], 8);
+  g.split.seed = cfg[3];
+  g.split.train_edges = r.array<uint32_t>("SPLITTRN");
+  g.split.val_edges = r.array<uint32_t>("SPLITVAL");
+  g.split.test_edges = r.array<uint32_t>("SPLITTST");
+  std::vector<uint8_t> seen(ne, 0);
+  for (const auto* part : {&g.split.train_edges, &g.split.val_edges, &g.split.test_edges})
+    for (uint32_t e : *part) {
+      if (e >= ne || seen[e])
+        r.fail(r.offset_of("SPLITTRN"), "the split's edge lists are not a partition of the edges");
+      seen[e] = 1;
+    }
+  if (std::find(seen.begin(), seen.end(), 0) != seen.end())
+    r.fail(r.offset_of("SPLITTRN"), "the split leaves some edges out");
+  for (const char* tag : {"NEGVALID", "NEGTESTS"}) {
+    auto neg = pairs_of(r.array<uint32_t>(tag));
+    for (const auto& [u, v] : neg)
+      if (!(u < v && v < n)) r.fail(r.offset_of(tag), std::string(tag) + ": negative pair out of range");
+    (std::string(tag) == "NEGVALID" ? g.split.val_negatives : g.split.test_negatives) = std::move(neg);
+  }
+}
+
 }  // namespace
 
 std::string serialize_graph(const CooccurrenceGraph& g) {
@@ -227,76 +315,11 @@ std::string serialize_graph(const CooccurrenceGraph& g) {
 CooccurrenceGraph deserialize_graph(std::string_view bytes, const std::string& name) {
   Reader r(bytes, name);
   CooccurrenceGraph g;
-  g.metadata_json = r.text("METAJSON");
-  g.categories = r.strings("CATNAMES");
-  const uint64_t n = g.categories.size();
-  if (n >= 0xffffffffull) r.fail(r.offset_of("CATNAMES"), "too many categories");
-  for (uint64_t i = 1; i < n; ++i)
-    if (!(g.categories[i - 1] < g.categories[i]))
-      r.fail(r.offset_of("CATNAMES"), "category names are not sorted and unique");
-  g.category_frequency = r.array<uint64_t>("CATFREQS", n);
-  g.predicates = r.strings("PREDNAME");
-  const uint64_t np = g.predicates.size();
-  g.predicate_spatial = r.array<uint8_t>("PREDSPAT", np);
-  const auto flat = r.array<uint32_t>("EDGEPAIR");
-  if (flat.size() % 2 != 0) r.fail(r.offset_of("EDGEPAIR"), "odd number of edge endpoints");
-  g.edges = pairs_of(flat);
-  const uint64_t ne = g.edges.size();
-  for (uint64_t e = 0; e < ne; ++e) {
-    const auto [u, v] = g.edges[e];
-    if (!(u < v && v < n))
-      r.fail(r.offset_of("EDGEPAIR") + e * 8, "edge " + std::to_string(e) + " is not (u < v < categories)");
-    if (e > 0 && !(g.edges[e - 1] < g.edges[e]))
-      r.fail(r.offset_of("EDGEPAIR") + e * 8, "edges are not sorted and unique");
-  }
-  g.edge_count_begin = r.array<uint64_t>("EDGECBEG", ne + 1);
-  g.edge_count_predicate = r.array<uint32_t>("EDGECPRD");
-  g.edge_count_value = r.array<uint64_t>("EDGECVAL", g.edge_count_predicate.size());
-  if (g.edge_count_begin.front() != 0 || g.edge_count_begin.back() != g.edge_count_predicate.size() ||
-      !std::is_sorted(g.edge_count_begin.begin(), g.edge_count_begin.end()))
-    r.fail(r.offset_of("EDGECBEG"), "per-edge count ranges are not consistent");
-  for (uint32_t p : g.edge_count_predicate)
-    if (p >= np) r.fail(r.offset_of("EDGECPRD"), "predicate id out of range");
-  if (r.has("EDGECFWD")) {
-    g.edge_count_forward = r.array<uint64_t>("EDGECFWD", g.edge_count_value.size());
-    for (size_t k = 0; k < g.edge_count_forward.size(); ++k)
-      if (g.edge_count_forward[k] > g.edge_count_value[k])
-        r.fail(r.offset_of("EDGECFWD") + k * 8, "a count's forward part exceeds the count");
-  }
-  g.row_begin = r.array<uint64_t>("ADJROWBG", n + 1);
-  g.col = r.array<uint32_t>("ADJCOLMN", 2 * ne);
-  g.entry_edge = r.array<uint32_t>("ADJEDGES", 2 * ne);
-  {
-    CooccurrenceGraph check;
-    check.categories.resize(n);
-    check.edges = g.edges;
-    check.build_adjacency();
-    if (check.row_begin != g.row_begin || check.col != g.col || check.entry_edge != g.entry_edge)
-      r.fail(r.offset_of("ADJROWBG"), "the adjacency does not match the edge list");
-  }
-  const auto cfg = r.array<uint64_t>("SPLITCFG", 4);
-  std::memcpy(&g.split.train_fraction, &cfg[0], 8);
-  std::memcpy(&g.split.val_fraction, &cfg[1], 8);
-  std::memcpy(&g.split.test_fraction, &cfg[2], 8);
-  g.split.seed = cfg[3];
-  g.split.train_edges = r.array<uint32_t>("SPLITTRN");
-  g.split.val_edges = r.array<uint32_t>("SPLITVAL");
-  g.split.test_edges = r.array<uint32_t>("SPLITTST");
-  std::vector<uint8_t> seen(ne, 0);
-  for (const auto* part : {&g.split.train_edges, &g.split.val_edges, &g.split.test_edges})
-    for (uint32_t e : *part) {
-      if (e >= ne || seen[e])
-        r.fail(r.offset_of("SPLITTRN"), "the split's edge lists are not a partition of the edges");
-      seen[e] = 1;
-    }
-  if (std::find(seen.begin(), seen.end(), 0) != seen.end())
-    r.fail(r.offset_of("SPLITTRN"), "the split leaves some edges out");
-  for (const char* tag : {"NEGVALID", "NEGTESTS"}) {
-    auto neg = pairs_of(r.array<uint32_t>(tag));
-    for (const auto& [u, v] : neg)
-      if (!(u < v && v < n)) r.fail(r.offset_of(tag), std::string(tag) + ": negative pair out of range");
-    (std::string(tag) == "NEGVALID" ? g.split.val_negatives : g.split.test_negatives) = std::move(neg);
-  }
+  read_graph_nodes(r, g);
+  read_graph_edges(r, g);
+  read_graph_edge_counts(r, g);
+  read_graph_adjacency(r, g);
+  read_graph_split(r, g);
   return g;
 }
 
