@@ -333,34 +333,66 @@ std::string format_raw(const std::unordered_map<std::string, uint64_t>& raw) {
 
 std::string basename_of(const std::string& p) { return std::filesystem::path(p).filename().string(); }
 
-}  // namespace
+// Which embedded sources are read: those asked for, or both when no input is given at all.
+struct EmbeddedInputs {
+  bool sample = false, vg150 = false;
+};
 
-GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
-  const auto t_start = Clock::now();
-  GraphBuildResult result;
-  GraphBuildSummary& summary = result.summary;
-
-  // Aliases: user mappings first (earlier lines win), then the general lists.
-  AliasTable object_aliases, predicate_aliases;
-  const bool camel = opt.names.split_camel_case;
-  for (const auto& f : opt.mapping_files) object_aliases.load(f, camel);
-  for (const auto& f : opt.object_alias_files) object_aliases.load(f, camel);
-  for (const auto& f : opt.predicate_alias_files) predicate_aliases.load(f, false);
+EmbeddedInputs embedded_inputs(const GraphBuildOptions& opt) {
   const bool no_input =
       opt.vg_files.empty() && opt.count_files.empty() && !opt.use_embedded_sample && !opt.use_embedded_vg150;
-  const bool sample = opt.use_embedded_sample || no_input, vg150 = opt.use_embedded_vg150 || no_input;
-  if (sample || vg150) object_aliases.load_text(embedded_sample_aliases(), "embedded:household_aliases.txt", camel);
-  NameNormalizer names(&object_aliases, opt.names);
-  PredicateNormalizer preds(&predicate_aliases);
-  PredicateSelection selection = PredicateSelection::parse(opt.predicates, preds);
-  std::set<std::string> vocab_set;
-  if (!opt.vocabulary_file.empty()) vocab_set = read_vocabulary(opt.vocabulary_file, names);
-  Vocabulary vocab(names, preds, selection, opt.vocabulary_file.empty() ? nullptr : &vocab_set);
-  if (opt.min_count == 0) throw Error("--min-count must be at least 1");
+  return {opt.use_embedded_sample || no_input, opt.use_embedded_vg150 || no_input};
+}
 
+// Aliases: user mappings first (earlier lines win), then the general lists, then the embedded
+// sources' own list.
+AliasTable load_object_aliases(const GraphBuildOptions& opt, const EmbeddedInputs& embedded) {
+  AliasTable aliases;
+  const bool camel = opt.names.split_camel_case;
+  for (const auto& f : opt.mapping_files) aliases.load(f, camel);
+  for (const auto& f : opt.object_alias_files) aliases.load(f, camel);
+  if (embedded.sample || embedded.vg150)
+    aliases.load_text(embedded_sample_aliases(), "embedded:household_aliases.txt", camel);
+  return aliases;
+}
+
+AliasTable load_predicate_aliases(const GraphBuildOptions& opt) {
+  AliasTable aliases;
+  for (const auto& f : opt.predicate_alias_files) aliases.load(f, false);
+  return aliases;
+}
+
+// The normalisers and the global dictionaries that every source is counted through. The members
+// point at one another, so it is built in place and never copied or moved.
+struct Normalisation {
+  Normalisation(const GraphBuildOptions& opt, const EmbeddedInputs& embedded)
+      : object_aliases(load_object_aliases(opt, embedded)),
+        predicate_aliases(load_predicate_aliases(opt)),
+        name_normalizer(&object_aliases, opt.names),
+        predicate_normalizer(&predicate_aliases),
+        selection(PredicateSelection::parse(opt.predicates, predicate_normalizer)),
+        vocabulary_set(opt.vocabulary_file.empty() ? std::set<std::string>()
+                                                   : read_vocabulary(opt.vocabulary_file, name_normalizer)),
+        vocab(name_normalizer, predicate_normalizer, selection,
+              opt.vocabulary_file.empty() ? nullptr : &vocabulary_set) {}
+  Normalisation(const Normalisation&) = delete;
+  Normalisation& operator=(const Normalisation&) = delete;
+
+  AliasTable object_aliases, predicate_aliases;
+  NameNormalizer name_normalizer;
+  PredicateNormalizer predicate_normalizer;
+  PredicateSelection selection;
+  std::set<std::string> vocabulary_set;  // --vocab, empty without it
+  Vocabulary vocab;
+};
+
+// Reads every source in order (embedded sample, --vg files, embedded VG150, --counts files) and
+// counts each on its own; the summary gets the per-source lines and the reading totals.
+std::vector<SourceCounts> count_every_source(const GraphBuildOptions& opt, const EmbeddedInputs& embedded,
+                                             Vocabulary& vocab, GraphBuildSummary& summary) {
   std::vector<SourceCounts> per_source;
   auto t_read = Clock::now();
-  if (sample) {
+  if (embedded.sample) {
     SourceSummary src{"embedded:household_relationships.json", "embedded", embedded_sample_json().size()};
     auto bytes = embedded_sample_json();
     auto source = memory_byte_source(bytes.data(), bytes.size(), src.path);
@@ -373,7 +405,7 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
     per_source.push_back(count_vg(*source, opt, vocab, summary, src));
     summary.sources.push_back(src);
   }
-  if (vg150) {
+  if (embedded.vg150) {
     SourceSummary src{"embedded:vg150_spatial_counts.tsv", "embedded", embedded_vg150_spatial_counts().size()};
     per_source.push_back(
         count_table(parse_count_table(embedded_vg150_spatial_counts(), src.path), vocab, summary, src));
@@ -388,82 +420,110 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
   for (const auto& s : summary.sources) summary.input_bytes += s.bytes;
   summary.raw_names = vocab.distinct_raw_names();
   summary.raw_predicates = vocab.distinct_raw_predicates();
+  return per_source;
+}
 
-  if (opt.merge_same_things) apply_same_thing_merges(vocab, names, opt.synsets_file, per_source, summary);
-
-  // Merge the sources per key and per category.
-  const bool take_max = opt.merge == GraphBuildOptions::MergePolicy::kMax;
+// Every source's counts in one: per category, and per (pair, predicate) key, sorted by key.
+struct MergedCounts {
   std::vector<KeyCount> keys;
-  std::vector<uint64_t> freq(vocab.num_categories(), 0);
+  std::vector<uint64_t> frequency;  // indexed by global category id
+};
+
+// Equal keys of several sources (sorted together) become one: their sum, or under --merge max
+// the larger count with that source's direction.
+void combine_equal_keys(std::vector<KeyCount>& keys, bool take_max) {
+  radix_sort(keys);
+  size_t out = 0;
+  for (size_t i = 0; i < keys.size(); ++i) {
+    if (out > 0 && keys[out - 1].key == keys[i].key) {
+      KeyCount& last = keys[out - 1];
+      if (!take_max)
+        last.count += keys[i].count, last.forward += keys[i].forward;
+      else if (keys[i].count > last.count)
+        last = keys[i];  // the larger source's direction too
+    } else {
+      keys[out++] = keys[i];
+    }
+  }
+  keys.resize(out);
+}
+
+// Merges the sources per key and per category (one source is taken as it is, without a copy).
+MergedCounts merge_sources(std::vector<SourceCounts>& per_source, uint32_t num_categories, bool take_max) {
+  MergedCounts m;
+  m.frequency.assign(num_categories, 0);
   for (auto& sc : per_source) {
     for (size_t c = 0; c < sc.frequency.size(); ++c)
-      freq[c] = take_max ? std::max(freq[c], sc.frequency[c]) : freq[c] + sc.frequency[c];
+      m.frequency[c] = take_max ? std::max(m.frequency[c], sc.frequency[c]) : m.frequency[c] + sc.frequency[c];
     if (per_source.size() == 1) {
-      keys = std::move(sc.keys);
+      m.keys = std::move(sc.keys);
       break;
     }
-    keys.insert(keys.end(), sc.keys.begin(), sc.keys.end());
+    m.keys.insert(m.keys.end(), sc.keys.begin(), sc.keys.end());
   }
-  if (per_source.size() > 1) {
-    radix_sort(keys);
-    size_t out = 0;
-    for (size_t i = 0; i < keys.size(); ++i) {
-      if (out > 0 && keys[out - 1].key == keys[i].key) {
-        KeyCount& last = keys[out - 1];
-        if (!take_max)
-          last.count += keys[i].count, last.forward += keys[i].forward;
-        else if (keys[i].count > last.count)
-          last = keys[i];  // the larger source's direction too
-      } else {
-        keys[out++] = keys[i];
-      }
-    }
-    keys.resize(out);
-  }
+  if (per_source.size() > 1) combine_equal_keys(m.keys, take_max);
+  return m;
+}
 
-  // The vocabulary: categories named at least min_category_count times, sorted by name.
-  std::vector<uint32_t> kept;
+// The graph's numbering: kept categories and counted predicates, each sorted by name.
+struct GraphNumbering {
+  std::vector<uint32_t> kept;        // new category id -> global id
+  std::vector<uint32_t> cat_new;     // global id -> new id, kEmpty when dropped as rare
+  std::vector<uint32_t> pred_order;  // new predicate id -> global id
+  std::vector<uint32_t> pred_new;    // global id -> new id
+};
+
+// The vocabulary: categories named at least min_category_count times, sorted by name; and the
+// predicates that were counted, sorted by name.
+GraphNumbering number_by_name(const Vocabulary& vocab, const std::vector<uint64_t>& freq, uint64_t min_category_count) {
+  GraphNumbering n;
   for (uint32_t c = 0; c < vocab.num_categories(); ++c)
-    if (freq[c] > 0 && freq[c] >= opt.min_category_count) kept.push_back(c);
-  std::sort(kept.begin(), kept.end(),
+    if (freq[c] > 0 && freq[c] >= min_category_count) n.kept.push_back(c);
+  std::sort(n.kept.begin(), n.kept.end(),
             [&](uint32_t a, uint32_t b) { return vocab.category_name(a) < vocab.category_name(b); });
-  std::vector<uint32_t> cat_new(vocab.num_categories(), kEmpty);
-  for (uint32_t i = 0; i < kept.size(); ++i) cat_new[kept[i]] = i;
-  if (kept.empty())
+  n.cat_new.assign(vocab.num_categories(), kEmpty);
+  for (uint32_t i = 0; i < n.kept.size(); ++i) n.cat_new[n.kept[i]] = i;
+  if (n.kept.empty())
     throw Error("no categories left to build a graph from (all relationships were skipped or excluded)");
 
-  // Predicates that were counted, sorted by name.
-  std::vector<uint32_t> pred_order(vocab.num_predicates());
-  for (uint32_t p = 0; p < pred_order.size(); ++p) pred_order[p] = p;
-  std::sort(pred_order.begin(), pred_order.end(),
+  n.pred_order.resize(vocab.num_predicates());
+  for (uint32_t p = 0; p < n.pred_order.size(); ++p) n.pred_order[p] = p;
+  std::sort(n.pred_order.begin(), n.pred_order.end(),
             [&](uint32_t a, uint32_t b) { return vocab.predicate_name(a) < vocab.predicate_name(b); });
-  std::vector<uint32_t> pred_new(vocab.num_predicates());
-  for (uint32_t i = 0; i < pred_order.size(); ++i) pred_new[pred_order[i]] = i;
+  n.pred_new.resize(vocab.num_predicates());
+  for (uint32_t i = 0; i < n.pred_order.size(); ++i) n.pred_new[n.pred_order[i]] = i;
+  return n;
+}
 
-  // Re-key in the new numbering, dropping rare categories.
+// Re-keys in the new numbering, dropping rare categories, and sorts again.
+void renumber_keys(std::vector<KeyCount>& keys, const GraphNumbering& n, GraphBuildSummary& summary) {
   size_t out = 0;
   for (const KeyCount& kc : keys) {
-    const uint32_t a = cat_new[key_a(kc.key)], b = cat_new[key_b(kc.key)];
+    const uint32_t a = n.cat_new[key_a(kc.key)], b = n.cat_new[key_b(kc.key)];
     if (a == kEmpty || b == kEmpty) {
       summary.excluded_rare += kc.count;
       continue;
     }
-    keys[out++] = rekeyed(a, b, pred_new[key_p(kc.key)], kc);
+    keys[out++] = rekeyed(a, b, n.pred_new[key_p(kc.key)], kc);
   }
   keys.resize(out);
   radix_sort(keys);
+}
 
-  CooccurrenceGraph& g = result.graph;
-  for (uint32_t c : kept) {
+void add_nodes(CooccurrenceGraph& g, const Vocabulary& vocab, const GraphNumbering& n,
+               const std::vector<uint64_t>& freq) {
+  for (uint32_t c : n.kept) {
     g.categories.emplace_back(vocab.category_name(c));
     g.category_frequency.push_back(freq[c]);
   }
-  for (uint32_t p : pred_order) {
+  for (uint32_t p : n.pred_order) {
     g.predicates.emplace_back(vocab.predicate_name(p));
     g.predicate_spatial.push_back(vocab.spatial(p) ? 1 : 0);
   }
+}
 
-  // Edges: group the sorted keys by pair and apply the rule.
+// Edges: groups the sorted keys by pair and applies the rule.
+void add_edges(CooccurrenceGraph& g, const std::vector<KeyCount>& keys, const GraphBuildOptions& opt) {
   const bool rule_any = opt.edge_rule == GraphBuildOptions::EdgeRule::kAny;
   g.edge_count_begin.push_back(0);
   for (size_t i = 0; i < keys.size();) {
@@ -485,48 +545,88 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
     }
     i = j;
   }
-  g.build_adjacency();
-  g.split = make_link_split(g, opt.split_train, opt.split_val, opt.split_test, opt.seed);
+}
 
-  {
-    JsonWriter m(0);
-    m.begin_object();
-    m.field("format", "gnnav-graph").field("version", static_cast<uint64_t>(1));
-    m.key("sources").begin_array();
-    for (const auto& s : summary.sources)
-      m.begin_object().field("kind", s.kind).field("name", basename_of(s.path)).field("bytes", s.bytes).end_object();
-    m.end_array();
-    m.field("category_key", opt.category_key == GraphBuildOptions::CategoryKey::kSynset ? "synset" : "name");
-    m.field("split_camel_case", opt.names.split_camel_case).field("singularize", opt.names.singularize);
-    m.field("join_compounds", opt.names.join_compounds).field("min_category_count", opt.min_category_count);
-    m.field("predicates", selection.describe()).field("edge_rule", rule_any ? "any" : "total");
-    m.field("min_count", opt.min_count).field("merge", take_max ? "max" : "sum");
-    m.field("object_alias_files", static_cast<uint64_t>(opt.object_alias_files.size()));
-    m.field("predicate_alias_files", static_cast<uint64_t>(opt.predicate_alias_files.size()));
-    m.field("mapping_files", static_cast<uint64_t>(opt.mapping_files.size()));
-    m.field("vocabulary", !opt.vocabulary_file.empty());
-    if (opt.merge_same_things) m.field("merge_same_things", true);
-    m.end_object();
-    g.metadata_json = m.str();
-  }
+// The build settings stored in the graph file (gnnav graph inspect prints them).
+std::string graph_metadata_json(const GraphBuildOptions& opt, const GraphBuildSummary& summary,
+                                const PredicateSelection& selection) {
+  JsonWriter m(0);
+  m.begin_object();
+  m.field("format", "gnnav-graph").field("version", static_cast<uint64_t>(1));
+  m.key("sources").begin_array();
+  for (const auto& s : summary.sources)
+    m.begin_object().field("kind", s.kind).field("name", basename_of(s.path)).field("bytes", s.bytes).end_object();
+  m.end_array();
+  m.field("category_key", opt.category_key == GraphBuildOptions::CategoryKey::kSynset ? "synset" : "name");
+  m.field("split_camel_case", opt.names.split_camel_case).field("singularize", opt.names.singularize);
+  m.field("join_compounds", opt.names.join_compounds).field("min_category_count", opt.min_category_count);
+  m.field("predicates", selection.describe())
+      .field("edge_rule", opt.edge_rule == GraphBuildOptions::EdgeRule::kAny ? "any" : "total");
+  m.field("min_count", opt.min_count).field("merge", opt.merge == GraphBuildOptions::MergePolicy::kMax ? "max" : "sum");
+  m.field("object_alias_files", static_cast<uint64_t>(opt.object_alias_files.size()));
+  m.field("predicate_alias_files", static_cast<uint64_t>(opt.predicate_alias_files.size()));
+  m.field("mapping_files", static_cast<uint64_t>(opt.mapping_files.size()));
+  m.field("vocabulary", !opt.vocabulary_file.empty());
+  if (opt.merge_same_things) m.field("merge_same_things", true);
+  m.end_object();
+  return m.str();
+}
 
-  // Reports of what merged where.
+// categories.tsv: which raw names merged into each category (and the count of those that did).
+std::string categories_report(const CooccurrenceGraph& g, const Vocabulary& vocab, const GraphNumbering& n,
+                              GraphBuildSummary& summary) {
   std::string cats = "category\tfrequency\tdegree\traw_names\n";
-  for (uint32_t i = 0; i < kept.size(); ++i) {
-    const auto& raw = vocab.raw_names(kept[i]);
+  for (uint32_t i = 0; i < n.kept.size(); ++i) {
+    const auto& raw = vocab.raw_names(n.kept[i]);
     if (raw.size() > 1 || (raw.size() == 1 && raw.begin()->first != g.categories[i]))
       summary.merged_names += raw.size();
     cats += g.categories[i] + "\t" + std::to_string(g.category_frequency[i]) + "\t" + std::to_string(g.degree(i)) +
             "\t" + format_raw(raw) + "\n";
   }
-  result.categories_tsv = std::move(cats);
+  return cats;
+}
+
+// predicates.tsv: each counted predicate's total over the kept pairs and its raw forms.
+std::string predicates_report(const CooccurrenceGraph& g, const Vocabulary& vocab, const GraphNumbering& n,
+                              const std::vector<KeyCount>& keys) {
   std::string pr = "predicate\tspatial\tcount\traw_forms\n";
   std::vector<uint64_t> pred_total(g.predicates.size(), 0);
   for (const KeyCount& kc : keys) pred_total[key_p(kc.key)] += kc.count;
-  for (uint32_t i = 0; i < pred_order.size(); ++i)
+  for (uint32_t i = 0; i < n.pred_order.size(); ++i)
     pr += g.predicates[i] + "\t" + (g.predicate_spatial[i] ? "1" : "0") + "\t" + std::to_string(pred_total[i]) + "\t" +
-          format_raw(vocab.raw_predicates(pred_order[i])) + "\n";
-  result.predicates_tsv = std::move(pr);
+          format_raw(vocab.raw_predicates(n.pred_order[i])) + "\n";
+  return pr;
+}
+
+}  // namespace
+
+GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
+  const auto t_start = Clock::now();
+  GraphBuildResult result;
+  GraphBuildSummary& summary = result.summary;
+  const EmbeddedInputs embedded = embedded_inputs(opt);
+  Normalisation norm(opt, embedded);
+  Vocabulary& vocab = norm.vocab;
+  if (opt.min_count == 0) throw Error("--min-count must be at least 1");
+
+  std::vector<SourceCounts> per_source = count_every_source(opt, embedded, vocab, summary);
+  if (opt.merge_same_things)
+    apply_same_thing_merges(vocab, norm.name_normalizer, opt.synsets_file, per_source, summary);
+  MergedCounts merged =
+      merge_sources(per_source, vocab.num_categories(), opt.merge == GraphBuildOptions::MergePolicy::kMax);
+  const GraphNumbering numbering = number_by_name(vocab, merged.frequency, opt.min_category_count);
+  renumber_keys(merged.keys, numbering, summary);
+
+  CooccurrenceGraph& g = result.graph;
+  add_nodes(g, vocab, numbering, merged.frequency);
+  add_edges(g, merged.keys, opt);
+  g.build_adjacency();
+  g.split = make_link_split(g, opt.split_train, opt.split_val, opt.split_test, opt.seed);
+  g.metadata_json = graph_metadata_json(opt, summary, norm.selection);
+
+  // Reports of what merged where.
+  result.categories_tsv = categories_report(g, vocab, numbering, summary);
+  result.predicates_tsv = predicates_report(g, vocab, numbering, merged.keys);
   summary.total_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
   return result;
 }
