@@ -12,6 +12,7 @@
 #include "gnnav/common/process_stats.h"
 #include "gnnav/dataset/graph_builder.h"
 #include "gnnav/dataset/graph_file.h"
+#include "gnnav/dataset/graph_summary.h"
 #include "gnnav/dataset/link_split.h"
 
 namespace gnnav::cli {
@@ -58,7 +59,7 @@ void run_build(GraphArgs& a) {
 
   dataset::GraphBuildResult r = dataset::build_cooccurrence_graph(o);
   const std::string graph_bytes = dataset::serialize_graph(r.graph);
-  const std::string summary = dataset::summary_json(r, o, peak_rss_bytes());
+  const std::string summary = dataset::summarise_graph_build(r, o, peak_rss_bytes()).to_json();
   OutputDir out(a.out);
   out.add("graph.gnng", graph_bytes);
   out.add("summary.json", summary);

@@ -23,6 +23,7 @@ gnnav_library(gnnav_dataset dataset
   src/embedded_sample.cpp
   src/graph_builder.cpp
   src/graph_file.cpp
+  src/graph_summary.cpp
   src/json_array_splitter.cpp
   src/link_split.cpp
   src/predicates.cpp

@@ -28,6 +28,7 @@ add_executable(gnnav_dataset_tests
   dataset/vocabulary_match_test.cpp
   dataset/graph_build_test.cpp
   dataset/graph_file_test.cpp
+  dataset/graph_summary_test.cpp
   dataset/link_split_test.cpp
   dataset/count_table_test.cpp)
 target_link_libraries(gnnav_dataset_tests PRIVATE gnnav::dataset gnnav_test_support GTest::gtest_main

@@ -2,7 +2,7 @@
 // `gnnav graph` as a library call: read the sources, normalise names and predicates, count
 // relationships per unordered category pair and predicate, keep the pairs that pass the edge
 // rule, split the edges, and describe what happened. Options have documented defaults (the
-// paper's settings); the Summary reports every count that summary.json holds.
+// paper's settings); the Summary reports every count that summary.json (graph_summary.h) holds.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -80,8 +80,7 @@ struct GraphBuildResult {
 
 GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& options);
 
-// summary.json: images, relationships, skipped, categories, edges, density, degree, ...
-std::string summary_json(const GraphBuildResult& result, const GraphBuildOptions& options, uint64_t peak_rss);
+// summary.json, what a build did: graph_summary.h.
 
 // The embedded household sample (dataset/sample/), and its alias list.
 std::string_view embedded_sample_json();
