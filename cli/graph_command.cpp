@@ -3,6 +3,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "command_table.h"
 #include "commands.h"
@@ -80,76 +85,106 @@ void run_build(GraphArgs& a) {
   }
 }
 
-void run_inspect(const InspectArgs& a) {
-  const dataset::CooccurrenceGraph g = dataset::load_graph(a.file);
-  const uint32_t n = g.num_nodes();
-  auto degree_order = [&] {
-    std::vector<uint32_t> order(n);
-    for (uint32_t u = 0; u < n; ++u) order[u] = u;
-    std::stable_sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return g.degree(x) > g.degree(y); });
-    return order;
-  };
-  std::optional<uint32_t> cat;
-  if (!a.category.empty()) {
-    cat = g.find_category(a.category);
-    if (!cat) {
-      std::string near;
-      for (uint32_t u = 0; u < n && near.size() < 200; ++u)
-        if (g.categories[u].find(a.category) != std::string::npos) near += (near.empty() ? "" : ", ") + g.categories[u];
-      throw Error(a.file + ": no category '" + a.category + "'" + (near.empty() ? "" : "; similar: " + near));
-    }
+// The category --category names, if any; an unknown one fails with the names that contain it.
+std::optional<uint32_t> inspected_category(const dataset::CooccurrenceGraph& g, const InspectArgs& a) {
+  if (a.category.empty()) return std::nullopt;
+  std::optional<uint32_t> cat = g.find_category(a.category);
+  if (!cat) {
+    std::string near;
+    for (uint32_t u = 0; u < g.num_nodes() && near.size() < 200; ++u)
+      if (g.categories[u].find(a.category) != std::string::npos) near += (near.empty() ? "" : ", ") + g.categories[u];
+    throw Error(a.file + ": no category '" + a.category + "'" + (near.empty() ? "" : "; similar: " + near));
   }
-  // Neighbours of the chosen category, strongest first.
-  std::vector<std::pair<uint32_t, uint32_t>> nbrs;  // (neighbour, edge)
+  return cat;
+}
+
+// Neighbours of the chosen category, strongest first: (neighbour, edge).
+std::vector<std::pair<uint32_t, uint32_t>> strongest_neighbours(const dataset::CooccurrenceGraph& g,
+                                                                std::optional<uint32_t> cat) {
+  std::vector<std::pair<uint32_t, uint32_t>> nbrs;
   if (cat) {
     for (uint64_t k = g.row_begin[*cat]; k < g.row_begin[*cat + 1]; ++k) nbrs.emplace_back(g.col[k], g.entry_edge[k]);
     std::stable_sort(nbrs.begin(), nbrs.end(),
                      [&](const auto& x, const auto& y) { return g.edge_total(x.second) > g.edge_total(y.second); });
   }
-  auto predicate_counts = [&](uint32_t e) {
-    std::vector<std::pair<std::string, uint64_t>> v;
+  return nbrs;
+}
+
+// An edge's counts per predicate, largest first.
+std::vector<std::pair<std::string, uint64_t>> edge_predicate_counts(const dataset::CooccurrenceGraph& g, uint32_t e) {
+  std::vector<std::pair<std::string, uint64_t>> v;
+  for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k)
+    v.emplace_back(g.predicates[g.edge_count_predicate[k]], g.edge_count_value[k]);
+  std::stable_sort(v.begin(), v.end(), [](const auto& x, const auto& y) { return x.second > y.second; });
+  return v;
+}
+
+// Every edge with its per-predicate counts, one line per (edge, predicate): for scripts.
+void print_edges_tsv(const dataset::CooccurrenceGraph& g) {
+  std::string out = "a\tb\tpredicate\tcount\n";
+  for (uint32_t e = 0; e < g.num_edges(); ++e)
     for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k)
-      v.emplace_back(g.predicates[g.edge_count_predicate[k]], g.edge_count_value[k]);
-    std::stable_sort(v.begin(), v.end(), [](const auto& x, const auto& y) { return x.second > y.second; });
-    return v;
-  };
-  if (a.edges) {
-    // Every edge with its per-predicate counts, one line per (edge, predicate): for scripts.
-    std::string out = "a\tb\tpredicate\tcount\n";
-    for (uint32_t e = 0; e < g.num_edges(); ++e)
-      for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k)
-        out += g.categories[g.edges[e][0]] + "\t" + g.categories[g.edges[e][1]] + "\t" +
-               g.predicates[g.edge_count_predicate[k]] + "\t" + std::to_string(g.edge_count_value[k]) + "\n";
-    std::fwrite(out.data(), 1, out.size(), stdout);
-    return;
-  }
-  if (a.json) {
-    JsonWriter j;
-    j.begin_object()
-        .field("file", a.file)
-        .field("categories", static_cast<uint64_t>(n))
-        .field("edges", static_cast<uint64_t>(g.num_edges()));
-    j.field("predicates", static_cast<uint64_t>(g.predicates.size()));
-    j.key("metadata").raw(g.metadata_json);
-    j.key("split").begin_object().field("train", static_cast<uint64_t>(g.split.train_edges.size()));
-    j.field("val", static_cast<uint64_t>(g.split.val_edges.size()))
-        .field("test", static_cast<uint64_t>(g.split.test_edges.size()));
-    j.field("seed", g.split.seed).end_object();
-    if (cat) {
-      j.key("category").begin_object().field("name", g.categories[*cat]).field("frequency", g.category_frequency[*cat]);
-      j.field("degree", static_cast<uint64_t>(g.degree(*cat))).key("neighbours").begin_array();
-      for (size_t i = 0; i < std::min(a.top, nbrs.size()); ++i) {
-        j.begin_object().field("name", g.categories[nbrs[i].first]).field("total", g.edge_total(nbrs[i].second));
-        j.key("counts").begin_object();
-        for (const auto& [p, c] : predicate_counts(nbrs[i].second)) j.field(p, c);
-        j.end_object().end_object();
-      }
-      j.end_array().end_object();
+      out += g.categories[g.edges[e][0]] + "\t" + g.categories[g.edges[e][1]] + "\t" +
+             g.predicates[g.edge_count_predicate[k]] + "\t" + std::to_string(g.edge_count_value[k]) + "\n";
+  std::fwrite(out.data(), 1, out.size(), stdout);
+}
+
+void print_inspect_json(const dataset::CooccurrenceGraph& g, const InspectArgs& a, std::optional<uint32_t> cat,
+                        const std::vector<std::pair<uint32_t, uint32_t>>& nbrs) {
+  JsonWriter j;
+  j.begin_object()
+      .field("file", a.file)
+      .field("categories", static_cast<uint64_t>(g.num_nodes()))
+      .field("edges", static_cast<uint64_t>(g.num_edges()));
+  j.field("predicates", static_cast<uint64_t>(g.predicates.size()));
+  j.key("metadata").raw(g.metadata_json);
+  j.key("split").begin_object().field("train", static_cast<uint64_t>(g.split.train_edges.size()));
+  j.field("val", static_cast<uint64_t>(g.split.val_edges.size()))
+      .field("test", static_cast<uint64_t>(g.split.test_edges.size()));
+  j.field("seed", g.split.seed).end_object();
+  if (cat) {
+    j.key("category").begin_object().field("name", g.categories[*cat]).field("frequency", g.category_frequency[*cat]);
+    j.field("degree", static_cast<uint64_t>(g.degree(*cat))).key("neighbours").begin_array();
+    for (size_t i = 0; i < std::min(a.top, nbrs.size()); ++i) {
+      j.begin_object().field("name", g.categories[nbrs[i].first]).field("total", g.edge_total(nbrs[i].second));
+      j.key("counts").begin_object();
+      for (const auto& [p, c] : edge_predicate_counts(g, nbrs[i].second)) j.field(p, c);
+      j.end_object().end_object();
     }
-    j.end_object();
-    std::fputs(j.str().c_str(), stdout);
-    return;
+    j.end_array().end_object();
   }
+  j.end_object();
+  std::fputs(j.str().c_str(), stdout);
+}
+
+// The table without --category: the most connected categories.
+void print_most_connected(const dataset::CooccurrenceGraph& g, size_t top) {
+  std::printf("\n  %-32s %8s %10s\n", "most connected", "degree", "frequency");
+  std::vector<uint32_t> order(g.num_nodes());
+  for (uint32_t u = 0; u < order.size(); ++u) order[u] = u;
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return g.degree(x) > g.degree(y); });
+  for (size_t i = 0; i < std::min<size_t>(top, order.size()); ++i)
+    std::printf("  %-32s %8u %10llu\n", g.categories[order[i]].c_str(), g.degree(order[i]),
+                static_cast<unsigned long long>(g.category_frequency[order[i]]));
+}
+
+void print_neighbours(const dataset::CooccurrenceGraph& g, uint32_t cat, size_t top,
+                      const std::vector<std::pair<uint32_t, uint32_t>>& nbrs) {
+  std::printf("\n  %s: frequency %llu, degree %u\n", g.categories[cat].c_str(),
+              static_cast<unsigned long long>(g.category_frequency[cat]), g.degree(cat));
+  std::printf("  %-28s %8s  %s\n", "neighbour", "total", "by predicate");
+  for (size_t i = 0; i < std::min(top, nbrs.size()); ++i) {
+    std::string by;
+    for (const auto& [p, c] : edge_predicate_counts(g, nbrs[i].second))
+      by += (by.empty() ? "" : ", ") + p + " " + std::to_string(c);
+    std::printf("  %-28s %8llu  %s\n", g.categories[nbrs[i].first].c_str(),
+                static_cast<unsigned long long>(g.edge_total(nbrs[i].second)), by.c_str());
+  }
+}
+
+void print_inspect_table(const dataset::CooccurrenceGraph& g, const InspectArgs& a, std::optional<uint32_t> cat,
+                         const std::vector<std::pair<uint32_t, uint32_t>>& nbrs) {
+  const uint32_t n = g.num_nodes();
   std::printf("%s\n  categories %u, edges %u, predicates %zu, density %.5f\n", a.file.c_str(), n, g.num_edges(),
               g.predicates.size(), n > 1 ? 2.0 * g.num_edges() / (static_cast<double>(n) * (n - 1)) : 0.0);
   std::printf("  split: %zu train / %zu val / %zu test edges, %zu + %zu negatives, seed %llu\n",
@@ -157,46 +192,41 @@ void run_inspect(const InspectArgs& a) {
               g.split.val_negatives.size(), g.split.test_negatives.size(),
               static_cast<unsigned long long>(g.split.seed));
   std::printf("  built with %s\n", g.metadata_json.c_str());
-  if (!cat) {
-    std::printf("\n  %-32s %8s %10s\n", "most connected", "degree", "frequency");
-    auto order = degree_order();
-    for (size_t i = 0; i < std::min<size_t>(a.top, order.size()); ++i)
-      std::printf("  %-32s %8u %10llu\n", g.categories[order[i]].c_str(), g.degree(order[i]),
-                  static_cast<unsigned long long>(g.category_frequency[order[i]]));
-    return;
-  }
-  std::printf("\n  %s: frequency %llu, degree %u\n", g.categories[*cat].c_str(),
-              static_cast<unsigned long long>(g.category_frequency[*cat]), g.degree(*cat));
-  std::printf("  %-28s %8s  %s\n", "neighbour", "total", "by predicate");
-  for (size_t i = 0; i < std::min(a.top, nbrs.size()); ++i) {
-    std::string by;
-    for (const auto& [p, c] : predicate_counts(nbrs[i].second))
-      by += (by.empty() ? "" : ", ") + p + " " + std::to_string(c);
-    std::printf("  %-28s %8llu  %s\n", g.categories[nbrs[i].first].c_str(),
-                static_cast<unsigned long long>(g.edge_total(nbrs[i].second)), by.c_str());
-  }
+  if (cat)
+    print_neighbours(g, *cat, a.top, nbrs);
+  else
+    print_most_connected(g, a.top);
 }
 
-}  // namespace
+void run_inspect(const InspectArgs& a) {
+  const dataset::CooccurrenceGraph g = dataset::load_graph(a.file);
+  const std::optional<uint32_t> cat = inspected_category(g, a);
+  const auto nbrs = strongest_neighbours(g, cat);
+  if (a.edges)
+    print_edges_tsv(g);
+  else if (a.json)
+    print_inspect_json(g, a, cat, nbrs);
+  else
+    print_inspect_table(g, a, cat, nbrs);
+}
 
-void add_graph_command(CLI::App& app) {
-  auto args = std::make_shared<GraphArgs>();
-  auto* cmd = app.add_subcommand("graph", std::string(summary_of("graph")));
-  cmd->footer(
-      "With no --vg or --counts, the embedded default: the household sample and the VG150 spatial counts.\n"
-      "Writes DIR/graph.gnng (binary, see docs/dataset.md), DIR/summary.json, DIR/categories.tsv\n"
-      "(which raw names merged into which category) and DIR/predicates.tsv.\n"
-      "Full VG: download relationships.json.zip from the Visual Genome site and pass it to --vg as is.");
-  auto& o = args->build;
+// --vg, --counts, the embedded sources and --out.
+void add_graph_input_options(CLI::App* cmd, GraphArgs& args) {
+  auto& o = args.build;
   cmd->add_option("--vg", o.vg_files, "Visual Genome relationships.json (.json, .json.gz or .json.zip); repeatable")
       ->check(CLI::ExistingFile);
   cmd->add_option("--counts", o.count_files, "Pre-counted TSV: subject,predicate,object,count or a,b,count; repeatable")
       ->check(CLI::ExistingFile);
-  cmd->add_flag("--sample", args->sample, "Also read the embedded household sample (our own synthetic relationships)");
-  cmd->add_flag("--vg150-sample", args->vg150_sample,
+  cmd->add_flag("--sample", args.sample, "Also read the embedded household sample (our own synthetic relationships)");
+  cmd->add_flag("--vg150-sample", args.vg150_sample,
                 "Also read the embedded VG150 spatial counts (real Visual Genome facts, derived: "
                 "dataset/sample/make_vg150_spatial.py)");
-  cmd->add_option("--out", args->out, "Output directory (created atomically)");
+  cmd->add_option("--out", args.out, "Output directory (created atomically)");
+}
+
+// How raw names become categories: alias lists, mappings, the vocabulary and WordNet's rules.
+void add_graph_name_options(CLI::App* cmd, GraphArgs& args) {
+  auto& o = args.build;
   cmd->add_option("--object-aliases", o.object_alias_files,
                   "Object alias list, 'canonical,alias,...' per line (e.g. object_alias.txt)")
       ->check(CLI::ExistingFile);
@@ -208,13 +238,13 @@ void add_graph_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--vocab", o.vocabulary_file, "Keep only the categories listed in this file (one per line)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--category-key", args->key, "Category key: name (normalised names) or synset (VG's first synset)")
+  cmd->add_option("--category-key", args.key, "Category key: name (normalised names) or synset (VG's first synset)")
       ->check(CLI::IsMember({"name", "synset"}))
       ->capture_default_str();
-  cmd->add_flag("--no-singularize", args->no_singularize, "Keep plurals (default: WordNet plural to singular)");
-  cmd->add_flag("--no-join-compounds", args->no_join,
+  cmd->add_flag("--no-singularize", args.no_singularize, "Keep plurals (default: WordNet plural to singular)");
+  cmd->add_flag("--no-join-compounds", args.no_join,
                 "Keep 'counter top' as two words (default: join when WordNet has the noun)");
-  cmd->add_flag("--no-camel-split", args->no_camel, "Do not split CamelCase names such as CounterTop");
+  cmd->add_flag("--no-camel-split", args.no_camel, "Do not split CamelCase names such as CounterTop");
   cmd->add_flag("--merge-same-things", o.merge_same_things,
                 "Merge categories that name the same thing through WordNet (fridge/refrigerator, countertop/counter); "
                 "the first-named spelling stays");
@@ -223,26 +253,33 @@ void add_graph_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--min-category-count", o.min_category_count, "Drop categories named fewer times than this")
       ->capture_default_str();
+}
+
+// What is counted and what becomes an edge, the split, and how the run behaves.
+void add_graph_counting_options(CLI::App* cmd, GraphArgs& args) {
+  auto& o = args.build;
   cmd->add_option("--predicates", o.predicates, "Predicates to count: spatial, all, or a file with one per line")
       ->capture_default_str();
   cmd->add_option("--min-count", o.min_count, "Edge when the count reaches this (4 = the paper's 'more than three')")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--edge-rule", args->rule,
+  cmd->add_option("--edge-rule", args.rule,
                   "any: some single predicate reaches --min-count; total: the sum over predicates does")
       ->check(CLI::IsMember({"any", "total"}))
       ->capture_default_str();
-  cmd->add_option("--merge", args->merge, "Combining several sources per (pair, predicate): max or sum")
+  cmd->add_option("--merge", args.merge, "Combining several sources per (pair, predicate): max or sum")
       ->check(CLI::IsMember({"max", "sum"}))
       ->capture_default_str();
-  cmd->add_option("--split", args->split, "Link split fractions train/val/test")->capture_default_str();
+  cmd->add_option("--split", args.split, "Link split fractions train/val/test")->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the link split")->capture_default_str();
   cmd->add_option("--threads", o.threads,
                   "Threads parsing images (0: one per core, at most 4); the output does not depend on it")
       ->capture_default_str();
   cmd->add_flag("--strict", o.strict, "Stop at the first bad record instead of skipping and counting it");
-  cmd->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary lines");
+  cmd->add_flag("-q,--quiet", args.quiet, "No progress bar and no summary lines");
+}
 
+CLI::App* add_graph_inspect_subcommand(CLI::App* cmd) {
   auto inspect_args = std::make_shared<InspectArgs>();
   auto* inspect = cmd->add_subcommand("inspect", "Print a graph's summary, or a category's neighbours");
   inspect->add_option("file", inspect_args->file, "graph.gnng, or the directory gnnav graph wrote")->required();
@@ -255,6 +292,23 @@ void add_graph_command(CLI::App& app) {
     a.file = dataset::resolve_graph_path(a.file).string();
     run_inspect(a);
   });
+  return inspect;
+}
+
+}  // namespace
+
+void add_graph_command(CLI::App& app) {
+  auto args = std::make_shared<GraphArgs>();
+  auto* cmd = app.add_subcommand("graph", std::string(summary_of("graph")));
+  cmd->footer(
+      "With no --vg or --counts, the embedded default: the household sample and the VG150 spatial counts.\n"
+      "Writes DIR/graph.gnng (binary, see docs/dataset.md), DIR/summary.json, DIR/categories.tsv\n"
+      "(which raw names merged into which category) and DIR/predicates.tsv.\n"
+      "Full VG: download relationships.json.zip from the Visual Genome site and pass it to --vg as is.");
+  add_graph_input_options(cmd, *args);
+  add_graph_name_options(cmd, *args);
+  add_graph_counting_options(cmd, *args);
+  auto* inspect = add_graph_inspect_subcommand(cmd);
   auto* exporter = add_graph_export_subcommand(*cmd);
   cmd->callback([args, inspect, exporter] {
     if (inspect->parsed() || exporter->parsed()) return;
