@@ -5,25 +5,16 @@
 
 #include "gnnav/dataset/graph_builder.h"
 
-extern const unsigned char gnnav_household_relationships[];
-extern const std::size_t gnnav_household_relationships_size;
-extern const unsigned char gnnav_household_aliases[];
-extern const std::size_t gnnav_household_aliases_size;
-extern const unsigned char gnnav_vg150_spatial_counts[];
-extern const std::size_t gnnav_vg150_spatial_counts_size;
+std::string_view gnnav_household_relationships();
+std::string_view gnnav_household_aliases();
+std::string_view gnnav_vg150_spatial_counts();
 
 namespace gnnav::dataset {
 
-std::string_view embedded_sample_json() {
-  return {reinterpret_cast<const char*>(gnnav_household_relationships), gnnav_household_relationships_size};
-}
+std::string_view embedded_sample_json() { return gnnav_household_relationships(); }
 
-std::string_view embedded_sample_aliases() {
-  return {reinterpret_cast<const char*>(gnnav_household_aliases), gnnav_household_aliases_size};
-}
+std::string_view embedded_sample_aliases() { return gnnav_household_aliases(); }
 
-std::string_view embedded_vg150_spatial_counts() {
-  return {reinterpret_cast<const char*>(gnnav_vg150_spatial_counts), gnnav_vg150_spatial_counts_size};
-}
+std::string_view embedded_vg150_spatial_counts() { return gnnav_vg150_spatial_counts(); }
 
 }  // namespace gnnav::dataset

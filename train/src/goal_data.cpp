@@ -11,29 +11,17 @@
 #include "gnnav/common/text_lines.h"
 #include "gnnav/models/goal_model.h"
 
-extern const unsigned char gnnav_cut_templates[];
-extern const std::size_t gnnav_cut_templates_size;
-extern const unsigned char gnnav_goal_phrasings[];
-extern const std::size_t gnnav_goal_phrasings_size;
-extern const unsigned char gnnav_goal_lexicon[];
-extern const std::size_t gnnav_goal_lexicon_size;
-extern const unsigned char gnnav_goal_defaults[];
-extern const std::size_t gnnav_goal_defaults_size;
+std::string_view gnnav_cut_templates();
+std::string_view gnnav_goal_phrasings();
+std::string_view gnnav_goal_lexicon();
+std::string_view gnnav_goal_defaults();
 
 namespace gnnav::train {
 
-std::string_view builtin_cut_templates() {
-  return {reinterpret_cast<const char*>(gnnav_cut_templates), gnnav_cut_templates_size};
-}
-std::string_view builtin_goal_phrasings() {
-  return {reinterpret_cast<const char*>(gnnav_goal_phrasings), gnnav_goal_phrasings_size};
-}
-std::string_view builtin_goal_lexicon() {
-  return {reinterpret_cast<const char*>(gnnav_goal_lexicon), gnnav_goal_lexicon_size};
-}
-std::string_view builtin_goal_defaults() {
-  return {reinterpret_cast<const char*>(gnnav_goal_defaults), gnnav_goal_defaults_size};
-}
+std::string_view builtin_cut_templates() { return gnnav_cut_templates(); }
+std::string_view builtin_goal_phrasings() { return gnnav_goal_phrasings(); }
+std::string_view builtin_goal_lexicon() { return gnnav_goal_lexicon(); }
+std::string_view builtin_goal_defaults() { return gnnav_goal_defaults(); }
 
 namespace {
 

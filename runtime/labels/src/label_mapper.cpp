@@ -4,14 +4,11 @@
 
 #include "gnnav/common/error.h"
 
-extern const unsigned char gnnav_ai2thor_type_aliases[];
-extern const std::size_t gnnav_ai2thor_type_aliases_size;
+std::string_view gnnav_ai2thor_type_aliases();  // compiled in (gnnav_embed_file)
 
 namespace gnnav::runtime {
 
-std::string_view ai2thor_type_aliases() {
-  return {reinterpret_cast<const char*>(gnnav_ai2thor_type_aliases), gnnav_ai2thor_type_aliases_size};
-}
+std::string_view ai2thor_type_aliases() { return gnnav_ai2thor_type_aliases(); }
 
 const char* mapping_name(LabelMapping::How how) {
   switch (how) {

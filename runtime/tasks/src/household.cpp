@@ -3,14 +3,11 @@
 #include <algorithm>
 #include <set>
 
-extern const unsigned char gnnav_household_domain[];
-extern const std::size_t gnnav_household_domain_size;
+std::string_view gnnav_household_domain();  // domains/household.pddl, compiled in (gnnav_embed_file)
 
 namespace gnnav::runtime {
 
-std::string_view household_domain_pddl() {
-  return {reinterpret_cast<const char*>(gnnav_household_domain), gnnav_household_domain_size};
-}
+std::string_view household_domain_pddl() { return gnnav_household_domain(); }
 
 const pddl::Domain& household_domain() {
   static const pddl::Domain d = pddl::parse_domain(household_domain_pddl(), "household.pddl");
