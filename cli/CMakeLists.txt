@@ -55,7 +55,7 @@ gnnav_program(gnnav-eval "add_eval_command" SOURCES eval_command.cpp eval_memory
   LIBS gnnav::eval gnnav::dataset gnnav::runtime gnnav::runtime_labels gnnav::train)
 gnnav_program(gnnav-pipeline "add_pipeline_command"
   SOURCES pipeline_command.cpp ${_gen}/sample_kitchen_scene.cpp ${_gen}/sample_kitchen_reachable.cpp
-  LIBS gnnav_pipeline_config gnnav_report_schemas gnnav::dataset gnnav::runtime gnnav::models)
+  LIBS gnnav_pipeline_config gnnav_report_schemas gnnav::eval_reports gnnav::dataset gnnav::runtime gnnav::models)
 
 # The dispatcher: no library at all, so `gnnav --help` is instant; it runs the programs above.
 add_executable(gnnav main.cpp)

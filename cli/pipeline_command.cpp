@@ -24,16 +24,15 @@
 #include "gnnav/common/json_value.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/dataset/graph_file.h"
+#include "gnnav/eval/linkpred_report.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "pipeline_config.h"
 #include "train_report.h"
 
 extern char** environ;
 // The sample kitchen (eval/data/sample_thor), compiled in so the embedded default needs no path.
-extern const unsigned char gnnav_sample_kitchen_scene[];
-extern const std::size_t gnnav_sample_kitchen_scene_size;
-extern const unsigned char gnnav_sample_kitchen_reachable[];
-extern const std::size_t gnnav_sample_kitchen_reachable_size;
+std::string_view gnnav_sample_kitchen_scene();
+std::string_view gnnav_sample_kitchen_reachable();
 
 namespace gnnav::cli {
 namespace fs = std::filesystem;
@@ -207,10 +206,8 @@ void use_sample_kitchen(const fs::path& out, PipelineConfig& c) {
   fs::create_directories(thor / "scenes");
   fs::create_directories(thor / "reachable");
   const fs::path scene = thor / "scenes" / "SampleKitchen.json", reachable = thor / "reachable" / "SampleKitchen.json";
-  write_file_atomically(scene,
-                        {reinterpret_cast<const char*>(gnnav_sample_kitchen_scene), gnnav_sample_kitchen_scene_size});
-  write_file_atomically(
-      reachable, {reinterpret_cast<const char*>(gnnav_sample_kitchen_reachable), gnnav_sample_kitchen_reachable_size});
+  write_file_atomically(scene, gnnav_sample_kitchen_scene());
+  write_file_atomically(reachable, gnnav_sample_kitchen_reachable());
   c.search = {scene, reachable, "Book"};  // not known in advance: it lies on one of the shelves and tables
   c.plan.scene = scene;
   c.plan.instruction = "Cut the bread with the knife.";
@@ -319,9 +316,9 @@ void score_run_on_thor(PipelineJob& job, RunResult& r, const std::string& id, co
                job.graph_dir.string(), "--report", lp.string()},
               r.dir / "linkpred-thor.log");
   }
-  const JsonValue l = read_json(lp);
-  r.thor_balanced = l.required_number("accuracy_balanced_sample", lp.string());
-  r.thor_auc = l.required_number("auc", lp.string());
+  const auto l = eval::LinkPredThorSummary::from_json(read_whole_file(lp), lp.string());
+  r.thor_balanced = l.all.accuracy_balanced_sample;
+  r.thor_auc = l.all.auc;
 }
 
 // Run `i` of the sweep, in OUT/runs/NNN.
