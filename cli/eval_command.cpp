@@ -189,16 +189,20 @@ void run_goal_eval(const GoalEvalArgs& a) {
   if (!a.quiet) std::printf("%s", md.c_str());
 }
 
+// The options every THOR evaluation has: a model file that must exist, and the data directory.
+void required_model_option(CLI::App& c, std::string& model, const std::string& help) {
+  c.add_option("--model", model, help)->required()->check(CLI::ExistingFile);
+}
+void thor_data_option(CLI::App& c, std::string& data, const std::string& help) {
+  c.add_option("--data", data, help)->required()->check(CLI::ExistingDirectory);
+}
+
 void add_eval_linkpred_thor(CLI::App& eval_cmd) {
   auto a = std::make_shared<LinkPredThorArgs>();
   auto* lp = eval_cmd.add_subcommand(
       "linkpred-thor", "Zero-shot link prediction: a VG-trained model against the AI2-THOR floorplans' layout");
-  lp->add_option("--model", a->model, "The model (.safetensors), trained on VG graphs only")
-      ->required()
-      ->check(CLI::ExistingFile);
-  lp->add_option("--data", a->data, "The AI2-THOR data directory (../shared/data/thor: scenes/FloorPlanN.json)")
-      ->required()
-      ->check(CLI::ExistingDirectory);
+  required_model_option(*lp, a->model, "The model (.safetensors), trained on VG graphs only");
+  thor_data_option(*lp, a->data, "The AI2-THOR data directory (../shared/data/thor: scenes/FloorPlanN.json)");
   lp->add_option("--graph", a->graph,
                  "The VG graph the model was trained on (a `gnnav graph` output); default: built from --counts")
       ->check(CLI::ExistingPath);
@@ -228,12 +232,8 @@ void add_eval_search(CLI::App& eval_cmd) {
   auto* sc = eval_cmd.add_subcommand(
       "search",
       "Object search in the AI2-THOR floorplans: every method on the same episodes, SR and SPL per room type");
-  sc->add_option("--model", s->model, "The model (.safetensors) for the gnn method")
-      ->required()
-      ->check(CLI::ExistingFile);
-  sc->add_option("--data", s->data, "The AI2-THOR data directory (../shared/data/thor)")
-      ->required()
-      ->check(CLI::ExistingDirectory);
+  required_model_option(*sc, s->model, "The model (.safetensors) for the gnn method");
+  thor_data_option(*sc, s->data, "The AI2-THOR data directory (../shared/data/thor)");
   sc->add_option("--set", s->options.set,
                  "Episodes: cos or all (COS-POMDP's targets, or every pickupable type) and a floorplan range: cos21-30 "
                  "(the test set), cos1-20 (to tune), all1-30")
@@ -280,12 +280,8 @@ void add_eval_prior(CLI::App& eval_cmd) {
   auto* pc = eval_cmd.add_subcommand(
       "prior",
       "The prior on its own: how each ordering ranks the furniture a pickupable type sits on (hit@1, hit@3, MRR)");
-  pc->add_option("--model", p->model, "The model (.safetensors) for the gnn ordering")
-      ->required()
-      ->check(CLI::ExistingFile);
-  pc->add_option("--data", p->data, "The AI2-THOR data directory (../shared/data/thor)")
-      ->required()
-      ->check(CLI::ExistingDirectory);
+  required_model_option(*pc, p->model, "The model (.safetensors) for the gnn ordering");
+  thor_data_option(*pc, p->data, "The AI2-THOR data directory (../shared/data/thor)");
   pc->add_option("--floorplans", p->options.floorplans,
                  "Floorplans LO-HI of each room type: 21-30 is the test set, 1-20 is for tuning")
       ->capture_default_str();
@@ -321,9 +317,7 @@ void add_eval_instructions(CLI::App& eval_cmd) {
       ->check(CLI::ExistingFile);
   ic->add_option("--goal-model", in->goal_model, "The goal parser (default: the build's goal-parser.safetensors)")
       ->check(CLI::ExistingFile);
-  ic->add_option("--data", in->data, "The AI2-THOR data directory (../shared/data/thor)")
-      ->required()
-      ->check(CLI::ExistingDirectory);
+  thor_data_option(*ic, in->data, "The AI2-THOR data directory (../shared/data/thor)");
   ic->add_option("--per-kitchen", in->options.per_kitchen, "(target, subject) pairs per kitchen and task")
       ->capture_default_str();
   ic->add_option("--search-steps", in->options.search_steps, "Actions per search")->capture_default_str();

@@ -122,16 +122,7 @@ void TaskSim::add_initial_facts() {
     };
     fact(t.seen, "seen");  // the fixed furniture: known_map.h
     fact(t.item, "graspable");
-    fact(t.receptacle, "receptacle");
-    fact(t.openable, "openable");
-    fact(t.open, "open");
-    fact(t.toggleable, "toggleable");
-    fact(t.is_on, "is-on");
-    fact(t.cooker, "cooker");
-    fact(t.sink, "sink");
-    fact(t.faucet, "faucet");
-    fact(t.knife, "knife");
-    fact(t.sliceable, "sliceable");
+    for (const char* trait : runtime::household_traits(t)) facts_.set({trait, {t.name}});
     std::string inside;
     for (const auto& pid : objects[static_cast<size_t>(index_[k])].parents) {
       const int p = w_.scene().find(pid);

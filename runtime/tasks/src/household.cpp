@@ -140,22 +140,24 @@ void add_household_object(pddl::Problem& p, const TaskObject& o, const std::set<
   fact(o.item, "graspable");
   fact(o.item && !o.held && (o.inside.empty() || !o.seen), "loose");  // an unseen item is found where it can be taken
   fact(o.held, "holding");
-  fact(o.receptacle, "receptacle");
-  fact(o.openable, "openable");
-  fact(o.open, "open");
-  fact(o.toggleable, "toggleable");
-  fact(o.is_on, "is-on");
-  fact(o.cooker, "cooker");
-  fact(o.sink, "sink");
-  fact(o.faucet, "faucet");
-  fact(o.knife, "knife");
-  fact(o.sliceable, "sliceable");
+  for (const char* trait : household_traits(o)) p.init.push_back({trait, {o.name}});
   fact(o.type == "user", "user");
   if (!o.inside.empty() && o.seen) p.init.push_back({"inside", {o.name, o.inside}});
   if (!o.in.empty() && keep.count(o.in)) p.init.push_back({"in", {o.name, o.in}});
 }
 
 }  // namespace
+
+std::vector<const char*> household_traits(const TaskObject& o) {
+  const std::pair<bool, const char*> traits[] = {
+      {o.receptacle, "receptacle"}, {o.openable, "openable"},  {o.open, "open"}, {o.toggleable, "toggleable"},
+      {o.is_on, "is-on"},           {o.cooker, "cooker"},      {o.sink, "sink"}, {o.faucet, "faucet"},
+      {o.knife, "knife"},           {o.sliceable, "sliceable"}};
+  std::vector<const char*> out;
+  for (const auto& [on, name] : traits)
+    if (on) out.push_back(name);
+  return out;
+}
 
 std::optional<pddl::Atom> household_goal_atom(const TaskGoal& goal, const std::string& x, const std::string& y) {
   if (goal.action == "contain" && goal.subject == "hand") return pddl::Atom{"delivered", {x}};

@@ -31,6 +31,11 @@ struct TaskObject {
   bool held = false;   // in the robot's hand
 };
 
+// The domain's predicates that an object's fixed traits make true of it, in this order:
+// receptacle, openable, open, toggleable, is-on, cooker, sink, faucet, knife, sliceable. The
+// planner's problem and the simulator's true state both start from them.
+std::vector<const char*> household_traits(const TaskObject& o);
+
 struct TaskGoal {
   std::string action, object, subject;  // "cook", "egg", "microwave"; "hand" for delivery
 };
