@@ -188,8 +188,10 @@ GoalModelFile parse_goal_model(std::string_view bytes, const std::string& name) 
   take("token_vectors", static_cast<int64_t>(m.tokens.size()), m.params.config.token_dim, m.token_vectors.data());
   if (f.tensors.size() != m.params.layout.tensors().size() + 1) meta.fail("unexpected extra tensors in the file");
   meta.require_checksum(h);
-  // Every gnnav_ key is dropped, the written ones and any other (gnnav_goal_tasks too).
-  m.metadata = meta.extras({"gnnav_*"});
+  // The keys serialize_goal_model writes are dropped (it writes them again); the trainer's own
+  // (gnnav_goal_tasks, gnnav_goal_test_accuracy) stay, so `gnnav goal` can tell what it learned from.
+  m.metadata = meta.extras({"gnnav_kind", "gnnav_format_version", "gnnav_goal_config", "gnnav_tokens",
+                            "gnnav_goal_vocabulary", "gnnav_checksum"});
   return m;
 }
 

@@ -41,6 +41,7 @@ class Goal(TempDirCase):
 
         r = run("goal", "Cut the bread with the knife.", "--model", model)
         self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertNotIn("knows the cut task only", r.stderr)
         g = json.loads(r.stdout)
         self.assertEqual((g["action"], g["object"], g["subject"]), ("cut", "bread", "knife"))
         self.assertEqual(g["goal"], "cut bread knife")
@@ -60,6 +61,17 @@ class Goal(TempDirCase):
         self.assertIn("empty line", out[1]["error"])
         self.assertIn("UTF-8", out[3]["error"])
         self.assertEqual(out[4]["task"], "clean")
+
+    def test_a_parser_of_the_cut_templates_alone_says_so(self):
+        emb = os.environ.get("GNNAV_EMBEDDINGS", "")
+        if not os.path.exists(emb):
+            self.skipTest("no GloVe cache (build.sh imports it)")
+        model = os.path.join(self.tmp, "cut.safetensors")
+        r = run("goal", "train", "-q", "--embeddings", emb, "--out", model, "--steps", "30", "--phrasings-per-task", "0")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        r = run("goal", "Cut the bread with the knife.", "--model", model)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("knows the cut task only", r.stderr)
 
     def test_errors(self):
         # A malformed evaluation set is refused before any model is read: file, line, what was expected.
