@@ -60,9 +60,7 @@ inline uint64_t prefix_xor(uint64_t x) {
 void JsonArraySplitter::structural(char c, uint64_t pos, const ElementFn& on_element) {
   switch (c) {
     case '{':
-    case '[':
-      ++depth_;
-      return;
+    case '[': ++depth_; return;
     case '}':
     case ']':
       if (depth_ == 1) {
@@ -86,8 +84,7 @@ void JsonArraySplitter::structural(char c, uint64_t pos, const ElementFn& on_ele
         elem_begin_ = pos + 1;
       }
       return;
-    default:
-      return;
+    default: return;
   }
 }
 

@@ -138,24 +138,18 @@ PredicateSelection PredicateSelection::parse(const std::string& spec, const Pred
 
 bool PredicateSelection::counts(const std::string& canonical) const {
   switch (mode_) {
-    case Mode::kAll:
-      return true;
-    case Mode::kSpatial:
-      return spatial_.count(canonical) > 0;
-    case Mode::kFile:
-      return chosen_.count(canonical) > 0;
+    case Mode::kAll: return true;
+    case Mode::kSpatial: return spatial_.count(canonical) > 0;
+    case Mode::kFile: return chosen_.count(canonical) > 0;
   }
   return false;
 }
 
 std::string PredicateSelection::describe() const {
   switch (mode_) {
-    case Mode::kAll:
-      return "all";
-    case Mode::kSpatial:
-      return "spatial";
-    case Mode::kFile:
-      return "file:" + file_;
+    case Mode::kAll: return "all";
+    case Mode::kSpatial: return "spatial";
+    case Mode::kFile: return "file:" + file_;
   }
   return "";
 }

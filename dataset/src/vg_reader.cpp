@@ -20,36 +20,21 @@ using simdjson::error_code;
 
 const char* skip_reason_name(SkipReason r) {
   switch (r) {
-    case SkipReason::kImageNotObject:
-      return "image_not_object";
-    case SkipReason::kImageWithoutRelationships:
-      return "image_without_relationships";
-    case SkipReason::kRelationshipNotObject:
-      return "relationship_not_object";
-    case SkipReason::kMissingSubject:
-      return "missing_subject";
-    case SkipReason::kMissingObject:
-      return "missing_object";
-    case SkipReason::kMissingPredicate:
-      return "missing_predicate";
-    case SkipReason::kSubjectNotObject:
-      return "subject_not_object";
-    case SkipReason::kObjectNotObject:
-      return "object_not_object";
-    case SkipReason::kSubjectWithoutName:
-      return "subject_without_name";
-    case SkipReason::kObjectWithoutName:
-      return "object_without_name";
-    case SkipReason::kNameNotString:
-      return "name_not_string";
-    case SkipReason::kPredicateNotString:
-      return "predicate_not_string";
-    case SkipReason::kEmptyName:
-      return "empty_name";
-    case SkipReason::kEmptyPredicate:
-      return "empty_predicate";
-    case SkipReason::kCount:
-      break;
+    case SkipReason::kImageNotObject: return "image_not_object";
+    case SkipReason::kImageWithoutRelationships: return "image_without_relationships";
+    case SkipReason::kRelationshipNotObject: return "relationship_not_object";
+    case SkipReason::kMissingSubject: return "missing_subject";
+    case SkipReason::kMissingObject: return "missing_object";
+    case SkipReason::kMissingPredicate: return "missing_predicate";
+    case SkipReason::kSubjectNotObject: return "subject_not_object";
+    case SkipReason::kObjectNotObject: return "object_not_object";
+    case SkipReason::kSubjectWithoutName: return "subject_without_name";
+    case SkipReason::kObjectWithoutName: return "object_without_name";
+    case SkipReason::kNameNotString: return "name_not_string";
+    case SkipReason::kPredicateNotString: return "predicate_not_string";
+    case SkipReason::kEmptyName: return "empty_name";
+    case SkipReason::kEmptyPredicate: return "empty_predicate";
+    case SkipReason::kCount: break;
   }
   return "unknown";
 }
@@ -134,10 +119,8 @@ class JsonErrorLocator {
     od::json_type t;
     if (v.type().get(t)) return false;
     switch (t) {
-      case od::json_type::object:
-        return walk_object(v);
-      case od::json_type::array:
-        return walk_array(v);
+      case od::json_type::object: return walk_object(v);
+      case od::json_type::array: return walk_array(v);
       case od::json_type::string: {
         std::string_view sv;
         return !v.get_string().get(sv);

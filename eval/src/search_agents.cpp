@@ -9,12 +9,9 @@ namespace {
 
 runtime::Action random_action(Rng& rng) {
   switch (rng.below(3)) {
-    case 0:
-      return runtime::Action::kMoveAhead;
-    case 1:
-      return runtime::Action::kRotateLeft;
-    default:
-      return runtime::Action::kRotateRight;
+    case 0: return runtime::Action::kMoveAhead;
+    case 1: return runtime::Action::kRotateLeft;
+    default: return runtime::Action::kRotateRight;
   }
 }
 

@@ -67,14 +67,11 @@ std::array<double, 2> SearchWorld::xz(int object) const {
 runtime::Pose SearchWorld::step(const runtime::Pose& pose, runtime::Action action) const {
   runtime::Pose next = pose;
   switch (action) {
-    case runtime::Action::kRotateLeft:
-      next.heading = (pose.heading + 1) % runtime::kNumHeadings;
-      return next;
+    case runtime::Action::kRotateLeft: next.heading = (pose.heading + 1) % runtime::kNumHeadings; return next;
     case runtime::Action::kRotateRight:
       next.heading = (pose.heading + runtime::kNumHeadings - 1) % runtime::kNumHeadings;
       return next;
-    case runtime::Action::kMoveAhead:
-      break;
+    case runtime::Action::kMoveAhead: break;
   }
   const auto [dc, dr] = runtime::heading_step(pose.heading);
   const runtime::Cell to{pose.cell.col + dc, pose.cell.row + dr};

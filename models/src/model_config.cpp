@@ -10,12 +10,9 @@ namespace gnnav::models {
 
 const char* features_name(ModelConfig::Features f) {
   switch (f) {
-    case ModelConfig::Features::kGlove:
-      return "glove";
-    case ModelConfig::Features::kLearned:
-      return "learned";
-    case ModelConfig::Features::kGloveAndLearned:
-      return "glove+learned";
+    case ModelConfig::Features::kGlove: return "glove";
+    case ModelConfig::Features::kLearned: return "learned";
+    case ModelConfig::Features::kGloveAndLearned: return "glove+learned";
   }
   return "?";
 }

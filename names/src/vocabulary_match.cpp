@@ -20,18 +20,12 @@ uint32_t named_sense(const std::string& name) {
 
 const char* match_name(VocabularyMatch::How how) {
   switch (how) {
-    case VocabularyMatch::How::kExact:
-      return "exact";
-    case VocabularyMatch::How::kSynonym:
-      return "synonym";
-    case VocabularyMatch::How::kSurface:
-      return "surface";
-    case VocabularyMatch::How::kKindOf:
-      return "kind of";
-    case VocabularyMatch::How::kHead:
-      return "head";
-    case VocabularyMatch::How::kNone:
-      return "none";
+    case VocabularyMatch::How::kExact: return "exact";
+    case VocabularyMatch::How::kSynonym: return "synonym";
+    case VocabularyMatch::How::kSurface: return "surface";
+    case VocabularyMatch::How::kKindOf: return "kind of";
+    case VocabularyMatch::How::kHead: return "head";
+    case VocabularyMatch::How::kNone: return "none";
   }
   return "none";
 }

@@ -126,18 +126,12 @@ struct Mix {
     if (uniform() < 0.25) {
       ++malformed;
       switch (pick(8)) {
-        case 0:
-          return {"not json at all", false};
-        case 1:
-          return {"{\"op\":\"observe\",\"detections\":[{\"label\":\"cup\",\"position\":[1,2]}]", false};
-        case 2:
-          return {"{\"op\":\"fly\",\"id\":" + std::to_string(i) + "}", false};
-        case 3:
-          return {"[" + std::string(static_cast<size_t>(pick(300)), '['), false};
-        case 4:
-          return {"{\"op\":\"add_objects\",\"objects\":\"none\"}", false};
-        case 5:
-          return {"{\"op\":\"plan_path\",\"from\":[0,0,0],\"position\":[1,0,1]}", false};  // no map
+        case 0: return {"not json at all", false};
+        case 1: return {"{\"op\":\"observe\",\"detections\":[{\"label\":\"cup\",\"position\":[1,2]}]", false};
+        case 2: return {"{\"op\":\"fly\",\"id\":" + std::to_string(i) + "}", false};
+        case 3: return {"[" + std::string(static_cast<size_t>(pick(300)), '['), false};
+        case 4: return {"{\"op\":\"add_objects\",\"objects\":\"none\"}", false};
+        case 5: return {"{\"op\":\"plan_path\",\"from\":[0,0,0],\"position\":[1,0,1]}", false};  // no map
         case 6: {
           std::string junk(static_cast<size_t>(1 + pick(200)), ' ');
           for (char& c : junk) c = static_cast<char>(1 + pick(255));
@@ -145,8 +139,7 @@ struct Mix {
             if (c == '\n') c = '?';
           return {"{" + junk, false};
         }
-        default:
-          return {"{\"op\":\"start\",\"target\":42}", false};
+        default: return {"{\"op\":\"start\",\"target\":42}", false};
       }
     }
     ++valid;

@@ -519,18 +519,10 @@ std::string with_typo(const std::string& s, Rng& rng) {
   const size_t at = b + 1 + rng.below(e - b - 2);  // an inner letter
   std::string out = s;
   switch (rng.below(4)) {
-    case 0:
-      out.erase(at, 1);
-      break;
-    case 1:
-      out.insert(at, 1, out[at]);
-      break;
-    case 2:
-      out[at] = static_cast<char>('a' + rng.below(26));
-      break;
-    default:
-      std::swap(out[at], out[at + 1]);
-      break;
+    case 0: out.erase(at, 1); break;
+    case 1: out.insert(at, 1, out[at]); break;
+    case 2: out[at] = static_cast<char>('a' + rng.below(26)); break;
+    default: std::swap(out[at], out[at + 1]); break;
   }
   return out;
 }

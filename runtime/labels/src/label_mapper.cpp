@@ -12,14 +12,10 @@ std::string_view ai2thor_type_aliases() { return gnnav_ai2thor_type_aliases(); }
 
 const char* mapping_name(LabelMapping::How how) {
   switch (how) {
-    case LabelMapping::How::kExact:
-      return "exact";
-    case LabelMapping::How::kNormalized:
-      return "normalized";
-    case LabelMapping::How::kNearest:
-      return "nearest";
-    case LabelMapping::How::kUnmapped:
-      return "unmapped";
+    case LabelMapping::How::kExact: return "exact";
+    case LabelMapping::How::kNormalized: return "normalized";
+    case LabelMapping::How::kNearest: return "nearest";
+    case LabelMapping::How::kUnmapped: return "unmapped";
   }
   return "?";
 }

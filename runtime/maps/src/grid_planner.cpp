@@ -163,12 +163,9 @@ class PoseSearch {
 
 const char* action_name(Action a) {
   switch (a) {
-    case Action::kMoveAhead:
-      return "MoveAhead";
-    case Action::kRotateLeft:
-      return "RotateLeft";
-    case Action::kRotateRight:
-      return "RotateRight";
+    case Action::kMoveAhead: return "MoveAhead";
+    case Action::kRotateLeft: return "RotateLeft";
+    case Action::kRotateRight: return "RotateRight";
   }
   return "?";
 }

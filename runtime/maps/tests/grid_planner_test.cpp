@@ -43,12 +43,8 @@ void expect_consistent(const OccupancyGrid& g, const PlanResult& r) {
   Pose p = r.states.front();
   for (std::size_t i = 0; i < r.actions.size(); ++i) {
     switch (r.actions[i]) {
-      case Action::kRotateLeft:
-        p.heading = (p.heading + 1) % 8;
-        break;
-      case Action::kRotateRight:
-        p.heading = (p.heading + 7) % 8;
-        break;
+      case Action::kRotateLeft: p.heading = (p.heading + 1) % 8; break;
+      case Action::kRotateRight: p.heading = (p.heading + 7) % 8; break;
       case Action::kMoveAhead: {
         const auto s = heading_step(p.heading);
         p.cell = {p.cell.col + s[0], p.cell.row + s[1]};

@@ -69,20 +69,13 @@ std::string fmt(double v) {
 
 const char* joint_type_name(int type) {
   switch (type) {
-    case urdf::Joint::REVOLUTE:
-      return "revolute";
-    case urdf::Joint::CONTINUOUS:
-      return "continuous";
-    case urdf::Joint::PRISMATIC:
-      return "prismatic";
-    case urdf::Joint::FLOATING:
-      return "floating";
-    case urdf::Joint::PLANAR:
-      return "planar";
-    case urdf::Joint::FIXED:
-      return "fixed";
-    default:
-      return "unknown";
+    case urdf::Joint::REVOLUTE: return "revolute";
+    case urdf::Joint::CONTINUOUS: return "continuous";
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    case urdf::Joint::FIXED: return "fixed";
+    default: return "unknown";
   }
 }
 
@@ -265,8 +258,7 @@ struct Extent {
         radius = std::max(saved, pose.translation().head<2>().norm() + c.radius + half_len_xy);
         return true;
       }
-      default:
-        return false;
+      default: return false;
     }
   }
   bool usable() const { return contributors > 0 && (max - min).minCoeff() > 1e-6 && (max - min).allFinite(); }

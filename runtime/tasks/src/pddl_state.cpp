@@ -38,10 +38,8 @@ GroundAction ground_action(const Domain& domain, const std::string& name, const 
 
 bool Facts::holds(const Formula& f) const {
   switch (f.kind) {
-    case Formula::Kind::kAtom:
-      return holds(f.atom);
-    case Formula::Kind::kNot:
-      return !holds(f.children[0]);
+    case Formula::Kind::kAtom: return holds(f.atom);
+    case Formula::Kind::kNot: return !holds(f.children[0]);
     case Formula::Kind::kAnd:
       return std::all_of(f.children.begin(), f.children.end(), [&](const Formula& c) { return holds(c); });
     case Formula::Kind::kOr:

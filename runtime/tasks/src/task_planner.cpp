@@ -36,14 +36,10 @@ bool holds(const State& s, int atom) { return (s[static_cast<size_t>(atom) / 64]
 
 bool eval(const Ground& g, const State& s) {
   switch (g.kind) {
-    case Ground::Kind::kTrue:
-      return true;
-    case Ground::Kind::kFalse:
-      return false;
-    case Ground::Kind::kAtom:
-      return holds(s, g.atom);
-    case Ground::Kind::kNot:
-      return !eval(g.children[0], s);
+    case Ground::Kind::kTrue: return true;
+    case Ground::Kind::kFalse: return false;
+    case Ground::Kind::kAtom: return holds(s, g.atom);
+    case Ground::Kind::kNot: return !eval(g.children[0], s);
     case Ground::Kind::kAnd:
       for (const auto& c : g.children)
         if (!eval(c, s)) return false;
@@ -86,13 +82,10 @@ class Grounder {
   bool changes(const std::string& predicate) const { return changing_.count(predicate) > 0; }
   Ground ground(const Formula& f, const pddl::Binding& b) {
     switch (f.kind) {
-      case Formula::Kind::kAtom:
-        return ground_atom(pddl::bind(f.atom, b));
-      case Formula::Kind::kNot:
-        return negation(ground(f.children[0], b));
+      case Formula::Kind::kAtom: return ground_atom(pddl::bind(f.atom, b));
+      case Formula::Kind::kNot: return negation(ground(f.children[0], b));
       case Formula::Kind::kAnd:
-      case Formula::Kind::kOr:
-        return junction(f, b);
+      case Formula::Kind::kOr: return junction(f, b);
     }
     return {};
   }

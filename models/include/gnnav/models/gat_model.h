@@ -59,12 +59,9 @@ template <class Ctx>
 typename Ctx::Var node_features(Ctx& ctx, const ModelConfig& c, const ParameterVars<typename Ctx::Var>& p,
                                 typename Ctx::Var glove) {
   switch (c.features) {
-    case ModelConfig::Features::kGlove:
-      return glove;
-    case ModelConfig::Features::kLearned:
-      return p.embedding;
-    case ModelConfig::Features::kGloveAndLearned:
-      return ctx.concat_columns(glove, p.embedding);
+    case ModelConfig::Features::kGlove: return glove;
+    case ModelConfig::Features::kLearned: return p.embedding;
+    case ModelConfig::Features::kGloveAndLearned: return ctx.concat_columns(glove, p.embedding);
   }
   return glove;
 }
