@@ -193,6 +193,12 @@ void run_goal_eval(const GoalEvalArgs& a) {
 void required_model_option(CLI::App& c, std::string& model, const std::string& help) {
   c.add_option("--model", model, help)->required()->check(CLI::ExistingFile);
 }
+// Where the report goes: JSON at --report with its Markdown (`what`: "table" or "tables") beside
+// it, or the Markdown at --markdown.
+void report_options(CLI::App& c, std::string& report, std::string& markdown, const std::string& what) {
+  c.add_option("--report", report, "Write the report as JSON here (and the " + what + " as Markdown beside it, .md)");
+  c.add_option("--markdown", markdown, "Write the Markdown " + what + " here instead");
+}
 void thor_data_option(CLI::App& c, std::string& data, const std::string& help) {
   c.add_option("--data", data, help)->required()->check(CLI::ExistingDirectory);
 }
@@ -217,8 +223,7 @@ void add_eval_linkpred_thor(CLI::App& eval_cmd) {
                  "wrong guess is worse than leaving the type out)")
       ->check(CLI::ExistingFile);
   lp->add_option("--aliases", a->aliases, "Alias lists for label mapping")->check(CLI::ExistingFile);
-  lp->add_option("--report", a->report, "Write the report as JSON here (and the tables as Markdown beside it, .md)");
-  lp->add_option("--markdown", a->markdown, "Write the Markdown tables here instead");
+  report_options(*lp, a->report, a->markdown, "tables");
   lp->add_option("--seed", a->options.seed, "Seed of the balanced samples")->capture_default_str();
   lp->add_flag("--no-katz", a->no_katz, "Skip the Katz baseline");
   lp->add_flag("--no-thor-aliases", a->no_thor_aliases,
@@ -268,8 +273,7 @@ void add_eval_search(CLI::App& eval_cmd) {
                "Ideal detection: everything in view within range, no false positives");
   sc->add_option("--seed", s->options.seed, "Seed of the start poses and the detector noise")->capture_default_str();
   sc->add_option("--threads", s->options.threads, "Worker threads (0: one per core)")->capture_default_str();
-  sc->add_option("--report", s->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
-  sc->add_option("--markdown", s->markdown, "Write the Markdown table here instead");
+  report_options(*sc, s->report, s->markdown, "table");
   sc->add_option("--png-dir", s->options.png_dir, "Draw the first episode of each room type and method here (PNG)");
   sc->add_flag("-q,--quiet", s->quiet, "No progress and no table on the terminal");
   sc->callback([s] { run_search_eval(*s); });
@@ -302,8 +306,7 @@ void add_eval_prior(CLI::App& eval_cmd) {
         "--support-counts", p->options.support_counts,
         "vg-support's subject-predicate-object count table (default: DATA/../vg/vg150_train_triplet_counts.tsv)")
       ->check(CLI::ExistingFile);
-  pc->add_option("--report", p->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
-  pc->add_option("--markdown", p->markdown, "Write the Markdown table here instead");
+  report_options(*pc, p->report, p->markdown, "table");
   pc->add_flag("-q,--quiet", p->quiet, "No table on the terminal");
   pc->callback([p] { run_prior_eval(*p); });
 }
@@ -339,8 +342,7 @@ void add_eval_goals(CLI::App& eval_cmd) {
   gc->add_option("--model", g->model, "The goal parser (default: the build's goal-parser.safetensors)")
       ->check(CLI::ExistingFile);
   gc->add_option("--vectors", g->vectors, "Word vectors for words the parser has not seen")->check(CLI::ExistingFile);
-  gc->add_option("--report", g->report, "Write the report as JSON here (and the table as Markdown beside it, .md)");
-  gc->add_option("--markdown", g->markdown, "Write the Markdown table here instead");
+  report_options(*gc, g->report, g->markdown, "table");
   gc->add_flag("-q,--quiet", g->quiet, "No table on the terminal");
   gc->callback([g] { run_goal_eval(*g); });
 }

@@ -7,6 +7,7 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
+#include "gnnav/common/text_lines.h"
 
 namespace gnnav::cli {
 namespace fs = std::filesystem;
@@ -74,55 +75,32 @@ class Reader {
   fs::path file_, dir_;
 };
 
+// Option names written as one string of words, in order.
+std::vector<std::string> option_list(std::string_view words) {
+  std::vector<std::string> out;
+  for (std::string_view w : split(words, ' ')) out.emplace_back(w);
+  return out;
+}
+std::set<std::string> option_words(std::string_view words) {
+  const std::vector<std::string> list = option_list(words);
+  return {list.begin(), list.end()};
+}
+
 const std::set<std::string>& graph_option_names() {
-  static const std::set<std::string> names = {"map",
-                                              "vocab",
-                                              "category-key",
-                                              "no-singularize",
-                                              "no-join-compounds",
-                                              "no-camel-split",
-                                              "merge-same-things",
-                                              "min-category-count",
-                                              "predicates",
-                                              "min-count",
-                                              "edge-rule",
-                                              "merge",
-                                              "split",
-                                              "seed",
-                                              "threads",
-                                              "strict"};
+  // `gnnav graph`'s options a config may set.
+  static const std::set<std::string> names = option_words(
+      "map vocab category-key no-singularize no-join-compounds no-camel-split merge-same-things min-category-count "
+      "predicates min-count edge-rule merge split seed threads strict");
   return names;
 }
 
 }  // namespace
 
 const std::vector<std::string>& pipeline_train_options() {
-  static const std::vector<std::string> names = {"epochs",
-                                                 "patience",
-                                                 "supervision-ratio",
-                                                 "seed",
-                                                 "threads",
-                                                 "lr",
-                                                 "weight-decay",
-                                                 "beta1",
-                                                 "beta2",
-                                                 "adam-eps",
-                                                 "features",
-                                                 "learned-dim",
-                                                 "predictor",
-                                                 "hidden",
-                                                 "heads",
-                                                 "channels",
-                                                 "out-channels",
-                                                 "dropout",
-                                                 "attention-dropout",
-                                                 "heuristics",
-                                                 "checkpoint-every",
-                                                 "support-hidden",
-                                                 "support-dropout",
-                                                 "support-weight",
-                                                 "support-any-weight",
-                                                 "support-kind-weight"};
+  static const std::vector<std::string> names = option_list(
+      "epochs patience supervision-ratio seed threads lr weight-decay beta1 beta2 adam-eps features learned-dim "
+      "predictor hidden heads channels out-channels dropout attention-dropout heuristics checkpoint-every "
+      "support-hidden support-dropout support-weight support-any-weight support-kind-weight");
   return names;
 }
 
