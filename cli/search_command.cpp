@@ -17,6 +17,7 @@
 #include "gnnav/runtime/label_mapper.h"
 #include "gnnav/runtime/labelled_model.h"
 #include "gnnav/runtime/search_picture.h"
+#include "gnnav/runtime/search_session.h"
 
 namespace gnnav::cli {
 
@@ -25,9 +26,9 @@ namespace {
 struct SearchArgs {
   std::string model, scene, reachable, target, png, vectors;
   std::vector<std::string> aliases;
-  int max_steps = 100;
+  int max_steps = runtime::SearchOptions{}.max_steps;
   uint64_t seed = 0;
-  double detect_range = 1.5;
+  double detect_range = 1.5;  // the command's own: a detector that sees 1.5 m at its best
   bool json = false;
 };
 
