@@ -138,6 +138,9 @@ void add_goal_train_command(CLI::App& app) {
   tr->add_option("--robustness", t->robustness, "TSV of instruction, action, object, subject: wording no template has")
       ->check(CLI::ExistingFile);
   tr->add_option("--steps", t->train.steps, "Optimiser steps")->capture_default_str();
+  tr->add_option("--ema", t->train.ema_decay,
+                 "Keep an exponential moving average of the weights with this decay (0: off)")
+      ->capture_default_str();
   tr->add_option("--seed", t->train.seed, "Seed")->capture_default_str();
   tr->add_flag("-q,--quiet", t->quiet, "No progress or summary");
   tr->callback([t] { run_goal_train(*t); });

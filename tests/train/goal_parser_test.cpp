@@ -162,7 +162,12 @@ models::WordVectors toy_vectors(std::vector<std::string> words, const std::vecto
 
 // Trained on a small generated set, the pointer puts a noun it never saw in the object slot: the
 // decoded object is the runtime's nearest type, but the pointed word is the unseen noun.
-TEST(GoalParser, PointsAtANounNeverSeenInTraining) {
+// Clean and delivery requests over six nouns, and toy vectors that also know "colander".
+struct PointerData {
+  GoalDataset d;
+  models::WordVectors vectors;
+};
+PointerData pointer_data() {
   GoalDataset d;
   d.vocabulary = tiny_vocabulary();
   d.vocabulary.types["cup"] = "cup", d.vocabulary.types["mug"] = "mug", d.vocabulary.types["sink"] = "sink";
@@ -188,7 +193,11 @@ TEST(GoalParser, PointsAtANounNeverSeenInTraining) {
     for (const auto& t : models::tokenize(e.text)) words.push_back(t);
   std::vector<std::string> all_nouns = nouns;
   all_nouns.push_back("colander");
-  const auto vectors = toy_vectors(words, all_nouns, 8);
+  return {d, toy_vectors(words, all_nouns, 8)};
+}
+
+TEST(GoalParser, PointsAtANounNeverSeenInTraining) {
+  const auto [d, vectors] = pointer_data();
   GoalTrainOptions o;
   o.steps = 300;
   o.batch = 16;
@@ -203,6 +212,22 @@ TEST(GoalParser, PointsAtANounNeverSeenInTraining) {
   EXPECT_EQ(g.object_word, 3) << "the pointer did not choose \"colander\"";
   EXPECT_NE(g.object, "unknown") << "the unseen noun maps onto a type (the nearest in the vectors)";
   EXPECT_GT(g.confidence[1], 0.5);
+}
+
+TEST(GoalTrainer, KeepsTheMovingAverageOfTheWeightsWhenAsked) {
+  const auto [d, vectors] = pointer_data();
+  GoalTrainOptions o;
+  o.batch = 16;
+  o.progress = false;
+  o.steps = 1;
+  const std::vector<float> one = train_goal_parser(d, vectors, o).model.params.values;
+  o.steps = 2;
+  const std::vector<float> two = train_goal_parser(d, vectors, o).model.params.values;
+  o.ema_decay = 0.25;
+  const std::vector<float> avg = train_goal_parser(d, vectors, o).model.params.values;
+  ASSERT_EQ(avg.size(), two.size());
+  EXPECT_NE(avg, two);
+  for (size_t i = 0; i < avg.size(); ++i) ASSERT_NEAR(avg[i], 0.25f * one[i] + 0.75f * two[i], 1e-6f) << i;
 }
 
 TEST(GoalData, LabelsFollowTheTemplatesAndHoldOutWholeTemplates) {

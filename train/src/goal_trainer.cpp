@@ -185,6 +185,20 @@ SlotAccuracy training_sample_accuracy(const GoalDataset& data, const models::Goa
 
 }  // namespace
 
+namespace {
+
+// average = decay * average + (1 - decay) * values, starting from the first step's values.
+void average_weights(std::vector<float>& average, const std::vector<float>& values, double decay) {
+  if (average.empty()) {
+    average = values;
+    return;
+  }
+  const float d = static_cast<float>(decay);
+  for (size_t i = 0; i < values.size(); ++i) average[i] = d * average[i] + (1 - d) * values[i];
+}
+
+}  // namespace
+
 GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVectors& vectors,
                                   const GoalTrainOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -206,12 +220,15 @@ GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVec
   ProgressBar bar("goal parser", static_cast<uint64_t>(o.steps), ProgressBar::Unit::kItems, "steps");
   if (!o.progress) bar.set_enabled(false);
   double loss_avg = 0;
+  std::vector<float> average;
   for (int step = 0; step < o.steps; ++step) {
     const double loss = goal_train_step(optimiser, m.params, sampler.next(data, sentences, o.batch),
                                         o.seed + static_cast<uint64_t>(step));
     loss_avg = step == 0 ? loss : 0.98 * loss_avg + 0.02 * loss;
+    if (o.ema_decay > 0) average_weights(average, m.params.values, o.ema_decay);
     bar.update(static_cast<uint64_t>(step + 1));
   }
+  if (!average.empty()) m.params.values = average;
   bar.finish();
   r.final_loss = loss_avg;
   r.train = training_sample_accuracy(data, m, index);

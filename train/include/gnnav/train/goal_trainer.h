@@ -16,6 +16,9 @@ struct GoalTrainOptions {
   int steps = 3000, batch = 64;
   double lr = 0.003;
   uint64_t seed = 0;
+  // The model kept is an exponential moving average of the weights with this decay (0: the last
+  // step's weights).
+  double ema_decay = 0;
   bool progress = true;
 };
 
