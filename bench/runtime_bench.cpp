@@ -128,7 +128,8 @@ void BM_ModelLoad(benchmark::State& state) {
 BENCHMARK(BM_ModelLoad)->Unit(benchmark::kMillisecond)->Iterations(50)->Arg(150)->Arg(5000);
 
 // The goal parser on one instruction with a typing error: the default shape (GloVe 100-d, hidden
-// 64, 3 x 32, keys 32), a 609-word token table, 123 types and 100 lexicon words, random weights.
+// 64, 3 x 32, keys 32), a 609-word token table, 123 types and 100 lexicon words, random weights;
+// a single model, and an ensemble of three (the build's default parser).
 void BM_GoalParse(benchmark::State& state) {
   models::GoalModelConfig c;
   models::GoalModelFile m(c);
@@ -141,6 +142,9 @@ void BM_GoalParse(benchmark::State& state) {
   m.vocabulary.index();
   Rng rng(3);
   for (float& v : m.params.values) v = 0.2f * (rng.uniform_float() - 0.5f);
+  m.ensemble.assign(static_cast<size_t>(state.range(0) - 1), m.params);
+  for (auto& member : m.ensemble)
+    for (float& v : member.values) v = 0.2f * (rng.uniform_float() - 0.5f);
   for (int i = 0; i < 600; ++i) m.tokens.push_back("word" + std::to_string(1000 + i));
   for (const char* w : {"cut", "bread", "knife", "counter", "top", "please", "the", "with", "on"})
     m.tokens.push_back(w);
@@ -159,7 +163,7 @@ void BM_GoalParse(benchmark::State& state) {
   state.counters["p50_us"] = us[us.size() / 2];
   state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
 }
-BENCHMARK(BM_GoalParse)->Unit(benchmark::kMicrosecond)->Iterations(5000);
+BENCHMARK(BM_GoalParse)->Unit(benchmark::kMicrosecond)->Iterations(5000)->Arg(1)->Arg(3);
 
 // A home's memory of 1,000 records (40 types, 60 places named like AI2-THOR ids, 25 days) saved
 // (serialised, written to a temporary file, fsync'd, renamed) and loaded (read, checksum, parse).

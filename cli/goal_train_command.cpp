@@ -141,6 +141,10 @@ void add_goal_train_command(CLI::App& app) {
   tr->add_option("--ema", t->train.ema_decay,
                  "Keep an exponential moving average of the weights with this decay (0: off)")
       ->capture_default_str();
+  tr->add_option("--members", t->train.members,
+                 "Train this many parsers, from seeds SEED, SEED+1, ..., into one file that averages their predictions")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   tr->add_option("--seed", t->train.seed, "Seed")->capture_default_str();
   tr->add_flag("-q,--quiet", t->quiet, "No progress or summary");
   tr->callback([t] { run_goal_train(*t); });

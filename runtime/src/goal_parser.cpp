@@ -1,24 +1,9 @@
 #include "gnnav/runtime/goal_parser.h"
 
-#include <cmath>
-
 #include "gnnav/common/error.h"
 #include "gnnav/runtime/mapped_file.h"
 
 namespace gnnav::runtime {
-
-namespace {
-
-// The best candidate of each sentence's pointer and its softmax probability; -1 for the
-// sentence's own row (no word names the slot).
-std::pair<int, double> pointed(const models::Matrix<float>& scores, int words) {
-  Eigen::Index best = 0;
-  const float mx = scores.col(0).head(words + 1).maxCoeff(&best);
-  const double sum = (scores.col(0).head(words + 1).array() - mx).exp().sum();
-  return {best == words ? -1 : static_cast<int>(best), 1.0 / sum};
-}
-
-}  // namespace
 
 GoalParser GoalParser::load(const std::filesystem::path& path, const models::WordVectors* extra) {
   const MappedFile f(path);
@@ -30,7 +15,7 @@ GoalParser GoalParser::from_bytes(std::string_view bytes, const std::string& nam
 }
 
 GoalParser::GoalParser(models::GoalModelFile file, const models::WordVectors* extra)
-    : file_(std::move(file)), extra_(extra) {
+    : file_(std::move(file)), extra_(extra), predictor_(file_) {
   const int dim = file_.params.config.token_dim;
   if (extra_ && extra_->dim() != dim)
     throw Error("goal parser: the word vectors have " + std::to_string(extra_->dim()) + " dimensions, the model " +
@@ -42,8 +27,6 @@ GoalParser::GoalParser(models::GoalModelFile file, const models::WordVectors* ex
       if (const float* v = vector_of(w)) mean += models::ConstMatrixMap<float>(v, 1, dim);
     if (mean.norm() > 0) type_vectors_.emplace_back(label, mean / mean.norm());
   }
-  params_ = models::bind_goal_parameters(ctx_, file_.params);
-  mark_ = ctx_.mark();
 }
 
 const float* GoalParser::vector_of(const std::string& word) const {
@@ -78,33 +61,24 @@ Goal GoalParser::parse(std::string_view instruction) {
     const float* v = vector_of(tokens[i]);
     if (v) x.row(static_cast<Eigen::Index>(i)) = models::ConstMatrixMap<float>(v, 1, dim);
   }
-  const auto batch = models::GoalBatch::from_sentences({x}, dim);
-  ctx_.rewind(mark_);
-  const auto out = models::goal_forward(ctx_, params_, ctx_.constant(batch.x), batch);
+  const models::GoalPrediction p = predictor_.predict(x);
   Goal g;
-  const auto task_row = ctx_.value(out.task).row(0);
-  Eigen::Index task = 0;
-  const float mx = task_row.maxCoeff(&task);
-  g.task = models::goal_task_names()[static_cast<size_t>(task)];
-  g.confidence[0] = 1.0 / (task_row.array() - mx).exp().sum();
-  const int words = static_cast<int>(tokens.size());
-  const auto [object_word, object_p] = pointed(ctx_.value(out.pointers[0]), words);
-  const auto [subject_word, subject_p] = pointed(ctx_.value(out.pointers[1]), words);
+  g.task = models::goal_task_names()[static_cast<size_t>(p.task)];
   auto named = [&](size_t i) {
     std::string t = file_.vocabulary.type_at(tokens, i);
     if (t.empty())
       if (const float* v = vector_of(tokens[i])) t = nearest_type(v);
     return t;
   };
-  const auto goal =
-      models::decode_goal(file_.vocabulary, static_cast<int>(task), object_word, subject_word, tokens.size(), named);
+  const auto goal = models::decode_goal(file_.vocabulary, p.task, p.object_word, p.subject_word, tokens.size(), named);
   g.action = goal[0];
   g.object = goal[1];
   g.subject = goal[2];
-  g.object_word = object_word;
-  g.subject_word = subject_word;
-  g.confidence[1] = object_p;
-  g.confidence[2] = (task == 0 || task == 4) ? g.confidence[0] : subject_p;
+  g.object_word = p.object_word;
+  g.subject_word = p.subject_word;
+  g.confidence[0] = p.probability[0];
+  g.confidence[1] = p.probability[1];
+  g.confidence[2] = (p.task == 0 || p.task == 4) ? p.probability[0] : p.probability[2];
   return g;
 }
 

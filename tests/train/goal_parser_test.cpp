@@ -100,6 +100,67 @@ TEST(GoalModel, FileRoundTripsAndRefusesCorruption) {
   for (double c : g.confidence) EXPECT_TRUE(c > 0 && c <= 1) << c;
 }
 
+// An ensemble is one file: version 3 with its member count, each member's tensors read back;
+// a file that declares more members than it holds, or a version this gnnav does not read, is
+// refused with the reason. Members that are all the same model predict what that model does.
+TEST(GoalModel, EnsembleFileRoundTripsAndAveragesItsMembers) {
+  models::GoalModelFile m = tiny_model();
+  models::GoalParameters other = m.params;
+  for (float& v : other.values) v = -v;
+  m.ensemble = {other, m.params};
+  const std::string bytes = models::serialize_goal_model(m);
+  const auto back = models::parse_goal_model(bytes, "trio");
+  ASSERT_EQ(back.ensemble.size(), 2u);
+  EXPECT_EQ(back.params.values, m.params.values);
+  EXPECT_EQ(back.ensemble[0].values, other.values);
+  EXPECT_EQ(back.ensemble[1].values, m.params.values);
+  EXPECT_EQ(back.metadata.count("gnnav_goal_members"), 0u) << "the reader's own key is not an extra";
+  EXPECT_EQ(models::serialize_goal_model(back), bytes);
+  auto refused = [](const std::string& b) {
+    try {
+      models::parse_goal_model(b, "trio");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string b = bytes;
+    const size_t at = b.find(from);
+    return at == std::string::npos ? std::string() : b.replace(at, from.size(), to);
+  };
+  // The header's JSON has the same length after each edit, so the offsets stay valid.
+  EXPECT_NE(refused(with("\"gnnav_goal_members\":\"3\"", "\"gnnav_goal_members\":\"4\""))
+                .find("fewer tensors than its 4 members"),
+            std::string::npos);
+  EXPECT_NE(refused(with("\"gnnav_goal_members\":\"3\"", "\"gnnav_goal_members\":\"x\"")).find("gnnav_goal_members"),
+            std::string::npos);
+  EXPECT_NE(refused(with("\"gnnav_format_version\":\"3\"", "\"gnnav_format_version\":\"4\"")).find("versions 2 and 3"),
+            std::string::npos);
+  EXPECT_NE(refused(with("\"gnnav_format_version\":\"3\"", "\"gnnav_format_version\":\"2\"")).find("extra tensors"),
+            std::string::npos)
+      << "a version-2 file holds one model";
+
+  models::GoalModelFile same = tiny_model();
+  same.ensemble = {same.params, same.params};
+  const models::Matrix<float> x = models::Matrix<float>::Identity(3, 3);
+  const auto one = models::GoalPredictor(tiny_model()).predict(x);
+  const auto three = models::GoalPredictor(same).predict(x);
+  EXPECT_EQ(three.task, one.task);
+  EXPECT_EQ(three.object_word, one.object_word);
+  EXPECT_EQ(three.subject_word, one.subject_word);
+  for (size_t k = 0; k < models::kGoalSlots; ++k) EXPECT_NEAR(three.probability[k], one.probability[k], 1e-12) << k;
+  // A second member certain of the first's task (its bias 50 higher): the average is halfway
+  // between the first's probability and 1; the pointers, which the bias does not touch, stay.
+  models::GoalModelFile sure = tiny_model();
+  sure.ensemble = {sure.params};
+  sure.ensemble[0].tensor("task.bias")(0, one.task) += 50;
+  const auto two = models::GoalPredictor(sure).predict(x);
+  EXPECT_EQ(two.task, one.task);
+  EXPECT_NEAR(two.probability[0], (one.probability[0] + 1) / 2, 1e-12);
+  EXPECT_NEAR(two.probability[1], one.probability[1], 1e-12);
+}
+
 // A pointed word becomes a type: the longest label around it, its singular, the lexicon, or one
 // typing error away; and each task fills the subject by its rule.
 TEST(GoalVocabulary, NamesTypesAndDecodesEveryTask) {
@@ -228,6 +289,28 @@ TEST(GoalTrainer, KeepsTheMovingAverageOfTheWeightsWhenAsked) {
   ASSERT_EQ(avg.size(), two.size());
   EXPECT_NE(avg, two);
   for (size_t i = 0; i < avg.size(); ++i) ASSERT_NEAR(avg[i], 0.25f * one[i] + 0.75f * two[i], 1e-6f) << i;
+}
+
+// An ensemble's members are the single models of its seeds, bit for bit.
+TEST(GoalTrainer, TrainsAnEnsembleFromConsecutiveSeeds) {
+  const auto [d, vectors] = pointer_data();
+  GoalTrainOptions o;
+  o.batch = 16;
+  o.progress = false;
+  o.steps = 20;
+  o.seed = 4;
+  const auto first = train_goal_parser(d, vectors, o);
+  o.seed = 5;
+  const auto second = train_goal_parser(d, vectors, o);
+  o.seed = 4;
+  o.members = 2;
+  const auto both = train_goal_parser(d, vectors, o);
+  ASSERT_EQ(both.model.ensemble.size(), 1u);
+  EXPECT_EQ(both.model.params.values, first.model.params.values);
+  EXPECT_EQ(both.model.ensemble[0].values, second.model.params.values);
+  EXPECT_NEAR(both.final_loss, (first.final_loss + second.final_loss) / 2, 1e-12);
+  o.members = 0;
+  EXPECT_THROW(train_goal_parser(d, vectors, o), Error);
 }
 
 TEST(GoalData, LabelsFollowTheTemplatesAndHoldOutWholeTemplates) {

@@ -83,22 +83,12 @@ SlotAccuracy accuracy(const std::vector<GoalExample>& set, const models::GoalMod
                       const std::map<std::string, int>& index) {
   SlotAccuracy a;
   a.examples = static_cast<int>(set.size());
-  models::PlainContext<float> ctx;
-  const auto pv = models::bind_goal_parameters(ctx, m.params);
-  const size_t mark = ctx.mark();
+  models::GoalPredictor predictor(m);
   for (const auto& e : set) {
     const Sentence s = read_sentence(e.text, m, index);
-    const auto batch = models::GoalBatch::from_sentences({s.x}, m.params.config.token_dim);
-    ctx.rewind(mark);
-    const auto out = models::goal_forward(ctx, pv, ctx.constant(batch.x), batch);
-    Eigen::Index task = 0, obj = 0, sub = 0;
-    ctx.value(out.task).row(0).maxCoeff(&task);
-    const int n = static_cast<int>(s.tokens.size());
-    ctx.value(out.pointers[0]).col(0).head(n + 1).maxCoeff(&obj);
-    ctx.value(out.pointers[1]).col(0).head(n + 1).maxCoeff(&sub);
+    const models::GoalPrediction p = predictor.predict(s.x);
     auto named = [&](size_t i) { return m.vocabulary.type_at(s.tokens, i); };
-    const auto goal = models::decode_goal(m.vocabulary, static_cast<int>(task), obj == n ? -1 : static_cast<int>(obj),
-                                          sub == n ? -1 : static_cast<int>(sub), s.tokens.size(), named);
+    const auto goal = models::decode_goal(m.vocabulary, p.task, p.object_word, p.subject_word, s.tokens.size(), named);
     bool all = true;
     for (size_t k = 0; k < models::kGoalSlots; ++k) {
       a.slot[k] += goal[k] == e.goal[k];
@@ -199,10 +189,36 @@ void average_weights(std::vector<float>& average, const std::vector<float>& valu
 
 }  // namespace
 
+namespace {
+
+// One member's training: Adam from the seed's initialisation; its final smoothed loss.
+double train_member(models::GoalParameters& params, const GoalDataset& data, const std::vector<Sentence>& sentences,
+                    const GoalTrainOptions& o, uint64_t seed, ProgressBar& bar, uint64_t steps_before) {
+  initialise_goal_parameters(params, seed);
+  GoalTrainOptions member = o;
+  member.seed = seed;
+  GoalOptimiser optimiser(member, params.values.size());
+  GoalBatchSampler sampler(data.train.size(), seed);
+  double loss_avg = 0;
+  std::vector<float> average;
+  for (int step = 0; step < o.steps; ++step) {
+    const double loss =
+        goal_train_step(optimiser, params, sampler.next(data, sentences, o.batch), seed + static_cast<uint64_t>(step));
+    loss_avg = step == 0 ? loss : 0.98 * loss_avg + 0.02 * loss;
+    if (o.ema_decay > 0) average_weights(average, params.values, o.ema_decay);
+    bar.update(steps_before + static_cast<uint64_t>(step + 1));
+  }
+  if (!average.empty()) params.values = average;
+  return loss_avg;
+}
+
+}  // namespace
+
 GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVectors& vectors,
                                   const GoalTrainOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (data.train.empty()) throw Error("goal parser: no training sentences");
+  if (o.members < 1) throw Error("goal parser: members must be at least 1, not " + std::to_string(o.members));
   models::GoalModelConfig config;
   config.token_dim = vectors.dim();
   GoalTrainResult r{models::GoalModelFile(config), {}, {}, 0, 0};
@@ -211,26 +227,20 @@ GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVec
   build_token_table(m, data, vectors);
   std::map<std::string, int> index;
   for (size_t i = 0; i < m.tokens.size(); ++i) index[m.tokens[i]] = static_cast<int>(i);
-  initialise_goal_parameters(m.params, o.seed);
   std::vector<Sentence> sentences;
   for (const auto& e : data.train) sentences.push_back(read_sentence(e.text, m, index));
 
-  GoalOptimiser optimiser(o, m.params.values.size());
-  GoalBatchSampler sampler(data.train.size(), o.seed);
-  ProgressBar bar("goal parser", static_cast<uint64_t>(o.steps), ProgressBar::Unit::kItems, "steps");
+  const auto steps = static_cast<uint64_t>(o.steps);
+  ProgressBar bar("goal parser", steps * static_cast<uint64_t>(o.members), ProgressBar::Unit::kItems, "steps");
   if (!o.progress) bar.set_enabled(false);
-  double loss_avg = 0;
-  std::vector<float> average;
-  for (int step = 0; step < o.steps; ++step) {
-    const double loss = goal_train_step(optimiser, m.params, sampler.next(data, sentences, o.batch),
-                                        o.seed + static_cast<uint64_t>(step));
-    loss_avg = step == 0 ? loss : 0.98 * loss_avg + 0.02 * loss;
-    if (o.ema_decay > 0) average_weights(average, m.params.values, o.ema_decay);
-    bar.update(static_cast<uint64_t>(step + 1));
+  m.ensemble.assign(static_cast<size_t>(o.members - 1), models::GoalParameters(config));
+  for (int k = 0; k < o.members; ++k) {
+    models::GoalParameters& p = k == 0 ? m.params : m.ensemble[static_cast<size_t>(k - 1)];
+    r.final_loss +=
+        train_member(p, data, sentences, o, o.seed + static_cast<uint64_t>(k), bar, steps * static_cast<uint64_t>(k)) /
+        o.members;
   }
-  if (!average.empty()) m.params.values = average;
   bar.finish();
-  r.final_loss = loss_avg;
   r.train = training_sample_accuracy(data, m, index);
   r.test = accuracy(data.test, m, index);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

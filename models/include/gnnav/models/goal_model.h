@@ -149,9 +149,15 @@ GoalOutputs<typename Ctx::Var> goal_forward(Ctx& ctx, const GoalParamVars<typena
 // pointed word into a type, and metadata: gnnav_kind "goal_parser", gnnav_format_version,
 // gnnav_goal_config, gnnav_tokens (JSON array), gnnav_goal_vocabulary (JSON) and
 // gnnav_checksum (FNV-1a 64 of the tensor data).
+//
+// An ensemble (gnnav_format_version 3, gnnav_goal_members K) carries K parameter sets of one
+// config, trained from different seeds: member 0's tensors under the names above, member k's
+// under "member<k>.<name>", after token_vectors. A single model is written as version 2,
+// byte for byte as before, and both versions are read.
 struct GoalModelFile {
   explicit GoalModelFile(const GoalModelConfig& c) : params(c) {}
-  GoalParameters params;
+  GoalParameters params;                 // member 0
+  std::vector<GoalParameters> ensemble;  // members 1..K-1 (same config): empty for a single model
   std::vector<std::string> tokens;
   Matrix<float> token_vectors;
   GoalVocabulary vocabulary;
@@ -160,5 +166,30 @@ struct GoalModelFile {
 std::string serialize_goal_model(const GoalModelFile& m);
 GoalModelFile parse_goal_model(std::string_view bytes,
                                const std::string& name);  // validates everything; throws gnnav::Error
+
+// One sentence's answer: the task, and the word each pointer chose (an index into the
+// sentence's words, -1 for its own row: no word names the slot), each with its probability.
+struct GoalPrediction {
+  int task = 0, object_word = -1, subject_word = -1;
+  std::array<double, kGoalSlots> probability{};  // task, object pointer, subject pointer
+};
+
+// The model's prediction, for the runtime and the trainer's accuracy alike. Every member runs
+// the forward pass; their softmax probabilities are averaged (the task's, and each pointer's
+// over the words and the sentence's own row) and each slot takes its likeliest answer. Averaging
+// members trained from different seeds cancels much of what one seed gets wrong by chance
+// (docs/instructions.md). A single model is its own argmax. Parameters are bound once; a
+// prediction reuses the context's memory.
+class GoalPredictor {
+ public:
+  explicit GoalPredictor(const GoalModelFile& m);
+  GoalPrediction predict(const Matrix<float>& words);  // [words, token_dim]: the sentence's rows
+
+ private:
+  PlainContext<float> ctx_;
+  std::vector<GoalParamVars<int>> members_;
+  size_t mark_ = 0;
+  int token_dim_ = 0;
+};
 
 }  // namespace gnnav::models

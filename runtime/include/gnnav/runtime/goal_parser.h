@@ -50,9 +50,7 @@ class GoalParser {
   const models::WordVectors* extra_;
   std::map<std::string, int, std::less<>> index_;
   std::vector<std::pair<std::string, models::Matrix<float>>> type_vectors_;  // label, unit row
-  models::PlainContext<float> ctx_;
-  models::GoalParamVars<int> params_;
-  size_t mark_ = 0;
+  models::GoalPredictor predictor_;                                          // every member of an ensemble, bound once
 };
 
 }  // namespace gnnav::runtime

@@ -19,6 +19,9 @@ struct GoalTrainOptions {
   // The model kept is an exponential moving average of the weights with this decay (0: the last
   // step's weights).
   double ema_decay = 0;
+  // An ensemble of this many models, trained one after another from seeds seed, seed + 1, ...;
+  // the parser averages their probabilities (models::GoalPredictor). 1: a single model.
+  int members = 1;
   bool progress = true;
 };
 
@@ -30,8 +33,8 @@ struct SlotAccuracy {
 
 struct GoalTrainResult {
   models::GoalModelFile model;
-  SlotAccuracy train, test;  // train: on an even sample of at most 2,000 training sentences
-  double final_loss = 0, seconds = 0;
+  SlotAccuracy train, test;            // train: on an even sample of at most 2,000 training sentences
+  double final_loss = 0, seconds = 0;  // final_loss: the members' mean
 };
 
 // The token table the model carries: every word of the training sentences that GloVe has, and
