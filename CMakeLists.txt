@@ -16,7 +16,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GNNAV_BUILD_TESTS "Build the test suite" ON)
 option(GNNAV_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(GNNAV_WERROR "Treat warnings as errors" OFF)
-option(GNNAV_NATIVE "Optimise for this machine's CPU (-march=native); OFF builds for GNNAV_ARCH, what a robot should install" ON)
+option(GNNAV_NATIVE "Optimise for this machine's CPU (-march=native), a local option; OFF (the default) builds for GNNAV_ARCH, what a robot can install" OFF)
 set(GNNAV_ARCH "x86-64-v3" CACHE STRING "The instruction set when GNNAV_NATIVE is off: x86-64-v3 (AVX2, FMA: Haswell and later), x86-64-v2 (SSE4.2), ...")
 option(GNNAV_FUZZ "Build the libFuzzer targets (clang only; see tests/fuzz/run_fuzzers.sh)" OFF)
 option(GNNAV_ROS "Build the ROS 1 node gnnav_ros when ROS is found (ros/, docs/ros.md)" ON)
@@ -35,13 +35,14 @@ include(GnnavEmbedFile)
 include(GnnavLibrary)
 
 # The trainer's dense products and the sparse kernels are several times faster with AVX2 and FMA
-# than with the x86-64 baseline's SSE2. GNNAV_NATIVE=OFF builds for x86-64-v3 (GNNAV_ARCH): every
-# x86 CPU since 2013 (Haswell, Zen), which includes the 8th-generation Core i5 NUCs of Hello
+# than with the x86-64 baseline's SSE2. By default everything is built for x86-64-v3 (GNNAV_ARCH):
+# every x86 CPU since 2013 (Haswell, Zen), which includes the 8th-generation Core i5 NUCs of Hello
 # Robot's Stretch RE1 and RE2, and no AVX-512, which most robot computers lack (an AVX-512 build
-# dies there with SIGILL). That is the build to install on a robot; the consumer test then checks
-# the installed code for AVX-512 instructions, and installing a native tree warns. The default
-# stays native because training's numerics depend on the vector width, and the default goal
-# parser's accuracy was established with this machine's AVX-512 (docs/runtime.md, "Instruction set").
+# dies there with SIGILL). The consumer test checks the installed code for AVX-512 instructions.
+# The same tree trains the same models on any such CPU, since training's numerics follow the
+# vector width. GNNAV_NATIVE=ON (-march=native) is for a workstation that trains: Eigen's GEMM
+# then uses what the CPU has (AVX-512 here), its models differ
+# in the last bits, and installing that tree warns (docs/runtime.md, "Instruction set").
 if(GNNAV_NATIVE)
   add_compile_options(-march=native)
 elseif(GNNAV_ARCH)

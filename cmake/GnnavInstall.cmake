@@ -55,5 +55,5 @@ install(FILES ${PROJECT_BINARY_DIR}/gnnavConfig.cmake ${PROJECT_BINARY_DIR}/gnna
 # A tree built with GNNAV_NATIVE carries this machine's instruction set (AVX-512 here): say so at
 # install time, since the robot's CPU is usually another.
 if(GNNAV_NATIVE)
-  install(CODE "message(WARNING \"gnnav: this tree was built with GNNAV_NATIVE=ON (-march=native); the installed libraries run only on CPUs with this machine's instruction set. Configure with -DGNNAV_NATIVE=OFF (the default, -march=${GNNAV_ARCH}) for a robot.\")")
+  install(CODE "message(WARNING \"gnnav: this tree was built with GNNAV_NATIVE=ON (-march=native); the installed libraries run only on CPUs with this machine's instruction set. Configure without -DGNNAV_NATIVE=ON (the default is -march=${GNNAV_ARCH}) for a robot.\")")
 endif()
