@@ -60,6 +60,9 @@ void add_eval_memory_subcommand(CLI::App& eval_cmd) {
                 "Confirmation guard on both methods: Done only after this many sightings in reach (0: none)")
       ->capture_default_str();
   c->add_flag("--ideal", o.ideal_detection, "Ideal detection: everything in view within range, no false positives");
+  c->add_flag("--oracle-memory", o.oracle_memory,
+              "A bound, not a method: the memory after each day is that day's true layout (every object where it "
+              "was), not what the robot saw");
   c->add_option("--seed", o.seed, "Seed of the start poses and the detector noise")->capture_default_str();
   c->add_option("--layout-seed", o.layout.seed, "Seed of the layout generator")->capture_default_str();
   c->add_option("--move-probability", o.layout.move_probability,

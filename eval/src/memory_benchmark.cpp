@@ -236,13 +236,32 @@ std::vector<JobResult> run_day(const Bench& b, const Day& d, ProgressBar& bar, s
   return out;
 }
 
-// After the day: what the memory agent saw becomes the home's memory, in job order.
+// The oracle's day: every movable object of the layout found at its place (its true position),
+// and a miss at every place for each type memory expected there but the day did not put there.
+std::vector<runtime::MemoryRecord> true_layout_records(const Home& home, const ThorScene& layout, int day) {
+  runtime::MemoryRecorder recorder(&home.memory, "", day, 1);
+  for (const ThorObject& o : layout.objects)
+    if (!is_stationary(o)) recorder.seen(home.places, o.type, o.position);
+  for (int p = 0; p < home.places.size(); ++p) recorder.looked_at(home.places, p);
+  std::vector<runtime::MemoryRecord> records = recorder.records();
+  records.erase(
+      std::remove_if(records.begin(), records.end(), [](const runtime::MemoryRecord& r) { return r.label.empty(); }),
+      records.end());  // the recorder's misses for its (empty) target
+  return records;
+}
+
+// After the day: what the memory agent saw (or, for the oracle, the day's true layout) becomes
+// the home's memory, in job order.
 void remember_day(Bench& b, const Day& d, const std::vector<JobResult>& results, MemoryBenchmarkReport& report) {
-  for (size_t h = 0; h < b.homes.size(); ++h)
+  for (size_t h = 0; h < b.homes.size(); ++h) {
     if (!d.accepted[h]) report.refused.push_back(b.homes[h].layouts[0].name + " day " + std::to_string(d.index));
+    if (b.options.oracle_memory && d.accepted[h])
+      b.homes[h].memory.add(true_layout_records(b.homes[h], d.worlds[h]->scene(), d.index));
+  }
   for (size_t j = 0; j < d.jobs.size(); ++j) {
     const Job& job = d.jobs[j];
-    if (job.with_memory && d.accepted[job.home]) b.homes[job.home].memory.add(results[j].records);
+    if (job.with_memory && d.accepted[job.home] && !b.options.oracle_memory)
+      b.homes[job.home].memory.add(results[j].records);
     const EpisodeResult& r = results[j].result;
     report.records.push_back({job.with_memory ? "memory" : "no-memory", job.episode.scene, job.episode.room_type,
                               job.episode.target, d.index, job.start, r.success, r.spl, r.steps});

@@ -20,7 +20,7 @@ void settings_json(JsonWriter& j, const MemoryBenchmarkOptions& o) {
   j.field("max_steps", o.max_steps)
       .field("targets", o.all_targets ? "all" : "cos")
       .field("ideal_detection", o.ideal_detection);
-  j.field("confirmations", o.confirmations);
+  j.field("confirmations", o.confirmations).field("oracle_memory", o.oracle_memory);
   j.field("seed", o.seed).field("layout_seed", o.layout.seed).field("move_probability", o.layout.move_probability);
   j.field("layouts", o.layouts.empty() ? "generated" : o.layouts);
   j.key("memory")
@@ -99,6 +99,10 @@ std::string memory_benchmark_markdown(const MemoryBenchmarkReport& r) {
         std::to_string(o.memory.prior_strength).substr(0, 4) + ", half-life " +
         std::to_string(o.memory.half_life_days).substr(0, 4) + " days, miss weight " +
         std::to_string(o.memory.miss_weight).substr(0, 4) + ".\n\n";
+  if (o.oracle_memory)
+    md +=
+        "**Oracle memory** (`--oracle-memory`): the memory after each day is that day's true layout, not what the "
+        "robot saw. A bound on what memory can buy, not a method.\n\n";
   std::vector<std::string> rooms = room_types();
   rooms.emplace_back("all");
   for (const auto& room : rooms) {

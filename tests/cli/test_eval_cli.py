@@ -263,6 +263,27 @@ class MemoryBenchmark(TempDirCase):
         self.assertTrue(moved)
         self.assertTrue(all(home[k]["pickupable"] for k in moved), moved)
 
+    def test_an_oracle_memory_is_a_bound(self):
+        # --oracle-memory: the memory after a day is its true layout. With nothing moving and an
+        # ideal detector, day 1's memory holds every movable target where it is: no room does
+        # worse than without memory, and overall the SPL is higher. (Fixed targets such as the
+        # television are places, not memories: the two methods search for them alike.)
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan1.json")))
+        model = SearchBenchmark.trained_model(self)
+        d, report = self.run_memory(model, thor, "--oracle-memory", "--move-probability", "0", "--ideal")
+        self.assertTrue(d["settings"]["oracle_memory"])
+        for room in ["kitchen", "living_room", "bedroom", "bathroom", "all"]:
+            mem, none = d["methods"]["memory"][room], d["methods"]["no-memory"][room]
+            self.assertEqual(mem[0], none[0], room)
+            for day in [1, 2]:
+                self.assertGreaterEqual(mem[day]["success_rate"], none[day]["success_rate"], room)
+                self.assertGreaterEqual(mem[day]["spl"], none[day]["spl"], room)
+        for day in [1, 2]:
+            self.assertGreater(d["methods"]["memory"]["all"][day]["spl"], d["methods"]["no-memory"]["all"][day]["spl"] + 0.1)
+        self.assertGreater(sum(d["memory_records"].values()), 0)
+        with open(report.replace(".json", ".md")) as f:
+            self.assertIn("Oracle memory", f.read())
+
     def test_a_memory_of_another_home_is_refused(self):
         # Layouts of floorplans 2 given as floorplans 1's days: other furniture, another home.
         # Memory is refused on every day, so the memory agent is the memoryless one throughout.

@@ -33,6 +33,10 @@ struct MemoryBenchmarkOptions {
   int max_steps = 100;
   bool all_targets = false;  // every pickupable type, not COS-POMDP's three per room type
   bool ideal_detection = false;
+  // The memory after day k is day k's true layout: every object, hidden or not, at the place it
+  // was, and every place's misses for what it did not hold. No memory of past days can know
+  // more, so the memory method's scores are then a bound on what memory can buy this agent.
+  bool oracle_memory = false;
   int confirmations = 0;      // 0: no guard; k: ConfirmationGuard(k) on both methods, as eval search --confirm
   uint64_t seed = 0;          // episodes (start poses)
   LayoutOptions layout;       // the generator (its seed, the move probability)
