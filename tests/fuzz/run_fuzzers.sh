@@ -60,7 +60,7 @@ for t in ${targets//,/ }; do
       done
       ;;
     goal_model)
-      cp "$src/tests/fixtures/models/tiny_goal.safetensors" "$seeds"/
+      cp "$src/tests/fixtures/models/tiny_goal.safetensors" "$src/tests/fixtures/models/tiny_goal_ensemble.safetensors" "$seeds"/
       ;;
     ros_map)
       # A map_server YAML as the docs give it (with the built-in PGM), and with its own PGM.

@@ -109,6 +109,10 @@ TEST(GoalModel, EnsembleFileRoundTripsAndAveragesItsMembers) {
   for (float& v : other.values) v = -v;
   m.ensemble = {other, m.params};
   const std::string bytes = models::serialize_goal_model(m);
+  // A fuzzer's seed too (GNNAV_WRITE_FIXTURES=1 rewrites it).
+  const auto fixture = ::gnnav::testing::fixtures() / "models" / "tiny_goal_ensemble.safetensors";
+  if (std::getenv("GNNAV_WRITE_FIXTURES")) write_file_atomically(fixture, bytes);
+  EXPECT_EQ(read_whole_file(fixture), bytes);
   const auto back = models::parse_goal_model(bytes, "trio");
   ASSERT_EQ(back.ensemble.size(), 2u);
   EXPECT_EQ(back.params.values, m.params.values);
