@@ -146,6 +146,9 @@ void add_goal_train_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   tr->add_option("--seed", t->train.seed, "Seed")->capture_default_str();
+  tr->add_option("--threads", t->train.threads, "OpenMP/Eigen threads (same seed and threads: bit-identical weights)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   tr->add_flag("-q,--quiet", t->quiet, "No progress or summary");
   tr->callback([t] { run_goal_train(*t); });
 }

@@ -1,6 +1,5 @@
 #include "gnnav/models/goal_model.h"
 
-#include <omp.h>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/models/model_metadata.h"
 #include "gnnav/models/safetensors.h"
+#include "gnnav/models/scoped_threads.h"
 
 namespace gnnav::models {
 
@@ -245,22 +245,6 @@ void add_softmax(std::vector<double>& sum, const float* scores, size_t n) {
   for (size_t i = 0; i < n; ++i) sum[i] += std::exp(static_cast<double>(scores[i] - mx)) / total;
 }
 
-// One sentence's products are far too small for threads, but Eigen forks its GEMM for any
-// product over 50,000 multiply-adds: the fork, the join and the spin-wait made a parse 2.4 times
-// as slow with two threads as with one (BM_GoalParse, docs/benchmarks.md). OpenMP's thread
-// count is the calling thread's own setting, so this changes nothing for other threads, and
-// the caller's setting comes back afterwards.
-class OneThreadHere {
- public:
-  OneThreadHere() : saved_(omp_get_max_threads()) { omp_set_num_threads(1); }
-  ~OneThreadHere() { omp_set_num_threads(saved_); }
-  OneThreadHere(const OneThreadHere&) = delete;
-  OneThreadHere& operator=(const OneThreadHere&) = delete;
-
- private:
-  int saved_;
-};
-
 // The likeliest entry of an averaged distribution and its probability (the first on a tie).
 std::pair<int, double> likeliest(const std::vector<double>& sum, size_t members) {
   const auto best = std::max_element(sum.begin(), sum.end());
@@ -276,7 +260,10 @@ GoalPredictor::GoalPredictor(const GoalModelFile& m) : token_dim_(m.params.confi
 }
 
 GoalPrediction GoalPredictor::predict(const Matrix<float>& words) {
-  const OneThreadHere one_thread;
+  // One sentence's products are far too small for threads, but Eigen forks its GEMM for any
+  // product over 50,000 multiply-adds: the fork, the join and the spin-wait made a parse 2.4
+  // times as slow with two threads as with one (BM_GoalParse, docs/instructions.md).
+  const ScopedThreads one_thread(1);
   const auto batch = GoalBatch::from_sentences({words}, token_dim_);
   const auto n = static_cast<size_t>(words.rows());
   std::vector<double> task(kGoalTasks, 0.0);

@@ -9,6 +9,7 @@
 #include "gnnav/common/error.h"
 #include "gnnav/common/progress.h"
 #include "gnnav/common/random.h"
+#include "gnnav/models/scoped_threads.h"
 #include "gnnav/train/adam.h"
 #include "gnnav/train/parameter_init.h"
 #include "gnnav/train/tape.h"
@@ -219,6 +220,9 @@ GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVec
   const auto t0 = std::chrono::steady_clock::now();
   if (data.train.empty()) throw Error("goal parser: no training sentences");
   if (o.members < 1) throw Error("goal parser: members must be at least 1, not " + std::to_string(o.members));
+  if (o.threads < 1 || o.threads > 256)
+    throw Error("goal parser: threads must be 1-256, not " + std::to_string(o.threads));
+  const models::ScopedThreads threads(o.threads);
   models::GoalModelConfig config;
   config.token_dim = vectors.dim();
   GoalTrainResult r{models::GoalModelFile(config), {}, {}, 0, 0};

@@ -22,6 +22,9 @@ struct GoalTrainOptions {
   // An ensemble of this many models, trained one after another from seeds seed, seed + 1, ...;
   // the parser averages their probabilities (models::GoalPredictor). 1: a single model.
   int members = 1;
+  // OpenMP and Eigen threads while training. Eigen's GEMM blocks by the thread count, so the
+  // same seed and threads give bit-identical weights on any machine, whatever its cores.
+  int threads = 2;
   bool progress = true;
 };
 
