@@ -3,7 +3,6 @@
 // one thread; model load time; heap allocations per query (counted by replacing operator new).
 // Run: build/bench/gnnav_runtime_bench --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <atomic>
@@ -69,7 +68,6 @@ runtime::SceneGraph scene_of(int objects, int stationary, Rng& rng) {
 }
 
 void BM_ObserveThenNextArea(benchmark::State& state) {
-  omp_set_num_threads(1);
   Rng rng(7);
   // Sessions start from 95 known objects, 55 of them stationary, and run 10 queries each, so
   // the scenes queried hold 96-105 objects (mean 100.5) and 46-55 candidates (mean 50.5).

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "gnnav/common/error.h"
+#include "gnnav/models/ops.h"
+#include "gnnav/models/scoped_threads.h"
 
 namespace gnnav::runtime {
 namespace {
@@ -152,6 +155,12 @@ void LinkPredictor::join_nodes(const SceneGraph& scene, int32_t real_nodes) {
 }
 
 LinkPredictor::ForwardVars LinkPredictor::forward(const SceneGraph& scene, int32_t target, int32_t real_nodes) {
+  // A robot's scene graph (about 100 nodes) is far too small for threads, and our own kernels
+  // stay on one below models::kParallelRows, but Eigen forks its GEMM for any product over
+  // 50,000 multiply-adds: with two threads a query took 29% longer than with one
+  // (BM_ObserveThenNextArea, docs/benchmarks.md). The caller's setting comes back afterwards.
+  std::optional<models::ScopedThreads> one_thread;
+  if (real_nodes < models::kParallelRows) one_thread.emplace(1);
   const auto& config = model_->file().params.config;
   // Z0: each node's category row of the projection; padding rows are zero.
   ctx_.rewind(mark_);
