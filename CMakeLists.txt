@@ -41,8 +41,8 @@ include(GnnavLibrary)
 # dies there with SIGILL). The consumer test checks the installed code for AVX-512 instructions.
 # The same tree trains the same models on any such CPU, since training's numerics follow the
 # vector width. GNNAV_NATIVE=ON (-march=native) is for a workstation that trains: Eigen's GEMM
-# then uses what the CPU has (AVX-512 here), its models differ
-# in the last bits, and installing that tree warns (docs/runtime.md, "Instruction set").
+# then uses what the CPU has (AVX-512 here), its models differ in the last bits, and installing
+# that tree warns (docs/runtime.md, "Instruction set").
 if(GNNAV_NATIVE)
   add_compile_options(-march=native)
 elseif(GNNAV_ARCH)

@@ -243,11 +243,7 @@ std::vector<runtime::MemoryRecord> true_layout_records(const Home& home, const T
   for (const ThorObject& o : layout.objects)
     if (!is_stationary(o)) recorder.seen(home.places, o.type, o.position);
   for (int p = 0; p < home.places.size(); ++p) recorder.looked_at(home.places, p);
-  std::vector<runtime::MemoryRecord> records = recorder.records();
-  records.erase(
-      std::remove_if(records.begin(), records.end(), [](const runtime::MemoryRecord& r) { return r.label.empty(); }),
-      records.end());  // the recorder's misses for its (empty) target
-  return records;
+  return recorder.records();
 }
 
 // After the day: what the memory agent saw (or, for the oracle, the day's true layout) becomes

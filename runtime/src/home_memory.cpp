@@ -235,7 +235,8 @@ std::vector<MemoryRecord> MemoryRecorder::records() const {
   std::vector<MemoryRecord> out;
   for (const Found& f : found_) out.push_back({f.label, f.place, day_, MemoryKind::kFound, f.position});
   for (const auto& place : looked_) {
-    std::vector<std::string> expected{target_};
+    std::vector<std::string> expected;  // no target: only what memory expected there
+    if (!target_.empty()) expected.push_back(target_);
     if (memory_)
       for (auto& l : memory_->labels_at(place))
         if (l != target_) expected.push_back(std::move(l));

@@ -279,12 +279,18 @@ TEST(GoalParser, PointsAtANounNeverSeenInTraining) {
   EXPECT_GT(g.confidence[1], 0.5);
 }
 
-TEST(GoalTrainer, KeepsTheMovingAverageOfTheWeightsWhenAsked) {
-  const auto [d, vectors] = pointer_data();
+// A few quiet steps in small batches: the trainer's arithmetic, not a useful parser.
+GoalTrainOptions brief_training(int steps) {
   GoalTrainOptions o;
   o.batch = 16;
   o.progress = false;
-  o.steps = 1;
+  o.steps = steps;
+  return o;
+}
+
+TEST(GoalTrainer, KeepsTheMovingAverageOfTheWeightsWhenAsked) {
+  const auto [d, vectors] = pointer_data();
+  GoalTrainOptions o = brief_training(1);
   const std::vector<float> one = train_goal_parser(d, vectors, o).model.params.values;
   o.steps = 2;
   const std::vector<float> two = train_goal_parser(d, vectors, o).model.params.values;
@@ -298,10 +304,7 @@ TEST(GoalTrainer, KeepsTheMovingAverageOfTheWeightsWhenAsked) {
 // An ensemble's members are the single models of its seeds, bit for bit.
 TEST(GoalTrainer, TrainsAnEnsembleFromConsecutiveSeeds) {
   const auto [d, vectors] = pointer_data();
-  GoalTrainOptions o;
-  o.batch = 16;
-  o.progress = false;
-  o.steps = 20;
+  GoalTrainOptions o = brief_training(20);
   o.seed = 4;
   const auto first = train_goal_parser(d, vectors, o);
   o.seed = 5;

@@ -116,7 +116,8 @@ class HomeMemory {
 // evaluation that watches every observation can keep its own.
 class MemoryRecorder {
  public:
-  // `memory` (may be null) says what each place is expected to hold. A find is recorded once a
+  // `memory` (may be null) says what each place is expected to hold; an empty `target` records
+  // misses only for that. A find is recorded once a
   // type was seen at nearly one spot (within 0.5 m) in `sightings` calls of seen(): 1 trusts
   // every detection; more keeps a noisy detector's one-off false positives out of memory.
   MemoryRecorder(const HomeMemory* memory, std::string target, double day, int sightings = 1);
