@@ -75,7 +75,7 @@ fi
 vg=${GNNAV_SHARED_DATA:-$root/../shared/data}/vg
 counts=$vg/vg_thor101_pair_counts.tsv
 link="$build/link-thor101.safetensors"
-link_recipe="support-head-1-$isa"  # bump when the recipe below changes, so an old model is retrained
+link_recipe="support-head-1-blocking48-$isa"  # bump when the recipe below changes, so an old model is retrained
 if [ -f "$counts" ] && [ -f "$cache" ] &&
    { [ ! -f "$link" ] || [ "$counts" -nt "$link" ] || [ "$(cat "$link.recipe" 2>/dev/null)" != "$link_recipe" ]; }; then
   echo "build: training the default link model ($link)"

@@ -136,6 +136,40 @@ TEST(Trainer, SameSeedAndThreadsGiveBitIdenticalWeights) {
             train_link_predictor(g, nullptr, quick(2)).model.params.values);
 }
 
+TEST(Trainer, TheCpusCacheSizesDoNotChangeTheWeights) {
+  // Eigen blocks its products by the cache sizes it reads off the CPU, and a product split at
+  // another depth sums in another order: without FixedGemmBlocking, a CPU with a 32 KiB L1 and
+  // one with 64 KiB trained other weights from one build (this test fails so without it). The
+  // caller's sizes come back afterwards.
+  dataset::CooccurrenceGraph g;  // 600 nodes: products over the nodes are 600 deep
+  for (int i = 0; i < 600; ++i) g.categories.push_back("n" + std::to_string(1000 + i));
+  Rng rng(8);
+  for (uint32_t u = 0; u < 600; ++u)
+    for (int k = 0; k < 3; ++k) {
+      const auto v = static_cast<uint32_t>(rng.below(600));
+      if (v > u) g.edges.push_back({u, v});
+    }
+  std::sort(g.edges.begin(), g.edges.end());
+  g.edges.erase(std::unique(g.edges.begin(), g.edges.end()), g.edges.end());
+  g.edge_count_begin.assign(g.edges.size() + 1, 0);
+  g.build_adjacency();
+  g.split = dataset::make_link_split(g, 0.8, 0.1, 0.1, 0);
+  auto train_on = [&](std::ptrdiff_t l1, std::ptrdiff_t l2) {
+    Eigen::setCpuCacheSizes(l1, l2, 32 * 1024 * 1024);
+    auto o = quick(2);
+    o.epochs = 5;
+    auto values = train_link_predictor(g, nullptr, o).model.params.values;
+    EXPECT_EQ(Eigen::l1CacheSize(), l1);
+    EXPECT_EQ(Eigen::l2CacheSize(), l2);
+    return values;
+  };
+  const std::ptrdiff_t l1 = Eigen::l1CacheSize(), l2 = Eigen::l2CacheSize(), l3 = Eigen::l3CacheSize();
+  const auto small = train_on(32 * 1024, 512 * 1024), large = train_on(64 * 1024, 4 * 1024 * 1024);
+  Eigen::setCpuCacheSizes(l1, l2, l3);
+  ASSERT_EQ(small.size(), large.size());
+  EXPECT_EQ(0, std::memcmp(small.data(), large.data(), small.size() * 4));
+}
+
 // Four communities of 15 nodes, 70% of the pairs inside each one linked, none across: the
 // structure a link predictor must find.
 dataset::CooccurrenceGraph communities() {

@@ -11,6 +11,7 @@
 #include "gnnav/common/random.h"
 #include "gnnav/models/scoped_threads.h"
 #include "gnnav/train/adam.h"
+#include "gnnav/train/fixed_gemm_blocking.h"
 #include "gnnav/train/parameter_init.h"
 #include "gnnav/train/tape.h"
 
@@ -223,6 +224,7 @@ GoalTrainResult train_goal_parser(const GoalDataset& data, const models::WordVec
   if (o.threads < 1 || o.threads > 256)
     throw Error("goal parser: threads must be 1-256, not " + std::to_string(o.threads));
   const models::ScopedThreads threads(o.threads);
+  const FixedGemmBlocking blocking;  // the same weights on every CPU
   models::GoalModelConfig config;
   config.token_dim = vectors.dim();
   GoalTrainResult r{models::GoalModelFile(config), {}, {}, 0, 0};

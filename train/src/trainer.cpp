@@ -18,6 +18,7 @@
 #include "gnnav/models/gat_model.h"
 #include "gnnav/models/pair_scores.h"
 #include "gnnav/train/checkpoint.h"
+#include "gnnav/train/fixed_gemm_blocking.h"
 #include "gnnav/train/heuristics.h"
 #include "gnnav/train/metrics.h"
 #include "gnnav/train/parameter_init.h"
@@ -418,6 +419,7 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
   const models::ModelConfig config = resolve_config(g, vectors, opt);
   omp_set_num_threads(std::max(1, opt.threads));
   Eigen::setNbThreads(std::max(1, opt.threads));
+  const FixedGemmBlocking blocking;  // the same weights on every CPU
 
   TrainResult r(config);
   r.model.vocabulary = g.categories;
