@@ -77,7 +77,12 @@ void edge_scores_forward(Matrix<T>& e, const Matrix<T>& s_src, const Matrix<T>& 
 
 template <class T>
 void leaky_relu_forward(Matrix<T>& out, const Matrix<T>& in, T slope) {
-  out = in.unaryExpr([slope](T x) { return x > T(0) ? x : slope * x; });
+  // For a slope in [0, 1] (ModelConfig checks it), max(x, slope x) is the same function and
+  // vectorises; a lambda through unaryExpr does not.
+  if (slope >= T(0) && slope <= T(1))
+    out = in.cwiseMax(slope * in);
+  else
+    out = in.unaryExpr([slope](T x) { return x > T(0) ? x : slope * x; });
 }
 
 // The softmax of one destination's incoming edges, rows [first, last) of width `heads`, after
