@@ -45,11 +45,19 @@ class SceneGraph {
   int size() const { return static_cast<int>(objects_.size()); }
   const std::vector<std::array<int, 2>>& edges() const { return edges_; }
   const SceneGraphOptions& options() const { return options_; }
+  // A fingerprint of the first n objects (0 <= n <= size()) and the options: what the joins
+  // among them and a GAT encoding of them depend on (categories, positions, receptacles). Two
+  // scenes with the same fingerprint at n hold the same first n objects and joins, so a cached
+  // encoding of one is a prefix of the other's (LinkPredictor keeps encodings between queries).
+  uint64_t fingerprint(int n) const { return prefix_.at(static_cast<size_t>(n)); }
+  uint64_t fingerprint() const { return prefix_.back(); }
 
  private:
   SceneGraphOptions options_;
   std::vector<SceneObject> objects_;
-  std::vector<std::array<int, 2>> edges_;  // (a, b), a < b
+  std::vector<std::array<int, 2>> edges_;                           // (a, b), a < b, in the order they were made
+  std::vector<uint64_t> prefix_ = {initial_fingerprint(options_)};  // fingerprint(n) for n = 0..size()
+  static uint64_t initial_fingerprint(const SceneGraphOptions& options);
 };
 
 }  // namespace gnnav::runtime
