@@ -2,12 +2,14 @@
 # never on train/ or dataset/. The optional components (labels, maps, robot description,
 # localisation, tasks) live in the subdirectories, each its own target.
 gnnav_library(gnnav_runtime runtime
+  src/context_pool.cpp
   src/goal_parser.cpp
   src/home_memory.cpp
   src/home_memory_file.cpp
   src/link_predictor.cpp
   src/mapped_file.cpp
   src/runtime_model.cpp
+  src/scene_encoder.cpp
   src/scene_graph.cpp
   src/search_session.cpp)
 target_link_libraries(gnnav_runtime PUBLIC gnnav::models)

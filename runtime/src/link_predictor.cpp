@@ -12,55 +12,37 @@
 namespace gnnav::runtime {
 namespace {
 
-// Capacities grow by a quarter beyond what is needed, in steps of 16, and never shrink: a
-// scene that grows by one object per query crosses a capacity only now and then.
-int32_t grown(int32_t capacity, int32_t needed) {
-  if (needed <= capacity) return capacity;
-  return (needed + needed / 4 + 15) / 16 * 16;
-}
-
-// Each candidate's share: the softmax of the support logits over the candidates (out[i] was
-// scored in row i), or the link probability without a support head.
-void shares(std::vector<Ranked>& out, const models::Matrix<float>* support) {
-  if (support == nullptr) {
-    for (Ranked& r : out) r.share = r.probability;
-    return;
-  }
+// Softmax over the candidates' support logits, in place. The logits are floats: the largest is
+// subtracted in float, the rest in double, as the shares were always computed.
+void softmax(std::vector<double>& x) {
   float top = -std::numeric_limits<float>::infinity();
-  for (size_t i = 0; i < out.size(); ++i) top = std::max(top, (*support)(static_cast<Eigen::Index>(i), 0));
+  for (double v : x) top = std::max(top, static_cast<float>(v));
   double sum = 0;
-  for (size_t i = 0; i < out.size(); ++i)
-    sum += out[i].share = std::exp(static_cast<double>((*support)(static_cast<Eigen::Index>(i), 0) - top));
-  for (Ranked& r : out) r.share /= sum;
+  for (double& v : x) sum += v = std::exp(static_cast<double>(static_cast<float>(v) - top));
+  for (double& v : x) v /= sum;
 }
 
 }  // namespace
 
-void Explanation::offer(Neighbour n) {
-  if (count == kMax && n.weight <= items[kMax - 1].weight) return;
-  int i = count < kMax ? count++ : kMax - 1;
-  for (; i > 0 && items[static_cast<size_t>(i - 1)].weight < n.weight; --i)
-    items[static_cast<size_t>(i)] = items[static_cast<size_t>(i - 1)];
-  items[static_cast<size_t>(i)] = n;
+LinkPredictor::CategoryTables LinkPredictor::category_tables(const models::ModelFile& file) {
+  const auto& config = file.params.config;
+  models::PlainContext<float> ctx;
+  const auto params = models::bind_parameters(ctx, file.params);
+  const int glove = config.uses_glove() ? ctx.constant(file.node_features) : -1;
+  const int projection = ctx.linear(models::node_features(ctx, config, params, glove), params.lin[0]);
+  const auto vocab = static_cast<int32_t>(file.vocabulary.size());
+  const auto no_joins = models::MessageGraph::from_undirected(vocab, {}, config.self_loops);
+  const int alone = models::encode_projected(ctx, config, params, projection, no_joins);
+  return {ctx.value(projection), ctx.value(alone)};
 }
 
-LinkPredictor::LinkPredictor(const RuntimeModel& model) : model_(&model) {
-  const auto& file = model.file();
-  const auto& config = file.params.config;
-  params_ = models::bind_parameters(ctx_, file.params);
-  // Every category's node features (GloVe rows, learned rows, or both: both are indexed by
-  // category), projected by the first layer once.
-  const int glove = config.uses_glove() ? ctx_.constant(file.node_features) : -1;
-  projection_ = ctx_.linear(models::node_features(ctx_, config, params_, glove), params_.lin[0]);
-  if (config.has_support_head()) {
-    // The support head reads categories encoded alone (models::score_support): the same for
-    // every scene, so once here.
-    const auto vocab = static_cast<int32_t>(file.vocabulary.size());
-    const auto alone = models::MessageGraph::from_undirected(vocab, {}, config.self_loops);
-    alone_ = models::encode_projected(ctx_, config, params_, projection_, alone);
-  }
-  mark_ = ctx_.mark();
-}
+LinkPredictor::LinkPredictor(const RuntimeModel& model) : LinkPredictor(model, category_tables(model.file())) {}
+
+LinkPredictor::LinkPredictor(const RuntimeModel& model, CategoryTables tables)
+    : model_(&model),
+      alone_(std::move(tables.alone)),
+      encoder_(model.file(), std::move(tables.projection)),
+      scoring_(model.file().params) {}
 
 std::vector<Ranked> LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates) {
   std::vector<Ranked> out;
@@ -68,14 +50,26 @@ std::vector<Ranked> LinkPredictor::rank(const SceneGraph& scene, int32_t target,
   return out;
 }
 
+void LinkPredictor::keep_known(const SceneGraph& scene) {
+  std::optional<models::ScopedThreads> one_thread;
+  if (scene.size() < models::kParallelRows) one_thread.emplace(1);
+  encoder_.keep(scene);
+}
+
 void LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates,
                          std::vector<Ranked>& out) {
   check_query(scene, target, candidates);
-  const int32_t target_node = place_nodes(scene, target);
-  choose_pairs(target_node, candidates);
-  join_nodes(scene, target_node + 1);
-  const ForwardVars vars = forward(scene, target, target_node + 1);
-  collect_ranking(vars, out);
+  // A robot's scene graph (about 100 nodes) is far too small for threads, and our own kernels
+  // stay on one below models::kParallelRows, but Eigen forks its GEMM for any product over
+  // 50,000 multiply-adds: with two threads a query took 29% longer than with one
+  // (BM_ObserveThenNextArea, docs/benchmarks.md). The caller's setting comes back afterwards.
+  std::optional<models::ScopedThreads> one_thread;
+  if (scene.size() < models::kParallelRows) one_thread.emplace(1);
+  read_.assign(static_cast<size_t>(scene.size()), 0);
+  for (int c : candidates) read_[static_cast<size_t>(c)] = 1;
+  encoder_.update(scene, read_);
+  score_candidates(target, candidates);
+  collect_ranking(out);
 }
 
 void LinkPredictor::check_query(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates) const {
@@ -86,138 +80,134 @@ void LinkPredictor::check_query(const SceneGraph& scene, int32_t target, const s
       throw Error("link predictor: candidate " + std::to_string(c) + " is not in the scene");
 }
 
-// Graph nodes: the scene objects that map to a category, then the target, then padding.
-int32_t LinkPredictor::place_nodes(const SceneGraph& scene, int32_t target) {
-  const int32_t vocab = static_cast<int32_t>(model_->file().vocabulary.size());
-  node_of_.assign(static_cast<size_t>(scene.size()), -1);
-  categories_.clear();
-  object_of_.clear();
-  for (int id = 0; id < scene.size(); ++id) {
-    const int32_t c = scene.object(id).category;
-    if (c < 0) continue;
-    if (c >= vocab)
-      throw Error("link predictor: object '" + scene.object(id).label + "' has a category outside the model");
-    node_of_[static_cast<size_t>(id)] = static_cast<int>(categories_.size());
-    categories_.push_back(c);
-    object_of_.push_back(id);
-  }
-  const int32_t target_node = static_cast<int32_t>(categories_.size());
-  categories_.push_back(target);
-  node_capacity_ = grown(node_capacity_, target_node + 2);  // at least one padding node
-  return target_node;
+void LinkPredictor::Scores::grow(size_t nodes) {
+  if (version.size() >= nodes) return;
+  const size_t n = nodes + nodes / 4;
+  version.resize(n, 0);
+  logit.resize(n);
+  probability.resize(n);
 }
 
-// The nodes whose last-layer embedding is read: the scored candidates and the target.
-void LinkPredictor::choose_pairs(int32_t target_node, const std::vector<int>& candidates) {
-  read_.assign(static_cast<size_t>(node_capacity_), 0);
-  read_[static_cast<size_t>(target_node)] = 1;
-  pairs_.clear();
+void LinkPredictor::Scores::copy(size_t node, const Scores& from) {
+  version[node] = from.version[node];
+  logit[node] = from.logit[node];
+  probability[node] = from.probability[node];
+}
+
+// The candidates that map to a node, and those of them whose scores are stale: another target,
+// or an embedding computed again since.
+void LinkPredictor::score_candidates(int32_t target, const std::vector<int>& candidates) {
+  if (target != scored_target_) {
+    latest_scores_.version.assign(latest_scores_.version.size(), 0);
+    known_scores_.version.assign(known_scores_.version.size(), 0);
+    support_.assign(model_->file().vocabulary.size(), std::numeric_limits<float>::quiet_NaN());
+  }
+  scored_target_ = target;
   scored_.clear();
+  todo_.clear();
   for (int c : candidates) {
-    const int node = node_of_[static_cast<size_t>(c)];
+    const int node = encoder_.node(c);
     if (node < 0) continue;
-    pairs_.push_back({target_node, node});
     scored_.push_back(c);
-    read_[static_cast<size_t>(node)] = 1;
+    const auto i = static_cast<size_t>(node);
+    const uint64_t v = encoder_.version(node);
+    latest_scores_.grow(i + 1);
+    if (latest_scores_.holds(i, v)) continue;
+    if (known_scores_.holds(i, v)) {
+      latest_scores_.copy(i, known_scores_);
+      continue;
+    }
+    latest_scores_.version[i] = v;
+    todo_.push_back(node);
   }
-  pair_capacity_ = grown(pair_capacity_, static_cast<int32_t>(pairs_.size()));
-  while (static_cast<int32_t>(pairs_.size()) < pair_capacity_) pairs_.push_back({target_node, target_node});
+  if (!todo_.empty()) score_nodes(target);
+  if (model_->file().params.config.has_support_head()) score_support(target);
 }
 
-// Message edges (dst, src): both directions of each join and self loops; the last layer's are
-// those into read nodes. Each list is padded with self loops of the dump node (the last
-// padding node) up to its capacity (they reach no real node).
-void LinkPredictor::join_nodes(const SceneGraph& scene, int32_t real_nodes) {
-  const int32_t dump = node_capacity_ - 1;
-  directed_.clear();
-  directed_last_.clear();
-  auto add = [&](int32_t dst, int32_t src) {
-    directed_.push_back({dst, src});
-    if (read_[static_cast<size_t>(dst)]) directed_last_.push_back({dst, src});
-  };
-  for (const auto& [a, b] : scene.edges()) {
-    const int na = node_of_[static_cast<size_t>(a)], nb = node_of_[static_cast<size_t>(b)];
-    if (na < 0 || nb < 0) continue;
-    add(na, nb);
-    add(nb, na);
-  }
-  if (model_->file()
-          .params.config.self_loops)  // padding nodes need none: with no incoming edges they output the bias only
-    for (int32_t i = 0; i < real_nodes; ++i) add(i, i);
-  auto pad = [dump](std::vector<std::array<int32_t, 2>>& edges, int32_t& capacity) {
-    capacity = grown(capacity, static_cast<int32_t>(edges.size()) + 1);
-    while (static_cast<int32_t>(edges.size()) < capacity) edges.push_back({dump, dump});
-  };
-  pad(directed_, edge_capacity_);
-  pad(directed_last_, last_edge_capacity_);
-  graph_.assign(node_capacity_, directed_);
-  graph_last_.assign(node_capacity_, directed_last_);
+// Rows of a scoring pass: row 0 the target's, row i + 1 that of the i-th item; zero padding.
+template <class RowOf>
+int LinkPredictor::fill_rows(ContextPool::Context& c, int32_t target, const std::vector<int>& items, RowOf&& row_of) {
+  const int var = c.ctx.scratch(c.rows, alone_.cols());
+  models::Matrix<float>& m = c.ctx.mutable_value(var);
+  m.row(0) = alone_.row(target);
+  const auto n = static_cast<Eigen::Index>(items.size());
+  for (Eigen::Index i = 0; i < n; ++i) m.row(i + 1) = row_of(items[static_cast<size_t>(i)]);
+  m.bottomRows(c.rows - n - 1).setZero();
+  return var;
 }
 
-LinkPredictor::ForwardVars LinkPredictor::forward(const SceneGraph& scene, int32_t target, int32_t real_nodes) {
-  // A robot's scene graph (about 100 nodes) is far too small for threads, and our own kernels
-  // stay on one below models::kParallelRows, but Eigen forks its GEMM for any product over
-  // 50,000 multiply-adds: with two threads a query took 29% longer than with one
-  // (BM_ObserveThenNextArea, docs/benchmarks.md). The caller's setting comes back afterwards.
-  std::optional<models::ScopedThreads> one_thread;
-  if (real_nodes < models::kParallelRows) one_thread.emplace(1);
-  const auto& config = model_->file().params.config;
-  // Z0: each node's category row of the projection; padding rows are zero.
-  ctx_.rewind(mark_);
-  const int proj_cols = static_cast<int>(ctx_.value(projection_).cols());
-  const int z0 = ctx_.scratch(node_capacity_, proj_cols);
-  {
-    models::Matrix<float>& z = ctx_.mutable_value(z0);
-    const models::Matrix<float>& table = ctx_.value(projection_);
-    for (int32_t i = 0; i < real_nodes; ++i) z.row(i) = table.row(categories_[static_cast<size_t>(i)]);
-    z.bottomRows(node_capacity_ - real_nodes).setZero();
+// The link logits of (target, node) for the nodes in todo_, in one pass.
+void LinkPredictor::score_nodes(int32_t target) {
+  const auto n = static_cast<Eigen::Index>(todo_.size());
+  ContextPool::Context& c = scoring_.for_size(static_cast<int32_t>(n) + 1);
+  const int h = fill_rows(c, target, todo_, [&](int node) { return encoder_.embedding(node); });
+  pairs_.assign(static_cast<size_t>(c.rows), {0, 0});  // padding pairs score the target with itself
+  for (Eigen::Index i = 0; i < n; ++i) pairs_[static_cast<size_t>(i)] = {0, static_cast<int32_t>(i + 1)};
+  const int logits = models::score_pairs(c.ctx, model_->file().params.config, c.params, h, pairs_);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int node = todo_[static_cast<size_t>(i)];
+    const auto k = static_cast<size_t>(node);
+    latest_scores_.logit[k] = c.ctx.value(logits)(i, 0);
+    latest_scores_.probability[k] = model_->file().calibration.probability(latest_scores_.logit[k]);
+    if (encoder_.known_version(node) == latest_scores_.version[k]) {
+      known_scores_.grow(k + 1);
+      known_scores_.copy(k, latest_scores_);
+    }
   }
-  const int h = models::encode_projected(ctx_, config, params_, z0, graph_, &graph_last_);
-  ForwardVars vars;
-  vars.logits = models::score_pairs(ctx_, config, params_, h, pairs_);
-  if (config.has_support_head()) vars.support = support_logits(scene, target);
-  return vars;
 }
 
-int LinkPredictor::support_logits(const SceneGraph& scene, int32_t target) {
-  support_targets_.clear();
-  support_candidates_.clear();
-  for (const int c : scored_) {
-    support_targets_.push_back(target);
-    support_candidates_.push_back(scene.object(c).category);
+// The support logits of the candidates' categories not scored yet for this target, in one pass
+// (models::score_support reads categories encoded alone).
+void LinkPredictor::score_support(int32_t target) {
+  categories_.clear();
+  for (const int object : scored_) {
+    const int32_t cat = encoder_.category(encoder_.node(object));
+    if (!std::isnan(support_[static_cast<size_t>(cat)])) continue;
+    support_[static_cast<size_t>(cat)] = 0;  // claimed: listed once
+    categories_.push_back(cat);
   }
-  // Padded like the pairs, so the shapes and memory repeat from query to query.
-  support_targets_.resize(static_cast<size_t>(pair_capacity_), target);
-  support_candidates_.resize(static_cast<size_t>(pair_capacity_), target);
-  return models::score_support(ctx_, model_->file().params.config, params_, alone_, alone_, support_targets_,
-                               support_candidates_);
+  if (categories_.empty()) return;
+  const auto n = static_cast<Eigen::Index>(categories_.size());
+  ContextPool::Context& c = scoring_.for_size(static_cast<int32_t>(n) + 1);
+  const int a = fill_rows(c, target, categories_, [&](int32_t cat) { return alone_.row(cat); });
+  support_targets_.assign(static_cast<size_t>(c.rows), 0);
+  support_candidates_.assign(static_cast<size_t>(c.rows), 0);
+  for (Eigen::Index i = 0; i < n; ++i) support_candidates_[static_cast<size_t>(i)] = static_cast<int32_t>(i + 1);
+  const int s =
+      models::score_support(c.ctx, model_->file().params.config, c.params, a, a, support_targets_, support_candidates_);
+  for (Eigen::Index i = 0; i < n; ++i)
+    support_[static_cast<size_t>(categories_[static_cast<size_t>(i)])] = c.ctx.value(s)(i, 0);
 }
 
-void LinkPredictor::collect_ranking(const ForwardVars& vars, std::vector<Ranked>& out) {
-  const auto& file = model_->file();
-  // References into the context only now: a new slot can move every matrix.
-  const models::Matrix<float>& logits = ctx_.value(vars.logits);
-  const models::Matrix<float>& alpha = ctx_.value(ctx_.attention(file.params.config.layers.size() - 1));
-  const models::Matrix<float>* support = vars.support >= 0 ? &ctx_.value(vars.support) : nullptr;
-
-  out.clear();
-  for (size_t i = 0; i < scored_.size(); ++i) {
-    Ranked r;
-    r.object = scored_[i];
-    r.logit = logits(static_cast<Eigen::Index>(i), 0);
-    r.probability = file.calibration.probability(r.logit);
-    const int node = node_of_[static_cast<size_t>(r.object)];
-    for (int32_t k = graph_last_.dst_begin[node]; k < graph_last_.dst_begin[node + 1]; ++k)
-      if (graph_last_.src[k] != node)
-        r.because.offer({object_of_[static_cast<size_t>(graph_last_.src[k])], alpha.row(k).mean()});
-    out.push_back(r);
+void LinkPredictor::collect_ranking(std::vector<Ranked>& out) {
+  // The order first, on indices (std::sort, not stable_sort: the latter takes a heap buffer; the
+  // id tie-break makes the order total, so it is deterministic all the same), then the entries.
+  const bool support = model_->file().params.config.has_support_head();
+  shares_.clear();
+  for (const int object : scored_) {
+    const auto k = static_cast<size_t>(encoder_.node(object));
+    shares_.push_back(support ? support_[static_cast<size_t>(encoder_.category(static_cast<int>(k)))]
+                              : latest_scores_.probability[k]);
   }
-  shares(out, support);
-  // std::sort, not stable_sort: the latter takes a heap buffer. The id tie-break makes the
-  // order total, so it is deterministic all the same.
-  std::sort(out.begin(), out.end(), [](const Ranked& a, const Ranked& b) {
-    return a.share != b.share ? a.share > b.share : a.object < b.object;
+  if (support) softmax(shares_);
+  order_.resize(scored_.size());
+  for (size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
+  std::sort(order_.begin(), order_.end(), [&](int a, int b) {
+    const auto ia = static_cast<size_t>(a), ib = static_cast<size_t>(b);
+    return shares_[ia] != shares_[ib] ? shares_[ia] > shares_[ib] : scored_[ia] < scored_[ib];
   });
+  out.resize(order_.size());
+  for (size_t r = 0; r < order_.size(); ++r) {
+    const auto i = static_cast<size_t>(order_[r]);
+    const int node = encoder_.node(scored_[i]);
+    Ranked& e = out[r];
+    e.object = scored_[i];
+    e.logit = latest_scores_.logit[static_cast<size_t>(node)];
+    e.probability = latest_scores_.probability[static_cast<size_t>(node)];
+    e.share = shares_[i];
+    e.because = encoder_.because(node);
+    e.remembered.reset();
+  }
 }
 
 }  // namespace gnnav::runtime

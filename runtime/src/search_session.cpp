@@ -20,6 +20,7 @@ SearchSession::SearchSession(const RuntimeModel& model, SceneGraph scene, int32_
   options_.validate();
   searched_.assign(static_cast<size_t>(scene_.size()), false);
   reserve_ahead();
+  predictor_.keep_known(scene_);
 }
 
 void SearchSession::restart(SceneGraph scene, int32_t target) {
@@ -36,6 +37,7 @@ void SearchSession::restart(SceneGraph scene, int32_t target) {
   memory_ = nullptr;
   recorder_.reset();
   reserve_ahead();
+  predictor_.keep_known(scene_);
 }
 
 void SearchSession::use_memory(const HomeMemory& memory, std::string target_label, double day) {

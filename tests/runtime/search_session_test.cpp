@@ -207,6 +207,81 @@ TEST(LinkPredictor, PaddedQueriesEqualThePlainForwardPass) {
   }
 }
 
+// A random scene of `n` objects in a 4 m x 4 m room (every seventh without a category).
+SceneGraph random_scene(int n, Rng& rng) {
+  const auto vocab = static_cast<uint64_t>(model().vocabulary().size());
+  SceneGraph s;
+  for (int i = 0; i < n; ++i) {
+    SceneObject o;
+    o.label = "o" + std::to_string(i);
+    o.category = i % 7 == 3 ? -1 : static_cast<int32_t>(rng.below(vocab));
+    o.position = {static_cast<float>(rng.uniform_double() * 4), 0.5f, static_cast<float>(rng.uniform_double() * 4)};
+    o.stationary = i % 2 == 0;
+    s.add(o);
+  }
+  return s;
+}
+
+std::vector<int> stationary_of(const SceneGraph& s) {
+  std::vector<int> ids;
+  for (int id = 0; id < s.size(); ++id)
+    if (s.object(id).stationary) ids.push_back(id);
+  return ids;
+}
+
+// What a predictor that has seen nothing before says: the whole scene encoded at once.
+void expect_as_fresh(LinkPredictor& p, const SceneGraph& s, int32_t target, const std::string& where) {
+  const auto got = p.rank(s, target, stationary_of(s));
+  const auto want = LinkPredictor(model()).rank(s, target, stationary_of(s));
+  ASSERT_EQ(got.size(), want.size()) << where;
+  for (size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].object, want[i].object) << where << ", rank " << i;
+    EXPECT_NEAR(got[i].logit, want[i].logit, 1e-5) << where << ", rank " << i;
+    EXPECT_NEAR(got[i].share, want[i].share, 1e-6) << where << ", rank " << i;
+    ASSERT_EQ(got[i].because.size(), want[i].because.size()) << where << ", rank " << i;
+    for (size_t k = 0; k < got[i].because.size(); ++k) EXPECT_EQ(got[i].because[k].object, want[i].because[k].object);
+  }
+}
+
+TEST(LinkPredictor, IncrementalQueriesEqualAFreshEncoding) {
+  // A query encodes again only the nodes within reach of what changed, starting from the last
+  // scene it saw, from the kept known objects, or from nothing. Each start must give what a
+  // predictor that encodes the whole scene gives.
+  Rng rng(11);
+  const SceneGraph known = random_scene(40, rng);
+  LinkPredictor p(model());
+  p.keep_known(known);
+  auto detect = [&](SceneGraph& s, int k) {
+    SceneObject o;
+    o.label = "seen" + std::to_string(k);
+    o.category = static_cast<int32_t>(rng.below(static_cast<uint64_t>(model().vocabulary().size())));
+    o.position = {static_cast<float>(rng.uniform_double() * 4), 0.5f, static_cast<float>(rng.uniform_double() * 4)};
+    o.stationary = k % 3 == 0;
+    o.parent = k % 4 == 0 ? 0 : -1;
+    s.add(o);
+  };
+  for (int search = 0; search < 3; ++search) {  // three searches in the same home, one target each
+    SceneGraph s = known;
+    const auto target = static_cast<int32_t>(search);
+    for (int k = 0; k < 8; ++k) {
+      detect(s, k);
+      expect_as_fresh(p, s, target, "search " + std::to_string(search) + ", detection " + std::to_string(k));
+    }
+  }
+  // Another home of the same size, and the first home's known objects with one moved: nothing
+  // kept applies, and the moved object must not be taken for the old one.
+  expect_as_fresh(p, random_scene(40, rng), 1, "another home");
+  SceneGraph moved;
+  for (int id = 0; id < known.size(); ++id) {
+    SceneObject o = known.object(id);
+    if (id == 5) o.position.x() += 2.0f;
+    moved.add(o);
+  }
+  EXPECT_NE(moved.fingerprint(), known.fingerprint());
+  EXPECT_EQ(moved.fingerprint(5), known.fingerprint(5));
+  expect_as_fresh(p, moved, 2, "a moved object");
+}
+
 TEST(SearchSession, VisitsTheBestAreaFirstAndStopsWhenFound) {
   SearchSession session(model(), room(), cat("knife"));
   auto first = session.next_area();

@@ -27,11 +27,13 @@ struct ParameterVars {
   Var support_fc1_w{}, support_fc1_b{}, support_fc2_w{}, support_holder{};  // support head only
 };
 
+// `embedding` false leaves the learned embedding unbound: a context that only runs passes from
+// first-layer projections (encode_projected) never reads it, and it is the largest tensor.
 template <class Ctx>
-ParameterVars<typename Ctx::Var> bind_parameters(Ctx& ctx, const ModelParameters& p) {
+ParameterVars<typename Ctx::Var> bind_parameters(Ctx& ctx, const ModelParameters& p, bool embedding = true) {
   ParameterVars<typename Ctx::Var> v;
   auto get = [&](const std::string& name) { return ctx.parameter(name, p.tensor(name)); };
-  if (p.config.uses_learned()) v.embedding = get("embedding");
+  if (embedding && p.config.uses_learned()) v.embedding = get("embedding");
   for (size_t l = 0; l < p.config.layers.size(); ++l) {
     const std::string pre = "gat." + std::to_string(l) + ".";
     v.lin.push_back(get(pre + "lin.weight"));

@@ -7,41 +7,23 @@
 // ranking follows that share: a link probability near 1 for every linked candidate says that
 // they are related, not which comes first.
 //
-// The query loop allocates nothing once warm: the parameters are bound once, the first GAT
-// layer's projection is computed once per category (models::encode_projected), and the graph,
-// the pairs and every intermediate matrix are padded to capacities that only grow, so repeated
-// queries on a growing scene write into the same memory. Padding nodes are isolated and padding
-// pairs are dropped, so they change no result. The last layer passes messages only into the
-// nodes that are scored (models::encode_projected's `last` graph).
+// A query encodes again only what changed since the last one (scene_encoder.h): the nodes near
+// what was added, through the layers. Scores are kept per candidate for the target too, and
+// computed again only for candidates whose embedding changed. A session's first query starts
+// from the home's known objects, encoded once (keep_known). The query loop allocates nothing
+// once warm: every pass runs in a context of its size class that keeps its matrices.
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
 
 #include "gnnav/models/gat_model.h"
+#include "gnnav/runtime/context_pool.h"
 #include "gnnav/runtime/runtime_model.h"
+#include "gnnav/runtime/scene_encoder.h"
 #include "gnnav/runtime/scene_graph.h"
 
 namespace gnnav::runtime {
-
-struct Neighbour {
-  int object = -1;    // scene object id
-  double weight = 0;  // attention weight (mean over heads) of its message
-};
-
-// The strongest few neighbours, strongest first, in fixed storage (a ranking allocates nothing).
-struct Explanation {
-  static constexpr int kMax = 3;
-  std::array<Neighbour, kMax> items{};
-  int count = 0;
-  const Neighbour* begin() const { return items.data(); }
-  const Neighbour* end() const { return items.data() + count; }
-  size_t size() const { return static_cast<size_t>(count); }
-  bool empty() const { return count == 0; }
-  const Neighbour& operator[](size_t i) const { return items[i]; }
-  // Keeps n if it is among the kMax strongest so far.
-  void offer(Neighbour n);
-};
 
 struct Ranked {
   int object = -1;         // scene object id
@@ -66,35 +48,51 @@ class LinkPredictor {
   void rank(const SceneGraph& scene, int32_t target_category, const std::vector<int>& candidates,
             std::vector<Ranked>& out);
   std::vector<Ranked> rank(const SceneGraph& scene, int32_t target_category, const std::vector<int>& candidates);
+  // Encodes `scene` whole and keeps it: the first query of every later search whose scene
+  // starts with these objects (the same home's known furniture) encodes only what was added.
+  void keep_known(const SceneGraph& scene);
   const RuntimeModel& model() const { return *model_; }
 
  private:
-  // The steps of rank(), in order; each fills part of the per-query workspace below.
-  struct ForwardVars {
-    int logits = -1;   // ctx_ slot of [pair capacity, 1]
-    int support = -1;  // ctx_ slot of the support logits; -1 without a support head
+  struct CategoryTables {
+    models::Matrix<float> projection, alone;
   };
+  static CategoryTables category_tables(const models::ModelFile& file);
+  LinkPredictor(const RuntimeModel& model, CategoryTables tables);
   void check_query(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates) const;
-  int32_t place_nodes(const SceneGraph& scene, int32_t target);  // returns the target's node
-  void choose_pairs(int32_t target_node, const std::vector<int>& candidates);
-  void join_nodes(const SceneGraph& scene, int32_t real_nodes);
-  ForwardVars forward(const SceneGraph& scene, int32_t target, int32_t real_nodes);
-  int support_logits(const SceneGraph& scene, int32_t target);
-  void collect_ranking(const ForwardVars& vars, std::vector<Ranked>& out);
+  void score_candidates(int32_t target, const std::vector<int>& candidates);
+  void score_nodes(int32_t target);
+  void score_support(int32_t target);
+  template <class RowOf>
+  int fill_rows(ContextPool::Context& c, int32_t target, const std::vector<int>& items, RowOf&& row_of);
+  void collect_ranking(std::vector<Ranked>& out);
 
-  const RuntimeModel* model_;  // not owned; a pointer so sessions can be reassigned
-  models::PlainContext<float> ctx_;
-  models::ParameterVars<int> params_;
-  int projection_ = -1;  // slot of [vocabulary, H0*F0]: each category's first-layer projection
-  int alone_ = -1;       // slot of [vocabulary, out]: each category encoded alone (support head only)
-  size_t mark_ = 0;      // ctx_ slots up to here (parameters, projection) survive a query
+  const RuntimeModel* model_;    // not owned; a pointer so sessions can be reassigned
+  models::Matrix<float> alone_;  // [vocabulary, out]: each category encoded alone (the target's embedding)
+  SceneEncoder encoder_;
+  ContextPool scoring_;
+  // Per node, the link scores for scored_target_ from the embedding of version `version`: for
+  // the latest encoding, and for the kept one of the known objects (so a new search in the
+  // same home scores again only what its own detections changed).
+  struct Scores {
+    std::vector<uint64_t> version;
+    std::vector<float> logit;
+    std::vector<double> probability;
+    bool holds(size_t node, uint64_t v) const { return node < version.size() && version[node] == v; }
+    void copy(size_t node, const Scores& from);
+    void grow(size_t nodes);
+  };
+  int32_t scored_target_ = -1;
+  Scores latest_scores_, known_scores_;
+  // The support logit of (scored_target_, category), per category (it reads categories alone, so
+  // candidates of one category share it exactly, and their ties stay ties); NaN: not yet.
+  std::vector<float> support_;
   // Per-query workspace, kept for its memory.
-  std::vector<int> node_of_, object_of_, scored_;
-  std::vector<int32_t> categories_, support_targets_, support_candidates_;
-  std::vector<char> read_;  // per node: its last-layer embedding is read (candidate, target)
-  std::vector<std::array<int32_t, 2>> directed_, directed_last_, pairs_;
-  models::MessageGraph graph_, graph_last_;  // all joins; the last layer's (into read nodes)
-  int32_t node_capacity_ = 0, edge_capacity_ = 0, last_edge_capacity_ = 0, pair_capacity_ = 0;
+  std::vector<char> read_;
+  std::vector<int> scored_, todo_, order_;  // the query's scored objects; the nodes to score again; the ranking
+  std::vector<int32_t> support_targets_, support_candidates_, categories_;
+  std::vector<double> shares_;
+  std::vector<std::array<int32_t, 2>> pairs_;
 };
 
 }  // namespace gnnav::runtime

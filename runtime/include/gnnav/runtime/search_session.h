@@ -52,7 +52,10 @@ class SearchSession {
   std::vector<MemoryRecord> memory_records() const;
 
   // A new search (another scene or target) that keeps the model's bound parameters and the
-  // predictor's memory, so its first query is as fast as the rest.
+  // predictor's memory. The session (here and in the constructor) encodes the scene's known
+  // objects once and keeps the encoding (LinkPredictor::keep_known): a later search whose scene
+  // starts with the same objects, as every search in one home does, skips that, and its first
+  // query is as fast as the rest.
   void restart(SceneGraph scene, int32_t target_category);
 
   // The best area not searched yet (marked as being searched), or nullopt when the search is
