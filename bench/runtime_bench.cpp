@@ -75,7 +75,10 @@ void BM_ObserveThenNextArea(benchmark::State& state) {
   constexpr int kQueriesPerSession = 10;
   std::vector<double> us;
   us.reserve(1 << 16);
-  long allocs = 0, queries = 0;
+  // A query's passes run in contexts of their size class, each made on its first use (context_pool.h):
+  // allocations are counted over all queries but the first, and over the second half alone.
+  constexpr long kWarmQueries = 10000;
+  long allocs = 0, warm_allocs = 0, queries = 0;
   std::vector<runtime::Detection> seen = {runtime::Detection{"cup", 5, {1.f, 0.9f, 1.f}, false, -1}};
   runtime::SearchSession session(model(), scene, 3, {1 << 30, 0});
   for (auto _ : state) {
@@ -97,6 +100,7 @@ void BM_ObserveThenNextArea(benchmark::State& state) {
     benchmark::DoNotOptimize(area);
     const auto t1 = std::chrono::steady_clock::now();
     if (queries > 0) allocs += g_allocations.load() - a0;  // the very first query warms up
+    if (queries >= kWarmQueries) warm_allocs += g_allocations.load() - a0;
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     ++queries;
   }
@@ -104,8 +108,36 @@ void BM_ObserveThenNextArea(benchmark::State& state) {
   state.counters["p50_us"] = us[us.size() / 2];
   state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
   state.counters["allocs_per_query"] = static_cast<double>(allocs) / static_cast<double>(queries - 1);
+  state.counters["allocs_warm"] = static_cast<double>(warm_allocs) / static_cast<double>(queries - kWarmQueries);
 }
 BENCHMARK(BM_ObserveThenNextArea)->Unit(benchmark::kMicrosecond)->Iterations(20000);
+
+// A search's first query in a home the predictor has not seen: restart() with another scene
+// (which encodes its known objects whole), then observe() + next_area(), all timed. The
+// steady state above reuses the home's encoding from search to search; this is the price of a
+// new home (or of a changed map).
+void BM_FirstQueryInANewHome(benchmark::State& state) {
+  Rng rng(9);
+  std::vector<runtime::SceneGraph> homes;
+  for (int i = 0; i < 16; ++i) homes.push_back(scene_of(95, 55, rng));
+  std::vector<runtime::Detection> seen = {runtime::Detection{"cup", 5, {1.f, 0.9f, 1.f}, false, -1}};
+  runtime::SearchSession session(model(), homes[0], 3, {1 << 30, 0});
+  std::vector<double> us;
+  size_t k = 0;
+  for (auto _ : state) {
+    const runtime::SceneGraph& home = homes[++k % homes.size()];
+    const auto t0 = std::chrono::steady_clock::now();
+    session.restart(home, 3);
+    session.observe(seen);
+    auto area = session.next_area();
+    benchmark::DoNotOptimize(area);
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(us.begin(), us.end());
+  state.counters["p50_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+}
+BENCHMARK(BM_FirstQueryInANewHome)->Unit(benchmark::kMicrosecond)->Iterations(2000);
 
 void BM_ModelLoad(benchmark::State& state) {
   const auto path = std::filesystem::temp_directory_path() / "gnnav_bench_model.safetensors";
