@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "test_data.h"
 
@@ -382,7 +383,7 @@ TEST(ThorReachableTest, FromPointsMarksThemFree) {
 }
 
 TEST(ThorReachableTest, MalformedFilesNameTheFileAndOffset) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "gnnav_maps_thor";
+  const fs::path dir = fs::path(::testing::TempDir()) / ("gnnav_maps_thor_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   auto check = [&](const std::string& name, const std::string& text, const std::string& needle) {
     const fs::path p = dir / name;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -17,8 +18,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A directory per process: the suite runs each test in its own process, several at once, and
+// two tests writing one neg.yaml read each other's.
 fs::path temp_dir() {
-  const fs::path d = fs::path(::testing::TempDir()) / "gnnav_maps_ros";
+  const fs::path d = fs::path(::testing::TempDir()) / ("gnnav_maps_ros_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
