@@ -172,9 +172,15 @@ void SceneEncoder::choose_rows(size_t layer, const std::vector<char>& read) {
   rows_.clear();
   for (int v = 0; v < latest_.nodes(); ++v) {
     const auto i = static_cast<size_t>(v);
-    if (!last ? changed_[i] != 0
-              : read[static_cast<size_t>(latest_.object_of[i])] && (changed_[i] || latest_.version[i] == 0))
-      rows_.push_back(v);
+    if (!last) {
+      if (changed_[i]) rows_.push_back(v);
+      continue;
+    }
+    const bool is_read = read[static_cast<size_t>(latest_.object_of[i])] != 0;
+    // A changed row nobody reads now is not computed, so its kept embedding is stale: marked as
+    // never computed, it is computed when a later query reads it.
+    if (changed_[i] && !is_read) latest_.version[i] = 0;
+    if (is_read && (changed_[i] || latest_.version[i] == 0)) rows_.push_back(v);
   }
 }
 

@@ -268,6 +268,15 @@ TEST(LinkPredictor, IncrementalQueriesEqualAFreshEncoding) {
       expect_as_fresh(p, s, target, "search " + std::to_string(search) + ", detection " + std::to_string(k));
     }
   }
+  // A node that changed while it was not a candidate must be encoded again when it becomes one.
+  {
+    SceneGraph s = known;
+    std::vector<int> few = {0, 2};
+    p.rank(s, 0, few);
+    for (int k = 0; k < 6; ++k) detect(s, 100 + k);
+    p.rank(s, 0, few);
+    expect_as_fresh(p, s, 0, "a node that changed while not read");
+  }
   // Another home of the same size, and the first home's known objects with one moved: nothing
   // kept applies, and the moved object must not be taken for the old one.
   expect_as_fresh(p, random_scene(40, rng), 1, "another home");
