@@ -44,7 +44,14 @@ add_executable(gnnav_train_tests
   train/trainer_test.cpp)
 target_link_libraries(gnnav_train_tests PRIVATE gnnav::train gnnav::runtime gnnav_test_support GTest::gtest_main)
 gnnav_set_warnings(gnnav_train_tests)
-gtest_discover_tests(gnnav_train_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+# They train on two threads: alone in the plain tree, for the reason given at the command-line
+# tests below.
+set(train_test_processors 2)
+if(GNNAV_SANITIZE)
+  set(train_test_processors 1)
+endif()
+gtest_discover_tests(gnnav_train_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST
+                     PROPERTIES PROCESSORS ${train_test_processors})
 
 add_executable(gnnav_runtime_tests
   runtime/home_memory_test.cpp
@@ -134,6 +141,20 @@ unset(cli_test_python)
 # cli.instructions.contract the planner and `eval instructions`, cli.train, cli.goal and
 # cli.eval.* the rest).
 set_tests_properties(cli.readme cli.pipeline.sample cli.instructions PROPERTIES LABELS reproduction)
+
+# The tests that train (a link model or a goal parser) run OpenMP and Eigen on two threads, as
+# the trainers do by default, and the evaluations run a pool of one worker per core. Beside
+# another test on CI's 2 cores, every parallel region of a training waits for a thread the
+# scheduler has put aside, and its spinning threads slow the other test as well: `cli.goal` took
+# 242 s in a -j2 CI run, 26 s alone, and `cli.train` 240 s against 27 s. CTest runs these alone
+# (PROCESSORS 2, as many as CI has), and the single-threaded rest two at a time: the suite took
+# 332 s against 712 s. Not in the sanitizer tree, where the trainings run a tenth of their epochs
+# and the instrumented single-threaded code dominates: there it made the suite longer.
+if(NOT GNNAV_SANITIZE)
+  set_tests_properties(cli.goal cli.train cli.plan cli.instructions cli.instructions.contract cli.readme cli.search
+                       cli.crash_safety cli.pipeline.sample cli.pipeline.sweeps cli.pipeline.real cli.eval.search
+                       cli.eval.linkpred cli.eval.memory PROPERTIES PROCESSORS 2)
+endif()
 
 # The libFuzzer targets are not part of this suite: CI runs them in their own step, for a
 # fixed budget each, in their own clang tree (scripts/test.sh, tests/fuzz/run_fuzzers.sh).
