@@ -99,22 +99,21 @@ class Goal(TempDirCase):
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "m")))
 
 
+def builds_goal_parser():
+    build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
+    return need(os.path.join(build, "goal-parser.safetensors"), "the build's default goal parser (scripts/build.sh)")
+
+
 class Plan(TempDirCase):
     def test_plans_with_search_steps_in_a_real_kitchen(self):
-        templates = need("instructions/sgl_templates.json")
         scene = need("thor/scenes/FloorPlan1.json")
         emb = os.environ.get("GNNAV_EMBEDDINGS", "")
         if not os.path.exists(emb):
             self.skipTest("no GloVe cache (build.sh imports it)")
-        if SANITIZED:
-            # Training the parser to full accuracy takes some 15 minutes under the sanitizers; the
-            # plain build's parser (copied by scripts/sanitize.sh) drives the same planning code.
-            build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
-            model = need(os.path.join(build, "goal-parser.safetensors"), "the build's default goal parser (scripts/build.sh)")
-        else:
-            model = os.path.join(self.tmp, "goal.safetensors")
-            r = run("goal", "train", "-q", "--templates", templates, "--embeddings", emb, "--out", model)
-            self.assertEqual(r.returncode, 0, r.stderr)
+        # The build's default parser (scripts/build.sh trains it on the same templates; under the
+        # sanitizers the plain build's, copied by scripts/sanitize.sh): `Goal` trains one at full
+        # scale, and another training here would add only time.
+        model = builds_goal_parser()
 
         def plan(text, *extra):
             r = run("plan", text, "--scene", scene, "--model", model, "--json", *extra)
@@ -149,20 +148,13 @@ class Plan(TempDirCase):
 
 class Instructions(TempDirCase):
     def test_table_two_on_the_kitchens(self):
-        templates = need("instructions/sgl_templates.json")
         counts = need("vg/vg_thor101_pair_counts.tsv")
         scene = need("thor/scenes/FloorPlan1.json")
         thor = os.path.dirname(os.path.dirname(scene))
         emb = os.environ.get("GNNAV_EMBEDDINGS", "")
         if not os.path.exists(emb):
             self.skipTest("no GloVe cache (build.sh imports it)")
-        if SANITIZED:  # the plain build's parser (copied by scripts/sanitize.sh): Goal trains one there
-            build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
-            goal = need(os.path.join(build, "goal-parser.safetensors"), "the build's default goal parser (scripts/build.sh)")
-        else:
-            goal = os.path.join(self.tmp, "goal.safetensors")
-            types = need("thor/object_types.csv")  # as scripts/build.sh trains the default
-            self.assertEqual(run("goal", "train", "-q", "--templates", templates, "--types", types, "--embeddings", emb, "--out", goal).returncode, 0)
+        goal = builds_goal_parser()  # the parser `gnnav eval instructions` uses by default
         g = os.path.join(self.tmp, "g")
         self.assertEqual(run("graph", "-q", "--counts", counts, "--out", g).returncode, 0)
         model = os.path.join(self.tmp, "m.safetensors")
