@@ -178,9 +178,15 @@ endif()
 set_tests_properties(install.consumer PROPERTIES TIMEOUT 600 COST 17 ENVIRONMENT "${consumer_env}")
 
 # The soak test of `gnnav serve`: 1,000,000 mixed requests, every one answered, memory flat,
-# latency reported (build/serve_soak.json; the figures are in docs/reliability.md).
+# latency reported (build/serve_soak.json; the figures are in docs/reliability.md). Under the
+# sanitizers 400,000: past the warm-up, that is still 320,000 requests for a leak or a growing
+# heap to show, in a minute rather than the two and a half the million took there.
+set(soak_requests 1000000)
+if(GNNAV_SANITIZE)
+  set(soak_requests 400000)
+endif()
 add_executable(serve_soak serve/serve_soak.cpp)
 gnnav_set_warnings(serve_soak)
 add_test(NAME serve.soak COMMAND serve_soak $<TARGET_FILE:gnnav> ${PROJECT_SOURCE_DIR}/tests/fixtures/models/tiny.safetensors
-         --requests 1000000 --report ${CMAKE_BINARY_DIR}/serve_soak.json)
+         --requests ${soak_requests} --report ${CMAKE_BINARY_DIR}/serve_soak.json)
 set_tests_properties(serve.soak PROPERTIES TIMEOUT 1500 COST 110)
