@@ -13,6 +13,9 @@ if [ -f "$build/CMakeCache.txt" ] && ! grep -q '^GNNAV_FUZZ:BOOL=ON' "$build/CMa
 GNNAV_MODELS_FROM="${GNNAV_BUILD_DIR:-$root/build}" GNNAV_BUILD_DIR="$build" \
   GNNAV_CMAKE_ARGS="-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DGNNAV_SANITIZE=ON -DGNNAV_FUZZ=ON -DGNNAV_BUILD_BENCH=OFF" \
   bash "$root/scripts/build.sh"
+# GNNAV_SANITIZE_BUILD_ONLY=1 (scripts/test.sh, which compiles this tree behind the plain build
+# and suite): the tree alone, no suite.
+if [ "${GNNAV_SANITIZE_BUILD_ONLY:-}" = 1 ]; then exit 0; fi
 cd "$build"
 export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
