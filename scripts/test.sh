@@ -25,9 +25,14 @@ asan_log="" asan_build=""
 if [ "${GNNAV_SKIP_SANITIZE:-}" != 1 ]; then
   idle=(chrt --idle 0); "${idle[@]}" true 2>/dev/null || idle=(nice -n 19)
   asan_log=$(mktemp)
-  GNNAV_SANITIZE_BUILD_ONLY=1 setsid "${idle[@]}" bash "$root/scripts/sanitize.sh" >"$asan_log" 2>&1 &
+  # In a process group of its own (set -m), to be stopped as one, but in this session: a new
+  # session (setsid) is a new autogroup of the scheduler, which shares the CPU between groups
+  # equally whatever the priority inside them, and the idle compile took half the cores.
+  set -m
+  GNNAV_SANITIZE_BUILD_ONLY=1 "${idle[@]}" bash "$root/scripts/sanitize.sh" >"$asan_log" 2>&1 &
   asan_build=$!
-  # A failed step ends the run: the background compile (its own process group) ends with it.
+  set +m
+  # A failed step ends the run: the background compile ends with it.
   trap 'kill -- -"$asan_build" 2>/dev/null || true; rm -f "$asan_log"' EXIT
 fi
 step "build (Release, build/)"
