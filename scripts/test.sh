@@ -20,7 +20,8 @@ suite_setup=$!
 # The sanitizer tree compiles from the start, behind everything else: at the idle priority
 # (SCHED_IDLE) it gets a core only when the Release build or the suite leaves one free (linking,
 # a single-threaded training, a test waiting on a child), and gives it back at once when they
-# want it. Step 2 then finds part of it built (a fifth in the CI run of docs/reliability.md). GNNAV_SKIP_SANITIZE=1 builds none of it.
+# want it. Step 2 then finds part of it built (a fifth in the CI run of docs/reliability.md).
+# GNNAV_SKIP_SANITIZE=1 builds none of it.
 asan_log="" asan_build=""
 if [ "${GNNAV_SKIP_SANITIZE:-}" != 1 ]; then
   idle=(chrt --idle 0); "${idle[@]}" true 2>/dev/null || idle=(nice -n 19)

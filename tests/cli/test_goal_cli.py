@@ -99,9 +99,14 @@ class Goal(TempDirCase):
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "m")))
 
 
-def builds_goal_parser():
+def builds_model(name):
+    """A default model scripts/build.sh trains into the build tree (next to cli/gnnav)."""
     build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
-    return need(os.path.join(build, "goal-parser.safetensors"), "the build's default goal parser (scripts/build.sh)")
+    return need(os.path.join(build, name), "the build's default model (scripts/build.sh)")
+
+
+def builds_goal_parser():
+    return builds_model("goal-parser.safetensors")
 
 
 class Plan(TempDirCase):
@@ -198,9 +203,8 @@ class Instructions(TempDirCase):
         # when ../shared/data is there; the commands of the CLI contract need no model option.
         scene = need("thor/scenes/FloorPlan1.json")
         thor = os.path.dirname(os.path.dirname(scene))
-        build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
         for f in ["goal-parser.safetensors", "link-thor101.safetensors"]:
-            need(os.path.join(build, f), "the build's default model (scripts/build.sh)")
+            builds_model(f)
         r = run("goal", "Cut the bread with the knife.")
         self.assertEqual(r.returncode, 0, r.stderr)
         # The goal parser's acceptance line, on the natural requests written by hand (never trained on).
