@@ -5,7 +5,7 @@
 #   gnnav::runtime_maps (gnnav_runtime_maps): ROS map_server maps in and PNG pictures out. The
 #     only part that needs OpenCV and yaml-cpp, which stay PRIVATE (the public header is free of both).
 # (The parent adds this directory with add_subdirectory(maps).)
-gnnav_library(gnnav_runtime_maps_core runtime_planning src/occupancy_grid.cpp src/grid_planner.cpp)
+gnnav_library(gnnav_runtime_maps_core runtime_planning src/occupancy_grid.cpp src/grid_planner.cpp src/view_geometry.cpp)
 target_link_libraries(gnnav_runtime_maps_core PUBLIC gnnav::runtime)
 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)

@@ -91,6 +91,11 @@ void SearchSession::predict() {
   stale_ = false;
 }
 
+const std::vector<Ranked>& SearchSession::rank_candidates() {
+  if (stale_) predict();
+  return ranking_;
+}
+
 std::optional<Ranked> SearchSession::next_area() {
   if (done()) return std::nullopt;
   if (stale_) predict();

@@ -69,6 +69,9 @@ class SearchSession {
   // others). The robot's next area is then the one it expects to finish the search soonest,
   // not the likeliest one across the house.
   std::optional<Ranked> next_area(const std::vector<double>& cost);
+  // Every stationary candidate not searched yet, ranked now (best first): what next_area()
+  // chooses from, for a caller that chooses by its own rule (runtime::Searcher).
+  const std::vector<Ranked>& rank_candidates();
   // What the robot saw at the current area. Returns true when the target was among it.
   bool observe(const std::vector<Detection>& detections);
   void record_steps(int steps) { steps_ += steps; }
