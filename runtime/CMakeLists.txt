@@ -20,4 +20,5 @@ add_subdirectory(robot)          # gnnav::runtime_robot: base footprint, camera 
 add_subdirectory(labels)         # gnnav::runtime_labels: detector labels to categories (gnnav_names, GloVe)
 add_subdirectory(maps)           # gnnav::runtime_planning (grid, A*), gnnav::runtime_maps (ROS maps, PNG; OpenCV)
 add_subdirectory(tasks)          # gnnav::runtime_tasks: PDDL, the task planner, the household domain
+add_subdirectory(search)         # gnnav::runtime_search: the searcher (areas, viewpoints, verification), on planning
 add_subdirectory(python)         # the Python module `gnnav` (pybind11)

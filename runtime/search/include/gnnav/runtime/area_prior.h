@@ -1,0 +1,65 @@
+#pragma once
+// Where the searcher expects the target: a share per area (known object), from the learned
+// model (the product) or from a fixed table (the ablations and references of the evaluation).
+// The searcher weighs the shares against the drive (searcher.h); only the prior differs between
+// the product and its ablations, so a comparison on identical episodes isolates what it buys.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gnnav/runtime/home_memory.h"
+#include "gnnav/runtime/link_predictor.h"
+#include "gnnav/runtime/runtime_model.h"
+#include "gnnav/runtime/search_map.h"
+#include "gnnav/runtime/search_session.h"
+
+namespace gnnav::runtime {
+
+class AreaPrior {
+ public:
+  virtual ~AreaPrior() = default;
+  // The areas best first: Ranked::object is the scene id (the known objects are ids 0..K-1, in
+  // the map's order; what observe() added follows, in order), Ranked::share the area's share.
+  virtual const std::vector<Ranked>& rank() = 0;
+  // What the robot saw since the last call (new objects only): a prior that learns from the
+  // scene adds them to it (each takes the next scene id, whether it ranks it or not).
+  virtual void observe(const std::vector<Detection>& detections) = 0;
+  // Ranks by a home's memory too, when the prior can (the model's does).
+  virtual void use_memory(const HomeMemory& memory, const std::string& label, double day);
+};
+
+// The learned prior: the runtime's SearchSession over the known objects. `update`: detections
+// go into its scene graph and the model ranks again (the product); without, the first ranking
+// stays (an ablation).
+class ModelPrior : public AreaPrior {
+ public:
+  ModelPrior(const RuntimeModel& model, const std::vector<KnownObject>& known, int32_t target_category,
+             bool update = true);
+  const std::vector<Ranked>& rank() override;
+  void observe(const std::vector<Detection>& detections) override;
+  void use_memory(const HomeMemory& memory, const std::string& label, double day) override;
+
+ private:
+  std::optional<SearchSession> session_;
+  bool update_;
+  std::vector<Ranked> first_;
+};
+
+// Shares given per known object and never updated (scores from a table, a random order, the
+// answer): normalised, ties broken by `tie_order` (a permutation, its first best), and areas
+// found later rank after every known one.
+class FixedPrior : public AreaPrior {
+ public:
+  explicit FixedPrior(std::vector<double> scores, std::vector<int> tie_order = {});
+  const std::vector<Ranked>& rank() override { return ranking_; }
+  void observe(const std::vector<Detection>&) override {}
+
+ private:
+  std::vector<Ranked> ranking_;
+};
+
+// The scene graph of a map's known objects, ids 0..K-1 in order (what ModelPrior ranks).
+SceneGraph known_scene(const std::vector<KnownObject>& known);
+
+}  // namespace gnnav::runtime
