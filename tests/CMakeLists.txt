@@ -66,7 +66,7 @@ add_executable(gnnav_eval_tests
   eval/thor_links_test.cpp
   eval/search_sim_test.cpp
   eval/baseline_agents_test.cpp
-  eval/area_ordering_test.cpp
+  eval/area_priors_test.cpp
   eval/eval_report_schema_test.cpp)
 find_package(simdjson REQUIRED)
 target_link_libraries(gnnav_eval_tests PRIVATE gnnav::eval gnnav_test_support simdjson::simdjson GTest::gtest_main)

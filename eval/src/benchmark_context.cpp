@@ -33,16 +33,16 @@ TypeScores BenchmarkContext::in_domain_for(const ThorScene& scene) const {
   return TypeScores::in_domain(others)[room];
 }
 
-OrderingInputs BenchmarkContext::inputs(const SearchWorld& world, const std::string& target, uint64_t seed,
-                                        const TypeScores* in_domain) const {
-  OrderingInputs in;
+PriorInputs BenchmarkContext::inputs(const SearchWorld& world, const std::string& target, uint64_t seed,
+                                     runtime::Cell start, const TypeScores* in_domain) const {
+  PriorInputs in;
   in.world = &world;
   in.known = known_objects(world.scene(), target, categories);
   in.target = target;
   in.categories = &categories;
   in.seed = seed;
+  in.start = start;
   in.model = model;
-  in.look_cost = look_cost;
   in.vg_counts = vg_counts ? &*vg_counts : nullptr;
   in.vg_support = vg_support ? &*vg_support : nullptr;
   in.in_domain = in_domain;
@@ -54,7 +54,6 @@ BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, cons
                                         const BenchmarkContextOptions& options) {
   BenchmarkContext cx;
   cx.model = &model;
-  cx.look_cost = options.look_cost;
   if (options.training) cx.training = load_training_floorplans(data);
   std::optional<models::WordVectors> vectors;
   if (!options.vectors.empty()) vectors = models::WordVectors::load(options.vectors);

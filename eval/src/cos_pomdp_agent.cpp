@@ -19,7 +19,7 @@ double cell_distance(runtime::Cell a, runtime::Cell b) { return std::hypot(a.col
 
 }  // namespace
 
-CosPomdpAgent::CosPomdpAgent(const SearchWorld& world, const std::string& target, ClassDetection target_detection,
+CosPomdpAgent::CosPomdpAgent(const SearchWorld& world, const std::string& target, runtime::DetectorRates target_detection,
                              std::vector<TargetBelief::Correlated> correlated, uint64_t seed, PouctOptions options)
     : world_(world),
       target_(target),

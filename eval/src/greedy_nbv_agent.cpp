@@ -20,7 +20,7 @@ double cells_apart(runtime::Cell a, runtime::Cell b) { return std::hypot(a.col -
 
 }  // namespace
 
-GreedyNbvAgent::GreedyNbvAgent(const SearchWorld& world, const std::string& target, ClassDetection td,
+GreedyNbvAgent::GreedyNbvAgent(const SearchWorld& world, const std::string& target, runtime::DetectorRates td,
                                std::vector<TargetBelief::Correlated> correlated, uint64_t seed,
                                std::vector<double> prior)
     : world_(world),

@@ -1,5 +1,9 @@
 #include "gnnav/eval/known_map.h"
 
+#include <algorithm>
+
+#include "gnnav/eval/search_world.h"
+
 namespace gnnav::eval {
 namespace {
 
@@ -24,6 +28,36 @@ std::vector<int> known_objects(const ThorScene& scene, const std::string& target
     out.push_back(static_cast<int>(i));
   }
   return out;
+}
+
+std::vector<runtime::KnownObject> known_objects_of(const SearchWorld& world, const std::vector<int>& known,
+                                                   const CategoryOf& categories) {
+  std::vector<runtime::KnownObject> out;
+  const auto& objects = world.scene().objects;
+  for (int i : known) {
+    const ThorObject& o = objects[static_cast<size_t>(i)];
+    runtime::KnownObject k;
+    k.label = o.type;
+    k.category = category_of(o.type, categories);
+    k.position = o.position;
+    k.box = runtime::Box3{o.box_center - o.box_size / 2, o.box_center + o.box_size / 2};
+    k.key = o.id;
+    // Only a parent listed before it (the scene graph joins an object to an existing one).
+    const auto parent = std::find(known.begin(), known.begin() + static_cast<long>(out.size()), o.parent);
+    k.parent = o.parent >= 0 && parent != known.begin() + static_cast<long>(out.size())
+                   ? static_cast<int>(parent - known.begin())
+                   : -1;
+    out.push_back(std::move(k));
+  }
+  return out;
+}
+
+std::shared_ptr<const runtime::SearchMap> make_search_map(const SearchWorld& world, const std::vector<int>& known,
+                                                          const CategoryOf& categories,
+                                                          const runtime::DetectorRates& target,
+                                                          const runtime::SearchMapOptions& options) {
+  return std::make_shared<const runtime::SearchMap>(world.grid(), known_objects_of(world, known, categories), target,
+                                                    options);
 }
 
 }  // namespace gnnav::eval

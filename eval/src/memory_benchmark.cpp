@@ -14,7 +14,7 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/progress.h"
 #include "gnnav/eval/benchmark_context.h"
-#include "gnnav/eval/detector_params.h"
+#include "gnnav/runtime/detector_profile.h"
 #include "gnnav/eval/floorplans.h"
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/search_benchmark.h"
@@ -98,7 +98,7 @@ struct Bench {
   const runtime::RuntimeModel& model;
   fs::path data;
   MemoryBenchmarkOptions options;
-  DetectorParams params;
+  runtime::DetectorProfile params;
   std::map<std::string, CosClasses>
       classes;  // per room type: targets, and with the correlated classes the false positives
   std::vector<Home> homes;
@@ -106,8 +106,8 @@ struct Bench {
 };
 
 void validate(const MemoryBenchmarkOptions& o) {
-  if (o.days < 1 || o.starts < 1 || o.max_steps < 1)
-    throw Error("eval memory: --days, --starts and --max-steps must be at least 1");
+  if (o.days < 1 || o.starts < 1) throw Error("eval memory: --days and --starts must be at least 1");
+  o.searcher.validate();
   if (o.confirmations < 0) throw Error("eval memory: --confirm must be 0 (no guard) or a number of sightings");
   if (!(o.layout.move_probability >= 0 && o.layout.move_probability <= 1))
     throw Error("eval memory: --move-probability must be in [0, 1]");
@@ -138,7 +138,6 @@ void load_homes(Bench& b) {
     for (const ThorScene& s : h.layouts) scenes.push_back(&s);
   BenchmarkContextOptions co;
   co.vectors = b.options.vectors;
-  co.look_cost = b.options.look_cost;
   b.cx = make_benchmark_context(b.model, b.data, scenes, co);
 }
 
@@ -184,10 +183,11 @@ struct JobResult {
 JobResult run_job(const Bench& b, const Day& d, const Job& j) {
   const Home& home = b.homes[j.home];
   const SearchWorld& w = *d.worlds[j.home];
-  OrderingInputs in = b.cx.inputs(w, j.episode.target, j.episode.seed, nullptr);
+  PriorInputs in = b.cx.inputs(w, j.episode.target, j.episode.seed, j.episode.start.cell, nullptr);
   const bool remember = j.with_memory && d.accepted[j.home];
   if (remember) in.memory = &home.memory, in.memory_day = d.index;
-  std::unique_ptr<SearchAgent> agent = make_area_agent("gnn", in);
+  std::unique_ptr<SearchAgent> agent = make_searcher_agent(
+      "gnn", in, b.options.searcher, told_rates(b.params, w.room_type(), j.episode.target, b.options.ideal_detection));
   if (b.options.confirmations > 0)
     agent = std::make_unique<ConfirmationGuard>(w, std::move(agent), j.episode.target, b.options.confirmations);
   MemoryWatcher* watcher = nullptr;
@@ -199,7 +199,7 @@ JobResult run_job(const Bench& b, const Day& d, const Job& j) {
     agent = std::move(wrapped);
   }
   JobResult r;
-  r.result = run_episode(w, j.episode, *agent, *d.detectors[j.home], b.options.max_steps);
+  r.result = run_episode(w, j.episode, *agent, *d.detectors[j.home], b.options.searcher.max_steps);
   if (watcher) r.records = watcher->records();
   return r;
 }
@@ -296,7 +296,7 @@ MemoryBenchmarkReport run_memory_benchmark(const runtime::RuntimeModel& model, c
   Bench b{model,
           fs::path(data),
           options,
-          DetectorParams::load(fs::path(data) / "cos_pomdp" / "detector_params.csv"),
+          runtime::DetectorProfile::load(fs::path(data) / "cos_pomdp" / "detector_params.csv"),
           cos_classes(data),
           {},
           {}};

@@ -17,7 +17,7 @@ namespace {
 
 void settings_json(JsonWriter& j, const MemoryBenchmarkOptions& o) {
   j.key("settings").begin_object().field("floorplans", o.floorplans).field("days", o.days).field("starts", o.starts);
-  j.field("max_steps", o.max_steps)
+  j.field("max_steps", o.searcher.max_steps)
       .field("targets", o.all_targets ? "all" : "cos")
       .field("ideal_detection", o.ideal_detection);
   j.field("confirmations", o.confirmations).field("oracle_memory", o.oracle_memory);

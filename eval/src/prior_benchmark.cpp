@@ -33,11 +33,11 @@ std::set<std::string> holders_of(const ThorScene& scene, const std::string& targ
   return out;
 }
 
-// The types in the order the ordering gives their first object, from the robot's cell.
-std::vector<std::string> type_order(AreaOrdering& ordering, const OrderingInputs& in, runtime::Cell start) {
+// The types in the order the prior ranks their first object (before anything is detected).
+std::vector<std::string> type_order(runtime::AreaPrior& prior, const PriorInputs& in) {
   std::vector<std::string> out;
-  for (int k; (k = ordering.next(start)) >= 0;) {
-    const std::string& t = in.world->scene().objects[static_cast<size_t>(in.known[static_cast<size_t>(k)])].type;
+  for (const runtime::Ranked& r : prior.rank()) {
+    const std::string& t = in.world->scene().objects[static_cast<size_t>(in.known[static_cast<size_t>(r.object)])].type;
     if (std::find(out.begin(), out.end(), t) == out.end()) out.push_back(t);
   }
   return out;
@@ -57,9 +57,9 @@ void rank_case(const BenchmarkContext& cx, const World& w, const PriorBenchmarkO
     PriorScore& score = c.score[ordering];
     score.cases = 1;
     for (int d = 0; d < draws; ++d) {
-      OrderingInputs in = cx.inputs(*w.world, c.target, episode.seed + static_cast<uint64_t>(d), &w.in_domain);
-      in.prior_only = true;  // the prior's own ranking: gnn as gnn-prior, whatever the drive
-      const auto order = type_order(*make_ordering(ordering, in), in, episode.start.cell);
+      PriorInputs in =
+          cx.inputs(*w.world, c.target, episode.seed + static_cast<uint64_t>(d), episode.start.cell, &w.in_domain);
+      const auto order = type_order(*make_area_prior(ordering, in), in);
       size_t rank = order.size() + 1;
       for (size_t i = 0; i < order.size() && rank > order.size(); ++i)
         if (std::find(c.right.begin(), c.right.end(), order[i]) != c.right.end()) rank = i + 1;
@@ -111,7 +111,7 @@ PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, con
                                          const PriorBenchmarkOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   for (const auto& o : options.orderings)
-    if (std::find(area_orderings().begin(), area_orderings().end(), o) == area_orderings().end())
+    if (std::find(area_priors().begin(), area_priors().end(), o) == area_priors().end())
       throw Error("eval prior: unknown ordering \"" + o + "\"");
   const fs::path data(data_dir);
   PriorBenchmarkReport report;

@@ -15,12 +15,6 @@ runtime::Action random_action(Rng& rng) {
   }
 }
 
-constexpr int kLooksBeforeGivingUp = 3;  // re-looks at a detection that is no longer seen
-// Extra looks (each RotateLeft then RotateRight, back to the same pose) at a spot where the
-// home's memory last found the target: a detector that sees a small thing in 4 frames of 10
-// misses it at one look more often than not, and there the target is likeliest.
-constexpr int kLooksAtARememberedSpot = 2;
-
 }  // namespace
 
 bool target_detected_in_reach(const SearchWorld& world, const Observation& obs, const std::string& target) {
@@ -46,130 +40,43 @@ bool plan_to_view(const SearchWorld& world, const runtime::Pose& from, std::arra
   return true;
 }
 
-AreaSearchAgent::AreaSearchAgent(const SearchWorld& world, const OrderingInputs& in,
-                                 std::unique_ptr<AreaOrdering> ordering)
-    : world_(world),
-      categories_(*in.categories),
-      target_(in.target),
-      known_(in.known),
-      ordering_(std::move(ordering)),
-      rng_(in.seed) {
-  for (int i : known_) {
-    const runtime::Cell cell = world.cell_of(i);
-    seen_.insert({world.scene().objects[static_cast<size_t>(i)].type, cell.col, cell.row});  // known already
-  }
+SearcherAgent::SearcherAgent(const CategoryOf& categories, std::vector<int> known,
+                             std::unique_ptr<runtime::Searcher> searcher)
+    : categories_(categories), known_(std::move(known)), searcher_(std::move(searcher)) {}
+
+int SearcherAgent::thor_object(int area) const {
+  return area >= 0 && static_cast<size_t>(area) < known_.size() ? known_[static_cast<size_t>(area)] : -1;
 }
 
-std::unique_ptr<AreaSearchAgent> make_area_agent(const std::string& method, OrderingInputs in) {
+std::optional<runtime::Action> SearcherAgent::act(const Observation& obs) {
+  std::vector<runtime::Detection> detections;
+  for (const SeenObject& s : obs.detections) {
+    runtime::Detection d;
+    d.label = s.type;
+    const auto c = categories_.find(s.type);
+    d.category = c == categories_.end() ? -1 : c->second;
+    d.position = Eigen::Vector3f(static_cast<float>(s.xz[0]), static_cast<float>(s.y), static_cast<float>(s.xz[1]));
+    detections.push_back(std::move(d));
+  }
+  const runtime::SearchDecision decision = searcher_->step(obs.pose, detections);
+  if (tracing_) trace_.push_back({obs.pose, obs.detections, decision});
+  if (decision.phase == runtime::SearchPhase::kFound) return std::nullopt;  // Done
+  // Out of steps: the simulator ends the episode on this action whatever it is.
+  return decision.action.value_or(runtime::Action::kRotateLeft);
+}
+
+std::unique_ptr<SearcherAgent> make_searcher_agent(const std::string& method, PriorInputs in,
+                                                   const runtime::SearcherOptions& options,
+                                                   const runtime::DetectorRates& rates,
+                                                   std::shared_ptr<const runtime::SearchMap> map) {
   if (!in.world || !in.categories) throw Error("search agent: no world or categories given");
   in.known = known_objects(in.world->scene(), in.target, *in.categories);
-  auto ordering = make_ordering(method, in);
-  return std::make_unique<AreaSearchAgent>(*in.world, in, std::move(ordering));
-}
-
-bool AreaSearchAgent::plan_to(const runtime::Pose& from, std::array<double, 2> xz, double max_m) {
-  next_ = 0;
-  return plan_to_view(world_, from, xz, max_m, plan_);
-}
-
-std::optional<runtime::Action> AreaSearchAgent::follow() {
-  if (next_ < plan_.size()) return plan_[next_++];
-  return std::nullopt;
-}
-
-// Remembers what was seen: the target's place, and new objects for the ordering (keyed by class
-// and cell; the agent cannot tell a true detection from a false one).
-void AreaSearchAgent::remember(const Observation& obs) {
-  for (const auto& d : obs.detections) {
-    if (d.type == target_) {
-      if (!target_xz_) looks_ = 0;
-      target_xz_ = d.xz;
-      continue;
-    }
-    const runtime::Cell c = world_.grid().world_to_cell(d.xz[0], d.xz[1]);
-    if (!seen_.insert({d.type, c.col, c.row}).second) continue;
-    const auto cat = categories_.find(d.type);
-    runtime::Detection det;
-    det.label = d.type;
-    det.category = cat == categories_.end() ? -1 : cat->second;
-    det.position = Eigen::Vector3f(static_cast<float>(d.xz[0]), static_cast<float>(d.y), static_cast<float>(d.xz[1]));
-    pending_.push_back(std::move(det));
-  }
-}
-
-void AreaSearchAgent::hand_over_detections() {
-  ordering_->observe(pending_);
-  pending_.clear();
-}
-
-// Approaches a detected target; if it is not there on arrival after a few looks, it was a
-// false detection (or is hidden from here): forget it and search on (nullopt).
-std::optional<runtime::Action> AreaSearchAgent::approach_target(const Observation& obs) {
-  if (!approaching_) {
-    approaching_ = plan_to(obs.pose, *target_xz_, world_.options().success_distance_m);
-    if (!approaching_) target_xz_.reset();
-  }
-  if (approaching_) {
-    if (auto a = follow()) return a;
-    approaching_ = false;
-    if (++looks_ <= kLooksBeforeGivingUp) return runtime::Action::kRotateLeft;  // look again from here
-    target_xz_.reset();
-  }
-  heading_to_area_ = false;
-  plan_.clear();
-  return std::nullopt;
-}
-
-// The next area the ordering gives that can be reached and seen.
-std::optional<runtime::Action> AreaSearchAgent::next_area(const Observation& obs) {
-  for (int k; (k = ordering_->next(obs.pose.cell)) >= 0;) {
-    const int thor = known_[static_cast<size_t>(k)];
-    if (first_ranking_.empty())
-      for (const auto& a : ordering_->ranking()) {
-        RankedArea r{known_[static_cast<size_t>(a.known)], a.score, {}};
-        for (int b : a.because) r.because.push_back(known_[static_cast<size_t>(b)]);
-        first_ranking_.push_back(std::move(r));
-      }
-    visited_.push_back(thor);
-    const auto spot = ordering_->spot();  // where memory last saw the target there, else the object itself
-    if (plan_to(obs.pose, spot ? *spot : world_.xz(thor), world_.options().success_distance_m)) {
-      heading_to_area_ = true;
-      at_spot_ = spot.has_value();
-      if (auto a = follow()) return a;
-      heading_to_area_ = false;  // already there: this view was the area's
-    }
-    hand_over_detections();
-  }
-  return std::nullopt;
-}
-
-std::optional<runtime::Action> AreaSearchAgent::act(const Observation& obs) {
-  if (target_detected_in_reach(world_, obs, target_)) return std::nullopt;  // Done
-  remember(obs);
-  if (target_xz_)
-    if (auto a = approach_target(obs)) return a;
-  if (target_xz_) looking_again_ = 0;
-  if (looking_again_ > 0) return look_again();
-  if (heading_to_area_) {
-    if (auto a = follow()) return a;
-    heading_to_area_ = false;
-    if (at_spot_) {
-      at_spot_ = false;
-      looking_again_ = 2 * kLooksAtARememberedSpot;
-      return look_again();
-    }
-    hand_over_detections();  // arrived: what it saw on the way and here
-  }
-  if (auto a = next_area(obs)) return a;
-  return random_action(rng_);  // no area left: explore
-}
-
-// One action of looking again from the arrival pose: turn away, then back; after the last, what
-// was seen there is handed over (the next act() asks for the next area).
-std::optional<runtime::Action> AreaSearchAgent::look_again() {
-  --looking_again_;
-  if (looking_again_ == 0) hand_over_detections();
-  return looking_again_ % 2 == 1 ? runtime::Action::kRotateLeft : runtime::Action::kRotateRight;
+  if (!map) map = make_search_map(*in.world, in.known, *in.categories, rates, options.map);
+  const auto t = in.categories->find(in.target);
+  auto searcher = std::make_unique<runtime::Searcher>(map, make_area_prior(method, in),
+                                                      t == in.categories->end() ? -1 : t->second, in.target,
+                                                      searcher_options_for(method, options));
+  return std::make_unique<SearcherAgent>(*in.categories, in.known, std::move(searcher));
 }
 
 std::optional<runtime::Action> RandomAgent::act(const Observation& obs) {

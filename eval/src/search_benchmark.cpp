@@ -31,7 +31,7 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string>& search_methods() {
   static const std::vector<std::string> m = [] {
-    std::vector<std::string> out = area_orderings();
+    std::vector<std::string> out = area_priors();
     for (const char* b : {"random", "greedy", "target-pomdp", "cos-pomdp", "cos-pomdp-est"}) out.emplace_back(b);
     return out;
   }();
@@ -69,7 +69,7 @@ std::map<std::string, RoomClasses> load_object_classes(const fs::path& path) {
 }
 
 bool is_area_method(const std::string& m) {
-  return std::find(area_orderings().begin(), area_orderings().end(), m) != area_orderings().end();
+  return std::find(area_priors().begin(), area_priors().end(), m) != area_priors().end();
 }
 
 // Everything the episodes share, built before any thread starts.
@@ -77,21 +77,42 @@ struct Bench {
   const runtime::RuntimeModel& model;
   fs::path data;
   SearchBenchmarkOptions options;
-  DetectorParams params;
+  runtime::DetectorProfile params;
   std::map<std::string, RoomClasses> classes;
   BenchmarkContext cx;
   std::vector<std::unique_ptr<SearchWorld>> worlds;
   std::vector<std::unique_ptr<DetectorSimulator>> detectors;
   std::vector<TypeScores> in_domain;  // per world: its room type's table, its own floorplan left out
   std::vector<Episode> episodes;
+  // The searcher's map per (world, target), shared by every episode and prior there: made once,
+  // on first use, under the lock.
+  mutable std::mutex maps_mutex;
+  mutable std::map<std::pair<int, std::string>, std::shared_ptr<const runtime::SearchMap>> maps;
 };
+
+runtime::DetectorRates told_rates(const Bench& b, const SearchWorld& w, const std::string& cls) {
+  return eval::told_rates(b.params, w.room_type(), cls, b.options.ideal_detection);
+}
+
+std::shared_ptr<const runtime::SearchMap> search_map(const Bench& b, const Episode& e) {
+  std::lock_guard<std::mutex> lock(b.maps_mutex);
+  auto& m = b.maps[{e.world, e.target}];
+  if (!m) {
+    const SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
+    m = make_search_map(w, known_objects(w.scene(), e.target, b.cx.categories), b.cx.categories,
+                        told_rates(b, w, e.target), b.options.searcher.map);
+  }
+  return m;
+}
 
 void validate(const SearchBenchmarkOptions& o) {
   for (const auto& m : o.methods)
     if (std::find(search_methods().begin(), search_methods().end(), m) == search_methods().end())
       throw Error("eval search: unknown method \"" + m + "\"");
-  if (o.starts < 1 || o.max_steps < 1) throw Error("eval search: --starts and --max-steps must be at least 1");
+  if (o.starts < 1) throw Error("eval search: --starts must be at least 1");
   if (o.confirmations < 0) throw Error("eval search: --confirm must be 0 (no guard) or a number of sightings");
+  if (o.bootstrap < 100) throw Error("eval search: --bootstrap must be at least 100 resamples");
+  o.searcher.validate();
 }
 
 void load_worlds(Bench& b) {
@@ -111,7 +132,6 @@ void load_worlds(Bench& b) {
   co.vg_counts = wants("vg-count");
   co.support_counts = b.options.support_counts;
   co.vg_support = wants("vg-support");
-  co.look_cost = b.options.look_cost;
   co.training = wants("oracle") || wants("cos-pomdp-est");
   b.cx = make_benchmark_context(b.model, b.data, scenes, co);
   for (const auto& w : b.worlds) {
@@ -180,8 +200,8 @@ std::vector<TargetBelief::Correlated> correlated_classes(const Bench& b, const S
   }
   for (const auto& cls : rc->second.corr) {
     if (cls == e.target) continue;
-    ClassDetection d = b.params.get(w.room_type(), cls);
-    if (b.options.ideal_detection) d.true_positive = 0.99, d.false_positive = 0.001;
+    runtime::DetectorRates d = told_rates(b, w, cls);
+    d.hard_range = false;  // the POMDPs' own model keeps its fan-far tail
     if (const auto mu = mean_instance_distance(scenes, e.target, cls)) out.push_back({Correlation{cls, *mu}, d});
   }
   return out;
@@ -189,12 +209,13 @@ std::vector<TargetBelief::Correlated> correlated_classes(const Bench& b, const S
 
 std::unique_ptr<SearchAgent> method_agent(const Bench& b, const Episode& e, const std::string& method) {
   const SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
-  if (is_area_method(method)) {
-    return make_area_agent(method, b.cx.inputs(w, e.target, e.seed, &b.in_domain[static_cast<size_t>(e.world)]));
-  }
+  if (is_area_method(method))
+    return make_searcher_agent(method,
+                               b.cx.inputs(w, e.target, e.seed, e.start.cell, &b.in_domain[static_cast<size_t>(e.world)]),
+                               b.options.searcher, told_rates(b, w, e.target), search_map(b, e));
   if (method == "random") return std::make_unique<RandomAgent>(w, e.target, e.seed);
-  ClassDetection td = b.params.get(w.room_type(), e.target);
-  if (b.options.ideal_detection) td.true_positive = 0.99, td.false_positive = 0.001;
+  runtime::DetectorRates td = told_rates(b, w, e.target);
+  td.hard_range = false;
   if (method == "greedy")
     return std::make_unique<GreedyNbvAgent>(w, e.target, td, correlated_classes(b, w, e, false), e.seed);
   if (method == "target-pomdp")
@@ -213,14 +234,19 @@ std::unique_ptr<SearchAgent> make_agent(const Bench& b, const Episode& e, const 
 
 EpisodeRecord run_job(const Bench& b, const Episode& e, const std::string& method) {
   const SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
-  EpisodeRecord rec{e, method, {}, 0, false};
+  EpisodeRecord rec{e, method, {}, 0, false, false};
   const auto known = known_objects(w.scene(), e.target, b.cx.categories);
+  const auto& objects = w.scene().objects;
   rec.known_objects = static_cast<int>(known.size());
-  for (int o : known)
-    rec.target_known =
-        rec.target_known || reveals_target(w.scene().objects[static_cast<size_t>(o)], e.target, b.cx.categories);
+  for (int o : known) {
+    const ThorObject& k = objects[static_cast<size_t>(o)];
+    rec.target_known = rec.target_known || reveals_target(k, e.target, b.cx.categories);
+    for (int t : w.objects_of_type(e.target))
+      for (const auto& p : objects[static_cast<size_t>(t)].parents)
+        rec.target_on_known = rec.target_on_known || (!w.hidden(t) && p == k.id);
+  }
   auto agent = make_agent(b, e, method);
-  rec.result = run_episode(w, e, *agent, *b.detectors[static_cast<size_t>(e.world)], b.options.max_steps);
+  rec.result = run_episode(w, e, *agent, *b.detectors[static_cast<size_t>(e.world)], b.options.searcher.max_steps);
   return rec;
 }
 
@@ -261,35 +287,7 @@ void run_jobs(const Bench& b, SearchBenchmarkReport& report) {
   if (!first_error.empty()) throw Error("eval search: " + first_error);
 }
 
-// Mean and the half-width of its 95% interval (normal approximation, as COS-POMDP reports them).
-std::pair<double, double> mean_ci95(const std::vector<double>& xs) {
-  if (xs.empty()) return {0, 0};
-  const double n = static_cast<double>(xs.size());
-  double sum = 0, sum2 = 0;
-  for (double x : xs) sum += x, sum2 += x * x;
-  const double mean = sum / n;
-  const double var = n > 1 ? std::max(0.0, (sum2 - n * mean * mean) / (n - 1)) : 0.0;
-  return {mean, 1.96 * std::sqrt(var / n)};
-}
-
 }  // namespace
-
-MethodScore score_episodes(const std::vector<const EpisodeResult*>& rs) {
-  MethodScore s;
-  s.episodes = static_cast<int>(rs.size());
-  if (rs.empty()) return s;
-  std::vector<double> spl, steps;
-  for (const auto* r : rs) {
-    spl.push_back(r->spl);
-    if (r->success) ++s.successes, steps.push_back(r->steps);
-  }
-  const double n = static_cast<double>(rs.size());
-  s.success_rate = s.successes / n;
-  s.success_rate_ci95 = 1.96 * std::sqrt(s.success_rate * (1 - s.success_rate) / n);
-  std::tie(s.spl, s.spl_ci95) = mean_ci95(spl);
-  std::tie(s.mean_steps_success, s.mean_steps_success_ci95) = mean_ci95(steps);
-  return s;
-}
 
 std::map<std::string, CosClasses> cos_classes(const std::filesystem::path& data) {
   return load_object_classes(data / "cos_pomdp" / "object_classes.json");
@@ -309,29 +307,20 @@ std::vector<std::string> episode_targets(const std::map<std::string, CosClasses>
 
 namespace {
 
-void score(SearchBenchmarkReport& report) {
-  for (const auto& method : report.options.methods)
-    for (const auto& room : room_types()) {
-      std::vector<const EpisodeResult*> rs;
-      for (const auto& r : report.records)
-        if (r.method == method && r.episode.room_type == room) rs.push_back(&r.result);
-      report.scores[method][room] = score_episodes(rs);
-    }
-}
-
 void draw_pictures(const Bench& b, const SearchBenchmarkReport& report) {
   fs::create_directories(b.options.png_dir);
   std::set<std::pair<std::string, std::string>> drawn;
   for (const auto& r : report.records) {
     if (!drawn.insert({r.method, r.episode.room_type}).second) continue;
     const SearchWorld& w = *b.worlds[static_cast<size_t>(r.episode.world)];
-    // Re-run the episode to recover the area agent's ranking and visits (episodes are deterministic).
+    // Re-run the episode to recover the searcher's ranking and visits (episodes are deterministic).
     auto agent = make_agent(b, r.episode, r.method);
-    const AreaSearchAgent* area = nullptr;
+    const SearcherAgent* area = nullptr;
     if (is_area_method(r.method)) {
-      run_episode(w, r.episode, *agent, *b.detectors[static_cast<size_t>(r.episode.world)], b.options.max_steps);
+      run_episode(w, r.episode, *agent, *b.detectors[static_cast<size_t>(r.episode.world)],
+                  b.options.searcher.max_steps);
       auto* guard = dynamic_cast<ConfirmationGuard*>(agent.get());
-      area = dynamic_cast<const AreaSearchAgent*>(guard ? &guard->inner() : agent.get());
+      area = dynamic_cast<const SearcherAgent*>(guard ? &guard->inner() : agent.get());
     }
     const auto known = known_objects(w.scene(), r.episode.target, b.cx.categories);
     const auto pic = episode_picture(w, r.episode, r.method, r.result, known, area);
@@ -344,7 +333,7 @@ void draw_pictures(const Bench& b, const SearchBenchmarkReport& report) {
 
 runtime::SearchPicture episode_picture(const SearchWorld& w, const Episode& e, const std::string& method,
                                        const EpisodeResult& r, const std::vector<int>& known,
-                                       const AreaSearchAgent* agent) {
+                                       const SearcherAgent* agent) {
   runtime::SearchPicture pic;
   pic.path = r.path;
   std::map<int, size_t> at;  // THOR object -> picture object
@@ -354,13 +343,14 @@ runtime::SearchPicture episode_picture(const SearchWorld& w, const Episode& e, c
   }
   if (agent) {
     int rank = 0;
-    for (const auto& ra : agent->first_ranking())
-      if (auto it = at.find(ra.object); it != at.end()) {
-        pic.objects[it->second].probability = ra.probability;
+    for (const auto& ra : agent->searcher().first_ranking())
+      if (auto it = at.find(agent->thor_object(ra.object)); it != at.end()) {
+        pic.objects[it->second].probability = ra.share;
         pic.objects[it->second].rank = ++rank;
       }
-    for (size_t v = 0; v < agent->visited().size(); ++v)
-      if (auto it = at.find(agent->visited()[v]); it != at.end() && pic.objects[it->second].visit == 0)
+    const auto& visited = agent->searcher().visited();
+    for (size_t v = 0; v < visited.size(); ++v)
+      if (auto it = at.find(agent->thor_object(visited[v])); it != at.end() && pic.objects[it->second].visit == 0)
         pic.objects[it->second].visit = static_cast<int>(v) + 1;
   }
   for (int o : w.objects_of_type(e.target)) pic.targets.push_back(w.cell_of(o));
@@ -376,7 +366,9 @@ SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, c
   const auto t0 = std::chrono::steady_clock::now();
   validate(options);
   Bench b{model, fs::path(data_dir), options, {}, {}, {}, {}, {}, {}, {}};
-  b.params = DetectorParams::load(b.data / "cos_pomdp" / "detector_params.csv");
+  b.params = runtime::DetectorProfile::load(options.detector_profile.empty()
+                                               ? b.data / "cos_pomdp" / "detector_params.csv"
+                                               : fs::path(options.detector_profile));
   b.classes = load_object_classes(b.data / "cos_pomdp" / "object_classes.json");
   SearchBenchmarkReport report;
   report.options = options;
@@ -385,174 +377,10 @@ SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, c
     report.mapping[type] = category < 0 ? "" : model.vocabulary()[static_cast<size_t>(category)];
   draw_episodes(b, report);
   run_jobs(b, report);
-  score(report);
+  score_report(report);
   if (!options.png_dir.empty()) draw_pictures(b, report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
-}
-
-void MethodScore::to_json(JsonWriter& j) const {
-  j.begin_object()
-      .field("success_rate", success_rate)
-      .field("success_rate_ci95", success_rate_ci95)
-      .field("spl", spl)
-      .field("spl_ci95", spl_ci95)
-      .field("mean_steps_success", mean_steps_success)
-      .field("mean_steps_success_ci95", mean_steps_success_ci95)
-      .field("successes", successes)
-      .field("episodes", episodes)
-      .end_object();
-}
-
-void EpisodeRecord::to_json(JsonWriter& j) const {
-  j.begin_object().field("scene", episode.scene).field("target", episode.target).field("method", method);
-  j.key("start")
-      .begin_array()
-      .value(episode.start.cell.col)
-      .value(episode.start.cell.row)
-      .value(episode.start.heading)
-      .end_array();
-  j.field("seed", episode.seed)
-      .field("shortest_m", episode.shortest_m)
-      .field("success", result.success)
-      .field("done", result.done);
-  j.field("steps", result.steps).field("path_m", result.path_m).field("spl", result.spl);
-  j.field("known_objects", known_objects).field("target_known", target_known).end_object();
-}
-
-namespace {
-
-// The settings, with the one success rule and the known-map rule spelled out for the reader.
-void search_settings_json(JsonWriter& j, const SearchBenchmarkOptions& o) {
-  j.key("settings").begin_object().field("set", o.set).field("starts", o.starts).field("max_steps", o.max_steps);
-  j.field("ideal_detection", o.ideal_detection).field("confirmations", o.confirmations);
-  j.field("success_distance_m", 1.0).field("fov_deg", 90.0);
-  j.field("success_rule",
-          "Done while a target instance is within 1.0 m, in the 90-degree field of view and in line of sight (ground "
-          "truth)");
-  j.field("known_map",
-          "furniture and fixtures only: not pickupable (pushable furniture included), never of the target's type or "
-          "category");
-  j.key("methods").begin_array();
-  for (const auto& m : o.methods) j.value(m);
-  j.end_array().end_object();
-}
-
-void search_strings_json(JsonWriter& j, const std::string& key, const std::vector<std::string>& v) {
-  j.key(key).begin_array();
-  for (const auto& s : v) j.value(s);
-  j.end_array();
-}
-
-// Every AI2-THOR type -> its model category, null when it does not map.
-void search_mapping_json(JsonWriter& j, const std::map<std::string, std::string>& mapping) {
-  j.key("mapping").begin_object();
-  for (const auto& [type, category] : mapping) {
-    j.key(type);
-    if (category.empty())
-      j.null();
-    else
-      j.value(category);
-  }
-  j.end_object();
-}
-
-}  // namespace
-
-std::string search_benchmark_json(const SearchBenchmarkReport& r) {
-  JsonWriter j;
-  j.begin_object();
-  search_settings_json(j, r.options);
-  j.field("seed", r.options.seed);
-  j.key("methods").begin_object();
-  for (const auto& [method, rooms] : r.scores) {
-    j.key(method).begin_object();
-    for (const auto& [room, s] : rooms) s.to_json(j.key(room));
-    j.end_object();
-  }
-  j.end_object();
-  j.field("pairs", r.pairs)
-      .field("skipped_hidden", r.skipped_hidden)
-      .field("skipped_unreachable", r.skipped_unreachable);
-  j.field("skipped_unmapped", r.skipped_unmapped);
-  search_strings_json(j, "unmapped_targets", r.unmapped_targets);
-  search_strings_json(j, "fixture_targets", r.fixture_targets);
-  j.field("seconds", r.seconds);
-  search_mapping_json(j, r.mapping);
-  j.key("episodes").begin_array();
-  for (const auto& e : r.records) e.to_json(j);
-  j.end_array().end_object();
-  return j.str() + "\n";
-}
-
-namespace {
-
-std::string markdown_header(const SearchBenchmarkReport& r) {
-  char line[512];
-  std::snprintf(
-      line, sizeof line,
-      "Set %s, %d start poses per (floorplan, target), %d actions at most, %s detection, %s, seed %llu. "
-      "One success rule for every method: Done with a target instance within 1.0 m, in view and in line of sight.\n\n",
-      r.options.set.c_str(), r.options.starts, r.options.max_steps,
-      r.options.ideal_detection ? "ideal" : "noisy (COS-POMDP's detector rates)",
-      r.options.confirmations == 0
-          ? "no confirmation guard"
-          : ("a " + std::to_string(r.options.confirmations) + "-sighting guard on every method").c_str(),
-      static_cast<unsigned long long>(r.options.seed));
-  std::string out = "# Object search: SPL, success rate and steps on success per room type (%, with 95% intervals)\n\n";
-  out += line;
-  out += "| method |";
-  for (const char* n : {"Kitchen", "Living room", "Bedroom", "Bathroom"})
-    out += std::string(" ") + n + " SPL | SR | steps |";
-  out += "\n| --- |";
-  for (int i = 0; i < 12; ++i) out += " --- |";
-  return out + "\n";
-}
-
-std::string markdown_footer(const SearchBenchmarkReport& r) {
-  char line[512];
-  std::string out = "\nEpisodes per room type:";
-  for (const auto& room : room_types()) {
-    const auto& m = r.scores.begin()->second;
-    const auto it = m.find(room);
-    std::snprintf(line, sizeof line, " %s %d;", room.c_str(), it == m.end() ? 0 : it->second.episodes);
-    out += line;
-  }
-  std::snprintf(line, sizeof line,
-                " (floorplan, target) pairs %d, skipped: %d target inside closed containers only, %d unreachable, %d "
-                "not in the model. %.1f s.\n",
-                r.pairs, r.skipped_hidden, r.skipped_unreachable, r.skipped_unmapped, r.seconds);
-  out += line;
-  if (!r.unmapped_targets.empty()) {
-    out += "Targets that do not map onto the model (skipped for every method):";
-    for (const auto& t : r.unmapped_targets) out += " " + t + ";";
-    out += "\n";
-  }
-  if (!r.fixture_targets.empty()) {
-    out += "Targets that are fixtures themselves, searched with their own instances unknown:";
-    for (const auto& t : r.fixture_targets) out += " " + t;
-    out += ".\n";
-  }
-  return out;
-}
-
-}  // namespace
-
-std::string search_benchmark_markdown(const SearchBenchmarkReport& r) {
-  std::string out = markdown_header(r);
-  char cell[160];
-  for (const auto& method : r.options.methods) {
-    out += "| " + method + " |";
-    for (const auto& room : {"kitchen", "living_room", "bedroom", "bathroom"}) {
-      const auto it = r.scores.at(method).find(room);
-      const MethodScore s = it == r.scores.at(method).end() ? MethodScore{} : it->second;
-      std::snprintf(cell, sizeof cell, " %.1f ± %.1f | %.1f ± %.1f | %.1f |", 100 * s.spl, 100 * s.spl_ci95,
-                    100 * s.success_rate, 100 * s.success_rate_ci95, s.mean_steps_success);
-      out += cell;
-    }
-    out += "\n";
-  }
-  return out + markdown_footer(r);
 }
 
 }  // namespace gnnav::eval

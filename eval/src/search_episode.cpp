@@ -6,12 +6,23 @@
 
 namespace gnnav::eval {
 
-DetectorSimulator::DetectorSimulator(const SearchWorld& world, const DetectorParams& params, bool ideal,
+DetectorSimulator::DetectorSimulator(const SearchWorld& world, const runtime::DetectorProfile& params, bool ideal,
                                      std::vector<std::string> false_positive_classes)
     : world_(world), params_(params), ideal_(ideal), fp_classes_(std::move(false_positive_classes)) {}
 
 double DetectorSimulator::range_of(const std::string& type) const {
   return params_.get(world_.room_type(), type).range_m;
+}
+
+double DetectorSimulator::reach_of(const std::string& type) const {
+  if (ideal_) return ideal_range_m_ > 0 ? ideal_range_m_ : range_of(type);
+  return params_.get(world_.room_type(), type).reach_m();
+}
+
+runtime::DetectorRates DetectorSimulator::rates_of(const std::string& type) const {
+  runtime::DetectorRates d = params_.get(world_.room_type(), type);
+  if (!ideal_) return d;
+  return {1.0, 0.0, ideal_range_m_ > 0 ? ideal_range_m_ : d.range_m, true};
 }
 
 std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rng& rng) const {
@@ -20,7 +31,7 @@ std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rn
   for (size_t i = 0; i < objects.size(); ++i) {
     const int o = static_cast<int>(i);
     if (world_.hidden(o) || objects[i].type == "Floor") continue;
-    const ClassDetection d = params_.get(world_.room_type(), objects[i].type);
+    const runtime::DetectorRates d = params_.get(world_.room_type(), objects[i].type);
     const auto p = world_.xz(o);
     if (ideal_) {
       if (world_.in_view(pose, p, ideal_range_m_ > 0 ? ideal_range_m_ : d.range_m))
@@ -28,16 +39,13 @@ std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rn
       continue;
     }
     // Fan-far: the class's true-positive rate up to its mean range, then exp(-(d - range)^2).
-    if (!world_.in_view(pose, p, d.range_m + 3.0)) continue;
-    const double dist = world_.distance(pose, p);
-    const double rate =
-        d.true_positive * (dist <= d.range_m ? 1.0 : std::exp(-(dist - d.range_m) * (dist - d.range_m)));
-    if (rng.uniform_double() < rate) out.push_back({objects[i].type, p, objects[i].position.y(), o});
+    if (!world_.in_view(pose, p, d.reach_m())) continue;
+    if (rng.uniform_double() < d.detection_probability(world_.distance(pose, p))) out.push_back({objects[i].type, p, objects[i].position.y(), o});
   }
   if (ideal_) return out;
   const auto c = world_.grid().cell_center(pose.cell);
   for (const auto& cls : fp_classes_) {
-    const ClassDetection d = params_.get(world_.room_type(), cls);
+    const runtime::DetectorRates d = params_.get(world_.room_type(), cls);
     if (rng.uniform_double() >= d.false_positive) continue;
     // A point uniformly in the view's sector: angle within the field of view, radius by sqrt.
     const double half = world_.options().fov_deg * std::numbers::pi / 360;
@@ -46,6 +54,13 @@ std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rn
     out.push_back({cls, {c[0] + r * std::cos(a), c[1] + r * std::sin(a)}, 0.9, -1});
   }
   return out;
+}
+
+runtime::DetectorRates told_rates(const runtime::DetectorProfile& profile, const std::string& room_type,
+                                  const std::string& cls, bool ideal) {
+  runtime::DetectorRates d = profile.get(room_type, cls);
+  if (ideal) d.true_positive = 0.99, d.false_positive = 0.001, d.hard_range = true;
+  return d;
 }
 
 std::optional<Episode> draw_episode(const SearchWorld& w, int world_index, const std::string& target, uint64_t seed,
@@ -74,16 +89,33 @@ std::optional<Episode> draw_episode(const SearchWorld& w, int world_index, const
   return std::nullopt;
 }
 
+namespace {
+
+// The first step the target was in the detector's view, and the first it was truly detected.
+void note_target(const SearchWorld& world, const DetectorSimulator& detector, const std::string& target,
+                 const Observation& obs, const std::vector<int>& instances, EpisodeResult& r) {
+  if (r.first_in_view < 0)
+    for (int o : instances)
+      if (!world.hidden(o) && world.in_view(obs.pose, world.xz(o), detector.reach_of(target))) r.first_in_view = obs.step;
+  if (r.first_detected < 0)
+    for (const SeenObject& d : obs.detections)
+      if (d.type == target && d.object >= 0) r.first_detected = obs.step;
+}
+
+}  // namespace
+
 EpisodeResult run_episode(const SearchWorld& world, const Episode& e, SearchAgent& agent,
                           const DetectorSimulator& detector, int max_steps) {
   EpisodeResult r;
   Rng rng(e.seed);
   runtime::Pose pose = e.start;
   r.path.push_back(pose.cell);
+  const std::vector<int> instances = world.objects_of_type(e.target);
   Observation obs;
   obs.pose = pose;
   obs.detections = detector.observe(pose, rng);
   obs.steps_left = max_steps;
+  note_target(world, detector, e.target, obs, instances, r);
   while (r.steps < max_steps) {
     const auto action = agent.act(obs);
     ++r.steps;
@@ -100,6 +132,7 @@ EpisodeResult run_episode(const SearchWorld& world, const Episode& e, SearchAgen
     obs.detections = detector.observe(pose, rng);
     obs.step = r.steps;
     obs.steps_left = max_steps - r.steps;
+    note_target(world, detector, e.target, obs, instances, r);
   }
   r.final_pose = pose;
   if (r.success)

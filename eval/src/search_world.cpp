@@ -11,52 +11,40 @@
 namespace gnnav::eval {
 namespace {
 
-// Calls fn(cell) for every cell of `grid` whose centre lies inside the object's box (x, z).
-template <class F>
-void for_cells_under(const runtime::OccupancyGrid& grid, const ThorObject& o, F&& fn) {
-  const double x0 = o.box_center.x() - o.box_size.x() / 2, x1 = o.box_center.x() + o.box_size.x() / 2;
-  const double z0 = o.box_center.z() - o.box_size.z() / 2, z1 = o.box_center.z() + o.box_size.z() / 2;
-  const runtime::Cell lo = grid.world_to_cell(x0, z0), hi = grid.world_to_cell(x1, z1);
-  for (int row = std::max(lo.row, 0); row <= std::min(hi.row, grid.height() - 1); ++row)
-    for (int col = std::max(lo.col, 0); col <= std::min(hi.col, grid.width() - 1); ++col) {
-      const auto c = grid.cell_center({col, row});
-      if (c[0] >= x0 && c[0] <= x1 && c[1] >= z0 && c[1] <= z1) fn(runtime::Cell{col, row});
-    }
+runtime::FloorBox box_of(const ThorObject& o) {
+  return {o.box_center.x() - o.box_size.x() / 2, o.box_center.x() + o.box_size.x() / 2,
+          o.box_center.z() - o.box_size.z() / 2, o.box_center.z() + o.box_size.z() / 2,
+          o.box_center.y() - o.box_size.y() / 2, o.box_center.y() + o.box_size.y() / 2};
 }
 
 }  // namespace
 
 SearchWorld::SearchWorld(ThorScene scene, const runtime::OccupancyGrid& reachable, SearchWorldOptions options)
-    : scene_(std::move(scene)), room_type_(room_type_of(scene_.name)), options_(options), grid_(reachable) {
-  if (grid_.width() == 0 || grid_.height() == 0) throw Error(scene_.name + ": the reachable grid is empty");
-  blocking_.assign(static_cast<size_t>(grid_.width()) * static_cast<size_t>(grid_.height()), 0);
+    : scene_(std::move(scene)), room_type_(room_type_of(scene_.name)), options_(options) {
+  runtime::OccupancyGrid floor = reachable;
+  if (floor.width() == 0 || floor.height() == 0) throw Error(scene_.name + ": the reachable grid is empty");
+  std::vector<runtime::FloorBox> boxes;
   for (const auto& o : scene_.objects) {
     if (o.type == "Floor") continue;  // structure: its box is the whole room
-    const double bottom = o.box_center.y() - o.box_size.y() / 2, top = o.box_center.y() + o.box_size.y() / 2;
-    if (!o.pickupable && bottom < kFloorClearance_m)
-      for_cells_under(grid_, o, [&](runtime::Cell c) {
-        if (grid_.free(c)) grid_.set(c, runtime::CellState::kOccupied);
+    const runtime::FloorBox b = box_of(o);
+    if (!o.pickupable && b.bottom < kFloorClearance_m)
+      runtime::for_cells_under(floor, b, [&](runtime::Cell c) {
+        if (floor.free(c)) floor.set(c, runtime::CellState::kOccupied);
       });
-    if (bottom < options_.camera_height_m && top > options_.camera_height_m)
-      for_cells_under(grid_, o, [&](runtime::Cell c) {
-        blocking_[static_cast<size_t>(c.row) * static_cast<size_t>(grid_.width()) + static_cast<size_t>(c.col)] = 1;
-      });
+    boxes.push_back(b);
   }
+  std::vector<char> blocking = runtime::ViewGeometry::cells_under_tall(floor, boxes, options_.camera_height_m);
+  view_ = runtime::ViewGeometry(std::move(floor), std::move(blocking), options_.fov_deg);
   cells_.reserve(scene_.objects.size());
   hidden_.assign(scene_.objects.size(), 0);
   for (size_t i = 0; i < scene_.objects.size(); ++i) {
     const auto& o = scene_.objects[i];
-    cells_.push_back(grid_.world_to_cell(o.position.x(), o.position.z()));
+    cells_.push_back(grid().world_to_cell(o.position.x(), o.position.z()));
     for (const auto& pid : o.parents) {
       const int p = scene_.find(pid);
       if (p >= 0 && closed(p)) hidden_[i] = 1;
     }
   }
-}
-
-bool SearchWorld::blocks_sight(runtime::Cell c) const {
-  if (!grid_.contains(c)) return false;  // beyond the grid: nothing is known to stand there
-  return blocking_[static_cast<size_t>(c.row) * static_cast<size_t>(grid_.width()) + static_cast<size_t>(c.col)] != 0;
 }
 
 std::array<double, 2> SearchWorld::xz(int object) const {
@@ -75,9 +63,9 @@ runtime::Pose SearchWorld::step(const runtime::Pose& pose, runtime::Action actio
   }
   const auto [dc, dr] = runtime::heading_step(pose.heading);
   const runtime::Cell to{pose.cell.col + dc, pose.cell.row + dr};
-  if (!grid_.free(to)) return pose;
+  if (!grid().free(to)) return pose;
   if (dc != 0 && dr != 0 &&
-      (!grid_.free({pose.cell.col + dc, pose.cell.row}) || !grid_.free({pose.cell.col, pose.cell.row + dr})))
+      (!grid().free({pose.cell.col + dc, pose.cell.row}) || !grid().free({pose.cell.col, pose.cell.row + dr})))
     return pose;
   next.cell = to;
   return next;
@@ -85,41 +73,7 @@ runtime::Pose SearchWorld::step(const runtime::Pose& pose, runtime::Action actio
 
 double SearchWorld::move_length(const runtime::Pose& from, const runtime::Pose& to) const {
   const int dc = std::abs(to.cell.col - from.cell.col), dr = std::abs(to.cell.row - from.cell.row);
-  return grid_.resolution() * std::sqrt(static_cast<double>(dc * dc + dr * dr));
-}
-
-bool SearchWorld::line_of_sight(runtime::Cell from, runtime::Cell to) const {
-  // Integer Bresenham between the two cells; neither end is checked (the robot stands on one,
-  // the object on the other).
-  int x = from.col, y = from.row;
-  const int dx = std::abs(to.col - x), dy = -std::abs(to.row - y);
-  const int sx = x < to.col ? 1 : -1, sy = y < to.row ? 1 : -1;
-  int err = dx + dy;
-  while (!(x == to.col && y == to.row)) {
-    if (!(x == from.col && y == from.row) && blocks_sight({x, y})) return false;
-    const int e2 = 2 * err;
-    if (e2 >= dy) err += dy, x += sx;
-    if (e2 <= dx) err += dx, y += sy;
-  }
-  return true;
-}
-
-double SearchWorld::distance(const runtime::Pose& pose, std::array<double, 2> p) const {
-  const auto c = grid_.cell_center(pose.cell);
-  return std::hypot(p[0] - c[0], p[1] - c[1]);
-}
-
-bool SearchWorld::in_view(const runtime::Pose& pose, std::array<double, 2> p, double range_m) const {
-  const auto c = grid_.cell_center(pose.cell);
-  const double dx = p[0] - c[0], dz = p[1] - c[1], d = std::hypot(dx, dz);
-  if (d > range_m) return false;
-  if (d > 0.3) {
-    double diff = std::atan2(dz, dx) - pose.heading * std::numbers::pi / 4;
-    while (diff > std::numbers::pi) diff -= 2 * std::numbers::pi;
-    while (diff < -std::numbers::pi) diff += 2 * std::numbers::pi;
-    if (std::abs(diff) > options_.fov_deg * std::numbers::pi / 360 + 1e-9) return false;
-  }
-  return line_of_sight(pose.cell, grid_.world_to_cell(p[0], p[1]));
+  return grid().resolution() * std::sqrt(static_cast<double>(dc * dc + dr * dr));
 }
 
 std::vector<int> SearchWorld::objects_of_type(const std::string& type) const {
@@ -136,10 +90,10 @@ bool SearchWorld::success_at(const runtime::Pose& pose, const std::string& type)
 }
 
 std::optional<double> SearchWorld::shortest_path_m(runtime::Cell start, const std::vector<int>& objects) const {
-  if (!grid_.free(start)) return std::nullopt;
-  const int w = grid_.width(), h = grid_.height();
+  if (!grid().free(start)) return std::nullopt;
+  const int w = grid().width(), h = grid().height();
   auto goal = [&](runtime::Cell c) {
-    const auto cc = grid_.cell_center(c);
+    const auto cc = grid().cell_center(c);
     for (int o : objects) {
       if (hidden(o)) continue;
       const auto p = xz(o);

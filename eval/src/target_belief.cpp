@@ -10,7 +10,7 @@ namespace {
 constexpr double kSigmaCells = 0.5, kNearCells = 1.5, kTail_m = 2.0;
 }  // namespace
 
-TargetBelief::TargetBelief(const SearchWorld& world, const std::string& target, ClassDetection td,
+TargetBelief::TargetBelief(const SearchWorld& world, const std::string& target, runtime::DetectorRates td,
                            std::vector<Correlated> correlated)
     : world_(world), target_(target), target_detection_(td), correlated_(std::move(correlated)) {
   const auto& g = world.grid();
@@ -25,7 +25,7 @@ TargetBelief::TargetBelief(const SearchWorld& world, const std::string& target, 
   p_.assign(support_.size(), support_.empty() ? 0.0 : 1.0 / static_cast<double>(support_.size()));
 }
 
-std::vector<double> TargetBelief::class_likelihood(const std::string& cls, const ClassDetection& d,
+std::vector<double> TargetBelief::class_likelihood(const std::string& cls, const runtime::DetectorRates& d,
                                                    const Observation& obs) const {
   const auto& g = world_.grid();
   const double res = g.resolution();

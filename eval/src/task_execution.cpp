@@ -242,15 +242,18 @@ void TaskSim::found_at(const std::string& name, const runtime::pddl::GroundActio
 
 // A GNN-Nav search episode (ideal detection); found, the robot is at an object of the type within reach.
 bool TaskSim::search_with_gnn(const std::string& type, const runtime::pddl::GroundAction& action) {
-  const DetectorParams params;
+  const runtime::DetectorProfile params;
   DetectorSimulator detector(w_, params, true);
-  OrderingInputs in;
+  PriorInputs in;
   in.world = &w_;
   in.target = type;
   in.categories = &search_.categories;
   in.seed = search_.seed;
+  in.start = pose_.cell;
   in.model = &search_.model;
-  const auto agent = make_area_agent("gnn", in);
+  runtime::SearcherOptions so;
+  so.max_steps = search_.options.search_steps;
+  const auto agent = make_searcher_agent("gnn", in, so, told_rates(params, w_.room_type(), type, true));
   Episode e;
   e.scene = w_.scene().name;
   e.target = type;

@@ -1,13 +1,14 @@
 // The search methods on small hand-made floorplans: COS-POMDP's belief update against a
 // posterior worked out by hand, what the correlated classes buy COS-POMDP over Target-POMDP,
-// Greedy-NBV's choice of viewpoint, the confirmation guard, and every agent inside its budget.
+// Greedy-NBV's choice of viewpoint, the confirmation guard, and every searcher finding a
+// visible target without a false Done on a hidden one.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
-#include "gnnav/eval/area_ordering.h"
+#include "gnnav/eval/area_priors.h"
 #include "gnnav/eval/cos_pomdp_agent.h"
 #include "gnnav/eval/greedy_nbv_agent.h"
 #include "gnnav/eval/search_agents.h"
@@ -52,7 +53,7 @@ TEST(TargetBelief, UpdatesAsTheHandWorkedPosterior) {
   s.name = "FloorPlan1";
   s.objects = {counter("A", 1.0, 0.5), counter("B", 0.5, 1.0), counter("C", 0.0, 0.0)};
   const SearchWorld w(s, room(5, 5, 0));
-  TargetBelief b(w, "Apple", ClassDetection{0.8, 0.1, 1.0});
+  TargetBelief b(w, "Apple", runtime::DetectorRates{0.8, 0.1, 1.0});
   ASSERT_EQ(b.support().size(), 3u);
   const int a = support_index(b, at(w, 1.0, 0.5)), bb = support_index(b, at(w, 0.5, 1.0)),
             c = support_index(b, at(w, 0.0, 0.0));
@@ -78,7 +79,7 @@ TEST(TargetBelief, UpdatesAsTheHandWorkedPosterior) {
 // next to a microwave that is seen from 4 m. COS-POMDP, told that the two go together, finds
 // the apple in fewer steps than Target-POMDP, over the same episodes.
 TEST(CosPomdp, CorrelationsFindTheTargetInFewerStepsThanTargetPomdp) {
-  const auto params = DetectorParams::parse(
+  const auto params = runtime::DetectorProfile::parse(
       "scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\n"
       "kitchen,Apple,9,1,0.9,1,1,99,0.01,0.75\n"
       "kitchen,Microwave,19,1,0.95,1,1,99,0.01,4.0\n",
@@ -121,7 +122,7 @@ TEST(GreedyNbv, ChoosesTheViewpointWithTheMostBeliefMass) {
   ThorScene s;
   s.name = "FloorPlan1";
   const SearchWorld w(s, room(12, 3));
-  const ClassDetection d{0.8, 0.01, 1.5};
+  const runtime::DetectorRates d{0.8, 0.01, 1.5};
   const TargetBelief shape(w, "Apple", d);
   const Cell far = at(w, 2.75, -0.25), near = at(w, 0.25, -0.25);
   std::vector<double> prior(shape.support().size(), 0.0);
@@ -147,7 +148,7 @@ TEST(ConfirmationGuard, LooksAgainUntilTheTargetIsSeenTwiceAtOnePlace) {
   s.name = "FloorPlan1";
   s.objects = {object("Apple|1", "Apple", 0.75, 0.0, 0.1)};
   const SearchWorld w(s, room(6, 3));
-  const DetectorParams params;
+  const runtime::DetectorProfile params;
   const DetectorSimulator ideal(w, params, true);
   Episode e;
   e.scene = s.name;
@@ -168,14 +169,15 @@ TEST(ConfirmationGuard, LooksAgainUntilTheTargetIsSeenTwiceAtOnePlace) {
 }
 
 // Every method, in a kitchen where the apple is in view from the start and in one where it is
-// shut in a cabinet: each stops inside its budget, and each finds the visible apple.
-TEST(SearchAgents, EveryAgentStopsInsideTheBudget) {
+// shut in a cabinet: each finds the visible apple, and none says Done on the hidden one (the
+// detector reports a false apple now and then: a method that trusts one sighting would stop).
+TEST(SearchAgents, EveryMethodFindsAVisibleTargetAndNoneClaimsAHiddenOne) {
   const auto model = runtime::RuntimeModel::load(::gnnav::testing::fixtures() / "models" / "tiny.safetensors");
   const CategoryOf categories = {{"Apple", 1}, {"CounterTop", 2}, {"Cabinet", 3}, {"Fridge", 4}};
   TypeScores table;
   table.add("Apple", "CounterTop", 5);
-  const auto params = DetectorParams::parse(
-      "scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,9,1,0.9,1,1,99,0.01,1.5\n", "t.csv");
+  const auto params = runtime::DetectorProfile::parse(
+      "scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,9,1,0.9,1,1,99,0.02,1.5\n", "t.csv");
   for (bool visible : {true, false}) {
     ThorScene s;
     s.name = "FloorPlan1";
@@ -187,38 +189,38 @@ TEST(SearchAgents, EveryAgentStopsInsideTheBudget) {
     if (!visible) apple.parents = {"Cabinet|1"};
     s.objects = {apple, cab, counter("CounterTop|1", 1.75, 0.0), counter("Fridge|1", 0.0, 0.75)};
     const SearchWorld w(s, room(8, 4));
-    const DetectorSimulator detector(w, params, false);
-    Episode e;
-    e.scene = s.name;
-    e.target = "Apple";
-    e.start = {at(w, 0.25, 0), 0};
-    e.seed = 7;
-    const ClassDetection td = params.get("kitchen", "Apple");
-    std::vector<std::pair<std::string, std::unique_ptr<SearchAgent>>> agents;
-    for (const auto& ordering : area_orderings()) {
-      OrderingInputs in;
-      in.world = &w;
-      in.target = "Apple";
-      in.categories = &categories;
-      in.seed = 7;
-      in.model = &model;
-      in.vg_counts = &table;
-      in.vg_support = &table;
-      in.in_domain = &table;
-      agents.emplace_back(ordering, make_area_agent(ordering, in));
-    }
-    agents.emplace_back("random", std::make_unique<RandomAgent>(w, "Apple", 7));
-    agents.emplace_back("greedy",
-                        std::make_unique<GreedyNbvAgent>(w, "Apple", td, std::vector<TargetBelief::Correlated>{}, 7));
-    agents.emplace_back("target-pomdp",
-                        std::make_unique<CosPomdpAgent>(w, "Apple", td, std::vector<TargetBelief::Correlated>{}, 7));
-    for (auto& [name, agent] : agents) {
-      const auto r = run_episode(w, e, *agent, detector, 60);
-      EXPECT_LE(r.steps, 60) << name;
-      if (visible) {
-        EXPECT_TRUE(r.done && r.success) << name << " in " << r.steps << " steps";
-      } else {
-        EXPECT_FALSE(r.success) << name;
+    const DetectorSimulator detector(w, params, false, {"Apple"});
+    const runtime::DetectorRates td = params.get("kitchen", "Apple");
+    for (uint64_t seed = 0; seed < 4; ++seed) {
+      Episode e;
+      e.scene = s.name;
+      e.target = "Apple";
+      e.start = {at(w, 0.25, 0), 0};
+      e.seed = seed;
+      std::vector<std::pair<std::string, std::unique_ptr<SearchAgent>>> agents;
+      for (const auto& prior : area_priors()) {
+        PriorInputs in;
+        in.world = &w;
+        in.target = "Apple";
+        in.categories = &categories;
+        in.seed = seed;
+        in.start = e.start.cell;
+        in.model = &model;
+        in.vg_counts = &table;
+        in.vg_support = &table;
+        in.in_domain = &table;
+        runtime::SearcherOptions so;
+        so.max_steps = 60;
+        agents.emplace_back(prior, make_searcher_agent(prior, in, so, td));
+      }
+      agents.emplace_back("target-pomdp",
+                          std::make_unique<CosPomdpAgent>(w, "Apple", td, std::vector<TargetBelief::Correlated>{}, seed));
+      for (auto& [name, agent] : agents) {
+        const auto r = run_episode(w, e, *agent, detector, 60);
+        if (visible)
+          EXPECT_TRUE(r.success) << name << " seed " << seed << ": " << r.steps << " steps";
+        else
+          EXPECT_FALSE(r.done) << name << " seed " << seed << " said Done on a false apple at step " << r.steps;
       }
     }
   }

@@ -7,7 +7,7 @@
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
-#include "gnnav/eval/detector_params.h"
+#include "gnnav/runtime/detector_profile.h"
 #include "gnnav/eval/floorplans.h"
 #include "gnnav/eval/known_map.h"
 #include "gnnav/eval/search_agents.h"
@@ -101,7 +101,7 @@ TEST(SearchWorld, ObjectsInClosedContainersAreHiddenFromEveryDetector) {
   const SearchWorld w(s, room(9, 9));
   EXPECT_TRUE(w.hidden(1));
   EXPECT_FALSE(w.hidden(3));
-  const DetectorParams params;
+  const runtime::DetectorProfile params;
   const DetectorSimulator ideal(w, params, true);
   Rng rng(1);
   std::vector<std::string> seen;
@@ -145,7 +145,7 @@ TEST(SearchEpisode, SuccessNeedsDoneInReachWhileSeenAndSplComparesWithTheShortes
   s.name = "FloorPlan1";
   s.objects = {object("Apple|1", "Apple", 2.0, 0.0, 0.1)};
   const SearchWorld w(s, room(9, 3));
-  const DetectorParams params;
+  const runtime::DetectorProfile params;
   const DetectorSimulator ideal(w, params, true);
   Episode e;
   e.scene = "FloorPlan1";
@@ -205,7 +205,7 @@ TEST(SearchEpisode, SuccessIsGroundTruthNotTheDetectorsDraw) {
   hidden.parents = {"Cabinet|1"};
   s.objects = {object("Apple|1", "Apple", 1.0, 0.0, 0.1), hidden, box};
   const SearchWorld w(s, room(9, 3));
-  const auto blind = DetectorParams::parse(
+  const auto blind = runtime::DetectorProfile::parse(
       "scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,0,1,0.0,0,0,1,0.0,2.0\n", "t.csv");
   const DetectorSimulator never(w, blind, false);
   Episode e;
@@ -284,27 +284,6 @@ TEST(KnownMap, NeverHoldsTheTargetInAnyEpisodeOfTheTestSet) {
     }
   }
   EXPECT_GT(checked, 1000);
-}
-
-TEST(DetectorParams, ReadsTheTableAndNamesTheLineOfABadRow) {
-  const auto p = DetectorParams::parse(
-      "scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,29,20,0.592,40,40,326,0.109,1.783\n",
-      "t.csv");
-  EXPECT_NEAR(p.get("kitchen", "Apple").true_positive, 0.592, 1e-12);
-  EXPECT_NEAR(p.get("kitchen", "Apple").range_m, 1.783, 1e-12);
-  EXPECT_EQ(p.get("bedroom", "Apple").true_positive, DetectorParams::kDefault.true_positive);
-  try {
-    DetectorParams::parse(
-        "scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,29,20,1.5,40,40,326,0.109,1.783\n",
-        "t.csv");
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("t.csv: line 2, column 5"), std::string::npos) << e.what();
-  }
-  EXPECT_THROW(DetectorParams::parse("a,b\n", "t.csv"), Error);
-  EXPECT_THROW(
-      DetectorParams::parse("scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple\n", "t.csv"),
-      Error);
 }
 
 // The real floorplans: everything containment.json puts inside an openable container is hidden

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "gnnav/eval/area_ordering.h"
+#include "gnnav/eval/area_priors.h"
 #include "gnnav/eval/known_map.h"
 #include "gnnav/runtime/runtime_model.h"
 
@@ -21,12 +21,10 @@ struct BenchmarkContextOptions {
   std::string support_counts;  // vg-support's triplet table; default DATA/../vg/vg150_train_triplet_counts.tsv
   bool vg_support = false;     // build vg-support's table
   bool training = false;       // load floorplans 1-20 (the oracle's table, cos-pomdp-est's correlations)
-  double look_cost = runtime::SearchOptions{}.look_cost;  // gnn's steps per area beyond the drive
 };
 
 struct BenchmarkContext {
   const runtime::RuntimeModel* model = nullptr;
-  double look_cost = runtime::SearchOptions{}.look_cost;
   CategoryOf categories;            // every type of the evaluated and the in-domain scenes
   std::vector<ThorScene> training;  // floorplans 1-20 of each room type (when asked for)
   std::optional<TypeScores> vg_counts;
@@ -36,9 +34,10 @@ struct BenchmarkContext {
   // The oracle's table for a scene: how often each type sits on each fixed type in floorplans
   // 1-20 of its room type, the scene itself left out (so the oracle never reads its own answer).
   TypeScores in_domain_for(const ThorScene& scene) const;
-  // The orderings' inputs for a search for `target` in `world`; `in_domain` must outlive them.
-  OrderingInputs inputs(const SearchWorld& world, const std::string& target, uint64_t seed,
-                        const TypeScores* in_domain) const;
+  // The priors' inputs for a search for `target` in `world` from `start`; `in_domain` must
+  // outlive them.
+  PriorInputs inputs(const SearchWorld& world, const std::string& target, uint64_t seed, runtime::Cell start,
+                     const TypeScores* in_domain) const;
 };
 
 // `data` is ../shared/data/thor; `scenes` are the evaluated floorplans. Mapping: the runtime's

@@ -39,7 +39,7 @@ struct PouctOptions {
 class CosPomdpAgent : public SearchAgent {
  public:
   // `correlated` empty: Target-POMDP.
-  CosPomdpAgent(const SearchWorld& world, const std::string& target, ClassDetection target_detection,
+  CosPomdpAgent(const SearchWorld& world, const std::string& target, runtime::DetectorRates target_detection,
                 std::vector<TargetBelief::Correlated> correlated, uint64_t seed, PouctOptions options = {});
   std::optional<runtime::Action> act(const Observation& observation) override;
   const TargetBelief& belief() const { return belief_; }
@@ -59,7 +59,7 @@ class CosPomdpAgent : public SearchAgent {
 
   const SearchWorld& world_;
   std::string target_;
-  ClassDetection detection_;
+  runtime::DetectorRates detection_;
   TargetBelief belief_;
   PouctOptions options_;
   Rng rng_;

@@ -30,7 +30,7 @@ class GreedyNbvAgent : public SearchAgent {
  public:
   // `prior`: the target's initial belief over TargetBelief's support cells (empty: uniform), as
   // the published agent's optional prior.
-  GreedyNbvAgent(const SearchWorld& world, const std::string& target, ClassDetection target_detection,
+  GreedyNbvAgent(const SearchWorld& world, const std::string& target, runtime::DetectorRates target_detection,
                  std::vector<TargetBelief::Correlated> correlated, uint64_t seed, std::vector<double> prior = {});
   std::optional<runtime::Action> act(const Observation& observation) override;
   // The viewpoint it would drive to from `pose` (the best of the sampled ones), if any.
@@ -47,7 +47,7 @@ class GreedyNbvAgent : public SearchAgent {
 
   const SearchWorld& world_;
   std::string target_;
-  ClassDetection detection_;
+  runtime::DetectorRates detection_;
   std::vector<TargetBelief::Correlated> correlated_;
   TargetBelief model_;  // its likelihood(), not its histogram
   Rng rng_;

@@ -18,11 +18,13 @@
 // every evaluation (object search, the prior's ranking, instruction following) draws its known
 // map from this one function.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "gnnav/eval/thor_scene.h"
+#include "gnnav/runtime/search_map.h"
 
 namespace gnnav::eval {
 
@@ -39,5 +41,17 @@ std::vector<int> known_objects(const ThorScene& scene, const std::string& target
 
 // Whether an object would reveal the target: of its type, or of its (mapped) category.
 bool reveals_target(const ThorObject& o, const std::string& target, const CategoryOf& categories);
+
+class SearchWorld;
+// The known objects as the robot's map has them: type, category, position, box, THOR id as the
+// key, and the parent when that is known too (an index into `known`).
+std::vector<runtime::KnownObject> known_objects_of(const SearchWorld& world, const std::vector<int>& known,
+                                                   const CategoryOf& categories);
+// The searcher's map of the world for a target with these detector rates: the world's free grid
+// and the known objects; what blocks sight the searcher derives from the known boxes itself.
+std::shared_ptr<const runtime::SearchMap> make_search_map(const SearchWorld& world, const std::vector<int>& known,
+                                                          const CategoryOf& categories,
+                                                          const runtime::DetectorRates& target,
+                                                          const runtime::SearchMapOptions& options);
 
 }  // namespace gnnav::eval

@@ -22,7 +22,7 @@
 #include "gnnav/eval/home_layouts.h"
 #include "gnnav/runtime/home_memory.h"
 #include "gnnav/runtime/runtime_model.h"
-#include "gnnav/runtime/search_session.h"
+#include "gnnav/runtime/searcher.h"
 
 namespace gnnav::eval {
 
@@ -30,7 +30,7 @@ struct MemoryBenchmarkOptions {
   std::string floorplans = "21-30";  // floorplan_range(); choose and tune on 1-20
   int days = 5;
   int starts = 3;  // start poses per (floorplan, target), the same every day
-  int max_steps = 100;
+  runtime::SearcherOptions searcher;  // the product's searcher; its max_steps is the budget
   bool all_targets = false;  // every pickupable type, not COS-POMDP's three per room type
   bool ideal_detection = false;
   // The memory after day k is day k's true layout: every object, hidden or not, at the place it
@@ -45,7 +45,6 @@ struct MemoryBenchmarkOptions {
   runtime::HomeMemoryOptions memory;
   int sightings = 2;    // a find is remembered once seen at one spot this often (runtime::MemoryRecorder)
   std::string vectors;  // word-vector cache (GloVe mapping of types the model lacks)
-  double look_cost = runtime::SearchOptions{}.look_cost;
   int threads = 0;  // 0: one per core
   bool progress = true;
 };

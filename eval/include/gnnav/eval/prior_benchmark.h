@@ -2,15 +2,15 @@
 // `gnnav eval prior`: the relationship prior on its own, without driving. For each floorplan of
 // a range and each pickupable type T that has a furniture parent (an object among its
 // parentReceptacles that is furniture or a fixture, known_map.h's is_stationary, not the
-// Floor), every ordering
-// (area_ordering.h) ranks the scene's known objects for T (known_map.h) as the search agent
-// would from its first start pose, before it has detected anything. The order of the objects
+// Floor), every prior
+// (area_priors.h) ranks the scene's known objects for T (known_map.h) as the searcher's would
+// at its first start pose, before it has detected anything (nearest: by the drive from there). The order of the objects
 // gives an order of their types (each type at its first object). The right types are the fixed
 // types that hold an instance of T. Reported per room type and overall: hit@1 and hit@3 (the
 // first right type within the first 1 or 3 types) and MRR (the mean of 1 / its rank).
 //
-// gnn ranks by the model's share alone here (OrderingInputs::prior_only: no drive is weighed),
-// gnn-prior and gnn-noupdate rank as it and are left out; shuffle is the mean over
+// gnn ranks by the model's share alone here (no drive is weighed), gnn-prior and gnn-noupdate
+// rank as it and are left out; shuffle is the mean over
 // `shuffle_draws` random orders. Cases whose target does not map onto the model, or whose right
 // types are all excluded from the known map, are skipped for every ordering and counted.
 #include <cstdint>

@@ -1,13 +1,11 @@
 #pragma once
 // The object-search methods the benchmark compares, as SearchAgents (search_episode.h).
 //
-// AreaSearchAgent (GNN-Nav, and its ablations): the robot knows the home's furniture and
-// fixtures (known_map.h). An AreaOrdering (area_ordering.h) says which one to search next; the
-// agent drives (A* on the grid) to a viewpoint of it, within 1.0 m, facing it, with line of
-// sight; on arrival it gives everything it detected on the way to the ordering, and asks for
-// the next. When it detects the target class it drives to a viewpoint of the detection and says
-// Done as soon as a detection of the target is within the success distance. A detection that is
-// not there on arrival, after a few looks, is dropped. With no area left it explores at random.
+// SearcherAgent (GNN-Nav, and its ablations): the runtime's Searcher (runtime/search/
+// searcher.h), the very class the robot runs, driven by the simulator. The robot knows the
+// home's furniture and fixtures (known_map.h); a prior (area_priors.h) gives their shares; the
+// searcher chooses where to look, drives there, verifies a sighting and says Done. The agent
+// only converts the simulator's detections into the runtime's and its decisions into actions.
 //
 // RandomAgent: a uniformly random action each step; Done when a detection of the target is
 // within the success distance.
@@ -15,17 +13,15 @@
 // ConfirmationGuard: wraps any agent. The benchmark offers it to every method or to none.
 #include <memory>
 #include <optional>
-#include <set>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include "gnnav/common/random.h"
-#include "gnnav/eval/area_ordering.h"
+#include "gnnav/eval/area_priors.h"
 #include "gnnav/eval/known_map.h"
 #include "gnnav/eval/search_episode.h"
 #include "gnnav/runtime/grid_planner.h"
-#include "gnnav/runtime/search_session.h"
+#include "gnnav/runtime/searcher.h"
 
 namespace gnnav::eval {
 
@@ -37,53 +33,43 @@ bool target_detected_in_reach(const SearchWorld& world, const Observation& obs, 
 bool plan_to_view(const SearchWorld& world, const runtime::Pose& from, std::array<double, 2> xz, double max_m,
                   std::vector<runtime::Action>& actions);
 
-class AreaSearchAgent : public SearchAgent {
- public:
-  // `inputs.known` are the objects the robot knows; `ordering` orders them (make_ordering).
-  AreaSearchAgent(const SearchWorld& world, const OrderingInputs& inputs, std::unique_ptr<AreaOrdering> ordering);
-  std::optional<runtime::Action> act(const Observation& observation) override;
-
-  // The first ranking (for pictures and explanations): THOR object indices, best first.
-  struct RankedArea {
-    int object = -1;
-    double probability = 0;
-    std::vector<int> because;  // the known objects the model's attention weighed most
-  };
-  const std::vector<RankedArea>& first_ranking() const { return first_ranking_; }
-  const std::vector<int>& visited() const { return visited_; }  // THOR object indices, in order
-  const std::vector<int>& known() const { return known_; }      // THOR object indices
-
- private:
-  bool plan_to(const runtime::Pose& from, std::array<double, 2> xz, double max_m);
-  std::optional<runtime::Action> follow();
-  void remember(const Observation& obs);
-  std::optional<runtime::Action> approach_target(const Observation& obs);
-  std::optional<runtime::Action> next_area(const Observation& obs);
-  void hand_over_detections();
-  std::optional<runtime::Action> look_again();
-
-  const SearchWorld& world_;
-  const CategoryOf& categories_;
-  std::string target_;
-  std::vector<int> known_;
-  std::unique_ptr<AreaOrdering> ordering_;
-  std::vector<runtime::Action> plan_;
-  size_t next_ = 0;
-  bool heading_to_area_ = false;
-  bool at_spot_ = false;   // the area being driven to is a spot the home's memory remembers
-  int looking_again_ = 0;  // actions left of looking again there
-  std::optional<std::array<double, 2>> target_xz_;
-  bool approaching_ = false;
-  int looks_ = 0;
-  std::vector<runtime::Detection> pending_;           // detections since the last hand-over
-  std::set<std::tuple<std::string, int, int>> seen_;  // (class, cell) already handed over
-  std::vector<RankedArea> first_ranking_;
-  std::vector<int> visited_;
-  Rng rng_;
+// One frame of a search as the searcher saw it and what it decided (`gnnav search --trace`, and
+// the replay test that drives the same frames through Python, serve and ROS).
+struct TraceStep {
+  runtime::Pose pose;
+  std::vector<SeenObject> detections;
+  runtime::SearchDecision decision;
 };
 
-// The GNN-Nav agent with the ordering `method` (area_orderings()) on the scene's known map.
-std::unique_ptr<AreaSearchAgent> make_area_agent(const std::string& method, OrderingInputs inputs);
+class SearcherAgent : public SearchAgent {
+ public:
+  // `known`: the THOR indices of the known objects, in the order of the map's and the prior's.
+  SearcherAgent(const CategoryOf& categories, std::vector<int> known, std::unique_ptr<runtime::Searcher> searcher);
+  std::optional<runtime::Action> act(const Observation& observation) override;
+
+  const runtime::Searcher& searcher() const { return *searcher_; }
+  runtime::Searcher& searcher() { return *searcher_; }
+  const std::vector<int>& known() const { return known_; }  // THOR object indices
+  // The THOR object index of a searcher area (scene id), or -1 for one found during the search.
+  int thor_object(int area) const;
+  void keep_trace(bool on) { tracing_ = on; }
+  const std::vector<TraceStep>& trace() const { return trace_; }
+
+ private:
+  const CategoryOf& categories_;
+  std::vector<int> known_;
+  std::unique_ptr<runtime::Searcher> searcher_;
+  bool tracing_ = false;
+  std::vector<TraceStep> trace_;
+};
+
+// The product's searcher with the prior `method` (area_priors()) on the world's known map for
+// the target; `map`, when given, is the one make_search_map() makes for it (a benchmark shares
+// one between the episodes of a floorplan and target), else it is made here with `rates`.
+std::unique_ptr<SearcherAgent> make_searcher_agent(const std::string& method, PriorInputs inputs,
+                                                   const runtime::SearcherOptions& options,
+                                                   const runtime::DetectorRates& rates,
+                                                   std::shared_ptr<const runtime::SearchMap> map = nullptr);
 
 class RandomAgent : public SearchAgent {
  public:

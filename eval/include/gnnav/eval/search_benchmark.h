@@ -12,12 +12,18 @@
 // instances are all inside closed containers, out of reach, or whose target does not map onto
 // the model are skipped for every method, and counted.
 //
-// Methods: the GNN-Nav agent with each area ordering (area_orderings(): gnn, gnn-noupdate,
-// shuffle, nearest, vg-count, oracle), random, greedy (Greedy-NBV), target-pomdp, cos-pomdp
+// Methods: the product's searcher (runtime/search/searcher.h) with each prior (area_priors():
+// gnn, the product, and its ablations gnn-prior, gnn-noupdate, shuffle, nearest, vg-count,
+// vg-support, oracle, truth), random, greedy (Greedy-NBV), target-pomdp, cos-pomdp
 // (correlations measured in the floorplan itself) and cos-pomdp-est (pooled over floorplans
 // 1-20 of the room type, leaving the floorplan out). What the robot knows is known_map.h's rule
-// for every method; with `confirmations` > 0 every method is wrapped in the same
-// ConfirmationGuard.
+// for every method; the searcher's verification is part of the product (and its ablations);
+// with `confirmations` > 0 every method is wrapped in the same ConfirmationGuard as well.
+//
+// Paired statistics. Every method runs the same episodes, so each is compared with the product
+// episode by episode: the mean of (method - product) in success and SPL, per room type and
+// overall, with a 95% interval from a bootstrap over the episodes (resampled in pairs); an
+// interval that spans zero is "within noise".
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -29,14 +35,18 @@
 #include "gnnav/eval/search_episode.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/search_picture.h"
+#include "gnnav/runtime/searcher.h"
 
 namespace gnnav::eval {
 
 struct SearchBenchmarkOptions {
   std::string set = "cos21-30";
   std::vector<std::string> methods = {"gnn", "random"};
-  int starts = 3;       // start poses per (floorplan, target)
-  int max_steps = 100;  // actions per episode, Done included
+  int starts = 3;  // start poses per (floorplan, target)
+  // The product's searcher; its max_steps is every method's budget (actions per episode, Done
+  // included).
+  runtime::SearcherOptions searcher;
+  std::string detector_profile;  // the detector's rates (CSV); default DATA/cos_pomdp/detector_params.csv
   bool ideal_detection = false;
   int confirmations = 0;  // 0: no guard; k: ConfirmationGuard(k) on every method
   uint64_t seed = 0;
@@ -46,7 +56,8 @@ struct SearchBenchmarkOptions {
   std::string vectors;         // word-vector cache: GloVe mapping of types the model lacks
   std::string counts;          // vg-count's table; default DATA/../vg/vg_thor101_pair_counts.tsv
   std::string support_counts;  // vg-support's; default DATA/../vg/vg150_train_triplet_counts.tsv
-  double look_cost = runtime::SearchOptions{}.look_cost;  // gnn: steps an area costs beyond the drive
+  std::string product = "gnn";  // the method the paired differences are taken against
+  int bootstrap = 2000;         // resamples for the paired intervals
 };
 
 struct MethodScore {
@@ -56,18 +67,41 @@ struct MethodScore {
   void to_json(JsonWriter& j) const;                           // the report's methods.METHOD.ROOM object
 };
 
+// Why an episode failed, one cause each:
+//   wrong_done     the method said Done with no target instance in view within reach
+//   out_of_steps   the budget ran out after the target had been detected
+//   never_detected the budget ran out; the target was in the detector's view at some step but
+//                  never detected
+//   never_in_view  the budget ran out and no target instance was ever in the detector's view
+const std::vector<std::string>& failure_causes();
+std::string failure_cause(const EpisodeResult& r);  // "" for a success
+
 struct EpisodeRecord {
   Episode episode;
   std::string method;
   EpisodeResult result;
   int known_objects = 0;              // the size of the known map (known_map.h)
   bool target_known = false;          // the known map holds an object of the target's type or category
+  bool target_on_known = false;       // a target instance rests in or on a known object (its parentReceptacles)
   void to_json(JsonWriter& j) const;  // one object of the report's episodes
+};
+
+// A method against the product on the same episodes: the mean of (method - product), with the
+// bootstrap's 95% interval [lo, hi].
+struct PairedDifference {
+  int episodes = 0;
+  double success = 0, success_lo = 0, success_hi = 0;
+  double spl = 0, spl_lo = 0, spl_hi = 0;
+  void to_json(JsonWriter& j) const;  // the report's paired.METHOD.ROOM object
 };
 
 struct SearchBenchmarkReport {
   SearchBenchmarkOptions options;
   std::map<std::string, std::map<std::string, MethodScore>> scores;  // method -> room type -> score
+  // method -> room type (and "all") -> against options.product; the product itself is left out
+  std::map<std::string, std::map<std::string, PairedDifference>> paired;
+  // method -> room type (and "all") -> failure cause -> episodes
+  std::map<std::string, std::map<std::string, std::map<std::string, int>>> failures;
   std::vector<EpisodeRecord> records;
   int pairs = 0, skipped_hidden = 0, skipped_unreachable = 0, skipped_unmapped = 0;
   std::vector<std::string> unmapped_targets;  // "FloorPlan401 Faucet", ...
@@ -78,6 +112,10 @@ struct SearchBenchmarkReport {
 
 // Success rate, SPL and the steps of the successful episodes, with 95% intervals.
 MethodScore score_episodes(const std::vector<const EpisodeResult*>& results);
+// The paired difference of `method` against `product` over the same episodes (same order), with
+// a percentile bootstrap of `resamples` draws from `seed`.
+PairedDifference paired_difference(const std::vector<const EpisodeResult*>& method,
+                                   const std::vector<const EpisodeResult*>& product, int resamples, uint64_t seed);
 // COS-POMDP's classes per room type (DATA/cos_pomdp/object_classes.json): the targets and the
 // correlated classes (the detector's false positives are of both).
 struct CosClasses {
@@ -97,10 +135,13 @@ SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, c
                                            const SearchBenchmarkOptions& options);
 
 // The picture of one episode: the grid, the known objects, the path, the target; with the
-// area agent that ran it, its first ranking and the areas in visiting order.
+// searcher that ran it, its first ranking and the areas in visiting order.
 runtime::SearchPicture episode_picture(const SearchWorld& world, const Episode& episode, const std::string& method,
                                        const EpisodeResult& result, const std::vector<int>& known,
-                                       const AreaSearchAgent* agent);
+                                       const SearcherAgent* agent);
+
+// Fills the report's scores, paired differences and failures from its records.
+void score_report(SearchBenchmarkReport& report);
 
 // The JSON report: written from the structs above (their to_json()); nothing in C++ reads it back
 // (the Python tests do), so there is no from_json.

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "gnnav/common/random.h"
-#include "gnnav/eval/detector_params.h"
+#include "gnnav/runtime/detector_profile.h"
 #include "gnnav/eval/search_world.h"
 
 namespace gnnav::eval {
@@ -37,26 +37,34 @@ struct Observation {
   int steps_left = 0;  // actions the budget still allows
 };
 
-// The detector: per class, a true-positive rate and a range (DetectorParams), and false
+// The detector: per class, a true-positive rate and a range (runtime::DetectorProfile), and false
 // positives of the classes in `false_positive_classes`, each placed at a uniformly random point of
 // the view's sector (within the class range). `ideal`: every object in view within its class range is detected, with no
 // false positives.
 class DetectorSimulator {
  public:
-  DetectorSimulator(const SearchWorld& world, const DetectorParams& params, bool ideal,
+  DetectorSimulator(const SearchWorld& world, const runtime::DetectorProfile& params, bool ideal,
                     std::vector<std::string> false_positive_classes = {});
   // Ideal detection with one range for every class (metres) instead of each class's own.
   void set_ideal_range(double range_m) { ideal_range_m_ = range_m; }
   std::vector<SeenObject> observe(const runtime::Pose& pose, Rng& rng) const;
   double range_of(const std::string& type) const;
+  double reach_of(const std::string& type) const;  // how far a detection of the type can reach at all
+  // The rates the detector draws the type with here (an ideal detector: all in range, nothing beyond).
+  runtime::DetectorRates rates_of(const std::string& type) const;
 
  private:
   const SearchWorld& world_;
-  const DetectorParams& params_;
+  const runtime::DetectorProfile& params_;
   bool ideal_;
   double ideal_range_m_ = 0;
   std::vector<std::string> fp_classes_;
 };
+
+// The rates of a class as a method is told them: the profile's, or with ideal detection 0.99 and
+// 0.001 within the class's range and nothing beyond (what the searcher and the POMDPs get).
+runtime::DetectorRates told_rates(const runtime::DetectorProfile& profile, const std::string& room_type,
+                                  const std::string& cls, bool ideal);
 
 class SearchAgent {
  public:
@@ -79,6 +87,8 @@ struct EpisodeResult {
   double path_m = 0, spl = 0;
   std::vector<runtime::Cell> path;  // cells visited, start first
   runtime::Pose final_pose;         // where the robot ended
+  int first_in_view = -1;   // the first step a target instance was in the detector's view within its reach
+  int first_detected = -1;  // the first step the detector truly reported one (not a false positive)
 };
 
 // An episode with a start pose drawn from `seed`: a free cell and a heading from which a target

@@ -25,6 +25,7 @@
 #include "gnnav/eval/thor_scene.h"
 #include "gnnav/runtime/grid_planner.h"
 #include "gnnav/runtime/occupancy_grid.h"
+#include "gnnav/runtime/view_geometry.h"
 
 namespace gnnav::eval {
 
@@ -43,9 +44,11 @@ class SearchWorld {
 
   const ThorScene& scene() const { return scene_; }
   const std::string& room_type() const { return room_type_; }
-  const runtime::OccupancyGrid& grid() const { return grid_; }  // free: the robot may stand there
+  const runtime::OccupancyGrid& grid() const { return view_.grid(); }  // free: the robot may stand there
   const SearchWorldOptions& options() const { return options_; }
-  bool blocks_sight(runtime::Cell c) const;
+  // What the camera sees, by the truth of the scene: every object's box (view_geometry.h).
+  const runtime::ViewGeometry& view() const { return view_; }
+  bool blocks_sight(runtime::Cell c) const { return view_.blocks_sight(c); }
   // Object index -> its cell, its (x, z), and whether it can be seen at all.
   runtime::Cell cell_of(int object) const { return cells_[static_cast<size_t>(object)]; }
   std::array<double, 2> xz(int object) const;
@@ -63,9 +66,11 @@ class SearchWorld {
 
   // Whether the point is in the robot's view from the pose, within range_m (line of sight to
   // the point's cell; the field of view as in the header).
-  bool in_view(const runtime::Pose& pose, std::array<double, 2> xz, double range_m) const;
-  bool line_of_sight(runtime::Cell from, runtime::Cell to) const;
-  double distance(const runtime::Pose& pose, std::array<double, 2> xz) const;
+  bool in_view(const runtime::Pose& pose, std::array<double, 2> xz, double range_m) const {
+    return view_.in_view(pose, xz, range_m);
+  }
+  bool line_of_sight(runtime::Cell from, runtime::Cell to) const { return view_.line_of_sight(from, to); }
+  double distance(const runtime::Pose& pose, std::array<double, 2> xz) const { return view_.distance(pose, xz); }
 
   // The objects of a type, in scene order.
   std::vector<int> objects_of_type(const std::string& type) const;
@@ -82,8 +87,7 @@ class SearchWorld {
   ThorScene scene_;
   std::string room_type_;
   SearchWorldOptions options_;
-  runtime::OccupancyGrid grid_;
-  std::vector<char> blocking_;  // per cell of grid_, row-major
+  runtime::ViewGeometry view_;
   std::vector<runtime::Cell> cells_;
   std::vector<char> hidden_;
 };

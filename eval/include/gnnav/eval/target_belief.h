@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "gnnav/eval/correlation.h"
-#include "gnnav/eval/detector_params.h"
+#include "gnnav/runtime/detector_profile.h"
 #include "gnnav/eval/search_episode.h"
 #include "gnnav/eval/search_world.h"
 
@@ -32,9 +32,9 @@ class TargetBelief {
  public:
   struct Correlated {
     Correlation correlation;
-    ClassDetection detection;
+    runtime::DetectorRates detection;
   };
-  TargetBelief(const SearchWorld& world, const std::string& target, ClassDetection target_detection,
+  TargetBelief(const SearchWorld& world, const std::string& target, runtime::DetectorRates target_detection,
                std::vector<Correlated> correlated = {});
 
   const std::vector<runtime::Cell>& support() const { return support_; }
@@ -44,7 +44,7 @@ class TargetBelief {
   // the belief by it and normalises; particle filters weight particles by it).
   std::vector<double> likelihood(const Observation& observation) const;
   // Pr(z_c | s_c = support cell k) for every k (exposed for tests).
-  std::vector<double> class_likelihood(const std::string& cls, const ClassDetection& d,
+  std::vector<double> class_likelihood(const std::string& cls, const runtime::DetectorRates& d,
                                        const Observation& observation) const;
   // The probability mass within `radius_m` of a point.
   double mass_within(std::array<double, 2> xz, double radius_m) const;
@@ -53,7 +53,7 @@ class TargetBelief {
  private:
   const SearchWorld& world_;
   std::string target_;
-  ClassDetection target_detection_;
+  runtime::DetectorRates target_detection_;
   std::vector<Correlated> correlated_;
   std::vector<runtime::Cell> support_;
   std::vector<int> index_of_;  // grid cell -> support index or -1

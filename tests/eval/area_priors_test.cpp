@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "gnnav/common/error.h"
-#include "gnnav/eval/area_ordering.h"
+#include "gnnav/eval/area_priors.h"
 #include "gnnav/eval/known_map.h"
 #include "toy_world.h"
 
@@ -39,7 +39,7 @@ TEST(VgSupport, APairTableWithoutPredicatesIsRefused) {
   EXPECT_THROW(TypeScores::vg_support(pairs, {"CounterTop"}), Error);
 }
 
-TEST(VgSupport, TheOrderingVisitsTheBiggestSupportFirst) {
+TEST(VgSupport, ThePriorRanksTheBiggestSupportFirst) {
   ThorScene scene;
   scene.name = "FloorPlan1";
   auto fixed = [](const std::string& id, const std::string& type, double x) {
@@ -53,24 +53,25 @@ TEST(VgSupport, TheOrderingVisitsTheBiggestSupportFirst) {
   const auto table = dataset::parse_count_table(kTriplets, "t.tsv");
   const TypeScores support = TypeScores::vg_support(table, {"Cabinet", "CounterTop", "Shelf", "Knife"});
   const CategoryOf categories;
-  OrderingInputs in;
+  PriorInputs in;
   in.world = &world;
   in.known = known_objects(scene, "Knife", categories);
   in.target = "Knife";
   in.categories = &categories;
   in.vg_support = &support;
-  auto ordering = make_ordering("vg-support", in);
+  auto prior = make_area_prior("vg-support", in);
   std::vector<std::string> order;
-  for (int k; (k = ordering->next(toy::at(world, 0, 0))) >= 0;)
-    order.push_back(scene.objects[static_cast<size_t>(in.known[static_cast<size_t>(k)])].type);
+  for (const auto& r : prior->rank())
+    order.push_back(scene.objects[static_cast<size_t>(in.known[static_cast<size_t>(r.object)])].type);
   EXPECT_EQ(order, (std::vector<std::string>{"Shelf", "CounterTop", "Cabinet"}));
+  EXPECT_GT(prior->rank()[0].share, prior->rank()[1].share);
   in.vg_support = nullptr;
-  EXPECT_THROW(make_ordering("vg-support", in), Error);
+  EXPECT_THROW(make_area_prior("vg-support", in), Error);
 }
 
 // The reference ceiling reads the answer: the furniture holding a visible knife comes first;
 // a knife inside the closed cabinet is not visible and does not count.
-TEST(Truth, VisitsTheFurnitureThatHoldsAVisibleTargetFirst) {
+TEST(Truth, RanksTheFurnitureThatHoldsAVisibleTargetFirst) {
   ThorScene scene;
   scene.name = "FloorPlan1";
   auto fixed = [](const std::string& id, const std::string& type, double x) {
@@ -93,7 +94,7 @@ TEST(Truth, VisitsTheFurnitureThatHoldsAVisibleTargetFirst) {
   const SearchWorld world(scene, toy::room(8, 8));
   ASSERT_TRUE(world.hidden(2));
   const CategoryOf categories;
-  OrderingInputs in;
+  PriorInputs in;
   in.world = &world;
   in.known = known_objects(scene, "Knife", categories);
   ASSERT_EQ(in.known, (std::vector<int>{0, 1, 4, 5}));
@@ -101,10 +102,10 @@ TEST(Truth, VisitsTheFurnitureThatHoldsAVisibleTargetFirst) {
   in.categories = &categories;
   for (uint64_t seed = 0; seed < 5; ++seed) {
     in.seed = seed;
-    auto ordering = make_ordering("truth", in);
-    EXPECT_EQ(
-        scene.objects[static_cast<size_t>(in.known[static_cast<size_t>(ordering->next(toy::at(world, 0, 0)))])].type,
-        "Shelf");
+    auto prior = make_area_prior("truth", in);
+    const auto& first = prior->rank().front();
+    EXPECT_EQ(scene.objects[static_cast<size_t>(in.known[static_cast<size_t>(first.object)])].type, "Shelf");
+    EXPECT_GT(first.share, 0.5);  // the holder against three empty places at the 1% floor
   }
 }
 
