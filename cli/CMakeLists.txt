@@ -2,9 +2,9 @@
 find_package(CLI11 REQUIRED)
 # The serve protocol as a library of its own: the command, its fuzz target and the soak test
 # drive the same code.
-add_library(gnnav_serve_protocol STATIC serve_protocol.cpp serve_memory.cpp)
+add_library(gnnav_serve_protocol STATIC serve_protocol.cpp serve_memory.cpp serve_searcher.cpp)
 target_include_directories(gnnav_serve_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gnnav_serve_protocol PUBLIC gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::models gnnav::common)
+target_link_libraries(gnnav_serve_protocol PUBLIC gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_search gnnav::models gnnav::common)
 gnnav_set_warnings(gnnav_serve_protocol)
 target_compile_options(gnnav_serve_protocol PRIVATE ${GNNAV_FUZZ_COVERAGE_FLAGS})  # a fuzz target reads it
 
@@ -49,9 +49,9 @@ gnnav_program(gnnav-learn "add_train_command,add_model_command,add_goal_train_co
   SOURCES train_command.cpp model_command.cpp model_export_command.cpp goal_train_command.cpp
   LIBS gnnav::train gnnav::models gnnav::dataset gnnav::runtime gnnav::eval gnnav_report_schemas)
 gnnav_program(gnnav-robot "add_serve_command,add_search_command,add_goal_command,add_plan_command,add_memory_command"
-  SOURCES serve_command.cpp search_command.cpp goal_command.cpp memory_command.cpp
+  SOURCES serve_command.cpp search_command.cpp goal_command.cpp memory_command.cpp searcher_options.cpp
   LIBS gnnav_serve_protocol gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_tasks gnnav::eval)
-gnnav_program(gnnav-eval "add_eval_command" SOURCES eval_command.cpp eval_memory_command.cpp
+gnnav_program(gnnav-eval "add_eval_command" SOURCES eval_command.cpp eval_memory_command.cpp searcher_options.cpp
   LIBS gnnav::eval gnnav::dataset gnnav::runtime gnnav::runtime_labels gnnav::train)
 gnnav_program(gnnav-pipeline "add_pipeline_command"
   SOURCES pipeline_command.cpp ${_gen}/sample_kitchen_scene.cpp ${_gen}/sample_kitchen_reachable.cpp

@@ -9,6 +9,7 @@
 
 #include "command_table.h"
 #include "commands.h"
+#include "searcher_options.h"
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/dataset/graph_builder.h"
@@ -244,9 +245,9 @@ void add_eval_search(CLI::App& eval_cmd) {
                  "(the test set), cos1-20 (to tune), all1-30")
       ->capture_default_str();
   sc->add_option("--methods", s->methods,
-                 "Comma-separated methods: the GNN-Nav agent with an area ordering (gnn, gnn-prior, gnn-noupdate, "
-                 "shuffle, nearest, vg-count, "
-                 "vg-support, oracle, truth), and random, greedy, target-pomdp, cos-pomdp, cos-pomdp-est")
+                 "Comma-separated methods: the product's searcher with a prior (gnn, the product; gnn-prior, "
+                 "gnn-noupdate, shuffle, nearest, vg-count, vg-support, oracle, truth), and random, greedy, "
+                 "target-pomdp, cos-pomdp, cos-pomdp-est")
       ->capture_default_str();
   sc->add_option(
         "--confirm", s->options.confirmations,
@@ -262,13 +263,12 @@ void add_eval_search(CLI::App& eval_cmd) {
         "--support-counts", s->options.support_counts,
         "vg-support's subject-predicate-object count table (default: DATA/../vg/vg150_train_triplet_counts.tsv)")
       ->check(CLI::ExistingFile);
-  sc->add_option(
-        "--look-cost", s->options.look_cost,
-        "gnn: drive steps an area is worth beyond getting there; the next area maximises share / (drive + this)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  add_searcher_options(*sc, s->options.searcher);
+  sc->add_option("--detector-profile", s->options.detector_profile,
+                 "The detector's rates per room type and class, CSV (default: DATA/cos_pomdp/detector_params.csv)")
+      ->check(CLI::ExistingFile);
+  sc->add_option("--bootstrap", s->options.bootstrap, "Resamples of the paired intervals")->capture_default_str();
   sc->add_option("--starts", s->options.starts, "Start poses per (floorplan, target)")->capture_default_str();
-  sc->add_option("--max-steps", s->options.max_steps, "Actions per episode, Done included")->capture_default_str();
   sc->add_flag("--ideal", s->options.ideal_detection,
                "Ideal detection: everything in view within range, no false positives");
   sc->add_option("--seed", s->options.seed, "Seed of the start poses and the detector noise")->capture_default_str();

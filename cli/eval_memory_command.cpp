@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.h"
+#include "searcher_options.h"
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/eval/memory_benchmark.h"
 
@@ -54,7 +55,6 @@ void add_eval_memory_subcommand(CLI::App& eval_cmd) {
   c->add_option("--days", o.days, "Layouts (days) per home; day 0 is the floorplan as AI2-THOR has it")
       ->capture_default_str();
   c->add_option("--starts", o.starts, "Start poses per (floorplan, target), the same every day")->capture_default_str();
-  c->add_option("--max-steps", o.max_steps, "Actions per episode, Done included")->capture_default_str();
   c->add_flag("--all-targets", o.all_targets, "Every pickupable type as a target, not COS-POMDP's three per room type");
   c->add_option("--confirm", o.confirmations,
                 "Confirmation guard on both methods: Done only after this many sightings in reach (0: none)")
@@ -89,9 +89,7 @@ void add_eval_memory_subcommand(CLI::App& eval_cmd) {
       ->capture_default_str();
   c->add_option("--vectors", o.vectors, "Word-vector cache: map types the model lacks to the nearest category by GloVe")
       ->check(CLI::ExistingFile);
-  c->add_option("--look-cost", o.look_cost, "gnn: drive steps an area is worth beyond getting there")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  add_searcher_options(*c, o.searcher);
   c->add_option("--threads", o.threads, "Worker threads (0: one per core)")->capture_default_str();
   c->add_option("--report", a->report,
                 "Write the report as JSON here (the Markdown and the PNG chart beside it, .md and .png)");

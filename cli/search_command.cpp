@@ -1,6 +1,9 @@
-// gnnav search: one object search in a real AI2-THOR floorplan with ideal detections: one
-// episode of the evaluation's simulator (eval/search_world.h) driven by the GNN-Nav agent (the
-// runtime's SearchSession and the grid planner), like the paper's Fig. 4 runs.
+// gnnav search: one object search in a real AI2-THOR floorplan: one episode of the
+// evaluation's simulator (eval/search_world.h) driven by the searcher the robot runs
+// (runtime/search/searcher.h) with the learned prior, like the paper's Fig. 4 runs. Ideal
+// detection by default; --detector-profile draws detections, false ones too, from a profile's
+// rates. --trace writes every frame the searcher saw and what it decided (the replay tests
+// drive Python, serve and ROS with it).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -8,6 +11,8 @@
 
 #include "command_table.h"
 #include "commands.h"
+#include "searcher_options.h"
+#include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/eval/floorplans.h"
@@ -18,42 +23,103 @@
 #include "gnnav/runtime/labelled_model.h"
 #include "gnnav/runtime/search_picture.h"
 #include "gnnav/runtime/search_session.h"
+#include "gnnav/runtime/searcher_setup.h"
 
 namespace gnnav::cli {
 
 namespace {
 
 struct SearchArgs {
-  std::string model, scene, reachable, target, png, vectors;
+  std::string model, scene, reachable, target, png, vectors, profile, trace;
   std::vector<std::string> aliases;
-  int max_steps = runtime::SearchOptions{}.max_steps;
+  runtime::SearcherOptions searcher;
   uint64_t seed = 0;
-  double detect_range = 1.5;  // the command's own: a detector that sees 1.5 m at its best
+  double detect_range = 1.5;  // the command's own: an ideal detector that sees 1.5 m
   bool json = false;
 };
 
-// "CounterTop 0.81, because of Sink, Toaster"
-std::string explained(const eval::SearchWorld& w, const eval::AreaSearchAgent::RankedArea& r) {
+// The label of a searcher area (scene id; detections beyond the known objects by their label).
+std::string area_label(const eval::SearchWorld& w, const eval::SearcherAgent& agent, int area) {
+  const int o = agent.thor_object(area);
+  return o >= 0 ? w.scene().objects[static_cast<size_t>(o)].type : "(found)";
+}
+
+// "CounterTop 0.21, because of Sink, Toaster"
+std::string explained(const eval::SearchWorld& w, const eval::SearcherAgent& agent, const runtime::Ranked& r) {
   char p[32];
-  std::snprintf(p, sizeof p, " %.2f", r.probability);
-  std::string out = w.scene().objects[static_cast<size_t>(r.object)].type + p;
+  std::snprintf(p, sizeof p, " %.2f", r.share);
+  std::string out = area_label(w, agent, r.object) + p;
   for (size_t i = 0; i < r.because.size(); ++i)
-    out += (i ? ", " : ", because of ") + w.scene().objects[static_cast<size_t>(r.because[i])].type;
+    out += (i ? ", " : ", because of ") + area_label(w, agent, r.because[i].object);
   return out;
 }
 
-// The first ranking: every known object with its probability and the model's explanation.
-void write_ranking(JsonWriter& j, const eval::SearchWorld& w, const eval::AreaSearchAgent& agent) {
+// The first ranking: every known object with its share, calibrated probability and the model's
+// explanation.
+void write_ranking(JsonWriter& j, const eval::SearchWorld& w, const eval::SearcherAgent& agent) {
   j.key("ranking").begin_array();
-  for (const auto& r : agent.first_ranking()) {
+  for (const auto& r : agent.searcher().first_ranking()) {
     j.begin_object()
-        .field("type", w.scene().objects[static_cast<size_t>(r.object)].type)
+        .field("type", area_label(w, agent, r.object))
+        .field("share", r.share)
         .field("probability", r.probability);
     j.key("because").begin_array();
-    for (int b : r.because) j.value(w.scene().objects[static_cast<size_t>(b)].type);
+    for (const auto& b : r.because) j.value(area_label(w, agent, b.object));
     j.end_array().end_object();
   }
   j.end_array();
+}
+
+void write_pose(JsonWriter& j, const runtime::OccupancyGrid& g, const runtime::Pose& p) {
+  const auto c = g.cell_center(p.cell);
+  j.begin_array().value(c[0]).value(c[1]).value(p.heading).end_array();
+}
+
+// The trace (docs/runtime.md, "Replaying a search"): the map, the known objects, the target,
+// the searcher's options and the detector's rates it was told, then every frame.
+std::string trace_json(const eval::SearchWorld& w, const eval::SearcherAgent& agent, const std::string& target) {
+  const runtime::SearchMap& map = agent.searcher().map();
+  const runtime::OccupancyGrid& g = map.grid();
+  JsonWriter j(0);
+  j.begin_object().field("scene", w.scene().name).field("target", target);
+  j.key("grid").begin_object().field("origin_x", g.origin_x()).field("origin_z", g.origin_z());
+  j.field("resolution", g.resolution()).field("width", g.width()).field("height", g.height());
+  j.key("cells").begin_array();
+  for (runtime::CellState c : g.cells()) j.value(static_cast<int>(c));
+  j.end_array().end_object();
+  j.key("known").begin_array();
+  for (const runtime::KnownObject& k : map.known()) {
+    j.begin_object().field("label", k.label).field("key", k.key).field("parent", k.parent);
+    j.key("position").begin_array().value(k.position.x()).value(k.position.y()).value(k.position.z()).end_array();
+    j.key("box_min").begin_array().value(k.box->min.x()).value(k.box->min.y()).value(k.box->min.z()).end_array();
+    j.key("box_max").begin_array().value(k.box->max.x()).value(k.box->max.y()).value(k.box->max.z()).end_array();
+    j.end_object();
+  }
+  j.end_array();
+  const runtime::DetectorRates& r = map.target_rates();
+  j.key("detector").begin_object().field("true_positive", r.true_positive).field("false_positive", r.false_positive);
+  j.field("range_m", r.range_m).field("hard_range", r.hard_range).end_object();
+  const runtime::SearcherOptions& o = agent.searcher().options();
+  j.key("options").begin_object();
+  for (const auto& opt : runtime::searcher_option_table(o)) j.field(opt.name, opt.value);
+  j.end_object();
+  j.key("frames").begin_array();
+  for (const eval::TraceStep& t : agent.trace()) {
+    j.begin_object().key("pose");
+    write_pose(j, g, t.pose);
+    j.key("detections").begin_array();
+    for (const auto& d : t.detections) {
+      j.begin_object().field("label", d.type);
+      j.key("position").begin_array().value(d.xz[0]).value(d.y).value(d.xz[1]).end_array().end_object();
+    }
+    j.end_array().field("phase", runtime::phase_name(t.decision.phase));
+    j.field("action", t.decision.action ? runtime::action_name(*t.decision.action) : "");
+    j.key("goal");
+    write_pose(j, g, t.decision.goal);
+    j.end_object();
+  }
+  j.end_array().end_object();
+  return j.str() + "\n";
 }
 
 void run_search(const SearchArgs& a) {
@@ -85,26 +151,33 @@ void run_search(const SearchArgs& a) {
                  a.target.c_str(), world.scene().name.c_str());
   const auto episode = eval::draw_episode(world, 0, a.target, a.seed, false);
   if (!episode) throw Error(reachable + ": no free cell to start from");
-  const eval::DetectorParams params;  // ideal detection: only the range matters
-  eval::DetectorSimulator detector(world, params, true);
-  detector.set_ideal_range(a.detect_range);
-  eval::OrderingInputs in;
+  const runtime::DetectorProfile profile = a.profile.empty() ? runtime::DetectorProfile() : runtime::DetectorProfile::load(a.profile);
+  const bool ideal = a.profile.empty();
+  // A noisy detector's false positives: of the target's class, and of every class the profile has for the room.
+  eval::DetectorSimulator detector(world, profile, ideal, ideal ? std::vector<std::string>{} : std::vector<std::string>{a.target});
+  if (ideal) detector.set_ideal_range(a.detect_range);
+  runtime::DetectorRates rates = eval::told_rates(profile, world.room_type(), a.target, ideal);
+  if (ideal) rates.range_m = a.detect_range;
+  eval::PriorInputs in;
   in.world = &world;
   in.target = a.target;
   in.categories = &categories;
   in.seed = episode->seed;
+  in.start = episode->start.cell;
   in.model = &model;
-  const auto agent = eval::make_area_agent("gnn", in);
-  const auto result = eval::run_episode(world, *episode, *agent, detector, a.max_steps);
+  const auto agent = eval::make_searcher_agent("gnn", in, a.searcher, rates);
+  agent->keep_trace(!a.trace.empty());
+  const auto result = eval::run_episode(world, *episode, *agent, detector, a.searcher.max_steps);
+  if (!a.trace.empty()) write_file_atomically(a.trace, trace_json(world, *agent, a.target));
   std::vector<std::string> areas;
-  for (int o : agent->visited()) areas.push_back(world.scene().objects[static_cast<size_t>(o)].type);
   std::vector<double> probability;
-  for (int o : agent->visited())
-    for (const auto& r : agent->first_ranking())
-      if (r.object == o) {
-        probability.push_back(r.probability);
-        break;
-      }
+  for (int v : agent->searcher().visited()) {
+    areas.push_back(area_label(world, *agent, v));
+    double share = 0;
+    for (const auto& r : agent->searcher().first_ranking())
+      if (r.object == v) share = r.share;
+    probability.push_back(share);
+  }
 
   if (!a.png.empty())
     runtime::write_search_png(a.png, world.grid(),
@@ -118,7 +191,7 @@ void run_search(const SearchArgs& a) {
     j.field("mapping", runtime::mapping_name(target.how)).field("found", result.success).field("steps", result.steps);
     j.key("areas").begin_array();
     for (const auto& s : areas) j.value(s);
-    j.end_array().key("first_ranking_probabilities").begin_array();
+    j.end_array().key("first_ranking_shares").begin_array();
     for (double p : probability) j.value(p);
     j.end_array();
     write_ranking(j, world, *agent);
@@ -126,6 +199,7 @@ void run_search(const SearchArgs& a) {
         .field("shortest_m", episode->shortest_m)
         .field("spl", result.spl)
         .field("seed", a.seed)
+        .field("detection", ideal ? "ideal" : a.profile)
         .end_object();
     std::printf("%s\n", j.str().c_str());
     return;
@@ -134,9 +208,11 @@ void run_search(const SearchArgs& a) {
               a.target.c_str(), target.category_name.c_str(), runtime::mapping_name(target.how),
               episode->start.cell.col, episode->start.cell.row, episode->start.heading);
   std::printf(
-      "first ranking of the known furniture (calibrated probability, and the neighbours the model attended to):\n");
-  for (size_t i = 0; i < agent->first_ranking().size() && i < 8; ++i)
-    std::printf("  %zu. %s\n", i + 1, explained(world, agent->first_ranking()[i]).c_str());
+      "first ranking of the known furniture (the share of where the target rests, and the neighbours the model "
+      "attended to):\n");
+  const auto& first = agent->searcher().first_ranking();
+  for (size_t i = 0; i < first.size() && i < 8; ++i)
+    std::printf("  %zu. %s\n", i + 1, explained(world, *agent, first[i]).c_str());
   std::printf("visited:");
   for (size_t i = 0; i < areas.size(); ++i) std::printf("%s %s", i ? "," : "", areas[i].c_str());
   std::printf("\n%s after %d steps and %zu areas (%.2f m driven, shortest %.2f m)\n",
@@ -156,9 +232,16 @@ void add_search_command(CLI::App& app) {
   cmd->add_option("--target", a->target, "The AI2-THOR object type to find, e.g. Knife")->required();
   cmd->add_option("--vectors", a->vectors, "Word-vector cache, for zero-shot label mapping")->check(CLI::ExistingFile);
   cmd->add_option("--aliases", a->aliases, "Alias lists for label mapping")->check(CLI::ExistingFile);
-  cmd->add_option("--max-steps", a->max_steps, "Budget of primitive actions, Done included")->capture_default_str();
+  add_searcher_options(*cmd, a->searcher);
+  cmd->add_option("--detector-profile", a->profile,
+                  "Noisy detection drawn from this profile's rates (CSV: class, TP_rate, FP_rate, dist; e.g. "
+                  "thor/cos_pomdp/detector_params.csv), false positives included; the searcher is told the same rates")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--trace", a->trace, "Write every frame (pose, detections) and the searcher's decision here (JSON)");
   cmd->add_option("--seed", a->seed, "Seed of the start pose")->capture_default_str();
-  cmd->add_option("--detect-range", a->detect_range, "Ideal detector range in metres")->capture_default_str();
+  cmd->add_option("--detect-range", a->detect_range, "The ideal detector's range in metres (without --detector-profile)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option(
       "--png", a->png,
       "Draw the grid, the known objects, the ranked candidates, the path, the visited areas and the target (PNG)");

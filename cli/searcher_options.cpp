@@ -1,0 +1,44 @@
+#include "searcher_options.h"
+
+namespace gnnav::cli {
+
+void add_searcher_options(CLI::App& c, runtime::SearcherOptions& o) {
+  c.add_option("--max-steps", o.max_steps, "The budget: primitive actions per search, Done included")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c.add_option("--look-cost", o.look_cost,
+               "Actions a look at an area costs beyond the drive: the next look maximises "
+               "share^w * gain / (drive + this)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  c.add_option("--prior-weight", o.prior_weight,
+               "w: how much the prior's shares count against the drive (0: not at all, the nearest unseen area)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  c.add_option("--surface-weight", o.surface_weight,
+               "b: an area's share also grows as (its surface points)^b (0: per piece of furniture, 1: per unit of "
+               "surface)")
+      ->check(CLI::Range(0.0, 2.0))
+      ->capture_default_str();
+  c.add_option("--confirm-probability", o.confirm_probability,
+               "Done once P(the target is at the sighting) reaches this, from the detector's rates")
+      ->check(CLI::Range(0.5, 0.999999))
+      ->capture_default_str();
+  c.add_option("--final-probability", o.final_probability, "The same on the budget's last action")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  c.add_option("--same-place", o.same_place_m, "Detections this close (metres) are one sighting")
+      ->check(CLI::Range(0.05, 5.0))
+      ->capture_default_str();
+  c.add_option("--success-distance", o.success_distance_m, "Done needs the target in view at most this far (metres)")
+      ->check(CLI::Range(0.1, 10.0))
+      ->capture_default_str();
+  c.add_option("--view-margin", o.map.view_margin_m, "Viewpoints up to the detector's range plus this (metres)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  c.add_option("--camera-height", o.map.camera_height_m, "Furniture taller than this (metres) blocks sight")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+}  // namespace gnnav::cli
