@@ -20,6 +20,8 @@ void add_serve_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--aliases", a->aliases, "Alias lists for label mapping ('canonical,alias,...'); repeatable")
       ->check(CLI::ExistingFile);
+  cmd->add_flag("--ai2thor-aliases", a->ai2thor_aliases,
+                "Map AI2-THOR 5.0 type names (DiningTable, SideTable, ...) as a detector trained there says them");
   cmd->callback([a] {
     ServeProtocol protocol(*a);
     // A client that goes away must end the server with a message, not kill it with SIGPIPE.

@@ -1,6 +1,7 @@
 // The `gnnav serve` protocol (docs/serve.md).
 #include "serve_protocol.h"
 #include "serve_memory.h"
+#include "serve_searcher.h"
 
 #include <cmath>
 #include <optional>
@@ -23,7 +24,8 @@ class ServeProtocol::Impl {
       : labelled_(a.model, a.vectors, mapper_options(a)),
         model_(labelled_.model()),
         mapper_(&labelled_.mapper()),
-        memory_(a.allow_save) {}
+        memory_(a.allow_save),
+        searcher_(model_, *mapper_) {}
 
   // Handles one request line; always returns one response line.
   std::string handle(std::string_view line) {
@@ -43,6 +45,10 @@ class ServeProtocol::Impl {
         add_objects(req, out);
       else if (op == "start")
         start(req, out);
+      else if (op == "search_start")
+        searcher_.start(req, scene_, grid_, out);
+      else if (op == "search_step")
+        searcher_.step(req, out);
       else if (op == "next_area")
         next_area(req, out);
       else if (op == "observe")
@@ -65,7 +71,7 @@ class ServeProtocol::Impl {
         memory_.load(req, scene_, out);
       else
         throw Error("request: unknown op \"" + op +
-                    "\" (expected set_map, add_objects, start, next_area, observe, plan_path, map_label, reset, "
+                    "\" (expected set_map, add_objects, search_start, search_step, start, next_area, observe, plan_path, map_label, reset, "
                     "remember, forget, "
                     "save_memory, load_memory)");
       out.field("ok", true);
@@ -109,6 +115,28 @@ class ServeProtocol::Impl {
       if (!p.array()[static_cast<size_t>(i)].is(JsonValue::Type::kNumber))
         throw Error("request: \"position\" must hold numbers");
       v[i] = static_cast<float>(p.array()[static_cast<size_t>(i)].number());
+    }
+    return v;
+  }
+  // "box_min" and "box_max" together ([x, y, z] each, min <= max), or neither.
+  static std::optional<runtime::Box3> box(const JsonValue& o) {
+    const JsonValue* lo = o.find("box_min");
+    const JsonValue* hi = o.find("box_max");
+    if (lo == nullptr && hi == nullptr) return std::nullopt;
+    if (lo == nullptr || hi == nullptr) throw Error("request: give both \"box_min\" and \"box_max\", or neither");
+    runtime::Box3 b{vector3(*lo, "box_min"), vector3(*hi, "box_max")};
+    if (!(b.min.array() <= b.max.array()).all()) throw Error("request: \"box_min\" must not exceed \"box_max\"");
+    return b;
+  }
+  static Eigen::Vector3f vector3(const JsonValue& p, const char* name) {
+    if (!p.is(JsonValue::Type::kArray) || p.array().size() != 3)
+      throw Error(std::string("request: \"") + name + "\" must be [x, y, z]");
+    Eigen::Vector3f v;
+    for (int i = 0; i < 3; ++i) {
+      const JsonValue& x = p.array()[static_cast<size_t>(i)];
+      if (!x.is(JsonValue::Type::kNumber) || !std::isfinite(x.number()))
+        throw Error(std::string("request: \"") + name + "\" must hold finite numbers");
+      v[i] = static_cast<float>(x.number());
     }
     return v;
   }
@@ -158,6 +186,7 @@ class ServeProtocol::Impl {
           throw Error("request: \"key\" must be a string (the map's name for the object)");
         so.key = k->string();
       }
+      so.box = box(o);
       const int new_id = scene_.add(so);
       out.begin_object().field("id", new_id);
       write_mapping(out, mapper_->map(d.label));
@@ -237,19 +266,52 @@ class ServeProtocol::Impl {
     out.field("found", found).field("done", s.done()).field("steps", s.steps());
   }
 
-  // The occupancy grid: an AI2-THOR reachable-positions file, or a ROS map_server YAML.
+  // The occupancy grid: an AI2-THOR reachable-positions file, a ROS map_server YAML, or the
+  // grid itself ({"origin_x", "origin_z", "resolution", "width", "height", "cells"}: row-major,
+  // 0 free, 1 occupied, 2 unknown; as `gnnav search --trace` writes it).
   void set_map(const JsonValue& req, JsonWriter& out) {
     const JsonValue* thor = req.find("thor_reachable");
     const JsonValue* ros = req.find("ros_map");
-    if ((thor == nullptr) == (ros == nullptr))
-      throw Error("request: set_map needs exactly one of \"thor_reachable\" or \"ros_map\" (a file path)");
-    const JsonValue& path = thor != nullptr ? *thor : *ros;
-    if (!path.is(JsonValue::Type::kString)) throw Error("request: the map path must be a string");
-    grid_ = thor != nullptr ? runtime::load_thor_reachable(path.string()) : runtime::load_ros_map(path.string());
+    const JsonValue* inline_grid = req.find("grid");
+    if ((thor != nullptr) + (ros != nullptr) + (inline_grid != nullptr) != 1)
+      throw Error(
+          "request: set_map needs exactly one of \"thor_reachable\" or \"ros_map\" (a file path) or \"grid\"");
+    if (inline_grid != nullptr) {
+      grid_ = grid_of(*inline_grid);
+    } else {
+      const JsonValue& path = thor != nullptr ? *thor : *ros;
+      if (!path.is(JsonValue::Type::kString)) throw Error("request: the map path must be a string");
+      grid_ = thor != nullptr ? runtime::load_thor_reachable(path.string()) : runtime::load_ros_map(path.string());
+    }
     const double inflate = req.find("inflate_m") != nullptr ? field(req, "inflate_m").number() : 0.0;
     if (inflate > 0) grid_ = grid_->inflate(inflate);
     out.field("width", grid_->width()).field("height", grid_->height()).field("resolution", grid_->resolution());
     out.field("free_cells", static_cast<uint64_t>(grid_->count(runtime::CellState::kFree)));
+  }
+
+  static runtime::OccupancyGrid grid_of(const JsonValue& g) {
+    if (!g.is(JsonValue::Type::kObject)) throw Error("request: \"grid\" must be an object");
+    auto num = [&](const char* k) {
+      const JsonValue& v = field(g, k);
+      if (!v.is(JsonValue::Type::kNumber) || !std::isfinite(v.number()))
+        throw Error(std::string("request: grid \"") + k + "\" must be a number");
+      return v.number();
+    };
+    const double res = num("resolution"), w = num("width"), h = num("height");
+    if (!(res > 0 && res < 100) || w < 1 || h < 1 || w * h > 1e8 || w != std::floor(w) || h != std::floor(h))
+      throw Error("request: grid needs a resolution in (0, 100) m and whole width and height of at most 1e8 cells");
+    runtime::OccupancyGrid grid(num("origin_x"), num("origin_z"), res, static_cast<int>(w), static_cast<int>(h));
+    const JsonValue& cells = field(g, "cells");
+    if (!cells.is(JsonValue::Type::kArray) || cells.array().size() != static_cast<size_t>(w * h))
+      throw Error("request: grid \"cells\" must hold width x height values");
+    for (size_t i = 0; i < cells.array().size(); ++i) {
+      const JsonValue& c = cells.array()[i];
+      if (!c.is(JsonValue::Type::kNumber) || !(c.number() == 0 || c.number() == 1 || c.number() == 2))
+        throw Error("request: grid cell " + std::to_string(i) + " must be 0 (free), 1 (occupied) or 2 (unknown)");
+      grid.set({static_cast<int>(i % static_cast<size_t>(w)), static_cast<int>(i / static_cast<size_t>(w))},
+               static_cast<runtime::CellState>(static_cast<int>(c.number())));
+    }
+    return grid;
   }
 
   // Actions from a pose to the nearest viewpoint of an object (by id) or of a point.
@@ -300,6 +362,7 @@ class ServeProtocol::Impl {
 
   void reset(JsonWriter& out) {
     session_.reset();
+    searcher_.reset();
     scene_ = runtime::SceneGraph();
     out.field("objects", 0);
   }
@@ -307,6 +370,7 @@ class ServeProtocol::Impl {
   static runtime::LabelMapperOptions mapper_options(const ServeOptions& a) {
     runtime::LabelMapperOptions o;
     o.alias_files = a.aliases;
+    o.ai2thor_aliases = a.ai2thor_aliases;
     return o;
   }
 
@@ -317,6 +381,7 @@ class ServeProtocol::Impl {
   std::unique_ptr<runtime::SearchSession> session_;
   std::optional<runtime::OccupancyGrid> grid_;
   ServeMemory memory_;
+  ServeSearcher searcher_;
 };
 
 ServeProtocol::ServeProtocol(const ServeOptions& options) : impl_(std::make_unique<Impl>(options)) {}

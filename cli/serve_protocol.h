@@ -14,6 +14,7 @@ struct ServeOptions {
   std::string model;                 // the .safetensors from gnnav train (required)
   std::string vectors;               // word-vector cache for zero-shot label mapping; empty: none
   std::vector<std::string> aliases;  // alias lists for label mapping
+  bool ai2thor_aliases = false;      // map AI2-THOR 5.0 type names too (DiningTable, SideTable, ...)
   bool allow_save = true;            // save_memory may write files (the fuzz target turns it off)
 };
 
