@@ -12,7 +12,7 @@ endif()
 # NO_EXTRAS: no LTO (its serial-compilation warning is noise) and no strip (the build strips on install).
 pybind11_add_module(gnnav_python NO_EXTRAS gnnav_python.cpp)
 set_target_properties(gnnav_python PROPERTIES OUTPUT_NAME gnnav)
-target_link_libraries(gnnav_python PRIVATE gnnav::runtime gnnav::runtime_labels)
+target_link_libraries(gnnav_python PRIVATE gnnav::runtime gnnav::runtime_labels gnnav::runtime_search)
 target_compile_definitions(gnnav_python PRIVATE GNNAV_VERSION="${PROJECT_VERSION}")
 execute_process(
   COMMAND ${Python3_EXECUTABLE} -c

@@ -10,6 +10,16 @@
 //   [...]} area = session.next_area(cost=[...])  # by share / (cost + look cost), cost per object id
 //   session.record_steps(12)
 //   session.observe([{"label": "knife", "category": ..., "position": (1.1, 0.95, 2.0)}])
+//
+// The searcher the robot runs (runtime/search/searcher.h), the same one `gnnav eval` scores:
+//   grid = gnnav.load_thor_reachable("FloorPlan1.json")   # or load_ros_map, or OccupancyGrid(...)
+//   known = [{"label": "CounterTop", "category": model.category("countertop"), "position": (x, y, z),
+//             "box_min": (...), "box_max": (...)}, ...]
+//   searcher = gnnav.Searcher(model, grid, known, model.category("knife"), "Knife",
+//                             detector={"true_positive": 0.7, "false_positive": 0.05, "range_m": 1.8},
+//                             options={"look_cost": 4})   # names: gnnav.searcher_options()
+//   d = searcher.step((x, z, heading), [{"label": "Knife", "category": c, "position": (x, y, z)}])
+//   # {"phase": "searching", "action": "MoveAhead", "goal": (x, z, heading), "area": 3, ...}
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -18,8 +28,11 @@
 
 #include "gnnav/common/error.h"
 #include "gnnav/runtime/home_memory_file.h"
+#include "gnnav/runtime/detector_profile.h"
 #include "gnnav/runtime/label_mapper.h"
+#include "gnnav/runtime/map_io.h"
 #include "gnnav/runtime/search_session.h"
+#include "gnnav/runtime/searcher_setup.h"
 
 namespace py = pybind11;
 using namespace gnnav;
@@ -126,12 +139,15 @@ void bind_label_mapper(py::module_& m) {
   py::class_<LabelMapper>(
       m, "LabelMapper",
       "Maps detector labels onto the model's categories (exact, normalised, aliases, WordNet, GloVe).")
-      .def(py::init([](const RuntimeModel& mo, const models::WordVectors* wv, std::vector<std::string> aliases) {
+      .def(py::init([](const RuntimeModel& mo, const models::WordVectors* wv, std::vector<std::string> aliases,
+                       bool ai2thor_aliases) {
              LabelMapperOptions o;
              o.alias_files = std::move(aliases);
+             o.ai2thor_aliases = ai2thor_aliases;
              return std::make_unique<LabelMapper>(mo, wv, o);
            }),
            py::arg("model"), py::arg("vectors") = nullptr, py::arg("alias_files") = std::vector<std::string>{},
+           py::arg("ai2thor_aliases") = false,
            py::keep_alive<1, 2>(), py::keep_alive<1, 3>())
       .def(
           "map",
@@ -233,11 +249,157 @@ void bind_search_session(py::module_& m) {
 
 }  // namespace
 
+namespace {
+
+std::optional<std::array<float, 3>> optional_vec3(const py::dict& d, const char* k) {
+  if (!d.contains(k) || d[k].is_none()) return std::nullopt;
+  return d[k].cast<std::array<float, 3>>();
+}
+
+KnownObject known_object(const py::dict& d) {
+  KnownObject k;
+  k.label = d["label"].cast<std::string>();
+  k.category = d.contains("category") ? d["category"].cast<int>() : -1;
+  k.position = vec3(d["position"].cast<std::array<float, 3>>());
+  const auto lo = optional_vec3(d, "box_min"), hi = optional_vec3(d, "box_max");
+  if (lo.has_value() != hi.has_value()) throw Error("known object " + k.label + ": give both box_min and box_max");
+  if (lo) k.box = Box3{vec3(*lo), vec3(*hi)};
+  k.key = d.contains("key") ? d["key"].cast<std::string>() : "";
+  k.parent = d.contains("parent") ? d["parent"].cast<int>() : -1;
+  return k;
+}
+
+DetectorRates detector_rates(const std::optional<py::dict>& d) {
+  DetectorRates r = DetectorProfile::kDefault;
+  if (!d) return r;
+  for (const auto& [key, value] : *d) {
+    const std::string k = key.cast<std::string>();
+    if (k == "true_positive") r.true_positive = value.cast<double>();
+    else if (k == "false_positive") r.false_positive = value.cast<double>();
+    else if (k == "range_m") r.range_m = value.cast<double>();
+    else if (k == "hard_range") r.hard_range = value.cast<bool>();
+    else throw Error("detector: unknown key \"" + k + "\" (expected true_positive, false_positive, range_m, hard_range)");
+  }
+  if (!(r.true_positive > 0 && r.true_positive <= 1 && r.false_positive >= 0 && r.false_positive < 1 && r.range_m > 0))
+    throw Error("detector: true_positive in (0, 1], false_positive in [0, 1) and range_m > 0 expected");
+  return r;
+}
+
+SearcherOptions searcher_options(const std::optional<py::dict>& d) {
+  SearcherOptions o;
+  if (d)
+    for (const auto& [key, value] : *d) set_searcher_option(o, key.cast<std::string>(), value.cast<double>());
+  return o;
+}
+
+std::vector<Detection> detections_of(const std::vector<py::dict>& detections) {
+  std::vector<Detection> ds;
+  for (const auto& d : detections) {
+    Detection x;
+    x.label = d["label"].cast<std::string>();
+    x.category = d.contains("category") ? d["category"].cast<int>() : -1;
+    x.position = vec3(d["position"].cast<std::array<float, 3>>());
+    x.stationary = d.contains("stationary") && d["stationary"].cast<bool>();
+    ds.push_back(std::move(x));
+  }
+  return ds;
+}
+
+py::dict decision_dict(const Searcher& s, const SearchDecision& d) {
+  const auto c = s.map().grid().cell_center(d.goal.cell);
+  py::dict out;
+  out["phase"] = phase_name(d.phase);
+  out["action"] = d.action ? py::object(py::str(action_name(*d.action))) : py::object(py::none());
+  out["goal"] = py::make_tuple(c[0], c[1], d.goal.heading);
+  out["area"] = d.area;
+  out["confidence"] = d.confidence;
+  return out;
+}
+
+void bind_grid(py::module_& m) {
+  py::class_<OccupancyGrid>(m, "OccupancyGrid", "Where the robot can stand: cells 0 free, 1 occupied, 2 unknown.")
+      .def(py::init([](double ox, double oz, double res, int w, int h, const std::vector<int>& cells) {
+             if (cells.size() != static_cast<size_t>(w) * static_cast<size_t>(h))
+               throw Error("OccupancyGrid: cells must hold width x height values");
+             OccupancyGrid g(ox, oz, res, w, h);
+             for (size_t i = 0; i < cells.size(); ++i) {
+               if (cells[i] < 0 || cells[i] > 2) throw Error("OccupancyGrid: cell values are 0, 1 or 2");
+               g.set({static_cast<int>(i % static_cast<size_t>(w)), static_cast<int>(i / static_cast<size_t>(w))},
+                     static_cast<CellState>(cells[i]));
+             }
+             return g;
+           }),
+           py::arg("origin_x"), py::arg("origin_z"), py::arg("resolution"), py::arg("width"), py::arg("height"),
+           py::arg("cells"))
+      .def_property_readonly("width", &OccupancyGrid::width)
+      .def_property_readonly("height", &OccupancyGrid::height)
+      .def_property_readonly("resolution", &OccupancyGrid::resolution);
+  m.def("load_thor_reachable", [](const std::string& p) { return load_thor_reachable(p); }, py::arg("path"),
+        "An AI2-THOR reachable-positions file as a grid.");
+  m.def("load_ros_map", [](const std::string& p) { return load_ros_map(p); }, py::arg("yaml_path"),
+        "A ROS map_server map (YAML and its image) as a grid.");
+  m.def(
+      "detector_rates",
+      [](const std::string& profile, const std::string& room_type, const std::string& cls) {
+        const DetectorRates r = DetectorProfile::load(profile).get(room_type, cls);
+        py::dict d;
+        d["true_positive"] = r.true_positive, d["false_positive"] = r.false_positive, d["range_m"] = r.range_m;
+        d["hard_range"] = r.hard_range;
+        return d;
+      },
+      py::arg("profile"), py::arg("room_type"), py::arg("cls"),
+      "A class's rates from a detector profile (CSV: class, TP_rate, FP_rate, dist[, scene_type]).");
+}
+
+void bind_searcher(py::module_& m) {
+  m.def(
+      "searcher_options",
+      [] {
+        py::dict out;
+        for (const auto& o : searcher_option_table()) out[o.name] = py::make_tuple(o.value, o.help);
+        return out;
+      },
+      "Every searcher option: name -> (the library's default, what it means).");
+  py::class_<Searcher>(m, "Searcher", "The searcher the robot runs: one step() per frame, the next action and goal.")
+      .def(py::init([](const RuntimeModel& mo, const OccupancyGrid& grid, const std::vector<py::dict>& known,
+                       int target, const std::string& label, std::optional<py::dict> detector,
+                       std::optional<py::dict> options) {
+             std::vector<KnownObject> k;
+             for (const auto& d : known) k.push_back(known_object(d));
+             const SearcherOptions o = searcher_options(options);
+             auto map = std::make_shared<const SearchMap>(grid, std::move(k), detector_rates(detector), o.map);
+             return make_model_searcher(mo, std::move(map), target, label, o);
+           }),
+           py::arg("model"), py::arg("grid"), py::arg("known"), py::arg("target"), py::arg("target_label"),
+           py::arg("detector") = py::none(), py::arg("options") = py::none(), py::keep_alive<1, 2>())
+      .def(
+          "step",
+          [](Searcher& s, std::array<double, 3> pose, const std::vector<py::dict>& detections) {
+            const OccupancyGrid& g = s.map().grid();
+            const Pose p{g.world_to_cell(pose[0], pose[1]), static_cast<int>(pose[2])};
+            if (!g.contains(p.cell) || pose[2] < 0 || pose[2] > 7) throw Error("step: the pose is off the map");
+            return decision_dict(s, s.step(p, detections_of(detections)));
+          },
+          py::arg("pose"), py::arg("detections") = std::vector<py::dict>{},
+          "One frame: the pose (x, z, heading 0-7) and the detections; returns the decision.")
+      .def_property_readonly("steps", &Searcher::steps)
+      .def_property_readonly("found", &Searcher::found)
+      .def_property_readonly("visited", &Searcher::visited)
+      .def_property_readonly("options", [](const Searcher& s) {
+        py::dict out;
+        for (const auto& o : searcher_option_table(s.options())) out[o.name] = o.value;
+        return out;
+      });
+}
+
+}  // namespace
+
 PYBIND11_MODULE(gnnav, m) {
   m.doc() =
       "gnnav runtime: rank where a target object is likely to be, and drive the search.\n\n"
       "Model loads a link-prediction model; SceneGraph holds the known furniture and what was seen; "
-      "SearchSession ranks the areas and follows the search; LabelMapper maps detector labels onto the "
+      "SearchSession ranks the areas; Searcher runs the whole search the robot runs, frame by frame; "
+      "LabelMapper maps detector labels onto the "
       "model's categories; HomeMemory remembers where this home keeps things.";
   m.attr("__version__") = GNNAV_VERSION;
   py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
@@ -249,4 +411,6 @@ PYBIND11_MODULE(gnnav, m) {
   bind_scene_graph(m);
   bind_home_memory(m);
   bind_search_session(m);
+  bind_grid(m);
+  bind_searcher(m);
 }
