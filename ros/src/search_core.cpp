@@ -10,6 +10,7 @@
 #include "gnnav/runtime/labelled_model.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/search_session.h"
+#include "gnnav/runtime/searcher_setup.h"
 
 namespace gnnav::ros_node {
 namespace {
@@ -45,31 +46,46 @@ struct SearchCore::Impl {
       : options(o),
         labelled(o.model, o.vectors, mapper_options()),
         model(labelled.model()),
-        mapper(&labelled.mapper()) {}
+        mapper(&labelled.mapper()) {
+    for (const auto& [name, value] : o.searcher) runtime::set_searcher_option(searcher_options, name, value);
+    if (!o.detector_profile.empty()) profile = runtime::DetectorProfile::load(o.detector_profile);
+  }
   runtime::Pose pose_of(const Goal& robot) const {
     const runtime::Cell c = grid->world_to_cell(robot.x, robot.y);
     if (!grid->contains(c)) throw Error("the robot's pose is outside the map");
     return {c, heading_of(robot.yaw)};
   }
+  Goal goal_of(const runtime::Pose& p) const {
+    const auto xz = grid->cell_center(p.cell);
+    return {xz[0], xz[1], p.heading * std::numbers::pi / 4};
+  }
   void load_memory(const std::string& target, double day);
 
   CoreOptions options;
+  runtime::SearcherOptions searcher_options;
+  runtime::DetectorProfile profile;
   runtime::LabelledModel labelled;
   const runtime::RuntimeModel& model;
   const runtime::LabelMapper* mapper;
   std::optional<runtime::OccupancyGrid> grid;
-  runtime::SceneGraph known;
-  std::unique_ptr<runtime::SearchSession> session;
+  std::vector<runtime::KnownObject> known;
+  std::unique_ptr<runtime::Searcher> searcher;
   std::optional<runtime::HomeMemory> memory;
+  Decision decision;
   std::string area_label, memory_warning;
   bool over = true;
 };
 
 SearchCore::SearchCore(const CoreOptions& options) : impl_(std::make_unique<Impl>(options)) {
-  if (options.max_steps <= 0) throw Error("max_steps: expected a positive number of actions");
   if (!(options.inflate_m >= 0 && options.inflate_m < 5)) throw Error("inflate_m: expected metres in [0, 5)");
 }
 SearchCore::~SearchCore() = default;
+
+std::vector<std::string> SearchCore::option_names() {
+  std::vector<std::string> out;
+  for (const auto& o : runtime::searcher_option_table()) out.emplace_back(o.name);
+  return out;
+}
 
 void SearchCore::set_map(const GridMessage& m) {
   if (m.width <= 0 || m.height <= 0) throw Error("map: empty (width or height 0)");
@@ -88,25 +104,32 @@ void SearchCore::set_map(const GridMessage& m) {
 bool SearchCore::has_map() const { return impl_->grid.has_value(); }
 
 void SearchCore::set_known(const std::vector<SeenObject>& objects) {
-  runtime::SceneGraph known;
-  for (const auto& o : objects)
-    known.add({o.label, impl_->mapper->map(o.label).category, to_gnnav(o.position), std::nullopt, true, -1, o.key});
+  std::vector<runtime::KnownObject> known;
+  for (const auto& o : objects) {
+    runtime::KnownObject k{o.label, impl_->mapper->map(o.label).category, to_gnnav(o.position), std::nullopt, o.key,
+                           -1};
+    if (o.box) k.box = runtime::Box3{to_gnnav(o.box->first), to_gnnav(o.box->second)};
+    known.push_back(std::move(k));
+  }
   impl_->known = std::move(known);
 }
 
-int SearchCore::known_count() const { return impl_->known.size(); }
+int SearchCore::known_count() const { return static_cast<int>(impl_->known.size()); }
 
 std::string SearchCore::start(const std::string& target, int max_steps, double day) {
   Impl& s = *impl_;
   const runtime::LabelMapping m = s.mapper->map(target);
   if (m.category < 0) throw Error("the target \"" + target + "\" does not map onto the model's vocabulary");
   if (!s.grid) throw Error("no map yet (nav_msgs/OccupancyGrid on map)");
-  if (s.known.size() == 0) throw Error("no known objects yet (visualization_msgs/MarkerArray on ~known_objects)");
-  runtime::SearchOptions o;
-  o.max_steps = max_steps > 0 ? max_steps : s.options.max_steps;
-  s.session = std::make_unique<runtime::SearchSession>(s.model, s.known, m.category, o);
+  if (s.known.empty()) throw Error("no known objects yet (visualization_msgs/MarkerArray on ~known_objects)");
+  runtime::SearcherOptions o = s.searcher_options;
+  if (max_steps > 0) o.max_steps = max_steps;
+  const runtime::DetectorRates rates = s.profile.get(s.options.room_type, target);
+  auto map = std::make_shared<const runtime::SearchMap>(*s.grid, s.known, rates, o.map);
+  s.searcher = runtime::make_model_searcher(s.model, std::move(map), m.category, target, o);
   s.over = false;
   s.area_label.clear();
+  s.decision = {};
   s.load_memory(target, day);
   return m.category_name;
 }
@@ -119,7 +142,7 @@ void SearchCore::Impl::load_memory(const std::string& target, double day) {
   memory.reset();
   memory_warning.clear();
   if (options.memory.empty()) return;
-  const uint64_t home = runtime::home_fingerprint(known);
+  const uint64_t home = runtime::home_fingerprint(runtime::known_scene(known));
   try {
     memory = std::filesystem::exists(options.memory) ? runtime::load_home_memory(options.memory, home)
                                                      : runtime::HomeMemory(home);
@@ -127,14 +150,15 @@ void SearchCore::Impl::load_memory(const std::string& target, double day) {
     memory_warning = std::string(e.what()) + "; searching with the prior alone";
     return;
   }
-  session->use_memory(*memory, target, day);
+  searcher->use_memory(*memory, target, day);
 }
 
-bool SearchCore::observe(const std::vector<SeenObject>& objects) {
+std::optional<Goal> SearchCore::step(const Goal& robot, const std::vector<SeenObject>& seen) {
   Impl& s = *impl_;
-  if (!s.session || s.over) return false;
+  if (!s.searcher || s.over) return std::nullopt;
+  const runtime::Pose pose = s.pose_of(robot);
   std::vector<runtime::Detection> ds;
-  for (const auto& o : objects) {
+  for (const auto& o : seen) {
     runtime::Detection d;
     d.label = o.label;
     d.category = s.mapper->map(o.label).category;
@@ -142,35 +166,21 @@ bool SearchCore::observe(const std::vector<SeenObject>& objects) {
     d.stationary = o.stationary;
     ds.push_back(d);
   }
-  if (s.session->observe(ds)) s.over = true;
-  return s.session->found();
-}
-
-std::optional<Goal> SearchCore::advance(const Goal& robot) {
-  Impl& s = *impl_;
-  if (!s.session || s.over) return std::nullopt;
-  const runtime::Pose from = s.pose_of(robot);
-  const runtime::GridPlanner planner(*s.grid);
-  while (!s.session->done()) {
-    const auto a = s.session->next_area();
-    if (!a) break;
-    const Eigen::Vector3f p = s.session->scene().object(a->object).position;
-    const runtime::PlanResult plan = planner.plan_to_viewpoint(from, {p.x(), p.z()});
-    if (!plan.found()) continue;  // no viewpoint the robot can reach: the next area
-    s.session->record_steps(static_cast<int>(plan.actions.size()));
-    s.area_label = s.session->scene().object(a->object).label;
-    const auto xz = s.grid->cell_center(plan.states.back().cell);
-    return Goal{xz[0], xz[1], plan.states.back().heading * std::numbers::pi / 4};
+  const runtime::SearchDecision d = s.searcher->step(pose, ds);
+  s.decision = {runtime::phase_name(d.phase), d.action ? runtime::action_name(*d.action) : "", d.confidence};
+  if (d.area >= 0 && static_cast<size_t>(d.area) < s.known.size()) s.area_label = s.known[static_cast<size_t>(d.area)].label;
+  if (!d.action) {
+    s.over = true;
+    return std::nullopt;
   }
-  s.over = true;
-  return std::nullopt;
+  return s.goal_of(d.goal == pose ? d.next : d.goal);
 }
 
 std::string SearchCore::save_memory() {
   Impl& s = *impl_;
-  if (!s.memory || !s.session) return "";
+  if (!s.memory || !s.searcher) return "";
   try {
-    s.memory->add(s.session->memory_records());
+    s.memory->add(s.searcher->memory_records());
     runtime::save_home_memory(*s.memory, s.options.memory);
   } catch (const Error& e) {
     return e.what();
@@ -178,21 +188,24 @@ std::string SearchCore::save_memory() {
   return "";
 }
 
-bool SearchCore::searching() const { return impl_->session && !impl_->over; }
-bool SearchCore::found() const { return impl_->session && impl_->session->found(); }
-bool SearchCore::done() const { return impl_->session && impl_->session->done(); }
-int SearchCore::steps() const { return impl_->session ? impl_->session->steps() : 0; }
+bool SearchCore::searching() const { return impl_->searcher && !impl_->over; }
+bool SearchCore::found() const { return impl_->searcher && impl_->searcher->found(); }
+bool SearchCore::done() const { return impl_->searcher && impl_->over; }
+int SearchCore::steps() const { return impl_->searcher ? impl_->searcher->steps() : 0; }
 std::string SearchCore::area_label() const { return impl_->area_label; }
+Decision SearchCore::decision() const { return impl_->decision; }
 bool SearchCore::memory_used() const { return impl_->memory.has_value(); }
 std::string SearchCore::memory_warning() const { return impl_->memory_warning; }
 
 std::vector<AreaView> SearchCore::areas() const {
   std::vector<AreaView> out;
-  if (!impl_->session) return out;
-  const auto& scene = impl_->session->scene();
-  for (const auto& r : impl_->session->ranking()) {
-    AreaView a{scene.object(r.object).label, to_ros(scene.object(r.object).position), r.share, {}};
-    for (const auto& n : r.because) a.because.emplace_back(scene.object(n.object).label, n.weight);
+  if (!impl_->searcher) return out;
+  const auto& known = impl_->known;
+  auto label = [&](int id) { return id >= 0 && static_cast<size_t>(id) < known.size() ? known[static_cast<size_t>(id)].label : std::string("(seen)"); };
+  auto where = [&](int id) { return id >= 0 && static_cast<size_t>(id) < known.size() ? to_ros(known[static_cast<size_t>(id)].position) : Point3{}; };
+  for (const auto& r : impl_->searcher->ranking()) {
+    AreaView a{label(r.object), where(r.object), r.share, {}};
+    for (const auto& n : r.because) a.because.emplace_back(label(n.object), n.weight);
     out.push_back(std::move(a));
   }
   return out;

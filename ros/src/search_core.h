@@ -1,5 +1,6 @@
 #pragma once
-// The object search behind gnnav_ros, in plain types. ROS 1's message headers need C++17
+// The object search behind gnnav_ros, in plain types: the searcher the robot runs
+// (runtime/search/searcher.h), fed one frame per detection message. ROS 1's message headers need C++17
 // (std::allocator<void>::rebind is gone in C++20) and gnnav's headers need C++20, so the node
 // is two layers: this core, compiled with gnnav, and the ROS side (search_node.h), which sees
 // only this header. Every position here is in ROS's map frame (REP-103: x, y on the floor, z
@@ -32,6 +33,7 @@ struct SeenObject {
   Point3 position;
   bool stationary = false;  // furniture and fixtures
   std::string key;          // the map's name for the instance (home_memory.h), may be empty
+  std::optional<std::pair<Point3, Point3>> box;  // its axis-aligned box (min, max), when known
 };
 
 struct Goal {
@@ -49,14 +51,28 @@ struct CoreOptions {
   std::string model;    // the .safetensors link model (required)
   std::string vectors;  // word vectors for labels the vocabulary lacks ("": none)
   std::string memory;   // the home's memory file ("": none)
-  int max_steps = 100;  // the step budget in primitive actions
   double inflate_m = 0.0;
+  // The searcher's options by name (runtime/search/searcher_setup.h: max_steps, look_cost,
+  // confirm_probability, ...); the library's default for each one not given.
+  std::vector<std::pair<std::string, double>> searcher;
+  std::string detector_profile;  // the detector's rates per class (CSV); "": the library's default rates
+  std::string room_type;         // the profile's rows for this room type ("": rows for every room type)
+};
+
+// What the searcher decided on the latest frame.
+struct Decision {
+  std::string phase = "idle";  // searching, approaching, verifying, found, out_of_steps
+  std::string action;          // the next primitive action ("": none)
+  double confidence = 0;       // P(the target at the best sighting)
 };
 
 class SearchCore {
  public:
-  // Loads the model (and vectors). Throws std::runtime_error naming the file.
+  // Loads the model (and vectors, and the detector profile). Throws std::runtime_error naming
+  // the file (and line), or the searcher option out of its range.
   explicit SearchCore(const CoreOptions& options);
+  // The searcher's option names (each a parameter ~searcher/<name>).
+  static std::vector<std::string> option_names();
   ~SearchCore();
 
   // The map (occupied at 65 and above, free at 19 and below: map_server's default thresholds
@@ -68,16 +84,14 @@ class SearchCore {
   int known_count() const;
 
   // A new search: returns the category the target maps to. Throws std::runtime_error with the
-  // reason when it cannot start (unknown target, no map, no known objects). `day` is the
-  // memory's clock (days).
+  // reason when it cannot start (unknown target, no map, no known objects). `max_steps` > 0
+  // overrides the option's; `day` is the memory's clock (days).
   std::string start(const std::string& target, int max_steps, double day);
   void cancel();  // ends the search without a result (the robot could not be placed)
-  // What the robot sees now; true when the target is among it.
-  bool observe(const std::vector<SeenObject>& objects);
-  // Plans to the next area's nearest viewpoint from the robot's pose; none when the search is
-  // over (found, budget spent, or no area left that the robot can reach). Throws
-  // std::runtime_error when the pose is off the map.
-  std::optional<Goal> advance(const Goal& robot);
+  // One frame: the robot's pose and what its detector reports there. Returns the pose to drive
+  // to: the leg's end, or while looking from it the pose one turn away; none when the search is
+  // over (found, or the budget spent). Throws std::runtime_error when the pose is off the map.
+  std::optional<Goal> step(const Goal& robot, const std::vector<SeenObject>& seen);
   // Writes the search's records into the home's memory file (when there is one). Returns a
   // warning for the log, or "".
   std::string save_memory();
@@ -87,6 +101,7 @@ class SearchCore {
   bool done() const;  // found or budget spent
   int steps() const;
   std::string area_label() const;  // the area of the last goal
+  Decision decision() const;        // the latest frame's
   bool memory_used() const;
   std::string memory_warning() const;   // why the memory file was refused, if it was
   std::vector<AreaView> areas() const;  // the latest ranking, best first

@@ -21,17 +21,27 @@ geometry_msgs::Quaternion quaternion_of(double yaw) {
   return q;
 }
 
-// The label is the marker's text; ns "stationary" marks furniture; the key is "ns:id".
+// The label is the marker's text; ns "stationary" marks furniture; the key is "ns:id"; a CUBE
+// with a scale is the object's box (axis-aligned in the map frame).
 std::vector<SeenObject> objects_of(const visualization_msgs::MarkerArray& msg) {
   std::vector<SeenObject> out;
   for (const auto& m : msg.markers) {
     if (m.action != visualization_msgs::Marker::ADD || m.text.empty()) continue;
-    out.push_back({m.text,
-                   {m.pose.position.x, m.pose.position.y, m.pose.position.z},
-                   m.ns == "stationary",
-                   m.ns + ":" + std::to_string(m.id)});
+    const auto& p = m.pose.position;
+    SeenObject o{m.text, {p.x, p.y, p.z}, m.ns == "stationary", m.ns + ":" + std::to_string(m.id), std::nullopt};
+    if (m.type == visualization_msgs::Marker::CUBE && m.scale.x > 0 && m.scale.y > 0 && m.scale.z > 0)
+      o.box = std::make_pair(Point3{p.x - m.scale.x / 2, p.y - m.scale.y / 2, p.z - m.scale.z / 2},
+                             Point3{p.x + m.scale.x / 2, p.y + m.scale.y / 2, p.z + m.scale.z / 2});
+    out.push_back(std::move(o));
   }
   return out;
+}
+
+// The stamp of a message's markers (the frame they were seen in); zero: "the latest".
+ros::Time stamp_of(const visualization_msgs::MarkerArray& msg) {
+  for (const auto& m : msg.markers)
+    if (!m.header.stamp.isZero()) return m.header.stamp;
+  return ros::Time(0);
 }
 
 std::string json_string(const std::string& s) {
@@ -51,8 +61,24 @@ NodeOptions NodeOptions::from_parameters(const ros::NodeHandle& p) {
     throw std::runtime_error(p.getNamespace() + "/model: required (the .safetensors link model the search ranks with)");
   p.param("vectors", o.core.vectors, o.core.vectors);
   p.param("memory", o.core.memory, o.core.memory);
-  p.param("max_steps", o.core.max_steps, o.core.max_steps);
   p.param("inflate_m", o.core.inflate_m, o.core.inflate_m);
+  p.param("detector_profile", o.core.detector_profile, o.core.detector_profile);
+  p.param("room_type", o.core.room_type, o.core.room_type);
+  int max_steps = 0;
+  if (p.getParam("max_steps", max_steps)) o.core.searcher.emplace_back("max_steps", max_steps);
+  for (const std::string& name : SearchCore::option_names()) {
+    double v = 0;
+    if (p.getParam("searcher/" + name, v)) {
+      o.core.searcher.emplace_back(name, v);
+    } else {
+      int i = 0;
+      bool b = false;
+      if (p.getParam("searcher/" + name, i)) o.core.searcher.emplace_back(name, i);
+      else if (p.getParam("searcher/" + name, b)) o.core.searcher.emplace_back(name, b ? 1 : 0);
+      else if (p.hasParam("searcher/" + name))
+        throw std::runtime_error(p.getNamespace() + "/searcher/" + name + ": expected a number");
+    }
+  }
   p.param("map_frame", o.map_frame, o.map_frame);
   p.param("base_frame", o.base_frame, o.base_frame);
   return o;
@@ -98,16 +124,15 @@ void SearchNode::on_detections(const visualization_msgs::MarkerArray::ConstPtr& 
   // What the robot sees on its last leg still counts once the budget is spent, until it
   // reports arrival there.
   if (!core_.searching()) return publish_status(state_);
-  if (core_.observe(objects_of(*msg))) return finish("found");
-  publish_areas();
-  publish_status("searching");
+  frame(objects_of(*msg), stamp_of(*msg));
 }
 
 bool SearchNode::on_start(gnnav_ros::StartSearch::Request& req, gnnav_ros::StartSearch::Response& res) {
   std::optional<Goal> first;
   try {
     res.message = core_.start(req.target, req.max_steps, ros::Time::now().toSec() / 86400.0);
-    first = core_.advance(robot_pose());
+    last_goal_.reset();
+    first = core_.step(robot_pose(), {});
   } catch (const std::exception& e) {
     core_.cancel();
     res.ok = false;
@@ -127,16 +152,16 @@ bool SearchNode::on_arrived(std_srvs::Trigger::Request&, std_srvs::Trigger::Resp
     res.message = state_ == "idle" ? "no search started (call ~start_search first)" : "the search has ended: " + state_;
     return true;
   }
-  advance();
+  frame({}, ros::Time(0));
   res.success = true;
   res.message = state_ == "searching" ? "next: " + core_.area_label() : state_;
   return true;
 }
 
-void SearchNode::advance() {
+void SearchNode::frame(const std::vector<SeenObject>& seen, const ros::Time& stamp) {
   std::optional<Goal> goal;
   try {
-    goal = core_.advance(robot_pose());
+    goal = core_.step(robot_pose(stamp), seen);
   } catch (const std::exception& e) {
     ROS_ERROR("gnnav: %s; the search ends", e.what());
     core_.cancel();
@@ -146,7 +171,10 @@ void SearchNode::advance() {
 
 void SearchNode::send(const std::optional<Goal>& goal) {
   if (!goal) return finish(core_.found() ? "found" : "done");
-  publish_goal(*goal);
+  const bool same = last_goal_ && std::abs(last_goal_->x - goal->x) < 1e-6 && std::abs(last_goal_->y - goal->y) < 1e-6 &&
+                    std::abs(last_goal_->yaw - goal->yaw) < 1e-6;
+  if (!same) publish_goal(*goal);
+  last_goal_ = goal;
   publish_areas();
   publish_status("searching");
 }
@@ -158,10 +186,10 @@ void SearchNode::finish(const std::string& state) {
   publish_status(state);
 }
 
-Goal SearchNode::robot_pose() const {
+Goal SearchNode::robot_pose(const ros::Time& stamp) const {
   geometry_msgs::TransformStamped t;
   try {
-    t = tf_.lookupTransform(options_.map_frame, options_.base_frame, ros::Time(0), ros::Duration(1.0));
+    t = tf_.lookupTransform(options_.map_frame, options_.base_frame, stamp, ros::Duration(1.0));
   } catch (const tf2::TransformException& e) {
     throw std::runtime_error("no robot pose (tf " + options_.map_frame + " -> " + options_.base_frame +
                              "): " + e.what());
@@ -221,7 +249,9 @@ void SearchNode::publish_status(const std::string& state) {
   std_msgs::String s;
   s.data = "{\"state\":" + json_string(state) + ",\"target\":" + json_string(target_) +
            ",\"steps\":" + std::to_string(core_.steps()) + ",\"found\":" + (core_.found() ? "true" : "false") +
-           ",\"area\":" + json_string(core_.area_label()) +
+           ",\"area\":" + json_string(core_.area_label()) + ",\"phase\":" + json_string(core_.decision().phase) +
+           ",\"action\":" + json_string(core_.decision().action) +
+           ",\"confidence\":" + std::to_string(core_.decision().confidence) +
            ",\"memory\":" + (core_.memory_used() ? "\"used\"" : "\"none\"") +
            ",\"detection_messages\":" + std::to_string(detection_messages_) + "}";
   status_pub_.publish(s);
