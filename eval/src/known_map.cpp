@@ -39,7 +39,9 @@ std::vector<runtime::KnownObject> known_objects_of(const SearchWorld& world, con
     runtime::KnownObject k;
     k.label = o.type;
     k.category = category_of(o.type, categories);
-    k.position = o.position;
+    // A robot's map knows a piece of furniture by its box (a ROS marker's pose and scale):
+    // its centre is where the object is, for the prior's scene graph as for the map.
+    k.position = o.box_center;
     k.box = runtime::Box3{o.box_center - o.box_size / 2, o.box_center + o.box_size / 2};
     k.key = o.id;
     // Only a parent listed before it (the scene graph joins an object to an existing one).

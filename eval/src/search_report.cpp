@@ -6,6 +6,7 @@
 
 #include "gnnav/common/random.h"
 #include "gnnav/eval/search_benchmark.h"
+#include "gnnav/runtime/searcher_setup.h"
 #include "gnnav/eval/thor_links.h"
 
 namespace gnnav::eval {
@@ -178,10 +179,9 @@ void search_settings_json(JsonWriter& j, const SearchBenchmarkOptions& o) {
   j.field("known_map",
           "furniture and fixtures only: not pickupable (pushable furniture included), never of the target's type or "
           "category");
-  j.key("searcher").begin_object().field("look_cost", s.look_cost).field("prior_weight", s.prior_weight);
-  j.field("confirm_probability", s.confirm_probability).field("final_probability", s.final_probability);
-  j.field("same_place_m", s.same_place_m).field("view_margin_m", s.map.view_margin_m);
-  j.field("camera_height_m", s.map.camera_height_m).end_object();
+  j.key("searcher").begin_object();  // every option, by the names serve, Python and ROS take
+  for (const auto& opt : runtime::searcher_option_table(s)) j.field(opt.name, opt.value);
+  j.end_object();
   j.field("product", o.product).field("bootstrap", o.bootstrap);
   j.key("methods").begin_array();
   for (const auto& m : o.methods) j.value(m);

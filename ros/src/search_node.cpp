@@ -244,6 +244,14 @@ void SearchNode::publish_areas() {
   areas_pub_.publish(out);
 }
 
+// The latest goal sent, [x, y, yaw], or null.
+std::string SearchNode::goal_json() const {
+  if (!last_goal_) return "null";
+  char b[96];
+  std::snprintf(b, sizeof b, "[%.17g,%.17g,%.17g]", last_goal_->x, last_goal_->y, last_goal_->yaw);
+  return b;
+}
+
 void SearchNode::publish_status(const std::string& state) {
   state_ = state;
   std_msgs::String s;
@@ -251,7 +259,7 @@ void SearchNode::publish_status(const std::string& state) {
            ",\"steps\":" + std::to_string(core_.steps()) + ",\"found\":" + (core_.found() ? "true" : "false") +
            ",\"area\":" + json_string(core_.area_label()) + ",\"phase\":" + json_string(core_.decision().phase) +
            ",\"action\":" + json_string(core_.decision().action) +
-           ",\"confidence\":" + std::to_string(core_.decision().confidence) +
+           ",\"confidence\":" + std::to_string(core_.decision().confidence) + ",\"goal\":" + goal_json() +
            ",\"memory\":" + (core_.memory_used() ? "\"used\"" : "\"none\"") +
            ",\"detection_messages\":" + std::to_string(detection_messages_) + "}";
   status_pub_.publish(s);

@@ -57,6 +57,7 @@ class SearchNode {
   void publish_goal(const Goal& goal);
   void publish_areas();
   void publish_status(const std::string& state);
+  std::string goal_json() const;
 
   NodeOptions options_;
   SearchCore core_;

@@ -12,7 +12,7 @@ endif()
 # NO_EXTRAS: no LTO (its serial-compilation warning is noise) and no strip (the build strips on install).
 pybind11_add_module(gnnav_python NO_EXTRAS gnnav_python.cpp)
 set_target_properties(gnnav_python PROPERTIES OUTPUT_NAME gnnav)
-target_link_libraries(gnnav_python PRIVATE gnnav::runtime gnnav::runtime_labels gnnav::runtime_search)
+target_link_libraries(gnnav_python PRIVATE gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_search)
 target_compile_definitions(gnnav_python PRIVATE GNNAV_VERSION="${PROJECT_VERSION}")
 execute_process(
   COMMAND ${Python3_EXECUTABLE} -c
@@ -45,4 +45,6 @@ if(GNNAV_BUILD_TESTS)
     list(APPEND python_env "LD_PRELOAD=${asan_runtime}:${cxx_runtime}" "ASAN_OPTIONS=detect_leaks=0")
   endif()
   set_tests_properties(python.search PROPERTIES ENVIRONMENT "${python_env}")
+  # What a test elsewhere needs to import the module (tests/cli/test_search_replay.py).
+  set(GNNAV_PYTHON_TEST_ENV "${python_env}" CACHE INTERNAL "")
 endif()

@@ -1,8 +1,8 @@
 """gnnav_ros against a real ROS 1 master on localhost (docs/ros.md). A rospy test node plays the
-robot in a real AI2-THOR floorplan: it publishes the map (the scene's reachable positions as a
-nav_msgs/OccupancyGrid), the known furniture and the robot's pose (tf map -> base_link), asks
-for a search, then drives the simulated pose along every goal the node publishes and reports
-what a detector would see there, until the node says the target is found. Run with Debian's
+robot in a real AI2-THOR floorplan: it publishes the map (nav_msgs/OccupancyGrid), the known
+furniture (CUBE markers: their boxes) and the robot's pose (tf map -> base_link), asks for a
+search, then replays one episode of the evaluation's agent frame by frame and checks that the
+node sends the robot where that agent went. Run with Debian's
 /usr/bin/python3 (rospy, tf2_ros); scripts/setup.sh installs ROS."""
 import json
 import math
@@ -10,10 +10,10 @@ import os
 import signal
 import socket
 import subprocess
-import threading
 import time
 import unittest
 
+import search_replay
 from cli_support import IN_CI, TempDirCase, need
 
 try:
@@ -29,9 +29,6 @@ except ImportError:
 
 NODE = os.environ.get("GNNAV_ROS_NODE", "")
 FLOORPLAN = "FloorPlan1"  # a development floorplan (1-20), not a test one
-TARGET = "Potato"  # on the counter by the sink, not the first area the prior sends the robot to
-VIEW_M = 1.5  # the simulated detector sees objects this close, unless they are shut in
-HIDING = ("Drawer", "Cabinet", "Fridge", "Microwave", "Safe", "Box")
 
 
 def free_port():
@@ -65,32 +62,6 @@ def marker(i, ns, label, p):
     m.pose.position.x, m.pose.position.y, m.pose.position.z = p["x"], p["z"], p["y"]
     m.pose.orientation.w = 1.0
     return m
-
-
-def hidden(obj, scene):
-    """Inside a closed drawer, cabinet, fridge, ...: the detector cannot see it."""
-    return any(r.split("|")[0] in HIDING and not scene.get(r, {}).get("isOpen") for r in obj.get("parentReceptacles") or [])
-
-
-class SimulatedRobot:
-    """The robot's pose, broadcast as tf map -> base_link at 20 Hz."""
-
-    def __init__(self, x, y, yaw):
-        self.pose = (x, y, yaw)
-        self.tf = tf2_ros.TransformBroadcaster()
-        self.running = True
-        self.thread = threading.Thread(target=self.loop, daemon=True)
-        self.thread.start()
-
-    def loop(self):
-        while self.running:
-            t = TransformStamped()
-            t.header.stamp, t.header.frame_id, t.child_frame_id = rospy.Time.now(), "map", "base_link"
-            x, y, yaw = self.pose
-            t.transform.translation.x, t.transform.translation.y = x, y
-            t.transform.rotation.z, t.transform.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
-            self.tf.sendTransform(t)
-            time.sleep(0.05)
 
 
 @unittest.skipIf((rospy is None or not NODE) and not IN_CI, "ROS 1 or gnnav_ros is not there (scripts/setup.sh installs ROS)")
@@ -161,57 +132,80 @@ class RosNode(TempDirCase):
             time.sleep(0.02)
         self.fail(f"no such status within {timeout} s; last: {self.statuses[-1:] }")
 
-    def visible(self, x, y):
-        out = []
-        for o in self.scene.values():
-            p = o["position"]
-            if o.get("pickupable") and math.hypot(p["x"] - x, p["z"] - y) <= VIEW_M and not hidden(o, self.scene):
-                out.append(o)
-        return out
-
     def test_1_an_unknown_target_is_refused(self):
         self.publish_world()
         r = self.start(target="Zyzzyva", max_steps=0)
         self.assertFalse(r.ok)
         self.assertIn("does not map", r.message)
 
-    def test_2_the_robot_follows_the_goals_and_finds_the_target(self):
-        self.publish_world()
-        sx, sy = self.reachable["reachable_xz"][0]  # a corner of the kitchen
-        robot = SimulatedRobot(sx, sy, 0.0)
-        time.sleep(0.5)
-        try:
-            r = self.start(target=TARGET, max_steps=0)
-            self.assertTrue(r.ok, r.message)
-            legs, state = 0, "searching"
-            while state == "searching":
-                deadline = time.time() + 10
-                while len(self.goals) <= legs and time.time() < deadline:
-                    time.sleep(0.02)
-                self.assertGreater(len(self.goals), legs, "no goal for the next leg")
-                self.assertEqual(self.goals[legs].header.frame_id, "map")
-                g = self.goals[legs].pose
-                robot.pose = (g.position.x, g.position.y, 2 * math.atan2(g.orientation.z, g.orientation.w))
-                time.sleep(0.25)  # a few tf broadcasts: the node plans the next leg from this pose
-                legs += 1
-                seen = self.visible(g.position.x, g.position.y)
-                n = self.statuses[-1]["detection_messages"]
-                self.detections_pub.publish(MarkerArray([marker(i, "detected", o["objectType"], o["position"]) for i, o in enumerate(seen)]))
-                if self.wait_status(lambda s: s["detection_messages"] > n)["state"] == "found":
-                    break
-                a = self.arrived()  # the node answers with the next area, or how the search ended
-                self.assertTrue(a.success, a.message)
-                state = "searching" if a.message.startswith("next: ") else a.message
-                self.assertLess(legs, 40)
-        finally:
-            robot.running = False
+    def test_2_the_node_drives_the_evaluations_searcher(self):
+        """One episode of the evaluation's agent (gnnav search --trace), replayed frame by frame:
+        the pose as tf at the frame's stamp, the detections as markers with that stamp. The node
+        must send the robot where the evaluation's searcher went, on every frame."""
+        t = search_replay.record(self.model, self.tmp)
+        g = t["grid"]
+        m = OccupancyGrid()
+        m.header.frame_id = "map"
+        m.info.resolution, m.info.width, m.info.height = g["resolution"], g["width"], g["height"]
+        m.info.origin.position.x, m.info.origin.position.y = g["origin_x"], g["origin_z"]
+        m.info.origin.orientation.w = 1.0
+        m.data = [{0: 0, 1: 100}.get(c, -1) for c in g["cells"]]
+        self.map_pub.publish(m)
+        known = []
+        for i, k in enumerate(search_replay.known_objects(t)):
+            c = marker(i, "stationary", k["label"], dict(zip("xyz", k["position"])))
+            c.type = Marker.CUBE  # its scale is the box, in the map frame (z up)
+            lo, hi = k["box_min"], k["box_max"]
+            c.scale.x, c.scale.y, c.scale.z = hi[0] - lo[0], hi[2] - lo[2], hi[1] - lo[1]
+            known.append(c)
+        self.known_pub.publish(MarkerArray(known))
+        time.sleep(1.0)
+        tf = tf2_ros.TransformBroadcaster()
+        res = g["resolution"]
+
+        def frame(pose, detections):
+            """The robot at `pose` (x, z, heading), seeing `detections`, stamped alike."""
+            stamp = rospy.Time.now()
+            x, y, yaw = pose[0], pose[1], pose[2] * math.pi / 4
+            tr = TransformStamped()
+            tr.header.stamp, tr.header.frame_id, tr.child_frame_id = stamp, "map", "base_link"
+            tr.transform.translation.x, tr.transform.translation.y = x, y
+            tr.transform.rotation.z, tr.transform.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+            tf.sendTransform(tr)
+            ms = [marker(i, "detected", d["label"], dict(zip("xyz", d["position"]))) for i, d in enumerate(detections)]
+            if not ms:  # an empty frame still carries its stamp: a DELETEALL marker
+                ms = [Marker(action=Marker.DELETEALL)]
+            for mk in ms:
+                mk.header.stamp = stamp
+            return MarkerArray(ms)
+
+        first = t["frames"][0]
+        for _ in range(10):  # tf before the start (the broadcaster's first messages may find no one yet)
+            frame(first["pose"], [])
+            time.sleep(0.05)
+        r = self.start(target=t["target"], max_steps=t["options"]["max_steps"])
+        self.assertTrue(r.ok, r.message)
+        n = self.wait_status(lambda s: s["state"] == "searching")["detection_messages"]
+        for i, f in enumerate(t["frames"]):
+            self.detections_pub.publish(frame(f["pose"], f["detections"]))
+            s = self.wait_status(lambda s: s["detection_messages"] > n)
+            n = s["detection_messages"]
+            if f["phase"] == "found":
+                self.assertEqual(s["state"], "found", f"frame {i}")
+                break
+            self.assertEqual((s["phase"], s["action"]), (f["phase"], f["action"]), f"frame {i}")
+            want, (x, y, yaw) = search_replay.leg_goal(f, res), s["goal"]
+            self.assertAlmostEqual(x, want[0], places=4, msg=f"frame {i}")
+            self.assertAlmostEqual(y, want[1], places=4, msg=f"frame {i}")
+            self.assertEqual(round(yaw / (math.pi / 4)) % 8, want[2], f"frame {i}")
         last = self.wait_status(lambda s: s["state"] != "searching")
-        print(f"{TARGET} in {FLOORPLAN}: {last['state']} after {legs} legs, {last['steps']} steps")
         self.assertEqual(last["state"], "found", last)
-        self.assertLessEqual(last["steps"], 100 + 40)  # the budget, and at most the last leg beyond it
+        g = self.goals[-1]  # and the goals went out as poses in the map frame
+        self.assertEqual(g.header.frame_id, "map")
+        yaw = 2 * math.atan2(g.pose.orientation.z, g.pose.orientation.w)
+        self.assertAlmostEqual(math.cos(yaw - last["goal"][2]), 1.0, places=6)
         texts = [m.text for a in self.areas for m in a.markers if m.type == Marker.TEXT_VIEW_FACING]
         self.assertTrue(texts and texts[0].startswith("1. "), texts[:1])
-        self.assertGreaterEqual(legs, 2, "the search should have needed more than one area")
         self.assertTrue(os.path.exists(self.memory), "the home's memory is written when the search ends")
 
 

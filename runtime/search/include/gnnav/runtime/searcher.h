@@ -45,11 +45,15 @@
 
 namespace gnnav::runtime {
 
-// Every knob of the searcher, with the defaults chosen on floorplans 1-20 (docs/eval.md).
+// Every knob of the searcher, with the defaults chosen on floorplans 1-20 (docs/eval.md,
+// "Choosing the searcher's settings"): a look costs 2 actions, and the shares count as s^0.05,
+// a tempered prior: the model's support head is over-confident where it is wrong (bedrooms),
+// and at α ≥ 0.1 it cost SPL there against driving to the nearest; at 0.05 it reorders areas
+// whose drives are about equal, and is within noise of or above every prior-free order.
 struct SearcherOptions {
-  int max_steps = 100;        // the budget in primitive actions, Done included
-  double look_cost = 4.0;     // actions a look at an area costs beyond the drive there
-  double prior_weight = 1.0;  // α: how much the prior's shares count against the drive (0: not at all)
+  int max_steps = 100;         // the budget in primitive actions, Done included
+  double look_cost = 2.0;      // actions a look at an area costs beyond the drive there
+  double prior_weight = 0.05;  // α: how much the prior's shares count against the drive (0: not at all)
   double surface_weight = 0;  // β: an area's share also grows as (its points)^β (1: per unit of surface)
   bool weigh_drive = true;    // false: the next area by share alone, whatever the drive (an ablation)
   double success_distance_m = 1.0;    // Done needs the target in view at most this far
