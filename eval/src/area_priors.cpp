@@ -168,7 +168,6 @@ std::unique_ptr<runtime::AreaPrior> model_prior(const PriorInputs& in, bool upda
     throw Error("area prior: the target " + in.target + " does not map onto the model");
   auto prior = std::make_unique<runtime::ModelPrior>(*in.model, known_objects_of(*in.world, in.known, *in.categories),
                                                      t->second, update);
-  if (in.memory) prior->use_memory(*in.memory, in.target, in.memory_day);
   return prior;
 }
 
@@ -192,9 +191,12 @@ std::unique_ptr<runtime::AreaPrior> make_area_prior(const std::string& name, con
     for (size_t i = 0; i < ties.size(); ++i) s[static_cast<size_t>(ties[i])] = std::ldexp(1.0, -static_cast<int>(i));
     return std::make_unique<runtime::FixedPrior>(std::move(s), ties);
   }
-  if (name == "nearest") return std::make_unique<runtime::FixedPrior>(std::vector<double>(in.known.size(), 1.0), by_drive(in));
-  const TypeScores* table = name == "vg-count" ? in.vg_counts : name == "vg-support" ? in.vg_support
-                            : name == "oracle"  ? in.in_domain : nullptr;
+  if (name == "nearest")
+    return std::make_unique<runtime::FixedPrior>(std::vector<double>(in.known.size(), 1.0), by_drive(in));
+  const TypeScores* table = name == "vg-count"     ? in.vg_counts
+                            : name == "vg-support" ? in.vg_support
+                            : name == "oracle"     ? in.in_domain
+                                                   : nullptr;
   if (name == "vg-count" || name == "vg-support" || name == "oracle") {
     if (!table) throw Error("area prior " + name + ": no score table given");
     return std::make_unique<runtime::FixedPrior>(type_scores(in, *table), ties);

@@ -73,9 +73,10 @@ std::unique_ptr<SearcherAgent> make_searcher_agent(const std::string& method, Pr
   in.known = known_objects(in.world->scene(), in.target, *in.categories);
   if (!map) map = make_search_map(*in.world, in.known, *in.categories, rates, options.map);
   const auto t = in.categories->find(in.target);
-  auto searcher = std::make_unique<runtime::Searcher>(map, make_area_prior(method, in),
-                                                      t == in.categories->end() ? -1 : t->second, in.target,
-                                                      searcher_options_for(method, options));
+  auto searcher =
+      std::make_unique<runtime::Searcher>(map, make_area_prior(method, in), t == in.categories->end() ? -1 : t->second,
+                                          in.target, searcher_options_for(method, options));
+  if (in.memory) searcher->use_memory(*in.memory, in.target, in.memory_day);
   return std::make_unique<SearcherAgent>(*in.categories, in.known, std::move(searcher));
 }
 

@@ -15,7 +15,7 @@ class Kitchens(TempDirCase):
         r = run("train", "-q", "--graph", g, "--out", model, "--features", "learned", "--epochs", scaled(150),
                 "--heuristics", "none")
         self.assertEqual(r.returncode, 0, r.stderr)
-        runs = found = 0
+        runs = found = visible = 0
         kitchens = range(1, 31, 3) if SANITIZED else range(1, 31)  # every third kitchen there: 120 runs are 160 s
         for n in kitchens:
             scene = need(f"thor/scenes/FloorPlan{n}.json")
@@ -27,15 +27,27 @@ class Kitchens(TempDirCase):
                     self.assertIn("no object of type", r.stderr, f"FloorPlan{n} {target}: {r.stderr}")
                     continue
                 d = json.loads(r.stdout)
-                for key in ["found", "steps", "areas"]:
-                    self.assertIn(key, d)
-                self.assertLessEqual(d["steps"], 100)
-                self.assertTrue(all(isinstance(a, str) for a in d["areas"]))
-                self.assertEqual(len(d["areas"]), len(set(zip(d["areas"], range(len(d["areas"]))))))
+                where = f"FloorPlan{n} {target}"
+                # The first ranking covers the known furniture, best first, with probabilities
+                # (this model has no support head: its shares are the link probabilities).
+                shares = [a["share"] for a in d["ranking"]]
+                self.assertGreater(len(shares), 1, where)
+                self.assertEqual(shares, sorted(shares, reverse=True), where)
+                self.assertTrue(all(0 <= p <= 1 for p in shares), where)
+                # SPL is the shortest path over the path driven, on a success only.
+                if d["found"]:
+                    self.assertGreater(d["spl"], 0, where)
+                    self.assertGreaterEqual(d["path_m"] + 1e-6, d["shortest_m"], where)
+                    self.assertAlmostEqual(d["spl"], d["shortest_m"] / max(d["path_m"], d["shortest_m"]), places=6, msg=where)
+                else:
+                    self.assertEqual(d["spl"], 0, where)
                 runs += 1
                 found += d["found"]
+                visible += "inside a closed container" not in r.stderr
         self.assertGreater(runs, 3 * len(kitchens), "most kitchens hold these objects")
-        self.assertGreater(found, 0)
-        print(f"\n{runs} searches, {found} found")
+        # Ideal detection: the searcher finds nearly every target that is not shut in (the
+        # model, 150 epochs of learned features, matters little for that: the searcher looks on).
+        self.assertGreaterEqual(found, 0.85 * visible, f"{found} found of {visible} visible")
+        print(f"\n{runs} searches, {visible} with a visible target, {found} found")
         with open(os.path.join(self.tmp, "1_Knife.png"), "rb") as f:
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")

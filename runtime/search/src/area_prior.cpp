@@ -7,8 +7,6 @@
 
 namespace gnnav::runtime {
 
-void AreaPrior::use_memory(const HomeMemory&, const std::string&, double) {}
-
 SceneGraph known_scene(const std::vector<KnownObject>& known) {
   SceneGraph g;
   for (const KnownObject& k : known) {
@@ -42,11 +40,6 @@ const std::vector<Ranked>& ModelPrior::rank() {
 
 void ModelPrior::observe(const std::vector<Detection>& detections) {
   if (update_ && !detections.empty()) session_->observe(detections);
-}
-
-void ModelPrior::use_memory(const HomeMemory& memory, const std::string& label, double day) {
-  session_->use_memory(memory, label, day);
-  first_.clear();
 }
 
 FixedPrior::FixedPrior(std::vector<double> scores, std::vector<int> tie_order) {

@@ -107,8 +107,8 @@ SearchMap::SearchMap(OccupancyGrid free, std::vector<KnownObject> known, const D
   for (int r = 0; r < free.height(); ++r)
     for (int c = 0; c < free.width(); ++c) searchable[cell_index(free, {c, r})] = free.free({c, r});
   for (const FloorBox& b : boxes) for_cells_under(free, b, [&](Cell c) { searchable[cell_index(free, c)] = 1; });
-  searchable_m2_ = static_cast<double>(std::count(searchable.begin(), searchable.end(), 1)) * free.resolution() *
-                   free.resolution();
+  searchable_m2_ =
+      static_cast<double>(std::count(searchable.begin(), searchable.end(), 1)) * free.resolution() * free.resolution();
   view_ = ViewGeometry(std::move(free), std::move(blocking), options_.fov_deg);
   for (const KnownObject& k : known_) areas_.push_back(area_for(k.position, k.box));
 }

@@ -66,6 +66,7 @@ Searcher::Searcher(std::shared_ptr<const SearchMap> map, std::unique_ptr<AreaPri
     unseen_.emplace_back(map_->areas()[a].points.size(), 1.0);
   }
   next_scene_id_ = static_cast<int>(map_->areas().size());
+  ranking_ = first_ranking_ = prior_->rank();  // there from the start, even if the target is in view at once
   for (const KnownObject& k : map_->known()) {
     const Cell c = map_->grid().world_to_cell(k.position.x(), k.position.z());
     seen_.insert({k.label, c.col, c.row});  // known already: not news for the prior
@@ -110,7 +111,8 @@ Pose Searcher::after(const Pose& pose, std::optional<Action> action) {
 
 void Searcher::count_actions(const Pose& pose) {
   if (last_pose_) {
-    const int moves = std::max(std::abs(pose.cell.col - last_pose_->cell.col), std::abs(pose.cell.row - last_pose_->cell.row));
+    const int moves =
+        std::max(std::abs(pose.cell.col - last_pose_->cell.col), std::abs(pose.cell.row - last_pose_->cell.row));
     steps_ += moves + turns_between(pose.heading, last_pose_->heading);
   }
   last_pose_ = pose;
@@ -236,8 +238,10 @@ Action Searcher::look_action(const Pose& pose, const std::array<double, 2>* keep
   if (keep) {
     const bool left = can_claim({pose.cell, (pose.heading + 1) % kNumHeadings}, *keep);
     const bool right = can_claim({pose.cell, (pose.heading + kNumHeadings - 1) % kNumHeadings}, *keep);
-    if (left && right) last_look_left_ = !last_look_left_;
-    else last_look_left_ = left || !right;
+    if (left && right)
+      last_look_left_ = !last_look_left_;
+    else
+      last_look_left_ = left || !right;
     return last_look_left_ ? Action::kRotateLeft : Action::kRotateRight;
   }
   return Action::kRotateLeft;
@@ -246,13 +250,13 @@ Action Searcher::look_action(const Pose& pose, const std::array<double, 2>* keep
 SearchDecision Searcher::search(const Pose& pose) {
   const bool arrived = area_ >= 0 && pose == goal_;
   const bool seen_on_the_way =
-      area_ >= 0 &&
-      gain(area_, area(area_).viewpoints[static_cast<size_t>(viewpoint_)]) < 0.5 * chosen_gain_;
+      area_ >= 0 && gain(area_, area(area_).viewpoints[static_cast<size_t>(viewpoint_)]) < 0.5 * chosen_gain_;
   if (area_ < 0 || arrived || seen_on_the_way) {
     hand_over();
     if (!choose_area(pose)) return decision(SearchPhase::kSearching, Action::kRotateLeft, -1);  // nothing left in sight
   }
-  if (pose == goal_) return decision(SearchPhase::kSearching, look_action(pose, nullptr), area_scene_id_[static_cast<size_t>(area_)]);
+  if (pose == goal_)
+    return decision(SearchPhase::kSearching, look_action(pose, nullptr), area_scene_id_[static_cast<size_t>(area_)]);
   if (auto a = follow(pose)) return decision(SearchPhase::kSearching, a, area_scene_id_[static_cast<size_t>(area_)]);
   area_ = -1;  // the viewpoint cannot be reached from here after all: choose again next frame
   return decision(SearchPhase::kSearching, Action::kRotateLeft, -1);
@@ -284,23 +288,15 @@ void Searcher::hand_over() {
 // area whose share times that is largest (or, without weighing the drive, share times gain).
 bool Searcher::choose_area(const Pose& pose) {
   ranking_ = prior_->rank();
-  if (first_ranking_.empty()) first_ranking_ = ranking_;
-  std::vector<double> share(unseen_.size(), -1);
-  double mean = 0;
-  for (const Ranked& r : ranking_) mean += r.share;
-  mean = ranking_.empty() ? 1.0 : mean / static_cast<double>(ranking_.size());
-  for (const Ranked& r : ranking_)
-    for (size_t a = 0; a < area_scene_id_.size(); ++a)
-      if (area_scene_id_[a] == r.object) share[a] = r.share;
+  const std::vector<double> share = weighed_shares();
   const std::vector<int> moves = drive_moves(pose.cell);
   const OccupancyGrid& g = map_->grid();
   const auto here = g.cell_center(pose.cell);
   int best_area = -1, best_view = -1;
   double best_value = 0, best_gain = 0;
   for (int a = 0; a < areas(); ++a) {
-    const double s = std::pow(std::max(share[static_cast<size_t>(a)] < 0 ? mean : share[static_cast<size_t>(a)], 0.0),
-                              options_.prior_weight) *
-                     std::pow(static_cast<double>(area(a).points.size()), options_.surface_weight);
+    const double s =
+        share[static_cast<size_t>(a)] * std::pow(static_cast<double>(area(a).points.size()), options_.surface_weight);
     if (s <= 0) continue;
     const auto& views = area(a).viewpoints;
     int view = -1;
@@ -330,6 +326,31 @@ bool Searcher::choose_area(const Pose& pose) {
   if (visited_.empty() || visited_.back() != id) visited_.push_back(id);
   plan_ = {};
   return pose == goal_ || plan_to(pose, {goal_});
+}
+
+// Per area, the prior's share tempered to s^α (an area the prior does not rank: the mean
+// share), then, with a home's memory, the memory's posterior over the known areas with the
+// tempered shares as its prior (home_memory.h): what this home taught is weighed as it is.
+std::vector<double> Searcher::weighed_shares() const {
+  std::vector<double> share(unseen_.size(), -1);
+  double mean = 0;
+  for (const Ranked& r : ranking_) mean += r.share;
+  mean = ranking_.empty() ? 1.0 : mean / static_cast<double>(ranking_.size());
+  for (const Ranked& r : ranking_)
+    for (size_t a = 0; a < area_scene_id_.size(); ++a)
+      if (area_scene_id_[a] == r.object) share[a] = r.share;
+  for (double& x : share) x = std::pow(std::max(x < 0 ? mean : x, 0.0), options_.prior_weight);
+  if (!memory_) return share;
+  const size_t known = map_->areas().size();
+  std::vector<std::string> places;
+  std::vector<double> tempered(share.begin(), share.begin() + static_cast<long>(known));
+  double sum = 0;
+  for (size_t a = 0; a < known; ++a) places.push_back(place_key(places_.object(static_cast<int>(a)))), sum += share[a];
+  const std::vector<double> belief = memory_->belief(memory_label_, places, tempered, memory_day_);
+  double belief_sum = 0;
+  for (double b : belief) belief_sum += b;
+  for (size_t a = 0; a < known && belief_sum > 0; ++a) share[a] = belief[a] / belief_sum * sum;
+  return share;
 }
 
 // Moves from `from` to every cell (-1: unreachable), as the planner moves: 8 neighbours, a
@@ -393,7 +414,9 @@ SearchDecision Searcher::decision(SearchPhase phase, std::optional<Action> actio
 }
 
 void Searcher::use_memory(const HomeMemory& memory, std::string label, double day, int sightings) {
-  prior_->use_memory(memory, label, day);
+  memory_ = &memory;
+  memory_label_ = label;
+  memory_day_ = day;
   places_ = known_scene(map_->known());
   recorder_.emplace(&memory, std::move(label), day, sightings);
 }

@@ -33,7 +33,8 @@ void SightingTracker::observe(const ViewGeometry& view, const Pose& pose,
     int nearest = -1;
     double best = same_place_m_;
     for (size_t k = 0; k < sightings_.size(); ++k)
-      if (!hit[k] && apart(d, sightings_[k].xz) <= best) best = apart(d, sightings_[k].xz), nearest = static_cast<int>(k);
+      if (!hit[k] && apart(d, sightings_[k].xz) <= best)
+        best = apart(d, sightings_[k].xz), nearest = static_cast<int>(k);
     if (nearest < 0) {
       fresh.push_back(d);
       continue;

@@ -14,7 +14,8 @@ namespace {
 constexpr const char* kHeader = "scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\n";
 
 TEST(DetectorProfile, ReadsTheTableAndNamesTheLineAndColumnOfABadRow) {
-  const auto p = DetectorProfile::parse(std::string(kHeader) + "kitchen,Apple,29,20,0.592,40,40,326,0.109,1.783\n", "t.csv");
+  const auto p =
+      DetectorProfile::parse(std::string(kHeader) + "kitchen,Apple,29,20,0.592,40,40,326,0.109,1.783\n", "t.csv");
   EXPECT_NEAR(p.get("kitchen", "Apple").true_positive, 0.592, 1e-12);
   EXPECT_NEAR(p.get("kitchen", "Apple").false_positive, 0.109, 1e-12);
   EXPECT_NEAR(p.get("kitchen", "Apple").range_m, 1.783, 1e-12);

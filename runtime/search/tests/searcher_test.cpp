@@ -46,7 +46,9 @@ TEST(Searcher, WithEqualSharesTheNearestUnseenAreaComesFirst) {
 }
 
 TEST(Searcher, AStrongPriorSendsTheRobotToTheFarAreaAndNoPriorWeightDoesNot) {
-  Searcher strong = searcher({0.02, 0.98});
+  SearcherOptions full;
+  full.prior_weight = 1;  // the shares weighed as they are (the default tempers them)
+  Searcher strong = searcher({0.02, 0.98}, full);
   EXPECT_EQ(strong.step({{6, 1}, 2}, {}).area, 1);
   SearcherOptions o;
   o.prior_weight = 0;
@@ -113,9 +115,9 @@ TEST(Searcher, CountsTheBudgetFromThePoseChangesAndStopsAtIt) {
   o.max_steps = 3;
   Searcher s = searcher({1, 1}, o);
   EXPECT_NE(s.step(kStart, {}).phase, SearchPhase::kOutOfSteps);
-  s.step({{13, 1}, 2}, {});                               // one move
+  s.step({{13, 1}, 2}, {});  // one move
   EXPECT_EQ(s.steps(), 1);
-  const SearchDecision d = s.step({{13, 2}, 0}, {});      // one move and two turns
+  const SearchDecision d = s.step({{13, 2}, 0}, {});  // one move and two turns
   EXPECT_EQ(s.steps(), 4);
   EXPECT_EQ(d.phase, SearchPhase::kOutOfSteps);
   EXPECT_FALSE(d.action.has_value());

@@ -12,9 +12,7 @@ namespace gnnav::runtime {
 namespace {
 
 // A 4 x 4 m empty room; the robot at (0.125, 0.125) facing +x, the place 0.5 m ahead.
-ViewGeometry open_room() {
-  return ViewGeometry(OccupancyGrid(0, 0, 0.25, 16, 16, CellState::kFree), {}, 90);
-}
+ViewGeometry open_room() { return ViewGeometry(OccupancyGrid(0, 0, 0.25, 16, 16, CellState::kFree), {}, 90); }
 
 TEST(SightingTracker, HitsRaiseAndMissesLowerTheOddsByTheDetectorsRates) {
   const ViewGeometry view = open_room();

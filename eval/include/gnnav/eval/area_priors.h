@@ -87,14 +87,14 @@ struct PriorInputs {
   std::vector<int> known;  // known_objects(): THOR object indices
   std::string target;
   const CategoryOf* categories = nullptr;
-  uint64_t seed = 0;                                     // shuffle, and the order of ties
-  runtime::Cell start;                                   // nearest's order of ties in a ranking: by drive from here
-  const runtime::RuntimeModel* model = nullptr;          // gnn, gnn-prior, gnn-noupdate
-  const TypeScores* vg_counts = nullptr;                 // vg-count
-  const TypeScores* vg_support = nullptr;                // vg-support
-  const TypeScores* in_domain = nullptr;                 // oracle: the world's room type's table
-  const runtime::HomeMemory* memory = nullptr;           // gnn: rank by the home's memory too
-  double memory_day = 0;                                 // the day of this search, on the memory's clock
+  uint64_t seed = 0;                             // shuffle, and the order of ties
+  runtime::Cell start;                           // nearest's order of ties in a ranking: by drive from here
+  const runtime::RuntimeModel* model = nullptr;  // gnn, gnn-prior, gnn-noupdate
+  const TypeScores* vg_counts = nullptr;         // vg-count
+  const TypeScores* vg_support = nullptr;        // vg-support
+  const TypeScores* in_domain = nullptr;         // oracle: the world's room type's table
+  const runtime::HomeMemory* memory = nullptr;   // weigh the areas by the home's memory too (searcher.h)
+  double memory_day = 0;                         // the day of this search, on the memory's clock
 };
 
 // The names above, in that order.

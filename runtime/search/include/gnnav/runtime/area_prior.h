@@ -25,8 +25,6 @@ class AreaPrior {
   // What the robot saw since the last call (new objects only): a prior that learns from the
   // scene adds them to it (each takes the next scene id, whether it ranks it or not).
   virtual void observe(const std::vector<Detection>& detections) = 0;
-  // Ranks by a home's memory too, when the prior can (the model's does).
-  virtual void use_memory(const HomeMemory& memory, const std::string& label, double day);
 };
 
 // The learned prior: the runtime's SearchSession over the known objects. `update`: detections
@@ -38,7 +36,6 @@ class ModelPrior : public AreaPrior {
              bool update = true);
   const std::vector<Ranked>& rank() override;
   void observe(const std::vector<Detection>& detections) override;
-  void use_memory(const HomeMemory& memory, const std::string& label, double day) override;
 
  private:
   std::optional<SearchSession> session_;

@@ -51,11 +51,11 @@ namespace gnnav::runtime {
 // and at α ≥ 0.1 it cost SPL there against driving to the nearest; at 0.05 it reorders areas
 // whose drives are about equal, and is within noise of or above every prior-free order.
 struct SearcherOptions {
-  int max_steps = 100;         // the budget in primitive actions, Done included
-  double look_cost = 2.0;      // actions a look at an area costs beyond the drive there
-  double prior_weight = 0.05;  // α: how much the prior's shares count against the drive (0: not at all)
-  double surface_weight = 0;  // β: an area's share also grows as (its points)^β (1: per unit of surface)
-  bool weigh_drive = true;    // false: the next area by share alone, whatever the drive (an ablation)
+  int max_steps = 100;                // the budget in primitive actions, Done included
+  double look_cost = 2.0;             // actions a look at an area costs beyond the drive there
+  double prior_weight = 0.05;         // α: how much the prior's shares count against the drive (0: not at all)
+  double surface_weight = 0;          // β: an area's share also grows as (its points)^β (1: per unit of surface)
+  bool weigh_drive = true;            // false: the next area by share alone, whatever the drive (an ablation)
   double success_distance_m = 1.0;    // Done needs the target in view at most this far
   double confirm_probability = 0.99;  // P(target at the sighting) before Done
   double final_probability = 0.5;     // the same on the budget's last action
@@ -95,8 +95,10 @@ class Searcher {
   // frame). Returns what to do next.
   SearchDecision step(const Pose& pose, const std::vector<Detection>& detections);
 
-  // Ranks by the home's memory too, and records what this search sees for it.
-  // `sightings`: a find is recorded once seen at one spot this often (MemoryRecorder).
+  // Weighs the areas by the home's memory too (the memory's posterior, with the tempered prior
+  // shares as its prior: home_memory.h), and records what this search sees for it. `memory`
+  // must outlive the searcher. `sightings`: a find is recorded once seen at one spot this often
+  // (MemoryRecorder).
   void use_memory(const HomeMemory& memory, std::string label, double day, int sightings = 2);
   std::vector<MemoryRecord> memory_records() const;
 
@@ -126,6 +128,7 @@ class Searcher {
   SearchDecision pursue(const Pose& pose, const Sighting& sighting);
   SearchDecision search(const Pose& pose);
   bool choose_area(const Pose& pose);
+  std::vector<double> weighed_shares() const;
   const SearchArea& area(int a) const;
   int areas() const { return static_cast<int>(unseen_.size()); }
   double gain(int area, const AreaViewpoint& v) const;
@@ -146,10 +149,10 @@ class Searcher {
   GridPlanner planner_;
   SightingTracker tracker_;
 
-  std::vector<SearchArea> found_areas_;        // stationary objects detected during the search
-  std::vector<int> area_scene_id_;             // per area (known, then found), its id in the prior's scene
-  std::vector<std::vector<double>> unseen_;    // per area and point: m
-  std::vector<Detection> pending_;             // new objects since the last hand-over
+  std::vector<SearchArea> found_areas_;               // stationary objects detected during the search
+  std::vector<int> area_scene_id_;                    // per area (known, then found), its id in the prior's scene
+  std::vector<std::vector<double>> unseen_;           // per area and point: m
+  std::vector<Detection> pending_;                    // new objects since the last hand-over
   std::set<std::tuple<std::string, int, int>> seen_;  // (label, cell) already handed over
   int next_scene_id_ = 0;
   std::vector<Ranked> ranking_, first_ranking_;
@@ -169,6 +172,9 @@ class Searcher {
   bool last_look_left_ = false;
   std::vector<int> visited_;
 
+  const HomeMemory* memory_ = nullptr;
+  std::string memory_label_;
+  double memory_day_ = 0;
   std::optional<MemoryRecorder> recorder_;
   SceneGraph places_;  // the known objects, for the memory's place names
 };
