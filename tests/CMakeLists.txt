@@ -67,6 +67,7 @@ add_executable(gnnav_eval_tests
   eval/search_sim_test.cpp
   eval/baseline_agents_test.cpp
   eval/area_priors_test.cpp
+  eval/searcher_orders_test.cpp
   eval/eval_report_schema_test.cpp)
 find_package(simdjson REQUIRED)
 target_link_libraries(gnnav_eval_tests PRIVATE gnnav::eval gnnav_test_support simdjson::simdjson GTest::gtest_main)

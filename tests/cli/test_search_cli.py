@@ -36,9 +36,9 @@ class Kitchens(TempDirCase):
                 self.assertTrue(all(0 <= p <= 1 for p in shares), where)
                 # SPL is the shortest path over the path driven, on a success only.
                 if d["found"]:
-                    self.assertGreater(d["spl"], 0, where)
                     self.assertGreaterEqual(d["path_m"] + 1e-6, d["shortest_m"], where)
-                    self.assertAlmostEqual(d["spl"], d["shortest_m"] / max(d["path_m"], d["shortest_m"]), places=6, msg=where)
+                    longest = max(d["path_m"], d["shortest_m"])
+                    self.assertAlmostEqual(d["spl"], d["shortest_m"] / longest if longest > 0 else 1.0, places=6, msg=where)
                 else:
                     self.assertEqual(d["spl"], 0, where)
                 runs += 1
