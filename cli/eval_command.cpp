@@ -9,7 +9,6 @@
 
 #include "command_table.h"
 #include "commands.h"
-#include "searcher_options.h"
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/dataset/graph_builder.h"
@@ -23,6 +22,7 @@
 #include "gnnav/models/word_vectors.h"
 #include "gnnav/runtime/goal_parser.h"
 #include "gnnav/runtime/labelled_model.h"
+#include "searcher_options.h"
 
 namespace gnnav::cli {
 namespace {

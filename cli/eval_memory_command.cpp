@@ -6,9 +6,9 @@
 #include <string>
 
 #include "commands.h"
-#include "searcher_options.h"
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/eval/memory_benchmark.h"
+#include "searcher_options.h"
 
 namespace gnnav::cli {
 namespace {

@@ -11,7 +11,6 @@
 
 #include "command_table.h"
 #include "commands.h"
-#include "searcher_options.h"
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
@@ -24,6 +23,7 @@
 #include "gnnav/runtime/search_picture.h"
 #include "gnnav/runtime/search_session.h"
 #include "gnnav/runtime/searcher_setup.h"
+#include "searcher_options.h"
 
 namespace gnnav::cli {
 
@@ -151,10 +151,12 @@ void run_search(const SearchArgs& a) {
                  a.target.c_str(), world.scene().name.c_str());
   const auto episode = eval::draw_episode(world, 0, a.target, a.seed, false);
   if (!episode) throw Error(reachable + ": no free cell to start from");
-  const runtime::DetectorProfile profile = a.profile.empty() ? runtime::DetectorProfile() : runtime::DetectorProfile::load(a.profile);
+  const runtime::DetectorProfile profile =
+      a.profile.empty() ? runtime::DetectorProfile() : runtime::DetectorProfile::load(a.profile);
   const bool ideal = a.profile.empty();
   // A noisy detector's false positives: of the target's class, and of every class the profile has for the room.
-  eval::DetectorSimulator detector(world, profile, ideal, ideal ? std::vector<std::string>{} : std::vector<std::string>{a.target});
+  eval::DetectorSimulator detector(world, profile, ideal,
+                                   ideal ? std::vector<std::string>{} : std::vector<std::string>{a.target});
   if (ideal) detector.set_ideal_range(a.detect_range);
   runtime::DetectorRates rates = eval::told_rates(profile, world.room_type(), a.target, ideal);
   if (ideal) rates.range_m = a.detect_range;
@@ -239,7 +241,8 @@ void add_search_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--trace", a->trace, "Write every frame (pose, detections) and the searcher's decision here (JSON)");
   cmd->add_option("--seed", a->seed, "Seed of the start pose")->capture_default_str();
-  cmd->add_option("--detect-range", a->detect_range, "The ideal detector's range in metres (without --detector-profile)")
+  cmd->add_option("--detect-range", a->detect_range,
+                  "The ideal detector's range in metres (without --detector-profile)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option(

@@ -71,7 +71,8 @@ class ServeProtocol::Impl {
         memory_.load(req, scene_, out);
       else
         throw Error("request: unknown op \"" + op +
-                    "\" (expected set_map, add_objects, search_start, search_step, start, next_area, observe, plan_path, map_label, reset, "
+                    "\" (expected set_map, add_objects, search_start, search_step, start, next_area, observe, "
+                    "plan_path, map_label, reset, "
                     "remember, forget, "
                     "save_memory, load_memory)");
       out.field("ok", true);
@@ -274,8 +275,7 @@ class ServeProtocol::Impl {
     const JsonValue* ros = req.find("ros_map");
     const JsonValue* inline_grid = req.find("grid");
     if ((thor != nullptr) + (ros != nullptr) + (inline_grid != nullptr) != 1)
-      throw Error(
-          "request: set_map needs exactly one of \"thor_reachable\" or \"ros_map\" (a file path) or \"grid\"");
+      throw Error("request: set_map needs exactly one of \"thor_reachable\" or \"ros_map\" (a file path) or \"grid\"");
     if (inline_grid != nullptr) {
       grid_ = grid_of(*inline_grid);
     } else {

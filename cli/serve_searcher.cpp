@@ -73,8 +73,8 @@ runtime::DetectorRates rates_of(const JsonValue& req, const std::string& target)
     if (!h->is(JsonValue::Type::kBool)) throw Error("request: \"hard_range\" must be true or false");
     r.hard_range = h->boolean();
   }
-  if (!(r.true_positive > 0 && r.true_positive <= 1 && r.false_positive >= 0 && r.false_positive < 1 &&
-        r.range_m > 0 && r.range_m < 100))
+  if (!(r.true_positive > 0 && r.true_positive <= 1 && r.false_positive >= 0 && r.false_positive < 1 && r.range_m > 0 &&
+        r.range_m < 100))
     throw Error("request: \"detector\" needs true_positive in (0, 1], false_positive in [0, 1), range_m in (0, 100)");
   return r;
 }

@@ -19,8 +19,9 @@ double cell_distance(runtime::Cell a, runtime::Cell b) { return std::hypot(a.col
 
 }  // namespace
 
-CosPomdpAgent::CosPomdpAgent(const SearchWorld& world, const std::string& target, runtime::DetectorRates target_detection,
-                             std::vector<TargetBelief::Correlated> correlated, uint64_t seed, PouctOptions options)
+CosPomdpAgent::CosPomdpAgent(const SearchWorld& world, const std::string& target,
+                             runtime::DetectorRates target_detection, std::vector<TargetBelief::Correlated> correlated,
+                             uint64_t seed, PouctOptions options)
     : world_(world),
       target_(target),
       detection_(target_detection),

@@ -14,11 +14,11 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/progress.h"
 #include "gnnav/eval/benchmark_context.h"
-#include "gnnav/runtime/detector_profile.h"
 #include "gnnav/eval/floorplans.h"
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/search_benchmark.h"
 #include "gnnav/eval/thor_links.h"
+#include "gnnav/runtime/detector_profile.h"
 #include "gnnav/runtime/occupancy_grid.h"
 
 namespace gnnav::eval {

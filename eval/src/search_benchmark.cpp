@@ -210,9 +210,9 @@ std::vector<TargetBelief::Correlated> correlated_classes(const Bench& b, const S
 std::unique_ptr<SearchAgent> method_agent(const Bench& b, const Episode& e, const std::string& method) {
   const SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
   if (is_area_method(method))
-    return make_searcher_agent(method,
-                               b.cx.inputs(w, e.target, e.seed, e.start.cell, &b.in_domain[static_cast<size_t>(e.world)]),
-                               b.options.searcher, told_rates(b, w, e.target), search_map(b, e));
+    return make_searcher_agent(
+        method, b.cx.inputs(w, e.target, e.seed, e.start.cell, &b.in_domain[static_cast<size_t>(e.world)]),
+        b.options.searcher, told_rates(b, w, e.target), search_map(b, e));
   if (method == "random") return std::make_unique<RandomAgent>(w, e.target, e.seed);
   runtime::DetectorRates td = told_rates(b, w, e.target);
   td.hard_range = false;
@@ -365,10 +365,10 @@ SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, c
                                            const SearchBenchmarkOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   validate(options);
-  Bench b{model, fs::path(data_dir), options, {}, {}, {}, {}, {}, {}, {}};
-  b.params = runtime::DetectorProfile::load(options.detector_profile.empty()
-                                               ? b.data / "cos_pomdp" / "detector_params.csv"
-                                               : fs::path(options.detector_profile));
+  Bench b{model, fs::path(data_dir), options, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  b.params =
+      runtime::DetectorProfile::load(options.detector_profile.empty() ? b.data / "cos_pomdp" / "detector_params.csv"
+                                                                      : fs::path(options.detector_profile));
   b.classes = load_object_classes(b.data / "cos_pomdp" / "object_classes.json");
   SearchBenchmarkReport report;
   report.options = options;

@@ -40,7 +40,8 @@ std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rn
     }
     // Fan-far: the class's true-positive rate up to its mean range, then exp(-(d - range)^2).
     if (!world_.in_view(pose, p, d.reach_m())) continue;
-    if (rng.uniform_double() < d.detection_probability(world_.distance(pose, p))) out.push_back({objects[i].type, p, objects[i].position.y(), o});
+    if (rng.uniform_double() < d.detection_probability(world_.distance(pose, p)))
+      out.push_back({objects[i].type, p, objects[i].position.y(), o});
   }
   if (ideal_) return out;
   const auto c = world_.grid().cell_center(pose.cell);
@@ -96,7 +97,8 @@ void note_target(const SearchWorld& world, const DetectorSimulator& detector, co
                  const Observation& obs, const std::vector<int>& instances, EpisodeResult& r) {
   if (r.first_in_view < 0)
     for (int o : instances)
-      if (!world.hidden(o) && world.in_view(obs.pose, world.xz(o), detector.reach_of(target))) r.first_in_view = obs.step;
+      if (!world.hidden(o) && world.in_view(obs.pose, world.xz(o), detector.reach_of(target)))
+        r.first_in_view = obs.step;
   if (r.first_detected < 0)
     for (const SeenObject& d : obs.detections)
       if (d.type == target && d.object >= 0) r.first_detected = obs.step;

@@ -6,8 +6,8 @@
 
 #include "gnnav/common/random.h"
 #include "gnnav/eval/search_benchmark.h"
-#include "gnnav/runtime/searcher_setup.h"
 #include "gnnav/eval/thor_links.h"
+#include "gnnav/runtime/searcher_setup.h"
 
 namespace gnnav::eval {
 namespace {
@@ -294,8 +294,8 @@ std::string difference_cell(double mean, double lo, double hi) {
 
 std::string markdown_paired(const SearchBenchmarkReport& r) {
   if (r.paired.empty()) return "";
-  std::string out = "\n## Paired differences against " + r.options.product +
-                    " on the same episodes (method - " + r.options.product +
+  std::string out = "\n## Paired differences against " + r.options.product + " on the same episodes (method - " +
+                    r.options.product +
                     ", points, bootstrap 95% interval; ~ marks an interval that spans zero: within noise)\n\n"
                     "| method | measure | Kitchen | Living room | Bedroom | Bathroom | all |\n"
                     "| --- | --- | --- | --- | --- | --- | --- |\n";
@@ -306,8 +306,9 @@ std::string markdown_paired(const SearchBenchmarkReport& r) {
       out += "| " + method + " | " + measure + " |";
       for (const auto& room : rooms_and_all()) {
         const PairedDifference& d = it->second.at(room);
-        out += " " + (measure[1] == 'R' ? difference_cell(d.success, d.success_lo, d.success_hi)
-                                        : difference_cell(d.spl, d.spl_lo, d.spl_hi)) +
+        out += " " +
+               (measure[1] == 'R' ? difference_cell(d.success, d.success_lo, d.success_hi)
+                                  : difference_cell(d.spl, d.spl_lo, d.spl_hi)) +
                " |";
       }
       out += "\n";

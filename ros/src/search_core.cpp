@@ -168,7 +168,8 @@ std::optional<Goal> SearchCore::step(const Goal& robot, const std::vector<SeenOb
   }
   const runtime::SearchDecision d = s.searcher->step(pose, ds);
   s.decision = {runtime::phase_name(d.phase), d.action ? runtime::action_name(*d.action) : "", d.confidence};
-  if (d.area >= 0 && static_cast<size_t>(d.area) < s.known.size()) s.area_label = s.known[static_cast<size_t>(d.area)].label;
+  if (d.area >= 0 && static_cast<size_t>(d.area) < s.known.size())
+    s.area_label = s.known[static_cast<size_t>(d.area)].label;
   if (!d.action) {
     s.over = true;
     return std::nullopt;
@@ -201,8 +202,14 @@ std::vector<AreaView> SearchCore::areas() const {
   std::vector<AreaView> out;
   if (!impl_->searcher) return out;
   const auto& known = impl_->known;
-  auto label = [&](int id) { return id >= 0 && static_cast<size_t>(id) < known.size() ? known[static_cast<size_t>(id)].label : std::string("(seen)"); };
-  auto where = [&](int id) { return id >= 0 && static_cast<size_t>(id) < known.size() ? to_ros(known[static_cast<size_t>(id)].position) : Point3{}; };
+  auto label = [&](int id) {
+    return id >= 0 && static_cast<size_t>(id) < known.size() ? known[static_cast<size_t>(id)].label
+                                                             : std::string("(seen)");
+  };
+  auto where = [&](int id) {
+    return id >= 0 && static_cast<size_t>(id) < known.size() ? to_ros(known[static_cast<size_t>(id)].position)
+                                                             : Point3{};
+  };
   for (const auto& r : impl_->searcher->ranking()) {
     AreaView a{label(r.object), where(r.object), r.share, {}};
     for (const auto& n : r.because) a.because.emplace_back(label(n.object), n.weight);

@@ -31,8 +31,8 @@ struct GridMessage {
 struct SeenObject {
   std::string label;
   Point3 position;
-  bool stationary = false;  // furniture and fixtures
-  std::string key;          // the map's name for the instance (home_memory.h), may be empty
+  bool stationary = false;                       // furniture and fixtures
+  std::string key;                               // the map's name for the instance (home_memory.h), may be empty
   std::optional<std::pair<Point3, Point3>> box;  // its axis-aligned box (min, max), when known
 };
 
@@ -101,7 +101,7 @@ class SearchCore {
   bool done() const;  // found or budget spent
   int steps() const;
   std::string area_label() const;  // the area of the last goal
-  Decision decision() const;        // the latest frame's
+  Decision decision() const;       // the latest frame's
   bool memory_used() const;
   std::string memory_warning() const;   // why the memory file was refused, if it was
   std::vector<AreaView> areas() const;  // the latest ranking, best first

@@ -73,8 +73,10 @@ NodeOptions NodeOptions::from_parameters(const ros::NodeHandle& p) {
     } else {
       int i = 0;
       bool b = false;
-      if (p.getParam("searcher/" + name, i)) o.core.searcher.emplace_back(name, i);
-      else if (p.getParam("searcher/" + name, b)) o.core.searcher.emplace_back(name, b ? 1 : 0);
+      if (p.getParam("searcher/" + name, i))
+        o.core.searcher.emplace_back(name, i);
+      else if (p.getParam("searcher/" + name, b))
+        o.core.searcher.emplace_back(name, b ? 1 : 0);
       else if (p.hasParam("searcher/" + name))
         throw std::runtime_error(p.getNamespace() + "/searcher/" + name + ": expected a number");
     }
@@ -171,8 +173,8 @@ void SearchNode::frame(const std::vector<SeenObject>& seen, const ros::Time& sta
 
 void SearchNode::send(const std::optional<Goal>& goal) {
   if (!goal) return finish(core_.found() ? "found" : "done");
-  const bool same = last_goal_ && std::abs(last_goal_->x - goal->x) < 1e-6 && std::abs(last_goal_->y - goal->y) < 1e-6 &&
-                    std::abs(last_goal_->yaw - goal->yaw) < 1e-6;
+  const bool same = last_goal_ && std::abs(last_goal_->x - goal->x) < 1e-6 &&
+                    std::abs(last_goal_->y - goal->y) < 1e-6 && std::abs(last_goal_->yaw - goal->yaw) < 1e-6;
   if (!same) publish_goal(*goal);
   last_goal_ = goal;
   publish_areas();

@@ -27,8 +27,8 @@
 #include <vector>
 
 #include "gnnav/common/error.h"
-#include "gnnav/runtime/home_memory_file.h"
 #include "gnnav/runtime/detector_profile.h"
+#include "gnnav/runtime/home_memory_file.h"
 #include "gnnav/runtime/label_mapper.h"
 #include "gnnav/runtime/map_io.h"
 #include "gnnav/runtime/search_session.h"
@@ -147,8 +147,7 @@ void bind_label_mapper(py::module_& m) {
              return std::make_unique<LabelMapper>(mo, wv, o);
            }),
            py::arg("model"), py::arg("vectors") = nullptr, py::arg("alias_files") = std::vector<std::string>{},
-           py::arg("ai2thor_aliases") = false,
-           py::keep_alive<1, 2>(), py::keep_alive<1, 3>())
+           py::arg("ai2thor_aliases") = false, py::keep_alive<1, 2>(), py::keep_alive<1, 3>())
       .def(
           "map",
           [](const LabelMapper& lm, const std::string& label) {
@@ -274,11 +273,16 @@ DetectorRates detector_rates(const std::optional<py::dict>& d) {
   if (!d) return r;
   for (const auto& [key, value] : *d) {
     const std::string k = key.cast<std::string>();
-    if (k == "true_positive") r.true_positive = value.cast<double>();
-    else if (k == "false_positive") r.false_positive = value.cast<double>();
-    else if (k == "range_m") r.range_m = value.cast<double>();
-    else if (k == "hard_range") r.hard_range = value.cast<bool>();
-    else throw Error("detector: unknown key \"" + k + "\" (expected true_positive, false_positive, range_m, hard_range)");
+    if (k == "true_positive")
+      r.true_positive = value.cast<double>();
+    else if (k == "false_positive")
+      r.false_positive = value.cast<double>();
+    else if (k == "range_m")
+      r.range_m = value.cast<double>();
+    else if (k == "hard_range")
+      r.hard_range = value.cast<bool>();
+    else
+      throw Error("detector: unknown key \"" + k + "\" (expected true_positive, false_positive, range_m, hard_range)");
   }
   if (!(r.true_positive > 0 && r.true_positive <= 1 && r.false_positive >= 0 && r.false_positive < 1 && r.range_m > 0))
     throw Error("detector: true_positive in (0, 1], false_positive in [0, 1) and range_m > 0 expected");
@@ -334,10 +338,12 @@ void bind_grid(py::module_& m) {
       .def_property_readonly("width", &OccupancyGrid::width)
       .def_property_readonly("height", &OccupancyGrid::height)
       .def_property_readonly("resolution", &OccupancyGrid::resolution);
-  m.def("load_thor_reachable", [](const std::string& p) { return load_thor_reachable(p); }, py::arg("path"),
-        "An AI2-THOR reachable-positions file as a grid.");
-  m.def("load_ros_map", [](const std::string& p) { return load_ros_map(p); }, py::arg("yaml_path"),
-        "A ROS map_server map (YAML and its image) as a grid.");
+  m.def(
+      "load_thor_reachable", [](const std::string& p) { return load_thor_reachable(p); }, py::arg("path"),
+      "An AI2-THOR reachable-positions file as a grid.");
+  m.def(
+      "load_ros_map", [](const std::string& p) { return load_ros_map(p); }, py::arg("yaml_path"),
+      "A ROS map_server map (YAML and its image) as a grid.");
   m.def(
       "detector_rates",
       [](const std::string& profile, const std::string& room_type, const std::string& cls) {
@@ -361,17 +367,17 @@ void bind_searcher(py::module_& m) {
       },
       "Every searcher option: name -> (the library's default, what it means).");
   py::class_<Searcher>(m, "Searcher", "The searcher the robot runs: one step() per frame, the next action and goal.")
-      .def(py::init([](const RuntimeModel& mo, const OccupancyGrid& grid, const std::vector<py::dict>& known,
-                       int target, const std::string& label, std::optional<py::dict> detector,
-                       std::optional<py::dict> options) {
-             std::vector<KnownObject> k;
-             for (const auto& d : known) k.push_back(known_object(d));
-             const SearcherOptions o = searcher_options(options);
-             auto map = std::make_shared<const SearchMap>(grid, std::move(k), detector_rates(detector), o.map);
-             return make_model_searcher(mo, std::move(map), target, label, o);
-           }),
-           py::arg("model"), py::arg("grid"), py::arg("known"), py::arg("target"), py::arg("target_label"),
-           py::arg("detector") = py::none(), py::arg("options") = py::none(), py::keep_alive<1, 2>())
+      .def(
+          py::init([](const RuntimeModel& mo, const OccupancyGrid& grid, const std::vector<py::dict>& known, int target,
+                      const std::string& label, std::optional<py::dict> detector, std::optional<py::dict> options) {
+            std::vector<KnownObject> k;
+            for (const auto& d : known) k.push_back(known_object(d));
+            const SearcherOptions o = searcher_options(options);
+            auto map = std::make_shared<const SearchMap>(grid, std::move(k), detector_rates(detector), o.map);
+            return make_model_searcher(mo, std::move(map), target, label, o);
+          }),
+          py::arg("model"), py::arg("grid"), py::arg("known"), py::arg("target"), py::arg("target_label"),
+          py::arg("detector") = py::none(), py::arg("options") = py::none(), py::keep_alive<1, 2>())
       .def(
           "step",
           [](Searcher& s, std::array<double, 3> pose, const std::vector<py::dict>& detections) {

@@ -213,8 +213,8 @@ TEST(SearchAgents, EveryMethodFindsAVisibleTargetAndNoneClaimsAHiddenOne) {
         so.max_steps = 60;
         agents.emplace_back(prior, make_searcher_agent(prior, in, so, td));
       }
-      agents.emplace_back("target-pomdp",
-                          std::make_unique<CosPomdpAgent>(w, "Apple", td, std::vector<TargetBelief::Correlated>{}, seed));
+      agents.emplace_back("target-pomdp", std::make_unique<CosPomdpAgent>(
+                                              w, "Apple", td, std::vector<TargetBelief::Correlated>{}, seed));
       for (auto& [name, agent] : agents) {
         const auto r = run_episode(w, e, *agent, detector, 60);
         if (visible)

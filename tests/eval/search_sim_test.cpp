@@ -7,13 +7,13 @@
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
-#include "gnnav/runtime/detector_profile.h"
 #include "gnnav/eval/floorplans.h"
 #include "gnnav/eval/known_map.h"
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/search_episode.h"
 #include "gnnav/eval/search_world.h"
 #include "gnnav/eval/thor_links.h"
+#include "gnnav/runtime/detector_profile.h"
 #include "test_data.h"
 #include "toy_world.h"
 

@@ -29,9 +29,9 @@ namespace gnnav::eval {
 struct MemoryBenchmarkOptions {
   std::string floorplans = "21-30";  // floorplan_range(); choose and tune on 1-20
   int days = 5;
-  int starts = 3;  // start poses per (floorplan, target), the same every day
+  int starts = 3;                     // start poses per (floorplan, target), the same every day
   runtime::SearcherOptions searcher;  // the product's searcher; its max_steps is the budget
-  bool all_targets = false;  // every pickupable type, not COS-POMDP's three per room type
+  bool all_targets = false;           // every pickupable type, not COS-POMDP's three per room type
   bool ideal_detection = false;
   // The memory after day k is day k's true layout: every object, hidden or not, at the place it
   // was, and every place's misses for what it did not hold. No memory of past days can know
@@ -45,7 +45,7 @@ struct MemoryBenchmarkOptions {
   runtime::HomeMemoryOptions memory;
   int sightings = 2;    // a find is remembered once seen at one spot this often (runtime::MemoryRecorder)
   std::string vectors;  // word-vector cache (GloVe mapping of types the model lacks)
-  int threads = 0;  // 0: one per core
+  int threads = 0;      // 0: one per core
   bool progress = true;
 };
 

@@ -52,10 +52,10 @@ struct SearchBenchmarkOptions {
   uint64_t seed = 0;
   int threads = 0;  // 0: one per core
   bool progress = true;
-  std::string png_dir;         // if set: pictures of the first episode per room type and method
-  std::string vectors;         // word-vector cache: GloVe mapping of types the model lacks
-  std::string counts;          // vg-count's table; default DATA/../vg/vg_thor101_pair_counts.tsv
-  std::string support_counts;  // vg-support's; default DATA/../vg/vg150_train_triplet_counts.tsv
+  std::string png_dir;          // if set: pictures of the first episode per room type and method
+  std::string vectors;          // word-vector cache: GloVe mapping of types the model lacks
+  std::string counts;           // vg-count's table; default DATA/../vg/vg_thor101_pair_counts.tsv
+  std::string support_counts;   // vg-support's; default DATA/../vg/vg150_train_triplet_counts.tsv
   std::string product = "gnn";  // the method the paired differences are taken against
   int bootstrap = 2000;         // resamples for the paired intervals
 };

@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "gnnav/common/random.h"
-#include "gnnav/runtime/detector_profile.h"
 #include "gnnav/eval/search_world.h"
+#include "gnnav/runtime/detector_profile.h"
 
 namespace gnnav::eval {
 
@@ -87,8 +87,8 @@ struct EpisodeResult {
   double path_m = 0, spl = 0;
   std::vector<runtime::Cell> path;  // cells visited, start first
   runtime::Pose final_pose;         // where the robot ended
-  int first_in_view = -1;   // the first step a target instance was in the detector's view within its reach
-  int first_detected = -1;  // the first step the detector truly reported one (not a false positive)
+  int first_in_view = -1;           // the first step a target instance was in the detector's view within its reach
+  int first_detected = -1;          // the first step the detector truly reported one (not a false positive)
 };
 
 // An episode with a start pose drawn from `seed`: a free cell and a heading from which a target

@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "gnnav/eval/correlation.h"
-#include "gnnav/runtime/detector_profile.h"
 #include "gnnav/eval/search_episode.h"
 #include "gnnav/eval/search_world.h"
+#include "gnnav/runtime/detector_profile.h"
 
 namespace gnnav::eval {
 
