@@ -91,6 +91,9 @@ void add_eval_memory_subcommand(CLI::App& eval_cmd) {
       ->check(CLI::ExistingFile);
   add_searcher_options(*c, o.searcher);
   c->add_option("--threads", o.threads, "Worker threads (0: one per core)")->capture_default_str();
+  c->add_option("--bootstrap", o.bootstrap, "Resamples of the paired intervals (memory minus no memory)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   c->add_option("--report", a->report,
                 "Write the report as JSON here (the Markdown and the PNG chart beside it, .md and .png)");
   c->add_option("--markdown", a->markdown, "Write the Markdown tables here");

@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <tuple>
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
@@ -287,6 +288,32 @@ void score(MemoryBenchmarkReport& report) {
       }
 }
 
+// Memory minus no memory on the episodes both ran (the same scene, target, start and day).
+PairedDifference paired_days(const MemoryBenchmarkReport& report, const std::string& room, int first, int last) {
+  std::map<std::tuple<std::string, std::string, int, int>, const MemoryEpisodeRecord*> none;
+  for (const auto& r : report.records)
+    if (r.method == "no-memory") none[{r.scene, r.target, r.start, r.day}] = &r;
+  std::vector<double> ds, dl;
+  for (const auto& r : report.records) {
+    if (r.method != "memory" || r.day < first || r.day > last || (room != "all" && r.room_type != room)) continue;
+    const auto n = none.find({r.scene, r.target, r.start, r.day});
+    if (n == none.end()) continue;
+    ds.push_back((r.success ? 1.0 : 0.0) - (n->second->success ? 1.0 : 0.0));
+    dl.push_back(r.spl - n->second->spl);
+  }
+  return paired_difference(ds, dl, report.options.bootstrap, report.options.seed ^ 0x6d656d6f7279ULL);
+}
+
+void pair_up(MemoryBenchmarkReport& report) {
+  std::vector<std::string> rooms = room_types();
+  rooms.emplace_back("all");
+  for (const auto& room : rooms) {
+    for (int day = 0; day < report.options.days; ++day)
+      report.paired[room].push_back(paired_days(report, room, day, day));
+    report.paired_late[room] = paired_days(report, room, 3, report.options.days - 1);
+  }
+}
+
 }  // namespace
 
 MemoryBenchmarkReport run_memory_benchmark(const runtime::RuntimeModel& model, const std::string& data,
@@ -313,6 +340,7 @@ MemoryBenchmarkReport run_memory_benchmark(const runtime::RuntimeModel& model, c
   bar.finish();
   for (const Home& h : b.homes) report.memory_records[h.layouts[0].name] = h.memory.size();
   score(report);
+  pair_up(report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }

@@ -11,6 +11,7 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/eval/memory_benchmark.h"
 #include "gnnav/eval/thor_links.h"
+#include "gnnav/runtime/searcher_setup.h"
 
 namespace gnnav::eval {
 namespace {
@@ -28,7 +29,12 @@ void settings_json(JsonWriter& j, const MemoryBenchmarkOptions& o) {
       .field("prior_strength", o.memory.prior_strength)
       .field("half_life_days", o.memory.half_life_days);
   j.field("miss_weight", o.memory.miss_weight).field("sightings", o.sightings).end_object();
-  j.field("agent", "gnn (cost-aware GNN-Nav); memory: the same agent ranking by runtime::HomeMemory of days 0..k-1");
+  j.field("agent",
+          "gnn (the product's searcher, runtime/search); memory: the same searcher weighing the areas by "
+          "runtime::HomeMemory of days 0..k-1");
+  j.key("searcher").begin_object();
+  for (const auto& opt : runtime::searcher_option_table(o.searcher)) j.field(opt.name, opt.value);
+  j.end_object().field("bootstrap", o.bootstrap);
   j.field("mean_steps", "over every episode; a failure counts its whole budget");
   j.end_object();
 }
@@ -36,6 +42,13 @@ void settings_json(JsonWriter& j, const MemoryBenchmarkOptions& o) {
 std::string pct(double v) {
   char b[16];
   std::snprintf(b, sizeof b, "%.1f", 100 * v);
+  return b;
+}
+
+// "+3.1 [+0.4, +5.9]", with "~" in front when the interval spans zero.
+std::string interval(double v, double lo, double hi) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%s%+.1f [%+.1f, %+.1f]", lo <= 0 && hi >= 0 ? "~" : "", 100 * v, 100 * lo, 100 * hi);
   return b;
 }
 
@@ -79,6 +92,16 @@ std::string memory_benchmark_json(const MemoryBenchmarkReport& r) {
     j.end_object();
   }
   j.end_object();
+  // memory minus no-memory, per room type and day, and pooled over days 3 on
+  j.key("paired").begin_object();
+  for (const auto& [room, days] : r.paired) {
+    j.key(room).begin_array();
+    for (const auto& d : days) d.to_json(j);
+    j.end_array();
+  }
+  j.end_object().key("paired_days_3_on").begin_object();
+  for (const auto& [room, d] : r.paired_late) d.to_json(j.key(room));
+  j.end_object();
   j.key("refused").begin_array();
   for (const auto& s : r.refused) j.value(s);
   j.end_array().key("memory_records").begin_object();
@@ -103,25 +126,33 @@ std::string memory_benchmark_markdown(const MemoryBenchmarkReport& r) {
     md +=
         "**Oracle memory** (`--oracle-memory`): the memory after each day is that day's true layout, not what the "
         "robot saw. A bound on what memory can buy, not a method.\n\n";
+  md +=
+      "Δ: memory minus no memory on the same episodes, with a 95% bootstrap interval over the episode pairs; ~ marks "
+      "one that spans zero (within noise).\n\n";
   std::vector<std::string> rooms = room_types();
   rooms.emplace_back("all");
   for (const auto& room : rooms) {
     const auto& none = r.scores.at("no-memory").at(room);
     const auto& mem = r.scores.at("memory").at(room);
     md += "## " + room +
-          "\n\n| day | episodes | SR no memory | SR memory | SPL no memory | SPL memory | SPL ratio | steps no memory "
-          "| steps memory |\n";
-    md += "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+          "\n\n| day | episodes | SR no memory | SR memory | ΔSR [95%] | SPL no memory | SPL memory | ΔSPL [95%] | SPL "
+          "ratio | steps no memory | steps memory |\n";
+    md += "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for (size_t d = 0; d < none.size(); ++d) {
       char ratio[16];
       std::snprintf(ratio, sizeof ratio, "%.2f", none[d].spl > 0 ? mem[d].spl / none[d].spl : 0.0);
       char steps[48];
       std::snprintf(steps, sizeof steps, "%.1f | %.1f", none[d].mean_steps, mem[d].mean_steps);
+      const PairedDifference& p = r.paired.at(room)[d];
       md += "| " + std::to_string(d) + " | " + std::to_string(none[d].episodes) + " | " + pct(none[d].success_rate) +
-            " | " + pct(mem[d].success_rate) + " | " + pct(none[d].spl) + " | " + pct(mem[d].spl) + " | " + ratio +
+            " | " + pct(mem[d].success_rate) + " | " + interval(p.success, p.success_lo, p.success_hi) + " | " +
+            pct(none[d].spl) + " | " + pct(mem[d].spl) + " | " + interval(p.spl, p.spl_lo, p.spl_hi) + " | " + ratio +
             " | " + steps + " |\n";
     }
-    md += "\n";
+    const PairedDifference& late = r.paired_late.at(room);
+    md += "\nDays 3 on, memory minus no memory on " + std::to_string(late.episodes) + " episode pairs: SR " +
+          interval(late.success, late.success_lo, late.success_hi) + ", SPL " +
+          interval(late.spl, late.spl_lo, late.spl_hi) + ".\n\n";
   }
   if (!r.refused.empty()) {
     md += "Layouts of another home (memory refused by the home fingerprint):";

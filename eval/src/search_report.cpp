@@ -52,15 +52,21 @@ MethodScore score_episodes(const std::vector<const EpisodeResult*>& rs) {
 PairedDifference paired_difference(const std::vector<const EpisodeResult*>& method,
                                    const std::vector<const EpisodeResult*>& product, int resamples, uint64_t seed) {
   if (method.size() != product.size()) throw Error("paired difference: the two methods ran different episodes");
-  PairedDifference d;
-  d.episodes = static_cast<int>(method.size());
-  if (method.empty()) return d;
-  const size_t n = method.size();
-  std::vector<double> ds(n), dl(n);
-  for (size_t i = 0; i < n; ++i) {
+  std::vector<double> ds(method.size()), dl(method.size());
+  for (size_t i = 0; i < method.size(); ++i) {
     ds[i] = (method[i]->success ? 1.0 : 0.0) - (product[i]->success ? 1.0 : 0.0);
     dl[i] = method[i]->spl - product[i]->spl;
   }
+  return paired_difference(ds, dl, resamples, seed);
+}
+
+PairedDifference paired_difference(const std::vector<double>& ds, const std::vector<double>& dl, int resamples,
+                                   uint64_t seed) {
+  if (ds.size() != dl.size()) throw Error("paired difference: success and SPL differences of different episodes");
+  PairedDifference d;
+  d.episodes = static_cast<int>(ds.size());
+  if (ds.empty()) return d;
+  const size_t n = ds.size();
   for (size_t i = 0; i < n; ++i) d.success += ds[i] / static_cast<double>(n), d.spl += dl[i] / static_cast<double>(n);
   Rng rng(seed);
   std::vector<double> bs(static_cast<size_t>(resamples)), bl(static_cast<size_t>(resamples));

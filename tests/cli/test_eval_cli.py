@@ -250,6 +250,16 @@ class MemoryBenchmark(TempDirCase):
             if e["day"] == 0:
                 day0.setdefault((e["scene"], e["target"], e["start"]), []).append((e["success"], e["spl"], e["steps"]))
         self.assertTrue(all(len(v) == 2 and v[0] == v[1] for v in day0.values()), day0)
+        # The paired differences are the episodes' own: zero on day 0, and each day's mean is
+        # the difference of the two methods' means over the same pairs.
+        for room in rooms:
+            p = d["paired"][room]
+            self.assertEqual((p[0]["spl"], p[0]["spl_lo"], p[0]["spl_hi"]), (0, 0, 0), room)
+            for day in (1, 2):
+                diff = d["methods"]["memory"][room][day]["spl"] - d["methods"]["no-memory"][room][day]["spl"]
+                self.assertAlmostEqual(p[day]["spl"], diff, places=9, msg=room)
+                self.assertLessEqual(p[day]["spl_lo"], p[day]["spl"])
+                self.assertGreaterEqual(p[day]["spl_hi"], p[day]["spl"])
         self.assertGreater(sum(d["memory_records"].values()), 0)
         self.assertEqual(d["refused"], [])
         self.assertTrue(os.path.getsize(report.replace(".json", ".png")) > 1000)

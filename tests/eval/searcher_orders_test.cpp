@@ -28,7 +28,8 @@ class Corridor : public ::testing::Test {
   static ThorScene scene() {
     ThorScene s;
     s.name = "FloorPlan1";
-    for (double x : {0.5, 2.5, 7.5, 9.5}) s.objects.push_back(counter("CounterTop|" + std::to_string(s.objects.size()), x));
+    for (double x : {0.5, 2.5, 7.5, 9.5})
+      s.objects.push_back(counter("CounterTop|" + std::to_string(s.objects.size()), x));
     ThorObject apple = toy::object("Apple|1", "Apple", 9.5, 1.5, 0.1);
     apple.position.y() = 0.95f, apple.box_center.y() = 0.95f;  // on the last counter's top
     apple.parents = {"CounterTop|3"};

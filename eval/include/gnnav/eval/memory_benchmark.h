@@ -20,6 +20,7 @@
 
 #include "gnnav/common/json_writer.h"
 #include "gnnav/eval/home_layouts.h"
+#include "gnnav/eval/search_benchmark.h"
 #include "gnnav/runtime/home_memory.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/searcher.h"
@@ -43,9 +44,10 @@ struct MemoryBenchmarkOptions {
   std::string layouts;        // read DIR/FloorPlanN_epK.json instead of generating
   std::string write_layouts;  // write the generated layouts there
   runtime::HomeMemoryOptions memory;
-  int sightings = 2;    // a find is remembered once seen at one spot this often (runtime::MemoryRecorder)
-  std::string vectors;  // word-vector cache (GloVe mapping of types the model lacks)
-  int threads = 0;      // 0: one per core
+  int sightings = 2;     // a find is remembered once seen at one spot this often (runtime::MemoryRecorder)
+  std::string vectors;   // word-vector cache (GloVe mapping of types the model lacks)
+  int threads = 0;       // 0: one per core
+  int bootstrap = 2000;  // resamples of the paired intervals
   bool progress = true;
 };
 
@@ -68,6 +70,10 @@ struct MemoryBenchmarkReport {
   MemoryBenchmarkOptions options;
   // method ("memory", "no-memory") -> room type (and "all") -> day -> score
   std::map<std::string, std::map<std::string, std::vector<DayScore>>> scores;
+  // room type (and "all") -> day -> memory minus no-memory on the same episodes, with 95%
+  // intervals (a bootstrap over the episode pairs); and the same pooled over days 3 and later
+  std::map<std::string, std::vector<PairedDifference>> paired;
+  std::map<std::string, PairedDifference> paired_late;
   std::vector<MemoryEpisodeRecord> records;
   std::vector<std::string> refused;              // "FloorPlan21 day 2": a layout of another home
   std::map<std::string, size_t> memory_records;  // per floorplan: records in its memory at the end

@@ -116,6 +116,9 @@ MethodScore score_episodes(const std::vector<const EpisodeResult*>& results);
 // a percentile bootstrap of `resamples` draws from `seed`.
 PairedDifference paired_difference(const std::vector<const EpisodeResult*>& method,
                                    const std::vector<const EpisodeResult*>& product, int resamples, uint64_t seed);
+// The same from the per-episode differences (method minus product) of success (-1, 0, 1) and SPL.
+PairedDifference paired_difference(const std::vector<double>& success, const std::vector<double>& spl, int resamples,
+                                   uint64_t seed);
 // COS-POMDP's classes per room type (DATA/cos_pomdp/object_classes.json): the targets and the
 // correlated classes (the detector's false positives are of both).
 struct CosClasses {
