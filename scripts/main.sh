@@ -33,7 +33,7 @@ if [ -f "$data/vg/vg_thor101_pair_counts.tsv" ] && [ -d "$data/thor/scenes" ]; t
   "$gnnav" eval prior -q --model "$model" --data "$data/thor" --floorplans 21-30 --report "$out/prior_21-30.json"
   cat "$out/prior_21-30.md"
   echo "== object search, every method and the ablations on COS-POMDP's test episodes (floorplans 21-30)"
-  methods=gnn,gnn-prior,gnn-noupdate,shuffle,nearest,vg-count,vg-support,oracle,random,greedy,target-pomdp,cos-pomdp,cos-pomdp-est
+  methods=gnn,gnn-prior,gnn-noupdate,shuffle,nearest,vg-count,vg-support,oracle,truth,random,greedy,target-pomdp,cos-pomdp,cos-pomdp-est
   "$gnnav" eval search -q --model "$model" --data "$data/thor" --set cos21-30 --methods "$methods" \
     --report "$out/search_cos21-30.json" --png-dir "$out/search_png"
   cat "$out/search_cos21-30.md"
