@@ -300,10 +300,10 @@ class ServeProtocol::Impl {
     const double res = num("resolution"), w = num("width"), h = num("height");
     if (!(res > 0 && res < 100) || w < 1 || h < 1 || w * h > 1e8 || w != std::floor(w) || h != std::floor(h))
       throw Error("request: grid needs a resolution in (0, 100) m and whole width and height of at most 1e8 cells");
-    runtime::OccupancyGrid grid(num("origin_x"), num("origin_z"), res, static_cast<int>(w), static_cast<int>(h));
-    const JsonValue& cells = field(g, "cells");
+    const JsonValue& cells = field(g, "cells");  // checked before the grid is allocated
     if (!cells.is(JsonValue::Type::kArray) || cells.array().size() != static_cast<size_t>(w * h))
       throw Error("request: grid \"cells\" must hold width x height values");
+    runtime::OccupancyGrid grid(num("origin_x"), num("origin_z"), res, static_cast<int>(w), static_cast<int>(h));
     for (size_t i = 0; i < cells.array().size(); ++i) {
       const JsonValue& c = cells.array()[i];
       if (!c.is(JsonValue::Type::kNumber) || !(c.number() == 0 || c.number() == 1 || c.number() == 2))

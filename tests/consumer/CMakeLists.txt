@@ -10,5 +10,5 @@ target_link_libraries(consumer PRIVATE gnnav::runtime)
 if(NOT GNNAV_CONSUMER_COMPONENTS STREQUAL "core")
   target_compile_definitions(consumer PRIVATE GNNAV_CONSUMER_ALL)
   target_link_libraries(consumer PRIVATE gnnav::runtime_labels gnnav::runtime_localization gnnav::runtime_planning
-    gnnav::runtime_maps gnnav::runtime_tasks gnnav::runtime_robot)
+    gnnav::runtime_maps gnnav::runtime_tasks gnnav::runtime_robot gnnav::runtime_search)
 endif()

@@ -13,6 +13,7 @@
 #include "gnnav/runtime/occupancy_grid.h"
 #include "gnnav/runtime/pddl.h"
 #include "gnnav/runtime/robot_description.h"
+#include "gnnav/runtime/searcher_setup.h"
 #endif
 
 namespace {
@@ -37,9 +38,15 @@ bool use_components(const gnnav::runtime::RuntimeModel& model) {
   } catch (const std::exception&) {
     map_refused = true;
   }
-  std::printf("components: fused x=%.2f, mapped %d, grid %dx%d, domain %zu actions\n", fused.position.x(),
-              mapped.category, grid.width(), grid.height(), domain.actions.size());
-  return mapped.category == 0 && grid.width() > 0 && !domain.actions.empty() && robot_refused && map_refused;
+  // search: the searcher the robot runs, one frame in a 3-cell corridor with one table
+  const KnownObject table{model.vocabulary()[0], 0, {0.5f, 0.4f, 0.f}, Box3{{0.4f, 0.f, -0.1f}, {0.6f, 0.8f, 0.1f}}, "t", -1};
+  auto map = std::make_shared<const SearchMap>(grid, std::vector<KnownObject>{table}, DetectorProfile::kDefault);
+  auto searcher = make_model_searcher(model, map, 1, model.vocabulary()[1]);
+  const SearchDecision d = searcher->step({grid.world_to_cell(0, 0), 0}, {});
+  std::printf("components: fused x=%.2f, mapped %d, grid %dx%d, domain %zu actions, searcher %s\n", fused.position.x(),
+              mapped.category, grid.width(), grid.height(), domain.actions.size(), phase_name(d.phase));
+  return mapped.category == 0 && grid.width() > 0 && !domain.actions.empty() && robot_refused && map_refused &&
+         d.phase == SearchPhase::kSearching && d.action.has_value();
 }
 #endif
 

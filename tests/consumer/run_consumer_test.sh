@@ -14,7 +14,7 @@ if [ -n "${GNNAV_CONSUMER_CXX:-}" ]; then
 fi
 # With the core alone: only Eigen (and OpenMP) may reach the link line, none of the components'
 # dependencies. Then with every component, each used once.
-for components in core "core;labels;robot;localization;planning;maps;tasks"; do
+for components in core "core;labels;robot;localization;planning;maps;tasks;search"; do
   dir="$work/build-${components%%;*}"
   [ "$components" = core ] || dir="$work/build-all"
   cmake -S "$src/tests/consumer" -B "$dir" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \

@@ -75,6 +75,8 @@ for t in ${targets//,/ }; do
       # The session of docs/serve.md, and bad requests.
       sed -n 's/^> //p' "$src/docs/serve.md" >"$seeds/session.jsonl"
       printf '{"id":1,"op":"start","target":"bed"}\nnot json\n{"op":"observe","detections":[{"label":"bed","position":[0,0,0]}]}\n{"op":"next_area"}\n{"op":"reset"}\n' >"$seeds/bad.jsonl"
+      # The searcher on an inline 3 x 2 grid: a table, a start, two frames (one sees a bed).
+      printf '{"op":"set_map","grid":{"origin_x":0,"origin_z":0,"resolution":0.25,"width":3,"height":2,"cells":[0,0,0,0,1,0]}}\n{"op":"add_objects","objects":[{"label":"table","position":[0.5,0.4,0.25],"box_min":[0.4,0,0.2],"box_max":[0.6,0.8,0.3],"stationary":true}]}\n{"op":"search_start","target":"bed","options":{"look_cost":2,"max_steps":20},"detector":{"true_positive":0.8,"false_positive":0.01,"range_m":1.5}}\n{"op":"search_step","pose":[0.125,0.125,0]}\n{"op":"search_step","pose":[0.375,0.125,0],"detections":[{"label":"bed","position":[0.6,0.5,0.1]}]}\n' >"$seeds/searcher.jsonl"
       ;;
     pipeline_config)
       cp "$src"/configs/*.yaml "$seeds"/ 2>/dev/null || true
