@@ -122,6 +122,71 @@ std::string trace_json(const eval::SearchWorld& w, const eval::SearcherAgent& ag
   return j.str() + "\n";
 }
 
+// What one search did, for its printing.
+struct SearchOutcome {
+  const eval::SearchWorld& world;
+  const eval::SearcherAgent& agent;
+  const eval::Episode& episode;
+  const eval::EpisodeResult& result;
+  const runtime::LabelMapping& target;
+  std::string detection;
+};
+
+// The areas visited, by label, each with its share in the first ranking.
+std::vector<std::pair<std::string, double>> visited_areas(const SearchOutcome& o) {
+  std::vector<std::pair<std::string, double>> out;
+  for (int v : o.agent.searcher().visited()) {
+    double share = 0;
+    for (const auto& r : o.agent.searcher().first_ranking())
+      if (r.object == v) share = r.share;
+    out.emplace_back(area_label(o.world, o.agent, v), share);
+  }
+  return out;
+}
+
+void print_search_json(const SearchArgs& a, const SearchOutcome& o) {
+  const auto areas = visited_areas(o);
+  JsonWriter j(0);
+  j.begin_object()
+      .field("scene", o.world.scene().name)
+      .field("target", a.target)
+      .field("target_category", o.target.category_name);
+  j.field("mapping", runtime::mapping_name(o.target.how))
+      .field("found", o.result.success)
+      .field("steps", o.result.steps);
+  j.key("areas").begin_array();
+  for (const auto& [label, share] : areas) j.value(label);
+  j.end_array().key("first_ranking_shares").begin_array();
+  for (const auto& [label, share] : areas) j.value(share);
+  j.end_array();
+  write_ranking(j, o.world, o.agent);
+  j.field("path_m", o.result.path_m)
+      .field("shortest_m", o.episode.shortest_m)
+      .field("spl", o.result.spl)
+      .field("seed", a.seed)
+      .field("detection", o.detection)
+      .end_object();
+  std::printf("%s\n", j.str().c_str());
+}
+
+void print_search_text(const SearchArgs& a, const SearchOutcome& o) {
+  const auto areas = visited_areas(o);
+  std::printf("%s: searching for %s (as \"%s\", %s), start cell (%d, %d) heading %d\n", o.world.scene().name.c_str(),
+              a.target.c_str(), o.target.category_name.c_str(), runtime::mapping_name(o.target.how),
+              o.episode.start.cell.col, o.episode.start.cell.row, o.episode.start.heading);
+  std::printf(
+      "first ranking of the known furniture (the share of where the target rests, and the neighbours the model "
+      "attended to):\n");
+  const auto& first = o.agent.searcher().first_ranking();
+  for (size_t i = 0; i < first.size() && i < 8; ++i)
+    std::printf("  %zu. %s\n", i + 1, explained(o.world, o.agent, first[i]).c_str());
+  std::printf("visited:");
+  for (size_t i = 0; i < areas.size(); ++i) std::printf("%s %s", i ? "," : "", areas[i].first.c_str());
+  std::printf("\n%s after %d steps and %zu areas (%.2f m driven, shortest %.2f m)\n",
+              o.result.success ? "found" : "not found", o.result.steps, areas.size(), o.result.path_m,
+              o.episode.shortest_m);
+}
+
 void run_search(const SearchArgs& a) {
   runtime::LabelMapperOptions lo;
   lo.alias_files = a.aliases;
@@ -171,54 +236,14 @@ void run_search(const SearchArgs& a) {
   agent->keep_trace(!a.trace.empty());
   const auto result = eval::run_episode(world, *episode, *agent, detector, a.searcher.max_steps);
   if (!a.trace.empty()) write_file_atomically(a.trace, trace_json(world, *agent, a.target));
-  std::vector<std::string> areas;
-  std::vector<double> probability;
-  for (int v : agent->searcher().visited()) {
-    areas.push_back(area_label(world, *agent, v));
-    double share = 0;
-    for (const auto& r : agent->searcher().first_ranking())
-      if (r.object == v) share = r.share;
-    probability.push_back(share);
-  }
-
   if (!a.png.empty())
     runtime::write_search_png(a.png, world.grid(),
                               eval::episode_picture(world, *episode, "gnn", result, agent->known(), agent.get()));
-  if (a.json) {
-    JsonWriter j(0);
-    j.begin_object()
-        .field("scene", world.scene().name)
-        .field("target", a.target)
-        .field("target_category", target.category_name);
-    j.field("mapping", runtime::mapping_name(target.how)).field("found", result.success).field("steps", result.steps);
-    j.key("areas").begin_array();
-    for (const auto& s : areas) j.value(s);
-    j.end_array().key("first_ranking_shares").begin_array();
-    for (double p : probability) j.value(p);
-    j.end_array();
-    write_ranking(j, world, *agent);
-    j.field("path_m", result.path_m)
-        .field("shortest_m", episode->shortest_m)
-        .field("spl", result.spl)
-        .field("seed", a.seed)
-        .field("detection", ideal ? "ideal" : a.profile)
-        .end_object();
-    std::printf("%s\n", j.str().c_str());
-    return;
-  }
-  std::printf("%s: searching for %s (as \"%s\", %s), start cell (%d, %d) heading %d\n", world.scene().name.c_str(),
-              a.target.c_str(), target.category_name.c_str(), runtime::mapping_name(target.how),
-              episode->start.cell.col, episode->start.cell.row, episode->start.heading);
-  std::printf(
-      "first ranking of the known furniture (the share of where the target rests, and the neighbours the model "
-      "attended to):\n");
-  const auto& first = agent->searcher().first_ranking();
-  for (size_t i = 0; i < first.size() && i < 8; ++i)
-    std::printf("  %zu. %s\n", i + 1, explained(world, *agent, first[i]).c_str());
-  std::printf("visited:");
-  for (size_t i = 0; i < areas.size(); ++i) std::printf("%s %s", i ? "," : "", areas[i].c_str());
-  std::printf("\n%s after %d steps and %zu areas (%.2f m driven, shortest %.2f m)\n",
-              result.success ? "found" : "not found", result.steps, areas.size(), result.path_m, episode->shortest_m);
+  const SearchOutcome out{world, *agent, *episode, result, target, a.profile.empty() ? "ideal" : a.profile};
+  if (a.json)
+    print_search_json(a, out);
+  else
+    print_search_text(a, out);
 }
 
 }  // namespace
