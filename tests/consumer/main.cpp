@@ -39,7 +39,8 @@ bool use_components(const gnnav::runtime::RuntimeModel& model) {
     map_refused = true;
   }
   // search: the searcher the robot runs, one frame in a 3-cell corridor with one table
-  const KnownObject table{model.vocabulary()[0], 0, {0.5f, 0.4f, 0.f}, Box3{{0.4f, 0.f, -0.1f}, {0.6f, 0.8f, 0.1f}}, "t", -1};
+  const KnownObject table{
+      model.vocabulary()[0], 0, {0.5f, 0.4f, 0.f}, Box3{{0.4f, 0.f, -0.1f}, {0.6f, 0.8f, 0.1f}}, "t", -1};
   auto map = std::make_shared<const SearchMap>(grid, std::vector<KnownObject>{table}, DetectorProfile::kDefault);
   auto searcher = make_model_searcher(model, map, 1, model.vocabulary()[1]);
   const SearchDecision d = searcher->step({grid.world_to_cell(0, 0), 0}, {});
