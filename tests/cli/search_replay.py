@@ -12,13 +12,21 @@ from cli_support import BIN, need
 FLOORPLAN, TARGET, SEED = "FloorPlan201", "Book", 1
 
 
+def child_env():
+    """The environment for gnnav itself: without the sanitizer runtime that the suite preloads
+    for the Python interpreter (an instrumented gnnav carries its own, and two clash)."""
+    env = dict(os.environ)
+    env.pop("LD_PRELOAD", None)
+    return env
+
+
 def record(model, tmp):
     """Runs the evaluation's agent on the episode and returns its trace (docs/runtime.md)."""
     trace = os.path.join(tmp, "trace.json")
     r = subprocess.run([BIN, "search", "--model", model, "--scene", need(f"thor/scenes/{FLOORPLAN}.json"),
                         "--target", TARGET, "--seed", str(SEED), "--trace", trace,
                         "--detector-profile", need("thor/cos_pomdp/detector_params.csv")],
-                       capture_output=True, text=True, timeout=120)
+                       capture_output=True, text=True, timeout=120, env=child_env())
     assert r.returncode == 0, r.stderr
     with open(trace) as f:
         return json.load(f)

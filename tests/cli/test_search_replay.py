@@ -59,7 +59,8 @@ class Replay(TempDirCase):
                     {"op": "search_start", "target": t["target"], "options": t["options"], "detector": t["detector"]}]
         requests += [{"op": "search_step", "pose": f["pose"], "detections": f["detections"]} for f in t["frames"]]
         r = subprocess.run([BIN, "serve", "--model", self.model, "--ai2thor-aliases"],
-                           input="".join(json.dumps(q) + "\n" for q in requests), capture_output=True, text=True, timeout=120)
+                           input="".join(json.dumps(q) + "\n" for q in requests), capture_output=True, text=True, timeout=120,
+                           env=search_replay.child_env())
         self.assertEqual(r.returncode, 0, r.stderr)
         answers = [json.loads(line) for line in r.stdout.splitlines()]
         self.assertEqual(len(answers), len(requests))
@@ -81,7 +82,7 @@ class Replay(TempDirCase):
         with open(os.path.join(self.tmp, "p.csv"), "w") as f:
             f.write("class,TP_rate,FP_rate,dist\nBook,0.7,zero,1.5\n")
         r = subprocess.run([BIN, "serve", "--model", self.model], capture_output=True, text=True, timeout=60,
-                           input="".join(json.dumps(q) + "\n" for q in base + bad))
+                           input="".join(json.dumps(q) + "\n" for q in base + bad), env=search_replay.child_env())
         answers = [json.loads(line) for line in r.stdout.splitlines()]
         self.assertIn("look_cost", answers[2]["error"])
         self.assertIn("no_such_knob", answers[3]["error"])

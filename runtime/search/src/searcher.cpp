@@ -345,7 +345,15 @@ std::vector<double> Searcher::weighed_shares() const {
   std::vector<std::string> places;
   std::vector<double> tempered(share.begin(), share.begin() + static_cast<long>(known));
   double sum = 0;
-  for (size_t a = 0; a < known; ++a) places.push_back(place_key(places_.object(static_cast<int>(a)))), sum += share[a];
+  bool found_here = false;  // memory has found the target on one of these areas
+  for (size_t a = 0; a < known; ++a) {
+    places.push_back(place_key(places_.object(static_cast<int>(a))));
+    sum += share[a];
+    found_here = found_here || memory_->last_position(memory_label_, places.back()).has_value();
+  }
+  // Misses alone say where the target was not seen, not where it is: a fixture found on none of
+  // the areas (a television on the wall) would be pushed away from the furniture it stands by.
+  if (!found_here) return share;
   const std::vector<double> belief = memory_->belief(memory_label_, places, tempered, memory_day_);
   double belief_sum = 0;
   for (double b : belief) belief_sum += b;

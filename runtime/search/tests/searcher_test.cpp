@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "gnnav/common/error.h"
+#include "gnnav/runtime/home_memory.h"
 #include "gnnav/runtime/searcher.h"
 
 namespace gnnav::runtime {
@@ -55,6 +56,24 @@ TEST(Searcher, AStrongPriorSendsTheRobotToTheFarAreaAndNoPriorWeightDoesNot) {
   Searcher ignoring = searcher({0.02, 0.98}, o);
   EXPECT_EQ(ignoring.step({{6, 1}, 2}, {}).area, 0);
   EXPECT_EQ(ignoring.first_ranking().front().object, 1);  // the ranking is still the prior's
+}
+
+// From x = 1.6 m nearest-first takes the near table. A find of the apple on the far table in the
+// home's memory sends the robot there; misses alone (the apple not seen at the near table) say
+// nothing of where it is and change nothing.
+TEST(Searcher, AFindInMemorySendsTheRobotThereAndMissesAloneChangeNothing) {
+  const SceneGraph places = known_scene(two_tables()->known());
+  const std::string near = place_key(places.object(0)), far = place_key(places.object(1));
+  HomeMemory misses(1);
+  for (double day = 0; day < 6; ++day) misses.add(MemoryRecord("Apple", near, day, MemoryKind::kMissed));
+  Searcher a = searcher({1, 1});
+  a.use_memory(misses, "Apple", 6);
+  EXPECT_EQ(a.step({{6, 1}, 2}, {}).area, 0);
+  HomeMemory found(1);
+  found.add(MemoryRecord("Apple", far, 0, MemoryKind::kFound, Eigen::Vector3f(5.0f, 0.85f, 1.0f)));
+  Searcher b = searcher({1, 1});
+  b.use_memory(found, "Apple", 1);
+  EXPECT_EQ(b.step({{6, 1}, 2}, {}).area, 1);
 }
 
 TEST(Searcher, VerifiesASightingBeforeSayingDone) {
