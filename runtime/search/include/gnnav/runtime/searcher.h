@@ -97,8 +97,9 @@ class Searcher {
 
   // Weighs the areas by the home's memory too (the memory's posterior, with the tempered prior
   // shares as its prior: home_memory.h), and records what this search sees for it. `memory`
-  // must outlive the searcher. `sightings`: a find is recorded once seen at one spot this often
-  // (MemoryRecorder).
+  // must outlive the searcher. A memory with no find of the target on any area (misses only)
+  // leaves the shares as they are. `sightings`: a find is recorded once seen at one spot this
+  // often (MemoryRecorder).
   void use_memory(const HomeMemory& memory, std::string label, double day, int sightings = 2);
   std::vector<MemoryRecord> memory_records() const;
 
