@@ -48,9 +48,14 @@ gnnav_program(gnnav-data "add_graph_command" SOURCES graph_command.cpp graph_exp
 gnnav_program(gnnav-learn "add_train_command,add_model_command,add_goal_train_command"
   SOURCES train_command.cpp model_command.cpp model_export_command.cpp goal_train_command.cpp
   LIBS gnnav::train gnnav::models gnnav::dataset gnnav::runtime gnnav::eval gnnav_report_schemas)
-gnnav_program(gnnav-robot "add_serve_command,add_search_command,add_goal_command,add_plan_command,add_memory_command"
-  SOURCES serve_command.cpp search_command.cpp goal_command.cpp memory_command.cpp searcher_options.cpp
-  LIBS gnnav_serve_protocol gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_tasks gnnav::eval)
+# The robot's program: the runtime and the searcher, never the simulator (no gnnav::eval).
+gnnav_program(gnnav-robot "add_serve_command,add_memory_command"
+  SOURCES serve_command.cpp memory_command.cpp
+  LIBS gnnav_serve_protocol gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_search)
+# The simulator's commands: one search, goals and plans in an AI2-THOR floorplan.
+gnnav_program(gnnav-sim "add_search_command,add_goal_command,add_plan_command"
+  SOURCES search_command.cpp goal_command.cpp searcher_options.cpp
+  LIBS gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_tasks gnnav::runtime_search gnnav::eval)
 gnnav_program(gnnav-eval "add_eval_command" SOURCES eval_command.cpp eval_memory_command.cpp searcher_options.cpp
   LIBS gnnav::eval gnnav::dataset gnnav::runtime gnnav::runtime_labels gnnav::train)
 gnnav_program(gnnav-pipeline "add_pipeline_command"
@@ -60,5 +65,5 @@ gnnav_program(gnnav-pipeline "add_pipeline_command"
 # The dispatcher: no library at all, so `gnnav --help` is instant; it runs the programs above.
 add_executable(gnnav main.cpp)
 gnnav_set_warnings(gnnav)
-add_dependencies(gnnav gnnav-data gnnav-learn gnnav-robot gnnav-eval gnnav-pipeline)
+add_dependencies(gnnav gnnav-data gnnav-learn gnnav-robot gnnav-sim gnnav-eval gnnav-pipeline)
 install(TARGETS gnnav RUNTIME DESTINATION bin)

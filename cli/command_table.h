@@ -4,7 +4,8 @@
 // itself (execv) with the program for the command, so a command loads only what it needs:
 //   gnnav-data      graph                                  the dataset stage (simdjson, ICU, WordNet, libzip)
 //   gnnav-learn     train, embeddings, model, goal train   the trainer (Ceres, SuiteSparse, OpenCV for curves)
-//   gnnav-robot     serve, search, goal, plan, memory             the runtime and the simulator, never the trainer
+//   gnnav-robot     serve, memory                          the runtime and its searcher: no simulator, no trainer
+//   gnnav-sim       search, goal, plan                     the simulator's commands (eval's AI2-THOR world)
 //   gnnav-eval      eval                                   evaluations (the link baselines need the trainer's
 //   heuristics) gnnav-pipeline  pipeline                               runs the others as child processes (yaml-cpp)
 // The programs sit beside `gnnav` in the build tree, and in LIBEXECDIR/gnnav when installed.
@@ -27,11 +28,12 @@ inline constexpr CommandRoute kCommandRoutes[] = {
     {"embeddings", "", "gnnav-learn", "Word vectors for node features"},
     {"model", "", "gnnav-learn", "Inspect a model file, or export it in PyTorch's layout"},
     {"goal", "train", "gnnav-learn", "Train the goal parser"},
-    {"goal", "", "gnnav-robot",
+    {"goal", "", "gnnav-sim",
      "Instructions to goals (action, object, subject), e.g. \"cut bread knife\"; `goal train` trains the parser"},
-    {"plan", "", "gnnav-robot",
+    {"plan", "", "gnnav-sim",
      "An instruction to a goal and an optimal plan in an AI2-THOR floorplan, with search steps for unseen objects"},
-    {"search", "", "gnnav-robot", "Search for an object in an AI2-THOR floorplan with ideal detections"},
+    {"search", "", "gnnav-sim",
+     "Search for an object in an AI2-THOR floorplan with the searcher the robot runs (ideal or noisy detection)"},
     {"serve", "", "gnnav-robot", "The runtime as a JSON-lines service on stdin/stdout (for robots in any language)"},
     {"memory", "", "gnnav-robot",
      "A home's memory of where things were found: `memory inspect FILE` shows each type's likeliest places"},

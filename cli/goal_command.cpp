@@ -2,7 +2,7 @@
 //   gnnav goal "Cut the bread with the knife."      one JSON object
 //   gnnav goal --file FILE                          JSON lines, one per instruction line
 // (`gnnav goal train` is in goal_train_command.cpp: it needs the trainer, which this program,
-// gnnav-robot, never loads.)
+// gnnav-sim, never loads.)
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>

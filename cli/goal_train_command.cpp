@@ -1,5 +1,5 @@
 // `gnnav goal train`: the goal parser, trained on the SGL templates and the built-in cut
-// templates (gnnav-learn; parsing with it is `gnnav goal`, in gnnav-robot).
+// templates (gnnav-learn; parsing with it is `gnnav goal`, in gnnav-sim).
 //   gnnav goal train --templates sgl_templates.json --embeddings glove.gnnv --out goal.safetensors
 #include <cstdio>
 #include <memory>

@@ -30,7 +30,7 @@ gnnav_library(gnnav_train train
   src/training_curve.cpp
   src/word_vector_import.cpp)
 # The sources that bring Ceres (and with it glog, gflags, CHOLMOD) stay units of their own, out
-# of the unity build's batches: a program that links gnnav_train for something else (gnnav-robot)
+# of the unity build's batches: a program that links gnnav_train for something else (gnnav-sim)
 # then never pulls their objects in, and --as-needed leaves those libraries off its load list.
 set_source_files_properties(src/platt.cpp src/heuristics.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(gnnav_train
