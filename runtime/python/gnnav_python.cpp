@@ -42,6 +42,21 @@ namespace {
 
 Eigen::Vector3f vec3(const std::array<float, 3>& p) { return {p[0], p[1], p[2]}; }
 
+// Detections as Python gives them: {"label", "position", "category"?, "stationary"?, "parent"?}.
+std::vector<Detection> detections_of(const std::vector<py::dict>& detections) {
+  std::vector<Detection> ds;
+  for (const auto& d : detections) {
+    Detection x;
+    x.label = d["label"].cast<std::string>();
+    x.category = d.contains("category") ? d["category"].cast<int>() : -1;
+    x.position = vec3(d["position"].cast<std::array<float, 3>>());
+    x.stationary = d.contains("stationary") && d["stationary"].cast<bool>();
+    x.parent = d.contains("parent") ? d["parent"].cast<int>() : -1;
+    ds.push_back(std::move(x));
+  }
+  return ds;
+}
+
 py::dict area_dict(const SceneGraph& scene, const Ranked& r) {
   py::dict d;
   d["object"] = r.object;
@@ -209,17 +224,7 @@ void bind_search_session(py::module_& m) {
       .def(
           "observe",
           [](SearchSession& s, const std::vector<py::dict>& detections) {
-            std::vector<Detection> ds;
-            for (const auto& d : detections) {
-              Detection x;
-              x.label = d["label"].cast<std::string>();
-              x.category = d.contains("category") ? d["category"].cast<int>() : -1;
-              x.position = vec3(d["position"].cast<std::array<float, 3>>());
-              x.stationary = d.contains("stationary") && d["stationary"].cast<bool>();
-              x.parent = d.contains("parent") ? d["parent"].cast<int>() : -1;
-              ds.push_back(std::move(x));
-            }
-            return s.observe(ds);
+            return s.observe(detections_of(detections));
           },
           py::arg("detections"))
       .def("record_steps", &SearchSession::record_steps, py::arg("steps"))
@@ -294,19 +299,6 @@ SearcherOptions searcher_options(const std::optional<py::dict>& d) {
   if (d)
     for (const auto& [key, value] : *d) set_searcher_option(o, key.cast<std::string>(), value.cast<double>());
   return o;
-}
-
-std::vector<Detection> detections_of(const std::vector<py::dict>& detections) {
-  std::vector<Detection> ds;
-  for (const auto& d : detections) {
-    Detection x;
-    x.label = d["label"].cast<std::string>();
-    x.category = d.contains("category") ? d["category"].cast<int>() : -1;
-    x.position = vec3(d["position"].cast<std::array<float, 3>>());
-    x.stationary = d.contains("stationary") && d["stationary"].cast<bool>();
-    ds.push_back(std::move(x));
-  }
-  return ds;
 }
 
 py::dict decision_dict(const Searcher& s, const SearchDecision& d) {
