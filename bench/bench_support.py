@@ -1,9 +1,28 @@
-"""What the benchmark scripts share: running a child process and measuring it."""
+"""What the benchmark scripts share: their common options, and running a child process and
+measuring it."""
+import argparse
 import os
 import subprocess
 import sys
 import tempfile
 import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def bench_parser(*, embeddings=False, work=False):
+    """The options the scripts share: the gnnav binary, ../shared and --json; the word vectors
+    (--embeddings) and a folder for generated inputs (--work) where a script asks for them."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--gnnav", default=os.path.join(ROOT, "build", "cli", "gnnav"))
+    ap.add_argument("--shared", default=os.path.join(ROOT, "..", "shared"))
+    if embeddings:
+        ap.add_argument("--embeddings", default=os.path.join(ROOT, "build", "wink-glove-100d.gnnv"))
+    if work:
+        ap.add_argument("--work", default="/tmp/gnnav-bench")
+    ap.add_argument("--json", default=None, help="write the results here as JSON")
+    return ap
 
 
 def measure(cmd):

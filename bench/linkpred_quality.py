@@ -7,18 +7,14 @@ reference with `--seed s` (it draws its own split with the same protocol). The h
 scored by gnnav on gnnav's split.
 
 Usage: bench/linkpred_quality.py [--seeds 5] [--json out.json] [-- extra gnnav train flags]"""
-import argparse, json, os, statistics, struct, subprocess, sys, tempfile
+import json, os, statistics, struct, subprocess, sys, tempfile
+from bench_support import HERE, ROOT, bench_parser
 import numpy as np  # Debian's python3-numpy: run this with /usr/bin/python3
 
-here = os.path.dirname(os.path.abspath(__file__))
-root = os.path.dirname(here)
-ap = argparse.ArgumentParser()
-ap.add_argument("--gnnav", default=os.path.join(root, "build", "cli", "gnnav"))
-ap.add_argument("--shared", default=os.path.join(root, "..", "shared"))
-ap.add_argument("--embeddings", default=os.path.join(root, "build", "wink-glove-100d.gnnv"))
+here, root = HERE, ROOT
+ap = bench_parser(embeddings=True, work=False)
 ap.add_argument("--seeds", type=int, default=5)
 ap.add_argument("--threads", type=int, default=2)
-ap.add_argument("--json", default=None)
 ap.add_argument("train_flags", nargs="*", help="extra flags for gnnav train (after --)")
 a = ap.parse_args()
 work = tempfile.mkdtemp(prefix="gnnav_quality_")

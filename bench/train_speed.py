@@ -5,19 +5,13 @@ bench/make_synthetic_graph.py (5,000 categories, 300,000 edges), same thread cou
 Both train the same model (GAT 8x8 -> 64, MLP predictor, full batch, fresh 1:1 negatives).
 gnnav skips the heuristics here (--heuristics none): they are not part of an epoch.
 Usage: bench/train_speed.py [--epochs 10] [--threads 2] [--json out.json]"""
-from bench_support import measure
-import argparse, json, os, subprocess, sys, time
+from bench_support import HERE, ROOT, bench_parser, measure
+import json, os, subprocess, sys, time
 
-here = os.path.dirname(os.path.abspath(__file__))
-root = os.path.dirname(here)
-ap = argparse.ArgumentParser()
-ap.add_argument("--gnnav", default=os.path.join(root, "build", "cli", "gnnav"))
-ap.add_argument("--shared", default=os.path.join(root, "..", "shared"))
-ap.add_argument("--embeddings", default=os.path.join(root, "build", "wink-glove-100d.gnnv"))
-ap.add_argument("--work", default="/tmp/gnnav-bench")
+here, root = HERE, ROOT
+ap = bench_parser(embeddings=True, work=True)
 ap.add_argument("--epochs", type=int, default=10)
 ap.add_argument("--threads", type=int, default=2)
-ap.add_argument("--json", default=None)
 a = ap.parse_args()
 os.makedirs(a.work, exist_ok=True)
 tsv = os.path.join(a.work, "synth_5000_300000.tsv")

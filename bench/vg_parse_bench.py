@@ -9,8 +9,7 @@ baseline does. Prints a Markdown table and writes JSON to --json.
 
 Usage: bench/vg_parse_bench.py [--gnnav build/cli/gnnav] [--work /tmp/gnnav-bench] [--repeat 3]
 """
-from bench_support import measure
-import argparse
+from bench_support import HERE, ROOT, bench_parser, measure
 import json
 import os
 import statistics
@@ -18,14 +17,9 @@ import subprocess
 import sys
 import time
 
-here = os.path.dirname(os.path.abspath(__file__))
-root = os.path.dirname(here)
-ap = argparse.ArgumentParser()
-ap.add_argument("--gnnav", default=os.path.join(root, "build", "cli", "gnnav"))
-ap.add_argument("--shared", default=os.path.join(root, "..", "shared"))
-ap.add_argument("--work", default="/tmp/gnnav-bench")
+here, root = HERE, ROOT
+ap = bench_parser(embeddings=False, work=True)
 ap.add_argument("--repeat", type=int, default=3)
-ap.add_argument("--json", default=None)
 a = ap.parse_args()
 os.makedirs(a.work, exist_ok=True)
 vg = os.path.join(a.work, "vg_scale.json")

@@ -118,60 +118,18 @@ EXTRAS = {
     ],
 }
 
-SYNSETS = {
-    "alarm clock": "alarm_clock.n.01", "apple": "apple.n.01",
-    "apron": "apron.n.01", "armchair": "armchair.n.01",
-    "banana": "banana.n.02", "basket": "basket.n.01",
-    "bathtub": "bathtub.n.01", "bed": "bed.n.01", "blanket": "blanket.n.01",
-    "book": "book.n.01", "bottle": "bottle.n.01", "bowl": "bowl.n.01",
-    "bread": "bread.n.01", "cabinet": "cabinet.n.01", "cable": "cable.n.02",
-    "café table": "table.n.02", "calendar": "calendar.n.02",
-    "candle": "candle.n.01", "cat": "cat.n.01", "chair": "chair.n.01",
-    "clock": "clock.n.01", "coffee maker": "coffee_maker.n.01",
-    "coffee table": "coffee_table.n.01", "computer": "computer.n.01",
-    "couch": "sofa.n.01", "counter": "counter.n.01",
-    "countertop": "countertop.n.01", "crème brûlée": "custard.n.01",
-    "cup": "cup.n.01", "curtain": "curtain.n.01",
-    "cushion": "cushion.n.03", "cutting board": "chopping_board.n.01",
-    "desk": "desk.n.01", "dog": "dog.n.01", "drawer": "drawer.n.01",
-    "dresser": "dresser.n.01", "faucet": "faucet.n.01", "fan": "fan.n.01",
-    "floor": "floor.n.01", "flowers": "flower.n.01", "fork": "fork.n.01",
-    "fridge": "electric_refrigerator.n.01", "glass": "glass.n.02",
-    "glasses": "spectacles.n.01", "handle": "handle.n.01",
-    "headboard": "headboard.n.01", "jalapeño": "jalapeno.n.02",
-    "kettle": "kettle.n.01", "keyboard": "keyboard.n.01",
-    "knife": "knife.n.01", "lamp": "lamp.n.02", "laptop": "laptop.n.01",
-    "lid": "lid.n.02", "light": "light.n.02", "magazine": "magazine.n.01",
-    "magnet": "magnet.n.01", "man": "man.n.01",
-    "microwave": "microwave.n.02", "mirror": "mirror.n.01",
-    "monitor": "monitor.n.04", "mouse": "mouse.n.04",
-    "mouse pad": "mousepad.n.01", "mug": "mug.n.04", "napkin": "napkin.n.01",
-    "nightstand": "nightstand.n.01", "night stand": "nightstand.n.01",
-    "notebook": "notebook.n.01", "oven": "oven.n.01", "pan": "pan.n.01",
-    "paper": "paper.n.01", "pen": "pen.n.01", "person": "person.n.01",
-    "phone": "telephone.n.01", "cell phone": "cellular_telephone.n.01",
-    "picture": "picture.n.01", "pillow": "pillow.n.01",
-    "plant": "plant.n.02", "plate": "plate.n.04", "pot": "pot.n.01",
-    "printer": "printer.n.03", "refrigerator": "electric_refrigerator.n.01",
-    "remote": "remote_control.n.01", "rug": "rug.n.01",
-    "screen": "screen.n.03", "shampoo": "shampoo.n.01",
-    "sheet": "sheet.n.03", "shelf": "shelf.n.01", "shirt": "shirt.n.01",
-    "shower curtain": "shower_curtain.n.01", "side table": "table.n.02",
-    "sink": "sink.n.01", "slippers": "slipper.n.01", "soap": "soap.n.01",
-    "soap dispenser": "soap_dispenser.n.01", "sofa": "sofa.n.01",
-    "speaker": "loudspeaker.n.01", "spoon": "spoon.n.01",
-    "stove": "stove.n.02", "table": "table.n.02",
-    "teddy bear": "teddy.n.01", "television": "television_receiver.n.01",
-    "tv": "television_receiver.n.01", "tile": "tile.n.01",
-    "tissue box": "box.n.01", "toaster": "toaster.n.02",
-    "toilet": "toilet.n.02", "toilet paper": "toilet_tissue.n.01",
-    "tomato": "tomato.n.01", "toothbrush": "toothbrush.n.01",
-    "toothpaste": "toothpaste.n.01", "towel": "towel.n.01",
-    "towel rack": "towel_rack.n.01", "trash can": "ashcan.n.01",
-    "garbage can": "ashcan.n.01", "tv stand": "stand.n.04",
-    "vase": "vase.n.01", "wall": "wall.n.01", "window": "window.n.01",
-    "woman": "woman.n.01",
-}
+def read_synsets(path):
+    """name -> WordNet synset id, from household_synsets.tsv beside this script."""
+    out = {}
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            if line.strip() and not line.startswith("#"):
+                name, synset = line.rstrip("\n").split("\t")
+                out[name] = synset
+    return out
+
+
+SYNSETS = read_synsets(os.path.join(os.path.dirname(os.path.abspath(__file__)), "household_synsets.tsv"))
 
 PRED_SYNSETS = {
     "on": ["on.r.01"], "in": ["in.r.01"], "near": ["near.r.01"],

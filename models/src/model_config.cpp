@@ -46,13 +46,10 @@ std::string ModelConfig::to_json() const {
   j.field("features", features_name(features)).field("glove_dim", glove_dim).field("learned_dim", learned_dim);
   j.field("num_nodes", num_nodes);
   j.key("layers").begin_array();
-  for (const auto& l : layers)
-    j.begin_object()
-        .field("heads", l.heads)
-        .field("channels", l.channels)
-        .field("concat", l.concat)
-        .field("elu", l.elu)
-        .end_object();
+  for (const auto& l : layers) {
+    j.begin_object().field("heads", l.heads).field("channels", l.channels);
+    j.field("concat", l.concat).field("elu", l.elu).end_object();
+  }
   j.end_array();
   j.field("negative_slope", static_cast<double>(negative_slope));
   j.field("feature_dropout", static_cast<double>(feature_dropout));

@@ -192,6 +192,71 @@ const Node& define_of(const Context& cx, const Node& doc, const char* kind, std:
   return doc;
 }
 
+// A whole "(define (KIND NAME) (:section ...) ...)" document, read, with its context for errors;
+// section(i) is the i-th section after the head, with its name.
+struct Definition {
+  Reader reader;
+  Node doc;
+  Context cx;
+  Definition(std::string_view text, const std::string& source, const char* kind, std::string& name)
+      : reader(text, source), doc(reader.read_document()), cx{reader} {
+    define_of(cx, doc, kind, name);
+  }
+  Definition(const Definition&) = delete;
+  Definition& operator=(const Definition&) = delete;
+  size_t sections() const { return doc.items.size() < 2 ? 0 : doc.items.size() - 2; }
+  std::pair<const Node&, const std::string&> section(size_t i) const {
+    const Node& s = cx.list(doc.items[i + 2], "a section \"(:...)\"");
+    if (s.items.empty()) cx.fail(s, "expected a section name");
+    return {s, cx.symbol(s.items[0], "a section name")};
+  }
+};
+
+void declare_predicates(const Context& cx, const Node& s, Domain& d) {
+  for (size_t k = 1; k < s.items.size(); ++k) {
+    const Node& p = cx.list(s.items[k], "a predicate \"(name ?x ...)\"");
+    if (p.items.empty()) cx.fail(p, "expected a predicate name");
+    const std::string& name = cx.symbol(p.items[0], "a predicate name");
+    if (d.arity(name) >= 0) cx.fail(p.items[0], "predicate \"" + name + "\" declared twice");
+    d.predicates.emplace_back(name, static_cast<int>(typed_list(cx, p.items, 1, true).size()));
+  }
+}
+
+bool is_declared_type(const Domain& d, const std::string& type) {
+  return type == "object" ||
+         std::any_of(d.types.begin(), d.types.end(), [&](const TypedName& t) { return t.name == type; });
+}
+
+// "(:action NAME :parameters (...) :precondition F :effect E)"
+Action action_of(const Context& cx, const Node& s, const Domain& d) {
+  Action a;
+  if (s.items.size() < 2) cx.fail(s, "expected an action name");
+  a.name = cx.symbol(s.items[1], "an action name");
+  std::set<std::string> vars;
+  bool has_effect = false;
+  for (size_t k = 2; k < s.items.size(); k += 2) {
+    const std::string& part = cx.symbol(s.items[k], ":parameters, :precondition or :effect");
+    if (k + 1 >= s.items.size()) cx.fail(s.items[k], "expected a value after " + part);
+    const Node& v = s.items[k + 1];
+    if (part == ":parameters") {
+      a.parameters = typed_list(cx, cx.list(v, "a parameter list").items, 0, true);
+      for (const auto& p : a.parameters) {
+        if (!vars.insert(p.name).second) cx.fail(v, "parameter " + p.name + " twice");
+        if (!is_declared_type(d, p.type)) cx.fail(v, "undeclared type \"" + p.type + "\"");
+      }
+    } else if (part == ":precondition") {
+      a.precondition = formula_of(cx, v, d, vars, nullptr);
+    } else if (part == ":effect") {
+      effect_of(cx, v, d, vars, a);
+      has_effect = true;
+    } else {
+      cx.fail(s.items[k], "expected :parameters, :precondition or :effect, not " + part);
+    }
+  }
+  if (!has_effect) cx.fail(s, "action \"" + a.name + "\" has no :effect");
+  return a;
+}
+
 }  // namespace
 
 bool Domain::is_subtype(const std::string& type, const std::string& of) const {
@@ -212,56 +277,20 @@ int Domain::arity(const std::string& p) const {
 }
 
 Domain parse_domain(std::string_view text, const std::string& source) {
-  Reader reader(text, source);
-  const Node doc = reader.read_document();
-  const Context cx{reader};
   Domain d;
-  define_of(cx, doc, "domain", d.name);
+  const Definition def(text, source, "domain", d.name);
+  const Context& cx = def.cx;
   std::set<std::string> seen_sections;
-  for (size_t i = 2; i < doc.items.size(); ++i) {
-    const Node& s = cx.list(doc.items[i], "a section \"(:...)\"");
-    if (s.items.empty()) cx.fail(s, "expected a section name");
-    const std::string& key = cx.symbol(s.items[0], "a section name");
+  for (size_t i = 0; i < def.sections(); ++i) {
+    const auto [s, key] = def.section(i);
     if (key != ":action" && !seen_sections.insert(key).second) cx.fail(s.items[0], "a second " + key + " section");
     if (key == ":requirements") continue;
     if (key == ":types") {
       d.types = typed_list(cx, s.items, 1, false);
     } else if (key == ":predicates") {
-      for (size_t k = 1; k < s.items.size(); ++k) {
-        const Node& p = cx.list(s.items[k], "a predicate \"(name ?x ...)\"");
-        if (p.items.empty()) cx.fail(p, "expected a predicate name");
-        const std::string& name = cx.symbol(p.items[0], "a predicate name");
-        if (d.arity(name) >= 0) cx.fail(p.items[0], "predicate \"" + name + "\" declared twice");
-        d.predicates.emplace_back(name, static_cast<int>(typed_list(cx, p.items, 1, true).size()));
-      }
+      declare_predicates(cx, s, d);
     } else if (key == ":action") {
-      Action a;
-      if (s.items.size() < 2) cx.fail(s, "expected an action name");
-      a.name = cx.symbol(s.items[1], "an action name");
-      std::set<std::string> vars;
-      bool has_effect = false;
-      for (size_t k = 2; k < s.items.size(); k += 2) {
-        const std::string& part = cx.symbol(s.items[k], ":parameters, :precondition or :effect");
-        if (k + 1 >= s.items.size()) cx.fail(s.items[k], "expected a value after " + part);
-        const Node& v = s.items[k + 1];
-        if (part == ":parameters") {
-          a.parameters = typed_list(cx, cx.list(v, "a parameter list").items, 0, true);
-          for (const auto& p : a.parameters) {
-            if (!vars.insert(p.name).second) cx.fail(v, "parameter " + p.name + " twice");
-            if (p.type != "object" &&
-                std::none_of(d.types.begin(), d.types.end(), [&](const TypedName& t) { return t.name == p.type; }))
-              cx.fail(v, "undeclared type \"" + p.type + "\"");
-          }
-        } else if (part == ":precondition") {
-          a.precondition = formula_of(cx, v, d, vars, nullptr);
-        } else if (part == ":effect") {
-          effect_of(cx, v, d, vars, a);
-          has_effect = true;
-        } else {
-          cx.fail(s.items[k], "expected :parameters, :precondition or :effect, not " + part);
-        }
-      }
-      if (!has_effect) cx.fail(s, "action \"" + a.name + "\" has no :effect");
+      Action a = action_of(cx, s, d);
       if (std::any_of(d.actions.begin(), d.actions.end(), [&](const Action& x) { return x.name == a.name; }))
         cx.fail(s.items[1], "action \"" + a.name + "\" defined twice");
       d.actions.push_back(std::move(a));
@@ -273,17 +302,13 @@ Domain parse_domain(std::string_view text, const std::string& source) {
 }
 
 Problem parse_problem(std::string_view text, const std::string& source, const Domain& d) {
-  Reader reader(text, source);
-  const Node doc = reader.read_document();
-  const Context cx{reader};
   Problem p;
-  define_of(cx, doc, "problem", p.name);
+  const Definition def(text, source, "problem", p.name);
+  const Context& cx = def.cx;
   std::set<std::string> objects;
   bool has_goal = false;
-  for (size_t i = 2; i < doc.items.size(); ++i) {
-    const Node& s = cx.list(doc.items[i], "a section \"(:...)\"");
-    if (s.items.empty()) cx.fail(s, "expected a section name");
-    const std::string& key = cx.symbol(s.items[0], "a section name");
+  for (size_t i = 0; i < def.sections(); ++i) {
+    const auto [s, key] = def.section(i);
     if (key == ":domain") {
       if (s.items.size() != 2) cx.fail(s, "expected \"(:domain NAME)\"");
       p.domain = cx.symbol(s.items[1], "a domain name");
@@ -293,9 +318,7 @@ Problem parse_problem(std::string_view text, const std::string& source, const Do
       p.objects = typed_list(cx, s.items, 1, false);
       for (const auto& o : p.objects) {
         if (!objects.insert(o.name).second) cx.fail(s, "object \"" + o.name + "\" declared twice");
-        if (o.type != "object" &&
-            std::none_of(d.types.begin(), d.types.end(), [&](const TypedName& t) { return t.name == o.type; }))
-          cx.fail(s, "undeclared type \"" + o.type + "\" of object \"" + o.name + "\"");
+        if (!is_declared_type(d, o.type)) cx.fail(s, "undeclared type \"" + o.type + "\" of object \"" + o.name + "\"");
       }
     } else if (key == ":init") {
       for (size_t k = 1; k < s.items.size(); ++k) p.init.push_back(atom_of(cx, s.items[k], d, {}, &objects));
@@ -307,7 +330,7 @@ Problem parse_problem(std::string_view text, const std::string& source, const Do
       cx.fail(s.items[0], "unsupported section " + key + " (expected :domain, :objects, :init or :goal)");
     }
   }
-  if (!has_goal) cx.fail(doc, "the problem has no :goal");
+  if (!has_goal) cx.fail(def.doc, "the problem has no :goal");
   return p;
 }
 
