@@ -10,6 +10,7 @@
 #include "gnnav/common/random.h"
 #include "gnnav/common/text_lines.h"
 #include "gnnav/models/goal_model.h"
+#include "gnnav/runtime/household.h"
 
 std::string_view gnnav_cut_templates();
 std::string_view gnnav_goal_phrasings();
@@ -27,24 +28,8 @@ namespace {
 
 constexpr int kClean = 0, kCook = 1, kCut = 2, kPlace = 3, kDeliver = 4;
 
-// AI2-THOR object types by kind, when no object_types.csv is given.
-const std::vector<std::string> kPickupable = {
-    "Apple",          "Book",       "Bottle",     "Bowl",         "Bread",      "ButterKnife", "Candle",
-    "CellPhone",      "Cloth",      "CreditCard", "Cup",          "DishSponge", "Egg",         "Fork",
-    "Kettle",         "KeyChain",   "Knife",      "Ladle",        "Lettuce",    "Mug",         "Pan",
-    "PaperTowelRoll", "Pen",        "Pencil",     "PepperShaker", "Plate",      "Pot",         "Potato",
-    "RemoteControl",  "SaltShaker", "SoapBar",    "SoapBottle",   "Spatula",    "Spoon",       "SprayBottle",
-    "Statue",         "Tomato",     "Towel",      "Vase",         "Watch",      "WineBottle"};
-const std::vector<std::string> kReceptacle = {"Bowl",      "Box",         "Cabinet", "CoffeeMachine", "CounterTop",
-                                              "Cup",       "DiningTable", "Drawer",  "Fridge",        "GarbageCan",
-                                              "Microwave", "Mug",         "Pan",     "Plate",         "Pot",
-                                              "Shelf",     "SideTable",   "Sink",    "Sofa",          "Toaster"};
-const std::vector<std::string> kCleanable = {"Bowl", "ButterKnife", "Cup",   "Fork", "Knife",   "Ladle",
-                                             "Mug",  "Pan",         "Plate", "Pot",  "Spatula", "Spoon"};
-const std::vector<std::string> kSliceable = {"Apple", "Bread", "Lettuce", "Potato", "Tomato"};
-// What the paper's cook task heats (in AI2-THOR only bread, eggs and potatoes change when cooked,
-// but people warm tomatoes and the like too).
-const std::vector<std::string> kCookable = {"Apple", "Bread", "Egg", "Lettuce", "Potato", "Tomato"};
+// AI2-THOR object types by kind, when no object_types.csv is given: the household domain's list.
+const runtime::HouseholdTypes& kTypes = runtime::household_types();
 const std::vector<std::string> kStructure = {"Floor", "Wall", "Ceiling"};
 
 std::string label_of(const std::string& type) {
@@ -78,14 +63,14 @@ std::vector<std::string> labels(const std::vector<std::string>& types) {
 Kinds builtin_kinds() {
   Kinds k;
   std::set<std::string> all;
-  for (const auto* list : {&kPickupable, &kReceptacle, &kCleanable, &kSliceable})
+  for (const auto* list : {&kTypes.pickupable, &kTypes.receptacle, &kTypes.cleanable, &kTypes.sliceable})
     for (const auto& t : *list) all.insert(t);
   k.all.assign(all.begin(), all.end());
-  k.pickupable = labels(kPickupable);
-  k.receptacle = labels(kReceptacle);
-  k.cleanable = labels(kCleanable);
-  k.sliceable = labels(kSliceable);
-  k.cookable = labels(kCookable);
+  k.pickupable = labels(kTypes.pickupable);
+  k.receptacle = labels(kTypes.receptacle);
+  k.cleanable = labels(kTypes.cleanable);
+  k.sliceable = labels(kTypes.sliceable);
+  k.cookable = labels(kTypes.cookable);
   return k;
 }
 
@@ -121,7 +106,7 @@ std::vector<std::string> split_semicolons(const std::string& s) {
 Kinds read_kinds(const std::filesystem::path& csv) {
   Kinds k;
   std::map<std::string, size_t> col;
-  std::set<std::string> utensils(kCleanable.begin(), kCleanable.end());
+  std::set<std::string> utensils(kTypes.cleanable.begin(), kTypes.cleanable.end());
   for_each_line(read_whole_file(csv), [&](std::string_view line, size_t no) {
     if (line.empty()) return;
     const auto f = csv_fields(line);
@@ -153,7 +138,7 @@ Kinds read_kinds(const std::filesystem::path& csv) {
       k.compatible[label].push_back(label_of(r));
   });
   if (k.all.empty()) throw Error(csv.string() + ": no object types");
-  for (const auto& l : labels(kCookable))
+  for (const auto& l : labels(kTypes.cookable))
     if (std::find(k.pickupable.begin(), k.pickupable.end(), l) != k.pickupable.end()) k.cookable.push_back(l);
   // Beds and mirrors get dirty in AI2-THOR, but nobody washes them in a sink.
   k.cleanable.erase(std::remove_if(k.cleanable.begin(), k.cleanable.end(),

@@ -1,6 +1,7 @@
 #include "gnnav/runtime/household.h"
 
 #include <algorithm>
+#include <cctype>
 #include <set>
 
 std::string_view gnnav_household_domain();  // domains/household.pddl, compiled in (gnnav_embed_file)
@@ -14,19 +15,53 @@ const pddl::Domain& household_domain() {
   return d;
 }
 
+const HouseholdTypes& household_types() {
+  static const HouseholdTypes t{
+      {"Apple",          "Book",       "Bottle",     "Bowl",         "Bread",      "ButterKnife", "Candle",
+       "CellPhone",      "Cloth",      "CreditCard", "Cup",          "DishSponge", "Egg",         "Fork",
+       "Kettle",         "KeyChain",   "Knife",      "Ladle",        "Lettuce",    "Mug",         "Pan",
+       "PaperTowelRoll", "Pen",        "Pencil",     "PepperShaker", "Plate",      "Pot",         "Potato",
+       "RemoteControl",  "SaltShaker", "SoapBar",    "SoapBottle",   "Spatula",    "Spoon",       "SprayBottle",
+       "Statue",         "Tomato",     "Towel",      "Vase",         "Watch",      "WineBottle"},
+      {"Bowl",   "Box",    "Cabinet",    "CoffeeMachine", "CounterTop", "Cup",    "DiningTable",
+       "Drawer", "Fridge", "GarbageCan", "Microwave",     "Mug",        "Pan",    "Plate",
+       "Pot",    "Shelf",  "SideTable",  "Sink",          "Sofa",       "Toaster"},
+      {"Bowl", "ButterKnife", "Cup", "Fork", "Knife", "Ladle", "Mug", "Pan", "Plate", "Pot", "Spatula", "Spoon"},
+      {"Apple", "Bread", "Lettuce", "Potato", "Tomato"},
+      // What the paper's cook task heats (in AI2-THOR only bread, eggs and potatoes change when
+      // cooked, but people warm tomatoes and the like too).
+      {"Apple", "Bread", "Egg", "Lettuce", "Potato", "Tomato"}};
+  return t;
+}
+
 namespace {
 
-// Item classes that are receptacles too, and those that can be sliced: the flags an unseen
-// item gets (the scene cannot say, it has not seen it).
-const std::set<std::string> kItemReceptacles = {"bowl", "box", "cup", "mug", "pan", "plate", "pot"};
-const std::set<std::string> kSliceable = {"apple", "bread", "lettuce", "potato", "tomato"};
-const std::set<std::string> kItems = {
-    "apple",          "book",       "bottle",     "bowl",         "bread",      "butterknife", "candle",
-    "cellphone",      "cloth",      "creditcard", "cup",          "dishsponge", "egg",         "fork",
-    "kettle",         "keychain",   "knife",      "ladle",        "lettuce",    "mug",         "pan",
-    "papertowelroll", "pen",        "pencil",     "peppershaker", "plate",      "pot",         "potato",
-    "remotecontrol",  "saltshaker", "soapbar",    "soapbottle",   "spatula",    "spoon",       "spraybottle",
-    "statue",         "tomato",     "towel",      "vase",         "watch",      "winebottle"};
+std::string lower_case(const std::string& type) {
+  std::string s;
+  for (char c : type) s.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  return s;
+}
+
+std::set<std::string> lower_case(const std::vector<std::string>& types) {
+  std::set<std::string> out;
+  for (const auto& t : types) out.insert(lower_case(t));
+  return out;
+}
+
+// The classes an unseen item may have (the problem's PDDL types are lower case), and the flags
+// it gets: the scene cannot say, it has not seen it.
+const std::set<std::string>& item_classes() {
+  static const std::set<std::string> s = lower_case(household_types().pickupable);
+  return s;
+}
+bool item_is_receptacle(const std::string& cls) {
+  static const std::set<std::string> s = lower_case(household_types().receptacle);
+  return s.count(cls) > 0;
+}
+bool item_is_sliceable(const std::string& cls) {
+  static const std::set<std::string> s = lower_case(household_types().sliceable);
+  return s.count(cls) > 0;
+}
 
 // The objects a problem is drawn from (the scene's, and an unseen item for each class the goal
 // needs that the scene lacks) and the names of those the problem keeps.
@@ -41,13 +76,13 @@ std::optional<std::string> choose_household_object(HouseholdDraft& d, const std:
   for (const auto& o : d.objects)
     if (o.type == cls && (!best || (o.seen && !best->seen))) best = &o;
   if (best) return best->name;
-  if (!kItems.count(cls)) return std::nullopt;
+  if (!item_classes().count(cls)) return std::nullopt;
   TaskObject o;
   o.name = cls;
   o.type = cls;
   o.item = true;
-  o.receptacle = kItemReceptacles.count(cls) > 0;
-  o.sliceable = kSliceable.count(cls) > 0;
+  o.receptacle = item_is_receptacle(cls);
+  o.sliceable = item_is_sliceable(cls);
   o.knife = cls == "knife";
   o.seen = false;
   d.objects.push_back(o);

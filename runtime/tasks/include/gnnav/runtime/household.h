@@ -16,6 +16,18 @@
 
 namespace gnnav::runtime {
 
+// AI2-THOR's object types (5.0 names, "ButterKnife") by what the household tasks do with
+// them: the one list, read by the problems below (an unseen item's traits) and by the goal
+// parser's training sentences (train/goal_data.cpp) when no object_types.csv is given.
+struct HouseholdTypes {
+  std::vector<std::string> pickupable;  // the hand can carry it
+  std::vector<std::string> receptacle;  // things go in or on it (furniture, appliances, dishes)
+  std::vector<std::string> cleanable;   // the clean task's utensils and dishes
+  std::vector<std::string> sliceable;   // the cut task's
+  std::vector<std::string> cookable;    // what the cook task heats
+};
+const HouseholdTypes& household_types();
+
 std::string_view household_domain_pddl();
 const pddl::Domain& household_domain();  // parsed once
 
