@@ -62,7 +62,7 @@ if(GNNAV_SANITIZE)
   add_link_options(${GNNAV_SANITIZE_FLAGS})
 endif()
 # libFuzzer's coverage counters go only into the code a fuzz target can reach (the stages below
-# up to runtime/, and cli's serve protocol and pipeline config). Training, evaluation and the
+# up to runtime/, and the serve protocol and the pipeline config). Training, evaluation and the
 # commands never see fuzzed input, and the counters and comparison hooks in their Eigen loops
 # made the sanitizer suite some 1.7 times slower.
 set(GNNAV_FUZZ_COVERAGE_FLAGS "")
@@ -77,15 +77,20 @@ endif()
 
 get_directory_property(gnnav_compile_options COMPILE_OPTIONS)
 add_compile_options(${GNNAV_FUZZ_COVERAGE_FLAGS})
-add_subdirectory(common)
-add_subdirectory(names)
-add_subdirectory(dataset)
-add_subdirectory(models)
-add_subdirectory(runtime)
+# The parts, each a folder, bottom up (docs/architecture.md draws them):
+add_subdirectory(common)    # gnnav::common    JSON, progress lines, atomic output, errors
+add_subdirectory(names)     # gnnav::names     names to canonical categories (WordNet)
+add_subdirectory(dataset)   # gnnav::dataset   VG relationships.json -> co-occurrence graph
+add_subdirectory(models)    # gnnav::models    the GAT once: config, weight file, forward pass
+add_subdirectory(runtime)   # gnnav::runtime_* what the robot links (runtime/CMakeLists.txt)
 set_directory_properties(PROPERTIES COMPILE_OPTIONS "${gnnav_compile_options}")  # without the coverage
-add_subdirectory(train)
-add_subdirectory(eval)
-add_subdirectory(cli)
+add_subdirectory(serve)     # gnnav::serve     the JSON-lines protocol of `gnnav serve`
+add_subdirectory(pipeline)  # gnnav::pipeline  the YAML config of `gnnav pipeline`
+add_subdirectory(scoring)   # gnnav::scoring   AUC, AP, Platt calibration, heuristics
+add_subdirectory(train)     # gnnav::train     autodiff, the trainers, weight export
+add_subdirectory(sim)       # gnnav::sim       the AI2-THOR world, detector, episodes, known map
+add_subdirectory(eval)      # gnnav::eval      the benchmarks and the baselines over sim
+add_subdirectory(cli)       # the commands (gnnav, gnnav-robot, gnnav-sim, ...)
 if(GNNAV_ROS)
   add_subdirectory(ros)
 endif()

@@ -1,31 +1,10 @@
-# The `gnnav` program: one subcommand per job (graph now; train, search, eval, ... later).
+# cli/: the commands and nothing else. The `gnnav` dispatcher runs one program per group of
+# commands (command_table.h); each program links only the libraries its commands use.
 find_package(CLI11 REQUIRED)
-# The serve protocol as a library of its own: the command, its fuzz target and the soak test
-# drive the same code.
-add_library(gnnav_serve_protocol STATIC serve_protocol.cpp serve_memory.cpp serve_searcher.cpp)
-target_include_directories(gnnav_serve_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gnnav_serve_protocol PUBLIC gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_search gnnav::models gnnav::common)
-gnnav_set_warnings(gnnav_serve_protocol)
-target_compile_options(gnnav_serve_protocol PRIVATE ${GNNAV_FUZZ_COVERAGE_FLAGS})  # a fuzz target reads it
-
-# The pipeline config reader, a library for the same reason (its fuzz target).
-find_package(yaml-cpp REQUIRED)
-add_library(gnnav_pipeline_config STATIC pipeline_config.cpp)
-target_include_directories(gnnav_pipeline_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gnnav_pipeline_config PUBLIC gnnav::common PRIVATE yaml-cpp)
-gnnav_set_warnings(gnnav_pipeline_config)
-target_compile_options(gnnav_pipeline_config PRIVATE ${GNNAV_FUZZ_COVERAGE_FLAGS})  # a fuzz target reads it
-
-# The report schemas that one program writes and another reads back (train_report.h).
-add_library(gnnav_report_schemas STATIC train_report.cpp)
-target_include_directories(gnnav_report_schemas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gnnav_report_schemas PUBLIC gnnav::common)
-gnnav_set_warnings(gnnav_report_schemas)
-
-# The embedded default's sample kitchen (eval/data/sample_thor) for `gnnav pipeline`.
+# The embedded default's sample kitchen (sim/data/sample_thor) for `gnnav pipeline`.
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
-gnnav_embed_file(${_gen}/sample_kitchen_scene.cpp gnnav_sample_kitchen_scene ${PROJECT_SOURCE_DIR}/eval/data/sample_thor/scenes/SampleKitchen.json)
-gnnav_embed_file(${_gen}/sample_kitchen_reachable.cpp gnnav_sample_kitchen_reachable ${PROJECT_SOURCE_DIR}/eval/data/sample_thor/reachable/SampleKitchen.json)
+gnnav_embed_file(${_gen}/sample_kitchen_scene.cpp gnnav_sample_kitchen_scene ${PROJECT_SOURCE_DIR}/sim/data/sample_thor/scenes/SampleKitchen.json)
+gnnav_embed_file(${_gen}/sample_kitchen_reachable.cpp gnnav_sample_kitchen_reachable ${PROJECT_SOURCE_DIR}/sim/data/sample_thor/reachable/SampleKitchen.json)
 
 # The programs (command_table.h): each links only the stages its commands need, and
 # --as-needed keeps a shared library out of a program that calls nothing in it, so the
@@ -47,23 +26,24 @@ include(GNUInstallDirs)
 gnnav_program(gnnav-data "add_graph_command" SOURCES graph_command.cpp graph_export_command.cpp LIBS gnnav::dataset gnnav::models)
 gnnav_program(gnnav-learn "add_train_command,add_model_command,add_goal_train_command"
   SOURCES train_command.cpp model_command.cpp model_export_command.cpp goal_train_command.cpp
-  LIBS gnnav::train gnnav::models gnnav::dataset gnnav::runtime gnnav::eval gnnav_report_schemas)
+  LIBS gnnav::train gnnav::train_report gnnav::models gnnav::dataset gnnav::runtime_core gnnav::eval)
 # The robot's program: the runtime and the searcher, never the simulator (no gnnav::eval).
 gnnav_program(gnnav-robot "add_serve_command,add_memory_command"
   SOURCES serve_command.cpp memory_command.cpp
-  LIBS gnnav_serve_protocol gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_search)
+  LIBS gnnav::serve gnnav::runtime_core gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_search)
 # The simulator's commands: one search, goals and plans in an AI2-THOR floorplan.
 gnnav_program(gnnav-sim "add_search_command,add_goal_command,add_plan_command"
   SOURCES search_command.cpp goal_command.cpp searcher_options.cpp
-  LIBS gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_tasks gnnav::runtime_search gnnav::eval)
+  LIBS gnnav::runtime_core gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_tasks gnnav::runtime_search gnnav::sim gnnav::eval)
 gnnav_program(gnnav-eval "add_eval_command" SOURCES eval_command.cpp eval_memory_command.cpp searcher_options.cpp
-  LIBS gnnav::eval gnnav::dataset gnnav::runtime gnnav::runtime_labels gnnav::train)
+  LIBS gnnav::eval gnnav::sim gnnav::dataset gnnav::runtime_core gnnav::runtime_labels)
 gnnav_program(gnnav-pipeline "add_pipeline_command"
   SOURCES pipeline_command.cpp ${_gen}/sample_kitchen_scene.cpp ${_gen}/sample_kitchen_reachable.cpp
-  LIBS gnnav_pipeline_config gnnav_report_schemas gnnav::eval_reports gnnav::dataset gnnav::runtime gnnav::models)
+  LIBS gnnav::pipeline gnnav::train_report gnnav::eval_reports gnnav::dataset gnnav::runtime_core gnnav::models)
 
 # The dispatcher: no library at all, so `gnnav --help` is instant; it runs the programs above.
 add_executable(gnnav main.cpp)
+target_include_directories(gnnav PRIVATE ${GNNAV_GENERATED_INCLUDE})  # the version, and no library
 gnnav_set_warnings(gnnav)
 add_dependencies(gnnav gnnav-data gnnav-learn gnnav-robot gnnav-sim gnnav-eval gnnav-pipeline)
 install(TARGETS gnnav RUNTIME DESTINATION bin)

@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "gnnav/common/error.h"
+#include "gnnav/common/version.h"
 #include "self_executable.h"
 
 namespace gnnav::cli {
@@ -39,7 +40,7 @@ std::string default_word_vectors() {
 int run_command_line(int argc, char** argv, std::initializer_list<AddCommand> commands) {
   CLI::App app{"gnnav: zero-shot object search with a large-scale object relationship prior (GNN-Nav)", "gnnav"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "gnnav 0.1.0");
+  app.set_version_flag("--version", std::string("gnnav ") + kVersion);
   for (AddCommand add : commands) add(app);
   try {
     app.parse(argc, argv);

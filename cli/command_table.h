@@ -2,12 +2,13 @@
 // The commands of `gnnav` and the program that runs each. `gnnav` itself (main.cpp) is a small
 // dispatcher that loads no heavy library: it prints the list below for --help and replaces
 // itself (execv) with the program for the command, so a command loads only what it needs:
-//   gnnav-data      graph                                  the dataset stage (simdjson, ICU, WordNet, libzip)
-//   gnnav-learn     train, embeddings, model, goal train   the trainer (Ceres, SuiteSparse, OpenCV for curves)
-//   gnnav-robot     serve, memory                          the runtime and its searcher: no simulator, no trainer
-//   gnnav-sim       search, goal, plan                     the simulator's commands (eval's AI2-THOR world)
-//   gnnav-eval      eval                                   evaluations (the link baselines need the trainer's
-//   heuristics) gnnav-pipeline  pipeline                               runs the others as child processes (yaml-cpp)
+//   gnnav-data      graph                         the dataset stage (simdjson, ICU, WordNet, libzip)
+//   gnnav-learn     train, embeddings, model,     the trainer (Ceres, SuiteSparse, OpenCV for curves)
+//                   goal train
+//   gnnav-robot     serve, memory                 the runtime and its searcher: no simulator, no trainer
+//   gnnav-sim       search, goal, plan            the simulator's commands (sim/, the AI2-THOR world)
+//   gnnav-eval      eval                          the benchmarks (eval/, with scoring/; no trainer)
+//   gnnav-pipeline  pipeline                      runs the others as child processes (yaml-cpp)
 // The programs sit beside `gnnav` in the build tree, and in LIBEXECDIR/gnnav when installed.
 #include <string_view>
 

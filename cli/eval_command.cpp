@@ -18,10 +18,10 @@
 #include "gnnav/eval/linkpred_thor.h"
 #include "gnnav/eval/prior_benchmark.h"
 #include "gnnav/eval/search_benchmark.h"
-#include "gnnav/eval/thor_links.h"
 #include "gnnav/models/word_vectors.h"
 #include "gnnav/runtime/goal_parser.h"
 #include "gnnav/runtime/labelled_model.h"
+#include "gnnav/sim/thor_links.h"
 #include "searcher_options.h"
 
 namespace gnnav::cli {
@@ -38,20 +38,20 @@ struct LinkPredThorArgs {
 };
 
 // The 120 floorplans, in numeric order (FloorPlan1 .. FloorPlan430).
-std::vector<eval::ThorScene> load_floorplans(const fs::path& data) {
+std::vector<sim::ThorScene> load_floorplans(const fs::path& data) {
   const fs::path dir = data / "scenes";
   if (!fs::is_directory(dir))
     throw Error(dir.string() + ": not a directory (expected --data to be ../shared/data/thor)");
   std::vector<std::pair<int, fs::path>> files;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string stem = e.path().stem().string();
-    if (e.path().extension() != ".json" || eval::room_type_of(stem).empty()) continue;
+    if (e.path().extension() != ".json" || sim::room_type_of(stem).empty()) continue;
     files.emplace_back(std::stoi(stem.substr(9)), e.path());
   }
   std::sort(files.begin(), files.end());
   if (files.empty()) throw Error(dir.string() + ": no FloorPlanN.json files");
-  std::vector<eval::ThorScene> scenes;
-  for (const auto& [n, p] : files) scenes.push_back(eval::load_thor_scene(p));
+  std::vector<sim::ThorScene> scenes;
+  for (const auto& [n, p] : files) scenes.push_back(sim::load_thor_scene(p));
   return scenes;
 }
 
@@ -75,7 +75,7 @@ void run_linkpred_thor(const LinkPredThorArgs& a) {
   const runtime::RuntimeModel& model = labelled.model();
   const runtime::LabelMapper& mapper = labelled.mapper();
   const auto scenes = load_floorplans(a.data);
-  const auto truth = eval::thor_link_truth(scenes);
+  const auto truth = sim::thor_link_truth(scenes);
 
   // The VG graph: a graph file as `gnnav graph` wrote it, or count tables built the same way
   // (the defaults of `gnnav graph --counts`), by default the VG counts between THOR classes.

@@ -17,13 +17,13 @@
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/text_lines.h"
-#include "gnnav/eval/floorplans.h"
 #include "gnnav/eval/task_execution.h"
 #include "gnnav/eval/thor_tasks.h"
 #include "gnnav/runtime/goal_parser.h"
 #include "gnnav/runtime/household.h"
 #include "gnnav/runtime/label_mapper.h"
 #include "gnnav/runtime/task_planner.h"
+#include "gnnav/sim/floorplans.h"
 
 namespace gnnav::cli {
 namespace {
@@ -125,16 +125,16 @@ void run_simulated_plan(const PlanArgs& a, runtime::GoalParser& parser) {
       a.link_model.empty() ? build_model("link-thor101.safetensors", "scripts/build.sh trains it; or give --link-model")
                            : a.link_model);
   const fs::path scene_path(a.scene);
-  const fs::path reachable = eval::reachable_for_scene(scene_path);
-  const eval::SearchWorld world(eval::load_thor_scene(a.scene), runtime::load_thor_reachable(reachable));
+  const fs::path reachable = sim::reachable_for_scene(scene_path);
+  const sim::SearchWorld world(sim::load_thor_scene(a.scene), runtime::load_thor_reachable(reachable));
   runtime::LabelMapperOptions lo;
   lo.ai2thor_aliases = true;
   const runtime::LabelMapper mapper(model, nullptr, lo);
-  eval::CategoryOf categories;
+  sim::CategoryOf categories;
   for (const auto& o : world.scene().objects)
     if (!categories.count(o.type)) categories[o.type] = mapper.map(o.type).category;
   const auto goal = parser.parse(a.instruction);
-  const auto episode = eval::draw_episode(world, 0, world.scene().objects.front().type, a.seed, false);
+  const auto episode = sim::draw_episode(world, 0, world.scene().objects.front().type, a.seed, false);
   eval::TaskExecutionOptions eo;
   eo.open_containers = a.open_containers;
   const auto r = eval::execute_instruction(world, model, categories, parser, a.instruction,
@@ -164,7 +164,7 @@ void run_plan(const PlanArgs& a) {
   runtime::GoalParser parser = runtime::GoalParser::load(model);
   if (a.simulate) return run_simulated_plan(a, parser);
   const runtime::Goal goal = parser.parse(a.instruction);
-  const eval::ThorScene scene = eval::load_thor_scene(a.scene);
+  const sim::ThorScene scene = sim::load_thor_scene(a.scene);
   std::string why;
   const auto problem = runtime::household_problem(eval::thor_task_objects(scene, a.items_seen),
                                                   {goal.action, goal.object, goal.subject}, &why);

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "command_table.h"
+#include "gnnav/common/version.h"
 #include "self_executable.h"
 
 namespace {
@@ -48,7 +49,7 @@ int main(int argc, char** argv) {
     return argc < 2 ? 1 : 0;
   }
   if (!std::strcmp(argv[1], "--version")) {
-    std::printf("gnnav 0.1.0\n");
+    std::printf("gnnav %s\n", gnnav::kVersion);
     return 0;
   }
   const std::string_view program = program_for(argc, argv);

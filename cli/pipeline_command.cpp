@@ -25,12 +25,12 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/dataset/graph_file.h"
 #include "gnnav/eval/linkpred_report.h"
+#include "gnnav/pipeline/pipeline_config.h"
 #include "gnnav/runtime/runtime_model.h"
-#include "pipeline_config.h"
-#include "train_report.h"
+#include "gnnav/train/train_report.h"
 
 extern char** environ;
-// The sample kitchen (eval/data/sample_thor), compiled in so the embedded default needs no path.
+// The sample kitchen (sim/data/sample_thor), compiled in so the embedded default needs no path.
 std::string_view gnnav_sample_kitchen_scene();
 std::string_view gnnav_sample_kitchen_reachable();
 
@@ -128,7 +128,7 @@ class Progress {
 };
 
 struct RunResult {
-  PipelineRun run;
+  pipeline::PipelineRun run;
   fs::path dir;
   double val_auc = 0, test_accuracy = 0, test_auc = 0, test_ap = 0, seconds = 0;
   int epochs = 0, best_epoch = 0;
@@ -160,7 +160,7 @@ void print_ranking(const JsonValue& search, const std::string& file) {
   }
 }
 
-std::string options_json(const std::map<std::string, std::string>& shared, const PipelineRun& run) {
+std::string options_json(const std::map<std::string, std::string>& shared, const pipeline::PipelineRun& run) {
   JsonWriter j(0);
   j.begin_object();
   for (const auto& [k, v] : shared) j.field(k, v);
@@ -173,8 +173,8 @@ std::string options_json(const std::map<std::string, std::string>& shared, const
 // files go, and its stage lines.
 struct PipelineJob {
   std::string config_file;  // empty: the embedded default
-  PipelineConfig config;
-  std::vector<PipelineRun> runs;
+  pipeline::PipelineConfig config;
+  std::vector<pipeline::PipelineRun> runs;
   fs::path out, logs, graph_dir, embeddings, exported;
   Progress progress;
 };
@@ -187,11 +187,11 @@ struct PipelineOutcome {
   std::optional<JsonValue> search, plan, simulated;
 };
 
-PipelineConfig resolve_pipeline_config(const PipelineArgs& a) {
-  PipelineConfig c = a.config.empty() ? PipelineConfig{} : load_pipeline_config(a.config);
+pipeline::PipelineConfig resolve_pipeline_config(const PipelineArgs& a) {
+  pipeline::PipelineConfig c = a.config.empty() ? pipeline::PipelineConfig{} : pipeline::load_pipeline_config(a.config);
   if (!a.vg.empty()) {
     // A user's Visual Genome in place of the config's (or the embedded) graph source.
-    c.graph_source = PipelineConfig::GraphSource::kVg;
+    c.graph_source = pipeline::PipelineConfig::GraphSource::kVg;
     c.graph_files.assign(a.vg.begin(), a.vg.end());
     if (a.config.empty()) c.name = "vg";
   }
@@ -201,7 +201,7 @@ PipelineConfig resolve_pipeline_config(const PipelineArgs& a) {
 
 // The embedded default: the household sample and the VG150 spatial counts, one run, and a
 // search and a plan in the compiled-in sample kitchen, written out for the stages (and the user) to read.
-void use_sample_kitchen(const fs::path& out, PipelineConfig& c) {
+void use_sample_kitchen(const fs::path& out, pipeline::PipelineConfig& c) {
   const fs::path thor = out / "sample_thor";
   fs::create_directories(thor / "scenes");
   fs::create_directories(thor / "reachable");
@@ -214,7 +214,7 @@ void use_sample_kitchen(const fs::path& out, PipelineConfig& c) {
   c.plan.open_containers = true;  // the knife is in a closed drawer
 }
 
-fs::path pipeline_embeddings(const PipelineConfig& c) {
+fs::path pipeline_embeddings(const pipeline::PipelineConfig& c) {
   const fs::path embeddings =
       !c.embeddings.empty()
           ? c.embeddings
@@ -225,7 +225,7 @@ fs::path pipeline_embeddings(const PipelineConfig& c) {
 }
 
 // The scenes and data the config names, checked before any stage runs.
-void check_pipeline_inputs(const std::string& config_file, const PipelineConfig& c) {
+void check_pipeline_inputs(const std::string& config_file, const pipeline::PipelineConfig& c) {
   for (const auto& p : {c.search.scene, c.search.reachable, c.plan.scene, c.thor})
     if (!p.empty() && !fs::exists(p))
       throw Error((config_file.empty() ? std::string("gnnav pipeline") : config_file) + ": " + p.string() +
@@ -233,11 +233,11 @@ void check_pipeline_inputs(const std::string& config_file, const PipelineConfig&
 }
 
 PipelineJob prepare_pipeline_job(const PipelineArgs& a) {
-  PipelineConfig c = resolve_pipeline_config(a);
+  pipeline::PipelineConfig c = resolve_pipeline_config(a);
   const fs::path out = !a.out.empty() ? fs::path(a.out) : !c.out.empty() ? c.out : fs::path("out") / c.name;
   fs::create_directories(out / "logs");
   if (a.config.empty()) use_sample_kitchen(out, c);
-  std::vector<PipelineRun> runs = expand_sweep(c);
+  std::vector<pipeline::PipelineRun> runs = pipeline::expand_sweep(c);
   const fs::path embeddings = pipeline_embeddings(c);
   check_pipeline_inputs(a.config, c);
   return PipelineJob{.config_file = a.config,
@@ -251,17 +251,18 @@ PipelineJob prepare_pipeline_job(const PipelineArgs& a) {
                      .progress = Progress(a.quiet)};
 }
 
-const char* graph_source_description(PipelineConfig::GraphSource source) {
-  if (source == PipelineConfig::GraphSource::kSample)
+const char* graph_source_description(pipeline::PipelineConfig::GraphSource source) {
+  if (source == pipeline::PipelineConfig::GraphSource::kSample)
     return "the embedded default (household sample, VG150 spatial counts)";
-  return source == PipelineConfig::GraphSource::kVg ? "Visual Genome relationships" : "count tables";
+  return source == pipeline::PipelineConfig::GraphSource::kVg ? "Visual Genome relationships" : "count tables";
 }
 
-std::vector<std::string> graph_stage_args(const PipelineConfig& c, const fs::path& graph_dir) {
+std::vector<std::string> graph_stage_args(const pipeline::PipelineConfig& c, const fs::path& graph_dir) {
   std::vector<std::string> g = {"graph", "-q", "--out", graph_dir.string()};
-  if (c.graph_source == PipelineConfig::GraphSource::kSample) g.insert(g.end(), {"--sample", "--vg150-sample"});
+  if (c.graph_source == pipeline::PipelineConfig::GraphSource::kSample)
+    g.insert(g.end(), {"--sample", "--vg150-sample"});
   for (const auto& f : c.graph_files) {
-    g.push_back(c.graph_source == PipelineConfig::GraphSource::kVg ? "--vg" : "--counts");
+    g.push_back(c.graph_source == pipeline::PipelineConfig::GraphSource::kVg ? "--vg" : "--counts");
     g.push_back(f.string());
   }
   if (!c.object_aliases.empty()) g.insert(g.end(), {"--object-aliases", c.object_aliases.string()});
@@ -296,7 +297,7 @@ std::vector<std::string> train_stage_args(const PipelineJob& job, const RunResul
 
 // The run's figures from its train.json, and the best classic heuristic there (by test AUC).
 void read_train_figures(RunResult& r, const fs::path& report) {
-  const TrainReportSummary rep = TrainReportSummary::from_json(read_json(report), report.string());
+  const train::TrainReportSummary rep = train::TrainReportSummary::from_json(read_json(report), report.string());
   r.val_auc = rep.val.auc;
   r.test_accuracy = rep.test.accuracy, r.test_auc = rep.test.auc, r.test_ap = rep.test.ap;
   r.epochs = rep.epochs_run, r.best_epoch = rep.best_epoch;
@@ -392,7 +393,8 @@ std::string comparison_json(const PipelineJob& job, const std::vector<RunResult>
 }
 
 // One table row per run: the swept values first, then its scores.
-std::string comparison_markdown(const PipelineConfig& c, const std::vector<RunResult>& results, const RunResult& best) {
+std::string comparison_markdown(const pipeline::PipelineConfig& c, const std::vector<RunResult>& results,
+                                const RunResult& best) {
   std::vector<std::string> keys;
   for (const auto& [k, v] : c.sweep) keys.push_back(k);
   std::string md = "# " + c.name + ": " + std::to_string(results.size()) + " runs\n\n| run |";
@@ -432,7 +434,7 @@ std::string publish_stage_output(const fs::path& tmp, const fs::path& file) {
 
 // 5a. A search with the exported model.
 std::optional<JsonValue> run_search(PipelineJob& job) {
-  const PipelineConfig& c = job.config;
+  const pipeline::PipelineConfig& c = job.config;
   if (!c.search.enabled()) return std::nullopt;
   job.progress.stage("search: " + c.search.target + " in " + c.search.scene.stem().string());
   run_gnnav("search",
@@ -446,7 +448,7 @@ std::optional<JsonValue> run_search(PipelineJob& job) {
 
 // The config's goal parser, or one trained in the job's directory.
 fs::path plan_goal_parser(PipelineJob& job) {
-  const PipelineConfig& c = job.config;
+  const pipeline::PipelineConfig& c = job.config;
   if (!c.plan.goal_parser.empty()) return c.plan.goal_parser;
   const fs::path goal_parser = job.out / "goal-parser.safetensors";
   job.progress.stage(std::string("goal parser: training on ") +
@@ -473,7 +475,7 @@ fs::path plan_goal_parser(PipelineJob& job) {
 
 // 5b. A plan with the exported model, and the same plan carried out in the simulator.
 void run_plan(PipelineJob& job, PipelineOutcome& o) {
-  const PipelineConfig& c = job.config;
+  const pipeline::PipelineConfig& c = job.config;
   if (!c.plan.enabled()) return;
   const fs::path goal_parser = plan_goal_parser(job);
   job.progress.stage("plan: \"" + c.plan.instruction + "\" in " + c.plan.scene.stem().string());

@@ -1,5 +1,5 @@
 // gnnav search: one object search in a real AI2-THOR floorplan: one episode of the
-// evaluation's simulator (eval/search_world.h) driven by the searcher the robot runs
+// simulator (sim/search_world.h, run by eval/single_search.h) driven by the searcher the robot runs
 // (runtime/search/searcher.h) with the learned prior, like the paper's Fig. 4 runs. Ideal
 // detection by default; --detector-profile draws detections, false ones too, from a profile's
 // rates. --trace writes every frame the searcher saw and what it decided (the replay tests
@@ -14,15 +14,16 @@
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
-#include "gnnav/eval/floorplans.h"
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/search_benchmark.h"
-#include "gnnav/eval/search_world.h"
+#include "gnnav/eval/single_search.h"
 #include "gnnav/runtime/label_mapper.h"
 #include "gnnav/runtime/labelled_model.h"
 #include "gnnav/runtime/search_picture.h"
 #include "gnnav/runtime/search_session.h"
 #include "gnnav/runtime/searcher_setup.h"
+#include "gnnav/sim/floorplans.h"
+#include "gnnav/sim/search_world.h"
 #include "searcher_options.h"
 
 namespace gnnav::cli {
@@ -39,13 +40,13 @@ struct SearchArgs {
 };
 
 // The label of a searcher area (scene id; detections beyond the known objects by their label).
-std::string area_label(const eval::SearchWorld& w, const eval::SearcherAgent& agent, int area) {
+std::string area_label(const sim::SearchWorld& w, const eval::SearcherAgent& agent, int area) {
   const int o = agent.thor_object(area);
   return o >= 0 ? w.scene().objects[static_cast<size_t>(o)].type : "(found)";
 }
 
 // "CounterTop 0.21, because of Sink, Toaster"
-std::string explained(const eval::SearchWorld& w, const eval::SearcherAgent& agent, const runtime::Ranked& r) {
+std::string explained(const sim::SearchWorld& w, const eval::SearcherAgent& agent, const runtime::Ranked& r) {
   char p[32];
   std::snprintf(p, sizeof p, " %.2f", r.share);
   std::string out = area_label(w, agent, r.object) + p;
@@ -56,7 +57,7 @@ std::string explained(const eval::SearchWorld& w, const eval::SearcherAgent& age
 
 // The first ranking: every known object with its share, calibrated probability and the model's
 // explanation.
-void write_ranking(JsonWriter& j, const eval::SearchWorld& w, const eval::SearcherAgent& agent) {
+void write_ranking(JsonWriter& j, const sim::SearchWorld& w, const eval::SearcherAgent& agent) {
   j.key("ranking").begin_array();
   for (const auto& r : agent.searcher().first_ranking()) {
     j.begin_object()
@@ -77,7 +78,7 @@ void write_pose(JsonWriter& j, const runtime::OccupancyGrid& g, const runtime::P
 
 // The trace (docs/runtime.md, "Replaying a search"): the map, the known objects, the target,
 // the searcher's options and the detector's rates it was told, then every frame.
-std::string trace_json(const eval::SearchWorld& w, const eval::SearcherAgent& agent, const std::string& target) {
+std::string trace_json(const sim::SearchWorld& w, const eval::SearcherAgent& agent, const std::string& target) {
   const runtime::SearchMap& map = agent.searcher().map();
   const runtime::OccupancyGrid& g = map.grid();
   JsonWriter j(0);
@@ -124,10 +125,10 @@ std::string trace_json(const eval::SearchWorld& w, const eval::SearcherAgent& ag
 
 // What one search did, for its printing.
 struct SearchOutcome {
-  const eval::SearchWorld& world;
+  const sim::SearchWorld& world;
   const eval::SearcherAgent& agent;
-  const eval::Episode& episode;
-  const eval::EpisodeResult& result;
+  const sim::Episode& episode;
+  const sim::EpisodeResult& result;
   const runtime::LabelMapping& target;
   std::string detection;
 };
@@ -192,54 +193,25 @@ void run_search(const SearchArgs& a) {
   lo.alias_files = a.aliases;
   lo.ai2thor_aliases = true;  // the scenes speak AI2-THOR 5.0
   const runtime::LabelledModel labelled(a.model, a.vectors, lo);
-  const runtime::RuntimeModel& model = labelled.model();
-  const runtime::LabelMapper& mapper = labelled.mapper();
-  const std::string reachable = a.reachable.empty() ? eval::reachable_for_scene(a.scene).string() : a.reachable;
-  if (!std::filesystem::exists(reachable))
-    throw Error(
-        reachable +
-        ": no reachable grid there (the AI2-THOR layout puts it in ../reachable beside scenes/; or give --reachable)");
-  const eval::SearchWorld world(eval::load_thor_scene(a.scene), runtime::load_thor_reachable(reachable));
-  if (world.objects_of_type(a.target).empty())
-    throw Error(a.scene + ": no object of type " + a.target + " in this floorplan");
-  const auto target = mapper.map(a.target);
-  if (target.category < 0)
-    throw Error("gnnav search: the target \"" + a.target + "\" does not map onto the model's vocabulary");
-  eval::CategoryOf categories;
-  for (const auto& o : world.scene().objects)
-    if (!categories.count(o.type)) categories[o.type] = mapper.map(o.type).category;
-
-  bool visible = false;
-  for (int o : world.objects_of_type(a.target)) visible = visible || !world.hidden(o);
-  if (!visible)
+  eval::SingleSearchOptions o;
+  o.scene = a.scene;
+  o.reachable = a.reachable;
+  o.target = a.target;
+  o.searcher = a.searcher;
+  o.detector_profile = a.profile;
+  o.ideal_range_m = a.detect_range;
+  o.seed = a.seed;
+  o.keep_trace = !a.trace.empty();
+  const eval::SingleSearch s = eval::run_single_search(o, labelled.model(), labelled.mapper());
+  if (!s.target_visible)
     std::fprintf(stderr, "gnnav search: note: every %s in %s is inside a closed container; the search cannot succeed\n",
-                 a.target.c_str(), world.scene().name.c_str());
-  const auto episode = eval::draw_episode(world, 0, a.target, a.seed, false);
-  if (!episode) throw Error(reachable + ": no free cell to start from");
-  const runtime::DetectorProfile profile =
-      a.profile.empty() ? runtime::DetectorProfile() : runtime::DetectorProfile::load(a.profile);
-  const bool ideal = a.profile.empty();
-  // A noisy detector's false positives: of the target's class, and of every class the profile has for the room.
-  eval::DetectorSimulator detector(world, profile, ideal,
-                                   ideal ? std::vector<std::string>{} : std::vector<std::string>{a.target});
-  if (ideal) detector.set_ideal_range(a.detect_range);
-  runtime::DetectorRates rates = eval::told_rates(profile, world.room_type(), a.target, ideal);
-  if (ideal) rates.range_m = a.detect_range;
-  eval::PriorInputs in;
-  in.world = &world;
-  in.target = a.target;
-  in.categories = &categories;
-  in.seed = episode->seed;
-  in.start = episode->start.cell;
-  in.model = &model;
-  const auto agent = eval::make_searcher_agent("gnn", in, a.searcher, rates);
-  agent->keep_trace(!a.trace.empty());
-  const auto result = eval::run_episode(world, *episode, *agent, detector, a.searcher.max_steps);
-  if (!a.trace.empty()) write_file_atomically(a.trace, trace_json(world, *agent, a.target));
+                 a.target.c_str(), s.world->scene().name.c_str());
+  if (!a.trace.empty()) write_file_atomically(a.trace, trace_json(*s.world, *s.agent, a.target));
   if (!a.png.empty())
-    runtime::write_search_png(a.png, world.grid(),
-                              eval::episode_picture(world, *episode, "gnn", result, agent->known(), agent.get()));
-  const SearchOutcome out{world, *agent, *episode, result, target, a.profile.empty() ? "ideal" : a.profile};
+    runtime::write_search_png(
+        a.png, s.world->grid(),
+        eval::episode_picture(*s.world, s.episode, "gnn", s.result, s.agent->known(), s.agent.get()));
+  const SearchOutcome out{*s.world, *s.agent, s.episode, s.result, s.target, a.profile.empty() ? "ideal" : a.profile};
   if (a.json)
     print_search_json(a, out);
   else

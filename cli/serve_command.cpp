@@ -6,12 +6,12 @@
 
 #include "command_table.h"
 #include "commands.h"
-#include "serve_protocol.h"
+#include "gnnav/serve/serve_protocol.h"
 
 namespace gnnav::cli {
 
 void add_serve_command(CLI::App& app) {
-  auto a = std::make_shared<ServeOptions>();
+  auto a = std::make_shared<serve::ServeOptions>();
   auto* cmd = app.add_subcommand("serve", std::string(summary_of("serve")));
   cmd->add_option("--model", a->model, "The model (.safetensors) from gnnav train")
       ->required()
@@ -23,10 +23,10 @@ void add_serve_command(CLI::App& app) {
   cmd->add_flag("--ai2thor-aliases", a->ai2thor_aliases,
                 "Map AI2-THOR 5.0 type names (DiningTable, SideTable, ...) as a detector trained there says them");
   cmd->callback([a] {
-    ServeProtocol protocol(*a);
+    serve::ServeProtocol protocol(*a);
     // A client that goes away must end the server with a message, not kill it with SIGPIPE.
     std::signal(SIGPIPE, SIG_IGN);
-    if (serve_stream(protocol, stdin, stdout) == StreamEnd::kOutputClosed) {
+    if (serve::serve_stream(protocol, stdin, stdout) == serve::StreamEnd::kOutputClosed) {
       std::fprintf(stderr, "gnnav serve: the client closed the output; stopping\n");
     }
   });

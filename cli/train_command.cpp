@@ -21,10 +21,10 @@
 #include "gnnav/common/progress.h"
 #include "gnnav/dataset/graph_file.h"
 #include "gnnav/models/model_file.h"
+#include "gnnav/train/train_report.h"
 #include "gnnav/train/trainer.h"
 #include "gnnav/train/training_curve.h"
 #include "gnnav/train/word_vector_import.h"
-#include "train_report.h"
 
 namespace gnnav::cli {
 
@@ -109,9 +109,9 @@ class EpochPrinter {
 };
 
 // The report's keys other programs read back, in their shared schema (train_report.h).
-TrainReportSummary report_summary_of(const train::TrainResult& r) {
-  auto scores = [](const train::SplitMetrics& m) { return SplitScores{m.accuracy, m.auc, m.ap}; };
-  TrainReportSummary s;
+train::TrainReportSummary report_summary_of(const train::TrainResult& r) {
+  auto scores = [](const train::SplitMetrics& m) { return train::SplitScores{m.accuracy, m.auc, m.ap}; };
+  train::TrainReportSummary s;
   s.epochs_run = r.epochs_run, s.best_epoch = r.best_epoch;
   s.val = scores(r.val), s.test = scores(r.test);
   for (const auto& [name, h] : r.heuristics) s.heuristics[name] = scores(h);
@@ -141,7 +141,7 @@ std::optional<models::WordVectors> load_training_vectors(const TrainArgs& a) {
 
 // What the model file says about its training: the data, the features, the metrics.
 void stamp_model_metadata(train::TrainResult& r, const std::string& graph_bytes, const fs::path& graph_path,
-                          const std::optional<models::WordVectors>& vectors, const TrainReportSummary& summary) {
+                          const std::optional<models::WordVectors>& vectors, const train::TrainReportSummary& summary) {
   r.model.metadata["gnnav_training_data_hash"] = hex64(fnv1a64(graph_bytes));
   r.model.metadata["gnnav_training_data"] = graph_path.filename().string();
   r.model.metadata["gnnav_features_source"] = vectors ? fs::path(vectors->source()).filename().string() : "learned";
@@ -194,19 +194,16 @@ void write_report_outcome(JsonWriter& j, const train::TrainOptions& o, const tra
       .field("fallback", "deterministic random unit vector per name, scaled to the mean GloVe norm")
       .end_object();
   j.key("curve").begin_array();
-  for (const auto& e : r.log)
-    j.begin_object()
-        .field("epoch", e.epoch)
-        .field("loss", e.loss)
-        .field("val_auc", e.val_auc)
-        .field("seconds", e.seconds)
-        .end_object();
+  for (const auto& e : r.log) {
+    j.begin_object().field("epoch", e.epoch).field("loss", e.loss);
+    j.field("val_auc", e.val_auc).field("seconds", e.seconds).end_object();
+  }
   j.end_array();
 }
 
 std::string train_report_json(const TrainArgs& a, const fs::path& graph_path, const fs::path& curve,
                               const dataset::CooccurrenceGraph& g, const train::TrainResult& r,
-                              const TrainReportSummary& summary) {
+                              const train::TrainReportSummary& summary) {
   const auto& o = a.options;
   JsonWriter j;
   j.begin_object();
@@ -240,7 +237,7 @@ void run_train(TrainArgs& a) {
   const dataset::CooccurrenceGraph g = dataset::deserialize_graph(graph_bytes, graph_path.string());
   const std::optional<models::WordVectors> vectors = load_training_vectors(a);
   train::TrainResult r = train::train_link_predictor(g, vectors ? &*vectors : nullptr, a.options);
-  const TrainReportSummary summary = report_summary_of(r);
+  const train::TrainReportSummary summary = report_summary_of(r);
   stamp_model_metadata(r, graph_bytes, graph_path, vectors, summary);
 
   std::vector<train::CurvePoint> pts;

@@ -1,18 +1,20 @@
 # Installs what a robot stack builds against and exports it as the CMake package `gnnav`:
 #   find_package(gnnav REQUIRED [COMPONENTS core labels robot localization planning maps tasks search])
-#   target_link_libraries(app PRIVATE gnnav::runtime [gnnav::runtime_labels ...])
+#   target_link_libraries(app PRIVATE gnnav::runtime_core [gnnav::runtime_labels ...])
+# A component is a folder of runtime/ and a target of the same name (runtime/search ->
+# gnnav::runtime_search); core is runtime/core with the two libraries below it (common, models).
 # The trainer and the dataset stage are not part of the package: the robot never needs them.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 # One export set per component (gnnavTargets-<component>.cmake), so a consumer loads, and finds
 # the dependencies of, only the components it asks for. Targets are exported under gnnav:: with
-# short names (gnnav::runtime, not gnnav::gnnav_runtime).
-set(_gnnav_component_core common models runtime)
+# short names (gnnav::runtime_core, not gnnav::gnnav_runtime_core).
+set(_gnnav_component_core common models runtime_core)
 set(_gnnav_component_labels names runtime_labels)
 set(_gnnav_component_robot runtime_robot urdfdom)
 set(_gnnav_component_localization runtime_localization)
-set(_gnnav_component_planning runtime_maps_core)
+set(_gnnav_component_planning runtime_planning)
 set(_gnnav_component_maps runtime_maps)
 set(_gnnav_component_tasks runtime_tasks)
 set(_gnnav_component_search runtime_search)
@@ -21,11 +23,7 @@ foreach(component core labels robot localization planning maps tasks search)
   set(_targets)
   foreach(name ${_gnnav_component_${component}})
     if(TARGET gnnav_${name})
-      if(name STREQUAL "runtime_maps_core")
-        set_target_properties(gnnav_${name} PROPERTIES EXPORT_NAME runtime_planning)
-      else()
-        set_target_properties(gnnav_${name} PROPERTIES EXPORT_NAME ${name})
-      endif()
+      set_target_properties(gnnav_${name} PROPERTIES EXPORT_NAME ${name})
       list(APPEND _targets gnnav_${name})
     endif()
   endforeach()
@@ -40,12 +38,14 @@ foreach(component core labels robot localization planning maps tasks search)
   install(EXPORT gnnavTargets-${component} FILE gnnavTargets-${component}.cmake NAMESPACE gnnav::
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gnnav)
 endforeach()
-foreach(dir common/include names/include models/include runtime/include runtime/labels/include
-            runtime/robot/include runtime/localization/include runtime/maps/include runtime/tasks/include runtime/search/include)
+foreach(dir common/include names/include models/include runtime/core/include runtime/labels/include runtime/robot/include
+            runtime/localization/include runtime/planning/include runtime/maps/include runtime/tasks/include runtime/search/include)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir})
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   endif()
 endforeach()
+
+install(DIRECTORY ${GNNAV_GENERATED_INCLUDE}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/gnnavConfig.cmake.in
   ${PROJECT_BINARY_DIR}/gnnavConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gnnav)

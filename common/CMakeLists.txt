@@ -7,3 +7,7 @@ gnnav_library(gnnav_common common
   src/json_writer.cpp
   src/progress.cpp
   src/process_stats.cpp)
+# The version (gnnav/common/version.h) is generated from the project's, so it is written once.
+set(GNNAV_GENERATED_INCLUDE ${PROJECT_BINARY_DIR}/generated/include CACHE INTERNAL "")
+configure_file(version.h.in ${GNNAV_GENERATED_INCLUDE}/gnnav/common/version.h @ONLY)
+target_include_directories(gnnav_common PUBLIC $<BUILD_INTERFACE:${GNNAV_GENERATED_INCLUDE}>)

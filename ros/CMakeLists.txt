@@ -39,7 +39,7 @@ add_custom_target(gnnav_ros_interfaces DEPENDS ${_gen}/include/gnnav_ros/StartSe
 # Two layers (search_core.h says why): the core in C++20 with gnnav, the ROS side in C++17.
 add_library(gnnav_ros_core STATIC src/search_core.cpp)
 target_include_directories(gnnav_ros_core PUBLIC src)
-target_link_libraries(gnnav_ros_core PRIVATE gnnav::runtime gnnav::runtime_labels gnnav::runtime_planning gnnav::runtime_search)
+target_link_libraries(gnnav_ros_core PRIVATE gnnav::runtime_core gnnav::runtime_labels gnnav::runtime_planning gnnav::runtime_search)
 gnnav_set_warnings(gnnav_ros_core)
 
 add_library(gnnav_ros_node STATIC src/search_node.cpp)

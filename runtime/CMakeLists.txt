@@ -1,24 +1,20 @@
-# gnnav_runtime: the library the robot links. Its core depends on gnnav_models (Eigen) only,
-# never on train/ or dataset/. The optional components (labels, maps, robot description,
-# localisation, tasks) live in the subdirectories, each its own target.
-gnnav_library(gnnav_runtime runtime
-  src/context_pool.cpp
-  src/goal_parser.cpp
-  src/home_memory.cpp
-  src/home_memory_file.cpp
-  src/link_predictor.cpp
-  src/mapped_file.cpp
-  src/runtime_model.cpp
-  src/scene_encoder.cpp
-  src/scene_graph.cpp
-  src/search_session.cpp)
-target_link_libraries(gnnav_runtime PUBLIC gnnav::models)
-
-# Optional components, each its own target (the robot links only what it uses).
-add_subdirectory(localization)   # gnnav::runtime_localization: RGB-D detections to 3D, fused with Ceres
-add_subdirectory(robot)          # gnnav::runtime_robot: base footprint, camera pose, reach from the URDF (urdfdom)
-add_subdirectory(labels)         # gnnav::runtime_labels: detector labels to categories (gnnav_names, GloVe)
-add_subdirectory(maps)           # gnnav::runtime_planning (grid, A*), gnnav::runtime_maps (ROS maps, PNG; OpenCV)
-add_subdirectory(tasks)          # gnnav::runtime_tasks: PDDL, the task planner, the household domain
-add_subdirectory(search)         # gnnav::runtime_search: the searcher (areas, viewpoints, verification), on planning
-add_subdirectory(python)         # the Python module `gnnav` (pybind11)
+# runtime/: what the robot links, one library per part (the installed package's components have
+# the same names; cmake/GnnavInstall.cmake). The arrows point at what each part builds on:
+#   core          gnnav::runtime_core          model, scene graph, ranking, goal parser, memory  -> models
+#   labels        gnnav::runtime_labels        detector labels to categories (names, GloVe)      -> core, names
+#   planning      gnnav::runtime_planning      occupancy grid, A*, what a camera sees            -> core
+#   maps          gnnav::runtime_maps          ROS maps in, PNG pictures out (OpenCV)            -> planning
+#   search        gnnav::runtime_search        the searcher: areas, viewpoints, verification     -> core, planning
+#   tasks         gnnav::runtime_tasks         PDDL, the task planner, the household domain      -> core
+#   robot         gnnav::runtime_robot         base, camera and reach from the URDF (urdfdom)    -> core
+#   localization  gnnav::runtime_localization  RGB-D detections to 3D, fused with Ceres          -> core
+#   python        the Python module `gnnav` (pybind11) over core, labels, maps and search
+add_subdirectory(core)
+add_subdirectory(labels)
+add_subdirectory(planning)
+add_subdirectory(maps)
+add_subdirectory(search)
+add_subdirectory(tasks)
+add_subdirectory(robot)
+add_subdirectory(localization)
+add_subdirectory(python)

@@ -3,6 +3,7 @@
 # outside CI and fail loudly in CI (CI=true) when the data is missing.
 find_package(GTest REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(GoogleTest)
 
 set(GNNAV_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "The real data (../shared/data)")
@@ -21,19 +22,24 @@ target_link_libraries(gnnav_common_tests PRIVATE gnnav::common GTest::gtest_main
 gnnav_set_warnings(gnnav_common_tests)
 gtest_discover_tests(gnnav_common_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
+add_executable(gnnav_names_tests names/name_normalizer_test.cpp names/vocabulary_match_test.cpp)
+# The name normaliser's test uses the dataset's predicate table beside the names.
+target_link_libraries(gnnav_names_tests PRIVATE gnnav::names gnnav::dataset gnnav_test_support GTest::gtest_main
+  ${WORDNET_LIBRARY})
+target_include_directories(gnnav_names_tests SYSTEM PRIVATE ${WORDNET_INCLUDE_DIR})
+gnnav_set_warnings(gnnav_names_tests)
+gtest_discover_tests(gnnav_names_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+
 add_executable(gnnav_dataset_tests
   dataset/json_array_splitter_test.cpp
   dataset/vg_reader_test.cpp
-  dataset/name_normalizer_test.cpp
-  dataset/vocabulary_match_test.cpp
   dataset/graph_build_test.cpp
   dataset/graph_file_test.cpp
   dataset/graph_summary_test.cpp
   dataset/link_split_test.cpp
   dataset/count_table_test.cpp)
 target_link_libraries(gnnav_dataset_tests PRIVATE gnnav::dataset gnnav_test_support GTest::gtest_main
-  ${WORDNET_LIBRARY} PkgConfig::LIBZIP ZLIB::ZLIB)
-target_include_directories(gnnav_dataset_tests SYSTEM PRIVATE ${WORDNET_INCLUDE_DIR})
+  PkgConfig::LIBZIP ZLIB::ZLIB)
 gnnav_set_warnings(gnnav_dataset_tests)
 gtest_discover_tests(gnnav_dataset_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
@@ -42,7 +48,7 @@ add_executable(gnnav_train_tests
   train/gradient_check_test.cpp
   train/support_head_test.cpp
   train/trainer_test.cpp)
-target_link_libraries(gnnav_train_tests PRIVATE gnnav::train gnnav::runtime gnnav_test_support GTest::gtest_main)
+target_link_libraries(gnnav_train_tests PRIVATE gnnav::train gnnav::runtime_core gnnav_test_support GTest::gtest_main)
 gnnav_set_warnings(gnnav_train_tests)
 # They train on two threads: alone in the plain tree, for the reason given at the command-line
 # tests below.
@@ -53,31 +59,84 @@ endif()
 gtest_discover_tests(gnnav_train_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST
                      PROPERTIES PROCESSORS ${train_test_processors})
 
-add_executable(gnnav_runtime_tests
-  runtime/home_memory_test.cpp
-  runtime/model_loading_test.cpp
-  runtime/search_session_test.cpp)
-# The search test trains its own small model, so it links the trainer (the runtime does not).
-target_link_libraries(gnnav_runtime_tests PRIVATE gnnav::runtime gnnav::train gnnav_test_support GTest::gtest_main)
-gnnav_set_warnings(gnnav_runtime_tests)
-gtest_discover_tests(gnnav_runtime_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+# gnnav_unit_tests(NAME SOURCES... LIBS ...): a GoogleTest executable of one part, discovered
+# test by test.
+function(gnnav_unit_tests name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} gnnav_test_support GTest::gtest_main)
+  gnnav_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+endfunction()
+
+gnnav_unit_tests(gnnav_scoring_tests SOURCES scoring/scoring_test.cpp LIBS gnnav::scoring Eigen3::Eigen)
+gnnav_unit_tests(gnnav_train_report_tests SOURCES train/train_report_test.cpp LIBS gnnav::train_report)
+
+# runtime/: one executable per part, as the parts are libraries of their own.
+# The core's search test trains its own small model, so it links the trainer (the runtime does not).
+gnnav_unit_tests(gnnav_runtime_core_tests
+  SOURCES runtime/core/home_memory_test.cpp runtime/core/model_loading_test.cpp runtime/core/search_session_test.cpp
+  LIBS gnnav::runtime_core gnnav::train)
+gnnav_unit_tests(gnnav_runtime_labels_tests SOURCES runtime/labels/label_mapper_test.cpp LIBS gnnav::runtime_labels)
+gnnav_unit_tests(gnnav_runtime_planning_tests SOURCES runtime/planning/grid_planner_test.cpp LIBS gnnav::runtime_planning)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+gnnav_unit_tests(gnnav_runtime_maps_tests SOURCES runtime/maps/map_io_test.cpp runtime/maps/search_picture_test.cpp
+  LIBS gnnav::runtime_maps ${OpenCV_LIBS})
+gnnav_unit_tests(gnnav_runtime_search_tests
+  SOURCES runtime/search/detector_profile_test.cpp runtime/search/sighting_tracker_test.cpp
+          runtime/search/search_map_test.cpp runtime/search/searcher_test.cpp
+  LIBS gnnav::runtime_search)
+gnnav_unit_tests(gnnav_runtime_tasks_tests SOURCES runtime/tasks/pddl_test.cpp LIBS gnnav::runtime_tasks)
+if(TARGET gnnav_runtime_robot)
+  # The test reads limits straight from urdfdom to check the component independently
+  # (its imported targets are found again here, as imported targets are per directory).
+  find_package(urdfdom CONFIG QUIET)
+  gnnav_unit_tests(gnnav_runtime_robot_tests SOURCES runtime/robot/robot_description_test.cpp
+    LIBS gnnav::runtime_robot ${GNNAV_URDFDOM_LIBS})
+endif()
+if(TARGET gnnav_runtime_localization)
+  gnnav_unit_tests(gnnav_runtime_localization_tests SOURCES runtime/localization/localization_test.cpp
+    LIBS gnnav::runtime_localization)
+endif()
+
+gnnav_unit_tests(gnnav_sim_tests SOURCES sim/thor_links_test.cpp LIBS gnnav::sim)
 
 add_executable(gnnav_eval_tests
-  eval/thor_links_test.cpp
   eval/search_sim_test.cpp
   eval/baseline_agents_test.cpp
   eval/area_priors_test.cpp
   eval/searcher_orders_test.cpp
   eval/eval_report_schema_test.cpp)
 find_package(simdjson REQUIRED)
-target_link_libraries(gnnav_eval_tests PRIVATE gnnav::eval gnnav_test_support simdjson::simdjson GTest::gtest_main)
+target_link_libraries(gnnav_eval_tests PRIVATE gnnav::eval gnnav::sim gnnav_test_support simdjson::simdjson GTest::gtest_main)
 gnnav_set_warnings(gnnav_eval_tests)
 gtest_discover_tests(gnnav_eval_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
-add_executable(gnnav_cli_lib_tests cli_lib/train_report_test.cpp)
-target_link_libraries(gnnav_cli_lib_tests PRIVATE gnnav_report_schemas GTest::gtest_main)
-gnnav_set_warnings(gnnav_cli_lib_tests)
-gtest_discover_tests(gnnav_cli_lib_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+# The Python module (runtime/python) from Python, with the interpreter it was built for.
+if(TARGET gnnav_python)
+  add_test(NAME python.search COMMAND ${GNNAV_PYTHON_EXECUTABLE} -m unittest -v test_python_search
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/runtime/python)
+  set(python_env "PYTHONPATH=$<TARGET_FILE_DIR:gnnav_python>" "GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(GNNAV_SANITIZE)
+    # An instrumented extension module needs the sanitizer runtime loaded before the
+    # (uninstrumented) interpreter starts; the interpreter's own allocations at exit are not ours.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+      set(asan_runtime_name libclang_rt.asan-x86_64.so)
+    else()
+      set(asan_runtime_name libasan.so)
+    endif()
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${asan_runtime_name}
+                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    # libstdc++ too: ASan intercepts __cxa_throw only if the C++ runtime is there when it starts,
+    # and the interpreter is a C program (without it, the first C++ exception aborts).
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
+                    OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_env "LD_PRELOAD=${asan_runtime}:${cxx_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  set_tests_properties(python.search PROPERTIES ENVIRONMENT "${python_env}")
+  # What a test elsewhere needs to import the module (tests/cli/test_search_replay.py).
+  set(GNNAV_PYTHON_TEST_ENV "${python_env}" CACHE INTERNAL "")
+endif()
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # gnnav_cli_test(NAME MODULE TIMEOUT COST [EXTRA_ENV...]): a Python unittest module of tests/cli

@@ -43,7 +43,7 @@ std::unordered_map<std::string, std::string> read_object_synsets(const std::stri
   return out;
 }
 
-std::vector<uint32_t> same_thing_merges(const std::vector<std::string>& names, const NameNormalizer& normalizer,
+std::vector<uint32_t> same_thing_merges(const std::vector<std::string>& names, const names::NameNormalizer& normalizer,
                                         const std::unordered_map<std::string, std::string>* senses) {
   names::VocabularyMatcher::Options options;
   options.senses = senses;

@@ -73,7 +73,7 @@ void sort_and_sum(std::vector<KeyCount>& v) {
   v.resize(out);
 }
 
-std::set<std::string> read_vocabulary(const std::string& path, const NameNormalizer& normalizer) {
+std::set<std::string> read_vocabulary(const std::string& path, const names::NameNormalizer& normalizer) {
   std::set<std::string> vocab;
   for_each_line(read_whole_file(path), [&](std::string_view line, size_t) {
     if (line.empty() || line[0] == '#') return;
@@ -88,7 +88,7 @@ std::set<std::string> read_vocabulary(const std::string& path, const NameNormali
 // (which raw strings merged where).
 class Vocabulary {
  public:
-  Vocabulary(const NameNormalizer& names, const PredicateNormalizer& preds, const PredicateSelection& selection,
+  Vocabulary(const names::NameNormalizer& names, const PredicateNormalizer& preds, const PredicateSelection& selection,
              const std::set<std::string>* restrict_to)
       : names_(names), preds_(preds), selection_(selection), restrict_to_(restrict_to) {}
 
@@ -166,7 +166,7 @@ class Vocabulary {
     return id;
   }
 
-  const NameNormalizer& names_;
+  const names::NameNormalizer& names_;
   const PredicateNormalizer& preds_;
   const PredicateSelection& selection_;
   const std::set<std::string>* restrict_to_;
@@ -289,7 +289,7 @@ SourceCounts count_table(const CountTable& t, Vocabulary& vocab, GraphBuildSumma
 
 // Renames every category to the earliest spelling of the same thing (category_merge.h), in each
 // source: pairs that become one pair sum, and a pair that becomes a self pair is excluded.
-void apply_same_thing_merges(Vocabulary& vocab, const NameNormalizer& names, const std::string& synsets_file,
+void apply_same_thing_merges(Vocabulary& vocab, const names::NameNormalizer& names, const std::string& synsets_file,
                              std::vector<SourceCounts>& sources, GraphBuildSummary& summary) {
   std::vector<std::string> categories(vocab.num_categories());
   for (uint32_t c = 0; c < categories.size(); ++c) categories[c] = std::string(vocab.category_name(c));
@@ -346,8 +346,8 @@ EmbeddedInputs embedded_inputs(const GraphBuildOptions& opt) {
 
 // Aliases: user mappings first (earlier lines win), then the general lists, then the embedded
 // sources' own list.
-AliasTable load_object_aliases(const GraphBuildOptions& opt, const EmbeddedInputs& embedded) {
-  AliasTable aliases;
+names::AliasTable load_object_aliases(const GraphBuildOptions& opt, const EmbeddedInputs& embedded) {
+  names::AliasTable aliases;
   const bool camel = opt.names.split_camel_case;
   for (const auto& f : opt.mapping_files) aliases.load(f, camel);
   for (const auto& f : opt.object_alias_files) aliases.load(f, camel);
@@ -356,8 +356,8 @@ AliasTable load_object_aliases(const GraphBuildOptions& opt, const EmbeddedInput
   return aliases;
 }
 
-AliasTable load_predicate_aliases(const GraphBuildOptions& opt) {
-  AliasTable aliases;
+names::AliasTable load_predicate_aliases(const GraphBuildOptions& opt) {
+  names::AliasTable aliases;
   for (const auto& f : opt.predicate_alias_files) aliases.load(f, false);
   return aliases;
 }
@@ -378,8 +378,8 @@ struct Normalisation {
   Normalisation(const Normalisation&) = delete;
   Normalisation& operator=(const Normalisation&) = delete;
 
-  AliasTable object_aliases, predicate_aliases;
-  NameNormalizer name_normalizer;
+  names::AliasTable object_aliases, predicate_aliases;
+  names::NameNormalizer name_normalizer;
   PredicateNormalizer predicate_normalizer;
   PredicateSelection selection;
   std::set<std::string> vocabulary_set;  // --vocab, empty without it

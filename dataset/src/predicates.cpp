@@ -103,7 +103,7 @@ std::span<const std::string_view> default_spatial_predicates() { return kSpatial
 std::span<const std::string_view> default_support_predicates() { return kSupport; }
 
 std::string PredicateNormalizer::canonical(std::string_view raw) const {
-  std::string s = clean_text(raw, /*split_camel_case=*/false);
+  std::string s = names::clean_text(raw, /*split_camel_case=*/false);
   if (aliases_ != nullptr && !s.empty()) {
     if (const std::string* c = aliases_->lookup(s)) return *c;
   }

@@ -12,7 +12,7 @@
 #include "gnnav/common/error.h"
 #include "gnnav/common/progress.h"
 #include "gnnav/dataset/json_array_splitter.h"
-#include "gnnav/dataset/name_normalizer.h"
+#include "gnnav/names/name_normalizer.h"
 
 namespace gnnav::dataset {
 
@@ -184,7 +184,7 @@ bool has_word(std::string_view s) {
     if (std::isalnum(static_cast<unsigned char>(c))) return true;
     if (static_cast<unsigned char>(c) >= 0x80) ascii = false;
   }
-  return !ascii && !clean_text(s).empty();
+  return !ascii && !names::clean_text(s).empty();
 }
 
 class ImageParser {

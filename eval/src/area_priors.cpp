@@ -11,8 +11,8 @@
 #include "gnnav/common/error.h"
 #include "gnnav/common/random.h"
 #include "gnnav/dataset/predicates.h"
-#include "gnnav/eval/thor_links.h"
 #include "gnnav/names/vocabulary_match.h"
+#include "gnnav/sim/thor_links.h"
 
 namespace gnnav::eval {
 
@@ -54,7 +54,7 @@ TypeScores TypeScores::vg_support(const dataset::CountTable& table, const std::v
 }
 
 TypeScores TypeScores::vg_counts(const dataset::CooccurrenceGraph& graph, const runtime::RuntimeModel& model,
-                                 const CategoryOf& categories) {
+                                 const sim::CategoryOf& categories) {
   // Each type's node in the count graph, by the name of its model category.
   std::vector<std::pair<std::string, uint32_t>> nodes;
   for (const auto& [type, category] : categories) {
@@ -71,17 +71,17 @@ TypeScores TypeScores::vg_counts(const dataset::CooccurrenceGraph& graph, const 
   return out;
 }
 
-std::map<std::string, TypeScores> TypeScores::in_domain(const std::vector<ThorScene>& scenes) {
+std::map<std::string, TypeScores> TypeScores::in_domain(const std::vector<sim::ThorScene>& scenes) {
   std::map<std::string, TypeScores> out;
-  for (const ThorScene& scene : scenes) {
-    TypeScores& table = out[room_type_of(scene.name)];
-    for (const ThorObject& o : scene.objects) {
+  for (const sim::ThorScene& scene : scenes) {
+    TypeScores& table = out[sim::room_type_of(scene.name)];
+    for (const sim::ThorObject& o : scene.objects) {
       if (!o.pickupable) continue;
       std::set<std::string> holders;  // each fixed type once per instance
       for (const auto& pid : o.parents)
         if (const int p = scene.find(pid); p >= 0) {
-          const ThorObject& holder = scene.objects[static_cast<size_t>(p)];
-          if (is_stationary(holder) && holder.type != "Floor") holders.insert(holder.type);
+          const sim::ThorObject& holder = scene.objects[static_cast<size_t>(p)];
+          if (sim::is_stationary(holder) && holder.type != "Floor") holders.insert(holder.type);
         }
       for (const auto& h : holders) table.add(o.type, h, 1.0);
     }
@@ -103,7 +103,7 @@ std::vector<int> random_order(size_t n, uint64_t seed) {
 // The known objects by the drive from `start` to a cell within the success distance of each
 // with line of sight (nearest first; unreachable ones last, in scene order).
 std::vector<int> by_drive(const PriorInputs& in) {
-  const SearchWorld& w = *in.world;
+  const sim::SearchWorld& w = *in.world;
   const auto& g = w.grid();
   const auto at = [&](runtime::Cell c) {
     return static_cast<size_t>(c.row) * static_cast<size_t>(g.width()) + static_cast<size_t>(c.col);
@@ -166,8 +166,8 @@ std::unique_ptr<runtime::AreaPrior> model_prior(const PriorInputs& in, bool upda
   const auto t = in.categories->find(in.target);
   if (t == in.categories->end() || t->second < 0)
     throw Error("area prior: the target " + in.target + " does not map onto the model");
-  auto prior = std::make_unique<runtime::ModelPrior>(*in.model, known_objects_of(*in.world, in.known, *in.categories),
-                                                     t->second, update);
+  auto prior = std::make_unique<runtime::ModelPrior>(
+      *in.model, sim::known_objects_of(*in.world, in.known, *in.categories), t->second, update);
   return prior;
 }
 

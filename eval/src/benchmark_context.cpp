@@ -6,10 +6,10 @@
 #include "gnnav/dataset/category_merge.h"
 #include "gnnav/dataset/count_table_reader.h"
 #include "gnnav/dataset/graph_builder.h"
-#include "gnnav/eval/floorplans.h"
-#include "gnnav/eval/thor_links.h"
 #include "gnnav/models/word_vectors.h"
 #include "gnnav/runtime/label_mapper.h"
+#include "gnnav/sim/floorplans.h"
+#include "gnnav/sim/thor_links.h"
 
 namespace gnnav::eval {
 namespace fs = std::filesystem;
@@ -24,20 +24,20 @@ std::unordered_map<std::string, std::string> load_vg_senses(const fs::path& path
 
 }  // namespace
 
-TypeScores BenchmarkContext::in_domain_for(const ThorScene& scene) const {
-  const std::string room = room_type_of(scene.name);
+TypeScores BenchmarkContext::in_domain_for(const sim::ThorScene& scene) const {
+  const std::string room = sim::room_type_of(scene.name);
   if (training.empty()) return {};
-  std::vector<ThorScene> others;
+  std::vector<sim::ThorScene> others;
   for (const auto& s : training)
-    if (s.name != scene.name && room_type_of(s.name) == room) others.push_back(s);
+    if (s.name != scene.name && sim::room_type_of(s.name) == room) others.push_back(s);
   return TypeScores::in_domain(others)[room];
 }
 
-PriorInputs BenchmarkContext::inputs(const SearchWorld& world, const std::string& target, uint64_t seed,
+PriorInputs BenchmarkContext::inputs(const sim::SearchWorld& world, const std::string& target, uint64_t seed,
                                      runtime::Cell start, const TypeScores* in_domain) const {
   PriorInputs in;
   in.world = &world;
-  in.known = known_objects(world.scene(), target, categories);
+  in.known = sim::known_objects(world.scene(), target, categories);
   in.target = target;
   in.categories = &categories;
   in.seed = seed;
@@ -50,21 +50,21 @@ PriorInputs BenchmarkContext::inputs(const SearchWorld& world, const std::string
 }
 
 BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, const fs::path& data,
-                                        const std::vector<const ThorScene*>& scenes,
+                                        const std::vector<const sim::ThorScene*>& scenes,
                                         const BenchmarkContextOptions& options) {
   BenchmarkContext cx;
   cx.model = &model;
-  if (options.training) cx.training = load_training_floorplans(data);
+  if (options.training) cx.training = sim::load_training_floorplans(data);
   std::optional<models::WordVectors> vectors;
   if (!options.vectors.empty()) vectors = models::WordVectors::load(options.vectors);
   runtime::LabelMapperOptions lo;
   lo.ai2thor_aliases = true;
   const runtime::LabelMapper mapper(model, vectors ? &*vectors : nullptr, lo);
-  auto map_scene = [&](const ThorScene& s) {
+  auto map_scene = [&](const sim::ThorScene& s) {
     for (const auto& o : s.objects)
       if (!cx.categories.count(o.type)) cx.categories[o.type] = mapper.map(o.type).category;
   };
-  for (const ThorScene* s : scenes) map_scene(*s);
+  for (const sim::ThorScene* s : scenes) map_scene(*s);
   for (const auto& s : cx.training) map_scene(s);
   if (options.vg_counts) {
     dataset::GraphBuildOptions go;

@@ -4,11 +4,11 @@
 
 namespace gnnav::eval {
 
-std::optional<double> mean_instance_distance(const std::vector<const ThorScene*>& scenes, const std::string& a,
+std::optional<double> mean_instance_distance(const std::vector<const sim::ThorScene*>& scenes, const std::string& a,
                                              const std::string& b) {
   double sum = 0;
   long n = 0;
-  for (const ThorScene* s : scenes)
+  for (const sim::ThorScene* s : scenes)
     for (const auto& x : s->objects) {
       if (x.type != a) continue;
       for (const auto& y : s->objects) {

@@ -19,7 +19,7 @@ double cell_distance(runtime::Cell a, runtime::Cell b) { return std::hypot(a.col
 
 }  // namespace
 
-CosPomdpAgent::CosPomdpAgent(const SearchWorld& world, const std::string& target,
+CosPomdpAgent::CosPomdpAgent(const sim::SearchWorld& world, const std::string& target,
                              runtime::DetectorRates target_detection, std::vector<TargetBelief::Correlated> correlated,
                              uint64_t seed, PouctOptions options)
     : world_(world),
@@ -231,7 +231,7 @@ std::vector<std::vector<int>> CosPomdpAgent::Planner::place_geodesics() const {
 // range and facing. At the root the robot's true heading decides; after a simulated action the
 // robot is taken to face the cell (MoveTopo's arrival, Stay's turn: reaches_).
 std::vector<char> CosPomdpAgent::Planner::reaches_from(const runtime::Pose& pose) const {
-  const SearchWorld& world = agent_.world_;
+  const sim::SearchWorld& world = agent_.world_;
   const auto& support = agent_.belief_.support();
   std::vector<char> reaches(support.size());
   for (size_t k = 0; k < support.size(); ++k)
@@ -404,7 +404,7 @@ std::optional<runtime::Action> CosPomdpAgent::execute(int action, const runtime:
                                                                                       : runtime::Action::kRotateRight;
 }
 
-std::optional<runtime::Action> CosPomdpAgent::act(const Observation& obs) {
+std::optional<runtime::Action> CosPomdpAgent::act(const sim::Observation& obs) {
   belief_.update(obs);
   if (places_.empty() || map_mass() < kMapCoverage) {
     build_map(obs.pose);  // resampled: the macro action in progress belongs to the old map

@@ -20,7 +20,7 @@ double cells_apart(runtime::Cell a, runtime::Cell b) { return std::hypot(a.col -
 
 }  // namespace
 
-GreedyNbvAgent::GreedyNbvAgent(const SearchWorld& world, const std::string& target, runtime::DetectorRates td,
+GreedyNbvAgent::GreedyNbvAgent(const sim::SearchWorld& world, const std::string& target, runtime::DetectorRates td,
                                std::vector<TargetBelief::Correlated> correlated, uint64_t seed,
                                std::vector<double> prior)
     : world_(world),
@@ -172,7 +172,7 @@ std::optional<runtime::Pose> GreedyNbvAgent::best_viewpoint(const runtime::Pose&
   return best;
 }
 
-std::optional<runtime::Action> GreedyNbvAgent::act(const Observation& obs) {
+std::optional<runtime::Action> GreedyNbvAgent::act(const sim::Observation& obs) {
   const auto& support = model_.support();
   if (support.empty()) return runtime::Action::kRotateLeft;
   reweight(target_particles_, model_.likelihood(obs));

@@ -68,7 +68,7 @@ std::vector<std::pair<std::string, std::string>> kitchen_task_pairs(const TaskSp
 }
 
 // A start pose from the seed (any free cell and heading), and the episode's seed after it.
-std::pair<runtime::Pose, uint64_t> instruction_start(const SearchWorld& w, const std::string& kitchen,
+std::pair<runtime::Pose, uint64_t> instruction_start(const sim::SearchWorld& w, const std::string& kitchen,
                                                      const std::string& text, uint64_t seed) {
   std::vector<runtime::Cell> free_cells;
   for (int r = 0; r < w.grid().height(); ++r)
@@ -89,9 +89,10 @@ void count_outcome(TaskRates& t, const TaskOutcome& r) {
 
 // One instruction, without and with opening containers, from the same start: a row and the
 // task's counts.
-void run_instruction_episode(const SearchWorld& w, const runtime::RuntimeModel& model, const CategoryOf& categories,
-                             runtime::GoalParser& parser, const std::string& kitchen, const TaskSpec& spec,
-                             const std::string& x, const std::string& y, InstructionBenchmarkReport& report) {
+void run_instruction_episode(const sim::SearchWorld& w, const runtime::RuntimeModel& model,
+                             const sim::CategoryOf& categories, runtime::GoalParser& parser, const std::string& kitchen,
+                             const TaskSpec& spec, const std::string& x, const std::string& y,
+                             InstructionBenchmarkReport& report) {
   const InstructionBenchmarkOptions& o = report.options;
   const runtime::TaskGoal intended{spec.action, x, spec.task == "cook" ? y : (spec.task == "clean" ? "sink" : y)};
   const std::string text = instruction_for(spec.task, x, y);
@@ -111,9 +112,9 @@ void run_instruction_episode(const SearchWorld& w, const runtime::RuntimeModel& 
 void run_kitchen(const runtime::RuntimeModel& model, const runtime::LabelMapper& mapper, runtime::GoalParser& parser,
                  const fs::path& data, int k, InstructionBenchmarkReport& report) {
   const std::string name = "FloorPlan" + std::to_string(k);
-  const SearchWorld w(load_thor_scene(data / "scenes" / (name + ".json")),
-                      runtime::load_thor_reachable(data / "reachable" / (name + ".json")));
-  CategoryOf categories;
+  const sim::SearchWorld w(sim::load_thor_scene(data / "scenes" / (name + ".json")),
+                           runtime::load_thor_reachable(data / "reachable" / (name + ".json")));
+  sim::CategoryOf categories;
   for (const auto& obj : w.scene().objects)
     if (!categories.count(obj.type)) categories[obj.type] = mapper.map(obj.type).category;
   std::set<std::string> present;

@@ -13,9 +13,9 @@
 #include "gnnav/common/random.h"
 #include "gnnav/models/message_graph.h"
 #include "gnnav/models/pair_scores.h"
-#include "gnnav/train/heuristics.h"
-#include "gnnav/train/metrics.h"
-#include "gnnav/train/platt.h"
+#include "gnnav/scoring/heuristics.h"
+#include "gnnav/scoring/metrics.h"
+#include "gnnav/scoring/platt.h"
 
 namespace gnnav::eval {
 namespace {
@@ -42,8 +42,8 @@ PairMetrics metrics_on(const Scored& s, const std::vector<float>& y, const std::
   m.pairs = static_cast<int64_t>(subset.size());
   m.linked = static_cast<int64_t>(pos.size());
   if (subset.empty()) return m;
-  m.accuracy = train::accuracy_at_half(p, yy);
-  if (!pos.empty() && !neg.empty()) m.auc = train::roc_auc(sc, yy);
+  m.accuracy = scoring::accuracy_at_half(p, yy);
+  if (!pos.empty() && !neg.empty()) m.auc = scoring::roc_auc(sc, yy);
   double tp = 0, tn = 0;
   for (size_t i : pos) tp += s.probability[i] >= 0.5;
   for (size_t i : neg) tn += s.probability[i] < 0.5;
@@ -80,7 +80,7 @@ struct EvaluatedTypes {
 };
 
 // THOR types -> model categories -> VG graph nodes (the graph's names are the model's).
-EvaluatedTypes map_thor_types(const runtime::LabelMapper& mapper, const ThorLinkTruth& truth,
+EvaluatedTypes map_thor_types(const runtime::LabelMapper& mapper, const sim::ThorLinkTruth& truth,
                               const dataset::CooccurrenceGraph& vg, LinkPredThorReport& r) {
   EvaluatedTypes types;
   for (size_t t = 0; t < truth.categories.size(); ++t) {
@@ -102,7 +102,7 @@ EvaluatedTypes map_thor_types(const runtime::LabelMapper& mapper, const ThorLink
   return types;
 }
 
-LabelledPairs label_pairs(const ThorLinkTruth& truth, const std::vector<int32_t>& truth_index) {
+LabelledPairs label_pairs(const sim::ThorLinkTruth& truth, const std::vector<int32_t>& truth_index) {
   LabelledPairs l;
   const size_t n = truth_index.size();
   for (size_t a = 0; a < n; ++a)
@@ -110,7 +110,7 @@ LabelledPairs label_pairs(const ThorLinkTruth& truth, const std::vector<int32_t>
       l.pairs.push_back({static_cast<int32_t>(a), static_cast<int32_t>(b)});
       l.y.push_back(truth.is_linked(truth_index[a], truth_index[b]) ? 1.0f : 0.0f);
     }
-  for (const auto& room : room_types()) {
+  for (const auto& room : sim::room_types()) {
     const auto it = truth.present.find(room);
     if (it == truth.present.end()) continue;
     std::vector<char> here(truth.categories.size(), 0);
@@ -242,7 +242,7 @@ ValidationPairs vg_validation_pairs(const dataset::CooccurrenceGraph& vg) {
 // split as the trainer does.
 template <class ScoreOf>
 Scored calibrated_heuristic_scores(const ValidationPairs& val, const GraphPairs& g, ScoreOf&& score_of) {
-  const auto cal = train::fit_platt(score_of(val.pairs), val.y).calibration;
+  const auto cal = scoring::fit_platt(score_of(val.pairs), val.y).calibration;
   const std::vector<double> raw = score_of(g.pairs);
   Scored s;
   for (size_t i = 0; i < g.pairs.size(); ++i) {
@@ -253,10 +253,10 @@ Scored calibrated_heuristic_scores(const ValidationPairs& val, const GraphPairs&
 }
 
 // Katz's damping, chosen on the VG validation AUC as the trainer does.
-double katz_damping(const train::HeuristicScorer& h, const ValidationPairs& val) {
+double katz_damping(const scoring::HeuristicScorer& h, const ValidationPairs& val) {
   double best = 0.5, best_auc = -1;
   for (double f : {0.05, 0.2, 0.5, 0.8}) {
-    const double a = train::roc_auc(h.katz(val.pairs, f), val.y);
+    const double a = scoring::roc_auc(h.katz(val.pairs, f), val.y);
     if (a > best_auc) best_auc = a, best = f;
   }
   return best;
@@ -268,7 +268,7 @@ void add_graph_methods(LinkPredThorReport& r, const LabelledPairs& l, const Eval
   const GraphPairs g = graph_pairs_of(l, types);
   add_method(r, l, "vg_count", "linked when some VG relationship between the two was counted more than 3 times",
              vg_count_scores(vg, g));
-  const train::HeuristicScorer h(static_cast<int32_t>(vg.num_nodes()), vg_train_edges(vg));
+  const scoring::HeuristicScorer h(static_cast<int32_t>(vg.num_nodes()), vg_train_edges(vg));
   const ValidationPairs val = vg_validation_pairs(vg);
   if (val.pairs.empty()) return;
   add_method(r, l, "common_neighbours", "common neighbours on the VG training edges",
@@ -290,7 +290,7 @@ const MethodResult* LinkPredThorReport::find(const std::string& name) const {
 }
 
 LinkPredThorReport evaluate_linkpred_thor(const runtime::RuntimeModel& model, const runtime::LabelMapper& mapper,
-                                          const std::vector<ThorScene>& scenes, const ThorLinkTruth& truth,
+                                          const std::vector<sim::ThorScene>& scenes, const sim::ThorLinkTruth& truth,
                                           const dataset::CooccurrenceGraph& vg, const LinkPredThorOptions& options) {
   LinkPredThorReport r;
   r.options = options;
@@ -386,13 +386,13 @@ std::string linkpred_thor_markdown(const LinkPredThorReport& r) {
     out += line;
   }
   out += "\nAccuracy on a balanced sample (%), per room type (the paper: 67.36 over all):\n\n| method |";
-  for (const auto& room : room_types()) out += " " + room + " |";
+  for (const auto& room : sim::room_types()) out += " " + room + " |";
   out += "\n| --- |";
-  for (size_t i = 0; i < room_types().size(); ++i) out += " --- |";
+  for (size_t i = 0; i < sim::room_types().size(); ++i) out += " --- |";
   out += "\n";
   for (const auto& m : r.methods) {
     out += "| " + m.name + " |";
-    for (const auto& room : room_types()) {
+    for (const auto& room : sim::room_types()) {
       const auto it = m.per_room.find(room);
       std::snprintf(line, sizeof line, " %.2f |",
                     it == m.per_room.end() ? 0.0 : pct(it->second.accuracy_balanced_sample));

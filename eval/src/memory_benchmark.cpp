@@ -15,12 +15,12 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/progress.h"
 #include "gnnav/eval/benchmark_context.h"
-#include "gnnav/eval/floorplans.h"
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/search_benchmark.h"
-#include "gnnav/eval/thor_links.h"
 #include "gnnav/runtime/detector_profile.h"
 #include "gnnav/runtime/occupancy_grid.h"
+#include "gnnav/sim/floorplans.h"
+#include "gnnav/sim/thor_links.h"
 
 namespace gnnav::eval {
 namespace fs = std::filesystem;
@@ -29,10 +29,10 @@ namespace {
 
 // A home's places for memory: its stationary objects but the Floor, keyed by their THOR ids,
 // with their boxes, in scene order.
-runtime::SceneGraph home_places(const ThorScene& scene) {
+runtime::SceneGraph home_places(const sim::ThorScene& scene) {
   runtime::SceneGraph g;
-  for (const ThorObject& o : scene.objects) {
-    if (!is_stationary(o) || o.type == "Floor") continue;
+  for (const sim::ThorObject& o : scene.objects) {
+    if (!sim::is_stationary(o) || o.type == "Floor") continue;
     runtime::SceneObject so;
     so.label = o.type;
     so.position = o.position;
@@ -46,12 +46,12 @@ runtime::SceneGraph home_places(const ThorScene& scene) {
 
 // Watches every observation of an agent for the memory: detections at places, and the places
 // seen closely (within the success distance, in view). It never changes an action.
-class MemoryWatcher : public SearchAgent {
+class MemoryWatcher : public sim::SearchAgent {
  public:
-  MemoryWatcher(const SearchWorld& world, const runtime::SceneGraph& places, std::unique_ptr<SearchAgent> inner,
-                runtime::MemoryRecorder recorder)
+  MemoryWatcher(const sim::SearchWorld& world, const runtime::SceneGraph& places,
+                std::unique_ptr<sim::SearchAgent> inner, runtime::MemoryRecorder recorder)
       : world_(world), places_(places), inner_(std::move(inner)), recorder_(std::move(recorder)) {}
-  std::optional<runtime::Action> act(const Observation& obs) override {
+  std::optional<runtime::Action> act(const sim::Observation& obs) override {
     for (const auto& d : obs.detections)
       recorder_.seen(
           places_, d.type,
@@ -66,14 +66,14 @@ class MemoryWatcher : public SearchAgent {
   std::vector<runtime::MemoryRecord> records() const { return recorder_.records(); }
 
  private:
-  const SearchWorld& world_;
+  const sim::SearchWorld& world_;
   const runtime::SceneGraph& places_;
-  std::unique_ptr<SearchAgent> inner_;
+  std::unique_ptr<sim::SearchAgent> inner_;
   runtime::MemoryRecorder recorder_;
 };
 
 struct Home {
-  std::vector<ThorScene> layouts;  // per day
+  std::vector<sim::ThorScene> layouts;  // per day
   runtime::OccupancyGrid reachable;
   runtime::SceneGraph places;
   runtime::HomeMemory memory;
@@ -81,7 +81,7 @@ struct Home {
 
 struct Job {
   size_t home = 0;
-  Episode episode;
+  sim::Episode episode;
   int start = 0;
   bool with_memory = false;
 };
@@ -89,8 +89,8 @@ struct Job {
 // Everything a day's jobs share, built before its threads start.
 struct Day {
   int index = 0;
-  std::vector<std::unique_ptr<SearchWorld>> worlds;  // per home
-  std::vector<std::unique_ptr<DetectorSimulator>> detectors;
+  std::vector<std::unique_ptr<sim::SearchWorld>> worlds;  // per home
+  std::vector<std::unique_ptr<sim::DetectorSimulator>> detectors;
   std::vector<char> accepted;  // per home: the layout is its home's (memory applies)
   std::vector<Job> jobs;
 };
@@ -116,33 +116,33 @@ void validate(const MemoryBenchmarkOptions& o) {
 }
 
 void load_homes(Bench& b) {
-  const SeenOn seen = seen_on(load_training_floorplans(b.data));
-  std::vector<const ThorScene*> scenes;
-  for (int n : floorplan_range(b.options.floorplans)) {
-    const ThorScene home = load_floorplan(b.data, n);
+  const sim::SeenOn seen = sim::seen_on(sim::load_training_floorplans(b.data));
+  std::vector<const sim::ThorScene*> scenes;
+  for (int n : sim::floorplan_range(b.options.floorplans)) {
+    const sim::ThorScene home = sim::load_floorplan(b.data, n);
     Home h{{},
            runtime::load_thor_reachable(b.data / "reachable" / (home.name + ".json")),
            home_places(home),
            runtime::HomeMemory()};
     h.memory = runtime::HomeMemory(runtime::home_fingerprint(h.places), b.options.memory);
-    h.layouts = b.options.layouts.empty() ? make_layouts(home, seen, b.options.days, b.options.layout)
-                                          : load_layouts(b.options.layouts, home.name, b.options.days);
+    h.layouts = b.options.layouts.empty() ? sim::make_layouts(home, seen, b.options.days, b.options.layout)
+                                          : sim::load_layouts(b.options.layouts, home.name, b.options.days);
     if (!b.options.write_layouts.empty()) {
       fs::create_directories(b.options.write_layouts);
       for (size_t k = 0; k < h.layouts.size(); ++k)
         write_file_atomically(fs::path(b.options.write_layouts) / (home.name + "_ep" + std::to_string(k) + ".json"),
-                              thor_scene_json(h.layouts[k]));
+                              sim::thor_scene_json(h.layouts[k]));
     }
     b.homes.push_back(std::move(h));
   }
   for (const Home& h : b.homes)
-    for (const ThorScene& s : h.layouts) scenes.push_back(&s);
+    for (const sim::ThorScene& s : h.layouts) scenes.push_back(&s);
   BenchmarkContextOptions co;
   co.vectors = b.options.vectors;
   b.cx = make_benchmark_context(b.model, b.data, scenes, co);
 }
 
-std::vector<std::string> targets_of(const Bench& b, const SearchWorld& w) {
+std::vector<std::string> targets_of(const Bench& b, const sim::SearchWorld& w) {
   return episode_targets(b.classes, w, b.options.all_targets);
 }
 
@@ -153,14 +153,14 @@ Day make_day(const Bench& b, int index) {
   d.index = index;
   for (size_t h = 0; h < b.homes.size(); ++h) {
     const Home& home = b.homes[h];
-    d.worlds.push_back(std::make_unique<SearchWorld>(home.layouts[static_cast<size_t>(index)], home.reachable));
-    const SearchWorld& w = *d.worlds.back();
+    d.worlds.push_back(std::make_unique<sim::SearchWorld>(home.layouts[static_cast<size_t>(index)], home.reachable));
+    const sim::SearchWorld& w = *d.worlds.back();
     std::vector<std::string> fp_classes;  // as eval search's detector
     if (const auto rc = b.classes.find(w.room_type()); rc != b.classes.end()) {
       fp_classes = rc->second.target;
       fp_classes.insert(fp_classes.end(), rc->second.corr.begin(), rc->second.corr.end());
     }
-    d.detectors.push_back(std::make_unique<DetectorSimulator>(w, b.params, b.options.ideal_detection, fp_classes));
+    d.detectors.push_back(std::make_unique<sim::DetectorSimulator>(w, b.params, b.options.ideal_detection, fp_classes));
     d.accepted.push_back(runtime::home_fingerprint(home_places(w.scene())) == home.memory.fingerprint());
     for (const auto& target : targets_of(b, w)) {
       const auto instances = w.objects_of_type(target);
@@ -168,7 +168,8 @@ Day make_day(const Bench& b, int index) {
       if (instances.empty() || c == b.cx.categories.end() || c->second < 0) continue;
       if (std::all_of(instances.begin(), instances.end(), [&](int o) { return w.hidden(o); })) continue;
       for (int k = 0; k < b.options.starts; ++k)
-        if (auto e = draw_episode(w, static_cast<int>(h), target,
+        if (auto e =
+                sim::draw_episode(w, static_cast<int>(h), target,
                                   b.options.seed ^ fnv1a64(w.scene().name + "/" + target + "/" + std::to_string(k))))
           for (bool with : {false, true}) d.jobs.push_back({h, *e, k, with});
     }
@@ -177,18 +178,19 @@ Day make_day(const Bench& b, int index) {
 }
 
 struct JobResult {
-  EpisodeResult result;
+  sim::EpisodeResult result;
   std::vector<runtime::MemoryRecord> records;
 };
 
 JobResult run_job(const Bench& b, const Day& d, const Job& j) {
   const Home& home = b.homes[j.home];
-  const SearchWorld& w = *d.worlds[j.home];
+  const sim::SearchWorld& w = *d.worlds[j.home];
   PriorInputs in = b.cx.inputs(w, j.episode.target, j.episode.seed, j.episode.start.cell, nullptr);
   const bool remember = j.with_memory && d.accepted[j.home];
   if (remember) in.memory = &home.memory, in.memory_day = d.index;
-  std::unique_ptr<SearchAgent> agent = make_searcher_agent(
-      "gnn", in, b.options.searcher, told_rates(b.params, w.room_type(), j.episode.target, b.options.ideal_detection));
+  std::unique_ptr<sim::SearchAgent> agent =
+      make_searcher_agent("gnn", in, b.options.searcher,
+                          sim::told_rates(b.params, w.room_type(), j.episode.target, b.options.ideal_detection));
   if (b.options.confirmations > 0)
     agent = std::make_unique<ConfirmationGuard>(w, std::move(agent), j.episode.target, b.options.confirmations);
   MemoryWatcher* watcher = nullptr;
@@ -200,7 +202,7 @@ JobResult run_job(const Bench& b, const Day& d, const Job& j) {
     agent = std::move(wrapped);
   }
   JobResult r;
-  r.result = run_episode(w, j.episode, *agent, *d.detectors[j.home], b.options.searcher.max_steps);
+  r.result = sim::run_episode(w, j.episode, *agent, *d.detectors[j.home], b.options.searcher.max_steps);
   if (watcher) r.records = watcher->records();
   return r;
 }
@@ -239,10 +241,10 @@ std::vector<JobResult> run_day(const Bench& b, const Day& d, ProgressBar& bar, s
 
 // The oracle's day: every movable object of the layout found at its place (its true position),
 // and a miss at every place for each type memory expected there but the day did not put there.
-std::vector<runtime::MemoryRecord> true_layout_records(const Home& home, const ThorScene& layout, int day) {
+std::vector<runtime::MemoryRecord> true_layout_records(const Home& home, const sim::ThorScene& layout, int day) {
   runtime::MemoryRecorder recorder(&home.memory, "", day, 1);
-  for (const ThorObject& o : layout.objects)
-    if (!is_stationary(o)) recorder.seen(home.places, o.type, o.position);
+  for (const sim::ThorObject& o : layout.objects)
+    if (!sim::is_stationary(o)) recorder.seen(home.places, o.type, o.position);
   for (int p = 0; p < home.places.size(); ++p) recorder.looked_at(home.places, p);
   return recorder.records();
 }
@@ -259,7 +261,7 @@ void remember_day(Bench& b, const Day& d, const std::vector<JobResult>& results,
     const Job& job = d.jobs[j];
     if (job.with_memory && d.accepted[job.home] && !b.options.oracle_memory)
       b.homes[job.home].memory.add(results[j].records);
-    const EpisodeResult& r = results[j].result;
+    const sim::EpisodeResult& r = results[j].result;
     report.records.push_back({job.with_memory ? "memory" : "no-memory", job.episode.scene, job.episode.room_type,
                               job.episode.target, d.index, job.start, r.success, r.spl, r.steps});
   }
@@ -276,7 +278,7 @@ DayScore day_score(const std::vector<const MemoryEpisodeRecord*>& rs) {
 }
 
 void score(MemoryBenchmarkReport& report) {
-  std::vector<std::string> rooms = room_types();
+  std::vector<std::string> rooms = sim::room_types();
   rooms.emplace_back("all");
   for (const auto& method : memory_methods())
     for (const auto& room : rooms)
@@ -305,7 +307,7 @@ PairedDifference paired_days(const MemoryBenchmarkReport& report, const std::str
 }
 
 void pair_up(MemoryBenchmarkReport& report) {
-  std::vector<std::string> rooms = room_types();
+  std::vector<std::string> rooms = sim::room_types();
   rooms.emplace_back("all");
   for (const auto& room : rooms) {
     for (int day = 0; day < report.options.days; ++day)

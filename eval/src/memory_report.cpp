@@ -10,8 +10,8 @@
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/eval/memory_benchmark.h"
-#include "gnnav/eval/thor_links.h"
 #include "gnnav/runtime/searcher_setup.h"
+#include "gnnav/sim/thor_links.h"
 
 namespace gnnav::eval {
 namespace {
@@ -129,7 +129,7 @@ std::string memory_benchmark_markdown(const MemoryBenchmarkReport& r) {
   md +=
       "Δ: memory minus no memory on the same episodes, with a 95% bootstrap interval over the episode pairs; ~ marks "
       "one that spans zero (within noise).\n\n";
-  std::vector<std::string> rooms = room_types();
+  std::vector<std::string> rooms = sim::room_types();
   rooms.emplace_back("all");
   for (const auto& room : rooms) {
     const auto& none = r.scores.at("no-memory").at(room);
@@ -170,7 +170,7 @@ void write_memory_chart(const std::string& png, const MemoryBenchmarkReport& r) 
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Scalar axis(60, 60, 60), grid(225, 225, 225),
       colors[2] = {cv::Scalar(90, 90, 200), cv::Scalar(40, 140, 40)};
-  const auto& rooms = room_types();
+  const auto& rooms = sim::room_types();
   const int days = std::max(1, r.options.days - 1);
   for (size_t k = 0; k < rooms.size(); ++k) {
     const int x0 = left + static_cast<int>(k % 2) * (pw + left + 40), y0 = top + static_cast<int>(k / 2) * (ph + gap);

@@ -11,23 +11,23 @@
 #include "gnnav/common/hash.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/eval/benchmark_context.h"
-#include "gnnav/eval/floorplans.h"
-#include "gnnav/eval/search_episode.h"
-#include "gnnav/eval/thor_links.h"
+#include "gnnav/sim/floorplans.h"
+#include "gnnav/sim/search_episode.h"
+#include "gnnav/sim/thor_links.h"
 
 namespace gnnav::eval {
 namespace fs = std::filesystem;
 namespace {
 
 // The fixed types (not the Floor) that hold some instance of `target`.
-std::set<std::string> holders_of(const ThorScene& scene, const std::string& target) {
+std::set<std::string> holders_of(const sim::ThorScene& scene, const std::string& target) {
   std::set<std::string> out;
-  for (const ThorObject& o : scene.objects) {
+  for (const sim::ThorObject& o : scene.objects) {
     if (o.type != target) continue;
     for (const auto& pid : o.parents)
       if (const int p = scene.find(pid); p >= 0) {
-        const ThorObject& h = scene.objects[static_cast<size_t>(p)];
-        if (is_stationary(h) && h.type != "Floor") out.insert(h.type);
+        const sim::ThorObject& h = scene.objects[static_cast<size_t>(p)];
+        if (sim::is_stationary(h) && h.type != "Floor") out.insert(h.type);
       }
   }
   return out;
@@ -44,12 +44,12 @@ std::vector<std::string> type_order(runtime::AreaPrior& prior, const PriorInputs
 }
 
 struct World {
-  std::unique_ptr<SearchWorld> world;
+  std::unique_ptr<sim::SearchWorld> world;
   TypeScores in_domain;
 };
 
 // One case: every ordering's rank of the first right type.
-void rank_case(const BenchmarkContext& cx, const World& w, const PriorBenchmarkOptions& o, const Episode& episode,
+void rank_case(const BenchmarkContext& cx, const World& w, const PriorBenchmarkOptions& o, const sim::Episode& episode,
                PriorCase& c) {
   for (const auto& ordering : o.orderings) {
     const int draws = ordering == "shuffle" ? std::max(1, o.shuffle_draws) : 1;
@@ -78,7 +78,7 @@ std::vector<PriorCase> make_cases(const BenchmarkContext& cx, const std::vector<
                                   PriorBenchmarkReport& report) {
   std::vector<PriorCase> cases;
   for (const World& w : worlds) {
-    const ThorScene& scene = w.world->scene();
+    const sim::ThorScene& scene = w.world->scene();
     std::set<std::string> types;
     for (const auto& obj : scene.objects)
       if (obj.pickupable) types.insert(obj.type);
@@ -90,7 +90,7 @@ std::vector<PriorCase> make_cases(const BenchmarkContext& cx, const std::vector<
         continue;
       }
       PriorCase c{scene.name, w.world->room_type(), t, {}, {}, {}, {}};
-      for (int k : known_objects(scene, t, cx.categories)) {
+      for (int k : sim::known_objects(scene, t, cx.categories)) {
         const std::string& kt = scene.objects[static_cast<size_t>(k)].type;
         if (holders.count(kt) && std::find(c.right.begin(), c.right.end(), kt) == c.right.end()) c.right.push_back(kt);
       }
@@ -117,10 +117,10 @@ PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, con
   PriorBenchmarkReport report;
   report.options = options;
   std::vector<World> worlds;
-  std::vector<const ThorScene*> scenes;
-  for (int n : floorplan_range(options.floorplans)) {
+  std::vector<const sim::ThorScene*> scenes;
+  for (int n : sim::floorplan_range(options.floorplans)) {
     const auto grid = runtime::load_thor_reachable(data / "reachable" / ("FloorPlan" + std::to_string(n) + ".json"));
-    worlds.push_back({std::make_unique<SearchWorld>(load_floorplan(data, n), grid), {}});
+    worlds.push_back({std::make_unique<sim::SearchWorld>(sim::load_floorplan(data, n), grid), {}});
     scenes.push_back(&worlds.back().world->scene());
   }
   BenchmarkContextOptions co;
@@ -143,8 +143,8 @@ PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, con
   size_t wi = 0;
   for (auto& c : report.cases) {
     while (worlds[wi].world->scene().name != c.scene) ++wi;
-    const auto e =
-        draw_episode(*worlds[wi].world, 0, c.target, options.seed ^ fnv1a64(c.scene + "/" + c.target + "/0"), false);
+    const auto e = sim::draw_episode(*worlds[wi].world, 0, c.target,
+                                     options.seed ^ fnv1a64(c.scene + "/" + c.target + "/0"), false);
     if (!e) {
       ++report.skipped_no_start;
       continue;

@@ -17,13 +17,13 @@ runtime::Action random_action(Rng& rng) {
 
 }  // namespace
 
-bool target_detected_in_reach(const SearchWorld& world, const Observation& obs, const std::string& target) {
+bool target_detected_in_reach(const sim::SearchWorld& world, const sim::Observation& obs, const std::string& target) {
   for (const auto& d : obs.detections)
     if (d.type == target && world.distance(obs.pose, d.xz) <= world.options().success_distance_m) return true;
   return false;
 }
 
-bool plan_to_view(const SearchWorld& world, const runtime::Pose& from, std::array<double, 2> xz, double max_m,
+bool plan_to_view(const sim::SearchWorld& world, const runtime::Pose& from, std::array<double, 2> xz, double max_m,
                   std::vector<runtime::Action>& actions) {
   runtime::ViewpointOptions vo;
   vo.max_distance_m = max_m;
@@ -40,7 +40,7 @@ bool plan_to_view(const SearchWorld& world, const runtime::Pose& from, std::arra
   return true;
 }
 
-SearcherAgent::SearcherAgent(const CategoryOf& categories, std::vector<int> known,
+SearcherAgent::SearcherAgent(const sim::CategoryOf& categories, std::vector<int> known,
                              std::unique_ptr<runtime::Searcher> searcher)
     : categories_(categories), known_(std::move(known)), searcher_(std::move(searcher)) {}
 
@@ -48,9 +48,9 @@ int SearcherAgent::thor_object(int area) const {
   return area >= 0 && static_cast<size_t>(area) < known_.size() ? known_[static_cast<size_t>(area)] : -1;
 }
 
-std::optional<runtime::Action> SearcherAgent::act(const Observation& obs) {
+std::optional<runtime::Action> SearcherAgent::act(const sim::Observation& obs) {
   std::vector<runtime::Detection> detections;
-  for (const SeenObject& s : obs.detections) {
+  for (const sim::SeenObject& s : obs.detections) {
     runtime::Detection d;
     d.label = s.type;
     const auto c = categories_.find(s.type);
@@ -70,8 +70,8 @@ std::unique_ptr<SearcherAgent> make_searcher_agent(const std::string& method, Pr
                                                    const runtime::DetectorRates& rates,
                                                    std::shared_ptr<const runtime::SearchMap> map) {
   if (!in.world || !in.categories) throw Error("search agent: no world or categories given");
-  in.known = known_objects(in.world->scene(), in.target, *in.categories);
-  if (!map) map = make_search_map(*in.world, in.known, *in.categories, rates, options.map);
+  in.known = sim::known_objects(in.world->scene(), in.target, *in.categories);
+  if (!map) map = sim::make_search_map(*in.world, in.known, *in.categories, rates, options.map);
   const auto t = in.categories->find(in.target);
   auto searcher =
       std::make_unique<runtime::Searcher>(map, make_area_prior(method, in), t == in.categories->end() ? -1 : t->second,
@@ -80,18 +80,18 @@ std::unique_ptr<SearcherAgent> make_searcher_agent(const std::string& method, Pr
   return std::make_unique<SearcherAgent>(*in.categories, in.known, std::move(searcher));
 }
 
-std::optional<runtime::Action> RandomAgent::act(const Observation& obs) {
+std::optional<runtime::Action> RandomAgent::act(const sim::Observation& obs) {
   if (target_detected_in_reach(world_, obs, target_)) return std::nullopt;
   return random_action(rng_);
 }
 
-ConfirmationGuard::ConfirmationGuard(const SearchWorld& world, std::unique_ptr<SearchAgent> inner, std::string target,
-                                     int sightings)
+ConfirmationGuard::ConfirmationGuard(const sim::SearchWorld& world, std::unique_ptr<sim::SearchAgent> inner,
+                                     std::string target, int sightings)
     : world_(world), inner_(std::move(inner)), target_(std::move(target)), sightings_(sightings) {
   if (sightings_ < 1) throw Error("confirmation guard: at least one sighting");
 }
 
-std::optional<runtime::Action> ConfirmationGuard::act(const Observation& obs) {
+std::optional<runtime::Action> ConfirmationGuard::act(const sim::Observation& obs) {
   if (looking_ == 1) {  // turned away to look again: turn back, unseen by the agent
     looking_ = 0;
     return runtime::Action::kRotateRight;

@@ -22,9 +22,9 @@
 #include "gnnav/eval/benchmark_context.h"
 #include "gnnav/eval/correlation.h"
 #include "gnnav/eval/cos_pomdp_agent.h"
-#include "gnnav/eval/floorplans.h"
 #include "gnnav/eval/greedy_nbv_agent.h"
-#include "gnnav/eval/thor_links.h"
+#include "gnnav/sim/floorplans.h"
+#include "gnnav/sim/thor_links.h"
 
 namespace gnnav::eval {
 namespace fs = std::filesystem;
@@ -80,27 +80,27 @@ struct Bench {
   runtime::DetectorProfile params;
   std::map<std::string, RoomClasses> classes;
   BenchmarkContext cx;
-  std::vector<std::unique_ptr<SearchWorld>> worlds;
-  std::vector<std::unique_ptr<DetectorSimulator>> detectors;
+  std::vector<std::unique_ptr<sim::SearchWorld>> worlds;
+  std::vector<std::unique_ptr<sim::DetectorSimulator>> detectors;
   std::vector<TypeScores> in_domain;  // per world: its room type's table, its own floorplan left out
-  std::vector<Episode> episodes;
+  std::vector<sim::Episode> episodes;
   // The searcher's map per (world, target), shared by every episode and prior there: made once,
   // on first use, under the lock.
   mutable std::mutex maps_mutex;
   mutable std::map<std::pair<int, std::string>, std::shared_ptr<const runtime::SearchMap>> maps;
 };
 
-runtime::DetectorRates told_rates(const Bench& b, const SearchWorld& w, const std::string& cls) {
-  return eval::told_rates(b.params, w.room_type(), cls, b.options.ideal_detection);
+runtime::DetectorRates told_rates(const Bench& b, const sim::SearchWorld& w, const std::string& cls) {
+  return sim::told_rates(b.params, w.room_type(), cls, b.options.ideal_detection);
 }
 
-std::shared_ptr<const runtime::SearchMap> search_map(const Bench& b, const Episode& e) {
+std::shared_ptr<const runtime::SearchMap> search_map(const Bench& b, const sim::Episode& e) {
   std::lock_guard<std::mutex> lock(b.maps_mutex);
   auto& m = b.maps[{e.world, e.target}];
   if (!m) {
-    const SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
-    m = make_search_map(w, known_objects(w.scene(), e.target, b.cx.categories), b.cx.categories,
-                        told_rates(b, w, e.target), b.options.searcher.map);
+    const sim::SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
+    m = sim::make_search_map(w, sim::known_objects(w.scene(), e.target, b.cx.categories), b.cx.categories,
+                             told_rates(b, w, e.target), b.options.searcher.map);
   }
   return m;
 }
@@ -116,11 +116,11 @@ void validate(const SearchBenchmarkOptions& o) {
 }
 
 void load_worlds(Bench& b) {
-  std::vector<const ThorScene*> scenes;
-  for (int n : parse_episode_set(b.options.set).floorplans) {
+  std::vector<const sim::ThorScene*> scenes;
+  for (int n : sim::parse_episode_set(b.options.set).floorplans) {
     const std::string name = "FloorPlan" + std::to_string(n);
     const auto grid = runtime::load_thor_reachable(b.data / "reachable" / (name + ".json"));
-    b.worlds.push_back(std::make_unique<SearchWorld>(load_floorplan(b.data, n), grid));
+    b.worlds.push_back(std::make_unique<sim::SearchWorld>(sim::load_floorplan(b.data, n), grid));
     scenes.push_back(&b.worlds.back()->scene());
   }
   BenchmarkContextOptions co;
@@ -140,25 +140,26 @@ void load_worlds(Bench& b) {
       fp_classes = rc->second.target;
       fp_classes.insert(fp_classes.end(), rc->second.corr.begin(), rc->second.corr.end());
     }
-    b.detectors.push_back(std::make_unique<DetectorSimulator>(*w, b.params, b.options.ideal_detection, fp_classes));
+    b.detectors.push_back(
+        std::make_unique<sim::DetectorSimulator>(*w, b.params, b.options.ideal_detection, fp_classes));
     b.in_domain.push_back(b.cx.in_domain_for(w->scene()));
   }
 }
 
-std::vector<std::string> targets_of(const Bench& b, const SearchWorld& w) {
-  return episode_targets(b.classes, w, !parse_episode_set(b.options.set).cos_targets);
+std::vector<std::string> targets_of(const Bench& b, const sim::SearchWorld& w) {
+  return episode_targets(b.classes, w, !sim::parse_episode_set(b.options.set).cos_targets);
 }
 
 void draw_episodes(Bench& b, SearchBenchmarkReport& report) {
   std::set<std::string> unmapped, fixtures;
   for (size_t wi = 0; wi < b.worlds.size(); ++wi) {
-    const SearchWorld& w = *b.worlds[wi];
+    const sim::SearchWorld& w = *b.worlds[wi];
     for (const auto& target : targets_of(b, w)) {
       const auto instances = w.objects_of_type(target);
       if (instances.empty()) continue;
       ++report.pairs;
       if (std::all_of(instances.begin(), instances.end(),
-                      [&](int o) { return is_stationary(w.scene().objects[static_cast<size_t>(o)]); }))
+                      [&](int o) { return sim::is_stationary(w.scene().objects[static_cast<size_t>(o)]); }))
         fixtures.insert(target);
       if (std::all_of(instances.begin(), instances.end(), [&](int o) { return w.hidden(o); })) {
         ++report.skipped_hidden;
@@ -171,7 +172,8 @@ void draw_episodes(Bench& b, SearchBenchmarkReport& report) {
       }
       int made = 0;
       for (int k = 0; k < b.options.starts; ++k)
-        if (auto e = draw_episode(w, static_cast<int>(wi), target,
+        if (auto e =
+                sim::draw_episode(w, static_cast<int>(wi), target,
                                   b.options.seed ^ fnv1a64(w.scene().name + "/" + target + "/" + std::to_string(k)))) {
           b.episodes.push_back(*e);
           ++made;
@@ -186,15 +188,15 @@ void draw_episodes(Bench& b, SearchBenchmarkReport& report) {
 // What the model-based baselines know: the detector's rates for the classes, and the
 // correlations with the room type's correlated classes, measured in this floorplan ("correct")
 // or pooled over floorplans 1-20 of its room type, leaving this one out ("est").
-std::vector<TargetBelief::Correlated> correlated_classes(const Bench& b, const SearchWorld& w, const Episode& e,
-                                                         bool estimated) {
+std::vector<TargetBelief::Correlated> correlated_classes(const Bench& b, const sim::SearchWorld& w,
+                                                         const sim::Episode& e, bool estimated) {
   std::vector<TargetBelief::Correlated> out;
   const auto rc = b.classes.find(w.room_type());
   if (rc == b.classes.end()) return out;
-  std::vector<const ThorScene*> scenes;
+  std::vector<const sim::ThorScene*> scenes;
   if (estimated) {
     for (const auto& s : b.cx.training)
-      if (room_type_of(s.name) == w.room_type() && s.name != e.scene) scenes.push_back(&s);
+      if (sim::room_type_of(s.name) == w.room_type() && s.name != e.scene) scenes.push_back(&s);
   } else {
     scenes.push_back(&w.scene());
   }
@@ -207,8 +209,8 @@ std::vector<TargetBelief::Correlated> correlated_classes(const Bench& b, const S
   return out;
 }
 
-std::unique_ptr<SearchAgent> method_agent(const Bench& b, const Episode& e, const std::string& method) {
-  const SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
+std::unique_ptr<sim::SearchAgent> method_agent(const Bench& b, const sim::Episode& e, const std::string& method) {
+  const sim::SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
   if (is_area_method(method))
     return make_searcher_agent(
         method, b.cx.inputs(w, e.target, e.seed, e.start.cell, &b.in_domain[static_cast<size_t>(e.world)]),
@@ -225,28 +227,28 @@ std::unique_ptr<SearchAgent> method_agent(const Bench& b, const Episode& e, cons
 }
 
 // The method's agent, in the benchmark's guard if it has one.
-std::unique_ptr<SearchAgent> make_agent(const Bench& b, const Episode& e, const std::string& method) {
+std::unique_ptr<sim::SearchAgent> make_agent(const Bench& b, const sim::Episode& e, const std::string& method) {
   auto agent = method_agent(b, e, method);
   if (b.options.confirmations == 0) return agent;
   return std::make_unique<ConfirmationGuard>(*b.worlds[static_cast<size_t>(e.world)], std::move(agent), e.target,
                                              b.options.confirmations);
 }
 
-EpisodeRecord run_job(const Bench& b, const Episode& e, const std::string& method) {
-  const SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
+EpisodeRecord run_job(const Bench& b, const sim::Episode& e, const std::string& method) {
+  const sim::SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
   EpisodeRecord rec{e, method, {}, 0, false, false};
-  const auto known = known_objects(w.scene(), e.target, b.cx.categories);
+  const auto known = sim::known_objects(w.scene(), e.target, b.cx.categories);
   const auto& objects = w.scene().objects;
   rec.known_objects = static_cast<int>(known.size());
   for (int o : known) {
-    const ThorObject& k = objects[static_cast<size_t>(o)];
-    rec.target_known = rec.target_known || reveals_target(k, e.target, b.cx.categories);
+    const sim::ThorObject& k = objects[static_cast<size_t>(o)];
+    rec.target_known = rec.target_known || sim::reveals_target(k, e.target, b.cx.categories);
     for (int t : w.objects_of_type(e.target))
       for (const auto& p : objects[static_cast<size_t>(t)].parents)
         rec.target_on_known = rec.target_on_known || (!w.hidden(t) && p == k.id);
   }
   auto agent = make_agent(b, e, method);
-  rec.result = run_episode(w, e, *agent, *b.detectors[static_cast<size_t>(e.world)], b.options.searcher.max_steps);
+  rec.result = sim::run_episode(w, e, *agent, *b.detectors[static_cast<size_t>(e.world)], b.options.searcher.max_steps);
   return rec;
 }
 
@@ -260,7 +262,7 @@ void run_jobs(const Bench& b, SearchBenchmarkReport& report) {
   std::string first_error;
   auto worker = [&] {
     for (size_t j; (j = next.fetch_add(1)) < jobs;) {
-      const Episode& e = b.episodes[j / methods.size()];
+      const sim::Episode& e = b.episodes[j / methods.size()];
       const std::string& method = methods[j % methods.size()];
       try {
         report.records[j] = run_job(b, e, method);
@@ -293,8 +295,8 @@ std::map<std::string, CosClasses> cos_classes(const std::filesystem::path& data)
   return load_object_classes(data / "cos_pomdp" / "object_classes.json");
 }
 
-std::vector<std::string> episode_targets(const std::map<std::string, CosClasses>& classes, const SearchWorld& world,
-                                         bool every_pickupable) {
+std::vector<std::string> episode_targets(const std::map<std::string, CosClasses>& classes,
+                                         const sim::SearchWorld& world, bool every_pickupable) {
   if (!every_pickupable) {
     const auto rc = classes.find(world.room_type());
     return rc == classes.end() ? std::vector<std::string>{} : rc->second.target;
@@ -312,17 +314,17 @@ void draw_pictures(const Bench& b, const SearchBenchmarkReport& report) {
   std::set<std::pair<std::string, std::string>> drawn;
   for (const auto& r : report.records) {
     if (!drawn.insert({r.method, r.episode.room_type}).second) continue;
-    const SearchWorld& w = *b.worlds[static_cast<size_t>(r.episode.world)];
+    const sim::SearchWorld& w = *b.worlds[static_cast<size_t>(r.episode.world)];
     // Re-run the episode to recover the searcher's ranking and visits (episodes are deterministic).
     auto agent = make_agent(b, r.episode, r.method);
     const SearcherAgent* area = nullptr;
     if (is_area_method(r.method)) {
-      run_episode(w, r.episode, *agent, *b.detectors[static_cast<size_t>(r.episode.world)],
-                  b.options.searcher.max_steps);
+      sim::run_episode(w, r.episode, *agent, *b.detectors[static_cast<size_t>(r.episode.world)],
+                       b.options.searcher.max_steps);
       auto* guard = dynamic_cast<ConfirmationGuard*>(agent.get());
       area = dynamic_cast<const SearcherAgent*>(guard ? &guard->inner() : agent.get());
     }
-    const auto known = known_objects(w.scene(), r.episode.target, b.cx.categories);
+    const auto known = sim::known_objects(w.scene(), r.episode.target, b.cx.categories);
     const auto pic = episode_picture(w, r.episode, r.method, r.result, known, area);
     runtime::write_search_png(fs::path(b.options.png_dir) / (r.episode.room_type + "_" + r.method + ".png"), w.grid(),
                               pic);
@@ -331,8 +333,8 @@ void draw_pictures(const Bench& b, const SearchBenchmarkReport& report) {
 
 }  // namespace
 
-runtime::SearchPicture episode_picture(const SearchWorld& w, const Episode& e, const std::string& method,
-                                       const EpisodeResult& r, const std::vector<int>& known,
+runtime::SearchPicture episode_picture(const sim::SearchWorld& w, const sim::Episode& e, const std::string& method,
+                                       const sim::EpisodeResult& r, const std::vector<int>& known,
                                        const SearcherAgent* agent) {
   runtime::SearchPicture pic;
   pic.path = r.path;

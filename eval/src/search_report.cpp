@@ -6,8 +6,8 @@
 
 #include "gnnav/common/random.h"
 #include "gnnav/eval/search_benchmark.h"
-#include "gnnav/eval/thor_links.h"
 #include "gnnav/runtime/searcher_setup.h"
+#include "gnnav/sim/thor_links.h"
 
 namespace gnnav::eval {
 namespace {
@@ -32,7 +32,7 @@ std::pair<double, double> percentile_95(std::vector<double> xs) {
 
 }  // namespace
 
-MethodScore score_episodes(const std::vector<const EpisodeResult*>& rs) {
+MethodScore score_episodes(const std::vector<const sim::EpisodeResult*>& rs) {
   MethodScore s;
   s.episodes = static_cast<int>(rs.size());
   if (rs.empty()) return s;
@@ -49,8 +49,9 @@ MethodScore score_episodes(const std::vector<const EpisodeResult*>& rs) {
   return s;
 }
 
-PairedDifference paired_difference(const std::vector<const EpisodeResult*>& method,
-                                   const std::vector<const EpisodeResult*>& product, int resamples, uint64_t seed) {
+PairedDifference paired_difference(const std::vector<const sim::EpisodeResult*>& method,
+                                   const std::vector<const sim::EpisodeResult*>& product, int resamples,
+                                   uint64_t seed) {
   if (method.size() != product.size()) throw Error("paired difference: the two methods ran different episodes");
   std::vector<double> ds(method.size()), dl(method.size());
   for (size_t i = 0; i < method.size(); ++i) {
@@ -89,7 +90,7 @@ const std::vector<std::string>& failure_causes() {
   return c;
 }
 
-std::string failure_cause(const EpisodeResult& r) {
+std::string failure_cause(const sim::EpisodeResult& r) {
   if (r.success) return "";
   if (r.done) return "wrong_done";
   if (r.first_detected >= 0) return "out_of_steps";
@@ -100,14 +101,14 @@ namespace {
 
 // The room types the tables show, then "all".
 std::vector<std::string> rooms_and_all() {
-  std::vector<std::string> out = room_types();
+  std::vector<std::string> out = sim::room_types();
   out.emplace_back("all");
   return out;
 }
 
-std::vector<const EpisodeResult*> results_of(const SearchBenchmarkReport& report, const std::string& method,
-                                             const std::string& room) {
-  std::vector<const EpisodeResult*> rs;
+std::vector<const sim::EpisodeResult*> results_of(const SearchBenchmarkReport& report, const std::string& method,
+                                                  const std::string& room) {
+  std::vector<const sim::EpisodeResult*> rs;
   for (const auto& r : report.records)
     if (r.method == method && (room == "all" || r.episode.room_type == room)) rs.push_back(&r.result);
   return rs;
@@ -337,7 +338,7 @@ std::string markdown_failures(const SearchBenchmarkReport& r) {
     out += "| " + method + " |";
     for (const auto& c : failure_causes()) out += " " + std::to_string(rooms.at("all").at(c)) + " |";
     std::string per;
-    for (const auto& room : room_types()) {
+    for (const auto& room : sim::room_types()) {
       int n = 0;
       for (const auto& c : failure_causes()) n += rooms.at(room).at(c);
       per += (per.empty() ? "" : " / ") + std::to_string(n);
@@ -350,7 +351,7 @@ std::string markdown_failures(const SearchBenchmarkReport& r) {
 std::string markdown_footer(const SearchBenchmarkReport& r) {
   char line[512];
   std::string out = "\nEpisodes per room type:";
-  for (const auto& room : room_types()) {
+  for (const auto& room : sim::room_types()) {
     const auto& m = r.scores.begin()->second;
     const auto it = m.find(room);
     std::snprintf(line, sizeof line, " %s %d;", room.c_str(), it == m.end() ? 0 : it->second.episodes);
@@ -381,7 +382,7 @@ std::string search_benchmark_markdown(const SearchBenchmarkReport& r) {
   char cell[160];
   for (const auto& method : r.options.methods) {
     out += "| " + method + " |";
-    for (const auto& room : room_types()) {
+    for (const auto& room : sim::room_types()) {
       const auto it = r.scores.at(method).find(room);
       const MethodScore s = it == r.scores.at(method).end() ? MethodScore{} : it->second;
       std::snprintf(cell, sizeof cell, " %.1f ± %.1f | %.1f ± %.1f | %.1f |", 100 * s.spl, 100 * s.spl_ci95,

@@ -10,7 +10,7 @@ namespace {
 constexpr double kSigmaCells = 0.5, kNearCells = 1.5, kTail_m = 2.0;
 }  // namespace
 
-TargetBelief::TargetBelief(const SearchWorld& world, const std::string& target, runtime::DetectorRates td,
+TargetBelief::TargetBelief(const sim::SearchWorld& world, const std::string& target, runtime::DetectorRates td,
                            std::vector<Correlated> correlated)
     : world_(world), target_(target), target_detection_(td), correlated_(std::move(correlated)) {
   const auto& g = world.grid();
@@ -26,11 +26,11 @@ TargetBelief::TargetBelief(const SearchWorld& world, const std::string& target, 
 }
 
 std::vector<double> TargetBelief::class_likelihood(const std::string& cls, const runtime::DetectorRates& d,
-                                                   const Observation& obs) const {
+                                                   const sim::Observation& obs) const {
   const auto& g = world_.grid();
   const double res = g.resolution();
   // z_c: the class's detection nearest the robot, if any.
-  const SeenObject* z = nullptr;
+  const sim::SeenObject* z = nullptr;
   for (const auto& s : obs.detections)
     if (s.type == cls && (!z || world_.distance(obs.pose, s.xz) < world_.distance(obs.pose, z->xz))) z = &s;
   const double fov_cells = std::max(1.0, std::numbers::pi * d.range_m * d.range_m / 4 / (res * res));
@@ -60,7 +60,7 @@ std::vector<double> TargetBelief::class_likelihood(const std::string& cls, const
   return out;
 }
 
-void TargetBelief::update(const Observation& obs) {
+void TargetBelief::update(const sim::Observation& obs) {
   if (support_.empty()) return;
   const std::vector<double> l = likelihood(obs);
   for (size_t k = 0; k < p_.size(); ++k) p_[k] *= l[k];
@@ -72,7 +72,7 @@ void TargetBelief::update(const Observation& obs) {
   }
 }
 
-std::vector<double> TargetBelief::likelihood(const Observation& obs) const {
+std::vector<double> TargetBelief::likelihood(const sim::Observation& obs) const {
   const auto& g = world_.grid();
   std::vector<double> out = class_likelihood(target_, target_detection_, obs);
   if (support_.empty()) return out;

@@ -3,11 +3,11 @@
 #include <map>
 #include <optional>
 
-#include "gnnav/eval/known_map.h"
 #include "gnnav/eval/thor_tasks.h"
 #include "gnnav/runtime/link_predictor.h"
 #include "gnnav/runtime/pddl_state.h"
 #include "gnnav/runtime/task_planner.h"
+#include "gnnav/sim/known_map.h"
 
 namespace gnnav::eval {
 namespace {
@@ -20,7 +20,7 @@ constexpr int kMaxReplans = 8;
 // What a search step uses besides the world.
 struct TaskSearchInputs {
   const runtime::RuntimeModel& model;
-  const CategoryOf& categories;
+  const sim::CategoryOf& categories;
   uint64_t seed;
   const TaskExecutionOptions& options;
 };
@@ -39,7 +39,7 @@ class TaskSim {
     kRefused,  // the step's preconditions do not hold in the scene
   };
 
-  TaskSim(const SearchWorld& w, const runtime::Pose& start, const TaskSearchInputs& search, TaskOutcome& record)
+  TaskSim(const sim::SearchWorld& w, const runtime::Pose& start, const TaskSearchInputs& search, TaskOutcome& record)
       : w_(w), search_(search), record_(record), pose_(start), user_xz_(w.grid().cell_center(start.cell)) {
     base_ = thor_task_objects(w.scene(), false, &index_);
     for (size_t k = 0; k < base_.size(); ++k) {
@@ -94,7 +94,7 @@ class TaskSim {
     return Result::kLost;
   }
 
-  const SearchWorld& w_;
+  const sim::SearchWorld& w_;
   TaskSearchInputs search_;
   TaskOutcome& record_;
   std::vector<runtime::TaskObject> base_;  // the scene's objects, as the planner names them
@@ -243,7 +243,7 @@ void TaskSim::found_at(const std::string& name, const runtime::pddl::GroundActio
 // A GNN-Nav search episode (ideal detection); found, the robot is at an object of the type within reach.
 bool TaskSim::search_with_gnn(const std::string& type, const runtime::pddl::GroundAction& action) {
   const runtime::DetectorProfile params;
-  DetectorSimulator detector(w_, params, true);
+  sim::DetectorSimulator detector(w_, params, true);
   PriorInputs in;
   in.world = &w_;
   in.target = type;
@@ -253,13 +253,13 @@ bool TaskSim::search_with_gnn(const std::string& type, const runtime::pddl::Grou
   in.model = &search_.model;
   runtime::SearcherOptions so;
   so.max_steps = search_.options.search_steps;
-  const auto agent = make_searcher_agent("gnn", in, so, told_rates(params, w_.room_type(), type, true));
-  Episode e;
+  const auto agent = make_searcher_agent("gnn", in, so, sim::told_rates(params, w_.room_type(), type, true));
+  sim::Episode e;
   e.scene = w_.scene().name;
   e.target = type;
   e.start = pose_;
   e.seed = search_.seed;
-  const auto r = run_episode(w_, e, *agent, detector, search_.options.search_steps);
+  const auto r = sim::run_episode(w_, e, *agent, detector, search_.options.search_steps);
   record_.steps += r.steps;
   pose_ = r.final_pose;
   if (!r.success) return false;
@@ -279,7 +279,8 @@ std::vector<int> TaskSim::likeliest_closed_containers(const std::string& type) c
   std::vector<int> scene_of;
   std::vector<int> candidates;
   for (size_t i = 0; i < objects.size(); ++i) {
-    if (!objects[i].openable || facts_.holds({"open", {name_of(static_cast<int>(i))}}) || !is_stationary(objects[i]))
+    if (!objects[i].openable || facts_.holds({"open", {name_of(static_cast<int>(i))}}) ||
+        !sim::is_stationary(objects[i]))
       continue;
     runtime::SceneObject so;
     so.label = objects[i].type;
@@ -356,10 +357,10 @@ std::optional<runtime::TaskPlan> plan_from_here(TaskSim& sim, const runtime::Tas
 
 }  // namespace
 
-TaskOutcome execute_instruction(const SearchWorld& w, const runtime::RuntimeModel& model, const CategoryOf& categories,
-                                runtime::GoalParser& parser, const std::string& instruction,
-                                const runtime::TaskGoal& intended, const runtime::Pose& start, uint64_t seed,
-                                const TaskExecutionOptions& o) {
+TaskOutcome execute_instruction(const sim::SearchWorld& w, const runtime::RuntimeModel& model,
+                                const sim::CategoryOf& categories, runtime::GoalParser& parser,
+                                const std::string& instruction, const runtime::TaskGoal& intended,
+                                const runtime::Pose& start, uint64_t seed, const TaskExecutionOptions& o) {
   TaskOutcome out;
   const runtime::Goal parsed = parser.parse(instruction);
   out.goal = parsed.sgl();

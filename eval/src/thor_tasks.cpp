@@ -3,7 +3,7 @@
 #include <cctype>
 #include <map>
 
-#include "gnnav/eval/known_map.h"
+#include "gnnav/sim/known_map.h"
 
 namespace gnnav::eval {
 namespace {
@@ -18,9 +18,10 @@ std::string class_of(const std::string& type) {
 
 }  // namespace
 
-bool thor_switchable(const ThorObject& o) { return o.toggleable || o.type == "StoveBurner"; }
+bool thor_switchable(const sim::ThorObject& o) { return o.toggleable || o.type == "StoveBurner"; }
 
-std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool items_seen, std::vector<int>* index) {
+std::vector<runtime::TaskObject> thor_task_objects(const sim::ThorScene& scene, bool items_seen,
+                                                   std::vector<int>* index) {
   if (index) index->clear();
   std::vector<runtime::TaskObject> out;
   std::map<std::string, int> count;
@@ -31,7 +32,7 @@ std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool 
     names[i] = n == 1 ? c : c + "_" + std::to_string(n);
   }
   for (size_t i = 0; i < scene.objects.size(); ++i) {
-    const ThorObject& o = scene.objects[i];
+    const sim::ThorObject& o = scene.objects[i];
     if (o.type == "Floor") continue;
     runtime::TaskObject t;
     t.name = names[i];
@@ -47,7 +48,7 @@ std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool 
     t.faucet = o.type == "Faucet";
     t.knife = o.type == "Knife";
     t.sliceable = o.sliceable;
-    t.seen = items_seen || is_stationary(o);  // the robot knows the fixed furniture (known_map.h)
+    t.seen = items_seen || sim::is_stationary(o);  // the robot knows the fixed furniture (known_map.h)
     // Where an unseen item is, the robot does not know: only a seen item is inside something.
     for (const auto& pid : t.seen ? o.parents : std::vector<std::string>{}) {
       const int p = scene.find(pid);

@@ -1,4 +1,4 @@
-#include "pipeline_config.h"
+#include "gnnav/pipeline/pipeline_config.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -9,7 +9,7 @@
 #include "gnnav/common/error.h"
 #include "gnnav/common/text_lines.h"
 
-namespace gnnav::cli {
+namespace gnnav::pipeline {
 namespace fs = std::filesystem;
 
 namespace {
@@ -265,4 +265,4 @@ std::vector<PipelineRun> expand_sweep(const PipelineConfig& c, size_t max_runs) 
   return runs;
 }
 
-}  // namespace gnnav::cli
+}  // namespace gnnav::pipeline

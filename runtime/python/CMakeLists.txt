@@ -12,8 +12,7 @@ endif()
 # NO_EXTRAS: no LTO (its serial-compilation warning is noise) and no strip (the build strips on install).
 pybind11_add_module(gnnav_python NO_EXTRAS gnnav_python.cpp)
 set_target_properties(gnnav_python PROPERTIES OUTPUT_NAME gnnav)
-target_link_libraries(gnnav_python PRIVATE gnnav::runtime gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_search)
-target_compile_definitions(gnnav_python PRIVATE GNNAV_VERSION="${PROJECT_VERSION}")
+target_link_libraries(gnnav_python PRIVATE gnnav::runtime_core gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_search)
 execute_process(
   COMMAND ${Python3_EXECUTABLE} -c
     "import os, sysconfig; p = sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '/P', 'base': '/P'}); d = 'dist-packages' if 'dist-packages' in sysconfig.get_path('platlib') else 'site-packages'; print(os.path.join(os.path.dirname(os.path.relpath(p, '/P')), d))"
@@ -24,27 +23,3 @@ endif()
 set(GNNAV_PYTHON_DIR "${_gnnav_python_dir}" CACHE STRING "Where to install the Python module, relative to the install prefix")
 set(GNNAV_PYTHON_EXECUTABLE "${Python3_EXECUTABLE}" CACHE INTERNAL "The interpreter the module is built for (the consumer test runs it)")
 install(TARGETS gnnav_python LIBRARY DESTINATION ${GNNAV_PYTHON_DIR})
-if(GNNAV_BUILD_TESTS)
-  add_test(NAME python.search COMMAND ${Python3_EXECUTABLE} -m unittest -v test_python_search
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set(python_env "PYTHONPATH=$<TARGET_FILE_DIR:gnnav_python>" "GNNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  if(GNNAV_SANITIZE)
-    # An instrumented extension module needs the sanitizer runtime loaded before the
-    # (uninstrumented) interpreter starts; the interpreter's own allocations at exit are not ours.
-    if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-      set(asan_runtime_name libclang_rt.asan-x86_64.so)
-    else()
-      set(asan_runtime_name libasan.so)
-    endif()
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${asan_runtime_name}
-                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-    # libstdc++ too: ASan intercepts __cxa_throw only if the C++ runtime is there when it starts,
-    # and the interpreter is a C program (without it, the first C++ exception aborts).
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
-                    OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND python_env "LD_PRELOAD=${asan_runtime}:${cxx_runtime}" "ASAN_OPTIONS=detect_leaks=0")
-  endif()
-  set_tests_properties(python.search PROPERTIES ENVIRONMENT "${python_env}")
-  # What a test elsewhere needs to import the module (tests/cli/test_search_replay.py).
-  set(GNNAV_PYTHON_TEST_ENV "${python_env}" CACHE INTERNAL "")
-endif()

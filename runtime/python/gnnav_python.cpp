@@ -6,8 +6,9 @@
 //   scene = gnnav.SceneGraph()
 //   scene.add("countertop", model.category("countertop"), (1.0, 0.9, 2.0), stationary=True)
 //   session = gnnav.SearchSession(model, scene, model.category("knife"), max_steps=100)
-//   area = session.next_area()        # {"object": id, "label": ..., "probability": ..., "share": ..., "because":
-//   [...]} area = session.next_area(cost=[...])  # by share / (cost + look cost), cost per object id
+//   area = session.next_area()        # {"object": id, "label": ..., "probability": ..., "share": ...,
+//                                     #  "because": [...]}
+//   area = session.next_area(cost=[...])  # by share / (cost + look cost), cost per object id
 //   session.record_steps(12)
 //   session.observe([{"label": "knife", "category": ..., "position": (1.1, 0.95, 2.0)}])
 //
@@ -27,6 +28,7 @@
 #include <vector>
 
 #include "gnnav/common/error.h"
+#include "gnnav/common/version.h"
 #include "gnnav/runtime/detector_profile.h"
 #include "gnnav/runtime/home_memory_file.h"
 #include "gnnav/runtime/label_mapper.h"
@@ -210,7 +212,8 @@ void bind_search_session(py::module_& m) {
       .def(py::init([](const RuntimeModel& mo, const SceneGraph& scene, int target, int max_steps) {
              return std::make_unique<SearchSession>(mo, scene, target, SearchOptions{max_steps, 0});
            }),
-           py::arg("model"), py::arg("scene"), py::arg("target"), py::arg("max_steps") = 100, py::keep_alive<1, 2>())
+           py::arg("model"), py::arg("scene"), py::arg("target"), py::arg("max_steps") = SearchOptions{}.max_steps,
+           py::keep_alive<1, 2>())
       .def(
           "next_area",
           [](SearchSession& s, std::optional<std::vector<double>> cost) -> py::object {
@@ -399,7 +402,7 @@ PYBIND11_MODULE(gnnav, m) {
       "SearchSession ranks the areas; Searcher runs the whole search the robot runs, frame by frame; "
       "LabelMapper maps detector labels onto the "
       "model's categories; HomeMemory remembers where this home keeps things.";
-  m.attr("__version__") = GNNAV_VERSION;
+  m.attr("__version__") = gnnav::kVersion;
   py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
 
   // The order matters: a signature names a class by its Python name only if it is registered by then.

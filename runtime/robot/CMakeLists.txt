@@ -1,17 +1,17 @@
 # gnnav_runtime_robot: the optional robot-description component of the runtime. It reads a URDF
 # once (camera pose, base footprint, arm reach, lift range) and is the only runtime part that
-# needs urdfdom, so robots configured by hand link gnnav::runtime alone. urdfdom is PRIVATE:
-# the public header uses Eigen only. (The parent adds it with add_subdirectory(robot).)
+# needs urdfdom, so robots configured by hand link gnnav::runtime_core alone. urdfdom is PRIVATE:
+# the public header uses Eigen only.
 #
 # Debian's liburdfdom-dev ships a working config (/usr/lib/<arch>/urdfdom/cmake) that defines
 # urdfdom::urdfdom_model and pulls in console_bridge and urdfdom_headers; fall back to plain
 # find_path/find_library for installs without it.
 find_package(urdfdom CONFIG QUIET)
 if(TARGET urdfdom::urdfdom_model)
-  set(GNNAV_URDFDOM_LIBS urdfdom::urdfdom_model)
+  set(GNNAV_URDFDOM_LIBS urdfdom::urdfdom_model CACHE INTERNAL "urdfdom's targets (the tests link them too)")
   # The source includes console_bridge directly (to capture urdfdom's error messages).
   if(TARGET console_bridge::console_bridge)
-    list(APPEND GNNAV_URDFDOM_LIBS console_bridge::console_bridge)
+    set(GNNAV_URDFDOM_LIBS urdfdom::urdfdom_model console_bridge::console_bridge CACHE INTERNAL "")
   endif()
 else()
   find_path(GNNAV_URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h REQUIRED)
@@ -24,19 +24,8 @@ else()
     ${GNNAV_URDFDOM_HEADERS_INCLUDE_DIR} ${GNNAV_CONSOLE_BRIDGE_INCLUDE_DIR})
   target_link_libraries(gnnav_urdfdom INTERFACE ${GNNAV_URDFDOM_MODEL_LIBRARY}
     ${GNNAV_CONSOLE_BRIDGE_LIBRARY})
-  set(GNNAV_URDFDOM_LIBS gnnav_urdfdom)
+  set(GNNAV_URDFDOM_LIBS gnnav_urdfdom CACHE INTERNAL "")
 endif()
 
 gnnav_library(gnnav_runtime_robot runtime_robot src/robot_description.cpp)
-target_link_libraries(gnnav_runtime_robot PUBLIC gnnav::runtime PRIVATE ${GNNAV_URDFDOM_LIBS})
-
-if(GNNAV_BUILD_TESTS)
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
-  add_executable(gnnav_runtime_robot_tests tests/robot_description_test.cpp)
-  # The test reads limits straight from urdfdom to check the component independently.
-  target_link_libraries(gnnav_runtime_robot_tests PRIVATE gnnav_test_support
-    gnnav_runtime_robot ${GNNAV_URDFDOM_LIBS} GTest::gtest_main)
-  gnnav_set_warnings(gnnav_runtime_robot_tests)
-  gtest_discover_tests(gnnav_runtime_robot_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
-endif()
+target_link_libraries(gnnav_runtime_robot PUBLIC gnnav::runtime_core PRIVATE ${GNNAV_URDFDOM_LIBS})

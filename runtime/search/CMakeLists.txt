@@ -10,14 +10,4 @@ gnnav_library(gnnav_runtime_search runtime_search
   src/searcher.cpp
   src/searcher_setup.cpp
   src/sighting_tracker.cpp)
-target_link_libraries(gnnav_runtime_search PUBLIC gnnav::runtime gnnav::runtime_planning)
-
-if(GNNAV_BUILD_TESTS)
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
-  add_executable(gnnav_runtime_search_tests tests/detector_profile_test.cpp tests/sighting_tracker_test.cpp
-    tests/search_map_test.cpp tests/searcher_test.cpp)
-  target_link_libraries(gnnav_runtime_search_tests PRIVATE gnnav_test_support gnnav_runtime_search GTest::gtest_main)
-  gnnav_set_warnings(gnnav_runtime_search_tests)
-  gtest_discover_tests(gnnav_runtime_search_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
-endif()
+target_link_libraries(gnnav_runtime_search PUBLIC gnnav::runtime_core gnnav::runtime_planning)

@@ -1,4 +1,4 @@
-#include "gnnav/train/heuristics.h"
+#include "gnnav/scoring/heuristics.h"
 
 #include <cholmod.h>
 
@@ -8,7 +8,7 @@
 
 #include "gnnav/common/error.h"
 
-namespace gnnav::train {
+namespace gnnav::scoring {
 
 HeuristicScorer::HeuristicScorer(int32_t n, const std::vector<std::array<uint32_t, 2>>& edges)
     : adj_(static_cast<size_t>(n)) {
@@ -141,4 +141,4 @@ std::vector<double> HeuristicScorer::katz(const std::vector<std::array<int32_t, 
   return out;
 }
 
-}  // namespace gnnav::train
+}  // namespace gnnav::scoring

@@ -1,9 +1,9 @@
-#include "gnnav/train/metrics.h"
+#include "gnnav/scoring/metrics.h"
 
 #include <algorithm>
 #include <numeric>
 
-namespace gnnav::train {
+namespace gnnav::scoring {
 
 double roc_auc(const std::vector<double>& s, const std::vector<float>& y) {
   std::vector<size_t> order(s.size());
@@ -56,4 +56,4 @@ double accuracy_at_half(const std::vector<double>& p, const std::vector<float>& 
   return ok / static_cast<double>(p.size());
 }
 
-}  // namespace gnnav::train
+}  // namespace gnnav::scoring

@@ -1,10 +1,10 @@
-#include "gnnav/train/platt.h"
+#include "gnnav/scoring/platt.h"
 
 #include <ceres/ceres.h>
 
 #include <cmath>
 
-namespace gnnav::train {
+namespace gnnav::scoring {
 
 namespace {
 
@@ -71,4 +71,4 @@ PlattSummary fit_platt(const std::vector<double>& raw, const std::vector<float>&
   return out;
 }
 
-}  // namespace gnnav::train
+}  // namespace gnnav::scoring

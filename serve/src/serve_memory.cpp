@@ -1,4 +1,4 @@
-#include "serve_memory.h"
+#include "gnnav/serve/serve_memory.h"
 
 #include <chrono>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "gnnav/common/hash.h"
 #include "gnnav/runtime/home_memory_file.h"
 
-namespace gnnav::cli {
+namespace gnnav::serve {
 namespace {
 
 // The request's "day", else today on the Unix clock (days since 1970, fractional).
@@ -93,4 +93,4 @@ void ServeMemory::load(const JsonValue& req, const runtime::SceneGraph& home, Js
   out.field("memory_records", static_cast<uint64_t>(memory_.size())).field("home", hex64(memory_.fingerprint()));
 }
 
-}  // namespace gnnav::cli
+}  // namespace gnnav::serve

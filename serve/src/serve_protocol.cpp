@@ -1,7 +1,7 @@
 // The `gnnav serve` protocol (docs/serve.md).
-#include "serve_protocol.h"
-#include "serve_memory.h"
-#include "serve_searcher.h"
+#include "gnnav/serve/serve_protocol.h"
+#include "gnnav/serve/serve_memory.h"
+#include "gnnav/serve/serve_searcher.h"
 
 #include <cmath>
 #include <optional>
@@ -16,7 +16,7 @@
 #include "gnnav/runtime/map_io.h"
 #include "gnnav/runtime/search_session.h"
 
-namespace gnnav::cli {
+namespace gnnav::serve {
 
 class ServeProtocol::Impl {
  public:
@@ -201,7 +201,7 @@ class ServeProtocol::Impl {
     const auto m = mapper_->map(target);
     if (m.category < 0) throw Error("request: the target \"" + target + "\" does not map onto the model's vocabulary");
     runtime::SearchOptions o;
-    o.max_steps = integer(req, "max_steps", 100);
+    o.max_steps = integer(req, "max_steps", runtime::SearchOptions{}.max_steps);  // the library's default
     session_ = std::make_unique<runtime::SearchSession>(model_, scene_, m.category, o);
     memory_.attach(scene_, *session_, target, req, out);
     out.key("target").begin_object();
@@ -433,4 +433,4 @@ StreamEnd serve_stream(ServeProtocol& protocol, std::FILE* in, std::FILE* out, s
   }
 }
 
-}  // namespace gnnav::cli
+}  // namespace gnnav::serve

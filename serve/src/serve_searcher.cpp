@@ -1,4 +1,4 @@
-#include "serve_searcher.h"
+#include "gnnav/serve/serve_searcher.h"
 
 #include <cmath>
 
@@ -7,7 +7,7 @@
 #include "gnnav/runtime/search_map.h"
 #include "gnnav/runtime/searcher_setup.h"
 
-namespace gnnav::cli {
+namespace gnnav::serve {
 namespace {
 
 const JsonValue& member(const JsonValue& o, const char* k) {
@@ -142,4 +142,4 @@ void ServeSearcher::step(const JsonValue& req, JsonWriter& out) {
   out.field("confidence", d.confidence).field("steps", searcher_->steps()).field("found", searcher_->found());
 }
 
-}  // namespace gnnav::cli
+}  // namespace gnnav::serve

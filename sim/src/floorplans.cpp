@@ -1,10 +1,10 @@
-#include "gnnav/eval/floorplans.h"
+#include "gnnav/sim/floorplans.h"
 
 #include <charconv>
 
 #include "gnnav/common/error.h"
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 namespace fs = std::filesystem;
 
 std::vector<int> floorplan_range(const std::string& range) {
@@ -55,4 +55,4 @@ std::vector<ThorScene> load_training_floorplans(const fs::path& data) {
   return load_floorplans(data, floorplan_range("1-20"));
 }
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

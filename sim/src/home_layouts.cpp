@@ -1,4 +1,4 @@
-#include "gnnav/eval/home_layouts.h"
+#include "gnnav/sim/home_layouts.h"
 
 #include <set>
 
@@ -6,10 +6,10 @@
 #include "gnnav/common/hash.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/common/random.h"
-#include "gnnav/eval/known_map.h"
-#include "gnnav/eval/thor_links.h"
+#include "gnnav/sim/known_map.h"
+#include "gnnav/sim/thor_links.h"
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 
 namespace {
 
@@ -162,4 +162,4 @@ std::vector<ThorScene> load_layouts(const std::filesystem::path& dir, const std:
   return out;
 }
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

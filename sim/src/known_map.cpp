@@ -1,10 +1,10 @@
-#include "gnnav/eval/known_map.h"
+#include "gnnav/sim/known_map.h"
 
 #include <algorithm>
 
-#include "gnnav/eval/search_world.h"
+#include "gnnav/sim/search_world.h"
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 namespace {
 
 int32_t category_of(const std::string& type, const CategoryOf& categories) {
@@ -62,4 +62,4 @@ std::shared_ptr<const runtime::SearchMap> make_search_map(const SearchWorld& wor
                                                     options);
 }
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

@@ -1,10 +1,10 @@
-#include "gnnav/eval/search_episode.h"
+#include "gnnav/sim/search_episode.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 
 DetectorSimulator::DetectorSimulator(const SearchWorld& world, const runtime::DetectorProfile& params, bool ideal,
                                      std::vector<std::string> false_positive_classes)
@@ -142,4 +142,4 @@ EpisodeResult run_episode(const SearchWorld& world, const Episode& e, SearchAgen
   return r;
 }
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

@@ -1,4 +1,4 @@
-#include "gnnav/eval/search_world.h"
+#include "gnnav/sim/search_world.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <queue>
 
 #include "gnnav/common/error.h"
-#include "gnnav/eval/thor_links.h"
+#include "gnnav/sim/thor_links.h"
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 namespace {
 
 runtime::FloorBox box_of(const ThorObject& o) {
@@ -128,4 +128,4 @@ std::optional<double> SearchWorld::shortest_path_m(runtime::Cell start, const st
   return std::nullopt;
 }
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

@@ -1,10 +1,10 @@
-#include "gnnav/eval/thor_links.h"
+#include "gnnav/sim/thor_links.h"
 
 #include <algorithm>
 #include <charconv>
 #include <set>
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 
 std::string room_type_of(const std::string& floorplan) {
   const std::string prefix = "FloorPlan";
@@ -84,4 +84,4 @@ ThorLinkTruth thor_link_truth(const std::vector<ThorScene>& scenes, const ThorLi
   return t;
 }
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

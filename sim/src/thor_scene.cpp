@@ -1,4 +1,4 @@
-#include "gnnav/eval/thor_scene.h"
+#include "gnnav/sim/thor_scene.h"
 
 #include <simdjson.h>
 
@@ -6,7 +6,7 @@
 
 #include "gnnav/common/error.h"
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 
 int ThorScene::find(const std::string& id) const {
   auto it = std::lower_bound(objects.begin(), objects.end(), id,
@@ -88,4 +88,4 @@ ThorScene load_thor_scene(const std::filesystem::path& path) {
   return scene;
 }
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

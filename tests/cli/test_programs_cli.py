@@ -2,6 +2,7 @@
 each command reaches the program that runs it, and the robot-side program never loads the
 trainer's libraries."""
 import os
+import re
 import shutil
 import subprocess
 import unittest
@@ -17,7 +18,11 @@ class Dispatcher(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         for c in ["graph", "train", "embeddings", "model", "goal", "plan", "search", "serve", "eval", "pipeline"]:
             self.assertIn(f"\n  {c} ", r.stdout)
-        self.assertEqual(run("--version").stdout.strip(), "gnnav 0.1.0")
+        # The version is CMakeLists.txt's project(gnnav VERSION ...), written nowhere else.
+        with open(os.path.join(os.environ["GNNAV_SOURCE_DIR"], "CMakeLists.txt"), encoding="utf-8") as f:
+            cmake = f.read()
+        version = re.search(r"project\(gnnav VERSION ([0-9.]+)", cmake).group(1)
+        self.assertEqual(run("--version").stdout.strip(), f"gnnav {version}")
 
     def test_unknown_and_missing_commands_are_errors(self):
         r = run("bogus")
@@ -54,15 +59,29 @@ class Dispatcher(unittest.TestCase):
         self.assertLessEqual(len(libraries("gnnav")), 10)  # the dispatcher: the C and C++ runtimes only
         self.assertLessEqual(len(libraries("gnnav-data")), 20)
 
-    def test_the_robot_program_holds_no_simulator(self):
+    def test_each_program_holds_only_the_parts_it_uses(self):
+        # The parts are namespaces as well as libraries (gnnav::sim in sim/, ...): a program's
+        # symbols say which parts' code it carries.
         if shutil.which("nm") is None:
             self.skipTest("no nm")
-        def eval_symbols(program):
+        def parts(program):
             out = subprocess.run(["nm", "-C", os.path.join(PROGRAMS, program)], capture_output=True, text=True, check=True).stdout
-            return [line for line in out.splitlines() if "gnnav::eval::" in line]
-        self.assertEqual(eval_symbols("gnnav-robot"), [], "gnnav-robot links the simulator (gnnav::eval)")
-        self.assertTrue(eval_symbols("gnnav-sim"))  # the check can fail
-
+            return set(re.findall(r"\bgnnav::(eval|sim|train|scoring|dataset|serve|pipeline)::", out))
+        never = {
+            "gnnav-robot": {"eval", "sim", "train", "scoring", "dataset", "pipeline"},  # the runtime and serve only
+            "gnnav-sim": {"train", "scoring", "serve", "pipeline"},
+            "gnnav-eval": {"train", "serve", "pipeline"},  # evaluation scores with scoring/, never the trainer
+            "gnnav-data": {"eval", "sim", "train", "scoring", "serve", "pipeline"},
+            # It reads the reports' schemas only (eval_reports, train_report): no simulator.
+            "gnnav-pipeline": {"sim", "scoring", "serve"},
+        }
+        for program, forbidden in never.items():
+            self.assertEqual(parts(program) & forbidden, set(), f"{program} carries code it does not use")
+        # The check can fail: these parts are in the programs that use them.
+        self.assertIn("serve", parts("gnnav-robot"))
+        self.assertIn("sim", parts("gnnav-sim"))
+        self.assertLessEqual({"eval", "sim", "scoring"}, parts("gnnav-eval"))
+        self.assertIn("train", parts("gnnav-learn"))
 
 if __name__ == "__main__":
     unittest.main()

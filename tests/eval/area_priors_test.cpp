@@ -4,7 +4,7 @@
 
 #include "gnnav/common/error.h"
 #include "gnnav/eval/area_priors.h"
-#include "gnnav/eval/known_map.h"
+#include "gnnav/sim/known_map.h"
 #include "toy_world.h"
 
 namespace gnnav::eval {
@@ -40,22 +40,22 @@ TEST(VgSupport, APairTableWithoutPredicatesIsRefused) {
 }
 
 TEST(VgSupport, ThePriorRanksTheBiggestSupportFirst) {
-  ThorScene scene;
+  sim::ThorScene scene;
   scene.name = "FloorPlan1";
   auto fixed = [](const std::string& id, const std::string& type, double x) {
-    ThorObject o = toy::object(id, type, x, 0.5, 0.9);
+    sim::ThorObject o = toy::object(id, type, x, 0.5, 0.9);
     o.pickupable = false;
     return o;
   };
   scene.objects = {fixed("Cabinet|1", "Cabinet", 0.25), fixed("CounterTop|1", "CounterTop", 0.5),
                    fixed("Shelf|1", "Shelf", 1.0), toy::object("Knife|1", "Knife", 1.0, 0.75, 0.05)};
-  const SearchWorld world(scene, toy::room(8, 8));
+  const sim::SearchWorld world(scene, toy::room(8, 8));
   const auto table = dataset::parse_count_table(kTriplets, "t.tsv");
   const TypeScores support = TypeScores::vg_support(table, {"Cabinet", "CounterTop", "Shelf", "Knife"});
-  const CategoryOf categories;
+  const sim::CategoryOf categories;
   PriorInputs in;
   in.world = &world;
-  in.known = known_objects(scene, "Knife", categories);
+  in.known = sim::known_objects(scene, "Knife", categories);
   in.target = "Knife";
   in.categories = &categories;
   in.vg_support = &support;
@@ -72,31 +72,31 @@ TEST(VgSupport, ThePriorRanksTheBiggestSupportFirst) {
 // The reference ceiling reads the answer: the furniture holding a visible knife comes first;
 // a knife inside the closed cabinet is not visible and does not count.
 TEST(Truth, RanksTheFurnitureThatHoldsAVisibleTargetFirst) {
-  ThorScene scene;
+  sim::ThorScene scene;
   scene.name = "FloorPlan1";
   auto fixed = [](const std::string& id, const std::string& type, double x) {
-    ThorObject o = toy::object(id, type, x, 0.5, 0.9);
+    sim::ThorObject o = toy::object(id, type, x, 0.5, 0.9);
     o.pickupable = false;
     return o;
   };
-  ThorObject cabinet = fixed("Cabinet|1", "Cabinet", 0.25);
+  sim::ThorObject cabinet = fixed("Cabinet|1", "Cabinet", 0.25);
   cabinet.openable = true;  // and closed
-  ThorObject sofa = fixed("Sofa|1", "Sofa", 1.5);
+  sim::ThorObject sofa = fixed("Sofa|1", "Sofa", 1.5);
   sofa.moveable = true;  // pushable furniture is part of the known map
-  ThorObject in_cabinet = toy::object("Knife|1", "Knife", 0.25, 0.5, 0.05);
+  sim::ThorObject in_cabinet = toy::object("Knife|1", "Knife", 0.25, 0.5, 0.05);
   in_cabinet.parents = {"Cabinet|1"};
-  ThorObject on_shelf = toy::object("Knife|2", "Knife", 1.0, 0.75, 0.05);
+  sim::ThorObject on_shelf = toy::object("Knife|2", "Knife", 1.0, 0.75, 0.05);
   on_shelf.parents = {"Shelf|1"};
   scene.objects = {cabinet,  fixed("CounterTop|1", "CounterTop", 0.5), in_cabinet,
                    on_shelf, fixed("Shelf|1", "Shelf", 1.0),           sofa};
   for (auto& o : scene.objects)
     if (!o.parents.empty()) o.parent = scene.find(o.parents.front());
-  const SearchWorld world(scene, toy::room(8, 8));
+  const sim::SearchWorld world(scene, toy::room(8, 8));
   ASSERT_TRUE(world.hidden(2));
-  const CategoryOf categories;
+  const sim::CategoryOf categories;
   PriorInputs in;
   in.world = &world;
-  in.known = known_objects(scene, "Knife", categories);
+  in.known = sim::known_objects(scene, "Knife", categories);
   ASSERT_EQ(in.known, (std::vector<int>{0, 1, 4, 5}));
   in.target = "Knife";
   in.categories = &categories;

@@ -29,8 +29,8 @@ using toy::room;
 
 constexpr double kPi = 3.14159265358979323846;
 
-ThorObject counter(const std::string& id, double x, double z) {
-  ThorObject o = object(id, "CounterTop", x, z, 0.9);
+sim::ThorObject counter(const std::string& id, double x, double z) {
+  sim::ThorObject o = object(id, "CounterTop", x, z, 0.9);
   o.receptacle = true;
   return o;
 }
@@ -49,17 +49,17 @@ int support_index(const TargetBelief& b, Cell c) {
 //                           l(B) = l(C) = FP / |FOV| = 0.1 / (pi 1^2 / 4 / 0.25^2) = 0.0079577
 //                           b(A) = 0.1 * 0.50930 / (0.1 * 0.50930 + 2 * 0.45 * 0.0079577) = 0.87671
 TEST(TargetBelief, UpdatesAsTheHandWorkedPosterior) {
-  ThorScene s;
+  sim::ThorScene s;
   s.name = "FloorPlan1";
   s.objects = {counter("A", 1.0, 0.5), counter("B", 0.5, 1.0), counter("C", 0.0, 0.0)};
-  const SearchWorld w(s, room(5, 5, 0));
+  const sim::SearchWorld w(s, room(5, 5, 0));
   TargetBelief b(w, "Apple", runtime::DetectorRates{0.8, 0.1, 1.0});
   ASSERT_EQ(b.support().size(), 3u);
   const int a = support_index(b, at(w, 1.0, 0.5)), bb = support_index(b, at(w, 0.5, 1.0)),
             c = support_index(b, at(w, 0.0, 0.0));
   ASSERT_TRUE(a >= 0 && bb >= 0 && c >= 0);
   for (double p : b.probabilities()) EXPECT_NEAR(p, 1.0 / 3, 1e-12);
-  Observation o;
+  sim::Observation o;
   o.pose = {at(w, 0.5, 0.5), 0};
   b.update(o);
   EXPECT_NEAR(b.probabilities()[static_cast<size_t>(a)], 0.1, 1e-12);
@@ -86,18 +86,18 @@ TEST(CosPomdp, CorrelationsFindTheTargetInFewerStepsThanTargetPomdp) {
       "t.csv");
   int steps_cos = 0, steps_target = 0, found_cos = 0, found_target = 0;
   for (double apple_x : {1.5, 2.5, 3.5, 4.5}) {
-    ThorScene s;
+    sim::ThorScene s;
     s.name = "FloorPlan1";
     for (int i = 0; i < 20; ++i) s.objects.push_back(counter("C" + std::to_string(10 + i), 0.25 * i, 1.5));
     s.objects.push_back(object("Apple|1", "Apple", apple_x, 1.5, 0.1));
-    ThorObject mw = object("Microwave|1", "Microwave", apple_x + 0.25, 1.5, 0.35);
+    sim::ThorObject mw = object("Microwave|1", "Microwave", apple_x + 0.25, 1.5, 0.35);
     s.objects.push_back(mw);
-    const SearchWorld w(s, room(20, 6));
-    const DetectorSimulator detector(w, params, false);
+    const sim::SearchWorld w(s, room(20, 6));
+    const sim::DetectorSimulator detector(w, params, false);
     const std::vector<TargetBelief::Correlated> corr = {
         {Correlation{"Microwave", 0.5}, params.get("kitchen", "Microwave")}};
     for (uint64_t seed : {1, 2, 3}) {
-      Episode e;
+      sim::Episode e;
       e.scene = s.name;
       e.target = "Apple";
       e.start = {at(w, 0, 0.25), 0};
@@ -105,7 +105,7 @@ TEST(CosPomdp, CorrelationsFindTheTargetInFewerStepsThanTargetPomdp) {
       e.shortest_m = *w.shortest_path_m(e.start.cell, w.objects_of_type("Apple"));
       CosPomdpAgent cos(w, "Apple", params.get("kitchen", "Apple"), corr, seed);
       CosPomdpAgent target(w, "Apple", params.get("kitchen", "Apple"), {}, seed);
-      const auto rc = run_episode(w, e, cos, detector, 100), rt = run_episode(w, e, target, detector, 100);
+      const auto rc = sim::run_episode(w, e, cos, detector, 100), rt = sim::run_episode(w, e, target, detector, 100);
       steps_cos += rc.success ? rc.steps : 100, found_cos += rc.success;
       steps_target += rt.success ? rt.steps : 100, found_target += rt.success;
     }
@@ -119,9 +119,9 @@ TEST(CosPomdp, CorrelationsFindTheTargetInFewerStepsThanTargetPomdp) {
 // Greedy-NBV drives to the viewpoint of the most belief mass, even when it is farther: 90% of
 // the prior on a cell 2.75 m away, 10% on one next to the robot.
 TEST(GreedyNbv, ChoosesTheViewpointWithTheMostBeliefMass) {
-  ThorScene s;
+  sim::ThorScene s;
   s.name = "FloorPlan1";
-  const SearchWorld w(s, room(12, 3));
+  const sim::SearchWorld w(s, room(12, 3));
   const runtime::DetectorRates d{0.8, 0.01, 1.5};
   const TargetBelief shape(w, "Apple", d);
   const Cell far = at(w, 2.75, -0.25), near = at(w, 0.25, -0.25);
@@ -138,34 +138,34 @@ TEST(GreedyNbv, ChoosesTheViewpointWithTheMostBeliefMass) {
 }
 
 // Says Done at once, every time.
-class SaysDone : public SearchAgent {
+class SaysDone : public sim::SearchAgent {
  public:
-  std::optional<Action> act(const Observation&) override { return std::nullopt; }
+  std::optional<Action> act(const sim::Observation&) override { return std::nullopt; }
 };
 
 TEST(ConfirmationGuard, LooksAgainUntilTheTargetIsSeenTwiceAtOnePlace) {
-  ThorScene s;
+  sim::ThorScene s;
   s.name = "FloorPlan1";
   s.objects = {object("Apple|1", "Apple", 0.75, 0.0, 0.1)};
-  const SearchWorld w(s, room(6, 3));
+  const sim::SearchWorld w(s, room(6, 3));
   const runtime::DetectorProfile params;
-  const DetectorSimulator ideal(w, params, true);
-  Episode e;
+  const sim::DetectorSimulator ideal(w, params, true);
+  sim::Episode e;
   e.scene = s.name;
   e.target = "Apple";
   e.start = {at(w, 0.25, 0), 0};
   ConfirmationGuard guard(w, std::make_unique<SaysDone>(), "Apple", 2);
-  const auto r = run_episode(w, e, guard, ideal, 100);
+  const auto r = sim::run_episode(w, e, guard, ideal, 100);
   EXPECT_TRUE(r.success);
   EXPECT_EQ(r.steps, 3);          // RotateLeft, RotateRight (unseen by the agent), then Done on the second sighting
   e.start = {at(w, 0.25, 0), 4};  // facing away: Done is never let through
   ConfirmationGuard blind(w, std::make_unique<SaysDone>(), "Apple", 2);
-  const auto r2 = run_episode(w, e, blind, ideal, 20);
+  const auto r2 = sim::run_episode(w, e, blind, ideal, 20);
   EXPECT_FALSE(r2.done);
   EXPECT_EQ(r2.steps, 20);
   ConfirmationGuard one(w, std::make_unique<SaysDone>(), "Apple", 1);
   e.start = {at(w, 0.25, 0), 0};
-  EXPECT_EQ(run_episode(w, e, one, ideal, 100).steps, 1);
+  EXPECT_EQ(sim::run_episode(w, e, one, ideal, 100).steps, 1);
 }
 
 // Every method, in a kitchen where the apple is in view from the start and in one where it is
@@ -173,31 +173,31 @@ TEST(ConfirmationGuard, LooksAgainUntilTheTargetIsSeenTwiceAtOnePlace) {
 // detector reports a false apple now and then: a method that trusts one sighting would stop).
 TEST(SearchAgents, EveryMethodFindsAVisibleTargetAndNoneClaimsAHiddenOne) {
   const auto model = runtime::RuntimeModel::load(::gnnav::testing::fixtures() / "models" / "tiny.safetensors");
-  const CategoryOf categories = {{"Apple", 1}, {"CounterTop", 2}, {"Cabinet", 3}, {"Fridge", 4}};
+  const sim::CategoryOf categories = {{"Apple", 1}, {"CounterTop", 2}, {"Cabinet", 3}, {"Fridge", 4}};
   TypeScores table;
   table.add("Apple", "CounterTop", 5);
   const auto params = runtime::DetectorProfile::parse(
       "scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,9,1,0.9,1,1,99,0.02,1.5\n", "t.csv");
   for (bool visible : {true, false}) {
-    ThorScene s;
+    sim::ThorScene s;
     s.name = "FloorPlan1";
-    ThorObject cab = object("Cabinet|1", "Cabinet", 1.75, 0.75, 0.25, 0.1);
+    sim::ThorObject cab = object("Cabinet|1", "Cabinet", 1.75, 0.75, 0.25, 0.1);
     cab.pickupable = false;
     cab.openable = true;
     cab.receptacle = true;
-    ThorObject apple = object("Apple|1", "Apple", visible ? 0.75 : 1.75, visible ? 0.0 : 0.75, 0.1);
+    sim::ThorObject apple = object("Apple|1", "Apple", visible ? 0.75 : 1.75, visible ? 0.0 : 0.75, 0.1);
     if (!visible) apple.parents = {"Cabinet|1"};
     s.objects = {apple, cab, counter("CounterTop|1", 1.75, 0.0), counter("Fridge|1", 0.0, 0.75)};
-    const SearchWorld w(s, room(8, 4));
-    const DetectorSimulator detector(w, params, false, {"Apple"});
+    const sim::SearchWorld w(s, room(8, 4));
+    const sim::DetectorSimulator detector(w, params, false, {"Apple"});
     const runtime::DetectorRates td = params.get("kitchen", "Apple");
     for (uint64_t seed = 0; seed < 4; ++seed) {
-      Episode e;
+      sim::Episode e;
       e.scene = s.name;
       e.target = "Apple";
       e.start = {at(w, 0.25, 0), 0};
       e.seed = seed;
-      std::vector<std::pair<std::string, std::unique_ptr<SearchAgent>>> agents;
+      std::vector<std::pair<std::string, std::unique_ptr<sim::SearchAgent>>> agents;
       for (const auto& prior : area_priors()) {
         PriorInputs in;
         in.world = &w;
@@ -216,7 +216,7 @@ TEST(SearchAgents, EveryMethodFindsAVisibleTargetAndNoneClaimsAHiddenOne) {
       agents.emplace_back("target-pomdp", std::make_unique<CosPomdpAgent>(
                                               w, "Apple", td, std::vector<TargetBelief::Correlated>{}, seed));
       for (auto& [name, agent] : agents) {
-        const auto r = run_episode(w, e, *agent, detector, 60);
+        const auto r = sim::run_episode(w, e, *agent, detector, 60);
         if (visible)
           EXPECT_TRUE(r.success) << name << " seed " << seed << ": " << r.steps << " steps";
         else

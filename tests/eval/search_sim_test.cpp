@@ -7,13 +7,13 @@
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
-#include "gnnav/eval/floorplans.h"
-#include "gnnav/eval/known_map.h"
 #include "gnnav/eval/search_agents.h"
-#include "gnnav/eval/search_episode.h"
-#include "gnnav/eval/search_world.h"
-#include "gnnav/eval/thor_links.h"
 #include "gnnav/runtime/detector_profile.h"
+#include "gnnav/sim/floorplans.h"
+#include "gnnav/sim/known_map.h"
+#include "gnnav/sim/search_episode.h"
+#include "gnnav/sim/search_world.h"
+#include "gnnav/sim/thor_links.h"
 #include "test_data.h"
 #include "toy_world.h"
 
@@ -33,10 +33,10 @@ using toy::object;
 using toy::room;
 
 TEST(SearchWorld, MovesAlongTheHeadingAndStopsAtObstacles) {
-  ThorScene s;
+  sim::ThorScene s;
   s.name = "FloorPlan1";
   s.objects = {object("Chair|1", "Chair", 0.5, 0.5, 0.9)};  // furniture on a reachable cell
-  const SearchWorld w(s, room(6, 6));
+  const sim::SearchWorld w(s, room(6, 6));
   EXPECT_FALSE(w.grid().free(at(w, 0.5, 0.5)));  // the chair stands there now
   const Pose p{at(w, 0, 0.5), 0};                // facing +x towards the chair, two cells away
   const Pose p1 = w.step(p, Action::kMoveAhead);
@@ -64,10 +64,10 @@ TEST(SearchWorld, MovesAlongTheHeadingAndStopsAtObstacles) {
 }
 
 TEST(SearchWorld, SeesWithinTheFieldOfViewAndRangeAndNotThroughTallObjects) {
-  ThorScene s;
+  sim::ThorScene s;
   s.name = "FloorPlan1";
   s.objects = {object("Fridge|1", "Fridge", 1.0, 1.0, 1.8), object("CounterTop|1", "CounterTop", 1.0, 0.25, 0.9)};
-  const SearchWorld w(s, room(9, 9));
+  const sim::SearchWorld w(s, room(9, 9));
   EXPECT_TRUE(w.blocks_sight(at(w, 1.0, 1.0)));    // taller than the camera (1.5 m)
   EXPECT_FALSE(w.blocks_sight(at(w, 1.0, 0.25)));  // a counter is not
   const Pose east{at(w, 0.25, 1.0), 0};
@@ -83,7 +83,7 @@ TEST(SearchWorld, SeesWithinTheFieldOfViewAndRangeAndNotThroughTallObjects) {
 }
 
 TEST(SearchWorld, ObjectsInClosedContainersAreHiddenFromEveryDetector) {
-  ThorScene s;
+  sim::ThorScene s;
   s.name = "FloorPlan1";
   auto fridge = object("Fridge|1", "Fridge", 1.0, 1.0, 0.25, 0.1);  // low, so it blocks nothing
   fridge.pickupable = false;
@@ -98,11 +98,11 @@ TEST(SearchWorld, ObjectsInClosedContainersAreHiddenFromEveryDetector) {
   auto spoon = object("Spoon|1", "Spoon", 0.5, 1.0, 0.05);
   spoon.parents = {"Drawer|1"};
   s.objects = {drawer, egg, fridge, spoon};  // sorted by id, as the reader leaves them
-  const SearchWorld w(s, room(9, 9));
+  const sim::SearchWorld w(s, room(9, 9));
   EXPECT_TRUE(w.hidden(1));
   EXPECT_FALSE(w.hidden(3));
   const runtime::DetectorProfile params;
-  const DetectorSimulator ideal(w, params, true);
+  const sim::DetectorSimulator ideal(w, params, true);
   Rng rng(1);
   std::vector<std::string> seen;
   for (const auto& d : ideal.observe({at(w, 0.0, 1.0), 0}, rng)) seen.push_back(d.type);
@@ -114,10 +114,10 @@ TEST(SearchWorld, ObjectsInClosedContainersAreHiddenFromEveryDetector) {
 }
 
 TEST(SearchWorld, ShortestPathIsToTheNearestCellInReachWithLineOfSight) {
-  ThorScene s;
+  sim::ThorScene s;
   s.name = "FloorPlan1";
   s.objects = {object("Apple|1", "Apple", 2.0, 0.0, 0.1)};
-  const SearchWorld w(s, room(9, 1));  // a corridor along x
+  const sim::SearchWorld w(s, room(9, 1));  // a corridor along x
   // From x = 0 to the first cell within 1.0 m of x = 2.0: x = 1.0, 1.0 m of driving.
   ASSERT_TRUE(w.shortest_path_m(at(w, 0, 0), {0}).has_value());
   EXPECT_NEAR(*w.shortest_path_m(at(w, 0, 0), {0}), 1.0, 1e-9);
@@ -126,10 +126,10 @@ TEST(SearchWorld, ShortestPathIsToTheNearestCellInReachWithLineOfSight) {
 }
 
 // Drives a fixed list of actions, then says Done.
-class Scripted : public SearchAgent {
+class Scripted : public sim::SearchAgent {
  public:
   explicit Scripted(std::deque<Action> actions) : actions_(std::move(actions)) {}
-  std::optional<Action> act(const Observation&) override {
+  std::optional<Action> act(const sim::Observation&) override {
     if (actions_.empty()) return std::nullopt;
     const Action a = actions_.front();
     actions_.pop_front();
@@ -141,13 +141,13 @@ class Scripted : public SearchAgent {
 };
 
 TEST(SearchEpisode, SuccessNeedsDoneInReachWhileSeenAndSplComparesWithTheShortestPath) {
-  ThorScene s;
+  sim::ThorScene s;
   s.name = "FloorPlan1";
   s.objects = {object("Apple|1", "Apple", 2.0, 0.0, 0.1)};
-  const SearchWorld w(s, room(9, 3));
+  const sim::SearchWorld w(s, room(9, 3));
   const runtime::DetectorProfile params;
-  const DetectorSimulator ideal(w, params, true);
-  Episode e;
+  const sim::DetectorSimulator ideal(w, params, true);
+  sim::Episode e;
   e.scene = "FloorPlan1";
   e.target = "Apple";
   e.start = {at(w, 0, 0), 0};
@@ -155,7 +155,7 @@ TEST(SearchEpisode, SuccessNeedsDoneInReachWhileSeenAndSplComparesWithTheShortes
   ASSERT_NEAR(e.shortest_m, 1.0, 1e-9);
   {  // straight there: SPL 1
     Scripted a({Action::kMoveAhead, Action::kMoveAhead, Action::kMoveAhead, Action::kMoveAhead});
-    const auto r = run_episode(w, e, a, ideal, 100);
+    const auto r = sim::run_episode(w, e, a, ideal, 100);
     EXPECT_TRUE(r.success);
     EXPECT_EQ(r.steps, 5);  // four moves and Done
     EXPECT_NEAR(r.path_m, 1.0, 1e-9);
@@ -167,14 +167,14 @@ TEST(SearchEpisode, SuccessNeedsDoneInReachWhileSeenAndSplComparesWithTheShortes
                 Action::kRotateRight, Action::kRotateRight, Action::kRotateRight, Action::kMoveAhead,
                 Action::kRotateLeft, Action::kRotateLeft, Action::kMoveAhead, Action::kMoveAhead, Action::kMoveAhead,
                 Action::kMoveAhead});
-    const auto r = run_episode(w, e, a, ideal, 100);
+    const auto r = sim::run_episode(w, e, a, ideal, 100);
     EXPECT_TRUE(r.success);
     EXPECT_NEAR(r.path_m, 1.5, 1e-9);
     EXPECT_NEAR(r.spl, 1.0 / 1.5, 1e-9);
   }
   {  // Done too far away
     Scripted a({Action::kMoveAhead, Action::kMoveAhead});
-    const auto r = run_episode(w, e, a, ideal, 100);
+    const auto r = sim::run_episode(w, e, a, ideal, 100);
     EXPECT_TRUE(r.done);
     EXPECT_FALSE(r.success);
     EXPECT_EQ(r.spl, 0);
@@ -182,11 +182,11 @@ TEST(SearchEpisode, SuccessNeedsDoneInReachWhileSeenAndSplComparesWithTheShortes
   {  // in reach but facing away: not seen, so Done fails
     Scripted a({Action::kMoveAhead, Action::kMoveAhead, Action::kMoveAhead, Action::kMoveAhead, Action::kRotateLeft,
                 Action::kRotateLeft, Action::kRotateLeft, Action::kRotateLeft});
-    EXPECT_FALSE(run_episode(w, e, a, ideal, 100).success);
+    EXPECT_FALSE(sim::run_episode(w, e, a, ideal, 100).success);
   }
   {  // out of budget before Done
     Scripted a({Action::kMoveAhead, Action::kMoveAhead, Action::kMoveAhead, Action::kMoveAhead});
-    const auto r = run_episode(w, e, a, ideal, 4);
+    const auto r = sim::run_episode(w, e, a, ideal, 4);
     EXPECT_FALSE(r.done);
     EXPECT_FALSE(r.success);
     EXPECT_EQ(r.steps, 4);
@@ -196,7 +196,7 @@ TEST(SearchEpisode, SuccessNeedsDoneInReachWhileSeenAndSplComparesWithTheShortes
 // The success rule is ground truth: a detector that never fires does not stop a Done in reach
 // from succeeding, and a target in a closed container is never a success.
 TEST(SearchEpisode, SuccessIsGroundTruthNotTheDetectorsDraw) {
-  ThorScene s;
+  sim::ThorScene s;
   s.name = "FloorPlan1";
   auto box = object("Cabinet|1", "Cabinet", 1.0, 0.5, 0.25, 0.1);
   box.pickupable = false;
@@ -204,17 +204,17 @@ TEST(SearchEpisode, SuccessIsGroundTruthNotTheDetectorsDraw) {
   auto hidden = object("Apple|2", "Apple", 1.0, 0.5, 0.05);
   hidden.parents = {"Cabinet|1"};
   s.objects = {object("Apple|1", "Apple", 1.0, 0.0, 0.1), hidden, box};
-  const SearchWorld w(s, room(9, 3));
+  const sim::SearchWorld w(s, room(9, 3));
   const auto blind = runtime::DetectorProfile::parse(
       "scene_type,class,TP,FN,TP_rate,FP,FP_off,TN,FP_rate,dist\nkitchen,Apple,0,1,0.0,0,0,1,0.0,2.0\n", "t.csv");
-  const DetectorSimulator never(w, blind, false);
-  Episode e;
+  const sim::DetectorSimulator never(w, blind, false);
+  sim::Episode e;
   e.scene = "FloorPlan1";
   e.target = "Apple";
   e.start = {at(w, 0.25, 0), 0};
   e.shortest_m = 0;
   Scripted facing({});
-  const auto r = run_episode(w, e, facing, never, 100);
+  const auto r = sim::run_episode(w, e, facing, never, 100);
   EXPECT_TRUE(r.success);  // 0.75 m ahead, in view, never detected
   EXPECT_TRUE(w.success_at({at(w, 0.25, 0), 0}, "Apple"));
   EXPECT_FALSE(w.success_at({at(w, 0.25, 0), 4}, "Apple"));  // facing away
@@ -225,17 +225,17 @@ TEST(SearchEpisode, SuccessIsGroundTruthNotTheDetectorsDraw) {
 // What the robot knows: furniture (pushable or not) and fixtures, never what people carry about,
 // never the target's type or category.
 TEST(KnownMap, HoldsFurnitureAndFixturesOnlyAndNeverTheTarget) {
-  ThorScene s;
+  sim::ThorScene s;
   s.name = "FloorPlan401";
   auto fixed = [](const std::string& id, const std::string& type) {
-    ThorObject o = object(id, type, 0.5, 0.5, 0.9);
+    sim::ThorObject o = object(id, type, 0.5, 0.5, 0.9);
     o.pickupable = false;
     return o;
   };
-  ThorObject bowl = fixed("Bowl|1", "Bowl");
+  sim::ThorObject bowl = fixed("Bowl|1", "Bowl");
   bowl.pickupable = true;  // a receptacle people carry about
   bowl.receptacle = true;
-  ThorObject chair = fixed("Chair|1", "Chair");
+  sim::ThorObject chair = fixed("Chair|1", "Chair");
   chair.moveable = true;  // pushable furniture: known
   s.objects = {bowl,
                chair,
@@ -245,11 +245,11 @@ TEST(KnownMap, HoldsFurnitureAndFixturesOnlyAndNeverTheTarget) {
                object("Soap|1", "SoapBar", 0.5, 0.5, 0.05),
                fixed("Sink|1", "Sink"),
                fixed("SinkBasin|1", "SinkBasin")};
-  const CategoryOf categories = {{"CounterTop", 1}, {"Faucet", 7},  {"Sink", 7},
-                                 {"SinkBasin", 7},  {"SoapBar", 3}, {"Bowl", 4}};
+  const sim::CategoryOf categories = {{"CounterTop", 1}, {"Faucet", 7},  {"Sink", 7},
+                                      {"SinkBasin", 7},  {"SoapBar", 3}, {"Bowl", 4}};
   auto types = [&](const std::string& target) {
     std::vector<std::string> out;
-    for (int i : known_objects(s, target, categories)) out.push_back(s.objects[static_cast<size_t>(i)].type);
+    for (int i : sim::known_objects(s, target, categories)) out.push_back(s.objects[static_cast<size_t>(i)].type);
     return out;
   };
   EXPECT_EQ(types("SoapBar"), (std::vector<std::string>{"Chair", "CounterTop", "Faucet", "Sink", "SinkBasin"}));
@@ -257,8 +257,8 @@ TEST(KnownMap, HoldsFurnitureAndFixturesOnlyAndNeverTheTarget) {
   EXPECT_EQ(types("Faucet"), (std::vector<std::string>{"Chair", "CounterTop"}));
   EXPECT_EQ(types("Television"), (std::vector<std::string>{"Chair", "CounterTop", "Faucet", "Sink",
                                                            "SinkBasin"}));  // unmapped: by type only
-  EXPECT_TRUE(reveals_target(s.objects[6], "Faucet", categories));
-  EXPECT_FALSE(reveals_target(s.objects[2], "Faucet", categories));
+  EXPECT_TRUE(sim::reveals_target(s.objects[6], "Faucet", categories));
+  EXPECT_FALSE(sim::reveals_target(s.objects[2], "Faucet", categories));
 }
 
 // Over every episode of the test set, with every type mapped onto a few shared categories so
@@ -267,15 +267,15 @@ TEST(KnownMap, NeverHoldsTheTargetInAnyEpisodeOfTheTestSet) {
   GNNAV_REQUIRE_SHARED("thor/scenes/FloorPlan21.json");
   const auto data = ::gnnav::testing::shared_data() / "thor";
   int checked = 0;
-  for (int n : floorplan_range("21-30")) {
-    const ThorScene scene = load_floorplan(data, n);
-    CategoryOf categories;
+  for (int n : sim::floorplan_range("21-30")) {
+    const sim::ThorScene scene = sim::load_floorplan(data, n);
+    sim::CategoryOf categories;
     for (const auto& o : scene.objects) categories[o.type] = static_cast<int32_t>(fnv1a64(o.type) % 7);
     std::set<std::string> targets;
     for (const auto& o : scene.objects) targets.insert(o.type);
     for (const auto& t : targets) {
-      for (int i : known_objects(scene, t, categories)) {
-        const ThorObject& o = scene.objects[static_cast<size_t>(i)];
+      for (int i : sim::known_objects(scene, t, categories)) {
+        const sim::ThorObject& o = scene.objects[static_cast<size_t>(i)];
         ASSERT_NE(o.type, t) << scene.name;
         ASSERT_NE(categories[o.type], categories[t]) << scene.name << " " << t << " " << o.type;
         ASSERT_FALSE(o.pickupable || o.type == "Floor") << scene.name << " " << o.type;
@@ -300,9 +300,9 @@ TEST(SearchWorld, HidesWhatContainmentJsonPutsInClosedContainers) {
   for (auto [room, plans] : doc.get_object()) {
     for (auto [plan, containers] : plans.get_object()) {
       const std::string name(plan);
-      ASSERT_EQ(room_type_of(name), std::string(room)) << name;
-      const SearchWorld w(load_thor_scene(data / "scenes" / (name + ".json")),
-                          runtime::load_thor_reachable(data / "reachable" / (name + ".json")));
+      ASSERT_EQ(sim::room_type_of(name), std::string(room)) << name;
+      const sim::SearchWorld w(sim::load_thor_scene(data / "scenes" / (name + ".json")),
+                               runtime::load_thor_reachable(data / "reachable" / (name + ".json")));
       ++plans_checked;
       for (auto [container, types] : containers.get_object()) {
         std::set<std::string> contents;

@@ -8,14 +8,14 @@
 
 #include "gnnav/eval/area_priors.h"
 #include "gnnav/eval/search_agents.h"
-#include "gnnav/eval/search_episode.h"
+#include "gnnav/sim/search_episode.h"
 #include "toy_world.h"
 
 namespace gnnav::eval {
 namespace {
 
-ThorObject counter(const std::string& id, double x) {
-  ThorObject o = toy::object(id, "CounterTop", x, 1.5, 0.9, 0.5);
+sim::ThorObject counter(const std::string& id, double x) {
+  sim::ThorObject o = toy::object(id, "CounterTop", x, 1.5, 0.9, 0.5);
   o.pickupable = false;
   o.receptacle = true;
   return o;
@@ -25,12 +25,12 @@ class Corridor : public ::testing::Test {
  protected:
   Corridor() : world_(scene(), toy::room(41, 6)), detector_(world_, profile_, true) {}
 
-  static ThorScene scene() {
-    ThorScene s;
+  static sim::ThorScene scene() {
+    sim::ThorScene s;
     s.name = "FloorPlan1";
     for (double x : {0.5, 2.5, 7.5, 9.5})
       s.objects.push_back(counter("CounterTop|" + std::to_string(s.objects.size()), x));
-    ThorObject apple = toy::object("Apple|1", "Apple", 9.5, 1.5, 0.1);
+    sim::ThorObject apple = toy::object("Apple|1", "Apple", 9.5, 1.5, 0.1);
     apple.position.y() = 0.95f, apple.box_center.y() = 0.95f;  // on the last counter's top
     apple.parents = {"CounterTop|3"};
     apple.parent = 3;
@@ -38,8 +38,8 @@ class Corridor : public ::testing::Test {
     return s;
   }
 
-  EpisodeResult run(const std::string& prior, uint64_t seed, int budget, double prior_weight = 1.0) {
-    Episode e;
+  sim::EpisodeResult run(const std::string& prior, uint64_t seed, int budget, double prior_weight = 1.0) {
+    sim::Episode e;
     e.scene = "FloorPlan1";
     e.target = "Apple";
     e.start = {toy::at(world_, 4.5, 0.0), 0};
@@ -56,20 +56,20 @@ class Corridor : public ::testing::Test {
     o.prior_weight = prior_weight;
     runtime::DetectorRates rates{0.99, 0.001, 1.5, true};
     auto agent = make_searcher_agent(prior, in, o, rates);
-    return run_episode(world_, e, *agent, detector_, budget);
+    return sim::run_episode(world_, e, *agent, detector_, budget);
   }
 
-  SearchWorld world_;
+  sim::SearchWorld world_;
   runtime::DetectorProfile profile_;  // the simulator holds a reference
-  DetectorSimulator detector_;
-  CategoryOf categories_{{"Apple", 1}, {"CounterTop", 2}};
+  sim::DetectorSimulator detector_;
+  sim::CategoryOf categories_{{"Apple", 1}, {"CounterTop", 2}};
 };
 
 TEST_F(Corridor, ReadingTheAnswerBeatsARandomOrder) {
   double truth_spl = 0, shuffle_spl = 0;
   int truth_steps = 0, shuffle_steps = 0;
   for (uint64_t seed = 0; seed < 8; ++seed) {
-    const EpisodeResult t = run("truth", seed, 200), s = run("shuffle", seed, 200);
+    const sim::EpisodeResult t = run("truth", seed, 200), s = run("shuffle", seed, 200);
     ASSERT_TRUE(t.success) << "seed " << seed;
     truth_spl += t.spl, shuffle_spl += s.spl;
     truth_steps += t.steps, shuffle_steps += s.steps;
@@ -80,11 +80,11 @@ TEST_F(Corridor, ReadingTheAnswerBeatsARandomOrder) {
 
 TEST_F(Corridor, WithinATightBudgetTheRightOrderFindsWhatNearestFirstCannot) {
   const int budget = 40;  // the drive to the right end and a look, not the detour to the left first
-  const EpisodeResult t = run("truth", 0, budget), n = run("nearest", 0, budget);
+  const sim::EpisodeResult t = run("truth", 0, budget), n = run("nearest", 0, budget);
   EXPECT_TRUE(t.success) << t.steps << " steps";
   EXPECT_FALSE(n.success) << n.steps << " steps";
   // With the prior barely weighed (α → 0) the searcher is nearest-first whatever the prior.
-  const EpisodeResult flat = run("truth", 0, budget, 0.0);
+  const sim::EpisodeResult flat = run("truth", 0, budget, 0.0);
   EXPECT_EQ(flat.steps, n.steps);
   EXPECT_EQ(flat.success, n.success);
 }

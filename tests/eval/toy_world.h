@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "gnnav/eval/search_world.h"
 #include "gnnav/runtime/occupancy_grid.h"
+#include "gnnav/sim/search_world.h"
 
 namespace gnnav::eval::toy {
 
@@ -19,9 +19,9 @@ inline runtime::OccupancyGrid room(int w, int h, int margin = 2) {
 }
 
 // An object standing on the floor at (x, z), `height` tall; lower than 0.3 m it is pickupable.
-inline ThorObject object(const std::string& id, const std::string& type, double x, double z, double height,
-                         double size = 0.2) {
-  ThorObject o;
+inline sim::ThorObject object(const std::string& id, const std::string& type, double x, double z, double height,
+                              double size = 0.2) {
+  sim::ThorObject o;
   o.id = id;
   o.type = type;
   o.position = {static_cast<float>(x), static_cast<float>(height / 2), static_cast<float>(z)};
@@ -32,6 +32,6 @@ inline ThorObject object(const std::string& id, const std::string& type, double 
 }
 
 // The grid cell of world (x, z).
-inline runtime::Cell at(const SearchWorld& w, double x, double z) { return w.grid().world_to_cell(x, z); }
+inline runtime::Cell at(const sim::SearchWorld& w, double x, double z) { return w.grid().world_to_cell(x, z); }
 
 }  // namespace gnnav::eval::toy

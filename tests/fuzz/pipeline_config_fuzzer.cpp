@@ -5,13 +5,13 @@
 #include <string>
 
 #include "gnnav/common/error.h"
-#include "pipeline_config.h"
+#include "gnnav/pipeline/pipeline_config.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const auto c =
-        gnnav::cli::parse_pipeline_config(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml");
-    (void)gnnav::cli::expand_sweep(c, 64);
+        gnnav::pipeline::parse_pipeline_config(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml");
+    (void)gnnav::pipeline::expand_sweep(c, 64);
   } catch (const gnnav::Error&) {
   }
   return 0;

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "gnnav/common/json_value.h"
-#include "serve_protocol.h"
+#include "gnnav/serve/serve_protocol.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const char* model = std::getenv("GNNAV_FUZZ_MODEL");
@@ -17,10 +17,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::fprintf(stderr, "set GNNAV_FUZZ_MODEL to a model file (tests/fixtures/models/tiny.safetensors)\n");
     std::abort();
   }
-  gnnav::cli::ServeOptions options;
+  gnnav::serve::ServeOptions options;
   options.model = model;
   options.allow_save = false;  // save_memory would write wherever a fuzzed path points
-  gnnav::cli::ServeProtocol protocol(options);
+  gnnav::serve::ServeProtocol protocol(options);
   std::FILE* in = fmemopen(const_cast<uint8_t*>(data), size, "r");
   if (size == 0 || in == nullptr) {
     if (in != nullptr) std::fclose(in);
@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   char* out_buf = nullptr;
   size_t out_size = 0;
   std::FILE* out = open_memstream(&out_buf, &out_size);
-  gnnav::cli::serve_stream(protocol, in, out, 4096);
+  gnnav::serve::serve_stream(protocol, in, out, 4096);
   std::fclose(in);
   std::fclose(out);
   const std::string answers(out_buf, out_size);

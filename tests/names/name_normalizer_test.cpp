@@ -1,4 +1,4 @@
-#include "gnnav/dataset/name_normalizer.h"
+#include "gnnav/names/name_normalizer.h"
 
 #include <gtest/gtest.h>
 #include <wn.h>
@@ -13,41 +13,41 @@ namespace gnnav::dataset {
 namespace {
 
 TEST(CleanText, LowerCasesTrimsAndDropsPunctuation) {
-  EXPECT_EQ(clean_text("  Cup "), "cup");
-  EXPECT_EQ(clean_text("KNIFE."), "knife");
-  EXPECT_EQ(clean_text("t.v."), "tv");
-  EXPECT_EQ(clean_text("coffee   table!!"), "coffee table");
-  EXPECT_EQ(clean_text("\"walk\""), "walk");
-  EXPECT_EQ(clean_text("t-shirt"), "t-shirt");
-  EXPECT_EQ(clean_text("men's shirt"), "men's shirt");
-  EXPECT_EQ(clean_text("-edge-"), "edge");
-  EXPECT_EQ(clean_text(" ... "), "");
-  EXPECT_EQ(clean_text("tree_trunk"), "tree trunk");
+  EXPECT_EQ(names::clean_text("  Cup "), "cup");
+  EXPECT_EQ(names::clean_text("KNIFE."), "knife");
+  EXPECT_EQ(names::clean_text("t.v."), "tv");
+  EXPECT_EQ(names::clean_text("coffee   table!!"), "coffee table");
+  EXPECT_EQ(names::clean_text("\"walk\""), "walk");
+  EXPECT_EQ(names::clean_text("t-shirt"), "t-shirt");
+  EXPECT_EQ(names::clean_text("men's shirt"), "men's shirt");
+  EXPECT_EQ(names::clean_text("-edge-"), "edge");
+  EXPECT_EQ(names::clean_text(" ... "), "");
+  EXPECT_EQ(names::clean_text("tree_trunk"), "tree trunk");
 }
 
 TEST(CleanText, IsUnicodeAware) {
-  EXPECT_EQ(clean_text("CAFÉ Table"), "café table");
-  EXPECT_EQ(clean_text("ÉCLAIR"), "éclair");
+  EXPECT_EQ(names::clean_text("CAFÉ Table"), "café table");
+  EXPECT_EQ(names::clean_text("ÉCLAIR"), "éclair");
   // Decomposed e + combining acute equals the composed form after NFKC.
-  EXPECT_EQ(clean_text("cafe\xCC\x81"), "café");
+  EXPECT_EQ(names::clean_text("cafe\xCC\x81"), "café");
   // Full-width letters fold to ASCII.
-  EXPECT_EQ(clean_text("\xEF\xBC\xB4\xEF\xBC\xB6"), "tv");
-  EXPECT_EQ(clean_text("ΣΚΎΛΟΣ"), "σκύλοσ");  // simple lower-casing, no final-sigma context
-  EXPECT_EQ(clean_text("Кухня"), "кухня");
+  EXPECT_EQ(names::clean_text("\xEF\xBC\xB4\xEF\xBC\xB6"), "tv");
+  EXPECT_EQ(names::clean_text("ΣΚΎΛΟΣ"), "σκύλοσ");  // simple lower-casing, no final-sigma context
+  EXPECT_EQ(names::clean_text("Кухня"), "кухня");
 }
 
 TEST(CleanText, SplitsCamelCaseTypeNames) {
-  EXPECT_EQ(clean_text("CounterTop"), "counter top");
-  EXPECT_EQ(clean_text("TVStand"), "tv stand");
-  EXPECT_EQ(clean_text("StoveBurner"), "stove burner");
-  EXPECT_EQ(clean_text("CD"), "cd");
-  EXPECT_EQ(clean_text("iPhone"), "iphone");              // starts lower-case: left alone
-  EXPECT_EQ(clean_text("Coffee Table"), "coffee table");  // has spaces: left alone
-  EXPECT_EQ(clean_text("CounterTop", false), "countertop");
+  EXPECT_EQ(names::clean_text("CounterTop"), "counter top");
+  EXPECT_EQ(names::clean_text("TVStand"), "tv stand");
+  EXPECT_EQ(names::clean_text("StoveBurner"), "stove burner");
+  EXPECT_EQ(names::clean_text("CD"), "cd");
+  EXPECT_EQ(names::clean_text("iPhone"), "iphone");              // starts lower-case: left alone
+  EXPECT_EQ(names::clean_text("Coffee Table"), "coffee table");  // has spaces: left alone
+  EXPECT_EQ(names::clean_text("CounterTop", false), "countertop");
 }
 
 TEST(WordNetMorphology, Singularises) {
-  const WordNet& wn = WordNet::instance();
+  const names::WordNet& wn = names::WordNet::instance();
   EXPECT_EQ(wn.singular("knives"), "knife");
   EXPECT_EQ(wn.singular("shoes"), "shoe");
   EXPECT_EQ(wn.singular("dishes"), "dish");
@@ -68,11 +68,11 @@ TEST(WordNetMorphology, Singularises) {
 }
 
 TEST(WordNetMorphology, JoinsCompoundsWordNetKnows) {
-  const WordNet& wn = WordNet::instance();
+  const names::WordNet& wn = names::WordNet::instance();
   EXPECT_EQ(wn.join_compound("counter top"), "countertop");
   EXPECT_EQ(wn.join_compound("arm chair"), "armchair");
   EXPECT_EQ(wn.join_compound("house plant"), "houseplant");
-  EXPECT_EQ(wn.join_compound("alarm clock"), "alarm clock");  // WordNet has "alarm_clock"
+  EXPECT_EQ(wn.join_compound("alarm clock"), "alarm clock");  // names::WordNet has "alarm_clock"
   EXPECT_EQ(wn.join_compound("garbage can"), "garbage can");
   EXPECT_EQ(wn.join_compound("coffee table"), "coffee table");
 }
@@ -92,12 +92,12 @@ TEST(WordNetMorphology, AgreesWithLibwordnetMorphstr) {
   std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   for (size_t pos = 0; (pos = text.find("\"name\": \"", pos)) != std::string::npos;) {
     pos += 9;
-    std::string w = clean_text(text.substr(pos, text.find('"', pos) - pos));
+    std::string w = names::clean_text(text.substr(pos, text.find('"', pos) - pos));
     std::replace(w.begin(), w.end(), ' ', '_');
     if (!w.empty() && std::all_of(w.begin(), w.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80; }))
       words.push_back(w);
   }
-  const WordNet& wn = WordNet::instance();
+  const names::WordNet& wn = names::WordNet::instance();
   for (const std::string& w : words) {
     std::string buf = w;
     char* ref = morphstr(buf.data(), NOUN);
@@ -110,10 +110,10 @@ TEST(WordNetMorphology, AgreesWithLibwordnetMorphstr) {
 }
 
 TEST(NameNormalizer, AppliesAliasesBeforeAndAfterMorphology) {
-  AliasTable aliases;
+  names::AliasTable aliases;
   aliases.load_text("television,tv,telly\nsofa,couch\ncountertop,counter\n# comment\nbook shelf\tbookshelf\n",
                     "inline");
-  NameNormalizer n(&aliases, {});
+  names::NameNormalizer n(&aliases, {});
   EXPECT_EQ(n.canonical("TV."), "television");
   EXPECT_EQ(n.canonical("Couches"), "sofa");             // singular first, then the alias
   EXPECT_EQ(n.canonical("Counter tops"), "countertop");  // singular, join, done
@@ -122,16 +122,16 @@ TEST(NameNormalizer, AppliesAliasesBeforeAndAfterMorphology) {
   EXPECT_EQ(n.canonical("CounterTop"), "countertop");
   EXPECT_EQ(n.canonical("ButterKnife"), "butter knife");
   EXPECT_EQ(n.canonical("!!!"), "");
-  NameNormalizerOptions keep;
+  names::NameNormalizerOptions keep;
   keep.singularize = false;
   keep.join_compounds = false;
-  NameNormalizer plain(nullptr, keep);
+  names::NameNormalizer plain(nullptr, keep);
   EXPECT_EQ(plain.canonical("Knives"), "knives");
   EXPECT_EQ(plain.canonical("CounterTop"), "counter top");
 }
 
 TEST(AliasTable, ReportsMalformedLines) {
-  AliasTable a;
+  names::AliasTable a;
   try {
     a.load_text("good,alias\n,orphan\n", "aliases.txt");
     FAIL();
@@ -142,7 +142,7 @@ TEST(AliasTable, ReportsMalformedLines) {
 
 TEST(AliasTable, ReadsXuEtAlObjectAliases) {
   GNNAV_REQUIRE_SHARED("vg/object_alias.txt");
-  AliasTable a;
+  names::AliasTable a;
   a.load(testing::shared_data() / "vg/object_alias.txt");
   EXPECT_GT(a.size(), 3000u);
   ASSERT_NE(a.lookup("knives"), nullptr);
@@ -150,7 +150,7 @@ TEST(AliasTable, ReadsXuEtAlObjectAliases) {
 }
 
 TEST(Predicates, NormaliseAndClassify) {
-  AliasTable aliases;
+  names::AliasTable aliases;
   aliases.load_text("near,next to,beside\nabove,on top of\n", "inline", false);
   PredicateNormalizer p(&aliases);
   EXPECT_EQ(p.canonical("Next To"), "near");

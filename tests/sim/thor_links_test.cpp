@@ -1,14 +1,14 @@
 // The AI2-THOR link ground truth on hand-made floorplans whose answer is known.
-#include "gnnav/eval/thor_links.h"
+#include "gnnav/sim/thor_links.h"
 
 #include <gtest/gtest.h>
 
 namespace gnnav::eval {
 namespace {
 
-ThorObject object(const std::string& id, const std::string& type, float x, float z,
-                  std::vector<std::string> parents = {}) {
-  ThorObject o;
+sim::ThorObject object(const std::string& id, const std::string& type, float x, float z,
+                       std::vector<std::string> parents = {}) {
+  sim::ThorObject o;
   o.id = id;
   o.type = type;
   o.position = {x, 0.9f, z};
@@ -16,26 +16,26 @@ ThorObject object(const std::string& id, const std::string& type, float x, float
   return o;
 }
 
-int32_t index(const ThorLinkTruth& t, const std::string& type) {
+int32_t index(const sim::ThorLinkTruth& t, const std::string& type) {
   for (size_t i = 0; i < t.categories.size(); ++i)
     if (t.categories[i] == type) return static_cast<int32_t>(i);
   return -1;
 }
 
 TEST(RoomType, FollowsTheFloorplanNumbering) {
-  EXPECT_EQ(room_type_of("FloorPlan1"), "kitchen");
-  EXPECT_EQ(room_type_of("FloorPlan30"), "kitchen");
-  EXPECT_EQ(room_type_of("FloorPlan201"), "living_room");
-  EXPECT_EQ(room_type_of("FloorPlan330"), "bedroom");
-  EXPECT_EQ(room_type_of("FloorPlan430_physics"), "bathroom");
-  EXPECT_EQ(room_type_of("FloorPlan31"), "");
-  EXPECT_EQ(room_type_of("FloorPlan"), "");
-  EXPECT_EQ(room_type_of("FloorPlan5x"), "");
-  EXPECT_EQ(room_type_of("Kitchen1"), "");
+  EXPECT_EQ(sim::room_type_of("FloorPlan1"), "kitchen");
+  EXPECT_EQ(sim::room_type_of("FloorPlan30"), "kitchen");
+  EXPECT_EQ(sim::room_type_of("FloorPlan201"), "living_room");
+  EXPECT_EQ(sim::room_type_of("FloorPlan330"), "bedroom");
+  EXPECT_EQ(sim::room_type_of("FloorPlan430_physics"), "bathroom");
+  EXPECT_EQ(sim::room_type_of("FloorPlan31"), "");
+  EXPECT_EQ(sim::room_type_of("FloorPlan"), "");
+  EXPECT_EQ(sim::room_type_of("FloorPlan5x"), "");
+  EXPECT_EQ(sim::room_type_of("Kitchen1"), "");
 }
 
 TEST(ThorLinks, NearnessAndReceptaclesLinkStructureIsDroppedSelfPairsAreNot) {
-  ThorScene kitchen;
+  sim::ThorScene kitchen;
   kitchen.name = "FloorPlan5";
   kitchen.objects = {
       object("Knife|1", "Knife", 0, 0),       object("CounterTop|1", "CounterTop", 0.6f, 0.5f),  // 0.78 m: near
@@ -43,10 +43,10 @@ TEST(ThorLinks, NearnessAndReceptaclesLinkStructureIsDroppedSelfPairsAreNot) {
       object("Knife|2", "Knife", 0.2f, 0),     // another knife: no Knife-Knife link
       object("Floor|1", "Floor", 0.1f, 0.1f),  // structure
       object("Apple|1", "Apple", 2.0f, 0)};    // 1.4 m from the countertop: alone
-  ThorScene bedroom;
+  sim::ThorScene bedroom;
   bedroom.name = "FloorPlan301";
   bedroom.objects = {object("Bed|1", "Bed", 0, 0), object("Apple|2", "Apple", 0.5f, 0)};
-  const ThorLinkTruth t = thor_link_truth({kitchen, bedroom});
+  const sim::ThorLinkTruth t = sim::thor_link_truth({kitchen, bedroom});
   EXPECT_EQ(t.scenes, 2);
   EXPECT_EQ(t.dropped, std::vector<std::string>{"Floor"});
   EXPECT_EQ(index(t, "Floor"), -1);
@@ -71,13 +71,13 @@ TEST(ThorLinks, NearnessAndReceptaclesLinkStructureIsDroppedSelfPairsAreNot) {
 }
 
 TEST(ThorLinks, TheDistanceIsConfigurable) {
-  ThorScene s;
+  sim::ThorScene s;
   s.name = "FloorPlan401";
   s.objects = {object("Toilet|1", "Toilet", 0, 0), object("SoapBar|1", "SoapBar", 1.5f, 0)};
-  EXPECT_TRUE(thor_link_truth({s}).linked.empty());
-  ThorLinkOptions o;
+  EXPECT_TRUE(sim::thor_link_truth({s}).linked.empty());
+  sim::ThorLinkOptions o;
   o.distance_m = 2.0;
-  EXPECT_EQ(thor_link_truth({s}, o).linked.size(), 1u);
+  EXPECT_EQ(sim::thor_link_truth({s}, o).linked.size(), 1u);
 }
 
 }  // namespace

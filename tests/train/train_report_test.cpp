@@ -1,6 +1,6 @@
-// The train report's schema (cli/train_report.h): what the writer puts in, the readers get back,
+// The train report's schema (train/train_report.h): what the writer puts in, the readers get back,
 // and a report that lacks a key fails its reader with the file and the key named.
-#include "train_report.h"
+#include "gnnav/train/train_report.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 
 #include "gnnav/common/error.h"
 
-namespace gnnav::cli {
+namespace gnnav::train {
 namespace {
 
 TrainReportSummary example() {
@@ -75,4 +75,4 @@ TEST(TrainReport, AValueOfAnotherTypeIsRefused) {
 }
 
 }  // namespace
-}  // namespace gnnav::cli
+}  // namespace gnnav::train

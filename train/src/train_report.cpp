@@ -1,8 +1,8 @@
-#include "train_report.h"
+#include "gnnav/train/train_report.h"
 
 #include "gnnav/common/error.h"
 
-namespace gnnav::cli {
+namespace gnnav::train {
 
 void SplitScores::write_fields(JsonWriter& j, const std::string& prefix) const {
   j.field(prefix + "accuracy", accuracy).field(prefix + "auc", auc).field(prefix + "ap", ap);
@@ -44,4 +44,4 @@ TrainReportSummary TrainReportSummary::from_json(const JsonValue& report, const 
   return s;
 }
 
-}  // namespace gnnav::cli
+}  // namespace gnnav::train

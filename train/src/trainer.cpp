@@ -17,10 +17,10 @@
 #include "gnnav/common/random.h"
 #include "gnnav/models/gat_model.h"
 #include "gnnav/models/pair_scores.h"
+#include "gnnav/scoring/heuristics.h"
+#include "gnnav/scoring/metrics.h"
 #include "gnnav/train/checkpoint.h"
 #include "gnnav/train/fixed_gemm_blocking.h"
-#include "gnnav/train/heuristics.h"
-#include "gnnav/train/metrics.h"
 #include "gnnav/train/parameter_init.h"
 #include "gnnav/train/tape.h"
 
@@ -65,7 +65,7 @@ SplitMetrics metrics_of(const std::vector<double>& scores, const models::Calibra
                         const std::vector<float>& y) {
   std::vector<double> p(scores.size());
   for (size_t i = 0; i < scores.size(); ++i) p[i] = cal.probability(scores[i]);
-  return {accuracy_at_half(p, y), roc_auc(scores, y), average_precision(scores, y)};
+  return {scoring::accuracy_at_half(p, y), scoring::roc_auc(scores, y), scoring::average_precision(scores, y)};
 }
 
 std::vector<float> labels(size_t pos, size_t neg) {
@@ -336,8 +336,8 @@ std::vector<double> run_epochs(EpochContext& c, TrainingState& st) {
     const double loss = train_step(c, st, targets, epoch);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     epoch_seconds.push_back(secs);
-    const double val_auc =
-        roc_auc(models::vocabulary_pair_logits(st.params, c.glove, c.split.mg_train, c.split.val_pairs), c.split.val_y);
+    const double val_auc = scoring::roc_auc(
+        models::vocabulary_pair_logits(st.params, c.glove, c.split.mg_train, c.split.val_pairs), c.split.val_y);
     st.log.push_back({epoch, loss, val_auc, secs});
     st.epoch = epoch;
     st.stopped = stops_early(st, c.opt, val_auc);
@@ -369,7 +369,7 @@ void take_best_epoch(TrainResult& r, TrainingState& st, std::vector<double> epoc
 void calibrate_and_test(TrainResult& r, const LinkSplit& s, const models::Matrix<float>& glove) {
   models::ModelFile& model = r.model;
   const std::vector<double> val_logits = models::vocabulary_pair_logits(model.params, glove, s.mg_train, s.val_pairs);
-  r.platt = fit_platt(val_logits, s.val_y);
+  r.platt = scoring::fit_platt(val_logits, s.val_y);
   model.calibration = r.platt.calibration;
   r.val = metrics_of(val_logits, model.calibration, s.val_y);
   r.test = metrics_of(models::vocabulary_pair_logits(model.params, glove, s.mg_train, s.test_pairs), model.calibration,
@@ -380,9 +380,9 @@ void calibrate_and_test(TrainResult& r, const LinkSplit& s, const models::Matrix
 // compressed score, which also keeps counts and products in a range a sigmoid can fit).
 void score_heuristics(TrainResult& r, const LinkSplit& s, TrainOptions::Heuristics which) {
   if (which == TrainOptions::Heuristics::kNone) return;
-  const HeuristicScorer hs(s.n, s.train_edges);
+  const scoring::HeuristicScorer hs(s.n, s.train_edges);
   auto judge = [&](const std::string& name, const std::vector<double>& sv, const std::vector<double>& st) {
-    const auto cal = fit_platt(sv, s.val_y).calibration;
+    const auto cal = scoring::fit_platt(sv, s.val_y).calibration;
     r.heuristics[name] = metrics_of(st, cal, s.test_y);
   };
   judge("common_neighbours", hs.common_neighbours(s.val_pairs), hs.common_neighbours(s.test_pairs));
@@ -392,7 +392,7 @@ void score_heuristics(TrainResult& r, const LinkSplit& s, TrainOptions::Heuristi
   // Katz's damping is chosen on validation AUC among a few fractions of 1 / lambda_max.
   double best_fraction = 0.5, best_val = -1;
   for (double f : {0.05, 0.2, 0.5, 0.8}) {
-    const double a = roc_auc(hs.katz(s.val_pairs, f), s.val_y);
+    const double a = scoring::roc_auc(hs.katz(s.val_pairs, f), s.val_y);
     if (a > best_val) best_val = a, best_fraction = f;
   }
   judge("katz", hs.katz(s.val_pairs, best_fraction), hs.katz(s.test_pairs, best_fraction));

@@ -14,7 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "gnnav/dataset/name_normalizer.h"
+#include "gnnav/names/name_normalizer.h"
 
 namespace gnnav::dataset {
 
@@ -26,7 +26,7 @@ std::unordered_map<std::string, std::string> read_object_synsets(const std::stri
 // of the name it merges into: itself, or an earlier name of the same thing. `senses`, when given,
 // says which sense a name stands for (VG's object_synsets.json: "paper" is paper.n.01, the
 // material, not the newspaper); other names take their first physical-object sense.
-std::vector<uint32_t> same_thing_merges(const std::vector<std::string>& names, const NameNormalizer& normalizer,
+std::vector<uint32_t> same_thing_merges(const std::vector<std::string>& names, const names::NameNormalizer& normalizer,
                                         const std::unordered_map<std::string, std::string>* senses = nullptr);
 
 }  // namespace gnnav::dataset

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "gnnav/dataset/cooccurrence_graph.h"
-#include "gnnav/dataset/name_normalizer.h"
 #include "gnnav/dataset/vg_reader.h"
+#include "gnnav/names/name_normalizer.h"
 
 namespace gnnav::dataset {
 
@@ -27,7 +27,7 @@ struct GraphBuildOptions {
   std::string vocabulary_file;                     // if set: keep only these categories (one per line)
   enum class CategoryKey { kName, kSynset };
   CategoryKey category_key = CategoryKey::kName;  // kSynset: VG's first synset, name if none
-  NameNormalizerOptions names;
+  names::NameNormalizerOptions names;
   uint64_t min_category_count = 1;  // drop categories named fewer times than this
   // Merge categories that name the same thing through WordNet (one synset, or a surface and its
   // whole: countertop and counter), keeping the first-named spelling; see category_merge.h.

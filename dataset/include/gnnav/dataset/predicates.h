@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "gnnav/dataset/name_normalizer.h"
+#include "gnnav/names/name_normalizer.h"
 
 namespace gnnav::dataset {
 
@@ -24,11 +24,11 @@ std::span<const std::string_view> default_support_predicates();
 
 class PredicateNormalizer {
  public:
-  explicit PredicateNormalizer(const AliasTable* aliases) : aliases_(aliases) {}
+  explicit PredicateNormalizer(const names::AliasTable* aliases) : aliases_(aliases) {}
   std::string canonical(std::string_view raw) const;
 
  private:
-  const AliasTable* aliases_;
+  const names::AliasTable* aliases_;
 };
 
 // Which predicates are counted (--predicates spatial|all|FILE).

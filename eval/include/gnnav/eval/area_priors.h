@@ -38,12 +38,12 @@
 
 #include "gnnav/dataset/cooccurrence_graph.h"
 #include "gnnav/dataset/count_table_reader.h"
-#include "gnnav/eval/known_map.h"
-#include "gnnav/eval/search_world.h"
 #include "gnnav/runtime/area_prior.h"
 #include "gnnav/runtime/home_memory.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/searcher.h"
+#include "gnnav/sim/known_map.h"
+#include "gnnav/sim/search_world.h"
 
 namespace gnnav::eval {
 
@@ -62,10 +62,10 @@ class TypeScores {
   // every pair of the given types, through the model's mapping of types onto its vocabulary
   // and the graph's category names. Pairs the graph has no edge for score 0.
   static TypeScores vg_counts(const dataset::CooccurrenceGraph& graph, const runtime::RuntimeModel& model,
-                              const CategoryOf& categories);
+                              const sim::CategoryOf& categories);
   // Per room type, how many instances of each pickupable type have an object of each fixed
   // type among their parentReceptacles, over the given scenes (floorplans 1-20).
-  static std::map<std::string, TypeScores> in_domain(const std::vector<ThorScene>& scenes);
+  static std::map<std::string, TypeScores> in_domain(const std::vector<sim::ThorScene>& scenes);
   // The support prior, the same for every target: for each of `types`, how many relationships
   // of a subject-predicate-object table (vg150_train_triplet_counts.tsv) have a support
   // predicate (dataset::default_support_predicates) and it as their object. Types are matched
@@ -83,10 +83,10 @@ class TypeScores {
 
 // What the priors need; each reads only its own part.
 struct PriorInputs {
-  const SearchWorld* world = nullptr;
-  std::vector<int> known;  // known_objects(): THOR object indices
+  const sim::SearchWorld* world = nullptr;
+  std::vector<int> known;  // sim::known_objects(): THOR object indices
   std::string target;
-  const CategoryOf* categories = nullptr;
+  const sim::CategoryOf* categories = nullptr;
   uint64_t seed = 0;                             // shuffle, and the order of ties
   runtime::Cell start;                           // nearest's order of ties in a ranking: by drive from here
   const runtime::RuntimeModel* model = nullptr;  // gnn, gnn-prior, gnn-noupdate

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "gnnav/eval/area_priors.h"
-#include "gnnav/eval/known_map.h"
 #include "gnnav/runtime/runtime_model.h"
+#include "gnnav/sim/known_map.h"
 
 namespace gnnav::eval {
 
@@ -25,25 +25,25 @@ struct BenchmarkContextOptions {
 
 struct BenchmarkContext {
   const runtime::RuntimeModel* model = nullptr;
-  CategoryOf categories;            // every type of the evaluated and the in-domain scenes
-  std::vector<ThorScene> training;  // floorplans 1-20 of each room type (when asked for)
+  sim::CategoryOf categories;            // every type of the evaluated and the in-domain scenes
+  std::vector<sim::ThorScene> training;  // floorplans 1-20 of each room type (when asked for)
   std::optional<TypeScores> vg_counts;
   std::optional<TypeScores> vg_support;
   std::map<std::string, std::string> vg_support_matches;  // THOR type -> "VG name (how)"
 
   // The oracle's table for a scene: how often each type sits on each fixed type in floorplans
   // 1-20 of its room type, the scene itself left out (so the oracle never reads its own answer).
-  TypeScores in_domain_for(const ThorScene& scene) const;
+  TypeScores in_domain_for(const sim::ThorScene& scene) const;
   // The priors' inputs for a search for `target` in `world` from `start`; `in_domain` must
   // outlive them.
-  PriorInputs inputs(const SearchWorld& world, const std::string& target, uint64_t seed, runtime::Cell start,
+  PriorInputs inputs(const sim::SearchWorld& world, const std::string& target, uint64_t seed, runtime::Cell start,
                      const TypeScores* in_domain) const;
 };
 
 // `data` is ../shared/data/thor; `scenes` are the evaluated floorplans. Mapping: the runtime's
 // LabelMapper with the built-in AI2-THOR 5.0 aliases, and GloVe only when `vectors` is given.
 BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, const std::filesystem::path& data,
-                                        const std::vector<const ThorScene*>& scenes,
+                                        const std::vector<const sim::ThorScene*>& scenes,
                                         const BenchmarkContextOptions& options);
 
 }  // namespace gnnav::eval

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "gnnav/eval/thor_scene.h"
+#include "gnnav/sim/thor_scene.h"
 
 namespace gnnav::eval {
 
@@ -24,7 +24,7 @@ struct Correlation {
 
 // The mean 2D distance between instances of `a` and `b` over the given floorplans (every
 // instance pair in each floorplan that has both); nullopt when no floorplan has both.
-std::optional<double> mean_instance_distance(const std::vector<const ThorScene*>& scenes, const std::string& a,
+std::optional<double> mean_instance_distance(const std::vector<const sim::ThorScene*>& scenes, const std::string& a,
                                              const std::string& b);
 
 }  // namespace gnnav::eval

@@ -36,12 +36,12 @@ struct PouctOptions {
   double exploration = 100;
 };
 
-class CosPomdpAgent : public SearchAgent {
+class CosPomdpAgent : public sim::SearchAgent {
  public:
   // `correlated` empty: Target-POMDP.
-  CosPomdpAgent(const SearchWorld& world, const std::string& target, runtime::DetectorRates target_detection,
+  CosPomdpAgent(const sim::SearchWorld& world, const std::string& target, runtime::DetectorRates target_detection,
                 std::vector<TargetBelief::Correlated> correlated, uint64_t seed, PouctOptions options = {});
-  std::optional<runtime::Action> act(const Observation& observation) override;
+  std::optional<runtime::Action> act(const sim::Observation& observation) override;
   const TargetBelief& belief() const { return belief_; }
 
  private:
@@ -57,7 +57,7 @@ class CosPomdpAgent : public SearchAgent {
   int choose(const runtime::Pose& pose);                 // POUCT; returns an action code (see .cpp)
   std::optional<runtime::Action> execute(int action, const runtime::Pose& pose);
 
-  const SearchWorld& world_;
+  const sim::SearchWorld& world_;
   std::string target_;
   runtime::DetectorRates detection_;
   TargetBelief belief_;

@@ -26,13 +26,13 @@
 
 namespace gnnav::eval {
 
-class GreedyNbvAgent : public SearchAgent {
+class GreedyNbvAgent : public sim::SearchAgent {
  public:
   // `prior`: the target's initial belief over TargetBelief's support cells (empty: uniform), as
   // the published agent's optional prior.
-  GreedyNbvAgent(const SearchWorld& world, const std::string& target, runtime::DetectorRates target_detection,
+  GreedyNbvAgent(const sim::SearchWorld& world, const std::string& target, runtime::DetectorRates target_detection,
                  std::vector<TargetBelief::Correlated> correlated, uint64_t seed, std::vector<double> prior = {});
-  std::optional<runtime::Action> act(const Observation& observation) override;
+  std::optional<runtime::Action> act(const sim::Observation& observation) override;
   // The viewpoint it would drive to from `pose` (the best of the sampled ones), if any.
   std::optional<runtime::Pose> best_viewpoint(const runtime::Pose& pose);
   const TargetBelief& model() const { return model_; }
@@ -45,7 +45,7 @@ class GreedyNbvAgent : public SearchAgent {
   void reweight(Particles& ps, const std::vector<double>& likelihood);
   void choose_goal(const runtime::Pose& pose);
 
-  const SearchWorld& world_;
+  const sim::SearchWorld& world_;
   std::string target_;
   runtime::DetectorRates detection_;
   std::vector<TargetBelief::Correlated> correlated_;

@@ -3,10 +3,10 @@
 // Table II reports them: per task, the navigation success rate (every search and goto reached
 // its object) and the execution success rate (the goal holds at the end), with and without
 // opening likely containers when a search fails.
-//   pick and place  apple, bread, fork, lettuce, potato, tomato onto plate, bowl, sink
-//   cook            bread, egg, lettuce, potato, tomato with microwave, toaster, stove burner
-//   clean           mug, spatula, cup, butter knife, pan, bowl, plate, pot in the sink
-//   cut             bread, lettuce, potato, tomato with a knife
+// The tasks are pick and place (apple, bread, fork, lettuce, potato or tomato onto a plate, a
+// bowl or the sink), cook (bread, egg, lettuce, potato or tomato with the microwave, the toaster
+// or a stove burner), clean (mug, spatula, cup, butter knife, pan, bowl, plate or pot in the
+// sink) and cut (bread, lettuce, potato or tomato with a knife).
 // Per kitchen and task, up to `per_kitchen` (target, subject) pairs present in the kitchen are
 // drawn from a seed; each becomes an instruction ("Put the apple in the bowl.") that goes
 // through the goal parser, the planner and the simulator from a random start.
@@ -17,13 +17,14 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/runtime/goal_parser.h"
 #include "gnnav/runtime/runtime_model.h"
+#include "gnnav/runtime/search_session.h"
 
 namespace gnnav::eval {
 
 struct InstructionBenchmarkOptions {
   int per_kitchen = 2;
   uint64_t seed = 0;
-  int search_steps = 100;
+  int search_steps = runtime::SearchOptions{}.max_steps;  // actions per search: the runtime's budget
   bool progress = true;
 };
 

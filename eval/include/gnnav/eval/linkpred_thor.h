@@ -27,9 +27,9 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/dataset/cooccurrence_graph.h"
 #include "gnnav/eval/linkpred_report.h"
-#include "gnnav/eval/thor_links.h"
 #include "gnnav/runtime/label_mapper.h"
 #include "gnnav/runtime/runtime_model.h"
+#include "gnnav/sim/thor_links.h"
 
 namespace gnnav::eval {
 
@@ -60,7 +60,7 @@ struct LinkPredThorReport {
 // `vg` is the co-occurrence graph the model was trained on (its stored link split gives the
 // training edges and the validation pairs). Throws gnnav::Error if nothing maps.
 LinkPredThorReport evaluate_linkpred_thor(const runtime::RuntimeModel& model, const runtime::LabelMapper& mapper,
-                                          const std::vector<ThorScene>& scenes, const ThorLinkTruth& truth,
+                                          const std::vector<sim::ThorScene>& scenes, const sim::ThorLinkTruth& truth,
                                           const dataset::CooccurrenceGraph& vg,
                                           const LinkPredThorOptions& options = {});
 

@@ -19,16 +19,16 @@
 #include <vector>
 
 #include "gnnav/common/json_writer.h"
-#include "gnnav/eval/home_layouts.h"
 #include "gnnav/eval/search_benchmark.h"
 #include "gnnav/runtime/home_memory.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/searcher.h"
+#include "gnnav/sim/home_layouts.h"
 
 namespace gnnav::eval {
 
 struct MemoryBenchmarkOptions {
-  std::string floorplans = "21-30";  // floorplan_range(); choose and tune on 1-20
+  std::string floorplans = "21-30";  // sim::floorplan_range(); choose and tune on 1-20
   int days = 5;
   int starts = 3;                     // start poses per (floorplan, target), the same every day
   runtime::SearcherOptions searcher;  // the product's searcher; its max_steps is the budget
@@ -40,7 +40,7 @@ struct MemoryBenchmarkOptions {
   bool oracle_memory = false;
   int confirmations = 0;      // 0: no guard; k: ConfirmationGuard(k) on both methods, as eval search --confirm
   uint64_t seed = 0;          // episodes (start poses)
-  LayoutOptions layout;       // the generator (its seed, the move probability)
+  sim::LayoutOptions layout;  // the generator (its seed, the move probability)
   std::string layouts;        // read DIR/FloorPlanN_epK.json instead of generating
   std::string write_layouts;  // write the generated layouts there
   runtime::HomeMemoryOptions memory;

@@ -4,7 +4,7 @@
 // successful episodes per room type, with 95% confidence intervals, as a Markdown table laid out
 // like the paper's Table I and as JSON.
 //
-// Episode sets (floorplans.h): cos21-30, COS-POMDP's test floorplans with the 3 target classes
+// sim::Episode sets (floorplans.h): cos21-30, COS-POMDP's test floorplans with the 3 target classes
 // per room type of cos_pomdp/object_classes.json; cosLO-HI the same targets on other floorplans
 // (cos1-20 to choose and tune); allLO-HI every pickupable class present. For each (floorplan,
 // target) `starts` start poses are drawn (a free cell and a heading, seeded by the floorplan,
@@ -32,10 +32,10 @@
 
 #include "gnnav/common/json_writer.h"
 #include "gnnav/eval/search_agents.h"
-#include "gnnav/eval/search_episode.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/search_picture.h"
 #include "gnnav/runtime/searcher.h"
+#include "gnnav/sim/search_episode.h"
 
 namespace gnnav::eval {
 
@@ -74,12 +74,12 @@ struct MethodScore {
 //                  never detected
 //   never_in_view  the budget ran out and no target instance was ever in the detector's view
 const std::vector<std::string>& failure_causes();
-std::string failure_cause(const EpisodeResult& r);  // "" for a success
+std::string failure_cause(const sim::EpisodeResult& r);  // "" for a success
 
 struct EpisodeRecord {
-  Episode episode;
+  sim::Episode episode;
   std::string method;
-  EpisodeResult result;
+  sim::EpisodeResult result;
   int known_objects = 0;              // the size of the known map (known_map.h)
   bool target_known = false;          // the known map holds an object of the target's type or category
   bool target_on_known = false;       // a target instance rests in or on a known object (its parentReceptacles)
@@ -111,11 +111,11 @@ struct SearchBenchmarkReport {
 };
 
 // Success rate, SPL and the steps of the successful episodes, with 95% intervals.
-MethodScore score_episodes(const std::vector<const EpisodeResult*>& results);
+MethodScore score_episodes(const std::vector<const sim::EpisodeResult*>& results);
 // The paired difference of `method` against `product` over the same episodes (same order), with
 // a percentile bootstrap of `resamples` draws from `seed`.
-PairedDifference paired_difference(const std::vector<const EpisodeResult*>& method,
-                                   const std::vector<const EpisodeResult*>& product, int resamples, uint64_t seed);
+PairedDifference paired_difference(const std::vector<const sim::EpisodeResult*>& method,
+                                   const std::vector<const sim::EpisodeResult*>& product, int resamples, uint64_t seed);
 // The same from the per-episode differences (method minus product) of success (-1, 0, 1) and SPL.
 PairedDifference paired_difference(const std::vector<double>& success, const std::vector<double>& spl, int resamples,
                                    uint64_t seed);
@@ -127,8 +127,8 @@ struct CosClasses {
 std::map<std::string, CosClasses> cos_classes(const std::filesystem::path& data);
 // The target types of one world's episodes: COS-POMDP's targets for its room type, or with
 // `every_pickupable` each pickupable type in the scene (sorted).
-std::vector<std::string> episode_targets(const std::map<std::string, CosClasses>& classes, const SearchWorld& world,
-                                         bool every_pickupable);
+std::vector<std::string> episode_targets(const std::map<std::string, CosClasses>& classes,
+                                         const sim::SearchWorld& world, bool every_pickupable);
 
 // The methods this build knows.
 const std::vector<std::string>& search_methods();
@@ -139,9 +139,9 @@ SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, c
 
 // The picture of one episode: the grid, the known objects, the path, the target; with the
 // searcher that ran it, its first ranking and the areas in visiting order.
-runtime::SearchPicture episode_picture(const SearchWorld& world, const Episode& episode, const std::string& method,
-                                       const EpisodeResult& result, const std::vector<int>& known,
-                                       const SearcherAgent* agent);
+runtime::SearchPicture episode_picture(const sim::SearchWorld& world, const sim::Episode& episode,
+                                       const std::string& method, const sim::EpisodeResult& result,
+                                       const std::vector<int>& known, const SearcherAgent* agent);
 
 // Fills the report's scores, paired differences and failures from its records.
 void score_report(SearchBenchmarkReport& report);

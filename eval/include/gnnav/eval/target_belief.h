@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "gnnav/eval/correlation.h"
-#include "gnnav/eval/search_episode.h"
-#include "gnnav/eval/search_world.h"
 #include "gnnav/runtime/detector_profile.h"
+#include "gnnav/sim/search_episode.h"
+#include "gnnav/sim/search_world.h"
 
 namespace gnnav::eval {
 
@@ -34,24 +34,24 @@ class TargetBelief {
     Correlation correlation;
     runtime::DetectorRates detection;
   };
-  TargetBelief(const SearchWorld& world, const std::string& target, runtime::DetectorRates target_detection,
+  TargetBelief(const sim::SearchWorld& world, const std::string& target, runtime::DetectorRates target_detection,
                std::vector<Correlated> correlated = {});
 
   const std::vector<runtime::Cell>& support() const { return support_; }
   const std::vector<double>& probabilities() const { return p_; }
-  void update(const Observation& observation);
+  void update(const sim::Observation& observation);
   // Pr(z | s_t = support cell k) for every k: the product of every factor (update() multiplies
   // the belief by it and normalises; particle filters weight particles by it).
-  std::vector<double> likelihood(const Observation& observation) const;
+  std::vector<double> likelihood(const sim::Observation& observation) const;
   // Pr(z_c | s_c = support cell k) for every k (exposed for tests).
   std::vector<double> class_likelihood(const std::string& cls, const runtime::DetectorRates& d,
-                                       const Observation& observation) const;
+                                       const sim::Observation& observation) const;
   // The probability mass within `radius_m` of a point.
   double mass_within(std::array<double, 2> xz, double radius_m) const;
   int argmax() const;
 
  private:
-  const SearchWorld& world_;
+  const sim::SearchWorld& world_;
   std::string target_;
   runtime::DetectorRates target_detection_;
   std::vector<Correlated> correlated_;

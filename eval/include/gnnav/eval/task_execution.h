@@ -19,10 +19,10 @@
 #include <vector>
 
 #include "gnnav/eval/search_agents.h"
-#include "gnnav/eval/search_world.h"
 #include "gnnav/runtime/goal_parser.h"
 #include "gnnav/runtime/household.h"
 #include "gnnav/runtime/runtime_model.h"
+#include "gnnav/sim/search_world.h"
 
 namespace gnnav::eval {
 
@@ -42,8 +42,8 @@ struct TaskOutcome {
   std::string failure;             // why, when a step failed
 };
 
-TaskOutcome execute_instruction(const SearchWorld& world, const runtime::RuntimeModel& model,
-                                const CategoryOf& categories, runtime::GoalParser& parser,
+TaskOutcome execute_instruction(const sim::SearchWorld& world, const runtime::RuntimeModel& model,
+                                const sim::CategoryOf& categories, runtime::GoalParser& parser,
                                 const std::string& instruction, const runtime::TaskGoal& intended,
                                 const runtime::Pose& start, uint64_t seed, const TaskExecutionOptions& options = {});
 

@@ -6,17 +6,17 @@
 // sink basin is the "sink" (where things are washed), the sink's frame "sinkfixture".
 #include <vector>
 
-#include "gnnav/eval/thor_scene.h"
 #include "gnnav/runtime/household.h"
+#include "gnnav/sim/thor_scene.h"
 
 namespace gnnav::eval {
 
 // Whether the robot can switch the object on. A stove burner counts: AI2-THOR switches it with
 // its knob (a separate StoveKnob object); the simulator lets the burner stand for its knob.
-bool thor_switchable(const ThorObject& o);
+bool thor_switchable(const sim::ThorObject& o);
 
 // `index`, if given, receives each task object's index in scene.objects.
-std::vector<runtime::TaskObject> thor_task_objects(const ThorScene& scene, bool items_seen = false,
+std::vector<runtime::TaskObject> thor_task_objects(const sim::ThorScene& scene, bool items_seen = false,
                                                    std::vector<int>* index = nullptr);
 
 }  // namespace gnnav::eval

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace gnnav::cli {
+namespace gnnav::pipeline {
 
 struct PipelineConfig {
   std::string name = "pipeline";  // shown in the summary and the comparison table
@@ -70,4 +70,4 @@ std::vector<PipelineRun> expand_sweep(const PipelineConfig& config, size_t max_r
 // with its line, not by a child process halfway through the job).
 const std::vector<std::string>& pipeline_train_options();
 
-}  // namespace gnnav::cli
+}  // namespace gnnav::pipeline

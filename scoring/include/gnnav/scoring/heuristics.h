@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace gnnav::train {
+namespace gnnav::scoring {
 
 class HeuristicScorer {
  public:
@@ -28,4 +28,4 @@ class HeuristicScorer {
   double lambda_max_ = 1;
 };
 
-}  // namespace gnnav::train
+}  // namespace gnnav::scoring

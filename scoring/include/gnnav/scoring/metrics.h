@@ -2,7 +2,7 @@
 // Binary classification metrics over scores and 0/1 labels.
 #include <vector>
 
-namespace gnnav::train {
+namespace gnnav::scoring {
 
 // ROC-AUC as the Mann-Whitney U statistic: the probability that a random positive scores
 // above a random negative, ties counted one half.
@@ -13,4 +13,4 @@ double average_precision(const std::vector<double>& scores, const std::vector<fl
 // Share of (probability >= 0.5) == label.
 double accuracy_at_half(const std::vector<double>& probabilities, const std::vector<float>& labels);
 
-}  // namespace gnnav::train
+}  // namespace gnnav::scoring

@@ -7,7 +7,7 @@
 
 #include "gnnav/models/model_file.h"
 
-namespace gnnav::train {
+namespace gnnav::scoring {
 
 struct PlattSummary {
   models::Calibration calibration;
@@ -18,4 +18,4 @@ struct PlattSummary {
 
 PlattSummary fit_platt(const std::vector<double>& scores, const std::vector<float>& labels);
 
-}  // namespace gnnav::train
+}  // namespace gnnav::scoring

@@ -16,7 +16,7 @@
 #include "gnnav/runtime/home_memory.h"
 #include "gnnav/runtime/search_session.h"
 
-namespace gnnav::cli {
+namespace gnnav::serve {
 
 class ServeMemory {
  public:
@@ -38,4 +38,4 @@ class ServeMemory {
   double day_ = 0;      // the day of the current search
 };
 
-}  // namespace gnnav::cli
+}  // namespace gnnav::serve

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-namespace gnnav::cli {
+namespace gnnav::serve {
 
 struct ServeOptions {
   std::string model;                 // the .safetensors from gnnav train (required)
@@ -46,4 +46,4 @@ enum class StreamEnd { kInputClosed, kOutputClosed };
 StreamEnd serve_stream(ServeProtocol& protocol, std::FILE* in, std::FILE* out,
                        std::size_t max_line = std::size_t{1} << 20);
 
-}  // namespace gnnav::cli
+}  // namespace gnnav::serve

@@ -23,7 +23,7 @@
 #include "gnnav/runtime/scene_graph.h"
 #include "gnnav/runtime/searcher.h"
 
-namespace gnnav::cli {
+namespace gnnav::serve {
 
 class ServeSearcher {
  public:
@@ -41,4 +41,4 @@ class ServeSearcher {
   std::vector<std::string> labels_;  // the known objects' labels, by area
 };
 
-}  // namespace gnnav::cli
+}  // namespace gnnav::serve

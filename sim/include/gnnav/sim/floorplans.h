@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "gnnav/eval/thor_scene.h"
+#include "gnnav/sim/thor_scene.h"
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 
 // "LO-HI" (1 <= LO <= HI <= 30): floorplans LO..HI of each room type, kitchens first
 // (n, 200 + n, 300 + n, 400 + n). Throws gnnav::Error naming the text otherwise.
@@ -32,4 +32,4 @@ std::filesystem::path reachable_for_scene(const std::filesystem::path& scene);
 // The in-domain scenes (floorplans 1-20 of each room type), for what is estimated from scenes.
 std::vector<ThorScene> load_training_floorplans(const std::filesystem::path& data);
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "gnnav/eval/thor_scene.h"
+#include "gnnav/sim/thor_scene.h"
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 
 // Room type -> pickupable type -> receptacle type -> how many instances rest there.
 using SeenOn = std::map<std::string, std::map<std::string, std::map<std::string, double>>>;
@@ -43,4 +43,4 @@ std::string thor_scene_json(const ThorScene& scene);
 // a missing or malformed file.
 std::vector<ThorScene> load_layouts(const std::filesystem::path& dir, const std::string& name, int days);
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

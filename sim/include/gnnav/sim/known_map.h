@@ -23,10 +23,10 @@
 #include <unordered_map>
 #include <vector>
 
-#include "gnnav/eval/thor_scene.h"
 #include "gnnav/runtime/search_map.h"
+#include "gnnav/sim/thor_scene.h"
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 
 // The model's category of each AI2-THOR type (-1: none), mapped once before episodes run in
 // parallel (the label mapper caches and is not thread-safe).
@@ -54,4 +54,4 @@ std::shared_ptr<const runtime::SearchMap> make_search_map(const SearchWorld& wor
                                                           const runtime::DetectorRates& target,
                                                           const runtime::SearchMapOptions& options);
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

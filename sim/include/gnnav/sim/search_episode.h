@@ -18,10 +18,10 @@
 #include <vector>
 
 #include "gnnav/common/random.h"
-#include "gnnav/eval/search_world.h"
 #include "gnnav/runtime/detector_profile.h"
+#include "gnnav/sim/search_world.h"
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 
 struct SeenObject {
   std::string type;
@@ -101,4 +101,4 @@ std::optional<Episode> draw_episode(const SearchWorld& world, int world_index, c
 EpisodeResult run_episode(const SearchWorld& world, const Episode& episode, SearchAgent& agent,
                           const DetectorSimulator& detector, int max_steps);
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

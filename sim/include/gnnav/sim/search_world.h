@@ -22,12 +22,12 @@
 #include <string>
 #include <vector>
 
-#include "gnnav/eval/thor_scene.h"
 #include "gnnav/runtime/grid_planner.h"
 #include "gnnav/runtime/occupancy_grid.h"
 #include "gnnav/runtime/view_geometry.h"
+#include "gnnav/sim/thor_scene.h"
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 
 struct SearchWorldOptions {
   double camera_height_m = 1.5;  // objects taller than this block sight
@@ -92,4 +92,4 @@ class SearchWorld {
   std::vector<char> hidden_;
 };
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

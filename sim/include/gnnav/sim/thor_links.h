@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "gnnav/eval/thor_scene.h"
+#include "gnnav/sim/thor_scene.h"
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 
 // AI2-THOR's floorplan numbering: 1-30 kitchens, 201-230 living rooms, 301-330 bedrooms,
 // 401-430 bathrooms. Returns "kitchen", "living_room", "bedroom", "bathroom", or "" for other
@@ -41,4 +41,4 @@ struct ThorLinkTruth {
 
 ThorLinkTruth thor_link_truth(const std::vector<ThorScene>& scenes, const ThorLinkOptions& options = {});
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace gnnav::eval {
+namespace gnnav::sim {
 
 struct ThorObject {
   std::string id, type;                                // "CounterTop|-00.08|+01.15|00.00", "CounterTop"
@@ -28,4 +28,4 @@ struct ThorScene {
 // Throws gnnav::Error naming the file and the byte offset on malformed input.
 ThorScene load_thor_scene(const std::filesystem::path& path);
 
-}  // namespace gnnav::eval
+}  // namespace gnnav::sim

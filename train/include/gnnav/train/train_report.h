@@ -10,7 +10,7 @@
 #include "gnnav/common/json_value.h"
 #include "gnnav/common/json_writer.h"
 
-namespace gnnav::cli {
+namespace gnnav::train {
 
 struct SplitScores {
   double accuracy = 0, auc = 0, ap = 0;
@@ -31,4 +31,4 @@ struct TrainReportSummary {
   static TrainReportSummary from_json(const JsonValue& report, const std::string& file);
 };
 
-}  // namespace gnnav::cli
+}  // namespace gnnav::train

@@ -14,9 +14,9 @@
 #include "gnnav/dataset/cooccurrence_graph.h"
 #include "gnnav/models/model_file.h"
 #include "gnnav/models/word_vectors.h"
+#include "gnnav/scoring/platt.h"
 #include "gnnav/train/adam.h"
 #include "gnnav/train/epoch_log.h"
-#include "gnnav/train/platt.h"
 #include "gnnav/train/support_targets.h"
 
 namespace gnnav::train {
@@ -101,7 +101,7 @@ struct TrainResult {
   SplitMetrics val, test;                          // after calibration
   std::map<std::string, SplitMetrics> heuristics;  // test metrics, calibrated on validation
   SupportSummary support;                          // lists == 0: no support head
-  PlattSummary platt;
+  scoring::PlattSummary platt;
   std::vector<std::string> missing_vectors;  // categories that used the fallback feature
   double epoch_seconds_median = 0;
 };

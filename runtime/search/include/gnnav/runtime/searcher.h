@@ -41,6 +41,7 @@
 #include "gnnav/runtime/grid_planner.h"
 #include "gnnav/runtime/home_memory.h"
 #include "gnnav/runtime/search_map.h"
+#include "gnnav/runtime/search_session.h"
 #include "gnnav/runtime/sighting_tracker.h"
 
 namespace gnnav::runtime {
@@ -51,9 +52,9 @@ namespace gnnav::runtime {
 // and at α ≥ 0.1 it cost SPL there against driving to the nearest; at 0.05 it reorders areas
 // whose drives are about equal, and is within noise of or above every prior-free order.
 struct SearcherOptions {
-  int max_steps = 100;                // the budget in primitive actions, Done included
-  double look_cost = 2.0;             // actions a look at an area costs beyond the drive there
-  double prior_weight = 0.05;         // α: how much the prior's shares count against the drive (0: not at all)
+  int max_steps = SearchOptions{}.max_steps;  // the budget in primitive actions, Done included (the core's default)
+  double look_cost = 2.0;                     // actions a look at an area costs beyond the drive there
+  double prior_weight = 0.05;                 // α: how much the prior's shares count against the drive (0: not at all)
   double surface_weight = 0;          // β: an area's share also grows as (its points)^β (1: per unit of surface)
   bool weigh_drive = true;            // false: the next area by share alone, whatever the drive (an ablation)
   double success_distance_m = 1.0;    // Done needs the target in view at most this far
