@@ -83,7 +83,7 @@ void add_eval_memory_subcommand(CLI::App& eval_cmd) {
   c->add_option("--miss-weight", o.memory.miss_weight, "Memory: what a look that did not see a type counts (0 to 1)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  c->add_option("--sightings", o.sightings,
+  c->add_option("--sightings", o.searcher.memory_sightings,
                 "Memory: a find is remembered once seen at one spot in this many observations (1: every detection)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -197,7 +197,7 @@ JobResult run_job(const Bench& b, const Day& d, const Job& j) {
   if (remember) {
     auto wrapped = std::make_unique<MemoryWatcher>(
         w, home.places, std::move(agent),
-        runtime::MemoryRecorder(&home.memory, j.episode.target, d.index, b.options.sightings));
+        runtime::MemoryRecorder(&home.memory, j.episode.target, d.index, b.options.searcher.memory_sightings));
     watcher = wrapped.get();
     agent = std::move(wrapped);
   }

@@ -28,7 +28,7 @@ void settings_json(JsonWriter& j, const MemoryBenchmarkOptions& o) {
       .begin_object()
       .field("prior_strength", o.memory.prior_strength)
       .field("half_life_days", o.memory.half_life_days);
-  j.field("miss_weight", o.memory.miss_weight).field("sightings", o.sightings).end_object();
+  j.field("miss_weight", o.memory.miss_weight).field("sightings", o.searcher.memory_sightings).end_object();
   j.field("agent",
           "gnn (the product's searcher, runtime/search); memory: the same searcher weighing the areas by "
           "runtime::HomeMemory of days 0..k-1");

@@ -48,9 +48,11 @@ SingleSearch run_single_search(const SingleSearchOptions& o, const runtime::Runt
   s.episode = *episode;
 
   const bool ideal = o.detector_profile.empty();
-  const runtime::DetectorProfile profile = ideal ? runtime::DetectorProfile() : runtime::DetectorProfile::load(o.detector_profile);
+  const runtime::DetectorProfile profile =
+      ideal ? runtime::DetectorProfile() : runtime::DetectorProfile::load(o.detector_profile);
   // A noisy detector's false positives: of the target's class, and of every class the profile has for the room.
-  sim::DetectorSimulator detector(world, profile, ideal, ideal ? std::vector<std::string>{} : std::vector<std::string>{o.target});
+  sim::DetectorSimulator detector(world, profile, ideal,
+                                  ideal ? std::vector<std::string>{} : std::vector<std::string>{o.target});
   if (ideal) detector.set_ideal_range(o.ideal_range_m);
   runtime::DetectorRates rates = sim::told_rates(profile, world.room_type(), o.target, ideal);
   if (ideal) rates.range_m = o.ideal_range_m;

@@ -22,6 +22,7 @@ void SearcherOptions::validate() const {
   if (!(final_probability > 0 && final_probability <= confirm_probability))
     throw Error("searcher options: final_probability must be in (0, confirm_probability]");
   if (!(same_place_m > 0) || !in(same_place_m, 0, 5)) throw Error("searcher options: same_place_m must be in (0, 5]");
+  if (memory_sightings < 1) throw Error("searcher options: memory_sightings must be at least 1");
   map.validate();
 }
 
@@ -421,12 +422,12 @@ SearchDecision Searcher::decision(SearchPhase phase, std::optional<Action> actio
   return d;
 }
 
-void Searcher::use_memory(const HomeMemory& memory, std::string label, double day, int sightings) {
+void Searcher::use_memory(const HomeMemory& memory, std::string label, double day) {
   memory_ = &memory;
   memory_label_ = label;
   memory_day_ = day;
   places_ = known_scene(map_->known());
-  recorder_.emplace(&memory, std::move(label), day, sightings);
+  recorder_.emplace(&memory, std::move(label), day, options_.memory_sightings);
 }
 
 std::vector<MemoryRecord> Searcher::memory_records() const {

@@ -38,6 +38,8 @@ const std::vector<Knob>& knobs() {
        [](SearcherOptions& o) -> double& { return o.final_probability; }, nullptr, nullptr},
       {"same_place_m", "detections this close are one sighting", false,
        [](SearcherOptions& o) -> double& { return o.same_place_m; }, nullptr, nullptr},
+      {"memory_sightings", "frames that must see the target at one spot before the memory keeps the find", true,
+       nullptr, [](SearcherOptions& o) -> int& { return o.memory_sightings; }, nullptr},
       {"camera_height_m", "boxes rising through this height block sight", false,
        [](SearcherOptions& o) -> double& { return o.map.camera_height_m; }, nullptr, nullptr},
       {"fov_deg", "the camera's horizontal field of view", false,

@@ -31,7 +31,8 @@ struct MemoryBenchmarkOptions {
   std::string floorplans = "21-30";  // sim::floorplan_range(); choose and tune on 1-20
   int days = 5;
   int starts = 3;                     // start poses per (floorplan, target), the same every day
-  runtime::SearcherOptions searcher;  // the product's searcher; its max_steps is the budget
+  runtime::SearcherOptions searcher;  // the product's searcher: its max_steps is the budget, its
+                                      // memory_sightings what a find needs to be remembered
   bool all_targets = false;           // every pickupable type, not COS-POMDP's three per room type
   bool ideal_detection = false;
   // The memory after day k is day k's true layout: every object, hidden or not, at the place it
@@ -44,7 +45,6 @@ struct MemoryBenchmarkOptions {
   std::string layouts;        // read DIR/FloorPlanN_epK.json instead of generating
   std::string write_layouts;  // write the generated layouts there
   runtime::HomeMemoryOptions memory;
-  int sightings = 2;     // a find is remembered once seen at one spot this often (runtime::MemoryRecorder)
   std::string vectors;   // word-vector cache (GloVe mapping of types the model lacks)
   int threads = 0;       // 0: one per core
   int bootstrap = 2000;  // resamples of the paired intervals

@@ -61,7 +61,10 @@ struct SearcherOptions {
   double confirm_probability = 0.99;  // P(target at the sighting) before Done
   double final_probability = 0.5;     // the same on the budget's last action
   double same_place_m = 0.5;          // detections this close are one sighting
-  SearchMapOptions map;               // the camera and the areas' viewpoints
+  // With a home's memory (use_memory): a find goes into the memory once the target was seen at
+  // one spot in this many frames (MemoryRecorder), so one false detection is not remembered.
+  int memory_sightings = 2;
+  SearchMapOptions map;  // the camera and the areas' viewpoints
   // Throws gnnav::Error naming the first option out of its range.
   void validate() const;
 };
@@ -99,9 +102,9 @@ class Searcher {
   // Weighs the areas by the home's memory too (the memory's posterior, with the tempered prior
   // shares as its prior: home_memory.h), and records what this search sees for it. `memory`
   // must outlive the searcher. A memory with no find of the target on any area (misses only)
-  // leaves the shares as they are. `sightings`: a find is recorded once seen at one spot this
-  // often (MemoryRecorder).
-  void use_memory(const HomeMemory& memory, std::string label, double day, int sightings = 2);
+  // leaves the shares as they are. A find is recorded once seen at one spot in
+  // SearcherOptions::memory_sightings frames (MemoryRecorder).
+  void use_memory(const HomeMemory& memory, std::string label, double day);
   std::vector<MemoryRecord> memory_records() const;
 
   const SearchMap& map() const { return *map_; }
