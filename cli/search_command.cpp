@@ -31,11 +31,9 @@ namespace gnnav::cli {
 namespace {
 
 struct SearchArgs {
-  std::string model, scene, reachable, target, png, vectors, profile, trace;
+  eval::SingleSearchOptions search;  // the scene, the target, the searcher, the detector, the seed
+  std::string model, png, vectors, trace;
   std::vector<std::string> aliases;
-  runtime::SearcherOptions searcher;
-  uint64_t seed = 0;
-  double detect_range = 1.5;  // the command's own: an ideal detector that sees 1.5 m
   bool json = false;
 };
 
@@ -150,7 +148,7 @@ void print_search_json(const SearchArgs& a, const SearchOutcome& o) {
   JsonWriter j(0);
   j.begin_object()
       .field("scene", o.world.scene().name)
-      .field("target", a.target)
+      .field("target", a.search.target)
       .field("target_category", o.target.category_name);
   j.field("mapping", runtime::mapping_name(o.target.how))
       .field("found", o.result.success)
@@ -164,7 +162,7 @@ void print_search_json(const SearchArgs& a, const SearchOutcome& o) {
   j.field("path_m", o.result.path_m)
       .field("shortest_m", o.episode.shortest_m)
       .field("spl", o.result.spl)
-      .field("seed", a.seed)
+      .field("seed", a.search.seed)
       .field("detection", o.detection)
       .end_object();
   std::printf("%s\n", j.str().c_str());
@@ -173,7 +171,7 @@ void print_search_json(const SearchArgs& a, const SearchOutcome& o) {
 void print_search_text(const SearchArgs& a, const SearchOutcome& o) {
   const auto areas = visited_areas(o);
   std::printf("%s: searching for %s (as \"%s\", %s), start cell (%d, %d) heading %d\n", o.world.scene().name.c_str(),
-              a.target.c_str(), o.target.category_name.c_str(), runtime::mapping_name(o.target.how),
+              a.search.target.c_str(), o.target.category_name.c_str(), runtime::mapping_name(o.target.how),
               o.episode.start.cell.col, o.episode.start.cell.row, o.episode.start.heading);
   std::printf(
       "first ranking of the known furniture (the share of where the target rests, and the neighbours the model "
@@ -193,25 +191,19 @@ void run_search(const SearchArgs& a) {
   lo.alias_files = a.aliases;
   lo.ai2thor_aliases = true;  // the scenes speak AI2-THOR 5.0
   const runtime::LabelledModel labelled(a.model, a.vectors, lo);
-  eval::SingleSearchOptions o;
-  o.scene = a.scene;
-  o.reachable = a.reachable;
-  o.target = a.target;
-  o.searcher = a.searcher;
-  o.detector_profile = a.profile;
-  o.ideal_range_m = a.detect_range;
-  o.seed = a.seed;
+  eval::SingleSearchOptions o = a.search;
   o.keep_trace = !a.trace.empty();
   const eval::SingleSearch s = eval::run_single_search(o, labelled.model(), labelled.mapper());
   if (!s.target_visible)
     std::fprintf(stderr, "gnnav search: note: every %s in %s is inside a closed container; the search cannot succeed\n",
-                 a.target.c_str(), s.world->scene().name.c_str());
-  if (!a.trace.empty()) write_file_atomically(a.trace, trace_json(*s.world, *s.agent, a.target));
+                 a.search.target.c_str(), s.world->scene().name.c_str());
+  if (!a.trace.empty()) write_file_atomically(a.trace, trace_json(*s.world, *s.agent, a.search.target));
   if (!a.png.empty())
     runtime::write_search_png(
         a.png, s.world->grid(),
         eval::episode_picture(*s.world, s.episode, "gnn", s.result, s.agent->known(), s.agent.get()));
-  const SearchOutcome out{*s.world, *s.agent, s.episode, s.result, s.target, a.profile.empty() ? "ideal" : a.profile};
+  const SearchOutcome out{*s.world, *s.agent, s.episode,
+                          s.result, s.target, a.search.detector_profile.empty() ? "ideal" : a.search.detector_profile};
   if (a.json)
     print_search_json(a, out);
   else
@@ -224,21 +216,21 @@ void add_search_command(CLI::App& app) {
   auto a = std::make_shared<SearchArgs>();
   auto* cmd = app.add_subcommand("search", std::string(summary_of("search")));
   cmd->add_option("--model", a->model, "The model (.safetensors)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--scene", a->scene, "thor/scenes/FloorPlanN.json")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--reachable", a->reachable,
+  cmd->add_option("--scene", a->search.scene, "thor/scenes/FloorPlanN.json")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--reachable", a->search.reachable,
                   "thor/reachable/FloorPlanN.json (default: reachable/ beside the scene's scenes/ folder)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--target", a->target, "The AI2-THOR object type to find, e.g. Knife")->required();
+  cmd->add_option("--target", a->search.target, "The AI2-THOR object type to find, e.g. Knife")->required();
   cmd->add_option("--vectors", a->vectors, "Word-vector cache, for zero-shot label mapping")->check(CLI::ExistingFile);
   cmd->add_option("--aliases", a->aliases, "Alias lists for label mapping")->check(CLI::ExistingFile);
-  add_searcher_options(*cmd, a->searcher);
-  cmd->add_option("--detector-profile", a->profile,
+  add_searcher_options(*cmd, a->search.searcher);
+  cmd->add_option("--detector-profile", a->search.detector_profile,
                   "Noisy detection drawn from this profile's rates (CSV: class, TP_rate, FP_rate, dist; e.g. "
                   "thor/cos_pomdp/detector_params.csv), false positives included; the searcher is told the same rates")
       ->check(CLI::ExistingFile);
   cmd->add_option("--trace", a->trace, "Write every frame (pose, detections) and the searcher's decision here (JSON)");
-  cmd->add_option("--seed", a->seed, "Seed of the start pose")->capture_default_str();
-  cmd->add_option("--detect-range", a->detect_range,
+  cmd->add_option("--seed", a->search.seed, "Seed of the start pose")->capture_default_str();
+  cmd->add_option("--detect-range", a->search.ideal_range_m,
                   "The ideal detector's range in metres (without --detector-profile)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

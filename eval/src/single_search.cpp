@@ -11,15 +11,15 @@ namespace gnnav::eval {
 namespace {
 
 std::unique_ptr<sim::SearchWorld> load_single_world(const SingleSearchOptions& o) {
-  const std::filesystem::path reachable = o.reachable.empty() ? sim::reachable_for_scene(o.scene) : o.reachable;
+  const std::string reachable = o.reachable.empty() ? sim::reachable_for_scene(o.scene).string() : o.reachable;
   if (!std::filesystem::exists(reachable))
-    throw Error(reachable.string() +
+    throw Error(reachable +
                 ": no reachable grid there (the AI2-THOR layout puts it in ../reachable beside scenes/; or give "
                 "--reachable)");
   auto world =
       std::make_unique<sim::SearchWorld>(sim::load_thor_scene(o.scene), runtime::load_thor_reachable(reachable));
   if (world->objects_of_type(o.target).empty())
-    throw Error(o.scene.string() + ": no object of type " + o.target + " in this floorplan");
+    throw Error(o.scene + ": no object of type " + o.target + " in this floorplan");
   return world;
 }
 
@@ -44,7 +44,7 @@ SingleSearch run_single_search(const SingleSearchOptions& o, const runtime::Runt
     if (!categories.count(obj.type)) categories[obj.type] = mapper.map(obj.type).category;
   s.target_visible = any_visible(world, o.target);
   const auto episode = sim::draw_episode(world, 0, o.target, o.seed, false);
-  if (!episode) throw Error(o.scene.string() + ": no free cell to start from");
+  if (!episode) throw Error(o.scene + ": no free cell to start from");
   s.episode = *episode;
 
   const bool ideal = o.detector_profile.empty();

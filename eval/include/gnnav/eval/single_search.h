@@ -18,16 +18,16 @@
 namespace gnnav::eval {
 
 struct SingleSearchOptions {
-  std::filesystem::path scene;      // thor/scenes/FloorPlanN.json
-  std::filesystem::path reachable;  // empty: reachable/ beside the scene's scenes/ folder
-  std::string target;               // the AI2-THOR type to find
+  std::string scene;      // thor/scenes/FloorPlanN.json
+  std::string reachable;  // empty: reachable/ beside the scene's scenes/ folder
+  std::string target;     // the AI2-THOR type to find
   runtime::SearcherOptions searcher;
   // Noisy detection from this profile (CSV, the COS-POMDP table's format), false positives of
   // the target's class and the room's included; empty: ideal detection within ideal_range_m.
-  std::filesystem::path detector_profile;
-  double ideal_range_m = 1.5;
-  uint64_t seed = 0;        // the start pose's and the detector's
-  bool keep_trace = false;  // the agent keeps every frame (SearcherAgent::trace)
+  std::string detector_profile;
+  double ideal_range_m = 1.5;  // an ideal detector that sees 1.5 m
+  uint64_t seed = 0;           // the start pose's and the detector's
+  bool keep_trace = false;     // the agent keeps every frame (SearcherAgent::trace)
 };
 
 // What one search did; the world and the agent are kept for the front end's printing.

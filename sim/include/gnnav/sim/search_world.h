@@ -24,15 +24,18 @@
 
 #include "gnnav/runtime/grid_planner.h"
 #include "gnnav/runtime/occupancy_grid.h"
+#include "gnnav/runtime/searcher.h"
 #include "gnnav/runtime/view_geometry.h"
 #include "gnnav/sim/thor_scene.h"
 
 namespace gnnav::sim {
 
+// The simulated robot's camera and the success rule, by default what the searcher is told
+// (runtime::SearcherOptions): the world and the robot's model of it start from one set of values.
 struct SearchWorldOptions {
-  double camera_height_m = 1.5;  // objects taller than this block sight
-  double fov_deg = 90;
-  double success_distance_m = 1.0;
+  double camera_height_m = runtime::SearchMapOptions{}.camera_height_m;  // objects taller than this block sight
+  double fov_deg = runtime::SearchMapOptions{}.fov_deg;
+  double success_distance_m = runtime::SearcherOptions{}.success_distance_m;  // Done within this of a target
 };
 
 class SearchWorld {
