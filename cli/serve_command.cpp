@@ -1,5 +1,5 @@
 // gnnav serve: the runtime behind a JSON-lines protocol on stdin/stdout, for robot stacks in
-// any language (cli/serve_protocol.h, docs/serve.md).
+// any language (serve/serve_protocol.h, docs/serve.md).
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -18,9 +18,10 @@ void add_serve_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--vectors", a->vectors, "Word-vector cache, for zero-shot label mapping (gnnav embeddings import)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--aliases", a->aliases, "Alias lists for label mapping ('canonical,alias,...'); repeatable")
+  cmd->add_option("--aliases", a->labels.alias_files,
+                  "Alias lists for label mapping ('canonical,alias,...'); repeatable")
       ->check(CLI::ExistingFile);
-  cmd->add_flag("--ai2thor-aliases", a->ai2thor_aliases,
+  cmd->add_flag("--ai2thor-aliases", a->labels.ai2thor_aliases,
                 "Map AI2-THOR 5.0 type names (DiningTable, SideTable, ...) as a detector trained there says them");
   cmd->callback([a] {
     serve::ServeProtocol protocol(*a);

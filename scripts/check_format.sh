@@ -9,7 +9,7 @@ command -v clang-format >/dev/null || { echo "check_format: clang-format is not 
 if [ -d .git ] && command -v git >/dev/null; then
   mapfile -t files < <(git ls-files '*.cpp' '*.h')
 else
-  mapfile -t files < <(find common dataset models names runtime train eval cli ros tests bench -name '*.cpp' -o -name '*.h')
+  mapfile -t files < <(find common names dataset models runtime serve pipeline scoring train sim eval cli ros tests bench -name '*.cpp' -o -name '*.h')
 fi
 if [ "${1:-}" = --fix ]; then
   clang-format -i "${files[@]}"

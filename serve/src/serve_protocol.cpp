@@ -21,7 +21,7 @@ namespace gnnav::serve {
 class ServeProtocol::Impl {
  public:
   explicit Impl(const ServeOptions& a)
-      : labelled_(a.model, a.vectors, mapper_options(a)),
+      : labelled_(a.model, a.vectors, a.labels),
         model_(labelled_.model()),
         mapper_(&labelled_.mapper()),
         memory_(a.allow_save),
@@ -365,13 +365,6 @@ class ServeProtocol::Impl {
     searcher_.reset();
     scene_ = runtime::SceneGraph();
     out.field("objects", 0);
-  }
-
-  static runtime::LabelMapperOptions mapper_options(const ServeOptions& a) {
-    runtime::LabelMapperOptions o;
-    o.alias_files = a.aliases;
-    o.ai2thor_aliases = a.ai2thor_aliases;
-    return o;
   }
 
   runtime::LabelledModel labelled_;

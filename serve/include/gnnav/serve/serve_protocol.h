@@ -8,14 +8,15 @@
 #include <string_view>
 #include <vector>
 
+#include "gnnav/runtime/label_mapper.h"
+
 namespace gnnav::serve {
 
 struct ServeOptions {
-  std::string model;                 // the .safetensors from gnnav train (required)
-  std::string vectors;               // word-vector cache for zero-shot label mapping; empty: none
-  std::vector<std::string> aliases;  // alias lists for label mapping
-  bool ai2thor_aliases = false;      // map AI2-THOR 5.0 type names too (DiningTable, SideTable, ...)
-  bool allow_save = true;            // save_memory may write files (the fuzz target turns it off)
+  std::string model;                   // the .safetensors from gnnav train (required)
+  std::string vectors;                 // word-vector cache for zero-shot label mapping; empty: none
+  runtime::LabelMapperOptions labels;  // how detector labels map (alias lists, AI2-THOR 5.0 names)
+  bool allow_save = true;              // save_memory may write files (the fuzz target turns it off)
 };
 
 class ServeProtocol {

@@ -1,6 +1,6 @@
 #pragma once
 // What a camera on the robot can see from a pose, on the floor grid: one rule shared by the
-// simulator (its ground truth, eval/search_world.h) and the searcher (its own model of the same,
+// simulator (its ground truth, sim/search_world.h) and the searcher (its own model of the same,
 // from what it knows of the home).
 //
 // A point (x, z) is in view from a pose when
