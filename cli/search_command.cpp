@@ -1,9 +1,10 @@
-// gnnav search: one object search in a real AI2-THOR floorplan: one episode of the
-// simulator (sim/search_world.h, run by eval/single_search.h) driven by the searcher the robot runs
-// (runtime/search/searcher.h) with the learned prior, like the paper's Fig. 4 runs. Ideal
-// detection by default; --detector-profile draws detections, false ones too, from a profile's
-// rates. --trace writes every frame the searcher saw and what it decided (the replay tests
-// drive Python, serve and ROS with it).
+// gnnav search: one object search in a real AI2-THOR floorplan, or in a whole home of four of
+// them (--home, sim/home_world.h): one episode of the simulator (sim/search_world.h, run by
+// eval/single_search.h) driven by the searcher the robot runs (runtime/search/searcher.h) with
+// the learned prior, like the paper's Fig. 4 runs. Ideal detection by default;
+// --detector-profile draws detections, false ones too, from a profile's rates. --trace writes
+// every frame the searcher saw and what it decided (the replay tests drive Python, serve and ROS
+// with it).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -216,7 +217,16 @@ void add_search_command(CLI::App& app) {
   auto a = std::make_shared<SearchArgs>();
   auto* cmd = app.add_subcommand("search", std::string(summary_of("search")));
   cmd->add_option("--model", a->model, "The model (.safetensors)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--scene", a->search.scene, "thor/scenes/FloorPlanN.json")->required()->check(CLI::ExistingFile);
+  auto* scene = cmd->add_option("--scene", a->search.scene, "thor/scenes/FloorPlanN.json")->check(CLI::ExistingFile);
+  auto* home = cmd->add_option("--home", a->search.home,
+                               "Search a whole home instead: N (1-30) is the kitchen FloorPlanN, the living room "
+                               "FloorPlan(200+N), the bedroom (300+N) and the bathroom (400+N) around a corridor "
+                               "(docs/eval.md); needs --data")
+                   ->check(CLI::Range(1, 30));
+  cmd->add_option("--data", a->search.data, "With --home: the AI2-THOR data directory (../shared/data/thor)")
+      ->check(CLI::ExistingDirectory);
+  scene->excludes(home);
+  home->excludes(scene);
   cmd->add_option("--reachable", a->search.reachable,
                   "thor/reachable/FloorPlanN.json (default: reachable/ beside the scene's scenes/ folder)")
       ->check(CLI::ExistingFile);
@@ -238,7 +248,11 @@ void add_search_command(CLI::App& app) {
       "--png", a->png,
       "Draw the grid, the known objects, the ranked candidates, the path, the visited areas and the target (PNG)");
   cmd->add_flag("--json", a->json, "Print one JSON object: found, steps, areas");
-  cmd->callback([a] { run_search(*a); });
+  cmd->callback([a] {
+    if (a->search.home == 0 && a->search.scene.empty()) throw CLI::RequiredError("--scene or --home");
+    if (a->search.home > 0 && a->search.data.empty()) throw CLI::RequiredError("--data (with --home)");
+    run_search(*a);
+  });
 }
 
 }  // namespace gnnav::cli

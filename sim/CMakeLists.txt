@@ -8,6 +8,6 @@
 find_package(simdjson REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 gnnav_library(gnnav_sim sim src/thor_scene.cpp src/thor_links.cpp src/search_world.cpp src/search_episode.cpp
-  src/known_map.cpp src/floorplans.cpp src/home_layouts.cpp)
+  src/known_map.cpp src/floorplans.cpp src/home_layouts.cpp src/home_world.cpp)
 target_link_libraries(gnnav_sim PUBLIC gnnav::common gnnav::runtime_core gnnav::runtime_planning gnnav::runtime_search
   Eigen3::Eigen PRIVATE simdjson::simdjson)

@@ -99,7 +99,7 @@ if(TARGET gnnav_runtime_localization)
     LIBS gnnav::runtime_localization)
 endif()
 
-gnnav_unit_tests(gnnav_sim_tests SOURCES sim/thor_links_test.cpp LIBS gnnav::sim)
+gnnav_unit_tests(gnnav_sim_tests SOURCES sim/thor_links_test.cpp sim/home_world_test.cpp LIBS gnnav::sim)
 
 add_executable(gnnav_eval_tests
   eval/search_sim_test.cpp

@@ -4,6 +4,7 @@
 #include "gnnav/runtime/detector_profile.h"
 #include "gnnav/runtime/occupancy_grid.h"
 #include "gnnav/sim/floorplans.h"
+#include "gnnav/sim/home_world.h"
 #include "gnnav/sim/known_map.h"
 #include "gnnav/sim/thor_scene.h"
 
@@ -11,6 +12,12 @@ namespace gnnav::eval {
 namespace {
 
 std::unique_ptr<sim::SearchWorld> load_single_world(const SingleSearchOptions& o) {
+  if (o.home > 0) {
+    auto world = std::make_unique<sim::SearchWorld>(sim::make_home_world(sim::load_home(o.data, o.home)));
+    if (world->objects_of_type(o.target).empty())
+      throw Error(world->scene().name + ": no object of type " + o.target + " in this home");
+    return world;
+  }
   const std::string reachable = o.reachable.empty() ? sim::reachable_for_scene(o.scene).string() : o.reachable;
   if (!std::filesystem::exists(reachable))
     throw Error(reachable +
@@ -44,7 +51,7 @@ SingleSearch run_single_search(const SingleSearchOptions& o, const runtime::Runt
     if (!categories.count(obj.type)) categories[obj.type] = mapper.map(obj.type).category;
   s.target_visible = any_visible(world, o.target);
   const auto episode = sim::draw_episode(world, 0, o.target, o.seed, false);
-  if (!episode) throw Error(o.scene + ": no free cell to start from");
+  if (!episode) throw Error(world.scene().name + ": no free cell to start from");
   s.episode = *episode;
 
   const bool ideal = o.detector_profile.empty();

@@ -58,8 +58,9 @@ std::shared_ptr<const runtime::SearchMap> make_search_map(const SearchWorld& wor
                                                           const CategoryOf& categories,
                                                           const runtime::DetectorRates& target,
                                                           const runtime::SearchMapOptions& options) {
+  // A home's map shows its walls: they block the searcher's sight as they block the camera's.
   return std::make_shared<const runtime::SearchMap>(world.grid(), known_objects_of(world, known, categories), target,
-                                                    options);
+                                                    options, world.walls());
 }
 
 }  // namespace gnnav::sim

@@ -4,23 +4,25 @@
 #include <cmath>
 #include <numbers>
 
+#include "gnnav/sim/thor_links.h"
+
 namespace gnnav::sim {
 
 DetectorSimulator::DetectorSimulator(const SearchWorld& world, const runtime::DetectorProfile& params, bool ideal,
                                      std::vector<std::string> false_positive_classes)
     : world_(world), params_(params), ideal_(ideal), fp_classes_(std::move(false_positive_classes)) {}
 
-double DetectorSimulator::range_of(const std::string& type) const {
-  return params_.get(world_.room_type(), type).range_m;
+double DetectorSimulator::range_of(const std::string& type, const std::string& room_type) const {
+  return params_.get(room_type, type).range_m;
 }
 
-double DetectorSimulator::reach_of(const std::string& type) const {
-  if (ideal_) return ideal_range_m_ > 0 ? ideal_range_m_ : range_of(type);
-  return params_.get(world_.room_type(), type).reach_m();
+double DetectorSimulator::reach_of(const std::string& type, const std::string& room_type) const {
+  if (ideal_) return ideal_range_m_ > 0 ? ideal_range_m_ : range_of(type, room_type);
+  return params_.get(room_type, type).reach_m();
 }
 
-runtime::DetectorRates DetectorSimulator::rates_of(const std::string& type) const {
-  runtime::DetectorRates d = params_.get(world_.room_type(), type);
+runtime::DetectorRates DetectorSimulator::rates_of(const std::string& type, const std::string& room_type) const {
+  runtime::DetectorRates d = params_.get(room_type, type);
   if (!ideal_) return d;
   return {1.0, 0.0, ideal_range_m_ > 0 ? ideal_range_m_ : d.range_m, true};
 }
@@ -31,7 +33,7 @@ std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rn
   for (size_t i = 0; i < objects.size(); ++i) {
     const int o = static_cast<int>(i);
     if (world_.hidden(o) || objects[i].type == "Floor") continue;
-    const runtime::DetectorRates d = params_.get(world_.room_type(), objects[i].type);
+    const runtime::DetectorRates d = params_.get(world_.room_type_of_object(o), objects[i].type);
     const auto p = world_.xz(o);
     if (ideal_) {
       if (world_.in_view(pose, p, ideal_range_m_ > 0 ? ideal_range_m_ : d.range_m))
@@ -45,8 +47,9 @@ std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rn
   }
   if (ideal_) return out;
   const auto c = world_.grid().cell_center(pose.cell);
+  const std::string& here = world_.room_type_at(pose.cell);
   for (const auto& cls : fp_classes_) {
-    const runtime::DetectorRates d = params_.get(world_.room_type(), cls);
+    const runtime::DetectorRates d = params_.get(here, cls);
     if (rng.uniform_double() >= d.false_positive) continue;
     // A point uniformly in the view's sector: angle within the field of view, radius by sqrt.
     const double half = world_.options().fov_deg * std::numbers::pi / 360;
@@ -59,7 +62,14 @@ std::vector<SeenObject> DetectorSimulator::observe(const runtime::Pose& pose, Rn
 
 runtime::DetectorRates told_rates(const runtime::DetectorProfile& profile, const std::string& room_type,
                                   const std::string& cls, bool ideal) {
-  runtime::DetectorRates d = profile.get(room_type, cls);
+  std::string room = room_type;
+  if (room == "home")
+    for (const auto& r : room_types())
+      if (profile.has(r, cls)) {
+        room = r;
+        break;
+      }
+  runtime::DetectorRates d = profile.get(room, cls);
   if (ideal) d.true_positive = 0.99, d.false_positive = 0.001, d.hard_range = true;
   return d;
 }
@@ -97,7 +107,8 @@ void note_target(const SearchWorld& world, const DetectorSimulator& detector, co
                  const Observation& obs, const std::vector<int>& instances, EpisodeResult& r) {
   if (r.first_in_view < 0)
     for (int o : instances)
-      if (!world.hidden(o) && world.in_view(obs.pose, world.xz(o), detector.reach_of(target)))
+      if (!world.hidden(o) &&
+          world.in_view(obs.pose, world.xz(o), detector.reach_of(target, world.room_type_of_object(o))))
         r.first_in_view = obs.step;
   if (r.first_detected < 0)
     for (const SeenObject& d : obs.detections)

@@ -17,12 +17,26 @@ runtime::FloorBox box_of(const ThorObject& o) {
           o.box_center.y() - o.box_size.y() / 2, o.box_center.y() + o.box_size.y() / 2};
 }
 
+void check_rooms(const std::string& name, const WorldRooms& r, size_t objects, size_t cells) {
+  if (r.types.empty()) return;
+  if (r.of_object.size() != objects || r.of_cell.size() != cells || r.walls.size() != cells)
+    throw Error(name + ": the rooms do not match the scene's objects and the grid's cells");
+  const int n = static_cast<int>(r.types.size());
+  for (int i : r.of_object)
+    if (i < -1 || i >= n) throw Error(name + ": an object's room index is out of range");
+  for (int i : r.of_cell)
+    if (i < -1 || i >= n) throw Error(name + ": a cell's room index is out of range");
+}
+
 }  // namespace
 
-SearchWorld::SearchWorld(ThorScene scene, const runtime::OccupancyGrid& reachable, SearchWorldOptions options)
-    : scene_(std::move(scene)), room_type_(room_type_of(scene_.name)), options_(options) {
+SearchWorld::SearchWorld(ThorScene scene, const runtime::OccupancyGrid& reachable, SearchWorldOptions options,
+                         WorldRooms rooms)
+    : scene_(std::move(scene)), room_type_(room_type_of(scene_.name)), options_(options), rooms_(std::move(rooms)) {
   runtime::OccupancyGrid floor = reachable;
   if (floor.width() == 0 || floor.height() == 0) throw Error(scene_.name + ": the reachable grid is empty");
+  check_rooms(scene_.name, rooms_, scene_.objects.size(), floor.cells().size());
+  if (!rooms_.types.empty()) room_type_ = "home";
   std::vector<runtime::FloorBox> boxes;
   for (const auto& o : scene_.objects) {
     if (o.type == "Floor") continue;  // structure: its box is the whole room
@@ -34,6 +48,8 @@ SearchWorld::SearchWorld(ThorScene scene, const runtime::OccupancyGrid& reachabl
     boxes.push_back(b);
   }
   std::vector<char> blocking = runtime::ViewGeometry::cells_under_tall(floor, boxes, options_.camera_height_m);
+  for (size_t i = 0; i < rooms_.walls.size(); ++i)
+    if (rooms_.walls[i]) blocking[i] = 1;
   view_ = runtime::ViewGeometry(std::move(floor), std::move(blocking), options_.fov_deg);
   cells_.reserve(scene_.objects.size());
   hidden_.assign(scene_.objects.size(), 0);
@@ -45,6 +61,22 @@ SearchWorld::SearchWorld(ThorScene scene, const runtime::OccupancyGrid& reachabl
       if (p >= 0 && closed(p)) hidden_[i] = 1;
     }
   }
+}
+
+const std::string& SearchWorld::room_type_of_object(int object) const {
+  if (rooms_.types.empty()) return room_type_;
+  const int r = rooms_.of_object[static_cast<size_t>(object)];
+  static const std::string none;
+  return r >= 0 ? rooms_.types[static_cast<size_t>(r)] : none;
+}
+
+const std::string& SearchWorld::room_type_at(runtime::Cell c) const {
+  static const std::string none;
+  if (rooms_.types.empty()) return room_type_;
+  if (!grid().contains(c)) return none;
+  const int r =
+      rooms_.of_cell[static_cast<size_t>(c.row) * static_cast<size_t>(grid().width()) + static_cast<size_t>(c.col)];
+  return r >= 0 ? rooms_.types[static_cast<size_t>(r)] : none;
 }
 
 std::array<double, 2> SearchWorld::xz(int object) const {

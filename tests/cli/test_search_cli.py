@@ -51,3 +51,49 @@ class Kitchens(TempDirCase):
         print(f"\n{runs} searches, {visible} with a visible target, {found} found")
         with open(os.path.join(self.tmp, "1_Knife.png"), "rb") as f:
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+
+class Homes(TempDirCase):
+    """`gnnav search --home N`: the same searcher in a whole home of four floorplans
+    (sim/home_world.h), with its picture; a bad home or a missing --data is refused."""
+
+    @classmethod
+    def setUpClass(cls):
+        build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
+        cls.model = need(os.path.join(build, "link-thor101.safetensors"), "the build's default link model (scripts/build.sh)")
+        cls.data = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan421.json")))
+        cls.profile = need("thor/cos_pomdp/detector_params.csv")
+
+    def test_a_search_in_a_home_of_four_rooms(self):
+        png = os.path.join(self.tmp, "home.png")
+        found = 0
+        for target, seed in [("Knife", 2), ("AlarmClock", 2), ("RemoteControl", 2), ("SoapBar", 2)]:
+            r = run("search", "--model", self.model, "--home", "22", "--data", self.data, "--target", target,
+                    "--seed", str(seed), "--detector-profile", self.profile, "--max-steps", "300", "--json",
+                    "--png", png)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            d = json.loads(r.stdout)
+            self.assertEqual(d["scene"], "Home22")
+            # The known map is the furniture of all four rooms: far more than one room's.
+            self.assertGreater(len(d["ranking"]), 40, target)
+            self.assertLessEqual(d["steps"], 300)
+            found += d["found"]
+        self.assertGreaterEqual(found, 3)  # the same searcher, now across walls and doors
+        with open(png, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+    def test_bad_homes_are_refused(self):
+        r = run("search", "--model", self.model, "--home", "31", "--data", self.data, "--target", "Knife")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("--home", r.stderr)
+        r = run("search", "--model", self.model, "--home", "3", "--target", "Knife")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("--data", r.stderr)
+        empty = os.path.join(self.tmp, "thor")
+        os.makedirs(os.path.join(empty, "scenes"))
+        r = run("search", "--model", self.model, "--home", "3", "--data", empty, "--target", "Knife")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("FloorPlan3.json", r.stderr)
+        r = run("search", "--model", self.model, "--home", "3", "--data", self.data, "--target", "Spaceship")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("no object of type Spaceship in this home", r.stderr)

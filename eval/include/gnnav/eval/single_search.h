@@ -20,7 +20,11 @@ namespace gnnav::eval {
 struct SingleSearchOptions {
   std::string scene;      // thor/scenes/FloorPlanN.json
   std::string reachable;  // empty: reachable/ beside the scene's scenes/ folder
-  std::string target;     // the AI2-THOR type to find
+  // Instead of one scene: the whole home N (1-30, sim/home_world.h) from the data directory
+  // (thor/: its scenes/ and reachable/).
+  int home = 0;
+  std::string data;
+  std::string target;  // the AI2-THOR type to find
   runtime::SearcherOptions searcher;
   // Noisy detection from this profile (CSV, the COS-POMDP table's format), false positives of
   // the target's class and the room's included; empty: ideal detection within ideal_range_m.

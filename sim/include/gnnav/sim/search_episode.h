@@ -39,8 +39,9 @@ struct Observation {
 
 // The detector: per class, a true-positive rate and a range (runtime::DetectorProfile), and false
 // positives of the classes in `false_positive_classes`, each placed at a uniformly random point of
-// the view's sector (within the class range). `ideal`: every object in view within its class range is detected, with no
-// false positives.
+// the view's sector (within the class range). The rates are those of the room type an object
+// stands in, and a false positive's those of the room the robot is in. `ideal`: every object in view within its class
+// range is detected, with no false positives.
 class DetectorSimulator {
  public:
   DetectorSimulator(const SearchWorld& world, const runtime::DetectorProfile& params, bool ideal,
@@ -48,10 +49,12 @@ class DetectorSimulator {
   // Ideal detection with one range for every class (metres) instead of each class's own.
   void set_ideal_range(double range_m) { ideal_range_m_ = range_m; }
   std::vector<SeenObject> observe(const runtime::Pose& pose, Rng& rng) const;
-  double range_of(const std::string& type) const;
-  double reach_of(const std::string& type) const;  // how far a detection of the type can reach at all
-  // The rates the detector draws the type with here (an ideal detector: all in range, nothing beyond).
-  runtime::DetectorRates rates_of(const std::string& type) const;
+  // Of a type in a room type (in a home each object's rates are those of the room it stands in):
+  // the class's range, how far a detection of it can reach at all, and the rates the detector
+  // draws it with (an ideal detector: all in range, nothing beyond).
+  double range_of(const std::string& type, const std::string& room_type) const;
+  double reach_of(const std::string& type, const std::string& room_type) const;
+  runtime::DetectorRates rates_of(const std::string& type, const std::string& room_type) const;
 
  private:
   const SearchWorld& world_;
@@ -62,7 +65,9 @@ class DetectorSimulator {
 };
 
 // The rates of a class as a method is told them: the profile's, or with ideal detection 0.99 and
-// 0.001 within the class's range and nothing beyond (what the searcher and the POMDPs get).
+// 0.001 within the class's range and nothing beyond (what the searcher and the POMDPs get). In a
+// home (room type "home") the profile's rows for the class in the first room type that has them
+// (kitchen, living room, bedroom, bathroom), as a detector's spec sheet would give one figure.
 runtime::DetectorRates told_rates(const runtime::DetectorProfile& profile, const std::string& room_type,
                                   const std::string& cls, bool ideal);
 

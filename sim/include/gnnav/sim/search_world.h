@@ -38,15 +38,35 @@ struct SearchWorldOptions {
   double success_distance_m = runtime::SearcherOptions{}.success_distance_m;  // Done within this of a target
 };
 
+// The rooms of a world of several (a home, home_world.h): which room each object and each cell
+// is in, and the walls between them. A single floorplan has none: it is one room throughout.
+struct WorldRooms {
+  std::vector<std::string> types;  // each room's type ("kitchen", ...)
+  std::vector<int> of_object;      // a room index per scene object (-1: none)
+  std::vector<int> of_cell;        // a room index per grid cell, row-major (-1: corridor, doors, walls)
+  std::vector<char> walls;         // per grid cell: a wall, which blocks sight (and is never free)
+};
+
 class SearchWorld {
  public:
   static constexpr double kFloorClearance_m = 0.3;
 
   // `reachable` is the floorplan's GetReachablePositions grid (runtime::load_thor_reachable).
-  SearchWorld(ThorScene scene, const runtime::OccupancyGrid& reachable, SearchWorldOptions options = {});
+  // `rooms`: for a world of several rooms; its vectors must match the scene and the grid
+  // (gnnav::Error otherwise).
+  SearchWorld(ThorScene scene, const runtime::OccupancyGrid& reachable, SearchWorldOptions options = {},
+              WorldRooms rooms = {});
 
   const ThorScene& scene() const { return scene_; }
+  // The floorplan's room type; "home" for a world of several rooms.
   const std::string& room_type() const { return room_type_; }
+  // The room type an object stands in, and the one a cell is in ("" in a home's corridor): the
+  // detector's rates follow the object's room, its false positives the robot's.
+  const std::string& room_type_of_object(int object) const;
+  const std::string& room_type_at(runtime::Cell c) const;
+  const WorldRooms& rooms() const { return rooms_; }
+  // The walls as a blocking layer over grid() (empty for a single room), for a robot's map.
+  const std::vector<char>& walls() const { return rooms_.walls; }
   const runtime::OccupancyGrid& grid() const { return view_.grid(); }  // free: the robot may stand there
   const SearchWorldOptions& options() const { return options_; }
   // What the camera sees, by the truth of the scene: every object's box (view_geometry.h).
@@ -90,6 +110,7 @@ class SearchWorld {
   ThorScene scene_;
   std::string room_type_;
   SearchWorldOptions options_;
+  WorldRooms rooms_;
   runtime::ViewGeometry view_;
   std::vector<runtime::Cell> cells_;
   std::vector<char> hidden_;
