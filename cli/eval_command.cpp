@@ -244,6 +244,10 @@ void add_eval_search(CLI::App& eval_cmd) {
                  "Episodes: cos or all (COS-POMDP's targets, or every pickupable type) and a floorplan range: cos21-30 "
                  "(the test set), cos1-20 (to tune), all1-30")
       ->capture_default_str();
+  sc->add_option("--homes", s->options.homes,
+                 "Whole homes instead (docs/eval.md, \"Whole homes\"): the same cos or all and a range of homes, "
+                 "cos21-30 (the test set), cos1-20 (to tune); home N is FloorPlanN, 200+N, 300+N and 400+N around a "
+                 "corridor. Give --max-steps for a home's size");
   sc->add_option("--methods", s->methods,
                  "Comma-separated methods: the product's searcher with a prior (gnn, the product; gnn-prior, "
                  "gnn-noupdate, shuffle, nearest, vg-count, vg-support, oracle, truth), and random, greedy, "

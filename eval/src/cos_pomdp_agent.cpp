@@ -28,7 +28,10 @@ CosPomdpAgent::CosPomdpAgent(const sim::SearchWorld& world, const std::string& t
       belief_(world, target, target_detection, std::move(correlated)),
       options_(options),
       rng_(seed),
-      map_seed_(seed ^ 1000) {}
+      map_seed_(seed ^ 1000) {
+  if (!world.rooms().types.empty())  // a whole home: the header's R
+    options_.done_reward = std::max(options_.done_reward, 2.0 * (world.grid().width() + world.grid().height()));
+}
 
 std::vector<int> CosPomdpAgent::bfs_cells(runtime::Cell from) const {
   const auto& g = world_.grid();
@@ -253,7 +256,8 @@ bool CosPomdpAgent::Planner::done_ok(int place, int t, int depth) const {
 }
 
 CosPomdpAgent::Planner::Step CosPomdpAgent::Planner::simulate_step(int place, int t, int a, int depth) {
-  if (a == done_) return {place, done_ok(place, t, depth) ? 100 : -100, 0, true};
+  const int r = static_cast<int>(agent_.options_.done_reward);
+  if (a == done_) return {place, done_ok(place, t, depth) ? r : -r, 0, true};
   const int to = a == stay_ ? place : a;
   const int cost = a == stay_ ? 1 : std::max(agent_.place_dist_[at(place)][at(to)], 1);
   const bool seen = agent_.sees_[at(to)][at(t)] && agent_.rng_.uniform_double() < agent_.detection_.true_positive;

@@ -24,6 +24,7 @@
 #include "gnnav/eval/cos_pomdp_agent.h"
 #include "gnnav/eval/greedy_nbv_agent.h"
 #include "gnnav/sim/floorplans.h"
+#include "gnnav/sim/home_world.h"
 #include "gnnav/sim/thor_links.h"
 
 namespace gnnav::eval {
@@ -83,6 +84,8 @@ struct Bench {
   std::vector<std::unique_ptr<sim::SearchWorld>> worlds;
   std::vector<std::unique_ptr<sim::DetectorSimulator>> detectors;
   std::vector<TypeScores> in_domain;  // per world: its room type's table, its own floorplan left out
+  // In a home, per world and room type: that room's table, the home's own floorplan left out.
+  std::vector<std::map<std::string, TypeScores>> in_domain_rooms;
   std::vector<sim::Episode> episodes;
   // The searcher's map per (world, target), shared by every episode and prior there: made once,
   // on first use, under the lock.
@@ -115,9 +118,43 @@ void validate(const SearchBenchmarkOptions& o) {
   o.searcher.validate();
 }
 
+bool in_homes(const Bench& b) { return !b.options.homes.empty(); }
+
+bool every_pickupable(const Bench& b) {
+  return in_homes(b) ? !sim::parse_home_set(b.options.homes).cos_targets
+                     : !sim::parse_episode_set(b.options.set).cos_targets;
+}
+
+// The false positives a world's detector draws: its room type's targets and correlated classes;
+// in a home every room type's, each class once.
+std::vector<std::string> false_positive_classes(const Bench& b, const sim::SearchWorld& w) {
+  std::vector<std::string> out;
+  if (!in_homes(b)) {
+    if (const auto rc = b.classes.find(w.room_type()); rc != b.classes.end()) {
+      out = rc->second.target;
+      out.insert(out.end(), rc->second.corr.begin(), rc->second.corr.end());
+    }
+    return out;
+  }
+  for (const auto& room : sim::room_types())
+    if (const auto rc = b.classes.find(room); rc != b.classes.end())
+      for (const auto* list : {&rc->second.target, &rc->second.corr})
+        for (const auto& c : *list)
+          if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
+  return out;
+}
+
 void load_worlds(Bench& b) {
   std::vector<const sim::ThorScene*> scenes;
-  for (int n : sim::parse_episode_set(b.options.set).floorplans) {
+  std::vector<int> homes;
+  if (in_homes(b)) {
+    homes = sim::parse_home_set(b.options.homes).homes;
+    for (int n : homes) {
+      b.worlds.push_back(std::make_unique<sim::SearchWorld>(sim::make_home_world(sim::load_home(b.data, n))));
+      scenes.push_back(&b.worlds.back()->scene());
+    }
+  }
+  for (int n : in_homes(b) ? std::vector<int>{} : sim::parse_episode_set(b.options.set).floorplans) {
     const std::string name = "FloorPlan" + std::to_string(n);
     const auto grid = runtime::load_thor_reachable(b.data / "reachable" / (name + ".json"));
     b.worlds.push_back(std::make_unique<sim::SearchWorld>(sim::load_floorplan(b.data, n), grid));
@@ -134,27 +171,37 @@ void load_worlds(Bench& b) {
   co.vg_support = wants("vg-support");
   co.training = wants("oracle") || wants("cos-pomdp-est");
   b.cx = make_benchmark_context(b.model, b.data, scenes, co);
-  for (const auto& w : b.worlds) {
-    std::vector<std::string> fp_classes;
-    if (const auto rc = b.classes.find(w->room_type()); rc != b.classes.end()) {
-      fp_classes = rc->second.target;
-      fp_classes.insert(fp_classes.end(), rc->second.corr.begin(), rc->second.corr.end());
-    }
+  for (size_t i = 0; i < b.worlds.size(); ++i) {
+    const sim::SearchWorld& w = *b.worlds[i];
     b.detectors.push_back(
-        std::make_unique<sim::DetectorSimulator>(*w, b.params, b.options.ideal_detection, fp_classes));
-    b.in_domain.push_back(b.cx.in_domain_for(w->scene()));
+        std::make_unique<sim::DetectorSimulator>(w, b.params, b.options.ideal_detection, false_positive_classes(b, w)));
+    b.in_domain.push_back(b.cx.in_domain_for(w.scene()));
+    std::map<std::string, TypeScores> rooms;
+    if (in_homes(b))
+      for (int plan : sim::home_floorplans(homes[i])) {
+        const sim::ThorScene floorplan{"FloorPlan" + std::to_string(plan), {}};
+        rooms[sim::room_type_of(floorplan.name)] = b.cx.in_domain_for(floorplan);
+      }
+    b.in_domain_rooms.push_back(std::move(rooms));
   }
 }
 
-std::vector<std::string> targets_of(const Bench& b, const sim::SearchWorld& w) {
-  return episode_targets(b.classes, w, !sim::parse_episode_set(b.options.set).cos_targets);
+// The in-domain table an episode's priors use: its world's, or in a home its target room's.
+const TypeScores* in_domain_of(const Bench& b, const sim::Episode& e) {
+  const auto& rooms = b.in_domain_rooms[static_cast<size_t>(e.world)];
+  if (const auto it = rooms.find(e.room_type); it != rooms.end()) return &it->second;
+  return &b.in_domain[static_cast<size_t>(e.world)];
+}
+
+std::vector<std::pair<std::string, std::string>> targets_of(const Bench& b, const sim::SearchWorld& w) {
+  return episode_targets_by_room(b.classes, w, every_pickupable(b));
 }
 
 void draw_episodes(Bench& b, SearchBenchmarkReport& report) {
   std::set<std::string> unmapped, fixtures;
   for (size_t wi = 0; wi < b.worlds.size(); ++wi) {
     const sim::SearchWorld& w = *b.worlds[wi];
-    for (const auto& target : targets_of(b, w)) {
+    for (const auto& [target, target_room] : targets_of(b, w)) {
       const auto instances = w.objects_of_type(target);
       if (instances.empty()) continue;
       ++report.pairs;
@@ -175,6 +222,7 @@ void draw_episodes(Bench& b, SearchBenchmarkReport& report) {
         if (auto e =
                 sim::draw_episode(w, static_cast<int>(wi), target,
                                   b.options.seed ^ fnv1a64(w.scene().name + "/" + target + "/" + std::to_string(k)))) {
+          e->room_type = target_room;  // a single room's own; in a home the target's room
           b.episodes.push_back(*e);
           ++made;
         }
@@ -191,12 +239,12 @@ void draw_episodes(Bench& b, SearchBenchmarkReport& report) {
 std::vector<TargetBelief::Correlated> correlated_classes(const Bench& b, const sim::SearchWorld& w,
                                                          const sim::Episode& e, bool estimated) {
   std::vector<TargetBelief::Correlated> out;
-  const auto rc = b.classes.find(w.room_type());
+  const auto rc = b.classes.find(e.room_type);  // the target's room type (a home's room)
   if (rc == b.classes.end()) return out;
   std::vector<const sim::ThorScene*> scenes;
   if (estimated) {
     for (const auto& s : b.cx.training)
-      if (sim::room_type_of(s.name) == w.room_type() && s.name != e.scene) scenes.push_back(&s);
+      if (sim::room_type_of(s.name) == e.room_type && s.name != e.scene) scenes.push_back(&s);
   } else {
     scenes.push_back(&w.scene());
   }
@@ -212,9 +260,8 @@ std::vector<TargetBelief::Correlated> correlated_classes(const Bench& b, const s
 std::unique_ptr<sim::SearchAgent> method_agent(const Bench& b, const sim::Episode& e, const std::string& method) {
   const sim::SearchWorld& w = *b.worlds[static_cast<size_t>(e.world)];
   if (is_area_method(method))
-    return make_searcher_agent(
-        method, b.cx.inputs(w, e.target, e.seed, e.start.cell, &b.in_domain[static_cast<size_t>(e.world)]),
-        b.options.searcher, told_rates(b, w, e.target), search_map(b, e));
+    return make_searcher_agent(method, b.cx.inputs(w, e.target, e.seed, e.start.cell, in_domain_of(b, e)),
+                               b.options.searcher, told_rates(b, w, e.target), search_map(b, e));
   if (method == "random") return std::make_unique<RandomAgent>(w, e.target, e.seed);
   runtime::DetectorRates td = told_rates(b, w, e.target);
   td.hard_range = false;
@@ -290,6 +337,28 @@ void run_jobs(const Bench& b, SearchBenchmarkReport& report) {
 }
 
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> episode_targets_by_room(
+    const std::map<std::string, CosClasses>& classes, const sim::SearchWorld& world, bool every_pickupable) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (world.rooms().types.empty()) {
+    for (const auto& t : episode_targets(classes, world, every_pickupable)) out.emplace_back(t, world.room_type());
+    return out;
+  }
+  if (!every_pickupable) {
+    for (const auto& room : sim::room_types())
+      if (const auto rc = classes.find(room); rc != classes.end())
+        for (const auto& t : rc->second.target) out.emplace_back(t, room);
+    return out;
+  }
+  std::map<std::string, std::string> first_room;
+  for (size_t i = 0; i < world.scene().objects.size(); ++i) {
+    const auto& o = world.scene().objects[i];
+    if (o.pickupable) first_room.emplace(o.type, world.room_type_of_object(static_cast<int>(i)));
+  }
+  for (const auto& [t, room] : first_room) out.emplace_back(t, room);
+  return out;
+}
 
 std::map<std::string, CosClasses> cos_classes(const std::filesystem::path& data) {
   return load_object_classes(data / "cos_pomdp" / "object_classes.json");
@@ -367,7 +436,7 @@ SearchBenchmarkReport run_search_benchmark(const runtime::RuntimeModel& model, c
                                            const SearchBenchmarkOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   validate(options);
-  Bench b{model, fs::path(data_dir), options, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  Bench b{model, fs::path(data_dir), options, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   b.params =
       runtime::DetectorProfile::load(options.detector_profile.empty() ? b.data / "cos_pomdp" / "detector_params.csv"
                                                                       : fs::path(options.detector_profile));

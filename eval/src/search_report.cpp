@@ -154,6 +154,7 @@ void PairedDifference::to_json(JsonWriter& j) const {
 
 void EpisodeRecord::to_json(JsonWriter& j) const {
   j.begin_object().field("scene", episode.scene).field("target", episode.target).field("method", method);
+  j.field("target_room", episode.room_type);
   j.key("start")
       .begin_array()
       .value(episode.start.cell.col)
@@ -177,7 +178,8 @@ namespace {
 // The settings, with the one success rule and the known-map rule spelled out for the reader.
 void search_settings_json(JsonWriter& j, const SearchBenchmarkOptions& o) {
   const runtime::SearcherOptions& s = o.searcher;
-  j.key("settings").begin_object().field("set", o.set).field("starts", o.starts).field("max_steps", s.max_steps);
+  j.key("settings").begin_object().field("set", o.homes.empty() ? o.set : "homes " + o.homes);
+  j.field("starts", o.starts).field("max_steps", s.max_steps);
   j.field("ideal_detection", o.ideal_detection).field("confirmations", o.confirmations);
   j.field("success_distance_m", s.success_distance_m).field("fov_deg", s.map.fov_deg);
   j.field("success_rule",
@@ -270,12 +272,15 @@ constexpr const char* kRoomTitles[] = {"Kitchen", "Living room", "Bedroom", "Bat
 std::string markdown_header(const SearchBenchmarkReport& r) {
   char line[640];
   const runtime::SearcherOptions& s = r.options.searcher;
+  const std::string set = r.options.homes.empty() ? r.options.set
+                                                  : "whole homes " + r.options.homes +
+                                                        " (each room row: the episodes whose target is that room's)";
   std::snprintf(
       line, sizeof line,
       "Set %s, %d start poses per (floorplan, target), %d actions at most, %s detection, %s, seed %llu. "
       "One success rule for every method: Done with a target instance within 1.0 m, in view and in line of sight. "
       "The searcher: look cost %g, prior weight %g, Done at P >= %g (%g on the last action).\n\n",
-      r.options.set.c_str(), r.options.starts, s.max_steps,
+      set.c_str(), r.options.starts, s.max_steps,
       r.options.ideal_detection ? "ideal" : "noisy (COS-POMDP's detector rates)",
       r.options.confirmations == 0
           ? "no external confirmation guard"

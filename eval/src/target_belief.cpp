@@ -15,9 +15,12 @@ TargetBelief::TargetBelief(const sim::SearchWorld& world, const std::string& tar
     : world_(world), target_(target), target_detection_(td), correlated_(std::move(correlated)) {
   const auto& g = world.grid();
   index_of_.assign(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()), -1);
+  // Where an object can be: any cell the robot cannot stand on, but a home's walls.
+  const auto& walls = world.walls();
   for (int r = 0; r < g.height(); ++r)
     for (int c = 0; c < g.width(); ++c)
-      if (!g.free({c, r})) {
+      if (!g.free({c, r}) &&
+          (walls.empty() || !walls[static_cast<size_t>(r) * static_cast<size_t>(g.width()) + static_cast<size_t>(c)])) {
         index_of_[static_cast<size_t>(r) * static_cast<size_t>(g.width()) + static_cast<size_t>(c)] =
             static_cast<int>(support_.size());
         support_.push_back({c, r});

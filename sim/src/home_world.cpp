@@ -34,8 +34,10 @@ struct Orientation {
   bool transpose = false, mirror = false;
   const char* name;
 };
-constexpr Orientation kOrientations[] = {
-    {false, false, "as is"}, {false, true, "mirrored"}, {true, false, "transposed"}, {true, true, "transposed, mirrored"}};
+constexpr Orientation kOrientations[] = {{false, false, "as is"},
+                                         {false, true, "mirrored"},
+                                         {true, false, "transposed"},
+                                         {true, true, "transposed, mirrored"}};
 
 Eigen::Vector3f oriented(const Eigen::Vector3f& v, const Orientation& t, bool size) {
   Eigen::Vector3f out = t.transpose ? Eigen::Vector3f(v.z(), v.y(), v.x()) : v;
@@ -236,6 +238,24 @@ Eigen::Vector3f home_position(const HomeRoom& room, const Eigen::Vector3f& in_ro
          Eigen::Vector3f(static_cast<float>(room.shift[0] * kCell_m), 0, static_cast<float>(room.shift[1] * kCell_m));
 }
 
+HomeSet parse_home_set(const std::string& set) {
+  HomeSet s;
+  std::string range = set;
+  if (range.rfind("cos", 0) == 0) {
+    range = range.substr(3);
+  } else if (range.rfind("all", 0) == 0) {
+    s.cos_targets = false;
+    range = range.substr(3);
+  }
+  try {
+    for (int n : floorplan_range(range))
+      if (n <= 30) s.homes.push_back(n);  // the kitchens' numbers are the homes'
+  } catch (const Error&) {
+    throw Error("home set \"" + set + "\": expected [cos|all]LO-HI with 1 <= LO <= HI <= 30, e.g. cos21-30");
+  }
+  return s;
+}
+
 std::array<int, 4> home_floorplans(int number) { return {number, 200 + number, 300 + number, 400 + number}; }
 
 Home load_home(const std::filesystem::path& data, int number, const HomeOptions& options) {
@@ -270,7 +290,10 @@ Home load_home(const std::filesystem::path& data, int number, const HomeOptions&
     const bool north = i < 2;
     const auto& r = rooms[i];
     const int dc = shift[i][0], dr = shift[i][1];
-    HomeRoom room{r.scene.name, room_type_of(r.scene.name), r.orientation, shift[i],
+    HomeRoom room{r.scene.name,
+                  room_type_of(r.scene.name),
+                  r.orientation,
+                  shift[i],
                   {r.extent[0] + dc - b[0], r.extent[1] + dc - b[0], r.extent[2] + dr - b[1], r.extent[3] + dr - b[1]},
                   {}};
     h.layout.types.push_back(room.room_type);

@@ -76,6 +76,49 @@ def known_map(scene, target, mapping):
     return out
 
 
+class HomesBenchmark(TempDirCase):
+    """`eval search --homes`: every method on whole homes (sim/home_world.h), per target room;
+    a small home set, with the build's default model."""
+
+    def test_every_method_in_a_home(self):
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan421.json")))
+        build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
+        model = need(os.path.join(build, "link-thor101.safetensors"), "the build's default link model (scripts/build.sh)")
+        report = os.path.join(self.tmp, "h.json")
+        methods = ALL_METHODS if not SANITIZED else ["gnn", "nearest", "random", "target-pomdp"]
+        r = run("eval", "search", "--model", model, "--data", thor, "--homes", "cos21-21", "--starts", "1",
+                "--max-steps", "200", "--methods", ",".join(methods), "--report", report, "-q")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            d = json.load(f)
+        self.assertEqual(d["settings"]["set"], "homes cos21-21")
+        self.assertEqual(d["settings"]["max_steps"], 200)
+        rooms = {"kitchen", "living_room", "bedroom", "bathroom"}
+        episodes = [e for e in d["episodes"] if e["method"] == "gnn"]
+        self.assertGreaterEqual(len(episodes), 8)
+        self.assertEqual({e["scene"] for e in d["episodes"]}, {"Home21"})
+        self.assertEqual({e["target_room"] for e in episodes}, rooms)  # every room's targets, in one home
+        for m in methods:
+            self.assertEqual(len([e for e in d["episodes"] if e["method"] == m]), len(episodes), m)
+        for e in d["episodes"]:
+            self.assertLessEqual(e["steps"], 200)
+            self.assertGreater(e["known_objects"], 40, "the known map is the whole home's furniture")
+        # The product's searcher finds most targets of one home; random does not.
+        found = sum(e["success"] for e in episodes)
+        self.assertGreaterEqual(found, 0.6 * len(episodes))
+        self.assertLess(sum(e["success"] for e in d["episodes"] if e["method"] == "random"), found)
+        with open(report[:-5] + ".md") as f:
+            self.assertIn("whole homes cos21-21", f.read())
+
+    def test_a_bad_home_set_is_refused(self):
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan421.json")))
+        build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
+        model = need(os.path.join(build, "link-thor101.safetensors"), "the build's default link model (scripts/build.sh)")
+        r = run("eval", "search", "--model", model, "--data", thor, "--homes", "cos25-40", "-q")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("cos25-40", r.stderr)
+
+
 class SearchBenchmark(TempDirCase):
     def trained_model(self):
         counts = need("vg/vg_thor101_pair_counts.tsv")

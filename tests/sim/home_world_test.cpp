@@ -82,8 +82,9 @@ TEST(HomeWorld, EveryRoomOpensOntoTheCorridorAndWallsBlockSightBetweenRooms) {
     for (const auto& r : h.rooms) {
       EXPECT_EQ(w.room_type_at(r.door), r.room_type);
       const int plan = std::stoi(r.floorplan.substr(9));
-      const SearchWorld own(load_floorplan(thor(), plan), runtime::load_thor_reachable(reachable_for_scene(
-                                                              thor() / "scenes" / (r.floorplan + ".json"))));
+      const SearchWorld own(
+          load_floorplan(thor(), plan),
+          runtime::load_thor_reachable(reachable_for_scene(thor() / "scenes" / (r.floorplan + ".json"))));
       if (own.grid().count(runtime::CellState::kFree) == 0) {
         ++closed_rooms;
         continue;
@@ -137,7 +138,8 @@ TEST(HomeWorld, TheRuleIsDeterministic) {
   EXPECT_EQ(a.reachable.cells(), b.reachable.cells());
   EXPECT_EQ(a.layout.walls, b.layout.walls);
   ASSERT_EQ(a.scene.objects.size(), b.scene.objects.size());
-  for (size_t i = 0; i < a.scene.objects.size(); ++i) EXPECT_EQ(a.scene.objects[i].position, b.scene.objects[i].position);
+  for (size_t i = 0; i < a.scene.objects.size(); ++i)
+    EXPECT_EQ(a.scene.objects[i].position, b.scene.objects[i].position);
 }
 
 TEST(HomeWorld, AMissingOrMalformedFloorplanIsRefusedByName) {

@@ -7,8 +7,11 @@
 //                  (mapped onto reachable cells), at least 4 cells apart, each joined to its 4
 //                  nearest; rebuilt when its places hold less than half the belief
 //   actions        MoveTopo(neighbour place), Stay (look around here), Done
-//   rewards        Done +100 if the target is within 0.8 m (3.2 cells) and in line of sight and
-//                  range, else -100; MoveTopo -max(path cells, 1); Stay -1
+//   rewards        Done +R if the target is within 0.8 m (3.2 cells) and in line of sight and
+//                  range, else -R; MoveTopo -max(path cells, 1); Stay -1. R is the published 100
+//                  in every single room; in a whole home, where crossing the map costs more
+//                  than a wrong Done and the planner would give up at once, R = 2 (width +
+//                  height) of the grid in cells, if more than 100
 //   planner        POUCT, 150 simulations, depth 20, discount 0.95, exploration constant 100,
 //                  COS-POMDP's rollout policy (prefer Done when it succeeds, the move that
 //                  brings the robot closer to the target's place, Stay when it would see the
@@ -34,6 +37,7 @@ struct PouctOptions {
   int max_depth = 20;
   double discount = 0.95;
   double exploration = 100;
+  double done_reward = 100;  // R; in a whole home CosPomdpAgent raises it to the map's scale (the header)
 };
 
 class CosPomdpAgent : public sim::SearchAgent {

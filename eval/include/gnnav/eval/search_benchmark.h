@@ -41,6 +41,10 @@ namespace gnnav::eval {
 
 struct SearchBenchmarkOptions {
   std::string set = "cos21-30";
+  // Whole homes instead of single floorplans (sim/home_world.h): "cos21-30", "all1-20", ...; each
+  // episode's room type is then its target's room (COS-POMDP's list it came from, or where the
+  // first instance stands), so the per-room tables are per target room.
+  std::string homes;
   std::vector<std::string> methods = {"gnn", "random"};
   int starts = 3;  // start poses per (floorplan, target)
   // The product's searcher; its max_steps is every method's budget (actions per episode, Done
@@ -129,6 +133,10 @@ std::map<std::string, CosClasses> cos_classes(const std::filesystem::path& data)
 // `every_pickupable` each pickupable type in the scene (sorted).
 std::vector<std::string> episode_targets(const std::map<std::string, CosClasses>& classes,
                                          const sim::SearchWorld& world, bool every_pickupable);
+// The same with each target's room type: the world's for a single floorplan; in a home, the room
+// type whose COS-POMDP list holds it, or (every pickupable) the room its first instance stands in.
+std::vector<std::pair<std::string, std::string>> episode_targets_by_room(
+    const std::map<std::string, CosClasses>& classes, const sim::SearchWorld& world, bool every_pickupable);
 
 // The methods this build knows.
 const std::vector<std::string>& search_methods();

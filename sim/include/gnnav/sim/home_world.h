@@ -68,6 +68,15 @@ SearchWorld make_home_world(const Home& home, SearchWorldOptions options = {});
 // Where a point of a room's own floorplan (metres) stands in the home: turned, then shifted.
 Eigen::Vector3f home_position(const HomeRoom& room, const Eigen::Vector3f& in_room);
 
+// A home set of `gnnav eval search --homes`: "cos" (COS-POMDP's three targets per room type, each
+// searched in the whole home) or "all" (every pickupable type present), then a range of homes:
+// cos21-30, all1-20, ... (a bare range is cos). Throws gnnav::Error naming the text otherwise.
+struct HomeSet {
+  bool cos_targets = true;
+  std::vector<int> homes;
+};
+HomeSet parse_home_set(const std::string& set);
+
 // The floorplans of home N, in the order of Home::rooms.
 std::array<int, 4> home_floorplans(int number);
 
