@@ -218,11 +218,12 @@ void add_search_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("search", std::string(summary_of("search")));
   cmd->add_option("--model", a->model, "The model (.safetensors)")->required()->check(CLI::ExistingFile);
   auto* scene = cmd->add_option("--scene", a->search.scene, "thor/scenes/FloorPlanN.json")->check(CLI::ExistingFile);
-  auto* home = cmd->add_option("--home", a->search.home,
-                               "Search a whole home instead: N (1-30) is the kitchen FloorPlanN, the living room "
-                               "FloorPlan(200+N), the bedroom (300+N) and the bathroom (400+N) around a corridor "
-                               "(docs/eval.md); needs --data")
-                   ->check(CLI::Range(1, 30));
+  auto* home =
+      cmd->add_option("--home", a->search.home,
+                      "Search a whole home instead: N (1-30) is the kitchen FloorPlanN, the living room "
+                      "FloorPlan(200+N), the bedroom (300+N) and the bathroom (400+N) around a corridor "
+                      "(docs/eval.md); needs --data; --max-steps is 300 and --prior-weight 0.25 there unless given")
+          ->check(CLI::Range(1, 30));
   cmd->add_option("--data", a->search.data, "With --home: the AI2-THOR data directory (../shared/data/thor)")
       ->check(CLI::ExistingDirectory);
   scene->excludes(home);
@@ -248,8 +249,13 @@ void add_search_command(CLI::App& app) {
       "--png", a->png,
       "Draw the grid, the known objects, the ranked candidates, the path, the visited areas and the target (PNG)");
   cmd->add_flag("--json", a->json, "Print one JSON object: found, steps, areas");
-  cmd->callback([a] {
+  cmd->callback([a, cmd] {
     if (a->search.home == 0 && a->search.scene.empty()) throw CLI::RequiredError("--scene or --home");
+    // A whole home takes its own budget and prior weight unless given, as eval search --homes.
+    if (a->search.home > 0 && cmd->count("--max-steps") == 0)
+      a->search.searcher.max_steps = eval::SearchBenchmarkOptions::kHomeMaxSteps;
+    if (a->search.home > 0 && cmd->count("--prior-weight") == 0)
+      a->search.searcher.prior_weight = eval::SearchBenchmarkOptions::kHomePriorWeight;
     if (a->search.home > 0 && a->search.data.empty()) throw CLI::RequiredError("--data (with --home)");
     run_search(*a);
   });

@@ -110,6 +110,19 @@ class HomesBenchmark(TempDirCase):
         with open(report[:-5] + ".md") as f:
             self.assertIn("whole homes cos21-21", f.read())
 
+    def test_homes_take_the_budget_and_prior_weight_chosen_on_homes_1_to_20(self):
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan421.json")))
+        build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
+        model = need(os.path.join(build, "link-thor101.safetensors"), "the build's default link model (scripts/build.sh)")
+        report = os.path.join(self.tmp, "d.json")
+        r = run("eval", "search", "--model", model, "--data", thor, "--homes", "cos22-22", "--starts", "1",
+                "--methods", "gnn", "--report", report, "-q")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            d = json.load(f)
+        self.assertEqual(d["settings"]["max_steps"], 300)
+        self.assertEqual(d["settings"]["searcher"]["prior_weight"], 0.25)
+
     def test_a_bad_home_set_is_refused(self):
         thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan421.json")))
         build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))

@@ -45,6 +45,11 @@ struct SearchBenchmarkOptions {
   // episode's room type is then its target's room (COS-POMDP's list it came from, or where the
   // first instance stands), so the per-room tables are per target room.
   std::string homes;
+  // What a whole home asks of the searcher when the caller leaves it, chosen on homes 1-20
+  // (docs/eval.md, "Whole homes"): a budget of 300 actions (where reading the answer reaches
+  // 90% success) and a prior weight of 0.25 (the product's best SPL of 0.05, 0.25, 0.5, 1, 2).
+  static constexpr int kHomeMaxSteps = 300;
+  static constexpr double kHomePriorWeight = 0.25;
   std::vector<std::string> methods = {"gnn", "random"};
   int starts = 3;  // start poses per (floorplan, target)
   // The product's searcher; its max_steps is every method's budget (actions per episode, Done
