@@ -247,7 +247,7 @@ void add_eval_search(CLI::App& eval_cmd) {
   sc->add_option("--homes", s->options.homes,
                  "Whole homes instead (docs/eval.md, \"Whole homes\"): the same cos or all and a range of homes, "
                  "cos21-30 (the test set), cos1-20 (to tune); home N is FloorPlanN, 200+N, 300+N and 400+N around a "
-                 "corridor. Unless given, --max-steps is 300 and --prior-weight 0.25 there (chosen on homes 1-20)");
+                 "corridor. Unless given, --max-steps is 300 and --prior-weight 0.5 there (chosen on homes 1-20)");
   sc->add_option("--methods", s->methods,
                  "Comma-separated methods: the product's searcher with a prior (gnn, the product; gnn-prior, "
                  "gnn-noupdate, shuffle, nearest, vg-count, vg-support, oracle, truth), and random, greedy, "
@@ -268,6 +268,7 @@ void add_eval_search(CLI::App& eval_cmd) {
         "vg-support's subject-predicate-object count table (default: DATA/../vg/vg150_train_triplet_counts.tsv)")
       ->check(CLI::ExistingFile);
   add_searcher_options(*sc, s->options.searcher);
+  add_room_options(*sc, s->options.room_vectors, s->options.rooms);
   sc->add_option("--detector-profile", s->options.detector_profile,
                  "The detector's rates per room type and class, CSV (default: DATA/cos_pomdp/detector_params.csv)")
       ->check(CLI::ExistingFile);
@@ -281,11 +282,7 @@ void add_eval_search(CLI::App& eval_cmd) {
   sc->add_option("--png-dir", s->options.png_dir, "Draw the first episode of each room type and method here (PNG)");
   sc->add_flag("-q,--quiet", s->quiet, "No progress and no table on the terminal");
   sc->callback([s, sc] {
-    // Whole homes take their own budget and prior weight unless the command line gives them.
-    if (!s->options.homes.empty() && sc->count("--max-steps") == 0)
-      s->options.searcher.max_steps = eval::SearchBenchmarkOptions::kHomeMaxSteps;
-    if (!s->options.homes.empty() && sc->count("--prior-weight") == 0)
-      s->options.searcher.prior_weight = eval::SearchBenchmarkOptions::kHomePriorWeight;
+    if (!s->options.homes.empty()) apply_home_defaults(*sc, s->options.searcher, s->options.room_vectors);
     run_search_eval(*s);
   });
 }

@@ -222,7 +222,7 @@ void add_search_command(CLI::App& app) {
       cmd->add_option("--home", a->search.home,
                       "Search a whole home instead: N (1-30) is the kitchen FloorPlanN, the living room "
                       "FloorPlan(200+N), the bedroom (300+N) and the bathroom (400+N) around a corridor "
-                      "(docs/eval.md); needs --data; --max-steps is 300 and --prior-weight 0.25 there unless given")
+                      "(docs/eval.md); needs --data; --max-steps is 300 and --prior-weight 0.5 there unless given")
           ->check(CLI::Range(1, 30));
   cmd->add_option("--data", a->search.data, "With --home: the AI2-THOR data directory (../shared/data/thor)")
       ->check(CLI::ExistingDirectory);
@@ -235,6 +235,7 @@ void add_search_command(CLI::App& app) {
   cmd->add_option("--vectors", a->vectors, "Word-vector cache, for zero-shot label mapping")->check(CLI::ExistingFile);
   cmd->add_option("--aliases", a->aliases, "Alias lists for label mapping")->check(CLI::ExistingFile);
   add_searcher_options(*cmd, a->search.searcher);
+  add_room_options(*cmd, a->search.room_vectors, a->search.rooms);
   cmd->add_option("--detector-profile", a->search.detector_profile,
                   "Noisy detection drawn from this profile's rates (CSV: class, TP_rate, FP_rate, dist; e.g. "
                   "thor/cos_pomdp/detector_params.csv), false positives included; the searcher is told the same rates")
@@ -251,11 +252,7 @@ void add_search_command(CLI::App& app) {
   cmd->add_flag("--json", a->json, "Print one JSON object: found, steps, areas");
   cmd->callback([a, cmd] {
     if (a->search.home == 0 && a->search.scene.empty()) throw CLI::RequiredError("--scene or --home");
-    // A whole home takes its own budget and prior weight unless given, as eval search --homes.
-    if (a->search.home > 0 && cmd->count("--max-steps") == 0)
-      a->search.searcher.max_steps = eval::SearchBenchmarkOptions::kHomeMaxSteps;
-    if (a->search.home > 0 && cmd->count("--prior-weight") == 0)
-      a->search.searcher.prior_weight = eval::SearchBenchmarkOptions::kHomePriorWeight;
+    if (a->search.home > 0) apply_home_defaults(*cmd, a->search.searcher, a->search.room_vectors);
     if (a->search.home > 0 && a->search.data.empty()) throw CLI::RequiredError("--data (with --home)");
     run_search(*a);
   });

@@ -1,5 +1,10 @@
 #include "searcher_options.h"
 
+#include <cstdio>
+
+#include "commands.h"
+#include "gnnav/eval/search_benchmark.h"
+
 namespace gnnav::cli {
 
 void add_searcher_options(CLI::App& c, runtime::SearcherOptions& o) {
@@ -39,6 +44,32 @@ void add_searcher_options(CLI::App& c, runtime::SearcherOptions& o) {
   c.add_option("--camera-height", o.map.camera_height_m, "Furniture taller than this (metres) blocks sight")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+}
+
+void add_room_options(CLI::App& c, std::string& room_vectors, runtime::RoomPriorOptions& rooms) {
+  c.add_option("--room-vectors", room_vectors,
+               "In a home: word vectors for the prior's P(room | target) (default: the build's cache, "
+               "GNNAV_EMBEDDINGS; without any the rooms are not weighed)")
+      ->check(CLI::ExistingFile);
+  c.add_option("--room-sharpness", rooms.sharpness,
+               "In a home: k in P(room | target) ~ exp(k * how much nearer the target's word vector is to the room's "
+               "name than the vocabulary's)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  c.add_option("--room-context", rooms.context_weight,
+               "In a home: how much a room's furniture counts beside its name in the room's word vector")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+}
+
+void apply_home_defaults(const CLI::App& c, runtime::SearcherOptions& o, std::string& room_vectors) {
+  if (c.count("--max-steps") == 0) o.max_steps = eval::SearchBenchmarkOptions::kHomeMaxSteps;
+  if (c.count("--prior-weight") == 0) o.prior_weight = eval::SearchBenchmarkOptions::kHomePriorWeight;
+  if (room_vectors.empty()) room_vectors = default_word_vectors();
+  if (room_vectors.empty())
+    std::fprintf(stderr,
+                 "gnnav: note: no word vectors (run scripts/setup.sh or give --room-vectors): the prior "
+                 "does not weigh the rooms\n");
 }
 
 }  // namespace gnnav::cli

@@ -84,7 +84,7 @@ gnnav_unit_tests(gnnav_runtime_maps_tests SOURCES runtime/maps/map_io_test.cpp r
   LIBS gnnav::runtime_maps ${OpenCV_LIBS})
 gnnav_unit_tests(gnnav_runtime_search_tests
   SOURCES runtime/search/detector_profile_test.cpp runtime/search/sighting_tracker_test.cpp
-          runtime/search/search_map_test.cpp runtime/search/searcher_test.cpp
+          runtime/search/search_map_test.cpp runtime/search/searcher_test.cpp runtime/search/room_prior_test.cpp
   LIBS gnnav::runtime_search)
 gnnav_unit_tests(gnnav_runtime_tasks_tests SOURCES runtime/tasks/pddl_test.cpp LIBS gnnav::runtime_tasks)
 if(TARGET gnnav_runtime_robot)

@@ -168,14 +168,36 @@ std::unique_ptr<runtime::AreaPrior> model_prior(const PriorInputs& in, bool upda
     throw Error("area prior: the target " + in.target + " does not map onto the model");
   auto prior = std::make_unique<runtime::ModelPrior>(
       *in.model, sim::known_objects_of(*in.world, in.known, *in.categories), t->second, update);
+  if (in.rooms) prior->use_rooms(*in.rooms, in.target);
   return prior;
+}
+
+// Shares halving along `order` (its first area first), floored at `floor` of the first's: with
+// 0 the order alone decides; with 1% it decides the first seven areas, and the rest tie.
+std::unique_ptr<runtime::AreaPrior> ordered_prior(const std::vector<int>& order, double floor) {
+  std::vector<double> s(order.size());
+  for (size_t i = 0; i < order.size(); ++i) s[static_cast<size_t>(order[i])] = std::ldexp(1.0, -static_cast<int>(i));
+  return std::make_unique<runtime::FixedPrior>(std::move(s), order, floor);
+}
+
+// The random order `ties` with the known objects of the target's rooms (those holding a
+// visible instance of it) moved to the front, keeping their order.
+std::vector<int> true_rooms_first(const PriorInputs& in, std::vector<int> ties) {
+  const sim::SearchWorld& w = *in.world;
+  std::set<std::string> rooms;
+  for (int t : w.objects_of_type(in.target))
+    if (!w.hidden(t)) rooms.insert(w.room_type_of_object(t));
+  std::stable_partition(ties.begin(), ties.end(), [&](int k) {
+    return rooms.count(w.room_type_of_object(in.known[static_cast<size_t>(k)])) > 0;
+  });
+  return ties;
 }
 
 }  // namespace
 
 const std::vector<std::string>& area_priors() {
   static const std::vector<std::string> names = {"gnn",      "gnn-prior",  "gnn-noupdate", "shuffle", "nearest",
-                                                 "vg-count", "vg-support", "oracle",       "truth"};
+                                                 "vg-count", "vg-support", "oracle",       "truth",   "room-first"};
   return names;
 }
 
@@ -186,11 +208,8 @@ std::unique_ptr<runtime::AreaPrior> make_area_prior(const std::string& name, con
     if (!in.model) throw Error("area prior " + name + ": no model given");
     return model_prior(in, name != "gnn-noupdate");
   }
-  if (name == "shuffle") {  // shares halving along a random order: its first area first, whatever the drive
-    std::vector<double> s(in.known.size());
-    for (size_t i = 0; i < ties.size(); ++i) s[static_cast<size_t>(ties[i])] = std::ldexp(1.0, -static_cast<int>(i));
-    return std::make_unique<runtime::FixedPrior>(std::move(s), ties);
-  }
+  if (name == "shuffle") return ordered_prior(ties, 0.01);  // a random order, its first area first, whatever the drive
+  if (name == "room-first") return ordered_prior(true_rooms_first(in, ties), 0.0);
   if (name == "nearest")
     return std::make_unique<runtime::FixedPrior>(std::vector<double>(in.known.size(), 1.0), by_drive(in));
   const TypeScores* table = name == "vg-count"     ? in.vg_counts
@@ -206,7 +225,7 @@ std::unique_ptr<runtime::AreaPrior> make_area_prior(const std::string& name, con
 }
 
 runtime::SearcherOptions searcher_options_for(const std::string& name, runtime::SearcherOptions base) {
-  if (name == "gnn-prior" || name == "shuffle") base.weigh_drive = false;
+  if (name == "gnn-prior" || name == "shuffle" || name == "room-first") base.weigh_drive = false;
   return base;
 }
 

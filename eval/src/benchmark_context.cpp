@@ -43,6 +43,7 @@ PriorInputs BenchmarkContext::inputs(const sim::SearchWorld& world, const std::s
   in.seed = seed;
   in.start = start;
   in.model = model;
+  in.rooms = rooms.get();
   in.vg_counts = vg_counts ? &*vg_counts : nullptr;
   in.vg_support = vg_support ? &*vg_support : nullptr;
   in.in_domain = in_domain;
@@ -66,6 +67,10 @@ BenchmarkContext make_benchmark_context(const runtime::RuntimeModel& model, cons
   };
   for (const sim::ThorScene* s : scenes) map_scene(*s);
   for (const auto& s : cx.training) map_scene(s);
+  if (!options.room_vectors.empty()) {
+    cx.room_vectors = std::make_shared<const models::WordVectors>(models::WordVectors::load(options.room_vectors));
+    cx.rooms = std::make_shared<const runtime::RoomPrior>(*cx.room_vectors, model.vocabulary(), options.rooms);
+  }
   if (options.vg_counts) {
     dataset::GraphBuildOptions go;
     go.count_files = {options.counts.empty()

@@ -54,23 +54,29 @@ std::vector<int> CosPomdpAgent::bfs_cells(runtime::Cell from) const {
   return d;
 }
 
-void CosPomdpAgent::build_map(const runtime::Pose& pose) {
+void CosPomdpAgent::index_free_cells() {
   const auto& g = world_.grid();
   const auto& support = belief_.support();
-  const auto& p = belief_.probabilities();
-  // Belief mass per reachable cell: each obstacle cell's mass goes to its nearest free cell.
-  std::vector<runtime::Cell> free_cells;
   for (int r = 0; r < g.height(); ++r)
     for (int c = 0; c < g.width(); ++c)
-      if (g.free({c, r})) free_cells.push_back({c, r});
-  std::vector<double> mass(free_cells.size(), 0.0);
+      if (g.free({c, r})) free_cells_.push_back({c, r});
+  nearest_free_.assign(support.size(), 0);
   for (size_t k = 0; k < support.size(); ++k) {
-    size_t best = 0;
     double bd = std::numeric_limits<double>::infinity();
-    for (size_t f = 0; f < free_cells.size(); ++f)
-      if (const double dd = cell_distance(support[k], free_cells[f]); dd < bd) bd = dd, best = f;
-    if (!free_cells.empty()) mass[best] += p[k];
+    for (size_t f = 0; f < free_cells_.size(); ++f)
+      if (const double dd = cell_distance(support[k], free_cells_[f]); dd < bd) bd = dd, nearest_free_[k] = f;
   }
+}
+
+void CosPomdpAgent::build_map(const runtime::Pose& pose) {
+  // Belief mass per reachable cell: each obstacle cell's mass goes to its nearest free cell
+  // (found once: the grid and the belief's cells do not change, only the belief does).
+  if (free_cells_.empty()) index_free_cells();
+  const std::vector<runtime::Cell>& free_cells = free_cells_;
+  const auto& p = belief_.probabilities();
+  std::vector<double> mass(free_cells.size(), 0.0);
+  if (!free_cells.empty())
+    for (size_t k = 0; k < p.size(); ++k) mass[nearest_free_[k]] += p[k];
   // Places: the robot's cell, then samples by mass at least kPlaceSeparationCells apart. The
   // sampler restarts from the same seed at every rebuild, as the published code does.
   places_.clear();

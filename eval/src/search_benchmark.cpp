@@ -162,6 +162,8 @@ void load_worlds(Bench& b) {
   }
   BenchmarkContextOptions co;
   co.vectors = b.options.vectors;
+  co.room_vectors = b.options.room_vectors;
+  co.rooms = b.options.rooms;
   co.counts = b.options.counts;
   auto wants = [&](const char* m) {
     return std::find(b.options.methods.begin(), b.options.methods.end(), m) != b.options.methods.end();

@@ -191,6 +191,9 @@ void search_settings_json(JsonWriter& j, const SearchBenchmarkOptions& o) {
   j.key("searcher").begin_object();  // every option, by the names serve, Python and ROS take
   for (const auto& opt : runtime::searcher_option_table(s)) j.field(opt.name, opt.value);
   j.end_object();
+  // gnn's P(room | target) in a home (room_prior.h): off without word vectors.
+  j.key("room_prior").begin_object().field("word_vectors", !o.room_vectors.empty());
+  j.field("sharpness", o.rooms.sharpness).field("context_weight", o.rooms.context_weight).end_object();
   j.field("product", o.product).field("bootstrap", o.bootstrap);
   j.key("methods").begin_array();
   for (const auto& m : o.methods) j.value(m);

@@ -1,5 +1,7 @@
 #include "gnnav/eval/single_search.h"
 
+#include <optional>
+
 #include "gnnav/common/error.h"
 #include "gnnav/runtime/detector_profile.h"
 #include "gnnav/runtime/occupancy_grid.h"
@@ -71,6 +73,12 @@ SingleSearch run_single_search(const SingleSearchOptions& o, const runtime::Runt
   in.seed = s.episode.seed;
   in.start = s.episode.start.cell;
   in.model = &model;
+  std::optional<models::WordVectors> vectors;
+  std::optional<runtime::RoomPrior> rooms;
+  if (o.home > 0 && !o.room_vectors.empty()) {
+    vectors = models::WordVectors::load(o.room_vectors);
+    in.rooms = &rooms.emplace(*vectors, model.vocabulary(), o.rooms);
+  }
   s.agent = make_searcher_agent("gnn", in, o.searcher, rates);
   s.agent->keep_trace(o.keep_trace);
   s.result = sim::run_episode(world, s.episode, *s.agent, detector, o.searcher.max_steps);

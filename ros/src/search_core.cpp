@@ -106,8 +106,11 @@ bool SearchCore::has_map() const { return impl_->grid.has_value(); }
 void SearchCore::set_known(const std::vector<SeenObject>& objects) {
   std::vector<runtime::KnownObject> known;
   for (const auto& o : objects) {
-    runtime::KnownObject k{o.label, impl_->mapper->map(o.label).category, to_gnnav(o.position), std::nullopt, o.key,
-                           -1};
+    runtime::KnownObject k;
+    k.label = o.label;
+    k.category = impl_->mapper->map(o.label).category;
+    k.position = to_gnnav(o.position);
+    k.key = o.key;
     if (o.box) k.box = runtime::Box3{to_gnnav(o.box->first), to_gnnav(o.box->second)};
     known.push_back(std::move(k));
   }

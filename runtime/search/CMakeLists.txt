@@ -6,6 +6,7 @@
 gnnav_library(gnnav_runtime_search runtime_search
   src/area_prior.cpp
   src/detector_profile.cpp
+  src/room_prior.cpp
   src/search_map.cpp
   src/searcher.cpp
   src/searcher_setup.cpp

@@ -44,6 +44,9 @@ std::vector<runtime::KnownObject> known_objects_of(const SearchWorld& world, con
     k.position = o.box_center;
     k.box = runtime::Box3{o.box_center - o.box_size / 2, o.box_center + o.box_size / 2};
     k.key = o.id;
+    // The room as a home's map names it ("living room"), for the prior's P(room | target).
+    k.room = world.room_type_of_object(i);
+    std::replace(k.room.begin(), k.room.end(), '_', ' ');
     // Only a parent listed before it (the scene graph joins an object to an existing one).
     const auto parent = std::find(known.begin(), known.begin() + static_cast<long>(out.size()), o.parent);
     k.parent = o.parent >= 0 && parent != known.begin() + static_cast<long>(out.size())

@@ -110,7 +110,7 @@ class HomesBenchmark(TempDirCase):
         with open(report[:-5] + ".md") as f:
             self.assertIn("whole homes cos21-21", f.read())
 
-    def test_homes_take_the_budget_and_prior_weight_chosen_on_homes_1_to_20(self):
+    def test_homes_take_the_budget_prior_weight_and_rooms_chosen_on_homes_1_to_20(self):
         thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan421.json")))
         build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
         model = need(os.path.join(build, "link-thor101.safetensors"), "the build's default link model (scripts/build.sh)")
@@ -121,7 +121,9 @@ class HomesBenchmark(TempDirCase):
         with open(report) as f:
             d = json.load(f)
         self.assertEqual(d["settings"]["max_steps"], 300)
-        self.assertEqual(d["settings"]["searcher"]["prior_weight"], 0.25)
+        self.assertEqual(d["settings"]["searcher"]["prior_weight"], 0.5)
+        # The build's word vectors give the prior its rooms (P(room | target)) unless told otherwise.
+        self.assertEqual(d["settings"]["room_prior"], {"word_vectors": True, "sharpness": 50, "context_weight": 1})
 
     def test_a_bad_home_set_is_refused(self):
         thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan421.json")))

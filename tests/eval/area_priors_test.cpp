@@ -2,6 +2,8 @@
 // table, and the ordering that follows it on a toy floorplan.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "gnnav/common/error.h"
 #include "gnnav/eval/area_priors.h"
 #include "gnnav/sim/known_map.h"
@@ -107,6 +109,50 @@ TEST(Truth, RanksTheFurnitureThatHoldsAVisibleTargetFirst) {
     EXPECT_EQ(scene.objects[static_cast<size_t>(in.known[static_cast<size_t>(first.object)])].type, "Shelf");
     EXPECT_GT(first.share, 0.5);  // the holder against three empty places at the 1% floor
   }
+}
+
+// The room reference reads the answer's room: in a home, every known object of the room that
+// holds the visible knife comes before any of the other room's, in a random order within it.
+TEST(RoomFirst, RanksTheTargetsRoomFirstInARandomOrder) {
+  sim::ThorScene scene;
+  scene.name = "Home1";
+  auto fixed = [](const std::string& id, const std::string& type, double x, double z) {
+    sim::ThorObject o = toy::object(id, type, x, z, 0.9);
+    o.pickupable = false;
+    return o;
+  };
+  sim::ThorObject knife = toy::object("Knife|1", "Knife", 1.75, 0.25, 0.05);
+  knife.parents = {"Shelf|1"};
+  scene.objects = {fixed("CounterTop|1", "CounterTop", 0.25, 0.25), fixed("Cabinet|1", "Cabinet", 0.25, 1.25),
+                   fixed("Shelf|1", "Shelf", 1.75, 0.25),           fixed("Sink|1", "Sink", 1.75, 1.25),
+                   fixed("Toilet|1", "Toilet", 1.25, 1.5),          knife};
+  scene.objects.back().parent = scene.find("Shelf|1");
+  const auto grid = toy::room(8, 8);
+  sim::WorldRooms rooms;
+  rooms.types = {"kitchen", "bathroom"};
+  rooms.of_object = {0, 0, 1, 1, 1, 1};
+  rooms.of_cell.assign(static_cast<size_t>(grid.width()) * static_cast<size_t>(grid.height()), -1);
+  rooms.walls.assign(rooms.of_cell.size(), 0);
+  const sim::SearchWorld world(scene, grid, {}, rooms);
+  const sim::CategoryOf categories;
+  PriorInputs in;
+  in.world = &world;
+  in.known = sim::known_objects(scene, "Knife", categories);
+  ASSERT_EQ(in.known.size(), 5u);
+  in.target = "Knife";
+  in.categories = &categories;
+  std::set<std::vector<int>> orders;
+  for (uint64_t seed = 0; seed < 8; ++seed) {
+    in.seed = seed;
+    auto prior = make_area_prior("room-first", in);
+    std::vector<int> order;
+    for (const auto& r : prior->rank()) order.push_back(r.object);
+    for (size_t i = 0; i < 3; ++i) EXPECT_GE(order[i], 2) << "seed " << seed;  // the bathroom's three first
+    EXPECT_GT(prior->rank()[2].share, 0.0);
+    orders.insert({order.begin(), order.begin() + 3});
+  }
+  EXPECT_GT(orders.size(), 1u);  // random within the room
+  EXPECT_FALSE(searcher_options_for("room-first", {}).weigh_drive);
 }
 
 }  // namespace

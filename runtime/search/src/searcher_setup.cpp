@@ -93,7 +93,7 @@ std::vector<KnownObject> known_objects_of(const SceneGraph& scene) {
   std::vector<KnownObject> out;
   for (int i = 0; i < scene.size(); ++i) {
     const SceneObject& o = scene.object(i);
-    out.push_back({o.label, o.category, o.position, o.box, o.key, o.parent});
+    out.push_back({o.label, o.category, o.position, o.box, o.key, o.parent, /*room: a scene graph names none*/ {}});
   }
   return out;
 }

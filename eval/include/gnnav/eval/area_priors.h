@@ -25,6 +25,10 @@
 //   truth         the known objects that hold an instance of the target (its
 //                 parentReceptacles) first: reading the answer, the ceiling of what any prior
 //                 can buy in this simulator; a reference, never a method
+//   room-first    in a home, the known objects of the rooms that hold a visible instance of
+//                 the target first, in a random order, then the rest in a random order, by the
+//                 order alone like shuffle: reading the answer's room, a reference, never a
+//                 method (in one room it is shuffle)
 // Table scores become shares in proportion, with a floor of 1% of the best (runtime::FixedPrior).
 #include <array>
 #include <cstdint>
@@ -90,6 +94,7 @@ struct PriorInputs {
   uint64_t seed = 0;                             // shuffle, and the order of ties
   runtime::Cell start;                           // nearest's order of ties in a ranking: by drive from here
   const runtime::RuntimeModel* model = nullptr;  // gnn, gnn-prior, gnn-noupdate
+  const runtime::RoomPrior* rooms = nullptr;     // the same, in a home: P(room | target) (room_prior.h)
   const TypeScores* vg_counts = nullptr;         // vg-count
   const TypeScores* vg_support = nullptr;        // vg-support
   const TypeScores* in_domain = nullptr;         // oracle: the world's room type's table
@@ -101,7 +106,8 @@ struct PriorInputs {
 const std::vector<std::string>& area_priors();
 // Throws gnnav::Error for an unknown name or a missing input.
 std::unique_ptr<runtime::AreaPrior> make_area_prior(const std::string& name, const PriorInputs& inputs);
-// The searcher's options for a prior: `base`, with the drive not weighed for gnn-prior and shuffle.
+// The searcher's options for a prior: `base`, with the drive not weighed for gnn-prior, shuffle and
+// room-first.
 runtime::SearcherOptions searcher_options_for(const std::string& name, runtime::SearcherOptions base);
 
 }  // namespace gnnav::eval

@@ -4,11 +4,13 @@
 // caches and is not thread-safe), the in-domain floorplans 1-20, and the VG count table.
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "gnnav/eval/area_priors.h"
+#include "gnnav/runtime/room_prior.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/sim/known_map.h"
 
@@ -21,6 +23,8 @@ struct BenchmarkContextOptions {
   std::string support_counts;  // vg-support's triplet table; default DATA/../vg/vg150_train_triplet_counts.tsv
   bool vg_support = false;     // build vg-support's table
   bool training = false;       // load floorplans 1-20 (the oracle's table, cos-pomdp-est's correlations)
+  std::string room_vectors;    // word-vector cache for the product's P(room | target) in homes (room_prior.h)
+  runtime::RoomPriorOptions rooms;
 };
 
 struct BenchmarkContext {
@@ -30,6 +34,8 @@ struct BenchmarkContext {
   std::optional<TypeScores> vg_counts;
   std::optional<TypeScores> vg_support;
   std::map<std::string, std::string> vg_support_matches;  // THOR type -> "VG name (how)"
+  std::shared_ptr<const models::WordVectors> room_vectors;
+  std::shared_ptr<const runtime::RoomPrior> rooms;  // with room_vectors: gnn's rooms in a home
 
   // The oracle's table for a scene: how often each type sits on each fixed type in floorplans
   // 1-20 of its room type, the scene itself left out (so the oracle never reads its own answer).

@@ -55,6 +55,7 @@ class CosPomdpAgent : public sim::SearchAgent {
   };
   class Planner;  // one POUCT search (the .cpp); reads the map and the belief, draws from rng_
   void build_map(const runtime::Pose& pose);  // samples the places, then connect()
+  void index_free_cells();                    // free_cells_ and nearest_free_, once
   void connect();                             // edges, path lengths, what each place sees
   double map_mass() const;
   std::vector<int> bfs_cells(runtime::Cell from) const;  // path length in cells to every grid cell (-1: unreachable)
@@ -73,6 +74,8 @@ class CosPomdpAgent : public sim::SearchAgent {
   std::vector<std::vector<char>> sees_;       // place x support cell: line of sight within range
   std::vector<std::vector<char>> reaches_;    // place x support cell: Done there would succeed
   std::vector<int> nearest_place_;            // support cell -> place nearest (by path)
+  std::vector<runtime::Cell> free_cells_;     // the grid's free cells, row-major
+  std::vector<size_t> nearest_free_;          // support cell -> the free cell nearest it (first of ties)
   int goal_ = -1;                             // the place being driven to
   std::vector<runtime::Action> plan_;
   size_t next_ = 0;

@@ -32,6 +32,7 @@
 
 #include "gnnav/common/json_writer.h"
 #include "gnnav/eval/search_agents.h"
+#include "gnnav/runtime/room_prior.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/search_picture.h"
 #include "gnnav/runtime/searcher.h"
@@ -47,9 +48,10 @@ struct SearchBenchmarkOptions {
   std::string homes;
   // What a whole home asks of the searcher when the caller leaves it, chosen on homes 1-20
   // (docs/eval.md, "Whole homes"): a budget of 300 actions (where reading the answer reaches
-  // 90% success) and a prior weight of 0.25 (the product's best SPL of 0.05, 0.25, 0.5, 1, 2).
+  // 90% success) and a prior weight of 0.5 (with the rooms weighed, the product's best SPL of
+  // 0.25, 0.5, 0.75 and 1; a wrong room costs a walk, so the shares count more than in one room).
   static constexpr int kHomeMaxSteps = 300;
-  static constexpr double kHomePriorWeight = 0.25;
+  static constexpr double kHomePriorWeight = 0.5;
   std::vector<std::string> methods = {"gnn", "random"};
   int starts = 3;  // start poses per (floorplan, target)
   // The product's searcher; its max_steps is every method's budget (actions per episode, Done
@@ -61,8 +63,12 @@ struct SearchBenchmarkOptions {
   uint64_t seed = 0;
   int threads = 0;  // 0: one per core
   bool progress = true;
-  std::string png_dir;          // if set: pictures of the first episode per room type and method
-  std::string vectors;          // word-vector cache: GloVe mapping of types the model lacks
+  std::string png_dir;  // if set: pictures of the first episode per room type and method
+  std::string vectors;  // word-vector cache: GloVe mapping of types the model lacks
+  // Word-vector cache for gnn's P(room | target) in homes (runtime/search/room_prior.h); empty:
+  // the rooms are not weighed. The CLI gives the build's cache in homes.
+  std::string room_vectors;
+  runtime::RoomPriorOptions rooms;
   std::string counts;           // vg-count's table; default DATA/../vg/vg_thor101_pair_counts.tsv
   std::string support_counts;   // vg-support's; default DATA/../vg/vg150_train_triplet_counts.tsv
   std::string product = "gnn";  // the method the paired differences are taken against

@@ -10,6 +10,7 @@
 
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/runtime/label_mapper.h"
+#include "gnnav/runtime/room_prior.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/searcher.h"
 #include "gnnav/sim/search_episode.h"
@@ -32,6 +33,10 @@ struct SingleSearchOptions {
   double ideal_range_m = 1.5;  // an ideal detector that sees 1.5 m
   uint64_t seed = 0;           // the start pose's and the detector's
   bool keep_trace = false;     // the agent keeps every frame (SearcherAgent::trace)
+  // In a home: the word-vector cache for the prior's P(room | target) (room_prior.h); empty:
+  // the rooms are not weighed.
+  std::string room_vectors;
+  runtime::RoomPriorOptions rooms;
 };
 
 // What one search did; the world and the agent are kept for the front end's printing.

@@ -51,12 +51,24 @@ class TargetBelief {
   int argmax() const;
 
  private:
+  // Per support cell, from one frame's pose: its distance, and whether it is in the field of
+  // view and in line of sight where it is at most `range_m` away (else false). Every class's
+  // in_view(pose, cell, R) with R <= range_m is then distance <= R && visible, found once per
+  // frame instead of once per class.
+  struct FrameView {
+    std::vector<double> distance;
+    std::vector<char> visible;
+  };
+  FrameView frame_view(const runtime::Pose& pose, double range_m) const;
+  std::vector<double> class_likelihood(const std::string& cls, const runtime::DetectorRates& d,
+                                       const sim::Observation& observation, const FrameView& view) const;
   const sim::SearchWorld& world_;
   std::string target_;
   runtime::DetectorRates target_detection_;
   std::vector<Correlated> correlated_;
   std::vector<runtime::Cell> support_;
-  std::vector<int> index_of_;  // grid cell -> support index or -1
+  std::vector<int> index_of_;           // grid cell -> support index or -1
+  std::vector<double> support_prefix_;  // per row, prefix sums of "is a support cell" (width + 1 per row)
   std::vector<double> p_;
 };
 

@@ -6,10 +6,12 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gnnav/runtime/home_memory.h"
 #include "gnnav/runtime/link_predictor.h"
+#include "gnnav/runtime/room_prior.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/search_map.h"
 #include "gnnav/runtime/search_session.h"
@@ -37,18 +39,32 @@ class ModelPrior : public AreaPrior {
   const std::vector<Ranked>& rank() override;
   void observe(const std::vector<Detection>& detections) override;
 
+  // In a home whose map names the rooms (KnownObject::room), weighs each area by its room:
+  //     share'_a = P(room(a) | target) · share_a / Σ_{b in room(a)} share_b,
+  // P(room | target) from `rooms` (room_prior.h) for `target_label`, and within a room the
+  // model's shares as they are. An object found during the search belongs to the room of the
+  // known object nearest to it. A map with one room (or none named) ranks as without.
+  // Call it before the first observe(); `rooms` must outlive the prior.
+  void use_rooms(const RoomPrior& rooms, std::string_view target_label);
+
  private:
+  const std::vector<Ranked>& weigh_rooms(const std::vector<Ranked>& ranking);
   std::optional<SearchSession> session_;
   bool update_;
-  std::vector<Ranked> first_;
+  std::vector<Ranked> first_, weighed_;
+  std::vector<Eigen::Vector3f> known_at_;         // the known objects' positions
+  std::vector<std::string> room_names_, labels_;  // and their rooms and labels
+  std::vector<int> room_of_;                      // per scene id, an index into room_share_
+  std::vector<double> room_share_;                // P(room | target); empty: rooms not used
 };
 
 // Shares given per known object and never updated (scores from a table, a random order, the
 // answer): normalised, ties broken by `tie_order` (a permutation, its first best), and areas
-// found later rank after every known one.
+// found later rank after every known one. Each score counts as at least `floor` times the best:
+// an area a table knows nothing of is unlikely, not impossible (0: a score of 0 stays 0).
 class FixedPrior : public AreaPrior {
  public:
-  explicit FixedPrior(std::vector<double> scores, std::vector<int> tie_order = {});
+  explicit FixedPrior(std::vector<double> scores, std::vector<int> tie_order = {}, double floor = 0.01);
   const std::vector<Ranked>& rank() override { return ranking_; }
   void observe(const std::vector<Detection>&) override {}
 

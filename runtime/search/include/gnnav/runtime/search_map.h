@@ -42,6 +42,7 @@ struct KnownObject {
   std::optional<Box3> box;                             // its axis-aligned box, when the map has one
   std::string key;                                     // the map's stable name (home_memory.h); may be empty
   int parent = -1;                                     // index of the known object it stands in or on
+  std::string room;                                    // the room it stands in ("kitchen"); empty when unnamed
 };
 
 struct SearchMapOptions {
