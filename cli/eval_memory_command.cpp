@@ -52,6 +52,10 @@ void add_eval_memory_subcommand(CLI::App& eval_cmd) {
   c->add_option("--floorplans", o.floorplans,
                 "Floorplans LO-HI of each room type: 21-30 is the test set, 1-20 is for tuning")
       ->capture_default_str();
+  c->add_option("--homes", o.homes,
+                "Whole homes instead (LO-HI of 1-30; 21-30 test, 1-20 tune): each day every room has that day's "
+                "layout; --max-steps is 300, --prior-weight 0.5 and the rooms weighed unless given")
+      ->excludes("--floorplans");
   c->add_option("--days", o.days, "Layouts (days) per home; day 0 is the floorplan as AI2-THOR has it")
       ->capture_default_str();
   c->add_option("--starts", o.starts, "Start poses per (floorplan, target), the same every day")->capture_default_str();
@@ -90,6 +94,7 @@ void add_eval_memory_subcommand(CLI::App& eval_cmd) {
   c->add_option("--vectors", o.vectors, "Word-vector cache: map types the model lacks to the nearest category by GloVe")
       ->check(CLI::ExistingFile);
   add_searcher_options(*c, o.searcher);
+  add_room_options(*c, o.room_vectors, o.rooms);
   c->add_option("--threads", o.threads, "Worker threads (0: one per core)")->capture_default_str();
   c->add_option("--bootstrap", o.bootstrap, "Resamples of the paired intervals (memory minus no memory)")
       ->check(CLI::PositiveNumber)
@@ -99,7 +104,10 @@ void add_eval_memory_subcommand(CLI::App& eval_cmd) {
   c->add_option("--markdown", a->markdown, "Write the Markdown tables here");
   c->add_option("--png", a->png, "Write the chart of SPL by day here");
   c->add_flag("-q,--quiet", a->quiet, "No progress and no table on the terminal");
-  c->callback([a] { run_memory_eval(*a); });
+  c->callback([a, c] {
+    if (!a->options.homes.empty()) apply_home_defaults(*c, a->options.searcher, a->options.room_vectors);
+    run_memory_eval(*a);
+  });
 }
 
 }  // namespace gnnav::cli

@@ -1,6 +1,7 @@
 #include "gnnav/eval/memory_benchmark.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "gnnav/runtime/detector_profile.h"
 #include "gnnav/runtime/occupancy_grid.h"
 #include "gnnav/sim/floorplans.h"
+#include "gnnav/sim/home_world.h"
 #include "gnnav/sim/thor_links.h"
 
 namespace gnnav::eval {
@@ -77,6 +79,7 @@ struct Home {
   runtime::OccupancyGrid reachable;
   runtime::SceneGraph places;
   runtime::HomeMemory memory;
+  std::vector<sim::WorldRooms> rooms;  // per day, in a whole home (empty: one floorplan)
 };
 
 struct Job {
@@ -115,35 +118,70 @@ void validate(const MemoryBenchmarkOptions& o) {
   o.memory.validate();
 }
 
+// One floorplan's layouts over the days: generated from day 0, or read from options.layouts
+// (and written to options.write_layouts when asked).
+std::vector<sim::ThorScene> floorplan_layouts(const Bench& b, const sim::ThorScene& room, const sim::SeenOn& seen) {
+  std::vector<sim::ThorScene> layouts = b.options.layouts.empty()
+                                            ? sim::make_layouts(room, seen, b.options.days, b.options.layout)
+                                            : sim::load_layouts(b.options.layouts, room.name, b.options.days);
+  if (!b.options.write_layouts.empty()) {
+    fs::create_directories(b.options.write_layouts);
+    for (size_t k = 0; k < layouts.size(); ++k)
+      write_file_atomically(fs::path(b.options.write_layouts) / (room.name + "_ep" + std::to_string(k) + ".json"),
+                            sim::thor_scene_json(layouts[k]));
+  }
+  return layouts;
+}
+
+Home new_home(const sim::ThorScene& day0, runtime::OccupancyGrid reachable, const Bench& b) {
+  Home h{{}, std::move(reachable), home_places(day0), runtime::HomeMemory(), {}};
+  h.memory = runtime::HomeMemory(runtime::home_fingerprint(h.places), b.options.memory);
+  return h;
+}
+
+// A whole home's days: each room's layouts, laid out as the home's rooms are (home_world.h).
+Home load_whole_home(const Bench& b, int number, const sim::SeenOn& seen) {
+  const sim::Home home = sim::load_home(b.data, number);
+  std::array<std::vector<sim::ThorScene>, 4> rooms;
+  for (size_t i = 0; i < 4; ++i)
+    rooms[i] = floorplan_layouts(b, sim::load_floorplan(b.data, sim::home_floorplans(number)[i]), seen);
+  Home h = new_home(home.scene, home.reachable, b);
+  for (int k = 0; k < b.options.days; ++k) {
+    const auto day = static_cast<size_t>(k);
+    sim::Home later = sim::rearranged_home(home, {rooms[0][day], rooms[1][day], rooms[2][day], rooms[3][day]});
+    h.layouts.push_back(std::move(later.scene));
+    h.rooms.push_back(std::move(later.layout));
+  }
+  return h;
+}
+
 void load_homes(Bench& b) {
   const sim::SeenOn seen = sim::seen_on(sim::load_training_floorplans(b.data));
-  std::vector<const sim::ThorScene*> scenes;
-  for (int n : sim::floorplan_range(b.options.floorplans)) {
-    const sim::ThorScene home = sim::load_floorplan(b.data, n);
-    Home h{{},
-           runtime::load_thor_reachable(b.data / "reachable" / (home.name + ".json")),
-           home_places(home),
-           runtime::HomeMemory()};
-    h.memory = runtime::HomeMemory(runtime::home_fingerprint(h.places), b.options.memory);
-    h.layouts = b.options.layouts.empty() ? sim::make_layouts(home, seen, b.options.days, b.options.layout)
-                                          : sim::load_layouts(b.options.layouts, home.name, b.options.days);
-    if (!b.options.write_layouts.empty()) {
-      fs::create_directories(b.options.write_layouts);
-      for (size_t k = 0; k < h.layouts.size(); ++k)
-        write_file_atomically(fs::path(b.options.write_layouts) / (home.name + "_ep" + std::to_string(k) + ".json"),
-                              sim::thor_scene_json(h.layouts[k]));
+  if (!b.options.homes.empty()) {
+    for (int n : sim::parse_home_set(b.options.homes).homes) b.homes.push_back(load_whole_home(b, n, seen));
+  } else {
+    for (int n : sim::floorplan_range(b.options.floorplans)) {
+      const sim::ThorScene room = sim::load_floorplan(b.data, n);
+      Home h = new_home(room, runtime::load_thor_reachable(b.data / "reachable" / (room.name + ".json")), b);
+      h.layouts = floorplan_layouts(b, room, seen);
+      b.homes.push_back(std::move(h));
     }
-    b.homes.push_back(std::move(h));
   }
+  std::vector<const sim::ThorScene*> scenes;
   for (const Home& h : b.homes)
     for (const sim::ThorScene& s : h.layouts) scenes.push_back(&s);
   BenchmarkContextOptions co;
   co.vectors = b.options.vectors;
+  co.room_vectors = b.options.room_vectors;
+  co.rooms = b.options.rooms;
   b.cx = make_benchmark_context(b.model, b.data, scenes, co);
 }
 
-std::vector<std::string> targets_of(const Bench& b, const sim::SearchWorld& w) {
-  return episode_targets(b.classes, w, b.options.all_targets);
+// Each target with its room type: the floorplan's, or in a home the target's room.
+std::vector<std::pair<std::string, std::string>> targets_of(const Bench& b, const sim::SearchWorld& w) {
+  const bool all =
+      b.options.all_targets || (!b.options.homes.empty() && !sim::parse_home_set(b.options.homes).cos_targets);
+  return episode_targets_by_room(b.classes, w, all);
 }
 
 // The day's worlds and its episodes (the same draws every day: seeded by floorplan, target and
@@ -153,16 +191,14 @@ Day make_day(const Bench& b, int index) {
   d.index = index;
   for (size_t h = 0; h < b.homes.size(); ++h) {
     const Home& home = b.homes[h];
-    d.worlds.push_back(std::make_unique<sim::SearchWorld>(home.layouts[static_cast<size_t>(index)], home.reachable));
+    const auto day = static_cast<size_t>(index);
+    d.worlds.push_back(std::make_unique<sim::SearchWorld>(home.layouts[day], home.reachable, sim::SearchWorldOptions{},
+                                                          home.rooms.empty() ? sim::WorldRooms{} : home.rooms[day]));
     const sim::SearchWorld& w = *d.worlds.back();
-    std::vector<std::string> fp_classes;  // as eval search's detector
-    if (const auto rc = b.classes.find(w.room_type()); rc != b.classes.end()) {
-      fp_classes = rc->second.target;
-      fp_classes.insert(fp_classes.end(), rc->second.corr.begin(), rc->second.corr.end());
-    }
-    d.detectors.push_back(std::make_unique<sim::DetectorSimulator>(w, b.params, b.options.ideal_detection, fp_classes));
+    d.detectors.push_back(std::make_unique<sim::DetectorSimulator>(w, b.params, b.options.ideal_detection,
+                                                                   false_positive_classes(b.classes, w)));
     d.accepted.push_back(runtime::home_fingerprint(home_places(w.scene())) == home.memory.fingerprint());
-    for (const auto& target : targets_of(b, w)) {
+    for (const auto& [target, target_room] : targets_of(b, w)) {
       const auto instances = w.objects_of_type(target);
       const auto c = b.cx.categories.find(target);
       if (instances.empty() || c == b.cx.categories.end() || c->second < 0) continue;
@@ -170,8 +206,10 @@ Day make_day(const Bench& b, int index) {
       for (int k = 0; k < b.options.starts; ++k)
         if (auto e =
                 sim::draw_episode(w, static_cast<int>(h), target,
-                                  b.options.seed ^ fnv1a64(w.scene().name + "/" + target + "/" + std::to_string(k))))
+                                  b.options.seed ^ fnv1a64(w.scene().name + "/" + target + "/" + std::to_string(k)))) {
+          e->room_type = target_room;
           for (bool with : {false, true}) d.jobs.push_back({h, *e, k, with});
+        }
     }
   }
   return d;

@@ -17,13 +17,16 @@ namespace gnnav::eval {
 namespace {
 
 void settings_json(JsonWriter& j, const MemoryBenchmarkOptions& o) {
-  j.key("settings").begin_object().field("floorplans", o.floorplans).field("days", o.days).field("starts", o.starts);
+  j.key("settings").begin_object().field("floorplans", o.homes.empty() ? o.floorplans : "");
+  j.field("homes", o.homes).field("days", o.days).field("starts", o.starts);
   j.field("max_steps", o.searcher.max_steps)
       .field("targets", o.all_targets ? "all" : "cos")
       .field("ideal_detection", o.ideal_detection);
   j.field("confirmations", o.confirmations).field("oracle_memory", o.oracle_memory);
   j.field("seed", o.seed).field("layout_seed", o.layout.seed).field("move_probability", o.layout.move_probability);
   j.field("layouts", o.layouts.empty() ? "generated" : o.layouts);
+  j.key("room_prior").begin_object().field("word_vectors", !o.room_vectors.empty());
+  j.field("sharpness", o.rooms.sharpness).field("context_weight", o.rooms.context_weight).end_object();
   j.key("memory")
       .begin_object()
       .field("prior_strength", o.memory.prior_strength)
@@ -116,8 +119,9 @@ std::string memory_benchmark_json(const MemoryBenchmarkReport& r) {
 std::string memory_benchmark_markdown(const MemoryBenchmarkReport& r) {
   const auto& o = r.options;
   std::string md = "# Days in one home: search with and without memory\n\n";
-  md += "Floorplans " + o.floorplans + ", " + std::to_string(o.days) + " days, " + std::to_string(o.starts) +
-        " starts per target, move probability " + pct(o.layout.move_probability) + "% per object per day" +
+  md += (o.homes.empty() ? "Floorplans " + o.floorplans : "Whole homes " + o.homes) + ", " + std::to_string(o.days) +
+        " days, " + std::to_string(o.starts) + " starts per target, move probability " +
+        pct(o.layout.move_probability) + "% per object per day" +
         (o.layouts.empty() ? "" : " (layouts from " + o.layouts + ")") + ". Memory: prior strength " +
         std::to_string(o.memory.prior_strength).substr(0, 4) + ", half-life " +
         std::to_string(o.memory.half_life_days).substr(0, 4) + " days, miss weight " +

@@ -125,25 +125,6 @@ bool every_pickupable(const Bench& b) {
                      : !sim::parse_episode_set(b.options.set).cos_targets;
 }
 
-// The false positives a world's detector draws: its room type's targets and correlated classes;
-// in a home every room type's, each class once.
-std::vector<std::string> false_positive_classes(const Bench& b, const sim::SearchWorld& w) {
-  std::vector<std::string> out;
-  if (!in_homes(b)) {
-    if (const auto rc = b.classes.find(w.room_type()); rc != b.classes.end()) {
-      out = rc->second.target;
-      out.insert(out.end(), rc->second.corr.begin(), rc->second.corr.end());
-    }
-    return out;
-  }
-  for (const auto& room : sim::room_types())
-    if (const auto rc = b.classes.find(room); rc != b.classes.end())
-      for (const auto* list : {&rc->second.target, &rc->second.corr})
-        for (const auto& c : *list)
-          if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
-  return out;
-}
-
 void load_worlds(Bench& b) {
   std::vector<const sim::ThorScene*> scenes;
   std::vector<int> homes;
@@ -175,8 +156,8 @@ void load_worlds(Bench& b) {
   b.cx = make_benchmark_context(b.model, b.data, scenes, co);
   for (size_t i = 0; i < b.worlds.size(); ++i) {
     const sim::SearchWorld& w = *b.worlds[i];
-    b.detectors.push_back(
-        std::make_unique<sim::DetectorSimulator>(w, b.params, b.options.ideal_detection, false_positive_classes(b, w)));
+    b.detectors.push_back(std::make_unique<sim::DetectorSimulator>(w, b.params, b.options.ideal_detection,
+                                                                   false_positive_classes(b.classes, w)));
     b.in_domain.push_back(b.cx.in_domain_for(w.scene()));
     std::map<std::string, TypeScores> rooms;
     if (in_homes(b))
@@ -359,6 +340,18 @@ std::vector<std::pair<std::string, std::string>> episode_targets_by_room(
     if (o.pickupable) first_room.emplace(o.type, world.room_type_of_object(static_cast<int>(i)));
   }
   for (const auto& [t, room] : first_room) out.emplace_back(t, room);
+  return out;
+}
+
+std::vector<std::string> false_positive_classes(const std::map<std::string, CosClasses>& classes,
+                                                const sim::SearchWorld& w) {
+  std::vector<std::string> out;
+  const bool home = !w.rooms().types.empty();
+  for (const auto& room : home ? sim::room_types() : std::vector<std::string>{w.room_type()})
+    if (const auto rc = classes.find(room); rc != classes.end())
+      for (const auto* list : {&rc->second.target, &rc->second.corr})
+        for (const auto& c : *list)
+          if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
   return out;
 }
 

@@ -181,21 +181,21 @@ std::optional<std::array<int, 2>> find_door(const RoomCells& r, bool north) {
 }
 
 // The home's objects: every room's, ids prefixed by the floorplan, positions shifted.
-ThorScene home_scene(const std::string& name, const std::array<RoomCells, 4>& rooms,
+ThorScene home_scene(const std::string& name, const std::array<const ThorScene*, 4>& rooms,
                      const std::array<std::array<int, 2>, 4>& shift, std::vector<std::string>& room_of_id) {
   ThorScene s;
   s.name = name;
   for (size_t i = 0; i < rooms.size(); ++i) {
     const Eigen::Vector3f d(static_cast<float>(shift[i][0] * kCell_m), 0, static_cast<float>(shift[i][1] * kCell_m));
-    const std::string prefix = rooms[i].scene.name + "/";
-    for (ThorObject o : rooms[i].scene.objects) {
+    const std::string prefix = rooms[i]->name + "/";
+    for (ThorObject o : rooms[i]->objects) {
       o.id = prefix + o.id;
       for (auto& p : o.parents) p = prefix + p;
       o.position += d;
       o.box_center += d;
       o.parent = -1;
       s.objects.push_back(std::move(o));
-      room_of_id.push_back(rooms[i].scene.name);
+      room_of_id.push_back(rooms[i]->name);
     }
   }
   std::vector<size_t> order(s.objects.size());
@@ -228,6 +228,17 @@ std::array<int, 4> home_bounds(const std::array<RoomCells, 4>& rooms, const std:
     grow(e, x[1] + shift[i][0], x[3] + shift[i][1]);
   }
   return {e[0] - 1, e[2] - 1, e[1] - e[0] + 3, e[3] - e[2] + 3};
+}
+
+// Each object's room index, from the floorplan it came from.
+std::vector<int> object_rooms(const std::vector<HomeRoom>& rooms, const std::vector<std::string>& room_of_id) {
+  std::vector<int> out;
+  for (const auto& name : room_of_id) {
+    int k = 0;
+    while (rooms[static_cast<size_t>(k)].floorplan != name) ++k;
+    out.push_back(k);
+  }
+  return out;
 }
 
 }  // namespace
@@ -270,7 +281,7 @@ Home load_home(const std::filesystem::path& data, int number, const HomeOptions&
   Home h;
   h.name = "Home" + std::to_string(number);
   std::vector<std::string> room_of_id;
-  h.scene = home_scene(h.name, rooms, shift, room_of_id);
+  h.scene = home_scene(h.name, {&rooms[0].scene, &rooms[1].scene, &rooms[2].scene, &rooms[3].scene}, shift, room_of_id);
   const auto b = home_bounds(rooms, shift, corridor);
   h.reachable = runtime::OccupancyGrid((b[0] - 0.5) * kCell_m, (b[1] - 0.5) * kCell_m, kCell_m, b[2], b[3],
                                        runtime::CellState::kOccupied);
@@ -310,11 +321,25 @@ Home load_home(const std::filesystem::path& data, int number, const HomeOptions&
       open(door[0] + dc, row);
     h.rooms.push_back(room);
   }
-  for (const auto& name : room_of_id) {
-    int k = 0;
-    while (h.rooms[static_cast<size_t>(k)].floorplan != name) ++k;
-    h.layout.of_object.push_back(k);
+  h.layout.of_object = object_rooms(h.rooms, room_of_id);
+  return h;
+}
+
+Home rearranged_home(const Home& home, const std::array<ThorScene, 4>& layouts) {
+  if (home.rooms.size() != 4) throw Error(home.name + ": a home has four rooms");
+  std::array<ThorScene, 4> turned;
+  std::array<std::array<int, 2>, 4> shift{};
+  for (size_t i = 0; i < 4; ++i) {
+    if (layouts[i].name != home.rooms[i].floorplan)
+      throw Error(home.name + ": expected a layout of " + home.rooms[i].floorplan + " for its " +
+                  home.rooms[i].room_type + ", got " + layouts[i].name);
+    turned[i] = oriented(layouts[i], kOrientations[home.rooms[i].orientation & 3]);
+    shift[i] = home.rooms[i].shift;
   }
+  Home h = home;
+  std::vector<std::string> room_of_id;
+  h.scene = home_scene(home.name, {&turned[0], &turned[1], &turned[2], &turned[3]}, shift, room_of_id);
+  h.layout.of_object = object_rooms(h.rooms, room_of_id);
   return h;
 }
 

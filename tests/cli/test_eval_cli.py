@@ -125,6 +125,31 @@ class HomesBenchmark(TempDirCase):
         # The build's word vectors give the prior its rooms (P(room | target)) unless told otherwise.
         self.assertEqual(d["settings"]["room_prior"], {"word_vectors": True, "sharpness": 50, "context_weight": 1})
 
+    def test_memory_days_in_a_whole_home(self):
+        thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan421.json")))
+        build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))
+        model = need(os.path.join(build, "link-thor101.safetensors"), "the build's default link model (scripts/build.sh)")
+        report = os.path.join(self.tmp, "m.json")
+        r = run("eval", "memory", "--model", model, "--data", thor, "--homes", "2-2", "--days", "2", "--starts", "1",
+                "--report", report, "-q")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            d = json.load(f)
+        self.assertEqual(d["settings"]["homes"], "2-2")
+        self.assertEqual(d["settings"]["max_steps"], 300)
+        self.assertTrue(d["settings"]["room_prior"]["word_vectors"])
+        self.assertEqual(d["refused"], [])  # a later day is the same home: its memory applies
+        episodes = d["episodes"]
+        self.assertEqual({e["scene"] for e in episodes}, {"Home2"})
+        # Every room's targets, each searched in the whole home on both days, with and without memory.
+        self.assertEqual({e["day"] for e in episodes}, {0, 1})
+        targets = {e["target"] for e in episodes}
+        self.assertGreaterEqual(len(targets), 8)
+        day0 = {(e["target"], e["method"]): e["steps"] for e in episodes if e["day"] == 0}
+        for t in targets:  # day 0 has an empty memory: the same search
+            self.assertEqual(day0[(t, "memory")], day0[(t, "no-memory")], t)
+        self.assertGreater(d["memory_records"]["Home2"], 0)
+
     def test_a_bad_home_set_is_refused(self):
         thor = os.path.dirname(os.path.dirname(need("thor/scenes/FloorPlan421.json")))
         build = os.path.dirname(os.path.dirname(os.environ["GNNAV_BIN"]))

@@ -132,6 +132,46 @@ TEST(HomeWorld, EveryRoomOpensOntoTheCorridorAndWallsBlockSightBetweenRooms) {
   EXPECT_EQ(open_rooms + closed_rooms, 120);
 }
 
+// A later day of a home (home_layouts.h moves objects within each room): the same grid, walls
+// and doors, and each room's objects turned and shifted as that room is. Day 0 is the home
+// itself; a moved object lands where home_position puts its new place; another floorplan's
+// layout is refused by name.
+TEST(HomeWorld, ALaterDaysLayoutKeepsTheHomeAndMovesItsObjectsWithTheirRooms) {
+  GNNAV_REQUIRE_SHARED("thor/scenes/FloorPlan421.json");
+  const Home h = load_home(thor(), 23);  // any home with a turned room exercises the turn
+  std::array<ThorScene, 4> rooms;
+  for (size_t i = 0; i < 4; ++i) rooms[i] = load_floorplan(thor(), home_floorplans(23)[i]);
+  const Home same = rearranged_home(h, rooms);
+  ASSERT_EQ(same.scene.objects.size(), h.scene.objects.size());
+  for (size_t k = 0; k < h.scene.objects.size(); ++k) {
+    EXPECT_EQ(same.scene.objects[k].id, h.scene.objects[k].id);
+    EXPECT_TRUE(same.scene.objects[k].position.isApprox(h.scene.objects[k].position, 1e-6f));
+    EXPECT_EQ(same.scene.objects[k].box_size, h.scene.objects[k].box_size);
+  }
+  EXPECT_EQ(same.layout.of_object, h.layout.of_object);
+  EXPECT_EQ(same.layout.walls, h.layout.walls);
+  for (size_t i = 0; i < 4; ++i) {
+    ThorObject* moved = nullptr;
+    for (auto& o : rooms[i].objects)
+      if (o.pickupable) moved = &o;
+    ASSERT_NE(moved, nullptr);
+    moved->position += Eigen::Vector3f(0.5f, 0, -0.25f);
+    const Home later = rearranged_home(h, rooms);
+    const int k = later.scene.find(rooms[i].name + "/" + moved->id);
+    ASSERT_GE(k, 0);
+    EXPECT_TRUE(later.scene.objects[static_cast<size_t>(k)].position.isApprox(
+        home_position(h.rooms[i], moved->position), 1e-5f));
+    EXPECT_EQ(later.layout.of_object[static_cast<size_t>(k)], static_cast<int>(i));
+  }
+  std::swap(rooms[0], rooms[1]);
+  try {
+    rearranged_home(h, rooms);
+    FAIL() << "a living room given for the kitchen was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("FloorPlan23"), std::string::npos) << e.what();
+  }
+}
+
 TEST(HomeWorld, TheRuleIsDeterministic) {
   GNNAV_REQUIRE_SHARED("thor/scenes/FloorPlan421.json");
   const Home a = load_home(thor(), 7), b = load_home(thor(), 7);

@@ -17,10 +17,10 @@ namespace {
 // 3-d vectors: the vocabulary lies around (1, 1, 0), the direction "kitchen" shares with every
 // household word; "garage" is (0, 0, 1); soap and sink lean one way, knife and countertop the other.
 models::WordVectors vectors() {
-  const std::vector<std::string> words = {"kitchen", "garage", "bathroom", "room", "plate", "soap",
-                                          "sink",    "knife",  "countertop", "cup"};
-  const std::vector<float> v = {1,   1,   0,   0,   0,   1,   0.2f, 1,   0.1f, 1,    0,   0.3f, 0.5f, 0.5f, 0.7f,
-                                0.3f, 1,  0.1f, 0.2f, 1,  0,   1,    0.3f, 0,  1,    0.2f, 0,    1,    1,    0.1f};
+  const std::vector<std::string> words = {"kitchen", "garage", "bathroom", "room",       "plate",
+                                          "soap",    "sink",   "knife",    "countertop", "cup"};
+  const std::vector<float> v = {1,    1, 0,    0,    0, 1, 0.2f, 1,    0.1f, 1, 0,    0.3f, 0.5f, 0.5f, 0.7f,
+                                0.3f, 1, 0.1f, 0.2f, 1, 0, 1,    0.3f, 0,    1, 0.2f, 0,    1,    1,    0.1f};
   return models::WordVectors::from_rows(3, words, v);
 }
 const std::vector<std::string> kVocabulary = {"cup", "countertop", "knife", "sink", "soap"};
@@ -49,7 +49,8 @@ TEST(RoomPrior, TheFurnitureTellsTwoRoomsOfOneNameApart) {
   EXPECT_GT(s[1], s[0]);
   RoomPriorOptions no_context;
   no_context.context_weight = 0;
-  const auto flat = RoomPrior(w, kVocabulary, no_context).shares("soap", {{"room", {"countertop"}}, {"room", {"sink"}}});
+  const auto flat =
+      RoomPrior(w, kVocabulary, no_context).shares("soap", {{"room", {"countertop"}}, {"room", {"sink"}}});
   EXPECT_DOUBLE_EQ(flat[0], flat[1]);
 }
 
@@ -86,7 +87,8 @@ KnownObject piece(const RuntimeModel& m, const char* label, float x, const char*
 TEST(ModelPrior, WeighsTheLikelyRoomFirstAndKeepsTheModelsOrderInsideEachRoom) {
   const auto model = RuntimeModel::load(::gnnav::testing::fixtures() / "models" / "tiny.safetensors");
   const std::vector<KnownObject> known = {piece(model, "countertop", 0, "kitchen"), piece(model, "sink", 3, "bathroom"),
-                                          piece(model, "cabinet", 0.5f, "kitchen"), piece(model, "stove", 9, "kitchen")};
+                                          piece(model, "cabinet", 0.5f, "kitchen"),
+                                          piece(model, "stove", 9, "kitchen")};
   const int32_t soap = *model.category("soap");
   ModelPrior plain(model, known, soap);
   const std::vector<Ranked> before = plain.rank();

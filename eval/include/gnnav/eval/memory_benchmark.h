@@ -29,6 +29,12 @@ namespace gnnav::eval {
 
 struct MemoryBenchmarkOptions {
   std::string floorplans = "21-30";  // sim::floorplan_range(); choose and tune on 1-20
+  // Whole homes instead (sim/home_world.h): a range of homes, "21-30"; each day every room of the
+  // home has that day's layout, and every target is searched in the whole home (its room type
+  // in the report is its room's). all_targets chooses the targets as for single floorplans.
+  std::string homes;
+  std::string room_vectors;  // in homes: the prior's P(room | target) (room_prior.h); empty: not weighed
+  runtime::RoomPriorOptions rooms;
   int days = 5;
   int starts = 3;                     // start poses per (floorplan, target), the same every day
   runtime::SearcherOptions searcher;  // the product's searcher: its max_steps is the budget, its

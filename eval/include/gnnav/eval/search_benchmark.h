@@ -149,6 +149,11 @@ std::vector<std::string> episode_targets(const std::map<std::string, CosClasses>
 std::vector<std::pair<std::string, std::string>> episode_targets_by_room(
     const std::map<std::string, CosClasses>& classes, const sim::SearchWorld& world, bool every_pickupable);
 
+// The false positives a world's detector draws: its room type's targets and correlated classes;
+// in a home every room type's, each class once.
+std::vector<std::string> false_positive_classes(const std::map<std::string, CosClasses>& classes,
+                                                const sim::SearchWorld& world);
+
 // The methods this build knows.
 const std::vector<std::string>& search_methods();
 

@@ -62,6 +62,11 @@ struct Home {
 // naming the file of a missing or malformed floorplan.
 Home load_home(const std::filesystem::path& data, int number, const HomeOptions& options = {});
 
+// The same home (its grid, walls and doors) with each room's objects from `layouts` (a later
+// day of that room's floorplan, home_layouts.h; kitchen, living room, bedroom, bathroom), turned
+// and shifted as the home's rooms are. Throws gnnav::Error for a layout of another floorplan.
+Home rearranged_home(const Home& home, const std::array<ThorScene, 4>& layouts);
+
 // The world of a home: its scene, grid and rooms (walls block sight, rates follow the rooms).
 SearchWorld make_home_world(const Home& home, SearchWorldOptions options = {});
 

@@ -27,7 +27,7 @@ namespace gnnav::runtime {
 struct RoomPriorOptions {
   double sharpness = 50.0;      // κ, chosen on homes 1-20 (docs/eval.md) of 12, 20, 30, 40, 50, 80, 100, 250
   double context_weight = 1.0;  // λ, of 0, 1 and 2 there
-  void validate() const;       // throws gnnav::Error: κ and λ finite numbers >= 0
+  void validate() const;        // throws gnnav::Error: κ and λ finite numbers >= 0
 };
 
 // A room as the map has it: its name and the types of the furniture it knows there.
