@@ -397,6 +397,43 @@ void draw_pictures(const Bench& b, const SearchBenchmarkReport& report) {
 
 }  // namespace
 
+namespace {
+
+// A home's rooms for the picture: each room's cells, labelled with its type and, for the
+// product, the first ranking's share of the room (the prior's P(room | target), room_prior.h).
+std::vector<runtime::SearchPicture::Region> room_regions(const sim::SearchWorld& w, const std::vector<int>& known,
+                                                         const SearcherAgent* agent) {
+  const sim::WorldRooms& rooms = w.rooms();
+  std::vector<runtime::SearchPicture::Region> out(rooms.types.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    out[i] = {rooms.types[i], {1 << 30, 1 << 30}, {-1, -1}};
+    std::replace(out[i].label.begin(), out[i].label.end(), '_', ' ');
+  }
+  const int width = w.grid().width();
+  for (size_t k = 0; k < rooms.of_cell.size(); ++k)
+    if (const int r = rooms.of_cell[k]; r >= 0) {
+      auto& g = out[static_cast<size_t>(r)];
+      const int col = static_cast<int>(k) % width, row = static_cast<int>(k) / width;
+      g.first = {std::min(g.first.col, col), std::min(g.first.row, row)};
+      g.last = {std::max(g.last.col, col), std::max(g.last.row, row)};
+    }
+  if (agent && !out.empty()) {
+    std::vector<double> share(out.size(), 0.0);
+    for (const auto& ra : agent->searcher().first_ranking())
+      if (const int t = agent->thor_object(ra.object);
+          t >= 0 && std::find(known.begin(), known.end(), t) != known.end())
+        if (const int r = rooms.of_object[static_cast<size_t>(t)]; r >= 0) share[static_cast<size_t>(r)] += ra.share;
+    for (size_t i = 0; i < out.size(); ++i) {
+      char s[16];
+      std::snprintf(s, sizeof s, " %.2f", share[i]);
+      out[i].label += s;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 runtime::SearchPicture episode_picture(const sim::SearchWorld& w, const sim::Episode& e, const std::string& method,
                                        const sim::EpisodeResult& r, const std::vector<int>& known,
                                        const SearcherAgent* agent) {
@@ -420,6 +457,7 @@ runtime::SearchPicture episode_picture(const sim::SearchWorld& w, const sim::Epi
         pic.objects[it->second].visit = static_cast<int>(v) + 1;
   }
   for (int o : w.objects_of_type(e.target)) pic.targets.push_back(w.cell_of(o));
+  pic.regions = room_regions(w, known, agent);
   char title[256];
   std::snprintf(title, sizeof title, "%s %s, %s: %s, %d steps, SPL %.2f", e.scene.c_str(), e.target.c_str(),
                 method.c_str(), r.success ? "success" : "failure", r.steps, r.spl);

@@ -79,6 +79,24 @@ void draw_cells(cv::Mat& img, const OccupancyGrid& grid, const PictureFrame& f) 
   cv::rectangle(img, cv::Rect(0, kHeader, f.map_w, f.map_h), cv::Scalar(0, 0, 0), 1);
 }
 
+void draw_regions(cv::Mat& img, const OccupancyGrid& grid, const PictureFrame& f,
+                  const std::vector<SearchPicture::Region>& regions) {
+  const int k = f.k;
+  const cv::Scalar outline(170, 110, 20);
+  for (const auto& r : regions) {
+    for (int row = std::max(r.first.row, f.r0); row <= std::min(r.last.row, f.r1); ++row)
+      for (int col = std::max(r.first.col, f.c0); col <= std::min(r.last.col, f.c1); ++col)
+        if (grid.contains({col, row}) && grid.at({col, row}) == CellState::kOccupied) {
+          const cv::Point c = f.centre({col, row});
+          cv::rectangle(img, cv::Rect(c.x - k / 2, c.y - k / 2, k, k), cv::Scalar(120, 120, 120), cv::FILLED);
+        }
+    const cv::Point top_left = f.centre({r.first.col, r.last.row}) - cv::Point(k / 2, k / 2);
+    const cv::Point bottom_right = f.centre({r.last.col, r.first.row}) + cv::Point(k / 2, k / 2);
+    cv::rectangle(img, top_left, bottom_right, outline, 2);
+    text(img, r.label, top_left + cv::Point(4, 16), 0.5, outline, 1);
+  }
+}
+
 // Colours span the ranking's own range: a model's probabilities are often close together.
 struct ProbabilityRange {
   double lo = 1, hi = 0;  // hi < lo: no candidate was drawn
@@ -163,6 +181,7 @@ void write_search_png(const std::filesystem::path& path, const OccupancyGrid& gr
   const int width = std::max(frame.map_w + kLegend, 9 * static_cast<int>(pic.title.size()) + 12);
   cv::Mat img(frame.map_h + kHeader, width, CV_8UC3, cv::Scalar(255, 255, 255));
   draw_cells(img, grid, frame);
+  draw_regions(img, grid, frame, pic.regions);
   const ProbabilityRange range(pic.objects);
   draw_path(img, frame, pic.path);
   draw_objects(img, frame, pic, range);

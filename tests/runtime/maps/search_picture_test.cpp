@@ -40,6 +40,26 @@ TEST(SearchPicture, CoversObjectsOutsideTheGridAndColoursTheBestCandidate) {
   EXPECT_FALSE(fs::exists(out.string() + ".tmp"));
 }
 
+// A home's rooms: what is not free inside a room is drawn as furniture, lighter than the wall
+// outside every room, and each room has its outline.
+TEST(SearchPicture, DrawsAHomesRoomsApartFromItsWalls) {
+  OccupancyGrid grid(0, 0, 0.25, 8, 4, CellState::kOccupied);
+  grid.set({1, 1}, CellState::kFree);
+  SearchPicture pic;
+  pic.pixels_per_cell = 10;
+  pic.regions = {{"kitchen 0.70", {0, 0}, {3, 3}}};
+  const fs::path out = fs::path(::testing::TempDir()) / "gnnav_search_picture_rooms.png";
+  write_search_png(out, grid, pic);
+  const cv::Mat img = cv::imread(out.string());
+  ASSERT_FALSE(img.empty());
+  const int header = img.rows - 6 * 10;
+  auto at = [&](Cell c) { return img.at<cv::Vec3b>(header + (4 - c.row) * 10 + 5, (c.col + 1) * 10 + 5); };
+  const cv::Vec3b furniture = at({2, 1}), wall = at({6, 1});
+  EXPECT_GT(furniture[0], wall[0] + 30);  // lighter grey inside the room
+  const cv::Vec3b edge = img.at<cv::Vec3b>(header + (4 - 0) * 10 + 9, (2 + 1) * 10 + 5);  // the room's bottom edge
+  EXPECT_NE(edge, furniture);
+}
+
 TEST(SearchPicture, RefusesAnEmptyGrid) {
   EXPECT_THROW(write_search_png(fs::path(::testing::TempDir()) / "x.png", OccupancyGrid(), SearchPicture{}), Error);
 }

@@ -19,7 +19,14 @@ struct SearchPicture {
     int rank = 0;             // 1 = best in the first ranking; 0: not ranked
     int visit = 0;            // 1 = visited first; 0: not visited
   };
+  // A room of a home: its cells (first and last column and row) outlined and labelled; what
+  // is not free inside is drawn as furniture, lighter than the walls between rooms.
+  struct Region {
+    std::string label;  // e.g. "bedroom 0.62": the room and the prior's share of it
+    Cell first, last;
+  };
   std::string title;            // drawn above the map
+  std::vector<Region> regions;  // a home's rooms; empty for one room
   std::vector<Object> objects;  // the known objects
   std::vector<Cell> path;       // cells driven, in order (the first is the start)
   std::vector<Cell> targets;    // where the target objects are
