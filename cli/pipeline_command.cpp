@@ -184,7 +184,7 @@ struct PipelineOutcome {
   dataset::CooccurrenceGraph graph;
   std::vector<RunResult> results;
   const RunResult* best = nullptr;  // into results
-  std::optional<JsonValue> search, plan, simulated;
+  std::optional<JsonValue> search, home_search, plan, simulated;
 };
 
 pipeline::PipelineConfig resolve_pipeline_config(const PipelineArgs& a) {
@@ -226,7 +226,7 @@ fs::path pipeline_embeddings(const pipeline::PipelineConfig& c) {
 
 // The scenes and data the config names, checked before any stage runs.
 void check_pipeline_inputs(const std::string& config_file, const pipeline::PipelineConfig& c) {
-  for (const auto& p : {c.search.scene, c.search.reachable, c.plan.scene, c.thor})
+  for (const auto& p : {c.search.scene, c.search.reachable, c.home_search.data, c.plan.scene, c.thor})
     if (!p.empty() && !fs::exists(p))
       throw Error((config_file.empty() ? std::string("gnnav pipeline") : config_file) + ": " + p.string() +
                   " does not exist");
@@ -446,6 +446,21 @@ std::optional<JsonValue> run_search(PipelineJob& job) {
   return JsonValue::parse(s, (job.out / "search.json").string());
 }
 
+// 5b. A search in a whole home with the exported model (the home's own budget and prior weight).
+std::optional<JsonValue> run_home_search(PipelineJob& job) {
+  const auto& h = job.config.home_search;
+  if (!h.enabled()) return std::nullopt;
+  const std::string home = std::to_string(h.home);
+  job.progress.stage("home search: " + h.target + " in Home" + home);
+  run_gnnav("home search",
+            {"search", "--model", job.exported.string(), "--home", home, "--data", h.data.string(), "--target",
+             h.target, "--vectors", job.embeddings.string(), "--room-vectors", job.embeddings.string(), "--png",
+             (job.out / "home-search.png").string(), "--json"},
+            job.logs / "home-search.log", job.out / "home-search.json.tmp");
+  const std::string s = publish_stage_output(job.out / "home-search.json.tmp", job.out / "home-search.json");
+  return JsonValue::parse(s, (job.out / "home-search.json").string());
+}
+
 // The config's goal parser, or one trained in the job's directory.
 fs::path plan_goal_parser(PipelineJob& job) {
   const pipeline::PipelineConfig& c = job.config;
@@ -511,6 +526,9 @@ void write_record(const PipelineJob& job, const PipelineOutcome& o, double total
       .field("model", job.exported.string());
   j.field("comparison", (out / "comparison.md").string());
   if (o.search) j.field("search", (out / "search.json").string()).field("search_png", (out / "search.png").string());
+  if (o.home_search)
+    j.field("home_search", (out / "home-search.json").string())
+        .field("home_search_png", (out / "home-search.png").string());
   if (o.plan)
     j.field("plan", (out / "plan.json").string()).field("plan_simulated", (out / "plan-simulated.json").string());
   j.end_object();
@@ -543,14 +561,20 @@ void print_runs_summary(const PipelineJob& job, const PipelineOutcome& o) {
                 o.best->heuristic.c_str(), "", o.best->heuristic_accuracy, o.best->heuristic_auc);
 }
 
-void print_search_summary(const PipelineJob& job, const JsonValue& search) {
+// One search's line: what, where, how it ended, and the picture; then its first ranking.
+void print_search_line(const char* stage, const std::string& target, const std::string& where, const JsonValue& search,
+                       const fs::path& json, const fs::path& png) {
   const JsonValue* areas = search.find("areas");
-  std::printf("  search    %s in %s: %s after %d steps, %zu areas   %s\n", job.config.search.target.c_str(),
-              job.config.search.scene.stem().string().c_str(),
+  std::printf("  %-9s %s in %s: %s after %d steps, %zu areas   %s\n", stage, target.c_str(), where.c_str(),
               search.find("found") != nullptr && search.find("found")->boolean() ? "found" : "not found",
-              static_cast<int>(search.required_number("steps", (job.out / "search.json").string())),
-              areas != nullptr ? areas->array().size() : size_t{0}, (job.out / "search.png").string().c_str());
-  print_ranking(search, (job.out / "search.json").string());
+              static_cast<int>(search.required_number("steps", json.string())),
+              areas != nullptr ? areas->array().size() : size_t{0}, png.string().c_str());
+  print_ranking(search, json.string());
+}
+
+void print_search_summary(const PipelineJob& job, const JsonValue& search) {
+  print_search_line("search", job.config.search.target, job.config.search.scene.stem().string(), search,
+                    job.out / "search.json", job.out / "search.png");
 }
 
 void print_plan_summary(const PipelineJob& job, const JsonValue& plan, const JsonValue& simulated) {
@@ -575,6 +599,9 @@ void summarise(const PipelineJob& job, const PipelineOutcome& o, double total) {
   print_runs_summary(job, o);
   std::printf("  model     %s (run %s)\n", job.exported.string().c_str(), o.best->dir.filename().string().c_str());
   if (o.search) print_search_summary(job, *o.search);
+  if (o.home_search)
+    print_search_line("home", job.config.home_search.target, "Home" + std::to_string(job.config.home_search.home),
+                      *o.home_search, job.out / "home-search.json", job.out / "home-search.png");
   if (o.plan) print_plan_summary(job, *o.plan, *o.simulated);
   std::printf("  record    %s, %s\n", (job.out / "pipeline.json").string().c_str(),
               (job.out / "comparison.md").string().c_str());
@@ -588,6 +615,7 @@ void run_pipeline(const PipelineArgs& a) {
   o.best = &export_best(job, o.results);
   write_comparison(job, o.results, *o.best);
   o.search = run_search(job);
+  o.home_search = run_home_search(job);
   run_plan(job, o);
   const double total = job.progress.seconds();
   write_record(job, o, total);

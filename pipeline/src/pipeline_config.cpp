@@ -195,6 +195,21 @@ void parse_search_section(const Reader& r, const YAML::Node& s, PipelineConfig& 
                            : c.search.scene.parent_path().parent_path() / "reachable" / c.search.scene.filename();
 }
 
+void parse_home_search_section(const Reader& r, const YAML::Node& s, PipelineConfig& c) {
+  r.map(s, "home_search");
+  r.keys(s, "home_search", {"home", "data", "target"});
+  for (const char* k : {"home", "data", "target"})
+    if (!s[k]) throw r.error(s.Mark(), std::string("home_search: needs ") + k + ":");
+  const std::string home = r.scalar(s["home"], "home_search.home");
+  int n = 0;
+  if (home.empty() || home.size() > 2 || home.find_first_not_of("0123456789") != std::string::npos ||
+      (n = std::stoi(home)) < 1 || n > 30)
+    throw r.error(s["home"].Mark(), "home_search.home: expected a home from 1 to 30, got '" + home + "'");
+  c.home_search.home = n;
+  c.home_search.data = r.path(s["data"], "home_search.data");
+  c.home_search.target = r.scalar(s["target"], "home_search.target");
+}
+
 void parse_plan_section(const Reader& r, const YAML::Node& p, PipelineConfig& c) {
   r.map(p, "plan");
   r.keys(p, "plan", {"scene", "instruction", "goal_parser", "templates", "open_containers"});
@@ -221,13 +236,15 @@ PipelineConfig parse_pipeline_config(const std::string& text, const fs::path& fi
   if (root.IsNull()) return c;  // an empty file: every default
   try {
     r.map(root, "the config");
-    r.keys(root, "the config", {"name", "out", "graph", "embeddings", "train", "sweep", "evaluate", "search", "plan"});
+    r.keys(root, "the config",
+           {"name", "out", "graph", "embeddings", "train", "sweep", "evaluate", "search", "home_search", "plan"});
     parse_config_header(r, root, c);
     if (const YAML::Node g = root["graph"]) parse_graph_section(r, g, c);
     if (const YAML::Node t = root["train"]) parse_train_section(r, t, c);
     if (const YAML::Node s = root["sweep"]) parse_sweep_section(r, s, c);
     if (const YAML::Node e = root["evaluate"]) parse_evaluate_section(r, e, c);
     if (const YAML::Node s = root["search"]) parse_search_section(r, s, c);
+    if (const YAML::Node h = root["home_search"]) parse_home_search_section(r, h, c);
     if (const YAML::Node p = root["plan"]) parse_plan_section(r, p, c);
   } catch (const YAML::Exception& e) {
     throw r.error(e.mark, e.msg);

@@ -108,6 +108,8 @@ class Sweeps(TempDirCase):
             ("graph: {source: wikipedia}\n", ":1:17:", "expected sample, vg or counts"),
             ("train: [1, 2\n", ":2:", "not valid YAML"),
             ("train: {epochs: 3}\nsweep: {epochs: [1, 2]}\n", ":2:9:", "also fixed under train"),
+            ("home_search: {home: 31, data: ., target: Book}\n", ":1:21:", "expected a home from 1 to 30"),
+            ("home_search: {home: 2}\n", ":1:14:", "home_search: needs data:"),
         ]
         for text, where, what in cases:
             with self.subTest(text=text):
@@ -136,6 +138,7 @@ class RealData(TempDirCase):
         with open(cfg, "w") as f:
             f.write(f"name: real\nembeddings: {EMB}\ngraph: {{source: counts, files: [{counts}]}}\n"
                     f"evaluate: {{thor: {thor}}}\nsearch: {{scene: {thor}/scenes/FloorPlan1.json, target: Mug}}\n"
+                    f"home_search: {{home: 1, data: {thor}, target: SoapBar}}\n"
                     + ("train: {epochs: 20, heuristics: cheap}\n" if SANITIZED else ""))  # a tenth of the epochs there
         p = run("pipeline", "--config", cfg, "--out", os.path.join(self.tmp, "job"), timeout=900)
         self.assertEqual(p.returncode, 0, p.stderr)
@@ -147,6 +150,11 @@ class RealData(TempDirCase):
         self.assertIn("THOR", p.stdout)
         search = json.load(open(os.path.join(self.tmp, "job", "search.json")))
         self.assertEqual(search["scene"], "FloorPlan1")
+        # The summary shows one search in a whole home too, with its picture.
+        home = json.load(open(os.path.join(self.tmp, "job", "home-search.json")))
+        self.assertEqual(home["scene"], "Home1")
+        self.assertIn("home      SoapBar in Home1:", p.stdout)
+        self.assertTrue(os.path.exists(os.path.join(self.tmp, "job", "home-search.png")))
 
 
 if __name__ == "__main__":

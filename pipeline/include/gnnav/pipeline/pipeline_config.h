@@ -39,6 +39,13 @@ struct PipelineConfig {
     std::string target;
     bool enabled() const { return !scene.empty(); }
   } search;
+  // And one search in a whole home (sim/home_world.h): home N of the thor data directory.
+  struct HomeSearch {
+    int home = 0;                // 1-30 (1-20 tune, 21-30 test)
+    std::filesystem::path data;  // the thor data directory (scenes/, reachable/)
+    std::string target;
+    bool enabled() const { return home > 0; }
+  } home_search;
   struct Plan {
     std::filesystem::path scene;  // its reachable positions are at ../reachable/<same name>
     std::string instruction;
