@@ -86,10 +86,17 @@ std::string trace_json(const sim::SearchWorld& w, const eval::SearcherAgent& age
   j.field("resolution", g.resolution()).field("width", g.width()).field("height", g.height());
   j.key("cells").begin_array();
   for (runtime::CellState c : g.cells()) j.value(static_cast<int>(c));
-  j.end_array().end_object();
+  j.end_array();
+  if (!w.walls().empty()) {  // a home's walls: they block sight (the searcher's map has them too)
+    j.key("walls").begin_array();
+    for (char c : w.walls()) j.value(static_cast<int>(c));
+    j.end_array();
+  }
+  j.end_object();
   j.key("known").begin_array();
   for (const runtime::KnownObject& k : map.known()) {
     j.begin_object().field("label", k.label).field("key", k.key).field("parent", k.parent);
+    if (!k.room.empty()) j.field("room", k.room);
     j.key("position").begin_array().value(k.position.x()).value(k.position.y()).value(k.position.z()).end_array();
     j.key("box_min").begin_array().value(k.box->min.x()).value(k.box->min.y()).value(k.box->min.z()).end_array();
     j.key("box_max").begin_array().value(k.box->max.x()).value(k.box->max.y()).value(k.box->max.z()).end_array();

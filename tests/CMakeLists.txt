@@ -174,7 +174,7 @@ gnnav_cli_test(cli.instructions test_goal_cli.Instructions.test_table_two_on_the
 gnnav_cli_test(cli.instructions.contract test_goal_cli.Instructions.test_the_contract_commands_use_the_builds_models 600 80 ${vectors})
 gnnav_cli_test(cli.serve test_serve_cli 300 8)
 # One episode of the evaluation's agent replayed through the Python module and serve.
-gnnav_cli_test(cli.search.replay test_search_replay 300 10 ${GNNAV_PYTHON_TEST_ENV})
+gnnav_cli_test(cli.search.replay test_search_replay 300 10 ${GNNAV_PYTHON_TEST_ENV} ${vectors})
 gnnav_cli_test(cli.crash_safety test_crash_safety 1200 120 ${vectors})
 gnnav_cli_test(cli.pipeline.sample test_pipeline_cli.EmbeddedDefault 900 180 ${vectors})
 gnnav_cli_test(cli.pipeline.sweeps test_pipeline_cli.Sweeps 900 60 ${vectors})

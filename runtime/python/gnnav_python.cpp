@@ -273,6 +273,7 @@ KnownObject known_object(const py::dict& d) {
   if (lo) k.box = Box3{vec3(*lo), vec3(*hi)};
   k.key = d.contains("key") ? d["key"].cast<std::string>() : "";
   k.parent = d.contains("parent") ? d["parent"].cast<int>() : -1;
+  k.room = d.contains("room") ? d["room"].cast<std::string>() : "";
   return k;
 }
 
@@ -352,6 +353,28 @@ void bind_grid(py::module_& m) {
       "A class's rates from a detector profile (CSV: class, TP_rate, FP_rate, dist[, scene_type]).");
 }
 
+void bind_room_prior(py::module_& m) {
+  py::class_<RoomPrior>(m, "RoomPrior",
+                        "P(room | target) from word vectors: which room of a home the target is likely in.")
+      .def(py::init([](const RuntimeModel& mo, const models::WordVectors& wv, double sharpness, double context) {
+             RoomPriorOptions o;
+             o.sharpness = sharpness;
+             o.context_weight = context;
+             return std::make_unique<RoomPrior>(wv, mo.vocabulary(), o);
+           }),
+           py::arg("model"), py::arg("vectors"), py::arg("sharpness") = RoomPriorOptions{}.sharpness,
+           py::arg("context_weight") = RoomPriorOptions{}.context_weight, py::keep_alive<1, 3>())
+      .def(
+          "shares",
+          [](const RoomPrior& r, const std::string& target,
+             const std::vector<std::pair<std::string, std::vector<std::string>>>& rooms) {
+            std::vector<MapRoom> map;
+            for (const auto& [name, furniture] : rooms) map.push_back({name, furniture});
+            return r.shares(target, map);
+          },
+          py::arg("target"), py::arg("rooms"), "rooms: (name, [furniture types]) pairs; returns P(room | target) each");
+}
+
 void bind_searcher(py::module_& m) {
   m.def(
       "searcher_options",
@@ -364,15 +387,21 @@ void bind_searcher(py::module_& m) {
   py::class_<Searcher>(m, "Searcher", "The searcher the robot runs: one step() per frame, the next action and goal.")
       .def(
           py::init([](const RuntimeModel& mo, const OccupancyGrid& grid, const std::vector<py::dict>& known, int target,
-                      const std::string& label, std::optional<py::dict> detector, std::optional<py::dict> options) {
+                      const std::string& label, std::optional<py::dict> detector, std::optional<py::dict> options,
+                      const RoomPrior* rooms, const std::vector<int>& walls) {
             std::vector<KnownObject> k;
             for (const auto& d : known) k.push_back(known_object(d));
             const SearcherOptions o = searcher_options(options);
-            auto map = std::make_shared<const SearchMap>(grid, std::move(k), detector_rates(detector), o.map);
-            return make_model_searcher(mo, std::move(map), target, label, o);
+            auto map = std::make_shared<const SearchMap>(grid, std::move(k), detector_rates(detector), o.map,
+                                                         std::vector<char>(walls.begin(), walls.end()));
+            return make_model_searcher(mo, std::move(map), target, label, o, rooms);
           }),
           py::arg("model"), py::arg("grid"), py::arg("known"), py::arg("target"), py::arg("target_label"),
-          py::arg("detector") = py::none(), py::arg("options") = py::none(), py::keep_alive<1, 2>())
+          py::arg("detector") = py::none(), py::arg("options") = py::none(), py::arg("rooms") = nullptr,
+          py::arg("walls") = std::vector<int>{}, py::keep_alive<1, 2>(), py::keep_alive<1, 9>(),
+          "known: dicts of label, category, position and optionally box_min/box_max, key, parent and room (the "
+          "room of the home it stands in); rooms: a RoomPrior, to weigh the rooms the known objects name; walls: one 0 "
+          "or 1 per grid cell, a home's walls (they block sight)")
       .def(
           "step",
           [](Searcher& s, std::array<double, 3> pose, const std::vector<py::dict>& detections) {
@@ -413,5 +442,6 @@ PYBIND11_MODULE(gnnav, m) {
   bind_home_memory(m);
   bind_search_session(m);
   bind_grid(m);
+  bind_room_prior(m);
   bind_searcher(m);
 }

@@ -25,7 +25,10 @@ class ServeProtocol::Impl {
         model_(labelled_.model()),
         mapper_(&labelled_.mapper()),
         memory_(a.allow_save),
-        searcher_(model_, *mapper_) {}
+        rooms_(labelled_.vectors()
+                   ? std::optional<runtime::RoomPrior>(std::in_place, *labelled_.vectors(), model_.vocabulary())
+                   : std::nullopt),
+        searcher_(model_, *mapper_, rooms_ ? &*rooms_ : nullptr) {}
 
   // Handles one request line; always returns one response line.
   std::string handle(std::string_view line) {
@@ -46,7 +49,7 @@ class ServeProtocol::Impl {
       else if (op == "start")
         start(req, out);
       else if (op == "search_start")
-        searcher_.start(req, scene_, grid_, out);
+        searcher_.start(req, scene_, grid_, walls_, out);
       else if (op == "search_step")
         searcher_.step(req, out);
       else if (op == "next_area")
@@ -181,11 +184,16 @@ class ServeProtocol::Impl {
     out.key("objects").begin_array();
     for (const JsonValue& o : objs.array()) {
       const runtime::Detection d = detection(o, scene_.size());
-      runtime::SceneObject so{d.label, d.category, d.position, std::nullopt, d.stationary, d.parent, {}};
+      runtime::SceneObject so{d.label, d.category, d.position, std::nullopt, d.stationary, d.parent, {}, {}};
       if (const JsonValue* k = o.find("key")) {
         if (!k->is(JsonValue::Type::kString))
           throw Error("request: \"key\" must be a string (the map's name for the object)");
         so.key = k->string();
+      }
+      if (const JsonValue* r = o.find("room")) {
+        if (!r->is(JsonValue::Type::kString))
+          throw Error("request: \"room\" must be a string (the room of the home the object stands in)");
+        so.room = r->string();
       }
       so.box = box(o);
       const int new_id = scene_.add(so);
@@ -276,8 +284,10 @@ class ServeProtocol::Impl {
     const JsonValue* inline_grid = req.find("grid");
     if ((thor != nullptr) + (ros != nullptr) + (inline_grid != nullptr) != 1)
       throw Error("request: set_map needs exactly one of \"thor_reachable\" or \"ros_map\" (a file path) or \"grid\"");
+    walls_.clear();
     if (inline_grid != nullptr) {
       grid_ = grid_of(*inline_grid);
+      walls_ = walls_of(*inline_grid, *grid_);
     } else {
       const JsonValue& path = thor != nullptr ? *thor : *ros;
       if (!path.is(JsonValue::Type::kString)) throw Error("request: the map path must be a string");
@@ -287,6 +297,21 @@ class ServeProtocol::Impl {
     if (inflate > 0) grid_ = grid_->inflate(inflate);
     out.field("width", grid_->width()).field("height", grid_->height()).field("resolution", grid_->resolution());
     out.field("free_cells", static_cast<uint64_t>(grid_->count(runtime::CellState::kFree)));
+  }
+
+  // A home's walls, optional in an inline grid: "walls", one 0 or 1 per cell (they block sight).
+  static std::vector<char> walls_of(const JsonValue& g, const runtime::OccupancyGrid& grid) {
+    const JsonValue* w = g.find("walls");
+    if (w == nullptr) return {};
+    if (!w->is(JsonValue::Type::kArray) || w->array().size() != grid.cells().size())
+      throw Error("request: grid \"walls\" must hold width x height values");
+    std::vector<char> out;
+    for (const JsonValue& c : w->array()) {
+      if (!c.is(JsonValue::Type::kNumber) || !(c.number() == 0 || c.number() == 1))
+        throw Error("request: grid wall " + std::to_string(out.size()) + " must be 0 or 1");
+      out.push_back(static_cast<char>(c.number()));
+    }
+    return out;
   }
 
   static runtime::OccupancyGrid grid_of(const JsonValue& g) {
@@ -373,7 +398,9 @@ class ServeProtocol::Impl {
   runtime::SceneGraph scene_;
   std::unique_ptr<runtime::SearchSession> session_;
   std::optional<runtime::OccupancyGrid> grid_;
+  std::vector<char> walls_;  // per grid cell, a home's walls (empty: none)
   ServeMemory memory_;
+  std::optional<runtime::RoomPrior> rooms_;  // with word vectors: the rooms a map names are weighed
   ServeSearcher searcher_;
 };
 

@@ -87,7 +87,8 @@ void write_pose(JsonWriter& out, const runtime::OccupancyGrid& g, const runtime:
 }  // namespace
 
 void ServeSearcher::start(const JsonValue& req, const runtime::SceneGraph& known,
-                          const std::optional<runtime::OccupancyGrid>& grid, JsonWriter& out) {
+                          const std::optional<runtime::OccupancyGrid>& grid, const std::vector<char>& walls,
+                          JsonWriter& out) {
   if (!grid) throw Error("request: no map (send set_map first)");
   if (known.size() == 0) throw Error("request: no known objects (send add_objects first)");
   const JsonValue& t = member(req, "target");
@@ -97,8 +98,9 @@ void ServeSearcher::start(const JsonValue& req, const runtime::SceneGraph& known
     throw Error("request: the target \"" + t.string() + "\" does not map onto the model's vocabulary");
   const runtime::SearcherOptions options = options_of(req);
   const runtime::DetectorRates rates = rates_of(req, t.string());
-  auto map = std::make_shared<const runtime::SearchMap>(*grid, runtime::known_objects_of(known), rates, options.map);
-  searcher_ = runtime::make_model_searcher(model_, std::move(map), m.category, t.string(), options);
+  auto map =
+      std::make_shared<const runtime::SearchMap>(*grid, runtime::known_objects_of(known), rates, options.map, walls);
+  searcher_ = runtime::make_model_searcher(model_, std::move(map), m.category, t.string(), options, rooms_);
   labels_.clear();
   for (int i = 0; i < known.size(); ++i) labels_.push_back(known.object(i).label);
   out.key("target").begin_object().field("category", m.category).field("category_name", m.category_name);

@@ -10,6 +10,9 @@ from cli_support import BIN, need
 # A development floorplan (1-20 and their 200/300/400 kin), never a test one: a living room
 # where the Book takes three areas and a verified sighting with COS-POMDP's noisy detector.
 FLOORPLAN, TARGET, SEED = "FloorPlan201", "Book", 1
+# And a development home (1-20): the walls block sight and the rooms are weighed by the word
+# vectors, so the front ends must take both to drive the same searcher.
+HOME, HOME_TARGET = 1, "SoapBar"
 
 
 def child_env():
@@ -32,10 +35,29 @@ def record(model, tmp):
         return json.load(f)
 
 
+def record_home(model, tmp, vectors):
+    """The same in a whole home, the word vectors mapping labels and weighing the rooms."""
+    trace = os.path.join(tmp, "home-trace.json")
+    r = subprocess.run([BIN, "search", "--model", model, "--home", str(HOME), "--data", need("thor"),
+                        "--target", HOME_TARGET, "--seed", str(SEED), "--trace", trace, "--vectors", vectors,
+                        "--room-vectors", vectors, "--detector-profile", need("thor/cos_pomdp/detector_params.csv")],
+                       capture_output=True, text=True, timeout=300, env=child_env())
+    assert r.returncode == 0, r.stderr
+    with open(trace) as f:
+        return json.load(f)
+
+
 def known_objects(trace):
-    """The known furniture as the front ends take it: label, position, box, key, parent."""
-    return [{"label": k["label"], "position": k["position"], "box_min": k["box_min"], "box_max": k["box_max"],
-             "key": k["key"], "parent": k["parent"]} for k in trace["known"]]
+    """The known furniture as the front ends take it: label, position, box, key, parent (and in a
+    home, its room)."""
+    out = []
+    for k in trace["known"]:
+        o = {"label": k["label"], "position": k["position"], "box_min": k["box_min"], "box_max": k["box_max"],
+             "key": k["key"], "parent": k["parent"]}
+        if "room" in k:
+            o["room"] = k["room"]
+        out.append(o)
+    return out
 
 
 def after(pose, action, resolution):

@@ -16,6 +16,52 @@ except ImportError:
     gnnav = None
 
 
+def replay_in_python(case, t, model_path, vectors=None):
+    """Drives the Python module's searcher through the trace's frames; every decision must match."""
+    if gnnav is None:
+        case.fail("the gnnav Python module is not importable (PYTHONPATH)")
+    model = gnnav.Model(model_path)
+    wv = gnnav.WordVectors(vectors) if vectors else None
+    mapper = gnnav.LabelMapper(model, wv, ai2thor_aliases=True)
+    g = t["grid"]
+    grid = gnnav.OccupancyGrid(g["origin_x"], g["origin_z"], g["resolution"], g["width"], g["height"], g["cells"])
+    known = search_replay.known_objects(t)
+    for k in known:
+        k["category"] = mapper.map(k["label"])["category"]
+    searcher = gnnav.Searcher(model, grid, known, mapper.map(t["target"])["category"], t["target"],
+                              detector=t["detector"], options=t["options"],
+                              rooms=gnnav.RoomPrior(model, wv) if wv else None, walls=g.get("walls", []))
+    case.assertEqual(searcher.options, t["options"])
+    for i, f in enumerate(t["frames"]):
+        ds = [{"label": d["label"], "category": mapper.map(d["label"])["category"], "position": d["position"]}
+              for d in f["detections"]]
+        d = searcher.step(f["pose"], ds)
+        got = (d["phase"], d["action"] or "", list(d["goal"]))
+        case.assertEqual(got, (f["phase"], f["action"], f["goal"]), f"frame {i}")
+    case.assertTrue(searcher.found)
+
+
+def replay_in_serve(case, t, model_path, vectors=None):
+    """The same through `gnnav serve`, one request per frame."""
+    requests = [{"op": "set_map", "grid": t["grid"]},
+                {"op": "add_objects", "objects": [dict(k, stationary=True) for k in search_replay.known_objects(t)]},
+                {"op": "search_start", "target": t["target"], "options": t["options"], "detector": t["detector"]}]
+    requests += [{"op": "search_step", "pose": f["pose"], "detections": f["detections"]} for f in t["frames"]]
+    args = [BIN, "serve", "--model", model_path, "--ai2thor-aliases"] + (["--vectors", vectors] if vectors else [])
+    r = subprocess.run(args, input="".join(json.dumps(q) + "\n" for q in requests), capture_output=True, text=True,
+                       timeout=300, env=search_replay.child_env())
+    case.assertEqual(r.returncode, 0, r.stderr)
+    answers = [json.loads(line) for line in r.stdout.splitlines()]
+    case.assertEqual(len(answers), len(requests))
+    for a in answers[:3]:
+        case.assertTrue(a["ok"], a)
+    case.assertEqual(answers[2]["options"], t["options"])
+    for i, (f, a) in enumerate(zip(t["frames"], answers[3:])):
+        case.assertTrue(a["ok"], a)
+        case.assertEqual((a["phase"], a["action"], a["goal"]), (f["phase"], f["action"], f["goal"]), f"frame {i}")
+    case.assertTrue(answers[-1]["found"])
+
+
 class Replay(TempDirCase):
     @classmethod
     def setUpClass(cls):
@@ -31,46 +77,10 @@ class Replay(TempDirCase):
         self.assertEqual(s["phases"], ["approaching", "found", "searching", "verifying"])
 
     def test_python_drives_the_same_searcher(self):
-        if gnnav is None:
-            self.fail("the gnnav Python module is not importable (PYTHONPATH)")
-        t = self.trace
-        model = gnnav.Model(self.model)
-        mapper = gnnav.LabelMapper(model, ai2thor_aliases=True)
-        g = t["grid"]
-        grid = gnnav.OccupancyGrid(g["origin_x"], g["origin_z"], g["resolution"], g["width"], g["height"], g["cells"])
-        known = search_replay.known_objects(t)
-        for k in known:
-            k["category"] = mapper.map(k["label"])["category"]
-        searcher = gnnav.Searcher(model, grid, known, mapper.map(t["target"])["category"], t["target"],
-                                  detector=t["detector"], options=t["options"])
-        self.assertEqual(searcher.options, t["options"])
-        for i, f in enumerate(t["frames"]):
-            ds = [{"label": d["label"], "category": mapper.map(d["label"])["category"], "position": d["position"]}
-                  for d in f["detections"]]
-            d = searcher.step(f["pose"], ds)
-            got = (d["phase"], d["action"] or "", list(d["goal"]))
-            self.assertEqual(got, (f["phase"], f["action"], f["goal"]), f"frame {i}")
-        self.assertTrue(searcher.found)
+        replay_in_python(self, self.trace, self.model)
 
     def test_serve_drives_the_same_searcher(self):
-        t = self.trace
-        requests = [{"op": "set_map", "grid": t["grid"]},
-                    {"op": "add_objects", "objects": [dict(k, stationary=True) for k in search_replay.known_objects(t)]},
-                    {"op": "search_start", "target": t["target"], "options": t["options"], "detector": t["detector"]}]
-        requests += [{"op": "search_step", "pose": f["pose"], "detections": f["detections"]} for f in t["frames"]]
-        r = subprocess.run([BIN, "serve", "--model", self.model, "--ai2thor-aliases"],
-                           input="".join(json.dumps(q) + "\n" for q in requests), capture_output=True, text=True, timeout=120,
-                           env=search_replay.child_env())
-        self.assertEqual(r.returncode, 0, r.stderr)
-        answers = [json.loads(line) for line in r.stdout.splitlines()]
-        self.assertEqual(len(answers), len(requests))
-        for a in answers[:3]:
-            self.assertTrue(a["ok"], a)
-        self.assertEqual(answers[2]["options"], t["options"])
-        for i, (f, a) in enumerate(zip(t["frames"], answers[3:])):
-            self.assertTrue(a["ok"], a)
-            self.assertEqual((a["phase"], a["action"], a["goal"]), (f["phase"], f["action"], f["goal"]), f"frame {i}")
-        self.assertTrue(answers[-1]["found"])
+        replay_in_serve(self, self.trace, self.model)
 
     def test_serve_refuses_bad_searcher_options(self):
         t = self.trace
@@ -88,6 +98,32 @@ class Replay(TempDirCase):
         self.assertIn("no_such_knob", answers[3]["error"])
         self.assertRegex(answers[4]["error"], r"p\.csv.*line 2")
         self.assertFalse(any(a["ok"] for a in answers[2:]))
+
+
+class HomeReplay(TempDirCase):
+    """In a whole home the front ends take the walls (they block sight) and the rooms the known
+    furniture stands in (the prior weighs them): the same searcher, decision for decision."""
+
+    @classmethod
+    def setUpClass(cls):
+        build = os.path.dirname(os.path.dirname(BIN))
+        cls.model = need(os.path.join(build, "link-thor101.safetensors"), "the build's default link model (scripts/build.sh)")
+        cls.vectors = os.environ.get("GNNAV_EMBEDDINGS", "")
+
+    def setUp(self):
+        super().setUp()
+        if not os.path.exists(self.vectors):
+            self.fail("no word vectors at GNNAV_EMBEDDINGS (scripts/build.sh imports them)")
+        self.trace = search_replay.record_home(self.model, self.tmp, self.vectors)
+        self.assertIn("walls", self.trace["grid"])
+        self.assertEqual({k["room"] for k in self.trace["known"]}, {"kitchen", "living room", "bedroom", "bathroom"})
+        self.assertGreater(len(self.trace["frames"]), 20)
+
+    def test_python_drives_the_same_searcher_in_a_home(self):
+        replay_in_python(self, self.trace, self.model, self.vectors)
+
+    def test_serve_drives_the_same_searcher_in_a_home(self):
+        replay_in_serve(self, self.trace, self.model, self.vectors)
 
 
 if __name__ == "__main__":

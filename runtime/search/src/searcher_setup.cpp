@@ -93,16 +93,17 @@ std::vector<KnownObject> known_objects_of(const SceneGraph& scene) {
   std::vector<KnownObject> out;
   for (int i = 0; i < scene.size(); ++i) {
     const SceneObject& o = scene.object(i);
-    out.push_back({o.label, o.category, o.position, o.box, o.key, o.parent, /*room: a scene graph names none*/ {}});
+    out.push_back({o.label, o.category, o.position, o.box, o.key, o.parent, o.room});
   }
   return out;
 }
 
 std::unique_ptr<Searcher> make_model_searcher(const RuntimeModel& model, std::shared_ptr<const SearchMap> map,
                                               int32_t target_category, std::string target_label,
-                                              const SearcherOptions& options) {
+                                              const SearcherOptions& options, const RoomPrior* rooms) {
   if (!map) throw Error("searcher: no map given");
   auto prior = std::make_unique<ModelPrior>(model, map->known(), target_category, true);
+  if (rooms) prior->use_rooms(*rooms, target_label);
   return std::make_unique<Searcher>(std::move(map), std::move(prior), target_category, std::move(target_label),
                                     options);
 }

@@ -117,8 +117,9 @@ SceneGraph room() {
 
 TEST(SceneGraph, JoinsCloseObjectsAndReceptacles) {
   SceneGraph s;
-  SceneObject a{"bed", 1, {0, 0, 0}, std::nullopt, true, -1, {}},
-      b{"pillow", 2, {0.5f, 0, 0}, std::nullopt, false, -1, {}}, c{"book", 3, {3, 0, 0}, std::nullopt, false, 0, {}};
+  SceneObject a{"bed", 1, {0, 0, 0}, std::nullopt, true, -1, {}, {}},
+      b{"pillow", 2, {0.5f, 0, 0}, std::nullopt, false, -1, {}, {}},
+      c{"book", 3, {3, 0, 0}, std::nullopt, false, 0, {}, {}};
   s.add(a);
   s.add(b);
   s.add(c);

@@ -19,6 +19,7 @@
 #include "gnnav/common/json_writer.h"
 #include "gnnav/runtime/label_mapper.h"
 #include "gnnav/runtime/occupancy_grid.h"
+#include "gnnav/runtime/room_prior.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/scene_graph.h"
 #include "gnnav/runtime/searcher.h"
@@ -27,16 +28,20 @@ namespace gnnav::serve {
 
 class ServeSearcher {
  public:
-  ServeSearcher(const runtime::RuntimeModel& model, const runtime::LabelMapper& mapper)
-      : model_(model), mapper_(mapper) {}
+  // `rooms` (may be null): the prior's P(room | target) for known objects that name their room.
+  ServeSearcher(const runtime::RuntimeModel& model, const runtime::LabelMapper& mapper,
+                const runtime::RoomPrior* rooms = nullptr)
+      : model_(model), mapper_(mapper), rooms_(rooms) {}
+  // `walls`: per grid cell, what blocks sight beyond the known boxes (a home's walls; may be empty).
   void start(const JsonValue& req, const runtime::SceneGraph& known, const std::optional<runtime::OccupancyGrid>& grid,
-             JsonWriter& out);
+             const std::vector<char>& walls, JsonWriter& out);
   void step(const JsonValue& req, JsonWriter& out);
   void reset() { searcher_.reset(), labels_.clear(); }
 
  private:
   const runtime::RuntimeModel& model_;
   const runtime::LabelMapper& mapper_;
+  const runtime::RoomPrior* rooms_;
   std::unique_ptr<runtime::Searcher> searcher_;
   std::vector<std::string> labels_;  // the known objects' labels, by area
 };

@@ -26,6 +26,7 @@ struct SceneObject {
   bool stationary = false;  // furniture and fixtures: the places the robot searches
   int parent = -1;          // id of the receptacle it is in or on, or -1
   std::string key;          // the map's name for this instance, stable across days (home_memory.h); may be empty
+  std::string room;         // the room of a home it stands in ("kitchen"), as the map names it; may be empty
 };
 
 struct SceneGraphOptions {

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "gnnav/runtime/room_prior.h"
 #include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/searcher.h"
 
@@ -34,9 +35,10 @@ void set_searcher_option(SearcherOptions& options, std::string_view name, double
 std::vector<KnownObject> known_objects_of(const SceneGraph& scene);
 
 // The product's searcher: the learned prior (ModelPrior, updated with what the robot sees) over
-// `map`. `model` must outlive it. Throws gnnav::Error for bad options.
+// `map`, with its rooms weighed by `rooms` when given and the map names them (KnownObject::room;
+// ModelPrior::use_rooms). `model` and `rooms` must outlive it. Throws gnnav::Error for bad options.
 std::unique_ptr<Searcher> make_model_searcher(const RuntimeModel& model, std::shared_ptr<const SearchMap> map,
                                               int32_t target_category, std::string target_label,
-                                              const SearcherOptions& options = {});
+                                              const SearcherOptions& options = {}, const RoomPrior* rooms = nullptr);
 
 }  // namespace gnnav::runtime
