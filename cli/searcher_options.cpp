@@ -6,6 +6,14 @@
 #include "gnnav/eval/search_benchmark.h"
 
 namespace gnnav::cli {
+namespace {
+
+// A number option within [lo, hi], its default shown in --help.
+void ranged(CLI::App& c, const char* name, double& value, double lo, double hi, const std::string& help) {
+  c.add_option(name, value, help)->check(CLI::Range(lo, hi))->capture_default_str();
+}
+
+}  // namespace
 
 void add_searcher_options(CLI::App& c, runtime::SearcherOptions& o) {
   c.add_option("--max-steps", o.max_steps, "The budget: primitive actions per search, Done included")
@@ -16,31 +24,19 @@ void add_searcher_options(CLI::App& c, runtime::SearcherOptions& o) {
                "share^w * gain / (drive + this)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  c.add_option("--prior-weight", o.prior_weight,
-               "w: how much the prior's shares count against the drive (0: not at all, the nearest unseen area)")
-      ->check(CLI::Range(0.0, 10.0))
-      ->capture_default_str();
-  c.add_option("--surface-weight", o.surface_weight,
-               "b: an area's share also grows as (its surface points)^b (0: per piece of furniture, 1: per unit of "
-               "surface)")
-      ->check(CLI::Range(0.0, 2.0))
-      ->capture_default_str();
-  c.add_option("--confirm-probability", o.confirm_probability,
-               "Done once P(the target is at the sighting) reaches this, from the detector's rates")
-      ->check(CLI::Range(0.5, 0.999999))
-      ->capture_default_str();
-  c.add_option("--final-probability", o.final_probability, "The same on the budget's last action")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  c.add_option("--same-place", o.same_place_m, "Detections this close (metres) are one sighting")
-      ->check(CLI::Range(0.05, 5.0))
-      ->capture_default_str();
-  c.add_option("--success-distance", o.success_distance_m, "Done needs the target in view at most this far (metres)")
-      ->check(CLI::Range(0.1, 10.0))
-      ->capture_default_str();
-  c.add_option("--view-margin", o.map.view_margin_m, "Viewpoints up to the detector's range plus this (metres)")
-      ->check(CLI::Range(0.0, 10.0))
-      ->capture_default_str();
+  ranged(c, "--prior-weight", o.prior_weight, 0.0, 10.0,
+         "w: how much the prior's shares count against the drive (0: not at all, the nearest unseen area)");
+  ranged(c, "--surface-weight", o.surface_weight, 0.0, 2.0,
+         "b: an area's share also grows as (its surface points)^b (0: per piece of furniture, 1: per unit of "
+         "surface)");
+  ranged(c, "--confirm-probability", o.confirm_probability, 0.5, 0.999999,
+         "Done once P(the target is at the sighting) reaches this, from the detector's rates");
+  ranged(c, "--final-probability", o.final_probability, 0.0, 1.0, "The same on the budget's last action");
+  ranged(c, "--same-place", o.same_place_m, 0.05, 5.0, "Detections this close (metres) are one sighting");
+  ranged(c, "--success-distance", o.success_distance_m, 0.1, 10.0,
+         "Done needs the target in view at most this far (metres)");
+  ranged(c, "--view-margin", o.map.view_margin_m, 0.0, 10.0,
+         "Viewpoints up to the detector's range plus this (metres)");
   c.add_option("--camera-height", o.map.camera_height_m, "Furniture taller than this (metres) blocks sight")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -51,15 +47,11 @@ void add_room_options(CLI::App& c, std::string& room_vectors, runtime::RoomPrior
                "In a home: word vectors for the prior's P(room | target) (default: the build's cache, "
                "GNNAV_EMBEDDINGS; without any the rooms are not weighed)")
       ->check(CLI::ExistingFile);
-  c.add_option("--room-sharpness", rooms.sharpness,
-               "In a home: k in P(room | target) ~ exp(k * how much nearer the target's word vector is to the room's "
-               "name than the vocabulary's)")
-      ->check(CLI::Range(0.0, 1000.0))
-      ->capture_default_str();
-  c.add_option("--room-context", rooms.context_weight,
-               "In a home: how much a room's furniture counts beside its name in the room's word vector")
-      ->check(CLI::Range(0.0, 100.0))
-      ->capture_default_str();
+  ranged(c, "--room-sharpness", rooms.sharpness, 0.0, 1000.0,
+         "In a home: k in P(room | target) ~ exp(k * how much nearer the target's word vector is to the room's "
+         "name than the vocabulary's)");
+  ranged(c, "--room-context", rooms.context_weight, 0.0, 100.0,
+         "In a home: how much a room's furniture counts beside its name in the room's word vector");
 }
 
 void apply_home_defaults(const CLI::App& c, runtime::SearcherOptions& o, std::string& room_vectors) {
