@@ -250,8 +250,8 @@ void add_eval_search(CLI::App& eval_cmd) {
                  "corridor. Unless given, --max-steps is 300 and --prior-weight 0.5 there (chosen on homes 1-20)");
   sc->add_option("--methods", s->methods,
                  "Comma-separated methods: the product's searcher with a prior (gnn, the product; gnn-prior, "
-                 "gnn-noupdate, shuffle, nearest, vg-count, vg-support, oracle, truth, room-first), and random, "
-                 "greedy, target-pomdp, cos-pomdp, cos-pomdp-est")
+                 "gnn-noupdate, shuffle, nearest, vg-count, vg-support, popular, oracle, truth, room-first), and "
+                 "random, greedy, target-pomdp, cos-pomdp, cos-pomdp-est")
       ->capture_default_str();
   sc->add_option(
         "--confirm", s->options.confirmations,
@@ -298,7 +298,7 @@ void add_eval_prior(CLI::App& eval_cmd) {
                  "Floorplans LO-HI of each room type: 21-30 is the test set, 1-20 is for tuning")
       ->capture_default_str();
   pc->add_option("--orderings", p->orderings,
-                 "Comma-separated orderings: gnn, shuffle, nearest, vg-count, vg-support, oracle, truth")
+                 "Comma-separated orderings: gnn, shuffle, nearest, vg-count, vg-support, popular, oracle, truth")
       ->capture_default_str();
   pc->add_option("--shuffle-draws", p->options.shuffle_draws, "Random orders averaged for shuffle")
       ->capture_default_str();

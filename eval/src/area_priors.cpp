@@ -22,6 +22,11 @@ double TypeScores::get(const std::string& target, const std::string& furniture) 
   return (it == scores_.end() ? 0.0 : it->second) + (every == every_target_.end() ? 0.0 : every->second);
 }
 
+double TypeScores::total(const std::string& furniture) const {
+  const auto it = totals_.find(furniture);
+  return it == totals_.end() ? 0.0 : it->second;
+}
+
 TypeScores TypeScores::vg_support(const dataset::CountTable& table, const std::vector<std::string>& types,
                                   const std::unordered_map<std::string, std::string>* senses,
                                   std::map<std::string, std::string>* matches) {
@@ -145,6 +150,13 @@ std::vector<double> type_scores(const PriorInputs& in, const TypeScores& table) 
   return s;
 }
 
+// How often anything sits on each known object's type, whatever the target.
+std::vector<double> popularity(const PriorInputs& in, const TypeScores& table) {
+  std::vector<double> s;
+  for (int i : in.known) s.push_back(table.total(in.world->scene().objects[static_cast<size_t>(i)].type));
+  return s;
+}
+
 // 1 for a known object that holds a visible instance of the target (among its
 // parentReceptacles), else 0.
 std::vector<double> truth_scores(const PriorInputs& in) {
@@ -196,8 +208,9 @@ std::vector<int> true_rooms_first(const PriorInputs& in, std::vector<int> ties) 
 }  // namespace
 
 const std::vector<std::string>& area_priors() {
-  static const std::vector<std::string> names = {"gnn",      "gnn-prior",  "gnn-noupdate", "shuffle", "nearest",
-                                                 "vg-count", "vg-support", "oracle",       "truth",   "room-first"};
+  static const std::vector<std::string> names = {"gnn",     "gnn-prior", "gnn-noupdate", "shuffle",
+                                                 "nearest", "vg-count",  "vg-support",   "popular",
+                                                 "oracle",  "truth",     "room-first"};
   return names;
 }
 
@@ -219,6 +232,10 @@ std::unique_ptr<runtime::AreaPrior> make_area_prior(const std::string& name, con
   if (name == "vg-count" || name == "vg-support" || name == "oracle") {
     if (!table) throw Error("area prior " + name + ": no score table given");
     return std::make_unique<runtime::FixedPrior>(type_scores(in, *table), ties);
+  }
+  if (name == "popular") {
+    if (!in.in_domain) throw Error("area prior popular: no in-domain table given");
+    return std::make_unique<runtime::FixedPrior>(popularity(in, *in.in_domain), ties);
   }
   if (name == "truth") return std::make_unique<runtime::FixedPrior>(truth_scores(in), ties);
   throw Error("area prior: unknown prior \"" + name + "\"");

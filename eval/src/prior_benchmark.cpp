@@ -105,6 +105,25 @@ std::vector<PriorCase> make_cases(const BenchmarkContext& cx, const std::vector<
   return cases;
 }
 
+// Means per ordering and room type, overall, and over the hard cases (popular's first type wrong).
+void score_cases(PriorBenchmarkReport& report) {
+  const bool has_popular = std::find(report.options.orderings.begin(), report.options.orderings.end(), "popular") !=
+                           report.options.orderings.end();
+  for (const auto& ordering : report.options.orderings)
+    for (const auto& c : report.cases) {
+      std::vector<std::string> keys = {c.room_type, "overall"};
+      if (has_popular && c.score.at("popular").hit1 < 1)
+        keys.insert(keys.end(), {"hard_" + c.room_type, "hard_overall"});
+      for (const std::string& key : keys) {
+        PriorScore& s = report.priors[ordering][key];
+        const PriorScore& one = c.score.at(ordering);
+        s.hit1 += one.hit1, s.hit3 += one.hit3, s.mrr += one.mrr, ++s.cases;
+      }
+    }
+  for (auto& [ordering, rooms] : report.priors)
+    for (auto& [room, s] : rooms) s.hit1 /= s.cases, s.hit3 /= s.cases, s.mrr /= s.cases;
+}
+
 }  // namespace
 
 PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, const std::string& data_dir,
@@ -132,7 +151,7 @@ PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, con
   co.vg_counts = wants("vg-count");
   co.support_counts = options.support_counts;
   co.vg_support = wants("vg-support");
-  co.training = wants("oracle");
+  co.training = wants("oracle") || wants("popular");
   const BenchmarkContext cx = make_benchmark_context(model, data, scenes, co);
   report.vg_support_matches = cx.vg_support_matches;
   for (auto& w : worlds) w.in_domain = cx.in_domain_for(w.world->scene());
@@ -153,15 +172,7 @@ PriorBenchmarkReport run_prior_benchmark(const runtime::RuntimeModel& model, con
     ranked.push_back(std::move(c));
   }
   report.cases = std::move(ranked);
-  for (const auto& ordering : options.orderings)
-    for (const auto& c : report.cases)
-      for (const std::string& room : {c.room_type, std::string("overall")}) {
-        PriorScore& s = report.priors[ordering][room];
-        const PriorScore& one = c.score.at(ordering);
-        s.hit1 += one.hit1, s.hit3 += one.hit3, s.mrr += one.mrr, ++s.cases;
-      }
-  for (auto& [ordering, rooms] : report.priors)
-    for (auto& [room, s] : rooms) s.hit1 /= s.cases, s.hit3 /= s.cases, s.mrr /= s.cases;
+  score_cases(report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }
@@ -222,15 +233,12 @@ std::string prior_benchmark_json(const PriorBenchmarkReport& r) {
   return j.str() + "\n";
 }
 
-std::string prior_benchmark_markdown(const PriorBenchmarkReport& r) {
-  std::string out = "# The prior on its own: the first right furniture type, per room type\n\n";
+namespace {
+
+// One table: an ordering per row, the room types and overall per column (keys with `prefix`).
+std::string score_table(const PriorBenchmarkReport& r, const std::string& prefix) {
+  std::string out;
   char line[512];
-  std::snprintf(
-      line, sizeof line,
-      "Floorplans %s; %zu cases (pickupable type with a furniture parent, per floorplan); skipped: %d target not in "
-      "the model, %d right furniture not in the known map, %d no free cell to start from. hit@1 / hit@3 / MRR.\n\n",
-      r.options.floorplans.c_str(), r.cases.size(), r.skipped_unmapped, r.skipped_not_known, r.skipped_no_start);
-  out += line;
   const std::vector<std::string> rooms = {"kitchen", "living_room", "bedroom", "bathroom", "overall"};
   out += "| ordering |";
   for (const auto& room : rooms) out += " " + room + " |";
@@ -241,7 +249,7 @@ std::string prior_benchmark_markdown(const PriorBenchmarkReport& r) {
     out += "| " + name + " |";
     for (const auto& room : rooms) {
       const auto& m = r.priors.at(name);
-      const auto it = m.find(room);
+      const auto it = m.find(prefix + room);
       if (it == m.end()) {
         out += " - |";
         continue;
@@ -251,6 +259,25 @@ std::string prior_benchmark_markdown(const PriorBenchmarkReport& r) {
       out += line;
     }
     out += "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string prior_benchmark_markdown(const PriorBenchmarkReport& r) {
+  std::string out = "# The prior on its own: the first right furniture type, per room type\n\n";
+  char line[512];
+  std::snprintf(
+      line, sizeof line,
+      "Floorplans %s; %zu cases (pickupable type with a furniture parent, per floorplan); skipped: %d target not in "
+      "the model, %d right furniture not in the known map, %d no free cell to start from. hit@1 / hit@3 / MRR.\n\n",
+      r.options.floorplans.c_str(), r.cases.size(), r.skipped_unmapped, r.skipped_not_known, r.skipped_no_start);
+  out += line;
+  out += score_table(r, "");
+  if (r.priors.begin() != r.priors.end() && r.priors.begin()->second.count("hard_overall")) {
+    out += "\nThe hard cases: popular's first type is not a right one (only knowing the target helps).\n\n";
+    out += score_table(r, "hard_");
   }
   std::snprintf(line, sizeof line, "\n%.1f s.\n", r.seconds);
   return out + line;

@@ -152,7 +152,7 @@ void load_worlds(Bench& b) {
   co.vg_counts = wants("vg-count");
   co.support_counts = b.options.support_counts;
   co.vg_support = wants("vg-support");
-  co.training = wants("oracle") || wants("cos-pomdp-est");
+  co.training = wants("oracle") || wants("popular") || wants("cos-pomdp-est");
   b.cx = make_benchmark_context(b.model, b.data, scenes, co);
   for (size_t i = 0; i < b.worlds.size(); ++i) {
     const sim::SearchWorld& w = *b.worlds[i];

@@ -288,8 +288,18 @@ class PriorBenchmark(TempDirCase):
         # The in-domain reference is far above a random order; a random order's hit@1 is about 1 in 10.
         self.assertGreater(d["priors"]["oracle"]["overall"]["hit1"], 0.5)
         self.assertLess(d["priors"]["shuffle"]["overall"]["hit1"], 0.2)
+        # The hard cases are those whose most popular holder is wrong: popular scores 0 there by
+        # construction, and they are some of the cases, not all.
+        hard = [c for c in d["cases"] if c["rank"]["popular"] > 1]
+        self.assertEqual(d["priors"]["popular"]["hard_overall"]["cases"], len(hard))
+        self.assertTrue(0 < len(hard) < len(d["cases"]))
+        self.assertEqual(d["priors"]["popular"]["hard_overall"]["hit1"], 0)
+        self.assertEqual(d["priors"]["gnn"]["hard_overall"]["cases"], len(hard))
+        self.assertGreater(d["priors"]["popular"]["overall"]["hit1"], d["priors"]["shuffle"]["overall"]["hit1"])
         with open(os.path.join(self.tmp, "p.md")) as f:
-            self.assertIn("| oracle |", f.read())
+            md = f.read()
+            self.assertIn("| oracle |", md)
+            self.assertIn("The hard cases", md)
 
     def test_a_bad_range_is_an_error(self):
         model = os.path.join(os.environ["GNNAV_SOURCE_DIR"], "tests", "fixtures", "models", "tiny.safetensors")

@@ -111,6 +111,42 @@ TEST(Truth, RanksTheFurnitureThatHoldsAVisibleTargetFirst) {
   }
 }
 
+// The in-domain target-blind reference: the furniture anything sits on most often comes first,
+// whatever the target, from the oracle's own table summed over targets.
+TEST(Popular, RanksByWhatSitsOnEachTypeWhateverTheTarget) {
+  sim::ThorScene scene;
+  scene.name = "FloorPlan1";
+  auto fixed = [](const std::string& id, const std::string& type, double x) {
+    sim::ThorObject o = toy::object(id, type, x, 0.5, 0.9);
+    o.pickupable = false;
+    return o;
+  };
+  scene.objects = {fixed("Shelf|1", "Shelf", 0.25), fixed("CounterTop|1", "CounterTop", 1.0),
+                   fixed("Cabinet|1", "Cabinet", 1.75)};
+  const sim::SearchWorld world(scene, toy::room(8, 8));
+  TypeScores table;
+  table.add("Apple", "CounterTop", 3);
+  table.add("Mug", "CounterTop", 4);
+  table.add("Knife", "Shelf", 5);  // the knife's own holder is the shelf, but the counter holds more
+  EXPECT_EQ(table.total("CounterTop"), 7);
+  EXPECT_EQ(table.total("Sofa"), 0);
+  const sim::CategoryOf categories;
+  PriorInputs in;
+  in.world = &world;
+  in.known = sim::known_objects(scene, "Knife", categories);
+  in.target = "Knife";
+  in.categories = &categories;
+  EXPECT_THROW(make_area_prior("popular", in), Error);
+  in.in_domain = &table;
+  for (const char* target : {"Knife", "Book"}) {
+    in.target = target;
+    EXPECT_EQ(scene.objects[static_cast<size_t>(make_area_prior("popular", in)->rank().front().object)].type,
+              "CounterTop");
+  }
+  in.target = "Knife";
+  EXPECT_EQ(scene.objects[static_cast<size_t>(make_area_prior("oracle", in)->rank().front().object)].type, "Shelf");
+}
+
 // The room reference reads the answer's room: in a home, every known object of the room that
 // holds the visible knife comes before any of the other room's, in a random order within it.
 TEST(RoomFirst, RanksTheTargetsRoomFirstInARandomOrder) {

@@ -19,6 +19,9 @@
 //   vg-support    shares by how often Visual Genome has anything resting on, in or hanging
 //                 from the object's type, whatever the target (TypeScores::vg_support): big
 //                 support surfaces first, the zero-shot baseline a target-aware prior has to beat
+//   popular       shares by how often anything sits in or on the object's type in floorplans
+//                 1-20 of the room type (the oracle's table summed over targets): the in-domain
+//                 target-blind reference; what a target-aware prior must beat where it matters
 //   oracle        shares by how often the target's type sits in or on the object's type in
 //                 floorplans 1-20 of the room type (TypeScores::in_domain): an in-domain
 //                 reference, never a product default
@@ -56,10 +59,13 @@ class TypeScores {
  public:
   void add(const std::string& target, const std::string& furniture, double value) {
     scores_[{target, furniture}] += value;
+    totals_[furniture] += value;
   }
   // A score the furniture type has for every target.
   void add_for_every_target(const std::string& furniture, double value) { every_target_[furniture] += value; }
   double get(const std::string& target, const std::string& furniture) const;
+  // The furniture's score summed over every target added (add_for_every_target's aside).
+  double total(const std::string& furniture) const;
   size_t size() const { return scores_.size(); }
 
   // The VG count graph's relationship count (summed over predicates) between the categories of
@@ -83,6 +89,7 @@ class TypeScores {
  private:
   std::map<std::pair<std::string, std::string>, double> scores_;
   std::map<std::string, double> every_target_;
+  std::map<std::string, double> totals_;
 };
 
 // What the priors need; each reads only its own part.
@@ -97,7 +104,7 @@ struct PriorInputs {
   const runtime::RoomPrior* rooms = nullptr;     // the same, in a home: P(room | target) (room_prior.h)
   const TypeScores* vg_counts = nullptr;         // vg-count
   const TypeScores* vg_support = nullptr;        // vg-support
-  const TypeScores* in_domain = nullptr;         // oracle: the world's room type's table
+  const TypeScores* in_domain = nullptr;         // oracle and popular: the world's room type's table
   const runtime::HomeMemory* memory = nullptr;   // weigh the areas by the home's memory too (searcher.h)
   double memory_day = 0;                         // the day of this search, on the memory's clock
 };

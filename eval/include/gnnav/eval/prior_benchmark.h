@@ -7,7 +7,9 @@
 // at its first start pose, before it has detected anything (nearest: by the drive from there). The order of the objects
 // gives an order of their types (each type at its first object). The right types are the fixed
 // types that hold an instance of T. Reported per room type and overall: hit@1 and hit@3 (the
-// first right type within the first 1 or 3 types) and MRR (the mean of 1 / its rank).
+// first right type within the first 1 or 3 types) and MRR (the mean of 1 / its rank). With
+// `popular` among the orderings, the hard cases too ("hard_<room>", "hard_overall"): those
+// whose first type by popularity is not a right one, where only knowing the target helps.
 //
 // gnn ranks by the model's share alone here (no drive is weighed), gnn-prior and gnn-noupdate
 // rank as it and are left out; shuffle is the mean over
@@ -25,7 +27,7 @@ namespace gnnav::eval {
 
 struct PriorBenchmarkOptions {
   std::string floorplans = "21-30";  // floorplans.h: LO-HI of each room type
-  std::vector<std::string> orderings = {"gnn", "shuffle", "nearest", "vg-count", "vg-support", "oracle"};
+  std::vector<std::string> orderings = {"gnn", "shuffle", "nearest", "vg-count", "vg-support", "popular", "oracle"};
   int shuffle_draws = 20;
   uint64_t seed = 0;                            // the start poses, as `eval search --seed`
   std::string vectors, counts, support_counts;  // as `eval search`
@@ -48,7 +50,8 @@ struct PriorCase {
 
 struct PriorBenchmarkReport {
   PriorBenchmarkOptions options;
-  std::map<std::string, std::map<std::string, PriorScore>> priors;  // ordering -> room type or "overall" -> score
+  // ordering -> room type, "overall", "hard_<room type>" or "hard_overall" -> score
+  std::map<std::string, std::map<std::string, PriorScore>> priors;
   std::vector<PriorCase> cases;
   int skipped_unmapped = 0, skipped_not_known = 0, skipped_no_start = 0;
   std::map<std::string, std::string> vg_support_matches;  // vg-support: THOR type -> "VG name (how)"
