@@ -12,6 +12,16 @@
 namespace gnnav::eval {
 namespace {
 
+// What every prior of these tests reads: the world, its known objects for a knife, the categories.
+PriorInputs knife_inputs(const sim::SearchWorld& world, const sim::CategoryOf& categories) {
+  PriorInputs in;
+  in.world = &world;
+  in.known = sim::known_objects(world.scene(), "Knife", categories);
+  in.target = "Knife";
+  in.categories = &categories;
+  return in;
+}
+
 constexpr const char* kTriplets =
     "subject\tpredicate\tobject\tcount\n"
     "cup\ton\tcounter\t10\n"
@@ -44,22 +54,14 @@ TEST(VgSupport, APairTableWithoutPredicatesIsRefused) {
 TEST(VgSupport, ThePriorRanksTheBiggestSupportFirst) {
   sim::ThorScene scene;
   scene.name = "FloorPlan1";
-  auto fixed = [](const std::string& id, const std::string& type, double x) {
-    sim::ThorObject o = toy::object(id, type, x, 0.5, 0.9);
-    o.pickupable = false;
-    return o;
-  };
+  auto fixed = [](const std::string& id, const std::string& type, double x) { return toy::fixture(id, type, x, 0.5); };
   scene.objects = {fixed("Cabinet|1", "Cabinet", 0.25), fixed("CounterTop|1", "CounterTop", 0.5),
                    fixed("Shelf|1", "Shelf", 1.0), toy::object("Knife|1", "Knife", 1.0, 0.75, 0.05)};
   const sim::SearchWorld world(scene, toy::room(8, 8));
   const auto table = dataset::parse_count_table(kTriplets, "t.tsv");
   const TypeScores support = TypeScores::vg_support(table, {"Cabinet", "CounterTop", "Shelf", "Knife"});
   const sim::CategoryOf categories;
-  PriorInputs in;
-  in.world = &world;
-  in.known = sim::known_objects(scene, "Knife", categories);
-  in.target = "Knife";
-  in.categories = &categories;
+  PriorInputs in = knife_inputs(world, categories);
   in.vg_support = &support;
   auto prior = make_area_prior("vg-support", in);
   std::vector<std::string> order;
@@ -76,11 +78,7 @@ TEST(VgSupport, ThePriorRanksTheBiggestSupportFirst) {
 TEST(Truth, RanksTheFurnitureThatHoldsAVisibleTargetFirst) {
   sim::ThorScene scene;
   scene.name = "FloorPlan1";
-  auto fixed = [](const std::string& id, const std::string& type, double x) {
-    sim::ThorObject o = toy::object(id, type, x, 0.5, 0.9);
-    o.pickupable = false;
-    return o;
-  };
+  auto fixed = [](const std::string& id, const std::string& type, double x) { return toy::fixture(id, type, x, 0.5); };
   sim::ThorObject cabinet = fixed("Cabinet|1", "Cabinet", 0.25);
   cabinet.openable = true;  // and closed
   sim::ThorObject sofa = fixed("Sofa|1", "Sofa", 1.5);
@@ -116,11 +114,7 @@ TEST(Truth, RanksTheFurnitureThatHoldsAVisibleTargetFirst) {
 TEST(Popular, RanksByWhatSitsOnEachTypeWhateverTheTarget) {
   sim::ThorScene scene;
   scene.name = "FloorPlan1";
-  auto fixed = [](const std::string& id, const std::string& type, double x) {
-    sim::ThorObject o = toy::object(id, type, x, 0.5, 0.9);
-    o.pickupable = false;
-    return o;
-  };
+  auto fixed = [](const std::string& id, const std::string& type, double x) { return toy::fixture(id, type, x, 0.5); };
   scene.objects = {fixed("Shelf|1", "Shelf", 0.25), fixed("CounterTop|1", "CounterTop", 1.0),
                    fixed("Cabinet|1", "Cabinet", 1.75)};
   const sim::SearchWorld world(scene, toy::room(8, 8));
@@ -131,11 +125,7 @@ TEST(Popular, RanksByWhatSitsOnEachTypeWhateverTheTarget) {
   EXPECT_EQ(table.total("CounterTop"), 7);
   EXPECT_EQ(table.total("Sofa"), 0);
   const sim::CategoryOf categories;
-  PriorInputs in;
-  in.world = &world;
-  in.known = sim::known_objects(scene, "Knife", categories);
-  in.target = "Knife";
-  in.categories = &categories;
+  PriorInputs in = knife_inputs(world, categories);
   EXPECT_THROW(make_area_prior("popular", in), Error);
   in.in_domain = &table;
   for (const char* target : {"Knife", "Book"}) {
@@ -153,9 +143,7 @@ TEST(RoomFirst, RanksTheTargetsRoomFirstInARandomOrder) {
   sim::ThorScene scene;
   scene.name = "Home1";
   auto fixed = [](const std::string& id, const std::string& type, double x, double z) {
-    sim::ThorObject o = toy::object(id, type, x, z, 0.9);
-    o.pickupable = false;
-    return o;
+    return toy::fixture(id, type, x, z);
   };
   sim::ThorObject knife = toy::object("Knife|1", "Knife", 1.75, 0.25, 0.05);
   knife.parents = {"Shelf|1"};

@@ -31,6 +31,14 @@ inline sim::ThorObject object(const std::string& id, const std::string& type, do
   return o;
 }
 
+// A piece of furniture or a fixture (not pickupable) standing at (x, z), `height` tall.
+inline sim::ThorObject fixture(const std::string& id, const std::string& type, double x, double z,
+                               double height = 0.9) {
+  sim::ThorObject o = object(id, type, x, z, height);
+  o.pickupable = false;
+  return o;
+}
+
 // The grid cell of world (x, z).
 inline runtime::Cell at(const sim::SearchWorld& w, double x, double z) { return w.grid().world_to_cell(x, z); }
 
