@@ -405,10 +405,7 @@ std::vector<runtime::SearchPicture::Region> room_regions(const sim::SearchWorld&
                                                          const SearcherAgent* agent) {
   const sim::WorldRooms& rooms = w.rooms();
   std::vector<runtime::SearchPicture::Region> out(rooms.types.size());
-  for (size_t i = 0; i < out.size(); ++i) {
-    out[i] = {rooms.types[i], {1 << 30, 1 << 30}, {-1, -1}};
-    std::replace(out[i].label.begin(), out[i].label.end(), '_', ' ');
-  }
+  for (size_t i = 0; i < out.size(); ++i) out[i] = {sim::room_name(rooms.types[i]), {1 << 30, 1 << 30}, {-1, -1}};
   const int width = w.grid().width();
   for (size_t k = 0; k < rooms.of_cell.size(); ++k)
     if (const int r = rooms.of_cell[k]; r >= 0) {

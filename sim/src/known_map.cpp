@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "gnnav/sim/search_world.h"
+#include "gnnav/sim/thor_links.h"
 
 namespace gnnav::sim {
 namespace {
@@ -45,8 +46,7 @@ std::vector<runtime::KnownObject> known_objects_of(const SearchWorld& world, con
     k.box = runtime::Box3{o.box_center - o.box_size / 2, o.box_center + o.box_size / 2};
     k.key = o.id;
     // The room as a home's map names it ("living room"), for the prior's P(room | target).
-    k.room = world.room_type_of_object(i);
-    std::replace(k.room.begin(), k.room.end(), '_', ' ');
+    k.room = room_name(world.room_type_of_object(i));
     // Only a parent listed before it (the scene graph joins an object to an existing one).
     const auto parent = std::find(known.begin(), known.begin() + static_cast<long>(out.size()), o.parent);
     k.parent = o.parent >= 0 && parent != known.begin() + static_cast<long>(out.size())

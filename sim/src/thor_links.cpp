@@ -6,6 +6,12 @@
 
 namespace gnnav::sim {
 
+std::string room_name(const std::string& room_type) {
+  std::string out = room_type;
+  std::replace(out.begin(), out.end(), '_', ' ');
+  return out;
+}
+
 std::string room_type_of(const std::string& floorplan) {
   const std::string prefix = "FloorPlan";
   if (floorplan.rfind(prefix, 0) != 0) return "";

@@ -18,6 +18,8 @@ namespace gnnav::sim {
 // names. `name` is "FloorPlanN" (a "_physics" suffix is allowed).
 std::string room_type_of(const std::string& floorplan);
 const std::vector<std::string>& room_types();  // the four, in the paper's order
+// A room type as a home's map names the room: "living_room" -> "living room".
+std::string room_name(const std::string& room_type);
 
 struct ThorLinkOptions {
   double distance_m = 1.0;
