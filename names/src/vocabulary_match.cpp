@@ -1,6 +1,8 @@
 #include "gnnav/names/vocabulary_match.h"
 
+#include <algorithm>
 #include <charconv>
+#include <utility>
 
 namespace gnnav::names {
 namespace {
@@ -16,6 +18,31 @@ uint32_t named_sense(const std::string& name) {
   return static_cast<size_t>(sense) <= senses.size() ? senses[static_cast<size_t>(sense) - 1] : 0;
 }
 
+// Every kind `synset` is (itself included), each with its fewest hypernym steps from it, in
+// breadth-first order (so by steps).
+std::vector<std::pair<uint32_t, int>> kinds_of(uint32_t synset) {
+  const WordNet& wn = WordNet::instance();
+  std::vector<std::pair<uint32_t, int>> out = {{synset, 0}};
+  std::unordered_set<uint32_t> seen = {synset};
+  for (size_t i = 0; i < out.size() && out[i].second < 20; ++i)
+    for (uint32_t h : wn.synset(out[i].first).hypernyms)
+      if (seen.insert(h).second) out.emplace_back(h, out[i].second + 1);
+  return out;
+}
+
+// Fewest hypernym steps from `synset` up to a synset with none (WordNet's root, entity).
+int root_depth(uint32_t synset, std::unordered_map<uint32_t, int>& memo) {
+  if (const auto it = memo.find(synset); it != memo.end()) return it->second;
+  const auto up = WordNet::instance().synset(synset).hypernyms;
+  int depth = 0;
+  if (!up.empty()) {
+    depth = 1 << 20;
+    for (uint32_t h : up) depth = std::min(depth, 1 + root_depth(h, memo));
+  }
+  memo.emplace(synset, depth);
+  return depth;
+}
+
 }  // namespace
 
 const char* match_name(VocabularyMatch::How how) {
@@ -25,6 +52,7 @@ const char* match_name(VocabularyMatch::How how) {
     case VocabularyMatch::How::kSurface: return "surface";
     case VocabularyMatch::How::kKindOf: return "kind of";
     case VocabularyMatch::How::kHead: return "head";
+    case VocabularyMatch::How::kRelative: return "relative";
     case VocabularyMatch::How::kNone: return "none";
   }
   return "none";
@@ -52,6 +80,56 @@ VocabularyMatcher::VocabularyMatcher(const std::vector<std::string>& vocabulary,
   // vocabulary that says "tabletop" where another says "table"), so a kind of table finds it.
   for (const std::string& v : vocabulary)  // in order: the first surface of a whole wins
     for (uint32_t whole : surface_wholes(sense_of_[v])) by_sense_.emplace(whole, v);
+  index_kinds(vocabulary);
+}
+
+void VocabularyMatcher::index_kinds(const std::vector<std::string>& vocabulary) {
+  vocabulary_ = vocabulary;
+  for (size_t i = 0; i < vocabulary.size(); ++i) {
+    const uint32_t sense = sense_of_[vocabulary[i]];
+    if (sense == 0) continue;
+    for (const auto& [kind, steps] : kinds_of(sense)) {
+      below_[kind].push_back(Below{steps, i});
+      root_depth(kind, depth_);
+    }
+  }
+}
+
+std::vector<VocabularyMatch> VocabularyMatcher::relatives(std::string_view raw) const {
+  const std::string name = normalizer_.canonical(raw);
+  const uint32_t sense = name.empty() ? 0 : physical_sense(name);
+  if (sense == 0) return {};
+  std::vector<VocabularyMatch> best(vocabulary_.size());  // per vocabulary name
+  std::vector<int> best_up(vocabulary_.size(), 0);
+  for (const auto& [kind, up] : kinds_of(sense)) {
+    if (up > options_.max_relative_steps) break;
+    const auto it = below_.find(kind);
+    if (it == below_.end() || depth_.at(kind) < options_.min_common_depth) continue;
+    for (const Below& b : it->second) {
+      const int steps = up + b.steps;
+      VocabularyMatch& m = best[b.name];
+      const bool better =
+          m.how == VocabularyMatch::How::kNone || steps < m.steps || (steps == m.steps && up < best_up[b.name]);
+      if (steps > options_.max_relative_steps || !better) continue;
+      const NounSynset common = WordNet::instance().synset(kind);
+      m = {vocabulary_[b.name], VocabularyMatch::How::kRelative, steps,
+           common.lemmas.empty() ? "" : common.lemmas.front()};
+      best_up[b.name] = up;
+    }
+  }
+  std::vector<VocabularyMatch> out;
+  for (VocabularyMatch& m : best)
+    if (m.how != VocabularyMatch::How::kNone) out.push_back(std::move(m));
+  return out;
+}
+
+VocabularyMatch VocabularyMatcher::relative(std::string_view raw) const {
+  // relatives() keeps the vocabulary's order, so the first of the fewest steps wins ties; among
+  // equal steps the more specific common kind (fewer steps up) was already kept per name.
+  VocabularyMatch best;
+  for (VocabularyMatch& m : relatives(raw))
+    if (best.how == VocabularyMatch::How::kNone || m.steps < best.steps) best = std::move(m);
+  return best;
 }
 
 const std::string* VocabularyMatcher::find(const std::string& normalized) const {
@@ -91,14 +169,14 @@ VocabularyMatch VocabularyMatcher::by_synset(const std::string& lemma) const {
   const WordNet& wn = WordNet::instance();
   const uint32_t sense = physical_sense(lemma);
   if (sense == 0) return {};
-  if (const std::string* v = find_sense(sense)) return {*v, VocabularyMatch::How::kSynonym, 0};
+  if (const std::string* v = find_sense(sense)) return {*v, VocabularyMatch::How::kSynonym, 0, {}};
   for (uint32_t whole : surface_wholes(sense))
-    if (const std::string* v = find_sense(whole)) return {*v, VocabularyMatch::How::kSurface, 1};
+    if (const std::string* v = find_sense(whole)) return {*v, VocabularyMatch::How::kSurface, 1, {}};
   std::vector<uint32_t> frontier = wn.synset(sense).hypernyms;
   for (int step = 1; step <= options_.max_hypernym_steps && !frontier.empty(); ++step) {
     std::vector<uint32_t> next;
     for (uint32_t h : frontier) {
-      if (const std::string* v = find_sense(h)) return {*v, VocabularyMatch::How::kKindOf, step};
+      if (const std::string* v = find_sense(h)) return {*v, VocabularyMatch::How::kKindOf, step, {}};
       const auto up = wn.synset(h).hypernyms;
       next.insert(next.end(), up.begin(), up.end());
     }
@@ -121,14 +199,14 @@ uint32_t VocabularyMatcher::sense_of(std::string_view raw) const {
 VocabularyMatch VocabularyMatcher::match(std::string_view raw) const {
   const std::string name = normalizer_.canonical(raw);
   if (name.empty()) return {};
-  if (const std::string* v = find(name)) return {*v, VocabularyMatch::How::kExact, 0};
+  if (const std::string* v = find(name)) return {*v, VocabularyMatch::How::kExact, 0, {}};
   if (VocabularyMatch m = by_synset(name); m.how != VocabularyMatch::How::kNone) return m;
   const size_t space = name.rfind(' ');
   if (space == std::string::npos) return {};
   const std::string head = name.substr(space + 1);
-  if (const std::string* v = find(head)) return {*v, VocabularyMatch::How::kHead, 0};
+  if (const std::string* v = find(head)) return {*v, VocabularyMatch::How::kHead, 0, {}};
   if (const uint32_t sense = physical_sense(head); sense != 0)
-    if (const std::string* v = find_sense(sense)) return {*v, VocabularyMatch::How::kHead, 0};
+    if (const std::string* v = find_sense(sense)) return {*v, VocabularyMatch::How::kHead, 0, {}};
   return {};
 }
 
