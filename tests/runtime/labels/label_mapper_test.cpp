@@ -37,9 +37,12 @@ Fixture make() {
   return {std::move(wv), RuntimeModel::from_bytes(models::serialize_model(m), "labels-test")};
 }
 
-TEST(LabelMapper, ExactNormalisedNearestOrUnmapped) {
+TEST(LabelMapper, ExactNormalisedNearestOrUnmappedWithoutWordNet) {
   const Fixture f = make();
-  LabelMapper mapper(f.model, &f.vectors);
+  LabelMapperOptions no_wordnet;
+  no_wordnet.wordnet = false;
+  no_wordnet.min_similarity = 0.5;
+  LabelMapper mapper(f.model, &f.vectors, no_wordnet);
   auto check = [&](const char* label, const char* category, LabelMapping::How how) {
     const LabelMapping m = mapper.map(label);
     EXPECT_EQ(m.how, how) << label << " -> " << m.category_name << " via " << mapping_name(m.how);
@@ -74,12 +77,40 @@ TEST(LabelMapper, AliasesAndNoVectors) {
   }
   LabelMapperOptions o;
   o.alias_files = {path};
+  o.wordnet = false;
   LabelMapper with_aliases(f.model, nullptr, o);
   EXPECT_EQ(with_aliases.map("TV").category_name, "television");
   EXPECT_EQ(with_aliases.map("TV").how, LabelMapping::How::kNormalized);
   EXPECT_EQ(with_aliases.map("ButterKnife").how, LabelMapping::How::kUnmapped) << "no vectors, no zero-shot step";
   o.alias_files = {"/no/such/aliases.txt"};
   EXPECT_THROW(LabelMapper(f.model, nullptr, o), Error);
+}
+
+// The open vocabulary: WordNet's kinds and relatives, then a phrase's head noun, before the
+// vectors; and what neither WordNet nor the vectors know stays unmapped.
+TEST(LabelMapper, WordNetKindsRelativesAndHeads) {
+  const Fixture f = make();
+  const LabelMapper mapper(f.model, &f.vectors);
+  const LabelMapping butter = mapper.map("ButterKnife");
+  EXPECT_EQ(butter.category_name, "knife");
+  EXPECT_EQ(butter.how, LabelMapping::How::kWordNet);
+  EXPECT_EQ(butter.rule, "kind of, 2 steps");  // butter knife -> table knife -> knife
+  // A relative is a target's stand-in only: detections map by kinds, heads and vectors.
+  EXPECT_EQ(mapper.map("scissors").how, LabelMapping::How::kUnmapped);
+  const LabelMapping scissors = mapper.map_target("scissors");  // no kind of knife: both are edge tools
+  EXPECT_EQ(scissors.category_name, "knife");
+  EXPECT_EQ(scissors.how, LabelMapping::How::kWordNet);
+  EXPECT_NE(scissors.rule.find("relative via edge_tool"), std::string::npos) << scissors.rule;
+  const LabelMapping big = mapper.map_target("big scissors");  // a phrase WordNet lacks: by its head noun
+  EXPECT_EQ(big.category_name, "knife");
+  EXPECT_EQ(big.how, LabelMapping::How::kHead);
+  EXPECT_EQ(big.rule.rfind("head \"scissors\": wordnet, relative via", 0), 0u) << big.rule;
+  EXPECT_EQ(mapper.map_target("zzqx").how, LabelMapping::How::kUnmapped);
+  EXPECT_EQ(mapper.map_target("").how, LabelMapping::How::kUnmapped);
+  // Without vectors WordNet still maps (the fewest steps); the vocabulary's own names still win.
+  const LabelMapper plain(f.model, nullptr);
+  EXPECT_EQ(plain.map_target("scissors").category_name, "knife");
+  EXPECT_EQ(plain.map("Knives").how, LabelMapping::How::kNormalized);
 }
 
 }  // namespace
