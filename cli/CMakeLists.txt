@@ -28,8 +28,8 @@ gnnav_program(gnnav-learn "add_train_command,add_model_command,add_goal_train_co
   SOURCES train_command.cpp model_command.cpp model_export_command.cpp goal_train_command.cpp
   LIBS gnnav::train gnnav::train_report gnnav::models gnnav::dataset gnnav::runtime_core gnnav::eval)
 # The robot's program: the runtime and the searcher, never the simulator (no gnnav::eval).
-gnnav_program(gnnav-robot "add_serve_command,add_memory_command"
-  SOURCES serve_command.cpp memory_command.cpp
+gnnav_program(gnnav-robot "add_serve_command,add_memory_command,add_prior_command"
+  SOURCES serve_command.cpp memory_command.cpp prior_command.cpp
   LIBS gnnav::serve gnnav::runtime_core gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_search)
 # The simulator's commands: one search, goals and plans in an AI2-THOR floorplan.
 gnnav_program(gnnav-sim "add_search_command,add_goal_command,add_plan_command"

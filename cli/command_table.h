@@ -5,7 +5,7 @@
 //   gnnav-data      graph                         the dataset stage (simdjson, ICU, WordNet, libzip)
 //   gnnav-learn     train, embeddings, model,     the trainer (Ceres, SuiteSparse, OpenCV for curves)
 //                   goal train
-//   gnnav-robot     serve, memory                 the runtime and its searcher: no simulator, no trainer
+//   gnnav-robot     serve, memory, prior          the runtime and its searcher: no simulator, no trainer
 //   gnnav-sim       search, goal, plan            the simulator's commands (sim/, the AI2-THOR world)
 //   gnnav-eval      eval                          the benchmarks (eval/, with scoring/; no trainer)
 //   gnnav-pipeline  pipeline                      runs the others as child processes (yaml-cpp)
@@ -38,6 +38,8 @@ inline constexpr CommandRoute kCommandRoutes[] = {
     {"serve", "", "gnnav-robot", "The runtime as a JSON-lines service on stdin/stdout (for robots in any language)"},
     {"memory", "", "gnnav-robot",
      "A home's memory of where things were found: `memory inspect FILE` shows each type's likeliest places"},
+    {"prior", "", "gnnav-robot",
+     "Rank receptacles for a target with the learned prior alone: shares, and what each leaned on"},
     {"eval", "", "gnnav-eval", "Evaluations on real AI2-THOR data"},
     {"pipeline", "", "gnnav-pipeline", "The whole job: graph, training, export, evaluation, a search and a plan"},
 };

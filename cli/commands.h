@@ -42,6 +42,7 @@ void add_search_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_eval_memory_subcommand(CLI::App& eval_cmd);  // eval_memory_command.cpp
 void add_memory_command(CLI::App& app);
+void add_prior_command(CLI::App& app);
 void add_goal_command(CLI::App& app);
 void add_goal_train_command(CLI::App& app);
 void add_plan_command(CLI::App& app);

@@ -173,6 +173,7 @@ gnnav_cli_test(cli.plan test_goal_cli.Plan 600 30 ${vectors})
 gnnav_cli_test(cli.instructions test_goal_cli.Instructions.test_table_two_on_the_kitchens 600 200 ${vectors})
 gnnav_cli_test(cli.instructions.contract test_goal_cli.Instructions.test_the_contract_commands_use_the_builds_models 600 80 ${vectors})
 gnnav_cli_test(cli.serve test_serve_cli 300 8)
+gnnav_cli_test(cli.prior test_prior_cli 300 10 ${GNNAV_PYTHON_TEST_ENV})
 # One episode of the evaluation's agent replayed through the Python module and serve.
 gnnav_cli_test(cli.search.replay test_search_replay 300 10 ${GNNAV_PYTHON_TEST_ENV} ${vectors})
 gnnav_cli_test(cli.crash_safety test_crash_safety 1200 120 ${vectors})

@@ -12,7 +12,9 @@ endif()
 # NO_EXTRAS: no LTO (its serial-compilation warning is noise) and no strip (the build strips on install).
 pybind11_add_module(gnnav_python NO_EXTRAS gnnav_python.cpp)
 set_target_properties(gnnav_python PROPERTIES OUTPUT_NAME gnnav)
-target_link_libraries(gnnav_python PRIVATE gnnav::runtime_core gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_search)
+# gnnav::serve for the prior query (serve/prior_query.h), so gnnav.prior answers as serve and `gnnav prior` do.
+target_link_libraries(gnnav_python PRIVATE gnnav::runtime_core gnnav::runtime_labels gnnav::runtime_maps gnnav::runtime_search
+  gnnav::serve)
 execute_process(
   COMMAND ${Python3_EXECUTABLE} -c
     "import os, sysconfig; p = sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '/P', 'base': '/P'}); d = 'dist-packages' if 'dist-packages' in sysconfig.get_path('platlib') else 'site-packages'; print(os.path.join(os.path.dirname(os.path.relpath(p, '/P')), d))"

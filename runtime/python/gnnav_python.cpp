@@ -35,6 +35,7 @@
 #include "gnnav/runtime/map_io.h"
 #include "gnnav/runtime/search_session.h"
 #include "gnnav/runtime/searcher_setup.h"
+#include "gnnav/serve/prior_query.h"
 
 namespace py = pybind11;
 using namespace gnnav;
@@ -157,14 +158,24 @@ void bind_label_mapper(py::module_& m) {
       m, "LabelMapper",
       "Maps detector labels onto the model's categories (exact, normalised, aliases, WordNet, GloVe).")
       .def(py::init([](const RuntimeModel& mo, const models::WordVectors* wv, std::vector<std::string> aliases,
-                       bool ai2thor_aliases) {
+                       bool ai2thor_aliases, double min_similarity, bool wordnet, double relative_step_cost,
+                       int max_relative_steps, int min_common_depth) {
              LabelMapperOptions o;
              o.alias_files = std::move(aliases);
              o.ai2thor_aliases = ai2thor_aliases;
+             o.min_similarity = min_similarity;
+             o.wordnet = wordnet;
+             o.relative_step_cost = relative_step_cost;
+             o.matching.max_relative_steps = max_relative_steps;
+             o.matching.min_common_depth = min_common_depth;
              return std::make_unique<LabelMapper>(mo, wv, o);
            }),
            py::arg("model"), py::arg("vectors") = nullptr, py::arg("alias_files") = std::vector<std::string>{},
-           py::arg("ai2thor_aliases") = false, py::keep_alive<1, 2>(), py::keep_alive<1, 3>())
+           py::arg("ai2thor_aliases") = false, py::arg("min_similarity") = LabelMapperOptions{}.min_similarity,
+           py::arg("wordnet") = true, py::arg("relative_step_cost") = LabelMapperOptions{}.relative_step_cost,
+           py::arg("max_relative_steps") = LabelMapperOptions{}.matching.max_relative_steps,
+           py::arg("min_common_depth") = LabelMapperOptions{}.matching.min_common_depth, py::keep_alive<1, 2>(),
+           py::keep_alive<1, 3>())
       .def(
           "map",
           [](const LabelMapper& lm, const std::string& label) {
@@ -175,9 +186,24 @@ void bind_label_mapper(py::module_& m) {
             d["category_name"] = r.category_name;
             d["how"] = mapping_name(r.how);
             d["similarity"] = r.similarity;
+            d["rule"] = r.rule;
             return d;
           },
-          py::arg("label"));
+          py::arg("label"))
+      .def(
+          "map_target",
+          [](const LabelMapper& lm, const std::string& label) {
+            const LabelMapping r = lm.map_target(label);
+            py::dict d;
+            d["label"] = r.label;
+            d["category"] = r.category;
+            d["category_name"] = r.category_name;
+            d["how"] = mapping_name(r.how);
+            d["similarity"] = r.similarity;
+            d["rule"] = r.rule;
+            return d;
+          },
+          py::arg("label"), "As map(), with WordNet's relatives too: for the object to find, not for detections.");
 }
 
 void bind_scene_graph(py::module_& m) {
@@ -375,6 +401,29 @@ void bind_room_prior(py::module_& m) {
           py::arg("target"), py::arg("rooms"), "rooms: (name, [furniture types]) pairs; returns P(room | target) each");
 }
 
+void bind_prior(py::module_& m) {
+  m.def(
+      "prior",
+      [](const RuntimeModel& mo, const LabelMapper& mapper, const std::string& target, const py::list& receptacles,
+         const std::string& room, const RoomPrior* rooms) {
+        serve::PriorQuery q{target, {}};
+        for (const py::handle& r : receptacles) {
+          if (py::isinstance<py::str>(r))
+            q.receptacles.push_back({r.cast<std::string>(), room});
+          else if (py::isinstance<py::tuple>(r) && py::len(r) == 2)
+            q.receptacles.push_back({r[py::int_(0)].cast<std::string>(), r[py::int_(1)].cast<std::string>()});
+          else
+            throw Error("prior: each receptacle must be a label or a (label, room) pair");
+        }
+        const std::string answer = serve::prior_answer_json(mo, mapper, rooms, q);
+        return py::module_::import("json").attr("loads")(answer);
+      },
+      py::arg("model"), py::arg("mapper"), py::arg("target"), py::arg("receptacles"), py::arg("room") = "",
+      py::arg("rooms") = nullptr,
+      "The learned prior alone, as `gnnav prior` and serve's \"prior\" answer: {target, ranking (best first, with "
+      "share, probability, because), unmapped}. receptacles: labels or (label, room) pairs; rooms: a RoomPrior.");
+}
+
 void bind_searcher(py::module_& m) {
   m.def(
       "searcher_options",
@@ -443,5 +492,6 @@ PYBIND11_MODULE(gnnav, m) {
   bind_search_session(m);
   bind_grid(m);
   bind_room_prior(m);
+  bind_prior(m);
   bind_searcher(m);
 }

@@ -1,5 +1,6 @@
 // The `gnnav serve` protocol (docs/serve.md).
 #include "gnnav/serve/serve_protocol.h"
+#include "gnnav/serve/prior_query.h"
 #include "gnnav/serve/serve_memory.h"
 #include "gnnav/serve/serve_searcher.h"
 
@@ -58,6 +59,8 @@ class ServeProtocol::Impl {
         observe(req, out);
       else if (op == "map_label")
         map_label(req, out);
+      else if (op == "prior")
+        serve::answer_prior_query(model_, *mapper_, rooms_ ? &*rooms_ : nullptr, parse_prior_query(req), out);
       else if (op == "reset")
         reset(out);
       else if (op == "set_map")
@@ -75,7 +78,7 @@ class ServeProtocol::Impl {
       else
         throw Error("request: unknown op \"" + op +
                     "\" (expected set_map, add_objects, search_start, search_step, start, next_area, observe, "
-                    "plan_path, map_label, reset, "
+                    "plan_path, map_label, prior, reset, "
                     "remember, forget, "
                     "save_memory, load_memory)");
       out.field("ok", true);
@@ -382,7 +385,9 @@ class ServeProtocol::Impl {
   }
 
   void map_label(const JsonValue& req, JsonWriter& out) {
-    write_mapping(out, mapper_->map(string_field(req, "label")));
+    const runtime::LabelMapping m = mapper_->map(string_field(req, "label"));
+    write_mapping(out, m);
+    out.field("rule", m.rule);
   }
 
   void reset(JsonWriter& out) {

@@ -114,4 +114,12 @@ FixedPrior::FixedPrior(std::vector<double> scores, std::vector<int> tie_order, d
   });
 }
 
+std::vector<Ranked> rank_receptacles(const RuntimeModel& model, const std::vector<KnownObject>& receptacles,
+                                     int32_t target_category, const RoomPrior* rooms, std::string_view target_label) {
+  if (receptacles.empty()) return {};
+  ModelPrior prior(model, receptacles, target_category, /*update=*/false);
+  if (rooms) prior.use_rooms(*rooms, target_label);
+  return prior.rank();
+}
+
 }  // namespace gnnav::runtime

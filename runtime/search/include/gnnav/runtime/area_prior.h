@@ -75,4 +75,12 @@ class FixedPrior : public AreaPrior {
 // The scene graph of a map's known objects, ids 0..K-1 in order (what ModelPrior ranks).
 SceneGraph known_scene(const std::vector<KnownObject>& known);
 
+// The learned prior's first ranking of `receptacles` for a target, before the robot has seen
+// anything: ModelPrior's, weighed by P(room | target) when `rooms` is given and the receptacles
+// name more than one room. What `gnnav prior`, serve's "prior" and Python's gnnav.prior answer,
+// so the ranking a user inspects is the one the searcher starts from.
+std::vector<Ranked> rank_receptacles(const RuntimeModel& model, const std::vector<KnownObject>& receptacles,
+                                     int32_t target_category, const RoomPrior* rooms = nullptr,
+                                     std::string_view target_label = {});
+
 }  // namespace gnnav::runtime
