@@ -36,8 +36,7 @@ void print_table(const JsonValue& answer) {
   const JsonValue& t = answer.required("target", "answer");
   std::printf("target %s -> %s (%s%s%s)\n", t.required("label", "target").string().c_str(),
               t.required("category_name", "target").string().c_str(), t.required("mapping", "target").string().c_str(),
-              t.required("rule", "target").string().empty() ? "" : ": ",
-              t.required("rule", "target").string().c_str());
+              t.required("rule", "target").string().empty() ? "" : ": ", t.required("rule", "target").string().c_str());
   std::printf("%6s  %-24s %-14s %-20s %s\n", "share", "receptacle", "room", "category", "leaned on");
   for (const JsonValue& r : answer.required("ranking", "answer").array()) {
     std::string because;
@@ -71,7 +70,10 @@ void run_file(const Loaded& l, const PriorArgs& a) {
     } catch (const Error& e) {
       ++failed;
       JsonWriter err(0);
-      err.begin_object().field("line", n).field("error", a.file + ": line " + std::to_string(n) + ": " + e.what()).end_object();
+      err.begin_object()
+          .field("line", n)
+          .field("error", a.file + ": line " + std::to_string(n) + ": " + e.what())
+          .end_object();
       std::printf("%s\n", err.str().c_str());
     }
   }

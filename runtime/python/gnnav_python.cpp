@@ -153,6 +153,17 @@ void bind_word_vectors(py::module_& m) {
       .def(py::init([](const std::string& path) { return models::WordVectors::load(path); }), py::arg("path"));
 }
 
+py::dict mapping_dict(const LabelMapping& r) {
+  py::dict d;
+  d["label"] = r.label;
+  d["category"] = r.category;
+  d["category_name"] = r.category_name;
+  d["how"] = mapping_name(r.how);
+  d["similarity"] = r.similarity;
+  d["rule"] = r.rule;
+  return d;
+}
+
 void bind_label_mapper(py::module_& m) {
   py::class_<LabelMapper>(
       m, "LabelMapper",
@@ -177,32 +188,11 @@ void bind_label_mapper(py::module_& m) {
            py::arg("min_common_depth") = LabelMapperOptions{}.matching.min_common_depth, py::keep_alive<1, 2>(),
            py::keep_alive<1, 3>())
       .def(
-          "map",
-          [](const LabelMapper& lm, const std::string& label) {
-            const LabelMapping r = lm.map(label);
-            py::dict d;
-            d["label"] = r.label;
-            d["category"] = r.category;
-            d["category_name"] = r.category_name;
-            d["how"] = mapping_name(r.how);
-            d["similarity"] = r.similarity;
-            d["rule"] = r.rule;
-            return d;
-          },
+          "map", [](const LabelMapper& lm, const std::string& label) { return mapping_dict(lm.map(label)); },
           py::arg("label"))
       .def(
           "map_target",
-          [](const LabelMapper& lm, const std::string& label) {
-            const LabelMapping r = lm.map_target(label);
-            py::dict d;
-            d["label"] = r.label;
-            d["category"] = r.category;
-            d["category_name"] = r.category_name;
-            d["how"] = mapping_name(r.how);
-            d["similarity"] = r.similarity;
-            d["rule"] = r.rule;
-            return d;
-          },
+          [](const LabelMapper& lm, const std::string& label) { return mapping_dict(lm.map_target(label)); },
           py::arg("label"), "As map(), with WordNet's relatives too: for the object to find, not for detections.");
 }
 

@@ -113,7 +113,8 @@ void answer_prior_query(const runtime::RuntimeModel& model, const runtime::Label
     known.push_back(std::move(k));
   }
   if (known.empty()) throw Error("prior query: none of the receptacles maps onto a category of the model");
-  const std::vector<runtime::Ranked> ranking = runtime::rank_receptacles(model, known, target.category, rooms, q.target);
+  const std::vector<runtime::Ranked> ranking =
+      runtime::rank_receptacles(model, known, target.category, rooms, q.target);
   write_target(out, target);
   write_ranking(out, ranking, known, model);
   out.key("unmapped").begin_array();

@@ -18,8 +18,8 @@
 #include "gnnav/common/json_value.h"
 #include "gnnav/common/json_writer.h"
 #include "gnnav/runtime/label_mapper.h"
-#include "gnnav/runtime/runtime_model.h"
 #include "gnnav/runtime/room_prior.h"
+#include "gnnav/runtime/runtime_model.h"
 
 namespace gnnav::serve {
 
