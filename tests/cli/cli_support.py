@@ -22,8 +22,17 @@ def scaled(n):
     return str(max(5, int(n) // 10) if SANITIZED else int(n))
 
 
+def child_env():
+    """The environment for gnnav itself: without the sanitizer runtime that the suite preloads
+    for a Python interpreter that imports the module (an instrumented gnnav carries its own, and
+    two clash: "linked against incompatible ASan runtimes")."""
+    env = dict(os.environ)
+    env.pop("LD_PRELOAD", None)
+    return env
+
+
 def run(*args, timeout=600):
-    return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=timeout)
+    return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=timeout, env=child_env())
 
 
 def need(path, what="real data"):

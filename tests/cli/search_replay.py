@@ -5,7 +5,7 @@ import json
 import os
 import subprocess
 
-from cli_support import BIN, need
+from cli_support import BIN, child_env, need
 
 # A development floorplan (1-20 and their 200/300/400 kin), never a test one: a living room
 # where the Book takes three areas and a verified sighting with COS-POMDP's noisy detector.
@@ -13,14 +13,6 @@ FLOORPLAN, TARGET, SEED = "FloorPlan201", "Book", 1
 # And a development home (1-20): the walls block sight and the rooms are weighed by the word
 # vectors, so the front ends must take both to drive the same searcher.
 HOME, HOME_TARGET = 1, "SoapBar"
-
-
-def child_env():
-    """The environment for gnnav itself: without the sanitizer runtime that the suite preloads
-    for the Python interpreter (an instrumented gnnav carries its own, and two clash)."""
-    env = dict(os.environ)
-    env.pop("LD_PRELOAD", None)
-    return env
 
 
 def record(model, tmp):

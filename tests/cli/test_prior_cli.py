@@ -8,7 +8,7 @@ import os
 import subprocess
 import unittest
 
-from cli_support import BIN, SRC, TempDirCase, need, run
+from cli_support import BIN, SRC, TempDirCase, child_env, need, run
 
 try:
     import gnnav
@@ -89,7 +89,7 @@ class Prior(TempDirCase):
         want = json.loads(cmd.stdout)
         req = {"id": 1, "op": "prior", "target": "toy truck", "receptacles": BEDROOM.split(",")}
         s = subprocess.run([BIN, "serve", "--model", self.model, "--vectors", self.vectors], input=json.dumps(req) + "\n",
-                           capture_output=True, text=True, timeout=120)
+                           capture_output=True, text=True, timeout=120, env=child_env())
         got = json.loads(s.stdout.splitlines()[0])
         self.assertTrue(got["ok"], got)
         self.assertEqual((got["target"], got["ranking"]), (want["target"], want["ranking"]))

@@ -8,7 +8,7 @@ import subprocess
 import unittest
 
 import search_replay
-from cli_support import BIN, TempDirCase, need
+from cli_support import BIN, TempDirCase, child_env, need
 
 try:
     import gnnav
@@ -49,7 +49,7 @@ def replay_in_serve(case, t, model_path, vectors=None):
     requests += [{"op": "search_step", "pose": f["pose"], "detections": f["detections"]} for f in t["frames"]]
     args = [BIN, "serve", "--model", model_path, "--ai2thor-aliases"] + (["--vectors", vectors] if vectors else [])
     r = subprocess.run(args, input="".join(json.dumps(q) + "\n" for q in requests), capture_output=True, text=True,
-                       timeout=300, env=search_replay.child_env())
+                       timeout=300, env=child_env())
     case.assertEqual(r.returncode, 0, r.stderr)
     answers = [json.loads(line) for line in r.stdout.splitlines()]
     case.assertEqual(len(answers), len(requests))
@@ -92,7 +92,7 @@ class Replay(TempDirCase):
         with open(os.path.join(self.tmp, "p.csv"), "w") as f:
             f.write("class,TP_rate,FP_rate,dist\nBook,0.7,zero,1.5\n")
         r = subprocess.run([BIN, "serve", "--model", self.model], capture_output=True, text=True, timeout=60,
-                           input="".join(json.dumps(q) + "\n" for q in base + bad), env=search_replay.child_env())
+                           input="".join(json.dumps(q) + "\n" for q in base + bad), env=child_env())
         answers = [json.loads(line) for line in r.stdout.splitlines()]
         self.assertIn("look_cost", answers[2]["error"])
         self.assertIn("no_such_knob", answers[3]["error"])
