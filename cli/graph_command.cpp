@@ -238,6 +238,10 @@ void add_graph_name_options(CLI::App* cmd, GraphArgs& args) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--vocab", o.vocabulary_file, "Keep only the categories listed in this file (one per line)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--extra-categories", o.extra_category_files,
+                  "Names the robot will meet (its detector's labels, one per line, or a CSV's first column) that "
+                  "become categories even where no relationship names them; repeatable")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--category-key", args.key, "Category key: name (normalised names) or synset (VG's first synset)")
       ->check(CLI::IsMember({"name", "synset"}))
       ->capture_default_str();

@@ -267,6 +267,7 @@ std::vector<std::string> graph_stage_args(const pipeline::PipelineConfig& c, con
   }
   if (!c.object_aliases.empty()) g.insert(g.end(), {"--object-aliases", c.object_aliases.string()});
   if (!c.graph_synsets.empty()) g.insert(g.end(), {"--synsets", c.graph_synsets.string()});
+  if (!c.extra_categories.empty()) g.insert(g.end(), {"--extra-categories", c.extra_categories.string()});
   if (!c.predicate_aliases.empty()) g.insert(g.end(), {"--predicate-aliases", c.predicate_aliases.string()});
   for (const auto& [k, v] : c.graph_options) {
     g.push_back("--" + k);

@@ -289,8 +289,10 @@ SourceCounts count_table(const CountTable& t, Vocabulary& vocab, GraphBuildSumma
 
 // Renames every category to the earliest spelling of the same thing (category_merge.h), in each
 // source: pairs that become one pair sum, and a pair that becomes a self pair is excluded.
-void apply_same_thing_merges(Vocabulary& vocab, const names::NameNormalizer& names, const std::string& synsets_file,
-                             std::vector<SourceCounts>& sources, GraphBuildSummary& summary) {
+// Returns, per category id, the id it merged into.
+std::vector<uint32_t> apply_same_thing_merges(Vocabulary& vocab, const names::NameNormalizer& names,
+                                              const std::string& synsets_file, std::vector<SourceCounts>& sources,
+                                              GraphBuildSummary& summary) {
   std::vector<std::string> categories(vocab.num_categories());
   for (uint32_t c = 0; c < categories.size(); ++c) categories[c] = std::string(vocab.category_name(c));
   std::unordered_map<std::string, std::string> senses;
@@ -315,6 +317,38 @@ void apply_same_thing_merges(Vocabulary& vocab, const names::NameNormalizer& nam
     sc.keys.resize(out);
     sort_and_sum(sc.keys);
   }
+  return into;
+}
+
+// The category ids of the names in `files` (GraphBuildOptions::extra_category_files), interned
+// with no occurrence; names that clean to nothing or fall outside --vocab are left out. A .csv
+// file gives its first column below the header, but for the rows whose onlyAfterInteraction
+// column (AI2-THOR's object_types.csv) says True: a sliced tomato is a state of a tomato.
+std::set<uint32_t> extra_categories(const std::vector<std::string>& files, Vocabulary& vocab) {
+  std::set<uint32_t> ids;
+  for (const std::string& path : files) {
+    const bool csv = std::filesystem::path(path).extension() == ".csv";
+    size_t after_interaction = SIZE_MAX;  // the column, when the header names it
+    for_each_line(read_whole_file(path), [&](std::string_view line, size_t number) {
+      if (line.empty() || line[0] == '#') return;
+      if (csv && number == 1) {
+        const auto header = split(line, ',');
+        after_interaction =
+            static_cast<size_t>(std::find(header.begin(), header.end(), "onlyAfterInteraction") - header.begin());
+        return;
+      }
+      if (csv) {
+        const auto fields = split(line, ',');
+        if (after_interaction < fields.size() && fields[after_interaction] == "True") return;
+        line = fields[0];
+      }
+      if (line.find_first_of("\t,") != std::string_view::npos)
+        throw Error(path + ":" + std::to_string(number) + ": expected one name per line, got '" + std::string(line) +
+                    "'");
+      if (const uint32_t id = vocab.category(line, 0); id < kOutOfVocabulary) ids.insert(id);
+    });
+  }
+  return ids;
 }
 
 std::string format_raw(const std::unordered_map<std::string, uint64_t>& raw) {
@@ -475,10 +509,12 @@ struct GraphNumbering {
 
 // The vocabulary: categories named at least min_category_count times, sorted by name; and the
 // predicates that were counted, sorted by name.
-GraphNumbering number_by_name(const Vocabulary& vocab, const std::vector<uint64_t>& freq, uint64_t min_category_count) {
+// Categories in `extra` stay whatever their count.
+GraphNumbering number_by_name(const Vocabulary& vocab, const std::vector<uint64_t>& freq, uint64_t min_category_count,
+                              const std::set<uint32_t>& extra) {
   GraphNumbering n;
   for (uint32_t c = 0; c < vocab.num_categories(); ++c)
-    if (freq[c] > 0 && freq[c] >= min_category_count) n.kept.push_back(c);
+    if ((freq[c] > 0 && freq[c] >= min_category_count) || extra.count(c) > 0) n.kept.push_back(c);
   std::sort(n.kept.begin(), n.kept.end(),
             [&](uint32_t a, uint32_t b) { return vocab.category_name(a) < vocab.category_name(b); });
   n.cat_new.assign(vocab.num_categories(), kEmpty);
@@ -610,11 +646,18 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
   if (opt.min_count == 0) throw Error("--min-count must be at least 1");
 
   std::vector<SourceCounts> per_source = count_every_source(opt, embedded, vocab, summary);
-  if (opt.merge_same_things)
-    apply_same_thing_merges(vocab, norm.name_normalizer, opt.synsets_file, per_source, summary);
+  // After the sources, so a spelling the relationships use stays the name when both merge.
+  std::set<uint32_t> extra = extra_categories(opt.extra_category_files, vocab);
+  if (opt.merge_same_things) {
+    const std::vector<uint32_t> into =
+        apply_same_thing_merges(vocab, norm.name_normalizer, opt.synsets_file, per_source, summary);
+    std::set<uint32_t> merged_extra;
+    for (uint32_t c : extra) merged_extra.insert(into[c]);
+    extra.swap(merged_extra);
+  }
   MergedCounts merged =
       merge_sources(per_source, vocab.num_categories(), opt.merge == GraphBuildOptions::MergePolicy::kMax);
-  const GraphNumbering numbering = number_by_name(vocab, merged.frequency, opt.min_category_count);
+  const GraphNumbering numbering = number_by_name(vocab, merged.frequency, opt.min_category_count, extra);
   renumber_keys(merged.keys, numbering, summary);
 
   CooccurrenceGraph& g = result.graph;

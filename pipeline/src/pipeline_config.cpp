@@ -100,7 +100,8 @@ const std::vector<std::string>& pipeline_train_options() {
   static const std::vector<std::string> names = option_list(
       "epochs patience supervision-ratio seed threads lr weight-decay beta1 beta2 adam-eps features learned-dim "
       "predictor hidden heads channels out-channels dropout attention-dropout heuristics checkpoint-every "
-      "support-hidden support-dropout support-weight support-any-weight support-kind-weight");
+      "support-hidden support-dropout support-weight support-any-weight support-kind-weight support-recipe "
+      "support-affinity-weight support-affinity-norm support-holder-fill");
   return names;
 }
 
@@ -136,7 +137,8 @@ void parse_graph_options(const Reader& r, const YAML::Node& o, PipelineConfig& c
 
 void parse_graph_section(const Reader& r, const YAML::Node& g, PipelineConfig& c) {
   r.map(g, "graph");
-  r.keys(g, "graph", {"source", "files", "object_aliases", "predicate_aliases", "synsets", "options"});
+  r.keys(g, "graph",
+         {"source", "files", "object_aliases", "predicate_aliases", "synsets", "extra_categories", "options"});
   const std::string source = g["source"] ? r.scalar(g["source"], "graph.source") : "sample";
   c.graph_source = parse_graph_source(r, g, source);
   if (g["files"]) c.graph_files = r.paths(g["files"], "graph.files");
@@ -146,6 +148,7 @@ void parse_graph_section(const Reader& r, const YAML::Node& g, PipelineConfig& c
     throw r.error(g["files"].Mark(), "graph.files: the embedded sample takes no files (set source: vg or counts)");
   if (g["object_aliases"]) c.object_aliases = r.path(g["object_aliases"], "graph.object_aliases");
   if (g["synsets"]) c.graph_synsets = r.path(g["synsets"], "graph.synsets");
+  if (g["extra_categories"]) c.extra_categories = r.path(g["extra_categories"], "graph.extra_categories");
   if (g["predicate_aliases"]) c.predicate_aliases = r.path(g["predicate_aliases"], "graph.predicate_aliases");
   if (const YAML::Node o = g["options"]) parse_graph_options(r, o, c);
 }

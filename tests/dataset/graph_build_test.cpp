@@ -8,6 +8,7 @@
 #include <set>
 
 #include "gnnav/common/atomic_output.h"
+#include "gnnav/common/error.h"
 #include "gnnav/dataset/graph_file.h"
 #include "gnnav/dataset/predicates.h"
 #include "test_data.h"
@@ -169,6 +170,52 @@ TEST(GraphBuild, MergesCategoriesThatNameTheSameThing) {
   EXPECT_EQ(r.summary.excluded_self_pair, 2u);  // counter near countertop became a self pair
   o.merge_same_things = false;
   EXPECT_TRUE(build_cooccurrence_graph(o).graph.find_category("counter").has_value());
+}
+
+// A robot's own labels become categories with no relationship at all (isolated nodes), unless
+// they name a category the counts already have (then they merge into it, which keeps its
+// spelling); a line that is not one name is an error naming the file and the line.
+TEST(GraphBuild, ExtraCategoriesJoinTheVocabularyAsIsolatedNodes) {
+  const std::string thor = "a\tb\tcount\nKnife\tCounterTop\t5\n";
+  const std::string vg = "subject\tpredicate\tobject\tcount\nknife\ton\tcounter\t7\n";
+  auto o = tsv_options({thor, vg});
+  o.merge_same_things = true;
+  const fs::path labels = fs::temp_directory_path() / ("gnnav_extra_" + std::to_string(::getpid()) + ".txt");
+  write_file_atomically(labels, "# a detector's labels\nSideTable\nCounterTop\nKnives\n\nShelvingUnit\n");
+  o.extra_category_files = {labels.string()};
+  const auto r = build_cooccurrence_graph(o);
+  const auto& g = r.graph;
+  for (const char* name : {"side table", "shelving unit"}) {
+    const auto c = g.find_category(name);
+    ASSERT_TRUE(c.has_value()) << name;
+    EXPECT_EQ(g.degree(*c), 0u) << name;
+    EXPECT_EQ(g.category_frequency[*c], 0u) << name;
+  }
+  EXPECT_EQ(g.num_nodes(), 4u);  // countertop and knife as before, and the two new ones
+  EXPECT_FALSE(g.find_category("knive").has_value());
+  EXPECT_EQ(counts(g, "countertop", "knife"), (std::map<std::string, uint64_t>{{"(any)", 5}, {"on", 7}}));
+  EXPECT_NE(r.categories_tsv.find("side table\t0\t0\tSideTable (0)"), std::string::npos) << r.categories_tsv;
+
+  write_file_atomically(labels, "SideTable\nchair,stool\n");
+  try {
+    build_cooccurrence_graph(o);
+    ADD_FAILURE() << "a line with two names was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(labels.string() + ":2: expected one name per line"), std::string::npos)
+        << e.what();
+  }
+  fs::remove(labels);
+  // AI2-THOR's object_types.csv: the first column, without the states that exist only after an
+  // interaction (a sliced tomato is a tomato).
+  const fs::path csv = fs::temp_directory_path() / ("gnnav_extra_" + std::to_string(::getpid()) + ".csv");
+  write_file_atomically(csv,
+                        "objectType,onlyAfterInteraction,receptacle\nSideTable,False,True\nTomatoSliced,True,False\n");
+  o.extra_category_files = {csv.string()};
+  const auto from_csv = build_cooccurrence_graph(o).graph;
+  fs::remove(csv);
+  EXPECT_TRUE(from_csv.find_category("side table").has_value());
+  EXPECT_FALSE(from_csv.find_category("tomato sliced").has_value());
+  EXPECT_EQ(from_csv.num_nodes(), 3u);
 }
 
 TEST(GraphBuild, MinCategoryCountDropsRareCategories) {

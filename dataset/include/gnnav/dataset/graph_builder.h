@@ -25,6 +25,13 @@ struct GraphBuildOptions {
   std::vector<std::string> object_alias_files;     // e.g. object_alias.txt (Xu et al.)
   std::vector<std::string> predicate_alias_files;  // e.g. predicate_alias.txt
   std::string vocabulary_file;                     // if set: keep only these categories (one per line)
+  // Names the robot will meet that the relationships may never name (its detector's label set,
+  // one per line, '#' comments; a .csv file: its first column below the header, without the rows
+  // an onlyAfterInteraction column marks True, as AI2-THOR's object_types.csv): each becomes a category after
+  // normalisation and merging, even with no relationship at all. Such a category is an isolated node; its word vector
+  // still places it, and the support head learns where it stands (desk, dining table: kinds of table) instead of the
+  // runtime mapping it onto the nearest name the counts know, where it would tie.
+  std::vector<std::string> extra_category_files;
   enum class CategoryKey { kName, kSynset };
   CategoryKey category_key = CategoryKey::kName;  // kSynset: VG's first synset, name if none
   names::NameNormalizerOptions names;

@@ -20,6 +20,7 @@ struct PipelineConfig {
   std::vector<std::filesystem::path> graph_files;
   std::filesystem::path object_aliases, predicate_aliases;
   std::filesystem::path graph_synsets;               // --synsets: VG's object_synsets.json
+  std::filesystem::path extra_categories;            // --extra-categories: the robot's labels
   std::map<std::string, std::string> graph_options;  // further `gnnav graph` options (--key value)
 
   std::filesystem::path embeddings;  // the GloVe cache; empty: the build's wink-glove-100d.gnnv
