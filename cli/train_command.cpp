@@ -183,7 +183,12 @@ void write_report_outcome(JsonWriter& j, const train::TrainOptions& o, const tra
         .field("rows", static_cast<uint64_t>(r.support.rows));
     j.field("weight", o.support_weight)
         .field("any_weight", o.support.any_weight)
-        .field("kind_weight", o.support.kind_weight);
+        .field("kind_weight", o.support.kind_weight)
+        .field("recipe",
+               o.support.recipe == train::SupportTargetOptions::Recipe::kHolderAffinity ? "holder-affinity" : "counts")
+        .field("affinity_weight", o.support.affinity_weight)
+        .field("affinity_norm", o.support.affinity_norm)
+        .field("holder_fill", o.support.holder_fill);
     j.field("train_loss", r.support.final_loss).field("train_hit1", r.support.train_hit1);
     j.field("note", "measured on the lists it was trained on; the held-out measure is gnnav eval prior").end_object();
   }
@@ -334,6 +339,30 @@ void add_train_model_options(CLI::App* cmd, TrainArgs& a) {
       ->capture_default_str();
 }
 
+// What the support head learns from (train/support_targets.h): the support counts as they are,
+// or what holds anything times what goes with this target.
+void add_support_recipe_options(CLI::App* cmd, train::TrainOptions& o) {
+  using Recipe = train::SupportTargetOptions::Recipe;
+  cmd->add_option("--support-recipe", o.support.recipe,
+                  "The support head's targets: counts (where VG puts the target) or holder-affinity (how much the "
+                  "furniture holds anything, times how much more it goes with this target than with anything)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, Recipe>{{"counts", Recipe::kCounts}, {"holder-affinity", Recipe::kHolderAffinity}}))
+      ->capture_default_str();
+  cmd->add_option("--support-affinity-weight", o.support.affinity_weight,
+                  "holder-affinity: the exponent of the target's affinity beside the holder's count")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--support-affinity-norm", o.support.affinity_norm,
+                  "holder-affinity: how strongly a pair count is divided by the furniture's count with anything")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--support-holder-fill", o.support.holder_fill,
+                  "holder-affinity: what an object no predicate names holds, from the pair table, on the support scale")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+}
+
 void add_train_support_options(CLI::App* cmd, train::TrainOptions& o) {
   cmd->add_option("--support-hidden", o.model.support_hidden,
                   "Hidden width of the graded support head (0: none, the paper's model): where a target rests, as a "
@@ -357,6 +386,7 @@ void add_train_support_options(CLI::App* cmd, train::TrainOptions& o) {
          "How much a relationship without a predicate (a pair table's) counts as support, against 1 for on/in/...")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  add_support_recipe_options(cmd, o);
 }
 
 void add_embeddings_command(CLI::App& app) {

@@ -3,8 +3,10 @@
 // models/ forward pass, summing to 1) and the expected-progress choice of the next area.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
@@ -102,6 +104,50 @@ TEST(SupportTargets, ListsFollowTheSupportPredicatesAndTheirDirection) {
     }
   }
   EXPECT_FLOAT_EQ(list_of(g, s, "spork").at("shelf"), 40.0f / 52);
+}
+
+// Recipe::kHolderAffinity by hand: what holds anything (the support predicates, t on f) times
+// how much more f goes with this target than with anything (the pair table's counts). A desk
+// that no predicate names holds what the pair table puts into it, on the support counts' scale;
+// VG-only categories (cup, plate) are no candidates: the pair table names the things of a home.
+TEST(SupportTargets, HolderAffinityListsFollowTheFormulaByHand) {
+  const fs::path dir = fs::temp_directory_path() / ("gnnav_affinity_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  write_file_atomically(dir / "pairs.tsv",
+                        "a\tb\tcount\nmug\tcounter\t40\nmug\ttable\t4\nvase\ttable\t30\n"
+                        "lamp\ttable\t20\nbook\tdesk\t12\nmug\tdesk\t4\n");
+  write_file_atomically(dir / "vg.tsv",
+                        "subject\tpredicate\tobject\tcount\ncup\ton\ttable\t50\nplate\ton\ttable\t60\n"
+                        "cup\ton\tcounter\t10\nbook\ton\ttable\t20\nlamp\ton\ttable\t25\n"
+                        "vase\ton\ttable\t30\n");
+  dataset::GraphBuildOptions o;
+  o.progress = false;
+  o.count_files = {(dir / "pairs.tsv").string(), (dir / "vg.tsv").string()};
+  const auto g = dataset::build_cooccurrence_graph(o).graph;
+  fs::remove_all(dir);
+  SupportTargetOptions opt;
+  opt.recipe = SupportTargetOptions::Recipe::kHolderAffinity;
+  opt.holder_fill = 1.0;
+  const SupportLists s = support_lists(g, every_edge(g), opt);
+
+  const double rho = (185.0 + 10.0) / (54.0 + 40.0);  // H over A_in: table and counter
+  // H(f), the pair counts with the mug, and f's pair counts with anything.
+  const std::map<std::string, std::array<double, 3>> f = {{"table", {185, 4, 54}},     {"counter", {10, 40, 40}},
+                                                          {"desk", {rho * 16, 4, 16}}, {"vase", {0, 0, 30}},
+                                                          {"lamp", {0, 0, 20}},        {"book", {0, 0, 12}}};
+  std::map<std::string, double> want;
+  double z = 0;
+  for (const auto& [name, v] : f)
+    z += want[name] = (v[0] + 1) * std::pow((v[1] + 0.5) / std::pow(v[2] + 1, opt.affinity_norm), opt.affinity_weight);
+  const auto mug = list_of(g, s, "mug");
+  ASSERT_EQ(mug.size(), want.size());
+  for (const auto& [name, w] : want) EXPECT_NEAR(mug.at(name), w / z, 1e-6) << name;
+  EXPECT_GT(mug.at("desk"), mug.at("vase"));  // the desk holds what the pair table puts on it
+  // The cup is a subject by its support counts (the pair table never names it), over the same
+  // candidates.
+  const auto cup = list_of(g, s, "cup");
+  EXPECT_EQ(cup.count("plate"), 0u);
+  EXPECT_GT(cup.at("table"), cup.at("counter"));
 }
 
 models::WordVectors random_vectors(const std::vector<std::string>& words) {

@@ -92,6 +92,155 @@ Strengths support_strengths(const dataset::CooccurrenceGraph& g, const std::vect
   return s;
 }
 
+// The predicate-less "(any)" counts of the given edges, both directions summed per pair, and
+// per category those with it as the object (A_in).
+struct AnyCounts {
+  Strengths pair;
+  std::vector<double> total, in;
+};
+
+AnyCounts any_counts(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids) {
+  AnyCounts a{Strengths(g.num_nodes()), std::vector<double>(g.num_nodes(), 0.0),
+              std::vector<double>(g.num_nodes(), 0.0)};
+  const auto it = std::find(g.predicates.begin(), g.predicates.end(), "(any)");
+  if (it == g.predicates.end()) return a;
+  const auto any = static_cast<uint32_t>(it - g.predicates.begin());
+  const bool directed = g.edge_count_forward.size() == g.edge_count_value.size();
+  for (uint32_t e : edge_ids)
+    for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k) {
+      if (g.edge_count_predicate[k] != any) continue;
+      const auto [u, v] = g.edges[e];
+      const double all = static_cast<double>(g.edge_count_value[k]);
+      const double forward = directed ? static_cast<double>(g.edge_count_forward[k]) : all / 2;  // u -> v
+      a.pair[u][v] += all, a.pair[v][u] += all;
+      a.total[u] += all, a.total[v] += all;
+      a.in[v] += forward, a.in[u] += all - forward;
+    }
+  return a;
+}
+
+// S made symmetric, and its sums per category: the pair evidence of a subject the pair table
+// never names.
+AnyCounts symmetric_support(const Strengths& s) {
+  AnyCounts a{Strengths(s.size()), std::vector<double>(s.size(), 0.0), {}};
+  for (uint32_t t = 0; t < s.size(); ++t)
+    for (const auto& [f, v] : s[t]) a.pair[t][f] += v, a.pair[f][t] += v, a.total[t] += v, a.total[f] += v;
+  return a;
+}
+
+// H(f): what rests on f by the support predicates; for an object no predicate names, the larger
+// of its kind's share and the pair table's relationships into it, on the support counts' scale.
+std::vector<double> holder_strengths(const dataset::CooccurrenceGraph& g, const Strengths& s, const AnyCounts& any,
+                                     const SupportTargetOptions& opt) {
+  const auto it = std::find(g.predicates.begin(), g.predicates.end(), "(any)");
+  const std::vector<char> named = named_with_predicates(
+      g, it == g.predicates.end() ? UINT32_MAX : static_cast<uint32_t>(it - g.predicates.begin()));
+  std::vector<double> h(g.num_nodes(), 0.0);
+  for (const auto& row : s)
+    for (const auto& [f, v] : row) h[f] += v;
+  double h_both = 0, in_both = 0;  // ρ's sums
+  for (uint32_t f = 0; f < g.num_nodes(); ++f)
+    if (named[f] && any.in[f] > 0) h_both += h[f], in_both += any.in[f];
+  const double rho = in_both > 0 ? h_both / in_both : 0.0;
+  const std::vector<int32_t> proxy = kind_proxies(g, named);
+  std::vector<double> out = h;
+  for (uint32_t f = 0; f < g.num_nodes(); ++f)
+    if (!named[f])
+      out[f] = std::max(proxy[f] >= 0 ? opt.kind_weight * h[static_cast<size_t>(proxy[f])] : 0.0,
+                        opt.holder_fill * rho * any.in[f]);
+  return out;
+}
+
+// The candidates of subject t's list: every other category, or (a large graph) those with
+// evidence and sampled negatives.
+std::set<uint32_t> list_candidates(uint32_t t, uint32_t n, const std::map<uint32_t, double>& positives,
+                                   const SupportTargetOptions& opt, Rng& rng,
+                                   const std::vector<char>* allowed = nullptr) {
+  std::set<uint32_t> candidates;
+  if (n <= opt.all_candidates_up_to) {
+    for (uint32_t f = 0; f < n; ++f)
+      if (f != t && (allowed == nullptr || (*allowed)[f])) candidates.insert(f);
+    return candidates;
+  }
+  for (const auto& [f, v] : positives) candidates.insert(f);
+  for (uint32_t i = 0; i < opt.negatives; ++i)
+    if (const auto f = static_cast<uint32_t>(rng.below(n)); f != t) candidates.insert(f);
+  return candidates;
+}
+
+void add_list(SupportLists& out, uint32_t t, const std::set<uint32_t>& candidates, const std::vector<double>& q,
+              double total) {
+  size_t i = 0;
+  for (uint32_t f : candidates) {
+    out.targets.push_back(static_cast<int32_t>(t));
+    out.candidates.push_back(static_cast<int32_t>(f));
+    out.lists.q.push_back(static_cast<float>(q[i++]));
+  }
+  out.lists.begin.push_back(static_cast<int32_t>(out.targets.size()));
+  out.lists.weight.push_back(static_cast<float>(std::log1p(total)));
+  out.subjects.push_back(static_cast<int32_t>(t));
+}
+
+SupportLists count_lists(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids,
+                         const SupportTargetOptions& opt) {
+  const Strengths strengths = support_strengths(g, edge_ids, opt.any_weight, opt.kind_weight);
+  Rng rng(opt.seed);
+  SupportLists out;
+  out.lists.begin.push_back(0);
+  for (uint32_t t = 0; t < g.num_nodes(); ++t) {
+    double total = 0;
+    for (const auto& [f, s] : strengths[t]) total += s;
+    if (total < opt.min_total) continue;
+    const std::set<uint32_t> candidates = list_candidates(t, g.num_nodes(), strengths[t], opt, rng);
+    std::vector<double> q;
+    for (uint32_t f : candidates) {
+      const auto it = strengths[t].find(f);
+      q.push_back(it == strengths[t].end() ? 0.0 : it->second / total);
+    }
+    add_list(out, t, candidates, q, total);
+  }
+  return out;
+}
+
+SupportLists holder_affinity_lists(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids,
+                                   const SupportTargetOptions& opt) {
+  const Strengths support = support_strengths(g, edge_ids, 0.0, 0.0);
+  const AnyCounts any = any_counts(g, edge_ids), sym = symmetric_support(support);
+  const std::vector<double> holds = holder_strengths(g, support, any, opt);
+  // The candidates: the categories the pair table names and those no relationship names (the
+  // robot's own labels, GraphBuildOptions::extra_category_files): the things of a home. VG's
+  // sky and buildings hold the most of all, and a head that had to rank them would spend itself
+  // on them. Without a pair table, every category.
+  std::vector<char> indoor(g.num_nodes(), 0);
+  bool any_table = false;
+  for (uint32_t f = 0; f < g.num_nodes(); ++f) {
+    indoor[f] = any.total[f] > 0 || g.degree(f) == 0;
+    any_table = any_table || any.total[f] > 0;
+  }
+  Rng rng(opt.seed);
+  SupportLists out;
+  out.lists.begin.push_back(0);
+  for (uint32_t t = 0; t < g.num_nodes(); ++t) {
+    const AnyCounts& e = any.total[t] > 0 ? any : sym;  // the pair table where it names t
+    if (e.total[t] < opt.min_total) continue;
+    const std::set<uint32_t> candidates =
+        list_candidates(t, g.num_nodes(), e.pair[t], opt, rng, any_table ? &indoor : nullptr);
+    std::vector<double> q;
+    for (uint32_t f : candidates) {
+      const auto it = e.pair[t].find(f);
+      const double pair = (it == e.pair[t].end() ? 0.0 : it->second) + 0.5;
+      q.push_back(std::log(holds[f] + 1) +
+                  opt.affinity_weight * (std::log(pair) - opt.affinity_norm * std::log(e.total[f] + 1)));
+    }
+    const double top = *std::max_element(q.begin(), q.end());
+    double z = 0;
+    for (double& v : q) z += (v = std::exp(v - top));
+    for (double& v : q) v /= z;
+    add_list(out, t, candidates, q, e.total[t]);
+  }
+  return out;
+}
+
 }  // namespace
 
 bool is_support_predicate(const std::string& name) {
@@ -101,36 +250,8 @@ bool is_support_predicate(const std::string& name) {
 
 SupportLists support_lists(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids,
                            const SupportTargetOptions& opt) {
-  const Strengths strengths = support_strengths(g, edge_ids, opt.any_weight, opt.kind_weight);
-  const uint32_t n = g.num_nodes();
-  const bool all = n <= opt.all_candidates_up_to;
-  Rng rng(opt.seed);
-  SupportLists out;
-  out.lists.begin.push_back(0);
-  for (uint32_t t = 0; t < n; ++t) {
-    double total = 0;
-    for (const auto& [f, s] : strengths[t]) total += s;
-    if (total < opt.min_total) continue;
-    std::set<uint32_t> candidates;
-    if (all) {
-      for (uint32_t f = 0; f < n; ++f)
-        if (f != t) candidates.insert(f);
-    } else {
-      for (const auto& [f, s] : strengths[t]) candidates.insert(f);
-      for (uint32_t i = 0; i < opt.negatives; ++i)
-        if (const auto f = static_cast<uint32_t>(rng.below(n)); f != t) candidates.insert(f);
-    }
-    for (uint32_t f : candidates) {
-      const auto it = strengths[t].find(f);
-      out.targets.push_back(static_cast<int32_t>(t));
-      out.candidates.push_back(static_cast<int32_t>(f));
-      out.lists.q.push_back(it == strengths[t].end() ? 0.0f : static_cast<float>(it->second / total));
-    }
-    out.lists.begin.push_back(static_cast<int32_t>(out.targets.size()));
-    out.lists.weight.push_back(static_cast<float>(std::log1p(total)));
-    out.subjects.push_back(static_cast<int32_t>(t));
-  }
-  return out;
+  return opt.recipe == SupportTargetOptions::Recipe::kHolderAffinity ? holder_affinity_lists(g, edge_ids, opt)
+                                                                     : count_lists(g, edge_ids, opt);
 }
 
 }  // namespace gnnav::train

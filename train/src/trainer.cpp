@@ -187,9 +187,20 @@ std::string checkpoint_fingerprint(const models::ModelConfig& config, const Link
   for (const auto& e : s.train_edges) add(e.data(), sizeof e);
   for (const auto& e : s.val_edges) add(e.data(), sizeof e);
   if (glove.size() > 0) add(glove.data(), static_cast<size_t>(glove.size()) * sizeof(float));
-  const double numbers[] = {opt.adam.lr,           opt.adam.beta1,         opt.adam.beta2,     opt.adam.eps,
-                            opt.adam.weight_decay, opt.supervision_ratio,  opt.support_weight, opt.support.any_weight,
-                            opt.support.min_total, opt.support.kind_weight};
+  const double numbers[] = {opt.adam.lr,
+                            opt.adam.beta1,
+                            opt.adam.beta2,
+                            opt.adam.eps,
+                            opt.adam.weight_decay,
+                            opt.supervision_ratio,
+                            opt.support_weight,
+                            opt.support.any_weight,
+                            opt.support.min_total,
+                            opt.support.kind_weight,
+                            opt.support.affinity_weight,
+                            opt.support.affinity_norm,
+                            opt.support.holder_fill,
+                            static_cast<double>(opt.support.recipe)};
   add(numbers, sizeof numbers);
   const uint64_t ints[] = {opt.seed, static_cast<uint64_t>(opt.patience), static_cast<uint64_t>(opt.threads),
                            opt.keep_last ? 1u : 0u};
@@ -412,6 +423,9 @@ void TrainOptions::validate() const {
   need(adam.weight_decay >= 0 && support_weight >= 0, "weight_decay and support_weight must not be negative");
   need(support.kind_weight >= 0 && support.kind_weight <= 1 && support.any_weight >= 0 && support.any_weight <= 1,
        "the support kind and any weights must be in [0, 1]");
+  need(support.affinity_weight >= 0 && support.affinity_weight <= 10 && support.affinity_norm >= 0 &&
+           support.affinity_norm <= 10 && support.holder_fill >= 0 && support.holder_fill <= 100,
+       "the support affinity weight and norm must be in [0, 10], the holder fill in [0, 100]");
 }
 
 TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const models::WordVectors* vectors,

@@ -16,6 +16,21 @@
 // A subject is a list when S sums to at
 // least min_total; each list is weighted by log(1 + its total), so a subject VG mentions a
 // thousand times counts more than one it mentions four times, but not a thousand times more.
+//
+// Recipe::kHolderAffinity separates what the measurements set apart: how much a piece of
+// furniture holds anything (the target-blind part, which VG's support predicates count well)
+// from what goes with this target more than with anything (a PMI-like ratio, where VG's photo
+// bias, "food on table", is the strongest):
+//   q(f | t) ∝ (H(f) + 1) · ((A(t, f) + 1/2) / (A(f) + 1)^affinity_norm)^affinity_weight
+//   H(f) = sum_t S(t -> f) over the support predicates (t the subject, f the object); for an
+//          object no predicate names, max(kind_weight · H(its named kind), holder_fill · ρ ·
+//          A_in(f)), A_in(f) the predicate-less relationships with f as the object and ρ the
+//          ratio of H to A_in over the categories that have both (the two tables' scales);
+//   A(t, f) the predicate-less relationships between t and f (both directions), A(f) their sum
+//          over f's pairs; a subject the pair table never names takes its support counts
+//          (both directions) instead.
+// Every subject with at least min_total of either evidence is a list. The recipe's numbers were
+// chosen on floorplans 1-20 (docs/train.md).
 #include <cstdint>
 #include <vector>
 
@@ -25,6 +40,11 @@
 namespace gnnav::train {
 
 struct SupportTargetOptions {
+  enum class Recipe { kCounts, kHolderAffinity };
+  Recipe recipe = Recipe::kCounts;  // kCounts: q proportional to S (above)
+  double affinity_weight = 0.5;     // kHolderAffinity's exponents and fill (chosen on floorplans 1-20)
+  double affinity_norm = 0.75;
+  double holder_fill = 1.0;
   // An object no predicate names gets, at this weight, what VG puts on the kind of thing it is
   // (names::VocabularyMatcher's kind-of and head steps onto a named category: desk -> table).
   double kind_weight = 0.0;  // 0: measured best overall on floorplans 1-20 (docs/train.md)
