@@ -136,7 +136,7 @@ void run_search_eval(SearchArgs a) {
 }
 
 struct PriorArgs {
-  std::string model, data, report, markdown;
+  std::string model, data, report, markdown, png;
   eval::PriorBenchmarkOptions options;
   std::string orderings = comma_list(options.orderings);
   bool quiet = false;
@@ -149,6 +149,13 @@ void run_prior_eval(PriorArgs a) {
   const auto report = eval::run_prior_benchmark(model, a.data, a.options);
   const std::string md = eval::prior_benchmark_markdown(report);
   write_reports(a.report, a.markdown, eval::prior_benchmark_json(report), md);
+  if (a.png.empty() && !a.report.empty()) a.png = std::filesystem::path(a.report).replace_extension(".png").string();
+  if (!a.png.empty()) {
+    std::vector<std::pair<std::string, eval::Reliability>> curves;
+    for (const auto& o : a.options.orderings)
+      if (o != "shuffle" && o != "truth") curves.emplace_back(o, report.calibration.at(o));
+    eval::write_reliability_chart(a.png, curves);
+  }
   if (!a.quiet) std::printf("%s", md.c_str());
 }
 
@@ -315,6 +322,7 @@ void add_eval_prior(CLI::App& eval_cmd) {
         "vg-support's subject-predicate-object count table (default: DATA/../vg/vg150_train_triplet_counts.tsv)")
       ->check(CLI::ExistingFile);
   report_options(*pc, p->report, p->markdown, "table");
+  pc->add_option("--png", p->png, "Draw the shares' reliability diagram here (default: beside --report, .png)");
   pc->add_flag("-q,--quiet", p->quiet, "No table on the terminal");
   pc->callback([p] { run_prior_eval(*p); });
 }

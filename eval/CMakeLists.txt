@@ -14,7 +14,7 @@ gnnav_library(gnnav_eval eval src/linkpred_thor.cpp src/area_priors.cpp src/benc
   src/search_agents.cpp src/search_benchmark.cpp src/search_report.cpp src/prior_benchmark.cpp
   src/correlation.cpp src/target_belief.cpp src/cos_pomdp_agent.cpp src/greedy_nbv_agent.cpp
   src/thor_tasks.cpp src/task_execution.cpp src/instruction_benchmark.cpp src/goal_benchmark.cpp
-  src/memory_benchmark.cpp src/memory_report.cpp src/single_search.cpp)
+  src/memory_benchmark.cpp src/memory_report.cpp src/single_search.cpp src/reliability.cpp)
 # The one source that calls Platt scaling and the heuristics (Ceres, CHOLMOD) is a unit of its
 # own, out of the unity build's batches (scoring/CMakeLists.txt says why).
 set_source_files_properties(src/linkpred_thor.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

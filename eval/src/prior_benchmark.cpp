@@ -33,13 +33,27 @@ std::set<std::string> holders_of(const sim::ThorScene& scene, const std::string&
   return out;
 }
 
-// The types in the order the prior ranks their first object (before anything is detected).
-std::vector<std::string> type_order(runtime::AreaPrior& prior, const PriorInputs& in) {
+// The types in the order the prior ranks their first object (before anything is detected), and
+// each type's share, the chance that the target is at one of its objects: their sum when the
+// shares are a distribution (a support head, a table), else (link probabilities, which need not
+// sum to 1) the chance of any, 1 - prod(1 - p), as if independent.
+std::vector<std::string> type_order(runtime::AreaPrior& prior, const PriorInputs& in, std::vector<double>& shares) {
+  const std::vector<runtime::Ranked>& ranking = prior.rank();
+  double total = 0;
+  for (const runtime::Ranked& r : ranking) total += r.share;
+  const bool distribution = total <= 1 + 1e-6;
   std::vector<std::string> out;
-  for (const runtime::Ranked& r : prior.rank()) {
+  std::vector<double> miss;  // per type: the product of (1 - p)
+  for (const runtime::Ranked& r : ranking) {
     const std::string& t = in.world->scene().objects[static_cast<size_t>(in.known[static_cast<size_t>(r.object)])].type;
-    if (std::find(out.begin(), out.end(), t) == out.end()) out.push_back(t);
+    const auto it = std::find(out.begin(), out.end(), t);
+    const size_t i = static_cast<size_t>(it - out.begin());
+    if (it == out.end()) out.push_back(t), shares.push_back(0), miss.push_back(1);
+    shares[i] += r.share;
+    miss[i] *= 1 - std::clamp(r.share, 0.0, 1.0);
   }
+  if (!distribution)
+    for (size_t i = 0; i < shares.size(); ++i) shares[i] = 1 - miss[i];
   return out;
 }
 
@@ -59,7 +73,8 @@ void rank_case(const BenchmarkContext& cx, const World& w, const PriorBenchmarkO
     for (int d = 0; d < draws; ++d) {
       PriorInputs in =
           cx.inputs(*w.world, c.target, episode.seed + static_cast<uint64_t>(d), episode.start.cell, &w.in_domain);
-      const auto order = type_order(*make_area_prior(ordering, in), in);
+      std::vector<double> shares;
+      const auto order = type_order(*make_area_prior(ordering, in), in, shares);
       size_t rank = order.size() + 1;
       for (size_t i = 0; i < order.size() && rank > order.size(); ++i)
         if (std::find(c.right.begin(), c.right.end(), order[i]) != c.right.end()) rank = i + 1;
@@ -67,7 +82,7 @@ void rank_case(const BenchmarkContext& cx, const World& w, const PriorBenchmarkO
       score.hit1 += (rank <= 1 ? 1.0 : 0.0) / draws;
       score.hit3 += (rank <= 3 ? 1.0 : 0.0) / draws;
       score.mrr += 1.0 / static_cast<double>(rank) / draws;
-      if (d == 0) c.order[ordering] = order;
+      if (d == 0) c.order[ordering] = order, c.shares[ordering] = shares;
     }
     c.rank[ordering] = sum / draws;
   }
@@ -89,7 +104,7 @@ std::vector<PriorCase> make_cases(const BenchmarkContext& cx, const std::vector<
         ++report.skipped_unmapped;
         continue;
       }
-      PriorCase c{scene.name, w.world->room_type(), t, {}, {}, {}, {}};
+      PriorCase c{scene.name, w.world->room_type(), t, {}, {}, {}, {}, {}};
       for (int k : sim::known_objects(scene, t, cx.categories)) {
         const std::string& kt = scene.objects[static_cast<size_t>(k)].type;
         if (holders.count(kt) && std::find(c.right.begin(), c.right.end(), kt) == c.right.end()) c.right.push_back(kt);
@@ -122,6 +137,16 @@ void score_cases(PriorBenchmarkReport& report) {
     }
   for (auto& [ordering, rooms] : report.priors)
     for (auto& [room, s] : rooms) s.hit1 /= s.cases, s.hit3 /= s.cases, s.mrr /= s.cases;
+  // Calibration: one (share, holds it) pair per known type of every case (shuffle's first draw).
+  for (const auto& ordering : report.options.orderings) {
+    Reliability& r = report.calibration[ordering];
+    for (const auto& c : report.cases) {
+      const auto& order = c.order.at(ordering);
+      const auto& shares = c.shares.at(ordering);
+      for (size_t i = 0; i < order.size(); ++i)
+        r.add(shares[i], std::find(c.right.begin(), c.right.end(), order[i]) != c.right.end());
+    }
+  }
 }
 
 }  // namespace
@@ -197,6 +222,12 @@ void PriorCase::to_json(JsonWriter& j) const {
     for (const auto& t : types) j.value(t);
     j.end_array();
   }
+  j.end_object().key("shares").begin_object();
+  for (const auto& [o, values] : shares) {
+    j.key(o).begin_array();
+    for (double v : values) j.value(v);
+    j.end_array();
+  }
   j.end_object().end_object();
 }
 
@@ -227,6 +258,9 @@ std::string prior_benchmark_json(const PriorBenchmarkReport& r) {
     for (const auto& [type, match] : r.vg_support_matches) j.field(type, match);
     j.end_object();
   }
+  j.key("calibration").begin_object();
+  for (const auto& [name, rel] : r.calibration) rel.to_json(j.key(name));
+  j.end_object();
   j.key("cases").begin_array();
   for (const auto& c : r.cases) c.to_json(j);
   j.end_array().end_object();
@@ -263,6 +297,31 @@ std::string score_table(const PriorBenchmarkReport& r, const std::string& prefix
   return out;
 }
 
+// Expected calibration error per ordering, and the first ordering's reliability bins.
+std::string calibration_table(const PriorBenchmarkReport& r) {
+  if (r.calibration.empty()) return "";
+  std::string out =
+      "\nCalibration: is a type's share the chance that it holds the target? Expected calibration error over every "
+      "(case, known type), 10 bins.\n\n| ordering | ECE | pairs |\n| --- | --- | --- |\n";
+  char line[256];
+  for (const auto& name : r.options.orderings) {
+    const Reliability& rel = r.calibration.at(name);
+    std::snprintf(line, sizeof line, "| %s | %.3f | %zu |\n", name.c_str(), rel.ece(), rel.pairs());
+    out += line;
+  }
+  const std::string& first = r.options.orderings.front();
+  const Reliability& rel = r.calibration.at(first);
+  out += "\n" + first +
+         "'s reliability diagram:\n\n| share | types | mean share | frequency |\n| --- | --- | --- | --- |\n";
+  for (int b = 0; b < rel.bins(); ++b) {
+    if (rel.count(b) == 0) continue;
+    std::snprintf(line, sizeof line, "| %.1f-%.1f | %zu | %.3f | %.3f |\n", static_cast<double>(b) / rel.bins(),
+                  static_cast<double>(b + 1) / rel.bins(), rel.count(b), rel.confidence(b), rel.frequency(b));
+    out += line;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string prior_benchmark_markdown(const PriorBenchmarkReport& r) {
@@ -279,6 +338,7 @@ std::string prior_benchmark_markdown(const PriorBenchmarkReport& r) {
     out += "\nThe hard cases: popular's first type is not a right one (only knowing the target helps).\n\n";
     out += score_table(r, "hard_");
   }
+  out += calibration_table(r);
   std::snprintf(line, sizeof line, "\n%.1f s.\n", r.seconds);
   return out + line;
 }

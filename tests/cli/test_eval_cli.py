@@ -296,10 +296,30 @@ class PriorBenchmark(TempDirCase):
         self.assertEqual(d["priors"]["popular"]["hard_overall"]["hit1"], 0)
         self.assertEqual(d["priors"]["gnn"]["hard_overall"]["cases"], len(hard))
         self.assertGreater(d["priors"]["popular"]["overall"]["hit1"], d["priors"]["shuffle"]["overall"]["hit1"])
+        # Calibration: the reliability bins are those of every case's (type share, holds it) pairs,
+        # and the ECE is their count-weighted gap.
+        for name in ["gnn", "vg-support", "oracle"]:
+            cal = d["calibration"][name]
+            bins = [[0, 0.0, 0] for _ in cal["bins"]]
+            for c in d["cases"]:
+                # A table's shares are a distribution; this model (no support head) gives link probabilities.
+                if name != "gnn":
+                    self.assertAlmostEqual(sum(c["shares"][name]), 1.0, places=5, msg=(name, c["scene"], c["target"]))
+                self.assertTrue(all(0 <= x <= 1 for x in c["shares"][name]), (name, c["scene"], c["target"]))
+                for t, share in zip(c["order"][name], c["shares"][name]):
+                    b = bins[min(int(share * len(bins)), len(bins) - 1)]
+                    b[0] += 1
+                    b[1] += share
+                    b[2] += t in c["right"]
+            self.assertEqual([b[0] for b in bins], [b["count"] for b in cal["bins"]], name)
+            ece = sum(b[0] * abs(b[2] / b[0] - b[1] / b[0]) for b in bins if b[0]) / sum(b[0] for b in bins)
+            self.assertAlmostEqual(cal["ece"], ece, places=6, msg=name)
+        self.assertTrue(os.path.getsize(os.path.join(self.tmp, "p.png")) > 1000, "the reliability diagram")
         with open(os.path.join(self.tmp, "p.md")) as f:
             md = f.read()
             self.assertIn("| oracle |", md)
             self.assertIn("The hard cases", md)
+            self.assertIn("reliability diagram", md)
 
     def test_a_bad_range_is_an_error(self):
         model = os.path.join(os.environ["GNNAV_SOURCE_DIR"], "tests", "fixtures", "models", "tiny.safetensors")

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "gnnav/common/json_writer.h"
+#include "gnnav/eval/reliability.h"
 #include "gnnav/runtime/runtime_model.h"
 
 namespace gnnav::eval {
@@ -45,6 +46,7 @@ struct PriorCase {
   std::map<std::string, double> rank;       // ordering -> rank of the first right type (mean over draws)
   std::map<std::string, PriorScore> score;  // ordering -> this case's hit@1, hit@3, 1/rank (means over draws)
   std::map<std::string, std::vector<std::string>> order;  // ordering -> its type order (the first draw)
+  std::map<std::string, std::vector<double>> shares;      // ordering -> each type's share, in that order
   void to_json(JsonWriter& j) const;                      // one object of the report's cases (without `score`)
 };
 
@@ -55,6 +57,7 @@ struct PriorBenchmarkReport {
   std::vector<PriorCase> cases;
   int skipped_unmapped = 0, skipped_not_known = 0, skipped_no_start = 0;
   std::map<std::string, std::string> vg_support_matches;  // vg-support: THOR type -> "VG name (how)"
+  std::map<std::string, Reliability> calibration;         // ordering -> its shares' reliability (reliability.h)
   double seconds = 0;
 };
 
