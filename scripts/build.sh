@@ -71,17 +71,20 @@ fi
 
 # The link-prediction model `gnnav plan --simulate` and `gnnav eval instructions` use by default:
 # configs/thor101.yaml's model, one seed: the VG counts between AI2-THOR classes and VG150's
-# triplets in one category space, with the graded support head (about a minute).
+# triplets in one category space, the robot's labels as categories of their own, and the graded
+# support head on what holds anything times what goes with the target (docs/train.md; a minute).
 vg=${GNNAV_SHARED_DATA:-$root/../shared/data}/vg
 counts=$vg/vg_thor101_pair_counts.tsv
 link="$build/link-thor101.safetensors"
-link_recipe="support-head-1-blocking48-$isa"  # bump when the recipe below changes, so an old model is retrained
+link_recipe="holder-affinity-1-blocking48-$isa"  # bump when the recipe below changes, so an old model is retrained
 if [ -f "$counts" ] && [ -f "$cache" ] &&
    { [ ! -f "$link" ] || [ "$counts" -nt "$link" ] || [ "$(cat "$link.recipe" 2>/dev/null)" != "$link_recipe" ]; }; then
   echo "build: training the default link model ($link)"
   "$build/cli/gnnav" graph -q --counts "$counts" --counts "$vg/vg150_train_triplet_counts.tsv" --merge-same-things \
-    --synsets "$vg/object_synsets.json" --out "$build/graph-thor101"
+    --synsets "$vg/object_synsets.json" --extra-categories "$(dirname "$vg")/thor/object_types.csv" \
+    --out "$build/graph-thor101"
   "$build/cli/gnnav" train -q --graph "$build/graph-thor101" --embeddings "$cache" --out "$link" \
-    --features glove --epochs 1200 --support-hidden 64 --support-dropout 0.3 --heuristics cheap
+    --features glove --epochs 1200 --support-hidden 64 --support-dropout 0.3 --heuristics cheap \
+    --support-recipe holder-affinity --support-kind-weight 0.01
   echo "$link_recipe" >"$link.recipe"
 fi

@@ -11,8 +11,9 @@ from cli_support import BIN, child_env, need
 # where the Book takes three areas and a verified sighting with COS-POMDP's noisy detector.
 FLOORPLAN, TARGET, SEED = "FloorPlan201", "Book", 1
 # And a development home (1-20): the walls block sight and the rooms are weighed by the word
-# vectors, so the front ends must take both to drive the same searcher.
-HOME, HOME_TARGET = 1, "SoapBar"
+# vectors, so the front ends must take both to drive the same searcher; the KeyChain takes four areas
+# (the SoapBar, once, took the first one only).
+HOME, HOME_TARGET = 1, "KeyChain"
 
 
 def record(model, tmp):
