@@ -121,7 +121,7 @@ int SearchCore::known_count() const { return static_cast<int>(impl_->known.size(
 
 std::string SearchCore::start(const std::string& target, int max_steps, double day) {
   Impl& s = *impl_;
-  const runtime::LabelMapping m = s.mapper->map(target);
+  const runtime::LabelMapping m = s.mapper->map_target(target);  // the object to find: WordNet relatives too
   if (m.category < 0) throw Error("the target \"" + target + "\" does not map onto the model's vocabulary");
   if (!s.grid) throw Error("no map yet (nav_msgs/OccupancyGrid on map)");
   if (s.known.empty()) throw Error("no known objects yet (visualization_msgs/MarkerArray on ~known_objects)");

@@ -93,7 +93,7 @@ void ServeSearcher::start(const JsonValue& req, const runtime::SceneGraph& known
   if (known.size() == 0) throw Error("request: no known objects (send add_objects first)");
   const JsonValue& t = member(req, "target");
   if (!t.is(JsonValue::Type::kString)) throw Error("request: \"target\" must be a string");
-  const runtime::LabelMapping m = mapper_.map(t.string());
+  const runtime::LabelMapping m = mapper_.map_target(t.string());  // the object to find: relatives too
   if (m.category < 0)
     throw Error("request: the target \"" + t.string() + "\" does not map onto the model's vocabulary");
   const runtime::SearcherOptions options = options_of(req);
