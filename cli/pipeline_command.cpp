@@ -144,14 +144,15 @@ std::string fmt(double v, int digits = 4) {
   return b;
 }
 
-// The search's first ranking, the top few: "CounterTop 0.81, because of Sink, Toaster".
+// The search's first ranking, the top few, each with its share of where the target is (what
+// orders them): "CounterTop 0.41, because of Sink, Toaster".
 void print_ranking(const JsonValue& search, const std::string& file) {
   const JsonValue* ranking = search.find("ranking");
   if (ranking == nullptr || !ranking->is(JsonValue::Type::kArray)) return;
   const auto& items = ranking->array();
   for (size_t i = 0; i < items.size() && i < 4; ++i) {
     const JsonValue* type = items[i].find("type");
-    std::string line = (type ? type->string() : "?") + " " + fmt(items[i].required_number("probability", file), 2);
+    std::string line = (type ? type->string() : "?") + " " + fmt(items[i].required_number("share", file), 2);
     if (const JsonValue* because = items[i].find("because"); because && !because->array().empty()) {
       line += ", because of ";
       for (size_t k = 0; k < because->array().size(); ++k) line += (k ? ", " : "") + because->array()[k].string();
@@ -209,6 +210,11 @@ void use_sample_kitchen(const fs::path& out, pipeline::PipelineConfig& c) {
   write_file_atomically(scene, gnnav_sample_kitchen_scene());
   write_file_atomically(reachable, gnnav_sample_kitchen_reachable());
   c.search = {scene, reachable, "Book"};  // not known in advance: it lies on one of the shelves and tables
+  // The support head (docs/train.md), as the real-data model's: a ranking by where the target
+  // rests, with shares that differ, rather than link probabilities near 1 for every neighbour.
+  c.train.emplace("support-hidden", "64");
+  c.train.emplace("support-dropout", "0.3");
+  c.train.emplace("support-recipe", "holder-affinity");
   c.plan.scene = scene;
   c.plan.instruction = "Cut the bread with the knife.";
   c.plan.open_containers = true;  // the knife is in a closed drawer

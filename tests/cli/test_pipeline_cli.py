@@ -46,9 +46,12 @@ class EmbeddedDefault(TempDirCase):
         self.assertEqual(search["target"], "Book")
         self.assertGreaterEqual(len(search["areas"]), 1)
         self.assertGreaterEqual(len(search["ranking"]), 10, "enough furniture that the order matters")
-        probs = [r["probability"] for r in search["ranking"]]
-        self.assertEqual(probs, sorted(probs, reverse=True))
-        self.assertTrue(all(0 <= p <= 1 for p in probs))
+        # Ranked by the support head's shares, which are a distribution and do not all tie.
+        shares = [r["share"] for r in search["ranking"]]
+        self.assertEqual(shares, sorted(shares, reverse=True))
+        self.assertAlmostEqual(sum(shares), 1.0, places=5)
+        self.assertGreater(shares[0], 2 * shares[3], "the first area stands out: " + str(shares[:4]))
+        self.assertTrue(all(0 <= r["probability"] <= 1 for r in search["ranking"]))
         self.assertTrue(any(r["because"] for r in search["ranking"]), "some candidate is explained by its neighbours")
         self.assertNotIn("Book", [r["type"] for r in search["ranking"]])
         with open(os.path.join(out, "search.png"), "rb") as f:
