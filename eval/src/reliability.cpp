@@ -49,7 +49,8 @@ void write_reliability_chart(const std::string& png, const std::vector<std::pair
   const int side = 360, left = 60, top = 40, w = left + side + 200, h = top + side + 50;
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Scalar axis(60, 60, 60), grid(225, 225, 225);
-  const cv::Scalar colors[] = {{40, 140, 40}, {90, 90, 200}, {200, 120, 40}, {150, 60, 150}, {30, 160, 200}, {120, 120, 120}};
+  const cv::Scalar colors[] = {{40, 140, 40},  {90, 90, 200},  {200, 120, 40},
+                               {150, 60, 150}, {30, 160, 200}, {120, 120, 120}};
   auto at = [&](double x, double y) {
     return cv::Point(left + static_cast<int>(x * side), top + side - static_cast<int>(y * side));
   };

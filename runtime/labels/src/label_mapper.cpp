@@ -44,21 +44,18 @@ LabelMapper::LabelMapper(const RuntimeModel& model, const models::WordVectors* v
   }
 }
 
-LabelMapping LabelMapper::map(std::string_view label) const {
+LabelMapping LabelMapper::cached(std::string_view label, bool open) const {
+  auto& cache = open ? target_cache_ : cache_;
   const std::string key(label);
-  if (auto it = cache_.find(key); it != cache_.end()) return it->second;
-  LabelMapping m = map_words(label, /*whole_phrase=*/true, /*open=*/false);
-  cache_.emplace(key, m);
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  LabelMapping m = map_words(label, /*whole_phrase=*/true, open);
+  cache.emplace(key, m);
   return m;
 }
 
-LabelMapping LabelMapper::map_target(std::string_view label) const {
-  const std::string key(label);
-  if (auto it = target_cache_.find(key); it != target_cache_.end()) return it->second;
-  LabelMapping m = map_words(label, /*whole_phrase=*/true, /*open=*/true);
-  target_cache_.emplace(key, m);
-  return m;
-}
+LabelMapping LabelMapper::map(std::string_view label) const { return cached(label, /*open=*/false); }
+
+LabelMapping LabelMapper::map_target(std::string_view label) const { return cached(label, /*open=*/true); }
 
 namespace {
 

@@ -16,7 +16,8 @@ namespace gnnav::eval {
 
 class Reliability {
  public:
-  explicit Reliability(int bins = 10) : count_(static_cast<size_t>(bins), 0), share_(count_.size(), 0.0), hits_(count_.size(), 0.0) {}
+  explicit Reliability(int bins = 10)
+      : count_(static_cast<size_t>(bins), 0), share_(count_.size(), 0.0), hits_(count_.size(), 0.0) {}
   void add(double share, bool came_true);
   double ece() const;
   size_t pairs() const;

@@ -92,6 +92,8 @@ class LabelMapper {
   std::unique_ptr<names::NameNormalizer> normalizer_;
   std::unique_ptr<names::VocabularyMatcher> matcher_;  // over the model's vocabulary; null without options.wordnet
   models::Matrix<float> unit_features_;                // the vocabulary's GloVe features, unit rows
+  // map() and map_target() through their own cache (`open`: WordNet's relatives too).
+  LabelMapping cached(std::string_view label, bool open) const;
   mutable std::unordered_map<std::string, LabelMapping> cache_, target_cache_;
 };
 
