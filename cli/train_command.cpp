@@ -21,6 +21,7 @@
 #include "gnnav/common/progress.h"
 #include "gnnav/dataset/graph_file.h"
 #include "gnnav/models/model_file.h"
+#include "gnnav/train/slowdown_watch.h"
 #include "gnnav/train/train_report.h"
 #include "gnnav/train/trainer.h"
 #include "gnnav/train/training_curve.h"
@@ -125,6 +126,16 @@ void apply_choices(TrainArgs& a) {
   o.model.predictor = value_of(predictor_names(), a.predictor);
   o.heuristics = value_of(heuristics_names(), a.heuristics);
   if (!a.quiet) o.on_epoch = EpochPrinter();
+  // A warning, not progress: said even with --quiet, once, so a starved run does not silently
+  // take many times longer.
+  o.on_slowdown = [](const train::Slowdown& s) {
+    const std::string load = train::load_description();
+    std::fprintf(stderr,
+                 "train: warning: at epoch %d the epochs take %.1fx as long as the run's fastest (%.3f s -> %.3f s "
+                 "median): other processes are using the cores%s%s. The weights will be the same, only later: "
+                 "run it alone, or with fewer --threads.\n",
+                 s.epoch, s.factor, s.fastest_seconds, s.now_seconds, load.empty() ? "" : ", ", load.c_str());
+  };
 }
 
 std::optional<models::WordVectors> load_training_vectors(const TrainArgs& a) {
@@ -215,6 +226,7 @@ std::string train_report_json(const TrainArgs& a, const fs::path& graph_path, co
   j.field("model", a.out).field("graph", graph_path.string()).field("training_curve", curve.string());
   summary.write_fields(j);  // val_auc: the best epoch's, which early stopping kept
   j.field("epoch_seconds_median", r.epoch_seconds_median).field("threads", o.threads).field("seed", o.seed);
+  j.field("slowdown", r.slowdown);  // 0, or how much slower the epochs became (the warning's factor)
   write_report_setup(j, o, r, g);
   write_report_outcome(j, o, r);
   j.field("peak_rss_bytes", peak_rss_bytes());

@@ -47,6 +47,7 @@ add_executable(gnnav_train_tests
   train/goal_parser_test.cpp
   train/gradient_check_test.cpp
   train/support_head_test.cpp
+  train/slowdown_watch_test.cpp
   train/trainer_test.cpp)
 target_link_libraries(gnnav_train_tests PRIVATE gnnav::train gnnav::runtime_core gnnav_test_support GTest::gtest_main)
 gnnav_set_warnings(gnnav_train_tests)

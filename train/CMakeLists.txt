@@ -18,6 +18,7 @@ gnnav_library(gnnav_train train
   src/goal_trainer.cpp
   src/ops_backward.cpp
   src/parameter_init.cpp
+  src/slowdown_watch.cpp
   src/support_targets.cpp
   src/trainer.cpp
   src/training_curve.cpp

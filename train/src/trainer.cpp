@@ -22,6 +22,7 @@
 #include "gnnav/train/checkpoint.h"
 #include "gnnav/train/fixed_gemm_blocking.h"
 #include "gnnav/train/parameter_init.h"
+#include "gnnav/train/slowdown_watch.h"
 #include "gnnav/train/tape.h"
 
 namespace gnnav::train {
@@ -338,8 +339,9 @@ void report_epoch(const TrainOptions& opt, const TrainingState& st) {
 }
 
 // The epochs after the state's last one, to opt.epochs or early stopping; each one's seconds.
-std::vector<double> run_epochs(EpochContext& c, TrainingState& st) {
+std::vector<double> run_epochs(EpochContext& c, TrainingState& st, double& slowdown) {
   std::vector<double> epoch_seconds;
+  SlowdownWatch watch;
   for (int epoch = st.epoch + 1; epoch <= c.opt.epochs && !st.stopped; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
     EpochTargets targets = draw_positives(c, st.rng);
@@ -347,6 +349,10 @@ std::vector<double> run_epochs(EpochContext& c, TrainingState& st) {
     const double loss = train_step(c, st, targets, epoch);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     epoch_seconds.push_back(secs);
+    if (const double f = watch.add(secs); f > 0) {
+      slowdown = f;
+      if (c.opt.on_slowdown) c.opt.on_slowdown({epoch, f, watch.fastest(), watch.current()});
+    }
     const double val_auc = scoring::roc_auc(
         models::vocabulary_pair_logits(st.params, c.glove, c.split.mg_train, c.split.val_pairs), c.split.val_y);
     st.log.push_back({epoch, loss, val_auc, secs});
@@ -449,7 +455,7 @@ TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const mode
   resume_from_checkpoint(opt, st);
   EpochContext context{opt, config, split, glove, Tape<float>(/*training=*/true, opt.seed), {}, {}};
   context.grads.resize(st.params.values.size());
-  take_best_epoch(r, st, run_epochs(context, st));
+  take_best_epoch(r, st, run_epochs(context, st, r.slowdown));
 
   r.support = summarise_support(r.model, glove, split.support);
   calibrate_and_test(r, split, glove);

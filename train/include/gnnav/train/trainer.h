@@ -31,6 +31,13 @@ struct EpochProgress {
   bool stopping_early = false;  // the last epoch: validation AUC stopped improving
 };
 
+// What the trainer reports, once, when its epochs have become several times slower than its
+// fastest (TrainOptions::on_slowdown; slowdown_watch.h): its threads are starved.
+struct Slowdown {
+  int epoch = 0;
+  double factor = 0, fastest_seconds = 0, now_seconds = 0;  // medians of 9 epochs
+};
+
 struct TrainOptions {
   static models::ModelConfig default_model() {
     models::ModelConfig c;
@@ -55,6 +62,7 @@ struct TrainOptions {
   uint64_t seed = 0;                                   // initialisation, negatives, dropout
   int threads = 2;                                     // OpenMP and Eigen threads
   std::function<void(const EpochProgress&)> on_epoch;  // called after every epoch, if set
+  std::function<void(const Slowdown&)> on_slowdown;    // called at most once per run, if set
   // Checkpoints: every `checkpoint_every` epochs the whole training state (weights, Adam's
   // moments, the random generator, early-stopping state, the log) is written atomically to
   // checkpoint_dir/checkpoint.safetensors. With `resume`, training continues from it and ends
@@ -104,6 +112,7 @@ struct TrainResult {
   scoring::PlattSummary platt;
   std::vector<std::string> missing_vectors;  // categories that used the fallback feature
   double epoch_seconds_median = 0;
+  double slowdown = 0;  // what on_slowdown reported (0: the epochs kept their pace)
 };
 
 // Throws gnnav::Error when the graph has no split, the features are missing, or training
