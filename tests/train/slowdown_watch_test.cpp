@@ -27,7 +27,7 @@ TEST(SlowdownWatch, ASteadyRunASpikeOrASlowStartIsNoSlowdown) {
   for (int i = 0; i < 50; ++i) EXPECT_EQ(spike.add(i == 20 || i == 21 ? 5.0 : 0.1), 0) << i;  // a checkpoint, twice
   SlowdownWatch warm;
   for (int i = 0; i < 50; ++i) EXPECT_EQ(warm.add(i < 12 ? 1.0 : 0.1), 0) << i;  // first epochs slow, then fast
-  SlowdownWatch twice;  // only the first slowdown is reported
+  SlowdownWatch twice;                                                           // only the first slowdown is reported
   int reports = 0;
   for (int phase = 0; phase < 4; ++phase)
     for (int i = 0; i < 20; ++i) reports += twice.add(phase % 2 ? 1.0 : 0.1) > 0;

@@ -6,6 +6,7 @@
 // reverse order, accumulating every node's gradient. Tape<T> offers the same operations as
 // models::PlainContext<T>, so models::encode/score_pairs run on either unchanged.
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <unordered_map>
@@ -109,12 +110,18 @@ class Tape {
   Var dropout(Var x, float p) {
     if (!training_ || p <= 0.0f) return x;
     const Matrix<T>& in = value(x);
-    Matrix<T> mask(in.rows(), in.cols());
-    const T keep = static_cast<T>(1.0 / (1.0 - p));
-    for (Eigen::Index i = 0; i < mask.size(); ++i) mask.data()[i] = rng_.uniform_float() >= p ? keep : T(0);
     if (masks_used_ == masks_.size()) masks_.emplace_back();
     const size_t m = masks_used_++;
-    masks_[m] = std::move(mask);
+    // Written in place: the same shape every epoch keeps the buffer (no allocation, no page
+    // faults), and the mask is that of rng_.uniform_float() >= p, compared as integers:
+    // uniform_float() is (next() >> 40) * 2^-24 exactly, so it is >= p exactly when
+    // next() >> 40 >= ceil(p * 2^24). The same draws, the same weights, a third of the time.
+    Matrix<T>& mask = masks_[m];
+    mask.resize(in.rows(), in.cols());
+    const T keep = static_cast<T>(1.0 / (1.0 - p));
+    const auto threshold = static_cast<uint64_t>(std::ceil(static_cast<double>(p) * 0x1.0p24));
+    T* out = mask.data();
+    for (Eigen::Index i = 0; i < mask.size(); ++i) out[i] = (rng_.next() >> 40) >= threshold ? keep : T(0);
     return record([&](Matrix<T>& o) { models::dropout_forward(o, value(x), masks_[m]); }, {x},
                   [this, x, m](Var out) { dropout_backward(grad_ref(x), grad_ref(out), masks_[m]); });
   }
