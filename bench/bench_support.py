@@ -1,7 +1,9 @@
 """What the benchmark scripts share: their common options, and running a child process and
 measuring it."""
 import argparse
+import json
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -40,3 +42,17 @@ def measure(cmd):
         if status != 0:
             sys.exit(f"failed: {' '.join(cmd)}\n{err.read().decode()}")
         return wall, ru.ru_maxrss * 1024, out.read().decode()
+
+
+def median_wall(cmd, runs):
+    """The median wall time of `runs` runs of cmd, after one that warms the page cache."""
+    measure(cmd)
+    return statistics.median(measure(cmd)[0] for _ in range(runs))
+
+
+def finish(results, json_path):
+    """Writes the results as JSON when asked; the exit status: 0 when the targets are met."""
+    if json_path:
+        with open(json_path, "w") as f:
+            json.dump(results, f, indent=2)
+    return 0 if results["targets_met"] else 1

@@ -8,11 +8,10 @@ Targets (issue 32): the file in at most 2 s; a query at most 5 ms after load."""
 import argparse
 import json
 import os
-import statistics
 import sys
 import tempfile
 
-from bench_support import measure
+from bench_support import finish, median_wall
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RECEPTACLES = ["Bed", "Desk", "Shelf", "SideTable", "Dresser", "CounterTop", "DiningTable", "Sofa"]
@@ -29,10 +28,6 @@ def queries(path, n=10000):
             f.write(json.dumps(q) + "\n")
 
 
-def median_wall(cmd, runs=5):
-    measure(cmd)  # warm the page cache
-    return statistics.median(measure(cmd)[0] for _ in range(runs))
-
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -44,17 +39,16 @@ def main():
     base = [a.gnnav, "prior", "--model", a.model, "--vectors", a.vectors]
     path = os.path.join(tempfile.mkdtemp(prefix="gnnav-prior-"), "q.jsonl")
     queries(path)
-    one = median_wall(base + ["--target", "stapler", "--receptacles", ",".join(RECEPTACLES)])
-    whole = median_wall(base + ["--file", path, "-q"])
+    one = median_wall(base + ["--target", "stapler", "--receptacles", ",".join(RECEPTACLES)], 5)
+    whole = median_wall(base + ["--file", path, "-q"], 5)
     r = {"one_query_s": one, "file_10000_s": whole, "per_query_after_load_ms": 1000 * (whole - one) / 9999}
     r["targets_met"] = whole <= 2.0 and r["per_query_after_load_ms"] <= 5.0
-    print(f"gnnav prior, one query (load included)  {one:6.2f} s")
-    print(f"gnnav prior --file, 10,000 lines        {whole:6.2f} s  (target <= 2 s)")
-    print(f"  per query after load                  {r['per_query_after_load_ms']:6.3f} ms  (target <= 5 ms)")
-    if a.json:
-        with open(a.json, "w") as f:
-            json.dump(r, f, indent=2)
-    return 0 if r["targets_met"] else 1
+    rows = [("gnnav prior, one query (load included)", f"{one:.2f} s", ""),
+            ("gnnav prior --file, 10,000 lines", f"{whole:.2f} s", "target <= 2 s"),
+            ("  per query after load", f"{r['per_query_after_load_ms']:.3f} ms", "target <= 5 ms")]
+    for label, value, target in rows:
+        print(f"{label:40s}{value:>10s}  {target}")
+    return finish(r, a.json)
 
 
 if __name__ == "__main__":
