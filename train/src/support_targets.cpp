@@ -14,6 +14,12 @@ namespace {
 
 using Strengths = std::vector<std::map<uint32_t, double>>;  // per subject: object -> S
 
+// The id of the pair tables' predicate-less "(any)" in the graph, or UINT32_MAX without one.
+uint32_t any_predicate(const dataset::CooccurrenceGraph& g) {
+  const auto it = std::find(g.predicates.begin(), g.predicates.end(), "(any)");
+  return it == g.predicates.end() ? UINT32_MAX : static_cast<uint32_t>(it - g.predicates.begin());
+}
+
 // Per category, whether some count with a predicate names it (on any edge): a category only a
 // pair table names (AI2-THOR's "towel holder", "stove burner") has no other support evidence.
 std::vector<char> named_with_predicates(const dataset::CooccurrenceGraph& g, uint32_t any) {
@@ -65,11 +71,8 @@ void inherit_from_kinds(const dataset::CooccurrenceGraph& g, const std::vector<c
 Strengths support_strengths(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids,
                             double any_weight, double kind_weight) {
   std::vector<double> weight(g.predicates.size(), 0.0);
-  uint32_t any = UINT32_MAX;
-  for (size_t p = 0; p < g.predicates.size(); ++p) {
-    if (g.predicates[p] == "(any)") any = static_cast<uint32_t>(p);
-    weight[p] = is_support_predicate(g.predicates[p]) ? 1.0 : 0.0;
-  }
+  const uint32_t any = any_predicate(g);
+  for (size_t p = 0; p < g.predicates.size(); ++p) weight[p] = is_support_predicate(g.predicates[p]) ? 1.0 : 0.0;
   const std::vector<char> named = named_with_predicates(g, any);
   const bool directed = g.edge_count_forward.size() == g.edge_count_value.size();
   Strengths s(g.num_nodes());
@@ -102,9 +105,8 @@ struct AnyCounts {
 AnyCounts any_counts(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids) {
   AnyCounts a{Strengths(g.num_nodes()), std::vector<double>(g.num_nodes(), 0.0),
               std::vector<double>(g.num_nodes(), 0.0)};
-  const auto it = std::find(g.predicates.begin(), g.predicates.end(), "(any)");
-  if (it == g.predicates.end()) return a;
-  const auto any = static_cast<uint32_t>(it - g.predicates.begin());
+  const uint32_t any = any_predicate(g);
+  if (any == UINT32_MAX) return a;
   const bool directed = g.edge_count_forward.size() == g.edge_count_value.size();
   for (uint32_t e : edge_ids)
     for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k) {
@@ -132,9 +134,7 @@ AnyCounts symmetric_support(const Strengths& s) {
 // of its kind's share and the pair table's relationships into it, on the support counts' scale.
 std::vector<double> holder_strengths(const dataset::CooccurrenceGraph& g, const Strengths& s, const AnyCounts& any,
                                      const SupportTargetOptions& opt) {
-  const auto it = std::find(g.predicates.begin(), g.predicates.end(), "(any)");
-  const std::vector<char> named = named_with_predicates(
-      g, it == g.predicates.end() ? UINT32_MAX : static_cast<uint32_t>(it - g.predicates.begin()));
+  const std::vector<char> named = named_with_predicates(g, any_predicate(g));
   std::vector<double> h(g.num_nodes(), 0.0);
   for (const auto& row : s)
     for (const auto& [f, v] : row) h[f] += v;
@@ -152,7 +152,7 @@ std::vector<double> holder_strengths(const dataset::CooccurrenceGraph& g, const 
 }
 
 // The candidates of subject t's list: every other category, or (a large graph) those with
-// evidence and sampled negatives.
+// evidence and sampled negatives; only `allowed` ones when given.
 std::set<uint32_t> list_candidates(uint32_t t, uint32_t n, const std::map<uint32_t, double>& positives,
                                    const SupportTargetOptions& opt, Rng& rng,
                                    const std::vector<char>* allowed = nullptr) {
@@ -162,9 +162,11 @@ std::set<uint32_t> list_candidates(uint32_t t, uint32_t n, const std::map<uint32
       if (f != t && (allowed == nullptr || (*allowed)[f])) candidates.insert(f);
     return candidates;
   }
-  for (const auto& [f, v] : positives) candidates.insert(f);
+  for (const auto& [f, v] : positives)
+    if (allowed == nullptr || (*allowed)[f]) candidates.insert(f);
   for (uint32_t i = 0; i < opt.negatives; ++i)
-    if (const auto f = static_cast<uint32_t>(rng.below(n)); f != t) candidates.insert(f);
+    if (const auto f = static_cast<uint32_t>(rng.below(n)); f != t && (allowed == nullptr || (*allowed)[f]))
+      candidates.insert(f);
   return candidates;
 }
 
