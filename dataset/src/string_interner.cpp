@@ -4,7 +4,7 @@
 
 namespace gnnav::dataset {
 
-StringInterner::StringInterner() : offsets_{0}, slots_(1024, kNotFound), slot_hash_(1024, 0) {}
+StringInterner::StringInterner() : offsets_{0}, slots_(1024), cache_(size_t{1} << kCacheBits) {}
 
 uint64_t StringInterner::hash(std::string_view s) {
   // FNV-1a over 8-byte words then the tail, finished with a 64-bit mix: names are short, so
@@ -27,47 +27,60 @@ uint32_t StringInterner::find(std::string_view s) const {
   uint64_t h = hash(s);
   size_t mask = slots_.size() - 1;
   for (size_t i = h & mask;; i = (i + 1) & mask) {
-    uint32_t id = slots_[i];
-    if (id == kNotFound) return kNotFound;
-    if (slot_hash_[i] == static_cast<uint32_t>(h) && str(id) == s) return id;
+    const Slot& slot = slots_[i];
+    if (slot.id == kNotFound) return kNotFound;
+    if (slot.hash == static_cast<uint32_t>(h) && str(slot.id) == s) return slot.id;
   }
 }
 
 uint32_t StringInterner::intern(std::string_view s, uint64_t occurrences) {
+  if (s.size() > kInlineBytes) return intern_in_table(s, occurrences);
+  uint64_t w[3] = {0, 0, 0};
+  std::memcpy(w, s.data(), s.size());
+  // The words are already the string; one multiply-shift of their mix picks the line.
+  const uint64_t mix =
+      (w[0] ^ (w[1] * 0x9e3779b97f4a7c15ull) ^ (w[2] * 0xc2b2ae3d27d4eb4full) ^ s.size()) * 0xff51afd7ed558ccdull;
+  CacheLine& line = cache_[mix >> (64 - kCacheBits)];
+  if (line.size == s.size() && line.words[0] == w[0] && line.words[1] == w[1] && line.words[2] == w[2]) {
+    counts_[line.id] += occurrences;
+    return line.id;
+  }
+  const uint32_t id = intern_in_table(s, occurrences);
+  line = CacheLine{{w[0], w[1], w[2]}, static_cast<uint32_t>(s.size()), id};
+  return id;
+}
+
+uint32_t StringInterner::intern_in_table(std::string_view s, uint64_t occurrences) {
   uint64_t h = hash(s);
   size_t mask = slots_.size() - 1;
   for (size_t i = h & mask;; i = (i + 1) & mask) {
-    uint32_t id = slots_[i];
-    if (id == kNotFound) {
-      id = size();
+    Slot& slot = slots_[i];
+    if (slot.id == kNotFound) {
+      const uint32_t id = size();
       arena_.append(s);
       offsets_.push_back(arena_.size());
       counts_.push_back(occurrences);
-      slots_[i] = id;
-      slot_hash_[i] = static_cast<uint32_t>(h);
+      slot = Slot{id, static_cast<uint32_t>(h)};
       if (static_cast<size_t>(size()) * 2 > slots_.size()) grow();
       return id;
     }
-    if (slot_hash_[i] == static_cast<uint32_t>(h) && str(id) == s) {
-      counts_[id] += occurrences;
-      return id;
+    if (slot.hash == static_cast<uint32_t>(h) && str(slot.id) == s) {
+      counts_[slot.id] += occurrences;
+      return slot.id;
     }
   }
 }
 
 void StringInterner::grow() {
-  std::vector<uint32_t> slots(slots_.size() * 2, kNotFound);
-  std::vector<uint32_t> hashes(slots.size(), 0);
+  std::vector<Slot> slots(slots_.size() * 2);
   size_t mask = slots.size() - 1;
   for (uint32_t id = 0; id < size(); ++id) {
     uint64_t h = hash(str(id));
     size_t i = h & mask;
-    while (slots[i] != kNotFound) i = (i + 1) & mask;
-    slots[i] = id;
-    hashes[i] = static_cast<uint32_t>(h);
+    while (slots[i].id != kNotFound) i = (i + 1) & mask;
+    slots[i] = Slot{id, static_cast<uint32_t>(h)};
   }
   slots_.swap(slots);
-  slot_hash_.swap(hashes);
 }
 
 }  // namespace gnnav::dataset

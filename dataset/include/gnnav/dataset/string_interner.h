@@ -26,13 +26,28 @@ class StringInterner {
   uint32_t size() const { return static_cast<uint32_t>(counts_.size()); }
 
  private:
+  // A direct-mapped cache of short strings in front of the table. Visual Genome's names follow
+  // Zipf's law, so a few thousand lines serve most occurrences, and a hit costs one 32-byte line
+  // (the string inline, zero-padded) instead of a probe, a slot, an offset and the arena bytes:
+  // four cache misses in a table of 90k names. Only hits skip the table; ids are the same.
+  struct CacheLine {
+    uint64_t words[3];
+    uint32_t size = 0xffffffffu;  // no string has this size: the line is empty
+    uint32_t id = kNotFound;
+  };
+  static constexpr size_t kCacheBits = 12, kInlineBytes = sizeof(CacheLine::words);
+  struct Slot {
+    uint32_t id = kNotFound;  // kNotFound: empty
+    uint32_t hash = 0;        // low 32 bits of the hash, to skip most string compares
+  };
   static uint64_t hash(std::string_view s);
+  uint32_t intern_in_table(std::string_view s, uint64_t occurrences);
   void grow();
   std::string arena_;              // all strings back to back
   std::vector<uint64_t> offsets_;  // size()+1 entries into arena_
   std::vector<uint64_t> counts_;
-  std::vector<uint32_t> slots_;      // open addressing, linear probing; kNotFound = empty
-  std::vector<uint32_t> slot_hash_;  // low 32 bits of the hash, to skip most string compares
+  std::vector<Slot> slots_;  // open addressing, linear probing
+  std::vector<CacheLine> cache_;
 };
 
 }  // namespace gnnav::dataset
