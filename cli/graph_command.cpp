@@ -280,6 +280,15 @@ void add_graph_counting_options(CLI::App* cmd, GraphArgs& args) {
                   "Threads parsing images (0: one per core, at most 4); the output does not depend on it")
       ->capture_default_str();
   cmd->add_flag("--strict", o.strict, "Stop at the first bad record instead of skipping and counting it");
+  cmd->add_option("--json-parser", o.json_parser,
+                  "on-demand: read only the counted fields (fast); dom: build every image whole (the reference); "
+                  "the output does not depend on it")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, dataset::VgReadOptions::JsonParser>{
+              {"on-demand", dataset::VgReadOptions::JsonParser::kOnDemand},
+              {"dom", dataset::VgReadOptions::JsonParser::kDom}},
+          CLI::ignore_case))
+      ->default_str("on-demand");
   cmd->add_flag("-q,--quiet", args.quiet, "No progress bar and no summary lines");
 }
 

@@ -26,6 +26,7 @@ gnnav_library(gnnav_dataset dataset
   src/graph_summary.cpp
   src/json_array_splitter.cpp
   src/link_split.cpp
+  src/ondemand_image_reader.cpp
   src/predicates.cpp
   src/string_interner.cpp
   src/vg_reader.cpp

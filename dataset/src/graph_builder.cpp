@@ -235,6 +235,7 @@ SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabula
   ro.strict = opt.strict;
   ro.progress = opt.progress;
   ro.threads = opt.threads;
+  ro.parser = opt.json_parser;
   auto t0 = Clock::now();
   read_vg_relationships(source, ro, table);
   src.images = table.images;

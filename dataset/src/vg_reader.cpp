@@ -12,6 +12,7 @@
 #include "gnnav/common/error.h"
 #include "gnnav/common/progress.h"
 #include "gnnav/dataset/json_array_splitter.h"
+#include "gnnav/dataset/ondemand_image_reader.h"
 #include "gnnav/names/name_normalizer.h"
 
 namespace gnnav::dataset {
@@ -195,6 +196,8 @@ class ImageParser {
   void parse(const char* p, size_t len, size_t capacity, uint64_t offset, uint64_t image_index) {
     elem_offset_ = offset;
     image_index_ = image_index;
+    if (options_.parser == VgReadOptions::JsonParser::kOnDemand && fast_.read(p, len, capacity) && commit_fast_path())
+      return;
     ++table_.images;
     image_id_ = -1;
     simdjson::dom::element doc;
@@ -231,6 +234,33 @@ class ImageParser {
   }
 
  private:
+  // Adds the image the On-Demand reader accepted, interning in the DOM path's order (each
+  // relationship's synsets in key order, then subject, object, predicate), so that both paths
+  // number the strings alike. False, with nothing added, when a name would be skipped.
+  bool commit_fast_path() {
+    const std::vector<ImageRecords::Row>& rows = fast_.records().rows;
+    for (const ImageRecords::Row& r : rows)
+      if (!has_word(r.subject) || !has_word(r.object) || !has_word(r.predicate)) return false;
+    ++table_.images;
+    table_.relationships += rows.size();
+    const auto synset = [this](std::string_view s) {
+      return s.empty() ? RawRelationship::kNoSynset : table_.synsets.intern(s);
+    };
+    for (const ImageRecords::Row& r : rows) {
+      uint32_t subject_synset, object_synset;
+      if (r.object_synset_first) {
+        object_synset = synset(r.object_synset);
+        subject_synset = synset(r.subject_synset);
+      } else {
+        subject_synset = synset(r.subject_synset);
+        object_synset = synset(r.object_synset);
+      }
+      table_.rows.push_back(RawRelationship{table_.names.intern(r.subject), table_.names.intern(r.object),
+                                            table_.predicates.intern(r.predicate), subject_synset, object_synset});
+    }
+    return true;
+  }
+
   void parse_relationship(simdjson::dom::element rv, uint64_t index) {
     ++table_.relationships;
     simdjson::dom::object rel;
@@ -339,6 +369,7 @@ class ImageParser {
   const ByteSource& source_;
   const VgReadOptions& options_;
   RelationshipTable& table_;
+  OnDemandImageReader fast_;
   simdjson::dom::parser parser_;
   uint64_t elem_offset_ = 0;
   uint64_t image_index_ = 0;

@@ -3,8 +3,10 @@ inputs, and the real data (skipped outside CI when ../shared/data is missing; fa
 import collections
 import json
 import os
+import subprocess
+import sys
 
-from cli_support import BIN, SRC, TempDirCase, need, run
+from cli_support import BIN, DATA, SRC, TempDirCase, need, run
 
 BROKEN = os.path.join(SRC, "tests", "fixtures", "broken")
 
@@ -204,6 +206,29 @@ class RealData(Base):
                           "--predicate-aliases", need("vg/predicate_alias.txt"))
         self.assertEqual((s["images"], s["relationships"]), (4885, 41324))
         self.assertGreater(s["edges"], 500)
+
+    def check_parsers_agree(self, *args):
+        """The On-Demand reader (the default) and the DOM reader write the same files; only the
+        timings in summary.json differ."""
+        fast, fs_ = self.build(*args, out="on-demand")
+        dom, ds = self.build(*args, "--json-parser", "dom", out="dom")
+        for f in ["graph.gnng", "categories.tsv", "predicates.tsv"]:
+            self.assertEqual(open(os.path.join(fast, f), "rb").read(), open(os.path.join(dom, f), "rb").read(), f)
+        for s in (fs_, ds):
+            for key in ["read_seconds", "seconds", "read_mb_per_s", "peak_rss_bytes"]:
+                s.pop(key)
+            for source in s["sources"]:
+                source.pop("seconds", None)
+        self.assertEqual(fs_, ds)
+
+    def test_parsers_agree_on_vg150_test5k(self):
+        self.check_parsers_agree("--vg", need("vg/vg150_test5k/relationships.json"), "--predicates", "all")
+
+    def test_parsers_agree_on_a_scale_file(self):
+        tool = need(os.path.join(os.path.dirname(DATA), "tools", "make_vg_scale.py"), "the reference tools")
+        path = os.path.join(self.tmp, "scale.json")
+        subprocess.run([sys.executable, tool, path, "--images", "3000", "--seed", "3"], check=True)
+        self.check_parsers_agree("--vg", path, "--predicates", "all", "--min-count", "1")
 
     def test_count_tables_build_graphs(self):
         _, tri = self.build("--counts", need("vg/vg150_train_triplet_counts.tsv"), "--predicates", "all", out="tri")

@@ -10,6 +10,7 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
+#include "gnnav/dataset/ondemand_image_reader.h"
 #include "test_data.h"
 
 namespace gnnav::dataset {
@@ -17,13 +18,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-RelationshipTable read_file(const fs::path& p, bool strict = false, size_t buffer = size_t{16} << 20) {
+RelationshipTable read_file(const fs::path& p, bool strict = false, size_t buffer = size_t{16} << 20,
+                            VgReadOptions::JsonParser parser = VgReadOptions::JsonParser::kOnDemand) {
   auto src = open_byte_source(p.string());
   RelationshipTable t;
   VgReadOptions o;
   o.strict = strict;
   o.progress = false;
   o.buffer_bytes = buffer;
+  o.parser = parser;
+  o.threads = 1;  // rows and ids in file order, so that two readers' tables compare exactly
   read_vg_relationships(*src, o, t);
   return t;
 }
@@ -164,6 +168,111 @@ TEST(VgReader, BadRecordsAreSkippedAndCountedOrStrictErrors) {
     EXPECT_NE(msg.find("--strict"), std::string::npos) << c.file << ": " << msg;
     EXPECT_NE(msg.find("byte "), std::string::npos) << msg;
   }
+}
+
+// Every string of an interner in id order, with its count: equal only when both readers met the
+// same strings in the same order.
+std::vector<std::pair<std::string, uint64_t>> strings_of(const StringInterner& s) {
+  std::vector<std::pair<std::string, uint64_t>> out;
+  for (uint32_t i = 0; i < s.size(); ++i) out.emplace_back(std::string(s.str(i)), s.count(i));
+  return out;
+}
+
+void expect_same_table(const RelationshipTable& a, const RelationshipTable& b, const std::string& what) {
+  EXPECT_EQ(a.images, b.images) << what;
+  EXPECT_EQ(a.relationships, b.relationships) << what;
+  EXPECT_EQ(strings_of(a.names), strings_of(b.names)) << what;
+  EXPECT_EQ(strings_of(a.predicates), strings_of(b.predicates)) << what;
+  EXPECT_EQ(strings_of(a.synsets), strings_of(b.synsets)) << what;
+  ASSERT_EQ(a.rows.size(), b.rows.size()) << what;
+  for (size_t i = 0; i < a.rows.size(); ++i) {
+    const RawRelationship &x = a.rows[i], &y = b.rows[i];
+    EXPECT_TRUE(x.subject == y.subject && x.object == y.object && x.predicate == y.predicate &&
+                x.subject_synset == y.subject_synset && x.object_synset == y.object_synset)
+        << what << ": row " << i;
+  }
+  for (size_t r = 0; r < a.skipped.by_reason.size(); ++r)
+    EXPECT_EQ(a.skipped.by_reason[r], b.skipped.by_reason[r]) << what << ": skip reason " << r;
+}
+
+void expect_both_parsers_agree(const fs::path& p) {
+  const auto fast = read_file(p, false, size_t{16} << 20, VgReadOptions::JsonParser::kOnDemand);
+  const auto dom = read_file(p, false, size_t{16} << 20, VgReadOptions::JsonParser::kDom);
+  expect_same_table(fast, dom, p.string());
+}
+
+// Images that the On-Demand reader must hand to the DOM reader, and ones it must take itself:
+// each is its own image in one file, so the interning order across them is tested as well.
+const char* const kHandedOver[] = {
+    R"({"relationships": [{"predicate": "on", "subject": {"name": "cup", "synsets": ["cup.n.01"]}, "object": {"names": ["table"]}, "predicate": "near"}]})",
+    R"({"relationships": [{"predicate": "on", "subj\u0065ct": {"name": "cup"}, "object": {"name": "table"}}]})",
+    R"({"relationships": [{"predicate": "on", "subject": {"name": "cup"}, "object": {"name": "table"}, "box": 1e3}]})",
+    R"({"relationships": [{"predicate": "on", "subject": {"name": "cup"}, "object": {"name": "table"}, "id": 12345678901234567890}]})",
+    R"({"relationships": [{"predicate": "on", "subject": {"name": "cup"}}, {"predicate": "by", "subject": {"name": "lamp"}, "object": {"name": "bed"}}]})",
+    R"({"relationships": [{"predicate": "on", "subject": {"name": 7, "names": ["mug"]}, "object": {"name": "desk"}}]})",
+    R"({"relationships": [{"predicate": "on", "subject": {"name": "cup", "synsets": "cup.n.01"}, "object": {"name": "sink", "synsets": ["", 3, "sink.n.01"]}}]})",
+    R"({"relationships": [], "relationships": [{"predicate": "on", "subject": {"name": "cup"}, "object": {"name": "shelf"}}]})",
+    R"({"image_id": 3})",
+    R"([1, 2])",
+};
+const char* const kTakenByTheFastPath[] = {
+    R"({"relationships": [{"predicate": "ON", "object": {"name": "Table", "synsets": ["table.n.02"]}, "subject": {"names": ["coffee cup", "cup"], "synsets": ["", "cup.n.01"]}, "relationship_id": 7, "synsets": ["along.r.01"]}], "image_id": 9})",
+    R"({"image_id": -1, "relationships": [{"subject": {"name": "caf\u00e9 chair", "x": 0.5, "y": -0.0, "merged_object_ids": [1, 2], "attributes": null, "ok": true}, "object": {"name": "floor\n"}, "predicate": "on \"top\""}]})",
+    R"( { "relationships" : [ ] , "id" : 4 } )",
+    // Read, but a name without a word makes the DOM reader skip the record: the reader's caller
+    // (vg_reader.cpp) checks that and hands the image over.
+    R"({"relationships": [{"predicate": "on", "subject": {"name": "!!"}, "object": {"name": "table"}}]})",
+    R"({"relationships": [{"predicate": " ", "subject": {"name": "pan"}, "object": {"name": "stove"}}]})",
+};
+
+std::string image_file_text() {
+  std::string text = "[";
+  for (const char* image : kHandedOver) text += std::string(image) + ",\n";
+  for (const char* image : kTakenByTheFastPath) text += std::string(image) + ",\n";
+  text.resize(text.size() - 2);
+  return text + "]";
+}
+
+TEST(VgReader, OnDemandReaderTakesWellFormedImagesAndHandsTheRestToTheDomReader) {
+  OnDemandImageReader reader;
+  const auto read = [&](const char* image) {
+    std::string padded(image);
+    const size_t len = padded.size();
+    padded.resize(len + 64, ' ');  // simdjson reads up to SIMDJSON_PADDING bytes past the end
+    return reader.read(padded.data(), len, padded.size());
+  };
+  for (const char* image : kHandedOver) EXPECT_FALSE(read(image)) << image;
+  for (const char* image : kTakenByTheFastPath) EXPECT_TRUE(read(image)) << image;
+  ASSERT_TRUE(read(kTakenByTheFastPath[1]));
+  ASSERT_EQ(reader.records().rows.size(), 1u);
+  EXPECT_EQ(reader.records().rows[0].subject, "caf\u00e9 chair") << "escapes in names are decoded";
+  EXPECT_EQ(reader.records().rows[0].object, "floor\n");
+  EXPECT_EQ(reader.records().rows[0].predicate, "on \"top\"");
+  ASSERT_TRUE(read(kTakenByTheFastPath[0]));
+  EXPECT_EQ(reader.records().rows[0].subject, "coffee cup") << "the first of \"names\"";
+  EXPECT_EQ(reader.records().rows[0].subject_synset, "cup.n.01") << "the first non-empty synset";
+  EXPECT_TRUE(reader.records().rows[0].object_synset_first);
+  std::string deep = R"({"relationships": [], "x": )" + std::string(100000, '[') + std::string(100000, ']') + "}";
+  EXPECT_FALSE(read(deep.c_str())) << "deep nesting goes to the DOM reader, not down the stack";
+}
+
+TEST(VgReader, OnDemandAndDomReadersGiveTheSameTable) {
+  const fs::path p = temp_path("parser_corners.json");
+  gnnav::write_file_atomically(p.string(), image_file_text());
+  expect_both_parsers_agree(p);
+  const auto t = read_file(p);
+  EXPECT_EQ(t.images, std::size(kHandedOver) + std::size(kTakenByTheFastPath));
+  EXPECT_GT(t.skipped.total(), 0u);
+  for (const char* f : {"record_wrong_type.json", "record_missing_subject.json", "record_empty_name.json",
+                        "record_image_not_object.json"})
+    expect_both_parsers_agree(testing::fixtures() / "broken" / f);
+}
+
+TEST(VgReader, OnDemandAndDomReadersAgreeOnRealData) {
+  GNNAV_REQUIRE_SHARED("vg/vg150_test5k/relationships.json");
+  expect_both_parsers_agree(testing::shared_data() / "vg/vg150_test5k/relationships.json");
+  expect_both_parsers_agree(testing::shared_data() / "vg/official_first5/relationships_first5.json");
+  expect_both_parsers_agree(testing::shared_data() / "vg/official_first5/relationships_v1.0_first5.json");
 }
 
 }  // namespace

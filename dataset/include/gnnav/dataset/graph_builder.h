@@ -55,7 +55,8 @@ struct GraphBuildOptions {
 
   unsigned threads = 0;  // image-parsing threads (0: one per core, at most 4); same result for any
   bool strict = false;   // bad records are errors instead of being skipped
-  bool progress = true;  // progress bars on a terminal
+  VgReadOptions::JsonParser json_parser = VgReadOptions::JsonParser::kOnDemand;  // same result either way
+  bool progress = true;                                                          // progress bars on a terminal
 };
 
 struct SourceSummary {

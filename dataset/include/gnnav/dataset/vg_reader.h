@@ -78,6 +78,12 @@ struct VgReadOptions {
   size_t buffer_bytes = size_t{16} << 20;
   // Threads that parse images (0: one per core, at most 4). The result does not depend on it.
   unsigned threads = 0;
+  // Which simdjson front end reads an image. On-Demand (the default) unescapes only the counted
+  // strings and checks the rest in place; whatever it does not accept it hands to the DOM
+  // parser, so both give the same table (ondemand_image_reader.h). kDom reads every image with
+  // the DOM parser: the reference the fast path is tested and benchmarked against.
+  enum class JsonParser { kOnDemand, kDom };
+  JsonParser parser = JsonParser::kOnDemand;
 };
 
 // Appends every relationship of `source` to `table`. Throws gnnav::Error ("FILE: byte N: ...").

@@ -1,0 +1,215 @@
+#include "gnnav/dataset/ondemand_image_reader.h"
+
+#include <simdjson.h>
+
+namespace gnnav::dataset {
+
+namespace od = simdjson::ondemand;
+
+bool is_plain_json_number(std::string_view t) {
+  // raw_json_token() keeps the whitespace after a scalar; JSON allows nothing else there.
+  while (!t.empty() && (t.back() == ' ' || t.back() == '\n' || t.back() == '\r' || t.back() == '\t'))
+    t.remove_suffix(1);
+  size_t i = 0;
+  const auto digit = [&](size_t k) { return k < t.size() && t[k] >= '0' && t[k] <= '9'; };
+  if (i < t.size() && t[i] == '-') ++i;
+  if (!digit(i)) return false;
+  const size_t int_begin = i;
+  if (t[i] == '0') {
+    ++i;
+  } else {
+    while (digit(i)) ++i;
+  }
+  if (i - int_begin > 18) return false;
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    if (!digit(i)) return false;
+    while (digit(i)) ++i;
+  }
+  return i == t.size();  // an exponent, a second '0' or any other byte: the DOM reader decides
+}
+
+struct OnDemandImageReader::Impl {
+  od::parser parser;
+  od::document doc;
+};
+
+namespace {
+
+// The key of `f` as written, or false when it holds an escape (then the DOM reader decides).
+bool plain_key(od::field& f, std::string_view& key) {
+  const char* r = f.key().raw();
+  size_t n = 0;
+  while (r[n] != '"') {
+    if (r[n] == '\\') return false;
+    ++n;
+  }
+  key = std::string_view(r, n);
+  return true;
+}
+
+// Nesting deeper than this goes to the DOM reader (a Visual Genome image is four levels deep):
+// the checks below recurse, and a hostile file must not exhaust the stack.
+constexpr int kMaxDepth = 64;
+
+bool check_value(od::value v, int depth);
+
+bool check_object(od::object o, int depth) {
+  for (auto r : o) {
+    od::field f;
+    std::string_view key;
+    if (std::move(r).get(f) || !plain_key(f, key) || !check_value(f.value(), depth)) return false;
+  }
+  return true;
+}
+
+bool check_array(od::array a, int depth) {
+  for (auto r : a) {
+    od::value v;
+    if (std::move(r).get(v) || !check_value(v, depth)) return false;
+  }
+  return true;
+}
+
+// True when `v` is valid JSON, checked without building it: what the DOM parser would accept.
+bool check_value(od::value v, int depth) {
+  od::json_type t;
+  if (v.type().get(t)) return false;
+  if ((t == od::json_type::object || t == od::json_type::array) && ++depth > kMaxDepth) return false;
+  switch (t) {
+    case od::json_type::object: {
+      od::object o;
+      return !v.get_object().get(o) && check_object(o, depth);
+    }
+    case od::json_type::array: {
+      od::array a;
+      return !v.get_array().get(a) && check_array(a, depth);
+    }
+    case od::json_type::string: {
+      std::string_view s;
+      return !v.get_string().get(s);
+    }
+    case od::json_type::number: return is_plain_json_number(v.raw_json_token());
+    case od::json_type::boolean: {
+      bool b;
+      return !v.get_bool().get(b);
+    }
+    case od::json_type::null: {
+      bool is_null = false;
+      return !v.is_null().get(is_null) && is_null;
+    }
+  }
+  return false;
+}
+
+// An array of strings, calling `each` on every one; false when anything else is in it.
+template <class Fn>
+bool read_strings(od::value v, Fn&& each) {
+  od::array a;
+  if (v.get_array().get(a)) return false;
+  for (auto r : a) {
+    std::string_view s;
+    if (std::move(r).get_string().get(s)) return false;
+    each(s);
+  }
+  return true;
+}
+
+// {"name": ..., "names": [...], "synsets": [...], ...}: the first name wins, as in the DOM
+// reader, and the first non-empty synset.
+bool read_entity(od::value v, std::string_view& name, std::string_view& synset) {
+  od::object o;
+  if (v.get_object().get(o)) return false;
+  bool has_name = false;
+  const auto take_name = [&](std::string_view s) {
+    if (!has_name) name = s;
+    has_name = true;
+  };
+  for (auto r : o) {
+    od::field f;
+    std::string_view key;
+    if (std::move(r).get(f) || !plain_key(f, key)) return false;
+    bool ok;
+    if (key == "name") {
+      std::string_view s;
+      ok = !f.value().get_string().get(s);
+      if (ok) take_name(s);
+    } else if (key == "names") {
+      ok = read_strings(f.value(), take_name);
+    } else if (key == "synsets") {
+      ok = read_strings(f.value(), [&](std::string_view s) {
+        if (synset.empty()) synset = s;
+      });
+    } else {
+      ok = check_value(f.value(), 2);
+    }
+    if (!ok) return false;
+  }
+  return has_name;
+}
+
+bool read_relationship(od::value v, ImageRecords::Row& row) {
+  od::object o;
+  if (v.get_object().get(o)) return false;
+  bool has_subject = false, has_object = false, has_predicate = false;
+  for (auto r : o) {
+    od::field f;
+    std::string_view key;
+    if (std::move(r).get(f) || !plain_key(f, key)) return false;
+    bool ok;
+    if (key == "predicate") {
+      ok = !has_predicate && !f.value().get_string().get(row.predicate);
+      has_predicate = true;
+    } else if (key == "subject") {
+      ok = !has_subject && read_entity(f.value(), row.subject, row.subject_synset);
+      has_subject = true;
+    } else if (key == "object") {
+      row.object_synset_first = !has_subject;
+      ok = !has_object && read_entity(f.value(), row.object, row.object_synset);
+      has_object = true;
+    } else {
+      ok = check_value(f.value(), 1);
+    }
+    if (!ok) return false;
+  }
+  return has_subject && has_object && has_predicate;
+}
+
+bool read_image(od::object image, ImageRecords& out) {
+  bool has_relationships = false;
+  for (auto r : image) {
+    od::field f;
+    std::string_view key;
+    if (std::move(r).get(f) || !plain_key(f, key)) return false;
+    if (key != "relationships") {
+      if (!check_value(f.value(), 0)) return false;
+      continue;
+    }
+    od::array rels;
+    if (has_relationships || f.value().get_array().get(rels)) return false;
+    has_relationships = true;
+    for (auto e : rels) {
+      od::value rv;
+      ImageRecords::Row& row = out.rows.emplace_back();
+      if (std::move(e).get(rv) || !read_relationship(rv, row)) return false;
+    }
+  }
+  return has_relationships;
+}
+
+}  // namespace
+
+OnDemandImageReader::OnDemandImageReader() : impl_(std::make_unique<Impl>()) {}
+OnDemandImageReader::~OnDemandImageReader() = default;
+
+bool OnDemandImageReader::read(const char* p, size_t len, size_t capacity) {
+  records_.rows.clear();
+  od::object image;
+  if (impl_->parser.iterate(p, len, capacity).get(impl_->doc) || impl_->doc.get_object().get(image)) return false;
+  if (!read_image(image, records_)) return false;
+  // Anything after the image's closing brace ("{...} {...}") is an error the DOM reader names.
+  const char* rest = nullptr;
+  return impl_->doc.current_location().get(rest) == simdjson::OUT_OF_BOUNDS;
+}
+
+}  // namespace gnnav::dataset
