@@ -37,6 +37,9 @@ print("| --- | --- | --- |")
 print(f"| PyTorch 1.13 reference | {t_epoch:.3f} | {t_rss / 1e6:.0f} |")
 print(f"| gnnav train | {g_epoch:.3f} | {g_rss / 1e6:.0f} |")
 print(f"| ratio | **{t_epoch / g_epoch:.1f}x faster** | {g_rss / t_rss:.2f}x |")
+faults = ours["epoch_page_faults"]
+print(f"\ngnnav minor page faults: first epoch {faults['first']}, later epochs {faults['later_median']} (median)")
 if a.json:
-    json.dump({"gnnav": {"epoch_seconds_median": g_epoch, "peak_rss_bytes": g_rss, "epochs": [c["seconds"] for c in ours["curve"]]},
+    json.dump({"gnnav": {"epoch_seconds_median": g_epoch, "peak_rss_bytes": g_rss, "epochs": [c["seconds"] for c in ours["curve"]],
+                         "epoch_page_faults": ours["epoch_page_faults"]},
                "torch": {"epoch_seconds_median": t_epoch, "peak_rss_bytes": t_rss}, "threads": a.threads}, open(a.json, "w"), indent=1)

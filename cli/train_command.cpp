@@ -227,6 +227,9 @@ std::string train_report_json(const TrainArgs& a, const fs::path& graph_path, co
   summary.write_fields(j);  // val_auc: the best epoch's, which early stopping kept
   j.field("epoch_seconds_median", r.epoch_seconds_median).field("threads", o.threads).field("seed", o.seed);
   j.field("slowdown", r.slowdown);  // 0, or how much slower the epochs became (the warning's factor)
+  // Minor page faults of the first epoch and the median of the later ones (≈ 0: buffers reused).
+  j.key("epoch_page_faults").begin_object().field("first", r.first_epoch_page_faults);
+  j.field("later_median", r.later_epoch_page_faults_median).end_object();
   write_report_setup(j, o, r, g);
   write_report_outcome(j, o, r);
   j.field("peak_rss_bytes", peak_rss_bytes());

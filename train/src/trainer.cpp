@@ -14,6 +14,7 @@
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
+#include "gnnav/common/process_stats.h"
 #include "gnnav/common/random.h"
 #include "gnnav/models/gat_model.h"
 #include "gnnav/models/pair_scores.h"
@@ -338,17 +339,25 @@ void report_epoch(const TrainOptions& opt, const TrainingState& st) {
   if (opt.on_epoch) opt.on_epoch({st.log.back(), opt.epochs, st.best_auc, st.best_epoch, st.stopped});
 }
 
-// The epochs after the state's last one, to opt.epochs or early stopping; each one's seconds.
-std::vector<double> run_epochs(EpochContext& c, TrainingState& st, double& slowdown) {
-  std::vector<double> epoch_seconds;
+// What each epoch of a run cost: its seconds and minor page faults (the training step alone).
+struct EpochCosts {
+  std::vector<double> seconds;
+  std::vector<uint64_t> page_faults;
+};
+
+// The epochs after the state's last one, to opt.epochs or early stopping.
+EpochCosts run_epochs(EpochContext& c, TrainingState& st, double& slowdown) {
+  EpochCosts costs;
   SlowdownWatch watch;
   for (int epoch = st.epoch + 1; epoch <= c.opt.epochs && !st.stopped; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
+    const uint64_t faults0 = minor_page_faults();
     EpochTargets targets = draw_positives(c, st.rng);
     add_negatives(targets, c.split, st.rng);
     const double loss = train_step(c, st, targets, epoch);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    epoch_seconds.push_back(secs);
+    costs.page_faults.push_back(minor_page_faults() - faults0);
+    costs.seconds.push_back(secs);
     if (const double f = watch.add(secs); f > 0) {
       slowdown = f;
       if (c.opt.on_slowdown) c.opt.on_slowdown({epoch, f, watch.fastest(), watch.current()});
@@ -366,20 +375,31 @@ std::vector<double> run_epochs(EpochContext& c, TrainingState& st, double& slowd
       report_epoch(c.opt, st);
     }
   }
-  return epoch_seconds;
+  return costs;
+}
+
+template <class T>
+T median_of(std::vector<T> v) {
+  if (v.empty()) return T{};
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
 }
 
 // --- the result ---
 
 // The best epoch's weights, and what the run did.
-void take_best_epoch(TrainResult& r, TrainingState& st, std::vector<double> epoch_seconds) {
+void take_best_epoch(TrainResult& r, TrainingState& st, const EpochCosts& costs) {
   r.model.params.values = std::move(st.best);
   r.val_auc = st.best_auc;
   r.best_epoch = st.best_epoch;
   r.epochs_run = st.epoch;
   r.log = std::move(st.log);
-  std::sort(epoch_seconds.begin(), epoch_seconds.end());
-  r.epoch_seconds_median = epoch_seconds.empty() ? 0 : epoch_seconds[epoch_seconds.size() / 2];
+  r.epoch_seconds_median = median_of(costs.seconds);
+  if (!costs.page_faults.empty()) {
+    r.first_epoch_page_faults = costs.page_faults.front();
+    r.later_epoch_page_faults_median =
+        median_of(std::vector<uint64_t>(costs.page_faults.begin() + 1, costs.page_faults.end()));
+  }
 }
 
 // Calibrate on validation, measure on test.

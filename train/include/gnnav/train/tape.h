@@ -120,8 +120,8 @@ class Tape {
     mask.resize(in.rows(), in.cols());
     const T keep = static_cast<T>(1.0 / (1.0 - p));
     const auto threshold = static_cast<uint64_t>(std::ceil(static_cast<double>(p) * 0x1.0p24));
-    T* out = mask.data();
-    for (Eigen::Index i = 0; i < mask.size(); ++i) out[i] = (rng_.next() >> 40) >= threshold ? keep : T(0);
+    T* kept = mask.data();
+    for (Eigen::Index i = 0; i < mask.size(); ++i) kept[i] = (rng_.next() >> 40) >= threshold ? keep : T(0);
     return record([&](Matrix<T>& o) { models::dropout_forward(o, value(x), masks_[m]); }, {x},
                   [this, x, m](Var out) { dropout_backward(grad_ref(x), grad_ref(out), masks_[m]); });
   }

@@ -112,6 +112,9 @@ struct TrainResult {
   scoring::PlattSummary platt;
   std::vector<std::string> missing_vectors;  // categories that used the fallback feature
   double epoch_seconds_median = 0;
+  // Minor page faults of the first epoch of this run and the median of the later ones: the
+  // tape keeps its buffers, so after the first epoch there should be next to none.
+  uint64_t first_epoch_page_faults = 0, later_epoch_page_faults_median = 0;
   double slowdown = 0;  // what on_slowdown reported (0: the epochs kept their pace)
 };
 
