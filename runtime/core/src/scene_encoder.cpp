@@ -52,6 +52,10 @@ void SceneEncoder::Encoding::copy_from(const Encoding& other) {
   category = other.category;
   version = other.version;
   because = other.because;
+  first_join = other.first_join;
+  last_join = other.last_join;
+  next_join = other.next_join;
+  join_to = other.join_to;
   const int n = other.nodes();
   auto copy_rows = [n](models::Matrix<float>& to, const models::Matrix<float>& from) {
     if (from.rows() == 0) return;
@@ -101,6 +105,19 @@ void SceneEncoder::start_from(const SceneGraph& scene) {
   latest_.category.clear();
   latest_.version.clear();
   latest_.because.clear();
+  latest_.first_join.clear();
+  latest_.last_join.clear();
+  latest_.next_join.clear();
+  latest_.join_to.clear();
+}
+
+void SceneEncoder::Encoding::add_join(int from, int to) {
+  const int k = static_cast<int>(join_to.size());
+  join_to.push_back(to);
+  next_join.push_back(-1);
+  int& last = last_join[static_cast<size_t>(from)];
+  (last < 0 ? first_join[static_cast<size_t>(from)] : next_join[static_cast<size_t>(last)]) = k;
+  last = k;
 }
 
 // Nodes for the objects from `first` on; the changed nodes (C) are they and the ends of the
@@ -120,6 +137,8 @@ void SceneEncoder::add_nodes(const SceneGraph& scene, int first) {
     e.category.push_back(c);
     e.version.push_back(0);
     e.because.emplace_back();
+    e.first_join.push_back(-1);
+    e.last_join.push_back(-1);
     changed_.push_back(1);
   }
   const auto& layers = file_->params.config.layers;
@@ -133,25 +152,15 @@ void SceneEncoder::add_nodes(const SceneGraph& scene, int first) {
   }
 }
 
-// Each node's neighbours, in the order of the scene's joins: the order in which a pass over
-// the whole scene lists the messages into it (both directions of each join in turn).
+// The joins added since the last update, appended to both ends' lists (both directions of each
+// join in turn, as a pass over the whole scene lists them).
 void SceneEncoder::index_joins(const SceneGraph& scene) {
-  const auto nodes = static_cast<size_t>(latest_.nodes());
-  join_begin_.assign(nodes + 1, 0);
-  for (const auto& [a, b] : scene.edges()) {
-    const int na = node(a), nb = node(b);
+  const auto& edges = scene.edges();
+  for (size_t k = latest_.edges; k < edges.size(); ++k) {
+    const int na = node(edges[k][0]), nb = node(edges[k][1]);
     if (na < 0 || nb < 0) continue;
-    ++join_begin_[static_cast<size_t>(na) + 1];
-    ++join_begin_[static_cast<size_t>(nb) + 1];
-  }
-  for (size_t v = 0; v < nodes; ++v) join_begin_[v + 1] += join_begin_[v];
-  joins_.resize(static_cast<size_t>(join_begin_[nodes]));
-  fill_.assign(join_begin_.begin(), join_begin_.end() - 1);
-  for (const auto& [a, b] : scene.edges()) {
-    const int na = node(a), nb = node(b);
-    if (na < 0 || nb < 0) continue;
-    joins_[static_cast<size_t>(fill_[static_cast<size_t>(na)]++)] = nb;
-    joins_[static_cast<size_t>(fill_[static_cast<size_t>(nb)]++)] = na;
+    latest_.add_join(na, nb);
+    latest_.add_join(nb, na);
   }
 }
 
@@ -160,8 +169,8 @@ void SceneEncoder::spread_changes() {
   spread_ = changed_;
   for (size_t v = 0; v < changed_.size(); ++v)
     if (changed_[v])
-      for (int k = join_begin_[v]; k < join_begin_[v + 1]; ++k)
-        spread_[static_cast<size_t>(joins_[static_cast<size_t>(k)])] = 1;
+      for (int k = latest_.first_join[v]; k >= 0; k = latest_.next_join[static_cast<size_t>(k)])
+        spread_[static_cast<size_t>(latest_.join_to[static_cast<size_t>(k)])] = 1;
   changed_.swap(spread_);
 }
 
@@ -196,9 +205,10 @@ void SceneEncoder::encode_rows(size_t layer) {
   const bool self_loops = file_->params.config.self_loops;
   for (size_t i = 0; i < rows_.size(); ++i) {
     const auto v = static_cast<size_t>(rows_[i]);
-    for (int k = join_begin_[v]; k < join_begin_[v + 1]; ++k) {
-      int& src = local_of_[static_cast<size_t>(joins_[static_cast<size_t>(k)])];
-      if (src < 0) src = static_cast<int>(local_.size()), local_.push_back(joins_[static_cast<size_t>(k)]);
+    for (int k = latest_.first_join[v]; k >= 0; k = latest_.next_join[static_cast<size_t>(k)]) {
+      const int from = latest_.join_to[static_cast<size_t>(k)];
+      int& src = local_of_[static_cast<size_t>(from)];
+      if (src < 0) src = static_cast<int>(local_.size()), local_.push_back(from);
       directed_.push_back({static_cast<int32_t>(i), src});
     }
     if (self_loops) directed_.push_back({static_cast<int32_t>(i), static_cast<int32_t>(i)});

@@ -86,7 +86,13 @@ class SceneEncoder {
     models::Matrix<float> out;             // the last layer's output, per node
     std::vector<uint64_t> version;
     std::vector<Explanation> because;
+    // Each node's neighbours in the order of the scene's joins (the order in which a pass over
+    // the whole scene lists the messages into it), as lists the next joins extend: a query
+    // indexes its new joins only, not the scene's all over again.
+    std::vector<int> first_join, last_join;  // per node: its first and last half-join, -1: none
+    std::vector<int> next_join, join_to;     // per half-join: the node's next one; the neighbour
     int nodes() const { return static_cast<int>(object_of.size()); }
+    void add_join(int from, int to);
     bool extended_by(const SceneGraph& scene) const;
     void copy_from(const Encoding& other);
   };
@@ -107,8 +113,7 @@ class SceneEncoder {
   uint64_t next_version_ = 1;
   // Per-update workspace, kept for its memory.
   std::vector<char> changed_, spread_, in_rows_;
-  std::vector<int> local_of_, local_, rows_;    // per node; the pass's rows then its sources
-  std::vector<int> join_begin_, joins_, fill_;  // each node's neighbours (CSR), in join order
+  std::vector<int> local_of_, local_, rows_;  // per node; the pass's rows then its sources
   std::vector<std::array<int32_t, 2>> directed_;
 };
 
