@@ -180,8 +180,9 @@ void LinkPredictor::score_support(int32_t target) {
 }
 
 void LinkPredictor::collect_ranking(std::vector<Ranked>& out) {
-  // The order first, on indices (std::sort, not stable_sort: the latter takes a heap buffer; the
-  // id tie-break makes the order total, so it is deterministic all the same), then the entries.
+  // The order first, on keys that hold what the comparison reads (std::sort, not stable_sort:
+  // the latter takes a heap buffer; the id tie-break makes the order total, so it is
+  // deterministic all the same), then the entries.
   const bool support = model_->file().params.config.has_support_head();
   shares_.clear();
   for (const int object : scored_) {
@@ -191,20 +192,18 @@ void LinkPredictor::collect_ranking(std::vector<Ranked>& out) {
   }
   if (support) softmax(shares_);
   order_.resize(scored_.size());
-  for (size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
-  std::sort(order_.begin(), order_.end(), [&](int a, int b) {
-    const auto ia = static_cast<size_t>(a), ib = static_cast<size_t>(b);
-    return shares_[ia] != shares_[ib] ? shares_[ia] > shares_[ib] : scored_[ia] < scored_[ib];
+  for (size_t i = 0; i < order_.size(); ++i) order_[i] = {shares_[i], scored_[i]};
+  std::sort(order_.begin(), order_.end(), [](const RankKey& a, const RankKey& b) {
+    return a.share != b.share ? a.share > b.share : a.object < b.object;
   });
   out.resize(order_.size());
   for (size_t r = 0; r < order_.size(); ++r) {
-    const auto i = static_cast<size_t>(order_[r]);
-    const int node = encoder_.node(scored_[i]);
+    const int node = encoder_.node(order_[r].object);
     Ranked& e = out[r];
-    e.object = scored_[i];
+    e.object = order_[r].object;
     e.logit = latest_scores_.logit[static_cast<size_t>(node)];
     e.probability = latest_scores_.probability[static_cast<size_t>(node)];
-    e.share = shares_[i];
+    e.share = order_[r].share;
     e.because = encoder_.because(node);
     e.remembered.reset();
   }

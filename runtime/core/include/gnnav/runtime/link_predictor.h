@@ -89,7 +89,12 @@ class LinkPredictor {
   std::vector<float> support_;
   // Per-query workspace, kept for its memory.
   std::vector<char> read_;
-  std::vector<int> scored_, todo_, order_;  // the query's scored objects; the nodes to score again; the ranking
+  std::vector<int> scored_, todo_;  // the query's scored objects; the nodes to score again
+  struct RankKey {
+    double share;
+    int object;
+  };
+  std::vector<RankKey> order_;  // the ranking
   std::vector<int32_t> support_targets_, support_candidates_, categories_;
   std::vector<double> shares_;
   std::vector<std::array<int32_t, 2>> pairs_;
