@@ -44,8 +44,7 @@ void linear_forward(Matrix<T>& out, const Matrix<T>& in, const Matrix<T>& W) {
 
 template <class T>
 void bias_add_forward(Matrix<T>& out, const Matrix<T>& in, const Matrix<T>& b) {
-  out = in;
-  out.rowwise() += b.row(0);
+  out = in.rowwise() + b.row(0);  // one pass, not a copy and then an add
 }
 
 template <class T>
