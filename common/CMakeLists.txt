@@ -6,7 +6,8 @@ gnnav_library(gnnav_common common
   src/json_value.cpp
   src/json_writer.cpp
   src/progress.cpp
-  src/process_stats.cpp)
+  src/process_stats.cpp
+  src/rng_jump.cpp)
 # The version (gnnav/common/version.h) is generated from the project's, so it is written once.
 set(GNNAV_GENERATED_INCLUDE ${PROJECT_BINARY_DIR}/generated/include CACHE INTERNAL "")
 configure_file(version.h.in ${GNNAV_GENERATED_INCLUDE}/gnnav/common/version.h @ONLY)

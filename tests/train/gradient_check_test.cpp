@@ -11,6 +11,7 @@
 #include "gnnav/common/random.h"
 #include "gnnav/models/gat_model.h"
 #include "gnnav/models/goal_model.h"
+#include "gnnav/models/scoped_threads.h"
 #include "gnnav/train/tape.h"
 
 namespace gnnav::train {
@@ -123,6 +124,29 @@ TEST(GradientCheck, Dropout) {
     const double mask = out.data()[i] / in.data()[i];
     EXPECT_TRUE(std::abs(mask) < 1e-12 || std::abs(mask - 2.0) < 1e-12);
     EXPECT_NEAR(t.grad(x).data()[i], seed.data()[i] * mask, 1e-12);
+  }
+}
+
+// A mask large enough to be drawn in parallel pieces (Tape::draw_mask) is the serial stream's,
+// whatever the thread count, and the next mask goes on from where the stream was left.
+TEST(TapeDropout, LargeMasksAreTheSerialStreamForAnyThreadCount) {
+  const Eigen::Index rows = 300, cols = 301;  // 90,300 draws: above kParallelDraws, not a multiple of the pieces
+  const float p = 0.3f;
+  Rng serial(11);
+  const auto threshold = static_cast<uint64_t>(std::ceil(static_cast<double>(p) * 0x1.0p24));
+  std::vector<float> want;
+  for (int mask = 0; mask < 2; ++mask)
+    for (Eigen::Index i = 0; i < rows * cols; ++i)
+      want.push_back((serial.next() >> 40) >= threshold ? 1.0f / (1.0f - p) : 0.0f);
+  for (int threads : {1, 2, 3}) {
+    models::ScopedThreads scoped(threads);
+    Tape<float> t(true, 11);
+    const Tape<float>::Var x = t.constant(Matrix<float>::Ones(rows, cols));
+    const Tape<float>::Var a = t.dropout(x, p), b = t.dropout(x, p);
+    for (Eigen::Index i = 0; i < rows * cols; ++i) {
+      ASSERT_EQ(t.value(a).data()[i], want[static_cast<size_t>(i)]) << threads << " threads, draw " << i;
+      ASSERT_EQ(t.value(b).data()[i], want[static_cast<size_t>(rows * cols + i)]) << threads << " threads, draw " << i;
+    }
   }
 }
 

@@ -5,14 +5,19 @@
 // function from ops_backward.h. backward() seeds d(loss)/d(loss) = 1 and runs the closures in
 // reverse order, accumulating every node's gradient. Tape<T> offers the same operations as
 // models::PlainContext<T>, so models::encode/score_pairs run on either unchanged.
+#include <omp.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "gnnav/common/random.h"
+#include "gnnav/common/rng_jump.h"
 #include "gnnav/models/gat_model.h"
 #include "gnnav/models/parameters.h"
 #include "gnnav/train/ops_backward.h"
@@ -120,8 +125,7 @@ class Tape {
     mask.resize(in.rows(), in.cols());
     const T keep = static_cast<T>(1.0 / (1.0 - p));
     const auto threshold = static_cast<uint64_t>(std::ceil(static_cast<double>(p) * 0x1.0p24));
-    T* kept = mask.data();
-    for (Eigen::Index i = 0; i < mask.size(); ++i) kept[i] = (rng_.next() >> 40) >= threshold ? keep : T(0);
+    draw_mask(mask.data(), static_cast<size_t>(mask.size()), threshold, keep);
     return record([&](Matrix<T>& o) { models::dropout_forward(o, value(x), masks_[m]); }, {x},
                   [this, x, m](Var out) { dropout_backward(grad_ref(x), grad_ref(out), masks_[m]); });
   }
@@ -202,6 +206,50 @@ class Tape {
     std::function<void()> fn;
   };
 
+  // mask[i] = keep when draw i of rng_ passes the threshold, else 0, for i in [0, n). A large
+  // mask is drawn in pieces, kStreams interleaved on each OpenMP thread (independent chains of
+  // xoshiro's steps, which one chain leaves idle): piece j starts from the state j * len draws
+  // on (RngJump, made once per size), and the last piece runs to n and leaves rng_ where n
+  // draws would. So it is the serial stream, the same mask and the same weights for any thread
+  // count; drawn one at a time, the support head's 3.2 M draws an epoch were a third of
+  // thor101's training time.
+  static constexpr size_t kParallelDraws = size_t{1} << 16;
+  static constexpr int kStreams = 4;
+  void draw_mask(T* mask, size_t n, uint64_t threshold, T keep) {
+    const int threads = std::max(1, omp_get_max_threads());
+    const size_t pieces = static_cast<size_t>(threads) * kStreams, len = n / pieces;
+    if (n < kParallelDraws) {
+      for (size_t i = 0; i < n; ++i) mask[i] = (rng_.next() >> 40) >= threshold ? keep : T(0);
+      return;
+    }
+    const std::vector<RngJump>& jumps = jumps_for(len, pieces);
+    Rng end = rng_;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int k = 0; k < threads; ++k) {
+      std::array<Rng, kStreams> r{rng_, rng_, rng_, rng_};
+      std::array<T*, kStreams> out{};
+      for (size_t s = 0; s < kStreams; ++s) {
+        const size_t j = static_cast<size_t>(k) * kStreams + s;
+        if (j > 0) r[s] = jumps[j - 1].apply(rng_);
+        out[s] = mask + j * len;
+      }
+      for (size_t i = 0; i < len; ++i)
+        for (size_t s = 0; s < kStreams; ++s) out[s][i] = (r[s].next() >> 40) >= threshold ? keep : T(0);
+      if (k == threads - 1) {  // the last piece runs to n
+        Rng& last = r[kStreams - 1];
+        for (size_t i = pieces * len; i < n; ++i) mask[i] = (last.next() >> 40) >= threshold ? keep : T(0);
+        end = last;
+      }
+    }
+    rng_ = end;
+  }
+  // The jumps to the starts of pieces 1 .. pieces - 1 of len draws each.
+  const std::vector<RngJump>& jumps_for(size_t len, size_t pieces) {
+    std::vector<RngJump>& jumps = jumps_[{len, pieces}];
+    while (jumps.size() + 1 < pieces) jumps.emplace_back(len * (jumps.size() + 1));
+    return jumps;
+  }
+
   // The next node slot. Slots (and their matrices) survive reset(), so a training loop that
   // builds the same graph every epoch writes into the same memory instead of allocating
   // hundreds of megabytes of fresh pages each time.
@@ -242,6 +290,7 @@ class Tape {
   std::vector<Node> nodes_;
   std::vector<Step> backward_;
   std::vector<Matrix<T>> masks_;
+  std::map<std::pair<size_t, size_t>, std::vector<RngJump>> jumps_;  // per (piece length, pieces)
   std::unordered_map<std::string, Var> params_;
 };
 
