@@ -193,8 +193,11 @@ void relu_forward(Matrix<T>& out, const Matrix<T>& in) {
 }
 
 template <class T>
-void dropout_forward(Matrix<T>& out, const Matrix<T>& in, const Matrix<T>& mask) {
-  out = in.cwiseProduct(mask);
+void dropout_forward(Matrix<T>& out, const Matrix<T>& in, const std::vector<uint8_t>& kept, T keep) {
+  out.resize(in.rows(), in.cols());
+  const T* x = in.data();
+  T* o = out.data();
+  for (Eigen::Index i = 0; i < in.size(); ++i) o[i] = x[i] * (keep * static_cast<T>(kept[static_cast<size_t>(i)]));
 }
 
 template <class T>
@@ -291,7 +294,7 @@ void listwise_cross_entropy_forward(Matrix<T>& loss, const Matrix<T>& z, const L
   template void head_mean_forward<T>(Matrix<T>&, const Matrix<T>&, int);                                              \
   template void elu_forward<T>(Matrix<T>&, const Matrix<T>&);                                                         \
   template void relu_forward<T>(Matrix<T>&, const Matrix<T>&);                                                        \
-  template void dropout_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                   \
+  template void dropout_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<uint8_t>&, T);                     \
   template void concat_columns_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                            \
   template void gather_rows_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&);                    \
   template void gather_hadamard_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<std::array<int32_t, 2>>&); \

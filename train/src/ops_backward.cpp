@@ -167,9 +167,11 @@ void relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in)
 }
 
 template <class T>
-void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& mask) {
+void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const std::vector<uint8_t>& kept, T keep) {
   ensure(d_in, d_out.rows(), d_out.cols());
-  d_in += d_out.cwiseProduct(mask);
+  const T* g = d_out.data();
+  T* d = d_in.data();
+  for (Eigen::Index i = 0; i < d_out.size(); ++i) d[i] += g[i] * (keep * static_cast<T>(kept[static_cast<size_t>(i)]));
 }
 
 template <class T>
@@ -272,7 +274,7 @@ void listwise_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const m
   template void head_mean_backward<T>(Matrix<T>&, const Matrix<T>&, int);                                           \
   template void elu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                  \
   template void relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                   \
-  template void dropout_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                \
+  template void dropout_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<uint8_t>&, T);                  \
   template void concat_columns_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                               \
   template void gather_rows_backward<T>(Matrix<T>&, const Matrix<T>&, const PairIndex&);                            \
   template void gather_hadamard_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&,                         \

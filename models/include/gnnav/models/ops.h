@@ -63,9 +63,10 @@ void elu_forward(Matrix<T>& out, const Matrix<T>& in);
 template <class T>
 void relu_forward(Matrix<T>& out, const Matrix<T>& in);
 
-// out = in * mask (mask holds 0 or 1/(1-p)), any shape
+// out = in * keep where kept[i] is 1, 0 where it is 0 (keep = 1/(1-p)), any shape. The mask is
+// one byte an element: a float mask of the support head's 1.6 M elements cost its writes.
 template <class T>
-void dropout_forward(Matrix<T>& out, const Matrix<T>& in, const Matrix<T>& mask);
+void dropout_forward(Matrix<T>& out, const Matrix<T>& in, const std::vector<uint8_t>& kept, T keep);
 
 // out[N, A+B] = [a[N, A], b[N, B]]
 template <class T>

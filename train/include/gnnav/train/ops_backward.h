@@ -67,9 +67,9 @@ void elu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, 
 template <class T>
 void relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in);
 
-// d_in += d_out * mask
+// d_in += d_out * keep where kept[i] is 1 (models::dropout_forward's mask)
 template <class T>
-void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& mask);
+void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const std::vector<uint8_t>& kept, T keep);
 
 // d_a += d_out[:, :A];  d_b += d_out[:, A:]   (d_a and d_b sized like a and b)
 template <class T>

@@ -121,13 +121,13 @@ class Tape {
     // faults), and the mask is that of rng_.uniform_float() >= p, compared as integers:
     // uniform_float() is (next() >> 40) * 2^-24 exactly, so it is >= p exactly when
     // next() >> 40 >= ceil(p * 2^24). The same draws, the same weights, a third of the time.
-    Matrix<T>& mask = masks_[m];
-    mask.resize(in.rows(), in.cols());
+    std::vector<uint8_t>& mask = masks_[m];
+    mask.resize(static_cast<size_t>(in.size()));
     const T keep = static_cast<T>(1.0 / (1.0 - p));
     const auto threshold = static_cast<uint64_t>(std::ceil(static_cast<double>(p) * 0x1.0p24));
-    draw_mask(mask.data(), static_cast<size_t>(mask.size()), threshold, keep);
-    return record([&](Matrix<T>& o) { models::dropout_forward(o, value(x), masks_[m]); }, {x},
-                  [this, x, m](Var out) { dropout_backward(grad_ref(x), grad_ref(out), masks_[m]); });
+    draw_mask(mask.data(), mask.size(), threshold);
+    return record([&](Matrix<T>& o) { models::dropout_forward(o, value(x), masks_[m], keep); }, {x},
+                  [this, x, m, keep](Var out) { dropout_backward(grad_ref(x), grad_ref(out), masks_[m], keep); });
   }
   Var aggregate(Var alpha, Var x, const models::MessageGraph& g) {
     return record([&](Matrix<T>& o) { models::aggregate_forward(o, value(alpha), value(x), g); }, {alpha, x},
@@ -206,7 +206,7 @@ class Tape {
     std::function<void()> fn;
   };
 
-  // mask[i] = keep when draw i of rng_ passes the threshold, else 0, for i in [0, n). A large
+  // mask[i] = 1 when draw i of rng_ passes the threshold, else 0, for i in [0, n). A large
   // mask is drawn in pieces, kStreams interleaved on each OpenMP thread (independent chains of
   // xoshiro's steps, which one chain leaves idle): piece j starts from the state j * len draws
   // on (RngJump, made once per size), and the last piece runs to n and leaves rng_ where n
@@ -214,30 +214,30 @@ class Tape {
   // count; drawn one at a time, the support head's 3.2 M draws an epoch were a third of
   // thor101's training time.
   static constexpr size_t kParallelDraws = size_t{1} << 16;
-  static constexpr int kStreams = 4;
-  void draw_mask(T* mask, size_t n, uint64_t threshold, T keep) {
+  static constexpr int kStreams = 2;
+  void draw_mask(uint8_t* mask, size_t n, uint64_t threshold) {
     const int threads = std::max(1, omp_get_max_threads());
     const size_t pieces = static_cast<size_t>(threads) * kStreams, len = n / pieces;
     if (n < kParallelDraws) {
-      for (size_t i = 0; i < n; ++i) mask[i] = (rng_.next() >> 40) >= threshold ? keep : T(0);
+      for (size_t i = 0; i < n; ++i) mask[i] = (rng_.next() >> 40) >= threshold;
       return;
     }
     const std::vector<RngJump>& jumps = jumps_for(len, pieces);
     Rng end = rng_;
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int k = 0; k < threads; ++k) {
-      std::array<Rng, kStreams> r{rng_, rng_, rng_, rng_};
-      std::array<T*, kStreams> out{};
+      std::array<Rng, kStreams> r{rng_, rng_};
+      std::array<uint8_t*, kStreams> out{};
       for (size_t s = 0; s < kStreams; ++s) {
         const size_t j = static_cast<size_t>(k) * kStreams + s;
         if (j > 0) r[s] = jumps[j - 1].apply(rng_);
         out[s] = mask + j * len;
       }
       for (size_t i = 0; i < len; ++i)
-        for (size_t s = 0; s < kStreams; ++s) out[s][i] = (r[s].next() >> 40) >= threshold ? keep : T(0);
+        for (size_t s = 0; s < kStreams; ++s) out[s][i] = (r[s].next() >> 40) >= threshold;
       if (k == threads - 1) {  // the last piece runs to n
         Rng& last = r[kStreams - 1];
-        for (size_t i = pieces * len; i < n; ++i) mask[i] = (last.next() >> 40) >= threshold ? keep : T(0);
+        for (size_t i = pieces * len; i < n; ++i) mask[i] = (last.next() >> 40) >= threshold;
         end = last;
       }
     }
@@ -289,7 +289,7 @@ class Tape {
   Rng rng_;
   std::vector<Node> nodes_;
   std::vector<Step> backward_;
-  std::vector<Matrix<T>> masks_;
+  std::vector<std::vector<uint8_t>> masks_;                          // 1: kept
   std::map<std::pair<size_t, size_t>, std::vector<RngJump>> jumps_;  // per (piece length, pieces)
   std::unordered_map<std::string, Var> params_;
 };
