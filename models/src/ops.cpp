@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "gnnav/models/element_ranges.h"
+
 namespace gnnav::models {
 namespace {
 
@@ -44,7 +46,12 @@ void linear_forward(Matrix<T>& out, const Matrix<T>& in, const Matrix<T>& W) {
 
 template <class T>
 void bias_add_forward(Matrix<T>& out, const Matrix<T>& in, const Matrix<T>& b) {
-  out = in.rowwise() + b.row(0);  // one pass, not a copy and then an add
+  out.resize(in.rows(), in.cols());
+  // One pass, not a copy and then an add; whole rows to a thread.
+  for_element_ranges(
+      in.rows(),
+      [&](Eigen::Index r, Eigen::Index n) { out.middleRows(r, n) = in.middleRows(r, n).rowwise() + b.row(0); },
+      kParallelElements / std::max<Eigen::Index>(1, in.cols()));
 }
 
 template <class T>
@@ -189,7 +196,10 @@ void elu_forward(Matrix<T>& out, const Matrix<T>& in) {
 
 template <class T>
 void relu_forward(Matrix<T>& out, const Matrix<T>& in) {
-  out = in.cwiseMax(T(0));
+  out.resize(in.rows(), in.cols());
+  for_element_ranges(in.size(), [&](Eigen::Index b, Eigen::Index n) {
+    FlatArray<T>(out.data() + b, n) = ConstFlatArray<T>(in.data() + b, n).max(T(0));
+  });
 }
 
 template <class T>
@@ -197,7 +207,9 @@ void dropout_forward(Matrix<T>& out, const Matrix<T>& in, const std::vector<uint
   out.resize(in.rows(), in.cols());
   const T* x = in.data();
   T* o = out.data();
-  for (Eigen::Index i = 0; i < in.size(); ++i) o[i] = x[i] * (keep * static_cast<T>(kept[static_cast<size_t>(i)]));
+  for_element_ranges(in.size(), [&](Eigen::Index b, Eigen::Index n) {
+    for (Eigen::Index i = b; i < b + n; ++i) o[i] = x[i] * (keep * static_cast<T>(kept[static_cast<size_t>(i)]));
+  });
 }
 
 template <class T>
@@ -253,7 +265,10 @@ void softmax_cross_entropy_forward(Matrix<T>& loss, const Matrix<T>& z, const st
 
 template <class T>
 void hadamard_forward(Matrix<T>& out, const Matrix<T>& a, const Matrix<T>& b) {
-  out = a.cwiseProduct(b);
+  out.resize(a.rows(), a.cols());
+  for_element_ranges(a.size(), [&](Eigen::Index k, Eigen::Index n) {
+    FlatArray<T>(out.data() + k, n) = ConstFlatArray<T>(a.data() + k, n) * ConstFlatArray<T>(b.data() + k, n);
+  });
 }
 
 template <class T>

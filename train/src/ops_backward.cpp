@@ -1,5 +1,6 @@
 #include "gnnav/train/ops_backward.h"
 
+#include "gnnav/models/element_ranges.h"
 #include "gnnav/models/ops.h"
 
 #include <cmath>
@@ -13,6 +14,14 @@ template <class T>
 void ensure(Matrix<T>& m, Eigen::Index rows, Eigen::Index cols) {
   if (m.rows() != rows || m.cols() != cols) m.setZero(rows, cols);
 }
+// d += g, elementwise, shared by the threads when large.
+template <class T>
+void add_into(Matrix<T>& d, const Matrix<T>& g) {
+  models::for_element_ranges(g.size(), [&](Eigen::Index b, Eigen::Index n) {
+    models::FlatArray<T>(d.data() + b, n) += models::ConstFlatArray<T>(g.data() + b, n);
+  });
+}
+
 }  // namespace
 
 PairIndex PairIndex::build(int32_t n, const std::vector<std::array<int32_t, 2>>& pairs) {
@@ -59,7 +68,7 @@ template <class T>
 void bias_add_backward(Matrix<T>* d_in, Matrix<T>* d_b, const Matrix<T>& d_out) {
   if (d_in != nullptr) {
     ensure(*d_in, d_out.rows(), d_out.cols());
-    *d_in += d_out;
+    add_into(*d_in, d_out);
   }
   if (d_b != nullptr) {
     ensure(*d_b, 1, d_out.cols());
@@ -163,7 +172,10 @@ void elu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, 
 template <class T>
 void relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in) {
   ensure(d_in, in.rows(), in.cols());
-  d_in.array() += (in.array() > T(0)).select(d_out.array(), T(0));
+  models::for_element_ranges(in.size(), [&](Eigen::Index b, Eigen::Index n) {
+    models::FlatArray<T>(d_in.data() + b, n) += (models::ConstFlatArray<T>(in.data() + b, n) > T(0))
+                                                    .select(models::ConstFlatArray<T>(d_out.data() + b, n), T(0));
+  });
 }
 
 template <class T>
@@ -171,7 +183,9 @@ void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const std::vector
   ensure(d_in, d_out.rows(), d_out.cols());
   const T* g = d_out.data();
   T* d = d_in.data();
-  for (Eigen::Index i = 0; i < d_out.size(); ++i) d[i] += g[i] * (keep * static_cast<T>(kept[static_cast<size_t>(i)]));
+  models::for_element_ranges(d_out.size(), [&](Eigen::Index b, Eigen::Index n) {
+    for (Eigen::Index i = b; i < b + n; ++i) d[i] += g[i] * (keep * static_cast<T>(kept[static_cast<size_t>(i)]));
+  });
 }
 
 template <class T>
@@ -232,14 +246,20 @@ void softmax_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const st
 
 template <class T>
 void hadamard_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out, const Matrix<T>& a, const Matrix<T>& b) {
-  if (d_a) *d_a += d_out.cwiseProduct(b);
-  if (d_b) *d_b += d_out.cwiseProduct(a);
+  const auto add_product = [&](Matrix<T>& d, const Matrix<T>& other) {
+    models::for_element_ranges(d_out.size(), [&](Eigen::Index k, Eigen::Index n) {
+      models::FlatArray<T>(d.data() + k, n) +=
+          models::ConstFlatArray<T>(d_out.data() + k, n) * models::ConstFlatArray<T>(other.data() + k, n);
+    });
+  };
+  if (d_a) add_product(*d_a, b);
+  if (d_b) add_product(*d_b, a);
 }
 
 template <class T>
 void add_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out) {
-  if (d_a) *d_a += d_out;
-  if (d_b) *d_b += d_out;
+  if (d_a) add_into(*d_a, d_out);
+  if (d_b) add_into(*d_b, d_out);
 }
 
 template <class T>

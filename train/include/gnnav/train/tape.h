@@ -18,6 +18,7 @@
 
 #include "gnnav/common/random.h"
 #include "gnnav/common/rng_jump.h"
+#include "gnnav/models/element_ranges.h"
 #include "gnnav/models/gat_model.h"
 #include "gnnav/models/parameters.h"
 #include "gnnav/train/ops_backward.h"
@@ -276,7 +277,10 @@ class Tape {
   Matrix<T>& grad_ref(Var v) {
     Node& n = nodes_[static_cast<size_t>(v)];
     if (n.grad_generation != generation_ || n.grad.rows() != n.value.rows() || n.grad.cols() != n.value.cols()) {
-      n.grad.setZero(n.value.rows(), n.value.cols());
+      n.grad.resize(n.value.rows(), n.value.cols());
+      models::for_element_ranges(n.grad.size(), [&](Eigen::Index b, Eigen::Index k) {
+        std::fill(n.grad.data() + b, n.grad.data() + b + k, T(0));  // by the threads: 1.6 M floats
+      });
       n.grad_generation = generation_;
     }
     return n.grad;

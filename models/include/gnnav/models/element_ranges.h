@@ -1,0 +1,37 @@
+#pragma once
+// Elementwise work over a large tensor, shared by the OpenMP threads. Eigen runs
+// coefficient-wise expressions on one thread; over the support head's 1.6 M-element tensors
+// that was the serial code the trainer's second thread waited through. An element's result
+// does not depend on the range it falls in (no reductions, no exp here: only +, *, max and
+// comparisons, which the vectorised body and the scalar tail compute alike), so the values are
+// those of one thread, bit for bit.
+#include <omp.h>
+
+#include <Eigen/Core>
+
+namespace gnnav::models {
+
+inline constexpr Eigen::Index kParallelElements = Eigen::Index{1} << 16;
+
+// fn(begin, count) over [0, n): one contiguous range a thread from `parallel_from` on, else all
+// at once.
+template <class Fn>
+void for_element_ranges(Eigen::Index n, Fn&& fn, Eigen::Index parallel_from = kParallelElements) {
+  if (n < parallel_from || omp_get_max_threads() == 1 || omp_in_parallel()) {
+    fn(Eigen::Index{0}, n);
+    return;
+  }
+#pragma omp parallel
+  {
+    const Eigen::Index t = omp_get_thread_num(), k = omp_get_num_threads();
+    fn(n * t / k, n * (t + 1) / k - n * t / k);
+  }
+}
+
+// The elements [begin, begin + count) of a matrix, as a flat array.
+template <class T>
+using FlatArray = Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>>;
+template <class T>
+using ConstFlatArray = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>;
+
+}  // namespace gnnav::models
