@@ -2,6 +2,10 @@
 
 #include <simdjson.h>
 
+#include <utility>
+
+#include "ondemand_scalars.h"
+
 namespace gnnav::dataset {
 
 namespace od = simdjson::ondemand;
@@ -54,13 +58,20 @@ constexpr int kMaxDepth = 64;
 
 bool check_value(od::value v, int depth);
 
-bool check_object(od::object o, int depth) {
+// fn(key, value) for every field of `o`, in order; false at the first field it refuses, or one
+// with an escaped key.
+template <class Fn>
+bool for_each_field(od::object o, Fn&& fn) {
   for (auto r : o) {
     od::field f;
     std::string_view key;
-    if (std::move(r).get(f) || !plain_key(f, key) || !check_value(f.value(), depth)) return false;
+    if (std::move(r).get(f) || !plain_key(f, key) || !fn(key, f.value())) return false;
   }
   return true;
+}
+
+bool check_object(od::object o, int depth) {
+  return for_each_field(o, [depth](std::string_view, od::value v) { return check_value(v, depth); });
 }
 
 bool check_array(od::array a, int depth) {
@@ -85,21 +96,9 @@ bool check_value(od::value v, int depth) {
       od::array a;
       return !v.get_array().get(a) && check_array(a, depth);
     }
-    case od::json_type::string: {
-      std::string_view s;
-      return !v.get_string().get(s);
-    }
     case od::json_type::number: return is_plain_json_number(v.raw_json_token());
-    case od::json_type::boolean: {
-      bool b;
-      return !v.get_bool().get(b);
-    }
-    case od::json_type::null: {
-      bool is_null = false;
-      return !v.is_null().get(is_null) && is_null;
-    }
+    default: return valid_string_or_literal(v, t);
   }
-  return false;
 }
 
 // An array of strings, calling `each` on every one; false when anything else is in it.
@@ -125,76 +124,55 @@ bool read_entity(od::value v, std::string_view& name, std::string_view& synset) 
     if (!has_name) name = s;
     has_name = true;
   };
-  for (auto r : o) {
-    od::field f;
-    std::string_view key;
-    if (std::move(r).get(f) || !plain_key(f, key)) return false;
-    bool ok;
+  const bool ok = for_each_field(o, [&](std::string_view key, od::value value) {
     if (key == "name") {
       std::string_view s;
-      ok = !f.value().get_string().get(s);
-      if (ok) take_name(s);
-    } else if (key == "names") {
-      ok = read_strings(f.value(), take_name);
-    } else if (key == "synsets") {
-      ok = read_strings(f.value(), [&](std::string_view s) {
+      if (value.get_string().get(s)) return false;
+      take_name(s);
+      return true;
+    }
+    if (key == "names") return read_strings(value, take_name);
+    if (key == "synsets")
+      return read_strings(value, [&](std::string_view s) {
         if (synset.empty()) synset = s;
       });
-    } else {
-      ok = check_value(f.value(), 2);
-    }
-    if (!ok) return false;
-  }
-  return has_name;
+    return check_value(value, 2);
+  });
+  return ok && has_name;
 }
 
 bool read_relationship(od::value v, ImageRecords::Row& row) {
   od::object o;
   if (v.get_object().get(o)) return false;
   bool has_subject = false, has_object = false, has_predicate = false;
-  for (auto r : o) {
-    od::field f;
-    std::string_view key;
-    if (std::move(r).get(f) || !plain_key(f, key)) return false;
-    bool ok;
-    if (key == "predicate") {
-      ok = !has_predicate && !f.value().get_string().get(row.predicate);
-      has_predicate = true;
-    } else if (key == "subject") {
-      ok = !has_subject && read_entity(f.value(), row.subject, row.subject_synset);
-      has_subject = true;
-    } else if (key == "object") {
+  // Each counted key once: a repeated one is the DOM reader's to resolve.
+  const auto once = [](bool& seen) { return !std::exchange(seen, true); };
+  const bool ok = for_each_field(o, [&](std::string_view key, od::value value) {
+    if (key == "predicate") return once(has_predicate) && !value.get_string().get(row.predicate);
+    if (key == "subject") return once(has_subject) && read_entity(value, row.subject, row.subject_synset);
+    if (key == "object") {
       row.object_synset_first = !has_subject;
-      ok = !has_object && read_entity(f.value(), row.object, row.object_synset);
-      has_object = true;
-    } else {
-      ok = check_value(f.value(), 1);
+      return once(has_object) && read_entity(value, row.object, row.object_synset);
     }
-    if (!ok) return false;
-  }
-  return has_subject && has_object && has_predicate;
+    return check_value(value, 1);
+  });
+  return ok && has_subject && has_object && has_predicate;
 }
 
 bool read_image(od::object image, ImageRecords& out) {
   bool has_relationships = false;
-  for (auto r : image) {
-    od::field f;
-    std::string_view key;
-    if (std::move(r).get(f) || !plain_key(f, key)) return false;
-    if (key != "relationships") {
-      if (!check_value(f.value(), 0)) return false;
-      continue;
-    }
+  const bool ok = for_each_field(image, [&](std::string_view key, od::value value) {
+    if (key != "relationships") return check_value(value, 0);
     od::array rels;
-    if (has_relationships || f.value().get_array().get(rels)) return false;
-    has_relationships = true;
+    if (std::exchange(has_relationships, true) || value.get_array().get(rels)) return false;
     for (auto e : rels) {
       od::value rv;
       ImageRecords::Row& row = out.rows.emplace_back();
       if (std::move(e).get(rv) || !read_relationship(rv, row)) return false;
     }
-  }
-  return has_relationships;
+    return true;
+  });
+  return ok && has_relationships;
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "gnnav/dataset/json_array_splitter.h"
 #include "gnnav/dataset/ondemand_image_reader.h"
 #include "gnnav/names/name_normalizer.h"
+#include "ondemand_scalars.h"
 
 namespace gnnav::dataset {
 
@@ -122,24 +123,12 @@ class JsonErrorLocator {
     switch (t) {
       case od::json_type::object: return walk_object(v);
       case od::json_type::array: return walk_array(v);
-      case od::json_type::string: {
-        std::string_view sv;
-        return !v.get_string().get(sv);
-      }
       case od::json_type::number: {
         double d;
         return !v.get_double().get(d);
       }
-      case od::json_type::boolean: {
-        bool b;
-        return !v.get_bool().get(b);
-      }
-      case od::json_type::null: {
-        bool is_null = false;
-        return !v.is_null().get(is_null) && is_null;
-      }
+      default: return valid_string_or_literal(v, t);
     }
-    return false;
   }
 
   bool walk_object(simdjson::ondemand::value v) {
