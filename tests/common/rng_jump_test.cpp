@@ -6,8 +6,8 @@ namespace gnnav {
 namespace {
 
 TEST(RngJump, LandsWhereTheDrawsWould) {
-  for (uint64_t n : {uint64_t{0}, uint64_t{1}, uint64_t{2}, uint64_t{7}, uint64_t{64}, uint64_t{1000},
-                     uint64_t{123457}}) {
+  for (uint64_t n :
+       {uint64_t{0}, uint64_t{1}, uint64_t{2}, uint64_t{7}, uint64_t{64}, uint64_t{1000}, uint64_t{123457}}) {
     Rng drawn(42 + n);
     const Rng start = drawn;
     for (uint64_t i = 0; i < n; ++i) drawn.next();
