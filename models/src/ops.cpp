@@ -41,7 +41,22 @@ inline void add_weighted_heads(T* o, const T* x, const T* a, Eigen::Index heads,
 
 template <class T>
 void linear_forward(Matrix<T>& out, const Matrix<T>& in, const Matrix<T>& W) {
-  out.noalias() = in * W;
+  if (W.cols() != 1 || in.size() < kParallelElements) {
+    out.noalias() = in * W;  // Eigen's GEMM shares itself across the threads
+    return;
+  }
+  // A matrix times a vector (the predictor's last layer): Eigen's GEMV runs on one thread, so
+  // whole blocks of 8 rows go to each. Its kernel takes rows 8 at a time from the first, so
+  // with every range starting at a multiple of 8 each row's dot product is summed as before.
+  out.resize(in.rows(), 1);
+  const Eigen::Index blocks = (in.rows() + 7) / 8;
+  for_element_ranges(
+      blocks,
+      [&](Eigen::Index b, Eigen::Index n) {
+        const Eigen::Index first = 8 * b, rows = std::min(in.rows(), 8 * (b + n)) - first;
+        out.middleRows(first, rows).noalias() = in.middleRows(first, rows) * W;
+      },
+      kParallelElements / 8 / std::max<Eigen::Index>(1, in.cols()));
 }
 
 template <class T>
