@@ -29,27 +29,16 @@ void MessageGraph::assign(int32_t n, const std::vector<std::array<int32_t, 2>>& 
     if (d < 0 || d >= n || s < 0 || s >= n) throw std::out_of_range("MessageGraph: node id out of range");
   num_nodes = n;
   // Counting sort by destination: count into dst_begin[d], prefix sums make it the end of d's
-  // range, and placing edges backwards leaves it at the beginning (a stable order). Edges that
-  // come sorted by destination already (the runtime's passes) keep their order as they are.
+  // range, and placing edges backwards leaves it at the beginning (a stable order).
   dst_begin.assign(static_cast<size_t>(n) + 1, 0);
-  bool sorted = true;
-  for (size_t k = 0; k < e; ++k) {
-    ++dst_begin[static_cast<size_t>(directed[k][0])];
-    sorted = sorted && (k == 0 || directed[k - 1][0] <= directed[k][0]);
-  }
+  for (const auto& de : directed) ++dst_begin[static_cast<size_t>(de[0])];
   for (int32_t i = 1; i <= n; ++i) dst_begin[i] += dst_begin[i - 1];
   src.resize(e);
   dst.resize(e);
-  if (sorted) {
-    for (size_t k = 0; k < e; ++k) dst[k] = directed[k][0], src[k] = directed[k][1];
-    std::copy_backward(dst_begin.begin(), dst_begin.end() - 1, dst_begin.end());  // ends to beginnings
-    dst_begin[0] = 0;
-  } else {
-    for (size_t k = e; k-- > 0;) {
-      const int32_t slot = --dst_begin[static_cast<size_t>(directed[k][0])];
-      dst[static_cast<size_t>(slot)] = directed[k][0];
-      src[static_cast<size_t>(slot)] = directed[k][1];
-    }
+  for (size_t k = e; k-- > 0;) {
+    const int32_t slot = --dst_begin[static_cast<size_t>(directed[k][0])];
+    dst[static_cast<size_t>(slot)] = directed[k][0];
+    src[static_cast<size_t>(slot)] = directed[k][1];
   }
   // The same by source, over the edge ids just laid out.
   src_begin.assign(static_cast<size_t>(n) + 1, 0);
