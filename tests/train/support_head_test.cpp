@@ -128,20 +128,30 @@ TEST(SupportTargets, HolderAffinityListsFollowTheFormulaByHand) {
   SupportTargetOptions opt;
   opt.recipe = SupportTargetOptions::Recipe::kHolderAffinity;
   opt.holder_fill = 1.0;
-  const SupportLists s = support_lists(g, every_edge(g), opt);
-
   const double rho = (185.0 + 10.0) / (54.0 + 40.0);  // H over A_in: table and counter
   // H(f), the pair counts with the mug, and f's pair counts with anything.
   const std::map<std::string, std::array<double, 3>> f = {{"table", {185, 4, 54}},     {"counter", {10, 40, 40}},
                                                           {"desk", {rho * 16, 4, 16}}, {"vase", {0, 0, 30}},
                                                           {"lamp", {0, 0, 20}},        {"book", {0, 0, 12}}};
-  std::map<std::string, double> want;
-  double z = 0;
-  for (const auto& [name, v] : f)
-    z += want[name] = (v[0] + 1) * std::pow((v[1] + 0.5) / std::pow(v[2] + 1, opt.affinity_norm), opt.affinity_weight);
+  // H as counted, and tempered (the default model's holder power).
+  std::map<double, double> table_share;
+  for (const double power : {1.0, 0.65}) {
+    opt.holder_power = power;
+    const SupportLists s = support_lists(g, every_edge(g), opt);
+    std::map<std::string, double> want;
+    double z = 0;
+    for (const auto& [name, v] : f)
+      z += want[name] = std::pow(v[0] + 1, power) *
+                        std::pow((v[1] + 0.5) / std::pow(v[2] + 1, opt.affinity_norm), opt.affinity_weight);
+    const auto mug = list_of(g, s, "mug");
+    ASSERT_EQ(mug.size(), want.size());
+    for (const auto& [name, w] : want) EXPECT_NEAR(mug.at(name), w / z, 1e-6) << name << " at power " << power;
+    table_share[power] = mug.at("table");
+  }
+  EXPECT_LT(table_share[0.65], table_share[1.0]);  // tempering takes from the biggest holder
+  opt.holder_power = 1.0;
+  const SupportLists s = support_lists(g, every_edge(g), opt);
   const auto mug = list_of(g, s, "mug");
-  ASSERT_EQ(mug.size(), want.size());
-  for (const auto& [name, w] : want) EXPECT_NEAR(mug.at(name), w / z, 1e-6) << name;
   EXPECT_GT(mug.at("desk"), mug.at("vase"));  // the desk holds what the pair table puts on it
   // The cup is a subject by its support counts (the pair table never names it), over the same
   // candidates.

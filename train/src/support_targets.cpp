@@ -231,7 +231,7 @@ SupportLists holder_affinity_lists(const dataset::CooccurrenceGraph& g, const st
     for (uint32_t f : candidates) {
       const auto it = e.pair[t].find(f);
       const double pair = (it == e.pair[t].end() ? 0.0 : it->second) + 0.5;
-      q.push_back(std::log(holds[f] + 1) +
+      q.push_back(opt.holder_power * std::log(holds[f] + 1) +
                   opt.affinity_weight * (std::log(pair) - opt.affinity_norm * std::log(e.total[f] + 1)));
     }
     const double top = *std::max_element(q.begin(), q.end());

@@ -21,7 +21,7 @@
 // furniture holds anything (the target-blind part, which VG's support predicates count well)
 // from what goes with this target more than with anything (a PMI-like ratio, where VG's photo
 // bias, "food on table", is the strongest):
-//   q(f | t) ∝ (H(f) + 1) · ((A(t, f) + 1/2) / (A(f) + 1)^affinity_norm)^affinity_weight
+//   q(f | t) ∝ (H(f) + 1)^holder_power · ((A(t, f) + 1/2) / (A(f) + 1)^affinity_norm)^affinity_weight
 //   H(f) = sum_t S(t -> f) over the support predicates (t the subject, f the object); for an
 //          object no predicate names, max(kind_weight · H(its named kind), holder_fill · ρ ·
 //          A_in(f)), A_in(f) the predicate-less relationships with f as the object and ρ the
@@ -29,8 +29,10 @@
 //   A(t, f) the predicate-less relationships between t and f (both directions), A(f) their sum
 //          over f's pairs; a subject the pair table never names takes its support counts
 //          (both directions) instead.
-// Every subject with at least min_total of either evidence is a list. The recipe's numbers were
-// chosen on floorplans 1-20 (docs/train.md).
+// holder_power < 1 tempers the target-blind part: VG's support counts are of photographs, where
+// a table (restaurants, picnics, desks called tables) holds six times what a counter does, far
+// more than a home's tables hold. Every subject with at least min_total of either evidence is a
+// list. The recipe's numbers were chosen on floorplans 1-20 (docs/train.md).
 #include <cstdint>
 #include <vector>
 
@@ -45,6 +47,7 @@ struct SupportTargetOptions {
   double affinity_weight = 0.5;     // kHolderAffinity's exponents and fill (chosen on floorplans 1-20)
   double affinity_norm = 0.75;
   double holder_fill = 1.0;
+  double holder_power = 1.0;  // 1: H as counted; the default model's recipe tempers it (docs/train.md)
   // An object no predicate names gets, at this weight, what VG puts on the kind of thing it is
   // (names::VocabularyMatcher's kind-of and head steps onto a named category: desk -> table).
   double kind_weight = 0.0;  // 0: measured best overall on floorplans 1-20 (docs/train.md)
