@@ -24,24 +24,10 @@ void softmax(std::vector<double>& x) {
 
 }  // namespace
 
-LinkPredictor::CategoryTables LinkPredictor::category_tables(const models::ModelFile& file) {
-  const auto& config = file.params.config;
-  models::PlainContext<float> ctx;
-  const auto params = models::bind_parameters(ctx, file.params);
-  const int glove = config.uses_glove() ? ctx.constant(file.node_features) : -1;
-  const int projection = ctx.linear(models::node_features(ctx, config, params, glove), params.lin[0]);
-  const auto vocab = static_cast<int32_t>(file.vocabulary.size());
-  const auto no_joins = models::MessageGraph::from_undirected(vocab, {}, config.self_loops);
-  const int alone = models::encode_projected(ctx, config, params, projection, no_joins);
-  return {ctx.value(projection), ctx.value(alone)};
-}
-
-LinkPredictor::LinkPredictor(const RuntimeModel& model) : LinkPredictor(model, category_tables(model.file())) {}
-
-LinkPredictor::LinkPredictor(const RuntimeModel& model, CategoryTables tables)
+LinkPredictor::LinkPredictor(const RuntimeModel& model)
     : model_(&model),
-      alone_(std::move(tables.alone)),
-      encoder_(model.file(), std::move(tables.projection)),
+      tables_(model.category_tables()),
+      encoder_(model.file(), tables_->projection),
       scoring_(model.file().params) {}
 
 std::vector<Ranked> LinkPredictor::rank(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates) {
@@ -127,9 +113,9 @@ void LinkPredictor::score_candidates(int32_t target, const std::vector<int>& can
 // Rows of a scoring pass: row 0 the target's, row i + 1 that of the i-th item; zero padding.
 template <class RowOf>
 int LinkPredictor::fill_rows(ContextPool::Context& c, int32_t target, const std::vector<int>& items, RowOf&& row_of) {
-  const int var = c.ctx.scratch(c.rows, alone_.cols());
+  const int var = c.ctx.scratch(c.rows, tables_->alone.cols());
   models::Matrix<float>& m = c.ctx.mutable_value(var);
-  m.row(0) = alone_.row(target);
+  m.row(0) = tables_->alone.row(target);
   const auto n = static_cast<Eigen::Index>(items.size());
   for (Eigen::Index i = 0; i < n; ++i) m.row(i + 1) = row_of(items[static_cast<size_t>(i)]);
   m.bottomRows(c.rows - n - 1).setZero();
@@ -169,7 +155,7 @@ void LinkPredictor::score_support(int32_t target) {
   if (categories_.empty()) return;
   const auto n = static_cast<Eigen::Index>(categories_.size());
   ContextPool::Context& c = scoring_.for_size(static_cast<int32_t>(n) + 1);
-  const int a = fill_rows(c, target, categories_, [&](int32_t cat) { return alone_.row(cat); });
+  const int a = fill_rows(c, target, categories_, [&](int32_t cat) { return tables_->alone.row(cat); });
   support_targets_.assign(static_cast<size_t>(c.rows), 0);
   support_candidates_.assign(static_cast<size_t>(c.rows), 0);
   for (Eigen::Index i = 0; i < n; ++i) support_candidates_[static_cast<size_t>(i)] = static_cast<int32_t>(i + 1);

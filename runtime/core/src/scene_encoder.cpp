@@ -28,8 +28,8 @@ void Explanation::offer(Neighbour n) {
   items[static_cast<size_t>(i)] = n;
 }
 
-SceneEncoder::SceneEncoder(const models::ModelFile& file, models::Matrix<float> projection)
-    : file_(&file), projection_(std::move(projection)) {
+SceneEncoder::SceneEncoder(const models::ModelFile& file, const models::Matrix<float>& projection)
+    : file_(&file), projection_(&projection) {
   const size_t layers = file.params.config.layers.size();
   for (size_t l = 0; l < layers; ++l) {
     layer_pools_.emplace_back(file.params);
@@ -217,7 +217,7 @@ void SceneEncoder::encode_rows(size_t layer) {
   ContextPool::Context& c =
       layer_pools_[layer].for_size(static_cast<int32_t>(local_.size()) + 1, static_cast<int32_t>(directed_.size()));
   ContextPool::seal_graph(c, directed_);
-  const int z = c.ctx.scratch(c.rows, layer == 0 ? projection_.cols() : latest_.z[layer].cols());
+  const int z = c.ctx.scratch(c.rows, layer == 0 ? projection_->cols() : latest_.z[layer].cols());
   gather_inputs(c, layer, z);
   const int out = models::gat_layer(c.ctx, file_->params.config, c.params, layer, z, c.graph);
   if (layer + 1 < file_->params.config.layers.size())
@@ -232,7 +232,7 @@ void SceneEncoder::gather_inputs(ContextPool::Context& c, size_t layer, int z) {
   for (size_t i = 0; i < local_.size(); ++i) {
     const auto v = static_cast<size_t>(local_[i]);
     if (layer == 0)
-      m.row(static_cast<Eigen::Index>(i)) = projection_.row(latest_.category[v]);
+      m.row(static_cast<Eigen::Index>(i)) = projection_->row(latest_.category[v]);
     else
       m.row(static_cast<Eigen::Index>(i)) = latest_.z[layer].row(static_cast<Eigen::Index>(v));
   }

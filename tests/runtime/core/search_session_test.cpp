@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/random.h"
@@ -149,6 +150,29 @@ TEST(LinkPredictor, RanksTheRightFurnitureFirst) {
     EXPECT_LT(w, 1.0);
   }
   EXPECT_THROW(p.rank(s, 999, {0}), Error);
+}
+
+TEST(LinkPredictor, PredictorsShareTheModelsCategoryTables) {
+  // The tables are computed once per model (and its copies), from any thread, and a predictor
+  // made after another ranks as a fresh one did.
+  const RuntimeModel copy = model();
+  std::vector<std::shared_ptr<const RuntimeModel::CategoryTables>> seen(4);
+  std::vector<std::thread> threads;
+  for (size_t t = 0; t < seen.size(); ++t) threads.emplace_back([&, t] { seen[t] = copy.category_tables(); });
+  for (auto& t : threads) t.join();
+  for (const auto& s : seen) EXPECT_EQ(s.get(), seen[0].get());
+  EXPECT_EQ(model().category_tables().get(), seen[0].get());
+  const auto vocab = static_cast<Eigen::Index>(model().vocabulary().size());
+  EXPECT_EQ(seen[0]->projection.rows(), vocab);
+  EXPECT_EQ(seen[0]->alone.rows(), vocab);
+  LinkPredictor first(copy), second(copy);
+  const SceneGraph s = room();
+  const auto a = first.rank(s, cat("knife"), {0, 1, 2}), b = second.rank(s, cat("knife"), {0, 1, 2});
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].object, b[i].object);
+    EXPECT_EQ(a[i].logit, b[i].logit);
+  }
 }
 
 TEST(LinkPredictor, PaddedQueriesEqualThePlainForwardPass) {

@@ -14,6 +14,7 @@
 // once warm: every pass runs in a context of its size class that keeps its matrices.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -54,11 +55,6 @@ class LinkPredictor {
   const RuntimeModel& model() const { return *model_; }
 
  private:
-  struct CategoryTables {
-    models::Matrix<float> projection, alone;
-  };
-  static CategoryTables category_tables(const models::ModelFile& file);
-  LinkPredictor(const RuntimeModel& model, CategoryTables tables);
   void check_query(const SceneGraph& scene, int32_t target, const std::vector<int>& candidates) const;
   void score_candidates(int32_t target, const std::vector<int>& candidates);
   void score_nodes(int32_t target);
@@ -67,8 +63,10 @@ class LinkPredictor {
   int fill_rows(ContextPool::Context& c, int32_t target, const std::vector<int>& items, RowOf&& row_of);
   void collect_ranking(std::vector<Ranked>& out);
 
-  const RuntimeModel* model_;    // not owned; a pointer so sessions can be reassigned
-  models::Matrix<float> alone_;  // [vocabulary, out]: each category encoded alone (the target's embedding)
+  const RuntimeModel* model_;  // not owned; a pointer so sessions can be reassigned
+  // The model's shared tables: each category's projection (the encoder's input) and each
+  // encoded alone [vocabulary, out] (the target's embedding). Before encoder_, which reads them.
+  std::shared_ptr<const RuntimeModel::CategoryTables> tables_;
   SceneEncoder encoder_;
   ContextPool scoring_;
   // Per node, the link scores for scored_target_ from the embedding of version `version`: for

@@ -6,12 +6,15 @@
 // is one, the byte offset; nothing is read outside the file.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
 
 #include "gnnav/models/model_file.h"
+#include "gnnav/models/tensor.h"
 
 namespace gnnav::runtime {
 
@@ -27,10 +30,28 @@ class RuntimeModel {
   // The node index of a vocabulary category (exact, already normalised name).
   std::optional<int32_t> category(std::string_view name) const;
 
+  // What every link predictor of this model starts from: each category's first-layer
+  // projection [vocabulary, H0*F0] (models::encode_projected's Z0 table) and each category
+  // encoded alone [vocabulary, out] (the target's embedding). They are a function of the
+  // weights only, so they are computed once, on first use, and shared by every predictor and
+  // every copy of this model: computed per session they were most of an object-search
+  // benchmark's time (5,000 categories: a GEMM and a GAT pass for every episode).
+  // Thread-safe; a computation that throws is tried again on the next call. The pointer keeps
+  // the tables alive after the model is gone or assigned anew.
+  struct CategoryTables {
+    models::Matrix<float> projection, alone;
+  };
+  std::shared_ptr<const CategoryTables> category_tables() const;
+
  private:
   explicit RuntimeModel(models::ModelFile m);
   models::ModelFile model_;
   std::unordered_map<std::string, int32_t> index_;
+  struct TablesOnce {
+    std::once_flag once;
+    CategoryTables tables;
+  };
+  std::shared_ptr<TablesOnce> tables_ = std::make_shared<TablesOnce>();
 };
 
 }  // namespace gnnav::runtime

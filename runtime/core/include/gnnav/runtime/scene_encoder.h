@@ -49,9 +49,10 @@ struct Explanation {
 
 class SceneEncoder {
  public:
-  // `file` must outlive the encoder. `projection` is every category's first-layer projection
-  // [vocabulary, H0*F0] (models::encode_projected's Z0 table).
-  SceneEncoder(const models::ModelFile& file, models::Matrix<float> projection);
+  // `file` and `projection` must outlive the encoder. `projection` is every category's
+  // first-layer projection [vocabulary, H0*F0] (models::encode_projected's Z0 table; shared,
+  // RuntimeModel::category_tables).
+  SceneEncoder(const models::ModelFile& file, const models::Matrix<float>& projection);
 
   // Brings the encoding up to `scene`. Afterwards, for every node whose object has read[id]
   // set, embedding() is the last layer's output over the whole scene graph.
@@ -107,7 +108,7 @@ class SceneEncoder {
   void store_outputs(ContextPool::Context& c, const models::Matrix<float>& h, size_t layer);
 
   const models::ModelFile* file_;
-  models::Matrix<float> projection_;
+  const models::Matrix<float>* projection_;
   std::vector<ContextPool> layer_pools_, projection_pools_;  // per layer
   Encoding latest_, known_;
   uint64_t next_version_ = 1;
