@@ -77,7 +77,11 @@ class PoseSearch {
   PoseSearch(const OccupancyGrid& grid, const PlannerOptions& options,
              const std::function<double(const Pose&)>& heuristic)
       : grid_(grid), options_(options), heuristic_(heuristic), width_(grid.width()) {
-    nodes_.reserve(static_cast<std::size_t>(std::min(options.max_expansions, 1 << 20)));
+    // Room for the poses a search usually touches, not for the budget: a million buckets
+    // zeroed for every plan were a third of an object-search benchmark's time. The map
+    // grows when a search needs more (nothing iterates it, so the order does not matter).
+    const std::int64_t poses = static_cast<std::int64_t>(grid.width()) * grid.height() * kNumHeadings;
+    nodes_.reserve(static_cast<std::size_t>(std::min<std::int64_t>({options.max_expansions, poses, 1 << 14})));
   }
 
   Pose pose_of(std::int64_t i) const {
