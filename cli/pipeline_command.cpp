@@ -3,6 +3,7 @@
 // a crash or a bad input in one stage is reported with its log, and every artefact is written
 // by the command that owns it (atomically, as all gnnav writers do).
 #include <fcntl.h>
+#include <sched.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,10 +12,14 @@
 #include <chrono>
 #include <climits>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "command_table.h"
@@ -43,6 +48,7 @@ struct PipelineArgs {
   std::string config, out;
   std::vector<std::string> vg;
   bool quiet = false, force = false;
+  int jobs = 0;  // runs trained at once; 0: as many as there are cores
 };
 
 std::string tail_of(const fs::path& log, size_t bytes = 2000) {
@@ -113,9 +119,11 @@ class Progress {
   void stage(const std::string& what) {
     if (on_) std::fprintf(stderr, "[%6.1f s] %s\n", seconds(), what.c_str());
   }
-  void run_done(size_t done, size_t total, double run_seconds_sum) {
+  // `at_once`: how many runs train side by side (the ETA divides by it).
+  void run_done(size_t done, size_t total, double run_seconds_sum, int at_once) {
     if (!on_) return;
-    const double eta = run_seconds_sum / static_cast<double>(done) * static_cast<double>(total - done);
+    const double eta = run_seconds_sum / static_cast<double>(done) * static_cast<double>(total - done) /
+                       static_cast<double>(std::min<size_t>(static_cast<size_t>(at_once), total - done + 1));
     std::fprintf(stderr, "[%6.1f s]   %zu/%zu runs done, %.1f s per run, ETA %.0f s\n", seconds(), done, total,
                  run_seconds_sum / static_cast<double>(done), eta);
   }
@@ -178,6 +186,7 @@ struct PipelineJob {
   std::vector<pipeline::PipelineRun> runs;
   fs::path out, logs, graph_dir, embeddings, exported;
   Progress progress;
+  int jobs = 1;  // runs (and the goal parser's training) side by side
 };
 
 // What the job produced, for its record and its summary.
@@ -237,6 +246,26 @@ void check_pipeline_inputs(const std::string& config_file, const pipeline::Pipel
     if (!p.empty() && !fs::exists(p))
       throw Error((config_file.empty() ? std::string("gnnav pipeline") : config_file) + ": " + p.string() +
                   " does not exist");
+}
+
+// The cores this process may run on (its affinity mask, so a container's limit counts).
+int available_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// How many runs train at once, and on how many threads (docs/pipeline.md, "Runs side by
+// side"). A run's weights depend on its seed and its thread count, and a GAT of this size gains
+// little from a second thread (thor101: 1.2x), so a sweep trains each run on one thread, as many
+// at once as there are cores: the weights are then the same on any machine, and two cores
+// finish thor101's three runs in about 0.6x the time. A single run keeps the trainer's default
+// (2 threads); the config's train.threads, if it is given, wins.
+void plan_side_by_side(int jobs_arg, PipelineJob& job) {
+  const int runs = static_cast<int>(job.runs.size());
+  job.jobs = jobs_arg > 0 ? jobs_arg : std::clamp(available_cores(), 1, std::max(1, runs));
+  if (runs > 1 && job.config.train.count("threads") == 0) job.config.train["threads"] = "1";
 }
 
 PipelineJob prepare_pipeline_job(const PipelineArgs& a) {
@@ -352,16 +381,55 @@ RunResult train_run(PipelineJob& job, size_t i, bool force) {
   return r;
 }
 
-// 2. Training, one run per sweep point; a run whose model, report and options are already
-// there from an earlier (interrupted) job is kept unless --force.
-std::vector<RunResult> train_runs(PipelineJob& job, bool force) {
-  std::vector<RunResult> results;
+// Runs `tasks` on `slots` threads, in the list's order. Each task waits on a child process, so
+// the threads only wait. After a failure no task starts; the first failure is rethrown once the
+// started ones have ended.
+void run_side_by_side(const std::vector<std::function<void()>>& tasks, int slots) {
+  std::mutex m;
+  size_t next = 0;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (;;) {
+      size_t i = 0;
+      {
+        const std::lock_guard lock(m);
+        if (failure || next == tasks.size()) return;
+        i = next++;
+      }
+      try {
+        tasks[i]();
+      } catch (...) {
+        const std::lock_guard lock(m);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (size_t k = 1; k < std::min(static_cast<size_t>(std::max(1, slots)), tasks.size()); ++k)
+    threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+// 2. Training, one run per sweep point, job.jobs of them side by side, and `beside` (the goal
+// parser's training, if the plan needs one) in the same queue after them; a run whose model,
+// report and options are already there from an earlier (interrupted) job is kept unless --force.
+std::vector<RunResult> train_runs(PipelineJob& job, bool force, const std::function<void()>& beside) {
+  std::vector<RunResult> results(job.runs.size());
+  std::mutex m;
   double run_seconds = 0;
-  for (size_t i = 0; i < job.runs.size(); ++i) {
-    results.push_back(train_run(job, i, force));
-    run_seconds += results.back().seconds;
-    job.progress.run_done(i + 1, job.runs.size(), run_seconds);
-  }
+  size_t done = 0;
+  std::vector<std::function<void()>> tasks;
+  for (size_t i = 0; i < job.runs.size(); ++i)
+    tasks.emplace_back([&, i] {
+      results[i] = train_run(job, i, force);
+      const std::lock_guard lock(m);
+      run_seconds += results[i].seconds;
+      job.progress.run_done(++done, job.runs.size(), run_seconds, job.jobs);
+    });
+  if (beside) tasks.push_back(beside);
+  run_side_by_side(tasks, job.jobs);
   return results;
 }
 
@@ -469,31 +537,40 @@ std::optional<JsonValue> run_home_search(PipelineJob& job) {
   return JsonValue::parse(s, (job.out / "home-search.json").string());
 }
 
-// The config's goal parser, or one trained in the job's directory.
-fs::path plan_goal_parser(PipelineJob& job) {
+// The config's goal parser, or the one trained in the job's directory.
+fs::path plan_goal_parser(const PipelineJob& job) {
   const pipeline::PipelineConfig& c = job.config;
-  if (!c.plan.goal_parser.empty()) return c.plan.goal_parser;
-  const fs::path goal_parser = job.out / "goal-parser.safetensors";
-  job.progress.stage(std::string("goal parser: training on ") +
-                     (c.plan.templates.empty() ? "the built-in cut templates" : c.plan.templates.string()));
-  std::vector<std::string> g = {"goal",
-                                "train",
-                                "-q",
-                                "--embeddings",
-                                job.embeddings.string(),
-                                "--out",
-                                goal_parser.string(),
-                                "--report",
-                                (job.out / "goal-parser.json").string()};
-  if (!c.plan.templates.empty()) {
-    g.insert(g.end(), {"--templates", c.plan.templates.string()});
-  } else {
-    // The cut templates alone make 205 sentences: 500 steps fit them (100% on the held-out
-    // cut templates), a sixth of what the SGL templates' 8,000 sentences take.
-    g.insert(g.end(), {"--steps", "500"});
-  }
-  run_gnnav("goal parser", g, job.logs / "goal-parser.log");
-  return goal_parser;
+  return !c.plan.goal_parser.empty() ? c.plan.goal_parser : job.out / "goal-parser.safetensors";
+}
+
+// The goal parser's training, when the plan needs one (none named in the config): a task for
+// train_runs' queue, since it needs neither the graph nor the GAT. Beside other tasks it runs on
+// one thread, as the runs do.
+std::function<void()> goal_parser_training(PipelineJob& job) {
+  if (!job.config.plan.enabled() || !job.config.plan.goal_parser.empty()) return {};
+  return [&job] {
+    const pipeline::PipelineConfig& c = job.config;
+    job.progress.stage(std::string("goal parser: training on ") +
+                       (c.plan.templates.empty() ? "the built-in cut templates" : c.plan.templates.string()));
+    std::vector<std::string> g = {"goal",
+                                  "train",
+                                  "-q",
+                                  "--embeddings",
+                                  job.embeddings.string(),
+                                  "--out",
+                                  plan_goal_parser(job).string(),
+                                  "--report",
+                                  (job.out / "goal-parser.json").string()};
+    if (job.jobs > 1) g.insert(g.end(), {"--threads", "1"});
+    if (!c.plan.templates.empty()) {
+      g.insert(g.end(), {"--templates", c.plan.templates.string()});
+    } else {
+      // The cut templates alone make 205 sentences: 500 steps fit them (100% on the held-out
+      // cut templates), a sixth of what the SGL templates' 8,000 sentences take.
+      g.insert(g.end(), {"--steps", "500"});
+    }
+    run_gnnav("goal parser", g, job.logs / "goal-parser.log");
+  };
 }
 
 // 5b. A plan with the exported model, and the same plan carried out in the simulator.
@@ -521,7 +598,7 @@ void write_record(const PipelineJob& job, const PipelineOutcome& o, double total
   j.begin_object()
       .field("name", job.config.name)
       .field("config", job.config_file.empty() ? std::string("(embedded default)") : job.config_file);
-  j.field("out", out.string()).field("seconds", total);
+  j.field("out", out.string()).field("seconds", total).field("jobs", static_cast<uint64_t>(job.jobs));
   j.key("graph")
       .begin_object()
       .field("dir", job.graph_dir.string())
@@ -617,9 +694,10 @@ void summarise(const PipelineJob& job, const PipelineOutcome& o, double total) {
 
 void run_pipeline(const PipelineArgs& a) {
   PipelineJob job = prepare_pipeline_job(a);
+  plan_side_by_side(a.jobs, job);
   PipelineOutcome o;
   o.graph = build_graph(job);
-  o.results = train_runs(job, a.force);
+  o.results = train_runs(job, a.force, goal_parser_training(job));
   o.best = &export_best(job, o.results);
   write_comparison(job, o.results, *o.best);
   o.search = run_search(job);
@@ -647,6 +725,10 @@ void add_pipeline_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", a->out, "The job's directory (default: the config's out:, or out/NAME)");
   cmd->add_flag("--force", a->force, "Retrain runs an earlier job already finished");
+  cmd->add_option("--jobs", a->jobs,
+                  "Runs trained side by side (default: one per core, at most the runs); a sweep's runs train on\n"
+                  "one thread each unless the config's train.threads says otherwise")
+      ->check(CLI::Range(1, 256));
   cmd->add_flag("-q,--quiet", a->quiet, "No stage lines (the summary is still printed)");
   cmd->callback([a] { run_pipeline(*a); });
 }

@@ -95,12 +95,39 @@ class Sweeps(TempDirCase):
         # The exported model is the best run's, byte for byte.
         with open(os.path.join(out, "model.safetensors"), "rb") as a, open(os.path.join(best["dir"], "model.safetensors"), "rb") as b:
             self.assertEqual(a.read(), b.read())
+        # The runs trained side by side (one per core), each on one thread, so that their
+        # weights do not depend on the machine.
+        record = json.load(open(os.path.join(out, "pipeline.json")))
+        self.assertEqual(record["jobs"], max(1, min(4, len(os.sched_getaffinity(0)))))
+        for r in comparison["runs"]:
+            self.assertEqual(json.load(open(os.path.join(r["dir"], "train.json")))["threads"], 1)
         # Run again: every finished run is kept, none retrained.
         p = run("pipeline", "--config", cfg, timeout=900)
         self.assertEqual(p.returncode, 0, p.stderr)
         again = json.load(open(os.path.join(out, "comparison.json")))
         self.assertTrue(all(r["reused"] for r in again["runs"]))
         self.assertEqual([r["val_auc"] for r in again["runs"]], [r["val_auc"] for r in comparison["runs"]])
+        # One after another, the same runs give the same weights as side by side.
+        weights = [open(os.path.join(r["dir"], "model.safetensors"), "rb").read() for r in comparison["runs"]]
+        p = run("pipeline", "--config", cfg, "--jobs", "1", "--force", "-q", timeout=900)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(json.load(open(os.path.join(out, "pipeline.json")))["jobs"], 1)
+        serial = json.load(open(os.path.join(out, "comparison.json")))
+        self.assertFalse(any(r["reused"] for r in serial["runs"]))
+        self.assertEqual([open(os.path.join(r["dir"], "model.safetensors"), "rb").read() for r in serial["runs"]], weights)
+
+    def test_a_failing_run_beside_others_fails_the_job(self):
+        need_embeddings()
+        # The second run's learning rate is refused by the trainer; the first still finishes,
+        # and the job exits 1 with the failing run's log, exporting nothing.
+        cfg = self.config(f"name: bad\nout: bad\nembeddings: {EMB}\ngraph: {{source: sample}}\n"
+                          "train: {epochs: 3, heuristics: none}\nsweep:\n  lr: [0.01, -1]\n")
+        p = run("pipeline", "--config", cfg, "--jobs", "2", timeout=900)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("the train lr=-1 stage exited with status", p.stderr)
+        out = os.path.join(self.tmp, "bad")
+        self.assertTrue(os.path.exists(os.path.join(out, "runs", "001", "model.safetensors")))
+        self.assertFalse(os.path.exists(os.path.join(out, "model.safetensors")))
 
     def test_config_errors_name_the_line_and_column(self):
         cases = [
