@@ -119,11 +119,13 @@ class Progress {
   void stage(const std::string& what) {
     if (on_) std::fprintf(stderr, "[%6.1f s] %s\n", seconds(), what.c_str());
   }
-  // `at_once`: how many runs train side by side (the ETA divides by it).
+  // `at_once`: how many runs train side by side; the runs left share that many slots.
   void run_done(size_t done, size_t total, double run_seconds_sum, int at_once) {
     if (!on_) return;
-    const double eta = run_seconds_sum / static_cast<double>(done) * static_cast<double>(total - done) /
-                       static_cast<double>(std::min<size_t>(static_cast<size_t>(at_once), total - done + 1));
+    const size_t left = total - done,
+                 slots = std::clamp<size_t>(static_cast<size_t>(at_once), 1, std::max<size_t>(left, 1));
+    const double eta =
+        run_seconds_sum / static_cast<double>(done) * static_cast<double>(left) / static_cast<double>(slots);
     std::fprintf(stderr, "[%6.1f s]   %zu/%zu runs done, %.1f s per run, ETA %.0f s\n", seconds(), done, total,
                  run_seconds_sum / static_cast<double>(done), eta);
   }

@@ -34,8 +34,8 @@ class RuntimeModel {
   // projection [vocabulary, H0*F0] (models::encode_projected's Z0 table) and each category
   // encoded alone [vocabulary, out] (the target's embedding). They are a function of the
   // weights only, so they are computed once, on first use, and shared by every predictor and
-  // every copy of this model: computed per session they were most of an object-search
-  // benchmark's time (5,000 categories: a GEMM and a GAT pass for every episode).
+  // every copy of this model: computed per session (a GEMM and a GAT pass over the whole
+  // vocabulary for every episode) they were over half of an object-search benchmark's time.
   // Thread-safe; a computation that throws is tried again on the next call. The pointer keeps
   // the tables alive after the model is gone or assigned anew.
   struct CategoryTables {
