@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <set>
+#include <thread>
 #include <unordered_map>
 
 #include "gnnav/common/atomic_output.h"
@@ -60,9 +61,8 @@ void radix_sort(std::vector<KeyCount>& v) {
   }
 }
 
-// Sorts and sums equal keys.
-void sort_and_sum(std::vector<KeyCount>& v) {
-  radix_sort(v);
+// Sums equal neighbours of sorted keys into one.
+void sum_equal_neighbours(std::vector<KeyCount>& v) {
   size_t out = 0;
   for (size_t i = 0; i < v.size(); ++i) {
     if (out > 0 && v[out - 1].key == v[i].key)
@@ -71,6 +71,12 @@ void sort_and_sum(std::vector<KeyCount>& v) {
       v[out++] = v[i];
   }
   v.resize(out);
+}
+
+// Sorts and sums equal keys.
+void sort_and_sum(std::vector<KeyCount>& v) {
+  radix_sort(v);
+  sum_equal_neighbours(v);
 }
 
 std::set<std::string> read_vocabulary(const std::string& path, const names::NameNormalizer& normalizer) {
@@ -223,10 +229,65 @@ class Counter {
     return std::move(out_);
   }
 
+  // Adds `part`, what another Counter finished (sorted and summed keys), into `into`, another
+  // finished one. Integer sums do not depend on the order, so the result is that of one Counter
+  // over both's rows.
+  static void merge(SourceCounts& into, SourceCounts&& part) {
+    std::vector<KeyCount> keys(into.keys.size() + part.keys.size());
+    std::merge(into.keys.begin(), into.keys.end(), part.keys.begin(), part.keys.end(), keys.begin(),
+               [](const KeyCount& a, const KeyCount& b) { return a.key < b.key; });
+    sum_equal_neighbours(keys);
+    into.keys.swap(keys);
+    if (part.frequency.size() > into.frequency.size()) into.frequency.resize(part.frequency.size(), 0);
+    for (size_t c = 0; c < part.frequency.size(); ++c) into.frequency[c] += part.frequency[c];
+  }
+
  private:
   GraphBuildSummary& summary_;
   SourceCounts out_;
 };
+
+// One piece of the rows, counted on its own: its share of the summary and its counts.
+struct CountPiece {
+  GraphBuildSummary summary;
+  SourceCounts counts;
+};
+
+// The rows' pair counts (name ids already mapped to categories), counted in `pieces`
+// contiguous parts on threads of their own, each sorted and summed, then merged: the same
+// keys, sums and summary as one Counter over all the rows. At full scale the counting and its
+// radix sort were a quarter of the serial work after the parallel parse.
+SourceCounts count_rows_in_pieces(const std::vector<RawRelationship>& rows, const std::vector<uint32_t>& name_cat,
+                                  const std::vector<uint32_t>& pred_id, size_t pieces, GraphBuildSummary& summary) {
+  std::vector<CountPiece> part(pieces);
+  auto count = [&](size_t k) {
+    const size_t begin = rows.size() * k / pieces, end = rows.size() * (k + 1) / pieces;
+    Counter counter(part[k].summary, end - begin);
+    for (size_t i = begin; i < end; ++i)
+      counter.add(name_cat[rows[i].subject], name_cat[rows[i].object], pred_id[rows[i].predicate], 1);
+    part[k].counts = counter.finish();
+  };
+  std::vector<std::thread> threads;
+  for (size_t k = 1; k < pieces; ++k) threads.emplace_back(count, k);
+  count(0);
+  for (auto& t : threads) t.join();
+  for (size_t k = 1; k < pieces; ++k) Counter::merge(part[0].counts, std::move(part[k].counts));
+  for (const CountPiece& p : part) {
+    summary.skipped.merge(p.summary.skipped);
+    summary.excluded_vocabulary += p.summary.excluded_vocabulary;
+    summary.excluded_predicate += p.summary.excluded_predicate;
+    summary.excluded_self_pair += p.summary.excluded_self_pair;
+    summary.counted += p.summary.counted;
+  }
+  return std::move(part[0].counts);
+}
+
+// The reader's thread count (0: one per core, at most 4), at most one a rows_per_counting_thread.
+size_t counting_threads(const GraphBuildOptions& opt, size_t rows) {
+  const size_t threads =
+      opt.threads != 0 ? opt.threads : std::min(4u, std::max(1u, std::thread::hardware_concurrency()));
+  return std::clamp<size_t>(rows / std::max<size_t>(opt.rows_per_counting_thread, 1), 1, threads);
+}
 
 SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabulary& vocab, GraphBuildSummary& summary,
                       SourceSummary& src) {
@@ -250,20 +311,24 @@ SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabula
     name_cat[i] = vocab.category(table.names.str(i), table.names.count(i));
   for (uint32_t i = 0; i < table.predicates.size(); ++i)
     pred_id[i] = vocab.predicate(table.predicates.str(i), table.predicates.count(i));
-  const bool synsets = opt.category_key == GraphBuildOptions::CategoryKey::kSynset;
-  Counter counter(summary, table.rows.size());
-  for (const RawRelationship& r : table.rows) {
-    uint32_t s = name_cat[r.subject], o = name_cat[r.object];
-    if (synsets) {
+  SourceCounts counts;
+  if (opt.category_key == GraphBuildOptions::CategoryKey::kSynset) {
+    // Synset keys intern categories as they go (the vocabulary changes): one thread.
+    Counter counter(summary, table.rows.size());
+    for (const RawRelationship& r : table.rows) {
+      uint32_t s = name_cat[r.subject], o = name_cat[r.object];
       if (r.subject_synset != RawRelationship::kNoSynset)
         s = vocab.synset_category(table.synsets.str(r.subject_synset), table.names.str(r.subject), 1);
       if (r.object_synset != RawRelationship::kNoSynset)
         o = vocab.synset_category(table.synsets.str(r.object_synset), table.names.str(r.object), 1);
+      counter.add(s, o, pred_id[r.predicate], 1);
     }
-    counter.add(s, o, pred_id[r.predicate], 1);
+    counts = counter.finish();
+  } else {
+    counts = count_rows_in_pieces(table.rows, name_cat, pred_id, counting_threads(opt, table.rows.size()), summary);
   }
   src.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  return counter.finish();
+  return counts;
 }
 
 SourceCounts count_table(const CountTable& t, Vocabulary& vocab, GraphBuildSummary& summary, SourceSummary& src) {

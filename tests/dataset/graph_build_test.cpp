@@ -238,6 +238,28 @@ TEST(GraphBuild, SameInputGivesByteIdenticalFiles) {
   EXPECT_NE(serialize_graph(build_cooccurrence_graph(o).graph), a) << "the seed changes the split";
 }
 
+TEST(GraphBuild, CountingInPiecesGivesWhatOneCounterGives) {
+  // Rows counted on three threads (pieces sorted and summed on their own, then merged) give
+  // the graph, tables and summary of one counter over all of them.
+  GraphBuildOptions o;
+  o.progress = false;
+  o.use_embedded_sample = true;
+  o.predicates = "all";
+  o.threads = 1;
+  const GraphBuildResult one = build_cooccurrence_graph(o);
+  o.threads = 3;
+  o.rows_per_counting_thread = 1;
+  const GraphBuildResult three = build_cooccurrence_graph(o);
+  EXPECT_EQ(serialize_graph(three.graph), serialize_graph(one.graph));
+  EXPECT_EQ(three.categories_tsv, one.categories_tsv);
+  EXPECT_EQ(three.predicates_tsv, one.predicates_tsv);
+  EXPECT_EQ(three.summary.counted, one.summary.counted);
+  EXPECT_GT(one.summary.counted, 400u);
+  EXPECT_EQ(three.summary.excluded_self_pair, one.summary.excluded_self_pair);
+  EXPECT_EQ(three.summary.excluded_predicate, one.summary.excluded_predicate);
+  EXPECT_EQ(three.summary.skipped.total(), one.summary.skipped.total());
+}
+
 TEST(GraphBuild, HouseholdSampleHasTheExpectedHouseholdEdges) {
   GraphBuildOptions o;
   o.progress = false;

@@ -54,7 +54,10 @@ struct GraphBuildOptions {
   uint64_t seed = 0;
 
   unsigned threads = 0;  // image-parsing threads (0: one per core, at most 4); same result for any
-  bool strict = false;   // bad records are errors instead of being skipped
+  // A VG source's rows are counted on as many of those threads as have this many rows each
+  // (a thread's start costs more than it saves on fewer); same result for any.
+  size_t rows_per_counting_thread = size_t{1} << 19;
+  bool strict = false;  // bad records are errors instead of being skipped
   VgReadOptions::JsonParser json_parser = VgReadOptions::JsonParser::kOnDemand;  // same result either way
   bool progress = true;                                                          // progress bars on a terminal
 };
