@@ -99,16 +99,33 @@ class Vocabulary {
       : names_(names), preds_(preds), selection_(selection), restrict_to_(restrict_to) {}
 
   uint32_t category(std::string_view raw, uint64_t occurrences) {
-    auto it = name_cache_.find(std::string(raw));
-    uint32_t id;
-    if (it != name_cache_.end()) {
-      id = it->second;
-    } else {
-      id = category_id(names_.canonical(raw));
-      name_cache_.emplace(std::string(raw), id);
+    return category(raw, occurrences, [&] { return names_.canonical(raw); });
+  }
+
+  // category(names.str(i), names.count(i)) for every i, in order (so the same ids), with the
+  // new names' canonical forms worked out on `threads` threads first: at full scale the 40,000
+  // names' WordNet lookups were a tenth of a build, on one core.
+  std::vector<uint32_t> categories(const StringInterner& names, size_t threads) {
+    std::vector<uint32_t> todo;
+    for (uint32_t i = 0; i < names.size(); ++i)
+      if (name_cache_.find(std::string(names.str(i))) == name_cache_.end()) todo.push_back(i);
+    std::vector<std::string> canonical(todo.size());
+    threads = std::clamp<size_t>(todo.size() / 4096, 1, threads);
+    auto work = [&](size_t k) {
+      for (size_t j = todo.size() * k / threads; j < todo.size() * (k + 1) / threads; ++j)
+        canonical[j] = names_.canonical(names.str(todo[j]));  // const, and WordNet's maps are read-only
+    };
+    std::vector<std::thread> pool;
+    for (size_t k = 1; k < threads; ++k) pool.emplace_back(work, k);
+    work(0);
+    for (auto& t : pool) t.join();
+    std::vector<uint32_t> ids(names.size());
+    for (uint32_t i = 0, j = 0; i < names.size(); ++i) {
+      const bool computed = j < todo.size() && todo[j] == i;
+      ids[i] = category(names.str(i), names.count(i), [&] { return std::move(canonical[j]); });
+      j += computed ? 1 : 0;
     }
-    if (id < kOutOfVocabulary) raw_names_[id][std::string(raw)] += occurrences;
-    return id;
+    return ids;
   }
 
   // Synset mode: the synset string is the category; the raw name is still reported under it.
@@ -163,6 +180,21 @@ class Vocabulary {
   uint64_t distinct_raw_predicates() const { return pred_cache_.size(); }
 
  private:
+  // The id of `raw`, from the cache or from category_id(canonical()), counting its occurrences.
+  template <class Canonical>
+  uint32_t category(std::string_view raw, uint64_t occurrences, Canonical&& canonical) {
+    auto it = name_cache_.find(std::string(raw));
+    uint32_t id;
+    if (it != name_cache_.end()) {
+      id = it->second;
+    } else {
+      id = category_id(canonical());
+      name_cache_.emplace(std::string(raw), id);
+    }
+    if (id < kOutOfVocabulary) raw_names_[id][std::string(raw)] += occurrences;
+    return id;
+  }
+
   uint32_t category_id(const std::string& canonical) {
     if (canonical.empty()) return kEmpty;
     if (restrict_to_ != nullptr && restrict_to_->count(canonical) == 0) return kOutOfVocabulary;
@@ -282,11 +314,14 @@ SourceCounts count_rows_in_pieces(const std::vector<RawRelationship>& rows, cons
   return std::move(part[0].counts);
 }
 
-// The reader's thread count (0: one per core, at most 4), at most one a rows_per_counting_thread.
+// The reader's thread count (0: one per core, at most 4).
+size_t reader_threads(const GraphBuildOptions& opt) {
+  return opt.threads != 0 ? opt.threads : std::min(4u, std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// The reader's threads, at most one a rows_per_counting_thread.
 size_t counting_threads(const GraphBuildOptions& opt, size_t rows) {
-  const size_t threads =
-      opt.threads != 0 ? opt.threads : std::min(4u, std::max(1u, std::thread::hardware_concurrency()));
-  return std::clamp<size_t>(rows / std::max<size_t>(opt.rows_per_counting_thread, 1), 1, threads);
+  return std::clamp<size_t>(rows / std::max<size_t>(opt.rows_per_counting_thread, 1), 1, reader_threads(opt));
 }
 
 SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabulary& vocab, GraphBuildSummary& summary,
@@ -306,9 +341,8 @@ SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabula
   summary.skipped.merge(table.skipped);
 
   // Normalise each distinct string once; rows then only look ids up.
-  std::vector<uint32_t> name_cat(table.names.size()), pred_id(table.predicates.size());
-  for (uint32_t i = 0; i < table.names.size(); ++i)
-    name_cat[i] = vocab.category(table.names.str(i), table.names.count(i));
+  const std::vector<uint32_t> name_cat = vocab.categories(table.names, reader_threads(opt));
+  std::vector<uint32_t> pred_id(table.predicates.size());
   for (uint32_t i = 0; i < table.predicates.size(); ++i)
     pred_id[i] = vocab.predicate(table.predicates.str(i), table.predicates.count(i));
   SourceCounts counts;

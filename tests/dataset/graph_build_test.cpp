@@ -238,23 +238,41 @@ TEST(GraphBuild, SameInputGivesByteIdenticalFiles) {
   EXPECT_NE(serialize_graph(build_cooccurrence_graph(o).graph), a) << "the seed changes the split";
 }
 
-TEST(GraphBuild, CountingInPiecesGivesWhatOneCounterGives) {
-  // Rows counted on three threads (pieces sorted and summed on their own, then merged) give
-  // the graph, tables and summary of one counter over all of them.
+TEST(GraphBuild, NamesAndCountsOnSeveralThreadsGiveWhatOneThreadGives) {
+  // Canonical names worked out on several threads (above 4,096 new names a thread) and rows
+  // counted in pieces (sorted and summed on their own, then merged) give the graph, tables and
+  // summary of one thread. 12,000 names: each image "<word> on table", "<word> near <word'>".
+  std::string json = "[";
+  auto word = [](size_t i) {
+    std::string w;
+    for (size_t k = 0; k < 4; ++k, i /= 26) w += static_cast<char>('a' + i % 26);
+    return w;
+  };
+  for (size_t i = 0; i < 12000; ++i) {
+    const std::string w = word(i), v = word((i * 7 + 3) % 12000);
+    json += std::string(i ? "," : "") + R"({"image_id": )" + std::to_string(i + 1) + R"(, "relationships": [)" +
+            R"({"predicate": "ON", "subject": {"name": ")" + w + R"("}, "object": {"name": "table"}},)" +
+            R"({"predicate": "near", "subject": {"name": ")" + w + R"("}, "object": {"name": ")" + v + R"("}}]})";
+  }
+  const fs::path file = fs::temp_directory_path() / ("gnnav_names_" + std::to_string(::getpid()) + ".json");
+  write_file_atomically(file, json + "]");
   GraphBuildOptions o;
   o.progress = false;
-  o.use_embedded_sample = true;
+  o.vg_files = {file.string()};
   o.predicates = "all";
+  o.min_count = 1;
   o.threads = 1;
   const GraphBuildResult one = build_cooccurrence_graph(o);
   o.threads = 3;
   o.rows_per_counting_thread = 1;
   const GraphBuildResult three = build_cooccurrence_graph(o);
+  fs::remove(file);
+  EXPECT_GT(one.graph.num_nodes(), 8192u);
   EXPECT_EQ(serialize_graph(three.graph), serialize_graph(one.graph));
   EXPECT_EQ(three.categories_tsv, one.categories_tsv);
   EXPECT_EQ(three.predicates_tsv, one.predicates_tsv);
   EXPECT_EQ(three.summary.counted, one.summary.counted);
-  EXPECT_GT(one.summary.counted, 400u);
+  EXPECT_EQ(one.summary.counted, 24000u);
   EXPECT_EQ(three.summary.excluded_self_pair, one.summary.excluded_self_pair);
   EXPECT_EQ(three.summary.excluded_predicate, one.summary.excluded_predicate);
   EXPECT_EQ(three.summary.skipped.total(), one.summary.skipped.total());
