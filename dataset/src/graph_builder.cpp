@@ -314,14 +314,9 @@ SourceCounts count_rows_in_pieces(const std::vector<RawRelationship>& rows, cons
   return std::move(part[0].counts);
 }
 
-// The reader's thread count (0: one per core, at most 4).
-size_t reader_threads(const GraphBuildOptions& opt) {
-  return opt.threads != 0 ? opt.threads : std::min(4u, std::max(1u, std::thread::hardware_concurrency()));
-}
-
 // The reader's threads, at most one a rows_per_counting_thread.
 size_t counting_threads(const GraphBuildOptions& opt, size_t rows) {
-  return std::clamp<size_t>(rows / std::max<size_t>(opt.rows_per_counting_thread, 1), 1, reader_threads(opt));
+  return std::clamp<size_t>(rows / std::max<size_t>(opt.rows_per_counting_thread, 1), 1, vg_threads(opt.threads));
 }
 
 SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabulary& vocab, GraphBuildSummary& summary,
@@ -341,7 +336,7 @@ SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabula
   summary.skipped.merge(table.skipped);
 
   // Normalise each distinct string once; rows then only look ids up.
-  const std::vector<uint32_t> name_cat = vocab.categories(table.names, reader_threads(opt));
+  const std::vector<uint32_t> name_cat = vocab.categories(table.names, vg_threads(opt.threads));
   std::vector<uint32_t> pred_id(table.predicates.size());
   for (uint32_t i = 0; i < table.predicates.size(); ++i)
     pred_id[i] = vocab.predicate(table.predicates.str(i), table.predicates.count(i));

@@ -41,6 +41,10 @@ const char* skip_reason_name(SkipReason r) {
   return "unknown";
 }
 
+unsigned vg_threads(unsigned requested) {
+  return requested != 0 ? requested : std::min(4u, std::max(1u, std::thread::hardware_concurrency()));
+}
+
 uint64_t SkipCounts::total() const {
   uint64_t t = 0;
   for (uint64_t n : by_reason) t += n;
@@ -373,8 +377,7 @@ class VgStreamReader {
   VgStreamReader(ByteSource& source, const VgReadOptions& options, RelationshipTable& table)
       : source_(source),
         table_(table),
-        threads_(options.threads != 0 ? options.threads
-                                      : std::min(4u, std::max(1u, std::thread::hardware_concurrency()))),
+        threads_(vg_threads(options.threads)),
         partial_(threads_ - 1),
         progress_("reading " + source.name(), source.progress_total()) {
     parsers_.push_back(std::make_unique<ImageParser>(source, options, table));

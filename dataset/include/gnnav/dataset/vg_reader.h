@@ -76,7 +76,8 @@ struct VgReadOptions {
   bool progress = true;
   // Initial size of the rolling read buffer; it grows only for a single larger image.
   size_t buffer_bytes = size_t{16} << 20;
-  // Threads that parse images (0: one per core, at most 4). The result does not depend on it.
+  // Threads that parse images (0: one per core, at most 4: vg_threads()). The result does not
+  // depend on it.
   unsigned threads = 0;
   // Which simdjson front end reads an image. On-Demand (the default) unescapes only the counted
   // strings and checks the rest in place; whatever it does not accept it hands to the DOM
@@ -85,6 +86,9 @@ struct VgReadOptions {
   enum class JsonParser { kOnDemand, kDom };
   JsonParser parser = JsonParser::kOnDemand;
 };
+
+// The threads VgReadOptions::threads asks for: itself, or for 0 one per core, at most 4.
+unsigned vg_threads(unsigned requested);
 
 // Appends every relationship of `source` to `table`. Throws gnnav::Error ("FILE: byte N: ...").
 void read_vg_relationships(ByteSource& source, const VgReadOptions& options, RelationshipTable& table);
