@@ -227,6 +227,7 @@ void use_sample_kitchen(const fs::path& out, pipeline::PipelineConfig& c) {
   c.train.emplace("support-dropout", "0.3");
   c.train.emplace("support-recipe", "holder-affinity");
   c.train.emplace("support-holder-power", "0.65");
+  c.train.emplace("support-named-weight", "3");
   c.plan.scene = scene;
   c.plan.instruction = "Cut the bread with the knife.";
   c.plan.open_containers = true;  // the knife is in a closed drawer

@@ -200,7 +200,8 @@ void write_report_outcome(JsonWriter& j, const train::TrainOptions& o, const tra
         .field("affinity_weight", o.support.affinity_weight)
         .field("affinity_norm", o.support.affinity_norm)
         .field("holder_fill", o.support.holder_fill)
-        .field("holder_power", o.support.holder_power);
+        .field("holder_power", o.support.holder_power)
+        .field("named_weight", o.support.named_weight);
     j.field("train_loss", r.support.final_loss).field("train_hit1", r.support.train_hit1);
     j.field("note", "measured on the lists it was trained on; the held-out measure is gnnav eval prior").end_object();
   }
@@ -380,6 +381,12 @@ void add_support_recipe_options(CLI::App* cmd, train::TrainOptions& o) {
   cmd->add_option("--support-holder-power", o.support.holder_power,
                   "holder-affinity: the exponent of what the furniture holds of anything (below 1 tempers VG's big "
                   "surfaces)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_option(
+         "--support-named-weight", o.support.named_weight,
+         "holder-affinity: a holder whose name says it holds the target (a towel holder for a towel) weighs this "
+         "times the best other place (0: names not used)")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
 }

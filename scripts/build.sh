@@ -76,7 +76,7 @@ fi
 vg=${GNNAV_SHARED_DATA:-$root/../shared/data}/vg
 counts=$vg/vg_thor101_pair_counts.tsv
 link="$build/link-thor101.safetensors"
-link_recipe="holder-affinity-2-blocking48-$isa"  # bump when the recipe below changes, so an old model is retrained
+link_recipe="holder-affinity-3-named-$isa"  # bump when the recipe below changes, so an old model is retrained
 if [ -f "$counts" ] && [ -f "$cache" ] &&
    { [ ! -f "$link" ] || [ "$counts" -nt "$link" ] || [ "$(cat "$link.recipe" 2>/dev/null)" != "$link_recipe" ]; }; then
   echo "build: training the default link model ($link)"
@@ -85,6 +85,6 @@ if [ -f "$counts" ] && [ -f "$cache" ] &&
     --out "$build/graph-thor101"
   "$build/cli/gnnav" train -q --graph "$build/graph-thor101" --embeddings "$cache" --out "$link" \
     --features glove --epochs 1200 --support-hidden 64 --support-dropout 0.3 --heuristics cheap \
-    --support-recipe holder-affinity --support-kind-weight 0.01 --support-holder-power 0.65
+    --support-recipe holder-affinity --support-kind-weight 0.01 --support-holder-power 0.65 --support-named-weight 3
   echo "$link_recipe" >"$link.recipe"
 fi

@@ -22,7 +22,8 @@ target_link_libraries(gnnav_common_tests PRIVATE gnnav::common GTest::gtest_main
 gnnav_set_warnings(gnnav_common_tests)
 gtest_discover_tests(gnnav_common_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
-add_executable(gnnav_names_tests names/name_normalizer_test.cpp names/vocabulary_match_test.cpp)
+add_executable(gnnav_names_tests names/name_normalizer_test.cpp names/vocabulary_match_test.cpp
+                                 names/named_holder_test.cpp)
 # The name normaliser's test uses the dataset's predicate table beside the names.
 target_link_libraries(gnnav_names_tests PRIVATE gnnav::names gnnav::dataset gnnav_test_support GTest::gtest_main
   ${WORDNET_LIBRARY})

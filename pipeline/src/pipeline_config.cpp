@@ -101,7 +101,7 @@ const std::vector<std::string>& pipeline_train_options() {
       "epochs patience supervision-ratio seed threads lr weight-decay beta1 beta2 adam-eps features learned-dim "
       "predictor hidden heads channels out-channels dropout attention-dropout heuristics checkpoint-every "
       "support-hidden support-dropout support-weight support-any-weight support-kind-weight support-recipe "
-      "support-affinity-weight support-affinity-norm support-holder-fill support-holder-power");
+      "support-affinity-weight support-affinity-norm support-holder-fill support-holder-power support-named-weight");
   return names;
 }
 

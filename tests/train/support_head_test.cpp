@@ -160,6 +160,45 @@ TEST(SupportTargets, HolderAffinityListsFollowTheFormulaByHand) {
   EXPECT_GT(cup.at("table"), cup.at("counter"));
 }
 
+// A holder whose name says it holds the target weighs named_weight times the best other
+// candidate (its square root when it names only the target's kind), and is a candidate even
+// when its only pair is held out of the training edges.
+TEST(SupportTargets, AHolderNamedForTheTargetWeighsNamedWeightTimesTheBestOther) {
+  const fs::path dir = fs::temp_directory_path() / ("gnnav_named_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  write_file_atomically(dir / "pairs.tsv",
+                        "a\tb\tcount\ntowel\ttoilet\t30\ntowel\tshelf\t20\ntowel\ttowel holder\t6\n"
+                        "hand towel\ttoilet\t10\nhand towel\tshelf\t8\n");
+  write_file_atomically(dir / "vg.tsv",
+                        "subject\tpredicate\tobject\tcount\ncup\ton\tshelf\t50\nbook\ton\ttoilet\t20\n");
+  dataset::GraphBuildOptions o;
+  o.progress = false;
+  o.count_files = {(dir / "pairs.tsv").string(), (dir / "vg.tsv").string()};
+  const auto g = dataset::build_cooccurrence_graph(o).graph;
+  fs::remove_all(dir);
+  std::vector<uint32_t> edges;  // every edge but the towel holder's
+  const uint32_t holder_edge = *g.find_edge(*g.find_category("towel"), *g.find_category("towel holder"));
+  for (uint32_t e : every_edge(g))
+    if (e != holder_edge) edges.push_back(e);
+  SupportTargetOptions opt;
+  opt.recipe = SupportTargetOptions::Recipe::kHolderAffinity;
+  const auto best_other = [](const std::map<std::string, float>& list) {
+    float best = 0;
+    for (const auto& [name, q] : list)
+      if (name != "towel holder") best = std::max(best, q);
+    return best;
+  };
+  const auto off = list_of(g, support_lists(g, edges, opt), "towel");
+  ASSERT_TRUE(off.count("towel holder"));  // a candidate, though its pair is held out
+  EXPECT_LT(off.at("towel holder"), best_other(off));
+  opt.named_weight = 3;
+  const SupportLists s = support_lists(g, edges, opt);
+  const auto towel = list_of(g, s, "towel"), hand = list_of(g, s, "hand towel");
+  EXPECT_NEAR(towel.at("towel holder") / best_other(towel), 3.0, 1e-4);
+  EXPECT_NEAR(hand.at("towel holder") / best_other(hand), std::sqrt(3.0), 1e-4);                  // named for its kind
+  EXPECT_NEAR(towel.at("toilet") / towel.at("shelf"), off.at("toilet") / off.at("shelf"), 1e-4);  // the rest as before
+}
+
 models::WordVectors random_vectors(const std::vector<std::string>& words) {
   Rng rng(2);
   std::vector<float> v;

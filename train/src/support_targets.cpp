@@ -7,6 +7,7 @@
 
 #include "gnnav/common/random.h"
 #include "gnnav/dataset/predicates.h"
+#include "gnnav/names/named_holder.h"
 #include "gnnav/names/vocabulary_match.h"
 
 namespace gnnav::train {
@@ -27,6 +28,16 @@ std::vector<char> named_with_predicates(const dataset::CooccurrenceGraph& g, uin
   for (uint32_t e = 0; e < g.num_edges(); ++e)
     for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k)
       if (g.edge_count_predicate[k] != any) named[g.edges[e][0]] = named[g.edges[e][1]] = 1;
+  return named;
+}
+
+// Per category, whether the pair table's "(any)" counts name it on some edge (any edge).
+std::vector<char> named_by_pair_table(const dataset::CooccurrenceGraph& g) {
+  std::vector<char> named(g.num_nodes(), 0);
+  const uint32_t any = any_predicate(g);
+  for (uint32_t e = 0; e < g.num_edges(); ++e)
+    for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k)
+      if (g.edge_count_predicate[k] == any) named[g.edges[e][0]] = named[g.edges[e][1]] = 1;
   return named;
 }
 
@@ -204,20 +215,55 @@ SupportLists count_lists(const dataset::CooccurrenceGraph& g, const std::vector<
   return out;
 }
 
+// Per target, the categories whose names say they hold it (names/named_holder.h: the towel
+// holder for the towel), each with its lift over the best other candidate: named_weight for an
+// exact name, its square root for the target's kind alone (a towel holder for a hand towel); none when
+// the recipe does not weigh names.
+using NamedLifts = std::vector<std::map<uint32_t, double>>;
+
+NamedLifts named_holders(const dataset::CooccurrenceGraph& g, const SupportTargetOptions& opt) {
+  NamedLifts out(g.num_nodes());
+  if (opt.named_weight <= 0) return out;
+  const names::NameNormalizer normalizer(nullptr, names::NameNormalizerOptions{});
+  for (const auto& p : names::NamedHolder(normalizer).pairs(g.categories))
+    out[p.target][static_cast<uint32_t>(p.holder)] =
+        p.match == names::NamedHolder::Match::kExact ? std::log(opt.named_weight) : 0.5 * std::log(opt.named_weight);
+  return out;
+}
+
+// A holder named for the target weighs at least its lift times the best other candidate
+// (log-scores q, in the candidates' order).
+void lift_named_holders(const std::set<uint32_t>& candidates, const std::map<uint32_t, double>& lifts,
+                        std::vector<double>& q) {
+  if (lifts.empty()) return;
+  double best = -HUGE_VAL;
+  size_t i = 0;
+  for (uint32_t f : candidates) best = lifts.count(f) ? best : std::max(best, q[i]), ++i;
+  i = 0;
+  for (uint32_t f : candidates) {
+    if (const auto it = lifts.find(f); it != lifts.end()) q[i] = std::max(q[i], best + it->second);
+    ++i;
+  }
+}
+
 SupportLists holder_affinity_lists(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids,
                                    const SupportTargetOptions& opt) {
   const Strengths support = support_strengths(g, edge_ids, 0.0, 0.0);
   const AnyCounts any = any_counts(g, edge_ids), sym = symmetric_support(support);
   const std::vector<double> holds = holder_strengths(g, support, any, opt);
+  const NamedLifts named = named_holders(g, opt);
   // The candidates: the categories the pair table names and those no relationship names (the
   // robot's own labels, GraphBuildOptions::extra_category_files): the things of a home. VG's
   // sky and buildings hold the most of all, and a head that had to rank them would spend itself
-  // on them. Without a pair table, every category.
+  // on them. Without a pair table, every category. Named on any edge: a class whose only pairs
+  // were held out for testing (the towel holder's one edge) is still one of the home's things;
+  // only its counts stay unseen.
+  const std::vector<char> in_table = named_by_pair_table(g);
   std::vector<char> indoor(g.num_nodes(), 0);
   bool any_table = false;
   for (uint32_t f = 0; f < g.num_nodes(); ++f) {
-    indoor[f] = any.total[f] > 0 || g.degree(f) == 0;
-    any_table = any_table || any.total[f] > 0;
+    indoor[f] = in_table[f] || g.degree(f) == 0;
+    any_table = any_table || in_table[f];
   }
   Rng rng(opt.seed);
   SupportLists out;
@@ -234,6 +280,7 @@ SupportLists holder_affinity_lists(const dataset::CooccurrenceGraph& g, const st
       q.push_back(opt.holder_power * std::log(holds[f] + 1) +
                   opt.affinity_weight * (std::log(pair) - opt.affinity_norm * std::log(e.total[f] + 1)));
     }
+    lift_named_holders(candidates, named[t], q);
     const double top = *std::max_element(q.begin(), q.end());
     double z = 0;
     for (double& v : q) z += (v = std::exp(v - top));

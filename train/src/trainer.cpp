@@ -203,6 +203,7 @@ std::string checkpoint_fingerprint(const models::ModelConfig& config, const Link
                             opt.support.affinity_norm,
                             opt.support.holder_fill,
                             opt.support.holder_power,
+                            opt.support.named_weight,
                             static_cast<double>(opt.support.recipe)};
   add(numbers, sizeof numbers);
   const uint64_t ints[] = {opt.seed, static_cast<uint64_t>(opt.patience), static_cast<uint64_t>(opt.threads),
@@ -452,8 +453,10 @@ void TrainOptions::validate() const {
        "the support kind and any weights must be in [0, 1]");
   need(support.affinity_weight >= 0 && support.affinity_weight <= 10 && support.affinity_norm >= 0 &&
            support.affinity_norm <= 10 && support.holder_fill >= 0 && support.holder_fill <= 100 &&
-           support.holder_power >= 0 && support.holder_power <= 10,
-       "the support affinity weight, norm and holder power must be in [0, 10], the holder fill in [0, 100]");
+           support.holder_power >= 0 && support.holder_power <= 10 && support.named_weight >= 0 &&
+           support.named_weight <= 10,
+       "the support affinity weight, norm, holder power and named weight must be in [0, 10], the holder fill in [0, "
+       "100]");
 }
 
 TrainResult train_link_predictor(const dataset::CooccurrenceGraph& g, const models::WordVectors* vectors,

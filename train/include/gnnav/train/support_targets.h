@@ -29,10 +29,13 @@
 //   A(t, f) the predicate-less relationships between t and f (both directions), A(f) their sum
 //          over f's pairs; a subject the pair table never names takes its support counts
 //          (both directions) instead.
-// holder_power < 1 tempers the target-blind part: VG's support counts are of photographs, where
-// a table (restaurants, picnics, desks called tables) holds six times what a counter does, far
-// more than a home's tables hold. Every subject with at least min_total of either evidence is a
-// list. The recipe's numbers were chosen on floorplans 1-20 (docs/train.md).
+// and a holder whose name says it holds t (names::NamedHolder: a towel holder for a towel) weighs
+// at least named_weight times the best other candidate (√named_weight when it names only t's
+// kind: a towel holder for a hand towel). VG photographs such holders too rarely for their counts to say what they hold
+// (its "hand towel holder" has no relationship at all); their names say it. holder_power < 1 tempers the target-blind
+// part: VG's support counts are of photographs, where a table (restaurants, picnics, desks called tables) holds six
+// times what a counter does, far more than a home's tables hold. Every subject with at least min_total of either
+// evidence is a list. The recipe's numbers were chosen on floorplans 1-20 (docs/train.md).
 #include <cstdint>
 #include <vector>
 
@@ -48,6 +51,7 @@ struct SupportTargetOptions {
   double affinity_norm = 0.75;
   double holder_fill = 1.0;
   double holder_power = 1.0;  // 1: H as counted; the default model's recipe tempers it (docs/train.md)
+  double named_weight = 0.0;  // a holder named for the target: this times the best other's weight (0: names not used)
   // An object no predicate names gets, at this weight, what VG puts on the kind of thing it is
   // (names::VocabularyMatcher's kind-of and head steps onto a named category: desk -> table).
   double kind_weight = 0.0;  // 0: measured best overall on floorplans 1-20 (docs/train.md)
