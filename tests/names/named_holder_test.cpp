@@ -20,12 +20,12 @@ TEST(NamedHolder, AHolderNamedForTheTargetHoldsIt) {
   EXPECT_TRUE(named.holds("spice rack", "spice"));
   EXPECT_TRUE(named.holds("bread box", "bread"));
   EXPECT_TRUE(named.holds("shoe rack", "shoes"));  // plurals go through the names stage
-  EXPECT_TRUE(named.holds("bookshelf", "book"));  // one word: book + shelf
+  EXPECT_TRUE(named.holds("bookshelf", "book"));   // one word: book + shelf
 }
 
 TEST(NamedHolder, TheModifierMayNameTheTargetBySenseOrByItsHeadNoun) {
   const NamedHolder named(normalizer());
-  EXPECT_TRUE(named.holds("TVStand", "Television"));      // tv and television: one WordNet sense
+  EXPECT_TRUE(named.holds("TVStand", "Television"));  // tv and television: one WordNet sense
   EXPECT_EQ(named.match("TVStand", "Television"), NamedHolder::Match::kExact);
   EXPECT_EQ(named.match("HandTowelHolder", "Towel"), NamedHolder::Match::kNone);  // not every towel is a hand towel
   EXPECT_EQ(named.match("TowelHolder", "HandTowel"), NamedHolder::Match::kHead);
@@ -34,10 +34,10 @@ TEST(NamedHolder, TheModifierMayNameTheTargetBySenseOrByItsHeadNoun) {
 
 TEST(NamedHolder, NamesThatDoNotSayWhatTheyHoldHoldNothingByName) {
   const NamedHolder named(normalizer());
-  EXPECT_FALSE(named.holds("TowelHolder", "Toilet"));         // another target
-  EXPECT_FALSE(named.holds("tv remote", "Television"));       // a remote is not a holding thing
-  EXPECT_FALSE(named.holds("CoffeeTable", "Coffee"));         // nor is a table, in WordNet's kinds
-  EXPECT_FALSE(named.holds("DeskLamp", "Desk"));              // the other way round
+  EXPECT_FALSE(named.holds("TowelHolder", "Toilet"));    // another target
+  EXPECT_FALSE(named.holds("tv remote", "Television"));  // a remote is not a holding thing
+  EXPECT_FALSE(named.holds("CoffeeTable", "Coffee"));    // nor is a table, in WordNet's kinds
+  EXPECT_FALSE(named.holds("DeskLamp", "Desk"));         // the other way round
   EXPECT_FALSE(named.holds("NightStand", "Book"));
   EXPECT_FALSE(named.holds("Towel", "Towel"));                 // a thing does not hold itself
   EXPECT_FALSE(named.holds("PaperTowelRoll", "ToiletPaper"));  // "paper towel" ends in towel, not paper
@@ -55,8 +55,9 @@ TEST(NamedHolder, HoldingThingsAreContainersHoldingDevicesAndSupports) {
 
 TEST(NamedHolder, PairsOfAVocabularyAreThoseHoldsFinds) {
   const NamedHolder named(normalizer());
-  const std::vector<std::string> names = {"towel", "towel holder", "toilet", "hand towel holder", "hand towel",
-                                          "television", "tv stand", "bookshelf", "book", "night stand"};
+  const std::vector<std::string> names = {"towel",      "towel holder", "toilet",   "hand towel holder",
+                                          "hand towel", "television",   "tv stand", "bookshelf",
+                                          "book",       "night stand"};
   std::vector<NamedHolder::Pair> expected;
   for (size_t h = 0; h < names.size(); ++h)
     for (size_t t = 0; t < names.size(); ++t)

@@ -58,7 +58,7 @@ class NamedHolder {
   Match match(const Name& holder, const Name& modifier, bool one_word, const Name& target) const;
 
   const NameNormalizer& normalizer_;
-  VocabularyMatcher senses_;               // physical senses only: an empty vocabulary
+  VocabularyMatcher senses_;              // physical senses only: an empty vocabulary
   std::unordered_set<uint32_t> holding_;  // container, holding device, supporting structure, support (physical)
 };
 
