@@ -154,19 +154,39 @@ std::string fmt(double v, int digits = 4) {
   return b;
 }
 
-// The search's first ranking, the top few, each with its share of where the target is (what
-// orders them): "CounterTop 0.41, because of Sink, Toaster".
+// The search's first ranking by furniture type, the top few: each type's share of where the
+// target is (the sum over its objects, which tie within a type) and what its first object leaned
+// on, "CounterTop x3 0.41, because of Sink, Toaster". Four shelves at 0.08 each read as one
+// choice, not four.
 void print_ranking(const JsonValue& search, const std::string& file) {
   const JsonValue* ranking = search.find("ranking");
   if (ranking == nullptr || !ranking->is(JsonValue::Type::kArray)) return;
-  const auto& items = ranking->array();
-  for (size_t i = 0; i < items.size() && i < 4; ++i) {
-    const JsonValue* type = items[i].find("type");
-    std::string line = (type ? type->string() : "?") + " " + fmt(items[i].required_number("share", file), 2);
-    if (const JsonValue* because = items[i].find("because"); because && !because->array().empty()) {
-      line += ", because of ";
-      for (size_t k = 0; k < because->array().size(); ++k) line += (k ? ", " : "") + because->array()[k].string();
+  struct TypeShare {
+    std::string type, because;
+    double share = 0;
+    int objects = 0;
+  };
+  std::vector<TypeShare> types;
+  for (const JsonValue& item : ranking->array()) {
+    const JsonValue* type = item.find("type");
+    const std::string name = type ? type->string() : "?";
+    auto it = std::find_if(types.begin(), types.end(), [&](const TypeShare& t) { return t.type == name; });
+    if (it == types.end()) {
+      types.push_back({name, "", 0, 0});
+      it = types.end() - 1;
+      if (const JsonValue* because = item.find("because"); because && !because->array().empty())
+        for (size_t k = 0; k < because->array().size(); ++k)
+          it->because += (k ? ", " : "") + because->array()[k].string();
     }
+    it->share += item.required_number("share", file);
+    ++it->objects;
+  }
+  std::stable_sort(types.begin(), types.end(),
+                   [](const TypeShare& a, const TypeShare& b) { return a.share > b.share; });
+  for (size_t i = 0; i < types.size() && i < 4; ++i) {
+    const TypeShare& t = types[i];
+    std::string line = t.type + (t.objects > 1 ? " x" + std::to_string(t.objects) : "") + " " + fmt(t.share, 2);
+    if (!t.because.empty()) line += ", because of " + t.because;
     std::printf("            %zu. %s\n", i + 1, line.c_str());
   }
 }
