@@ -6,21 +6,6 @@
 namespace gnnav::names {
 namespace {
 
-// Whether some chain of hypernyms leads from `sense` to one of `kinds`.
-bool reaches(uint32_t sense, const std::unordered_set<uint32_t>& kinds) {
-  const WordNet& wn = WordNet::instance();
-  std::vector<uint32_t> frontier = {sense};
-  for (int depth = 0; depth < 20 && !frontier.empty(); ++depth) {
-    std::vector<uint32_t> next;
-    for (uint32_t s : frontier) {
-      if (kinds.count(s)) return true;
-      for (uint32_t h : wn.synset(s).hypernyms) next.push_back(h);
-    }
-    frontier.swap(next);
-  }
-  return false;
-}
-
 std::string last_word(const std::string& phrase) {
   const size_t space = phrase.rfind(' ');
   return space == std::string::npos ? phrase : phrase.substr(space + 1);
@@ -38,12 +23,12 @@ NamedHolder::NamedHolder(const NameNormalizer& normalizer)
   std::unordered_set<uint32_t> objects;
   if (const auto o = wn.noun_synsets("object"); !o.empty()) objects.insert(o.front());  // object.n.01
   for (uint32_t s : wn.noun_synsets("support"))
-    if (reaches(s, objects)) holding_.insert(s);
+    if (wn.reaches(s, objects)) holding_.insert(s);
 }
 
 bool NamedHolder::is_holding_thing(const std::string& head) const {
   const uint32_t sense = senses_.sense_of(head);
-  return sense != 0 && reaches(sense, holding_);
+  return sense != 0 && WordNet::instance().reaches(sense, holding_);
 }
 
 NamedHolder::Name NamedHolder::parse(std::string_view raw) const {

@@ -144,18 +144,7 @@ const std::string* VocabularyMatcher::find_sense(uint32_t synset) const {
 
 // Whether some chain of hypernyms leads from the synset to one of `ancestors`.
 bool VocabularyMatcher::is_a(uint32_t synset, const std::unordered_set<uint32_t>& ancestors) const {
-  const WordNet& wn = WordNet::instance();
-  std::vector<uint32_t> frontier = {synset};
-  for (int depth = 0; depth < 20 && !frontier.empty(); ++depth) {
-    std::vector<uint32_t> next;
-    for (uint32_t s : frontier) {
-      if (ancestors.count(s)) return true;
-      const auto up = wn.synset(s).hypernyms;
-      next.insert(next.end(), up.begin(), up.end());
-    }
-    frontier.swap(next);
-  }
-  return false;
+  return WordNet::instance().reaches(synset, ancestors);
 }
 
 uint32_t VocabularyMatcher::physical_sense(const std::string& lemma) const {

@@ -75,4 +75,17 @@ NounSynset WordNet::synset(uint32_t offset) const {
   return s;
 }
 
+bool WordNet::reaches(uint32_t from, const std::unordered_set<uint32_t>& kinds) const {
+  std::vector<uint32_t> frontier = {from};
+  for (int depth = 0; depth < 20 && !frontier.empty(); ++depth) {
+    std::vector<uint32_t> next;
+    for (uint32_t s : frontier) {
+      if (kinds.count(s)) return true;
+      for (uint32_t h : synset(s).hypernyms) next.push_back(h);
+    }
+    frontier.swap(next);
+  }
+  return false;
+}
+
 }  // namespace gnnav::names

@@ -106,25 +106,32 @@ TEST(SupportTargets, ListsFollowTheSupportPredicatesAndTheirDirection) {
   EXPECT_FLOAT_EQ(list_of(g, s, "spork").at("shelf"), 40.0f / 52);
 }
 
+// The graph of a predicate-less pair table (AI2-THOR's classes) and a VG triplet table, built in
+// a temporary directory named for the test.
+dataset::CooccurrenceGraph pair_and_vg_graph(const std::string& test, const std::string& pairs, const std::string& vg) {
+  const fs::path dir = fs::temp_directory_path() / ("gnnav_" + test + "_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  write_file_atomically(dir / "pairs.tsv", pairs);
+  write_file_atomically(dir / "vg.tsv", vg);
+  dataset::GraphBuildOptions o;
+  o.progress = false;
+  o.count_files = {(dir / "pairs.tsv").string(), (dir / "vg.tsv").string()};
+  auto g = dataset::build_cooccurrence_graph(o).graph;
+  fs::remove_all(dir);
+  return g;
+}
+
 // Recipe::kHolderAffinity by hand: what holds anything (the support predicates, t on f) times
 // how much more f goes with this target than with anything (the pair table's counts). A desk
 // that no predicate names holds what the pair table puts into it, on the support counts' scale;
 // VG-only categories (cup, plate) are no candidates: the pair table names the things of a home.
 TEST(SupportTargets, HolderAffinityListsFollowTheFormulaByHand) {
-  const fs::path dir = fs::temp_directory_path() / ("gnnav_affinity_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  write_file_atomically(dir / "pairs.tsv",
-                        "a\tb\tcount\nmug\tcounter\t40\nmug\ttable\t4\nvase\ttable\t30\n"
-                        "lamp\ttable\t20\nbook\tdesk\t12\nmug\tdesk\t4\n");
-  write_file_atomically(dir / "vg.tsv",
-                        "subject\tpredicate\tobject\tcount\ncup\ton\ttable\t50\nplate\ton\ttable\t60\n"
-                        "cup\ton\tcounter\t10\nbook\ton\ttable\t20\nlamp\ton\ttable\t25\n"
-                        "vase\ton\ttable\t30\n");
-  dataset::GraphBuildOptions o;
-  o.progress = false;
-  o.count_files = {(dir / "pairs.tsv").string(), (dir / "vg.tsv").string()};
-  const auto g = dataset::build_cooccurrence_graph(o).graph;
-  fs::remove_all(dir);
+  const auto g = pair_and_vg_graph("affinity",
+                                   "a\tb\tcount\nmug\tcounter\t40\nmug\ttable\t4\nvase\ttable\t30\n"
+                                   "lamp\ttable\t20\nbook\tdesk\t12\nmug\tdesk\t4\n",
+                                   "subject\tpredicate\tobject\tcount\ncup\ton\ttable\t50\nplate\ton\ttable\t60\n"
+                                   "cup\ton\tcounter\t10\nbook\ton\ttable\t20\nlamp\ton\ttable\t25\n"
+                                   "vase\ton\ttable\t30\n");
   SupportTargetOptions opt;
   opt.recipe = SupportTargetOptions::Recipe::kHolderAffinity;
   opt.holder_fill = 1.0;
@@ -164,18 +171,10 @@ TEST(SupportTargets, HolderAffinityListsFollowTheFormulaByHand) {
 // candidate (its square root when it names only the target's kind), and is a candidate even
 // when its only pair is held out of the training edges.
 TEST(SupportTargets, AHolderNamedForTheTargetWeighsNamedWeightTimesTheBestOther) {
-  const fs::path dir = fs::temp_directory_path() / ("gnnav_named_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  write_file_atomically(dir / "pairs.tsv",
-                        "a\tb\tcount\ntowel\ttoilet\t30\ntowel\tshelf\t20\ntowel\ttowel holder\t6\n"
-                        "hand towel\ttoilet\t10\nhand towel\tshelf\t8\n");
-  write_file_atomically(dir / "vg.tsv",
-                        "subject\tpredicate\tobject\tcount\ncup\ton\tshelf\t50\nbook\ton\ttoilet\t20\n");
-  dataset::GraphBuildOptions o;
-  o.progress = false;
-  o.count_files = {(dir / "pairs.tsv").string(), (dir / "vg.tsv").string()};
-  const auto g = dataset::build_cooccurrence_graph(o).graph;
-  fs::remove_all(dir);
+  const auto g = pair_and_vg_graph("named",
+                                   "a\tb\tcount\ntowel\ttoilet\t30\ntowel\tshelf\t20\ntowel\ttowel holder\t6\n"
+                                   "hand towel\ttoilet\t10\nhand towel\tshelf\t8\n",
+                                   "subject\tpredicate\tobject\tcount\ncup\ton\tshelf\t50\nbook\ton\ttoilet\t20\n");
   std::vector<uint32_t> edges;  // every edge but the towel holder's
   const uint32_t holder_edge = *g.find_edge(*g.find_category("towel"), *g.find_category("towel holder"));
   for (uint32_t e : every_edge(g))

@@ -19,6 +19,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace gnnav::names {
@@ -83,6 +84,9 @@ class WordNet {
   std::string singular(const std::string& phrase) const;
   // "counter top" -> "countertop" when only the joined noun is in WordNet (step 4).
   std::string join_compound(const std::string& phrase) const;
+  // Whether some chain of hypernyms leads from `synset` (itself included) to one of `kinds`
+  // (20 steps at most: WordNet's deepest noun is 19 below entity).
+  bool reaches(uint32_t synset, const std::unordered_set<uint32_t>& kinds) const;
 
  private:
   WordNet();
