@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+#include <vector>
+
 namespace gnnav::names {
 namespace {
 
@@ -21,6 +24,19 @@ TEST(NamedHolder, AHolderNamedForTheTargetHoldsIt) {
   EXPECT_TRUE(named.holds("bread box", "bread"));
   EXPECT_TRUE(named.holds("shoe rack", "shoes"));  // plurals go through the names stage
   EXPECT_TRUE(named.holds("bookshelf", "book"));   // one word: book + shelf
+  // Everyday holders, written from a home, not from any benchmark's list.
+  for (const auto& [holder, target] :
+       std::vector<std::pair<const char*, const char*>>{{"toothbrush holder", "toothbrush"},
+                                                        {"paper towel holder", "paper towel"},
+                                                        {"coat rack", "coat"},
+                                                        {"wine rack", "wine"},
+                                                        {"magazine rack", "magazine"},
+                                                        {"umbrella stand", "umbrella"},
+                                                        {"soap dish", "soap"},
+                                                        {"flower vase", "flowers"},
+                                                        {"fruit bowl", "fruit"},
+                                                        {"pen holder", "pen"}})
+    EXPECT_TRUE(named.holds(holder, target)) << holder << " for " << target;
 }
 
 TEST(NamedHolder, TheModifierMayNameTheTargetBySenseOrByItsHeadNoun) {
