@@ -21,23 +21,15 @@ uint32_t any_predicate(const dataset::CooccurrenceGraph& g) {
   return it == g.predicates.end() ? UINT32_MAX : static_cast<uint32_t>(it - g.predicates.begin());
 }
 
-// Per category, whether some count with a predicate names it (on any edge): a category only a
-// pair table names (AI2-THOR's "towel holder", "stove burner") has no other support evidence.
-std::vector<char> named_with_predicates(const dataset::CooccurrenceGraph& g, uint32_t any) {
-  std::vector<char> named(g.num_nodes(), 0);
-  for (uint32_t e = 0; e < g.num_edges(); ++e)
-    for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k)
-      if (g.edge_count_predicate[k] != any) named[g.edges[e][0]] = named[g.edges[e][1]] = 1;
-  return named;
-}
-
-// Per category, whether the pair table's "(any)" counts name it on some edge (any edge).
-std::vector<char> named_by_pair_table(const dataset::CooccurrenceGraph& g) {
-  std::vector<char> named(g.num_nodes(), 0);
+// Per category, whether some count on any edge names it: with a predicate (by_pair_table
+// false) or the pair table's predicate-less "(any)" (true). A category only a pair table names
+// (AI2-THOR's "towel holder", "stove burner") has no other support evidence.
+std::vector<char> named_on_some_edge(const dataset::CooccurrenceGraph& g, bool by_pair_table) {
   const uint32_t any = any_predicate(g);
+  std::vector<char> named(g.num_nodes(), 0);
   for (uint32_t e = 0; e < g.num_edges(); ++e)
     for (uint64_t k = g.edge_count_begin[e]; k < g.edge_count_begin[e + 1]; ++k)
-      if (g.edge_count_predicate[k] == any) named[g.edges[e][0]] = named[g.edges[e][1]] = 1;
+      if ((g.edge_count_predicate[k] == any) == by_pair_table) named[g.edges[e][0]] = named[g.edges[e][1]] = 1;
   return named;
 }
 
@@ -84,7 +76,7 @@ Strengths support_strengths(const dataset::CooccurrenceGraph& g, const std::vect
   std::vector<double> weight(g.predicates.size(), 0.0);
   const uint32_t any = any_predicate(g);
   for (size_t p = 0; p < g.predicates.size(); ++p) weight[p] = is_support_predicate(g.predicates[p]) ? 1.0 : 0.0;
-  const std::vector<char> named = named_with_predicates(g, any);
+  const std::vector<char> named = named_on_some_edge(g, false);
   const bool directed = g.edge_count_forward.size() == g.edge_count_value.size();
   Strengths s(g.num_nodes());
   for (uint32_t e : edge_ids) {
@@ -145,7 +137,7 @@ AnyCounts symmetric_support(const Strengths& s) {
 // of its kind's share and the pair table's relationships into it, on the support counts' scale.
 std::vector<double> holder_strengths(const dataset::CooccurrenceGraph& g, const Strengths& s, const AnyCounts& any,
                                      const SupportTargetOptions& opt) {
-  const std::vector<char> named = named_with_predicates(g, any_predicate(g));
+  const std::vector<char> named = named_on_some_edge(g, false);
   std::vector<double> h(g.num_nodes(), 0.0);
   for (const auto& row : s)
     for (const auto& [f, v] : row) h[f] += v;
@@ -238,12 +230,11 @@ void lift_named_holders(const std::set<uint32_t>& candidates, const std::map<uin
   if (lifts.empty()) return;
   double best = -HUGE_VAL;
   size_t i = 0;
-  for (uint32_t f : candidates) best = lifts.count(f) ? best : std::max(best, q[i]), ++i;
+  for (auto f = candidates.begin(); f != candidates.end(); ++f, ++i)
+    if (!lifts.count(*f)) best = std::max(best, q[i]);
   i = 0;
-  for (uint32_t f : candidates) {
-    if (const auto it = lifts.find(f); it != lifts.end()) q[i] = std::max(q[i], best + it->second);
-    ++i;
-  }
+  for (auto f = candidates.begin(); f != candidates.end(); ++f, ++i)
+    if (const auto it = lifts.find(*f); it != lifts.end()) q[i] = std::max(q[i], best + it->second);
 }
 
 SupportLists holder_affinity_lists(const dataset::CooccurrenceGraph& g, const std::vector<uint32_t>& edge_ids,
@@ -258,7 +249,7 @@ SupportLists holder_affinity_lists(const dataset::CooccurrenceGraph& g, const st
   // on them. Without a pair table, every category. Named on any edge: a class whose only pairs
   // were held out for testing (the towel holder's one edge) is still one of the home's things;
   // only its counts stay unseen.
-  const std::vector<char> in_table = named_by_pair_table(g);
+  const std::vector<char> in_table = named_on_some_edge(g, true);
   std::vector<char> indoor(g.num_nodes(), 0);
   bool any_table = false;
   for (uint32_t f = 0; f < g.num_nodes(); ++f) {
