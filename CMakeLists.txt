@@ -33,6 +33,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GnnavWarnings)
 include(GnnavEmbedFile)
 include(GnnavLibrary)
+include(GnnavCeres)
 
 # The trainer's dense products and the sparse kernels are several times faster with AVX2 and FMA
 # than with the x86-64 baseline's SSE2. By default everything is built for x86-64-v3 (GNNAV_ARCH):

@@ -2,7 +2,6 @@
 # back-projection and robust multi-view fusion). It is the only runtime part that needs Ceres,
 # so robots without it link gnnav::runtime_core alone. Ceres is PRIVATE: the public header uses
 # Eigen only.
-find_package(Ceres REQUIRED)
-
 gnnav_library(gnnav_runtime_localization runtime_localization src/localization.cpp)
-target_link_libraries(gnnav_runtime_localization PUBLIC gnnav::runtime_core PRIVATE Ceres::ceres)
+target_link_libraries(gnnav_runtime_localization PUBLIC gnnav::runtime_core)
+gnnav_link_ceres(gnnav_runtime_localization)  # cmake/GnnavCeres.cmake: the shared library, and why

@@ -22,6 +22,12 @@ for components in core "core;labels;robot;localization;planning;maps;tasks;searc
   cmake --build "$dir" -j2 >>"$dir.log" 2>&1 || { tail -40 "$dir.log"; exit 1; }
   "$dir/consumer" "$src/tests/fixtures/models/tiny.safetensors"
 done
+# Ceres through its shared library (cmake/GnnavCeres.cmake): the static libceres.a brings
+# Eigen functions built for another alignment into the program.
+if grep -q 'libceres\.a' "$work/build-all/CMakeFiles/consumer.dir/link.txt"; then
+  echo "consumer: the program links the static libceres.a, whose Eigen copies clash with gnnav's" >&2
+  exit 1
+fi
 link="$work/build-core/CMakeFiles/consumer.dir/link.txt"
 if grep -Eio 'ceres|opencv|icu|urdf|console_bridge|glog|gflags|cholmod|yaml' "$link"; then
   echo "consumer: the core-only link line names a component's dependency: $(cat "$link")" >&2
