@@ -10,10 +10,10 @@
 #include <cstdlib>
 #include <optional>
 #include <string>
-#include <unordered_set>
 
 #include "gnnav/common/error.h"
 #include "gnnav/common/hash.h"
+#include "gnnav/common/key_set.h"
 #include "gnnav/common/process_stats.h"
 #include "gnnav/common/random.h"
 #include "gnnav/models/gat_model.h"
@@ -146,7 +146,7 @@ struct LinkSplit {
   SupportLists support;
   Pairs train_pos, val_pairs, test_pairs;  // validation and test: the positives, then the negatives
   std::vector<float> train_y, val_y, test_y;
-  std::unordered_set<uint64_t> train_set;  // the training edges as (u << 32) | v
+  KeySet train_set;  // the training edges as (u << 32) | v
 };
 
 LinkSplit prepare_link_split(const dataset::CooccurrenceGraph& g, const models::ModelConfig& config,
@@ -174,7 +174,10 @@ LinkSplit prepare_link_split(const dataset::CooccurrenceGraph& g, const models::
     s.test_pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
   s.val_y = labels(s.val_edges.size(), split.val_negatives.size());
   s.test_y = labels(s.test_edges.size(), split.test_negatives.size());
-  for (const auto& [u, v] : s.train_edges) s.train_set.insert((uint64_t{u} << 32) | v);
+  std::vector<uint64_t> keys;
+  keys.reserve(s.train_edges.size());
+  for (const auto& [u, v] : s.train_edges) keys.push_back((uint64_t{u} << 32) | v);
+  s.train_set = KeySet(keys);
   s.train_pos = as_pairs(s.train_edges);
   s.train_y = labels(s.train_pos.size(), s.train_pos.size());
   return s;
@@ -287,7 +290,7 @@ void add_negatives(EpochTargets& t, const LinkSplit& s, Rng& rng) {
              v = static_cast<uint32_t>(rng.below(static_cast<uint64_t>(s.n)));
     if (u == v) continue;
     if (u > v) std::swap(u, v);
-    if (s.train_set.count((uint64_t{u} << 32) | v)) continue;
+    if (s.train_set.contains((uint64_t{u} << 32) | v)) continue;
     t.pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
   }
 }
