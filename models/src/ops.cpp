@@ -252,6 +252,32 @@ void gather_hadamard_forward(Matrix<T>& out, const Matrix<T>& x, const std::vect
 }
 
 template <class T>
+void pair_mlp_tile(PairTile<T>& tile, const Matrix<T>& x, const std::vector<std::array<int32_t, 2>>& pairs,
+                   Eigen::Index first, Eigen::Index n, const PairMlpWeights<T>& w) {
+  const Eigen::Index f = x.cols();
+  tile.z.resize(n, f);
+  for (Eigen::Index b = 0; b < n; ++b) {
+    const auto& [u, v] = pairs[static_cast<size_t>(first + b)];
+    FlatArray<T>(tile.z.data() + b * f, f) =
+        ConstFlatArray<T>(x.data() + Eigen::Index{u} * f, f) * ConstFlatArray<T>(x.data() + Eigen::Index{v} * f, f);
+  }
+  tile.pre.noalias() = tile.z * w.w1;  // one thread's product: Eigen does not nest its threads
+  tile.pre.rowwise() += w.b1.row(0);
+}
+
+template <class T>
+void pair_mlp_forward(Matrix<T>& out, const Matrix<T>& x, const std::vector<std::array<int32_t, 2>>& pairs,
+                      const PairMlpWeights<T>& w, std::vector<PairTile<T>>& tiles) {
+  out.resize(static_cast<Eigen::Index>(pairs.size()), 1);
+  for_row_tiles(out.rows(), kPairTile, tiles, [&](Eigen::Index first, Eigen::Index n, PairTile<T>& tile) {
+    pair_mlp_tile(tile, x, pairs, first, n, w);
+    tile.pre = tile.pre.cwiseMax(T(0));  // ReLU in place: the tile's hidden layer
+    out.middleRows(first, n).noalias() = tile.pre * w.w2;
+    out.middleRows(first, n).array() += w.b2(0, 0);
+  });
+}
+
+template <class T>
 void row_sum_forward(Matrix<T>& out, const Matrix<T>& in) {
   out = in.rowwise().sum();
 }
@@ -328,6 +354,10 @@ void listwise_cross_entropy_forward(Matrix<T>& loss, const Matrix<T>& z, const L
   template void concat_columns_forward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                            \
   template void gather_rows_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&);                    \
   template void gather_hadamard_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<std::array<int32_t, 2>>&); \
+  template void pair_mlp_tile<T>(PairTile<T>&, const Matrix<T>&, const std::vector<std::array<int32_t, 2>>&,          \
+                                 Eigen::Index, Eigen::Index, const PairMlpWeights<T>&);                               \
+  template void pair_mlp_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<std::array<int32_t, 2>>&,         \
+                                    const PairMlpWeights<T>&, std::vector<PairTile<T>>&);                             \
   template void row_sum_forward<T>(Matrix<T>&, const Matrix<T>&);                                                     \
   template void bce_with_logits_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&);                  \
   template void softmax_cross_entropy_forward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&);          \

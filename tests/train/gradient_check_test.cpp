@@ -195,6 +195,52 @@ TEST(GradientCheck, GathersAndRowSum) {
   EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.row_sum(v[0]); }, {random(5, 3, r)}), kTolerance);
 }
 
+TEST(GradientCheck, PairMlp) {
+  // The tiled predictor op on a batch of one tile, every input at once (x, W1, b1, W2, b2).
+  Rng r(14);
+  static const std::vector<std::array<int32_t, 2>> pairs = {{0, 1}, {2, 3}, {3, 0}, {1, 4}, {0, 1}, {4, 2}};
+  auto build = [](auto& t, auto& v) { return t.pair_mlp(v[0], pairs, v[1], v[2], v[3], v[4]); };
+  EXPECT_LT(worst_relative_error(build,
+                                 {random(5, 3, r), random(3, 4, r), random(1, 4, r), random(4, 1, r), random(1, 1, r)}),
+            kTolerance);
+}
+
+// logits = ReLU((x_u (*) x_v) W1 + b1) W2 + b2 with the ops one by one.
+Var composed_pair_mlp(Tape<double>& t, const std::vector<Var>& v, const std::vector<std::array<int32_t, 2>>& pairs) {
+  const Var hidden = t.relu(t.bias_add(t.linear(t.gather_hadamard(v[0], pairs), v[1]), v[2]));
+  return t.bias_add(t.linear(hidden, v[3]), v[4]);
+}
+
+TEST(TapePairMlp, TilesOnThreadsMatchTheComposedOps) {
+  // Several tiles, a ragged last one, on one and on three threads: the same logits and
+  // gradients as the ops composed (to the rounding of the sums' other order).
+  Rng r(15);
+  const Eigen::Index n = 40, f = 6, k = 5;
+  std::vector<std::array<int32_t, 2>> pairs(static_cast<size_t>(3 * models::kPairTile + 17));
+  for (auto& p : pairs) p = {static_cast<int32_t>(r.below(n)), static_cast<int32_t>(r.below(n))};
+  const std::vector<M> in = {random(n, f, r), random(f, k, r), random(1, k, r), random(k, 1, r), random(1, 1, r)};
+  const M seed = random(static_cast<Eigen::Index>(pairs.size()), 1, r);
+  auto run = [&](bool tiled, std::vector<M>& grads) {
+    Tape<double> t;
+    std::vector<Var> v;
+    for (const auto& m : in) v.push_back(t.variable(m));
+    const Var out = tiled ? t.pair_mlp(v[0], pairs, v[1], v[2], v[3], v[4]) : composed_pair_mlp(t, v, pairs);
+    t.backward_from(out, seed);
+    grads.clear();
+    for (Var x : v) grads.push_back(t.grad(x));
+    return M(t.value(out));
+  };
+  std::vector<M> want, got;
+  const M expected = run(false, want);
+  for (int threads : {1, 3}) {
+    models::ScopedThreads scope(threads);
+    const M logits = run(true, got);
+    EXPECT_LT((logits - expected).norm(), 1e-12 * expected.norm()) << threads << " threads";
+    for (size_t i = 0; i < in.size(); ++i)
+      EXPECT_LT((got[i] - want[i]).norm(), 1e-12 * want[i].norm()) << "input " << i << ", " << threads << " threads";
+  }
+}
+
 TEST(GradientCheck, BceWithLogits) {
   Rng r(10);
   static const std::vector<float> y = {1, 0, 1, 1, 0, 0, 1};

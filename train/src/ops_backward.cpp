@@ -3,6 +3,9 @@
 #include "gnnav/models/element_ranges.h"
 #include "gnnav/models/ops.h"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
 
 namespace gnnav::train {
@@ -13,6 +16,11 @@ namespace {
 template <class T>
 void ensure(Matrix<T>& m, Eigen::Index rows, Eigen::Index cols) {
   if (m.rows() != rows || m.cols() != cols) m.setZero(rows, cols);
+}
+template <class T>
+Matrix<T>& ensured(Matrix<T>& m, Eigen::Index rows, Eigen::Index cols) {
+  ensure(m, rows, cols);
+  return m;
 }
 // d += g, elementwise, shared by the threads when large.
 template <class T>
@@ -216,6 +224,74 @@ void gather_hadamard_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Matr
     }
 }
 
+namespace {
+
+// One tile of pair_mlp_backward into the thread's sums `s` (shapes there).
+template <class T>
+void pair_mlp_tile_backward(PairTileGrads<T>& s, const Matrix<T>& d_out, const Matrix<T>& x,
+                            const std::vector<std::array<int32_t, 2>>& pairs, Eigen::Index first, Eigen::Index n,
+                            const models::PairMlpWeights<T>& w) {
+  models::pair_mlp_tile(s.tile, x, pairs, first, n, w);
+  const Matrix<T>& z = s.tile.z;
+  Matrix<T>& pre = s.tile.pre;
+  const auto g = d_out.middleRows(first, n);
+  s.d_b2 += g.sum();
+  s.d_pre.noalias() = g * w.w2.transpose();
+  s.d_pre.array() = (pre.array() > T(0)).select(s.d_pre.array(), T(0));
+  pre = pre.cwiseMax(T(0));  // now the hidden layer, for d_W2
+  s.d_w2.noalias() += pre.transpose() * g;
+  s.d_b1 += s.d_pre.colwise().sum();
+  s.d_w1.noalias() += z.transpose() * s.d_pre;
+  s.d_z.noalias() = s.d_pre * w.w1.transpose();
+  const Eigen::Index f = x.cols();
+  for (Eigen::Index b = 0; b < n; ++b) {
+    const auto& [u, v] = pairs[static_cast<size_t>(first + b)];
+    const models::ConstFlatArray<T> dz(s.d_z.data() + b * f, f), xu(x.data() + Eigen::Index{u} * f, f),
+        xv(x.data() + Eigen::Index{v} * f, f);
+    models::FlatArray<T>(s.d_x.data() + Eigen::Index{u} * f, f) += dz * xv;
+    models::FlatArray<T>(s.d_x.data() + Eigen::Index{v} * f, f) += dz * xu;
+  }
+}
+
+// target += the first `threads` threads' sums of member m, in thread order.
+template <class T, class Member>
+void add_thread_sums(Matrix<T>& target, const std::vector<PairTileGrads<T>>& threads, int count, Member m) {
+  models::for_element_ranges(target.size(), [&](Eigen::Index b, Eigen::Index n) {
+    for (int t = 0; t < count; ++t)
+      models::FlatArray<T>(target.data() + b, n) +=
+          models::ConstFlatArray<T>((threads[static_cast<size_t>(t)].*m).data() + b, n);
+  });
+}
+
+}  // namespace
+
+template <class T>
+void pair_mlp_backward(const PairMlpGrads<T>& d, const Matrix<T>& d_out, const Matrix<T>& x,
+                       const std::vector<std::array<int32_t, 2>>& pairs, const models::PairMlpWeights<T>& w,
+                       std::vector<PairTileGrads<T>>& threads) {
+  threads.resize(std::max<size_t>(threads.size(), static_cast<size_t>(std::max(1, omp_get_max_threads()))));
+  for (auto& s : threads) {
+    s.d_x.setZero(x.rows(), x.cols());
+    s.d_w1.setZero(w.w1.rows(), w.w1.cols());
+    s.d_b1.setZero(1, w.b1.cols());
+    s.d_w2.setZero(w.w2.rows(), 1);
+    s.d_b2 = T(0);
+  }
+  const int count = models::for_row_tiles(d_out.rows(), models::kPairTile, threads,
+                                          [&](Eigen::Index first, Eigen::Index n, PairTileGrads<T>& s) {
+                                            pair_mlp_tile_backward(s, d_out, x, pairs, first, n, w);
+                                          });
+  using G = PairTileGrads<T>;
+  if (d.x != nullptr) add_thread_sums(ensured(*d.x, x.rows(), x.cols()), threads, count, &G::d_x);
+  if (d.w1 != nullptr) add_thread_sums(ensured(*d.w1, w.w1.rows(), w.w1.cols()), threads, count, &G::d_w1);
+  if (d.b1 != nullptr) add_thread_sums(ensured(*d.b1, 1, w.b1.cols()), threads, count, &G::d_b1);
+  if (d.w2 != nullptr) add_thread_sums(ensured(*d.w2, w.w2.rows(), 1), threads, count, &G::d_w2);
+  if (d.b2 != nullptr) {
+    ensure(*d.b2, 1, 1);
+    for (int t = 0; t < count; ++t) (*d.b2)(0, 0) += threads[static_cast<size_t>(t)].d_b2;
+  }
+}
+
 template <class T>
 void row_sum_backward(Matrix<T>& d_in, const Matrix<T>& d_out) {
   d_in.colwise() += d_out.col(0);
@@ -299,6 +375,9 @@ void listwise_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const m
   template void gather_rows_backward<T>(Matrix<T>&, const Matrix<T>&, const PairIndex&);                            \
   template void gather_hadamard_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&,                         \
                                             const std::vector<std::array<int32_t, 2>>&, const PairIndex&);          \
+  template void pair_mlp_backward<T>(const PairMlpGrads<T>&, const Matrix<T>&, const Matrix<T>&,                    \
+                                     const std::vector<std::array<int32_t, 2>>&, const models::PairMlpWeights<T>&,  \
+                                     std::vector<PairTileGrads<T>>&);                                               \
   template void row_sum_backward<T>(Matrix<T>&, const Matrix<T>&);                                                  \
   template void bce_with_logits_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&, T);            \
   template void softmax_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&, T);    \

@@ -8,6 +8,8 @@
 #include <omp.h>
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <vector>
 
 namespace gnnav::models {
 
@@ -26,6 +28,22 @@ void for_element_ranges(Eigen::Index n, Fn&& fn, Eigen::Index parallel_from = kP
     const Eigen::Index t = omp_get_thread_num(), k = omp_get_num_threads();
     fn(n * t / k, n * (t + 1) / k - n * t / k);
   }
+}
+
+// fn(first, count, states[t]) over the rows [0, rows) in tiles of `tile` rows, the tiles shared
+// by the OpenMP threads in contiguous runs (a static schedule), thread t always on states[t]:
+// per-thread sums then have one order for a given thread count. `states` grows to the team.
+// Returns the team size, the states that took part.
+template <class State, class Fn>
+int for_row_tiles(Eigen::Index rows, Eigen::Index tile, std::vector<State>& states, Fn&& fn) {
+  const Eigen::Index tiles = (rows + tile - 1) / tile;
+  const int threads = omp_in_parallel() ? 1 : static_cast<int>(std::min<Eigen::Index>(omp_get_max_threads(), tiles));
+  if (states.size() < static_cast<size_t>(std::max(threads, 1)))
+    states.resize(static_cast<size_t>(std::max(threads, 1)));
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (Eigen::Index k = 0; k < tiles; ++k)
+    fn(k * tile, std::min(tile, rows - k * tile), states[static_cast<size_t>(omp_get_thread_num())]);
+  return std::max(threads, 1);
 }
 
 // The elements [begin, begin + count) of a matrix, as a flat array.

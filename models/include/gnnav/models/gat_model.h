@@ -110,10 +110,13 @@ typename Ctx::Var encode_projected(Ctx& ctx, const ModelConfig& c, const Paramet
   return h;
 }
 
-// logits[B, 1] of the link between each pair: MLP(h_u (*) h_v) or sum(h_u (*) h_v).
+// logits[B, 1] of the link between each pair: MLP(h_u (*) h_v) or sum(h_u (*) h_v). From
+// kTiledPairs pairs on, the MLP runs as one op in cache-sized tiles (ops.h, pair_mlp_forward).
 template <class Ctx>
 typename Ctx::Var score_pairs(Ctx& ctx, const ModelConfig& c, const ParameterVars<typename Ctx::Var>& p,
                               typename Ctx::Var h, const std::vector<std::array<int32_t, 2>>& pairs) {
+  if (c.predictor == ModelConfig::Predictor::kMlp && pairs.size() >= kTiledPairs)
+    return ctx.pair_mlp(h, pairs, p.fc1_w, p.fc1_b, p.fc2_w, p.fc2_b);
   auto z = ctx.gather_hadamard(h, pairs);
   if (c.predictor == ModelConfig::Predictor::kDot) return ctx.row_sum(z);
   auto hidden = ctx.relu(ctx.bias_add(ctx.linear(z, p.fc1_w), p.fc1_b));
@@ -217,6 +220,11 @@ class PlainContext {
   Var gather_hadamard(Var h, const std::vector<std::array<int32_t, 2>>& pairs) {
     return run([&](Matrix<T>& o) { gather_hadamard_forward(o, value(h), pairs); });
   }
+  Var pair_mlp(Var x, const std::vector<std::array<int32_t, 2>>& pairs, Var w1, Var b1, Var w2, Var b2) {
+    return run([&](Matrix<T>& o) {
+      pair_mlp_forward(o, value(x), pairs, {value(w1), value(b1), value(w2), value(b2)}, pair_tiles_);
+    });
+  }
   Var row_sum(Var x) {
     return run([&](Matrix<T>& o) { row_sum_forward(o, value(x)); });
   }
@@ -246,6 +254,7 @@ class PlainContext {
   size_t used_ = 0;
   std::vector<Matrix<T>> slots_;
   std::vector<Var> attention_;
+  std::vector<PairTile<T>> pair_tiles_;  // pair_mlp's, one a thread
 };
 
 }  // namespace gnnav::models

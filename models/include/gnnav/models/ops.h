@@ -80,6 +80,42 @@ void gather_rows_forward(Matrix<T>& out, const Matrix<T>& x, const std::vector<i
 template <class T>
 void gather_hadamard_forward(Matrix<T>& out, const Matrix<T>& x, const std::vector<std::array<int32_t, 2>>& pairs);
 
+// The MLP link predictor on gathered pairs as one operation (W1: [F, K], b1: [1, K], W2: [K, 1],
+// b2: [1, 1]):
+//   out[B, 1] = ReLU( (x[pairs[b][0], :] (*) x[pairs[b][1], :]) W1 + b1 ) W2 + b2
+// that is gather_hadamard -> linear -> bias_add -> relu -> linear -> bias_add, computed
+// kPairTile pairs at a time on each thread so that a tile's activations stay in the core's
+// cache. Composed, each activation is a [B, K] matrix that goes out to memory and back (130 MB
+// at B = 510,000, K = 64), and that traffic cost more than the products. score_pairs uses it
+// from kTiledPairs pairs on: below, the composed ops' matrices fit the cache anyway, and the
+// small graphs (VG150, THOR101) train the weights they always did.
+inline constexpr Eigen::Index kPairTile = 1024;
+inline constexpr size_t kTiledPairs = 16384;
+
+template <class T>
+struct PairMlpWeights {
+  const Matrix<T>& w1;
+  const Matrix<T>& b1;
+  const Matrix<T>& w2;
+  const Matrix<T>& b2;
+};
+
+// One thread's tile activations, kept between calls so that an epoch allocates nothing.
+template <class T>
+struct PairTile {
+  Matrix<T> z, pre;  // [n, F] the gathered products; [n, K] z W1 + b1
+};
+
+// tile.z and tile.pre of the pairs [first, first + n)
+template <class T>
+void pair_mlp_tile(PairTile<T>& tile, const Matrix<T>& x, const std::vector<std::array<int32_t, 2>>& pairs,
+                   Eigen::Index first, Eigen::Index n, const PairMlpWeights<T>& w);
+
+// out[B, 1] as above; `tiles` holds one PairTile a thread.
+template <class T>
+void pair_mlp_forward(Matrix<T>& out, const Matrix<T>& x, const std::vector<std::array<int32_t, 2>>& pairs,
+                      const PairMlpWeights<T>& w, std::vector<PairTile<T>>& tiles);
+
 // out[B, 1] = sum_f in[b, f]  (the dot-product predictor after gather_hadamard)
 template <class T>
 void row_sum_forward(Matrix<T>& out, const Matrix<T>& in);

@@ -84,6 +84,36 @@ template <class T>
 void gather_hadamard_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Matrix<T>& x,
                               const std::vector<std::array<int32_t, 2>>& pairs, const PairIndex& index);
 
+// Where pair_mlp_backward adds its gradients (a null pointer: not wanted).
+template <class T>
+struct PairMlpGrads {
+  Matrix<T>* x = nullptr;
+  Matrix<T>* w1 = nullptr;
+  Matrix<T>* b1 = nullptr;
+  Matrix<T>* w2 = nullptr;
+  Matrix<T>* b2 = nullptr;
+};
+
+// One thread's share of pair_mlp_backward: its tile's activations and gradients, and its sums.
+template <class T>
+struct PairTileGrads {
+  models::PairTile<T> tile;
+  Matrix<T> d_pre, d_z;             // [n, K], [n, F]
+  Matrix<T> d_x, d_w1, d_b1, d_w2;  // this thread's sums: [N, F], [F, K], [1, K], [K, 1]
+  T d_b2 = 0;
+};
+
+// The gradients of models::pair_mlp_forward from d_out[B, 1]. Each tile computes its
+// activations again (one more product costs less than writing [B, K] out and reading it back):
+//   pre = z W1 + b1,  g = d_out[tile],  d_W2 += ReLU(pre)^T g,  d_b2 += sum(g),
+//   d_pre = (g W2^T) (*) [pre > 0],  d_b1 += colsum(d_pre),  d_W1 += z^T d_pre,
+//   d_z = d_pre W1^T,  d_x[u] += d_z (*) x[v],  d_x[v] += d_z (*) x[u]
+// Pairs share nodes, so each thread sums into its own buffers, added up in thread order after.
+template <class T>
+void pair_mlp_backward(const PairMlpGrads<T>& d, const Matrix<T>& d_out, const Matrix<T>& x,
+                       const std::vector<std::array<int32_t, 2>>& pairs, const models::PairMlpWeights<T>& w,
+                       std::vector<PairTileGrads<T>>& threads);
+
 // d_in[b, f] += d_out[b, 0]   (d_in sized like in)
 template <class T>
 void row_sum_backward(Matrix<T>& d_in, const Matrix<T>& d_out);

@@ -164,6 +164,16 @@ class Tape {
                     gather_hadamard_backward(grad_ref(x), grad_ref(out), value(x), pairs, index);
                   });
   }
+  // `pairs` must outlive backward().
+  Var pair_mlp(Var x, const std::vector<std::array<int32_t, 2>>& pairs, Var w1, Var b1, Var w2, Var b2) {
+    return record(
+        [&](Matrix<T>& o) { models::pair_mlp_forward(o, value(x), pairs, weights(w1, b1, w2, b2), pair_tiles_); },
+        {x, w1, b1, w2, b2},
+        [this, x, &pairs, w1, b1, w2, b2](Var out) {
+          pair_mlp_backward<T>({need(x), need(w1), need(b1), need(w2), need(b2)}, grad_ref(out), value(x), pairs,
+                               weights(w1, b1, w2, b2), pair_grads_);
+        });
+  }
   Var row_sum(Var x) {
     return record([&](Matrix<T>& o) { models::row_sum_forward(o, value(x)); }, {x},
                   [this, x](Var out) { row_sum_backward(grad_ref(x), grad_ref(out)); });
@@ -286,6 +296,9 @@ class Tape {
     return n.grad;
   }
   Matrix<T>* need(Var v) { return requires_grad(v) ? &grad_ref(v) : nullptr; }
+  models::PairMlpWeights<T> weights(Var w1, Var b1, Var w2, Var b2) const {
+    return {value(w1), value(b1), value(w2), value(b2)};
+  }
 
   size_t used_ = 0, masks_used_ = 0;
   uint64_t generation_ = 1;
@@ -293,6 +306,8 @@ class Tape {
   Rng rng_;
   std::vector<Node> nodes_;
   std::vector<Step> backward_;
+  std::vector<models::PairTile<T>> pair_tiles_;  // pair_mlp's, one a thread
+  std::vector<PairTileGrads<T>> pair_grads_;
   std::vector<std::vector<uint8_t>> masks_;                          // 1: kept
   std::map<std::pair<size_t, size_t>, std::vector<RngJump>> jumps_;  // per (piece length, pieces)
   std::unordered_map<std::string, Var> params_;
