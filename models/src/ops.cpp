@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "gnnav/models/element_ranges.h"
+#include "gnnav/models/weighted_heads.h"
 
 namespace gnnav::models {
 namespace {
@@ -26,16 +27,6 @@ inline void for_rows(Eigen::Index n, Body&& body) {
 // order cannot be vectorised without -ffast-math).
 template <class T>
 using RowMap = Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>>;
-
-// o[h*F + c] += a[h] * x[h*F + c] for every head h: one head's features are contiguous.
-// Eigen maps, because they promise no aliasing (a plain loop gets a runtime alias check per
-// head); F = 8, the first layer's shape, is a fixed-size map: one vector FMA per head.
-template <int kF, class T>
-inline void add_weighted_heads(T* o, const T* x, const T* a, Eigen::Index heads, Eigen::Index f) {
-  using Out = Eigen::Map<Eigen::Array<T, kF, 1>>;
-  using In = Eigen::Map<const Eigen::Array<T, kF, 1>>;
-  for (Eigen::Index h = 0; h < heads; ++h) Out(o + h * f, f) += a[h] * In(x + h * f, f);
-}
 
 }  // namespace
 
@@ -184,10 +175,7 @@ void aggregate_forward(Matrix<T>& out, const Matrix<T>& alpha, const Matrix<T>& 
     for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k) {
       const T* xs = x.data() + static_cast<Eigen::Index>(g.src[k]) * cols;
       const T* a = alpha.data() + static_cast<Eigen::Index>(k) * heads;
-      if (f == 8)
-        add_weighted_heads<8>(o, xs, a, heads, f);
-      else
-        add_weighted_heads<Eigen::Dynamic>(o, xs, a, heads, f);
+      add_weighted_heads(o, xs, a, heads, f);
     }
   });
 }

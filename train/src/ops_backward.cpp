@@ -2,6 +2,7 @@
 
 #include "gnnav/models/element_ranges.h"
 #include "gnnav/models/ops.h"
+#include "gnnav/models/weighted_heads.h"
 
 #include <omp.h>
 
@@ -153,12 +154,14 @@ void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_o
   if (d_x != nullptr) {
     ensure(*d_x, x.rows(), x.cols());
 #pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
-    for (int32_t j = 0; j < g.num_nodes; ++j)
+    for (int32_t j = 0; j < g.num_nodes; ++j) {
+      T* o = d_x->data() + Eigen::Index{j} * x.cols();
       for (int32_t t = g.src_begin[j]; t < g.src_begin[j + 1]; ++t) {
         const int32_t k = g.by_src[t];
-        for (Eigen::Index h = 0; h < heads; ++h)
-          d_x->row(j).segment(h * f, f) += alpha(k, h) * d_out.row(g.dst[k]).segment(h * f, f);
+        models::add_weighted_heads(o, d_out.data() + Eigen::Index{g.dst[k]} * x.cols(),
+                                   alpha.data() + Eigen::Index{k} * heads, heads, f);
       }
+    }
   }
 }
 
