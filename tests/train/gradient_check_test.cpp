@@ -267,6 +267,20 @@ TEST(GradientCheck, HadamardAndAdd) {
   EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.scale(v[0], -0.7f); }, {random(5, 3, r)}), kTolerance);
 }
 
+TEST(GradientCheck, AVariableThatFeedsSeveralOps) {
+  // The first backward contribution to a gradient is stored into memory that was not zeroed
+  // (Into::kStore), the later ones add to it: a square, and one input through three ops.
+  Rng r(16);
+  M x = random(5, 3, r);
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    if (std::abs(x.data()[i]) < 0.05) x.data()[i] = 0.4;  // away from ReLU's kink
+  EXPECT_LT(worst_relative_error([](auto& t, auto& v) { return t.hadamard(v[0], v[0]); }, {x}), kTolerance);
+  EXPECT_LT(worst_relative_error(
+                [](auto& t, auto& v) { return t.add(t.hadamard(t.relu(v[0]), v[0]), t.bias_add(v[0], v[1])); },
+                {x, random(1, 3, r)}),
+            kTolerance);
+}
+
 // Three lists of different lengths, target distributions with zeros, unequal list weights.
 TEST(GradientCheck, ListwiseCrossEntropy) {
   Rng r(16);

@@ -23,11 +23,19 @@ Matrix<T>& ensured(Matrix<T>& m, Eigen::Index rows, Eigen::Index cols) {
   ensure(m, rows, cols);
   return m;
 }
-// d += g, elementwise, shared by the threads when large.
+// d[0, n) += e, or = e (Into::kStore).
+template <class T, class Expr>
+void put(T* d, Eigen::Index n, const Expr& e, Into into) {
+  if (into == Into::kStore)
+    models::FlatArray<T>(d, n) = e;
+  else
+    models::FlatArray<T>(d, n) += e;
+}
+// d += g (or d = g), elementwise, shared by the threads when large.
 template <class T>
-void add_into(Matrix<T>& d, const Matrix<T>& g) {
+void add_into(Matrix<T>& d, const Matrix<T>& g, Into into = Into::kAdd) {
   models::for_element_ranges(g.size(), [&](Eigen::Index b, Eigen::Index n) {
-    models::FlatArray<T>(d.data() + b, n) += models::ConstFlatArray<T>(g.data() + b, n);
+    put(d.data() + b, n, models::ConstFlatArray<T>(g.data() + b, n), into);
   });
 }
 
@@ -74,10 +82,10 @@ void linear_backward(Matrix<T>* d_in, Matrix<T>* d_W, const Matrix<T>& d_out, co
 }
 
 template <class T>
-void bias_add_backward(Matrix<T>* d_in, Matrix<T>* d_b, const Matrix<T>& d_out) {
+void bias_add_backward(Matrix<T>* d_in, Matrix<T>* d_b, const Matrix<T>& d_out, Into into_in) {
   if (d_in != nullptr) {
     ensure(*d_in, d_out.rows(), d_out.cols());
-    add_into(*d_in, d_out);
+    add_into(*d_in, d_out, into_in);
   }
   if (d_b != nullptr) {
     ensure(*d_b, 1, d_out.cols());
@@ -181,21 +189,26 @@ void elu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, 
 }
 
 template <class T>
-void relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in) {
+void relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, Into into) {
   ensure(d_in, in.rows(), in.cols());
   models::for_element_ranges(in.size(), [&](Eigen::Index b, Eigen::Index n) {
-    models::FlatArray<T>(d_in.data() + b, n) += (models::ConstFlatArray<T>(in.data() + b, n) > T(0))
-                                                    .select(models::ConstFlatArray<T>(d_out.data() + b, n), T(0));
+    put(d_in.data() + b, n,
+        (models::ConstFlatArray<T>(in.data() + b, n) > T(0))
+            .select(models::ConstFlatArray<T>(d_out.data() + b, n), T(0)),
+        into);
   });
 }
 
 template <class T>
-void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const std::vector<uint8_t>& kept, T keep) {
+void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const std::vector<uint8_t>& kept, T keep, Into into) {
   ensure(d_in, d_out.rows(), d_out.cols());
   const T* g = d_out.data();
   T* d = d_in.data();
   models::for_element_ranges(d_out.size(), [&](Eigen::Index b, Eigen::Index n) {
-    for (Eigen::Index i = b; i < b + n; ++i) d[i] += g[i] * (keep * static_cast<T>(kept[static_cast<size_t>(i)]));
+    if (into == Into::kStore)
+      for (Eigen::Index i = b; i < b + n; ++i) d[i] = g[i] * (keep * static_cast<T>(kept[static_cast<size_t>(i)]));
+    else
+      for (Eigen::Index i = b; i < b + n; ++i) d[i] += g[i] * (keep * static_cast<T>(kept[static_cast<size_t>(i)]));
   });
 }
 
@@ -324,15 +337,16 @@ void softmax_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const st
 }
 
 template <class T>
-void hadamard_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out, const Matrix<T>& a, const Matrix<T>& b) {
-  const auto add_product = [&](Matrix<T>& d, const Matrix<T>& other) {
+void hadamard_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out, const Matrix<T>& a, const Matrix<T>& b,
+                       Into into_a, Into into_b) {
+  const auto add_product = [&](Matrix<T>& d, const Matrix<T>& other, Into into) {
     models::for_element_ranges(d_out.size(), [&](Eigen::Index k, Eigen::Index n) {
-      models::FlatArray<T>(d.data() + k, n) +=
-          models::ConstFlatArray<T>(d_out.data() + k, n) * models::ConstFlatArray<T>(other.data() + k, n);
+      put(d.data() + k, n,
+          models::ConstFlatArray<T>(d_out.data() + k, n) * models::ConstFlatArray<T>(other.data() + k, n), into);
     });
   };
-  if (d_a) add_product(*d_a, b);
-  if (d_b) add_product(*d_b, a);
+  if (d_a) add_product(*d_a, b, into_a);
+  if (d_b) add_product(*d_b, a, into_b);
 }
 
 template <class T>
@@ -362,7 +376,7 @@ void listwise_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const m
 
 #define GNNAV_INSTANTIATE_BACKWARD(T)                                                                               \
   template void linear_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);   \
-  template void bias_add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                     \
+  template void bias_add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, Into);                               \
   template void attention_scores_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&,            \
                                              const Matrix<T>&);                                                     \
   template void edge_scores_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const MessageGraph&);             \
@@ -372,8 +386,8 @@ void listwise_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const m
                                       const MessageGraph&);                                                         \
   template void head_mean_backward<T>(Matrix<T>&, const Matrix<T>&, int);                                           \
   template void elu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                  \
-  template void relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                                   \
-  template void dropout_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<uint8_t>&, T);                  \
+  template void relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, Into);                             \
+  template void dropout_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<uint8_t>&, T, Into);            \
   template void concat_columns_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                               \
   template void gather_rows_backward<T>(Matrix<T>&, const Matrix<T>&, const PairIndex&);                            \
   template void gather_hadamard_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&,                         \
@@ -384,7 +398,8 @@ void listwise_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const m
   template void row_sum_backward<T>(Matrix<T>&, const Matrix<T>&);                                                  \
   template void bce_with_logits_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&, T);            \
   template void softmax_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&, T);    \
-  template void hadamard_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&); \
+  template void hadamard_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&,  \
+                                     Into, Into);                                                                   \
   template void add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                          \
   template void listwise_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const models::ListwiseTargets&, T);
 

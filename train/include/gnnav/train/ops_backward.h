@@ -1,7 +1,10 @@
 #pragma once
 // The backward half of every operation in models/ops.h (llm.c style): op_backward(d_inputs...,
 // d_out, what the forward saw). Every d_ argument is ACCUMULATED into (+=), because a variable
-// may feed several operations; a null pointer means that gradient is not needed. Shapes as in
+// may feed several operations; a null pointer means that gradient is not needed. The
+// elementwise ops that write all of an input's gradient also take `Into`: kStore when theirs is
+// the first contribution of the pass, into a buffer that was not zeroed (one pass over its
+// memory instead of a fill, a read and a write; 0 + x is x, so the values are the same). Shapes as in
 // ops.h. Sparse ops push gradients back to sources through the graph's source index
 // (MessageGraph::by_src), and gathers through a PairIndex, so nothing needs atomics and every
 // loop is parallel over output rows.
@@ -19,6 +22,8 @@ using models::Matrix;
 using models::MessageGraph;
 
 // For gathers: which (pair, side) entries read each node, grouped by node (CSR).
+enum class Into { kAdd, kStore };  // d += g, or d = g (the first contribution)
+
 struct PairIndex {
   std::vector<int32_t> begin;  // [N+1]
   std::vector<int32_t> entry;  // [occurrences]: 2*b + side
@@ -32,7 +37,7 @@ void linear_backward(Matrix<T>* d_in, Matrix<T>* d_W, const Matrix<T>& d_out, co
 
 // d_in += d_out;  d_b[1, O] += column sums of d_out
 template <class T>
-void bias_add_backward(Matrix<T>* d_in, Matrix<T>* d_b, const Matrix<T>& d_out);
+void bias_add_backward(Matrix<T>* d_in, Matrix<T>* d_b, const Matrix<T>& d_out, Into into_in = Into::kAdd);
 
 // d_h[n, h*F+f] += d_s[n, h] a[h, f];  d_a[h, f] += sum_n d_s[n, h] h[n, h*F+f]
 template <class T>
@@ -65,11 +70,12 @@ void head_mean_backward(Matrix<T>& d_in, const Matrix<T>& d_out, int heads);
 template <class T>
 void elu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, const Matrix<T>& out);
 template <class T>
-void relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in);
+void relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, Into into = Into::kAdd);
 
 // d_in += d_out * keep where kept[i] is 1 (models::dropout_forward's mask)
 template <class T>
-void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const std::vector<uint8_t>& kept, T keep);
+void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const std::vector<uint8_t>& kept, T keep,
+                      Into into = Into::kAdd);
 
 // d_a += d_out[:, :A];  d_b += d_out[:, A:]   (d_a and d_b sized like a and b)
 template <class T>
@@ -120,7 +126,8 @@ void row_sum_backward(Matrix<T>& d_in, const Matrix<T>& d_out);
 
 // d_a += d_out (*) b;  d_b += d_out (*) a   (either may be null: no gradient wanted)
 template <class T>
-void hadamard_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out, const Matrix<T>& a, const Matrix<T>& b);
+void hadamard_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out, const Matrix<T>& a, const Matrix<T>& b,
+                       Into into_a = Into::kAdd, Into into_b = Into::kAdd);
 
 // d_a += d_out;  d_b += d_out   (either may be null)
 template <class T>

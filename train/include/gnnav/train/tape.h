@@ -92,7 +92,11 @@ class Tape {
   }
   Var bias_add(Var x, Var b) {
     return record([&](Matrix<T>& o) { models::bias_add_forward(o, value(x), value(b)); }, {x, b},
-                  [this, x, b](Var out) { bias_add_backward(need(x), need(b), grad_ref(out)); });
+                  [this, x, b](Var out) {
+                    Into into = Into::kAdd;
+                    Matrix<T>* d_x = need_into(x, into);
+                    bias_add_backward(d_x, need(b), grad_ref(out), into);
+                  });
   }
   Var attention_scores(Var h, Var a) {
     return record(
@@ -128,7 +132,11 @@ class Tape {
     const auto threshold = static_cast<uint64_t>(std::ceil(static_cast<double>(p) * 0x1.0p24));
     draw_mask(mask.data(), mask.size(), threshold);
     return record([&](Matrix<T>& o) { models::dropout_forward(o, value(x), masks_[m], keep); }, {x},
-                  [this, x, m, keep](Var out) { dropout_backward(grad_ref(x), grad_ref(out), masks_[m], keep); });
+                  [this, x, m, keep](Var out) {
+                    Into into = Into::kAdd;
+                    Matrix<T>& d_x = *need_into(x, into);
+                    dropout_backward(d_x, grad_ref(out), masks_[m], keep, into);
+                  });
   }
   Var aggregate(Var alpha, Var x, const models::MessageGraph& g) {
     return record([&](Matrix<T>& o) { models::aggregate_forward(o, value(alpha), value(x), g); }, {alpha, x},
@@ -146,7 +154,11 @@ class Tape {
   }
   Var relu(Var x) {
     return record([&](Matrix<T>& o) { models::relu_forward(o, value(x)); }, {x},
-                  [this, x](Var out) { relu_backward(grad_ref(x), grad_ref(out), value(x)); });
+                  [this, x](Var out) {
+                    Into into = Into::kAdd;
+                    Matrix<T>& d_x = *need_into(x, into);
+                    relu_backward(d_x, grad_ref(out), value(x), into);
+                  });
   }
   Var concat_columns(Var a, Var b) {
     return record([&](Matrix<T>& o) { models::concat_columns_forward(o, value(a), value(b)); }, {a, b},
@@ -180,7 +192,12 @@ class Tape {
   }
   Var hadamard(Var a, Var b) {
     return record([&](Matrix<T>& o) { models::hadamard_forward(o, value(a), value(b)); }, {a, b},
-                  [this, a, b](Var out) { hadamard_backward(need(a), need(b), grad_ref(out), value(a), value(b)); });
+                  [this, a, b](Var out) {
+                    Into into_a = Into::kAdd, into_b = Into::kAdd;
+                    Matrix<T>* d_a = need_into(a, into_a);  // before b's: when a is b, b's adds to a's
+                    Matrix<T>* d_b = need_into(b, into_b);
+                    hadamard_backward(d_a, d_b, grad_ref(out), value(a), value(b), into_a, into_b);
+                  });
   }
   Var add(Var a, Var b) {
     return record([&](Matrix<T>& o) { models::add_forward(o, value(a), value(b)); }, {a, b},
@@ -296,6 +313,20 @@ class Tape {
     return n.grad;
   }
   Matrix<T>* need(Var v) { return requires_grad(v) ? &grad_ref(v) : nullptr; }
+  // For an op that writes every element of v's gradient: its buffer in v's shape and, when
+  // nothing has written to it in this pass, `into` = kStore and the memory as it was, not
+  // zeroed (the op stores where it would add). Null when v needs no gradient.
+  Matrix<T>* need_into(Var v, Into& into) {
+    into = Into::kAdd;
+    if (!requires_grad(v)) return nullptr;
+    Node& n = nodes_[static_cast<size_t>(v)];
+    if (n.grad_generation == generation_ && n.grad.rows() == n.value.rows() && n.grad.cols() == n.value.cols())
+      return &n.grad;
+    n.grad.resize(n.value.rows(), n.value.cols());
+    n.grad_generation = generation_;
+    into = Into::kStore;
+    return &n.grad;
+  }
   models::PairMlpWeights<T> weights(Var w1, Var b1, Var w2, Var b2) const {
     return {value(w1), value(b1), value(w2), value(b2)};
   }
