@@ -211,6 +211,20 @@ Var composed_pair_mlp(Tape<double>& t, const std::vector<Var>& v, const std::vec
   return t.bias_add(t.linear(hidden, v[3]), v[4]);
 }
 
+TEST(TapePairMlp, AnEmptyBatch) {
+  Rng r(17);
+  static const std::vector<std::array<int32_t, 2>> none;
+  Tape<double> t;
+  std::vector<Var> v;
+  for (const M& m : {random(4, 3, r), random(3, 2, r), random(1, 2, r), random(2, 1, r), random(1, 1, r)})
+    v.push_back(t.variable(m));
+  const Var out = t.pair_mlp(v[0], none, v[1], v[2], v[3], v[4]);
+  EXPECT_EQ(t.value(out).rows(), 0);
+  t.backward_from(out, M(0, 1));
+  EXPECT_EQ(t.grad(v[1]).norm(), 0.0);
+  EXPECT_EQ(t.grad(v[0]).rows(), 4);
+}
+
 TEST(TapePairMlp, TilesOnThreadsMatchTheComposedOps) {
   // Several tiles, a ragged last one, on one and on three threads: the same logits and
   // gradients as the ops composed (to the rounding of the sums' other order).

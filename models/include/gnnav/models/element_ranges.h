@@ -37,13 +37,14 @@ void for_element_ranges(Eigen::Index n, Fn&& fn, Eigen::Index parallel_from = kP
 template <class State, class Fn>
 int for_row_tiles(Eigen::Index rows, Eigen::Index tile, std::vector<State>& states, Fn&& fn) {
   const Eigen::Index tiles = (rows + tile - 1) / tile;
-  const int threads = omp_in_parallel() ? 1 : static_cast<int>(std::min<Eigen::Index>(omp_get_max_threads(), tiles));
-  if (states.size() < static_cast<size_t>(std::max(threads, 1)))
-    states.resize(static_cast<size_t>(std::max(threads, 1)));
+  // At least one thread, even for no rows: num_threads must be positive.
+  const int threads =
+      omp_in_parallel() ? 1 : static_cast<int>(std::clamp<Eigen::Index>(tiles, 1, std::max(1, omp_get_max_threads())));
+  if (states.size() < static_cast<size_t>(threads)) states.resize(static_cast<size_t>(threads));
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (Eigen::Index k = 0; k < tiles; ++k)
     fn(k * tile, std::min(tile, rows - k * tile), states[static_cast<size_t>(omp_get_thread_num())]);
-  return std::max(threads, 1);
+  return threads;
 }
 
 // The elements [begin, begin + count) of a matrix, as a flat array.
