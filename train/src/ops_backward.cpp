@@ -202,13 +202,10 @@ void relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in,
 template <class T>
 void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const std::vector<uint8_t>& kept, T keep, Into into) {
   ensure(d_in, d_out.rows(), d_out.cols());
-  const T* g = d_out.data();
-  T* d = d_in.data();
+  using Mask = Eigen::Map<const Eigen::Array<uint8_t, Eigen::Dynamic, 1>>;
   models::for_element_ranges(d_out.size(), [&](Eigen::Index b, Eigen::Index n) {
-    if (into == Into::kStore)
-      for (Eigen::Index i = b; i < b + n; ++i) d[i] = g[i] * (keep * static_cast<T>(kept[static_cast<size_t>(i)]));
-    else
-      for (Eigen::Index i = b; i < b + n; ++i) d[i] += g[i] * (keep * static_cast<T>(kept[static_cast<size_t>(i)]));
+    put(d_in.data() + b, n,
+        models::ConstFlatArray<T>(d_out.data() + b, n) * (keep * Mask(kept.data() + b, n).template cast<T>()), into);
   });
 }
 

@@ -21,9 +21,9 @@ namespace gnnav::train {
 using models::Matrix;
 using models::MessageGraph;
 
-// For gathers: which (pair, side) entries read each node, grouped by node (CSR).
 enum class Into { kAdd, kStore };  // d += g, or d = g (the first contribution)
 
+// For gathers: which (pair, side) entries read each node, grouped by node (CSR).
 struct PairIndex {
   std::vector<int32_t> begin;  // [N+1]
   std::vector<int32_t> entry;  // [occurrences]: 2*b + side
