@@ -36,3 +36,12 @@ gnnav_library(gnnav_dataset dataset
 target_link_libraries(gnnav_dataset
   PUBLIC gnnav::common gnnav::names
   PRIVATE simdjson::simdjson ZLIB::ZLIB PkgConfig::LIBZIP)
+
+# simdjson's On-Demand API is header-only: its parsing code compiles for this library's
+# instruction set, and simdjson takes its Haswell (AVX2) kernels only when PCLMULQDQ is enabled
+# as well. x86-64-v3 leaves PCLMULQDQ out, though every AVX2 CPU has it (Haswell, Zen), so without
+# this flag the VG reader ran simdjson's scalar fallback (simdjson::fallback::ondemand in a
+# profile). ondemand_image_reader.cpp refuses to compile if it would run the fallback on AVX2.
+if(NOT GNNAV_NATIVE AND GNNAV_ARCH MATCHES "^x86-64-v[234]$")
+  target_compile_options(gnnav_dataset PRIVATE -mpclmul)
+endif()

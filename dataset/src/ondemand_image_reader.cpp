@@ -2,9 +2,16 @@
 
 #include <simdjson.h>
 
+#include <cstring>
 #include <utility>
 
 #include "ondemand_scalars.h"
+
+// On-Demand is compiled here, for this file's instruction set (dataset/CMakeLists.txt): with AVX2
+// but without PCLMULQDQ simdjson would fall back to its scalar kernels, several times slower.
+#if defined(__AVX2__) && !SIMDJSON_CAN_ALWAYS_RUN_HASWELL
+#error "simdjson's On-Demand would run its scalar fallback: compile gnnav_dataset with -mpclmul"
+#endif
 
 namespace gnnav::dataset {
 
@@ -39,6 +46,13 @@ struct OnDemandImageReader::Impl {
 };
 
 namespace {
+
+// key == lit with the literal's length fixed at compile time, so the compare is inlined: through
+// string_view's operator== it was a call to memcmp for each of the ~20 keys of a relationship.
+template <size_t N>
+bool is_key(std::string_view key, const char (&lit)[N]) {
+  return key.size() == N - 1 && std::memcmp(key.data(), lit, N - 1) == 0;
+}
 
 // The key of `f` as written, or false when it holds an escape (then the DOM reader decides).
 bool plain_key(od::field& f, std::string_view& key) {
@@ -125,14 +139,14 @@ bool read_entity(od::value v, std::string_view& name, std::string_view& synset) 
     has_name = true;
   };
   const bool ok = for_each_field(o, [&](std::string_view key, od::value value) {
-    if (key == "name") {
+    if (is_key(key, "name")) {
       std::string_view s;
       if (value.get_string().get(s)) return false;
       take_name(s);
       return true;
     }
-    if (key == "names") return read_strings(value, take_name);
-    if (key == "synsets")
+    if (is_key(key, "names")) return read_strings(value, take_name);
+    if (is_key(key, "synsets"))
       return read_strings(value, [&](std::string_view s) {
         if (synset.empty()) synset = s;
       });
@@ -148,9 +162,9 @@ bool read_relationship(od::value v, ImageRecords::Row& row) {
   // Each counted key once: a repeated one is the DOM reader's to resolve.
   const auto once = [](bool& seen) { return !std::exchange(seen, true); };
   const bool ok = for_each_field(o, [&](std::string_view key, od::value value) {
-    if (key == "predicate") return once(has_predicate) && !value.get_string().get(row.predicate);
-    if (key == "subject") return once(has_subject) && read_entity(value, row.subject, row.subject_synset);
-    if (key == "object") {
+    if (is_key(key, "predicate")) return once(has_predicate) && !value.get_string().get(row.predicate);
+    if (is_key(key, "subject")) return once(has_subject) && read_entity(value, row.subject, row.subject_synset);
+    if (is_key(key, "object")) {
       row.object_synset_first = !has_subject;
       return once(has_object) && read_entity(value, row.object, row.object_synset);
     }
@@ -162,7 +176,7 @@ bool read_relationship(od::value v, ImageRecords::Row& row) {
 bool read_image(od::object image, ImageRecords& out) {
   bool has_relationships = false;
   const bool ok = for_each_field(image, [&](std::string_view key, od::value value) {
-    if (key != "relationships") return check_value(value, 0);
+    if (!is_key(key, "relationships")) return check_value(value, 0);
     od::array rels;
     if (std::exchange(has_relationships, true) || value.get_array().get(rels)) return false;
     for (auto e : rels) {
