@@ -35,6 +35,7 @@ gtest_discover_tests(gnnav_names_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_T
 add_executable(gnnav_dataset_tests
   dataset/json_array_splitter_test.cpp
   dataset/vg_reader_test.cpp
+  dataset/string_interner_test.cpp
   dataset/graph_build_test.cpp
   dataset/graph_file_test.cpp
   dataset/graph_summary_test.cpp

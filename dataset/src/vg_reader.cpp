@@ -236,22 +236,48 @@ class ImageParser {
       if (!has_word(r.subject) || !has_word(r.object) || !has_word(r.predicate)) return false;
     ++table_.images;
     table_.relationships += rows.size();
-    const auto synset = [this](std::string_view s) {
-      return s.empty() ? RawRelationship::kNoSynset : table_.synsets.intern(s);
-    };
-    for (const ImageRecords::Row& r : rows) {
-      uint32_t subject_synset, object_synset;
-      if (r.object_synset_first) {
-        object_synset = synset(r.object_synset);
-        subject_synset = synset(r.subject_synset);
-      } else {
-        subject_synset = synset(r.subject_synset);
-        object_synset = synset(r.object_synset);
-      }
-      table_.rows.push_back(RawRelationship{table_.names.intern(r.subject), table_.names.intern(r.object),
-                                            table_.predicates.intern(r.predicate), subject_synset, object_synset});
-    }
+    intern_image(rows);
+    for (size_t i = 0; i < rows.size(); ++i)
+      table_.rows.push_back(RawRelationship{batch_.name_ids[2 * i], batch_.name_ids[2 * i + 1], batch_.predicate_ids[i],
+                                            batch_.subject_synsets[i], batch_.object_synsets[i]});
     return true;
+  }
+
+  // Interns an accepted image's strings, each interner's in the order the DOM path meets them,
+  // a batch per interner (StringInterner::intern_batch: the interners are independent, so the
+  // ids are those of interning row by row).
+  void intern_image(const std::vector<ImageRecords::Row>& rows) {
+    ImageBatch& b = batch_;
+    b.names.clear();
+    b.predicates.clear();
+    b.synsets.clear();
+    for (const ImageRecords::Row& r : rows) {
+      b.names.insert(b.names.end(), {r.subject, r.object});
+      b.predicates.push_back(r.predicate);
+      const std::string_view first = r.object_synset_first ? r.object_synset : r.subject_synset;
+      const std::string_view second = r.object_synset_first ? r.subject_synset : r.object_synset;
+      for (std::string_view syn : {first, second})
+        if (!syn.empty()) b.synsets.push_back(syn);
+    }
+    b.name_ids.resize(b.names.size());
+    b.predicate_ids.resize(b.predicates.size());
+    b.synset_ids.resize(b.synsets.size());
+    table_.names.intern_batch(b.names.data(), b.names.size(), b.name_ids.data());
+    table_.predicates.intern_batch(b.predicates.data(), b.predicates.size(), b.predicate_ids.data());
+    table_.synsets.intern_batch(b.synsets.data(), b.synsets.size(), b.synset_ids.data());
+    b.subject_synsets.resize(rows.size());
+    b.object_synsets.resize(rows.size());
+    size_t next = 0;
+    const auto take = [&](std::string_view syn) {
+      return syn.empty() ? RawRelationship::kNoSynset : b.synset_ids[next++];
+    };
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const ImageRecords::Row& r = rows[i];
+      uint32_t& first = r.object_synset_first ? b.object_synsets[i] : b.subject_synsets[i];
+      uint32_t& second = r.object_synset_first ? b.subject_synsets[i] : b.object_synsets[i];
+      first = take(r.object_synset_first ? r.object_synset : r.subject_synset);
+      second = take(r.object_synset_first ? r.subject_synset : r.object_synset);
+    }
   }
 
   void parse_relationship(simdjson::dom::element rv, uint64_t index) {
@@ -362,7 +388,13 @@ class ImageParser {
   const ByteSource& source_;
   const VgReadOptions& options_;
   RelationshipTable& table_;
+  // One image's strings for the interners, and their ids (reused from image to image).
+  struct ImageBatch {
+    std::vector<std::string_view> names, predicates, synsets;
+    std::vector<uint32_t> name_ids, predicate_ids, synset_ids, subject_synsets, object_synsets;
+  };
   OnDemandImageReader fast_;
+  ImageBatch batch_;
   simdjson::dom::parser parser_;
   uint64_t elem_offset_ = 0;
   uint64_t image_index_ = 0;

@@ -15,6 +15,11 @@ class StringInterner {
   StringInterner();
   // The id of `s`, adding it if new; increments its occurrence count.
   uint32_t intern(std::string_view s, uint64_t occurrences = 1);
+  // Interns s[0, n) in order, once each, writing their ids to ids[0, n): the ids and counts of
+  // n calls of intern(). Faster for a batch (a reader's image, ~100 strings): every short
+  // string's cache line is asked of memory before the first is compared, so the batch waits
+  // about one memory latency instead of one per string.
+  void intern_batch(const std::string_view* s, size_t n, uint32_t* ids);
   // The id of `s` or kNotFound, without adding.
   static constexpr uint32_t kNotFound = 0xffffffffu;
   uint32_t find(std::string_view s) const;
@@ -36,6 +41,15 @@ class StringInterner {
     uint32_t id = kNotFound;
   };
   static constexpr size_t kCacheBits = 12, kInlineBytes = sizeof(CacheLine::words);
+  // A short string as its cache line holds it, and the line it maps to.
+  struct LineKey {
+    uint64_t words[3];
+    uint32_t size;
+    uint32_t line;
+  };
+  static LineKey line_key(std::string_view s);
+  // The id of the short string `s` with key `k`, through its cache line.
+  uint32_t intern_short(std::string_view s, const LineKey& k, uint64_t occurrences);
   struct Slot {
     uint32_t id = kNotFound;  // kNotFound: empty
     uint32_t hash = 0;        // low 32 bits of the hash, to skip most string compares
@@ -48,6 +62,7 @@ class StringInterner {
   std::vector<uint64_t> counts_;
   std::vector<Slot> slots_;  // open addressing, linear probing
   std::vector<CacheLine> cache_;
+  std::vector<LineKey> batch_keys_;  // intern_batch's scratch
 };
 
 }  // namespace gnnav::dataset
