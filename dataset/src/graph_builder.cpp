@@ -6,6 +6,7 @@
 #include <set>
 #include <thread>
 #include <unordered_map>
+#include <utility>
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
@@ -47,18 +48,55 @@ KeyCount rekeyed(uint32_t a, uint32_t b, uint32_t p, const KeyCount& kc) {
   return KeyCount{pack(a, b, p), kc.count, a < b ? kc.forward : kc.count - kc.forward};
 }
 
-// LSD radix sort on the 64-bit key, 16 bits a pass, skipping passes where every key has the
-// same digit: a few linear passes instead of an O(n log n) comparison sort over millions.
+int bits_for(uint64_t max_value) { return max_value == 0 ? 0 : 64 - __builtin_clzll(max_value); }
+
+// The keys' three fields packed tight, each as wide as its largest value needs: the same order
+// as the packed keys (a, then b, then p), in fewer bits. A full-scale VG source's keys (30,000
+// categories, 10,000 predicates) need about 44 of the 64.
+struct TightKeys {
+  int b_bits = 0, p_bits = 0, bits = 0;
+
+  explicit TightKeys(const std::vector<KeyCount>& v) {
+    uint64_t a = 0, b = 0, p = 0;
+    for (const KeyCount& x : v) a |= key_a(x.key), b |= key_b(x.key), p |= key_p(x.key);
+    b_bits = bits_for(b);
+    p_bits = bits_for(p);
+    bits = bits_for(a) + b_bits + p_bits;
+  }
+  uint64_t tight(uint64_t k) const {
+    return (static_cast<uint64_t>(key_a(k)) << (b_bits + p_bits)) | (static_cast<uint64_t>(key_b(k)) << p_bits) |
+           key_p(k);
+  }
+  uint64_t packed(uint64_t t) const {
+    const uint64_t p = t & ((uint64_t{1} << p_bits) - 1), b = (t >> p_bits) & ((uint64_t{1} << b_bits) - 1);
+    return pack(static_cast<uint32_t>(t >> (b_bits + p_bits)), static_cast<uint32_t>(b), static_cast<uint32_t>(p));
+  }
+};
+
+// LSD radix sort on the key: a few linear passes instead of an O(n log n) comparison sort over
+// millions. The keys are sorted in their tight form (TightKeys), 11 bits a pass: 2,048 buckets,
+// whose counters and write positions stay in the core's cache (16-bit digits scattered into
+// 65,536, and took 7% of a full-scale build), one pass over the keys counting every digit,
+// and a pass skipped where all keys share its digit.
 void radix_sort(std::vector<KeyCount>& v) {
+  constexpr int kDigitBits = 11;
+  constexpr size_t kBuckets = size_t{1} << kDigitBits;
+  const TightKeys layout(v);
+  const int passes = (layout.bits + kDigitBits - 1) / kDigitBits;
+  std::vector<size_t> count(kBuckets * static_cast<size_t>(passes), 0);
+  for (KeyCount& x : v) {
+    x.key = layout.tight(x.key);
+    for (int d = 0; d < passes; ++d) ++count[d * kBuckets + ((x.key >> (d * kDigitBits)) & (kBuckets - 1))];
+  }
   std::vector<KeyCount> tmp(v.size());
-  for (int shift = 0; shift < 64; shift += 16) {
-    std::vector<size_t> count(65537, 0);
-    for (const auto& x : v) ++count[((x.key >> shift) & 0xffff) + 1];
-    if (std::any_of(count.begin(), count.end(), [&](size_t c) { return c == v.size(); })) continue;
-    for (size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
-    for (const auto& x : v) tmp[count[(x.key >> shift) & 0xffff]++] = x;
+  for (int d = 0; d < passes; ++d) {
+    size_t* c = count.data() + d * kBuckets;
+    if (std::any_of(c, c + kBuckets, [&](size_t n) { return n == v.size(); })) continue;
+    for (size_t i = 0, sum = 0; i < kBuckets; ++i) sum += std::exchange(c[i], sum);
+    for (const KeyCount& x : v) tmp[c[(x.key >> (d * kDigitBits)) & (kBuckets - 1)]++] = x;
     v.swap(tmp);
   }
+  for (KeyCount& x : v) x.key = layout.packed(x.key);
 }
 
 // Sums equal neighbours of sorted keys into one.
