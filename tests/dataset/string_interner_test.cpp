@@ -77,7 +77,8 @@ TEST(StringInterner, EveryDistinctShortStringGetsItsOwnId) {
   StringInterner t;
   t.intern_batch(views.data(), views.size(), ids.data());
   ASSERT_EQ(t.size(), views.size());
-  for (uint32_t i = 0; i < ids.size(); ++i) ASSERT_EQ(ids[i], i) << "string " << i << " of " << views[i].size() << " bytes";
+  for (uint32_t i = 0; i < ids.size(); ++i)
+    ASSERT_EQ(ids[i], i) << "string " << i << " of " << views[i].size() << " bytes";
 }
 
 TEST(StringInterner, StringsThatDifferOnlyInTrailingZeroBytesAreDistinct) {
