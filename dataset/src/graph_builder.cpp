@@ -49,54 +49,92 @@ KeyCount rekeyed(uint32_t a, uint32_t b, uint32_t p, const KeyCount& kc) {
 }
 
 int bits_for(uint64_t max_value) { return max_value == 0 ? 0 : 64 - __builtin_clzll(max_value); }
+uint64_t low_mask(int bits) { return bits == 0 ? 0 : ~uint64_t{0} >> (64 - bits); }
 
-// The keys' three fields packed tight, each as wide as its largest value needs: the same order
-// as the packed keys (a, then b, then p), in fewer bits. A full-scale VG source's keys (30,000
-// categories, 10,000 predicates) need about 44 of the 64.
-struct TightKeys {
-  int b_bits = 0, p_bits = 0, bits = 0;
+// A key's fields (a, b, p) and `low_bits` more below them, packed tight: each field as wide as
+// its largest value needs, so the order is the packed keys' (a, then b, then p, then the low
+// bits) in fewer bits. A full-scale VG source's keys (35,809 categories, 27,058 predicates)
+// need 47 of the 64.
+struct TightLayout {
+  int b_bits = 0, p_bits = 0, low_bits = 0, bits = 0;
 
-  explicit TightKeys(const std::vector<KeyCount>& v) {
-    uint64_t a = 0, b = 0, p = 0;
-    for (const KeyCount& x : v) a |= key_a(x.key), b |= key_b(x.key), p |= key_p(x.key);
-    b_bits = bits_for(b);
-    p_bits = bits_for(p);
-    bits = bits_for(a) + b_bits + p_bits;
+  // From the OR of every key's a, b and p (as wide as the largest of each).
+  TightLayout(uint64_t a_or, uint64_t b_or, uint64_t p_or, int low)
+      : b_bits(bits_for(b_or)), p_bits(bits_for(p_or)), low_bits(low), bits(bits_for(a_or) + b_bits + p_bits + low) {}
+
+  uint64_t tight(uint64_t a, uint64_t b, uint64_t p, uint64_t low) const {
+    return (((a << b_bits | b) << p_bits | p) << low_bits) | low;
   }
-  uint64_t tight(uint64_t k) const {
-    return (static_cast<uint64_t>(key_a(k)) << (b_bits + p_bits)) | (static_cast<uint64_t>(key_b(k)) << p_bits) |
-           key_p(k);
-  }
-  uint64_t packed(uint64_t t) const {
-    const uint64_t p = t & ((uint64_t{1} << p_bits) - 1), b = (t >> p_bits) & ((uint64_t{1} << b_bits) - 1);
-    return pack(static_cast<uint32_t>(t >> (b_bits + p_bits)), static_cast<uint32_t>(b), static_cast<uint32_t>(p));
-  }
+  uint32_t a(uint64_t t) const { return static_cast<uint32_t>(t >> (low_bits + p_bits + b_bits)); }
+  uint32_t b(uint64_t t) const { return static_cast<uint32_t>((t >> (low_bits + p_bits)) & low_mask(b_bits)); }
+  uint32_t p(uint64_t t) const { return static_cast<uint32_t>((t >> low_bits) & low_mask(p_bits)); }
+  uint64_t low(uint64_t t) const { return t & low_mask(low_bits); }
 };
 
-// LSD radix sort on the key: a few linear passes instead of an O(n log n) comparison sort over
-// millions. The keys are sorted in their tight form (TightKeys), 11 bits a pass: 2,048 buckets,
-// whose counters and write positions stay in the core's cache (16-bit digits scattered into
-// 65,536, and took 7% of a full-scale build), one pass over the keys counting every digit,
-// and a pass skipped where all keys share its digit.
-void radix_sort(std::vector<KeyCount>& v) {
-  constexpr int kDigitBits = 11;
-  constexpr size_t kBuckets = size_t{1} << kDigitBits;
-  const TightKeys layout(v);
-  const int passes = (layout.bits + kDigitBits - 1) / kDigitBits;
-  std::vector<size_t> count(kBuckets * static_cast<size_t>(passes), 0);
-  for (KeyCount& x : v) {
-    x.key = layout.tight(x.key);
-    for (int d = 0; d < passes; ++d) ++count[d * kBuckets + ((x.key >> (d * kDigitBits)) & (kBuckets - 1))];
-  }
-  std::vector<KeyCount> tmp(v.size());
+// LSD radix sort of `v` by the low `bits` bits of key_of(x): a few linear passes instead of an
+// O(n log n) comparison sort over millions. As few passes as digits of at most 16 bits allow,
+// the digits balanced (47 bits: three of 16): one pass fewer there than 12-bit digits, and the
+// 65,536 counters still fit in the core's cache. Every digit is counted in one pass over `v`,
+// and a pass is skipped where all keys share its digit.
+template <class T, class KeyOf>
+void radix_sort_by(std::vector<T>& v, int bits, KeyOf key_of) {
+  const int passes = (bits + 15) / 16;
+  if (passes == 0) return;
+  const int digit_bits = (bits + passes - 1) / passes;
+  const size_t buckets = size_t{1} << digit_bits;
+  std::vector<size_t> count(buckets * static_cast<size_t>(passes), 0);
+  for (const T& x : v)
+    for (int d = 0; d < passes; ++d) ++count[d * buckets + ((key_of(x) >> (d * digit_bits)) & (buckets - 1))];
+  std::vector<T> tmp(v.size());
   for (int d = 0; d < passes; ++d) {
-    size_t* c = count.data() + d * kBuckets;
-    if (std::any_of(c, c + kBuckets, [&](size_t n) { return n == v.size(); })) continue;
-    for (size_t i = 0, sum = 0; i < kBuckets; ++i) sum += std::exchange(c[i], sum);
-    for (const KeyCount& x : v) tmp[c[(x.key >> (d * kDigitBits)) & (kBuckets - 1)]++] = x;
+    size_t* c = count.data() + d * buckets;
+    if (std::any_of(c, c + buckets, [&](size_t n) { return n == v.size(); })) continue;
+    for (size_t i = 0, sum = 0; i < buckets; ++i) sum += std::exchange(c[i], sum);
+    for (const T& x : v) tmp[c[(key_of(x) >> (d * digit_bits)) & (buckets - 1)]++] = x;
     v.swap(tmp);
   }
-  for (KeyCount& x : v) x.key = layout.packed(x.key);
+}
+
+// Sorts keys by their packed key, through their tight form.
+void radix_sort(std::vector<KeyCount>& v) {
+  uint64_t a = 0, b = 0, p = 0;
+  for (const KeyCount& x : v) a |= key_a(x.key), b |= key_b(x.key), p |= key_p(x.key);
+  const TightLayout layout(a, b, p, 0);
+  for (KeyCount& x : v) x.key = layout.tight(key_a(x.key), key_b(x.key), key_p(x.key), 0);
+  radix_sort_by(v, layout.bits, [](const KeyCount& x) { return x.key; });
+  for (KeyCount& x : v) x.key = pack(layout.a(x.key), layout.b(x.key), layout.p(x.key));
+}
+
+// A relationship counted once, as one word: the pair key's fields (a < 2^23) and, in the lowest
+// bit, whether a is the subject. A source's rows are sorted as these 8-byte words, a third of
+// the bytes a 24-byte KeyCount moves, and become KeyCounts once summed.
+struct RowWord {
+  static constexpr uint32_t kMaxA = 1u << 23;
+  static uint64_t of(uint32_t s, uint32_t o, uint32_t p) {
+    const uint32_t a = std::min(s, o), b = std::max(s, o);
+    return (static_cast<uint64_t>(a) << 41) | (static_cast<uint64_t>(b) << 17) | (static_cast<uint64_t>(p) << 1) |
+           (s < o ? 1 : 0);
+  }
+  static uint32_t a(uint64_t w) { return static_cast<uint32_t>(w >> 41); }
+  static uint32_t b(uint64_t w) { return static_cast<uint32_t>((w >> 17) & 0xffffff); }
+  static uint32_t p(uint64_t w) { return static_cast<uint32_t>((w >> 1) & 0xffff); }
+};
+
+// The row words sorted and summed: one KeyCount a key, in key order.
+std::vector<KeyCount> sum_row_words(std::vector<uint64_t>& words) {
+  uint64_t a = 0, b = 0, p = 0;
+  for (uint64_t w : words) a |= RowWord::a(w), b |= RowWord::b(w), p |= RowWord::p(w);
+  const TightLayout layout(a, b, p, 1);
+  for (uint64_t& w : words) w = layout.tight(RowWord::a(w), RowWord::b(w), RowWord::p(w), w & 1);
+  radix_sort_by(words, layout.bits, [](uint64_t w) { return w; });
+  std::vector<KeyCount> out;
+  for (size_t i = 0; i < words.size();) {
+    const uint64_t key = words[i] >> 1;
+    KeyCount kc{pack(layout.a(words[i]), layout.b(words[i]), layout.p(words[i])), 0, 0};
+    for (; i < words.size() && words[i] >> 1 == key; ++i) ++kc.count, kc.forward += layout.low(words[i]);
+    out.push_back(kc);
+  }
+  return out;
 }
 
 // Sums equal neighbours of sorted keys into one.
@@ -109,6 +147,20 @@ void sum_equal_neighbours(std::vector<KeyCount>& v) {
       v[out++] = v[i];
   }
   v.resize(out);
+}
+
+// Sorted, summed keys and `more` (the same) in one, summed: the same as sorting and summing both.
+void merge_keys(std::vector<KeyCount>& into, std::vector<KeyCount>&& more) {
+  if (more.empty()) return;
+  if (into.empty()) {
+    into = std::move(more);
+    return;
+  }
+  std::vector<KeyCount> keys(into.size() + more.size());
+  std::merge(into.begin(), into.end(), more.begin(), more.end(), keys.begin(),
+             [](const KeyCount& a, const KeyCount& b) { return a.key < b.key; });
+  sum_equal_neighbours(keys);
+  into.swap(keys);
 }
 
 // Sorts and sums equal keys.
@@ -260,7 +312,7 @@ struct SourceCounts {
 class Counter {
  public:
   Counter(GraphBuildSummary& summary, size_t expected_rows) : summary_(summary) {
-    out_.keys.reserve(expected_rows);  // growing a 36 MB vector by doubling costs page faults
+    row_words_.reserve(expected_rows);  // growing a vector by doubling costs page faults
   }
 
   // Counts one relationship with multiplicity `n` between two categories (ids or markers).
@@ -290,12 +342,17 @@ class Counter {
       return;
     }
     if (p >= kMaxPredicates) throw Error("more than 65,536 distinct counted predicates: not supported");
-    out_.keys.push_back(KeyCount{pack(s, o, p), n, s < o ? n : 0});
+    if (n == 1 && std::min(s, o) < RowWord::kMaxA)
+      row_words_.push_back(RowWord::of(s, o, p));
+    else
+      out_.keys.push_back(KeyCount{pack(s, o, p), n, s < o ? n : 0});
     summary_.counted += n;
   }
 
   SourceCounts finish() {
     sort_and_sum(out_.keys);
+    merge_keys(out_.keys, sum_row_words(row_words_));
+    row_words_ = {};
     return std::move(out_);
   }
 
@@ -303,18 +360,15 @@ class Counter {
   // finished one. Integer sums do not depend on the order, so the result is that of one Counter
   // over both's rows.
   static void merge(SourceCounts& into, SourceCounts&& part) {
-    std::vector<KeyCount> keys(into.keys.size() + part.keys.size());
-    std::merge(into.keys.begin(), into.keys.end(), part.keys.begin(), part.keys.end(), keys.begin(),
-               [](const KeyCount& a, const KeyCount& b) { return a.key < b.key; });
-    sum_equal_neighbours(keys);
-    into.keys.swap(keys);
+    merge_keys(into.keys, std::move(part.keys));
     if (part.frequency.size() > into.frequency.size()) into.frequency.resize(part.frequency.size(), 0);
     for (size_t c = 0; c < part.frequency.size(); ++c) into.frequency[c] += part.frequency[c];
   }
 
  private:
   GraphBuildSummary& summary_;
-  SourceCounts out_;
+  SourceCounts out_;                 // keys counted n > 1 times at once, or with large ids
+  std::vector<uint64_t> row_words_;  // the rest, one RowWord a relationship
 };
 
 // One piece of the rows, counted on its own: its share of the summary and its counts.
