@@ -128,6 +128,7 @@ std::vector<KeyCount> sum_row_words(std::vector<uint64_t>& words) {
   for (uint64_t& w : words) w = layout.tight(RowWord::a(w), RowWord::b(w), RowWord::p(w), w & 1);
   radix_sort_by(words, layout.bits, [](uint64_t w) { return w; });
   std::vector<KeyCount> out;
+  out.reserve(words.size());  // at most one key a word; the pages not written are never touched
   for (size_t i = 0; i < words.size();) {
     const uint64_t key = words[i] >> 1;
     KeyCount kc{pack(layout.a(words[i]), layout.b(words[i]), layout.p(words[i])), 0, 0};
@@ -198,7 +199,7 @@ class Vocabulary {
   std::vector<uint32_t> categories(const StringInterner& names, size_t threads) {
     std::vector<uint32_t> todo;
     for (uint32_t i = 0; i < names.size(); ++i)
-      if (name_cache_.find(std::string(names.str(i))) == name_cache_.end()) todo.push_back(i);
+      if (name_cache_.find(names.str(i)) == name_cache_.end()) todo.push_back(i);
     std::vector<std::string> canonical(todo.size());
     threads = std::clamp<size_t>(todo.size() / 4096, 1, threads);
     auto work = [&](size_t k) {
@@ -227,7 +228,7 @@ class Vocabulary {
 
   // A canonical predicate's id, kEmpty, or kNotCounted.
   uint32_t predicate(std::string_view raw, uint64_t occurrences) {
-    auto it = pred_cache_.find(std::string(raw));
+    auto it = pred_cache_.find(raw);
     uint32_t id;
     if (it != pred_cache_.end()) {
       id = it->second;
@@ -273,7 +274,7 @@ class Vocabulary {
   // The id of `raw`, from the cache or from category_id(canonical()), counting its occurrences.
   template <class Canonical>
   uint32_t category(std::string_view raw, uint64_t occurrences, Canonical&& canonical) {
-    auto it = name_cache_.find(std::string(raw));
+    auto it = name_cache_.find(raw);
     uint32_t id;
     if (it != name_cache_.end()) {
       id = it->second;
@@ -299,7 +300,12 @@ class Vocabulary {
   const PredicateSelection& selection_;
   const std::set<std::string>* restrict_to_;
   StringInterner category_ids_, predicate_ids_;
-  std::unordered_map<std::string, uint32_t> name_cache_, pred_cache_;
+  // Raw string -> id, looked up by string_view without first copying the name into a string.
+  struct ViewHash {
+    using is_transparent = void;
+    size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+  };
+  std::unordered_map<std::string, uint32_t, ViewHash, std::equal_to<>> name_cache_, pred_cache_;
   std::vector<std::unordered_map<std::string, uint64_t>> raw_names_, raw_predicates_;
 };
 

@@ -417,7 +417,9 @@ class VgStreamReader {
     if (source.offset_note().empty()) {
       // Visual Genome averages about 310 bytes per relationship; reserving up front saves the
       // page faults and copies of growing a 45 MB vector (plain files only: compressed sizes lie).
-      table.rows.reserve(table.rows.size() + source.progress_total() / 280 / threads_);
+      // The first table gets room for every thread's rows, which are appended to it at the end:
+      // growing it then copied its 22 MB (untouched capacity costs no memory).
+      table.rows.reserve(table.rows.size() + source.progress_total() / 280);
       for (auto& t : partial_) t.rows.reserve(source.progress_total() / 280 / threads_);
     }
     if (!options.progress) progress_.set_enabled(false);
