@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <future>
 #include <set>
 #include <thread>
 #include <unordered_map>
@@ -181,6 +182,40 @@ std::set<std::string> read_vocabulary(const std::string& path, const names::Name
   return vocab;
 }
 
+// The canonical forms of the strings of an interner that a cache did not hold, by string id.
+struct NewForms {
+  std::vector<uint32_t> ids;       // ascending
+  std::vector<std::string> forms;  // forms[j] is ids[j]'s
+  size_t next = 0;
+
+  // The form of string `i`, asked for in ascending order of the ids that have one.
+  std::string take(uint32_t i) {
+    if (next >= ids.size() || ids[next] != i) throw Error("internal: a canonical form asked for out of order");
+    return std::move(forms[next++]);
+  }
+};
+
+// The canonical forms of the strings of `raw` that `cache` does not hold, worked out on up to
+// `threads` threads (canonical() must be safe to call at once: the normalisers are const, and
+// WordNet's maps read-only).
+template <class Cache, class Canonical>
+NewForms new_forms(const StringInterner& raw, const Cache& cache, size_t threads, Canonical canonical) {
+  NewForms out;
+  for (uint32_t i = 0; i < raw.size(); ++i)
+    if (cache.find(raw.str(i)) == cache.end()) out.ids.push_back(i);
+  out.forms.resize(out.ids.size());
+  threads = std::clamp<size_t>(out.ids.size() / 4096, 1, threads);
+  auto work = [&](size_t k) {
+    for (size_t j = out.ids.size() * k / threads; j < out.ids.size() * (k + 1) / threads; ++j)
+      out.forms[j] = canonical(raw.str(out.ids[j]));
+  };
+  std::vector<std::thread> pool;
+  for (size_t k = 1; k < threads; ++k) pool.emplace_back(work, k);
+  work(0);
+  for (auto& t : pool) t.join();
+  return out;
+}
+
 // Global category and predicate dictionaries shared by all sources, plus what the reports need
 // (which raw strings merged where).
 class Vocabulary {
@@ -197,25 +232,20 @@ class Vocabulary {
   // new names' canonical forms worked out on `threads` threads first: at full scale the 40,000
   // names' WordNet lookups were a tenth of a build, on one core.
   std::vector<uint32_t> categories(const StringInterner& names, size_t threads) {
-    std::vector<uint32_t> todo;
-    for (uint32_t i = 0; i < names.size(); ++i)
-      if (name_cache_.find(names.str(i)) == name_cache_.end()) todo.push_back(i);
-    std::vector<std::string> canonical(todo.size());
-    threads = std::clamp<size_t>(todo.size() / 4096, 1, threads);
-    auto work = [&](size_t k) {
-      for (size_t j = todo.size() * k / threads; j < todo.size() * (k + 1) / threads; ++j)
-        canonical[j] = names_.canonical(names.str(todo[j]));  // const, and WordNet's maps are read-only
-    };
-    std::vector<std::thread> pool;
-    for (size_t k = 1; k < threads; ++k) pool.emplace_back(work, k);
-    work(0);
-    for (auto& t : pool) t.join();
+    NewForms forms = new_forms(names, name_cache_, threads, [this](std::string_view s) { return names_.canonical(s); });
     std::vector<uint32_t> ids(names.size());
-    for (uint32_t i = 0, j = 0; i < names.size(); ++i) {
-      const bool computed = j < todo.size() && todo[j] == i;
-      ids[i] = category(names.str(i), names.count(i), [&] { return std::move(canonical[j]); });
-      j += computed ? 1 : 0;
-    }
+    for (uint32_t i = 0; i < names.size(); ++i)
+      ids[i] = category(names.str(i), names.count(i), [&] { return forms.take(i); });
+    return ids;
+  }
+
+  // predicate(preds.str(i), preds.count(i)) for every i, in order, the new forms worked out on
+  // `threads` threads first, as categories() does.
+  std::vector<uint32_t> predicates(const StringInterner& preds, size_t threads) {
+    NewForms forms = new_forms(preds, pred_cache_, threads, [this](std::string_view s) { return preds_.canonical(s); });
+    std::vector<uint32_t> ids(preds.size());
+    for (uint32_t i = 0; i < preds.size(); ++i)
+      ids[i] = predicate(preds.str(i), preds.count(i), [&] { return forms.take(i); });
     return ids;
   }
 
@@ -228,23 +258,7 @@ class Vocabulary {
 
   // A canonical predicate's id, kEmpty, or kNotCounted.
   uint32_t predicate(std::string_view raw, uint64_t occurrences) {
-    auto it = pred_cache_.find(raw);
-    uint32_t id;
-    if (it != pred_cache_.end()) {
-      id = it->second;
-    } else {
-      std::string c = preds_.canonical(raw);
-      if (c.empty())
-        id = kEmpty;
-      else if (!selection_.counts(c))
-        id = kNotCounted;
-      else
-        id = predicate_ids_.intern(c);
-      if (id < kNotCounted && id >= raw_predicates_.size()) raw_predicates_.resize(id + 1);
-      pred_cache_.emplace(std::string(raw), id);
-    }
-    if (id < kNotCounted) raw_predicates_[id][std::string(raw)] += occurrences;
-    return id;
+    return predicate(raw, occurrences, [&] { return preds_.canonical(raw); });
   }
 
   // Pair tables carry no predicate: they count under "(any)", whatever the selection.
@@ -271,6 +285,28 @@ class Vocabulary {
   uint64_t distinct_raw_predicates() const { return pred_cache_.size(); }
 
  private:
+  // The id of `raw`, from the cache or from canonical(), counting its occurrences.
+  template <class Canonical>
+  uint32_t predicate(std::string_view raw, uint64_t occurrences, Canonical&& canonical) {
+    auto it = pred_cache_.find(raw);
+    uint32_t id;
+    if (it != pred_cache_.end()) {
+      id = it->second;
+    } else {
+      std::string c = canonical();
+      if (c.empty())
+        id = kEmpty;
+      else if (!selection_.counts(c))
+        id = kNotCounted;
+      else
+        id = predicate_ids_.intern(c);
+      if (id < kNotCounted && id >= raw_predicates_.size()) raw_predicates_.resize(id + 1);
+      pred_cache_.emplace(std::string(raw), id);
+    }
+    if (id < kNotCounted) raw_predicates_[id][std::string(raw)] += occurrences;
+    return id;
+  }
+
   // The id of `raw`, from the cache or from category_id(canonical()), counting its occurrences.
   template <class Canonical>
   uint32_t category(std::string_view raw, uint64_t occurrences, Canonical&& canonical) {
@@ -435,9 +471,7 @@ SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabula
 
   // Normalise each distinct string once; rows then only look ids up.
   const std::vector<uint32_t> name_cat = vocab.categories(table.names, vg_threads(opt.threads));
-  std::vector<uint32_t> pred_id(table.predicates.size());
-  for (uint32_t i = 0; i < table.predicates.size(); ++i)
-    pred_id[i] = vocab.predicate(table.predicates.str(i), table.predicates.count(i));
+  const std::vector<uint32_t> pred_id = vocab.predicates(table.predicates, vg_threads(opt.threads));
   SourceCounts counts;
   if (opt.category_key == GraphBuildOptions::CategoryKey::kSynset) {
     // Synset keys intern categories as they go (the vocabulary changes): one thread.
@@ -860,9 +894,11 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
   g.split = make_link_split(g, opt.split_train, opt.split_val, opt.split_test, opt.seed);
   g.metadata_json = graph_metadata_json(opt, summary, norm.selection);
 
-  // Reports of what merged where.
+  // Reports of what merged where, side by side (each formats tens of thousands of lines).
+  std::future<std::string> predicates_tsv =
+      std::async(std::launch::async, [&] { return predicates_report(g, vocab, numbering, merged.keys); });
   result.categories_tsv = categories_report(g, vocab, numbering, summary);
-  result.predicates_tsv = predicates_report(g, vocab, numbering, merged.keys);
+  result.predicates_tsv = predicates_tsv.get();
   summary.total_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
   return result;
 }
