@@ -72,37 +72,60 @@ struct TightLayout {
   uint64_t low(uint64_t t) const { return t & low_mask(low_bits); }
 };
 
+// fn(k) for k in [0, parts), on threads of their own but for part 0, which runs here.
+template <class Fn>
+void on_threads(size_t parts, Fn fn) {
+  std::vector<std::thread> pool;
+  for (size_t k = 1; k < parts; ++k) pool.emplace_back(fn, k);
+  fn(0);
+  for (auto& t : pool) t.join();
+}
+
 // LSD radix sort of `v` by the low `bits` bits of key_of(x): a few linear passes instead of an
 // O(n log n) comparison sort over millions. As few passes as digits of at most 16 bits allow,
 // the digits balanced (47 bits: three of 16): one pass fewer there than 12-bit digits, and the
-// 65,536 counters still fit in the core's cache. Every digit is counted in one pass over `v`,
-// and a pass is skipped where all keys share its digit.
+// 65,536 counters still fit in the core's cache. A pass is skipped where all keys share its
+// digit. On `threads` threads each pass counts and scatters contiguous parts of `v`, part k's
+// keys of a digit placed after part k-1's: stable, so the same order as on one.
 template <class T, class KeyOf>
-void radix_sort_by(std::vector<T>& v, int bits, KeyOf key_of) {
+void radix_sort_by(std::vector<T>& v, int bits, KeyOf key_of, size_t threads = 1) {
   const int passes = (bits + 15) / 16;
   if (passes == 0) return;
   const int digit_bits = (bits + passes - 1) / passes;
-  const size_t buckets = size_t{1} << digit_bits;
-  std::vector<size_t> count(buckets * static_cast<size_t>(passes), 0);
-  for (const T& x : v)
-    for (int d = 0; d < passes; ++d) ++count[d * buckets + ((key_of(x) >> (d * digit_bits)) & (buckets - 1))];
-  std::vector<T> tmp(v.size());
+  const size_t buckets = size_t{1} << digit_bits, n = v.size();
+  threads = std::clamp<size_t>(n >> 18, 1, threads);  // a part of at least 256k keys
+  std::vector<size_t> count(threads * buckets);
+  std::vector<T> tmp(n);
   for (int d = 0; d < passes; ++d) {
-    size_t* c = count.data() + d * buckets;
-    if (std::any_of(c, c + buckets, [&](size_t n) { return n == v.size(); })) continue;
-    for (size_t i = 0, sum = 0; i < buckets; ++i) sum += std::exchange(c[i], sum);
-    for (const T& x : v) tmp[c[(key_of(x) >> (d * digit_bits)) & (buckets - 1)]++] = x;
+    const auto digit = [&](const T& x) { return (key_of(x) >> (d * digit_bits)) & (buckets - 1); };
+    on_threads(threads, [&](size_t k) {
+      size_t* c = count.data() + k * buckets;
+      std::fill(c, c + buckets, 0);
+      for (size_t i = n * k / threads; i < n * (k + 1) / threads; ++i) ++c[digit(v[i])];
+    });
+    bool one_digit = false;
+    for (size_t b = 0, sum = 0; b < buckets; ++b) {
+      const size_t before = sum;
+      for (size_t k = 0; k < threads; ++k) sum += std::exchange(count[k * buckets + b], sum);
+      one_digit = one_digit || sum - before == n;
+    }
+    if (one_digit) continue;
+    on_threads(threads, [&](size_t k) {
+      size_t* c = count.data() + k * buckets;
+      for (size_t i = n * k / threads; i < n * (k + 1) / threads; ++i) tmp[c[digit(v[i])]++] = v[i];
+    });
     v.swap(tmp);
   }
 }
 
 // Sorts keys by their packed key, through their tight form.
-void radix_sort(std::vector<KeyCount>& v) {
+void radix_sort(std::vector<KeyCount>& v, size_t threads = 1) {
   uint64_t a = 0, b = 0, p = 0;
   for (const KeyCount& x : v) a |= key_a(x.key), b |= key_b(x.key), p |= key_p(x.key);
   const TightLayout layout(a, b, p, 0);
   for (KeyCount& x : v) x.key = layout.tight(key_a(x.key), key_b(x.key), key_p(x.key), 0);
-  radix_sort_by(v, layout.bits, [](const KeyCount& x) { return x.key; });
+  radix_sort_by(
+      v, layout.bits, [](const KeyCount& x) { return x.key; }, threads);
   for (KeyCount& x : v) x.key = pack(layout.a(x.key), layout.b(x.key), layout.p(x.key));
 }
 
@@ -205,14 +228,10 @@ NewForms new_forms(const StringInterner& raw, const Cache& cache, size_t threads
     if (cache.find(raw.str(i)) == cache.end()) out.ids.push_back(i);
   out.forms.resize(out.ids.size());
   threads = std::clamp<size_t>(out.ids.size() / 4096, 1, threads);
-  auto work = [&](size_t k) {
+  on_threads(threads, [&](size_t k) {
     for (size_t j = out.ids.size() * k / threads; j < out.ids.size() * (k + 1) / threads; ++j)
       out.forms[j] = canonical(raw.str(out.ids[j]));
-  };
-  std::vector<std::thread> pool;
-  for (size_t k = 1; k < threads; ++k) pool.emplace_back(work, k);
-  work(0);
-  for (auto& t : pool) t.join();
+  });
   return out;
 }
 
@@ -426,17 +445,13 @@ struct CountPiece {
 SourceCounts count_rows_in_pieces(const std::vector<RawRelationship>& rows, const std::vector<uint32_t>& name_cat,
                                   const std::vector<uint32_t>& pred_id, size_t pieces, GraphBuildSummary& summary) {
   std::vector<CountPiece> part(pieces);
-  auto count = [&](size_t k) {
+  on_threads(pieces, [&](size_t k) {
     const size_t begin = rows.size() * k / pieces, end = rows.size() * (k + 1) / pieces;
     Counter counter(part[k].summary, end - begin);
     for (size_t i = begin; i < end; ++i)
       counter.add(name_cat[rows[i].subject], name_cat[rows[i].object], pred_id[rows[i].predicate], 1);
     part[k].counts = counter.finish();
-  };
-  std::vector<std::thread> threads;
-  for (size_t k = 1; k < pieces; ++k) threads.emplace_back(count, k);
-  count(0);
-  for (auto& t : threads) t.join();
+  });
   for (size_t k = 1; k < pieces; ++k) Counter::merge(part[0].counts, std::move(part[k].counts));
   for (const CountPiece& p : part) {
     summary.skipped.merge(p.summary.skipped);
@@ -759,7 +774,7 @@ GraphNumbering number_by_name(const Vocabulary& vocab, const std::vector<uint64_
 }
 
 // Re-keys in the new numbering, dropping rare categories, and sorts again.
-void renumber_keys(std::vector<KeyCount>& keys, const GraphNumbering& n, GraphBuildSummary& summary) {
+void renumber_keys(std::vector<KeyCount>& keys, const GraphNumbering& n, GraphBuildSummary& summary, size_t threads) {
   size_t out = 0;
   for (const KeyCount& kc : keys) {
     const uint32_t a = n.cat_new[key_a(kc.key)], b = n.cat_new[key_b(kc.key)];
@@ -770,7 +785,7 @@ void renumber_keys(std::vector<KeyCount>& keys, const GraphNumbering& n, GraphBu
     keys[out++] = rekeyed(a, b, n.pred_new[key_p(kc.key)], kc);
   }
   keys.resize(out);
-  radix_sort(keys);
+  radix_sort(keys, threads);
 }
 
 void add_nodes(CooccurrenceGraph& g, const Vocabulary& vocab, const GraphNumbering& n,
@@ -885,7 +900,7 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
   MergedCounts merged =
       merge_sources(per_source, vocab.num_categories(), opt.merge == GraphBuildOptions::MergePolicy::kMax);
   const GraphNumbering numbering = number_by_name(vocab, merged.frequency, opt.min_category_count, extra);
-  renumber_keys(merged.keys, numbering, summary);
+  renumber_keys(merged.keys, numbering, summary, vg_threads(opt.threads));
 
   CooccurrenceGraph& g = result.graph;
   add_nodes(g, vocab, numbering, merged.frequency);
