@@ -232,14 +232,33 @@ WordNet::WordNet() {
     const size_t nl = index.find('\n', start);
     start = nl == std::string_view::npos ? index.size() : nl + 1;
   }
-  index_.text = index.substr(start);
-  index_.starts = line_starts(index_.text);
-  exceptions_.text = exceptions;
-  exceptions_.starts = line_starts(exceptions);
+  index_.index(index.substr(start));
+  exceptions_.index(exceptions);
   if (index_.starts.size() < 1000 || index_.find("dog").empty())
     throw Error("WordNet: " + dir + "/index.noun looks empty or damaged");
   data_path_ = dir + "/data.noun";
   data_ = map_whole_file(data_path_);  // optional: only synset() needs it, and says so
+}
+
+namespace {
+
+// The first 8 bytes of `word`, big-endian, zero-padded (words hold no NUL, so a shorter word's
+// padding orders it before its extensions, as string comparison does).
+uint64_t word_prefix(std::string_view word) {
+  uint64_t p = 0;
+  for (size_t i = 0; i < 8; ++i) p = p << 8 | (i < word.size() ? static_cast<unsigned char>(word[i]) : 0);
+  return p;
+}
+
+std::string_view first_word(std::string_view line) { return line.substr(0, line.find(' ')); }
+
+}  // namespace
+
+void WordNet::SortedLines::index(std::string_view file_text) {
+  text = file_text;
+  starts = line_starts(text);
+  prefixes.resize(starts.size());
+  for (size_t k = 0; k < starts.size(); ++k) prefixes[k] = word_prefix(first_word(text.substr(starts[k], 64)));
 }
 
 std::string_view WordNet::SortedLines::find(std::string_view key) const {
@@ -247,13 +266,20 @@ std::string_view WordNet::SortedLines::find(std::string_view key) const {
     const size_t b = starts[k], e = k + 1 < starts.size() ? starts[k + 1] - 1 : text.size();
     return text.substr(b, e - b);
   };
+  const uint64_t key_prefix = word_prefix(key);
   size_t lo = 0, hi = starts.size();
   while (lo < hi) {
     const size_t mid = lo + (hi - lo) / 2;
-    const std::string_view line = line_at(mid);
-    const std::string_view word = line.substr(0, line.find(' '));
-    if (word == key) return line;
-    if (word < key)
+    bool less;  // the line's word before the key
+    if (prefixes[mid] != key_prefix) {
+      less = prefixes[mid] < key_prefix;
+    } else {
+      const std::string_view line = line_at(mid);
+      const std::string_view word = first_word(line);
+      if (word == key) return line;
+      less = word < key;
+    }
+    if (less)
       lo = mid + 1;
     else
       hi = mid;

@@ -92,8 +92,13 @@ class WordNet {
   WordNet();
   int tagged_count(const std::string& lemma) const;  // -1 when not a noun lemma
   struct SortedLines {
-    std::string_view text;                                     // the mapped file (index.noun from its first lemma line)
-    std::vector<uint32_t> starts;                              // where each line starts: the binary search's probes
+    std::string_view text;         // the mapped file (index.noun from its first lemma line)
+    std::vector<uint32_t> starts;  // where each line starts: the binary search's probes
+    // Each line's first word's first 8 bytes, big-endian and zero-padded: compared as numbers
+    // they order as the words do, so most probes decide without reading the mapped text (two
+    // cache misses a probe became one; a name's lookups were most of its canonical form).
+    std::vector<uint64_t> prefixes;
+    void index(std::string_view file_text);                    // sets text, starts and prefixes
     std::string_view find(std::string_view first_word) const;  // that line, or empty
   };
   SortedLines index_, exceptions_;
