@@ -5,7 +5,9 @@
 
 #include "gnnav/common/error.h"
 
-#if defined(__SSE2__)
+#if defined(__AVX2__) || defined(__PCLMUL__)
+#include <immintrin.h>
+#elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
@@ -22,29 +24,65 @@ std::string describe(char c) {
   return std::string("byte 0x") + hex[u >> 4] + hex[u & 15];
 }
 
-#if defined(__SSE2__)
-// Bit i of the result is set when byte i of the 64-byte block equals `c` (after OR-ing `fold`
-// into every byte, which lets one compare catch '{' and '[' together: they differ by 0x20).
-inline uint64_t match(const __m128i v[4], char c, char fold) {
+#if defined(__AVX2__) || defined(__SSE2__)
+// 64 bytes in vector registers: two of AVX2's 32-byte registers, or four of SSE2's.
+#if defined(__AVX2__)
+struct Block {
+  __m256i v[2];
+  explicit Block(const char* p)
+      : v{_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)),
+          _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + 32))} {}
+};
+
+// Bit i of the result is set when byte i of the block equals `c` (after OR-ing `fold` into
+// every byte, which lets one compare catch '{' and '[' together: they differ by 0x20).
+inline uint64_t match(const Block& b, char c, char fold) {
+  const __m256i t = _mm256_set1_epi8(c), f = _mm256_set1_epi8(fold);
+  const auto half = [&](__m256i v) {
+    return static_cast<uint64_t>(
+        static_cast<uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_or_si256(v, f), t))));
+  };
+  return half(b.v[0]) | half(b.v[1]) << 32;
+}
+#else
+struct Block {
+  __m128i v[4];
+  explicit Block(const char* p) {
+    for (int k = 0; k < 4; ++k) v[k] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * k));
+  }
+};
+
+inline uint64_t match(const Block& b, char c, char fold) {
   const __m128i t = _mm_set1_epi8(c), f = _mm_set1_epi8(fold);
   uint64_t m = 0;
   for (int k = 0; k < 4; ++k)
-    m |= static_cast<uint64_t>(static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_or_si128(v[k], f), t))))
+    m |= static_cast<uint64_t>(static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_or_si128(b.v[k], f), t))))
          << (16 * k);
   return m;
 }
+#endif
 
-// Population count without relying on the POPCNT instruction, which the portable x86-64
-// baseline lacks (std::popcount would become a library call here).
+// Population count: the POPCNT instruction where the build has it (x86-64-v2 and later), else
+// without it (std::popcount would become a library call on the x86-64 baseline).
 inline uint64_t count_bits(uint64_t x) {
+#if defined(__POPCNT__)
+  return static_cast<uint64_t>(std::popcount(x));
+#else
   x = x - ((x >> 1) & 0x5555555555555555ull);
   x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
   x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0full;
   return (x * 0x0101010101010101ull) >> 56;
+#endif
 }
 
 // Bit i = XOR of bits 0..i: 1 from an opening quote up to (not including) its closing quote.
+// A carry-less multiply by all ones computes it in one instruction (the dataset library is
+// built with PCLMULQDQ, dataset/CMakeLists.txt), else six shifts.
 inline uint64_t prefix_xor(uint64_t x) {
+#if defined(__PCLMUL__)
+  return static_cast<uint64_t>(
+      _mm_cvtsi128_si64(_mm_clmulepi64_si128(_mm_set_epi64x(0, static_cast<int64_t>(x)), _mm_set1_epi8(-1), 0)));
+#else
   x ^= x << 1;
   x ^= x << 2;
   x ^= x << 4;
@@ -52,6 +90,7 @@ inline uint64_t prefix_xor(uint64_t x) {
   x ^= x << 16;
   x ^= x << 32;
   return x;
+#endif
 }
 #endif
 
@@ -126,7 +165,7 @@ void JsonArraySplitter::scalar(const char* data, size_t from, size_t to, uint64_
 
 void JsonArraySplitter::scan(const char* data, size_t len, uint64_t offset, const ElementFn& on_element) {
   size_t i = 0;
-#if defined(__SSE2__)
+#if defined(__AVX2__) || defined(__SSE2__)
   while (i + 64 <= len) {
     if (phase_ != Phase::kInArray || escaped_) {
       // Outside the array every byte matters; after a backslash the next byte is special.
@@ -135,8 +174,7 @@ void JsonArraySplitter::scan(const char* data, size_t len, uint64_t offset, cons
       i = stop;
       continue;
     }
-    __m128i v[4];
-    for (int k = 0; k < 4; ++k) v[k] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + i + 16 * k));
+    const Block v(data + i);
     const uint64_t backslash = match(v, '\\', 0);
     if (backslash != 0) {
       scalar(data, i, i + 64, offset, on_element);

@@ -62,6 +62,23 @@ TEST(JsonArraySplitter, SameResultForAnyChunking) {
   }
 }
 
+TEST(JsonArraySplitter, StringsAcrossBlocksWithoutEscapes) {
+  // No backslash, so every full block takes the vector path: strings holding brackets and commas
+  // that open in one 64-byte block and close in a later one must carry the in-string state.
+  std::string text = "[";
+  Rng rng(11);
+  for (int i = 0; i < 400; ++i) {
+    if (i) text += ",";
+    text += R"({"n": ")" + std::string(rng.below(90), ',') + R"(]}[{", "x": [1, {"y": "}"}, )" + std::to_string(i) +
+            R"(], "z": ")" + std::string(rng.below(130), '{') + "\"}";
+  }
+  text += "]";
+  const auto reference = split(text, {1});  // byte by byte: the scalar path alone
+  ASSERT_EQ(reference.size(), 400u);
+  for (std::vector<size_t> chunks : {std::vector<size_t>{text.size()}, {64}, {65, 3}, {4096}})
+    EXPECT_EQ(split(text, chunks), reference) << "chunk size " << chunks[0];
+}
+
 TEST(JsonArraySplitter, EmptyArrayGivesOneBlankRangeAtClose) {
   auto p = split("  [ \n ]  ", {100});
   ASSERT_EQ(p.size(), 1u);

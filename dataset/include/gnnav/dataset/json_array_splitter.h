@@ -6,8 +6,10 @@
 // be larger than the file itself), and the iterate_many of Debian 12's simdjson 3.0.1 cannot
 // stream the comma-separated elements of an array. So this scanner only tracks what it must,
 // string state and bracket depth, and hands each element's byte range to simdjson, which does
-// the real validation. On x86-64 it looks at 64 bytes at a time with SSE2 and skips every block
-// that cannot hold a top-level comma; blocks with backslashes take the byte-wise path.
+// the real validation. On x86-64 it looks at 64 bytes at a time (AVX2's compares, a carry-less
+// multiply for the string mask and POPCNT in the default x86-64-v3 build; SSE2 in a baseline
+// one) and skips every block that cannot hold a top-level comma; blocks with backslashes take
+// the byte-wise path. It runs on the thread the parsers wait for, so its speed is wall time.
 //
 // It checks the top-level shape only ('[' first, elements separated by commas, ']' last,
 // nothing after). A range it hands out may still be invalid JSON inside; simdjson says so.
