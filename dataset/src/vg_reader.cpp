@@ -438,7 +438,10 @@ class VgStreamReader {
     };
     while (true) {
       if (len_ == capacity_) make_room();
-      const size_t n = source_.read(buf_.data() + len_, capacity_ - len_);
+      // The buffer fills a step at a time, each step split while the kernel's copy of it is
+      // still in the core's cache (16 MB at once was split from the shared L3); its images are
+      // parsed once it is full.
+      const size_t n = source_.read(buf_.data() + len_, std::min(capacity_ - len_, kSplitStep));
       if (n == 0) break;
       len_ += n;
       const size_t from = static_cast<size_t>(scanned_ - base_);
@@ -449,9 +452,11 @@ class VgStreamReader {
         throw Error(source_.name() + ": " + e.what());
       }
       scanned_ = base_ + len_;
+      if (len_ < capacity_) continue;
       parse_pending();
       progress_.update(source_.progress_done());
     }
+    parse_pending();
     try {
       splitter_.finish(scanned_);
     } catch (const JsonStructureError& e) {
@@ -462,6 +467,7 @@ class VgStreamReader {
   }
 
  private:
+  static constexpr size_t kSplitStep = size_t{1} << 19;  // 512 kB: half of a Zen 4 core's L2
   struct PendingImage {
     size_t begin, end;  // in buf_
     uint64_t index;     // image number in the file
