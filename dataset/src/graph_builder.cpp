@@ -304,41 +304,41 @@ class Vocabulary {
   uint64_t distinct_raw_predicates() const { return pred_cache_.size(); }
 
  private:
+  // Raw string -> id, looked up by string_view without first copying the name into a string.
+  struct ViewHash {
+    using is_transparent = void;
+    size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+  };
+  using RawCache = std::unordered_map<std::string, uint32_t, ViewHash, std::equal_to<>>;
+  using RawCounts = std::unordered_map<std::string, uint64_t>;
+
+  // The id of `raw` from `cache`, or new_id() for a string not seen before (then cached); its
+  // occurrences are counted under the id in `counted` unless the id is a marker (≥ `markers`).
+  template <class NewId>
+  static uint32_t cached_id(RawCache& cache, std::vector<RawCounts>& counted, uint32_t markers, std::string_view raw,
+                            uint64_t occurrences, NewId&& new_id) {
+    auto it = cache.find(raw);
+    const uint32_t id = it != cache.end() ? it->second : cache.emplace(std::string(raw), new_id()).first->second;
+    if (id < markers) counted[id][std::string(raw)] += occurrences;
+    return id;
+  }
+
   // The id of `raw`, from the cache or from canonical(), counting its occurrences.
   template <class Canonical>
   uint32_t predicate(std::string_view raw, uint64_t occurrences, Canonical&& canonical) {
-    auto it = pred_cache_.find(raw);
-    uint32_t id;
-    if (it != pred_cache_.end()) {
-      id = it->second;
-    } else {
-      std::string c = canonical();
-      if (c.empty())
-        id = kEmpty;
-      else if (!selection_.counts(c))
-        id = kNotCounted;
-      else
-        id = predicate_ids_.intern(c);
+    return cached_id(pred_cache_, raw_predicates_, kNotCounted, raw, occurrences, [&] {
+      const std::string c = canonical();
+      const uint32_t id = c.empty() ? kEmpty : !selection_.counts(c) ? kNotCounted : predicate_ids_.intern(c);
       if (id < kNotCounted && id >= raw_predicates_.size()) raw_predicates_.resize(id + 1);
-      pred_cache_.emplace(std::string(raw), id);
-    }
-    if (id < kNotCounted) raw_predicates_[id][std::string(raw)] += occurrences;
-    return id;
+      return id;
+    });
   }
 
   // The id of `raw`, from the cache or from category_id(canonical()), counting its occurrences.
   template <class Canonical>
   uint32_t category(std::string_view raw, uint64_t occurrences, Canonical&& canonical) {
-    auto it = name_cache_.find(raw);
-    uint32_t id;
-    if (it != name_cache_.end()) {
-      id = it->second;
-    } else {
-      id = category_id(canonical());
-      name_cache_.emplace(std::string(raw), id);
-    }
-    if (id < kOutOfVocabulary) raw_names_[id][std::string(raw)] += occurrences;
-    return id;
+    return cached_id(name_cache_, raw_names_, kOutOfVocabulary, raw, occurrences,
+                     [&] { return category_id(canonical()); });
   }
 
   uint32_t category_id(const std::string& canonical) {
@@ -355,13 +355,8 @@ class Vocabulary {
   const PredicateSelection& selection_;
   const std::set<std::string>* restrict_to_;
   StringInterner category_ids_, predicate_ids_;
-  // Raw string -> id, looked up by string_view without first copying the name into a string.
-  struct ViewHash {
-    using is_transparent = void;
-    size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
-  };
-  std::unordered_map<std::string, uint32_t, ViewHash, std::equal_to<>> name_cache_, pred_cache_;
-  std::vector<std::unordered_map<std::string, uint64_t>> raw_names_, raw_predicates_;
+  RawCache name_cache_, pred_cache_;
+  std::vector<RawCounts> raw_names_, raw_predicates_;
 };
 
 // What one source contributes: counts per (pair, predicate) key and per category.
