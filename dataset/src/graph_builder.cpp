@@ -174,17 +174,54 @@ void sum_equal_neighbours(std::vector<KeyCount>& v) {
   v.resize(out);
 }
 
+// Two runs of sorted keys, each with no key twice, merged into `out` with equal keys summed (the
+// first run's element first, as std::merge puts it); returns the end of what was written.
+KeyCount* merge_summing(const KeyCount* a, const KeyCount* a_end, const KeyCount* b, const KeyCount* b_end,
+                        KeyCount* out) {
+  while (a != a_end && b != b_end) {
+    if (a->key < b->key) {
+      *out++ = *a++;
+    } else if (b->key < a->key) {
+      *out++ = *b++;
+    } else {
+      *out = *a++;
+      out->count += b->count, out->forward += b->forward;
+      ++out, ++b;
+    }
+  }
+  out = std::copy(a, a_end, out);
+  return std::copy(b, b_end, out);
+}
+
 // Sorted, summed keys and `more` (the same) in one, summed: the same as sorting and summing both.
-void merge_keys(std::vector<KeyCount>& into, std::vector<KeyCount>&& more) {
+void merge_keys(std::vector<KeyCount>& into, std::vector<KeyCount>&& more, size_t threads) {
   if (more.empty()) return;
   if (into.empty()) {
     into = std::move(more);
     return;
   }
+  // On `threads` threads, part k takes the keys from into's k-th split key up to the next one's,
+  // from both runs, so no key is summed across parts; the parts' outputs are then closed up.
+  const size_t parts = std::clamp<size_t>((into.size() + more.size()) >> 18, 1, threads);
+  std::vector<size_t> a(parts + 1), b(parts + 1);
+  for (size_t k = 0; k <= parts; ++k) {
+    a[k] = into.size() * k / parts;
+    b[k] = k == parts
+               ? more.size()
+               : static_cast<size_t>(std::lower_bound(more.begin(), more.end(), into[a[k]].key,
+                                                      [](const KeyCount& x, uint64_t key) { return x.key < key; }) -
+                                     more.begin());
+  }
+  b[0] = 0;
   std::vector<KeyCount> keys(into.size() + more.size());
-  std::merge(into.begin(), into.end(), more.begin(), more.end(), keys.begin(),
-             [](const KeyCount& a, const KeyCount& b) { return a.key < b.key; });
-  sum_equal_neighbours(keys);
+  std::vector<KeyCount*> ends(parts);
+  on_threads(parts, [&](size_t k) {
+    ends[k] = merge_summing(into.data() + a[k], into.data() + a[k + 1], more.data() + b[k], more.data() + b[k + 1],
+                            keys.data() + a[k] + b[k]);
+  });
+  KeyCount* end = ends[0];
+  for (size_t k = 1; k < parts; ++k) end = std::copy(keys.data() + a[k] + b[k], ends[k], end);
+  keys.resize(static_cast<size_t>(end - keys.data()));
   into.swap(keys);
 }
 
@@ -407,7 +444,7 @@ class Counter {
 
   SourceCounts finish() {
     sort_and_sum(out_.keys);
-    merge_keys(out_.keys, sum_row_words(row_words_));
+    merge_keys(out_.keys, sum_row_words(row_words_), 1);
     row_words_ = {};
     return std::move(out_);
   }
@@ -415,8 +452,8 @@ class Counter {
   // Adds `part`, what another Counter finished (sorted and summed keys), into `into`, another
   // finished one. Integer sums do not depend on the order, so the result is that of one Counter
   // over both's rows.
-  static void merge(SourceCounts& into, SourceCounts&& part) {
-    merge_keys(into.keys, std::move(part.keys));
+  static void merge(SourceCounts& into, SourceCounts&& part, size_t threads) {
+    merge_keys(into.keys, std::move(part.keys), threads);
     if (part.frequency.size() > into.frequency.size()) into.frequency.resize(part.frequency.size(), 0);
     for (size_t c = 0; c < part.frequency.size(); ++c) into.frequency[c] += part.frequency[c];
   }
@@ -447,7 +484,7 @@ SourceCounts count_rows_in_pieces(const std::vector<RawRelationship>& rows, cons
       counter.add(name_cat[rows[i].subject], name_cat[rows[i].object], pred_id[rows[i].predicate], 1);
     part[k].counts = counter.finish();
   });
-  for (size_t k = 1; k < pieces; ++k) Counter::merge(part[0].counts, std::move(part[k].counts));
+  for (size_t k = 1; k < pieces; ++k) Counter::merge(part[0].counts, std::move(part[k].counts), pieces);
   for (const CountPiece& p : part) {
     summary.skipped.merge(p.summary.skipped);
     summary.excluded_vocabulary += p.summary.excluded_vocabulary;
