@@ -251,13 +251,20 @@ class ImageParser {
     b.names.clear();
     b.predicates.clear();
     b.synsets.clear();
-    for (const ImageRecords::Row& r : rows) {
+    b.subject_synsets.resize(rows.size());
+    b.object_synsets.resize(rows.size());
+    // A side's synset goes into the batch, its slot noting where (kNoSynset when it has none).
+    const auto add_synset = [&b](std::string_view syn, uint32_t& slot) {
+      slot = syn.empty() ? RawRelationship::kNoSynset : static_cast<uint32_t>(b.synsets.size());
+      if (!syn.empty()) b.synsets.push_back(syn);
+    };
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const ImageRecords::Row& r = rows[i];
       b.names.insert(b.names.end(), {r.subject, r.object});
       b.predicates.push_back(r.predicate);
-      const std::string_view first = r.object_synset_first ? r.object_synset : r.subject_synset;
-      const std::string_view second = r.object_synset_first ? r.subject_synset : r.object_synset;
-      for (std::string_view syn : {first, second})
-        if (!syn.empty()) b.synsets.push_back(syn);
+      if (r.object_synset_first) add_synset(r.object_synset, b.object_synsets[i]);
+      add_synset(r.subject_synset, b.subject_synsets[i]);
+      if (!r.object_synset_first) add_synset(r.object_synset, b.object_synsets[i]);
     }
     b.name_ids.resize(b.names.size());
     b.predicate_ids.resize(b.predicates.size());
@@ -265,19 +272,9 @@ class ImageParser {
     table_.names.intern_batch(b.names.data(), b.names.size(), b.name_ids.data());
     table_.predicates.intern_batch(b.predicates.data(), b.predicates.size(), b.predicate_ids.data());
     table_.synsets.intern_batch(b.synsets.data(), b.synsets.size(), b.synset_ids.data());
-    b.subject_synsets.resize(rows.size());
-    b.object_synsets.resize(rows.size());
-    size_t next = 0;
-    const auto take = [&](std::string_view syn) {
-      return syn.empty() ? RawRelationship::kNoSynset : b.synset_ids[next++];
-    };
-    for (size_t i = 0; i < rows.size(); ++i) {
-      const ImageRecords::Row& r = rows[i];
-      uint32_t& first = r.object_synset_first ? b.object_synsets[i] : b.subject_synsets[i];
-      uint32_t& second = r.object_synset_first ? b.subject_synsets[i] : b.object_synsets[i];
-      first = take(r.object_synset_first ? r.object_synset : r.subject_synset);
-      second = take(r.object_synset_first ? r.subject_synset : r.object_synset);
-    }
+    for (std::vector<uint32_t>* side : {&b.subject_synsets, &b.object_synsets})
+      for (uint32_t& slot : *side)
+        if (slot != RawRelationship::kNoSynset) slot = b.synset_ids[slot];
   }
 
   void parse_relationship(simdjson::dom::element rv, uint64_t index) {
