@@ -29,6 +29,7 @@ gnnav_library(gnnav_dataset dataset
   src/ondemand_image_reader.cpp
   src/predicates.cpp
   src/string_interner.cpp
+  src/image_queue.cpp
   src/vg_reader.cpp
   ${_gen}/household_relationships.cpp
   ${_gen}/household_aliases.cpp

@@ -14,6 +14,7 @@
 #include "gnnav/dataset/json_array_splitter.h"
 #include "gnnav/dataset/ondemand_image_reader.h"
 #include "gnnav/names/name_normalizer.h"
+#include "image_queue.h"
 #include "ondemand_scalars.h"
 
 namespace gnnav::dataset {
@@ -399,8 +400,9 @@ class ImageParser {
 };
 
 // Reads one source's images through a rolling buffer and parses them in parallel, each thread
-// into its own table (merged at the end): the splitter hands out a buffer's worth of images,
-// the threads take contiguous shares of them, and the buffer moves on only when all are done.
+// into its own table (merged at the end): the buffer fills a step at a time, the splitter finds
+// the step's images, and they go to the threads at once (image_queue.h); the buffer moves on
+// when it is full and every image in it is parsed.
 class VgStreamReader {
  public:
   VgStreamReader(ByteSource& source, const VgReadOptions& options, RelationshipTable& table)
@@ -430,30 +432,31 @@ class VgStreamReader {
 
   // Reads, splits and parses the whole stream, then merges the threads' tables.
   void read_all() {
-    const JsonArraySplitter::ElementFn on_element = [this](uint64_t begin, uint64_t end, bool at_close) {
-      add_pending(begin, end, at_close);
-    };
+    ImageQueue queue(threads_, [this](unsigned k, const ImageQueue::Image& p) {
+      parsers_[k]->parse(buf_.data() + p.begin, p.end - p.begin, buf_.size() - p.begin, base_ + p.begin, p.index);
+    });
+    // One thread parses each step's images at once; more leave the reader a step's worth of
+    // backlog, so that the workers parse on while it reads and splits.
+    const size_t keep = threads_ > 1 ? kSplitStep : 0;
     while (true) {
-      if (len_ == capacity_) make_room();
+      if (len_ == capacity_) {
+        release(queue, true);
+        queue.drain();
+        progress_.update(source_.progress_done());
+        make_room();
+      }
       // The buffer fills a step at a time, each step split while the kernel's copy of it is
-      // still in the core's cache (16 MB at once was split from the shared L3); its images are
-      // parsed once it is full.
+      // still in the core's cache (16 MB at once was split from the shared L3).
       const size_t n = source_.read(buf_.data() + len_, std::min(capacity_ - len_, kSplitStep));
       if (n == 0) break;
       len_ += n;
-      const size_t from = static_cast<size_t>(scanned_ - base_);
-      try {
-        splitter_.scan(buf_.data() + from, len_ - from, scanned_, on_element);
-      } catch (const JsonStructureError& e) {
-        parse_pending();  // an error in an earlier image comes first
-        throw Error(source_.name() + ": " + e.what());
-      }
-      scanned_ = base_ + len_;
-      if (len_ < capacity_) continue;
-      parse_pending();
-      progress_.update(source_.progress_done());
+      split_new_bytes(queue);
+      release(queue, false);
+      queue.help(keep);
+      if (queue.failed()) queue.drain();  // throws: the images after a failed one do not count
     }
-    parse_pending();
+    release(queue, true);
+    queue.drain();
     try {
       splitter_.finish(scanned_);
     } catch (const JsonStructureError& e) {
@@ -465,13 +468,40 @@ class VgStreamReader {
 
  private:
   static constexpr size_t kSplitStep = size_t{1} << 19;  // 512 kB: half of a Zen 4 core's L2
-  struct PendingImage {
-    size_t begin, end;  // in buf_
-    uint64_t index;     // image number in the file
-  };
 
-  // The buffer is full: drops the bytes the splitter is done with, or grows when one image is
-  // larger than the buffer (rather than fail).
+  // The images in the bytes read since the last split, into found_.
+  void split_new_bytes(ImageQueue& queue) {
+    const size_t from = static_cast<size_t>(scanned_ - base_);
+    try {
+      splitter_.scan(buf_.data() + from, len_ - from, scanned_,
+                     [this](uint64_t begin, uint64_t end, bool at_close) { add_found(begin, end, at_close); });
+    } catch (const JsonStructureError& e) {
+      release(queue, true);
+      queue.drain();  // an error in an earlier image comes first
+      throw Error(source_.name() + ": " + e.what());
+    } catch (const Error&) {
+      release(queue, true);
+      queue.drain();
+      throw;
+    }
+    scanned_ = base_ + len_;
+  }
+
+  // Hands found_ to the queue: all of it when the buffer is not being written (`all`), else
+  // the images whose SIMDJSON_PADDING bytes after the end are read already, as the parser may
+  // look at them while the next read() writes past len_.
+  void release(ImageQueue& queue, bool all) {
+    size_t n = found_.size();
+    if (!all)
+      while (n > 0 && found_[n - 1].end + simdjson::SIMDJSON_PADDING > len_) --n;
+    if (n == 0) return;
+    ready_.assign(found_.begin(), found_.begin() + static_cast<std::ptrdiff_t>(n));
+    found_.erase(found_.begin(), found_.begin() + static_cast<std::ptrdiff_t>(n));
+    queue.add(ready_);
+  }
+
+  // The buffer is full and parsed: drops the bytes the splitter is done with, or grows when one
+  // image is larger than the buffer (rather than fail).
   void make_room() {
     const uint64_t keep = splitter_.closed() ? scanned_ : splitter_.pending_begin();
     const size_t drop = static_cast<size_t>(keep - base_);
@@ -486,7 +516,7 @@ class VgStreamReader {
   }
 
   // One element the splitter found, trimmed; an empty one is "[]" or a stray comma.
-  void add_pending(uint64_t begin, uint64_t end, bool at_close) {
+  void add_found(uint64_t begin, uint64_t end, bool at_close) {
     size_t b = static_cast<size_t>(begin - base_), e = static_cast<size_t>(end - base_);
     while (b < e && is_space_between_images(buf_[b])) ++b;
     while (e > b && is_space_between_images(buf_[e - 1])) --e;
@@ -495,46 +525,7 @@ class VgStreamReader {
       throw Error(source_.name() + ": byte " + std::to_string(base_ + b) + source_.offset_note() +
                   ": expected an image object, found " + (at_close ? "']' (trailing comma?)" : "','"));
     }
-    pending_.push_back({b, e, next_index_++});
-  }
-
-  void parse_share(unsigned k) {
-    const size_t n = pending_.size(), from = n * k / threads_, to = n * (k + 1) / threads_;
-    for (size_t i = from; i < to; ++i) {
-      const PendingImage& p = pending_[i];
-      parsers_[k]->parse(buf_.data() + p.begin, p.end - p.begin, buf_.size() - p.begin, base_ + p.begin, p.index);
-    }
-  }
-
-  void parse_pending() {
-    if (threads_ == 1 || pending_.size() < 2 * threads_) {
-      for (unsigned k = 0; k < threads_; ++k) parse_share(k);
-    } else {
-      parse_shares_in_parallel();
-    }
-    pending_.clear();
-  }
-
-  void parse_shares_in_parallel() {
-    std::vector<std::exception_ptr> errors(threads_);
-    std::vector<std::thread> pool;
-    for (unsigned k = 1; k < threads_; ++k)
-      pool.emplace_back([&, k] {
-        try {
-          parse_share(k);
-        } catch (...) {
-          errors[k] = std::current_exception();
-        }
-      });
-    try {
-      parse_share(0);
-    } catch (...) {
-      errors[0] = std::current_exception();
-    }
-    for (auto& t : pool) t.join();
-    // Shares are in file order, so the first failing share holds the earliest error.
-    for (auto& e : errors)
-      if (e) std::rethrow_exception(e);
+    found_.push_back({b, e, next_index_++});
   }
 
   ByteSource& source_;
@@ -550,8 +541,8 @@ class VgStreamReader {
   std::vector<char> buf_;
   uint64_t base_ = 0;
   size_t len_ = 0;
-  uint64_t scanned_ = 0;  // absolute offset up to which the splitter has looked
-  std::vector<PendingImage> pending_;
+  uint64_t scanned_ = 0;                          // absolute offset up to which the splitter has looked
+  std::vector<ImageQueue::Image> found_, ready_;  // split, not yet handed to the queue
   uint64_t next_index_ = 0;
 };
 

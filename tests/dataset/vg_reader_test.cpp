@@ -268,6 +268,93 @@ TEST(VgReader, OnDemandAndDomReadersGiveTheSameTable) {
     expect_both_parsers_agree(testing::fixtures() / "broken" / f);
 }
 
+// A file of `images` images of 1-12 relationships over a few dozen names. The images in `bad`
+// end with a record whose subject name is empty (an error with strict); the first of them is
+// slow, 4,000 relationships before it, so that the later ones fail first on other threads.
+std::string many_images(int images, const std::vector<int>& bad = {}) {
+  const char* const names[] = {"cup", "table", "man", "shirt", "window", "lamp", "bed", "book", "floor"};
+  std::string text = "[";
+  uint64_t x = 88172645463325252ull;
+  const auto draw = [&x](uint64_t n) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    return x % n;
+  };
+  for (int i = 0; i < images; ++i) {
+    text += R"({"image_id": )" + std::to_string(i) + R"(, "relationships": [)";
+    const bool broken = std::find(bad.begin(), bad.end(), i) != bad.end();
+    const uint64_t n = !broken ? 1 + draw(12) : i == bad.front() ? 4000 : 1;
+    for (uint64_t r = 0; r < n; ++r) {
+      const std::string subject = broken && r + 1 == n ? "" : std::string(names[draw(9)]) + std::to_string(draw(40));
+      text += std::string(r ? ", " : "") + R"({"relationship_id": )" + std::to_string(draw(1000000)) +
+              R"(, "predicate": "on", "subject": {"name": ")" + subject +
+              R"(", "x": 3, "y": 4.5}, "object": {"name": ")" + names[draw(9)] + R"(", "synsets": ["thing.n.01"]}})";
+    }
+    text += i + 1 < images ? "]},\n" : "]}";
+  }
+  return text + "]";
+}
+
+RelationshipTable read_with(const fs::path& p, unsigned threads, size_t buffer, bool strict = false) {
+  auto src = open_byte_source(p.string());
+  RelationshipTable t;
+  VgReadOptions o;
+  o.progress = false;
+  o.strict = strict;
+  o.buffer_bytes = buffer;
+  o.threads = threads;
+  read_vg_relationships(*src, o, t);
+  return t;
+}
+
+// The threads take the images as the reader finds them, so which thread reads which image
+// changes from run to run: the relationships and counts must not.
+TEST(VgReader, AnyThreadsAndBufferGiveTheSameRelationships) {
+  const fs::path p = temp_path("many_images.json");
+  gnnav::write_file_atomically(p.string(), many_images(3000));
+  const auto one = read_with(p, 1, size_t{16} << 20);
+  ASSERT_EQ(one.images, 3000u);
+  for (unsigned threads : {2u, 3u, 4u})
+    for (size_t buffer : {size_t{4096}, size_t{100000}, size_t{16} << 20}) {
+      const auto t = read_with(p, threads, buffer);
+      const std::string what = std::to_string(threads) + " threads, buffer " + std::to_string(buffer);
+      EXPECT_EQ(t.images, one.images) << what;
+      EXPECT_EQ(t.relationships, one.relationships) << what;
+      EXPECT_EQ(triplets(t), triplets(one)) << what;
+    }
+}
+
+// The error of the earliest bad image, whichever thread meets which first.
+TEST(VgReader, TheEarliestErrorIsReportedWhateverTheThreads) {
+  const fs::path p = temp_path("two_bad_images.json");
+  std::vector<int> bad = {2100};
+  for (int i = 2101; i < 2200; ++i) bad.push_back(i);
+  gnnav::write_file_atomically(p.string(), many_images(3000, bad));
+  for (int run = 0; run < 10; ++run)
+    for (unsigned threads : {2u, 4u}) {
+      std::string msg;
+      try {
+        read_with(p, threads, 65536, /*strict=*/true);
+      } catch (const Error& e) {
+        msg = e.what();
+      }
+      EXPECT_NE(msg.find("of image #2100 (image_id 2100)"), std::string::npos) << threads << " threads: " << msg;
+    }
+  // A broken document after a bad image: the image's error comes first.
+  std::string text = many_images(3000, {2100});
+  text.resize(text.size() - 1);  // the closing ']'
+  const fs::path q = temp_path("bad_image_then_truncated.json");
+  gnnav::write_file_atomically(q.string(), text + ", {\"relationships\": [");
+  for (unsigned threads : {1u, 2u}) {
+    std::string msg;
+    try {
+      read_with(q, threads, 65536, /*strict=*/true);
+    } catch (const Error& e) {
+      msg = e.what();
+    }
+    EXPECT_NE(msg.find("of image #2100"), std::string::npos) << threads << " threads: " << msg;
+  }
+}
+
 TEST(VgReader, OnDemandAndDomReadersAgreeOnRealData) {
   GNNAV_REQUIRE_SHARED("vg/vg150_test5k/relationships.json");
   expect_both_parsers_agree(testing::shared_data() / "vg/vg150_test5k/relationships.json");
