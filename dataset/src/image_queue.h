@@ -59,9 +59,9 @@ class ImageQueue {
   mutable std::mutex mutex_;
   std::condition_variable work_ready_, all_idle_;
   std::vector<Image> images_;
-  size_t next_ = 0;            // images_[next_ ..] wait
-  size_t waiting_bytes_ = 0;   // their bytes
-  unsigned busy_ = 0;          // workers parsing images they took
+  size_t next_ = 0;           // images_[next_ ..] wait
+  size_t waiting_bytes_ = 0;  // their bytes
+  unsigned busy_ = 0;         // workers parsing images they took
   bool stopping_ = false;
   std::atomic<uint64_t> error_index_{UINT64_MAX};  // written under the lock
   std::exception_ptr error_;

@@ -105,8 +105,18 @@ uint32_t StringInterner::intern_key(std::string_view s, const Key& k, uint64_t o
   }
 }
 
-void StringInterner::grow() {
-  std::vector<Slot> slots(slots_.size() * 2);
+void StringInterner::grow() { rehash(slots_.size() * 2); }
+
+void StringInterner::reserve(size_t n) {
+  size_t want = slots_.size();
+  while (n * 2 > want) want *= 2;
+  if (want > slots_.size()) rehash(want);
+  offsets_.reserve(n + 1);
+  counts_.reserve(n);
+}
+
+void StringInterner::rehash(size_t slot_count) {
+  std::vector<Slot> slots(slot_count);
   const size_t mask = slots.size() - 1;
   for (const Slot& old : slots_) {
     if (old.id == kNotFound) continue;

@@ -549,16 +549,33 @@ class VgStreamReader {
 }  // namespace
 
 void RelationshipTable::append(const RelationshipTable& o) {
+  names.reserve(names.size() + o.names.size());
+  predicates.reserve(predicates.size() + o.predicates.size());
+  synsets.reserve(synsets.size() + o.synsets.size());
   std::vector<uint32_t> name_map(o.names.size()), pred_map(o.predicates.size()), syn_map(o.synsets.size());
   for (uint32_t i = 0; i < o.names.size(); ++i) name_map[i] = names.intern(o.names.str(i), o.names.count(i));
   for (uint32_t i = 0; i < o.predicates.size(); ++i)
     pred_map[i] = predicates.intern(o.predicates.str(i), o.predicates.count(i));
   for (uint32_t i = 0; i < o.synsets.size(); ++i) syn_map[i] = synsets.intern(o.synsets.str(i), o.synsets.count(i));
   auto syn = [&](uint32_t id) { return id == RawRelationship::kNoSynset ? id : syn_map[id]; };
-  rows.reserve(rows.size() + o.rows.size());
-  for (const RawRelationship& r : o.rows)
-    rows.push_back(
-        {name_map[r.subject], name_map[r.object], pred_map[r.predicate], syn(r.subject_synset), syn(r.object_synset)});
+  // The rows renamed in two halves side by side (a million rows at full scale; each row is
+  // written once, so the result does not depend on the split).
+  const size_t first = rows.size(), n = o.rows.size();
+  rows.resize(first + n);
+  const auto rename = [&](size_t from, size_t to) {
+    for (size_t i = from; i < to; ++i) {
+      const RawRelationship& r = o.rows[i];
+      rows[first + i] = {name_map[r.subject], name_map[r.object], pred_map[r.predicate], syn(r.subject_synset),
+                         syn(r.object_synset)};
+    }
+  };
+  if (n < 65536) {
+    rename(0, n);
+  } else {
+    std::thread half(rename, n / 2, n);
+    rename(0, n / 2);
+    half.join();
+  }
   images += o.images;
   relationships += o.relationships;
   skipped.merge(o.skipped);

@@ -29,6 +29,8 @@ class StringInterner {
   }
   uint64_t count(uint32_t id) const { return counts_[id]; }
   uint32_t size() const { return static_cast<uint32_t>(counts_.size()); }
+  // Room for n strings in all, so that interning up to n grows nothing.
+  void reserve(size_t n);
 
  private:
   // An open-addressing table (linear probing, at most half full) whose slots hold a string's
@@ -52,6 +54,7 @@ class StringInterner {
   bool matches(const Slot& slot, const Key& k, std::string_view s) const;
   uint32_t intern_key(std::string_view s, const Key& k, uint64_t occurrences);
   void grow();
+  void rehash(size_t slot_count);  // a power of two above twice size()
   std::string arena_;              // all strings back to back
   std::vector<uint64_t> offsets_;  // size()+1 entries into arena_
   std::vector<uint64_t> counts_;
