@@ -28,6 +28,7 @@ gnnav_library(gnnav_dataset dataset
   src/link_split.cpp
   src/ondemand_image_reader.cpp
   src/predicates.cpp
+  src/raw_forms.cpp
   src/string_interner.cpp
   src/image_queue.cpp
   src/vg_reader.cpp

@@ -18,6 +18,7 @@
 #include "gnnav/dataset/count_table_reader.h"
 #include "gnnav/dataset/link_split.h"
 #include "gnnav/dataset/predicates.h"
+#include "raw_forms.h"
 
 namespace gnnav::dataset {
 
@@ -255,14 +256,14 @@ struct NewForms {
   }
 };
 
-// The canonical forms of the strings of `raw` that `cache` does not hold, worked out on up to
+// The canonical forms of the strings of `raw` that `seen` does not hold, worked out on up to
 // `threads` threads (canonical() must be safe to call at once: the normalisers are const, and
 // WordNet's maps read-only).
-template <class Cache, class Canonical>
-NewForms new_forms(const StringInterner& raw, const Cache& cache, size_t threads, Canonical canonical) {
+template <class Canonical>
+NewForms new_forms(const StringInterner& raw, const RawForms& seen, size_t threads, Canonical canonical) {
   NewForms out;
   for (uint32_t i = 0; i < raw.size(); ++i)
-    if (cache.find(raw.str(i)) == cache.end()) out.ids.push_back(i);
+    if (!seen.contains(raw.str(i))) out.ids.push_back(i);
   out.forms.resize(out.ids.size());
   threads = std::clamp<size_t>(out.ids.size() / 4096, 1, threads);
   on_threads(threads, [&](size_t k) {
@@ -288,7 +289,8 @@ class Vocabulary {
   // new names' canonical forms worked out on `threads` threads first: at full scale the 40,000
   // names' WordNet lookups were a tenth of a build, on one core.
   std::vector<uint32_t> categories(const StringInterner& names, size_t threads) {
-    NewForms forms = new_forms(names, name_cache_, threads, [this](std::string_view s) { return names_.canonical(s); });
+    names_seen_.reserve(names_seen_.size() + names.size());
+    NewForms forms = new_forms(names, names_seen_, threads, [this](std::string_view s) { return names_.canonical(s); });
     std::vector<uint32_t> ids(names.size());
     for (uint32_t i = 0; i < names.size(); ++i)
       ids[i] = category(names.str(i), names.count(i), [&] { return forms.take(i); });
@@ -298,7 +300,8 @@ class Vocabulary {
   // predicate(preds.str(i), preds.count(i)) for every i, in order, the new forms worked out on
   // `threads` threads first, as categories() does.
   std::vector<uint32_t> predicates(const StringInterner& preds, size_t threads) {
-    NewForms forms = new_forms(preds, pred_cache_, threads, [this](std::string_view s) { return preds_.canonical(s); });
+    preds_seen_.reserve(preds_seen_.size() + preds.size());
+    NewForms forms = new_forms(preds, preds_seen_, threads, [this](std::string_view s) { return preds_.canonical(s); });
     std::vector<uint32_t> ids(preds.size());
     for (uint32_t i = 0; i < preds.size(); ++i)
       ids[i] = predicate(preds.str(i), preds.count(i), [&] { return forms.take(i); });
@@ -308,7 +311,7 @@ class Vocabulary {
   // Synset mode: the synset string is the category; the raw name is still reported under it.
   uint32_t synset_category(std::string_view synset, std::string_view raw, uint64_t occurrences) {
     uint32_t id = category_id(std::string(synset));
-    if (id < kOutOfVocabulary) raw_names_[id][std::string(raw)] += occurrences;
+    if (id < kOutOfVocabulary) report_.add(id, raw, occurrences);
     return id;
   }
 
@@ -318,64 +321,48 @@ class Vocabulary {
   }
 
   // Pair tables carry no predicate: they count under "(any)", whatever the selection.
-  uint32_t any_predicate() {
-    uint32_t id = predicate_ids_.intern("(any)");
-    if (id >= raw_predicates_.size()) raw_predicates_.resize(id + 1);
-    return id;
-  }
+  uint32_t any_predicate() { return predicate_ids_.intern("(any)"); }
 
   // The raw names of `from` are reported under `to` from now on (same_thing_merges).
-  void merge_raw_names(uint32_t from, uint32_t to) {
-    for (const auto& [raw, n] : raw_names_[from]) raw_names_[to][raw] += n;
-    raw_names_[from].clear();
+  void merge_raw_names(uint32_t from, uint32_t to) { report_.merge(from, to, num_categories()); }
+
+  // After the last string is met and the last merge: groups the raw forms for the reports.
+  void index_raw_forms() {
+    names_seen_.index(num_categories());
+    preds_seen_.index(num_predicates());
+    report_.index();
+  }
+  // The raw names reported under category `id`, or the raw forms of predicate `id`, most
+  // frequent first (after index_raw_forms()).
+  void raw_names(uint32_t id, std::vector<RawCount>& out) const { report_.list(names_seen_, id, out); }
+  void raw_predicates(uint32_t id, std::vector<RawCount>& out) const {
+    out.clear();
+    preds_seen_.append_listed(id, out);
+    sort_for_report(out);
   }
 
   uint32_t num_categories() const { return category_ids_.size(); }
   uint32_t num_predicates() const { return predicate_ids_.size(); }
   std::string_view category_name(uint32_t id) const { return category_ids_.str(id); }
   std::string_view predicate_name(uint32_t id) const { return predicate_ids_.str(id); }
-  const std::unordered_map<std::string, uint64_t>& raw_names(uint32_t id) const { return raw_names_[id]; }
-  const std::unordered_map<std::string, uint64_t>& raw_predicates(uint32_t id) const { return raw_predicates_[id]; }
   bool spatial(uint32_t pred) const { return selection_.is_spatial(std::string(predicate_ids_.str(pred))); }
-  uint64_t distinct_raw_names() const { return name_cache_.size(); }
-  uint64_t distinct_raw_predicates() const { return pred_cache_.size(); }
+  uint64_t distinct_raw_names() const { return names_seen_.size(); }
+  uint64_t distinct_raw_predicates() const { return preds_seen_.size(); }
 
  private:
-  // Raw string -> id, looked up by string_view without first copying the name into a string.
-  struct ViewHash {
-    using is_transparent = void;
-    size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
-  };
-  using RawCache = std::unordered_map<std::string, uint32_t, ViewHash, std::equal_to<>>;
-  using RawCounts = std::unordered_map<std::string, uint64_t>;
-
-  // The id of `raw` from `cache`, or new_id() for a string not seen before (then cached); its
-  // occurrences are counted under the id in `counted` unless the id is a marker (≥ `markers`).
-  template <class NewId>
-  static uint32_t cached_id(RawCache& cache, std::vector<RawCounts>& counted, uint32_t markers, std::string_view raw,
-                            uint64_t occurrences, NewId&& new_id) {
-    auto it = cache.find(raw);
-    const uint32_t id = it != cache.end() ? it->second : cache.emplace(std::string(raw), new_id()).first->second;
-    if (id < markers) counted[id][std::string(raw)] += occurrences;
-    return id;
-  }
-
   // The id of `raw`, from the cache or from canonical(), counting its occurrences.
   template <class Canonical>
   uint32_t predicate(std::string_view raw, uint64_t occurrences, Canonical&& canonical) {
-    return cached_id(pred_cache_, raw_predicates_, kNotCounted, raw, occurrences, [&] {
+    return preds_seen_.id_of(raw, occurrences, [&] {
       const std::string c = canonical();
-      const uint32_t id = c.empty() ? kEmpty : !selection_.counts(c) ? kNotCounted : predicate_ids_.intern(c);
-      if (id < kNotCounted && id >= raw_predicates_.size()) raw_predicates_.resize(id + 1);
-      return id;
+      return c.empty() ? kEmpty : !selection_.counts(c) ? kNotCounted : predicate_ids_.intern(c);
     });
   }
 
   // The id of `raw`, from the cache or from category_id(canonical()), counting its occurrences.
   template <class Canonical>
   uint32_t category(std::string_view raw, uint64_t occurrences, Canonical&& canonical) {
-    return cached_id(name_cache_, raw_names_, kOutOfVocabulary, raw, occurrences,
-                     [&] { return category_id(canonical()); });
+    return names_seen_.id_of(raw, occurrences, [&] { return category_id(canonical()); });
   }
 
   uint32_t category_id(const std::string& canonical) {
@@ -383,7 +370,6 @@ class Vocabulary {
     if (restrict_to_ != nullptr && restrict_to_->count(canonical) == 0) return kOutOfVocabulary;
     uint32_t id = category_ids_.intern(canonical);
     if (id >= kMaxCategories) throw Error("more than 16.7 million categories: not supported");
-    if (id >= raw_names_.size()) raw_names_.resize(id + 1);
     return id;
   }
 
@@ -392,8 +378,8 @@ class Vocabulary {
   const PredicateSelection& selection_;
   const std::set<std::string>* restrict_to_;
   StringInterner category_ids_, predicate_ids_;
-  RawCache name_cache_, pred_cache_;
-  std::vector<RawCounts> raw_names_, raw_predicates_;
+  RawForms names_seen_, preds_seen_;  // the raw strings met, and the ids they got
+  RawNameReport report_;
 };
 
 // What one source contributes: counts per (pair, predicate) key and per category.
@@ -625,13 +611,10 @@ std::set<uint32_t> extra_categories(const std::vector<std::string>& files, Vocab
   return ids;
 }
 
-std::string format_raw(const std::unordered_map<std::string, uint64_t>& raw) {
-  std::vector<std::pair<std::string, uint64_t>> v(raw.begin(), raw.end());
-  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
-    return a.second != b.second ? a.second > b.second : a.first < b.first;
-  });
+// "name (n); name (n)" in the list's order (Vocabulary::raw_names: most frequent first).
+std::string format_raw(const std::vector<RawCount>& raw) {
   std::string out;
-  for (const auto& [name, n] : v) {
+  for (const auto& [name, n] : raw) {
     if (!out.empty()) out += "; ";
     for (char c : name) out.push_back(c == '\t' || c == '\n' || c == '\r' ? ' ' : c);
     out += " (" + std::to_string(n) + ")";
@@ -886,10 +869,10 @@ std::string graph_metadata_json(const GraphBuildOptions& opt, const GraphBuildSu
 std::string categories_report(const CooccurrenceGraph& g, const Vocabulary& vocab, const GraphNumbering& n,
                               GraphBuildSummary& summary) {
   std::string cats = "category\tfrequency\tdegree\traw_names\n";
+  std::vector<RawCount> raw;
   for (uint32_t i = 0; i < n.kept.size(); ++i) {
-    const auto& raw = vocab.raw_names(n.kept[i]);
-    if (raw.size() > 1 || (raw.size() == 1 && raw.begin()->first != g.categories[i]))
-      summary.merged_names += raw.size();
+    vocab.raw_names(n.kept[i], raw);
+    if (raw.size() > 1 || (raw.size() == 1 && raw[0].raw != g.categories[i])) summary.merged_names += raw.size();
     cats += g.categories[i] + "\t" + std::to_string(g.category_frequency[i]) + "\t" + std::to_string(g.degree(i)) +
             "\t" + format_raw(raw) + "\n";
   }
@@ -902,9 +885,12 @@ std::string predicates_report(const CooccurrenceGraph& g, const Vocabulary& voca
   std::string pr = "predicate\tspatial\tcount\traw_forms\n";
   std::vector<uint64_t> pred_total(g.predicates.size(), 0);
   for (const KeyCount& kc : keys) pred_total[key_p(kc.key)] += kc.count;
-  for (uint32_t i = 0; i < n.pred_order.size(); ++i)
+  std::vector<RawCount> raw;
+  for (uint32_t i = 0; i < n.pred_order.size(); ++i) {
+    vocab.raw_predicates(n.pred_order[i], raw);
     pr += g.predicates[i] + "\t" + (g.predicate_spatial[i] ? "1" : "0") + "\t" + std::to_string(pred_total[i]) + "\t" +
-          format_raw(vocab.raw_predicates(n.pred_order[i])) + "\n";
+          format_raw(raw) + "\n";
+  }
   return pr;
 }
 
@@ -942,6 +928,7 @@ GraphBuildResult build_cooccurrence_graph(const GraphBuildOptions& opt) {
   g.metadata_json = graph_metadata_json(opt, summary, norm.selection);
 
   // Reports of what merged where, side by side (each formats tens of thousands of lines).
+  vocab.index_raw_forms();
   std::future<std::string> predicates_tsv =
       std::async(std::launch::async, [&] { return predicates_report(g, vocab, numbering, merged.keys); });
   result.categories_tsv = categories_report(g, vocab, numbering, summary);

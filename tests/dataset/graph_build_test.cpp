@@ -168,6 +168,11 @@ TEST(GraphBuild, MergesCategoriesThatNameTheSameThing) {
   EXPECT_EQ(counts(g, "desk", "tabletop"), (M{{"near", 5}}));  // a kind of table stays a category of its own
   EXPECT_EQ(r.summary.merged_categories, 2u);
   EXPECT_EQ(r.summary.excluded_self_pair, 2u);  // counter near countertop became a self pair
+  // The merged category lists the raw names of both, with their counts from both tables, the
+  // most frequent first (counter: 7 + 2 from the VG table).
+  EXPECT_NE(r.categories_tsv.find("\tcounter (9); CounterTop (5); countertop (2)\n"), std::string::npos)
+      << r.categories_tsv;
+  EXPECT_NE(r.categories_tsv.find("\ttable (8); TableTop (4)\n"), std::string::npos) << r.categories_tsv;
   o.merge_same_things = false;
   EXPECT_TRUE(build_cooccurrence_graph(o).graph.find_category("counter").has_value());
 }
