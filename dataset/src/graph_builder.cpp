@@ -12,6 +12,7 @@
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
 #include "gnnav/common/json_writer.h"
+#include "gnnav/common/string_order.h"
 #include "gnnav/common/text_lines.h"
 #include "gnnav/dataset/byte_source.h"
 #include "gnnav/dataset/category_merge.h"
@@ -772,8 +773,7 @@ GraphNumbering number_by_name(const Vocabulary& vocab, const std::vector<uint64_
   GraphNumbering n;
   for (uint32_t c = 0; c < vocab.num_categories(); ++c)
     if ((freq[c] > 0 && freq[c] >= min_category_count) || extra.count(c) > 0) n.kept.push_back(c);
-  std::sort(n.kept.begin(), n.kept.end(),
-            [&](uint32_t a, uint32_t b) { return vocab.category_name(a) < vocab.category_name(b); });
+  sort_by_name(n.kept, [&](uint32_t c) { return vocab.category_name(c); });
   n.cat_new.assign(vocab.num_categories(), kEmpty);
   for (uint32_t i = 0; i < n.kept.size(); ++i) n.cat_new[n.kept[i]] = i;
   if (n.kept.empty())
@@ -781,8 +781,7 @@ GraphNumbering number_by_name(const Vocabulary& vocab, const std::vector<uint64_
 
   n.pred_order.resize(vocab.num_predicates());
   for (uint32_t p = 0; p < n.pred_order.size(); ++p) n.pred_order[p] = p;
-  std::sort(n.pred_order.begin(), n.pred_order.end(),
-            [&](uint32_t a, uint32_t b) { return vocab.predicate_name(a) < vocab.predicate_name(b); });
+  sort_by_name(n.pred_order, [&](uint32_t p) { return vocab.predicate_name(p); });
   n.pred_new.resize(vocab.num_predicates());
   for (uint32_t i = 0; i < n.pred_order.size(); ++i) n.pred_new[n.pred_order[i]] = i;
   return n;

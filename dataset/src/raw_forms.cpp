@@ -17,7 +17,8 @@ void RawForms::index(uint32_t ids) {
 
 void RawForms::append_listed(uint32_t id, std::vector<RawCount>& out) const {
   if (id + 1 >= begin_.size()) return;
-  for (uint32_t k = begin_[id]; k < begin_[id + 1]; ++k) out.push_back({strings_.str(order_[k]), strings_.count(order_[k])});
+  for (uint32_t k = begin_[id]; k < begin_[id + 1]; ++k)
+    out.push_back({strings_.str(order_[k]), strings_.count(order_[k])});
 }
 
 void RawNameReport::add(uint32_t id, std::string_view raw, uint64_t occurrences) {
@@ -53,7 +54,8 @@ void RawNameReport::list(const RawForms& names, uint32_t id, std::vector<RawCoun
   origins(id, from);
   for (uint32_t c : from) {
     names.append_listed(c, out);
-    auto it = std::lower_bound(sorted_pairs_.begin(), sorted_pairs_.end(), std::pair<uint64_t, uint64_t>{uint64_t{c} << 32, 0});
+    auto it = std::lower_bound(sorted_pairs_.begin(), sorted_pairs_.end(),
+                               std::pair<uint64_t, uint64_t>{uint64_t{c} << 32, 0});
     for (; it != sorted_pairs_.end() && (it->first >> 32) == c; ++it)
       out.push_back({synset_raws_.str(static_cast<uint32_t>(it->first)), it->second});
   }
@@ -72,8 +74,9 @@ void RawNameReport::list(const RawForms& names, uint32_t id, std::vector<RawCoun
 }
 
 void sort_for_report(std::vector<RawCount>& v) {
-  std::sort(v.begin(), v.end(),
-            [](const RawCount& a, const RawCount& b) { return a.count != b.count ? a.count > b.count : a.raw < b.raw; });
+  std::sort(v.begin(), v.end(), [](const RawCount& a, const RawCount& b) {
+    return a.count != b.count ? a.count > b.count : a.raw < b.raw;
+  });
 }
 
 }  // namespace gnnav::dataset

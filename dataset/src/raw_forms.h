@@ -50,8 +50,8 @@ class RawForms {
  private:
   static constexpr uint32_t kUnset = 0xfffffff0u;  // above any id: never listed
   StringInterner strings_;
-  std::vector<uint32_t> ids_;     // by raw id
-  std::vector<uint32_t> begin_;   // index(): the raw ids of id i are order_[begin_[i], begin_[i+1])
+  std::vector<uint32_t> ids_;    // by raw id
+  std::vector<uint32_t> begin_;  // index(): the raw ids of id i are order_[begin_[i], begin_[i+1])
   std::vector<uint32_t> order_;
 };
 
@@ -74,7 +74,7 @@ class RawNameReport {
   // The categories whose own raw names are listed under `id`.
   void origins(uint32_t id, std::vector<uint32_t>& out) const;
 
-  StringInterner synset_raws_;                     // synset mode's raw names
+  StringInterner synset_raws_;                    // synset mode's raw names
   std::unordered_map<uint64_t, uint64_t> pairs_;  // (category << 32 | raw) -> occurrences
   std::vector<std::pair<uint64_t, uint64_t>> sorted_pairs_;
   std::vector<std::vector<uint32_t>> merged_in_;  // per category, the others reported under it

@@ -21,6 +21,7 @@
 
 #include "gnnav/common/atomic_output.h"
 #include "gnnav/common/error.h"
+#include "gnnav/common/string_order.h"
 #include "gnnav/common/text_lines.h"
 #include "wordnet_fields.h"
 
@@ -242,14 +243,6 @@ WordNet::WordNet() {
 
 namespace {
 
-// The first 8 bytes of `word`, big-endian, zero-padded (words hold no NUL, so a shorter word's
-// padding orders it before its extensions, as string comparison does).
-uint64_t word_prefix(std::string_view word) {
-  uint64_t p = 0;
-  for (size_t i = 0; i < 8; ++i) p = p << 8 | (i < word.size() ? static_cast<unsigned char>(word[i]) : 0);
-  return p;
-}
-
 std::string_view first_word(std::string_view line) { return line.substr(0, line.find(' ')); }
 
 }  // namespace
@@ -258,7 +251,7 @@ void WordNet::SortedLines::index(std::string_view file_text) {
   text = file_text;
   starts = line_starts(text);
   prefixes.resize(starts.size());
-  for (size_t k = 0; k < starts.size(); ++k) prefixes[k] = word_prefix(first_word(text.substr(starts[k], 64)));
+  for (size_t k = 0; k < starts.size(); ++k) prefixes[k] = order_prefix(first_word(text.substr(starts[k], 64)));
 }
 
 std::string_view WordNet::SortedLines::find(std::string_view key) const {
@@ -266,7 +259,7 @@ std::string_view WordNet::SortedLines::find(std::string_view key) const {
     const size_t b = starts[k], e = k + 1 < starts.size() ? starts[k + 1] - 1 : text.size();
     return text.substr(b, e - b);
   };
-  const uint64_t key_prefix = word_prefix(key);
+  const uint64_t key_prefix = order_prefix(key);
   size_t lo = 0, hi = starts.size();
   while (lo < hi) {
     const size_t mid = lo + (hi - lo) / 2;
