@@ -549,9 +549,6 @@ class VgStreamReader {
 }  // namespace
 
 void RelationshipTable::append(const RelationshipTable& o) {
-  names.reserve(names.size() + o.names.size());
-  predicates.reserve(predicates.size() + o.predicates.size());
-  synsets.reserve(synsets.size() + o.synsets.size());
   std::vector<uint32_t> name_map(o.names.size()), pred_map(o.predicates.size()), syn_map(o.synsets.size());
   for (uint32_t i = 0; i < o.names.size(); ++i) name_map[i] = names.intern(o.names.str(i), o.names.count(i));
   for (uint32_t i = 0; i < o.predicates.size(); ++i)
