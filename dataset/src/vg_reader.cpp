@@ -422,18 +422,18 @@ class VgStreamReader {
       for (auto& t : partial_) t.rows.reserve(source.progress_total() / 280 / threads_);
     }
     if (!options.progress) progress_.set_enabled(false);
-    // A plain file smaller than the buffer gets a buffer its size: zeroing (and faulting in) 16 MB
-    // for five images was most of a small command's time.
+    // A plain file smaller than the buffer gets a buffer its size: faulting in 16 MB for five
+    // images was most of a small command's time.
     capacity_ = std::max<size_t>(options.buffer_bytes, 4096);
     if (source.offset_note().empty() && source.progress_total() > 0)
       capacity_ = std::max<size_t>(4096, std::min<uint64_t>(capacity_, source.progress_total() + 1));
-    buf_.resize(capacity_ + simdjson::SIMDJSON_PADDING);
+    allocate(capacity_);
   }
 
   // Reads, splits and parses the whole stream, then merges the threads' tables.
   void read_all() {
     ImageQueue queue(threads_, [this](unsigned k, const ImageQueue::Image& p) {
-      parsers_[k]->parse(buf_.data() + p.begin, p.end - p.begin, buf_.size() - p.begin, base_ + p.begin, p.index);
+      parsers_[k]->parse(buf_.get() + p.begin, p.end - p.begin, buf_size_ - p.begin, base_ + p.begin, p.index);
     });
     // One thread parses each step's images at once; more leave the reader a step's worth of
     // backlog, so that the workers parse on while it reads and splits.
@@ -447,9 +447,11 @@ class VgStreamReader {
       }
       // The buffer fills a step at a time, each step split while the kernel's copy of it is
       // still in the core's cache (16 MB at once was split from the shared L3).
-      const size_t n = source_.read(buf_.data() + len_, std::min(capacity_ - len_, kSplitStep));
+      const size_t n = source_.read(buf_.get() + len_, std::min(capacity_ - len_, kSplitStep));
       if (n == 0) break;
       len_ += n;
+      // The parser may read the padding after an image's end; beyond len_ it was never written.
+      std::memset(buf_.get() + len_, 0, simdjson::SIMDJSON_PADDING);
       split_new_bytes(queue);
       release(queue, false);
       queue.help(keep);
@@ -473,7 +475,7 @@ class VgStreamReader {
   void split_new_bytes(ImageQueue& queue) {
     const size_t from = static_cast<size_t>(scanned_ - base_);
     try {
-      splitter_.scan(buf_.data() + from, len_ - from, scanned_,
+      splitter_.scan(buf_.get() + from, len_ - from, scanned_,
                      [this](uint64_t begin, uint64_t end, bool at_close) { add_found(begin, end, at_close); });
     } catch (const JsonStructureError& e) {
       release(queue, true);
@@ -500,6 +502,16 @@ class VgStreamReader {
     queue.add(ready_);
   }
 
+  // A buffer of `capacity` bytes and the padding, keeping the len_ bytes read. Not zeroed: the
+  // reads fill it, and zeroing it first was one more pass over every page.
+  void allocate(size_t capacity) {
+    std::unique_ptr<char[]> grown(new char[capacity + simdjson::SIMDJSON_PADDING]);
+    if (len_ > 0) std::memcpy(grown.get(), buf_.get(), len_);
+    std::memset(grown.get() + len_, 0, simdjson::SIMDJSON_PADDING);
+    buf_ = std::move(grown);
+    buf_size_ = capacity + simdjson::SIMDJSON_PADDING;
+  }
+
   // The buffer is full and parsed: drops the bytes the splitter is done with, or grows when one
   // image is larger than the buffer (rather than fail).
   void make_room() {
@@ -507,9 +519,9 @@ class VgStreamReader {
     const size_t drop = static_cast<size_t>(keep - base_);
     if (drop == 0) {
       capacity_ *= 2;
-      buf_.resize(capacity_ + simdjson::SIMDJSON_PADDING);
+      allocate(capacity_);
     } else {
-      std::memmove(buf_.data(), buf_.data() + drop, len_ - drop);
+      std::memmove(buf_.get(), buf_.get() + drop, len_ - drop);
       base_ += drop;
       len_ -= drop;
     }
@@ -538,7 +550,8 @@ class VgStreamReader {
   // buf_ holds stream bytes [base_, base_ + len_), with SIMDJSON_PADDING spare bytes after
   // capacity_ so that any element inside it can be handed to simdjson without a copy.
   size_t capacity_ = 0;
-  std::vector<char> buf_;
+  std::unique_ptr<char[]> buf_;
+  size_t buf_size_ = 0;
   uint64_t base_ = 0;
   size_t len_ = 0;
   uint64_t scanned_ = 0;                          // absolute offset up to which the splitter has looked

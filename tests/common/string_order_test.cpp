@@ -14,8 +14,15 @@ namespace {
 TEST(StringOrder, SortsAsTheStringsCompare) {
   std::mt19937 rng(5);
   const std::string alphabet("ab\0\xff", 4);
-  std::vector<std::string> names = {"", std::string(1, '\0'), "a", "a ", "a" + std::string(1, '\0'), "abcdefgh",
-                                    "abcdefgh" + std::string(1, '\0'), "abcdefghi", "abcdefgg~"};
+  std::vector<std::string> names = {"",
+                                    std::string(1, '\0'),
+                                    "a",
+                                    "a ",
+                                    "a" + std::string(1, '\0'),
+                                    "abcdefgh",
+                                    "abcdefgh" + std::string(1, '\0'),
+                                    "abcdefghi",
+                                    "abcdefgg~"};
   for (int i = 0; i < 3000; ++i) {
     std::string s = i % 3 == 0 ? "abcdefgh" : "";
     for (size_t n = rng() % 12; n > 0; --n) s.push_back(alphabet[rng() % alphabet.size()]);
@@ -33,7 +40,7 @@ TEST(StringOrder, SortsAsTheStringsCompare) {
 TEST(StringOrder, PrefixesOrderAsTheirStrings) {
   EXPECT_LT(order_prefix("ab"), order_prefix("abc"));
   EXPECT_LT(order_prefix("ab"), order_prefix("b"));
-  EXPECT_LT(order_prefix("a\x7f"), order_prefix("a\x80"));  // bytes compare unsigned
+  EXPECT_LT(order_prefix("a\x7f"), order_prefix("a\x80"));          // bytes compare unsigned
   EXPECT_EQ(order_prefix("abcdefgh1"), order_prefix("abcdefgh2"));  // only the first 8 bytes
 }
 

@@ -74,8 +74,10 @@ struct VgReadOptions {
   bool strict = false;
   // Show a progress bar with MB/s on a terminal (never when stderr is not a terminal).
   bool progress = true;
-  // Initial size of the rolling read buffer; it grows only for a single larger image.
-  size_t buffer_bytes = size_t{16} << 20;
+  // Initial size of the rolling read buffer; it grows only for a single larger image. 4 MB: the
+  // threads parse each 512 kB step as it is read, so a larger buffer buys nothing but the page
+  // faults of touching it (16 MB cost a 64 MB file 4% of its time).
+  size_t buffer_bytes = size_t{4} << 20;
   // Threads that parse images (0: one per core, at most 4: vg_threads()). The result does not
   // depend on it.
   unsigned threads = 0;
