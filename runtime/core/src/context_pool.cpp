@@ -31,7 +31,7 @@ void ContextPool::seal_graph(Context& c, const std::vector<std::array<int32_t, 2
   c.directed.assign(directed.begin(), directed.end());
   const int32_t dump = c.rows - 1;
   c.directed.resize(static_cast<size_t>(c.edges), {dump, dump});
-  c.graph.assign(c.rows, c.directed);
+  c.graph.assign(c.rows, c.directed, models::MessageGraph::Indices::kForward);  // queries run no backward
 }
 
 }  // namespace gnnav::runtime

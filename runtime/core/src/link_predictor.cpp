@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <utility>
 
 #include "gnnav/common/error.h"
 #include "gnnav/models/ops.h"
@@ -165,10 +166,37 @@ void LinkPredictor::score_support(int32_t target) {
     support_[static_cast<size_t>(categories_[static_cast<size_t>(i)])] = c.ctx.value(s)(i, 0);
 }
 
+// The query's (share, object) keys in the last ranking's order, the objects new to it after,
+// then sorted by insertion: from query to query the candidates and their order barely change
+// (a share is the category's, normalised over the candidates), so the keys come nearly sorted
+// and the sort is one pass, where std::sort's comparisons of 50 keys were a tenth of a query.
+// The order is total (ties go to the lower object id), so it is the one any sort gives.
+void LinkPredictor::sort_ranking() {
+  slot_.assign(read_.size(), -1);
+  for (size_t i = 0; i < scored_.size(); ++i) slot_[static_cast<size_t>(scored_[i])] = static_cast<int>(i);
+  placed_.assign(scored_.size(), 0);
+  next_order_.clear();
+  for (const RankKey& k : order_) {
+    const int i = k.object < static_cast<int>(slot_.size()) ? slot_[static_cast<size_t>(k.object)] : -1;
+    if (i < 0 || std::exchange(placed_[static_cast<size_t>(i)], 1)) continue;
+    next_order_.push_back({shares_[static_cast<size_t>(i)], k.object});
+  }
+  for (size_t i = 0; i < scored_.size(); ++i)
+    if (!placed_[i]) next_order_.push_back({shares_[i], scored_[i]});
+  const auto before = [](const RankKey& a, const RankKey& b) {
+    return a.share != b.share ? a.share > b.share : a.object < b.object;
+  };
+  for (size_t i = 1; i < next_order_.size(); ++i) {
+    const RankKey k = next_order_[i];
+    size_t j = i;
+    for (; j > 0 && before(k, next_order_[j - 1]); --j) next_order_[j] = next_order_[j - 1];
+    next_order_[j] = k;
+  }
+  order_.swap(next_order_);
+}
+
 void LinkPredictor::collect_ranking(std::vector<Ranked>& out) {
-  // The order first, on keys that hold what the comparison reads (std::sort, not stable_sort:
-  // the latter takes a heap buffer; the id tie-break makes the order total, so it is
-  // deterministic all the same), then the entries.
+  // The order first, then the entries.
   const bool support = model_->file().params.config.has_support_head();
   shares_.clear();
   for (const int object : scored_) {
@@ -177,11 +205,7 @@ void LinkPredictor::collect_ranking(std::vector<Ranked>& out) {
                               : latest_scores_.probability[k]);
   }
   if (support) softmax(shares_);
-  order_.resize(scored_.size());
-  for (size_t i = 0; i < order_.size(); ++i) order_[i] = {shares_[i], scored_[i]};
-  std::sort(order_.begin(), order_.end(), [](const RankKey& a, const RankKey& b) {
-    return a.share != b.share ? a.share > b.share : a.object < b.object;
-  });
+  sort_ranking();
   out.resize(order_.size());
   for (size_t r = 0; r < order_.size(); ++r) {
     const int node = encoder_.node(order_[r].object);

@@ -61,6 +61,7 @@ class LinkPredictor {
   void score_support(int32_t target);
   template <class RowOf>
   int fill_rows(ContextPool::Context& c, int32_t target, const std::vector<int>& items, RowOf&& row_of);
+  void sort_ranking();
   void collect_ranking(std::vector<Ranked>& out);
 
   const RuntimeModel* model_;  // not owned; a pointer so sessions can be reassigned
@@ -92,7 +93,9 @@ class LinkPredictor {
     double share;
     int object;
   };
-  std::vector<RankKey> order_;  // the ranking
+  std::vector<RankKey> order_, next_order_;  // the ranking (the last query's until sort_ranking)
+  std::vector<int> slot_;                    // per scene object: its index in scored_, or -1
+  std::vector<char> placed_;                 // per index of scored_: in next_order_ already
   std::vector<int32_t> support_targets_, support_candidates_, categories_;
   std::vector<double> shares_;
   std::vector<std::array<int32_t, 2>> pairs_;
