@@ -23,7 +23,7 @@ MessageGraph MessageGraph::from_undirected(int32_t n, const std::vector<std::arr
   return g;
 }
 
-void MessageGraph::assign(int32_t n, const std::vector<std::array<int32_t, 2>>& directed) {
+void MessageGraph::assign(int32_t n, const std::vector<std::array<int32_t, 2>>& directed, Indices indices) {
   const size_t e = directed.size();
   for (const auto& [d, s] : directed)
     if (d < 0 || d >= n || s < 0 || s >= n) throw std::out_of_range("MessageGraph: node id out of range");
@@ -39,6 +39,11 @@ void MessageGraph::assign(int32_t n, const std::vector<std::array<int32_t, 2>>& 
     const int32_t slot = --dst_begin[static_cast<size_t>(directed[k][0])];
     dst[static_cast<size_t>(slot)] = directed[k][0];
     src[static_cast<size_t>(slot)] = directed[k][1];
+  }
+  if (indices == Indices::kForward) {
+    src_begin.clear();
+    by_src.clear();
+    return;
   }
   // The same by source, over the edge ids just laid out.
   src_begin.assign(static_cast<size_t>(n) + 1, 0);

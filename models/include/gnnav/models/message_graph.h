@@ -25,7 +25,10 @@ struct MessageGraph {
   // Rebuilds this graph from directed edges (dst, src), kept as given (duplicates stay), by
   // counting sort into the existing storage: no allocation when the sizes fit the capacity
   // (the runtime's query loop). Throws std::out_of_range for a node id outside [0, num_nodes).
-  void assign(int32_t num_nodes, const std::vector<std::array<int32_t, 2>>& directed);
+  // kForward leaves the source index (src_begin, by_src) empty: a forward pass never reads it,
+  // and building it was half of this for the robot's queries. Backward passes need kBoth.
+  enum class Indices { kBoth, kForward };
+  void assign(int32_t num_nodes, const std::vector<std::array<int32_t, 2>>& directed, Indices indices = Indices::kBoth);
 };
 
 }  // namespace gnnav::models
