@@ -7,6 +7,10 @@
 
 #include "ondemand_scalars.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 // On-Demand is compiled here, for this file's instruction set (dataset/CMakeLists.txt): with AVX2
 // but without PCLMULQDQ simdjson would fall back to its scalar kernels, several times slower.
 #if defined(__AVX2__) && !SIMDJSON_CAN_ALWAYS_RUN_HASWELL
@@ -38,6 +42,33 @@ bool is_plain_json_number(std::string_view t) {
     while (digit(i)) ++i;
   }
   return i == t.size();  // an exponent, a second '0' or any other byte: the DOM reader decides
+}
+
+bool is_plain_json_number_padded(std::string_view t) {
+#if defined(__SSE2__)
+  if (t.empty() || t.size() > 16) return is_plain_json_number(t);
+  // One 16-byte load and compare mark the digits; the runs of digits are then counted by
+  // trailing zeros, where the loops above mispredicted at the end of every number.
+  const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(t.data()));
+  const __m128i d = _mm_sub_epi8(v, _mm_set1_epi8('0'));
+  const __m128i is_digit = _mm_cmpeq_epi8(_mm_min_epu8(d, _mm_set1_epi8(9)), d);
+  const uint32_t digits = static_cast<uint32_t>(_mm_movemask_epi8(is_digit)) & ((1u << t.size()) - 1);
+  const auto run = [digits](size_t from) { return static_cast<size_t>(__builtin_ctz(~(digits >> from))); };
+  size_t i = t[0] == '-' ? 1 : 0;
+  const size_t n = run(i);
+  if (n == 0 || n > 18 || (n > 1 && t[i] == '0')) return false;
+  i += n;
+  if (i < t.size() && t[i] == '.') {
+    const size_t f = run(i + 1);
+    if (f == 0) return false;
+    i += 1 + f;
+  }
+  for (; i < t.size(); ++i)  // raw_json_token() keeps the whitespace after a scalar
+    if (t[i] != ' ' && t[i] != '\n' && t[i] != '\r' && t[i] != '\t') return false;
+  return true;
+#else
+  return is_plain_json_number(t);
+#endif
 }
 
 struct OnDemandImageReader::Impl {
@@ -110,7 +141,7 @@ bool check_value(od::value v, int depth) {
       od::array a;
       return !v.get_array().get(a) && check_array(a, depth);
     }
-    case od::json_type::number: return is_plain_json_number(v.raw_json_token());
+    case od::json_type::number: return is_plain_json_number_padded(v.raw_json_token());
     default: return valid_string_or_literal(v, t);
   }
 }

@@ -355,6 +355,41 @@ TEST(VgReader, TheEarliestErrorIsReportedWhateverTheThreads) {
   }
 }
 
+// The vectorised number check against the plain one, on every token of up to 5 bytes over an
+// alphabet of digits, signs, points, exponents and whitespace, and on longer random ones; the
+// bytes after each token are digits, which must not be taken for the token's.
+TEST(VgReader, PaddedNumberCheckAgreesWithThePlainOne) {
+  const std::string alphabet = "0019-.e \nx";
+  std::string buffer(64, '7');
+  const auto check = [&](const std::string& token) {
+    std::copy(token.begin(), token.end(), buffer.begin());
+    const std::string_view t(buffer.data(), token.size());
+    ASSERT_EQ(is_plain_json_number_padded(t), is_plain_json_number(t)) << "'" << token << "'";
+  };
+  std::string token;
+  const auto all_up_to = [&](auto&& self, size_t left) -> void {
+    check(token);
+    if (left == 0) return;
+    for (char c : alphabet) {
+      token.push_back(c);
+      self(self, left - 1);
+      token.pop_back();
+    }
+  };
+  all_up_to(all_up_to, 5);
+  uint64_t x = 0x9E3779B97F4A7C15ull;
+  for (int i = 0; i < 200000; ++i) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    token.assign(1 + x % 24, '1');
+    for (char& c : token) {
+      x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+      c = (x % 8 != 0) ? static_cast<char>('0' + x % 10) : alphabet[(x >> 8) % alphabet.size()];
+    }
+    check(token);
+  }
+  EXPECT_TRUE(is_plain_json_number_padded(std::string_view(buffer.data(), 0)) == false);
+}
+
 TEST(VgReader, OnDemandAndDomReadersAgreeOnRealData) {
   GNNAV_REQUIRE_SHARED("vg/vg150_test5k/relationships.json");
   expect_both_parsers_agree(testing::shared_data() / "vg/vg150_test5k/relationships.json");

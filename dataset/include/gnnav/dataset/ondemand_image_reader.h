@@ -53,5 +53,8 @@ class OnDemandImageReader {
 // grammar, at most 18 integer digits and no exponent (longer ones go to the DOM reader, which
 // knows simdjson's limits).
 bool is_plain_json_number(std::string_view token);
+// The same answer, faster, for a token with 16 readable bytes from token.data() on (inside a
+// simdjson-padded buffer, as the reader's tokens are).
+bool is_plain_json_number_padded(std::string_view token);
 
 }  // namespace gnnav::dataset
