@@ -18,8 +18,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// threads = 1 by default: rows and ids in file order, so that two readers' tables compare exactly.
 RelationshipTable read_file(const fs::path& p, bool strict = false, size_t buffer = size_t{16} << 20,
-                            VgReadOptions::JsonParser parser = VgReadOptions::JsonParser::kOnDemand) {
+                            VgReadOptions::JsonParser parser = VgReadOptions::JsonParser::kOnDemand,
+                            unsigned threads = 1) {
   auto src = open_byte_source(p.string());
   RelationshipTable t;
   VgReadOptions o;
@@ -27,7 +29,7 @@ RelationshipTable read_file(const fs::path& p, bool strict = false, size_t buffe
   o.progress = false;
   o.buffer_bytes = buffer;
   o.parser = parser;
-  o.threads = 1;  // rows and ids in file order, so that two readers' tables compare exactly
+  o.threads = threads;
   read_vg_relationships(*src, o, t);
   return t;
 }
@@ -294,33 +296,31 @@ std::string many_images(int images, const std::vector<int>& bad = {}) {
   return text + "]";
 }
 
-RelationshipTable read_with(const fs::path& p, unsigned threads, size_t buffer, bool strict = false) {
-  auto src = open_byte_source(p.string());
-  RelationshipTable t;
-  VgReadOptions o;
-  o.progress = false;
-  o.strict = strict;
-  o.buffer_bytes = buffer;
-  o.threads = threads;
-  read_vg_relationships(*src, o, t);
-  return t;
-}
-
 // The threads take the images as the reader finds them, so which thread reads which image
 // changes from run to run: the relationships and counts must not.
 TEST(VgReader, AnyThreadsAndBufferGiveTheSameRelationships) {
   const fs::path p = temp_path("many_images.json");
   gnnav::write_file_atomically(p.string(), many_images(3000));
-  const auto one = read_with(p, 1, size_t{16} << 20);
+  const auto one = read_file(p);
   ASSERT_EQ(one.images, 3000u);
   for (unsigned threads : {2u, 3u, 4u})
     for (size_t buffer : {size_t{4096}, size_t{100000}, size_t{16} << 20}) {
-      const auto t = read_with(p, threads, buffer);
+      const auto t = read_file(p, false, buffer, VgReadOptions::JsonParser::kOnDemand, threads);
       const std::string what = std::to_string(threads) + " threads, buffer " + std::to_string(buffer);
       EXPECT_EQ(t.images, one.images) << what;
       EXPECT_EQ(t.relationships, one.relationships) << what;
       EXPECT_EQ(triplets(t), triplets(one)) << what;
     }
+}
+
+// The error of reading `p` with --strict on `threads` threads and a 64 kB buffer ("" if none).
+std::string strict_error(const fs::path& p, unsigned threads) {
+  try {
+    read_file(p, /*strict=*/true, 65536, VgReadOptions::JsonParser::kOnDemand, threads);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
 }
 
 // The error of the earliest bad image, whichever thread meets which first.
@@ -331,12 +331,7 @@ TEST(VgReader, TheEarliestErrorIsReportedWhateverTheThreads) {
   gnnav::write_file_atomically(p.string(), many_images(3000, bad));
   for (int run = 0; run < 10; ++run)
     for (unsigned threads : {2u, 4u}) {
-      std::string msg;
-      try {
-        read_with(p, threads, 65536, /*strict=*/true);
-      } catch (const Error& e) {
-        msg = e.what();
-      }
+      const std::string msg = strict_error(p, threads);
       EXPECT_NE(msg.find("of image #2100 (image_id 2100)"), std::string::npos) << threads << " threads: " << msg;
     }
   // A broken document after a bad image: the image's error comes first.
@@ -345,12 +340,7 @@ TEST(VgReader, TheEarliestErrorIsReportedWhateverTheThreads) {
   const fs::path q = temp_path("bad_image_then_truncated.json");
   gnnav::write_file_atomically(q.string(), text + ", {\"relationships\": [");
   for (unsigned threads : {1u, 2u}) {
-    std::string msg;
-    try {
-      read_with(q, threads, 65536, /*strict=*/true);
-    } catch (const Error& e) {
-      msg = e.what();
-    }
+    const std::string msg = strict_error(q, threads);
     EXPECT_NE(msg.find("of image #2100"), std::string::npos) << threads << " threads: " << msg;
   }
 }
