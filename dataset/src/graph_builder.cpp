@@ -495,6 +495,7 @@ SourceCounts count_vg(ByteSource& source, const GraphBuildOptions& opt, Vocabula
   ro.progress = opt.progress;
   ro.threads = opt.threads;
   ro.parser = opt.json_parser;
+  ro.read_synsets = opt.category_key == GraphBuildOptions::CategoryKey::kSynset;
   auto t0 = Clock::now();
   read_vg_relationships(source, ro, table);
   src.images = table.images;

@@ -255,9 +255,10 @@ class ImageParser {
     b.subject_synsets.resize(rows.size());
     b.object_synsets.resize(rows.size());
     // A side's synset goes into the batch, its slot noting where (kNoSynset when it has none).
-    const auto add_synset = [&b](std::string_view syn, uint32_t& slot) {
-      slot = syn.empty() ? RawRelationship::kNoSynset : static_cast<uint32_t>(b.synsets.size());
-      if (!syn.empty()) b.synsets.push_back(syn);
+    const bool synsets = options_.read_synsets;
+    const auto add_synset = [&b, synsets](std::string_view syn, uint32_t& slot) {
+      slot = syn.empty() || !synsets ? RawRelationship::kNoSynset : static_cast<uint32_t>(b.synsets.size());
+      if (slot != RawRelationship::kNoSynset) b.synsets.push_back(syn);
     };
     for (size_t i = 0; i < rows.size(); ++i) {
       const ImageRecords::Row& r = rows[i];
@@ -355,7 +356,7 @@ class ImageParser {
         if (value.get_array().get(syn)) continue;  // optional; a malformed list is ignored
         for (simdjson::dom::element sv : syn) {
           std::string_view s;
-          if (!sv.get_string().get(s) && !s.empty() && synset == RawRelationship::kNoSynset)
+          if (!sv.get_string().get(s) && !s.empty() && synset == RawRelationship::kNoSynset && options_.read_synsets)
             synset = table_.synsets.intern(s);
         }
       }

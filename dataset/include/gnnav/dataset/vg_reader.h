@@ -87,6 +87,10 @@ struct VgReadOptions {
   // the DOM parser: the reference the fast path is tested and benchmarked against.
   enum class JsonParser { kOnDemand, kDom };
   JsonParser parser = JsonParser::kOnDemand;
+  // Whether the rows get their synsets (RawRelationship::subject_synset, object_synset). Only
+  // the synset category key counts by them; without, the table's synsets stay empty and every
+  // row has kNoSynset, which saves interning two strings a relationship (a tenth of the reading).
+  bool read_synsets = true;
 };
 
 // The threads VgReadOptions::threads asks for: itself, or for 0 one per core, at most 4.
