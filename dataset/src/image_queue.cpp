@@ -10,7 +10,11 @@ ImageQueue::ImageQueue(unsigned threads, ParseFn parse) : parse_(std::move(parse
 
 ImageQueue::~ImageQueue() {
   {
+    // Reached without drain() only when the reader failed: the images still waiting are dropped,
+    // so the workers stop after the ones they hold.
     std::lock_guard<std::mutex> lock(mutex_);
+    next_ = images_.size();
+    waiting_bytes_ = 0;
     stopping_ = true;
   }
   work_ready_.notify_all();

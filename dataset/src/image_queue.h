@@ -37,7 +37,7 @@ class ImageQueue {
 
   // Starts threads - 1 workers (none for one thread: help() and drain() then parse it all).
   ImageQueue(unsigned threads, ParseFn parse);
-  ~ImageQueue();  // stops the workers once they finish the images they hold
+  ~ImageQueue();  // drops the images still waiting; the workers stop after the ones they hold
   ImageQueue(const ImageQueue&) = delete;
   ImageQueue& operator=(const ImageQueue&) = delete;
 
