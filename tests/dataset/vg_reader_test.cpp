@@ -343,6 +343,27 @@ TEST(VgReader, TheEarliestErrorIsReportedWhateverTheThreads) {
     const std::string msg = strict_error(q, threads);
     EXPECT_NE(msg.find("of image #2100"), std::string::npos) << threads << " threads: " << msg;
   }
+  // The source itself failing while the workers hold images (a gzip stream cut short): the
+  // source's error, and the workers stop.
+  const fs::path gz = temp_path("many_images_cut.json.gz");
+  {
+    const std::string good = many_images(3000);
+    gzFile f = gzopen(gz.c_str(), "wb1");
+    ASSERT_NE(f, nullptr);
+    ASSERT_EQ(gzwrite(f, good.data(), static_cast<unsigned>(good.size())), static_cast<int>(good.size()));
+    gzclose(f);
+    const std::string bytes = read_whole_file(gz);
+    write_file_atomically(gz, std::string_view(bytes).substr(0, bytes.size() * 3 / 4));
+  }
+  for (unsigned threads : {2u, 4u}) {
+    std::string msg;
+    try {
+      read_file(gz, false, 65536, VgReadOptions::JsonParser::kOnDemand, threads);
+    } catch (const Error& e) {
+      msg = e.what();
+    }
+    EXPECT_NE(msg.find("many_images_cut.json.gz"), std::string::npos) << threads << " threads: " << msg;
+  }
 }
 
 // The vectorised number check against the plain one, on every token of up to 5 bytes over an
