@@ -91,10 +91,17 @@ template <class T>
 void leaky_relu_forward(Matrix<T>& out, const Matrix<T>& in, T slope) {
   // For a slope in [0, 1] (ModelConfig checks it), max(x, slope x) is the same function and
   // vectorises; a lambda through unaryExpr does not.
-  if (slope >= T(0) && slope <= T(1))
-    out = in.cwiseMax(slope * in);
-  else
-    out = in.unaryExpr([slope](T x) { return x > T(0) ? x : slope * x; });
+  // Elementwise, so split across the threads with the same values (the attention's edge scores
+  // are 4.8 M elements on the benchmark graph, serial while the other thread waited).
+  out.resize(in.rows(), in.cols());
+  const bool as_max = slope >= T(0) && slope <= T(1);
+  for_element_ranges(in.size(), [&](Eigen::Index b, Eigen::Index n) {
+    const auto x = ConstFlatArray<T>(in.data() + b, n);
+    if (as_max)
+      FlatArray<T>(out.data() + b, n) = x.max(slope * x);
+    else
+      FlatArray<T>(out.data() + b, n) = x.unaryExpr([slope](T v) { return v > T(0) ? v : slope * v; });
+  });
 }
 
 // The softmax of one destination's incoming edges, rows [first, last) of width `heads`, after
@@ -150,7 +157,10 @@ void edge_softmax_forward(Matrix<T>& alpha, const Matrix<T>& e, const MessageGra
     else
       subtract_column_max<0>(first, last, heads);
   });
-  alpha = alpha.array().exp().matrix();
+  T* flat = alpha.data();
+  for_packet_ranges(alpha.size(), [&](Eigen::Index b, Eigen::Index n) {
+    FlatArray<T>(flat + b, n) = ConstFlatArray<T>(flat + b, n).exp();
+  });
   for_rows(g.num_nodes, [&](Eigen::Index i) {
     T *first, *last;
     rows_of(i, first, last);
@@ -272,11 +282,21 @@ void row_sum_forward(Matrix<T>& out, const Matrix<T>& in) {
 
 template <class T>
 void bce_with_logits_forward(Matrix<T>& loss, const Matrix<T>& z, const std::vector<float>& y) {
+  // Each pair's term on the threads (an exp and a log1p each: the benchmark graph's 510,000
+  // pairs took 5 ms an epoch on one core while the other waited), then the terms summed on one
+  // thread in order, as the single loop did, so the loss is the same bit for bit. The buffer
+  // is kept (per thread), so an epoch allocates nothing.
+  thread_local std::vector<T> kept;
+  kept.resize(static_cast<size_t>(z.rows()));
+  T* terms = kept.data();  // this thread's buffer: inside the region `kept` would name each thread's own
+  for_element_ranges(z.rows(), [&](Eigen::Index first, Eigen::Index n) {
+    for (Eigen::Index b = first; b < first + n; ++b) {
+      const T v = z(b, 0);
+      terms[b] = std::max(v, T(0)) - v * static_cast<T>(y[static_cast<size_t>(b)]) + std::log1p(std::exp(-std::abs(v)));
+    }
+  });
   T sum = 0;
-  for (Eigen::Index b = 0; b < z.rows(); ++b) {
-    const T v = z(b, 0);
-    sum += std::max(v, T(0)) - v * static_cast<T>(y[b]) + std::log1p(std::exp(-std::abs(v)));
-  }
+  for (Eigen::Index b = 0; b < z.rows(); ++b) sum += terms[b];
   loss.resize(1, 1);
   loss(0, 0) = z.rows() > 0 ? sum / static_cast<T>(z.rows()) : T(0);
 }

@@ -11,7 +11,9 @@
 #include "gnnav/common/random.h"
 #include "gnnav/models/gat_model.h"
 #include "gnnav/models/goal_model.h"
+#include "gnnav/models/ops.h"
 #include "gnnav/models/scoped_threads.h"
+#include "gnnav/train/ops_backward.h"
 #include "gnnav/train/tape.h"
 
 namespace gnnav::train {
@@ -147,6 +149,48 @@ TEST(TapeDropout, LargeMasksAreTheSerialStreamForAnyThreadCount) {
       ASSERT_EQ(t.value(a).data()[i], want[static_cast<size_t>(i)]) << threads << " threads, draw " << i;
       ASSERT_EQ(t.value(b).data()[i], want[static_cast<size_t>(rows * cols + i)]) << threads << " threads, draw " << i;
     }
+  }
+}
+
+// The loss, the attention's LeakyReLU and the edge softmax split their elements across the
+// threads from 65,536 on: their values must be one thread's, bit for bit, for any count (the
+// weights of a training run depend on it). 150,001 logits and edges, a count that splits unevenly.
+TEST(TapeThreads, LossLeakyReluAndEdgeSoftmaxGiveOneThreadsValues) {
+  Rng r(17);
+  const Eigen::Index n = 150001;
+  Matrix<float> z(n, 1);
+  std::vector<float> y(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    z(i, 0) = static_cast<float>(8.0 * r.uniform_double() - 4.0);
+    y[static_cast<size_t>(i)] = r.uniform_double() < 0.5 ? 1.0f : 0.0f;
+  }
+  std::vector<std::array<int32_t, 2>> directed;
+  for (Eigen::Index k = 0; k < n; ++k)
+    directed.push_back({static_cast<int32_t>(k % 997), static_cast<int32_t>(k % 13)});
+  models::MessageGraph g;
+  g.assign(997, directed);
+  Matrix<float> e(n, 3);
+  for (Eigen::Index i = 0; i < e.size(); ++i) e.data()[i] = static_cast<float>(6.0 * r.uniform_double() - 3.0);
+  struct Values {
+    Matrix<float> loss, d_z, leaky, alpha;
+  };
+  const auto run = [&](int threads) {
+    models::ScopedThreads scoped(threads);
+    Values v;
+    models::bce_with_logits_forward(v.loss, z, y);
+    v.d_z.setZero(n, 1);
+    bce_with_logits_backward(v.d_z, z, y, 1.0f);
+    models::leaky_relu_forward(v.leaky, e, 0.2f);
+    models::edge_softmax_forward(v.alpha, e, g);
+    return v;
+  };
+  const Values one = run(1);
+  for (int threads : {2, 3}) {
+    const Values v = run(threads);
+    EXPECT_EQ(v.loss(0, 0), one.loss(0, 0)) << threads << " threads";
+    EXPECT_TRUE(v.d_z == one.d_z) << threads << " threads";
+    EXPECT_TRUE(v.leaky == one.leaky) << threads << " threads";
+    EXPECT_TRUE(v.alpha == one.alpha) << threads << " threads";
   }
 }
 

@@ -314,10 +314,13 @@ template <class T>
 void bce_with_logits_backward(Matrix<T>& d_z, const Matrix<T>& z, const std::vector<float>& y, T d_loss) {
   ensure(d_z, z.rows(), 1);
   const T scale = d_loss / static_cast<T>(std::max<Eigen::Index>(z.rows(), 1));
-  for (Eigen::Index b = 0; b < z.rows(); ++b) {
-    const T s = T(1) / (T(1) + std::exp(-z(b, 0)));
-    d_z(b, 0) += scale * (s - static_cast<T>(y[b]));
-  }
+  // Each element on its own (an exp each), so split across the threads with the same values.
+  models::for_element_ranges(z.rows(), [&](Eigen::Index first, Eigen::Index n) {
+    for (Eigen::Index b = first; b < first + n; ++b) {
+      const T s = T(1) / (T(1) + std::exp(-z(b, 0)));
+      d_z(b, 0) += scale * (s - static_cast<T>(y[static_cast<size_t>(b)]));
+    }
+  });
 }
 
 template <class T>

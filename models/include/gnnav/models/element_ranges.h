@@ -30,6 +30,27 @@ void for_element_ranges(Eigen::Index n, Fn&& fn, Eigen::Index parallel_from = kP
   }
 }
 
+// As for_element_ranges, but every range starts at a multiple of kPacketGranule elements. Over
+// an array whose storage is aligned (Eigen's is) a vectorised body then meets exactly the
+// packets and the scalar tail it would over the whole array: for Eigen's exp, whose packet and
+// scalar paths round differently, the values are the same bit for bit.
+inline constexpr Eigen::Index kPacketGranule = 16;
+template <class Fn>
+void for_packet_ranges(Eigen::Index n, Fn&& fn) {
+  if (n < kParallelElements || omp_get_max_threads() == 1 || omp_in_parallel()) {
+    fn(Eigen::Index{0}, n);
+    return;
+  }
+  const Eigen::Index granules = (n + kPacketGranule - 1) / kPacketGranule;
+#pragma omp parallel
+  {
+    const Eigen::Index t = omp_get_thread_num(), k = omp_get_num_threads();
+    const Eigen::Index first = std::min(n, granules * t / k * kPacketGranule);
+    const Eigen::Index last = std::min(n, granules * (t + 1) / k * kPacketGranule);
+    fn(first, last - first);
+  }
+}
+
 // fn(first, count, states[t]) over the rows [0, rows) in tiles of `tile` rows, the tiles shared
 // by the OpenMP threads in contiguous runs (a static schedule), thread t always on states[t]:
 // per-thread sums then have one order for a given thread count. `states` grows to the team.
