@@ -433,12 +433,15 @@ class VgStreamReader {
 
   // Reads, splits and parses the whole stream, then merges the threads' tables.
   void read_all() {
-    ImageQueue queue(threads_, [this](unsigned k, const ImageQueue::Image& p) {
+    // A plain file of under 1 MB is parsed on this thread alone: starting a worker for it cost
+    // more than it saved (the embedded sample, small inputs, the fuzzer's).
+    const bool small = source_.offset_note().empty() && source_.progress_total() < (uint64_t{1} << 20);
+    ImageQueue queue(small ? 1 : threads_, [this](unsigned k, const ImageQueue::Image& p) {
       parsers_[k]->parse(buf_.get() + p.begin, p.end - p.begin, buf_size_ - p.begin, base_ + p.begin, p.index);
     });
     // One thread parses each step's images at once; more leave the reader a step's worth of
     // backlog, so that the workers parse on while it reads and splits.
-    const size_t keep = threads_ > 1 ? kSplitStep : 0;
+    const size_t keep = threads_ > 1 && !small ? kSplitStep : 0;
     while (true) {
       if (len_ == capacity_) {
         release(queue, true);
