@@ -18,6 +18,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "gnnav/common/error.h"
+#include "gnnav/common/utf8.h"
 
 namespace gnnav::runtime {
 namespace {
@@ -353,6 +354,10 @@ RobotDescription parse_robot_description(const std::string& urdf_xml, const std:
   const std::string& name = name_for_errors;
   if (urdf_xml.find_first_not_of(" \t\r\n") == std::string::npos) {
     throw Error(name + ": not a URDF: the document is empty");
+  }
+  // Before urdfdom sees it: TinyXML reads past the end of text that is not valid UTF-8.
+  if (const size_t bad = first_invalid_utf8(urdf_xml); bad != std::string::npos) {
+    throw Error(name + ": byte " + std::to_string(bad) + ": not valid UTF-8 (a URDF is UTF-8 XML)");
   }
   if (!std::isfinite(options.footprint_margin_m) || options.footprint_margin_m < 0.0) {
     throw Error(name + ": footprint_margin_m must be finite and >= 0, got " + fmt(options.footprint_margin_m));

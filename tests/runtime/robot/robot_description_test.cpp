@@ -261,6 +261,16 @@ TEST(RobotDescription, MalformedXmlIsNotAUrdf) {
       {"test.urdf", "not a URDF", "nan"});
 }
 
+// TinyXML stepped over a lead byte cut off at the end of the text and read past the buffer
+// (found by the URDF fuzzer): text that is not UTF-8 is refused first, naming the byte.
+TEST(RobotDescription, TextThatIsNotUtf8IsRefusedNamingTheByte) {
+  const std::string good = "<robot name=\"r\"><link name=\"base_link\"/></robot>\n";
+  expect_error(good + "\xe7", {"test.urdf", "byte " + std::to_string(good.size()), "UTF-8"});
+  expect_error("<robot name=\"\xc0\xaf\"/>", {"byte 13", "UTF-8"});      // an overlong '/'
+  expect_error("<robot name=\"\xed\xa0\x80\"/>", {"byte 13", "UTF-8"});  // a surrogate
+  expect_error("<robot name=\"caf\xc3\xa9\"/>", {"test.urdf"});          // valid: urdfdom's own error
+}
+
 TEST(RobotDescription, EmptyStringIsNotAUrdf) {
   expect_error("", {"test.urdf", "not a URDF", "empty"});
   expect_error("  \n", {"test.urdf", "empty"});
