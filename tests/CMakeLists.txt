@@ -49,6 +49,7 @@ gtest_discover_tests(gnnav_dataset_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE
 add_executable(gnnav_train_tests
   train/goal_parser_test.cpp
   train/gradient_check_test.cpp
+  train/link_loss_test.cpp
   train/support_head_test.cpp
   train/slowdown_watch_test.cpp
   train/trainer_test.cpp)

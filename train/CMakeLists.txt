@@ -16,6 +16,7 @@ gnnav_library(gnnav_train train
   src/checkpoint.cpp
   src/goal_data.cpp
   src/goal_trainer.cpp
+  src/link_loss.cpp
   src/ops_backward.cpp
   src/parameter_init.cpp
   src/slowdown_watch.cpp

@@ -291,14 +291,11 @@ void bce_with_logits_forward(Matrix<T>& loss, const Matrix<T>& z, const std::vec
   T* terms = kept.data();  // this thread's buffer: inside the region `kept` would name each thread's own
   for_element_ranges(z.rows(), [&](Eigen::Index first, Eigen::Index n) {
     for (Eigen::Index b = first; b < first + n; ++b) {
-      const T v = z(b, 0);
-      terms[b] = std::max(v, T(0)) - v * static_cast<T>(y[static_cast<size_t>(b)]) + std::log1p(std::exp(-std::abs(v)));
+      terms[b] = bce_term(z(b, 0), y[static_cast<size_t>(b)]);
     }
   });
-  T sum = 0;
-  for (Eigen::Index b = 0; b < z.rows(); ++b) sum += terms[b];
   loss.resize(1, 1);
-  loss(0, 0) = z.rows() > 0 ? sum / static_cast<T>(z.rows()) : T(0);
+  loss(0, 0) = mean_in_order(terms, z.rows());
 }
 
 template <class T>

@@ -237,22 +237,17 @@ void gather_hadamard_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Matr
     }
 }
 
-namespace {
-
-// One tile of pair_mlp_backward into the thread's sums `s` (shapes there).
 template <class T>
-void pair_mlp_tile_backward(PairTileGrads<T>& s, const Matrix<T>& d_out, const Matrix<T>& x,
-                            const std::vector<std::array<int32_t, 2>>& pairs, Eigen::Index first, Eigen::Index n,
-                            const models::PairMlpWeights<T>& w) {
-  models::pair_mlp_tile(s.tile, x, pairs, first, n, w);
+void pair_mlp_tile_gradients(PairTileGrads<T>& s, const Matrix<T>& d_out, const Matrix<T>& x,
+                             const std::vector<std::array<int32_t, 2>>& pairs, Eigen::Index first, Eigen::Index n,
+                             const models::PairMlpWeights<T>& w) {
   const Matrix<T>& z = s.tile.z;
-  Matrix<T>& pre = s.tile.pre;
+  const Matrix<T>& hidden = s.tile.pre;  // ReLU(pre): positive exactly where pre is
   const auto g = d_out.middleRows(first, n);
   s.d_b2 += g.sum();
   s.d_pre.noalias() = g * w.w2.transpose();
-  s.d_pre.array() = (pre.array() > T(0)).select(s.d_pre.array(), T(0));
-  pre = pre.cwiseMax(T(0));  // now the hidden layer, for d_W2
-  s.d_w2.noalias() += pre.transpose() * g;
+  s.d_pre.array() = (hidden.array() > T(0)).select(s.d_pre.array(), T(0));
+  s.d_w2.noalias() += hidden.transpose() * g;
   s.d_b1 += s.d_pre.colwise().sum();
   s.d_w1.noalias() += z.transpose() * s.d_pre;
   s.d_z.noalias() = s.d_pre * w.w1.transpose();
@@ -265,6 +260,21 @@ void pair_mlp_tile_backward(PairTileGrads<T>& s, const Matrix<T>& d_out, const M
     models::FlatArray<T>(s.d_x.data() + Eigen::Index{v} * f, f) += dz * xu;
   }
 }
+
+template <class T>
+void zero_pair_mlp_sums(std::vector<PairTileGrads<T>>& threads, const Matrix<T>& x,
+                        const models::PairMlpWeights<T>& w) {
+  threads.resize(std::max<size_t>(threads.size(), static_cast<size_t>(std::max(1, omp_get_max_threads()))));
+  for (auto& s : threads) {
+    s.d_x.setZero(x.rows(), x.cols());
+    s.d_w1.setZero(w.w1.rows(), w.w1.cols());
+    s.d_b1.setZero(1, w.b1.cols());
+    s.d_w2.setZero(w.w2.rows(), 1);
+    s.d_b2 = T(0);
+  }
+}
+
+namespace {
 
 // target += the first `threads` threads' sums of member m, in thread order.
 template <class T, class Member>
@@ -279,21 +289,8 @@ void add_thread_sums(Matrix<T>& target, const std::vector<PairTileGrads<T>>& thr
 }  // namespace
 
 template <class T>
-void pair_mlp_backward(const PairMlpGrads<T>& d, const Matrix<T>& d_out, const Matrix<T>& x,
-                       const std::vector<std::array<int32_t, 2>>& pairs, const models::PairMlpWeights<T>& w,
-                       std::vector<PairTileGrads<T>>& threads) {
-  threads.resize(std::max<size_t>(threads.size(), static_cast<size_t>(std::max(1, omp_get_max_threads()))));
-  for (auto& s : threads) {
-    s.d_x.setZero(x.rows(), x.cols());
-    s.d_w1.setZero(w.w1.rows(), w.w1.cols());
-    s.d_b1.setZero(1, w.b1.cols());
-    s.d_w2.setZero(w.w2.rows(), 1);
-    s.d_b2 = T(0);
-  }
-  const int count = models::for_row_tiles(d_out.rows(), models::kPairTile, threads,
-                                          [&](Eigen::Index first, Eigen::Index n, PairTileGrads<T>& s) {
-                                            pair_mlp_tile_backward(s, d_out, x, pairs, first, n, w);
-                                          });
+void add_pair_mlp_sums(const PairMlpGrads<T>& d, const std::vector<PairTileGrads<T>>& threads, int count,
+                       const Matrix<T>& x, const models::PairMlpWeights<T>& w) {
   using G = PairTileGrads<T>;
   if (d.x != nullptr) add_thread_sums(ensured(*d.x, x.rows(), x.cols()), threads, count, &G::d_x);
   if (d.w1 != nullptr) add_thread_sums(ensured(*d.w1, w.w1.rows(), w.w1.cols()), threads, count, &G::d_w1);
@@ -303,6 +300,20 @@ void pair_mlp_backward(const PairMlpGrads<T>& d, const Matrix<T>& d_out, const M
     ensure(*d.b2, 1, 1);
     for (int t = 0; t < count; ++t) (*d.b2)(0, 0) += threads[static_cast<size_t>(t)].d_b2;
   }
+}
+
+template <class T>
+void pair_mlp_backward(const PairMlpGrads<T>& d, const Matrix<T>& d_out, const Matrix<T>& x,
+                       const std::vector<std::array<int32_t, 2>>& pairs, const models::PairMlpWeights<T>& w,
+                       std::vector<PairTileGrads<T>>& threads) {
+  zero_pair_mlp_sums(threads, x, w);
+  const int count = models::for_row_tiles(d_out.rows(), models::kPairTile, threads,
+                                          [&](Eigen::Index first, Eigen::Index n, PairTileGrads<T>& s) {
+                                            models::pair_mlp_tile(s.tile, x, pairs, first, n, w);
+                                            s.tile.pre = s.tile.pre.cwiseMax(T(0));
+                                            pair_mlp_tile_gradients(s, d_out, x, pairs, first, n, w);
+                                          });
+  add_pair_mlp_sums(d, threads, count, x, w);
 }
 
 template <class T>
@@ -317,8 +328,7 @@ void bce_with_logits_backward(Matrix<T>& d_z, const Matrix<T>& z, const std::vec
   // Each element on its own (an exp each), so split across the threads with the same values.
   models::for_element_ranges(z.rows(), [&](Eigen::Index first, Eigen::Index n) {
     for (Eigen::Index b = first; b < first + n; ++b) {
-      const T s = T(1) / (T(1) + std::exp(-z(b, 0)));
-      d_z(b, 0) += scale * (s - static_cast<T>(y[static_cast<size_t>(b)]));
+      d_z(b, 0) += bce_logit_gradient(z(b, 0), y[static_cast<size_t>(b)], scale);
     }
   });
 }
@@ -395,6 +405,13 @@ void listwise_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const m
   template void pair_mlp_backward<T>(const PairMlpGrads<T>&, const Matrix<T>&, const Matrix<T>&,                    \
                                      const std::vector<std::array<int32_t, 2>>&, const models::PairMlpWeights<T>&,  \
                                      std::vector<PairTileGrads<T>>&);                                               \
+  template void pair_mlp_tile_gradients<T>(PairTileGrads<T>&, const Matrix<T>&, const Matrix<T>&,                   \
+                                           const std::vector<std::array<int32_t, 2>>&, Eigen::Index, Eigen::Index,  \
+                                           const models::PairMlpWeights<T>&);                                       \
+  template void zero_pair_mlp_sums<T>(std::vector<PairTileGrads<T>>&, const Matrix<T>&,                             \
+                                      const models::PairMlpWeights<T>&);                                            \
+  template void add_pair_mlp_sums<T>(const PairMlpGrads<T>&, const std::vector<PairTileGrads<T>>&, int,             \
+                                     const Matrix<T>&, const models::PairMlpWeights<T>&);                           \
   template void row_sum_backward<T>(Matrix<T>&, const Matrix<T>&);                                                  \
   template void bce_with_logits_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&, T);            \
   template void softmax_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&, T);    \

@@ -295,6 +295,16 @@ void add_negatives(EpochTargets& t, const LinkSplit& s, Rng& rng) {
   }
 }
 
+// The mean BCE of the pairs' link logits: the predictor and the loss fused into one pass
+// (link_loss.h) where score_pairs would run the tiled MLP, the same values either way.
+Tape<float>::Var link_loss(Tape<float>& tape, const models::ModelConfig& c,
+                           const models::ParameterVars<Tape<float>::Var>& p, Tape<float>::Var h,
+                           const std::vector<std::array<int32_t, 2>>& pairs, const std::vector<float>& y) {
+  if (c.predictor == models::ModelConfig::Predictor::kMlp && pairs.size() >= models::kTiledPairs)
+    return tape.pair_mlp_bce(h, pairs, p.fc1_w, p.fc1_b, p.fc2_w, p.fc2_b, y);
+  return tape.bce_with_logits(models::score_pairs(tape, c, p, h, pairs), y);
+}
+
 // Forward, backward and one Adam step on the epoch's targets; returns the loss before the step.
 double train_step(EpochContext& c, TrainingState& st, const EpochTargets& t, int epoch) {
   Tape<float>& tape = c.tape;
@@ -305,7 +315,7 @@ double train_step(EpochContext& c, TrainingState& st, const EpochTargets& t, int
   const auto h = models::encode(tape, c.config, pv, x, t.messages(c.split));
   const std::vector<float>& y =
       t.positives == c.split.train_pos.size() ? c.split.train_y : (c.batch_y = labels(t.positives, t.positives));
-  auto loss = tape.bce_with_logits(models::score_pairs(tape, c.config, pv, h, t.pairs), y);
+  auto loss = link_loss(tape, c.config, pv, h, t.pairs, y);
   if (c.config.has_support_head())
     loss = tape.add(loss, tape.scale(support_loss(tape, c.config, pv, x, c.split.mg_alone, c.split.support),
                                      static_cast<float>(c.opt.support_weight)));

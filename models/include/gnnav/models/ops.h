@@ -11,7 +11,9 @@
 // SDDMM-style per-edge sum) -> leaky_relu -> edge_softmax -> [dropout] -> aggregate (SpMM)
 // -> [head_mean] -> bias. Parallel over rows with OpenMP; each output element is computed by
 // one thread in a fixed order, so results do not depend on scheduling.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -146,6 +148,21 @@ struct ListwiseTargets {
 // distribution (ListNet's top-one loss), stable (each list's maximum is subtracted before exp).
 template <class T>
 void listwise_cross_entropy_forward(Matrix<T>& loss, const Matrix<T>& z, const ListwiseTargets& t);
+
+// One pair's binary cross-entropy with logits, in the stable form
+//   max(v, 0) - v y + log(1 + e^-|v|)
+template <class T>
+inline T bce_term(T v, float y) {
+  return std::max(v, T(0)) - v * static_cast<T>(y) + std::log1p(std::exp(-std::abs(v)));
+}
+// The mean of terms[0, n), summed in order on one thread (the loss's value is the same bit for
+// bit however its terms were computed); 0 for none.
+template <class T>
+inline T mean_in_order(const T* terms, Eigen::Index n) {
+  T sum = 0;
+  for (Eigen::Index b = 0; b < n; ++b) sum += terms[b];
+  return n > 0 ? sum / static_cast<T>(n) : T(0);
+}
 
 // loss[1, 1] = mean_b [ max(z_b, 0) - z_b y_b + log(1 + exp(-|z_b|)) ]   (z: [B, 1], y: [B] in {0, 1})
 // the numerically stable binary cross-entropy of sigmoid(z).

@@ -9,6 +9,7 @@
 // (MessageGraph::by_src), and gathers through a PairIndex, so nothing needs atomics and every
 // loop is parallel over output rows.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -120,6 +121,20 @@ void pair_mlp_backward(const PairMlpGrads<T>& d, const Matrix<T>& d_out, const M
                        const std::vector<std::array<int32_t, 2>>& pairs, const models::PairMlpWeights<T>& w,
                        std::vector<PairTileGrads<T>>& threads);
 
+// The pieces of pair_mlp_backward, which the fused link loss (link_loss.h) runs in its forward:
+// the threads' sums zeroed (sized for x and w), one tile's gradients from d_out[first, first + n)
+// into s's sums with s.tile.z and s.tile.pre = ReLU(z W1 + b1) already there, and the first
+// `count` threads' sums added to the wanted gradients in thread order.
+template <class T>
+void zero_pair_mlp_sums(std::vector<PairTileGrads<T>>& threads, const Matrix<T>& x, const models::PairMlpWeights<T>& w);
+template <class T>
+void pair_mlp_tile_gradients(PairTileGrads<T>& s, const Matrix<T>& d_out, const Matrix<T>& x,
+                             const std::vector<std::array<int32_t, 2>>& pairs, Eigen::Index first, Eigen::Index n,
+                             const models::PairMlpWeights<T>& w);
+template <class T>
+void add_pair_mlp_sums(const PairMlpGrads<T>& d, const std::vector<PairTileGrads<T>>& threads, int count,
+                       const Matrix<T>& x, const models::PairMlpWeights<T>& w);
+
 // d_in[b, f] += d_out[b, 0]   (d_in sized like in)
 template <class T>
 void row_sum_backward(Matrix<T>& d_in, const Matrix<T>& d_out);
@@ -136,6 +151,13 @@ void add_backward(Matrix<T>* d_a, Matrix<T>* d_b, const Matrix<T>& d_out);
 // d_z[i] += d_loss * weight_g * (softmax_g(z)_i * sum_{j in g} q_j - q_i) / sum_g weight_g, i in g
 template <class T>
 void listwise_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const models::ListwiseTargets& t, T d_loss);
+
+// scale * (sigmoid(v) - y): one logit's share of bce_with_logits_backward, scale = d_loss / B
+template <class T>
+inline T bce_logit_gradient(T v, float y, T scale) {
+  const T s = T(1) / (T(1) + std::exp(-v));
+  return scale * (s - static_cast<T>(y));
+}
 
 // d_z[b] += d_loss * (sigmoid(z_b) - y_b) / B
 template <class T>

@@ -21,6 +21,7 @@
 #include "gnnav/models/element_ranges.h"
 #include "gnnav/models/gat_model.h"
 #include "gnnav/models/parameters.h"
+#include "gnnav/train/link_loss.h"
 #include "gnnav/train/ops_backward.h"
 
 namespace gnnav::train {
@@ -55,7 +56,7 @@ class Tape {
 
   // Forgets every node and step but keeps their memory for the next pass (see next_slot).
   void reset(uint64_t seed) {
-    used_ = masks_used_ = 0;
+    used_ = masks_used_ = link_losses_used_ = 0;
     backward_.clear();
     params_.clear();
     rng_ = Rng(seed);
@@ -218,6 +219,23 @@ class Tape {
         [&](Matrix<T>& o) { models::softmax_cross_entropy_forward(o, value(z), y); }, {z},
         [this, z, &y](Var out) { softmax_cross_entropy_backward(grad_ref(z), value(z), y, grad_ref(out)(0, 0)); });
   }
+  // bce_with_logits(pair_mlp(x, pairs, w1, b1, w2, b2), y) in one pass (link_loss.h: the same
+  // values, one product less). `pairs` and `y` must outlive backward().
+  Var pair_mlp_bce(Var x, const std::vector<std::array<int32_t, 2>>& pairs, Var w1, Var b1, Var w2, Var b2,
+                   const std::vector<float>& y) {
+    if (link_losses_used_ == link_losses_.size()) link_losses_.emplace_back();
+    const size_t k = link_losses_used_++;
+    return record(
+        [&](Matrix<T>& o) {
+          o.resize(1, 1);
+          o(0, 0) = pair_mlp_bce_forward(link_losses_[k], value(x), pairs, weights(w1, b1, w2, b2), y);
+        },
+        {x, w1, b1, w2, b2},
+        [this, k, x, &pairs, w1, b1, w2, b2, &y](Var out) {
+          pair_mlp_bce_backward<T>({need(x), need(w1), need(b1), need(w2), need(b2)}, link_losses_[k], value(x), pairs,
+                                   weights(w1, b1, w2, b2), y, grad_ref(out)(0, 0));
+        });
+  }
   Var bce_with_logits(Var z, const std::vector<float>& y) {
     return record([&](Matrix<T>& o) { models::bce_with_logits_forward(o, value(z), y); }, {z},
                   [this, z, &y](Var out) { bce_with_logits_backward(grad_ref(z), value(z), y, grad_ref(out)(0, 0)); });
@@ -331,7 +349,7 @@ class Tape {
     return {value(w1), value(b1), value(w2), value(b2)};
   }
 
-  size_t used_ = 0, masks_used_ = 0;
+  size_t used_ = 0, masks_used_ = 0, link_losses_used_ = 0;
   uint64_t generation_ = 1;
   bool training_;
   Rng rng_;
@@ -339,6 +357,7 @@ class Tape {
   std::vector<Step> backward_;
   std::vector<models::PairTile<T>> pair_tiles_;  // pair_mlp's, one a thread
   std::vector<PairTileGrads<T>> pair_grads_;
+  std::vector<FusedLinkLoss<T>> link_losses_;                        // pair_mlp_bce's, one a use in the pass
   std::vector<std::vector<uint8_t>> masks_;                          // 1: kept
   std::map<std::pair<size_t, size_t>, std::vector<RngJump>> jumps_;  // per (piece length, pieces)
   std::unordered_map<std::string, Var> params_;
