@@ -13,6 +13,7 @@
 #include "gnnav/models/goal_model.h"
 #include "gnnav/models/ops.h"
 #include "gnnav/models/scoped_threads.h"
+#include "gnnav/models/weighted_heads.h"
 #include "gnnav/train/ops_backward.h"
 #include "gnnav/train/tape.h"
 
@@ -191,6 +192,37 @@ TEST(TapeThreads, LossLeakyReluAndEdgeSoftmaxGiveOneThreadsValues) {
     EXPECT_TRUE(v.d_z == one.d_z) << threads << " threads";
     EXPECT_TRUE(v.leaky == one.leaky) << threads << " threads";
     EXPECT_TRUE(v.alpha == one.alpha) << threads << " threads";
+  }
+}
+
+// The aggregation's source gradient scans the edges in id order, each thread adding those of
+// its own sources: every d_x[j] must take its edges in by_src order, the sums of the walk by
+// source bit for bit, for any thread count. 3,001 nodes (above kParallelRows), 8 heads of 8.
+TEST(TapeThreads, AggregationSourceGradientIsTheWalkBySource) {
+  Rng r(23);
+  const int32_t n = 3001;
+  const Eigen::Index heads = 8, f = 8;
+  std::vector<std::array<int32_t, 2>> directed;
+  for (int32_t k = 0; k < 40000; ++k)
+    directed.push_back({static_cast<int32_t>(r.below(n)), static_cast<int32_t>(r.below(n))});
+  models::MessageGraph g;
+  g.assign(n, directed);
+  Matrix<float> alpha(g.num_edges(), heads), x(n, heads * f), d_out(n, heads * f), start(n, heads * f);
+  for (Matrix<float>* m : {&alpha, &x, &d_out, &start})
+    for (Eigen::Index i = 0; i < m->size(); ++i) m->data()[i] = static_cast<float>(2.0 * r.uniform_double() - 1.0);
+  Matrix<float> want = start;
+  for (int32_t j = 0; j < n; ++j)
+    for (int32_t t = g.src_begin[j]; t < g.src_begin[j + 1]; ++t) {
+      const int32_t k = g.by_src[t];
+      models::add_weighted_heads(want.data() + Eigen::Index{j} * x.cols(),
+                                 d_out.data() + Eigen::Index{g.dst[k]} * x.cols(),
+                                 alpha.data() + Eigen::Index{k} * heads, heads, f);
+    }
+  for (int threads : {1, 2, 3}) {
+    models::ScopedThreads scoped(threads);
+    Matrix<float> d_x = start;
+    aggregate_backward<float>(nullptr, &d_x, d_out, alpha, x, g);
+    EXPECT_TRUE(d_x == want) << threads << " threads";
   }
 }
 

@@ -37,8 +37,8 @@ LinkProblem make_link_problem() {
   p.pairs.resize(static_cast<size_t>(3 * models::kPairTile + 29));
   for (auto& e : p.pairs) e = {static_cast<int32_t>(r.below(n)), static_cast<int32_t>(r.below(n))};
   for (size_t b = 0; b < p.pairs.size(); ++b) p.y.push_back(r.below(2) == 0 ? 0.0f : 1.0f);
-  p.inputs = {random_link_matrix(n, f, r), random_link_matrix(f, k, r), random_link_matrix(1, k, r), random_link_matrix(k, 1, r),
-              random_link_matrix(1, 1, r)};
+  p.inputs = {random_link_matrix(n, f, r), random_link_matrix(f, k, r), random_link_matrix(1, k, r),
+              random_link_matrix(k, 1, r), random_link_matrix(1, 1, r)};
   return p;
 }
 
@@ -53,7 +53,7 @@ LinkOutcome run_link_loss(const LinkProblem& p, bool fused, float scale) {
   std::vector<FVar> v;
   for (const FM& m : p.inputs) v.push_back(t.variable(m));
   FVar loss = fused ? t.pair_mlp_bce(v[0], p.pairs, v[1], v[2], v[3], v[4], p.y)
-                   : t.bce_with_logits(t.pair_mlp(v[0], p.pairs, v[1], v[2], v[3], v[4]), p.y);
+                    : t.bce_with_logits(t.pair_mlp(v[0], p.pairs, v[1], v[2], v[3], v[4]), p.y);
   if (scale != 1.0f) loss = t.scale(loss, scale);
   t.backward(loss);
   LinkOutcome o{t.value(loss)(0, 0), {}};
@@ -77,7 +77,7 @@ TEST(FusedLinkLoss, TheSameLossAndGradientsAsTheOpsItFuses) {
     models::ScopedThreads scope(threads);
     for (float scale : {1.0f, 0.37f})
       expect_same_outcome(run_link_loss(p, true, scale), run_link_loss(p, false, scale),
-                       std::to_string(threads) + " threads, d_loss " + std::to_string(scale));
+                          std::to_string(threads) + " threads, d_loss " + std::to_string(scale));
   }
 }
 

@@ -38,10 +38,9 @@ T pair_mlp_bce_forward(FusedLinkLoss<T>& s, const Matrix<T>& x, const std::vecto
   s.d_logits.resize(rows, 1);
   s.terms.resize(pairs.size());
   zero_pair_mlp_sums(s.threads, x, w);
-  s.count = models::for_row_tiles(rows, models::kPairTile, s.threads,
-                                  [&](Eigen::Index first, Eigen::Index n, PairTileGrads<T>& t) {
-                                    fused_tile(s, t, x, pairs, w, y, first, n);
-                                  });
+  s.count = models::for_row_tiles(
+      rows, models::kPairTile, s.threads,
+      [&](Eigen::Index first, Eigen::Index n, PairTileGrads<T>& t) { fused_tile(s, t, x, pairs, w, y, first, n); });
   return models::mean_in_order(s.terms.data(), rows);
 }
 
@@ -58,12 +57,12 @@ void pair_mlp_bce_backward(const PairMlpGrads<T>& d, FusedLinkLoss<T>& s, const 
   pair_mlp_backward(d, s.d_logits, x, pairs, w, s.threads);
 }
 
-#define GNNAV_INSTANTIATE_LINK_LOSS(T)                                                                                \
-  template T pair_mlp_bce_forward<T>(FusedLinkLoss<T>&, const Matrix<T>&, const std::vector<std::array<int32_t, 2>>&, \
-                                     const models::PairMlpWeights<T>&, const std::vector<float>&);                  \
-  template void pair_mlp_bce_backward<T>(const PairMlpGrads<T>&, FusedLinkLoss<T>&, const Matrix<T>&,              \
-                                         const std::vector<std::array<int32_t, 2>>&,                                \
-                                         const models::PairMlpWeights<T>&, const std::vector<float>&, T);
+#define GNNAV_INSTANTIATE_LINK_LOSS(T)                                                                                 \
+  template T pair_mlp_bce_forward<T>(FusedLinkLoss<T>&, const Matrix<T>&, const std::vector<std::array<int32_t, 2>>&,  \
+                                     const models::PairMlpWeights<T>&, const std::vector<float>&);                     \
+  template void pair_mlp_bce_backward<T>(const PairMlpGrads<T>&, FusedLinkLoss<T>&, const Matrix<T>&,                  \
+                                         const std::vector<std::array<int32_t, 2>>&, const models::PairMlpWeights<T>&, \
+                                         const std::vector<float>&, T);
 GNNAV_INSTANTIATE_LINK_LOSS(float)
 GNNAV_INSTANTIATE_LINK_LOSS(double)
 #undef GNNAV_INSTANTIATE_LINK_LOSS

@@ -147,6 +147,36 @@ void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matri
   }
 }
 
+namespace {
+
+// d_x[j] += sum over the edges k out of j of alpha[k, h] d_out[dst_k, head h], each d_x[j]
+// taking its edges in increasing id (the order of by_src). Each thread owns a contiguous range of
+// sources and scans every edge in id order, adding the ones whose source it owns: alpha and d_out
+// are read in order, and the thread's rows of d_x stay in cache. Walking by_src instead read
+// alpha's rows in a random order (19 MB at 8 heads on the benchmark graph), a cache miss an
+// edge. The same edges in the same order for every d_x[j]: the same sums bit for bit.
+template <class T>
+void aggregate_source_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Matrix<T>& alpha, const MessageGraph& g) {
+  const Eigen::Index heads = alpha.cols(), cols = d_x.cols(), f = cols / heads;
+  const int team = g.num_nodes > kParallelRows ? std::max(1, omp_get_max_threads()) : 1;
+#pragma omp parallel num_threads(team) if (team > 1)
+  {
+    const int64_t t = omp_get_thread_num(), n = omp_get_num_threads(), nodes = g.num_nodes;
+    const auto lo = static_cast<int32_t>(nodes * t / n), hi = static_cast<int32_t>(nodes * (t + 1) / n);
+    for (int32_t i = 0; i < g.num_nodes; ++i) {
+      const T* d = d_out.data() + Eigen::Index{i} * cols;
+      for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k) {
+        const int32_t j = g.src[k];
+        if (j < lo || j >= hi) continue;
+        models::add_weighted_heads(d_x.data() + Eigen::Index{j} * cols, d, alpha.data() + Eigen::Index{k} * heads,
+                                   heads, f);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 template <class T>
 void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_out, const Matrix<T>& alpha,
                         const Matrix<T>& x, const MessageGraph& g) {
@@ -159,18 +189,7 @@ void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_o
         for (Eigen::Index h = 0; h < heads; ++h)
           (*d_alpha)(k, h) += d_out.row(i).segment(h * f, f).dot(x.row(g.src[k]).segment(h * f, f));
   }
-  if (d_x != nullptr) {
-    ensure(*d_x, x.rows(), x.cols());
-#pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
-    for (int32_t j = 0; j < g.num_nodes; ++j) {
-      T* o = d_x->data() + Eigen::Index{j} * x.cols();
-      for (int32_t t = g.src_begin[j]; t < g.src_begin[j + 1]; ++t) {
-        const int32_t k = g.by_src[t];
-        models::add_weighted_heads(o, d_out.data() + Eigen::Index{g.dst[k]} * x.cols(),
-                                   alpha.data() + Eigen::Index{k} * heads, heads, f);
-      }
-    }
-  }
+  if (d_x != nullptr) aggregate_source_backward(ensured(*d_x, x.rows(), x.cols()), d_out, alpha, g);
 }
 
 template <class T>

@@ -25,10 +25,10 @@ namespace gnnav::train {
 // What the fused forward leaves for its backward.
 template <class T>
 struct FusedLinkLoss {
-  Matrix<T> logits, d_logits;                  // [B, 1]; d_logits for d_loss = 1
-  std::vector<T> terms;                        // [B] each pair's loss term
-  std::vector<PairTileGrads<T>> threads;       // per-thread sums of the gradients for d_loss = 1
-  int count = 0;                               // the threads that took part
+  Matrix<T> logits, d_logits;             // [B, 1]; d_logits for d_loss = 1
+  std::vector<T> terms;                   // [B] each pair's loss term
+  std::vector<PairTileGrads<T>> threads;  // per-thread sums of the gradients for d_loss = 1
+  int count = 0;                          // the threads that took part
 };
 
 // Returns mean_b BCE(logit_b, y_b) with logit = pair_mlp_forward(x, pairs, w) (models/ops.h),
