@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -281,17 +282,36 @@ EpochTargets draw_positives(const EpochContext& c, Rng& rng) {
   return t;
 }
 
+// A candidate negative drawn ahead of its test, and the generator's state right after it.
+struct DrawnPair {
+  uint32_t u = 0, v = 0;
+  Rng after{0};
+};
+
 // Fresh negatives, as many as targets: uniform pairs that are not self loops and not training
-// edges.
+// edges. Each test of the training set is a cache miss, so candidates are drawn kAhead in front
+// of their test and their slots prefetched; `rng` is left at the state after the last candidate
+// tested, where drawing and testing one at a time leaves it: the same pairs, the same stream.
 void add_negatives(EpochTargets& t, const LinkSplit& s, Rng& rng) {
+  constexpr size_t kAhead = 16;
+  const auto n = static_cast<uint64_t>(s.n);
+  Rng ahead = rng;
+  const auto draw = [&](DrawnPair& c) {
+    c.u = static_cast<uint32_t>(ahead.below(n));
+    c.v = static_cast<uint32_t>(ahead.below(n));
+    if (c.u > c.v) std::swap(c.u, c.v);
+    c.after = ahead;
+    s.train_set.prefetch((uint64_t{c.u} << 32) | c.v);
+  };
+  std::array<DrawnPair, kAhead> ring;
+  for (DrawnPair& c : ring) draw(c);
   t.pairs.reserve(2 * t.positives);
-  while (t.pairs.size() < 2 * t.positives) {
-    uint32_t u = static_cast<uint32_t>(rng.below(static_cast<uint64_t>(s.n))),
-             v = static_cast<uint32_t>(rng.below(static_cast<uint64_t>(s.n)));
-    if (u == v) continue;
-    if (u > v) std::swap(u, v);
-    if (s.train_set.contains((uint64_t{u} << 32) | v)) continue;
-    t.pairs.push_back({static_cast<int32_t>(u), static_cast<int32_t>(v)});
+  for (size_t next = 0; t.pairs.size() < 2 * t.positives; next = (next + 1) % kAhead) {
+    const DrawnPair c = ring[next];
+    draw(ring[next]);
+    rng = c.after;
+    if (c.u == c.v || s.train_set.contains((uint64_t{c.u} << 32) | c.v)) continue;
+    t.pairs.push_back({static_cast<int32_t>(c.u), static_cast<int32_t>(c.v)});
   }
 }
 

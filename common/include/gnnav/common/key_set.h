@@ -28,6 +28,11 @@ class KeySet {
       if (slots_[i] == kEmpty) return false;
     }
   }
+  // Asks the cache for the line where contains(key) starts looking, to test a key drawn a
+  // few steps ahead without waiting on memory (the table is 4 MB at 255,000 keys).
+  void prefetch(uint64_t key) const {
+    if (!slots_.empty()) __builtin_prefetch(slots_.data() + slot_of(key));
+  }
 
  private:
   static constexpr uint64_t kEmpty = ~uint64_t{0};  // marks a free slot; the key itself is a flag
