@@ -2,6 +2,7 @@
 
 #include "gnnav/models/element_ranges.h"
 #include "gnnav/models/ops.h"
+#include "gnnav/models/prefetch.h"
 #include "gnnav/models/weighted_heads.h"
 
 #include <omp.h>
@@ -272,6 +273,13 @@ void pair_mlp_tile_gradients(PairTileGrads<T>& s, const Matrix<T>& d_out, const 
   s.d_z.noalias() = s.d_pre * w.w1.transpose();
   const Eigen::Index f = x.cols();
   for (Eigen::Index b = 0; b < n; ++b) {
+    if (b + models::kPrefetchAhead < n) {  // prefetch.h: the rows are scattered over 1.3 MB tables
+      const auto& [pu, pv] = pairs[static_cast<size_t>(first + b + models::kPrefetchAhead)];
+      models::prefetch_row<true>(s.d_x.data() + Eigen::Index{pu} * f, f);
+      models::prefetch_row<true>(s.d_x.data() + Eigen::Index{pv} * f, f);
+      models::prefetch_row(x.data() + Eigen::Index{pu} * f, f);
+      models::prefetch_row(x.data() + Eigen::Index{pv} * f, f);
+    }
     const auto& [u, v] = pairs[static_cast<size_t>(first + b)];
     const models::ConstFlatArray<T> dz(s.d_z.data() + b * f, f), xu(x.data() + Eigen::Index{u} * f, f),
         xv(x.data() + Eigen::Index{v} * f, f);
