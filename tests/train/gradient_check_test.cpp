@@ -153,9 +153,9 @@ TEST(TapeDropout, LargeMasksAreTheSerialStreamForAnyThreadCount) {
   }
 }
 
-// The loss, the attention's LeakyReLU and the edge softmax split their elements across the
-// threads from 65,536 on: their values must be one thread's, bit for bit, for any count (the
-// weights of a training run depend on it). 150,001 logits and edges, a count that splits unevenly.
+// The loss, the attention's LeakyReLU and the edge softmax, and the LeakyReLU's and ELU's
+// gradients, split their elements across the threads from 65,536 on: their values must be one thread's, bit for bit,
+// for any count (the weights of a training run depend on it). 150,001 logits and edges, a count that splits unevenly.
 TEST(TapeThreads, LossLeakyReluAndEdgeSoftmaxGiveOneThreadsValues) {
   Rng r(17);
   const Eigen::Index n = 150001;
@@ -173,7 +173,7 @@ TEST(TapeThreads, LossLeakyReluAndEdgeSoftmaxGiveOneThreadsValues) {
   Matrix<float> e(n, 3);
   for (Eigen::Index i = 0; i < e.size(); ++i) e.data()[i] = static_cast<float>(6.0 * r.uniform_double() - 3.0);
   struct Values {
-    Matrix<float> loss, d_z, leaky, alpha;
+    Matrix<float> loss, d_z, leaky, alpha, d_leaky, elu, d_elu;
   };
   const auto run = [&](int threads) {
     models::ScopedThreads scoped(threads);
@@ -183,6 +183,11 @@ TEST(TapeThreads, LossLeakyReluAndEdgeSoftmaxGiveOneThreadsValues) {
     bce_with_logits_backward(v.d_z, z, y, 1.0f);
     models::leaky_relu_forward(v.leaky, e, 0.2f);
     models::edge_softmax_forward(v.alpha, e, g);
+    v.d_leaky = v.alpha;  // accumulated into, as the tape does
+    leaky_relu_backward(v.d_leaky, v.leaky, e, 0.2f);
+    models::elu_forward(v.elu, e);
+    v.d_elu = v.leaky;
+    elu_backward(v.d_elu, v.alpha, e, v.elu);
     return v;
   };
   const Values one = run(1);
@@ -192,6 +197,8 @@ TEST(TapeThreads, LossLeakyReluAndEdgeSoftmaxGiveOneThreadsValues) {
     EXPECT_TRUE(v.d_z == one.d_z) << threads << " threads";
     EXPECT_TRUE(v.leaky == one.leaky) << threads << " threads";
     EXPECT_TRUE(v.alpha == one.alpha) << threads << " threads";
+    EXPECT_TRUE(v.d_leaky == one.d_leaky) << threads << " threads";
+    EXPECT_TRUE(v.d_elu == one.d_elu) << threads << " threads";
   }
 }
 

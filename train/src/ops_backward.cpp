@@ -130,7 +130,14 @@ void edge_scores_backward(Matrix<T>* d_src, Matrix<T>* d_dst, const Matrix<T>& d
 template <class T>
 void leaky_relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, T slope) {
   ensure(d_in, in.rows(), in.cols());
-  d_in.array() += d_out.array() * (in.array() > T(0)).select(Matrix<T>::Ones(in.rows(), in.cols()).array(), slope);
+  // On the threads (the first layer's 605,000 x 8 scores on the benchmark graph) in ranges that
+  // meet the whole array's packets and tail, so the values are one thread's bit for bit.
+  using A = models::ConstFlatArray<T>;
+  models::for_packet_ranges(in.size(), [&](Eigen::Index b, Eigen::Index n) {
+    models::FlatArray<T>(d_in.data() + b, n) +=
+        A(d_out.data() + b, n) *
+        (A(in.data() + b, n) > T(0)).select(Eigen::Array<T, Eigen::Dynamic, 1>::Ones(n), slope);
+  });
 }
 
 template <class T>
@@ -204,8 +211,12 @@ void head_mean_backward(Matrix<T>& d_in, const Matrix<T>& d_out, int heads) {
 template <class T>
 void elu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, const Matrix<T>& out) {
   ensure(d_in, in.rows(), in.cols());
-  d_in.array() +=
-      d_out.array() * (in.array() > T(0)).select(Matrix<T>::Ones(in.rows(), in.cols()).array(), out.array() + T(1));
+  using A = models::ConstFlatArray<T>;  // on the threads, as leaky_relu_backward
+  models::for_packet_ranges(in.size(), [&](Eigen::Index b, Eigen::Index n) {
+    models::FlatArray<T>(d_in.data() + b, n) +=
+        A(d_out.data() + b, n) *
+        (A(in.data() + b, n) > T(0)).select(Eigen::Array<T, Eigen::Dynamic, 1>::Ones(n), A(out.data() + b, n) + T(1));
+  });
 }
 
 template <class T>
