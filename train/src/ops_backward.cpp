@@ -110,20 +110,48 @@ void attention_scores_backward(Matrix<T>* d_h, Matrix<T>* d_a, const Matrix<T>& 
   }
 }
 
+namespace {
+
+// fn(k, dst_k, src_k) for every edge, each thread taking the edges whose source lies in its own
+// contiguous range of nodes, all of them in increasing id. A gradient summed into its source's
+// row, d[src_k] += ..., then reads the per-edge inputs in order and writes only the thread's
+// rows (in cache), and each row still takes its edges in increasing id, the order of the walk
+// by source (by_src), so the sums are the same bit for bit.
+template <class Fn>
+void for_source_edges(const MessageGraph& g, Fn&& fn) {
+  const int team = g.num_nodes > kParallelRows ? std::max(1, omp_get_max_threads()) : 1;
+#pragma omp parallel num_threads(team) if (team > 1)
+  {
+    const int64_t t = omp_get_thread_num(), n = omp_get_num_threads(), nodes = g.num_nodes;
+    const auto lo = static_cast<int32_t>(nodes * t / n), hi = static_cast<int32_t>(nodes * (t + 1) / n);
+    for (int32_t i = 0; i < g.num_nodes; ++i)
+      for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k) {
+        const int32_t j = g.src[k];
+        if (j >= lo && j < hi) fn(k, i, j);
+      }
+  }
+}
+
+}  // namespace
+
 template <class T>
 void edge_scores_backward(Matrix<T>* d_src, Matrix<T>* d_dst, const Matrix<T>& d_e, const MessageGraph& g) {
   const Eigen::Index heads = d_e.cols();
   if (d_dst != nullptr) {
     ensure(*d_dst, g.num_nodes, heads);
 #pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
-    for (int32_t i = 0; i < g.num_nodes; ++i)
-      for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k) d_dst->row(i) += d_e.row(k);
+    for (int32_t i = 0; i < g.num_nodes; ++i) {
+      T* o = d_dst->data() + Eigen::Index{i} * heads;
+      for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k)
+        for (Eigen::Index h = 0; h < heads; ++h) o[h] += d_e(k, h);
+    }
   }
   if (d_src != nullptr) {
     ensure(*d_src, g.num_nodes, heads);
-#pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
-    for (int32_t j = 0; j < g.num_nodes; ++j)
-      for (int32_t t = g.src_begin[j]; t < g.src_begin[j + 1]; ++t) d_src->row(j) += d_e.row(g.by_src[t]);
+    for_source_edges(g, [&](int32_t k, int32_t, int32_t j) {
+      T* o = d_src->data() + Eigen::Index{j} * heads;
+      for (Eigen::Index h = 0; h < heads; ++h) o[h] += d_e(k, h);
+    });
   }
 }
 
@@ -157,30 +185,16 @@ void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matri
 
 namespace {
 
-// d_x[j] += sum over the edges k out of j of alpha[k, h] d_out[dst_k, head h], each d_x[j]
-// taking its edges in increasing id (the order of by_src). Each thread owns a contiguous range of
-// sources and scans every edge in id order, adding the ones whose source it owns: alpha and d_out
-// are read in order, and the thread's rows of d_x stay in cache. Walking by_src instead read
-// alpha's rows in a random order (19 MB at 8 heads on the benchmark graph), a cache miss an
-// edge. The same edges in the same order for every d_x[j]: the same sums bit for bit.
+// d_x[j] += sum over the edges k out of j of alpha[k, h] d_out[dst_k, head h] (for_source_edges).
+// Walking by_src instead read alpha's rows in a random order (19 MB at 8 heads on the benchmark
+// graph), a cache miss an edge.
 template <class T>
 void aggregate_source_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Matrix<T>& alpha, const MessageGraph& g) {
   const Eigen::Index heads = alpha.cols(), cols = d_x.cols(), f = cols / heads;
-  const int team = g.num_nodes > kParallelRows ? std::max(1, omp_get_max_threads()) : 1;
-#pragma omp parallel num_threads(team) if (team > 1)
-  {
-    const int64_t t = omp_get_thread_num(), n = omp_get_num_threads(), nodes = g.num_nodes;
-    const auto lo = static_cast<int32_t>(nodes * t / n), hi = static_cast<int32_t>(nodes * (t + 1) / n);
-    for (int32_t i = 0; i < g.num_nodes; ++i) {
-      const T* d = d_out.data() + Eigen::Index{i} * cols;
-      for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k) {
-        const int32_t j = g.src[k];
-        if (j < lo || j >= hi) continue;
-        models::add_weighted_heads(d_x.data() + Eigen::Index{j} * cols, d, alpha.data() + Eigen::Index{k} * heads,
-                                   heads, f);
-      }
-    }
-  }
+  for_source_edges(g, [&](int32_t k, int32_t i, int32_t j) {
+    models::add_weighted_heads(d_x.data() + Eigen::Index{j} * cols, d_out.data() + Eigen::Index{i} * cols,
+                               alpha.data() + Eigen::Index{k} * heads, heads, f);
+  });
 }
 
 }  // namespace
