@@ -39,7 +39,20 @@ print(f"| gnnav train | {g_epoch:.3f} | {g_rss / 1e6:.0f} |")
 print(f"| ratio | **{t_epoch / g_epoch:.1f}x faster** | {g_rss / t_rss:.2f}x |")
 faults = ours["epoch_page_faults"]
 print(f"\ngnnav minor page faults: first epoch {faults['first']}, later epochs {faults['later_median']} (median)")
+
+# The floor under an epoch in the same run: the predictor's three products alone at this graph's
+# 510,000 pairs (bench/predictor_floor_bench.cpp), fixed by the model. PyTorch's epoch over it is
+# the most any implementation of this model could show on this machine.
+floor_bin = os.path.join(os.path.dirname(os.path.dirname(a.gnnav)), "bench", "gnnav_predictor_floor_bench")
+floor = None
+if os.path.exists(floor_bin):
+    out = subprocess.run([floor_bin, f"--benchmark_filter=ThreeProducts/{a.threads}/", "--benchmark_format=json"],
+                         check=True, capture_output=True, text=True).stdout
+    floor = json.loads(out)["benchmarks"][0]["epoch_s"]
+    print(f"the predictor's three products alone: {floor:.3f} s an epoch ({floor / g_epoch:.0%} of gnnav's); "
+          f"PyTorch over that: {t_epoch / floor:.1f}x, the ceiling of the ratio on this machine")
 if a.json:
     json.dump({"gnnav": {"epoch_seconds_median": g_epoch, "peak_rss_bytes": g_rss, "epochs": [c["seconds"] for c in ours["curve"]],
                          "epoch_page_faults": ours["epoch_page_faults"]},
-               "torch": {"epoch_seconds_median": t_epoch, "peak_rss_bytes": t_rss}, "threads": a.threads}, open(a.json, "w"), indent=1)
+               "torch": {"epoch_seconds_median": t_epoch, "peak_rss_bytes": t_rss}, "threads": a.threads,
+               "predictor_products_floor_seconds": floor}, open(a.json, "w"), indent=1)
