@@ -8,6 +8,7 @@ gnnav_library(gnnav_common common
   src/progress.cpp
   src/process_stats.cpp
   src/rng_jump.cpp
+  src/rng_lanes.cpp
   src/utf8.cpp)
 # The version (gnnav/common/version.h) is generated from the project's, so it is written once.
 set(GNNAV_GENERATED_INCLUDE ${PROJECT_BINARY_DIR}/generated/include CACHE INTERNAL "")

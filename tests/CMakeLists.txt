@@ -17,7 +17,7 @@ target_compile_definitions(gnnav_test_support INTERFACE
 find_library(WORDNET_LIBRARY NAMES wordnet REQUIRED)
 find_path(WORDNET_INCLUDE_DIR wn.h REQUIRED)
 
-add_executable(gnnav_common_tests common/json_writer_test.cpp common/string_order_test.cpp common/utf8_test.cpp common/json_value_test.cpp common/rng_jump_test.cpp
+add_executable(gnnav_common_tests common/json_writer_test.cpp common/string_order_test.cpp common/utf8_test.cpp common/rng_lanes_test.cpp common/json_value_test.cpp common/rng_jump_test.cpp
                                   common/key_set_test.cpp)
 target_link_libraries(gnnav_common_tests PRIVATE gnnav::common GTest::gtest_main)
 gnnav_set_warnings(gnnav_common_tests)

@@ -18,6 +18,7 @@
 
 #include "gnnav/common/random.h"
 #include "gnnav/common/rng_jump.h"
+#include "gnnav/common/rng_lanes.h"
 #include "gnnav/models/element_ranges.h"
 #include "gnnav/models/gat_model.h"
 #include "gnnav/models/parameters.h"
@@ -253,14 +254,14 @@ class Tape {
   };
 
   // mask[i] = 1 when draw i of rng_ passes the threshold, else 0, for i in [0, n). A large
-  // mask is drawn in pieces, kStreams interleaved on each OpenMP thread (independent chains of
-  // xoshiro's steps, which one chain leaves idle): piece j starts from the state j * len draws
-  // on (RngJump, made once per size), and the last piece runs to n and leaves rng_ where n
-  // draws would. So it is the serial stream, the same mask and the same weights for any thread
-  // count; drawn one at a time, the support head's 3.2 M draws an epoch were a third of
-  // thor101's training time.
+  // mask is drawn in pieces, kStreams on each OpenMP thread drawn side by side in vector lanes
+  // (common/rng_lanes.h): piece j starts from the state j * len draws on (RngJump, made once per
+  // size), and the last piece runs to n and leaves rng_ where n draws would. So it is the serial
+  // stream, the same mask and the same weights for any thread count; drawn one at a time, the
+  // support head's 3.2 M draws an epoch were a third of thor101's training time, and two
+  // interleaved scalar streams a thread still 9%.
   static constexpr size_t kParallelDraws = size_t{1} << 16;
-  static constexpr int kStreams = 2;
+  static constexpr size_t kStreams = kRngLanes;
   void draw_mask(uint8_t* mask, size_t n, uint64_t threshold) {
     const int threads = std::max(1, omp_get_max_threads());
     const size_t pieces = static_cast<size_t>(threads) * kStreams, len = n / pieces;
@@ -272,15 +273,14 @@ class Tape {
     Rng end = rng_;
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int k = 0; k < threads; ++k) {
-      std::array<Rng, kStreams> r{rng_, rng_};
+      std::array<Rng, kStreams> r{rng_, rng_, rng_, rng_, rng_, rng_, rng_, rng_};
       std::array<uint8_t*, kStreams> out{};
       for (size_t s = 0; s < kStreams; ++s) {
         const size_t j = static_cast<size_t>(k) * kStreams + s;
         if (j > 0) r[s] = jumps[j - 1].apply(rng_);
         out[s] = mask + j * len;
       }
-      for (size_t i = 0; i < len; ++i)
-        for (size_t s = 0; s < kStreams; ++s) out[s][i] = (r[s].next() >> 40) >= threshold;
+      draw_threshold_lanes(r, out, len, threshold);
       if (k == threads - 1) {  // the last piece runs to n
         Rng& last = r[kStreams - 1];
         for (size_t i = pieces * len; i < n; ++i) mask[i] = (last.next() >> 40) >= threshold;
