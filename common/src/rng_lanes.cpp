@@ -1,5 +1,7 @@
 #include "gnnav/common/rng_lanes.h"
 
+#include <cstring>
+
 #if defined(__AVX2__)
 #include <immintrin.h>
 #endif
@@ -35,7 +37,8 @@ Lanes load_lanes(const std::array<Rng, kRngLanes>& streams, size_t first) {
 void store_lanes(const Lanes& v, std::array<Rng, kRngLanes>& streams, size_t first) {
   alignas(32) uint64_t words[4][4];
   for (size_t w = 0; w < 4; ++w) _mm256_store_si256(reinterpret_cast<__m256i*>(words[w]), v.s[w]);
-  for (size_t l = 0; l < 4; ++l) streams[first + l] = Rng::from_state({words[0][l], words[1][l], words[2][l], words[3][l]});
+  for (size_t l = 0; l < 4; ++l)
+    streams[first + l] = Rng::from_state({words[0][l], words[1][l], words[2][l], words[3][l]});
 }
 
 inline __m256i rotl(__m256i x, int k) { return _mm256_or_si256(_mm256_slli_epi64(x, k), _mm256_srli_epi64(x, 64 - k)); }
@@ -58,15 +61,31 @@ inline __m256i step(Lanes& v, __m256i threshold_minus_one) {
   return _mm256_cmpgt_epi64(_mm256_srli_epi64(result, 40), threshold_minus_one);
 }
 
-void draw_threshold_avx2(std::array<Rng, kRngLanes>& streams, const std::array<uint8_t*, kRngLanes>& out,
-                         size_t count, uint64_t threshold) {
+void draw_threshold_avx2(std::array<Rng, kRngLanes>& streams, const std::array<uint8_t*, kRngLanes>& out, size_t count,
+                         uint64_t threshold) {
   if (threshold == 0 || threshold > (uint64_t{1} << 24)) {  // every draw passes, or none can
     draw_threshold_scalar(streams, out, count, threshold);
     return;
   }
   Lanes a = load_lanes(streams, 0), b = load_lanes(streams, 4);
   const __m256i limit = _mm256_set1_epi64x(static_cast<long long>(threshold - 1));
-  for (size_t i = 0; i < count; ++i) {
+  const __m256i one = _mm256_set1_epi64x(1);
+  size_t i = 0;
+  // Eight draws a lane gathered into its 64-bit word, a byte each (the first in the lowest byte,
+  // where a little-endian store puts out[l][i]), then stored eight bytes at a time.
+  for (; i + 8 <= count; i += 8) {
+    __m256i bytes_a = _mm256_setzero_si256(), bytes_b = _mm256_setzero_si256();
+    for (int j = 0; j < 8; ++j) {
+      const __m256i bit_a = _mm256_and_si256(step(a, limit), one), bit_b = _mm256_and_si256(step(b, limit), one);
+      bytes_a = _mm256_or_si256(_mm256_srli_epi64(bytes_a, 8), _mm256_slli_epi64(bit_a, 56));
+      bytes_b = _mm256_or_si256(_mm256_srli_epi64(bytes_b, 8), _mm256_slli_epi64(bit_b, 56));
+    }
+    alignas(32) uint64_t words[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(words), bytes_a);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(words + 4), bytes_b);
+    for (size_t l = 0; l < kRngLanes; ++l) std::memcpy(out[l] + i, &words[l], 8);
+  }
+  for (; i < count; ++i) {
     const int low = _mm256_movemask_pd(_mm256_castsi256_pd(step(a, limit)));
     const int high = _mm256_movemask_pd(_mm256_castsi256_pd(step(b, limit)));
     for (size_t l = 0; l < 4; ++l) {
@@ -82,8 +101,8 @@ void draw_threshold_avx2(std::array<Rng, kRngLanes>& streams, const std::array<u
 
 }  // namespace
 
-void draw_threshold_lanes(std::array<Rng, kRngLanes>& streams, const std::array<uint8_t*, kRngLanes>& out,
-                          size_t count, uint64_t threshold) {
+void draw_threshold_lanes(std::array<Rng, kRngLanes>& streams, const std::array<uint8_t*, kRngLanes>& out, size_t count,
+                          uint64_t threshold) {
 #if defined(__AVX2__)
   draw_threshold_avx2(streams, out, count, threshold);
 #else

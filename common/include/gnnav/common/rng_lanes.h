@@ -16,7 +16,7 @@ namespace gnnav {
 
 inline constexpr size_t kRngLanes = 8;
 
-void draw_threshold_lanes(std::array<Rng, kRngLanes>& streams, const std::array<uint8_t*, kRngLanes>& out,
-                          size_t count, uint64_t threshold);
+void draw_threshold_lanes(std::array<Rng, kRngLanes>& streams, const std::array<uint8_t*, kRngLanes>& out, size_t count,
+                          uint64_t threshold);
 
 }  // namespace gnnav
