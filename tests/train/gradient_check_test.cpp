@@ -233,6 +233,40 @@ TEST(TapeThreads, AggregationSourceGradientIsTheWalkBySource) {
   }
 }
 
+// Gathers into few rows and a bias's gradient split their columns across the threads
+// (for_column_ranges): each column's sums keep their order, one thread's values bit for bit.
+// 300 rows gathered 30,000 times, 64 columns (the support head's shape), and 48 (three granules).
+TEST(TapeThreads, ColumnSplitGradientsGiveOneThreadsValues) {
+  for (const Eigen::Index cols : {Eigen::Index{64}, Eigen::Index{48}}) {
+    Rng r(29);
+    const int32_t n = 300;
+    std::vector<std::array<int32_t, 2>> pairs;
+    std::vector<int32_t> rows;
+    for (int32_t b = 0; b < 30000; ++b) {
+      pairs.push_back({static_cast<int32_t>(r.below(n)), static_cast<int32_t>(r.below(n))});
+      rows.push_back(static_cast<int32_t>(r.below(n)));
+    }
+    const PairIndex by_pair = PairIndex::build(n, pairs), by_row = PairIndex::build(n, rows);
+    Matrix<float> x(n, cols), d_out(30000, cols);
+    for (Matrix<float>* m : {&x, &d_out})
+      for (Eigen::Index i = 0; i < m->size(); ++i) m->data()[i] = static_cast<float>(2.0 * r.uniform_double() - 1.0);
+    const auto run = [&](int threads) {
+      models::ScopedThreads scoped(threads);
+      std::array<Matrix<float>, 3> g{x, x, Matrix<float>::Ones(1, cols)};
+      gather_rows_backward(g[0], d_out, by_row);
+      gather_hadamard_backward(g[1], d_out, x, pairs, by_pair);
+      bias_add_backward<float>(nullptr, &g[2], d_out);
+      return g;
+    };
+    const auto one = run(1);
+    for (int threads : {2, 3}) {
+      const auto g = run(threads);
+      for (size_t i = 0; i < g.size(); ++i)
+        EXPECT_TRUE(g[i] == one[i]) << "gradient " << i << ", " << cols << " columns, " << threads << " threads";
+    }
+  }
+}
+
 TEST(GradientCheck, AttentionScoresAndEdgeScores) {
   Rng r(5);
   const int heads = 3, f = 2;

@@ -90,7 +90,9 @@ void bias_add_backward(Matrix<T>* d_in, Matrix<T>* d_b, const Matrix<T>& d_out, 
   }
   if (d_b != nullptr) {
     ensure(*d_b, 1, d_out.cols());
-    d_b->row(0) += d_out.colwise().sum();
+    models::for_column_ranges(d_out.cols(), d_out.size(), [&](Eigen::Index c, Eigen::Index m) {
+      d_b->row(0).segment(c, m) += d_out.middleCols(c, m).colwise().sum();
+    });
   }
 }
 
@@ -265,21 +267,43 @@ template <class T>
 void gather_rows_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const PairIndex& index) {
   const int32_t n = static_cast<int32_t>(index.begin.size()) - 1;
   ensure(d_x, n, d_out.cols());
-#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelRows)
-  for (int32_t j = 0; j < n; ++j)
-    for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t) d_x.row(j) += d_out.row(index.entry[t] / 2);
+  if (n > kParallelRows) {
+#pragma omp parallel for schedule(dynamic, 64)
+    for (int32_t j = 0; j < n; ++j)
+      for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t) d_x.row(j) += d_out.row(index.entry[t] / 2);
+    return;
+  }
+  // Few rows (the support head's 25,539 gathers of a few hundred categories): split by columns.
+  const auto work = static_cast<Eigen::Index>(index.entry.size()) * d_out.cols();
+  models::for_column_ranges(d_out.cols(), work, [&](Eigen::Index c, Eigen::Index m) {
+    for (int32_t j = 0; j < n; ++j)
+      for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t)
+        d_x.row(j).segment(c, m) += d_out.row(index.entry[t] / 2).segment(c, m);
+  });
 }
 
 template <class T>
 void gather_hadamard_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Matrix<T>& x,
                               const std::vector<std::array<int32_t, 2>>& pairs, const PairIndex& index) {
   ensure(d_x, x.rows(), x.cols());
-#pragma omp parallel for schedule(dynamic, 16) if (static_cast <int32_t>(x.rows()) > kParallelRows)
-  for (int32_t j = 0; j < static_cast<int32_t>(x.rows()); ++j)
-    for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t) {
-      const int32_t b = index.entry[t] / 2, side = index.entry[t] % 2;
-      d_x.row(j) += d_out.row(b).cwiseProduct(x.row(pairs[b][1 - side]));
-    }
+  const auto rows = static_cast<int32_t>(x.rows());
+  if (rows > kParallelRows) {
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int32_t j = 0; j < rows; ++j)
+      for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t) {
+        const int32_t b = index.entry[t] / 2, side = index.entry[t] % 2;
+        d_x.row(j) += d_out.row(b).cwiseProduct(x.row(pairs[b][1 - side]));
+      }
+    return;
+  }
+  const auto work = static_cast<Eigen::Index>(index.entry.size()) * x.cols();  // as gather_rows_backward
+  models::for_column_ranges(x.cols(), work, [&](Eigen::Index c, Eigen::Index m) {
+    for (int32_t j = 0; j < rows; ++j)
+      for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t) {
+        const int32_t b = index.entry[t] / 2, side = index.entry[t] % 2;
+        d_x.row(j).segment(c, m) += d_out.row(b).segment(c, m).cwiseProduct(x.row(pairs[b][1 - side]).segment(c, m));
+      }
+  });
 }
 
 template <class T>

@@ -51,6 +51,31 @@ void for_packet_ranges(Eigen::Index n, Fn&& fn) {
   }
 }
 
+// fn(first, count) over the columns [0, cols) of a row-major matrix, one range a thread, every
+// range starting at a multiple of kPacketGranule; on the threads when `work` (the elements the
+// caller's loop touches) reaches kParallelElements and there are two granules or more. For
+// sums down each column (a gradient gathered into a few hundred rows, a bias's gradient) where
+// there are too few rows to share: each column's sum keeps its order, and with rows aligned to
+// the packet (Eigen's storage with 16 columns or a multiple), each range meets the packets a
+// whole row would, so the values are one thread's bit for bit.
+template <class Fn>
+void for_column_ranges(Eigen::Index cols, Eigen::Index work, Fn&& fn) {
+  const Eigen::Index granules = cols / kPacketGranule;
+  const bool split = cols % kPacketGranule == 0 && granules >= 2 && work >= kParallelElements &&
+                     omp_get_max_threads() > 1 && !omp_in_parallel();
+  if (!split) {
+    fn(Eigen::Index{0}, cols);
+    return;
+  }
+  const int threads = static_cast<int>(std::min<Eigen::Index>(granules, omp_get_max_threads()));
+#pragma omp parallel num_threads(threads)
+  {
+    const Eigen::Index t = omp_get_thread_num(), k = omp_get_num_threads();
+    const Eigen::Index first = granules * t / k * kPacketGranule, last = granules * (t + 1) / k * kPacketGranule;
+    fn(first, last - first);
+  }
+}
+
 // fn(first, count, states[t]) over the rows [0, rows) in tiles of `tile` rows, the tiles shared
 // by the OpenMP threads in contiguous runs (a static schedule), thread t always on states[t]:
 // per-thread sums then have one order for a given thread count. `states` grows to the team.
