@@ -138,7 +138,11 @@ inline void normalise_columns(T* first, T* last, Eigen::Index heads) {
 template <class T>
 void edge_softmax_forward(Matrix<T>& alpha, const Matrix<T>& e, const MessageGraph& g) {
   const Eigen::Index heads = e.cols();
-  alpha = e;
+  alpha.resize(e.rows(), heads);
+  // A copy on the threads (the first layer's scores are 19 MB on the benchmark graph).
+  for_element_ranges(e.size(), [&](Eigen::Index b, Eigen::Index n) {
+    FlatArray<T>(alpha.data() + b, n) = ConstFlatArray<T>(e.data() + b, n);
+  });
   // Subtract each destination's maximum per head, exponentiate the whole matrix in one
   // contiguous pass (Eigen vectorises exp there, not inside per-node loops), then normalise.
   // A node's incoming edges are consecutive rows, so every access is contiguous.
@@ -204,7 +208,13 @@ void elu_forward(Matrix<T>& out, const Matrix<T>& in) {
   // no packet expm1 for float here): the scalar call was a tenth of the robot's query time,
   // and for x <= 0 the absolute error of exp(x) - 1 stays below one float ulp of 1.
   // Written as max(x, 0) + exp(min(x, 0)) - 1 because Eigen's select() is not vectorised.
-  out = in.cwiseMax(T(0)) + (in.array().min(T(0)).exp() - T(1)).matrix();
+  // On the threads for large inputs, in packet-aligned ranges: Eigen's exp rounds differently
+  // in its packet and scalar paths, and these ranges meet the whole array's (element_ranges.h).
+  out.resize(in.rows(), in.cols());
+  for_packet_ranges(in.size(), [&](Eigen::Index b, Eigen::Index n) {
+    const ConstFlatArray<T> x(in.data() + b, n);
+    FlatArray<T>(out.data() + b, n) = x.max(T(0)) + (x.min(T(0)).exp() - T(1));
+  });
 }
 
 template <class T>

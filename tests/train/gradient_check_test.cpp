@@ -153,9 +153,10 @@ TEST(TapeDropout, LargeMasksAreTheSerialStreamForAnyThreadCount) {
   }
 }
 
-// The loss, the attention's LeakyReLU and the edge softmax, and the LeakyReLU's and ELU's
-// gradients, split their elements across the threads from 65,536 on: their values must be one thread's, bit for bit,
-// for any count (the weights of a training run depend on it). 150,001 logits and edges, a count that splits unevenly.
+// The loss, the attention's LeakyReLU, the edge softmax and the ELU, and the LeakyReLU's and
+// ELU's gradients, split their elements across the threads from 65,536 on: their values must be one thread's, bit for
+// bit, for any count (the weights of a training run depend on it). 150,001 logits and edges, a count that splits
+// unevenly.
 TEST(TapeThreads, LossLeakyReluAndEdgeSoftmaxGiveOneThreadsValues) {
   Rng r(17);
   const Eigen::Index n = 150001;
@@ -198,6 +199,7 @@ TEST(TapeThreads, LossLeakyReluAndEdgeSoftmaxGiveOneThreadsValues) {
     EXPECT_TRUE(v.leaky == one.leaky) << threads << " threads";
     EXPECT_TRUE(v.alpha == one.alpha) << threads << " threads";
     EXPECT_TRUE(v.d_leaky == one.d_leaky) << threads << " threads";
+    EXPECT_TRUE(v.elu == one.elu) << threads << " threads";
     EXPECT_TRUE(v.d_elu == one.d_elu) << threads << " threads";
   }
 }
