@@ -119,13 +119,24 @@ namespace {
 // row, d[src_k] += ..., then reads the per-edge inputs in order and writes only the thread's
 // rows (in cache), and each row still takes its edges in increasing id, the order of the walk
 // by source (by_src), so the sums are the same bit for bit.
+// The first source of thread t's range out of n: ranges of about equal out-edge counts (a
+// hub's edges are many), by the source index's offsets.
+inline int32_t source_range_start(const MessageGraph& g, int t, int n) {
+  if (t == n) return g.num_nodes;
+  if (g.src_begin.size() != static_cast<size_t>(g.num_nodes) + 1)  // no source index: by node count
+    return static_cast<int32_t>(int64_t{g.num_nodes} * t / n);
+  const int64_t target = int64_t{g.num_edges()} * t / n;
+  return static_cast<int32_t>(std::lower_bound(g.src_begin.begin(), g.src_begin.end() - 1, target) -
+                              g.src_begin.begin());
+}
+
 template <class Fn>
 void for_source_edges(const MessageGraph& g, Fn&& fn) {
   const int team = g.num_nodes > kParallelRows ? std::max(1, omp_get_max_threads()) : 1;
 #pragma omp parallel num_threads(team) if (team > 1)
   {
-    const int64_t t = omp_get_thread_num(), n = omp_get_num_threads(), nodes = g.num_nodes;
-    const auto lo = static_cast<int32_t>(nodes * t / n), hi = static_cast<int32_t>(nodes * (t + 1) / n);
+    const int t = omp_get_thread_num(), n = omp_get_num_threads();
+    const int32_t lo = source_range_start(g, t, n), hi = source_range_start(g, t + 1, n);
     for (int32_t i = 0; i < g.num_nodes; ++i)
       for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k) {
         const int32_t j = g.src[k];
