@@ -78,7 +78,22 @@ void linear_backward(Matrix<T>* d_in, Matrix<T>* d_W, const Matrix<T>& d_out, co
   }
   if (d_W != nullptr) {
     ensure(*d_W, W.rows(), W.cols());
-    d_W->noalias() += in.transpose() * d_out;
+    if (W.cols() != 1 || in.size() < models::kParallelElements) {
+      d_W->noalias() += in.transpose() * d_out;
+      return;
+    }
+    // A vector's weights (the support head's last layer): Eigen's GEMV over the 25,539 rows runs
+    // on one thread. Its column-major kernel sums each output down the depth in the same blocks
+    // whatever rows it is given, so blocks of 8 outputs (a packet) go to each thread with each
+    // output's sum as before.
+    const Eigen::Index blocks = (W.rows() + 7) / 8;
+    models::for_element_ranges(
+        blocks,
+        [&](Eigen::Index b, Eigen::Index n) {
+          const Eigen::Index first = 8 * b, rows = std::min(W.rows(), 8 * (b + n)) - first;
+          d_W->middleRows(first, rows).noalias() += in.middleCols(first, rows).transpose() * d_out;
+        },
+        2);
   }
 }
 
