@@ -184,20 +184,22 @@ void edge_scores_backward(Matrix<T>* d_src, Matrix<T>* d_dst, const Matrix<T>& d
 }
 
 template <class T>
-void leaky_relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, T slope) {
+void leaky_relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, T slope, Into into) {
   ensure(d_in, in.rows(), in.cols());
   // On the threads (the first layer's 605,000 x 8 scores on the benchmark graph) in ranges that
   // meet the whole array's packets and tail, so the values are one thread's bit for bit.
   using A = models::ConstFlatArray<T>;
   models::for_packet_ranges(in.size(), [&](Eigen::Index b, Eigen::Index n) {
-    models::FlatArray<T>(d_in.data() + b, n) +=
+    put(d_in.data() + b, n,
         A(d_out.data() + b, n) *
-        (A(in.data() + b, n) > T(0)).select(Eigen::Array<T, Eigen::Dynamic, 1>::Ones(n), slope);
+            (A(in.data() + b, n) > T(0)).select(Eigen::Array<T, Eigen::Dynamic, 1>::Ones(n), slope),
+        into);
   });
 }
 
 template <class T>
-void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matrix<T>& alpha, const MessageGraph& g) {
+void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matrix<T>& alpha, const MessageGraph& g,
+                           Into into) {
   const Eigen::Index heads = alpha.cols();
   ensure(d_e, alpha.rows(), heads);
 #pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
@@ -206,7 +208,10 @@ void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matri
     for (Eigen::Index h = 0; h < heads; ++h) {
       T dot = 0;
       for (int32_t k = b; k < end; ++k) dot += alpha(k, h) * d_alpha(k, h);
-      for (int32_t k = b; k < end; ++k) d_e(k, h) += alpha(k, h) * (d_alpha(k, h) - dot);
+      if (into == Into::kStore)
+        for (int32_t k = b; k < end; ++k) d_e(k, h) = T(0) + alpha(k, h) * (d_alpha(k, h) - dot);  // 0 + x: as before
+      else
+        for (int32_t k = b; k < end; ++k) d_e(k, h) += alpha(k, h) * (d_alpha(k, h) - dot);
     }
   }
 }
@@ -229,7 +234,7 @@ void aggregate_source_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Mat
 
 template <class T>
 void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_out, const Matrix<T>& alpha,
-                        const Matrix<T>& x, const MessageGraph& g) {
+                        const Matrix<T>& x, const MessageGraph& g, Into into_alpha) {
   const Eigen::Index heads = alpha.cols(), f = x.cols() / heads;
   if (d_alpha != nullptr) {
     ensure(*d_alpha, alpha.rows(), heads);
@@ -237,7 +242,8 @@ void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_o
     for (int32_t i = 0; i < g.num_nodes; ++i)
       for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k)
         for (Eigen::Index h = 0; h < heads; ++h)
-          (*d_alpha)(k, h) += d_out.row(i).segment(h * f, f).dot(x.row(g.src[k]).segment(h * f, f));
+          (*d_alpha)(k, h) = (into_alpha == Into::kStore ? T(0) : (*d_alpha)(k, h)) +
+                             d_out.row(i).segment(h * f, f).dot(x.row(g.src[k]).segment(h * f, f));
   }
   if (d_x != nullptr) aggregate_source_backward(ensured(*d_x, x.rows(), x.cols()), d_out, alpha, g);
 }
@@ -486,40 +492,40 @@ void listwise_cross_entropy_backward(Matrix<T>& d_z, const Matrix<T>& z, const m
   }
 }
 
-#define GNNAV_INSTANTIATE_BACKWARD(T)                                                                               \
-  template void linear_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);   \
-  template void bias_add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, Into);                               \
-  template void attention_scores_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&,            \
-                                             const Matrix<T>&);                                                     \
-  template void edge_scores_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const MessageGraph&);             \
-  template void leaky_relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, T);                          \
-  template void edge_softmax_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const MessageGraph&);      \
-  template void aggregate_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&, \
-                                      const MessageGraph&);                                                         \
-  template void head_mean_backward<T>(Matrix<T>&, const Matrix<T>&, int);                                           \
-  template void elu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                  \
-  template void relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, Into);                             \
-  template void dropout_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<uint8_t>&, T, Into);            \
-  template void concat_columns_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                               \
-  template void gather_rows_backward<T>(Matrix<T>&, const Matrix<T>&, const PairIndex&);                            \
-  template void gather_hadamard_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&,                         \
-                                            const std::vector<std::array<int32_t, 2>>&, const PairIndex&);          \
-  template void pair_mlp_backward<T>(const PairMlpGrads<T>&, const Matrix<T>&, const Matrix<T>&,                    \
-                                     const std::vector<std::array<int32_t, 2>>&, const models::PairMlpWeights<T>&,  \
-                                     std::vector<PairTileGrads<T>>&);                                               \
-  template void pair_mlp_tile_gradients<T>(PairTileGrads<T>&, const Matrix<T>&, const Matrix<T>&,                   \
-                                           const std::vector<std::array<int32_t, 2>>&, Eigen::Index, Eigen::Index,  \
-                                           const models::PairMlpWeights<T>&);                                       \
-  template void zero_pair_mlp_sums<T>(std::vector<PairTileGrads<T>>&, const Matrix<T>&,                             \
-                                      const models::PairMlpWeights<T>&);                                            \
-  template void add_pair_mlp_sums<T>(const PairMlpGrads<T>&, const std::vector<PairTileGrads<T>>&, int,             \
-                                     const Matrix<T>&, const models::PairMlpWeights<T>&);                           \
-  template void row_sum_backward<T>(Matrix<T>&, const Matrix<T>&);                                                  \
-  template void bce_with_logits_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&, T);            \
-  template void softmax_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&, T);    \
-  template void hadamard_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&,  \
-                                     Into, Into);                                                                   \
-  template void add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                          \
+#define GNNAV_INSTANTIATE_BACKWARD(T)                                                                                \
+  template void linear_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);    \
+  template void bias_add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, Into);                                \
+  template void attention_scores_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&,             \
+                                             const Matrix<T>&);                                                      \
+  template void edge_scores_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const MessageGraph&);              \
+  template void leaky_relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, T, Into);                     \
+  template void edge_softmax_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const MessageGraph&, Into); \
+  template void aggregate_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&,  \
+                                      const MessageGraph&, Into);                                                    \
+  template void head_mean_backward<T>(Matrix<T>&, const Matrix<T>&, int);                                            \
+  template void elu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&);                   \
+  template void relu_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&, Into);                              \
+  template void dropout_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<uint8_t>&, T, Into);             \
+  template void concat_columns_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                \
+  template void gather_rows_backward<T>(Matrix<T>&, const Matrix<T>&, const PairIndex&);                             \
+  template void gather_hadamard_backward<T>(Matrix<T>&, const Matrix<T>&, const Matrix<T>&,                          \
+                                            const std::vector<std::array<int32_t, 2>>&, const PairIndex&);           \
+  template void pair_mlp_backward<T>(const PairMlpGrads<T>&, const Matrix<T>&, const Matrix<T>&,                     \
+                                     const std::vector<std::array<int32_t, 2>>&, const models::PairMlpWeights<T>&,   \
+                                     std::vector<PairTileGrads<T>>&);                                                \
+  template void pair_mlp_tile_gradients<T>(PairTileGrads<T>&, const Matrix<T>&, const Matrix<T>&,                    \
+                                           const std::vector<std::array<int32_t, 2>>&, Eigen::Index, Eigen::Index,   \
+                                           const models::PairMlpWeights<T>&);                                        \
+  template void zero_pair_mlp_sums<T>(std::vector<PairTileGrads<T>>&, const Matrix<T>&,                              \
+                                      const models::PairMlpWeights<T>&);                                             \
+  template void add_pair_mlp_sums<T>(const PairMlpGrads<T>&, const std::vector<PairTileGrads<T>>&, int,              \
+                                     const Matrix<T>&, const models::PairMlpWeights<T>&);                            \
+  template void row_sum_backward<T>(Matrix<T>&, const Matrix<T>&);                                                   \
+  template void bce_with_logits_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<float>&, T);             \
+  template void softmax_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&, T);     \
+  template void hadamard_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&, const Matrix<T>&, const Matrix<T>&,   \
+                                     Into, Into);                                                                    \
+  template void add_backward<T>(Matrix<T>*, Matrix<T>*, const Matrix<T>&);                                           \
   template void listwise_cross_entropy_backward<T>(Matrix<T>&, const Matrix<T>&, const models::ListwiseTargets&, T);
 
 GNNAV_INSTANTIATE_BACKWARD(float)

@@ -51,17 +51,18 @@ void edge_scores_backward(Matrix<T>* d_src, Matrix<T>* d_dst, const Matrix<T>& d
 
 // d_in += d_out * (in > 0 ? 1 : slope)
 template <class T>
-void leaky_relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, T slope);
+void leaky_relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in, T slope, Into into = Into::kAdd);
 
 // d_e[k, h] += alpha[k, h] (d_alpha[k, h] - sum_{k' in in(dst k)} alpha[k', h] d_alpha[k', h])
 template <class T>
-void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matrix<T>& alpha, const MessageGraph& g);
+void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matrix<T>& alpha, const MessageGraph& g,
+                           Into into = Into::kAdd);
 
 // d_alpha[k, h] += d_out[dst k, head h] . x[src k, head h];
 // d_x[j, head h] += sum_{k: src[k]=j} alpha[k, h] d_out[dst k, head h]
 template <class T>
 void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_out, const Matrix<T>& alpha,
-                        const Matrix<T>& x, const MessageGraph& g);
+                        const Matrix<T>& x, const MessageGraph& g, Into into_alpha = Into::kAdd);
 
 // d_in[n, h*F+f] += d_out[n, f] / H
 template <class T>

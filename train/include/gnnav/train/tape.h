@@ -112,12 +112,18 @@ class Tape {
   Var leaky_relu(Var x, float slope) {
     return record([&](Matrix<T>& o) { models::leaky_relu_forward(o, value(x), static_cast<T>(slope)); }, {x},
                   [this, x, slope](Var out) {
-                    leaky_relu_backward(grad_ref(x), grad_ref(out), value(x), static_cast<T>(slope));
+                    Into into = Into::kAdd;
+                    if (Matrix<T>* d_x = need_into(x, into))
+                      leaky_relu_backward(*d_x, grad_ref(out), value(x), static_cast<T>(slope), into);
                   });
   }
   Var edge_softmax(Var e, const models::MessageGraph& g, int /*layer*/) {
     return record([&](Matrix<T>& o) { models::edge_softmax_forward(o, value(e), g); }, {e},
-                  [this, e, &g](Var out) { edge_softmax_backward(grad_ref(e), grad_ref(out), value(out), g); });
+                  [this, e, &g](Var out) {
+                    Into into = Into::kAdd;
+                    if (Matrix<T>* d_e = need_into(e, into))
+                      edge_softmax_backward(*d_e, grad_ref(out), value(out), g, into);
+                  });
   }
   Var dropout(Var x, float p) {
     if (!training_ || p <= 0.0f) return x;
@@ -143,7 +149,9 @@ class Tape {
   Var aggregate(Var alpha, Var x, const models::MessageGraph& g) {
     return record([&](Matrix<T>& o) { models::aggregate_forward(o, value(alpha), value(x), g); }, {alpha, x},
                   [this, alpha, x, &g](Var out) {
-                    aggregate_backward(need(alpha), need(x), grad_ref(out), value(alpha), value(x), g);
+                    Into into = Into::kAdd;
+                    Matrix<T>* d_alpha = need_into(alpha, into);  // before x's: when alpha is x, x's adds to it
+                    aggregate_backward(d_alpha, need(x), grad_ref(out), value(alpha), value(x), g, into);
                   });
   }
   Var head_mean(Var x, int heads) {
