@@ -269,6 +269,49 @@ TEST(TapeThreads, ColumnSplitGradientsGiveOneThreadsValues) {
   }
 }
 
+// The loop by head over an [E, heads] matrix, as edge_softmax_backward ran before it took 8 heads
+// at once (and still runs for other counts).
+void softmax_backward_by_head(Matrix<float>& d_e, const Matrix<float>& d_alpha, const Matrix<float>& alpha,
+                              const models::MessageGraph& g, Into into) {
+  for (int32_t i = 0; i < g.num_nodes; ++i) {
+    const int32_t b = g.dst_begin[i], end = g.dst_begin[i + 1];
+    for (Eigen::Index h = 0; h < alpha.cols(); ++h) {
+      float dot = 0;
+      for (int32_t k = b; k < end; ++k) dot += alpha(k, h) * d_alpha(k, h);
+      if (into == Into::kStore)
+        for (int32_t k = b; k < end; ++k) d_e(k, h) = 0.0f + alpha(k, h) * (d_alpha(k, h) - dot);
+      else
+        for (int32_t k = b; k < end; ++k) d_e(k, h) += alpha(k, h) * (d_alpha(k, h) - dot);
+    }
+  }
+}
+
+// The softmax's gradient stores 8 heads at once with the loops over heads vectorised: the
+// values must be the loop by head's, bit for bit, on one thread and on three (and the added
+// case, which runs by head, too).
+TEST(EdgeSoftmaxBackward, EightHeadsAtOnceAreTheLoopByHead) {
+  Rng r(31);
+  std::vector<std::array<int32_t, 2>> directed;
+  for (int32_t k = 0; k < 40000; ++k)
+    directed.push_back({static_cast<int32_t>(r.below(3000)), static_cast<int32_t>(r.below(3000))});
+  models::MessageGraph g;
+  g.assign(3000, directed);
+  Matrix<float> e(g.num_edges(), 8), d_alpha(g.num_edges(), 8), start(g.num_edges(), 8), alpha;
+  for (Matrix<float>* m : {&e, &d_alpha, &start})
+    for (Eigen::Index i = 0; i < m->size(); ++i) m->data()[i] = static_cast<float>(4.0 * r.uniform_double() - 2.0);
+  models::edge_softmax_forward(alpha, e, g);
+  for (const Into into : {Into::kStore, Into::kAdd}) {
+    Matrix<float> want = start;
+    softmax_backward_by_head(want, d_alpha, alpha, g, into);
+    for (int threads : {1, 3}) {
+      models::ScopedThreads scoped(threads);
+      Matrix<float> got = start;
+      edge_softmax_backward(got, d_alpha, alpha, g, into);
+      EXPECT_TRUE(got == want) << threads << " threads" << (into == Into::kStore ? ", stored" : ", added");
+    }
+  }
+}
+
 TEST(GradientCheck, AttentionScoresAndEdgeScores) {
   Rng r(5);
   const int heads = 3, f = 2;

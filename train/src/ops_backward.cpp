@@ -197,6 +197,42 @@ void leaky_relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T
   });
 }
 
+namespace {
+
+// One destination's edges [b, end) of edge_softmax_backward, H heads, stored (Into::kStore).
+// With H fixed the loops over heads run as one vector operation per edge; each head's dot keeps
+// its order over the edges, and each element is 0 + x as the zero-filled buffer gave, which is
+// x rounded once whether or not the compiler fuses the multiply and the add: the values are the
+// loop by head's. (Added to a nonzero buffer, a fused and an unfused multiply-add differ, and
+// the vectorised loop need not fuse where the scalar one does: that case runs by head.)
+template <int H, class T>
+void softmax_backward_edges_stored(T* d_e, const T* alpha, const T* d_alpha, int32_t b, int32_t end) {
+  T dot[H] = {};
+  for (int32_t k = b; k < end; ++k)
+    for (int h = 0; h < H; ++h) dot[h] += alpha[k * H + h] * d_alpha[k * H + h];
+  for (int32_t k = b; k < end; ++k)
+    for (int h = 0; h < H; ++h) {
+      const Eigen::Index i = Eigen::Index{k} * H + h;
+      d_e[i] = T(0) + alpha[i] * (d_alpha[i] - dot[h]);
+    }
+}
+
+// The same for any head count, head by head.
+template <class T>
+void softmax_backward_edges_by_head(Matrix<T>& d_e, const Matrix<T>& alpha, const Matrix<T>& d_alpha, int32_t b,
+                                    int32_t end, Into into) {
+  for (Eigen::Index h = 0; h < alpha.cols(); ++h) {
+    T dot = 0;
+    for (int32_t k = b; k < end; ++k) dot += alpha(k, h) * d_alpha(k, h);
+    if (into == Into::kStore)
+      for (int32_t k = b; k < end; ++k) d_e(k, h) = T(0) + alpha(k, h) * (d_alpha(k, h) - dot);
+    else
+      for (int32_t k = b; k < end; ++k) d_e(k, h) += alpha(k, h) * (d_alpha(k, h) - dot);
+  }
+}
+
+}  // namespace
+
 template <class T>
 void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matrix<T>& alpha, const MessageGraph& g,
                            Into into) {
@@ -205,14 +241,10 @@ void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matri
 #pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
   for (int32_t i = 0; i < g.num_nodes; ++i) {
     const int32_t b = g.dst_begin[i], end = g.dst_begin[i + 1];
-    for (Eigen::Index h = 0; h < heads; ++h) {
-      T dot = 0;
-      for (int32_t k = b; k < end; ++k) dot += alpha(k, h) * d_alpha(k, h);
-      if (into == Into::kStore)
-        for (int32_t k = b; k < end; ++k) d_e(k, h) = T(0) + alpha(k, h) * (d_alpha(k, h) - dot);  // 0 + x: as before
-      else
-        for (int32_t k = b; k < end; ++k) d_e(k, h) += alpha(k, h) * (d_alpha(k, h) - dot);
-    }
+    if (heads == 8 && into == Into::kStore)
+      softmax_backward_edges_stored<8>(d_e.data(), alpha.data(), d_alpha.data(), b, end);
+    else
+      softmax_backward_edges_by_head(d_e, alpha, d_alpha, b, end, into);
   }
 }
 
