@@ -270,12 +270,18 @@ void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_o
   const Eigen::Index heads = alpha.cols(), f = x.cols() / heads;
   if (d_alpha != nullptr) {
     ensure(*d_alpha, alpha.rows(), heads);
+    // The first layer's shape (8 features a head) in fixed-size dots: one packet's product and
+    // reduction each, what Eigen's dynamic segment dot computes there, without its dispatch.
+    using Fixed = Eigen::Map<const Eigen::Matrix<T, 1, 8>>;
 #pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
     for (int32_t i = 0; i < g.num_nodes; ++i)
       for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k)
-        for (Eigen::Index h = 0; h < heads; ++h)
-          (*d_alpha)(k, h) = (into_alpha == Into::kStore ? T(0) : (*d_alpha)(k, h)) +
-                             d_out.row(i).segment(h * f, f).dot(x.row(g.src[k]).segment(h * f, f));
+        for (Eigen::Index h = 0; h < heads; ++h) {
+          const T dot = f == 8 ? Fixed(d_out.data() + Eigen::Index{i} * x.cols() + h * 8)
+                                     .dot(Fixed(x.data() + Eigen::Index{g.src[k]} * x.cols() + h * 8))
+                               : d_out.row(i).segment(h * f, f).dot(x.row(g.src[k]).segment(h * f, f));
+          (*d_alpha)(k, h) = (into_alpha == Into::kStore ? T(0) : (*d_alpha)(k, h)) + dot;
+        }
   }
   if (d_x != nullptr) aggregate_source_backward(ensured(*d_x, x.rows(), x.cols()), d_out, alpha, g);
 }
