@@ -269,8 +269,12 @@ void pair_mlp_tile(PairTile<T>& tile, const Matrix<T>& x, const std::vector<std:
     FlatArray<T>(tile.z.data() + b * f, f) =
         ConstFlatArray<T>(x.data() + Eigen::Index{u} * f, f) * ConstFlatArray<T>(x.data() + Eigen::Index{v} * f, f);
   }
-  tile.pre.noalias() = tile.z * w.w1;  // one thread's product: Eigen does not nest its threads
-  tile.pre.rowwise() += w.b1.row(0);
+  // b1 + z W1, the product added onto the bias: Eigen's `=` would zero the tile first and the
+  // bias be added after, and (0 + p) + b is b + p exactly (one depth block at 64, so the
+  // product reaches the tile as one sum). One thread's product: Eigen does not nest its threads.
+  tile.pre.resize(n, w.w1.cols());
+  tile.pre.rowwise() = w.b1.row(0);
+  tile.pre.noalias() += tile.z * w.w1;
 }
 
 template <class T>
