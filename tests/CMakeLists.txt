@@ -47,6 +47,7 @@ gnnav_set_warnings(gnnav_dataset_tests)
 gtest_discover_tests(gnnav_dataset_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 
 add_executable(gnnav_train_tests
+  train/attention_kernels_test.cpp
   train/goal_parser_test.cpp
   train/gradient_check_test.cpp
   train/link_loss_test.cpp

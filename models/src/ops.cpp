@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "gnnav/models/element_ranges.h"
 #include "gnnav/models/weighted_heads.h"
@@ -79,12 +80,20 @@ template <class T>
 void edge_scores_forward(Matrix<T>& e, const Matrix<T>& s_src, const Matrix<T>& s_dst, const MessageGraph& g) {
   const Eigen::Index m = g.num_edges(), heads = s_src.cols();
   e.resize(m, heads);
-  for_rows(m, [&](Eigen::Index k) {
-    const T* a = s_src.data() + static_cast<Eigen::Index>(g.src[k]) * heads;
-    const T* b = s_dst.data() + static_cast<Eigen::Index>(g.dst[k]) * heads;
-    T* o = e.data() + k * heads;
-    for (Eigen::Index h = 0; h < heads; ++h) o[h] = a[h] + b[h];
-  });
+  auto add_rows = [&](auto width) {
+    const Eigen::Index w = decltype(width)::value != 0 ? decltype(width)::value : heads;
+    for_rows(m, [&](Eigen::Index k) {
+      const T* a = s_src.data() + static_cast<Eigen::Index>(g.src[k]) * w;
+      const T* b = s_dst.data() + static_cast<Eigen::Index>(g.dst[k]) * w;
+      T* o = e.data() + k * w;
+      for (Eigen::Index h = 0; h < w; ++h) o[h] = a[h] + b[h];
+    });
+  };
+  // The first layer's 8 heads as a fixed width: one vector add an edge.
+  if (heads == 8)
+    add_rows(std::integral_constant<Eigen::Index, 8>{});
+  else
+    add_rows(std::integral_constant<Eigen::Index, 0>{});
 }
 
 template <class T>
@@ -180,6 +189,20 @@ void edge_softmax_forward(Matrix<T>& alpha, const Matrix<T>& e, const MessageGra
 template <class T>
 void aggregate_forward(Matrix<T>& out, const Matrix<T>& alpha, const Matrix<T>& x, const MessageGraph& g) {
   const Eigen::Index heads = alpha.cols(), f = x.cols() / heads, cols = x.cols();
+  // The default layers' shapes sum each destination in registers (sum_weighted_heads); their
+  // values are those of the general loop below, which adds into a zeroed row.
+  if ((heads == 8 && f == 8) || (heads == 1 && f == 64)) {
+    out.resize(g.num_nodes, cols);
+    const auto* src = g.src.data();
+    for_rows(g.num_nodes, [&, src](Eigen::Index i) {
+      T* o = out.data() + i * cols;
+      if (heads == 8)
+        sum_weighted_heads<8, 8>(o, x.data(), cols, src, alpha.data(), g.dst_begin[i], g.dst_begin[i + 1]);
+      else
+        sum_weighted_heads<1, 64>(o, x.data(), cols, src, alpha.data(), g.dst_begin[i], g.dst_begin[i + 1]);
+    });
+    return;
+  }
   out.setZero(g.num_nodes, cols);
   // Plain pointer loops: the inner loop over one head's F features is contiguous in both rows
   // and the compiler vectorises it; Eigen's dynamic segments cost more than the arithmetic

@@ -7,8 +7,13 @@
 
 #include <omp.h>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace gnnav::train {
 
@@ -160,27 +165,50 @@ void for_source_edges(const MessageGraph& g, Fn&& fn) {
   }
 }
 
-}  // namespace
+// o[0, kH) += d[0, kH) through a local copy of d, so the compiler knows the two do not overlap
+// and adds them as one vector (kH > 0; elementwise, so the values are the scalar loop's).
+template <int kH, class T>
+inline void add_row_of(T* o, const T* d) {
+  T v[kH];
+  for (int h = 0; h < kH; ++h) v[h] = d[h];
+  for (int h = 0; h < kH; ++h) o[h] += v[h];
+}
 
-template <class T>
-void edge_scores_backward(Matrix<T>* d_src, Matrix<T>* d_dst, const Matrix<T>& d_e, const MessageGraph& g) {
-  const Eigen::Index heads = d_e.cols();
+// edge_scores_backward with kH heads fixed (0: any, d_e's width), which vectorises the
+// first layer's 8: each element still takes its terms in edge order.
+template <int kH, class T>
+void edge_scores_backward_of(Matrix<T>* d_src, Matrix<T>* d_dst, const Matrix<T>& d_e, const MessageGraph& g) {
+  const Eigen::Index heads = kH > 0 ? kH : d_e.cols();
+  const T* de = d_e.data();
+  auto add_row = [heads](T* o, const T* d) {
+    if constexpr (kH > 0)
+      add_row_of<kH>(o, d);
+    else
+      for (Eigen::Index h = 0; h < heads; ++h) o[h] += d[h];
+  };
   if (d_dst != nullptr) {
     ensure(*d_dst, g.num_nodes, heads);
 #pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
-    for (int32_t i = 0; i < g.num_nodes; ++i) {
-      T* o = d_dst->data() + Eigen::Index{i} * heads;
+    for (int32_t i = 0; i < g.num_nodes; ++i)
       for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k)
-        for (Eigen::Index h = 0; h < heads; ++h) o[h] += d_e(k, h);
-    }
+        add_row(d_dst->data() + Eigen::Index{i} * heads, de + Eigen::Index{k} * heads);
   }
   if (d_src != nullptr) {
     ensure(*d_src, g.num_nodes, heads);
     for_source_edges(g, [&](int32_t k, int32_t, int32_t j) {
-      T* o = d_src->data() + Eigen::Index{j} * heads;
-      for (Eigen::Index h = 0; h < heads; ++h) o[h] += d_e(k, h);
+      add_row(d_src->data() + Eigen::Index{j} * heads, de + Eigen::Index{k} * heads);
     });
   }
+}
+
+}  // namespace
+
+template <class T>
+void edge_scores_backward(Matrix<T>* d_src, Matrix<T>* d_dst, const Matrix<T>& d_e, const MessageGraph& g) {
+  if (d_e.cols() == 8)  // the first layer's heads as a fixed width: one vector add an edge
+    edge_scores_backward_of<8>(d_src, d_dst, d_e, g);
+  else
+    edge_scores_backward_of<0>(d_src, d_dst, d_e, g);
 }
 
 template <class T>
@@ -250,6 +278,43 @@ void edge_softmax_backward(Matrix<T>& d_e, const Matrix<T>& d_alpha, const Matri
 
 namespace {
 
+#if defined(__AVX2__)
+// The dots of one edge's 8 heads of 8 features, out[h] = sum_c u[8h + c] v[8h + c], each summed
+// as Eigen's fixed-size dot of 8 floats sums it (predux of one packet's products):
+// ((p0 + p4) + (p2 + p6)) + ((p1 + p5) + (p3 + p7)). Here each step of that tree is one vector
+// add over the heads' products moved side by side, instead of a horizontal reduction a head
+// (the same adds of the same values, so the same sums bit for bit). Returns heads in order.
+inline __m256 head_dots_8x8(const float* u, const float* v) {
+  __m256 p[8], q[4], r[2];
+  for (int h = 0; h < 8; ++h) p[h] = _mm256_mul_ps(_mm256_loadu_ps(u + 8 * h), _mm256_loadu_ps(v + 8 * h));
+  // q[j]: lanes c < 4 of heads 2j (low half) and 2j + 1 (high half), p[c] + p[c + 4].
+  for (int j = 0; j < 4; ++j)
+    q[j] = _mm256_add_ps(_mm256_permute2f128_ps(p[2 * j], p[2 * j + 1], 0x20),
+                         _mm256_permute2f128_ps(p[2 * j], p[2 * j + 1], 0x31));
+  // r[k]: (q0 + q2, q1 + q3) of heads 4k, 4k + 2 (low half) and 4k + 1, 4k + 3 (high half).
+  for (int k = 0; k < 2; ++k)
+    r[k] = _mm256_add_ps(_mm256_shuffle_ps(q[2 * k], q[2 * k + 1], _MM_SHUFFLE(1, 0, 1, 0)),
+                         _mm256_shuffle_ps(q[2 * k], q[2 * k + 1], _MM_SHUFFLE(3, 2, 3, 2)));
+  // The last step gives heads 0, 2, 4, 6 | 1, 3, 5, 7.
+  const __m256 s = _mm256_add_ps(_mm256_shuffle_ps(r[0], r[1], _MM_SHUFFLE(2, 0, 2, 0)),
+                                 _mm256_shuffle_ps(r[0], r[1], _MM_SHUFFLE(3, 1, 3, 1)));
+  return _mm256_permutevar8x32_ps(s, _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7));
+}
+
+// aggregate_backward's d_alpha for the first layer's shape: d_alpha[k, h] (+)= the dot of
+// d_out's row dst_k and x's row src_k in head h. Stored as 0 + dot, as the general loop does.
+inline void edge_head_dots_8x8(float* d_alpha, const float* d_out, const float* x, const MessageGraph& g, Into into) {
+#pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
+  for (int32_t i = 0; i < g.num_nodes; ++i)
+    for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k) {
+      float* o = d_alpha + Eigen::Index{k} * 8;
+      const __m256 base = into == Into::kStore ? _mm256_setzero_ps() : _mm256_loadu_ps(o);
+      _mm256_storeu_ps(
+          o, _mm256_add_ps(base, head_dots_8x8(d_out + Eigen::Index{i} * 64, x + Eigen::Index{g.src[k]} * 64)));
+    }
+}
+#endif
+
 // d_x[j] += sum over the edges k out of j of alpha[k, h] d_out[dst_k, head h] (for_source_edges).
 // Walking by_src instead read alpha's rows in a random order (19 MB at 8 heads on the benchmark
 // graph), a cache miss an edge.
@@ -268,6 +333,15 @@ template <class T>
 void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_out, const Matrix<T>& alpha,
                         const Matrix<T>& x, const MessageGraph& g, Into into_alpha) {
   const Eigen::Index heads = alpha.cols(), f = x.cols() / heads;
+#if defined(__AVX2__)
+  if constexpr (std::is_same_v<T, float>) {
+    if (d_alpha != nullptr && heads == 8 && f == 8) {
+      ensure(*d_alpha, alpha.rows(), heads);
+      edge_head_dots_8x8(d_alpha->data(), d_out.data(), x.data(), g, into_alpha);
+      d_alpha = nullptr;  // done
+    }
+  }
+#endif
   if (d_alpha != nullptr) {
     ensure(*d_alpha, alpha.rows(), heads);
     // The first layer's shape (8 features a head) in fixed-size dots: one packet's product and
