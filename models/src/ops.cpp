@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <type_traits>
 
 #include "gnnav/models/element_ranges.h"
 #include "gnnav/models/weighted_heads.h"
@@ -76,24 +75,30 @@ void attention_scores_forward(Matrix<T>& s, const Matrix<T>& h, const Matrix<T>&
   });
 }
 
+namespace {
+
+// edge_scores_forward with kH heads fixed (0: s_src's width); the first layer's 8 make one
+// vector add an edge.
+template <int kH, class T>
+void add_edge_scores(Matrix<T>& e, const Matrix<T>& s_src, const Matrix<T>& s_dst, const MessageGraph& g) {
+  const Eigen::Index heads = kH > 0 ? kH : s_src.cols();
+  for_rows(g.num_edges(), [&](Eigen::Index k) {
+    const T* a = s_src.data() + static_cast<Eigen::Index>(g.src[k]) * heads;
+    const T* b = s_dst.data() + static_cast<Eigen::Index>(g.dst[k]) * heads;
+    T* o = e.data() + k * heads;
+    for (Eigen::Index h = 0; h < heads; ++h) o[h] = a[h] + b[h];
+  });
+}
+
+}  // namespace
+
 template <class T>
 void edge_scores_forward(Matrix<T>& e, const Matrix<T>& s_src, const Matrix<T>& s_dst, const MessageGraph& g) {
-  const Eigen::Index m = g.num_edges(), heads = s_src.cols();
-  e.resize(m, heads);
-  auto add_rows = [&](auto width) {
-    const Eigen::Index w = decltype(width)::value != 0 ? decltype(width)::value : heads;
-    for_rows(m, [&](Eigen::Index k) {
-      const T* a = s_src.data() + static_cast<Eigen::Index>(g.src[k]) * w;
-      const T* b = s_dst.data() + static_cast<Eigen::Index>(g.dst[k]) * w;
-      T* o = e.data() + k * w;
-      for (Eigen::Index h = 0; h < w; ++h) o[h] = a[h] + b[h];
-    });
-  };
-  // The first layer's 8 heads as a fixed width: one vector add an edge.
-  if (heads == 8)
-    add_rows(std::integral_constant<Eigen::Index, 8>{});
+  e.resize(g.num_edges(), s_src.cols());
+  if (s_src.cols() == 8)
+    add_edge_scores<8>(e, s_src, s_dst, g);
   else
-    add_rows(std::integral_constant<Eigen::Index, 0>{});
+    add_edge_scores<0>(e, s_src, s_dst, g);
 }
 
 template <class T>

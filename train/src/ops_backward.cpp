@@ -327,36 +327,39 @@ void aggregate_source_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const Mat
   });
 }
 
+// aggregate_backward's d_alpha: d_alpha[k, h] (+)= the dot of d_out's row dst_k and x's row
+// src_k in head h, stored as 0 + dot (Into::kStore).
+template <class T>
+void edge_head_dots(Matrix<T>& d_alpha, const Matrix<T>& d_out, const Matrix<T>& x, const MessageGraph& g, Into into) {
+  const Eigen::Index heads = d_alpha.cols(), f = x.cols() / heads;
+#if defined(__AVX2__)
+  if constexpr (std::is_same_v<T, float>) {
+    if (heads == 8 && f == 8) {
+      edge_head_dots_8x8(d_alpha.data(), d_out.data(), x.data(), g, into);
+      return;
+    }
+  }
+#endif
+  // The first layer's shape (8 features a head) in fixed-size dots: one packet's product and
+  // reduction each, what Eigen's dynamic segment dot computes there, without its dispatch.
+  using Fixed = Eigen::Map<const Eigen::Matrix<T, 1, 8>>;
+#pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
+  for (int32_t i = 0; i < g.num_nodes; ++i)
+    for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k)
+      for (Eigen::Index h = 0; h < heads; ++h) {
+        const T dot = f == 8 ? Fixed(d_out.data() + Eigen::Index{i} * x.cols() + h * 8)
+                                   .dot(Fixed(x.data() + Eigen::Index{g.src[k]} * x.cols() + h * 8))
+                             : d_out.row(i).segment(h * f, f).dot(x.row(g.src[k]).segment(h * f, f));
+        d_alpha(k, h) = (into == Into::kStore ? T(0) : d_alpha(k, h)) + dot;
+      }
+}
+
 }  // namespace
 
 template <class T>
 void aggregate_backward(Matrix<T>* d_alpha, Matrix<T>* d_x, const Matrix<T>& d_out, const Matrix<T>& alpha,
                         const Matrix<T>& x, const MessageGraph& g, Into into_alpha) {
-  const Eigen::Index heads = alpha.cols(), f = x.cols() / heads;
-#if defined(__AVX2__)
-  if constexpr (std::is_same_v<T, float>) {
-    if (d_alpha != nullptr && heads == 8 && f == 8) {
-      ensure(*d_alpha, alpha.rows(), heads);
-      edge_head_dots_8x8(d_alpha->data(), d_out.data(), x.data(), g, into_alpha);
-      d_alpha = nullptr;  // done
-    }
-  }
-#endif
-  if (d_alpha != nullptr) {
-    ensure(*d_alpha, alpha.rows(), heads);
-    // The first layer's shape (8 features a head) in fixed-size dots: one packet's product and
-    // reduction each, what Eigen's dynamic segment dot computes there, without its dispatch.
-    using Fixed = Eigen::Map<const Eigen::Matrix<T, 1, 8>>;
-#pragma omp parallel for schedule(dynamic, 64) if (g.num_nodes > kParallelRows)
-    for (int32_t i = 0; i < g.num_nodes; ++i)
-      for (int32_t k = g.dst_begin[i]; k < g.dst_begin[i + 1]; ++k)
-        for (Eigen::Index h = 0; h < heads; ++h) {
-          const T dot = f == 8 ? Fixed(d_out.data() + Eigen::Index{i} * x.cols() + h * 8)
-                                     .dot(Fixed(x.data() + Eigen::Index{g.src[k]} * x.cols() + h * 8))
-                               : d_out.row(i).segment(h * f, f).dot(x.row(g.src[k]).segment(h * f, f));
-          (*d_alpha)(k, h) = (into_alpha == Into::kStore ? T(0) : (*d_alpha)(k, h)) + dot;
-        }
-  }
+  if (d_alpha != nullptr) edge_head_dots(ensured(*d_alpha, alpha.rows(), alpha.cols()), d_out, x, g, into_alpha);
   if (d_x != nullptr) aggregate_source_backward(ensured(*d_x, x.rows(), x.cols()), d_out, alpha, g);
 }
 
