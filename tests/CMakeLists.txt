@@ -249,7 +249,7 @@ set_tests_properties(install.consumer PROPERTIES TIMEOUT 600 COST 17 ENVIRONMENT
 
 # The soak test of `gnnav serve`: 1,000,000 mixed requests, every one answered, memory flat,
 # latency reported (build/serve_soak.json; the figures are in docs/reliability.md). Under the
-# sanitizers 400,000: past the warm-up, that is still 320,000 requests for a leak or a growing
+# sanitizers 400,000: past the 200,000-request warm-up, that is still 200,000 for a leak or a growing
 # heap to show, in a minute rather than the two and a half the million took there.
 set(soak_requests 1000000)
 if(GNNAV_SANITIZE)

@@ -191,7 +191,9 @@ int main(int argc, char** argv) {
   }
   // The warm-up: 200,000 requests, enough for every pool to reach its working size (under
   // AddressSanitizer that includes its 256 MB quarantine of freed memory, full after ~100,000).
-  const long warmup = std::min<long>(200000, requests / 5);
+  // At most half of a short run: the sanitizers' 400,000 once had a fifth, 80,000, and the
+  // quarantine was still filling when the level was taken (+7.8 MB, a false "RSS grew").
+  const long warmup = std::min<long>(200000, requests / 2);
   Server server(argv[1], argv[2]);
   Mix mix;
   std::vector<float> latency_us;
