@@ -14,6 +14,7 @@ gnnav_library(gnnav_models models
   src/pair_scores.cpp
   src/parameters.cpp
   src/safetensors.cpp
+  src/support_head.cpp
   src/torch_layout.cpp
   src/word_vectors.cpp)
 target_link_libraries(gnnav_models PUBLIC gnnav::common Eigen3::Eigen OpenMP::OpenMP_CXX)

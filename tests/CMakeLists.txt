@@ -51,6 +51,7 @@ add_executable(gnnav_train_tests
   train/goal_parser_test.cpp
   train/gradient_check_test.cpp
   train/link_loss_test.cpp
+  train/support_head_kernel_test.cpp
   train/support_head_test.cpp
   train/slowdown_watch_test.cpp
   train/trainer_test.cpp)

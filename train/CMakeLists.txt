@@ -20,6 +20,7 @@ gnnav_library(gnnav_train train
   src/ops_backward.cpp
   src/parameter_init.cpp
   src/slowdown_watch.cpp
+  src/support_head_backward.cpp
   src/support_targets.cpp
   src/trainer.cpp
   src/training_curve.cpp

@@ -15,6 +15,7 @@
 #include "gnnav/models/model_config.h"
 #include "gnnav/models/ops.h"
 #include "gnnav/models/parameters.h"
+#include "gnnav/models/support_head.h"
 
 namespace gnnav::models {
 
@@ -139,10 +140,10 @@ template <class Ctx>
 typename Ctx::Var score_support(Ctx& ctx, const ModelConfig& c, const ParameterVars<typename Ctx::Var>& p,
                                 typename Ctx::Var h_targets, typename Ctx::Var h_candidates,
                                 const std::vector<int32_t>& targets, const std::vector<int32_t>& candidates) {
-  auto hf = ctx.dropout(ctx.gather_rows(h_candidates, candidates), c.support_dropout);
-  auto z = ctx.hadamard(ctx.dropout(ctx.gather_rows(h_targets, targets), c.support_dropout), hf);
-  auto together = ctx.linear(ctx.relu(ctx.bias_add(ctx.linear(z, p.support_fc1_w), p.support_fc1_b)), p.support_fc2_w);
-  return ctx.add(together, ctx.linear(hf, p.support_holder));
+  // One op in cache-sized tiles (support_head.h): gather both sides, dropout in training (the
+  // candidates' mask drawn first), z = h_t (*) h_f, ReLU(z W1 + b1) w2 + h_f w_holder.
+  return ctx.support_head(h_targets, h_candidates, targets, candidates,
+                          {p.support_fc1_w, p.support_fc1_b, p.support_fc2_w, p.support_holder}, c.support_dropout);
 }
 
 // Runs the forward functions and nothing else (inference: dropout is the identity). Results
@@ -237,6 +238,13 @@ class PlainContext {
   Var gather_rows(Var x, const std::vector<int32_t>& idx) {
     return run([&](Matrix<T>& o) { gather_rows_forward(o, value(x), idx); });
   }
+  Var support_head(Var h_targets, Var h_candidates, const std::vector<int32_t>& targets,
+                   const std::vector<int32_t>& candidates, const SupportHeadVars<Var>& w, float) {
+    return run([&](Matrix<T>& o) {
+      support_head_forward<T>(o, nullptr, value(h_targets), value(h_candidates), targets, candidates,
+                              {value(w.w1), value(w.b1), value(w.w2), value(w.holder)}, nullptr, support_tiles_);
+    });
+  }
 
  private:
   // The output slot is taken before the inputs are read: growing the slot vector moves the
@@ -254,7 +262,8 @@ class PlainContext {
   size_t used_ = 0;
   std::vector<Matrix<T>> slots_;
   std::vector<Var> attention_;
-  std::vector<PairTile<T>> pair_tiles_;  // pair_mlp's, one a thread
+  std::vector<PairTile<T>> pair_tiles_;        // pair_mlp's, one a thread
+  std::vector<SupportTile<T>> support_tiles_;  // support_head's, one a thread
 };
 
 }  // namespace gnnav::models

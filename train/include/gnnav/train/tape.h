@@ -24,6 +24,7 @@
 #include "gnnav/models/parameters.h"
 #include "gnnav/train/link_loss.h"
 #include "gnnav/train/ops_backward.h"
+#include "gnnav/train/support_head_backward.h"
 
 namespace gnnav::train {
 
@@ -57,7 +58,7 @@ class Tape {
 
   // Forgets every node and step but keeps their memory for the next pass (see next_slot).
   void reset(uint64_t seed) {
-    used_ = masks_used_ = link_losses_used_ = 0;
+    used_ = masks_used_ = link_losses_used_ = supports_used_ = 0;
     backward_.clear();
     params_.clear();
     rng_ = Rng(seed);
@@ -127,18 +128,8 @@ class Tape {
   }
   Var dropout(Var x, float p) {
     if (!training_ || p <= 0.0f) return x;
-    const Matrix<T>& in = value(x);
-    if (masks_used_ == masks_.size()) masks_.emplace_back();
-    const size_t m = masks_used_++;
-    // Written in place: the same shape every epoch keeps the buffer (no allocation, no page
-    // faults), and the mask is that of rng_.uniform_float() >= p, compared as integers:
-    // uniform_float() is (next() >> 40) * 2^-24 exactly, so it is >= p exactly when
-    // next() >> 40 >= ceil(p * 2^24). The same draws, the same weights, a third of the time.
-    std::vector<uint8_t>& mask = masks_[m];
-    mask.resize(static_cast<size_t>(in.size()));
-    const T keep = static_cast<T>(1.0 / (1.0 - p));
-    const auto threshold = static_cast<uint64_t>(std::ceil(static_cast<double>(p) * 0x1.0p24));
-    draw_mask(mask.data(), mask.size(), threshold);
+    const size_t m = new_mask(static_cast<size_t>(value(x).size()), p);
+    const T keep = keep_scale(p);
     return record([&](Matrix<T>& o) { models::dropout_forward(o, value(x), masks_[m], keep); }, {x},
                   [this, x, m, keep](Var out) {
                     Into into = Into::kAdd;
@@ -194,6 +185,32 @@ class Tape {
         [this, x, &pairs, w1, b1, w2, b2](Var out) {
           pair_mlp_backward<T>({need(x), need(w1), need(b1), need(w2), need(b2)}, grad_ref(out), value(x), pairs,
                                weights(w1, b1, w2, b2), pair_grads_);
+        });
+  }
+  // The support head as one op (models/support_head.h); `targets` and `candidates` must
+  // outlive backward(). In training the candidates' mask is drawn first, then the targets'.
+  Var support_head(Var h_t, Var h_c, const std::vector<int32_t>& targets, const std::vector<int32_t>& candidates,
+                   const models::SupportHeadVars<Var>& w, float p) {
+    if (supports_used_ == supports_.size()) supports_.emplace_back();
+    const size_t k = supports_used_++;
+    const bool drop = training_ && p > 0.0f;
+    const auto elements = targets.size() * static_cast<size_t>(value(h_c).cols());
+    const size_t mc = drop ? new_mask(elements, p) : 0, mt = drop ? new_mask(elements, p) : 0;
+    const models::SupportDropout<T> masks{drop ? masks_[mt].data() : nullptr, drop ? masks_[mc].data() : nullptr,
+                                          drop ? keep_scale(p) : T(1)};
+    SupportHeadState<T>& st = supports_[k];
+    st.targets = PairIndex::build(static_cast<int32_t>(value(h_t).rows()), targets);
+    st.candidates = PairIndex::build(static_cast<int32_t>(value(h_c).rows()), candidates);
+    return record(
+        [&](Matrix<T>& o) {
+          models::support_head_forward<T>(o, &supports_[k].acts, value(h_t), value(h_c), targets, candidates,
+                                          weights(w), drop ? &masks : nullptr, support_tiles_);
+        },
+        {h_t, h_c, w.w1, w.b1, w.w2, w.holder},
+        [this, k, h_t, h_c, &targets, w, masks, drop](Var out) {
+          support_head_backward<T>({need(h_t), need(h_c), need(w.w1), need(w.b1), need(w.w2), need(w.holder)},
+                                   supports_[k], grad_ref(out), value(h_t), targets, weights(w),
+                                   drop ? &masks : nullptr, support_tiles_);
         });
   }
   Var row_sum(Var x) {
@@ -260,6 +277,20 @@ class Tape {
     Var output;
     std::function<void()> fn;
   };
+
+  // A dropout mask of n elements drawn from rng_ (its slot in masks_): that of
+  // rng_.uniform_float() >= p, compared as integers: uniform_float() is (next() >> 40) * 2^-24
+  // exactly, so it is >= p exactly when next() >> 40 >= ceil(p * 2^24). The same draws, the
+  // same weights, a third of the time. Written in place: the same shape every epoch keeps the
+  // buffer (no allocation, no page faults).
+  size_t new_mask(size_t n, float p) {
+    if (masks_used_ == masks_.size()) masks_.emplace_back();
+    const size_t m = masks_used_++;
+    masks_[m].resize(n);
+    draw_mask(masks_[m].data(), n, static_cast<uint64_t>(std::ceil(static_cast<double>(p) * 0x1.0p24)));
+    return m;
+  }
+  static T keep_scale(float p) { return static_cast<T>(1.0 / (1.0 - p)); }
 
   // mask[i] = 1 when draw i of rng_ passes the threshold, else 0, for i in [0, n). A large
   // mask is drawn in pieces, kStreams on each OpenMP thread drawn side by side in vector lanes
@@ -356,8 +387,11 @@ class Tape {
   models::PairMlpWeights<T> weights(Var w1, Var b1, Var w2, Var b2) const {
     return {value(w1), value(b1), value(w2), value(b2)};
   }
+  models::SupportHeadWeights<T> weights(const models::SupportHeadVars<Var>& w) const {
+    return {value(w.w1), value(w.b1), value(w.w2), value(w.holder)};
+  }
 
-  size_t used_ = 0, masks_used_ = 0, link_losses_used_ = 0;
+  size_t used_ = 0, masks_used_ = 0, link_losses_used_ = 0, supports_used_ = 0;
   uint64_t generation_ = 1;
   bool training_;
   Rng rng_;
@@ -366,6 +400,8 @@ class Tape {
   std::vector<models::PairTile<T>> pair_tiles_;  // pair_mlp's, one a thread
   std::vector<PairTileGrads<T>> pair_grads_;
   std::vector<FusedLinkLoss<T>> link_losses_;                        // pair_mlp_bce's, one a use in the pass
+  std::vector<SupportHeadState<T>> supports_;                        // support_head's, one a use in the pass
+  std::vector<models::SupportTile<T>> support_tiles_;                // support_head's, one a thread
   std::vector<std::vector<uint8_t>> masks_;                          // 1: kept
   std::map<std::pair<size_t, size_t>, std::vector<RngJump>> jumps_;  // per (piece length, pieces)
   std::unordered_map<std::string, Var> params_;
