@@ -12,7 +12,7 @@ gnnav_library(gnnav_eval_reports eval_reports STATIC src/linkpred_report.cpp)
 target_link_libraries(gnnav_eval_reports PUBLIC gnnav::common)
 gnnav_library(gnnav_eval eval src/linkpred_thor.cpp src/area_priors.cpp src/benchmark_context.cpp
   src/search_agents.cpp src/search_benchmark.cpp src/search_report.cpp src/prior_benchmark.cpp
-  src/correlation.cpp src/target_belief.cpp src/cos_pomdp_agent.cpp src/greedy_nbv_agent.cpp
+  src/cell_distances.cpp src/correlation.cpp src/target_belief.cpp src/cos_pomdp_agent.cpp src/greedy_nbv_agent.cpp
   src/thor_tasks.cpp src/task_execution.cpp src/instruction_benchmark.cpp src/goal_benchmark.cpp
   src/memory_benchmark.cpp src/memory_report.cpp src/single_search.cpp src/reliability.cpp)
 # The one source that calls Platt scaling and the heuristics (Ceres, CHOLMOD) is a unit of its

@@ -15,8 +15,6 @@ constexpr int kPlaceDegree = 4;
 constexpr double kMapCoverage = 0.5;        // rebuild when the places hold less belief than this
 constexpr double kDoneDistanceCells = 3.2;  // COS-POMDP: 1.0 m / 0.25 m * 0.8
 
-double cell_distance(runtime::Cell a, runtime::Cell b) { return std::hypot(a.col - b.col, a.row - b.row); }
-
 }  // namespace
 
 CosPomdpAgent::CosPomdpAgent(const sim::SearchWorld& world, const std::string& target,
@@ -28,7 +26,8 @@ CosPomdpAgent::CosPomdpAgent(const sim::SearchWorld& world, const std::string& t
       belief_(world, target, target_detection, std::move(correlated)),
       options_(options),
       rng_(seed),
-      map_seed_(seed ^ 1000) {
+      map_seed_(seed ^ 1000),
+      cell_distance_(world.grid()) {
   if (!world.rooms().types.empty())  // a whole home: the header's R
     options_.done_reward = std::max(options_.done_reward, 2.0 * (world.grid().width() + world.grid().height()));
 }
@@ -64,7 +63,7 @@ void CosPomdpAgent::index_free_cells() {
   for (size_t k = 0; k < support.size(); ++k) {
     double bd = std::numeric_limits<double>::infinity();
     for (size_t f = 0; f < free_cells_.size(); ++f)
-      if (const double dd = cell_distance(support[k], free_cells_[f]); dd < bd) bd = dd, nearest_free_[k] = f;
+      if (const double dd = cell_distance_(support[k], free_cells_[f]); dd < bd) bd = dd, nearest_free_[k] = f;
   }
 }
 
@@ -96,7 +95,7 @@ void CosPomdpAgent::build_map(const runtime::Pose& pose) {
     size_t f = 0;
     while (f + 1 < mass.size() && u >= mass[f]) u -= mass[f], ++f;
     bool apart = true;
-    for (const auto& pl : places_) apart = apart && cell_distance(pl.cell, free_cells[f]) >= kPlaceSeparationCells;
+    for (const auto& pl : places_) apart = apart && cell_distance_(pl.cell, free_cells[f]) >= kPlaceSeparationCells;
     if (apart) places_.push_back({free_cells[f], {}});
   }
   connect();
@@ -135,7 +134,7 @@ void CosPomdpAgent::connect() {
   reaches_.assign(n, std::vector<char>(support.size(), 0));
   for (size_t a = 0; a < n; ++a)
     for (size_t k = 0; k < support.size(); ++k) {
-      const double d_cells = cell_distance(places_[a].cell, support[k]);
+      const double d_cells = cell_distance_(places_[a].cell, support[k]);
       const bool seen =
           d_cells * g.resolution() <= detection_.range_m && world_.line_of_sight(places_[a].cell, support[k]);
       sees_[a][k] = seen;
@@ -145,7 +144,7 @@ void CosPomdpAgent::connect() {
   for (size_t k = 0; k < support.size(); ++k) {
     double bd = std::numeric_limits<double>::infinity();
     for (size_t a = 0; a < n; ++a)
-      if (const double dd = cell_distance(places_[a].cell, support[k]); dd < bd)
+      if (const double dd = cell_distance_(places_[a].cell, support[k]); dd < bd)
         bd = dd, nearest_place_[k] = static_cast<int>(a);
   }
 }
@@ -156,7 +155,7 @@ double CosPomdpAgent::map_mass() const {
   double m = 0;
   for (size_t k = 0; k < support.size(); ++k)
     for (const auto& pl : places_)
-      if (cell_distance(pl.cell, support[k]) <= 1.5) {  // the cells a place stands for
+      if (cell_distance_(pl.cell, support[k]) <= 1.5) {  // the cells a place stands for
         m += p[k];
         break;
       }
@@ -384,7 +383,7 @@ std::optional<runtime::Action> CosPomdpAgent::execute(int action, const runtime:
   {
     const runtime::Cell t = belief_.support()[static_cast<size_t>(belief_.argmax())];
     const auto tc = world_.grid().cell_center(t);
-    const bool in_reach = cell_distance(pose.cell, t) <= kDoneDistanceCells && world_.line_of_sight(pose.cell, t);
+    const bool in_reach = cell_distance_(pose.cell, t) <= kDoneDistanceCells && world_.line_of_sight(pose.cell, t);
     if (!in_reach) {
       runtime::ViewpointOptions vo;
       vo.max_distance_m = kDoneDistanceCells * world_.grid().resolution();

@@ -16,8 +16,6 @@ namespace {
 constexpr int kParticles = 100, kViewpoints = 10, kMinUnique = 20;
 constexpr double kAlpha = 0.1, kBeta = 0.4, kSigma = 0.5, kDoneWeight = 0.2, kDoneCells = 3.2, kFacingDeg = 15;
 
-double cells_apart(runtime::Cell a, runtime::Cell b) { return std::hypot(a.col - b.col, a.row - b.row); }
-
 }  // namespace
 
 GreedyNbvAgent::GreedyNbvAgent(const sim::SearchWorld& world, const std::string& target, runtime::DetectorRates td,
@@ -28,7 +26,8 @@ GreedyNbvAgent::GreedyNbvAgent(const sim::SearchWorld& world, const std::string&
       detection_(td),
       correlated_(correlated),
       model_(world, target, td, correlated),
-      rng_(seed) {
+      rng_(seed),
+      cells_apart_(world.grid()) {
   const int n = static_cast<int>(model_.support().size());
   if (n == 0) return;
   if (!prior.empty() && prior.size() != static_cast<size_t>(n))
@@ -53,7 +52,7 @@ GreedyNbvAgent::GreedyNbvAgent(const sim::SearchWorld& world, const std::string&
       int s = t;
       for (int tries = 0; tries < 50; ++tries) {
         const int cand = static_cast<int>(rng_.below(static_cast<uint64_t>(n)));
-        if (c.correlation.related(cells_apart(support[static_cast<size_t>(cand)], support[static_cast<size_t>(t)]) *
+        if (c.correlation.related(cells_apart_(support[static_cast<size_t>(cand)], support[static_cast<size_t>(t)]) *
                                   world.grid().resolution())) {
           s = cand;
           break;
@@ -150,7 +149,7 @@ std::optional<runtime::Pose> GreedyNbvAgent::best_viewpoint(const runtime::Pose&
     const runtime::Cell t = support[static_cast<size_t>(target_particles_.cell[pidx])];
     runtime::Cell vc = reachable.front();
     for (const auto& c : reachable)
-      if (cells_apart(c, t) < cells_apart(vc, t)) vc = c;
+      if (cells_apart_(c, t) < cells_apart_(vc, t)) vc = c;
     const runtime::Pose vp{vc, runtime::heading_towards(g.cell_center(vc), g.cell_center(t))};
     const int nav =
         std::max(1, dist[static_cast<size_t>(vc.row) * static_cast<size_t>(g.width()) + static_cast<size_t>(vc.col)]);
@@ -160,7 +159,7 @@ std::optional<runtime::Pose> GreedyNbvAgent::best_viewpoint(const runtime::Pose&
       const auto& ps = correlated_particles_[i];
       for (size_t j = 0; j < ps.cell.size(); ++j) {
         const runtime::Cell s = support[static_cast<size_t>(ps.cell[j])];
-        if (!correlated_[i].correlation.related(cells_apart(s, t) * g.resolution())) continue;
+        if (!correlated_[i].correlation.related(cells_apart_(s, t) * g.resolution())) continue;
         if (world_.in_view(vp, g.cell_center(s), correlated_[i].detection.range_m)) seen += ps.weight[j];
       }
       corr_term = std::max(corr_term, seen);
@@ -187,7 +186,7 @@ std::optional<runtime::Action> GreedyNbvAgent::act(const sim::Observation& obs) 
       std::max_element(mass.begin(), mass.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   const auto& g = world_.grid();
   const runtime::Cell t = support[static_cast<size_t>(mpe->first)];
-  if (mpe->second > kDoneWeight && cells_apart(obs.pose.cell, t) <= kDoneCells) {
+  if (mpe->second > kDoneWeight && cells_apart_(obs.pose.cell, t) <= kDoneCells) {
     const auto c = g.cell_center(obs.pose.cell), tc = g.cell_center(t);
     double diff = std::atan2(tc[1] - c[1], tc[0] - c[0]) - obs.pose.heading * std::numbers::pi / 4;
     while (diff > std::numbers::pi) diff -= 2 * std::numbers::pi;

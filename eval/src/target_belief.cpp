@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <numeric>
 
@@ -57,8 +58,16 @@ TargetBelief::FrameView TargetBelief::frame_view(const runtime::Pose& pose, doub
   FrameView v;
   v.distance.resize(support_.size());
   v.visible.resize(support_.size());
+  const auto robot = world_.grid().cell_center(pose.cell);
   for (size_t k = 0; k < support_.size(); ++k) {
     const auto c = world_.grid().cell_center(support_[k]);
+    // Outside the square around the range a cell is out of it (ViewGeometry::in_view): no
+    // distance is needed there, and most of a home's cells are.
+    if (std::abs(c[0] - robot[0]) > range_m || std::abs(c[1] - robot[1]) > range_m) {
+      v.distance[k] = std::numeric_limits<double>::infinity();
+      v.visible[k] = 0;
+      continue;
+    }
     v.distance[k] = world_.distance(pose, c);
     v.visible[k] = v.distance[k] <= range_m && world_.in_view(pose, c, range_m);
   }
@@ -91,8 +100,12 @@ std::vector<double> TargetBelief::class_likelihood(const std::string& cls, const
       out[k] = in_view ? 1 - d.true_positive * w : 1 - d.false_positive;
       continue;
     }
+    if (!in_view) {
+      out[k] = fp_density;
+      continue;
+    }
     const double r_cells = std::hypot(z->xz[0] - c[0], z->xz[1] - c[1]) / res;
-    if (in_view && r_cells <= kNearCells) {
+    if (r_cells <= kNearCells) {
       const double n = std::exp(-r_cells * r_cells / (2 * kSigmaCells * kSigmaCells)) /
                        (2 * std::numbers::pi * kSigmaCells * kSigmaCells);
       out[k] = std::max(d.true_positive * w * n, fp_density);

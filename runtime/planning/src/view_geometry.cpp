@@ -55,18 +55,29 @@ double ViewGeometry::distance(const Pose& pose, std::array<double, 2> p) const {
 }
 
 bool ViewGeometry::in_field_of_view(const Pose& pose, std::array<double, 2> p) const {
+  return within_field_of_view(pose, p, distance(pose, p));
+}
+
+// `d` is distance(pose, p).
+bool ViewGeometry::within_field_of_view(const Pose& pose, std::array<double, 2> p, double d) const {
+  if (d <= kNear_m) return true;
   const auto c = grid_.cell_center(pose.cell);
-  const double dx = p[0] - c[0], dz = p[1] - c[1];
-  if (std::hypot(dx, dz) <= kNear_m) return true;
-  double diff = std::atan2(dz, dx) - pose.heading * std::numbers::pi / 4;
+  double diff = std::atan2(p[1] - c[1], p[0] - c[0]) - pose.heading * std::numbers::pi / 4;
   while (diff > std::numbers::pi) diff -= 2 * std::numbers::pi;
   while (diff < -std::numbers::pi) diff += 2 * std::numbers::pi;
   return std::abs(diff) <= fov_deg_ * std::numbers::pi / 360 + 1e-9;
 }
 
 bool ViewGeometry::in_view(const Pose& pose, std::array<double, 2> p, double range_m) const {
-  if (distance(pose, p) > range_m) return false;
-  if (!in_field_of_view(pose, p)) return false;
+  // A point outside the square around the range is out of it: hypot(dx, dz) >= max(|dx|, |dz|)
+  // for glibc's hypot too (within an ulp of the true value, which is at least the larger side,
+  // a double), so the answer is the one the distance gives, without its square root. The
+  // simulator and the baselines ask this of every cell of a home at every step.
+  const auto c = grid_.cell_center(pose.cell);
+  if (std::abs(p[0] - c[0]) > range_m || std::abs(p[1] - c[1]) > range_m) return false;
+  const double d = distance(pose, p);
+  if (d > range_m) return false;
+  if (!within_field_of_view(pose, p, d)) return false;
   return line_of_sight(pose.cell, grid_.world_to_cell(p[0], p[1]));
 }
 

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "gnnav/common/random.h"
+#include "gnnav/eval/cell_distances.h"
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/target_belief.h"
 
@@ -69,6 +70,7 @@ class CosPomdpAgent : public sim::SearchAgent {
   PouctOptions options_;
   Rng rng_;
   uint64_t map_seed_;
+  CellDistances cell_distance_;
   std::vector<Place> places_;
   std::vector<std::vector<int>> place_dist_;  // path cells between places
   std::vector<std::vector<char>> sees_;       // place x support cell: line of sight within range

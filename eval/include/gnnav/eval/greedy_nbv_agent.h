@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "gnnav/common/random.h"
+#include "gnnav/eval/cell_distances.h"
 #include "gnnav/eval/search_agents.h"
 #include "gnnav/eval/target_belief.h"
 
@@ -51,6 +52,7 @@ class GreedyNbvAgent : public sim::SearchAgent {
   std::vector<TargetBelief::Correlated> correlated_;
   TargetBelief model_;  // its likelihood(), not its histogram
   Rng rng_;
+  CellDistances cells_apart_;
   Particles target_particles_;
   std::vector<Particles> correlated_particles_;
   std::vector<runtime::Action> plan_;

@@ -51,7 +51,8 @@ class TargetBelief {
   int argmax() const;
 
  private:
-  // Per support cell, from one frame's pose: its distance, and whether it is in the field of
+  // Per support cell, from one frame's pose: its distance (infinity outside the square of half
+  // side `range_m` around the robot, where none is visible), and whether it is in the field of
   // view and in line of sight where it is at most `range_m` away (else false). Every class's
   // in_view(pose, cell, R) with R <= range_m is then distance <= R && visible, found once per
   // frame instead of once per class.

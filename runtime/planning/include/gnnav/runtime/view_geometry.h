@@ -48,6 +48,8 @@ class ViewGeometry {
   bool in_field_of_view(const Pose& pose, std::array<double, 2> xz) const;
 
  private:
+  bool within_field_of_view(const Pose& pose, std::array<double, 2> xz, double distance) const;
+
   OccupancyGrid grid_;
   std::vector<char> blocking_;
   double fov_deg_ = 90;
