@@ -79,12 +79,12 @@ void support_head_forward(Matrix<T>& out, SupportActivations<T>* keep, const Mat
   });
 }
 
-#define GNNAV_INSTANTIATE_SUPPORT_HEAD(T)                                                                             \
+#define GNNAV_INSTANTIATE_SUPPORT_HEAD(T)                                                                            \
   template void support_gather_tile<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&, const uint8_t*, T, \
-                                       Eigen::Index, Eigen::Index);                                                 \
-  template void support_head_forward<T>(Matrix<T>&, SupportActivations<T>*, const Matrix<T>&, const Matrix<T>&,     \
-                                        const std::vector<int32_t>&, const std::vector<int32_t>&,                   \
-                                        const SupportHeadWeights<T>&, const SupportDropout<T>*,                     \
+                                       Eigen::Index, Eigen::Index);                                                  \
+  template void support_head_forward<T>(Matrix<T>&, SupportActivations<T>*, const Matrix<T>&, const Matrix<T>&,      \
+                                        const std::vector<int32_t>&, const std::vector<int32_t>&,                    \
+                                        const SupportHeadWeights<T>&, const SupportDropout<T>*,                      \
                                         std::vector<SupportTile<T>>&);
 GNNAV_INSTANTIATE_SUPPORT_HEAD(float)
 GNNAV_INSTANTIATE_SUPPORT_HEAD(double)

@@ -33,8 +33,14 @@ struct Inputs {
 };
 
 Inputs random_inputs(Eigen::Index rows, Eigen::Index f, Eigen::Index k, Rng& r) {
-  Inputs in{uniform_matrix(251, f, r), uniform_matrix(251, f, r), uniform_matrix(f, k, r), uniform_matrix(1, k, r),
-            uniform_matrix(k, 1, r),   uniform_matrix(f, 1, r),   {},                        {}};
+  Inputs in{uniform_matrix(251, f, r),
+            uniform_matrix(251, f, r),
+            uniform_matrix(f, k, r),
+            uniform_matrix(1, k, r),
+            uniform_matrix(k, 1, r),
+            uniform_matrix(f, 1, r),
+            {},
+            {}};
   for (Eigen::Index b = 0; b < rows; ++b) {
     in.targets.push_back(static_cast<int32_t>(r.below(251)));
     in.candidates.push_back(static_cast<int32_t>(r.below(251)));
@@ -61,15 +67,12 @@ Var composed(Tape<float>& t, Var ht, Var hc, const Inputs& in, const models::Sup
 Pass run_tape(const Inputs& in, bool fused, bool same, bool training, float p, const Matrix<float>& seed) {
   Tape<float> t(training, 7);
   const Var ht = t.variable(in.h_t), hc = same ? ht : t.variable(in.h_c);
-  const models::SupportHeadVars<Var> w{t.variable(in.w1), t.variable(in.b1), t.variable(in.w2),
-                                       t.variable(in.holder)};
+  const models::SupportHeadVars<Var> w{t.variable(in.w1), t.variable(in.b1), t.variable(in.w2), t.variable(in.holder)};
   const Var before = t.constant(Matrix<float>::Ones(3, 3));  // a mask drawn before the head's
   (void)t.dropout(before, 0.5f);
-  const Var out =
-      fused ? t.support_head(ht, hc, in.targets, in.candidates, w, p) : composed(t, ht, hc, in, w, p);
+  const Var out = fused ? t.support_head(ht, hc, in.targets, in.candidates, w, p) : composed(t, ht, hc, in, w, p);
   t.backward_from(out, seed);
-  return {t.value(out), t.grad(ht),     t.grad(hc),    t.grad(w.w1),
-          t.grad(w.b1), t.grad(w.w2), t.grad(w.holder)};
+  return {t.value(out), t.grad(ht), t.grad(hc), t.grad(w.w1), t.grad(w.b1), t.grad(w.w2), t.grad(w.holder)};
 }
 
 void expect_same(const Pass& got, const Pass& want, const std::string& what) {

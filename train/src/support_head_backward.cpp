@@ -67,10 +67,10 @@ void support_head_backward(const SupportHeadGrads<T>& d, SupportHeadState<T>& s,
   if (d.h_candidates != nullptr) gather_rows_backward(*d.h_candidates, s.d_hf, s.candidates);
 }
 
-#define GNNAV_INSTANTIATE_SUPPORT_HEAD_BACKWARD(T)                                                                     \
-  template void support_head_backward<T>(const SupportHeadGrads<T>&, SupportHeadState<T>&, const Matrix<T>&,           \
-                                         const Matrix<T>&, const std::vector<int32_t>&,                               \
-                                         const models::SupportHeadWeights<T>&, const models::SupportDropout<T>*,      \
+#define GNNAV_INSTANTIATE_SUPPORT_HEAD_BACKWARD(T)                                                               \
+  template void support_head_backward<T>(const SupportHeadGrads<T>&, SupportHeadState<T>&, const Matrix<T>&,     \
+                                         const Matrix<T>&, const std::vector<int32_t>&,                          \
+                                         const models::SupportHeadWeights<T>&, const models::SupportDropout<T>*, \
                                          std::vector<models::SupportTile<T>>&);
 GNNAV_INSTANTIATE_SUPPORT_HEAD_BACKWARD(float)
 GNNAV_INSTANTIATE_SUPPORT_HEAD_BACKWARD(double)

@@ -60,9 +60,9 @@ struct SupportActivations {
 // One thread's tile buffers (grown once, reused every call).
 template <class T>
 struct SupportTile {
-  Matrix<T> ht, hf, z, r;       // [n, F] x 3, [n, K]
-  Matrix<T> together, held;     // [n, 1]: r w2, hf w_holder
-  Matrix<T> d_r, d_z, d_hf;     // the backward's (train/support_head_backward.h)
+  Matrix<T> ht, hf, z, r;    // [n, F] x 3, [n, K]
+  Matrix<T> together, held;  // [n, 1]: r w2, hf w_holder
+  Matrix<T> d_r, d_z, d_hf;  // the backward's (train/support_head_backward.h)
 };
 
 // The rows [first, first + n) of the k-th of support_tile_count(rows) tiles: kSupportTile rows
@@ -89,7 +89,8 @@ void support_head_forward(Matrix<T>& out, SupportActivations<T>* keep, const Mat
 template <class T, class Fn>
 void for_support_tiles(Eigen::Index rows, std::vector<SupportTile<T>>& tiles, Fn&& fn) {
   const Eigen::Index count = support_tile_count(rows);
-  const int threads = omp_in_parallel() ? 1 : static_cast<int>(std::clamp<Eigen::Index>(count, 1, omp_get_max_threads()));
+  const int threads =
+      omp_in_parallel() ? 1 : static_cast<int>(std::clamp<Eigen::Index>(count, 1, omp_get_max_threads()));
   if (tiles.size() < static_cast<size_t>(threads)) tiles.resize(static_cast<size_t>(threads));
   if (threads == 1) {
     for (Eigen::Index k = 0; k < count; ++k) fn(k * kSupportTile, support_tile_rows(rows, k), tiles[0]);

@@ -31,7 +31,7 @@ struct SupportHeadGrads {
 template <class T>
 struct SupportHeadState {
   models::SupportActivations<T> acts;
-  PairIndex targets, candidates;  // each side's rows by encoding row, for the gathers' sums
+  PairIndex targets, candidates;       // each side's rows by encoding row, for the gathers' sums
   Matrix<T> d_out, d_pre, d_ht, d_hf;  // [S, 1], [S, K], [S, F], [S, F]
 };
 
