@@ -14,13 +14,12 @@ Eigen::Index support_tile_rows(Eigen::Index rows, Eigen::Index k) {
 }
 
 template <class T>
-void support_gather_tile(Matrix<T>& out, const Matrix<T>& h, const std::vector<int32_t>& idx, const uint8_t* mask,
-                         T keep, Eigen::Index first, Eigen::Index n) {
+void support_gather_tile(T* out, const Matrix<T>& h, const std::vector<int32_t>& idx, const uint8_t* mask, T keep,
+                         Eigen::Index first, Eigen::Index n) {
   const Eigen::Index f = h.cols();
-  out.resize(n, f);
   for (Eigen::Index b = 0; b < n; ++b) {
     const T* x = h.data() + Eigen::Index{idx[static_cast<size_t>(first + b)]} * f;
-    T* o = out.data() + b * f;
+    T* o = out + b * f;
     if (mask == nullptr) {
       std::copy(x, x + f, o);
       continue;
@@ -32,27 +31,46 @@ void support_gather_tile(Matrix<T>& out, const Matrix<T>& h, const std::vector<i
 
 namespace {
 
-// The tile's rows of out, with t.hf, t.z and t.r left for the caller.
+// Where a tile's hf, z and r go: into the kept activations' rows when training keeps them (no
+// copy), else into the tile's own buffers.
 template <class T>
-void support_tile(Matrix<T>& out, SupportTile<T>& t, const Matrix<T>& h_targets, const Matrix<T>& h_candidates,
-                  const std::vector<int32_t>& targets, const std::vector<int32_t>& candidates,
-                  const SupportHeadWeights<T>& w, const SupportDropout<T>* d, Eigen::Index first, Eigen::Index n) {
+struct TileViews {
+  MatrixMap<T> hf, z, r;
+};
+
+template <class T>
+TileViews<T> tile_views(SupportTile<T>& t, SupportActivations<T>* keep, Eigen::Index first, Eigen::Index n,
+                        Eigen::Index f, Eigen::Index k) {
+  if (keep != nullptr)
+    return {MatrixMap<T>(keep->hf.data() + first * f, n, f), MatrixMap<T>(keep->z.data() + first * f, n, f),
+            MatrixMap<T>(keep->r.data() + first * k, n, k)};
+  t.hf.resize(n, f);
+  t.z.resize(n, f);
+  t.r.resize(n, k);
+  return {MatrixMap<T>(t.hf.data(), n, f), MatrixMap<T>(t.z.data(), n, f), MatrixMap<T>(t.r.data(), n, k)};
+}
+
+// The tile's rows of out, with its hf, z and r in `v`.
+template <class T>
+void support_tile(Matrix<T>& out, SupportTile<T>& t, TileViews<T> v, const Matrix<T>& h_targets,
+                  const Matrix<T>& h_candidates, const std::vector<int32_t>& targets,
+                  const std::vector<int32_t>& candidates, const SupportHeadWeights<T>& w, const SupportDropout<T>* d,
+                  Eigen::Index first, Eigen::Index n) {
   const T keep = d != nullptr ? d->keep : T(1);
-  support_gather_tile(t.hf, h_candidates, candidates, d != nullptr ? d->candidates : nullptr, keep, first, n);
-  support_gather_tile(t.ht, h_targets, targets, d != nullptr ? d->targets : nullptr, keep, first, n);
-  t.z.resize(n, t.hf.cols());
-  t.z.array() = t.ht.array() * t.hf.array();
+  support_gather_tile(v.hf.data(), h_candidates, candidates, d != nullptr ? d->candidates : nullptr, keep, first, n);
+  t.ht.resize(n, h_targets.cols());
+  support_gather_tile(t.ht.data(), h_targets, targets, d != nullptr ? d->targets : nullptr, keep, first, n);
+  v.z.array() = t.ht.array() * v.hf.array();
   // b1 + z W1, the product added onto the bias: (0 + p) + b as linear then bias_add gave, since
   // the product reaches the tile as one sum (ops.cpp, pair_mlp_tile).
-  t.r.resize(n, w.w1.cols());
-  t.r.rowwise() = w.b1.row(0);
-  t.r.noalias() += t.z * w.w1;
-  t.r = t.r.cwiseMax(T(0));
+  v.r.rowwise() = w.b1.row(0);
+  v.r.noalias() += v.z * w.w1;
+  v.r = v.r.cwiseMax(T(0));
   // The two vector products, then their sum (add_forward).
   t.together.resize(n, 1);
-  t.together.noalias() = t.r * w.w2;
+  t.together.noalias() = v.r * w.w2;
   t.held.resize(n, 1);
-  t.held.noalias() = t.hf * w.holder;
+  t.held.noalias() = v.hf * w.holder;
   out.middleRows(first, n) = t.together + t.held;
 }
 
@@ -64,27 +82,25 @@ void support_head_forward(Matrix<T>& out, SupportActivations<T>* keep, const Mat
                           const std::vector<int32_t>& candidates, const SupportHeadWeights<T>& w,
                           const SupportDropout<T>* dropout, std::vector<SupportTile<T>>& tiles) {
   const auto rows = static_cast<Eigen::Index>(targets.size());
+  const Eigen::Index f = h_candidates.cols(), k = w.w1.cols();
   out.resize(rows, 1);
   if (keep != nullptr) {
-    keep->hf.resize(rows, h_candidates.cols());
-    keep->z.resize(rows, h_candidates.cols());
-    keep->r.resize(rows, w.w1.cols());
+    keep->hf.resize(rows, f);
+    keep->z.resize(rows, f);
+    keep->r.resize(rows, k);
   }
   for_support_tiles(rows, tiles, [&](Eigen::Index first, Eigen::Index n, SupportTile<T>& t) {
-    support_tile(out, t, h_targets, h_candidates, targets, candidates, w, dropout, first, n);
-    if (keep == nullptr) return;
-    keep->hf.middleRows(first, n) = t.hf;
-    keep->z.middleRows(first, n) = t.z;
-    keep->r.middleRows(first, n) = t.r;
+    support_tile(out, t, tile_views(t, keep, first, n, f, k), h_targets, h_candidates, targets, candidates, w, dropout,
+                 first, n);
   });
 }
 
-#define GNNAV_INSTANTIATE_SUPPORT_HEAD(T)                                                                            \
-  template void support_gather_tile<T>(Matrix<T>&, const Matrix<T>&, const std::vector<int32_t>&, const uint8_t*, T, \
-                                       Eigen::Index, Eigen::Index);                                                  \
-  template void support_head_forward<T>(Matrix<T>&, SupportActivations<T>*, const Matrix<T>&, const Matrix<T>&,      \
-                                        const std::vector<int32_t>&, const std::vector<int32_t>&,                    \
-                                        const SupportHeadWeights<T>&, const SupportDropout<T>*,                      \
+#define GNNAV_INSTANTIATE_SUPPORT_HEAD(T)                                                                       \
+  template void support_gather_tile<T>(T*, const Matrix<T>&, const std::vector<int32_t>&, const uint8_t*, T,    \
+                                       Eigen::Index, Eigen::Index);                                             \
+  template void support_head_forward<T>(Matrix<T>&, SupportActivations<T>*, const Matrix<T>&, const Matrix<T>&, \
+                                        const std::vector<int32_t>&, const std::vector<int32_t>&,               \
+                                        const SupportHeadWeights<T>&, const SupportDropout<T>*,                 \
                                         std::vector<SupportTile<T>>&);
 GNNAV_INSTANTIATE_SUPPORT_HEAD(float)
 GNNAV_INSTANTIATE_SUPPORT_HEAD(double)

@@ -72,6 +72,7 @@ PairIndex PairIndex::build(int32_t n, const std::vector<int32_t>& rows) {
   p.entry.resize(rows.size());
   std::vector<int32_t> fill(p.begin.begin(), p.begin.end() - 1);
   for (size_t b = 0; b < rows.size(); ++b) p.entry[fill[rows[b]]++] = static_cast<int32_t>(2 * b);
+  p.row_node = rows;
   return p;
 }
 
@@ -423,6 +424,13 @@ void gather_rows_backward(Matrix<T>& d_x, const Matrix<T>& d_out, const PairInde
   // Few rows (the support head's 25,539 gathers of a few hundred categories): split by columns.
   const auto work = static_cast<Eigen::Index>(index.entry.size()) * d_out.cols();
   models::for_column_ranges(d_out.cols(), work, [&](Eigen::Index c, Eigen::Index m) {
+    if (!index.row_node.empty()) {
+      // In row order: each node's rows are added in the index's order (increasing) all the
+      // same, and d_out streams from memory instead of being read in the nodes' order.
+      for (size_t b = 0; b < index.row_node.size(); ++b)
+        d_x.row(index.row_node[b]).segment(c, m) += d_out.row(static_cast<Eigen::Index>(b)).segment(c, m);
+      return;
+    }
     for (int32_t j = 0; j < n; ++j)
       for (int32_t t = index.begin[j]; t < index.begin[j + 1]; ++t)
         d_x.row(j).segment(c, m) += d_out.row(index.entry[t] / 2).segment(c, m);

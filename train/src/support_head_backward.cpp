@@ -33,7 +33,8 @@ void support_tile_gradients(SupportHeadState<T>& s, models::SupportTile<T>& t, c
   d_pre.array() = (s.acts.r.middleRows(first, n).array() > T(0)).select(t.d_r.array(), T(0));
   t.d_z.noalias() = d_pre * w.w1.transpose();
   const T keep = d != nullptr ? d->keep : T(1);
-  models::support_gather_tile(t.ht, h_targets, targets, d != nullptr ? d->targets : nullptr, keep, first, n);
+  t.ht.resize(n, h_targets.cols());
+  models::support_gather_tile(t.ht.data(), h_targets, targets, d != nullptr ? d->targets : nullptr, keep, first, n);
   t.d_hf.setZero(n, t.d_z.cols());
   t.d_hf.noalias() += g * w.holder.transpose();
   t.d_hf.array() += t.d_z.array() * t.ht.array();

@@ -60,7 +60,7 @@ struct SupportActivations {
 // One thread's tile buffers (grown once, reused every call).
 template <class T>
 struct SupportTile {
-  Matrix<T> ht, hf, z, r;    // [n, F] x 3, [n, K]
+  Matrix<T> ht, hf, z, r;    // [n, F] x 3, [n, K] (hf, z, r at inference only)
   Matrix<T> together, held;  // [n, 1]: r w2, hf w_holder
   Matrix<T> d_r, d_z, d_hf;  // the backward's (train/support_head_backward.h)
 };
@@ -70,10 +70,11 @@ struct SupportTile {
 Eigen::Index support_tile_count(Eigen::Index rows);
 Eigen::Index support_tile_rows(Eigen::Index rows, Eigen::Index k);
 
-// ht (or hf) of rows [first, first + n): the gathered rows, dropped out when `mask` is given.
+// ht (or hf) of rows [first, first + n) into out[n, F]: the gathered rows, dropped out when
+// `mask` is given.
 template <class T>
-void support_gather_tile(Matrix<T>& out, const Matrix<T>& h, const std::vector<int32_t>& idx, const uint8_t* mask,
-                         T keep, Eigen::Index first, Eigen::Index n);
+void support_gather_tile(T* out, const Matrix<T>& h, const std::vector<int32_t>& idx, const uint8_t* mask, T keep,
+                         Eigen::Index first, Eigen::Index n);
 
 // out[S, 1] as above, S = targets.size() = candidates.size(). `dropout` is null at inference;
 // `keep`, when given, receives hf, z and r whole for the backward. `tiles`: one a thread.

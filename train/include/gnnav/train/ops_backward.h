@@ -26,8 +26,9 @@ enum class Into { kAdd, kStore };  // d += g, or d = g (the first contribution)
 
 // For gathers: which (pair, side) entries read each node, grouped by node (CSR).
 struct PairIndex {
-  std::vector<int32_t> begin;  // [N+1]
-  std::vector<int32_t> entry;  // [occurrences]: 2*b + side
+  std::vector<int32_t> begin;     // [N+1]
+  std::vector<int32_t> entry;     // [occurrences]: 2*b + side
+  std::vector<int32_t> row_node;  // built from rows: rows itself (the node each row reads)
   static PairIndex build(int32_t num_nodes, const std::vector<std::array<int32_t, 2>>& pairs);
   static PairIndex build(int32_t num_nodes, const std::vector<int32_t>& rows);  // side always 0
 };
