@@ -4,10 +4,6 @@ namespace gnnav::train {
 
 namespace {
 
-using models::ConstFlatArray;
-using models::FlatArray;
-using Mask = Eigen::Map<const Eigen::Array<uint8_t, Eigen::Dynamic, 1>>;
-
 // out = g * (keep * kept) over n elements (dropout_backward), or g itself without dropout.
 template <class T, class Out>
 void through_dropout(Out&& out, const Matrix<T>& g, const uint8_t* kept, T keep) {
@@ -15,8 +11,10 @@ void through_dropout(Out&& out, const Matrix<T>& g, const uint8_t* kept, T keep)
     out = g;
     return;
   }
-  FlatArray<T>(out.data(), g.size()) =
-      ConstFlatArray<T>(g.data(), g.size()) * (keep * Mask(kept, g.size()).template cast<T>());
+  // A plain loop, which the compiler vectorises (Eigen has no packet cast from bytes).
+  T* o = out.data();
+  const T* x = g.data();
+  for (Eigen::Index i = 0; i < g.size(); ++i) o[i] = x[i] * (keep * static_cast<T>(kept[i]));
 }
 
 // The row-local gradients of rows [first, first + n) into s.d_pre, s.d_ht and s.d_hf. Each
