@@ -397,10 +397,17 @@ void relu_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const Matrix<T>& in,
 template <class T>
 void dropout_backward(Matrix<T>& d_in, const Matrix<T>& d_out, const std::vector<uint8_t>& kept, T keep, Into into) {
   ensure(d_in, d_out.rows(), d_out.cols());
-  using Mask = Eigen::Map<const Eigen::Array<uint8_t, Eigen::Dynamic, 1>>;
+  // Plain loops, which the compiler vectorises: Eigen has no packet cast from bytes to floats,
+  // and its expression ran one element at a time.
+  T* d = d_in.data();
+  const T* g = d_out.data();
+  const uint8_t* m = kept.data();
   models::for_element_ranges(d_out.size(), [&](Eigen::Index b, Eigen::Index n) {
-    put(d_in.data() + b, n,
-        models::ConstFlatArray<T>(d_out.data() + b, n) * (keep * Mask(kept.data() + b, n).template cast<T>()), into);
+    if (into == Into::kStore) {
+      for (Eigen::Index i = b; i < b + n; ++i) d[i] = g[i] * (keep * static_cast<T>(m[i]));
+    } else {
+      for (Eigen::Index i = b; i < b + n; ++i) d[i] += g[i] * (keep * static_cast<T>(m[i]));
+    }
   });
 }
 
