@@ -20,10 +20,14 @@ void through_dropout(Out&& out, const Matrix<T>& g, const uint8_t* kept, T keep)
 // The row-local gradients of rows [first, first + n) into s.d_pre, s.d_ht and s.d_hf. Each
 // step is the composed ops' expression: the vector products' gradients onto zeroed buffers,
 // as the tape's zero-filled gradients gave, and d_hf's two contributions in the same order.
+// With `d_h_targets` (the tiles in order on one thread) the targets' rows are added into it
+// here instead of into s.d_ht: gather_rows_backward adds them in row order too, and nothing
+// else touches that gradient before the candidates' rows, added after every tile.
 template <class T>
 void support_tile_gradients(SupportHeadState<T>& s, models::SupportTile<T>& t, const Matrix<T>& h_targets,
                             const std::vector<int32_t>& targets, const models::SupportHeadWeights<T>& w,
-                            const models::SupportDropout<T>* d, Eigen::Index first, Eigen::Index n) {
+                            const models::SupportDropout<T>* d, Matrix<T>* d_h_targets, Eigen::Index first,
+                            Eigen::Index n) {
   const auto g = s.d_out.middleRows(first, n);
   t.d_r.setZero(n, w.w1.cols());
   t.d_r.noalias() += g * w.w2.transpose();
@@ -38,7 +42,13 @@ void support_tile_gradients(SupportHeadState<T>& s, models::SupportTile<T>& t, c
   t.d_hf.array() += t.d_z.array() * t.ht.array();
   t.ht.array() = t.d_z.array() * s.acts.hf.middleRows(first, n).array();  // now d_ht before its dropout
   const Eigen::Index f = t.d_z.cols();
-  through_dropout(s.d_ht.middleRows(first, n), t.ht, d != nullptr ? d->targets + first * f : nullptr, keep);
+  const uint8_t* kept_t = d != nullptr ? d->targets + first * f : nullptr;
+  if (d_h_targets != nullptr) {
+    through_dropout(t.ht, t.ht, kept_t, keep);
+    for (Eigen::Index b = 0; b < n; ++b) d_h_targets->row(targets[static_cast<size_t>(first + b)]) += t.ht.row(b);
+  } else {
+    through_dropout(s.d_ht.middleRows(first, n), t.ht, kept_t, keep);
+  }
   through_dropout(s.d_hf.middleRows(first, n), t.d_hf, d != nullptr ? d->candidates + first * f : nullptr, keep);
 }
 
@@ -52,17 +62,19 @@ void support_head_backward(const SupportHeadGrads<T>& d, SupportHeadState<T>& s,
   const Eigen::Index rows = d_out.rows(), f = s.acts.hf.cols();
   s.d_out = d_out.array() + T(0);  // each branch of the head's final add: 0 + d_out, as the tape's
   s.d_pre.resize(rows, w.w1.cols());
-  s.d_ht.resize(rows, f);
   s.d_hf.resize(rows, f);
+  // On one thread the targets' gradients go straight into theirs (support_tile_gradients).
+  Matrix<T>* in_tiles = models::support_tile_threads(rows) == 1 ? d.h_targets : nullptr;
+  if (in_tiles == nullptr) s.d_ht.resize(rows, f);
   models::for_support_tiles(rows, tiles, [&](Eigen::Index first, Eigen::Index n, models::SupportTile<T>& t) {
-    support_tile_gradients(s, t, h_targets, targets, w, dropout, first, n);
+    support_tile_gradients(s, t, h_targets, targets, w, dropout, in_tiles, first, n);
   });
   // The sums over rows, whole, in the composed backward's order.
   if (d.holder != nullptr) linear_backward<T>(nullptr, d.holder, s.d_out, s.acts.hf, w.holder);
   if (d.w2 != nullptr) linear_backward<T>(nullptr, d.w2, s.d_out, s.acts.r, w.w2);
   if (d.b1 != nullptr) bias_add_backward<T>(nullptr, d.b1, s.d_pre, Into::kAdd);
   if (d.w1 != nullptr) linear_backward<T>(nullptr, d.w1, s.d_pre, s.acts.z, w.w1);
-  if (d.h_targets != nullptr) gather_rows_backward(*d.h_targets, s.d_ht, s.targets);
+  if (d.h_targets != nullptr && in_tiles == nullptr) gather_rows_backward(*d.h_targets, s.d_ht, s.targets);
   if (d.h_candidates != nullptr) gather_rows_backward(*d.h_candidates, s.d_hf, s.candidates);
 }
 

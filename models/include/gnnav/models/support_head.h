@@ -87,11 +87,17 @@ void support_head_forward(Matrix<T>& out, SupportActivations<T>* keep, const Mat
 // fn(first, n, tiles[thread]) over the tiles of `rows`: on the OpenMP team in a static
 // schedule when there are several, inline for one (the robot's queries: a parallel region
 // costs more than their tile). Each row is computed alike wherever it falls.
+// The threads for_support_tiles runs on (1: the tiles in order, one after the other).
+inline int support_tile_threads(Eigen::Index rows) {
+  return omp_in_parallel()
+             ? 1
+             : static_cast<int>(std::clamp<Eigen::Index>(support_tile_count(rows), 1, omp_get_max_threads()));
+}
+
 template <class T, class Fn>
 void for_support_tiles(Eigen::Index rows, std::vector<SupportTile<T>>& tiles, Fn&& fn) {
   const Eigen::Index count = support_tile_count(rows);
-  const int threads =
-      omp_in_parallel() ? 1 : static_cast<int>(std::clamp<Eigen::Index>(count, 1, omp_get_max_threads()));
+  const int threads = support_tile_threads(rows);
   if (tiles.size() < static_cast<size_t>(threads)) tiles.resize(static_cast<size_t>(threads));
   if (threads == 1) {
     for (Eigen::Index k = 0; k < count; ++k) fn(k * kSupportTile, support_tile_rows(rows, k), tiles[0]);
